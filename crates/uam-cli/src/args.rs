@@ -1,0 +1,76 @@
+//! Argument parsing helpers shared by the subcommands.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use uam_model::RobotModel;
+
+/// The robot used when `--robot` is not given (relative to the working directory).
+pub(crate) const DEFAULT_ROBOT: &str = "robot/aerial_manipulator.urdf";
+
+/// Parses `"a,b,c"` into exactly `n` finite numbers (negative numbers allowed).
+pub(crate) fn parse_list(s: &str, n: usize) -> Result<Vec<f64>, String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    if parts.len() != n {
+        return Err(format!(
+            "expected {n} comma-separated numbers, found {}",
+            parts.len()
+        ));
+    }
+    parts
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let v: f64 = p
+                .parse()
+                .map_err(|_| format!("value {} (`{p}`) is not a number", i + 1))?;
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(format!("value {} (`{p}`) is not finite", i + 1))
+            }
+        })
+        .collect()
+}
+
+/// A clap value parser for a list of `N` numbers.
+pub(crate) fn list<const N: usize>(s: &str) -> Result<[f64; N], String> {
+    let v = parse_list(s, N)?;
+    Ok(std::array::from_fn(|i| v[i]))
+}
+
+/// A finite number (for `--e`, `--de`, ...).
+pub(crate) fn finite(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        _ => Err(format!("`{s}` is not a finite number")),
+    }
+}
+
+/// The `--robot` option.
+#[derive(Debug, Clone, clap::Args)]
+pub(crate) struct RobotArg {
+    /// URDF of the robot; its robot data file is the same path with `.toml`.
+    #[arg(long, value_name = "PATH", default_value = DEFAULT_ROBOT)]
+    pub(crate) robot: PathBuf,
+}
+
+impl RobotArg {
+    /// Loads the robot, naming the argument on failure.
+    pub(crate) fn load(&self) -> anyhow::Result<RobotModel> {
+        RobotModel::load(&self.robot).with_context(|| format!("--robot {}", self.robot.display()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lists_parse_negative_numbers_and_reject_bad_counts() {
+        assert_eq!(list::<3>("-1,0,2.5").unwrap(), [-1.0, 0.0, 2.5]);
+        assert!(list::<3>("1,2").unwrap_err().contains("expected 3"));
+        assert!(list::<2>("1,x").unwrap_err().contains("`x`"));
+        assert!(list::<1>("nan").unwrap_err().contains("not finite"));
+    }
+}

@@ -1,0 +1,90 @@
+//! `uam`: the command-line entry point of the uam aerial-manipulation stack.
+//!
+//! Results go to stdout as JSON (or to files under `--out`), errors to stderr as one line.
+//! Exit codes: 0 success, 1 a validation tolerance failed, 2 bad input, 3 a run diverged.
+
+mod args;
+mod fuzzy_cmds;
+mod model_cmds;
+mod plot;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// uam: simulate and control an unmanned aerial manipulator.
+#[derive(Debug, Parser)]
+#[command(name = "uam", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Forward kinematics of the end effector (Eq. 1-3).
+    Fk(model_cmds::FkArgs),
+    /// Inverse kinematics at phi = theta = 0 (Eq. 7-14).
+    Ik(model_cmds::IkArgs),
+    /// Mass matrix, Coriolis forces and gravity (Eq. 30).
+    Model(model_cmds::ModelArgs),
+    /// One evaluation of the normalized fuzzy controller (Table 1).
+    Fuzzy(fuzzy_cmds::FuzzyArgs),
+    /// The fuzzy controller's control surface as CSV (and PNG).
+    FuzzySurface(fuzzy_cmds::SurfaceArgs),
+}
+
+/// How a command failed, mapped to the exit code.
+#[derive(Debug)]
+pub(crate) enum Failure {
+    /// Bad input: exit 2.
+    Usage(anyhow::Error),
+}
+
+impl From<anyhow::Error> for Failure {
+    fn from(e: anyhow::Error) -> Self {
+        Failure::Usage(e)
+    }
+}
+
+fn print_json(v: &serde_json::Value) {
+    println!(
+        "{}",
+        serde_json::to_string(v).expect("JSON values serialize")
+    );
+}
+
+fn run(cli: Cli) -> Result<(), Failure> {
+    match &cli.command {
+        Command::Fk(a) => print_json(&model_cmds::fk(a)?),
+        Command::Ik(a) => print_json(&model_cmds::ik(a)?),
+        Command::Model(a) => print_json(&model_cmds::model(a)?),
+        Command::Fuzzy(a) => print_json(&fuzzy_cmds::fuzzy(a)),
+        Command::FuzzySurface(a) => print_json(&fuzzy_cmds::surface(a)?),
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if !e.use_stderr() => {
+            // --help, --version
+            print!("{e}");
+            return ExitCode::SUCCESS;
+        }
+        Err(e) => {
+            let rendered = e.to_string();
+            let line = rendered.lines().next().unwrap_or("invalid arguments");
+            eprintln!("{line}");
+            return ExitCode::from(2);
+        }
+    };
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Usage(e)) => {
+            eprintln!("error: {}", format!("{e:#}").replace('\n', " "));
+            ExitCode::from(2)
+        }
+    }
+}

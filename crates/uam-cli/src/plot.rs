@@ -1,0 +1,132 @@
+//! PNG plots (plotters on an in-memory bitmap, encoded with `png`; text in the embedded DejaVu
+//! Sans, so no system font is needed).
+
+use std::path::Path;
+use std::sync::Once;
+
+use anyhow::Context;
+use plotters::prelude::*;
+
+static FONTS: Once = Once::new();
+
+/// Registers the embedded font once per process.
+pub(crate) fn register_fonts() {
+    FONTS.call_once(|| {
+        // DejaVu Sans is a valid TrueType font; registration cannot fail for it.
+        let _ = plotters::style::register_font(
+            "sans-serif",
+            FontStyle::Normal,
+            dejavu::sans::regular(),
+        );
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Bold, dejavu::sans::bold());
+    });
+}
+
+/// Writes an RGB buffer as a PNG file.
+pub(crate) fn write_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> anyhow::Result<()> {
+    let file =
+        std::fs::File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
+    let mut enc = png::Encoder::new(std::io::BufWriter::new(file), width, height);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    let mut w = enc
+        .write_header()
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    w.write_image_data(rgb)
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(())
+}
+
+/// Draws into a fresh `width x height` white canvas and saves it as PNG.
+pub(crate) fn draw_png(
+    path: &Path,
+    width: u32,
+    height: u32,
+    draw: impl FnOnce(&DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>) -> anyhow::Result<()>,
+) -> anyhow::Result<()> {
+    register_fonts();
+    let mut buf = vec![255u8; (width * height * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (width, height)).into_drawing_area();
+        root.fill(&WHITE)
+            .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
+        draw(&root)?;
+        root.present().map_err(|e| anyhow::anyhow!("plot: {e}"))?;
+    }
+    write_png(path, width, height, &buf)
+}
+
+/// Maps a plotters error into anyhow.
+pub(crate) fn perr<E: std::fmt::Debug>(e: E) -> anyhow::Error {
+    anyhow::anyhow!("plot: {e:?}")
+}
+
+/// A heat map of `z[i][j]` over `x[i]`, `y[j]` with a colour bar.
+pub(crate) fn heatmap(
+    path: &Path,
+    title: &str,
+    (x_label, y_label): (&str, &str),
+    x: &[f64],
+    y: &[f64],
+    z: &[Vec<f64>],
+) -> anyhow::Result<()> {
+    let (zmin, zmax) = z
+        .iter()
+        .flatten()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
+    let span = (zmax - zmin).max(1e-12);
+    draw_png(path, 900, 760, |root| {
+        let (main, bar) = root.split_horizontally(780);
+        let mut chart = ChartBuilder::on(&main)
+            .caption(title, ("sans-serif", 24))
+            .margin(12)
+            .x_label_area_size(45)
+            .y_label_area_size(55)
+            .build_cartesian_2d(x[0]..x[x.len() - 1], y[0]..y[y.len() - 1])
+            .map_err(perr)?;
+        chart
+            .configure_mesh()
+            .x_desc(x_label)
+            .y_desc(y_label)
+            .label_style(("sans-serif", 16))
+            .draw()
+            .map_err(perr)?;
+        let (dx, dy) = ((x[1] - x[0]) / 2.0, (y[1] - y[0]) / 2.0);
+        chart
+            .draw_series(z.iter().enumerate().flat_map(|(i, row)| {
+                row.iter().enumerate().map(move |(j, v)| {
+                    let c = ViridisRGB::get_color((v - zmin) / span);
+                    Rectangle::new([(x[i] - dx, y[j] - dy), (x[i] + dx, y[j] + dy)], c.filled())
+                })
+            }))
+            .map_err(perr)?;
+        let mut cb = ChartBuilder::on(&bar)
+            .margin_top(50)
+            .margin_bottom(57)
+            .margin_right(10)
+            .y_label_area_size(55)
+            .build_cartesian_2d(0.0..1.0, zmin..zmax)
+            .map_err(perr)?;
+        cb.configure_mesh()
+            .disable_x_mesh()
+            .disable_x_axis()
+            .label_style(("sans-serif", 14))
+            .draw()
+            .map_err(perr)?;
+        let n = 200;
+        cb.draw_series((0..n).map(|k| {
+            let (a, b) = (
+                zmin + span * k as f64 / n as f64,
+                zmin + span * (k + 1) as f64 / n as f64,
+            );
+            Rectangle::new(
+                [(0.0, a), (1.0, b)],
+                ViridisRGB::get_color(k as f64 / n as f64).filled(),
+            )
+        }))
+        .map_err(perr)?;
+        Ok(())
+    })
+}

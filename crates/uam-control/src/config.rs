@@ -1,0 +1,321 @@
+//! Controller settings (TOML `[controller]` of a scene), with working defaults and validation.
+//!
+//! Arrays of 8 are per coordinate, in the order of `q`: x, y, z, psi, theta, phi, theta1,
+//! theta2. The paper gives no values for the DOB bandwidths or the FLC scaling factors; the
+//! defaults come from one design procedure, stated in [`FuzzyGains::design`]: each outer loop
+//! is designed as a second-order loop (natural frequency, damping) with a saturation level for
+//! its commanded acceleration.
+
+use serde::{Deserialize, Serialize};
+use uam_model::{Dynamics, RobotModel, Vector8};
+
+use crate::error::ControlError;
+use crate::fuzzy;
+
+/// Names of the coordinates, in the order of `q`.
+pub const COORDINATES: [&str; 8] = ["x", "y", "z", "psi", "theta", "phi", "theta1", "theta2"];
+
+/// Which outer loop runs on the shared observer and allocation.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum ControllerKind {
+    /// Disturbance observer + Mamdani fuzzy outer loop (the paper's DOb-FLC).
+    DobFlc,
+    /// Disturbance observer + PD outer loop (the paper's DOb-PD baseline).
+    DobPd,
+}
+
+impl ControllerKind {
+    /// The kebab-case name (`dob-flc`, `dob-pd`).
+    pub fn name(self) -> &'static str {
+        match self {
+            ControllerKind::DobFlc => "dob-flc",
+            ControllerKind::DobPd => "dob-pd",
+        }
+    }
+
+    /// Parses a kebab-case name.
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "dob-flc" => Some(ControllerKind::DobFlc),
+            "dob-pd" => Some(ControllerKind::DobPd),
+            _ => None,
+        }
+    }
+}
+
+/// The `[controller]` section.
+///
+/// Both controllers share `observer` and `attitude`; `dob-pd` uses `pd` if given, else the PD
+/// gains that equal the FLC's small-signal slope at the origin (so the two agree near zero
+/// error): `kp = K_u K_e du/de(0)`, `kd = K_u K_de du/dde(0)`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerConfig {
+    /// `dob-flc` or `dob-pd`.
+    #[serde(rename = "type")]
+    pub kind: ControllerKind,
+    /// Disturbance observer.
+    #[serde(default)]
+    pub observer: ObserverConfig,
+    /// FLC scaling factors.
+    #[serde(default)]
+    pub fuzzy: FuzzyGains,
+    /// PD gains of the baseline (default: matched to the FLC at the origin).
+    #[serde(default)]
+    pub pd: Option<PdGains>,
+    /// Attitude reference generation.
+    #[serde(default)]
+    pub attitude: AttitudeConfig,
+}
+
+impl ControllerConfig {
+    /// Defaults for `kind`.
+    pub fn new(kind: ControllerKind) -> Self {
+        Self {
+            kind,
+            observer: ObserverConfig::default(),
+            fuzzy: FuzzyGains::default(),
+            pd: None,
+            attitude: AttitudeConfig::default(),
+        }
+    }
+
+    /// The PD gains the baseline uses.
+    pub fn pd_gains(&self) -> PdGains {
+        self.pd.clone().unwrap_or_else(|| self.fuzzy.matched_pd())
+    }
+
+    /// Checks every number; the error names the field.
+    pub fn validate(&self) -> Result<(), ControlError> {
+        positive("observer.bandwidth", &self.observer.bandwidth)?;
+        if let Some(m) = &self.observer.nominal_inertia {
+            positive("observer.nominal_inertia", m)?;
+        }
+        positive("fuzzy.k_e", &self.fuzzy.k_e)?;
+        positive("fuzzy.k_de", &self.fuzzy.k_de)?;
+        positive("fuzzy.k_u", &self.fuzzy.k_u)?;
+        if let Some(pd) = &self.pd {
+            non_negative("pd.kp", &pd.kp)?;
+            non_negative("pd.kd", &pd.kd)?;
+        }
+        let a = &self.attitude;
+        if !(a.max_tilt.is_finite() && a.max_tilt > 0.0 && a.max_tilt < 1.4) {
+            return Err(invalid(
+                "attitude.max_tilt",
+                format!("{} must be in (0, 1.4) rad", a.max_tilt),
+            ));
+        }
+        if !(a.filter_frequency.is_finite() && a.filter_frequency > 0.0) {
+            return Err(invalid(
+                "attitude.filter_frequency",
+                format!("{} must be positive", a.filter_frequency),
+            ));
+        }
+        Ok(())
+    }
+}
+
+fn invalid(field: &str, detail: String) -> ControlError {
+    ControlError::InvalidConfig {
+        field: field.to_string(),
+        detail,
+    }
+}
+
+fn positive(field: &str, v: &[f64; 8]) -> Result<(), ControlError> {
+    for (i, x) in v.iter().enumerate() {
+        if !(x.is_finite() && *x > 0.0) {
+            return Err(invalid(
+                &format!("{field}[{i}] ({})", COORDINATES[i]),
+                format!("{x} must be positive"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn non_negative(field: &str, v: &[f64; 8]) -> Result<(), ControlError> {
+    for (i, x) in v.iter().enumerate() {
+        if !(x.is_finite() && *x >= 0.0) {
+            return Err(invalid(
+                &format!("{field}[{i}] ({})", COORDINATES[i]),
+                format!("{x} must be non-negative"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The observer's settings.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ObserverConfig {
+    /// Low-pass bandwidths g_i (rad/s).
+    pub bandwidth: [f64; 8],
+    /// Nominal inertias M_n (kg, kg m^2); default: the diagonal of M(q) at hover with the arm
+    /// hanging and no payload (the payload only adds inertia, so M_n stays below M).
+    #[serde(default)]
+    pub nominal_inertia: Option<[f64; 8]>,
+}
+
+impl Default for ObserverConfig {
+    fn default() -> Self {
+        Self {
+            bandwidth: [25.0, 25.0, 25.0, 40.0, 60.0, 60.0, 60.0, 60.0],
+            nominal_inertia: None,
+        }
+    }
+}
+
+impl ObserverConfig {
+    /// `M_n` for `robot`: the configured values or the hover diagonal.
+    pub fn nominal_for(&self, robot: &RobotModel) -> Vector8 {
+        match &self.nominal_inertia {
+            Some(m) => Vector8::from_column_slice(m),
+            None => {
+                let m = Dynamics::new(robot).mass_matrix(&hover_q());
+                Vector8::from_fn(|i, _| m[(i, i)])
+            }
+        }
+    }
+}
+
+/// The hover configuration used for nominal values: level, arm hanging straight down.
+pub fn hover_q() -> Vector8 {
+    let mut q = Vector8::zeros();
+    q[6] = std::f64::consts::FRAC_PI_2;
+    q
+}
+
+/// Scaling factors of the eight FLCs: `a_cmd = q_dd_ref + K_u FLC(K_e e, K_de de)`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct FuzzyGains {
+    /// Error scaling K_e (1/m, 1/rad).
+    pub k_e: [f64; 8],
+    /// Error-rate scaling K_de (s/m, s/rad).
+    pub k_de: [f64; 8],
+    /// Output scaling K_u (m/s^2, rad/s^2).
+    pub k_u: [f64; 8],
+}
+
+/// One loop's design targets for [`FuzzyGains::design`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoopDesign {
+    /// Natural frequency of the small-signal loop (rad/s).
+    pub omega: f64,
+    /// Damping ratio of the small-signal loop.
+    pub zeta: f64,
+    /// Largest commanded acceleration (m/s^2 or rad/s^2).
+    pub max_acceleration: f64,
+}
+
+/// The default loop designs, per coordinate (x, y, z, psi, theta, phi, theta1, theta2).
+pub const DEFAULT_DESIGN: [LoopDesign; 8] = [
+    LoopDesign {
+        omega: 2.0,
+        zeta: 0.9,
+        max_acceleration: 3.0,
+    },
+    LoopDesign {
+        omega: 2.0,
+        zeta: 0.9,
+        max_acceleration: 3.0,
+    },
+    LoopDesign {
+        omega: 3.0,
+        zeta: 0.9,
+        max_acceleration: 4.0,
+    },
+    LoopDesign {
+        omega: 4.0,
+        zeta: 0.9,
+        max_acceleration: 8.0,
+    },
+    LoopDesign {
+        omega: 16.0,
+        zeta: 0.8,
+        max_acceleration: 80.0,
+    },
+    LoopDesign {
+        omega: 16.0,
+        zeta: 0.8,
+        max_acceleration: 80.0,
+    },
+    LoopDesign {
+        omega: 12.0,
+        zeta: 0.9,
+        max_acceleration: 60.0,
+    },
+    LoopDesign {
+        omega: 12.0,
+        zeta: 0.9,
+        max_acceleration: 60.0,
+    },
+];
+
+impl FuzzyGains {
+    /// Scaling factors from loop designs: `K_u = a_max / u_max` (u_max = 5/6), then `K_e`, `K_de`
+    /// so that the FLC's small-signal slopes give `kp = omega^2`, `kd = 2 zeta omega`.
+    pub fn design(designs: &[LoopDesign; 8]) -> Self {
+        let (se, sde) = fuzzy::origin_slopes();
+        let u_max = fuzzy::evaluate(1.0, 1.0);
+        let mut g = Self {
+            k_e: [0.0; 8],
+            k_de: [0.0; 8],
+            k_u: [0.0; 8],
+        };
+        for (i, d) in designs.iter().enumerate() {
+            g.k_u[i] = d.max_acceleration / u_max;
+            g.k_e[i] = d.omega * d.omega / (g.k_u[i] * se);
+            g.k_de[i] = 2.0 * d.zeta * d.omega / (g.k_u[i] * sde);
+        }
+        g
+    }
+
+    /// The PD gains equal to this FLC's slope at the origin.
+    pub fn matched_pd(&self) -> PdGains {
+        let (se, sde) = fuzzy::origin_slopes();
+        PdGains {
+            kp: std::array::from_fn(|i| self.k_u[i] * self.k_e[i] * se),
+            kd: std::array::from_fn(|i| self.k_u[i] * self.k_de[i] * sde),
+        }
+    }
+}
+
+impl Default for FuzzyGains {
+    fn default() -> Self {
+        Self::design(&DEFAULT_DESIGN)
+    }
+}
+
+/// Gains of the PD baseline: `a_cmd = q_dd_ref + kp e + kd de`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PdGains {
+    /// Proportional gains (1/s^2).
+    pub kp: [f64; 8],
+    /// Derivative gains (1/s).
+    pub kd: [f64; 8],
+}
+
+/// How the attitude references are formed from Eq. 33-34.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct AttitudeConfig {
+    /// Largest desired roll or pitch (rad).
+    pub max_tilt: f64,
+    /// Natural frequency of the command filter that smooths phi_des, theta_des and gives
+    /// their rates and accelerations (rad/s).
+    pub filter_frequency: f64,
+}
+
+impl Default for AttitudeConfig {
+    fn default() -> Self {
+        Self {
+            max_tilt: 0.5,
+            filter_frequency: 40.0,
+        }
+    }
+}

@@ -1,0 +1,41 @@
+//! The control crate's one error type.
+
+/// Errors of configuration, trajectories and controller construction.
+#[derive(Debug, thiserror::Error)]
+pub enum ControlError {
+    /// A configuration value is invalid.
+    #[error("invalid controller setting `{field}`: {detail}")]
+    InvalidConfig {
+        /// Dotted path of the field (e.g. `observer.bandwidth[3]`).
+        field: String,
+        /// What is wrong.
+        detail: String,
+    },
+    /// A waypoint has no inverse-kinematics solution within the joint limits, or is malformed.
+    #[error("waypoint {index} (t = {time} s) is unreachable: {detail}")]
+    UnreachableWaypoint {
+        /// Index in the waypoint list.
+        index: usize,
+        /// Its time (s).
+        time: f64,
+        /// Why.
+        detail: String,
+    },
+    /// The waypoint list itself is invalid.
+    #[error("invalid trajectory: {detail}")]
+    InvalidTrajectory {
+        /// What is wrong.
+        detail: String,
+    },
+    /// The trajectory passes through a pose the inverse kinematics cannot follow smoothly.
+    #[error("trajectory at t = {time} s: {detail}")]
+    SingularTrajectory {
+        /// Time (s).
+        time: f64,
+        /// Why.
+        detail: String,
+    },
+    /// An error of the model.
+    #[error(transparent)]
+    Model(#[from] uam_model::ModelError),
+}

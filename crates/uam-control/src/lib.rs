@@ -1,0 +1,27 @@
+//! # uam-control: the hybrid disturbance observer and fuzzy controller of the paper
+//!
+//! - [`observer`]: the hybrid DOB (acceleration loop for x, y, z; velocity loop for the angles
+//!   and joints), Eq. 38-40;
+//! - [`fuzzy`]: the Mamdani FLC of Sec. 5.2 and Table 1, with an exact centroid;
+//! - [`attitude`]: Eq. 33-34 and the attitude command filter;
+//! - [`allocation`]: `B = H N` with thrust-first saturation;
+//! - [`controller`]: [`DobController`], the DOb-FLC and the DOb-PD baseline, implementing
+//!   [`uam_model::Controller`];
+//! - [`trajectory`]: minimum-jerk end-effector paths mapped by the IK to joint references;
+//! - [`config`]: typed, validated settings with stated defaults.
+//!
+//! Depends on the model crate only; knows nothing of the physics engine or any visualizer.
+
+pub mod allocation;
+pub mod attitude;
+pub mod config;
+pub mod controller;
+pub mod error;
+pub mod fuzzy;
+pub mod observer;
+pub mod trajectory;
+
+pub use config::{ControllerConfig, ControllerKind};
+pub use controller::DobController;
+pub use error::ControlError;
+pub use trajectory::{JointTrajectory, TaskTrajectory, Waypoint};

@@ -1,0 +1,333 @@
+//! End-effector trajectories: timed 6-DOF waypoints (position + ZYX Euler angles) joined by
+//! minimum-jerk segments (rest to rest: zero velocity and acceleration at every waypoint),
+//! mapped through the inverse kinematics (Eq. 7-14, `phi = theta = 0`) to joint-space
+//! references `q_des`, `q_dot_des`, `q_ddot_des`.
+//!
+//! Orientation: `R_e = Rz(psi) Rx(theta1) Rz(theta2 - pi/2)` (Eq. 6), so with `beta = theta2 - pi/2`
+//! the end-effector's angular velocity is `omega = E(psi, theta1) [psi_dot, theta1_dot, beta_dot]`,
+//! `E = [[0, C_psi, S_1 S_psi], [0, S_psi, -S_1 C_psi], [1, 0, C_1]]` (det = -S_1), and the ZYX
+//! rates of the waypoint path give `omega` and `omega_dot`. Position: `p_b = p_e - Rz(psi) b(theta1,
+//! theta2)` with `b` the tool offset of Eq. 6 at zero yaw, differentiated by hand. All derivatives
+//! are analytic.
+
+use nalgebra::{Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
+use uam_model::inverse_kinematics::inverse_kinematics;
+use uam_model::math::{rotation_zyx, wrap_angle};
+use uam_model::robot::Eq6Lengths;
+use uam_model::{Reference, RobotModel, Vector8};
+
+use crate::error::ControlError;
+
+/// One timed end-effector pose.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Waypoint {
+    /// Time (s).
+    pub time: f64,
+    /// End-effector position (m, world).
+    pub position: [f64; 3],
+    /// End-effector ZYX Euler angles `[psi_e, theta_e, phi_e]` (rad).
+    pub euler_zyx: [f64; 3],
+}
+
+/// The task-space sample at one time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TaskSample {
+    /// Position (m).
+    pub position: Vector3<f64>,
+    /// Velocity (m/s).
+    pub velocity: Vector3<f64>,
+    /// Acceleration (m/s^2).
+    pub acceleration: Vector3<f64>,
+    /// ZYX Euler angles (rad).
+    pub euler: Vector3<f64>,
+    /// Euler rates (rad/s).
+    pub euler_rate: Vector3<f64>,
+    /// Euler accelerations (rad/s^2).
+    pub euler_acceleration: Vector3<f64>,
+}
+
+/// Minimum-jerk blend `s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5` and its first two derivatives
+/// with respect to `tau` in `[0, 1]`.
+fn min_jerk(tau: f64) -> (f64, f64, f64) {
+    let t2 = tau * tau;
+    let t3 = t2 * tau;
+    (
+        t3 * (10.0 - 15.0 * tau + 6.0 * t2),
+        30.0 * t2 * (1.0 - 2.0 * tau + t2),
+        60.0 * tau * (1.0 - 3.0 * tau + 2.0 * t2),
+    )
+}
+
+/// A task-space path through waypoints.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TaskTrajectory {
+    waypoints: Vec<Waypoint>,
+}
+
+impl TaskTrajectory {
+    /// Checks the waypoints (at least one, finite, strictly increasing times).
+    pub fn new(waypoints: Vec<Waypoint>) -> Result<Self, ControlError> {
+        if waypoints.is_empty() {
+            return Err(ControlError::InvalidTrajectory {
+                detail: "needs at least one waypoint".into(),
+            });
+        }
+        for (i, w) in waypoints.iter().enumerate() {
+            if !w.time.is_finite()
+                || w.position
+                    .iter()
+                    .chain(&w.euler_zyx)
+                    .any(|x| !x.is_finite())
+            {
+                return Err(ControlError::UnreachableWaypoint {
+                    index: i,
+                    time: w.time,
+                    detail: "contains a non-finite number".into(),
+                });
+            }
+            if i > 0 && w.time <= waypoints[i - 1].time {
+                return Err(ControlError::InvalidTrajectory {
+                    detail: format!(
+                        "waypoint {i} (t = {} s) is not after waypoint {}",
+                        w.time,
+                        i - 1
+                    ),
+                });
+            }
+        }
+        Ok(Self { waypoints })
+    }
+
+    /// The waypoints.
+    pub fn waypoints(&self) -> &[Waypoint] {
+        &self.waypoints
+    }
+
+    /// The pose, rates and accelerations at time `t` (held before the first and after the last).
+    pub fn sample(&self, t: f64) -> TaskSample {
+        let w = &self.waypoints;
+        let hold = |p: &Waypoint| TaskSample {
+            position: Vector3::from(p.position),
+            velocity: Vector3::zeros(),
+            acceleration: Vector3::zeros(),
+            euler: Vector3::from(p.euler_zyx),
+            euler_rate: Vector3::zeros(),
+            euler_acceleration: Vector3::zeros(),
+        };
+        if t <= w[0].time {
+            return hold(&w[0]);
+        }
+        let Some(k) = w.windows(2).position(|s| t < s[1].time) else {
+            return hold(&w[w.len() - 1]);
+        };
+        let (a, b) = (&w[k], &w[k + 1]);
+        let dur = b.time - a.time;
+        let (s, sd, sdd) = min_jerk((t - a.time) / dur);
+        let dp = Vector3::from(b.position) - Vector3::from(a.position);
+        let de = Vector3::from_fn(|i, _| wrap_angle(b.euler_zyx[i] - a.euler_zyx[i]));
+        TaskSample {
+            position: Vector3::from(a.position) + dp * s,
+            velocity: dp * (sd / dur),
+            acceleration: dp * (sdd / (dur * dur)),
+            euler: Vector3::from(a.euler_zyx) + de * s,
+            euler_rate: de * (sd / dur),
+            euler_acceleration: de * (sdd / (dur * dur)),
+        }
+    }
+}
+
+/// World angular velocity map of ZYX Euler rates and its time derivative.
+fn zyx_rate_map(e: &Vector3<f64>, ed: &Vector3<f64>) -> (Matrix3<f64>, Matrix3<f64>) {
+    let (sps, cps) = e.x.sin_cos();
+    let (sth, cth) = e.y.sin_cos();
+    let m = Matrix3::new(0.0, -sps, cps * cth, 0.0, cps, sps * cth, 1.0, 0.0, -sth);
+    let (psd, thd) = (ed.x, ed.y);
+    let md = Matrix3::new(
+        0.0,
+        -cps * psd,
+        -sps * cth * psd - cps * sth * thd,
+        0.0,
+        -sps * psd,
+        cps * cth * psd - sps * sth * thd,
+        0.0,
+        0.0,
+        -cth * thd,
+    );
+    (m, md)
+}
+
+/// The joint-space reference of a task-space trajectory.
+#[derive(Debug, Clone)]
+pub struct JointTrajectory {
+    task: TaskTrajectory,
+    robot: RobotModel,
+    lengths: Eq6Lengths,
+    previous: Option<Vector8>,
+}
+
+/// Joint-space reference with the task-space pose it came from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReferenceSample {
+    /// `q_des`, `q_dot_des`, `q_ddot_des` (phi and theta zero: the controller replaces them).
+    pub reference: Reference,
+    /// The end-effector pose reference.
+    pub task: TaskSample,
+}
+
+/// Below this `|sin(theta1)|` the ZXZ rates are singular (cases 2 and 3 of the IK).
+const MIN_SIN_THETA1: f64 = 1e-3;
+
+impl JointTrajectory {
+    /// Maps `task` through the robot's IK; every waypoint must have a solution within the
+    /// joint limits, else the error names it.
+    pub fn new(robot: &RobotModel, task: TaskTrajectory) -> Result<Self, ControlError> {
+        for (i, w) in task.waypoints().iter().enumerate() {
+            let r = rotation_zyx(w.euler_zyx[0], w.euler_zyx[1], w.euler_zyx[2]);
+            let sol = inverse_kinematics(robot, &Vector3::from(w.position), &r).map_err(|e| {
+                ControlError::UnreachableWaypoint {
+                    index: i,
+                    time: w.time,
+                    detail: e.to_string(),
+                }
+            })?;
+            if !sol.as_slice().iter().any(|s| s.within_limits) {
+                let [l1, l2] = robot.arm_limits();
+                let tried: Vec<String> = sol
+                    .as_slice()
+                    .iter()
+                    .map(|s| format!("theta1 = {:.3}, theta2 = {:.3}", s.q[6], s.q[7]))
+                    .collect();
+                return Err(ControlError::UnreachableWaypoint {
+                    index: i,
+                    time: w.time,
+                    detail: format!(
+                        "no IK solution within the joint limits (joint_1 [{}, {}], joint_2 [{}, {}] rad); solutions: {}",
+                        l1.lower,
+                        l1.upper,
+                        l2.lower,
+                        l2.upper,
+                        tried.join("; ")
+                    ),
+                });
+            }
+        }
+        Ok(Self {
+            task,
+            robot: robot.clone(),
+            lengths: robot.lengths,
+            previous: None,
+        })
+    }
+
+    /// The task-space trajectory.
+    pub fn task(&self) -> &TaskTrajectory {
+        &self.task
+    }
+
+    /// Forgets the branch history (the next sample picks the first within-limits solution).
+    pub fn reset(&mut self) {
+        self.previous = None;
+    }
+
+    /// The reference at time `t`, picking the IK branch (within limits) nearest the previous
+    /// sample's.
+    pub fn sample(&mut self, t: f64) -> Result<ReferenceSample, ControlError> {
+        let task = self.task.sample(t);
+        let e = &task.euler;
+        let r = rotation_zyx(e.x, e.y, e.z);
+        let sol = inverse_kinematics(&self.robot, &task.position, &r)?;
+        let distance = |a: &Vector8, b: &Vector8| {
+            [3, 6, 7]
+                .iter()
+                .map(|&i| wrap_angle(a[i] - b[i]).abs())
+                .sum::<f64>()
+        };
+        let mut candidates = sol.as_slice().iter().filter(|s| s.within_limits);
+        let best = match &self.previous {
+            Some(prev) => {
+                candidates.min_by(|a, b| distance(&a.q, prev).total_cmp(&distance(&b.q, prev)))
+            }
+            None => candidates.next(),
+        };
+        let Some(best) = best else {
+            return Err(ControlError::SingularTrajectory {
+                time: t,
+                detail: "the path between waypoints leaves the joint limits".into(),
+            });
+        };
+        let mut q = best.q;
+        if let Some(prev) = &self.previous {
+            // Keep angles continuous with the previous sample (no 2 pi jumps in psi).
+            q[3] = prev[3] + wrap_angle(q[3] - prev[3]);
+        }
+        let (psi, t1, t2) = (q[3], q[6], q[7]);
+        let (s1, c1) = t1.sin_cos();
+        if s1.abs() < MIN_SIN_THETA1 {
+            return Err(ControlError::SingularTrajectory {
+                time: t,
+                detail: format!(
+                    "theta1 = {t1:.4} rad: the arm is horizontal (IK case 2/3), rates are undefined"
+                ),
+            });
+        }
+        let (sp, cp) = psi.sin_cos();
+        // Angular velocity and acceleration of the tool from the ZYX path.
+        let (m, md) = zyx_rate_map(&task.euler, &task.euler_rate);
+        let omega = m * task.euler_rate;
+        let omega_dot = m * task.euler_acceleration + md * task.euler_rate;
+        let emat = Matrix3::new(0.0, cp, s1 * sp, 0.0, sp, -s1 * cp, 1.0, 0.0, c1);
+        let einv = emat
+            .try_inverse()
+            .ok_or_else(|| ControlError::SingularTrajectory {
+                time: t,
+                detail: "singular orientation map".into(),
+            })?;
+        let rates = einv * omega; // [psi_dot, theta1_dot, beta_dot]
+        let (psd, t1d) = (rates.x, rates.y);
+        // d/dt E = dE/dpsi psi_dot + dE/dtheta1 theta1_dot
+        let edot = Matrix3::new(
+            0.0,
+            -sp * psd,
+            c1 * t1d * sp + s1 * cp * psd,
+            0.0,
+            cp * psd,
+            -c1 * t1d * cp + s1 * sp * psd,
+            0.0,
+            0.0,
+            -s1 * t1d,
+        );
+        let accs = einv * (omega_dot - edot * rates);
+
+        // Position of the base: p_b = p_e - Rz(psi) b(theta1, theta2).
+        let Eq6Lengths { l0, l1, l2 } = self.lengths;
+        let (s2, c2) = t2.sin_cos();
+        let reach = l1 + l2 * c2;
+        let b = Vector3::new(l2 * s2, -c1 * reach, -l0 - s1 * reach);
+        let b1 = Vector3::new(0.0, s1 * reach, -c1 * reach);
+        let b2 = Vector3::new(l2 * c2, c1 * l2 * s2, s1 * l2 * s2);
+        let b11 = Vector3::new(0.0, c1 * reach, s1 * reach);
+        let b12 = Vector3::new(0.0, -s1 * l2 * s2, c1 * l2 * s2);
+        let b22 = Vector3::new(-l2 * s2, c1 * l2 * c2, s1 * l2 * c2);
+        let rz = Matrix3::new(cp, -sp, 0.0, sp, cp, 0.0, 0.0, 0.0, 1.0);
+        let rz1 = Matrix3::new(-sp, -cp, 0.0, cp, -sp, 0.0, 0.0, 0.0, 0.0);
+        let rz2 = Matrix3::new(-cp, sp, 0.0, -sp, -cp, 0.0, 0.0, 0.0, 0.0);
+        let (t2d, psdd, t1dd, t2dd) = (rates.z, accs.x, accs.y, accs.z);
+        let bd = b1 * t1d + b2 * t2d;
+        let bdd =
+            b11 * (t1d * t1d) + b12 * (2.0 * t1d * t2d) + b22 * (t2d * t2d) + b1 * t1dd + b2 * t2dd;
+        let c_dot = rz1 * b * psd + rz * bd;
+        let c_ddot = rz2 * b * (psd * psd) + rz1 * bd * (2.0 * psd) + rz1 * b * psdd + rz * bdd;
+        let pd = task.velocity - c_dot;
+        let pdd = task.acceleration - c_ddot;
+
+        let qd = Vector8::from_column_slice(&[pd.x, pd.y, pd.z, psd, 0.0, 0.0, t1d, t2d]);
+        let qdd = Vector8::from_column_slice(&[pdd.x, pdd.y, pdd.z, psdd, 0.0, 0.0, t1dd, t2dd]);
+        self.previous = Some(q);
+        Ok(ReferenceSample {
+            reference: Reference { q, qd, qdd },
+            task,
+        })
+    }
+}

@@ -1,0 +1,40 @@
+//! Criterion benchmarks of the analytic model: FK, IK and M + C qd + G.
+#![allow(missing_docs)]
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use uam_model::{
+    Dynamics, RobotModel, Vector8, bundled_robot_path, forward_kinematics, inverse_kinematics,
+};
+
+fn benches(c: &mut Criterion) {
+    let robot = RobotModel::load(bundled_robot_path()).unwrap();
+    let dynamics = Dynamics::new(&robot);
+    let q = Vector8::from_column_slice(&[0.3, -0.2, 1.1, 0.4, 0.05, -0.03, 1.4, 0.3]);
+    let qd = Vector8::from_column_slice(&[0.1, 0.2, -0.1, 0.3, -0.2, 0.1, 0.5, -0.4]);
+    let pose = forward_kinematics(&robot, &q);
+    c.bench_function("forward_kinematics", |b| {
+        b.iter(|| forward_kinematics(black_box(&robot), black_box(&q)))
+    });
+    c.bench_function("inverse_kinematics", |b| {
+        b.iter(|| {
+            inverse_kinematics(
+                black_box(&robot),
+                black_box(&pose.position),
+                black_box(&pose.rotation),
+            )
+        })
+    });
+    c.bench_function("dynamics_terms_m_cqd_g", |b| {
+        b.iter(|| dynamics.terms(black_box(&q), black_box(&qd)))
+    });
+    c.bench_function("forward_dynamics", |b| {
+        b.iter(|| {
+            dynamics.accelerations(black_box(&q), black_box(&qd), black_box(&Vector8::zeros()))
+        })
+    });
+}
+
+criterion_group!(model, benches);
+criterion_main!(model);

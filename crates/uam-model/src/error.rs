@@ -1,0 +1,120 @@
+//! The model crate's one error type.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong while building or evaluating the analytic model.
+#[derive(Debug, thiserror::Error)]
+pub enum ModelError {
+    /// A file could not be read.
+    #[error("cannot read {path}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The underlying error.
+        source: std::io::Error,
+    },
+    /// The URDF could not be parsed.
+    #[error("invalid URDF {path}: {message}")]
+    Urdf {
+        /// The file (or `<string>`).
+        path: PathBuf,
+        /// What urdf-rs reported.
+        message: String,
+    },
+    /// The robot data file (rotors, gripper, wind) could not be parsed.
+    #[error("invalid robot data file {path}: {message}")]
+    RobotData {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong, with the line and field where known.
+        message: String,
+    },
+    /// A link the model needs is missing from the URDF.
+    #[error("URDF has no link named `{name}`")]
+    MissingLink {
+        /// The missing link.
+        name: String,
+    },
+    /// A joint the model needs is missing from the URDF.
+    #[error("URDF has no joint named `{name}`")]
+    MissingJoint {
+        /// The missing joint.
+        name: String,
+    },
+    /// A link (or payload) has a zero, negative or non-finite mass.
+    #[error("link `{link}` has non-positive mass {mass} kg")]
+    NonPositiveMass {
+        /// The link.
+        link: String,
+        /// Its mass (kg).
+        mass: f64,
+    },
+    /// A link's inertia tensor is not symmetric positive definite (or violates the triangle
+    /// inequality of principal moments).
+    #[error("link `{link}` has an inertia tensor that is not positive definite: {detail}")]
+    InertiaNotPositiveDefinite {
+        /// The link.
+        link: String,
+        /// Eigenvalues or the violated inequality.
+        detail: String,
+    },
+    /// A joint has a type the model cannot use where it appears.
+    #[error("joint `{joint}` has type {kind}, expected {expected}")]
+    UnsupportedJoint {
+        /// The joint.
+        joint: String,
+        /// Its URDF type.
+        kind: String,
+        /// What the model needs there.
+        expected: String,
+    },
+    /// A joint's limits are unusable (lower > upper, a revolute joint locked at lower = upper,
+    /// a non-positive effort).
+    #[error("joint `{joint}` has invalid limits: {detail}")]
+    InvalidLimit {
+        /// The joint.
+        joint: String,
+        /// What is wrong.
+        detail: String,
+    },
+    /// The kinematic tree does not have the expected shape
+    /// (base_link -> joint_1 -> joint_2 -> end_effector, gripper joints below joint_2).
+    #[error("robot topology does not match the aerial manipulator: {detail}")]
+    Topology {
+        /// What is wrong.
+        detail: String,
+    },
+    /// The URDF chain does not reproduce paper Eq. 6.
+    #[error("URDF chain does not reproduce paper Eq. 6 ({detail})")]
+    NotEq6Chain {
+        /// Where it deviates.
+        detail: String,
+    },
+    /// A number that must be finite is not (NaN or infinite input).
+    #[error("{what} is not finite")]
+    NonFinite {
+        /// The quantity.
+        what: String,
+    },
+    /// A rotation given to the inverse kinematics is not a proper rotation.
+    #[error(
+        "rotation is not orthonormal with det +1 (|R^T R - I| = {orthogonality_error:.3e}, det = {det:.6})"
+    )]
+    NotOrthonormal {
+        /// Frobenius norm of `R^T R - I`.
+        orthogonality_error: f64,
+        /// Determinant.
+        det: f64,
+    },
+    /// The mass matrix could not be factorised (it is not positive definite at this state).
+    #[error("mass matrix is not positive definite at the given state")]
+    SingularMassMatrix,
+    /// An invalid model or scene parameter.
+    #[error("invalid parameter `{name}`: {detail}")]
+    InvalidParameter {
+        /// The parameter.
+        name: String,
+        /// What is wrong.
+        detail: String,
+    },
+}

@@ -1,0 +1,102 @@
+//! The signals between plant and controller, and the [`Controller`] trait.
+//!
+//! It lives in the model crate so that the engine can run any controller without depending on
+//! the control crate. A controller sees only [`Measurement`]s (noisy sensor readings), never the
+//! plant's true state.
+
+use nalgebra::{Vector2, Vector3};
+
+use crate::math::{Vector6, Vector8, body_to_euler_rates, rotation_zyx};
+
+/// Sensor readings at one control step (1 kHz in the paper). Never ground truth.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measurement {
+    /// Time stamp (s).
+    pub time: f64,
+    /// Body position `[x, y, z]` (m, world; mocap-like).
+    pub position: Vector3<f64>,
+    /// Body attitude `[psi, theta, phi]` (rad, ZYX).
+    pub euler: Vector3<f64>,
+    /// Body velocity (m/s, world).
+    pub velocity: Vector3<f64>,
+    /// Gyro: body angular velocity (rad/s, body frame).
+    pub gyro: Vector3<f64>,
+    /// Accelerometer: specific force `R^T (a - g_vec)` (m/s^2, body frame).
+    pub specific_force: Vector3<f64>,
+    /// Joint encoders `[theta1, theta2]` (rad).
+    pub joint_positions: Vector2<f64>,
+    /// Joint encoder rates (rad/s).
+    pub joint_velocities: Vector2<f64>,
+}
+
+impl Measurement {
+    /// Measured generalized coordinates `q` (dim 8).
+    pub fn q(&self) -> Vector8 {
+        let (p, e, j) = (&self.position, &self.euler, &self.joint_positions);
+        Vector8::from_column_slice(&[p.x, p.y, p.z, e.x, e.y, e.z, j.x, j.y])
+    }
+
+    /// Measured Euler rates from the gyro (an algebraic map, no differentiation) (rad/s).
+    pub fn euler_rates(&self) -> Vector3<f64> {
+        body_to_euler_rates(self.euler.y, self.euler.z, &self.gyro)
+    }
+
+    /// Measured generalized velocities `q_dot` (dim 8).
+    pub fn qd(&self) -> Vector8 {
+        let (v, r, j) = (&self.velocity, self.euler_rates(), &self.joint_velocities);
+        Vector8::from_column_slice(&[v.x, v.y, v.z, r.x, r.y, r.z, j.x, j.y])
+    }
+
+    /// World-frame acceleration of the body origin from the IMU: `R_b f + g_vec` (m/s^2).
+    pub fn world_acceleration(&self, gravity: f64) -> Vector3<f64> {
+        rotation_zyx(self.euler.x, self.euler.y, self.euler.z) * self.specific_force
+            - Vector3::new(0.0, 0.0, gravity)
+    }
+}
+
+/// Desired joint-space trajectory point.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Reference {
+    /// `q_des` (dim 8).
+    pub q: Vector8,
+    /// `q_dot_des` (dim 8).
+    pub qd: Vector8,
+    /// `q_ddot_des` (dim 8).
+    pub qdd: Vector8,
+}
+
+/// What a controller reports besides its command.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Diagnostics {
+    /// Estimated disturbance `tau_dis_hat` (N, N m), dim 8.
+    pub disturbance: Vector8,
+    /// Generalized force actually commanded after saturation (N, N m), dim 8.
+    pub applied: Vector8,
+    /// Commanded accelerations of the outer loops (m/s^2, rad/s^2), dim 8.
+    pub acceleration: Vector8,
+    /// Desired roll from Eq. 33 (rad).
+    pub phi_des: f64,
+    /// Desired pitch from Eq. 34 (rad).
+    pub theta_des: f64,
+    /// Whether any actuator limit was active this step.
+    pub saturated: bool,
+}
+
+/// A controller's output at one step.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ControlOutput {
+    /// `u = [F1, F2, F3, F4, tau_m1, tau_m2]` (N, N m), within the actuator limits.
+    pub u: Vector6,
+    /// Diagnostics.
+    pub diagnostics: Diagnostics,
+}
+
+/// A feedback controller running at a fixed rate.
+pub trait Controller: Send {
+    /// Short name (`dob-flc`, `dob-pd`).
+    fn name(&self) -> &str;
+    /// Clears all internal state (observer filters, references).
+    fn reset(&mut self);
+    /// One control step from the measurements and the reference.
+    fn step(&mut self, measurement: &Measurement, reference: &Reference) -> ControlOutput;
+}

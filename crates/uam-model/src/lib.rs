@@ -1,0 +1,43 @@
+//! # uam-model: the analytic model of the uam aerial manipulator
+//!
+//! A quadrotor carrying a 2-DOF arm with a gripper (Khalifa, Shaaban and Khalifa 2025). Every
+//! number comes from the URDF and its robot data file ([`RobotModel::load`]); this crate adds
+//! the algorithms, one per module:
+//!
+//! - [`kinematics`]: forward kinematics, Eq. 1-3 (and Eq. 6 written out);
+//! - [`inverse_kinematics`]: Eq. 7-14, all three cases;
+//! - [`dynamics`]: the exact Lagrangian M, C, G of Eq. 30, optionally with a payload;
+//! - [`rotor`] and [`actuation`]: Eq. 23-29 and N, H, B of Eq. 31-32;
+//! - [`wind`]: Eq. 35-37 with a seeded gust process;
+//! - [`sensors`] and [`plant`]: the noisy sensors and the RK4-integrated analytic plant;
+//! - [`interface`]: the [`Controller`] trait and the signals it exchanges.
+//!
+//! Coordinates: `q = [x, y, z, psi, theta, phi, theta1, theta2]`, world z up, ZYX Euler angles
+//! `R_b = Rz(psi) Ry(theta) Rx(phi)`. Generalized forces are conjugate to `q`.
+//!
+//! This crate does no I/O besides reading the robot files, and knows nothing of Rapier, wgpu
+//! or Rerun.
+
+pub mod actuation;
+pub mod dynamics;
+pub mod error;
+pub mod interface;
+pub mod inverse_kinematics;
+pub mod kinematics;
+pub mod math;
+pub mod plant;
+pub mod rng;
+pub mod robot;
+pub mod robot_data;
+pub mod rotor;
+pub mod sensors;
+pub mod wind;
+
+pub use dynamics::{Dynamics, DynamicsTerms, Payload};
+pub use error::ModelError;
+pub use interface::{ControlOutput, Controller, Diagnostics, Measurement, Reference};
+pub use inverse_kinematics::{IkCase, IkSolution, IkSolutions, inverse_kinematics};
+pub use kinematics::{EndEffectorPose, forward_kinematics};
+pub use math::{Matrix8, Matrix8x6, Transform, Vector6, Vector8};
+pub use robot::{RobotModel, bundled_robot_path};
+pub use rotor::RotorSet;

@@ -1,0 +1,265 @@
+//! Small rotation and frame utilities shared by every algorithm of the model.
+//!
+//! Conventions (see `docs/conventions.md`): world frame z up; ZYX Euler angles
+//! `[psi, theta, phi]` (yaw, pitch, roll) with `R = Rz(psi) Ry(theta) Rx(phi)` (paper Eq. 1).
+
+use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+
+/// Generalized coordinates, velocities or forces, dim 8: `[x, y, z, psi, theta, phi, theta1, theta2]`.
+pub type Vector8 = SVector<f64, 8>;
+/// Actuator inputs, dim 6: `[F1, F2, F3, F4, tau_m1, tau_m2]` (N, N, N, N, N m, N m).
+pub type Vector6 = SVector<f64, 6>;
+/// 8x8 matrix in generalized coordinates (mass matrix, Coriolis matrix).
+pub type Matrix8 = SMatrix<f64, 8, 8>;
+/// 8x6 input matrix `B = H N` (paper Eq. 30-32).
+pub type Matrix8x6 = SMatrix<f64, 8, 6>;
+
+/// Rotation about x by `a` rad.
+pub fn rot_x(a: f64) -> Matrix3<f64> {
+    let (s, c) = a.sin_cos();
+    Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
+}
+
+/// Rotation about y by `a` rad.
+pub fn rot_y(a: f64) -> Matrix3<f64> {
+    let (s, c) = a.sin_cos();
+    Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+}
+
+/// Rotation about z by `a` rad.
+pub fn rot_z(a: f64) -> Matrix3<f64> {
+    let (s, c) = a.sin_cos();
+    Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+}
+
+/// `R = Rz(psi) Ry(theta) Rx(phi)` written out as paper Eq. 1 (angles in rad).
+pub fn rotation_zyx(psi: f64, theta: f64, phi: f64) -> Matrix3<f64> {
+    let (sps, cps) = psi.sin_cos();
+    let (sth, cth) = theta.sin_cos();
+    let (sph, cph) = phi.sin_cos();
+    Matrix3::new(
+        cps * cth,
+        sph * sth * cps - sps * cph,
+        sps * sph + cps * sth * cph,
+        sps * cth,
+        cps * cph + sps * sth * sph,
+        sps * sth * cph - cps * sph,
+        -sth,
+        cth * sph,
+        cth * cph,
+    )
+}
+
+/// ZYX Euler angles `[psi, theta, phi]` (rad) of a rotation matrix.
+///
+/// `theta` is in `[-pi/2, pi/2]`, `psi` and `phi` in `(-pi, pi]`. At gimbal lock
+/// (`|r31| = 1`) `phi` is set to 0 and the whole rotation about z goes to `psi`.
+pub fn euler_zyx(r: &Matrix3<f64>) -> [f64; 3] {
+    let r31 = r[(2, 0)].clamp(-1.0, 1.0);
+    let theta = (-r31).asin();
+    let cos_theta = (r[(0, 0)] * r[(0, 0)] + r[(1, 0)] * r[(1, 0)]).sqrt();
+    if cos_theta < 1e-12 {
+        // Gimbal lock: with phi = 0, R = Rz(psi) Ry(+-pi/2) has r12 = -sin(psi), r22 = cos(psi).
+        let psi = (-r[(0, 1)]).atan2(r[(1, 1)]);
+        return [psi, theta.signum() * std::f64::consts::FRAC_PI_2, 0.0];
+    }
+    let psi = r[(1, 0)].atan2(r[(0, 0)]);
+    let phi = r[(2, 1)].atan2(r[(2, 2)]);
+    [psi, theta, phi]
+}
+
+/// Skew-symmetric cross-product matrix: `skew(a) * b = a x b`.
+pub fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
+}
+
+/// Matrix `W(theta, phi)` mapping ZYX Euler rates `[psi_dot, theta_dot, phi_dot]` (rad/s) to the
+/// body-frame angular velocity `omega_b` (rad/s): `omega_b = W * Phi_dot`.
+///
+/// The paper's `T_b^T R_b` of Eq. 32 equals `W^T` with this convention (`T_b = R_b W`).
+pub fn euler_rates_to_body(theta: f64, phi: f64) -> Matrix3<f64> {
+    let (sth, cth) = theta.sin_cos();
+    let (sph, cph) = phi.sin_cos();
+    Matrix3::new(-sth, 0.0, 1.0, sph * cth, cph, 0.0, cph * cth, -sph, 0.0)
+}
+
+/// Time derivative of [`euler_rates_to_body`] at Euler rates `(theta_dot, phi_dot)` (rad/s).
+pub fn euler_rates_to_body_dot(theta: f64, phi: f64, theta_dot: f64, phi_dot: f64) -> Matrix3<f64> {
+    let (sth, cth) = theta.sin_cos();
+    let (sph, cph) = phi.sin_cos();
+    Matrix3::new(
+        -cth * theta_dot,
+        0.0,
+        0.0,
+        cph * cth * phi_dot - sph * sth * theta_dot,
+        -sph * phi_dot,
+        0.0,
+        -sph * cth * phi_dot - cph * sth * theta_dot,
+        -cph * phi_dot,
+        0.0,
+    )
+}
+
+/// Inverse of [`euler_rates_to_body`]: ZYX Euler rates `[psi_dot, theta_dot, phi_dot]` (rad/s)
+/// from the body angular velocity `omega_b` (rad/s). Singular at `cos(theta) = 0`.
+pub fn body_to_euler_rates(theta: f64, phi: f64, omega_b: &Vector3<f64>) -> Vector3<f64> {
+    let (sph, cph) = phi.sin_cos();
+    let (sth, cth) = theta.sin_cos();
+    let (p, q, r) = (omega_b.x, omega_b.y, omega_b.z);
+    let yaw_rate = (sph * q + cph * r) / cth;
+    Vector3::new(yaw_rate, cph * q - sph * r, p + yaw_rate * sth)
+}
+
+/// Rotation by `angle` (rad) about the unit vector `axis` (Rodrigues, written out).
+pub fn axis_angle(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
+    let (s, c) = angle.sin_cos();
+    let t = 1.0 - c;
+    let (x, y, z) = (axis.x, axis.y, axis.z);
+    Matrix3::new(
+        c + x * x * t,
+        x * y * t - z * s,
+        x * z * t + y * s,
+        y * x * t + z * s,
+        c + y * y * t,
+        y * z * t - x * s,
+        z * x * t - y * s,
+        z * y * t + x * s,
+        c + z * z * t,
+    )
+}
+
+/// Rotation of URDF roll-pitch-yaw angles: `Rz(yaw) Ry(pitch) Rx(roll)`.
+pub fn rotation_rpy(rpy: [f64; 3]) -> Matrix3<f64> {
+    rotation_zyx(rpy[2], rpy[1], rpy[0])
+}
+
+/// Wraps an angle (rad) into `(-pi, pi]`.
+pub fn wrap_angle(a: f64) -> f64 {
+    use std::f64::consts::PI;
+    let mut w = (a + PI).rem_euclid(2.0 * PI) - PI;
+    if w <= -PI {
+        w += 2.0 * PI;
+    }
+    w
+}
+
+/// A rigid transform: rotation `r` then translation `p` (`x_parent = r * x_child + p`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Transform {
+    /// Rotation of the child frame in the parent frame.
+    pub r: Matrix3<f64>,
+    /// Origin of the child frame in the parent frame (m).
+    pub p: Vector3<f64>,
+}
+
+impl Transform {
+    /// The identity transform.
+    pub fn identity() -> Self {
+        Self {
+            r: Matrix3::identity(),
+            p: Vector3::zeros(),
+        }
+    }
+
+    /// A transform from a rotation and a translation (m).
+    pub fn new(r: Matrix3<f64>, p: Vector3<f64>) -> Self {
+        Self { r, p }
+    }
+
+    /// URDF `<origin xyz rpy>`.
+    pub fn from_xyz_rpy(xyz: [f64; 3], rpy: [f64; 3]) -> Self {
+        Self {
+            r: rotation_rpy(rpy),
+            p: Vector3::from(xyz),
+        }
+    }
+
+    /// `self * other`: `other` expressed in `self`'s parent frame.
+    pub fn compose(&self, other: &Transform) -> Transform {
+        Transform {
+            r: self.r * other.r,
+            p: self.r * other.p + self.p,
+        }
+    }
+
+    /// Maps a point of the child frame into the parent frame.
+    pub fn apply(&self, x: &Vector3<f64>) -> Vector3<f64> {
+        self.r * x + self.p
+    }
+
+    /// The inverse transform.
+    pub fn inverse(&self) -> Transform {
+        let rt = self.r.transpose();
+        Transform {
+            r: rt,
+            p: -(rt * self.p),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn eq1_matches_product_of_elementary_rotations() {
+        let (psi, theta, phi) = (0.3, -0.7, 1.1);
+        let a = rotation_zyx(psi, theta, phi);
+        let b = rot_z(psi) * rot_y(theta) * rot_x(phi);
+        assert!((a - b).norm() < 1e-15);
+    }
+
+    #[test]
+    fn euler_zyx_round_trips_away_from_gimbal_lock() {
+        for &(psi, theta, phi) in &[(0.3, -0.7, 1.1), (-3.0, 1.2, -2.9), (2.0, 0.0, 0.0)] {
+            let e = euler_zyx(&rotation_zyx(psi, theta, phi));
+            assert!((e[0] - psi).abs() < 1e-12 && (e[1] - theta).abs() < 1e-12);
+            assert!((e[2] - phi).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn euler_zyx_at_gimbal_lock_reproduces_the_rotation() {
+        for &theta in &[std::f64::consts::FRAC_PI_2, -std::f64::consts::FRAC_PI_2] {
+            let r = rotation_zyx(0.4, theta, -0.3);
+            let e = euler_zyx(&r);
+            assert!((rotation_zyx(e[0], e[1], e[2]) - r).norm() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn body_rate_matrix_matches_finite_difference_of_rotation() {
+        let (psi, theta, phi) = (0.3, -0.4, 0.9);
+        let rates = Vector3::new(0.7, -1.3, 0.5);
+        let h = 1e-6;
+        let r0 = rotation_zyx(psi, theta, phi);
+        let r1 = rotation_zyx(psi + h * rates.x, theta + h * rates.y, phi + h * rates.z);
+        let rm = rotation_zyx(psi - h * rates.x, theta - h * rates.y, phi - h * rates.z);
+        // R^T R_dot = skew(omega_b)
+        let w = r0.transpose() * (r1 - rm) / (2.0 * h);
+        let omega = Vector3::new(w[(2, 1)], w[(0, 2)], w[(1, 0)]);
+        let expected = euler_rates_to_body(theta, phi) * rates;
+        assert!((omega - expected).norm() < 1e-8);
+        let back = body_to_euler_rates(theta, phi, &expected);
+        assert!((back - rates).norm() < 1e-12);
+    }
+
+    #[test]
+    fn axis_angle_matches_elementary_rotations() {
+        let a = 0.83;
+        assert!((axis_angle(&Vector3::x(), a) - rot_x(a)).norm() < 1e-15);
+        assert!((axis_angle(&Vector3::y(), a) - rot_y(a)).norm() < 1e-15);
+        assert!((axis_angle(&Vector3::z(), a) - rot_z(a)).norm() < 1e-15);
+        let k = Vector3::new(1.0, -2.0, 0.5).normalize();
+        let r = axis_angle(&k, a);
+        assert!((r * k - k).norm() < 1e-15 && (r.determinant() - 1.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn wrap_angle_stays_in_half_open_interval() {
+        use std::f64::consts::PI;
+        assert!((wrap_angle(3.0 * PI) - PI).abs() < 1e-12);
+        assert!((wrap_angle(-PI) - PI).abs() < 1e-12);
+        assert!((wrap_angle(0.5) - 0.5).abs() < 1e-15);
+    }
+}

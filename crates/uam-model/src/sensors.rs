@@ -1,0 +1,147 @@
+//! Sensor model: the plant's true state turned into [`Measurement`]s, with Gaussian noise
+//! `N(mean, std)` added to every measured signal (paper Sec. 6.1: mean 1e-3, std 5e-3).
+//! The noise comes from a seeded [`Rng`], drawn in a fixed channel order, so a run is
+//! reproducible from its seed.
+
+use nalgebra::{Vector2, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::error::ModelError;
+use crate::interface::Measurement;
+use crate::math::{Vector8, euler_rates_to_body, rotation_zyx};
+use crate::rng::Rng;
+
+/// Measurement noise, the same for every signal (in the signal's own unit).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct NoiseConfig {
+    /// Mean (bias) of the noise.
+    pub mean: f64,
+    /// Standard deviation.
+    pub std: f64,
+}
+
+impl NoiseConfig {
+    /// No noise.
+    pub const NONE: Self = Self {
+        mean: 0.0,
+        std: 0.0,
+    };
+    /// The paper's noise, N(1e-3, 5e-3).
+    pub const PAPER: Self = Self {
+        mean: 1e-3,
+        std: 5e-3,
+    };
+
+    /// Checks the numbers.
+    pub fn validate(&self) -> Result<(), ModelError> {
+        if !(self.mean.is_finite() && self.std.is_finite() && self.std >= 0.0) {
+            return Err(ModelError::InvalidParameter {
+                name: "noise".into(),
+                detail: format!(
+                    "mean {} and std {} must be finite, std >= 0",
+                    self.mean, self.std
+                ),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The true state the sensors see.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrueState {
+    /// Time (s).
+    pub time: f64,
+    /// Generalized coordinates.
+    pub q: Vector8,
+    /// Generalized velocities.
+    pub qd: Vector8,
+    /// World acceleration of the body origin (m/s^2).
+    pub acceleration: Vector3<f64>,
+}
+
+/// Mocap, IMU and encoders with additive Gaussian noise.
+#[derive(Debug, Clone)]
+pub struct Sensors {
+    noise: NoiseConfig,
+    gravity: f64,
+    rng: Rng,
+}
+
+impl Sensors {
+    /// Sensors with `noise`, gravity `gravity` (m/s^2) and a stream seeded from `seed`.
+    pub fn new(noise: NoiseConfig, gravity: f64, seed: u64) -> Result<Self, ModelError> {
+        noise.validate()?;
+        Ok(Self {
+            noise,
+            gravity,
+            rng: Rng::stream(seed, 0x53454E53),
+        })
+    }
+
+    fn n(&mut self) -> f64 {
+        if self.noise.std == 0.0 {
+            self.noise.mean
+        } else {
+            self.rng.normal(self.noise.mean, self.noise.std)
+        }
+    }
+
+    fn v3(&mut self, v: Vector3<f64>) -> Vector3<f64> {
+        Vector3::new(v.x + self.n(), v.y + self.n(), v.z + self.n())
+    }
+
+    /// Reads every sensor once.
+    pub fn measure(&mut self, s: &TrueState) -> Measurement {
+        let q = &s.q;
+        let r = rotation_zyx(q[3], q[4], q[5]);
+        let omega_b = euler_rates_to_body(q[4], q[5]) * Vector3::new(s.qd[3], s.qd[4], s.qd[5]);
+        let specific = r.transpose() * (s.acceleration + Vector3::new(0.0, 0.0, self.gravity));
+        Measurement {
+            time: s.time,
+            position: self.v3(Vector3::new(q[0], q[1], q[2])),
+            euler: self.v3(Vector3::new(q[3], q[4], q[5])),
+            velocity: self.v3(Vector3::new(s.qd[0], s.qd[1], s.qd[2])),
+            gyro: self.v3(omega_b),
+            specific_force: self.v3(specific),
+            joint_positions: Vector2::new(q[6] + self.n(), q[7] + self.n()),
+            joint_velocities: Vector2::new(s.qd[6] + self.n(), s.qd[7] + self.n()),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn noiseless_sensors_return_the_truth_in_their_frames() {
+        let mut s = Sensors::new(NoiseConfig::NONE, 9.81, 1).unwrap();
+        let q = Vector8::from_column_slice(&[1.0, 2.0, 3.0, 0.3, 0.2, -0.1, 1.0, 0.5]);
+        let qd = Vector8::from_column_slice(&[0.1, -0.2, 0.3, 0.4, -0.5, 0.6, 0.7, -0.8]);
+        let truth = TrueState {
+            time: 0.5,
+            q,
+            qd,
+            acceleration: Vector3::new(0.5, -0.25, 1.0),
+        };
+        let m = s.measure(&truth);
+        assert!((m.q() - q).norm() < 1e-12);
+        assert!((m.qd() - qd).norm() < 1e-12);
+        assert!((m.world_acceleration(9.81) - truth.acceleration).norm() < 1e-12);
+    }
+
+    #[test]
+    fn hovering_accelerometer_reads_plus_g_along_body_z() {
+        let mut s = Sensors::new(NoiseConfig::NONE, 9.81, 1).unwrap();
+        let truth = TrueState {
+            time: 0.0,
+            q: Vector8::zeros(),
+            qd: Vector8::zeros(),
+            acceleration: Vector3::zeros(),
+        };
+        let m = s.measure(&truth);
+        assert!((m.specific_force - Vector3::new(0.0, 0.0, 9.81)).norm() < 1e-15);
+    }
+}

@@ -1,0 +1,141 @@
+//! Loading the robot: the bundled URDF is valid, and every kind of bad input is a clear,
+//! typed error that names what is wrong.
+
+mod common;
+
+use uam_model::{ModelError, RobotModel, bundled_robot_path};
+
+fn bundled() -> (String, String) {
+    let urdf = std::fs::read_to_string(bundled_robot_path()).unwrap();
+    let data = std::fs::read_to_string(bundled_robot_path().with_extension("toml")).unwrap();
+    (urdf, data)
+}
+
+fn load_modified(urdf_edit: impl Fn(String) -> String) -> Result<RobotModel, ModelError> {
+    let (urdf, data) = bundled();
+    RobotModel::from_strs(&urdf_edit(urdf), &data)
+}
+
+#[test]
+fn bundled_robot_has_table_2_masses_and_inertias() {
+    let r = common::robot();
+    let base = r.link_index("base_link").unwrap();
+    let b = r.links[base].inertial.unwrap();
+    assert_eq!(b.mass, 1.0);
+    assert_eq!(
+        [b.inertia[(0, 0)], b.inertia[(1, 1)], b.inertia[(2, 2)]],
+        [13.215e-3, 12.522e-3, 23.527e-3]
+    );
+    let arm: f64 = ["link_0", "link_1", "link_2", "finger_left", "finger_right"]
+        .iter()
+        .map(|n| r.links[r.link_index(n).unwrap()].inertial.unwrap().mass)
+        .sum();
+    assert!((arm - 0.197).abs() < 1e-12);
+    assert_eq!(r.arm_limits()[0].effort, 0.7);
+    assert_eq!(r.arm_limits()[1].effort, 0.4);
+    assert_eq!(r.gripper.joints.len(), 2);
+    assert!((r.gripper.max_finger_force() - 10.0).abs() < 1e-12);
+}
+
+#[test]
+fn missing_file_names_the_path() {
+    let e = RobotModel::load("/nonexistent/robot.urdf").unwrap_err();
+    assert!(e.to_string().contains("/nonexistent/robot.urdf"), "{e}");
+}
+
+#[test]
+fn missing_link_and_joint_are_named() {
+    let e = load_modified(|u| u.replace("\"end_effector\"", "\"tool\"")).unwrap_err();
+    assert!(
+        matches!(e, ModelError::MissingLink { ref name } if name == "end_effector"),
+        "{e}"
+    );
+    let e = load_modified(|u| u.replace("\"joint_2\"", "\"elbow\"")).unwrap_err();
+    assert!(
+        matches!(e, ModelError::MissingJoint { ref name } if name == "joint_2"),
+        "{e}"
+    );
+}
+
+#[test]
+fn non_positive_mass_is_rejected() {
+    let e = load_modified(|u| u.replace("<mass value=\"0.055\"/>", "<mass value=\"-0.055\"/>"))
+        .unwrap_err();
+    assert!(
+        matches!(e, ModelError::NonPositiveMass { ref link, .. } if link == "link_1"),
+        "{e}"
+    );
+}
+
+#[test]
+fn non_positive_definite_inertia_is_rejected() {
+    let e = load_modified(|u| u.replace("ixx=\"2.53e-5\"", "ixx=\"-2.53e-5\"")).unwrap_err();
+    assert!(
+        matches!(e, ModelError::InertiaNotPositiveDefinite { ref link, .. } if link == "link_1"),
+        "{e}"
+    );
+    // positive but not physical (triangle inequality)
+    let e = load_modified(|u| u.replace("izz=\"2.66e-5\"", "izz=\"9.0e-5\"")).unwrap_err();
+    assert!(
+        matches!(e, ModelError::InertiaNotPositiveDefinite { .. }),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_chain_that_is_not_eq6_is_rejected() {
+    let e =
+        load_modified(|u| u.replace("<axis xyz=\"1 0 0\"/>", "<axis xyz=\"0 1 0\"/>")).unwrap_err();
+    assert!(matches!(e, ModelError::NotEq6Chain { .. }), "{e}");
+}
+
+#[test]
+fn wrong_topology_is_rejected() {
+    // joint_2 hung from the body instead of link_1
+    let e = load_modified(|u| {
+        u.replace(
+            "<parent link=\"link_1\"/>\n    <child link=\"link_2\"/>",
+            "<parent link=\"base_link\"/>\n    <child link=\"link_2\"/>",
+        )
+    })
+    .unwrap_err();
+    assert!(matches!(e, ModelError::Topology { .. }), "{e}");
+}
+
+#[test]
+fn a_revolute_joint_without_limits_is_rejected() {
+    let e = load_modified(|u| {
+        u.replace(
+            "<limit lower=\"-2.0\" upper=\"2.0\" effort=\"0.4\" velocity=\"5.5\"/>",
+            "<limit effort=\"0.4\" velocity=\"5.5\"/>",
+        )
+    })
+    .unwrap_err();
+    assert!(
+        matches!(e, ModelError::InvalidLimit { ref joint, .. } if joint == "joint_2"),
+        "{e}"
+    );
+}
+
+#[test]
+fn malformed_xml_is_a_urdf_error() {
+    let e = load_modified(|u| u.replace("</robot>", "")).unwrap_err();
+    assert!(matches!(e, ModelError::Urdf { .. }), "{e}");
+}
+
+#[test]
+fn robot_data_errors_name_line_and_field() {
+    let (urdf, data) = bundled();
+    let e = RobotModel::from_strs(&urdf, &data.replace("k_f = 1.285e-5", "k_f = \"fast\""))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("k_f") && e.contains("line"), "{e}");
+    let e = RobotModel::from_strs(&urdf, &data.replace("spin = -1", "spin = 2"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("spin"), "{e}");
+    let e = RobotModel::from_strs(&urdf, &data.replace("pinion_radius", "pinion_radiuss"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("pinion_radiuss"), "{e}");
+}

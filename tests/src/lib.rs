@@ -1,0 +1,1 @@
+//! System tests of the uam workspace live in `tests/tests/*.rs`, one file per behaviour.

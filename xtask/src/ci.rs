@@ -1,0 +1,25 @@
+//! `cargo xtask ci`: exactly what CI runs, in order: format check, lints, layering, tests.
+
+use crate::{cargo, run};
+
+/// The subcommand.
+pub fn main() -> Result<(), String> {
+    let mut fmt = cargo();
+    fmt.args(["fmt", "--all", "--", "--check"]);
+    run(fmt)?;
+    crate::layers::main()?;
+    let mut clippy = cargo();
+    clippy.args([
+        "clippy",
+        "--release",
+        "--workspace",
+        "--all-targets",
+        "--",
+        "-D",
+        "warnings",
+    ]);
+    run(clippy)?;
+    let mut test = cargo();
+    test.args(["test", "--release", "--workspace"]);
+    run(test)
+}

@@ -1,0 +1,159 @@
+//! `cargo xtask layers`: the dependency rules between crates, checked with `cargo tree`.
+//!
+//! The analytic model depends on nalgebra, urdf-rs, serde, thiserror and toml only; control
+//! depends on the model; the engine on the model (never on control); render and record read
+//! plain records and know nothing of the physics engine; only the CLI ties them together.
+
+use std::collections::BTreeSet;
+
+use crate::cargo;
+
+/// One crate's rule.
+pub struct Rule {
+    /// The crate.
+    pub krate: &'static str,
+    /// Crates that must not appear anywhere in its normal dependency tree.
+    pub forbidden: &'static [&'static str],
+    /// If set, the only direct normal dependencies allowed.
+    pub direct_only: Option<&'static [&'static str]>,
+}
+
+/// The rules of this workspace.
+pub fn rules() -> Vec<Rule> {
+    vec![
+        Rule {
+            krate: "uam-model",
+            forbidden: &[
+                "rapier3d-f64",
+                "rapier3d",
+                "parry3d-f64",
+                "parry3d",
+                "wgpu",
+                "rerun",
+                "uam-control",
+                "uam-sim",
+                "uam-render",
+                "uam-record",
+            ],
+            direct_only: Some(&["nalgebra", "urdf-rs", "serde", "thiserror", "toml"]),
+        },
+        Rule {
+            krate: "uam-control",
+            forbidden: &[
+                "rapier3d-f64",
+                "rapier3d",
+                "parry3d-f64",
+                "parry3d",
+                "wgpu",
+                "rerun",
+                "uam-sim",
+                "uam-render",
+                "uam-record",
+            ],
+            direct_only: None,
+        },
+        Rule {
+            krate: "uam-sim",
+            forbidden: &["uam-control", "wgpu", "rerun", "uam-render", "uam-record"],
+            direct_only: None,
+        },
+        Rule {
+            krate: "uam-render",
+            forbidden: &[
+                "rapier3d-f64",
+                "rapier3d",
+                "parry3d-f64",
+                "parry3d",
+                "rerun",
+                "uam-sim",
+                "uam-control",
+                "uam-record",
+            ],
+            direct_only: None,
+        },
+        Rule {
+            krate: "uam-record",
+            forbidden: &[
+                "rapier3d-f64",
+                "rapier3d",
+                "parry3d-f64",
+                "parry3d",
+                "wgpu",
+                "uam-sim",
+                "uam-control",
+                "uam-render",
+            ],
+            direct_only: None,
+        },
+    ]
+}
+
+fn tree(krate: &str, depth: Option<u32>) -> Result<BTreeSet<String>, String> {
+    let mut c = cargo();
+    c.args([
+        "tree", "--quiet", "-p", krate, "-e", "normal", "--prefix", "none", "--format", "{p}",
+    ]);
+    if let Some(d) = depth {
+        c.args(["--depth", &d.to_string()]);
+    }
+    let out = c
+        .output()
+        .map_err(|e| format!("cannot run cargo tree: {e}"))?;
+    if !out.status.success() {
+        return Err(format!(
+            "cargo tree -p {krate} failed: {}",
+            String::from_utf8_lossy(&out.stderr)
+        ));
+    }
+    Ok(String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .filter_map(|l| l.split_whitespace().next())
+        .filter(|n| *n != krate)
+        .map(str::to_string)
+        .collect())
+}
+
+/// Checks every rule; returns the violations (empty when the layering holds).
+pub fn check() -> Result<Vec<String>, String> {
+    let mut violations = Vec::new();
+    let root = crate::workspace_root();
+    for rule in rules() {
+        if !root
+            .join("crates")
+            .join(rule.krate)
+            .join("Cargo.toml")
+            .exists()
+        {
+            continue; // a layer not built yet has nothing to check
+        }
+        let all = tree(rule.krate, None)?;
+        for f in rule.forbidden {
+            if all.contains(*f) {
+                violations.push(format!("{} depends on {f}", rule.krate));
+            }
+        }
+        if let Some(allowed) = rule.direct_only {
+            for d in tree(rule.krate, Some(1))? {
+                if !allowed.contains(&d.as_str()) {
+                    violations.push(format!(
+                        "{} has direct dependency {d}; only {} are allowed",
+                        rule.krate,
+                        allowed.join(", ")
+                    ));
+                }
+            }
+        }
+    }
+    Ok(violations)
+}
+
+/// The subcommand.
+pub fn main() -> Result<(), String> {
+    let v = check()?;
+    if v.is_empty() {
+        eprintln!("layers: ok ({} crates checked)", rules().len());
+        Ok(())
+    } else {
+        Err(format!("layering violated:\n  {}", v.join("\n  ")))
+    }
+}
