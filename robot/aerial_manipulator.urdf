@@ -160,7 +160,7 @@
       <material name="arm_orange"/>
     </visual>
     <visual name="palm">
-      <origin xyz="0 -0.055 0" rpy="0 0 0"/>
+      <origin xyz="0 -0.05 0" rpy="0 0 0"/>
       <geometry><box size="0.08 0.01 0.03"/></geometry>
       <material name="servo_blue"/>
     </visual>
@@ -169,7 +169,7 @@
       <geometry><cylinder radius="0.006" length="0.05"/></geometry>
     </collision>
     <collision name="palm">
-      <origin xyz="0 -0.055 0" rpy="0 0 0"/>
+      <origin xyz="0 -0.05 0" rpy="0 0 0"/>
       <geometry><box size="0.08 0.01 0.03"/></geometry>
     </collision>
   </link>

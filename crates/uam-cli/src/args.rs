@@ -5,8 +5,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 use uam_model::RobotModel;
 
-/// The robot used when `--robot` is not given (relative to the working directory).
-pub(crate) const DEFAULT_ROBOT: &str = "robot/aerial_manipulator.urdf";
+use uam_cli::DEFAULT_ROBOT;
 
 /// Parses `"a,b,c"` into exactly `n` finite numbers (negative numbers allowed).
 pub(crate) fn parse_list(s: &str, n: usize) -> Result<Vec<f64>, String> {

@@ -6,7 +6,7 @@
 mod args;
 mod fuzzy_cmds;
 mod model_cmds;
-mod plot;
+mod run_cmds;
 
 use std::process::ExitCode;
 
@@ -32,6 +32,12 @@ enum Command {
     Fuzzy(fuzzy_cmds::FuzzyArgs),
     /// The fuzzy controller's control surface as CSV (and PNG).
     FuzzySurface(fuzzy_cmds::SurfaceArgs),
+    /// Run a scene headless: summary.json, timeseries.csv and plots in --out.
+    Run(run_cmds::RunArgs),
+    /// Run a scene with both controllers and compare them.
+    Compare(run_cmds::CompareArgs),
+    /// Check the analytic dynamics against the physics engine.
+    ValidateDynamics(run_cmds::ValidateArgs),
 }
 
 /// How a command failed, mapped to the exit code.
@@ -39,6 +45,10 @@ enum Command {
 pub(crate) enum Failure {
     /// Bad input: exit 2.
     Usage(anyhow::Error),
+    /// A validation tolerance failed: exit 1.
+    Tolerance(String),
+    /// A run diverged (its outputs are written): exit 3.
+    Diverged(String),
 }
 
 impl From<anyhow::Error> for Failure {
@@ -61,6 +71,11 @@ fn run(cli: Cli) -> Result<(), Failure> {
         Command::Model(a) => print_json(&model_cmds::model(a)?),
         Command::Fuzzy(a) => print_json(&fuzzy_cmds::fuzzy(a)),
         Command::FuzzySurface(a) => print_json(&fuzzy_cmds::surface(a)?),
+        Command::Run(a) => print_json(&run_cmds::run(a)?),
+        Command::Compare(a) => print_json(&run_cmds::compare(a)?),
+        Command::ValidateDynamics(a) => {
+            run_cmds::validate_dynamics(a)?;
+        }
     }
     Ok(())
 }
@@ -85,6 +100,14 @@ fn main() -> ExitCode {
         Err(Failure::Usage(e)) => {
             eprintln!("error: {}", format!("{e:#}").replace('\n', " "));
             ExitCode::from(2)
+        }
+        Err(Failure::Tolerance(m)) => {
+            eprintln!("error: {m}");
+            ExitCode::from(1)
+        }
+        Err(Failure::Diverged(m)) => {
+            eprintln!("error: run diverged: {m}");
+            ExitCode::from(3)
         }
     }
 }

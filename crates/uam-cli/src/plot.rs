@@ -10,7 +10,7 @@ use plotters::prelude::*;
 static FONTS: Once = Once::new();
 
 /// Registers the embedded font once per process.
-pub(crate) fn register_fonts() {
+pub fn register_fonts() {
     FONTS.call_once(|| {
         // DejaVu Sans is a valid TrueType font; registration cannot fail for it.
         let _ = plotters::style::register_font(
@@ -23,7 +23,7 @@ pub(crate) fn register_fonts() {
 }
 
 /// Writes an RGB buffer as a PNG file.
-pub(crate) fn write_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> anyhow::Result<()> {
+pub fn write_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> anyhow::Result<()> {
     let file =
         std::fs::File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
     let mut enc = png::Encoder::new(std::io::BufWriter::new(file), width, height);
@@ -38,7 +38,7 @@ pub(crate) fn write_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> any
 }
 
 /// Draws into a fresh `width x height` white canvas and saves it as PNG.
-pub(crate) fn draw_png(
+pub fn draw_png(
     path: &Path,
     width: u32,
     height: u32,
@@ -57,12 +57,12 @@ pub(crate) fn draw_png(
 }
 
 /// Maps a plotters error into anyhow.
-pub(crate) fn perr<E: std::fmt::Debug>(e: E) -> anyhow::Error {
+pub fn perr<E: std::fmt::Debug>(e: E) -> anyhow::Error {
     anyhow::anyhow!("plot: {e:?}")
 }
 
 /// A heat map of `z[i][j]` over `x[i]`, `y[j]` with a colour bar.
-pub(crate) fn heatmap(
+pub fn heatmap(
     path: &Path,
     title: &str,
     (x_label, y_label): (&str, &str),
@@ -127,6 +127,145 @@ pub(crate) fn heatmap(
             )
         }))
         .map_err(perr)?;
+        Ok(())
+    })
+}
+
+/// One line of a panel.
+pub struct Series {
+    /// Legend label.
+    pub label: String,
+    /// `(time, value)` points.
+    pub points: Vec<(f64, f64)>,
+    /// Colour.
+    pub color: RGBColor,
+    /// Dashed (references) or solid.
+    pub dashed: bool,
+}
+
+/// One panel of a figure.
+pub struct Panel {
+    /// Title (the quantity and its unit).
+    pub title: String,
+    /// The lines.
+    pub series: Vec<Series>,
+    /// Horizontal limit lines (drawn red, dotted).
+    pub limits: Vec<f64>,
+}
+
+/// Colours for actual, desired and alternative series.
+pub const ACTUAL: RGBColor = RGBColor(31, 119, 180);
+/// Reference colour.
+pub const DESIRED: RGBColor = RGBColor(60, 60, 60);
+/// Second controller colour.
+pub const OTHER: RGBColor = RGBColor(214, 39, 40);
+/// Palette for several lines.
+pub const PALETTE: [RGBColor; 6] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(214, 39, 40),
+    RGBColor(140, 86, 75),
+];
+
+/// A grid of time-series panels with vertical event lines, saved as PNG.
+pub fn panels(
+    path: &Path,
+    title: &str,
+    cols: usize,
+    panels: &[Panel],
+    events: &[(f64, String)],
+) -> anyhow::Result<()> {
+    let rows = panels.len().div_ceil(cols);
+    let (w, h) = (560 * cols as u32, 110 + 300 * rows as u32);
+    draw_png(path, w, h, |root| {
+        let root = root.titled(title, ("sans-serif", 26)).map_err(perr)?;
+        let areas = root.split_evenly((rows, cols));
+        for (p, area) in panels.iter().zip(areas.iter()) {
+            let mut t_max: f64 = 1e-9;
+            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+            for s in &p.series {
+                for &(t, v) in &s.points {
+                    if v.is_finite() {
+                        lo = lo.min(v);
+                        hi = hi.max(v);
+                    }
+                    t_max = t_max.max(t);
+                }
+            }
+            for &l in &p.limits {
+                lo = lo.min(l);
+                hi = hi.max(l);
+            }
+            if !lo.is_finite() {
+                (lo, hi) = (-1.0, 1.0);
+            }
+            let pad = ((hi - lo) * 0.08).max(1e-6);
+            let mut chart = ChartBuilder::on(area)
+                .caption(&p.title, ("sans-serif", 18))
+                .margin(10)
+                .x_label_area_size(32)
+                .y_label_area_size(62)
+                .build_cartesian_2d(0.0..t_max, (lo - pad)..(hi + pad))
+                .map_err(perr)?;
+            chart
+                .configure_mesh()
+                .x_desc("time (s)")
+                .label_style(("sans-serif", 13))
+                .light_line_style(RGBColor(235, 235, 235))
+                .draw()
+                .map_err(perr)?;
+            for (t, _) in events {
+                chart
+                    .draw_series(DashedLineSeries::new(
+                        vec![(*t, lo - pad), (*t, hi + pad)],
+                        4,
+                        4,
+                        RGBColor(170, 170, 170).into(),
+                    ))
+                    .map_err(perr)?;
+            }
+            for &l in &p.limits {
+                chart
+                    .draw_series(DashedLineSeries::new(
+                        vec![(0.0, l), (t_max, l)],
+                        6,
+                        4,
+                        RED.stroke_width(2),
+                    ))
+                    .map_err(perr)?;
+            }
+            for s in &p.series {
+                let style = s.color.stroke_width(2);
+                let legend_color = s.color;
+                if s.dashed {
+                    chart
+                        .draw_series(DashedLineSeries::new(s.points.clone(), 7, 5, style))
+                        .map_err(perr)?
+                        .label(&s.label)
+                        .legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 18, y)], legend_color)
+                        });
+                } else {
+                    chart
+                        .draw_series(LineSeries::new(s.points.clone(), style))
+                        .map_err(perr)?
+                        .label(&s.label)
+                        .legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 18, y)], legend_color)
+                        });
+                }
+            }
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(RGBColor(200, 200, 200))
+                .label_font(("sans-serif", 13))
+                .position(SeriesLabelPosition::UpperRight)
+                .draw()
+                .map_err(perr)?;
+        }
         Ok(())
     })
 }

@@ -1,19 +1,19 @@
 //! End-effector trajectories: timed 6-DOF waypoints (position + ZYX Euler angles) joined by
-//! minimum-jerk segments (rest to rest: zero velocity and acceleration at every waypoint),
-//! mapped through the inverse kinematics (Eq. 7-14, `phi = theta = 0`) to joint-space
-//! references `q_des`, `q_dot_des`, `q_ddot_des`.
+//! minimum-jerk segments (rest to rest: zero velocity and acceleration at every waypoint;
+//! orientation along the shortest rotation, so no Euler singularity is crossed), mapped
+//! through the inverse kinematics (Eq. 7-14, `phi = theta = 0`) to joint-space references
+//! `q_des`, `q_dot_des`, `q_ddot_des`.
 //!
 //! Orientation: `R_e = Rz(psi) Rx(theta1) Rz(theta2 - pi/2)` (Eq. 6), so with `beta = theta2 - pi/2`
 //! the end-effector's angular velocity is `omega = E(psi, theta1) [psi_dot, theta1_dot, beta_dot]`,
-//! `E = [[0, C_psi, S_1 S_psi], [0, S_psi, -S_1 C_psi], [1, 0, C_1]]` (det = -S_1), and the ZYX
-//! rates of the waypoint path give `omega` and `omega_dot`. Position: `p_b = p_e - Rz(psi) b(theta1,
+//! `E = [[0, C_psi, S_1 S_psi], [0, S_psi, -S_1 C_psi], [1, 0, C_1]]` (det = -S_1). Position: `p_b = p_e - Rz(psi) b(theta1,
 //! theta2)` with `b` the tool offset of Eq. 6 at zero yaw, differentiated by hand. All derivatives
 //! are analytic.
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 use uam_model::inverse_kinematics::inverse_kinematics;
-use uam_model::math::{rotation_zyx, wrap_angle};
+use uam_model::math::{axis_angle, euler_zyx, rotation_zyx, wrap_angle};
 use uam_model::robot::Eq6Lengths;
 use uam_model::{Reference, RobotModel, Vector8};
 
@@ -40,12 +40,14 @@ pub struct TaskSample {
     pub velocity: Vector3<f64>,
     /// Acceleration (m/s^2).
     pub acceleration: Vector3<f64>,
-    /// ZYX Euler angles (rad).
+    /// Orientation.
+    pub rotation: Matrix3<f64>,
+    /// Angular velocity (rad/s, world).
+    pub angular_velocity: Vector3<f64>,
+    /// Angular acceleration (rad/s^2, world).
+    pub angular_acceleration: Vector3<f64>,
+    /// ZYX Euler angles of `rotation` (rad), for logs and plots.
     pub euler: Vector3<f64>,
-    /// Euler rates (rad/s).
-    pub euler_rate: Vector3<f64>,
-    /// Euler accelerations (rad/s^2).
-    pub euler_acceleration: Vector3<f64>,
 }
 
 /// Minimum-jerk blend `s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5` and its first two derivatives
@@ -64,6 +66,10 @@ fn min_jerk(tau: f64) -> (f64, f64, f64) {
 #[derive(Debug, Clone, PartialEq)]
 pub struct TaskTrajectory {
     waypoints: Vec<Waypoint>,
+    /// Per waypoint: its rotation; per segment (index of its first waypoint): the world axis
+    /// and angle of the rotation to the next waypoint.
+    rotations: Vec<Matrix3<f64>>,
+    segments: Vec<(Vector3<f64>, f64)>,
 }
 
 impl TaskTrajectory {
@@ -97,7 +103,24 @@ impl TaskTrajectory {
                 });
             }
         }
-        Ok(Self { waypoints })
+        let rotations: Vec<Matrix3<f64>> = waypoints
+            .iter()
+            .map(|p| rotation_zyx(p.euler_zyx[0], p.euler_zyx[1], p.euler_zyx[2]))
+            .collect();
+        let segments = rotations
+            .windows(2)
+            .map(|r| {
+                // World axis-angle of the rotation from a to b: r_b = exp(angle [k]x) r_a.
+                let rel = UnitQuaternion::from_matrix(&(r[1] * r[0].transpose()));
+                rel.axis_angle()
+                    .map_or((Vector3::z(), 0.0), |(k, th)| (k.into_inner(), th))
+            })
+            .collect();
+        Ok(Self {
+            waypoints,
+            rotations,
+            segments,
+        })
     }
 
     /// The waypoints.
@@ -106,56 +129,42 @@ impl TaskTrajectory {
     }
 
     /// The pose, rates and accelerations at time `t` (held before the first and after the last).
+    /// Positions blend linearly, orientations along the shortest rotation (constant world
+    /// axis), both with the same minimum-jerk timing: no Euler-angle singularity on the way.
     pub fn sample(&self, t: f64) -> TaskSample {
         let w = &self.waypoints;
-        let hold = |p: &Waypoint| TaskSample {
-            position: Vector3::from(p.position),
+        let hold = |i: usize| TaskSample {
+            position: Vector3::from(w[i].position),
             velocity: Vector3::zeros(),
             acceleration: Vector3::zeros(),
-            euler: Vector3::from(p.euler_zyx),
-            euler_rate: Vector3::zeros(),
-            euler_acceleration: Vector3::zeros(),
+            rotation: self.rotations[i],
+            angular_velocity: Vector3::zeros(),
+            angular_acceleration: Vector3::zeros(),
+            euler: Vector3::from(euler_zyx(&self.rotations[i])),
         };
         if t <= w[0].time {
-            return hold(&w[0]);
+            return hold(0);
         }
         let Some(k) = w.windows(2).position(|s| t < s[1].time) else {
-            return hold(&w[w.len() - 1]);
+            return hold(w.len() - 1);
         };
         let (a, b) = (&w[k], &w[k + 1]);
         let dur = b.time - a.time;
         let (s, sd, sdd) = min_jerk((t - a.time) / dur);
+        let (sd, sdd) = (sd / dur, sdd / (dur * dur));
         let dp = Vector3::from(b.position) - Vector3::from(a.position);
-        let de = Vector3::from_fn(|i, _| wrap_angle(b.euler_zyx[i] - a.euler_zyx[i]));
+        let (axis, angle) = self.segments[k];
+        let rotation = axis_angle(&axis, angle * s) * self.rotations[k];
         TaskSample {
             position: Vector3::from(a.position) + dp * s,
-            velocity: dp * (sd / dur),
-            acceleration: dp * (sdd / (dur * dur)),
-            euler: Vector3::from(a.euler_zyx) + de * s,
-            euler_rate: de * (sd / dur),
-            euler_acceleration: de * (sdd / (dur * dur)),
+            velocity: dp * sd,
+            acceleration: dp * sdd,
+            rotation,
+            angular_velocity: axis * (angle * sd),
+            angular_acceleration: axis * (angle * sdd),
+            euler: Vector3::from(euler_zyx(&rotation)),
         }
     }
-}
-
-/// World angular velocity map of ZYX Euler rates and its time derivative.
-fn zyx_rate_map(e: &Vector3<f64>, ed: &Vector3<f64>) -> (Matrix3<f64>, Matrix3<f64>) {
-    let (sps, cps) = e.x.sin_cos();
-    let (sth, cth) = e.y.sin_cos();
-    let m = Matrix3::new(0.0, -sps, cps * cth, 0.0, cps, sps * cth, 1.0, 0.0, -sth);
-    let (psd, thd) = (ed.x, ed.y);
-    let md = Matrix3::new(
-        0.0,
-        -cps * psd,
-        -sps * cth * psd - cps * sth * thd,
-        0.0,
-        -sps * psd,
-        cps * cth * psd - sps * sth * thd,
-        0.0,
-        0.0,
-        -cth * thd,
-    );
-    (m, md)
 }
 
 /// The joint-space reference of a task-space trajectory.
@@ -235,9 +244,7 @@ impl JointTrajectory {
     /// sample's.
     pub fn sample(&mut self, t: f64) -> Result<ReferenceSample, ControlError> {
         let task = self.task.sample(t);
-        let e = &task.euler;
-        let r = rotation_zyx(e.x, e.y, e.z);
-        let sol = inverse_kinematics(&self.robot, &task.position, &r)?;
+        let sol = inverse_kinematics(&self.robot, &task.position, &task.rotation)?;
         let distance = |a: &Vector8, b: &Vector8| {
             [3, 6, 7]
                 .iter()
@@ -273,10 +280,8 @@ impl JointTrajectory {
             });
         }
         let (sp, cp) = psi.sin_cos();
-        // Angular velocity and acceleration of the tool from the ZYX path.
-        let (m, md) = zyx_rate_map(&task.euler, &task.euler_rate);
-        let omega = m * task.euler_rate;
-        let omega_dot = m * task.euler_acceleration + md * task.euler_rate;
+        let omega = task.angular_velocity;
+        let omega_dot = task.angular_acceleration;
         let emat = Matrix3::new(0.0, cp, s1 * sp, 0.0, sp, -s1 * cp, 1.0, 0.0, c1);
         let einv = emat
             .try_inverse()
@@ -328,6 +333,18 @@ impl JointTrajectory {
         Ok(ReferenceSample {
             reference: Reference { q, qd, qdd },
             task,
+        })
+    }
+}
+
+impl uam_model::interface::ReferenceSource for JointTrajectory {
+    fn sample(&mut self, t: f64) -> Result<uam_model::interface::ReferencePoint, String> {
+        let s = JointTrajectory::sample(self, t).map_err(|e| e.to_string())?;
+        Ok(uam_model::interface::ReferencePoint {
+            reference: s.reference,
+            ee_position: s.task.position,
+            ee_euler: s.task.euler,
+            ee_rotation: s.task.rotation,
         })
     }
 }

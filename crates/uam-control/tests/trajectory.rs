@@ -63,10 +63,22 @@ fn forward_kinematics_of_the_reference_is_the_task_path() {
         let s = traj.sample(k as f64 * 0.01).unwrap();
         let fk = forward_kinematics(&robot, &s.reference.q);
         assert!((fk.position - s.task.position).norm() < 1e-12);
-        let r = uam_model::math::rotation_zyx(s.task.euler.x, s.task.euler.y, s.task.euler.z);
-        assert!((fk.rotation - r).norm() < 1e-12);
+        assert!((fk.rotation - s.task.rotation).norm() < 1e-12);
         assert_eq!((s.reference.q[4], s.reference.q[5]), (0.0, 0.0));
     }
+}
+
+#[test]
+fn orientation_follows_one_axis_between_waypoints() {
+    let robot = common::robot();
+    let task = path(&robot);
+    let (a, b) = (task.sample(3.0), task.sample(6.0));
+    let mid = task.sample(4.5);
+    // the middle of a min-jerk segment is half the rotation: R_mid R_a^T and R_b R_mid^T agree
+    let first = mid.rotation * a.rotation.transpose();
+    let second = b.rotation * mid.rotation.transpose();
+    assert!((first - second).norm() < 1e-12);
+    assert!(mid.angular_velocity.norm() > 0.0 && mid.angular_acceleration.norm() < 1e-9);
 }
 
 #[test]
@@ -77,6 +89,8 @@ fn waypoints_are_reached_at_rest() {
     for w in task.waypoints() {
         let s = traj.sample(w.time).unwrap();
         assert!((s.task.position - nalgebra::Vector3::from(w.position)).norm() < 1e-12);
+        let r = uam_model::math::rotation_zyx(w.euler_zyx[0], w.euler_zyx[1], w.euler_zyx[2]);
+        assert!((s.task.rotation - r).norm() < 1e-12);
         assert!(s.reference.qd.norm() < 1e-12 && s.reference.qdd.norm() < 1e-9);
     }
 }

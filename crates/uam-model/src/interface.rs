@@ -100,3 +100,22 @@ pub trait Controller: Send {
     /// One control step from the measurements and the reference.
     fn step(&mut self, measurement: &Measurement, reference: &Reference) -> ControlOutput;
 }
+
+/// A reference sample with the end-effector pose it stands for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReferencePoint {
+    /// Joint-space reference.
+    pub reference: Reference,
+    /// End-effector position reference (m, world).
+    pub ee_position: Vector3<f64>,
+    /// End-effector ZYX Euler reference (rad).
+    pub ee_euler: Vector3<f64>,
+    /// End-effector orientation reference.
+    pub ee_rotation: nalgebra::Matrix3<f64>,
+}
+
+/// Something that gives the reference at any time (a trajectory).
+pub trait ReferenceSource {
+    /// The reference at time `t` (s); the error says why there is none.
+    fn sample(&mut self, t: f64) -> Result<ReferencePoint, String>;
+}

@@ -10,7 +10,8 @@
 //! - [`rotor`] and [`actuation`]: Eq. 23-29 and N, H, B of Eq. 31-32;
 //! - [`wind`]: Eq. 35-37 with a seeded gust process;
 //! - [`sensors`] and [`plant`]: the noisy sensors and the RK4-integrated analytic plant;
-//! - [`interface`]: the [`Controller`] trait and the signals it exchanges.
+//! - [`interface`]: the [`Controller`] trait and the signals it exchanges;
+//! - [`record`]: plain per-step records of a run, for plots, logs, rendering and recording.
 //!
 //! Coordinates: `q = [x, y, z, psi, theta, phi, theta1, theta2]`, world z up, ZYX Euler angles
 //! `R_b = Rz(psi) Ry(theta) Rx(phi)`. Generalized forces are conjugate to `q`.
@@ -26,6 +27,7 @@ pub mod inverse_kinematics;
 pub mod kinematics;
 pub mod math;
 pub mod plant;
+pub mod record;
 pub mod rng;
 pub mod robot;
 pub mod robot_data;

@@ -1,0 +1,250 @@
+//! `uam run`, `uam compare` and `uam validate-dynamics` end to end: their files, their exit
+//! codes, and one clear line for every kind of bad input.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn uam(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_uam"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("uam runs")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("uam-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn write_scene(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn stderr_line(o: &Output) -> String {
+    let e = String::from_utf8_lossy(&o.stderr).to_string();
+    assert_eq!(e.trim_end().lines().count(), 1, "not one line: {e}");
+    e
+}
+
+const HOVER_AT: &str = "scenes/hover.toml";
+
+#[test]
+fn run_writes_summary_timeseries_and_plots() {
+    let out = tmp("run");
+    let o = uam(&[
+        "run",
+        HOVER_AT,
+        "--out",
+        out.to_str().unwrap(),
+        "--duration",
+        "1.0",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    for key in [
+        "scene",
+        "controller",
+        "seed",
+        "engine",
+        "sim_time_s",
+        "steps",
+        "wall_time_s",
+        "real_time_factor",
+        "rms_error",
+        "max_abs_error",
+        "task_rms_error",
+        "max_rotor_thrust_n",
+        "min_rotor_thrust_n",
+        "max_abs_tau1_nm",
+        "max_abs_tau2_nm",
+        "saturated_steps",
+        "payload",
+        "diverged",
+        "divergence_reason",
+    ] {
+        assert!(s.get(key).is_some(), "summary lacks {key}");
+    }
+    for c in ["x", "y", "z", "psi", "theta", "phi", "theta1", "theta2"] {
+        assert!(s["rms_error"][c].is_number() && s["max_abs_error"][c].is_number());
+    }
+    for c in ["x_e", "y_e", "z_e", "psi_e", "theta_e", "phi_e"] {
+        assert!(s["task_rms_error"][c].is_number());
+    }
+    assert_eq!(s["steps"], 1000);
+    assert_eq!(s["diverged"], false);
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(header.starts_with("time,x,y,z,psi,theta,phi,theta1,theta2,x_des"));
+    assert_eq!(csv.lines().count(), 1 + 100); // 1 s at the 100 Hz log rate
+    for f in [
+        "quadrotor.png",
+        "joints.png",
+        "efforts.png",
+        "task_space.png",
+        "errors.png",
+    ] {
+        assert!(out.join(f).exists(), "{f} missing");
+    }
+}
+
+#[test]
+fn overrides_change_the_controller_and_seed() {
+    let out = tmp("override");
+    let o = uam(&[
+        "run",
+        HOVER_AT,
+        "--out",
+        out.to_str().unwrap(),
+        "--duration=0.5",
+        "--controller",
+        "dob-pd",
+        "--seed",
+        "99",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["controller"], "dob-pd");
+    assert_eq!(s["seed"], 99);
+    let o = uam(&[
+        "run",
+        HOVER_AT,
+        "--out",
+        out.to_str().unwrap(),
+        "--controller",
+        "fuzzy-pid",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr_line(&o).contains("fuzzy-pid"));
+}
+
+#[test]
+fn bad_scenes_name_the_file_line_and_field() {
+    let dir = tmp("bad");
+    let out = dir.join("out");
+    let base = std::fs::read_to_string(root().join(HOVER_AT)).unwrap();
+    let check = |name: &str, text: &str, needles: &[&str]| {
+        let p = write_scene(&dir, name, text);
+        let o = uam(&["run", p.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{name}");
+        let e = stderr_line(&o);
+        for n in needles {
+            assert!(e.contains(n), "{name}: `{e}` lacks `{n}`");
+        }
+    };
+    check(
+        "unknown_field.toml",
+        &base.replace("seed = 7", "seed = 7\nsede = 8"),
+        &["unknown_field.toml:", "sede"],
+    );
+    check(
+        "bad_value.toml",
+        &base.replace("duration = 5.0", "duration = \"long\""),
+        &["bad_value.toml:6", "duration"],
+    );
+    check(
+        "negative.toml",
+        &base.replace("std = 5e-3", "std = -5e-3"),
+        &["negative.toml", "noise"],
+    );
+    check(
+        "rate.toml",
+        &base.replace("[controller]", "[physics]\ndt = 0.0007\n\n[controller]"),
+        &["rate.toml", "physics.dt"],
+    );
+    // theta2 = 2.5 rad is beyond joint_2's +-2 rad and the other IK branch needs theta1 < 0.
+    let unreachable = base.replace(
+        "euler_zyx = [-1.5707963267948966, 1.2708, 0.0]",
+        "euler_zyx = [0.6261763646268836, -0.73979851437992, 0.7502508580585278]",
+    );
+    check(
+        "unreachable.toml",
+        &unreachable,
+        &["waypoint 0", "unreachable"],
+    );
+    let o = uam(&[
+        "run",
+        "scenes/does_not_exist.toml",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr_line(&o).contains("does_not_exist.toml"));
+}
+
+#[test]
+fn a_diverging_run_keeps_its_outputs_and_exits_3() {
+    let dir = tmp("diverge");
+    let out = dir.join("out");
+    let base = std::fs::read_to_string(root().join(HOVER_AT)).unwrap();
+    // A crash floor just below the hover altitude and a waypoint that descends through it.
+    let text = base.replace("[outputs]", "[limits]\nmin_altitude = 0.98\n\n[[waypoints]]\ntime = 2.0\nposition = [0.0, 0.0, 0.6]\neuler_zyx = [-1.5707963267948966, 1.2708, 0.0]\n\n[outputs]");
+    let p = write_scene(&dir, "crash.toml", &text);
+    let o = uam(&["run", p.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(
+        o.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(stderr_line(&o).contains("crashed"));
+    let s: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["diverged"], true);
+    assert!(s["divergence_reason"].as_str().unwrap().contains("crashed"));
+    let t = s["sim_time_s"].as_f64().unwrap();
+    assert!(t > 0.1 && t < 5.0, "stopped at {t}");
+    let rows = std::fs::read_to_string(out.join("timeseries.csv"))
+        .unwrap()
+        .lines()
+        .count();
+    assert!(rows > 10, "partial time series kept ({rows} lines)");
+}
+
+#[test]
+fn validate_dynamics_reports_json_and_passes() {
+    let o = uam(&["validate-dynamics", "--samples", "5", "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["passed"], true);
+    assert!(v["mass_matrix_max_rel_error"].as_f64().unwrap() <= 1e-9);
+    assert!(v["acceleration_max_rel_error"].as_f64().unwrap() <= 1e-6);
+    assert!(v["trajectory"]["max_position_error_m"].is_number());
+}
+
+#[test]
+fn compare_writes_a_table_and_overlaid_plots() {
+    let out = tmp("compare");
+    let o = uam(&[
+        "compare",
+        HOVER_AT,
+        "--out",
+        out.to_str().unwrap(),
+        "--duration",
+        "1.0",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let md = std::fs::read_to_string(out.join("comparison.md")).unwrap();
+    assert!(md.contains("| rms_error.x |") && md.contains("dob-flc") && md.contains("dob-pd"));
+    let j: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("comparison.json")).unwrap())
+            .unwrap();
+    assert_eq!(j["dob-flc"]["controller"], "dob-flc");
+    assert_eq!(j["dob-pd"]["controller"], "dob-pd");
+    assert!(
+        out.join("dob-flc/timeseries.csv").exists() && out.join("dob-pd/summary.json").exists()
+    );
+    assert!(out.join("quadrotor.png").exists());
+}

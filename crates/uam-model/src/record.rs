@@ -1,0 +1,111 @@
+//! Plain per-step records of a run: what plots, logs, the renderer and the Rerun recorder read.
+//!
+//! Nothing here refers to a physics engine: a saved run can be replayed and rendered without
+//! re-simulating. Link poses are not stored; they follow from `q` and the gripper opening
+//! through [`crate::kinematics::link_poses`] on the URDF chain.
+
+use nalgebra::{Vector3, Vector6};
+
+use crate::math::{Transform, Vector8};
+
+/// One logged sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Frame {
+    /// Simulation time (s).
+    pub time: f64,
+    /// True generalized coordinates `q` (m, rad).
+    pub q: Vector8,
+    /// Reference `q_des`; entries 4 and 5 (theta, phi) are the controller's Eq. 33-34 values.
+    pub q_des: Vector8,
+    /// Opening of the driving finger joint (m; 0 = closed on the 40 mm cube, positive = open).
+    pub gripper: f64,
+    /// End-effector position (m, world).
+    pub ee_position: Vector3<f64>,
+    /// End-effector ZYX Euler angles (rad).
+    pub ee_euler: Vector3<f64>,
+    /// End-effector position reference (m, world).
+    pub ee_position_des: Vector3<f64>,
+    /// End-effector ZYX Euler angle reference (rad).
+    pub ee_euler_des: Vector3<f64>,
+    /// Actuator inputs applied: rotor thrusts F1..F4 (N) and joint torques (N m).
+    pub u: Vector6<f64>,
+    /// The controller's estimated disturbance `tau_dis_hat` (N, N m).
+    pub disturbance: Vector8,
+    /// Wind force on the platform (N, world).
+    pub wind_force: Vector3<f64>,
+    /// World pose of the payload, if the scene has one.
+    pub payload: Option<Transform>,
+    /// Total normal force between the fingers and the payload (N).
+    pub contact_force: f64,
+    /// Whether an actuator limit was active this step.
+    pub saturated: bool,
+}
+
+/// A box in the scene (stand, payload, obstacle).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BoxItem {
+    /// Name (entity path leaf, legend).
+    pub name: String,
+    /// Pose of the box centre (world).
+    pub pose: Transform,
+    /// Full side lengths (m).
+    pub size: [f64; 3],
+    /// RGBA colour.
+    pub color: [f32; 4],
+}
+
+/// The static layout of a scene and the payload's shape.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SceneLayout {
+    /// Height of the ground plane (m).
+    pub ground_z: f64,
+    /// Fixed boxes (stands).
+    pub stands: Vec<BoxItem>,
+    /// The payload's shape and colour (its pose is per frame); `None` without payload.
+    pub payload: Option<BoxItem>,
+}
+
+/// What happened during a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum EventKind {
+    /// The gripper was commanded closed.
+    Grasp,
+    /// The payload left its stand.
+    LiftOff,
+    /// The gripper was commanded open.
+    Release,
+    /// The payload came to rest on a stand after release.
+    Placed,
+    /// The actuator effectiveness changed (paper: N x 0.9).
+    ActuatorLoss,
+    /// An actuator limit became active (after a step without saturation).
+    SaturationStart,
+    /// The run stopped because the state diverged.
+    Diverged,
+}
+
+impl EventKind {
+    /// Short snake_case name.
+    pub fn name(self) -> &'static str {
+        match self {
+            EventKind::Grasp => "grasp",
+            EventKind::LiftOff => "lift_off",
+            EventKind::Release => "release",
+            EventKind::Placed => "placed",
+            EventKind::ActuatorLoss => "actuator_loss",
+            EventKind::SaturationStart => "saturation",
+            EventKind::Diverged => "diverged",
+        }
+    }
+}
+
+/// One event.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Event {
+    /// Time (s).
+    pub time: f64,
+    /// Kind.
+    pub kind: EventKind,
+    /// Human-readable detail.
+    pub detail: String,
+}

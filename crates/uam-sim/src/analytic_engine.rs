@@ -1,0 +1,173 @@
+//! The analytic engine: the model's RK4 plant behind the [`Plant`] trait, with the payload as a
+//! mass step (the paper's own setup): closing the gripper near the payload attaches it rigidly
+//! at its current offset from the tool frame; opening releases it where it is.
+
+use nalgebra::Vector3;
+use uam_model::actuation::base_force_forces;
+use uam_model::kinematics::{base_transform, end_effector_in_base};
+use uam_model::plant::AnalyticPlant;
+use uam_model::sensors::TrueState;
+use uam_model::{Payload, RobotModel, Transform, Vector8};
+
+use crate::config::{GripperConfig, PayloadConfig, StandConfig};
+use crate::environment::payload_start;
+use crate::error::SimError;
+use crate::plant::{GripperCommand, PayloadState, Plant, PlantInput};
+
+/// How close (m) the tool point must be to the payload's centre to attach it.
+pub const ATTACH_DISTANCE: f64 = 0.01;
+
+/// The analytic plant with a mass-step payload.
+pub struct AnalyticEngine {
+    plant: AnalyticPlant,
+    robot: RobotModel,
+    payload: Option<PayloadConfig>,
+    stands: Vec<StandConfig>,
+    /// Payload pose when not held.
+    resting: Option<Transform>,
+    /// Payload in the tool frame while held.
+    held: Option<Transform>,
+    on_stand: Option<usize>,
+    command: GripperCommand,
+    open: f64,
+}
+
+impl AnalyticEngine {
+    /// A plant at rest at `q0`.
+    pub fn new(
+        robot: &RobotModel,
+        q0: Vector8,
+        stands: &[StandConfig],
+        payload: Option<&PayloadConfig>,
+        gripper: &GripperConfig,
+        command: GripperCommand,
+    ) -> Self {
+        Self {
+            plant: AnalyticPlant::new(robot, q0),
+            robot: robot.clone(),
+            payload: payload.cloned(),
+            stands: stands.to_vec(),
+            resting: payload.map(|p| payload_start(p, stands)),
+            held: None,
+            on_stand: payload.map(|p| p.stand),
+            command,
+            open: gripper.open,
+        }
+    }
+
+    fn tool(&self) -> Transform {
+        let q = self.plant.q();
+        base_transform(q).compose(&end_effector_in_base(&self.robot, q[6], q[7]))
+    }
+
+    fn stand_under(&self, p: &Vector3<f64>, size: f64) -> Option<usize> {
+        self.stands.iter().position(|s| {
+            (p.z - size / 2.0 - s.top[2]).abs() < 0.005
+                && (p.x - s.top[0]).abs() <= s.width[0] / 2.0
+                && (p.y - s.top[1]).abs() <= s.width[1] / 2.0
+        })
+    }
+}
+
+impl Plant for AnalyticEngine {
+    fn name(&self) -> &'static str {
+        "analytic"
+    }
+
+    fn time(&self) -> f64 {
+        self.plant.time()
+    }
+
+    fn truth(&self) -> TrueState {
+        self.plant.truth()
+    }
+
+    fn gripper(&self) -> f64 {
+        match self.command {
+            GripperCommand::Open => self.open,
+            GripperCommand::Close => 0.0,
+        }
+    }
+
+    fn payload(&self) -> Option<PayloadState> {
+        self.payload.as_ref()?;
+        let (pose, velocity) = match (&self.held, &self.resting) {
+            (Some(rel), _) => {
+                let t = self.tool().compose(rel);
+                let qd = self.plant.qd();
+                // velocity by the chain rule is not needed by the metrics: report the body's
+                (t, Vector3::new(qd[0], qd[1], qd[2]))
+            }
+            (None, Some(r)) => (*r, Vector3::zeros()),
+            (None, None) => return None,
+        };
+        Some(PayloadState {
+            pose,
+            velocity,
+            on_stand: if self.held.is_some() {
+                None
+            } else {
+                self.on_stand
+            },
+            held: self.held.is_some(),
+        })
+    }
+
+    fn contact_force(&self) -> f64 {
+        0.0
+    }
+
+    fn set_actuator_scale(&mut self, scale: f64) {
+        self.plant.set_actuator_scale(scale);
+    }
+
+    fn command_gripper(&mut self, command: GripperCommand) {
+        self.command = command;
+        let Some(p) = self.payload.clone() else {
+            return;
+        };
+        match command {
+            GripperCommand::Close => {
+                let (Some(rest), None) = (self.resting, self.held) else {
+                    return;
+                };
+                let tool = self.tool();
+                if (tool.p - rest.p).norm() > ATTACH_DISTANCE {
+                    return; // closed on nothing
+                }
+                let rel = tool.inverse().compose(&rest);
+                let payload = Payload {
+                    mass: p.mass,
+                    offset: rel.p,
+                    inertia: rel.r
+                        * nalgebra::Matrix3::identity()
+                        * (p.mass * p.size * p.size / 6.0)
+                        * rel.r.transpose(),
+                };
+                if self.plant.set_payload(&payload).is_ok() {
+                    self.plant.set_holding(true);
+                    self.held = Some(rel);
+                    self.resting = None;
+                }
+            }
+            GripperCommand::Open => {
+                if let Some(rel) = self.held.take() {
+                    let pose = self.tool().compose(&rel);
+                    self.on_stand = self.stand_under(&pose.p, p.size);
+                    self.resting = Some(pose);
+                    self.plant.set_holding(false);
+                }
+            }
+        }
+    }
+
+    fn step(&mut self, input: &PlantInput, dt: f64) -> Result<(), SimError> {
+        let f = base_force_forces(&input.wind);
+        self.plant
+            .step(&input.u, &f, dt)
+            .map_err(|e| SimError::Diverged {
+                time: self.plant.time() + dt,
+                reason: e.to_string(),
+            })
+    }
+}

@@ -1,0 +1,170 @@
+//! The fixed environment (ground, stands) and the free payload cube.
+
+use nalgebra::Vector3;
+use rapier3d_f64::prelude::*;
+use uam_model::Transform;
+use uam_model::math::rot_z;
+use uam_model::record::BoxItem;
+
+use crate::config::{PayloadConfig, StandConfig};
+use crate::convert::{pose, vec};
+use crate::robot_world::{ENVIRONMENT_GROUP, OBJECT_GROUP, ROBOT_GROUP};
+
+/// Handles of the environment's bodies.
+#[derive(Debug, Clone)]
+pub struct Environment {
+    /// Ground collider (top face at z = 0).
+    pub ground: ColliderHandle,
+    /// Stand colliders, in scene order.
+    pub stands: Vec<ColliderHandle>,
+    /// The payload, if any.
+    pub payload: Option<PayloadBody>,
+}
+
+/// The payload's body and collider.
+#[derive(Debug, Clone, Copy)]
+pub struct PayloadBody {
+    /// Rigid body.
+    pub body: RigidBodyHandle,
+    /// Collider.
+    pub collider: ColliderHandle,
+    /// Side length (m).
+    pub size: f64,
+}
+
+/// Half thickness of the ground slab (m).
+const GROUND_HALF_THICKNESS: f64 = 0.05;
+
+/// The pillar of a stand as a box (centre pose and full size).
+pub fn stand_box(s: &StandConfig) -> (Transform, [f64; 3]) {
+    let h = s.top[2];
+    (
+        Transform::new(
+            nalgebra::Matrix3::identity(),
+            Vector3::new(s.top[0], s.top[1], h / 2.0),
+        ),
+        [s.width[0], s.width[1], h],
+    )
+}
+
+/// The payload's initial pose: resting centred on its stand.
+pub fn payload_start(p: &PayloadConfig, stands: &[StandConfig]) -> Transform {
+    let s = &stands[p.stand];
+    Transform::new(
+        rot_z(p.yaw),
+        Vector3::new(s.top[0], s.top[1], s.top[2] + p.size / 2.0),
+    )
+}
+
+/// Where the payload should end: centred on the target stand.
+pub fn payload_target(p: &PayloadConfig, stands: &[StandConfig]) -> Vector3<f64> {
+    let s = &stands[p.target_stand];
+    Vector3::new(s.top[0], s.top[1], s.top[2] + p.size / 2.0)
+}
+
+fn fixed_groups() -> InteractionGroups {
+    InteractionGroups::new(
+        ENVIRONMENT_GROUP,
+        ROBOT_GROUP | OBJECT_GROUP,
+        InteractionTestMode::And,
+    )
+}
+
+/// Adds the ground, the stands and the payload to `world`.
+pub fn build_environment(
+    world: &mut PhysicsWorld,
+    stands: &[StandConfig],
+    payload: Option<&PayloadConfig>,
+    friction: f64,
+) -> Environment {
+    let ground_body = world.insert_body(RigidBodyBuilder::fixed());
+    let ground = world.insert_collider(
+        ColliderBuilder::cuboid(50.0, 50.0, GROUND_HALF_THICKNESS)
+            .translation(Vector::new(0.0, 0.0, -GROUND_HALF_THICKNESS))
+            .friction(friction)
+            .collision_groups(fixed_groups()),
+        Some(ground_body),
+    );
+    let stand_handles = stands
+        .iter()
+        .map(|s| {
+            let (t, size) = stand_box(s);
+            let body = world.insert_body(RigidBodyBuilder::fixed().pose(pose(&t)));
+            world.insert_collider(
+                ColliderBuilder::cuboid(size[0] / 2.0, size[1] / 2.0, size[2] / 2.0)
+                    .friction(friction)
+                    .collision_groups(fixed_groups()),
+                Some(body),
+            )
+        })
+        .collect();
+    let payload = payload.map(|p| {
+        let t = payload_start(p, stands);
+        let body = world.insert_body(RigidBodyBuilder::dynamic().pose(pose(&t)).can_sleep(false));
+        let h = p.size / 2.0;
+        let i = p.mass * p.size * p.size / 6.0;
+        let collider = world.insert_collider(
+            ColliderBuilder::cuboid(h, h, h)
+                .mass_properties(MassProperties::new(
+                    Vector::ZERO,
+                    p.mass,
+                    vec(&Vector3::repeat(i)),
+                ))
+                .friction(friction)
+                .collision_groups(InteractionGroups::new(
+                    OBJECT_GROUP,
+                    ROBOT_GROUP | ENVIRONMENT_GROUP,
+                    InteractionTestMode::And,
+                )),
+            Some(body),
+        );
+        PayloadBody {
+            body,
+            collider,
+            size: p.size,
+        }
+    });
+    Environment {
+        ground,
+        stands: stand_handles,
+        payload,
+    }
+}
+
+/// Colours of the layout.
+const STAND_COLOR: [f32; 4] = [0.55, 0.45, 0.35, 1.0];
+const TARGET_COLOR: [f32; 4] = [0.35, 0.50, 0.40, 1.0];
+const PAYLOAD_COLOR: [f32; 4] = [0.85, 0.15, 0.55, 1.0];
+
+/// The static layout for records: stands as boxes and the payload's shape.
+pub fn layout(
+    stands: &[StandConfig],
+    payload: Option<&PayloadConfig>,
+) -> uam_model::record::SceneLayout {
+    uam_model::record::SceneLayout {
+        ground_z: 0.0,
+        stands: stands
+            .iter()
+            .enumerate()
+            .map(|(i, s)| {
+                let (pose, size) = stand_box(s);
+                BoxItem {
+                    name: s.name.clone(),
+                    pose,
+                    size,
+                    color: if payload.is_some_and(|p| p.target_stand == i) {
+                        TARGET_COLOR
+                    } else {
+                        STAND_COLOR
+                    },
+                }
+            })
+            .collect(),
+        payload: payload.map(|p| BoxItem {
+            name: "payload".into(),
+            pose: payload_start(p, stands),
+            size: [p.size; 3],
+            color: PAYLOAD_COLOR,
+        }),
+    }
+}

@@ -1,0 +1,34 @@
+//! # uam-sim: the physics engine and the run loop
+//!
+//! - [`robot_world`]: the URDF as a Rapier (f64) multibody, the robot state in the paper's
+//!   coordinates;
+//! - [`environment`]: ground, stands and the payload cube;
+//! - [`rapier_plant`]: [`RapierPlant`], forces applied every physics step, contact forces;
+//! - [`analytic_engine`]: [`AnalyticEngine`], the model's RK4 plant with a mass-step payload;
+//! - [`plant`]: the [`Plant`] trait both implement;
+//! - [`runner`]: the staged loop sense -> control -> actuate -> integrate -> record;
+//! - [`metrics`]: tracking statistics and the payload's lift-off, slip and placement;
+//! - [`validation`]: the analytic dynamics against the engine;
+//! - [`config`]: typed settings of the `[physics]`, `[payload]`, `[[stands]]` and `[gripper]`
+//!   scene sections.
+//!
+//! Depends on the model crate (shared types, the `Controller` trait) and Rapier; never on the
+//! control crate or any visualizer. The glam <-> nalgebra conversion lives in one module.
+
+pub mod analytic_engine;
+pub mod config;
+mod convert;
+pub mod environment;
+pub mod error;
+pub mod metrics;
+pub mod plant;
+pub mod rapier_plant;
+pub mod robot_world;
+pub mod runner;
+pub mod validation;
+
+pub use analytic_engine::AnalyticEngine;
+pub use error::SimError;
+pub use plant::{GripperCommand, Plant, PlantInput};
+pub use rapier_plant::{RapierPlant, RapierSetup};
+pub use runner::{RunConfig, RunOutput, run};

@@ -1,0 +1,249 @@
+//! Run statistics (tracking errors, efforts, saturation) and the payload's story (lift-off,
+//! slip relative to the fingers, placement), computed every control period.
+
+use nalgebra::{Matrix3, Vector3};
+use uam_model::kinematics::EndEffectorPose;
+use uam_model::math::{Vector6, Vector8, euler_zyx, wrap_angle};
+use uam_model::record::EventKind;
+
+use crate::plant::{GripperCommand, PayloadState};
+
+/// Statistics accumulated every control period.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunStats {
+    /// Periods counted.
+    pub count: usize,
+    /// Sum of squared errors per coordinate (angles wrapped).
+    pub sum_sq: [f64; 8],
+    /// Largest |error| per coordinate.
+    pub max_abs: [f64; 8],
+    /// Sum of squared task-space errors (x_e, y_e, z_e, psi_e, theta_e, phi_e); the angle
+    /// errors are the ZYX angles of `R_des^T R` (defined everywhere, also where the tool's
+    /// own Euler angles are singular).
+    pub task_sum_sq: [f64; 6],
+    /// Largest commanded rotor thrust (N).
+    pub max_thrust: f64,
+    /// Smallest commanded rotor thrust (N).
+    pub min_thrust: f64,
+    /// Largest |tau_m1| (N m).
+    pub max_tau1: f64,
+    /// Largest |tau_m2| (N m).
+    pub max_tau2: f64,
+    /// Periods with an active actuator limit.
+    pub saturated_steps: usize,
+}
+
+impl Default for RunStats {
+    fn default() -> Self {
+        Self {
+            count: 0,
+            sum_sq: [0.0; 8],
+            max_abs: [0.0; 8],
+            task_sum_sq: [0.0; 6],
+            max_thrust: f64::NEG_INFINITY,
+            min_thrust: f64::INFINITY,
+            max_tau1: 0.0,
+            max_tau2: 0.0,
+            saturated_steps: 0,
+        }
+    }
+}
+
+impl RunStats {
+    /// Adds one period.
+    #[allow(clippy::too_many_arguments)]
+    pub fn add(
+        &mut self,
+        q: &Vector8,
+        q_des: &Vector8,
+        ee: &Vector3<f64>,
+        ee_rotation: &Matrix3<f64>,
+        ee_des: &Vector3<f64>,
+        ee_rotation_des: &Matrix3<f64>,
+        u: &Vector6,
+        saturated: bool,
+    ) {
+        self.count += 1;
+        for i in 0..8 {
+            let e = if (3..6).contains(&i) {
+                wrap_angle(q_des[i] - q[i])
+            } else {
+                q_des[i] - q[i]
+            };
+            self.sum_sq[i] += e * e;
+            self.max_abs[i] = self.max_abs[i].max(e.abs());
+        }
+        let angles = euler_zyx(&(ee_rotation_des.transpose() * ee_rotation));
+        for i in 0..3 {
+            let e = ee_des[i] - ee[i];
+            self.task_sum_sq[i] += e * e;
+            self.task_sum_sq[3 + i] += angles[i] * angles[i];
+        }
+        for j in 0..4 {
+            self.max_thrust = self.max_thrust.max(u[j]);
+            self.min_thrust = self.min_thrust.min(u[j]);
+        }
+        self.max_tau1 = self.max_tau1.max(u[4].abs());
+        self.max_tau2 = self.max_tau2.max(u[5].abs());
+        self.saturated_steps += usize::from(saturated);
+    }
+
+    /// RMS error per coordinate.
+    pub fn rms(&self) -> [f64; 8] {
+        let n = self.count.max(1) as f64;
+        self.sum_sq.map(|s| (s / n).sqrt())
+    }
+
+    /// RMS task-space error (m, m, m, rad, rad, rad).
+    pub fn task_rms(&self) -> [f64; 6] {
+        let n = self.count.max(1) as f64;
+        self.task_sum_sq.map(|s| (s / n).sqrt())
+    }
+}
+
+/// What happened to the payload.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PayloadMetrics {
+    /// Whether the scene has a payload.
+    pub present: bool,
+    /// Lifted, then held until the gripper opened (never dropped).
+    pub held: bool,
+    /// When it left its stand (s).
+    pub lift_off_s: Option<f64>,
+    /// Largest displacement relative to the tool frame while held (mm).
+    pub max_slip_mm: Option<f64>,
+    /// Distance of its final position from the target (mm).
+    pub placement_error_mm: Option<f64>,
+    /// When it came to rest on a stand after release (s).
+    pub placed_s: Option<f64>,
+    /// Largest finger contact force while held (N).
+    pub max_contact_force_n: Option<f64>,
+    /// Mean finger contact force while held (N).
+    pub mean_contact_force_n: Option<f64>,
+}
+
+/// Follows the payload through a run.
+#[derive(Debug, Clone)]
+pub struct PayloadTracker {
+    target: Option<Vector3<f64>>,
+    start_z: Option<f64>,
+    closed: bool,
+    released: bool,
+    lift_off: Option<f64>,
+    offset: Option<Vector3<f64>>,
+    max_slip: f64,
+    lost_steps: usize,
+    dropped: bool,
+    still_since: Option<f64>,
+    placed: Option<f64>,
+    force_sum: f64,
+    force_max: f64,
+    force_n: usize,
+    present: bool,
+}
+
+/// Periods without finger contact after which a lifted payload counts as dropped.
+const LOST_STEPS: usize = 100;
+
+impl PayloadTracker {
+    /// A tracker; `target` is where the payload should end.
+    pub fn new(target: Option<Vector3<f64>>) -> Self {
+        Self {
+            target,
+            start_z: None,
+            closed: false,
+            released: false,
+            lift_off: None,
+            offset: None,
+            max_slip: 0.0,
+            lost_steps: 0,
+            dropped: false,
+            still_since: None,
+            placed: None,
+            force_sum: 0.0,
+            force_max: 0.0,
+            force_n: 0,
+            present: false,
+        }
+    }
+
+    /// A gripper command at time `t`.
+    pub fn command(&mut self, c: GripperCommand, _t: f64) {
+        match c {
+            GripperCommand::Close => self.closed = true,
+            GripperCommand::Open => {
+                if self.lift_off.is_some() {
+                    self.released = true;
+                }
+            }
+        }
+    }
+
+    /// One period; returns an event when one happens.
+    pub fn update(
+        &mut self,
+        t: f64,
+        payload: &Option<PayloadState>,
+        tool: &EndEffectorPose,
+    ) -> Option<EventKind> {
+        let p = payload.as_ref()?;
+        self.present = true;
+        let z0 = *self.start_z.get_or_insert(p.pose.p.z);
+        let rel = tool.rotation.transpose() * (p.pose.p - tool.position);
+        if self.closed && self.lift_off.is_none() && !self.released {
+            if p.on_stand.is_none() && p.held && p.pose.p.z > z0 + 0.002 {
+                self.lift_off = Some(t);
+                self.offset = Some(rel);
+                return Some(EventKind::LiftOff);
+            }
+            return None;
+        }
+        if let (Some(offset), false) = (self.offset, self.released) {
+            self.max_slip = self.max_slip.max((rel - offset).norm());
+            self.lost_steps = if p.held { 0 } else { self.lost_steps + 1 };
+            if self.lost_steps > LOST_STEPS {
+                self.dropped = true;
+            }
+            return None;
+        }
+        if self.released && self.placed.is_none() {
+            let still = p.on_stand.is_some() && p.velocity.norm() < 2e-3 && !p.held;
+            match (still, self.still_since) {
+                (true, None) => self.still_since = Some(t),
+                (true, Some(s)) if t - s >= 0.2 => {
+                    self.placed = Some(s);
+                    return Some(EventKind::Placed);
+                }
+                (false, _) => self.still_since = None,
+                _ => {}
+            }
+        }
+        None
+    }
+
+    /// Adds the finger force of a period while held.
+    pub fn add_force(&mut self, f: f64) {
+        if self.offset.is_some() && !self.released {
+            self.force_sum += f;
+            self.force_max = self.force_max.max(f);
+            self.force_n += 1;
+        }
+    }
+
+    /// The results, with the payload's final state.
+    pub fn finish(&self, last: Option<&PayloadState>) -> PayloadMetrics {
+        PayloadMetrics {
+            present: self.present,
+            held: self.lift_off.is_some() && !self.dropped,
+            lift_off_s: self.lift_off,
+            max_slip_mm: self.offset.map(|_| self.max_slip * 1e3),
+            placement_error_mm: match (last, self.target, self.released) {
+                (Some(p), Some(target), true) => Some((p.pose.p - target).norm() * 1e3),
+                _ => None,
+            },
+            placed_s: self.placed,
+            max_contact_force_n: (self.force_n > 0).then_some(self.force_max),
+            mean_contact_force_n: (self.force_n > 0).then(|| self.force_sum / self.force_n as f64),
+        }
+    }
+}

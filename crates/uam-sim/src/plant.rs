@@ -1,0 +1,62 @@
+//! The [`Plant`] trait: what the run loop needs of an engine, implemented by the Rapier world
+//! ([`crate::RapierPlant`]) and by the model's RK4 plant ([`crate::AnalyticEngine`]).
+
+use nalgebra::Vector3;
+use uam_model::sensors::TrueState;
+use uam_model::{Transform, Vector6};
+
+use crate::error::SimError;
+
+/// The inputs held over one control period.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlantInput {
+    /// `u = [F1..F4, tau_m1, tau_m2]` (N, N m) as commanded; the plant clamps to its limits and
+    /// applies its actuator effectiveness.
+    pub u: Vector6,
+    /// Wind force on the platform (N, world), applied at the body origin.
+    pub wind: Vector3<f64>,
+}
+
+/// What the gripper is told to do.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GripperCommand {
+    /// Open to the configured opening.
+    Open,
+    /// Close with the configured grip force.
+    Close,
+}
+
+/// The payload's state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PayloadState {
+    /// World pose.
+    pub pose: Transform,
+    /// Linear velocity (m/s, world).
+    pub velocity: Vector3<f64>,
+    /// Index of the stand it touches, if any.
+    pub on_stand: Option<usize>,
+    /// Whether it is held by the gripper (touching a finger, or attached in the analytic plant).
+    pub held: bool,
+}
+
+/// An engine the run loop can drive.
+pub trait Plant {
+    /// `rapier` or `analytic`.
+    fn name(&self) -> &'static str;
+    /// Simulation time (s).
+    fn time(&self) -> f64;
+    /// The true state for the sensors (acceleration averaged over the last period).
+    fn truth(&self) -> TrueState;
+    /// Opening of the driving finger (m).
+    fn gripper(&self) -> f64;
+    /// The payload, if the scene has one.
+    fn payload(&self) -> Option<PayloadState>;
+    /// Total normal force of the fingers on the payload (N).
+    fn contact_force(&self) -> f64;
+    /// Scales every actuator from now on (1 nominal; paper: 0.9).
+    fn set_actuator_scale(&mut self, scale: f64);
+    /// Opens or closes the gripper.
+    fn command_gripper(&mut self, command: GripperCommand);
+    /// Advances one control period `dt` (s) with `input` held.
+    fn step(&mut self, input: &PlantInput, dt: f64) -> Result<(), SimError>;
+}

@@ -1,0 +1,402 @@
+//! The Rapier plant: the robot, the environment and the payload in one f64 world, stepped at
+//! the physics rate with the inputs of the control period.
+//!
+//! Every physics step, forces are reset (Rapier keeps user forces) and applied again:
+//! - each rotor's thrust `F_j z_b` at its hub `p + R r_j`;
+//! - the rotors' drag torque `sum -s_j gamma_j F_j` about `z_b` and their gyroscopic torque;
+//! - each joint torque as `+tau a` on the child body and `-tau a` on its parent (exact: forces
+//!   on multibody links are projected through the link Jacobians);
+//! - the gripper servo's force as equal and opposite forces on each finger and on link 2 at the
+//!   finger's centre of mass (no spurious torque);
+//! - the wind force at the body origin.
+//!
+//! Gravity is Rapier's. The accelerometer sees the mean acceleration of the period
+//! (`(v_end - v_start) / dt`), which includes contact and constraint forces.
+
+use nalgebra::{Vector3, Vector4};
+use rapier3d_f64::prelude::*;
+use uam_model::math::{Vector8, wrap_angle};
+use uam_model::sensors::TrueState;
+use uam_model::{RobotModel, Transform, Vector6};
+
+use crate::config::{GripperConfig, PayloadConfig, PhysicsConfig, StandConfig};
+use crate::convert::{na_rot, na_vec, transform, vec};
+use crate::environment::{Environment, build_environment};
+use crate::error::SimError;
+use crate::plant::{GripperCommand, PayloadState, Plant, PlantInput};
+use crate::robot_world::{FingerMode, RobotBodies, build_robot, get_state, joint_axis_world};
+
+/// The robot in a Rapier world.
+pub struct RapierPlant {
+    world: PhysicsWorld,
+    robot: RobotModel,
+    bodies: RobotBodies,
+    env: Environment,
+    physics: PhysicsConfig,
+    gripper_config: GripperConfig,
+    command: GripperCommand,
+    scale: f64,
+    time: f64,
+    q: Vector8,
+    qd: Vector8,
+    gripper: f64,
+    gripper_rate: f64,
+    acceleration: Vector3<f64>,
+    contact_force: f64,
+    limits: [(f64, f64); 6],
+}
+
+/// Everything needed to build a [`RapierPlant`].
+#[derive(Debug, Clone)]
+pub struct RapierSetup<'a> {
+    /// The robot.
+    pub robot: &'a RobotModel,
+    /// Initial coordinates (at rest).
+    pub q0: Vector8,
+    /// Physics settings.
+    pub physics: PhysicsConfig,
+    /// Stands.
+    pub stands: &'a [StandConfig],
+    /// Payload.
+    pub payload: Option<&'a PayloadConfig>,
+    /// Gripper servo.
+    pub gripper: GripperConfig,
+    /// Initial gripper command (the fingers start at the matching position).
+    pub gripper_command: GripperCommand,
+    /// Free or locked fingers.
+    pub fingers: FingerMode,
+    /// Gravity on (for validation tests it can be switched off).
+    pub gravity: bool,
+}
+
+impl RapierPlant {
+    /// Builds the world.
+    pub fn new(s: RapierSetup<'_>) -> Result<Self, SimError> {
+        s.physics.validate()?;
+        s.gripper.validate(s.robot.gripper.max_finger_force())?;
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::new(0.0, 0.0, if s.gravity { -s.robot.gravity } else { 0.0 });
+        let p = &mut world.integration_parameters;
+        p.dt = s.physics.dt;
+        p.num_solver_iterations = s.physics.substeps;
+        // Recycled contacts keep their anchors while the pair drifts up to 5 cm (the default
+        // threshold), which gave a finger passing 1 cm beside the payload a spurious 1-3 N
+        // contact force: every contact is recomputed each step instead.
+        p.contact_recycling = false;
+        // Speculative contacts reach 2 cm by default; at 1 ms steps nothing moves more than a
+        // few millimetres, and each extra contact near a multibody link costs a solve with its
+        // mass matrix.
+        p.normalized_prediction_distance = 0.003;
+        p.contact_softness = SpringCoefficients::new(
+            s.physics.contact_frequency,
+            p.contact_softness.damping_ratio,
+        );
+        p.static_contact_softness = SpringCoefficients::new(
+            2.0 * s.physics.contact_frequency,
+            p.static_contact_softness.damping_ratio,
+        );
+        let opening = match s.gripper_command {
+            GripperCommand::Open => s.gripper.open,
+            GripperCommand::Close => 0.0,
+        };
+        let bodies = build_robot(
+            &mut world,
+            s.robot,
+            &s.q0,
+            opening,
+            s.physics.friction,
+            s.fingers,
+        )?;
+        let env = build_environment(&mut world, s.stands, s.payload, s.physics.friction);
+        let r = &s.robot.rotors;
+        let [l1, l2] = s.robot.arm_limits();
+        let mut plant = Self {
+            world,
+            robot: s.robot.clone(),
+            bodies,
+            env,
+            physics: s.physics,
+            gripper_config: s.gripper,
+            command: s.gripper_command,
+            scale: 1.0,
+            time: 0.0,
+            q: s.q0,
+            qd: Vector8::zeros(),
+            gripper: opening,
+            gripper_rate: 0.0,
+            acceleration: Vector3::zeros(),
+            contact_force: 0.0,
+            limits: [
+                (r.thrust_min, r.thrust_max),
+                (r.thrust_min, r.thrust_max),
+                (r.thrust_min, r.thrust_max),
+                (r.thrust_min, r.thrust_max),
+                (-l1.effort, l1.effort),
+                (-l2.effort, l2.effort),
+            ],
+        };
+        plant.read_state();
+        plant.q[3] = s.q0[3];
+        Ok(plant)
+    }
+
+    /// The physics world (for validation and inspection).
+    pub fn world(&self) -> &PhysicsWorld {
+        &self.world
+    }
+
+    /// Mutable physics world (for validation).
+    pub fn world_mut(&mut self) -> &mut PhysicsWorld {
+        &mut self.world
+    }
+
+    /// The robot's bodies in the world.
+    pub fn bodies(&self) -> &RobotBodies {
+        &self.bodies
+    }
+
+    /// Mutable bodies and world together (for setting states).
+    pub fn parts_mut(&mut self) -> (&mut PhysicsWorld, &RobotModel, &mut RobotBodies) {
+        (&mut self.world, &self.robot, &mut self.bodies)
+    }
+
+    /// Re-reads the state after an external change (validation).
+    pub fn refresh(&mut self) {
+        self.read_state();
+    }
+
+    /// The engine's generalized mass matrix at the current state (`M + armature`, rebuilt from
+    /// Rapier's LU as `P^-1 L U`), in Rapier's coordinates: root linear velocity (world), root
+    /// angular velocity (world), joint rates.
+    pub fn engine_mass_matrix(&mut self) -> nalgebra::DMatrix<f64> {
+        let mb = self
+            .world
+            .multibody_joints
+            .get_multibody_mut(self.bodies.multibody)
+            .expect("robot multibody");
+        mb.dof_inverse_inertia(&self.world.bodies);
+        let lu = mb.inv_augmented_mass();
+        let mut m = lu.l() * lu.u();
+        lu.p().inv_permute_rows(&mut m);
+        m
+    }
+
+    /// The free generalized accelerations Rapier computed in its last step (before contact and
+    /// joint-limit impulses), in Rapier's coordinates.
+    pub fn engine_acceleration(&self) -> Vec<f64> {
+        self.world
+            .multibody_joints
+            .get_multibody(self.bodies.multibody)
+            .expect("robot multibody")
+            .generalized_acceleration()
+            .iter()
+            .copied()
+            .collect()
+    }
+
+    /// Current coordinates (psi continuous over time).
+    pub fn q(&self) -> &Vector8 {
+        &self.q
+    }
+
+    /// Current velocities.
+    pub fn qd(&self) -> &Vector8 {
+        &self.qd
+    }
+
+    fn read_state(&mut self) {
+        let (q, qd, g, gd) = get_state(&self.world, &self.bodies);
+        let psi_prev = self.q[3];
+        self.q = q;
+        self.q[3] = psi_prev + wrap_angle(q[3] - psi_prev);
+        self.qd = qd;
+        self.gripper = g;
+        self.gripper_rate = gd;
+    }
+
+    /// Clamps the input to the actuator limits.
+    fn clamp(&self, u: &Vector6) -> Vector6 {
+        Vector6::from_fn(|i, _| u[i].clamp(self.limits[i].0, self.limits[i].1))
+    }
+
+    /// Applies every force of one physics step (see the module docs).
+    fn apply_forces(&mut self, input: &PlantInput) {
+        for l in &self.bodies.links {
+            let rb = &mut self.world.bodies[l.body];
+            rb.reset_forces(false);
+            rb.reset_torques(false);
+        }
+        let u = self.clamp(&input.u) * self.scale;
+        let rotors = &self.robot.rotors;
+        let base_handle = self.bodies.links[0].body;
+        let (r, p) = {
+            let rb = &self.world.bodies[base_handle];
+            (
+                na_rot(rb.position().rotation),
+                na_vec(rb.position().translation),
+            )
+        };
+        // The generalized velocity is authoritative (link velocities are refreshed only inside
+        // Rapier's step): the root's angular velocity, world frame, is entries 3..6.
+        let omega_w = {
+            let v = self.world.multibody_joints[self.bodies.multibody].generalized_velocity();
+            Vector3::new(v[3], v[4], v[5])
+        };
+        let z_b = r.column(2).into_owned();
+        let thrusts = Vector4::new(u[0], u[1], u[2], u[3]);
+        let wrench = rotors.wrench(&thrusts);
+        // The gyroscopic torque follows the rotor speeds of the thrusts actually produced.
+        let gyro = r * rotors.gyroscopic_torque(&(r.transpose() * omega_w), &thrusts);
+        {
+            let base = &mut self.world.bodies[base_handle];
+            for (j, rotor) in rotors.rotors.iter().enumerate() {
+                base.add_force_at_point(
+                    vec(&(z_b * thrusts[j])),
+                    vec(&(p + r * rotor.position)),
+                    false,
+                );
+            }
+            base.add_torque(vec(&(z_b * wrench[3] + gyro)), false);
+            base.add_force_at_point(vec(&input.wind), vec(&p), false);
+        }
+        for (link, tau) in [(self.bodies.link1, u[4]), (self.bodies.link2, u[5])] {
+            let l = &self.bodies.links[link];
+            let a = joint_axis_world(&self.world, l) * tau;
+            let parent = self.bodies.links[l.parent.expect("arm links have parents")].body;
+            self.world.bodies[l.body].add_torque(vec(&a), false);
+            self.world.bodies[parent].add_torque(vec(&(-a)), false);
+        }
+        if !self.bodies.fingers.is_empty() {
+            let g = &self.gripper_config;
+            let lower = self.robot.joints[self.robot.gripper.joints[0]]
+                .limit
+                .map_or(0.0, |l| l.lower);
+            let target = match self.command {
+                GripperCommand::Open => g.open,
+                GripperCommand::Close => lower,
+            };
+            let force = (g.stiffness * (target - self.gripper) - g.damping * self.gripper_rate)
+                .clamp(-g.grip_force, g.grip_force);
+            for &f in &self.bodies.fingers {
+                let l = &self.bodies.links[f];
+                let a = joint_axis_world(&self.world, l) * force;
+                let point = self.world.bodies[l.body].center_of_mass();
+                let parent = self.bodies.links[l.parent.expect("fingers have parents")].body;
+                self.world.bodies[l.body].add_force_at_point(vec(&a), point, false);
+                self.world.bodies[parent].add_force_at_point(vec(&(-a)), point, false);
+            }
+        }
+    }
+
+    /// Normal force (N) between the payload and the fingers in the last physics step.
+    fn finger_force(&self) -> f64 {
+        let Some(pl) = &self.env.payload else {
+            return 0.0;
+        };
+        self.bodies
+            .fingers
+            .iter()
+            .filter_map(|&f| self.bodies.links[f].collider)
+            .filter_map(|c| self.world.narrow_phase.contact_pair(c, pl.collider))
+            .map(|pair| pair.total_impulse_magnitude())
+            .sum::<f64>()
+            / self.physics.dt
+    }
+
+    /// Whether two colliders pushed on each other in the last step. Rapier's "active" contacts
+    /// include speculative ones up to the prediction distance (2 cm by default), so contact is
+    /// decided by a non-zero normal impulse.
+    fn touching(&self, a: ColliderHandle, b: ColliderHandle) -> bool {
+        self.world
+            .narrow_phase
+            .contact_pair(a, b)
+            .is_some_and(|p| p.total_impulse_magnitude() > 1e-9)
+    }
+}
+
+impl Plant for RapierPlant {
+    fn name(&self) -> &'static str {
+        "rapier"
+    }
+
+    fn time(&self) -> f64 {
+        self.time
+    }
+
+    fn truth(&self) -> TrueState {
+        TrueState {
+            time: self.time,
+            q: self.q,
+            qd: self.qd,
+            acceleration: self.acceleration,
+        }
+    }
+
+    fn gripper(&self) -> f64 {
+        self.gripper
+    }
+
+    fn payload(&self) -> Option<PayloadState> {
+        let pl = self.env.payload?;
+        let rb = &self.world.bodies[pl.body];
+        let held = self
+            .bodies
+            .fingers
+            .iter()
+            .filter_map(|&f| self.bodies.links[f].collider)
+            .any(|c| self.touching(c, pl.collider));
+        Some(PayloadState {
+            pose: transform(rb.position()),
+            velocity: na_vec(rb.linvel()),
+            on_stand: self
+                .env
+                .stands
+                .iter()
+                .position(|&s| self.touching(s, pl.collider)),
+            held,
+        })
+    }
+
+    fn contact_force(&self) -> f64 {
+        self.contact_force
+    }
+
+    fn set_actuator_scale(&mut self, scale: f64) {
+        self.scale = scale;
+    }
+
+    fn command_gripper(&mut self, command: GripperCommand) {
+        self.command = command;
+    }
+
+    fn step(&mut self, input: &PlantInput, dt: f64) -> Result<(), SimError> {
+        let n = (dt / self.physics.dt).round().max(1.0) as usize;
+        let v0 = Vector3::new(self.qd[0], self.qd[1], self.qd[2]);
+        for _ in 0..n {
+            self.apply_forces(input);
+            self.world.step();
+            let (_, _, g, gd) = get_state(&self.world, &self.bodies);
+            self.gripper = g;
+            self.gripper_rate = gd;
+        }
+        let time = self.time + n as f64 * self.physics.dt;
+        self.read_state();
+        self.contact_force = self.finger_force();
+        if self.q.iter().chain(self.qd.iter()).any(|x| !x.is_finite()) {
+            return Err(SimError::Diverged {
+                time,
+                reason: "non-finite state in the physics engine".into(),
+            });
+        }
+        self.acceleration =
+            (Vector3::new(self.qd[0], self.qd[1], self.qd[2]) - v0) / (time - self.time);
+        self.time = time;
+        Ok(())
+    }
+}
+
+/// The world pose of the end effector in the engine (for checks against the model).
+pub fn engine_end_effector(plant: &RapierPlant) -> Transform {
+    crate::robot_world::engine_link_poses(&plant.world, &plant.bodies)
+        [plant.robot.end_effector_link]
+}

@@ -1,0 +1,528 @@
+//! The URDF as a Rapier multibody: one rigid body per URDF link that has mass or collision
+//! geometry, one multibody joint per URDF joint, the quadrotor (`base_link`) as the floating
+//! root, and the robot state in the paper's coordinates.
+//!
+//! Facts this follows (../shared/ENGINE_NOTES.md):
+//! - each body's mass properties sit on its **one** collider (a compound of its collision
+//!   shapes) with an explicit principal frame, so Rapier never sums mass properties (its eigen
+//!   solver's absolute threshold gets principal axes wrong for small links);
+//! - multibody damping is zeroed after all joints are inserted (Rapier defaults to 0.1 on every
+//!   angular DoF, the root's included);
+//! - the finger joints are coupled by their URDF `<mimic>` relation (`add_dof_coupling`);
+//! - fixed-joint children are merged into their parent's body (link 0 into the quadrotor's):
+//!   the bodies are exactly the model's three (plus the fingers when they are free);
+//! - the root's generalized linear velocity is the velocity of the root body's **centre of
+//!   mass** (measured: with the CoM 0.44 mm below the frame origin, mapping it as the origin's
+//!   velocity left a 4e-4 relative error in M; as the CoM's, 3e-16). The state conversion
+//!   below maps it to the frame origin's velocity `p_dot = v_com - omega x R c0`.
+
+use nalgebra::{Matrix3, Rotation3, SymmetricEigen, Vector3};
+use rapier3d_f64::prelude::*;
+use uam_model::kinematics::link_poses;
+use uam_model::math::{Vector8, body_to_euler_rates, euler_rates_to_body, euler_zyx, rotation_zyx};
+use uam_model::robot::{Geometry, JointKind, RigidBody as ModelBody, Shape};
+use uam_model::{RobotModel, Transform};
+
+use crate::convert::{na_rot, na_vec, pose, quat, scaled_axis, vec};
+use crate::error::SimError;
+
+/// Collision group of the robot's colliders.
+pub const ROBOT_GROUP: Group = Group::GROUP_1;
+/// Collision group of free objects (the payload).
+pub const OBJECT_GROUP: Group = Group::GROUP_2;
+/// Collision group of the fixed environment (ground, stands).
+pub const ENVIRONMENT_GROUP: Group = Group::GROUP_3;
+
+/// How the gripper's finger joints enter the engine.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FingerMode {
+    /// Prismatic joints coupled by their mimic relation (the real gripper).
+    Free,
+    /// Welded at their zero position (the rigid gripper of the 8-DoF model; for validation).
+    Locked,
+}
+
+/// One Rapier body of the robot.
+#[derive(Debug, Clone)]
+pub struct EngineLink {
+    /// URDF link index.
+    pub urdf_link: usize,
+    /// Rapier body.
+    pub body: RigidBodyHandle,
+    /// Its collider (if the link has collision geometry).
+    pub collider: Option<ColliderHandle>,
+    /// URDF joint that connects it to its parent body (`None` for the root).
+    pub joint: Option<usize>,
+    /// Engine link of the parent body (`None` for the root).
+    pub parent: Option<usize>,
+    /// Kind of that joint in the engine.
+    pub kind: JointKind,
+    /// Unit joint axis in this link's frame.
+    pub axis: Vector3<f64>,
+    /// Mass properties, link frame.
+    pub inertial: ModelBody,
+}
+
+/// The robot inside a Rapier world.
+#[derive(Debug, Clone)]
+pub struct RobotBodies {
+    /// Every engine body; index 0 is the root.
+    pub links: Vec<EngineLink>,
+    /// Engine link of joint 1's child.
+    pub link1: usize,
+    /// Engine link of joint 2's child.
+    pub link2: usize,
+    /// Engine links of the finger joints' children (driving finger first).
+    pub fingers: Vec<usize>,
+    /// Finger mode used to build.
+    pub finger_mode: FingerMode,
+    /// Multibody index.
+    pub multibody: MultibodyIndex,
+    /// For every URDF link: (engine link carrying it, its frame in that body's frame).
+    pub carrier: Vec<(usize, Transform)>,
+}
+
+/// Rotation mapping `e_x` to the unit vector `a`.
+fn align_x(a: &Vector3<f64>) -> Matrix3<f64> {
+    match Rotation3::rotation_between(&Vector3::x(), a) {
+        Some(r) => r.into_inner(),
+        None => Rotation3::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI).into_inner(),
+    }
+}
+
+/// Rapier mass properties of a body (link frame), with an explicit principal frame.
+pub(crate) fn mass_properties(b: &ModelBody) -> MassProperties {
+    let m = &b.inertia;
+    let diagonal = m[(0, 1)] == 0.0 && m[(0, 2)] == 0.0 && m[(1, 2)] == 0.0;
+    let (principal, frame) = if diagonal {
+        (
+            Vector3::new(m[(0, 0)], m[(1, 1)], m[(2, 2)]),
+            Matrix3::identity(),
+        )
+    } else {
+        let e = SymmetricEigen::new(*m);
+        let mut v = e.eigenvectors;
+        if v.determinant() < 0.0 {
+            v.set_column(2, &(-v.column(2)));
+        }
+        (e.eigenvalues, v)
+    };
+    MassProperties::with_principal_inertia_frame(vec(&b.com), b.mass, vec(&principal), quat(&frame))
+}
+
+fn shape_of(g: &Geometry, link: &str) -> Result<(Transform, SharedShape), SimError> {
+    let mut origin = g.origin;
+    let shape = match &g.shape {
+        Shape::Box { size } => SharedShape::cuboid(size[0] / 2.0, size[1] / 2.0, size[2] / 2.0),
+        Shape::Cylinder { radius, length } => {
+            // URDF cylinders run along z, parry's along y.
+            origin = origin.compose(&Transform::new(
+                uam_model::math::rot_x(std::f64::consts::FRAC_PI_2),
+                Vector3::zeros(),
+            ));
+            SharedShape::cylinder(length / 2.0, *radius)
+        }
+        Shape::Capsule { radius, length } => SharedShape::capsule_z(length / 2.0, *radius),
+        Shape::Sphere { radius } => SharedShape::ball(*radius),
+        Shape::Mesh { filename, .. } => {
+            return Err(SimError::Build {
+                detail: format!(
+                    "link `{link}`: mesh collision `{filename}` is not supported; use primitives"
+                ),
+            });
+        }
+    };
+    Ok((origin, shape))
+}
+
+/// Builds the robot into `world` with the root at `q0` (joint angles too; fingers at
+/// `gripper`). Friction `friction` on every robot collider.
+pub fn build_robot(
+    world: &mut PhysicsWorld,
+    robot: &RobotModel,
+    q0: &Vector8,
+    gripper: f64,
+    friction: f64,
+    finger_mode: FingerMode,
+) -> Result<RobotBodies, SimError> {
+    let gripper_joints = &robot.gripper.joints;
+    let kind_of = |k: usize| {
+        if gripper_joints.contains(&k) && finger_mode == FingerMode::Locked {
+            JointKind::Fixed
+        } else {
+            robot.joints[k].kind
+        }
+    };
+    // 1. Partition: fixed joints merge a link into its parent's body; movable joints start a
+    //    new body. `carrier[l]` = (body index, link frame in the body frame).
+    let mut carrier: Vec<Option<(usize, Transform)>> = vec![None; robot.links.len()];
+    let mut body_joint: Vec<Option<usize>> = vec![None]; // joint starting each body
+    carrier[robot.base_link] = Some((0, Transform::identity()));
+    for (k, j) in robot.joints.iter().enumerate() {
+        let (parent_body, parent_in_body) = carrier[j.parent].expect("parents come first");
+        if kind_of(k) == JointKind::Fixed {
+            carrier[j.child] = Some((parent_body, parent_in_body.compose(&j.origin)));
+        } else {
+            body_joint.push(Some(k));
+            carrier[j.child] = Some((body_joint.len() - 1, Transform::identity()));
+        }
+    }
+    let carrier: Vec<(usize, Transform)> = carrier
+        .into_iter()
+        .map(|c| c.expect("every link is reached"))
+        .collect();
+
+    // 2. Bodies: summed mass properties and one compound collider each.
+    let mut q_zero = *q0;
+    q_zero[6] = 0.0;
+    q_zero[7] = 0.0;
+    let poses = link_poses(robot, &q_zero, 0.0);
+    let mut links: Vec<EngineLink> = Vec::new();
+    for (b, joint) in body_joint.iter().enumerate() {
+        let members: Vec<usize> = (0..robot.links.len())
+            .filter(|&l| carrier[l].0 == b)
+            .collect();
+        let frame_link = match joint {
+            Some(k) => robot.joints[*k].child,
+            None => robot.base_link,
+        };
+        let mut inertial = ModelBody::zero();
+        let mut shapes: Vec<(Pose, SharedShape)> = Vec::new();
+        for &l in &members {
+            let t = &carrier[l].1;
+            if let Some(rb) = &robot.links[l].inertial {
+                inertial = inertial.combined(&rb.transformed(t));
+            }
+            for g in &robot.links[l].collisions {
+                let (o, shape) = shape_of(g, &robot.links[l].name)?;
+                shapes.push((pose(&t.compose(&o)), shape));
+            }
+        }
+        if inertial.mass <= 0.0 {
+            return Err(SimError::Build {
+                detail: format!(
+                    "the body of link `{}` has no mass",
+                    robot.links[frame_link].name
+                ),
+            });
+        }
+        let mut rb = RigidBodyBuilder::dynamic()
+            .pose(pose(&poses[frame_link]))
+            .can_sleep(false);
+        if shapes.is_empty() {
+            rb = rb.additional_mass_properties(mass_properties(&inertial));
+        }
+        let body = world.insert_body(rb);
+        let collider = if shapes.is_empty() {
+            None
+        } else {
+            // One compound collider per body, in the body frame, carrying all its mass.
+            let builder = ColliderBuilder::compound(shapes)
+                .friction(friction)
+                .collision_groups(InteractionGroups::new(
+                    ROBOT_GROUP,
+                    OBJECT_GROUP | ENVIRONMENT_GROUP,
+                    InteractionTestMode::And,
+                ))
+                .mass_properties(mass_properties(&inertial));
+            Some(world.insert_collider(builder, Some(body)))
+        };
+        let (kind, axis, parent) = match joint {
+            Some(k) => (
+                robot.joints[*k].kind,
+                robot.joints[*k].axis,
+                Some(carrier[robot.joints[*k].parent].0),
+            ),
+            None => (JointKind::Fixed, Vector3::zeros(), None),
+        };
+        links.push(EngineLink {
+            urdf_link: frame_link,
+            body,
+            collider,
+            joint: *joint,
+            parent,
+            kind,
+            axis,
+            inertial,
+        });
+    }
+
+    // 3. Multibody joints.
+    for e in 1..links.len() {
+        let k = links[e].joint.expect("non-root bodies have a joint");
+        let j = &robot.joints[k];
+        let (parent_engine, parent_in_body) = carrier[j.parent];
+        let frame1 = parent_in_body.compose(&j.origin);
+        let align = align_x(&j.axis);
+        let f1 = Transform::new(frame1.r * align, frame1.p);
+        let f2 = Transform::new(align, Vector3::zeros());
+        let (mask, axis) = if links[e].kind == JointKind::Revolute {
+            (JointAxesMask::LOCKED_REVOLUTE_AXES, JointAxis::AngX)
+        } else {
+            (JointAxesMask::LOCKED_PRISMATIC_AXES, JointAxis::LinX)
+        };
+        let lim = j.limit.expect("movable joints carry limits");
+        let joint = GenericJointBuilder::new(mask)
+            .local_frame1(pose(&f1))
+            .local_frame2(pose(&f2))
+            .limits(axis, [lim.lower, lim.upper])
+            .contacts_enabled(false)
+            .build();
+        world
+            .multibody_joints
+            .insert(links[parent_engine].body, links[e].body, joint, true)
+            .ok_or_else(|| SimError::Build {
+                detail: format!("Rapier refused joint `{}`", j.name),
+            })?;
+    }
+
+    let find = |joint: usize| links.iter().position(|l| l.joint == Some(joint));
+    let link1 = find(robot.arm[0].joint).ok_or_else(|| SimError::Build {
+        detail: "joint_1 has no body".into(),
+    })?;
+    let link2 = find(robot.arm[1].joint).ok_or_else(|| SimError::Build {
+        detail: "joint_2 has no body".into(),
+    })?;
+    let fingers: Vec<usize> = if finger_mode == FingerMode::Free {
+        gripper_joints.iter().filter_map(|&k| find(k)).collect()
+    } else {
+        Vec::new()
+    };
+    let multibody = world
+        .multibody_joints
+        .rigid_body_link(links[0].body)
+        .ok_or_else(|| SimError::Build {
+            detail: "the root is not in a multibody".into(),
+        })?
+        .multibody;
+
+    let mut bodies = RobotBodies {
+        links,
+        link1,
+        link2,
+        fingers,
+        finger_mode,
+        multibody,
+        carrier,
+    };
+    {
+        let mb = world
+            .multibody_joints
+            .get_multibody_mut(multibody)
+            .expect("robot multibody");
+        mb.damping_mut().fill(0.0);
+        // Couple the fingers by their mimic relation.
+        if bodies.fingers.len() > 1 {
+            let driver = &bodies.links[bodies.fingers[0]];
+            let driver_joint = driver.joint.expect("finger has a joint");
+            let driver_id = world
+                .multibody_joints
+                .rigid_body_link(driver.body)
+                .expect("in multibody")
+                .id;
+            for &f in &bodies.fingers[1..] {
+                let link = &bodies.links[f];
+                let j = &robot.joints[link.joint.expect("finger has a joint")];
+                let (coeff, offset) = match j.mimic {
+                    Some(m) if m.joint == driver_joint => (m.multiplier, m.offset),
+                    _ => (1.0, 0.0),
+                };
+                let id = world
+                    .multibody_joints
+                    .rigid_body_link(link.body)
+                    .expect("in multibody")
+                    .id;
+                world
+                    .multibody_joints
+                    .get_multibody_mut(multibody)
+                    .expect("robot multibody")
+                    .add_dof_coupling(MultibodyDofCoupling {
+                        link1: driver_id,
+                        dof1: 0,
+                        axis1: 0,
+                        link2: id,
+                        dof2: 0,
+                        axis2: 0,
+                        coeff,
+                        offset,
+                    });
+            }
+        }
+    }
+    // Take the root pose from its rigid body once, then set the joints.
+    world
+        .multibody_joints
+        .get_multibody_mut(multibody)
+        .expect("robot multibody")
+        .forward_kinematics(&world.bodies, true);
+    set_state(world, robot, &mut bodies, q0, &Vector8::zeros(), gripper);
+    Ok(bodies)
+}
+
+/// The generalized coordinate of an engine link's joint (rad or m).
+fn joint_coord(world: &PhysicsWorld, link: &EngineLink) -> f64 {
+    let id = world
+        .multibody_joints
+        .rigid_body_link(link.body)
+        .expect("robot body in multibody");
+    let mb = &world.multibody_joints[id.multibody];
+    let l = mb.link(id.id).expect("link exists");
+    match link.kind {
+        JointKind::Revolute => l.joint().coords()[3],
+        JointKind::Prismatic => l.joint().coords()[0],
+        JointKind::Fixed => 0.0,
+    }
+}
+
+/// Index of an engine link's DoF in the generalized velocity.
+fn dof_index(world: &PhysicsWorld, link: &EngineLink) -> usize {
+    let id = world
+        .multibody_joints
+        .rigid_body_link(link.body)
+        .expect("robot body in multibody");
+    world.multibody_joints[id.multibody]
+        .link(id.id)
+        .expect("link exists")
+        .assembly_id()
+}
+
+/// The robot's state in the paper's coordinates: `(q, q_dot, gripper opening, gripper rate)`.
+/// `psi` is in `(-pi, pi]`; the caller unwraps it if it needs continuity.
+pub fn get_state(world: &PhysicsWorld, bodies: &RobotBodies) -> (Vector8, Vector8, f64, f64) {
+    let root = &world.bodies[bodies.links[0].body];
+    let p = root.position();
+    let r = na_rot(p.rotation);
+    let e = euler_zyx(&r);
+    let mb = &world.multibody_joints[bodies.multibody];
+    let v = mb.generalized_velocity();
+    let omega_w = Vector3::new(v[3], v[4], v[5]);
+    let p_dot = Vector3::new(v[0], v[1], v[2]) - omega_w.cross(&(r * bodies.links[0].inertial.com));
+    let rates = body_to_euler_rates(e[1], e[2], &(r.transpose() * omega_w));
+    let (l1, l2) = (&bodies.links[bodies.link1], &bodies.links[bodies.link2]);
+    let q = Vector8::from_column_slice(&[
+        p.translation.x,
+        p.translation.y,
+        p.translation.z,
+        e[0],
+        e[1],
+        e[2],
+        joint_coord(world, l1),
+        joint_coord(world, l2),
+    ]);
+    let qd = Vector8::from_column_slice(&[
+        p_dot.x,
+        p_dot.y,
+        p_dot.z,
+        rates.x,
+        rates.y,
+        rates.z,
+        v[dof_index(world, l1)],
+        v[dof_index(world, l2)],
+    ]);
+    let (g, gd) = match bodies.fingers.first() {
+        Some(&f) => {
+            let l = &bodies.links[f];
+            (joint_coord(world, l), v[dof_index(world, l)])
+        }
+        None => (0.0, 0.0),
+    };
+    (q, qd, g, gd)
+}
+
+/// Sets the robot's state (coordinates and velocities in the paper's coordinates, every finger
+/// at `gripper` through its mimic relation, at rest) and updates the bodies' poses.
+pub fn set_state(
+    world: &mut PhysicsWorld,
+    robot: &RobotModel,
+    bodies: &mut RobotBodies,
+    q: &Vector8,
+    qd: &Vector8,
+    gripper: f64,
+) {
+    let root_pose = *world.bodies[bodies.links[0].body].position();
+    let r_now = na_rot(root_pose.rotation);
+    let r_target = rotation_zyx(q[3], q[4], q[5]);
+    let targets: Vec<(usize, f64)> = bodies
+        .links
+        .iter()
+        .enumerate()
+        .filter(|(_, l)| l.kind != JointKind::Fixed)
+        .map(|(i, l)| {
+            let k = l.joint.expect("movable link has a joint");
+            let value = if k == robot.arm[0].joint {
+                q[6]
+            } else if k == robot.arm[1].joint {
+                q[7]
+            } else {
+                match robot.joints[k].mimic {
+                    Some(m) => m.multiplier * gripper + m.offset,
+                    None => gripper,
+                }
+            };
+            (i, value)
+        })
+        .collect();
+    let current: Vec<f64> = targets
+        .iter()
+        .map(|(i, _)| joint_coord(world, &bodies.links[*i]))
+        .collect();
+    let dofs: Vec<usize> = targets
+        .iter()
+        .map(|(i, _)| dof_index(world, &bodies.links[*i]))
+        .collect();
+
+    let mb = world
+        .multibody_joints
+        .get_multibody_mut(bodies.multibody)
+        .expect("robot multibody");
+    let n = mb.ndofs();
+    let mut disp = vec![0.0; n];
+    let dp = Vector3::new(q[0], q[1], q[2]) - na_vec(root_pose.translation);
+    let dr = scaled_axis(&(r_target * r_now.transpose()));
+    disp[..3].copy_from_slice(dp.as_slice());
+    disp[3..6].copy_from_slice(dr.as_slice());
+    for (k, (_, value)) in targets.iter().enumerate() {
+        disp[dofs[k]] = value - current[k];
+    }
+    mb.apply_displacements(&disp);
+    let omega_w = r_target * euler_rates_to_body(q[4], q[5]) * Vector3::new(qd[3], qd[4], qd[5]);
+    let v_com = Vector3::new(qd[0], qd[1], qd[2])
+        + omega_w.cross(&(r_target * bodies.links[0].inertial.com));
+    let mut v = mb.generalized_velocity_mut();
+    v.fill(0.0);
+    for i in 0..3 {
+        v[i] = v_com[i];
+        v[3 + i] = omega_w[i];
+    }
+    for (k, (i, _)) in targets.iter().enumerate() {
+        let link = &bodies.links[*i];
+        let joint = link.joint.expect("movable");
+        if joint == robot.arm[0].joint {
+            v[dofs[k]] = qd[6];
+        } else if joint == robot.arm[1].joint {
+            v[dofs[k]] = qd[7];
+        }
+    }
+    let mb = world
+        .multibody_joints
+        .get_multibody_mut(bodies.multibody)
+        .expect("robot multibody");
+    mb.forward_kinematics(&world.bodies, false);
+    mb.update_rigid_bodies(&mut world.bodies, true);
+}
+
+/// World pose of every URDF link in the engine (massless frames through their carrier).
+pub fn engine_link_poses(world: &PhysicsWorld, bodies: &RobotBodies) -> Vec<Transform> {
+    bodies
+        .carrier
+        .iter()
+        .map(|(e, t)| {
+            crate::convert::transform(world.bodies[bodies.links[*e].body].position()).compose(t)
+        })
+        .collect()
+}
+
+/// The world axis of an engine link's joint.
+pub(crate) fn joint_axis_world(world: &PhysicsWorld, link: &EngineLink) -> Vector3<f64> {
+    na_rot(world.bodies[link.body].position().rotation) * link.axis
+}

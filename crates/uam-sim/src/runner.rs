@@ -1,0 +1,319 @@
+//! The staged run loop: every control period, in this order,
+//! **events** (gripper, actuator loss) -> **sense** (noisy sensors) -> **reference** ->
+//! **control** -> **actuate + integrate** (the plant's physics steps with the wind) ->
+//! **record** (statistics every period, a [`Frame`] at the logging rate) -> **check** (NaN,
+//! ground, attitude, fly-away).
+//!
+//! A diverging run stops at once and returns everything recorded so far with its reason.
+
+use std::time::Instant;
+
+use nalgebra::Vector3;
+use uam_model::RobotModel;
+use uam_model::interface::{Controller, ReferenceSource};
+use uam_model::kinematics::forward_kinematics;
+use uam_model::math::{Vector8, wrap_angle};
+use uam_model::record::{Event, EventKind, Frame};
+use uam_model::sensors::Sensors;
+use uam_model::wind::Wind;
+
+use crate::metrics::{PayloadMetrics, PayloadTracker, RunStats};
+use crate::plant::{GripperCommand, Plant, PlantInput};
+
+/// When a run gives up.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DivergenceLimits {
+    /// Largest |roll| or |pitch| (rad).
+    pub max_tilt: f64,
+    /// Lowest altitude of the body origin (m).
+    pub min_altitude: f64,
+    /// Largest distance of the body from its reference (m).
+    pub max_position_error: f64,
+}
+
+impl Default for DivergenceLimits {
+    fn default() -> Self {
+        Self {
+            max_tilt: 1.2,
+            min_altitude: 0.05,
+            max_position_error: 5.0,
+        }
+    }
+}
+
+/// What to run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunConfig {
+    /// Simulated duration (s).
+    pub duration: f64,
+    /// Control period (s).
+    pub control_dt: f64,
+    /// A frame is logged every this many control periods.
+    pub log_every: usize,
+    /// Gripper commands `(time, command)`.
+    pub gripper_events: Vec<(f64, GripperCommand)>,
+    /// Actuator effectiveness changes `(time, scale)`.
+    pub actuator_events: Vec<(f64, f64)>,
+    /// Divergence limits.
+    pub limits: DivergenceLimits,
+    /// Where the payload should end (m, world), for the placement error.
+    pub payload_target: Option<Vector3<f64>>,
+}
+
+/// Everything a run produced, complete or not.
+#[derive(Debug, Clone)]
+pub struct RunOutput {
+    /// Logged frames.
+    pub frames: Vec<Frame>,
+    /// Events, in time order.
+    pub events: Vec<Event>,
+    /// Control periods simulated.
+    pub steps: usize,
+    /// Simulated time reached (s).
+    pub sim_time: f64,
+    /// Wall-clock time of the loop (s).
+    pub wall_time: f64,
+    /// Why the run stopped early, if it did.
+    pub diverged: Option<String>,
+    /// Tracking, effort and saturation statistics over every control period.
+    pub stats: RunStats,
+    /// Payload results.
+    pub payload: PayloadMetrics,
+}
+
+/// Callbacks of a run (progress bars, live recording).
+pub trait RunObserver {
+    /// Called with every logged frame.
+    fn frame(&mut self, _step: u64, _frame: &Frame) {}
+    /// Called with every event.
+    fn event(&mut self, _event: &Event) {}
+    /// Called about every simulated 0.1 s.
+    fn progress(&mut self, _time: f64, _duration: f64) {}
+}
+
+/// An observer that does nothing.
+pub struct NoObserver;
+
+impl RunObserver for NoObserver {}
+
+/// The parts of a run.
+pub struct RunParts<'a> {
+    /// The robot.
+    pub robot: &'a RobotModel,
+    /// The engine.
+    pub plant: &'a mut dyn Plant,
+    /// The controller (sees only measurements).
+    pub controller: &'a mut dyn Controller,
+    /// The reference.
+    pub reference: &'a mut dyn ReferenceSource,
+    /// The sensors.
+    pub sensors: Sensors,
+    /// The wind, if any.
+    pub wind: Option<Wind>,
+}
+
+/// Runs the scene to its end or to divergence.
+pub fn run(parts: RunParts<'_>, config: &RunConfig, observer: &mut dyn RunObserver) -> RunOutput {
+    let RunParts {
+        robot,
+        plant,
+        controller,
+        reference,
+        mut sensors,
+        mut wind,
+    } = parts;
+    let dt = config.control_dt;
+    let steps = (config.duration / dt).round() as usize;
+    let progress_every = ((0.1 / dt).round() as usize).max(1);
+    let mut out = RunOutput {
+        frames: Vec::with_capacity(steps / config.log_every.max(1) + 1),
+        events: Vec::new(),
+        steps: 0,
+        sim_time: 0.0,
+        wall_time: 0.0,
+        diverged: None,
+        stats: RunStats::default(),
+        payload: PayloadMetrics::default(),
+    };
+    let mut tracker = PayloadTracker::new(config.payload_target);
+    let mut gripper_events = config.gripper_events.clone();
+    gripper_events.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut actuator_events = config.actuator_events.clone();
+    actuator_events.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let (mut next_gripper, mut next_actuator) = (0, 0);
+    let mut was_saturated = false;
+    let started = Instant::now();
+    let emit = |out: &mut RunOutput,
+                observer: &mut dyn RunObserver,
+                time: f64,
+                kind: EventKind,
+                detail: String| {
+        let e = Event { time, kind, detail };
+        observer.event(&e);
+        out.events.push(e);
+    };
+
+    for k in 0..steps {
+        let t = k as f64 * dt;
+        // 1. events
+        while next_gripper < gripper_events.len() && gripper_events[next_gripper].0 <= t + 1e-9 {
+            let cmd = gripper_events[next_gripper].1;
+            plant.command_gripper(cmd);
+            let (kind, what) = match cmd {
+                GripperCommand::Close => (EventKind::Grasp, "gripper closes"),
+                GripperCommand::Open => (EventKind::Release, "gripper opens"),
+            };
+            tracker.command(cmd, t);
+            emit(&mut out, observer, t, kind, what.into());
+            next_gripper += 1;
+        }
+        while next_actuator < actuator_events.len() && actuator_events[next_actuator].0 <= t + 1e-9
+        {
+            let s = actuator_events[next_actuator].1;
+            plant.set_actuator_scale(s);
+            emit(
+                &mut out,
+                observer,
+                t,
+                EventKind::ActuatorLoss,
+                format!("actuator effectiveness x{s}"),
+            );
+            next_actuator += 1;
+        }
+        // 2. sense
+        let truth = plant.truth();
+        let measurement = sensors.measure(&truth);
+        // 3. reference
+        let r = match reference.sample(t) {
+            Ok(r) => r,
+            Err(e) => {
+                out.diverged = Some(format!("reference failed at t = {t:.3} s: {e}"));
+                break;
+            }
+        };
+        // 4. control
+        let c = controller.step(&measurement, &r.reference);
+        let d = &c.diagnostics;
+        // 5. actuate + integrate
+        let q = truth.q;
+        let wind_force = match &wind {
+            Some(w) => w.force(t, q[2], q[4], q[5]),
+            None => Vector3::zeros(),
+        };
+        // 6. record (the state at t and the input applied over [t, t + dt))
+        let mut q_des = r.reference.q;
+        q_des[4] = d.theta_des;
+        q_des[5] = d.phi_des;
+        let fk = forward_kinematics(robot, &q);
+        let ee_euler = Vector3::from(fk.euler_zyx);
+        let payload = plant.payload();
+        tracker.add_force(plant.contact_force());
+        out.stats.add(
+            &q,
+            &q_des,
+            &fk.position,
+            &fk.rotation,
+            &r.ee_position,
+            &r.ee_rotation,
+            &c.u,
+            d.saturated,
+        );
+        if let Some(kind) = tracker.update(t, &payload, &fk) {
+            let detail = match kind {
+                EventKind::LiftOff => "payload leaves its stand".to_string(),
+                EventKind::Placed => "payload rests on a stand".to_string(),
+                _ => String::new(),
+            };
+            emit(&mut out, observer, t, kind, detail);
+        }
+        if d.saturated && !was_saturated {
+            emit(
+                &mut out,
+                observer,
+                t,
+                EventKind::SaturationStart,
+                "an actuator limit is active".into(),
+            );
+        }
+        was_saturated = d.saturated;
+        if k % config.log_every.max(1) == 0 {
+            let frame = Frame {
+                time: t,
+                q,
+                q_des,
+                gripper: plant.gripper(),
+                ee_position: fk.position,
+                ee_euler,
+                ee_position_des: r.ee_position,
+                ee_euler_des: r.ee_euler,
+                u: c.u,
+                disturbance: d.disturbance,
+                wind_force,
+                payload: payload.map(|p| p.pose),
+                contact_force: plant.contact_force(),
+                saturated: d.saturated,
+            };
+            observer.frame(k as u64, &frame);
+            out.frames.push(frame);
+        }
+        if let Err(e) = plant.step(
+            &PlantInput {
+                u: c.u,
+                wind: wind_force,
+            },
+            dt,
+        ) {
+            out.steps = k + 1;
+            out.diverged = Some(e.to_string());
+            break;
+        }
+        if let Some(w) = &mut wind {
+            w.advance(dt);
+        }
+        out.steps = k + 1;
+        // 7. check
+        if let Some(reason) = check(&plant.truth().q, &r.reference.q, &config.limits) {
+            out.diverged = Some(reason);
+            break;
+        }
+        if k % progress_every == 0 {
+            observer.progress(t, config.duration);
+        }
+    }
+    out.sim_time = out.steps as f64 * dt;
+    if let Some(reason) = out.diverged.clone() {
+        let t = out.sim_time;
+        emit(&mut out, observer, t, EventKind::Diverged, reason);
+    }
+    out.payload = tracker.finish(plant.payload().as_ref());
+    out.wall_time = started.elapsed().as_secs_f64();
+    out
+}
+
+fn check(q: &Vector8, q_ref: &Vector8, limits: &DivergenceLimits) -> Option<String> {
+    if q.iter().any(|x| !x.is_finite()) {
+        return Some("non-finite state".into());
+    }
+    if q[2] < limits.min_altitude {
+        return Some(format!(
+            "crashed: body at z = {:.3} m is below {} m",
+            q[2], limits.min_altitude
+        ));
+    }
+    for (i, name) in [(4, "pitch"), (5, "roll")] {
+        if wrap_angle(q[i]).abs() > limits.max_tilt {
+            return Some(format!(
+                "{name} {:.3} rad beyond {} rad",
+                q[i], limits.max_tilt
+            ));
+        }
+    }
+    let e = (q.fixed_rows::<3>(0) - q_ref.fixed_rows::<3>(0)).norm();
+    if e > limits.max_position_error {
+        return Some(format!(
+            "body {e:.2} m from its reference (more than {} m)",
+            limits.max_position_error
+        ));
+    }
+    None
+}

@@ -1,0 +1,70 @@
+//! Determinism. The same scene and seed give a bit-identical `timeseries.csv`; and a short
+//! scene's trajectory digest is pinned (golden): it protects against unintended changes of the
+//! dynamics, the engine set-up, the controller, the noise and gust streams or the log format.
+//! Values are rounded to 1e-9 (their units: m, rad, N) before hashing so that last-bit
+//! differences of libm variants between machines do not matter; a real change moves far more.
+//! Update the constant only for an intended change (run with `UAM_PRINT_DIGEST=1`).
+
+mod common;
+
+use uam_cli::simulate::Overrides;
+use uam_cli::timeseries;
+
+/// FNV-1a 64-bit.
+fn fnv(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ u64::from(*b)).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
+fn csv_of(name: &str, seconds: f64) -> Vec<u8> {
+    let o = Overrides {
+        duration: Some(seconds),
+        ..Overrides::default()
+    };
+    let (_, out) = common::run_scene(name, o);
+    let f = std::env::temp_dir().join(format!(
+        "uam-det-{}-{}.csv",
+        std::process::id(),
+        fnv(name.as_bytes())
+    ));
+    timeseries::write(&f, &out.frames).unwrap();
+    let b = std::fs::read(&f).unwrap();
+    std::fs::remove_file(f).ok();
+    b
+}
+
+fn rounded_digest(csv: &[u8]) -> u64 {
+    let text = String::from_utf8_lossy(csv);
+    let mut s = String::new();
+    for line in text.lines().skip(1) {
+        for cell in line.split(',') {
+            match cell.parse::<f64>() {
+                Ok(v) => s.push_str(&format!("{},", (v * 1e9).round() as i64)),
+                Err(_) => s.push(','),
+            }
+        }
+        s.push('\n');
+    }
+    fnv(s.as_bytes())
+}
+
+/// The pinned digest of 2 s of `scenes/hover.toml` (noise and gusts on).
+const HOVER_DIGEST: u64 = 0xf18f_1ae3_fe33_b673;
+
+#[test]
+fn the_same_scene_and_seed_give_a_bit_identical_time_series() {
+    let a = csv_of("pick_and_place_calm.toml", 8.0);
+    let b = csv_of("pick_and_place_calm.toml", 8.0);
+    assert_eq!(fnv(&a), fnv(&b));
+    assert_eq!(a, b);
+}
+
+#[test]
+fn hover_trajectory_digest_is_unchanged() {
+    let d = rounded_digest(&csv_of("hover.toml", 2.0));
+    if std::env::var_os("UAM_PRINT_DIGEST").is_some() {
+        eprintln!("hover digest: {d:#x}");
+    }
+    assert_eq!(d, HOVER_DIGEST, "hover digest changed to {d:#x}");
+}

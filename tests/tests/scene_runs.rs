@@ -1,0 +1,69 @@
+//! Scenes end to end in the physics engine: the payload is picked, carried and placed by
+//! contact and friction alone, and the paper's scenario stays within every actuator limit.
+
+mod common;
+
+use uam_cli::simulate::Overrides;
+
+#[test]
+fn calm_pick_and_place_lifts_holds_and_places_the_payload() {
+    let (_, out) = common::run_scene("pick_and_place_calm.toml", Overrides::default());
+    assert!(out.diverged.is_none(), "{:?}", out.diverged);
+    let p = out.payload;
+    assert!(p.held, "{p:?}");
+    let lift = p.lift_off_s.expect("lifted");
+    assert!(lift > 5.0 && lift < 8.0, "lift-off at {lift} s");
+    assert!(p.max_slip_mm.unwrap() < 2.0, "{p:?}");
+    assert!(p.placement_error_mm.unwrap() < 5.0, "{p:?}");
+    assert!(p.placed_s.is_some(), "{p:?}");
+    // a 150 g cube needs more than m g / (2 mu) = 0.92 N of grip; the servo gives 4 N a finger
+    let f = p.mean_contact_force_n.unwrap();
+    assert!(f > 7.0 && f < 9.0, "contact force {f} N");
+}
+
+#[test]
+fn paper_scene_with_dob_flc_holds_the_payload_within_every_limit() {
+    let (prep, out) = common::run_scene("paper.toml", Overrides::default());
+    assert_eq!(prep.controller.kind.name(), "dob-flc");
+    assert!(out.diverged.is_none(), "{:?}", out.diverged);
+    assert!(out.payload.held, "{:?}", out.payload);
+    assert!(out.payload.max_slip_mm.unwrap() < 2.0, "{:?}", out.payload);
+    let s = &out.stats;
+    assert!(
+        s.max_thrust <= 6.0 && s.min_thrust >= 0.0,
+        "thrust {}..{}",
+        s.min_thrust,
+        s.max_thrust
+    );
+    assert!(s.max_tau1 <= 0.7 && s.max_tau2 <= 0.4);
+    // the end effector follows its 6-DOF path to within a centimetre (rms)
+    let t = s.task_rms();
+    assert!(t[0] < 0.01 && t[1] < 0.01 && t[2] < 0.01, "{t:?}");
+    assert!(
+        out.events
+            .iter()
+            .any(|e| e.kind == uam_model::record::EventKind::ActuatorLoss)
+    );
+}
+
+#[test]
+fn the_analytic_engine_runs_the_same_scene_with_a_mass_step_payload() {
+    let o = Overrides { duration: Some(24.0), ..Overrides::default() };
+    let r = common::root();
+    let path = r.join("scenes/pick_and_place_calm.toml");
+    let text = std::fs::read_to_string(&path)
+        .unwrap()
+        .replace("engine = \"rapier\"", "engine = \"analytic\"");
+    let tmp = std::env::temp_dir().join(format!("uam-analytic-{}.toml", std::process::id()));
+    std::fs::write(&tmp, text).unwrap();
+    let p = uam_cli::simulate::prepare(&tmp, Some(&r.join("robot/aerial_manipulator.urdf")), &o)
+        .unwrap();
+    let out = uam_cli::simulate::simulate(&p, &mut uam_sim::runner::NoObserver).unwrap();
+    assert!(out.diverged.is_none());
+    assert!(
+        out.payload.held && out.payload.placement_error_mm.unwrap() < 10.0,
+        "{:?}",
+        out.payload
+    );
+    std::fs::remove_file(tmp).ok();
+}
