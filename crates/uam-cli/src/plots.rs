@@ -44,6 +44,22 @@ fn series(
     }
 }
 
+/// One series per run of `f`, coloured by run.
+fn per_run(runs: &[Run<'_>], f: impl Fn(&Frame) -> f64 + Copy) -> Vec<Series> {
+    runs.iter()
+        .enumerate()
+        .map(|(k, r)| {
+            series(
+                r.label.to_string(),
+                r.frames,
+                f,
+                if k == 0 { ACTUAL } else { OTHER },
+                false,
+            )
+        })
+        .collect()
+}
+
 fn tracked(
     runs: &[Run<'_>],
     title: String,
@@ -57,15 +73,7 @@ fn tracked(
         DESIRED,
         true,
     )];
-    for (k, r) in runs.iter().enumerate() {
-        s.push(series(
-            r.label.to_string(),
-            r.frames,
-            actual,
-            if k == 0 { ACTUAL } else { OTHER },
-            false,
-        ));
-    }
+    s.extend(per_run(runs, actual));
     Panel {
         title,
         series: s,
@@ -127,7 +135,7 @@ pub fn draw_all(
     let (lo, hi) = (robot.rotors.thrust_min, robot.rotors.thrust_max);
     let [l1, l2] = robot.arm_limits();
     let mut p = Vec::new();
-    for (k, r) in runs.iter().enumerate() {
+    for r in runs {
         let s = (0..4)
             .map(|j| {
                 series(
@@ -144,25 +152,12 @@ pub fn draw_all(
             series: s,
             limits: vec![lo, hi],
         });
-        let _ = k;
     }
     for (i, (name, lim)) in [
         (4usize, ("tau_m1 (N m)", l1.effort)),
         (5, ("tau_m2 (N m)", l2.effort)),
     ] {
-        let s = runs
-            .iter()
-            .enumerate()
-            .map(|(k, r)| {
-                series(
-                    r.label.to_string(),
-                    r.frames,
-                    move |f| f.u[i],
-                    if k == 0 { ACTUAL } else { OTHER },
-                    false,
-                )
-            })
-            .collect();
+        let s = per_run(runs, move |f| f.u[i]);
         p.push(Panel {
             title: name.into(),
             series: s,
@@ -208,25 +203,13 @@ pub fn draw_all(
     let p = (0..8)
         .map(|i| Panel {
             title: format!("error {} ({})", Q[i].0, Q[i].1),
-            series: runs
-                .iter()
-                .enumerate()
-                .map(|(k, r)| {
-                    series(
-                        r.label.to_string(),
-                        r.frames,
-                        move |f| {
-                            if (3..6).contains(&i) {
-                                wrap_angle(f.q_des[i] - f.q[i])
-                            } else {
-                                f.q_des[i] - f.q[i]
-                            }
-                        },
-                        if k == 0 { ACTUAL } else { OTHER },
-                        false,
-                    )
-                })
-                .collect(),
+            series: per_run(runs, move |f| {
+                if (3..6).contains(&i) {
+                    wrap_angle(f.q_des[i] - f.q[i])
+                } else {
+                    f.q_des[i] - f.q[i]
+                }
+            }),
             limits: vec![],
         })
         .collect();
@@ -236,19 +219,7 @@ pub fn draw_all(
     let mut p: Vec<Panel> = (0..8)
         .map(|i| Panel {
             title: format!("disturbance estimate {}", Q[i].0),
-            series: runs
-                .iter()
-                .enumerate()
-                .map(|(k, r)| {
-                    series(
-                        r.label.to_string(),
-                        r.frames,
-                        move |f| f.disturbance[i],
-                        if k == 0 { ACTUAL } else { OTHER },
-                        false,
-                    )
-                })
-                .collect(),
+            series: per_run(runs, move |f| f.disturbance[i]),
             limits: vec![],
         })
         .collect();
@@ -274,53 +245,17 @@ pub fn draw_all(
         let p = vec![
             Panel {
                 title: "payload height (m)".into(),
-                series: runs
-                    .iter()
-                    .enumerate()
-                    .map(|(k, r)| {
-                        series(
-                            r.label.to_string(),
-                            r.frames,
-                            |f| f.payload.map_or(f64::NAN, |t| t.p.z),
-                            if k == 0 { ACTUAL } else { OTHER },
-                            false,
-                        )
-                    })
-                    .collect(),
+                series: per_run(runs, |f| f.payload.map_or(f64::NAN, |t| t.p.z)),
                 limits: vec![],
             },
             Panel {
                 title: "finger contact force (N)".into(),
-                series: runs
-                    .iter()
-                    .enumerate()
-                    .map(|(k, r)| {
-                        series(
-                            r.label.to_string(),
-                            r.frames,
-                            |f| f.contact_force,
-                            if k == 0 { ACTUAL } else { OTHER },
-                            false,
-                        )
-                    })
-                    .collect(),
+                series: per_run(runs, |f| f.contact_force),
                 limits: vec![],
             },
             Panel {
                 title: "gripper opening (m)".into(),
-                series: runs
-                    .iter()
-                    .enumerate()
-                    .map(|(k, r)| {
-                        series(
-                            r.label.to_string(),
-                            r.frames,
-                            |f| f.gripper,
-                            if k == 0 { ACTUAL } else { OTHER },
-                            false,
-                        )
-                    })
-                    .collect(),
+                series: per_run(runs, |f| f.gripper),
                 limits: vec![],
             },
         ];

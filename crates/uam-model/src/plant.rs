@@ -22,7 +22,6 @@ pub struct AnalyticPlant {
     empty: Dynamics,
     loaded: Option<Dynamics>,
     holding: bool,
-    limits: [(f64, f64); 6],
     time: f64,
     q: Vector8,
     qd: Vector8,
@@ -34,20 +33,10 @@ impl AnalyticPlant {
     /// A plant at rest at `q0` (no payload, full actuator effectiveness). Until the first step
     /// its acceleration is zero, as for a robot held still (the IMU's first reading).
     pub fn new(robot: &RobotModel, q0: Vector8) -> Self {
-        let r = &robot.rotors;
-        let [l1, l2] = robot.arm_limits();
         Self {
             empty: Dynamics::new(robot),
             loaded: None,
             holding: false,
-            limits: [
-                (r.thrust_min, r.thrust_max),
-                (r.thrust_min, r.thrust_max),
-                (r.thrust_min, r.thrust_max),
-                (r.thrust_min, r.thrust_max),
-                (-l1.effort, l1.effort),
-                (-l2.effort, l2.effort),
-            ],
             time: 0.0,
             q: q0,
             qd: Vector8::zeros(),
@@ -126,7 +115,7 @@ impl AnalyticPlant {
 
     /// Clamps `u` to the actuator limits.
     pub fn clamp(&self, u: &Vector6) -> Vector6 {
-        Vector6::from_fn(|i, _| u[i].clamp(self.limits[i].0, self.limits[i].1))
+        self.empty.robot().clamp_inputs(u)
     }
 
     fn derivative(

@@ -360,6 +360,21 @@ impl RobotModel {
     pub fn arm_limits(&self) -> [JointLimit; 2] {
         [self.arm[0].limit, self.arm[1].limit]
     }
+
+    /// The range of every input `u = [F1..F4, tau_m1, tau_m2]` (N, N m): rotor thrusts from the
+    /// robot data, joint torques from the URDF effort limits.
+    pub fn input_limits(&self) -> [(f64, f64); 6] {
+        let r = &self.rotors;
+        let [l1, l2] = self.arm_limits();
+        let t = (r.thrust_min, r.thrust_max);
+        [t, t, t, t, (-l1.effort, l1.effort), (-l2.effort, l2.effort)]
+    }
+
+    /// `u` clamped to [`Self::input_limits`].
+    pub fn clamp_inputs(&self, u: &crate::math::Vector6) -> crate::math::Vector6 {
+        let l = self.input_limits();
+        crate::math::Vector6::from_fn(|i, _| u[i].clamp(l[i].0, l[i].1))
+    }
 }
 
 /// The robot shipped in this repository (`robot/aerial_manipulator.urdf`), located from the

@@ -17,7 +17,7 @@ use nalgebra::{Vector3, Vector4};
 use rapier3d_f64::prelude::*;
 use uam_model::math::{Vector8, wrap_angle};
 use uam_model::sensors::TrueState;
-use uam_model::{RobotModel, Transform, Vector6};
+use uam_model::{RobotModel, Transform};
 
 use crate::config::{GripperConfig, PayloadConfig, PhysicsConfig, StandConfig};
 use crate::convert::{na_rot, na_vec, transform, vec};
@@ -43,7 +43,6 @@ pub struct RapierPlant {
     gripper_rate: f64,
     acceleration: Vector3<f64>,
     contact_force: f64,
-    limits: [(f64, f64); 6],
 }
 
 /// Everything needed to build a [`RapierPlant`].
@@ -108,8 +107,6 @@ impl RapierPlant {
             s.fingers,
         )?;
         let env = build_environment(&mut world, s.stands, s.payload, s.physics.friction);
-        let r = &s.robot.rotors;
-        let [l1, l2] = s.robot.arm_limits();
         let mut plant = Self {
             world,
             robot: s.robot.clone(),
@@ -126,14 +123,6 @@ impl RapierPlant {
             gripper_rate: 0.0,
             acceleration: Vector3::zeros(),
             contact_force: 0.0,
-            limits: [
-                (r.thrust_min, r.thrust_max),
-                (r.thrust_min, r.thrust_max),
-                (r.thrust_min, r.thrust_max),
-                (r.thrust_min, r.thrust_max),
-                (-l1.effort, l1.effort),
-                (-l2.effort, l2.effort),
-            ],
         };
         plant.read_state();
         plant.q[3] = s.q0[3];
@@ -214,11 +203,6 @@ impl RapierPlant {
         self.gripper_rate = gd;
     }
 
-    /// Clamps the input to the actuator limits.
-    fn clamp(&self, u: &Vector6) -> Vector6 {
-        Vector6::from_fn(|i, _| u[i].clamp(self.limits[i].0, self.limits[i].1))
-    }
-
     /// Applies every force of one physics step (see the module docs).
     fn apply_forces(&mut self, input: &PlantInput) {
         for l in &self.bodies.links {
@@ -226,7 +210,7 @@ impl RapierPlant {
             rb.reset_forces(false);
             rb.reset_torques(false);
         }
-        let u = self.clamp(&input.u) * self.scale;
+        let u = self.robot.clamp_inputs(&input.u) * self.scale;
         let rotors = &self.robot.rotors;
         let base_handle = self.bodies.links[0].body;
         let (r, p) = {
