@@ -48,7 +48,10 @@ fn paper_scene_with_dob_flc_holds_the_payload_within_every_limit() {
 
 #[test]
 fn the_analytic_engine_runs_the_same_scene_with_a_mass_step_payload() {
-    let o = Overrides { duration: Some(24.0), ..Overrides::default() };
+    let o = Overrides {
+        duration: Some(24.0),
+        ..Overrides::default()
+    };
     let r = common::root();
     let path = r.join("scenes/pick_and_place_calm.toml");
     let text = std::fs::read_to_string(&path)

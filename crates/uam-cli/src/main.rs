@@ -6,6 +6,7 @@
 mod args;
 mod fuzzy_cmds;
 mod model_cmds;
+mod render_cmds;
 mod run_cmds;
 
 use std::process::ExitCode;
@@ -38,6 +39,8 @@ enum Command {
     Compare(run_cmds::CompareArgs),
     /// Check the analytic dynamics against the physics engine.
     ValidateDynamics(run_cmds::ValidateArgs),
+    /// Render a scene (or a saved run) off-screen to an MP4 video or PNG frames.
+    Render(render_cmds::RenderArgs),
 }
 
 /// How a command failed, mapped to the exit code.
@@ -73,6 +76,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
         Command::FuzzySurface(a) => print_json(&fuzzy_cmds::surface(a)?),
         Command::Run(a) => print_json(&run_cmds::run(a)?),
         Command::Compare(a) => print_json(&run_cmds::compare(a)?),
+        Command::Render(a) => print_json(&render_cmds::render(a)?),
         Command::ValidateDynamics(a) => {
             run_cmds::validate_dynamics(a)?;
         }

@@ -11,6 +11,7 @@ use uam_cli::summary::summary;
 use uam_cli::{compare, timeseries};
 use uam_control::ControllerKind;
 use uam_model::record::Frame;
+use uam_record::{RecordOptions, RecordSink, Recorder};
 use uam_sim::config::PhysicsConfig;
 use uam_sim::runner::{RunObserver, RunOutput};
 use uam_sim::validation::{ACCELERATION_TOLERANCE, MASS_MATRIX_TOLERANCE, validate};
@@ -50,6 +51,12 @@ pub(crate) struct RunArgs {
     /// Controller (default: the scene's).
     #[arg(long, value_parser = controller_kind)]
     controller: Option<ControllerKind>,
+    /// Save a Rerun recording (timeline `sim_time`, sequence `step`).
+    #[arg(long, value_name = "FILE.rrd")]
+    rerun: Option<PathBuf>,
+    /// Stream to a running Rerun viewer (default URL rerun+http://127.0.0.1:9876/proxy).
+    #[arg(long, value_name = "URL", num_args = 0..=1, default_missing_value = "", conflicts_with = "rerun")]
+    rerun_connect: Option<String>,
 }
 
 /// `uam compare`.
@@ -75,14 +82,34 @@ pub(crate) struct ValidateArgs {
     robot: RobotArg,
 }
 
-/// Progress on a terminal, nothing otherwise.
+/// Progress on a terminal, and a live Rerun recording if asked for.
 struct Progress {
     enabled: bool,
     label: String,
     last: usize,
+    recorder: Option<Recorder>,
+    record_error: Option<String>,
 }
 
 impl RunObserver for Progress {
+    fn frame(&mut self, step: u64, frame: &Frame) {
+        if let Some(r) = &mut self.recorder
+            && let Err(e) = r.log_frame(step, frame)
+        {
+            self.record_error.get_or_insert(e.to_string());
+            self.recorder = None;
+        }
+    }
+
+    fn event(&mut self, event: &uam_model::record::Event) {
+        if let Some(r) = &mut self.recorder
+            && let Err(e) = r.log_event(event)
+        {
+            self.record_error.get_or_insert(e.to_string());
+            self.recorder = None;
+        }
+    }
+
     fn progress(&mut self, time: f64, duration: f64) {
         if !self.enabled {
             return;
@@ -101,6 +128,8 @@ fn progress(label: &str) -> Progress {
         enabled: std::io::stderr().is_terminal(),
         label: label.to_string(),
         last: usize::MAX,
+        recorder: None,
+        record_error: None,
     }
 }
 
@@ -152,9 +181,37 @@ pub(crate) fn run(a: &RunArgs) -> Result<Value, Failure> {
     let s = &a.scene;
     let p = prepare(&s.scene, s.robot.as_deref(), &overrides(s, a.controller))?;
     let mut pr = progress(&p.scene.name);
+    let sink = match (&a.rerun, &a.rerun_connect) {
+        (Some(f), _) => Some(RecordSink::File(f.clone())),
+        (None, Some(url)) => Some(RecordSink::Connect((!url.is_empty()).then(|| url.clone()))),
+        (None, None) => None,
+    };
+    if let Some(sink) = sink {
+        let what = sink.describe();
+        let options = RecordOptions {
+            transform_rate_hz: p.scene.outputs.transform_rate,
+            scalar_rate_hz: p.scene.outputs.log_rate,
+            recording_name: Some(format!("{} ({})", p.scene.name, p.controller.kind.name())),
+            ..RecordOptions::default()
+        };
+        let rec = Recorder::create(sink, &p.robot, &p.layout, options)
+            .with_context(|| format!("--rerun {what}"))?;
+        pr.recorder = Some(rec);
+    }
     let out = simulate(&p, &mut pr)?;
     end_progress(&pr);
     let summary = write_outputs(&s.out, &p, &out, p.scene.outputs.plots)?;
+    if let Some(rec) = pr.recorder.take()
+        && let Err(e) = rec.finish()
+    {
+        pr.record_error.get_or_insert(e.to_string());
+    }
+    if let Some(e) = pr.record_error {
+        return Err(Failure::Usage(anyhow::anyhow!(
+            "recording failed (other outputs written to {}): {e}",
+            s.out.display()
+        )));
+    }
     match &out.diverged {
         Some(reason) => Err(Failure::Diverged(format!(
             "{}: {reason} (outputs written to {})",

@@ -1,0 +1,75 @@
+//! Entity paths of a uam recording. The table in the crate docs lists them with their
+//! archetypes; the constants here are the single place that spells them.
+
+use rerun::{EntityPath, EntityPathPart};
+
+/// Root of the 3D scene; carries the right-handed z-up view coordinates (static).
+pub const WORLD: &str = "world";
+/// World axes: x red, y green, z blue arrows of 0.5 m at the origin (static).
+pub const WORLD_AXES: &str = "world/axes";
+/// The ground: a flat box whose top face is the ground plane (static).
+pub const GROUND: &str = "world/ground";
+/// Parent of one entity per stand, `world/stands/<name>` (static).
+pub const STANDS: &str = "world/stands";
+/// Parent of one entity per URDF link, `world/robot/<link>`.
+pub const ROBOT: &str = "world/robot";
+/// Rotor thrust arrows (world frame, from the rotor hubs along body z).
+pub const THRUST: &str = "world/robot/thrust";
+/// Wind force arrow (world frame, at the body origin).
+pub const WIND: &str = "world/wind";
+/// The payload box; its transform is its world pose.
+pub const PAYLOAD: &str = "world/payload";
+/// The end effector's travelled path.
+pub const EE_PATH_ACTUAL: &str = "world/ee_path/actual";
+/// The end effector's reference path.
+pub const EE_PATH_DESIRED: &str = "world/ee_path/desired";
+/// Event log (text entries at the events' times).
+pub const EVENTS: &str = "events";
+/// Root of every time series.
+pub const PLOTS: &str = "plots";
+
+/// Names of the 8 generalized coordinates, in the order of `q`.
+pub const Q_NAMES: [&str; 8] = ["x", "y", "z", "psi", "theta", "phi", "theta1", "theta2"];
+/// Units of the 8 generalized coordinates (and of their estimated disturbances).
+pub(crate) const Q_UNITS: [&str; 8] = ["m", "m", "m", "rad", "rad", "rad", "rad", "rad"];
+/// Units of the generalized forces conjugate to `q`.
+pub(crate) const FORCE_UNITS: [&str; 8] = ["N", "N", "N", "N m", "N m", "N m", "N m", "N m"];
+/// Names of the task-space errors (end effector minus reference; angles wrapped).
+pub const TASK_ERROR_NAMES: [&str; 6] = ["x_e", "y_e", "z_e", "psi_e", "theta_e", "phi_e"];
+/// Units of the task-space errors.
+pub(crate) const TASK_ERROR_UNITS: [&str; 6] = ["m", "m", "m", "rad", "rad", "rad"];
+/// Names of the 6 actuator inputs, in the order of `u`.
+pub const U_NAMES: [&str; 6] = ["F1", "F2", "F3", "F4", "tau1", "tau2"];
+/// Units of the 6 actuator inputs.
+pub(crate) const U_UNITS: [&str; 6] = ["N", "N", "N", "N", "N m", "N m"];
+/// Names of the input limit series under `plots/u_limit/`.
+pub const U_LIMIT_NAMES: [&str; 6] = [
+    "F_max", "F_min", "tau1_max", "tau1_min", "tau2_max", "tau2_min",
+];
+/// Units of the input limit series.
+pub(crate) const U_LIMIT_UNITS: [&str; 6] = ["N", "N", "N m", "N m", "N m", "N m"];
+
+/// `plots/<group>/<name>` as a string.
+pub fn plot_path(group: &str, name: &str) -> String {
+    format!("{PLOTS}/{group}/{name}")
+}
+
+/// The entity path of URDF link `link` (`world/robot/<link>`), escaped if the name holds
+/// characters that are special in entity paths.
+pub fn link_path(link: &str) -> String {
+    link_entity(link).to_string()
+}
+
+pub(crate) fn link_entity(link: &str) -> EntityPath {
+    child(ROBOT, link)
+}
+
+/// `parent/<leaf>` with `leaf` escaped as one path part.
+pub(crate) fn child(parent: &str, leaf: &str) -> EntityPath {
+    EntityPath::from(parent).join(&EntityPath::new(vec![EntityPathPart::new(leaf)]))
+}
+
+/// Simulation time (a duration timeline, s).
+pub const SIM_TIME: &str = "sim_time";
+/// Index of the frame given to [`crate::Recorder::log_frame`] (a sequence timeline).
+pub const STEP: &str = "step";

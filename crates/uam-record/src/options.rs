@@ -1,0 +1,57 @@
+//! What to record and how often: [`RecordOptions`] and its validation.
+
+use crate::error::RecordError;
+
+/// Rates and scales of a recording. Every rate is in Hz of simulation time and is capped by the
+/// rate of the frames given: a rate above the frame rate logs every frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RecordOptions {
+    /// Rate of the 3D state: link and payload transforms, thrust and wind arrows (Hz, > 0).
+    pub transform_rate_hz: f64,
+    /// Rate of every time series under `plots/` (Hz, > 0).
+    pub scalar_rate_hz: f64,
+    /// Rate at which the end-effector paths are extended and re-logged (Hz, > 0). Each update
+    /// logs the whole accumulated strip, so keep this low.
+    pub path_rate_hz: f64,
+    /// Length of the thrust arrows per newton of rotor thrust (m/N, > 0).
+    pub thrust_scale_m_per_n: f64,
+    /// Length of the wind arrow per newton of wind force (m/N, > 0).
+    pub wind_scale_m_per_n: f64,
+    /// Name of the recording shown in the viewer (e.g. the scene's name); `None` for none.
+    pub recording_name: Option<String>,
+}
+
+impl Default for RecordOptions {
+    fn default() -> Self {
+        Self {
+            transform_rate_hz: 100.0,
+            scalar_rate_hz: 1000.0,
+            path_rate_hz: 10.0,
+            thrust_scale_m_per_n: 0.05,
+            wind_scale_m_per_n: 0.1,
+            recording_name: None,
+        }
+    }
+}
+
+impl RecordOptions {
+    /// Checks every field; the error names the first bad one.
+    pub fn validate(&self) -> Result<(), RecordError> {
+        let fields = [
+            ("transform_rate_hz", self.transform_rate_hz),
+            ("scalar_rate_hz", self.scalar_rate_hz),
+            ("path_rate_hz", self.path_rate_hz),
+            ("thrust_scale_m_per_n", self.thrust_scale_m_per_n),
+            ("wind_scale_m_per_n", self.wind_scale_m_per_n),
+        ];
+        for (field, value) in fields {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(RecordError::InvalidOptions {
+                    field,
+                    detail: format!("must be a positive finite number, got {value}"),
+                });
+            }
+        }
+        Ok(())
+    }
+}
