@@ -70,10 +70,6 @@ impl AnalyticEngine {
 }
 
 impl Plant for AnalyticEngine {
-    fn name(&self) -> &'static str {
-        "analytic"
-    }
-
     fn time(&self) -> f64 {
         self.plant.time()
     }
@@ -92,11 +88,11 @@ impl Plant for AnalyticEngine {
     fn payload(&self) -> Option<PayloadState> {
         self.payload.as_ref()?;
         let (pose, velocity) = match (&self.held, &self.resting) {
+            // While held the payload moves with the tool; the body's velocity stands for it
+            // (the metrics only use the velocity of a payload at rest after release).
             (Some(rel), _) => {
-                let t = self.tool().compose(rel);
                 let qd = self.plant.qd();
-                // velocity by the chain rule is not needed by the metrics: report the body's
-                (t, Vector3::new(qd[0], qd[1], qd[2]))
+                (self.tool().compose(rel), Vector3::new(qd[0], qd[1], qd[2]))
             }
             (None, Some(r)) => (*r, Vector3::zeros()),
             (None, None) => return None,
@@ -136,14 +132,8 @@ impl Plant for AnalyticEngine {
                     return; // closed on nothing
                 }
                 let rel = tool.inverse().compose(&rest);
-                let payload = Payload {
-                    mass: p.mass,
-                    offset: rel.p,
-                    inertia: rel.r
-                        * nalgebra::Matrix3::identity()
-                        * (p.mass * p.size * p.size / 6.0)
-                        * rel.r.transpose(),
-                };
+                // A solid cube's inertia is isotropic: the same in the tool frame.
+                let payload = Payload::cube(p.mass, p.size, rel.p);
                 if self.plant.set_payload(&payload).is_ok() {
                     self.plant.set_holding(true);
                     self.held = Some(rel);

@@ -167,8 +167,8 @@ impl PayloadTracker {
         }
     }
 
-    /// A gripper command at time `t`.
-    pub fn command(&mut self, c: GripperCommand, _t: f64) {
+    /// A gripper command.
+    pub fn command(&mut self, c: GripperCommand) {
         match c {
             GripperCommand::Close => self.closed = true,
             GripperCommand::Open => {

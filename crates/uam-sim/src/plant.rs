@@ -41,8 +41,6 @@ pub struct PayloadState {
 
 /// An engine the run loop can drive.
 pub trait Plant {
-    /// `rapier` or `analytic`.
-    fn name(&self) -> &'static str;
     /// Simulation time (s).
     fn time(&self) -> f64;
     /// The true state for the sensors (acceleration averaged over the last period).

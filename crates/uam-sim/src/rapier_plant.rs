@@ -15,9 +15,9 @@
 
 use nalgebra::{Vector3, Vector4};
 use rapier3d_f64::prelude::*;
+use uam_model::RobotModel;
 use uam_model::math::{Vector8, wrap_angle};
 use uam_model::sensors::TrueState;
-use uam_model::{RobotModel, Transform};
 
 use crate::config::{GripperConfig, PayloadConfig, PhysicsConfig, StandConfig};
 use crate::convert::{na_rot, na_vec, transform, vec};
@@ -299,10 +299,6 @@ impl RapierPlant {
 }
 
 impl Plant for RapierPlant {
-    fn name(&self) -> &'static str {
-        "rapier"
-    }
-
     fn time(&self) -> f64 {
         self.time
     }
@@ -377,10 +373,4 @@ impl Plant for RapierPlant {
         self.time = time;
         Ok(())
     }
-}
-
-/// The world pose of the end effector in the engine (for checks against the model).
-pub fn engine_end_effector(plant: &RapierPlant) -> Transform {
-    crate::robot_world::engine_link_poses(&plant.world, &plant.bodies)
-        [plant.robot.end_effector_link]
 }

@@ -74,8 +74,6 @@ pub struct RobotBodies {
     pub link2: usize,
     /// Engine links of the finger joints' children (driving finger first).
     pub fingers: Vec<usize>,
-    /// Finger mode used to build.
-    pub finger_mode: FingerMode,
     /// Multibody index.
     pub multibody: MultibodyIndex,
     /// For every URDF link: (engine link carrying it, its frame in that body's frame).
@@ -301,7 +299,6 @@ pub fn build_robot(
         link1,
         link2,
         fingers,
-        finger_mode,
         multibody,
         carrier,
     };

@@ -163,7 +163,7 @@ pub fn run(parts: RunParts<'_>, config: &RunConfig, observer: &mut dyn RunObserv
                 GripperCommand::Close => (EventKind::Grasp, "gripper closes"),
                 GripperCommand::Open => (EventKind::Release, "gripper opens"),
             };
-            tracker.command(cmd, t);
+            tracker.command(cmd);
             emit(&mut out, observer, t, kind, what.into());
             next_gripper += 1;
         }
