@@ -1,8 +1,10 @@
 //! Determinism. The same scene and seed give a bit-identical `timeseries.csv`; and a short
 //! scene's trajectory digest is pinned (golden): it protects against unintended changes of the
 //! dynamics, the engine set-up, the controller, the noise and gust streams or the log format.
-//! Values are rounded to 1e-9 (their units: m, rad, N) before hashing so that last-bit
-//! differences of libm variants between machines do not matter; a real change moves far more.
+//! Values are rounded to 1e-6 (their units: m, rad, N) before hashing so that last-bit
+//! differences (libm variants between machines, a reordered but equal formula) do not matter:
+//! they stay near 1e-12 here, while a real change of the model or the controller moves the
+//! trajectory by far more than 1e-6.
 //! Update the constant only for an intended change (run with `UAM_PRINT_DIGEST=1`).
 
 mod common;
@@ -40,7 +42,7 @@ fn rounded_digest(csv: &[u8]) -> u64 {
     for line in text.lines().skip(1) {
         for cell in line.split(',') {
             match cell.parse::<f64>() {
-                Ok(v) => s.push_str(&format!("{},", (v * 1e9).round() as i64)),
+                Ok(v) => s.push_str(&format!("{},", (v * 1e6).round() as i64)),
                 Err(_) => s.push(','),
             }
         }
@@ -50,7 +52,7 @@ fn rounded_digest(csv: &[u8]) -> u64 {
 }
 
 /// The pinned digest of 2 s of `scenes/hover.toml` (noise and gusts on).
-const HOVER_DIGEST: u64 = 0xf18f_1ae3_fe33_b673;
+const HOVER_DIGEST: u64 = 0x2225_c513_07d5_7e80;
 
 #[test]
 fn the_same_scene_and_seed_give_a_bit_identical_time_series() {

@@ -94,11 +94,11 @@ pub fn aggregated_membership(alpha: &[f64; 5], u: f64) -> f64 {
 ///
 /// Between the peaks of sets k and k+1 (local coordinate `s` in `[0, 1]`) only those two sets
 /// are non-zero: `f(s) = max(g_L, g_R)`, `g_L = min(a_L, 1 - s)` non-increasing,
-/// `g_R = min(a_R, s)` non-decreasing. So `f = g_L` up to their crossing `s*` and `g_R` after it,
-/// with `s* = 1/2`, `a_L` or `1 - a_R` as the crossing value is 1/2, `a_L` or `a_R`. With the
-/// clipping kinks `1 - a_L` (before `s*`) and `a_R` (after it), `f` is linear between the five
-/// sorted points `0, min(1 - a_L, s*), s*, max(a_R, s*), 1`, where its values are known in
-/// closed form, and each piece integrates exactly.
+/// `g_R = min(a_R, s)` non-decreasing. So `f = g_L` up to their crossing `x` and `g_R` after it,
+/// with `x = 1/2`, `a_L` or `1 - a_R` as the crossing value is 1/2, `a_L` or `a_R`. Each part is a
+/// clipped ramp with its kink at `1 - a_L` or `a_R`, whose area `A` and first moment `M`
+/// (`int f`, `int s f` over the part) are polynomials in `a_L`, `a_R`, `x`; with
+/// `u = u_k + s / 2`, the interval adds `A / 2` to the area and `(u_k A + M / 2) / 2` to the moment.
 #[inline]
 pub fn centroid(alpha: &[f64; 5]) -> f64 {
     let (mut area, mut moment) = (0.0, 0.0);
@@ -107,33 +107,39 @@ pub fn centroid(alpha: &[f64; 5]) -> f64 {
         if al == 0.0 && ar == 0.0 {
             continue;
         }
-        let cross = if al >= 0.5 && ar >= 0.5 {
+        let x = if al >= 0.5 && ar >= 0.5 {
             0.5
         } else if al <= ar {
             al
         } else {
             1.0 - ar
         };
-        let v = al.min(ar).min(0.5); // f at the crossing
-        let (p1, f1) = if 1.0 - al <= cross {
-            (1.0 - al, al)
+        let (x2, x3) = (x * x, x * x * x);
+        // Left part: min(a_L, 1 - s) on [0, x], flat up to its kink c = 1 - a_L.
+        let c = 1.0 - al;
+        let (a_l, m_l) = if x <= c {
+            (al * x, 0.5 * al * x2)
         } else {
-            (cross, v)
+            let (c2, c3) = (c * c, c * c * c);
+            let w = 1.0 - x;
+            (
+                al * c + 0.5 * (al * al - w * w),
+                0.5 * al * c2 + (0.5 * x2 - x3 / 3.0) - (0.5 * c2 - c3 / 3.0),
+            )
         };
-        let (p3, f3) = if ar >= cross { (ar, ar) } else { (cross, v) };
-        let u = |s: f64| PEAKS[k] + HALF_WIDTH * s;
-        let pieces = [
-            (u(0.0), u(p1), al, f1),
-            (u(p1), u(cross), f1, v),
-            (u(cross), u(p3), v, f3),
-            (u(p3), u(1.0), f3, ar),
-        ];
-        for (a, b, fa, fb) in pieces {
-            // Exact integrals of a linear function over [a, b] (zero for an empty piece).
-            let h = b - a;
-            area += 0.5 * h * (fa + fb);
-            moment += h / 6.0 * (a * (2.0 * fa + fb) + b * (fa + 2.0 * fb));
-        }
+        // Right part: min(a_R, s) on [x, 1], rising up to its kink a_R.
+        let (a_r, m_r) = if x >= ar {
+            (ar * (1.0 - x), 0.5 * ar * (1.0 - x2))
+        } else {
+            let (b2, b3) = (ar * ar, ar * ar * ar);
+            (
+                0.5 * (b2 - x2) + ar * (1.0 - ar),
+                (b3 - x3) / 3.0 + 0.5 * ar * (1.0 - b2),
+            )
+        };
+        let (a, m) = (a_l + a_r, m_l + m_r);
+        area += HALF_WIDTH * a;
+        moment += HALF_WIDTH * (PEAKS[k] * a + HALF_WIDTH * m);
     }
     if area > 0.0 { moment / area } else { 0.0 }
 }
