@@ -46,6 +46,40 @@ pub(crate) fn finite(s: &str) -> Result<f64, String> {
     }
 }
 
+/// Parses a controller name for `--controller`.
+pub(crate) fn controller_kind(s: &str) -> Result<uam_control::ControllerKind, String> {
+    uam_control::ControllerKind::parse(s)
+        .ok_or_else(|| format!("unknown controller `{s}` (expected dob-flc or dob-pd)"))
+}
+
+/// Scene overrides shared by `run`, `compare` and `render`.
+#[derive(Debug, Clone, clap::Args)]
+pub(crate) struct OverrideArgs {
+    /// Seed for noise and gusts (default: the scene's).
+    #[arg(long)]
+    pub(crate) seed: Option<u64>,
+    /// Simulated duration in seconds (default: the scene's).
+    #[arg(long, value_parser = finite)]
+    pub(crate) duration: Option<f64>,
+    /// Robot URDF (default: the scene's, else robot/aerial_manipulator.urdf).
+    #[arg(long, value_name = "PATH")]
+    pub(crate) robot: Option<PathBuf>,
+}
+
+impl OverrideArgs {
+    /// The overrides, with `controller` if given.
+    pub(crate) fn overrides(
+        &self,
+        controller: Option<uam_control::ControllerKind>,
+    ) -> uam_cli::simulate::Overrides {
+        uam_cli::simulate::Overrides {
+            controller,
+            seed: self.seed,
+            duration: self.duration,
+        }
+    }
+}
+
 /// The `--robot` option.
 #[derive(Debug, Clone, clap::Args)]
 pub(crate) struct RobotArg {

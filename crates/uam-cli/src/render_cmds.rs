@@ -4,12 +4,13 @@ use std::path::PathBuf;
 
 use anyhow::{Context, anyhow};
 use serde_json::{Value, json};
-use uam_cli::simulate::{Overrides, prepare, simulate};
+use uam_cli::simulate::{prepare, simulate};
 use uam_cli::timeseries;
 use uam_control::ControllerKind;
 use uam_render::{CameraMode, Overlay, RenderConfig, VideoSink, render_video};
 
 use crate::Failure;
+use crate::args::{OverrideArgs, controller_kind};
 
 fn size(s: &str) -> Result<(u32, u32), String> {
     let (w, h) = s
@@ -55,26 +56,18 @@ pub(crate) struct RenderArgs {
     #[arg(long, default_value_t = 1)]
     msaa: u32,
     /// Controller (default: the scene's).
-    #[arg(long, value_parser = |s: &str| ControllerKind::parse(s).ok_or_else(|| format!("unknown controller `{s}` (expected dob-flc or dob-pd)")))]
+    #[arg(long, value_parser = controller_kind)]
     controller: Option<ControllerKind>,
-    /// Seed (default: the scene's).
-    #[arg(long)]
-    seed: Option<u64>,
-    /// Simulated duration in seconds (default: the scene's).
-    #[arg(long, value_parser = crate::args::finite)]
-    duration: Option<f64>,
-    /// Robot URDF (default: the scene's, else robot/aerial_manipulator.urdf).
-    #[arg(long, value_name = "PATH")]
-    robot: Option<PathBuf>,
+    #[command(flatten)]
+    picks: OverrideArgs,
 }
 
 pub(crate) fn render(a: &RenderArgs) -> Result<Value, Failure> {
-    let o = Overrides {
-        controller: a.controller,
-        seed: a.seed,
-        duration: a.duration,
-    };
-    let p = prepare(&a.scene, a.robot.as_deref(), &o)?;
+    let p = prepare(
+        &a.scene,
+        a.picks.robot.as_deref(),
+        &a.picks.overrides(a.controller),
+    )?;
     let (frames, label) = match &a.from_run {
         Some(dir) => {
             let frames = timeseries::read(&dir.join("timeseries.csv"))

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 use serde_json::{Value, json};
 use uam_cli::plots::{Run, draw_all};
-use uam_cli::simulate::{Overrides, Prepared, prepare, simulate};
+use uam_cli::simulate::{Prepared, prepare, simulate};
 use uam_cli::summary::summary;
 use uam_cli::{compare, timeseries};
 use uam_control::ControllerKind;
@@ -17,12 +17,7 @@ use uam_sim::runner::{RunObserver, RunOutput};
 use uam_sim::validation::{ACCELERATION_TOLERANCE, MASS_MATRIX_TOLERANCE, validate};
 
 use crate::Failure;
-use crate::args::RobotArg;
-
-fn controller_kind(s: &str) -> Result<ControllerKind, String> {
-    ControllerKind::parse(s)
-        .ok_or_else(|| format!("unknown controller `{s}` (expected dob-flc or dob-pd)"))
-}
+use crate::args::{OverrideArgs, RobotArg, controller_kind};
 
 /// Options shared by `run` and `compare`.
 #[derive(Debug, Clone, clap::Args)]
@@ -32,15 +27,8 @@ pub(crate) struct SceneArgs {
     /// Output folder (created).
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
-    /// Seed for noise and gusts (default: the scene's).
-    #[arg(long)]
-    seed: Option<u64>,
-    /// Simulated duration in seconds (default: the scene's).
-    #[arg(long, value_parser = crate::args::finite)]
-    duration: Option<f64>,
-    /// Robot URDF (default: the scene's, else robot/aerial_manipulator.urdf).
-    #[arg(long, value_name = "PATH")]
-    robot: Option<PathBuf>,
+    #[command(flatten)]
+    picks: OverrideArgs,
 }
 
 /// `uam run`.
@@ -169,17 +157,13 @@ fn write_outputs(dir: &Path, p: &Prepared, out: &RunOutput, plots: bool) -> anyh
     Ok(s)
 }
 
-fn overrides(a: &SceneArgs, controller: Option<ControllerKind>) -> Overrides {
-    Overrides {
-        controller,
-        seed: a.seed,
-        duration: a.duration,
-    }
-}
-
 pub(crate) fn run(a: &RunArgs) -> Result<Value, Failure> {
     let s = &a.scene;
-    let p = prepare(&s.scene, s.robot.as_deref(), &overrides(s, a.controller))?;
+    let p = prepare(
+        &s.scene,
+        s.picks.robot.as_deref(),
+        &s.picks.overrides(a.controller),
+    )?;
     let mut pr = progress(&p.scene.name);
     let sink = match (&a.rerun, &a.rerun_connect) {
         (Some(f), _) => Some(RecordSink::File(f.clone())),
@@ -235,7 +219,11 @@ pub(crate) fn compare(a: &CompareArgs) -> Result<Value, Failure> {
     let s = &a.scene;
     let mut runs: Vec<(Prepared, RunOutput)> = Vec::new();
     for kind in [ControllerKind::DobFlc, ControllerKind::DobPd] {
-        let p = prepare(&s.scene, s.robot.as_deref(), &overrides(s, Some(kind)))?;
+        let p = prepare(
+            &s.scene,
+            s.picks.robot.as_deref(),
+            &s.picks.overrides(Some(kind)),
+        )?;
         let mut pr = progress(&format!("{} {}", p.scene.name, kind.name()));
         let out = simulate(&p, &mut pr)?;
         end_progress(&pr);
