@@ -24,13 +24,13 @@ fn csv_of(name: &str, seconds: f64) -> Vec<u8> {
         duration: Some(seconds),
         ..Overrides::default()
     };
-    let (_, out) = common::run_scene(name, o);
+    let (_, _, frames) = common::run_scene(name, o);
     let f = std::env::temp_dir().join(format!(
         "uam-det-{}-{}.csv",
         std::process::id(),
         fnv(name.as_bytes())
     ));
-    timeseries::write(&f, &out.frames).unwrap();
+    timeseries::write(&f, &frames).unwrap();
     let b = std::fs::read(&f).unwrap();
     std::fs::remove_file(f).ok();
     b

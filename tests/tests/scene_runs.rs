@@ -7,8 +7,8 @@ use uam_cli::simulate::Overrides;
 
 #[test]
 fn calm_pick_and_place_lifts_holds_and_places_the_payload() {
-    let (_, out) = common::run_scene("pick_and_place_calm.toml", Overrides::default());
-    assert!(out.diverged.is_none(), "{:?}", out.diverged);
+    let (_, out, _) = common::run_scene("pick_and_place_calm.toml", Overrides::default());
+    assert!(out.stop.is_complete(), "{:?}", out.stop);
     let p = out.payload;
     assert!(p.held, "{p:?}");
     let lift = p.lift_off_s.expect("lifted");
@@ -23,9 +23,9 @@ fn calm_pick_and_place_lifts_holds_and_places_the_payload() {
 
 #[test]
 fn paper_scene_with_dob_flc_holds_the_payload_within_every_limit() {
-    let (prep, out) = common::run_scene("paper.toml", Overrides::default());
+    let (prep, out, _) = common::run_scene("paper.toml", Overrides::default());
     assert_eq!(prep.controller.kind.name(), "dob-flc");
-    assert!(out.diverged.is_none(), "{:?}", out.diverged);
+    assert!(out.stop.is_complete(), "{:?}", out.stop);
     assert!(out.payload.held, "{:?}", out.payload);
     assert!(out.payload.max_slip_mm.unwrap() < 2.0, "{:?}", out.payload);
     let s = &out.stats;
@@ -62,7 +62,7 @@ fn the_analytic_engine_runs_the_same_scene_with_a_mass_step_payload() {
     let p = uam_cli::simulate::prepare(&tmp, Some(&r.join("robot/aerial_manipulator.urdf")), &o)
         .unwrap();
     let out = uam_cli::simulate::simulate(&p, &mut uam_sim::runner::NoObserver).unwrap();
-    assert!(out.diverged.is_none());
+    assert!(out.stop.is_complete(), "{:?}", out.stop);
     assert!(
         out.payload.held && out.payload.placement_error_mm.unwrap() < 10.0,
         "{:?}",

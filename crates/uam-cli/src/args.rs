@@ -46,6 +46,15 @@ pub(crate) fn finite(s: &str) -> Result<f64, String> {
     }
 }
 
+/// A positive, finite number of seconds (for `--duration`).
+pub(crate) fn positive_seconds(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        Ok(v) if v.is_finite() => Err(format!("{v} s: must be positive")),
+        _ => Err(format!("`{s}` is not a finite number of seconds")),
+    }
+}
+
 /// Parses a controller name for `--controller`.
 pub(crate) fn controller_kind(s: &str) -> Result<uam_control::ControllerKind, String> {
     uam_control::ControllerKind::parse(s)
@@ -59,7 +68,7 @@ pub(crate) struct OverrideArgs {
     #[arg(long)]
     pub(crate) seed: Option<u64>,
     /// Simulated duration in seconds (default: the scene's).
-    #[arg(long, value_parser = finite)]
+    #[arg(long, value_parser = positive_seconds)]
     pub(crate) duration: Option<f64>,
     /// Robot URDF (default: the scene's, else robot/aerial_manipulator.urdf).
     #[arg(long, value_name = "PATH")]

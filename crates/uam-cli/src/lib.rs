@@ -3,6 +3,7 @@
 //! visualizers together.
 
 pub mod compare;
+pub mod output;
 pub mod plot;
 pub mod plots;
 pub mod scene;

@@ -1,13 +1,18 @@
 //! `uam`: the command-line entry point of the uam aerial-manipulation stack.
 //!
-//! Results go to stdout as JSON (or to files under `--out`), errors to stderr as one line.
-//! Exit codes: 0 success, 1 a validation tolerance failed, 2 bad input, 3 a run diverged.
+//! Results go to stdout as JSON (or to files under `--out`), errors to stderr as one line
+//! (clap's usage errors keep their usage lines). Exit codes: 0 success, 1 a validation
+//! tolerance failed (or `ik --require-within-limits` found none), 2 bad input, 3 a run
+//! diverged, 130 interrupted (SIGINT, SIGTERM) — the last two after writing everything
+//! computed.
 
 mod args;
 mod fuzzy_cmds;
 mod model_cmds;
+mod progress;
 mod render_cmds;
 mod run_cmds;
+mod signals;
 
 use std::process::ExitCode;
 
@@ -15,31 +20,41 @@ use clap::{Parser, Subcommand};
 
 /// uam: simulate and control an unmanned aerial manipulator.
 #[derive(Debug, Parser)]
-#[command(name = "uam", version, about, long_about = None)]
+#[command(name = "uam", version, about, long_about = None, arg_required_else_help = true)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
 }
 
 #[derive(Debug, Subcommand)]
+#[command(allow_negative_numbers = true)]
 enum Command {
     /// Forward kinematics of the end effector (Eq. 1-3).
+    #[command(allow_negative_numbers = true)]
     Fk(model_cmds::FkArgs),
     /// Inverse kinematics at phi = theta = 0 (Eq. 7-14).
+    #[command(allow_negative_numbers = true)]
     Ik(model_cmds::IkArgs),
     /// Mass matrix, Coriolis forces and gravity (Eq. 30).
+    #[command(allow_negative_numbers = true)]
     Model(model_cmds::ModelArgs),
     /// One evaluation of the normalized fuzzy controller (Table 1).
+    #[command(allow_negative_numbers = true)]
     Fuzzy(fuzzy_cmds::FuzzyArgs),
     /// The fuzzy controller's control surface as CSV (and PNG).
+    #[command(allow_negative_numbers = true)]
     FuzzySurface(fuzzy_cmds::SurfaceArgs),
     /// Run a scene headless: summary.json, timeseries.csv and plots in --out.
+    #[command(allow_negative_numbers = true)]
     Run(run_cmds::RunArgs),
     /// Run a scene with both controllers and compare them.
+    #[command(allow_negative_numbers = true)]
     Compare(run_cmds::CompareArgs),
     /// Check the analytic dynamics against the physics engine.
+    #[command(allow_negative_numbers = true)]
     ValidateDynamics(run_cmds::ValidateArgs),
     /// Render a scene (or a saved run) off-screen to an MP4 video or PNG frames.
+    #[command(allow_negative_numbers = true)]
     Render(render_cmds::RenderArgs),
 }
 
@@ -52,6 +67,8 @@ pub(crate) enum Failure {
     Tolerance(String),
     /// A run diverged (its outputs are written): exit 3.
     Diverged(String),
+    /// A run was interrupted by a signal (its outputs are written): exit 130.
+    Interrupted(String),
 }
 
 impl From<anyhow::Error> for Failure {
@@ -84,21 +101,56 @@ fn run(cli: Cli) -> Result<(), Failure> {
     Ok(())
 }
 
+/// Gives the process a private runtime folder when `XDG_RUNTIME_DIR` is unset or unusable, so
+/// that graphics loaders (Vulkan, EGL) do not print "error: XDG_RUNTIME_DIR is invalid" on a
+/// run that succeeds.
+fn runtime_dir() {
+    let usable = std::env::var_os("XDG_RUNTIME_DIR")
+        .map(std::path::PathBuf::from)
+        .is_some_and(|d| d.is_absolute() && d.is_dir());
+    if usable {
+        return;
+    }
+    #[cfg(unix)]
+    let owner = {
+        use std::os::unix::fs::MetadataExt;
+        std::fs::metadata("/proc/self").map_or(0, |m| m.uid())
+    };
+    #[cfg(not(unix))]
+    let owner = 0;
+    let dir = std::env::temp_dir().join(format!("uam-runtime-{owner}"));
+    if std::fs::create_dir_all(&dir).is_ok() {
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            let _ = std::fs::set_permissions(&dir, std::fs::Permissions::from_mode(0o700));
+        }
+        // SAFETY: called first thing in `main`, before any other thread exists, so nothing
+        // reads the environment concurrently.
+        #[allow(unsafe_code)]
+        unsafe {
+            std::env::set_var("XDG_RUNTIME_DIR", &dir);
+        }
+    }
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
-        Err(e) if !e.use_stderr() => {
-            // --help, --version
-            print!("{e}");
-            return ExitCode::SUCCESS;
-        }
         Err(e) => {
-            let rendered = e.to_string();
-            let line = rendered.lines().next().unwrap_or("invalid arguments");
-            eprintln!("{line}");
-            return ExitCode::from(2);
+            // --help and --version go to stdout with 0; usage errors print clap's whole
+            // message (what is wrong, the usage line, where to look) and exit 2.
+            let _ = e.print();
+            return if e.use_stderr() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::SUCCESS
+            };
         }
     };
+    if matches!(cli.command, Command::Render(_)) {
+        runtime_dir();
+    }
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(Failure::Usage(e)) => {
@@ -112,6 +164,10 @@ fn main() -> ExitCode {
         Err(Failure::Diverged(m)) => {
             eprintln!("error: run diverged: {m}");
             ExitCode::from(3)
+        }
+        Err(Failure::Interrupted(m)) => {
+            eprintln!("interrupted: {m}");
+            ExitCode::from(130)
         }
     }
 }

@@ -23,6 +23,9 @@ pub(crate) struct IkArgs {
     /// End-effector pose xe,ye,ze,psi_e,theta_e,phi_e (m, rad; R_e = Rz Ry Rx).
     #[arg(long, value_name = "LIST", allow_hyphen_values = true, value_parser = list::<6>)]
     pose: [f64; 6],
+    /// Exit 1 (after printing the solutions) when no solution lies within the joint limits.
+    #[arg(long)]
+    require_within_limits: bool,
     #[command(flatten)]
     robot: RobotArg,
 }
@@ -47,6 +50,17 @@ pub(crate) struct ModelArgs {
     robot: RobotArg,
 }
 
+/// Refuses a result with a non-finite number (inputs too large for f64), naming the output.
+fn finite_result(name: &str, values: &[f64]) -> anyhow::Result<()> {
+    match values.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(i) => Err(anyhow::anyhow!(
+            "the result `{name}[{i}]` is not finite ({}): the inputs are too large",
+            values[i]
+        )),
+    }
+}
+
 fn rows(m: impl Iterator<Item = Vec<f64>>) -> Value {
     Value::from(m.map(Value::from).collect::<Vec<_>>())
 }
@@ -54,6 +68,9 @@ fn rows(m: impl Iterator<Item = Vec<f64>>) -> Value {
 pub(crate) fn fk(a: &FkArgs) -> anyhow::Result<Value> {
     let robot = a.robot.load()?;
     let pose = forward_kinematics(&robot, &Vector8::from_column_slice(&a.q));
+    finite_result("position", pose.position.as_slice())?;
+    finite_result("rotation", pose.rotation.as_slice())?;
+    finite_result("euler_zyx", &pose.euler_zyx)?;
     Ok(json!({
         "position": pose.position.as_slice(),
         "rotation": rows((0..3).map(|i| pose.rotation.row(i).iter().copied().collect())),
@@ -61,7 +78,7 @@ pub(crate) fn fk(a: &FkArgs) -> anyhow::Result<Value> {
     }))
 }
 
-pub(crate) fn ik(a: &IkArgs) -> anyhow::Result<Value> {
+pub(crate) fn ik(a: &IkArgs) -> Result<Value, crate::Failure> {
     let robot = a.robot.load()?;
     let [x, y, z, psi, theta, phi] = a.pose;
     let sol = inverse_kinematics(
@@ -70,12 +87,23 @@ pub(crate) fn ik(a: &IkArgs) -> anyhow::Result<Value> {
         &rotation_zyx(psi, theta, phi),
     )
     .map_err(|e| anyhow::anyhow!("--pose: {e}"))?;
+    for s in sol.as_slice() {
+        finite_result("q", s.q.as_slice())?;
+    }
     let solutions: Vec<Value> = sol
         .as_slice()
         .iter()
         .map(|s| json!({"q": s.q.as_slice(), "within_limits": s.within_limits}))
         .collect();
-    Ok(json!({"case": sol.case as u8, "solutions": solutions}))
+    let within = sol.as_slice().iter().filter(|s| s.within_limits).count();
+    let v = json!({"case": sol.case as u8, "solutions": solutions, "within_limits": within});
+    if a.require_within_limits && within == 0 {
+        crate::print_json(&v);
+        return Err(crate::Failure::Tolerance(
+            "no IK solution lies within the joint limits".into(),
+        ));
+    }
+    Ok(v)
 }
 
 pub(crate) fn model(a: &ModelArgs) -> anyhow::Result<Value> {
@@ -91,6 +119,9 @@ pub(crate) fn model(a: &ModelArgs) -> anyhow::Result<Value> {
         &Vector8::from_column_slice(&a.q),
         &Vector8::from_column_slice(&a.qd),
     );
+    finite_result("mass_matrix", t.mass_matrix.as_slice())?;
+    finite_result("coriolis", t.coriolis.as_slice())?;
+    finite_result("gravity", t.gravity.as_slice())?;
     Ok(json!({
         "mass_matrix": rows((0..8).map(|i| t.mass_matrix.row(i).iter().copied().collect())),
         "coriolis": t.coriolis.as_slice(),

@@ -22,19 +22,20 @@ pub fn register_fonts() {
     });
 }
 
-/// Writes an RGB buffer as a PNG file.
+/// Writes an RGB buffer as a PNG file (atomically: complete or absent).
 pub fn write_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> anyhow::Result<()> {
-    let file =
-        std::fs::File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
-    let mut enc = png::Encoder::new(std::io::BufWriter::new(file), width, height);
-    enc.set_color(png::ColorType::Rgb);
-    enc.set_depth(png::BitDepth::Eight);
-    let mut w = enc
-        .write_header()
-        .with_context(|| format!("cannot write {}", path.display()))?;
-    w.write_image_data(rgb)
-        .with_context(|| format!("cannot write {}", path.display()))?;
-    Ok(())
+    let mut bytes = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut bytes, width, height);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        let mut w = enc
+            .write_header()
+            .with_context(|| format!("cannot encode {}", path.display()))?;
+        w.write_image_data(rgb)
+            .with_context(|| format!("cannot encode {}", path.display()))?;
+    }
+    crate::output::write_atomic(path, &bytes)
 }
 
 /// Draws into a fresh `width x height` white canvas and saves it as PNG.

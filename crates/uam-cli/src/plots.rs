@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use uam_model::RobotModel;
 use uam_model::math::wrap_angle;
-use uam_model::record::{Event, Frame};
+use uam_model::record::{COORDINATE_UNITS, COORDINATES, Event, Frame};
 
 use crate::plot::{ACTUAL, DESIRED, OTHER, PALETTE, Panel, Series, panels};
 
@@ -18,16 +18,10 @@ pub struct Run<'a> {
     pub frames: &'a [Frame],
 }
 
-const Q: [(&str, &str); 8] = [
-    ("x", "m"),
-    ("y", "m"),
-    ("z", "m"),
-    ("psi", "rad"),
-    ("theta", "rad"),
-    ("phi", "rad"),
-    ("theta1", "rad"),
-    ("theta2", "rad"),
-];
+/// Name and unit of coordinate `i`.
+fn q_label(i: usize) -> String {
+    format!("{} ({})", COORDINATES[i], COORDINATE_UNITS[i])
+}
 
 fn series(
     label: String,
@@ -107,27 +101,13 @@ pub fn draw_all(
     let order = [0usize, 1, 2, 5, 4, 3];
     let p = order
         .iter()
-        .map(|&i| {
-            tracked(
-                runs,
-                format!("{} ({})", Q[i].0, Q[i].1),
-                move |f| f.q[i],
-                move |f| f.q_des[i],
-            )
-        })
+        .map(|&i| tracked(runs, q_label(i), move |f| f.q[i], move |f| f.q_des[i]))
         .collect();
     save("quadrotor.png", "quadrotor coordinates (Fig. 7)", 3, p)?;
 
     // Fig. 8: joints.
     let p = (6..8)
-        .map(|i| {
-            tracked(
-                runs,
-                format!("{} ({})", Q[i].0, Q[i].1),
-                move |f| f.q[i],
-                move |f| f.q_des[i],
-            )
-        })
+        .map(|i| tracked(runs, q_label(i), move |f| f.q[i], move |f| f.q_des[i]))
         .collect();
     save("joints.png", "manipulator joints (Fig. 8)", 2, p)?;
 
@@ -202,7 +182,7 @@ pub fn draw_all(
     // Tracking errors.
     let p = (0..8)
         .map(|i| Panel {
-            title: format!("error {} ({})", Q[i].0, Q[i].1),
+            title: format!("error {}", q_label(i)),
             series: per_run(runs, move |f| {
                 if (3..6).contains(&i) {
                     wrap_angle(f.q_des[i] - f.q[i])
@@ -218,7 +198,7 @@ pub fn draw_all(
     // Disturbance estimates and wind.
     let mut p: Vec<Panel> = (0..8)
         .map(|i| Panel {
-            title: format!("disturbance estimate {}", Q[i].0),
+            title: format!("disturbance estimate {}", COORDINATES[i]),
             series: per_run(runs, move |f| f.disturbance[i]),
             limits: vec![],
         })

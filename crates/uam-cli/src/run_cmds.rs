@@ -1,23 +1,24 @@
 //! `uam run`, `uam compare`, `uam validate-dynamics`.
 
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use serde_json::{Value, json};
 use uam_cli::plots::{Run, draw_all};
 use uam_cli::simulate::{Prepared, prepare, simulate};
-use uam_cli::summary::summary;
-use uam_cli::{compare, timeseries};
+use uam_cli::summary::{RunSummary, SUMMARY_FILE};
+use uam_cli::{compare, output, timeseries};
 use uam_control::ControllerKind;
 use uam_model::record::Frame;
 use uam_record::{RecordOptions, RecordSink, Recorder};
 use uam_sim::config::PhysicsConfig;
-use uam_sim::runner::{RunObserver, RunOutput};
+use uam_sim::runner::{RunObserver, RunOutput, Stop, StopKind, StopRequest};
 use uam_sim::validation::{ACCELERATION_TOLERANCE, MASS_MATRIX_TOLERANCE, validate};
 
 use crate::Failure;
 use crate::args::{OverrideArgs, RobotArg, controller_kind};
+use crate::progress::Progress;
+use crate::signals;
 
 /// Options shared by `run` and `compare`.
 #[derive(Debug, Clone, clap::Args)]
@@ -70,17 +71,24 @@ pub(crate) struct ValidateArgs {
     robot: RobotArg,
 }
 
-/// Progress on a terminal, and a live Rerun recording if asked for.
-struct Progress {
-    enabled: bool,
-    label: String,
-    last: usize,
+/// Where a run's frames go while it runs: the CSV (streamed), a live Rerun recording if asked
+/// for, progress on stderr; and whether to stop (a signal, a failed output).
+struct Sink {
+    csv: Option<timeseries::Writer>,
     recorder: Option<Recorder>,
+    progress: Progress,
+    /// The first output failure: it stops the run.
+    failure: Option<String>,
     record_error: Option<String>,
 }
 
-impl RunObserver for Progress {
+impl RunObserver for Sink {
     fn frame(&mut self, step: u64, frame: &Frame) {
+        if let Some(csv) = &mut self.csv
+            && let Err(e) = csv.write(frame)
+        {
+            self.failure.get_or_insert(format!("{e:#}"));
+        }
         if let Some(r) = &mut self.recorder
             && let Err(e) = r.log_frame(step, frame)
         {
@@ -99,62 +107,143 @@ impl RunObserver for Progress {
     }
 
     fn progress(&mut self, time: f64, duration: f64) {
-        if !self.enabled {
-            return;
+        self.progress.update(time, duration);
+    }
+
+    fn poll(&mut self) -> Option<StopRequest> {
+        if let Some(f) = &self.failure {
+            return Some(StopRequest::Failure(f.clone()));
         }
-        let pct = ((time / duration) * 100.0) as usize;
-        if pct != self.last {
-            self.last = pct;
-            let bar = "#".repeat(pct / 4) + &" ".repeat(25 - pct / 4);
-            eprint!("\r{} [{bar}] {pct:3}% t = {time:6.2} s", self.label);
-        }
+        signals::received().map(|s| StopRequest::Interrupt(format!("interrupted by {s}")))
     }
 }
 
-fn progress(label: &str) -> Progress {
-    Progress {
-        enabled: std::io::stderr().is_terminal(),
-        label: label.to_string(),
-        last: usize::MAX,
-        recorder: None,
+/// One scene run into its folder: the CSV streamed, then the summary and the plots.
+struct Finished {
+    summary: RunSummary,
+    out: RunOutput,
+}
+
+/// Runs `p` with its outputs in `dir`: prepares the folder, streams `timeseries.csv` (and the
+/// recording), then writes `summary.json` whatever the end, and the plots. Output errors after
+/// the run still leave the summary of what was computed.
+fn run_into(
+    p: &Prepared,
+    dir: &Path,
+    label: &str,
+    record: Option<(RecordSink, RecordOptions)>,
+    plots: bool,
+) -> Result<Finished, Failure> {
+    output::prepare_run_dir(dir)?;
+    let csv_path = dir.join(timeseries::TIMESERIES_FILE);
+    let recorder = match record {
+        Some((sink, options)) => {
+            // A recording inside the output folder may sit in a subfolder of it.
+            if let RecordSink::File(f) = &sink
+                && let Some(parent) = f.parent().filter(|d| d.starts_with(dir))
+            {
+                std::fs::create_dir_all(parent)
+                    .with_context(|| format!("--rerun: cannot create {}", parent.display()))?;
+            }
+            let what = sink.describe();
+            Some(
+                Recorder::create(sink, &p.robot, &p.layout, options)
+                    .with_context(|| format!("--rerun {what}"))?,
+            )
+        }
+        None => None,
+    };
+    let mut sink = Sink {
+        csv: Some(timeseries::Writer::create(&csv_path)?),
+        recorder,
+        progress: Progress::new(label, p.size()),
+        failure: None,
         record_error: None,
+    };
+    let out = simulate(p, &mut sink)?;
+    sink.progress.end();
+    let mut summary = RunSummary::new(p, &out);
+    let mut files = vec![timeseries::TIMESERIES_FILE.to_string()];
+    let mut late: Vec<String> = Vec::new();
+    if let Some(csv) = sink.csv.take()
+        && let Err(e) = csv.finish()
+    {
+        late.push(format!("{e:#}"));
     }
+    if let Some(rec) = sink.recorder.take()
+        && let Err(e) = rec.finish()
+    {
+        sink.record_error.get_or_insert(e.to_string());
+    }
+    let write_summary = |s: &RunSummary| -> anyhow::Result<()> {
+        let text = serde_json::to_string_pretty(s)?;
+        output::write_atomic(&dir.join(SUMMARY_FILE), text.as_bytes())
+    };
+    files.push(SUMMARY_FILE.to_string());
+    summary.files = files.clone();
+    write_summary(&summary)?;
+    if plots && out.frames_logged > 0 {
+        let drawn = timeseries::read(&csv_path, Some(PLOT_POINTS)).and_then(|frames| {
+            let title = format!(
+                "{} ({}, {})",
+                p.scene.name,
+                p.controller.kind.name(),
+                p.scene.engine.name()
+            );
+            draw_all(
+                dir,
+                &[Run {
+                    label: p.controller.kind.name(),
+                    frames: &frames,
+                }],
+                &out.events,
+                &p.robot,
+                &title,
+            )
+        });
+        match drawn {
+            Ok(written) => {
+                files.extend(
+                    written
+                        .iter()
+                        .filter_map(|f| f.file_name().map(|n| n.to_string_lossy().to_string())),
+                );
+                summary.files = files;
+                write_summary(&summary)?;
+            }
+            Err(e) => late.push(format!("plots: {e:#}")),
+        }
+    }
+    if let Some(e) = sink.record_error {
+        late.push(format!("recording failed: {e}"));
+    }
+    if !late.is_empty() {
+        return Err(Failure::Usage(anyhow::anyhow!(
+            "{} (summary.json and timeseries.csv written to {})",
+            late.join("; "),
+            dir.display()
+        )));
+    }
+    Ok(Finished { summary, out })
 }
 
-fn end_progress(p: &Progress) {
-    if p.enabled {
-        eprintln!();
-    }
-}
+/// Points per series in the plots: rows beyond are thinned evenly when read back.
+const PLOT_POINTS: usize = 20_000;
 
-/// Writes a run's outputs into `dir` (time series and summary first, so they survive a failing
-/// plot), returns the summary.
-fn write_outputs(dir: &Path, p: &Prepared, out: &RunOutput, plots: bool) -> anyhow::Result<Value> {
-    std::fs::create_dir_all(dir).with_context(|| format!("--out {}", dir.display()))?;
-    timeseries::write(&dir.join("timeseries.csv"), &out.frames)?;
-    let mut s = summary(p, out);
-    std::fs::write(dir.join("summary.json"), serde_json::to_string_pretty(&s)?)
-        .with_context(|| format!("cannot write {}", dir.display()))?;
-    if plots && !out.frames.is_empty() {
-        let title = format!(
-            "{} ({}, {})",
-            p.scene.name,
-            p.controller.kind.name(),
-            p.scene.engine.name()
-        );
-        let files = draw_all(
-            dir,
-            &[Run {
-                label: p.controller.kind.name(),
-                frames: &out.frames,
-            }],
-            &out.events,
-            &p.robot,
-            &title,
-        )?;
-        s["plots"] = json!(files);
+/// The exit a run's stop maps to; `Ok` only for a completed run.
+fn ended(name: &str, stop: &Stop, dir: &Path) -> Result<(), Failure> {
+    let what = format!(
+        "{name}: {} at t = {:.3} s (outputs written to {})",
+        stop.reason,
+        stop.time_s,
+        dir.display()
+    );
+    match stop.kind {
+        StopKind::Completed => Ok(()),
+        StopKind::Diverged => Err(Failure::Diverged(what)),
+        StopKind::Interrupted => Err(Failure::Interrupted(what)),
+        StopKind::Error => Err(Failure::Usage(anyhow::anyhow!("run stopped: {what}"))),
     }
-    Ok(s)
 }
 
 pub(crate) fn run(a: &RunArgs) -> Result<Value, Failure> {
@@ -164,128 +253,137 @@ pub(crate) fn run(a: &RunArgs) -> Result<Value, Failure> {
         s.picks.robot.as_deref(),
         &s.picks.overrides(a.controller),
     )?;
-    let mut pr = progress(&p.scene.name);
     let sink = match (&a.rerun, &a.rerun_connect) {
         (Some(f), _) => Some(RecordSink::File(f.clone())),
         (None, Some(url)) => Some(RecordSink::Connect((!url.is_empty()).then(|| url.clone()))),
         (None, None) => None,
     };
-    if let Some(sink) = sink {
-        let what = sink.describe();
-        let options = RecordOptions {
-            transform_rate_hz: p.scene.outputs.transform_rate,
-            scalar_rate_hz: p.scene.outputs.log_rate,
-            recording_name: Some(format!("{} ({})", p.scene.name, p.controller.kind.name())),
-            ..RecordOptions::default()
-        };
-        let rec = Recorder::create(sink, &p.robot, &p.layout, options)
-            .with_context(|| format!("--rerun {what}"))?;
-        pr.recorder = Some(rec);
-    }
-    let out = simulate(&p, &mut pr)?;
-    end_progress(&pr);
-    let summary = write_outputs(&s.out, &p, &out, p.scene.outputs.plots)?;
-    if let Some(rec) = pr.recorder.take()
-        && let Err(e) = rec.finish()
-    {
-        pr.record_error.get_or_insert(e.to_string());
-    }
-    if let Some(e) = pr.record_error {
-        return Err(Failure::Usage(anyhow::anyhow!(
-            "recording failed (other outputs written to {}): {e}",
-            s.out.display()
-        )));
-    }
-    match &out.diverged {
-        Some(reason) => Err(Failure::Diverged(format!(
-            "{}: {reason} (outputs written to {})",
-            p.scene.name,
-            s.out.display()
-        ))),
-        None => Ok(brief(&summary)),
-    }
+    let record = sink.map(|sink| {
+        (
+            sink,
+            RecordOptions {
+                transform_rate_hz: p.scene.outputs.transform_rate,
+                scalar_rate_hz: p.scene.outputs.log_rate,
+                recording_name: Some(format!("{} ({})", p.scene.name, p.controller.kind.name())),
+                ..RecordOptions::default()
+            },
+        )
+    });
+    signals::install()?;
+    let f = run_into(&p, &s.out, &p.scene.name, record, p.scene.outputs.plots)?;
+    ended(&p.scene.name, &f.out.stop, &s.out)?;
+    Ok(brief(&f.summary))
 }
 
-fn brief(s: &Value) -> Value {
+fn brief(s: &RunSummary) -> Value {
     json!({
-        "scene": s["scene"], "controller": s["controller"], "engine": s["engine"],
-        "sim_time_s": s["sim_time_s"], "real_time_factor": s["real_time_factor"],
-        "task_rms_error": s["task_rms_error"], "payload": s["payload"],
-        "saturated_steps": s["saturated_steps"], "diverged": s["diverged"],
+        "scene": s.scene, "controller": s.controller, "engine": s.engine,
+        "complete": s.complete, "stop": s.stop,
+        "sim_time_s": s.sim_time_s, "real_time_factor": s.real_time_factor,
+        "task_rms_error": s.task_rms_error, "payload": s.payload,
+        "saturated_steps": s.saturated_steps,
     })
 }
 
 pub(crate) fn compare(a: &CompareArgs) -> Result<Value, Failure> {
     let s = &a.scene;
-    let mut runs: Vec<(Prepared, RunOutput)> = Vec::new();
-    for kind in [ControllerKind::DobFlc, ControllerKind::DobPd] {
-        let p = prepare(
+    let kinds = [ControllerKind::DobFlc, ControllerKind::DobPd];
+    let mut prepared = Vec::new();
+    for kind in kinds {
+        prepared.push(prepare(
             &s.scene,
             s.picks.robot.as_deref(),
             &s.picks.overrides(Some(kind)),
-        )?;
-        let mut pr = progress(&format!("{} {}", p.scene.name, kind.name()));
-        let out = simulate(&p, &mut pr)?;
-        end_progress(&pr);
-        write_outputs(&s.out.join(kind.name()), &p, &out, false)?;
-        runs.push((p, out));
+        )?);
     }
-    let (flc, pd) = (
-        summary(&runs[0].0, &runs[0].1),
-        summary(&runs[1].0, &runs[1].1),
-    );
-    let (table, md) = compare::table(&flc, &pd);
+    std::fs::create_dir_all(&s.out)
+        .with_context(|| format!("cannot create the output folder {}", s.out.display()))?;
+    signals::install()?;
+    let mut runs: Vec<(&Prepared, Finished, PathBuf)> = Vec::new();
+    for p in &prepared {
+        let name = p.controller.kind.name();
+        let dir = s.out.join(name);
+        let f = run_into(p, &dir, &format!("{} {name}", p.scene.name), None, false)?;
+        let interrupted = f.out.stop.kind == StopKind::Interrupted;
+        runs.push((p, f, dir));
+        if interrupted {
+            break;
+        }
+    }
+    if let Some((p, f, dir)) = runs
+        .iter()
+        .find(|(_, f, _)| f.out.stop.kind == StopKind::Interrupted)
+    {
+        ended(
+            &format!("{} {}", p.scene.name, p.controller.kind.name()),
+            &f.out.stop,
+            dir,
+        )?;
+    }
+    let (flc, pd) = (&runs[0].1.summary, &runs[1].1.summary);
+    let table = compare::table(flc, pd);
     let header = format!(
         "# {}: dob-flc vs dob-pd\n\nScene `{}`, seed {}, engine {}. Both share the observer, allocation and limits; the PD gains equal the FLC's small-signal slope at the origin.\n\n",
-        runs[0].0.scene.name,
+        flc.scene,
         s.scene.display(),
-        runs[0].0.scene.seed,
-        runs[0].0.scene.engine.name()
+        flc.seed,
+        flc.engine.name()
     );
-    std::fs::create_dir_all(&s.out).with_context(|| format!("--out {}", s.out.display()))?;
-    std::fs::write(s.out.join("comparison.md"), header + &md)
-        .context("cannot write comparison.md")?;
+    output::write_atomic(
+        &s.out.join("comparison.md"),
+        (header + &table.markdown()).as_bytes(),
+    )?;
     let result = json!({"dob-flc": flc, "dob-pd": pd, "table": table});
-    std::fs::write(
-        s.out.join("comparison.json"),
-        serde_json::to_string_pretty(&result).map_err(anyhow::Error::from)?,
-    )
-    .context("cannot write comparison.json")?;
-    let frames: [&[Frame]; 2] = [&runs[0].1.frames, &runs[1].1.frames];
-    if frames.iter().all(|f| !f.is_empty()) {
+    output::write_atomic(
+        &s.out.join("comparison.json"),
+        serde_json::to_string_pretty(&result)
+            .map_err(anyhow::Error::from)?
+            .as_bytes(),
+    )?;
+    if runs.iter().all(|(_, f, _)| f.out.frames_logged > 0) {
+        let frames = runs
+            .iter()
+            .map(|(_, _, dir)| {
+                timeseries::read(&dir.join(timeseries::TIMESERIES_FILE), Some(PLOT_POINTS))
+            })
+            .collect::<anyhow::Result<Vec<_>>>()?;
         draw_all(
             &s.out,
             &[
                 Run {
                     label: "dob-flc",
-                    frames: frames[0],
+                    frames: &frames[0],
                 },
                 Run {
                     label: "dob-pd",
-                    frames: frames[1],
+                    frames: &frames[1],
                 },
             ],
-            &runs[0].1.events,
+            &runs[0].1.out.events,
             &runs[0].0.robot,
-            &format!("{}: dob-flc vs dob-pd", runs[0].0.scene.name),
+            &format!("{}: dob-flc vs dob-pd", flc.scene),
         )?;
     }
-    let diverged: Vec<String> = runs
+    let failed: Vec<String> = runs
         .iter()
-        .filter_map(|(p, o)| {
-            o.diverged
-                .as_ref()
-                .map(|r| format!("{}: {r}", p.controller.kind.name()))
+        .filter(|(_, f, _)| !f.out.stop.is_complete())
+        .map(|(p, f, _)| {
+            format!(
+                "{}: {} at t = {:.3} s",
+                p.controller.kind.name(),
+                f.out.stop.reason,
+                f.out.stop.time_s
+            )
         })
         .collect();
-    if !diverged.is_empty() {
+    if !failed.is_empty() {
         return Err(Failure::Diverged(format!(
             "{} (outputs written to {})",
-            diverged.join("; "),
+            failed.join("; "),
             s.out.display()
         )));
     }
-    Ok(json!({"flc_lower": table["flc_lower"], "pd_lower": table["pd_lower"], "out": s.out}))
+    Ok(json!({"flc_lower": table.flc_lower, "pd_lower": table.pd_lower, "out": s.out}))
 }
 
 pub(crate) fn validate_dynamics(a: &ValidateArgs) -> Result<Option<Value>, Failure> {

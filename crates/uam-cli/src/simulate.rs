@@ -34,6 +34,10 @@ pub struct Overrides {
 pub struct Prepared {
     /// The scene after overrides.
     pub scene: Scene,
+    /// The scene file as given.
+    pub scene_path: PathBuf,
+    /// `sha256:<hex>` of the scene file's bytes (a replay checks it).
+    pub scene_hash: String,
     /// The robot.
     pub robot: RobotModel,
     /// Path of the robot's URDF.
@@ -85,13 +89,120 @@ pub fn prepare(
         .validate(robot.gripper.max_finger_force())
         .map_err(|e| anyhow!("{}: {e}", scene_path.display()))?;
     let layout = layout(&scene.stands, scene.payload.as_ref());
-    Ok(Prepared {
+    let bytes = std::fs::read(scene_path)
+        .with_context(|| format!("cannot read {}", scene_path.display()))?;
+    let p = Prepared {
+        scene_path: scene_path.to_path_buf(),
+        scene_hash: scene_hash(&bytes),
         scene,
         robot,
         robot_path,
         controller,
         layout,
-    })
+    };
+    p.size().check(&p.scene, scene_path)?;
+    Ok(p)
+}
+
+/// `sha256:` and the hex SHA-256 of a scene file's bytes.
+pub fn scene_hash(bytes: &[u8]) -> String {
+    use sha2::{Digest, Sha256};
+    let d = Sha256::digest(bytes);
+    let mut s = String::with_capacity(7 + 64);
+    s.push_str("sha256:");
+    for b in d {
+        use std::fmt::Write as _;
+        let _ = write!(s, "{b:02x}");
+    }
+    s
+}
+
+/// The most physics steps a run may take (about a day of wall time at today's speed).
+pub const MAX_PHYSICS_STEPS: f64 = 1e9;
+
+/// The finest physics step accepted (s).
+pub const MIN_PHYSICS_DT: f64 = 1e-6;
+
+/// How big a run is, estimated before it starts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunSize {
+    /// Control periods.
+    pub control_periods: f64,
+    /// Physics steps (Rapier steps, or one RK4 step per period on the analytic engine).
+    pub physics_steps: f64,
+    /// Rows of `timeseries.csv`.
+    pub log_rows: f64,
+}
+
+/// Bytes of one `timeseries.csv` row, roughly (56 numbers of up to 20 characters).
+pub const CSV_ROW_BYTES: f64 = 900.0;
+
+impl RunSize {
+    /// Refuses what cannot be meant: a run shorter than one control period, a physics step
+    /// below [`MIN_PHYSICS_DT`], more than [`MAX_PHYSICS_STEPS`].
+    pub fn check(&self, scene: &Scene, path: &Path) -> anyhow::Result<()> {
+        let file = path.display();
+        if scene.engine == EngineKind::Rapier && scene.physics.dt < MIN_PHYSICS_DT {
+            return Err(anyhow!(
+                "{file}: physics.dt: {} s is below the finest step accepted, {MIN_PHYSICS_DT} s",
+                scene.physics.dt
+            ));
+        }
+        if self.control_periods < 1.0 {
+            return Err(anyhow!(
+                "{file}: duration {} s is shorter than one control period ({} s)",
+                scene.duration,
+                scene.control_dt()
+            ));
+        }
+        if self.physics_steps.is_nan() || self.physics_steps > MAX_PHYSICS_STEPS {
+            return Err(anyhow!(
+                "{file}: the run would take {:.2e} physics steps ({:e} s at a {:e} s step), more than {MAX_PHYSICS_STEPS:.0e}: shorten the duration or coarsen physics.dt / control_rate",
+                self.physics_steps,
+                scene.duration,
+                self.physics_steps_dt(scene)
+            ));
+        }
+        Ok(())
+    }
+
+    fn physics_steps_dt(&self, scene: &Scene) -> f64 {
+        match scene.engine {
+            EngineKind::Rapier => scene.physics.dt,
+            EngineKind::Analytic => scene.control_dt(),
+        }
+    }
+
+    /// A one-line description (for progress lines).
+    pub fn describe(&self) -> String {
+        let bytes = self.log_rows * CSV_ROW_BYTES;
+        let (v, unit) = if bytes >= 1e9 {
+            (bytes / 1e9, "GB")
+        } else {
+            (bytes / 1e6, "MB")
+        };
+        format!(
+            "{:.3e} physics steps, {:.3e} log rows (~{v:.1} {unit} of CSV)",
+            self.physics_steps, self.log_rows
+        )
+    }
+}
+
+impl Prepared {
+    /// The run's size, estimated from the scene after overrides.
+    pub fn size(&self) -> RunSize {
+        let s = &self.scene;
+        let control_periods = (s.duration / s.control_dt()).round();
+        let per_period = match s.engine {
+            EngineKind::Rapier => (s.control_dt() / s.physics.dt).round().max(1.0),
+            EngineKind::Analytic => 1.0,
+        };
+        RunSize {
+            control_periods,
+            physics_steps: control_periods * per_period,
+            log_rows: (control_periods / s.log_every() as f64).ceil(),
+        }
+    }
 }
 
 /// Runs a prepared scene. Errors are bad input (exit 2); a divergence is reported inside the

@@ -1,78 +1,214 @@
-//! `summary.json`: the schema is documented in `docs/outputs.md`.
+//! `summary.json`: [`RunSummary`] is its schema, written and read back typed (`uam run`,
+//! `compare`, `render --from-run`); every field is documented in `docs/outputs.md`.
 
-use serde::Serialize;
-use serde_json::{Map, Value, json};
-use uam_control::config::COORDINATES;
-use uam_sim::runner::RunOutput;
+use std::collections::BTreeMap;
+use std::marker::PhantomData;
+use std::path::{Path, PathBuf};
 
+use anyhow::{Context, anyhow};
+use serde::de::Error as _;
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use uam_model::record::{COORDINATES, Event, TASK};
+use uam_sim::metrics::PayloadMetrics;
+use uam_sim::runner::{RunOutput, Stop};
+
+use crate::scene::EngineKind;
 use crate::simulate::Prepared;
 
-/// Names of the task-space coordinates.
-pub const TASK: [&str; 6] = ["x_e", "y_e", "z_e", "psi_e", "theta_e", "phi_e"];
+/// A fixed list of names for [`Named`] values.
+pub trait Names {
+    /// The names, in order.
+    const NAMES: &'static [&'static str];
+}
 
-fn keyed(names: &[&str], values: &[f64]) -> Value {
-    Value::Object(
-        names
+/// The eight generalized coordinates ([`COORDINATES`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Coordinates;
+impl Names for Coordinates {
+    const NAMES: &'static [&'static str] = &COORDINATES;
+}
+
+/// The six task-space coordinates ([`TASK`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Task;
+impl Names for Task {
+    const NAMES: &'static [&'static str] = &TASK;
+}
+
+/// Values keyed by a fixed list of names: a JSON object `{name: value}` in the list's order;
+/// reading one back requires exactly those names.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Named<K: Names> {
+    /// The values, in the order of `K::NAMES`.
+    pub values: Vec<f64>,
+    names: PhantomData<K>,
+}
+
+impl<K: Names> Named<K> {
+    /// Wraps `values` (one per name).
+    pub fn new(values: &[f64]) -> Self {
+        assert_eq!(values.len(), K::NAMES.len(), "one value per name");
+        Self {
+            values: values.to_vec(),
+            names: PhantomData,
+        }
+    }
+
+    /// The value of `name`.
+    pub fn get(&self, name: &str) -> Option<f64> {
+        K::NAMES
             .iter()
-            .zip(values)
-            .map(|(n, v)| (n.to_string(), json!(v)))
-            .collect::<Map<_, _>>(),
-    )
+            .position(|n| *n == name)
+            .map(|i| self.values[i])
+    }
+
+    /// `(name, value)` pairs in order.
+    pub fn iter(&self) -> impl Iterator<Item = (&'static str, f64)> + '_ {
+        K::NAMES.iter().copied().zip(self.values.iter().copied())
+    }
 }
 
-/// Payload section.
-#[derive(Debug, Serialize)]
-struct PayloadSummary {
-    held: bool,
-    lift_off_s: Option<f64>,
-    max_slip_mm: Option<f64>,
-    placement_error_mm: Option<f64>,
-    placed_s: Option<f64>,
-    max_contact_force_n: Option<f64>,
-    mean_contact_force_n: Option<f64>,
+impl<K: Names> Serialize for Named<K> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = s.serialize_map(Some(self.values.len()))?;
+        for (n, v) in self.iter() {
+            m.serialize_entry(n, &finite(v))?;
+        }
+        m.end()
+    }
 }
 
-/// Builds the summary of a (possibly partial) run.
-pub fn summary(p: &Prepared, out: &RunOutput) -> Value {
-    let st = &out.stats;
-    let rtf = if out.wall_time > 0.0 {
-        out.sim_time / out.wall_time
-    } else {
-        f64::INFINITY
-    };
-    let pl = &out.payload;
-    let payload = pl.present.then_some(PayloadSummary {
-        held: pl.held,
-        lift_off_s: pl.lift_off_s,
-        max_slip_mm: pl.max_slip_mm,
-        placement_error_mm: pl.placement_error_mm,
-        placed_s: pl.placed_s,
-        max_contact_force_n: pl.max_contact_force_n,
-        mean_contact_force_n: pl.mean_contact_force_n,
-    });
-    let finite = |x: f64| if x.is_finite() { json!(x) } else { Value::Null };
-    json!({
-        "scene": p.scene.name,
-        "controller": p.controller.kind.name(),
-        "seed": p.scene.seed,
-        "engine": p.scene.engine.name(),
-        "robot": p.robot_path,
-        "sim_time_s": out.sim_time,
-        "duration_s": p.scene.duration,
-        "steps": out.steps,
-        "wall_time_s": out.wall_time,
-        "real_time_factor": finite(rtf),
-        "rms_error": keyed(&COORDINATES, &st.rms()),
-        "max_abs_error": keyed(&COORDINATES, &st.max_abs),
-        "task_rms_error": keyed(&TASK, &st.task_rms()),
-        "max_rotor_thrust_n": finite(st.max_thrust),
-        "min_rotor_thrust_n": finite(st.min_thrust),
-        "max_abs_tau1_nm": st.max_tau1,
-        "max_abs_tau2_nm": st.max_tau2,
-        "saturated_steps": st.saturated_steps,
-        "payload": payload,
-        "diverged": out.diverged.is_some(),
-        "divergence_reason": out.diverged,
-        "events": out.events.iter().map(|e| json!({"time": e.time, "kind": e.kind.name(), "detail": e.detail})).collect::<Vec<_>>(),
-    })
+impl<'de, K: Names> Deserialize<'de> for Named<K> {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let mut map = BTreeMap::<String, Option<f64>>::deserialize(d)?;
+        let mut values = Vec::with_capacity(K::NAMES.len());
+        for n in K::NAMES {
+            let v = map
+                .remove(*n)
+                .ok_or_else(|| D::Error::custom(format!("missing `{n}`")))?;
+            values.push(v.unwrap_or(f64::NAN));
+        }
+        if let Some(extra) = map.keys().next() {
+            return Err(D::Error::custom(format!("unknown name `{extra}`")));
+        }
+        Ok(Self {
+            values,
+            names: PhantomData,
+        })
+    }
 }
+
+fn finite(x: f64) -> Option<f64> {
+    x.is_finite().then_some(x)
+}
+
+/// `summary.json`: what a run did, how it ended, and the files it wrote.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunSummary {
+    /// The scene's `name`.
+    pub scene: String,
+    /// The scene file as given.
+    pub scene_file: PathBuf,
+    /// `sha256:` and the hex SHA-256 of the scene file's bytes.
+    pub scene_hash: String,
+    /// `dob-flc` or `dob-pd`.
+    pub controller: String,
+    /// The seed of every random process.
+    pub seed: u64,
+    /// The engine.
+    pub engine: EngineKind,
+    /// The URDF used.
+    pub robot: PathBuf,
+    /// Whether the run reached its duration (`stop.kind == "completed"`).
+    pub complete: bool,
+    /// How and when it ended.
+    pub stop: Stop,
+    /// Simulated time reached (s).
+    pub sim_time_s: f64,
+    /// The requested duration (s).
+    pub duration_s: f64,
+    /// Control periods simulated.
+    pub steps: usize,
+    /// Rows of `timeseries.csv`.
+    pub frames: usize,
+    /// Wall-clock time of the simulation loop (s).
+    pub wall_time_s: f64,
+    /// Simulated over wall-clock time (null when too short to measure).
+    pub real_time_factor: Option<f64>,
+    /// RMS tracking error of each coordinate (m, rad).
+    pub rms_error: Named<Coordinates>,
+    /// Largest |error| of each coordinate (m, rad).
+    pub max_abs_error: Named<Coordinates>,
+    /// RMS task-space error of the end effector (m, rad).
+    pub task_rms_error: Named<Task>,
+    /// Largest commanded rotor thrust (N); null before the first period.
+    pub max_rotor_thrust_n: Option<f64>,
+    /// Smallest commanded rotor thrust (N).
+    pub min_rotor_thrust_n: Option<f64>,
+    /// Largest |tau_m1| (N m).
+    pub max_abs_tau1_nm: f64,
+    /// Largest |tau_m2| (N m).
+    pub max_abs_tau2_nm: f64,
+    /// Control periods with an active actuator limit.
+    pub saturated_steps: usize,
+    /// The payload's story; null without a payload.
+    pub payload: Option<PayloadMetrics>,
+    /// Events in time order (at most 10,000).
+    pub events: Vec<Event>,
+    /// Events beyond those listed.
+    pub events_dropped: usize,
+    /// Exactly the files this run wrote into its folder (names relative to it).
+    pub files: Vec<String>,
+}
+
+impl RunSummary {
+    /// The summary of a (possibly partial) run; `files` is filled in by the writer.
+    pub fn new(p: &Prepared, out: &RunOutput) -> Self {
+        let st = &out.stats;
+        let rtf = (out.wall_time > 1e-6).then(|| out.sim_time / out.wall_time);
+        let pl = out.payload;
+        Self {
+            scene: p.scene.name.clone(),
+            scene_file: p.scene_path.clone(),
+            scene_hash: p.scene_hash.clone(),
+            controller: p.controller.kind.name().to_string(),
+            seed: p.scene.seed,
+            engine: p.scene.engine,
+            robot: p.robot_path.clone(),
+            complete: out.stop.is_complete(),
+            stop: out.stop.clone(),
+            sim_time_s: out.sim_time,
+            duration_s: p.scene.duration,
+            steps: out.steps,
+            frames: out.frames_logged,
+            wall_time_s: out.wall_time,
+            real_time_factor: rtf.and_then(finite),
+            rms_error: Named::new(&st.rms()),
+            max_abs_error: Named::new(&st.max_abs),
+            task_rms_error: Named::new(&st.task_rms()),
+            max_rotor_thrust_n: finite(st.max_thrust),
+            min_rotor_thrust_n: finite(st.min_thrust),
+            max_abs_tau1_nm: st.max_tau1,
+            max_abs_tau2_nm: st.max_tau2,
+            saturated_steps: st.saturated_steps,
+            payload: pl.present.then_some(pl),
+            events: out.events.clone(),
+            events_dropped: out.events_dropped,
+            files: Vec::new(),
+        }
+    }
+
+    /// Reads `summary.json` from a run folder.
+    pub fn read(dir: &Path) -> anyhow::Result<Self> {
+        let path = dir.join(SUMMARY_FILE);
+        let text = std::fs::read_to_string(&path)
+            .with_context(|| format!("cannot read {}", path.display()))?;
+        serde_json::from_str(&text)
+            .map_err(|e| anyhow!("{}: not a summary of this uam version: {e}", path.display()))
+    }
+}
+
+/// The summary's file name in a run folder.
+pub const SUMMARY_FILE: &str = "summary.json";

@@ -1,22 +1,31 @@
 //! `timeseries.csv`: one row per logged frame, a header row, plain numbers (shortest
 //! round-trip formatting, so a run reads back bit-identical and a digest is reproducible).
-//! Columns are documented in `docs/outputs.md`; `read` parses them back into frames for
-//! rendering or recording a saved run.
+//! Rows are streamed while the run goes ([`Writer`]): the file holds every frame computed so
+//! far, and an interrupted run's file ends on a whole row. Columns are documented in
+//! `docs/outputs.md`; [`read`] parses them back by name into frames for plots, rendering or
+//! recording a saved run, refusing non-finite values.
 
 use std::io::{BufRead, Write};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, anyhow};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
-use uam_control::config::COORDINATES;
 use uam_model::Transform;
 use uam_model::math::{Vector6, Vector8};
-use uam_model::record::Frame;
+use uam_model::record::{COORDINATES, Frame, INPUTS, TASK};
 
-use crate::summary::TASK;
+/// The file's name in a run folder.
+pub const TIMESERIES_FILE: &str = "timeseries.csv";
 
-/// The input names.
-pub const INPUTS: [&str; 6] = ["F1", "F2", "F3", "F4", "tau1", "tau2"];
+const PAYLOAD: [&str; 7] = [
+    "payload_x",
+    "payload_y",
+    "payload_z",
+    "payload_qw",
+    "payload_qx",
+    "payload_qy",
+    "payload_qz",
+];
 
 /// The header row's names.
 pub fn columns() -> Vec<String> {
@@ -28,30 +37,44 @@ pub fn columns() -> Vec<String> {
     c.extend(INPUTS.iter().map(|n| n.to_string()));
     c.extend(COORDINATES.iter().map(|n| format!("dist_{n}")));
     c.extend(["wind_x", "wind_y", "wind_z"].map(String::from));
-    c.extend(
-        [
-            "payload_x",
-            "payload_y",
-            "payload_z",
-            "payload_qw",
-            "payload_qx",
-            "payload_qy",
-            "payload_qz",
-        ]
-        .map(String::from),
-    );
+    c.extend(PAYLOAD.map(String::from));
     c.extend(["contact_force", "gripper", "saturated"].map(String::from));
     c
 }
 
-/// Writes `frames` as CSV.
-pub fn write(path: &Path, frames: &[Frame]) -> anyhow::Result<()> {
-    let f =
-        std::fs::File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
-    let mut w = std::io::BufWriter::new(f);
-    writeln!(w, "{}", columns().join(","))?;
-    let mut line = String::with_capacity(1024);
-    for fr in frames {
+/// Streams frames into a `timeseries.csv`, one row each, flushed at [`Writer::finish`] (and
+/// whenever its buffer fills).
+pub struct Writer {
+    path: PathBuf,
+    w: std::io::BufWriter<std::fs::File>,
+    line: String,
+    rows: usize,
+}
+
+impl Writer {
+    /// Creates the file and writes the header.
+    pub fn create(path: &Path) -> anyhow::Result<Self> {
+        let f = std::fs::File::create(path)
+            .with_context(|| format!("cannot create {}", path.display()))?;
+        let mut w = std::io::BufWriter::with_capacity(1 << 16, f);
+        writeln!(w, "{}", columns().join(","))
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        Ok(Self {
+            path: path.to_path_buf(),
+            w,
+            line: String::with_capacity(1024),
+            rows: 0,
+        })
+    }
+
+    /// Rows written so far.
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
+    /// Appends one frame.
+    pub fn write(&mut self, fr: &Frame) -> anyhow::Result<()> {
+        let line = &mut self.line;
         line.clear();
         let mut push = |v: f64| {
             use std::fmt::Write as _;
@@ -64,7 +87,6 @@ pub fn write(path: &Path, frames: &[Frame]) -> anyhow::Result<()> {
             }
         };
         push(fr.time);
-        debug_assert!(fr.time.is_finite());
         fr.q.iter().for_each(|v| push(*v));
         fr.q_des.iter().for_each(|v| push(*v));
         fr.ee_position
@@ -89,20 +111,69 @@ pub fn write(path: &Path, frames: &[Frame]) -> anyhow::Result<()> {
         push(fr.contact_force);
         push(fr.gripper);
         push(if fr.saturated { 1.0 } else { 0.0 });
-        writeln!(w, "{line}")?;
+        self.line.push('\n');
+        self.w
+            .write_all(self.line.as_bytes())
+            .with_context(|| format!("cannot write {}", self.path.display()))?;
+        self.rows += 1;
+        Ok(())
     }
-    w.flush()
-        .with_context(|| format!("cannot write {}", path.display()))?;
-    Ok(())
+
+    /// Flushes and closes the file.
+    pub fn finish(mut self) -> anyhow::Result<usize> {
+        self.w
+            .flush()
+            .and_then(|_| self.w.get_ref().sync_all())
+            .with_context(|| format!("cannot write {}", self.path.display()))?;
+        Ok(self.rows)
+    }
 }
 
-/// Reads a `timeseries.csv` back into frames.
-pub fn read(path: &Path) -> anyhow::Result<Vec<Frame>> {
-    let f = std::fs::File::open(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let mut lines = std::io::BufReader::new(f).lines();
+/// Writes `frames` as a whole CSV.
+pub fn write(path: &Path, frames: &[Frame]) -> anyhow::Result<()> {
+    let mut w = Writer::create(path)?;
+    for f in frames {
+        w.write(f)?;
+    }
+    w.finish().map(|_| ())
+}
+
+/// Column positions, looked up by name in the header.
+struct Layout {
+    names: Vec<String>,
+}
+
+impl Layout {
+    fn at(&self, name: &str) -> usize {
+        self.names
+            .iter()
+            .position(|n| n == name)
+            .unwrap_or_else(|| panic!("column `{name}` is in columns()"))
+    }
+}
+
+/// Reads a `timeseries.csv` back into frames: every row, or with `max_frames` about that many,
+/// evenly spread (every k-th row, the last row always kept), so memory stays bounded however
+/// long the run. Refuses a header of another format, a row of another width and any cell that
+/// is not a finite number (an empty payload cell means no payload).
+pub fn read(path: &Path, max_frames: Option<usize>) -> anyhow::Result<Vec<Frame>> {
+    let open = || -> anyhow::Result<std::io::Lines<std::io::BufReader<std::fs::File>>> {
+        let f =
+            std::fs::File::open(path).with_context(|| format!("cannot read {}", path.display()))?;
+        Ok(std::io::BufReader::new(f).lines())
+    };
+    let every = match max_frames {
+        Some(m) if m > 0 => {
+            let rows = open()?.count().saturating_sub(1);
+            rows.div_ceil(m).max(1)
+        }
+        _ => 1,
+    };
+    let mut lines = open()?;
     let header = lines
         .next()
-        .ok_or_else(|| anyhow!("{}: empty file", path.display()))??;
+        .ok_or_else(|| anyhow!("{}: empty file", path.display()))?
+        .with_context(|| format!("cannot read {}", path.display()))?;
     let expected = columns();
     let names: Vec<&str> = header.split(',').collect();
     if names != expected.iter().map(String::as_str).collect::<Vec<_>>() {
@@ -111,28 +182,42 @@ pub fn read(path: &Path) -> anyhow::Result<Vec<Frame>> {
             path.display()
         ));
     }
+    let layout = Layout { names: expected };
+    let col = |name: &str| layout.at(name);
+    let (time, q0, qd0) = (col("time"), col("x"), col("x_des"));
+    let (ee0, eed0, u0) = (col("x_e"), col("x_e_des"), col("F1"));
+    let (dist0, wind0, pay0) = (col("dist_x"), col("wind_x"), col("payload_x"));
+    let (contact, gripper, saturated) = (col("contact_force"), col("gripper"), col("saturated"));
+    let width = layout.names.len();
     let mut frames = Vec::new();
+    let mut pending: Option<Frame> = None;
     for (n, line) in lines.enumerate() {
-        let line = line?;
+        let line = line.with_context(|| format!("cannot read {}", path.display()))?;
+        let row = n + 2;
         let cells: Vec<&str> = line.split(',').collect();
-        if cells.len() != expected.len() {
+        if cells.len() != width {
             return Err(anyhow!(
-                "{}:{}: {} columns, expected {}",
+                "{}:{row}: {} columns, expected {width} (a truncated file?)",
                 path.display(),
-                n + 2,
                 cells.len(),
-                expected.len()
             ));
         }
         let num = |i: usize| -> anyhow::Result<f64> {
-            cells[i].parse::<f64>().map_err(|_| {
-                anyhow!(
-                    "{}:{}: column `{}` is not a number",
+            match cells[i].parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                Ok(_) => Err(anyhow!(
+                    "{}:{row}: column `{}` is not finite ({})",
                     path.display(),
-                    n + 2,
-                    expected[i]
-                )
-            })
+                    layout.names[i],
+                    cells[i]
+                )),
+                Err(_) => Err(anyhow!(
+                    "{}:{row}: column `{}` is not a number (`{}`)",
+                    path.display(),
+                    layout.names[i],
+                    cells[i]
+                )),
+            }
         };
         let v8 = |at: usize| -> anyhow::Result<Vector8> {
             let mut v = Vector8::zeros();
@@ -146,36 +231,46 @@ pub fn read(path: &Path) -> anyhow::Result<Vec<Frame>> {
         };
         let mut u = Vector6::zeros();
         for k in 0..6 {
-            u[k] = num(29 + k)?;
+            u[k] = num(u0 + k)?;
         }
-        let payload = if cells[46].is_empty() {
+        let payload = if cells[pay0..pay0 + 7].iter().all(|c| c.is_empty()) {
             None
         } else {
             let q = UnitQuaternion::from_quaternion(Quaternion::new(
-                num(49)?,
-                num(50)?,
-                num(51)?,
-                num(52)?,
+                num(pay0 + 3)?,
+                num(pay0 + 4)?,
+                num(pay0 + 5)?,
+                num(pay0 + 6)?,
             ));
-            Some(Transform::new(q.to_rotation_matrix().into_inner(), v3(46)?))
+            Some(Transform::new(
+                q.to_rotation_matrix().into_inner(),
+                v3(pay0)?,
+            ))
         };
-        frames.push(Frame {
-            time: num(0)?,
-            q: v8(1)?,
-            q_des: v8(9)?,
-            ee_position: v3(17)?,
-            ee_euler: v3(20)?,
-            ee_position_des: v3(23)?,
-            ee_euler_des: v3(26)?,
+        let frame = Frame {
+            time: num(time)?,
+            q: v8(q0)?,
+            q_des: v8(qd0)?,
+            ee_position: v3(ee0)?,
+            ee_euler: v3(ee0 + 3)?,
+            ee_position_des: v3(eed0)?,
+            ee_euler_des: v3(eed0 + 3)?,
             u,
-            disturbance: v8(35)?,
-            wind_force: v3(43)?,
+            disturbance: v8(dist0)?,
+            wind_force: v3(wind0)?,
             payload,
-            contact_force: num(53)?,
-            gripper: num(54)?,
-            saturated: num(55)? != 0.0,
-        });
+            contact_force: num(contact)?,
+            gripper: num(gripper)?,
+            saturated: num(saturated)? != 0.0,
+        };
+        if n % every == 0 {
+            frames.push(frame);
+            pending = None;
+        } else {
+            pending = Some(frame);
+        }
     }
+    frames.extend(pending);
     Ok(frames)
 }
 
@@ -183,14 +278,67 @@ pub fn read(path: &Path) -> anyhow::Result<Vec<Frame>> {
 mod tests {
     use super::*;
 
+    fn frame(t: f64) -> Frame {
+        Frame {
+            time: t,
+            q: Vector8::from_fn(|i, _| t + i as f64),
+            q_des: Vector8::from_fn(|i, _| -t - i as f64),
+            gripper: 0.01,
+            ee_position: Vector3::new(t, 2.0, 3.0),
+            ee_euler: Vector3::new(0.1, 0.2, 0.3),
+            ee_position_des: Vector3::new(1.0, 2.0, t),
+            ee_euler_des: Vector3::new(0.3, 0.2, 0.1),
+            u: Vector6::from_fn(|i, _| i as f64 * 0.5),
+            disturbance: Vector8::from_fn(|i, _| i as f64 * 1e-3),
+            wind_force: Vector3::new(0.1, -0.2, 0.0),
+            payload: (t > 0.5)
+                .then(|| Transform::new(nalgebra::Matrix3::identity(), Vector3::new(t, 0.0, 1.0))),
+            contact_force: t * 2.0,
+            saturated: t > 1.0,
+        }
+    }
+
+    fn tmp(name: &str) -> PathBuf {
+        std::env::temp_dir().join(format!("uam-ts-{}-{name}.csv", std::process::id()))
+    }
+
     #[test]
-    fn column_indices_match_the_reader() {
-        let c = columns();
-        assert_eq!(c[29], "F1");
-        assert_eq!(c[35], "dist_x");
-        assert_eq!(c[43], "wind_x");
-        assert_eq!(c[46], "payload_x");
-        assert_eq!(c[53], "contact_force");
-        assert_eq!(c.len(), 56);
+    fn frames_read_back_bit_identical_by_column_name() {
+        let frames: Vec<Frame> = (0..20).map(|k| frame(k as f64 * 0.1)).collect();
+        let p = tmp("roundtrip");
+        write(&p, &frames).unwrap();
+        assert_eq!(read(&p, None).unwrap(), frames);
+        let _ = std::fs::remove_file(p);
+    }
+
+    #[test]
+    fn decimated_reads_keep_the_first_and_last_rows_within_the_bound() {
+        let frames: Vec<Frame> = (0..1001).map(|k| frame(k as f64 * 1e-3)).collect();
+        let p = tmp("decimated");
+        write(&p, &frames).unwrap();
+        let d = read(&p, Some(100)).unwrap();
+        assert!(d.len() <= 101, "{}", d.len());
+        assert_eq!(d.first(), frames.first());
+        assert_eq!(d.last(), frames.last());
+        let _ = std::fs::remove_file(p);
+    }
+
+    #[test]
+    fn non_finite_and_short_rows_are_refused_naming_row_and_column() {
+        let p = tmp("bad");
+        write(&p, &[frame(0.0), frame(0.1)]).unwrap();
+        let text = std::fs::read_to_string(&p).unwrap();
+        let mut lines: Vec<String> = text.lines().map(String::from).collect();
+        let mut cells: Vec<String> = lines[2].split(',').map(String::from).collect();
+        let z = columns().iter().position(|c| c == "z").unwrap();
+        cells[z] = "NaN".into();
+        lines[2] = cells.join(",");
+        std::fs::write(&p, lines.join("\n")).unwrap();
+        let e = read(&p, None).unwrap_err().to_string();
+        assert!(e.contains(":3: column `z` is not finite"), "{e}");
+        std::fs::write(&p, format!("{}\n{}\n1,2", lines[0], lines[1])).unwrap();
+        let e = read(&p, None).unwrap_err().to_string();
+        assert!(e.contains(":3: 2 columns"), "{e}");
+        let _ = std::fs::remove_file(p);
     }
 }

@@ -24,12 +24,21 @@ fn json(args: &[&str]) -> Value {
     serde_json::from_slice(&o.stdout).expect("stdout is JSON")
 }
 
+/// Exit 2 with the error on one first line naming `needle`; what follows, if anything, is
+/// clap's usage and its pointer to `--help`, never more text about the error.
 fn fails_with_one_line(args: &[&str], needle: &str) {
     let o = uam(args);
     assert_eq!(o.status.code(), Some(2), "{args:?}");
     let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(err.trim_end().lines().count(), 1, "not one line: {err}");
-    assert!(err.contains(needle), "{err} lacks {needle}");
+    let first = err.lines().next().unwrap_or_default();
+    assert!(first.starts_with("error: "), "{err}");
+    assert!(first.contains(needle), "{first} lacks {needle}");
+    for l in err.lines().skip(1).filter(|l| !l.trim().is_empty()) {
+        assert!(
+            l.starts_with("Usage:") || l.starts_with("For more information"),
+            "a second line that is not clap's usage: {l}"
+        );
+    }
     assert!(o.stdout.is_empty());
 }
 

@@ -31,10 +31,17 @@ fn write_scene(dir: &Path, name: &str, text: &str) -> PathBuf {
     p
 }
 
+/// The error line of a failed command: one line, or clap's usage error whose further lines
+/// are only its usage and its pointer to `--help`.
 fn stderr_line(o: &Output) -> String {
     let e = String::from_utf8_lossy(&o.stderr).to_string();
-    assert_eq!(e.trim_end().lines().count(), 1, "not one line: {e}");
-    e
+    for l in e.lines().skip(1).filter(|l| !l.trim().is_empty()) {
+        assert!(
+            l.starts_with("Usage:") || l.starts_with("For more information"),
+            "not one line: {e}"
+        );
+    }
+    e.lines().next().unwrap_or_default().to_string()
 }
 
 const HOVER_AT: &str = "scenes/hover.toml";
@@ -71,8 +78,10 @@ fn run_writes_summary_timeseries_and_plots() {
         "max_abs_tau2_nm",
         "saturated_steps",
         "payload",
-        "diverged",
-        "divergence_reason",
+        "complete",
+        "stop",
+        "scene_hash",
+        "files",
     ] {
         assert!(s.get(key).is_some(), "summary lacks {key}");
     }
@@ -83,7 +92,8 @@ fn run_writes_summary_timeseries_and_plots() {
         assert!(s["task_rms_error"][c].is_number());
     }
     assert_eq!(s["steps"], 1000);
-    assert_eq!(s["diverged"], false);
+    assert_eq!(s["complete"], true);
+    assert_eq!(s["stop"]["kind"], "completed");
     let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
     let header = csv.lines().next().unwrap();
     assert!(header.starts_with("time,x,y,z,psi,theta,phi,theta1,theta2,x_des"));
@@ -202,8 +212,9 @@ fn a_diverging_run_keeps_its_outputs_and_exits_3() {
     assert!(stderr_line(&o).contains("crashed"));
     let s: Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
-    assert_eq!(s["diverged"], true);
-    assert!(s["divergence_reason"].as_str().unwrap().contains("crashed"));
+    assert_eq!(s["complete"], false);
+    assert_eq!(s["stop"]["kind"], "diverged");
+    assert!(s["stop"]["reason"].as_str().unwrap().contains("crashed"));
     let t = s["sim_time_s"].as_f64().unwrap();
     assert!(t > 0.1 && t < 5.0, "stopped at {t}");
     let rows = std::fs::read_to_string(out.join("timeseries.csv"))

@@ -44,7 +44,7 @@ fn run_saves_a_rerun_recording() {
     ]));
     let bytes = std::fs::read(&rrd).unwrap();
     assert!(bytes.len() > 10_000, "{} bytes", bytes.len());
-    // a folder that does not exist is one clear error, after the run's own outputs are written
+    // a folder that does not exist (outside --out) is one clear error, before the run starts
     let o = uam(&[
         "run",
         "scenes/hover.toml",
@@ -129,7 +129,13 @@ fn bad_render_arguments_are_one_line() {
         let o = uam(&a);
         assert_eq!(o.status.code(), Some(2), "{a:?}");
         let e = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(e.trim_end().lines().count(), 1, "{e}");
-        assert!(e.contains(needle), "{e}");
+        let first = e.lines().next().unwrap_or_default();
+        assert!(first.contains(needle), "{e}");
+        for l in e.lines().skip(1).filter(|l| !l.trim().is_empty()) {
+            assert!(
+                l.starts_with("Usage:") || l.starts_with("For more information"),
+                "{e}"
+            );
+        }
     }
 }

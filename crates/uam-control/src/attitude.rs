@@ -1,5 +1,5 @@
 //! Desired roll and pitch from the desired force (paper Eq. 33-34, with accelerations in the
-//! denominators as ERRATA.md corrects them), and the command filter that gives the attitude
+//! denominators as docs/modelling-choices.md corrects them), and the command filter that gives the attitude
 //! loops smooth references with rates and accelerations.
 //!
 //! x and y are not directly actuated. Their outer loops give a desired force

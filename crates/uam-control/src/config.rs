@@ -12,8 +12,7 @@ use uam_model::{Dynamics, RobotModel, Vector8};
 use crate::error::ControlError;
 use crate::fuzzy;
 
-/// Names of the coordinates, in the order of `q`.
-pub const COORDINATES: [&str; 8] = ["x", "y", "z", "psi", "theta", "phi", "theta1", "theta2"];
+pub use uam_model::record::COORDINATES;
 
 /// Which outer loop runs on the shared observer and allocation.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]

@@ -1,5 +1,5 @@
 //! The Mamdani fuzzy logic controller of paper Sec. 5.2 (Fig. 5, Table 1), exactly as
-//! `ERRATA.md` specifies it:
+//! docs/modelling-choices.md states it:
 //!
 //! - normalized universe `[-1, 1]` for the error `e`, its rate `de` and the output `u`; inputs
 //!   are clamped to it;

@@ -4,7 +4,7 @@
 //! - Acceleration loop (x, y, z): `tau_dis_hat = Q (tau - M_n q_dd_meas)` with the world
 //!   acceleration from the IMU (`R_b f + g_vec`).
 //! - Velocity loop (psi, theta, phi, theta1, theta2): `Q (tau - M_n s q_dot)` is realised as
-//!   `tau_dis_hat = Q [tau + g M_n q_dot] - g M_n q_dot` (ERRATA.md), with the Euler rates from the
+//!   `tau_dis_hat = Q [tau + g M_n q_dot] - g M_n q_dot` (docs/modelling-choices.md), with the Euler rates from the
 //!   gyro and the joint rates from the encoders.
 //!
 //! `Q = g / (s + g)` per coordinate, discretised by Tustin at the control period T:

@@ -13,7 +13,7 @@
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 use uam_model::inverse_kinematics::inverse_kinematics;
-use uam_model::math::{axis_angle, euler_zyx, rotation_zyx, wrap_angle};
+use uam_model::math::{axis_angle, euler_zyx, rot_z, rotation_zyx, wrap_angle};
 use uam_model::robot::Eq6Lengths;
 use uam_model::{Reference, RobotModel, Vector8};
 
@@ -315,7 +315,7 @@ impl JointTrajectory {
         let b11 = Vector3::new(0.0, c1 * reach, s1 * reach);
         let b12 = Vector3::new(0.0, -s1 * l2 * s2, c1 * l2 * s2);
         let b22 = Vector3::new(-l2 * s2, c1 * l2 * c2, s1 * l2 * c2);
-        let rz = Matrix3::new(cp, -sp, 0.0, sp, cp, 0.0, 0.0, 0.0, 1.0);
+        let rz = rot_z(psi);
         let rz1 = Matrix3::new(-sp, -cp, 0.0, cp, -sp, 0.0, 0.0, 0.0, 0.0);
         let rz2 = Matrix3::new(-cp, sp, 0.0, -sp, -cp, 0.0, 0.0, 0.0, 0.0);
         let (t2d, psdd, t1dd, t2dd) = (rates.z, accs.x, accs.y, accs.z);
@@ -338,8 +338,15 @@ impl JointTrajectory {
 }
 
 impl uam_model::interface::ReferenceSource for JointTrajectory {
-    fn sample(&mut self, t: f64) -> Result<uam_model::interface::ReferencePoint, String> {
-        let s = JointTrajectory::sample(self, t).map_err(|e| e.to_string())?;
+    fn sample(
+        &mut self,
+        t: f64,
+    ) -> Result<uam_model::interface::ReferencePoint, uam_model::interface::ReferenceError> {
+        let s =
+            JointTrajectory::sample(self, t).map_err(|e| uam_model::interface::ReferenceError {
+                time: t,
+                source: Box::new(e),
+            })?;
         Ok(uam_model::interface::ReferencePoint {
             reference: s.reference,
             ee_position: s.task.position,

@@ -114,8 +114,19 @@ pub struct ReferencePoint {
     pub ee_rotation: nalgebra::Matrix3<f64>,
 }
 
+/// Why a [`ReferenceSource`] has no reference at a time.
+#[derive(Debug, thiserror::Error)]
+#[error("no reference at t = {time:.3} s: {source}")]
+pub struct ReferenceError {
+    /// The time asked for (s).
+    pub time: f64,
+    /// The source's own error (a trajectory's singularity, say).
+    #[source]
+    pub source: Box<dyn std::error::Error + Send + Sync>,
+}
+
 /// Something that gives the reference at any time (a trajectory).
 pub trait ReferenceSource {
     /// The reference at time `t` (s); the error says why there is none.
-    fn sample(&mut self, t: f64) -> Result<ReferencePoint, String>;
+    fn sample(&mut self, t: f64) -> Result<ReferencePoint, ReferenceError>;
 }

@@ -5,8 +5,22 @@
 //! through [`crate::kinematics::link_poses`] on the URDF chain.
 
 use nalgebra::{Vector3, Vector6};
+use serde::{Deserialize, Serialize};
 
 use crate::math::{Transform, Vector8};
+
+/// Names of the generalized coordinates, in the order of `q` (m, m, m, rad x 5).
+pub const COORDINATES: [&str; 8] = ["x", "y", "z", "psi", "theta", "phi", "theta1", "theta2"];
+
+/// Units of the generalized coordinates, in the order of `q`.
+pub const COORDINATE_UNITS: [&str; 8] = ["m", "m", "m", "rad", "rad", "rad", "rad", "rad"];
+
+/// Names of the task-space coordinates of the end effector: position (m, world) and ZYX Euler
+/// angles (rad), in that order.
+pub const TASK: [&str; 6] = ["x_e", "y_e", "z_e", "psi_e", "theta_e", "phi_e"];
+
+/// Names of the actuator inputs, in the order of `u`: rotor thrusts (N), joint torques (N m).
+pub const INPUTS: [&str; 6] = ["F1", "F2", "F3", "F4", "tau1", "tau2"];
 
 /// One logged sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -66,7 +80,8 @@ pub struct SceneLayout {
 }
 
 /// What happened during a run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum EventKind {
     /// The gripper was commanded closed.
     Grasp,
@@ -79,6 +94,7 @@ pub enum EventKind {
     /// The actuator effectiveness changed (paper: N x 0.9).
     ActuatorLoss,
     /// An actuator limit became active (after a step without saturation).
+    #[serde(rename = "saturation")]
     SaturationStart,
     /// The run stopped because the state diverged.
     Diverged,
@@ -100,7 +116,7 @@ impl EventKind {
 }
 
 /// One event.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Event {
     /// Time (s).
     pub time: f64,

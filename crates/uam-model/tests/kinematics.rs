@@ -60,7 +60,7 @@ fn lengths_come_from_the_urdf_and_match_table_2() {
 
 #[test]
 fn any_attitude_composes_eq2_and_eq3_with_eq6_at_zero_yaw() {
-    // Eq. 6 at psi = 0 gives R_e^b and p_eb^b for any attitude (ERRATA.md).
+    // Eq. 6 at psi = 0 gives R_e^b and p_eb^b for any attitude (docs/modelling-choices.md).
     let robot = common::robot();
     let mut rng = Rng::new(2);
     for _ in 0..500 {

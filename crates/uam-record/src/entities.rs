@@ -29,17 +29,17 @@ pub const EVENTS: &str = "events";
 pub const PLOTS: &str = "plots";
 
 /// Names of the 8 generalized coordinates, in the order of `q`.
-pub const Q_NAMES: [&str; 8] = ["x", "y", "z", "psi", "theta", "phi", "theta1", "theta2"];
+pub const Q_NAMES: [&str; 8] = uam_model::record::COORDINATES;
 /// Units of the 8 generalized coordinates (and of their estimated disturbances).
-pub(crate) const Q_UNITS: [&str; 8] = ["m", "m", "m", "rad", "rad", "rad", "rad", "rad"];
+pub(crate) const Q_UNITS: [&str; 8] = uam_model::record::COORDINATE_UNITS;
 /// Units of the generalized forces conjugate to `q`.
 pub(crate) const FORCE_UNITS: [&str; 8] = ["N", "N", "N", "N m", "N m", "N m", "N m", "N m"];
 /// Names of the task-space errors (end effector minus reference; angles wrapped).
-pub const TASK_ERROR_NAMES: [&str; 6] = ["x_e", "y_e", "z_e", "psi_e", "theta_e", "phi_e"];
+pub const TASK_ERROR_NAMES: [&str; 6] = uam_model::record::TASK;
 /// Units of the task-space errors.
 pub(crate) const TASK_ERROR_UNITS: [&str; 6] = ["m", "m", "m", "rad", "rad", "rad"];
 /// Names of the 6 actuator inputs, in the order of `u`.
-pub const U_NAMES: [&str; 6] = ["F1", "F2", "F3", "F4", "tau1", "tau2"];
+pub const U_NAMES: [&str; 6] = uam_model::record::INPUTS;
 /// Units of the 6 actuator inputs.
 pub(crate) const U_UNITS: [&str; 6] = ["N", "N", "N", "N", "N m", "N m"];
 /// Names of the input limit series under `plots/u_limit/`.

@@ -42,6 +42,9 @@ const LIMIT_RATE_HZ: f64 = 1.0;
 const CONNECT_FLUSH_TIMEOUT_S: u64 = 30;
 /// An end-effector path grows only by points at least this far from its last point (m).
 const PATH_MIN_SPACING: f64 = 1e-3;
+/// Most points of an end-effector path: beyond it the oldest half is dropped, so a long run's
+/// memory and recording stay bounded (the path shows the recent flight).
+const PATH_MAX_POINTS: usize = 20_000;
 /// Length of the world axes (m).
 const WORLD_AXIS_LENGTH: f32 = 0.5;
 /// Length of the end-effector frame's axes (m).
@@ -118,6 +121,9 @@ impl Path {
             return false;
         }
         self.last = Some(*p);
+        if self.points.len() >= PATH_MAX_POINTS {
+            self.points.drain(..PATH_MAX_POINTS / 2);
+        }
         self.points.push(geometry::vec3(p));
         true
     }

@@ -6,6 +6,7 @@
 use std::str::FromStr;
 
 use nalgebra::{Matrix4, Point3, Vector3};
+use uam_model::math::wrap_angle;
 
 use crate::error::RenderError;
 
@@ -195,17 +196,6 @@ fn finite(s: &FollowState) -> bool {
     s.target.iter().chain(s.base.iter()).all(|v| v.is_finite()) && s.yaw.is_finite()
 }
 
-/// Wraps an angle to `(-pi, pi]` (rad).
-pub fn wrap_angle(a: f64) -> f64 {
-    let two_pi = 2.0 * std::f64::consts::PI;
-    let r = (a + std::f64::consts::PI).rem_euclid(two_pi) - std::f64::consts::PI;
-    if r <= -std::f64::consts::PI {
-        r + two_pi
-    } else {
-        r
-    }
-}
-
 /// A world-fixed pose, from the front-right and above, that keeps the bounding sphere of
 /// `points` in view.
 fn fixed_pose(points: &[Vector3<f64>], aspect: f64) -> CameraPose {
@@ -277,14 +267,6 @@ mod tests {
         // A point above the target is higher in the image (NDC y up).
         let a = vp * nalgebra::Vector4::new(0.0, 0.0, 1.2, 1.0);
         assert!(a.y / a.w > 0.0);
-    }
-
-    #[test]
-    fn angles_wrap_into_minus_pi_pi() {
-        use std::f64::consts::PI;
-        assert!((wrap_angle(3.0 * PI) - PI).abs() < 1e-12);
-        assert!((wrap_angle(-0.5) + 0.5).abs() < 1e-12);
-        assert!((wrap_angle(2.0 * PI + 0.1) - 0.1).abs() < 1e-12);
     }
 
     #[test]

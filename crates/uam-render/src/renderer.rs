@@ -45,6 +45,8 @@ pub struct FrameTimings {
 struct Globals {
     view_proj: [[f32; 4]; 4],
     light_dir: [f32; 4],
+    sky: [f32; 4],
+    ground: [f32; 4],
     ground_a: [f32; 4],
     ground_b: [f32; 4],
     ground_tile: [f32; 4],
@@ -339,10 +341,12 @@ impl Renderer {
         let pose = self.camera.update(frame.time, frame.q.xyz(), frame.q[3]);
         let vp = pose.view_projection(self.config.aspect());
         self.last_pose = Some(pose);
-        let light = Vector3::new(0.35, -0.45, 0.82).normalize();
+        let light = Vector3::from(LIGHT_DIR).normalize();
         let globals = Globals {
             view_proj: to_f32(&vp),
-            light_dir: [light.x as f32, light.y as f32, light.z as f32, 0.0],
+            light_dir: [light.x as f32, light.y as f32, light.z as f32, DIFFUSE],
+            sky: [SKY[0], SKY[1], SKY[2], 0.0],
+            ground: [AMBIENT_GROUND[0], AMBIENT_GROUND[1], AMBIENT_GROUND[2], 0.0],
             ground_a: lit_ground(GROUND_COLORS[0], &light),
             ground_b: lit_ground(GROUND_COLORS[1], &light),
             ground_tile: [GROUND_TILE as f32, 0.0, 0.0, 0.0],
@@ -594,13 +598,21 @@ fn pipeline(
     })
 }
 
+/// Direction towards the light (world, normalized when used).
+const LIGHT_DIR: [f64; 3] = [0.35, -0.45, 0.82];
+/// Strength of the directional (diffuse) light.
+const DIFFUSE: f32 = 0.75;
+/// Hemisphere ambient colour for upward normals (linear).
+const SKY: [f32; 3] = [0.42, 0.46, 0.52];
+/// Hemisphere ambient colour for downward normals (linear).
+const AMBIENT_GROUND: [f32; 3] = [0.22, 0.21, 0.20];
+
 /// A ground colour (sRGB) lit as `shade()` in the shader lights an upward normal, encoded.
 fn lit_ground(srgb: [f32; 4], light: &Vector3<f64>) -> [f32; 4] {
     let c = to_linear(srgb);
     let diffuse = light.z.max(0.0) as f32;
-    // The hemisphere ambient of shader.wgsl for n = +z is its sky colour.
-    let sky = [0.42, 0.46, 0.52];
-    let lit = |k: usize| (c[k] * (sky[k] + 0.75 * diffuse)).clamp(0.0, 1.0).sqrt();
+    // The hemisphere ambient for n = +z is the sky colour.
+    let lit = |k: usize| (c[k] * (SKY[k] + DIFFUSE * diffuse)).clamp(0.0, 1.0).sqrt();
     [lit(0), lit(1), lit(2), 1.0]
 }
 

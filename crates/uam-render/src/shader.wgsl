@@ -4,8 +4,11 @@
 
 struct Globals {
     view_proj: mat4x4<f32>,
-    // Unit direction towards the light (world), w unused.
+    // Unit direction towards the light (world), w: the diffuse strength.
     light_dir: vec4<f32>,
+    // Hemisphere ambient: sky colour (normals up) and ground colour (normals down), w unused.
+    sky: vec4<f32>,
+    ground: vec4<f32>,
     // Ground checker colours (lit and encoded, as stored) and tile side (m, in x).
     ground_a: vec4<f32>,
     ground_b: vec4<f32>,
@@ -46,10 +49,8 @@ fn vs_main(v: VertexIn) -> VertexOut {
 
 fn shade(n: vec3<f32>, albedo: vec3<f32>) -> vec3<f32> {
     let diffuse = max(dot(n, globals.light_dir.xyz), 0.0);
-    let sky = vec3<f32>(0.42, 0.46, 0.52);
-    let ground = vec3<f32>(0.22, 0.21, 0.20);
-    let ambient = mix(ground, sky, 0.5 + 0.5 * n.z);
-    return albedo * (ambient + vec3<f32>(0.75) * diffuse);
+    let ambient = mix(globals.ground.xyz, globals.sky.xyz, 0.5 + 0.5 * n.z);
+    return albedo * (ambient + vec3<f32>(globals.light_dir.w) * diffuse);
 }
 
 @fragment

@@ -9,8 +9,8 @@ use nalgebra::{Rotation3, UnitQuaternion};
 use uam_model::Transform;
 use uam_model::record::Frame;
 
-use crate::camera::wrap_angle;
 use crate::error::RenderError;
+use uam_model::math::wrap_angle;
 
 /// Checks that `frames` is non-empty with finite, non-decreasing times.
 pub fn validate_frames(frames: &[Frame]) -> Result<(), RenderError> {

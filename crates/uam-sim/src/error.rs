@@ -25,14 +25,6 @@ pub enum SimError {
         /// Why (NaN, ground crash, attitude).
         reason: String,
     },
-    /// The reference trajectory failed.
-    #[error("reference at t = {time:.3} s: {detail}")]
-    Reference {
-        /// Time (s).
-        time: f64,
-        /// Why.
-        detail: String,
-    },
     /// An error of the analytic model.
     #[error(transparent)]
     Model(#[from] uam_model::ModelError),

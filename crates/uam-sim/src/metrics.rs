@@ -2,6 +2,7 @@
 //! slip relative to the fingers, placement), computed every control period.
 
 use nalgebra::{Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
 use uam_model::kinematics::EndEffectorPose;
 use uam_model::math::{Vector6, Vector8, euler_zyx, wrap_angle};
 use uam_model::record::EventKind;
@@ -101,10 +102,12 @@ impl RunStats {
     }
 }
 
-/// What happened to the payload.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+/// What happened to the payload (the `payload` section of `summary.json`).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct PayloadMetrics {
-    /// Whether the scene has a payload.
+    /// Whether the scene has a payload (not serialized: a summary has no payload section
+    /// without one).
+    #[serde(skip)]
     pub present: bool,
     /// Lifted, then held until the gripper opened (never dropped).
     pub held: bool,

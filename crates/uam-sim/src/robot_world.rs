@@ -2,7 +2,7 @@
 //! geometry, one multibody joint per URDF joint, the quadrotor (`base_link`) as the floating
 //! root, and the robot state in the paper's coordinates.
 //!
-//! Facts this follows (../shared/ENGINE_NOTES.md):
+//! Facts about Rapier 0.36 this follows (measured, see docs/modelling-choices.md):
 //! - each body's mass properties sit on its **one** collider (a compound of its collision
 //!   shapes) with an explicit principal frame, so Rapier never sums mass properties (its eigen
 //!   solver's absolute threshold gets principal axes wrong for small links);

@@ -4,11 +4,15 @@
 //! **record** (statistics every period, a [`Frame`] at the logging rate) -> **check** (NaN,
 //! ground, attitude, fly-away).
 //!
-//! A diverging run stops at once and returns everything recorded so far with its reason.
+//! Nothing grows with the duration: frames go to the observer (which streams them to files) and
+//! only online statistics stay in memory. Every run ends with a [`Stop`]: completed, diverged,
+//! interrupted (the observer asked to stop, e.g. on a signal) or error (the reference or an
+//! output failed), and returns everything computed so far.
 
 use std::time::Instant;
 
 use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
 use uam_model::RobotModel;
 use uam_model::interface::{Controller, ReferenceSource};
 use uam_model::kinematics::forward_kinematics;
@@ -60,28 +64,95 @@ pub struct RunConfig {
     pub payload_target: Option<Vector3<f64>>,
 }
 
-/// Everything a run produced, complete or not.
+impl RunConfig {
+    /// Control periods of the whole run.
+    pub fn steps(&self) -> usize {
+        // A float beyond usize saturates; callers bound the duration before running.
+        (self.duration / self.control_dt).round() as usize
+    }
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StopKind {
+    /// It reached the scene's duration.
+    Completed,
+    /// The state left the divergence limits (NaN, crash, attitude, fly-away).
+    Diverged,
+    /// It was asked to stop (a signal) before its end.
+    Interrupted,
+    /// Something other than the dynamics failed: the reference or an output.
+    Error,
+}
+
+impl StopKind {
+    /// The snake_case name.
+    pub fn name(self) -> &'static str {
+        match self {
+            StopKind::Completed => "completed",
+            StopKind::Diverged => "diverged",
+            StopKind::Interrupted => "interrupted",
+            StopKind::Error => "error",
+        }
+    }
+}
+
+/// How and when a run ended.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Stop {
+    /// Which end.
+    pub kind: StopKind,
+    /// Why, in words.
+    pub reason: String,
+    /// Simulated time reached (s).
+    pub time_s: f64,
+}
+
+impl Stop {
+    /// Whether the run reached its end.
+    pub fn is_complete(&self) -> bool {
+        self.kind == StopKind::Completed
+    }
+}
+
+/// Why an observer wants the run to stop.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StopRequest {
+    /// Interrupted from outside (a signal); the reason names it.
+    Interrupt(String),
+    /// An output failed (a full disk, a closed viewer).
+    Failure(String),
+}
+
+/// Events kept in [`RunOutput::events`]; later ones are counted, not stored, so memory stays
+/// bounded however long the run (they still reach the observer).
+pub const MAX_EVENTS: usize = 10_000;
+
+/// Everything a run produced, complete or not. Frames are not kept: the observer receives them.
 #[derive(Debug, Clone)]
 pub struct RunOutput {
-    /// Logged frames.
-    pub frames: Vec<Frame>,
-    /// Events, in time order.
+    /// Events, in time order (the first [`MAX_EVENTS`]).
     pub events: Vec<Event>,
+    /// Events that happened beyond [`MAX_EVENTS`].
+    pub events_dropped: usize,
     /// Control periods simulated.
     pub steps: usize,
+    /// Frames given to the observer.
+    pub frames_logged: usize,
     /// Simulated time reached (s).
     pub sim_time: f64,
     /// Wall-clock time of the loop (s).
     pub wall_time: f64,
-    /// Why the run stopped early, if it did.
-    pub diverged: Option<String>,
+    /// How the run ended.
+    pub stop: Stop,
     /// Tracking, effort and saturation statistics over every control period.
     pub stats: RunStats,
     /// Payload results.
     pub payload: PayloadMetrics,
 }
 
-/// Callbacks of a run (progress bars, live recording).
+/// Callbacks of a run (outputs, progress, live recording, interruption).
 pub trait RunObserver {
     /// Called with every logged frame.
     fn frame(&mut self, _step: u64, _frame: &Frame) {}
@@ -89,12 +160,27 @@ pub trait RunObserver {
     fn event(&mut self, _event: &Event) {}
     /// Called about every simulated 0.1 s.
     fn progress(&mut self, _time: f64, _duration: f64) {}
+    /// Called once every control period, before it starts: `Some` stops the run there.
+    fn poll(&mut self) -> Option<StopRequest> {
+        None
+    }
 }
 
 /// An observer that does nothing.
 pub struct NoObserver;
 
 impl RunObserver for NoObserver {}
+
+/// An observer that keeps every frame in memory: for tests and short runs only (a long run
+/// streams its frames instead).
+#[derive(Debug, Default)]
+pub struct CollectFrames(pub Vec<Frame>);
+
+impl RunObserver for CollectFrames {
+    fn frame(&mut self, _step: u64, frame: &Frame) {
+        self.0.push(*frame);
+    }
+}
 
 /// The parts of a run.
 pub struct RunParts<'a> {
@@ -123,18 +209,24 @@ pub fn run(parts: RunParts<'_>, config: &RunConfig, observer: &mut dyn RunObserv
         mut wind,
     } = parts;
     let dt = config.control_dt;
-    let steps = (config.duration / dt).round() as usize;
+    let steps = config.steps();
     let progress_every = ((0.1 / dt).round() as usize).max(1);
     let mut out = RunOutput {
-        frames: Vec::with_capacity(steps / config.log_every.max(1) + 1),
         events: Vec::new(),
+        events_dropped: 0,
         steps: 0,
+        frames_logged: 0,
         sim_time: 0.0,
         wall_time: 0.0,
-        diverged: None,
+        stop: Stop {
+            kind: StopKind::Completed,
+            reason: "reached the scene's duration".into(),
+            time_s: 0.0,
+        },
         stats: RunStats::default(),
         payload: PayloadMetrics::default(),
     };
+    let mut ended: Option<(StopKind, String)> = None;
     let mut tracker = PayloadTracker::new(config.payload_target);
     let mut gripper_events = config.gripper_events.clone();
     gripper_events.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -150,11 +242,23 @@ pub fn run(parts: RunParts<'_>, config: &RunConfig, observer: &mut dyn RunObserv
                 detail: String| {
         let e = Event { time, kind, detail };
         observer.event(&e);
-        out.events.push(e);
+        if out.events.len() < MAX_EVENTS {
+            out.events.push(e);
+        } else {
+            out.events_dropped += 1;
+        }
     };
 
     for k in 0..steps {
         let t = k as f64 * dt;
+        // 0. stop requests (signals, failed outputs)
+        if let Some(request) = observer.poll() {
+            ended = Some(match request {
+                StopRequest::Interrupt(why) => (StopKind::Interrupted, why),
+                StopRequest::Failure(why) => (StopKind::Error, why),
+            });
+            break;
+        }
         // 1. events
         while next_gripper < gripper_events.len() && gripper_events[next_gripper].0 <= t + 1e-9 {
             let cmd = gripper_events[next_gripper].1;
@@ -187,7 +291,7 @@ pub fn run(parts: RunParts<'_>, config: &RunConfig, observer: &mut dyn RunObserv
         let r = match reference.sample(t) {
             Ok(r) => r,
             Err(e) => {
-                out.diverged = Some(format!("reference failed at t = {t:.3} s: {e}"));
+                ended = Some((StopKind::Error, e.to_string()));
                 break;
             }
         };
@@ -254,7 +358,7 @@ pub fn run(parts: RunParts<'_>, config: &RunConfig, observer: &mut dyn RunObserv
                 saturated: d.saturated,
             };
             observer.frame(k as u64, &frame);
-            out.frames.push(frame);
+            out.frames_logged += 1;
         }
         if let Err(e) = plant.step(
             &PlantInput {
@@ -264,7 +368,11 @@ pub fn run(parts: RunParts<'_>, config: &RunConfig, observer: &mut dyn RunObserv
             dt,
         ) {
             out.steps = k + 1;
-            out.diverged = Some(e.to_string());
+            let kind = match e {
+                crate::SimError::Diverged { .. } => StopKind::Diverged,
+                _ => StopKind::Error,
+            };
+            ended = Some((kind, e.to_string()));
             break;
         }
         if let Some(w) = &mut wind {
@@ -273,7 +381,7 @@ pub fn run(parts: RunParts<'_>, config: &RunConfig, observer: &mut dyn RunObserv
         out.steps = k + 1;
         // 7. check
         if let Some(reason) = check(&plant.truth().q, &r.reference.q, &config.limits) {
-            out.diverged = Some(reason);
+            ended = Some((StopKind::Diverged, reason));
             break;
         }
         if k % progress_every == 0 {
@@ -281,10 +389,15 @@ pub fn run(parts: RunParts<'_>, config: &RunConfig, observer: &mut dyn RunObserv
         }
     }
     out.sim_time = out.steps as f64 * dt;
-    if let Some(reason) = out.diverged.clone() {
-        let t = out.sim_time;
-        emit(&mut out, observer, t, EventKind::Diverged, reason);
+    if let Some((kind, reason)) = ended {
+        if kind == StopKind::Diverged {
+            let t = out.sim_time;
+            emit(&mut out, observer, t, EventKind::Diverged, reason.clone());
+        }
+        out.stop.kind = kind;
+        out.stop.reason = reason;
     }
+    out.stop.time_s = out.sim_time;
     out.payload = tracker.finish(plant.payload().as_ref());
     out.wall_time = started.elapsed().as_secs_f64();
     out

@@ -4,13 +4,15 @@
 use std::path::{Path, PathBuf};
 
 use uam_cli::simulate::{Overrides, Prepared, prepare, simulate};
-use uam_sim::runner::{NoObserver, RunOutput};
+use uam_model::record::Frame;
+use uam_sim::runner::{CollectFrames, RunOutput};
 
 pub fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
-pub fn run_scene(name: &str, o: Overrides) -> (Prepared, RunOutput) {
+/// Runs a shipped scene in memory: the prepared scene, the output and every frame.
+pub fn run_scene(name: &str, o: Overrides) -> (Prepared, RunOutput, Vec<Frame>) {
     let r = root();
     let p = prepare(
         &r.join("scenes").join(name),
@@ -18,6 +20,7 @@ pub fn run_scene(name: &str, o: Overrides) -> (Prepared, RunOutput) {
         &o,
     )
     .expect("scene loads");
-    let out = simulate(&p, &mut NoObserver).expect("scene runs");
-    (p, out)
+    let mut frames = CollectFrames::default();
+    let out = simulate(&p, &mut frames).expect("scene runs");
+    (p, out, frames.0)
 }
