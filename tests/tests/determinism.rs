@@ -5,7 +5,9 @@
 //! differences (libm variants between machines, a reordered but equal formula) do not matter:
 //! they stay near 1e-12 here, while a real change of the model or the controller moves the
 //! trajectory by far more than 1e-6.
-//! Update the constant only for an intended change (run with `UAM_PRINT_DIGEST=1`).
+//! Update the constants only for an intended change (run with `UAM_PRINT_DIGEST=1`). The measured
+//! signals (`meas_*` columns, added after the first digest was pinned) have their own digest, so
+//! adding them left the trajectory's digest as it was.
 
 mod common;
 
@@ -36,11 +38,13 @@ fn csv_of(name: &str, seconds: f64) -> Vec<u8> {
     b
 }
 
-fn rounded_digest(csv: &[u8]) -> u64 {
+/// The rounded digest of the columns whose name `keep` accepts.
+fn rounded_digest(csv: &[u8], keep: impl Fn(&str) -> bool) -> u64 {
     let text = String::from_utf8_lossy(csv);
+    let header: Vec<bool> = text.lines().next().unwrap().split(',').map(&keep).collect();
     let mut s = String::new();
     for line in text.lines().skip(1) {
-        for cell in line.split(',') {
+        for (cell, _) in line.split(',').zip(&header).filter(|(_, k)| **k) {
             match cell.parse::<f64>() {
                 Ok(v) => s.push_str(&format!("{},", (v * 1e6).round() as i64)),
                 Err(_) => s.push(','),
@@ -51,8 +55,12 @@ fn rounded_digest(csv: &[u8]) -> u64 {
     fnv(s.as_bytes())
 }
 
-/// The pinned digest of 2 s of `scenes/hover.toml` (noise and gusts on).
+/// The pinned digest of 2 s of `scenes/hover.toml` (noise and gusts on): the true state,
+/// references, inputs, estimates and payload columns.
 const HOVER_DIGEST: u64 = 0x2225_c513_07d5_7e80;
+
+/// The pinned digest of the same run's measured signals (`meas_*`: what the controller saw).
+const HOVER_MEASURED_DIGEST: u64 = 0xa5d1_1610_4b0b_0eca;
 
 #[test]
 fn the_same_scene_and_seed_give_a_bit_identical_time_series() {
@@ -64,9 +72,15 @@ fn the_same_scene_and_seed_give_a_bit_identical_time_series() {
 
 #[test]
 fn hover_trajectory_digest_is_unchanged() {
-    let d = rounded_digest(&csv_of("hover.toml", 2.0));
+    let csv = csv_of("hover.toml", 2.0);
+    let d = rounded_digest(&csv, |c| !c.starts_with("meas_"));
+    let m = rounded_digest(&csv, |c| c.starts_with("meas_"));
     if std::env::var_os("UAM_PRINT_DIGEST").is_some() {
-        eprintln!("hover digest: {d:#x}");
+        eprintln!("hover digest: {d:#x}, measured: {m:#x}");
     }
     assert_eq!(d, HOVER_DIGEST, "hover digest changed to {d:#x}");
+    assert_eq!(
+        m, HOVER_MEASURED_DIGEST,
+        "measured digest changed to {m:#x}"
+    );
 }

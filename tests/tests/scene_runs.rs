@@ -61,6 +61,7 @@ fn the_analytic_engine_runs_the_same_scene_with_a_mass_step_payload() {
     std::fs::write(&tmp, text).unwrap();
     let p = uam_cli::simulate::prepare(&tmp, Some(&r.join("robot/aerial_manipulator.urdf")), &o)
         .unwrap();
+    assert_eq!(p.scene.engine, uam_cli::scene::EngineKind::Analytic);
     let out = uam_cli::simulate::simulate(&p, &mut uam_sim::runner::NoObserver).unwrap();
     assert!(out.stop.is_complete(), "{:?}", out.stop);
     assert!(

@@ -113,27 +113,33 @@ fn tree(krate: &str, depth: Option<u32>) -> Result<BTreeSet<String>, String> {
         .collect())
 }
 
-/// Checks every rule; returns the violations (empty when the layering holds).
-pub fn check() -> Result<Vec<String>, String> {
+/// A crate's dependencies as `cargo tree` lists them.
+pub trait Graph {
+    /// Every normal dependency of `krate`, transitively (`direct: false`) or direct only.
+    fn dependencies(&self, krate: &str, direct: bool) -> Result<BTreeSet<String>, String>;
+}
+
+/// The workspace's real graph, from `cargo tree`.
+pub struct CargoTree;
+
+impl Graph for CargoTree {
+    fn dependencies(&self, krate: &str, direct: bool) -> Result<BTreeSet<String>, String> {
+        tree(krate, direct.then_some(1))
+    }
+}
+
+/// Checks `rules` on `graph`; returns the violations (empty when the layering holds).
+pub fn check_graph(rules: &[Rule], graph: &dyn Graph) -> Result<Vec<String>, String> {
     let mut violations = Vec::new();
-    let root = crate::workspace_root();
-    for rule in rules() {
-        if !root
-            .join("crates")
-            .join(rule.krate)
-            .join("Cargo.toml")
-            .exists()
-        {
-            continue; // a layer not built yet has nothing to check
-        }
-        let all = tree(rule.krate, None)?;
+    for rule in rules {
+        let all = graph.dependencies(rule.krate, false)?;
         for f in rule.forbidden {
             if all.contains(*f) {
                 violations.push(format!("{} depends on {f}", rule.krate));
             }
         }
         if let Some(allowed) = rule.direct_only {
-            for d in tree(rule.krate, Some(1))? {
+            for d in graph.dependencies(rule.krate, true)? {
                 if !allowed.contains(&d.as_str()) {
                     violations.push(format!(
                         "{} has direct dependency {d}; only {} are allowed",
@@ -145,6 +151,22 @@ pub fn check() -> Result<Vec<String>, String> {
         }
     }
     Ok(violations)
+}
+
+/// Checks every rule on the workspace; returns the violations (empty when the layering holds).
+pub fn check() -> Result<Vec<String>, String> {
+    let root = crate::workspace_root();
+    // A layer not built yet has nothing to check.
+    let present: Vec<Rule> = rules()
+        .into_iter()
+        .filter(|r| {
+            root.join("crates")
+                .join(r.krate)
+                .join("Cargo.toml")
+                .exists()
+        })
+        .collect();
+    check_graph(&present, &CargoTree)
 }
 
 /// The subcommand.

@@ -55,11 +55,45 @@ pub(crate) fn positive_seconds(s: &str) -> Result<f64, String> {
     }
 }
 
-/// Parses a controller name for `--controller`.
-pub(crate) fn controller_kind(s: &str) -> Result<uam_control::ControllerKind, String> {
-    uam_control::ControllerKind::parse(s)
-        .ok_or_else(|| format!("unknown controller `{s}` (expected dob-flc or dob-pd)"))
+/// A clap value enum over a library enum whose `name()` is the one home of its names.
+macro_rules! named_value_enum {
+    ($(#[$doc:meta])* $arg:ident, $inner:ty, [$($v:expr),+ $(,)?]) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        pub(crate) struct $arg(pub(crate) $inner);
+
+        impl clap::ValueEnum for $arg {
+            fn value_variants<'a>() -> &'a [Self] {
+                &[$($arg($v)),+]
+            }
+
+            fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+                Some(clap::builder::PossibleValue::new(self.0.name()))
+            }
+        }
+    };
 }
+
+named_value_enum!(
+    /// `--controller`: `dob-flc` or `dob-pd`.
+    ControllerArg,
+    uam_control::ControllerKind,
+    [
+        uam_control::ControllerKind::DobFlc,
+        uam_control::ControllerKind::DobPd
+    ]
+);
+
+named_value_enum!(
+    /// `--camera`: `chase`, `fixed` or `side`.
+    CameraArg,
+    uam_render::CameraMode,
+    [
+        uam_render::CameraMode::Chase,
+        uam_render::CameraMode::Fixed,
+        uam_render::CameraMode::Side
+    ]
+);
 
 /// Scene overrides shared by `run`, `compare` and `render`.
 #[derive(Debug, Clone, clap::Args)]

@@ -7,12 +7,11 @@ use serde_json::{Value, json};
 use uam_cli::simulate::{prepare, simulate};
 use uam_cli::summary::RunSummary;
 use uam_cli::timeseries;
-use uam_control::ControllerKind;
-use uam_render::{CameraMode, Overlay, RenderConfig, VideoSink, render_video};
+use uam_render::{Overlay, RenderConfig, VideoSink, render_video};
 use uam_sim::runner::{CollectFrames, StopKind};
 
 use crate::Failure;
-use crate::args::{OverrideArgs, controller_kind};
+use crate::args::{CameraArg, ControllerArg, OverrideArgs};
 
 fn size(s: &str) -> Result<(u32, u32), String> {
     let (w, h) = s
@@ -28,11 +27,6 @@ fn size(s: &str) -> Result<(u32, u32), String> {
 
 /// The most video frames one render makes (an hour at 30 fps).
 const MAX_VIDEO_FRAMES: f64 = 108_000.0;
-
-fn camera(s: &str) -> Result<CameraMode, String> {
-    s.parse::<CameraMode>()
-        .map_err(|_| format!("unknown camera `{s}` (expected chase, fixed or side)"))
-}
 
 /// `uam render`.
 #[derive(Debug, clap::Args)]
@@ -58,14 +52,14 @@ pub(crate) struct RenderArgs {
     #[arg(long, default_value = "1280x720", value_parser = size)]
     size: (u32, u32),
     /// Camera.
-    #[arg(long, default_value = "chase", value_parser = camera)]
-    camera: CameraMode,
+    #[arg(long, value_enum, default_value = "chase")]
+    camera: CameraArg,
     /// Multisampling: 1 or 4 (4 is slow on CPU adapters).
     #[arg(long, default_value_t = 1)]
     msaa: u32,
     /// Controller (default: the scene's).
-    #[arg(long, value_parser = controller_kind)]
-    controller: Option<ControllerKind>,
+    #[arg(long, value_enum)]
+    controller: Option<ControllerArg>,
     #[command(flatten)]
     picks: OverrideArgs,
 }
@@ -75,7 +69,7 @@ pub(crate) fn render(a: &RenderArgs) -> Result<Value, Failure> {
         width: a.size.0,
         height: a.size.1,
         fps: a.fps,
-        camera: a.camera,
+        camera: a.camera.0,
         msaa: a.msaa,
         ..RenderConfig::default()
     };
@@ -86,7 +80,7 @@ pub(crate) fn render(a: &RenderArgs) -> Result<Value, Failure> {
     let p = prepare(
         &a.scene,
         a.picks.robot.as_deref(),
-        &a.picks.overrides(a.controller),
+        &a.picks.overrides(a.controller.map(|c| c.0)),
     )?;
     let (frames, label) = match &a.from_run {
         Some(dir) => {

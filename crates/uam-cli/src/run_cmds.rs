@@ -16,7 +16,7 @@ use uam_sim::runner::{RunObserver, RunOutput, Stop, StopKind, StopRequest};
 use uam_sim::validation::{ACCELERATION_TOLERANCE, MASS_MATRIX_TOLERANCE, validate};
 
 use crate::Failure;
-use crate::args::{OverrideArgs, RobotArg, controller_kind};
+use crate::args::{ControllerArg, OverrideArgs, RobotArg};
 use crate::progress::Progress;
 use crate::signals;
 
@@ -38,8 +38,8 @@ pub(crate) struct RunArgs {
     #[command(flatten)]
     scene: SceneArgs,
     /// Controller (default: the scene's).
-    #[arg(long, value_parser = controller_kind)]
-    controller: Option<ControllerKind>,
+    #[arg(long, value_enum)]
+    controller: Option<ControllerArg>,
     /// Save a Rerun recording (timeline `sim_time`, sequence `step`).
     #[arg(long, value_name = "FILE.rrd")]
     rerun: Option<PathBuf>,
@@ -251,7 +251,7 @@ pub(crate) fn run(a: &RunArgs) -> Result<Value, Failure> {
     let p = prepare(
         &s.scene,
         s.picks.robot.as_deref(),
-        &s.picks.overrides(a.controller),
+        &s.picks.overrides(a.controller.map(|c| c.0)),
     )?;
     let sink = match (&a.rerun, &a.rerun_connect) {
         (Some(f), _) => Some(RecordSink::File(f.clone())),

@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, anyhow};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use uam_model::Transform;
+use uam_model::interface::{MEASURED, Measurement};
 use uam_model::math::{Vector6, Vector8};
 use uam_model::record::{COORDINATES, Frame, INPUTS, TASK};
 
@@ -39,6 +40,7 @@ pub fn columns() -> Vec<String> {
     c.extend(["wind_x", "wind_y", "wind_z"].map(String::from));
     c.extend(PAYLOAD.map(String::from));
     c.extend(["contact_force", "gripper", "saturated"].map(String::from));
+    c.extend(MEASURED.iter().map(|n| format!("meas_{n}")));
     c
 }
 
@@ -111,6 +113,7 @@ impl Writer {
         push(fr.contact_force);
         push(fr.gripper);
         push(if fr.saturated { 1.0 } else { 0.0 });
+        fr.measured.signals().iter().for_each(|v| push(*v));
         self.line.push('\n');
         self.w
             .write_all(self.line.as_bytes())
@@ -188,6 +191,7 @@ pub fn read(path: &Path, max_frames: Option<usize>) -> anyhow::Result<Vec<Frame>
     let (ee0, eed0, u0) = (col("x_e"), col("x_e_des"), col("F1"));
     let (dist0, wind0, pay0) = (col("dist_x"), col("wind_x"), col("payload_x"));
     let (contact, gripper, saturated) = (col("contact_force"), col("gripper"), col("saturated"));
+    let meas0 = col("meas_x");
     let width = layout.names.len();
     let mut frames = Vec::new();
     let mut pending: Option<Frame> = None;
@@ -262,6 +266,13 @@ pub fn read(path: &Path, max_frames: Option<usize>) -> anyhow::Result<Vec<Frame>
             contact_force: num(contact)?,
             gripper: num(gripper)?,
             saturated: num(saturated)? != 0.0,
+            measured: {
+                let mut m = [0.0; 19];
+                for (k, v) in m.iter_mut().enumerate() {
+                    *v = num(meas0 + k)?;
+                }
+                Measurement::from_signals(num(time)?, &m)
+            },
         };
         if n % every == 0 {
             frames.push(frame);
@@ -295,6 +306,7 @@ mod tests {
                 .then(|| Transform::new(nalgebra::Matrix3::identity(), Vector3::new(t, 0.0, 1.0))),
             contact_force: t * 2.0,
             saturated: t > 1.0,
+            measured: Measurement::from_signals(t, &std::array::from_fn(|i| t - i as f64 * 0.25)),
         }
     }
 

@@ -35,7 +35,7 @@ fn fails_with_one_line(args: &[&str], needle: &str) {
     assert!(first.contains(needle), "{first} lacks {needle}");
     for l in err.lines().skip(1).filter(|l| !l.trim().is_empty()) {
         assert!(
-            l.starts_with("Usage:") || l.starts_with("For more information"),
+            l.starts_with("Usage:") || l.starts_with("For more information") || l.starts_with(' '),
             "a second line that is not clap's usage: {l}"
         );
     }

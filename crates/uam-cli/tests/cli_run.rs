@@ -37,7 +37,7 @@ fn stderr_line(o: &Output) -> String {
     let e = String::from_utf8_lossy(&o.stderr).to_string();
     for l in e.lines().skip(1).filter(|l| !l.trim().is_empty()) {
         assert!(
-            l.starts_with("Usage:") || l.starts_with("For more information"),
+            l.starts_with("Usage:") || l.starts_with("For more information") || l.starts_with(' '),
             "not one line: {e}"
         );
     }

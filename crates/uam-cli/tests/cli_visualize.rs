@@ -133,7 +133,9 @@ fn bad_render_arguments_are_one_line() {
         assert!(first.contains(needle), "{e}");
         for l in e.lines().skip(1).filter(|l| !l.trim().is_empty()) {
             assert!(
-                l.starts_with("Usage:") || l.starts_with("For more information"),
+                l.starts_with("Usage:")
+                    || l.starts_with("For more information")
+                    || l.starts_with(' '),
                 "{e}"
             );
         }

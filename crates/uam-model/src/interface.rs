@@ -9,7 +9,7 @@ use nalgebra::{Vector2, Vector3};
 use crate::math::{Vector6, Vector8, body_to_euler_rates, rotation_zyx};
 
 /// Sensor readings at one control step (1 kHz in the paper). Never ground truth.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Measurement {
     /// Time stamp (s).
     pub time: f64,
@@ -29,7 +29,66 @@ pub struct Measurement {
     pub joint_velocities: Vector2<f64>,
 }
 
+/// Names of the measured signals in the order of [`Measurement::signals`] (units: m, rad,
+/// m/s, rad/s, m/s^2, rad, rad/s as in [`Measurement`]'s fields).
+pub const MEASURED: [&str; 19] = [
+    "x",
+    "y",
+    "z",
+    "psi",
+    "theta",
+    "phi",
+    "vx",
+    "vy",
+    "vz",
+    "gyro_x",
+    "gyro_y",
+    "gyro_z",
+    "accel_x",
+    "accel_y",
+    "accel_z",
+    "theta1",
+    "theta2",
+    "theta1_rate",
+    "theta2_rate",
+];
+
 impl Measurement {
+    /// Every reading as one list, in the order of [`MEASURED`].
+    pub fn signals(&self) -> [f64; 19] {
+        let mut out = [0.0; 19];
+        let parts: [&[f64]; 7] = [
+            self.position.as_slice(),
+            self.euler.as_slice(),
+            self.velocity.as_slice(),
+            self.gyro.as_slice(),
+            self.specific_force.as_slice(),
+            self.joint_positions.as_slice(),
+            self.joint_velocities.as_slice(),
+        ];
+        let mut k = 0;
+        for p in parts {
+            out[k..k + p.len()].copy_from_slice(p);
+            k += p.len();
+        }
+        out
+    }
+
+    /// The inverse of [`Measurement::signals`].
+    pub fn from_signals(time: f64, s: &[f64; 19]) -> Self {
+        let v3 = |i: usize| Vector3::new(s[i], s[i + 1], s[i + 2]);
+        Self {
+            time,
+            position: v3(0),
+            euler: v3(3),
+            velocity: v3(6),
+            gyro: v3(9),
+            specific_force: v3(12),
+            joint_positions: Vector2::new(s[15], s[16]),
+            joint_velocities: Vector2::new(s[17], s[18]),
+        }
+    }
+
     /// Measured generalized coordinates `q` (dim 8).
     pub fn q(&self) -> Vector8 {
         let (p, e, j) = (&self.position, &self.euler, &self.joint_positions);

@@ -7,6 +7,7 @@
 use nalgebra::{Vector3, Vector6};
 use serde::{Deserialize, Serialize};
 
+use crate::interface::Measurement;
 use crate::math::{Transform, Vector8};
 
 /// Names of the generalized coordinates, in the order of `q` (m, m, m, rad x 5).
@@ -53,6 +54,8 @@ pub struct Frame {
     pub contact_force: f64,
     /// Whether an actuator limit was active this step.
     pub saturated: bool,
+    /// What the controller measured at this time (noisy sensors), next to the truth above.
+    pub measured: Measurement,
 }
 
 /// A box in the scene (stand, payload, obstacle).

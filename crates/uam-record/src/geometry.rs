@@ -15,7 +15,7 @@ use rerun::{
     Transform3D,
 };
 use uam_model::math::Transform;
-use uam_model::record::BoxItem;
+use uam_model::record::{BoxItem, SceneLayout};
 use uam_model::robot::{Geometry, Shape};
 
 /// Mesh file extensions Rerun's `Asset3D` can show.
@@ -24,8 +24,9 @@ const MESH_FORMATS: [&str; 4] = ["glb", "gltf", "obj", "stl"];
 const DEFAULT_COLOR: [f32; 4] = [0.6, 0.6, 0.6, 1.0];
 /// Colour of the ground (RGBA, 0-1).
 const GROUND_COLOR: [f32; 4] = [0.55, 0.6, 0.5, 1.0];
-/// Side length of the square ground patch (m).
-pub(crate) const GROUND_SIZE: f64 = 20.0;
+/// Margin of the ground patch around the stands and the world origin (m): the viewer frames
+/// its default eye on the scene's bounds, so the patch stays close to where the robot works.
+pub(crate) const GROUND_MARGIN: f64 = 1.5;
 /// Thickness of the ground box below the ground plane (m).
 const GROUND_THICKNESS: f64 = 0.01;
 
@@ -186,12 +187,29 @@ pub(crate) fn payload_box(item: &BoxItem) -> Boxes3D {
     .with_fill_mode(FillMode::Solid)
 }
 
-/// The ground: a [`GROUND_SIZE`] square, thin box whose top face lies at `ground_z` (m).
-pub(crate) fn ground(ground_z: f64) -> Boxes3D {
+/// The ground: a thin box whose top face lies at `layout.ground_z` (m), covering the world
+/// origin and every stand with [`GROUND_MARGIN`] around them.
+pub(crate) fn ground(layout: &SceneLayout) -> Boxes3D {
     let h = GROUND_THICKNESS;
+    let (mut lo, mut hi) = ([0.0f64; 2], [0.0f64; 2]);
+    for s in &layout.stands {
+        for k in 0..2 {
+            lo[k] = lo[k].min(s.pose.p[k] - s.size[k] / 2.0);
+            hi[k] = hi[k].max(s.pose.p[k] + s.size[k] / 2.0);
+        }
+    }
+    let centre = [(lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0];
+    let size = [
+        hi[0] - lo[0] + 2.0 * GROUND_MARGIN,
+        hi[1] - lo[1] + 2.0 * GROUND_MARGIN,
+    ];
     Boxes3D::from_centers_and_sizes(
-        [[0.0, 0.0, (ground_z - h / 2.0) as f32]],
-        [[GROUND_SIZE as f32, GROUND_SIZE as f32, h as f32]],
+        [[
+            centre[0] as f32,
+            centre[1] as f32,
+            (layout.ground_z - h / 2.0) as f32,
+        ]],
+        [[size[0] as f32, size[1] as f32, h as f32]],
     )
     .with_colors([color(GROUND_COLOR)])
     .with_fill_mode(FillMode::Solid)

@@ -1,6 +1,8 @@
 //! The viewer layout sent with every recording (as the application's default blueprint, so a
 //! layout the user arranged stays theirs): the 3D scene beside tabs of plots, the event log
-//! below, and the `sim_time` timeline selected.
+//! below, and the `sim_time` timeline selected. The 3D view's default eye frames the scene's
+//! bounds (Rerun 0.36's Rust blueprint API does not set the eye), which is why the ground patch
+//! covers only the stands and the origin with a margin; the world is logged z-up.
 
 use rerun::blueprint::{
     Blueprint, ContainerLike, Horizontal, Spatial3DView, Tabs, TextLogView, TimePanel,
@@ -25,6 +27,7 @@ pub(crate) fn blueprint() -> Blueprint {
         plot("task error", &["task_error"]),
         plot("inputs", &["u", "u_limit"]),
         plot("disturbance", &["disturbance"]),
+        plot("measured", &["measured"]),
         TimeSeriesView::new("contact")
             .with_origin(PLOTS)
             .with_contents([

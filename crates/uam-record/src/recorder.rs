@@ -206,8 +206,7 @@ impl Recorder {
             ])
             .with_labels(["x", "y", "z"]);
         rec.log_static(WORLD_AXES, &axes).map_err(rerun)?;
-        rec.log_static(GROUND, &ground(layout.ground_z))
-            .map_err(rerun)?;
+        rec.log_static(GROUND, &ground(layout)).map_err(rerun)?;
         let mut used = std::collections::HashSet::new();
         for (k, stand) in layout.stands.iter().enumerate() {
             let mut leaf = stand.name.clone();

@@ -4,6 +4,7 @@
 
 use rerun::{EntityPath, RecordingStream, Scalars, SeriesLines, TimeColumn};
 use uam_model::RobotModel;
+use uam_model::interface::MEASURED;
 use uam_model::math::wrap_angle;
 use uam_model::record::Frame;
 
@@ -18,7 +19,13 @@ use crate::error::RecordError;
 pub(crate) const CHUNK_SECS: f64 = 1.0;
 
 /// Number of series a frame contributes.
-pub(crate) const SERIES: usize = 8 + 8 + 6 + 6 + 8 + 2;
+pub(crate) const SERIES: usize = 8 + 8 + 6 + 6 + 8 + MEASURED.len() + 2;
+
+/// Units of the measured signals, in the order of [`MEASURED`].
+const MEASURED_UNITS: [&str; 19] = [
+    "m", "m", "m", "rad", "rad", "rad", "m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s", "m/s^2",
+    "m/s^2", "m/s^2", "rad", "rad", "rad/s", "rad/s",
+];
 
 /// Entity path, legend name and unit of each series, in the order of [`frame_values`].
 pub(crate) fn series() -> Vec<(String, String)> {
@@ -33,6 +40,7 @@ pub(crate) fn series() -> Vec<(String, String)> {
     group("task_error", &TASK_ERROR_NAMES, &TASK_ERROR_UNITS);
     group("u", &U_NAMES, &U_UNITS);
     group("disturbance", &Q_NAMES, &FORCE_UNITS);
+    group("measured", &MEASURED, &MEASURED_UNITS);
     s.push((
         format!("{PLOTS}/contact_force"),
         "contact force (N)".to_string(),
@@ -53,8 +61,9 @@ pub(crate) fn frame_values(f: &Frame) -> [f64; SERIES] {
     }
     v[22..28].copy_from_slice(f.u.as_slice());
     v[28..36].copy_from_slice(f.disturbance.as_slice());
-    v[36] = f.contact_force;
-    v[37] = if f.saturated { 1.0 } else { 0.0 };
+    v[36..55].copy_from_slice(&f.measured.signals());
+    v[55] = f.contact_force;
+    v[56] = if f.saturated { 1.0 } else { 0.0 };
     v
 }
 

@@ -40,6 +40,7 @@ fn frame(robot: &RobotModel, k: usize) -> Frame {
         payload: None,
         contact_force: 0.0,
         saturated: false,
+        measured: Default::default(),
     }
 }
 

@@ -54,6 +54,7 @@ fn flight(robot: &RobotModel, seconds: f64) -> Vec<Frame> {
                 payload: None,
                 contact_force: 0.0,
                 saturated: false,
+                measured: Default::default(),
             }
         })
         .collect()

@@ -116,6 +116,7 @@ fn interpolate(a: &Frame, b: &Frame, s: f64, time: f64) -> Frame {
         },
         contact_force: lerp(a.contact_force, b.contact_force),
         saturated: near.saturated,
+        measured: near.measured,
     }
 }
 
@@ -153,6 +154,7 @@ mod tests {
             payload: None,
             contact_force: 0.0,
             saturated: false,
+            measured: Default::default(),
         }
     }
 

@@ -356,6 +356,7 @@ pub fn run(parts: RunParts<'_>, config: &RunConfig, observer: &mut dyn RunObserv
                 payload: payload.map(|p| p.pose),
                 contact_force: plant.contact_force(),
                 saturated: d.saturated,
+                measured: measurement,
             };
             observer.frame(k as u64, &frame);
             out.frames_logged += 1;

@@ -78,6 +78,7 @@ pub fn frames(n: usize, dt: f64) -> Vec<Frame> {
                 )),
                 contact_force: if t > 0.5 { 3.0 } else { 0.0 },
                 saturated: i % 500 == 0,
+                measured: Default::default(),
             }
         })
         .collect()

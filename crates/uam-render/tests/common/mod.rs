@@ -42,6 +42,7 @@ pub fn hover_frame(robot: &RobotModel, time: f64) -> Frame {
         payload: None,
         contact_force: 0.0,
         saturated: false,
+        measured: Default::default(),
     }
 }
 
