@@ -29,6 +29,18 @@ pub enum ModelError {
         /// What is wrong, with the line and field where known.
         message: String,
     },
+    /// A `<mesh filename=...>` of a visual or collision names a file that does not exist.
+    #[error("link `{link}`: {element} mesh `{filename}` does not exist (looked for {})", path.display())]
+    MissingMesh {
+        /// The link.
+        link: String,
+        /// `visual` or `collision`.
+        element: &'static str,
+        /// The file name as written in the URDF.
+        filename: String,
+        /// Where it was looked for (resolved against the URDF's folder).
+        path: PathBuf,
+    },
     /// A link the model needs is missing from the URDF.
     #[error("URDF has no link named `{name}`")]
     MissingLink {

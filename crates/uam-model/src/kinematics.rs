@@ -6,7 +6,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use crate::error::ModelError;
 use crate::math::{Transform, Vector8, axis_angle, euler_zyx, rotation_zyx};
-use crate::robot::{Body, Eq6Lengths, JointKind, RobotModel};
+use crate::robot::{Body, Eq6Lengths, JointKind, RobotModel, Shape};
 
 /// Frames of the arm in the quadrotor's body frame at joint angles `(theta1, theta2)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -116,6 +116,63 @@ pub fn link_poses(model: &RobotModel, q: &Vector8, gripper: f64) -> Vec<Transfor
         poses[j.child] = poses[j.parent].compose(&j.transform(value));
     }
     poses
+}
+
+/// The clear width (m) between the two fingers' inner collision faces with the driving finger
+/// joint at `gripper` (m or rad): the largest cube side that fits between them. Measured along
+/// the line through the two finger links' origins. `None` unless the gripper has exactly two
+/// finger joints whose finger links (with what is fixed to them) collide through primitives.
+pub fn finger_gap(model: &RobotModel, gripper: f64) -> Option<f64> {
+    let [a, b] = model.gripper.joints[..] else {
+        return None;
+    };
+    let poses = link_poses(model, &Vector8::zeros(), gripper);
+    // The links that move with each finger joint: its child and what hangs on it by fixed joints.
+    let mut finger = vec![None; model.links.len()];
+    for (k, j) in model.joints.iter().enumerate() {
+        if k == a || k == b {
+            finger[j.child] = Some(k);
+        } else if j.kind == JointKind::Fixed {
+            finger[j.child] = finger[j.parent];
+        }
+    }
+    let (ca, cb) = (
+        poses[model.joints[a].child].p,
+        poses[model.joints[b].child].p,
+    );
+    let d = (ca - cb).try_normalize(1e-12)?;
+    // Lowest and highest extent of one finger's collision shapes along d.
+    let extent = |k: usize| -> Option<(f64, f64)> {
+        let mut range: Option<(f64, f64)> = None;
+        for (l, link) in model.links.iter().enumerate() {
+            if finger[l] != Some(k) {
+                continue;
+            }
+            for g in &link.collisions {
+                let t = poses[l].compose(&g.origin);
+                let axis_z = t.r.column(2).dot(&d).abs();
+                let half = match g.shape {
+                    Shape::Box { size } => (0..3)
+                        .map(|i| t.r.column(i).dot(&d).abs() * size[i] / 2.0)
+                        .sum(),
+                    Shape::Sphere { radius } => radius,
+                    Shape::Cylinder { radius, length } => {
+                        axis_z * length / 2.0 + radius * (1.0 - axis_z * axis_z).max(0.0).sqrt()
+                    }
+                    Shape::Capsule { radius, length } => axis_z * length / 2.0 + radius,
+                    Shape::Mesh { .. } => return None,
+                };
+                let c = t.p.dot(&d);
+                let (lo, hi) = range.map_or((c - half, c + half), |(lo, hi)| {
+                    (lo.min(c - half), hi.max(c + half))
+                });
+                range = Some((lo, hi));
+            }
+        }
+        range
+    };
+    // Finger a lies on the +d side of finger b.
+    Some(extent(a)?.0 - extent(b)?.1)
 }
 
 /// Paper Eq. 6 written out: the tool frame in the world at `phi = theta = 0`.

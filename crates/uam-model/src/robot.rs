@@ -304,10 +304,16 @@ pub struct RobotModel {
     pub lengths: Eq6Lengths,
     /// Folder of the URDF (for meshes), if loaded from a file.
     pub source_dir: Option<PathBuf>,
+    /// What loading found usable but worth telling (a visual mesh the video renderer does not
+    /// draw), one sentence each; the caller prints them.
+    pub warnings: Vec<String>,
 }
 
 impl RobotModel {
-    /// Loads `urdf_path` and the robot data file beside it (same stem, `.toml`).
+    /// Loads `urdf_path` and the robot data file beside it (same stem, `.toml`). Every
+    /// `<mesh filename=...>` must name an existing file ([`resolve_mesh`]), else
+    /// [`ModelError::MissingMesh`]; a visual mesh that exists is kept, with a warning in
+    /// [`RobotModel::warnings`] (the video renderer draws primitives only).
     pub fn load(urdf_path: impl AsRef<Path>) -> Result<Self, ModelError> {
         let urdf_path = urdf_path.as_ref();
         let data_path = urdf_path.with_extension("toml");
@@ -315,6 +321,7 @@ impl RobotModel {
         let data = read(&data_path)?;
         let mut model = Self::build(&urdf, urdf_path, &data, &data_path)?;
         model.source_dir = urdf_path.parent().map(Path::to_path_buf);
+        model.warnings = check_meshes(&model.links, model.source_dir.as_deref())?;
         Ok(model)
     }
 
@@ -370,6 +377,30 @@ impl RobotModel {
         [t, t, t, t, (-l1.effort, l1.effort), (-l2.effort, l2.effort)]
     }
 
+    /// The range `(lower, upper)` of the driving finger joint's value (m or rad) that keeps
+    /// every finger joint, through its mimic relation, within its URDF limits. Lower closes,
+    /// upper opens the gripper widest.
+    pub fn gripper_range(&self) -> (f64, f64) {
+        let driver = self.gripper.joints[0];
+        let mut range = (f64::NEG_INFINITY, f64::INFINITY);
+        for &k in &self.gripper.joints {
+            let j = &self.joints[k];
+            let Some(l) = j.limit else { continue };
+            let (lo, hi) = match j.mimic.filter(|m| m.joint == driver && k != driver) {
+                Some(m) if m.multiplier != 0.0 => {
+                    let (a, b) = (
+                        (l.lower - m.offset) / m.multiplier,
+                        (l.upper - m.offset) / m.multiplier,
+                    );
+                    (a.min(b), a.max(b))
+                }
+                _ => (l.lower, l.upper),
+            };
+            range = (range.0.max(lo), range.1.min(hi));
+        }
+        range
+    }
+
     /// `u` clamped to [`Self::input_limits`].
     pub fn clamp_inputs(&self, u: &crate::math::Vector6) -> crate::math::Vector6 {
         let l = self.input_limits();
@@ -381,6 +412,52 @@ impl RobotModel {
 /// crate's source folder. For tests, benchmarks and examples.
 pub fn bundled_robot_path() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robot/aerial_manipulator.urdf")
+}
+
+/// Where a URDF mesh `filename` lies: `file://` stripped, `package://NAME/` read as the URDF's
+/// folder `source_dir`, relative paths against `source_dir` (the working directory if `None`).
+pub fn resolve_mesh(filename: &str, source_dir: Option<&Path>) -> PathBuf {
+    let base = source_dir.unwrap_or_else(|| Path::new("."));
+    if let Some(rest) = filename.strip_prefix("file://") {
+        return base.join(rest);
+    }
+    if let Some(rest) = filename.strip_prefix("package://") {
+        let inside = rest.split_once('/').map_or(rest, |(_, p)| p);
+        return base.join(inside);
+    }
+    base.join(filename)
+}
+
+/// Every mesh of every link must exist; visual meshes that do are returned as warnings (the
+/// video renderer draws only boxes, cylinders, capsules and spheres).
+fn check_meshes(links: &[Link], source_dir: Option<&Path>) -> Result<Vec<String>, ModelError> {
+    let mut warnings = Vec::new();
+    for link in links {
+        for (element, geometries) in [("visual", &link.visuals), ("collision", &link.collisions)] {
+            for g in geometries {
+                let Shape::Mesh { filename, .. } = &g.shape else {
+                    continue;
+                };
+                let path = resolve_mesh(filename, source_dir);
+                if !path.is_file() {
+                    return Err(ModelError::MissingMesh {
+                        link: link.name.clone(),
+                        element,
+                        filename: filename.clone(),
+                        path,
+                    });
+                }
+                if element == "visual" {
+                    warnings.push(format!(
+                        "link `{}`: visual mesh `{filename}` is not drawn by the video renderer \
+                         (it draws box, cylinder, capsule and sphere only)",
+                        link.name
+                    ));
+                }
+            }
+        }
+    }
+    Ok(warnings)
 }
 
 fn read(path: &Path) -> Result<String, ModelError> {
@@ -948,6 +1025,7 @@ fn reduce(
         gravity: data.gravity,
         lengths,
         source_dir: None,
+        warnings: Vec::new(),
     };
     crate::kinematics::check_eq6(&model)?;
     Ok(model)

@@ -33,15 +33,18 @@ impl NoiseConfig {
         std: 5e-3,
     };
 
-    /// Checks the numbers.
+    /// Checks the numbers: `mean` finite, `std` finite and >= 0; the error names the field.
     pub fn validate(&self) -> Result<(), ModelError> {
-        if !(self.mean.is_finite() && self.std.is_finite() && self.std >= 0.0) {
+        if !self.mean.is_finite() {
             return Err(ModelError::InvalidParameter {
-                name: "noise".into(),
-                detail: format!(
-                    "mean {} and std {} must be finite, std >= 0",
-                    self.mean, self.std
-                ),
+                name: "noise.mean".into(),
+                detail: format!("{} must be finite", self.mean),
+            });
+        }
+        if !(self.std.is_finite() && self.std >= 0.0) {
+            return Err(ModelError::InvalidParameter {
+                name: "noise.std".into(),
+                detail: format!("{} must be finite and >= 0", self.std),
             });
         }
         Ok(())

@@ -45,13 +45,28 @@ impl WindConfig {
             detail,
         };
         if !(self.reference_altitude.is_finite() && self.reference_altitude > 0.0) {
-            return Err(bad("reference_altitude", "must be positive".into()));
+            return Err(bad(
+                "reference_altitude",
+                format!("{} m must be finite and > 0", self.reference_altitude),
+            ));
         }
-        if !(self.mean_speed.is_finite() && self.gust_std.is_finite() && self.gust_std >= 0.0) {
-            return Err(bad("gust_std", "must be finite and non-negative".into()));
+        if !(self.mean_speed.is_finite() && self.mean_speed >= 0.0) {
+            return Err(bad(
+                "mean_speed",
+                format!("{} m/s must be finite and >= 0", self.mean_speed),
+            ));
+        }
+        if !(self.gust_std.is_finite() && self.gust_std >= 0.0) {
+            return Err(bad(
+                "gust_std",
+                format!("{} m/s must be finite and >= 0", self.gust_std),
+            ));
         }
         if !(self.gust_time_constant.is_finite() && self.gust_time_constant > 0.0) {
-            return Err(bad("gust_time_constant", "must be positive".into()));
+            return Err(bad(
+                "gust_time_constant",
+                format!("{} s must be finite and > 0", self.gust_time_constant),
+            ));
         }
         if self.direction.is_empty() {
             return Err(bad(

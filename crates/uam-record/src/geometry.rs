@@ -6,7 +6,7 @@
 //! `-length / 2`. Spheres become ellipsoids. Meshes are logged as `Asset3D` from the file (glTF,
 //! GLB, OBJ or STL); one that cannot be read is skipped and reported.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 use rerun::components::FillMode;
@@ -16,7 +16,7 @@ use rerun::{
 };
 use uam_model::math::Transform;
 use uam_model::record::BoxItem;
-use uam_model::robot::{Geometry, Shape};
+use uam_model::robot::{Geometry, Shape, resolve_mesh};
 
 /// Mesh file extensions Rerun's `Asset3D` can show.
 const MESH_FORMATS: [&str; 4] = ["glb", "gltf", "obj", "stl"];
@@ -146,20 +146,6 @@ pub(crate) fn visual(geometry: &Geometry, source_dir: Option<&Path>) -> Result<V
     Ok(Visual { origin, shape })
 }
 
-/// A mesh file name from the URDF as a path: `file://` stripped, `package://NAME/` read as the
-/// URDF's folder, relative paths against the URDF's folder.
-fn resolve_mesh(filename: &str, source_dir: Option<&Path>) -> PathBuf {
-    let base = source_dir.unwrap_or_else(|| Path::new("."));
-    if let Some(rest) = filename.strip_prefix("file://") {
-        return base.join(rest);
-    }
-    if let Some(rest) = filename.strip_prefix("package://") {
-        let inside = rest.split_once('/').map_or(rest, |(_, p)| p);
-        return base.join(inside);
-    }
-    base.join(filename)
-}
-
 /// A scene box (stand) posed in the world: solid, in its own colour.
 pub(crate) fn scene_box(item: &BoxItem) -> Boxes3D {
     Boxes3D::from_centers_and_sizes(
@@ -235,18 +221,5 @@ mod tests {
             .err()
             .expect("missing file");
         assert!(err.contains("arm.stl"), "{err}");
-    }
-
-    #[test]
-    fn mesh_paths_resolve_against_the_urdf_folder() {
-        let dir = Path::new("/robots/r");
-        assert_eq!(
-            resolve_mesh("package://r/meshes/a.stl", Some(dir)),
-            dir.join("meshes/a.stl")
-        );
-        assert_eq!(
-            resolve_mesh("meshes/a.stl", Some(dir)),
-            dir.join("meshes/a.stl")
-        );
     }
 }
