@@ -4,12 +4,20 @@
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
-use uam_control::ControllerConfig;
-use uam_control::trajectory::Waypoint;
+use uam_control::trajectory::{JointTrajectory, TaskTrajectory, Waypoint};
+use uam_control::{ControlError, ControllerConfig};
+use uam_model::kinematics::{finger_gap, forward_kinematics};
+use uam_model::math::wrap_angle;
 use uam_model::sensors::NoiseConfig;
 use uam_model::wind::WindConfig;
+use uam_model::{ModelError, RobotModel, Vector8};
+use uam_sim::SimError;
 use uam_sim::config::{GripperConfig, PayloadConfig, PhysicsConfig, StandConfig};
 use uam_sim::runner::DivergenceLimits;
+
+/// The robot with its payload may weigh at most this share of the rotors' summed maximum
+/// thrust, so that the controller keeps authority to accelerate and to reject disturbances.
+pub const THRUST_MARGIN: f64 = 0.8;
 
 /// Which plant runs the scene.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
@@ -225,6 +233,31 @@ impl Default for Limits {
 }
 
 impl Limits {
+    /// Checks the ranges: `max_tilt` in (0, pi/2) rad, `min_altitude` finite and >= 0,
+    /// `max_position_error` finite and > 0. The error is `(field, message)`.
+    pub fn validate(&self) -> Result<(), (String, String)> {
+        let err = |f: &str, m: String| Err((format!("limits.{f}"), m));
+        if !(self.max_tilt > 0.0 && self.max_tilt < std::f64::consts::FRAC_PI_2) {
+            return err(
+                "max_tilt",
+                format!("{} rad must be in (0, pi/2)", self.max_tilt),
+            );
+        }
+        if !(self.min_altitude.is_finite() && self.min_altitude >= 0.0) {
+            return err(
+                "min_altitude",
+                format!("{} m must be finite and >= 0", self.min_altitude),
+            );
+        }
+        if !(self.max_position_error.is_finite() && self.max_position_error > 0.0) {
+            return err(
+                "max_position_error",
+                format!("{} m must be finite and > 0", self.max_position_error),
+            );
+        }
+        Ok(())
+    }
+
     /// As the runner's type.
     pub fn to_runner(&self) -> DivergenceLimits {
         DivergenceLimits {
@@ -245,6 +278,23 @@ pub struct SceneError {
     pub line: Option<usize>,
     /// What is wrong (with the field).
     pub message: String,
+}
+
+impl SceneError {
+    /// The error of field `field` (a dotted path such as `limits.max_tilt` or
+    /// `waypoints[0].time`) of the scene text `text` read from `path`: the line found by
+    /// [`locate`], the message starting with the field.
+    pub fn at_field(text: &str, path: &Path, field: &str, message: &str) -> Self {
+        Self {
+            path: path.to_path_buf(),
+            line: locate(text, field),
+            message: if field.is_empty() {
+                message.to_string()
+            } else {
+                format!("{field}: {message}")
+            },
+        }
+    }
 }
 
 /// The 1-based line of byte offset `offset` in `text`.
@@ -269,19 +319,38 @@ pub fn locate(text: &str, field: &str) -> Option<usize> {
             None => (p.to_string(), None),
         })
         .collect();
-    let key = parts.pop()?.0;
+    let (key, key_index) = parts.pop()?;
     let table = parts
         .iter()
         .map(|(n, _)| n.as_str())
         .collect::<Vec<_>>()
         .join(".");
+    // `waypoints[1]` names an item of an array of tables: the line of its `[[waypoints]]`.
+    if let Some(i) = key_index {
+        let name = if table.is_empty() {
+            key.clone()
+        } else {
+            format!("{table}.{key}")
+        };
+        let item = text
+            .lines()
+            .enumerate()
+            .filter(|(_, raw)| {
+                let l = raw.trim();
+                l.starts_with("[[") && header_of(l) == name
+            })
+            .nth(i);
+        if let Some((n, _)) = item {
+            return Some(n + 1);
+        }
+    }
     let index = parts.last().and_then(|(_, i)| *i);
     let mut in_table = table.is_empty();
     let mut seen = 0usize;
     for (n, raw) in text.lines().enumerate() {
         let l = raw.trim();
         if l.starts_with('[') {
-            let header = l.trim_matches(|c| c == '[' || c == ']').trim();
+            let header = header_of(l);
             in_table = false;
             if header == table {
                 if l.starts_with("[[") {
@@ -300,15 +369,50 @@ pub fn locate(text: &str, field: &str) -> Option<usize> {
     None
 }
 
+/// The table name of a header line such as `[[waypoints]]   # lift` (`waypoints`).
+fn header_of(line: &str) -> &str {
+    let l = line.split('#').next().unwrap_or(line).trim();
+    l.trim_matches(|c| c == '[' || c == ']').trim()
+}
+
+/// A check's failure as `(field, message)`, from the settings' own structured errors.
+fn from_sim(e: SimError) -> (String, String) {
+    match e {
+        SimError::InvalidConfig { field, detail } => (field, detail),
+        other => (String::new(), other.to_string()),
+    }
+}
+
+fn from_model(e: ModelError) -> (String, String) {
+    match e {
+        ModelError::InvalidParameter { name, detail } => (name, detail),
+        other => (String::new(), other.to_string()),
+    }
+}
+
+fn from_control(e: ControlError) -> (String, String) {
+    match e {
+        ControlError::InvalidConfig { field, detail } => (format!("controller.{field}"), detail),
+        ControlError::UnreachableWaypoint { index, .. } => {
+            (format!("waypoints[{index}]"), e.to_string())
+        }
+        other => ("waypoints".to_string(), other.to_string()),
+    }
+}
+
 impl Scene {
     /// Reads and checks a scene file.
     pub fn load(path: &Path) -> Result<Self, SceneError> {
-        let text = std::fs::read_to_string(path).map_err(|e| SceneError {
+        Self::parse(&Self::read_text(path)?, path)
+    }
+
+    /// Reads a scene file's text (for [`Scene::parse`] and [`SceneError::at_field`]).
+    pub fn read_text(path: &Path) -> Result<String, SceneError> {
+        std::fs::read_to_string(path).map_err(|e| SceneError {
             path: path.to_path_buf(),
             line: None,
             message: format!("cannot read: {e}"),
-        })?;
-        Self::parse(&text, path)
+        })
     }
 
     /// Parses and checks a scene text (`path` for messages).
@@ -331,26 +435,29 @@ impl Scene {
                 message,
             }
         })?;
-        scene.validate().map_err(|(field, message)| SceneError {
-            path: path.to_path_buf(),
-            line: locate(text, &field),
-            message: format!("{field}: {message}"),
-        })?;
+        scene
+            .validate()
+            .map_err(|(field, message)| SceneError::at_field(text, path, &field, &message))?;
         Ok(scene)
     }
 
-    /// Semantic checks; the error is `(field, message)`.
+    /// Semantic checks that need no robot (ranges in docs/scenes.md); the error is
+    /// `(field, message)`, the field a dotted path such as `limits.max_tilt`.
     pub fn validate(&self) -> Result<(), (String, String)> {
         let err = |f: &str, m: String| Err((f.to_string(), m));
         if !(self.duration.is_finite() && self.duration > 0.0) {
-            return err("duration", format!("{} s must be positive", self.duration));
+            return err(
+                "duration",
+                format!("{} s must be finite and > 0", self.duration),
+            );
         }
         if !(self.control_rate.is_finite() && self.control_rate > 0.0) {
             return err(
                 "control_rate",
-                format!("{} Hz must be positive", self.control_rate),
+                format!("{} Hz must be finite and > 0", self.control_rate),
             );
         }
+        self.physics.validate().map_err(from_sim)?;
         let control_dt = 1.0 / self.control_rate;
         let ratio = control_dt / self.physics.dt;
         if self.engine == EngineKind::Rapier && (ratio.round() - ratio).abs() > 1e-6 {
@@ -362,41 +469,44 @@ impl Scene {
                 ),
             );
         }
-        if !(self.outputs.log_rate > 0.0 && self.outputs.log_rate <= self.control_rate) {
+        let o = &self.outputs;
+        if !(o.log_rate.is_finite() && o.log_rate > 0.0 && o.log_rate <= self.control_rate) {
             return err(
                 "outputs.log_rate",
-                format!("{} Hz must be in (0, control_rate]", self.outputs.log_rate),
+                format!("{} Hz must be in (0, control_rate]", o.log_rate),
             );
         }
-        if !(self.outputs.transform_rate > 0.0 && self.outputs.transform_rate.is_finite()) {
-            return err("outputs.transform_rate", "must be positive".into());
+        if !(o.transform_rate.is_finite() && o.transform_rate > 0.0) {
+            return err(
+                "outputs.transform_rate",
+                format!("{} Hz must be finite and > 0", o.transform_rate),
+            );
         }
-        fn split(e: impl std::fmt::Display) -> (String, String) {
-            let s = e.to_string();
-            match (s.find('`'), s.rfind('`')) {
-                (Some(a), Some(b)) if b > a => (s[a + 1..b].to_string(), s),
-                _ => (String::new(), s),
-            }
-        }
-        self.physics.validate().map_err(split)?;
-        self.controller.validate().map_err(|e| {
-            let (f, m) = split(e);
-            (format!("controller.{f}"), m)
-        })?;
-        self.noise
-            .validate()
-            .map_err(|e| ("noise".to_string(), e.to_string()))?;
+        self.limits.validate()?;
+        self.controller.validate().map_err(from_control)?;
+        self.noise.validate().map_err(from_model)?;
         if let Some(w) = &self.wind {
-            w.validate().map_err(split)?;
+            w.validate().map_err(from_model)?;
         }
         for (i, s) in self.stands.iter().enumerate() {
-            s.validate(i).map_err(split)?;
+            s.validate(i).map_err(from_sim)?;
         }
         if let Some(p) = &self.payload {
-            p.validate(self.stands.len()).map_err(split)?;
+            p.validate(self.stands.len()).map_err(from_sim)?;
         }
+        // Events: within the scene file's own duration (a shorter --duration may cut them).
+        let in_run = |t: f64| t.is_finite() && (0.0..=self.duration).contains(&t);
         for (i, a) in self.actuator_loss.iter().enumerate() {
-            if !(a.scale.is_finite() && a.scale > 0.0 && a.scale <= 2.0 && a.time.is_finite()) {
+            if !in_run(a.time) {
+                return err(
+                    &format!("actuator_loss[{i}].time"),
+                    format!(
+                        "{} s must be within [0, {}] s (duration)",
+                        a.time, self.duration
+                    ),
+                );
+            }
+            if !(a.scale.is_finite() && a.scale > 0.0 && a.scale <= 2.0) {
                 return err(
                     &format!("actuator_loss[{i}].scale"),
                     format!("{} must be in (0, 2]", a.scale),
@@ -404,22 +514,218 @@ impl Scene {
             }
         }
         for (i, g) in self.gripper_events.iter().enumerate() {
-            if !g.time.is_finite() || g.time < 0.0 {
+            if !in_run(g.time) {
                 return err(
                     &format!("gripper_events[{i}].time"),
-                    format!("{} s must be >= 0", g.time),
+                    format!(
+                        "{} s must be within [0, {}] s (duration)",
+                        g.time, self.duration
+                    ),
                 );
             }
         }
         if self.waypoints.is_empty() {
             return err("waypoints", "needs at least one waypoint".into());
         }
-        if let Some(q) = &self.initial.q
-            && q.iter().any(|x| !x.is_finite())
-        {
-            return err("initial.q", "contains a non-finite number".into());
+        for (i, w) in self.waypoints.iter().enumerate() {
+            let f = |k: &str| format!("waypoints[{i}].{k}");
+            if !(w.time.is_finite() && w.time >= 0.0) {
+                return err(&f("time"), format!("{} s must be finite and >= 0", w.time));
+            }
+            if let Some(prev) = i.checked_sub(1).map(|p| self.waypoints[p].time)
+                && w.time <= prev
+            {
+                return err(
+                    &f("time"),
+                    format!(
+                        "{} s must be after waypoint {} ({prev} s): times increase strictly",
+                        w.time,
+                        i - 1
+                    ),
+                );
+            }
+            if w.position.iter().any(|x| !x.is_finite()) {
+                return err(&f("position"), "contains a non-finite number".into());
+            }
+            if w.position[2] <= 0.0 {
+                return err(
+                    &f("position"),
+                    format!(
+                        "the tool point at z = {} m must be above the ground (z > 0)",
+                        w.position[2]
+                    ),
+                );
+            }
+            if w.euler_zyx.iter().any(|x| !x.is_finite()) {
+                return err(&f("euler_zyx"), "contains a non-finite number".into());
+            }
+        }
+        if let Some(q) = &self.initial.q {
+            if let Some(i) = q.iter().position(|x| !x.is_finite()) {
+                return err(
+                    &format!("initial.q[{i}]"),
+                    format!("{} must be finite", q[i]),
+                );
+            }
+            for (i, name) in [(4, "pitch"), (5, "roll")] {
+                if wrap_angle(q[i]).abs() >= self.limits.max_tilt {
+                    return err(
+                        &format!("initial.q[{i}]"),
+                        format!(
+                            "{name} {} rad must be below limits.max_tilt = {} rad",
+                            q[i], self.limits.max_tilt
+                        ),
+                    );
+                }
+            }
         }
         Ok(())
+    }
+
+    /// The joint-space reference of the waypoints (IK of each within the joint limits); the
+    /// error names the waypoint.
+    pub fn trajectory(&self, robot: &RobotModel) -> Result<JointTrajectory, (String, String)> {
+        let task = TaskTrajectory::new(self.waypoints.clone()).map_err(from_control)?;
+        JointTrajectory::new(robot, task).map_err(from_control)
+    }
+
+    /// The starting coordinates: `initial.q`, else the IK of the first waypoint.
+    pub fn start(&self, robot: &RobotModel) -> Result<Vector8, (String, String)> {
+        match self.initial.q {
+            Some(q) => Ok(Vector8::from_column_slice(&q)),
+            None => Ok(self.reference_at_start(robot)?),
+        }
+    }
+
+    /// The reference coordinates at t = 0.
+    fn reference_at_start(&self, robot: &RobotModel) -> Result<Vector8, (String, String)> {
+        let sample = self.trajectory(robot)?.sample(0.0).map_err(|e| {
+            (
+                "waypoints[0]".to_string(),
+                format!("the reference at t = 0 fails: {e}"),
+            )
+        })?;
+        Ok(sample.reference.q)
+    }
+
+    /// Checks that need the robot, with `q0` the starting coordinates ([`Scene::start`]):
+    /// the start within the joint limits, above the ground and `limits.min_altitude`, near its
+    /// reference; the payload between the fingers' closed and widest gap and liftable with
+    /// [`THRUST_MARGIN`]; the gripper settings within the servo's and finger joints' limits.
+    /// The error is `(field, message)` like [`Scene::validate`]'s.
+    pub fn check_against_robot(
+        &self,
+        robot: &RobotModel,
+        q0: &Vector8,
+    ) -> Result<(), (String, String)> {
+        let err = |f: &str, m: String| Err((f.to_string(), m));
+        // Where the start comes from, for messages.
+        let given = self.initial.q.is_some();
+        let from = if given { "initial.q" } else { "waypoints[0]" };
+        let from_q = |i: usize| {
+            if given {
+                format!("initial.q[{i}]")
+            } else {
+                from.to_string()
+            }
+        };
+        let reference = self.reference_at_start(robot)?;
+        let names = ["joint_1", "joint_2"];
+        for (k, limit) in robot.arm_limits().iter().enumerate() {
+            let v = q0[6 + k];
+            if !limit.contains(v, 0.0) {
+                return err(
+                    &from_q(6 + k),
+                    format!(
+                        "{} = {v} rad is outside its URDF limits [{}, {}] rad",
+                        names[k], limit.lower, limit.upper
+                    ),
+                );
+            }
+        }
+        let z = q0[2];
+        if z <= 0.0 {
+            return err(
+                &from_q(2),
+                format!("the body starts at z = {z} m, not above the ground (z > 0)"),
+            );
+        }
+        let tool = forward_kinematics(robot, q0).position;
+        if tool.z <= 0.0 {
+            return err(
+                from,
+                format!(
+                    "the tool point starts at z = {:.4} m, not above the ground (z > 0)",
+                    tool.z
+                ),
+            );
+        }
+        if self.limits.min_altitude >= z {
+            return err(
+                "limits.min_altitude",
+                format!(
+                    "{} m must be below the starting body altitude {z:.4} m ({})",
+                    self.limits.min_altitude,
+                    from_q(2)
+                ),
+            );
+        }
+        let e = (q0.fixed_rows::<3>(0) - reference.fixed_rows::<3>(0)).norm();
+        if e >= self.limits.max_position_error {
+            return err(
+                "limits.max_position_error",
+                format!(
+                    "{} m must exceed the start's {e:.3} m distance from its reference ({from})",
+                    self.limits.max_position_error
+                ),
+            );
+        }
+        let (lower, upper) = robot.gripper_range();
+        let payload_mass = self.payload.as_ref().map_or(0.0, |p| p.mass);
+        let weight = (robot.total_mass() + payload_mass) * robot.gravity;
+        let thrust: f64 = robot.input_limits()[..4].iter().map(|l| l.1).sum();
+        if weight > THRUST_MARGIN * thrust {
+            let (field, what) = match &self.payload {
+                Some(p) => (
+                    "payload.mass",
+                    format!("{} kg with the {:.3} kg robot", p.mass, robot.total_mass()),
+                ),
+                None => ("", format!("the {:.3} kg robot", robot.total_mass())),
+            };
+            return err(
+                field,
+                format!(
+                    "{what} weighs {weight:.2} N, more than {:.0} % of the rotors' {thrust:.2} N maximum thrust ({:.2} N): it cannot be lifted with a margin",
+                    THRUST_MARGIN * 100.0,
+                    THRUST_MARGIN * thrust
+                ),
+            );
+        }
+        if let Some(p) = &self.payload {
+            if let Some(widest) = finger_gap(robot, upper)
+                && p.size >= widest
+            {
+                return err(
+                    "payload.size",
+                    format!(
+                        "a {} m cube does not fit the gripper: the fingers open to at most {widest:.4} m (finger joint limit {upper})",
+                        p.size
+                    ),
+                );
+            }
+            if let Some(closed) = finger_gap(robot, lower)
+                && p.size <= closed
+            {
+                return err(
+                    "payload.size",
+                    format!(
+                        "a {} m cube slips through the gripper: the fingers close to {closed:.4} m (finger joint limit {lower})",
+                        p.size
+                    ),
+                );
+            }
+        }
+        self.gripper.validate(robot).map_err(from_sim)
     }
 
     /// The control period (s).

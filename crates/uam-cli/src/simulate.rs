@@ -16,7 +16,7 @@ use uam_sim::robot_world::FingerMode;
 use uam_sim::runner::{RunConfig, RunObserver, RunOutput, RunParts, run};
 use uam_sim::{AnalyticEngine, GripperCommand, Plant, RapierPlant, RapierSetup};
 
-use crate::scene::{EngineKind, GripperAction, Scene};
+use crate::scene::{EngineKind, GripperAction, Scene, SceneError};
 
 /// Command-line overrides of a scene.
 #[derive(Debug, Clone, Default)]
@@ -51,13 +51,16 @@ fn command(a: GripperAction) -> GripperCommand {
     }
 }
 
-/// Loads the scene's robot and applies the overrides. `robot_arg` overrides the scene's robot.
+/// Loads the scene and its robot, checks the scene against the robot
+/// ([`Scene::check_against_robot`], errors naming the scene's file, line and field) and applies
+/// the overrides. `robot_arg` overrides the scene's robot.
 pub fn prepare(
     scene_path: &Path,
     robot_arg: Option<&Path>,
     o: &Overrides,
 ) -> anyhow::Result<Prepared> {
-    let mut scene = Scene::load(scene_path)?;
+    let text = Scene::read_text(scene_path)?;
+    let mut scene = Scene::parse(&text, scene_path)?;
     if let Some(s) = o.seed {
         scene.seed = s;
     }
@@ -76,14 +79,15 @@ pub fn prepare(
     };
     let robot =
         RobotModel::load(&robot_path).with_context(|| format!("robot {}", robot_path.display()))?;
+    let at = |(field, message): (String, String)| {
+        SceneError::at_field(&text, scene_path, &field, &message)
+    };
+    let q0 = scene.start(&robot).map_err(at)?;
+    scene.check_against_robot(&robot, &q0).map_err(at)?;
     let mut controller = scene.controller.clone();
     if let Some(k) = o.controller {
         controller.kind = k;
     }
-    scene
-        .gripper
-        .validate(robot.gripper.max_finger_force())
-        .map_err(|e| anyhow!("{}: {e}", scene_path.display()))?;
     let layout = layout(&scene.stands, scene.payload.as_ref());
     Ok(Prepared {
         scene,

@@ -109,7 +109,7 @@ impl ControllerConfig {
         if !(a.filter_frequency.is_finite() && a.filter_frequency > 0.0) {
             return Err(invalid(
                 "attitude.filter_frequency",
-                format!("{} must be positive", a.filter_frequency),
+                format!("{} Hz must be finite and > 0", a.filter_frequency),
             ));
         }
         Ok(())
@@ -128,7 +128,7 @@ fn positive(field: &str, v: &[f64; 8]) -> Result<(), ControlError> {
         if !(x.is_finite() && *x > 0.0) {
             return Err(invalid(
                 &format!("{field}[{i}] ({})", COORDINATES[i]),
-                format!("{x} must be positive"),
+                format!("{x} must be finite and > 0"),
             ));
         }
     }
@@ -140,7 +140,7 @@ fn non_negative(field: &str, v: &[f64; 8]) -> Result<(), ControlError> {
         if !(x.is_finite() && *x >= 0.0) {
             return Err(invalid(
                 &format!("{field}[{i}] ({})", COORDINATES[i]),
-                format!("{x} must be non-negative"),
+                format!("{x} must be finite and >= 0"),
             ));
         }
     }

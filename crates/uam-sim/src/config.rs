@@ -2,6 +2,7 @@
 //! `[[stands]]`, `[gripper]`), with defaults and validation.
 
 use serde::{Deserialize, Serialize};
+use uam_model::RobotModel;
 
 use crate::error::SimError;
 
@@ -16,7 +17,7 @@ fn positive(field: &str, x: f64) -> Result<(), SimError> {
     if x.is_finite() && x > 0.0 {
         Ok(())
     } else {
-        Err(invalid(field, format!("{x} must be positive")))
+        Err(invalid(field, format!("{x} must be finite and > 0")))
     }
 }
 
@@ -83,7 +84,7 @@ impl PhysicsConfig {
         if !(self.friction.is_finite() && self.friction >= 0.0) {
             return Err(invalid(
                 "physics.friction",
-                format!("{} must be non-negative", self.friction),
+                format!("{} must be finite and >= 0", self.friction),
             ));
         }
         Ok(())
@@ -144,6 +145,12 @@ impl PayloadConfig {
     pub fn validate(&self, stands: usize) -> Result<(), SimError> {
         positive("payload.mass", self.mass)?;
         positive("payload.size", self.size)?;
+        if !self.yaw.is_finite() {
+            return Err(invalid(
+                "payload.yaw",
+                format!("{} rad must be finite", self.yaw),
+            ));
+        }
         for (k, v) in [
             ("payload.stand", self.stand),
             ("payload.target_stand", self.target_stand),
@@ -203,8 +210,10 @@ impl Default for GripperConfig {
 }
 
 impl GripperConfig {
-    /// Checks the numbers against the servo's limit (N per finger).
-    pub fn validate(&self, max_finger_force: f64) -> Result<(), SimError> {
+    /// Checks the numbers against the robot: the grip force against the servo's limit (N per
+    /// finger), the opening against the finger joints' URDF limits ([`RobotModel::gripper_range`]).
+    pub fn validate(&self, robot: &RobotModel) -> Result<(), SimError> {
+        let max_finger_force = robot.gripper.max_finger_force();
         positive("gripper.grip_force", self.grip_force)?;
         if self.grip_force > max_finger_force + 1e-12 {
             return Err(invalid(
@@ -217,8 +226,16 @@ impl GripperConfig {
         }
         positive("gripper.stiffness", self.stiffness)?;
         positive("gripper.damping", self.damping)?;
-        if !self.open.is_finite() {
-            return Err(invalid("gripper.open", "must be finite".into()));
+        let (lower, upper) = robot.gripper_range();
+        let lower = lower.max(0.0);
+        if !(self.open.is_finite() && self.open >= lower && self.open <= upper) {
+            return Err(invalid(
+                "gripper.open",
+                format!(
+                    "{} m must be within [{lower}, {upper}] m (0 up to the finger joints' URDF limit)",
+                    self.open
+                ),
+            ));
         }
         Ok(())
     }

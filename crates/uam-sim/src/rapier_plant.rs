@@ -72,7 +72,7 @@ impl RapierPlant {
     /// Builds the world.
     pub fn new(s: RapierSetup<'_>) -> Result<Self, SimError> {
         s.physics.validate()?;
-        s.gripper.validate(s.robot.gripper.max_finger_force())?;
+        s.gripper.validate(s.robot)?;
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::new(0.0, 0.0, if s.gravity { -s.robot.gravity } else { 0.0 });
         let p = &mut world.integration_parameters;

@@ -1,0 +1,331 @@
+//! Every scene value is range-checked before anything runs: each bad value is a `SceneError`
+//! that names the file, the line and the key as a dotted path, never a run that later diverges
+//! or "succeeds". Robot-free checks go through `Scene::parse`; those that need the robot
+//! (joint limits, the gripper, the thrust) through `simulate::prepare`, as the CLI does.
+
+mod common;
+
+use std::path::Path;
+
+use uam_cli::scene::{Scene, SceneError, THRUST_MARGIN};
+use uam_cli::simulate::{Overrides, prepare};
+use uam_model::{RobotModel, bundled_robot_path};
+
+use common::{edited_scene, tmp};
+
+const HOVER: &str = "scenes/hover.toml";
+const PICK: &str = "scenes/pick_and_place_calm.toml";
+const PAPER: &str = "scenes/paper.toml";
+
+/// `Scene::parse` of `scene` with `edits`.
+fn parse(scene: &str, edits: &[(&str, Option<&str>)]) -> Result<Scene, SceneError> {
+    Scene::parse(&edited_scene(scene, edits), Path::new(scene))
+}
+
+/// The robot-dependent checks too: the edited scene written to a file and prepared.
+fn prepared(name: &str, scene: &str, edits: &[(&str, Option<&str>)]) -> Result<(), SceneError> {
+    let dir = tmp(&format!("scene-checks-{name}"));
+    let path = dir.join(Path::new(scene).file_name().unwrap());
+    std::fs::write(&path, edited_scene(scene, edits)).unwrap();
+    match prepare(&path, Some(&bundled_robot_path()), &Overrides::default()) {
+        Ok(_) => Ok(()),
+        Err(e) => Err(e
+            .downcast::<SceneError>()
+            .unwrap_or_else(|e| panic!("{name}: not a scene error: {e:#}"))),
+    }
+}
+
+/// Asserts that `r` failed on `key` (the message starts with it); returns the error.
+fn refused<T: std::fmt::Debug>(what: &str, r: Result<T, SceneError>, key: &str) -> SceneError {
+    let e = r.expect_err(what);
+    assert!(
+        e.message.starts_with(&format!("{key}:")),
+        "{what}: `{e}` does not start with `{key}:`"
+    );
+    e
+}
+
+#[test]
+fn shipped_scenes_pass_every_check() {
+    for scene in [HOVER, PICK, PAPER] {
+        prepared("shipped", scene, &[]).unwrap_or_else(|e| panic!("{e}"));
+    }
+}
+
+#[test]
+fn divergence_limits_must_lie_in_their_ranges() {
+    for (key, bad) in [
+        ("limits.max_tilt", "0.0"),
+        ("limits.max_tilt", "-0.5"),
+        ("limits.max_tilt", "1.5708"),
+        ("limits.max_tilt", "nan"),
+        ("limits.max_tilt", "inf"),
+        ("limits.min_altitude", "-0.01"),
+        ("limits.min_altitude", "nan"),
+        ("limits.min_altitude", "inf"),
+        ("limits.max_position_error", "0.0"),
+        ("limits.max_position_error", "nan"),
+        ("limits.max_position_error", "inf"),
+    ] {
+        refused(
+            &format!("{key} = {bad}"),
+            parse(HOVER, &[(key, Some(bad))]),
+            key,
+        );
+    }
+    parse(HOVER, &[("limits.max_tilt", Some("1.5"))]).expect("1.5 rad < pi/2");
+}
+
+#[test]
+fn the_floor_lies_below_the_start_given_or_from_the_ik() {
+    // hover starts at initial.q[2] = 1.0 m.
+    let e = refused(
+        "floor above initial.q",
+        prepared("floor-q", HOVER, &[("limits.min_altitude", Some("1.0"))]),
+        "limits.min_altitude",
+    );
+    assert!(e.message.contains("initial.q[2]"), "{e}");
+    prepared("floor-q-ok", HOVER, &[("limits.min_altitude", Some("0.9"))]).unwrap();
+    // pick_and_place_calm starts at the IK of its first waypoint.
+    let e = refused(
+        "floor above the IK start",
+        prepared("floor-ik", PICK, &[("limits.min_altitude", Some("3.0"))]),
+        "limits.min_altitude",
+    );
+    assert!(e.message.contains("waypoints[0]"), "{e}");
+}
+
+#[test]
+fn the_start_lies_within_the_joint_limits_and_above_the_ground() {
+    for (key, bad) in [
+        ("initial.q[6]", "3.5"),
+        ("initial.q[6]", "-0.3"),
+        ("initial.q[7]", "2.1"),
+        ("initial.q[2]", "-0.2"),
+    ] {
+        refused(
+            &format!("{key} = {bad}"),
+            prepared("start", HOVER, &[(key, Some(bad))]),
+            key,
+        );
+    }
+    for (key, bad) in [
+        ("initial.q[0]", "nan"),
+        ("initial.q[3]", "inf"),
+        ("initial.q[4]", "1.3"),
+    ] {
+        refused(
+            &format!("{key} = {bad}"),
+            parse(HOVER, &[(key, Some(bad))]),
+            key,
+        );
+    }
+}
+
+#[test]
+fn an_unreachable_first_waypoint_is_named() {
+    // theta2 = 2.5 rad is beyond joint_2's +-2 rad and the other IK branch needs theta1 < 0.
+    let euler = "[0.6261763646268836, -0.73979851437992, 0.7502508580585278]";
+    let e = refused(
+        "unreachable",
+        prepared(
+            "unreachable",
+            PICK,
+            &[("waypoints[0].euler_zyx", Some(euler))],
+        ),
+        "waypoints[0]",
+    );
+    assert!(e.message.contains("unreachable") && e.line.is_some(), "{e}");
+}
+
+#[test]
+fn waypoint_times_are_finite_non_negative_and_increasing() {
+    for (key, bad) in [
+        ("waypoints[0].time", "-1.0"),
+        ("waypoints[0].time", "nan"),
+        ("waypoints[0].time", "inf"),
+        ("waypoints[1].time", "0.0"),
+    ] {
+        refused(
+            &format!("{key} = {bad}"),
+            parse(PICK, &[(key, Some(bad))]),
+            key,
+        );
+    }
+    refused(
+        "tool below the ground",
+        parse(PICK, &[("waypoints[2].position", Some("[0.0, 0.0, -0.1]"))]),
+        "waypoints[2].position",
+    );
+}
+
+#[test]
+fn events_lie_within_the_files_own_duration() {
+    for (key, bad) in [
+        ("gripper_events[1].time", "24.5"),
+        ("gripper_events[0].time", "-0.1"),
+        ("gripper_events[0].time", "inf"),
+        ("gripper_events[0].time", "nan"),
+    ] {
+        refused(
+            &format!("{key} = {bad}"),
+            parse(PICK, &[(key, Some(bad))]),
+            key,
+        );
+    }
+    for (key, bad) in [
+        ("actuator_loss[0].time", "70.5"),
+        ("actuator_loss[0].time", "-1.0"),
+        ("actuator_loss[0].time", "nan"),
+        ("actuator_loss[0].scale", "0.0"),
+        ("actuator_loss[0].scale", "inf"),
+    ] {
+        refused(
+            &format!("{key} = {bad}"),
+            parse(PAPER, &[(key, Some(bad))]),
+            key,
+        );
+    }
+    // An event at the very end is in range; a shorter --duration may cut events off.
+    parse(PICK, &[("gripper_events[1].time", Some("24.0"))]).unwrap();
+    let dir = tmp("scene-checks-short");
+    let path = dir.join("pick.toml");
+    std::fs::write(&path, edited_scene(PICK, &[])).unwrap();
+    let short = Overrides {
+        duration: Some(1.0),
+        ..Overrides::default()
+    };
+    prepare(&path, Some(&bundled_robot_path()), &short).expect("events after --duration are fine");
+}
+
+#[test]
+fn wind_noise_payload_and_rates_refuse_inf_wherever_they_refuse_nan() {
+    let cases: &[(&str, &str, &[&str])] = &[
+        (HOVER, "wind.mean_speed", &["-1.0", "nan", "inf"]),
+        (HOVER, "wind.gust_std", &["-0.1", "nan", "inf"]),
+        (HOVER, "wind.gust_time_constant", &["0.0", "nan", "inf"]),
+        (HOVER, "wind.reference_altitude", &["0.0", "nan", "inf"]),
+        (HOVER, "noise.std", &["-1e-3", "nan", "inf"]),
+        (HOVER, "noise.mean", &["nan", "inf"]),
+        (HOVER, "control_rate", &["0.0", "nan", "inf"]),
+        (HOVER, "duration", &["0.0", "nan", "inf"]),
+        (HOVER, "outputs.log_rate", &["0.0", "nan", "inf"]),
+        (HOVER, "outputs.transform_rate", &["0.0", "nan", "inf"]),
+        (HOVER, "physics.dt", &["0.0", "nan", "inf"]),
+        (HOVER, "physics.friction", &["-0.1", "nan", "inf"]),
+        (HOVER, "physics.contact_frequency", &["0.0", "nan", "inf"]),
+        (PICK, "payload.mass", &["0.0", "nan", "inf"]),
+        (PICK, "payload.size", &["0.0", "nan", "inf"]),
+        (PICK, "payload.yaw", &["nan", "inf"]),
+    ];
+    for (scene, key, bads) in cases {
+        for bad in *bads {
+            refused(
+                &format!("{scene} {key} = {bad}"),
+                parse(scene, &[(key, Some(bad))]),
+                key,
+            );
+        }
+    }
+    refused(
+        "bandwidth inf",
+        parse(
+            HOVER,
+            &[(
+                "controller.observer.bandwidth",
+                Some("[inf, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]"),
+            )],
+        ),
+        "controller.observer.bandwidth[0] (x)",
+    );
+}
+
+#[test]
+fn the_40_mm_cube_fits_the_gripper_and_a_20_cm_one_does_not() {
+    prepared("cube-40", PICK, &[("payload.size", Some("0.04"))]).unwrap();
+    let e = refused(
+        "20 cm",
+        prepared("cube-200", PICK, &[("payload.size", Some("0.2"))]),
+        "payload.size",
+    );
+    assert!(e.message.contains("does not fit"), "{e}");
+    // Smaller than the fully closed fingers: nothing to hold.
+    refused(
+        "1 cm",
+        prepared("cube-10", PICK, &[("payload.size", Some("0.01"))]),
+        "payload.size",
+    );
+}
+
+#[test]
+fn the_robot_with_its_payload_is_liftable_with_the_thrust_margin() {
+    let robot = RobotModel::load(bundled_robot_path()).unwrap();
+    let thrust: f64 = robot.input_limits()[..4].iter().map(|l| l.1).sum();
+    let limit = THRUST_MARGIN * thrust / robot.gravity - robot.total_mass();
+    prepared(
+        "mass-ok",
+        PICK,
+        &[("payload.mass", Some(&format!("{}", limit * 0.99)))],
+    )
+    .unwrap();
+    let e = refused(
+        "too heavy",
+        prepared(
+            "mass-heavy",
+            PICK,
+            &[("payload.mass", Some(&format!("{}", limit * 1.01)))],
+        ),
+        "payload.mass",
+    );
+    assert!(e.message.contains("80 %"), "{e}");
+}
+
+#[test]
+fn the_gripper_opens_within_the_finger_joint_limits_and_the_servo() {
+    for (key, bad) in [
+        ("gripper.open", "-0.001"),
+        ("gripper.open", "0.021"),
+        ("gripper.open", "nan"),
+        ("gripper.open", "inf"),
+        ("gripper.grip_force", "10.5"),
+    ] {
+        refused(
+            &format!("{key} = {bad}"),
+            prepared("gripper", PICK, &[(key, Some(bad))]),
+            key,
+        );
+    }
+    prepared("gripper-ok", PICK, &[("gripper.open", Some("0.02"))]).unwrap();
+}
+
+#[test]
+fn errors_point_at_the_line_of_the_key() {
+    let text = edited_scene(PICK, &[("waypoints[1].time", Some("-3.0"))]);
+    let e = Scene::parse(&text, Path::new("pick.toml")).unwrap_err();
+    let line = text
+        .lines()
+        .position(|l| l.trim_start().starts_with("time = -3"))
+        .unwrap()
+        + 1;
+    assert_eq!(e.line, Some(line), "{e}");
+    assert!(
+        e.to_string()
+            .starts_with(&format!("pick.toml:{line}: waypoints[1].time:")),
+        "{e}"
+    );
+    // An [[array]] item itself: the line of its header, comments after it or not.
+    let text = std::fs::read_to_string(common::root().join(PAPER)).unwrap();
+    let header = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| l.starts_with("[[waypoints]]"))
+        .nth(2)
+        .unwrap()
+        .0
+        + 1;
+    assert_eq!(uam_cli::scene::locate(&text, "waypoints[2]"), Some(header));
+    assert_eq!(
+        uam_cli::scene::locate(&text, "waypoints[2].time"),
+        Some(header + 1)
+    );
+}
