@@ -1,0 +1,641 @@
+//! Every bad input, one row each, against the real `uam` binary: the exit code (2 bad input,
+//! one `error:` line on stderr naming the file, the line and the key), a fragment of that line,
+//! and never a panic. Rows that edit a scene must fail on its line (`file:N:`). All rows run;
+//! the failures are reported together, so a new bad input is one new row.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use common::{edited_scene, root, tmp};
+
+struct Case {
+    name: &'static str,
+    /// Base scene copied into a temp dir and edited, if any ("scenes/hover.toml").
+    scene: Option<&'static str>,
+    /// Edits: (dotted key, raw TOML value) — set, or None to delete the key; `[[array]]` items
+    /// via `waypoints[0].time`.
+    edits: &'static [(&'static str, Option<&'static str>)],
+    /// Arguments; `{scene}` is replaced by the edited scene's path, `{out}` by a fresh temp
+    /// folder, `{robot}` by the path of a copy of the bundled robot edited by `robot`.
+    args: &'static [&'static str],
+    /// Text replacements `(from, to)` on a copy of `robot/aerial_manipulator.urdf` (its `.toml`
+    /// copied beside it), for `{robot}`.
+    robot: &'static [(&'static str, &'static str)],
+    exit: i32,
+    says: &'static str, // fragment that must appear in stderr
+}
+
+/// `uam run` of the edited scene, cut short in case a row's scene would run.
+const RUN: &[&str] = &["run", "{scene}", "--out", "{out}", "--duration", "0.05"];
+
+const HOVER: Option<&str> = Some("scenes/hover.toml");
+const PICK: Option<&str> = Some("scenes/pick_and_place_calm.toml");
+const PAPER: Option<&str> = Some("scenes/paper.toml");
+
+/// A scene row: `scene` edited by `edits`, run, refused with exit 2 saying `says`.
+const fn bad(
+    name: &'static str,
+    scene: Option<&'static str>,
+    edits: &'static [(&'static str, Option<&'static str>)],
+    says: &'static str,
+) -> Case {
+    Case {
+        name,
+        scene,
+        edits,
+        args: RUN,
+        robot: &[],
+        exit: 2,
+        says,
+    }
+}
+
+/// The finger's visual, with a mesh visual after it whose file does not exist.
+const MISSING_MESH: (&str, &str) = (
+    "<material name=\"finger_green\"/>\n    </visual>",
+    "<material name=\"finger_green\"/>\n    </visual>\n    <visual><geometry><mesh filename=\"meshes/finger.stl\"/></geometry></visual>",
+);
+
+const CASES: &[Case] = &[
+    // The shipped scenes pass: every row below fails because of its own edit.
+    Case {
+        exit: 0,
+        says: "",
+        ..bad("hover_runs", HOVER, &[], "")
+    },
+    Case {
+        exit: 0,
+        says: "",
+        ..bad("pick_and_place_runs", PICK, &[], "")
+    },
+    Case {
+        exit: 0,
+        says: "",
+        ..bad("paper_runs", PAPER, &[], "")
+    },
+    // [limits]
+    bad(
+        "max_tilt_zero",
+        HOVER,
+        &[("limits.max_tilt", Some("0.0"))],
+        "limits.max_tilt",
+    ),
+    bad(
+        "max_tilt_half_pi",
+        HOVER,
+        &[("limits.max_tilt", Some("1.5708"))],
+        "limits.max_tilt",
+    ),
+    bad(
+        "max_tilt_nan",
+        HOVER,
+        &[("limits.max_tilt", Some("nan"))],
+        "limits.max_tilt",
+    ),
+    bad(
+        "min_altitude_negative",
+        HOVER,
+        &[("limits.min_altitude", Some("-0.1"))],
+        "limits.min_altitude",
+    ),
+    bad(
+        "min_altitude_inf",
+        HOVER,
+        &[("limits.min_altitude", Some("inf"))],
+        "limits.min_altitude",
+    ),
+    bad(
+        "min_altitude_above_initial_q",
+        HOVER,
+        &[("limits.min_altitude", Some("1.2"))],
+        "limits.min_altitude: 1.2 m must be below the starting body altitude",
+    ),
+    bad(
+        "min_altitude_above_ik_start",
+        PICK,
+        &[("limits.min_altitude", Some("3.0"))],
+        "limits.min_altitude: 3 m must be below the starting body altitude",
+    ),
+    bad(
+        "max_position_error_zero",
+        HOVER,
+        &[("limits.max_position_error", Some("0.0"))],
+        "limits.max_position_error",
+    ),
+    bad(
+        "max_position_error_inf",
+        HOVER,
+        &[("limits.max_position_error", Some("inf"))],
+        "limits.max_position_error",
+    ),
+    // [initial]
+    bad(
+        "initial_theta1_beyond_limit",
+        HOVER,
+        &[("initial.q[6]", Some("3.5"))],
+        "initial.q[6]: joint_1",
+    ),
+    bad(
+        "initial_theta2_beyond_limit",
+        HOVER,
+        &[("initial.q[7]", Some("-2.5"))],
+        "initial.q[7]: joint_2",
+    ),
+    bad(
+        "initial_below_ground",
+        HOVER,
+        &[("initial.q[2]", Some("-0.3"))],
+        "initial.q[2]",
+    ),
+    bad(
+        "initial_tilted_beyond_max_tilt",
+        HOVER,
+        &[("initial.q[5]", Some("1.3"))],
+        "initial.q[5]",
+    ),
+    bad(
+        "initial_nan",
+        HOVER,
+        &[("initial.q[0]", Some("nan"))],
+        "initial.q[0]",
+    ),
+    bad(
+        "initial_inf",
+        HOVER,
+        &[("initial.q[1]", Some("-inf"))],
+        "initial.q[1]",
+    ),
+    bad(
+        "initial_q_too_short",
+        HOVER,
+        &[("initial.q", Some("[0.0, 0.0, 1.0]"))],
+        "q",
+    ),
+    // [payload]
+    bad(
+        "payload_too_big_for_the_gripper",
+        PICK,
+        &[("payload.size", Some("0.2"))],
+        "payload.size: a 0.2 m cube does not fit",
+    ),
+    bad(
+        "payload_slips_through_the_gripper",
+        PICK,
+        &[("payload.size", Some("0.01"))],
+        "payload.size",
+    ),
+    bad(
+        "payload_size_inf",
+        PICK,
+        &[("payload.size", Some("inf"))],
+        "payload.size",
+    ),
+    bad(
+        "payload_mass_zero",
+        PICK,
+        &[("payload.mass", Some("0.0"))],
+        "payload.mass",
+    ),
+    bad(
+        "payload_mass_nan",
+        PICK,
+        &[("payload.mass", Some("nan"))],
+        "payload.mass",
+    ),
+    bad(
+        "payload_too_heavy_to_lift",
+        PICK,
+        &[("payload.mass", Some("1.0"))],
+        "more than 80 %",
+    ),
+    bad(
+        "payload_yaw_inf",
+        PICK,
+        &[("payload.yaw", Some("inf"))],
+        "payload.yaw",
+    ),
+    bad(
+        "payload_on_missing_stand",
+        PICK,
+        &[("payload.stand", Some("5"))],
+        "payload.stand",
+    ),
+    // Times
+    bad(
+        "waypoint_time_negative",
+        HOVER,
+        &[("waypoints[0].time", Some("-1.0"))],
+        "waypoints[0].time",
+    ),
+    bad(
+        "waypoint_time_nan",
+        HOVER,
+        &[("waypoints[0].time", Some("nan"))],
+        "waypoints[0].time",
+    ),
+    bad(
+        "waypoint_times_not_increasing",
+        PICK,
+        &[("waypoints[2].time", Some("4.0"))],
+        "waypoints[2].time",
+    ),
+    bad(
+        "waypoint_below_ground",
+        PICK,
+        &[("waypoints[1].position", Some("[0.0, 0.0, -0.05]"))],
+        "waypoints[1].position",
+    ),
+    bad(
+        "waypoint_position_inf",
+        PICK,
+        &[("waypoints[1].position", Some("[inf, 0.0, 0.5]"))],
+        "waypoints[1].position",
+    ),
+    bad(
+        "first_waypoint_unreachable",
+        PICK,
+        &[(
+            "waypoints[0].euler_zyx",
+            Some("[0.6261763646268836, -0.73979851437992, 0.7502508580585278]"),
+        )],
+        "waypoints[0]: waypoint 0 (t = 0 s) is unreachable",
+    ),
+    bad(
+        "gripper_event_after_duration",
+        PICK,
+        &[("gripper_events[1].time", Some("25.0"))],
+        "gripper_events[1].time",
+    ),
+    bad(
+        "gripper_event_negative",
+        PICK,
+        &[("gripper_events[0].time", Some("-0.5"))],
+        "gripper_events[0].time",
+    ),
+    bad(
+        "gripper_event_inf",
+        PICK,
+        &[("gripper_events[0].time", Some("inf"))],
+        "gripper_events[0].time",
+    ),
+    bad(
+        "actuator_loss_after_duration",
+        PAPER,
+        &[("actuator_loss[0].time", Some("71.0"))],
+        "actuator_loss[0].time",
+    ),
+    bad(
+        "actuator_loss_time_nan",
+        PAPER,
+        &[("actuator_loss[0].time", Some("nan"))],
+        "actuator_loss[0].time",
+    ),
+    bad(
+        "actuator_loss_scale_zero",
+        PAPER,
+        &[("actuator_loss[0].scale", Some("0.0"))],
+        "actuator_loss[0].scale",
+    ),
+    bad(
+        "control_rate_inf",
+        HOVER,
+        &[("control_rate", Some("inf"))],
+        "control_rate",
+    ),
+    bad(
+        "duration_inf_in_the_file",
+        HOVER,
+        &[("duration", Some("inf"))],
+        "duration",
+    ),
+    // [wind]
+    bad(
+        "wind_mean_speed_negative",
+        HOVER,
+        &[("wind.mean_speed", Some("-2.0"))],
+        "wind.mean_speed",
+    ),
+    bad(
+        "wind_mean_speed_inf",
+        HOVER,
+        &[("wind.mean_speed", Some("inf"))],
+        "wind.mean_speed",
+    ),
+    bad(
+        "wind_gust_std_negative",
+        HOVER,
+        &[("wind.gust_std", Some("-0.5"))],
+        "wind.gust_std",
+    ),
+    bad(
+        "wind_gust_time_constant_zero",
+        HOVER,
+        &[("wind.gust_time_constant", Some("0.0"))],
+        "wind.gust_time_constant",
+    ),
+    bad(
+        "wind_gust_time_constant_inf",
+        HOVER,
+        &[("wind.gust_time_constant", Some("inf"))],
+        "wind.gust_time_constant",
+    ),
+    bad(
+        "wind_reference_altitude_zero",
+        HOVER,
+        &[("wind.reference_altitude", Some("0.0"))],
+        "wind.reference_altitude",
+    ),
+    bad(
+        "wind_direction_nan",
+        HOVER,
+        &[("wind.direction", Some("[[0.0, nan]]"))],
+        "wind.direction",
+    ),
+    // [gripper]
+    bad(
+        "gripper_open_negative",
+        PICK,
+        &[("gripper.open", Some("-0.005"))],
+        "gripper.open",
+    ),
+    bad(
+        "gripper_open_beyond_finger_limit",
+        PICK,
+        &[("gripper.open", Some("0.03"))],
+        "gripper.open",
+    ),
+    bad(
+        "gripper_open_nan",
+        PICK,
+        &[("gripper.open", Some("nan"))],
+        "gripper.open",
+    ),
+    bad(
+        "grip_force_beyond_servo",
+        PICK,
+        &[("gripper.grip_force", Some("12.0"))],
+        "gripper.grip_force",
+    ),
+    // [noise], [physics], [controller], [[stands]], [outputs]: inf refused where NaN is
+    bad(
+        "noise_std_negative",
+        HOVER,
+        &[("noise.std", Some("-5e-3"))],
+        "noise.std",
+    ),
+    bad(
+        "noise_std_inf",
+        HOVER,
+        &[("noise.std", Some("inf"))],
+        "noise.std",
+    ),
+    bad(
+        "noise_mean_nan",
+        HOVER,
+        &[("noise.mean", Some("nan"))],
+        "noise.mean",
+    ),
+    bad(
+        "physics_dt_inf",
+        PICK,
+        &[("physics.dt", Some("inf"))],
+        "physics.dt",
+    ),
+    bad(
+        "physics_friction_inf",
+        PICK,
+        &[("physics.friction", Some("inf"))],
+        "physics.friction",
+    ),
+    bad(
+        "observer_bandwidth_inf",
+        HOVER,
+        &[(
+            "controller.observer.bandwidth",
+            Some("[20.0, 20.0, inf, 20.0, 20.0, 20.0, 20.0, 20.0]"),
+        )],
+        "controller.observer.bandwidth[2] (z)",
+    ),
+    bad(
+        "stand_top_inf",
+        PICK,
+        &[("stands[1].top", Some("[1.0, 0.6, inf]"))],
+        "stands[1].top",
+    ),
+    bad(
+        "log_rate_inf",
+        HOVER,
+        &[("outputs.log_rate", Some("inf"))],
+        "outputs.log_rate",
+    ),
+    bad(
+        "transform_rate_zero",
+        HOVER,
+        &[("outputs.transform_rate", Some("0.0"))],
+        "outputs.transform_rate",
+    ),
+    // The file itself: unknown key, wrong type, missing key, missing file
+    bad("unknown_key", HOVER, &[("sede", Some("8"))], "sede"),
+    bad(
+        "unknown_key_in_a_table",
+        HOVER,
+        &[("limits.max_tlit", Some("1.0"))],
+        "max_tlit",
+    ),
+    bad(
+        "wrong_type",
+        HOVER,
+        &[("duration", Some("\"long\""))],
+        "duration",
+    ),
+    bad(
+        "wrong_type_in_an_item",
+        PICK,
+        &[("waypoints[1].time", Some("\"soon\""))],
+        "time",
+    ),
+    Case {
+        name: "missing_required_key",
+        ..bad("", HOVER, &[("seed", None)], "seed")
+    },
+    Case {
+        args: &["run", "scenes/does_not_exist.toml", "--out", "{out}"],
+        ..bad("missing_scene_file", None, &[], "does_not_exist.toml")
+    },
+    // The robot
+    Case {
+        args: &[
+            "run",
+            "scenes/hover.toml",
+            "--out",
+            "{out}",
+            "--duration",
+            "0.05",
+            "--robot",
+            "{robot}",
+        ],
+        robot: &[MISSING_MESH],
+        ..bad(
+            "missing_mesh",
+            None,
+            &[],
+            "visual mesh `meshes/finger.stl` does not exist",
+        )
+    },
+    Case {
+        args: &[
+            "run",
+            "scenes/hover.toml",
+            "--out",
+            "{out}",
+            "--robot",
+            "robot/missing.urdf",
+        ],
+        ..bad("missing_robot_file", None, &[], "robot/missing.urdf")
+    },
+    // ---- CLI arguments: rows for the argument classes go here. ----
+];
+
+/// A copy of the bundled robot in `dir` with `edits` applied; the URDF's path.
+fn robot_copy(dir: &Path, edits: &[(&str, &str)]) -> Result<PathBuf, String> {
+    let src = root().join("robot/aerial_manipulator.urdf");
+    let mut urdf = std::fs::read_to_string(&src).map_err(|e| e.to_string())?;
+    for (from, to) in edits {
+        if !urdf.contains(from) {
+            return Err(format!("robot edit: `{from}` is not in the URDF"));
+        }
+        urdf = urdf.replace(from, to);
+    }
+    let path = dir.join("robot.urdf");
+    std::fs::write(&path, urdf).map_err(|e| e.to_string())?;
+    std::fs::copy(src.with_extension("toml"), dir.join("robot.toml")).map_err(|e| e.to_string())?;
+    Ok(path)
+}
+
+/// Longest a row may run: a bad value that slips through must not hang the table.
+const ROW_TIMEOUT: Duration = Duration::from_secs(120);
+
+/// Runs `uam args` in the workspace root (stderr to a file in `dir`, read once it ends); its
+/// exit code and stderr. Killed after [`ROW_TIMEOUT`].
+fn run(args: &[String], dir: &Path) -> Result<(Option<i32>, String), String> {
+    let err_path = dir.join("stderr.txt");
+    let err_file = std::fs::File::create(&err_path).map_err(|e| e.to_string())?;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_uam"))
+        .args(args)
+        .current_dir(root())
+        .stdout(Stdio::null())
+        .stderr(err_file)
+        .spawn()
+        .map_err(|e| format!("cannot start uam: {e}"))?;
+    let start = Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().map_err(|e| e.to_string())? {
+            break s;
+        }
+        if start.elapsed() > ROW_TIMEOUT {
+            let _ = child.kill();
+            let _ = child.wait();
+            return Err(format!("still running after {ROW_TIMEOUT:?}: killed"));
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    };
+    let stderr = std::fs::read_to_string(&err_path).map_err(|e| e.to_string())?;
+    Ok((status.code(), stderr))
+}
+
+/// Runs one row; what is wrong with it, if anything.
+fn check(c: &Case, dir: &Path) -> Result<(), String> {
+    let scene = match c.scene {
+        Some(base) => {
+            let path = dir.join(Path::new(base).file_name().unwrap());
+            std::fs::write(&path, edited_scene(base, c.edits)).map_err(|e| e.to_string())?;
+            Some(path)
+        }
+        None => None,
+    };
+    let robot = if c.robot.is_empty() {
+        None
+    } else {
+        Some(robot_copy(dir, c.robot)?)
+    };
+    let out = dir.join("out");
+    let args: Vec<String> = c
+        .args
+        .iter()
+        .map(|a| {
+            let mut a = a.replace("{out}", out.to_str().unwrap());
+            if let Some(s) = &scene {
+                a = a.replace("{scene}", s.to_str().unwrap());
+            }
+            if let Some(r) = &robot {
+                a = a.replace("{robot}", r.to_str().unwrap());
+            }
+            a
+        })
+        .collect();
+    let (code, stderr) = run(&args, dir)?;
+    let mut wrong = Vec::new();
+    if code != Some(c.exit) {
+        wrong.push(format!("exit {code:?}, expected {}", c.exit));
+    }
+    if !stderr.contains(c.says) {
+        wrong.push(format!("stderr lacks `{}`", c.says));
+    }
+    if c.exit == 2 {
+        if stderr.contains("panicked") {
+            wrong.push("stderr has a panic".into());
+        }
+        let errors = stderr.lines().filter(|l| l.starts_with("error:")).count();
+        if errors != 1 {
+            wrong.push(format!("{errors} `error:` lines, expected one"));
+        }
+        // An edited key is in the file: the error names its file and line.
+        if let Some(s) = &scene
+            && c.edits.iter().any(|(_, v)| v.is_some())
+        {
+            let at = format!("{}:", s.display());
+            let has_line = stderr.match_indices(&at).any(|(i, _)| {
+                let rest = &stderr[i + at.len()..];
+                let digits = rest.chars().take_while(char::is_ascii_digit).count();
+                digits > 0 && rest[digits..].starts_with(": ")
+            });
+            if !has_line {
+                wrong.push(format!("stderr does not name `{at}LINE:`"));
+            }
+        }
+    }
+    if wrong.is_empty() {
+        Ok(())
+    } else {
+        Err(format!(
+            "{}; stderr: {}",
+            wrong.join(", "),
+            stderr.trim_end()
+        ))
+    }
+}
+
+#[test]
+fn every_bad_input_is_refused_with_its_exit_code_and_message() {
+    let base = tmp("bad-inputs");
+    let mut names = std::collections::HashSet::new();
+    let failures: Vec<String> = CASES
+        .iter()
+        .filter_map(|c| {
+            assert!(names.insert(c.name), "row name `{}` used twice", c.name);
+            let dir = base.join(c.name);
+            std::fs::create_dir_all(&dir).unwrap();
+            check(c, &dir).err().map(|e| format!("  {}: {e}", c.name))
+        })
+        .collect();
+    assert!(
+        failures.is_empty(),
+        "{} of {} rows failed:\n{}",
+        failures.len(),
+        CASES.len(),
+        failures.join("\n")
+    );
+}
