@@ -82,6 +82,7 @@ pub(crate) fn render(a: &RenderArgs) -> Result<Value, Failure> {
         a.picks.robot.as_deref(),
         &a.picks.overrides(a.controller.map(|c| c.0)),
     )?;
+    crate::run_cmds::warn_robot(&p);
     let (frames, label) = match &a.from_run {
         Some(dir) => {
             let run = RunSummary::read(dir).with_context(|| {

@@ -134,6 +134,7 @@ fn run_into(
     record: Option<(RecordSink, RecordOptions)>,
     plots: bool,
 ) -> Result<Finished, Failure> {
+    warn_robot(p);
     output::prepare_run_dir(dir)?;
     let csv_path = dir.join(timeseries::TIMESERIES_FILE);
     let recorder = match record {
@@ -225,6 +226,13 @@ fn run_into(
         )));
     }
     Ok(Finished { summary, out })
+}
+
+/// Prints the robot's load warnings (meshes that are not drawn, say) on stderr.
+pub(crate) fn warn_robot(p: &Prepared) {
+    for w in &p.robot.warnings {
+        eprintln!("warning: {}: {w}", p.robot_path.display());
+    }
 }
 
 /// Points per series in the plots: rows beyond are thinned evenly when read back.

@@ -16,7 +16,7 @@ use uam_sim::robot_world::FingerMode;
 use uam_sim::runner::{RunConfig, RunObserver, RunOutput, RunParts, run};
 use uam_sim::{AnalyticEngine, GripperCommand, Plant, RapierPlant, RapierSetup};
 
-use crate::scene::{EngineKind, GripperAction, Scene};
+use crate::scene::{EngineKind, GripperAction, Scene, SceneError};
 
 /// Command-line overrides of a scene.
 #[derive(Debug, Clone, Default)]
@@ -55,13 +55,16 @@ fn command(a: GripperAction) -> GripperCommand {
     }
 }
 
-/// Loads the scene's robot and applies the overrides. `robot_arg` overrides the scene's robot.
+/// Loads the scene and its robot, checks the scene against the robot
+/// ([`Scene::check_against_robot`], errors naming the scene's file, line and field) and applies
+/// the overrides. `robot_arg` overrides the scene's robot.
 pub fn prepare(
     scene_path: &Path,
     robot_arg: Option<&Path>,
     o: &Overrides,
 ) -> anyhow::Result<Prepared> {
-    let mut scene = Scene::load(scene_path)?;
+    let text = Scene::read_text(scene_path)?;
+    let mut scene = Scene::parse(&text, scene_path)?;
     if let Some(s) = o.seed {
         scene.seed = s;
     }
@@ -80,27 +83,27 @@ pub fn prepare(
     };
     let robot =
         RobotModel::load(&robot_path).with_context(|| format!("robot {}", robot_path.display()))?;
+    let at = |(field, message): (String, String)| {
+        SceneError::at_field(&text, scene_path, &field, &message)
+    };
+    let q0 = scene.start(&robot).map_err(at)?;
+    scene.check_against_robot(&robot, &q0).map_err(at)?;
     let mut controller = scene.controller.clone();
     if let Some(k) = o.controller {
         controller.kind = k;
     }
-    scene
-        .gripper
-        .validate(robot.gripper.max_finger_force())
-        .map_err(|e| anyhow!("{}: {e}", scene_path.display()))?;
     let layout = layout(&scene.stands, scene.payload.as_ref());
-    let bytes = std::fs::read(scene_path)
-        .with_context(|| format!("cannot read {}", scene_path.display()))?;
     let p = Prepared {
         scene_path: scene_path.to_path_buf(),
-        scene_hash: scene_hash(&bytes),
+        scene_hash: scene_hash(text.as_bytes()),
         scene,
         robot,
         robot_path,
         controller,
         layout,
     };
-    p.size().check(&p.scene, scene_path)?;
+    p.size()
+        .check(&p.scene, scene_path, &text, o.duration.is_some())?;
     Ok(p)
 }
 
@@ -139,28 +142,51 @@ pub const CSV_ROW_BYTES: f64 = 900.0;
 
 impl RunSize {
     /// Refuses what cannot be meant: a run shorter than one control period, a physics step
-    /// below [`MIN_PHYSICS_DT`], more than [`MAX_PHYSICS_STEPS`].
-    pub fn check(&self, scene: &Scene, path: &Path) -> anyhow::Result<()> {
-        let file = path.display();
+    /// below [`MIN_PHYSICS_DT`], more than [`MAX_PHYSICS_STEPS`]. `text` is the scene file's
+    /// text (for the line of the key at fault); `cli_duration` whether `--duration` set the
+    /// duration (then the error names the option instead of the key).
+    pub fn check(
+        &self,
+        scene: &Scene,
+        path: &Path,
+        text: &str,
+        cli_duration: bool,
+    ) -> anyhow::Result<()> {
+        let at = |field: &str, message: String| -> anyhow::Error {
+            if cli_duration && field == "duration" {
+                anyhow!("--duration {:e}: {message}", scene.duration)
+            } else {
+                SceneError::at_field(text, path, field, &message).into()
+            }
+        };
         if scene.engine == EngineKind::Rapier && scene.physics.dt < MIN_PHYSICS_DT {
-            return Err(anyhow!(
-                "{file}: physics.dt: {} s is below the finest step accepted, {MIN_PHYSICS_DT} s",
-                scene.physics.dt
+            return Err(at(
+                "physics.dt",
+                format!(
+                    "{:e} s is below the finest step accepted, {MIN_PHYSICS_DT:e} s",
+                    scene.physics.dt
+                ),
             ));
         }
         if self.control_periods < 1.0 {
-            return Err(anyhow!(
-                "{file}: duration {} s is shorter than one control period ({} s)",
-                scene.duration,
-                scene.control_dt()
+            return Err(at(
+                "duration",
+                format!(
+                    "{:e} s is shorter than one control period ({} s)",
+                    scene.duration,
+                    scene.control_dt()
+                ),
             ));
         }
         if self.physics_steps.is_nan() || self.physics_steps > MAX_PHYSICS_STEPS {
-            return Err(anyhow!(
-                "{file}: the run would take {:.2e} physics steps ({:e} s at a {:e} s step), more than {MAX_PHYSICS_STEPS:.0e}: shorten the duration or coarsen physics.dt / control_rate",
-                self.physics_steps,
-                scene.duration,
-                self.physics_steps_dt(scene)
+            return Err(at(
+                "duration",
+                format!(
+                    "the run would take {:.2e} physics steps ({:e} s at a {:e} s step), more than {MAX_PHYSICS_STEPS:.0e}: shorten the duration or coarsen physics.dt / control_rate",
+                    self.physics_steps,
+                    scene.duration,
+                    self.physics_steps_dt(scene)
+                ),
             ));
         }
         Ok(())

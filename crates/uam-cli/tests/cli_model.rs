@@ -166,3 +166,14 @@ fn fuzzy_surface_writes_n_squared_rows_and_a_png() {
     assert_eq!(&bytes[1..4], b"PNG");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn bare_uam_prints_the_help_and_exits_2() {
+    let o = uam(&[]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("Usage: uam <COMMAND>"), "{err}");
+    for c in ["run", "compare", "render", "validate-dynamics"] {
+        assert!(err.contains(c), "help lists {c}: {err}");
+    }
+}
