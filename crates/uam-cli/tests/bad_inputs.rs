@@ -11,6 +11,9 @@ use std::time::{Duration, Instant};
 
 use common::{edited_scene, root, tmp};
 
+/// Prepares a row's `{out}` folder.
+type Setup = fn(&Path) -> Result<(), String>;
+
 struct Case {
     name: &'static str,
     /// Base scene copied into a temp dir and edited, if any ("scenes/hover.toml").
@@ -27,7 +30,7 @@ struct Case {
     exit: i32,
     says: &'static str, // fragment that must appear in stderr
     /// Prepares the row's `{out}` folder before the command runs (a saved run to replay, say).
-    setup: Option<fn(&Path) -> Result<(), String>>,
+    setup: Option<Setup>,
 }
 
 /// `uam run` of the edited scene, cut short in case a row's scene would run.
