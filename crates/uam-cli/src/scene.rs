@@ -11,6 +11,7 @@ use uam_model::math::wrap_angle;
 use uam_model::sensors::NoiseConfig;
 use uam_model::wind::WindConfig;
 use uam_model::{ModelError, RobotModel, Vector8};
+use uam_sim::GripperCommand;
 use uam_sim::SimError;
 use uam_sim::config::{GripperConfig, PayloadConfig, PhysicsConfig, StandConfig};
 use uam_sim::runner::DivergenceLimits;
@@ -39,16 +40,6 @@ impl EngineKind {
     }
 }
 
-/// Open or closed.
-#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "kebab-case")]
-pub enum GripperAction {
-    /// Open.
-    Open,
-    /// Close.
-    Close,
-}
-
 /// A timed gripper command.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -56,7 +47,7 @@ pub struct GripperEvent {
     /// Time (s).
     pub time: f64,
     /// What to do.
-    pub action: GripperAction,
+    pub action: GripperCommand,
 }
 
 /// A timed change of the actuators' effectiveness (the paper: N becomes 0.9 N at 15 s).
@@ -78,18 +69,18 @@ pub struct InitialState {
     pub q: Option<[f64; 8]>,
     /// Whether the gripper starts open.
     #[serde(default = "default_open")]
-    pub gripper: GripperAction,
+    pub gripper: GripperCommand,
 }
 
-fn default_open() -> GripperAction {
-    GripperAction::Open
+fn default_open() -> GripperCommand {
+    GripperCommand::Open
 }
 
 impl Default for InitialState {
     fn default() -> Self {
         Self {
             q: None,
-            gripper: GripperAction::Open,
+            gripper: GripperCommand::Open,
         }
     }
 }
@@ -184,7 +175,7 @@ pub struct Scene {
     pub waypoints: Vec<Waypoint>,
     /// When a run counts as diverged.
     #[serde(default)]
-    pub limits: Limits,
+    pub limits: DivergenceLimits,
     /// Outputs.
     #[serde(default)]
     pub outputs: OutputConfig,
@@ -195,77 +186,6 @@ fn default_control_rate() -> f64 {
 }
 fn no_noise() -> NoiseConfig {
     NoiseConfig::NONE
-}
-
-/// Divergence limits (serde mirror of [`DivergenceLimits`]).
-#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct Limits {
-    /// Largest |roll| or |pitch| (rad).
-    #[serde(default = "d_tilt")]
-    pub max_tilt: f64,
-    /// Lowest body altitude (m).
-    #[serde(default = "d_alt")]
-    pub min_altitude: f64,
-    /// Largest distance from the reference (m).
-    #[serde(default = "d_err")]
-    pub max_position_error: f64,
-}
-
-fn d_tilt() -> f64 {
-    DivergenceLimits::default().max_tilt
-}
-fn d_alt() -> f64 {
-    DivergenceLimits::default().min_altitude
-}
-fn d_err() -> f64 {
-    DivergenceLimits::default().max_position_error
-}
-
-impl Default for Limits {
-    fn default() -> Self {
-        Self {
-            max_tilt: d_tilt(),
-            min_altitude: d_alt(),
-            max_position_error: d_err(),
-        }
-    }
-}
-
-impl Limits {
-    /// Checks the ranges: `max_tilt` in (0, pi/2) rad, `min_altitude` finite and >= 0,
-    /// `max_position_error` finite and > 0. The error is `(field, message)`.
-    pub fn validate(&self) -> Result<(), (String, String)> {
-        let err = |f: &str, m: String| Err((format!("limits.{f}"), m));
-        if !(self.max_tilt > 0.0 && self.max_tilt < std::f64::consts::FRAC_PI_2) {
-            return err(
-                "max_tilt",
-                format!("{} rad must be in (0, pi/2)", self.max_tilt),
-            );
-        }
-        if !(self.min_altitude.is_finite() && self.min_altitude >= 0.0) {
-            return err(
-                "min_altitude",
-                format!("{} m must be finite and >= 0", self.min_altitude),
-            );
-        }
-        if !(self.max_position_error.is_finite() && self.max_position_error > 0.0) {
-            return err(
-                "max_position_error",
-                format!("{} m must be finite and > 0", self.max_position_error),
-            );
-        }
-        Ok(())
-    }
-
-    /// As the runner's type.
-    pub fn to_runner(&self) -> DivergenceLimits {
-        DivergenceLimits {
-            max_tilt: self.max_tilt,
-            min_altitude: self.min_altitude,
-            max_position_error: self.max_position_error,
-        }
-    }
 }
 
 /// A scene file could not be used.
@@ -482,7 +402,7 @@ impl Scene {
                 format!("{} Hz must be finite and > 0", o.transform_rate),
             );
         }
-        self.limits.validate()?;
+        self.limits.validate().map_err(from_sim)?;
         self.controller.validate().map_err(from_control)?;
         self.noise.validate().map_err(from_model)?;
         if let Some(w) = &self.wind {

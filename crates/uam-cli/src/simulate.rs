@@ -14,9 +14,9 @@ use uam_model::{RobotModel, Vector8};
 use uam_sim::environment::{layout, payload_target};
 use uam_sim::robot_world::FingerMode;
 use uam_sim::runner::{RunConfig, RunObserver, RunOutput, RunParts, run};
-use uam_sim::{AnalyticEngine, GripperCommand, Plant, RapierPlant, RapierSetup};
+use uam_sim::{AnalyticEngine, Plant, RapierPlant, RapierSetup};
 
-use crate::scene::{EngineKind, GripperAction, Scene, SceneError};
+use crate::scene::{EngineKind, Scene, SceneError};
 
 /// Command-line overrides of a scene.
 #[derive(Debug, Clone, Default)]
@@ -46,13 +46,6 @@ pub struct Prepared {
     pub controller: ControllerConfig,
     /// The static layout for records.
     pub layout: SceneLayout,
-}
-
-fn command(a: GripperAction) -> GripperCommand {
-    match a {
-        GripperAction::Open => GripperCommand::Open,
-        GripperAction::Close => GripperCommand::Close,
-    }
 }
 
 /// Loads the scene and its robot, checks the scene against the robot
@@ -249,7 +242,7 @@ pub fn simulate(p: &Prepared, observer: &mut dyn RunObserver) -> anyhow::Result<
                 .q
         }
     };
-    let initial = command(s.initial.gripper);
+    let initial = s.initial.gripper;
     let mut plant: Box<dyn Plant> = match s.engine {
         EngineKind::Rapier => Box::new(RapierPlant::new(RapierSetup {
             robot,
@@ -288,10 +281,10 @@ pub fn simulate(p: &Prepared, observer: &mut dyn RunObserver) -> anyhow::Result<
         gripper_events: s
             .gripper_events
             .iter()
-            .map(|g| (g.time, command(g.action)))
+            .map(|g| (g.time, g.action))
             .collect(),
         actuator_events: s.actuator_loss.iter().map(|a| (a.time, a.scale)).collect(),
-        limits: s.limits.to_runner(),
+        limits: s.limits,
         payload_target: s.payload.as_ref().map(|pl| payload_target(pl, &s.stands)),
     };
     let reference: &mut dyn ReferenceSource = &mut trajectory;

@@ -17,8 +17,9 @@ pub struct PlantInput {
     pub wind: Vector3<f64>,
 }
 
-/// What the gripper is told to do.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// What the gripper is told to do (`"open"` or `"close"` in a scene file).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum GripperCommand {
     /// Open to the configured opening.
     Open,

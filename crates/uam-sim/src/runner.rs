@@ -24,8 +24,9 @@ use uam_model::wind::Wind;
 use crate::metrics::{PayloadMetrics, PayloadTracker, RunStats};
 use crate::plant::{GripperCommand, Plant, PlantInput};
 
-/// When a run gives up.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// When a run gives up (the `[limits]` table of a scene file).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct DivergenceLimits {
     /// Largest |roll| or |pitch| (rad).
     pub max_tilt: f64,
@@ -33,6 +34,38 @@ pub struct DivergenceLimits {
     pub min_altitude: f64,
     /// Largest distance of the body from its reference (m).
     pub max_position_error: f64,
+}
+
+impl DivergenceLimits {
+    /// Checks the ranges: `max_tilt` in (0, pi/2) rad, `min_altitude` finite and >= 0,
+    /// `max_position_error` finite and > 0.
+    pub fn validate(&self) -> Result<(), crate::SimError> {
+        let err = |f: &str, detail: String| {
+            Err(crate::SimError::InvalidConfig {
+                field: format!("limits.{f}"),
+                detail,
+            })
+        };
+        if !(self.max_tilt > 0.0 && self.max_tilt < std::f64::consts::FRAC_PI_2) {
+            return err(
+                "max_tilt",
+                format!("{} rad must be in (0, pi/2)", self.max_tilt),
+            );
+        }
+        if !(self.min_altitude.is_finite() && self.min_altitude >= 0.0) {
+            return err(
+                "min_altitude",
+                format!("{} m must be finite and >= 0", self.min_altitude),
+            );
+        }
+        if !(self.max_position_error.is_finite() && self.max_position_error > 0.0) {
+            return err(
+                "max_position_error",
+                format!("{} m must be finite and > 0", self.max_position_error),
+            );
+        }
+        Ok(())
+    }
 }
 
 impl Default for DivergenceLimits {
