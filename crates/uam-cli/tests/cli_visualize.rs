@@ -141,3 +141,32 @@ fn bad_render_arguments_are_one_line() {
         }
     }
 }
+
+/// A render that succeeds says nothing on stderr, also where `XDG_RUNTIME_DIR` is unset or
+/// points nowhere (the Vulkan and EGL loaders complain about it otherwise).
+#[test]
+fn a_successful_render_prints_no_error_line_whatever_the_runtime_dir() {
+    let d = tmp("quiet");
+    for runtime in [None, Some("/nonexistent/runtime")] {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_uam"));
+        c.args([
+            "render",
+            "scenes/hover.toml",
+            "--duration",
+            "0.2",
+            "--size",
+            "320x240",
+            "--out",
+        ])
+        .arg(d.join("q.mp4"))
+        .current_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("../.."));
+        match runtime {
+            None => c.env_remove("XDG_RUNTIME_DIR"),
+            Some(r) => c.env("XDG_RUNTIME_DIR", r),
+        };
+        let o = c.output().expect("uam runs");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "{err}");
+        assert!(!err.contains("error"), "{runtime:?}: {err}");
+    }
+}
