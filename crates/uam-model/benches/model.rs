@@ -1,11 +1,14 @@
-//! Criterion benchmarks of the analytic model: FK, IK and M + C qd + G.
+//! Criterion benchmarks of the analytic model: FK, IK, M + C qd + G, forward dynamics and one
+//! 1 ms RK4 step of the analytic plant.
 #![allow(missing_docs)]
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use uam_model::plant::AnalyticPlant;
 use uam_model::{
-    Dynamics, RobotModel, Vector8, bundled_robot_path, forward_kinematics, inverse_kinematics,
+    Dynamics, RobotModel, Vector6, Vector8, bundled_robot_path, forward_kinematics,
+    inverse_kinematics,
 };
 
 fn benches(c: &mut Criterion) {
@@ -33,6 +36,18 @@ fn benches(c: &mut Criterion) {
         b.iter(|| {
             dynamics.accelerations(black_box(&q), black_box(&qd), black_box(&Vector8::zeros()))
         })
+    });
+    // One RK4 step at hover (arm hanging): the state stays put, so every iteration times the
+    // same work.
+    let mut hover = Vector8::zeros();
+    hover[2] = 1.0;
+    hover[6] = std::f64::consts::FRAC_PI_2;
+    let w = nalgebra::Vector4::new(robot.total_mass() * robot.gravity, 0.0, 0.0, 0.0);
+    let f = robot.rotors.allocate(&w);
+    let u = Vector6::new(f[0], f[1], f[2], f[3], 0.0, 0.0);
+    let mut plant = AnalyticPlant::new(&robot, hover);
+    c.bench_function("analytic_plant_step", |b| {
+        b.iter(|| plant.step(black_box(&u), black_box(&Vector8::zeros()), 1e-3))
     });
 }
 

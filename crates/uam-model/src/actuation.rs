@@ -10,7 +10,9 @@
 
 use nalgebra::{Matrix3, Vector3, Vector4};
 
-use crate::math::{Matrix8, Matrix8x6, Vector6, Vector8, euler_rates_to_body, rotation_zyx};
+use crate::math::{
+    EulerTrig, Matrix8, Matrix8x6, Vector6, Vector8, euler_rates_to_body, rotation_zyx,
+};
 use crate::rotor::RotorSet;
 
 /// The 8x6 control matrix N of Eq. 31 (with the Eq. 28 yaw signs).
@@ -53,16 +55,38 @@ pub fn input_matrix(rotors: &RotorSet, q: &Vector8) -> Matrix8x6 {
 /// element of N (1 nominal; the paper's actuator loss uses 0.9).
 pub fn generalized_forces(rotors: &RotorSet, q: &Vector8, u: &Vector6, scale: f64) -> Vector8 {
     let w = rotors.wrench(&Vector4::new(u[0], u[1], u[2], u[3])) * scale;
-    let r = rotation_zyx(q[3], q[4], q[5]);
-    let f = r.column(2) * w[0];
-    let t = euler_rates_to_body(q[4], q[5]).transpose() * Vector3::new(w[1], w[2], w[3]);
-    Vector8::from_column_slice(&[f.x, f.y, f.z, t.x, t.y, t.z, u[4] * scale, u[5] * scale])
+    let trig = EulerTrig::new(q[3], q[4], q[5]);
+    wrench_forces(
+        &trig.rotation(),
+        &trig.rates_to_body(),
+        &w,
+        [u[4] * scale, u[5] * scale],
+    )
+}
+
+/// [`generalized_forces`] at a known attitude (`R_b` and `W` already evaluated): the rotors'
+/// body wrench `wrench = [T, tau_x, tau_y, tau_z]` (N, N m, body frame, effectiveness
+/// included) and the joint torques `joints` (N m).
+pub fn wrench_forces(
+    r: &Matrix3<f64>,
+    w: &Matrix3<f64>,
+    wrench: &Vector4<f64>,
+    joints: [f64; 2],
+) -> Vector8 {
+    let f = r.column(2) * wrench[0];
+    let t = w.transpose() * Vector3::new(wrench[1], wrench[2], wrench[3]);
+    Vector8::from_column_slice(&[f.x, f.y, f.z, t.x, t.y, t.z, joints[0], joints[1]])
 }
 
 /// Generalized force of a body-frame torque `tau_b` (N m) on the base: `W^T tau_b` in the
 /// Euler rows, zero elsewhere.
 pub fn body_torque_forces(q: &Vector8, tau_b: &Vector3<f64>) -> Vector8 {
-    let t = euler_rates_to_body(q[4], q[5]).transpose() * tau_b;
+    torque_forces(&euler_rates_to_body(q[4], q[5]), tau_b)
+}
+
+/// [`body_torque_forces`] with `W(theta, phi)` already evaluated.
+pub fn torque_forces(w: &Matrix3<f64>, tau_b: &Vector3<f64>) -> Vector8 {
+    let t = w.transpose() * tau_b;
     let mut out = Vector8::zeros();
     out[3] = t.x;
     out[4] = t.y;

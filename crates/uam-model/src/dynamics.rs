@@ -13,11 +13,10 @@
 
 use nalgebra::{Matrix3, SMatrix, Vector3};
 
+use crate::cholesky::MassCholesky;
 use crate::error::ModelError;
 use crate::kinematics::ArmFrames;
-use crate::math::{
-    Matrix8, Vector8, euler_rates_to_body, euler_rates_to_body_dot, rotation_zyx, skew,
-};
+use crate::math::{EulerTrig, Matrix8, Vector8, skew};
 use crate::robot::{RigidBody, RobotModel};
 
 /// A payload rigidly held at the end effector (the grasped object), for the model's plant.
@@ -90,6 +89,22 @@ pub struct Dynamics {
     bodies: [RigidBody; 3],
     total_mass: f64,
     gravity: f64,
+}
+
+/// How many arm joints move each body (base, link 1, link 2): the Jacobian columns beyond
+/// are zero.
+const MOVED_BY: [usize; 3] = [0, 1, 2];
+
+/// The blocks of the body-frame mass matrix (see [`Dynamics::body_mass`]).
+struct BodyMass {
+    /// Total mass (kg).
+    total: f64,
+    /// First mass moment `sum m_i c_i` (kg m, base frame).
+    h: Vector3<f64>,
+    k_ww: Matrix3<f64>,
+    k_vt: SMatrix<f64, 3, 2>,
+    k_wt: SMatrix<f64, 3, 2>,
+    k_tt: nalgebra::Matrix2<f64>,
 }
 
 /// Per-evaluation kinematics of the three bodies, base-frame components.
@@ -216,9 +231,9 @@ impl Dynamics {
         }
     }
 
-    /// The body-frame mass matrix `K(theta)` (8x8) of `nu = [v_b, omega_b, theta_dot]`.
-    fn body_mass_matrix(&self, k: &BodyKinematics) -> Matrix8 {
-        let mut kk = Matrix8::zeros();
+    /// The blocks of the body-frame mass matrix `K(theta)` of `nu = [v_b, omega_b, theta_dot]`:
+    /// `K = [[m I, -[h]x, K_vt], [[h]x, K_ww, K_wt], [K_vt^T, K_wt^T, K_tt]]`.
+    fn body_mass(&self, k: &BodyKinematics) -> BodyMass {
         let mut h = Vector3::zeros();
         let mut k_ww = Matrix3::zeros();
         let mut k_vt = SMatrix::<f64, 3, 2>::zeros();
@@ -227,44 +242,67 @@ impl Dynamics {
         for i in 0..3 {
             let m = self.bodies[i].mass;
             let c = k.c[i];
-            let sc = skew(&c);
+            let inertia = &k.inertia[i];
             h += c * m;
-            k_ww += k.inertia[i] - sc * sc * m;
-            for a in 0..2 {
+            // -[c]x^2 = |c|^2 I - c c^T (parallel axis).
+            k_ww += inertia
+                + (Matrix3::from_diagonal_element(c.norm_squared()) - c * c.transpose()) * m;
+            for a in 0..MOVED_BY[i] {
                 let jc = k.jc[i][a];
-                let jw = k.jw[i][a];
-                k_vt.set_column(a, &(k_vt.column(a) + jc * m));
-                k_wt.set_column(a, &(k_wt.column(a) + c.cross(&jc) * m + k.inertia[i] * jw));
-                for b in 0..2 {
-                    k_tt[(a, b)] += m * jc.dot(&k.jc[i][b]) + jw.dot(&(k.inertia[i] * k.jw[i][b]));
+                let i_jw = inertia * k.jw[i][a];
+                let mut vt = k_vt.column_mut(a);
+                vt += jc * m;
+                let mut wt = k_wt.column_mut(a);
+                wt += c.cross(&jc) * m + i_jw;
+                for b in 0..=a {
+                    k_tt[(a, b)] += m * jc.dot(&k.jc[i][b]) + k.jw[i][b].dot(&i_jw);
                 }
             }
         }
-        let m_tot = self.total_mass;
-        kk.fixed_view_mut::<3, 3>(0, 0).fill_diagonal(m_tot);
-        kk.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-skew(&h)));
-        kk.fixed_view_mut::<3, 3>(3, 0).copy_from(&skew(&h));
-        kk.fixed_view_mut::<3, 3>(3, 3).copy_from(&k_ww);
-        kk.fixed_view_mut::<3, 2>(0, 6).copy_from(&k_vt);
-        kk.fixed_view_mut::<2, 3>(6, 0).copy_from(&k_vt.transpose());
-        kk.fixed_view_mut::<3, 2>(3, 6).copy_from(&k_wt);
-        kk.fixed_view_mut::<2, 3>(6, 3).copy_from(&k_wt.transpose());
-        kk.fixed_view_mut::<2, 2>(6, 6).copy_from(&k_tt);
+        k_tt[(0, 1)] = k_tt[(1, 0)];
+        BodyMass {
+            total: self.total_mass,
+            h,
+            k_ww,
+            k_vt,
+            k_wt,
+            k_tt,
+        }
+    }
+
+    /// The body-frame mass matrix `K(theta)` (8x8) of `nu = [v_b, omega_b, theta_dot]`.
+    fn body_mass_matrix(&self, k: &BodyKinematics) -> Matrix8 {
+        let b = self.body_mass(k);
+        let mut kk = Matrix8::zeros();
+        kk.fixed_view_mut::<3, 3>(0, 0).fill_diagonal(b.total);
+        kk.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-skew(&b.h)));
+        kk.fixed_view_mut::<3, 3>(3, 0).copy_from(&skew(&b.h));
+        kk.fixed_view_mut::<3, 3>(3, 3).copy_from(&b.k_ww);
+        kk.fixed_view_mut::<3, 2>(0, 6).copy_from(&b.k_vt);
+        kk.fixed_view_mut::<2, 3>(6, 0)
+            .copy_from(&b.k_vt.transpose());
+        kk.fixed_view_mut::<3, 2>(3, 6).copy_from(&b.k_wt);
+        kk.fixed_view_mut::<2, 3>(6, 3)
+            .copy_from(&b.k_wt.transpose());
+        kk.fixed_view_mut::<2, 2>(6, 6).copy_from(&b.k_tt);
         kk
     }
 
     /// `M = S^T K S` with `S = blkdiag(R^T, W, I_2)`, written blockwise.
-    fn assemble_mass(kk: &Matrix8, r: &Matrix3<f64>, w: &Matrix3<f64>) -> Matrix8 {
+    fn assemble_mass(b: &BodyMass, r: &Matrix3<f64>, w: &Matrix3<f64>) -> Matrix8 {
         let mut m = Matrix8::zeros();
-        let k_vw = kk.fixed_view::<3, 3>(0, 3);
-        let k_ww = kk.fixed_view::<3, 3>(3, 3);
-        let k_vt = kk.fixed_view::<3, 2>(0, 6);
-        let k_wt = kk.fixed_view::<3, 2>(3, 6);
-        let m_pf = r * k_vw * w;
-        let m_pt = r * k_vt;
-        let m_ff = w.transpose() * k_ww * w;
-        let m_ft = w.transpose() * k_wt;
-        m.fixed_view_mut::<3, 3>(0, 0).fill_diagonal(kk[(0, 0)]);
+        // R (-[h]x) W = -[R h]x R W.
+        let rw = r * w;
+        let rh = r * b.h;
+        let m_pf = Matrix3::from_columns(&[
+            rw.column(0).cross(&rh),
+            rw.column(1).cross(&rh),
+            rw.column(2).cross(&rh),
+        ]);
+        let m_pt = r * b.k_vt;
+        let m_ff = w.transpose() * (b.k_ww * w);
+        let m_ft = w.transpose() * b.k_wt;
+        m.fixed_view_mut::<3, 3>(0, 0).fill_diagonal(b.total);
         m.fixed_view_mut::<3, 3>(0, 3).copy_from(&m_pf);
         m.fixed_view_mut::<3, 3>(3, 0).copy_from(&m_pf.transpose());
         m.fixed_view_mut::<3, 2>(0, 6).copy_from(&m_pt);
@@ -272,8 +310,7 @@ impl Dynamics {
         m.fixed_view_mut::<3, 3>(3, 3).copy_from(&m_ff);
         m.fixed_view_mut::<3, 2>(3, 6).copy_from(&m_ft);
         m.fixed_view_mut::<2, 3>(6, 3).copy_from(&m_ft.transpose());
-        m.fixed_view_mut::<2, 2>(6, 6)
-            .copy_from(&kk.fixed_view::<2, 2>(6, 6));
+        m.fixed_view_mut::<2, 2>(6, 6).copy_from(&b.k_tt);
         m
     }
 
@@ -293,14 +330,14 @@ impl Dynamics {
     fn coriolis_with(
         &self,
         k: &BodyKinematics,
-        r: &Matrix3<f64>,
-        w: &Matrix3<f64>,
-        q: &Vector8,
+        a: &Attitude,
+        omega: &Vector3<f64>,
         qd: &Vector8,
     ) -> Vector8 {
+        let (r, w) = (&a.r, &a.w);
+        let omega = *omega;
         let rates = Vector3::new(qd[3], qd[4], qd[5]);
-        let omega = w * rates;
-        let alpha = euler_rates_to_body_dot(q[4], q[5], qd[4], qd[5]) * rates;
+        let alpha = a.trig.rates_to_body_dot(qd[4], qd[5]) * rates;
         let rel = Self::relative_motion(k, qd[6], qd[7]);
         let (mut f_v, mut f_w, mut f_t) = (Vector3::zeros(), Vector3::zeros(), [0.0; 2]);
         for i in 0..3 {
@@ -318,7 +355,7 @@ impl Dynamics {
                 + inertia * (alpha + rel.omega_r_dot[i]);
             f_v += force;
             f_w += c.cross(&force) + moment;
-            for a in 0..2 {
+            for a in 0..MOVED_BY[i] {
                 f_t[a] += k.jc[i][a].dot(&force) + k.jw[i][a].dot(&moment);
             }
         }
@@ -332,48 +369,64 @@ impl Dynamics {
         for i in 0..3 {
             let m = self.bodies[i].mass;
             h += k.c[i] * m;
-            for a in 0..2 {
+            for a in 0..MOVED_BY[i] {
                 f_t[a] += k.jc[i][a].dot(&g_b) * m;
             }
         }
         Self::project(r, w, &(g_b * self.total_mass), &h.cross(&g_b), f_t)
     }
 
-    /// `M(q)`, `C(q, q_d) q_d` and `G(q)` in one pass (the fast path).
+    /// `M(q)`, `C(q, q_d) q_d` and `G(q)` in one pass.
     pub fn terms(&self, q: &Vector8, qd: &Vector8) -> DynamicsTerms {
-        let r = rotation_zyx(q[3], q[4], q[5]);
-        let w = euler_rates_to_body(q[4], q[5]);
+        let a = Attitude::new(q);
         let k = self.body_kinematics(q[6], q[7]);
-        let kk = self.body_mass_matrix(&k);
+        let omega = a.w * Vector3::new(qd[3], qd[4], qd[5]);
         DynamicsTerms {
-            mass_matrix: Self::assemble_mass(&kk, &r, &w),
-            coriolis: self.coriolis_with(&k, &r, &w, q, qd),
-            gravity: self.gravity_with(&k, &r, &w),
+            mass_matrix: Self::assemble_mass(&self.body_mass(&k), &a.r, &a.w),
+            coriolis: self.coriolis_with(&k, &a, &omega, qd),
+            gravity: self.gravity_with(&k, &a.r, &a.w),
         }
+    }
+
+    /// Everything forward dynamics needs at `(q, q_d)`, evaluated once: the factorised mass
+    /// matrix, `C q_d`, `G` and the frame maps that project body-frame forces (the fast path of
+    /// the RK4 plant). Errors if `M` is not positive definite.
+    pub fn evaluate(&self, q: &Vector8, qd: &Vector8) -> Result<Evaluation, ModelError> {
+        let a = Attitude::new(q);
+        let k = self.body_kinematics(q[6], q[7]);
+        let omega = a.w * Vector3::new(qd[3], qd[4], qd[5]);
+        let mass = MassCholesky::new(&Self::assemble_mass(&self.body_mass(&k), &a.r, &a.w))
+            .ok_or(ModelError::SingularMassMatrix)?;
+        Ok(Evaluation {
+            mass,
+            coriolis: self.coriolis_with(&k, &a, &omega, qd),
+            gravity: self.gravity_with(&k, &a.r, &a.w),
+            rotation: a.r,
+            rates_to_body: a.w,
+            omega_b: omega,
+        })
     }
 
     /// Mass matrix M(q) (8x8).
     pub fn mass_matrix(&self, q: &Vector8) -> Matrix8 {
-        let r = rotation_zyx(q[3], q[4], q[5]);
-        let w = euler_rates_to_body(q[4], q[5]);
+        let a = Attitude::new(q);
         let k = self.body_kinematics(q[6], q[7]);
-        Self::assemble_mass(&self.body_mass_matrix(&k), &r, &w)
+        Self::assemble_mass(&self.body_mass(&k), &a.r, &a.w)
     }
 
     /// Velocity-product forces `C(q, q_d) q_d` (dim 8).
     pub fn coriolis_forces(&self, q: &Vector8, qd: &Vector8) -> Vector8 {
-        let r = rotation_zyx(q[3], q[4], q[5]);
-        let w = euler_rates_to_body(q[4], q[5]);
+        let a = Attitude::new(q);
         let k = self.body_kinematics(q[6], q[7]);
-        self.coriolis_with(&k, &r, &w, q, qd)
+        let omega = a.w * Vector3::new(qd[3], qd[4], qd[5]);
+        self.coriolis_with(&k, &a, &omega, qd)
     }
 
     /// Gravity forces `G(q) = dV/dq` (dim 8).
     pub fn gravity_forces(&self, q: &Vector8) -> Vector8 {
-        let r = rotation_zyx(q[3], q[4], q[5]);
-        let w = euler_rates_to_body(q[4], q[5]);
+        let a = Attitude::new(q);
         let k = self.body_kinematics(q[6], q[7]);
-        self.gravity_with(&k, &r, &w)
+        self.gravity_with(&k, &a.r, &a.w)
     }
 
     /// The Coriolis matrix `C(q, q_d)` (8x8) with `M_dot - 2 C` skew-symmetric and
@@ -381,9 +434,8 @@ impl Dynamics {
     pub fn coriolis_matrix(&self, q: &Vector8, qd: &Vector8) -> Matrix8 {
         type M6x8 = SMatrix<f64, 6, 8>;
         type M6 = SMatrix<f64, 6, 6>;
-        let r = rotation_zyx(q[3], q[4], q[5]);
-        let w = euler_rates_to_body(q[4], q[5]);
-        let w_dot = euler_rates_to_body_dot(q[4], q[5], qd[4], qd[5]);
+        let Attitude { trig, r, w } = Attitude::new(q);
+        let w_dot = trig.rates_to_body_dot(qd[4], qd[5]);
         let rates = Vector3::new(qd[3], qd[4], qd[5]);
         let omega = w * rates;
         let k = self.body_kinematics(q[6], q[7]);
@@ -463,7 +515,7 @@ impl Dynamics {
 
     /// Centre of mass of the whole robot (payload included) in the world (m).
     pub fn center_of_mass(&self, q: &Vector8) -> Vector3<f64> {
-        let r = rotation_zyx(q[3], q[4], q[5]);
+        let r = EulerTrig::new(q[3], q[4], q[5]).rotation();
         let k = self.body_kinematics(q[6], q[7]);
         let h: Vector3<f64> = (0..3).map(|i| k.c[i] * self.bodies[i].mass).sum();
         Vector3::new(q[0], q[1], q[2]) + r * h / self.total_mass
@@ -476,11 +528,70 @@ impl Dynamics {
         qd: &Vector8,
         tau: &Vector8,
     ) -> Result<Vector8, ModelError> {
-        let t = self.terms(q, qd);
-        let chol = t
-            .mass_matrix
-            .cholesky()
-            .ok_or(ModelError::SingularMassMatrix)?;
-        Ok(chol.solve(&(tau - t.coriolis - t.gravity)))
+        Ok(self.evaluate(q, qd)?.accelerations(tau))
+    }
+}
+
+/// The attitude's trigonometry and frame maps `R`, `W`, computed once per state.
+struct Attitude {
+    trig: EulerTrig,
+    r: Matrix3<f64>,
+    w: Matrix3<f64>,
+}
+
+impl Attitude {
+    fn new(q: &Vector8) -> Self {
+        let trig = EulerTrig::new(q[3], q[4], q[5]);
+        Self {
+            trig,
+            r: trig.rotation(),
+            w: trig.rates_to_body(),
+        }
+    }
+}
+
+/// The dynamics evaluated at one state `(q, q_d)` ([`Dynamics::evaluate`]): forward dynamics
+/// for any generalized force then costs one triangular solve, so the RK4 plant shares one
+/// evaluation between the accelerometer reading at the end of a step and the first stage of
+/// the next.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Evaluation {
+    mass: MassCholesky,
+    coriolis: Vector8,
+    gravity: Vector8,
+    rotation: Matrix3<f64>,
+    rates_to_body: Matrix3<f64>,
+    omega_b: Vector3<f64>,
+}
+
+impl Evaluation {
+    /// `C(q, q_d) q_d` (N, N m), dim 8.
+    pub fn coriolis(&self) -> &Vector8 {
+        &self.coriolis
+    }
+
+    /// `G(q)` (N, N m), dim 8.
+    pub fn gravity(&self) -> &Vector8 {
+        &self.gravity
+    }
+
+    /// `R_b` (body to world).
+    pub fn rotation(&self) -> &Matrix3<f64> {
+        &self.rotation
+    }
+
+    /// `W(theta, phi)`: Euler rates to body angular velocity.
+    pub fn rates_to_body(&self) -> &Matrix3<f64> {
+        &self.rates_to_body
+    }
+
+    /// The body angular velocity `omega_b = W Phi_dot` (rad/s, body frame).
+    pub fn body_angular_velocity(&self) -> &Vector3<f64> {
+        &self.omega_b
+    }
+
+    /// `q_dd = M^-1 (tau - C q_d - G)` for generalized forces `tau` (N, N m).
+    pub fn accelerations(&self, tau: &Vector8) -> Vector8 {
+        self.mass.solve(&(tau - self.coriolis - self.gravity))
     }
 }

@@ -6,7 +6,8 @@
 //!
 //! - [`kinematics`]: forward kinematics, Eq. 1-3 (and Eq. 6 written out);
 //! - [`inverse_kinematics`]: Eq. 7-14, all three cases;
-//! - [`dynamics`]: the exact Lagrangian M, C, G of Eq. 30, optionally with a payload;
+//! - [`dynamics`]: the exact Lagrangian M, C, G of Eq. 30, optionally with a payload, and
+//!   forward dynamics ([`cholesky`]: the fixed-size factorisation of M);
 //! - [`rotor`] and [`actuation`]: Eq. 23-29 and N, H, B of Eq. 31-32;
 //! - [`wind`]: Eq. 35-37 with a seeded gust process;
 //! - [`sensors`] and [`plant`]: the noisy sensors and the RK4-integrated analytic plant;
@@ -20,6 +21,7 @@
 //! or Rerun.
 
 pub mod actuation;
+pub mod cholesky;
 pub mod dynamics;
 pub mod error;
 pub mod interface;
@@ -35,7 +37,7 @@ pub mod rotor;
 pub mod sensors;
 pub mod wind;
 
-pub use dynamics::{Dynamics, DynamicsTerms, Payload};
+pub use dynamics::{Dynamics, DynamicsTerms, Evaluation, Payload};
 pub use error::ModelError;
 pub use interface::{ControlOutput, Controller, Diagnostics, Measurement, Reference};
 pub use inverse_kinematics::{IkCase, IkSolution, IkSolutions, inverse_kinematics};

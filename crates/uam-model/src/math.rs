@@ -32,22 +32,84 @@ pub fn rot_z(a: f64) -> Matrix3<f64> {
     Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
 }
 
+/// Sines and cosines of the ZYX Euler angles `[psi, theta, phi]` of one attitude, evaluated
+/// once and shared by everything built from them (`R`, `W`, `W_dot`): the home of those formulas.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EulerTrig {
+    /// `sin(psi)`, `cos(psi)`.
+    pub psi: (f64, f64),
+    /// `sin(theta)`, `cos(theta)`.
+    pub theta: (f64, f64),
+    /// `sin(phi)`, `cos(phi)`.
+    pub phi: (f64, f64),
+}
+
+impl EulerTrig {
+    /// The sines and cosines of `(psi, theta, phi)` (rad).
+    pub fn new(psi: f64, theta: f64, phi: f64) -> Self {
+        Self {
+            psi: psi.sin_cos(),
+            theta: theta.sin_cos(),
+            phi: phi.sin_cos(),
+        }
+    }
+
+    /// Pitch and roll only (`psi = 0`): enough for `W` and `W_dot`, which do not depend on yaw.
+    pub fn attitude(theta: f64, phi: f64) -> Self {
+        Self {
+            psi: (0.0, 1.0),
+            theta: theta.sin_cos(),
+            phi: phi.sin_cos(),
+        }
+    }
+
+    /// `R = Rz(psi) Ry(theta) Rx(phi)` written out as paper Eq. 1.
+    pub fn rotation(&self) -> Matrix3<f64> {
+        let (sps, cps) = self.psi;
+        let (sth, cth) = self.theta;
+        let (sph, cph) = self.phi;
+        Matrix3::new(
+            cps * cth,
+            sph * sth * cps - sps * cph,
+            sps * sph + cps * sth * cph,
+            sps * cth,
+            cps * cph + sps * sth * sph,
+            sps * sth * cph - cps * sph,
+            -sth,
+            cth * sph,
+            cth * cph,
+        )
+    }
+
+    /// `W(theta, phi)`: ZYX Euler rates to the body angular velocity (see
+    /// [`euler_rates_to_body`]).
+    pub fn rates_to_body(&self) -> Matrix3<f64> {
+        let (sth, cth) = self.theta;
+        let (sph, cph) = self.phi;
+        Matrix3::new(-sth, 0.0, 1.0, sph * cth, cph, 0.0, cph * cth, -sph, 0.0)
+    }
+
+    /// `W_dot` at Euler rates `(theta_dot, phi_dot)` (rad/s) (see [`euler_rates_to_body_dot`]).
+    pub fn rates_to_body_dot(&self, theta_dot: f64, phi_dot: f64) -> Matrix3<f64> {
+        let (sth, cth) = self.theta;
+        let (sph, cph) = self.phi;
+        Matrix3::new(
+            -cth * theta_dot,
+            0.0,
+            0.0,
+            cph * cth * phi_dot - sph * sth * theta_dot,
+            -sph * phi_dot,
+            0.0,
+            -sph * cth * phi_dot - cph * sth * theta_dot,
+            -cph * phi_dot,
+            0.0,
+        )
+    }
+}
+
 /// `R = Rz(psi) Ry(theta) Rx(phi)` written out as paper Eq. 1 (angles in rad).
 pub fn rotation_zyx(psi: f64, theta: f64, phi: f64) -> Matrix3<f64> {
-    let (sps, cps) = psi.sin_cos();
-    let (sth, cth) = theta.sin_cos();
-    let (sph, cph) = phi.sin_cos();
-    Matrix3::new(
-        cps * cth,
-        sph * sth * cps - sps * cph,
-        sps * sph + cps * sth * cph,
-        sps * cth,
-        cps * cph + sps * sth * sph,
-        sps * sth * cph - cps * sph,
-        -sth,
-        cth * sph,
-        cth * cph,
-    )
+    EulerTrig::new(psi, theta, phi).rotation()
 }
 
 /// ZYX Euler angles `[psi, theta, phi]` (rad) of a rotation matrix.
@@ -78,26 +140,12 @@ pub fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
 ///
 /// The paper's `T_b^T R_b` of Eq. 32 equals `W^T` with this convention (`T_b = R_b W`).
 pub fn euler_rates_to_body(theta: f64, phi: f64) -> Matrix3<f64> {
-    let (sth, cth) = theta.sin_cos();
-    let (sph, cph) = phi.sin_cos();
-    Matrix3::new(-sth, 0.0, 1.0, sph * cth, cph, 0.0, cph * cth, -sph, 0.0)
+    EulerTrig::attitude(theta, phi).rates_to_body()
 }
 
 /// Time derivative of [`euler_rates_to_body`] at Euler rates `(theta_dot, phi_dot)` (rad/s).
 pub fn euler_rates_to_body_dot(theta: f64, phi: f64, theta_dot: f64, phi_dot: f64) -> Matrix3<f64> {
-    let (sth, cth) = theta.sin_cos();
-    let (sph, cph) = phi.sin_cos();
-    Matrix3::new(
-        -cth * theta_dot,
-        0.0,
-        0.0,
-        cph * cth * phi_dot - sph * sth * theta_dot,
-        -sph * phi_dot,
-        0.0,
-        -sph * cth * phi_dot - cph * sth * theta_dot,
-        -cph * phi_dot,
-        0.0,
-    )
+    EulerTrig::attitude(theta, phi).rates_to_body_dot(theta_dot, phi_dot)
 }
 
 /// Inverse of [`euler_rates_to_body`]: ZYX Euler rates `[psi_dot, theta_dot, phi_dot]` (rad/s)

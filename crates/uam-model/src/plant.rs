@@ -6,15 +6,65 @@
 //! 0.9 loss), the rotors' gyroscopic torque from their speeds, and `f_ext = -d_ex` the external
 //! generalized force (wind). The inputs are held constant over a step (zero-order hold). A
 //! payload is a mass change of link 2 (the paper's own setup).
+//!
+//! Cost: each of the four RK4 stages is one [`Dynamics::evaluate`] (M factorised, `C q_d`,
+//! `G`, the frame maps) and one solve; what depends on the held inputs alone (the rotor wrench,
+//! the rotors' angular momentum) is computed once per step. The evaluation at the end state,
+//! which gives the accelerometer its reading, is kept and serves as the first stage of the
+//! next step (same state; only the inputs change), so a step costs four evaluations, not five.
 
-use nalgebra::Vector3;
+use nalgebra::{Vector3, Vector4};
 
-use crate::actuation::{body_torque_forces, generalized_forces};
-use crate::dynamics::{Dynamics, Payload};
+use crate::actuation::{torque_forces, wrench_forces};
+use crate::dynamics::{Dynamics, Evaluation, Payload};
 use crate::error::ModelError;
-use crate::math::{Vector6, Vector8, euler_rates_to_body};
+use crate::math::{Vector6, Vector8};
 use crate::robot::RobotModel;
+use crate::rotor::RotorSet;
 use crate::sensors::TrueState;
+
+/// The inputs of one step (zero-order hold) and what depends on them alone.
+struct HeldInputs {
+    /// Rotor wrench `[T, tau_x, tau_y, tau_z]` (N, N m, body frame), effectiveness included.
+    wrench: Vector4<f64>,
+    /// Joint torques (N m), effectiveness included.
+    joints: [f64; 2],
+    /// The rotors' angular momentum along z_b (kg m^2/s), from the thrusts produced.
+    momentum: f64,
+    /// External generalized force.
+    f_ext: Vector8,
+}
+
+impl HeldInputs {
+    fn new(rotors: &RotorSet, u: &Vector6, f_ext: &Vector8, scale: f64) -> Self {
+        let thrusts = Vector4::new(u[0], u[1], u[2], u[3]);
+        Self {
+            wrench: rotors.wrench(&thrusts) * scale,
+            joints: [u[4] * scale, u[5] * scale],
+            // The gyroscopic torque follows the commanded (clamped) thrusts.
+            momentum: rotors.angular_momentum(&thrusts),
+            f_ext: *f_ext,
+        }
+    }
+
+    /// `q_dd` at an evaluated state under these inputs.
+    fn accelerations(&self, e: &Evaluation) -> Vector8 {
+        let w = e.rates_to_body();
+        let mut tau = wrench_forces(e.rotation(), w, &self.wrench, self.joints) + self.f_ext;
+        let gyro = RotorSet::gyroscopic_torque_of(e.body_angular_velocity(), self.momentum);
+        tau += torque_forces(w, &gyro);
+        e.accelerations(&tau)
+    }
+}
+
+/// The dynamics evaluated at the current state, for the next step's first stage.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct EndState {
+    q: Vector8,
+    qd: Vector8,
+    holding: bool,
+    evaluation: Evaluation,
+}
 
 /// State and parameters of the analytic plant.
 #[derive(Debug, Clone)]
@@ -27,6 +77,7 @@ pub struct AnalyticPlant {
     qd: Vector8,
     acceleration: Vector8,
     actuator_scale: f64,
+    end: Option<EndState>,
 }
 
 impl AnalyticPlant {
@@ -42,23 +93,27 @@ impl AnalyticPlant {
             qd: Vector8::zeros(),
             acceleration: Vector8::zeros(),
             actuator_scale: 1.0,
+            end: None,
         }
     }
 
     /// Sets the velocity (for tests and initial conditions).
     pub fn set_velocity(&mut self, qd: Vector8) {
         self.qd = qd;
+        self.end = None;
     }
 
     /// Defines the payload the plant can hold (picked up by [`Self::set_holding`]).
     pub fn set_payload(&mut self, payload: &Payload) -> Result<(), ModelError> {
         self.loaded = Some(Dynamics::with_payload(self.empty.robot(), payload)?);
+        self.end = None;
         Ok(())
     }
 
     /// Attaches (`true`) or releases the payload: a step in link 2's mass.
     pub fn set_holding(&mut self, holding: bool) {
         self.holding = holding && self.loaded.is_some();
+        self.end = None;
     }
 
     /// Whether the payload is held.
@@ -118,19 +173,12 @@ impl AnalyticPlant {
         self.empty.robot().clamp_inputs(u)
     }
 
-    fn derivative(
-        &self,
-        q: &Vector8,
-        qd: &Vector8,
-        u: &Vector6,
-        f_ext: &Vector8,
-    ) -> Result<Vector8, ModelError> {
-        let rotors = &self.empty.robot().rotors;
-        let mut tau = generalized_forces(rotors, q, u, self.actuator_scale) + f_ext;
-        let omega_b = euler_rates_to_body(q[4], q[5]) * Vector3::new(qd[3], qd[4], qd[5]);
-        let thrusts = nalgebra::Vector4::new(u[0], u[1], u[2], u[3]);
-        tau += body_torque_forces(q, &rotors.gyroscopic_torque(&omega_b, &thrusts));
-        self.dynamics().accelerations(q, qd, &tau)
+    /// The dynamics at `(q, q_d)`, reusing the end state of the last step when it is that state.
+    fn evaluate(&self, q: &Vector8, qd: &Vector8) -> Result<Evaluation, ModelError> {
+        match &self.end {
+            Some(e) if e.holding == self.holding && e.q == *q && e.qd == *qd => Ok(e.evaluation),
+            _ => self.dynamics().evaluate(q, qd),
+        }
     }
 
     /// Advances by `dt` (s) under input `u` (clamped to the limits) and external generalized
@@ -138,18 +186,20 @@ impl AnalyticPlant {
     /// state as it was.
     pub fn step(&mut self, u: &Vector6, f_ext: &Vector8, dt: f64) -> Result<(), ModelError> {
         let u = self.clamp(u);
+        let held = HeldInputs::new(&self.empty.robot().rotors, &u, f_ext, self.actuator_scale);
+        let d = self.dynamics();
         let (q, qd) = (self.q, self.qd);
-        let k1v = self.derivative(&q, &qd, &u, f_ext)?;
+        let k1v = held.accelerations(&self.evaluate(&q, &qd)?);
         let k1q = qd;
         let q2 = q + k1q * (dt / 2.0);
         let qd2 = qd + k1v * (dt / 2.0);
-        let k2v = self.derivative(&q2, &qd2, &u, f_ext)?;
+        let k2v = held.accelerations(&d.evaluate(&q2, &qd2)?);
         let q3 = q + qd2 * (dt / 2.0);
         let qd3 = qd + k2v * (dt / 2.0);
-        let k3v = self.derivative(&q3, &qd3, &u, f_ext)?;
+        let k3v = held.accelerations(&d.evaluate(&q3, &qd3)?);
         let q4 = q + qd3 * dt;
         let qd4 = qd + k3v * dt;
-        let k4v = self.derivative(&q4, &qd4, &u, f_ext)?;
+        let k4v = held.accelerations(&d.evaluate(&q4, &qd4)?);
         let q_new = q + (k1q + qd2 * 2.0 + qd3 * 2.0 + qd4) * (dt / 6.0);
         let qd_new = qd + (k1v + k2v * 2.0 + k3v * 2.0 + k4v) * (dt / 6.0);
         if q_new.iter().chain(qd_new.iter()).any(|x| !x.is_finite()) {
@@ -157,10 +207,17 @@ impl AnalyticPlant {
                 what: format!("analytic plant state at t = {:.3} s", self.time + dt),
             });
         }
+        let evaluation = d.evaluate(&q_new, &qd_new)?;
         self.q = q_new;
         self.qd = qd_new;
         self.time += dt;
-        self.acceleration = self.derivative(&self.q, &self.qd, &u, f_ext)?;
+        self.acceleration = held.accelerations(&evaluation);
+        self.end = Some(EndState {
+            q: q_new,
+            qd: qd_new,
+            holding: self.holding,
+            evaluation,
+        });
         Ok(())
     }
 }

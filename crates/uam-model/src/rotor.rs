@@ -181,7 +181,18 @@ impl RotorSet {
     /// at `omega_b` (rad/s, body frame): `-omega_b x (I_r Omega_bar z_b)`. Its x and y
     /// components are the `-I_r theta_dot Omega_bar` and `+I_r phi_dot Omega_bar` of Eq. 20-21.
     pub fn gyroscopic_torque(&self, omega_b: &Vector3<f64>, f: &Vector4<f64>) -> Vector3<f64> {
-        let h = self.inertia * self.omega_bar(f);
+        Self::gyroscopic_torque_of(omega_b, self.angular_momentum(f))
+    }
+
+    /// The rotors' net angular momentum along z_b (kg m^2/s) at thrusts `f` (N):
+    /// `I_r Omega_bar`.
+    pub fn angular_momentum(&self, f: &Vector4<f64>) -> f64 {
+        self.inertia * self.omega_bar(f)
+    }
+
+    /// [`Self::gyroscopic_torque`] from the rotors' angular momentum `h` along z_b
+    /// (kg m^2/s, [`Self::angular_momentum`]): `-omega_b x (h z_b)` (N m, body frame).
+    pub fn gyroscopic_torque_of(omega_b: &Vector3<f64>, h: f64) -> Vector3<f64> {
         Vector3::new(-omega_b.y * h, omega_b.x * h, 0.0)
     }
 }
