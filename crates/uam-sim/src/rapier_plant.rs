@@ -86,6 +86,11 @@ impl RapierPlant {
         // few millimetres, and each extra contact near a multibody link costs a solve with its
         // mass matrix.
         p.normalized_prediction_distance = 0.003;
+        // Continuous collision detection is for bodies that cross a collider's thickness in one
+        // step; here nothing moves more than a few millimetres per 1 ms step (the scenes fly
+        // below 2 m/s) against colliders at least 5 mm thick. With the default single CCD pass
+        // Rapier still sweeps every body each step; 0 passes switches it off.
+        p.max_ccd_substeps = 0;
         p.contact_softness = SpringCoefficients::new(
             s.physics.contact_frequency,
             p.contact_softness.damping_ratio,
