@@ -24,7 +24,9 @@ use crate::convert::{na_rot, na_vec, transform, vec};
 use crate::environment::{Environment, build_environment};
 use crate::error::SimError;
 use crate::plant::{GripperCommand, PayloadState, Plant, PlantInput};
-use crate::robot_world::{FingerMode, RobotBodies, build_robot, get_state, joint_axis_world};
+use crate::robot_world::{
+    FingerMode, RobotBodies, build_robot, get_state, gripper_state, joint_axis_world,
+};
 
 /// The robot in a Rapier world.
 pub struct RapierPlant {
@@ -360,9 +362,7 @@ impl Plant for RapierPlant {
         for _ in 0..n {
             self.apply_forces(input);
             self.world.step();
-            let (_, _, g, gd) = get_state(&self.world, &self.bodies);
-            self.gripper = g;
-            self.gripper_rate = gd;
+            (self.gripper, self.gripper_rate) = gripper_state(&self.world, &self.bodies);
         }
         let time = self.time + n as f64 * self.physics.dt;
         self.read_state();

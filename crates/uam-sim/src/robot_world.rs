@@ -61,6 +61,9 @@ pub struct EngineLink {
     pub axis: Vector3<f64>,
     /// Mass properties, link frame.
     pub inertial: ModelBody,
+    /// Index of this body's link in the multibody and of its joint's first DoF in the
+    /// generalized velocity (set once the multibody is complete; `(0, 0)` before).
+    pub dof: (usize, usize),
 }
 
 /// The robot inside a Rapier world.
@@ -242,6 +245,7 @@ pub fn build_robot(
             kind,
             axis,
             inertial,
+            dof: (0, 0),
         });
     }
 
@@ -294,6 +298,16 @@ pub fn build_robot(
         })?
         .multibody;
 
+    for l in &mut links {
+        let id = world
+            .multibody_joints
+            .rigid_body_link(l.body)
+            .expect("every robot body is in the multibody");
+        let link = world.multibody_joints[id.multibody]
+            .link(id.id)
+            .expect("link exists");
+        l.dof = (id.id, link.assembly_id());
+    }
     let mut bodies = RobotBodies {
         links,
         link1,
@@ -357,13 +371,8 @@ pub fn build_robot(
 }
 
 /// The generalized coordinate of an engine link's joint (rad or m).
-fn joint_coord(world: &PhysicsWorld, link: &EngineLink) -> f64 {
-    let id = world
-        .multibody_joints
-        .rigid_body_link(link.body)
-        .expect("robot body in multibody");
-    let mb = &world.multibody_joints[id.multibody];
-    let l = mb.link(id.id).expect("link exists");
+fn joint_coord(mb: &Multibody, link: &EngineLink) -> f64 {
+    let l = mb.link(link.dof.0).expect("link exists");
     match link.kind {
         JointKind::Revolute => l.joint().coords()[3],
         JointKind::Prismatic => l.joint().coords()[0],
@@ -371,16 +380,16 @@ fn joint_coord(world: &PhysicsWorld, link: &EngineLink) -> f64 {
     }
 }
 
-/// Index of an engine link's DoF in the generalized velocity.
-fn dof_index(world: &PhysicsWorld, link: &EngineLink) -> usize {
-    let id = world
-        .multibody_joints
-        .rigid_body_link(link.body)
-        .expect("robot body in multibody");
-    world.multibody_joints[id.multibody]
-        .link(id.id)
-        .expect("link exists")
-        .assembly_id()
+/// The driving finger's opening (m) and rate (m/s); zeros without free fingers.
+pub fn gripper_state(world: &PhysicsWorld, bodies: &RobotBodies) -> (f64, f64) {
+    match bodies.fingers.first() {
+        Some(&f) => {
+            let mb = &world.multibody_joints[bodies.multibody];
+            let l = &bodies.links[f];
+            (joint_coord(mb, l), mb.generalized_velocity()[l.dof.1])
+        }
+        None => (0.0, 0.0),
+    }
 }
 
 /// The robot's state in the paper's coordinates: `(q, q_dot, gripper opening, gripper rate)`.
@@ -396,6 +405,7 @@ pub fn get_state(world: &PhysicsWorld, bodies: &RobotBodies) -> (Vector8, Vector
     let p_dot = Vector3::new(v[0], v[1], v[2]) - omega_w.cross(&(r * bodies.links[0].inertial.com));
     let rates = body_to_euler_rates(e[1], e[2], &(r.transpose() * omega_w));
     let (l1, l2) = (&bodies.links[bodies.link1], &bodies.links[bodies.link2]);
+    let (g, gd) = gripper_state(world, bodies);
     let q = Vector8::from_column_slice(&[
         p.translation.x,
         p.translation.y,
@@ -403,8 +413,8 @@ pub fn get_state(world: &PhysicsWorld, bodies: &RobotBodies) -> (Vector8, Vector
         e[0],
         e[1],
         e[2],
-        joint_coord(world, l1),
-        joint_coord(world, l2),
+        joint_coord(mb, l1),
+        joint_coord(mb, l2),
     ]);
     let qd = Vector8::from_column_slice(&[
         p_dot.x,
@@ -413,16 +423,9 @@ pub fn get_state(world: &PhysicsWorld, bodies: &RobotBodies) -> (Vector8, Vector
         rates.x,
         rates.y,
         rates.z,
-        v[dof_index(world, l1)],
-        v[dof_index(world, l2)],
+        v[l1.dof.1],
+        v[l2.dof.1],
     ]);
-    let (g, gd) = match bodies.fingers.first() {
-        Some(&f) => {
-            let l = &bodies.links[f];
-            (joint_coord(world, l), v[dof_index(world, l)])
-        }
-        None => (0.0, 0.0),
-    };
     (q, qd, g, gd)
 }
 
@@ -459,14 +462,12 @@ pub fn set_state(
             (i, value)
         })
         .collect();
+    let mb = &world.multibody_joints[bodies.multibody];
     let current: Vec<f64> = targets
         .iter()
-        .map(|(i, _)| joint_coord(world, &bodies.links[*i]))
+        .map(|(i, _)| joint_coord(mb, &bodies.links[*i]))
         .collect();
-    let dofs: Vec<usize> = targets
-        .iter()
-        .map(|(i, _)| dof_index(world, &bodies.links[*i]))
-        .collect();
+    let dofs: Vec<usize> = targets.iter().map(|(i, _)| bodies.links[*i].dof.1).collect();
 
     let mb = world
         .multibody_joints
@@ -521,5 +522,5 @@ pub fn engine_link_poses(world: &PhysicsWorld, bodies: &RobotBodies) -> Vec<Tran
 
 /// The world axis of an engine link's joint.
 pub(crate) fn joint_axis_world(world: &PhysicsWorld, link: &EngineLink) -> Vector3<f64> {
-    na_rot(world.bodies[link.body].position().rotation) * link.axis
+    na_vec(world.bodies[link.body].position().rotation * vec(&link.axis))
 }
