@@ -467,7 +467,10 @@ pub fn set_state(
         .iter()
         .map(|(i, _)| joint_coord(mb, &bodies.links[*i]))
         .collect();
-    let dofs: Vec<usize> = targets.iter().map(|(i, _)| bodies.links[*i].dof.1).collect();
+    let dofs: Vec<usize> = targets
+        .iter()
+        .map(|(i, _)| bodies.links[*i].dof.1)
+        .collect();
 
     let mb = world
         .multibody_joints
