@@ -21,8 +21,10 @@ q0 with hover thrusts and zero joint torques. Each is warmed up for 200 steps; t
 `mujoco.rollout` (a C loop over `mj_step`, no Python per step) advances `--steps` steps from
 that warmed state (250 steps, the criterion bench's window), `--repeats` times; the median,
 minimum and maximum time per step are printed.
-The Rapier numbers come from `cargo bench -p uam-sim --bench engine` (criterion medians and
-their confidence intervals), run by this script unless `--no-cargo` is given.
+The Rapier numbers come from `cargo bench -p uam-sim --bench engine` (criterion's estimates
+and their confidence intervals), run by this script unless `--no-cargo` is given; a second
+table compares the fastest window of each engine (Rapier's from the `engine_steps` example,
+the same windows), which is what survives a machine busy with other work.
 
     python3 -m venv /work/venv-mj && /work/venv-mj/bin/pip install mujoco numpy
     /work/venv-mj/bin/python scripts/bench_vs_mujoco.py
@@ -315,6 +317,22 @@ def criterion(root, filter_):
     return found
 
 
+def rapier_minimum(root, windows):
+    """Minimum and median us per period over `windows` windows (the `engine_steps` example)."""
+    found = {}
+    for state in ("flying", "grasping"):
+        cmd = ["cargo", "run", "--quiet", "--release", "-p", "uam-sim", "--example",
+               "engine_steps", "--", state, str(windows)]
+        print("$", " ".join(cmd), file=sys.stderr)
+        out = subprocess.run(cmd, cwd=root, capture_output=True, text=True)
+        if out.returncode != 0:
+            sys.stderr.write(out.stderr)
+            raise SystemExit("cargo run --example engine_steps failed")
+        m = re.search(r"min ([\d.]+) us, median ([\d.]+) us", out.stdout)
+        found[f"engine_step_{state}"] = (float(m.group(1)), float(m.group(2)))
+    return found
+
+
 def main():
     here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -351,6 +369,15 @@ def main():
         rlo, rmid, rhi = rapier[name]
         print(f"{name:<22} {mid:>14.2f} {rmid:>14.2f} {rmid / mid:>14.2f}")
         print(f"{'':<22} {f'[{lo:.2f}, {hi:.2f}]':>14} {f'[{rlo:.2f}, {rhi:.2f}]':>14}")
+    # On a busy machine the medians carry the load; the fastest window of each is the least
+    # disturbed estimate of the engine itself.
+    best = rapier_minimum(here, a.repeats)
+    print()
+    print(f"fastest 250-step window of {a.repeats} (the least disturbed by other load)")
+    print(f"{'state':<22} {'MuJoCo us':>14} {'Rapier us':>14} {'Rapier/MuJoCo':>14}")
+    for name, (lo, mid, hi) in results.items():
+        rmin, _ = best[name]
+        print(f"{name:<22} {lo:>14.2f} {rmin:>14.2f} {rmin / lo:>14.2f}")
 
 
 if __name__ == "__main__":
