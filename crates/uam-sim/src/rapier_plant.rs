@@ -26,6 +26,7 @@ use crate::error::SimError;
 use crate::plant::{GripperCommand, PayloadState, Plant, PlantInput};
 use crate::robot_world::{
     FingerMode, RobotBodies, build_robot, get_state, gripper_state, joint_axis_world,
+    update_joint_limits,
 };
 
 /// The robot in a Rapier world.
@@ -361,6 +362,7 @@ impl Plant for RapierPlant {
         let v0 = Vector3::new(self.qd[0], self.qd[1], self.qd[2]);
         for _ in 0..n {
             self.apply_forces(input);
+            update_joint_limits(&mut self.world, &self.bodies);
             self.world.step();
             (self.gripper, self.gripper_rate) = gripper_state(&self.world, &self.bodies);
         }

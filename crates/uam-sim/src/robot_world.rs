@@ -380,6 +380,30 @@ fn joint_coord(mb: &Multibody, link: &EngineLink) -> f64 {
     }
 }
 
+/// Switches each joint limit on only while its joint is beyond it. Rapier builds a limit
+/// constraint, with a solve against the multibody's mass matrix, for every enabled limit at
+/// every step; one whose joint is inside its range has impulse bounds `[0, 0]` and cannot push,
+/// so leaving it out changes nothing but the cost (Rapier decides from the same coordinates at
+/// the start of the step). Call before each physics step.
+pub fn update_joint_limits(world: &mut PhysicsWorld, bodies: &RobotBodies) {
+    let mb = world
+        .multibody_joints
+        .get_multibody_mut(bodies.multibody)
+        .expect("robot multibody");
+    for l in &bodies.links[1..] {
+        let axis = match l.kind {
+            JointKind::Revolute => JointAxis::AngX,
+            JointKind::Prismatic => JointAxis::LinX,
+            JointKind::Fixed => continue,
+        };
+        let joint = &mut mb.link_mut(l.dof.0).expect("link exists").joint;
+        let i = axis as usize;
+        let (position, limits) = (joint.coords()[i], joint.data.limits[i]);
+        let beyond = position < limits.min || position > limits.max;
+        joint.data.limit_axes.set(axis.into(), beyond);
+    }
+}
+
 /// The driving finger's opening (m) and rate (m/s); zeros without free fingers.
 pub fn gripper_state(world: &PhysicsWorld, bodies: &RobotBodies) -> (f64, f64) {
     match bodies.fingers.first() {
