@@ -351,8 +351,7 @@ impl Dynamics {
             let big_omega = omega + rel.omega_r[i];
             let inertia = &k.inertia[i];
             let moment = big_omega.cross(&(inertia * big_omega))
-                - inertia * rel.omega_r[i].cross(&omega)
-                + inertia * (alpha + rel.omega_r_dot[i]);
+                + inertia * (alpha + rel.omega_r_dot[i] - rel.omega_r[i].cross(&omega));
             f_v += force;
             f_w += c.cross(&force) + moment;
             for a in 0..MOVED_BY[i] {
