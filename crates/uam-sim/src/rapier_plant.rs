@@ -24,7 +24,10 @@ use crate::convert::{na_rot, na_vec, transform, vec};
 use crate::environment::{Environment, build_environment};
 use crate::error::SimError;
 use crate::plant::{GripperCommand, PayloadState, Plant, PlantInput};
-use crate::robot_world::{FingerMode, RobotBodies, build_robot, get_state, joint_axis_world};
+use crate::robot_world::{
+    FingerMode, RobotBodies, build_robot, get_state, gripper_state, joint_axis_world,
+    update_joint_limits,
+};
 
 /// The robot in a Rapier world.
 pub struct RapierPlant {
@@ -86,6 +89,11 @@ impl RapierPlant {
         // few millimetres, and each extra contact near a multibody link costs a solve with its
         // mass matrix.
         p.normalized_prediction_distance = 0.003;
+        // Continuous collision detection is for bodies that cross a collider's thickness in one
+        // step; here nothing moves more than a few millimetres per 1 ms step (the scenes fly
+        // below 2 m/s) against colliders at least 5 mm thick. With the default single CCD pass
+        // Rapier still sweeps every body each step; 0 passes switches it off.
+        p.max_ccd_substeps = 0;
         p.contact_softness = SpringCoefficients::new(
             s.physics.contact_frequency,
             p.contact_softness.damping_ratio,
@@ -354,10 +362,9 @@ impl Plant for RapierPlant {
         let v0 = Vector3::new(self.qd[0], self.qd[1], self.qd[2]);
         for _ in 0..n {
             self.apply_forces(input);
+            update_joint_limits(&mut self.world, &self.bodies);
             self.world.step();
-            let (_, _, g, gd) = get_state(&self.world, &self.bodies);
-            self.gripper = g;
-            self.gripper_rate = gd;
+            (self.gripper, self.gripper_rate) = gripper_state(&self.world, &self.bodies);
         }
         let time = self.time + n as f64 * self.physics.dt;
         self.read_state();
