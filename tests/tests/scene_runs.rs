@@ -7,7 +7,7 @@ use uam_cli::simulate::Overrides;
 
 #[test]
 fn calm_pick_and_place_lifts_holds_and_places_the_payload() {
-    let (_, out, _) = common::run_scene("pick_and_place_calm.toml", Overrides::default());
+    let (prep, out, _) = common::run_scene("pick_and_place_calm.toml", Overrides::default());
     assert!(out.stop.is_complete(), "{:?}", out.stop);
     let p = out.payload;
     assert!(p.held, "{p:?}");
@@ -16,9 +16,14 @@ fn calm_pick_and_place_lifts_holds_and_places_the_payload() {
     assert!(p.max_slip_mm.unwrap() < 2.0, "{p:?}");
     assert!(p.placement_error_mm.unwrap() < 5.0, "{p:?}");
     assert!(p.placed_s.is_some(), "{p:?}");
-    // a 150 g cube needs more than m g / (2 mu) = 0.92 N of grip; the servo gives 4 N a finger
+    // a 150 g cube needs more than m g / (2 mu) = 0.92 N of grip; at a steady hold the two
+    // fingers press with twice the servo's commanded grip force
     let f = p.mean_contact_force_n.unwrap();
-    assert!(f > 7.0 && f < 9.0, "contact force {f} N");
+    let grip = prep.scene.gripper.grip_force;
+    assert!(
+        (f - 2.0 * grip).abs() < 0.05 * 2.0 * grip,
+        "contact force {f} N, grip {grip} N"
+    );
 }
 
 #[test]
@@ -28,14 +33,21 @@ fn paper_scene_with_dob_flc_holds_the_payload_within_every_limit() {
     assert!(out.stop.is_complete(), "{:?}", out.stop);
     assert!(out.payload.held, "{:?}", out.payload);
     assert!(out.payload.max_slip_mm.unwrap() < 2.0, "{:?}", out.payload);
+    // far from the limits: the largest thrust and torques stay below 90 % of them
     let s = &out.stats;
+    let l = prep.robot.input_limits();
     assert!(
-        s.max_thrust <= 6.0 && s.min_thrust >= 0.0,
-        "thrust {}..{}",
+        s.max_thrust <= 0.9 * l[0].1 && s.min_thrust >= l[0].0,
+        "thrust {}..{} of {:?}",
         s.min_thrust,
-        s.max_thrust
+        s.max_thrust,
+        l[0]
     );
-    assert!(s.max_tau1 <= 0.7 && s.max_tau2 <= 0.4);
+    assert!(
+        s.max_tau1 <= 0.9 * l[4].1 && s.max_tau2 <= 0.9 * l[5].1,
+        "{s:?}"
+    );
+    assert_eq!(s.saturated_steps, 0);
     // the end effector follows its 6-DOF path to within a centimetre (rms)
     let t = s.task_rms();
     assert!(t[0] < 0.01 && t[1] < 0.01 && t[2] < 0.01, "{t:?}");
@@ -69,5 +81,7 @@ fn the_analytic_engine_runs_the_same_scene_with_a_mass_step_payload() {
         "{:?}",
         out.payload
     );
+    // the analytic plant attaches the payload: it has no contact force to report
+    assert_eq!(out.payload.mean_contact_force_n, None);
     std::fs::remove_file(tmp).ok();
 }

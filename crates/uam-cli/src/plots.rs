@@ -230,7 +230,7 @@ pub fn draw_all(
             },
             Panel {
                 title: "finger contact force (N)".into(),
-                series: per_run(runs, |f| f.contact_force),
+                series: per_run(runs, |f| f.contact_force.unwrap_or(f64::NAN)),
                 limits: vec![],
             },
             Panel {

@@ -110,7 +110,7 @@ impl Writer {
             }
             None => (0..7).for_each(|_| push(f64::NAN)),
         }
-        push(fr.contact_force);
+        push(fr.contact_force.unwrap_or(f64::NAN));
         push(fr.gripper);
         push(if fr.saturated { 1.0 } else { 0.0 });
         fr.measured.signals().iter().for_each(|v| push(*v));
@@ -263,7 +263,11 @@ pub fn read(path: &Path, max_frames: Option<usize>) -> anyhow::Result<Vec<Frame>
             disturbance: v8(dist0)?,
             wind_force: v3(wind0)?,
             payload,
-            contact_force: num(contact)?,
+            contact_force: if cells[contact].is_empty() {
+                None
+            } else {
+                Some(num(contact)?)
+            },
             gripper: num(gripper)?,
             saturated: num(saturated)? != 0.0,
             measured: {
@@ -304,7 +308,7 @@ mod tests {
             wind_force: Vector3::new(0.1, -0.2, 0.0),
             payload: (t > 0.5)
                 .then(|| Transform::new(nalgebra::Matrix3::identity(), Vector3::new(t, 0.0, 1.0))),
-            contact_force: t * 2.0,
+            contact_force: (t > 0.3).then_some(t * 2.0),
             saturated: t > 1.0,
             measured: Measurement::from_signals(t, &std::array::from_fn(|i| t - i as f64 * 0.25)),
         }

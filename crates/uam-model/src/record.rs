@@ -50,8 +50,9 @@ pub struct Frame {
     pub wind_force: Vector3<f64>,
     /// World pose of the payload, if the scene has one.
     pub payload: Option<Transform>,
-    /// Total normal force between the fingers and the payload (N).
-    pub contact_force: f64,
+    /// Total normal force between the fingers and the payload (N); `None` where the engine
+    /// has no contacts (the analytic plant).
+    pub contact_force: Option<f64>,
     /// Whether an actuator limit was active this step.
     pub saturated: bool,
     /// What the controller measured at this time (noisy sensors), next to the truth above.

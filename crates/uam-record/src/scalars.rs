@@ -62,7 +62,7 @@ pub(crate) fn frame_values(f: &Frame) -> [f64; SERIES] {
     v[22..28].copy_from_slice(f.u.as_slice());
     v[28..36].copy_from_slice(f.disturbance.as_slice());
     v[36..55].copy_from_slice(&f.measured.signals());
-    v[55] = f.contact_force;
+    v[55] = f.contact_force.unwrap_or(f64::NAN);
     v[56] = if f.saturated { 1.0 } else { 0.0 };
     v
 }

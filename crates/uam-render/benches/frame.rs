@@ -38,7 +38,7 @@ fn frame(robot: &RobotModel, k: usize) -> Frame {
         disturbance: Vector8::zeros(),
         wind_force: Vector3::new(0.0, 1.2, 0.0),
         payload: None,
-        contact_force: 0.0,
+        contact_force: Some(0.0),
         saturated: false,
         measured: Default::default(),
     }

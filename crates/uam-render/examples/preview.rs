@@ -52,7 +52,7 @@ fn flight(robot: &RobotModel, seconds: f64) -> Vec<Frame> {
                 disturbance: Vector8::zeros(),
                 wind_force: Vector3::new(0.0, 2.0 * (0.2 * t).sin().max(0.0), 0.0),
                 payload: None,
-                contact_force: 0.0,
+                contact_force: Some(0.0),
                 saturated: false,
                 measured: Default::default(),
             }

@@ -114,7 +114,10 @@ fn interpolate(a: &Frame, b: &Frame, s: f64, time: f64) -> Frame {
             (Some(pa), Some(pb)) => Some(lerp_pose(&pa, &pb, s)),
             _ => near.payload,
         },
-        contact_force: lerp(a.contact_force, b.contact_force),
+        contact_force: match (a.contact_force, b.contact_force) {
+            (Some(x), Some(y)) => Some(lerp(x, y)),
+            _ => near.contact_force,
+        },
         saturated: near.saturated,
         measured: near.measured,
     }
@@ -152,7 +155,7 @@ mod tests {
             disturbance: Vector8::zeros(),
             wind_force: Vector3::zeros(),
             payload: None,
-            contact_force: 0.0,
+            contact_force: Some(0.0),
             saturated: false,
             measured: Default::default(),
         }

@@ -15,7 +15,9 @@ use uam_model::sensors::{NoiseConfig, Sensors};
 use uam_model::{RobotModel, Vector8, bundled_robot_path};
 use uam_sim::config::{GripperConfig, PayloadConfig, PhysicsConfig, StandConfig};
 use uam_sim::robot_world::FingerMode;
-use uam_sim::{AnalyticEngine, GripperCommand, Plant, PlantInput, RapierPlant, RapierSetup};
+use uam_sim::{
+    AnalyticEngine, GripperCommand, Plant, PlantInput, PlantState, RapierPlant, RapierSetup,
+};
 
 const DT: f64 = 1e-3;
 
@@ -23,13 +25,14 @@ const DT: f64 = 1e-3;
 #[inline(never)]
 fn period(
     plant: &mut dyn Plant,
+    state: &mut PlantState,
     sensors: &mut Sensors,
     controller: &mut DobController,
     reference: &Reference,
 ) {
-    let measurement = sensors.measure(&plant.truth());
+    let measurement = sensors.measure(&state.truth);
     let c = controller.step(&measurement, reference);
-    plant
+    *state = plant
         .step(
             &PlantInput {
                 u: c.u,
@@ -108,21 +111,29 @@ fn benches(c: &mut Criterion) {
         let config = ControllerConfig::new(ControllerKind::DobFlc);
         let mut controller = DobController::new(&robot, &config, DT).expect("controller");
         let mut sensors = Sensors::new(NoiseConfig::PAPER, robot.gravity, 2025).expect("noise");
+        let mut state = plant.state();
         // Settle the loop first (observer, grip).
         for _ in 0..500 {
-            period(plant.as_mut(), &mut sensors, &mut controller, &reference);
+            period(
+                plant.as_mut(),
+                &mut state,
+                &mut sensors,
+                &mut controller,
+                &reference,
+            );
         }
         c.bench_function(name, |b| {
             b.iter(|| {
                 period(
                     plant.as_mut(),
+                    &mut state,
                     &mut sensors,
                     &mut controller,
                     black_box(&reference),
                 )
             })
         });
-        let q = plant.truth().q;
+        let q = state.truth.q;
         let drift = (q - q0).fixed_rows::<3>(0).norm();
         assert!(
             drift < 0.05,

@@ -7,12 +7,12 @@ use uam_model::actuation::base_force_forces;
 use uam_model::kinematics::{base_transform, end_effector_in_base};
 use uam_model::plant::AnalyticPlant;
 use uam_model::sensors::TrueState;
-use uam_model::{Payload, RobotModel, Transform, Vector8};
+use uam_model::{Payload, RobotModel, Transform, Vector6, Vector8};
 
 use crate::config::{GripperConfig, PayloadConfig, StandConfig};
 use crate::environment::payload_start;
 use crate::error::SimError;
-use crate::plant::{GripperCommand, PayloadState, Plant, PlantInput};
+use crate::plant::{GripperCommand, PayloadState, Plant, PlantInput, PlantState};
 
 /// How close (m) the tool point must be to the payload's centre to attach it.
 pub const ATTACH_DISTANCE: f64 = 0.01;
@@ -30,6 +30,12 @@ pub struct AnalyticEngine {
     on_stand: Option<usize>,
     command: GripperCommand,
     open: f64,
+    /// Actuator effectiveness.
+    scale: f64,
+    /// Mean acceleration of the body origin over the last period (m/s^2, world).
+    mean_acceleration: Vector3<f64>,
+    /// Inputs applied over the last period (clamped, scaled).
+    applied: Vector6,
 }
 
 impl AnalyticEngine {
@@ -52,6 +58,9 @@ impl AnalyticEngine {
             on_stand: payload.map(|p| p.stand),
             command,
             open: gripper.open,
+            scale: 1.0,
+            mean_acceleration: Vector3::zeros(),
+            applied: Vector6::zeros(),
         }
     }
 
@@ -69,13 +78,14 @@ impl AnalyticEngine {
     }
 }
 
-impl Plant for AnalyticEngine {
-    fn time(&self) -> f64 {
-        self.plant.time()
-    }
-
+impl AnalyticEngine {
+    /// The true state; the acceleration is the mean over the last period (as in the Rapier
+    /// plant), not the model's instantaneous one.
     fn truth(&self) -> TrueState {
-        self.plant.truth()
+        TrueState {
+            acceleration: self.mean_acceleration,
+            ..self.plant.truth()
+        }
     }
 
     fn gripper(&self) -> f64 {
@@ -108,12 +118,21 @@ impl Plant for AnalyticEngine {
             held: self.held.is_some(),
         })
     }
+}
 
-    fn contact_force(&self) -> f64 {
-        0.0
+impl Plant for AnalyticEngine {
+    fn state(&self) -> PlantState {
+        PlantState {
+            truth: self.truth(),
+            gripper: self.gripper(),
+            payload: self.payload(),
+            contact_force: None,
+            applied: self.applied,
+        }
     }
 
     fn set_actuator_scale(&mut self, scale: f64) {
+        self.scale = scale;
         self.plant.set_actuator_scale(scale);
     }
 
@@ -151,13 +170,17 @@ impl Plant for AnalyticEngine {
         }
     }
 
-    fn step(&mut self, input: &PlantInput, dt: f64) -> Result<(), SimError> {
+    fn step(&mut self, input: &PlantInput, dt: f64) -> Result<PlantState, SimError> {
         let f = base_force_forces(&input.wind);
+        let v0 = self.plant.qd().fixed_rows::<3>(0).into_owned();
         self.plant
             .step(&input.u, &f, dt)
             .map_err(|e| SimError::Diverged {
                 time: self.plant.time() + dt,
                 reason: e.to_string(),
-            })
+            })?;
+        self.mean_acceleration = (self.plant.qd().fixed_rows::<3>(0) - v0) / dt;
+        self.applied = self.plant.clamp(&input.u) * self.scale;
+        Ok(self.state())
     }
 }

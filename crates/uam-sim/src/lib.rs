@@ -29,6 +29,6 @@ pub mod validation;
 
 pub use analytic_engine::AnalyticEngine;
 pub use error::SimError;
-pub use plant::{GripperCommand, Plant, PlantInput};
+pub use plant::{GripperCommand, Plant, PlantInput, PlantState};
 pub use rapier_plant::{RapierPlant, RapierSetup};
 pub use runner::{RunConfig, RunOutput, run};

@@ -40,22 +40,32 @@ pub struct PayloadState {
     pub held: bool,
 }
 
+/// Everything the run loop reads of an engine at one instant, taken once.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlantState {
+    /// The true state for the sensors; its acceleration is the **mean** world acceleration of
+    /// the body origin over the period just simulated (zero before the first), in every engine.
+    pub truth: TrueState,
+    /// Opening of the driving finger (m).
+    pub gripper: f64,
+    /// The payload, if the scene has one.
+    pub payload: Option<PayloadState>,
+    /// Total normal force of the fingers on the payload (N); `None` where the engine has no
+    /// contacts (the analytic plant attaches the payload instead).
+    pub contact_force: Option<f64>,
+    /// The inputs the engine applied over the last period, after its clamp to the actuator
+    /// limits and its actuator effectiveness (N, N m; zero before the first period).
+    pub applied: Vector6,
+}
+
 /// An engine the run loop can drive.
 pub trait Plant {
-    /// Simulation time (s).
-    fn time(&self) -> f64;
-    /// The true state for the sensors (acceleration averaged over the last period).
-    fn truth(&self) -> TrueState;
-    /// Opening of the driving finger (m).
-    fn gripper(&self) -> f64;
-    /// The payload, if the scene has one.
-    fn payload(&self) -> Option<PayloadState>;
-    /// Total normal force of the fingers on the payload (N).
-    fn contact_force(&self) -> f64;
+    /// The state now (before the first step: the initial state).
+    fn state(&self) -> PlantState;
     /// Scales every actuator from now on (1 nominal; paper: 0.9).
     fn set_actuator_scale(&mut self, scale: f64);
     /// Opens or closes the gripper.
     fn command_gripper(&mut self, command: GripperCommand);
-    /// Advances one control period `dt` (s) with `input` held.
-    fn step(&mut self, input: &PlantInput, dt: f64) -> Result<(), SimError>;
+    /// Advances one control period `dt` (s) with `input` held; the state it reached.
+    fn step(&mut self, input: &PlantInput, dt: f64) -> Result<PlantState, SimError>;
 }

@@ -16,14 +16,14 @@
 use nalgebra::{Vector3, Vector4};
 use rapier3d_f64::prelude::*;
 use uam_model::RobotModel;
-use uam_model::math::{Vector8, wrap_angle};
+use uam_model::math::{Vector6, Vector8, wrap_angle};
 use uam_model::sensors::TrueState;
 
 use crate::config::{GripperConfig, PayloadConfig, PhysicsConfig, StandConfig};
 use crate::convert::{na_rot, na_vec, transform, vec};
 use crate::environment::{Environment, build_environment};
 use crate::error::SimError;
-use crate::plant::{GripperCommand, PayloadState, Plant, PlantInput};
+use crate::plant::{GripperCommand, PayloadState, Plant, PlantInput, PlantState};
 use crate::robot_world::{
     FingerMode, RobotBodies, build_robot, get_state, gripper_state, joint_axis_world,
     update_joint_limits,
@@ -45,6 +45,8 @@ pub struct RapierPlant {
     gripper: f64,
     gripper_rate: f64,
     acceleration: Vector3<f64>,
+    /// Inputs applied over the last period (clamped, scaled).
+    applied: Vector6,
     contact_force: f64,
 }
 
@@ -130,6 +132,7 @@ impl RapierPlant {
             gripper: opening,
             gripper_rate: 0.0,
             acceleration: Vector3::zeros(),
+            applied: Vector6::zeros(),
             contact_force: 0.0,
         };
         plant.read_state();
@@ -219,6 +222,7 @@ impl RapierPlant {
             rb.reset_torques(false);
         }
         let u = self.robot.clamp_inputs(&input.u) * self.scale;
+        self.applied = u;
         let rotors = &self.robot.rotors;
         let base_handle = self.bodies.links[0].body;
         let (r, p) = {
@@ -306,12 +310,9 @@ impl RapierPlant {
     }
 }
 
-impl Plant for RapierPlant {
-    fn time(&self) -> f64 {
-        self.time
-    }
-
-    fn truth(&self) -> TrueState {
+impl RapierPlant {
+    /// The true state now.
+    pub fn truth(&self) -> TrueState {
         TrueState {
             time: self.time,
             q: self.q,
@@ -320,7 +321,8 @@ impl Plant for RapierPlant {
         }
     }
 
-    fn gripper(&self) -> f64 {
+    /// Opening of the driving finger (m).
+    pub fn gripper(&self) -> f64 {
         self.gripper
     }
 
@@ -344,9 +346,17 @@ impl Plant for RapierPlant {
             held,
         })
     }
+}
 
-    fn contact_force(&self) -> f64 {
-        self.contact_force
+impl Plant for RapierPlant {
+    fn state(&self) -> PlantState {
+        PlantState {
+            truth: self.truth(),
+            gripper: self.gripper,
+            payload: self.payload(),
+            contact_force: Some(self.contact_force),
+            applied: self.applied,
+        }
     }
 
     fn set_actuator_scale(&mut self, scale: f64) {
@@ -357,7 +367,7 @@ impl Plant for RapierPlant {
         self.command = command;
     }
 
-    fn step(&mut self, input: &PlantInput, dt: f64) -> Result<(), SimError> {
+    fn step(&mut self, input: &PlantInput, dt: f64) -> Result<PlantState, SimError> {
         let n = (dt / self.physics.dt).round().max(1.0) as usize;
         let v0 = Vector3::new(self.qd[0], self.qd[1], self.qd[2]);
         for _ in 0..n {
@@ -378,6 +388,6 @@ impl Plant for RapierPlant {
         self.acceleration =
             (Vector3::new(self.qd[0], self.qd[1], self.qd[2]) - v0) / (time - self.time);
         self.time = time;
-        Ok(())
+        Ok(self.state())
     }
 }

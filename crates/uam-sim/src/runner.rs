@@ -267,6 +267,9 @@ pub fn run(parts: RunParts<'_>, config: &RunConfig, observer: &mut dyn RunObserv
     actuator_events.sort_by(|a, b| a.0.total_cmp(&b.0));
     let (mut next_gripper, mut next_actuator) = (0, 0);
     let mut was_saturated = false;
+    // The engine's state, read once per period: after each step (and again after an event,
+    // which may change it: the analytic plant attaches the payload when the gripper closes).
+    let mut state = plant.state();
     let started = Instant::now();
     let emit = |out: &mut RunOutput,
                 observer: &mut dyn RunObserver,
@@ -296,6 +299,7 @@ pub fn run(parts: RunParts<'_>, config: &RunConfig, observer: &mut dyn RunObserv
         while next_gripper < gripper_events.len() && gripper_events[next_gripper].0 <= t + 1e-9 {
             let cmd = gripper_events[next_gripper].1;
             plant.command_gripper(cmd);
+            state = plant.state();
             let (kind, what) = match cmd {
                 GripperCommand::Close => (EventKind::Grasp, "gripper closes"),
                 GripperCommand::Open => (EventKind::Release, "gripper opens"),
@@ -308,6 +312,7 @@ pub fn run(parts: RunParts<'_>, config: &RunConfig, observer: &mut dyn RunObserv
         {
             let s = actuator_events[next_actuator].1;
             plant.set_actuator_scale(s);
+            state = plant.state();
             emit(
                 &mut out,
                 observer,
@@ -318,7 +323,7 @@ pub fn run(parts: RunParts<'_>, config: &RunConfig, observer: &mut dyn RunObserv
             next_actuator += 1;
         }
         // 2. sense
-        let truth = plant.truth();
+        let truth = state.truth;
         let measurement = sensors.measure(&truth);
         // 3. reference
         let r = match reference.sample(t) {
@@ -343,8 +348,10 @@ pub fn run(parts: RunParts<'_>, config: &RunConfig, observer: &mut dyn RunObserv
         q_des[5] = d.phi_des;
         let fk = forward_kinematics(robot, &q);
         let ee_euler = Vector3::from(fk.euler_zyx);
-        let payload = plant.payload();
-        tracker.add_force(plant.contact_force());
+        let payload = state.payload;
+        if let Some(f) = state.contact_force {
+            tracker.add_force(f);
+        }
         out.stats.add(
             &q,
             &q_des,
@@ -378,7 +385,7 @@ pub fn run(parts: RunParts<'_>, config: &RunConfig, observer: &mut dyn RunObserv
                 time: t,
                 q,
                 q_des,
-                gripper: plant.gripper(),
+                gripper: state.gripper,
                 ee_position: fk.position,
                 ee_euler,
                 ee_position_des: r.ee_position,
@@ -387,34 +394,37 @@ pub fn run(parts: RunParts<'_>, config: &RunConfig, observer: &mut dyn RunObserv
                 disturbance: d.disturbance,
                 wind_force,
                 payload: payload.map(|p| p.pose),
-                contact_force: plant.contact_force(),
+                contact_force: state.contact_force,
                 saturated: d.saturated,
                 measured: measurement,
             };
             observer.frame(k as u64, &frame);
             out.frames_logged += 1;
         }
-        if let Err(e) = plant.step(
+        match plant.step(
             &PlantInput {
                 u: c.u,
                 wind: wind_force,
             },
             dt,
         ) {
-            out.steps = k + 1;
-            let kind = match e {
-                crate::SimError::Diverged { .. } => StopKind::Diverged,
-                _ => StopKind::Error,
-            };
-            ended = Some((kind, e.to_string()));
-            break;
+            Ok(s) => state = s,
+            Err(e) => {
+                out.steps = k + 1;
+                let kind = match e {
+                    crate::SimError::Diverged { .. } => StopKind::Diverged,
+                    _ => StopKind::Error,
+                };
+                ended = Some((kind, e.to_string()));
+                break;
+            }
         }
         if let Some(w) = &mut wind {
             w.advance(dt);
         }
         out.steps = k + 1;
         // 7. check
-        if let Some(reason) = check(&plant.truth().q, &r.reference.q, &config.limits) {
+        if let Some(reason) = check(&state.truth.q, &r.reference.q, &config.limits) {
             ended = Some((StopKind::Diverged, reason));
             break;
         }
@@ -432,7 +442,7 @@ pub fn run(parts: RunParts<'_>, config: &RunConfig, observer: &mut dyn RunObserv
         out.stop.reason = reason;
     }
     out.stop.time_s = out.sim_time;
-    out.payload = tracker.finish(plant.payload().as_ref());
+    out.payload = tracker.finish(state.payload.as_ref());
     out.wall_time = started.elapsed().as_secs_f64();
     out
 }

@@ -201,3 +201,60 @@ fn joint_torque_pairs_produce_the_analytic_joint_acceleration() {
         );
     }
 }
+
+/// Both engines mean the same by the IMU's acceleration (the mean over the period just
+/// simulated), apply only what their actuators allow, and report a contact force only where
+/// they have contacts.
+#[test]
+fn both_engines_report_the_same_signals_with_the_same_meaning() {
+    use uam_sim::AnalyticEngine;
+    let robot = robot();
+    let hover = Vector4::from_element(robot.total_mass() * robot.gravity / 4.0);
+    let u = Vector6::new(hover[0], hover[1], hover[2], hover[3], 0.0, 0.0) * 0.97;
+    let mut rapier = engine(&robot, hover_q(), PhysicsConfig::default(), true);
+    let mut analytic = AnalyticEngine::new(
+        &robot,
+        hover_q(),
+        &[],
+        None,
+        &GripperConfig::default(),
+        GripperCommand::Close,
+    );
+    let input = PlantInput {
+        u,
+        wind: Vector3::zeros(),
+    };
+    let (mut a, mut b) = (rapier.state(), analytic.state());
+    for _ in 0..5 {
+        let (v0a, v0b) = (a.truth.qd, b.truth.qd);
+        a = rapier.step(&input, 1e-3).unwrap();
+        b = analytic.step(&input, 1e-3).unwrap();
+        for (s, v0) in [(&a, v0a), (&b, v0b)] {
+            let mean = (s.truth.qd.fixed_rows::<3>(0) - v0.fixed_rows::<3>(0)) / 1e-3;
+            assert!((s.truth.acceleration - mean).norm() < 1e-9, "{s:?}");
+        }
+        // 3 % less than hover thrust: both fall at 3 % of g.
+        assert!((a.truth.acceleration.z + 0.03 * robot.gravity).abs() < 1e-5);
+        assert!((b.truth.acceleration.z + 0.03 * robot.gravity).abs() < 1e-5);
+    }
+    assert!(a.contact_force.is_some() && b.contact_force.is_none());
+
+    // Inputs far outside the limits: what each engine applied is within them.
+    let wild = PlantInput {
+        u: Vector6::new(50.0, -3.0, 7.0, 1e6, -9.0, 9.0),
+        wind: Vector3::zeros(),
+    };
+    for applied in [
+        rapier.step(&wild, 1e-3).unwrap().applied,
+        analytic.step(&wild, 1e-3).unwrap().applied,
+    ] {
+        for (k, (lo, hi)) in robot.input_limits().iter().enumerate() {
+            assert!(
+                applied[k] >= *lo - 1e-12 && applied[k] <= *hi + 1e-12,
+                "input {k}: {} outside [{lo}, {hi}]",
+                applied[k]
+            );
+        }
+        assert_eq!(applied[3], robot.input_limits()[3].1);
+    }
+}

@@ -76,7 +76,7 @@ pub fn frames(n: usize, dt: f64) -> Vec<Frame> {
                     nalgebra::Matrix3::identity(),
                     Vector3::new(0.5, 0.0, 0.52 + 0.1 * t),
                 )),
-                contact_force: if t > 0.5 { 3.0 } else { 0.0 },
+                contact_force: Some(if t > 0.5 { 3.0 } else { 0.0 }),
                 saturated: i % 500 == 0,
                 measured: Default::default(),
             }

@@ -40,7 +40,7 @@ pub fn hover_frame(robot: &RobotModel, time: f64) -> Frame {
         disturbance: Vector8::zeros(),
         wind_force: Vector3::zeros(),
         payload: None,
-        contact_force: 0.0,
+        contact_force: Some(0.0),
         saturated: false,
         measured: Default::default(),
     }
