@@ -2,14 +2,26 @@
 //! time series, plots) and comparisons. The only crate that ties model, control, engine and
 //! visualizers together.
 
+pub mod batch;
 pub mod compare;
+pub mod gains;
+pub mod merge;
 pub mod output;
 pub mod plot;
 pub mod plots;
+pub mod run_table;
 pub mod scene;
 pub mod simulate;
+pub mod stats;
+pub mod study;
+pub mod study_plots;
 pub mod summary;
+pub mod sweep;
+pub mod sweep_error;
+pub mod sweep_exec;
 pub mod timeseries;
+pub mod tune;
+pub mod vary;
 
 /// The robot used when neither `--robot` nor the scene names one (relative to the working
 /// directory).

@@ -7,12 +7,14 @@
 //! computed.
 
 mod args;
+mod batch_progress;
 mod fuzzy_cmds;
 mod model_cmds;
 mod progress;
 mod render_cmds;
 mod run_cmds;
 mod signals;
+mod study_cmds;
 
 use std::process::ExitCode;
 
@@ -50,6 +52,17 @@ enum Command {
     /// Run a scene with both controllers and compare them.
     #[command(allow_negative_numbers = true)]
     Compare(run_cmds::CompareArgs),
+    /// Run a scene over seeds, controllers and varied scene keys: runs.csv, resumable, sharded.
+    #[command(allow_negative_numbers = true)]
+    Sweep(study_cmds::SweepArgs),
+    /// Merge the shards of a sweep into one folder.
+    SweepMerge(study_cmds::MergeArgs),
+    /// Paired comparison of DOb-FLC and DOb-PD over seeds, with statistics.
+    #[command(allow_negative_numbers = true)]
+    Study(study_cmds::StudyArgs),
+    /// Tune one controller's gains on training seeds (particle swarm).
+    #[command(allow_negative_numbers = true)]
+    Tune(study_cmds::TuneArgs),
     /// Check the analytic dynamics against the physics engine.
     #[command(allow_negative_numbers = true)]
     ValidateDynamics(run_cmds::ValidateArgs),
@@ -94,6 +107,10 @@ fn run(cli: Cli) -> Result<(), Failure> {
         Command::Run(a) => print_json(&run_cmds::run(a)?),
         Command::Compare(a) => print_json(&run_cmds::compare(a)?),
         Command::Render(a) => print_json(&render_cmds::render(a)?),
+        Command::Sweep(a) => print_json(&study_cmds::sweep(a)?),
+        Command::SweepMerge(a) => print_json(&study_cmds::sweep_merge(a)?),
+        Command::Study(a) => print_json(&study_cmds::study_cmd(a)?),
+        Command::Tune(a) => print_json(&study_cmds::tune(a)?),
         Command::ValidateDynamics(a) => {
             run_cmds::validate_dynamics(a)?;
         }

@@ -30,6 +30,20 @@ pub(crate) struct SceneArgs {
     out: PathBuf,
     #[command(flatten)]
     picks: OverrideArgs,
+    /// Gains file (a `[controller]` table, as `uam tune` writes) applied on top of the scene's.
+    #[arg(long, value_name = "FILE")]
+    gains: Option<PathBuf>,
+}
+
+/// Applies `--gains` to a prepared scene.
+fn with_gains(mut p: Prepared, gains: &Option<PathBuf>) -> anyhow::Result<Prepared> {
+    if let Some(path) = gains {
+        let g = uam_cli::gains::LoadedGains::read(path)?;
+        g.gains
+            .apply(&mut p.controller)
+            .map_err(|e| anyhow::anyhow!("--gains {}: {e:#}", path.display()))?;
+    }
+    Ok(p)
 }
 
 /// `uam run`.
@@ -248,10 +262,13 @@ fn ended(name: &str, stop: &Stop, dir: &Path) -> Result<(), Failure> {
 
 pub(crate) fn run(a: &RunArgs) -> Result<Value, Failure> {
     let s = &a.scene;
-    let p = prepare(
-        &s.scene,
-        s.picks.robot.as_deref(),
-        &s.picks.overrides(a.controller),
+    let p = with_gains(
+        prepare(
+            &s.scene,
+            s.picks.robot.as_deref(),
+            &s.picks.overrides(a.controller),
+        )?,
+        &s.gains,
     )?;
     let sink = match (&a.rerun, &a.rerun_connect) {
         (Some(f), _) => Some(RecordSink::File(f.clone())),
@@ -290,10 +307,13 @@ pub(crate) fn compare(a: &CompareArgs) -> Result<Value, Failure> {
     let kinds = [ControllerKind::DobFlc, ControllerKind::DobPd];
     let mut prepared = Vec::new();
     for kind in kinds {
-        prepared.push(prepare(
-            &s.scene,
-            s.picks.robot.as_deref(),
-            &s.picks.overrides(Some(kind)),
+        prepared.push(with_gains(
+            prepare(
+                &s.scene,
+                s.picks.robot.as_deref(),
+                &s.picks.overrides(Some(kind)),
+            )?,
+            &s.gains,
         )?);
     }
     std::fs::create_dir_all(&s.out)

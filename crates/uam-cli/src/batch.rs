@@ -1,0 +1,63 @@
+//! Many runs at once: a rayon pool of `jobs` threads, each run single-threaded and
+//! deterministic (its own seeded sensors and wind, nothing shared), so a run's result does not
+//! depend on `jobs` or on which runs share the pool. A stop check (a signal, a failed output) is
+//! polled every control period: runs not started are skipped, runs in flight stop at their next
+//! period.
+
+use anyhow::{Context, anyhow};
+use uam_sim::runner::{RunObserver, RunOutput, StopRequest};
+
+use crate::simulate::{Prepared, simulate};
+
+/// Asks runs to stop: `Some(reason)` once a signal (or a failure) arrived.
+pub type StopCheck<'a> = &'a (dyn Fn() -> Option<String> + Sync);
+
+/// An observer that writes nothing and stops the run when `stop` says so.
+pub struct Quiet<'a> {
+    stop: StopCheck<'a>,
+}
+
+impl<'a> Quiet<'a> {
+    /// An observer polling `stop`.
+    pub fn new(stop: StopCheck<'a>) -> Self {
+        Self { stop }
+    }
+}
+
+impl RunObserver for Quiet<'_> {
+    fn poll(&mut self) -> Option<StopRequest> {
+        (self.stop)().map(StopRequest::Interrupt)
+    }
+}
+
+/// Runs `p` writing nothing, stopping when `stop` says so.
+pub fn run_quiet(p: &Prepared, stop: StopCheck<'_>) -> anyhow::Result<RunOutput> {
+    simulate(p, &mut Quiet::new(stop))
+}
+
+/// The pool for `jobs` threads (0: one per core).
+pub fn pool(jobs: usize) -> anyhow::Result<rayon::ThreadPool> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .thread_name(|i| format!("uam-run-{i}"))
+        .build()
+        .context("cannot start the run threads")
+}
+
+/// The number of threads `--jobs 0` (the default) means.
+pub fn default_jobs() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
+/// Checks that `p` can run at all, by running its first control period: the trajectory
+/// through the IK, the plant, the controller, the sensors and the wind are built exactly as a
+/// run builds them, so a variant that would fail fails here, before any run starts.
+pub fn check_runs(p: &Prepared) -> anyhow::Result<()> {
+    let mut one = p.clone();
+    one.scene.duration = one.scene.control_dt();
+    let out = simulate(&one, &mut uam_sim::runner::NoObserver)?;
+    match out.stop.kind {
+        uam_sim::runner::StopKind::Error => Err(anyhow!("{}", out.stop.reason)),
+        _ => Ok(()),
+    }
+}

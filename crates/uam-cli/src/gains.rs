@@ -1,0 +1,120 @@
+//! Gains files (`--gains FILE`, written by `uam tune` as `gains.toml`): a `[controller]` table
+//! with the FLC's scaling factors (`[controller.fuzzy]`: `k_e`, `k_de`, `k_u`) and/or the PD's
+//! gains (`[controller.pd]`: `kp`, `kd`), eight numbers each in the order of `q`. Applied on top
+//! of a scene's controller, then checked as the scene's own would be.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::anyhow;
+use serde::{Deserialize, Serialize};
+use uam_control::ControllerConfig;
+use uam_control::config::{FuzzyGains, PdGains};
+
+/// The `[controller]` table of a gains file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Gains {
+    /// The FLC's scaling factors, if set.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fuzzy: Option<FuzzyGains>,
+    /// The PD's gains, if set.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pd: Option<PdGains>,
+}
+
+/// A gains file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GainsFile {
+    /// The gains.
+    pub controller: Gains,
+}
+
+/// A gains file read from disk, with what identifies it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadedGains {
+    /// The file as given.
+    pub path: PathBuf,
+    /// `sha256:` and the hex SHA-256 of its bytes.
+    pub hash: String,
+    /// Its content.
+    pub gains: Gains,
+}
+
+impl Gains {
+    /// Applies these gains to `c` and checks the result (the error names the field).
+    pub fn apply(&self, c: &mut ControllerConfig) -> anyhow::Result<()> {
+        if let Some(f) = &self.fuzzy {
+            c.fuzzy = f.clone();
+        }
+        if let Some(pd) = &self.pd {
+            c.pd = Some(pd.clone());
+        }
+        c.validate().map_err(|e| anyhow!("controller: {e}"))
+    }
+
+    /// The file's text, with a comment header (each line prefixed with `# `).
+    pub fn to_toml(&self, header: &str) -> String {
+        let mut s = String::new();
+        for l in header.lines() {
+            s.push_str("# ");
+            s.push_str(l);
+            s.push('\n');
+        }
+        let body = toml::to_string(&GainsFile {
+            controller: self.clone(),
+        })
+        .expect("gains serialize");
+        s.push_str(&body);
+        s
+    }
+}
+
+impl LoadedGains {
+    /// Reads and checks a gains file; errors name the file (and the line where known).
+    pub fn read(path: &Path) -> anyhow::Result<Self> {
+        let bytes = std::fs::read(path)
+            .map_err(|e| anyhow!("--gains {}: cannot read: {e}", path.display()))?;
+        let text = String::from_utf8_lossy(&bytes);
+        let file: GainsFile = toml::from_str(&text).map_err(|e| {
+            let line = e
+                .span()
+                .map(|s| format!(":{}", text[..s.start].matches('\n').count() + 1))
+                .unwrap_or_default();
+            anyhow!(
+                "--gains {}{line}: {}",
+                path.display(),
+                e.message().trim().replace('\n', " ")
+            )
+        })?;
+        let mut check = ControllerConfig::new(uam_control::ControllerKind::DobFlc);
+        file.controller
+            .apply(&mut check)
+            .map_err(|e| anyhow!("--gains {}: {e:#}", path.display()))?;
+        Ok(Self {
+            path: path.to_path_buf(),
+            hash: crate::simulate::scene_hash(&bytes),
+            gains: file.controller,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_written_gains_file_reads_back_the_same_gains() {
+        let g = Gains {
+            fuzzy: Some(FuzzyGains::default()),
+            pd: Some(FuzzyGains::default().matched_pd()),
+        };
+        let text = g.to_toml("tuned\nby a test");
+        assert!(
+            text.starts_with("# tuned\n# by a test\n[controller"),
+            "{text}"
+        );
+        let back: GainsFile = toml::from_str(&text).unwrap();
+        assert_eq!(back.controller, g);
+    }
+}

@@ -1,0 +1,367 @@
+//! `runs.csv`: one row per run of a sweep, flat columns with stable names (documented in
+//! `docs/studies.md`). [`RunRow`] is its schema, written and read back typed; [`Metric`] is the
+//! one home of the metric columns' names, which `uam study` iterates.
+//!
+//! Numbers are in shortest round-trip form (a row reads back bit-identical); an absent value
+//! (no payload, a non-finite RMS) is an empty cell; booleans are `true` / `false`.
+
+use std::path::Path;
+
+use anyhow::{Context, anyhow};
+use uam_control::ControllerKind;
+use uam_model::record::{COORDINATES, TASK};
+use uam_sim::runner::StopKind;
+
+use crate::scene::EngineKind;
+use crate::summary::RunSummary;
+use crate::sweep_error::SweepError;
+
+/// The file's name in a sweep folder.
+pub const RUNS_FILE: &str = "runs.csv";
+
+/// A result column of `runs.csv`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Metric {
+    /// The run reached its duration (1 or 0).
+    Complete,
+    /// The payload was lifted and never dropped until release (1 or 0; absent without payload).
+    Held,
+    /// Largest payload slip in the tool frame while held (mm).
+    MaxSlipMm,
+    /// Final distance of the payload from its target (mm).
+    PlacementErrorMm,
+    /// RMS error of coordinate `i` of [`COORDINATES`] (m, rad).
+    Rms(usize),
+    /// RMS task-space error of coordinate `i` of [`TASK`] (m, rad).
+    TaskRms(usize),
+    /// Largest commanded rotor thrust (N).
+    MaxRotorThrustN,
+    /// Largest |tau_m1| (N m).
+    MaxAbsTau1Nm,
+    /// Largest |tau_m2| (N m).
+    MaxAbsTau2Nm,
+    /// Control periods with an active actuator limit.
+    SaturatedSteps,
+    /// Simulated over wall-clock time: a timing column, the only one that depends on the
+    /// machine and its load.
+    RealTimeFactor,
+}
+
+impl Metric {
+    /// Every metric column in order (after `stop`, which is a kind, not a number).
+    pub fn all() -> Vec<Metric> {
+        let mut m = vec![
+            Metric::Complete,
+            Metric::Held,
+            Metric::MaxSlipMm,
+            Metric::PlacementErrorMm,
+        ];
+        m.extend((0..COORDINATES.len()).map(Metric::Rms));
+        m.extend((0..TASK.len()).map(Metric::TaskRms));
+        m.extend([
+            Metric::MaxRotorThrustN,
+            Metric::MaxAbsTau1Nm,
+            Metric::MaxAbsTau2Nm,
+            Metric::SaturatedSteps,
+            Metric::RealTimeFactor,
+        ]);
+        m
+    }
+
+    /// The column's name.
+    pub fn name(self) -> String {
+        match self {
+            Metric::Complete => "complete".into(),
+            Metric::Held => "held".into(),
+            Metric::MaxSlipMm => "max_slip_mm".into(),
+            Metric::PlacementErrorMm => "placement_error_mm".into(),
+            Metric::Rms(i) => format!("rms_{}", COORDINATES[i]),
+            Metric::TaskRms(i) => format!("task_rms_{}", TASK[i]),
+            Metric::MaxRotorThrustN => "max_rotor_thrust_n".into(),
+            Metric::MaxAbsTau1Nm => "max_abs_tau1_nm".into(),
+            Metric::MaxAbsTau2Nm => "max_abs_tau2_nm".into(),
+            Metric::SaturatedSteps => "saturated_steps".into(),
+            Metric::RealTimeFactor => "real_time_factor".into(),
+        }
+    }
+
+    /// Whether the column is yes/no (`complete`, `held`).
+    pub fn is_boolean(self) -> bool {
+        matches!(self, Metric::Complete | Metric::Held)
+    }
+
+    /// Whether the column depends on the machine rather than the run (`real_time_factor`).
+    pub fn is_timing(self) -> bool {
+        self == Metric::RealTimeFactor
+    }
+}
+
+/// One run's row.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunRow {
+    /// The run's id (`s<seed>-<controller>[-v<variant>]`).
+    pub run_id: String,
+    /// The seed of every random process.
+    pub seed: u64,
+    /// The controller.
+    pub controller: ControllerKind,
+    /// The engine.
+    pub engine: EngineKind,
+    /// The varied keys' values, in the order of the sweep's `--vary`.
+    pub values: Vec<f64>,
+    /// How the run ended (never `interrupted`: an interrupted run has no row).
+    pub stop: StopKind,
+    /// The metric columns, in the order of [`Metric::all`] (`None`: an empty cell).
+    pub metrics: Vec<Option<f64>>,
+}
+
+fn finite(x: f64) -> Option<f64> {
+    x.is_finite().then_some(x)
+}
+
+fn bool01(b: bool) -> f64 {
+    if b { 1.0 } else { 0.0 }
+}
+
+impl RunRow {
+    /// The row of a finished run.
+    pub fn new(run_id: &str, values: &[f64], s: &RunSummary) -> Self {
+        let pl = s.payload.as_ref();
+        let metrics = Metric::all()
+            .into_iter()
+            .map(|m| match m {
+                Metric::Complete => Some(bool01(s.complete)),
+                Metric::Held => pl.map(|p| bool01(p.held)),
+                Metric::MaxSlipMm => pl.and_then(|p| p.max_slip_mm).and_then(finite),
+                Metric::PlacementErrorMm => pl.and_then(|p| p.placement_error_mm).and_then(finite),
+                Metric::Rms(i) => finite(s.rms_error.values[i]),
+                Metric::TaskRms(i) => finite(s.task_rms_error.values[i]),
+                Metric::MaxRotorThrustN => s.max_rotor_thrust_n.and_then(finite),
+                Metric::MaxAbsTau1Nm => finite(s.max_abs_tau1_nm),
+                Metric::MaxAbsTau2Nm => finite(s.max_abs_tau2_nm),
+                Metric::SaturatedSteps => Some(s.saturated_steps as f64),
+                Metric::RealTimeFactor => s.real_time_factor.and_then(finite),
+            })
+            .collect();
+        Self {
+            run_id: run_id.to_string(),
+            seed: s.seed,
+            controller: ControllerKind::parse(&s.controller).unwrap_or(ControllerKind::DobFlc),
+            engine: s.engine,
+            values: values.to_vec(),
+            stop: s.stop.kind,
+            metrics,
+        }
+    }
+
+    /// The value of metric `m`.
+    pub fn get(&self, m: Metric) -> Option<f64> {
+        Metric::all()
+            .iter()
+            .position(|x| *x == m)
+            .and_then(|i| self.metrics[i])
+    }
+
+    /// The row without its timing columns (what must not depend on `--jobs` or sharding).
+    pub fn without_timing(&self) -> Self {
+        let mut r = self.clone();
+        for (m, v) in Metric::all().into_iter().zip(r.metrics.iter_mut()) {
+            if m.is_timing() {
+                *v = None;
+            }
+        }
+        r
+    }
+
+    /// The CSV line (no newline).
+    pub fn to_line(&self) -> String {
+        let mut cells = vec![
+            self.run_id.clone(),
+            self.seed.to_string(),
+            self.controller.name().to_string(),
+            self.engine.name().to_string(),
+        ];
+        cells.extend(self.values.iter().map(|v| format!("{v}")));
+        for (m, v) in Metric::all().into_iter().zip(&self.metrics) {
+            cells.push(match v {
+                None => String::new(),
+                Some(x) if m.is_boolean() => (*x != 0.0).to_string(),
+                Some(x) if m == Metric::SaturatedSteps => format!("{}", *x as u64),
+                Some(x) => format!("{x}"),
+            });
+            if m == Metric::Complete {
+                cells.push(self.stop.name().to_string());
+            }
+        }
+        cells.join(",")
+    }
+
+    /// Parses a line of a table with `keys` varied (`what` names it in errors).
+    pub fn parse(line: &str, keys: usize, what: &str) -> anyhow::Result<Self> {
+        let cells: Vec<&str> = line.split(',').collect();
+        let width = 4 + keys + 1 + Metric::all().len();
+        if cells.len() != width {
+            return Err(anyhow!("{what}: {} cells, expected {width}", cells.len()));
+        }
+        let num = |s: &str| -> anyhow::Result<Option<f64>> {
+            match s {
+                "" => Ok(None),
+                "true" => Ok(Some(1.0)),
+                "false" => Ok(Some(0.0)),
+                _ => s
+                    .parse::<f64>()
+                    .map(Some)
+                    .map_err(|_| anyhow!("{what}: `{s}` is not a number")),
+            }
+        };
+        let controller = ControllerKind::parse(cells[2])
+            .ok_or_else(|| anyhow!("{what}: unknown controller `{}`", cells[2]))?;
+        let engine = match cells[3] {
+            "rapier" => EngineKind::Rapier,
+            "analytic" => EngineKind::Analytic,
+            e => return Err(anyhow!("{what}: unknown engine `{e}`")),
+        };
+        let mut values = Vec::with_capacity(keys);
+        for c in &cells[4..4 + keys] {
+            values.push(num(c)?.ok_or_else(|| anyhow!("{what}: empty varied value"))?);
+        }
+        let rest = &cells[4 + keys..];
+        let stop = match rest[1] {
+            "completed" => StopKind::Completed,
+            "diverged" => StopKind::Diverged,
+            "error" => StopKind::Error,
+            s => {
+                return Err(anyhow!(
+                    "{what}: `{s}` is not a stop kind of a finished run"
+                ));
+            }
+        };
+        let mut metrics = vec![num(rest[0])?];
+        for c in &rest[2..] {
+            metrics.push(num(c)?);
+        }
+        Ok(Self {
+            run_id: cells[0].to_string(),
+            seed: cells[1]
+                .parse()
+                .map_err(|_| anyhow!("{what}: seed `{}` is not a whole number", cells[1]))?,
+            controller,
+            engine,
+            values,
+            stop,
+            metrics,
+        })
+    }
+}
+
+/// The header's names with the varied `keys`.
+pub fn columns(keys: &[String]) -> Vec<String> {
+    let mut c: Vec<String> = ["run_id", "seed", "controller", "engine"]
+        .map(String::from)
+        .to_vec();
+    c.extend(keys.iter().cloned());
+    for m in Metric::all() {
+        c.push(m.name());
+        if m == Metric::Complete {
+            c.push("stop".into());
+        }
+    }
+    c
+}
+
+/// A table's text: the header and the rows in the order given.
+pub fn table_text<'a>(keys: &[String], rows: impl IntoIterator<Item = &'a RunRow>) -> String {
+    let mut s = columns(keys).join(",");
+    s.push('\n');
+    for r in rows {
+        s.push_str(&r.to_line());
+        s.push('\n');
+    }
+    s
+}
+
+/// Reads a table written with `keys` varied (header checked), rows in file order.
+pub fn read_table(path: &Path, keys: &[String]) -> anyhow::Result<Vec<RunRow>> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    parse_table(&text, keys, path)
+}
+
+/// Parses a table's text (`path` for messages).
+pub fn parse_table(text: &str, keys: &[String], path: &Path) -> anyhow::Result<Vec<RunRow>> {
+    let mut lines = text.lines();
+    let header = lines.next().unwrap_or_default();
+    let want = columns(keys).join(",");
+    if header != want {
+        return Err(SweepError::BadFile {
+            path: path.to_path_buf(),
+            why: format!("not a runs table of this sweep (header `{header}`, expected `{want}`)"),
+        }
+        .into());
+    }
+    lines
+        .enumerate()
+        .filter(|(_, l)| !l.is_empty())
+        .map(|(i, l)| RunRow::parse(l, keys.len(), &format!("{}:{}", path.display(), i + 2)))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row() -> RunRow {
+        let mut metrics: Vec<Option<f64>> = (0..Metric::all().len())
+            .map(|i| Some(0.1 + i as f64 / 3.0))
+            .collect();
+        metrics[0] = Some(1.0);
+        metrics[1] = None;
+        let n = metrics.len();
+        metrics[n - 2] = Some(12.0);
+        RunRow {
+            run_id: "s3-dob-pd-v1".into(),
+            seed: 3,
+            controller: ControllerKind::DobPd,
+            engine: EngineKind::Analytic,
+            values: vec![0.25],
+            stop: StopKind::Completed,
+            metrics,
+        }
+    }
+
+    #[test]
+    fn a_row_reads_back_bit_identical() {
+        let r = row();
+        let line = r.to_line();
+        assert_eq!(line.split(',').count(), columns(&["k".into()]).len());
+        assert_eq!(RunRow::parse(&line, 1, "t").unwrap(), r);
+        let keys = vec!["payload.mass".to_string()];
+        let text = table_text(&keys, [&r, &r]);
+        assert_eq!(
+            parse_table(&text, &keys, Path::new("t")).unwrap(),
+            vec![r.clone(), r]
+        );
+        assert!(parse_table(&text, &[], Path::new("t")).is_err());
+    }
+
+    #[test]
+    fn the_columns_are_the_documented_ones() {
+        let c = columns(&[]);
+        assert_eq!(
+            c[..7],
+            [
+                "run_id",
+                "seed",
+                "controller",
+                "engine",
+                "complete",
+                "stop",
+                "held"
+            ]
+        );
+        assert!(c.contains(&"rms_theta2".to_string()));
+        assert!(c.contains(&"task_rms_phi_e".to_string()));
+        assert_eq!(c.last().unwrap(), "real_time_factor");
+        assert_eq!(c.len(), 4 + 1 + 1 + 3 + 8 + 6 + 5);
+    }
+}

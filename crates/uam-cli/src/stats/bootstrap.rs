@@ -1,0 +1,57 @@
+//! Percentile bootstrap confidence intervals of a mean (Efron and Tibshirani 1993, ch. 13):
+//! draw `resamples` samples of the same size with replacement, take each one's mean, and read
+//! the interval off the quantiles of those means (`np.percentile`'s linear interpolation, as
+//! `scipy.stats.bootstrap(..., method="percentile")` does).
+//!
+//! Written here rather than taken from a crate: it is a dozen lines, no maintained Rust crate
+//! offers it over the project's own seeded generator, and a study must give the same interval
+//! on every machine for the same `--bootstrap-seed` ([`uam_model::rng::Rng`] is portable).
+
+use uam_model::rng::Rng;
+
+use super::{mean, quantile_sorted};
+
+/// A confidence interval.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Interval {
+    /// Lower end.
+    pub lo: f64,
+    /// Upper end.
+    pub hi: f64,
+}
+
+/// The `level` (e.g. 0.95) percentile-bootstrap interval of the mean of `x` from `resamples`
+/// resamples drawn with the generator seeded by `seed`; `None` for fewer than two values.
+pub fn mean_interval(x: &[f64], resamples: usize, level: f64, seed: u64) -> Option<Interval> {
+    let n = x.len();
+    if n < 2 || resamples == 0 {
+        return None;
+    }
+    let mut rng = Rng::new(seed);
+    let mut means: Vec<f64> = (0..resamples)
+        .map(|_| {
+            let mut s = 0.0;
+            for _ in 0..n {
+                // `uniform` is in [0, 1), so the index is below n.
+                s += x[((rng.uniform() * n as f64) as usize).min(n - 1)];
+            }
+            s / n as f64
+        })
+        .collect();
+    means.sort_by(f64::total_cmp);
+    let tail = (1.0 - level) / 2.0;
+    Some(Interval {
+        lo: quantile_sorted(&means, tail),
+        hi: quantile_sorted(&means, 1.0 - tail),
+    })
+}
+
+/// The mean of `x` and its interval, as [`mean_interval`].
+pub fn mean_with_interval(
+    x: &[f64],
+    resamples: usize,
+    level: f64,
+    seed: u64,
+) -> (f64, Option<Interval>) {
+    (mean(x), mean_interval(x, resamples, level, seed))
+}

@@ -1,0 +1,340 @@
+//! `uam study`: a paired comparison of DOb-FLC and DOb-PD over many seeds (the same seed gives
+//! both controllers the same sensor noise and gust sequence). Per metric of `runs.csv`: each
+//! controller's mean, standard deviation and bootstrap interval of the mean, the paired
+//! difference (FLC - PD) with its interval, the FLC's win rate, the Wilcoxon signed-rank
+//! p-value (with Holm's adjustment over the metrics alongside) and a verdict at `alpha`.
+//!
+//! Pairs: `complete` and `held` over every seed where both controllers have a value; the other
+//! metrics over the seeds where both runs completed (a diverged run's errors cover part of the
+//! run only), so `n` can differ between metrics.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+use uam_control::ControllerKind;
+use uam_sim::runner::StopKind;
+
+use crate::run_table::{Metric, RunRow};
+use crate::stats::bootstrap::{Interval, mean_interval};
+use crate::stats::wilcoxon::{SignedRank, signed_rank};
+use crate::stats::{mean, std_dev};
+
+/// The study's settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct StudyOptions {
+    /// Bootstrap resamples per interval.
+    pub resamples: usize,
+    /// Confidence level of the intervals (0.95).
+    pub level: f64,
+    /// Significance level of the verdicts (0.05).
+    pub alpha: f64,
+    /// Seed of the bootstrap's generator.
+    pub bootstrap_seed: u64,
+}
+
+impl Default for StudyOptions {
+    fn default() -> Self {
+        Self {
+            resamples: 10_000,
+            level: 0.95,
+            alpha: 0.05,
+            bootstrap_seed: 1,
+        }
+    }
+}
+
+/// One controller's values of a metric (over the pairs).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Described {
+    /// Mean.
+    pub mean: f64,
+    /// Sample standard deviation.
+    pub std: f64,
+    /// Bootstrap interval of the mean (none below two pairs).
+    pub ci: Option<Interval>,
+}
+
+/// Which controller a metric favours.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Verdict {
+    /// DOb-FLC's values are lower (p < alpha).
+    FlcLower,
+    /// DOb-PD's values are lower (p < alpha).
+    PdLower,
+    /// No significant difference (or no nonzero difference at all).
+    NoDifference,
+}
+
+impl Verdict {
+    /// The words of the report.
+    pub fn words(self) -> &'static str {
+        match self {
+            Verdict::FlcLower => "DOb-FLC lower",
+            Verdict::PdLower => "DOb-PD lower",
+            Verdict::NoDifference => "no difference",
+        }
+    }
+}
+
+/// One metric's comparison.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MetricStudy {
+    /// The column of `runs.csv`.
+    pub metric: String,
+    /// Seeds paired.
+    pub pairs: usize,
+    /// DOb-FLC.
+    #[serde(rename = "dob-flc")]
+    pub flc: Option<Described>,
+    /// DOb-PD.
+    #[serde(rename = "dob-pd")]
+    pub pd: Option<Described>,
+    /// The paired difference FLC - PD.
+    pub difference: Option<Described>,
+    /// Share of pairs where DOb-FLC is lower (ties count half).
+    pub flc_win_rate: Option<f64>,
+    /// The signed-rank test of the differences (none without a nonzero difference).
+    pub wilcoxon: Option<SignedRank>,
+    /// The p-value after Holm's step-down adjustment over every tested metric.
+    pub p_holm: Option<f64>,
+    /// At `alpha`, on the unadjusted p-value.
+    pub verdict: Verdict,
+}
+
+/// Runs that did not complete, per controller.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Counts {
+    /// DOb-FLC.
+    #[serde(rename = "dob-flc")]
+    pub flc: usize,
+    /// DOb-PD.
+    #[serde(rename = "dob-pd")]
+    pub pd: usize,
+}
+
+/// The whole comparison (`study.json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Study {
+    /// The settings.
+    pub options: StudyOptions,
+    /// Seeds with a run of each controller.
+    pub seeds: usize,
+    /// Runs that did not complete (diverged or failed).
+    pub incomplete: Counts,
+    /// Seeds where both runs completed.
+    pub both_complete: usize,
+    /// One entry per metric (timing columns left out).
+    pub metrics: Vec<MetricStudy>,
+}
+
+fn describe(x: &[f64], o: &StudyOptions, seed: u64) -> Option<Described> {
+    (!x.is_empty()).then(|| Described {
+        mean: mean(x),
+        std: std_dev(x),
+        ci: mean_interval(x, o.resamples, o.level, seed),
+    })
+}
+
+/// Holm's step-down adjustment of `p` (None entries are left out and stay None).
+pub fn holm(p: &[Option<f64>]) -> Vec<Option<f64>> {
+    let mut idx: Vec<usize> = (0..p.len()).filter(|&i| p[i].is_some()).collect();
+    idx.sort_by(|&a, &b| p[a].unwrap_or(1.0).total_cmp(&p[b].unwrap_or(1.0)));
+    let m = idx.len();
+    let mut out = vec![None; p.len()];
+    let mut running: f64 = 0.0;
+    for (k, &i) in idx.iter().enumerate() {
+        let adj = ((m - k) as f64 * p[i].unwrap_or(1.0)).min(1.0);
+        running = running.max(adj);
+        out[i] = Some(running);
+    }
+    out
+}
+
+/// Compares the controllers over `rows` (one run of each per seed; unpaired seeds are left
+/// out).
+pub fn study(rows: &[RunRow], o: &StudyOptions) -> Study {
+    let mut by_seed: BTreeMap<u64, (Option<&RunRow>, Option<&RunRow>)> = BTreeMap::new();
+    for r in rows {
+        let e = by_seed.entry(r.seed).or_default();
+        match r.controller {
+            ControllerKind::DobFlc => e.0 = Some(r),
+            ControllerKind::DobPd => e.1 = Some(r),
+        }
+    }
+    let pairs: Vec<(&RunRow, &RunRow)> = by_seed
+        .values()
+        .filter_map(|(a, b)| Some(((*a)?, (*b)?)))
+        .collect();
+    let done = |r: &RunRow| r.stop == StopKind::Completed;
+    let mut metrics = Vec::new();
+    for (mi, m) in Metric::all()
+        .into_iter()
+        .filter(|m| !m.is_timing())
+        .enumerate()
+    {
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        for (f, p) in &pairs {
+            let both_done = done(f) && done(p);
+            if !(m.is_boolean() || both_done) {
+                continue;
+            }
+            if let (Some(x), Some(y)) = (f.get(m), p.get(m)) {
+                a.push(x);
+                b.push(y);
+            }
+        }
+        let d: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x - y).collect();
+        let seed = o.bootstrap_seed.wrapping_add(3 * mi as u64);
+        let w = signed_rank(&d);
+        let verdict = match w {
+            Some(w) if w.p_value < o.alpha && w.r_minus > w.r_plus => Verdict::FlcLower,
+            Some(w) if w.p_value < o.alpha && w.r_plus > w.r_minus => Verdict::PdLower,
+            _ => Verdict::NoDifference,
+        };
+        let wins = d
+            .iter()
+            .map(|x| {
+                if *x < 0.0 {
+                    1.0
+                } else if *x == 0.0 {
+                    0.5
+                } else {
+                    0.0
+                }
+            })
+            .sum::<f64>();
+        metrics.push(MetricStudy {
+            metric: m.name(),
+            pairs: d.len(),
+            flc: describe(&a, o, seed),
+            pd: describe(&b, o, seed + 1),
+            difference: describe(&d, o, seed + 2),
+            flc_win_rate: (!d.is_empty()).then(|| wins / d.len() as f64),
+            wilcoxon: w,
+            p_holm: None,
+            verdict,
+        });
+    }
+    let adjusted = holm(
+        &metrics
+            .iter()
+            .map(|m| m.wilcoxon.map(|w| w.p_value))
+            .collect::<Vec<_>>(),
+    );
+    for (m, p) in metrics.iter_mut().zip(adjusted) {
+        m.p_holm = p;
+    }
+    let count = |k: ControllerKind| {
+        rows.iter()
+            .filter(|r| r.controller == k && !done(r))
+            .count()
+    };
+    Study {
+        options: *o,
+        seeds: pairs.len(),
+        incomplete: Counts {
+            flc: count(ControllerKind::DobFlc),
+            pd: count(ControllerKind::DobPd),
+        },
+        both_complete: pairs.iter().filter(|(f, p)| done(f) && done(p)).count(),
+        metrics,
+    }
+}
+
+fn num(x: f64) -> String {
+    if x != 0.0 && (x.abs() < 1e-3 || x.abs() >= 1e4) {
+        format!("{x:.3e}")
+    } else {
+        format!("{x:.4}")
+    }
+}
+
+fn p_text(p: f64) -> String {
+    if p < 1e-4 {
+        format!("{p:.1e}")
+    } else {
+        format!("{p:.4}")
+    }
+}
+
+fn cell(d: &Option<Described>) -> String {
+    match d {
+        None => "-".into(),
+        Some(d) => match d.ci {
+            Some(ci) => format!(
+                "{} ± {} [{}, {}]",
+                num(d.mean),
+                num(d.std),
+                num(ci.lo),
+                num(ci.hi)
+            ),
+            None => format!("{} ± {}", num(d.mean), num(d.std)),
+        },
+    }
+}
+
+impl MetricStudy {
+    /// The one-line verdict: `DOb-FLC lower (p = ...)`.
+    pub fn verdict_line(&self) -> String {
+        match (self.verdict, self.wilcoxon) {
+            (v, Some(w)) => format!("{} (p = {})", v.words(), p_text(w.p_value)),
+            (v, None) => format!("{} (no nonzero difference)", v.words()),
+        }
+    }
+}
+
+impl Study {
+    /// `report.md`'s table and verdicts, under `title` (a heading and what ran).
+    pub fn markdown(&self, title: &str) -> String {
+        let pct = (self.options.level * 100.0).round();
+        let mut md = format!("{title}\n\n");
+        md.push_str(&format!(
+            "{} paired seeds; runs that did not complete: DOb-FLC {}, DOb-PD {} (both complete on {} seeds). Values: mean ± std [{pct} % bootstrap CI of the mean, {} resamples]; difference = DOb-FLC - DOb-PD per seed; win rate: share of seeds where DOb-FLC is lower (ties half); p: two-sided Wilcoxon signed-rank; Holm: adjusted over the metrics; verdict at alpha = {} on p.\n\n",
+            self.seeds, self.incomplete.flc, self.incomplete.pd, self.both_complete, self.options.resamples, self.options.alpha
+        ));
+        md.push_str("| metric | n | dob-flc | dob-pd | difference | FLC win rate | p | Holm | verdict |\n|---|---|---|---|---|---|---|---|---|\n");
+        for m in &self.metrics {
+            md.push_str(&format!(
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                m.metric,
+                m.pairs,
+                cell(&m.flc),
+                cell(&m.pd),
+                cell(&m.difference),
+                m.flc_win_rate.map_or("-".into(), |w| format!("{:.2}", w)),
+                m.wilcoxon.map_or("-".into(), |w| p_text(w.p_value)),
+                m.p_holm.map_or("-".into(), p_text),
+                m.verdict.words()
+            ));
+        }
+        md.push_str("\n## Verdicts\n\n");
+        for m in &self.metrics {
+            md.push_str(&format!("- `{}`: {}\n", m.metric, m.verdict_line()));
+        }
+        let count = |v: Verdict| self.metrics.iter().filter(|m| m.verdict == v).count();
+        md.push_str(&format!(
+            "\nDOb-FLC lower in {} metrics, DOb-PD lower in {}, no difference in {} (alpha = {}).\n",
+            count(Verdict::FlcLower),
+            count(Verdict::PdLower),
+            count(Verdict::NoDifference),
+            self.options.alpha
+        ));
+        md
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn holm_multiplies_by_the_remaining_count_and_stays_monotone() {
+        let p = [Some(0.01), None, Some(0.04), Some(0.03)];
+        let h = holm(&p);
+        assert_eq!(h[1], None);
+        assert!((h[0].unwrap() - 0.03).abs() < 1e-15);
+        assert!((h[3].unwrap() - 0.06).abs() < 1e-15);
+        assert!((h[2].unwrap() - 0.06).abs() < 1e-15);
+    }
+}

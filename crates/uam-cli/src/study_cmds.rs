@@ -1,0 +1,639 @@
+//! `uam sweep`, `uam sweep-merge`, `uam study`, `uam tune`: many runs of a scene (documented in
+//! `docs/studies.md`).
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+use anyhow::{Context, anyhow};
+use serde_json::{Value, json};
+use uam_cli::batch;
+use uam_cli::gains::LoadedGains;
+use uam_cli::merge::merge;
+use uam_cli::output::write_atomic;
+use uam_cli::run_table::RunRow;
+use uam_cli::scene::EngineKind;
+use uam_cli::simulate::{Overrides, Prepared, prepare};
+use uam_cli::study::{Study, StudyOptions, Verdict, study};
+use uam_cli::study_plots::{convergence, robustness, study_boxes};
+use uam_cli::sweep::{SeedRange, Shard};
+use uam_cli::sweep_exec::{SweepEnd, SweepRequest, SweepSetup};
+use uam_cli::tune::{
+    EvalStop, Evaluation, GainSpace, Objective, SearchOptions, Trial, evaluate, search,
+    trial_columns, trial_line,
+};
+use uam_cli::vary::{SceneText, Vary};
+use uam_control::ControllerKind;
+
+use crate::Failure;
+use crate::args::{controller_kind, positive_seconds};
+use crate::batch_progress::RunsProgress;
+use crate::signals;
+
+fn seeds(s: &str) -> Result<SeedRange, String> {
+    SeedRange::parse(s).map_err(|e| e.to_string())
+}
+
+fn shard(s: &str) -> Result<Shard, String> {
+    Shard::parse(s).map_err(|e| e.to_string())
+}
+
+fn vary(s: &str) -> Result<Vary, String> {
+    Vary::parse(s).map_err(|e| e.to_string())
+}
+
+fn engine(s: &str) -> Result<EngineKind, String> {
+    match s {
+        "rapier" => Ok(EngineKind::Rapier),
+        "analytic" => Ok(EngineKind::Analytic),
+        _ => Err(format!(
+            "unknown engine `{s}` (expected rapier or analytic)"
+        )),
+    }
+}
+
+/// `--controller dob-flc|dob-pd|both`.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Controllers(Vec<ControllerKind>);
+
+fn controllers(s: &str) -> Result<Controllers, String> {
+    if s == "both" {
+        return Ok(Controllers(vec![
+            ControllerKind::DobFlc,
+            ControllerKind::DobPd,
+        ]));
+    }
+    controller_kind(s)
+        .map(|k| Controllers(vec![k]))
+        .map_err(|e| format!("{e}, or both"))
+}
+
+/// Options of every batch command.
+#[derive(Debug, Clone, clap::Args)]
+pub(crate) struct BatchArgs {
+    /// Scene file (TOML).
+    scene: PathBuf,
+    /// Output folder (created; the same command on the same folder resumes).
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+    /// Engine, overriding the scene's.
+    #[arg(long, value_parser = engine)]
+    engine: Option<EngineKind>,
+    /// Simulated duration in seconds (default: the scene's).
+    #[arg(long, value_parser = positive_seconds)]
+    duration: Option<f64>,
+    /// Robot URDF (default: the scene's, else robot/aerial_manipulator.urdf).
+    #[arg(long, value_name = "PATH")]
+    robot: Option<PathBuf>,
+    /// Runs at once (default 0: one per core); each run is single-threaded and its result does
+    /// not depend on this.
+    #[arg(long, default_value_t = 0)]
+    jobs: usize,
+}
+
+impl BatchArgs {
+    fn jobs(&self) -> usize {
+        if self.jobs == 0 {
+            batch::default_jobs()
+        } else {
+            self.jobs
+        }
+    }
+}
+
+/// `uam sweep`.
+#[derive(Debug, clap::Args)]
+pub(crate) struct SweepArgs {
+    #[command(flatten)]
+    batch: BatchArgs,
+    /// Seeds, half-open `A..B` (or `N` for `0..N`).
+    #[arg(long, default_value = "0..10", value_parser = seeds)]
+    seeds: SeedRange,
+    /// Controllers: dob-flc, dob-pd or both.
+    #[arg(long, default_value = "both", value_parser = controllers)]
+    controller: Controllers,
+    /// A numeric scene key and its values: `KEY=A:B:N` (N values, ends included) or
+    /// `KEY=a,b,c`; repeatable (every combination runs).
+    #[arg(long, value_name = "KEY=SPEC", value_parser = vary)]
+    vary: Vec<Vary>,
+    /// Gains file (a `[controller]` table, as `uam tune` writes) applied to every run.
+    #[arg(long, value_name = "FILE")]
+    gains: Option<PathBuf>,
+    /// Run only the K-th of N deterministic slices (K from 0); merge with `uam sweep-merge`.
+    #[arg(long, value_name = "K/N", value_parser = shard)]
+    shard: Option<Shard>,
+    /// Also write each run's summary.json under DIR/runs/<run_id>/.
+    #[arg(long)]
+    keep_runs: bool,
+}
+
+/// `uam sweep-merge`.
+#[derive(Debug, clap::Args)]
+pub(crate) struct MergeArgs {
+    /// Output folder.
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+    /// The shards' folders.
+    #[arg(required = true, value_name = "SHARD_DIR")]
+    shards: Vec<PathBuf>,
+}
+
+/// `uam study`.
+#[derive(Debug, clap::Args)]
+pub(crate) struct StudyArgs {
+    #[command(flatten)]
+    batch: BatchArgs,
+    /// Seeds: `N` (0..N) or `A..B`.
+    #[arg(long, value_parser = seeds)]
+    seeds: SeedRange,
+    /// Gains file for the DOb-FLC runs.
+    #[arg(long, value_name = "FILE")]
+    gains_flc: Option<PathBuf>,
+    /// Gains file for the DOb-PD runs.
+    #[arg(long, value_name = "FILE")]
+    gains_pd: Option<PathBuf>,
+    /// Bootstrap resamples per interval.
+    #[arg(long, default_value_t = 10_000)]
+    resamples: usize,
+    /// Seed of the bootstrap.
+    #[arg(long, default_value_t = 1)]
+    bootstrap_seed: u64,
+    /// Significance level of the verdicts.
+    #[arg(long, default_value_t = 0.05)]
+    alpha: f64,
+}
+
+/// `uam tune`.
+#[derive(Debug, clap::Args)]
+pub(crate) struct TuneArgs {
+    /// Scene file (TOML).
+    scene: PathBuf,
+    /// Whose gains: dob-flc or dob-pd.
+    #[arg(long, value_parser = controller_kind)]
+    controller: ControllerKind,
+    /// Output folder (created).
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+    /// Evaluations in all (each runs every training seed).
+    #[arg(long, default_value_t = 160)]
+    budget: usize,
+    /// Particles of the swarm (evaluations per generation).
+    #[arg(long, default_value_t = 16)]
+    particles: usize,
+    /// Training seeds (kept apart from `uam study`'s 0..N by default).
+    #[arg(long, default_value = "1000..1003", value_parser = seeds)]
+    seeds: SeedRange,
+    /// Held-out seeds on which the tuned gains are reported.
+    #[arg(long, default_value = "2000..2010", value_parser = seeds)]
+    holdout: SeedRange,
+    /// Seeds of the report on the Rapier engine.
+    #[arg(long, default_value = "2000..2003", value_parser = seeds)]
+    rapier_seeds: SeedRange,
+    /// Skip the report on the Rapier engine.
+    #[arg(long)]
+    no_rapier: bool,
+    /// Engine of the search.
+    #[arg(long, default_value = "analytic", value_parser = engine)]
+    engine: EngineKind,
+    /// Seed of the swarm.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Simulated duration in seconds (default: the scene's).
+    #[arg(long, value_parser = positive_seconds)]
+    duration: Option<f64>,
+    /// Robot URDF (default: the scene's, else robot/aerial_manipulator.urdf).
+    #[arg(long, value_name = "PATH")]
+    robot: Option<PathBuf>,
+    /// Runs at once (default 0: one per core).
+    #[arg(long, default_value_t = 0)]
+    jobs: usize,
+}
+
+fn interrupted_by() -> Option<String> {
+    signals::received().map(|s| format!("interrupted by {s}"))
+}
+
+/// Prepares and runs a sweep with progress on stderr.
+fn run_sweep(
+    req: &SweepRequest,
+    jobs: usize,
+    label: &str,
+) -> Result<(SweepSetup, SweepEnd), Failure> {
+    signals::install()?;
+    let mut setup = SweepSetup::prepare(req)?;
+    let total = setup.manifest.progress.total;
+    let before = setup.manifest.progress.finished;
+    if before > 0 {
+        eprintln!(
+            "{label}: resuming {}: {before} of {total} runs already done, {} to run",
+            req.out.display(),
+            setup.pending()
+        );
+    } else {
+        eprintln!("{label}: {total} runs on {jobs} threads");
+    }
+    let pool = batch::pool(jobs)?;
+    let progress = RunsProgress::new(label, total, before);
+    let end = setup.execute(&req.out, &pool, &interrupted_by, &|e| progress.run_ended(e))?;
+    progress.finish();
+    Ok((setup, end))
+}
+
+fn check_interrupted(end: &SweepEnd, out: &Path) -> Result<(), Failure> {
+    if let Some(why) = &end.interrupted {
+        return Err(Failure::Interrupted(format!(
+            "{why}: {} of {} runs finished (rows in {}); the same command resumes",
+            end.finished,
+            end.total,
+            out.display()
+        )));
+    }
+    Ok(())
+}
+
+fn robustness_plot(
+    out: &Path,
+    setup: &SweepSetup,
+    rows: &[RunRow],
+) -> anyhow::Result<Option<PathBuf>> {
+    let spec = &setup.manifest.spec;
+    if spec.vary.len() != 1 {
+        return Ok(None);
+    }
+    let v = &spec.vary[0];
+    let path = out.join(format!("{}.png", v.key));
+    robustness(&path, &v.key, &v.values, rows)?;
+    Ok(Some(path))
+}
+
+pub(crate) fn sweep(a: &SweepArgs) -> Result<Value, Failure> {
+    let gains = a.gains.as_deref().map(LoadedGains::read).transpose()?;
+    let b = &a.batch;
+    let req = SweepRequest {
+        scene: b.scene.clone(),
+        out: b.out.clone(),
+        seeds: a.seeds,
+        controllers: a.controller.0.clone(),
+        engine: b.engine,
+        duration: b.duration,
+        robot: b.robot.clone(),
+        vary: a.vary.clone(),
+        gains_flc: gains.clone(),
+        gains_pd: gains,
+        shard: a.shard,
+        keep_runs: a.keep_runs,
+        command: std::env::args().collect(),
+    };
+    let (setup, end) = run_sweep(&req, b.jobs(), "sweep")?;
+    check_interrupted(&end, &b.out)?;
+    let plot = if a.shard.is_none() {
+        robustness_plot(&b.out, &setup, &setup.store.rows())?
+    } else {
+        None
+    };
+    Ok(json!({
+        "out": b.out, "runs": end.total, "ran": end.ran, "skipped": end.total - end.ran,
+        "finished": end.finished, "diverged": end.diverged, "shard": a.shard.map(|s| s.to_string()),
+        "robustness_plot": plot,
+    }))
+}
+
+pub(crate) fn sweep_merge(a: &MergeArgs) -> Result<Value, Failure> {
+    let m = merge(&a.out, &a.shards, std::env::args().collect())?;
+    let spec = &m.manifest.spec;
+    let plot = if spec.vary.len() == 1 {
+        let v = &spec.vary[0];
+        let path = a.out.join(format!("{}.png", v.key));
+        robustness(&path, &v.key, &v.values, &m.rows)?;
+        Some(path)
+    } else {
+        None
+    };
+    Ok(
+        json!({"out": a.out, "runs": m.rows.len(), "shards": a.shards.len(), "robustness_plot": plot}),
+    )
+}
+
+pub(crate) fn study_cmd(a: &StudyArgs) -> Result<Value, Failure> {
+    let b = &a.batch;
+    let flc = a.gains_flc.as_deref().map(LoadedGains::read).transpose()?;
+    let pd = a.gains_pd.as_deref().map(LoadedGains::read).transpose()?;
+    if !(a.alpha > 0.0 && a.alpha < 1.0) {
+        return Err(Failure::Usage(anyhow!(
+            "--alpha {}: must be in (0, 1)",
+            a.alpha
+        )));
+    }
+    if a.resamples == 0 {
+        return Err(Failure::Usage(anyhow!("--resamples: must be at least 1")));
+    }
+    let req = SweepRequest {
+        scene: b.scene.clone(),
+        out: b.out.clone(),
+        seeds: a.seeds,
+        controllers: vec![ControllerKind::DobFlc, ControllerKind::DobPd],
+        engine: b.engine,
+        duration: b.duration,
+        robot: b.robot.clone(),
+        vary: Vec::new(),
+        gains_flc: flc.clone(),
+        gains_pd: pd.clone(),
+        shard: None,
+        keep_runs: false,
+        command: std::env::args().collect(),
+    };
+    let (setup, end) = run_sweep(&req, b.jobs(), "study")?;
+    check_interrupted(&end, &b.out)?;
+    let rows = setup.store.rows();
+    let options = StudyOptions {
+        resamples: a.resamples,
+        level: 0.95,
+        alpha: a.alpha,
+        bootstrap_seed: a.bootstrap_seed,
+    };
+    let s = study(&rows, &options);
+    let engine = rows.first().map_or("-", |r| r.engine.name());
+    let gains = |g: &Option<LoadedGains>| {
+        g.as_ref().map_or("default".to_string(), |g| {
+            format!("`{}` ({})", g.path.display(), g.hash)
+        })
+    };
+    let title = format!(
+        "# Study: DOb-FLC vs DOb-PD on `{}`\n\nScene hash {}, seeds {}, engine {engine}. Gains: DOb-FLC {}, DOb-PD {}.",
+        b.scene.display(),
+        setup.manifest.spec.scene_hash,
+        a.seeds,
+        gains(&flc),
+        gains(&pd)
+    );
+    write_study(&b.out, &s, &title, &rows, &setup, &flc, &pd)?;
+    let count = |v: Verdict| s.metrics.iter().filter(|m| m.verdict == v).count();
+    Ok(json!({
+        "out": b.out, "seeds": s.seeds, "flc_lower": count(Verdict::FlcLower),
+        "pd_lower": count(Verdict::PdLower), "no_difference": count(Verdict::NoDifference),
+        "incomplete": s.incomplete,
+    }))
+}
+
+fn write_study(
+    out: &Path,
+    s: &Study,
+    title: &str,
+    rows: &[RunRow],
+    setup: &SweepSetup,
+    flc: &Option<LoadedGains>,
+    pd: &Option<LoadedGains>,
+) -> anyhow::Result<()> {
+    let json = json!({
+        "scene_file": setup.manifest.scene_file,
+        "scene_hash": setup.manifest.spec.scene_hash,
+        "seeds": setup.manifest.spec.seeds,
+        "engine": rows.first().map(|r| r.engine),
+        "gains": {"dob-flc": flc.as_ref().map(|g| json!({"file": g.path, "hash": g.hash})),
+                  "dob-pd": pd.as_ref().map(|g| json!({"file": g.path, "hash": g.hash}))},
+        "study": s,
+    });
+    write_atomic(
+        &out.join("study.json"),
+        serde_json::to_string_pretty(&json)?.as_bytes(),
+    )?;
+    write_atomic(&out.join("report.md"), s.markdown(title).as_bytes())?;
+    study_boxes(
+        &out.join("study.png"),
+        &format!("DOb-FLC vs DOb-PD over {} seeds (completed runs)", s.seeds),
+        rows,
+    )
+}
+
+/// A scene variant for tuning: `engine` set, written to `DIR/scenes/<name>.toml`.
+fn tune_scene(a: &TuneArgs, engine: EngineKind, name: &str) -> anyhow::Result<Prepared> {
+    let text = std::fs::read_to_string(&a.scene)
+        .with_context(|| format!("cannot read {}", a.scene.display()))?;
+    let mut t = SceneText::parse(&text, &a.scene)?;
+    t.absolute_robot(a.scene.parent().unwrap_or(Path::new(".")));
+    t.set_engine(engine);
+    uam_cli::scene::Scene::parse(&t.text(), &a.scene)?;
+    let dir = a.out.join("scenes");
+    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let path = dir.join(format!("{name}.toml"));
+    write_atomic(&path, t.text().as_bytes())?;
+    let p = prepare(
+        &path,
+        a.robot.as_deref(),
+        &Overrides {
+            controller: Some(a.controller),
+            seed: None,
+            duration: a.duration,
+        },
+    )?;
+    batch::check_runs(&p)?;
+    Ok(p)
+}
+
+fn per_seed(p: &Prepared, seeds: SeedRange) -> Vec<Prepared> {
+    seeds
+        .seeds()
+        .map(|s| {
+            let mut q = p.clone();
+            q.scene.seed = s;
+            q
+        })
+        .collect()
+}
+
+fn eval_json(e: &Evaluation) -> Value {
+    json!({"cost": e.cost, "tracking": e.tracking, "saturated": e.saturated,
+           "diverged": e.diverged, "dropped": e.dropped, "per_seed": e.per_seed})
+}
+
+pub(crate) fn tune(a: &TuneArgs) -> Result<Value, Failure> {
+    if a.particles < 2 || a.budget < 2 * a.particles {
+        return Err(Failure::Usage(anyhow!(
+            "--budget {} must be at least twice --particles {} (and --particles at least 2)",
+            a.budget,
+            a.particles
+        )));
+    }
+    std::fs::create_dir_all(&a.out)
+        .with_context(|| format!("cannot create the output folder {}", a.out.display()))?;
+    let train = tune_scene(a, a.engine, "train")?;
+    let rapier = if a.no_rapier {
+        None
+    } else {
+        Some(tune_scene(a, EngineKind::Rapier, "rapier")?)
+    };
+    signals::install()?;
+    let jobs = if a.jobs == 0 {
+        batch::default_jobs()
+    } else {
+        a.jobs
+    };
+    let pool = batch::pool(jobs)?;
+    let space = GainSpace::new(a.controller, &train.controller);
+    let objective = Objective::default();
+    let options = SearchOptions {
+        budget: a.budget,
+        particles: a.particles,
+        seed: a.seed,
+    };
+    let train_set = per_seed(&train, a.seeds);
+    let csv_path = a.out.join("tune.csv");
+    let mut csv = std::fs::File::create(&csv_path)
+        .with_context(|| format!("cannot create {}", csv_path.display()))?;
+    writeln!(csv, "{}", trial_columns(&space).join(","))
+        .with_context(|| format!("cannot write {}", csv_path.display()))?;
+    let csv = Mutex::new(csv);
+    let started = std::time::Instant::now();
+    let best_so_far = Mutex::new(f64::INFINITY);
+    let sink = |t: &Trial| -> anyhow::Result<()> {
+        let mut f = csv.lock().unwrap_or_else(|e| e.into_inner());
+        writeln!(f, "{}", trial_line(&space, t))
+            .with_context(|| format!("cannot write {}", csv_path.display()))?;
+        let mut best = best_so_far.lock().unwrap_or_else(|e| e.into_inner());
+        *best = best.min(t.eval.cost);
+        if (t.index + 1).is_multiple_of(a.particles) {
+            eprintln!(
+                "tune {}: {} of {} evaluations, best cost {:.4}, {:.0} s",
+                a.controller.name(),
+                t.index + 1,
+                a.budget,
+                *best,
+                started.elapsed().as_secs_f64()
+            );
+        }
+        Ok(())
+    };
+    eprintln!(
+        "tune {}: {} parameters, {} evaluations x {} training seeds on {} ({} threads)",
+        a.controller.name(),
+        space.dim(),
+        a.budget,
+        a.seeds.len(),
+        a.engine.name(),
+        jobs
+    );
+    let tuned = pool.install(|| {
+        search(
+            &space,
+            &train_set,
+            &objective,
+            &options,
+            &interrupted_by,
+            &sink,
+        )
+    });
+    drop(csv);
+    if let Some(EvalStop::Failed(why)) = &tuned.stopped {
+        return Err(Failure::Usage(anyhow!("tune: {why}")));
+    }
+    let Some(best) = tuned.trials.get(tuned.best) else {
+        return Err(Failure::Interrupted(format!(
+            "{}: no evaluation finished",
+            interrupted_by().unwrap_or_default()
+        )));
+    };
+    let default_x = vec![0.0; space.dim()];
+    let tuned_gains = space.gains(&best.x);
+    let default_train = tuned.trials.first().map(|t| t.eval.clone());
+    let costs: Vec<f64> = tuned.trials.iter().map(|t| t.eval.cost).collect();
+    convergence(
+        &a.out.join("convergence.png"),
+        &format!(
+            "tuning {} on {} ({} seeds)",
+            a.controller.name(),
+            a.engine.name(),
+            a.seeds.len()
+        ),
+        &costs,
+    )?;
+    let interrupted = matches!(tuned.stopped, Some(EvalStop::Interrupted(_)));
+    // Reports on held-out seeds and on Rapier (skipped when interrupted).
+    let report = |set: &[Prepared]| -> Result<(Evaluation, Evaluation), Failure> {
+        let run = |x: &[f64]| {
+            pool.install(|| evaluate(&space.gains(x), set, &objective, &interrupted_by))
+                .map_err(|e| match e {
+                    EvalStop::Interrupted(w) => Failure::Interrupted(w),
+                    EvalStop::Failed(w) => Failure::Usage(anyhow!(w)),
+                })
+        };
+        Ok((run(&default_x)?, run(&best.x)?))
+    };
+    let mut holdout = None;
+    let mut on_rapier = None;
+    if !interrupted {
+        eprintln!("tune {}: held-out seeds {}", a.controller.name(), a.holdout);
+        holdout = Some(report(&per_seed(&train, a.holdout))?);
+        if let Some(r) = &rapier {
+            eprintln!(
+                "tune {}: Rapier, seeds {}",
+                a.controller.name(),
+                a.rapier_seeds
+            );
+            on_rapier = Some(report(&per_seed(r, a.rapier_seeds))?);
+        }
+    }
+    let pair = |p: &Option<(Evaluation, Evaluation)>| {
+        p.as_ref()
+            .map(|(d, t)| json!({"default": eval_json(d), "tuned": eval_json(t)}))
+    };
+    let command: Vec<String> = std::env::args().collect();
+    let header = format!(
+        "{} gains tuned by `{}`\nbest of {} evaluations (#{}), mean cost on training seeds {}: {:.6} (untuned {:.6}){}",
+        a.controller.name(),
+        command.join(" "),
+        tuned.trials.len(),
+        best.index,
+        a.seeds,
+        best.eval.cost,
+        default_train.as_ref().map_or(f64::NAN, |e| e.cost),
+        match &holdout {
+            Some((d, t)) => format!(
+                "\nheld-out seeds {}: {:.6} (untuned {:.6})",
+                a.holdout, t.cost, d.cost
+            ),
+            None => "\ninterrupted: not checked on held-out seeds".into(),
+        }
+    );
+    write_atomic(
+        &a.out.join("gains.toml"),
+        tuned_gains.to_toml(&header).as_bytes(),
+    )?;
+    let result = json!({
+        "controller": a.controller.name(),
+        "scene_file": a.scene,
+        "scene_hash": train.scene_hash,
+        "command": command,
+        "complete": !interrupted,
+        "objective": objective,
+        "search": options,
+        "engine": a.engine.name(),
+        "training_seeds": a.seeds,
+        "parameters": space.names(),
+        "base_gains": space.values(&default_x),
+        "tuned_gains": space.values(&best.x),
+        "evaluations": tuned.trials.len(),
+        "best_evaluation": best.index,
+        "train": {"default": default_train.as_ref().map(eval_json), "tuned": eval_json(&best.eval)},
+        "holdout": pair(&holdout).map(|v| json!({"seeds": a.holdout, "result": v})),
+        "rapier": pair(&on_rapier).map(|v| json!({"seeds": a.rapier_seeds, "result": v})),
+    });
+    write_atomic(
+        &a.out.join("tune.json"),
+        serde_json::to_string_pretty(&result)
+            .map_err(anyhow::Error::from)?
+            .as_bytes(),
+    )?;
+    if let Some(EvalStop::Interrupted(why)) = &tuned.stopped {
+        return Err(Failure::Interrupted(format!(
+            "{why}: {} evaluations done; best gains so far in {}",
+            tuned.trials.len(),
+            a.out.join("gains.toml").display()
+        )));
+    }
+    Ok(json!({
+        "out": a.out, "controller": a.controller.name(), "evaluations": tuned.trials.len(),
+        "train": {"default": default_train.map(|e| e.cost), "tuned": best.eval.cost},
+        "holdout": holdout.map(|(d, t)| json!({"default": d.cost, "tuned": t.cost})),
+        "rapier": on_rapier.map(|(d, t)| json!({"default": d.cost, "tuned": t.cost})),
+    }))
+}

@@ -1,0 +1,282 @@
+//! Figures of many runs, drawn from `runs.csv`'s rows with the helpers of [`crate::plot`]:
+//! `study.png` (box plots per metric, both controllers side by side) and the robustness plot of
+//! a one-key sweep (`<key>.png`: success rate and task-space RMS against the varied value, one
+//! line per controller).
+
+use std::path::Path;
+
+use plotters::prelude::*;
+use uam_control::ControllerKind;
+use uam_sim::runner::StopKind;
+
+use crate::plot::{OTHER, PALETTE, draw_png, perr};
+use crate::run_table::{Metric, RunRow};
+
+const FLC_COLOR: RGBColor = PALETTE[0];
+const PD_COLOR: RGBColor = OTHER;
+
+fn color(k: ControllerKind) -> RGBColor {
+    match k {
+        ControllerKind::DobFlc => FLC_COLOR,
+        ControllerKind::DobPd => PD_COLOR,
+    }
+}
+
+/// Whether a run counts as a success: completed, and the payload held if there is one.
+pub fn success(r: &RunRow) -> bool {
+    r.stop == StopKind::Completed && r.get(Metric::Held).is_none_or(|h| h != 0.0)
+}
+
+/// The norm of the task-space position RMS (m).
+fn position_rms(r: &RunRow) -> Option<f64> {
+    let v: Option<Vec<f64>> = (0..3).map(|i| r.get(Metric::TaskRms(i))).collect();
+    v.map(|v| v.iter().map(|x| x * x).sum::<f64>().sqrt())
+}
+
+/// The norm of the task-space orientation RMS (rad).
+fn angle_rms(r: &RunRow) -> Option<f64> {
+    let v: Option<Vec<f64>> = (3..6).map(|i| r.get(Metric::TaskRms(i))).collect();
+    v.map(|v| v.iter().map(|x| x * x).sum::<f64>().sqrt())
+}
+
+/// Box plots of every non-boolean, non-timing metric of completed runs, DOb-FLC and DOb-PD
+/// side by side, in a grid.
+pub fn study_boxes(path: &Path, title: &str, rows: &[RunRow]) -> anyhow::Result<()> {
+    let metrics: Vec<Metric> = Metric::all()
+        .into_iter()
+        .filter(|m| !m.is_boolean() && !m.is_timing())
+        .filter(|m| rows.iter().any(|r| r.get(*m).is_some()))
+        .collect();
+    let cols = 4;
+    let grid_rows = metrics.len().div_ceil(cols).max(1);
+    let (w, h) = (360 * cols as u32, 90 + 280 * grid_rows as u32);
+    draw_png(path, w, h, |root| {
+        let root = root.titled(title, ("sans-serif", 24)).map_err(perr)?;
+        let areas = root.split_evenly((grid_rows, cols));
+        let names = ["dob-flc", "dob-pd"];
+        for (m, area) in metrics.iter().zip(areas.iter()) {
+            let values = |k: ControllerKind| -> Vec<f64> {
+                rows.iter()
+                    .filter(|r| r.controller == k && r.stop == StopKind::Completed)
+                    .filter_map(|r| r.get(*m))
+                    .collect()
+            };
+            let sets = [
+                values(ControllerKind::DobFlc),
+                values(ControllerKind::DobPd),
+            ];
+            let all: Vec<f64> = sets.iter().flatten().copied().collect();
+            if all.is_empty() {
+                continue;
+            }
+            let lo = all.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = all.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let pad = ((hi - lo) * 0.08).max(hi.abs() * 1e-3).max(1e-12);
+            let (lo, hi) = ((lo - pad) as f32, (hi + pad) as f32);
+            let mut chart = ChartBuilder::on(area)
+                .caption(m.name(), ("sans-serif", 16))
+                .margin(8)
+                .x_label_area_size(28)
+                .y_label_area_size(70)
+                .build_cartesian_2d(names[..].into_segmented(), lo..hi)
+                .map_err(perr)?;
+            chart
+                .configure_mesh()
+                .disable_x_mesh()
+                .label_style(("sans-serif", 12))
+                .y_label_formatter(&|v| format!("{v:.3e}"))
+                .light_line_style(RGBColor(235, 235, 235))
+                .draw()
+                .map_err(perr)?;
+            for (i, set) in sets.iter().enumerate() {
+                if set.is_empty() {
+                    continue;
+                }
+                let k = [ControllerKind::DobFlc, ControllerKind::DobPd][i];
+                let q = Quartiles::new(set);
+                chart
+                    .draw_series(std::iter::once(
+                        Boxplot::new_vertical(SegmentValue::CenterOf(&names[i]), &q)
+                            .width(40)
+                            .whisker_width(0.6)
+                            .style(color(k).stroke_width(2)),
+                    ))
+                    .map_err(perr)?;
+            }
+        }
+        Ok(())
+    })
+}
+
+/// The robustness plot of a sweep over one key: success rate, task position RMS and task
+/// orientation RMS (means over the successful runs) against the key's value, one line per
+/// controller.
+pub fn robustness(path: &Path, key: &str, values: &[f64], rows: &[RunRow]) -> anyhow::Result<()> {
+    let controllers: Vec<ControllerKind> = [ControllerKind::DobFlc, ControllerKind::DobPd]
+        .into_iter()
+        .filter(|k| rows.iter().any(|r| r.controller == *k))
+        .collect();
+    type Measure = fn(&RunRow) -> Option<f64>;
+    let panels: [(&str, Option<Measure>, f64); 3] = [
+        ("success rate (completed, payload held)", None, 1.0),
+        ("task position RMS (mm)", Some(position_rms), 1e3),
+        ("task orientation RMS (mrad)", Some(angle_rms), 1e3),
+    ];
+    let (x0, x1) = values
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
+    let span = (x1 - x0).max(1e-9);
+    let (x0, x1) = (x0 - 0.05 * span, x1 + 0.05 * span);
+    draw_png(path, 1500, 480, |root| {
+        let root = root
+            .titled(&format!("robustness against {key}"), ("sans-serif", 24))
+            .map_err(perr)?;
+        let areas = root.split_evenly((1, 3));
+        for ((title, measure, scale), area) in panels.iter().zip(areas.iter()) {
+            let mut lines = Vec::new();
+            for k in &controllers {
+                let pts: Vec<(f64, f64)> = values
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(vi, x)| {
+                        let at: Vec<&RunRow> = rows
+                            .iter()
+                            .filter(|r| r.controller == *k && r.values.first() == Some(&values[vi]))
+                            .collect();
+                        let y = match measure {
+                            None => (!at.is_empty()).then(|| {
+                                at.iter().filter(|r| success(r)).count() as f64 / at.len() as f64
+                            }),
+                            Some(f) => {
+                                let v: Vec<f64> = at
+                                    .iter()
+                                    .filter(|r| success(r))
+                                    .filter_map(|r| f(r))
+                                    .collect();
+                                (!v.is_empty())
+                                    .then(|| v.iter().sum::<f64>() / v.len() as f64 * scale)
+                            }
+                        };
+                        y.map(|y| (*x, y))
+                    })
+                    .collect();
+                lines.push((*k, pts));
+            }
+            let ys: Vec<f64> = lines
+                .iter()
+                .flat_map(|(_, p)| p.iter().map(|q| q.1))
+                .collect();
+            let (mut lo, mut hi) = ys
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                    (a.min(*v), b.max(*v))
+                });
+            if measure.is_none() || !lo.is_finite() {
+                (lo, hi) = (0.0, 1.0);
+            }
+            let pad = ((hi - lo) * 0.1).max(1e-9);
+            let mut chart = ChartBuilder::on(area)
+                .caption(*title, ("sans-serif", 17))
+                .margin(12)
+                .x_label_area_size(40)
+                .y_label_area_size(60)
+                .build_cartesian_2d(x0..x1, (lo - pad)..(hi + pad))
+                .map_err(perr)?;
+            chart
+                .configure_mesh()
+                .x_desc(key)
+                .label_style(("sans-serif", 13))
+                .light_line_style(RGBColor(235, 235, 235))
+                .draw()
+                .map_err(perr)?;
+            for (k, pts) in lines {
+                let c = color(k);
+                chart
+                    .draw_series(LineSeries::new(pts.clone(), c.stroke_width(2)))
+                    .map_err(perr)?
+                    .label(k.name())
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c));
+                chart
+                    .draw_series(pts.iter().map(|p| Circle::new(*p, 4, c.filled())))
+                    .map_err(perr)?;
+            }
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(RGBColor(200, 200, 200))
+                .label_font(("sans-serif", 13))
+                .position(SeriesLabelPosition::LowerRight)
+                .draw()
+                .map_err(perr)?;
+        }
+        Ok(())
+    })
+}
+
+/// `convergence.png` of a tuning: every evaluation's cost (points) and the best so far (line)
+/// against the evaluation's number, on a log scale.
+pub fn convergence(path: &Path, title: &str, costs: &[f64]) -> anyhow::Result<()> {
+    let pts: Vec<(f64, f64)> = costs
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| c.is_finite() && **c > 0.0)
+        .map(|(i, c)| (i as f64, *c))
+        .collect();
+    let mut best = f64::INFINITY;
+    let best_line: Vec<(f64, f64)> = pts
+        .iter()
+        .map(|(i, c)| {
+            best = best.min(*c);
+            (*i, best)
+        })
+        .collect();
+    let lo = pts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+    let hi = pts.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
+    let (lo, hi) = if lo.is_finite() {
+        (lo * 0.9, hi * 1.1)
+    } else {
+        (0.1, 10.0)
+    };
+    let n = costs.len().max(2) as f64;
+    draw_png(path, 1000, 600, |root| {
+        let mut chart = ChartBuilder::on(root)
+            .caption(title, ("sans-serif", 22))
+            .margin(14)
+            .x_label_area_size(44)
+            .y_label_area_size(70)
+            .build_cartesian_2d(0.0..n, (lo..hi).log_scale())
+            .map_err(perr)?;
+        chart
+            .configure_mesh()
+            .x_desc("evaluation")
+            .y_desc("cost (mean over the training seeds)")
+            .label_style(("sans-serif", 14))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()
+            .map_err(perr)?;
+        chart
+            .draw_series(
+                pts.iter()
+                    .map(|p| Circle::new(*p, 3, PALETTE[0].mix(0.6).filled())),
+            )
+            .map_err(perr)?
+            .label("evaluation")
+            .legend(|(x, y)| Circle::new((x + 9, y), 3, PALETTE[0].filled()));
+        chart
+            .draw_series(LineSeries::new(best_line, OTHER.stroke_width(2)))
+            .map_err(perr)?
+            .label("best so far")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], OTHER));
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(200, 200, 200))
+            .label_font(("sans-serif", 14))
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(perr)?;
+        Ok(())
+    })
+}

@@ -1,0 +1,471 @@
+//! Running a sweep into its folder, resumably.
+//!
+//! [`SweepSetup::prepare`] checks everything before a run starts: every variant's scene text
+//! goes through the scene checks and its first control period, and a folder that holds another
+//! sweep is refused. [`SweepSetup::execute`] runs what is left on a pool: each finished run's
+//! row is written atomically to `rows/<run_id>.csv` when it ends, then `runs.csv` is rebuilt
+//! atomically in run-id order (also at the end, interrupted or not), so an interrupted or
+//! crashed sweep loses at most the runs in flight, and the same command resumes it.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use anyhow::{Context, anyhow};
+use rayon::prelude::*;
+use uam_control::ControllerKind;
+use uam_sim::runner::StopKind;
+
+use crate::batch::{self, StopCheck};
+use crate::gains::LoadedGains;
+use crate::output::write_atomic;
+use crate::run_table::{self, RUNS_FILE, RunRow};
+use crate::scene::{EngineKind, Scene};
+use crate::simulate::{Overrides, Prepared, prepare, scene_hash};
+use crate::summary::{RunSummary, SUMMARY_FILE};
+use crate::sweep::{
+    FORMAT, GainsHashes, Manifest, PlannedRun, Progress, ROWS_DIR, RUNS_DIR, SCENES_DIR, SeedRange,
+    Shard, SweepSpec,
+};
+use crate::sweep_error::SweepError;
+use crate::vary::{SceneText, Vary};
+
+/// What a sweep command asks for.
+#[derive(Debug, Clone)]
+pub struct SweepRequest {
+    /// The scene file.
+    pub scene: PathBuf,
+    /// The sweep folder.
+    pub out: PathBuf,
+    /// The seeds.
+    pub seeds: SeedRange,
+    /// The controllers.
+    pub controllers: Vec<ControllerKind>,
+    /// `--engine`.
+    pub engine: Option<EngineKind>,
+    /// `--duration` (s).
+    pub duration: Option<f64>,
+    /// `--robot`.
+    pub robot: Option<PathBuf>,
+    /// `--vary`.
+    pub vary: Vec<Vary>,
+    /// Gains applied to the DOb-FLC runs.
+    pub gains_flc: Option<LoadedGains>,
+    /// Gains applied to the DOb-PD runs.
+    pub gains_pd: Option<LoadedGains>,
+    /// `--shard`.
+    pub shard: Option<Shard>,
+    /// `--keep-runs`: a `summary.json` per run under `runs/<run_id>/`.
+    pub keep_runs: bool,
+    /// The command line, for `sweep.json`.
+    pub command: Vec<String>,
+}
+
+/// One pending run.
+struct Job {
+    run: PlannedRun,
+    prepared: Prepared,
+}
+
+/// A sweep folder's rows: those on disk and those written since, rebuilt into `runs.csv`.
+pub struct Store {
+    dir: PathBuf,
+    keys: Vec<String>,
+    rows: Mutex<BTreeMap<String, RunRow>>,
+}
+
+impl Store {
+    /// Opens `dir`'s rows of the runs in `plan` (rows of other runs are ignored).
+    pub fn open(dir: &Path, keys: &[String], plan: &[PlannedRun]) -> anyhow::Result<Self> {
+        let mut rows = BTreeMap::new();
+        let rows_dir = dir.join(ROWS_DIR);
+        for r in plan {
+            let path = rows_dir.join(format!("{}.csv", r.run_id));
+            if !path.exists() {
+                continue;
+            }
+            let mut got = run_table::read_table(&path, keys)?;
+            match (got.pop(), got.is_empty()) {
+                (Some(row), true) if row.run_id == r.run_id => {
+                    rows.insert(row.run_id.clone(), row);
+                }
+                _ => {
+                    return Err(SweepError::BadFile {
+                        path,
+                        why: format!("expected the one row of run {}", r.run_id),
+                    }
+                    .into());
+                }
+            }
+        }
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            keys: keys.to_vec(),
+            rows: Mutex::new(rows),
+        })
+    }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, BTreeMap<String, RunRow>> {
+        self.rows.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// Whether run `id` has a row.
+    pub fn has(&self, id: &str) -> bool {
+        self.lock().contains_key(id)
+    }
+
+    /// Rows held.
+    pub fn len(&self) -> usize {
+        self.lock().len()
+    }
+
+    /// Whether no row is held.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The rows, in run-id order.
+    pub fn rows(&self) -> Vec<RunRow> {
+        self.lock().values().cloned().collect()
+    }
+
+    /// Writes `row` to `rows/<run_id>.csv` (atomically), then rebuilds `runs.csv`.
+    pub fn record(&self, row: RunRow) -> anyhow::Result<()> {
+        let mut rows = self.lock();
+        let text = run_table::table_text(&self.keys, [&row]);
+        write_atomic(
+            &self.dir.join(ROWS_DIR).join(format!("{}.csv", row.run_id)),
+            text.as_bytes(),
+        )?;
+        rows.insert(row.run_id.clone(), row);
+        Self::write_table(&self.dir, &self.keys, &rows)
+    }
+
+    /// Rebuilds `runs.csv` from the rows held.
+    pub fn rebuild(&self) -> anyhow::Result<()> {
+        let rows = self.lock();
+        Self::write_table(&self.dir, &self.keys, &rows)
+    }
+
+    fn write_table(
+        dir: &Path,
+        keys: &[String],
+        rows: &BTreeMap<String, RunRow>,
+    ) -> anyhow::Result<()> {
+        write_atomic(
+            &dir.join(RUNS_FILE),
+            run_table::table_text(keys, rows.values()).as_bytes(),
+        )
+    }
+}
+
+/// A sweep ready to run: checked, its folder claimed, its finished runs known.
+pub struct SweepSetup {
+    /// `sweep.json` as written.
+    pub manifest: Manifest,
+    /// The rows.
+    pub store: Store,
+    jobs: Vec<Job>,
+    keep_runs: bool,
+}
+
+/// How a sweep's execution ended.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepEnd {
+    /// Runs finished by this command.
+    pub ran: usize,
+    /// Runs of this folder's slice with a row.
+    pub finished: usize,
+    /// Runs of this folder's slice.
+    pub total: usize,
+    /// Finished runs that diverged.
+    pub diverged: usize,
+    /// The signal that stopped it, if one did.
+    pub interrupted: Option<String>,
+}
+
+/// One run's end, for progress.
+#[derive(Debug, Clone)]
+pub struct RunEnd<'a> {
+    /// The run.
+    pub run: &'a PlannedRun,
+    /// Its stop kind (`interrupted` for a run stopped by a signal; it has no row).
+    pub stop: StopKind,
+    /// Wall time of the run (s).
+    pub wall_time_s: f64,
+}
+
+fn check_text(text: &str, path: &Path) -> Result<(), String> {
+    Scene::parse(text, path)
+        .map(|_| ())
+        .map_err(|e| e.to_string())
+}
+
+fn variant_name(spec: &SweepSpec, variant: usize) -> String {
+    if spec.vary.is_empty() {
+        "scene.toml".into()
+    } else {
+        let w = (spec.variants().len().max(2) - 1).ilog10() as usize + 1;
+        format!("v{variant:0w$}.toml")
+    }
+}
+
+/// The scene text of one combination of varied values.
+fn variant_text(
+    base: &str,
+    scene: &Path,
+    engine: Option<EngineKind>,
+    vary: &[(&str, f64)],
+) -> Result<String, SweepError> {
+    let mut t = SceneText::parse(base, scene)?;
+    t.absolute_robot(scene.parent().unwrap_or(Path::new(".")));
+    if let Some(e) = engine {
+        t.set_engine(e);
+    }
+    for (k, v) in vary {
+        t.set_number(k, *v)?;
+    }
+    Ok(t.text())
+}
+
+impl SweepSetup {
+    /// Checks the request and claims the folder: every variant is checked (scene checks, then
+    /// its first control period) before anything else, a folder of another sweep (or slice) is
+    /// refused, and the runs with a row in the folder are skipped.
+    pub fn prepare(req: &SweepRequest) -> anyhow::Result<Self> {
+        let bytes = std::fs::read(&req.scene)
+            .with_context(|| format!("cannot read {}", req.scene.display()))?;
+        let base = String::from_utf8(bytes.clone())
+            .map_err(|_| anyhow!("{}: not UTF-8 text", req.scene.display()))?;
+        let spec = SweepSpec {
+            scene_hash: scene_hash(&bytes),
+            seeds: req.seeds,
+            controllers: req.controllers.clone(),
+            engine: req.engine,
+            duration: req.duration,
+            robot: req.robot.clone(),
+            vary: req.vary.clone(),
+            gains: GainsHashes {
+                flc: req.gains_flc.as_ref().map(|g| g.hash.clone()),
+                pd: req.gains_pd.as_ref().map(|g| g.hash.clone()),
+            },
+        };
+        // Each varied value alone first, so that an error names its key and value.
+        let plain = variant_text(&base, &req.scene, req.engine, &[])?;
+        check_text(&plain, &req.scene).map_err(|e| anyhow!("{e}"))?;
+        for v in &req.vary {
+            for x in &v.values {
+                let t = variant_text(&base, &req.scene, req.engine, &[(&v.key, *x)])?;
+                check_text(&t, &req.scene).map_err(|why| SweepError::VaryValue {
+                    key: v.key.clone(),
+                    value: *x,
+                    why,
+                })?;
+            }
+        }
+        let describe = |values: &[f64]| -> String {
+            spec.vary
+                .iter()
+                .zip(values)
+                .map(|(v, x)| format!("{}={x}", v.key))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let variants = spec.variants();
+        let mut texts = Vec::with_capacity(variants.len());
+        for values in &variants {
+            let pairs: Vec<(&str, f64)> = spec
+                .vary
+                .iter()
+                .zip(values)
+                .map(|(v, x)| (v.key.as_str(), *x))
+                .collect();
+            let t = variant_text(&base, &req.scene, req.engine, &pairs)?;
+            check_text(&t, &req.scene).map_err(|e| anyhow!("--vary {}: {e}", describe(values)))?;
+            texts.push(t);
+        }
+        // The folder: ours, new, or refused.
+        let existing = Manifest::read(&req.out)?;
+        match &existing {
+            Some(m) => m.check_same(&req.out, &spec, req.shard)?,
+            None => {
+                let rows = req.out.join(ROWS_DIR);
+                if rows.is_dir() && std::fs::read_dir(&rows)?.next().is_some() {
+                    return Err(SweepError::BadFile {
+                        path: req.out.join(crate::sweep::MANIFEST_FILE),
+                        why: "missing, but the folder holds rows: not a sweep folder of this uam version".into(),
+                    }
+                    .into());
+                }
+            }
+        }
+        for d in [SCENES_DIR, ROWS_DIR] {
+            std::fs::create_dir_all(req.out.join(d))
+                .with_context(|| format!("cannot create {}", req.out.join(d).display()))?;
+        }
+        // Prepared scenes, one per variant and controller, each checked by one period.
+        let mut prepared: Vec<Vec<Prepared>> = Vec::new();
+        for (vi, text) in texts.iter().enumerate() {
+            let path = req.out.join(SCENES_DIR).join(variant_name(&spec, vi));
+            write_atomic(&path, text.as_bytes())?;
+            let mut per = Vec::new();
+            for c in &spec.controllers {
+                let what = if spec.vary.is_empty() {
+                    c.name().to_string()
+                } else {
+                    format!("{} with {}", c.name(), describe(&variants[vi]))
+                };
+                let mut p = prepare(
+                    &path,
+                    req.robot.as_deref(),
+                    &Overrides {
+                        controller: Some(*c),
+                        seed: None,
+                        duration: req.duration,
+                    },
+                )
+                .map_err(|e| anyhow!("{what}: {e:#}"))?;
+                let gains = match c {
+                    ControllerKind::DobFlc => &req.gains_flc,
+                    ControllerKind::DobPd => &req.gains_pd,
+                };
+                if let Some(g) = gains {
+                    g.gains
+                        .apply(&mut p.controller)
+                        .map_err(|e| anyhow!("--gains {}: {e:#}", g.path.display()))?;
+                }
+                batch::check_runs(&p).map_err(|e| anyhow!("{what}: {e:#}"))?;
+                per.push(p);
+            }
+            prepared.push(per);
+        }
+        let plan = spec.plan();
+        let slice = spec.slice(req.shard);
+        let store = Store::open(&req.out, &spec.keys(), &slice)?;
+        let jobs = slice
+            .iter()
+            .filter(|r| !store.has(&r.run_id))
+            .map(|r| {
+                let ci = spec
+                    .controllers
+                    .iter()
+                    .position(|c| *c == r.controller)
+                    .expect("planned controllers");
+                let mut p = prepared[r.variant][ci].clone();
+                p.scene.seed = r.seed;
+                Job {
+                    run: r.clone(),
+                    prepared: p,
+                }
+            })
+            .collect();
+        let manifest = Manifest {
+            format: FORMAT.into(),
+            command: req.command.clone(),
+            scene_file: req.scene.clone(),
+            spec,
+            shard: req.shard,
+            sweep_runs: plan.len(),
+            progress: Progress {
+                finished: store.len(),
+                total: slice.len(),
+            },
+            runs: slice,
+        };
+        manifest.write(&req.out)?;
+        store.rebuild()?;
+        Ok(Self {
+            manifest,
+            store,
+            jobs,
+            keep_runs: req.keep_runs,
+        })
+    }
+
+    /// Runs left to run.
+    pub fn pending(&self) -> usize {
+        self.jobs.len()
+    }
+
+    /// Runs the pending runs on `pool`. `stop` is polled before each run and every control
+    /// period; `on_end` hears of every run's end (from the pool's threads). Returns after the
+    /// last run, or after the runs in flight stopped; `runs.csv` and `sweep.json` are rewritten
+    /// either way.
+    pub fn execute(
+        &mut self,
+        dir: &Path,
+        pool: &rayon::ThreadPool,
+        stop: StopCheck<'_>,
+        on_end: &(dyn Fn(&RunEnd<'_>) + Sync),
+    ) -> anyhow::Result<SweepEnd> {
+        let failure: Mutex<Option<anyhow::Error>> = Mutex::new(None);
+        let failed = AtomicBool::new(false);
+        let halt = || -> Option<String> {
+            if failed.load(Ordering::Relaxed) {
+                return Some("an output failed".into());
+            }
+            stop()
+        };
+        let store = &self.store;
+        let keep = self.keep_runs;
+        let fail = |e: anyhow::Error| {
+            failed.store(true, Ordering::Relaxed);
+            let mut f = failure.lock().unwrap_or_else(|e| e.into_inner());
+            f.get_or_insert(e);
+        };
+        let ran = std::sync::atomic::AtomicUsize::new(0);
+        pool.install(|| {
+            self.jobs.par_iter().with_max_len(1).for_each(|job| {
+                if halt().is_some() {
+                    return;
+                }
+                let out = match batch::run_quiet(&job.prepared, &halt) {
+                    Ok(o) => o,
+                    Err(e) => return fail(e.context(format!("run {}", job.run.run_id))),
+                };
+                let end = RunEnd {
+                    run: &job.run,
+                    stop: out.stop.kind,
+                    wall_time_s: out.wall_time,
+                };
+                if out.stop.kind != StopKind::Interrupted {
+                    let mut summary = RunSummary::new(&job.prepared, &out);
+                    let row = RunRow::new(&job.run.run_id, &job.run.values, &summary);
+                    if keep {
+                        summary.files = vec![SUMMARY_FILE.to_string()];
+                        let d = dir.join(RUNS_DIR).join(&job.run.run_id);
+                        let written = std::fs::create_dir_all(&d)
+                            .with_context(|| format!("cannot create {}", d.display()))
+                            .and_then(|_| {
+                                let text = serde_json::to_string_pretty(&summary)?;
+                                write_atomic(&d.join(SUMMARY_FILE), text.as_bytes())
+                            });
+                        if let Err(e) = written {
+                            return fail(e);
+                        }
+                    }
+                    if let Err(e) = store.record(row) {
+                        return fail(e);
+                    }
+                    ran.fetch_add(1, Ordering::Relaxed);
+                }
+                on_end(&end);
+            });
+        });
+        store.rebuild()?;
+        let rows = store.rows();
+        self.manifest.progress.finished = rows.len();
+        self.manifest.write(dir)?;
+        if let Some(e) = failure.into_inner().unwrap_or_else(|e| e.into_inner()) {
+            return Err(e);
+        }
+        Ok(SweepEnd {
+            ran: ran.into_inner(),
+            finished: rows.len(),
+            total: self.manifest.progress.total,
+            diverged: rows.iter().filter(|r| r.stop == StopKind::Diverged).count(),
+            interrupted: stop(),
+        })
+    }
+}
