@@ -1,0 +1,187 @@
+//! `uam study` writes its paired comparison (study.json read back, report.md with a verdict per
+//! metric, study.png) from a resumable sweep; `uam tune` never ends above the untuned gains'
+//! cost, improves it on a quick problem, and writes a gains file that `run`, `compare` and
+//! `sweep` accept. Short runs of the paper scene on the analytic engine.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+use serde_json::Value;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn uam(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_uam"))
+        .args(args)
+        .current_dir(root())
+        .stdin(Stdio::null())
+        .output()
+        .expect("uam runs")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("uam-study-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn ok(o: &Output) -> Value {
+    assert!(
+        o.status.success(),
+        "exit {:?}: {}",
+        o.status.code(),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    serde_json::from_slice(&o.stdout).expect("JSON on stdout")
+}
+
+#[test]
+fn a_study_compares_every_metric_over_paired_seeds() {
+    let d = tmp("study");
+    let out = d.to_str().unwrap();
+    let args = [
+        "study",
+        "scenes/paper.toml",
+        "--seeds",
+        "8",
+        "--out",
+        out,
+        "--engine",
+        "analytic",
+        "--duration",
+        "3",
+        "--resamples",
+        "500",
+    ];
+    let v = ok(&uam(&args));
+    assert_eq!(v["seeds"], 8);
+    let s: Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("study.json")).unwrap()).unwrap();
+    let metrics = s["study"]["metrics"].as_array().unwrap();
+    let names: Vec<&str> = metrics
+        .iter()
+        .map(|m| m["metric"].as_str().unwrap())
+        .collect();
+    assert!(names.contains(&"task_rms_x_e") && names.contains(&"complete"));
+    assert!(
+        !names.contains(&"real_time_factor"),
+        "timing is not a metric"
+    );
+    let x = metrics
+        .iter()
+        .find(|m| m["metric"] == "task_rms_x_e")
+        .unwrap();
+    assert_eq!(x["pairs"], 8);
+    let (mean, ci) = (&x["dob-flc"]["mean"], &x["dob-flc"]["ci"]);
+    assert!(ci["lo"].as_f64().unwrap() <= mean.as_f64().unwrap());
+    assert!(mean.as_f64().unwrap() <= ci["hi"].as_f64().unwrap());
+    let p = x["wilcoxon"]["p_value"].as_f64().unwrap();
+    assert!(p > 0.0 && p <= 1.0);
+    let report = std::fs::read_to_string(d.join("report.md")).unwrap();
+    for m in &names {
+        assert!(report.contains(&format!("- `{m}`: ")), "{m}");
+    }
+    assert!(
+        report.contains("DOb-FLC lower")
+            || report.contains("DOb-PD lower")
+            || report.contains("no difference")
+    );
+    assert!(d.join("study.png").is_file());
+    assert_eq!(
+        std::fs::read_to_string(d.join("runs.csv"))
+            .unwrap()
+            .lines()
+            .count(),
+        1 + 16
+    );
+    // The same command again resumes: no run is repeated, the same study comes out.
+    let again = uam(&args);
+    ok(&again);
+    assert!(String::from_utf8_lossy(&again.stderr).contains("16 of 16 runs already done"));
+    let s2: Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("study.json")).unwrap()).unwrap();
+    assert_eq!(s2["study"], s["study"]);
+}
+
+#[test]
+fn tuning_improves_the_objective_and_its_gains_are_accepted() {
+    let d = tmp("tune");
+    let out = d.to_str().unwrap();
+    let v = ok(&uam(&[
+        "tune",
+        "scenes/paper.toml",
+        "--controller",
+        "dob-pd",
+        "--out",
+        out,
+        "--duration",
+        "4",
+        "--budget",
+        "12",
+        "--particles",
+        "4",
+        "--seeds",
+        "1000..1001",
+        "--holdout",
+        "2000..2002",
+        "--no-rapier",
+    ]));
+    let (default, tuned) = (
+        v["train"]["default"].as_f64().unwrap(),
+        v["train"]["tuned"].as_f64().unwrap(),
+    );
+    assert!(tuned < default, "tuned {tuned} vs untuned {default}");
+    assert!(v["holdout"]["tuned"].as_f64().is_some());
+    let csv = std::fs::read_to_string(d.join("tune.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 12, "every evaluation is a row");
+    assert!(csv.starts_with("eval,generation,cost,tracking,saturated,diverged,dropped,kp.x,"));
+    assert!(d.join("convergence.png").is_file());
+    let t: Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("tune.json")).unwrap()).unwrap();
+    assert_eq!(t["evaluations"], 12);
+    assert_eq!(t["complete"], true);
+    // The gains file is accepted by run and sweep, and changes the run.
+    let gains = d.join("gains.toml");
+    let g = gains.to_str().unwrap();
+    let plain = tmp("plain");
+    let with = tmp("with");
+    for (dir, extra) in [(&plain, None), (&with, Some(g))] {
+        let mut args = vec![
+            "run",
+            "scenes/paper.toml",
+            "--out",
+            dir.to_str().unwrap(),
+            "--duration",
+            "1",
+            "--controller",
+            "dob-pd",
+        ];
+        if let Some(g) = extra {
+            args.extend(["--gains", g]);
+        }
+        ok(&uam(&args));
+    }
+    let rms = |dir: &Path| -> Value {
+        let s: Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap())
+                .unwrap();
+        s["rms_error"].clone()
+    };
+    assert_ne!(rms(&plain), rms(&with));
+    ok(&uam(&[
+        "sweep",
+        "scenes/paper.toml",
+        "--out",
+        tmp("gsweep").to_str().unwrap(),
+        "--engine",
+        "analytic",
+        "--duration",
+        "1",
+        "--seeds",
+        "0..1",
+        "--gains",
+        g,
+    ]));
+}
