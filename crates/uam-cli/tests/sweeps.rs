@@ -247,11 +247,8 @@ fn an_interrupted_sweep_run_again_completes_with_every_row_once() {
         stderr(&o)
     );
     let first = table(&d);
-    assert!(
-        first.len() - 1 >= 2 && first.len() - 1 < 16,
-        "{} rows",
-        first.len() - 1
-    );
+    let rows = first.len() - 1;
+    assert!((2..16).contains(&rows), "{rows} rows");
     let again = uam(&args);
     ok(&again);
     assert!(
