@@ -1,5 +1,5 @@
 //! Figures of many runs, drawn from `runs.csv`'s rows with the helpers of [`crate::plot`]:
-//! `study.png` (box plots per metric, both controllers side by side) and the robustness plot of
+//! `study.png` (Tukey box plots per metric, both controllers side by side) and the robustness plot of
 //! a one-key sweep (`<key>.png`: success rate and task-space RMS against the varied value, one
 //! line per controller).
 
@@ -11,6 +11,7 @@ use uam_sim::runner::StopKind;
 
 use crate::plot::{OTHER, PALETTE, draw_png, perr};
 use crate::run_table::{Metric, RunRow};
+use crate::stats::quantile_sorted;
 
 const FLC_COLOR: RGBColor = PALETTE[0];
 const PD_COLOR: RGBColor = OTHER;
@@ -39,8 +40,42 @@ fn angle_rms(r: &RunRow) -> Option<f64> {
     v.map(|v| v.iter().map(|x| x * x).sum::<f64>().sqrt())
 }
 
-/// Box plots of every non-boolean, non-timing metric of completed runs, DOb-FLC and DOb-PD
-/// side by side, in a grid.
+/// Tukey's box of a sample: quartiles (NumPy's linear interpolation), whiskers to the most
+/// extreme values within 1.5 IQR of the box, the values beyond as outliers.
+struct TukeyBox {
+    q1: f64,
+    median: f64,
+    q3: f64,
+    low: f64,
+    high: f64,
+    outliers: Vec<f64>,
+}
+
+impl TukeyBox {
+    fn new(values: &[f64]) -> Option<Self> {
+        let mut v = values.to_vec();
+        v.sort_by(f64::total_cmp);
+        let first = *v.first()?;
+        let (q1, median, q3) = (
+            quantile_sorted(&v, 0.25),
+            quantile_sorted(&v, 0.5),
+            quantile_sorted(&v, 0.75),
+        );
+        let (lo_fence, hi_fence) = (q1 - 1.5 * (q3 - q1), q3 + 1.5 * (q3 - q1));
+        let inside = |x: &&f64| **x >= lo_fence && **x <= hi_fence;
+        Some(Self {
+            q1,
+            median,
+            q3,
+            low: v.iter().find(inside).copied().unwrap_or(first),
+            high: v.iter().rev().find(inside).copied().unwrap_or(first),
+            outliers: v.iter().filter(|x| !inside(x)).copied().collect(),
+        })
+    }
+}
+
+/// Box plots (Tukey's) of every non-boolean, non-timing metric of completed runs, DOb-FLC and
+/// DOb-PD side by side, in a grid.
 pub fn study_boxes(path: &Path, title: &str, rows: &[RunRow]) -> anyhow::Result<()> {
     let metrics: Vec<Metric> = Metric::all()
         .into_iter()
@@ -49,11 +84,11 @@ pub fn study_boxes(path: &Path, title: &str, rows: &[RunRow]) -> anyhow::Result<
         .collect();
     let cols = 4;
     let grid_rows = metrics.len().div_ceil(cols).max(1);
-    let (w, h) = (360 * cols as u32, 90 + 280 * grid_rows as u32);
+    let (w, h) = (380 * cols as u32, 90 + 280 * grid_rows as u32);
+    let kinds = [ControllerKind::DobFlc, ControllerKind::DobPd];
     draw_png(path, w, h, |root| {
         let root = root.titled(title, ("sans-serif", 24)).map_err(perr)?;
         let areas = root.split_evenly((grid_rows, cols));
-        let names = ["dob-flc", "dob-pd"];
         for (m, area) in metrics.iter().zip(areas.iter()) {
             let values = |k: ControllerKind| -> Vec<f64> {
                 rows.iter()
@@ -61,10 +96,7 @@ pub fn study_boxes(path: &Path, title: &str, rows: &[RunRow]) -> anyhow::Result<
                     .filter_map(|r| r.get(*m))
                     .collect()
             };
-            let sets = [
-                values(ControllerKind::DobFlc),
-                values(ControllerKind::DobPd),
-            ];
+            let sets = kinds.map(values);
             let all: Vec<f64> = sets.iter().flatten().copied().collect();
             if all.is_empty() {
                 continue;
@@ -72,35 +104,48 @@ pub fn study_boxes(path: &Path, title: &str, rows: &[RunRow]) -> anyhow::Result<
             let lo = all.iter().copied().fold(f64::INFINITY, f64::min);
             let hi = all.iter().copied().fold(f64::NEG_INFINITY, f64::max);
             let pad = ((hi - lo) * 0.08).max(hi.abs() * 1e-3).max(1e-12);
-            let (lo, hi) = ((lo - pad) as f32, (hi + pad) as f32);
             let mut chart = ChartBuilder::on(area)
                 .caption(m.name(), ("sans-serif", 16))
                 .margin(8)
-                .x_label_area_size(28)
-                .y_label_area_size(70)
-                .build_cartesian_2d(names[..].into_segmented(), lo..hi)
+                .x_label_area_size(26)
+                .y_label_area_size(72)
+                .build_cartesian_2d(-0.5..1.5, (lo - pad)..(hi + pad))
                 .map_err(perr)?;
             chart
                 .configure_mesh()
                 .disable_x_mesh()
-                .label_style(("sans-serif", 12))
+                .x_labels(2)
+                .x_label_formatter(&|x| if *x < 1.0 { "dob-flc" } else { "dob-pd" }.to_string())
+                .y_labels(6)
                 .y_label_formatter(&|v| format!("{v:.3e}"))
-                .light_line_style(RGBColor(235, 235, 235))
+                .label_style(("sans-serif", 12))
+                .light_line_style(RGBColor(240, 240, 240))
                 .draw()
                 .map_err(perr)?;
             for (i, set) in sets.iter().enumerate() {
-                if set.is_empty() {
+                let Some(b) = TukeyBox::new(set) else {
                     continue;
-                }
-                let k = [ControllerKind::DobFlc, ControllerKind::DobPd][i];
-                let q = Quartiles::new(set);
+                };
+                let c = color(kinds[i]);
+                let x = i as f64;
+                let (l, r) = (x - 0.22, x + 0.22);
+                let line = |pts: Vec<(f64, f64)>| PathElement::new(pts, c.stroke_width(2));
                 chart
-                    .draw_series(std::iter::once(
-                        Boxplot::new_vertical(SegmentValue::CenterOf(&names[i]), &q)
-                            .width(40)
-                            .whisker_width(0.6)
-                            .style(color(k).stroke_width(2)),
-                    ))
+                    .draw_series([
+                        line(vec![(l, b.q1), (r, b.q1), (r, b.q3), (l, b.q3), (l, b.q1)]),
+                        line(vec![(l, b.median), (r, b.median)]),
+                        line(vec![(x, b.q3), (x, b.high)]),
+                        line(vec![(x, b.q1), (x, b.low)]),
+                        line(vec![(x - 0.1, b.high), (x + 0.1, b.high)]),
+                        line(vec![(x - 0.1, b.low), (x + 0.1, b.low)]),
+                    ])
+                    .map_err(perr)?;
+                chart
+                    .draw_series(
+                        b.outliers
+                            .iter()
+                            .map(|y| Circle::new((x, *y), 3, c.stroke_width(1))),
+                    )
                     .map_err(perr)?;
             }
         }
