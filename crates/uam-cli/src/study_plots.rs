@@ -261,13 +261,13 @@ pub fn robustness(path: &Path, key: &str, values: &[f64], rows: &[RunRow]) -> an
 }
 
 /// `convergence.png` of a tuning: every evaluation's cost (points) and the best so far (line)
-/// against the evaluation's number, on a log scale.
+/// against the evaluation's number, on a log scale (ticks labelled with the cost).
 pub fn convergence(path: &Path, title: &str, costs: &[f64]) -> anyhow::Result<()> {
     let pts: Vec<(f64, f64)> = costs
         .iter()
         .enumerate()
         .filter(|(_, c)| c.is_finite() && **c > 0.0)
-        .map(|(i, c)| (i as f64, *c))
+        .map(|(i, c)| (i as f64, c.log10()))
         .collect();
     let mut best = f64::INFINITY;
     let best_line: Vec<(f64, f64)> = pts
@@ -280,9 +280,10 @@ pub fn convergence(path: &Path, title: &str, costs: &[f64]) -> anyhow::Result<()
     let lo = pts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
     let hi = pts.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
     let (lo, hi) = if lo.is_finite() {
-        (lo * 0.9, hi * 1.1)
+        let pad = ((hi - lo) * 0.05).max(0.01);
+        (lo - pad, hi + pad)
     } else {
-        (0.1, 10.0)
+        (-1.0, 1.0)
     };
     let n = costs.len().max(2) as f64;
     draw_png(path, 1000, 600, |root| {
@@ -291,12 +292,14 @@ pub fn convergence(path: &Path, title: &str, costs: &[f64]) -> anyhow::Result<()
             .margin(14)
             .x_label_area_size(44)
             .y_label_area_size(70)
-            .build_cartesian_2d(0.0..n, (lo..hi).log_scale())
+            .build_cartesian_2d(0.0..n, lo..hi)
             .map_err(perr)?;
         chart
             .configure_mesh()
             .x_desc("evaluation")
-            .y_desc("cost (mean over the training seeds)")
+            .y_desc("cost (mean over the training seeds, log scale)")
+            .y_labels(10)
+            .y_label_formatter(&|v| format!("{:.3}", 10f64.powf(*v)))
             .label_style(("sans-serif", 14))
             .light_line_style(RGBColor(235, 235, 235))
             .draw()
