@@ -124,8 +124,8 @@ fn bool01(b: bool) -> f64 {
 }
 
 impl RunRow {
-    /// The row of a finished run.
-    pub fn new(run_id: &str, values: &[f64], s: &RunSummary) -> Self {
+    /// The row of a finished run of `controller`.
+    pub fn new(run_id: &str, controller: ControllerKind, values: &[f64], s: &RunSummary) -> Self {
         let pl = s.payload.as_ref();
         let metrics = Metric::all()
             .into_iter()
@@ -146,7 +146,7 @@ impl RunRow {
         Self {
             run_id: run_id.to_string(),
             seed: s.seed,
-            controller: ControllerKind::parse(&s.controller).unwrap_or(ControllerKind::DobFlc),
+            controller,
             engine: s.engine,
             values: values.to_vec(),
             stop: s.stop.kind,

@@ -431,7 +431,12 @@ impl SweepSetup {
                 };
                 if out.stop.kind != StopKind::Interrupted {
                     let mut summary = RunSummary::new(&job.prepared, &out);
-                    let row = RunRow::new(&job.run.run_id, &job.run.values, &summary);
+                    let row = RunRow::new(
+                        &job.run.run_id,
+                        job.run.controller,
+                        &job.run.values,
+                        &summary,
+                    );
                     if keep {
                         summary.files = vec![SUMMARY_FILE.to_string()];
                         let d = dir.join(RUNS_DIR).join(&job.run.run_id);
