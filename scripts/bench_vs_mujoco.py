@@ -26,8 +26,8 @@ and their confidence intervals), run by this script unless `--no-cargo` is given
 table compares the fastest window of each engine (Rapier's from the `engine_steps` example,
 the same windows), which is what survives a machine busy with other work.
 
-    python3 -m venv /work/venv-mj && /work/venv-mj/bin/pip install mujoco numpy
-    /work/venv-mj/bin/python scripts/bench_vs_mujoco.py
+    python3 -m venv .venv && .venv/bin/pip install mujoco numpy
+    .venv/bin/python scripts/bench_vs_mujoco.py
 
 MuJoCo runs with its defaults otherwise (Euler integrator, Newton solver, pyramidal cones);
 its contact stiffness is `solref = (0.002, 1)`, the stiffest its 1 ms step admits (uam: 240 Hz).

@@ -3,7 +3,7 @@
 //! (exact, permutation with ties, normal with the tie correction), and the percentile
 //! bootstrap interval of a mean agrees with `scipy.stats.bootstrap(..., method="percentile")`
 //! to within its Monte Carlo error. The reference values were computed with SciPy 1.17.1 and
-//! NumPy (`python3 -m venv /work/venv-sci && /work/venv-sci/bin/pip install scipy numpy`) from
+//! NumPy (`python3 -m venv .venv && .venv/bin/pip install scipy numpy`) from
 //! the same formula-made samples as below.
 
 use uam_cli::stats::bootstrap::mean_interval;
