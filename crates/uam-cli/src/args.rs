@@ -55,12 +55,6 @@ pub(crate) fn positive_seconds(s: &str) -> Result<f64, String> {
     }
 }
 
-/// Parses a controller name (`dob-flc`, `dob-pd`) for options that take lists of them.
-pub(crate) fn controller_kind(s: &str) -> Result<uam_control::ControllerKind, String> {
-    uam_control::ControllerKind::parse(s)
-        .ok_or_else(|| format!("unknown controller `{s}` (expected dob-flc or dob-pd)"))
-}
-
 /// A clap value enum over a library enum whose `name()` is the one home of its names.
 macro_rules! named_value_enum {
     ($(#[$doc:meta])* $arg:ident, $inner:ty, [$($v:expr),+ $(,)?]) => {

@@ -36,6 +36,9 @@ pub struct Prepared {
     pub scene: Scene,
     /// The scene file as given.
     pub scene_path: PathBuf,
+    /// The starting coordinates ([`Scene::start`]: `initial.q`, else the reference at t = 0),
+    /// checked against the robot.
+    pub q0: Vector8,
     /// `sha256:<hex>` of the scene file's bytes (a replay checks it).
     pub scene_hash: String,
     /// The robot.
@@ -87,6 +90,7 @@ pub fn prepare(
     }
     let layout = layout(&scene.stands, scene.payload.as_ref());
     let p = Prepared {
+        q0,
         scene_path: scene_path.to_path_buf(),
         scene_hash: scene_hash(text.as_bytes()),
         scene,
@@ -232,16 +236,7 @@ pub fn simulate(p: &Prepared, observer: &mut dyn RunObserver) -> anyhow::Result<
     let task = TaskTrajectory::new(s.waypoints.clone()).map_err(|e| anyhow!("waypoints: {e}"))?;
     let mut trajectory =
         JointTrajectory::new(robot, task).map_err(|e| anyhow!("waypoints: {e}"))?;
-    let q0 = match s.initial.q {
-        Some(q) => Vector8::from_column_slice(&q),
-        None => {
-            trajectory
-                .sample(0.0)
-                .map_err(|e| anyhow!("waypoints: {e}"))?
-                .reference
-                .q
-        }
-    };
+    let q0 = p.q0;
     let initial = s.initial.gripper;
     let mut plant: Box<dyn Plant> = match s.engine {
         EngineKind::Rapier => Box::new(RapierPlant::new(RapierSetup {

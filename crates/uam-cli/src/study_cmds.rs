@@ -26,7 +26,9 @@ use uam_cli::vary::{SceneText, Vary};
 use uam_control::ControllerKind;
 
 use crate::Failure;
-use crate::args::{controller_kind, positive_seconds};
+use clap::builder::TypedValueParser as _;
+
+use crate::args::{ControllerArg, positive_seconds};
 use crate::batch_progress::RunsProgress;
 use crate::signals;
 
@@ -63,9 +65,9 @@ fn controllers(s: &str) -> Result<Controllers, String> {
             ControllerKind::DobPd,
         ]));
     }
-    controller_kind(s)
+    ControllerKind::parse(s)
         .map(|k| Controllers(vec![k]))
-        .map_err(|e| format!("{e}, or both"))
+        .ok_or_else(|| format!("unknown controller `{s}` (expected dob-flc, dob-pd or both)"))
 }
 
 /// Options of every batch command.
@@ -169,7 +171,7 @@ pub(crate) struct TuneArgs {
     /// Scene file (TOML).
     scene: PathBuf,
     /// Whose gains: dob-flc or dob-pd.
-    #[arg(long, value_parser = controller_kind)]
+    #[arg(long, value_parser = clap::builder::EnumValueParser::<ControllerArg>::new().map(|c| c.0))]
     controller: ControllerKind,
     /// Output folder (created).
     #[arg(long, value_name = "DIR")]
