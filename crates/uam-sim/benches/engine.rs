@@ -12,50 +12,23 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use nalgebra::{Vector3, Vector4};
-use uam_model::{RobotModel, Vector6, Vector8, bundled_robot_path};
-use uam_sim::config::{GripperConfig, PayloadConfig, PhysicsConfig, StandConfig};
+use uam_sim::config::{GripperConfig, PhysicsConfig};
 use uam_sim::robot_world::FingerMode;
-use uam_sim::{GripperCommand, Plant, PlantInput, RapierPlant, RapierSetup};
+use uam_sim::{GripperCommand, Plant, RapierPlant, RapierSetup};
 
 /// Periods per measured window.
 const WINDOW: u64 = 250;
 
+mod common;
+
 fn benches(c: &mut Criterion) {
-    let robot = RobotModel::load(bundled_robot_path()).unwrap();
-    let stands = vec![StandConfig {
-        name: "a".into(),
-        top: [0.0, 0.0, 0.5],
-        width: [0.03, 0.03],
-    }];
-    let payload = PayloadConfig {
-        mass: 0.15,
-        size: 0.04,
-        stand: 0,
-        target_stand: 0,
-        yaw: 0.0,
-    };
-    // The tool point at the cube's centre (theta1 = 1.2708, as in the scenes).
-    let q0 = Vector8::from_column_slice(&[
-        0.0,
-        0.045805088114434206,
-        0.698_077_324_066_951_3,
-        0.0,
-        0.0,
-        0.0,
-        1.2708,
-        0.0,
-    ]);
-    let f = robot.rotors.allocate(&Vector4::new(
-        robot.total_mass() * robot.gravity,
-        0.0,
-        0.0,
-        0.0,
-    ));
-    let input = PlantInput {
-        u: Vector6::new(f[0], f[1], f[2], f[3], 0.0, 0.0),
-        wind: Vector3::zeros(),
-    };
+    let common::BenchWorld {
+        robot,
+        stands,
+        payload,
+        q0,
+        hover: input,
+    } = common::bench_world();
     for (name, with_payload, command) in [
         ("engine_step_flying", false, GripperCommand::Open),
         ("engine_step_grasping", true, GripperCommand::Close),

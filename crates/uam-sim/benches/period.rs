@@ -12,8 +12,7 @@ use nalgebra::Vector3;
 use uam_control::{ControllerConfig, ControllerKind, DobController};
 use uam_model::interface::{Controller, Reference};
 use uam_model::sensors::{NoiseConfig, Sensors};
-use uam_model::{RobotModel, Vector8, bundled_robot_path};
-use uam_sim::config::{GripperConfig, PayloadConfig, PhysicsConfig, StandConfig};
+use uam_sim::config::{GripperConfig, PhysicsConfig};
 use uam_sim::robot_world::FingerMode;
 use uam_sim::{
     AnalyticEngine, GripperCommand, Plant, PlantInput, PlantState, RapierPlant, RapierSetup,
@@ -43,31 +42,16 @@ fn period(
         .expect("the period stays finite");
 }
 
+mod common;
+
 fn benches(c: &mut Criterion) {
-    let robot = RobotModel::load(bundled_robot_path()).expect("bundled robot");
-    let stands = vec![StandConfig {
-        name: "a".into(),
-        top: [0.0, 0.0, 0.5],
-        width: [0.03, 0.03],
-    }];
-    let payload = PayloadConfig {
-        mass: 0.15,
-        size: 0.04,
-        stand: 0,
-        target_stand: 0,
-        yaw: 0.0,
-    };
-    // The tool point at the cube's centre (theta1 = 1.2708, as in the scenes).
-    let q0 = Vector8::from_column_slice(&[
-        0.0,
-        0.045805088114434206,
-        0.698_077_324_066_951_3,
-        0.0,
-        0.0,
-        0.0,
-        1.2708,
-        0.0,
-    ]);
+    let common::BenchWorld {
+        robot,
+        stands,
+        payload,
+        q0,
+        ..
+    } = common::bench_world();
     let reference = Reference {
         q: q0,
         ..Reference::default()
