@@ -11,8 +11,8 @@
 
 mod common;
 
-use uam_cli::simulate::Overrides;
-use uam_cli::timeseries;
+use uam_run::simulate::Overrides;
+use uam_run::timeseries;
 
 /// FNV-1a 64-bit.
 fn fnv(bytes: &[u8]) -> u64 {

@@ -5,8 +5,8 @@
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
-use uam_cli::simulate::{Overrides, prepare, simulate};
 use uam_model::rng::Rng;
+use uam_run::simulate::{Overrides, prepare, simulate};
 use uam_sim::runner::{NoObserver, StopKind};
 
 mod common;

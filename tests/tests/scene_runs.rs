@@ -3,7 +3,7 @@
 
 mod common;
 
-use uam_cli::simulate::Overrides;
+use uam_run::simulate::Overrides;
 
 #[test]
 fn calm_pick_and_place_lifts_holds_and_places_the_payload() {
@@ -71,10 +71,10 @@ fn the_analytic_engine_runs_the_same_scene_with_a_mass_step_payload() {
         .replace("engine = \"rapier\"", "engine = \"analytic\"");
     let tmp = std::env::temp_dir().join(format!("uam-analytic-{}.toml", std::process::id()));
     std::fs::write(&tmp, text).unwrap();
-    let p = uam_cli::simulate::prepare(&tmp, Some(&r.join("robot/aerial_manipulator.urdf")), &o)
+    let p = uam_run::simulate::prepare(&tmp, Some(&r.join("robot/aerial_manipulator.urdf")), &o)
         .unwrap();
-    assert_eq!(p.scene.engine, uam_cli::scene::EngineKind::Analytic);
-    let out = uam_cli::simulate::simulate(&p, &mut uam_sim::runner::NoObserver).unwrap();
+    assert_eq!(p.scene.engine, uam_run::scene::EngineKind::Analytic);
+    let out = uam_run::simulate::simulate(&p, &mut uam_sim::runner::NoObserver).unwrap();
     assert!(out.stop.is_complete(), "{:?}", out.stop);
     assert!(
         out.payload.held && out.payload.placement_error_mm.unwrap() < 10.0,

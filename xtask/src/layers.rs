@@ -2,7 +2,8 @@
 //!
 //! The analytic model depends on nalgebra, urdf-rs, serde, thiserror and toml only; control
 //! depends on the model; the engine on the model (never on control); render and record read
-//! plain records and know nothing of the physics engine; only the CLI ties them together.
+//! plain records and know nothing of the physics engine; scenes and runs (`uam-run`) tie model,
+//! control and engine together without a visualizer or a command line; only the CLI adds them.
 
 use std::collections::BTreeSet;
 
@@ -55,6 +56,19 @@ pub fn rules() -> Vec<Rule> {
         Rule {
             krate: "uam-sim",
             forbidden: &["uam-control", "wgpu", "rerun", "uam-render", "uam-record"],
+            direct_only: None,
+        },
+        Rule {
+            krate: "uam-run",
+            forbidden: &[
+                "wgpu",
+                "rerun",
+                "uam-render",
+                "uam-record",
+                "clap",
+                "indicatif",
+                "signal-hook",
+            ],
             direct_only: None,
         },
         Rule {

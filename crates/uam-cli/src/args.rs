@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 use uam_model::RobotModel;
 
-use uam_cli::DEFAULT_ROBOT;
+use uam_run::DEFAULT_ROBOT;
 
 /// Parses `"a,b,c"` into exactly `n` finite numbers (negative numbers allowed).
 pub(crate) fn parse_list(s: &str, n: usize) -> Result<Vec<f64>, String> {
@@ -114,8 +114,8 @@ impl OverrideArgs {
     pub(crate) fn overrides(
         &self,
         controller: Option<uam_control::ControllerKind>,
-    ) -> uam_cli::simulate::Overrides {
-        uam_cli::simulate::Overrides {
+    ) -> uam_run::simulate::Overrides {
+        uam_run::simulate::Overrides {
             controller,
             seed: self.seed,
             duration: self.duration,

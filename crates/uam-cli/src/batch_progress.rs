@@ -7,7 +7,7 @@ use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use uam_cli::sweep_exec::RunEnd;
+use uam_run::sweep_exec::RunEnd;
 use uam_sim::runner::StopKind;
 
 /// Interval of the plain lines.

@@ -59,7 +59,7 @@ pub(crate) fn surface(a: &SurfaceArgs) -> anyhow::Result<Value> {
     w.flush()
         .with_context(|| format!("--out {}", a.out.display()))?;
     if let Some(png) = &a.png {
-        uam_cli::plot::heatmap(
+        uam_run::plot::heatmap(
             png,
             "Mamdani FLC control surface (Table 1)",
             ("e (normalized)", "de (normalized)"),

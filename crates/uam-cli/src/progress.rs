@@ -6,7 +6,7 @@ use std::io::IsTerminal;
 use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use uam_cli::simulate::RunSize;
+use uam_run::simulate::RunSize;
 
 /// Wall time before anything is shown.
 const QUIET_FOR: Duration = Duration::from_secs(2);

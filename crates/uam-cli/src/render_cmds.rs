@@ -4,10 +4,10 @@ use std::path::PathBuf;
 
 use anyhow::{Context, anyhow};
 use serde_json::{Value, json};
-use uam_cli::simulate::{prepare, simulate};
-use uam_cli::summary::RunSummary;
-use uam_cli::timeseries;
 use uam_render::{Overlay, RenderConfig, VideoSink, render_video};
+use uam_run::simulate::{prepare, simulate};
+use uam_run::summary::RunSummary;
+use uam_run::timeseries;
 use uam_sim::runner::{CollectFrames, StopKind};
 
 use crate::Failure;

@@ -4,13 +4,13 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use serde_json::{Value, json};
-use uam_cli::plots::{Run, draw_all};
-use uam_cli::simulate::{Prepared, prepare, simulate};
-use uam_cli::summary::{RunSummary, SUMMARY_FILE};
-use uam_cli::{compare, output, timeseries};
 use uam_control::ControllerKind;
 use uam_model::record::Frame;
 use uam_record::{RecordOptions, RecordSink, Recorder};
+use uam_run::plots::{Run, draw_all};
+use uam_run::simulate::{Prepared, prepare, simulate};
+use uam_run::summary::{RunSummary, SUMMARY_FILE};
+use uam_run::{compare, output, timeseries};
 use uam_sim::config::PhysicsConfig;
 use uam_sim::runner::{RunObserver, RunOutput, Stop, StopKind, StopRequest};
 use uam_sim::validation::{ACCELERATION_TOLERANCE, MASS_MATRIX_TOLERANCE, validate};
@@ -38,7 +38,7 @@ pub(crate) struct SceneArgs {
 /// Applies `--gains` to a prepared scene.
 fn with_gains(mut p: Prepared, gains: &Option<PathBuf>) -> anyhow::Result<Prepared> {
     if let Some(path) = gains {
-        let g = uam_cli::gains::LoadedGains::read(path)?;
+        let g = uam_run::gains::LoadedGains::read(path)?;
         g.gains
             .apply(&mut p.controller)
             .map_err(|e| anyhow::anyhow!("--gains {}: {e:#}", path.display()))?;

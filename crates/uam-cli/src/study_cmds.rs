@@ -7,23 +7,23 @@ use std::sync::Mutex;
 
 use anyhow::{Context, anyhow};
 use serde_json::{Value, json};
-use uam_cli::batch;
-use uam_cli::gains::LoadedGains;
-use uam_cli::merge::merge;
-use uam_cli::output::write_atomic;
-use uam_cli::run_table::RunRow;
-use uam_cli::scene::EngineKind;
-use uam_cli::simulate::{Overrides, Prepared, prepare};
-use uam_cli::study::{Study, StudyOptions, Verdict, study};
-use uam_cli::study_plots::{convergence, robustness, study_boxes};
-use uam_cli::sweep::{SeedRange, Shard};
-use uam_cli::sweep_exec::{SweepEnd, SweepRequest, SweepSetup};
-use uam_cli::tune::{
+use uam_control::ControllerKind;
+use uam_run::batch;
+use uam_run::gains::LoadedGains;
+use uam_run::merge::merge;
+use uam_run::output::write_atomic;
+use uam_run::run_table::RunRow;
+use uam_run::scene::EngineKind;
+use uam_run::simulate::{Overrides, Prepared, prepare};
+use uam_run::study::{Study, StudyOptions, Verdict, study};
+use uam_run::study_plots::{convergence, robustness, study_boxes};
+use uam_run::sweep::{SeedRange, Shard};
+use uam_run::sweep_exec::{SweepEnd, SweepRequest, SweepSetup};
+use uam_run::tune::{
     EvalStop, Evaluation, GainSpace, Objective, SearchOptions, Trial, evaluate, search,
     trial_columns, trial_line,
 };
-use uam_cli::vary::{SceneText, Vary};
-use uam_control::ControllerKind;
+use uam_run::vary::{SceneText, Vary};
 
 use crate::Failure;
 use clap::builder::TypedValueParser as _;
@@ -414,7 +414,7 @@ fn tune_scene(a: &TuneArgs, engine: EngineKind, name: &str) -> anyhow::Result<Pr
     let mut t = SceneText::parse(&text, &a.scene)?;
     t.absolute_robot(a.scene.parent().unwrap_or(Path::new(".")));
     t.set_engine(engine);
-    uam_cli::scene::Scene::parse(&t.text(), &a.scene)?;
+    uam_run::scene::Scene::parse(&t.text(), &a.scene)?;
     let dir = a.out.join("scenes");
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let path = dir.join(format!("{name}.toml"));

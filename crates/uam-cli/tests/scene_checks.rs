@@ -7,9 +7,9 @@ mod common;
 
 use std::path::Path;
 
-use uam_cli::scene::{Scene, SceneError, THRUST_MARGIN};
-use uam_cli::simulate::{Overrides, prepare};
 use uam_model::{RobotModel, bundled_robot_path};
+use uam_run::scene::{Scene, SceneError, THRUST_MARGIN};
+use uam_run::simulate::{Overrides, prepare};
 
 use common::{edited_scene, tmp};
 
@@ -323,9 +323,9 @@ fn errors_point_at_the_line_of_the_key() {
         .unwrap()
         .0
         + 1;
-    assert_eq!(uam_cli::scene::locate(&text, "waypoints[2]"), Some(header));
+    assert_eq!(uam_run::scene::locate(&text, "waypoints[2]"), Some(header));
     assert_eq!(
-        uam_cli::scene::locate(&text, "waypoints[2].time"),
+        uam_run::scene::locate(&text, "waypoints[2].time"),
         Some(header + 1)
     );
 }

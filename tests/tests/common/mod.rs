@@ -3,8 +3,8 @@
 
 use std::path::{Path, PathBuf};
 
-use uam_cli::simulate::{Overrides, Prepared, prepare, simulate};
 use uam_model::record::Frame;
+use uam_run::simulate::{Overrides, Prepared, prepare, simulate};
 use uam_sim::runner::{CollectFrames, RunOutput};
 
 pub fn root() -> PathBuf {

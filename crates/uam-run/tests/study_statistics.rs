@@ -6,8 +6,8 @@
 //! NumPy (`python3 -m venv .venv && .venv/bin/pip install scipy numpy`) from
 //! the same formula-made samples as below.
 
-use uam_cli::stats::bootstrap::mean_interval;
-use uam_cli::stats::wilcoxon::{Method, signed_rank};
+use uam_run::stats::bootstrap::mean_interval;
+use uam_run::stats::wilcoxon::{Method, signed_rank};
 
 /// `x = sin(0.9 i + 0.3) + 0.3`, `y = cos(1.3 i)`: continuous, no ties.
 fn continuous(n: usize) -> Vec<f64> {

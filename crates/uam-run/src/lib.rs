@@ -1,6 +1,7 @@
-//! The library behind the `uam` binary: scene files, running a scene, its outputs (summary,
-//! time series, plots) and comparisons. The only crate that ties model, control, engine and
-//! visualizers together.
+//! Scenes and runs: scene files, building, checking and running a scene, its outputs (the typed
+//! summary, the streamed time series, plots), comparisons, and many runs (sweeps, merges, paired
+//! studies, tuning). It ties model, control and engine together, without a renderer or Rerun,
+//! so that both the `uam` binary and the Python package stand on it.
 
 pub mod batch;
 pub mod compare;
