@@ -189,3 +189,10 @@ pub trait ReferenceSource {
     /// The reference at time `t` (s); the error says why there is none.
     fn sample(&mut self, t: f64) -> Result<ReferencePoint, ReferenceError>;
 }
+
+/// A borrowed reference source is one (so a run can borrow one it does not own).
+impl<R: ReferenceSource + ?Sized> ReferenceSource for &mut R {
+    fn sample(&mut self, t: f64) -> Result<ReferencePoint, ReferenceError> {
+        (**self).sample(t)
+    }
+}

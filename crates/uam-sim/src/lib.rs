@@ -19,6 +19,7 @@ pub mod analytic_engine;
 pub mod config;
 mod convert;
 pub mod environment;
+pub mod episode;
 pub mod error;
 pub mod metrics;
 pub mod plant;

@@ -69,3 +69,19 @@ pub trait Plant {
     /// Advances one control period `dt` (s) with `input` held; the state it reached.
     fn step(&mut self, input: &PlantInput, dt: f64) -> Result<PlantState, SimError>;
 }
+
+/// A borrowed plant is a plant (so a run can borrow one it does not own).
+impl<P: Plant + ?Sized> Plant for &mut P {
+    fn state(&self) -> PlantState {
+        (**self).state()
+    }
+    fn set_actuator_scale(&mut self, scale: f64) {
+        (**self).set_actuator_scale(scale)
+    }
+    fn command_gripper(&mut self, command: GripperCommand) {
+        (**self).command_gripper(command)
+    }
+    fn step(&mut self, input: &PlantInput, dt: f64) -> Result<PlantState, SimError> {
+        (**self).step(input, dt)
+    }
+}

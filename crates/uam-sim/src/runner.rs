@@ -9,20 +9,19 @@
 //! interrupted (the observer asked to stop, e.g. on a signal) or error (the reference or an
 //! output failed), and returns everything computed so far.
 
-use std::time::Instant;
+use std::borrow::Cow;
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use uam_model::RobotModel;
 use uam_model::interface::{Controller, ReferenceSource};
-use uam_model::kinematics::forward_kinematics;
-use uam_model::math::{Vector8, wrap_angle};
-use uam_model::record::{Event, EventKind, Frame};
+use uam_model::record::{Event, Frame};
 use uam_model::sensors::Sensors;
 use uam_model::wind::Wind;
 
-use crate::metrics::{PayloadMetrics, PayloadTracker, RunStats};
-use crate::plant::{GripperCommand, Plant, PlantInput};
+use crate::episode::{Episode, EpisodeParts};
+use crate::metrics::{PayloadMetrics, RunStats};
+use crate::plant::{GripperCommand, Plant};
 
 /// When a run gives up (the `[limits]` table of a scene file).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -231,246 +230,41 @@ pub struct RunParts<'a> {
     pub wind: Option<Wind>,
 }
 
-/// Runs the scene to its end or to divergence.
+/// Runs the scene to its end or to divergence: [`Episode::sense`], the controller,
+/// [`Episode::act`], every control period, with the observer polled before each.
 pub fn run(parts: RunParts<'_>, config: &RunConfig, observer: &mut dyn RunObserver) -> RunOutput {
     let RunParts {
         robot,
         plant,
         controller,
         reference,
-        mut sensors,
-        mut wind,
+        sensors,
+        wind,
     } = parts;
-    let dt = config.control_dt;
-    let steps = config.steps();
-    let progress_every = ((0.1 / dt).round() as usize).max(1);
-    let mut out = RunOutput {
-        events: Vec::new(),
-        events_dropped: 0,
-        steps: 0,
-        frames_logged: 0,
-        sim_time: 0.0,
-        wall_time: 0.0,
-        stop: Stop {
-            kind: StopKind::Completed,
-            reason: "reached the scene's duration".into(),
-            time_s: 0.0,
+    let mut episode = Episode::new(
+        EpisodeParts {
+            robot: Cow::Borrowed(robot),
+            plant: Box::new(plant),
+            reference: Box::new(reference),
+            sensors,
+            wind,
         },
-        stats: RunStats::default(),
-        payload: PayloadMetrics::default(),
-    };
-    let mut ended: Option<(StopKind, String)> = None;
-    let mut tracker = PayloadTracker::new(config.payload_target);
-    let mut gripper_events = config.gripper_events.clone();
-    gripper_events.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut actuator_events = config.actuator_events.clone();
-    actuator_events.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let (mut next_gripper, mut next_actuator) = (0, 0);
-    let mut was_saturated = false;
-    // The engine's state, read once per period: after each step (and again after an event,
-    // which may change it: the analytic plant attaches the payload when the gripper closes).
-    let mut state = plant.state();
-    let started = Instant::now();
-    let emit = |out: &mut RunOutput,
-                observer: &mut dyn RunObserver,
-                time: f64,
-                kind: EventKind,
-                detail: String| {
-        let e = Event { time, kind, detail };
-        observer.event(&e);
-        if out.events.len() < MAX_EVENTS {
-            out.events.push(e);
-        } else {
-            out.events_dropped += 1;
-        }
-    };
-
-    for k in 0..steps {
-        let t = k as f64 * dt;
+        config,
+    );
+    while !episode.is_over() {
         // 0. stop requests (signals, failed outputs)
         if let Some(request) = observer.poll() {
-            ended = Some(match request {
-                StopRequest::Interrupt(why) => (StopKind::Interrupted, why),
-                StopRequest::Failure(why) => (StopKind::Error, why),
-            });
+            episode.request_stop(request);
             break;
         }
-        // 1. events
-        while next_gripper < gripper_events.len() && gripper_events[next_gripper].0 <= t + 1e-9 {
-            let cmd = gripper_events[next_gripper].1;
-            plant.command_gripper(cmd);
-            state = plant.state();
-            let (kind, what) = match cmd {
-                GripperCommand::Close => (EventKind::Grasp, "gripper closes"),
-                GripperCommand::Open => (EventKind::Release, "gripper opens"),
-            };
-            tracker.command(cmd);
-            emit(&mut out, observer, t, kind, what.into());
-            next_gripper += 1;
-        }
-        while next_actuator < actuator_events.len() && actuator_events[next_actuator].0 <= t + 1e-9
-        {
-            let s = actuator_events[next_actuator].1;
-            plant.set_actuator_scale(s);
-            state = plant.state();
-            emit(
-                &mut out,
-                observer,
-                t,
-                EventKind::ActuatorLoss,
-                format!("actuator effectiveness x{s}"),
-            );
-            next_actuator += 1;
-        }
-        // 2. sense
-        let truth = state.truth;
-        let measurement = sensors.measure(&truth);
-        // 3. reference
-        let r = match reference.sample(t) {
-            Ok(r) => r,
-            Err(e) => {
-                ended = Some((StopKind::Error, e.to_string()));
-                break;
-            }
+        // 1-3. events, sense, reference
+        let Some(o) = episode.sense(observer) else {
+            break;
         };
         // 4. control
-        let c = controller.step(&measurement, &r.reference);
-        let d = &c.diagnostics;
-        // 5. actuate + integrate
-        let q = truth.q;
-        let wind_force = match &wind {
-            Some(w) => w.force(t, q[2], q[4], q[5]),
-            None => Vector3::zeros(),
-        };
-        // 6. record (the state at t and the input applied over [t, t + dt))
-        let mut q_des = r.reference.q;
-        q_des[4] = d.theta_des;
-        q_des[5] = d.phi_des;
-        let fk = forward_kinematics(robot, &q);
-        let ee_euler = Vector3::from(fk.euler_zyx);
-        let payload = state.payload;
-        if let Some(f) = state.contact_force {
-            tracker.add_force(f);
-        }
-        out.stats.add(
-            &q,
-            &q_des,
-            &fk.position,
-            &fk.rotation,
-            &r.ee_position,
-            &r.ee_rotation,
-            &c.u,
-            d.saturated,
-        );
-        if let Some(kind) = tracker.update(t, &payload, &fk) {
-            let detail = match kind {
-                EventKind::LiftOff => "payload leaves its stand".to_string(),
-                EventKind::Placed => "payload rests on a stand".to_string(),
-                _ => String::new(),
-            };
-            emit(&mut out, observer, t, kind, detail);
-        }
-        if d.saturated && !was_saturated {
-            emit(
-                &mut out,
-                observer,
-                t,
-                EventKind::SaturationStart,
-                "an actuator limit is active".into(),
-            );
-        }
-        was_saturated = d.saturated;
-        if k % config.log_every.max(1) == 0 {
-            let frame = Frame {
-                time: t,
-                q,
-                q_des,
-                gripper: state.gripper,
-                ee_position: fk.position,
-                ee_euler,
-                ee_position_des: r.ee_position,
-                ee_euler_des: r.ee_euler,
-                u: c.u,
-                disturbance: d.disturbance,
-                wind_force,
-                payload: payload.map(|p| p.pose),
-                contact_force: state.contact_force,
-                saturated: d.saturated,
-                measured: measurement,
-            };
-            observer.frame(k as u64, &frame);
-            out.frames_logged += 1;
-        }
-        match plant.step(
-            &PlantInput {
-                u: c.u,
-                wind: wind_force,
-            },
-            dt,
-        ) {
-            Ok(s) => state = s,
-            Err(e) => {
-                out.steps = k + 1;
-                let kind = match e {
-                    crate::SimError::Diverged { .. } => StopKind::Diverged,
-                    _ => StopKind::Error,
-                };
-                ended = Some((kind, e.to_string()));
-                break;
-            }
-        }
-        if let Some(w) = &mut wind {
-            w.advance(dt);
-        }
-        out.steps = k + 1;
-        // 7. check
-        if let Some(reason) = check(&state.truth.q, &r.reference.q, &config.limits) {
-            ended = Some((StopKind::Diverged, reason));
-            break;
-        }
-        if k % progress_every == 0 {
-            observer.progress(t, config.duration);
-        }
+        let c = controller.step(&o.measurement, &o.reference.reference);
+        // 5-7. record, actuate + integrate, check
+        episode.act(&c, observer);
     }
-    out.sim_time = out.steps as f64 * dt;
-    if let Some((kind, reason)) = ended {
-        if kind == StopKind::Diverged {
-            let t = out.sim_time;
-            emit(&mut out, observer, t, EventKind::Diverged, reason.clone());
-        }
-        out.stop.kind = kind;
-        out.stop.reason = reason;
-    }
-    out.stop.time_s = out.sim_time;
-    out.payload = tracker.finish(state.payload.as_ref());
-    out.wall_time = started.elapsed().as_secs_f64();
-    out
-}
-
-fn check(q: &Vector8, q_ref: &Vector8, limits: &DivergenceLimits) -> Option<String> {
-    if q.iter().any(|x| !x.is_finite()) {
-        return Some("non-finite state".into());
-    }
-    if q[2] < limits.min_altitude {
-        return Some(format!(
-            "crashed: body at z = {:.3} m is below {} m",
-            q[2], limits.min_altitude
-        ));
-    }
-    for (i, name) in [(4, "pitch"), (5, "roll")] {
-        if wrap_angle(q[i]).abs() > limits.max_tilt {
-            return Some(format!(
-                "{name} {:.3} rad beyond {} rad",
-                q[i], limits.max_tilt
-            ));
-        }
-    }
-    let e = (q.fixed_rows::<3>(0) - q_ref.fixed_rows::<3>(0)).norm();
-    if e > limits.max_position_error {
-        return Some(format!(
-            "body {e:.2} m from its reference (more than {} m)",
-            limits.max_position_error
-        ));
-    }
-    None
+    episode.finish(observer)
 }

@@ -1,0 +1,431 @@
+//! One run, a control period at a time: the stepper under [`crate::runner::run`] and under any
+//! loop that drives the robot from outside (the Python step API, a policy).
+//!
+//! Every period is [`Episode::sense`] (**events** -> **sense** -> **reference**), then the
+//! caller's control, then [`Episode::act`] (**record** -> **actuate + integrate** -> **check**).
+//! `run` is exactly `sense`, `Controller::step`, `act` in a loop, so a run driven from outside
+//! with the built-in controller's outputs is the same run.
+
+use std::borrow::Cow;
+use std::time::Instant;
+
+use nalgebra::Vector3;
+use uam_model::RobotModel;
+use uam_model::interface::{ControlOutput, Measurement, ReferencePoint, ReferenceSource};
+use uam_model::kinematics::forward_kinematics;
+use uam_model::math::{Vector8, wrap_angle};
+use uam_model::record::{Event, EventKind, Frame};
+use uam_model::sensors::Sensors;
+use uam_model::wind::Wind;
+
+use crate::metrics::{PayloadMetrics, PayloadTracker, RunStats};
+use crate::plant::{GripperCommand, Plant, PlantInput, PlantState};
+use crate::runner::{
+    DivergenceLimits, MAX_EVENTS, RunConfig, RunObserver, RunOutput, Stop, StopKind, StopRequest,
+};
+
+/// What a controller gets at the start of a control period.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Observation {
+    /// Control period index (0 at the start).
+    pub step: usize,
+    /// Simulated time (s).
+    pub time: f64,
+    /// The noisy measurement, as a controller sees it.
+    pub measurement: Measurement,
+    /// The reference at this time.
+    pub reference: ReferencePoint,
+}
+
+/// The parts an episode runs with: borrowed (`run`) or owned (a simulator held from outside).
+pub struct EpisodeParts<'a> {
+    /// The robot.
+    pub robot: Cow<'a, RobotModel>,
+    /// The engine.
+    pub plant: Box<dyn Plant + 'a>,
+    /// The reference.
+    pub reference: Box<dyn ReferenceSource + 'a>,
+    /// The sensors.
+    pub sensors: Sensors,
+    /// The wind, if any.
+    pub wind: Option<Wind>,
+}
+
+/// A run in progress.
+pub struct Episode<'a> {
+    robot: Cow<'a, RobotModel>,
+    plant: Box<dyn Plant + 'a>,
+    reference: Box<dyn ReferenceSource + 'a>,
+    sensors: Sensors,
+    wind: Option<Wind>,
+    config: RunConfig,
+    steps: usize,
+    progress_every: usize,
+    /// The period `sense` opened and `act` has not closed.
+    pending: Option<Observation>,
+    /// The next period's index.
+    k: usize,
+    state: PlantState,
+    tracker: PayloadTracker,
+    gripper_events: Vec<(f64, GripperCommand)>,
+    actuator_events: Vec<(f64, f64)>,
+    next_gripper: usize,
+    next_actuator: usize,
+    was_saturated: bool,
+    ended: Option<(StopKind, String)>,
+    out: RunOutput,
+    started: Instant,
+}
+
+impl<'a> Episode<'a> {
+    /// An episode at t = 0, before its first period.
+    pub fn new(parts: EpisodeParts<'a>, config: &RunConfig) -> Self {
+        let EpisodeParts {
+            robot,
+            plant,
+            reference,
+            sensors,
+            wind,
+        } = parts;
+        let mut gripper_events = config.gripper_events.clone();
+        gripper_events.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut actuator_events = config.actuator_events.clone();
+        actuator_events.sort_by(|a, b| a.0.total_cmp(&b.0));
+        // The engine's state, read once per period: after each step (and again after an
+        // event, which may change it: the analytic plant attaches the payload when the gripper
+        // closes).
+        let state = plant.state();
+        Self {
+            robot,
+            plant,
+            reference,
+            sensors,
+            wind,
+            steps: config.steps(),
+            progress_every: ((0.1 / config.control_dt).round() as usize).max(1),
+            config: config.clone(),
+            pending: None,
+            k: 0,
+            state,
+            tracker: PayloadTracker::new(config.payload_target),
+            gripper_events,
+            actuator_events,
+            next_gripper: 0,
+            next_actuator: 0,
+            was_saturated: false,
+            ended: None,
+            out: RunOutput {
+                events: Vec::new(),
+                events_dropped: 0,
+                steps: 0,
+                frames_logged: 0,
+                sim_time: 0.0,
+                wall_time: 0.0,
+                stop: Stop {
+                    kind: StopKind::Completed,
+                    reason: "reached the scene's duration".into(),
+                    time_s: 0.0,
+                },
+                stats: RunStats::default(),
+                payload: PayloadMetrics::default(),
+            },
+            started: Instant::now(),
+        }
+    }
+
+    /// Whether the episode has ended (its duration reached, a divergence, a failure or a stop
+    /// request).
+    pub fn is_over(&self) -> bool {
+        self.ended.is_some() || self.k >= self.steps
+    }
+
+    /// How it ended so far: `None` while running.
+    pub fn stop_kind(&self) -> Option<StopKind> {
+        match &self.ended {
+            Some((k, _)) => Some(*k),
+            None if self.k >= self.steps => Some(StopKind::Completed),
+            None => None,
+        }
+    }
+
+    /// Control periods completed.
+    pub fn steps_done(&self) -> usize {
+        self.out.steps
+    }
+
+    /// Control periods of the whole episode.
+    pub fn steps_total(&self) -> usize {
+        self.steps
+    }
+
+    /// The simulated time now (s): the start of the next period.
+    pub fn time(&self) -> f64 {
+        self.k as f64 * self.config.control_dt
+    }
+
+    /// The engine's state now (ground truth: never give it to a controller).
+    pub fn state(&self) -> &PlantState {
+        &self.state
+    }
+
+    /// The robot.
+    pub fn robot(&self) -> &RobotModel {
+        &self.robot
+    }
+
+    /// The run's settings.
+    pub fn config(&self) -> &RunConfig {
+        &self.config
+    }
+
+    /// Ends the episode now on a request from outside.
+    pub fn request_stop(&mut self, request: StopRequest) {
+        if self.ended.is_none() {
+            self.ended = Some(match request {
+                StopRequest::Interrupt(why) => (StopKind::Interrupted, why),
+                StopRequest::Failure(why) => (StopKind::Error, why),
+            });
+        }
+    }
+
+    fn emit(&mut self, observer: &mut dyn RunObserver, time: f64, kind: EventKind, detail: String) {
+        let e = Event { time, kind, detail };
+        observer.event(&e);
+        if self.out.events.len() < MAX_EVENTS {
+            self.out.events.push(e);
+        } else {
+            self.out.events_dropped += 1;
+        }
+    }
+
+    /// Opens the next control period: its events (gripper, actuator loss), the measurement
+    /// and the reference. `None` when the episode is over (also when the reference fails,
+    /// which ends it with an error). Calling it again before [`Episode::act`] gives the same
+    /// observation.
+    pub fn sense(&mut self, observer: &mut dyn RunObserver) -> Option<Observation> {
+        if let Some(p) = self.pending {
+            return Some(p);
+        }
+        if self.is_over() {
+            return None;
+        }
+        let t = self.time();
+        // 1. events
+        while self.next_gripper < self.gripper_events.len()
+            && self.gripper_events[self.next_gripper].0 <= t + 1e-9
+        {
+            let cmd = self.gripper_events[self.next_gripper].1;
+            self.plant.command_gripper(cmd);
+            self.state = self.plant.state();
+            let (kind, what) = match cmd {
+                GripperCommand::Close => (EventKind::Grasp, "gripper closes"),
+                GripperCommand::Open => (EventKind::Release, "gripper opens"),
+            };
+            self.tracker.command(cmd);
+            self.emit(observer, t, kind, what.into());
+            self.next_gripper += 1;
+        }
+        while self.next_actuator < self.actuator_events.len()
+            && self.actuator_events[self.next_actuator].0 <= t + 1e-9
+        {
+            let s = self.actuator_events[self.next_actuator].1;
+            self.plant.set_actuator_scale(s);
+            self.state = self.plant.state();
+            self.emit(
+                observer,
+                t,
+                EventKind::ActuatorLoss,
+                format!("actuator effectiveness x{s}"),
+            );
+            self.next_actuator += 1;
+        }
+        // 2. sense
+        let measurement = self.sensors.measure(&self.state.truth);
+        // 3. reference
+        let reference = match self.reference.sample(t) {
+            Ok(r) => r,
+            Err(e) => {
+                self.ended = Some((StopKind::Error, e.to_string()));
+                return None;
+            }
+        };
+        let o = Observation {
+            step: self.k,
+            time: t,
+            measurement,
+            reference,
+        };
+        self.pending = Some(o);
+        Some(o)
+    }
+
+    /// Closes the period [`Episode::sense`] opened with the controller's output `c`: records
+    /// it, holds `c.u` over the period in the engine (which clamps it to the actuator limits),
+    /// then checks the new state. Does nothing if no period is open.
+    pub fn act(&mut self, c: &ControlOutput, observer: &mut dyn RunObserver) {
+        let Some(o) = self.pending.take() else {
+            return;
+        };
+        let (k, t, dt) = (self.k, o.time, self.config.control_dt);
+        let r = &o.reference;
+        let d = &c.diagnostics;
+        let truth = self.state.truth;
+        let q = truth.q;
+        let wind_force = match &self.wind {
+            Some(w) => w.force(t, q[2], q[4], q[5]),
+            None => Vector3::zeros(),
+        };
+        // record (the state at t and the input applied over [t, t + dt))
+        let mut q_des = r.reference.q;
+        q_des[4] = d.theta_des;
+        q_des[5] = d.phi_des;
+        let fk = forward_kinematics(&self.robot, &q);
+        let ee_euler = Vector3::from(fk.euler_zyx);
+        let payload = self.state.payload;
+        if let Some(f) = self.state.contact_force {
+            self.tracker.add_force(f);
+        }
+        self.out.stats.add(
+            &q,
+            &q_des,
+            &fk.position,
+            &fk.rotation,
+            &r.ee_position,
+            &r.ee_rotation,
+            &c.u,
+            d.saturated,
+        );
+        if let Some(kind) = self.tracker.update(t, &payload, &fk) {
+            let detail = match kind {
+                EventKind::LiftOff => "payload leaves its stand".to_string(),
+                EventKind::Placed => "payload rests on a stand".to_string(),
+                _ => String::new(),
+            };
+            self.emit(observer, t, kind, detail);
+        }
+        if d.saturated && !self.was_saturated {
+            self.emit(
+                observer,
+                t,
+                EventKind::SaturationStart,
+                "an actuator limit is active".into(),
+            );
+        }
+        self.was_saturated = d.saturated;
+        if k % self.config.log_every.max(1) == 0 {
+            let frame = Frame {
+                time: t,
+                q,
+                q_des,
+                gripper: self.state.gripper,
+                ee_position: fk.position,
+                ee_euler,
+                ee_position_des: r.ee_position,
+                ee_euler_des: r.ee_euler,
+                u: c.u,
+                disturbance: d.disturbance,
+                wind_force,
+                payload: payload.map(|p| p.pose),
+                contact_force: self.state.contact_force,
+                saturated: d.saturated,
+                measured: o.measurement,
+            };
+            observer.frame(k as u64, &frame);
+            self.out.frames_logged += 1;
+        }
+        // actuate + integrate
+        self.k = k + 1;
+        self.out.steps = k + 1;
+        match self.plant.step(
+            &PlantInput {
+                u: c.u,
+                wind: wind_force,
+            },
+            dt,
+        ) {
+            Ok(s) => self.state = s,
+            Err(e) => {
+                let kind = match e {
+                    crate::SimError::Diverged { .. } => StopKind::Diverged,
+                    _ => StopKind::Error,
+                };
+                self.ended = Some((kind, e.to_string()));
+                return;
+            }
+        }
+        if let Some(w) = &mut self.wind {
+            w.advance(dt);
+        }
+        // check
+        if let Some(reason) = check(&self.state.truth.q, &r.reference.q, &self.config.limits) {
+            self.ended = Some((StopKind::Diverged, reason));
+            return;
+        }
+        if k % self.progress_every == 0 {
+            observer.progress(t, self.config.duration);
+        }
+    }
+
+    /// Ends the episode (where it is, if it is not over) and gives everything it produced.
+    pub fn finish(mut self, observer: &mut dyn RunObserver) -> RunOutput {
+        let dt = self.config.control_dt;
+        self.out.sim_time = self.out.steps as f64 * dt;
+        if let Some((kind, reason)) = self.ended.take() {
+            if kind == StopKind::Diverged {
+                let t = self.out.sim_time;
+                self.emit(observer, t, EventKind::Diverged, reason.clone());
+            }
+            self.out.stop.kind = kind;
+            self.out.stop.reason = reason;
+        } else if self.k < self.steps {
+            self.out.stop.kind = StopKind::Interrupted;
+            self.out.stop.reason = "ended before its duration".into();
+        }
+        self.out.stop.time_s = self.out.sim_time;
+        self.out.payload = self.tracker.finish(self.state.payload.as_ref());
+        self.out.wall_time = self.started.elapsed().as_secs_f64();
+        self.out
+    }
+
+    /// The run's output so far, without ending it (the payload's results as if it ended now).
+    pub fn output(&self) -> RunOutput {
+        let mut out = self.out.clone();
+        out.sim_time = out.steps as f64 * self.config.control_dt;
+        out.stop.time_s = out.sim_time;
+        if let Some((kind, reason)) = &self.ended {
+            out.stop.kind = *kind;
+            out.stop.reason = reason.clone();
+        }
+        out.payload = self.tracker.finish(self.state.payload.as_ref());
+        out.wall_time = self.started.elapsed().as_secs_f64();
+        out
+    }
+}
+
+fn check(q: &Vector8, q_ref: &Vector8, limits: &DivergenceLimits) -> Option<String> {
+    if q.iter().any(|x| !x.is_finite()) {
+        return Some("non-finite state".into());
+    }
+    if q[2] < limits.min_altitude {
+        return Some(format!(
+            "crashed: body at z = {:.3} m is below {} m",
+            q[2], limits.min_altitude
+        ));
+    }
+    for (i, name) in [(4, "pitch"), (5, "roll")] {
+        if wrap_angle(q[i]).abs() > limits.max_tilt {
+            return Some(format!(
+                "{name} {:.3} rad beyond {} rad",
+                q[i], limits.max_tilt
+            ));
+        }
+    }
+    let e = (q.fixed_rows::<3>(0) - q_ref.fixed_rows::<3>(0)).norm();
+    if e > limits.max_position_error {
+        return Some(format!(
+            "body {e:.2} m from its reference (more than {} m)",
+            limits.max_position_error
+        ));
+    }
+    None
+}
