@@ -24,6 +24,7 @@ fn fnv(bytes: &[u8]) -> u64 {
 fn csv_of(name: &str, seconds: f64) -> Vec<u8> {
     let o = Overrides {
         duration: Some(seconds),
+        engine: None,
         ..Overrides::default()
     };
     let (_, _, frames) = common::run_scene(name, o);

@@ -111,6 +111,7 @@ fn exit_code(path: &std::path::Path) -> i32 {
     let robot = common::root().join("robot/aerial_manipulator.urdf");
     let o = Overrides {
         duration: Some(0.02),
+        engine: None,
         ..Overrides::default()
     };
     let p = match prepare(path, Some(&robot), &o) {

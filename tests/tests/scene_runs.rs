@@ -62,6 +62,7 @@ fn paper_scene_with_dob_flc_holds_the_payload_within_every_limit() {
 fn the_analytic_engine_runs_the_same_scene_with_a_mass_step_payload() {
     let o = Overrides {
         duration: Some(24.0),
+        engine: None,
         ..Overrides::default()
     };
     let r = common::root();

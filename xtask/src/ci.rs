@@ -1,4 +1,5 @@
-//! `cargo xtask ci`: exactly what CI runs, in order: format check, lints, layering, tests.
+//! `cargo xtask ci`: exactly what CI runs, in order: format check, lints, layering, tests,
+//! the Python package's tests.
 
 use crate::{cargo, run};
 
@@ -21,5 +22,6 @@ pub fn main() -> Result<(), String> {
     run(clippy)?;
     let mut test = cargo();
     test.args(["test", "--release", "--workspace"]);
-    run(test)
+    run(test)?;
+    crate::python::main()
 }

@@ -72,6 +72,11 @@ pub fn rules() -> Vec<Rule> {
             direct_only: None,
         },
         Rule {
+            krate: "uam-py",
+            forbidden: &["wgpu", "rerun", "uam-render", "uam-record", "clap", "uam-cli"],
+            direct_only: None,
+        },
+        Rule {
             krate: "uam-render",
             forbidden: &[
                 "rapier3d-f64",

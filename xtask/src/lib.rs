@@ -3,6 +3,7 @@
 
 pub mod ci;
 pub mod layers;
+pub mod python;
 
 use std::path::PathBuf;
 use std::process::Command;

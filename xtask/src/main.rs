@@ -5,14 +5,16 @@ use std::process::ExitCode;
 const USAGE: &str = "usage: cargo xtask <task>
 
 tasks:
-  ci       what CI runs: fmt check, layering check, clippy, tests (release)
-  layers   check the dependency rules between crates";
+  ci       what CI runs: fmt check, layering check, clippy, tests (release), then `python`
+  layers   check the dependency rules between crates
+  python   the Python package's tests: .venv, pip install ./python, pytest python/tests";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("ci") => xtask::ci::main(),
         Some("layers") => xtask::layers::main(),
+        Some("python") => xtask::python::main(),
         Some("-h" | "--help" | "help") | None => {
             println!("{USAGE}");
             return ExitCode::SUCCESS;

@@ -119,6 +119,7 @@ impl OverrideArgs {
             controller,
             seed: self.seed,
             duration: self.duration,
+            engine: None,
         }
     }
 }

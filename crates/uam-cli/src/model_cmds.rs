@@ -1,9 +1,7 @@
 //! `uam fk`, `uam ik`, `uam model`: the analytic model from the command line, JSON on stdout.
 
-use nalgebra::Vector3;
 use serde_json::{Value, json};
-use uam_model::math::rotation_zyx;
-use uam_model::{Dynamics, Payload, Vector8, forward_kinematics, inverse_kinematics};
+use uam_run::queries;
 
 use crate::args::{RobotArg, list};
 
@@ -50,27 +48,13 @@ pub(crate) struct ModelArgs {
     robot: RobotArg,
 }
 
-/// Refuses a result with a non-finite number (inputs too large for f64), naming the output.
-fn finite_result(name: &str, values: &[f64]) -> anyhow::Result<()> {
-    match values.iter().position(|v| !v.is_finite()) {
-        None => Ok(()),
-        Some(i) => Err(anyhow::anyhow!(
-            "the result `{name}[{i}]` is not finite ({}): the inputs are too large",
-            values[i]
-        )),
-    }
-}
-
 fn rows(m: impl Iterator<Item = Vec<f64>>) -> Value {
     Value::from(m.map(Value::from).collect::<Vec<_>>())
 }
 
 pub(crate) fn fk(a: &FkArgs) -> anyhow::Result<Value> {
     let robot = a.robot.load()?;
-    let pose = forward_kinematics(&robot, &Vector8::from_column_slice(&a.q));
-    finite_result("position", pose.position.as_slice())?;
-    finite_result("rotation", pose.rotation.as_slice())?;
-    finite_result("euler_zyx", &pose.euler_zyx)?;
+    let pose = queries::fk(&robot, &a.q)?;
     Ok(json!({
         "position": pose.position.as_slice(),
         "rotation": rows((0..3).map(|i| pose.rotation.row(i).iter().copied().collect())),
@@ -80,16 +64,7 @@ pub(crate) fn fk(a: &FkArgs) -> anyhow::Result<Value> {
 
 pub(crate) fn ik(a: &IkArgs) -> Result<Value, crate::Failure> {
     let robot = a.robot.load()?;
-    let [x, y, z, psi, theta, phi] = a.pose;
-    let sol = inverse_kinematics(
-        &robot,
-        &Vector3::new(x, y, z),
-        &rotation_zyx(psi, theta, phi),
-    )
-    .map_err(|e| anyhow::anyhow!("--pose: {e}"))?;
-    for s in sol.as_slice() {
-        finite_result("q", s.q.as_slice())?;
-    }
+    let sol = queries::ik(&robot, &a.pose).map_err(|e| anyhow::anyhow!("--pose: {e:#}"))?;
     let solutions: Vec<Value> = sol
         .as_slice()
         .iter()
@@ -108,20 +83,10 @@ pub(crate) fn ik(a: &IkArgs) -> Result<Value, crate::Failure> {
 
 pub(crate) fn model(a: &ModelArgs) -> anyhow::Result<Value> {
     let robot = a.robot.load()?;
-    let dynamics = match a.payload_mass {
-        None | Some(0.0) => Dynamics::new(&robot),
-        Some(m) => {
-            Dynamics::with_payload(&robot, &Payload::point(m, Vector3::from(a.payload_offset)))
-                .map_err(|e| anyhow::anyhow!("--payload-mass: {e}"))?
-        }
-    };
-    let t = dynamics.terms(
-        &Vector8::from_column_slice(&a.q),
-        &Vector8::from_column_slice(&a.qd),
-    );
-    finite_result("mass_matrix", t.mass_matrix.as_slice())?;
-    finite_result("coriolis", t.coriolis.as_slice())?;
-    finite_result("gravity", t.gravity.as_slice())?;
+    let payload = a.payload_mass.map(|m| (m, a.payload_offset));
+    let d = queries::dynamics_model(&robot, payload)
+        .map_err(|e| anyhow::anyhow!("--payload-mass: {e}"))?;
+    let t = queries::terms(&d, &a.q, &a.qd)?;
     Ok(json!({
         "mass_matrix": rows((0..8).map(|i| t.mass_matrix.row(i).iter().copied().collect())),
         "coriolis": t.coriolis.as_slice(),

@@ -426,6 +426,7 @@ fn tune_scene(a: &TuneArgs, engine: EngineKind, name: &str) -> anyhow::Result<Pr
             controller: Some(a.controller),
             seed: None,
             duration: a.duration,
+            engine: None,
         },
     )?;
     batch::check_runs(&p)?;

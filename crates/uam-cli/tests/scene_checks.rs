@@ -193,6 +193,7 @@ fn events_lie_within_the_files_own_duration() {
     std::fs::write(&path, edited_scene(PICK, &[])).unwrap();
     let short = Overrides {
         duration: Some(1.0),
+        engine: None,
         ..Overrides::default()
     };
     prepare(&path, Some(&bundled_robot_path()), &short).expect("events after --duration are fine");

@@ -10,6 +10,7 @@ pub mod merge;
 pub mod output;
 pub mod plot;
 pub mod plots;
+pub mod queries;
 pub mod run_table;
 pub mod scene;
 pub mod simulate;

@@ -38,6 +38,15 @@ impl EngineKind {
             EngineKind::Analytic => "analytic",
         }
     }
+
+    /// Parses a name (`rapier`, `analytic`).
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "rapier" => Some(EngineKind::Rapier),
+            "analytic" => Some(EngineKind::Analytic),
+            _ => None,
+        }
+    }
 }
 
 /// A timed gripper command.

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, anyhow};
 use uam_control::trajectory::{JointTrajectory, TaskTrajectory};
 use uam_control::{ControllerConfig, ControllerKind, DobController};
-use uam_model::interface::ReferenceSource;
+use uam_model::interface::{Controller, ReferenceSource};
 use uam_model::record::SceneLayout;
 use uam_model::sensors::Sensors;
 use uam_model::wind::Wind;
@@ -27,6 +27,28 @@ pub struct Overrides {
     pub seed: Option<u64>,
     /// Duration (s).
     pub duration: Option<f64>,
+    /// Engine.
+    pub engine: Option<EngineKind>,
+}
+
+/// Where the robot of a run comes from.
+#[derive(Debug, Clone, Copy)]
+pub enum RobotChoice<'a> {
+    /// This URDF (its robot data file beside it), whatever the scene says.
+    File(&'a Path),
+    /// The scene's `robot`, else [`crate::DEFAULT_ROBOT`] relative to the working directory
+    /// (the CLI's rule).
+    Scene,
+    /// The scene's `robot`, else this robot (a URDF and robot data file read already, with the
+    /// label the summary gives it): the Python package's bundled robot.
+    SceneOr {
+        /// The URDF's text.
+        urdf: &'a str,
+        /// The robot data file's text.
+        data: &'a str,
+        /// What the summary calls it.
+        label: &'a str,
+    },
 }
 
 /// A scene ready to run.
@@ -59,6 +81,19 @@ pub fn prepare(
     robot_arg: Option<&Path>,
     o: &Overrides,
 ) -> anyhow::Result<Prepared> {
+    prepare_with(
+        scene_path,
+        robot_arg.map_or(RobotChoice::Scene, RobotChoice::File),
+        o,
+    )
+}
+
+/// [`prepare`] with the robot chosen by `robot`.
+pub fn prepare_with(
+    scene_path: &Path,
+    robot: RobotChoice<'_>,
+    o: &Overrides,
+) -> anyhow::Result<Prepared> {
     let text = Scene::read_text(scene_path)?;
     let mut scene = Scene::parse(&text, scene_path)?;
     if let Some(s) = o.seed {
@@ -72,13 +107,26 @@ pub fn prepare(
         }
         scene.duration = d;
     }
-    let robot_path = match (robot_arg, &scene.robot) {
-        (Some(p), _) => p.to_path_buf(),
-        (None, Some(p)) => scene_path.parent().unwrap_or(Path::new(".")).join(p),
-        (None, None) => PathBuf::from(crate::DEFAULT_ROBOT),
+    if let Some(e) = o.engine {
+        scene.engine = e;
+    }
+    let scene_robot = scene
+        .robot
+        .as_ref()
+        .map(|p| scene_path.parent().unwrap_or(Path::new(".")).join(p));
+    let load = |path: PathBuf| -> anyhow::Result<(RobotModel, PathBuf)> {
+        let r = RobotModel::load(&path).with_context(|| format!("robot {}", path.display()))?;
+        Ok((r, path))
     };
-    let robot =
-        RobotModel::load(&robot_path).with_context(|| format!("robot {}", robot_path.display()))?;
+    let (robot, robot_path) = match (robot, scene_robot) {
+        (RobotChoice::File(p), _) => load(p.to_path_buf())?,
+        (_, Some(p)) => load(p)?,
+        (RobotChoice::Scene, None) => load(PathBuf::from(crate::DEFAULT_ROBOT))?,
+        (RobotChoice::SceneOr { urdf, data, label }, None) => (
+            RobotModel::from_strs(urdf, data).with_context(|| format!("robot {label}"))?,
+            PathBuf::from(label),
+        ),
+    };
     let at = |(field, message): (String, String)| {
         SceneError::at_field(&text, scene_path, &field, &message)
     };
@@ -228,17 +276,32 @@ impl Prepared {
     }
 }
 
-/// Runs a prepared scene. Errors are bad input (exit 2); a divergence is reported inside the
-/// output.
-pub fn simulate(p: &Prepared, observer: &mut dyn RunObserver) -> anyhow::Result<RunOutput> {
+/// Everything a prepared scene runs with, built and owned: the engine, the reference, the
+/// built-in controller, sensors, wind and the loop's settings.
+pub struct Parts {
+    /// The engine (Rapier or analytic, as the scene says).
+    pub plant: Box<dyn Plant + Send>,
+    /// The reference: the scene's waypoints through the inverse kinematics.
+    pub trajectory: JointTrajectory,
+    /// The scene's controller.
+    pub controller: DobController,
+    /// The sensors (seeded from the scene).
+    pub sensors: Sensors,
+    /// The wind (seeded from the scene), if any.
+    pub wind: Option<Wind>,
+    /// The run loop's settings.
+    pub config: RunConfig,
+}
+
+/// Builds the parts of a run of `p`. Errors are bad input.
+pub fn build(p: &Prepared) -> anyhow::Result<Parts> {
     let s = &p.scene;
     let robot = &p.robot;
     let task = TaskTrajectory::new(s.waypoints.clone()).map_err(|e| anyhow!("waypoints: {e}"))?;
-    let mut trajectory =
-        JointTrajectory::new(robot, task).map_err(|e| anyhow!("waypoints: {e}"))?;
+    let trajectory = JointTrajectory::new(robot, task).map_err(|e| anyhow!("waypoints: {e}"))?;
     let q0 = p.q0;
     let initial = s.initial.gripper;
-    let mut plant: Box<dyn Plant> = match s.engine {
+    let plant: Box<dyn Plant + Send> = match s.engine {
         EngineKind::Rapier => Box::new(RapierPlant::new(RapierSetup {
             robot,
             q0,
@@ -259,7 +322,7 @@ pub fn simulate(p: &Prepared, observer: &mut dyn RunObserver) -> anyhow::Result<
             initial,
         )),
     };
-    let mut controller = DobController::new(robot, &p.controller, s.control_dt())
+    let controller = DobController::new(robot, &p.controller, s.control_dt())
         .map_err(|e| anyhow!("controller: {e}"))?;
     let sensors =
         Sensors::new(s.noise, robot.gravity, s.seed).map_err(|e| anyhow!("noise: {e}"))?;
@@ -282,12 +345,47 @@ pub fn simulate(p: &Prepared, observer: &mut dyn RunObserver) -> anyhow::Result<
         limits: s.limits,
         payload_target: s.payload.as_ref().map(|pl| payload_target(pl, &s.stands)),
     };
+    Ok(Parts {
+        plant,
+        trajectory,
+        controller,
+        sensors,
+        wind,
+        config,
+    })
+}
+
+/// Runs a prepared scene. Errors are bad input (exit 2); a divergence is reported inside the
+/// output.
+pub fn simulate(p: &Prepared, observer: &mut dyn RunObserver) -> anyhow::Result<RunOutput> {
+    simulate_with(p, None, observer)
+}
+
+/// [`simulate`] with `controller` in place of the scene's (a controller written elsewhere:
+/// Python, a policy), or the scene's if `None`.
+pub fn simulate_with(
+    p: &Prepared,
+    controller: Option<&mut dyn Controller>,
+    observer: &mut dyn RunObserver,
+) -> anyhow::Result<RunOutput> {
+    let Parts {
+        mut plant,
+        mut trajectory,
+        controller: mut builtin,
+        sensors,
+        wind,
+        config,
+    } = build(p)?;
+    let controller: &mut dyn Controller = match controller {
+        Some(c) => c,
+        None => &mut builtin,
+    };
     let reference: &mut dyn ReferenceSource = &mut trajectory;
     Ok(run(
         RunParts {
-            robot,
+            robot: &p.robot,
             plant: plant.as_mut(),
-            controller: &mut controller,
+            controller,
             reference,
             sensors,
             wind,

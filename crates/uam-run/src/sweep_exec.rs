@@ -323,6 +323,7 @@ impl SweepSetup {
                         controller: Some(*c),
                         seed: None,
                         duration: req.duration,
+                        engine: None,
                     },
                 )
                 .map_err(|e| anyhow!("{what}: {e:#}"))?;

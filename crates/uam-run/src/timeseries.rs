@@ -44,6 +44,38 @@ pub fn columns() -> Vec<String> {
     c
 }
 
+/// Gives `f` every value of a frame's row, in the order of [`columns`]; NaN marks an absent
+/// value (no payload, no contact force), an empty cell in the CSV.
+pub fn for_each_value(fr: &Frame, mut f: impl FnMut(f64)) {
+    let mut push = |v: f64| f(v);
+    push(fr.time);
+    fr.q.iter().for_each(|v| push(*v));
+    fr.q_des.iter().for_each(|v| push(*v));
+    fr.ee_position
+        .iter()
+        .chain(fr.ee_euler.iter())
+        .for_each(|v| push(*v));
+    fr.ee_position_des
+        .iter()
+        .chain(fr.ee_euler_des.iter())
+        .for_each(|v| push(*v));
+    fr.u.iter().for_each(|v| push(*v));
+    fr.disturbance.iter().for_each(|v| push(*v));
+    fr.wind_force.iter().for_each(|v| push(*v));
+    match &fr.payload {
+        Some(t) => {
+            let q = UnitQuaternion::from_matrix(&t.r);
+            t.p.iter().for_each(|v| push(*v));
+            [q.w, q.i, q.j, q.k].iter().for_each(|v| push(*v));
+        }
+        None => (0..7).for_each(|_| push(f64::NAN)),
+    }
+    push(fr.contact_force.unwrap_or(f64::NAN));
+    push(fr.gripper);
+    push(if fr.saturated { 1.0 } else { 0.0 });
+    fr.measured.signals().iter().for_each(|v| push(*v));
+}
+
 /// Streams frames into a `timeseries.csv`, one row each, flushed at [`Writer::finish`] (and
 /// whenever its buffer fills).
 pub struct Writer {
@@ -78,7 +110,7 @@ impl Writer {
     pub fn write(&mut self, fr: &Frame) -> anyhow::Result<()> {
         let line = &mut self.line;
         line.clear();
-        let mut push = |v: f64| {
+        for_each_value(fr, |v| {
             use std::fmt::Write as _;
             if !line.is_empty() {
                 line.push(',');
@@ -87,33 +119,7 @@ impl Writer {
             if !v.is_nan() {
                 let _ = write!(line, "{v}");
             }
-        };
-        push(fr.time);
-        fr.q.iter().for_each(|v| push(*v));
-        fr.q_des.iter().for_each(|v| push(*v));
-        fr.ee_position
-            .iter()
-            .chain(fr.ee_euler.iter())
-            .for_each(|v| push(*v));
-        fr.ee_position_des
-            .iter()
-            .chain(fr.ee_euler_des.iter())
-            .for_each(|v| push(*v));
-        fr.u.iter().for_each(|v| push(*v));
-        fr.disturbance.iter().for_each(|v| push(*v));
-        fr.wind_force.iter().for_each(|v| push(*v));
-        match &fr.payload {
-            Some(t) => {
-                let q = UnitQuaternion::from_matrix(&t.r);
-                t.p.iter().for_each(|v| push(*v));
-                [q.w, q.i, q.j, q.k].iter().for_each(|v| push(*v));
-            }
-            None => (0..7).for_each(|_| push(f64::NAN)),
-        }
-        push(fr.contact_force.unwrap_or(f64::NAN));
-        push(fr.gripper);
-        push(if fr.saturated { 1.0 } else { 0.0 });
-        fr.measured.signals().iter().for_each(|v| push(*v));
+        });
         self.line.push('\n');
         self.w
             .write_all(self.line.as_bytes())

@@ -173,6 +173,13 @@ impl<'a> Episode<'a> {
         &self.robot
     }
 
+    /// The last gripper command of the scene's events so far (`None` before the first).
+    pub fn last_gripper_command(&self) -> Option<GripperCommand> {
+        self.next_gripper
+            .checked_sub(1)
+            .map(|i| self.gripper_events[i].1)
+    }
+
     /// The run's settings.
     pub fn config(&self) -> &RunConfig {
         &self.config
@@ -257,6 +264,24 @@ impl<'a> Episode<'a> {
         };
         self.pending = Some(o);
         Some(o)
+    }
+
+    /// What a controller would see now, without opening a period: the open period's
+    /// observation, else a fresh measurement of the state now and the reference at this time
+    /// (`None` if the reference has none). For the last observation of an episode that ended;
+    /// it draws sensor noise, so a run that calls it is no longer the same run.
+    pub fn observe_now(&mut self) -> Option<Observation> {
+        if let Some(p) = self.pending {
+            return Some(p);
+        }
+        let t = self.time();
+        let reference = self.reference.sample(t).ok()?;
+        Some(Observation {
+            step: self.k,
+            time: t,
+            measurement: self.sensors.measure(&self.state.truth),
+            reference,
+        })
     }
 
     /// Closes the period [`Episode::sense`] opened with the controller's output `c`: records

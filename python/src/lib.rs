@@ -1,0 +1,40 @@
+//! `uam._uam`: the native half of the `uam` Python package. The model (`Robot`), scenes
+//! (`Scene`), whole runs (`run`), a step API (`Sim`) and sweeps (`sweep`), over the workspace's
+//! crates; the pure-Python half (`uam/`) adds results, the Gymnasium environment and stubs.
+
+mod convert;
+mod errors;
+mod robot;
+mod run;
+mod scene;
+mod signals;
+mod sim;
+mod sweep;
+mod types;
+
+use pyo3::prelude::*;
+
+/// The native module.
+#[pymodule]
+fn _uam(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("COORDINATES", uam_model::record::COORDINATES.to_vec())?;
+    m.add(
+        "COORDINATE_UNITS",
+        uam_model::record::COORDINATE_UNITS.to_vec(),
+    )?;
+    m.add("TASK", uam_model::record::TASK.to_vec())?;
+    m.add("INPUTS", uam_model::record::INPUTS.to_vec())?;
+    m.add("MEASURED", uam_model::interface::MEASURED.to_vec())?;
+    m.add("TIMESERIES_COLUMNS", uam_run::timeseries::columns())?;
+    m.add_class::<robot::Robot>()?;
+    m.add_class::<scene::Scene>()?;
+    m.add_class::<types::Measurement>()?;
+    m.add_class::<types::Reference>()?;
+    m.add_class::<types::Observation>()?;
+    m.add_class::<types::Truth>()?;
+    m.add_class::<sim::Sim>()?;
+    m.add_function(wrap_pyfunction!(run::run, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
+    Ok(())
+}

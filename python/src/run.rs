@@ -1,0 +1,162 @@
+//! `uam.run`: a whole run of a scene, with its built-in controller (exactly `uam run`'s run)
+//! or a Python callable `controller(measurement, reference) -> u` called every period.
+
+use std::borrow::Cow;
+
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use uam_model::Vector6;
+use uam_model::interface::{ControlOutput, Diagnostics};
+use uam_model::record::Frame;
+use uam_run::simulate::{Prepared, build, simulate};
+use uam_run::summary::RunSummary;
+use uam_run::timeseries;
+use uam_sim::episode::{Episode, EpisodeParts, Observation};
+use uam_sim::runner::{RunObserver, RunOutput, StopRequest};
+
+use crate::convert::vector;
+use crate::errors::OrValueError;
+use crate::scene::Scene;
+use crate::signals::SignalCheck;
+use crate::types::{Measurement, Reference};
+
+/// The frames of a run as columns (in the order of `timeseries.csv`), and Ctrl-C.
+struct Collect {
+    columns: Option<Vec<Vec<f64>>>,
+    signals: SignalCheck,
+}
+
+impl Collect {
+    fn new(keep: bool) -> Self {
+        Self {
+            columns: keep.then(|| vec![Vec::new(); timeseries::columns().len()]),
+            signals: SignalCheck::new(),
+        }
+    }
+}
+
+impl RunObserver for Collect {
+    fn frame(&mut self, _step: u64, frame: &Frame) {
+        if let Some(cols) = &mut self.columns {
+            let mut i = 0;
+            timeseries::for_each_value(frame, |v| {
+                cols[i].push(v);
+                i += 1;
+            });
+        }
+    }
+
+    fn poll(&mut self) -> Option<StopRequest> {
+        self.signals
+            .interrupted()
+            .then(|| StopRequest::Interrupt("interrupted by KeyboardInterrupt".into()))
+    }
+}
+
+/// Diagnostics of a command from outside the built-in controller: the reference attitude as
+/// the desired one, no disturbance estimate, saturated when the engine's clamp changes `u`.
+pub(crate) fn outside_diagnostics(p: &Prepared, o: &Observation, u: &Vector6) -> Diagnostics {
+    let q = &o.reference.reference.q;
+    Diagnostics {
+        theta_des: q[4],
+        phi_des: q[5],
+        saturated: p.robot.clamp_inputs(u) != *u,
+        ..Diagnostics::default()
+    }
+}
+
+/// Calls the Python controller for one observation.
+fn call(f: &Bound<'_, PyAny>, o: &Observation) -> PyResult<Vector6> {
+    let u = f.call1((
+        Measurement { m: o.measurement },
+        Reference { r: o.reference },
+    ))?;
+    let u = vector::<6>("controller's return value", &u)?;
+    Ok(Vector6::from_column_slice(&u))
+}
+
+/// A run with a Python controller: the episode stepped here, the controller called with the
+/// interpreter held.
+fn run_python(
+    p: &Prepared,
+    f: &Bound<'_, PyAny>,
+    observer: &mut Collect,
+) -> PyResult<(RunOutput, Option<PyErr>)> {
+    let parts = build(p).or_value_error()?;
+    let mut ep = Episode::new(
+        EpisodeParts {
+            robot: Cow::Borrowed(&p.robot),
+            plant: parts.plant,
+            reference: Box::new(parts.trajectory),
+            sensors: parts.sensors,
+            wind: parts.wind,
+        },
+        &parts.config,
+    );
+    let mut raised = None;
+    while !ep.is_over() {
+        if let Some(r) = observer.poll() {
+            ep.request_stop(r);
+            break;
+        }
+        let Some(o) = ep.sense(observer) else { break };
+        match call(f, &o) {
+            Ok(u) => {
+                let c = ControlOutput {
+                    u,
+                    diagnostics: outside_diagnostics(p, &o, &u),
+                };
+                ep.act(&c, observer);
+            }
+            Err(e) => {
+                ep.request_stop(StopRequest::Failure(format!(
+                    "the Python controller raised at t = {:.3} s",
+                    o.time
+                )));
+                raised = Some(e);
+                break;
+            }
+        }
+    }
+    Ok((ep.finish(observer), raised))
+}
+
+/// Runs `scene`; returns `(summary_json, columns, error)`: the summary as `summary.json` has
+/// it, the time series by column name (`None` if `timeseries=False`), and the exception that
+/// ended the run early (`KeyboardInterrupt`, the controller's), raised by the Python wrapper
+/// with the partial result attached.
+#[pyfunction]
+#[pyo3(signature = (scene, controller=None, timeseries=true))]
+pub(crate) fn run<'py>(
+    py: Python<'py>,
+    scene: &Scene,
+    controller: Option<Bound<'py, PyAny>>,
+    timeseries: bool,
+) -> PyResult<(String, Option<Bound<'py, PyDict>>, Option<PyErr>)> {
+    let p = &*scene.prepared;
+    let mut observer = Collect::new(timeseries);
+    let (out, raised) = match &controller {
+        Some(f) => run_python(p, f, &mut observer)?,
+        None => {
+            let out = py.detach(|| simulate(p, &mut observer)).or_value_error()?;
+            (out, None)
+        }
+    };
+    let raised = raised.or(observer.signals.error.take());
+    let mut summary = RunSummary::new(p, &out);
+    if controller.is_some() {
+        summary.controller = "python".into();
+    }
+    let json = serde_json::to_string(&summary).or_value_error()?;
+    let columns = match observer.columns {
+        Some(cols) => {
+            let d = PyDict::new(py);
+            for (name, values) in timeseries::columns().into_iter().zip(cols) {
+                d.set_item(name, numpy::PyArray1::from_vec(py, values))?;
+            }
+            Some(d)
+        }
+        None => None,
+    };
+    Ok((json, columns, raised))
+}

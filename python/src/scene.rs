@@ -1,0 +1,172 @@
+//! `uam.Scene`: a scene file loaded, checked against its robot and ready to run, with the
+//! overrides the CLI has (`--duration`, `--seed`, `--controller`, `--gains`, `--robot`) and the
+//! engine.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use anyhow::anyhow;
+use pyo3::prelude::*;
+use uam_control::ControllerKind;
+use uam_run::scene::EngineKind;
+use uam_run::simulate::{Overrides, Prepared, RobotChoice, prepare_with};
+
+use crate::errors::OrValueError;
+use crate::robot::{BUNDLED_DATA, BUNDLED_LABEL, BUNDLED_URDF, Robot};
+
+/// A scene ready to run (immutable; load again for other overrides).
+#[pyclass(frozen, module = "uam._uam")]
+pub(crate) struct Scene {
+    pub(crate) prepared: Arc<Prepared>,
+}
+
+/// Parses a controller name.
+pub(crate) fn controller_kind(name: &str) -> anyhow::Result<ControllerKind> {
+    ControllerKind::parse(name)
+        .ok_or_else(|| anyhow!("controller `{name}`: expected `dob-flc` or `dob-pd`"))
+}
+
+/// Parses an engine name.
+pub(crate) fn engine_kind(name: &str) -> anyhow::Result<EngineKind> {
+    EngineKind::parse(name)
+        .ok_or_else(|| anyhow!("engine `{name}`: expected `rapier` or `analytic`"))
+}
+
+/// Loads and checks a scene as `uam run` does.
+pub(crate) fn load_prepared(
+    path: &Path,
+    overrides: &Overrides,
+    gains: Option<&Path>,
+    robot: Option<&Path>,
+) -> anyhow::Result<Prepared> {
+    let choice = match robot {
+        Some(r) => RobotChoice::File(r),
+        None => RobotChoice::SceneOr {
+            urdf: BUNDLED_URDF,
+            data: BUNDLED_DATA,
+            label: BUNDLED_LABEL,
+        },
+    };
+    let mut p = prepare_with(path, choice, overrides)?;
+    if let Some(g) = gains {
+        let loaded = uam_run::gains::LoadedGains::read(g)?;
+        loaded
+            .gains
+            .apply(&mut p.controller)
+            .map_err(|e| anyhow!("gains {}: {e:#}", g.display()))?;
+    }
+    Ok(p)
+}
+
+#[pymethods]
+impl Scene {
+    /// Loads a scene file, checks it against its robot (the scene's `robot`, else `robot`,
+    /// else the bundled one) and applies the overrides. Bad input raises `ValueError` with the
+    /// CLI's message (file, line, key).
+    #[staticmethod]
+    #[pyo3(signature = (path, *, duration=None, seed=None, controller=None, engine=None, gains=None, robot=None))]
+    fn load(
+        path: PathBuf,
+        duration: Option<f64>,
+        seed: Option<u64>,
+        controller: Option<&str>,
+        engine: Option<&str>,
+        gains: Option<PathBuf>,
+        robot: Option<PathBuf>,
+    ) -> PyResult<Self> {
+        let overrides = Overrides {
+            controller: controller
+                .map(controller_kind)
+                .transpose()
+                .or_value_error()?,
+            seed,
+            duration,
+            engine: engine.map(engine_kind).transpose().or_value_error()?,
+        };
+        let p = load_prepared(&path, &overrides, gains.as_deref(), robot.as_deref())
+            .or_value_error()?;
+        Ok(Self {
+            prepared: Arc::new(p),
+        })
+    }
+
+    /// The scene's `name`.
+    #[getter]
+    fn name(&self) -> &str {
+        &self.prepared.scene.name
+    }
+
+    /// The scene file.
+    #[getter]
+    fn path(&self) -> PathBuf {
+        self.prepared.scene_path.clone()
+    }
+
+    /// `sha256:<hex>` of the scene file's bytes.
+    #[getter]
+    fn hash(&self) -> &str {
+        &self.prepared.scene_hash
+    }
+
+    /// Simulated duration (s).
+    #[getter]
+    fn duration(&self) -> f64 {
+        self.prepared.scene.duration
+    }
+
+    /// Seed of every random process.
+    #[getter]
+    fn seed(&self) -> u64 {
+        self.prepared.scene.seed
+    }
+
+    /// `dob-flc` or `dob-pd`.
+    #[getter]
+    fn controller(&self) -> &'static str {
+        self.prepared.controller.kind.name()
+    }
+
+    /// `rapier` or `analytic`.
+    #[getter]
+    fn engine(&self) -> &'static str {
+        self.prepared.scene.engine.name()
+    }
+
+    /// Control period (s).
+    #[getter]
+    fn control_dt(&self) -> f64 {
+        self.prepared.scene.control_dt()
+    }
+
+    /// Control periods of a whole run.
+    #[getter]
+    fn steps(&self) -> usize {
+        (self.prepared.scene.duration / self.prepared.scene.control_dt()).round() as usize
+    }
+
+    /// Whether the scene has a payload.
+    #[getter]
+    fn has_payload(&self) -> bool {
+        self.prepared.scene.payload.is_some()
+    }
+
+    /// The robot this scene runs.
+    #[getter]
+    fn robot(&self) -> Robot {
+        Robot::from_model(
+            self.prepared.robot.clone(),
+            self.prepared.robot_path.display().to_string(),
+        )
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Scene(name={:?}, engine={:?}, controller={:?}, duration={}, seed={})",
+            self.name(),
+            self.engine(),
+            self.controller(),
+            self.duration(),
+            self.seed()
+        )
+    }
+}

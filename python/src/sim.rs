@@ -1,0 +1,256 @@
+//! `uam.Sim`: a scene stepped one control period at a time from Python, with your command
+//! (`step`), the built-in controller's (`step_controller`), or the built-in's plus a residual.
+
+use std::borrow::Cow;
+use std::sync::Arc;
+
+use numpy::PyArray1;
+use pyo3::exceptions::PyRuntimeError;
+use pyo3::prelude::*;
+use uam_control::DobController;
+use uam_model::Vector6;
+use uam_model::interface::{ControlOutput, Controller};
+use uam_run::simulate::{Prepared, build};
+use uam_run::summary::RunSummary;
+use uam_sim::GripperCommand;
+use uam_sim::episode::{Episode, EpisodeParts, Observation as EpisodeObservation};
+use uam_sim::runner::NoObserver;
+
+use crate::convert::{array, vector};
+use crate::errors::OrValueError;
+use crate::run::outside_diagnostics;
+use crate::scene::Scene;
+use crate::types::{Observation, Truth};
+
+struct Live {
+    episode: Episode<'static>,
+    controller: DobController,
+    /// The observation the next step acts on (the last one once the episode is over).
+    observation: EpisodeObservation,
+    last_u: Vector6,
+}
+
+/// A scene, stepped from Python. Not shared between threads.
+#[pyclass(unsendable, module = "uam._uam")]
+pub(crate) struct Sim {
+    prepared: Arc<Prepared>,
+    /// The prepared scene with the seed of the current episode.
+    current: Prepared,
+    live: Live,
+}
+
+fn start(p: &Prepared) -> anyhow::Result<Live> {
+    let parts = build(p)?;
+    let mut episode = Episode::new(
+        EpisodeParts {
+            robot: Cow::Owned(p.robot.clone()),
+            plant: parts.plant,
+            reference: Box::new(parts.trajectory),
+            sensors: parts.sensors,
+            wind: parts.wind,
+        },
+        &parts.config,
+    );
+    let observation = episode
+        .sense(&mut NoObserver)
+        .ok_or_else(|| anyhow::anyhow!("the scene has no first control period"))?;
+    Ok(Live {
+        episode,
+        controller: parts.controller,
+        observation,
+        last_u: Vector6::zeros(),
+    })
+}
+
+impl Sim {
+    fn observation(&self) -> Observation {
+        let closed = self
+            .live
+            .episode
+            .last_gripper_command()
+            .unwrap_or(self.current.scene.initial.gripper)
+            == GripperCommand::Close;
+        Observation {
+            o: self.live.observation,
+            gripper: self.live.episode.state().gripper,
+            gripper_closed: closed,
+        }
+    }
+
+    fn check_running(&self) -> PyResult<()> {
+        if self.live.episode.is_over() {
+            let why = self.live.episode.output().stop.reason;
+            return Err(PyRuntimeError::new_err(format!(
+                "the episode is over ({why}); call reset()"
+            )));
+        }
+        Ok(())
+    }
+
+    /// Closes the open period with `c`, opens the next one.
+    fn advance(&mut self, c: ControlOutput) -> Observation {
+        let live = &mut self.live;
+        live.last_u = c.u;
+        live.episode.act(&c, &mut NoObserver);
+        if let Some(o) = live.episode.sense(&mut NoObserver) {
+            live.observation = o;
+        } else if let Some(o) = live.episode.observe_now() {
+            live.observation = o;
+        }
+        self.observation()
+    }
+}
+
+#[pymethods]
+impl Sim {
+    /// A simulator of `scene`, reset to its start with the scene's seed.
+    #[new]
+    fn new(scene: &Scene) -> PyResult<Self> {
+        let current = (*scene.prepared).clone();
+        let live = start(&current).or_value_error()?;
+        Ok(Self {
+            prepared: scene.prepared.clone(),
+            current,
+            live,
+        })
+    }
+
+    /// Starts a new episode from the scene's start; `seed` (default: the scene's) seeds the
+    /// sensor noise and the wind. Returns the first observation.
+    #[pyo3(signature = (seed=None))]
+    fn reset(&mut self, seed: Option<u64>) -> PyResult<Observation> {
+        let mut p = (*self.prepared).clone();
+        if let Some(s) = seed {
+            p.scene.seed = s;
+        }
+        self.live = start(&p).or_value_error()?;
+        self.current = p;
+        Ok(self.observation())
+    }
+
+    /// Holds `u = [F1, F2, F3, F4, tau1, tau2]` (N, N m; clamped to the actuator limits by
+    /// the engine) for one control period; returns the next observation.
+    fn step(&mut self, u: &Bound<'_, PyAny>) -> PyResult<Observation> {
+        self.check_running()?;
+        let u = Vector6::from_column_slice(&vector::<6>("u", u)?);
+        let diagnostics = outside_diagnostics(&self.current, &self.live.observation, &u);
+        Ok(self.advance(ControlOutput { u, diagnostics }))
+    }
+
+    /// One control period with the built-in controller's command, plus `residual` (6 values,
+    /// N, N m) if given; returns the next observation.
+    #[pyo3(signature = (residual=None))]
+    fn step_controller(&mut self, residual: Option<&Bound<'_, PyAny>>) -> PyResult<Observation> {
+        self.check_running()?;
+        let extra = match residual {
+            Some(r) => Vector6::from_column_slice(&vector::<6>("residual", r)?),
+            None => Vector6::zeros(),
+        };
+        let o = self.live.observation;
+        let mut c = self
+            .live
+            .controller
+            .step(&o.measurement, &o.reference.reference);
+        if residual.is_some() {
+            c.u += extra;
+            c.diagnostics.saturated =
+                c.diagnostics.saturated || self.current.robot.clamp_inputs(&c.u) != c.u;
+        }
+        Ok(self.advance(c))
+    }
+
+    /// The built-in controller's command for the current observation, without stepping
+    /// (it advances the controller's own filters: call it once per period, then `step`).
+    fn controller_command<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        self.check_running()?;
+        let o = self.live.observation;
+        let c = self
+            .live
+            .controller
+            .step(&o.measurement, &o.reference.reference);
+        Ok(array(py, c.u.as_slice()))
+    }
+
+    /// The current observation (what the next step acts on).
+    #[getter(observation)]
+    fn current_observation(&self) -> Observation {
+        self.observation()
+    }
+
+    /// The engine's ground truth now (not what a controller measures).
+    fn truth(&self) -> Truth {
+        Truth {
+            s: *self.live.episode.state(),
+        }
+    }
+
+    /// The command of the last step, before the engine's clamp (N, N m).
+    #[getter]
+    fn last_u<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array(py, self.live.last_u.as_slice())
+    }
+
+    /// Whether the episode has ended (duration reached, diverged or failed).
+    #[getter]
+    fn done(&self) -> bool {
+        self.live.episode.is_over()
+    }
+
+    /// `None` while running, else `completed`, `diverged`, `interrupted` or `error`.
+    #[getter]
+    fn stop_kind(&self) -> Option<&'static str> {
+        self.live.episode.stop_kind().map(|k| k.name())
+    }
+
+    /// Why the episode ended (empty while running).
+    #[getter]
+    fn stop_reason(&self) -> String {
+        if self.live.episode.is_over() {
+            self.live.episode.output().stop.reason
+        } else {
+            String::new()
+        }
+    }
+
+    /// Simulated time (s).
+    #[getter]
+    fn time(&self) -> f64 {
+        self.live.episode.time()
+    }
+
+    /// Control periods done in this episode.
+    #[getter]
+    fn steps_done(&self) -> usize {
+        self.live.episode.steps_done()
+    }
+
+    /// Control periods of a whole episode.
+    #[getter]
+    fn steps_total(&self) -> usize {
+        self.live.episode.steps_total()
+    }
+
+    /// Control period (s).
+    #[getter]
+    fn control_dt(&self) -> f64 {
+        self.current.scene.control_dt()
+    }
+
+    /// The seed of the current episode.
+    #[getter]
+    fn seed(&self) -> u64 {
+        self.current.scene.seed
+    }
+
+    /// `[(low, high)]` of the six inputs (N, N m).
+    #[getter]
+    fn input_limits(&self) -> Vec<(f64, f64)> {
+        self.current.robot.input_limits().to_vec()
+    }
+
+    /// The episode so far as `summary.json` would have it (JSON text).
+    fn summary_json(&self) -> PyResult<String> {
+        let s = RunSummary::new(&self.current, &self.live.episode.output());
+        serde_json::to_string(&s).or_value_error()
+    }
+}

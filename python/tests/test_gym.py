@@ -1,0 +1,55 @@
+"""The Gymnasium environment passes Gymnasium's checker and ends episodes as documented."""
+
+import numpy as np
+import pytest
+
+gym = pytest.importorskip("gymnasium")
+from gymnasium.utils.env_checker import check_env  # noqa: E402
+
+from uam.gym import AerialGraspEnv  # noqa: E402
+
+
+@pytest.mark.parametrize("action", ["residual", "direct"])
+def test_the_environment_passes_the_checker(in_root, action):
+    env = AerialGraspEnv("scenes/paper.toml", action=action, duration=2.0)
+    check_env(env, skip_render_check=True)
+    assert env.observation_space.shape == (len(AerialGraspEnv.OBSERVATION_NAMES),)
+
+
+def test_a_zero_residual_flies_the_baseline_to_the_end(in_root):
+    env = AerialGraspEnv("scenes/paper.toml", action="residual", duration=0.5)
+    obs, info = env.reset(seed=1)
+    steps = 0
+    while True:
+        obs, reward, terminated, truncated, info = env.step(np.zeros(6, dtype=np.float32))
+        steps += 1
+        assert np.isfinite(reward)
+        if terminated or truncated:
+            break
+    assert truncated and not terminated and steps == 500 and info["stop"] == "completed"
+    assert info["position_error_m"] < 0.05
+
+
+def test_full_thrust_direct_actions_terminate_on_divergence(in_root):
+    env = AerialGraspEnv("scenes/hover.toml", action="direct")
+    env.reset(seed=0)
+    a = np.array([1, 1, 1, 1, 0, 0], dtype=np.float32)
+    for _ in range(5000):
+        _, reward, terminated, truncated, info = env.step(a)
+        if terminated or truncated:
+            break
+    assert terminated and info["stop"] == "diverged" and info["saturated"]
+
+
+def test_registered_with_gymnasium(in_root):
+    env = gym.make("uam/AerialGrasp-v0", scene="scenes/hover.toml", action="residual")
+    obs, _ = env.reset(seed=0)
+    assert obs.dtype == np.float32
+    env.close()
+
+
+def test_bad_environment_arguments(in_root):
+    with pytest.raises(ValueError, match="action `torque`"):
+        AerialGraspEnv("scenes/hover.toml", action="torque")
+    with pytest.raises(ValueError, match="duration"):
+        AerialGraspEnv("scenes/hover.toml", duration=0.0)

@@ -1,0 +1,246 @@
+"""uam: simulate and control an unmanned aerial manipulator from Python.
+
+A quadrotor carrying a 2-DOF arm with a gripper, its exact analytic model, the hybrid
+disturbance observer with the fuzzy (DOb-FLC) or PD (DOb-PD) outer loop, and two engines: a
+Rapier multibody world where the payload is held by friction, and an RK4 analytic plant.
+
+    import uam
+    robot = uam.Robot.load()                       # the bundled robot
+    result = uam.run("scenes/paper.toml")          # the same run as `uam run`
+    print(result.summary["task_rms_error"])
+    sim = uam.Sim(uam.Scene.load("scenes/hover.toml"))
+    obs = sim.step_controller()                    # or sim.step(u) with your own command
+
+Bad input raises ``ValueError`` with the message the ``uam`` command line prints.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from typing import Any, Callable, Dict, Iterable, Optional, Sequence, Union
+
+import numpy as np
+
+from ._uam import (
+    COORDINATE_UNITS,
+    COORDINATES,
+    INPUTS,
+    MEASURED,
+    TASK,
+    TIMESERIES_COLUMNS,
+    Measurement,
+    Observation,
+    Reference,
+    Robot,
+    Scene,
+    Sim,
+    Truth,
+    __version__,
+)
+from ._uam import run as _run
+from ._uam import sweep as _sweep
+
+__all__ = [
+    "COORDINATES",
+    "COORDINATE_UNITS",
+    "INPUTS",
+    "MEASURED",
+    "TASK",
+    "TIMESERIES_COLUMNS",
+    "Measurement",
+    "Observation",
+    "Reference",
+    "Robot",
+    "RunResult",
+    "Scene",
+    "Sim",
+    "SweepResult",
+    "Truth",
+    "run",
+    "sweep",
+    "__version__",
+]
+
+PathLike = Union[str, "os.PathLike[str]"]
+Controller = Callable[[Measurement, Reference], Sequence[float]]
+
+
+class RunResult:
+    """A finished (or interrupted) run.
+
+    ``summary`` is ``summary.json`` as a dict (the same keys and numbers as ``uam run``
+    writes); ``timeseries`` maps every ``timeseries.csv`` column name to a numpy array (NaN
+    where the CSV has an empty cell), or is ``None`` when the run was asked not to keep it.
+    """
+
+    def __init__(self, summary: Dict[str, Any], timeseries: Optional[Dict[str, np.ndarray]]):
+        self.summary = summary
+        self.timeseries = timeseries
+
+    @property
+    def complete(self) -> bool:
+        """Whether the run reached its duration."""
+        return bool(self.summary["complete"])
+
+    @property
+    def stop(self) -> Dict[str, Any]:
+        """How and when it ended: ``{"kind", "reason", "time_s"}``."""
+        return self.summary["stop"]
+
+    def to_pandas(self):
+        """The time series as a ``pandas.DataFrame`` (needs pandas)."""
+        if self.timeseries is None:
+            raise ValueError("this run kept no time series (timeseries=False)")
+        import pandas as pd
+
+        return pd.DataFrame(self.timeseries)
+
+    def __repr__(self) -> str:
+        s = self.summary
+        return (
+            f"RunResult(scene={s['scene']!r}, controller={s['controller']!r}, "
+            f"stop={s['stop']['kind']!r}, sim_time_s={s['sim_time_s']})"
+        )
+
+
+def _scene(scene: Union[Scene, PathLike], overrides: Dict[str, Any]) -> Scene:
+    if isinstance(scene, Scene):
+        if overrides:
+            raise ValueError(
+                "overrides (" + ", ".join(sorted(overrides)) + ") go to Scene.load, "
+                "not to an already loaded Scene"
+            )
+        return scene
+    return Scene.load(os.fspath(scene), **overrides)
+
+
+def run(
+    scene: Union[Scene, PathLike],
+    *,
+    controller: Union[None, str, Controller] = None,
+    timeseries: bool = True,
+    **overrides: Any,
+) -> RunResult:
+    """Runs a scene to its end (or its divergence).
+
+    ``scene`` is a ``Scene`` or a path, loaded with ``overrides`` (``duration``, ``seed``,
+    ``engine``, ``gains``, ``robot``; see ``Scene.load``). With ``controller=None`` the
+    scene's built-in controller runs, and a name (``"dob-flc"``, ``"dob-pd"``) picks the
+    built-in one: the same run, number for number, as ``uam run``. A callable
+    ``controller(measurement, reference)`` is called every control period instead and
+    returns the six commands ``[F1, F2, F3, F4, tau1, tau2]`` (N, N m).
+
+    Ctrl-C (or an exception in ``controller``) stops the run at the next period; the
+    exception is raised with the partial result as its ``result`` attribute.
+    """
+    if isinstance(controller, str):
+        overrides["controller"] = controller
+        controller = None
+    s = _scene(scene, overrides)
+    summary, columns, error = _run(s, controller, timeseries)
+    result = RunResult(json.loads(summary), columns)
+    if error is not None:
+        try:
+            error.result = result
+        except AttributeError:
+            pass
+        raise error
+    return result
+
+
+class SweepResult:
+    """The rows of a sweep, one per run: ``columns`` maps each ``runs.csv`` column to a numpy
+    array (numbers; NaN for an empty cell) or a list (``run_id``, ``controller``, ``engine``,
+    ``stop``). ``out`` is the sweep folder, or ``None`` if it was temporary."""
+
+    def __init__(self, columns: Dict[str, Any], out: Optional[str]):
+        self.columns = columns
+        self.out = out
+
+    def __len__(self) -> int:
+        return len(self.columns["run_id"])
+
+    def to_pandas(self):
+        """The rows as a ``pandas.DataFrame`` (needs pandas)."""
+        import pandas as pd
+
+        return pd.DataFrame(self.columns)
+
+    def __repr__(self) -> str:
+        return f"SweepResult(runs={len(self)}, out={self.out!r})"
+
+
+def _seeds(seeds: Union[int, range, str, Iterable[int]]) -> str:
+    if isinstance(seeds, str):
+        return seeds
+    if isinstance(seeds, bool):
+        raise ValueError("seeds: expected a count, a range or 'A..B'")
+    if isinstance(seeds, int):
+        return str(seeds)
+    if isinstance(seeds, range):
+        if seeds.step != 1:
+            raise ValueError(f"seeds: {seeds!r}: a range of step 1 (seeds A, A+1, ..., B-1)")
+        return f"{seeds.start}..{seeds.stop}"
+    values = sorted(int(s) for s in seeds)
+    if values and values == list(range(values[0], values[-1] + 1)):
+        return f"{values[0]}..{values[-1] + 1}"
+    raise ValueError("seeds: expected a count, a range of consecutive seeds or 'A..B'")
+
+
+def sweep(
+    scene: Union[Scene, PathLike],
+    *,
+    seeds: Union[int, range, str, Iterable[int]],
+    controller: Union[str, Sequence[str]] = ("dob-flc", "dob-pd"),
+    jobs: Optional[int] = None,
+    out: Optional[PathLike] = None,
+    engine: Optional[str] = None,
+    duration: Optional[float] = None,
+    vary: Sequence[str] = (),
+    gains_flc: Optional[PathLike] = None,
+    gains_pd: Optional[PathLike] = None,
+    robot: Optional[PathLike] = None,
+) -> SweepResult:
+    """Runs the scene for every seed x controller x varied value, ``jobs`` at a time (default:
+    one per core) with the interpreter released: ``uam sweep`` from Python.
+
+    ``vary`` takes the CLI's ``KEY=A:B:N`` or ``KEY=a,b,c``. With ``out`` the sweep folder
+    is kept (and a second call with the same arguments resumes it); without, a temporary
+    folder is used and removed. Ctrl-C stops it after the runs in flight; the
+    ``KeyboardInterrupt`` is raised with the rows finished so far as its ``result``.
+    """
+    path = os.fspath(scene.path if isinstance(scene, Scene) else scene)
+    controllers = [controller] if isinstance(controller, str) else list(controller)
+    tmp = None
+    if out is None:
+        tmp = tempfile.TemporaryDirectory(prefix="uam-sweep-")
+        folder = tmp.name
+    else:
+        folder = os.fspath(out)
+    try:
+        columns, error = _sweep(
+            path,
+            folder,
+            _seeds(seeds),
+            controllers,
+            jobs=jobs,
+            engine=engine,
+            duration=duration,
+            vary=list(vary),
+            gains_flc=None if gains_flc is None else os.fspath(gains_flc),
+            gains_pd=None if gains_pd is None else os.fspath(gains_pd),
+            robot=None if robot is None else os.fspath(robot),
+        )
+    finally:
+        if tmp is not None:
+            tmp.cleanup()
+    result = SweepResult(columns, None if tmp is not None else folder)
+    if error is not None:
+        try:
+            error.result = result
+        except AttributeError:
+            pass
+        raise error
+    return result

@@ -1,0 +1,225 @@
+"""Type stubs of the native module ``uam._uam`` (re-exported by ``uam``)."""
+
+from os import PathLike
+from typing import Callable, Dict, List, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+_Vector = Union[Sequence[float], npt.NDArray[np.float64]]
+_Path = Union[str, PathLike[str]]
+
+__version__: str
+COORDINATES: List[str]
+COORDINATE_UNITS: List[str]
+TASK: List[str]
+INPUTS: List[str]
+MEASURED: List[str]
+TIMESERIES_COLUMNS: List[str]
+
+class Robot:
+    """A robot model: the URDF and its robot data file, checked."""
+
+    @staticmethod
+    def load(path: Optional[_Path] = None) -> Robot:
+        """Loads a URDF (robot data file: same path with ``.toml``), or the bundled robot."""
+    @property
+    def path(self) -> str: ...
+    @property
+    def gravity(self) -> float: ...
+    @property
+    def mass(self) -> float:
+        """Total mass without payload (kg)."""
+    @property
+    def input_limits(self) -> List[Tuple[float, float]]:
+        """``(low, high)`` of F1..F4 (N), tau1, tau2 (N m)."""
+    def fk(self, q: _Vector) -> Dict[str, npt.NDArray[np.float64]]:
+        """``{"position": (3,), "rotation": (3, 3), "euler_zyx": (3,)}`` at ``q`` (8)."""
+    def ik(self, pose: _Vector) -> Dict[str, object]:
+        """Every IK solution of ``[xe, ye, ze, psi_e, theta_e, phi_e]``: ``{"case": int,
+        "solutions": [{"q": (8,), "within_limits": bool}], "within_limits": int}``."""
+    def dynamics(
+        self,
+        q: _Vector,
+        qd: _Vector,
+        payload_mass: Optional[float] = None,
+        payload_offset: Optional[_Vector] = None,
+    ) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+        """``(M (8, 8), C(q, qd) qd (8,), G (8,))``."""
+    def input_matrix(self, q: _Vector) -> npt.NDArray[np.float64]:
+        """B(q) (8, 6): generalized forces ``B(q) @ u``."""
+
+class Scene:
+    """A scene file loaded, checked against its robot and ready to run."""
+
+    @staticmethod
+    def load(
+        path: _Path,
+        *,
+        duration: Optional[float] = None,
+        seed: Optional[int] = None,
+        controller: Optional[str] = None,
+        engine: Optional[str] = None,
+        gains: Optional[_Path] = None,
+        robot: Optional[_Path] = None,
+    ) -> Scene: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def path(self) -> str: ...
+    @property
+    def hash(self) -> str: ...
+    @property
+    def duration(self) -> float: ...
+    @property
+    def seed(self) -> int: ...
+    @property
+    def controller(self) -> str: ...
+    @property
+    def engine(self) -> str: ...
+    @property
+    def control_dt(self) -> float: ...
+    @property
+    def steps(self) -> int: ...
+    @property
+    def has_payload(self) -> bool: ...
+    @property
+    def robot(self) -> Robot: ...
+
+class Measurement:
+    """The measured signals of one control period (with noise)."""
+
+    @property
+    def time(self) -> float: ...
+    @property
+    def position(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def euler(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def velocity(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def gyro(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def specific_force(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def joint_positions(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def joint_velocities(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def q(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def qd(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def signals(self) -> npt.NDArray[np.float64]:
+        """All 19 readings in the order of ``MEASURED``."""
+    def to_dict(self) -> Dict[str, float]: ...
+
+class Reference:
+    """The reference of one control period."""
+
+    @property
+    def q(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def qd(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def qdd(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def ee_position(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def ee_euler(self) -> npt.NDArray[np.float64]: ...
+
+class Observation:
+    """What a controller gets at the start of a control period."""
+
+    @property
+    def step(self) -> int: ...
+    @property
+    def time(self) -> float: ...
+    @property
+    def measurement(self) -> Measurement: ...
+    @property
+    def reference(self) -> Reference: ...
+    @property
+    def gripper(self) -> float: ...
+    @property
+    def gripper_closed(self) -> bool: ...
+
+class Truth:
+    """The engine's ground truth (never what a controller measures)."""
+
+    @property
+    def time(self) -> float: ...
+    @property
+    def q(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def qd(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def acceleration(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def gripper(self) -> float: ...
+    @property
+    def applied(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def contact_force(self) -> Optional[float]: ...
+    @property
+    def payload_position(self) -> Optional[npt.NDArray[np.float64]]: ...
+    @property
+    def payload_velocity(self) -> Optional[npt.NDArray[np.float64]]: ...
+    @property
+    def payload_held(self) -> Optional[bool]: ...
+    @property
+    def payload_on_stand(self) -> Optional[int]: ...
+
+class Sim:
+    """A scene stepped one control period at a time."""
+
+    def __init__(self, scene: Scene) -> None: ...
+    def reset(self, seed: Optional[int] = None) -> Observation: ...
+    def step(self, u: _Vector) -> Observation:
+        """Holds ``[F1, F2, F3, F4, tau1, tau2]`` (N, N m) for one period."""
+    def step_controller(self, residual: Optional[_Vector] = None) -> Observation:
+        """One period with the built-in controller's command (+ ``residual``)."""
+    def controller_command(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def observation(self) -> Observation: ...
+    def truth(self) -> Truth: ...
+    @property
+    def last_u(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def done(self) -> bool: ...
+    @property
+    def stop_kind(self) -> Optional[str]: ...
+    @property
+    def stop_reason(self) -> str: ...
+    @property
+    def time(self) -> float: ...
+    @property
+    def steps_done(self) -> int: ...
+    @property
+    def steps_total(self) -> int: ...
+    @property
+    def control_dt(self) -> float: ...
+    @property
+    def seed(self) -> int: ...
+    @property
+    def input_limits(self) -> List[Tuple[float, float]]: ...
+    def summary_json(self) -> str: ...
+
+def run(
+    scene: Scene,
+    controller: Optional[Callable[[Measurement, Reference], _Vector]] = None,
+    timeseries: bool = True,
+) -> Tuple[str, Optional[Dict[str, npt.NDArray[np.float64]]], Optional[BaseException]]: ...
+def sweep(
+    scene: _Path,
+    out: _Path,
+    seeds: str,
+    controllers: List[str],
+    jobs: Optional[int] = None,
+    engine: Optional[str] = None,
+    duration: Optional[float] = None,
+    vary: List[str] = ...,
+    gains_flc: Optional[_Path] = None,
+    gains_pd: Optional[_Path] = None,
+    robot: Optional[_Path] = None,
+) -> Tuple[Dict[str, object], Optional[BaseException]]: ...

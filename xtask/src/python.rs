@@ -1,0 +1,59 @@
+//! `cargo xtask python`: the Python package's tests. A virtual environment `.venv` in the
+//! workspace (made if missing), the package installed into it from `python/` (maturin builds
+//! it on the workspace's release profile, so the crates `cargo build --release` built are
+//! reused), then pytest on `python/tests`, checked against `target/release/uam`.
+
+use std::process::Command;
+
+use crate::{cargo, run, workspace_root};
+
+/// The interpreter that makes the environment (`PYTHON`, else `python3`).
+fn python() -> String {
+    std::env::var("PYTHON").unwrap_or_else(|_| "python3".into())
+}
+
+/// Test-only packages.
+/// The package's own dependency (numpy, as in `python/pyproject.toml`) comes first, so that the
+/// package itself is built and installed once, without touching the others.
+const TEST_PACKAGES: &[&str] = &["numpy>=1.21", "pytest>=7", "gymnasium>=1.0", "pandas>=1.3"];
+
+/// The subcommand.
+pub fn main() -> Result<(), String> {
+    let root = workspace_root();
+    let venv = root.join(".venv");
+    let py = venv.join("bin").join("python");
+    if !py.is_file() {
+        let mut c = Command::new(python());
+        c.args(["-m", "venv"]).arg(&venv).current_dir(&root);
+        run(c).map_err(|e| {
+            format!(
+                "{e}: a Python >= 3.9 with venv is needed (Debian: apt-get install python3-venv)"
+            )
+        })?;
+    }
+    // The binary the tests compare against.
+    let mut build = cargo();
+    build.args(["build", "--release", "-p", "uam-cli"]);
+    run(build)?;
+    let pip = |args: &[&str]| {
+        let mut c = Command::new(&py);
+        c.args([
+            "-m",
+            "pip",
+            "install",
+            "--quiet",
+            "--disable-pip-version-check",
+        ])
+        .args(args)
+        .current_dir(&root);
+        c
+    };
+    run(pip(TEST_PACKAGES))?;
+    run(pip(&["--force-reinstall", "--no-deps", "./python"]))?;
+    let mut pytest = Command::new(&py);
+    pytest
+        .args(["-m", "pytest", "-q", "python/tests"])
+        .env("UAM_BIN", root.join("target/release/uam"))
+        .current_dir(&root);
+    run(pytest)
+}
