@@ -9,6 +9,7 @@ from gymnasium.utils.env_checker import check_env  # noqa: E402
 from uam.gym import AerialGraspEnv  # noqa: E402
 
 
+@pytest.mark.filterwarnings("ignore:.*Box observation space (minimum|maximum) value")
 @pytest.mark.parametrize("action", ["residual", "direct"])
 def test_the_environment_passes_the_checker(in_root, action):
     env = AerialGraspEnv("scenes/paper.toml", action=action, duration=2.0)

@@ -1,13 +1,15 @@
 """Type stubs of the native module ``uam._uam`` (re-exported by ``uam``)."""
 
 from os import PathLike
-from typing import Callable, Dict, List, Optional, Sequence, Tuple, Union
+from typing import Callable, Dict, List, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
 
 _Vector = Union[Sequence[float], npt.NDArray[np.float64]]
 _Path = Union[str, PathLike[str]]
+
+__all__ = ["COORDINATES", "COORDINATE_UNITS", "INPUTS", "MEASURED", "Measurement", "Observation", "Reference", "Robot", "Scene", "Sim", "TASK", "TIMESERIES_COLUMNS", "Truth", "__version__", "run", "sweep"]
 
 __version__: str
 COORDINATES: List[str]
@@ -17,6 +19,7 @@ INPUTS: List[str]
 MEASURED: List[str]
 TIMESERIES_COLUMNS: List[str]
 
+@final
 class Robot:
     """A robot model: the URDF and its robot data file, checked."""
 
@@ -49,6 +52,7 @@ class Robot:
     def input_matrix(self, q: _Vector) -> npt.NDArray[np.float64]:
         """B(q) (8, 6): generalized forces ``B(q) @ u``."""
 
+@final
 class Scene:
     """A scene file loaded, checked against its robot and ready to run."""
 
@@ -86,6 +90,7 @@ class Scene:
     @property
     def robot(self) -> Robot: ...
 
+@final
 class Measurement:
     """The measured signals of one control period (with noise)."""
 
@@ -114,6 +119,7 @@ class Measurement:
         """All 19 readings in the order of ``MEASURED``."""
     def to_dict(self) -> Dict[str, float]: ...
 
+@final
 class Reference:
     """The reference of one control period."""
 
@@ -128,6 +134,7 @@ class Reference:
     @property
     def ee_euler(self) -> npt.NDArray[np.float64]: ...
 
+@final
 class Observation:
     """What a controller gets at the start of a control period."""
 
@@ -144,6 +151,7 @@ class Observation:
     @property
     def gripper_closed(self) -> bool: ...
 
+@final
 class Truth:
     """The engine's ground truth (never what a controller measures)."""
 
@@ -170,10 +178,11 @@ class Truth:
     @property
     def payload_on_stand(self) -> Optional[int]: ...
 
+@final
 class Sim:
     """A scene stepped one control period at a time."""
 
-    def __init__(self, scene: Scene) -> None: ...
+    def __new__(cls, scene: Scene) -> Sim: ...
     def reset(self, seed: Optional[int] = None) -> Observation: ...
     def step(self, u: _Vector) -> Observation:
         """Holds ``[F1, F2, F3, F4, tau1, tau2]`` (N, N m) for one period."""

@@ -73,7 +73,14 @@ pub fn rules() -> Vec<Rule> {
         },
         Rule {
             krate: "uam-py",
-            forbidden: &["wgpu", "rerun", "uam-render", "uam-record", "clap", "uam-cli"],
+            forbidden: &[
+                "wgpu",
+                "rerun",
+                "uam-render",
+                "uam-record",
+                "clap",
+                "uam-cli",
+            ],
             direct_only: None,
         },
         Rule {

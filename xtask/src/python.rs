@@ -12,11 +12,6 @@ fn python() -> String {
     std::env::var("PYTHON").unwrap_or_else(|_| "python3".into())
 }
 
-/// Test-only packages.
-/// The package's own dependency (numpy, as in `python/pyproject.toml`) comes first, so that the
-/// package itself is built and installed once, without touching the others.
-const TEST_PACKAGES: &[&str] = &["numpy>=1.21", "pytest>=7", "gymnasium>=1.0", "pandas>=1.3"];
-
 /// The subcommand.
 pub fn main() -> Result<(), String> {
     let root = workspace_root();
@@ -48,7 +43,11 @@ pub fn main() -> Result<(), String> {
         .current_dir(&root);
         c
     };
-    run(pip(TEST_PACKAGES))?;
+    // The package with its test extra (pytest, gymnasium, pandas, mypy: python/pyproject.toml),
+    // then the package alone again: pip keeps an installed version it thinks current, and this
+    // tree's may have changed under the same version number (the second build is cargo's
+    // no-op).
+    run(pip(&["./python[test]"]))?;
     run(pip(&["--force-reinstall", "--no-deps", "./python"]))?;
     let mut pytest = Command::new(&py);
     pytest
