@@ -105,6 +105,17 @@ class RunResult:
         )
 
 
+def _raise_with(error: Optional[BaseException], result: Any) -> None:
+    """Raises `error` (a Ctrl-C, a controller's exception) with what was computed attached."""
+    if error is None:
+        return
+    try:
+        setattr(error, "result", result)
+    except AttributeError:
+        pass
+    raise error
+
+
 def _scene(scene: Union[Scene, PathLike], overrides: Dict[str, Any]) -> Scene:
     if isinstance(scene, Scene):
         if overrides:
@@ -141,12 +152,7 @@ def run(
     s = _scene(scene, overrides)
     summary, columns, error = _run(s, controller, timeseries)
     result = RunResult(json.loads(summary), columns)
-    if error is not None:
-        try:
-            error.result = result
-        except AttributeError:
-            pass
-        raise error
+    _raise_with(error, result)
     return result
 
 
@@ -237,10 +243,5 @@ def sweep(
         if tmp is not None:
             tmp.cleanup()
     result = SweepResult(columns, None if tmp is not None else folder)
-    if error is not None:
-        try:
-            error.result = result
-        except AttributeError:
-            pass
-        raise error
+    _raise_with(error, result)
     return result
