@@ -29,6 +29,15 @@ pub enum ModelError {
         /// What is wrong, with the line and field where known.
         message: String,
     },
+    /// The robot data file parsed but a value is unusable (a rotor, the gravity, the gripper
+    /// drive, the wind areas).
+    #[error("invalid robot data file {path}: {problem}")]
+    InvalidRobotData {
+        /// The file.
+        path: PathBuf,
+        /// Which rotor or key, and what is wrong.
+        problem: crate::robot_data::RobotDataError,
+    },
     /// A `<mesh filename=...>` of a visual or collision names a file that does not exist.
     #[error("link `{link}`: {element} mesh `{filename}` does not exist (looked for {})", path.display())]
     MissingMesh {

@@ -1,5 +1,6 @@
 //! The typed robot data file that sits beside the URDF (`<stem>.toml`): rotors, gripper drive
-//! and wind areas, which URDF cannot hold (urdf-rs drops unknown tags).
+//! and wind areas, which URDF cannot hold (urdf-rs drops unknown tags); and its checks, each
+//! failure a [`RobotDataError`] naming the rotor or key and what is wrong.
 
 use serde::{Deserialize, Serialize};
 
@@ -67,4 +68,169 @@ pub struct WindAreas {
     pub area_1: f64,
     /// A_e2 (m^2): multiplies cos of the attitude angle.
     pub area_2: f64,
+}
+
+/// What is wrong with a robot data file that parsed (the parse errors themselves are
+/// [`crate::ModelError::RobotData`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RobotDataError {
+    /// `rotors.rotor` does not list exactly four rotors.
+    #[error("rotors.rotor must list 4 rotors, found {found}")]
+    RotorCount {
+        /// How many it lists.
+        found: usize,
+    },
+    /// A rotor's `k_f` or `k_m` is not a positive finite number.
+    #[error("rotor `{rotor}`: k_f and k_m must be positive")]
+    RotorCoefficients {
+        /// The rotor's name.
+        rotor: String,
+        /// Its `k_f`.
+        k_f: f64,
+        /// Its `k_m`.
+        k_m: f64,
+    },
+    /// A rotor's `spin` is neither 1 nor -1.
+    #[error("rotor `{rotor}`: spin must be 1 or -1, got {spin}")]
+    RotorSpin {
+        /// The rotor's name.
+        rotor: String,
+        /// Its `spin`.
+        spin: i32,
+    },
+    /// A rotor's `position` has a non-finite coordinate.
+    #[error("rotor `{rotor}`: position is not finite")]
+    RotorPosition {
+        /// The rotor's name.
+        rotor: String,
+        /// Its `position` (m).
+        position: [f64; 3],
+    },
+    /// `rotors.inertia` is negative or not finite.
+    #[error("rotors.inertia must be non-negative, got {inertia}")]
+    RotorInertia {
+        /// The value (kg m^2).
+        inertia: f64,
+    },
+    /// `rotors.thrust_min` and `rotors.thrust_max` do not satisfy `0 <= min < max`.
+    #[error("rotor thrust range [{thrust_min}, {thrust_max}] must satisfy 0 <= min < max")]
+    ThrustRange {
+        /// `rotors.thrust_min` (N).
+        thrust_min: f64,
+        /// `rotors.thrust_max` (N).
+        thrust_max: f64,
+    },
+    /// The rotor positions and spins give a singular wrench matrix.
+    #[error("rotor layout cannot produce independent thrust, roll, pitch and yaw")]
+    RotorLayout,
+    /// `gravity` is not a positive finite number.
+    #[error("gravity must be positive, got {gravity}")]
+    Gravity {
+        /// The value (m/s^2).
+        gravity: f64,
+    },
+    /// `gripper.servo_torque_max` or `gripper.pinion_radius` is not positive.
+    #[error("gripper servo_torque_max and pinion_radius must be positive")]
+    GripperDrive {
+        /// `gripper.servo_torque_max` (N m).
+        servo_torque_max: f64,
+        /// `gripper.pinion_radius` (m).
+        pinion_radius: f64,
+    },
+    /// `gripper.joints` is empty.
+    #[error("gripper.joints must name at least one finger joint")]
+    NoGripperJoints,
+    /// `gripper.joints` names a joint the URDF does not have.
+    #[error("gripper joint `{joint}` is not in the URDF")]
+    UnknownGripperJoint {
+        /// The name.
+        joint: String,
+    },
+    /// `wind.area_1` or `wind.area_2` is negative or not finite.
+    #[error("wind areas must be non-negative")]
+    WindAreas {
+        /// `wind.area_1` (m^2).
+        area_1: f64,
+        /// `wind.area_2` (m^2).
+        area_2: f64,
+    },
+}
+
+impl RotorsData {
+    /// Checks the rotor section: four rotors, each with positive `k_f` and `k_m`, a spin of
+    /// +-1 and a finite position; a non-negative inertia; `0 <= thrust_min < thrust_max`.
+    pub fn check(&self) -> Result<(), RobotDataError> {
+        if self.rotor.len() != 4 {
+            return Err(RobotDataError::RotorCount {
+                found: self.rotor.len(),
+            });
+        }
+        for r in &self.rotor {
+            if !(r.k_f.is_finite() && r.k_f > 0.0 && r.k_m.is_finite() && r.k_m > 0.0) {
+                return Err(RobotDataError::RotorCoefficients {
+                    rotor: r.name.clone(),
+                    k_f: r.k_f,
+                    k_m: r.k_m,
+                });
+            }
+            if r.spin != 1 && r.spin != -1 {
+                return Err(RobotDataError::RotorSpin {
+                    rotor: r.name.clone(),
+                    spin: r.spin,
+                });
+            }
+            if r.position.iter().any(|x| !x.is_finite()) {
+                return Err(RobotDataError::RotorPosition {
+                    rotor: r.name.clone(),
+                    position: r.position,
+                });
+            }
+        }
+        if !(self.inertia.is_finite() && self.inertia >= 0.0) {
+            return Err(RobotDataError::RotorInertia {
+                inertia: self.inertia,
+            });
+        }
+        if !(self.thrust_min >= 0.0
+            && self.thrust_max > self.thrust_min
+            && self.thrust_max.is_finite())
+        {
+            return Err(RobotDataError::ThrustRange {
+                thrust_min: self.thrust_min,
+                thrust_max: self.thrust_max,
+            });
+        }
+        Ok(())
+    }
+}
+
+impl RobotData {
+    /// Checks what lies outside the rotor section ([`RotorsData::check`]): a positive gravity,
+    /// a positive servo torque and pinion radius, at least one finger joint, non-negative wind
+    /// areas.
+    pub fn check_gravity_gripper_and_wind(&self) -> Result<(), RobotDataError> {
+        if !(self.gravity.is_finite() && self.gravity > 0.0) {
+            return Err(RobotDataError::Gravity {
+                gravity: self.gravity,
+            });
+        }
+        let g = &self.gripper;
+        if !(g.servo_torque_max > 0.0 && g.pinion_radius > 0.0) {
+            return Err(RobotDataError::GripperDrive {
+                servo_torque_max: g.servo_torque_max,
+                pinion_radius: g.pinion_radius,
+            });
+        }
+        if g.joints.is_empty() {
+            return Err(RobotDataError::NoGripperJoints);
+        }
+        let w = &self.wind;
+        if !(w.area_1 >= 0.0 && w.area_2 >= 0.0 && w.area_1.is_finite() && w.area_2.is_finite()) {
+            return Err(RobotDataError::WindAreas {
+                area_1: w.area_1,
+                area_2: w.area_2,
+            });
+        }
+        Ok(())
+    }
 }

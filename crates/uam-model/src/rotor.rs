@@ -8,7 +8,7 @@
 
 use nalgebra::{Matrix4, Vector3, Vector4};
 
-use crate::robot_data::RotorsData;
+use crate::robot_data::{RobotDataError, RotorsData};
 
 /// One rotor.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -63,55 +63,18 @@ pub struct RotorSet {
 }
 
 impl RotorSet {
-    /// Builds and checks the rotor set; the error message names the bad field.
-    pub fn from_data(d: &RotorsData) -> Result<Self, String> {
-        if d.rotor.len() != 4 {
-            return Err(format!(
-                "rotors.rotor must list 4 rotors, found {}",
-                d.rotor.len()
-            ));
-        }
-        let mut rotors = [Rotor {
-            position: Vector3::zeros(),
-            k_f: 1.0,
-            k_m: 0.0,
-            spin: 1.0,
-        }; 4];
-        for (r, src) in rotors.iter_mut().zip(&d.rotor) {
-            if !(src.k_f.is_finite() && src.k_f > 0.0 && src.k_m.is_finite() && src.k_m > 0.0) {
-                return Err(format!(
-                    "rotor `{}`: k_f and k_m must be positive",
-                    src.name
-                ));
-            }
-            if src.spin != 1 && src.spin != -1 {
-                return Err(format!(
-                    "rotor `{}`: spin must be 1 or -1, got {}",
-                    src.name, src.spin
-                ));
-            }
-            if src.position.iter().any(|x| !x.is_finite()) {
-                return Err(format!("rotor `{}`: position is not finite", src.name));
-            }
-            *r = Rotor {
+    /// Builds the rotor set after [`RotorsData::check`]; the error names the rotor or key.
+    pub fn from_data(d: &RotorsData) -> Result<Self, RobotDataError> {
+        d.check()?;
+        let rotors: [Rotor; 4] = std::array::from_fn(|j| {
+            let src = &d.rotor[j];
+            Rotor {
                 position: Vector3::from(src.position),
                 k_f: src.k_f,
                 k_m: src.k_m,
                 spin: f64::from(src.spin),
-            };
-        }
-        if !(d.inertia.is_finite() && d.inertia >= 0.0) {
-            return Err(format!(
-                "rotors.inertia must be non-negative, got {}",
-                d.inertia
-            ));
-        }
-        if !(d.thrust_min >= 0.0 && d.thrust_max > d.thrust_min && d.thrust_max.is_finite()) {
-            return Err(format!(
-                "rotor thrust range [{}, {}] must satisfy 0 <= min < max",
-                d.thrust_min, d.thrust_max
-            ));
-        }
+            }
+        });
         let mut wrench = Matrix4::zeros();
         for (j, r) in rotors.iter().enumerate() {
             // [T, tau_x, tau_y, tau_z] from F_j along +z_b at r_j: r x (F e_z) = (y F, -x F, 0).
@@ -120,9 +83,7 @@ impl RotorSet {
             wrench[(2, j)] = -r.position.x;
             wrench[(3, j)] = -r.spin * r.gamma();
         }
-        let allocation = wrench
-            .try_inverse()
-            .ok_or("rotor layout cannot produce independent thrust, roll, pitch and yaw")?;
+        let allocation = wrench.try_inverse().ok_or(RobotDataError::RotorLayout)?;
         Ok(Self {
             rotors,
             names: std::array::from_fn(|j| d.rotor[j].name.clone()),

@@ -139,3 +139,50 @@ fn robot_data_errors_name_line_and_field() {
         .to_string();
     assert!(e.contains("pinion_radiuss"), "{e}");
 }
+
+#[test]
+fn robot_data_checks_are_typed_and_name_the_rotor_or_key() {
+    use uam_model::RobotDataError;
+    let (urdf, data) = bundled();
+    let problem = |edit: (&str, &str)| match RobotModel::from_strs(
+        &urdf,
+        &data.replacen(edit.0, edit.1, 1),
+    ) {
+        Err(ModelError::InvalidRobotData { problem, .. }) => problem,
+        other => panic!("{edit:?}: expected a robot data check to fail, got {other:?}"),
+    };
+    assert_eq!(
+        problem(("spin = -1", "spin = 2")),
+        RobotDataError::RotorSpin {
+            rotor: "rotor_2".into(),
+            spin: 2
+        }
+    );
+    let e = problem(("spin = -1", "spin = 2"));
+    assert_eq!(
+        e.to_string(),
+        "rotor `rotor_2`: spin must be 1 or -1, got 2"
+    );
+    assert_eq!(
+        problem(("gravity = 9.81", "gravity = -1.0")),
+        RobotDataError::Gravity { gravity: -1.0 }
+    );
+    assert_eq!(
+        problem(("thrust_max = 6.0", "thrust_max = -6.0")),
+        RobotDataError::ThrustRange {
+            thrust_min: 0.0,
+            thrust_max: -6.0
+        }
+    );
+    assert!(matches!(
+        problem(("area_1 = 0.045", "area_1 = -0.045")),
+        RobotDataError::WindAreas { area_1, .. } if area_1 == -0.045
+    ));
+    let e = RobotModel::from_strs(&urdf, &data.replacen("gravity = 9.81", "gravity = 0.0", 1))
+        .unwrap_err()
+        .to_string();
+    assert_eq!(
+        e,
+        "invalid robot data file <robot data>: gravity must be positive, got 0"
+    );
+}

@@ -1,0 +1,240 @@
+//! The robot model: the URDF plus its robot data file, checked and reduced to what every
+//! algorithm needs (three moving bodies, two arm joints, the tool frame, the rotors).
+//!
+//! The URDF is the single source: masses, inertias, joint frames and axes all come from it, and
+//! the reduction below never adds a number of its own. Fixed-joint children are merged into
+//! their parent body; the gripper's finger joints are frozen at their zero position for the
+//! 8-DoF model (their links stay available, with their joints, for the engine and the renderer).
+
+mod elements;
+mod meshes;
+mod reduction;
+mod tree;
+mod urdf;
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::Vector3;
+
+pub use elements::{Geometry, Joint, JointKind, JointLimit, Link, Mimic, RigidBody, Shape};
+pub use meshes::resolve_mesh;
+pub use urdf::check_inertia;
+
+use crate::error::ModelError;
+use crate::math::Transform;
+use crate::robot_data::{RobotData, WindAreas};
+use crate::rotor::RotorSet;
+
+/// URDF name of the quadrotor body (root of the tree).
+pub const BASE_LINK: &str = "base_link";
+/// URDF name of the first arm joint (axis parallel to x_b).
+pub const JOINT_1: &str = "joint_1";
+/// URDF name of the second arm joint.
+pub const JOINT_2: &str = "joint_2";
+/// URDF name of the tool frame link.
+pub const END_EFFECTOR: &str = "end_effector";
+
+/// The three moving bodies of the 8-DoF model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Body {
+    /// The quadrotor with everything rigidly attached to it (link 0).
+    Base,
+    /// Link 1, moved by joint 1.
+    Link1,
+    /// Link 2 with the gripper (fingers frozen at zero), moved by joint 2.
+    Link2,
+}
+
+/// One of the two arm joints, reduced to the body frames of the 8-DoF model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ArmJoint {
+    /// Index into [`RobotModel::joints`].
+    pub joint: usize,
+    /// Joint frame in the parent body's frame (base frame for joint 1, link-1 frame for joint 2).
+    pub origin: Transform,
+    /// Unit axis in the joint frame.
+    pub axis: Vector3<f64>,
+    /// Limits from the URDF.
+    pub limit: JointLimit,
+}
+
+/// The gripper drive.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Gripper {
+    /// Finger joint indices in [`RobotModel::joints`]; the first is the driving one.
+    pub joints: Vec<usize>,
+    /// Servo stall torque (N m).
+    pub servo_torque_max: f64,
+    /// Pinion radius (m).
+    pub pinion_radius: f64,
+}
+
+impl Gripper {
+    /// The largest force each finger can apply (N): `tau_max / (2 r)`.
+    pub fn max_finger_force(&self) -> f64 {
+        self.servo_torque_max / (2.0 * self.pinion_radius)
+    }
+}
+
+/// The link lengths of paper Eq. 6, derived from the URDF chain.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Eq6Lengths {
+    /// L0: joint 1 below the body origin (m).
+    pub l0: f64,
+    /// L1: joint 1 to joint 2 (m).
+    pub l1: f64,
+    /// L2: joint 2 to the tool point (m).
+    pub l2: f64,
+}
+
+/// The robot: URDF tree, reduced 8-DoF description and rotor data. Immutable once built.
+#[derive(Debug, Clone)]
+pub struct RobotModel {
+    /// Robot name from the URDF.
+    pub name: String,
+    /// Every URDF link.
+    pub links: Vec<Link>,
+    /// Every URDF joint, parents before children.
+    pub joints: Vec<Joint>,
+    /// For each link: the moving body it belongs to.
+    pub link_body: Vec<Body>,
+    /// For each link: its frame in its body's frame, finger joints at zero.
+    pub link_in_body: Vec<Transform>,
+    /// Index of `base_link`.
+    pub base_link: usize,
+    /// Index of `end_effector`.
+    pub end_effector_link: usize,
+    /// Joint 1 and joint 2.
+    pub arm: [ArmJoint; 2],
+    /// Mass properties of base, link 1 and link 2 (each in its own body frame).
+    pub bodies: [RigidBody; 3],
+    /// The tool frame in the link-2 body frame.
+    pub tool: Transform,
+    /// Rotors.
+    pub rotors: RotorSet,
+    /// Gripper drive.
+    pub gripper: Gripper,
+    /// Wind areas (Eq. 37).
+    pub wind_areas: WindAreas,
+    /// Gravity (m/s^2).
+    pub gravity: f64,
+    /// Eq. 6 lengths.
+    pub lengths: Eq6Lengths,
+    /// Folder of the URDF (for meshes), if loaded from a file.
+    pub source_dir: Option<PathBuf>,
+    /// What loading found usable but worth telling (a visual mesh the video renderer does not
+    /// draw), one sentence each; the caller prints them.
+    pub warnings: Vec<String>,
+}
+
+impl RobotModel {
+    /// Loads `urdf_path` and the robot data file beside it (same stem, `.toml`). Every
+    /// `<mesh filename=...>` must name an existing file ([`resolve_mesh`]), else
+    /// [`ModelError::MissingMesh`]; a visual mesh that exists is kept, with a warning in
+    /// [`RobotModel::warnings`] (the video renderer draws primitives only).
+    pub fn load(urdf_path: impl AsRef<Path>) -> Result<Self, ModelError> {
+        let urdf_path = urdf_path.as_ref();
+        let data_path = urdf_path.with_extension("toml");
+        let urdf = read(urdf_path)?;
+        let data = read(&data_path)?;
+        let mut model = Self::build(&urdf, urdf_path, &data, &data_path)?;
+        model.source_dir = urdf_path.parent().map(Path::to_path_buf);
+        model.warnings = meshes::check_meshes(&model.links, model.source_dir.as_deref())?;
+        Ok(model)
+    }
+
+    /// Builds the model from URDF and robot data texts (for tests and embedded robots).
+    pub fn from_strs(urdf: &str, data: &str) -> Result<Self, ModelError> {
+        Self::build(urdf, Path::new("<urdf>"), data, Path::new("<robot data>"))
+    }
+
+    fn build(
+        urdf: &str,
+        urdf_path: &Path,
+        data: &str,
+        data_path: &Path,
+    ) -> Result<Self, ModelError> {
+        let robot = urdf_rs::read_from_string(urdf).map_err(|e| ModelError::Urdf {
+            path: urdf_path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        let data: RobotData = toml::from_str(data).map_err(|e| ModelError::RobotData {
+            path: data_path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        let (links, joints) = urdf::convert(&robot)?;
+        reduction::reduce(robot.name.clone(), links, joints, &data, data_path)
+    }
+
+    /// Index of the link called `name`.
+    pub fn link_index(&self, name: &str) -> Option<usize> {
+        self.links.iter().position(|l| l.name == name)
+    }
+
+    /// Index of the joint called `name`.
+    pub fn joint_index(&self, name: &str) -> Option<usize> {
+        self.joints.iter().position(|j| j.name == name)
+    }
+
+    /// Total mass of the robot without payload (kg).
+    pub fn total_mass(&self) -> f64 {
+        self.bodies.iter().map(|b| b.mass).sum()
+    }
+
+    /// Joint limits of joint 1 and joint 2.
+    pub fn arm_limits(&self) -> [JointLimit; 2] {
+        [self.arm[0].limit, self.arm[1].limit]
+    }
+
+    /// The range of every input `u = [F1..F4, tau_m1, tau_m2]` (N, N m): rotor thrusts from the
+    /// robot data, joint torques from the URDF effort limits.
+    pub fn input_limits(&self) -> [(f64, f64); 6] {
+        let r = &self.rotors;
+        let [l1, l2] = self.arm_limits();
+        let t = (r.thrust_min, r.thrust_max);
+        [t, t, t, t, (-l1.effort, l1.effort), (-l2.effort, l2.effort)]
+    }
+
+    /// The range `(lower, upper)` of the driving finger joint's value (m or rad) that keeps
+    /// every finger joint, through its mimic relation, within its URDF limits. Lower closes,
+    /// upper opens the gripper widest.
+    pub fn gripper_range(&self) -> (f64, f64) {
+        let driver = self.gripper.joints[0];
+        let mut range = (f64::NEG_INFINITY, f64::INFINITY);
+        for &k in &self.gripper.joints {
+            let j = &self.joints[k];
+            let Some(l) = j.limit else { continue };
+            let (lo, hi) = match j.mimic.filter(|m| m.joint == driver && k != driver) {
+                Some(m) if m.multiplier != 0.0 => {
+                    let (a, b) = (
+                        (l.lower - m.offset) / m.multiplier,
+                        (l.upper - m.offset) / m.multiplier,
+                    );
+                    (a.min(b), a.max(b))
+                }
+                _ => (l.lower, l.upper),
+            };
+            range = (range.0.max(lo), range.1.min(hi));
+        }
+        range
+    }
+
+    /// `u` clamped to [`Self::input_limits`].
+    pub fn clamp_inputs(&self, u: &crate::math::Vector6) -> crate::math::Vector6 {
+        let l = self.input_limits();
+        crate::math::Vector6::from_fn(|i, _| u[i].clamp(l[i].0, l[i].1))
+    }
+}
+
+/// The robot shipped in this repository (`robot/aerial_manipulator.urdf`), located from the
+/// crate's source folder. For tests, benchmarks and examples.
+pub fn bundled_robot_path() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robot/aerial_manipulator.urdf")
+}
+
+fn read(path: &Path) -> Result<String, ModelError> {
+    std::fs::read_to_string(path).map_err(|source| ModelError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
