@@ -93,26 +93,12 @@ pub fn forward_kinematics(model: &RobotModel, q: &Vector8) -> EndEffectorPose {
 }
 
 /// World pose of every URDF link (indexed like [`RobotModel::links`]) at `q`, with the gripper's
-/// driving finger joint at `gripper` (m or rad; other finger joints follow by their mimic
-/// relation, or equal it).
+/// driving finger joint at `gripper` (m or rad), every joint at [`RobotModel::joint_value`].
 pub fn link_poses(model: &RobotModel, q: &Vector8, gripper: f64) -> Vec<Transform> {
     let mut poses = vec![Transform::identity(); model.links.len()];
     poses[model.base_link] = base_transform(q);
-    let driver = model.gripper.joints[0];
     for (k, j) in model.joints.iter().enumerate() {
-        let value = if k == model.arm[0].joint {
-            q[6]
-        } else if k == model.arm[1].joint {
-            q[7]
-        } else if j.kind == JointKind::Fixed {
-            0.0
-        } else if let Some(m) = j.mimic.filter(|m| m.joint == driver) {
-            m.multiplier * gripper + m.offset
-        } else if model.gripper.joints.contains(&k) {
-            gripper
-        } else {
-            0.0
-        };
+        let value = model.joint_value(k, q, gripper);
         poses[j.child] = poses[j.parent].compose(&j.transform(value));
     }
     poses
@@ -127,15 +113,8 @@ pub fn finger_gap(model: &RobotModel, gripper: f64) -> Option<f64> {
         return None;
     };
     let poses = link_poses(model, &Vector8::zeros(), gripper);
-    // The links that move with each finger joint: its child and what hangs on it by fixed joints.
-    let mut finger = vec![None; model.links.len()];
-    for (k, j) in model.joints.iter().enumerate() {
-        if k == a || k == b {
-            finger[j.child] = Some(k);
-        } else if j.kind == JointKind::Fixed {
-            finger[j.child] = finger[j.parent];
-        }
-    }
+    // What moves with each finger joint: the body it starts (its child and what is fixed to it).
+    let merged = model.merged_bodies(|k| model.joints[k].kind != JointKind::Fixed);
     let (ca, cb) = (
         poses[model.joints[a].child].p,
         poses[model.joints[b].child].p,
@@ -144,30 +123,26 @@ pub fn finger_gap(model: &RobotModel, gripper: f64) -> Option<f64> {
     // Lowest and highest extent of one finger's collision shapes along d.
     let extent = |k: usize| -> Option<(f64, f64)> {
         let mut range: Option<(f64, f64)> = None;
-        for (l, link) in model.links.iter().enumerate() {
-            if finger[l] != Some(k) {
-                continue;
-            }
-            for g in &link.collisions {
-                let t = poses[l].compose(&g.origin);
-                let axis_z = t.r.column(2).dot(&d).abs();
-                let half = match g.shape {
-                    Shape::Box { size } => (0..3)
-                        .map(|i| t.r.column(i).dot(&d).abs() * size[i] / 2.0)
-                        .sum(),
-                    Shape::Sphere { radius } => radius,
-                    Shape::Cylinder { radius, length } => {
-                        axis_z * length / 2.0 + radius * (1.0 - axis_z * axis_z).max(0.0).sqrt()
-                    }
-                    Shape::Capsule { radius, length } => axis_z * length / 2.0 + radius,
-                    Shape::Mesh { .. } => return None,
-                };
-                let c = t.p.dot(&d);
-                let (lo, hi) = range.map_or((c - half, c + half), |(lo, hi)| {
-                    (lo.min(c - half), hi.max(c + half))
-                });
-                range = Some((lo, hi));
-            }
+        let body = merged.bodies.iter().find(|b| b.joint == Some(k))?;
+        for (l, _, g) in body.collisions(&model.links) {
+            let t = poses[l].compose(&g.origin);
+            let axis_z = t.r.column(2).dot(&d).abs();
+            let half = match g.shape {
+                Shape::Box { size } => (0..3)
+                    .map(|i| t.r.column(i).dot(&d).abs() * size[i] / 2.0)
+                    .sum(),
+                Shape::Sphere { radius } => radius,
+                Shape::Cylinder { radius, length } => {
+                    axis_z * length / 2.0 + radius * (1.0 - axis_z * axis_z).max(0.0).sqrt()
+                }
+                Shape::Capsule { radius, length } => axis_z * length / 2.0 + radius,
+                Shape::Mesh { .. } => return None,
+            };
+            let c = t.p.dot(&d);
+            let (lo, hi) = range.map_or((c - half, c + half), |(lo, hi)| {
+                (lo.min(c - half), hi.max(c + half))
+            });
+            range = Some((lo, hi));
         }
         range
     };

@@ -20,7 +20,7 @@ use nalgebra::{Matrix3, Rotation3, SymmetricEigen, Vector3};
 use rapier3d_f64::prelude::*;
 use uam_model::kinematics::link_poses;
 use uam_model::math::{Vector8, body_to_euler_rates, euler_rates_to_body, euler_zyx, rotation_zyx};
-use uam_model::robot::{Geometry, JointKind, RigidBody as ModelBody, Shape};
+use uam_model::robot::{Geometry, JointKind, MergedBodies, RigidBody as ModelBody, Shape};
 use uam_model::{RobotModel, Transform};
 
 use crate::convert::{na_rot, na_vec, pose, quat, scaled_axis, vec};
@@ -156,22 +156,10 @@ pub fn build_robot(
     };
     // 1. Partition: fixed joints merge a link into its parent's body; movable joints start a
     //    new body. `carrier[l]` = (body index, link frame in the body frame).
-    let mut carrier: Vec<Option<(usize, Transform)>> = vec![None; robot.links.len()];
-    let mut body_joint: Vec<Option<usize>> = vec![None]; // joint starting each body
-    carrier[robot.base_link] = Some((0, Transform::identity()));
-    for (k, j) in robot.joints.iter().enumerate() {
-        let (parent_body, parent_in_body) = carrier[j.parent].expect("parents come first");
-        if kind_of(k) == JointKind::Fixed {
-            carrier[j.child] = Some((parent_body, parent_in_body.compose(&j.origin)));
-        } else {
-            body_joint.push(Some(k));
-            carrier[j.child] = Some((body_joint.len() - 1, Transform::identity()));
-        }
-    }
-    let carrier: Vec<(usize, Transform)> = carrier
-        .into_iter()
-        .map(|c| c.expect("every link is reached"))
-        .collect();
+    let MergedBodies {
+        bodies: merged,
+        carrier,
+    } = robot.merged_bodies(|k| kind_of(k) != JointKind::Fixed);
 
     // 2. Bodies: summed mass properties and one compound collider each.
     let mut q_zero = *q0;
@@ -179,25 +167,12 @@ pub fn build_robot(
     q_zero[7] = 0.0;
     let poses = link_poses(robot, &q_zero, 0.0);
     let mut links: Vec<EngineLink> = Vec::new();
-    for (b, joint) in body_joint.iter().enumerate() {
-        let members: Vec<usize> = (0..robot.links.len())
-            .filter(|&l| carrier[l].0 == b)
-            .collect();
-        let frame_link = match joint {
-            Some(k) => robot.joints[*k].child,
-            None => robot.base_link,
-        };
-        let mut inertial = ModelBody::zero();
+    for m in &merged {
+        let (joint, frame_link, inertial) = (&m.joint, m.frame_link, m.inertial);
         let mut shapes: Vec<(Pose, SharedShape)> = Vec::new();
-        for &l in &members {
-            let t = &carrier[l].1;
-            if let Some(rb) = &robot.links[l].inertial {
-                inertial = inertial.combined(&rb.transformed(t));
-            }
-            for g in &robot.links[l].collisions {
-                let (o, shape) = shape_of(g, &robot.links[l].name)?;
-                shapes.push((pose(&t.compose(&o)), shape));
-            }
+        for (l, t, g) in m.collisions(&robot.links) {
+            let (o, shape) = shape_of(g, &robot.links[l].name)?;
+            shapes.push((pose(&t.compose(&o)), shape));
         }
         if inertial.mass <= 0.0 {
             return Err(SimError::Build {
@@ -325,7 +300,6 @@ pub fn build_robot(
         // Couple the fingers by their mimic relation.
         if bodies.fingers.len() > 1 {
             let driver = &bodies.links[bodies.fingers[0]];
-            let driver_joint = driver.joint.expect("finger has a joint");
             let driver_id = world
                 .multibody_joints
                 .rigid_body_link(driver.body)
@@ -333,11 +307,8 @@ pub fn build_robot(
                 .id;
             for &f in &bodies.fingers[1..] {
                 let link = &bodies.links[f];
-                let j = &robot.joints[link.joint.expect("finger has a joint")];
-                let (coeff, offset) = match j.mimic {
-                    Some(m) if m.joint == driver_joint => (m.multiplier, m.offset),
-                    _ => (1.0, 0.0),
-                };
+                let (coeff, offset) =
+                    robot.finger_relation(link.joint.expect("finger has a joint"));
                 let id = world
                     .multibody_joints
                     .rigid_body_link(link.body)
@@ -473,17 +444,7 @@ pub fn set_state(
         .filter(|(_, l)| l.kind != JointKind::Fixed)
         .map(|(i, l)| {
             let k = l.joint.expect("movable link has a joint");
-            let value = if k == robot.arm[0].joint {
-                q[6]
-            } else if k == robot.arm[1].joint {
-                q[7]
-            } else {
-                match robot.joints[k].mimic {
-                    Some(m) => m.multiplier * gripper + m.offset,
-                    None => gripper,
-                }
-            };
-            (i, value)
+            (i, robot.joint_value(k, q, gripper))
         })
         .collect();
     let mb = &world.multibody_joints[bodies.multibody];

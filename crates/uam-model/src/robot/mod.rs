@@ -7,6 +7,8 @@
 //! 8-DoF model (their links stay available, with their joints, for the engine and the renderer).
 
 mod elements;
+mod joint_values;
+mod merge;
 mod meshes;
 mod reduction;
 mod tree;
@@ -17,6 +19,7 @@ use std::path::{Path, PathBuf};
 use nalgebra::Vector3;
 
 pub use elements::{Geometry, Joint, JointKind, JointLimit, Link, Mimic, RigidBody, Shape};
+pub use merge::{MergedBodies, MergedBody, merge_links};
 pub use meshes::resolve_mesh;
 pub use urdf::check_inertia;
 
@@ -199,17 +202,14 @@ impl RobotModel {
     /// every finger joint, through its mimic relation, within its URDF limits. Lower closes,
     /// upper opens the gripper widest.
     pub fn gripper_range(&self) -> (f64, f64) {
-        let driver = self.gripper.joints[0];
         let mut range = (f64::NEG_INFINITY, f64::INFINITY);
         for &k in &self.gripper.joints {
-            let j = &self.joints[k];
-            let Some(l) = j.limit else { continue };
-            let (lo, hi) = match j.mimic.filter(|m| m.joint == driver && k != driver) {
-                Some(m) if m.multiplier != 0.0 => {
-                    let (a, b) = (
-                        (l.lower - m.offset) / m.multiplier,
-                        (l.upper - m.offset) / m.multiplier,
-                    );
+            let Some(l) = self.joints[k].limit else {
+                continue;
+            };
+            let (lo, hi) = match self.finger_relation(k) {
+                (m, o) if m != 0.0 => {
+                    let (a, b) = ((l.lower - o) / m, (l.upper - o) / m);
                     (a.min(b), a.max(b))
                 }
                 _ => (l.lower, l.upper),

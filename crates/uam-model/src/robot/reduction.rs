@@ -4,6 +4,7 @@
 
 use std::path::Path;
 
+use super::merge::merge_links;
 use super::tree::tree_order;
 use super::{
     ArmJoint, BASE_LINK, Body, END_EFFECTOR, Eq6Lengths, Gripper, JOINT_1, JOINT_2, Joint,
@@ -84,18 +85,23 @@ pub(super) fn reduce(
         gripper_joints.push(k);
     }
 
-    // Assign bodies and body-frame transforms, parents first.
-    let mut link_body = vec![Body::Base; links.len()];
-    let mut link_in_body = vec![Transform::identity(); links.len()];
+    // Everything but the two arm joints merged: three bodies, the fingers frozen at zero.
+    let merged = merge_links(&links, &joints, base, |k| k == j1 || k == j2);
+    let body_of = |b: usize| match merged.bodies[b].joint {
+        None => Body::Base,
+        Some(k) if k == j1 => Body::Link1,
+        Some(_) => Body::Link2,
+    };
+    let link_body: Vec<Body> = merged.carrier.iter().map(|(b, _)| body_of(*b)).collect();
+    let link_in_body: Vec<Transform> = merged.carrier.iter().map(|(_, t)| *t).collect();
     for (k, j) in joints.iter().enumerate() {
         let parent_body = link_body[j.parent];
-        let (body, t) = if k == j1 {
+        if k == j1 {
             if parent_body != Body::Base {
                 return Err(ModelError::Topology {
                     detail: format!("`{JOINT_1}` must hang from the quadrotor body"),
                 });
             }
-            (Body::Link1, Transform::identity())
         } else if k == j2 {
             if parent_body != Body::Link1 {
                 return Err(ModelError::Topology {
@@ -104,33 +110,24 @@ pub(super) fn reduce(
                     ),
                 });
             }
-            (Body::Link2, Transform::identity())
-        } else {
-            if j.kind != JointKind::Fixed {
-                if parent_body != Body::Link2 {
-                    return Err(ModelError::Topology {
-                        detail: format!(
-                            "movable joint `{}` is not below `{JOINT_2}`: only the gripper may add joints",
-                            j.name
-                        ),
-                    });
-                }
-                if !gripper_joints.contains(&k) {
-                    return Err(ModelError::Topology {
-                        detail: format!(
-                            "movable joint `{}` is not listed in the robot data's gripper joints",
-                            j.name
-                        ),
-                    });
-                }
+        } else if j.kind != JointKind::Fixed {
+            if parent_body != Body::Link2 {
+                return Err(ModelError::Topology {
+                    detail: format!(
+                        "movable joint `{}` is not below `{JOINT_2}`: only the gripper may add joints",
+                        j.name
+                    ),
+                });
             }
-            (
-                parent_body,
-                link_in_body[j.parent].compose(&j.transform(0.0)),
-            )
-        };
-        link_body[j.child] = body;
-        link_in_body[j.child] = t;
+            if !gripper_joints.contains(&k) {
+                return Err(ModelError::Topology {
+                    detail: format!(
+                        "movable joint `{}` is not listed in the robot data's gripper joints",
+                        j.name
+                    ),
+                });
+            }
+        }
     }
     if link_body[ee] != Body::Link2 {
         return Err(ModelError::Topology {
@@ -156,15 +153,13 @@ pub(super) fn reduce(
     }
 
     let mut bodies = [RigidBody::zero(); 3];
-    for (l, link) in links.iter().enumerate() {
-        if let Some(rb) = &link.inertial {
-            let slot = match link_body[l] {
-                Body::Base => 0,
-                Body::Link1 => 1,
-                Body::Link2 => 2,
-            };
-            bodies[slot] = bodies[slot].combined(&rb.transformed(&link_in_body[l]));
-        }
+    for (b, body) in merged.bodies.iter().enumerate() {
+        let slot = match body_of(b) {
+            Body::Base => 0,
+            Body::Link1 => 1,
+            Body::Link2 => 2,
+        };
+        bodies[slot] = body.inertial;
     }
     for (b, what) in bodies.iter().zip(["quadrotor body", "link 1", "link 2"]) {
         if b.mass <= 0.0 {
