@@ -10,6 +10,8 @@
 //!   forward dynamics ([`cholesky`]: the fixed-size factorisation of M);
 //! - [`rotor`] and [`actuation`]: Eq. 23-29 and N, H, B of Eq. 31-32;
 //! - [`wind`]: Eq. 35-37 with a seeded gust process;
+//! - [`forces`]: the generalized forces of the inputs, the rotors' gyroscopic torque and
+//!   external forces (the plant's force model);
 //! - [`sensors`] and [`plant`]: the noisy sensors and the RK4-integrated analytic plant;
 //! - [`interface`]: the [`Controller`] trait and the signals it exchanges;
 //! - [`record`]: plain per-step records of a run, for plots, logs, rendering and recording.
@@ -24,6 +26,7 @@ pub mod actuation;
 pub mod cholesky;
 pub mod dynamics;
 pub mod error;
+pub mod forces;
 pub mod interface;
 pub mod inverse_kinematics;
 pub mod kinematics;

@@ -7,55 +7,21 @@
 //! generalized force (wind). The inputs are held constant over a step (zero-order hold). A
 //! payload is a mass change of link 2 (the paper's own setup).
 //!
-//! Cost: each of the four RK4 stages is one [`Dynamics::evaluate`] (M factorised, `C q_d`,
-//! `G`, the frame maps) and one solve; what depends on the held inputs alone (the rotor wrench,
-//! the rotors' angular momentum) is computed once per step. The evaluation at the end state,
+//! The forces are the model's one force model ([`InputForces`], `forces.rs`). Cost: each of the
+//! four RK4 stages is one [`Dynamics::evaluate`] (M factorised, `C q_d`, `G`, the frame maps)
+//! and one solve; what depends on the held inputs alone (the rotor wrench, the rotors' angular
+//! momentum) is computed once per step. The evaluation at the end state,
 //! which gives the accelerometer its reading, is kept and serves as the first stage of the
 //! next step (same state; only the inputs change), so a step costs four evaluations, not five.
 
-use nalgebra::{Vector3, Vector4};
+use nalgebra::Vector3;
 
-use crate::actuation::{torque_forces, wrench_forces};
 use crate::dynamics::{Dynamics, Evaluation, Payload};
 use crate::error::ModelError;
+use crate::forces::InputForces;
 use crate::math::{Vector6, Vector8};
 use crate::robot::RobotModel;
-use crate::rotor::RotorSet;
 use crate::sensors::TrueState;
-
-/// The inputs of one step (zero-order hold) and what depends on them alone.
-struct HeldInputs {
-    /// Rotor wrench `[T, tau_x, tau_y, tau_z]` (N, N m, body frame), effectiveness included.
-    wrench: Vector4<f64>,
-    /// Joint torques (N m), effectiveness included.
-    joints: [f64; 2],
-    /// The rotors' angular momentum along z_b (kg m^2/s), from the thrusts produced.
-    momentum: f64,
-    /// External generalized force.
-    f_ext: Vector8,
-}
-
-impl HeldInputs {
-    fn new(rotors: &RotorSet, u: &Vector6, f_ext: &Vector8, scale: f64) -> Self {
-        let thrusts = Vector4::new(u[0], u[1], u[2], u[3]);
-        Self {
-            wrench: rotors.wrench(&thrusts) * scale,
-            joints: [u[4] * scale, u[5] * scale],
-            // The gyroscopic torque follows the commanded (clamped) thrusts.
-            momentum: rotors.angular_momentum(&thrusts),
-            f_ext: *f_ext,
-        }
-    }
-
-    /// `q_dd` at an evaluated state under these inputs.
-    fn accelerations(&self, e: &Evaluation) -> Vector8 {
-        let w = e.rates_to_body();
-        let mut tau = wrench_forces(e.rotation(), w, &self.wrench, self.joints) + self.f_ext;
-        let gyro = RotorSet::gyroscopic_torque_of(e.body_angular_velocity(), self.momentum);
-        tau += torque_forces(w, &gyro);
-        e.accelerations(&tau)
-    }
-}
 
 /// The dynamics evaluated at the current state, for the next step's first stage.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -186,7 +152,7 @@ impl AnalyticPlant {
     /// state as it was.
     pub fn step(&mut self, u: &Vector6, f_ext: &Vector8, dt: f64) -> Result<(), ModelError> {
         let u = self.clamp(u);
-        let held = HeldInputs::new(&self.empty.robot().rotors, &u, f_ext, self.actuator_scale);
+        let held = InputForces::new(&self.empty.robot().rotors, &u, f_ext, self.actuator_scale);
         let d = self.dynamics();
         let (q, qd) = (self.q, self.qd);
         let k1v = held.accelerations(&self.evaluate(&q, &qd)?);

@@ -6,15 +6,17 @@
 //!    of the root body's centre of mass `c = R c0`, world angular velocity, joint rates):
 //!    `T = [[I, -[c]x R W, 0], [0, R W, 0], [0, 0, I]]`, `M_model = T^T M_engine T`;
 //! 2. the engine's free accelerations under random inputs (rotor thrusts, drag and gyroscopic
-//!    torques, joint torques, gravity; a physics step of 1e-8 s so Rapier's semi-implicit terms
-//!    vanish) against `M^-1 (B u + tau_gyro - C q_dot - G)` mapped as
+//!    torques, joint torques, wind, gravity; a physics step of 1e-8 s so Rapier's semi-implicit
+//!    terms vanish) against `M^-1 (B u + tau_gyro + f_wind - C q_dot - G)`, the forces from the
+//!    analytic plant's force model (`uam_model::forces`), mapped as
 //!    `nu_dot = T q_dd + b` with `b_w = R W_dot Phi_dot` and
 //!    `b_v = -c x b_w + omega x (omega x c)`;
 //! 3. a 1 s open-loop flight of both from the same state with the same constant inputs
 //!    (engine at its scene step, RK4 analytic plant at 1 ms), reporting how far they drift apart.
 
 use nalgebra::Vector3;
-use uam_model::actuation::{body_torque_forces, generalized_forces};
+use uam_model::actuation::base_force_forces;
+use uam_model::forces::InputForces;
 use uam_model::math::{
     Matrix8, Vector8, euler_rates_to_body, euler_rates_to_body_dot, rotation_zyx, skew, wrap_angle,
 };
@@ -176,13 +178,11 @@ pub fn validate(
         let wind = Vector3::new(rng.uniform_in(-0.5, 0.5), rng.uniform_in(-0.5, 0.5), 0.0);
         plant.step(&PlantInput { u, wind }, tiny.dt)?;
         let nu_dot_engine = plant.engine_acceleration();
-        let omega_b = euler_rates_to_body(q[4], q[5]) * Vector3::new(qd[3], qd[4], qd[5]);
-        let thrusts = nalgebra::Vector4::new(u[0], u[1], u[2], u[3]);
-        let mut tau = generalized_forces(r, &q, &u, 1.0)
-            + body_torque_forces(&q, &r.gyroscopic_torque(&omega_b, &thrusts));
-        tau[0] += wind.x;
-        tau[1] += wind.y;
-        let qdd = dynamics.accelerations(&q, &qd, &tau)?;
+        let evaluation = dynamics.evaluate(&q, &qd)?;
+        let omega_b = *evaluation.body_angular_velocity();
+        // The analytic plant's own force model, the wind as a force at the body origin.
+        let qdd =
+            InputForces::new(r, &u, &base_force_forces(&wind), 1.0).accelerations(&evaluation);
         let rates = Vector3::new(qd[3], qd[4], qd[5]);
         let bias: Vector3<f64> = rotation_zyx(q[3], q[4], q[5])
             * euler_rates_to_body_dot(q[4], q[5], qd[4], qd[5])
