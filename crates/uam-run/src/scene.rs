@@ -222,77 +222,45 @@ fn line_of(text: &str, offset: usize) -> usize {
     text[..offset.min(text.len())].matches('\n').count() + 1
 }
 
-/// Finds the line of a dotted field such as `physics.dt` or `stands[1].width` in a TOML text
-/// (best effort: table headers and keys at the start of a line).
+/// The line of a dotted field such as `physics.dt`, `stands[1].width`, `initial.q[6]` or
+/// `waypoints[2]` in a TOML text, from the spans of the parsed document (`toml_edit`): the line
+/// of the last key of the path, of an `[[array]]` item's header, or of an array element. Text
+/// after a part's name or index (`bandwidth[2] (z)`) is ignored. `None` when the text does not
+/// parse or does not hold the key (a default value); an index beyond the array gives the line
+/// of the array's key.
 pub fn locate(text: &str, field: &str) -> Option<usize> {
-    let mut parts: Vec<(String, Option<usize>)> = field
-        .split('.')
-        .map(|p| match p.find('[') {
-            Some(i) => (
-                p[..i].to_string(),
-                p[i + 1..]
-                    .trim_end_matches(']')
-                    .split(']')
-                    .next()
-                    .and_then(|n| n.parse().ok()),
-            ),
-            None => (p.to_string(), None),
-        })
-        .collect();
-    let (key, key_index) = parts.pop()?;
-    let table = parts
-        .iter()
-        .map(|(n, _)| n.as_str())
-        .collect::<Vec<_>>()
-        .join(".");
-    // `waypoints[1]` names an item of an array of tables: the line of its `[[waypoints]]`.
-    if let Some(i) = key_index {
-        let name = if table.is_empty() {
-            key.clone()
-        } else {
-            format!("{table}.{key}")
-        };
-        let item = text
-            .lines()
-            .enumerate()
-            .filter(|(_, raw)| {
-                let l = raw.trim();
-                l.starts_with("[[") && header_of(l) == name
-            })
-            .nth(i);
-        if let Some((n, _)) = item {
-            return Some(n + 1);
+    let doc = toml_edit::Document::parse(text).ok()?;
+    let mut item = doc.as_item();
+    let mut span = None;
+    for part in field.split('.') {
+        let (name, indices) = field_part(part)?;
+        let (key, value) = item.as_table_like()?.get_key_value(name)?;
+        span = key.span().or(span);
+        item = value;
+        for i in indices {
+            let Some(element) = item.get(i) else {
+                return span.map(|s| line_of(text, s.start));
+            };
+            span = element.span().or(span);
+            item = element;
         }
     }
-    let index = parts.last().and_then(|(_, i)| *i);
-    let mut in_table = table.is_empty();
-    let mut seen = 0usize;
-    for (n, raw) in text.lines().enumerate() {
-        let l = raw.trim();
-        if l.starts_with('[') {
-            let header = header_of(l);
-            in_table = false;
-            if header == table {
-                if l.starts_with("[[") {
-                    in_table = index.is_none_or(|i| i == seen);
-                    seen += 1;
-                } else {
-                    in_table = true;
-                }
-            }
-            continue;
-        }
-        if in_table && l.split('=').next().map(str::trim) == Some(key.as_str()) {
-            return Some(n + 1);
-        }
-    }
-    None
+    span.map(|s| line_of(text, s.start))
 }
 
-/// The table name of a header line such as `[[waypoints]]   # lift` (`waypoints`).
-fn header_of(line: &str) -> &str {
-    let l = line.split('#').next().unwrap_or(line).trim();
-    l.trim_matches(|c| c == '[' || c == ']').trim()
+/// One part of a dotted field: its key and the indices after it (`q[6]` -> `("q", [6])`); what
+/// follows the name and the bracketed indices is ignored. `None` for an empty key.
+fn field_part(part: &str) -> Option<(&str, Vec<usize>)> {
+    let end = part.find(['[', ' ']).unwrap_or(part.len());
+    let name = &part[..end];
+    let mut indices = Vec::new();
+    let mut rest = &part[end..];
+    while let Some(inner) = rest.strip_prefix('[') {
+        let (index, after) = inner.split_once(']')?;
+        indices.push(index.trim().parse().ok()?);
+        rest = after;
+    }
+    (!name.is_empty()).then_some((name, indices))
 }
 
 /// A check's failure as `(field, message)`, from the settings' own structured errors.
@@ -670,5 +638,23 @@ mod tests {
         assert_eq!(locate(t, "physics.dt"), Some(3));
         assert_eq!(locate(t, "stands[1].width"), Some(9));
         assert_eq!(locate(t, "stands[0].width"), Some(6));
+        assert_eq!(locate(t, "stands[1]"), Some(7));
+        assert_eq!(locate(t, "stands[0].width[1] (y)"), Some(6));
+        assert_eq!(locate(t, "stands[5].width"), Some(4));
+        assert_eq!(locate(t, "physics.friction"), None);
+        assert_eq!(locate(t, ""), None);
+    }
+
+    #[test]
+    fn locate_follows_the_document_not_the_layout() {
+        // Dotted keys, inline tables, a multi-line array and a header with a comment.
+        let t = "physics.dt = 1\nwind = { mean_speed = 2 }\n[initial]\nq = [\n  0,\n  1,\n]\n[[waypoints]]   # lift\ntime = 0\n";
+        assert_eq!(locate(t, "physics.dt"), Some(1));
+        assert_eq!(locate(t, "wind.mean_speed"), Some(2));
+        assert_eq!(locate(t, "initial.q"), Some(4));
+        assert_eq!(locate(t, "initial.q[1]"), Some(6));
+        assert_eq!(locate(t, "initial.q[7]"), Some(4));
+        assert_eq!(locate(t, "waypoints[0]"), Some(8));
+        assert_eq!(locate(t, "waypoints[0].time"), Some(9));
     }
 }
