@@ -1,18 +1,11 @@
 //! The model and fuzzy commands from the command line: JSON on stdout, one-line errors with
 //! exit code 2.
 
-use std::path::Path;
-use std::process::{Command, Output};
+mod common;
 
 use serde_json::Value;
 
-fn uam(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_uam"))
-        .args(args)
-        .current_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("../.."))
-        .output()
-        .expect("uam runs")
-}
+use common::{error_line, uam};
 
 fn json(args: &[&str]) -> Value {
     let o = uam(args);
@@ -29,16 +22,9 @@ fn json(args: &[&str]) -> Value {
 fn fails_with_one_line(args: &[&str], needle: &str) {
     let o = uam(args);
     assert_eq!(o.status.code(), Some(2), "{args:?}");
-    let err = String::from_utf8_lossy(&o.stderr);
-    let first = err.lines().next().unwrap_or_default();
-    assert!(first.starts_with("error: "), "{err}");
+    let first = error_line(&o);
+    assert!(first.starts_with("error: "), "{first}");
     assert!(first.contains(needle), "{first} lacks {needle}");
-    for l in err.lines().skip(1).filter(|l| !l.trim().is_empty()) {
-        assert!(
-            l.starts_with("Usage:") || l.starts_with("For more information") || l.starts_with(' '),
-            "a second line that is not clap's usage: {l}"
-        );
-    }
     assert!(o.stdout.is_empty());
 }
 

@@ -1,29 +1,14 @@
 //! `uam run`, `uam compare` and `uam validate-dynamics` end to end: their files, their exit
 //! codes, and one clear line for every kind of bad input.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 use serde_json::Value;
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn uam(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_uam"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("uam runs")
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("uam-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+use common::{assert_ok, error_line, ok_json, read_json, root, tmp, uam};
 
 fn write_scene(dir: &Path, name: &str, text: &str) -> PathBuf {
     let p = dir.join(name);
@@ -31,35 +16,21 @@ fn write_scene(dir: &Path, name: &str, text: &str) -> PathBuf {
     p
 }
 
-/// The error line of a failed command: one line, or clap's usage error whose further lines
-/// are only its usage and its pointer to `--help`.
-fn stderr_line(o: &Output) -> String {
-    let e = String::from_utf8_lossy(&o.stderr).to_string();
-    for l in e.lines().skip(1).filter(|l| !l.trim().is_empty()) {
-        assert!(
-            l.starts_with("Usage:") || l.starts_with("For more information") || l.starts_with(' '),
-            "not one line: {e}"
-        );
-    }
-    e.lines().next().unwrap_or_default().to_string()
-}
-
 const HOVER_AT: &str = "scenes/hover.toml";
+
+/// `uam command scenes/hover.toml --out out extra...`.
+fn on_hover(command: &str, out: &Path, extra: &[&str]) -> Output {
+    let mut args = vec![command, HOVER_AT, "--out", out.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    uam(&args)
+}
 
 #[test]
 fn run_writes_summary_timeseries_and_plots() {
     let out = tmp("run");
-    let o = uam(&[
-        "run",
-        HOVER_AT,
-        "--out",
-        out.to_str().unwrap(),
-        "--duration",
-        "1.0",
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let s: Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let o = on_hover("run", &out, &["--duration", "1.0"]);
+    assert_ok(&o);
+    let s: Value = read_json(&out.join("summary.json"));
     for key in [
         "scene",
         "controller",
@@ -112,32 +83,18 @@ fn run_writes_summary_timeseries_and_plots() {
 #[test]
 fn overrides_change_the_controller_and_seed() {
     let out = tmp("override");
-    let o = uam(&[
+    let o = on_hover(
         "run",
-        HOVER_AT,
-        "--out",
-        out.to_str().unwrap(),
-        "--duration=0.5",
-        "--controller",
-        "dob-pd",
-        "--seed",
-        "99",
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let s: Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+        &out,
+        &["--duration=0.5", "--controller", "dob-pd", "--seed", "99"],
+    );
+    assert_ok(&o);
+    let s: Value = read_json(&out.join("summary.json"));
     assert_eq!(s["controller"], "dob-pd");
     assert_eq!(s["seed"], 99);
-    let o = uam(&[
-        "run",
-        HOVER_AT,
-        "--out",
-        out.to_str().unwrap(),
-        "--controller",
-        "fuzzy-pid",
-    ]);
+    let o = on_hover("run", &out, &["--controller", "fuzzy-pid"]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(stderr_line(&o).contains("fuzzy-pid"));
+    assert!(error_line(&o).contains("fuzzy-pid"));
 }
 
 #[test]
@@ -149,7 +106,7 @@ fn bad_scenes_name_the_file_line_and_field() {
         let p = write_scene(&dir, name, text);
         let o = uam(&["run", p.to_str().unwrap(), "--out", out.to_str().unwrap()]);
         assert_eq!(o.status.code(), Some(2), "{name}");
-        let e = stderr_line(&o);
+        let e = error_line(&o);
         for n in needles {
             assert!(e.contains(n), "{name}: `{e}` lacks `{n}`");
         }
@@ -191,7 +148,7 @@ fn bad_scenes_name_the_file_line_and_field() {
         out.to_str().unwrap(),
     ]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(stderr_line(&o).contains("does_not_exist.toml"));
+    assert!(error_line(&o).contains("does_not_exist.toml"));
 }
 
 #[test]
@@ -209,9 +166,8 @@ fn a_diverging_run_keeps_its_outputs_and_exits_3() {
         "{}",
         String::from_utf8_lossy(&o.stderr)
     );
-    assert!(stderr_line(&o).contains("crashed"));
-    let s: Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert!(error_line(&o).contains("crashed"));
+    let s: Value = read_json(&out.join("summary.json"));
     assert_eq!(s["complete"], false);
     assert_eq!(s["stop"]["kind"], "diverged");
     assert!(s["stop"]["reason"].as_str().unwrap().contains("crashed"));
@@ -227,8 +183,7 @@ fn a_diverging_run_keeps_its_outputs_and_exits_3() {
 #[test]
 fn validate_dynamics_reports_json_and_passes() {
     let o = uam(&["validate-dynamics", "--samples", "5", "--json"]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let v = ok_json(&o);
     assert_eq!(v["passed"], true);
     assert!(v["mass_matrix_max_rel_error"].as_f64().unwrap() <= 1e-9);
     assert!(v["acceleration_max_rel_error"].as_f64().unwrap() <= 1e-6);
@@ -238,20 +193,11 @@ fn validate_dynamics_reports_json_and_passes() {
 #[test]
 fn compare_writes_a_table_and_overlaid_plots() {
     let out = tmp("compare");
-    let o = uam(&[
-        "compare",
-        HOVER_AT,
-        "--out",
-        out.to_str().unwrap(),
-        "--duration",
-        "1.0",
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = on_hover("compare", &out, &["--duration", "1.0"]);
+    assert_ok(&o);
     let md = std::fs::read_to_string(out.join("comparison.md")).unwrap();
     assert!(md.contains("| rms_error.x |") && md.contains("dob-flc") && md.contains("dob-pd"));
-    let j: Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("comparison.json")).unwrap())
-            .unwrap();
+    let j: Value = read_json(&out.join("comparison.json"));
     assert_eq!(j["dob-flc"]["controller"], "dob-flc");
     assert_eq!(j["dob-pd"]["controller"], "dob-pd");
     assert!(

@@ -2,37 +2,25 @@
 //! a saved run. Rendering needs a graphics adapter (Mesa's CPU drivers are enough; `.ci/run`
 //! installs them).
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use std::path::Path;
 use std::process::{Command, Output};
 
-use serde_json::Value;
+use common::{ok_json, tmp, uam_command};
 
 fn uam(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_uam"))
-        .args(args)
-        .current_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("../.."))
+    uam_command(args)
         .env("XDG_RUNTIME_DIR", std::env::temp_dir())
         .output()
         .expect("uam runs")
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("uam-vis-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn ok(o: &Output) -> Value {
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    serde_json::from_slice(&o.stdout).expect("JSON on stdout")
 }
 
 #[test]
 fn run_saves_a_rerun_recording() {
     let d = tmp("rerun");
     let rrd = d.join("hover.rrd");
-    ok(&uam(&[
+    ok_json(&uam(&[
         "run",
         "scenes/hover.toml",
         "--out",
@@ -63,7 +51,7 @@ fn run_saves_a_rerun_recording() {
 fn render_simulates_and_replays_into_videos_and_frames() {
     let d = tmp("render");
     let mp4 = d.join("hover.mp4");
-    let v = ok(&uam(&[
+    let v = ok_json(&uam(&[
         "render",
         "scenes/hover.toml",
         "--out",
@@ -81,7 +69,7 @@ fn render_simulates_and_replays_into_videos_and_frames() {
 
     // replay a saved run into PNG frames, with the side camera
     let run = d.join("run");
-    ok(&uam(&[
+    ok_json(&uam(&[
         "run",
         "scenes/hover.toml",
         "--out",
@@ -90,7 +78,7 @@ fn render_simulates_and_replays_into_videos_and_frames() {
         "0.5",
     ]));
     let frames = d.join("frames");
-    let v = ok(&uam(&[
+    let v = ok_json(&uam(&[
         "render",
         "scenes/hover.toml",
         "--from-run",

@@ -3,28 +3,18 @@
 //! signal, the process exits 130; and a very long run holds its memory steady (nothing is kept
 //! per frame).
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use std::path::Path;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
 use serde_json::Value;
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("uam-int-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+use common::{read_json, tmp, uam_command};
 
 fn spawn(args: &[&str]) -> Child {
-    Command::new(env!("CARGO_BIN_EXE_uam"))
-        .args(args)
-        .current_dir(root())
-        .stdin(Stdio::null())
+    uam_command(args)
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
@@ -72,8 +62,7 @@ fn check_interrupted(dir: &Path, child: Child, sig: &str) -> Value {
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(130), "{stderr}");
     assert!(stderr.contains(sig), "{stderr}");
-    let s: Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let s: Value = read_json(&dir.join("summary.json"));
     assert_eq!(s["complete"], false);
     assert_eq!(s["stop"]["kind"], "interrupted");
     assert!(s["stop"]["reason"].as_str().unwrap().contains(sig));

@@ -3,43 +3,17 @@
 //! cost, improves it on a quick problem, and writes a gains file that `run`, `compare` and
 //! `sweep` accept. Short runs of the paper scene on the analytic engine.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+mod common;
+
+use std::path::Path;
 
 use serde_json::Value;
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn uam(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_uam"))
-        .args(args)
-        .current_dir(root())
-        .stdin(Stdio::null())
-        .output()
-        .expect("uam runs")
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("uam-study-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
-
-fn ok(o: &Output) -> Value {
-    assert!(
-        o.status.success(),
-        "exit {:?}: {}",
-        o.status.code(),
-        String::from_utf8_lossy(&o.stderr)
-    );
-    serde_json::from_slice(&o.stdout).expect("JSON on stdout")
-}
+use common::{fresh, ok_json, read_json, uam};
 
 #[test]
 fn a_study_compares_every_metric_over_paired_seeds() {
-    let d = tmp("study");
+    let d = fresh("study");
     let out = d.to_str().unwrap();
     let args = [
         "study",
@@ -55,10 +29,9 @@ fn a_study_compares_every_metric_over_paired_seeds() {
         "--resamples",
         "500",
     ];
-    let v = ok(&uam(&args));
+    let v = ok_json(&uam(&args));
     assert_eq!(v["seeds"], 8);
-    let s: Value =
-        serde_json::from_str(&std::fs::read_to_string(d.join("study.json")).unwrap()).unwrap();
+    let s: Value = read_json(&d.join("study.json"));
     let metrics = s["study"]["metrics"].as_array().unwrap();
     let names: Vec<&str> = metrics
         .iter()
@@ -98,18 +71,17 @@ fn a_study_compares_every_metric_over_paired_seeds() {
     );
     // The same command again resumes: no run is repeated, the same study comes out.
     let again = uam(&args);
-    ok(&again);
+    ok_json(&again);
     assert!(String::from_utf8_lossy(&again.stderr).contains("16 of 16 runs already done"));
-    let s2: Value =
-        serde_json::from_str(&std::fs::read_to_string(d.join("study.json")).unwrap()).unwrap();
+    let s2: Value = read_json(&d.join("study.json"));
     assert_eq!(s2["study"], s["study"]);
 }
 
 #[test]
 fn tuning_improves_the_objective_and_its_gains_are_accepted() {
-    let d = tmp("tune");
+    let d = fresh("tune");
     let out = d.to_str().unwrap();
-    let v = ok(&uam(&[
+    let v = ok_json(&uam(&[
         "tune",
         "scenes/paper.toml",
         "--controller",
@@ -138,15 +110,14 @@ fn tuning_improves_the_objective_and_its_gains_are_accepted() {
     assert_eq!(csv.lines().count(), 1 + 12, "every evaluation is a row");
     assert!(csv.starts_with("eval,generation,cost,tracking,saturated,diverged,dropped,kp.x,"));
     assert!(d.join("convergence.png").is_file());
-    let t: Value =
-        serde_json::from_str(&std::fs::read_to_string(d.join("tune.json")).unwrap()).unwrap();
+    let t: Value = read_json(&d.join("tune.json"));
     assert_eq!(t["evaluations"], 12);
     assert_eq!(t["complete"], true);
     // The gains file is accepted by run and sweep, and changes the run.
     let gains = d.join("gains.toml");
     let g = gains.to_str().unwrap();
-    let plain = tmp("plain");
-    let with = tmp("with");
+    let plain = fresh("plain");
+    let with = fresh("with");
     for (dir, extra) in [(&plain, None), (&with, Some(g))] {
         let mut args = vec![
             "run",
@@ -161,20 +132,18 @@ fn tuning_improves_the_objective_and_its_gains_are_accepted() {
         if let Some(g) = extra {
             args.extend(["--gains", g]);
         }
-        ok(&uam(&args));
+        ok_json(&uam(&args));
     }
     let rms = |dir: &Path| -> Value {
-        let s: Value =
-            serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap())
-                .unwrap();
+        let s: Value = read_json(&dir.join("summary.json"));
         s["rms_error"].clone()
     };
     assert_ne!(rms(&plain), rms(&with));
-    ok(&uam(&[
+    ok_json(&uam(&[
         "sweep",
         "scenes/paper.toml",
         "--out",
-        tmp("gsweep").to_str().unwrap(),
+        fresh("gsweep").to_str().unwrap(),
         "--engine",
         "analytic",
         "--duration",

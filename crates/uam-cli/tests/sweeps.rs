@@ -4,38 +4,14 @@
 //! unknown or invalid `--vary` keys are refused (exit 2) before a run starts. Short runs of the
 //! paper scene on the analytic engine (noise, wind, payload: seeds matter).
 
+mod common;
+
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn uam(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_uam"))
-        .args(args)
-        .current_dir(root())
-        .stdin(Stdio::null())
-        .output()
-        .expect("uam runs")
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("uam-sweep-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
-
-fn ok(o: &Output) {
-    assert!(
-        o.status.success(),
-        "exit {:?}: {}",
-        o.status.code(),
-        String::from_utf8_lossy(&o.stderr)
-    );
-}
+use common::{assert_ok, fresh, uam, uam_command};
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).to_string()
@@ -75,12 +51,12 @@ fn sweep(out: &Path, extra: &[&str]) -> Output {
 
 #[test]
 fn runs_do_not_depend_on_jobs() {
-    let (a, b) = (tmp("jobs1"), tmp("jobs2"));
-    ok(&sweep(
+    let (a, b) = (fresh("jobs1"), fresh("jobs2"));
+    assert_ok(&sweep(
         &a,
         &["--jobs", "1", "--vary", "wind.mean_speed=0,4"],
     ));
-    ok(&sweep(
+    assert_ok(&sweep(
         &b,
         &["--jobs", "2", "--vary", "wind.mean_speed=0,4"],
     ));
@@ -97,21 +73,21 @@ fn runs_do_not_depend_on_jobs() {
 
 #[test]
 fn merged_shards_equal_the_unsharded_sweep() {
-    let whole = tmp("whole");
-    ok(&sweep(&whole, &["--jobs", "2"]));
-    let shards: Vec<PathBuf> = (0..3).map(|k| tmp(&format!("shard{k}"))).collect();
+    let whole = fresh("whole");
+    assert_ok(&sweep(&whole, &["--jobs", "2"]));
+    let shards: Vec<PathBuf> = (0..3).map(|k| fresh(&format!("shard{k}"))).collect();
     for (k, d) in shards.iter().enumerate() {
-        ok(&sweep(d, &["--jobs", "1", "--shard", &format!("{k}/3")]));
+        assert_ok(&sweep(d, &["--jobs", "1", "--shard", &format!("{k}/3")]));
     }
-    let merged = tmp("merged");
+    let merged = fresh("merged");
     let s: Vec<&str> = shards.iter().map(|d| d.to_str().unwrap()).collect();
     let mut args = vec!["sweep-merge", "--out", merged.to_str().unwrap()];
     args.extend(&s);
-    ok(&uam(&args));
+    assert_ok(&uam(&args));
     assert_eq!(table(&merged), table(&whole));
     // The merged folder is the whole sweep: running it again skips every run.
     let again = sweep(&merged, &["--jobs", "1"]);
-    ok(&again);
+    assert_ok(&again);
     assert!(
         stderr(&again).contains("6 of 6 runs already done"),
         "{}",
@@ -122,7 +98,7 @@ fn merged_shards_equal_the_unsharded_sweep() {
     let o = uam(&[
         "sweep-merge",
         "--out",
-        tmp("m2").to_str().unwrap(),
+        fresh("m2").to_str().unwrap(),
         s[0],
         s[2],
     ]);
@@ -133,8 +109,8 @@ fn merged_shards_equal_the_unsharded_sweep() {
         stderr(&o)
     );
     // Shards of another sweep are refused.
-    let other = tmp("other");
-    ok(&uam(&[
+    let other = fresh("other");
+    assert_ok(&uam(&[
         "sweep",
         "scenes/paper.toml",
         "--out",
@@ -151,7 +127,7 @@ fn merged_shards_equal_the_unsharded_sweep() {
     let o = uam(&[
         "sweep-merge",
         "--out",
-        tmp("m3").to_str().unwrap(),
+        fresh("m3").to_str().unwrap(),
         s[0],
         other.to_str().unwrap(),
         s[2],
@@ -166,8 +142,8 @@ fn merged_shards_equal_the_unsharded_sweep() {
 
 #[test]
 fn a_folder_of_another_sweep_or_a_bad_key_is_refused_before_any_run() {
-    let d = tmp("refuse");
-    ok(&sweep(&d, &["--controller", "dob-pd"]));
+    let d = fresh("refuse");
+    assert_ok(&sweep(&d, &["--controller", "dob-pd"]));
     let o = sweep(&d, &["--controller", "both"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(
@@ -182,7 +158,7 @@ fn a_folder_of_another_sweep_or_a_bad_key_is_refused_before_any_run() {
         ("stands[5].top[0]=1", "index 5"),
         ("seed=1,2", "--seeds"),
     ] {
-        let fresh = tmp("badkey");
+        let fresh = fresh("badkey");
         let o = sweep(&fresh, &["--vary", arg]);
         assert_eq!(o.status.code(), Some(2), "{arg}: {}", stderr(&o));
         let e = stderr(&o);
@@ -193,7 +169,7 @@ fn a_folder_of_another_sweep_or_a_bad_key_is_refused_before_any_run() {
 
 #[test]
 fn an_interrupted_sweep_run_again_completes_with_every_row_once() {
-    let d = tmp("interrupt");
+    let d = fresh("interrupt");
     let out = d.to_str().unwrap();
     let args = [
         "sweep",
@@ -209,10 +185,7 @@ fn an_interrupted_sweep_run_again_completes_with_every_row_once() {
         "--jobs",
         "2",
     ];
-    let mut child = Command::new(env!("CARGO_BIN_EXE_uam"))
-        .args(args)
-        .current_dir(root())
-        .stdin(Stdio::null())
+    let mut child = uam_command(&args)
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
@@ -250,7 +223,7 @@ fn an_interrupted_sweep_run_again_completes_with_every_row_once() {
     let rows = first.len() - 1;
     assert!((2..16).contains(&rows), "{rows} rows");
     let again = uam(&args);
-    ok(&again);
+    assert_ok(&again);
     assert!(
         stderr(&again).contains("already done"),
         "{}",
@@ -278,8 +251,8 @@ fn an_interrupted_sweep_run_again_completes_with_every_row_once() {
 
 #[test]
 fn keep_runs_writes_one_summary_per_run_and_gains_change_the_runs() {
-    let d = tmp("keep");
-    ok(&sweep(&d, &["--keep-runs", "--controller", "dob-pd"]));
+    let d = fresh("keep");
+    assert_ok(&sweep(&d, &["--keep-runs", "--controller", "dob-pd"]));
     assert_eq!(std::fs::read_dir(d.join("runs")).unwrap().count(), 3);
     let s = std::fs::read_to_string(d.join("runs/s0-dob-pd/summary.json")).unwrap();
     let v: serde_json::Value = serde_json::from_str(&s).unwrap();
@@ -287,7 +260,7 @@ fn keep_runs_writes_one_summary_per_run_and_gains_change_the_runs() {
     assert_eq!(v["files"], serde_json::json!(["summary.json"]));
     assert!(!d.join("runs/s0-dob-pd/timeseries.csv").exists());
     // A gains file: twice the PD gains.
-    let g = tmp("gains");
+    let g = fresh("gains");
     std::fs::create_dir_all(&g).unwrap();
     let file = g.join("gains.toml");
     std::fs::write(
@@ -295,14 +268,14 @@ fn keep_runs_writes_one_summary_per_run_and_gains_change_the_runs() {
         "[controller.pd]\nkp = [8, 8, 18, 32, 512, 512, 288, 288]\nkd = [7, 7, 11, 14, 51, 51, 43, 43]\n",
     )
     .unwrap();
-    let e = tmp("gained");
-    ok(&sweep(
+    let e = fresh("gained");
+    assert_ok(&sweep(
         &e,
         &["--controller", "dob-pd", "--gains", file.to_str().unwrap()],
     ));
     assert_ne!(table(&d)[1], table(&e)[1]);
     std::fs::write(&file, "[controller.pd]\nkp = [1, 2]\n").unwrap();
-    let o = sweep(&tmp("badgains"), &["--gains", file.to_str().unwrap()]);
+    let o = sweep(&fresh("badgains"), &["--gains", file.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--gains"), "{}", stderr(&o));
 }

@@ -1,8 +1,11 @@
-//! Shared helpers of the CLI tests: scene files edited in place with `toml_edit`, keeping their
-//! shape (comments, order, `[[array]]` items) so errors still point at real lines.
+//! Shared helpers of the CLI tests: the `uam` binary run in the workspace root, fresh temporary
+//! folders, the checks of its output (success with JSON, one error line), and scene files
+//! edited in place with `toml_edit`, keeping their shape (comments, order, `[[array]]` items)
+//! so errors still point at real lines.
 #![allow(dead_code, unreachable_pub)]
 
 use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
 
 use toml_edit::{DocumentMut, Item, Value};
 
@@ -11,12 +14,68 @@ pub fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-/// A fresh, empty folder under the system's temporary folder.
-pub fn tmp(name: &str) -> PathBuf {
+/// A fresh path under the system's temporary folder, named after the test process and
+/// `name`; whatever was there is removed and nothing is created (for commands that create
+/// their output folder themselves).
+pub fn fresh(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("uam-cli-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// A fresh, empty folder under the system's temporary folder.
+pub fn tmp(name: &str) -> PathBuf {
+    let d = fresh(name);
     std::fs::create_dir_all(&d).unwrap();
     d
+}
+
+/// The `uam` binary with `args`, to run in the workspace root with stdin closed.
+pub fn uam_command(args: &[&str]) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_uam"));
+    c.args(args).current_dir(root()).stdin(Stdio::null());
+    c
+}
+
+/// Runs `uam args` in the workspace root to its end; its exit status and output.
+pub fn uam(args: &[&str]) -> Output {
+    uam_command(args).output().expect("uam runs")
+}
+
+/// Asserts that the command succeeded (else its exit code and stderr).
+pub fn assert_ok(o: &Output) {
+    assert!(
+        o.status.success(),
+        "exit {:?}: {}",
+        o.status.code(),
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+/// Asserts that the command succeeded; the JSON it printed on stdout.
+pub fn ok_json(o: &Output) -> serde_json::Value {
+    assert_ok(o);
+    serde_json::from_slice(&o.stdout).expect("JSON on stdout")
+}
+
+/// The JSON file at `path`, parsed.
+pub fn read_json(path: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(path)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{} is not JSON: {e}", path.display()))
+}
+
+/// The error line of a failed command: one line, or clap's usage error whose further lines
+/// are only its usage and its pointer to `--help`.
+pub fn error_line(o: &Output) -> String {
+    let e = String::from_utf8_lossy(&o.stderr).to_string();
+    for l in e.lines().skip(1).filter(|l| !l.trim().is_empty()) {
+        assert!(
+            l.starts_with("Usage:") || l.starts_with("For more information") || l.starts_with(' '),
+            "not one line: {e}"
+        );
+    }
+    e.lines().next().unwrap_or_default().to_string()
 }
 
 enum Segment {
