@@ -29,9 +29,7 @@ impl MergedBody {
         &'a self,
         links: &'a [Link],
     ) -> impl Iterator<Item = (usize, &'a Transform, &'a Geometry)> + 'a {
-        self.links
-            .iter()
-            .flat_map(move |(l, t)| links[*l].collisions.iter().map(move |g| (*l, t, g)))
+        self.elements(links, |l| &l.collisions)
     }
 
     /// The visual elements of the body's links, like [`Self::collisions`].
@@ -39,9 +37,17 @@ impl MergedBody {
         &'a self,
         links: &'a [Link],
     ) -> impl Iterator<Item = (usize, &'a Transform, &'a Geometry)> + 'a {
+        self.elements(links, |l| &l.visuals)
+    }
+
+    fn elements<'a>(
+        &'a self,
+        links: &'a [Link],
+        of: fn(&Link) -> &Vec<Geometry>,
+    ) -> impl Iterator<Item = (usize, &'a Transform, &'a Geometry)> + 'a {
         self.links
             .iter()
-            .flat_map(move |(l, t)| links[*l].visuals.iter().map(move |g| (*l, t, g)))
+            .flat_map(move |(l, t)| of(&links[*l]).iter().map(move |g| (*l, t, g)))
     }
 }
 
