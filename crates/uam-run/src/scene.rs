@@ -248,6 +248,35 @@ pub fn locate(text: &str, field: &str) -> Option<usize> {
     span.map(|s| line_of(text, s.start))
 }
 
+/// The key whose value holds byte `offset` of a TOML text, the innermost where values nest
+/// (inline tables, arrays); `None` when the text does not parse or `offset` lies in no value.
+fn key_at(text: &str, offset: usize) -> Option<String> {
+    let doc = toml_edit::Document::parse(text).ok()?;
+    key_in_table(doc.as_table(), offset).map(str::to_string)
+}
+
+fn key_in_table(table: &toml_edit::Table, offset: usize) -> Option<&str> {
+    table.iter().find_map(|(key, item)| match item {
+        toml_edit::Item::Table(t) => key_in_table(t, offset),
+        toml_edit::Item::ArrayOfTables(a) => a.iter().find_map(|t| key_in_table(t, offset)),
+        toml_edit::Item::Value(v) => key_in_value(key, v, offset),
+        toml_edit::Item::None => None,
+    })
+}
+
+/// `key` if its value `value` holds `offset`, or the innermost key inside it that does.
+fn key_in_value<'a>(key: &'a str, value: &'a toml_edit::Value, offset: usize) -> Option<&'a str> {
+    if !value.span().is_some_and(|s| s.contains(&offset)) {
+        return None;
+    }
+    let inner = match value {
+        toml_edit::Value::InlineTable(t) => t.iter().find_map(|(k, v)| key_in_value(k, v, offset)),
+        toml_edit::Value::Array(a) => a.iter().find_map(|v| key_in_value(key, v, offset)),
+        _ => None,
+    };
+    Some(inner.unwrap_or(key))
+}
+
 /// One part of a dotted field: its key and the indices after it (`q[6]` -> `("q", [6])`); what
 /// follows the name and the bracketed indices is ignored. `None` for an empty key.
 fn field_part(part: &str) -> Option<(&str, Vec<usize>)> {
@@ -308,12 +337,12 @@ impl Scene {
         let scene: Scene = toml::from_str(text).map_err(|e| {
             let line = e.span().map(|s| line_of(text, s.start));
             let mut message = e.message().trim().replace('\n', " ");
-            // Name the field when the message does not (type errors): the key on that line.
-            if let Some(key) = line
-                .and_then(|l| text.lines().nth(l - 1))
-                .and_then(|l| l.split_once('='))
-                .map(|(k, _)| k.trim().to_string())
-                .filter(|k| !k.is_empty() && !k.starts_with('[') && !message.contains(k.as_str()))
+            // Name the field when the message does not (type errors): the key whose value
+            // holds the error.
+            if let Some(key) = e
+                .span()
+                .and_then(|s| key_at(text, s.start))
+                .filter(|k| !message.contains(k.as_str()))
             {
                 message = format!("field `{key}`: {message}");
             }
@@ -656,5 +685,16 @@ mod tests {
         assert_eq!(locate(t, "initial.q[7]"), Some(4));
         assert_eq!(locate(t, "waypoints[0]"), Some(8));
         assert_eq!(locate(t, "waypoints[0].time"), Some(9));
+    }
+
+    #[test]
+    fn a_type_error_names_the_key_of_its_value() {
+        let at = |t: &str, needle: &str| key_at(t, t.find(needle).unwrap());
+        let t = "name = \"a\"\n[physics]\ndt = \"x\"\nwind = { mean_speed = \"y\", gust_std = 1 }\n[[waypoints]]\nposition = [0, \"z\", 1]\n";
+        assert_eq!(at(t, "\"x\"").as_deref(), Some("dt"));
+        assert_eq!(at(t, "\"y\"").as_deref(), Some("mean_speed"));
+        assert_eq!(at(t, "{").as_deref(), Some("wind"));
+        assert_eq!(at(t, "\"z\"").as_deref(), Some("position"));
+        assert_eq!(at(t, "[physics]"), None);
     }
 }
