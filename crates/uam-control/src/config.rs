@@ -7,7 +7,7 @@
 //! its commanded acceleration.
 
 use serde::{Deserialize, Serialize};
-use uam_model::{Dynamics, RobotModel, Vector8};
+use uam_model::{Dynamics, SharedRobot, Vector8};
 
 use crate::error::ControlError;
 use crate::fuzzy;
@@ -168,8 +168,9 @@ impl Default for ObserverConfig {
 }
 
 impl ObserverConfig {
-    /// `M_n` for `robot`: the configured values or the hover diagonal.
-    pub fn nominal_for(&self, robot: &RobotModel) -> Vector8 {
+    /// `M_n` for `robot`: the configured values or the hover diagonal (the robot shared if
+    /// given as an `Arc`).
+    pub fn nominal_for(&self, robot: impl SharedRobot) -> Vector8 {
         match &self.nominal_inertia {
             Some(m) => Vector8::from_column_slice(m),
             None => {

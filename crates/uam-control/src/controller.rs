@@ -16,7 +16,7 @@ use nalgebra::Vector3;
 use uam_model::actuation::generalized_forces;
 use uam_model::math::{rotation_zyx, wrap_angle};
 use uam_model::{
-    ControlOutput, Controller, Diagnostics, Measurement, Reference, RobotModel, Vector8,
+    ControlOutput, Controller, Diagnostics, Measurement, Reference, SharedRobot, Vector8,
 };
 
 use crate::allocation::Allocator;
@@ -59,9 +59,10 @@ pub struct DobController {
 }
 
 impl DobController {
-    /// Builds the controller for `robot` at control period `dt` (s).
+    /// Builds the controller for `robot` at control period `dt` (s); the controller keeps no
+    /// copy of the robot.
     pub fn new(
-        robot: &RobotModel,
+        robot: impl SharedRobot,
         config: &ControllerConfig,
         dt: f64,
     ) -> Result<Self, ControlError> {
@@ -72,7 +73,8 @@ impl DobController {
                 detail: format!("{dt} s must be positive"),
             });
         }
-        let nominal = config.observer.nominal_for(robot);
+        let robot = robot.shared();
+        let nominal = config.observer.nominal_for(&robot);
         let bandwidth = Vector8::from_column_slice(&config.observer.bandwidth);
         let outer = match config.kind {
             ControllerKind::DobFlc => OuterLoop::Fuzzy(config.fuzzy.clone()),
@@ -83,7 +85,7 @@ impl DobController {
             kind: config.kind,
             outer,
             observer: DisturbanceObserver::new(bandwidth, nominal, dt),
-            allocator: Allocator::new(robot),
+            allocator: Allocator::new(&robot),
             nominal,
             gravity: robot.gravity,
             max_tilt: config.attitude.max_tilt,

@@ -10,12 +10,14 @@
 //! theta2)` with `b` the tool offset of Eq. 6 at zero yaw, differentiated by hand. All derivatives
 //! are analytic.
 
+use std::sync::Arc;
+
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 use uam_model::inverse_kinematics::inverse_kinematics;
 use uam_model::math::{axis_angle, euler_zyx, rot_z, rotation_zyx, wrap_angle};
 use uam_model::robot::Eq6Lengths;
-use uam_model::{Reference, RobotModel, Vector8};
+use uam_model::{Reference, RobotModel, SharedRobot, Vector8};
 
 use crate::error::ControlError;
 
@@ -171,7 +173,7 @@ impl TaskTrajectory {
 #[derive(Debug, Clone)]
 pub struct JointTrajectory {
     task: TaskTrajectory,
-    robot: RobotModel,
+    robot: Arc<RobotModel>,
     lengths: Eq6Lengths,
     previous: Option<Vector8>,
 }
@@ -190,11 +192,12 @@ const MIN_SIN_THETA1: f64 = 1e-3;
 
 impl JointTrajectory {
     /// Maps `task` through the robot's IK; every waypoint must have a solution within the
-    /// joint limits, else the error names it.
-    pub fn new(robot: &RobotModel, task: TaskTrajectory) -> Result<Self, ControlError> {
+    /// joint limits, else the error names it. The robot is shared if given as an `Arc`.
+    pub fn new(robot: impl SharedRobot, task: TaskTrajectory) -> Result<Self, ControlError> {
+        let robot = robot.shared();
         for (i, w) in task.waypoints().iter().enumerate() {
             let r = rotation_zyx(w.euler_zyx[0], w.euler_zyx[1], w.euler_zyx[2]);
-            let sol = inverse_kinematics(robot, &Vector3::from(w.position), &r).map_err(|e| {
+            let sol = inverse_kinematics(&robot, &Vector3::from(w.position), &r).map_err(|e| {
                 ControlError::UnreachableWaypoint {
                     index: i,
                     time: w.time,
@@ -224,8 +227,8 @@ impl JointTrajectory {
         }
         Ok(Self {
             task,
-            robot: robot.clone(),
             lengths: robot.lengths,
+            robot,
             previous: None,
         })
     }

@@ -11,13 +11,15 @@
 //! `C = S^T K S_dot + S^T C_nu S` uses a body-frame factor `C_nu` with `K_dot - 2 C_nu` skew, so
 //! `M_dot - 2 C` is skew-symmetric (Eq. 51). Exact, not the small-angle Eq. 20-22.
 
+use std::sync::Arc;
+
 use nalgebra::{Matrix3, SMatrix, Vector3};
 
 use crate::cholesky::MassCholesky;
 use crate::error::ModelError;
 use crate::kinematics::ArmFrames;
 use crate::math::{EulerTrig, Matrix8, Vector8, skew};
-use crate::robot::{RigidBody, RobotModel};
+use crate::robot::{RigidBody, RobotModel, SharedRobot};
 
 /// A payload rigidly held at the end effector (the grasped object), for the model's plant.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -85,7 +87,7 @@ pub struct DynamicsTerms {
 /// Immutable; every evaluation works on the stack and allocates nothing.
 #[derive(Debug, Clone)]
 pub struct Dynamics {
-    robot: RobotModel,
+    robot: Arc<RobotModel>,
     bodies: [RigidBody; 3],
     total_mass: f64,
     gravity: f64,
@@ -137,21 +139,23 @@ struct RelativeMotion {
 }
 
 impl Dynamics {
-    /// The robot without payload.
-    pub fn new(robot: &RobotModel) -> Self {
+    /// The robot without payload (shared if given as an `Arc`, [`SharedRobot`]).
+    pub fn new(robot: impl SharedRobot) -> Self {
+        let robot = robot.shared();
         let bodies = robot.bodies;
         Self {
-            robot: robot.clone(),
             total_mass: bodies.iter().map(|b| b.mass).sum(),
             bodies,
             gravity: robot.gravity,
+            robot,
         }
     }
 
     /// The robot holding `payload` rigidly at the end effector.
-    pub fn with_payload(robot: &RobotModel, payload: &Payload) -> Result<Self, ModelError> {
+    pub fn with_payload(robot: impl SharedRobot, payload: &Payload) -> Result<Self, ModelError> {
         payload.check()?;
         let mut d = Self::new(robot);
+        let robot = d.robot.clone();
         let held = RigidBody {
             mass: payload.mass,
             com: payload.offset,
@@ -165,6 +169,11 @@ impl Dynamics {
 
     /// The robot model this was built from.
     pub fn robot(&self) -> &RobotModel {
+        &self.robot
+    }
+
+    /// The robot model this was built from, to share.
+    pub fn shared_robot(&self) -> &Arc<RobotModel> {
         &self.robot
     }
 

@@ -46,6 +46,6 @@ pub use interface::{ControlOutput, Controller, Diagnostics, Measurement, Referen
 pub use inverse_kinematics::{IkCase, IkSolution, IkSolutions, inverse_kinematics};
 pub use kinematics::{EndEffectorPose, forward_kinematics};
 pub use math::{Matrix8, Matrix8x6, Transform, Vector6, Vector8};
-pub use robot::{RobotModel, bundled_robot_path};
+pub use robot::{RobotModel, SharedRobot, bundled_robot_path};
 pub use robot_data::RobotDataError;
 pub use rotor::RotorSet;

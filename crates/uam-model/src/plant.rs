@@ -20,7 +20,7 @@ use crate::dynamics::{Dynamics, Evaluation, Payload};
 use crate::error::ModelError;
 use crate::forces::InputForces;
 use crate::math::{Vector6, Vector8};
-use crate::robot::RobotModel;
+use crate::robot::SharedRobot;
 use crate::sensors::TrueState;
 
 /// The dynamics evaluated at the current state, for the next step's first stage.
@@ -49,7 +49,7 @@ pub struct AnalyticPlant {
 impl AnalyticPlant {
     /// A plant at rest at `q0` (no payload, full actuator effectiveness). Until the first step
     /// its acceleration is zero, as for a robot held still (the IMU's first reading).
-    pub fn new(robot: &RobotModel, q0: Vector8) -> Self {
+    pub fn new(robot: impl SharedRobot, q0: Vector8) -> Self {
         Self {
             empty: Dynamics::new(robot),
             loaded: None,
@@ -71,7 +71,7 @@ impl AnalyticPlant {
 
     /// Defines the payload the plant can hold (picked up by [`Self::set_holding`]).
     pub fn set_payload(&mut self, payload: &Payload) -> Result<(), ModelError> {
-        self.loaded = Some(Dynamics::with_payload(self.empty.robot(), payload)?);
+        self.loaded = Some(Dynamics::with_payload(self.empty.shared_robot(), payload)?);
         self.end = None;
         Ok(())
     }

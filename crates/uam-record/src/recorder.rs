@@ -7,6 +7,7 @@
 //! logs the last frame in every stream that skipped it, so the recording ends on the final state.
 
 use std::path::PathBuf;
+use std::sync::Arc;
 
 use nalgebra::Vector3;
 use rerun::external::re_log_encoding::FileSinkError;
@@ -15,10 +16,10 @@ use rerun::{
     RecordingStreamBuilder, RecordingStreamError, Scalars, TextLog, TransformAxes3D,
     ViewCoordinates,
 };
-use uam_model::RobotModel;
 use uam_model::kinematics::link_poses;
 use uam_model::math::Transform;
 use uam_model::record::{Event, EventKind, Frame, SceneLayout};
+use uam_model::{RobotModel, SharedRobot};
 
 use crate::connect::probe_viewer;
 use crate::entities::{
@@ -139,7 +140,7 @@ impl Path {
 pub struct Recorder {
     rec: RecordingStream,
     sink: RecordSink,
-    robot: RobotModel,
+    robot: Arc<RobotModel>,
     options: RecordOptions,
     link_paths: Vec<EntityPath>,
     payload_pose: Option<Transform>,
@@ -162,17 +163,17 @@ impl Recorder {
     /// the robot's link visuals, the payload's shape, series legends and the default layout.
     pub fn create(
         sink: RecordSink,
-        robot: &RobotModel,
+        robot: impl SharedRobot,
         layout: &SceneLayout,
         options: RecordOptions,
     ) -> Result<Self, RecordError> {
         options.validate()?;
+        let robot = robot.shared();
         let rec = open(&sink, &options)?;
         rec.set_log_time_enabled(false);
         let mut recorder = Self {
             rec,
             sink,
-            robot: robot.clone(),
             link_paths: robot.links.iter().map(|l| link_entity(&l.name)).collect(),
             payload_pose: layout.payload.as_ref().map(|p| p.pose),
             payload_logged: false,
@@ -182,7 +183,8 @@ impl Recorder {
             limits: Schedule::new(LIMIT_RATE_HZ),
             series: SeriesBuffer::new(),
             limit_paths: limit_series().into_iter().map(|(p, _)| p.into()).collect(),
-            limit_values: limit_values(robot),
+            limit_values: limit_values(&robot),
+            robot,
             ee_actual: Path::default(),
             ee_desired: Path::default(),
             last: None,
@@ -538,7 +540,7 @@ fn open(sink: &RecordSink, options: &RecordOptions) -> Result<RecordingStream, R
 /// and finishes.
 pub fn record_run(
     sink: RecordSink,
-    robot: &RobotModel,
+    robot: impl SharedRobot,
     layout: &SceneLayout,
     frames: &[Frame],
     events: &[Event],

@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
-use uam_model::RobotModel;
+use uam_model::SharedRobot;
 use uam_model::record::{Frame, SceneLayout};
 
 use crate::config::RenderConfig;
@@ -89,7 +89,7 @@ struct WorkerStats {
 ///
 /// Rendering stays on the calling thread; encoding runs on one worker thread.
 pub fn render_video(
-    robot: &RobotModel,
+    robot: impl SharedRobot,
     layout: &SceneLayout,
     frames: &[Frame],
     config: &RenderConfig,

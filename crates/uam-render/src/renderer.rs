@@ -5,12 +5,12 @@
 //! optionally 4x MSAA resolved into a single-sample texture) -> copy to a mappable buffer ->
 //! map and strip the row padding -> text overlay on the CPU.
 
-use std::sync::mpsc;
+use std::sync::{Arc, mpsc};
 use std::time::{Duration, Instant};
 
 use nalgebra::{Matrix4, Vector3, Vector4};
-use uam_model::RobotModel;
 use uam_model::record::{Frame, SceneLayout};
+use uam_model::{RobotModel, SharedRobot};
 use wgpu::util::DeviceExt;
 
 use crate::camera::{Camera, CameraPose};
@@ -55,7 +55,7 @@ struct Globals {
 /// Renders frames of a run off-screen; see the crate docs.
 pub struct Renderer {
     config: RenderConfig,
-    robot: RobotModel,
+    robot: Arc<RobotModel>,
     scene: SceneModel,
     camera: Camera,
     adapter_info: wgpu::AdapterInfo,
@@ -100,11 +100,12 @@ impl Renderer {
     /// (naming the Debian packages that provide a CPU adapter) when no adapter exists,
     /// [`RenderError::Device`] when the adapter refuses a device.
     pub fn new(
-        robot: &RobotModel,
+        robot: impl SharedRobot,
         layout: &SceneLayout,
         config: &RenderConfig,
     ) -> Result<Renderer, RenderError> {
         config.validate()?;
+        let robot = robot.shared();
         let instance =
             wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
         let adapter = pollster::block_on(wgpu::util::initialize_adapter_from_env_or_default(
@@ -127,7 +128,7 @@ impl Renderer {
             detail: e.to_string(),
         })?;
 
-        let scene = SceneModel::new(robot, layout, config.arrows);
+        let scene = SceneModel::new(&robot, layout, config.arrows);
         let camera = Camera::new(config.camera, config.aspect(), scene.bounds.clone());
 
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -242,7 +243,7 @@ impl Renderer {
 
         Ok(Renderer {
             config: config.clone(),
-            robot: robot.clone(),
+            robot,
             scene,
             camera,
             adapter_info,

@@ -2,6 +2,7 @@
 //! the scene file, then the staged loop of `uam_sim::runner`.
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use anyhow::{Context, anyhow};
 use uam_control::trajectory::{JointTrajectory, TaskTrajectory};
@@ -41,8 +42,8 @@ pub struct Prepared {
     pub q0: Vector8,
     /// `sha256:<hex>` of the scene file's bytes (a replay checks it).
     pub scene_hash: String,
-    /// The robot.
-    pub robot: RobotModel,
+    /// The robot, shared by everything a run builds.
+    pub robot: Arc<RobotModel>,
     /// Path of the robot's URDF.
     pub robot_path: PathBuf,
     /// The controller settings (kind after override).
@@ -94,7 +95,7 @@ pub fn prepare(
         scene_path: scene_path.to_path_buf(),
         scene_hash: scene_hash(text.as_bytes()),
         scene,
-        robot,
+        robot: Arc::new(robot),
         robot_path,
         controller,
         layout,

@@ -2,12 +2,14 @@
 //! mass step (the paper's own setup): closing the gripper near the payload attaches it rigidly
 //! at its current offset from the tool frame; opening releases it where it is.
 
+use std::sync::Arc;
+
 use nalgebra::Vector3;
 use uam_model::actuation::base_force_forces;
 use uam_model::kinematics::{base_transform, end_effector_in_base};
 use uam_model::plant::AnalyticPlant;
 use uam_model::sensors::TrueState;
-use uam_model::{Payload, RobotModel, Transform, Vector6, Vector8};
+use uam_model::{Payload, RobotModel, SharedRobot, Transform, Vector6, Vector8};
 
 use crate::config::{GripperConfig, PayloadConfig, StandConfig};
 use crate::environment::payload_start;
@@ -20,7 +22,7 @@ pub const ATTACH_DISTANCE: f64 = 0.01;
 /// The analytic plant with a mass-step payload.
 pub struct AnalyticEngine {
     plant: AnalyticPlant,
-    robot: RobotModel,
+    robot: Arc<RobotModel>,
     payload: Option<PayloadConfig>,
     stands: Vec<StandConfig>,
     /// Payload pose when not held.
@@ -39,18 +41,19 @@ pub struct AnalyticEngine {
 }
 
 impl AnalyticEngine {
-    /// A plant at rest at `q0`.
+    /// A plant at rest at `q0` (the robot shared if given as an `Arc`).
     pub fn new(
-        robot: &RobotModel,
+        robot: impl SharedRobot,
         q0: Vector8,
         stands: &[StandConfig],
         payload: Option<&PayloadConfig>,
         gripper: &GripperConfig,
         command: GripperCommand,
     ) -> Self {
+        let robot = robot.shared();
         Self {
-            plant: AnalyticPlant::new(robot, q0),
-            robot: robot.clone(),
+            plant: AnalyticPlant::new(&robot, q0),
+            robot,
             payload: payload.cloned(),
             stands: stands.to_vec(),
             resting: payload.map(|p| payload_start(p, stands)),

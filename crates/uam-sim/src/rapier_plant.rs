@@ -13,6 +13,8 @@
 //! Gravity is Rapier's. The accelerometer sees the mean acceleration of the period
 //! (`(v_end - v_start) / dt`), which includes contact and constraint forces.
 
+use std::sync::Arc;
+
 use nalgebra::{Vector3, Vector4};
 use rapier3d_f64::prelude::*;
 use uam_model::RobotModel;
@@ -32,7 +34,7 @@ use crate::robot_world::{
 /// The robot in a Rapier world.
 pub struct RapierPlant {
     world: PhysicsWorld,
-    robot: RobotModel,
+    robot: Arc<RobotModel>,
     bodies: RobotBodies,
     env: Environment,
     physics: PhysicsConfig,
@@ -53,8 +55,8 @@ pub struct RapierPlant {
 /// Everything needed to build a [`RapierPlant`].
 #[derive(Debug, Clone)]
 pub struct RapierSetup<'a> {
-    /// The robot.
-    pub robot: &'a RobotModel,
+    /// The robot (shared with the plant).
+    pub robot: &'a Arc<RobotModel>,
     /// Initial coordinates (at rest).
     pub q0: Vector8,
     /// Physics settings.
@@ -119,7 +121,7 @@ impl RapierPlant {
         let env = build_environment(&mut world, s.stands, s.payload, s.physics.friction);
         let mut plant = Self {
             world,
-            robot: s.robot.clone(),
+            robot: Arc::clone(s.robot),
             bodies,
             env,
             physics: s.physics,

@@ -14,6 +14,8 @@
 //! 3. a 1 s open-loop flight of both from the same state with the same constant inputs
 //!    (engine at its scene step, RK4 analytic plant at 1 ms), reporting how far they drift apart.
 
+use std::sync::Arc;
+
 use nalgebra::Vector3;
 use uam_model::actuation::base_force_forces;
 use uam_model::forces::InputForces;
@@ -22,7 +24,7 @@ use uam_model::math::{
 };
 use uam_model::plant::AnalyticPlant;
 use uam_model::rng::Rng;
-use uam_model::{Dynamics, RobotModel, Vector6};
+use uam_model::{Dynamics, RobotModel, SharedRobot, Vector6};
 
 use crate::config::{GripperConfig, PhysicsConfig};
 use crate::error::SimError;
@@ -74,7 +76,7 @@ pub struct TrajectoryDivergence {
 }
 
 fn engine(
-    robot: &RobotModel,
+    robot: &Arc<RobotModel>,
     physics: PhysicsConfig,
     q0: Vector8,
 ) -> Result<RapierPlant, SimError> {
@@ -121,11 +123,12 @@ fn random_state(rng: &mut Rng, robot: &RobotModel) -> (Vector8, Vector8) {
 
 /// Compares the analytic model with the engine at `samples` random states (seeded).
 pub fn validate(
-    robot: &RobotModel,
+    robot: impl SharedRobot,
     samples: usize,
     seed: u64,
     physics: &PhysicsConfig,
 ) -> Result<ValidationReport, SimError> {
+    let robot = &robot.shared();
     let dynamics = Dynamics::new(robot);
     let mut rng = Rng::new(seed);
     let q_start = Vector8::from_column_slice(&[
@@ -215,10 +218,11 @@ pub fn validate(
 /// Flies the engine and the analytic plant open loop for `duration` (s) from the same state with
 /// the same inputs (hover thrust plus a small roll/pitch imbalance and joint torques).
 pub fn compare_flight(
-    robot: &RobotModel,
+    robot: impl SharedRobot,
     physics: &PhysicsConfig,
     duration: f64,
 ) -> Result<TrajectoryDivergence, SimError> {
+    let robot = &robot.shared();
     let q0 = Vector8::from_column_slice(&[0.0, 0.0, 10.0, 0.3, 0.0, 0.0, 1.2, 0.3]);
     let mut e = engine(robot, physics.clone(), q0)?;
     let mut a = AnalyticPlant::new(robot, q0);

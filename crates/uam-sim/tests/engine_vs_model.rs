@@ -1,6 +1,8 @@
 //! The engine against the analytic model on the same URDF: mass properties, states, link
 //! poses, mass matrix, accelerations, hover thrust, energy, joint torques.
 
+use std::sync::Arc;
+
 use nalgebra::{Matrix3, Vector3, Vector4};
 use uam_model::kinematics::link_poses;
 use uam_model::{Dynamics, RobotModel, Vector6, Vector8, bundled_robot_path};
@@ -16,7 +18,7 @@ fn robot() -> RobotModel {
 
 fn engine(robot: &RobotModel, q0: Vector8, physics: PhysicsConfig, gravity: bool) -> RapierPlant {
     RapierPlant::new(RapierSetup {
-        robot,
+        robot: &Arc::new(robot.clone()),
         q0,
         physics,
         stands: &[],

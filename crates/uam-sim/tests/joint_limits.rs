@@ -2,6 +2,8 @@
 //! (`robot_world::update_joint_limits`), so these tests drive joints into their limits and check
 //! that they stop there.
 
+use std::sync::Arc;
+
 use uam_model::{RobotModel, Vector6, Vector8, bundled_robot_path};
 use uam_sim::config::{GripperConfig, PhysicsConfig};
 use uam_sim::rapier_plant::{RapierPlant, RapierSetup};
@@ -13,7 +15,7 @@ fn plant(robot: &RobotModel, command: GripperCommand) -> RapierPlant {
     q0[2] = 5.0;
     q0[6] = std::f64::consts::FRAC_PI_2;
     RapierPlant::new(RapierSetup {
-        robot,
+        robot: &Arc::new(robot.clone()),
         q0,
         physics: PhysicsConfig::default(),
         stands: &[],

@@ -11,6 +11,7 @@ mod joint_values;
 mod merge;
 mod meshes;
 mod reduction;
+mod shared;
 mod tree;
 mod urdf;
 
@@ -21,6 +22,7 @@ use nalgebra::Vector3;
 pub use elements::{Geometry, Joint, JointKind, JointLimit, Link, Mimic, RigidBody, Shape};
 pub use merge::{MergedBodies, MergedBody, merge_links};
 pub use meshes::resolve_mesh;
+pub use shared::SharedRobot;
 pub use urdf::check_inertia;
 
 use crate::error::ModelError;

@@ -2,6 +2,8 @@
 //! stand with the paper's 150 g cube, the tool point at the cube's centre, and hover thrust.
 #![allow(dead_code, unreachable_pub)]
 
+use std::sync::Arc;
+
 use nalgebra::{Vector3, Vector4};
 use uam_model::{RobotModel, Vector6, Vector8, bundled_robot_path};
 use uam_sim::PlantInput;
@@ -9,8 +11,8 @@ use uam_sim::config::{PayloadConfig, StandConfig};
 
 /// The bench world.
 pub struct BenchWorld {
-    /// The bundled robot.
-    pub robot: RobotModel,
+    /// The bundled robot, shared.
+    pub robot: Arc<RobotModel>,
     /// One stand under the cube.
     pub stands: Vec<StandConfig>,
     /// The 150 g, 40 mm cube on it.
@@ -57,6 +59,6 @@ pub fn bench_world() -> BenchWorld {
             u: Vector6::new(f[0], f[1], f[2], f[3], 0.0, 0.0),
             wind: Vector3::zeros(),
         },
-        robot,
+        robot: Arc::new(robot),
     }
 }
