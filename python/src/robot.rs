@@ -27,11 +27,8 @@ pub(crate) struct Robot {
 }
 
 impl Robot {
-    pub(crate) fn from_model(model: RobotModel, path: String) -> Self {
-        Self {
-            model: Arc::new(model),
-            path,
-        }
+    pub(crate) fn from_model(model: Arc<RobotModel>, path: String) -> Self {
+        Self { model, path }
     }
 
     pub(crate) fn bundled() -> anyhow::Result<RobotModel> {

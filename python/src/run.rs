@@ -1,8 +1,6 @@
 //! `uam.run`: a whole run of a scene, with its built-in controller (exactly `uam run`'s run)
 //! or a Python callable `controller(measurement, reference) -> u` called every period.
 
-use std::borrow::Cow;
-
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use uam_model::Vector6;
@@ -85,7 +83,7 @@ fn run_python(
     let parts = build(p).or_value_error()?;
     let mut ep = Episode::new(
         EpisodeParts {
-            robot: Cow::Borrowed(&p.robot),
+            robot: p.robot.clone(),
             plant: parts.plant,
             reference: Box::new(parts.trajectory),
             sensors: parts.sensors,

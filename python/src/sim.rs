@@ -1,7 +1,6 @@
 //! `uam.Sim`: a scene stepped one control period at a time from Python, with your command
 //! (`step`), the built-in controller's (`step_controller`), or the built-in's plus a residual.
 
-use std::borrow::Cow;
 use std::sync::Arc;
 
 use numpy::PyArray1;
@@ -43,7 +42,7 @@ fn start(p: &Prepared) -> anyhow::Result<Live> {
     let parts = build(p)?;
     let mut episode = Episode::new(
         EpisodeParts {
-            robot: Cow::Owned(p.robot.clone()),
+            robot: p.robot.clone(),
             plant: parts.plant,
             reference: Box::new(parts.trajectory),
             sensors: parts.sensors,

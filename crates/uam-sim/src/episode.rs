@@ -6,7 +6,7 @@
 //! `run` is exactly `sense`, `Controller::step`, `act` in a loop, so a run driven from outside
 //! with the built-in controller's outputs is the same run.
 
-use std::borrow::Cow;
+use std::sync::Arc;
 use std::time::Instant;
 
 use nalgebra::Vector3;
@@ -37,10 +37,11 @@ pub struct Observation {
     pub reference: ReferencePoint,
 }
 
-/// The parts an episode runs with: borrowed (`run`) or owned (a simulator held from outside).
+/// The parts an episode runs with: borrowed (`run`) or owned (a simulator held from outside);
+/// the robot is shared.
 pub struct EpisodeParts<'a> {
     /// The robot.
-    pub robot: Cow<'a, RobotModel>,
+    pub robot: Arc<RobotModel>,
     /// The engine.
     pub plant: Box<dyn Plant + 'a>,
     /// The reference.
@@ -53,7 +54,7 @@ pub struct EpisodeParts<'a> {
 
 /// A run in progress.
 pub struct Episode<'a> {
-    robot: Cow<'a, RobotModel>,
+    robot: Arc<RobotModel>,
     plant: Box<dyn Plant + 'a>,
     reference: Box<dyn ReferenceSource + 'a>,
     sensors: Sensors,

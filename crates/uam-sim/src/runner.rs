@@ -9,7 +9,7 @@
 //! interrupted (the observer asked to stop, e.g. on a signal) or error (the reference or an
 //! output failed), and returns everything computed so far.
 
-use std::borrow::Cow;
+use std::sync::Arc;
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -217,7 +217,7 @@ impl RunObserver for CollectFrames {
 /// The parts of a run.
 pub struct RunParts<'a> {
     /// The robot.
-    pub robot: &'a RobotModel,
+    pub robot: Arc<RobotModel>,
     /// The engine.
     pub plant: &'a mut dyn Plant,
     /// The controller (sees only measurements).
@@ -243,7 +243,7 @@ pub fn run(parts: RunParts<'_>, config: &RunConfig, observer: &mut dyn RunObserv
     } = parts;
     let mut episode = Episode::new(
         EpisodeParts {
-            robot: Cow::Borrowed(robot),
+            robot,
             plant: Box::new(plant),
             reference: Box::new(reference),
             sensors,
