@@ -26,9 +26,11 @@ pub fn main() -> Result<(), String> {
             )
         })?;
     }
-    // The binary the tests compare against.
+    // The binary the tests compare against, built as `cargo test --release --workspace` builds
+    // it (after that, a no-op): `-p uam-cli` alone would resolve other features and rebuild
+    // much of the workspace.
     let mut build = cargo();
-    build.args(["build", "--release", "-p", "uam-cli"]);
+    build.args(["test", "--release", "--workspace", "--no-run"]);
     run(build)?;
     let pip = |args: &[&str]| {
         let mut c = Command::new(&py);
