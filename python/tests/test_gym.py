@@ -54,3 +54,21 @@ def test_bad_environment_arguments(in_root):
         AerialGraspEnv("scenes/hover.toml", action="torque")
     with pytest.raises(ValueError, match="duration"):
         AerialGraspEnv("scenes/hover.toml", duration=0.0)
+
+
+def test_shaking_the_arm_drops_the_payload_and_terminates(in_root):
+    # The baseline lifts the payload (lift-off at about 16.1 s); from 17.5 s full residual
+    # torques swing both joints back and forth until the cube slips out of the closed gripper.
+    env = AerialGraspEnv("scenes/paper.toml", action="residual", residual_scale=1.0, duration=40.0)
+    env.reset(seed=0)
+    held_once = False
+    for k in range(40000):
+        a = np.zeros(6, dtype=np.float32)
+        if k >= 17500:
+            a[4], a[5] = (-1) ** (k // 150), (-1) ** (k // 100)
+        _, _, terminated, truncated, info = env.step(a)
+        held_once = held_once or info["held"]
+        if terminated or truncated:
+            break
+    assert held_once and terminated and not truncated
+    assert info["dropped"] and not info["held"] and info["stop"] is None
