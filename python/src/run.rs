@@ -9,7 +9,7 @@ use uam_model::record::Frame;
 use uam_run::simulate::{Prepared, build, simulate};
 use uam_run::summary::RunSummary;
 use uam_run::timeseries;
-use uam_sim::episode::{Episode, EpisodeParts, Observation};
+use uam_sim::episode::Observation;
 use uam_sim::runner::{RunObserver, RunOutput, StopRequest};
 
 use crate::convert::vector;
@@ -80,17 +80,7 @@ fn run_python(
     f: &Bound<'_, PyAny>,
     observer: &mut Collect,
 ) -> PyResult<(RunOutput, Option<PyErr>)> {
-    let parts = build(p).or_value_error()?;
-    let mut ep = Episode::new(
-        EpisodeParts {
-            robot: p.robot.clone(),
-            plant: parts.plant,
-            reference: Box::new(parts.trajectory),
-            sensors: parts.sensors,
-            wind: parts.wind,
-        },
-        &parts.config,
-    );
+    let (mut ep, _builtin) = build(p).or_value_error()?.into_episode(p.robot.clone());
     let mut raised = None;
     while !ep.is_over() {
         if let Some(r) = observer.poll() {

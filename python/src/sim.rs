@@ -12,7 +12,7 @@ use uam_model::interface::{ControlOutput, Controller};
 use uam_run::simulate::{Prepared, build};
 use uam_run::summary::RunSummary;
 use uam_sim::GripperCommand;
-use uam_sim::episode::{Episode, EpisodeParts, Observation as EpisodeObservation};
+use uam_sim::episode::{Episode, Observation as EpisodeObservation};
 use uam_sim::runner::NoObserver;
 
 use crate::convert::{array, vector};
@@ -39,23 +39,13 @@ pub(crate) struct Sim {
 }
 
 fn start(p: &Prepared) -> anyhow::Result<Live> {
-    let parts = build(p)?;
-    let mut episode = Episode::new(
-        EpisodeParts {
-            robot: p.robot.clone(),
-            plant: parts.plant,
-            reference: Box::new(parts.trajectory),
-            sensors: parts.sensors,
-            wind: parts.wind,
-        },
-        &parts.config,
-    );
+    let (mut episode, controller) = build(p)?.into_episode(p.robot.clone());
     let observation = episode
         .sense(&mut NoObserver)
         .ok_or_else(|| anyhow::anyhow!("the scene has no first control period"))?;
     Ok(Live {
         episode,
-        controller: parts.controller,
+        controller,
         observation,
         last_u: Vector6::zeros(),
     })

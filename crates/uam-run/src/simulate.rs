@@ -13,6 +13,7 @@ use uam_model::sensors::Sensors;
 use uam_model::wind::Wind;
 use uam_model::{RobotModel, Vector8};
 use uam_sim::environment::{layout, payload_target};
+use uam_sim::episode::{Episode, EpisodeParts};
 use uam_sim::robot_world::FingerMode;
 use uam_sim::runner::{RunConfig, RunObserver, RunOutput, RunParts, run};
 use uam_sim::{AnalyticEngine, Plant, RapierPlant, RapierSetup};
@@ -292,6 +293,25 @@ pub struct Parts {
     pub wind: Option<Wind>,
     /// The run loop's settings.
     pub config: RunConfig,
+}
+
+impl Parts {
+    /// The episode these parts run with `robot` (the prepared scene's), and the built-in
+    /// controller apart, for a caller that drives the episode itself (the Python step API, a
+    /// Python controller).
+    pub fn into_episode(self, robot: Arc<RobotModel>) -> (Episode<'static>, DobController) {
+        let episode = Episode::new(
+            EpisodeParts {
+                robot,
+                plant: self.plant,
+                reference: Box::new(self.trajectory),
+                sensors: self.sensors,
+                wind: self.wind,
+            },
+            &self.config,
+        );
+        (episode, self.controller)
+    }
 }
 
 /// Builds the parts of a run of `p`. Errors are bad input.
