@@ -6,6 +6,7 @@ import pytest
 gym = pytest.importorskip("gymnasium")
 from gymnasium.utils.env_checker import check_env  # noqa: E402
 
+import uam  # noqa: E402
 from uam.gym import AerialGraspEnv  # noqa: E402
 
 
@@ -54,6 +55,9 @@ def test_bad_environment_arguments(in_root):
         AerialGraspEnv("scenes/hover.toml", action="torque")
     with pytest.raises(ValueError, match="duration"):
         AerialGraspEnv("scenes/hover.toml", duration=0.0)
+    loaded = uam.Scene.load("scenes/hover.toml")
+    with pytest.raises(ValueError, match="go to Scene.load"):
+        AerialGraspEnv(loaded, duration=1.0)
 
 
 def test_shaking_the_arm_drops_the_payload_and_terminates(in_root):

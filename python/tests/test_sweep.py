@@ -64,6 +64,12 @@ def test_bad_sweeps_are_value_errors(in_root, kwargs, message):
         uam.sweep("scenes/hover.toml", duration=0.1, engine="analytic", **kwargs)
 
 
+def test_a_loaded_scene_is_refused_rather_than_its_overrides_dropped(in_root):
+    scene = uam.Scene.load("scenes/hover.toml", duration=0.1)
+    with pytest.raises(ValueError, match="pass the scene file's path"):
+        uam.sweep(scene, seeds=1)
+
+
 def test_ctrl_c_stops_a_sweep_and_keeps_its_finished_rows(in_root, tmp_path):
     import os
     import signal

@@ -196,7 +196,7 @@ def _seeds(seeds: Union[int, range, str, Iterable[int]]) -> str:
 
 
 def sweep(
-    scene: Union[Scene, PathLike],
+    scene: PathLike,
     *,
     seeds: Union[int, range, str, Iterable[int]],
     controller: Union[str, Sequence[str]] = ("dob-flc", "dob-pd"),
@@ -217,7 +217,12 @@ def sweep(
     folder is used and removed. Ctrl-C stops it after the runs in flight; the
     ``KeyboardInterrupt`` is raised with the rows finished so far as its ``result``.
     """
-    path = os.fspath(scene.path if isinstance(scene, Scene) else scene)
+    if isinstance(scene, Scene):
+        raise ValueError(
+            "sweep: pass the scene file's path (a sweep edits the scene's text and takes "
+            "duration=, engine= and robot= itself), not a loaded Scene"
+        )
+    path = os.fspath(scene)
     controllers = [controller] if isinstance(controller, str) else list(controller)
     tmp = None
     if out is None:

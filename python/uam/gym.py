@@ -72,7 +72,15 @@ class AerialGraspEnv(gym.Env):
             raise ValueError(f"action `{action}`: expected `direct` or `residual`")
         if not (residual_scale > 0 and math.isfinite(residual_scale)):
             raise ValueError(f"residual_scale {residual_scale}: must be a positive number")
-        self.scene = scene if isinstance(scene, Scene) else Scene.load(os.fspath(scene), **overrides)
+        if isinstance(scene, Scene):
+            if overrides:
+                raise ValueError(
+                    "overrides (" + ", ".join(sorted(overrides)) + ") go to Scene.load, "
+                    "not to an already loaded Scene"
+                )
+            self.scene = scene
+        else:
+            self.scene = Scene.load(os.fspath(scene), **overrides)
         self.mode = action
         self.residual_scale = float(residual_scale)
         self.weights = (float(position_weight), float(attitude_weight))
