@@ -88,3 +88,31 @@ def test_ctrl_c_stops_a_sweep_and_keeps_its_finished_rows(in_root, tmp_path):
     # The same call resumes where it stopped.
     with open(tmp_path / "s" / "runs.csv") as f:
         assert sum(1 for _ in f) - 1 == done
+
+
+def test_a_sweep_releases_the_interpreter(in_root):
+    import threading
+    import time
+
+    ticks = []
+    done = threading.Event()
+
+    def count():
+        while not done.is_set():
+            ticks.append(time.perf_counter())
+            time.sleep(0.001)
+
+    t = threading.Thread(target=count)
+    t.start()
+    start = time.perf_counter()
+    try:
+        uam.sweep("scenes/hover.toml", seeds=40, controller="dob-pd", engine="analytic",
+                  duration=1.0, jobs=1)
+    finally:
+        done.set()
+        t.join()
+    elapsed = time.perf_counter() - start
+    during = [x for x in ticks if start <= x <= start + elapsed]
+    # A thread holding the interpreter would starve the counter; released, it ticks about
+    # every millisecond throughout.
+    assert elapsed > 0.05 and len(during) > 0.3 * elapsed / 0.001
