@@ -6,6 +6,8 @@ use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
+use crate::errors::OrValueError;
+
 /// `N` finite floats from a sequence or a 1-D numpy array, named `name` in errors.
 pub(crate) fn vector<const N: usize>(name: &str, v: &Bound<'_, PyAny>) -> PyResult<[f64; N]> {
     // A float64 array is copied without numpy's borrow tracking (the fast path of `Sim.step`).
@@ -25,12 +27,7 @@ pub(crate) fn vector<const N: usize>(name: &str, v: &Bound<'_, PyAny>) -> PyResu
             values.len()
         )));
     }
-    if let Some(i) = values.iter().position(|x| !x.is_finite()) {
-        return Err(PyValueError::new_err(format!(
-            "{name}[{i}] = {}: must be finite",
-            values[i]
-        )));
-    }
+    uam_run::queries::finite_input(name, &values).or_value_error()?;
     let mut out = [0.0; N];
     out.copy_from_slice(&values);
     Ok(out)

@@ -73,40 +73,28 @@ fn call(f: &Bound<'_, PyAny>, o: &Observation) -> PyResult<Vector6> {
     Ok(Vector6::from_column_slice(&u))
 }
 
-/// A run with a Python controller: the episode stepped here, the controller called with the
-/// interpreter held.
+/// A run with a Python controller, called with the interpreter held.
 fn run_python(
     p: &Prepared,
     f: &Bound<'_, PyAny>,
     observer: &mut Collect,
 ) -> PyResult<(RunOutput, Option<PyErr>)> {
-    let (mut ep, _builtin) = build(p).or_value_error()?.into_episode(p.robot.clone());
+    let (episode, _builtin) = build(p).or_value_error()?.into_episode(p.robot.clone());
     let mut raised = None;
-    while !ep.is_over() {
-        if let Some(r) = observer.poll() {
-            ep.request_stop(r);
-            break;
+    let out = episode.run_with(observer, |o| match call(f, o) {
+        Ok(u) => Ok(ControlOutput {
+            u,
+            diagnostics: outside_diagnostics(p, o, &u),
+        }),
+        Err(e) => {
+            raised = Some(e);
+            Err(StopRequest::Failure(format!(
+                "the Python controller raised at t = {:.3} s",
+                o.time
+            )))
         }
-        let Some(o) = ep.sense(observer) else { break };
-        match call(f, &o) {
-            Ok(u) => {
-                let c = ControlOutput {
-                    u,
-                    diagnostics: outside_diagnostics(p, &o, &u),
-                };
-                ep.act(&c, observer);
-            }
-            Err(e) => {
-                ep.request_stop(StopRequest::Failure(format!(
-                    "the Python controller raised at t = {:.3} s",
-                    o.time
-                )));
-                raised = Some(e);
-                break;
-            }
-        }
-    }
-    Ok((ep.finish(observer), raised))
+    });
+    Ok((out, raised))
 }
 
 /// Runs `scene`; returns `(summary_json, columns, error)`: the summary as `summary.json` has

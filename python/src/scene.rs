@@ -141,7 +141,7 @@ impl Scene {
     /// Control periods of a whole run.
     #[getter]
     fn steps(&self) -> usize {
-        (self.prepared.scene.duration / self.prepared.scene.control_dt()).round() as usize
+        self.prepared.size().control_periods as usize
     }
 
     /// Whether the scene has a payload.

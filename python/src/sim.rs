@@ -68,7 +68,7 @@ impl Sim {
 
     fn check_running(&self) -> PyResult<()> {
         if self.live.episode.is_over() {
-            let why = self.live.episode.output().stop.reason;
+            let why = self.live.episode.stop_reason().unwrap_or_default();
             return Err(PyRuntimeError::new_err(format!(
                 "the episode is over ({why}); call reset()"
             )));
@@ -193,12 +193,8 @@ impl Sim {
 
     /// Why the episode ended (empty while running).
     #[getter]
-    fn stop_reason(&self) -> String {
-        if self.live.episode.is_over() {
-            self.live.episode.output().stop.reason
-        } else {
-            String::new()
-        }
+    fn stop_reason(&self) -> &str {
+        self.live.episode.stop_reason().unwrap_or_default()
     }
 
     /// Simulated time (s).

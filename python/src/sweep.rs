@@ -18,7 +18,9 @@ use uam_run::vary::Vary;
 use crate::errors::{OrValueError, value_error};
 use crate::robot::{BUNDLED_DATA, BUNDLED_URDF};
 use crate::scene::{controller_kind, engine_kind};
-use crate::signals::EVERY;
+
+/// How often the main thread looks for the pool's end and for Ctrl-C.
+const WATCH: Duration = Duration::from_millis(10);
 
 /// The robot a sweep uses when neither the call nor the scene names one and the working
 /// directory has no `robot/` (the CLI's default): the bundled robot, written into the sweep
@@ -161,7 +163,7 @@ pub(crate) fn sweep<'py>(
             });
             // The main thread watches for Ctrl-C while the pool runs.
             while !h.is_finished() {
-                std::thread::sleep(Duration::from_millis(10).min(EVERY));
+                std::thread::sleep(WATCH);
                 if raised.is_none()
                     && let Err(e) = Python::attach(|py| py.check_signals())
                 {

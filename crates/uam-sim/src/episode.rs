@@ -24,6 +24,9 @@ use crate::runner::{
     DivergenceLimits, MAX_EVENTS, RunConfig, RunObserver, RunOutput, Stop, StopKind, StopRequest,
 };
 
+/// The reason of a run that reached its duration.
+const COMPLETED: &str = "reached the scene's duration";
+
 /// What a controller gets at the start of a control period.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Observation {
@@ -124,7 +127,7 @@ impl<'a> Episode<'a> {
                 wall_time: 0.0,
                 stop: Stop {
                     kind: StopKind::Completed,
-                    reason: "reached the scene's duration".into(),
+                    reason: COMPLETED.into(),
                     time_s: 0.0,
                 },
                 stats: RunStats::default(),
@@ -392,25 +395,60 @@ impl<'a> Episode<'a> {
         }
     }
 
+    /// Runs the episode to its end: every period the observer is polled (a request stops it
+    /// there), the period opened, `control` asked for its output (an `Err` stops it there),
+    /// and the period closed with that output. What [`crate::runner::run`] does with a
+    /// [`uam_model::interface::Controller`], for any control that may fail.
+    pub fn run_with(
+        mut self,
+        observer: &mut dyn RunObserver,
+        mut control: impl FnMut(&Observation) -> Result<ControlOutput, StopRequest>,
+    ) -> RunOutput {
+        while !self.is_over() {
+            // 0. stop requests (signals, failed outputs)
+            if let Some(request) = observer.poll() {
+                self.request_stop(request);
+                break;
+            }
+            // 1-3. events, sense, reference
+            let Some(o) = self.sense(observer) else {
+                break;
+            };
+            // 4. control
+            match control(&o) {
+                // 5-7. record, actuate + integrate, check
+                Ok(c) => self.act(&c, observer),
+                Err(request) => {
+                    self.request_stop(request);
+                    break;
+                }
+            }
+        }
+        self.finish(observer)
+    }
+
     /// Ends the episode (where it is, if it is not over) and gives everything it produced.
     pub fn finish(mut self, observer: &mut dyn RunObserver) -> RunOutput {
-        let dt = self.config.control_dt;
-        self.out.sim_time = self.out.steps as f64 * dt;
-        if let Some((kind, reason)) = self.ended.take() {
-            if kind == StopKind::Diverged {
-                let t = self.out.sim_time;
-                self.emit(observer, t, EventKind::Diverged, reason.clone());
-            }
-            self.out.stop.kind = kind;
-            self.out.stop.reason = reason;
-        } else if self.k < self.steps {
-            self.out.stop.kind = StopKind::Interrupted;
-            self.out.stop.reason = "ended before its duration".into();
+        if self.ended.is_none() && self.k < self.steps {
+            self.ended = Some((StopKind::Interrupted, "ended before its duration".into()));
         }
-        self.out.stop.time_s = self.out.sim_time;
-        self.out.payload = self.tracker.finish(self.state.payload.as_ref());
-        self.out.wall_time = self.started.elapsed().as_secs_f64();
-        self.out
+        if let Some((StopKind::Diverged, reason)) = &self.ended {
+            let (t, reason) = (
+                self.out.steps as f64 * self.config.control_dt,
+                reason.clone(),
+            );
+            self.emit(observer, t, EventKind::Diverged, reason);
+        }
+        self.output()
+    }
+
+    /// Why the episode ended (`None` while it runs).
+    pub fn stop_reason(&self) -> Option<&str> {
+        match &self.ended {
+            Some((_, reason)) => Some(reason),
+            None if self.k >= self.steps => Some(COMPLETED),
+            None => None,
+        }
     }
 
     /// The run's output so far, without ending it (the payload's results as if it ended now).

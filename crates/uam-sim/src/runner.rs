@@ -230,8 +230,9 @@ pub struct RunParts<'a> {
     pub wind: Option<Wind>,
 }
 
-/// Runs the scene to its end or to divergence: [`Episode::sense`], the controller,
-/// [`Episode::act`], every control period, with the observer polled before each.
+/// Runs the scene to its end or to divergence: [`Episode::run_with`] the controller
+/// ([`Episode::sense`], the controller, [`Episode::act`], every control period, with the
+/// observer polled before each).
 pub fn run(parts: RunParts<'_>, config: &RunConfig, observer: &mut dyn RunObserver) -> RunOutput {
     let RunParts {
         robot,
@@ -241,7 +242,7 @@ pub fn run(parts: RunParts<'_>, config: &RunConfig, observer: &mut dyn RunObserv
         sensors,
         wind,
     } = parts;
-    let mut episode = Episode::new(
+    Episode::new(
         EpisodeParts {
             robot,
             plant: Box::new(plant),
@@ -250,21 +251,8 @@ pub fn run(parts: RunParts<'_>, config: &RunConfig, observer: &mut dyn RunObserv
             wind,
         },
         config,
-    );
-    while !episode.is_over() {
-        // 0. stop requests (signals, failed outputs)
-        if let Some(request) = observer.poll() {
-            episode.request_stop(request);
-            break;
-        }
-        // 1-3. events, sense, reference
-        let Some(o) = episode.sense(observer) else {
-            break;
-        };
-        // 4. control
-        let c = controller.step(&o.measurement, &o.reference.reference);
-        // 5-7. record, actuate + integrate, check
-        episode.act(&c, observer);
-    }
-    episode.finish(observer)
+    )
+    .run_with(observer, |o| {
+        Ok(controller.step(&o.measurement, &o.reference.reference))
+    })
 }
