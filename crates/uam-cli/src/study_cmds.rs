@@ -45,13 +45,8 @@ fn vary(s: &str) -> Result<Vary, String> {
 }
 
 fn engine(s: &str) -> Result<EngineKind, String> {
-    match s {
-        "rapier" => Ok(EngineKind::Rapier),
-        "analytic" => Ok(EngineKind::Analytic),
-        _ => Err(format!(
-            "unknown engine `{s}` (expected rapier or analytic)"
-        )),
-    }
+    EngineKind::parse(s)
+        .ok_or_else(|| format!("unknown engine `{s}` (expected rapier or analytic)"))
 }
 
 /// `--controller dob-flc|dob-pd|both`.
