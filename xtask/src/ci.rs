@@ -1,5 +1,5 @@
 //! `cargo xtask ci`: exactly what CI runs, in order: format check, lints, layering, tests,
-//! the Python package's tests.
+//! the patched dependencies' tests, the Python package's tests.
 
 use crate::{cargo, run};
 
@@ -23,5 +23,6 @@ pub fn main() -> Result<(), String> {
     let mut test = cargo();
     test.args(["test", "--release", "--workspace"]);
     run(test)?;
+    crate::vendor::main()?;
     crate::python::main()
 }

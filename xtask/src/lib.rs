@@ -4,6 +4,7 @@
 pub mod ci;
 pub mod layers;
 pub mod python;
+pub mod vendor;
 
 use std::path::PathBuf;
 use std::process::Command;

@@ -5,8 +5,9 @@ use std::process::ExitCode;
 const USAGE: &str = "usage: cargo xtask <task>
 
 tasks:
-  ci       what CI runs: fmt check, layering check, clippy, tests (release), then `python`
+  ci       what CI runs: fmt check, layering check, clippy, tests (release), `vendor`, `python`
   layers   check the dependency rules between crates
+  vendor   the tests of the patched dependencies in vendor/ (see vendor/README.md)
   python   the Python package's tests: .venv, pip install ./python, pytest python/tests";
 
 fn main() -> ExitCode {
@@ -15,6 +16,7 @@ fn main() -> ExitCode {
         Some("ci") => xtask::ci::main(),
         Some("layers") => xtask::layers::main(),
         Some("python") => xtask::python::main(),
+        Some("vendor") => xtask::vendor::main(),
         Some("-h" | "--help" | "help") | None => {
             println!("{USAGE}");
             return ExitCode::SUCCESS;
