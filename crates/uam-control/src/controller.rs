@@ -13,8 +13,8 @@
 //! The controller never reads ground truth: only the [`Measurement`].
 
 use nalgebra::Vector3;
-use uam_model::actuation::generalized_forces;
-use uam_model::math::{rotation_zyx, wrap_angle};
+use uam_model::actuation::generalized_forces_in;
+use uam_model::math::wrap_angle;
 use uam_model::{
     ControlOutput, Controller, Diagnostics, Measurement, Reference, SharedRobot, Vector8,
 };
@@ -116,9 +116,12 @@ impl Controller for DobController {
     }
 
     fn step(&mut self, m: &Measurement, r: &Reference) -> ControlOutput {
+        // The measured attitude's trigonometry, evaluated once for everything below.
+        let attitude = m.attitude();
+        let rb = attitude.rotation();
         let q = m.q();
-        let qd = m.qd();
-        let acc = m.world_acceleration(self.gravity);
+        let qd = m.qd_in(&attitude);
+        let acc = m.world_acceleration_in(&rb, self.gravity);
         if !self.started {
             // Start as if hovering: the observer holds the nominal weight on z.
             let mut d0 = Vector8::zeros();
@@ -155,16 +158,21 @@ impl Controller for DobController {
 
         // Eq. 39 on the actuated coordinates, mapped through B(q) at the measured attitude.
         let tau = self.nominal.component_mul(&a) + d;
-        let rb = rotation_zyx(q[3], q[4], q[5]);
         let thrust = tau[2] / rb[(2, 2)].max(0.2);
-        let (sth, cth) = q[4].sin_cos();
-        let (sph, cph) = q[5].sin_cos();
+        let (sth, cth) = attitude.theta;
+        let (sph, cph) = attitude.phi;
         // Solve W^T tau_b = [tau_psi, tau_theta, tau_phi] for the body torque.
         let tau_bx = tau[5];
         let k = (tau[3] + sth * tau_bx) / cth;
         let tau_b = Vector3::new(tau_bx, cph * tau[4] + sph * k, -sph * tau[4] + cph * k);
         let alloc = self.allocator.allocate(thrust, &tau_b, [tau[6], tau[7]]);
-        self.applied = generalized_forces(self.allocator.rotors(), &q, &alloc.u, 1.0);
+        self.applied = generalized_forces_in(
+            self.allocator.rotors(),
+            &rb,
+            &attitude.rates_to_body(),
+            &alloc.u,
+            1.0,
+        );
 
         ControlOutput {
             u: alloc.u,

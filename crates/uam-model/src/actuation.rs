@@ -54,14 +54,20 @@ pub fn input_matrix(rotors: &RotorSet, q: &Vector8) -> Matrix8x6 {
 /// Generalized forces of the inputs, `B(q) u`, without forming B. `scale` multiplies every
 /// element of N (1 nominal; the paper's actuator loss uses 0.9).
 pub fn generalized_forces(rotors: &RotorSet, q: &Vector8, u: &Vector6, scale: f64) -> Vector8 {
-    let w = rotors.wrench(&Vector4::new(u[0], u[1], u[2], u[3])) * scale;
     let trig = EulerTrig::new(q[3], q[4], q[5]);
-    wrench_forces(
-        &trig.rotation(),
-        &trig.rates_to_body(),
-        &w,
-        [u[4] * scale, u[5] * scale],
-    )
+    generalized_forces_in(rotors, &trig.rotation(), &trig.rates_to_body(), u, scale)
+}
+
+/// [`generalized_forces`] at a known attitude: `R_b` and `W` already evaluated.
+pub fn generalized_forces_in(
+    rotors: &RotorSet,
+    r: &Matrix3<f64>,
+    w: &Matrix3<f64>,
+    u: &Vector6,
+    scale: f64,
+) -> Vector8 {
+    let wrench = rotors.wrench(&Vector4::new(u[0], u[1], u[2], u[3])) * scale;
+    wrench_forces(r, w, &wrench, [u[4] * scale, u[5] * scale])
 }
 
 /// [`generalized_forces`] at a known attitude (`R_b` and `W` already evaluated): the rotors'

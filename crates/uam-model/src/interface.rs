@@ -6,7 +6,9 @@
 
 use nalgebra::{Vector2, Vector3};
 
-use crate::math::{Vector6, Vector8, body_to_euler_rates, rotation_zyx};
+use nalgebra::Matrix3;
+
+use crate::math::{EulerTrig, Vector6, Vector8};
 
 /// Sensor readings at one control step (1 kHz in the paper). Never ground truth.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -95,21 +97,45 @@ impl Measurement {
         Vector8::from_column_slice(&[p.x, p.y, p.z, e.x, e.y, e.z, j.x, j.y])
     }
 
+    /// The sines and cosines of the measured attitude, for the `_in` forms below (one
+    /// evaluation for everything a controller computes from the attitude).
+    pub fn attitude(&self) -> EulerTrig {
+        EulerTrig::new(self.euler.x, self.euler.y, self.euler.z)
+    }
+
     /// Measured Euler rates from the gyro (an algebraic map, no differentiation) (rad/s).
     pub fn euler_rates(&self) -> Vector3<f64> {
-        body_to_euler_rates(self.euler.y, self.euler.z, &self.gyro)
+        self.euler_rates_in(&self.attitude())
+    }
+
+    /// [`Self::euler_rates`] with the attitude's trigonometry ([`Self::attitude`]).
+    pub fn euler_rates_in(&self, attitude: &EulerTrig) -> Vector3<f64> {
+        attitude.body_to_rates(&self.gyro)
     }
 
     /// Measured generalized velocities `q_dot` (dim 8).
     pub fn qd(&self) -> Vector8 {
-        let (v, r, j) = (&self.velocity, self.euler_rates(), &self.joint_velocities);
+        self.qd_in(&self.attitude())
+    }
+
+    /// [`Self::qd`] with the attitude's trigonometry ([`Self::attitude`]).
+    pub fn qd_in(&self, attitude: &EulerTrig) -> Vector8 {
+        let (v, r, j) = (
+            &self.velocity,
+            self.euler_rates_in(attitude),
+            &self.joint_velocities,
+        );
         Vector8::from_column_slice(&[v.x, v.y, v.z, r.x, r.y, r.z, j.x, j.y])
     }
 
     /// World-frame acceleration of the body origin from the IMU: `R_b f + g_vec` (m/s^2).
     pub fn world_acceleration(&self, gravity: f64) -> Vector3<f64> {
-        rotation_zyx(self.euler.x, self.euler.y, self.euler.z) * self.specific_force
-            - Vector3::new(0.0, 0.0, gravity)
+        self.world_acceleration_in(&self.attitude().rotation(), gravity)
+    }
+
+    /// [`Self::world_acceleration`] with the measured `R_b` (from [`Self::attitude`]).
+    pub fn world_acceleration_in(&self, rotation: &Matrix3<f64>, gravity: f64) -> Vector3<f64> {
+        rotation * self.specific_force - Vector3::new(0.0, 0.0, gravity)
     }
 }
 

@@ -89,6 +89,16 @@ impl EulerTrig {
         Matrix3::new(-sth, 0.0, 1.0, sph * cth, cph, 0.0, cph * cth, -sph, 0.0)
     }
 
+    /// `W^-1`: ZYX Euler rates `[psi_dot, theta_dot, phi_dot]` (rad/s) of the body angular
+    /// velocity `omega_b` (rad/s) (see [`body_to_euler_rates`]).
+    pub fn body_to_rates(&self, omega_b: &Vector3<f64>) -> Vector3<f64> {
+        let (sth, cth) = self.theta;
+        let (sph, cph) = self.phi;
+        let (p, q, r) = (omega_b.x, omega_b.y, omega_b.z);
+        let yaw_rate = (sph * q + cph * r) / cth;
+        Vector3::new(yaw_rate, cph * q - sph * r, p + yaw_rate * sth)
+    }
+
     /// `W_dot` at Euler rates `(theta_dot, phi_dot)` (rad/s) (see [`euler_rates_to_body_dot`]).
     pub fn rates_to_body_dot(&self, theta_dot: f64, phi_dot: f64) -> Matrix3<f64> {
         let (sth, cth) = self.theta;
@@ -151,11 +161,7 @@ pub fn euler_rates_to_body_dot(theta: f64, phi: f64, theta_dot: f64, phi_dot: f6
 /// Inverse of [`euler_rates_to_body`]: ZYX Euler rates `[psi_dot, theta_dot, phi_dot]` (rad/s)
 /// from the body angular velocity `omega_b` (rad/s). Singular at `cos(theta) = 0`.
 pub fn body_to_euler_rates(theta: f64, phi: f64, omega_b: &Vector3<f64>) -> Vector3<f64> {
-    let (sph, cph) = phi.sin_cos();
-    let (sth, cth) = theta.sin_cos();
-    let (p, q, r) = (omega_b.x, omega_b.y, omega_b.z);
-    let yaw_rate = (sph * q + cph * r) / cth;
-    Vector3::new(yaw_rate, cph * q - sph * r, p + yaw_rate * sth)
+    EulerTrig::attitude(theta, phi).body_to_rates(omega_b)
 }
 
 /// Rotation by `angle` (rad) about the unit vector `axis` (Rodrigues, written out).
