@@ -27,6 +27,16 @@ pub struct MassCholesky {
 }
 
 impl MassCholesky {
+    /// A placeholder to overwrite (all zeros: not a factorisation of anything).
+    pub(crate) fn unset() -> Self {
+        Self {
+            inv_mass: 0.0,
+            b: [[0.0; N]; 3],
+            l: [[0.0; N]; N],
+            inv_diag: [0.0; N],
+        }
+    }
+
     /// Factorises the symmetric matrix `m` whose leading 3x3 block is a multiple of the identity
     /// (only the lower triangle of the rest is read). `None` if `m` is not positive definite.
     pub fn new(m: &Matrix8) -> Option<Self> {

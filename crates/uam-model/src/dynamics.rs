@@ -17,7 +17,7 @@ use nalgebra::{Matrix3, SMatrix, Vector3};
 
 use crate::cholesky::MassCholesky;
 use crate::error::ModelError;
-use crate::kinematics::ArmFrames;
+use crate::kinematics::{ArmFrames, StateFrames};
 use crate::math::{EulerTrig, Matrix8, Vector8, skew};
 use crate::robot::{RigidBody, RobotModel, SharedRobot};
 
@@ -400,19 +400,33 @@ impl Dynamics {
     /// matrix, `C q_d`, `G` and the frame maps that project body-frame forces (the fast path of
     /// the RK4 plant). Errors if `M` is not positive definite.
     pub fn evaluate(&self, q: &Vector8, qd: &Vector8) -> Result<Evaluation, ModelError> {
+        let mut e = Evaluation::unset();
+        self.evaluate_into(q, qd, &mut e)?;
+        Ok(e)
+    }
+
+    /// [`Self::evaluate`] written into `out` (the RK4 plant's own storage: no copy of the
+    /// evaluation per stage). On an error `out` is left partly written.
+    pub fn evaluate_into(
+        &self,
+        q: &Vector8,
+        qd: &Vector8,
+        out: &mut Evaluation,
+    ) -> Result<(), ModelError> {
         let a = Attitude::new(q);
         let k = self.body_kinematics(q[6], q[7]);
         let omega = a.w * Vector3::new(qd[3], qd[4], qd[5]);
-        let mass = MassCholesky::new(&Self::assemble_mass(&self.body_mass(&k), &a.r, &a.w))
+        out.mass = MassCholesky::new(&Self::assemble_mass(&self.body_mass(&k), &a.r, &a.w))
             .ok_or(ModelError::SingularMassMatrix)?;
-        Ok(Evaluation {
-            mass,
-            coriolis: self.coriolis_with(&k, &a, &omega, qd),
-            gravity: self.gravity_with(&k, &a.r, &a.w),
+        out.coriolis = self.coriolis_with(&k, &a, &omega, qd);
+        out.gravity = self.gravity_with(&k, &a.r, &a.w);
+        out.rates_to_body = a.w;
+        out.frames = StateFrames {
             rotation: a.r,
-            rates_to_body: a.w,
             omega_b: omega,
-        })
+            arm: k.frames,
+        };
+        Ok(())
     }
 
     /// Mass matrix M(q) (8x8).
@@ -567,12 +581,40 @@ pub struct Evaluation {
     mass: MassCholesky,
     coriolis: Vector8,
     gravity: Vector8,
-    rotation: Matrix3<f64>,
     rates_to_body: Matrix3<f64>,
-    omega_b: Vector3<f64>,
+    /// `R_b`, `omega_b` and the arm's frames at the state.
+    frames: StateFrames,
 }
 
 impl Evaluation {
+    /// Storage for [`Dynamics::evaluate_into`] to fill (its numbers mean nothing before).
+    pub(crate) fn unset() -> Self {
+        let z3 = Vector3::zeros();
+        Self {
+            mass: MassCholesky::unset(),
+            coriolis: Vector8::zeros(),
+            gravity: Vector8::zeros(),
+            rates_to_body: Matrix3::zeros(),
+            frames: StateFrames {
+                rotation: Matrix3::zeros(),
+                omega_b: z3,
+                arm: ArmFrames {
+                    r1: Matrix3::zeros(),
+                    r2: Matrix3::zeros(),
+                    j1: z3,
+                    o2: z3,
+                    a1: z3,
+                    a2: z3,
+                },
+            },
+        }
+    }
+
+    /// `R_b`, `omega_b` and the arm's frames at the evaluated state.
+    pub fn frames(&self) -> &StateFrames {
+        &self.frames
+    }
+
     /// `C(q, q_d) q_d` (N, N m), dim 8.
     pub fn coriolis(&self) -> &Vector8 {
         &self.coriolis
@@ -585,7 +627,7 @@ impl Evaluation {
 
     /// `R_b` (body to world).
     pub fn rotation(&self) -> &Matrix3<f64> {
-        &self.rotation
+        &self.frames.rotation
     }
 
     /// `W(theta, phi)`: Euler rates to body angular velocity.
@@ -595,7 +637,7 @@ impl Evaluation {
 
     /// The body angular velocity `omega_b = W Phi_dot` (rad/s, body frame).
     pub fn body_angular_velocity(&self) -> &Vector3<f64> {
-        &self.omega_b
+        &self.frames.omega_b
     }
 
     /// `q_dd = M^-1 (tau - C q_d - G)` for generalized forces `tau` (N, N m).

@@ -5,7 +5,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use crate::error::ModelError;
-use crate::math::{Transform, Vector8, axis_angle, euler_zyx, rotation_zyx};
+use crate::math::{Transform, Vector8, axis_angle, euler_rates_to_body, euler_zyx, rotation_zyx};
 use crate::robot::{Body, Eq6Lengths, JointKind, RobotModel, Shape};
 
 /// Frames of the arm in the quadrotor's body frame at joint angles `(theta1, theta2)`.
@@ -56,6 +56,31 @@ impl ArmFrames {
     }
 }
 
+/// The frames of one state `(q, q_d)`, evaluated once and read by everything that needs them
+/// at that state (the sensors, forward kinematics, a held payload's pose). The analytic plant
+/// keeps the ones its dynamics evaluated at its current state; [`StateFrames::new`] computes
+/// them with the same arithmetic, so either way the numbers are the same.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StateFrames {
+    /// `R_b` of Eq. 1 (body to world).
+    pub rotation: Matrix3<f64>,
+    /// Body angular velocity `omega_b = W Phi_dot` (rad/s, body frame).
+    pub omega_b: Vector3<f64>,
+    /// The arm's frames in the base frame at `(theta1, theta2)`.
+    pub arm: ArmFrames,
+}
+
+impl StateFrames {
+    /// The frames of `model` at `(q, q_d)`.
+    pub fn new(model: &RobotModel, q: &Vector8, qd: &Vector8) -> Self {
+        Self {
+            rotation: rotation_zyx(q[3], q[4], q[5]),
+            omega_b: euler_rates_to_body(q[4], q[5]) * Vector3::new(qd[3], qd[4], qd[5]),
+            arm: ArmFrames::new(model, q[6], q[7]),
+        }
+    }
+}
+
 /// End-effector pose in the world frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EndEffectorPose {
@@ -82,9 +107,36 @@ pub fn end_effector_in_base(model: &RobotModel, theta1: f64, theta2: f64) -> Tra
         .compose(&model.tool)
 }
 
+/// The tool frame in the world at `q`, from `R_b` and the arm's frames already evaluated there.
+pub fn end_effector_transform(
+    model: &RobotModel,
+    q: &Vector8,
+    rotation: &Matrix3<f64>,
+    arm: &ArmFrames,
+) -> Transform {
+    Transform::new(*rotation, Vector3::new(q[0], q[1], q[2]))
+        .compose(&arm.body(Body::Link2).compose(&model.tool))
+}
+
 /// Forward kinematics, Eq. 1-3: the end-effector pose for any `q` (inside the limits or not).
 pub fn forward_kinematics(model: &RobotModel, q: &Vector8) -> EndEffectorPose {
-    let t = base_transform(q).compose(&end_effector_in_base(model, q[6], q[7]));
+    forward_kinematics_in(
+        model,
+        q,
+        &rotation_zyx(q[3], q[4], q[5]),
+        &ArmFrames::new(model, q[6], q[7]),
+    )
+}
+
+/// [`forward_kinematics`] from `R_b` and the arm's frames already evaluated at `q` (the same
+/// numbers, without evaluating them again).
+pub fn forward_kinematics_in(
+    model: &RobotModel,
+    q: &Vector8,
+    rotation: &Matrix3<f64>,
+    arm: &ArmFrames,
+) -> EndEffectorPose {
+    let t = end_effector_transform(model, q, rotation, arm);
     EndEffectorPose {
         position: t.p,
         rotation: t.r,

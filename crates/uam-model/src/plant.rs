@@ -19,17 +19,26 @@ use nalgebra::Vector3;
 use crate::dynamics::{Dynamics, Evaluation, Payload};
 use crate::error::ModelError;
 use crate::forces::InputForces;
+use crate::kinematics::StateFrames;
 use crate::math::{Vector6, Vector8};
 use crate::robot::SharedRobot;
 use crate::sensors::TrueState;
 
-/// The dynamics evaluated at the current state, for the next step's first stage.
+/// The dynamics evaluated at the current state, for the next step's first stage (and the
+/// frames the run loop reads there); `valid` is false when nothing is evaluated there yet.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct EndState {
+    valid: bool,
     q: Vector8,
     qd: Vector8,
     holding: bool,
     evaluation: Evaluation,
+}
+
+impl EndState {
+    fn is_at(&self, q: &Vector8, qd: &Vector8, holding: bool) -> bool {
+        self.valid && self.holding == holding && self.q == *q && self.qd == *qd
+    }
 }
 
 /// State and parameters of the analytic plant.
@@ -43,7 +52,9 @@ pub struct AnalyticPlant {
     qd: Vector8,
     acceleration: Vector8,
     actuator_scale: f64,
-    end: Option<EndState>,
+    end: EndState,
+    /// Storage of the RK4 stages' evaluations.
+    stage: Evaluation,
 }
 
 impl AnalyticPlant {
@@ -59,27 +70,34 @@ impl AnalyticPlant {
             qd: Vector8::zeros(),
             acceleration: Vector8::zeros(),
             actuator_scale: 1.0,
-            end: None,
+            end: EndState {
+                valid: false,
+                q: q0,
+                qd: Vector8::zeros(),
+                holding: false,
+                evaluation: Evaluation::unset(),
+            },
+            stage: Evaluation::unset(),
         }
     }
 
     /// Sets the velocity (for tests and initial conditions).
     pub fn set_velocity(&mut self, qd: Vector8) {
         self.qd = qd;
-        self.end = None;
+        self.end.valid = false;
     }
 
     /// Defines the payload the plant can hold (picked up by [`Self::set_holding`]).
     pub fn set_payload(&mut self, payload: &Payload) -> Result<(), ModelError> {
         self.loaded = Some(Dynamics::with_payload(self.empty.shared_robot(), payload)?);
-        self.end = None;
+        self.end.valid = false;
         Ok(())
     }
 
     /// Attaches (`true`) or releases the payload: a step in link 2's mass.
     pub fn set_holding(&mut self, holding: bool) {
         self.holding = holding && self.loaded.is_some();
-        self.end = None;
+        self.end.valid = false;
     }
 
     /// Whether the payload is held.
@@ -139,12 +157,12 @@ impl AnalyticPlant {
         self.empty.robot().clamp_inputs(u)
     }
 
-    /// The dynamics at `(q, q_d)`, reusing the end state of the last step when it is that state.
-    fn evaluate(&self, q: &Vector8, qd: &Vector8) -> Result<Evaluation, ModelError> {
-        match &self.end {
-            Some(e) if e.holding == self.holding && e.q == *q && e.qd == *qd => Ok(e.evaluation),
-            _ => self.dynamics().evaluate(q, qd),
-        }
+    /// `R_b`, `omega_b` and the arm's frames at the current state, as the last step's dynamics
+    /// evaluated them (`None` before the first step and after a change of payload).
+    pub fn frames(&self) -> Option<&StateFrames> {
+        self.end
+            .is_at(&self.q, &self.qd, self.holding)
+            .then_some(self.end.evaluation.frames())
     }
 
     /// Advances by `dt` (s) under input `u` (clamped to the limits) and external generalized
@@ -153,19 +171,32 @@ impl AnalyticPlant {
     pub fn step(&mut self, u: &Vector6, f_ext: &Vector8, dt: f64) -> Result<(), ModelError> {
         let u = self.clamp(u);
         let held = InputForces::new(&self.empty.robot().rotors, &u, f_ext, self.actuator_scale);
-        let d = self.dynamics();
+        let d = match (&self.loaded, self.holding) {
+            (Some(d), true) => d,
+            _ => &self.empty,
+        };
+        let (end, stage) = (&mut self.end, &mut self.stage);
         let (q, qd) = (self.q, self.qd);
-        let k1v = held.accelerations(&self.evaluate(&q, &qd)?);
+        // The first stage reuses the end state of the last step when it is this state.
+        if !end.is_at(&q, &qd, self.holding) {
+            end.valid = false;
+            d.evaluate_into(&q, &qd, &mut end.evaluation)?;
+            (end.valid, end.q, end.qd, end.holding) = (true, q, qd, self.holding);
+        }
+        let k1v = held.accelerations(&end.evaluation);
         let k1q = qd;
         let q2 = q + k1q * (dt / 2.0);
         let qd2 = qd + k1v * (dt / 2.0);
-        let k2v = held.accelerations(&d.evaluate(&q2, &qd2)?);
+        d.evaluate_into(&q2, &qd2, stage)?;
+        let k2v = held.accelerations(stage);
         let q3 = q + qd2 * (dt / 2.0);
         let qd3 = qd + k2v * (dt / 2.0);
-        let k3v = held.accelerations(&d.evaluate(&q3, &qd3)?);
+        d.evaluate_into(&q3, &qd3, stage)?;
+        let k3v = held.accelerations(stage);
         let q4 = q + qd3 * dt;
         let qd4 = qd + k3v * dt;
-        let k4v = held.accelerations(&d.evaluate(&q4, &qd4)?);
+        d.evaluate_into(&q4, &qd4, stage)?;
+        let k4v = held.accelerations(stage);
         let q_new = q + (k1q + qd2 * 2.0 + qd3 * 2.0 + qd4) * (dt / 6.0);
         let qd_new = qd + (k1v + k2v * 2.0 + k3v * 2.0 + k4v) * (dt / 6.0);
         if q_new.iter().chain(qd_new.iter()).any(|x| !x.is_finite()) {
@@ -173,17 +204,15 @@ impl AnalyticPlant {
                 what: format!("analytic plant state at t = {:.3} s", self.time + dt),
             });
         }
-        let evaluation = d.evaluate(&q_new, &qd_new)?;
+        // The evaluation at the new state (which gives the accelerometer its reading) is kept
+        // for the next step's first stage; the old one is not needed any more.
+        end.valid = false;
+        d.evaluate_into(&q_new, &qd_new, &mut end.evaluation)?;
+        (end.valid, end.q, end.qd, end.holding) = (true, q_new, qd_new, self.holding);
         self.q = q_new;
         self.qd = qd_new;
         self.time += dt;
-        self.acceleration = held.accelerations(&evaluation);
-        self.end = Some(EndState {
-            q: q_new,
-            qd: qd_new,
-            holding: self.holding,
-            evaluation,
-        });
+        self.acceleration = held.accelerations(&end.evaluation);
         Ok(())
     }
 }

@@ -3,7 +3,7 @@
 //! The noise comes from a seeded [`Rng`], drawn in a fixed channel order, so a run is
 //! reproducible from its seed.
 
-use nalgebra::{Vector2, Vector3};
+use nalgebra::{Matrix3, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::ModelError;
@@ -100,6 +100,19 @@ impl Sensors {
         let q = &s.q;
         let r = rotation_zyx(q[3], q[4], q[5]);
         let omega_b = euler_rates_to_body(q[4], q[5]) * Vector3::new(s.qd[3], s.qd[4], s.qd[5]);
+        self.measure_in(s, &r, &omega_b)
+    }
+
+    /// [`Self::measure`] with the state's `R_b` and body angular velocity `omega_b` (rad/s)
+    /// already evaluated (see [`crate::kinematics::StateFrames`]): the same readings.
+    pub fn measure_in(
+        &mut self,
+        s: &TrueState,
+        r: &Matrix3<f64>,
+        omega_b: &Vector3<f64>,
+    ) -> Measurement {
+        let q = &s.q;
+        let omega_b = *omega_b;
         let specific = r.transpose() * (s.acceleration + Vector3::new(0.0, 0.0, self.gravity));
         Measurement {
             time: s.time,

@@ -6,7 +6,9 @@ use std::sync::Arc;
 
 use nalgebra::Vector3;
 use uam_model::actuation::base_force_forces;
-use uam_model::kinematics::{base_transform, end_effector_in_base};
+use uam_model::kinematics::{
+    StateFrames, base_transform, end_effector_in_base, end_effector_transform,
+};
 use uam_model::plant::AnalyticPlant;
 use uam_model::sensors::TrueState;
 use uam_model::{Payload, RobotModel, SharedRobot, Transform, Vector6, Vector8};
@@ -69,7 +71,10 @@ impl AnalyticEngine {
 
     fn tool(&self) -> Transform {
         let q = self.plant.q();
-        base_transform(q).compose(&end_effector_in_base(&self.robot, q[6], q[7]))
+        match self.plant.frames() {
+            Some(f) => end_effector_transform(&self.robot, q, &f.rotation, &f.arm),
+            None => base_transform(q).compose(&end_effector_in_base(&self.robot, q[6], q[7])),
+        }
     }
 
     fn stand_under(&self, p: &Vector3<f64>, size: f64) -> Option<usize> {
@@ -185,5 +190,9 @@ impl Plant for AnalyticEngine {
         self.mean_acceleration = (self.plant.qd().fixed_rows::<3>(0) - v0) / dt;
         self.applied = self.plant.clamp(&input.u) * self.scale;
         Ok(self.state())
+    }
+
+    fn frames(&self) -> Option<&StateFrames> {
+        self.plant.frames()
     }
 }

@@ -12,7 +12,7 @@ use std::time::Instant;
 use nalgebra::Vector3;
 use uam_model::RobotModel;
 use uam_model::interface::{ControlOutput, Measurement, ReferencePoint, ReferenceSource};
-use uam_model::kinematics::forward_kinematics;
+use uam_model::kinematics::{StateFrames, forward_kinematics_in};
 use uam_model::math::{Vector8, wrap_angle};
 use uam_model::record::{Event, EventKind, Frame};
 use uam_model::sensors::Sensors;
@@ -70,6 +70,8 @@ pub struct Episode<'a> {
     /// The next period's index.
     k: usize,
     state: PlantState,
+    /// `R_b`, `omega_b` and the arm's frames at `state` (the engine's, or evaluated here).
+    frames: StateFrames,
     tracker: PayloadTracker,
     gripper_events: Vec<(f64, GripperCommand)>,
     actuator_events: Vec<(f64, f64)>,
@@ -99,6 +101,7 @@ impl<'a> Episode<'a> {
         // event, which may change it: the analytic plant attaches the payload when the gripper
         // closes).
         let state = plant.state();
+        let frames = frames_of(&*plant, &robot, &state);
         Self {
             robot,
             plant,
@@ -111,6 +114,7 @@ impl<'a> Episode<'a> {
             pending: None,
             k: 0,
             state,
+            frames,
             tracker: PayloadTracker::new(config.payload_target),
             gripper_events,
             actuator_events,
@@ -199,6 +203,12 @@ impl<'a> Episode<'a> {
         }
     }
 
+    /// Reads the engine's state again (after an event, which may change it).
+    fn read_state(&mut self) {
+        self.state = self.plant.state();
+        self.frames = frames_of(&*self.plant, &self.robot, &self.state);
+    }
+
     fn emit(&mut self, observer: &mut dyn RunObserver, time: f64, kind: EventKind, detail: String) {
         let e = Event { time, kind, detail };
         observer.event(&e);
@@ -227,7 +237,7 @@ impl<'a> Episode<'a> {
         {
             let cmd = self.gripper_events[self.next_gripper].1;
             self.plant.command_gripper(cmd);
-            self.state = self.plant.state();
+            self.read_state();
             let (kind, what) = match cmd {
                 GripperCommand::Close => (EventKind::Grasp, "gripper closes"),
                 GripperCommand::Open => (EventKind::Release, "gripper opens"),
@@ -241,7 +251,7 @@ impl<'a> Episode<'a> {
         {
             let s = self.actuator_events[self.next_actuator].1;
             self.plant.set_actuator_scale(s);
-            self.state = self.plant.state();
+            self.read_state();
             self.emit(
                 observer,
                 t,
@@ -251,7 +261,10 @@ impl<'a> Episode<'a> {
             self.next_actuator += 1;
         }
         // 2. sense
-        let measurement = self.sensors.measure(&self.state.truth);
+        let f = &self.frames;
+        let measurement = self
+            .sensors
+            .measure_in(&self.state.truth, &f.rotation, &f.omega_b);
         // 3. reference
         let reference = match self.reference.sample(t) {
             Ok(r) => r,
@@ -283,7 +296,11 @@ impl<'a> Episode<'a> {
         Some(Observation {
             step: self.k,
             time: t,
-            measurement: self.sensors.measure(&self.state.truth),
+            measurement: self.sensors.measure_in(
+                &self.state.truth,
+                &self.frames.rotation,
+                &self.frames.omega_b,
+            ),
             reference,
         })
     }
@@ -308,7 +325,7 @@ impl<'a> Episode<'a> {
         let mut q_des = r.reference.q;
         q_des[4] = d.theta_des;
         q_des[5] = d.phi_des;
-        let fk = forward_kinematics(&self.robot, &q);
+        let fk = forward_kinematics_in(&self.robot, &q, &self.frames.rotation, &self.frames.arm);
         let ee_euler = Vector3::from(fk.euler_zyx);
         let payload = self.state.payload;
         if let Some(f) = self.state.contact_force {
@@ -372,7 +389,10 @@ impl<'a> Episode<'a> {
             },
             dt,
         ) {
-            Ok(s) => self.state = s,
+            Ok(s) => {
+                self.state = s;
+                self.frames = frames_of(&*self.plant, &self.robot, &self.state);
+            }
             Err(e) => {
                 let kind = match e {
                     crate::SimError::Diverged { .. } => StopKind::Diverged,
@@ -463,6 +483,14 @@ impl<'a> Episode<'a> {
         out.payload = self.tracker.finish(self.state.payload.as_ref());
         out.wall_time = self.started.elapsed().as_secs_f64();
         out
+    }
+}
+
+/// The frames at `state`: the engine's where it has them, else evaluated from the state.
+fn frames_of(plant: &dyn Plant, robot: &RobotModel, state: &PlantState) -> StateFrames {
+    match plant.frames() {
+        Some(f) => *f,
+        None => StateFrames::new(robot, &state.truth.q, &state.truth.qd),
     }
 }
 

@@ -2,6 +2,7 @@
 //! ([`crate::RapierPlant`]) and by the model's RK4 plant ([`crate::AnalyticEngine`]).
 
 use nalgebra::Vector3;
+use uam_model::kinematics::StateFrames;
 use uam_model::sensors::TrueState;
 use uam_model::{Transform, Vector6};
 
@@ -68,6 +69,12 @@ pub trait Plant {
     fn command_gripper(&mut self, command: GripperCommand);
     /// Advances one control period `dt` (s) with `input` held; the state it reached.
     fn step(&mut self, input: &PlantInput, dt: f64) -> Result<PlantState, SimError>;
+    /// `R_b`, `omega_b` and the arm's frames at the state now, where the engine has already
+    /// evaluated them (the analytic plant's dynamics); `None` (the default) lets the run loop
+    /// evaluate them ([`StateFrames::new`], the same numbers).
+    fn frames(&self) -> Option<&StateFrames> {
+        None
+    }
 }
 
 /// A borrowed plant is a plant (so a run can borrow one it does not own).
@@ -83,5 +90,8 @@ impl<P: Plant + ?Sized> Plant for &mut P {
     }
     fn step(&mut self, input: &PlantInput, dt: f64) -> Result<PlantState, SimError> {
         (**self).step(input, dt)
+    }
+    fn frames(&self) -> Option<&StateFrames> {
+        (**self).frames()
     }
 }
