@@ -78,10 +78,18 @@ pub fn for_each_value(fr: &Frame, mut f: impl FnMut(f64)) {
 
 /// Streams frames into a `timeseries.csv`, one row each, flushed at [`Writer::finish`] (and
 /// whenever its buffer fills).
+///
+/// Formatting the numbers is most of a row's cost, and many columns hold the same value from
+/// one row to the next (references between manoeuvres, the gripper, a resting payload, zeros):
+/// a value whose bits equal the previous row's in its column reuses that row's text, and an
+/// exact `+0` is written as `0`; both are the text `{}` writes, so the file is the same.
 pub struct Writer {
     path: PathBuf,
     w: std::io::BufWriter<std::fs::File>,
     line: String,
+    /// The previous row's text, and each of its cells: the value's bits and its text's range.
+    previous: String,
+    cells: Vec<(u64, std::ops::Range<usize>)>,
     rows: usize,
 }
 
@@ -97,6 +105,8 @@ impl Writer {
             path: path.to_path_buf(),
             w,
             line: String::with_capacity(1024),
+            previous: String::with_capacity(1024),
+            cells: Vec::with_capacity(columns().len()),
             rows: 0,
         })
     }
@@ -108,22 +118,39 @@ impl Writer {
 
     /// Appends one frame.
     pub fn write(&mut self, fr: &Frame) -> anyhow::Result<()> {
-        let line = &mut self.line;
+        let (line, previous, cells) = (&mut self.line, &self.previous, &mut self.cells);
         line.clear();
+        let mut k = 0;
         for_each_value(fr, |v| {
             use std::fmt::Write as _;
-            if !line.is_empty() {
+            if k > 0 {
                 line.push(',');
             }
-            // NaN marks an absent value (no payload): an empty cell.
-            if !v.is_nan() {
-                let _ = write!(line, "{v}");
+            let start = line.len();
+            let bits = v.to_bits();
+            match cells.get(k) {
+                Some((b, text)) if *b == bits => line.push_str(&previous[text.clone()]),
+                // NaN marks an absent value (no payload): an empty cell.
+                _ if v.is_nan() => {}
+                _ if bits == 0 => line.push('0'),
+                _ => {
+                    let _ = write!(line, "{v}");
+                }
             }
+            let cell = (bits, start..line.len());
+            match cells.get_mut(k) {
+                Some(c) => *c = cell,
+                None => cells.push(cell),
+            }
+            k += 1;
         });
-        self.line.push('\n');
+        std::mem::swap(&mut self.line, &mut self.previous);
+        let line = &mut self.previous;
+        line.push('\n');
         self.w
-            .write_all(self.line.as_bytes())
+            .write_all(line.as_bytes())
             .with_context(|| format!("cannot write {}", self.path.display()))?;
+        line.pop();
         self.rows += 1;
         Ok(())
     }
