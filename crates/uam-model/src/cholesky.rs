@@ -40,18 +40,26 @@ impl MassCholesky {
     /// Factorises the symmetric matrix `m` whose leading 3x3 block is a multiple of the identity
     /// (only the lower triangle of the rest is read). `None` if `m` is not positive definite.
     pub fn new(m: &Matrix8) -> Option<Self> {
+        let mut c = Self::unset();
+        c.factorise(m).then_some(c)
+    }
+
+    /// [`Self::new`] in place (the RK4 plant's own storage: no copy per stage); false, and
+    /// `self` left partly written, if `m` is not positive definite.
+    pub(crate) fn factorise(&mut self, m: &Matrix8) -> bool {
         debug_assert!(
             (0..3).all(|i| (0..3).all(|j| m[(i, j)] == if i == j { m[(0, 0)] } else { 0.0 })),
             "the leading 3x3 block of the mass matrix must be m I"
         );
         let mass = m[(0, 0)];
         if !(mass > 0.0 && mass.is_finite()) {
-            return None;
+            return false;
         }
         let inv_mass = 1.0 / mass;
+        self.inv_mass = inv_mass;
         // Column-major storage of a symmetric matrix: `a[i][j] = m[(j, i)] = m[(i, j)]`.
-        let a: [[f64; 8]; 8] = m.data.0;
-        let mut b = [[0.0; N]; 3];
+        let a: &[[f64; 8]; 8] = &m.data.0;
+        let b = &mut self.b;
         for r in 0..3 {
             for c in 0..N {
                 b[r][c] = a[3 + c][r];
@@ -65,15 +73,14 @@ impl MassCholesky {
                 s[i][j] = a[3 + i][3 + j] - btb * inv_mass;
             }
         }
-        let mut l = [[0.0; N]; N];
-        let mut inv_diag = [0.0; N];
+        let (l, inv_diag) = (&mut self.l, &mut self.inv_diag);
         for j in 0..N {
             let mut d = s[j][j];
             for k in 0..j {
                 d -= l[j][k] * l[j][k];
             }
             if !(d > 0.0 && d.is_finite()) {
-                return None;
+                return false;
             }
             let ljj = d.sqrt();
             let inv = 1.0 / ljj;
@@ -87,12 +94,7 @@ impl MassCholesky {
                 l[i][j] = x * inv;
             }
         }
-        Some(Self {
-            inv_mass,
-            b,
-            l,
-            inv_diag,
-        })
+        true
     }
 
     /// Solves `M x = b`.

@@ -416,12 +416,17 @@ impl Dynamics {
         let a = Attitude::new(q);
         let k = self.body_kinematics(q[6], q[7]);
         let omega = a.w * Vector3::new(qd[3], qd[4], qd[5]);
-        out.mass = MassCholesky::new(&Self::assemble_mass(&self.body_mass(&k), &a.r, &a.w))
-            .ok_or(ModelError::SingularMassMatrix)?;
+        if !out
+            .mass
+            .factorise(&Self::assemble_mass(&self.body_mass(&k), &a.r, &a.w))
+        {
+            return Err(ModelError::SingularMassMatrix);
+        }
         out.coriolis = self.coriolis_with(&k, &a, &omega, qd);
         out.gravity = self.gravity_with(&k, &a.r, &a.w);
         out.rates_to_body = a.w;
         out.frames = StateFrames {
+            attitude: a.trig,
             rotation: a.r,
             omega_b: omega,
             arm: k.frames,
@@ -596,6 +601,7 @@ impl Evaluation {
             gravity: Vector8::zeros(),
             rates_to_body: Matrix3::zeros(),
             frames: StateFrames {
+                attitude: EulerTrig::new(0.0, 0.0, 0.0),
                 rotation: Matrix3::zeros(),
                 omega_b: z3,
                 arm: ArmFrames {

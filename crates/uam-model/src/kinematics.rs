@@ -5,7 +5,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use crate::error::ModelError;
-use crate::math::{Transform, Vector8, axis_angle, euler_rates_to_body, euler_zyx, rotation_zyx};
+use crate::math::{EulerTrig, Transform, Vector8, axis_angle, euler_zyx, rotation_zyx};
 use crate::robot::{Body, Eq6Lengths, JointKind, RobotModel, Shape};
 
 /// Frames of the arm in the quadrotor's body frame at joint angles `(theta1, theta2)`.
@@ -62,6 +62,8 @@ impl ArmFrames {
 /// them with the same arithmetic, so either way the numbers are the same.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StateFrames {
+    /// The sines and cosines of the attitude `(psi, theta, phi)`.
+    pub attitude: EulerTrig,
     /// `R_b` of Eq. 1 (body to world).
     pub rotation: Matrix3<f64>,
     /// Body angular velocity `omega_b = W Phi_dot` (rad/s, body frame).
@@ -73,9 +75,11 @@ pub struct StateFrames {
 impl StateFrames {
     /// The frames of `model` at `(q, q_d)`.
     pub fn new(model: &RobotModel, q: &Vector8, qd: &Vector8) -> Self {
+        let attitude = EulerTrig::new(q[3], q[4], q[5]);
         Self {
-            rotation: rotation_zyx(q[3], q[4], q[5]),
-            omega_b: euler_rates_to_body(q[4], q[5]) * Vector3::new(qd[3], qd[4], qd[5]),
+            attitude,
+            rotation: attitude.rotation(),
+            omega_b: attitude.rates_to_body() * Vector3::new(qd[3], qd[4], qd[5]),
             arm: ArmFrames::new(model, q[6], q[7]),
         }
     }

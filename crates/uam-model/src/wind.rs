@@ -14,6 +14,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::error::ModelError;
+use crate::math::EulerTrig;
 use crate::rng::Rng;
 use crate::robot_data::WindAreas;
 
@@ -110,12 +111,25 @@ pub fn wind_force(
     theta: f64,
     phi: f64,
 ) -> Vector3<f64> {
+    wind_force_at(areas, z0, v0, psi_w, z, theta.sin_cos(), phi.sin_cos())
+}
+
+/// [`wind_force`] with `(sin, cos)` of the pitch and of the roll already evaluated.
+fn wind_force_at(
+    areas: &WindAreas,
+    z0: f64,
+    v0: f64,
+    psi_w: f64,
+    z: f64,
+    (s_theta, c_theta): (f64, f64),
+    (s_phi, c_phi): (f64, f64),
+) -> Vector3<f64> {
     let v = v0 * z.max(0.0) / z0; // Eq. 35
     let p = PRESSURE_COEFFICIENT * v * v; // Eq. 36 per unit area
     let (sw, cw) = psi_w.sin_cos();
     Vector3::new(
-        p * (areas.area_1 * theta.sin().abs() + areas.area_2 * theta.cos()) * cw,
-        p * (areas.area_1 * phi.sin().abs() + areas.area_2 * phi.cos()) * sw,
+        p * (areas.area_1 * s_theta.abs() + areas.area_2 * c_theta) * cw,
+        p * (areas.area_1 * s_phi.abs() + areas.area_2 * c_phi) * sw,
         0.0,
     )
 }
@@ -156,6 +170,19 @@ impl Wind {
     /// Direction psi_w (rad) at time `t`.
     pub fn direction(&self, t: f64) -> f64 {
         self.config.direction_at(t)
+    }
+
+    /// [`Self::force`] with the attitude's sines and cosines already evaluated.
+    pub fn force_at(&self, t: f64, z: f64, attitude: &EulerTrig) -> Vector3<f64> {
+        wind_force_at(
+            &self.areas,
+            self.config.reference_altitude,
+            self.speed(),
+            self.direction(t),
+            z,
+            attitude.theta,
+            attitude.phi,
+        )
     }
 
     /// Force (N, world) on the platform at time `t`, altitude `z`, pitch `theta`, roll `phi`.

@@ -318,7 +318,7 @@ impl<'a> Episode<'a> {
         let truth = self.state.truth;
         let q = truth.q;
         let wind_force = match &self.wind {
-            Some(w) => w.force(t, q[2], q[4], q[5]),
+            Some(w) => w.force_at(t, q[2], &self.frames.attitude),
             None => Vector3::zeros(),
         };
         // record (the state at t and the input applied over [t, t + dt))
