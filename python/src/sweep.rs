@@ -141,13 +141,17 @@ pub(crate) fn sweep<'py>(
         keep_runs: false,
         command: vec!["uam.sweep (Python)".into()],
     };
-    let jobs = jobs.unwrap_or_else(batch::default_jobs).max(1);
-    let pool = batch::pool(jobs).or_value_error()?;
+    let requested = jobs.unwrap_or(0);
     let stop = AtomicBool::new(false);
     let mut raised: Option<PyErr> = None;
     let (keys, result) = py.detach(|| {
         let mut setup = match SweepSetup::prepare(&req) {
             Ok(s) => s,
+            Err(e) => return (Vec::new(), Err(e)),
+        };
+        // Capped to the runs and the cores as the CLI's --jobs is.
+        let pool = match batch::pool(requested, setup.pending()) {
+            Ok((pool, _, _)) => pool,
             Err(e) => return (Vec::new(), Err(e)),
         };
         let keys: Vec<String> = req.vary.iter().map(|v| v.key.clone()).collect();

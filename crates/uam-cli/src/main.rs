@@ -2,9 +2,10 @@
 //!
 //! Results go to stdout as JSON (or to files under `--out`), errors to stderr as one line
 //! (clap's usage errors keep their usage lines). Exit codes: 0 success, 1 a validation
-//! tolerance failed (or `ik --require-within-limits` found none), 2 bad input, 3 a run
-//! diverged, 130 interrupted (SIGINT, SIGTERM) — the last two after writing everything
-//! computed.
+//! tolerance failed (or `ik --require-within-limits` found none), 2 bad input (refused before
+//! the work started), 3 a run diverged, 4 an output could not be written after the work
+//! started (a full disk, a folder made read-only), 130 interrupted (SIGINT, SIGTERM) — the
+//! last three after writing everything that could be written.
 
 mod args;
 mod batch_progress;
@@ -82,6 +83,9 @@ pub(crate) enum Failure {
     Diverged(String),
     /// A run was interrupted by a signal (its outputs are written): exit 130.
     Interrupted(String),
+    /// An output could not be written after the work started (what could be written is):
+    /// exit 4. The message names the first write that failed.
+    Output(String),
 }
 
 impl From<anyhow::Error> for Failure {
@@ -185,6 +189,10 @@ fn main() -> ExitCode {
         Err(Failure::Interrupted(m)) => {
             eprintln!("interrupted: {m}");
             ExitCode::from(130)
+        }
+        Err(Failure::Output(m)) => {
+            eprintln!("error: output failed: {m}");
+            ExitCode::from(4)
         }
     }
 }

@@ -149,6 +149,7 @@ fn run_into(
     plots: bool,
 ) -> Result<Finished, Failure> {
     warn_robot(p);
+    let _lock = output::lock_folder(dir, &command_line())?;
     output::prepare_run_dir(dir)?;
     let csv_path = dir.join(timeseries::TIMESERIES_FILE);
     let recorder = match record {
@@ -179,11 +180,18 @@ fn run_into(
     sink.progress.end();
     let mut summary = RunSummary::new(p, &out);
     let mut files = vec![timeseries::TIMESERIES_FILE.to_string()];
-    let mut late: Vec<String> = Vec::new();
+    // Output failures in the order they happened: the first is what stopped the run (the CSV
+    // during the run) and what the user has to fix.
+    let mut failed: Vec<String> = sink.failure.take().into_iter().collect();
+    let note = |why: String, failed: &mut Vec<String>| {
+        if !failed.contains(&why) {
+            failed.push(why);
+        }
+    };
     if let Some(csv) = sink.csv.take()
         && let Err(e) = csv.finish()
     {
-        late.push(format!("{e:#}"));
+        note(format!("{e:#}"), &mut failed);
     }
     if let Some(rec) = sink.recorder.take()
         && let Err(e) = rec.finish()
@@ -196,9 +204,16 @@ fn run_into(
     };
     files.push(SUMMARY_FILE.to_string());
     summary.files = files.clone();
-    write_summary(&summary)?;
-    if plots && out.frames_logged > 0 {
-        let drawn = timeseries::read(&csv_path, Some(PLOT_POINTS)).and_then(|frames| {
+    let summary_written = match write_summary(&summary) {
+        Ok(()) => true,
+        Err(e) => {
+            note(format!("{e:#}"), &mut failed);
+            false
+        }
+    };
+    // The plots need the summary's room and a whole CSV.
+    if plots && out.frames_logged > 0 && summary_written && failed.is_empty() {
+        let drawn = timeseries::read_for_plots(&csv_path, Some(PLOT_POINTS)).and_then(|frames| {
             let title = format!(
                 "{} ({}, {})",
                 p.scene.name,
@@ -224,22 +239,63 @@ fn run_into(
                         .filter_map(|f| f.file_name().map(|n| n.to_string_lossy().to_string())),
                 );
                 summary.files = files;
-                write_summary(&summary)?;
+                if let Err(e) = write_summary(&summary) {
+                    note(format!("{e:#}"), &mut failed);
+                }
             }
-            Err(e) => late.push(format!("plots: {e:#}")),
+            Err(e) => note(format!("plots: {e:#}"), &mut failed),
         }
     }
     if let Some(e) = sink.record_error {
-        late.push(format!("recording failed: {e}"));
+        note(format!("recording failed: {e}"), &mut failed);
     }
-    if !late.is_empty() {
-        return Err(Failure::Usage(anyhow::anyhow!(
-            "{} (summary.json and timeseries.csv written to {})",
-            late.join("; "),
+    if !failed.is_empty() {
+        let kept = if summary_written {
+            "summary.json and the whole rows of timeseries.csv are"
+        } else {
+            "the whole rows of timeseries.csv are (no summary.json)"
+        };
+        return Err(Failure::Output(format!(
+            "{} ({kept} in {})",
+            failed.join("; then "),
             dir.display()
         )));
     }
     Ok(Finished { summary, out })
+}
+
+/// This process's command line, for the lock file of its output folder.
+pub(crate) fn command_line() -> String {
+    std::env::args().collect::<Vec<_>>().join(" ")
+}
+
+/// Refuses outputs of a run into `dir` (and the extra outputs `also`) that would overwrite
+/// each other or the run's inputs (the scene, the robot files, the gains file).
+pub(crate) fn check_outputs(
+    p: &Prepared,
+    dir: &Path,
+    gains: Option<&Path>,
+    also: &[(&str, &Path)],
+) -> anyhow::Result<()> {
+    let run_files: Vec<(String, PathBuf)> = output::RUN_FILES
+        .iter()
+        .map(|f| (format!("the run's {f}"), dir.join(f)))
+        .collect();
+    let mut outputs: Vec<(&str, &Path)> = run_files
+        .iter()
+        .map(|(w, p)| (w.as_str(), p.as_path()))
+        .collect();
+    outputs.extend_from_slice(also);
+    let data = p.robot_path.with_extension("toml");
+    let mut inputs: Vec<(&str, &Path)> = vec![
+        ("the scene", p.scene_path.as_path()),
+        ("the robot's URDF", p.robot_path.as_path()),
+        ("the robot's data file", data.as_path()),
+    ];
+    if let Some(g) = gains {
+        inputs.push(("the gains file", g));
+    }
+    output::check_distinct(&outputs, &inputs)
 }
 
 /// Prints the robot's load warnings (meshes that are not drawn, say) on stderr.
@@ -294,6 +350,8 @@ pub(crate) fn run(a: &RunArgs) -> Result<Value, Failure> {
             },
         )
     });
+    let also: Vec<(&str, &Path)> = a.rerun.iter().map(|f| ("--rerun", f.as_path())).collect();
+    check_outputs(&p, &s.out, s.gains.as_deref(), &also)?;
     signals::install()?;
     let f = run_into(&p, &s.out, &p.scene.name, record, p.scene.outputs.plots)?;
     ended(&p.scene.name, &f.out.stop, &s.out)?;
@@ -324,8 +382,13 @@ pub(crate) fn compare(a: &CompareArgs) -> Result<Value, Failure> {
             &s.gains,
         )?);
     }
-    std::fs::create_dir_all(&s.out)
-        .with_context(|| format!("cannot create the output folder {}", s.out.display()))?;
+    // Every run's folder is checked before the first run starts.
+    for p in &prepared {
+        let dir = s.out.join(p.controller.kind.name());
+        check_outputs(p, &dir, s.gains.as_deref(), &[])?;
+        output::check_run_dir(&dir)?;
+    }
+    let _lock = output::lock_folder(&s.out, &command_line())?;
     signals::install()?;
     let mut runs: Vec<(&Prepared, Finished, PathBuf)> = Vec::new();
     for p in &prepared {
@@ -372,7 +435,10 @@ pub(crate) fn compare(a: &CompareArgs) -> Result<Value, Failure> {
         let frames = runs
             .iter()
             .map(|(_, _, dir)| {
-                timeseries::read(&dir.join(timeseries::TIMESERIES_FILE), Some(PLOT_POINTS))
+                timeseries::read_for_plots(
+                    &dir.join(timeseries::TIMESERIES_FILE),
+                    Some(PLOT_POINTS),
+                )
             })
             .collect::<anyhow::Result<Vec<_>>>()?;
         draw_all(

@@ -10,6 +10,7 @@ use serde_json::{Value, json};
 use uam_control::ControllerKind;
 use uam_run::batch;
 use uam_run::gains::LoadedGains;
+use uam_run::limits;
 use uam_run::merge::merge;
 use uam_run::output::write_atomic;
 use uam_run::run_table::RunRow;
@@ -82,20 +83,10 @@ pub(crate) struct BatchArgs {
     /// Robot URDF (default: the scene's, else robot/aerial_manipulator.urdf).
     #[arg(long, value_name = "PATH")]
     robot: Option<PathBuf>,
-    /// Runs at once (default 0: one per core); each run is single-threaded and its result does
-    /// not depend on this.
+    /// Runs at once (default 0: one per core; capped to the runs and to 4 per core); each run
+    /// is single-threaded and its result does not depend on this.
     #[arg(long, default_value_t = 0)]
     jobs: usize,
-}
-
-impl BatchArgs {
-    fn jobs(&self) -> usize {
-        if self.jobs == 0 {
-            batch::default_jobs()
-        } else {
-            self.jobs
-        }
-    }
 }
 
 /// `uam sweep`.
@@ -104,7 +95,7 @@ pub(crate) struct SweepArgs {
     #[command(flatten)]
     batch: BatchArgs,
     /// Seeds, half-open `A..B` (or `N` for `0..N`).
-    #[arg(long, default_value = "0..10", value_parser = seeds)]
+    #[arg(long, default_value = "0..10", value_parser = seeds, allow_hyphen_values = true)]
     seeds: SeedRange,
     /// Controllers: dob-flc, dob-pd or both.
     #[arg(long, default_value = "both", value_parser = controllers)]
@@ -117,7 +108,7 @@ pub(crate) struct SweepArgs {
     #[arg(long, value_name = "FILE")]
     gains: Option<PathBuf>,
     /// Run only the K-th of N deterministic slices (K from 0); merge with `uam sweep-merge`.
-    #[arg(long, value_name = "K/N", value_parser = shard)]
+    #[arg(long, value_name = "K/N", value_parser = shard, allow_hyphen_values = true)]
     shard: Option<Shard>,
     /// Also write each run's summary.json under DIR/runs/<run_id>/.
     #[arg(long)]
@@ -141,7 +132,7 @@ pub(crate) struct StudyArgs {
     #[command(flatten)]
     batch: BatchArgs,
     /// Seeds: `N` (0..N) or `A..B`.
-    #[arg(long, value_parser = seeds)]
+    #[arg(long, value_parser = seeds, allow_hyphen_values = true)]
     seeds: SeedRange,
     /// Gains file for the DOb-FLC runs.
     #[arg(long, value_name = "FILE")]
@@ -178,13 +169,13 @@ pub(crate) struct TuneArgs {
     #[arg(long, default_value_t = 16)]
     particles: usize,
     /// Training seeds (kept apart from `uam study`'s 0..N by default).
-    #[arg(long, default_value = "1000..1003", value_parser = seeds)]
+    #[arg(long, default_value = "1000..1003", value_parser = seeds, allow_hyphen_values = true)]
     seeds: SeedRange,
     /// Held-out seeds on which the tuned gains are reported.
-    #[arg(long, default_value = "2000..2010", value_parser = seeds)]
+    #[arg(long, default_value = "2000..2010", value_parser = seeds, allow_hyphen_values = true)]
     holdout: SeedRange,
     /// Seeds of the report on the Rapier engine.
-    #[arg(long, default_value = "2000..2003", value_parser = seeds)]
+    #[arg(long, default_value = "2000..2003", value_parser = seeds, allow_hyphen_values = true)]
     rapier_seeds: SeedRange,
     /// Skip the report on the Rapier engine.
     #[arg(long)]
@@ -220,6 +211,10 @@ fn run_sweep(
     let mut setup = SweepSetup::prepare(req)?;
     let total = setup.manifest.progress.total;
     let before = setup.manifest.progress.finished;
+    let (pool, jobs, capped) = batch::pool(jobs, setup.pending())?;
+    if let Some(why) = capped {
+        eprintln!("warning: {why}");
+    }
     if before > 0 {
         eprintln!(
             "{label}: resuming {}: {before} of {total} runs already done, {} to run",
@@ -229,7 +224,6 @@ fn run_sweep(
     } else {
         eprintln!("{label}: {total} runs on {jobs} threads");
     }
-    let pool = batch::pool(jobs)?;
     let progress = RunsProgress::new(label, total, before);
     let end = setup.execute(&req.out, &pool, &interrupted_by, &|e| progress.run_ended(e))?;
     progress.finish();
@@ -281,7 +275,7 @@ pub(crate) fn sweep(a: &SweepArgs) -> Result<Value, Failure> {
         keep_runs: a.keep_runs,
         command: std::env::args().collect(),
     };
-    let (setup, end) = run_sweep(&req, b.jobs(), "sweep")?;
+    let (setup, end) = run_sweep(&req, b.jobs, "sweep")?;
     check_interrupted(&end, &b.out)?;
     let plot = if a.shard.is_none() {
         robustness_plot(&b.out, &setup, &setup.store.rows())?
@@ -321,8 +315,12 @@ pub(crate) fn study_cmd(a: &StudyArgs) -> Result<Value, Failure> {
             a.alpha
         )));
     }
-    if a.resamples == 0 {
-        return Err(Failure::Usage(anyhow!("--resamples: must be at least 1")));
+    limits::resamples(a.resamples as u64).map_err(|e| Failure::Usage(anyhow!(e)))?;
+    if a.seeds.len() < 2 {
+        return Err(Failure::Usage(anyhow!(
+            "--seeds {}: a paired study needs at least 2 seeds (its statistics are undefined for one; a Wilcoxon p-value below 0.05 needs at least 6)",
+            a.seeds
+        )));
     }
     let req = SweepRequest {
         scene: b.scene.clone(),
@@ -339,7 +337,7 @@ pub(crate) fn study_cmd(a: &StudyArgs) -> Result<Value, Failure> {
         keep_runs: false,
         command: std::env::args().collect(),
     };
-    let (setup, end) = run_sweep(&req, b.jobs(), "study")?;
+    let (setup, end) = run_sweep(&req, b.jobs, "study")?;
     check_interrupted(&end, &b.out)?;
     let rows = setup.store.rows();
     let options = StudyOptions {
@@ -445,15 +443,55 @@ fn eval_json(e: &Evaluation) -> Value {
 }
 
 pub(crate) fn tune(a: &TuneArgs) -> Result<Value, Failure> {
-    if a.particles < 2 || a.budget < 2 * a.particles {
-        return Err(Failure::Usage(anyhow!(
-            "--budget {} must be at least twice --particles {} (and --particles at least 2)",
-            a.budget,
-            a.particles
-        )));
+    limits::tuning(a.particles as u64, a.budget as u64, a.seeds.len())
+        .map_err(|e| Failure::Usage(anyhow!(e)))?;
+    for (option, seeds) in [("--holdout", a.holdout), ("--rapier-seeds", a.rapier_seeds)] {
+        // The default and the tuned gains, each over every seed.
+        limits::plan_runs(option, seeds.len(), 2, 1).map_err(anyhow::Error::from)?;
     }
-    std::fs::create_dir_all(&a.out)
-        .with_context(|| format!("cannot create the output folder {}", a.out.display()))?;
+    // The scene, robot and sizes on every engine of the tuning, before --out is created.
+    let engines = if a.no_rapier {
+        vec![a.engine]
+    } else {
+        vec![a.engine, EngineKind::Rapier]
+    };
+    for engine in engines {
+        let names = [
+            "gains.toml",
+            "tune.csv",
+            "tune.json",
+            "convergence.png",
+            "scenes/train.toml",
+            "scenes/rapier.toml",
+        ];
+        let outputs: Vec<PathBuf> = names.iter().map(|n| a.out.join(n)).collect();
+        let outputs: Vec<(&str, &Path)> = names
+            .iter()
+            .zip(&outputs)
+            .map(|(n, p)| (*n, p.as_path()))
+            .collect();
+        let p = prepare(
+            &a.scene,
+            a.robot.as_deref(),
+            &Overrides {
+                controller: Some(a.controller),
+                seed: None,
+                duration: a.duration,
+                engine: Some(engine),
+            },
+        )?;
+        batch::check_runs(&p)?;
+        let data = p.robot_path.with_extension("toml");
+        uam_run::output::check_distinct(
+            &outputs,
+            &[
+                ("the scene", a.scene.as_path()),
+                ("the robot's URDF", p.robot_path.as_path()),
+                ("the robot's data file", data.as_path()),
+            ],
+        )?;
+    }
+    let _lock = uam_run::output::lock_folder(&a.out, &crate::run_cmds::command_line())?;
     let train = tune_scene(a, a.engine, "train")?;
     let rapier = if a.no_rapier {
         None
@@ -461,12 +499,12 @@ pub(crate) fn tune(a: &TuneArgs) -> Result<Value, Failure> {
         Some(tune_scene(a, EngineKind::Rapier, "rapier")?)
     };
     signals::install()?;
-    let jobs = if a.jobs == 0 {
-        batch::default_jobs()
-    } else {
-        a.jobs
-    };
-    let pool = batch::pool(jobs)?;
+    // A generation's runs at once at most: its particles on every training seed.
+    let (pool, jobs, capped) =
+        batch::pool(a.jobs, a.particles.saturating_mul(a.seeds.len() as usize))?;
+    if let Some(why) = capped {
+        eprintln!("warning: {why}");
+    }
     let space = GainSpace::new(a.controller, &train.controller);
     let objective = Objective::default();
     let options = SearchOptions {

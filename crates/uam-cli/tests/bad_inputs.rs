@@ -819,6 +819,132 @@ const CASES: &[Case] = &[
         }),
         ..arg("replay_without_a_summary", REPLAY, "summary.json")
     },
+    // Plans over their size limits (`plan_limits.rs` tries every size class).
+    arg(
+        "sweep_of_a_hundred_million_seeds",
+        &[
+            "sweep",
+            "scenes/hover.toml",
+            "--seeds",
+            "0..100000000",
+            "--out",
+            "{out}",
+        ],
+        "the plan's runs would be 200000000, more than the limit of 1000000",
+    ),
+    arg(
+        "vary_grid_of_a_hundred_thousand_values",
+        &[
+            "sweep",
+            "scenes/hover.toml",
+            "--vary",
+            "noise.std=0:1:100000",
+            "--out",
+            "{out}",
+        ],
+        "--vary noise.std=0:1:100000: the key's values would be 100000",
+    ),
+    arg(
+        "tune_swarm_of_two_to_the_63",
+        &[
+            "tune",
+            "scenes/hover.toml",
+            "--controller",
+            "dob-pd",
+            "--particles",
+            "9223372036854775808",
+            "--out",
+            "{out}",
+        ],
+        "--particles: the swarm would be 9223372036854775808",
+    ),
+    arg(
+        "study_bootstrap_of_a_trillion",
+        &[
+            "study",
+            "scenes/hover.toml",
+            "--seeds",
+            "2",
+            "--resamples",
+            "1000000000000",
+            "--out",
+            "{out}",
+        ],
+        "--resamples: the bootstrap resamples per interval would be 1000000000000",
+    ),
+    // Outputs that collide with each other or with an input.
+    arg(
+        "rerun_onto_the_runs_own_csv",
+        &[
+            "run",
+            "scenes/hover.toml",
+            "--out",
+            "{out}",
+            "--rerun",
+            "{out}/timeseries.csv",
+        ],
+        "is the same file as the run's timeseries.csv",
+    ),
+    arg(
+        "rerun_onto_the_scene",
+        &[
+            "run",
+            "scenes/hover.toml",
+            "--out",
+            "{out}",
+            "--rerun",
+            "scenes/hover.toml",
+        ],
+        "would overwrite the scene",
+    ),
+    // Negative values of options that take ranges: clap's message names the option.
+    arg(
+        "seeds_negative",
+        &[
+            "sweep",
+            "scenes/hover.toml",
+            "--seeds",
+            "-1..5",
+            "--out",
+            "{out}",
+        ],
+        "--seeds -1..5: `-1` is not a whole number",
+    ),
+    arg(
+        "shard_negative",
+        &[
+            "sweep",
+            "scenes/hover.toml",
+            "--shard",
+            "-1/3",
+            "--out",
+            "{out}",
+        ],
+        "--shard -1/3",
+    ),
+    // A wind that makes the run diverge: exit 3, not the plots' failure.
+    Case {
+        exit: 3,
+        ..bad(
+            "wind_of_1e300_diverges",
+            HOVER,
+            &[("wind.mean_speed", Some("1e300"))],
+            "run diverged",
+        )
+    },
+    // A study of one seed has no statistics.
+    arg(
+        "study_of_one_seed",
+        &[
+            "study",
+            "scenes/hover.toml",
+            "--seeds",
+            "1",
+            "--out",
+            "{out}",
+        ],
+        "--seeds 0..1: a paired study needs at least 2 seeds",
+    ),
 ];
 
 /// A copy of the bundled robot in `dir` with `edits` applied; the URDF's path.

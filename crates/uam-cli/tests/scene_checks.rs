@@ -330,3 +330,25 @@ fn errors_point_at_the_line_of_the_key() {
         Some(header + 1)
     );
 }
+
+#[test]
+fn a_scene_name_is_one_short_line() {
+    use uam_run::scene::MAX_NAME_CHARS;
+    // Any length above the limit (a megabyte included) is refused at once, on its line.
+    for n in [MAX_NAME_CHARS + 1, 4 * MAX_NAME_CHARS, 1 << 20] {
+        let name = format!("\"{}\"", "x".repeat(n));
+        let start = std::time::Instant::now();
+        let e = refused("long name", parse(HOVER, &[("name", Some(&name))]), "name");
+        assert!(e.message.contains(&format!("not {n} characters")), "{e}");
+        assert!(e.line.is_some(), "{e}");
+        assert!(start.elapsed() < std::time::Duration::from_secs(1));
+    }
+    let e = refused(
+        "two lines",
+        parse(HOVER, &[("name", Some("\"a\\nb\""))]),
+        "name",
+    );
+    assert!(e.message.contains("control characters"), "{e}");
+    let ok = format!("\"{}\"", "é".repeat(MAX_NAME_CHARS));
+    parse(HOVER, &[("name", Some(&ok))]).expect("the limit itself, in characters");
+}

@@ -35,13 +35,20 @@ pub fn run_quiet(p: &Prepared, stop: StopCheck<'_>) -> anyhow::Result<RunOutput>
     simulate(p, &mut Quiet::new(stop))
 }
 
-/// The pool for `jobs` threads (0: one per core).
-pub fn pool(jobs: usize) -> anyhow::Result<rayon::ThreadPool> {
-    rayon::ThreadPoolBuilder::new()
+/// A pool for `requested` threads (0: one per core) to run `runs` runs, capped by
+/// [`crate::limits::jobs`] (never more threads than runs, nor far more than cores). Returns
+/// the pool, its size, and why a request was capped (for a warning), if it was.
+pub fn pool(
+    requested: usize,
+    runs: usize,
+) -> anyhow::Result<(rayon::ThreadPool, usize, Option<String>)> {
+    let (jobs, capped) = crate::limits::jobs(requested, runs, default_jobs());
+    let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
         .thread_name(|i| format!("uam-run-{i}"))
         .build()
-        .context("cannot start the run threads")
+        .context("cannot start the run threads")?;
+    Ok((pool, jobs, capped))
 }
 
 /// The number of threads `--jobs 0` (the default) means.

@@ -6,6 +6,7 @@
 pub mod batch;
 pub mod compare;
 pub mod gains;
+pub mod limits;
 pub mod merge;
 pub mod output;
 pub mod plot;

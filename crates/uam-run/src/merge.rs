@@ -110,7 +110,8 @@ pub fn merge(out: &Path, shards: &[PathBuf], command: Vec<String>) -> anyhow::Re
         }
         .into());
     }
-    // The merged folder: new, or the same whole sweep.
+    // The merged folder: claimed for this command's life, then new or the same whole sweep.
+    let _lock = crate::output::lock_folder(out, &command.join(" "))?;
     if let Some(m) = Manifest::read(out)? {
         m.check_same(out, &spec, None)?;
     }

@@ -21,6 +21,36 @@ pub const RUN_FILES: &[&str] = &[
     "payload.png",
 ];
 
+/// Checks, creating nothing, that a run could write its files into `dir`: `dir` is a folder
+/// or does not exist yet (nor a file in the way of its parents), and no run file's name is
+/// taken by a folder there.
+pub fn check_run_dir(dir: &Path) -> anyhow::Result<()> {
+    let mut at = Some(dir);
+    while let Some(d) = at {
+        if let Ok(m) = std::fs::metadata(d) {
+            if !m.is_dir() {
+                anyhow::bail!(
+                    "cannot create the output folder {}: {} is a file",
+                    dir.display(),
+                    d.display()
+                );
+            }
+            break;
+        }
+        at = d.parent();
+    }
+    for name in RUN_FILES {
+        let path = dir.join(name);
+        if std::fs::symlink_metadata(&path).is_ok_and(|m| m.is_dir()) {
+            anyhow::bail!(
+                "{} is a folder: cannot write the run's {name} there",
+                path.display()
+            );
+        }
+    }
+    Ok(())
+}
+
 /// Creates `dir` (and its parents) and removes the run files a previous run left there, so the
 /// folder holds only this run's files. Fails, naming the path, when one cannot be removed (a
 /// folder of that name, say).
@@ -61,6 +91,116 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     if let Err(e) = result {
         let _ = std::fs::remove_file(&tmp);
         return Err(anyhow::anyhow!("cannot write {}: {e}", path.display()));
+    }
+    Ok(())
+}
+
+/// The lock file a command holds in its output folder for as long as it runs.
+pub const LOCK_FILE: &str = ".uam.lock";
+
+/// An output folder claimed by one command: an exclusive advisory lock (`flock`) on
+/// `DIR/.uam.lock`, held until this value is dropped or the process ends in any way (a
+/// `SIGKILL` included: the system releases it), so a second command writing into the same
+/// folder is refused before it writes anything instead of mixing its files with the first's.
+/// The lock file holds the owner's process id and command line, for the refusal's message.
+#[derive(Debug)]
+pub struct FolderLock {
+    _file: std::fs::File,
+}
+
+/// Creates `dir` (and its parents) and claims it for this process; `command` describes the
+/// claiming command (its words appear in a refused second command's message). Fails naming
+/// the folder and the owner when another process holds it.
+pub fn lock_folder(dir: &Path, command: &str) -> anyhow::Result<FolderLock> {
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("cannot create the output folder {}", dir.display()))?;
+    let path = dir.join(LOCK_FILE);
+    let mut file = std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .create(true)
+        .truncate(false)
+        .open(&path)
+        .with_context(|| format!("cannot create the lock file {}", path.display()))?;
+    match file.try_lock() {
+        Ok(()) => {}
+        Err(std::fs::TryLockError::WouldBlock) => {
+            let owner = std::fs::read_to_string(&path).unwrap_or_default();
+            let owner = owner.trim();
+            anyhow::bail!(
+                "{} is in use by another uam command{}: wait for it to end or choose another output folder",
+                dir.display(),
+                if owner.is_empty() {
+                    String::new()
+                } else {
+                    format!(" ({owner})")
+                }
+            );
+        }
+        Err(std::fs::TryLockError::Error(e)) => {
+            return Err(anyhow::anyhow!("cannot lock {}: {e}", path.display()));
+        }
+    }
+    // Who holds it, for a refused second command (best effort: the lock is what counts).
+    let _ = file.set_len(0).and_then(|_| {
+        let line: String = format!("pid {}: {command}", std::process::id())
+            .chars()
+            .take(300)
+            .collect();
+        writeln!(file, "{line}")
+    });
+    Ok(FolderLock { _file: file })
+}
+
+/// A path as the file system will resolve it: made absolute, `.` and `..` taken lexically,
+/// and the links of its longest existing part resolved (the rest need not exist yet).
+fn resolved(path: &Path) -> std::path::PathBuf {
+    use std::path::Component;
+    let abs = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+    let mut lexical = std::path::PathBuf::new();
+    for c in abs.components() {
+        match c {
+            Component::ParentDir => {
+                lexical.pop();
+            }
+            Component::CurDir => {}
+            other => lexical.push(other),
+        }
+    }
+    let mut existing = lexical.as_path();
+    let mut rest = Vec::new();
+    loop {
+        if let Ok(real) = existing.canonicalize() {
+            return rest.iter().rev().fold(real, |p, n| p.join(n));
+        }
+        match (existing.parent(), existing.file_name()) {
+            (Some(parent), Some(name)) => {
+                rest.push(name.to_os_string());
+                existing = parent;
+            }
+            _ => return lexical,
+        }
+    }
+}
+
+/// Refuses a command whose outputs would overwrite each other or one of its inputs: `outputs`
+/// and `inputs` are `(what, path)` pairs (`what` as the user knows it: `--rerun`, "the run's
+/// timeseries.csv", "the scene"). Checked before any work starts.
+pub fn check_distinct(outputs: &[(&str, &Path)], inputs: &[(&str, &Path)]) -> anyhow::Result<()> {
+    let outs: Vec<_> = outputs.iter().map(|(w, p)| (*w, *p, resolved(p))).collect();
+    for (i, (what, given, at)) in outs.iter().enumerate() {
+        if let Some((other, _, _)) = outs[..i].iter().find(|(_, _, b)| b == at) {
+            anyhow::bail!(
+                "{what} {} is the same file as {other}: give each output its own path",
+                given.display()
+            );
+        }
+        if let Some((input, _)) = inputs.iter().find(|(_, p)| resolved(p) == *at) {
+            anyhow::bail!(
+                "{what} {} would overwrite {input}: write it somewhere else",
+                given.display()
+            );
+        }
     }
     Ok(())
 }

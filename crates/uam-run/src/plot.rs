@@ -202,7 +202,13 @@ pub fn panels(
             if !lo.is_finite() {
                 (lo, hi) = (-1.0, 1.0);
             }
-            let pad = ((hi - lo) * 0.08).max(1e-6);
+            // Values near f64's end (a diverging run) leave no room to pad.
+            let span = hi - lo;
+            let pad = if span.is_finite() {
+                (span * 0.08).max(1e-6)
+            } else {
+                0.0
+            };
             let mut chart = ChartBuilder::on(area)
                 .caption(&p.title, ("sans-serif", 18))
                 .margin(10)
@@ -240,9 +246,16 @@ pub fn panels(
             for s in &p.series {
                 let style = s.color.stroke_width(2);
                 let legend_color = s.color;
+                // Values that are not finite (a diverging run's last rows) are left out.
+                let points: Vec<(f64, f64)> = s
+                    .points
+                    .iter()
+                    .copied()
+                    .filter(|(t, v)| t.is_finite() && v.is_finite())
+                    .collect();
                 if s.dashed {
                     chart
-                        .draw_series(DashedLineSeries::new(s.points.clone(), 7, 5, style))
+                        .draw_series(DashedLineSeries::new(points, 7, 5, style))
                         .map_err(perr)?
                         .label(&s.label)
                         .legend(move |(x, y)| {
@@ -250,7 +263,7 @@ pub fn panels(
                         });
                 } else {
                     chart
-                        .draw_series(LineSeries::new(s.points.clone(), style))
+                        .draw_series(LineSeries::new(points, style))
                         .map_err(perr)?
                         .label(&s.label)
                         .legend(move |(x, y)| {

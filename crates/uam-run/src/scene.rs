@@ -49,6 +49,9 @@ impl EngineKind {
     }
 }
 
+/// The longest scene name accepted (characters).
+pub const MAX_NAME_CHARS: usize = 200;
+
 /// A timed gripper command.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -133,7 +136,7 @@ impl Default for OutputConfig {
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Scene {
-    /// Short name.
+    /// Short name: one line of at most [`MAX_NAME_CHARS`] characters.
     pub name: String,
     /// What the scene is about.
     #[serde(default)]
@@ -371,6 +374,20 @@ impl Scene {
     /// `(field, message)`, the field a dotted path such as `limits.max_tilt`.
     pub fn validate(&self) -> Result<(), (String, String)> {
         let err = |f: &str, m: String| Err((f.to_string(), m));
+        let chars = self.name.chars().count();
+        if chars > MAX_NAME_CHARS || self.name.chars().any(char::is_control) {
+            return err(
+                "name",
+                format!(
+                    "must be one line of at most {MAX_NAME_CHARS} characters (it titles plots, progress lines and recordings), not {chars} characters{}",
+                    if self.name.chars().any(char::is_control) {
+                        " with control characters"
+                    } else {
+                        ""
+                    }
+                ),
+            );
+        }
         if !(self.duration.is_finite() && self.duration > 0.0) {
             return err(
                 "duration",

@@ -186,7 +186,8 @@ pub fn study(rows: &[RunRow], o: &StudyOptions) -> Study {
         }
         let d: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x - y).collect();
         let seed = o.bootstrap_seed.wrapping_add(3 * mi as u64);
-        let w = signed_rank(&d);
+        // A test of one pair is undefined (SciPy's p = 1 would read as "no difference").
+        let w = if d.len() >= 2 { signed_rank(&d) } else { None };
         let verdict = match w {
             Some(w) if w.p_value < o.alpha && w.r_minus > w.r_plus => Verdict::FlcLower,
             Some(w) if w.p_value < o.alpha && w.r_plus > w.r_minus => Verdict::PdLower,
@@ -279,6 +280,11 @@ impl MetricStudy {
     pub fn verdict_line(&self) -> String {
         match (self.verdict, self.wilcoxon) {
             (v, Some(w)) => format!("{} (p = {})", v.words(), p_text(w.p_value)),
+            (_, None) if self.pairs < 2 => format!(
+                "undefined ({} pair{}: no test)",
+                self.pairs,
+                if self.pairs == 1 { "" } else { "s" }
+            ),
             (v, None) => format!("{} (no nonzero difference)", v.words()),
         }
     }

@@ -32,6 +32,9 @@ pub enum SweepError {
         /// The scene's own error (file, line, field).
         why: String,
     },
+    /// A plan (or part of one) over a size limit.
+    #[error(transparent)]
+    TooLarge(#[from] crate::limits::TooLarge),
     /// `--seeds` is not `A..B` (or a count `N`, meaning `0..N`) with `A < B`.
     #[error("--seeds {arg}: {why}")]
     Seeds {

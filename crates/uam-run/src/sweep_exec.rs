@@ -1,10 +1,12 @@
 //! Running a sweep into its folder, resumably.
 //!
-//! [`SweepSetup::prepare`] checks everything before a run starts: every variant's scene text
-//! goes through the scene checks and its first control period, and a folder that holds another
-//! sweep is refused. [`SweepSetup::execute`] runs what is left on a pool: each finished run's
-//! row is written atomically to `rows/<run_id>.csv` when it ends, then `runs.csv` is rebuilt
-//! atomically in run-id order (also at the end, interrupted or not), so an interrupted or
+//! [`SweepSetup::prepare`] checks everything before a run starts: the plan's size
+//! ([`crate::limits`]), every variant's scene text through the scene checks and its first
+//! control period; then it claims the folder (an exclusive lock held as long as the setup
+//! lives) and refuses one that holds another sweep. [`SweepSetup::execute`] runs what is left
+//! on a pool: each finished run's row is written atomically to `rows/<run_id>.csv` when it
+//! ends; `runs.csv` (in run-id order) and `sweep.json`'s progress are rebuilt atomically as
+//! runs end (at most once a second) and at the end, interrupted or not, so an interrupted or
 //! crashed sweep loses at most the runs in flight, and the same command resumes it.
 
 use std::collections::BTreeMap;
@@ -19,6 +21,7 @@ use uam_sim::runner::StopKind;
 
 use crate::batch::{self, StopCheck};
 use crate::gains::LoadedGains;
+use crate::limits;
 use crate::output::write_atomic;
 use crate::run_table::{self, RUNS_FILE, RunRow};
 use crate::scene::{EngineKind, Scene};
@@ -130,7 +133,8 @@ impl Store {
         self.lock().values().cloned().collect()
     }
 
-    /// Writes `row` to `rows/<run_id>.csv` (atomically), then rebuilds `runs.csv`.
+    /// Writes `row` to `rows/<run_id>.csv` (atomically) and holds it; `runs.csv` is rebuilt
+    /// by [`Store::rebuild`].
     pub fn record(&self, row: RunRow) -> anyhow::Result<()> {
         let mut rows = self.lock();
         let text = run_table::table_text(&self.keys, [&row]);
@@ -139,7 +143,7 @@ impl Store {
             text.as_bytes(),
         )?;
         rows.insert(row.run_id.clone(), row);
-        Self::write_table(&self.dir, &self.keys, &rows)
+        Ok(())
     }
 
     /// Rebuilds `runs.csv` from the rows held.
@@ -168,6 +172,8 @@ pub struct SweepSetup {
     pub store: Store,
     jobs: Vec<Job>,
     keep_runs: bool,
+    /// The folder's lock, held as long as the setup lives.
+    _lock: crate::output::FolderLock,
 }
 
 /// How a sweep's execution ended.
@@ -234,6 +240,17 @@ impl SweepSetup {
     /// its first control period) before anything else, a folder of another sweep (or slice) is
     /// refused, and the runs with a row in the folder are skipped.
     pub fn prepare(req: &SweepRequest) -> anyhow::Result<Self> {
+        // The plan's size from its counts alone, before anything is read or built.
+        let variant_count = limits::variants(req.vary.iter().map(|v| v.values.len()))?;
+        let planned = limits::plan_runs(
+            "--seeds x controllers x --vary",
+            req.seeds.len(),
+            req.controllers.len(),
+            variant_count,
+        )?;
+        let runs_per_variant = req.shard.map_or(req.seeds.len(), |s| {
+            req.seeds.len().div_ceil(s.count as u64)
+        });
         let bytes = std::fs::read(&req.scene)
             .with_context(|| format!("cannot read {}", req.scene.display()))?;
         let base = String::from_utf8(bytes.clone())
@@ -285,7 +302,25 @@ impl SweepSetup {
             check_text(&t, &req.scene).map_err(|e| anyhow!("--vary {}: {e}", describe(values)))?;
             texts.push(t);
         }
-        // The folder: ours, new, or refused.
+        // The plan's physics steps, from the scene as given (each variant's own steps are
+        // added up below), before the folder is touched.
+        let base = prepare(
+            &req.scene,
+            req.robot.as_deref(),
+            &Overrides {
+                controller: None,
+                seed: None,
+                duration: req.duration,
+                engine: req.engine,
+            },
+        )?;
+        limits::plan_steps(
+            "--seeds x --duration",
+            planned,
+            base.size().physics_steps * planned as f64,
+        )?;
+        // The folder: claimed for this command's life, then ours, new, or refused.
+        let lock = crate::output::lock_folder(&req.out, &req.command.join(" "))?;
         let existing = Manifest::read(&req.out)?;
         match &existing {
             Some(m) => m.check_same(&req.out, &spec, req.shard)?,
@@ -306,6 +341,8 @@ impl SweepSetup {
         }
         // Prepared scenes, one per variant and controller, each checked by one period.
         let mut prepared: Vec<Vec<Prepared>> = Vec::new();
+        // Physics steps of the plan's runs of the variants and controllers prepared so far.
+        let mut planned_steps = 0.0;
         for (vi, text) in texts.iter().enumerate() {
             let path = req.out.join(SCENES_DIR).join(variant_name(&spec, vi));
             write_atomic(&path, text.as_bytes())?;
@@ -336,6 +373,9 @@ impl SweepSetup {
                         .apply(&mut p.controller)
                         .map_err(|e| anyhow!("--gains {}: {e:#}", g.path.display()))?;
                 }
+                // Every seed of the slice runs this variant with this controller.
+                planned_steps += p.size().physics_steps * runs_per_variant as f64;
+                limits::plan_steps("--seeds x --duration", planned, planned_steps)?;
                 batch::check_runs(&p).map_err(|e| anyhow!("{what}: {e:#}"))?;
                 per.push(p);
             }
@@ -381,6 +421,7 @@ impl SweepSetup {
             store,
             jobs,
             keep_runs: req.keep_runs,
+            _lock: lock,
         })
     }
 
@@ -416,6 +457,26 @@ impl SweepSetup {
             f.get_or_insert(e);
         };
         let ran = std::sync::atomic::AtomicUsize::new(0);
+        // `runs.csv` and `sweep.json`'s progress follow the rows as runs end: rewritten at
+        // most once a second, and never more often than ten times the last rewrite's cost, so
+        // that a large plan does not spend its time rewriting them (rows/ has every row at
+        // once; the end rewrites both whatever happens).
+        let refresh = Mutex::new((std::time::Instant::now(), std::time::Duration::ZERO));
+        let manifest = Mutex::new(self.manifest.clone());
+        let refreshed = || -> anyhow::Result<()> {
+            let mut r = refresh.lock().unwrap_or_else(|e| e.into_inner());
+            let due = std::time::Duration::from_secs(1).max(r.1 * 10);
+            if r.0.elapsed() < due {
+                return Ok(());
+            }
+            let started = std::time::Instant::now();
+            store.rebuild()?;
+            let mut m = manifest.lock().unwrap_or_else(|e| e.into_inner());
+            m.progress.finished = store.len();
+            m.write(dir)?;
+            *r = (std::time::Instant::now(), started.elapsed());
+            Ok(())
+        };
         pool.install(|| {
             self.jobs.par_iter().with_max_len(1).for_each(|job| {
                 if halt().is_some() {
@@ -451,7 +512,7 @@ impl SweepSetup {
                             return fail(e);
                         }
                     }
-                    if let Err(e) = store.record(row) {
+                    if let Err(e) = store.record(row).and_then(|_| refreshed()) {
                         return fail(e);
                     }
                     ran.fetch_add(1, Ordering::Relaxed);

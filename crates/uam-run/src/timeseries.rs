@@ -5,7 +5,7 @@
 //! `docs/outputs.md`; [`read`] parses them back by name into frames for plots, rendering or
 //! recording a saved run, refusing non-finite values.
 
-use std::io::{BufRead, Write};
+use std::io::BufRead;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, anyhow};
@@ -79,13 +79,26 @@ pub fn for_each_value(fr: &Frame, mut f: impl FnMut(f64)) {
 /// Streams frames into a `timeseries.csv`, one row each, flushed at [`Writer::finish`] (and
 /// whenever its buffer fills).
 ///
+/// The file only ever holds whole rows: rows are buffered whole and the buffer is written out
+/// between rows; when a write fails (a full disk, say), the file is cut back to the last row
+/// known written, and the error names the file, the rows kept and the cause. Later writes
+/// report that first failure again and write nothing.
+///
 /// Formatting the numbers is most of a row's cost, and many columns hold the same value from
 /// one row to the next (references between manoeuvres, the gripper, a resting payload, zeros):
 /// a value whose bits equal the previous row's in its column reuses that row's text, and an
 /// exact `+0` is written as `0`; both are the text `{}` writes, so the file is the same.
 pub struct Writer {
     path: PathBuf,
-    w: std::io::BufWriter<std::fs::File>,
+    file: std::fs::File,
+    /// Whole rows not yet written to the file.
+    buffer: Vec<u8>,
+    /// Bytes of the file known written (the header and whole rows).
+    committed: u64,
+    /// Rows known written.
+    rows_committed: usize,
+    /// The first write failure, once one happened.
+    failed: Option<String>,
     line: String,
     /// The previous row's text, and each of its cells: the value's bits and its text's range.
     previous: String,
@@ -93,22 +106,66 @@ pub struct Writer {
     rows: usize,
 }
 
+/// Bytes buffered before they are written out.
+const BUFFER_BYTES: usize = 1 << 16;
+
 impl Writer {
     /// Creates the file and writes the header.
     pub fn create(path: &Path) -> anyhow::Result<Self> {
-        let f = std::fs::File::create(path)
+        let file = std::fs::File::create(path)
             .with_context(|| format!("cannot create {}", path.display()))?;
-        let mut w = std::io::BufWriter::with_capacity(1 << 16, f);
-        writeln!(w, "{}", columns().join(","))
-            .with_context(|| format!("cannot write {}", path.display()))?;
-        Ok(Self {
+        let mut w = Self {
             path: path.to_path_buf(),
-            w,
+            file,
+            buffer: Vec::with_capacity(BUFFER_BYTES + 4096),
+            committed: 0,
+            rows_committed: 0,
+            failed: None,
             line: String::with_capacity(1024),
             previous: String::with_capacity(1024),
             cells: Vec::with_capacity(columns().len()),
             rows: 0,
-        })
+        };
+        w.buffer.extend_from_slice(columns().join(",").as_bytes());
+        w.buffer.push(b'\n');
+        w.write_out()?;
+        Ok(w)
+    }
+
+    /// Writes the buffered rows to the file; on failure cuts the file back to its whole rows.
+    fn write_out(&mut self) -> anyhow::Result<()> {
+        use std::io::Write as _;
+        if let Some(why) = &self.failed {
+            anyhow::bail!("{why}");
+        }
+        if self.buffer.is_empty() {
+            return Ok(());
+        }
+        match self.file.write_all(&self.buffer) {
+            Ok(()) => {
+                self.committed += self.buffer.len() as u64;
+                self.rows_committed = self.rows;
+                self.buffer.clear();
+                Ok(())
+            }
+            Err(e) => {
+                // A partial write may have left part of a row: cut it off (this frees space,
+                // so it works on a full disk too).
+                let cut = self.file.set_len(self.committed);
+                let why = format!(
+                    "cannot write {} after {} rows: {e}{}",
+                    self.path.display(),
+                    self.rows_committed,
+                    match cut {
+                        Ok(()) => String::new(),
+                        Err(c) => format!(" (and cannot cut it back to whole rows: {c})"),
+                    }
+                );
+                self.buffer.clear();
+                self.failed = Some(why.clone());
+                anyhow::bail!("{why}")
+            }
+        }
     }
 
     /// Rows written so far.
@@ -145,21 +202,23 @@ impl Writer {
             k += 1;
         });
         std::mem::swap(&mut self.line, &mut self.previous);
-        let line = &mut self.previous;
-        line.push('\n');
-        self.w
-            .write_all(line.as_bytes())
-            .with_context(|| format!("cannot write {}", self.path.display()))?;
-        line.pop();
+        if let Some(why) = &self.failed {
+            anyhow::bail!("{why}");
+        }
+        self.buffer.extend_from_slice(self.previous.as_bytes());
+        self.buffer.push(b'\n');
         self.rows += 1;
+        if self.buffer.len() >= BUFFER_BYTES {
+            self.write_out()?;
+        }
         Ok(())
     }
 
-    /// Flushes and closes the file.
+    /// Writes out what is buffered, syncs and closes the file; returns the rows written.
     pub fn finish(mut self) -> anyhow::Result<usize> {
-        self.w
-            .flush()
-            .and_then(|_| self.w.get_ref().sync_all())
+        self.write_out()?;
+        self.file
+            .sync_all()
             .with_context(|| format!("cannot write {}", self.path.display()))?;
         Ok(self.rows)
     }
@@ -193,6 +252,17 @@ impl Layout {
 /// long the run. Refuses a header of another format, a row of another width and any cell that
 /// is not a finite number (an empty payload cell means no payload).
 pub fn read(path: &Path, max_frames: Option<usize>) -> anyhow::Result<Vec<Frame>> {
+    read_with(path, max_frames, true)
+}
+
+/// [`read`] for figures: a cell that is not finite (`inf`, or empty where a number belongs,
+/// as the rows of a diverging run hold) reads as NaN, which the figures leave out, instead of
+/// refusing the file.
+pub fn read_for_plots(path: &Path, max_frames: Option<usize>) -> anyhow::Result<Vec<Frame>> {
+    read_with(path, max_frames, false)
+}
+
+fn read_with(path: &Path, max_frames: Option<usize>, finite: bool) -> anyhow::Result<Vec<Frame>> {
     let open = || -> anyhow::Result<std::io::Lines<std::io::BufReader<std::fs::File>>> {
         let f =
             std::fs::File::open(path).with_context(|| format!("cannot read {}", path.display()))?;
@@ -241,7 +311,8 @@ pub fn read(path: &Path, max_frames: Option<usize>) -> anyhow::Result<Vec<Frame>
         }
         let num = |i: usize| -> anyhow::Result<f64> {
             match cells[i].parse::<f64>() {
-                Ok(v) if v.is_finite() => Ok(v),
+                Ok(v) if v.is_finite() || !finite => Ok(v),
+                Err(_) if !finite && cells[i].is_empty() => Ok(f64::NAN),
                 Ok(_) => Err(anyhow!(
                     "{}:{row}: column `{}` is not finite ({})",
                     path.display(),

@@ -68,7 +68,7 @@ impl Vary {
                 ));
             }
             let (a, b) = (number(arg, parts[0])?, number(arg, parts[1])?);
-            let n: usize = parts[2]
+            let n: u128 = parts[2]
                 .trim()
                 .parse()
                 .ok()
@@ -79,6 +79,7 @@ impl Vary {
                         format!("N = `{}` must be a whole number >= 1", parts[2]),
                     )
                 })?;
+            let n = crate::limits::vary_values(&format!("--vary {arg}"), n)? as usize;
             if n > 1 && a == b {
                 return Err(syntax(
                     arg,
@@ -97,6 +98,7 @@ impl Vary {
                 })
                 .collect()
         } else {
+            crate::limits::vary_values(&format!("--vary {arg}"), spec.split(',').count() as u128)?;
             spec.split(',')
                 .map(|s| number(arg, s))
                 .collect::<Result<Vec<_>, _>>()?
