@@ -49,7 +49,7 @@ pub(crate) struct RenderArgs {
     #[arg(long, default_value_t = 30.0, value_parser = crate::args::finite)]
     fps: f64,
     /// Video size.
-    #[arg(long, default_value = "1280x720", value_parser = size)]
+    #[arg(long, default_value = "1280x720", value_parser = size, allow_hyphen_values = true)]
     size: (u32, u32),
     /// Camera.
     #[arg(long, value_enum, default_value = "chase")]
