@@ -210,7 +210,9 @@ def sweep(
     robot: Optional[PathLike] = None,
 ) -> SweepResult:
     """Runs the scene for every seed x controller x varied value, ``jobs`` at a time (default:
-    one per core) with the interpreter released: ``uam sweep`` from Python.
+    one per core; capped to the runs and to 4 per core) with the interpreter released:
+    ``uam sweep`` from Python, with its size limits and its lock on ``out`` (a second sweep
+    into a folder in use raises ``ValueError``).
 
     ``vary`` takes the CLI's ``KEY=A:B:N`` or ``KEY=a,b,c``. With ``out`` the sweep folder
     is kept (and a second call with the same arguments resumes it); without, a temporary
