@@ -151,10 +151,11 @@ fn non_negative(field: &str, v: &[f64; 8]) -> Result<(), ControlError> {
 #[serde(deny_unknown_fields)]
 pub struct ObserverConfig {
     /// Low-pass bandwidths g_i (rad/s).
+    #[serde(deserialize_with = "uam_model::fixed_len::exact")]
     pub bandwidth: [f64; 8],
     /// Nominal inertias M_n (kg, kg m^2); default: the diagonal of M(q) at hover with the arm
     /// hanging and no payload (the payload only adds inertia, so M_n stays below M).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "uam_model::fixed_len::exact_opt")]
     pub nominal_inertia: Option<[f64; 8]>,
 }
 
@@ -193,10 +194,13 @@ pub fn hover_q() -> Vector8 {
 #[serde(deny_unknown_fields)]
 pub struct FuzzyGains {
     /// Error scaling K_e (1/m, 1/rad).
+    #[serde(deserialize_with = "uam_model::fixed_len::exact")]
     pub k_e: [f64; 8],
     /// Error-rate scaling K_de (s/m, s/rad).
+    #[serde(deserialize_with = "uam_model::fixed_len::exact")]
     pub k_de: [f64; 8],
     /// Output scaling K_u (m/s^2, rad/s^2).
+    #[serde(deserialize_with = "uam_model::fixed_len::exact")]
     pub k_u: [f64; 8],
 }
 
@@ -295,8 +299,10 @@ impl Default for FuzzyGains {
 #[serde(deny_unknown_fields)]
 pub struct PdGains {
     /// Proportional gains (1/s^2).
+    #[serde(deserialize_with = "uam_model::fixed_len::exact")]
     pub kp: [f64; 8],
     /// Derivative gains (1/s).
+    #[serde(deserialize_with = "uam_model::fixed_len::exact")]
     pub kd: [f64; 8],
 }
 

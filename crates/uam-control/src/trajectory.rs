@@ -28,8 +28,10 @@ pub struct Waypoint {
     /// Time (s).
     pub time: f64,
     /// End-effector position (m, world).
+    #[serde(deserialize_with = "uam_model::fixed_len::exact")]
     pub position: [f64; 3],
     /// End-effector ZYX Euler angles `[psi_e, theta_e, phi_e]` (rad).
+    #[serde(deserialize_with = "uam_model::fixed_len::exact")]
     pub euler_zyx: [f64; 3],
 }
 

@@ -13,6 +13,25 @@ pub enum ModelError {
         /// The underlying error.
         source: std::io::Error,
     },
+    /// An input file is not a regular file, or is too large to read ([`crate::input`]).
+    #[error("{} {problem}", path.display())]
+    InputFile {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        problem: crate::input::InputProblem,
+    },
+    /// The URDF's elements nest deeper than [`crate::robot::MAX_URDF_DEPTH`] (checked before
+    /// it is parsed: the XML parser recurses once per level).
+    #[error("invalid URDF {path}: line {line}: elements nest deeper than {limit} levels")]
+    UrdfTooDeep {
+        /// The file (or `<urdf>`).
+        path: PathBuf,
+        /// The line of the first element beyond the limit.
+        line: usize,
+        /// [`crate::robot::MAX_URDF_DEPTH`].
+        limit: usize,
+    },
     /// The URDF could not be parsed.
     #[error("invalid URDF {path}: {message}")]
     Urdf {
@@ -69,6 +88,18 @@ pub enum ModelError {
         link: String,
         /// Its mass (kg).
         mass: f64,
+    },
+    /// A link that a moving joint carries (or the root link) has no `<inertial>`: a moving body
+    /// needs mass (docs/robot.md).
+    #[error(
+        "link `{link}` has no <inertial>, but {}: a moving body needs mass",
+        carried_by(joint)
+    )]
+    MasslessLink {
+        /// The link.
+        link: String,
+        /// The revolute or prismatic joint whose child it is (`None` for the root link).
+        joint: Option<String>,
     },
     /// A link's inertia tensor is not symmetric positive definite (or violates the triangle
     /// inequality of principal moments).
@@ -138,4 +169,12 @@ pub enum ModelError {
         /// What is wrong.
         detail: String,
     },
+}
+
+/// What makes a link of [`ModelError::MasslessLink`] move.
+fn carried_by(joint: &Option<String>) -> String {
+    match joint {
+        Some(j) => format!("the moving joint `{j}` carries it"),
+        None => "it is the root of the tree (the free-flying body)".into(),
+    }
 }

@@ -14,19 +14,23 @@
 //!   external forces (the plant's force model);
 //! - [`sensors`] and [`plant`]: the noisy sensors and the RK4-integrated analytic plant;
 //! - [`interface`]: the [`Controller`] trait and the signals it exchanges;
-//! - [`record`]: plain per-step records of a run, for plots, logs, rendering and recording.
+//! - [`record`]: plain per-step records of a run, for plots, logs, rendering and recording;
+//! - [`input`] and [`fixed_len`]: reading an input file (regular files only, size-capped) and
+//!   the fixed-size arrays of the file schemas (their length checked on both sides).
 //!
 //! Coordinates: `q = [x, y, z, psi, theta, phi, theta1, theta2]`, world z up, ZYX Euler angles
 //! `R_b = Rz(psi) Ry(theta) Rx(phi)`. Generalized forces are conjugate to `q`.
 //!
-//! This crate does no I/O besides reading the robot files, and knows nothing of Rapier, wgpu
-//! or Rerun.
+//! This crate does no I/O besides reading input files ([`input`]: the robot files here, and
+//! the one reader the other crates use for theirs), and knows nothing of Rapier, wgpu or Rerun.
 
 pub mod actuation;
 pub mod cholesky;
 pub mod dynamics;
 pub mod error;
+pub mod fixed_len;
 pub mod forces;
+pub mod input;
 pub mod interface;
 pub mod inverse_kinematics;
 pub mod kinematics;

@@ -39,6 +39,7 @@ pub struct RotorData {
     /// Name, for messages and visual matching.
     pub name: String,
     /// Rotor hub in the body frame (m).
+    #[serde(deserialize_with = "crate::fixed_len::exact")]
     pub position: [f64; 3],
     /// Thrust coefficient K_F (N s^2 rad^-2): F = K_F Omega^2.
     pub k_f: f64,

@@ -35,6 +35,7 @@ pub struct WindConfig {
     pub gust_time_constant: f64,
     /// Direction profile psi_w(t): `[time (s), angle (rad)]` points, linearly interpolated and
     /// held constant outside.
+    #[serde(deserialize_with = "crate::fixed_len::exact_vec")]
     pub direction: Vec<[f64; 2]>,
 }
 

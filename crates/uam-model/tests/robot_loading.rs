@@ -186,3 +186,154 @@ fn robot_data_checks_are_typed_and_name_the_rotor_or_key() {
         "invalid robot data file <robot data>: gravity must be positive, got 0"
     );
 }
+
+/// The bundled URDF with link `link`'s `<inertial>` block removed.
+fn without_inertial(urdf: &str, link: &str) -> String {
+    let at = urdf
+        .find(&format!("<link name=\"{link}\">"))
+        .unwrap_or_else(|| panic!("no link `{link}` with a body"));
+    let start = at + urdf[at..].find("<inertial>").unwrap();
+    let end = start + urdf[start..].find("</inertial>").unwrap() + "</inertial>".len();
+    assert!(
+        !urdf[at..start].contains("</link>"),
+        "`{link}` has no <inertial>"
+    );
+    format!("{}{}", &urdf[..start], &urdf[end..])
+}
+
+#[test]
+fn every_link_a_moving_joint_carries_needs_an_inertial() {
+    use uam_model::robot::JointKind;
+    let r = common::robot();
+    let (urdf, data) = bundled();
+    let mut moving = 0;
+    for (l, link) in r.links.iter().enumerate() {
+        if link.inertial.is_none() {
+            continue; // the tool frame
+        }
+        let joint = r.joints.iter().find(|j| j.child == l);
+        let result = RobotModel::from_strs(&without_inertial(&urdf, &link.name), &data);
+        match joint {
+            Some(j) if j.kind == JointKind::Fixed => {
+                // A massless frame welded into its parent's body: the documented exception.
+                let m = result.unwrap_or_else(|e| panic!("{}: {e}", link.name));
+                assert!(m.links[l].inertial.is_none());
+            }
+            _ => {
+                moving += 1;
+                let e = result.expect_err(&link.name);
+                let expected = joint.map(|j| j.name.clone());
+                assert!(
+                    matches!(&e, ModelError::MasslessLink { link: n, joint } if *n == link.name && *joint == expected),
+                    "{}: {e}",
+                    link.name
+                );
+                assert!(e.to_string().contains(&format!("`{}`", link.name)), "{e}");
+            }
+        }
+    }
+    // base_link, link_1, link_2 and the two fingers.
+    assert_eq!(moving, 5);
+}
+
+#[test]
+fn mimic_parameters_must_be_finite() {
+    for (attr, good) in [("multiplier", "1"), ("offset", "0")] {
+        for bad in ["nan", "NaN", "inf", "-inf", "1e400"] {
+            let e = load_modified(|u| {
+                u.replace(&format!("{attr}=\"{good}\""), &format!("{attr}=\"{bad}\""))
+            });
+            match e {
+                Err(ModelError::NonFinite { what }) => assert!(
+                    what.contains(attr) && what.contains("`finger_right_joint`"),
+                    "{what}"
+                ),
+                other => panic!("{attr} = {bad}: {other:?}"),
+            }
+        }
+    }
+}
+
+/// The bundled URDF with `depth` nested elements before `</robot>` (1 + `depth` levels).
+fn nested(depth: usize) -> String {
+    let (urdf, _) = bundled();
+    let nest = format!("{}{}", "<x>".repeat(depth), "</x>".repeat(depth));
+    urdf.replace("</robot>", &format!("{nest}\n</robot>"))
+}
+
+#[test]
+fn any_nesting_deeper_than_the_limit_is_refused_before_parsing() {
+    use uam_model::robot::MAX_URDF_DEPTH;
+    let (_, data) = bundled();
+    let line = bundled().0.lines().count();
+    // `<robot>` is level 1: up to MAX_URDF_DEPTH - 1 levels inside it load.
+    for depth in (MAX_URDF_DEPTH - 4)..MAX_URDF_DEPTH {
+        RobotModel::from_strs(&nested(depth), &data).unwrap_or_else(|e| panic!("{depth}: {e}"));
+    }
+    for depth in (MAX_URDF_DEPTH..MAX_URDF_DEPTH + 4).chain([1_000, 200_000, 2_000_000]) {
+        let e = RobotModel::from_strs(&nested(depth), &data).expect_err("too deep");
+        assert!(
+            matches!(e, ModelError::UrdfTooDeep { limit, line: l, .. } if limit == MAX_URDF_DEPTH && l == line),
+            "{depth}: {e}"
+        );
+        assert!(
+            e.to_string()
+                .contains(&format!("deeper than {MAX_URDF_DEPTH} levels")),
+            "{e}"
+        );
+    }
+    // Alone, without a robot around it, and inside a comment (which does not nest).
+    let deep = "<a>".repeat(500_000);
+    let e = RobotModel::from_strs(&deep, &data).unwrap_err();
+    assert!(matches!(e, ModelError::UrdfTooDeep { line: 1, .. }), "{e}");
+    let commented = nested(0).replace("</robot>", &format!("<!-- {deep} -->\n</robot>"));
+    RobotModel::from_strs(&commented, &data).expect("a comment nests nothing");
+}
+
+#[test]
+fn a_malformed_axis_names_its_joint() {
+    for bad in ["1 0", "1 0 0 0", "one 0 0", ""] {
+        let e = load_modified(|u| {
+            u.replacen(
+                "<axis xyz=\"1 0 0\"/>",
+                &format!("<axis xyz=\"{bad}\"/>"),
+                1,
+            )
+        })
+        .unwrap_err();
+        assert!(matches!(e, ModelError::Urdf { .. }), "{bad}: {e}");
+        assert!(
+            e.to_string()
+                .contains(&format!("joint `joint_1` (line 145): <axis xyz=\"{bad}\">")),
+            "{bad}: {e}"
+        );
+    }
+    // A vector of a link names the link.
+    let e =
+        load_modified(|u| u.replacen("<origin xyz=\"0 -0.042 0\"", "<origin xyz=\"0 -0.042\"", 1))
+            .unwrap_err();
+    assert!(e.to_string().contains("link `link_1`"), "{e}");
+}
+
+#[test]
+fn a_rotor_position_of_any_other_length_is_refused() {
+    let (urdf, data) = bundled();
+    let from = "position = [0.2235, 0.0, 0.045]";
+    assert!(data.contains(from));
+    for n in 0..=6 {
+        let values: Vec<&str> = ["0.2235", "0.0", "0.045", "0.0", "0.0", "0.0"][..n].to_vec();
+        let edited = data.replacen(from, &format!("position = [{}]", values.join(", ")), 1);
+        let r = RobotModel::from_strs(&urdf, &edited);
+        if n == 3 {
+            r.unwrap();
+            continue;
+        }
+        let e = r.expect_err("another length").to_string();
+        assert!(
+            e.contains(&format!(
+                "invalid length {n}, expected an array of length 3"
+            )) && e.contains("line"),
+            "{n}: {e}"
+        );
+    }
+}

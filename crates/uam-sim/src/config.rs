@@ -98,8 +98,10 @@ pub struct StandConfig {
     /// Name (for logs and the recording).
     pub name: String,
     /// Centre of the top face (m, world).
+    #[serde(deserialize_with = "uam_model::fixed_len::exact")]
     pub top: [f64; 3],
     /// Side lengths of the top face along x and y (m).
+    #[serde(deserialize_with = "uam_model::fixed_len::exact")]
     pub width: [f64; 2],
 }
 

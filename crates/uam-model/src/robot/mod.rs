@@ -14,6 +14,7 @@ mod reduction;
 mod shared;
 mod tree;
 mod urdf;
+mod xml_scan;
 
 use std::path::{Path, PathBuf};
 
@@ -38,6 +39,10 @@ pub const JOINT_1: &str = "joint_1";
 pub const JOINT_2: &str = "joint_2";
 /// URDF name of the tool frame link.
 pub const END_EFFECTOR: &str = "end_effector";
+/// The deepest nesting of XML elements a URDF may have (`<robot>` is level 1; the bundled
+/// robot's deepest, `<robot><link><visual><geometry><box/>`, is 5). Checked on the text before
+/// it is parsed, since the XML parser recurses once per level.
+pub const MAX_URDF_DEPTH: usize = 64;
 
 /// The three moving bodies of the 8-DoF model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -159,9 +164,21 @@ impl RobotModel {
         data: &str,
         data_path: &Path,
     ) -> Result<Self, ModelError> {
-        let robot = urdf_rs::read_from_string(urdf).map_err(|e| ModelError::Urdf {
+        xml_scan::check_depth(urdf, MAX_URDF_DEPTH).map_err(|line| ModelError::UrdfTooDeep {
             path: urdf_path.to_path_buf(),
-            message: e.to_string(),
+            line,
+            limit: MAX_URDF_DEPTH,
+        })?;
+        let robot = urdf_rs::read_from_string(urdf).map_err(|e| {
+            let message = e.to_string();
+            ModelError::Urdf {
+                path: urdf_path.to_path_buf(),
+                // urdf-rs names a malformed vector's value only: add its joint or link.
+                message: match xml_scan::locate_bad_vector(urdf, &message) {
+                    Some(at) => format!("{at}: {message}"),
+                    None => message,
+                },
+            }
         })?;
         let data: RobotData = toml::from_str(data).map_err(|e| ModelError::RobotData {
             path: data_path.to_path_buf(),
@@ -235,8 +252,14 @@ pub fn bundled_robot_path() -> PathBuf {
 }
 
 fn read(path: &Path) -> Result<String, ModelError> {
-    std::fs::read_to_string(path).map_err(|source| ModelError::Io {
-        path: path.to_path_buf(),
-        source,
+    crate::input::read_text(path).map_err(|problem| match problem {
+        crate::input::InputProblem::Io(source) => ModelError::Io {
+            path: path.to_path_buf(),
+            source,
+        },
+        problem => ModelError::InputFile {
+            path: path.to_path_buf(),
+            problem,
+        },
     })
 }

@@ -80,7 +80,9 @@ fn inertial(link: &urdf_rs::Link) -> Result<Option<RigidBody>, ModelError> {
         });
     }
     if m == 0.0 && t.iter().all(|x| *x == 0.0) {
-        return Ok(None); // a massless frame (no <inertial>)
+        // A massless frame (no <inertial>): allowed on fixed-joint links only
+        // (`check_moving_bodies_have_mass`).
+        return Ok(None);
     }
     if m <= 0.0 {
         return Err(ModelError::NonPositiveMass {
@@ -285,12 +287,47 @@ pub(super) fn convert(robot: &urdf_rs::Robot) -> Result<(Vec<Link>, Vec<Joint>),
                 .ok_or_else(|| ModelError::MissingJoint {
                     name: m.joint.clone(),
                 })?;
-            joints[k].mimic = Some(Mimic {
+            let mimic = Mimic {
                 joint: target,
                 multiplier: m.multiplier.unwrap_or(1.0),
                 offset: m.offset.unwrap_or(0.0),
+            };
+            for (name, v) in [("multiplier", mimic.multiplier), ("offset", mimic.offset)] {
+                if !v.is_finite() {
+                    return Err(ModelError::NonFinite {
+                        what: format!("<mimic> {name} {v} of joint `{}`", j.name),
+                    });
+                }
+            }
+            joints[k].mimic = Some(mimic);
+        }
+    }
+    check_moving_bodies_have_mass(&links, &joints)?;
+    Ok((links, joints))
+}
+
+/// The inertial rule (docs/robot.md): the root link and the child of every moving (revolute
+/// or prismatic) joint has an `<inertial>`; a link welded to its parent by a fixed joint may
+/// omit it (a massless frame such as the tool frame, merged into its parent's body).
+fn check_moving_bodies_have_mass(links: &[Link], joints: &[Joint]) -> Result<(), ModelError> {
+    let mut child_of = vec![None; links.len()];
+    for j in joints {
+        child_of[j.child] = Some(j);
+    }
+    for (l, link) in links.iter().enumerate() {
+        let moving = match child_of[l] {
+            None => Some(None),
+            Some(j) if j.kind != JointKind::Fixed => Some(Some(j.name.clone())),
+            Some(_) => None,
+        };
+        if let Some(joint) = moving
+            && link.inertial.is_none()
+        {
+            return Err(ModelError::MasslessLink {
+                link: link.name.clone(),
+                joint,
             });
         }
     }
-    Ok((links, joints))
+    Ok(())
 }
