@@ -404,8 +404,7 @@ fn write_study(
 
 /// A scene variant for tuning: `engine` set, written to `DIR/scenes/<name>.toml`.
 fn tune_scene(a: &TuneArgs, engine: EngineKind, name: &str) -> anyhow::Result<Prepared> {
-    let text = std::fs::read_to_string(&a.scene)
-        .with_context(|| format!("cannot read {}", a.scene.display()))?;
+    let text = uam_run::scene::Scene::read_text(&a.scene)?;
     let mut t = SceneText::parse(&text, &a.scene)?;
     t.absolute_robot(a.scene.parent().unwrap_or(Path::new(".")));
     t.set_engine(engine);

@@ -819,7 +819,286 @@ const CASES: &[Case] = &[
         }),
         ..arg("replay_without_a_summary", REPLAY, "summary.json")
     },
+    // ---- Fixed-size arrays: too many values as well as too few (issue 22, class 2). ----
+    bad(
+        "initial_q_nine_values",
+        HOVER,
+        &[(
+            "initial.q",
+            Some("[0.0, 0.045805088114434206, 1.0, 0.0, 0.0, 0.0, 1.2708, 0.0, 0.0]"),
+        )],
+        "field `q`: invalid length 9, expected an array of length 8",
+    ),
+    bad(
+        "waypoint_position_four_values",
+        PICK,
+        &[("waypoints[1].position", Some("[0.0, 0.0, 0.5, 0.5]"))],
+        "field `position`: invalid length 4, expected an array of length 3",
+    ),
+    bad(
+        "waypoint_euler_zyx_five_values",
+        PICK,
+        &[(
+            "waypoints[0].euler_zyx",
+            Some("[0.0, 1.2708, 0.0, 0.0, 0.0]"),
+        )],
+        "field `euler_zyx`: invalid length 5, expected an array of length 3",
+    ),
+    bad(
+        "stand_top_four_values",
+        PICK,
+        &[("stands[1].top", Some("[1.0, 0.6, 0.4, 1.0]"))],
+        "field `top`: invalid length 4, expected an array of length 3",
+    ),
+    bad(
+        "stand_width_three_values",
+        PICK,
+        &[("stands[0].width", Some("[0.03, 0.03, 0.03]"))],
+        "field `width`: invalid length 3, expected an array of length 2",
+    ),
+    bad(
+        "wind_direction_point_of_three",
+        HOVER,
+        &[("wind.direction", Some("[[0.0, 0.5], [1.0, 0.5, 2.0]]"))],
+        "field `direction`: invalid length 3, expected an array of length 2",
+    ),
+    bad(
+        "observer_bandwidth_twelve_values",
+        HOVER,
+        &[(
+            "controller.observer.bandwidth",
+            Some("[25.0, 25.0, 25.0, 40.0, 60.0, 60.0, 60.0, 60.0, 1.0, 1.0, 1.0, 1.0]"),
+        )],
+        "field `bandwidth`: invalid length 12, expected an array of length 8",
+    ),
+    Case {
+        setup: Some(|out| {
+            write_in(
+                out,
+                "gains.toml",
+                "[controller.pd]\nkp = [4, 4, 9, 16, 256, 256, 144, 144, nan]\nkd = [3, 3, 5, 7, 25, 25, 21, 21]\n",
+            )
+        }),
+        ..arg(
+            "gains_kp_nine_values",
+            &[
+                "run",
+                "scenes/hover.toml",
+                "--out",
+                "{out}/run",
+                "--duration",
+                "0.05",
+                "--gains",
+                "{out}/gains.toml",
+            ],
+            "gains.toml:2: field `kp`: invalid length 9, expected an array of length 8",
+        )
+    },
+    // ---- Robots that load but are not physical (issue 22, class 6). ----
+    Case {
+        args: ROBOT_RUN,
+        robot: &[(LINK_1_INERTIAL, "<link name=\"link_1\">")],
+        ..bad(
+            "urdf_moving_link_without_inertial",
+            None,
+            &[],
+            "link `link_1` has no <inertial>, but the moving joint `joint_1` carries it",
+        )
+    },
+    Case {
+        args: ROBOT_RUN,
+        robot: &[("multiplier=\"1\"", "multiplier=\"nan\"")],
+        ..bad(
+            "urdf_mimic_multiplier_nan",
+            None,
+            &[],
+            "<mimic> multiplier NaN of joint `finger_right_joint` is not finite",
+        )
+    },
+    Case {
+        args: ROBOT_RUN,
+        robot: &[("offset=\"0\"", "offset=\"-inf\"")],
+        ..bad(
+            "urdf_mimic_offset_inf",
+            None,
+            &[],
+            "<mimic> offset -inf of joint `finger_right_joint` is not finite",
+        )
+    },
+    Case {
+        setup: Some(|out| deep_robot(out, 200_000)),
+        ..arg(
+            "urdf_nested_200000_deep",
+            &[
+                "run",
+                "scenes/hover.toml",
+                "--out",
+                "{out}/run",
+                "--duration",
+                "0.05",
+                "--robot",
+                "{out}/deep.urdf",
+            ],
+            "elements nest deeper than 64 levels",
+        )
+    },
+    arg(
+        "scene_is_dev_zero",
+        &["run", "/dev/zero", "--out", "{out}"],
+        "/dev/zero: is a character device, not a regular file",
+    ),
+    arg(
+        "scene_is_a_folder",
+        &["run", "scenes", "--out", "{out}"],
+        "scenes: is a folder, not a regular file",
+    ),
+    Case {
+        setup: Some(|out| {
+            std::fs::create_dir_all(out).map_err(|e| e.to_string())?;
+            let made = Command::new("mkfifo")
+                .arg(out.join("fifo.toml"))
+                .status()
+                .map_err(|e| format!("mkfifo: {e}"))?;
+            made.success().then_some(()).ok_or("mkfifo failed".into())
+        }),
+        ..arg(
+            "scene_is_a_fifo",
+            &["run", "{out}/fifo.toml", "--out", "{out}/run"],
+            "fifo.toml: is a FIFO, not a regular file",
+        )
+    },
+    Case {
+        setup: Some(|out| {
+            std::fs::create_dir_all(out).map_err(|e| e.to_string())?;
+            let f = std::fs::File::create(out.join("big.toml")).map_err(|e| e.to_string())?;
+            f.set_len((16 << 20) + 1).map_err(|e| e.to_string())
+        }),
+        ..arg(
+            "scene_over_16_mib",
+            &["run", "{out}/big.toml", "--out", "{out}/run"],
+            "is 16777217 bytes, more than the 16 MiB an input file may hold",
+        )
+    },
+    arg(
+        "robot_is_dev_zero",
+        &[
+            "run",
+            "scenes/hover.toml",
+            "--out",
+            "{out}",
+            "--robot",
+            "/dev/zero",
+        ],
+        "/dev/zero is a character device, not a regular file",
+    ),
+    arg(
+        "gains_file_is_a_folder",
+        &[
+            "run",
+            "scenes/hover.toml",
+            "--out",
+            "{out}",
+            "--gains",
+            "scenes",
+        ],
+        "--gains scenes: is a folder, not a regular file",
+    ),
+    Case {
+        setup: Some(|out| {
+            let dir = saved_run(out)?;
+            let csv = dir.join("timeseries.csv");
+            std::fs::remove_file(&csv).map_err(|e| e.to_string())?;
+            std::fs::create_dir(&csv).map_err(|e| e.to_string())
+        }),
+        ..arg(
+            "replay_csv_is_a_folder",
+            REPLAY,
+            "timeseries.csv: is a folder, not a regular file",
+        )
+    },
+    // ---- Errors that name their key or joint (issue 22, class 7). ----
+    Case {
+        setup: Some(|out| hover_with(out, "seed = 7\n", "seed = 7\nseed = 8\n")),
+        ..arg(
+            "scene_key_given_twice",
+            &["run", "{out}/scene.toml", "--out", "{out}/run"],
+            "duplicate key `seed`",
+        )
+    },
+    Case {
+        setup: Some(|out| hover_with(out, "[noise]\n", "[noise]\n[noise]\n")),
+        ..arg(
+            "scene_table_given_twice",
+            &["run", "{out}/scene.toml", "--out", "{out}/run"],
+            "duplicate key `noise`",
+        )
+    },
+    Case {
+        args: ROBOT_RUN,
+        robot: &[(
+            "<axis xyz=\"1 0 0\"/>\n    <!-- HS-5485HB",
+            "<axis xyz=\"1 0\"/>\n    <!-- HS-5485HB",
+        )],
+        ..bad(
+            "urdf_axis_of_two_values",
+            None,
+            &[],
+            "joint `joint_1` (line 145): <axis xyz=\"1 0\">",
+        )
+    },
 ];
+
+/// `uam run` of the hover scene with the edited robot `{robot}`.
+const ROBOT_RUN: &[&str] = &[
+    "run",
+    "scenes/hover.toml",
+    "--out",
+    "{out}",
+    "--duration",
+    "0.05",
+    "--robot",
+    "{robot}",
+];
+
+/// Link 1 with its `<inertial>`.
+const LINK_1_INERTIAL: &str = "<link name=\"link_1\">
+    <inertial>
+      <origin xyz=\"0 -0.042 0\" rpy=\"0 0 0\"/>
+      <mass value=\"0.055\"/>
+      <inertia ixx=\"2.53e-5\" ixy=\"0\" ixz=\"0\" iyy=\"6.99e-6\" iyz=\"0\" izz=\"2.66e-5\"/>
+    </inertial>";
+
+/// Writes `text` to `{out}/name`.
+fn write_in(out: &Path, name: &str, text: &str) -> Result<(), String> {
+    std::fs::create_dir_all(out).map_err(|e| e.to_string())?;
+    std::fs::write(out.join(name), text).map_err(|e| e.to_string())
+}
+
+/// `{out}/scene.toml`: the hover scene with `from` replaced by `to` (edits `toml_edit` cannot
+/// make, such as a key given twice).
+fn hover_with(out: &Path, from: &str, to: &str) -> Result<(), String> {
+    let text =
+        std::fs::read_to_string(root().join("scenes/hover.toml")).map_err(|e| e.to_string())?;
+    if !text.contains(from) {
+        return Err(format!("`{from}` is not in scenes/hover.toml"));
+    }
+    write_in(out, "scene.toml", &text.replacen(from, to, 1))
+}
+
+/// `{out}/deep.urdf` (with its `.toml`): the bundled robot with `depth` nested elements.
+fn deep_robot(out: &Path, depth: usize) -> Result<(), String> {
+    let src = root().join("robot/aerial_manipulator.urdf");
+    let urdf = std::fs::read_to_string(&src).map_err(|e| e.to_string())?;
+    let nest = format!("{}{}", "<x>".repeat(depth), "</x>".repeat(depth));
+    write_in(
+        out,
+        "deep.urdf",
+        &urdf.replace("</robot>", &format!("{nest}</robot>")),
+    )?;
+    std::fs::copy(src.with_extension("toml"), out.join("deep.toml"))
+        .map(|_| ())
+        .map_err(|e| e.to_string())
+}
 
 /// A copy of the bundled robot in `dir` with `edits` applied; the URDF's path.
 fn robot_copy(dir: &Path, edits: &[(&str, &str)]) -> Result<PathBuf, String> {

@@ -330,3 +330,226 @@ fn errors_point_at_the_line_of_the_key() {
         Some(header + 1)
     );
 }
+
+/// The paper scene with every optional array set too: each fixed-size array of the schema
+/// appears at least once.
+const EVERY_ARRAY: &[(&str, Option<&str>)] = &[
+    (
+        "initial.q",
+        Some("[0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.2708, 0.0]"),
+    ),
+    (
+        "controller.observer.bandwidth",
+        Some("[25.0, 25.0, 25.0, 40.0, 60.0, 60.0, 60.0, 60.0]"),
+    ),
+    (
+        "controller.observer.nominal_inertia",
+        Some("[1.2, 1.2, 1.2, 0.03, 0.02, 0.02, 1e-4, 5e-5]"),
+    ),
+    (
+        "controller.fuzzy.k_e",
+        Some("[1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]"),
+    ),
+    (
+        "controller.fuzzy.k_de",
+        Some("[1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]"),
+    ),
+    (
+        "controller.fuzzy.k_u",
+        Some("[1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]"),
+    ),
+    (
+        "controller.pd.kp",
+        Some("[4.0, 4.0, 9.0, 16.0, 256.0, 256.0, 144.0, 144.0]"),
+    ),
+    (
+        "controller.pd.kd",
+        Some("[3.6, 3.6, 5.4, 7.2, 25.6, 25.6, 21.6, 21.6]"),
+    ),
+];
+
+/// Every array of numbers in a TOML document as `(dotted path, its numbers)`: keys, `[[array]]`
+/// items and arrays of arrays addressed as `waypoints[2].position`, `wind.direction[1]`.
+fn number_arrays(doc: &toml_edit::DocumentMut) -> Vec<(String, Vec<f64>)> {
+    fn numbers(a: &toml_edit::Array) -> Option<Vec<f64>> {
+        a.iter()
+            .map(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
+            .collect()
+    }
+    fn value(path: String, v: &toml_edit::Value, out: &mut Vec<(String, Vec<f64>)>) {
+        match v {
+            toml_edit::Value::Array(a) => match numbers(a) {
+                Some(n) if !a.is_empty() => out.push((path, n)),
+                _ => a
+                    .iter()
+                    .enumerate()
+                    .for_each(|(i, v)| value(format!("{path}[{i}]"), v, out)),
+            },
+            toml_edit::Value::InlineTable(t) => t
+                .iter()
+                .for_each(|(k, v)| value(format!("{path}.{k}"), v, out)),
+            _ => {}
+        }
+    }
+    fn table(prefix: &str, t: &dyn toml_edit::TableLike, out: &mut Vec<(String, Vec<f64>)>) {
+        for (k, item) in t.iter() {
+            let path = if prefix.is_empty() {
+                k.to_string()
+            } else {
+                format!("{prefix}.{k}")
+            };
+            match item {
+                toml_edit::Item::Value(v) => value(path, v, out),
+                toml_edit::Item::Table(t) => table(&path, t, out),
+                toml_edit::Item::ArrayOfTables(a) => a
+                    .iter()
+                    .enumerate()
+                    .for_each(|(i, t)| table(&format!("{path}[{i}]"), t, out)),
+                toml_edit::Item::None => {}
+            }
+        }
+    }
+    let mut out = Vec::new();
+    table("", doc.as_table(), &mut out);
+    out
+}
+
+/// `values` cut or padded (with its first value) to `n` numbers, as a TOML array.
+fn of_length(values: &[f64], n: usize) -> String {
+    let v: Vec<String> = (0..n)
+        .map(|i| format!("{:?}", values.get(i).unwrap_or(&values[0])))
+        .collect();
+    format!("[{}]", v.join(", "))
+}
+
+#[test]
+fn every_fixed_size_array_refuses_every_other_length() {
+    let base = edited_scene(PAPER, EVERY_ARRAY);
+    Scene::parse(&base, Path::new(PAPER)).expect("the base scene passes");
+    let doc: toml_edit::DocumentMut = base.parse().unwrap();
+    let arrays = number_arrays(&doc);
+    // The schema's fixed-size arrays, each found in the scene (the test covers them all).
+    let mut keys: Vec<String> = arrays
+        .iter()
+        .map(|(p, _)| {
+            let mut k = p.clone();
+            while let Some(open) = k.find('[') {
+                let close = open + k[open..].find(']').unwrap();
+                k.replace_range(open..=close, "");
+            }
+            k
+        })
+        .collect();
+    keys.sort();
+    keys.dedup();
+    assert_eq!(
+        keys,
+        [
+            "controller.fuzzy.k_de",
+            "controller.fuzzy.k_e",
+            "controller.fuzzy.k_u",
+            "controller.observer.bandwidth",
+            "controller.observer.nominal_inertia",
+            "controller.pd.kd",
+            "controller.pd.kp",
+            "initial.q",
+            "stands.top",
+            "stands.width",
+            "waypoints.euler_zyx",
+            "waypoints.position",
+            "wind.direction",
+        ]
+    );
+    for (path, values) in &arrays {
+        let n = values.len();
+        let leaf = path.rsplit('.').next().unwrap().split('[').next().unwrap();
+        for len in (0..=n + 3).filter(|l| *l != n) {
+            let text = common::edit(&base, &[(path.as_str(), Some(&of_length(values, len)))]);
+            let e = Scene::parse(&text, Path::new("s.toml"))
+                .expect_err(&format!("{path} with {len} values"));
+            assert!(
+                e.message.contains(&format!(
+                    "field `{leaf}`: invalid length {len}, expected an array of length {n}"
+                )),
+                "{path} with {len}: {e}"
+            );
+            assert_eq!(
+                e.line,
+                uam_run::scene::locate(&text, path),
+                "{path} with {len}: {e}"
+            );
+        }
+    }
+}
+
+#[test]
+fn every_gains_array_refuses_every_other_length() {
+    use uam_run::gains::LoadedGains;
+    let dir = tmp("gains-lengths");
+    let path = dir.join("gains.toml");
+    let eight = of_length(&[1.0], 8);
+    for (table, key) in [
+        ("fuzzy", "k_e"),
+        ("fuzzy", "k_de"),
+        ("fuzzy", "k_u"),
+        ("pd", "kp"),
+        ("pd", "kd"),
+    ] {
+        for len in 0..=11 {
+            let keys: Vec<&str> = if table == "fuzzy" {
+                vec!["k_e", "k_de", "k_u"]
+            } else {
+                vec!["kp", "kd"]
+            };
+            let mut text = format!("[controller.{table}]\n");
+            for k in keys {
+                let v = if k == key {
+                    of_length(&[1.0], len)
+                } else {
+                    eight.clone()
+                };
+                text.push_str(&format!("{k} = {v}\n"));
+            }
+            std::fs::write(&path, &text).unwrap();
+            let r = LoadedGains::read(&path);
+            if len == 8 {
+                r.unwrap_or_else(|e| panic!("{key}: {e:#}"));
+                continue;
+            }
+            let line = text.lines().position(|l| l.starts_with(key)).unwrap() + 1;
+            let e = format!("{:#}", r.expect_err(key));
+            assert!(
+                e.starts_with(&format!(
+                    "--gains {}:{line}: field `{key}`: invalid length {len}, expected an array of length 8",
+                    path.display()
+                )),
+                "{key} with {len}: {e}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_key_or_table_given_twice_is_named_on_its_line() {
+    let text = std::fs::read_to_string(common::root().join(HOVER)).unwrap();
+    let mut tried = 0;
+    for (i, l) in text.lines().enumerate() {
+        let key = if let Some(h) = l.strip_prefix('[').filter(|h| !h.starts_with('[')) {
+            h.split(']').next().unwrap().rsplit('.').next().unwrap()
+        } else if let Some((k, _)) = l.split_once(" = ").filter(|_| !l.starts_with('#')) {
+            k.trim()
+        } else {
+            continue;
+        };
+        let lines: Vec<&str> = text.lines().collect();
+        let twice = [&lines[..=i], &[l], &lines[i + 1..]].concat().join("\n");
+        let e = Scene::parse(&twice, Path::new("s.toml")).expect_err(l);
+        assert!(
+            e.message.contains(&format!("duplicate key `{key}`")),
+            "`{l}` twice: {e}"
+        );
+        assert_eq!(e.line, Some(i + 2), "`{l}` twice: {e}");
+        tried += 1;
+    }
+    assert!(tried > 15, "{tried} keys and tables");
+}

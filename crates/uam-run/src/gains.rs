@@ -73,19 +73,13 @@ impl Gains {
 impl LoadedGains {
     /// Reads and checks a gains file; errors name the file (and the line where known).
     pub fn read(path: &Path) -> anyhow::Result<Self> {
-        let bytes = std::fs::read(path)
-            .map_err(|e| anyhow!("--gains {}: cannot read: {e}", path.display()))?;
+        let bytes = uam_model::input::read_bytes(path)
+            .map_err(|e| anyhow!("--gains {}: {e}", path.display()))?;
         let text = String::from_utf8_lossy(&bytes);
         let file: GainsFile = toml::from_str(&text).map_err(|e| {
-            let line = e
-                .span()
-                .map(|s| format!(":{}", text[..s.start].matches('\n').count() + 1))
-                .unwrap_or_default();
-            anyhow!(
-                "--gains {}{line}: {}",
-                path.display(),
-                e.message().trim().replace('\n', " ")
-            )
+            let (line, message) = crate::scene::toml_error(&text, &e);
+            let line = line.map(|l| format!(":{l}")).unwrap_or_default();
+            anyhow!("--gains {}{line}: {message}", path.display())
         })?;
         let mut check = ControllerConfig::new(uam_control::ControllerKind::DobFlc);
         file.controller

@@ -74,7 +74,7 @@ pub struct ActuatorEvent {
 #[serde(deny_unknown_fields)]
 pub struct InitialState {
     /// Generalized coordinates at rest; default: the IK of the first waypoint.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "uam_model::fixed_len::exact_opt")]
     pub q: Option<[f64; 8]>,
     /// Whether the gripper starts open.
     #[serde(default = "default_open")]
@@ -257,6 +257,31 @@ pub fn locate(text: &str, field: &str) -> Option<usize> {
     span.map(|s| line_of(text, s.start))
 }
 
+/// A TOML parse or type error `e` of `text` (a scene, a gains file) as `(line, message)`: the
+/// 1-based line of its span, and its message on one line, naming the key where the message
+/// does not: the key whose value holds the error (a type error, an array of another length),
+/// or the key or table given twice.
+pub fn toml_error(text: &str, e: &toml::de::Error) -> (Option<usize>, String) {
+    let line = e.span().map(|s| line_of(text, s.start));
+    let mut message = e.message().trim().replace('\n', " ");
+    let key = e.span().and_then(|s| {
+        key_at(text, s.start).or_else(|| {
+            // A duplicate key does not parse, so it is no value's key: its span is the key.
+            let k = text.get(s)?.trim();
+            (message.starts_with("duplicate key") && !k.is_empty() && !k.contains('\n'))
+                .then(|| k.trim_matches(['"', '\'']).to_string())
+        })
+    });
+    if let Some(key) = key.filter(|k| !message.contains(k.as_str())) {
+        message = if message.starts_with("duplicate key") {
+            format!("{message} `{key}`: a key or table is given once")
+        } else {
+            format!("field `{key}`: {message}")
+        };
+    }
+    (line, message)
+}
+
 /// The key whose value holds byte `offset` of a TOML text, the innermost where values nest
 /// (inline tables, arrays); `None` when the text does not parse or `offset` lies in no value.
 fn key_at(text: &str, offset: usize) -> Option<String> {
@@ -332,29 +357,20 @@ impl Scene {
         Self::parse(&Self::read_text(path)?, path)
     }
 
-    /// Reads a scene file's text (for [`Scene::parse`] and [`SceneError::at_field`]).
+    /// Reads a scene file's text (for [`Scene::parse`] and [`SceneError::at_field`]): a
+    /// regular file of at most [`uam_model::input::MAX_INPUT_BYTES`].
     pub fn read_text(path: &Path) -> Result<String, SceneError> {
-        std::fs::read_to_string(path).map_err(|e| SceneError {
+        uam_model::input::read_text(path).map_err(|e| SceneError {
             path: path.to_path_buf(),
             line: None,
-            message: format!("cannot read: {e}"),
+            message: e.to_string(),
         })
     }
 
     /// Parses and checks a scene text (`path` for messages).
     pub fn parse(text: &str, path: &Path) -> Result<Self, SceneError> {
         let scene: Scene = toml::from_str(text).map_err(|e| {
-            let line = e.span().map(|s| line_of(text, s.start));
-            let mut message = e.message().trim().replace('\n', " ");
-            // Name the field when the message does not (type errors): the key whose value
-            // holds the error.
-            if let Some(key) = e
-                .span()
-                .and_then(|s| key_at(text, s.start))
-                .filter(|k| !message.contains(k.as_str()))
-            {
-                message = format!("field `{key}`: {message}");
-            }
+            let (line, message) = toml_error(text, &e);
             SceneError {
                 path: path.to_path_buf(),
                 line,

@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use std::marker::PhantomData;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, anyhow};
+use anyhow::anyhow;
 use serde::de::Error as _;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use uam_model::record::{COORDINATES, Event, TASK};
@@ -203,8 +203,8 @@ impl RunSummary {
     /// Reads `summary.json` from a run folder.
     pub fn read(dir: &Path) -> anyhow::Result<Self> {
         let path = dir.join(SUMMARY_FILE);
-        let text = std::fs::read_to_string(&path)
-            .with_context(|| format!("cannot read {}", path.display()))?;
+        let text =
+            uam_model::input::read_text(&path).map_err(|e| anyhow!("{}: {e}", path.display()))?;
         serde_json::from_str(&text)
             .map_err(|e| anyhow!("{}: not a summary of this uam version: {e}", path.display()))
     }

@@ -234,8 +234,8 @@ impl SweepSetup {
     /// its first control period) before anything else, a folder of another sweep (or slice) is
     /// refused, and the runs with a row in the folder are skipped.
     pub fn prepare(req: &SweepRequest) -> anyhow::Result<Self> {
-        let bytes = std::fs::read(&req.scene)
-            .with_context(|| format!("cannot read {}", req.scene.display()))?;
+        let bytes = uam_model::input::read_bytes(&req.scene)
+            .map_err(|e| anyhow!("{}: {e}", req.scene.display()))?;
         let base = String::from_utf8(bytes.clone())
             .map_err(|_| anyhow!("{}: not UTF-8 text", req.scene.display()))?;
         let spec = SweepSpec {

@@ -194,8 +194,7 @@ impl Layout {
 /// is not a finite number (an empty payload cell means no payload).
 pub fn read(path: &Path, max_frames: Option<usize>) -> anyhow::Result<Vec<Frame>> {
     let open = || -> anyhow::Result<std::io::Lines<std::io::BufReader<std::fs::File>>> {
-        let f =
-            std::fs::File::open(path).with_context(|| format!("cannot read {}", path.display()))?;
+        let f = uam_model::input::open(path).map_err(|e| anyhow!("{}: {e}", path.display()))?;
         Ok(std::io::BufReader::new(f).lines())
     };
     let every = match max_frames {
