@@ -251,8 +251,8 @@ impl SweepSetup {
         let runs_per_variant = req.shard.map_or(req.seeds.len(), |s| {
             req.seeds.len().div_ceil(s.count as u64)
         });
-        let bytes = std::fs::read(&req.scene)
-            .with_context(|| format!("cannot read {}", req.scene.display()))?;
+        let bytes = uam_model::input::read_bytes(&req.scene)
+            .map_err(|e| anyhow!("{}: {e}", req.scene.display()))?;
         let base = String::from_utf8(bytes.clone())
             .map_err(|_| anyhow!("{}: not UTF-8 text", req.scene.display()))?;
         let spec = SweepSpec {
