@@ -15,7 +15,7 @@ fn calm_pick_and_place_lifts_holds_and_places_the_payload() {
     assert!(lift > 5.0 && lift < 8.0, "lift-off at {lift} s");
     assert!(p.max_slip_mm.unwrap() < 2.0, "{p:?}");
     assert!(p.placement_error_mm.unwrap() < 5.0, "{p:?}");
-    assert!(p.placed_s.is_some(), "{p:?}");
+    assert!(p.placed_s.is_some() && p.placed, "{p:?}");
     // a 150 g cube needs more than m g / (2 mu) = 0.92 N of grip; at a steady hold the two
     // fingers press with twice the servo's commanded grip force
     let f = p.mean_contact_force_n.unwrap();

@@ -26,6 +26,9 @@ pub enum Metric {
     Complete,
     /// The payload was lifted and never dropped until release (1 or 0; absent without payload).
     Held,
+    /// The payload was released and rests on its target stand at the end of the run (1 or 0;
+    /// absent without payload).
+    Placed,
     /// Largest payload slip in the tool frame while held (mm).
     MaxSlipMm,
     /// Final distance of the payload from its target (mm).
@@ -53,6 +56,7 @@ impl Metric {
         let mut m = vec![
             Metric::Complete,
             Metric::Held,
+            Metric::Placed,
             Metric::MaxSlipMm,
             Metric::PlacementErrorMm,
         ];
@@ -73,6 +77,7 @@ impl Metric {
         match self {
             Metric::Complete => "complete".into(),
             Metric::Held => "held".into(),
+            Metric::Placed => "placed".into(),
             Metric::MaxSlipMm => "max_slip_mm".into(),
             Metric::PlacementErrorMm => "placement_error_mm".into(),
             Metric::Rms(i) => format!("rms_{}", COORDINATES[i]),
@@ -85,9 +90,9 @@ impl Metric {
         }
     }
 
-    /// Whether the column is yes/no (`complete`, `held`).
+    /// Whether the column is yes/no (`complete`, `held`, `placed`).
     pub fn is_boolean(self) -> bool {
-        matches!(self, Metric::Complete | Metric::Held)
+        matches!(self, Metric::Complete | Metric::Held | Metric::Placed)
     }
 
     /// Whether the column depends on the machine rather than the run (`real_time_factor`).
@@ -132,6 +137,7 @@ impl RunRow {
             .map(|m| match m {
                 Metric::Complete => Some(bool01(s.complete)),
                 Metric::Held => pl.map(|p| bool01(p.held)),
+                Metric::Placed => pl.map(|p| bool01(p.placed)),
                 Metric::MaxSlipMm => pl.and_then(|p| p.max_slip_mm).and_then(finite),
                 Metric::PlacementErrorMm => pl.and_then(|p| p.placement_error_mm).and_then(finite),
                 Metric::Rms(i) => finite(s.rms_error.values[i]),
@@ -316,6 +322,7 @@ mod tests {
             .collect();
         metrics[0] = Some(1.0);
         metrics[1] = None;
+        metrics[2] = Some(0.0);
         let n = metrics.len();
         metrics[n - 2] = Some(12.0);
         RunRow {
@@ -348,7 +355,7 @@ mod tests {
     fn the_columns_are_the_documented_ones() {
         let c = columns(&[]);
         assert_eq!(
-            c[..7],
+            c[..8],
             [
                 "run_id",
                 "seed",
@@ -356,12 +363,13 @@ mod tests {
                 "engine",
                 "complete",
                 "stop",
-                "held"
+                "held",
+                "placed"
             ]
         );
         assert!(c.contains(&"rms_theta2".to_string()));
         assert!(c.contains(&"task_rms_phi_e".to_string()));
         assert_eq!(c.last().unwrap(), "real_time_factor");
-        assert_eq!(c.len(), 4 + 1 + 1 + 3 + 8 + 6 + 5);
+        assert_eq!(c.len(), 4 + 1 + 1 + 4 + 8 + 6 + 5);
     }
 }

@@ -4,9 +4,9 @@
 //! difference (FLC - PD) with its interval, the FLC's win rate, the Wilcoxon signed-rank
 //! p-value (with Holm's adjustment over the metrics alongside) and a verdict at `alpha`.
 //!
-//! Pairs: `complete` and `held` over every seed where both controllers have a value; the other
-//! metrics over the seeds where both runs completed (a diverged run's errors cover part of the
-//! run only), so `n` can differ between metrics.
+//! Pairs: `complete`, `held` and `placed` over every seed where both controllers have a value;
+//! the other metrics over the seeds where both runs completed (a diverged run's errors cover
+//! part of the run only), so `n` can differ between metrics.
 
 use std::collections::BTreeMap;
 

@@ -56,10 +56,35 @@ pub fn payload_start(p: &PayloadConfig, stands: &[StandConfig]) -> Transform {
     )
 }
 
+/// Where the payload should end: resting on the top of its target stand.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlaceTarget {
+    /// Index of the target stand in the scene's list.
+    pub stand: usize,
+    /// The payload's centre when resting centred on the stand (m, world).
+    pub position: Vector3<f64>,
+    /// Half the side lengths of the stand's top along world x and y (m).
+    pub half_width: [f64; 2],
+}
+
+impl PlaceTarget {
+    /// Whether a payload centred at `p` (m, world) is over the stand's top, its centre within
+    /// `tolerance` (m) of the resting height.
+    pub fn is_over_top(&self, p: &Vector3<f64>, tolerance: f64) -> bool {
+        (p.x - self.position.x).abs() <= self.half_width[0]
+            && (p.y - self.position.y).abs() <= self.half_width[1]
+            && (p.z - self.position.z).abs() <= tolerance
+    }
+}
+
 /// Where the payload should end: centred on the target stand.
-pub fn payload_target(p: &PayloadConfig, stands: &[StandConfig]) -> Vector3<f64> {
+pub fn payload_target(p: &PayloadConfig, stands: &[StandConfig]) -> PlaceTarget {
     let s = &stands[p.target_stand];
-    Vector3::new(s.top[0], s.top[1], s.top[2] + p.size / 2.0)
+    PlaceTarget {
+        stand: p.target_stand,
+        position: Vector3::new(s.top[0], s.top[1], s.top[2] + p.size / 2.0),
+        half_width: [s.width[0] / 2.0, s.width[1] / 2.0],
+    }
 }
 
 fn fixed_groups() -> InteractionGroups {

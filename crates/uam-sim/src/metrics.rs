@@ -7,6 +7,7 @@ use uam_model::kinematics::EndEffectorPose;
 use uam_model::math::{Vector6, Vector8, euler_zyx, wrap_angle};
 use uam_model::record::EventKind;
 
+use crate::environment::PlaceTarget;
 use crate::plant::{GripperCommand, PayloadState};
 
 /// Statistics accumulated every control period.
@@ -117,7 +118,13 @@ pub struct PayloadMetrics {
     pub max_slip_mm: Option<f64>,
     /// Distance of its final position from the target (mm).
     pub placement_error_mm: Option<f64>,
-    /// When it came to rest on a stand after release (s).
+    /// Released, and at the end of the run resting on the target stand: touching it, not
+    /// touching a finger, still (below [`PLACED_SPEED`]), its centre over the stand's top and
+    /// within [`PLACED_HEIGHT`] of the resting height (false in summaries written before it
+    /// existed).
+    #[serde(default)]
+    pub placed: bool,
+    /// When it came to rest on a stand after release (s), whether it stayed there or not.
     pub placed_s: Option<f64>,
     /// Largest finger contact force while held (N).
     pub max_contact_force_n: Option<f64>,
@@ -128,7 +135,7 @@ pub struct PayloadMetrics {
 /// Follows the payload through a run.
 #[derive(Debug, Clone)]
 pub struct PayloadTracker {
-    target: Option<Vector3<f64>>,
+    target: Option<PlaceTarget>,
     start_z: Option<f64>,
     closed: bool,
     released: bool,
@@ -148,9 +155,16 @@ pub struct PayloadTracker {
 /// Periods without finger contact after which a lifted payload counts as dropped.
 const LOST_STEPS: usize = 100;
 
+/// Largest speed of a payload that counts as resting (m/s), for `placed_s` and `placed`.
+pub const PLACED_SPEED: f64 = 2e-3;
+
+/// Largest distance of a placed payload's centre from its resting height on the target
+/// stand (m): a cube standing on its stand, not lying on the ground against it.
+pub const PLACED_HEIGHT: f64 = 5e-3;
+
 impl PayloadTracker {
     /// A tracker; `target` is where the payload should end.
-    pub fn new(target: Option<Vector3<f64>>) -> Self {
+    pub fn new(target: Option<PlaceTarget>) -> Self {
         Self {
             target,
             start_z: None,
@@ -210,7 +224,7 @@ impl PayloadTracker {
             return None;
         }
         if self.released && self.placed.is_none() {
-            let still = p.on_stand.is_some() && p.velocity.norm() < 2e-3 && !p.held;
+            let still = p.on_stand.is_some() && p.velocity.norm() < PLACED_SPEED && !p.held;
             match (still, self.still_since) {
                 (true, None) => self.still_since = Some(t),
                 (true, Some(s)) if t - s >= 0.2 => {
@@ -241,12 +255,85 @@ impl PayloadTracker {
             lift_off_s: self.lift_off,
             max_slip_mm: self.offset.map(|_| self.max_slip * 1e3),
             placement_error_mm: match (last, self.target, self.released) {
-                (Some(p), Some(target), true) => Some((p.pose.p - target).norm() * 1e3),
+                (Some(p), Some(target), true) => Some((p.pose.p - target.position).norm() * 1e3),
                 _ => None,
+            },
+            placed: match (last, self.target, self.released) {
+                (Some(p), Some(target), true) => {
+                    p.on_stand == Some(target.stand)
+                        && !p.held
+                        && p.velocity.norm() < PLACED_SPEED
+                        && target.is_over_top(&p.pose.p, PLACED_HEIGHT)
+                }
+                _ => false,
             },
             placed_s: self.placed,
             max_contact_force_n: (self.force_n > 0).then_some(self.force_max),
             mean_contact_force_n: (self.force_n > 0).then(|| self.force_sum / self.force_n as f64),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use uam_model::Transform;
+
+    fn target() -> PlaceTarget {
+        PlaceTarget {
+            stand: 1,
+            position: Vector3::new(1.0, 0.6, 0.42),
+            half_width: [0.015, 0.015],
+        }
+    }
+
+    fn state(p: Vector3<f64>, on_stand: Option<usize>, held: bool) -> PayloadState {
+        PayloadState {
+            pose: Transform::new(Matrix3::identity(), p),
+            velocity: Vector3::zeros(),
+            on_stand,
+            held,
+        }
+    }
+
+    /// Picks at `start`, then releases and ends in `last`: whether the payload is placed.
+    fn placed_after(last: PayloadState) -> bool {
+        let start = Vector3::new(0.0, 0.0, 0.52);
+        let tool = |p: Vector3<f64>| EndEffectorPose {
+            position: p,
+            rotation: Matrix3::identity(),
+            euler_zyx: [0.0; 3],
+        };
+        let mut t = PayloadTracker::new(Some(target()));
+        t.update(0.0, &Some(state(start, Some(0), false)), &tool(start));
+        t.command(GripperCommand::Close);
+        let up = start + Vector3::new(0.0, 0.0, 0.01);
+        t.update(1.0, &Some(state(up, None, true)), &tool(up));
+        t.command(GripperCommand::Open);
+        t.update(2.0, &Some(last), &tool(last.pose.p));
+        t.finish(Some(&last)).placed
+    }
+
+    #[test]
+    fn placed_means_resting_on_the_target_stands_top_at_the_end() {
+        let on_top = Vector3::new(1.006, 0.6, 0.42);
+        assert!(placed_after(state(on_top, Some(1), false)));
+        // on another stand, still touching a finger, or moving
+        assert!(!placed_after(state(on_top, Some(0), false)));
+        assert!(!placed_after(state(on_top, Some(1), true)));
+        let mut moving = state(on_top, Some(1), false);
+        moving.velocity.x = 0.01;
+        assert!(!placed_after(moving));
+        // off the stand's top: on the ground beside it, touching its side
+        assert!(!placed_after(state(
+            Vector3::new(0.953, 0.594, 0.02),
+            Some(1),
+            false
+        )));
+        assert!(!placed_after(state(
+            Vector3::new(1.02, 0.6, 0.42),
+            Some(1),
+            false
+        )));
     }
 }

@@ -11,7 +11,6 @@
 
 use std::sync::Arc;
 
-use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use uam_model::RobotModel;
 use uam_model::interface::{Controller, ReferenceSource};
@@ -19,6 +18,7 @@ use uam_model::record::{Event, Frame};
 use uam_model::sensors::Sensors;
 use uam_model::wind::Wind;
 
+use crate::environment::PlaceTarget;
 use crate::episode::{Episode, EpisodeParts};
 use crate::metrics::{PayloadMetrics, RunStats};
 use crate::plant::{GripperCommand, Plant};
@@ -92,8 +92,8 @@ pub struct RunConfig {
     pub actuator_events: Vec<(f64, f64)>,
     /// Divergence limits.
     pub limits: DivergenceLimits,
-    /// Where the payload should end (m, world), for the placement error.
-    pub payload_target: Option<Vector3<f64>>,
+    /// Where the payload should end, for the placement error and the `placed` outcome.
+    pub payload_target: Option<PlaceTarget>,
 }
 
 impl RunConfig {
