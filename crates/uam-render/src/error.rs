@@ -81,6 +81,15 @@ pub enum RenderError {
         /// What the PNG encoder reported.
         detail: String,
     },
+    /// The caller's stop check asked to stop ([`crate::render_sampled`]); the video is not
+    /// finished.
+    #[error("{reason} after {frames} video frames")]
+    Interrupted {
+        /// The stop check's reason (e.g. "interrupted by SIGINT").
+        reason: String,
+        /// Video frames that reached the encoder.
+        frames: u64,
+    },
     /// The encoder thread of [`crate::render_video`] stopped unexpectedly.
     #[error("the video encoder thread stopped: {0}")]
     Worker(String),

@@ -12,7 +12,8 @@ pub fn frame_file_name(index: u64) -> String {
 }
 
 /// Writes `rgba` (`width * height * 4` bytes, sRGB, rows top to bottom) as an 8-bit RGBA PNG
-/// with fast compression.
+/// with fast compression. The file appears only complete: it is written under a temporary
+/// name in the same folder and renamed (removed on error).
 pub fn write_png(
     path: impl AsRef<Path>,
     width: u32,
@@ -40,16 +41,29 @@ pub fn write_png(
             detail: other.to_string(),
         },
     };
-    let file = File::create(path).map_err(|source| RenderError::Io {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().to_string())
+        .unwrap_or_default();
+    let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
+    let io_err = |source| RenderError::Io {
         path: PathBuf::from(path),
         source,
-    })?;
-    let mut encoder = png::Encoder::new(BufWriter::new(file), width, height);
-    encoder.set_color(png::ColorType::Rgba);
-    encoder.set_depth(png::BitDepth::Eight);
-    encoder.set_compression(png::Compression::Fast);
-    encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
-    let mut writer = encoder.write_header().map_err(png_err)?;
-    writer.write_image_data(rgba).map_err(png_err)?;
-    writer.finish().map_err(png_err)
+    };
+    let result = (|| -> Result<(), RenderError> {
+        let file = File::create(&tmp).map_err(io_err)?;
+        let mut encoder = png::Encoder::new(BufWriter::new(file), width, height);
+        encoder.set_color(png::ColorType::Rgba);
+        encoder.set_depth(png::BitDepth::Eight);
+        encoder.set_compression(png::Compression::Fast);
+        encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+        let mut writer = encoder.write_header().map_err(png_err)?;
+        writer.write_image_data(rgba).map_err(png_err)?;
+        writer.finish().map_err(png_err)?;
+        std::fs::rename(&tmp, path).map_err(io_err)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
 }

@@ -36,8 +36,9 @@
 //! - [`overlay`]: CPU text rasterization (ab_glyph, embedded DejaVu Sans);
 //! - [`yuv`]: RGBA -> I420, BT.709 limited range;
 //! - [`video`]: H.264 encoding and MP4 muxing; [`image`]: PNG frames;
-//! - [`timeline`]: sampling a run at the video rate; [`pipeline`]: [`render_video`], with
-//!   encoding overlapped with rendering on a second thread.
+//! - [`timeline`]: sampling a run at the video rate (also as it goes: [`VideoSampler`]);
+//!   [`pipeline`]: [`render_video`] and [`render_sampled`], with encoding overlapped with
+//!   rendering on a second thread and a stop check before every frame.
 //!
 //! ## Example
 //! ```no_run
@@ -85,6 +86,7 @@ pub use config::{ArrowScale, RenderConfig};
 pub use error::{CPU_ADAPTER_PACKAGES, RenderError};
 pub use image::{frame_file_name, write_png};
 pub use overlay::Overlay;
-pub use pipeline::{RenderStats, VideoSink, render_video};
+pub use pipeline::{RenderStats, VideoSink, render_sampled, render_video};
+pub use timeline::{SampledRun, VideoSampler};
 pub use renderer::{BACKGROUND, FrameTimings, Renderer};
 pub use video::{VideoStats, VideoWriter};

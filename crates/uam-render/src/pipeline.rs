@@ -2,9 +2,11 @@
 //!
 //! The calling thread renders frame `k + 1` while a worker thread converts and encodes frame
 //! `k` (or writes it as PNG); at most three frames wait between them, and pixel buffers are
-//! recycled, so memory stays bounded whatever the run's length.
+//! recycled. The run itself comes sampled at the video rate ([`VideoSampler`], fed as the run
+//! goes), so memory is bounded by the video's frames, never by the run's logged ones.
 
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
@@ -16,13 +18,11 @@ use crate::error::RenderError;
 use crate::image::{frame_file_name, write_png};
 use crate::overlay::Overlay;
 use crate::renderer::Renderer;
-use crate::timeline::{sample, validate_frames, video_frame_count};
+use crate::timeline::{SampledRun, VideoSampler};
 use crate::video::VideoWriter;
 
 /// Frames that may wait for the encoder.
 const QUEUE: usize = 3;
-/// The fixed camera frames at most this many drone positions of the run.
-const FRAMING_POINTS: usize = 512;
 
 /// Where [`render_video`] writes.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -87,21 +87,61 @@ struct WorkerStats {
 /// ([`crate::timeline::sample`]); `overlay` is called once per video frame, in order, with
 /// that sampled frame (use it for the text and for progress).
 ///
-/// Rendering stays on the calling thread; encoding runs on one worker thread.
+/// Rendering stays on the calling thread; encoding runs on one worker thread. A run that
+/// arrives frame by frame (a simulation, a file read row by row) is better sampled with a
+/// [`VideoSampler`] as it goes and given to [`render_sampled`]: this function does just that.
 pub fn render_video(
     robot: impl SharedRobot,
     layout: &SceneLayout,
     frames: &[Frame],
     config: &RenderConfig,
     sink: &VideoSink,
+    overlay: impl FnMut(&Frame) -> Overlay,
+) -> Result<RenderStats, RenderError> {
+    config.validate()?;
+    let mut sampler = VideoSampler::new(config.fps)?;
+    for f in frames {
+        sampler.push(f)?;
+    }
+    let run = sampler.finish()?;
+    render_sampled(robot, layout, &run, config, sink, overlay, &|| None)
+}
+
+/// Renders a run sampled at `config.fps` ([`VideoSampler`] at the same rate) into `sink`, one
+/// video frame per sampled frame; the fixed camera frames the run's whole path
+/// ([`SampledRun::path_box`]).
+///
+/// `stop` is asked before every video frame: `Some(reason)` ends the render there with
+/// [`RenderError::Interrupted`]; an MP4 is then left unfinished (no index: the caller removes
+/// it), PNG frames already written stay.
+pub fn render_sampled(
+    robot: impl SharedRobot,
+    layout: &SceneLayout,
+    run: &SampledRun,
+    config: &RenderConfig,
+    sink: &VideoSink,
     mut overlay: impl FnMut(&Frame) -> Overlay,
+    stop: &dyn Fn() -> Option<String>,
 ) -> Result<RenderStats, RenderError> {
     let start = Instant::now();
     config.validate()?;
-    validate_frames(frames)?;
+    if run.frames.is_empty() {
+        return Err(RenderError::InvalidInput {
+            what: "frames",
+            detail: "the run has no frames".into(),
+        });
+    }
+    if run.fps != config.fps {
+        return Err(RenderError::InvalidInput {
+            what: "frames",
+            detail: format!(
+                "sampled at {} fps for a video at {} fps",
+                run.fps, config.fps
+            ),
+        });
+    }
     let mut renderer = Renderer::new(robot, layout, config)?;
-    let step = (frames.len() / FRAMING_POINTS).max(1);
-    renderer.frame_points(frames.iter().step_by(step).map(|f| f.q.xyz()));
+    renderer.frame_points(run.path_box.iter().copied());
 
     let (width, height) = (config.width, config.height);
     let output = match sink {
@@ -119,8 +159,9 @@ pub fn render_video(
     };
     let setup = start.elapsed();
 
-    let count = video_frame_count(frames, config.fps);
-    let t0 = frames[0].time;
+    let count = run.frames.len() as u64;
+    let abandoned = AtomicBool::new(false);
+    let mut stopped: Option<String> = None;
     let (to_worker, from_main) = mpsc::sync_channel::<Vec<u8>>(QUEUE);
     let (recycle, recycled) = mpsc::channel::<Vec<u8>>();
     let mut wait_for_encoder = Duration::ZERO;
@@ -147,6 +188,10 @@ pub fn render_video(
                 // The main thread may have finished; a closed channel is fine.
                 let _ = recycle.send(rgba);
             }
+            if abandoned.load(Ordering::Relaxed) {
+                // Interrupted: the file is left without its index, for the caller to remove.
+                return Ok(stats);
+            }
             if let Some(w) = writer.take() {
                 let v = w.finish()?;
                 stats.convert = v.convert;
@@ -157,11 +202,15 @@ pub fn render_video(
         });
 
         let render = (|| -> Result<(), RenderError> {
-            for k in 0..count {
-                let frame = sample(frames, t0 + k as f64 / config.fps);
-                let text = overlay(&frame);
+            for frame in &run.frames {
+                if let Some(why) = stop() {
+                    abandoned.store(true, Ordering::Relaxed);
+                    stopped = Some(why);
+                    break;
+                }
+                let text = overlay(frame);
                 let mut buf = recycled.try_recv().unwrap_or_default();
-                renderer.render_into(&frame, &text, &mut buf)?;
+                renderer.render_into(frame, &text, &mut buf)?;
                 let t = Instant::now();
                 if to_worker.send(buf).is_err() {
                     // The worker stopped; its error is reported below.
@@ -179,6 +228,12 @@ pub fn render_video(
     });
     render_result?;
     let worker = worker_result?;
+    if let Some(reason) = stopped {
+        return Err(RenderError::Interrupted {
+            reason,
+            frames: worker.frames,
+        });
+    }
     if worker.frames != count {
         return Err(RenderError::Worker(format!(
             "{} of {count} frames reached the encoder",

@@ -4,8 +4,12 @@
 //! `t0 + k / fps`; its [`Frame`] is linearly interpolated between the two logged frames around
 //! it (Euler angles along the shorter arc, the payload's rotation by slerp); discrete fields
 //! (saturation) come from the nearer frame.
+//!
+//! [`VideoSampler`] does the same as the run goes, one logged frame at a time: it keeps only
+//! the video frames and the box around the drone's path, so a run of any length sampled at
+//! the video rate holds `duration * fps` frames, never every logged one.
 
-use nalgebra::{Rotation3, UnitQuaternion};
+use nalgebra::{Rotation3, UnitQuaternion, Vector3};
 use uam_model::Transform;
 use uam_model::record::Frame;
 
@@ -71,6 +75,141 @@ pub fn sample(frames: &[Frame], time: f64) -> Frame {
         1.0
     };
     interpolate(a, b, s, time)
+}
+
+/// A run sampled at the video rate: video frame `k` at `t0 + k / fps`, and the drone's path as
+/// the corners of its bounding box (what the fixed camera frames).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SampledRun {
+    /// One frame per video frame, as [`sample`] gives it.
+    pub frames: Vec<Frame>,
+    /// The lowest and highest corner of the box around every finite drone position (m,
+    /// world); empty if no position was finite.
+    pub path_box: Vec<Vector3<f64>>,
+    /// Logged frames seen.
+    pub logged: u64,
+    /// The video rate it was sampled at (frames/s).
+    pub fps: f64,
+}
+
+/// Samples a run at `fps` as its frames arrive ([`VideoSampler::push`], times
+/// non-decreasing): the frames [`SampledRun`] holds are exactly
+/// `sample(all_frames, t0 + k / fps)` for `k` in `0..video_frame_count(all_frames, fps)`,
+/// without keeping the logged frames.
+#[derive(Debug, Clone)]
+pub struct VideoSampler {
+    fps: f64,
+    t0: f64,
+    /// The latest logged frame.
+    last: Option<Frame>,
+    logged: u64,
+    frames: Vec<Frame>,
+    lo: Vector3<f64>,
+    hi: Vector3<f64>,
+}
+
+impl VideoSampler {
+    /// A sampler at `fps` video frames per second (1 to 240).
+    pub fn new(fps: f64) -> Result<Self, RenderError> {
+        crate::config::validate_fps(fps)?;
+        Ok(Self {
+            fps,
+            t0: 0.0,
+            last: None,
+            logged: 0,
+            frames: Vec::new(),
+            lo: Vector3::repeat(f64::INFINITY),
+            hi: Vector3::repeat(f64::NEG_INFINITY),
+        })
+    }
+
+    /// The time of video frame `k` (s).
+    fn target(&self, k: usize) -> f64 {
+        self.t0 + k as f64 / self.fps
+    }
+
+    /// Takes the next logged frame: its time must be finite and not before the previous one's.
+    pub fn push(&mut self, frame: &Frame) -> Result<(), RenderError> {
+        if !frame.time.is_finite() {
+            return Err(RenderError::InvalidInput {
+                what: "frames",
+                detail: format!(
+                    "frame {} has time {} s: frame times must be finite",
+                    self.logged, frame.time
+                ),
+            });
+        }
+        let p = frame.q.xyz();
+        if p.iter().all(|v| v.is_finite()) {
+            self.lo = self.lo.inf(&p);
+            self.hi = self.hi.sup(&p);
+        }
+        match self.last {
+            None => self.t0 = frame.time,
+            Some(a) => {
+                if frame.time < a.time {
+                    return Err(RenderError::InvalidInput {
+                        what: "frames",
+                        detail: format!(
+                            "frame {} has time {} s after {} s: times must be finite and non-decreasing",
+                            self.logged, frame.time, a.time
+                        ),
+                    });
+                }
+                // Every video time in [a.time, frame.time) lies between `a` (the last frame
+                // at or before it) and `frame` (the first after it), as in `sample`.
+                loop {
+                    let time = self.target(self.frames.len());
+                    if frame.time <= time {
+                        break;
+                    }
+                    let span = frame.time - a.time;
+                    let s = ((time - a.time) / span).clamp(0.0, 1.0);
+                    self.frames.push(interpolate(&a, frame, s, time));
+                }
+            }
+        }
+        self.last = Some(*frame);
+        self.logged += 1;
+        Ok(())
+    }
+
+    /// Video frames sampled so far.
+    pub fn sampled(&self) -> usize {
+        self.frames.len()
+    }
+
+    /// Logged frames pushed so far.
+    pub fn logged(&self) -> u64 {
+        self.logged
+    }
+
+    /// The sampled run; an error if no frame was pushed.
+    pub fn finish(mut self) -> Result<SampledRun, RenderError> {
+        let Some(last) = self.last else {
+            return Err(RenderError::InvalidInput {
+                what: "frames",
+                detail: "the run has no frames".into(),
+            });
+        };
+        let count = ((last.time - self.t0) * self.fps + 1e-9).floor().max(0.0) as usize + 1;
+        self.frames.truncate(count);
+        while self.frames.len() < count {
+            let time = self.target(self.frames.len());
+            self.frames.push(with_time(last, time));
+        }
+        let path_box = if self.lo.iter().all(|v| v.is_finite()) {
+            vec![self.lo, self.hi]
+        } else {
+            Vec::new()
+        };
+        Ok(SampledRun {
+            frames: self.frames,
+            path_box,
+            logged: self.logged,
+            fps: self.fps,
+        })
+    }
 }
 
 fn with_time(mut f: Frame, time: f64) -> Frame {
@@ -179,6 +318,55 @@ mod tests {
         let frames = [frame(0.0, 0.0, 0.0), frame(70.0, 0.0, 0.0)];
         assert_eq!(video_frame_count(&frames, 30.0), 2101);
         assert_eq!(video_frame_count(&frames[..1], 30.0), 1);
+    }
+
+    /// The sampler, fed frame by frame, gives bit for bit what `sample` gives on the whole
+    /// run: uneven steps, repeated times, a video rate not dividing the log rate, a last frame
+    /// between video times.
+    #[test]
+    fn sampling_as_the_run_goes_equals_sampling_the_whole_run() {
+        let mut frames = Vec::new();
+        let mut t = 0.25;
+        for k in 0..400 {
+            frames.push(frame(t, (k as f64 * 0.37).sin(), (k as f64 * 0.05) - 3.0));
+            if k % 17 == 5 {
+                frames.push(frame(t, 0.5, 1.0));
+            }
+            t += 0.01 + 0.004 * ((k % 3) as f64);
+        }
+        for fps in [1.0, 7.0, 30.0, 100.0, 240.0] {
+            let mut sampler = VideoSampler::new(fps).unwrap();
+            for f in &frames {
+                sampler.push(f).unwrap();
+            }
+            let run = sampler.finish().unwrap();
+            let count = video_frame_count(&frames, fps) as usize;
+            assert_eq!(run.frames.len(), count, "{fps} fps");
+            assert_eq!(run.logged, frames.len() as u64);
+            let t0 = frames[0].time;
+            for (k, got) in run.frames.iter().enumerate() {
+                let want = sample(&frames, t0 + k as f64 / fps);
+                assert_eq!(format!("{got:?}"), format!("{want:?}"), "{fps} fps, frame {k}");
+            }
+            let xs: Vec<f64> = frames.iter().map(|f| f.q[0]).collect();
+            let lo = xs.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = xs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            assert_eq!((run.path_box[0].x, run.path_box[1].x), (lo, hi));
+        }
+        let mut one = VideoSampler::new(30.0).unwrap();
+        one.push(&frames[0]).unwrap();
+        assert_eq!(one.finish().unwrap().frames.len(), 1);
+    }
+
+    #[test]
+    fn the_sampler_rejects_what_validate_frames_rejects() {
+        assert!(VideoSampler::new(30.0).unwrap().finish().is_err());
+        let mut s = VideoSampler::new(30.0).unwrap();
+        s.push(&frame(1.0, 0.0, 0.0)).unwrap();
+        assert!(s.push(&frame(0.5, 0.0, 0.0)).is_err());
+        let mut s = VideoSampler::new(30.0).unwrap();
+        assert!(s.push(&frame(f64::NAN, 0.0, 0.0)).is_err());
+        assert!(VideoSampler::new(0.0).is_err());
     }
 
     #[test]
