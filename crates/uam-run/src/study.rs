@@ -15,7 +15,7 @@ use uam_control::ControllerKind;
 use uam_sim::runner::StopKind;
 
 use crate::run_table::{Metric, RunRow};
-use crate::stats::bootstrap::{Interval, mean_interval};
+use crate::stats::bootstrap::{Interval, mean_interval_until};
 use crate::stats::wilcoxon::{SignedRank, signed_rank};
 use crate::stats::{mean, std_dev};
 
@@ -128,13 +128,26 @@ pub struct Study {
     pub metrics: Vec<MetricStudy>,
 }
 
-fn describe(x: &[f64], o: &StudyOptions, seed: u64) -> Option<Described> {
-    (!x.is_empty()).then(|| Described {
+fn describe<E>(
+    x: &[f64],
+    o: &StudyOptions,
+    seed: u64,
+    stop: &dyn Fn() -> Option<E>,
+) -> Result<Option<Described>, E> {
+    if x.is_empty() {
+        return Ok(None);
+    }
+    Ok(Some(Described {
         mean: mean(x),
         std: std_dev(x),
-        ci: mean_interval(x, o.resamples, o.level, seed),
-    })
+        ci: mean_interval_until(x, o.resamples, o.level, seed, stop)?,
+    }))
 }
+
+/// Why [`study_until`] ended before its end: the stop check's reason.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct StudyInterrupted(pub String);
 
 /// Holm's step-down adjustment of `p` (None entries are left out and stay None).
 pub fn holm(p: &[Option<f64>]) -> Vec<Option<f64>> {
@@ -154,6 +167,28 @@ pub fn holm(p: &[Option<f64>]) -> Vec<Option<f64>> {
 /// Compares the controllers over `rows` (one run of each per seed; unpaired seeds are left
 /// out).
 pub fn study(rows: &[RunRow], o: &StudyOptions) -> Study {
+    match study_with::<std::convert::Infallible>(rows, o, &|| None) {
+        Ok(s) => s,
+        Err(never) => match never {},
+    }
+}
+
+/// [`study`], asking `stop` during the bootstraps (every
+/// [`crate::stats::bootstrap::CHECK_EVERY`] resamples): `Some(reason)` ends it within a
+/// fraction of a second with [`StudyInterrupted`]. The numbers are [`study`]'s.
+pub fn study_until(
+    rows: &[RunRow],
+    o: &StudyOptions,
+    stop: &dyn Fn() -> Option<String>,
+) -> Result<Study, StudyInterrupted> {
+    study_with(rows, o, &|| stop().map(StudyInterrupted))
+}
+
+fn study_with<E>(
+    rows: &[RunRow],
+    o: &StudyOptions,
+    stop: &dyn Fn() -> Option<E>,
+) -> Result<Study, E> {
     let mut by_seed: BTreeMap<u64, (Option<&RunRow>, Option<&RunRow>)> = BTreeMap::new();
     for r in rows {
         let e = by_seed.entry(r.seed).or_default();
@@ -207,9 +242,9 @@ pub fn study(rows: &[RunRow], o: &StudyOptions) -> Study {
         metrics.push(MetricStudy {
             metric: m.name(),
             pairs: d.len(),
-            flc: describe(&a, o, seed),
-            pd: describe(&b, o, seed + 1),
-            difference: describe(&d, o, seed + 2),
+            flc: describe(&a, o, seed, stop)?,
+            pd: describe(&b, o, seed + 1, stop)?,
+            difference: describe(&d, o, seed + 2, stop)?,
             flc_win_rate: (!d.is_empty()).then(|| wins / d.len() as f64),
             wilcoxon: w,
             p_holm: None,
@@ -230,7 +265,7 @@ pub fn study(rows: &[RunRow], o: &StudyOptions) -> Study {
             .filter(|r| r.controller == k && !done(r))
             .count()
     };
-    Study {
+    Ok(Study {
         options: *o,
         seeds: pairs.len(),
         incomplete: Counts {
@@ -239,7 +274,7 @@ pub fn study(rows: &[RunRow], o: &StudyOptions) -> Study {
         },
         both_complete: pairs.iter().filter(|(f, p)| done(f) && done(p)).count(),
         metrics,
-    }
+    })
 }
 
 fn num(x: f64) -> String {

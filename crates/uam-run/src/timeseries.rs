@@ -193,17 +193,43 @@ impl Layout {
 /// long the run. Refuses a header of another format, a row of another width and any cell that
 /// is not a finite number (an empty payload cell means no payload).
 pub fn read(path: &Path, max_frames: Option<usize>) -> anyhow::Result<Vec<Frame>> {
+    let every = match max_frames {
+        Some(m) if m > 0 => {
+            let f = std::fs::File::open(path)
+                .with_context(|| format!("cannot read {}", path.display()))?;
+            let rows = std::io::BufReader::new(f).lines().count().saturating_sub(1);
+            rows.div_ceil(m).max(1)
+        }
+        _ => 1,
+    };
+    let mut frames = Vec::new();
+    let mut pending: Option<Frame> = None;
+    let mut n = 0usize;
+    for_each_frame(path, |frame| {
+        if n % every == 0 {
+            frames.push(frame);
+            pending = None;
+        } else {
+            pending = Some(frame);
+        }
+        n += 1;
+        Ok(())
+    })?;
+    frames.extend(pending);
+    Ok(frames)
+}
+
+/// Reads a `timeseries.csv` row by row, calling `f` with each frame in order (nothing is
+/// kept: memory does not depend on the file's length); the checks of [`read`]. An error from
+/// `f` ends the reading and is returned. The number of rows read.
+pub fn for_each_frame(
+    path: &Path,
+    mut f: impl FnMut(Frame) -> anyhow::Result<()>,
+) -> anyhow::Result<usize> {
     let open = || -> anyhow::Result<std::io::Lines<std::io::BufReader<std::fs::File>>> {
         let f =
             std::fs::File::open(path).with_context(|| format!("cannot read {}", path.display()))?;
         Ok(std::io::BufReader::new(f).lines())
-    };
-    let every = match max_frames {
-        Some(m) if m > 0 => {
-            let rows = open()?.count().saturating_sub(1);
-            rows.div_ceil(m).max(1)
-        }
-        _ => 1,
     };
     let mut lines = open()?;
     let header = lines
@@ -226,8 +252,7 @@ pub fn read(path: &Path, max_frames: Option<usize>) -> anyhow::Result<Vec<Frame>
     let (contact, gripper, saturated) = (col("contact_force"), col("gripper"), col("saturated"));
     let meas0 = col("meas_x");
     let width = layout.names.len();
-    let mut frames = Vec::new();
-    let mut pending: Option<Frame> = None;
+    let mut rows = 0;
     for (n, line) in lines.enumerate() {
         let line = line.with_context(|| format!("cannot read {}", path.display()))?;
         let row = n + 2;
@@ -311,15 +336,10 @@ pub fn read(path: &Path, max_frames: Option<usize>) -> anyhow::Result<Vec<Frame>
                 Measurement::from_signals(num(time)?, &m)
             },
         };
-        if n % every == 0 {
-            frames.push(frame);
-            pending = None;
-        } else {
-            pending = Some(frame);
-        }
+        f(frame)?;
+        rows += 1;
     }
-    frames.extend(pending);
-    Ok(frames)
+    Ok(rows)
 }
 
 #[cfg(test)]

@@ -224,6 +224,10 @@ pub fn evaluate(
         .par_iter()
         .with_max_len(1)
         .map(|p| {
+            // Once stopped, the runs not yet started are not built at all.
+            if let Some(why) = stop() {
+                return Err(EvalStop::Interrupted(why));
+            }
             let mut p = p.clone();
             gains
                 .apply(&mut p.controller)

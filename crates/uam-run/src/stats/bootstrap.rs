@@ -23,27 +23,49 @@ pub struct Interval {
 /// The `level` (e.g. 0.95) percentile-bootstrap interval of the mean of `x` from `resamples`
 /// resamples drawn with the generator seeded by `seed`; `None` for fewer than two values.
 pub fn mean_interval(x: &[f64], resamples: usize, level: f64, seed: u64) -> Option<Interval> {
+    match mean_interval_until::<std::convert::Infallible>(x, resamples, level, seed, &|| None) {
+        Ok(ci) => ci,
+        Err(never) => match never {},
+    }
+}
+
+/// Resamples drawn between two calls of the stop check of [`mean_interval_until`].
+pub const CHECK_EVERY: usize = 256;
+
+/// [`mean_interval`], asking `stop` every [`CHECK_EVERY`] resamples: `Some(reason)` ends it
+/// with `Err(reason)`. The interval is the same, draw for draw, as [`mean_interval`]'s.
+pub fn mean_interval_until<E>(
+    x: &[f64],
+    resamples: usize,
+    level: f64,
+    seed: u64,
+    stop: &dyn Fn() -> Option<E>,
+) -> Result<Option<Interval>, E> {
     let n = x.len();
     if n < 2 || resamples == 0 {
-        return None;
+        return Ok(None);
     }
     let mut rng = Rng::new(seed);
-    let mut means: Vec<f64> = (0..resamples)
-        .map(|_| {
-            let mut s = 0.0;
-            for _ in 0..n {
-                // `uniform` is in [0, 1), so the index is below n.
-                s += x[((rng.uniform() * n as f64) as usize).min(n - 1)];
-            }
-            s / n as f64
-        })
-        .collect();
+    let mut means: Vec<f64> = Vec::with_capacity(resamples);
+    for r in 0..resamples {
+        if r % CHECK_EVERY == 0
+            && let Some(why) = stop()
+        {
+            return Err(why);
+        }
+        let mut s = 0.0;
+        for _ in 0..n {
+            // `uniform` is in [0, 1), so the index is below n.
+            s += x[((rng.uniform() * n as f64) as usize).min(n - 1)];
+        }
+        means.push(s / n as f64);
+    }
     means.sort_by(f64::total_cmp);
     let tail = (1.0 - level) / 2.0;
-    Some(Interval {
+    Ok(Some(Interval {
         lo: quantile_sorted(&means, tail),
         hi: quantile_sorted(&means, 1.0 - tail),
-    })
+    }))
 }
 
 /// The mean of `x` and its interval, as [`mean_interval`].
