@@ -6,8 +6,11 @@ use std::path::PathBuf;
 use anyhow::Context;
 use serde_json::{Value, json};
 use uam_control::fuzzy;
+use uam_run::output::AtomicFile;
 
+use crate::Failure;
 use crate::args::finite;
+use crate::signals;
 
 /// `uam fuzzy`: one evaluation of the normalized FLC.
 #[derive(Debug, clap::Args)]
@@ -38,26 +41,42 @@ pub(crate) fn fuzzy(a: &FuzzyArgs) -> Value {
     json!({"u": fuzzy::evaluate(a.e, a.de)})
 }
 
-pub(crate) fn surface(a: &SurfaceArgs) -> anyhow::Result<Value> {
+/// `uam fuzzy-surface`: the CSV is streamed under a temporary name and renamed when complete;
+/// SIGINT / SIGTERM stop it between grid rows, leave neither the CSV nor the PNG (nor a
+/// temporary file) and exit 130.
+pub(crate) fn surface(a: &SurfaceArgs) -> Result<Value, Failure> {
+    signals::install()?;
+    let interrupted = |done: usize| -> Failure {
+        Failure::Interrupted(format!(
+            "{} after {done} of {} grid rows: {} not written",
+            signals::received().map_or_else(String::new, |s| format!("interrupted by {s}")),
+            a.n,
+            a.out.display()
+        ))
+    };
     let n = a.n as usize;
     let axis: Vec<f64> = (0..n)
         .map(|k| -1.0 + 2.0 * k as f64 / (n - 1) as f64)
         .collect();
-    let z: Vec<Vec<f64>> = axis
-        .iter()
-        .map(|&e| axis.iter().map(|&de| fuzzy::evaluate(e, de)).collect())
-        .collect();
-    let file =
-        std::fs::File::create(&a.out).with_context(|| format!("--out {}", a.out.display()))?;
-    let mut w = std::io::BufWriter::new(file);
-    writeln!(w, "e,de,u")?;
+    let mut z: Vec<Vec<f64>> = Vec::with_capacity(n);
+    for &e in &axis {
+        if signals::received().is_some() {
+            return Err(interrupted(z.len()));
+        }
+        z.push(axis.iter().map(|&de| fuzzy::evaluate(e, de)).collect());
+    }
+    let context = || format!("--out {}", a.out.display());
+    // Dropped on any early return: the temporary file is removed.
+    let mut w = AtomicFile::create(&a.out).with_context(context)?;
+    writeln!(w, "e,de,u").with_context(context)?;
     for (i, e) in axis.iter().enumerate() {
+        if signals::received().is_some() {
+            return Err(interrupted(i));
+        }
         for (j, de) in axis.iter().enumerate() {
-            writeln!(w, "{e},{de},{}", z[i][j])?;
+            writeln!(w, "{e},{de},{}", z[i][j]).with_context(context)?;
         }
     }
-    w.flush()
-        .with_context(|| format!("--out {}", a.out.display()))?;
     if let Some(png) = &a.png {
         uam_run::plot::heatmap(
             png,
@@ -69,5 +88,12 @@ pub(crate) fn surface(a: &SurfaceArgs) -> anyhow::Result<Value> {
         )
         .with_context(|| format!("--png {}", png.display()))?;
     }
+    if signals::received().is_some() {
+        if let Some(png) = &a.png {
+            let _ = std::fs::remove_file(png);
+        }
+        return Err(interrupted(n));
+    }
+    w.commit().with_context(context)?;
     Ok(json!({"n": n, "csv": a.out, "png": a.png}))
 }

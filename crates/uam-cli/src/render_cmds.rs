@@ -1,17 +1,24 @@
 //! `uam render`: a scene (simulated now, or replayed from a saved run) as an off-screen video.
+//!
+//! The run is sampled at the video rate as it is simulated (or read), so memory depends on the
+//! video's length, not the run's. SIGINT / SIGTERM stop it at the next control period or video
+//! frame: the unfinished MP4 is removed (PNG frames written stay) and the exit is 130.
 
 use std::path::PathBuf;
 
 use anyhow::{Context, anyhow};
 use serde_json::{Value, json};
-use uam_render::{Overlay, RenderConfig, VideoSink, render_video};
+use uam_model::record::Frame;
+use uam_render::{Overlay, RenderConfig, RenderError, VideoSampler, VideoSink, render_sampled};
 use uam_run::simulate::{prepare, simulate};
 use uam_run::summary::RunSummary;
 use uam_run::timeseries;
-use uam_sim::runner::{CollectFrames, StopKind};
+use uam_sim::runner::{RunObserver, StopKind, StopRequest};
 
 use crate::Failure;
 use crate::args::{CameraArg, ControllerArg, OverrideArgs};
+use crate::progress::Progress;
+use crate::signals;
 
 fn size(s: &str) -> Result<(u32, u32), String> {
     let (w, h) = s
@@ -64,6 +71,105 @@ pub(crate) struct RenderArgs {
     picks: OverrideArgs,
 }
 
+/// Where the video goes: PNG frames into a folder, or an MP4 written under a temporary name
+/// and renamed when complete.
+enum Target {
+    Frames(PathBuf),
+    Mp4 { tmp: PathBuf, out: PathBuf },
+}
+
+impl Target {
+    /// Checks `--out` / `--frames` before any work and makes the folders.
+    fn new(a: &RenderArgs) -> Result<Self, Failure> {
+        match (&a.out, &a.frames) {
+            (_, Some(dir)) => {
+                std::fs::create_dir_all(dir)
+                    .with_context(|| format!("--frames: cannot create {}", dir.display()))?;
+                Ok(Target::Frames(dir.clone()))
+            }
+            (Some(f), None) => {
+                if let Some(parent) = f.parent().filter(|d| !d.as_os_str().is_empty()) {
+                    std::fs::create_dir_all(parent)
+                        .with_context(|| format!("--out: cannot create {}", parent.display()))?;
+                }
+                if f.is_dir() {
+                    return Err(Failure::Usage(anyhow!(
+                        "--out {}: is a folder, not a video file",
+                        f.display()
+                    )));
+                }
+                let name = f
+                    .file_name()
+                    .map(|n| n.to_string_lossy().to_string())
+                    .unwrap_or_default();
+                let tmp = f.with_file_name(format!(".{name}.{}.tmp.mp4", std::process::id()));
+                Ok(Target::Mp4 {
+                    tmp,
+                    out: f.clone(),
+                })
+            }
+            (None, None) => Err(Failure::Usage(anyhow!(
+                "give --out FILE.mp4 or --frames DIR"
+            ))),
+        }
+    }
+
+    fn sink(&self) -> VideoSink {
+        match self {
+            Target::Frames(dir) => VideoSink::Frames(dir.clone()),
+            Target::Mp4 { tmp, .. } => VideoSink::Mp4(tmp.clone()),
+        }
+    }
+
+    /// Removes the unfinished MP4, if any.
+    fn discard(&self) {
+        if let Target::Mp4 { tmp, .. } = self {
+            let _ = std::fs::remove_file(tmp);
+        }
+    }
+
+    /// What an interrupted render leaves.
+    fn left(&self, frames: u64) -> String {
+        match self {
+            Target::Frames(dir) => format!("{frames} frames written to {}", dir.display()),
+            Target::Mp4 { out, .. } => format!("no video written ({} not created)", out.display()),
+        }
+    }
+}
+
+fn stop_request() -> Option<String> {
+    signals::received().map(|s| format!("interrupted by {s}"))
+}
+
+/// A simulation sampled at the video rate as it runs (only the video's frames are kept), with
+/// progress on stderr and the signals as stop requests.
+struct Sampling {
+    sampler: VideoSampler,
+    progress: Progress,
+    failure: Option<String>,
+}
+
+impl RunObserver for Sampling {
+    fn frame(&mut self, _step: u64, frame: &Frame) {
+        if self.failure.is_none()
+            && let Err(e) = self.sampler.push(frame)
+        {
+            self.failure = Some(e.to_string());
+        }
+    }
+
+    fn progress(&mut self, time: f64, duration: f64) {
+        self.progress.update(time, duration);
+    }
+
+    fn poll(&mut self) -> Option<StopRequest> {
+        if let Some(f) = &self.failure {
+            return Some(StopRequest::Failure(f.clone()));
+        }
+        stop_request().map(StopRequest::Interrupt)
+    }
+}
+
 pub(crate) fn render(a: &RenderArgs) -> Result<Value, Failure> {
     let config = RenderConfig {
         width: a.size.0,
@@ -83,7 +189,10 @@ pub(crate) fn render(a: &RenderArgs) -> Result<Value, Failure> {
         &a.picks.overrides(a.controller.map(|c| c.0)),
     )?;
     crate::run_cmds::warn_robot(&p);
-    let (frames, label) = match &a.from_run {
+    let mut sampler = VideoSampler::new(a.fps)
+        .map_err(anyhow::Error::from)
+        .context("render settings")?;
+    let saved = match &a.from_run {
         Some(dir) => {
             let run = RunSummary::read(dir).with_context(|| {
                 format!(
@@ -119,17 +228,7 @@ pub(crate) fn render(a: &RenderArgs) -> Result<Value, Failure> {
                     run.stop.time_s
                 );
             }
-            let frames = timeseries::read(&dir.join(timeseries::TIMESERIES_FILE), None)
-                .with_context(|| format!("--from-run {}", dir.display()))?;
-            if frames.len() != run.frames {
-                return Err(Failure::Usage(anyhow!(
-                    "--from-run {}: timeseries.csv has {} rows, summary.json says {}",
-                    dir.display(),
-                    frames.len(),
-                    run.frames
-                )));
-            }
-            (frames, run.controller)
+            Some((dir, run))
         }
         None => {
             let video_frames = p.scene.duration * a.fps;
@@ -140,78 +239,119 @@ pub(crate) fn render(a: &RenderArgs) -> Result<Value, Failure> {
                     a.fps
                 )));
             }
-            // Bounded by MAX_VIDEO_FRAMES above.
-            let mut collect = CollectFrames::default();
-            let out = simulate(&p, &mut collect)?;
-            if out.stop.kind != StopKind::Completed {
-                eprintln!(
+            None
+        }
+    };
+    let target = Target::new(a)?;
+    signals::install()?;
+    let label = match saved {
+        Some((dir, run)) => {
+            // Read row by row into the sampler: only the video's frames are kept.
+            let mut interrupted = None;
+            let rows = timeseries::for_each_frame(&dir.join(timeseries::TIMESERIES_FILE), |f| {
+                if let Some(why) = stop_request() {
+                    interrupted = Some(why);
+                    return Err(anyhow!("interrupted"));
+                }
+                sampler.push(&f).map_err(anyhow::Error::from)
+            });
+            if let Some(why) = interrupted {
+                return Err(Failure::Interrupted(format!(
+                    "{why} while reading --from-run {}: {}",
+                    dir.display(),
+                    target.left(0)
+                )));
+            }
+            let rows = rows.with_context(|| format!("--from-run {}", dir.display()))?;
+            if rows != run.frames {
+                return Err(Failure::Usage(anyhow!(
+                    "--from-run {}: timeseries.csv has {rows} rows, summary.json says {}",
+                    dir.display(),
+                    run.frames
+                )));
+            }
+            run.controller
+        }
+        None => {
+            // Bounded by MAX_VIDEO_FRAMES above: the sampler keeps only the video's frames.
+            let mut observer = Sampling {
+                sampler,
+                progress: Progress::new(&format!("render {}", p.scene.name), p.size()),
+                failure: None,
+            };
+            let out = simulate(&p, &mut observer);
+            observer.progress.end();
+            let out = out?;
+            sampler = observer.sampler;
+            match out.stop.kind {
+                StopKind::Completed => {}
+                StopKind::Interrupted => {
+                    return Err(Failure::Interrupted(format!(
+                        "{}: {} at t = {:.3} s while simulating: {}",
+                        p.scene.name,
+                        out.stop.reason,
+                        out.stop.time_s,
+                        target.left(0)
+                    )));
+                }
+                _ => eprintln!(
                     "warning: the run stopped early ({}: {}); rendering what was simulated",
                     out.stop.kind.name(),
                     out.stop.reason
-                );
+                ),
             }
-            (collect.0, p.controller.kind.name().to_string())
+            p.controller.kind.name().to_string()
         }
     };
-    if frames.is_empty() {
+    if sampler.logged() == 0 {
         return Err(Failure::Usage(anyhow!(
             "nothing to render: the run has no frames"
         )));
     }
-    // An MP4 is written under a temporary name and renamed when complete.
-    let mut finished_mp4: Option<(PathBuf, PathBuf)> = None;
-    let sink = match (&a.out, &a.frames) {
-        (_, Some(dir)) => {
-            std::fs::create_dir_all(dir)
-                .with_context(|| format!("--frames: cannot create {}", dir.display()))?;
-            VideoSink::Frames(dir.clone())
-        }
-        (Some(f), None) => {
-            if let Some(parent) = f.parent().filter(|d| !d.as_os_str().is_empty()) {
-                std::fs::create_dir_all(parent)
-                    .with_context(|| format!("--out: cannot create {}", parent.display()))?;
-            }
-            if f.is_dir() {
-                return Err(Failure::Usage(anyhow!(
-                    "--out {}: is a folder, not a video file",
-                    f.display()
-                )));
-            }
-            let name = f
-                .file_name()
-                .map(|n| n.to_string_lossy().to_string())
-                .unwrap_or_default();
-            let tmp = f.with_file_name(format!(".{name}.{}.tmp.mp4", std::process::id()));
-            finished_mp4 = Some((tmp.clone(), f.clone()));
-            VideoSink::Mp4(tmp)
-        }
-        (None, None) => {
-            return Err(Failure::Usage(anyhow!(
-                "give --out FILE.mp4 or --frames DIR"
-            )));
-        }
-    };
+    let run = sampler
+        .finish()
+        .map_err(anyhow::Error::from)
+        .context("render")?;
     let engine = p.scene.engine.name();
     let title = p.scene.name.clone();
-    let stats = render_video(&p.robot, &p.layout, &frames, &config, &sink, |f| {
-        Overlay::new([
-            format!("{title}   t = {:6.2} s", f.time),
-            format!("{label} ({engine})"),
-        ])
-    });
-    let stats = match (stats, &finished_mp4) {
-        (Ok(stats), Some((tmp, out))) => {
-            std::fs::rename(tmp, out).with_context(|| format!("cannot write {}", out.display()))?;
+    let result = render_sampled(
+        &p.robot,
+        &p.layout,
+        &run,
+        &config,
+        &target.sink(),
+        |f| {
+            Overlay::new([
+                format!("{title}   t = {:6.2} s", f.time),
+                format!("{label} ({engine})"),
+            ])
+        },
+        &stop_request,
+    );
+    let stats = match (result, &target) {
+        (Ok(stats), Target::Mp4 { tmp, out }) => {
+            if let Err(e) = std::fs::rename(tmp, out) {
+                target.discard();
+                return Err(Failure::Usage(
+                    anyhow::Error::from(e).context(format!("cannot write {}", out.display())),
+                ));
+            }
             uam_render::RenderStats {
                 output: out.clone(),
                 ..stats
             }
         }
-        (Ok(stats), None) => stats,
+        (Ok(stats), Target::Frames(_)) => stats,
+        (Err(RenderError::Interrupted { reason, frames }), _) => {
+            target.discard();
+            return Err(Failure::Interrupted(format!(
+                "{reason} after {frames} of {} video frames: {}",
+                run.frames.len(),
+                target.left(frames)
+            )));
+        }
         (Err(e), _) => {
-            if let Some((tmp, _)) = &finished_mp4 {
-                let _ = std::fs::remove_file(tmp);
-            }
+            target.discard();
             return Err(Failure::Usage(anyhow::Error::from(e).context("render")));
         }
     };

@@ -15,7 +15,7 @@ use uam_run::output::write_atomic;
 use uam_run::run_table::RunRow;
 use uam_run::scene::EngineKind;
 use uam_run::simulate::{Overrides, Prepared, prepare};
-use uam_run::study::{Study, StudyOptions, Verdict, study};
+use uam_run::study::{Study, StudyOptions, Verdict, study_until};
 use uam_run::study_plots::{convergence, robustness, study_boxes};
 use uam_run::sweep::{SeedRange, Shard};
 use uam_run::sweep_exec::{SweepEnd, SweepRequest, SweepSetup};
@@ -348,7 +348,18 @@ pub(crate) fn study_cmd(a: &StudyArgs) -> Result<Value, Failure> {
         alpha: a.alpha,
         bootstrap_seed: a.bootstrap_seed,
     };
-    let s = study(&rows, &options);
+    eprintln!(
+        "study: statistics of {} runs ({} bootstrap resamples per interval)",
+        rows.len(),
+        options.resamples
+    );
+    let s = study_until(&rows, &options, &interrupted_by).map_err(|why| {
+        Failure::Interrupted(format!(
+            "{why} during the statistics: all {} runs are in {}; the same command resumes",
+            rows.len(),
+            b.out.join(uam_run::run_table::RUNS_FILE).display()
+        ))
+    })?;
     let engine = rows.first().map_or("-", |r| r.engine.name());
     let gains = |g: &Option<LoadedGains>| {
         g.as_ref().map_or("default".to_string(), |g| {
@@ -558,18 +569,35 @@ pub(crate) fn tune(a: &TuneArgs) -> Result<Value, Failure> {
     };
     let mut holdout = None;
     let mut on_rapier = None;
+    // A signal during the reports ends them; the search's result is still written below.
+    let mut report_stopped: Option<String> = None;
+    let mut stopped_or = |r: Result<(Evaluation, Evaluation), Failure>| match r {
+        Ok(v) => Ok(Some(v)),
+        Err(Failure::Interrupted(why)) => {
+            report_stopped = Some(why);
+            Ok(None)
+        }
+        Err(e) => Err(e),
+    };
     if !interrupted {
         eprintln!("tune {}: held-out seeds {}", a.controller.name(), a.holdout);
-        holdout = Some(report(&per_seed(&train, a.holdout))?);
-        if let Some(r) = &rapier {
+        holdout = stopped_or(report(&per_seed(&train, a.holdout)))?;
+        if let Some(r) = rapier.as_ref().filter(|_| holdout.is_some()) {
             eprintln!(
                 "tune {}: Rapier, seeds {}",
                 a.controller.name(),
                 a.rapier_seeds
             );
-            on_rapier = Some(report(&per_seed(r, a.rapier_seeds))?);
+            on_rapier = stopped_or(report(&per_seed(r, a.rapier_seeds)))?;
         }
     }
+    let report_state = if interrupted {
+        "not run"
+    } else if report_stopped.is_some() {
+        "interrupted"
+    } else {
+        "done"
+    };
     let pair = |p: &Option<(Evaluation, Evaluation)>| {
         p.as_ref()
             .map(|(d, t)| json!({"default": eval_json(d), "tuned": eval_json(t)}))
@@ -589,6 +617,9 @@ pub(crate) fn tune(a: &TuneArgs) -> Result<Value, Failure> {
                 "\nheld-out seeds {}: {:.6} (untuned {:.6})",
                 a.holdout, t.cost, d.cost
             ),
+            None if report_stopped.is_some() => {
+                "\ninterrupted during the report: not checked on held-out seeds".into()
+            }
             None => "\ninterrupted: not checked on held-out seeds".into(),
         }
     );
@@ -601,7 +632,8 @@ pub(crate) fn tune(a: &TuneArgs) -> Result<Value, Failure> {
         "scene_file": a.scene,
         "scene_hash": train.scene_hash,
         "command": command,
-        "complete": !interrupted,
+        "complete": !interrupted && report_stopped.is_none(),
+        "report": report_state,
         "objective": objective,
         "search": options,
         "engine": a.engine.name(),
@@ -621,6 +653,18 @@ pub(crate) fn tune(a: &TuneArgs) -> Result<Value, Failure> {
             .map_err(anyhow::Error::from)?
             .as_bytes(),
     )?;
+    if let Some(why) = &report_stopped {
+        return Err(Failure::Interrupted(format!(
+            "{why} during the report: the search finished ({} evaluations); tuned gains in {}; {} not done",
+            tuned.trials.len(),
+            a.out.join("gains.toml").display(),
+            match (holdout.is_some(), rapier.is_some()) {
+                (false, true) => "the held-out and Rapier reports",
+                (false, false) => "the held-out report",
+                (true, _) => "the Rapier report",
+            }
+        )));
+    }
     if let Some(EvalStop::Interrupted(why)) = &tuned.stopped {
         return Err(Failure::Interrupted(format!(
             "{why}: {} evaluations done; best gains so far in {}",
