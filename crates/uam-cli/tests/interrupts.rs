@@ -260,7 +260,10 @@ fn sigint_while_render_encodes_leaves_no_video_and_exits_130() {
     let start = Instant::now();
     while !names(&dir).iter().any(|n| n.starts_with(".v.mp4.")) {
         assert!(child.try_wait().unwrap().is_none(), "uam ended early");
-        assert!(start.elapsed() < Duration::from_secs(300), "no video started");
+        assert!(
+            start.elapsed() < Duration::from_secs(300),
+            "no video started"
+        );
         std::thread::sleep(Duration::from_millis(20));
     }
     std::thread::sleep(Duration::from_millis(500));
@@ -268,7 +271,10 @@ fn sigint_while_render_encodes_leaves_no_video_and_exits_130() {
     let o = child.wait_with_output().unwrap();
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(130), "{stderr}");
-    assert!(stderr.contains("SIGINT") && stderr.contains("no video written"), "{stderr}");
+    assert!(
+        stderr.contains("SIGINT") && stderr.contains("no video written"),
+        "{stderr}"
+    );
     assert_eq!(names(&dir), Vec::<String>::new(), "nothing is left");
 }
 
@@ -301,7 +307,14 @@ fn a_very_long_render_holds_its_memory_and_sigterm_while_simulating_exits_130() 
     let peak = resident_kib(w.child.id(), "VmHWM:");
     let rss_last = resident_kib(w.child.id(), "VmRSS:");
     let sim_time = |l: &str| -> f64 {
-        l.split(" t = ").nth(1).unwrap().split_whitespace().next().unwrap().parse().unwrap()
+        l.split(" t = ")
+            .nth(1)
+            .unwrap()
+            .split_whitespace()
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap()
     };
     let simulated = sim_time(&last) - sim_time(&first);
     let t = Instant::now();
@@ -314,7 +327,10 @@ fn a_very_long_render_holds_its_memory_and_sigterm_while_simulating_exits_130() 
         peak / 1024
     );
     assert_eq!(code, Some(130), "{stderr}");
-    assert!(stderr.contains("SIGTERM") && stderr.contains("while simulating"), "{stderr}");
+    assert!(
+        stderr.contains("SIGTERM") && stderr.contains("while simulating"),
+        "{stderr}"
+    );
     assert_eq!(names(&dir), vec!["hover_analytic.toml".to_string()]);
     assert!(simulated > 300.0, "only {simulated} s simulated: {stderr}");
     // Kept frames would add 60 kB per simulated second; the video's frames add under 1 kB.
@@ -332,7 +348,13 @@ fn a_very_long_render_holds_its_memory_and_sigterm_while_simulating_exits_130() 
 fn sigterm_during_fuzzy_surface_leaves_no_truncated_csv() {
     let dir = tmp("surface");
     let out = dir.join("s.csv");
-    let mut child = spawn(&["fuzzy-surface", "--n", "2001", "--out", out.to_str().unwrap()]);
+    let mut child = spawn(&[
+        "fuzzy-surface",
+        "--n",
+        "2001",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     let start = Instant::now();
     while !names(&dir).iter().any(|n| n.starts_with(".s.csv.")) {
         assert!(child.try_wait().unwrap().is_none(), "uam ended early");
@@ -379,9 +401,15 @@ fn sigint_during_the_tune_report_keeps_the_tuned_gains() {
     signal(&w.child, "INT");
     let (code, stderr, _) = w.end(t);
     assert_eq!(code, Some(130), "{stderr}");
-    assert!(stderr.contains("SIGINT") && stderr.contains("during the report"), "{stderr}");
+    assert!(
+        stderr.contains("SIGINT") && stderr.contains("during the report"),
+        "{stderr}"
+    );
     let gains = std::fs::read_to_string(dir.join("gains.toml")).unwrap();
-    assert!(gains.contains("[controller]") || gains.contains("kp"), "{gains}");
+    assert!(
+        gains.contains("[controller]") || gains.contains("kp"),
+        "{gains}"
+    );
     let t: Value = read_json(&dir.join("tune.json"));
     assert_eq!(t["report"], "interrupted");
     assert_eq!(t["complete"], false);
@@ -418,9 +446,15 @@ fn sigint_during_the_study_bootstrap_ends_it_quickly_and_keeps_the_runs() {
     let t = Instant::now();
     signal(&w.child, "INT");
     let (code, stderr, took) = w.end(t);
-    eprintln!("the bootstrap ended {:.3} s after SIGINT", took.as_secs_f64());
+    eprintln!(
+        "the bootstrap ended {:.3} s after SIGINT",
+        took.as_secs_f64()
+    );
     assert_eq!(code, Some(130), "{stderr}");
-    assert!(stderr.contains("SIGINT") && stderr.contains("resumes"), "{stderr}");
+    assert!(
+        stderr.contains("SIGINT") && stderr.contains("resumes"),
+        "{stderr}"
+    );
     assert!(took < Duration::from_secs(5), "{took:?}");
     let runs = std::fs::read_to_string(dir.join("runs.csv")).unwrap();
     assert_eq!(runs.lines().count(), 1 + 8);

@@ -87,6 +87,6 @@ pub use error::{CPU_ADAPTER_PACKAGES, RenderError};
 pub use image::{frame_file_name, write_png};
 pub use overlay::Overlay;
 pub use pipeline::{RenderStats, VideoSink, render_sampled, render_video};
-pub use timeline::{SampledRun, VideoSampler};
 pub use renderer::{BACKGROUND, FrameTimings, Renderer};
+pub use timeline::{SampledRun, VideoSampler};
 pub use video::{VideoStats, VideoWriter};

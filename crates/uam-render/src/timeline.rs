@@ -346,7 +346,11 @@ mod tests {
             let t0 = frames[0].time;
             for (k, got) in run.frames.iter().enumerate() {
                 let want = sample(&frames, t0 + k as f64 / fps);
-                assert_eq!(format!("{got:?}"), format!("{want:?}"), "{fps} fps, frame {k}");
+                assert_eq!(
+                    format!("{got:?}"),
+                    format!("{want:?}"),
+                    "{fps} fps, frame {k}"
+                );
             }
             let xs: Vec<f64> = frames.iter().map(|f| f.q[0]).collect();
             let lo = xs.iter().copied().fold(f64::INFINITY, f64::min);
