@@ -3,8 +3,9 @@
 
 use nalgebra::{Dim, Matrix, RawStorage};
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyOverflowError, PyValueError};
 use pyo3::prelude::*;
+use pyo3::types::PyBool;
 
 use crate::errors::OrValueError;
 
@@ -31,6 +32,85 @@ pub(crate) fn vector<const N: usize>(name: &str, v: &Bound<'_, PyAny>) -> PyResu
     let mut out = [0.0; N];
     out.copy_from_slice(&values);
     Ok(out)
+}
+
+/// What `v` is, for an error message: its `repr` (shortened) and type.
+fn shown(v: &Bound<'_, PyAny>) -> String {
+    let repr = v
+        .repr()
+        .map(|r| r.to_string())
+        .unwrap_or_else(|_| "?".into());
+    let repr = if repr.chars().count() > 40 {
+        format!("{}...", repr.chars().take(40).collect::<String>())
+    } else {
+        repr
+    };
+    let ty = v
+        .get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "?".into());
+    format!("{repr} ({ty})")
+}
+
+/// An optional integer argument `name` from 0 to 2^64 - 1 (a Python `int` or anything with
+/// `__index__`, numpy's integers included): `ValueError` naming `name` for another type, a
+/// `bool`, a negative value or one too large (where pyo3 would raise `TypeError` or
+/// `OverflowError`).
+pub(crate) fn opt_u64(name: &str, v: Option<&Bound<'_, PyAny>>) -> PyResult<Option<u64>> {
+    let Some(v) = v.filter(|v| !v.is_none()) else {
+        return Ok(None);
+    };
+    let range = |what: &str| {
+        PyValueError::new_err(format!(
+            "{name}: expected an integer from 0 to {}, got {what}",
+            u64::MAX
+        ))
+    };
+    if v.is_instance_of::<PyBool>() {
+        return Err(range(&shown(v)));
+    }
+    v.extract::<u64>().map(Some).map_err(|e| {
+        if e.is_instance_of::<PyOverflowError>(v.py()) {
+            range(&format!("{} (out of range)", shown(v)))
+        } else {
+            range(&shown(v))
+        }
+    })
+}
+
+/// An optional count `name` (as [`opt_u64`], at most the platform's `usize`).
+pub(crate) fn opt_usize(name: &str, v: Option<&Bound<'_, PyAny>>) -> PyResult<Option<usize>> {
+    match opt_u64(name, v)? {
+        None => Ok(None),
+        Some(n) => usize::try_from(n).map(Some).map_err(|_| {
+            PyValueError::new_err(format!(
+                "{name}: expected a count up to {}, got {n}",
+                usize::MAX
+            ))
+        }),
+    }
+}
+
+/// An optional real argument `name` (a Python `float` or `int`, or anything with
+/// `__float__`): `ValueError` naming `name` for another type, a `bool` or an integer too large
+/// for a float. Finiteness and range are the callee's checks (with the CLI's messages).
+pub(crate) fn opt_f64(name: &str, v: Option<&Bound<'_, PyAny>>) -> PyResult<Option<f64>> {
+    let Some(v) = v.filter(|v| !v.is_none()) else {
+        return Ok(None);
+    };
+    let bad =
+        |what: String| PyValueError::new_err(format!("{name}: expected a number, got {what}"));
+    if v.is_instance_of::<PyBool>() {
+        return Err(bad(shown(v)));
+    }
+    v.extract::<f64>().map(Some).map_err(|e| {
+        if e.is_instance_of::<PyOverflowError>(v.py()) {
+            bad(format!("{} (too large for a float)", shown(v)))
+        } else {
+            bad(shown(v))
+        }
+    })
 }
 
 /// A 1-D numpy array of `values`.

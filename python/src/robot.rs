@@ -9,7 +9,7 @@ use pyo3::types::{PyDict, PyList};
 use uam_model::RobotModel;
 use uam_run::queries;
 
-use crate::convert::{array, matrix, vector};
+use crate::convert::{array, matrix, opt_f64, vector};
 use crate::errors::OrValueError;
 
 /// The robot's URDF, built into the package (the repository's `robot/aerial_manipulator.urdf`).
@@ -131,7 +131,7 @@ impl Robot {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
-        payload_mass: Option<f64>,
+        payload_mass: Option<&Bound<'py, PyAny>>,
         payload_offset: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<(
         Bound<'py, PyArray2<f64>>,
@@ -144,6 +144,7 @@ impl Robot {
             Some(o) => vector::<3>("payload_offset", o)?,
             None => [0.0; 3],
         };
+        let payload_mass = opt_f64("payload_mass", payload_mass)?;
         let d = queries::dynamics_model(&self.model, payload_mass.map(|m| (m, offset)))
             .map_err(|e| anyhow::anyhow!("payload_mass: {e}"))
             .or_value_error()?;

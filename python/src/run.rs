@@ -1,6 +1,7 @@
 //! `uam.run`: a whole run of a scene, with its built-in controller (exactly `uam run`'s run)
 //! or a Python callable `controller(measurement, reference) -> u` called every period.
 
+use pyo3::exceptions::PyKeyboardInterrupt;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use uam_model::Vector6;
@@ -87,11 +88,19 @@ fn run_python(
             diagnostics: outside_diagnostics(p, o, &u),
         }),
         Err(e) => {
+            // Ctrl-C arrives as a `KeyboardInterrupt` raised inside the controller (the
+            // interpreter runs its signal handlers there): the run was interrupted, it did
+            // not fail.
+            let stop = if e.is_instance_of::<PyKeyboardInterrupt>(f.py()) {
+                StopRequest::Interrupt("interrupted by KeyboardInterrupt".into())
+            } else {
+                StopRequest::Failure(format!(
+                    "the Python controller raised at t = {:.3} s",
+                    o.time
+                ))
+            };
             raised = Some(e);
-            Err(StopRequest::Failure(format!(
-                "the Python controller raised at t = {:.3} s",
-                o.time
-            )))
+            Err(stop)
         }
     });
     Ok((out, raised))

@@ -11,6 +11,7 @@ use uam_control::ControllerKind;
 use uam_run::scene::EngineKind;
 use uam_run::simulate::{Overrides, Prepared, RobotChoice, prepare_with};
 
+use crate::convert::{opt_f64, opt_u64};
 use crate::errors::OrValueError;
 use crate::robot::{BUNDLED_DATA, BUNDLED_LABEL, BUNDLED_URDF, Robot};
 
@@ -67,8 +68,8 @@ impl Scene {
     #[pyo3(signature = (path, *, duration=None, seed=None, controller=None, engine=None, gains=None, robot=None))]
     fn load(
         path: PathBuf,
-        duration: Option<f64>,
-        seed: Option<u64>,
+        duration: Option<&Bound<'_, PyAny>>,
+        seed: Option<&Bound<'_, PyAny>>,
         controller: Option<&str>,
         engine: Option<&str>,
         gains: Option<PathBuf>,
@@ -79,8 +80,8 @@ impl Scene {
                 .map(controller_kind)
                 .transpose()
                 .or_value_error()?,
-            seed,
-            duration,
+            seed: opt_u64("seed", seed)?,
+            duration: opt_f64("duration", duration)?,
             engine: engine.map(engine_kind).transpose().or_value_error()?,
         };
         let p = load_prepared(&path, &overrides, gains.as_deref(), robot.as_deref())

@@ -15,7 +15,7 @@ use uam_sim::GripperCommand;
 use uam_sim::episode::{Episode, Observation as EpisodeObservation};
 use uam_sim::runner::NoObserver;
 
-use crate::convert::{array, vector};
+use crate::convert::{array, opt_u64, vector};
 use crate::errors::OrValueError;
 use crate::run::outside_diagnostics;
 use crate::scene::Scene;
@@ -107,9 +107,9 @@ impl Sim {
     /// Starts a new episode from the scene's start; `seed` (default: the scene's) seeds the
     /// sensor noise and the wind. Returns the first observation.
     #[pyo3(signature = (seed=None))]
-    fn reset(&mut self, seed: Option<u64>) -> PyResult<Observation> {
+    fn reset(&mut self, seed: Option<&Bound<'_, PyAny>>) -> PyResult<Observation> {
         let mut p = (*self.prepared).clone();
-        if let Some(s) = seed {
+        if let Some(s) = opt_u64("seed", seed)? {
             p.scene.seed = s;
         }
         self.live = start(&p).or_value_error()?;

@@ -15,6 +15,7 @@ use uam_run::sweep::SeedRange;
 use uam_run::sweep_exec::{SweepRequest, SweepSetup};
 use uam_run::vary::Vary;
 
+use crate::convert::{opt_f64, opt_usize};
 use crate::errors::{OrValueError, value_error};
 use crate::robot::{BUNDLED_DATA, BUNDLED_URDF};
 use crate::scene::{controller_kind, engine_kind};
@@ -90,14 +91,16 @@ pub(crate) fn sweep<'py>(
     out: PathBuf,
     seeds: &str,
     controllers: Vec<String>,
-    jobs: Option<usize>,
+    jobs: Option<&Bound<'py, PyAny>>,
     engine: Option<&str>,
-    duration: Option<f64>,
+    duration: Option<&Bound<'py, PyAny>>,
     vary: Vec<String>,
     gains_flc: Option<PathBuf>,
     gains_pd: Option<PathBuf>,
     robot: Option<PathBuf>,
 ) -> PyResult<(Bound<'py, PyDict>, Option<PyErr>)> {
+    let jobs = opt_usize("jobs", jobs)?;
+    let duration = opt_f64("duration", duration)?;
     let seeds = SeedRange::parse(seeds)
         .map_err(|e| anyhow::anyhow!("seeds: {e}"))
         .or_value_error()?;

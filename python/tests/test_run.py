@@ -151,3 +151,66 @@ def test_ctrl_c_stops_a_long_run_and_keeps_what_it_computed(in_root):
     s = e.value.result.summary
     assert s["stop"]["kind"] == "interrupted" and not s["complete"]
     assert 0 < s["steps"] < 1e7
+
+
+def test_ctrl_c_with_a_python_controller_is_an_interrupt_not_an_error(in_root):
+    # The interpreter runs its signal handler inside the controller, so the KeyboardInterrupt
+    # comes out of the controller's call: the run is interrupted, not failed.
+    import time
+
+    def hold(m, r):
+        time.sleep(0.005)  # slow enough that the run is still flying when Ctrl-C comes
+        return [2.9, 2.9, 2.9, 2.9, 0.0, 0.0]
+
+    t = _interrupt_in(0.3)
+    try:
+        with pytest.raises(KeyboardInterrupt) as e:
+            uam.run(
+                "scenes/hover.toml",
+                controller=hold,
+                engine="analytic",
+                duration=1e4,
+                timeseries=False,
+            )
+    finally:
+        t.cancel()
+    s = e.value.result.summary
+    assert s["stop"]["kind"] == "interrupted" and not s["complete"], s["stop"]
+    assert "KeyboardInterrupt" in s["stop"]["reason"]
+    assert 0 < s["steps"] < 1e7
+
+
+@pytest.mark.parametrize(
+    "overrides, name",
+    [
+        ({"seed": 2**64}, "seed"),
+        ({"seed": -1}, "seed"),
+        ({"seed": 1.5}, "seed"),
+        ({"seed": "7"}, "seed"),
+        ({"seed": True}, "seed"),
+        ({"duration": "1"}, "duration"),
+        ({"duration": 10**400}, "duration"),
+        ({"duration": [1.0]}, "duration"),
+    ],
+)
+def test_bad_numbers_are_value_errors_naming_the_parameter(in_root, overrides, name):
+    with pytest.raises(ValueError, match=f"^{name}: expected"):
+        uam.Scene.load("scenes/hover.toml", **overrides)
+    with pytest.raises(ValueError, match=f"^{name}: expected"):
+        uam.run("scenes/hover.toml", **overrides)
+
+
+def test_bad_numbers_elsewhere_are_value_errors_naming_the_parameter(in_root, tmp_path):
+    sim = uam.Sim(uam.Scene.load("scenes/hover.toml", duration=0.1))
+    for seed in [2**64, -3, "x", 0.5]:
+        with pytest.raises(ValueError, match="^seed: expected"):
+            sim.reset(seed=seed)
+    # The largest seed is accepted.
+    sim.reset(seed=2**64 - 1)
+    robot = uam.Robot.load()
+    q = [0.0] * 8
+    with pytest.raises(ValueError, match="^payload_mass: expected a number"):
+        robot.dynamics(q, q, payload_mass="heavy")
+    for jobs in [2**64, -1, "2"]:
+        with pytest.raises(ValueError, match="^jobs: expected"):
+            uam.sweep("scenes/hover.toml", seeds=1, out=str(tmp_path / "s"), jobs=jobs, duration=0.1)
