@@ -206,7 +206,7 @@ pub fn read(path: &Path, max_frames: Option<usize>) -> anyhow::Result<Vec<Frame>
     let mut pending: Option<Frame> = None;
     let mut n = 0usize;
     for_each_frame(path, |frame| {
-        if n % every == 0 {
+        if n.is_multiple_of(every) {
             frames.push(frame);
             pending = None;
         } else {
