@@ -263,16 +263,51 @@ pub fn read_for_plots(path: &Path, max_frames: Option<usize>) -> anyhow::Result<
 }
 
 fn read_with(path: &Path, max_frames: Option<usize>, finite: bool) -> anyhow::Result<Vec<Frame>> {
-    let open = || -> anyhow::Result<std::io::Lines<std::io::BufReader<std::fs::File>>> {
-        let f = uam_model::input::open(path).map_err(|e| anyhow!("{}: {e}", path.display()))?;
-        Ok(std::io::BufReader::new(f).lines())
-    };
     let every = match max_frames {
         Some(m) if m > 0 => {
-            let rows = open()?.count().saturating_sub(1);
+            let f = uam_model::input::open(path).map_err(|e| anyhow!("{}: {e}", path.display()))?;
+            let rows = std::io::BufReader::new(f).lines().count().saturating_sub(1);
             rows.div_ceil(m).max(1)
         }
         _ => 1,
+    };
+    let mut frames = Vec::new();
+    let mut pending: Option<Frame> = None;
+    let mut n = 0usize;
+    frames_with(path, finite, |frame| {
+        if n.is_multiple_of(every) {
+            frames.push(frame);
+            pending = None;
+        } else {
+            pending = Some(frame);
+        }
+        n += 1;
+        Ok(())
+    })?;
+    frames.extend(pending);
+    Ok(frames)
+}
+
+/// Reads a `timeseries.csv` row by row, calling `f` with each frame in order (nothing is
+/// kept: memory does not depend on the file's length); the checks of [`read`]. An error from
+/// `f` ends the reading and is returned. The number of rows read.
+pub fn for_each_frame(
+    path: &Path,
+    f: impl FnMut(Frame) -> anyhow::Result<()>,
+) -> anyhow::Result<usize> {
+    frames_with(path, true, f)
+}
+
+/// [`for_each_frame`], refusing cells that are not finite when `finite`, else reading them as
+/// NaN (see [`read_for_plots`]).
+fn frames_with(
+    path: &Path,
+    finite: bool,
+    mut f: impl FnMut(Frame) -> anyhow::Result<()>,
+) -> anyhow::Result<usize> {
+    let open = || -> anyhow::Result<std::io::Lines<std::io::BufReader<std::fs::File>>> {
+        let f = uam_model::input::open(path).map_err(|e| anyhow!("{}: {e}", path.display()))?;
+        Ok(std::io::BufReader::new(f).lines())
     };
     let mut lines = open()?;
     let header = lines
@@ -295,8 +330,7 @@ fn read_with(path: &Path, max_frames: Option<usize>, finite: bool) -> anyhow::Re
     let (contact, gripper, saturated) = (col("contact_force"), col("gripper"), col("saturated"));
     let meas0 = col("meas_x");
     let width = layout.names.len();
-    let mut frames = Vec::new();
-    let mut pending: Option<Frame> = None;
+    let mut rows = 0;
     for (n, line) in lines.enumerate() {
         let line = line.with_context(|| format!("cannot read {}", path.display()))?;
         let row = n + 2;
@@ -381,15 +415,10 @@ fn read_with(path: &Path, max_frames: Option<usize>, finite: bool) -> anyhow::Re
                 Measurement::from_signals(num(time)?, &m)
             },
         };
-        if n % every == 0 {
-            frames.push(frame);
-            pending = None;
-        } else {
-            pending = Some(frame);
-        }
+        f(frame)?;
+        rows += 1;
     }
-    frames.extend(pending);
-    Ok(frames)
+    Ok(rows)
 }
 
 #[cfg(test)]
