@@ -45,6 +45,12 @@ pub(crate) fn fuzzy(a: &FuzzyArgs) -> Value {
 /// SIGINT / SIGTERM stop it between grid rows, leave neither the CSV nor the PNG (nor a
 /// temporary file) and exit 130.
 pub(crate) fn surface(a: &SurfaceArgs) -> Result<Value, Failure> {
+    if let Some(png) = &a.png {
+        uam_run::output::check_distinct(
+            &[("--out", a.out.as_path()), ("--png", png.as_path())],
+            &[],
+        )?;
+    }
     signals::install()?;
     let interrupted = |done: usize| -> Failure {
         Failure::Interrupted(format!(

@@ -886,6 +886,22 @@ const CASES: &[Case] = &[
         "is the same file as the run's timeseries.csv",
     ),
     arg(
+        "render_onto_the_scene",
+        &["render", "scenes/hover.toml", "--out", "scenes/hover.toml"],
+        "--out scenes/hover.toml would overwrite the scene",
+    ),
+    arg(
+        "fuzzy_surface_png_onto_its_csv",
+        &[
+            "fuzzy-surface",
+            "--out",
+            "{out}/s.csv",
+            "--png",
+            "{out}/s.csv",
+        ],
+        "is the same file as --out",
+    ),
+    arg(
         "rerun_onto_the_scene",
         &[
             "run",
