@@ -31,14 +31,22 @@ fn wait_for(path: &Path, child: &mut std::process::Child) {
 }
 
 #[test]
-fn a_second_command_into_a_folder_in_use_is_refused_and_the_first_finishes_intact() {
+fn a_second_command_into_a_folder_in_use_is_refused_and_the_first_keeps_its_outputs() {
     let dir = fresh("locked");
     let out = dir.to_str().unwrap();
-    let mut first = uam_command(&["run", "scenes/hover.toml", "--duration", "20", "--out", out])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    // Long enough to outlast the refused commands on any machine; stopped by SIGINT below.
+    let mut first = uam_command(&[
+        "run",
+        "scenes/hover.toml",
+        "--duration",
+        "1e5",
+        "--out",
+        out,
+    ])
+    .stdout(Stdio::piped())
+    .stderr(Stdio::piped())
+    .spawn()
+    .unwrap();
     wait_for(&dir.join("timeseries.csv"), &mut first);
     // Every kind of command that writes into a folder is refused while the run holds it.
     for args in [
@@ -77,11 +85,24 @@ fn a_second_command_into_a_folder_in_use_is_refused_and_the_first_finishes_intac
         assert!(line.contains("is in use by another uam command"), "{line}");
         assert!(line.contains("pid "), "the owner is named: {line}");
     }
+    assert!(
+        first.try_wait().unwrap().is_none(),
+        "the first run still holds the folder"
+    );
+    let kill = Command::new("kill")
+        .args(["-INT", &first.id().to_string()])
+        .status();
+    assert!(kill.unwrap().success());
     let o = first.wait_with_output().unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        o.status.code(),
+        Some(130),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     let s = read_json(&dir.join("summary.json"));
     assert_eq!(s["scene"], "hover", "the first run's summary");
-    assert_eq!(s["complete"], true);
+    assert_eq!(s["stop"]["kind"], "interrupted");
     let rows = std::fs::read_to_string(dir.join("timeseries.csv"))
         .unwrap()
         .lines()
