@@ -149,6 +149,9 @@ pub(crate) struct StudyArgs {
     /// Significance level of the verdicts.
     #[arg(long, default_value_t = 0.05)]
     alpha: f64,
+    /// Equivalence margin in per cent of DOb-PD's mean (the TOST verdict "equivalent within").
+    #[arg(long, value_name = "PCT", default_value_t = 2.0)]
+    margin: f64,
 }
 
 /// `uam tune`.
@@ -316,6 +319,12 @@ pub(crate) fn study_cmd(a: &StudyArgs) -> Result<Value, Failure> {
         )));
     }
     limits::resamples(a.resamples as u64).map_err(|e| Failure::Usage(anyhow!(e)))?;
+    if !(a.margin > 0.0 && a.margin < 100.0) {
+        return Err(Failure::Usage(anyhow!(
+            "--margin {}: must be a percentage in (0, 100)",
+            a.margin
+        )));
+    }
     if a.seeds.len() < 2 {
         return Err(Failure::Usage(anyhow!(
             "--seeds {}: a paired study needs at least 2 seeds (its statistics are undefined for one; a Wilcoxon p-value below 0.05 needs at least 6)",
@@ -345,6 +354,7 @@ pub(crate) fn study_cmd(a: &StudyArgs) -> Result<Value, Failure> {
         level: 0.95,
         alpha: a.alpha,
         bootstrap_seed: a.bootstrap_seed,
+        margin: a.margin / 100.0,
     };
     eprintln!(
         "study: statistics of {} runs ({} bootstrap resamples per interval)",
@@ -376,7 +386,7 @@ pub(crate) fn study_cmd(a: &StudyArgs) -> Result<Value, Failure> {
     let count = |v: Verdict| s.metrics.iter().filter(|m| m.verdict == v).count();
     Ok(json!({
         "out": b.out, "seeds": s.seeds, "flc_lower": count(Verdict::FlcLower),
-        "pd_lower": count(Verdict::PdLower), "no_difference": count(Verdict::NoDifference),
+        "pd_lower": count(Verdict::PdLower), "no_difference": count(Verdict::NoDifference), "equivalent": s.metrics.iter().filter(|m| m.equivalent).count(),
         "incomplete": s.incomplete,
     }))
 }

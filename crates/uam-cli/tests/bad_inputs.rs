@@ -948,6 +948,20 @@ const CASES: &[Case] = &[
             "run diverged",
         )
     },
+    arg(
+        "study_margin_of_zero",
+        &[
+            "study",
+            "scenes/hover.toml",
+            "--seeds",
+            "2",
+            "--margin",
+            "0",
+            "--out",
+            "{out}",
+        ],
+        "--margin 0: must be a percentage in (0, 100)",
+    ),
     // A study of one seed has no statistics.
     arg(
         "study_of_one_seed",

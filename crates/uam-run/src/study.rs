@@ -15,7 +15,9 @@ use uam_control::ControllerKind;
 use uam_sim::runner::StopKind;
 
 use crate::run_table::{Metric, RunRow};
+use crate::stats::bootstrap::ratio_interval_until;
 use crate::stats::bootstrap::{Interval, mean_interval_until};
+use crate::stats::tost::{Equivalence, paired_tost};
 use crate::stats::wilcoxon::{SignedRank, signed_rank};
 use crate::stats::{mean, std_dev};
 
@@ -30,6 +32,13 @@ pub struct StudyOptions {
     pub alpha: f64,
     /// Seed of the bootstrap's generator.
     pub bootstrap_seed: u64,
+    /// Equivalence margin, relative to the baseline's (DOb-PD's) mean: 0.02 is 2 %.
+    #[serde(default = "default_margin")]
+    pub margin: f64,
+}
+
+fn default_margin() -> f64 {
+    0.02
 }
 
 impl Default for StudyOptions {
@@ -39,8 +48,18 @@ impl Default for StudyOptions {
             level: 0.95,
             alpha: 0.05,
             bootstrap_seed: 1,
+            margin: default_margin(),
         }
     }
+}
+
+/// The paired difference relative to the baseline: `mean(FLC - PD) / mean(PD)`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Relative {
+    /// The ratio (-0.041 is "4.1 % lower than DOb-PD").
+    pub estimate: f64,
+    /// Its percentile-bootstrap interval over paired resamples (none below two pairs).
+    pub ci: Option<Interval>,
 }
 
 /// One controller's values of a metric (over the pairs).
@@ -100,6 +119,13 @@ pub struct MetricStudy {
     pub p_holm: Option<f64>,
     /// At `alpha`, on the unadjusted p-value.
     pub verdict: Verdict,
+    /// The difference relative to DOb-PD's mean (none when that mean is 0).
+    pub relative: Option<Relative>,
+    /// The TOST of the differences with the margin `options.margin x |mean(DOb-PD)|` (none
+    /// below two pairs or when that mean is 0).
+    pub equivalence: Option<Equivalence>,
+    /// Equivalent within the margin at `alpha` (TOST p < alpha).
+    pub equivalent: bool,
 }
 
 /// Runs that did not complete, per controller.
@@ -240,6 +266,24 @@ fn study_with<E>(
                 }
             })
             .sum::<f64>();
+        // Relative to the baseline (DOb-PD): the ratio of means and the TOST margin.
+        let base = if b.is_empty() { 0.0 } else { mean(&b) };
+        let relative = if base != 0.0 && base.is_finite() {
+            Some(Relative {
+                estimate: mean(&d) / base,
+                ci: ratio_interval_until(
+                    &d,
+                    &b,
+                    o.resamples,
+                    o.level,
+                    seed.wrapping_add(1 << 32),
+                    stop,
+                )?,
+            })
+        } else {
+            None
+        };
+        let equivalence = relative.and_then(|_| paired_tost(&d, o.margin * base.abs()));
         metrics.push(MetricStudy {
             metric: m.name(),
             pairs: d.len(),
@@ -250,6 +294,9 @@ fn study_with<E>(
             wilcoxon: w,
             p_holm: None,
             verdict,
+            relative,
+            equivalence,
+            equivalent: equivalence.is_some_and(|e| e.p_value < o.alpha),
         });
     }
     let adjusted = holm(
@@ -310,16 +357,76 @@ fn cell(d: &Option<Described>) -> String {
     }
 }
 
+/// `x` as a percentage with one decimal.
+fn percent(x: f64) -> String {
+    format!("{:.1}", 100.0 * x)
+}
+
 impl MetricStudy {
-    /// The one-line verdict: `DOb-FLC lower (p = ...)`.
-    pub fn verdict_line(&self) -> String {
+    /// The difference relative to DOb-PD with its interval, in per cent: `-4.1 % [-4.6, -3.6]`.
+    pub fn relative_text(&self) -> String {
+        match self.relative {
+            None => "-".into(),
+            Some(r) => match r.ci {
+                Some(ci) => format!(
+                    "{} % [{}, {}]",
+                    percent(r.estimate),
+                    percent(ci.lo),
+                    percent(ci.hi)
+                ),
+                None => format!("{} %", percent(r.estimate)),
+            },
+        }
+    }
+
+    /// The one-line verdict with its size and its equivalence at `margin` (a fraction): `DOb-FLC
+    /// lower by 4.1 % [3.6, 4.6] (p = ...)`, `equivalent within 2 % (TOST p = ...)`, or `no
+    /// conclusion (...)`.
+    pub fn verdict_line(&self, margin: f64) -> String {
+        let tost = self
+            .equivalence
+            .map(|e| format!("TOST p = {}", p_text(e.p_value)));
         match (self.verdict, self.wilcoxon) {
-            (v, Some(w)) => format!("{} (p = {})", v.words(), p_text(w.p_value)),
             (_, None) if self.pairs < 2 => format!(
                 "undefined ({} pair{}: no test)",
                 self.pairs,
                 if self.pairs == 1 { "" } else { "s" }
             ),
+            (Verdict::NoDifference, w) => {
+                let p = w.map_or("no nonzero difference".to_string(), |w| {
+                    format!("Wilcoxon p = {}", p_text(w.p_value))
+                });
+                match (self.equivalent, &tost) {
+                    (true, Some(t)) => {
+                        format!("equivalent within {} % ({t}; {p})", percent(margin))
+                    }
+                    (_, Some(t)) => format!("no conclusion ({p}; {t})"),
+                    (_, None) => format!("{} ({p})", Verdict::NoDifference.words()),
+                }
+            }
+            (v, Some(w)) => {
+                let by = match self.relative {
+                    Some(r) => {
+                        // The size as a positive "lower by": FLC lower is a negative ratio.
+                        let flip = if r.estimate < 0.0 { -1.0 } else { 1.0 };
+                        let ci = r.ci.map_or(String::new(), |ci| {
+                            let (lo, hi) = if flip < 0.0 {
+                                (-ci.hi, -ci.lo)
+                            } else {
+                                (ci.lo, ci.hi)
+                            };
+                            format!(" [{}, {}]", percent(lo), percent(hi))
+                        });
+                        format!(" by {} %{ci}", percent(flip * r.estimate))
+                    }
+                    None => String::new(),
+                };
+                let within = match (self.equivalent, &tost) {
+                    (true, Some(t)) => format!(", within the {} % margin ({t})", percent(margin)),
+                    _ => String::new(),
+                };
+                format!("{}{by} (p = {}){within}", v.words(), p_text(w.p_value))
+            }
             (v, None) => format!("{} (no nonzero difference)", v.words()),
         }
     }
@@ -331,35 +438,48 @@ impl Study {
         let pct = (self.options.level * 100.0).round();
         let mut md = format!("{title}\n\n");
         md.push_str(&format!(
-            "{} paired seeds; runs that did not complete: DOb-FLC {}, DOb-PD {} (both complete on {} seeds). Values: mean ± std [{pct} % bootstrap CI of the mean, {} resamples]; difference = DOb-FLC - DOb-PD per seed; win rate: share of seeds where DOb-FLC is lower (ties half); p: two-sided Wilcoxon signed-rank; Holm: adjusted over the metrics; verdict at alpha = {} on p.\n\n",
-            self.seeds, self.incomplete.flc, self.incomplete.pd, self.both_complete, self.options.resamples, self.options.alpha
+            "{} paired seeds; runs that did not complete: DOb-FLC {}, DOb-PD {} (both complete on {} seeds). Values: mean ± std [{pct} % bootstrap CI of the mean, {} resamples]; difference = DOb-FLC - DOb-PD per seed; win rate: share of seeds where DOb-FLC is lower (ties half); p: two-sided Wilcoxon signed-rank; Holm: adjusted over the metrics; verdict at alpha = {} on p; relative: the difference's mean over DOb-PD's mean, with its bootstrap CI over paired resamples; TOST: two one-sided t-tests of equivalence within ±{} % of DOb-PD's mean.\n\n",
+            self.seeds, self.incomplete.flc, self.incomplete.pd, self.both_complete, self.options.resamples, self.options.alpha, percent(self.options.margin)
         ));
-        md.push_str("| metric | n | dob-flc | dob-pd | difference | FLC win rate | p | Holm | verdict |\n|---|---|---|---|---|---|---|---|---|\n");
+        md.push_str("| metric | n | dob-flc | dob-pd | difference | relative | FLC win rate | p | Holm | TOST p | verdict |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
         for m in &self.metrics {
             md.push_str(&format!(
-                "| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
                 m.metric,
                 m.pairs,
                 cell(&m.flc),
                 cell(&m.pd),
                 cell(&m.difference),
+                m.relative_text(),
                 m.flc_win_rate.map_or("-".into(), |w| format!("{:.2}", w)),
                 m.wilcoxon.map_or("-".into(), |w| p_text(w.p_value)),
                 m.p_holm.map_or("-".into(), p_text),
-                m.verdict.words()
+                m.equivalence.map_or("-".into(), |e| p_text(e.p_value)),
+                if m.equivalent && m.verdict == Verdict::NoDifference {
+                    "equivalent"
+                } else {
+                    m.verdict.words()
+                }
             ));
         }
         md.push_str("\n## Verdicts\n\n");
         for m in &self.metrics {
-            md.push_str(&format!("- `{}`: {}\n", m.metric, m.verdict_line()));
+            md.push_str(&format!(
+                "- `{}`: {}\n",
+                m.metric,
+                m.verdict_line(self.options.margin)
+            ));
         }
         let count = |v: Verdict| self.metrics.iter().filter(|m| m.verdict == v).count();
+        let equivalent = self.metrics.iter().filter(|m| m.equivalent).count();
         md.push_str(&format!(
-            "\nDOb-FLC lower in {} metrics, DOb-PD lower in {}, no difference in {} (alpha = {}).\n",
+            "\nDOb-FLC lower in {} metrics, DOb-PD lower in {}, no difference in {} (alpha = {}); equivalent within {} % in {}.\n",
             count(Verdict::FlcLower),
             count(Verdict::PdLower),
             count(Verdict::NoDifference),
-            self.options.alpha
+            self.options.alpha,
+            percent(self.options.margin),
+            equivalent
         ));
         md
     }
@@ -368,6 +488,70 @@ impl Study {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn metric(verdict: Verdict, p: f64, relative: f64, ci: (f64, f64), tost_p: f64) -> MetricStudy {
+        MetricStudy {
+            metric: "m".into(),
+            pairs: 30,
+            flc: None,
+            pd: None,
+            difference: None,
+            flc_win_rate: None,
+            wilcoxon: Some(SignedRank {
+                statistic: 1.0,
+                r_plus: if relative > 0.0 { 400.0 } else { 65.0 },
+                r_minus: if relative > 0.0 { 65.0 } else { 400.0 },
+                n: 30,
+                p_value: p,
+                method: crate::stats::wilcoxon::Method::Exact,
+            }),
+            p_holm: None,
+            verdict,
+            relative: Some(Relative {
+                estimate: relative,
+                ci: Some(Interval { lo: ci.0, hi: ci.1 }),
+            }),
+            equivalence: Some(Equivalence {
+                margin: 0.02,
+                t_lower: 0.0,
+                t_upper: 0.0,
+                p_lower: tost_p,
+                p_upper: tost_p,
+                p_value: tost_p,
+                df: 29.0,
+            }),
+            equivalent: tost_p < 0.05,
+        }
+    }
+
+    #[test]
+    fn a_verdict_says_how_large_the_difference_is_or_whether_it_is_within_the_margin() {
+        let lower = metric(Verdict::FlcLower, 1e-5, -0.041, (-0.046, -0.036), 0.9);
+        assert_eq!(
+            lower.verdict_line(0.02),
+            "DOb-FLC lower by 4.1 % [3.6, 4.6] (p = 1.0e-5)"
+        );
+        let higher = metric(Verdict::PdLower, 0.01, 0.12, (0.05, 0.2), 0.9);
+        assert_eq!(
+            higher.verdict_line(0.02),
+            "DOb-PD lower by 12.0 % [5.0, 20.0] (p = 0.0100)"
+        );
+        let small = metric(Verdict::FlcLower, 1e-9, -0.012, (-0.015, -0.009), 0.001);
+        assert_eq!(
+            small.verdict_line(0.02),
+            "DOb-FLC lower by 1.2 % [0.9, 1.5] (p = 1.0e-9), within the 2.0 % margin (TOST p = 0.0010)"
+        );
+        let even = metric(Verdict::NoDifference, 0.4, 0.001, (-0.01, 0.01), 0.002);
+        assert_eq!(
+            even.verdict_line(0.02),
+            "equivalent within 2.0 % (TOST p = 0.0020; Wilcoxon p = 0.4000)"
+        );
+        let open = metric(Verdict::NoDifference, 0.4, 0.03, (-0.01, 0.07), 0.6);
+        assert_eq!(
+            open.verdict_line(0.02),
+            "no conclusion (Wilcoxon p = 0.4000; TOST p = 0.6000)"
+        );
+    }
 
     #[test]
     fn holm_multiplies_by_the_remaining_count_and_stays_monotone() {

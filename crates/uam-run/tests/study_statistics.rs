@@ -124,3 +124,96 @@ fn bootstrap_interval_matches_scipy_and_is_reproducible() {
     );
     assert!(mean_interval(&x[..1], 100, 0.95, 1).is_none());
 }
+
+/// (name, differences, margin, SciPy's `t` and p of `ttest_1samp(d, -margin,
+/// alternative="greater")`, then of `ttest_1samp(d, margin, alternative="less")`), SciPy 1.17.1.
+#[allow(clippy::type_complexity)]
+fn tost_cases() -> Vec<(&'static str, Vec<f64>, f64, [f64; 4])> {
+    vec![
+        (
+            "cont10",
+            continuous(10),
+            0.5,
+            [
+                2.4971048977319463,
+                0.017011531274938884,
+                -0.05648942951523323,
+                0.47809307434955556,
+            ],
+        ),
+        (
+            "cont20",
+            continuous(20),
+            1.0,
+            [
+                5.3815755063113455,
+                1.7073655818022458e-05,
+                -2.95000271083754,
+                0.004110917723671247,
+            ],
+        ),
+        (
+            "cont50",
+            continuous(50),
+            0.6,
+            [
+                6.215897076121281,
+                5.4341356099853284e-08,
+                -2.2471879192722106,
+                0.01458247445182656,
+            ],
+        ),
+        (
+            "cont100",
+            continuous(100),
+            0.2,
+            [
+                5.032178152371507,
+                1.085764714683701e-06,
+                1.1176415320027464,
+                0.8667874908554642,
+            ],
+        ),
+        (
+            "ints12",
+            whole(12),
+            3.0,
+            [
+                3.570955633710819,
+                0.002193850362377255,
+                -2.4083189157584592,
+                0.017358810747343415,
+            ],
+        ),
+        (
+            "ints30",
+            whole(30),
+            2.0,
+            [
+                5.189011916416683,
+                7.4998592158087275e-06,
+                -1.5792644963007298,
+                0.06256123704490889,
+            ],
+        ),
+    ]
+}
+
+#[test]
+fn tost_gives_scipys_one_sided_t_tests() {
+    use uam_run::stats::tost::paired_tost;
+    for (name, d, margin, [tl, pl, tu, pu]) in tost_cases() {
+        let e = paired_tost(&d, margin).unwrap();
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1e-300) + 1e-14;
+        assert!(
+            close(e.t_lower, tl) && close(e.t_upper, tu),
+            "{name}: t {e:?}"
+        );
+        assert!(
+            close(e.p_lower, pl) && close(e.p_upper, pu),
+            "{name}: p {e:?}"
+        );
+        assert!(close(e.p_value, pl.max(pu)), "{name}");
+        assert_eq!(e.df, d.len() as f64 - 1.0);
+    }
+}

@@ -68,6 +68,49 @@ pub fn mean_interval_until<E>(
     }))
 }
 
+/// The `level` percentile-bootstrap interval of the ratio of means `mean(num) / mean(den)`
+/// over paired values (each resample draws the same indices from both), asking `stop` as
+/// [`mean_interval_until`] does; `None` for fewer than two pairs, or when a resample's `den`
+/// sums to zero (the ratio is undefined there).
+pub fn ratio_interval_until<E>(
+    num: &[f64],
+    den: &[f64],
+    resamples: usize,
+    level: f64,
+    seed: u64,
+    stop: &dyn Fn() -> Option<E>,
+) -> Result<Option<Interval>, E> {
+    let n = num.len().min(den.len());
+    if n < 2 || resamples == 0 {
+        return Ok(None);
+    }
+    let mut rng = Rng::new(seed);
+    let mut ratios: Vec<f64> = Vec::with_capacity(resamples);
+    for r in 0..resamples {
+        if r % CHECK_EVERY == 0
+            && let Some(why) = stop()
+        {
+            return Err(why);
+        }
+        let (mut a, mut b) = (0.0, 0.0);
+        for _ in 0..n {
+            let i = ((rng.uniform() * n as f64) as usize).min(n - 1);
+            a += num[i];
+            b += den[i];
+        }
+        if b == 0.0 {
+            return Ok(None);
+        }
+        ratios.push(a / b);
+    }
+    ratios.sort_by(f64::total_cmp);
+    let tail = (1.0 - level) / 2.0;
+    Ok(Some(Interval {
+        lo: quantile_sorted(&ratios, tail),
+        hi: quantile_sorted(&ratios, 1.0 - tail),
+    }))
+}
+
 /// The mean of `x` and its interval, as [`mean_interval`].
 pub fn mean_with_interval(
     x: &[f64],

@@ -1,8 +1,10 @@
 //! Statistics of paired runs, one algorithm per file: [`bootstrap`] (percentile confidence
-//! intervals of a mean, seeded) and [`wilcoxon`] (the signed-rank test, exact or normal as
-//! SciPy does it); plus the plain descriptive numbers here.
+//! intervals of a mean, seeded), [`wilcoxon`] (the signed-rank test, exact or normal as
+//! SciPy does it) and [`tost`] (the two one-sided tests of equivalence within a margin); plus
+//! the plain descriptive numbers here.
 
 pub mod bootstrap;
+pub mod tost;
 pub mod wilcoxon;
 
 /// The arithmetic mean (NaN for no values).
