@@ -17,7 +17,7 @@ use uam_run::run_table::RunRow;
 use uam_run::scene::EngineKind;
 use uam_run::simulate::{Overrides, Prepared, prepare};
 use uam_run::study::{Study, StudyOptions, Verdict, study_until};
-use uam_run::study_plots::{convergence, robustness, study_boxes};
+use uam_run::study_plots::{convergence, robustness, study_boxes, study_relative};
 use uam_run::sweep::{SeedRange, Shard};
 use uam_run::sweep_exec::{SweepEnd, SweepRequest, SweepSetup};
 use uam_run::tune::{
@@ -418,6 +418,16 @@ fn write_study(
         &out.join("study.png"),
         &format!("DOb-FLC vs DOb-PD over {} seeds (completed runs)", s.seeds),
         rows,
+    )?;
+    study_relative(
+        &out.join("relative.png"),
+        &format!(
+            "DOb-FLC relative to DOb-PD over {} seeds: mean and {} % CI, margin ±{} %",
+            s.seeds,
+            (s.options.level * 100.0).round(),
+            s.options.margin * 100.0
+        ),
+        s,
     )
 }
 

@@ -1,5 +1,7 @@
 //! Figures of many runs, drawn from `runs.csv`'s rows with the helpers of [`crate::plot`]:
-//! `study.png` (Tukey box plots per metric, both controllers side by side) and the robustness plot of
+//! `study.png` (Tukey box plots per metric, both controllers side by side), `relative.png` (each
+//! metric's difference relative to DOb-PD with its interval and the equivalence margin) and the
+//! robustness plot of
 //! a one-key sweep (`<key>.png`: success rate and task-space RMS against the varied value, one
 //! line per controller).
 
@@ -325,6 +327,97 @@ pub fn convergence(path: &Path, title: &str, costs: &[f64]) -> anyhow::Result<()
             .position(SeriesLabelPosition::UpperRight)
             .draw()
             .map_err(perr)?;
+        Ok(())
+    })
+}
+
+/// `relative.png`: per metric with a relative difference, DOb-FLC's mean difference relative to
+/// DOb-PD's mean (per cent, a dot) with its bootstrap interval (a bar), against the
+/// equivalence margin (dashed, `study.options.margin` either side of zero). Metrics whose
+/// interval lies inside the dashes are equivalent in size; left of zero DOb-FLC is lower.
+pub fn study_relative(path: &Path, title: &str, study: &crate::study::Study) -> anyhow::Result<()> {
+    // (metric, estimate %, interval %)
+    type Shown<'a> = (&'a str, f64, Option<(f64, f64)>);
+    let shown: Vec<Shown<'_>> = study
+        .metrics
+        .iter()
+        .filter_map(|m| {
+            let r = m.relative?;
+            Some((
+                m.metric.as_str(),
+                100.0 * r.estimate,
+                r.ci.map(|c| (100.0 * c.lo, 100.0 * c.hi)),
+            ))
+        })
+        .filter(|(_, e, _)| e.is_finite())
+        .collect();
+    let margin = 100.0 * study.options.margin;
+    let mut lo = -margin;
+    let mut hi = margin;
+    for (_, e, ci) in &shown {
+        let (a, b) = ci.unwrap_or((*e, *e));
+        lo = lo.min(a).min(*e);
+        hi = hi.max(b).max(*e);
+    }
+    let pad = (hi - lo) * 0.05;
+    let n = shown.len().max(1);
+    let (w, h) = (900, 120 + 26 * n as u32);
+    draw_png(path, w, h, |root| {
+        let root = root.titled(title, ("sans-serif", 22)).map_err(perr)?;
+        let mut chart = ChartBuilder::on(&root)
+            .margin(12)
+            .x_label_area_size(36)
+            .y_label_area_size(170)
+            .build_cartesian_2d((lo - pad)..(hi + pad), -0.5..(n as f64 - 0.5))
+            .map_err(perr)?;
+        chart
+            .configure_mesh()
+            .x_desc("DOb-FLC - DOb-PD, % of DOb-PD's mean (left: DOb-FLC lower)")
+            .y_labels(n)
+            .y_label_formatter(&|y| {
+                let i = y.round();
+                if (y - i).abs() > 1e-6 || i < 0.0 {
+                    return String::new();
+                }
+                shown
+                    .get(n - 1 - i as usize)
+                    .map_or(String::new(), |(name, _, _)| name.to_string())
+            })
+            .label_style(("sans-serif", 13))
+            .light_line_style(RGBColor(240, 240, 240))
+            .draw()
+            .map_err(perr)?;
+        let top = n as f64 - 0.5;
+        chart
+            .draw_series([PathElement::new(
+                vec![(0.0, -0.5), (0.0, top)],
+                BLACK.stroke_width(1),
+            )])
+            .map_err(perr)?;
+        for x in [-margin, margin] {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    vec![(x, -0.5), (x, top)],
+                    6,
+                    4,
+                    RED.stroke_width(2),
+                ))
+                .map_err(perr)?;
+        }
+        for (i, (_, e, ci)) in shown.iter().enumerate() {
+            let y = (n - 1 - i) as f64;
+            if let Some((a, b)) = ci {
+                chart
+                    .draw_series([PathElement::new(
+                        vec![(*a, y), (*b, y)],
+                        FLC_COLOR.stroke_width(3),
+                    )])
+                    .map_err(perr)?;
+            }
+            chart
+                .draw_series([Circle::new((*e, y), 4, FLC_COLOR.filled())])
+                .map_err(perr)?;
+        }
         Ok(())
     })
 }
