@@ -12,12 +12,7 @@ use uam_run::queries;
 use crate::convert::{array, matrix, opt_f64, vector};
 use crate::errors::OrValueError;
 
-/// The robot's URDF, built into the package (the repository's `robot/aerial_manipulator.urdf`).
-pub(crate) const BUNDLED_URDF: &str = include_str!("../../robot/aerial_manipulator.urdf");
-/// Its robot data file (`robot/aerial_manipulator.toml`).
-pub(crate) const BUNDLED_DATA: &str = include_str!("../../robot/aerial_manipulator.toml");
-/// What summaries call the bundled robot.
-pub(crate) const BUNDLED_LABEL: &str = "<bundled>/robot/aerial_manipulator.urdf";
+pub(crate) use uam_model::{BUNDLED_DATA, BUNDLED_LABEL, BUNDLED_URDF};
 
 /// A robot model: the URDF and its robot data file, checked.
 #[pyclass(frozen, module = "uam._uam")]
@@ -32,7 +27,7 @@ impl Robot {
     }
 
     pub(crate) fn bundled() -> anyhow::Result<RobotModel> {
-        Ok(RobotModel::from_strs(BUNDLED_URDF, BUNDLED_DATA)?)
+        Ok(RobotModel::bundled()?)
     }
 }
 

@@ -5,8 +5,6 @@ use std::path::PathBuf;
 use anyhow::Context;
 use uam_model::RobotModel;
 
-use uam_run::DEFAULT_ROBOT;
-
 /// Parses `"a,b,c"` into exactly `n` finite numbers (negative numbers allowed).
 pub(crate) fn parse_list(s: &str, n: usize) -> Result<Vec<f64>, String> {
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
@@ -127,15 +125,20 @@ impl OverrideArgs {
 /// The `--robot` option.
 #[derive(Debug, Clone, clap::Args)]
 pub(crate) struct RobotArg {
-    /// URDF of the robot; its robot data file is the same path with `.toml`.
-    #[arg(long, value_name = "PATH", default_value = DEFAULT_ROBOT)]
-    pub(crate) robot: PathBuf,
+    /// URDF of the robot; its robot data file is the same path with `.toml` (default:
+    /// robot/aerial_manipulator.urdf if the working directory has it, else the robot compiled
+    /// in).
+    #[arg(long, value_name = "PATH")]
+    pub(crate) robot: Option<PathBuf>,
 }
 
 impl RobotArg {
     /// Loads the robot, naming the argument on failure.
     pub(crate) fn load(&self) -> anyhow::Result<RobotModel> {
-        RobotModel::load(&self.robot).with_context(|| format!("--robot {}", self.robot.display()))
+        match &self.robot {
+            Some(p) => RobotModel::load(p).with_context(|| format!("--robot {}", p.display())),
+            None => Ok(uam_run::simulate::default_robot()?.0),
+        }
     }
 }
 

@@ -205,3 +205,47 @@ fn compare_writes_a_table_and_overlaid_plots() {
     );
     assert!(out.join("quadrotor.png").exists());
 }
+
+/// An installed `uam` started anywhere: outside the repository the robot compiled in stands
+/// for `robot/aerial_manipulator.urdf`, and the run is the same number for number.
+#[test]
+fn a_run_started_outside_the_repository_uses_the_compiled_in_robot() {
+    let elsewhere = tmp("outside-cwd");
+    let (inside, outside) = (tmp("robot-inside"), tmp("robot-outside"));
+    let scene = root().join(HOVER_AT);
+    assert_ok(&uam(&[
+        "run",
+        HOVER_AT,
+        "--duration",
+        "0.5",
+        "--out",
+        inside.to_str().unwrap(),
+    ]));
+    let o = common::uam_command(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--duration",
+        "0.5",
+        "--out",
+        outside.to_str().unwrap(),
+    ])
+    .current_dir(&elsewhere)
+    .output()
+    .unwrap();
+    assert_ok(&o);
+    let s = read_json(&outside.join("summary.json"));
+    assert_eq!(s["robot"], uam_model::BUNDLED_LABEL);
+    assert_eq!(
+        read_json(&inside.join("summary.json"))["robot"],
+        "robot/aerial_manipulator.urdf"
+    );
+    let csv = |d: &Path| std::fs::read(d.join("timeseries.csv")).unwrap();
+    assert!(csv(&inside) == csv(&outside), "the same time series");
+    // The model queries too.
+    let q = ["fk", "--q", "0,0,1,0,0,0.3,0.5,-0.2"];
+    let fk = common::uam_command(&q)
+        .current_dir(&elsewhere)
+        .output()
+        .unwrap();
+    assert_eq!(ok_json(&fk), ok_json(&uam(&q)));
+}

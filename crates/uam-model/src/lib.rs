@@ -50,6 +50,8 @@ pub use interface::{ControlOutput, Controller, Diagnostics, Measurement, Referen
 pub use inverse_kinematics::{IkCase, IkSolution, IkSolutions, inverse_kinematics};
 pub use kinematics::{EndEffectorPose, forward_kinematics};
 pub use math::{Matrix8, Matrix8x6, Transform, Vector6, Vector8};
-pub use robot::{RobotModel, SharedRobot, bundled_robot_path};
+pub use robot::{
+    BUNDLED_DATA, BUNDLED_LABEL, BUNDLED_URDF, RobotModel, SharedRobot, bundled_robot_path,
+};
 pub use robot_data::RobotDataError;
 pub use rotor::RotorSet;

@@ -38,8 +38,7 @@ pub struct Overrides {
 pub enum RobotChoice<'a> {
     /// This URDF (its robot data file beside it), whatever the scene says.
     File(&'a Path),
-    /// The scene's `robot`, else [`crate::DEFAULT_ROBOT`] relative to the working directory
-    /// (the CLI's rule).
+    /// The scene's `robot`, else [`default_robot`] (the CLI's rule).
     Scene,
     /// The scene's `robot`, else this robot (a URDF and robot data file read already, with the
     /// label the summary gives it): the Python package's bundled robot.
@@ -73,6 +72,20 @@ pub struct Prepared {
     pub controller: ControllerConfig,
     /// The static layout for records.
     pub layout: SceneLayout,
+}
+
+/// The robot of a run that names none: [`crate::DEFAULT_ROBOT`] when the working directory has
+/// it (the repository's root, whose `robot/` may be edited), else the robot compiled in
+/// ([`RobotModel::bundled`], called [`uam_model::BUNDLED_LABEL`]), so that an installed `uam`
+/// runs anywhere. With the path (or label) the summary names.
+pub fn default_robot() -> anyhow::Result<(RobotModel, PathBuf)> {
+    let path = PathBuf::from(crate::DEFAULT_ROBOT);
+    if path.exists() {
+        let r = RobotModel::load(&path).with_context(|| format!("robot {}", path.display()))?;
+        return Ok((r, path));
+    }
+    let r = RobotModel::bundled().with_context(|| format!("robot {}", uam_model::BUNDLED_LABEL))?;
+    Ok((r, PathBuf::from(uam_model::BUNDLED_LABEL)))
 }
 
 /// Loads the scene and its robot, checks the scene against the robot
@@ -123,7 +136,7 @@ pub fn prepare_with(
     let (robot, robot_path) = match (robot, scene_robot) {
         (RobotChoice::File(p), _) => load(p.to_path_buf())?,
         (_, Some(p)) => load(p)?,
-        (RobotChoice::Scene, None) => load(PathBuf::from(crate::DEFAULT_ROBOT))?,
+        (RobotChoice::Scene, None) => default_robot()?,
         (RobotChoice::SceneOr { urdf, data, label }, None) => (
             RobotModel::from_strs(urdf, data).with_context(|| format!("robot {label}"))?,
             PathBuf::from(label),

@@ -245,6 +245,22 @@ impl RobotModel {
     }
 }
 
+/// The robot shipped in this repository, compiled in: its URDF
+/// (`robot/aerial_manipulator.urdf`).
+pub const BUNDLED_URDF: &str = include_str!("../../../../robot/aerial_manipulator.urdf");
+/// Its robot data file (`robot/aerial_manipulator.toml`).
+pub const BUNDLED_DATA: &str = include_str!("../../../../robot/aerial_manipulator.toml");
+/// What summaries call the compiled-in robot.
+pub const BUNDLED_LABEL: &str = "<bundled>/robot/aerial_manipulator.urdf";
+
+impl RobotModel {
+    /// The compiled-in robot ([`BUNDLED_URDF`], [`BUNDLED_DATA`]): usable wherever the
+    /// program runs, without the repository's `robot/` folder.
+    pub fn bundled() -> Result<Self, ModelError> {
+        Self::from_strs(BUNDLED_URDF, BUNDLED_DATA)
+    }
+}
+
 /// The robot shipped in this repository (`robot/aerial_manipulator.urdf`), located from the
 /// crate's source folder. For tests, benchmarks and examples.
 pub fn bundled_robot_path() -> PathBuf {
