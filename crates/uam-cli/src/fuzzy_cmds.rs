@@ -1,7 +1,7 @@
 //! `uam fuzzy`, `uam fuzzy-surface`: the normalized Mamdani FLC of Table 1.
 
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use serde_json::{Value, json};
@@ -46,7 +46,7 @@ pub(crate) fn fuzzy(a: &FuzzyArgs) -> Value {
 /// temporary file) and exit 130.
 pub(crate) fn surface(a: &SurfaceArgs) -> Result<Value, Failure> {
     if let Some(png) = &a.png {
-        uam_run::output::check_distinct(
+        uam_run::output::check_distinct::<_, &Path>(
             &[("--out", a.out.as_path()), ("--png", png.as_path())],
             &[],
         )?;

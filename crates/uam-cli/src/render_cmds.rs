@@ -4,7 +4,7 @@
 //! video's length, not the run's. SIGINT / SIGTERM stop it at the next control period or video
 //! frame: the unfinished MP4 is removed (PNG frames written stay) and the exit is 130.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::{Context, anyhow};
 use serde_json::{Value, json};
@@ -191,30 +191,18 @@ pub(crate) fn render(a: &RenderArgs) -> Result<Value, Failure> {
     crate::run_cmds::warn_robot(&p);
     if let Some(out) = &a.out {
         // The video overwrites no input: the scene, the robot's files, the replayed run.
-        let data = p.robot_path.with_extension("toml");
-        let replayed: Vec<(&str, PathBuf)> = a
-            .from_run
-            .iter()
-            .flat_map(|d| {
-                [
-                    (
-                        "--from-run's summary.json",
-                        d.join(uam_run::summary::SUMMARY_FILE),
-                    ),
-                    (
-                        "--from-run's timeseries.csv",
-                        d.join(timeseries::TIMESERIES_FILE),
-                    ),
-                ]
-            })
-            .collect();
-        let mut inputs: Vec<(&str, &Path)> = vec![
-            ("the scene", a.scene.as_path()),
-            ("the robot's URDF", p.robot_path.as_path()),
-            ("the robot's data file", data.as_path()),
-        ];
-        inputs.extend(replayed.iter().map(|(w, p)| (*w, p.as_path())));
-        uam_run::output::check_distinct(&[("--out", out.as_path())], &inputs)?;
+        let mut inputs = p.input_files();
+        if let Some(d) = &a.from_run {
+            inputs.push((
+                "--from-run's summary.json",
+                d.join(uam_run::summary::SUMMARY_FILE),
+            ));
+            inputs.push((
+                "--from-run's timeseries.csv",
+                d.join(timeseries::TIMESERIES_FILE),
+            ));
+        }
+        uam_run::output::check_distinct(&[("--out", out)], &inputs)?;
     }
     let mut sampler = VideoSampler::new(a.fps)
         .map_err(anyhow::Error::from)

@@ -277,23 +277,15 @@ pub(crate) fn check_outputs(
     gains: Option<&Path>,
     also: &[(&str, &Path)],
 ) -> anyhow::Result<()> {
-    let run_files: Vec<(String, PathBuf)> = output::RUN_FILES
+    let mut outputs: Vec<(String, PathBuf)> = output::RUN_FILES
         .iter()
         .map(|f| (format!("the run's {f}"), dir.join(f)))
         .collect();
-    let mut outputs: Vec<(&str, &Path)> = run_files
-        .iter()
-        .map(|(w, p)| (w.as_str(), p.as_path()))
-        .collect();
-    outputs.extend_from_slice(also);
-    let data = p.robot_path.with_extension("toml");
-    let mut inputs: Vec<(&str, &Path)> = vec![
-        ("the scene", p.scene_path.as_path()),
-        ("the robot's URDF", p.robot_path.as_path()),
-        ("the robot's data file", data.as_path()),
-    ];
+    outputs.extend(also.iter().map(|(w, f)| (w.to_string(), f.to_path_buf())));
+    let outputs: Vec<(&str, &PathBuf)> = outputs.iter().map(|(w, f)| (w.as_str(), f)).collect();
+    let mut inputs = p.input_files();
     if let Some(g) = gains {
-        inputs.push(("the gains file", g));
+        inputs.push(("the gains file", g.to_path_buf()));
     }
     output::check_distinct(&outputs, &inputs)
 }

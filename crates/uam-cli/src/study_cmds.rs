@@ -442,7 +442,8 @@ fn tune_scene(a: &TuneArgs, engine: EngineKind, name: &str) -> anyhow::Result<Pr
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let path = dir.join(format!("{name}.toml"));
     write_atomic(&path, t.text().as_bytes())?;
-    let p = prepare(
+    // Checked by its first period already, as the scene given with this engine (`tune`).
+    prepare(
         &path,
         a.robot.as_deref(),
         &Overrides {
@@ -451,9 +452,7 @@ fn tune_scene(a: &TuneArgs, engine: EngineKind, name: &str) -> anyhow::Result<Pr
             duration: a.duration,
             engine: None,
         },
-    )?;
-    batch::check_runs(&p)?;
-    Ok(p)
+    )
 }
 
 fn per_seed(p: &Prepared, seeds: SeedRange) -> Vec<Prepared> {
@@ -485,21 +484,16 @@ pub(crate) fn tune(a: &TuneArgs) -> Result<Value, Failure> {
     } else {
         vec![a.engine, EngineKind::Rapier]
     };
+    let names = [
+        "gains.toml",
+        "tune.csv",
+        "tune.json",
+        "convergence.png",
+        "scenes/train.toml",
+        "scenes/rapier.toml",
+    ];
+    let outputs: Vec<(&str, PathBuf)> = names.iter().map(|n| (*n, a.out.join(n))).collect();
     for engine in engines {
-        let names = [
-            "gains.toml",
-            "tune.csv",
-            "tune.json",
-            "convergence.png",
-            "scenes/train.toml",
-            "scenes/rapier.toml",
-        ];
-        let outputs: Vec<PathBuf> = names.iter().map(|n| a.out.join(n)).collect();
-        let outputs: Vec<(&str, &Path)> = names
-            .iter()
-            .zip(&outputs)
-            .map(|(n, p)| (*n, p.as_path()))
-            .collect();
         let p = prepare(
             &a.scene,
             a.robot.as_deref(),
@@ -511,15 +505,7 @@ pub(crate) fn tune(a: &TuneArgs) -> Result<Value, Failure> {
             },
         )?;
         batch::check_runs(&p)?;
-        let data = p.robot_path.with_extension("toml");
-        uam_run::output::check_distinct(
-            &outputs,
-            &[
-                ("the scene", a.scene.as_path()),
-                ("the robot's URDF", p.robot_path.as_path()),
-                ("the robot's data file", data.as_path()),
-            ],
-        )?;
+        uam_run::output::check_distinct(&outputs, &p.input_files())?;
     }
     let _lock = uam_run::output::lock_folder(&a.out, &crate::run_cmds::command_line())?;
     let train = tune_scene(a, a.engine, "train")?;

@@ -55,21 +55,15 @@ pub fn check_run_dir(dir: &Path) -> anyhow::Result<()> {
 /// folder holds only this run's files. Fails, naming the path, when one cannot be removed (a
 /// folder of that name, say).
 pub fn prepare_run_dir(dir: &Path) -> anyhow::Result<()> {
+    check_run_dir(dir)?;
     std::fs::create_dir_all(dir)
         .with_context(|| format!("cannot create the output folder {}", dir.display()))?;
     for name in RUN_FILES {
         let path = dir.join(name);
-        match std::fs::symlink_metadata(&path) {
-            Ok(m) if m.is_dir() => {
-                anyhow::bail!(
-                    "{} is a folder: cannot write the run's {name} there",
-                    path.display()
-                )
-            }
-            Ok(_) => std::fs::remove_file(&path).with_context(|| {
+        if std::fs::symlink_metadata(&path).is_ok() {
+            std::fs::remove_file(&path).with_context(|| {
                 format!("cannot remove {} left by a previous run", path.display())
-            })?,
-            Err(_) => {}
+            })?;
         }
     }
     Ok(())
@@ -100,7 +94,7 @@ impl AtomicFile {
     pub fn create(path: &Path) -> anyhow::Result<Self> {
         let tmp = temporary_name(path);
         let file = std::fs::File::create(&tmp)
-            .with_context(|| format!("cannot create {}", tmp.display()))?;
+            .with_context(|| format!("cannot write {}", path.display()))?;
         Ok(Self {
             path: path.to_path_buf(),
             tmp,
@@ -157,20 +151,13 @@ impl Drop for AtomicFile {
     }
 }
 
-/// Writes `bytes` to `path` atomically: a temporary file in the same folder, synced, renamed.
+/// Writes `bytes` to `path` atomically: a temporary file in the same folder, synced, renamed
+/// ([`AtomicFile`]).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
-    let tmp = temporary_name(path);
-    let result = (|| -> std::io::Result<()> {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(anyhow::anyhow!("cannot write {}: {e}", path.display()));
-    }
-    Ok(())
+    let mut f = AtomicFile::create(path)?;
+    f.write_all(bytes)
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    f.commit()
 }
 
 /// The lock file a command holds in its output folder for as long as it runs.
@@ -263,9 +250,16 @@ fn resolved(path: &Path) -> std::path::PathBuf {
 
 /// Refuses a command whose outputs would overwrite each other or one of its inputs: `outputs`
 /// and `inputs` are `(what, path)` pairs (`what` as the user knows it: `--rerun`, "the run's
-/// timeseries.csv", "the scene"). Checked before any work starts.
-pub fn check_distinct(outputs: &[(&str, &Path)], inputs: &[(&str, &Path)]) -> anyhow::Result<()> {
-    let outs: Vec<_> = outputs.iter().map(|(w, p)| (*w, *p, resolved(p))).collect();
+/// timeseries.csv", "the scene"; [`crate::simulate::Prepared::input_files`] lists a run's).
+/// Checked before any work starts.
+pub fn check_distinct<P: AsRef<Path>, Q: AsRef<Path>>(
+    outputs: &[(&str, P)],
+    inputs: &[(&str, Q)],
+) -> anyhow::Result<()> {
+    let outs: Vec<_> = outputs
+        .iter()
+        .map(|(w, p)| (*w, p.as_ref(), resolved(p.as_ref())))
+        .collect();
     for (i, (what, given, at)) in outs.iter().enumerate() {
         if let Some((other, _, _)) = outs[..i].iter().find(|(_, _, b)| b == at) {
             anyhow::bail!(
@@ -273,7 +267,7 @@ pub fn check_distinct(outputs: &[(&str, &Path)], inputs: &[(&str, &Path)]) -> an
                 given.display()
             );
         }
-        if let Some((input, _)) = inputs.iter().find(|(_, p)| resolved(p) == *at) {
+        if let Some((input, _)) = inputs.iter().find(|(_, p)| resolved(p.as_ref()) == *at) {
             anyhow::bail!(
                 "{what} {} would overwrite {input}: write it somewhere else",
                 given.display()

@@ -275,6 +275,19 @@ impl RunSize {
 }
 
 impl Prepared {
+    /// The files the run reads, as `(what, path)`: the scene and the robot's URDF and data
+    /// file (for [`crate::output::check_distinct`]).
+    pub fn input_files(&self) -> Vec<(&'static str, PathBuf)> {
+        vec![
+            ("the scene", self.scene_path.clone()),
+            ("the robot's URDF", self.robot_path.clone()),
+            (
+                "the robot's data file",
+                self.robot_path.with_extension("toml"),
+            ),
+        ]
+    }
+
     /// The run's size, estimated from the scene after overrides.
     pub fn size(&self) -> RunSize {
         let s = &self.scene;

@@ -42,30 +42,13 @@ pub fn mean_interval_until<E>(
     stop: &dyn Fn() -> Option<E>,
 ) -> Result<Option<Interval>, E> {
     let n = x.len();
-    if n < 2 || resamples == 0 {
-        return Ok(None);
-    }
-    let mut rng = Rng::new(seed);
-    let mut means: Vec<f64> = Vec::with_capacity(resamples);
-    for r in 0..resamples {
-        if r % CHECK_EVERY == 0
-            && let Some(why) = stop()
-        {
-            return Err(why);
-        }
+    percentile_interval(n, resamples, level, seed, stop, |rng| {
         let mut s = 0.0;
         for _ in 0..n {
-            // `uniform` is in [0, 1), so the index is below n.
-            s += x[((rng.uniform() * n as f64) as usize).min(n - 1)];
+            s += x[draw(rng, n)];
         }
-        means.push(s / n as f64);
-    }
-    means.sort_by(f64::total_cmp);
-    let tail = (1.0 - level) / 2.0;
-    Ok(Some(Interval {
-        lo: quantile_sorted(&means, tail),
-        hi: quantile_sorted(&means, 1.0 - tail),
-    }))
+        Some(s / n as f64)
+    })
 }
 
 /// The `level` percentile-bootstrap interval of the ratio of means `mean(num) / mean(den)`
@@ -81,33 +64,54 @@ pub fn ratio_interval_until<E>(
     stop: &dyn Fn() -> Option<E>,
 ) -> Result<Option<Interval>, E> {
     let n = num.len().min(den.len());
+    percentile_interval(n, resamples, level, seed, stop, |rng| {
+        let (mut a, mut b) = (0.0, 0.0);
+        for _ in 0..n {
+            let i = draw(rng, n);
+            a += num[i];
+            b += den[i];
+        }
+        (b != 0.0).then(|| a / b)
+    })
+}
+
+/// An index drawn uniformly from `0..n` (`uniform` is in [0, 1), so it is below n).
+fn draw(rng: &mut Rng, n: usize) -> usize {
+    ((rng.uniform() * n as f64) as usize).min(n - 1)
+}
+
+/// The percentile interval of `statistic` over `resamples` resamples of `n` values, each drawn
+/// by `statistic` from the generator seeded by `seed` (`None` from it: the interval is
+/// undefined); `stop` is asked every [`CHECK_EVERY`] resamples. `None` below two values.
+fn percentile_interval<E>(
+    n: usize,
+    resamples: usize,
+    level: f64,
+    seed: u64,
+    stop: &dyn Fn() -> Option<E>,
+    mut statistic: impl FnMut(&mut Rng) -> Option<f64>,
+) -> Result<Option<Interval>, E> {
     if n < 2 || resamples == 0 {
         return Ok(None);
     }
     let mut rng = Rng::new(seed);
-    let mut ratios: Vec<f64> = Vec::with_capacity(resamples);
+    let mut values: Vec<f64> = Vec::with_capacity(resamples);
     for r in 0..resamples {
         if r % CHECK_EVERY == 0
             && let Some(why) = stop()
         {
             return Err(why);
         }
-        let (mut a, mut b) = (0.0, 0.0);
-        for _ in 0..n {
-            let i = ((rng.uniform() * n as f64) as usize).min(n - 1);
-            a += num[i];
-            b += den[i];
+        match statistic(&mut rng) {
+            Some(v) => values.push(v),
+            None => return Ok(None),
         }
-        if b == 0.0 {
-            return Ok(None);
-        }
-        ratios.push(a / b);
     }
-    ratios.sort_by(f64::total_cmp);
+    values.sort_by(f64::total_cmp);
     let tail = (1.0 - level) / 2.0;
     Ok(Some(Interval {
-        lo: quantile_sorted(&ratios, tail),
-        hi: quantile_sorted(&ratios, 1.0 - tail),
+        lo: quantile_sorted(&values, tail),
+        hi: quantile_sorted(&values, 1.0 - tail),
     }))
 }
 
