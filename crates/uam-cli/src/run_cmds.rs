@@ -469,7 +469,7 @@ pub(crate) fn compare(a: &CompareArgs) -> Result<Value, Failure> {
             s.out.display()
         )));
     }
-    Ok(json!({"flc_lower": table.flc_lower, "pd_lower": table.pd_lower, "out": s.out}))
+    Ok(json!({"flc_better": table.flc_better, "pd_better": table.pd_better, "out": s.out}))
 }
 
 pub(crate) fn validate_dynamics(a: &ValidateArgs) -> Result<Option<Value>, Failure> {

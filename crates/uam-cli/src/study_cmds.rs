@@ -9,6 +9,7 @@ use anyhow::{Context, anyhow};
 use serde_json::{Value, json};
 use uam_control::ControllerKind;
 use uam_run::batch;
+use uam_run::conditions::{ConditionStudy, conditions_until};
 use uam_run::gains::LoadedGains;
 use uam_run::limits;
 use uam_run::merge::merge;
@@ -17,7 +18,7 @@ use uam_run::run_table::RunRow;
 use uam_run::scene::EngineKind;
 use uam_run::simulate::{Overrides, Prepared, prepare};
 use uam_run::study::{Study, StudyOptions, Verdict, study_until};
-use uam_run::study_plots::{convergence, robustness, study_boxes, study_relative};
+use uam_run::study_plots::{condition_plot, convergence, robustness, study_boxes, study_relative};
 use uam_run::sweep::{SeedRange, Shard};
 use uam_run::sweep_exec::{SweepEnd, SweepRequest, SweepSetup};
 use uam_run::tune::{
@@ -152,6 +153,11 @@ pub(crate) struct StudyArgs {
     /// Equivalence margin in per cent of DOb-PD's mean (the TOST verdict "equivalent within").
     #[arg(long, value_name = "PCT", default_value_t = 2.0)]
     margin: f64,
+    /// A numeric scene key and its values, as in `uam sweep`: `KEY=A:B:N` or `KEY=a,b,c`;
+    /// repeatable. The paired comparison runs at each value (each combination), with a verdict
+    /// per value, p adjusted by Holm over every value and metric, and DIR/<key>.png.
+    #[arg(long, value_name = "KEY=SPEC", value_parser = vary)]
+    vary: Vec<Vary>,
 }
 
 /// `uam tune`.
@@ -339,7 +345,7 @@ pub(crate) fn study_cmd(a: &StudyArgs) -> Result<Value, Failure> {
         engine: b.engine,
         duration: b.duration,
         robot: b.robot.clone(),
-        vary: Vec::new(),
+        vary: a.vary.clone(),
         gains_flc: flc.clone(),
         gains_pd: pd.clone(),
         shard: None,
@@ -361,13 +367,13 @@ pub(crate) fn study_cmd(a: &StudyArgs) -> Result<Value, Failure> {
         rows.len(),
         options.resamples
     );
-    let s = study_until(&rows, &options, &interrupted_by).map_err(|why| {
+    let stopped = |why| {
         Failure::Interrupted(format!(
             "{why} during the statistics: all {} runs are in {}; the same command resumes",
             rows.len(),
             b.out.join(uam_run::run_table::RUNS_FILE).display()
         ))
-    })?;
+    };
     let engine = rows.first().map_or("-", |r| r.engine.name());
     let gains = |g: &Option<LoadedGains>| {
         g.as_ref().map_or("default".to_string(), |g| {
@@ -382,13 +388,77 @@ pub(crate) fn study_cmd(a: &StudyArgs) -> Result<Value, Failure> {
         gains(&flc),
         gains(&pd)
     );
+    let counts = |s: &Study| {
+        let mut c = serde_json::Map::new();
+        for v in Verdict::ALL {
+            c.insert(v.key().into(), json!(s.count(v)));
+        }
+        c.insert(
+            "equivalent".into(),
+            json!(s.metrics.iter().filter(|m| m.equivalent).count()),
+        );
+        Value::Object(c)
+    };
+    if !a.vary.is_empty() {
+        let keys: Vec<String> = a.vary.iter().map(|v| v.key.clone()).collect();
+        let variants = setup.manifest.spec.variants();
+        let cs = conditions_until(&rows, &keys, &variants, &options, &interrupted_by)
+            .map_err(stopped)?;
+        let plots = write_conditions(&b.out, &cs, &title, &rows, &setup, &flc, &pd)?;
+        let per: Vec<Value> = cs
+            .conditions
+            .iter()
+            .map(|c| {
+                json!({"values": keys.iter().cloned().zip(c.values.iter().map(|v| json!(v))).collect::<serde_json::Map<String, Value>>(),
+                       "seeds": c.study.seeds, "verdicts": counts(&c.study), "incomplete": c.study.incomplete})
+            })
+            .collect();
+        return Ok(json!({
+            "out": b.out, "seeds": a.seeds.len(), "conditions": per, "holm_tests": cs.holm_tests,
+            "plots": plots,
+        }));
+    }
+    let s = study_until(&rows, &options, &interrupted_by).map_err(stopped)?;
     write_study(&b.out, &s, &title, &rows, &setup, &flc, &pd)?;
-    let count = |v: Verdict| s.metrics.iter().filter(|m| m.verdict == v).count();
     Ok(json!({
-        "out": b.out, "seeds": s.seeds, "flc_lower": count(Verdict::FlcLower),
-        "pd_lower": count(Verdict::PdLower), "no_difference": count(Verdict::NoDifference), "equivalent": s.metrics.iter().filter(|m| m.equivalent).count(),
+        "out": b.out, "seeds": s.seeds, "verdicts": counts(&s),
         "incomplete": s.incomplete,
     }))
+}
+
+/// `study.json`, `report.md` and one `<key>.png` per varied key of a study over conditions;
+/// returns the plots' paths.
+fn write_conditions(
+    out: &Path,
+    cs: &ConditionStudy,
+    title: &str,
+    rows: &[RunRow],
+    setup: &SweepSetup,
+    flc: &Option<LoadedGains>,
+    pd: &Option<LoadedGains>,
+) -> anyhow::Result<Vec<PathBuf>> {
+    let json = json!({
+        "scene_file": setup.manifest.scene_file,
+        "scene_hash": setup.manifest.spec.scene_hash,
+        "seeds": setup.manifest.spec.seeds,
+        "engine": rows.first().map(|r| r.engine),
+        "gains": {"dob-flc": flc.as_ref().map(|g| json!({"file": g.path, "hash": g.hash})),
+                  "dob-pd": pd.as_ref().map(|g| json!({"file": g.path, "hash": g.hash}))},
+        "vary": setup.manifest.spec.vary,
+        "conditions": cs,
+    });
+    write_atomic(
+        &out.join("study.json"),
+        serde_json::to_string_pretty(&json)?.as_bytes(),
+    )?;
+    write_atomic(&out.join("report.md"), cs.markdown(title).as_bytes())?;
+    let mut plots = Vec::new();
+    for (i, k) in cs.keys.iter().enumerate() {
+        let path = out.join(format!("{k}.png"));
+        condition_plot(&path, i, cs)?;
+        plots.push(path);
+    }
+    Ok(plots)
 }
 
 fn write_study(

@@ -196,7 +196,7 @@ fn compare_writes_a_table_and_overlaid_plots() {
     let o = on_hover("compare", &out, &["--duration", "1.0"]);
     assert_ok(&o);
     let md = std::fs::read_to_string(out.join("comparison.md")).unwrap();
-    assert!(md.contains("| rms_error.x |") && md.contains("dob-flc") && md.contains("dob-pd"));
+    assert!(md.contains("| rms_x |") && md.contains("dob-flc") && md.contains("dob-pd"));
     let j: Value = read_json(&out.join("comparison.json"));
     assert_eq!(j["dob-flc"]["controller"], "dob-flc");
     assert_eq!(j["dob-pd"]["controller"], "dob-pd");

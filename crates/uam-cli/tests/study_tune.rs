@@ -57,8 +57,8 @@ fn a_study_compares_every_metric_over_paired_seeds() {
         assert!(report.contains(&format!("- `{m}`: ")), "{m}");
     }
     assert!(
-        report.contains("DOb-FLC lower")
-            || report.contains("DOb-PD lower")
+        report.contains("DOb-FLC better")
+            || report.contains("DOb-FLC worse")
             || report.contains("no difference")
     );
     assert!(d.join("study.png").is_file());

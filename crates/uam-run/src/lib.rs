@@ -5,9 +5,11 @@
 
 pub mod batch;
 pub mod compare;
+pub mod conditions;
 pub mod gains;
 pub mod limits;
 pub mod merge;
+pub mod metric;
 pub mod output;
 pub mod plot;
 pub mod plots;

@@ -1,6 +1,6 @@
 //! `runs.csv`: one row per run of a sweep, flat columns with stable names (documented in
-//! `docs/studies.md`). [`RunRow`] is its schema, written and read back typed; [`Metric`] is the
-//! one home of the metric columns' names, which `uam study` iterates.
+//! `docs/studies.md`). [`RunRow`] is its schema, written and read back typed; its metric columns
+//! are the registry's ([`crate::metric`]), in its order, read from each run's summary by it.
 //!
 //! Numbers are in shortest round-trip form (a row reads back bit-identical); an absent value
 //! (no payload, a non-finite RMS) is an empty cell; booleans are `true` / `false`.
@@ -9,97 +9,16 @@ use std::path::Path;
 
 use anyhow::{Context, anyhow};
 use uam_control::ControllerKind;
-use uam_model::record::{COORDINATES, TASK};
 use uam_sim::runner::StopKind;
 
+use crate::metric::Kind;
+pub use crate::metric::Metric;
 use crate::scene::EngineKind;
 use crate::summary::RunSummary;
 use crate::sweep_error::SweepError;
 
 /// The file's name in a sweep folder.
 pub const RUNS_FILE: &str = "runs.csv";
-
-/// A result column of `runs.csv`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Metric {
-    /// The run reached its duration (1 or 0).
-    Complete,
-    /// The payload was lifted and never dropped until release (1 or 0; absent without payload).
-    Held,
-    /// The payload was released and rests on its target stand at the end of the run (1 or 0;
-    /// absent without payload).
-    Placed,
-    /// Largest payload slip in the tool frame while held (mm).
-    MaxSlipMm,
-    /// Final distance of the payload from its target (mm).
-    PlacementErrorMm,
-    /// RMS error of coordinate `i` of [`COORDINATES`] (m, rad).
-    Rms(usize),
-    /// RMS task-space error of coordinate `i` of [`TASK`] (m, rad).
-    TaskRms(usize),
-    /// Largest commanded rotor thrust (N).
-    MaxRotorThrustN,
-    /// Largest |tau_m1| (N m).
-    MaxAbsTau1Nm,
-    /// Largest |tau_m2| (N m).
-    MaxAbsTau2Nm,
-    /// Control periods with an active actuator limit.
-    SaturatedSteps,
-    /// Simulated over wall-clock time: a timing column, the only one that depends on the
-    /// machine and its load.
-    RealTimeFactor,
-}
-
-impl Metric {
-    /// Every metric column in order (after `stop`, which is a kind, not a number).
-    pub fn all() -> Vec<Metric> {
-        let mut m = vec![
-            Metric::Complete,
-            Metric::Held,
-            Metric::Placed,
-            Metric::MaxSlipMm,
-            Metric::PlacementErrorMm,
-        ];
-        m.extend((0..COORDINATES.len()).map(Metric::Rms));
-        m.extend((0..TASK.len()).map(Metric::TaskRms));
-        m.extend([
-            Metric::MaxRotorThrustN,
-            Metric::MaxAbsTau1Nm,
-            Metric::MaxAbsTau2Nm,
-            Metric::SaturatedSteps,
-            Metric::RealTimeFactor,
-        ]);
-        m
-    }
-
-    /// The column's name.
-    pub fn name(self) -> String {
-        match self {
-            Metric::Complete => "complete".into(),
-            Metric::Held => "held".into(),
-            Metric::Placed => "placed".into(),
-            Metric::MaxSlipMm => "max_slip_mm".into(),
-            Metric::PlacementErrorMm => "placement_error_mm".into(),
-            Metric::Rms(i) => format!("rms_{}", COORDINATES[i]),
-            Metric::TaskRms(i) => format!("task_rms_{}", TASK[i]),
-            Metric::MaxRotorThrustN => "max_rotor_thrust_n".into(),
-            Metric::MaxAbsTau1Nm => "max_abs_tau1_nm".into(),
-            Metric::MaxAbsTau2Nm => "max_abs_tau2_nm".into(),
-            Metric::SaturatedSteps => "saturated_steps".into(),
-            Metric::RealTimeFactor => "real_time_factor".into(),
-        }
-    }
-
-    /// Whether the column is yes/no (`complete`, `held`, `placed`).
-    pub fn is_boolean(self) -> bool {
-        matches!(self, Metric::Complete | Metric::Held | Metric::Placed)
-    }
-
-    /// Whether the column depends on the machine rather than the run (`real_time_factor`).
-    pub fn is_timing(self) -> bool {
-        self == Metric::RealTimeFactor
-    }
-}
 
 /// One run's row.
 #[derive(Debug, Clone, PartialEq)]
@@ -120,35 +39,10 @@ pub struct RunRow {
     pub metrics: Vec<Option<f64>>,
 }
 
-fn finite(x: f64) -> Option<f64> {
-    x.is_finite().then_some(x)
-}
-
-fn bool01(b: bool) -> f64 {
-    if b { 1.0 } else { 0.0 }
-}
-
 impl RunRow {
     /// The row of a finished run of `controller`.
     pub fn new(run_id: &str, controller: ControllerKind, values: &[f64], s: &RunSummary) -> Self {
-        let pl = s.payload.as_ref();
-        let metrics = Metric::all()
-            .into_iter()
-            .map(|m| match m {
-                Metric::Complete => Some(bool01(s.complete)),
-                Metric::Held => pl.map(|p| bool01(p.held)),
-                Metric::Placed => pl.map(|p| bool01(p.placed)),
-                Metric::MaxSlipMm => pl.and_then(|p| p.max_slip_mm).and_then(finite),
-                Metric::PlacementErrorMm => pl.and_then(|p| p.placement_error_mm).and_then(finite),
-                Metric::Rms(i) => finite(s.rms_error.values[i]),
-                Metric::TaskRms(i) => finite(s.task_rms_error.values[i]),
-                Metric::MaxRotorThrustN => s.max_rotor_thrust_n.and_then(finite),
-                Metric::MaxAbsTau1Nm => finite(s.max_abs_tau1_nm),
-                Metric::MaxAbsTau2Nm => finite(s.max_abs_tau2_nm),
-                Metric::SaturatedSteps => Some(s.saturated_steps as f64),
-                Metric::RealTimeFactor => s.real_time_factor.and_then(finite),
-            })
-            .collect();
+        let metrics = Metric::all().into_iter().map(|m| m.read(s)).collect();
         Self {
             run_id: run_id.to_string(),
             seed: s.seed,
@@ -191,8 +85,8 @@ impl RunRow {
         for (m, v) in Metric::all().into_iter().zip(&self.metrics) {
             cells.push(match v {
                 None => String::new(),
-                Some(x) if m.is_boolean() => (*x != 0.0).to_string(),
-                Some(x) if m == Metric::SaturatedSteps => format!("{}", *x as u64),
+                Some(x) if m.def().kind == Kind::Boolean => (*x != 0.0).to_string(),
+                Some(x) if m.def().kind == Kind::Count => format!("{}", *x as u64),
                 Some(x) => format!("{x}"),
             });
             if m == Metric::Complete {

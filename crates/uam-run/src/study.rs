@@ -2,7 +2,9 @@
 //! both controllers the same sensor noise and gust sequence). Per metric of `runs.csv`: each
 //! controller's mean, standard deviation and bootstrap interval of the mean, the paired
 //! difference (FLC - PD) with its interval, the FLC's win rate, the Wilcoxon signed-rank
-//! p-value (with Holm's adjustment over the metrics alongside) and a verdict at `alpha`.
+//! p-value (with Holm's adjustment over the metrics alongside) and a verdict at `alpha` that
+//! reads the metric's direction from the registry ([`crate::metric`]): "DOb-FLC better" or
+//! "worse", or "lower" / "higher" for a metric without a better direction.
 //!
 //! Pairs: `complete`, `held` and `placed` over every seed where both controllers have a value;
 //! the other metrics over the seeds where both runs completed (a diverged run's errors cover
@@ -14,7 +16,8 @@ use serde::{Deserialize, Serialize};
 use uam_control::ControllerKind;
 use uam_sim::runner::StopKind;
 
-use crate::run_table::{Metric, RunRow};
+use crate::metric::{Better, Metric};
+use crate::run_table::RunRow;
 use crate::stats::bootstrap::ratio_interval_until;
 use crate::stats::bootstrap::{Interval, mean_interval_until};
 use crate::stats::tost::{Equivalence, paired_tost};
@@ -73,25 +76,64 @@ pub struct Described {
     pub ci: Option<Interval>,
 }
 
-/// Which controller a metric favours.
+/// What the test says of DOb-FLC against the baseline (DOb-PD) on one metric, by the metric's
+/// direction.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Verdict {
-    /// DOb-FLC's values are lower (p < alpha).
-    FlcLower,
-    /// DOb-PD's values are lower (p < alpha).
-    PdLower,
+    /// DOb-FLC's values are better (lower where lower is better, higher where higher is;
+    /// p < alpha).
+    Better,
+    /// DOb-FLC's values are worse (p < alpha).
+    Worse,
+    /// DOb-FLC's values are lower, on a metric with no better direction (p < alpha).
+    Lower,
+    /// DOb-FLC's values are higher, on a metric with no better direction (p < alpha).
+    Higher,
     /// No significant difference (or no nonzero difference at all).
     NoDifference,
 }
 
 impl Verdict {
+    /// Every verdict, in the order of the reports' counts.
+    pub const ALL: [Verdict; 5] = [
+        Verdict::Better,
+        Verdict::Worse,
+        Verdict::Lower,
+        Verdict::Higher,
+        Verdict::NoDifference,
+    ];
+
+    /// The verdict of a significant difference: DOb-FLC `lower` (or higher) than the baseline
+    /// on a metric where `better` is better.
+    pub fn of(flc_lower: bool, better: Better) -> Self {
+        match (better, flc_lower) {
+            (Better::Lower, true) | (Better::Higher, false) => Verdict::Better,
+            (Better::Lower, false) | (Better::Higher, true) => Verdict::Worse,
+            (Better::Neither, true) => Verdict::Lower,
+            (Better::Neither, false) => Verdict::Higher,
+        }
+    }
+
     /// The words of the report.
     pub fn words(self) -> &'static str {
         match self {
-            Verdict::FlcLower => "DOb-FLC lower",
-            Verdict::PdLower => "DOb-PD lower",
+            Verdict::Better => "DOb-FLC better",
+            Verdict::Worse => "DOb-FLC worse",
+            Verdict::Lower => "DOb-FLC lower",
+            Verdict::Higher => "DOb-FLC higher",
             Verdict::NoDifference => "no difference",
+        }
+    }
+
+    /// The key of the verdict's count in the commands' JSON (`better`, `no_difference`).
+    pub fn key(self) -> &'static str {
+        match self {
+            Verdict::Better => "better",
+            Verdict::Worse => "worse",
+            Verdict::Lower => "lower",
+            Verdict::Higher => "higher",
+            Verdict::NoDifference => "no_difference",
         }
     }
 }
@@ -101,6 +143,11 @@ impl Verdict {
 pub struct MetricStudy {
     /// The column of `runs.csv`.
     pub metric: String,
+    /// Its unit (the registry's).
+    #[serde(default)]
+    pub unit: String,
+    /// Which direction is better (the registry's).
+    pub better_is: Better,
     /// Seeds paired.
     pub pairs: usize,
     /// DOb-FLC.
@@ -111,13 +158,14 @@ pub struct MetricStudy {
     pub pd: Option<Described>,
     /// The paired difference FLC - PD.
     pub difference: Option<Described>,
-    /// Share of pairs where DOb-FLC is lower (ties count half).
+    /// Share of pairs where DOb-FLC is better (lower on a metric with no better direction;
+    /// ties count half).
     pub flc_win_rate: Option<f64>,
     /// The signed-rank test of the differences (none without a nonzero difference).
     pub wilcoxon: Option<SignedRank>,
     /// The p-value after Holm's step-down adjustment over every tested metric.
     pub p_holm: Option<f64>,
-    /// At `alpha`, on the unadjusted p-value.
+    /// At `alpha`, on the unadjusted p-value, by the metric's direction.
     pub verdict: Verdict,
     /// The difference relative to DOb-PD's mean (none when that mean is 0).
     pub relative: Option<Relative>,
@@ -249,15 +297,23 @@ fn study_with<E>(
         let seed = o.bootstrap_seed.wrapping_add(3 * mi as u64);
         // A test of one pair is undefined (SciPy's p = 1 would read as "no difference").
         let w = if d.len() >= 2 { signed_rank(&d) } else { None };
+        let def = m.def();
         let verdict = match w {
-            Some(w) if w.p_value < o.alpha && w.r_minus > w.r_plus => Verdict::FlcLower,
-            Some(w) if w.p_value < o.alpha && w.r_plus > w.r_minus => Verdict::PdLower,
+            Some(w) if w.p_value < o.alpha && w.r_minus != w.r_plus => {
+                Verdict::of(w.r_minus > w.r_plus, def.better)
+            }
             _ => Verdict::NoDifference,
+        };
+        // A win: DOb-FLC better (lower where no direction is better).
+        let sign = if def.better == Better::Higher {
+            -1.0
+        } else {
+            1.0
         };
         let wins = d
             .iter()
             .map(|x| {
-                if *x < 0.0 {
+                if sign * *x < 0.0 {
                     1.0
                 } else if *x == 0.0 {
                     0.5
@@ -285,7 +341,9 @@ fn study_with<E>(
         };
         let equivalence = relative.and_then(|_| paired_tost(&d, o.margin * base.abs()));
         metrics.push(MetricStudy {
-            metric: m.name(),
+            metric: def.name.clone(),
+            unit: def.unit.to_string(),
+            better_is: def.better,
             pairs: d.len(),
             flc: describe(&a, o, seed, stop)?,
             pd: describe(&b, o, seed + 1, stop)?,
@@ -380,7 +438,8 @@ impl MetricStudy {
     }
 
     /// The one-line verdict with its size and its equivalence at `margin` (a fraction): `DOb-FLC
-    /// lower by 4.1 % [3.6, 4.6] (p = ...)`, `equivalent within 2 % (TOST p = ...)`, or `no
+    /// better by 4.1 % [3.6, 4.6] (p = ..., Holm p = ...)` (the size of the relative difference
+    /// and its interval, as a positive number), `equivalent within 2 % (TOST p = ...)`, or `no
     /// conclusion (...)`.
     pub fn verdict_line(&self, margin: f64) -> String {
         let tost = self
@@ -425,7 +484,14 @@ impl MetricStudy {
                     (true, Some(t)) => format!(", within the {} % margin ({t})", percent(margin)),
                     _ => String::new(),
                 };
-                format!("{}{by} (p = {}){within}", v.words(), p_text(w.p_value))
+                let holm = self
+                    .p_holm
+                    .map_or(String::new(), |h| format!(", Holm p = {}", p_text(h)));
+                format!(
+                    "{}{by} (p = {}{holm}){within}",
+                    v.words(),
+                    p_text(w.p_value)
+                )
             }
             (v, None) => format!("{} (no nonzero difference)", v.words()),
         }
@@ -433,12 +499,33 @@ impl MetricStudy {
 }
 
 impl Study {
+    /// How many metrics have verdict `v`.
+    pub fn count(&self, v: Verdict) -> usize {
+        self.metrics.iter().filter(|m| m.verdict == v).count()
+    }
+
+    /// The closing count: `DOb-FLC better in 5 metrics, worse in 13, lower in 3, higher in 0
+    /// (no better direction), no difference in 2 (alpha = 0.05); equivalent within 2.0 % in 1.`
+    pub fn tally(&self) -> String {
+        format!(
+            "DOb-FLC better in {} metrics, worse in {}, lower in {}, higher in {} (no better direction), no difference in {} (alpha = {}); equivalent within {} % in {}.",
+            self.count(Verdict::Better),
+            self.count(Verdict::Worse),
+            self.count(Verdict::Lower),
+            self.count(Verdict::Higher),
+            self.count(Verdict::NoDifference),
+            self.options.alpha,
+            percent(self.options.margin),
+            self.metrics.iter().filter(|m| m.equivalent).count()
+        )
+    }
+
     /// `report.md`'s table and verdicts, under `title` (a heading and what ran).
     pub fn markdown(&self, title: &str) -> String {
         let pct = (self.options.level * 100.0).round();
         let mut md = format!("{title}\n\n");
         md.push_str(&format!(
-            "{} paired seeds; runs that did not complete: DOb-FLC {}, DOb-PD {} (both complete on {} seeds). Values: mean ± std [{pct} % bootstrap CI of the mean, {} resamples]; difference = DOb-FLC - DOb-PD per seed; win rate: share of seeds where DOb-FLC is lower (ties half); p: two-sided Wilcoxon signed-rank; Holm: adjusted over the metrics; verdict at alpha = {} on p; relative: the difference's mean over DOb-PD's mean, with its bootstrap CI over paired resamples; TOST: two one-sided t-tests of equivalence within ±{} % of DOb-PD's mean.\n\n",
+            "{} paired seeds; runs that did not complete: DOb-FLC {}, DOb-PD {} (both complete on {} seeds). Values: mean ± std [{pct} % bootstrap CI of the mean, {} resamples]; difference = DOb-FLC - DOb-PD per seed; win rate: share of seeds where DOb-FLC is better (lower where no direction is better; ties half); p: two-sided Wilcoxon signed-rank; Holm: adjusted over the metrics; verdict at alpha = {} on p, by each metric's direction (better: lower errors, slip and saturation, higher complete, held, placed; the thrust and torque maxima have no better direction: lower or higher); relative: the difference's mean over DOb-PD's mean, with its bootstrap CI over paired resamples; TOST: two one-sided t-tests of equivalence within ±{} % of DOb-PD's mean.\n\n",
             self.seeds, self.incomplete.flc, self.incomplete.pd, self.both_complete, self.options.resamples, self.options.alpha, percent(self.options.margin)
         ));
         md.push_str("| metric | n | dob-flc | dob-pd | difference | relative | FLC win rate | p | Holm | TOST p | verdict |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
@@ -470,17 +557,7 @@ impl Study {
                 m.verdict_line(self.options.margin)
             ));
         }
-        let count = |v: Verdict| self.metrics.iter().filter(|m| m.verdict == v).count();
-        let equivalent = self.metrics.iter().filter(|m| m.equivalent).count();
-        md.push_str(&format!(
-            "\nDOb-FLC lower in {} metrics, DOb-PD lower in {}, no difference in {} (alpha = {}); equivalent within {} % in {}.\n",
-            count(Verdict::FlcLower),
-            count(Verdict::PdLower),
-            count(Verdict::NoDifference),
-            self.options.alpha,
-            percent(self.options.margin),
-            equivalent
-        ));
+        md.push_str(&format!("\n{}\n", self.tally()));
         md
     }
 }
@@ -492,6 +569,8 @@ mod tests {
     fn metric(verdict: Verdict, p: f64, relative: f64, ci: (f64, f64), tost_p: f64) -> MetricStudy {
         MetricStudy {
             metric: "m".into(),
+            unit: "m".into(),
+            better_is: Better::Lower,
             pairs: 30,
             flc: None,
             pd: None,
@@ -505,7 +584,7 @@ mod tests {
                 p_value: p,
                 method: crate::stats::wilcoxon::Method::Exact,
             }),
-            p_holm: None,
+            p_holm: Some((p * 3.0).min(1.0)),
             verdict,
             relative: Some(Relative {
                 estimate: relative,
@@ -526,20 +605,20 @@ mod tests {
 
     #[test]
     fn a_verdict_says_how_large_the_difference_is_or_whether_it_is_within_the_margin() {
-        let lower = metric(Verdict::FlcLower, 1e-5, -0.041, (-0.046, -0.036), 0.9);
+        let lower = metric(Verdict::Better, 1e-5, -0.041, (-0.046, -0.036), 0.9);
         assert_eq!(
             lower.verdict_line(0.02),
-            "DOb-FLC lower by 4.1 % [3.6, 4.6] (p = 1.0e-5)"
+            "DOb-FLC better by 4.1 % [3.6, 4.6] (p = 1.0e-5, Holm p = 3.0e-5)"
         );
-        let higher = metric(Verdict::PdLower, 0.01, 0.12, (0.05, 0.2), 0.9);
+        let higher = metric(Verdict::Worse, 0.01, 0.12, (0.05, 0.2), 0.9);
         assert_eq!(
             higher.verdict_line(0.02),
-            "DOb-PD lower by 12.0 % [5.0, 20.0] (p = 0.0100)"
+            "DOb-FLC worse by 12.0 % [5.0, 20.0] (p = 0.0100, Holm p = 0.0300)"
         );
-        let small = metric(Verdict::FlcLower, 1e-9, -0.012, (-0.015, -0.009), 0.001);
+        let small = metric(Verdict::Better, 1e-9, -0.012, (-0.015, -0.009), 0.001);
         assert_eq!(
             small.verdict_line(0.02),
-            "DOb-FLC lower by 1.2 % [0.9, 1.5] (p = 1.0e-9), within the 2.0 % margin (TOST p = 0.0010)"
+            "DOb-FLC better by 1.2 % [0.9, 1.5] (p = 1.0e-9, Holm p = 3.0e-9), within the 2.0 % margin (TOST p = 0.0010)"
         );
         let even = metric(Verdict::NoDifference, 0.4, 0.001, (-0.01, 0.01), 0.002);
         assert_eq!(

@@ -3,7 +3,9 @@
 //! metric's difference relative to DOb-PD with its interval and the equivalence margin) and the
 //! robustness plot of
 //! a one-key sweep (`<key>.png`: success rate and task-space RMS against the varied value, one
-//! line per controller).
+//! line per controller), and the per-condition plot of `uam study --vary` (`<key>.png`: the main
+//! metrics' relative difference with its interval against the varied value). The metrics drawn
+//! are the registry's ([`crate::metric`]), never named here.
 
 use std::path::Path;
 
@@ -417,6 +419,151 @@ pub fn study_relative(path: &Path, title: &str, study: &crate::study::Study) -> 
             chart
                 .draw_series([Circle::new((*e, y), 4, FLC_COLOR.filled())])
                 .map_err(perr)?;
+        }
+        Ok(())
+    })
+}
+
+/// `<key>.png` of `uam study --vary`: per main metric (the registry's headline ones), DOb-FLC's
+/// mean difference relative to DOb-PD's (per cent, dots) with its bootstrap interval (bars)
+/// against the value of `cs.keys[key]`, the equivalence margin dashed either side of zero. With
+/// several keys varied, the conditions that share the other keys' values form one line each.
+pub fn condition_plot(
+    path: &Path,
+    key: usize,
+    cs: &crate::conditions::ConditionStudy,
+) -> anyhow::Result<()> {
+    let main = crate::conditions::main_metrics(cs);
+    let name = &cs.keys[key];
+    // The lines: the other keys' values, in order of first appearance.
+    let mut groups: Vec<Vec<f64>> = Vec::new();
+    let others = |values: &[f64]| -> Vec<f64> {
+        values
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| *i != key)
+            .map(|(_, v)| *v)
+            .collect()
+    };
+    for c in &cs.conditions {
+        let o = others(&c.values);
+        if !groups.contains(&o) {
+            groups.push(o);
+        }
+    }
+    let xs: Vec<f64> = cs.conditions.iter().map(|c| c.values[key]).collect();
+    let (x0, x1) = xs
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
+    let span = (x1 - x0).max(1e-9);
+    let (x0, x1) = (x0 - 0.08 * span, x1 + 0.08 * span);
+    let margin = 100.0 * cs.options.margin;
+    let cols = 3;
+    let grid_rows = main.len().div_ceil(cols).max(1);
+    let (w, h) = (1500, 90 + 330 * grid_rows as u32);
+    let title = format!(
+        "DOb-FLC relative to DOb-PD against {name}: mean and {} % CI, margin ±{margin} % (below 0: DOb-FLC lower)",
+        (cs.options.level * 100.0).round()
+    );
+    draw_png(path, w, h, |root| {
+        let root = root.titled(&title, ("sans-serif", 22)).map_err(perr)?;
+        let areas = root.split_evenly((grid_rows, cols));
+        for (metric, area) in main.iter().zip(areas.iter()) {
+            // (group, x, estimate %, interval %)
+            let mut pts: Vec<(usize, f64, f64, Option<(f64, f64)>)> = Vec::new();
+            for c in &cs.conditions {
+                let Some(r) = c
+                    .study
+                    .metrics
+                    .iter()
+                    .find(|m| &m.metric == metric)
+                    .and_then(|m| m.relative)
+                    .filter(|r| r.estimate.is_finite())
+                else {
+                    continue;
+                };
+                let g = groups
+                    .iter()
+                    .position(|o| *o == others(&c.values))
+                    .unwrap_or(0);
+                pts.push((
+                    g,
+                    c.values[key],
+                    100.0 * r.estimate,
+                    r.ci.map(|ci| (100.0 * ci.lo, 100.0 * ci.hi)),
+                ));
+            }
+            let (mut lo, mut hi) = (-margin, margin);
+            for (_, _, e, ci) in &pts {
+                let (a, b) = ci.unwrap_or((*e, *e));
+                lo = lo.min(a).min(*e);
+                hi = hi.max(b).max(*e);
+            }
+            let pad = (hi - lo) * 0.08;
+            let mut chart = ChartBuilder::on(area)
+                .caption(format!("{metric} (%)"), ("sans-serif", 17))
+                .margin(12)
+                .x_label_area_size(40)
+                .y_label_area_size(60)
+                .build_cartesian_2d(x0..x1, (lo - pad)..(hi + pad))
+                .map_err(perr)?;
+            chart
+                .configure_mesh()
+                .x_desc(name.as_str())
+                .label_style(("sans-serif", 13))
+                .light_line_style(RGBColor(235, 235, 235))
+                .draw()
+                .map_err(perr)?;
+            chart
+                .draw_series([PathElement::new(
+                    vec![(x0, 0.0), (x1, 0.0)],
+                    BLACK.stroke_width(1),
+                )])
+                .map_err(perr)?;
+            for y in [-margin, margin] {
+                chart
+                    .draw_series(DashedLineSeries::new(
+                        vec![(x0, y), (x1, y)],
+                        6,
+                        4,
+                        RED.stroke_width(1),
+                    ))
+                    .map_err(perr)?;
+            }
+            for (g, _) in groups.iter().enumerate() {
+                let c = PALETTE[g % PALETTE.len()];
+                let line: Vec<(f64, f64)> = pts
+                    .iter()
+                    .filter(|p| p.0 == g)
+                    .map(|p| (p.1, p.2))
+                    .collect();
+                chart
+                    .draw_series(LineSeries::new(line, c.stroke_width(2)))
+                    .map_err(perr)?;
+                for (_, x, e, ci) in pts.iter().filter(|p| p.0 == g) {
+                    if let Some((a, b)) = ci {
+                        let tick = span * 0.012;
+                        chart
+                            .draw_series([
+                                PathElement::new(vec![(*x, *a), (*x, *b)], c.stroke_width(2)),
+                                PathElement::new(
+                                    vec![(x - tick, *a), (x + tick, *a)],
+                                    c.stroke_width(2),
+                                ),
+                                PathElement::new(
+                                    vec![(x - tick, *b), (x + tick, *b)],
+                                    c.stroke_width(2),
+                                ),
+                            ])
+                            .map_err(perr)?;
+                    }
+                    chart
+                        .draw_series([Circle::new((*x, *e), 4, c.filled())])
+                        .map_err(perr)?;
+                }
+            }
         }
         Ok(())
     })
