@@ -472,7 +472,8 @@ pub fn condition_plot(
         let areas = root.split_evenly((grid_rows, cols));
         for (metric, area) in main.iter().zip(areas.iter()) {
             // (group, x, estimate %, interval %)
-            let mut pts: Vec<(usize, f64, f64, Option<(f64, f64)>)> = Vec::new();
+            type Point = (usize, f64, f64, Option<(f64, f64)>);
+            let mut pts: Vec<Point> = Vec::new();
             for c in &cs.conditions {
                 let Some(r) = c
                     .study
