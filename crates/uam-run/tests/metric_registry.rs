@@ -33,7 +33,11 @@ fn the_runs_header_is_the_registry_in_order_and_the_documented_one() {
     .unwrap();
     let flat = docs.split_whitespace().collect::<Vec<_>>().join(" ");
     for m in Metric::all() {
-        assert!(flat.contains(&m.name()), "{} is not in docs/studies.md", m.name());
+        assert!(
+            flat.contains(&m.name()),
+            "{} is not in docs/studies.md",
+            m.name()
+        );
     }
     // Names are distinct and every metric has a unit.
     let mut sorted = names.clone();
