@@ -466,8 +466,12 @@ impl MetricStudy {
             (v, Some(w)) => {
                 let by = match self.relative {
                     Some(r) => {
-                        // The size as a positive "lower by": FLC lower is a negative ratio.
-                        let flip = if r.estimate < 0.0 { -1.0 } else { 1.0 };
+                        // The size in the test's direction: "better by 4.1 %" where DOb-FLC's
+                        // ranks are lower on a lower-is-better metric (a negative ratio). Where
+                        // the mean disagrees with the ranks (a skewed difference), the size
+                        // comes out negative rather than in the wrong direction.
+                        let flc_lower = w.r_minus > w.r_plus;
+                        let flip = if flc_lower { -1.0 } else { 1.0 };
                         let ci = r.ci.map_or(String::new(), |ci| {
                             let (lo, hi) = if flip < 0.0 {
                                 (-ci.hi, -ci.lo)
@@ -624,6 +628,20 @@ mod tests {
         assert_eq!(
             even.verdict_line(0.02),
             "equivalent within 2.0 % (TOST p = 0.0020; Wilcoxon p = 0.4000)"
+        );
+        // Ranks and mean disagree (DOb-FLC's ranks higher, its mean 0.3 % lower): the size is
+        // given in the test's direction, negative.
+        let mut skewed = metric(Verdict::Worse, 0.01, 0.003, (-0.017, 0.007), 0.9);
+        skewed.relative = Some(Relative {
+            estimate: -0.003,
+            ci: Some(Interval {
+                lo: -0.017,
+                hi: 0.007,
+            }),
+        });
+        assert_eq!(
+            skewed.verdict_line(0.02),
+            "DOb-FLC worse by -0.3 % [-1.7, 0.7] (p = 0.0100, Holm p = 0.0300)"
         );
         let open = metric(Verdict::NoDifference, 0.4, 0.03, (-0.01, 0.07), 0.6);
         assert_eq!(
