@@ -11,7 +11,8 @@ use uam_run::simulate::{Prepared, build, simulate};
 use uam_run::summary::RunSummary;
 use uam_run::timeseries;
 use uam_sim::episode::Observation;
-use uam_sim::runner::{RunObserver, RunOutput, StopRequest};
+use uam_sim::run_types::{RunObserver, RunOutput, StopRequest};
+use uam_sim::runner::run_with;
 
 use crate::convert::vector;
 use crate::errors::OrValueError;
@@ -80,9 +81,9 @@ fn run_python(
     f: &Bound<'_, PyAny>,
     observer: &mut Collect,
 ) -> PyResult<(RunOutput, Option<PyErr>)> {
-    let (episode, _builtin) = build(p).or_value_error()?.into_episode(p.robot.clone());
+    let (episode, _builtin) = build(p).or_value_error()?;
     let mut raised = None;
-    let out = episode.run_with(observer, |o| match call(f, o) {
+    let out = run_with(episode, observer, |o| match call(f, o) {
         Ok(u) => Ok(ControlOutput {
             u,
             diagnostics: outside_diagnostics(p, o, &u),

@@ -13,7 +13,7 @@ use uam_run::simulate::{Prepared, build};
 use uam_run::summary::RunSummary;
 use uam_sim::GripperCommand;
 use uam_sim::episode::{Episode, Observation as EpisodeObservation};
-use uam_sim::runner::NoObserver;
+use uam_sim::run_types::NoObserver;
 
 use crate::convert::{array, opt_u64, vector};
 use crate::errors::OrValueError;
@@ -39,7 +39,7 @@ pub(crate) struct Sim {
 }
 
 fn start(p: &Prepared) -> anyhow::Result<Live> {
-    let (mut episode, controller) = build(p)?.into_episode(p.robot.clone());
+    let (mut episode, controller) = build(p)?;
     let observation = episode
         .sense(&mut NoObserver)
         .ok_or_else(|| anyhow::anyhow!("the scene has no first control period"))?;

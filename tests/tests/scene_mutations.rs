@@ -7,7 +7,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use uam_model::rng::Rng;
 use uam_run::simulate::{Overrides, prepare, simulate};
-use uam_sim::runner::{NoObserver, StopKind};
+use uam_sim::run_types::{NoObserver, StopKind};
 
 mod common;
 

@@ -75,7 +75,7 @@ fn the_analytic_engine_runs_the_same_scene_with_a_mass_step_payload() {
     let p = uam_run::simulate::prepare(&tmp, Some(&r.join("robot/aerial_manipulator.urdf")), &o)
         .unwrap();
     assert_eq!(p.scene.engine, uam_run::scene::EngineKind::Analytic);
-    let out = uam_run::simulate::simulate(&p, &mut uam_sim::runner::NoObserver).unwrap();
+    let out = uam_run::simulate::simulate(&p, &mut uam_sim::run_types::NoObserver).unwrap();
     assert!(out.stop.is_complete(), "{:?}", out.stop);
     assert!(
         out.payload.held && out.payload.placement_error_mm.unwrap() < 10.0,

@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use uam_run::sweep_exec::RunEnd;
-use uam_sim::runner::StopKind;
+use uam_sim::run_types::StopKind;
 
 /// Interval of the plain lines.
 const LINE_EVERY: Duration = Duration::from_secs(5);

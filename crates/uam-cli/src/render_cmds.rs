@@ -13,7 +13,7 @@ use uam_render::{Overlay, RenderConfig, RenderError, VideoSampler, VideoSink, re
 use uam_run::simulate::{prepare, simulate};
 use uam_run::summary::RunSummary;
 use uam_run::timeseries;
-use uam_sim::runner::{RunObserver, StopKind, StopRequest};
+use uam_sim::run_types::{RunObserver, StopKind, StopRequest};
 
 use crate::Failure;
 use crate::args::{CameraArg, ControllerArg, OverrideArgs};
@@ -32,8 +32,20 @@ fn size(s: &str) -> Result<(u32, u32), String> {
     Ok((p(w)?, p(h)?))
 }
 
-/// The most video frames one render makes (an hour at 30 fps).
+/// The most video frames one render makes (an hour at 30 fps), checked before any work, for a
+/// fresh run and for `--from-run` alike.
 const MAX_VIDEO_FRAMES: f64 = 108_000.0;
+
+/// Refuses a video of more than [`MAX_VIDEO_FRAMES`] frames: `duration` s at `fps`.
+fn check_video_frames(duration: f64, fps: f64) -> Result<(), Failure> {
+    let video_frames = duration * fps;
+    if video_frames > MAX_VIDEO_FRAMES {
+        return Err(Failure::Usage(anyhow!(
+            "the video would have {video_frames:.3e} frames ({duration} s at {fps} fps), more than {MAX_VIDEO_FRAMES}: shorten --duration or lower --fps"
+        )));
+    }
+    Ok(())
+}
 
 /// `uam render`.
 #[derive(Debug, clap::Args)]
@@ -243,17 +255,11 @@ pub(crate) fn render(a: &RenderArgs) -> Result<Value, Failure> {
                     run.stop.time_s
                 );
             }
+            check_video_frames(run.stop.time_s, a.fps)?;
             Some((dir, run))
         }
         None => {
-            let video_frames = p.scene.duration * a.fps;
-            if video_frames > MAX_VIDEO_FRAMES {
-                return Err(Failure::Usage(anyhow!(
-                    "the video would have {video_frames:.3e} frames ({} s at {} fps), more than {MAX_VIDEO_FRAMES}: shorten --duration or lower --fps",
-                    p.scene.duration,
-                    a.fps
-                )));
-            }
+            check_video_frames(p.scene.duration, a.fps)?;
             None
         }
     };

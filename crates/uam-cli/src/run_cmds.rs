@@ -12,7 +12,7 @@ use uam_run::simulate::{Prepared, prepare, simulate};
 use uam_run::summary::{RunSummary, SUMMARY_FILE};
 use uam_run::{compare, output, timeseries};
 use uam_sim::config::PhysicsConfig;
-use uam_sim::runner::{RunObserver, RunOutput, Stop, StopKind, StopRequest};
+use uam_sim::run_types::{RunObserver, RunOutput, Stop, StopKind, StopRequest};
 use uam_sim::validation::{ACCELERATION_TOLERANCE, MASS_MATRIX_TOLERANCE, validate};
 
 use crate::Failure;

@@ -5,7 +5,7 @@
 //! period.
 
 use anyhow::{Context, anyhow};
-use uam_sim::runner::{RunObserver, RunOutput, StopRequest};
+use uam_sim::run_types::{RunObserver, RunOutput, StopRequest};
 
 use crate::simulate::{Prepared, simulate};
 
@@ -62,9 +62,9 @@ pub fn default_jobs() -> usize {
 pub fn check_runs(p: &Prepared) -> anyhow::Result<()> {
     let mut one = p.clone();
     one.scene.duration = one.scene.control_dt();
-    let out = simulate(&one, &mut uam_sim::runner::NoObserver)?;
+    let out = simulate(&one, &mut uam_sim::run_types::NoObserver)?;
     match out.stop.kind {
-        uam_sim::runner::StopKind::Error => Err(anyhow!("{}", out.stop.reason)),
+        uam_sim::run_types::StopKind::Error => Err(anyhow!("{}", out.stop.reason)),
         _ => Ok(()),
     }
 }

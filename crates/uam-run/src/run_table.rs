@@ -10,7 +10,7 @@ use std::path::Path;
 use anyhow::{Context, anyhow};
 use uam_control::ControllerKind;
 use uam_model::record::{COORDINATES, TASK};
-use uam_sim::runner::StopKind;
+use uam_sim::run_types::StopKind;
 
 use crate::scene::EngineKind;
 use crate::summary::RunSummary;

@@ -14,7 +14,7 @@ use uam_model::{ModelError, RobotModel, Vector8};
 use uam_sim::GripperCommand;
 use uam_sim::SimError;
 use uam_sim::config::{GripperConfig, PayloadConfig, PhysicsConfig, StandConfig};
-use uam_sim::runner::DivergenceLimits;
+use uam_sim::run_types::DivergenceLimits;
 
 /// The robot with its payload may weigh at most this share of the rotors' summed maximum
 /// thrust, so that the controller keeps authority to accelerate and to reject disturbances.

@@ -1,5 +1,5 @@
 //! A scene turned into a run: robot, trajectory, plant, controller, sensors and wind built from
-//! the scene file, then the staged loop of `uam_sim::runner`.
+//! the scene file into an [`Episode`], then the staged loop of `uam_sim::runner`.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -7,7 +7,6 @@ use std::sync::Arc;
 use anyhow::{Context, anyhow};
 use uam_control::trajectory::{JointTrajectory, TaskTrajectory};
 use uam_control::{ControllerConfig, ControllerKind, DobController};
-use uam_model::interface::{Controller, ReferenceSource};
 use uam_model::record::SceneLayout;
 use uam_model::sensors::Sensors;
 use uam_model::wind::Wind;
@@ -15,7 +14,8 @@ use uam_model::{RobotModel, Vector8};
 use uam_sim::environment::{layout, payload_target};
 use uam_sim::episode::{Episode, EpisodeParts};
 use uam_sim::robot_world::FingerMode;
-use uam_sim::runner::{RunConfig, RunObserver, RunOutput, RunParts, run};
+use uam_sim::run_types::{RunConfig, RunObserver, RunOutput};
+use uam_sim::runner::run;
 use uam_sim::{AnalyticEngine, Plant, RapierPlant, RapierSetup};
 
 use crate::scene::{EngineKind, Scene, SceneError};
@@ -304,51 +304,18 @@ impl Prepared {
     }
 }
 
-/// Everything a prepared scene runs with, built and owned: the engine, the reference, the
-/// built-in controller, sensors, wind and the loop's settings.
-pub struct Parts {
-    /// The engine (Rapier or analytic, as the scene says).
-    pub plant: Box<dyn Plant + Send>,
-    /// The reference: the scene's waypoints through the inverse kinematics.
-    pub trajectory: JointTrajectory,
-    /// The scene's controller.
-    pub controller: DobController,
-    /// The sensors (seeded from the scene).
-    pub sensors: Sensors,
-    /// The wind (seeded from the scene), if any.
-    pub wind: Option<Wind>,
-    /// The run loop's settings.
-    pub config: RunConfig,
-}
-
-impl Parts {
-    /// The episode these parts run with `robot` (the prepared scene's), and the built-in
-    /// controller apart, for a caller that drives the episode itself (the Python step API, a
-    /// Python controller).
-    pub fn into_episode(self, robot: Arc<RobotModel>) -> (Episode<'static>, DobController) {
-        let episode = Episode::new(
-            EpisodeParts {
-                robot,
-                plant: self.plant,
-                reference: Box::new(self.trajectory),
-                sensors: self.sensors,
-                wind: self.wind,
-            },
-            &self.config,
-        );
-        (episode, self.controller)
-    }
-}
-
-/// Builds the parts of a run of `p`. Errors are bad input.
-pub fn build(p: &Prepared) -> anyhow::Result<Parts> {
+/// Builds the run of `p`: the episode (the engine, the reference, sensors, wind and the
+/// loop's settings, with `p`'s robot) and the scene's controller apart, for [`simulate`] and
+/// for a caller that drives the episode itself (the Python step API, a Python controller).
+/// Errors are bad input.
+pub fn build(p: &Prepared) -> anyhow::Result<(Episode<'static>, DobController)> {
     let s = &p.scene;
     let robot = &p.robot;
     let task = TaskTrajectory::new(s.waypoints.clone()).map_err(|e| anyhow!("waypoints: {e}"))?;
     let trajectory = JointTrajectory::new(robot, task).map_err(|e| anyhow!("waypoints: {e}"))?;
     let q0 = p.q0;
     let initial = s.initial.gripper;
-    let plant: Box<dyn Plant + Send> = match s.engine {
+    let plant: Box<dyn Plant> = match s.engine {
         EngineKind::Rapier => Box::new(RapierPlant::new(RapierSetup {
             robot,
             q0,
@@ -392,52 +359,22 @@ pub fn build(p: &Prepared) -> anyhow::Result<Parts> {
         limits: s.limits,
         payload_target: s.payload.as_ref().map(|pl| payload_target(pl, &s.stands)),
     };
-    Ok(Parts {
-        plant,
-        trajectory,
-        controller,
-        sensors,
-        wind,
-        config,
-    })
-}
-
-/// Runs a prepared scene. Errors are bad input (exit 2); a divergence is reported inside the
-/// output.
-pub fn simulate(p: &Prepared, observer: &mut dyn RunObserver) -> anyhow::Result<RunOutput> {
-    simulate_with(p, None, observer)
-}
-
-/// [`simulate`] with `controller` in place of the scene's (a controller written elsewhere:
-/// Python, a policy), or the scene's if `None`.
-pub fn simulate_with(
-    p: &Prepared,
-    controller: Option<&mut dyn Controller>,
-    observer: &mut dyn RunObserver,
-) -> anyhow::Result<RunOutput> {
-    let Parts {
-        mut plant,
-        mut trajectory,
-        controller: mut builtin,
-        sensors,
-        wind,
-        config,
-    } = build(p)?;
-    let controller: &mut dyn Controller = match controller {
-        Some(c) => c,
-        None => &mut builtin,
-    };
-    let reference: &mut dyn ReferenceSource = &mut trajectory;
-    Ok(run(
-        RunParts {
+    let episode = Episode::new(
+        EpisodeParts {
             robot: p.robot.clone(),
-            plant: plant.as_mut(),
-            controller,
-            reference,
+            plant,
+            reference: Box::new(trajectory),
             sensors,
             wind,
         },
         &config,
-        observer,
-    ))
+    );
+    Ok((episode, controller))
+}
+
+/// Runs a prepared scene with its controller. Errors are bad input (exit 2); a divergence is
+/// reported inside the output.
+pub fn simulate(p: &Prepared, observer: &mut dyn RunObserver) -> anyhow::Result<RunOutput> {
+    let (episode, mut controller) = build(p)?;
+    Ok(run(episode, &mut controller, observer))
 }

@@ -12,7 +12,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 use uam_control::ControllerKind;
-use uam_sim::runner::StopKind;
+use uam_sim::run_types::StopKind;
 
 use crate::run_table::{Metric, RunRow};
 use crate::stats::bootstrap::ratio_interval_until;

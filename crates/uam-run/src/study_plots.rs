@@ -9,7 +9,7 @@ use std::path::Path;
 
 use plotters::prelude::*;
 use uam_control::ControllerKind;
-use uam_sim::runner::StopKind;
+use uam_sim::run_types::StopKind;
 
 use crate::plot::{OTHER, PALETTE, draw_png, perr};
 use crate::run_table::{Metric, RunRow};

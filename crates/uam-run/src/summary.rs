@@ -10,7 +10,7 @@ use serde::de::Error as _;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use uam_model::record::{COORDINATES, Event, TASK};
 use uam_sim::metrics::PayloadMetrics;
-use uam_sim::runner::{RunOutput, Stop};
+use uam_sim::run_types::{RunOutput, Stop};
 
 use crate::scene::EngineKind;
 use crate::simulate::Prepared;

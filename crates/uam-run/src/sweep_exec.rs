@@ -17,7 +17,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use anyhow::{Context, anyhow};
 use rayon::prelude::*;
 use uam_control::ControllerKind;
-use uam_sim::runner::StopKind;
+use uam_sim::run_types::StopKind;
 
 use crate::batch::{self, StopCheck};
 use crate::gains::LoadedGains;

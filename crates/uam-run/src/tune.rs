@@ -26,7 +26,7 @@ use uam_control::config::{FuzzyGains, PdGains};
 use uam_control::{ControllerConfig, ControllerKind};
 use uam_model::record::COORDINATES;
 use uam_model::rng::Rng;
-use uam_sim::runner::StopKind;
+use uam_sim::run_types::StopKind;
 
 use crate::batch::{StopCheck, run_quiet};
 use crate::gains::Gains;

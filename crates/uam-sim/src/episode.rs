@@ -1,10 +1,12 @@
 //! One run, a control period at a time: the stepper under [`crate::runner::run`] and under any
 //! loop that drives the robot from outside (the Python step API, a policy).
 //!
-//! Every period is [`Episode::sense`] (**events** -> **sense** -> **reference**), then the
-//! caller's control, then [`Episode::act`] (**record** -> **actuate + integrate** -> **check**).
-//! `run` is exactly `sense`, `Controller::step`, `act` in a loop, so a run driven from outside
-//! with the built-in controller's outputs is the same run.
+//! Every period is [`Episode::sense`] (the stages **events** -> **sense** -> **reference**),
+//! then the caller's control, then [`Episode::act`] (the stages **record** -> **actuate +
+//! integrate** -> **check**). Each stage is a method of its own, named after it. There is no
+//! estimation stage yet: the controller reads the sensors' measurement as it is. `run` is
+//! exactly `sense`, `Controller::step`, `act` in a loop, so a run driven from outside with the
+//! built-in controller's outputs is the same run.
 
 use std::sync::Arc;
 use std::time::Instant;
@@ -20,7 +22,7 @@ use uam_model::wind::Wind;
 
 use crate::metrics::{PayloadMetrics, PayloadTracker, RunStats};
 use crate::plant::{GripperCommand, Plant, PlantInput, PlantState};
-use crate::runner::{
+use crate::run_types::{
     DivergenceLimits, MAX_EVENTS, RunConfig, RunObserver, RunOutput, Stop, StopKind, StopRequest,
 };
 
@@ -40,8 +42,9 @@ pub struct Observation {
     pub reference: ReferencePoint,
 }
 
-/// The parts an episode runs with: borrowed (`run`) or owned (a simulator held from outside);
-/// the robot is shared.
+/// The parts an episode runs with, owned (`Box<dyn Plant>`) or borrowed (`&mut dyn Plant`
+/// is a `Plant` too); the robot is shared. The controller is not a part: the caller's control
+/// closes each period (see [`crate::runner`]).
 pub struct EpisodeParts<'a> {
     /// The robot.
     pub robot: Arc<RobotModel>,
@@ -231,7 +234,29 @@ impl<'a> Episode<'a> {
             return None;
         }
         let t = self.time();
-        // 1. events
+        self.events(t, observer);
+        let measurement = self.measure();
+        let reference = match self.reference.sample(t) {
+            Ok(r) => r,
+            Err(e) => {
+                self.ended = Some((StopKind::Error, e.to_string()));
+                return None;
+            }
+        };
+        let o = Observation {
+            step: self.k,
+            time: t,
+            measurement,
+            reference,
+        };
+        self.pending = Some(o);
+        Some(o)
+    }
+
+    /// Stage **events**: the scene's gripper and actuator events due at `t` reach the engine
+    /// (the state is read again after each: the analytic plant attaches the payload when the
+    /// gripper closes) and the observer.
+    fn events(&mut self, t: f64, observer: &mut dyn RunObserver) {
         while self.next_gripper < self.gripper_events.len()
             && self.gripper_events[self.next_gripper].0 <= t + 1e-9
         {
@@ -260,27 +285,15 @@ impl<'a> Episode<'a> {
             );
             self.next_actuator += 1;
         }
-        // 2. sense
-        let f = &self.frames;
-        let measurement = self
-            .sensors
-            .measure_in(&self.state.truth, &f.rotation, &f.omega_b);
-        // 3. reference
-        let reference = match self.reference.sample(t) {
-            Ok(r) => r,
-            Err(e) => {
-                self.ended = Some((StopKind::Error, e.to_string()));
-                return None;
-            }
-        };
-        let o = Observation {
-            step: self.k,
-            time: t,
-            measurement,
-            reference,
-        };
-        self.pending = Some(o);
-        Some(o)
+    }
+
+    /// Stage **sense**: the sensors' noisy measurement of the state now (draws noise).
+    fn measure(&mut self) -> Measurement {
+        self.sensors.measure_in(
+            &self.state.truth,
+            &self.frames.rotation,
+            &self.frames.omega_b,
+        )
     }
 
     /// What a controller would see now, without opening a period: the open period's
@@ -296,11 +309,7 @@ impl<'a> Episode<'a> {
         Some(Observation {
             step: self.k,
             time: t,
-            measurement: self.sensors.measure_in(
-                &self.state.truth,
-                &self.frames.rotation,
-                &self.frames.omega_b,
-            ),
+            measurement: self.measure(),
             reference,
         })
     }
@@ -312,16 +321,29 @@ impl<'a> Episode<'a> {
         let Some(o) = self.pending.take() else {
             return;
         };
-        let (k, t, dt) = (self.k, o.time, self.config.control_dt);
-        let r = &o.reference;
-        let d = &c.diagnostics;
-        let truth = self.state.truth;
-        let q = truth.q;
         let wind_force = match &self.wind {
-            Some(w) => w.force_at(t, q[2], &self.frames.attitude),
+            Some(w) => w.force_at(o.time, self.state.truth.q[2], &self.frames.attitude),
             None => Vector3::zeros(),
         };
-        // record (the state at t and the input applied over [t, t + dt))
+        self.record(&o, c, wind_force, observer);
+        if self.actuate(c, wind_force) {
+            self.check(&o, observer);
+        }
+    }
+
+    /// Stage **record**: the state at the period's start and the input applied over it, into
+    /// the run's statistics, the payload tracker, the events and (at the logging rate) a frame.
+    fn record(
+        &mut self,
+        o: &Observation,
+        c: &ControlOutput,
+        wind_force: Vector3<f64>,
+        observer: &mut dyn RunObserver,
+    ) {
+        let (k, t) = (self.k, o.time);
+        let r = &o.reference;
+        let d = &c.diagnostics;
+        let q = self.state.truth.q;
         let mut q_des = r.reference.q;
         q_des[4] = d.theta_des;
         q_des[5] = d.phi_des;
@@ -379,9 +401,14 @@ impl<'a> Episode<'a> {
             observer.frame(k as u64, &frame);
             self.out.frames_logged += 1;
         }
-        // actuate + integrate
-        self.k = k + 1;
-        self.out.steps = k + 1;
+    }
+
+    /// Stage **actuate + integrate**: the engine holds `c.u` and the wind force over one control
+    /// period, and the wind advances. `false` if the engine failed (the episode has ended).
+    fn actuate(&mut self, c: &ControlOutput, wind_force: Vector3<f64>) -> bool {
+        let dt = self.config.control_dt;
+        self.k += 1;
+        self.out.steps = self.k;
         match self.plant.step(
             &PlantInput {
                 u: c.u,
@@ -399,52 +426,29 @@ impl<'a> Episode<'a> {
                     _ => StopKind::Error,
                 };
                 self.ended = Some((kind, e.to_string()));
-                return;
+                return false;
             }
         }
         if let Some(w) = &mut self.wind {
             w.advance(dt);
         }
-        // check
-        if let Some(reason) = check(&self.state.truth.q, &r.reference.q, &self.config.limits) {
+        true
+    }
+
+    /// Stage **check**: the new state against the divergence limits (a breach ends the
+    /// episode), and the observer's progress about every simulated 0.1 s.
+    fn check(&mut self, o: &Observation, observer: &mut dyn RunObserver) {
+        if let Some(reason) = breach(
+            &self.state.truth.q,
+            &o.reference.reference.q,
+            &self.config.limits,
+        ) {
             self.ended = Some((StopKind::Diverged, reason));
             return;
         }
-        if k % self.progress_every == 0 {
-            observer.progress(t, self.config.duration);
+        if o.step % self.progress_every == 0 {
+            observer.progress(o.time, self.config.duration);
         }
-    }
-
-    /// Runs the episode to its end: every period the observer is polled (a request stops it
-    /// there), the period opened, `control` asked for its output (an `Err` stops it there),
-    /// and the period closed with that output. What [`crate::runner::run`] does with a
-    /// [`uam_model::interface::Controller`], for any control that may fail.
-    pub fn run_with(
-        mut self,
-        observer: &mut dyn RunObserver,
-        mut control: impl FnMut(&Observation) -> Result<ControlOutput, StopRequest>,
-    ) -> RunOutput {
-        while !self.is_over() {
-            // 0. stop requests (signals, failed outputs)
-            if let Some(request) = observer.poll() {
-                self.request_stop(request);
-                break;
-            }
-            // 1-3. events, sense, reference
-            let Some(o) = self.sense(observer) else {
-                break;
-            };
-            // 4. control
-            match control(&o) {
-                // 5-7. record, actuate + integrate, check
-                Ok(c) => self.act(&c, observer),
-                Err(request) => {
-                    self.request_stop(request);
-                    break;
-                }
-            }
-        }
-        self.finish(observer)
     }
 
     /// Ends the episode (where it is, if it is not over) and gives everything it produced.
@@ -494,7 +498,7 @@ fn frames_of(plant: &dyn Plant, robot: &RobotModel, state: &PlantState) -> State
     }
 }
 
-fn check(q: &Vector8, q_ref: &Vector8, limits: &DivergenceLimits) -> Option<String> {
+fn breach(q: &Vector8, q_ref: &Vector8, limits: &DivergenceLimits) -> Option<String> {
     if q.iter().any(|x| !x.is_finite()) {
         return Some("non-finite state".into());
     }

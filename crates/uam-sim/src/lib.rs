@@ -6,7 +6,13 @@
 //! - [`rapier_plant`]: [`RapierPlant`], forces applied every physics step, contact forces;
 //! - [`analytic_engine`]: [`AnalyticEngine`], the model's RK4 plant with a mass-step payload;
 //! - [`plant`]: the [`Plant`] trait both implement;
-//! - [`runner`]: the staged loop sense -> control -> actuate -> integrate -> record;
+//! - [`run_types`]: what a run is given ([`RunConfig`]), how it is watched and stopped
+//!   ([`run_types::RunObserver`]) and what it produced ([`RunOutput`]);
+//! - [`episode`]: one run a control period at a time, each stage a method:
+//!   events -> sense -> reference, then the caller's control, then record -> actuate +
+//!   integrate -> check;
+//! - [`runner`]: the loop over it, poll -> sense -> control -> act, with a controller or any
+//!   fallible control;
 //! - [`metrics`]: tracking statistics and the payload's lift-off, slip and placement;
 //! - [`validation`]: the analytic dynamics against the engine;
 //! - [`config`]: typed settings of the `[physics]`, `[payload]`, `[[stands]]` and `[gripper]`
@@ -25,6 +31,7 @@ pub mod metrics;
 pub mod plant;
 pub mod rapier_plant;
 pub mod robot_world;
+pub mod run_types;
 pub mod runner;
 pub mod validation;
 
@@ -32,4 +39,5 @@ pub use analytic_engine::AnalyticEngine;
 pub use error::SimError;
 pub use plant::{GripperCommand, Plant, PlantInput, PlantState};
 pub use rapier_plant::{RapierPlant, RapierSetup};
-pub use runner::{RunConfig, RunOutput, run};
+pub use run_types::{RunConfig, RunOutput};
+pub use runner::run;

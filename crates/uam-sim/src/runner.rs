@@ -1,258 +1,58 @@
-//! The staged run loop: every control period, in this order,
-//! **events** (gripper, actuator loss) -> **sense** (noisy sensors) -> **reference** ->
-//! **control** -> **actuate + integrate** (the plant's physics steps with the wind) ->
-//! **record** (statistics every period, a [`Frame`] at the logging rate) -> **check** (NaN,
-//! ground, attitude, fly-away).
+//! The run loop: every control period, in this order,
+//! **poll** (stop requests: a signal, a failed output) -> [`Episode::sense`] (**events** ->
+//! **sense** -> **reference**) -> **control** -> [`Episode::act`] (**record** -> **actuate +
+//! integrate** -> **check**), until the episode is over; then [`Episode::finish`].
 //!
-//! Nothing grows with the duration: frames go to the observer (which streams them to files) and
-//! only online statistics stay in memory. Every run ends with a [`Stop`]: completed, diverged,
-//! interrupted (the observer asked to stop, e.g. on a signal) or error (the reference or an
-//! output failed), and returns everything computed so far.
+//! The state is recorded before the engine steps: a frame at time t holds the state at t and
+//! the input applied over [t, t + dt). Nothing grows with the duration: frames go to the
+//! observer (which streams them to files) and only online statistics stay in memory. Every
+//! run ends with a [`Stop`](crate::run_types::Stop): completed, diverged, interrupted (the
+//! observer asked to stop, e.g. on a signal) or error (the reference or an output failed), and
+//! returns everything computed so far.
 
-use std::sync::Arc;
+use uam_model::interface::{ControlOutput, Controller};
 
-use serde::{Deserialize, Serialize};
-use uam_model::RobotModel;
-use uam_model::interface::{Controller, ReferenceSource};
-use uam_model::record::{Event, Frame};
-use uam_model::sensors::Sensors;
-use uam_model::wind::Wind;
+use crate::episode::{Episode, Observation};
+use crate::run_types::{RunObserver, RunOutput, StopRequest};
 
-use crate::environment::PlaceTarget;
-use crate::episode::{Episode, EpisodeParts};
-use crate::metrics::{PayloadMetrics, RunStats};
-use crate::plant::{GripperCommand, Plant};
-
-/// When a run gives up (the `[limits]` table of a scene file).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct DivergenceLimits {
-    /// Largest |roll| or |pitch| (rad).
-    pub max_tilt: f64,
-    /// Lowest altitude of the body origin (m).
-    pub min_altitude: f64,
-    /// Largest distance of the body from its reference (m).
-    pub max_position_error: f64,
-}
-
-impl DivergenceLimits {
-    /// Checks the ranges: `max_tilt` in (0, pi/2) rad, `min_altitude` finite and >= 0,
-    /// `max_position_error` finite and > 0.
-    pub fn validate(&self) -> Result<(), crate::SimError> {
-        let err = |f: &str, detail: String| {
-            Err(crate::SimError::InvalidConfig {
-                field: format!("limits.{f}"),
-                detail,
-            })
-        };
-        if !(self.max_tilt > 0.0 && self.max_tilt < std::f64::consts::FRAC_PI_2) {
-            return err(
-                "max_tilt",
-                format!("{} rad must be in (0, pi/2)", self.max_tilt),
-            );
-        }
-        if !(self.min_altitude.is_finite() && self.min_altitude >= 0.0) {
-            return err(
-                "min_altitude",
-                format!("{} m must be finite and >= 0", self.min_altitude),
-            );
-        }
-        if !(self.max_position_error.is_finite() && self.max_position_error > 0.0) {
-            return err(
-                "max_position_error",
-                format!("{} m must be finite and > 0", self.max_position_error),
-            );
-        }
-        Ok(())
-    }
-}
-
-impl Default for DivergenceLimits {
-    fn default() -> Self {
-        Self {
-            max_tilt: 1.2,
-            min_altitude: 0.05,
-            max_position_error: 5.0,
-        }
-    }
-}
-
-/// What to run.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RunConfig {
-    /// Simulated duration (s).
-    pub duration: f64,
-    /// Control period (s).
-    pub control_dt: f64,
-    /// A frame is logged every this many control periods.
-    pub log_every: usize,
-    /// Gripper commands `(time, command)`.
-    pub gripper_events: Vec<(f64, GripperCommand)>,
-    /// Actuator effectiveness changes `(time, scale)`.
-    pub actuator_events: Vec<(f64, f64)>,
-    /// Divergence limits.
-    pub limits: DivergenceLimits,
-    /// Where the payload should end, for the placement error and the `placed` outcome.
-    pub payload_target: Option<PlaceTarget>,
-}
-
-impl RunConfig {
-    /// Control periods of the whole run.
-    pub fn steps(&self) -> usize {
-        // A float beyond usize saturates; callers bound the duration before running.
-        (self.duration / self.control_dt).round() as usize
-    }
-}
-
-/// How a run ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum StopKind {
-    /// It reached the scene's duration.
-    Completed,
-    /// The state left the divergence limits (NaN, crash, attitude, fly-away).
-    Diverged,
-    /// It was asked to stop (a signal) before its end.
-    Interrupted,
-    /// Something other than the dynamics failed: the reference or an output.
-    Error,
-}
-
-impl StopKind {
-    /// The snake_case name.
-    pub fn name(self) -> &'static str {
-        match self {
-            StopKind::Completed => "completed",
-            StopKind::Diverged => "diverged",
-            StopKind::Interrupted => "interrupted",
-            StopKind::Error => "error",
-        }
-    }
-}
-
-/// How and when a run ended.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Stop {
-    /// Which end.
-    pub kind: StopKind,
-    /// Why, in words.
-    pub reason: String,
-    /// Simulated time reached (s).
-    pub time_s: f64,
-}
-
-impl Stop {
-    /// Whether the run reached its end.
-    pub fn is_complete(&self) -> bool {
-        self.kind == StopKind::Completed
-    }
-}
-
-/// Why an observer wants the run to stop.
-#[derive(Debug, Clone, PartialEq)]
-pub enum StopRequest {
-    /// Interrupted from outside (a signal); the reason names it.
-    Interrupt(String),
-    /// An output failed (a full disk, a closed viewer).
-    Failure(String),
-}
-
-/// Events kept in [`RunOutput::events`]; later ones are counted, not stored, so memory stays
-/// bounded however long the run (they still reach the observer).
-pub const MAX_EVENTS: usize = 10_000;
-
-/// Everything a run produced, complete or not. Frames are not kept: the observer receives them.
-#[derive(Debug, Clone)]
-pub struct RunOutput {
-    /// Events, in time order (the first [`MAX_EVENTS`]).
-    pub events: Vec<Event>,
-    /// Events that happened beyond [`MAX_EVENTS`].
-    pub events_dropped: usize,
-    /// Control periods simulated.
-    pub steps: usize,
-    /// Frames given to the observer.
-    pub frames_logged: usize,
-    /// Simulated time reached (s).
-    pub sim_time: f64,
-    /// Wall-clock time of the loop (s).
-    pub wall_time: f64,
-    /// How the run ended.
-    pub stop: Stop,
-    /// Tracking, effort and saturation statistics over every control period.
-    pub stats: RunStats,
-    /// Payload results.
-    pub payload: PayloadMetrics,
-}
-
-/// Callbacks of a run (outputs, progress, live recording, interruption).
-pub trait RunObserver {
-    /// Called with every logged frame.
-    fn frame(&mut self, _step: u64, _frame: &Frame) {}
-    /// Called with every event.
-    fn event(&mut self, _event: &Event) {}
-    /// Called about every simulated 0.1 s.
-    fn progress(&mut self, _time: f64, _duration: f64) {}
-    /// Called once every control period, before it starts: `Some` stops the run there.
-    fn poll(&mut self) -> Option<StopRequest> {
-        None
-    }
-}
-
-/// An observer that does nothing.
-pub struct NoObserver;
-
-impl RunObserver for NoObserver {}
-
-/// An observer that keeps every frame in memory: for tests and short runs only (a long run
-/// streams its frames instead).
-#[derive(Debug, Default)]
-pub struct CollectFrames(pub Vec<Frame>);
-
-impl RunObserver for CollectFrames {
-    fn frame(&mut self, _step: u64, frame: &Frame) {
-        self.0.push(*frame);
-    }
-}
-
-/// The parts of a run.
-pub struct RunParts<'a> {
-    /// The robot.
-    pub robot: Arc<RobotModel>,
-    /// The engine.
-    pub plant: &'a mut dyn Plant,
-    /// The controller (sees only measurements).
-    pub controller: &'a mut dyn Controller,
-    /// The reference.
-    pub reference: &'a mut dyn ReferenceSource,
-    /// The sensors.
-    pub sensors: Sensors,
-    /// The wind, if any.
-    pub wind: Option<Wind>,
-}
-
-/// Runs the scene to its end or to divergence: [`Episode::run_with`] the controller
-/// ([`Episode::sense`], the controller, [`Episode::act`], every control period, with the
-/// observer polled before each).
-pub fn run(parts: RunParts<'_>, config: &RunConfig, observer: &mut dyn RunObserver) -> RunOutput {
-    let RunParts {
-        robot,
-        plant,
-        controller,
-        reference,
-        sensors,
-        wind,
-    } = parts;
-    Episode::new(
-        EpisodeParts {
-            robot,
-            plant: Box::new(plant),
-            reference: Box::new(reference),
-            sensors,
-            wind,
-        },
-        config,
-    )
-    .run_with(observer, |o| {
+/// Runs `episode` to its end with `controller`: [`run_with`] a control that cannot fail.
+pub fn run(
+    episode: Episode<'_>,
+    controller: &mut dyn Controller,
+    observer: &mut dyn RunObserver,
+) -> RunOutput {
+    run_with(episode, observer, |o| {
         Ok(controller.step(&o.measurement, &o.reference.reference))
     })
+}
+
+/// Runs `episode` to its end: every period the observer is polled (a request stops it there),
+/// the period opened, `control` asked for its output (an `Err` stops it there, e.g. a Python
+/// controller that raised), and the period closed with that output.
+pub fn run_with(
+    mut episode: Episode<'_>,
+    observer: &mut dyn RunObserver,
+    mut control: impl FnMut(&Observation) -> Result<ControlOutput, StopRequest>,
+) -> RunOutput {
+    while !episode.is_over() {
+        // poll: stop requests (signals, failed outputs)
+        if let Some(request) = observer.poll() {
+            episode.request_stop(request);
+            break;
+        }
+        // events, sense, reference
+        let Some(o) = episode.sense(observer) else {
+            break;
+        };
+        // control
+        match control(&o) {
+            // record, actuate + integrate, check
+            Ok(c) => episode.act(&c, observer),
+            Err(request) => {
+                episode.request_stop(request);
+                break;
+            }
+        }
+    }
+    episode.finish(observer)
 }

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use uam_model::record::Frame;
 use uam_run::simulate::{Overrides, Prepared, prepare, simulate};
-use uam_sim::runner::{CollectFrames, RunOutput};
+use uam_sim::run_types::{CollectFrames, RunOutput};
 
 pub fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
