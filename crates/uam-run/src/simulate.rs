@@ -18,7 +18,7 @@ use uam_sim::run_types::{RunConfig, RunObserver, RunOutput};
 use uam_sim::runner::run;
 use uam_sim::{AnalyticEngine, Plant, RapierPlant, RapierSetup};
 
-use crate::scene::{EngineKind, Scene, SceneError};
+use crate::scene::{EngineKind, FieldError, Scene, SceneError};
 
 /// Command-line overrides of a scene.
 #[derive(Debug, Clone, Default)]
@@ -142,9 +142,7 @@ pub fn prepare_with(
             PathBuf::from(label),
         ),
     };
-    let at = |(field, message): (String, String)| {
-        SceneError::at_field(&text, scene_path, &field, &message)
-    };
+    let at = |e: FieldError| e.at(&text, scene_path);
     let q0 = scene.start(&robot).map_err(at)?;
     scene.check_against_robot(&robot, &q0).map_err(at)?;
     let mut controller = scene.controller.clone();

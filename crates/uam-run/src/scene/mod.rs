@@ -1,0 +1,252 @@
+//! Scene files (`scenes/*.toml`): typed, `deny_unknown_fields`, with errors that name the file,
+//! the line and the field.
+//!
+//! - this module: the schema (every table and key of a scene file) and reading it;
+//! - [`locate`]: the span locator (the line of a dotted field, a TOML error's key);
+//! - [`validate`]: the checks that need no robot (ranges, order, times);
+//! - [`robot_checks`]: the checks against the robot, and the waypoints' reference;
+//! - [`error`]: [`SceneError`] (file, line, message) and [`FieldError`] (field, message).
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+use uam_control::ControllerConfig;
+use uam_control::trajectory::Waypoint;
+use uam_model::sensors::NoiseConfig;
+use uam_model::wind::WindConfig;
+use uam_sim::GripperCommand;
+use uam_sim::config::{GripperConfig, PayloadConfig, PhysicsConfig, StandConfig};
+use uam_sim::run_types::DivergenceLimits;
+
+pub mod error;
+pub mod locate;
+mod robot_checks;
+mod validate;
+
+pub use error::{FieldError, SceneError};
+pub use locate::{locate, toml_error};
+
+/// The robot with its payload may weigh at most this share of the rotors' summed maximum
+/// thrust, so that the controller keeps authority to accelerate and to reject disturbances.
+pub const THRUST_MARGIN: f64 = 0.8;
+
+/// Which plant runs the scene.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum EngineKind {
+    /// The Rapier multibody world with a contact grasp.
+    Rapier,
+    /// The RK4 analytic plant with the payload as a mass step (the paper's own setup).
+    Analytic,
+}
+
+impl EngineKind {
+    /// The name.
+    pub fn name(self) -> &'static str {
+        match self {
+            EngineKind::Rapier => "rapier",
+            EngineKind::Analytic => "analytic",
+        }
+    }
+
+    /// Parses a name (`rapier`, `analytic`).
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "rapier" => Some(EngineKind::Rapier),
+            "analytic" => Some(EngineKind::Analytic),
+            _ => None,
+        }
+    }
+}
+
+/// The longest scene name accepted (characters).
+pub const MAX_NAME_CHARS: usize = 200;
+
+/// A timed gripper command.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct GripperEvent {
+    /// Time (s).
+    pub time: f64,
+    /// What to do.
+    pub action: GripperCommand,
+}
+
+/// A timed change of the actuators' effectiveness (the paper: N becomes 0.9 N at 15 s).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ActuatorEvent {
+    /// Time (s).
+    pub time: f64,
+    /// Factor on every element of N (1 = nominal).
+    pub scale: f64,
+}
+
+/// The initial state.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct InitialState {
+    /// Generalized coordinates at rest; default: the IK of the first waypoint.
+    #[serde(default, deserialize_with = "uam_model::fixed_len::exact_opt")]
+    pub q: Option<[f64; 8]>,
+    /// Whether the gripper starts open.
+    #[serde(default = "default_open")]
+    pub gripper: GripperCommand,
+}
+
+fn default_open() -> GripperCommand {
+    GripperCommand::Open
+}
+
+impl Default for InitialState {
+    fn default() -> Self {
+        Self {
+            q: None,
+            gripper: GripperCommand::Open,
+        }
+    }
+}
+
+/// Output settings.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct OutputConfig {
+    /// Rate of logged frames: CSV rows, plot points, recorded scalars (Hz).
+    #[serde(default = "default_log_rate")]
+    pub log_rate: f64,
+    /// Rate of recorded transforms in Rerun (Hz).
+    #[serde(default = "default_transform_rate")]
+    pub transform_rate: f64,
+    /// Whether `uam run` draws PNG plots.
+    #[serde(default = "default_true")]
+    pub plots: bool,
+}
+
+fn default_log_rate() -> f64 {
+    100.0
+}
+fn default_transform_rate() -> f64 {
+    100.0
+}
+fn default_true() -> bool {
+    true
+}
+
+impl Default for OutputConfig {
+    fn default() -> Self {
+        Self {
+            log_rate: default_log_rate(),
+            transform_rate: default_transform_rate(),
+            plots: true,
+        }
+    }
+}
+
+/// A scene file.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// Short name: one line of at most [`MAX_NAME_CHARS`] characters.
+    pub name: String,
+    /// What the scene is about.
+    #[serde(default)]
+    pub description: String,
+    /// URDF of the robot, relative to the scene file (default: the bundled robot, found from
+    /// the working directory as `robot/aerial_manipulator.urdf`).
+    #[serde(default)]
+    pub robot: Option<PathBuf>,
+    /// Simulated time (s).
+    pub duration: f64,
+    /// Seed of every random process (noise, gusts).
+    pub seed: u64,
+    /// `rapier` or `analytic`.
+    pub engine: EngineKind,
+    /// Sensing and control rate (Hz).
+    #[serde(default = "default_control_rate")]
+    pub control_rate: f64,
+    /// Engine settings.
+    #[serde(default)]
+    pub physics: PhysicsConfig,
+    /// Initial state.
+    #[serde(default)]
+    pub initial: InitialState,
+    /// Controller.
+    pub controller: ControllerConfig,
+    /// Measurement noise on every signal.
+    #[serde(default = "no_noise")]
+    pub noise: NoiseConfig,
+    /// Wind (Eq. 35-37), if any.
+    #[serde(default)]
+    pub wind: Option<WindConfig>,
+    /// Actuator-loss events.
+    #[serde(default)]
+    pub actuator_loss: Vec<ActuatorEvent>,
+    /// Stands.
+    #[serde(default)]
+    pub stands: Vec<StandConfig>,
+    /// The payload, if any.
+    #[serde(default)]
+    pub payload: Option<PayloadConfig>,
+    /// The gripper servo.
+    #[serde(default)]
+    pub gripper: GripperConfig,
+    /// Gripper commands.
+    #[serde(default)]
+    pub gripper_events: Vec<GripperEvent>,
+    /// End-effector waypoints.
+    pub waypoints: Vec<Waypoint>,
+    /// When a run counts as diverged.
+    #[serde(default)]
+    pub limits: DivergenceLimits,
+    /// Outputs.
+    #[serde(default)]
+    pub outputs: OutputConfig,
+}
+
+fn default_control_rate() -> f64 {
+    1000.0
+}
+fn no_noise() -> NoiseConfig {
+    NoiseConfig::NONE
+}
+
+impl Scene {
+    /// Reads and checks a scene file.
+    pub fn load(path: &Path) -> Result<Self, SceneError> {
+        Self::parse(&Self::read_text(path)?, path)
+    }
+
+    /// Reads a scene file's text (for [`Scene::parse`] and [`SceneError::at_field`]): a
+    /// regular file of at most [`uam_model::input::MAX_INPUT_BYTES`].
+    pub fn read_text(path: &Path) -> Result<String, SceneError> {
+        uam_model::input::read_text(path).map_err(|e| SceneError {
+            path: path.to_path_buf(),
+            line: None,
+            message: e.to_string(),
+        })
+    }
+
+    /// Parses and checks a scene text (`path` for messages).
+    pub fn parse(text: &str, path: &Path) -> Result<Self, SceneError> {
+        let scene: Scene = toml::from_str(text).map_err(|e| {
+            let (line, message) = toml_error(text, &e);
+            SceneError {
+                path: path.to_path_buf(),
+                line,
+                message,
+            }
+        })?;
+        scene.validate().map_err(|e| e.at(text, path))?;
+        Ok(scene)
+    }
+
+    /// The control period (s).
+    pub fn control_dt(&self) -> f64 {
+        1.0 / self.control_rate
+    }
+
+    /// Control periods per logged frame.
+    pub fn log_every(&self) -> usize {
+        (self.control_rate / self.outputs.log_rate).round().max(1.0) as usize
+    }
+}

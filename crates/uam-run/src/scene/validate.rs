@@ -1,0 +1,163 @@
+//! The checks of a scene that need no robot: every value's range (docs/scenes.md), the
+//! waypoints' order, the events' times.
+
+use uam_model::math::wrap_angle;
+
+use super::{EngineKind, FieldError, MAX_NAME_CHARS, Scene};
+
+impl Scene {
+    /// Semantic checks that need no robot (ranges in docs/scenes.md); the error names the
+    /// field as a dotted path such as `limits.max_tilt`.
+    pub fn validate(&self) -> Result<(), FieldError> {
+        let err = |f: &str, m: String| Err(FieldError::new(f, m));
+        let chars = self.name.chars().count();
+        if chars > MAX_NAME_CHARS || self.name.chars().any(char::is_control) {
+            return err(
+                "name",
+                format!(
+                    "must be one line of at most {MAX_NAME_CHARS} characters (it titles plots, progress lines and recordings), not {chars} characters{}",
+                    if self.name.chars().any(char::is_control) {
+                        " with control characters"
+                    } else {
+                        ""
+                    }
+                ),
+            );
+        }
+        if !(self.duration.is_finite() && self.duration > 0.0) {
+            return err(
+                "duration",
+                format!("{} s must be finite and > 0", self.duration),
+            );
+        }
+        if !(self.control_rate.is_finite() && self.control_rate > 0.0) {
+            return err(
+                "control_rate",
+                format!("{} Hz must be finite and > 0", self.control_rate),
+            );
+        }
+        self.physics.validate()?;
+        let control_dt = 1.0 / self.control_rate;
+        let ratio = control_dt / self.physics.dt;
+        if self.engine == EngineKind::Rapier && (ratio.round() - ratio).abs() > 1e-6 {
+            return err(
+                "physics.dt",
+                format!(
+                    "the control period {control_dt} s must be a whole number of physics steps of {} s",
+                    self.physics.dt
+                ),
+            );
+        }
+        let o = &self.outputs;
+        if !(o.log_rate.is_finite() && o.log_rate > 0.0 && o.log_rate <= self.control_rate) {
+            return err(
+                "outputs.log_rate",
+                format!("{} Hz must be in (0, control_rate]", o.log_rate),
+            );
+        }
+        if !(o.transform_rate.is_finite() && o.transform_rate > 0.0) {
+            return err(
+                "outputs.transform_rate",
+                format!("{} Hz must be finite and > 0", o.transform_rate),
+            );
+        }
+        self.limits.validate()?;
+        self.controller.validate()?;
+        self.noise.validate()?;
+        if let Some(w) = &self.wind {
+            w.validate()?;
+        }
+        for (i, s) in self.stands.iter().enumerate() {
+            s.validate(i)?;
+        }
+        if let Some(p) = &self.payload {
+            p.validate(self.stands.len())?;
+        }
+        // Events: within the scene file's own duration (a shorter --duration may cut them).
+        let in_run = |t: f64| t.is_finite() && (0.0..=self.duration).contains(&t);
+        for (i, a) in self.actuator_loss.iter().enumerate() {
+            if !in_run(a.time) {
+                return err(
+                    &format!("actuator_loss[{i}].time"),
+                    format!(
+                        "{} s must be within [0, {}] s (duration)",
+                        a.time, self.duration
+                    ),
+                );
+            }
+            if !(a.scale.is_finite() && a.scale > 0.0 && a.scale <= 2.0) {
+                return err(
+                    &format!("actuator_loss[{i}].scale"),
+                    format!("{} must be in (0, 2]", a.scale),
+                );
+            }
+        }
+        for (i, g) in self.gripper_events.iter().enumerate() {
+            if !in_run(g.time) {
+                return err(
+                    &format!("gripper_events[{i}].time"),
+                    format!(
+                        "{} s must be within [0, {}] s (duration)",
+                        g.time, self.duration
+                    ),
+                );
+            }
+        }
+        if self.waypoints.is_empty() {
+            return err("waypoints", "needs at least one waypoint".into());
+        }
+        for (i, w) in self.waypoints.iter().enumerate() {
+            let f = |k: &str| format!("waypoints[{i}].{k}");
+            if !(w.time.is_finite() && w.time >= 0.0) {
+                return err(&f("time"), format!("{} s must be finite and >= 0", w.time));
+            }
+            if let Some(prev) = i.checked_sub(1).map(|p| self.waypoints[p].time)
+                && w.time <= prev
+            {
+                return err(
+                    &f("time"),
+                    format!(
+                        "{} s must be after waypoint {} ({prev} s): times increase strictly",
+                        w.time,
+                        i - 1
+                    ),
+                );
+            }
+            if w.position.iter().any(|x| !x.is_finite()) {
+                return err(&f("position"), "contains a non-finite number".into());
+            }
+            if w.position[2] <= 0.0 {
+                return err(
+                    &f("position"),
+                    format!(
+                        "the tool point at z = {} m must be above the ground (z > 0)",
+                        w.position[2]
+                    ),
+                );
+            }
+            if w.euler_zyx.iter().any(|x| !x.is_finite()) {
+                return err(&f("euler_zyx"), "contains a non-finite number".into());
+            }
+        }
+        if let Some(q) = &self.initial.q {
+            if let Some(i) = q.iter().position(|x| !x.is_finite()) {
+                return err(
+                    &format!("initial.q[{i}]"),
+                    format!("{} must be finite", q[i]),
+                );
+            }
+            for (i, name) in [(4, "pitch"), (5, "roll")] {
+                if wrap_angle(q[i]).abs() >= self.limits.max_tilt {
+                    return err(
+                        &format!("initial.q[{i}]"),
+                        format!(
+                            "{name} {} rad must be below limits.max_tilt = {} rad",
+                            q[i], self.limits.max_tilt
+                        ),
+                    );
+                }
+            }
+        }
+        Ok(())
+    }
+}
