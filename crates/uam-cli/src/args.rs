@@ -82,6 +82,7 @@ named_value_enum!(
     ]
 );
 
+#[cfg(feature = "render")]
 named_value_enum!(
     /// `--camera`: `chase`, `fixed` or `side`.
     CameraArg,

@@ -9,9 +9,14 @@
 
 mod args;
 mod batch_progress;
+mod features;
 mod fuzzy_cmds;
 mod model_cmds;
 mod progress;
+mod recording;
+#[cfg(not(feature = "render"))]
+mod render_absent;
+#[cfg(feature = "render")]
 mod render_cmds;
 mod run_cmds;
 mod signals;
@@ -20,10 +25,13 @@ mod study_cmds;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+// Without the `render` feature, `uam render` is listed and refuses to run.
+#[cfg(not(feature = "render"))]
+use render_absent as render_cmds;
 
 /// uam: simulate and control an unmanned aerial manipulator.
 #[derive(Debug, Parser)]
-#[command(name = "uam", version, about, long_about = None, arg_required_else_help = true)]
+#[command(name = "uam", version = features::version(), about, long_about = None, arg_required_else_help = true)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -69,6 +77,10 @@ enum Command {
     ValidateDynamics(run_cmds::ValidateArgs),
     /// Render a scene (or a saved run) off-screen to an MP4 video or PNG frames.
     #[command(allow_negative_numbers = true)]
+    #[cfg_attr(
+        not(feature = "render"),
+        command(after_help = "Not in this build: it needs the `render` feature (a default one).")
+    )]
     Render(render_cmds::RenderArgs),
 }
 
@@ -122,6 +134,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
     Ok(())
 }
 
+#[cfg(feature = "render")]
 /// Gives the process a private runtime folder when `XDG_RUNTIME_DIR` is unset or unusable, so
 /// that graphics loaders (Vulkan, EGL) do not print "error: XDG_RUNTIME_DIR is invalid" on a
 /// run that succeeds.
@@ -169,6 +182,7 @@ fn main() -> ExitCode {
             };
         }
     };
+    #[cfg(feature = "render")]
     if matches!(cli.command, Command::Render(_)) {
         runtime_dir();
     }

@@ -2,11 +2,9 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::Context;
 use serde_json::{Value, json};
 use uam_control::ControllerKind;
 use uam_model::record::Frame;
-use uam_record::{RecordOptions, RecordSink, Recorder};
 use uam_run::plots::{Run, draw_all};
 use uam_run::simulate::{Prepared, prepare, simulate};
 use uam_run::summary::{RunSummary, SUMMARY_FILE};
@@ -18,6 +16,7 @@ use uam_sim::validation::{ACCELERATION_TOLERANCE, MASS_MATRIX_TOLERANCE, validat
 use crate::Failure;
 use crate::args::{ControllerArg, OverrideArgs, RobotArg};
 use crate::progress::Progress;
+use crate::recording::{Recording, Target};
 use crate::signals;
 
 /// Options shared by `run` and `compare`.
@@ -89,7 +88,7 @@ pub(crate) struct ValidateArgs {
 /// for, progress on stderr; and whether to stop (a signal, a failed output).
 struct Sink {
     csv: Option<timeseries::Writer>,
-    recorder: Option<Recorder>,
+    recorder: Option<Recording>,
     progress: Progress,
     /// The first output failure: it stops the run.
     failure: Option<String>,
@@ -104,18 +103,18 @@ impl RunObserver for Sink {
             self.failure.get_or_insert(format!("{e:#}"));
         }
         if let Some(r) = &mut self.recorder
-            && let Err(e) = r.log_frame(step, frame)
+            && let Err(e) = r.frame(step, frame)
         {
-            self.record_error.get_or_insert(e.to_string());
+            self.record_error.get_or_insert(e);
             self.recorder = None;
         }
     }
 
     fn event(&mut self, event: &uam_model::record::Event) {
         if let Some(r) = &mut self.recorder
-            && let Err(e) = r.log_event(event)
+            && let Err(e) = r.event(event)
         {
-            self.record_error.get_or_insert(e.to_string());
+            self.record_error.get_or_insert(e);
             self.recorder = None;
         }
     }
@@ -145,30 +144,16 @@ fn run_into(
     p: &Prepared,
     dir: &Path,
     label: &str,
-    record: Option<(RecordSink, RecordOptions)>,
+    record: Option<Target>,
     plots: bool,
 ) -> Result<Finished, Failure> {
     warn_robot(p);
     let _lock = output::lock_folder(dir, &command_line())?;
     output::prepare_run_dir(dir)?;
     let csv_path = dir.join(timeseries::TIMESERIES_FILE);
-    let recorder = match record {
-        Some((sink, options)) => {
-            // A recording inside the output folder may sit in a subfolder of it.
-            if let RecordSink::File(f) = &sink
-                && let Some(parent) = f.parent().filter(|d| d.starts_with(dir))
-            {
-                std::fs::create_dir_all(parent)
-                    .with_context(|| format!("--rerun: cannot create {}", parent.display()))?;
-            }
-            let what = sink.describe();
-            Some(
-                Recorder::create(sink, &p.robot, &p.layout, options)
-                    .with_context(|| format!("--rerun {what}"))?,
-            )
-        }
-        None => None,
-    };
+    let recorder = record
+        .map(|target| Recording::create(target, p, dir))
+        .transpose()?;
     let mut sink = Sink {
         csv: Some(timeseries::Writer::create(&csv_path)?),
         recorder,
@@ -196,7 +181,7 @@ fn run_into(
     if let Some(rec) = sink.recorder.take()
         && let Err(e) = rec.finish()
     {
-        sink.record_error.get_or_insert(e.to_string());
+        sink.record_error.get_or_insert(e);
     }
     let write_summary = |s: &RunSummary| -> anyhow::Result<()> {
         let text = serde_json::to_string_pretty(s)?;
@@ -318,6 +303,7 @@ fn ended(name: &str, stop: &Stop, dir: &Path) -> Result<(), Failure> {
 
 pub(crate) fn run(a: &RunArgs) -> Result<Value, Failure> {
     let s = &a.scene;
+    let record = Target::from_flags(a.rerun.as_deref(), a.rerun_connect.as_deref())?;
     let p = with_gains(
         prepare(
             &s.scene,
@@ -326,22 +312,6 @@ pub(crate) fn run(a: &RunArgs) -> Result<Value, Failure> {
         )?,
         &s.gains,
     )?;
-    let sink = match (&a.rerun, &a.rerun_connect) {
-        (Some(f), _) => Some(RecordSink::File(f.clone())),
-        (None, Some(url)) => Some(RecordSink::Connect((!url.is_empty()).then(|| url.clone()))),
-        (None, None) => None,
-    };
-    let record = sink.map(|sink| {
-        (
-            sink,
-            RecordOptions {
-                transform_rate_hz: p.scene.outputs.transform_rate,
-                scalar_rate_hz: p.scene.outputs.log_rate,
-                recording_name: Some(format!("{} ({})", p.scene.name, p.controller.kind.name())),
-                ..RecordOptions::default()
-            },
-        )
-    });
     let also: Vec<(&str, &Path)> = a.rerun.iter().map(|f| ("--rerun", f.as_path())).collect();
     check_outputs(&p, &s.out, s.gains.as_deref(), &also)?;
     signals::install()?;
