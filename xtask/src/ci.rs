@@ -1,5 +1,6 @@
 //! `cargo xtask ci`: exactly what CI runs, in order: format check, lints, layering, tests,
-//! the patched dependencies' tests, the Python package's tests.
+//! the headless CLI (built without its default features and checked), the patched
+//! dependencies' tests, the Python package's tests.
 
 use crate::{cargo, run};
 
@@ -23,6 +24,7 @@ pub fn main() -> Result<(), String> {
     let mut test = cargo();
     test.args(["test", "--release", "--workspace"]);
     run(test)?;
+    crate::headless::main()?;
     crate::vendor::main()?;
     crate::python::main()
 }

@@ -3,7 +3,8 @@
 //! The analytic model depends on nalgebra, urdf-rs, serde, thiserror and toml only; control
 //! depends on the model; the engine on the model (never on control); render and record read
 //! plain records and know nothing of the physics engine; scenes and runs (`uam-run`) tie model,
-//! control and engine together without a visualizer or a command line; only the CLI adds them.
+//! control and engine together without a visualizer or a command line; only the CLI adds them,
+//! each behind a default feature (without them, its tree has neither Rerun nor wgpu).
 
 use std::collections::BTreeSet;
 
@@ -192,7 +193,10 @@ pub fn check() -> Result<Vec<String>, String> {
                 .exists()
         })
         .collect();
-    check_graph(&present, &CargoTree)
+    let mut violations = check_graph(&present, &CargoTree)?;
+    // The CLI without its default features: neither Rerun nor wgpu.
+    violations.extend(crate::headless::tree_violations()?);
+    Ok(violations)
 }
 
 /// The subcommand.

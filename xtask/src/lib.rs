@@ -2,6 +2,7 @@
 //! task shells out to cargo.
 
 pub mod ci;
+pub mod headless;
 pub mod layers;
 pub mod python;
 pub mod vendor;
@@ -17,10 +18,20 @@ pub fn workspace_root() -> PathBuf {
         .to_path_buf()
 }
 
-/// The cargo that runs us (or `cargo`).
+/// The cargo that runs us (or `cargo`), in the environment of a plain `cargo` in a shell:
+/// without the package variables that `cargo run` set for xtask (`CARGO_MANIFEST_DIR`,
+/// `CARGO_PKG_NAME`, ...). A build script that watches one of them (ring's does) would
+/// otherwise rebuild, with everything above it (Rerun's SDK, uam-record, uam-cli), each time
+/// the workspace is built alternately by `cargo xtask` and by `cargo` itself.
 pub fn cargo() -> Command {
     let mut c = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
     c.current_dir(workspace_root());
+    for (k, _) in std::env::vars_os() {
+        let k = k.to_string_lossy();
+        if k.starts_with("CARGO_PKG_") || k.starts_with("CARGO_MANIFEST_") {
+            c.env_remove(k.as_ref());
+        }
+    }
     c
 }
 

@@ -53,10 +53,11 @@ pub(crate) struct RunArgs {
     /// Controller (default: the scene's).
     #[arg(long, value_enum)]
     controller: Option<ControllerArg>,
-    /// Save a Rerun recording (timeline `sim_time`, sequence `step`).
+    /// Save a Rerun recording (timeline `sim_time`, sequence `step`; feature `rerun`).
     #[arg(long, value_name = "FILE.rrd")]
     rerun: Option<PathBuf>,
-    /// Stream to a running Rerun viewer (default URL rerun+http://127.0.0.1:9876/proxy).
+    /// Stream to a running Rerun viewer (default URL rerun+http://127.0.0.1:9876/proxy;
+    /// feature `rerun`).
     #[arg(long, value_name = "URL", num_args = 0..=1, default_missing_value = "", conflicts_with = "rerun")]
     rerun_connect: Option<String>,
 }
