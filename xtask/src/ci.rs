@@ -1,4 +1,5 @@
-//! `cargo xtask ci`: exactly what CI runs, in order: format check, lints, layering, tests,
+//! `cargo xtask ci`: exactly what CI runs, in order: format check, layering, lints (with and
+//! without the CLI's default features), tests,
 //! the headless CLI (built without its default features and checked), the patched
 //! dependencies' tests, the Python package's tests.
 
@@ -10,17 +11,16 @@ pub fn main() -> Result<(), String> {
     fmt.args(["fmt", "--all", "--", "--check"]);
     run(fmt)?;
     crate::layers::main()?;
-    let mut clippy = cargo();
-    clippy.args([
-        "clippy",
-        "--release",
-        "--workspace",
-        "--all-targets",
-        "--",
-        "-D",
-        "warnings",
-    ]);
-    run(clippy)?;
+    // Both builds of the CLI: with its default features and without (`cargo xtask headless`);
+    // the second checks uam-cli again and nothing else.
+    for features in [&[][..], &["--no-default-features"][..]] {
+        let mut clippy = cargo();
+        clippy
+            .args(["clippy", "--release", "--workspace", "--all-targets"])
+            .args(features)
+            .args(["--", "-D", "warnings"]);
+        run(clippy)?;
+    }
     let mut test = cargo();
     test.args(["test", "--release", "--workspace"]);
     run(test)?;
