@@ -37,11 +37,19 @@ pub fn cargo() -> Command {
 
 /// Runs a command, echoing it, and fails with its exit status.
 pub fn run(mut c: Command) -> Result<(), String> {
-    eprintln!("+ {c:?}");
-    let status = c.status().map_err(|e| format!("cannot start {c:?}: {e}"))?;
+    // The program and its arguments, without the variables `cargo()` removes.
+    let shown = std::iter::once(c.get_program())
+        .chain(c.get_args())
+        .map(|a| format!("{a:?}"))
+        .collect::<Vec<_>>()
+        .join(" ");
+    eprintln!("+ {shown}");
+    let status = c
+        .status()
+        .map_err(|e| format!("cannot start {shown}: {e}"))?;
     if status.success() {
         Ok(())
     } else {
-        Err(format!("{c:?} failed with {status}"))
+        Err(format!("{shown} failed with {status}"))
     }
 }
