@@ -9,7 +9,7 @@ use std::path::Path;
 
 use anyhow::{Context, anyhow};
 use uam_control::ControllerKind;
-use uam_sim::runner::StopKind;
+use uam_sim::run_types::StopKind;
 
 use crate::metric::Kind;
 pub use crate::metric::Metric;

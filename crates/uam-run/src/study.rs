@@ -14,7 +14,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 use uam_control::ControllerKind;
-use uam_sim::runner::StopKind;
+use uam_sim::run_types::StopKind;
 
 use crate::metric::{Better, Metric};
 use crate::run_table::RunRow;
