@@ -446,7 +446,7 @@ impl<'a> Episode<'a> {
             self.ended = Some((StopKind::Diverged, reason));
             return;
         }
-        if o.step % self.progress_every == 0 {
+        if o.step.is_multiple_of(self.progress_every) {
             observer.progress(o.time, self.config.duration);
         }
     }
