@@ -1,6 +1,7 @@
 """The step API: the built-in controller stepped from Python is the run; a Python PD holds
 the hover scene; truth and measurement are apart."""
 
+import json
 import sys
 
 import numpy as np
@@ -28,6 +29,26 @@ def test_reset_is_deterministic_and_the_seed_matters(in_root):
     assert all(np.array_equal(x, y) for x, y in zip(a, b))
     assert not all(np.array_equal(x, y) for x, y in zip(a, c))
     assert sim.seed == 4
+
+
+def test_reset_with_a_seed_is_a_fresh_sim_with_that_seed(in_root):
+    # A second episode started by reset(seed) is the episode a new Sim of that seed runs:
+    # nothing of the first episode (the engine, the noise and wind streams, the controller's
+    # filters) carries over.
+    reset = uam.Sim(uam.Scene.load("scenes/paper.toml", duration=0.3, engine="analytic"))
+    for _ in range(100):
+        reset.step_controller()
+    reset.reset(seed=5)
+    a = [reset.step_controller().measurement.signals for _ in range(200)]
+    fresh = uam.Sim(uam.Scene.load("scenes/paper.toml", duration=0.3, engine="analytic", seed=5))
+    b = [fresh.step_controller().measurement.signals for _ in range(200)]
+    assert all(np.array_equal(x, y) for x, y in zip(a, b))
+    assert np.array_equal(reset.truth().q, fresh.truth().q)
+    summaries = [json.loads(s.summary_json()) for s in (reset, fresh)]
+    for s in summaries:
+        for k in ("wall_time_s", "real_time_factor"):  # the clock's, not the run's
+            del s[k]
+    assert summaries[0] == summaries[1]
 
 
 def test_truth_is_not_the_measurement(in_root):
