@@ -210,8 +210,9 @@ pub struct ReferenceError {
     pub source: Box<dyn std::error::Error + Send + Sync>,
 }
 
-/// Something that gives the reference at any time (a trajectory).
-pub trait ReferenceSource {
+/// Something that gives the reference at any time (a trajectory). `Send`, so that a run
+/// (an `Episode`) can be stepped on a worker thread (the Python package's `VecEnv`).
+pub trait ReferenceSource: Send {
     /// The reference at time `t` (s); the error says why there is none.
     fn sample(&mut self, t: f64) -> Result<ReferencePoint, ReferenceError>;
 }

@@ -59,8 +59,9 @@ pub struct PlantState {
     pub applied: Vector6,
 }
 
-/// An engine the run loop can drive.
-pub trait Plant {
+/// An engine the run loop can drive. `Send`, so that a run (an `Episode`) can be stepped on a
+/// worker thread (the Python package's `VecEnv`).
+pub trait Plant: Send {
     /// The state now (before the first step: the initial state).
     fn state(&self) -> PlantState;
     /// Scales every actuator from now on (1 nominal; paper: 0.9).
