@@ -1,9 +1,11 @@
 //! `uam._uam`: the native half of the `uam` Python package. The model (`Robot`), scenes
-//! (`Scene`), whole runs (`run`), a step API (`Sim`) and sweeps (`sweep`), over the workspace's
-//! crates; the pure-Python half (`uam/`) adds results, the Gymnasium environment and stubs.
+//! (`Scene`), whole runs (`run`), a step API (`Sim`), sweeps (`sweep`) and the Gymnasium task
+//! in batches (`GraspBatch`), over the workspace's crates; the pure-Python half (`uam/`) adds
+//! results, the Gymnasium environments and stubs.
 
 mod convert;
 mod errors;
+mod grasp;
 mod robot;
 mod run;
 mod scene;
@@ -11,6 +13,7 @@ mod signals;
 mod sim;
 mod sweep;
 mod types;
+mod vec_env;
 
 use pyo3::prelude::*;
 
@@ -34,6 +37,7 @@ fn _uam(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<types::Observation>()?;
     m.add_class::<types::Truth>()?;
     m.add_class::<sim::Sim>()?;
+    m.add_class::<vec_env::GraspBatch>()?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
     Ok(())

@@ -21,15 +21,18 @@ use crate::run::outside_diagnostics;
 use crate::scene::Scene;
 use crate::types::{Observation, Truth};
 
-struct Live {
-    episode: Episode<'static>,
-    controller: DobController,
+/// One episode in progress and the controller that may close its periods: the state that
+/// `Sim` and the grasp task (`grasp.rs`) step.
+pub(crate) struct Live {
+    pub(crate) episode: Episode<'static>,
+    pub(crate) controller: DobController,
     /// The observation the next step acts on (the last one once the episode is over).
-    observation: EpisodeObservation,
-    last_u: Vector6,
+    pub(crate) observation: EpisodeObservation,
+    /// The command of the last step, before the engine's clamp (N, N m).
+    pub(crate) last_u: Vector6,
 }
 
-/// A scene, stepped from Python. Not shared between threads.
+/// A simulator of a scene, stepped from Python. Not shared between threads.
 #[pyclass(unsendable, module = "uam._uam")]
 pub(crate) struct Sim {
     prepared: Arc<Prepared>,
@@ -38,31 +41,64 @@ pub(crate) struct Sim {
     live: Live,
 }
 
-fn start(p: &Prepared) -> anyhow::Result<Live> {
-    let (mut episode, controller) = build(p)?;
-    let observation = episode
-        .sense(&mut NoObserver)
-        .ok_or_else(|| anyhow::anyhow!("the scene has no first control period"))?;
-    Ok(Live {
-        episode,
-        controller,
-        observation,
-        last_u: Vector6::zeros(),
-    })
+impl Live {
+    /// The episode of `p` at its start, its first period open.
+    pub(crate) fn start(p: &Prepared) -> anyhow::Result<Self> {
+        let (mut episode, controller) = build(p)?;
+        let observation = episode
+            .sense(&mut NoObserver)
+            .ok_or_else(|| anyhow::anyhow!("the scene has no first control period"))?;
+        Ok(Self {
+            episode,
+            controller,
+            observation,
+            last_u: Vector6::zeros(),
+        })
+    }
+
+    /// Whether the gripper's last command (or the scene's initial one) is to close.
+    pub(crate) fn gripper_closed(&self, p: &Prepared) -> bool {
+        self.episode
+            .last_gripper_command()
+            .unwrap_or(p.scene.initial.gripper)
+            == GripperCommand::Close
+    }
+
+    /// Closes the open period with `c`, opens the next one.
+    fn advance(&mut self, c: ControlOutput) {
+        self.last_u = c.u;
+        self.episode.act(&c, &mut NoObserver);
+        if let Some(o) = self.episode.sense(&mut NoObserver) {
+            self.observation = o;
+        } else if let Some(o) = self.episode.observe_now() {
+            self.observation = o;
+        }
+    }
+
+    /// One period holding `u` (N, N m; the engine clamps it).
+    pub(crate) fn step_u(&mut self, p: &Prepared, u: Vector6) {
+        let diagnostics = outside_diagnostics(p, &self.observation, &u);
+        self.advance(ControlOutput { u, diagnostics });
+    }
+
+    /// One period with the built-in controller's command, plus `residual` (N, N m) if given.
+    pub(crate) fn step_controller(&mut self, p: &Prepared, residual: Option<Vector6>) {
+        let o = self.observation;
+        let mut c = self.controller.step(&o.measurement, &o.reference.reference);
+        if let Some(extra) = residual {
+            c.u += extra;
+            c.diagnostics.saturated = c.diagnostics.saturated || p.robot.clamp_inputs(&c.u) != c.u;
+        }
+        self.advance(c);
+    }
 }
 
 impl Sim {
     fn observation(&self) -> Observation {
-        let closed = self
-            .live
-            .episode
-            .last_gripper_command()
-            .unwrap_or(self.current.scene.initial.gripper)
-            == GripperCommand::Close;
         Observation {
             o: self.live.observation,
             gripper: self.live.episode.state().gripper,
-            gripper_closed: closed,
+            gripper_closed: self.live.gripper_closed(&self.current),
         }
     }
 
@@ -75,19 +111,6 @@ impl Sim {
         }
         Ok(())
     }
-
-    /// Closes the open period with `c`, opens the next one.
-    fn advance(&mut self, c: ControlOutput) -> Observation {
-        let live = &mut self.live;
-        live.last_u = c.u;
-        live.episode.act(&c, &mut NoObserver);
-        if let Some(o) = live.episode.sense(&mut NoObserver) {
-            live.observation = o;
-        } else if let Some(o) = live.episode.observe_now() {
-            live.observation = o;
-        }
-        self.observation()
-    }
 }
 
 #[pymethods]
@@ -96,7 +119,7 @@ impl Sim {
     #[new]
     fn new(scene: &Scene) -> PyResult<Self> {
         let current = (*scene.prepared).clone();
-        let live = start(&current).or_value_error()?;
+        let live = Live::start(&current).or_value_error()?;
         Ok(Self {
             prepared: scene.prepared.clone(),
             current,
@@ -112,7 +135,7 @@ impl Sim {
         if let Some(s) = opt_u64("seed", seed)? {
             p.scene.seed = s;
         }
-        self.live = start(&p).or_value_error()?;
+        self.live = Live::start(&p).or_value_error()?;
         self.current = p;
         Ok(self.observation())
     }
@@ -122,8 +145,8 @@ impl Sim {
     fn step(&mut self, u: &Bound<'_, PyAny>) -> PyResult<Observation> {
         self.check_running()?;
         let u = Vector6::from_column_slice(&vector::<6>("u", u)?);
-        let diagnostics = outside_diagnostics(&self.current, &self.live.observation, &u);
-        Ok(self.advance(ControlOutput { u, diagnostics }))
+        self.live.step_u(&self.current, u);
+        Ok(self.observation())
     }
 
     /// One control period with the built-in controller's command, plus `residual` (6 values,
@@ -132,20 +155,11 @@ impl Sim {
     fn step_controller(&mut self, residual: Option<&Bound<'_, PyAny>>) -> PyResult<Observation> {
         self.check_running()?;
         let extra = match residual {
-            Some(r) => Vector6::from_column_slice(&vector::<6>("residual", r)?),
-            None => Vector6::zeros(),
+            Some(r) => Some(Vector6::from_column_slice(&vector::<6>("residual", r)?)),
+            None => None,
         };
-        let o = self.live.observation;
-        let mut c = self
-            .live
-            .controller
-            .step(&o.measurement, &o.reference.reference);
-        if residual.is_some() {
-            c.u += extra;
-            c.diagnostics.saturated =
-                c.diagnostics.saturated || self.current.robot.clamp_inputs(&c.u) != c.u;
-        }
-        Ok(self.advance(c))
+        self.live.step_controller(&self.current, extra);
+        Ok(self.observation())
     }
 
     /// The built-in controller's command for the current observation, without stepping

@@ -252,3 +252,13 @@ def sweep(
     result = SweepResult(columns, None if tmp is not None else folder)
     _raise_with(error, result)
     return result
+
+
+def __getattr__(name: str) -> Any:
+    # `uam.VecEnv` is a gymnasium VectorEnv: imported on first use, so that `import uam`
+    # does not need gymnasium.
+    if name == "VecEnv":
+        from .vector import VecEnv
+
+        return VecEnv
+    raise AttributeError(f"module 'uam' has no attribute {name!r}")

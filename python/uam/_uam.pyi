@@ -1,7 +1,7 @@
 """Type stubs of the native module ``uam._uam`` (re-exported by ``uam``)."""
 
 from os import PathLike
-from typing import Callable, Dict, List, Optional, Sequence, Tuple, Union, final
+from typing import Callable, ClassVar, Dict, List, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
@@ -9,7 +9,7 @@ import numpy.typing as npt
 _Vector = Union[Sequence[float], npt.NDArray[np.float64]]
 _Path = Union[str, PathLike[str]]
 
-__all__ = ["COORDINATES", "COORDINATE_UNITS", "INPUTS", "MEASURED", "Measurement", "Observation", "Reference", "Robot", "Scene", "Sim", "TASK", "TIMESERIES_COLUMNS", "Truth", "__version__", "run", "sweep"]
+__all__ = ["COORDINATES", "COORDINATE_UNITS", "GraspBatch", "INPUTS", "MEASURED", "Measurement", "Observation", "Reference", "Robot", "Scene", "Sim", "TASK", "TIMESERIES_COLUMNS", "Truth", "__version__", "run", "sweep"]
 
 __version__: str
 COORDINATES: List[str]
@@ -213,6 +213,62 @@ class Sim:
     @property
     def input_limits(self) -> List[Tuple[float, float]]: ...
     def summary_json(self) -> str: ...
+
+@final
+class GraspBatch:
+    """``num_envs`` copies of the grasp task stepped together in Rust (``uam.VecEnv``)."""
+
+    STOP_KINDS: ClassVar[List[str]]
+    def __new__(
+        cls,
+        scene: Scene,
+        num_envs: int,
+        action: str,
+        residual_scale: float,
+        position_weight: float,
+        attitude_weight: float,
+        saturation_penalty: float,
+        hold_bonus: float,
+        threads: Optional[int] = None,
+    ) -> GraspBatch: ...
+    def reset(self, seeds: npt.NDArray[np.uint64]) -> None: ...
+    def step(
+        self,
+        actions: npt.NDArray[np.float64],
+        reset: npt.NDArray[np.bool_],
+        seeds: npt.NDArray[np.uint64],
+    ) -> None: ...
+    @property
+    def num_envs(self) -> int: ...
+    @property
+    def threads(self) -> int: ...
+    def stop_reason(self, i: int) -> str: ...
+    @property
+    def observations(self) -> npt.NDArray[np.float32]: ...
+    @property
+    def rewards(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def terminated(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def truncated(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def time(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def position_error_m(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def attitude_error_rad(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def saturated(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def held(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def dropped(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def stop(self) -> npt.NDArray[np.int8]: ...
+    @property
+    def was_reset(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def seed(self) -> npt.NDArray[np.uint64]: ...
 
 def run(
     scene: Scene,

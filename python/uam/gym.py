@@ -18,13 +18,15 @@ saturation_penalty * [an input at its limit] + hold_bonus * [the payload held]``
 Euler angles' differences wrapped), both from the ground truth. An episode is
 ``terminated`` when the run diverges (or fails) or the payload, once held, is dropped while
 the gripper is closed, and ``truncated`` at the scene's duration.
+
+The action mapping, the observation, the reward and the episode's ends are computed in Rust
+(``python/src/grasp.rs``), the same code for this environment (a batch of one) and for
+``uam.VecEnv`` (``num_envs`` copies stepped together, ``uam/vector.py``).
 """
 
 from __future__ import annotations
 
-import math
-import os
-from typing import Any, Dict, Optional, Tuple
+from typing import Any, Dict, Optional
 
 import numpy as np
 
@@ -34,13 +36,13 @@ try:
 except ImportError as e:  # pragma: no cover - exercised only without gymnasium
     raise ImportError("uam.gym needs gymnasium: pip install gymnasium") from e
 
-from . import MEASURED, Robot, Scene, Sim
+from . import MEASURED, Robot, _scene
+from ._uam import GraspBatch
 
 __all__ = ["AerialGraspEnv"]
 
-
-def _wrap(a: np.ndarray) -> np.ndarray:
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
+#: The seeds of episodes are drawn from the environment's ``np_random`` in [0, 2^63 - 1).
+SEED_BOUND = 2**63 - 1
 
 
 class AerialGraspEnv(gym.Env):
@@ -70,98 +72,64 @@ class AerialGraspEnv(gym.Env):
     ):
         if action not in ("direct", "residual"):
             raise ValueError(f"action `{action}`: expected `direct` or `residual`")
-        if not (residual_scale > 0 and math.isfinite(residual_scale)):
-            raise ValueError(f"residual_scale {residual_scale}: must be a positive number")
-        if isinstance(scene, Scene):
-            if overrides:
-                raise ValueError(
-                    "overrides (" + ", ".join(sorted(overrides)) + ") go to Scene.load, "
-                    "not to an already loaded Scene"
-                )
-            self.scene = scene
-        else:
-            self.scene = Scene.load(os.fspath(scene), **overrides)
+        self.scene = _scene(scene, overrides)
         self.mode = action
-        self.residual_scale = float(residual_scale)
-        self.weights = (float(position_weight), float(attitude_weight))
-        self.saturation_penalty = float(saturation_penalty)
-        self.hold_bonus = float(hold_bonus)
         self.robot: Robot = self.scene.robot
-        self.sim = Sim(self.scene)
-        limits = np.array(self.sim.input_limits, dtype=np.float64)
-        self._low, self._high = limits[:, 0], limits[:, 1]
-        self._mid = 0.5 * (self._low + self._high)
-        self._half = 0.5 * (self._high - self._low)
+        self._batch = GraspBatch(
+            self.scene,
+            1,
+            action,
+            float(residual_scale),
+            float(position_weight),
+            float(attitude_weight),
+            float(saturation_penalty),
+            float(hold_bonus),
+            threads=1,
+        )
+        self._stepped = np.zeros(1, dtype=np.bool_)
+        self._seeds = np.zeros(1, dtype=np.uint64)
         self.action_space = spaces.Box(-1.0, 1.0, shape=(6,), dtype=np.float32)
         n = len(self.OBSERVATION_NAMES)
         self.observation_space = spaces.Box(-np.inf, np.inf, shape=(n,), dtype=np.float32)
-        self._was_held = False
-
-    # -- helpers -------------------------------------------------------------------------
-
-    @staticmethod
-    def _vector(obs) -> np.ndarray:
-        m, r = obs.measurement, obs.reference
-        return np.concatenate(
-            [m.signals, r.q, r.qd, [obs.gripper, 1.0 if obs.gripper_closed else 0.0]]
-        ).astype(np.float32)
-
-    def _errors(self, obs) -> Tuple[float, float]:
-        truth = self.sim.truth()
-        pose = self.robot.fk(truth.q)
-        r = obs.reference
-        e_p = float(np.linalg.norm(pose["position"] - r.ee_position))
-        e_r = float(np.linalg.norm(_wrap(pose["euler_zyx"] - r.ee_euler)))
-        return e_p, e_r
 
     # -- the Gymnasium API ---------------------------------------------------------------
 
     def reset(self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None):
         super().reset(seed=seed)
-        episode_seed = int(self.np_random.integers(0, 2**63 - 1))
-        obs = self.sim.reset(seed=episode_seed)
-        self._was_held = False
-        return self._vector(obs), {"time": obs.time, "seed": episode_seed}
+        episode_seed = int(self.np_random.integers(0, SEED_BOUND))
+        self._seeds[0] = episode_seed
+        b = self._batch
+        b.reset(self._seeds)
+        return b.observations[0].copy(), {"time": float(b.time[0]), "seed": episode_seed}
 
     def step(self, action):
-        a = np.asarray(action, dtype=np.float64).reshape(6)
+        a = np.asarray(action, dtype=np.float64).reshape(1, 6)
         if not np.all(np.isfinite(a)):
-            raise ValueError(f"action {a.tolist()}: must be finite")
-        a = np.clip(a, -1.0, 1.0)
-        if self.mode == "direct":
-            obs = self.sim.step(self._mid + a * self._half)
-        else:
-            obs = self.sim.step_controller(a * self.residual_scale * self._half)
-        if self.mode == "direct":
-            saturated = bool(np.any(np.abs(a) >= 1.0))
-        else:
-            u = self.sim.last_u
-            saturated = bool(np.any(u < self._low) or np.any(u > self._high))
-        truth = self.sim.truth()
-        held = bool(truth.payload_held) if truth.payload_held is not None else False
-        dropped = self._was_held and obs.gripper_closed and not held
-        self._was_held = self._was_held or held
-        e_p, e_r = self._errors(obs)
-        reward = (
-            -self.weights[0] * e_p
-            - self.weights[1] * e_r
-            - (self.saturation_penalty if saturated else 0.0)
-            + (self.hold_bonus if held else 0.0)
-        )
-        kind = self.sim.stop_kind
-        terminated = kind in ("diverged", "error", "interrupted") or dropped
-        truncated = kind == "completed" and not terminated
+            raise ValueError(f"action {a[0].tolist()}: must be finite")
+        b = self._batch
+        b.step(a, self._stepped, self._seeds)
+        stop = int(b.stop[0])
         info = {
-            "time": obs.time,
-            "position_error_m": e_p,
-            "attitude_error_rad": e_r,
-            "saturated": saturated,
-            "held": held,
-            "dropped": dropped,
-            "stop": kind,
-            "stop_reason": self.sim.stop_reason,
+            "time": float(b.time[0]),
+            "position_error_m": float(b.position_error_m[0]),
+            "attitude_error_rad": float(b.attitude_error_rad[0]),
+            "saturated": bool(b.saturated[0]),
+            "held": bool(b.held[0]),
+            "dropped": bool(b.dropped[0]),
+            "stop": None if stop < 0 else GraspBatch.STOP_KINDS[stop],
+            "stop_reason": b.stop_reason(0),
         }
-        return self._vector(obs), float(reward), bool(terminated), bool(truncated), info
+        return (
+            b.observations[0].copy(),
+            float(b.rewards[0]),
+            bool(b.terminated[0]),
+            bool(b.truncated[0]),
+            info,
+        )
 
 
-gym.register(id="uam/AerialGrasp-v0", entry_point="uam.gym:AerialGraspEnv")
+gym.register(
+    id="uam/AerialGrasp-v0",
+    entry_point="uam.gym:AerialGraspEnv",
+    vector_entry_point="uam.vector:VecEnv",
+)

@@ -1,0 +1,410 @@
+//! `uam._uam.GraspBatch`: `num_envs` copies of the grasp task (`grasp.rs`) stepped together
+//! with the interpreter released, on a rayon pool, into numpy arrays allocated once. The
+//! Gymnasium side (spaces, seeding, autoreset) is `uam/vector.py`'s `VecEnv`, and
+//! `AerialGraspEnv` is a batch of one.
+
+use std::sync::Arc;
+
+use numpy::{
+    PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
+};
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use rayon::prelude::*;
+
+use crate::errors::OrValueError;
+use crate::grasp::{ActionMode, GraspCopy, OBSERVATION_LEN, Outcome, STOP_KINDS, Task};
+use crate::scene::Scene;
+
+/// The arrays a step writes (allocated once; a step overwrites them).
+struct Buffers {
+    observations: Py<PyArray2<f32>>,
+    rewards: Py<PyArray1<f64>>,
+    terminated: Py<PyArray1<bool>>,
+    truncated: Py<PyArray1<bool>>,
+    time: Py<PyArray1<f64>>,
+    position_error: Py<PyArray1<f64>>,
+    attitude_error: Py<PyArray1<f64>>,
+    saturated: Py<PyArray1<bool>>,
+    held: Py<PyArray1<bool>>,
+    dropped: Py<PyArray1<bool>>,
+    stop: Py<PyArray1<i8>>,
+    reset: Py<PyArray1<bool>>,
+    seed: Py<PyArray1<u64>>,
+}
+
+/// `num_envs` copies of a scene's grasp task, stepped together in Rust.
+#[pyclass(unsendable, module = "uam._uam")]
+pub(crate) struct GraspBatch {
+    task: Task,
+    copies: Vec<GraspCopy>,
+    /// What each copy's last step or reset gave.
+    outcomes: Vec<Outcome>,
+    /// Whether each copy was reset (not stepped) in the last call.
+    was_reset: Vec<bool>,
+    /// `None`: one thread, the caller's.
+    pool: Option<rayon::ThreadPool>,
+    /// Copies per task on the pool (contiguous blocks, one per thread).
+    chunk: usize,
+    buffers: Buffers,
+}
+
+/// Steps (or, where `reset` says so, resets with `seeds`) the copies of one block.
+fn run_block(
+    task: &Task,
+    copies: &mut [GraspCopy],
+    outcomes: &mut [Outcome],
+    observations: &mut [f32],
+    actions: &[f64],
+    reset: &[bool],
+    seeds: &[u64],
+) -> Result<(), String> {
+    for (i, copy) in copies.iter_mut().enumerate() {
+        if reset[i] {
+            copy.reset(seeds[i]).map_err(|e| format!("{e:#}"))?;
+            outcomes[i] = Outcome {
+                time: copy.time(),
+                stop: -1,
+                ..Outcome::default()
+            };
+        } else {
+            outcomes[i] = copy.step(task, &actions[6 * i..6 * i + 6]);
+        }
+        copy.write_observation(&mut observations[OBSERVATION_LEN * i..OBSERVATION_LEN * (i + 1)]);
+    }
+    Ok(())
+}
+
+impl GraspBatch {
+    /// Runs [`run_block`] over every copy, on the pool if there is one, the interpreter
+    /// released; then copies the outcomes into the numpy arrays.
+    fn run(
+        &mut self,
+        py: Python<'_>,
+        actions: &[f64],
+        reset: &[bool],
+        seeds: &[u64],
+    ) -> PyResult<()> {
+        let obs_array = self.buffers.observations.bind(py);
+        let mut obs = obs_array.readwrite();
+        let observations = obs.as_slice_mut().or_value_error()?;
+        let (task, chunk) = (self.task, self.chunk);
+        let copies = &mut self.copies;
+        let outcomes = &mut self.outcomes;
+        let pool = &self.pool;
+        let result = py.detach(|| match pool {
+            None => run_block(&task, copies, outcomes, observations, actions, reset, seeds),
+            Some(pool) => pool.install(|| {
+                copies
+                    .par_chunks_mut(chunk)
+                    .zip(outcomes.par_chunks_mut(chunk))
+                    .zip(observations.par_chunks_mut(chunk * OBSERVATION_LEN))
+                    .zip(actions.par_chunks(chunk * 6))
+                    .zip(reset.par_chunks(chunk))
+                    .zip(seeds.par_chunks(chunk))
+                    .try_for_each(|(((((c, o), ob), a), r), s)| run_block(&task, c, o, ob, a, r, s))
+            }),
+        });
+        drop(obs);
+        result.map_err(PyRuntimeError::new_err)?;
+        self.was_reset.copy_from_slice(reset);
+        self.scatter(py)
+    }
+
+    /// The outcomes into the numpy arrays.
+    fn scatter(&self, py: Python<'_>) -> PyResult<()> {
+        let b = &self.buffers;
+        macro_rules! fill {
+            ($array:expr, $f:expr) => {{
+                let bound = $array.bind(py);
+                let mut w = bound.readwrite();
+                let s = w.as_slice_mut().or_value_error()?;
+                for (slot, o) in s.iter_mut().zip(&self.outcomes) {
+                    *slot = $f(o);
+                }
+            }};
+        }
+        fill!(b.rewards, |o: &Outcome| o.reward);
+        fill!(b.terminated, |o: &Outcome| o.terminated);
+        fill!(b.truncated, |o: &Outcome| o.truncated);
+        fill!(b.time, |o: &Outcome| o.time);
+        fill!(b.position_error, |o: &Outcome| o.position_error);
+        fill!(b.attitude_error, |o: &Outcome| o.attitude_error);
+        fill!(b.saturated, |o: &Outcome| o.saturated);
+        fill!(b.held, |o: &Outcome| o.held);
+        fill!(b.dropped, |o: &Outcome| o.dropped);
+        fill!(b.stop, |o: &Outcome| o.stop);
+        {
+            let bound = b.reset.bind(py);
+            let mut w = bound.readwrite();
+            w.as_slice_mut()
+                .or_value_error()?
+                .copy_from_slice(&self.was_reset);
+        }
+        let bound = b.seed.bind(py);
+        let mut w = bound.readwrite();
+        for (slot, c) in w
+            .as_slice_mut()
+            .or_value_error()?
+            .iter_mut()
+            .zip(&self.copies)
+        {
+            *slot = c.seed();
+        }
+        Ok(())
+    }
+
+    fn check_len(&self, what: &str, n: usize) -> PyResult<()> {
+        if n != self.copies.len() {
+            return Err(PyValueError::new_err(format!(
+                "{what}: {n} values, expected num_envs = {}",
+                self.copies.len()
+            )));
+        }
+        Ok(())
+    }
+}
+
+#[pymethods]
+impl GraspBatch {
+    /// `num_envs` copies of `scene`'s grasp task, stepped on `threads` threads (default: one
+    /// per core, at most one per copy; 1 steps on the calling thread).
+    #[new]
+    #[pyo3(signature = (scene, num_envs, action, residual_scale, position_weight, attitude_weight, saturation_penalty, hold_bonus, threads=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        scene: &Scene,
+        num_envs: usize,
+        action: &str,
+        residual_scale: f64,
+        position_weight: f64,
+        attitude_weight: f64,
+        saturation_penalty: f64,
+        hold_bonus: f64,
+        threads: Option<usize>,
+    ) -> PyResult<Self> {
+        if num_envs == 0 {
+            return Err(PyValueError::new_err("num_envs 0: must be at least 1"));
+        }
+        let mode = ActionMode::parse(action).map_err(PyValueError::new_err)?;
+        if !(residual_scale > 0.0 && residual_scale.is_finite()) {
+            return Err(PyValueError::new_err(format!(
+                "residual_scale {residual_scale}: must be a positive number"
+            )));
+        }
+        for (name, w) in [
+            ("position_weight", position_weight),
+            ("attitude_weight", attitude_weight),
+            ("saturation_penalty", saturation_penalty),
+            ("hold_bonus", hold_bonus),
+        ] {
+            if !w.is_finite() {
+                return Err(PyValueError::new_err(format!("{name} {w}: must be finite")));
+            }
+        }
+        let threads = match threads {
+            Some(0) => return Err(PyValueError::new_err("threads 0: must be at least 1")),
+            Some(t) => t,
+            None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        }
+        .min(num_envs);
+        let pool = if threads > 1 {
+            Some(
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .thread_name(|i| format!("uam-vecenv-{i}"))
+                    .build()
+                    .or_value_error()?,
+            )
+        } else {
+            None
+        };
+        let prepared = scene.prepared.clone();
+        let copies = py
+            .detach(|| {
+                (0..num_envs)
+                    .map(|_| GraspCopy::new(Arc::clone(&prepared)))
+                    .collect::<anyhow::Result<Vec<_>>>()
+            })
+            .or_value_error()?;
+        let n = num_envs;
+        let buffers = Buffers {
+            observations: PyArray2::zeros(py, [n, OBSERVATION_LEN], false).unbind(),
+            rewards: PyArray1::zeros(py, n, false).unbind(),
+            terminated: PyArray1::zeros(py, n, false).unbind(),
+            truncated: PyArray1::zeros(py, n, false).unbind(),
+            time: PyArray1::zeros(py, n, false).unbind(),
+            position_error: PyArray1::zeros(py, n, false).unbind(),
+            attitude_error: PyArray1::zeros(py, n, false).unbind(),
+            saturated: PyArray1::zeros(py, n, false).unbind(),
+            held: PyArray1::zeros(py, n, false).unbind(),
+            dropped: PyArray1::zeros(py, n, false).unbind(),
+            stop: PyArray1::zeros(py, n, false).unbind(),
+            reset: PyArray1::zeros(py, n, false).unbind(),
+            seed: PyArray1::zeros(py, n, false).unbind(),
+        };
+        let batch = Self {
+            task: Task {
+                mode,
+                residual_scale,
+                position_weight,
+                attitude_weight,
+                saturation_penalty,
+                hold_bonus,
+            },
+            chunk: n.div_ceil(threads),
+            copies,
+            outcomes: vec![Outcome::default(); n],
+            was_reset: vec![false; n],
+            pool,
+            buffers,
+        };
+        Ok(batch)
+    }
+
+    /// Resets every copy, copy i with `seeds[i]`; the observations (and `time`, `seed`) are
+    /// in the arrays afterwards.
+    fn reset(&mut self, py: Python<'_>, seeds: PyReadonlyArray1<'_, u64>) -> PyResult<()> {
+        let seeds = seeds.as_slice().or_value_error()?;
+        self.check_len("seeds", seeds.len())?;
+        let n = self.copies.len();
+        let actions = vec![0.0; 6 * n];
+        let reset = vec![true; n];
+        self.run(py, &actions, &reset, seeds)
+    }
+
+    /// One control period of every copy with `actions` (`(num_envs, 6)` float64, C order,
+    /// finite; each clipped to [-1, 1]), except the copies where `reset` is true: those start
+    /// a new episode with `seeds[i]` instead (their action is ignored, their reward 0).
+    fn step(
+        &mut self,
+        py: Python<'_>,
+        actions: PyReadonlyArray2<'_, f64>,
+        reset: PyReadonlyArray1<'_, bool>,
+        seeds: PyReadonlyArray1<'_, u64>,
+    ) -> PyResult<()> {
+        let n = self.copies.len();
+        let shape = actions.shape();
+        if shape != [n, 6] {
+            return Err(PyValueError::new_err(format!(
+                "actions: shape ({}, {}), expected (num_envs, 6) = ({n}, 6)",
+                shape[0], shape[1]
+            )));
+        }
+        let a = actions.as_slice().map_err(|_| {
+            PyValueError::new_err("actions: must be a C-contiguous (num_envs, 6) array")
+        })?;
+        if let Some(k) = a.iter().position(|x| !x.is_finite()) {
+            return Err(PyValueError::new_err(format!(
+                "actions[{}]: {:?} must be finite",
+                k / 6,
+                &a[6 * (k / 6)..6 * (k / 6) + 6]
+            )));
+        }
+        let reset = reset.as_slice().or_value_error()?;
+        let seeds = seeds.as_slice().or_value_error()?;
+        self.check_len("reset", reset.len())?;
+        self.check_len("seeds", seeds.len())?;
+        if let Some(i) = (0..n).find(|&i| !reset[i] && self.copies[i].is_over()) {
+            return Err(PyRuntimeError::new_err(format!(
+                "copy {i}: the episode is over ({}); reset it",
+                self.copies[i].stop_reason()
+            )));
+        }
+        self.run(py, a, reset, seeds)
+    }
+
+    /// Copies in the batch.
+    #[getter]
+    fn num_envs(&self) -> usize {
+        self.copies.len()
+    }
+
+    /// Threads a step runs on.
+    #[getter]
+    fn threads(&self) -> usize {
+        self.pool.as_ref().map_or(1, |p| p.current_num_threads())
+    }
+
+    /// Why copy `i`'s episode ended (empty while running).
+    fn stop_reason(&self, i: usize) -> PyResult<String> {
+        self.copies
+            .get(i)
+            .map(|c| c.stop_reason().to_owned())
+            .ok_or_else(|| PyValueError::new_err(format!("copy {i}: out of range")))
+    }
+
+    /// The names of the stop codes 0.. in `stop` (-1: running).
+    #[classattr]
+    #[allow(non_snake_case)]
+    fn STOP_KINDS() -> Vec<&'static str> {
+        STOP_KINDS.to_vec()
+    }
+
+    /// `(num_envs, 37)` float32: the observations.
+    #[getter]
+    fn observations<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
+        self.buffers.observations.bind(py).clone()
+    }
+    /// Rewards of the last step.
+    #[getter]
+    fn rewards<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.buffers.rewards.bind(py).clone()
+    }
+    /// Which copies terminated in the last step.
+    #[getter]
+    fn terminated<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        self.buffers.terminated.bind(py).clone()
+    }
+    /// Which copies were truncated (reached the duration) in the last step.
+    #[getter]
+    fn truncated<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        self.buffers.truncated.bind(py).clone()
+    }
+    /// Simulated time of each observation (s).
+    #[getter]
+    fn time<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.buffers.time.bind(py).clone()
+    }
+    /// End-effector position errors (m).
+    #[getter]
+    fn position_error_m<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.buffers.position_error.bind(py).clone()
+    }
+    /// End-effector attitude errors (rad).
+    #[getter]
+    fn attitude_error_rad<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.buffers.attitude_error.bind(py).clone()
+    }
+    /// Whether an input was at its limit in the last step.
+    #[getter]
+    fn saturated<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        self.buffers.saturated.bind(py).clone()
+    }
+    /// Whether the gripper holds the payload.
+    #[getter]
+    fn held<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        self.buffers.held.bind(py).clone()
+    }
+    /// Whether the payload, once held, was dropped with the gripper closed.
+    #[getter]
+    fn dropped<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        self.buffers.dropped.bind(py).clone()
+    }
+    /// How each episode ended: an index into `STOP_KINDS`, -1 while running.
+    #[getter]
+    fn stop<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i8>> {
+        self.buffers.stop.bind(py).clone()
+    }
+    /// Which copies were reset (not stepped) in the last call.
+    #[getter]
+    fn was_reset<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        self.buffers.reset.bind(py).clone()
+    }
+    /// The seed of each copy's current episode.
+    #[getter]
+    fn seed<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u64>> {
+        self.buffers.seed.bind(py).clone()
+    }
+}

@@ -1,0 +1,202 @@
+"""``uam.VecEnv``: ``num_envs`` copies of ``uam.gym.AerialGraspEnv`` as one Gymnasium
+``VectorEnv``, stepped in Rust on a thread pool with the interpreter released (needs
+gymnasium).
+
+Each copy is the single environment exactly: the same actions, observations, rewards and
+episode ends (computed by the same Rust code, ``python/src/grasp.rs``), and ``reset(seed=s)``
+seeds copy ``i`` with ``s + i`` as Gymnasium's own vector environments do, so copy ``i``
+equals ``AerialGraspEnv`` reset with seed ``s + i``, step for step.
+
+Autoreset: ``AutoresetMode.NEXT_STEP`` (Gymnasium 1.x's default, in
+``metadata["autoreset_mode"]``): the step after a copy terminates or is truncated resets it
+(its action is ignored) and returns its first observation, reward 0 and
+``terminated = truncated = False``.
+
+``infos`` is a dict of arrays with Gymnasium's ``_key`` masks: ``time`` (every copy);
+``position_error_m``, ``attitude_error_rad``, ``saturated``, ``held``, ``dropped`` and
+``stop`` (an index into ``VecEnv.STOP_KINDS``, -1 while running; the single environment's
+``info["stop"]`` name) for the copies that stepped; ``seed`` for the copies that were reset.
+As in Gymnasium's own vector environments, a key is there only when some copy gave it. ``stop_reason(i)`` gives copy ``i``'s reason.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Dict, Optional, Sequence, Union
+
+import numpy as np
+
+try:
+    from gymnasium import spaces
+    from gymnasium.utils import seeding
+    from gymnasium.vector import AutoresetMode, VectorEnv
+    from gymnasium.vector.utils import batch_space
+except ImportError as e:  # pragma: no cover - exercised only without gymnasium
+    raise ImportError("uam.VecEnv needs gymnasium: pip install gymnasium") from e
+
+from . import _scene
+from ._uam import GraspBatch
+from .gym import SEED_BOUND, AerialGraspEnv
+
+__all__ = ["VecEnv"]
+
+
+class VecEnv(VectorEnv):
+    """``num_envs`` copies of ``AerialGraspEnv(scene, action, **kwargs)`` stepped together in
+    Rust, on ``threads`` threads (default: one per core, at most one per copy).
+
+    ``step(actions)`` takes a ``(num_envs, 6)`` float array. With ``copy=True`` (the default,
+    as ``SyncVectorEnv``) the arrays returned are the caller's; with ``copy=False`` they are
+    the environment's own buffers, overwritten by the next step.
+    """
+
+    metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
+
+    OBSERVATION_NAMES = AerialGraspEnv.OBSERVATION_NAMES
+    STOP_KINDS = tuple(GraspBatch.STOP_KINDS)
+
+    def __init__(
+        self,
+        scene: Any = "scenes/paper.toml",
+        num_envs: int = 1,
+        action: str = "residual",
+        *,
+        residual_scale: float = 0.2,
+        position_weight: float = 10.0,
+        attitude_weight: float = 1.0,
+        saturation_penalty: float = 0.1,
+        hold_bonus: float = 0.5,
+        threads: Optional[int] = None,
+        copy: bool = True,
+        **overrides: Any,
+    ):
+        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)):
+            raise ValueError(f"num_envs {num_envs!r}: expected a whole number >= 1")
+        if num_envs < 1:
+            raise ValueError(f"num_envs {num_envs}: must be at least 1")
+        if threads is not None and (isinstance(threads, bool) or int(threads) < 1):
+            raise ValueError(f"threads {threads!r}: must be at least 1")
+        if action not in ("direct", "residual"):
+            raise ValueError(f"action `{action}`: expected `direct` or `residual`")
+        self.scene = _scene(scene, overrides)
+        self.mode = action
+        self.num_envs = int(num_envs)
+        self._batch = GraspBatch(
+            self.scene,
+            self.num_envs,
+            action,
+            float(residual_scale),
+            float(position_weight),
+            float(attitude_weight),
+            float(saturation_penalty),
+            float(hold_bonus),
+            threads=None if threads is None else int(threads),
+        )
+        self.copy = bool(copy)
+        self.single_action_space = spaces.Box(-1.0, 1.0, shape=(6,), dtype=np.float32)
+        self.single_observation_space = spaces.Box(
+            -np.inf, np.inf, shape=(len(self.OBSERVATION_NAMES),), dtype=np.float32
+        )
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self.render_mode = None
+        # Copy i's generator of episode seeds (AerialGraspEnv's np_random), made on first use.
+        self._rngs: list = [None] * self.num_envs
+        self._seeds = np.zeros(self.num_envs, dtype=np.uint64)
+        # Copies that ended in the last step: the next step resets them (NEXT_STEP).
+        self._autoreset = np.zeros(self.num_envs, dtype=np.bool_)
+        self._all = np.ones(self.num_envs, dtype=np.bool_)
+
+    @property
+    def threads(self) -> int:
+        """Threads a step runs on."""
+        return self._batch.threads
+
+    def _draw_seed(self, i: int, seed: Optional[int]) -> None:
+        # As gym.Env.reset(seed=seed) then AerialGraspEnv.reset: a new generator for a seed,
+        # else the copy's own (seeded at random on first use); then one draw.
+        if seed is not None or self._rngs[i] is None:
+            self._rngs[i], _ = seeding.np_random(seed)
+        self._seeds[i] = self._rngs[i].integers(0, SEED_BOUND)
+
+    def _out(self, a: np.ndarray) -> np.ndarray:
+        return a.copy() if self.copy else a
+
+    def reset(
+        self,
+        *,
+        seed: Union[None, int, Sequence[Optional[int]]] = None,
+        options: Optional[Dict[str, Any]] = None,
+    ):
+        """Resets every copy: copy ``i`` with ``seed + i`` (an int), ``seed[i]`` (a list), or
+        its own generator's next seed (``None``). Returns ``(observations, infos)`` with
+        ``infos["time"]`` and ``infos["seed"]`` (the episodes' seeds)."""
+        if options and "reset_mask" in options:
+            raise ValueError("options['reset_mask']: not supported by uam.VecEnv")
+        if seed is None:
+            seeds: Sequence[Optional[int]] = [None] * self.num_envs
+        elif isinstance(seed, (int, np.integer)) and not isinstance(seed, bool):
+            seeds = [int(seed) + i for i in range(self.num_envs)]
+            self._np_random, self._np_random_seed = seeding.np_random(int(seed))
+        else:
+            seeds = list(seed)
+            if len(seeds) != self.num_envs:
+                raise ValueError(f"seed: {len(seeds)} seeds, expected num_envs = {self.num_envs}")
+        for i, s in enumerate(seeds):
+            self._draw_seed(i, s)
+        b = self._batch
+        b.reset(self._seeds)
+        self._autoreset[:] = False
+        infos = {
+            "time": self._out(b.time),
+            "_time": self._all.copy(),
+            "seed": b.seed.astype(np.int64),
+            "_seed": self._all.copy(),
+        }
+        return self._out(b.observations), infos
+
+    def step(self, actions):
+        """One control period of every copy (the copies that ended in the last step are reset
+        instead). ``actions``: ``(num_envs, 6)`` floats in [-1, 1] (clipped), finite."""
+        a = np.asarray(actions)
+        if a.dtype.kind != "f":
+            raise ValueError(
+                f"actions: dtype {a.dtype}, expected floating point (float32 or float64)"
+            )
+        if a.shape != (self.num_envs, 6):
+            raise ValueError(
+                f"actions: shape {a.shape}, expected (num_envs, 6) = ({self.num_envs}, 6)"
+            )
+        a = np.ascontiguousarray(a, dtype=np.float64)
+        for i in np.flatnonzero(self._autoreset):
+            self._draw_seed(int(i), None)
+        b = self._batch
+        b.step(a, self._autoreset, self._seeds)
+        reset = b.was_reset
+        stepped = ~reset
+        # As Gymnasium's `_add_info`: a key is there when a copy gave it, masked per copy.
+        infos: Dict[str, Any] = {"time": self._out(b.time), "_time": self._all.copy()}
+        if stepped.any():
+            for key in ("position_error_m", "attitude_error_rad", "saturated", "held", "dropped"):
+                infos[key] = self._out(getattr(b, key))
+                infos["_" + key] = stepped
+            infos["stop"] = self._out(b.stop)
+            infos["_stop"] = stepped
+        if reset.any():
+            infos["seed"] = np.where(reset, b.seed, 0).astype(np.int64)
+            infos["_seed"] = reset.copy()
+        terminated, truncated = b.terminated, b.truncated
+        np.logical_or(terminated, truncated, out=self._autoreset)
+        return (
+            self._out(b.observations),
+            self._out(b.rewards),
+            self._out(terminated),
+            self._out(truncated),
+            infos,
+        )
+
+    def stop_reason(self, i: int) -> str:
+        """Why copy ``i``'s episode ended (empty while running)."""
+        return self._batch.stop_reason(i)
+
+    def close_extras(self, **kwargs: Any) -> None:
+        self._batch = None
