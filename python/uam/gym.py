@@ -86,6 +86,13 @@ class AerialGraspEnv(gym.Env):
             float(hold_bonus),
             threads=1,
         )
+        b = self._batch  # its arrays: allocated once, overwritten by every reset and step
+        self._arrays = (b.observations, b.rewards, b.terminated, b.truncated)
+        self._info_arrays = tuple(
+            (key, getattr(b, key))
+            for key in ("time", "position_error_m", "attitude_error_rad", "saturated", "held", "dropped")
+        )
+        self._stop = b.stop
         self._stepped = np.zeros(1, dtype=np.bool_)
         self._seeds = np.zeros(1, dtype=np.uint64)
         self.action_space = spaces.Box(-1.0, 1.0, shape=(6,), dtype=np.float32)
@@ -98,34 +105,21 @@ class AerialGraspEnv(gym.Env):
         super().reset(seed=seed)
         episode_seed = int(self.np_random.integers(0, SEED_BOUND))
         self._seeds[0] = episode_seed
-        b = self._batch
-        b.reset(self._seeds)
-        return b.observations[0].copy(), {"time": float(b.time[0]), "seed": episode_seed}
+        self._batch.reset(self._seeds)
+        obs, time = self._arrays[0], self._info_arrays[0][1]
+        return obs[0].copy(), {"time": float(time[0]), "seed": episode_seed}
 
     def step(self, action):
         a = np.asarray(action, dtype=np.float64).reshape(1, 6)
         if not np.all(np.isfinite(a)):
             raise ValueError(f"action {a[0].tolist()}: must be finite")
-        b = self._batch
-        b.step(a, self._stepped, self._seeds)
-        stop = int(b.stop[0])
-        info = {
-            "time": float(b.time[0]),
-            "position_error_m": float(b.position_error_m[0]),
-            "attitude_error_rad": float(b.attitude_error_rad[0]),
-            "saturated": bool(b.saturated[0]),
-            "held": bool(b.held[0]),
-            "dropped": bool(b.dropped[0]),
-            "stop": None if stop < 0 else GraspBatch.STOP_KINDS[stop],
-            "stop_reason": b.stop_reason(0),
-        }
-        return (
-            b.observations[0].copy(),
-            float(b.rewards[0]),
-            bool(b.terminated[0]),
-            bool(b.truncated[0]),
-            info,
-        )
+        self._batch.step(a, self._stepped, self._seeds)
+        info: Dict[str, Any] = {key: value[0].item() for key, value in self._info_arrays}
+        stop = int(self._stop[0])
+        info["stop"] = None if stop < 0 else GraspBatch.STOP_KINDS[stop]
+        info["stop_reason"] = self._batch.stop_reason(0)
+        obs, reward, terminated, truncated = self._arrays
+        return obs[0].copy(), reward[0].item(), terminated[0].item(), truncated[0].item(), info
 
 
 gym.register(

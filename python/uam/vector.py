@@ -92,6 +92,15 @@ class VecEnv(VectorEnv):
             threads=None if threads is None else int(threads),
         )
         self.copy = bool(copy)
+        # The batch's arrays: allocated once, overwritten by every reset and step.
+        b = self._batch
+        self._obs, self._rewards = b.observations, b.rewards
+        self._terminated, self._truncated = b.terminated, b.truncated
+        self._time, self._seed, self._was_reset, self._stop = b.time, b.seed, b.was_reset, b.stop
+        self._stepped_info = {
+            key: getattr(b, key)
+            for key in ("position_error_m", "attitude_error_rad", "saturated", "held", "dropped")
+        }
         self.single_action_space = spaces.Box(-1.0, 1.0, shape=(6,), dtype=np.float32)
         self.single_observation_space = spaces.Box(
             -np.inf, np.inf, shape=(len(self.OBSERVATION_NAMES),), dtype=np.float32
@@ -143,16 +152,15 @@ class VecEnv(VectorEnv):
                 raise ValueError(f"seed: {len(seeds)} seeds, expected num_envs = {self.num_envs}")
         for i, s in enumerate(seeds):
             self._draw_seed(i, s)
-        b = self._batch
-        b.reset(self._seeds)
+        self._batch.reset(self._seeds)
         self._autoreset[:] = False
         infos = {
-            "time": self._out(b.time),
+            "time": self._out(self._time),
             "_time": self._all.copy(),
-            "seed": b.seed.astype(np.int64),
+            "seed": self._seed.astype(np.int64),
             "_seed": self._all.copy(),
         }
-        return self._out(b.observations), infos
+        return self._out(self._obs), infos
 
     def step(self, actions):
         """One control period of every copy (the copies that ended in the last step are reset
@@ -169,28 +177,26 @@ class VecEnv(VectorEnv):
         a = np.ascontiguousarray(a, dtype=np.float64)
         for i in np.flatnonzero(self._autoreset):
             self._draw_seed(int(i), None)
-        b = self._batch
-        b.step(a, self._autoreset, self._seeds)
-        reset = b.was_reset
-        stepped = ~reset
+        self._batch.step(a, self._autoreset, self._seeds)
+        reset = self._was_reset
         # As Gymnasium's `_add_info`: a key is there when a copy gave it, masked per copy.
-        infos: Dict[str, Any] = {"time": self._out(b.time), "_time": self._all.copy()}
-        if stepped.any():
-            for key in ("position_error_m", "attitude_error_rad", "saturated", "held", "dropped"):
-                infos[key] = self._out(getattr(b, key))
+        infos: Dict[str, Any] = {"time": self._out(self._time), "_time": self._all.copy()}
+        if not reset.all():
+            stepped = ~reset
+            for key, value in self._stepped_info.items():
+                infos[key] = self._out(value)
                 infos["_" + key] = stepped
-            infos["stop"] = self._out(b.stop)
+            infos["stop"] = self._out(self._stop)
             infos["_stop"] = stepped
         if reset.any():
-            infos["seed"] = np.where(reset, b.seed, 0).astype(np.int64)
+            infos["seed"] = np.where(reset, self._seed, 0).astype(np.int64)
             infos["_seed"] = reset.copy()
-        terminated, truncated = b.terminated, b.truncated
-        np.logical_or(terminated, truncated, out=self._autoreset)
+        np.logical_or(self._terminated, self._truncated, out=self._autoreset)
         return (
-            self._out(b.observations),
-            self._out(b.rewards),
-            self._out(terminated),
-            self._out(truncated),
+            self._out(self._obs),
+            self._out(self._rewards),
+            self._out(self._terminated),
+            self._out(self._truncated),
             infos,
         )
 
