@@ -3,6 +3,10 @@ seeded with s + i, step for step through terminations and Gymnasium's NEXT_STEP 
 (checked against Gymnasium's own ``SyncVectorEnv`` over ``AerialGraspEnv``); its spaces and
 shapes are a vector environment's; bad input is a ``ValueError`` naming what is wrong."""
 
+import sys
+import threading
+import time
+
 import numpy as np
 import pytest
 
@@ -176,3 +180,36 @@ def test_bad_input_is_a_value_error_naming_it(in_root):
 
 def test_uam_vec_env_is_the_vector_environment():
     assert uam.VecEnv is VecEnv
+
+
+def test_the_interpreter_is_released_during_step(in_root):
+    # With a long switch interval another thread runs only when this one releases the GIL:
+    # not during pure-Python work (the control), but during every native step.
+    vec = VecEnv("scenes/hover.toml", 2, threads=1, engine="analytic", duration=1.0)
+    vec.reset(seed=0)
+    batch = vec._batch
+    a, reset, seeds = np.zeros((2, 6)), np.zeros(2, dtype=np.bool_), np.zeros(2, dtype=np.uint64)
+    count, stop = [0], [False]
+
+    def spin():
+        while not stop[0]:
+            count[0] += 1
+            time.sleep(0)  # hands the GIL back at once
+
+    old = sys.getswitchinterval()
+    sys.setswitchinterval(100.0)
+    try:
+        t = threading.Thread(target=spin)
+        t.start()
+        before = count[0]
+        sum(range(200_000))
+        control = count[0] - before
+        before = count[0]
+        for _ in range(200):
+            batch.step(a, reset, seeds)
+        during = count[0] - before
+        stop[0] = True
+        t.join()
+    finally:
+        sys.setswitchinterval(old)
+    assert control == 0 and during > 0
