@@ -46,7 +46,8 @@ class VecEnv(VectorEnv):
 
     ``step(actions)`` takes a ``(num_envs, 6)`` float array. With ``copy=True`` (the default,
     as ``SyncVectorEnv``) the arrays returned are the caller's; with ``copy=False`` they are
-    the environment's own buffers, overwritten by the next step.
+    the environment's own buffers, overwritten by the next step. Like ``uam.Sim``, a
+    ``VecEnv`` belongs to the thread that made it (its own threads do the stepping).
     """
 
     metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
