@@ -16,6 +16,7 @@ mod render_cmds;
 mod run_cmds;
 mod signals;
 mod study_cmds;
+mod tune_cmds;
 
 use std::process::ExitCode;
 
@@ -61,9 +62,9 @@ enum Command {
     /// Paired comparison of DOb-FLC and DOb-PD over seeds, with statistics.
     #[command(allow_negative_numbers = true)]
     Study(study_cmds::StudyArgs),
-    /// Tune one controller's gains on training seeds (particle swarm).
+    /// Tune one controller's gains on training seeds (particle swarm, until it converges).
     #[command(allow_negative_numbers = true)]
-    Tune(study_cmds::TuneArgs),
+    Tune(tune_cmds::TuneArgs),
     /// Check the analytic dynamics against the physics engine.
     #[command(allow_negative_numbers = true)]
     ValidateDynamics(run_cmds::ValidateArgs),
@@ -114,7 +115,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
         Command::Sweep(a) => print_json(&study_cmds::sweep(a)?),
         Command::SweepMerge(a) => print_json(&study_cmds::sweep_merge(a)?),
         Command::Study(a) => print_json(&study_cmds::study_cmd(a)?),
-        Command::Tune(a) => print_json(&study_cmds::tune(a)?),
+        Command::Tune(a) => print_json(&tune_cmds::tune(a)?),
         Command::ValidateDynamics(a) => {
             run_cmds::validate_dynamics(a)?;
         }

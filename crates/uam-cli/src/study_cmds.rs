@@ -1,11 +1,9 @@
-//! `uam sweep`, `uam sweep-merge`, `uam study`, `uam tune`: many runs of a scene (documented in
-//! `docs/studies.md`).
+//! `uam sweep`, `uam sweep-merge`, `uam study`: many runs of a scene (documented in
+//! `docs/studies.md`; `uam tune` is in `tune_cmds.rs`).
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
 
-use anyhow::{Context, anyhow};
+use anyhow::anyhow;
 use serde_json::{Value, json};
 use uam_control::ControllerKind;
 use uam_run::batch;
@@ -15,25 +13,19 @@ use uam_run::merge::merge;
 use uam_run::output::write_atomic;
 use uam_run::run_table::RunRow;
 use uam_run::scene::EngineKind;
-use uam_run::simulate::{Overrides, Prepared, prepare};
 use uam_run::study::{Study, StudyOptions, Verdict, study_until};
-use uam_run::study_plots::{convergence, robustness, study_boxes, study_relative};
+use uam_run::study_plots::{robustness, study_boxes, study_relative};
 use uam_run::sweep::{SeedRange, Shard};
 use uam_run::sweep_exec::{SweepEnd, SweepRequest, SweepSetup};
-use uam_run::tune::{
-    EvalStop, Evaluation, GainSpace, Objective, SearchOptions, Trial, evaluate, search,
-    trial_columns, trial_line,
-};
-use uam_run::vary::{SceneText, Vary};
+use uam_run::vary::Vary;
 
 use crate::Failure;
-use clap::builder::TypedValueParser as _;
 
-use crate::args::{ControllerArg, positive_seconds};
+use crate::args::positive_seconds;
 use crate::batch_progress::RunsProgress;
 use crate::signals;
 
-fn seeds(s: &str) -> Result<SeedRange, String> {
+pub(crate) fn seeds(s: &str) -> Result<SeedRange, String> {
     SeedRange::parse(s).map_err(|e| e.to_string())
 }
 
@@ -41,11 +33,11 @@ fn shard(s: &str) -> Result<Shard, String> {
     Shard::parse(s).map_err(|e| e.to_string())
 }
 
-fn vary(s: &str) -> Result<Vary, String> {
+pub(crate) fn vary(s: &str) -> Result<Vary, String> {
     Vary::parse(s).map_err(|e| e.to_string())
 }
 
-fn engine(s: &str) -> Result<EngineKind, String> {
+pub(crate) fn engine(s: &str) -> Result<EngineKind, String> {
     EngineKind::parse(s)
         .ok_or_else(|| format!("unknown engine `{s}` (expected rapier or analytic)"))
 }
@@ -152,52 +144,6 @@ pub(crate) struct StudyArgs {
     /// Equivalence margin in per cent of DOb-PD's mean (the TOST verdict "equivalent within").
     #[arg(long, value_name = "PCT", default_value_t = 2.0)]
     margin: f64,
-}
-
-/// `uam tune`.
-#[derive(Debug, clap::Args)]
-pub(crate) struct TuneArgs {
-    /// Scene file (TOML).
-    scene: PathBuf,
-    /// Whose gains: dob-flc or dob-pd.
-    #[arg(long, value_parser = clap::builder::EnumValueParser::<ControllerArg>::new().map(|c| c.0))]
-    controller: ControllerKind,
-    /// Output folder (created).
-    #[arg(long, value_name = "DIR")]
-    out: PathBuf,
-    /// Evaluations in all (each runs every training seed).
-    #[arg(long, default_value_t = 160)]
-    budget: usize,
-    /// Particles of the swarm (evaluations per generation).
-    #[arg(long, default_value_t = 16)]
-    particles: usize,
-    /// Training seeds (kept apart from `uam study`'s 0..N by default).
-    #[arg(long, default_value = "1000..1003", value_parser = seeds, allow_hyphen_values = true)]
-    seeds: SeedRange,
-    /// Held-out seeds on which the tuned gains are reported.
-    #[arg(long, default_value = "2000..2010", value_parser = seeds, allow_hyphen_values = true)]
-    holdout: SeedRange,
-    /// Seeds of the report on the Rapier engine.
-    #[arg(long, default_value = "2000..2003", value_parser = seeds, allow_hyphen_values = true)]
-    rapier_seeds: SeedRange,
-    /// Skip the report on the Rapier engine.
-    #[arg(long)]
-    no_rapier: bool,
-    /// Engine of the search.
-    #[arg(long, default_value = "analytic", value_parser = engine)]
-    engine: EngineKind,
-    /// Seed of the swarm.
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
-    /// Simulated duration in seconds (default: the scene's).
-    #[arg(long, value_parser = positive_seconds)]
-    duration: Option<f64>,
-    /// Robot URDF (default: the scene's, else robot/aerial_manipulator.urdf).
-    #[arg(long, value_name = "PATH")]
-    robot: Option<PathBuf>,
-    /// Runs at once (default 0: one per core).
-    #[arg(long, default_value_t = 0)]
-    jobs: usize,
 }
 
 fn interrupted_by() -> Option<String> {
@@ -429,296 +375,4 @@ fn write_study(
         ),
         s,
     )
-}
-
-/// A scene variant for tuning: `engine` set, written to `DIR/scenes/<name>.toml`.
-fn tune_scene(a: &TuneArgs, engine: EngineKind, name: &str) -> anyhow::Result<Prepared> {
-    let text = uam_run::scene::Scene::read_text(&a.scene)?;
-    let mut t = SceneText::parse(&text, &a.scene)?;
-    t.absolute_robot(a.scene.parent().unwrap_or(Path::new(".")));
-    t.set_engine(engine);
-    uam_run::scene::Scene::parse(&t.text(), &a.scene)?;
-    let dir = a.out.join("scenes");
-    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let path = dir.join(format!("{name}.toml"));
-    write_atomic(&path, t.text().as_bytes())?;
-    // Checked by its first period already, as the scene given with this engine (`tune`).
-    prepare(
-        &path,
-        a.robot.as_deref(),
-        &Overrides {
-            controller: Some(a.controller),
-            seed: None,
-            duration: a.duration,
-            engine: None,
-        },
-    )
-}
-
-fn per_seed(p: &Prepared, seeds: SeedRange) -> Vec<Prepared> {
-    seeds
-        .seeds()
-        .map(|s| {
-            let mut q = p.clone();
-            q.scene.seed = s;
-            q
-        })
-        .collect()
-}
-
-fn eval_json(e: &Evaluation) -> Value {
-    json!({"cost": e.cost, "tracking": e.tracking, "saturated": e.saturated,
-           "diverged": e.diverged, "dropped": e.dropped, "per_seed": e.per_seed})
-}
-
-pub(crate) fn tune(a: &TuneArgs) -> Result<Value, Failure> {
-    limits::tuning(a.particles as u64, a.budget as u64, a.seeds.len())
-        .map_err(|e| Failure::Usage(anyhow!(e)))?;
-    for (option, seeds) in [("--holdout", a.holdout), ("--rapier-seeds", a.rapier_seeds)] {
-        // The default and the tuned gains, each over every seed.
-        limits::plan_runs(option, seeds.len(), 2, 1).map_err(anyhow::Error::from)?;
-    }
-    // The scene, robot and sizes on every engine of the tuning, before --out is created.
-    let engines = if a.no_rapier {
-        vec![a.engine]
-    } else {
-        vec![a.engine, EngineKind::Rapier]
-    };
-    let names = [
-        "gains.toml",
-        "tune.csv",
-        "tune.json",
-        "convergence.png",
-        "scenes/train.toml",
-        "scenes/rapier.toml",
-    ];
-    let outputs: Vec<(&str, PathBuf)> = names.iter().map(|n| (*n, a.out.join(n))).collect();
-    for engine in engines {
-        let p = prepare(
-            &a.scene,
-            a.robot.as_deref(),
-            &Overrides {
-                controller: Some(a.controller),
-                seed: None,
-                duration: a.duration,
-                engine: Some(engine),
-            },
-        )?;
-        batch::check_runs(&p)?;
-        uam_run::output::check_distinct(&outputs, &p.input_files())?;
-    }
-    let _lock = uam_run::output::lock_folder(&a.out, &crate::run_cmds::command_line())?;
-    let train = tune_scene(a, a.engine, "train")?;
-    let rapier = if a.no_rapier {
-        None
-    } else {
-        Some(tune_scene(a, EngineKind::Rapier, "rapier")?)
-    };
-    signals::install()?;
-    // A generation's runs at once at most: its particles on every training seed.
-    let (pool, jobs, capped) =
-        batch::pool(a.jobs, a.particles.saturating_mul(a.seeds.len() as usize))?;
-    if let Some(why) = capped {
-        eprintln!("warning: {why}");
-    }
-    let space = GainSpace::new(a.controller, &train.controller);
-    let objective = Objective::default();
-    let options = SearchOptions {
-        budget: a.budget,
-        particles: a.particles,
-        seed: a.seed,
-    };
-    let train_set = per_seed(&train, a.seeds);
-    let csv_path = a.out.join("tune.csv");
-    let mut csv = std::fs::File::create(&csv_path)
-        .with_context(|| format!("cannot create {}", csv_path.display()))?;
-    writeln!(csv, "{}", trial_columns(&space).join(","))
-        .with_context(|| format!("cannot write {}", csv_path.display()))?;
-    let csv = Mutex::new(csv);
-    let started = std::time::Instant::now();
-    let best_so_far = Mutex::new(f64::INFINITY);
-    let sink = |t: &Trial| -> anyhow::Result<()> {
-        let mut f = csv.lock().unwrap_or_else(|e| e.into_inner());
-        writeln!(f, "{}", trial_line(&space, t))
-            .with_context(|| format!("cannot write {}", csv_path.display()))?;
-        let mut best = best_so_far.lock().unwrap_or_else(|e| e.into_inner());
-        *best = best.min(t.eval.cost);
-        if (t.index + 1).is_multiple_of(a.particles) {
-            eprintln!(
-                "tune {}: {} of {} evaluations, best cost {:.4}, {:.0} s",
-                a.controller.name(),
-                t.index + 1,
-                a.budget,
-                *best,
-                started.elapsed().as_secs_f64()
-            );
-        }
-        Ok(())
-    };
-    eprintln!(
-        "tune {}: {} parameters, {} evaluations x {} training seeds on {} ({} threads)",
-        a.controller.name(),
-        space.dim(),
-        a.budget,
-        a.seeds.len(),
-        a.engine.name(),
-        jobs
-    );
-    let tuned = pool.install(|| {
-        search(
-            &space,
-            &train_set,
-            &objective,
-            &options,
-            &interrupted_by,
-            &sink,
-        )
-    });
-    drop(csv);
-    if let Some(EvalStop::Failed(why)) = &tuned.stopped {
-        return Err(Failure::Usage(anyhow!("tune: {why}")));
-    }
-    let Some(best) = tuned.trials.get(tuned.best) else {
-        return Err(Failure::Interrupted(format!(
-            "{}: no evaluation finished",
-            interrupted_by().unwrap_or_default()
-        )));
-    };
-    let default_x = vec![0.0; space.dim()];
-    let tuned_gains = space.gains(&best.x);
-    let default_train = tuned.trials.first().map(|t| t.eval.clone());
-    let costs: Vec<f64> = tuned.trials.iter().map(|t| t.eval.cost).collect();
-    convergence(
-        &a.out.join("convergence.png"),
-        &format!(
-            "tuning {} on {} ({} seeds)",
-            a.controller.name(),
-            a.engine.name(),
-            a.seeds.len()
-        ),
-        &costs,
-    )?;
-    let interrupted = matches!(tuned.stopped, Some(EvalStop::Interrupted(_)));
-    // Reports on held-out seeds and on Rapier (skipped when interrupted).
-    let report = |set: &[Prepared]| -> Result<(Evaluation, Evaluation), Failure> {
-        let run = |x: &[f64]| {
-            pool.install(|| evaluate(&space.gains(x), set, &objective, &interrupted_by))
-                .map_err(|e| match e {
-                    EvalStop::Interrupted(w) => Failure::Interrupted(w),
-                    EvalStop::Failed(w) => Failure::Usage(anyhow!(w)),
-                })
-        };
-        Ok((run(&default_x)?, run(&best.x)?))
-    };
-    let mut holdout = None;
-    let mut on_rapier = None;
-    // A signal during the reports ends them; the search's result is still written below.
-    let mut report_stopped: Option<String> = None;
-    let mut stopped_or = |r: Result<(Evaluation, Evaluation), Failure>| match r {
-        Ok(v) => Ok(Some(v)),
-        Err(Failure::Interrupted(why)) => {
-            report_stopped = Some(why);
-            Ok(None)
-        }
-        Err(e) => Err(e),
-    };
-    if !interrupted {
-        eprintln!("tune {}: held-out seeds {}", a.controller.name(), a.holdout);
-        holdout = stopped_or(report(&per_seed(&train, a.holdout)))?;
-        if let Some(r) = rapier.as_ref().filter(|_| holdout.is_some()) {
-            eprintln!(
-                "tune {}: Rapier, seeds {}",
-                a.controller.name(),
-                a.rapier_seeds
-            );
-            on_rapier = stopped_or(report(&per_seed(r, a.rapier_seeds)))?;
-        }
-    }
-    let report_state = if interrupted {
-        "not run"
-    } else if report_stopped.is_some() {
-        "interrupted"
-    } else {
-        "done"
-    };
-    let pair = |p: &Option<(Evaluation, Evaluation)>| {
-        p.as_ref()
-            .map(|(d, t)| json!({"default": eval_json(d), "tuned": eval_json(t)}))
-    };
-    let command: Vec<String> = std::env::args().collect();
-    let header = format!(
-        "{} gains tuned by `{}`\nbest of {} evaluations (#{}), mean cost on training seeds {}: {:.6} (untuned {:.6}){}",
-        a.controller.name(),
-        command.join(" "),
-        tuned.trials.len(),
-        best.index,
-        a.seeds,
-        best.eval.cost,
-        default_train.as_ref().map_or(f64::NAN, |e| e.cost),
-        match &holdout {
-            Some((d, t)) => format!(
-                "\nheld-out seeds {}: {:.6} (untuned {:.6})",
-                a.holdout, t.cost, d.cost
-            ),
-            None if report_stopped.is_some() => {
-                "\ninterrupted during the report: not checked on held-out seeds".into()
-            }
-            None => "\ninterrupted: not checked on held-out seeds".into(),
-        }
-    );
-    write_atomic(
-        &a.out.join("gains.toml"),
-        tuned_gains.to_toml(&header).as_bytes(),
-    )?;
-    let result = json!({
-        "controller": a.controller.name(),
-        "scene_file": a.scene,
-        "scene_hash": train.scene_hash,
-        "command": command,
-        "complete": !interrupted && report_stopped.is_none(),
-        "report": report_state,
-        "objective": objective,
-        "search": options,
-        "engine": a.engine.name(),
-        "training_seeds": a.seeds,
-        "parameters": space.names(),
-        "base_gains": space.values(&default_x),
-        "tuned_gains": space.values(&best.x),
-        "evaluations": tuned.trials.len(),
-        "best_evaluation": best.index,
-        "train": {"default": default_train.as_ref().map(eval_json), "tuned": eval_json(&best.eval)},
-        "holdout": pair(&holdout).map(|v| json!({"seeds": a.holdout, "result": v})),
-        "rapier": pair(&on_rapier).map(|v| json!({"seeds": a.rapier_seeds, "result": v})),
-    });
-    write_atomic(
-        &a.out.join("tune.json"),
-        serde_json::to_string_pretty(&result)
-            .map_err(anyhow::Error::from)?
-            .as_bytes(),
-    )?;
-    if let Some(why) = &report_stopped {
-        return Err(Failure::Interrupted(format!(
-            "{why} during the report: the search finished ({} evaluations); tuned gains in {}; {} not done",
-            tuned.trials.len(),
-            a.out.join("gains.toml").display(),
-            match (holdout.is_some(), rapier.is_some()) {
-                (false, true) => "the held-out and Rapier reports",
-                (false, false) => "the held-out report",
-                (true, _) => "the Rapier report",
-            }
-        )));
-    }
-    if let Some(EvalStop::Interrupted(why)) = &tuned.stopped {
-        return Err(Failure::Interrupted(format!(
-            "{why}: {} evaluations done; best gains so far in {}",
-            tuned.trials.len(),
-            a.out.join("gains.toml").display()
-        )));
-    }
-    Ok(json!({
-        "out": a.out, "controller": a.controller.name(), "evaluations": tuned.trials.len(),
-        "train": {"default": default_train.map(|e| e.cost), "tuned": best.eval.cost},
-        "holdout": holdout.map(|(d, t)| json!({"default": d.cost, "tuned": t.cost})),
-        "rapier": on_rapier.map(|(d, t)| json!({"default": d.cost, "tuned": t.cost})),
-    }))
 }

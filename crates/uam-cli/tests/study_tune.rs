@@ -108,7 +108,15 @@ fn tuning_improves_the_objective_and_its_gains_are_accepted() {
     assert!(v["holdout"]["tuned"].as_f64().is_some());
     let csv = std::fs::read_to_string(d.join("tune.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + 12, "every evaluation is a row");
-    assert!(csv.starts_with("eval,generation,cost,tracking,saturated,diverged,dropped,kp.x,"));
+    assert!(
+        csv.starts_with("restart,eval,generation,cost,tracking,saturated,diverged,dropped,kp.x,")
+    );
+    assert!(
+        csv.lines()
+            .next()
+            .unwrap()
+            .ends_with(",kd.theta2,cost_s1000")
+    );
     assert!(d.join("convergence.png").is_file());
     let t: Value = read_json(&d.join("tune.json"));
     assert_eq!(t["evaluations"], 12);

@@ -24,6 +24,8 @@ pub mod sweep_error;
 pub mod sweep_exec;
 pub mod timeseries;
 pub mod tune;
+pub mod tune_plots;
+pub mod tune_search;
 pub mod vary;
 
 /// The robot used when neither `--robot` nor the scene names one (relative to the working

@@ -152,9 +152,10 @@ pub fn plan_steps(option: &str, runs: u64, total_steps: f64) -> Result<(), TooLa
 }
 
 /// A tuning's swarm and budget: at least 2 particles, at most [`MAX_PARTICLES`]; a budget of
-/// at least two generations, at most [`MAX_BUDGET`]. Also refuses `budget x seeds` runs above
-/// [`MAX_RUNS`]. Returns a usage message for the first violation.
-pub fn tuning(particles: u64, budget: u64, seeds: u64) -> Result<(), String> {
+/// at least two generations, at most [`MAX_BUDGET`]. Also refuses `budget x runs` runs above
+/// [`MAX_RUNS`], where `runs` are the training runs of all restarts (restarts x seeds x
+/// conditions). Returns a usage message for the first violation.
+pub fn tuning(particles: u64, budget: u64, runs: u64) -> Result<(), String> {
     count(
         "--particles",
         "the swarm",
@@ -177,9 +178,9 @@ pub fn tuning(particles: u64, budget: u64, seeds: u64) -> Result<(), String> {
         ));
     }
     count(
-        "--budget x --seeds",
+        "--budget x --restarts x --seeds x --vary",
         "the training runs",
-        u128::from(budget).saturating_mul(u128::from(seeds)),
+        u128::from(budget).saturating_mul(u128::from(runs)),
         MAX_RUNS,
         "fewer training seeds or a smaller budget",
     )

@@ -217,8 +217,9 @@ fn variant_name(spec: &SweepSpec, variant: usize) -> String {
     }
 }
 
-/// The scene text of one combination of varied values.
-fn variant_text(
+/// The scene text of one combination of varied values (`engine` set if given; a relative
+/// `robot` made absolute, since the text is written into another folder).
+pub fn variant_text(
     base: &str,
     scene: &Path,
     engine: Option<EngineKind>,

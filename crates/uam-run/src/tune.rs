@@ -1,37 +1,39 @@
-//! `uam tune`: the gains of one controller tuned on training seeds by particle swarm
-//! optimisation (argmin's `ParticleSwarm`, seeded), the same objective and budget for either
-//! controller, so that a comparison of tuned controllers is fair.
+//! `uam tune`: the gains of one controller tuned on training runs (seeds, and with `--vary`
+//! every condition of each seed) by particle swarm optimisation, the same objective and budget
+//! for either controller, so that a comparison of tuned controllers is fair. This file holds
+//! what is tuned and how it is scored; the search itself is [`crate::tune_search`].
 //!
 //! - **Parameters**: the logarithms of multipliers on the scene's gains — DOb-FLC: `k_e`,
 //!   `k_de`, `k_u` of each of the eight coordinates (24); DOb-PD: `kp`, `kd` (16), starting
 //!   from the PD matched to the FLC at the origin unless the scene sets `[controller.pd]`.
-//!   Each multiplier lies in `[1/4, 4]`; the untuned gains (all multipliers 1) are one of the
-//!   first generation's particles, so the result is never worse than them on the training
-//!   seeds.
 //! - **Objective** ([`Objective`]): per run, a weighted sum of the six task-space RMS errors
 //!   plus penalties for saturation, divergence and a dropped payload; averaged over the
-//!   training seeds.
-//! - **Budget**: evaluations (one evaluation runs every training seed); the swarm evaluates a
-//!   generation at a time, in parallel, and `tune.csv` gets its rows in evaluation order.
+//!   training runs.
+//! - **Records** ([`TrialTable`]): `tune.csv`, one row per evaluation with its cost, its
+//!   parts, its gains and the cost of every training run; read back ([`TrialTable::read`]) so
+//!   that the same command on the same folder resumes without evaluating anything twice
+//!   ([`EvalCache`], keyed by the gains' exact values).
 
+use std::collections::{HashMap, HashSet};
+use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-use argmin::core::{CostFunction, Error as ArgminError, Executor};
-use argmin::solver::particleswarm::{Particle, ParticleSwarm};
-use rand_xoshiro::Xoshiro256PlusPlus;
-use rand_xoshiro::rand_core::SeedableRng;
+use anyhow::{Context, anyhow};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use uam_control::config::{FuzzyGains, PdGains};
 use uam_control::{ControllerConfig, ControllerKind};
 use uam_model::record::COORDINATES;
-use uam_model::rng::Rng;
 use uam_sim::runner::StopKind;
 
 use crate::batch::{StopCheck, run_quiet};
 use crate::gains::Gains;
+use crate::scene::EngineKind;
 use crate::simulate::Prepared;
 use crate::summary::RunSummary;
+use crate::sweep::SeedRange;
+use crate::tune_search::SearchOptions;
+use crate::vary::Vary;
 
 /// The cost of a run.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -117,12 +119,7 @@ pub struct GainSpace {
     pub kind: ControllerKind,
     /// The base gains, flat (FLC: k_e, k_de, k_u; PD: kp, kd; 8 each).
     pub base: Vec<f64>,
-    /// The largest |log-multiplier| (ln 4).
-    pub bound: f64,
 }
-
-/// The largest factor a gain is multiplied or divided by.
-pub const MAX_FACTOR: f64 = 4.0;
 
 impl GainSpace {
     /// The space around `c`'s gains for `kind`.
@@ -134,11 +131,7 @@ impl GainSpace {
                 [pd.kp, pd.kd].concat()
             }
         };
-        Self {
-            kind,
-            base,
-            bound: MAX_FACTOR.ln(),
-        }
+        Self { kind, base }
     }
 
     /// Parameters.
@@ -187,7 +180,7 @@ impl GainSpace {
     }
 }
 
-/// The gains' mean cost over a set of seeds.
+/// The gains' mean cost over a set of runs (seeds, and conditions with `--vary`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Evaluation {
     /// Mean cost.
@@ -200,8 +193,8 @@ pub struct Evaluation {
     pub diverged: usize,
     /// Runs that did not hold the payload.
     pub dropped: usize,
-    /// Cost per seed, in seed order.
-    pub per_seed: Vec<f64>,
+    /// Cost per run, in the order of the set.
+    pub per_run: Vec<f64>,
 }
 
 /// Why an evaluation did not finish.
@@ -213,7 +206,8 @@ pub enum EvalStop {
     Failed(String),
 }
 
-/// Runs `gains` on every scene of `set` (one per seed; in parallel on the current pool).
+/// Runs `gains` on every scene of `set` (one per training run; in parallel on the current
+/// pool).
 pub fn evaluate(
     gains: &Gains,
     set: &[Prepared],
@@ -247,14 +241,16 @@ pub fn evaluate(
         saturated: costs.iter().map(|c| c.saturated).sum::<f64>() / n,
         diverged: costs.iter().filter(|c| c.diverged).count(),
         dropped: costs.iter().filter(|c| c.dropped).count(),
-        per_seed: costs.iter().map(|c| c.cost).collect(),
+        per_run: costs.iter().map(|c| c.cost).collect(),
     })
 }
 
 /// One evaluation of the search (a row of `tune.csv`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trial {
-    /// Its number, from 0 (0 is the untuned gains).
+    /// The restart (from 0) whose search asked for it.
+    pub restart: usize,
+    /// Its number within the restart, from 0 (0 is the untuned gains).
     pub index: usize,
     /// The swarm's generation (0: the first).
     pub generation: usize,
@@ -264,194 +260,327 @@ pub struct Trial {
     pub eval: Evaluation,
 }
 
-/// Receives every trial in order, as it is evaluated (to stream `tune.csv`).
-pub type TrialSink<'a> = &'a (dyn Fn(&Trial) -> anyhow::Result<()> + Sync);
-
-/// The search's settings.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct SearchOptions {
-    /// Evaluations in all (the first generation included).
-    pub budget: usize,
-    /// Particles of the swarm (evaluations per generation).
-    pub particles: usize,
-    /// Seed of the swarm's generator.
-    pub seed: u64,
+/// The key of an evaluation in the cache: the exact bits of the gains (the values a row of
+/// `tune.csv` holds, which read back to the same bits).
+pub fn gains_key(values: &[f64]) -> Vec<u64> {
+    values.iter().map(|v| v.to_bits()).collect()
 }
 
-struct Search<'a> {
-    space: &'a GainSpace,
-    set: &'a [Prepared],
-    objective: &'a Objective,
-    stop: StopCheck<'a>,
-    sink: TrialSink<'a>,
-    trials: &'a Mutex<Vec<Trial>>,
-    failure: &'a Mutex<Option<EvalStop>>,
+/// Evaluations by their gains: those read back from `tune.csv` and those of this process, so
+/// that a resumed search (or a restart that asks for a point again) runs nothing twice.
+#[derive(Debug, Default)]
+pub struct EvalCache {
+    map: Mutex<HashMap<Vec<u64>, Evaluation>>,
 }
 
-impl Search<'_> {
-    fn batch(&self, xs: Vec<Vec<f64>>) -> Result<Vec<f64>, ArgminError> {
-        let evals: Vec<Result<Evaluation, EvalStop>> = xs
-            .par_iter()
-            .with_max_len(1)
-            .map(|x| evaluate(&self.space.gains(x), self.set, self.objective, self.stop))
-            .collect();
-        let mut trials = self.trials.lock().unwrap_or_else(|e| e.into_inner());
-        let generation = trials.len().div_ceil(xs.len().max(1));
-        let mut costs = Vec::with_capacity(xs.len());
-        for (x, e) in xs.into_iter().zip(evals) {
-            match e {
-                Ok(eval) => {
-                    let t = Trial {
-                        index: trials.len(),
-                        generation,
-                        x,
-                        eval,
-                    };
-                    if let Err(err) = (self.sink)(&t) {
-                        *self.failure.lock().unwrap_or_else(|e| e.into_inner()) =
-                            Some(EvalStop::Failed(format!("{err:#}")));
-                        return Err(ArgminError::msg("tune.csv"));
-                    }
-                    costs.push(t.eval.cost);
-                    trials.push(t);
-                }
-                Err(stop) => {
-                    *self.failure.lock().unwrap_or_else(|e| e.into_inner()) = Some(stop);
-                    return Err(ArgminError::msg("stopped"));
-                }
-            }
-        }
-        Ok(costs)
+impl EvalCache {
+    /// The evaluation of the gains with `key`, if known.
+    pub fn get(&self, key: &[u64]) -> Option<Evaluation> {
+        self.map
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .get(key)
+            .cloned()
+    }
+
+    /// Records an evaluation.
+    pub fn insert(&self, key: Vec<u64>, eval: Evaluation) {
+        self.map
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .insert(key, eval);
+    }
+
+    /// Distinct gains known.
+    pub fn len(&self) -> usize {
+        self.map.lock().unwrap_or_else(|e| e.into_inner()).len()
+    }
+
+    /// Whether nothing is known.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
     }
 }
 
-impl CostFunction for Search<'_> {
-    type Param = Vec<f64>;
-    type Output = f64;
-
-    fn cost(&self, x: &Vec<f64>) -> Result<f64, ArgminError> {
-        Ok(self.batch(vec![x.clone()])?[0])
-    }
-
-    fn bulk_cost<P>(&self, params: &[P]) -> Result<Vec<f64>, ArgminError>
-    where
-        P: std::borrow::Borrow<Vec<f64>> + argmin::core::SyncAlias,
-        f64: argmin::core::SendAlias,
-        Self: argmin::core::SyncAlias,
-    {
-        self.batch(params.iter().map(|p| p.borrow().clone()).collect())
-    }
-}
-
-/// The search's outcome.
+/// A row of `tune.csv` read back.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Tuned {
-    /// Every trial, in order.
-    pub trials: Vec<Trial>,
-    /// The best trial's index.
-    pub best: usize,
-    /// Why it stopped early, if it did.
-    pub stopped: Option<EvalStop>,
+pub struct StoredTrial {
+    /// The restart.
+    pub restart: usize,
+    /// Its number within the restart.
+    pub index: usize,
+    /// The generation.
+    pub generation: usize,
+    /// The gains (flat, as [`GainSpace::values`]).
+    pub gains: Vec<f64>,
+    /// The result.
+    pub eval: Evaluation,
 }
 
-/// Searches `space` on the training `set` (on the current rayon pool).
-pub fn search(
-    space: &GainSpace,
-    set: &[Prepared],
-    objective: &Objective,
-    o: &SearchOptions,
-    stop: StopCheck<'_>,
-    sink: TrialSink<'_>,
-) -> Tuned {
-    let trials = Mutex::new(Vec::new());
-    let failure = Mutex::new(None);
-    let problem = Search {
-        space,
-        set,
-        objective,
-        stop,
-        sink,
-        trials: &trials,
-        failure: &failure,
-    };
-    let d = space.dim();
-    let p = o.particles.max(2);
-    // The first generation: the untuned gains, then particles spread over multipliers within
-    // a factor e^0.5 = 1.65 (velocities within 0.25), drawn from the project's generator.
-    let mut rng = Rng::new(o.seed);
-    let mut first = vec![vec![0.0; d]];
-    for _ in 1..p {
-        first.push((0..d).map(|_| rng.uniform_in(-0.5, 0.5)).collect());
-    }
-    let velocities: Vec<Vec<f64>> = (0..p)
-        .map(|_| (0..d).map(|_| rng.uniform_in(-0.25, 0.25)).collect())
-        .collect();
-    let mut stopped = None;
-    match problem.batch(first.clone()) {
-        Ok(costs) => {
-            let population: Vec<Particle<Vec<f64>, f64>> = first
-                .into_iter()
-                .zip(costs)
-                .zip(velocities)
-                .map(|((x, c), v)| Particle::new(x, c, v))
-                .collect();
-            let iters = (o.budget.saturating_sub(p) / p) as u64;
-            if iters > 0 {
-                let solver = ParticleSwarm::new((vec![-space.bound; d], vec![space.bound; d]), p)
-                    .with_rng_generator(Xoshiro256PlusPlus::seed_from_u64(o.seed));
-                let result = Executor::new(problem, solver)
-                    .configure(|s| s.population(population).max_iters(iters))
-                    .run();
-                if let Err(e) = result {
-                    stopped = Some(EvalStop::Failed(e.to_string()));
-                }
-            }
+/// The columns of `tune.csv`: `restart, eval, generation, cost, tracking, saturated, diverged,
+/// dropped`, each gain's value (`k_e.x` ... or `kp.x` ...), then the cost of each training run
+/// (`cost_<run>`, the run named `s<seed>` or `s<seed>-v<condition>`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrialTable {
+    /// The header's names.
+    pub columns: Vec<String>,
+    gains: usize,
+    runs: usize,
+}
+
+const TRIAL_FIXED: [&str; 8] = [
+    "restart",
+    "eval",
+    "generation",
+    "cost",
+    "tracking",
+    "saturated",
+    "diverged",
+    "dropped",
+];
+
+impl TrialTable {
+    /// The table of `space`'s gains over the training runs named `runs`.
+    pub fn new(space: &GainSpace, runs: &[String]) -> Self {
+        let mut columns: Vec<String> = TRIAL_FIXED.map(String::from).to_vec();
+        columns.extend(space.names());
+        columns.extend(runs.iter().map(|r| format!("cost_{r}")));
+        Self {
+            columns,
+            gains: space.dim(),
+            runs: runs.len(),
         }
-        Err(e) => stopped = Some(EvalStop::Failed(e.to_string())),
     }
-    if let Some(f) = failure.into_inner().unwrap_or_else(|e| e.into_inner()) {
-        stopped = Some(f);
+
+    /// The header line (no newline).
+    pub fn header(&self) -> String {
+        self.columns.join(",")
     }
-    let trials = trials.into_inner().unwrap_or_else(|e| e.into_inner());
-    let best = trials
-        .iter()
-        .min_by(|a, b| a.eval.cost.total_cmp(&b.eval.cost))
-        .map_or(0, |t| t.index);
-    Tuned {
-        trials,
-        best,
-        stopped,
+
+    /// A trial's line (no newline); numbers in shortest round-trip form.
+    pub fn line(&self, space: &GainSpace, t: &Trial) -> String {
+        let mut cells = vec![
+            t.restart.to_string(),
+            t.index.to_string(),
+            t.generation.to_string(),
+            format!("{}", t.eval.cost),
+            format!("{}", t.eval.tracking),
+            format!("{}", t.eval.saturated),
+            t.eval.diverged.to_string(),
+            t.eval.dropped.to_string(),
+        ];
+        cells.extend(space.values(&t.x).iter().map(|v| format!("{v}")));
+        cells.extend(t.eval.per_run.iter().map(|v| format!("{v}")));
+        cells.join(",")
+    }
+
+    /// The whole file: the header, then `trials` in order (restart, then evaluation).
+    pub fn text(&self, space: &GainSpace, trials: &[&Trial]) -> String {
+        let mut sorted: Vec<&&Trial> = trials.iter().collect();
+        sorted.sort_by_key(|t| (t.restart, t.index));
+        let mut out = self.header();
+        out.push('\n');
+        for t in sorted {
+            out.push_str(&self.line(space, t));
+            out.push('\n');
+        }
+        out
+    }
+
+    /// Reads `path` back (none if it does not exist), with the length in bytes of its whole
+    /// lines. A header other than this table's is refused, naming both; a last line cut short
+    /// (a crash while it was written) is not a row, and the length leaves it out; any other bad
+    /// cell is refused with its line.
+    pub fn read(&self, path: &Path) -> anyhow::Result<(Vec<StoredTrial>, u64)> {
+        let text = match std::fs::read_to_string(path) {
+            Ok(t) => t,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok((Vec::new(), 0)),
+            Err(e) => return Err(anyhow!("cannot read {}: {e}", path.display())),
+        };
+        if text.is_empty() {
+            return Ok((Vec::new(), 0));
+        }
+        let mut lines = text.split_inclusive('\n');
+        let first = lines.next().unwrap_or("");
+        if !first.ends_with('\n') {
+            return Ok((Vec::new(), 0)); // a header cut short: nothing was evaluated yet
+        }
+        let header = first.trim_end();
+        if header != self.header() {
+            return Err(anyhow!(
+                "{}: its columns are `{header}`, this tuning's are `{}`: a tuning of other gains or training runs; use another --out",
+                path.display(),
+                self.header()
+            ));
+        }
+        let width = self.columns.len();
+        let mut out = Vec::new();
+        let mut whole_len = first.len() as u64;
+        for (i, raw) in lines.enumerate() {
+            let line_no = i + 2;
+            if !raw.ends_with('\n') {
+                break; // the last line, cut short: not a row
+            }
+            whole_len += raw.len() as u64;
+            let cells: Vec<&str> = raw.trim_end().split(',').collect();
+            let bad = |why: String| anyhow!("{}:{line_no}: {why}", path.display());
+            if cells.len() != width {
+                return Err(bad(format!("{} cells, expected {width}", cells.len())));
+            }
+            let whole = |k: usize| -> anyhow::Result<usize> {
+                cells[k].parse().map_err(|_| {
+                    bad(format!(
+                        "`{}` = `{}` is not a whole number",
+                        self.columns[k], cells[k]
+                    ))
+                })
+            };
+            let number = |k: usize| -> anyhow::Result<f64> {
+                cells[k].parse().map_err(|_| {
+                    bad(format!(
+                        "`{}` = `{}` is not a number",
+                        self.columns[k], cells[k]
+                    ))
+                })
+            };
+            let g0 = TRIAL_FIXED.len();
+            let r0 = g0 + self.gains;
+            out.push(StoredTrial {
+                restart: whole(0)?,
+                index: whole(1)?,
+                generation: whole(2)?,
+                gains: (g0..r0).map(number).collect::<anyhow::Result<_>>()?,
+                eval: Evaluation {
+                    cost: number(3)?,
+                    tracking: number(4)?,
+                    saturated: number(5)?,
+                    diverged: whole(6)?,
+                    dropped: whole(7)?,
+                    per_run: (r0..r0 + self.runs)
+                        .map(number)
+                        .collect::<anyhow::Result<_>>()?,
+                },
+            });
+        }
+        Ok((out, whole_len))
     }
 }
 
-/// `tune.csv`'s header: the trial, its cost and parts, then each gain's value.
-pub fn trial_columns(space: &GainSpace) -> Vec<String> {
-    let mut c: Vec<String> = [
-        "eval",
-        "generation",
-        "cost",
-        "tracking",
-        "saturated",
-        "diverged",
-        "dropped",
-    ]
-    .map(String::from)
-    .to_vec();
-    c.extend(space.names());
-    c
+/// What was read back from a folder: the cache of evaluations and which trials have a row.
+#[derive(Debug, Default)]
+pub struct Resumed {
+    /// Every evaluation, by its gains.
+    pub cache: EvalCache,
+    /// `(restart, eval)` of every row.
+    pub rows: HashSet<(usize, usize)>,
 }
 
-/// A trial's `tune.csv` line (no newline).
-pub fn trial_line(space: &GainSpace, t: &Trial) -> String {
-    let mut cells = vec![
-        t.index.to_string(),
-        t.generation.to_string(),
-        format!("{}", t.eval.cost),
-        format!("{}", t.eval.tracking),
-        format!("{}", t.eval.saturated),
-        t.eval.diverged.to_string(),
-        t.eval.dropped.to_string(),
-    ];
-    cells.extend(space.values(&t.x).iter().map(|v| format!("{v}")));
-    cells.join(",")
+impl Resumed {
+    /// From the rows of `tune.csv`.
+    pub fn new(stored: Vec<StoredTrial>) -> Self {
+        let r = Self::default();
+        let mut rows = HashSet::new();
+        for s in stored {
+            rows.insert((s.restart, s.index));
+            r.cache.insert(gains_key(&s.gains), s.eval);
+        }
+        Self { rows, ..r }
+    }
+}
+
+/// Everything that decides a tuning's evaluations and its search: two commands with equal
+/// specs are the same tuning, so the second resumes the first (`tune.json`'s `spec`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TuneSpec {
+    /// `sha256:` and the hex SHA-256 of the scene file's bytes.
+    pub scene_hash: String,
+    /// Whose gains.
+    pub controller: ControllerKind,
+    /// The engine of the search.
+    pub engine: EngineKind,
+    /// `--duration` (s), if given.
+    pub duration: Option<f64>,
+    /// `--robot`, if given.
+    pub robot: Option<PathBuf>,
+    /// The training seeds.
+    pub seeds: SeedRange,
+    /// The conditions (`--vary`): every combination of the values, each with every seed.
+    pub vary: Vec<Vary>,
+    /// The objective.
+    pub objective: Objective,
+    /// The search's settings.
+    pub search: SearchOptions,
+}
+
+impl TuneSpec {
+    /// The first field in which `other` differs, with both values as text.
+    pub fn difference(&self, other: &TuneSpec) -> Option<(String, String, String)> {
+        let a = serde_json::to_value(self).expect("specs serialize");
+        let b = serde_json::to_value(other).expect("specs serialize");
+        let (a, b) = (a.as_object()?, b.as_object()?);
+        a.iter().find_map(|(k, v)| {
+            let w = &b[k];
+            (v != w).then(|| (k.clone(), v.to_string(), w.to_string()))
+        })
+    }
+}
+
+/// The format tag of `tune.json`.
+pub const TUNE_FORMAT: &str = "uam-tune/2";
+
+/// The head of `tune.json`, read back to resume.
+#[derive(Debug, Clone, Deserialize)]
+struct TuneHead {
+    format: String,
+    spec: TuneSpec,
+}
+
+/// Checks that `dir` holds nothing of a tuning, or the tuning `spec`; returns whether it holds
+/// one (so the command resumes it). A folder of another tuning is refused naming the first
+/// field that differs; rows without a `tune.json` of this format are refused.
+pub fn check_folder(dir: &Path, spec: &TuneSpec) -> anyhow::Result<bool> {
+    let json = dir.join("tune.json");
+    let csv = dir.join("tune.csv");
+    let text = match std::fs::read_to_string(&json) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            if csv.exists() {
+                return Err(anyhow!(
+                    "{} exists but {} does not: not a tuning folder of this uam version; use another --out",
+                    csv.display(),
+                    json.display()
+                ));
+            }
+            return Ok(false);
+        }
+        Err(e) => return Err(anyhow!("cannot read {}: {e}", json.display())),
+    };
+    let head: TuneHead = serde_json::from_str(&text).map_err(|e| {
+        anyhow!(
+            "{}: not a tuning of this uam version ({e}); use another --out",
+            json.display()
+        )
+    })?;
+    if head.format != TUNE_FORMAT {
+        return Err(anyhow!(
+            "{}: format `{}`, expected `{TUNE_FORMAT}`; use another --out",
+            json.display(),
+            head.format
+        ));
+    }
+    if let Some((field, was, now)) = head.spec.difference(spec) {
+        return Err(anyhow!(
+            "{} holds a different tuning ({field} differs: {was} there, {now} now); use another --out or the same options",
+            dir.display()
+        ));
+    }
+    Ok(true)
+}
+
+/// Writes `text` to `path` with a context naming the file.
+pub fn append_line(file: &Mutex<std::fs::File>, path: &Path, line: &str) -> anyhow::Result<()> {
+    use std::io::Write;
+    let mut f = file.lock().unwrap_or_else(|e| e.into_inner());
+    writeln!(f, "{line}").with_context(|| format!("cannot write {}", path.display()))
 }
