@@ -404,20 +404,13 @@ fn agreement(tuned: &Tuned, holdout: &[Option<Evaluation>], agree_pct: f64) -> O
     };
     Some(Agreement {
         holdout: ho.unwrap_or_default(),
+        spread_train: spread(&train),
         train,
         chosen,
         spread_holdout,
-        spread_train: spread(&train_costs(tuned)),
         converged,
         why,
     })
-}
-
-fn train_costs(t: &Tuned) -> Vec<f64> {
-    t.restarts
-        .iter()
-        .filter_map(|r| r.best().map(|b| b.eval.cost))
-        .collect()
 }
 
 fn check_options(a: &TuneArgs, runs_per_eval: u64) -> Result<(), Failure> {

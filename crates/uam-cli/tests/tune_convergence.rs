@@ -1,7 +1,7 @@
 //! `uam tune` converges and shows it: `tune.json` says why each restart stopped and whether the
 //! restarts agree on held-out seeds; an interrupted or killed tuning resumed into its folder
 //! equals an uninterrupted one; a tuning over one `--vary` condition equals the plain tuning;
-//! a folder of another tuning is refused. Short runs on the analytic engine.
+//! a folder of another tuning is refused, and a larger budget continues a tuning. Short runs on the analytic engine.
 
 mod common;
 
@@ -225,7 +225,7 @@ fn a_tuning_over_one_condition_equals_the_plain_tuning() {
 }
 
 #[test]
-fn a_folder_of_another_tuning_is_refused() {
+fn a_folder_of_another_tuning_is_refused_and_a_larger_budget_goes_on() {
     let dir = fresh("tune-other");
     let a = tuning(&dir, "8", "1");
     ok_json(&run(&a));
@@ -238,4 +238,18 @@ fn a_folder_of_another_tuning_is_refused() {
         line.contains("holds a different tuning (search differs"),
         "{line}"
     );
+    // A larger budget goes on from the evaluations done and ends where a tuning with that
+    // budget from the start ends; a lower one is refused.
+    let o = run(&tuning(&dir, "16", "1"));
+    ok_json(&o);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("8 evaluations read back"));
+    let whole = fresh("tune-other-whole");
+    ok_json(&run(&tuning(&whole, "16", "1")));
+    assert_eq!(
+        std::fs::read_to_string(dir.join("tune.csv")).unwrap(),
+        std::fs::read_to_string(whole.join("tune.csv")).unwrap()
+    );
+    let lower = run(&tuning(&dir, "8", "1"));
+    assert_eq!(lower.status.code(), Some(2));
+    assert!(error_line(&lower).contains("may raise its budget, not lower it"));
 }

@@ -489,7 +489,8 @@ impl Resumed {
 }
 
 /// Everything that decides a tuning's evaluations and its search: two commands with equal
-/// specs are the same tuning, so the second resumes the first (`tune.json`'s `spec`).
+/// specs (but for a larger budget) are the same tuning, so the second resumes the first
+/// (`tune.json`'s `spec`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TuneSpec {
@@ -536,9 +537,11 @@ struct TuneHead {
     spec: TuneSpec,
 }
 
-/// Checks that `dir` holds nothing of a tuning, or the tuning `spec`; returns whether it holds
-/// one (so the command resumes it). A folder of another tuning is refused naming the first
-/// field that differs; rows without a `tune.json` of this format are refused.
+/// Checks that `dir` holds nothing of a tuning, or the tuning `spec` (its budget may be larger:
+/// the search then goes on where the old budget stopped it); returns whether it holds one (so
+/// the command resumes it). A folder of another tuning is refused naming the first field that
+/// differs, a lower budget is refused, and rows without a `tune.json` of this format are
+/// refused.
 pub fn check_folder(dir: &Path, spec: &TuneSpec) -> anyhow::Result<bool> {
     let json = dir.join("tune.json");
     let csv = dir.join("tune.csv");
@@ -569,10 +572,22 @@ pub fn check_folder(dir: &Path, spec: &TuneSpec) -> anyhow::Result<bool> {
             head.format
         ));
     }
-    if let Some((field, was, now)) = head.spec.difference(spec) {
+    // A larger budget continues the tuning (its search replays the same evaluations first);
+    // every other field must be the same.
+    let mut same_budget = spec.clone();
+    same_budget.search.budget = head.spec.search.budget;
+    if let Some((field, was, now)) = head.spec.difference(&same_budget) {
         return Err(anyhow!(
             "{} holds a different tuning ({field} differs: {was} there, {now} now); use another --out or the same options",
             dir.display()
+        ));
+    }
+    if spec.search.budget < head.spec.search.budget {
+        return Err(anyhow!(
+            "{} holds a tuning with --budget {}: a resumed tuning may raise its budget, not lower it ({} now)",
+            dir.display(),
+            head.spec.search.budget,
+            spec.search.budget
         ));
     }
     Ok(true)
