@@ -1,6 +1,7 @@
 //! `convergence.png` of a tuning: per restart, every evaluation's cost (points) and the best so
-//! far (a line) against the evaluation's number within the restart, on a log scale, with a
-//! mark where a bound was widened and the restart's stopping reason in the legend.
+//! far (a line) against the evaluation's number within the restart, on a log scale up to 1.5
+//! times the untuned cost, with a mark where a bound was widened and the restart's stopping
+//! reason in the legend.
 
 use std::path::Path;
 
@@ -32,7 +33,22 @@ pub fn tune_convergence(
         .flat_map(|r| r.trials.iter().filter_map(|t| log(t.eval.cost)))
         .collect();
     let lo = all.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = all.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    // The top: 1.5 times the untuned cost (every restart's first evaluation), so that a few
+    // diverged or dropped evaluations do not flatten the curves; costs above are not drawn.
+    let untuned = restarts
+        .iter()
+        .flat_map(|r| r.trials.iter().filter(|t| t.index == 0))
+        .filter_map(|t| log(t.eval.cost * 1.5))
+        .fold(f64::NEG_INFINITY, f64::max);
+    let hi = all
+        .iter()
+        .copied()
+        .fold(f64::NEG_INFINITY, f64::max)
+        .min(if untuned.is_finite() {
+            untuned
+        } else {
+            f64::INFINITY
+        });
     let (lo, hi) = if lo.is_finite() {
         let pad = ((hi - lo) * 0.05).max(0.01);
         (lo - pad, hi + pad)
@@ -80,7 +96,11 @@ pub fn tune_convergence(
                 })
                 .collect();
             chart
-                .draw_series(pts.iter().map(|p| Circle::new(*p, 2, c.mix(0.35).filled())))
+                .draw_series(
+                    pts.iter()
+                        .filter(|p| p.1 <= hi)
+                        .map(|p| Circle::new(*p, 2, c.mix(0.35).filled())),
+                )
                 .map_err(perr)?;
             let label = format!(
                 "restart {} (seed {}): {} at generation {}{}",
