@@ -593,9 +593,73 @@ pub fn check_folder(dir: &Path, spec: &TuneSpec) -> anyhow::Result<bool> {
     Ok(true)
 }
 
-/// Writes `text` to `path` with a context naming the file.
+/// Appends `line` and a newline to the open `file` (`path` names it in an error).
 pub fn append_line(file: &Mutex<std::fs::File>, path: &Path, line: &str) -> anyhow::Result<()> {
     use std::io::Write;
     let mut f = file.lock().unwrap_or_else(|e| e.into_inner());
     writeln!(f, "{line}").with_context(|| format!("cannot write {}", path.display()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn space() -> GainSpace {
+        GainSpace {
+            kind: ControllerKind::DobPd,
+            base: (0..16).map(|i| 0.1 + 1.7 * i as f64).collect(),
+        }
+    }
+
+    fn trial(restart: usize, index: usize, x: Vec<f64>) -> Trial {
+        let per_run = vec![1.0 / 3.0, 2.0f64.sqrt()];
+        Trial {
+            restart,
+            index,
+            generation: index / 4,
+            x,
+            eval: Evaluation {
+                cost: per_run.iter().sum::<f64>() / 2.0,
+                tracking: 0.1 + 0.2,
+                saturated: 1e-7,
+                diverged: 1,
+                dropped: 0,
+                per_run,
+            },
+        }
+    }
+
+    #[test]
+    fn a_row_of_tune_csv_reads_back_to_the_same_bits_and_a_line_cut_short_is_dropped() {
+        let s = space();
+        let table = TrialTable::new(&s, &["s1000".into(), "s1001".into()]);
+        let a = trial(0, 0, vec![0.0; 16]);
+        let b = trial(1, 5, (0..16).map(|i| (i as f64 * 0.37).sin()).collect());
+        let text = table.text(&s, &[&b, &a]);
+        assert!(text.starts_with("restart,eval,generation,cost,"));
+        let path = std::env::temp_dir().join(format!("uam-tune-rows-{}.csv", std::process::id()));
+        let whole = text.len() as u64;
+        // A crash in the middle of a third row.
+        std::fs::write(&path, format!("{text}1,6,1,0.5,0.")).unwrap();
+        let (rows, len) = table.read(&path).unwrap();
+        assert_eq!(len, whole, "the cut line is left out");
+        assert_eq!(rows.len(), 2);
+        for (row, t) in rows.iter().zip([&a, &b]) {
+            assert_eq!(
+                (row.restart, row.index, row.generation),
+                (t.restart, t.index, t.generation)
+            );
+            assert_eq!(row.eval, t.eval);
+            assert_eq!(gains_key(&row.gains), gains_key(&s.values(&t.x)));
+        }
+        let other = TrialTable::new(&s, &["s1000-v0".into(), "s1000-v1".into()]);
+        assert!(
+            other
+                .read(&path)
+                .unwrap_err()
+                .to_string()
+                .contains("use another --out")
+        );
+        std::fs::remove_file(&path).unwrap();
+    }
 }
