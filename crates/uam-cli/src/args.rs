@@ -103,7 +103,8 @@ pub(crate) struct OverrideArgs {
     /// Simulated duration in seconds (default: the scene's).
     #[arg(long, value_parser = positive_seconds)]
     pub(crate) duration: Option<f64>,
-    /// Robot URDF (default: the scene's, else robot/aerial_manipulator.urdf).
+    /// Robot URDF (default: the scene's, else robot/aerial_manipulator.urdf where it exists, else
+    /// the robot compiled in).
     #[arg(long, value_name = "PATH")]
     pub(crate) robot: Option<PathBuf>,
 }

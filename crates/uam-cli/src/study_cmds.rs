@@ -73,7 +73,8 @@ pub(crate) struct BatchArgs {
     /// Simulated duration in seconds (default: the scene's).
     #[arg(long, value_parser = positive_seconds)]
     duration: Option<f64>,
-    /// Robot URDF (default: the scene's, else robot/aerial_manipulator.urdf).
+    /// Robot URDF (default: the scene's, else robot/aerial_manipulator.urdf where it exists, else
+    /// the robot compiled in).
     #[arg(long, value_name = "PATH")]
     robot: Option<PathBuf>,
     /// Runs at once (default 0: one per core; capped to the runs and to 4 per core); each run
@@ -383,16 +384,9 @@ fn write_conditions(
     flc: &Option<LoadedGains>,
     pd: &Option<LoadedGains>,
 ) -> anyhow::Result<Vec<PathBuf>> {
-    let json = json!({
-        "scene_file": setup.manifest.scene_file,
-        "scene_hash": setup.manifest.spec.scene_hash,
-        "seeds": setup.manifest.spec.seeds,
-        "engine": rows.first().map(|r| r.engine),
-        "gains": {"dob-flc": flc.as_ref().map(|g| json!({"file": g.path, "hash": g.hash})),
-                  "dob-pd": pd.as_ref().map(|g| json!({"file": g.path, "hash": g.hash}))},
-        "vary": setup.manifest.spec.vary,
-        "conditions": cs,
-    });
+    let mut json = study_header(rows, setup, flc, pd);
+    json.insert("vary".into(), json!(setup.manifest.spec.vary));
+    json.insert("conditions".into(), json!(cs));
     write_atomic(
         &out.join("study.json"),
         serde_json::to_string_pretty(&json)?.as_bytes(),
@@ -407,6 +401,28 @@ fn write_conditions(
     Ok(plots)
 }
 
+/// What `study.json` says of a study's inputs: the scene, the seeds, the engine and the gains
+/// files (the statistics follow under their own key).
+fn study_header(
+    rows: &[RunRow],
+    setup: &SweepSetup,
+    flc: &Option<LoadedGains>,
+    pd: &Option<LoadedGains>,
+) -> serde_json::Map<String, serde_json::Value> {
+    let gains =
+        |g: &Option<LoadedGains>| g.as_ref().map(|g| json!({"file": g.path, "hash": g.hash}));
+    let mut m = serde_json::Map::new();
+    m.insert("scene_file".into(), json!(setup.manifest.scene_file));
+    m.insert("scene_hash".into(), json!(setup.manifest.spec.scene_hash));
+    m.insert("seeds".into(), json!(setup.manifest.spec.seeds));
+    m.insert("engine".into(), json!(rows.first().map(|r| r.engine)));
+    m.insert(
+        "gains".into(),
+        json!({"dob-flc": gains(flc), "dob-pd": gains(pd)}),
+    );
+    m
+}
+
 fn write_study(
     out: &Path,
     s: &Study,
@@ -416,15 +432,8 @@ fn write_study(
     flc: &Option<LoadedGains>,
     pd: &Option<LoadedGains>,
 ) -> anyhow::Result<()> {
-    let json = json!({
-        "scene_file": setup.manifest.scene_file,
-        "scene_hash": setup.manifest.spec.scene_hash,
-        "seeds": setup.manifest.spec.seeds,
-        "engine": rows.first().map(|r| r.engine),
-        "gains": {"dob-flc": flc.as_ref().map(|g| json!({"file": g.path, "hash": g.hash})),
-                  "dob-pd": pd.as_ref().map(|g| json!({"file": g.path, "hash": g.hash}))},
-        "study": s,
-    });
+    let mut json = study_header(rows, setup, flc, pd);
+    json.insert("study".into(), json!(s));
     write_atomic(
         &out.join("study.json"),
         serde_json::to_string_pretty(&json)?.as_bytes(),

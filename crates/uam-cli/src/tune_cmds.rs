@@ -125,7 +125,8 @@ pub(crate) struct TuneArgs {
     /// Simulated duration in seconds (default: the scene's).
     #[arg(long, value_parser = positive_seconds)]
     duration: Option<f64>,
-    /// Robot URDF (default: the scene's, else robot/aerial_manipulator.urdf).
+    /// Robot URDF (default: the scene's, else robot/aerial_manipulator.urdf where it exists, else
+    /// the robot compiled in).
     #[arg(long, value_name = "PATH")]
     robot: Option<PathBuf>,
     /// Runs at once (default 0: one per core).

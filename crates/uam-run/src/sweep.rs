@@ -232,13 +232,7 @@ impl SweepSpec {
 
     /// The first field in which `other` differs, with both values as text.
     pub fn difference(&self, other: &SweepSpec) -> Option<(String, String, String)> {
-        let a = serde_json::to_value(self).expect("specs serialize");
-        let b = serde_json::to_value(other).expect("specs serialize");
-        let (a, b) = (a.as_object()?, b.as_object()?);
-        a.iter().find_map(|(k, v)| {
-            let w = &b[k];
-            (v != w).then(|| (k.clone(), v.to_string(), w.to_string()))
-        })
+        first_difference(self, other)
     }
 }
 
@@ -331,6 +325,19 @@ impl Manifest {
         }
         Ok(())
     }
+}
+
+/// The first top-level field in which two specs (a sweep's, a tuning's: what identifies the
+/// work in a folder) differ, as `(field, this value, that value)` in JSON text; `None` if they
+/// are equal or are not JSON objects.
+pub fn first_difference<T: Serialize>(this: &T, that: &T) -> Option<(String, String, String)> {
+    let a = serde_json::to_value(this).expect("specs serialize");
+    let b = serde_json::to_value(that).expect("specs serialize");
+    let (a, b) = (a.as_object()?, b.as_object()?);
+    a.iter().find_map(|(k, v)| {
+        let w = &b[k];
+        (v != w).then(|| (k.clone(), v.to_string(), w.to_string()))
+    })
 }
 
 #[cfg(test)]

@@ -517,13 +517,7 @@ pub struct TuneSpec {
 impl TuneSpec {
     /// The first field in which `other` differs, with both values as text.
     pub fn difference(&self, other: &TuneSpec) -> Option<(String, String, String)> {
-        let a = serde_json::to_value(self).expect("specs serialize");
-        let b = serde_json::to_value(other).expect("specs serialize");
-        let (a, b) = (a.as_object()?, b.as_object()?);
-        a.iter().find_map(|(k, v)| {
-            let w = &b[k];
-            (v != w).then(|| (k.clone(), v.to_string(), w.to_string()))
-        })
+        crate::sweep::first_difference(self, other)
     }
 }
 
