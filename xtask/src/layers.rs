@@ -1,10 +1,11 @@
 //! `cargo xtask layers`: the dependency rules between crates, checked with `cargo tree`.
 //!
 //! The analytic model depends on nalgebra, urdf-rs, serde, thiserror and toml only; control
-//! depends on the model; the engine on the model (never on control); render and record read
-//! plain records and know nothing of the physics engine; scenes and runs (`uam-run`) tie model,
-//! control and engine together without a visualizer or a command line; only the CLI adds them,
-//! each behind a default feature (without them, its tree has neither Rerun nor wgpu).
+//! depends on the model; the estimator (`uam-estimate`) on the model only; the engine on the
+//! model (never on control); render and record read plain records and know nothing of the
+//! physics engine; scenes and runs (`uam-run`) tie model, control, estimator and engine
+//! together without a visualizer or a command line; only the CLI adds them, each behind a
+//! default feature (without them, its tree has neither Rerun nor wgpu).
 
 use std::collections::BTreeSet;
 
@@ -53,6 +54,22 @@ pub fn rules() -> Vec<Rule> {
                 "uam-record",
             ],
             direct_only: None,
+        },
+        Rule {
+            krate: "uam-estimate",
+            forbidden: &[
+                "rapier3d-f64",
+                "rapier3d",
+                "parry3d-f64",
+                "parry3d",
+                "wgpu",
+                "rerun",
+                "uam-control",
+                "uam-sim",
+                "uam-render",
+                "uam-record",
+            ],
+            direct_only: Some(&["uam-model", "nalgebra", "serde", "thiserror"]),
         },
         Rule {
             krate: "uam-sim",

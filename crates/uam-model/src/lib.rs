@@ -14,6 +14,8 @@
 //!   external forces (the plant's force model);
 //! - [`sensors`] and [`plant`]: the noisy sensors and the RK4-integrated analytic plant;
 //! - [`interface`]: the [`Controller`] trait and the signals it exchanges;
+//! - [`readings`]: onboard sensing's seam: raw sensor readings and the [`readings::StateEstimator`]
+//!   trait that turns them into a [`Measurement`];
 //! - [`record`]: plain per-step records of a run, for plots, logs, rendering and recording;
 //! - [`input`] and [`fixed_len`]: reading an input file (regular files only, size-capped) and
 //!   the fixed-size arrays of the file schemas (their length checked on both sides).
@@ -36,6 +38,7 @@ pub mod inverse_kinematics;
 pub mod kinematics;
 pub mod math;
 pub mod plant;
+pub mod readings;
 pub mod record;
 pub mod rng;
 pub mod robot;

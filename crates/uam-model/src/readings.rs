@@ -1,0 +1,151 @@
+//! Onboard sensing's seam: the raw readings the onboard sensors deliver in one control period,
+//! each stamped with the time it was **taken** (not the time it arrived), and the
+//! [`StateEstimator`] trait that turns them into the [`Measurement`] a controller reads.
+//!
+//! In `sensing = "paper"` (the paper's model, [`crate::sensors`]) none of this is used: the
+//! controller reads every signal, velocity included, with additive noise. In
+//! `sensing = "onboard"` the sensors ([`crate::onboard`]) deliver [`Readings`] and an
+//! estimator (the `uam-estimate` crate) fuses them; nothing measures the body's velocity.
+//!
+//! Frames and units: the IMU's readings are in the body frame (gyro rad/s, accelerometer
+//! specific force `R_b^T (a - g_vec)` m/s^2); poses are in the world frame (m; attitude as
+//! the rotation `R_b` world <- body); joint angles in rad.
+
+use nalgebra::{Matrix3, UnitQuaternion, Vector2, Vector3};
+
+use crate::interface::Measurement;
+
+/// One IMU sample (gyro and accelerometer together), taken at `time`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ImuSample {
+    /// When it was taken (s).
+    pub time: f64,
+    /// Body angular velocity with the gyro's noise, bias, scale error and saturation (rad/s).
+    pub gyro: Vector3<f64>,
+    /// Specific force with the accelerometer's errors (m/s^2, body frame).
+    pub accel: Vector3<f64>,
+}
+
+/// Which kind of pose source took a [`PoseSample`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PoseSourceKind {
+    /// Motion capture: position and attitude.
+    Mocap,
+    /// GNSS: position only.
+    Gnss,
+}
+
+/// One pose sample, taken at `time` and delivered at `arrival` (`arrival - time` is the
+/// source's latency: an estimator must fuse it at `time`, not at `arrival`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PoseSample {
+    /// The source that took it.
+    pub source: PoseSourceKind,
+    /// When it was taken (s).
+    pub time: f64,
+    /// When it reached the estimator (s), `>= time`.
+    pub arrival: f64,
+    /// Body position (m, world).
+    pub position: Vector3<f64>,
+    /// The position noise's standard deviation per axis (m), as the source is configured.
+    pub position_std: Vector3<f64>,
+    /// Body attitude `R_b` (world <- body); `None` for a position-only source (GNSS).
+    pub attitude: Option<UnitQuaternion<f64>>,
+    /// The attitude noise's standard deviation per axis (rad, a small rotation about the
+    /// body axes: `R_measured = R_b Exp(delta)`); zero where there is no attitude.
+    pub attitude_std: Vector3<f64>,
+}
+
+/// One joint-encoder sample, taken at `time`, delivered at `arrival`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EncoderSample {
+    /// When it was taken (s).
+    pub time: f64,
+    /// When it reached the estimator (s), `>= time`.
+    pub arrival: f64,
+    /// Quantised joint angles `[theta1, theta2]` (rad).
+    pub angles: Vector2<f64>,
+    /// The quantisation step (rad): the reading is a multiple of it.
+    pub resolution: f64,
+}
+
+/// What the onboard sensors deliver at the start of one control period (at `time`): the IMU
+/// every period, a pose or an encoder sample only in the periods one arrives.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Readings {
+    /// The period's start (s).
+    pub time: f64,
+    /// The IMU sample taken now.
+    pub imu: ImuSample,
+    /// A pose sample that arrived now (taken `latency` earlier), if any.
+    pub pose: Option<PoseSample>,
+    /// An encoder sample that arrived now, if any.
+    pub encoders: Option<EncoderSample>,
+}
+
+/// The estimator's state and its uncertainty at one instant, for outputs and consistency
+/// checks (never for a controller: a controller gets the [`Measurement`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Estimate {
+    /// The time it refers to (s).
+    pub time: f64,
+    /// Whether the estimator considers itself aligned (its outputs usable).
+    pub valid: bool,
+    /// Body position (m, world).
+    pub position: Vector3<f64>,
+    /// Body velocity (m/s, world).
+    pub velocity: Vector3<f64>,
+    /// Body attitude `R_b`.
+    pub attitude: UnitQuaternion<f64>,
+    /// Gyro bias (rad/s, body).
+    pub gyro_bias: Vector3<f64>,
+    /// Accelerometer bias (m/s^2, body).
+    pub accel_bias: Vector3<f64>,
+    /// Standard deviations of the errors: position (m), velocity (m/s), attitude (rad, the
+    /// error rotation's axes), gyro bias, accelerometer bias, each per axis.
+    pub position_std: Vector3<f64>,
+    /// See [`Estimate::position_std`].
+    pub velocity_std: Vector3<f64>,
+    /// See [`Estimate::position_std`].
+    pub attitude_std: Vector3<f64>,
+    /// See [`Estimate::position_std`].
+    pub gyro_bias_std: Vector3<f64>,
+    /// See [`Estimate::position_std`].
+    pub accel_bias_std: Vector3<f64>,
+    /// Joint angles `[theta1, theta2]` (rad) and rates (rad/s) from the encoder filter.
+    pub joint_positions: Vector2<f64>,
+    /// See [`Estimate::joint_positions`].
+    pub joint_velocities: Vector2<f64>,
+    /// The position/velocity block's error covariance (6x6 as rows: position then velocity),
+    /// for NEES.
+    pub pv_covariance: [[f64; 6]; 6],
+    /// The attitude error's covariance (rad^2).
+    pub attitude_covariance: Matrix3<f64>,
+}
+
+/// The normalised innovation of the last pose update, for NIS checks.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Innovation {
+    /// The pose sample's time stamp (s).
+    pub time: f64,
+    /// `nu^T S^-1 nu`.
+    pub nis: f64,
+    /// The innovation's dimension (3: position only, 6: position and attitude).
+    pub dim: usize,
+}
+
+/// Turns the onboard sensors' [`Readings`] into what a controller reads. Called once per
+/// control period, in time order. `Send`, so an episode can run on a worker thread.
+pub trait StateEstimator: Send {
+    /// Short name (`eskf`).
+    fn name(&self) -> &str;
+    /// Takes one period's readings; returns the controller's measurement at `readings.time`:
+    /// the estimated position, attitude (ZYX Euler) and velocity, the bias-corrected gyro and
+    /// accelerometer readings, and the filtered joint angles and rates.
+    fn update(&mut self, readings: &Readings) -> Measurement;
+    /// The estimate at the last update (with its uncertainty).
+    fn estimate(&self) -> Estimate;
+    /// The pose updates fused during the last [`StateEstimator::update`] call (empty if none),
+    /// with their normalised innovations.
+    fn innovations(&self) -> &[Innovation];
+}
