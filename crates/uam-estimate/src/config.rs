@@ -1,0 +1,214 @@
+//! The estimator's configuration: the IMU's noise model as the filter assumes it, the initial
+//! uncertainty, the delay horizon, the encoder filter's parameters and the validity rule.
+//!
+//! Every struct reads from TOML with unknown keys refused; a missing key keeps its default.
+//! [`EstimatorConfig::validate`] checks every field before an estimator is built, and its
+//! error names the field (`estimator.horizon`).
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::EstimateError;
+
+/// The RotorS ADIS16448 gyro noise density, `2 * 35 / 3600 / 180 * pi` (rad/s/sqrt(Hz)).
+pub const DEFAULT_GYRO_NOISE_DENSITY: f64 = 2.0 * 35.0 / 3600.0 / 180.0 * std::f64::consts::PI;
+/// The RotorS ADIS16448 gyro bias random walk, `2 * 4 / 3600 / 180 * pi` (rad/s^2/sqrt(Hz)).
+pub const DEFAULT_GYRO_BIAS_WALK: f64 = 2.0 * 4.0 / 3600.0 / 180.0 * std::f64::consts::PI;
+/// The RotorS ADIS16448 accelerometer noise density, `2 * 2e-3` (m/s^2/sqrt(Hz)).
+pub const DEFAULT_ACCEL_NOISE_DENSITY: f64 = 2.0 * 2.0e-3;
+/// The RotorS ADIS16448 accelerometer bias random walk, `2 * 3e-3` (m/s^3/sqrt(Hz)).
+pub const DEFAULT_ACCEL_BIAS_WALK: f64 = 2.0 * 3.0e-3;
+
+/// The IMU's noise as the filter models it: white noise on each reading and a random walk on
+/// each bias, per axis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ImuNoise {
+    /// Gyro white-noise density (rad/s/sqrt(Hz)).
+    pub gyro_noise_density: f64,
+    /// Gyro bias random walk (rad/s^2/sqrt(Hz)).
+    pub gyro_bias_walk: f64,
+    /// Accelerometer white-noise density (m/s^2/sqrt(Hz)).
+    pub accel_noise_density: f64,
+    /// Accelerometer bias random walk (m/s^3/sqrt(Hz)).
+    pub accel_bias_walk: f64,
+}
+
+impl Default for ImuNoise {
+    /// The RotorS ADIS16448 values (the `DEFAULT_*` constants).
+    fn default() -> Self {
+        Self {
+            gyro_noise_density: DEFAULT_GYRO_NOISE_DENSITY,
+            gyro_bias_walk: DEFAULT_GYRO_BIAS_WALK,
+            accel_noise_density: DEFAULT_ACCEL_NOISE_DENSITY,
+            accel_bias_walk: DEFAULT_ACCEL_BIAS_WALK,
+        }
+    }
+}
+
+/// The standard deviations of the initial state's errors, the same on every axis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct InitialStd {
+    /// Position (m).
+    pub position: f64,
+    /// Velocity (m/s).
+    pub velocity: f64,
+    /// Attitude (rad, about each body axis).
+    pub attitude: f64,
+    /// Gyro bias (rad/s); the default is the ADIS16448's turn-on bias std, 0.5 deg/s.
+    pub gyro_bias: f64,
+    /// Accelerometer bias (m/s^2); the default is the ADIS16448's turn-on bias std, 20 mg
+    /// with g = 9.8.
+    pub accel_bias: f64,
+}
+
+impl Default for InitialStd {
+    fn default() -> Self {
+        Self {
+            position: 0.1,
+            velocity: 0.1,
+            attitude: 0.05,
+            gyro_bias: 0.5 / 180.0 * std::f64::consts::PI,
+            accel_bias: 20.0e-3 * 9.8,
+        }
+    }
+}
+
+/// The encoder filter's parameters (one constant-velocity Kalman filter per joint).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct JointFilterConfig {
+    /// The white joint acceleration the model allows, as a density (rad/s^2/sqrt(Hz)): the
+    /// larger, the faster the filter follows a change of rate.
+    pub acceleration_density: f64,
+    /// Encoder noise beyond the quantisation (rad, std); the quantisation itself adds
+    /// `resolution^2 / 12` to the measurement variance.
+    pub noise_std: f64,
+    /// The initial joint rate's std (rad/s); the initial angle's std is the first reading's
+    /// measurement std.
+    pub initial_rate_std: f64,
+}
+
+impl Default for JointFilterConfig {
+    fn default() -> Self {
+        Self {
+            acceleration_density: 5.0,
+            noise_std: 0.0,
+            initial_rate_std: 1.0,
+        }
+    }
+}
+
+/// The onboard estimator's configuration (the `[estimator]` table).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct EstimatorConfig {
+    /// The IMU's noise model.
+    pub imu: ImuNoise,
+    /// The initial state's uncertainty.
+    pub initial_std: InitialStd,
+    /// How far back a delayed pose sample can be fused at its time (s): the filter keeps
+    /// this much history of states, covariances and IMU samples. A sample taken earlier than
+    /// the oldest kept state is dropped (and counted).
+    pub horizon: f64,
+    /// The encoder filter.
+    pub joints: JointFilterConfig,
+    /// The validity rule's position bound (m): the estimate is valid once a pose sample has
+    /// been fused and every position std is below this.
+    pub valid_position_std: f64,
+    /// The validity rule's attitude bound (rad): every attitude std must also be below this.
+    pub valid_attitude_std: f64,
+}
+
+impl Default for EstimatorConfig {
+    fn default() -> Self {
+        Self {
+            imu: ImuNoise::default(),
+            initial_std: InitialStd::default(),
+            horizon: 0.25,
+            joints: JointFilterConfig::default(),
+            valid_position_std: 0.05,
+            valid_attitude_std: 0.05,
+        }
+    }
+}
+
+/// The longest horizon accepted (s), which bounds the history's memory.
+pub const MAX_HORIZON: f64 = 10.0;
+
+impl EstimatorConfig {
+    /// Checks every field; the error names it (`estimator.imu.gyro_noise_density`).
+    pub fn validate(&self) -> Result<(), EstimateError> {
+        let non_negative = [
+            ("imu.gyro_noise_density", self.imu.gyro_noise_density),
+            ("imu.gyro_bias_walk", self.imu.gyro_bias_walk),
+            ("imu.accel_noise_density", self.imu.accel_noise_density),
+            ("imu.accel_bias_walk", self.imu.accel_bias_walk),
+            ("joints.noise_std", self.joints.noise_std),
+        ];
+        for (name, value) in non_negative {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(invalid(name, format!("{value} must be finite and >= 0")));
+            }
+        }
+        let positive = [
+            ("initial_std.position", self.initial_std.position),
+            ("initial_std.velocity", self.initial_std.velocity),
+            ("initial_std.attitude", self.initial_std.attitude),
+            ("initial_std.gyro_bias", self.initial_std.gyro_bias),
+            ("initial_std.accel_bias", self.initial_std.accel_bias),
+            (
+                "joints.acceleration_density",
+                self.joints.acceleration_density,
+            ),
+            ("joints.initial_rate_std", self.joints.initial_rate_std),
+            ("valid_position_std", self.valid_position_std),
+            ("valid_attitude_std", self.valid_attitude_std),
+        ];
+        for (name, value) in positive {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(invalid(name, format!("{value} must be finite and > 0")));
+            }
+        }
+        if !(self.horizon.is_finite() && (0.0..=MAX_HORIZON).contains(&self.horizon)) {
+            return Err(invalid(
+                "horizon",
+                format!("{} s must be in [0, {MAX_HORIZON}]", self.horizon),
+            ));
+        }
+        Ok(())
+    }
+}
+
+fn invalid(name: &str, problem: String) -> EstimateError {
+    EstimateError::InvalidConfig {
+        field: format!("estimator.{name}"),
+        problem,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_default_is_valid() {
+        assert_eq!(EstimatorConfig::default().validate(), Ok(()));
+    }
+
+    #[test]
+    fn a_bad_field_is_named() {
+        let mut c = EstimatorConfig::default();
+        c.horizon = -1.0;
+        let e = c.validate().unwrap_err().to_string();
+        assert!(e.starts_with("estimator.horizon:"), "{e}");
+        let mut c = EstimatorConfig::default();
+        c.imu.accel_bias_walk = f64::NAN;
+        let e = c.validate().unwrap_err().to_string();
+        assert!(e.starts_with("estimator.imu.accel_bias_walk:"), "{e}");
+        let mut c = EstimatorConfig::default();
+        c.initial_std.attitude = 0.0;
+        let e = c.validate().unwrap_err().to_string();
+        assert!(e.starts_with("estimator.initial_std.attitude:"), "{e}");
+    }
+}

@@ -1,0 +1,249 @@
+//! Delayed fusion: a history of past filter states, IMU samples and the pose samples fused in
+//! each interval, so that a pose sample taken at `time` and delivered later is fused **at its
+//! time** and the IMU samples stored since are propagated again to now.
+//!
+//! The history holds one [`Entry`] per IMU sample: the sample (taken at `t_k`), the pose
+//! samples fused in the interval `(t_{k-1}, t_k]`, sorted by time, and the filter's state
+//! at `t_k` after them. An entry is computed from the one before it: propagate from
+//! `t_{k-1}` to each pose sample's time in turn, fuse it, then propagate to `t_k`, with the
+//! IMU input over the interval taken as the mean of the samples at `t_{k-1}` and `t_k`
+//! (trapezoidal; the first interval uses its one sample). A delayed sample is inserted into
+//! the entry whose interval holds its time, and that entry and every later one are computed
+//! again. A sample delivered on time takes the same path, so a delayed sample gives the state
+//! the same sample would have given had it arrived when it was taken.
+//!
+//! Entries whose successors are older than `now - horizon` are dropped (the oldest kept
+//! entry anchors the rest), so a sample can be fused if it was taken no earlier than
+//! `now - horizon`; an older one is dropped and counted. Memory is bounded by the horizon
+//! times the IMU rate; the history grows to that once and then reuses its storage.
+
+use std::collections::VecDeque;
+
+use uam_model::readings::{ImuSample, Innovation, PoseSample};
+
+use crate::config::ImuNoise;
+use crate::eskf::{FilterState, ImuInput};
+use crate::pose_update::{fuse_pose, fuse_position};
+
+/// The most pose samples one IMU interval can hold; a further one is dropped and counted.
+pub const MAX_FUSIONS_PER_INTERVAL: usize = 4;
+
+/// Time stamps closer than this (s) are the same instant (the stamps of a sample delivered
+/// late are computed as arrival minus latency, which rounds).
+pub const TIME_TOLERANCE: f64 = 1e-9;
+
+/// A pose sample held in the history, with whether its innovation has been reported.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Fusion {
+    sample: PoseSample,
+    reported: bool,
+}
+
+/// One IMU sample's interval: see the module doc.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Entry {
+    /// The IMU sample taken at the interval's end; `None` for the initial entry.
+    imu: Option<ImuSample>,
+    /// The pose samples fused in the interval, sorted by time; the first `count` are used.
+    fusions: [Option<Fusion>; MAX_FUSIONS_PER_INTERVAL],
+    /// The filter at the interval's end, after its fusions.
+    state: FilterState,
+}
+
+/// What happened to a pose sample offered to [`History::add_pose`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PoseOutcome {
+    /// Fused at its time.
+    Fused,
+    /// Taken before the history's oldest state: dropped.
+    TooOld,
+    /// Taken after the latest IMU sample: dropped.
+    FromTheFuture,
+    /// Its interval already holds [`MAX_FUSIONS_PER_INTERVAL`] samples: dropped.
+    IntervalFull,
+}
+
+/// The delayed-fusion history (see the module doc).
+#[derive(Debug, Clone)]
+pub struct History {
+    entries: VecDeque<Entry>,
+    horizon: f64,
+    noise: ImuNoise,
+    gravity: f64,
+    /// How many pose samples were dropped.
+    dropped: usize,
+    /// How many pose updates failed (innovation covariance not positive definite).
+    rejected: usize,
+}
+
+impl History {
+    /// A history starting from `initial`, keeping `horizon` (s) of the past, propagating with
+    /// the noise model `noise` and gravity `gravity` (m/s^2).
+    pub fn new(initial: FilterState, horizon: f64, noise: ImuNoise, gravity: f64) -> Self {
+        let mut entries = VecDeque::new();
+        entries.push_back(Entry {
+            imu: None,
+            fusions: [None; MAX_FUSIONS_PER_INTERVAL],
+            state: initial,
+        });
+        Self {
+            entries,
+            horizon,
+            noise,
+            gravity,
+            dropped: 0,
+            rejected: 0,
+        }
+    }
+
+    /// The filter's state at the latest IMU sample.
+    pub fn latest(&self) -> &FilterState {
+        &self
+            .entries
+            .back()
+            .expect("the history is never empty")
+            .state
+    }
+
+    /// How many pose samples were dropped (too old, from the future, or an interval full).
+    pub fn dropped(&self) -> usize {
+        self.dropped
+    }
+
+    /// How many pose updates were refused as singular.
+    pub fn rejected(&self) -> usize {
+        self.rejected
+    }
+
+    /// Propagates to the IMU sample `imu` (taken at `imu.time`, after the latest one),
+    /// reporting into `innovations`, and drops what the horizon no longer needs.
+    pub fn add_imu(&mut self, imu: &ImuSample, innovations: &mut Vec<Innovation>) {
+        let last = *self.entries.back().expect("the history is never empty");
+        let mut entry = Entry {
+            imu: Some(*imu),
+            fusions: [None; MAX_FUSIONS_PER_INTERVAL],
+            state: last.state,
+        };
+        self.compute(&last, &mut entry, innovations);
+        self.entries.push_back(entry);
+        let oldest_needed = imu.time - self.horizon;
+        while self.entries.len() > 2 && self.entries[1].state.time < oldest_needed {
+            self.entries.pop_front();
+        }
+    }
+
+    /// Fuses `pose` at its time `pose.time` (see the module doc), reporting its innovation.
+    pub fn add_pose(
+        &mut self,
+        pose: &PoseSample,
+        innovations: &mut Vec<Innovation>,
+    ) -> PoseOutcome {
+        let outcome = self.insert(pose);
+        match outcome {
+            Ok(k) => {
+                self.recompute_from(k, innovations);
+                PoseOutcome::Fused
+            }
+            Err(why) => {
+                self.dropped += 1;
+                why
+            }
+        }
+    }
+
+    /// Puts `pose` into the entry whose interval holds its time; returns that entry's index.
+    fn insert(&mut self, pose: &PoseSample) -> Result<usize, PoseOutcome> {
+        let anchor = self.entries[0].state.time;
+        let latest = self.latest().time;
+        if pose.time > latest + TIME_TOLERANCE {
+            return Err(PoseOutcome::FromTheFuture);
+        }
+        if pose.time <= anchor + TIME_TOLERANCE || self.entries.len() < 2 {
+            return Err(PoseOutcome::TooOld);
+        }
+        // The first entry (after the anchor) whose end is at or after the sample's time.
+        let k = self
+            .entries
+            .partition_point(|e| e.state.time < pose.time - TIME_TOLERANCE)
+            .max(1);
+        let entry = &mut self.entries[k];
+        let mut sample = *pose;
+        if (sample.time - entry.state.time).abs() <= TIME_TOLERANCE {
+            sample.time = entry.state.time;
+        }
+        let used = entry.fusions.iter().filter(|f| f.is_some()).count();
+        if used == MAX_FUSIONS_PER_INTERVAL {
+            return Err(PoseOutcome::IntervalFull);
+        }
+        // Insert sorted by time, after samples of the same time (arrival order).
+        let at = entry.fusions[..used]
+            .iter()
+            .position(|f| f.is_some_and(|f| f.sample.time > sample.time))
+            .unwrap_or(used);
+        for i in (at..used).rev() {
+            entry.fusions[i + 1] = entry.fusions[i];
+        }
+        entry.fusions[at] = Some(Fusion {
+            sample,
+            reported: false,
+        });
+        Ok(k)
+    }
+
+    /// Computes entries `k..` again from entry `k - 1`.
+    fn recompute_from(&mut self, k: usize, innovations: &mut Vec<Innovation>) {
+        for i in k..self.entries.len() {
+            let previous = self.entries[i - 1];
+            let mut entry = self.entries[i];
+            self.compute(&previous, &mut entry, innovations);
+            self.entries[i] = entry;
+        }
+    }
+
+    /// Computes `entry`'s state from `previous` (see the module doc).
+    fn compute(&mut self, previous: &Entry, entry: &mut Entry, innovations: &mut Vec<Innovation>) {
+        let imu = entry.imu.expect("only the initial entry has no IMU sample");
+        let input = match previous.imu {
+            Some(p) => ImuInput {
+                gyro: (p.gyro + imu.gyro) * 0.5,
+                accel: (p.accel + imu.accel) * 0.5,
+            },
+            None => ImuInput {
+                gyro: imu.gyro,
+                accel: imu.accel,
+            },
+        };
+        let mut state = previous.state;
+        let end = imu.time;
+        for fusion in entry.fusions.iter_mut().flatten() {
+            let s = &fusion.sample;
+            state.propagate(&input, s.time - state.time, &self.noise, self.gravity);
+            state.time = s.time;
+            let result = match s.attitude {
+                Some(q) => fuse_pose(
+                    &mut state,
+                    &s.position,
+                    &s.position_std,
+                    &q,
+                    &s.attitude_std,
+                )
+                .map(|nis| (nis, 6)),
+                None => fuse_position(&mut state, &s.position, &s.position_std).map(|nis| (nis, 3)),
+            };
+            if !fusion.reported {
+                fusion.reported = true;
+                match result {
+                    Ok((nis, dim)) => innovations.push(Innovation {
+                        time: s.time,
+                        nis,
+                        dim,
+                    }),
+                    Err(_) => self.rejected += 1,
+                }
+            }
+        }
+        state.propagate(&input, end - state.time, &self.noise, self.gravity);
+        state.time = end;
+        entry.state = state;
+    }
+}

@@ -1,0 +1,359 @@
+//! The error-state (multiplicative) extended Kalman filter's state and its IMU propagation.
+//!
+//! The **nominal** state is the body's position `p` (m, world), velocity `v` (m/s, world),
+//! attitude `q` (`R_b`, world <- body), gyro bias `b_g` (rad/s, body) and accelerometer bias
+//! `b_a` (m/s^2, body). The **error** state, dimension 15, is
+//! `[dp, dv, dtheta, db_g, db_a]` with the attitude error on the body side,
+//! `R_true = R_hat Exp(dtheta)` (the convention of [`uam_model::readings::PoseSample`]'s
+//! attitude noise); its covariance is [`Covariance`].
+//!
+//! Propagation over `dt` (s) takes the IMU's readings as constant over the interval
+//! (`omega = gyro - b_g`, `f = accel - b_a`, `phi = omega dt`) and integrates the kinematics
+//! exactly for them, with gravity `g_vec = [0, 0, -g]`:
+//! `q' = q Exp(phi)`, `v' = v + R J(phi) f dt + g_vec dt`,
+//! `p' = p + v dt + R H(phi) f dt^2 + g_vec dt^2 / 2`, where
+//! `J(phi) = int_0^1 Exp(s phi) ds` (the left Jacobian of SO(3)) and
+//! `H(phi) = int_0^1 (1 - s) Exp(s phi) ds`.
+//! The error covariance follows `P' = F P F^T + Q` with the Jacobian `F` of that map
+//! (`F_pv = I dt`, `F_ptheta = -R [H f]x dt^2`, `F_pba = -R H dt^2`, `F_vtheta = -R [J f]x dt`,
+//! `F_vba = -R J dt`, `F_thetatheta = Exp(-phi)`, `F_thetabg = -J(phi)^T dt`) and the
+//! discretised white noise of [`crate::ImuNoise`]: `sigma_a^2 dt` on `dv`, `sigma_g^2 dt` on
+//! `dtheta`, `sigma_bg^2 dt` on `db_g`, `sigma_ba^2 dt` on `db_a` (each a density squared
+//! times the step).
+
+use nalgebra::{Matrix3, SMatrix, UnitQuaternion, Vector3};
+use uam_model::math::skew;
+
+use crate::config::ImuNoise;
+
+/// The error state's dimension.
+pub const DIM: usize = 15;
+/// The first index of the position error in the error state.
+pub const POS: usize = 0;
+/// The first index of the velocity error.
+pub const VEL: usize = 3;
+/// The first index of the attitude error.
+pub const ATT: usize = 6;
+/// The first index of the gyro bias error.
+pub const BG: usize = 9;
+/// The first index of the accelerometer bias error.
+pub const BA: usize = 12;
+
+/// The error state's covariance (15x15, in the order of [`POS`], [`VEL`], [`ATT`], [`BG`],
+/// [`BA`]; units m, m/s, rad, rad/s, m/s^2 squared).
+pub type Covariance = SMatrix<f64, DIM, DIM>;
+
+/// The nominal state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Nominal {
+    /// Body position (m, world).
+    pub position: Vector3<f64>,
+    /// Body velocity (m/s, world).
+    pub velocity: Vector3<f64>,
+    /// Body attitude `R_b` (world <- body).
+    pub attitude: UnitQuaternion<f64>,
+    /// Gyro bias (rad/s, body).
+    pub gyro_bias: Vector3<f64>,
+    /// Accelerometer bias (m/s^2, body).
+    pub accel_bias: Vector3<f64>,
+}
+
+/// The filter's state at one instant: the nominal state and the error covariance.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FilterState {
+    /// The time it refers to (s).
+    pub time: f64,
+    /// The nominal state.
+    pub nominal: Nominal,
+    /// The error state's covariance.
+    pub covariance: Covariance,
+}
+
+/// The IMU's raw readings (biases not removed) taken as constant over one propagation
+/// interval.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ImuInput {
+    /// Angular velocity (rad/s, body).
+    pub gyro: Vector3<f64>,
+    /// Specific force (m/s^2, body).
+    pub accel: Vector3<f64>,
+}
+
+/// Below this rotation angle (rad) the coefficients of `Exp`, `J` and `H` come from their
+/// Taylor series (the closed forms lose digits to cancellation there).
+const SMALL_ANGLE: f64 = 0.02;
+
+/// `Exp(phi)`, `J(phi)` and `H(phi)` of a rotation vector `phi` (rad): see the module doc.
+pub fn rotation_integrals(phi: &Vector3<f64>) -> (Matrix3<f64>, Matrix3<f64>, Matrix3<f64>) {
+    let t2 = phi.norm_squared();
+    let t = t2.sqrt();
+    // Exp = I + a1 K + a2 K^2, J = I + b1 K + b2 K^2, H = I/2 + c1 K + c2 K^2 with K = [phi]x.
+    let (a1, a2, b2, c2) = if t < SMALL_ANGLE {
+        let t4 = t2 * t2;
+        (
+            1.0 - t2 / 6.0 + t4 / 120.0,
+            0.5 - t2 / 24.0 + t4 / 720.0,
+            1.0 / 6.0 - t2 / 120.0 + t4 / 5040.0,
+            1.0 / 24.0 - t2 / 720.0 + t4 / 40320.0,
+        )
+    } else {
+        let (s, c) = t.sin_cos();
+        (
+            s / t,
+            (1.0 - c) / t2,
+            (t - s) / (t2 * t),
+            (0.5 - (1.0 - c) / t2) / t2,
+        )
+    };
+    // b1 = (1 - cos t) / t^2 = a2; c1 = (t - sin t) / t^3 = b2.
+    let b1 = a2;
+    let c1 = b2;
+    let k = skew(phi);
+    let k2 = k * k;
+    let i = Matrix3::identity();
+    (
+        i + k * a1 + k2 * a2,
+        i + k * b1 + k2 * b2,
+        i * 0.5 + k * c1 + k2 * c2,
+    )
+}
+
+impl FilterState {
+    /// The filter at `time` with the nominal state `nominal` and the covariance `covariance`.
+    pub fn new(time: f64, nominal: Nominal, covariance: Covariance) -> Self {
+        Self {
+            time,
+            nominal,
+            covariance,
+        }
+    }
+
+    /// Propagates over `dt` (s, >= 0) with the IMU input `input` held constant, the noise
+    /// model `noise` and gravity `gravity` (m/s^2, along -z); see the module doc.
+    pub fn propagate(&mut self, input: &ImuInput, dt: f64, noise: &ImuNoise, gravity: f64) {
+        if dt <= 0.0 {
+            return;
+        }
+        let (nominal, blocks) = step(&self.nominal, input, dt, gravity);
+        self.nominal = nominal;
+        // F P F^T = (F (F P)^T)^T, P symmetric.
+        let fp = blocks.apply_left(&self.covariance);
+        let mut p = blocks.apply_left(&fp.transpose()).transpose();
+        let q = [
+            (VEL, noise.accel_noise_density.powi(2) * dt),
+            (ATT, noise.gyro_noise_density.powi(2) * dt),
+            (BG, noise.gyro_bias_walk.powi(2) * dt),
+            (BA, noise.accel_bias_walk.powi(2) * dt),
+        ];
+        for (first, var) in q {
+            for k in first..first + 3 {
+                p[(k, k)] += var;
+            }
+        }
+        self.covariance = (p + p.transpose()) * 0.5;
+        self.time += dt;
+    }
+}
+
+/// The nominal state after `dt` (s) with `input` held constant, and the error state's
+/// Jacobian `F` over that step (see the module doc).
+fn step(n: &Nominal, input: &ImuInput, dt: f64, gravity: f64) -> (Nominal, Jacobian) {
+    let omega = input.gyro - n.gyro_bias;
+    let f = input.accel - n.accel_bias;
+    let phi = omega * dt;
+    let (exp, j, h) = rotation_integrals(&phi);
+    let r = n.attitude.to_rotation_matrix().into_inner();
+    let g = Vector3::new(0.0, 0.0, -gravity);
+    let jf = j * f;
+    let hf = h * f;
+    let dt2 = dt * dt;
+    let next = Nominal {
+        position: n.position + n.velocity * dt + r * hf * dt2 + g * (0.5 * dt2),
+        velocity: n.velocity + r * jf * dt + g * dt,
+        attitude: UnitQuaternion::new_normalize(
+            n.attitude.into_inner() * UnitQuaternion::from_scaled_axis(phi).into_inner(),
+        ),
+        gyro_bias: n.gyro_bias,
+        accel_bias: n.accel_bias,
+    };
+    let jacobian = Jacobian {
+        dt,
+        p_theta: -(r * skew(&hf)) * dt2,
+        p_ba: -(r * h) * dt2,
+        v_theta: -(r * skew(&jf)) * dt,
+        v_ba: -(r * j) * dt,
+        theta_theta: exp.transpose(),
+        theta_bg: -j.transpose() * dt,
+    };
+    (next, jacobian)
+}
+
+/// The non-trivial 3x3 blocks of the propagation's Jacobian `F` (the diagonal blocks of
+/// position, velocity and both biases are the identity, `F_pv = I dt`, the rest zero).
+struct Jacobian {
+    dt: f64,
+    p_theta: Matrix3<f64>,
+    p_ba: Matrix3<f64>,
+    v_theta: Matrix3<f64>,
+    v_ba: Matrix3<f64>,
+    theta_theta: Matrix3<f64>,
+    theta_bg: Matrix3<f64>,
+}
+
+impl Jacobian {
+    /// `F M` for a 15x15 `M`, by blocks.
+    fn apply_left(&self, m: &Covariance) -> Covariance {
+        let row = |i: usize| m.fixed_view::<3, DIM>(i, 0);
+        let mut out = *m;
+        let p = row(POS) + row(VEL) * self.dt + self.p_theta * row(ATT) + self.p_ba * row(BA);
+        let v = row(VEL) + self.v_theta * row(ATT) + self.v_ba * row(BA);
+        let th = self.theta_theta * row(ATT) + self.theta_bg * row(BG);
+        out.fixed_view_mut::<3, DIM>(POS, 0).copy_from(&p);
+        out.fixed_view_mut::<3, DIM>(VEL, 0).copy_from(&v);
+        out.fixed_view_mut::<3, DIM>(ATT, 0).copy_from(&th);
+        out
+    }
+
+    /// The whole Jacobian (for tests).
+    #[cfg(test)]
+    fn dense(&self) -> Covariance {
+        let mut f = Covariance::identity();
+        let mut set = |i: usize, j: usize, b: &Matrix3<f64>| {
+            f.fixed_view_mut::<3, 3>(i, j).copy_from(b);
+        };
+        set(POS, VEL, &(Matrix3::identity() * self.dt));
+        set(POS, ATT, &self.p_theta);
+        set(POS, BA, &self.p_ba);
+        set(VEL, ATT, &self.v_theta);
+        set(VEL, BA, &self.v_ba);
+        set(ATT, ATT, &self.theta_theta);
+        set(ATT, BG, &self.theta_bg);
+        f
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `J` and `H` by a fine midpoint quadrature of their defining integrals.
+    fn quadrature(phi: &Vector3<f64>) -> (Matrix3<f64>, Matrix3<f64>) {
+        let n = 20_000;
+        let mut j = Matrix3::zeros();
+        let mut h = Matrix3::zeros();
+        for k in 0..n {
+            let s = (k as f64 + 0.5) / n as f64;
+            let e = UnitQuaternion::from_scaled_axis(phi * s)
+                .to_rotation_matrix()
+                .into_inner();
+            j += e / n as f64;
+            h += e * (1.0 - s) / n as f64;
+        }
+        (j, h)
+    }
+
+    #[test]
+    fn the_rotation_integrals_match_their_definitions() {
+        for phi in [
+            Vector3::new(0.3, -0.2, 0.9),
+            Vector3::new(1e-3, 2e-3, -1e-3),
+            Vector3::new(0.011, 0.0, 0.0),
+            Vector3::new(0.0, 0.025, 0.0),
+        ] {
+            let (exp, j, h) = rotation_integrals(&phi);
+            let exact = UnitQuaternion::from_scaled_axis(phi)
+                .to_rotation_matrix()
+                .into_inner();
+            assert!((exp - exact).norm() < 1e-14, "{phi}");
+            let (jq, hq) = quadrature(&phi);
+            assert!((j - jq).norm() < 1e-9, "{phi}: {}", (j - jq).norm());
+            assert!((h - hq).norm() < 1e-9, "{phi}: {}", (h - hq).norm());
+        }
+    }
+
+    #[test]
+    fn the_block_product_equals_the_dense_one() {
+        let mut m = Covariance::zeros();
+        for i in 0..DIM {
+            for k in 0..DIM {
+                m[(i, k)] = ((i * 7 + k * 3) % 11) as f64 - 5.0;
+            }
+        }
+        let b = |s: f64| Matrix3::new(s, 0.1, -0.2, 0.3, s, 0.5, -0.6, 0.7, s);
+        let jac = Jacobian {
+            dt: 0.01,
+            p_theta: b(1.0),
+            p_ba: b(2.0),
+            v_theta: b(3.0),
+            v_ba: b(4.0),
+            theta_theta: b(5.0),
+            theta_bg: b(6.0),
+        };
+        assert!((jac.apply_left(&m) - jac.dense() * m).norm() < 1e-12);
+    }
+
+    /// The covariance Jacobian against finite differences of the nominal map.
+    #[test]
+    fn the_jacobian_matches_finite_differences() {
+        let nominal = Nominal {
+            position: Vector3::new(1.0, 2.0, 3.0),
+            velocity: Vector3::new(0.5, -0.3, 0.2),
+            attitude: UnitQuaternion::from_euler_angles(0.2, -0.1, 0.7),
+            gyro_bias: Vector3::new(0.01, -0.02, 0.03),
+            accel_bias: Vector3::new(0.1, 0.05, -0.2),
+        };
+        let input = ImuInput {
+            gyro: Vector3::new(0.8, -1.1, 0.4),
+            accel: Vector3::new(1.0, -0.5, 9.0),
+        };
+        let dt = 0.05;
+        let advance = |n: Nominal| step(&n, &input, dt, 9.81).0;
+        // The error between a perturbed and the reference nominal state, as a 15-vector.
+        let error = |a: &Nominal, b: &Nominal| {
+            let mut e = SMatrix::<f64, DIM, 1>::zeros();
+            e.fixed_rows_mut::<3>(POS)
+                .copy_from(&(a.position - b.position));
+            e.fixed_rows_mut::<3>(VEL)
+                .copy_from(&(a.velocity - b.velocity));
+            e.fixed_rows_mut::<3>(ATT)
+                .copy_from(&(b.attitude.inverse() * a.attitude).scaled_axis());
+            e.fixed_rows_mut::<3>(BG)
+                .copy_from(&(a.gyro_bias - b.gyro_bias));
+            e.fixed_rows_mut::<3>(BA)
+                .copy_from(&(a.accel_bias - b.accel_bias));
+            e
+        };
+        let perturb = |n: &Nominal, k: usize, eps: f64| {
+            let mut m = *n;
+            let mut d = Vector3::zeros();
+            d[k % 3] = eps;
+            match k / 3 {
+                0 => m.position += d,
+                1 => m.velocity += d,
+                2 => m.attitude *= UnitQuaternion::from_scaled_axis(d),
+                3 => m.gyro_bias += d,
+                _ => m.accel_bias += d,
+            }
+            m
+        };
+        let reference = advance(nominal);
+        let mut numeric = Covariance::zeros();
+        let eps = 1e-6;
+        for k in 0..DIM {
+            let plus = error(&advance(perturb(&nominal, k, eps)), &reference);
+            let minus = error(&advance(perturb(&nominal, k, -eps)), &reference);
+            numeric.set_column(k, &((plus - minus) / (2.0 * eps)));
+        }
+        let analytic = step(&nominal, &input, dt, 9.81).1.dense();
+        let f = input.accel - nominal.accel_bias;
+        // The model leaves out the gyro bias's effect on the velocity and position through
+        // J and H (second and third order in dt); every other block is exact.
+        let diff = analytic - numeric;
+        let mut others = diff;
+        others.fixed_view_mut::<3, 3>(VEL, BG).fill(0.0);
+        others.fixed_view_mut::<3, 3>(POS, BG).fill(0.0);
+        assert!(others.norm() < 1e-7, "{others:.2e}");
+        let left_out = diff.fixed_view::<3, 3>(VEL, BG).norm();
+        assert!(left_out < dt * dt * f.norm(), "{left_out:.2e}");
+    }
+}

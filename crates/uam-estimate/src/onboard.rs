@@ -1,0 +1,233 @@
+//! The onboard estimator: the error-state filter with delayed pose fusion and the encoder
+//! filter behind [`StateEstimator`].
+//!
+//! Each [`StateEstimator::update`] propagates the filter to the period's IMU sample, fuses
+//! the pose sample that arrived (at the time it was taken, [`crate::delayed`]) and the
+//! encoder sample ([`crate::joints`]), and returns the controller's [`Measurement`]: the
+//! estimated position, ZYX Euler attitude `[psi, theta, phi]` (`R_b = Rz(psi) Ry(theta)
+//! Rx(phi)`), velocity, the IMU sample's readings less the estimated biases, and the
+//! filtered joint angles and rates.
+//!
+//! **Validity** ([`Estimate::valid`]): the estimate is valid from the first update after
+//! which at least one pose sample has been fused and every position std is below
+//! [`crate::EstimatorConfig::valid_position_std`] and every attitude std below
+//! [`crate::EstimatorConfig::valid_attitude_std`]; it becomes invalid again whenever a std
+//! exceeds its bound.
+
+use nalgebra::{Matrix3, UnitQuaternion, Vector2, Vector3};
+use uam_model::interface::Measurement;
+use uam_model::math::euler_zyx;
+use uam_model::readings::{Estimate, Innovation, Readings, StateEstimator};
+
+use crate::config::EstimatorConfig;
+use crate::delayed::{History, PoseOutcome};
+use crate::error::EstimateError;
+use crate::eskf::{ATT, BA, BG, Covariance, FilterState, Nominal, POS, VEL};
+use crate::joints::JointFilter;
+
+/// Where the estimator starts: the state it is told at `time` (its errors have the
+/// configured initial stds; the biases start at zero).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InitialState {
+    /// The initial time (s).
+    pub time: f64,
+    /// Body position (m, world).
+    pub position: Vector3<f64>,
+    /// Body velocity (m/s, world).
+    pub velocity: Vector3<f64>,
+    /// Body attitude `R_b` (world <- body).
+    pub attitude: UnitQuaternion<f64>,
+    /// Joint angles `[theta1, theta2]` (rad), held until the first encoder reading.
+    pub joint_positions: Vector2<f64>,
+}
+
+impl InitialState {
+    fn validate(&self) -> Result<(), EstimateError> {
+        let bad = |field: &str| EstimateError::InvalidInitialState {
+            field: format!("initial.{field}"),
+            problem: "must be finite".to_string(),
+        };
+        if !self.time.is_finite() {
+            return Err(bad("time"));
+        }
+        if !self.position.iter().all(|x| x.is_finite()) {
+            return Err(bad("position"));
+        }
+        if !self.velocity.iter().all(|x| x.is_finite()) {
+            return Err(bad("velocity"));
+        }
+        if !self.attitude.coords.iter().all(|x| x.is_finite()) {
+            return Err(bad("attitude"));
+        }
+        if !self.joint_positions.iter().all(|x| x.is_finite()) {
+            return Err(bad("joint_positions"));
+        }
+        Ok(())
+    }
+}
+
+/// The onboard estimator (see the module doc).
+#[derive(Debug, Clone)]
+pub struct OnboardEstimator {
+    config: EstimatorConfig,
+    history: History,
+    joints: JointFilter,
+    innovations: Vec<Innovation>,
+    poses_fused: usize,
+    valid: bool,
+    time: f64,
+}
+
+impl OnboardEstimator {
+    /// An estimator with `config`, starting from `initial`, with gravity `gravity` (m/s^2,
+    /// along -z). Every input is checked first.
+    pub fn new(
+        config: &EstimatorConfig,
+        initial: &InitialState,
+        gravity: f64,
+    ) -> Result<Self, EstimateError> {
+        config.validate()?;
+        initial.validate()?;
+        if !(gravity.is_finite() && gravity > 0.0) {
+            return Err(EstimateError::InvalidGravity { value: gravity });
+        }
+        let s = &config.initial_std;
+        let mut p = Covariance::zeros();
+        for (first, std) in [
+            (POS, s.position),
+            (VEL, s.velocity),
+            (ATT, s.attitude),
+            (BG, s.gyro_bias),
+            (BA, s.accel_bias),
+        ] {
+            for k in first..first + 3 {
+                p[(k, k)] = std * std;
+            }
+        }
+        let nominal = Nominal {
+            position: initial.position,
+            velocity: initial.velocity,
+            attitude: initial.attitude,
+            gyro_bias: Vector3::zeros(),
+            accel_bias: Vector3::zeros(),
+        };
+        let state = FilterState::new(initial.time, nominal, p);
+        Ok(Self {
+            config: *config,
+            history: History::new(state, config.horizon, config.imu, gravity),
+            joints: JointFilter::new(&config.joints, &initial.joint_positions),
+            innovations: Vec::with_capacity(8),
+            poses_fused: 0,
+            valid: false,
+            time: initial.time,
+        })
+    }
+
+    /// How many pose samples were dropped (taken before the horizon, after the latest IMU
+    /// sample, or too many in one IMU interval).
+    pub fn poses_dropped(&self) -> usize {
+        self.history.dropped()
+    }
+
+    /// How many pose samples were fused.
+    pub fn poses_fused(&self) -> usize {
+        self.poses_fused
+    }
+
+    /// The filter's state at the latest IMU sample (nominal state and full covariance).
+    pub fn filter_state(&self) -> &FilterState {
+        self.history.latest()
+    }
+
+    fn stds(&self) -> [Vector3<f64>; 5] {
+        let p = &self.history.latest().covariance;
+        let block = |first: usize| {
+            Vector3::new(
+                p[(first, first)].max(0.0).sqrt(),
+                p[(first + 1, first + 1)].max(0.0).sqrt(),
+                p[(first + 2, first + 2)].max(0.0).sqrt(),
+            )
+        };
+        [block(POS), block(VEL), block(ATT), block(BG), block(BA)]
+    }
+}
+
+impl StateEstimator for OnboardEstimator {
+    fn name(&self) -> &str {
+        "eskf"
+    }
+
+    fn update(&mut self, readings: &Readings) -> Measurement {
+        self.innovations.clear();
+        self.time = readings.time;
+        self.history.add_imu(&readings.imu, &mut self.innovations);
+        if let Some(pose) = &readings.pose
+            && self.history.add_pose(pose, &mut self.innovations) == PoseOutcome::Fused
+        {
+            self.poses_fused += 1;
+        }
+        if let Some(enc) = &readings.encoders {
+            self.joints.update(enc);
+        }
+        let [pos_std, _, att_std, _, _] = self.stds();
+        self.valid = self.poses_fused > 0
+            && pos_std.max() < self.config.valid_position_std
+            && att_std.max() < self.config.valid_attitude_std;
+
+        let n = &self.history.latest().nominal;
+        let [psi, theta, phi] = euler_zyx(&n.attitude.to_rotation_matrix().into_inner());
+        let (joint_positions, joint_velocities) = self.joints.output(readings.time);
+        Measurement {
+            time: readings.time,
+            position: n.position,
+            euler: Vector3::new(psi, theta, phi),
+            velocity: n.velocity,
+            gyro: readings.imu.gyro - n.gyro_bias,
+            specific_force: readings.imu.accel - n.accel_bias,
+            joint_positions,
+            joint_velocities,
+        }
+    }
+
+    fn estimate(&self) -> Estimate {
+        let s = self.history.latest();
+        let n = &s.nominal;
+        let [
+            position_std,
+            velocity_std,
+            attitude_std,
+            gyro_bias_std,
+            accel_bias_std,
+        ] = self.stds();
+        let mut pv = [[0.0; 6]; 6];
+        for (i, row) in pv.iter_mut().enumerate() {
+            for (k, v) in row.iter_mut().enumerate() {
+                *v = s.covariance[(POS + i, POS + k)];
+            }
+        }
+        let attitude_covariance: Matrix3<f64> = s.covariance.fixed_view::<3, 3>(ATT, ATT).into();
+        let (joint_positions, joint_velocities) = self.joints.output(self.time);
+        Estimate {
+            time: s.time,
+            valid: self.valid,
+            position: n.position,
+            velocity: n.velocity,
+            attitude: n.attitude,
+            gyro_bias: n.gyro_bias,
+            accel_bias: n.accel_bias,
+            position_std,
+            velocity_std,
+            attitude_std,
+            gyro_bias_std,
+            accel_bias_std,
+            joint_positions,
+            joint_velocities,
+            pv_covariance: pv,
+            attitude_covariance,
+        }
+    }
+
+    fn innovations(&self) -> &[Innovation] {
+        &self.innovations
+    }
+}
