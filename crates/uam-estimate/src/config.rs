@@ -79,7 +79,9 @@ impl Default for InitialStd {
 #[serde(deny_unknown_fields, default)]
 pub struct JointFilterConfig {
     /// The white joint acceleration the model allows, as a density (rad/s^2/sqrt(Hz)): the
-    /// larger, the faster the filter follows a change of rate.
+    /// larger, the faster the filter follows a change of rate and the noisier its rate. The
+    /// default, 1, with a 12-bit encoder read at 1 kHz gave a rate error of 0.027 rad/s RMS on
+    /// a ramp (`tests/joint_filter.rs`).
     pub acceleration_density: f64,
     /// Encoder noise beyond the quantisation (rad, std); the quantisation itself adds
     /// `resolution^2 / 12` to the measurement variance.
@@ -92,7 +94,7 @@ pub struct JointFilterConfig {
 impl Default for JointFilterConfig {
     fn default() -> Self {
         Self {
-            acceleration_density: 5.0,
+            acceleration_density: 1.0,
             noise_std: 0.0,
             initial_rate_std: 1.0,
         }
