@@ -136,9 +136,9 @@ impl FilterState {
         }
         let (nominal, blocks) = step(&self.nominal, input, dt, gravity);
         self.nominal = nominal;
-        // F P F^T = (F (F P)^T)^T, P symmetric.
-        let fp = blocks.apply_left(&self.covariance);
-        let mut p = blocks.apply_left(&fp.transpose()).transpose();
+        let p = &mut self.covariance;
+        blocks.apply_left(p);
+        blocks.apply_right_transposed(p);
         let q = [
             (VEL, noise.accel_noise_density.powi(2) * dt),
             (ATT, noise.gyro_noise_density.powi(2) * dt),
@@ -150,8 +150,19 @@ impl FilterState {
                 p[(k, k)] += var;
             }
         }
-        self.covariance = (p + p.transpose()) * 0.5;
+        symmetrise(p);
         self.time += dt;
+    }
+}
+
+/// `P <- (P + P^T) / 2`, in place.
+pub(crate) fn symmetrise(p: &mut Covariance) {
+    for i in 0..DIM {
+        for k in i + 1..DIM {
+            let m = 0.5 * (p[(i, k)] + p[(k, i)]);
+            p[(i, k)] = m;
+            p[(k, i)] = m;
+        }
     }
 }
 
@@ -201,17 +212,29 @@ struct Jacobian {
 }
 
 impl Jacobian {
-    /// `F M` for a 15x15 `M`, by blocks.
-    fn apply_left(&self, m: &Covariance) -> Covariance {
+    /// `M <- F M` for a 15x15 `M`, by blocks.
+    fn apply_left(&self, m: &mut Covariance) {
         let row = |i: usize| m.fixed_view::<3, DIM>(i, 0);
-        let mut out = *m;
         let p = row(POS) + row(VEL) * self.dt + self.p_theta * row(ATT) + self.p_ba * row(BA);
         let v = row(VEL) + self.v_theta * row(ATT) + self.v_ba * row(BA);
         let th = self.theta_theta * row(ATT) + self.theta_bg * row(BG);
-        out.fixed_view_mut::<3, DIM>(POS, 0).copy_from(&p);
-        out.fixed_view_mut::<3, DIM>(VEL, 0).copy_from(&v);
-        out.fixed_view_mut::<3, DIM>(ATT, 0).copy_from(&th);
-        out
+        m.fixed_view_mut::<3, DIM>(POS, 0).copy_from(&p);
+        m.fixed_view_mut::<3, DIM>(VEL, 0).copy_from(&v);
+        m.fixed_view_mut::<3, DIM>(ATT, 0).copy_from(&th);
+    }
+
+    /// `M <- M F^T` for a 15x15 `M`, by blocks.
+    fn apply_right_transposed(&self, m: &mut Covariance) {
+        let col = |i: usize| m.fixed_view::<DIM, 3>(0, i);
+        let p = col(POS)
+            + col(VEL) * self.dt
+            + col(ATT) * self.p_theta.transpose()
+            + col(BA) * self.p_ba.transpose();
+        let v = col(VEL) + col(ATT) * self.v_theta.transpose() + col(BA) * self.v_ba.transpose();
+        let th = col(ATT) * self.theta_theta.transpose() + col(BG) * self.theta_bg.transpose();
+        m.fixed_view_mut::<DIM, 3>(0, POS).copy_from(&p);
+        m.fixed_view_mut::<DIM, 3>(0, VEL).copy_from(&v);
+        m.fixed_view_mut::<DIM, 3>(0, ATT).copy_from(&th);
     }
 
     /// The whole Jacobian (for tests).
@@ -289,7 +312,12 @@ mod tests {
             theta_theta: b(5.0),
             theta_bg: b(6.0),
         };
-        assert!((jac.apply_left(&m) - jac.dense() * m).norm() < 1e-12);
+        let mut left = m;
+        jac.apply_left(&mut left);
+        assert!((left - jac.dense() * m).norm() < 1e-12);
+        let mut right = m;
+        jac.apply_right_transposed(&mut right);
+        assert!((right - m * jac.dense().transpose()).norm() < 1e-12);
     }
 
     /// The covariance Jacobian against finite differences of the nominal map.

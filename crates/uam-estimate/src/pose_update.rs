@@ -8,7 +8,8 @@
 //! With `S = H P H^T + R`, `K = P H^T S^-1`, the covariance update is Joseph's
 //! `P' = (I - K H) P (I - K H)^T + K R K^T`, evaluated expanded for a selecting `H` as
 //! `P - K (P H^T)^T - (P H^T) K^T + K S K^T` (the same matrix for any `K`, so it keeps its
-//! robustness to an inexact gain), then symmetrised. The error estimate `dx = K nu` is
+//! robustness to an inexact gain), computed as `P - (K B + (K B)^T)` with
+//! `B = (P H^T)^T - S K^T / 2`, symmetric by construction. The error estimate `dx = K nu` is
 //! injected into the nominal state (`q <- q Exp(dtheta)`) and the covariance reset with
 //! `G = diag(I, I, I - [dtheta / 2]x, I, I)`: `P <- G P G^T`.
 
@@ -89,10 +90,10 @@ fn fuse<const M: usize>(
     // K = P H^T S^-1 = (S^-1 (P H^T)^T)^T.
     let k = chol.solve(&pht.transpose()).transpose();
     let dx = pht * s_inv_nu;
-    let kpht = k * pht.transpose();
-    let ksk = k * (s * k.transpose());
-    let updated = p - kpht - kpht.transpose() + ksk;
-    state.covariance = (updated + updated.transpose()) * 0.5;
+    // K (P H^T)^T + (P H^T) K^T - K S K^T = K B + (K B)^T with B = (P H^T)^T - S K^T / 2.
+    let b = pht.transpose() - (s * k.transpose()) * 0.5;
+    let kb = k * b;
+    state.covariance = p - kb - kb.transpose();
     inject(state, &dx);
     Ok(nis)
 }
