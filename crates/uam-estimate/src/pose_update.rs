@@ -93,7 +93,14 @@ fn fuse<const M: usize>(
     // K (P H^T)^T + (P H^T) K^T - K S K^T = K B + (K B)^T with B = (P H^T)^T - S K^T / 2.
     let b = pht.transpose() - (s * k.transpose()) * 0.5;
     let kb = k * b;
-    state.covariance = p - kb - kb.transpose();
+    let p = &mut state.covariance;
+    for i in 0..DIM {
+        for j in i..DIM {
+            let v = p[(i, j)] - (kb[(i, j)] + kb[(j, i)]);
+            p[(i, j)] = v;
+            p[(j, i)] = v;
+        }
+    }
     inject(state, &dx);
     Ok(nis)
 }
