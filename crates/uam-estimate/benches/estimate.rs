@@ -1,12 +1,15 @@
 //! The estimator's hot paths: one IMU propagation step of the 15-state filter (nominal state
-//! and 15x15 covariance) and one pose update (position + attitude, Joseph form).
+//! and 15x15 covariance), one pose update (position + attitude, and position only; Joseph
+//! form), and one whole period of the estimator (with and without a delayed pose sample).
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use nalgebra::Vector2;
 use nalgebra::{UnitQuaternion, Vector3};
 use std::hint::black_box;
-use uam_estimate::ImuNoise;
 use uam_estimate::eskf::{Covariance, FilterState, ImuInput, Nominal};
 use uam_estimate::pose_update::{fuse_pose, fuse_position};
+use uam_estimate::{EstimatorConfig, ImuNoise, InitialState, OnboardEstimator};
+use uam_model::readings::{ImuSample, PoseSample, PoseSourceKind, Readings, StateEstimator};
 
 fn state() -> FilterState {
     let nominal = Nominal {
@@ -64,5 +67,59 @@ fn bench(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench);
+/// One whole period of the estimator: an IMU sample alone, and an IMU sample with a motion
+/// capture sample taken 10 periods earlier (fused in the past, 10 IMU samples propagated again).
+fn bench_period(c: &mut Criterion) {
+    let initial = InitialState {
+        time: 0.0,
+        position: Vector3::new(0.0, 0.0, 1.0),
+        velocity: Vector3::zeros(),
+        attitude: UnitQuaternion::identity(),
+        joint_positions: Vector2::zeros(),
+    };
+    let dt = 1e-3;
+    let imu = |k: usize| ImuSample {
+        time: k as f64 * dt,
+        gyro: Vector3::new(1e-3, -2e-3, 5e-4),
+        accel: Vector3::new(0.01, -0.02, 9.81),
+    };
+    let readings = |k: usize, late: bool| Readings {
+        time: k as f64 * dt,
+        imu: imu(k),
+        pose: late.then(|| PoseSample {
+            source: PoseSourceKind::Mocap,
+            time: (k - 10) as f64 * dt,
+            arrival: k as f64 * dt,
+            position: Vector3::new(0.0, 0.0, 1.0),
+            position_std: Vector3::repeat(0.005),
+            attitude: Some(UnitQuaternion::identity()),
+            attitude_std: Vector3::repeat(0.01),
+        }),
+        encoders: None,
+    };
+    // A warm estimator with a full history.
+    let mut warm = OnboardEstimator::new(&EstimatorConfig::default(), &initial, 9.81).unwrap();
+    let warm_steps = 400;
+    for k in 0..warm_steps {
+        warm.update(&readings(k, k >= 10 && k.is_multiple_of(10)));
+    }
+    c.bench_function("estimator_period_imu_only", |b| {
+        let mut est = warm.clone();
+        let mut k = warm_steps;
+        b.iter(|| {
+            k += 1;
+            black_box(est.update(&readings(k, false)))
+        })
+    });
+    c.bench_function("estimator_period_with_mocap_10_periods_late", |b| {
+        let mut est = warm.clone();
+        let mut k = warm_steps;
+        b.iter(|| {
+            k += 1;
+            black_box(est.update(&readings(k, true)))
+        })
+    });
+}
+
+criterion_group!(benches, bench, bench_period);
 criterion_main!(benches);

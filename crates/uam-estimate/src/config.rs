@@ -199,9 +199,23 @@ mod tests {
     }
 
     #[test]
+    fn a_toml_table_reads_with_defaults_and_refuses_unknown_keys() {
+        let c: EstimatorConfig =
+            toml::from_str("horizon = 0.5\n[imu]\ngyro_bias_walk = 1e-4\n").expect("valid table");
+        assert_eq!(c.horizon, 0.5);
+        assert_eq!(c.imu.gyro_bias_walk, 1e-4);
+        assert_eq!(c.imu.gyro_noise_density, DEFAULT_GYRO_NOISE_DENSITY);
+        assert_eq!(c.joints, JointFilterConfig::default());
+        let e = toml::from_str::<EstimatorConfig>("[imu]\ngyro_noise = 1.0\n").unwrap_err();
+        assert!(e.to_string().contains("gyro_noise"), "{e}");
+    }
+
+    #[test]
     fn a_bad_field_is_named() {
-        let mut c = EstimatorConfig::default();
-        c.horizon = -1.0;
+        let c = EstimatorConfig {
+            horizon: -1.0,
+            ..EstimatorConfig::default()
+        };
         let e = c.validate().unwrap_err().to_string();
         assert!(e.starts_with("estimator.horizon:"), "{e}");
         let mut c = EstimatorConfig::default();

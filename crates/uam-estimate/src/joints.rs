@@ -77,7 +77,7 @@ impl JointFilter {
             let x = f * joint.x;
             let p = f * joint.p * f.transpose() + qd;
             let s = p[(0, 0)] + r;
-            if !(s > 0.0) {
+            if s.is_nan() || s <= 0.0 {
                 joint.x = x;
                 joint.p = p;
                 continue;

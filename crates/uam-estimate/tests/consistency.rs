@@ -82,7 +82,7 @@ fn monte_carlo(config: &EstimatorConfig, schedule: PoseSchedule, runs: usize) ->
                 out.nis_count += 1;
                 out.nis_dof = inn.dim;
             }
-            if (k + 1) % CHECK_EVERY == 0 {
+            if (k + 1).is_multiple_of(CHECK_EVERY) {
                 let e = est.estimate();
                 let truth = trajectory.at(readings.time);
                 let dp = e.position - truth.position;

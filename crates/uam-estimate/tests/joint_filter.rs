@@ -35,7 +35,7 @@ fn run(config: &EstimatorConfig, steps: usize, every: usize, latency: usize) -> 
     let mut n = 0;
     for k in 0..steps {
         let t = k as f64 * DT;
-        let encoders = (k >= latency && (k - latency) % every == 0).then(|| {
+        let encoders = (k >= latency && (k - latency).is_multiple_of(every)).then(|| {
             let taken = (k - latency) as f64 * DT;
             encoder(taken, t, ramp(taken), resolution)
         });

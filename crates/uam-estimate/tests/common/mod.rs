@@ -227,7 +227,7 @@ impl<'a, T: Trajectory> Sensors<'a, T> {
         self.accel_bias += aw;
 
         let s = self.schedule;
-        if k % s.every == 0 {
+        if k.is_multiple_of(s.every) {
             let position = truth.position + self.gauss3(n.position_std);
             let attitude = s.with_attitude.then(|| {
                 let d = self.gauss3(n.attitude_std);
