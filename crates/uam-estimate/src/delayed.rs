@@ -118,14 +118,14 @@ impl History {
     /// Propagates to the IMU sample `imu` (taken at `imu.time`, after the latest one),
     /// reporting into `innovations`, and drops what the horizon no longer needs.
     pub fn add_imu(&mut self, imu: &ImuSample, innovations: &mut Vec<Innovation>) {
-        let last = *self.entries.back().expect("the history is never empty");
-        let mut entry = Entry {
+        let state = *self.latest();
+        self.entries.push_back(Entry {
             imu: Some(*imu),
             fusions: [None; MAX_FUSIONS_PER_INTERVAL],
-            state: last.state,
-        };
-        self.compute(&last, &mut entry, innovations);
-        self.entries.push_back(entry);
+            state,
+        });
+        let last = self.entries.len() - 1;
+        self.compute(last, innovations);
         let oldest_needed = imu.time - self.horizon;
         while self.entries.len() > 2 && self.entries[1].state.time < oldest_needed {
             self.entries.pop_front();
@@ -193,17 +193,19 @@ impl History {
     /// Computes entries `k..` again from entry `k - 1`.
     fn recompute_from(&mut self, k: usize, innovations: &mut Vec<Innovation>) {
         for i in k..self.entries.len() {
-            let previous = self.entries[i - 1];
-            let mut entry = self.entries[i];
-            self.compute(&previous, &mut entry, innovations);
-            self.entries[i] = entry;
+            self.compute(i, innovations);
         }
     }
 
-    /// Computes `entry`'s state from `previous` (see the module doc).
-    fn compute(&mut self, previous: &Entry, entry: &mut Entry, innovations: &mut Vec<Innovation>) {
+    /// Computes entry `i`'s state from entry `i - 1` (see the module doc), in place.
+    fn compute(&mut self, i: usize, innovations: &mut Vec<Innovation>) {
+        let (noise, gravity) = (self.noise, self.gravity);
+        let previous = &self.entries[i - 1];
+        let previous_imu = previous.imu;
+        let start = previous.state;
+        let entry = &mut self.entries[i];
         let imu = entry.imu.expect("only the initial entry has no IMU sample");
-        let input = match previous.imu {
+        let input = match previous_imu {
             Some(p) => ImuInput {
                 gyro: (p.gyro + imu.gyro) * 0.5,
                 accel: (p.accel + imu.accel) * 0.5,
@@ -213,22 +215,16 @@ impl History {
                 accel: imu.accel,
             },
         };
-        let mut state = previous.state;
-        let end = imu.time;
+        let state = &mut entry.state;
+        *state = start;
         for fusion in entry.fusions.iter_mut().flatten() {
             let s = &fusion.sample;
-            state.propagate(&input, s.time - state.time, &self.noise, self.gravity);
+            state.propagate(&input, s.time - state.time, &noise, gravity);
             state.time = s.time;
             let result = match s.attitude {
-                Some(q) => fuse_pose(
-                    &mut state,
-                    &s.position,
-                    &s.position_std,
-                    &q,
-                    &s.attitude_std,
-                )
-                .map(|nis| (nis, 6)),
-                None => fuse_position(&mut state, &s.position, &s.position_std).map(|nis| (nis, 3)),
+                Some(q) => fuse_pose(state, &s.position, &s.position_std, &q, &s.attitude_std)
+                    .map(|nis| (nis, 6)),
+                None => fuse_position(state, &s.position, &s.position_std).map(|nis| (nis, 3)),
             };
             if !fusion.reported {
                 fusion.reported = true;
@@ -242,8 +238,7 @@ impl History {
                 }
             }
         }
-        state.propagate(&input, end - state.time, &self.noise, self.gravity);
-        state.time = end;
-        entry.state = state;
+        state.propagate(&input, imu.time - state.time, &noise, gravity);
+        state.time = imu.time;
     }
 }
