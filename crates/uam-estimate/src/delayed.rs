@@ -2,7 +2,7 @@
 //! each interval, so that a pose sample taken at `time` and delivered later is fused **at its
 //! time** and the IMU samples stored since are propagated again to now.
 //!
-//! The history holds one [`Entry`] per IMU sample: the sample (taken at `t_k`), the pose
+//! The history holds one entry per IMU sample: the sample (taken at `t_k`), the pose
 //! samples fused in the interval `(t_{k-1}, t_k]`, sorted by time, and the filter's state
 //! at `t_k` after them. An entry is computed from the one before it: propagate from
 //! `t_{k-1}` to each pose sample's time in turn, fuse it, then propagate to `t_k`, with the

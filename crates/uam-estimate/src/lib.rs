@@ -13,6 +13,16 @@
 //! - [`joints`]: the encoder filter (angle and rate per joint);
 //! - [`onboard`]: all of them behind [`uam_model::readings::StateEstimator`];
 //! - [`config`] and [`error`]: the configuration and the error type.
+//!
+//! Why its own filter rather than PX4's EKF2 (the `ekf2` crate, 0.1.0, a safe wrapper over
+//! PX4's C++ through `ekf2-sys`): that crate builds only where libclang is installed (its
+//! bindings are generated at build time); it is single precision (`f32` states and
+//! outputs), so no test can hold it to 1e-9; and it handles latency by running the filter on
+//! a delayed time horizon, shifting each vision sample by a configured delay (PX4's
+//! `EKF2_EV_DELAY`), with an output predictor for the present, rather than fusing a sample at
+//! its own time stamp. It does take a simulated clock (every sample carries its time in us)
+//! and exposes its covariance element by element, so it could sit behind the same trait
+//! later, to be checked against this one.
 
 pub mod config;
 pub mod delayed;
