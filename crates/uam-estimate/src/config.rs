@@ -111,7 +111,8 @@ pub struct EstimatorConfig {
     pub initial_std: InitialStd,
     /// How far back a delayed pose sample can be fused at its time (s): the filter keeps
     /// this much history of states, covariances and IMU samples. A sample taken earlier than
-    /// the oldest kept state is dropped (and counted).
+    /// the oldest kept state is dropped (and counted), so the horizon should exceed the
+    /// largest pose latency by at least one IMU period.
     pub horizon: f64,
     /// The encoder filter.
     pub joints: JointFilterConfig,
