@@ -13,6 +13,8 @@
 //! - [`forces`]: the generalized forces of the inputs, the rotors' gyroscopic torque and
 //!   external forces (the plant's force model);
 //! - [`sensors`] and [`plant`]: the noisy sensors and the RK4-integrated analytic plant;
+//! - [`onboard`]: onboard sensing's sensors (IMU, mocap or GNSS, encoders), each with its own
+//!   rate, latency and noise;
 //! - [`interface`]: the [`Controller`] trait and the signals it exchanges;
 //! - [`readings`]: onboard sensing's seam: raw sensor readings and the [`readings::StateEstimator`]
 //!   trait that turns them into a [`Measurement`];
@@ -37,6 +39,7 @@ pub mod interface;
 pub mod inverse_kinematics;
 pub mod kinematics;
 pub mod math;
+pub mod onboard;
 pub mod plant;
 pub mod readings;
 pub mod record;

@@ -1,0 +1,158 @@
+//! Onboard sensing (`sensing = "onboard"`): the sensors as components, each with its own rate,
+//! latency and noise model, one per file, delivering [`Readings`] once per control period:
+//!
+//! - [`imu`]: gyro and accelerometer every period (white noise, bias instability, turn-on
+//!   bias, scale error, range; RotorS's ADIS16448 defaults);
+//! - [`pose_source`]: motion capture (position and attitude) or GNSS (position only), at
+//!   their rate, delayed by their latency;
+//! - [`encoders`]: the joint angles, quantised;
+//! - [`schedule`]: when a periodic sensor takes a sample on the control grid and when it
+//!   arrives.
+//!
+//! Each sensor draws from its own seeded stream ([`Rng::stream`] with a tag per sensor), so a
+//! run is reproducible from its seed and adding a sensor does not change another's noise. The
+//! paper's sensor model ([`crate::sensors`]) is untouched by this module.
+
+pub mod encoders;
+pub mod imu;
+pub mod pose_source;
+pub mod schedule;
+
+use nalgebra::{Matrix3, Vector2, Vector3};
+use serde::{Deserialize, Serialize};
+
+pub use encoders::{EncoderConfig, Encoders};
+pub use imu::{Imu, ImuConfig};
+pub use pose_source::{GnssConfig, MocapConfig, PoseSource};
+
+use crate::error::ModelError;
+use crate::readings::Readings;
+use crate::rng::Rng;
+use crate::sensors::TrueState;
+
+/// The IMU's stream tag ("IMU").
+const IMU_STREAM: u64 = 0x0049_4D55;
+/// The mocap's stream tag ("MOCAP").
+const MOCAP_STREAM: u64 = 0x4D_4F43_4150;
+/// The GNSS receiver's stream tag ("GNSS").
+const GNSS_STREAM: u64 = 0x474E_5353;
+
+/// The onboard sensors of a run (the scene's `[sensors]` tables). Default: the ADIS16448-class
+/// IMU, 12-bit encoders every period, no pose source.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct SensorsConfig {
+    /// The IMU.
+    pub imu: ImuConfig,
+    /// A motion-capture pose source.
+    pub mocap: Option<MocapConfig>,
+    /// A GNSS pose source (at most one pose source per run).
+    pub gnss: Option<GnssConfig>,
+    /// The joint encoders.
+    pub encoders: EncoderConfig,
+}
+
+impl SensorsConfig {
+    /// Checks every sensor against the run's `duration` (s) and control period `control_dt`
+    /// (s), and that at most one pose source is set; the error names the field
+    /// (`sensors.mocap.latency`).
+    pub fn validate(&self, duration: f64, control_dt: f64) -> Result<(), ModelError> {
+        if !(control_dt.is_finite() && control_dt > 0.0) {
+            return Err(ModelError::InvalidParameter {
+                name: "control_dt".into(),
+                detail: format!("{control_dt} s must be finite and > 0"),
+            });
+        }
+        self.imu.validate()?;
+        if let Some(m) = &self.mocap {
+            m.validate(duration, control_dt)?;
+        }
+        if let Some(g) = &self.gnss {
+            g.validate(duration, control_dt)?;
+        }
+        if self.mocap.is_some() && self.gnss.is_some() {
+            return Err(ModelError::InvalidParameter {
+                name: "sensors.gnss".into(),
+                detail: "only one pose source per run, and sensors.mocap is set".into(),
+            });
+        }
+        self.encoders.validate(duration, control_dt)
+    }
+
+    /// Whether a pose source (mocap or GNSS) is configured.
+    pub fn has_pose_source(&self) -> bool {
+        self.mocap.is_some() || self.gnss.is_some()
+    }
+}
+
+/// The onboard sensors' state: read once per control period.
+#[derive(Debug, Clone)]
+pub struct OnboardSensors {
+    gravity: f64,
+    imu: Imu,
+    pose: Option<PoseSource>,
+    encoders: Encoders,
+}
+
+impl OnboardSensors {
+    /// Sensors with `config` for a run with gravity `gravity` (m/s^2) and control period
+    /// `control_dt` (s), seeded from `seed`. Checks the config's fields (not its timing
+    /// against a run's duration: that is [`SensorsConfig::validate`]'s).
+    pub fn new(
+        config: &SensorsConfig,
+        gravity: f64,
+        control_dt: f64,
+        seed: u64,
+    ) -> Result<Self, ModelError> {
+        config.validate(f64::INFINITY, control_dt)?;
+        let pose = match (&config.mocap, &config.gnss) {
+            (Some(m), _) => Some(PoseSource::mocap(m, Rng::stream(seed, MOCAP_STREAM))),
+            (None, Some(g)) => Some(PoseSource::gnss(g, Rng::stream(seed, GNSS_STREAM))),
+            (None, None) => None,
+        };
+        Ok(Self {
+            gravity,
+            imu: Imu::new(&config.imu, control_dt, Rng::stream(seed, IMU_STREAM)),
+            pose,
+            encoders: Encoders::new(&config.encoders, control_dt),
+        })
+    }
+
+    /// Reads every sensor for the control period starting at `truth.time`, with the state's
+    /// `R_b` (`rotation`) and body angular velocity `omega_b` (rad/s) already evaluated.
+    /// Call once per period, in time order.
+    pub fn read(
+        &mut self,
+        truth: &TrueState,
+        rotation: &Matrix3<f64>,
+        omega_b: &Vector3<f64>,
+    ) -> Readings {
+        let t = truth.time;
+        let q = &truth.q;
+        let specific =
+            rotation.transpose() * (truth.acceleration + Vector3::new(0.0, 0.0, self.gravity));
+        let imu = self.imu.read(t, omega_b, &specific);
+        let position = Vector3::new(q[0], q[1], q[2]);
+        let pose = self
+            .pose
+            .as_mut()
+            .and_then(|p| p.read(t, &position, rotation));
+        let encoders = self.encoders.read(t, &Vector2::new(q[6], q[7]));
+        Readings {
+            time: t,
+            imu,
+            pose,
+            encoders,
+        }
+    }
+
+    /// The IMU (its true biases, for comparing an estimate with them).
+    pub fn imu(&self) -> &Imu {
+        &self.imu
+    }
+
+    /// The pose source, if any (its sample counts).
+    pub fn pose_source(&self) -> Option<&PoseSource> {
+        self.pose.as_ref()
+    }
+}

@@ -1,0 +1,231 @@
+//! Pose sources: motion capture (position and attitude) and GNSS (position only), each with
+//! its own rate, latency and noise, sampled on the control grid and delayed
+//! ([`super::schedule`]).
+//!
+//! A mocap sample reads `p + n_p`, `n_p ~ N(0, position_std)` per axis (m, world), and the
+//! attitude `R_b Exp(delta)`, `delta ~ N(0, attitude_std)` per body axis (rad); each sample is
+//! lost with probability `dropout` (drawn when it is taken). A GNSS sample reads the position
+//! with `N(0, horizontal_std)` on x and y and `N(0, vertical_std)` on z (m). The noise is
+//! white: no multipath or correlated GNSS error is modelled.
+
+use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
+use serde::{Deserialize, Serialize};
+
+use super::schedule::{Schedule, invalid, validate_std, validate_timing};
+use crate::error::ModelError;
+use crate::readings::{PoseSample, PoseSourceKind};
+use crate::rng::Rng;
+
+/// A motion-capture system. The defaults are a typical marker-based system's figures, chosen
+/// for this simulator (not a product's datasheet): 120 Hz, 10 ms, 1 mm, 1 mrad, no dropout.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MocapConfig {
+    /// Sample rate (Hz), at most the control rate.
+    pub rate: f64,
+    /// Delay from taking a sample to its arrival (s), shorter than the run.
+    pub latency: f64,
+    /// Position noise std per axis (m, world).
+    pub position_std: f64,
+    /// Attitude noise std per body axis (rad).
+    pub attitude_std: f64,
+    /// Probability that a sample is lost (0 <= p < 1).
+    pub dropout: f64,
+}
+
+impl Default for MocapConfig {
+    fn default() -> Self {
+        Self {
+            rate: 120.0,
+            latency: 0.01,
+            position_std: 1e-3,
+            attitude_std: 1e-3,
+            dropout: 0.0,
+        }
+    }
+}
+
+impl MocapConfig {
+    /// Checks every field against the run (`duration`, s) and the control period
+    /// (`control_dt`, s); the error names it (`sensors.mocap.latency`).
+    pub fn validate(&self, duration: f64, control_dt: f64) -> Result<(), ModelError> {
+        const P: &str = "sensors.mocap";
+        validate_timing(P, self.rate, self.latency, duration, control_dt)?;
+        validate_std(P, "position_std", self.position_std)?;
+        validate_std(P, "attitude_std", self.attitude_std)?;
+        if !(self.dropout.is_finite() && (0.0..1.0).contains(&self.dropout)) {
+            return Err(invalid(
+                P,
+                "dropout",
+                format!("{} must be a probability in [0, 1)", self.dropout),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// A GNSS receiver (position only). The defaults are a standalone receiver's typical figures,
+/// chosen for this simulator: 10 Hz, 100 ms, 1 m horizontal and 2 m vertical std.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GnssConfig {
+    /// Sample rate (Hz), at most the control rate.
+    pub rate: f64,
+    /// Delay from taking a sample to its arrival (s), shorter than the run.
+    pub latency: f64,
+    /// Position noise std on x and y (m, world).
+    pub horizontal_std: f64,
+    /// Position noise std on z (m, world).
+    pub vertical_std: f64,
+}
+
+impl Default for GnssConfig {
+    fn default() -> Self {
+        Self {
+            rate: 10.0,
+            latency: 0.1,
+            horizontal_std: 1.0,
+            vertical_std: 2.0,
+        }
+    }
+}
+
+impl GnssConfig {
+    /// Checks every field; see [`MocapConfig::validate`] (`sensors.gnss.rate`).
+    pub fn validate(&self, duration: f64, control_dt: f64) -> Result<(), ModelError> {
+        const P: &str = "sensors.gnss";
+        validate_timing(P, self.rate, self.latency, duration, control_dt)?;
+        validate_std(P, "horizontal_std", self.horizontal_std)?;
+        validate_std(P, "vertical_std", self.vertical_std)
+    }
+}
+
+/// A sample on the delay line: what was read when it was taken.
+#[derive(Debug, Clone, Copy)]
+struct Taken {
+    position: Vector3<f64>,
+    attitude: Option<UnitQuaternion<f64>>,
+}
+
+/// A pose source of either kind, sampling on the control grid.
+#[derive(Debug, Clone)]
+pub struct PoseSource {
+    kind: PoseSourceKind,
+    position_std: Vector3<f64>,
+    attitude_std: f64,
+    dropout: f64,
+    schedule: Schedule<Taken>,
+    rng: Rng,
+    taken: u64,
+    dropped: u64,
+}
+
+impl PoseSource {
+    /// A motion-capture source (`config` valid), its noise drawn from `rng`.
+    pub fn mocap(config: &MocapConfig, rng: Rng) -> Self {
+        Self {
+            kind: PoseSourceKind::Mocap,
+            position_std: Vector3::repeat(config.position_std),
+            attitude_std: config.attitude_std,
+            dropout: config.dropout,
+            schedule: Schedule::new(config.rate, config.latency),
+            rng,
+            taken: 0,
+            dropped: 0,
+        }
+    }
+
+    /// A GNSS source (`config` valid), its noise drawn from `rng`.
+    pub fn gnss(config: &GnssConfig, rng: Rng) -> Self {
+        Self {
+            kind: PoseSourceKind::Gnss,
+            position_std: Vector3::new(
+                config.horizontal_std,
+                config.horizontal_std,
+                config.vertical_std,
+            ),
+            attitude_std: 0.0,
+            dropout: 0.0,
+            schedule: Schedule::new(config.rate, config.latency),
+            rng,
+            taken: 0,
+            dropped: 0,
+        }
+    }
+
+    /// Which kind it is.
+    pub fn kind(&self) -> PoseSourceKind {
+        self.kind
+    }
+
+    /// Samples taken so far, the dropped ones included.
+    pub fn taken(&self) -> u64 {
+        self.taken
+    }
+
+    /// Samples dropped so far.
+    pub fn dropped(&self) -> u64 {
+        self.dropped
+    }
+
+    /// One control period at `time` (s) with the true body position (m, world) and `R_b`:
+    /// takes a sample if one is due, and returns the one that arrives now, if any.
+    pub fn read(
+        &mut self,
+        time: f64,
+        position: &Vector3<f64>,
+        rotation: &Matrix3<f64>,
+    ) -> Option<PoseSample> {
+        if self.schedule.due(time) {
+            self.take(time, position, rotation);
+        }
+        let (taken, s) = self.schedule.arrived(time)?;
+        let attitude_std = match self.kind {
+            PoseSourceKind::Mocap => Vector3::repeat(self.attitude_std),
+            PoseSourceKind::Gnss => Vector3::zeros(),
+        };
+        Some(PoseSample {
+            source: self.kind,
+            time: taken,
+            arrival: time,
+            position: s.position,
+            position_std: self.position_std,
+            attitude: s.attitude,
+            attitude_std,
+        })
+    }
+
+    fn take(&mut self, time: f64, position: &Vector3<f64>, rotation: &Matrix3<f64>) {
+        self.taken += 1;
+        // The dropout draw comes first, and only where dropout is configured, so that a
+        // source without dropout draws the same noise as before it had the option.
+        if self.dropout > 0.0 && self.rng.uniform() < self.dropout {
+            self.dropped += 1;
+            return;
+        }
+        let std = self.position_std;
+        let noise = Vector3::from_fn(|i, _| std[i] * self.rng.standard_normal());
+        let attitude = match self.kind {
+            PoseSourceKind::Mocap => {
+                let r = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(
+                    *rotation,
+                ));
+                if self.attitude_std == 0.0 {
+                    Some(r)
+                } else {
+                    let s = self.attitude_std;
+                    let delta = Vector3::from_fn(|_, _| s * self.rng.standard_normal());
+                    Some(r * UnitQuaternion::from_scaled_axis(delta))
+                }
+            }
+            PoseSourceKind::Gnss => None,
+        };
+        self.schedule.push(
+            time,
+            Taken {
+                position: position + noise,
+                attitude,
+            },
+        );
+    }
+}
