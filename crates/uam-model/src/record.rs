@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::interface::Measurement;
 use crate::math::{Transform, Vector8};
+use crate::readings::{EncoderSample, Estimate, ImuSample, PoseSample};
 
 /// Names of the generalized coordinates, in the order of `q` (m, m, m, rad x 5).
 pub const COORDINATES: [&str; 8] = ["x", "y", "z", "psi", "theta", "phi", "theta1", "theta2"];
@@ -56,7 +57,30 @@ pub struct Frame {
     /// Whether an actuator limit was active this step.
     pub saturated: bool,
     /// What the controller measured at this time (noisy sensors), next to the truth above.
+    /// With `sensing = "onboard"` it is the estimator's output.
     pub measured: Measurement,
+    /// The onboard sensing stage at this time; `None` with `sensing = "paper"`.
+    pub onboard: Option<OnboardFrame>,
+}
+
+/// What onboard sensing (`sensing = "onboard"`) produced at one logged period: the
+/// estimator's state with its uncertainty, the raw readings (the IMU's now, the latest pose
+/// and encoder samples received so far) and the IMU's true biases, to compare the estimate
+/// with.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OnboardFrame {
+    /// The estimate after this period's update.
+    pub estimate: Estimate,
+    /// This period's IMU sample.
+    pub imu: ImuSample,
+    /// The latest pose sample received up to this period (`None` before the first).
+    pub pose: Option<PoseSample>,
+    /// The latest encoder sample received up to this period (`None` before the first).
+    pub encoders: Option<EncoderSample>,
+    /// The gyro's true bias now (rad/s, body).
+    pub gyro_bias: Vector3<f64>,
+    /// The accelerometer's true bias now (m/s^2, body).
+    pub accel_bias: Vector3<f64>,
 }
 
 /// A box in the scene (stand, payload, obstacle).

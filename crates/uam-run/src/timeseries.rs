@@ -414,6 +414,7 @@ fn frames_with(
                 }
                 Measurement::from_signals(num(time)?, &m)
             },
+            onboard: None,
         };
         f(frame)?;
         rows += 1;
@@ -443,6 +444,7 @@ mod tests {
             contact_force: (t > 0.3).then_some(t * 2.0),
             saturated: t > 1.0,
             measured: Measurement::from_signals(t, &std::array::from_fn(|i| t - i as f64 * 0.25)),
+            onboard: None,
         }
     }
 

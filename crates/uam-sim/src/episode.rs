@@ -3,9 +3,10 @@
 //!
 //! Every period is [`Episode::sense`] (the stages **events** -> **sense** -> **reference**),
 //! then the caller's control, then [`Episode::act`] (the stages **record** -> **actuate +
-//! integrate** -> **check**). Each stage is a method of its own, named after it. There is no
-//! estimation stage yet: the controller reads the sensors' measurement as it is. `run` is
-//! exactly `sense`, `Controller::step`, `act` in a loop, so a run driven from outside with the
+//! integrate** -> **check**). Each stage is a method of its own, named after it. The sense
+//! stage is one of two models ([`Sensing`]): the paper's sensors, whose measurement the
+//! controller reads as it is, or onboard sensors whose readings an estimator turns into the
+//! measurement (sense -> estimate). `run` is exactly `sense`, `Controller::step`, `act` in a loop, so a run driven from outside with the
 //! built-in controller's outputs is the same run.
 
 use std::sync::Arc;
@@ -17,7 +18,6 @@ use uam_model::interface::{ControlOutput, Measurement, ReferencePoint, Reference
 use uam_model::kinematics::{StateFrames, forward_kinematics_in};
 use uam_model::math::{Vector8, wrap_angle};
 use uam_model::record::{Event, EventKind, Frame};
-use uam_model::sensors::Sensors;
 use uam_model::wind::Wind;
 
 use crate::metrics::{PayloadMetrics, PayloadTracker, RunStats};
@@ -25,6 +25,7 @@ use crate::plant::{GripperCommand, Plant, PlantInput, PlantState};
 use crate::run_types::{
     DivergenceLimits, MAX_EVENTS, RunConfig, RunObserver, RunOutput, Stop, StopKind, StopRequest,
 };
+use crate::sensing::{Onboard, Sensing};
 
 /// The reason of a run that reached its duration.
 const COMPLETED: &str = "reached the scene's duration";
@@ -36,7 +37,8 @@ pub struct Observation {
     pub step: usize,
     /// Simulated time (s).
     pub time: f64,
-    /// The noisy measurement, as a controller sees it.
+    /// The measurement, as a controller sees it: the paper's noisy sensors, or the onboard
+    /// estimator's output.
     pub measurement: Measurement,
     /// The reference at this time.
     pub reference: ReferencePoint,
@@ -52,8 +54,8 @@ pub struct EpisodeParts<'a> {
     pub plant: Box<dyn Plant + 'a>,
     /// The reference.
     pub reference: Box<dyn ReferenceSource + 'a>,
-    /// The sensors.
-    pub sensors: Sensors,
+    /// The sensing model (the paper's sensors, or onboard sensors and an estimator).
+    pub sensing: Sensing,
     /// The wind, if any.
     pub wind: Option<Wind>,
 }
@@ -63,7 +65,10 @@ pub struct Episode<'a> {
     robot: Arc<RobotModel>,
     plant: Box<dyn Plant + 'a>,
     reference: Box<dyn ReferenceSource + 'a>,
-    sensors: Sensors,
+    sensing: Sensing,
+    /// The period whose onboard measurement was taken, and that measurement (an estimator
+    /// is updated once per period).
+    sensed: Option<(usize, Measurement)>,
     wind: Option<Wind>,
     config: RunConfig,
     steps: usize,
@@ -93,7 +98,7 @@ impl<'a> Episode<'a> {
             robot,
             plant,
             reference,
-            sensors,
+            sensing,
             wind,
         } = parts;
         let mut gripper_events = config.gripper_events.clone();
@@ -109,7 +114,8 @@ impl<'a> Episode<'a> {
             robot,
             plant,
             reference,
-            sensors,
+            sensing,
+            sensed: None,
             wind,
             steps: config.steps(),
             progress_every: ((0.1 / config.control_dt).round() as usize).max(1),
@@ -139,6 +145,7 @@ impl<'a> Episode<'a> {
                 },
                 stats: RunStats::default(),
                 payload: PayloadMetrics::default(),
+                estimation: None,
             },
             started: Instant::now(),
         }
@@ -287,13 +294,36 @@ impl<'a> Episode<'a> {
         }
     }
 
-    /// Stage **sense**: the sensors' noisy measurement of the state now (draws noise).
+    /// Stage **sense** (and, onboard, **estimate**): the paper's sensors' noisy measurement
+    /// of the state now (draws noise), or the onboard sensors' readings now fed to the
+    /// estimator, whose output is the measurement (once per period: asked again in the same
+    /// period, it gives the same measurement).
     fn measure(&mut self) -> Measurement {
-        self.sensors.measure_in(
+        let (truth, rotation, omega_b) = (
             &self.state.truth,
             &self.frames.rotation,
             &self.frames.omega_b,
-        )
+        );
+        match &mut self.sensing {
+            Sensing::Paper(sensors) => sensors.measure_in(truth, rotation, omega_b),
+            Sensing::Onboard(onboard) => match self.sensed {
+                Some((k, m)) if k == self.k => m,
+                _ => {
+                    let m = onboard.sense(truth, rotation, omega_b);
+                    self.sensed = Some((self.k, m));
+                    m
+                }
+            },
+        }
+    }
+
+    /// Onboard sensing's state (its sensors, estimator and statistics); `None` with the
+    /// paper's sensors.
+    pub fn onboard(&self) -> Option<&Onboard> {
+        match &self.sensing {
+            Sensing::Onboard(o) => Some(o),
+            Sensing::Paper(_) => None,
+        }
     }
 
     /// What a controller would see now, without opening a period: the open period's
@@ -380,6 +410,13 @@ impl<'a> Episode<'a> {
             );
         }
         self.was_saturated = d.saturated;
+        let onboard = match &mut self.sensing {
+            Sensing::Onboard(o) => {
+                o.record(&self.state.truth, &self.frames.rotation);
+                o.frame()
+            }
+            Sensing::Paper(_) => None,
+        };
         if k % self.config.log_every.max(1) == 0 {
             let frame = Frame {
                 time: t,
@@ -397,6 +434,7 @@ impl<'a> Episode<'a> {
                 contact_force: self.state.contact_force,
                 saturated: d.saturated,
                 measured: o.measurement,
+                onboard,
             };
             observer.frame(k as u64, &frame);
             self.out.frames_logged += 1;
@@ -485,6 +523,7 @@ impl<'a> Episode<'a> {
             out.stop.reason = reason.clone();
         }
         out.payload = self.tracker.finish(self.state.payload.as_ref());
+        out.estimation = self.onboard().map(|o| o.stats().clone());
         out.wall_time = self.started.elapsed().as_secs_f64();
         out
     }

@@ -13,7 +13,10 @@
 //!   integrate -> check;
 //! - [`runner`]: the loop over it, poll -> sense -> control -> act, with a controller or any
 //!   fallible control;
+//! - [`sensing`]: the sense stage's two models, the paper's sensors or onboard sensors with
+//!   an estimator (any [`uam_model::readings::StateEstimator`]);
 //! - [`metrics`]: tracking statistics and the payload's lift-off, slip and placement;
+//! - [`estimation_metrics`]: the onboard estimator's RMS errors, NEES and NIS;
 //! - [`validation`]: the analytic dynamics against the engine;
 //! - [`config`]: typed settings of the `[physics]`, `[payload]`, `[[stands]]` and `[gripper]`
 //!   scene sections.
@@ -27,12 +30,14 @@ mod convert;
 pub mod environment;
 pub mod episode;
 pub mod error;
+pub mod estimation_metrics;
 pub mod metrics;
 pub mod plant;
 pub mod rapier_plant;
 pub mod robot_world;
 pub mod run_types;
 pub mod runner;
+pub mod sensing;
 pub mod validation;
 
 pub use analytic_engine::AnalyticEngine;

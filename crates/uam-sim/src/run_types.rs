@@ -169,6 +169,8 @@ pub struct RunOutput {
     pub stats: RunStats,
     /// Payload results.
     pub payload: PayloadMetrics,
+    /// The onboard estimator's statistics; `None` with the paper's sensors.
+    pub estimation: Option<crate::estimation_metrics::EstimationStats>,
 }
 
 /// Callbacks of a run (outputs, progress, live recording, interruption).

@@ -102,7 +102,7 @@ fn episode(robot: &Arc<RobotModel>, config: &RunConfig) -> Episode<'static> {
             robot: robot.clone(),
             plant: Box::new(plant),
             reference: Box::new(Hold(q0())),
-            sensors: Sensors::new(
+            sensing: Sensors::new(
                 NoiseConfig {
                     mean: 0.0,
                     std: 1e-3,
@@ -110,7 +110,8 @@ fn episode(robot: &Arc<RobotModel>, config: &RunConfig) -> Episode<'static> {
                 robot.gravity,
                 7,
             )
-            .expect("noise"),
+            .expect("noise")
+            .into(),
             wind: None,
         },
         config,

@@ -1,0 +1,122 @@
+//! Stage **sense** of an episode, in one of two models (the scene's `sensing`):
+//!
+//! - [`Sensing::Paper`]: the paper's sensors ([`uam_model::sensors`]): every signal, the
+//!   body velocity included, with additive noise; the controller reads that;
+//! - [`Sensing::Onboard`]: the onboard sensors ([`uam_model::onboard`]: IMU, a pose source,
+//!   encoders, each with its own rate, latency and noise) deliver raw readings and a
+//!   [`StateEstimator`] turns them into the measurement the controller reads. The estimator
+//!   is given as a trait object: this crate knows no estimator.
+
+use nalgebra::{Matrix3, Vector2, Vector3};
+use uam_model::interface::Measurement;
+use uam_model::onboard::OnboardSensors;
+use uam_model::readings::{EncoderSample, ImuSample, PoseSample, StateEstimator};
+use uam_model::record::OnboardFrame;
+use uam_model::sensors::{Sensors, TrueState};
+
+use crate::estimation_metrics::{EstimationStats, TruthForEstimate};
+
+/// Which sensing model a run uses, with its state.
+pub enum Sensing {
+    /// The paper's additive-noise sensors.
+    Paper(Sensors),
+    /// Onboard sensors and an estimator.
+    Onboard(Box<Onboard>),
+}
+
+impl From<Sensors> for Sensing {
+    fn from(s: Sensors) -> Self {
+        Sensing::Paper(s)
+    }
+}
+
+/// Onboard sensing: the sensors, the estimator, the latest readings and the estimator's
+/// statistics.
+pub struct Onboard {
+    sensors: OnboardSensors,
+    estimator: Box<dyn StateEstimator>,
+    imu: Option<ImuSample>,
+    pose: Option<PoseSample>,
+    encoders: Option<EncoderSample>,
+    stats: EstimationStats,
+}
+
+impl Onboard {
+    /// Onboard sensing with these sensors and this estimator (which must start at the run's
+    /// initial time, t = 0).
+    pub fn new(sensors: OnboardSensors, estimator: Box<dyn StateEstimator>) -> Self {
+        let stats = EstimationStats::new(estimator.name());
+        Self {
+            sensors,
+            estimator,
+            imu: None,
+            pose: None,
+            encoders: None,
+            stats,
+        }
+    }
+
+    /// Reads the sensors for the period at `truth.time` and updates the estimator with the
+    /// readings; returns the estimator's measurement.
+    pub fn sense(
+        &mut self,
+        truth: &TrueState,
+        rotation: &Matrix3<f64>,
+        omega_b: &Vector3<f64>,
+    ) -> Measurement {
+        let readings = self.sensors.read(truth, rotation, omega_b);
+        self.imu = Some(readings.imu);
+        if readings.pose.is_some() {
+            self.pose = readings.pose;
+        }
+        if readings.encoders.is_some() {
+            self.encoders = readings.encoders;
+        }
+        self.estimator.update(&readings)
+    }
+
+    /// Adds the estimate of the period just sensed, against the truth then, to the
+    /// statistics.
+    pub fn record(&mut self, truth: &TrueState, rotation: &Matrix3<f64>) {
+        let imu = self.sensors.imu();
+        let t = TruthForEstimate {
+            position: Vector3::new(truth.q[0], truth.q[1], truth.q[2]),
+            velocity: Vector3::new(truth.qd[0], truth.qd[1], truth.qd[2]),
+            rotation: *rotation,
+            gyro_bias: imu.gyro_bias(),
+            accel_bias: imu.accel_bias(),
+            joint_positions: Vector2::new(truth.q[6], truth.q[7]),
+            joint_velocities: Vector2::new(truth.qd[6], truth.qd[7]),
+        };
+        self.stats
+            .add(&self.estimator.estimate(), &t, self.estimator.innovations());
+    }
+
+    /// The sensing stage's record of the period just sensed (`None` before the first).
+    pub fn frame(&self) -> Option<OnboardFrame> {
+        let imu = self.imu?;
+        Some(OnboardFrame {
+            estimate: self.estimator.estimate(),
+            imu,
+            pose: self.pose,
+            encoders: self.encoders,
+            gyro_bias: self.sensors.imu().gyro_bias(),
+            accel_bias: self.sensors.imu().accel_bias(),
+        })
+    }
+
+    /// The estimator's statistics so far.
+    pub fn stats(&self) -> &EstimationStats {
+        &self.stats
+    }
+
+    /// The sensors (their sample counts, the IMU's true biases).
+    pub fn sensors(&self) -> &OnboardSensors {
+        &self.sensors
+    }
+
+    /// The estimator.
+    pub fn estimator(&self) -> &dyn StateEstimator {
+        &*self.estimator
+    }
+}
