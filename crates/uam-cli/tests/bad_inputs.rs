@@ -39,6 +39,7 @@ const RUN: &[&str] = &["run", "{scene}", "--out", "{out}", "--duration", "0.05"]
 const HOVER: Option<&str> = Some("scenes/hover.toml");
 const PICK: Option<&str> = Some("scenes/pick_and_place_calm.toml");
 const PAPER: Option<&str> = Some("scenes/paper.toml");
+const ONBOARD: Option<&str> = Some("scenes/onboard.toml");
 
 /// A scene row: `scene` edited by `edits`, run, refused with exit 2 saying `says`.
 const fn bad(
@@ -128,6 +129,138 @@ const CASES: &[Case] = &[
         says: "",
         ..bad("paper_runs", PAPER, &[], "")
     },
+    Case {
+        exit: 0,
+        says: "",
+        ..bad("onboard_runs", ONBOARD, &[], "")
+    },
+    // sensing = "onboard": [sensors], [estimator]
+    bad(
+        "sensing_unknown",
+        HOVER,
+        &[("sensing", Some("\"vision\""))],
+        "unknown variant `vision`",
+    ),
+    bad(
+        "onboard_without_pose_source",
+        ONBOARD,
+        &[("sensors.mocap", None)],
+        "sensing: \"onboard\" needs a pose source",
+    ),
+    bad(
+        "onboard_with_paper_noise",
+        ONBOARD,
+        &[("noise.std", Some("5e-3")), ("noise.mean", Some("1e-3"))],
+        "noise: is the paper's sensor model",
+    ),
+    bad(
+        "sensors_with_paper_sensing",
+        PAPER,
+        &[("sensors.mocap.rate", Some("120.0"))],
+        "sensors: is read only with sensing = \"onboard\"",
+    ),
+    bad(
+        "mocap_rate_negative",
+        ONBOARD,
+        &[("sensors.mocap.rate", Some("-120.0"))],
+        "sensors.mocap.rate: -120 Hz must be finite and > 0",
+    ),
+    bad(
+        "mocap_rate_above_control_rate",
+        ONBOARD,
+        &[("sensors.mocap.rate", Some("2000.0"))],
+        "sensors.mocap.rate: 2000 Hz is faster than the control rate",
+    ),
+    bad(
+        "mocap_latency_longer_than_the_run",
+        ONBOARD,
+        &[("sensors.mocap.latency", Some("100.0"))],
+        "sensors.mocap.latency: 100 s is not shorter than the run",
+    ),
+    bad(
+        "mocap_latency_longer_than_duration_option",
+        ONBOARD,
+        &[("sensors.mocap.latency", Some("0.06"))],
+        "sensors.mocap.latency: 0.06 s is not shorter than the run (0.05 s)",
+    ),
+    bad(
+        "mocap_latency_negative",
+        ONBOARD,
+        &[("sensors.mocap.latency", Some("-0.01"))],
+        "sensors.mocap.latency",
+    ),
+    bad(
+        "mocap_position_noise_nan",
+        ONBOARD,
+        &[("sensors.mocap.position_std", Some("nan"))],
+        "sensors.mocap.position_std",
+    ),
+    bad(
+        "mocap_dropout_one",
+        ONBOARD,
+        &[("sensors.mocap.dropout", Some("1.0"))],
+        "sensors.mocap.dropout",
+    ),
+    bad(
+        "mocap_and_gnss",
+        ONBOARD,
+        &[("sensors.gnss.rate", Some("10.0"))],
+        "sensors.gnss: only one pose source",
+    ),
+    bad(
+        "gnss_rate_zero",
+        ONBOARD,
+        &[("sensors.mocap", None), ("sensors.gnss.rate", Some("0.0"))],
+        "sensors.gnss.rate",
+    ),
+    bad(
+        "imu_noise_density_nan",
+        ONBOARD,
+        &[("sensors.imu.gyro_noise_density", Some("nan"))],
+        "sensors.imu.gyro_noise_density: NaN must be finite and >= 0",
+    ),
+    bad(
+        "imu_random_walk_negative",
+        ONBOARD,
+        &[("sensors.imu.accel_random_walk", Some("-1.0"))],
+        "sensors.imu.accel_random_walk",
+    ),
+    bad(
+        "imu_range_zero",
+        ONBOARD,
+        &[("sensors.imu.gyro_range", Some("0.0"))],
+        "sensors.imu.gyro_range",
+    ),
+    bad(
+        "imu_unknown_key",
+        ONBOARD,
+        &[("sensors.imu.gyro_noise", Some("1e-3"))],
+        "gyro_noise",
+    ),
+    bad(
+        "encoder_resolution_negative",
+        ONBOARD,
+        &[("sensors.encoders.resolution", Some("-0.001"))],
+        "sensors.encoders.resolution",
+    ),
+    bad(
+        "estimator_horizon_too_long",
+        ONBOARD,
+        &[("estimator.horizon", Some("20.0"))],
+        "estimator.horizon",
+    ),
+    bad(
+        "estimator_noise_nan",
+        ONBOARD,
+        &[("estimator.imu.gyro_noise_density", Some("nan"))],
+        "estimator.imu.gyro_noise_density",
+    ),
+    bad(
+        "estimator_with_paper_sensing",
+        PAPER,
+        &[("estimator.horizon", Some("0.25"))],
+        "estimator: is read only with sensing = \"onboard\"",
+    ),
     // [limits]
     bad(
         "max_tilt_zero",

@@ -85,8 +85,12 @@ fn the_imu_allan_variance_is_the_configured_noise_density_and_bias_walk() {
     };
     let mut imu = Imu::new(&config, DT, Rng::new(11));
     let n = 2_000_000;
-    let mut gyro = vec![Vec::with_capacity(n); 3];
-    let mut accel = vec![Vec::with_capacity(n); 3];
+    let mut gyro = (0..3)
+        .map(|_| Vec::with_capacity(n))
+        .collect::<Vec<Vec<f64>>>();
+    let mut accel = (0..3)
+        .map(|_| Vec::with_capacity(n))
+        .collect::<Vec<Vec<f64>>>();
     let still = Vector3::zeros();
     let level = Vector3::new(0.0, 0.0, G);
     for k in 0..n {

@@ -7,6 +7,9 @@ use std::sync::Arc;
 use anyhow::{Context, anyhow};
 use uam_control::trajectory::{JointTrajectory, TaskTrajectory};
 use uam_control::{ControllerConfig, ControllerKind, DobController};
+use uam_estimate::{InitialState, OnboardEstimator};
+use uam_model::math::rotation_zyx;
+use uam_model::onboard::OnboardSensors;
 use uam_model::record::SceneLayout;
 use uam_model::sensors::Sensors;
 use uam_model::wind::Wind;
@@ -16,9 +19,10 @@ use uam_sim::episode::{Episode, EpisodeParts};
 use uam_sim::robot_world::FingerMode;
 use uam_sim::run_types::{RunConfig, RunObserver, RunOutput};
 use uam_sim::runner::run;
+use uam_sim::sensing::{Onboard, Sensing};
 use uam_sim::{AnalyticEngine, Plant, RapierPlant, RapierSetup};
 
-use crate::scene::{EngineKind, FieldError, Scene, SceneError};
+use crate::scene::{EngineKind, FieldError, Scene, SceneError, SensingKind};
 
 /// Command-line overrides of a scene.
 #[derive(Debug, Clone, Default)]
@@ -121,6 +125,10 @@ pub fn prepare_with(
             ));
         }
         scene.duration = d;
+        // The sensors' latencies must be shorter than the run as it will be.
+        scene
+            .validate_sensing()
+            .map_err(|e| e.at(&text, scene_path))?;
     }
     if let Some(e) = o.engine {
         scene.engine = e;
@@ -336,8 +344,12 @@ pub fn build(p: &Prepared) -> anyhow::Result<(Episode<'static>, DobController)> 
     };
     let controller = DobController::new(robot, &p.controller, s.control_dt())
         .map_err(|e| anyhow!("controller: {e}"))?;
-    let sensors =
-        Sensors::new(s.noise, robot.gravity, s.seed).map_err(|e| anyhow!("noise: {e}"))?;
+    let sensing = match s.sensing {
+        SensingKind::Paper => Sensors::new(s.noise, robot.gravity, s.seed)
+            .map_err(|e| anyhow!("noise: {e}"))?
+            .into(),
+        SensingKind::Onboard => onboard_sensing(s, &q0, robot.gravity)?,
+    };
     let wind = match &s.wind {
         Some(w) => {
             Some(Wind::new(w.clone(), robot.wind_areas, s.seed).map_err(|e| anyhow!("{e}"))?)
@@ -362,12 +374,42 @@ pub fn build(p: &Prepared) -> anyhow::Result<(Episode<'static>, DobController)> 
             robot: p.robot.clone(),
             plant,
             reference: Box::new(trajectory),
-            sensors,
+            sensing,
             wind,
         },
         &config,
     );
     Ok((episode, controller))
+}
+
+/// The estimator's starting point: the scene's initial condition, `q0` (`initial.q`, else the
+/// IK of the first waypoint), at rest (every engine starts the robot at rest), at t = 0. Its
+/// errors are zero; the estimator's `initial_std` says how uncertain it is told to be.
+pub fn estimator_start(q0: &Vector8) -> InitialState {
+    let r = rotation_zyx(q0[3], q0[4], q0[5]);
+    InitialState {
+        time: 0.0,
+        position: nalgebra::Vector3::new(q0[0], q0[1], q0[2]),
+        velocity: nalgebra::Vector3::zeros(),
+        attitude: nalgebra::UnitQuaternion::from_rotation_matrix(
+            &nalgebra::Rotation3::from_matrix_unchecked(r),
+        ),
+        joint_positions: nalgebra::Vector2::new(q0[6], q0[7]),
+    }
+}
+
+/// Onboard sensing for scene `s` (`sensing = "onboard"`): its sensors seeded from the
+/// scene's seed and the onboard estimator ([`Scene::estimator_config`]) started at
+/// [`estimator_start`].
+fn onboard_sensing(s: &Scene, q0: &Vector8, gravity: f64) -> anyhow::Result<Sensing> {
+    let sensors = OnboardSensors::new(&s.sensors_config(), gravity, s.control_dt(), s.seed)
+        .map_err(|e| anyhow!("{}", FieldError::from(e)))?;
+    let estimator = OnboardEstimator::new(&s.estimator_config(), &estimator_start(q0), gravity)
+        .map_err(|e| anyhow!("{}", FieldError::from(e)))?;
+    Ok(Sensing::Onboard(Box::new(Onboard::new(
+        sensors,
+        Box::new(estimator),
+    ))))
 }
 
 /// Runs a prepared scene with its controller. Errors are bad input (exit 2); a divergence is

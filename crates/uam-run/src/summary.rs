@@ -9,6 +9,7 @@ use anyhow::anyhow;
 use serde::de::Error as _;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use uam_model::record::{COORDINATES, Event, TASK};
+use uam_sim::estimation_metrics::{ESTIMATED, EstimationStats};
 use uam_sim::metrics::PayloadMetrics;
 use uam_sim::run_types::{RunOutput, Stop};
 
@@ -33,6 +34,56 @@ impl Names for Coordinates {
 pub struct Task;
 impl Names for Task {
     const NAMES: &'static [&'static str] = &TASK;
+}
+
+/// The onboard estimator's states ([`ESTIMATED`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Estimated;
+impl Names for Estimated {
+    const NAMES: &'static [&'static str] = &ESTIMATED;
+}
+
+/// How well the onboard estimator did (`sensing = "onboard"` only; see
+/// [`uam_sim::estimation_metrics`]). Errors and NEES are over the periods with a valid
+/// estimate.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EstimationSummary {
+    /// The estimator's name.
+    pub estimator: String,
+    /// When the estimate first became valid (s); null if never.
+    pub valid_from_s: Option<f64>,
+    /// Control periods counted.
+    pub periods: usize,
+    /// Of them, those with a valid estimate.
+    pub valid_periods: usize,
+    /// RMS error per estimated state (m, m/s, rad, rad/s, m/s^2, rad, rad/s).
+    pub rms_error: Named<Estimated>,
+    /// Mean NEES of position and velocity (6 dof: about 6 for a consistent filter).
+    pub mean_nees_pos_vel: Option<f64>,
+    /// Mean NEES of the attitude (3 dof: about 3 for a consistent filter).
+    pub mean_nees_attitude: Option<f64>,
+    /// Mean NIS per dof of the pose updates (about 1 for a consistent filter).
+    pub mean_nis_per_dof: Option<f64>,
+    /// Pose updates fused.
+    pub pose_updates: usize,
+}
+
+impl EstimationSummary {
+    /// The summary of the run's estimator statistics.
+    pub fn new(s: &EstimationStats) -> Self {
+        Self {
+            estimator: s.estimator.clone(),
+            valid_from_s: s.valid_from,
+            periods: s.periods,
+            valid_periods: s.valid_periods,
+            rms_error: Named::new(&s.rms()),
+            mean_nees_pos_vel: finite(s.mean_nees_pos_vel()),
+            mean_nees_attitude: finite(s.mean_nees_attitude()),
+            mean_nis_per_dof: finite(s.mean_nis_per_dof()),
+            pose_updates: s.nis_per_dof.1,
+        }
+    }
 }
 
 /// Values keyed by a fixed list of names: a JSON object `{name: value}` in the list's order;
@@ -155,6 +206,9 @@ pub struct RunSummary {
     pub saturated_steps: usize,
     /// The payload's story; null without a payload.
     pub payload: Option<PayloadMetrics>,
+    /// The onboard estimator's errors and consistency; absent with `sensing = "paper"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub estimation: Option<EstimationSummary>,
     /// Events in time order (at most 10,000).
     pub events: Vec<Event>,
     /// Events beyond those listed.
@@ -194,6 +248,7 @@ impl RunSummary {
             max_abs_tau2_nm: st.max_tau2,
             saturated_steps: st.saturated_steps,
             payload: pl.present.then_some(pl),
+            estimation: out.estimation.as_ref().map(EstimationSummary::new),
             events: out.events.clone(),
             events_dropped: out.events_dropped,
             files: Vec::new(),

@@ -3,7 +3,9 @@
 //! Rows are streamed while the run goes ([`Writer`]): the file holds every frame computed so
 //! far, and an interrupted run's file ends on a whole row. Columns are documented in
 //! `docs/outputs.md`; [`read`] parses them back by name into frames for plots, rendering or
-//! recording a saved run, refusing non-finite values.
+//! recording a saved run, refusing non-finite values. A run with `sensing = "onboard"` has
+//! the columns of [`onboard_columns`] after those (the estimate, its 3-sigma bounds, the true
+//! IMU biases and the raw readings); [`read`] accepts them and leaves them out of the frames.
 
 use std::io::BufRead;
 use std::path::{Path, PathBuf};
@@ -12,8 +14,9 @@ use anyhow::{Context, anyhow};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use uam_model::Transform;
 use uam_model::interface::{MEASURED, Measurement};
+use uam_model::math::euler_zyx;
 use uam_model::math::{Vector6, Vector8};
-use uam_model::record::{COORDINATES, Frame, INPUTS, TASK};
+use uam_model::record::{COORDINATES, Frame, INPUTS, OnboardFrame, TASK};
 
 /// The file's name in a run folder.
 pub const TIMESERIES_FILE: &str = "timeseries.csv";
@@ -42,6 +45,115 @@ pub fn columns() -> Vec<String> {
     c.extend(["contact_force", "gripper", "saturated"].map(String::from));
     c.extend(MEASURED.iter().map(|n| format!("meas_{n}")));
     c
+}
+
+/// The columns a run with `sensing = "onboard"` adds after [`columns`], in the order of
+/// [`for_each_onboard_value`] (units in docs/outputs.md).
+pub fn onboard_columns() -> Vec<String> {
+    let xyz = |prefix: &str, suffix: &str| -> Vec<String> {
+        ["x", "y", "z"]
+            .iter()
+            .map(|a| format!("{prefix}{a}{suffix}"))
+            .collect()
+    };
+    let mut c: Vec<String> = Vec::new();
+    c.push("est_valid".into());
+    c.extend(xyz("est_", ""));
+    c.extend(xyz("est_v", ""));
+    c.extend(["est_psi", "est_theta", "est_phi"].map(String::from));
+    c.extend(xyz("est_gyro_bias_", ""));
+    c.extend(xyz("est_accel_bias_", ""));
+    c.extend(
+        [
+            "est_theta1",
+            "est_theta2",
+            "est_theta1_rate",
+            "est_theta2_rate",
+        ]
+        .map(String::from),
+    );
+    c.extend(xyz("est_", "_3sigma"));
+    c.extend(xyz("est_v", "_3sigma"));
+    c.extend(xyz("est_att_", "_3sigma"));
+    c.extend(xyz("est_gyro_bias_", "_3sigma"));
+    c.extend(xyz("est_accel_bias_", "_3sigma"));
+    c.extend(xyz("true_gyro_bias_", ""));
+    c.extend(xyz("true_accel_bias_", ""));
+    c.extend(xyz("meas_imu_gyro_", ""));
+    c.extend(xyz("meas_imu_accel_", ""));
+    c.extend(["meas_pose_time", "meas_pose_arrival"].map(String::from));
+    c.extend(xyz("meas_pose_", ""));
+    c.extend(
+        [
+            "meas_pose_qw",
+            "meas_pose_qx",
+            "meas_pose_qy",
+            "meas_pose_qz",
+        ]
+        .map(String::from),
+    );
+    c.extend(["meas_enc_time", "meas_enc_theta1", "meas_enc_theta2"].map(String::from));
+    c
+}
+
+/// The header of a run's file: [`columns`], and [`onboard_columns`] after them when
+/// `onboard`.
+pub fn columns_for(onboard: bool) -> Vec<String> {
+    let mut c = columns();
+    if onboard {
+        c.extend(onboard_columns());
+    }
+    c
+}
+
+/// Gives `f` the onboard columns' values ([`onboard_columns`]) of a frame's onboard record;
+/// NaN (an empty cell) for what is absent: everything without a record, the pose before the
+/// first sample arrived, its attitude from a position-only source, the encoders before their
+/// first sample.
+pub fn for_each_onboard_value(ob: Option<&OnboardFrame>, mut f: impl FnMut(f64)) {
+    let Some(ob) = ob else {
+        (0..onboard_columns().len()).for_each(|_| f(f64::NAN));
+        return;
+    };
+    let e = &ob.estimate;
+    let mut out: Vec<f64> = Vec::with_capacity(96);
+    out.push(if e.valid { 1.0 } else { 0.0 });
+    out.extend(e.position.iter());
+    out.extend(e.velocity.iter());
+    out.extend(euler_zyx(e.attitude.to_rotation_matrix().matrix()));
+    out.extend(e.gyro_bias.iter());
+    out.extend(e.accel_bias.iter());
+    out.extend(e.joint_positions.iter());
+    out.extend(e.joint_velocities.iter());
+    for std in [
+        &e.position_std,
+        &e.velocity_std,
+        &e.attitude_std,
+        &e.gyro_bias_std,
+        &e.accel_bias_std,
+    ] {
+        out.extend(std.iter().map(|s| 3.0 * s));
+    }
+    out.extend(ob.gyro_bias.iter());
+    out.extend(ob.accel_bias.iter());
+    out.extend(ob.imu.gyro.iter());
+    out.extend(ob.imu.accel.iter());
+    match &ob.pose {
+        Some(p) => {
+            out.extend([p.time, p.arrival]);
+            out.extend(p.position.iter());
+            match &p.attitude {
+                Some(q) => out.extend([q.w, q.i, q.j, q.k]),
+                None => out.extend([f64::NAN; 4]),
+            }
+        }
+        None => out.extend([f64::NAN; 9]),
+    }
+    match &ob.encoders {
+        Some(enc) => out.extend([enc.time, enc.angles.x, enc.angles.y]),
+        None => out.extend([f64::NAN; 3]),
+    }
+    out.into_iter().for_each(f);
 }
 
 /// Gives `f` every value of a frame's row, in the order of [`columns`]; NaN marks an absent
@@ -104,14 +216,22 @@ pub struct Writer {
     previous: String,
     cells: Vec<(u64, std::ops::Range<usize>)>,
     rows: usize,
+    /// Whether rows carry the [`onboard_columns`].
+    onboard: bool,
 }
 
 /// Bytes buffered before they are written out.
 const BUFFER_BYTES: usize = 1 << 16;
 
 impl Writer {
-    /// Creates the file and writes the header.
+    /// Creates the file and writes the header ([`columns`]).
     pub fn create(path: &Path) -> anyhow::Result<Self> {
+        Self::create_for(path, false)
+    }
+
+    /// Creates the file and writes the header: [`columns_for`] `onboard` (a run with
+    /// `sensing = "onboard"` passes true).
+    pub fn create_for(path: &Path, onboard: bool) -> anyhow::Result<Self> {
         let file = std::fs::File::create(path)
             .with_context(|| format!("cannot create {}", path.display()))?;
         let mut w = Self {
@@ -123,10 +243,12 @@ impl Writer {
             failed: None,
             line: String::with_capacity(1024),
             previous: String::with_capacity(1024),
-            cells: Vec::with_capacity(columns().len()),
+            cells: Vec::with_capacity(columns_for(onboard).len()),
             rows: 0,
+            onboard,
         };
-        w.buffer.extend_from_slice(columns().join(",").as_bytes());
+        w.buffer
+            .extend_from_slice(columns_for(onboard).join(",").as_bytes());
         w.buffer.push(b'\n');
         w.write_out()?;
         Ok(w)
@@ -178,7 +300,7 @@ impl Writer {
         let (line, previous, cells) = (&mut self.line, &self.previous, &mut self.cells);
         line.clear();
         let mut k = 0;
-        for_each_value(fr, |v| {
+        let mut cell_of = |v: f64| {
             use std::fmt::Write as _;
             if k > 0 {
                 line.push(',');
@@ -200,7 +322,11 @@ impl Writer {
                 None => cells.push(cell),
             }
             k += 1;
-        });
+        };
+        for_each_value(fr, &mut cell_of);
+        if self.onboard {
+            for_each_onboard_value(fr.onboard.as_ref(), &mut cell_of);
+        }
         std::mem::swap(&mut self.line, &mut self.previous);
         if let Some(why) = &self.failed {
             anyhow::bail!("{why}");
@@ -314,8 +440,10 @@ fn frames_with(
         .next()
         .ok_or_else(|| anyhow!("{}: empty file", path.display()))?
         .with_context(|| format!("cannot read {}", path.display()))?;
-    let expected = columns();
     let names: Vec<&str> = header.split(',').collect();
+    // A paper run's header, or an onboard run's (its extra columns are not read back).
+    let onboard = names.len() > columns().len();
+    let expected = columns_for(onboard);
     if names != expected.iter().map(String::as_str).collect::<Vec<_>>() {
         return Err(anyhow!(
             "{}: header does not match the timeseries format of this uam version",
@@ -458,6 +586,94 @@ mod tests {
         let p = tmp("roundtrip");
         write(&p, &frames).unwrap();
         assert_eq!(read(&p, None).unwrap(), frames);
+        let _ = std::fs::remove_file(p);
+    }
+
+    fn onboard_record(t: f64, with_pose: bool) -> OnboardFrame {
+        use uam_model::readings::{Estimate, ImuSample, PoseSample, PoseSourceKind};
+        let v = |a: f64| Vector3::new(a, a + 0.5, a - 0.5);
+        OnboardFrame {
+            estimate: Estimate {
+                time: t,
+                valid: t > 0.2,
+                position: v(t),
+                velocity: v(0.1),
+                attitude: UnitQuaternion::from_euler_angles(0.1, 0.2, 0.3),
+                gyro_bias: v(1e-3),
+                accel_bias: v(1e-2),
+                position_std: v(1.0),
+                velocity_std: v(2.0),
+                attitude_std: v(3.0),
+                gyro_bias_std: v(4.0),
+                accel_bias_std: v(5.0),
+                joint_positions: nalgebra::Vector2::new(1.0, 2.0),
+                joint_velocities: nalgebra::Vector2::new(0.1, 0.2),
+                pv_covariance: [[0.0; 6]; 6],
+                attitude_covariance: nalgebra::Matrix3::identity(),
+            },
+            imu: ImuSample {
+                time: t,
+                gyro: v(0.01),
+                accel: v(9.81),
+            },
+            pose: with_pose.then(|| PoseSample {
+                source: PoseSourceKind::Mocap,
+                time: t - 0.01,
+                arrival: t,
+                position: v(t),
+                position_std: v(1e-3),
+                attitude: Some(UnitQuaternion::identity()),
+                attitude_std: v(1e-3),
+            }),
+            encoders: None,
+            gyro_bias: v(2e-3),
+            accel_bias: v(2e-2),
+        }
+    }
+
+    #[test]
+    fn onboard_runs_add_their_columns_and_still_read_back() {
+        let frames: Vec<Frame> = (0..10)
+            .map(|k| {
+                let t = k as f64 * 0.1;
+                Frame {
+                    onboard: Some(onboard_record(t, k > 2)),
+                    ..frame(t)
+                }
+            })
+            .collect();
+        let mut n = 0;
+        for_each_onboard_value(frames[5].onboard.as_ref(), |_| n += 1);
+        assert_eq!(n, onboard_columns().len());
+        let p = tmp("onboard");
+        let mut w = Writer::create_for(&p, true).unwrap();
+        for f in &frames {
+            w.write(f).unwrap();
+        }
+        w.finish().unwrap();
+        let text = std::fs::read_to_string(&p).unwrap();
+        let mut lines = text.lines();
+        assert_eq!(lines.next().unwrap(), columns_for(true).join(","));
+        let header = columns_for(true);
+        let at = |name: &str| header.iter().position(|c| c == name).unwrap();
+        for (k, line) in lines.enumerate() {
+            let cells: Vec<&str> = line.split(',').collect();
+            assert_eq!(cells.len(), header.len());
+            // 3-sigma columns are three stds; no pose before the fourth row.
+            assert_eq!(cells[at("est_vy_3sigma")], "7.5");
+            assert_eq!(cells[at("meas_pose_x")].is_empty(), k <= 2);
+            assert!(cells[at("meas_enc_theta1")].is_empty());
+        }
+        // Read back: the paper columns as written, the onboard ones left out.
+        let back = read(&p, None).unwrap();
+        let paper: Vec<Frame> = frames
+            .iter()
+            .map(|f| Frame {
+                onboard: None,
+                ..*f
+            })
+            .collect();
+        assert_eq!(back, paper);
         let _ = std::fs::remove_file(p);
     }
 

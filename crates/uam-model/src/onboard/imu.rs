@@ -9,7 +9,7 @@
 //! - `b_k` the in-run bias: a first-order Gauss-Markov process with correlation time `tau`,
 //!   `b_k = phi b_{k-1} + sigma_bd w_k`, `phi = exp(-dt / tau)`,
 //!   `sigma_bd = random_walk * sqrt(tau / 2 * (1 - exp(-2 dt / tau)))` (the exact discrete
-//!   covariance); without a correlation time it is a random walk, `phi = 1`,
+//!   covariance); without a correlation time (or an infinite one) it is a random walk, `phi = 1`,
 //!   `sigma_bd = random_walk * sqrt(dt)`. It starts at 0;
 //! - `n_k` white noise with the per-sample std `noise_density / sqrt(dt)`.
 //!
@@ -53,7 +53,8 @@ pub struct ImuConfig {
     pub gyro_noise_density: f64,
     /// Gyro bias random walk (rad/s^2/sqrt(Hz)).
     pub gyro_random_walk: f64,
-    /// Gyro bias correlation time (s); `None` for a pure random walk.
+    /// Gyro bias correlation time (s); `None` or infinite (`inf` in a scene) for a pure random
+    /// walk.
     pub gyro_bias_correlation_time: Option<f64>,
     /// Gyro turn-on bias std per axis (rad/s).
     pub gyro_turn_on_bias_std: f64,
@@ -65,7 +66,7 @@ pub struct ImuConfig {
     pub accel_noise_density: f64,
     /// Accelerometer bias random walk (m/s^3/sqrt(Hz)).
     pub accel_random_walk: f64,
-    /// Accelerometer bias correlation time (s); `None` for a pure random walk.
+    /// Accelerometer bias correlation time (s); `None` or infinite for a pure random walk.
     pub accel_bias_correlation_time: Option<f64>,
     /// Accelerometer turn-on bias std per axis (m/s^2).
     pub accel_turn_on_bias_std: f64,
@@ -142,6 +143,18 @@ impl ImuConfig {
                 "accel_bias_correlation_time",
                 self.accel_bias_correlation_time,
             ),
+        ] {
+            if let Some(v) = v
+                && (v.is_nan() || v <= 0.0)
+            {
+                return Err(invalid(
+                    P,
+                    field,
+                    format!("{v} s must be > 0 (inf: a random walk)"),
+                ));
+            }
+        }
+        for (field, v) in [
             ("gyro_range", self.gyro_range),
             ("accel_range", self.accel_range),
         ] {
@@ -180,11 +193,11 @@ impl Axes {
         rng: &mut Rng,
     ) -> Self {
         let (phi, bias_step_std) = match correlation_time {
-            Some(tau) => (
+            Some(tau) if tau.is_finite() => (
                 (-dt / tau).exp(),
                 random_walk * (tau / 2.0 * -(-2.0 * dt / tau).exp_m1()).sqrt(),
             ),
-            None => (1.0, random_walk * dt.sqrt()),
+            _ => (1.0, random_walk * dt.sqrt()),
         };
         let turn_on = Vector3::from_fn(|_, _| turn_on_std * rng.standard_normal());
         Self {
@@ -295,6 +308,23 @@ mod tests {
         assert!((c.gyro_turn_on_bias_std - 8.7266e-3).abs() < 1e-7);
         assert!((c.accel_turn_on_bias_std - 0.196).abs() < 1e-12);
         c.validate().unwrap();
+    }
+
+    #[test]
+    fn an_infinite_correlation_time_is_a_random_walk() {
+        let walk = |tau| ImuConfig {
+            gyro_random_walk: 0.1,
+            gyro_bias_correlation_time: tau,
+            ..ImuConfig::IDEAL
+        };
+        let mut a = Imu::new(&walk(None), 1e-3, Rng::new(2));
+        let mut b = Imu::new(&walk(Some(f64::INFINITY)), 1e-3, Rng::new(2));
+        walk(Some(f64::INFINITY)).validate().unwrap();
+        for k in 0..100 {
+            let t = k as f64 * 1e-3;
+            let z = Vector3::zeros();
+            assert_eq!(a.read(t, &z, &z), b.read(t, &z, &z));
+        }
     }
 
     #[test]

@@ -95,6 +95,17 @@ impl From<ModelError> for FieldError {
     }
 }
 
+impl From<uam_estimate::EstimateError> for FieldError {
+    fn from(e: uam_estimate::EstimateError) -> Self {
+        match e {
+            uam_estimate::EstimateError::InvalidConfig { field, problem } => {
+                Self::new(field, problem)
+            }
+            other => Self::new("estimator", other.to_string()),
+        }
+    }
+}
+
 impl From<ControlError> for FieldError {
     fn from(e: ControlError) -> Self {
         match e {

@@ -12,6 +12,8 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 use uam_control::ControllerConfig;
 use uam_control::trajectory::Waypoint;
+use uam_estimate::EstimatorConfig;
+use uam_model::onboard::SensorsConfig;
 use uam_model::sensors::NoiseConfig;
 use uam_model::wind::WindConfig;
 use uam_sim::GripperCommand;
@@ -55,6 +57,28 @@ impl EngineKind {
             "rapier" => Some(EngineKind::Rapier),
             "analytic" => Some(EngineKind::Analytic),
             _ => None,
+        }
+    }
+}
+
+/// How the controller's measurement is made (the `sensing` key).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum SensingKind {
+    /// The paper's sensors: every signal, the body velocity included, with the `[noise]`.
+    #[default]
+    Paper,
+    /// Onboard sensors (`[sensors]`: IMU, a pose source, encoders) and the onboard
+    /// estimator (`[estimator]`), whose output the controller reads.
+    Onboard,
+}
+
+impl SensingKind {
+    /// The name (`paper`, `onboard`).
+    pub fn name(self) -> &'static str {
+        match self {
+            SensingKind::Paper => "paper",
+            SensingKind::Onboard => "onboard",
         }
     }
 }
@@ -172,9 +196,24 @@ pub struct Scene {
     pub initial: InitialState,
     /// Controller.
     pub controller: ControllerConfig,
-    /// Measurement noise on every signal.
+    /// `paper` (default) or `onboard`.
+    #[serde(default)]
+    pub sensing: SensingKind,
+    /// Measurement noise on every signal (`sensing = "paper"` only).
     #[serde(default = "no_noise")]
     pub noise: NoiseConfig,
+    /// The onboard sensors (`sensing = "onboard"` only; there it must name a pose source).
+    #[serde(default)]
+    pub sensors: Option<SensorsConfig>,
+    /// Overrides of the onboard estimator's settings (`sensing = "onboard"` only); see
+    /// [`Scene::estimator_config`].
+    #[serde(default)]
+    pub estimator: Option<EstimatorConfig>,
+    /// The keys the file sets under `[estimator]` (dotted below it: `imu.gyro_noise_density`),
+    /// found when the file is read: [`Scene::estimator_config`] fills the others from the
+    /// scene's sensors.
+    #[serde(skip)]
+    pub estimator_keys: Vec<String>,
     /// Wind (Eq. 35-37), if any.
     #[serde(default)]
     pub wind: Option<WindConfig>,
@@ -228,7 +267,7 @@ impl Scene {
 
     /// Parses and checks a scene text (`path` for messages).
     pub fn parse(text: &str, path: &Path) -> Result<Self, SceneError> {
-        let scene: Scene = toml::from_str(text).map_err(|e| {
+        let mut scene: Scene = toml::from_str(text).map_err(|e| {
             let (line, message) = toml_error(text, &e);
             SceneError {
                 path: path.to_path_buf(),
@@ -236,6 +275,7 @@ impl Scene {
                 message,
             }
         })?;
+        scene.estimator_keys = estimator_keys(text);
         scene.validate().map_err(|e| e.at(text, path))?;
         Ok(scene)
     }
@@ -245,8 +285,89 @@ impl Scene {
         1.0 / self.control_rate
     }
 
+    /// The onboard sensors (the `[sensors]` tables, their defaults where absent).
+    pub fn sensors_config(&self) -> SensorsConfig {
+        self.sensors.unwrap_or_default()
+    }
+
+    /// The onboard estimator's settings: the `[estimator]` table's keys where the file sets
+    /// them; else the filter's IMU noise follows the scene's IMU (`[sensors.imu]`:
+    /// `gyro_noise_density`, `gyro_random_walk` as `gyro_bias_walk`, and the accelerometer's)
+    /// and its initial bias stds follow the IMU's turn-on bias stds (where those are > 0); every
+    /// other key keeps [`EstimatorConfig::default`].
+    pub fn estimator_config(&self) -> EstimatorConfig {
+        let mut c = self.estimator.unwrap_or_default();
+        let imu = self.sensors_config().imu;
+        let given = |k: &str| self.estimator_keys.iter().any(|g| g == k);
+        let mut follow = |key: &str, slot: &mut f64, value: f64| {
+            if !given(key) {
+                *slot = value;
+            }
+        };
+        follow(
+            "imu.gyro_noise_density",
+            &mut c.imu.gyro_noise_density,
+            imu.gyro_noise_density,
+        );
+        follow(
+            "imu.gyro_bias_walk",
+            &mut c.imu.gyro_bias_walk,
+            imu.gyro_random_walk,
+        );
+        follow(
+            "imu.accel_noise_density",
+            &mut c.imu.accel_noise_density,
+            imu.accel_noise_density,
+        );
+        follow(
+            "imu.accel_bias_walk",
+            &mut c.imu.accel_bias_walk,
+            imu.accel_random_walk,
+        );
+        if imu.gyro_turn_on_bias_std > 0.0 {
+            follow(
+                "initial_std.gyro_bias",
+                &mut c.initial_std.gyro_bias,
+                imu.gyro_turn_on_bias_std,
+            );
+        }
+        if imu.accel_turn_on_bias_std > 0.0 {
+            follow(
+                "initial_std.accel_bias",
+                &mut c.initial_std.accel_bias,
+                imu.accel_turn_on_bias_std,
+            );
+        }
+        c
+    }
+
     /// Control periods per logged frame.
     pub fn log_every(&self) -> usize {
         (self.control_rate / self.outputs.log_rate).round().max(1.0) as usize
     }
+}
+
+/// The keys set under `[estimator]` in a scene text, dotted below it (`horizon`,
+/// `imu.gyro_noise_density`); empty where there is no such table.
+fn estimator_keys(text: &str) -> Vec<String> {
+    fn walk(prefix: &str, t: &toml::Table, out: &mut Vec<String>) {
+        for (k, v) in t {
+            let key = if prefix.is_empty() {
+                k.clone()
+            } else {
+                format!("{prefix}.{k}")
+            };
+            match v.as_table() {
+                Some(sub) => walk(&key, sub, out),
+                None => out.push(key),
+            }
+        }
+    }
+    let mut out = Vec::new();
+    if let Ok(doc) = toml::from_str::<toml::Table>(text)
+        && let Some(t) = doc.get("estimator").and_then(toml::Value::as_table)
+    {
+        walk("", t, &mut out);
+    }
+    out
 }

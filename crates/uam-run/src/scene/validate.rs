@@ -3,7 +3,9 @@
 
 use uam_model::math::wrap_angle;
 
-use super::{EngineKind, FieldError, MAX_NAME_CHARS, Scene};
+use uam_model::sensors::NoiseConfig;
+
+use super::{EngineKind, FieldError, MAX_NAME_CHARS, Scene, SensingKind};
 
 impl Scene {
     /// Semantic checks that need no robot (ranges in docs/scenes.md); the error names the
@@ -64,6 +66,7 @@ impl Scene {
         self.limits.validate()?;
         self.controller.validate()?;
         self.noise.validate()?;
+        self.validate_sensing()?;
         if let Some(w) = &self.wind {
             w.validate()?;
         }
@@ -159,5 +162,46 @@ impl Scene {
             }
         }
         Ok(())
+    }
+
+    /// The sensing model's checks (docs/scenes.md): with `sensing = "paper"` no `[sensors]`
+    /// or `[estimator]` table (they would be ignored); with `"onboard"` a pose source, no
+    /// `[noise]` (the paper's model), every sensor key in range against the duration and the
+    /// control period (`sensors.mocap.latency`), and the estimator's settings valid.
+    pub fn validate_sensing(&self) -> Result<(), FieldError> {
+        match self.sensing {
+            SensingKind::Paper => {
+                for (given, table) in [
+                    (self.sensors.is_some(), "sensors"),
+                    (self.estimator.is_some(), "estimator"),
+                ] {
+                    if given {
+                        return Err(FieldError::new(
+                            table,
+                            "is read only with sensing = \"onboard\" (this scene's sensing is \"paper\")",
+                        ));
+                    }
+                }
+                Ok(())
+            }
+            SensingKind::Onboard => {
+                if self.noise != NoiseConfig::NONE {
+                    return Err(FieldError::new(
+                        "noise",
+                        "is the paper's sensor model; with sensing = \"onboard\" the [sensors] tables set the noise",
+                    ));
+                }
+                let sensors = self.sensors_config();
+                if !sensors.has_pose_source() {
+                    return Err(FieldError::new(
+                        "sensing",
+                        "\"onboard\" needs a pose source: add [sensors.mocap] or [sensors.gnss]",
+                    ));
+                }
+                sensors.validate(self.duration, self.control_dt())?;
+                self.estimator_config().validate()?;
+                Ok(())
+            }
+        }
     }
 }
