@@ -36,6 +36,7 @@ fn _uam(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<types::Reference>()?;
     m.add_class::<types::Observation>()?;
     m.add_class::<types::Truth>()?;
+    m.add_class::<types::Onboard>()?;
     m.add_class::<sim::Sim>()?;
     m.add_class::<vec_env::GraspBatch>()?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;

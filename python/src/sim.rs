@@ -19,7 +19,7 @@ use crate::convert::{array, opt_u64, vector};
 use crate::errors::OrValueError;
 use crate::run::outside_diagnostics;
 use crate::scene::Scene;
-use crate::types::{Observation, Truth};
+use crate::types::{Observation, Onboard, Truth};
 
 /// One episode in progress and the controller that may close its periods: the state that
 /// `Sim` and the grasp task (`grasp.rs`) step.
@@ -185,6 +185,17 @@ impl Sim {
         Truth {
             s: *self.live.episode.state(),
         }
+    }
+
+    /// With `sensing = "onboard"`: the estimator's estimate and the raw readings behind the
+    /// current observation (whose measurement is the estimator's output); `None` with the
+    /// paper's sensors.
+    fn onboard(&self) -> Option<Onboard> {
+        self.live
+            .episode
+            .onboard()
+            .and_then(|o| o.frame())
+            .map(|f| Onboard { f })
     }
 
     /// The command of the last step, before the engine's clamp (N, N m).

@@ -251,3 +251,119 @@ impl Truth {
         )
     }
 }
+
+/// Onboard sensing's state after the current observation's sense stage (`sensing =
+/// "onboard"`): the estimator's estimate with its standard deviations, the raw readings (the
+/// IMU's sample now, the latest pose and encoder samples received) and the IMU's true biases.
+/// The observation's measurement is the estimator's output; this is what it came from.
+#[pyclass(frozen, module = "uam._uam")]
+#[derive(Clone, Copy)]
+pub(crate) struct Onboard {
+    pub(crate) f: uam_model::record::OnboardFrame,
+}
+
+#[pymethods]
+impl Onboard {
+    /// The estimate's time (s).
+    #[getter]
+    fn time(&self) -> f64 {
+        self.f.estimate.time
+    }
+    /// Whether the estimator considers its estimate usable.
+    #[getter]
+    fn valid(&self) -> bool {
+        self.f.estimate.valid
+    }
+    /// Estimated body position (m, world).
+    #[getter]
+    fn position<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array(py, self.f.estimate.position.as_slice())
+    }
+    /// Estimated body velocity (m/s, world).
+    #[getter]
+    fn velocity<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array(py, self.f.estimate.velocity.as_slice())
+    }
+    /// Estimated attitude `R_b` as a quaternion `[w, x, y, z]`.
+    #[getter]
+    fn attitude<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        let q = self.f.estimate.attitude;
+        array(py, &[q.w, q.i, q.j, q.k])
+    }
+    /// Estimated gyro bias (rad/s, body).
+    #[getter]
+    fn gyro_bias<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array(py, self.f.estimate.gyro_bias.as_slice())
+    }
+    /// Estimated accelerometer bias (m/s^2, body).
+    #[getter]
+    fn accel_bias<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array(py, self.f.estimate.accel_bias.as_slice())
+    }
+    /// Standard deviations of the position (m), velocity (m/s), attitude (rad, body axes),
+    /// gyro bias and accelerometer bias errors, 15 values in that order.
+    #[getter]
+    fn std<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        let e = &self.f.estimate;
+        let v: Vec<f64> = [
+            e.position_std,
+            e.velocity_std,
+            e.attitude_std,
+            e.gyro_bias_std,
+            e.accel_bias_std,
+        ]
+        .iter()
+        .flat_map(|s| s.iter().copied())
+        .collect();
+        array(py, &v)
+    }
+    /// The IMU's gyro sample now (rad/s, body).
+    #[getter]
+    fn imu_gyro<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array(py, self.f.imu.gyro.as_slice())
+    }
+    /// The IMU's accelerometer sample now (m/s^2, body).
+    #[getter]
+    fn imu_accel<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array(py, self.f.imu.accel.as_slice())
+    }
+    /// When the latest pose sample was taken and when it arrived (s); `None` before one.
+    #[getter]
+    fn pose_times(&self) -> Option<(f64, f64)> {
+        self.f.pose.map(|p| (p.time, p.arrival))
+    }
+    /// The latest pose sample's position (m, world); `None` before one.
+    #[getter]
+    fn pose_position<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
+        self.f.pose.map(|p| array(py, p.position.as_slice()))
+    }
+    /// The latest pose sample's attitude `[w, x, y, z]`; `None` before one or from GNSS.
+    #[getter]
+    fn pose_attitude<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
+        self.f
+            .pose
+            .and_then(|p| p.attitude)
+            .map(|q| array(py, &[q.w, q.i, q.j, q.k]))
+    }
+    /// The latest encoder sample's quantised joint angles (rad); `None` before one.
+    #[getter]
+    fn encoder_angles<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
+        self.f.encoders.map(|e| array(py, e.angles.as_slice()))
+    }
+    /// The IMU's true gyro bias now (rad/s, body): to score the estimate, not to control.
+    #[getter]
+    fn true_gyro_bias<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array(py, self.f.gyro_bias.as_slice())
+    }
+    /// The IMU's true accelerometer bias now (m/s^2, body).
+    #[getter]
+    fn true_accel_bias<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array(py, self.f.accel_bias.as_slice())
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "Onboard(time={}, valid={})",
+            self.f.estimate.time, self.f.estimate.valid
+        )
+    }
+}

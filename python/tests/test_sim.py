@@ -62,6 +62,26 @@ def test_truth_is_not_the_measurement(in_root):
     assert truth.contact_force is None or truth.contact_force >= 0.0
 
 
+def test_onboard_observations_are_the_estimate_with_readings_and_truth_apart(in_root):
+    sim = uam.Sim(uam.Scene.load("scenes/onboard.toml", duration=0.5, engine="analytic"))
+    for _ in range(100):
+        obs = sim.step_controller()
+    ob = sim.onboard()
+    assert ob is not None and ob.valid
+    # The controller reads the estimator's output, not the state and not a raw reading.
+    assert np.array_equal(obs.measurement.position, ob.position)
+    assert np.array_equal(obs.measurement.velocity, ob.velocity)
+    assert ob.pose_position is not None and ob.pose_attitude is not None
+    taken, arrived = ob.pose_times
+    assert abs(arrived - taken - 0.01) < 1e-9  # the mocap's latency
+    truth = sim.truth()
+    assert not np.array_equal(ob.position, truth.q[:3])
+    assert np.allclose(ob.position, truth.q[:3], atol=0.01)
+    assert ob.std.shape == (15,)
+    # The paper's sensors have no onboard stage.
+    assert uam.Sim(uam.Scene.load("scenes/hover.toml")).onboard() is None
+
+
 def test_step_clamps_to_the_actuator_limits(in_root):
     sim = uam.Sim(uam.Scene.load("scenes/hover.toml"))
     sim.step([100.0, -5.0, 3.0, 3.0, 9.0, -9.0])

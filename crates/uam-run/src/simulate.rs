@@ -344,7 +344,7 @@ pub fn build(p: &Prepared) -> anyhow::Result<(Episode<'static>, DobController)> 
     };
     let controller = DobController::new(robot, &p.controller, s.control_dt())
         .map_err(|e| anyhow!("controller: {e}"))?;
-    let sensing = match s.sensing {
+    let sensing: Sensing = match s.sensing {
         SensingKind::Paper => Sensors::new(s.noise, robot.gravity, s.seed)
             .map_err(|e| anyhow!("noise: {e}"))?
             .into(),

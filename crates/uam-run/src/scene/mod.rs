@@ -299,7 +299,7 @@ impl Scene {
         let mut c = self.estimator.unwrap_or_default();
         let imu = self.sensors_config().imu;
         let given = |k: &str| self.estimator_keys.iter().any(|g| g == k);
-        let mut follow = |key: &str, slot: &mut f64, value: f64| {
+        let follow = |key: &str, slot: &mut f64, value: f64| {
             if !given(key) {
                 *slot = value;
             }
