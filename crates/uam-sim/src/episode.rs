@@ -410,14 +410,11 @@ impl<'a> Episode<'a> {
             );
         }
         self.was_saturated = d.saturated;
-        let onboard = match &mut self.sensing {
-            Sensing::Onboard(o) => {
-                o.record(&self.state.truth, &self.frames.rotation);
-                o.frame()
-            }
-            Sensing::Paper(_) => None,
-        };
+        if let Sensing::Onboard(o) = &mut self.sensing {
+            o.record(&self.state.truth, &self.frames.rotation);
+        }
         if k % self.config.log_every.max(1) == 0 {
+            let onboard = self.onboard().and_then(Onboard::frame);
             let frame = Frame {
                 time: t,
                 q,
