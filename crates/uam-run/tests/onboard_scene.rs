@@ -143,8 +143,8 @@ fn bad_sensing_settings_are_refused_naming_the_key() {
         format!("{onboard}\n[sensors.imu]\naccel_noise_density = nan\n"),
         "sensors.imu.accel_noise_density",
     );
-    let a = onboard.index("[sensors.mocap]");
-    let b = onboard.index("[sensors.encoders]");
+    let a = onboard.find("[sensors.mocap]").unwrap();
+    let b = onboard.find("[sensors.encoders]").unwrap();
     says(format!("{}{}", &onboard[..a], &onboard[b..]), "sensing");
     says(
         format!("{paper}\n[sensors.mocap]\nrate = 100.0\n"),
