@@ -65,7 +65,11 @@ fn the_onboard_scene_flies_on_the_estimate_near_its_reference() {
     assert_eq!(e.estimator, "eskf");
     // Mocap at 120 Hz for 10 s, each sample 10 ms late: 1199 arrive (the schedule's count),
     // and the estimator fuses (nearly) all of them.
-    assert!((1190..=1199).contains(&e.pose_updates), "{}", e.pose_updates);
+    assert!(
+        (1190..=1199).contains(&e.pose_updates),
+        "{}",
+        e.pose_updates
+    );
     // Valid within the first tenth of a second, and from then on.
     assert!(e.valid_from_s.unwrap() < 0.1);
     assert_eq!(
