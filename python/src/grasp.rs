@@ -121,8 +121,7 @@ impl GraspCopy {
 
     /// A new episode from the scene's start with `seed` (sensor noise and wind).
     pub(crate) fn reset(&mut self, seed: u64) -> anyhow::Result<()> {
-        let mut p = (*self.prepared).clone();
-        p.scene.seed = seed;
+        let p = self.prepared.with_seed(seed);
         self.live = Live::start(&p)?;
         self.current = p;
         self.was_held = false;

@@ -110,14 +110,16 @@ fn run_python(
 /// Runs `scene`; returns `(summary_json, columns, error)`: the summary as `summary.json` has
 /// it, the time series by column name (`None` if `timeseries=False`), and the exception that
 /// ended the run early (`KeyboardInterrupt`, the controller's), raised by the Python wrapper
-/// with the partial result attached.
+/// with the partial result attached. A Python `controller`'s run is called `name` in the
+/// summary (default `python`).
 #[pyfunction]
-#[pyo3(signature = (scene, controller=None, timeseries=true))]
+#[pyo3(signature = (scene, controller=None, timeseries=true, name=None))]
 pub(crate) fn run<'py>(
     py: Python<'py>,
     scene: &Scene,
     controller: Option<Bound<'py, PyAny>>,
     timeseries: bool,
+    name: Option<String>,
 ) -> PyResult<(String, Option<Bound<'py, PyDict>>, Option<PyErr>)> {
     let p = &*scene.prepared;
     let mut observer = Collect::new(timeseries);
@@ -131,7 +133,7 @@ pub(crate) fn run<'py>(
     let raised = raised.or(observer.signals.error.take());
     let mut summary = RunSummary::new(p, &out);
     if controller.is_some() {
-        summary.controller = "python".into();
+        summary.controller = name.unwrap_or_else(|| "python".into());
     }
     let json = serde_json::to_string(&summary).or_value_error()?;
     let columns = match observer.columns {
@@ -145,4 +147,40 @@ pub(crate) fn run<'py>(
         None => None,
     };
     Ok((json, columns, raised))
+}
+
+/// The comparison table of `uam compare` over runs already made: `names[i]` is the name of the
+/// run whose `summary.json` text is `summaries[i]` (a built-in controller's name or a user's
+/// own). Returns `(markdown, table_json)`, the table as `comparison.md` and `comparison.json`'s
+/// `table` have it.
+#[pyfunction]
+pub(crate) fn compare_table(
+    names: Vec<String>,
+    summaries: Vec<String>,
+) -> PyResult<(String, String)> {
+    if names.len() != summaries.len() || names.len() < 2 {
+        return Err(crate::errors::value_error(anyhow::anyhow!(
+            "controllers: a comparison needs two or more runs, one name each"
+        )));
+    }
+    for (i, n) in names.iter().enumerate() {
+        if names[..i].contains(n) {
+            return Err(crate::errors::value_error(anyhow::anyhow!(
+                "controllers: `{n}` is named twice"
+            )));
+        }
+    }
+    let parsed = summaries
+        .iter()
+        .map(|s| serde_json::from_str::<RunSummary>(s))
+        .collect::<Result<Vec<_>, _>>()
+        .or_value_error()?;
+    let runs: Vec<(&str, &RunSummary)> = names
+        .iter()
+        .map(String::as_str)
+        .zip(parsed.iter())
+        .collect();
+    let t = uam_run::compare::table(&runs);
+    let json = serde_json::to_string(&t).or_value_error()?;
+    Ok((t.markdown(), json))
 }

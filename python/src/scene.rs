@@ -24,7 +24,20 @@ pub(crate) struct Scene {
 /// Parses a controller name.
 pub(crate) fn controller_kind(name: &str) -> anyhow::Result<ControllerKind> {
     ControllerKind::parse(name)
-        .ok_or_else(|| anyhow!("controller `{name}`: expected `dob-flc` or `dob-pd`"))
+        .ok_or_else(|| anyhow!("controller `{name}`: expected {}", kinds_text()))
+}
+
+/// Every controller kind's name in backticks: `` `dob-flc` or `dob-pd` ``.
+fn kinds_text() -> String {
+    let names: Vec<String> = ControllerKind::ALL
+        .iter()
+        .map(|k| format!("`{}`", k.name()))
+        .collect();
+    match names.split_last() {
+        Some((last, [])) => last.clone(),
+        Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
+        None => String::new(),
+    }
 }
 
 /// Parses an engine name.
@@ -50,11 +63,7 @@ pub(crate) fn load_prepared(
     };
     let mut p = prepare_with(path, choice, overrides)?;
     if let Some(g) = gains {
-        let loaded = uam_run::gains::LoadedGains::read(g)?;
-        loaded
-            .gains
-            .apply(&mut p.controller)
-            .map_err(|e| anyhow!("gains {}: {e:#}", g.display()))?;
+        uam_run::gains::apply_file(&mut p.controller, g)?;
     }
     Ok(p)
 }

@@ -131,10 +131,10 @@ impl Sim {
     /// sensor noise and the wind. Returns the first observation.
     #[pyo3(signature = (seed=None))]
     fn reset(&mut self, seed: Option<&Bound<'_, PyAny>>) -> PyResult<Observation> {
-        let mut p = (*self.prepared).clone();
-        if let Some(s) = opt_u64("seed", seed)? {
-            p.scene.seed = s;
-        }
+        let p = match opt_u64("seed", seed)? {
+            Some(s) => self.prepared.with_seed(s),
+            None => (*self.prepared).clone(),
+        };
         self.live = Live::start(&p).or_value_error()?;
         self.current = p;
         Ok(self.observation())

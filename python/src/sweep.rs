@@ -8,6 +8,7 @@ use std::time::Duration;
 
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
+use uam_control::ControllerKind;
 use uam_run::batch;
 use uam_run::gains::LoadedGains;
 use uam_run::run_table::{Metric, RunRow};
@@ -120,11 +121,16 @@ pub(crate) fn sweep<'py>(
         .map(|v| Vary::parse(v).map_err(anyhow::Error::from))
         .collect::<anyhow::Result<Vec<_>>>()
         .or_value_error()?;
-    let gains = |p: &Option<PathBuf>| p.as_deref().map(LoadedGains::read).transpose();
-    let (gains_flc, gains_pd) = (
-        gains(&gains_flc).or_value_error()?,
-        gains(&gains_pd).or_value_error()?,
-    );
+    // `gains_flc`, `gains_pd`: the gains of the paper's pair's runs.
+    let mut gains = std::collections::BTreeMap::new();
+    for (kind, file) in ControllerKind::PAPER_PAIR
+        .into_iter()
+        .zip([gains_flc, gains_pd])
+    {
+        if let Some(f) = file {
+            gains.insert(kind, LoadedGains::read(&f).or_value_error()?);
+        }
+    }
     std::fs::create_dir_all(&out)
         .map_err(|e| anyhow::anyhow!("cannot create {}: {e}", out.display()))
         .or_value_error()?;
@@ -138,8 +144,7 @@ pub(crate) fn sweep<'py>(
         duration,
         robot,
         vary,
-        gains_flc,
-        gains_pd,
+        gains,
         shard: None,
         keep_runs: false,
         command: vec!["uam.sweep (Python)".into()],

@@ -214,3 +214,20 @@ def test_bad_numbers_elsewhere_are_value_errors_naming_the_parameter(in_root, tm
     for jobs in [2**64, -1, "2"]:
         with pytest.raises(ValueError, match="^jobs: expected"):
             uam.sweep("scenes/hover.toml", seeds=1, out=str(tmp_path / "s"), jobs=jobs, duration=0.1)
+
+
+def test_compare_keys_a_users_controller_by_its_name(in_root):
+    # A user's controller (all commands zero: the robot falls) under its own name beside the
+    # built-in DOb-PD: each column holds its own run's summary.
+    def mine(m, r):
+        return [0.0] * 6
+
+    res = uam.compare("scenes/hover.toml", {"dob-pd": "dob-pd", "mine": mine}, duration=0.3)
+    assert list(res.runs) == ["dob-pd", "mine"]
+    assert res.runs["mine"].summary["controller"] == "mine"
+    rms = next(r for r in res.table["rows"] if r["metric"] == "rms_z")
+    assert rms["mine"] == res.runs["mine"].summary["rms_error"]["z"]
+    assert rms["dob-pd"] == res.runs["dob-pd"].summary["rms_error"]["z"]
+    assert rms["mine"] > rms["dob-pd"], "a falling robot tracks z worse than a flying one"
+    assert "mine_better" in res.table and "pd_better" in res.table
+    assert "| metric | unit | dob-pd | mine | better |" in res.markdown

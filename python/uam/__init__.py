@@ -39,6 +39,7 @@ from ._uam import (
     Truth,
     __version__,
 )
+from ._uam import compare_table as _compare_table
 from ._uam import run as _run
 from ._uam import sweep as _sweep
 
@@ -58,6 +59,8 @@ __all__ = [
     "Sim",
     "SweepResult",
     "Truth",
+    "CompareResult",
+    "compare",
     "run",
     "sweep",
     "__version__",
@@ -154,6 +157,51 @@ def run(
     result = RunResult(json.loads(summary), columns)
     _raise_with(error, result)
     return result
+
+
+class CompareResult:
+    """The runs of ``compare`` under their names (``runs``: name -> ``RunResult``), the table
+    (``table``: ``comparison.json``'s ``table``, one value per run in each row) and its
+    Markdown (``markdown``, as ``comparison.md`` has it after its heading)."""
+
+    def __init__(self, runs: Dict[str, "RunResult"], table: Dict[str, Any], markdown: str):
+        self.runs = runs
+        self.table = table
+        self.markdown = markdown
+
+    def __repr__(self) -> str:
+        return f"CompareResult(runs={list(self.runs)!r})"
+
+
+def compare(
+    scene: Union[Scene, PathLike],
+    controllers: Union[Sequence[str], Dict[str, Union[str, Controller]]] = ("dob-flc", "dob-pd"),
+    *,
+    timeseries: bool = False,
+    **overrides: Any,
+) -> CompareResult:
+    """Runs a scene with each controller on the same seed and tabulates them as
+    ``uam compare`` does (the metric registry's rows, the better run by each metric's
+    direction). ``controllers`` is a sequence of built-in names (``"dob-flc"``, ``"dob-pd"``)
+    or a mapping from a name to a built-in name or to a callable ``controller(measurement,
+    reference)``: a user's controller is compared under the name it is given (its summary's
+    ``controller``). ``overrides`` are ``run``'s (``duration``, ``seed``, ...).
+    """
+    named = dict(controllers) if isinstance(controllers, dict) else {c: c for c in controllers}
+    runs: Dict[str, RunResult] = {}
+    for name, c in named.items():
+        if isinstance(c, str):
+            runs[name] = run(scene, controller=c, timeseries=timeseries, **overrides)
+        else:
+            s = _scene(scene, dict(overrides))
+            summary, columns, error = _run(s, c, timeseries, name)
+            result = RunResult(json.loads(summary), columns)
+            _raise_with(error, result)
+            runs[name] = result
+    markdown, table = _compare_table(
+        list(runs), [json.dumps(r.summary) for r in runs.values()]
+    )
+    return CompareResult(runs, json.loads(table), markdown)
 
 
 class SweepResult:

@@ -274,7 +274,9 @@ def run(
     scene: Scene,
     controller: Optional[Callable[[Measurement, Reference], _Vector]] = None,
     timeseries: bool = True,
+    name: Optional[str] = None,
 ) -> Tuple[str, Optional[Dict[str, npt.NDArray[np.float64]]], Optional[BaseException]]: ...
+def compare_table(names: List[str], summaries: List[str]) -> Tuple[str, str]: ...
 def sweep(
     scene: _Path,
     out: _Path,

@@ -54,6 +54,7 @@ pub(crate) fn positive_seconds(s: &str) -> Result<f64, String> {
 }
 
 /// A clap value enum over a library enum whose `name()` is the one home of its names.
+#[cfg_attr(not(feature = "render"), allow(unused_macros))]
 macro_rules! named_value_enum {
     ($(#[$doc:meta])* $arg:ident, $inner:ty, [$($v:expr),+ $(,)?]) => {
         $(#[$doc])*
@@ -72,15 +73,26 @@ macro_rules! named_value_enum {
     };
 }
 
-named_value_enum!(
-    /// `--controller`: `dob-flc` or `dob-pd`.
-    ControllerArg,
-    uam_control::ControllerKind,
-    [
-        uam_control::ControllerKind::DobFlc,
-        uam_control::ControllerKind::DobPd
-    ]
-);
+/// `--controller`: a kind's name (`dob-flc`, `dob-pd`; every one of
+/// [`uam_control::ControllerKind::ALL`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct ControllerArg(pub(crate) uam_control::ControllerKind);
+
+impl clap::ValueEnum for ControllerArg {
+    fn value_variants<'a>() -> &'a [Self] {
+        static ALL: std::sync::LazyLock<Vec<ControllerArg>> = std::sync::LazyLock::new(|| {
+            uam_control::ControllerKind::ALL
+                .iter()
+                .map(|k| ControllerArg(*k))
+                .collect()
+        });
+        &ALL
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        Some(clap::builder::PossibleValue::new(self.0.name()))
+    }
+}
 
 #[cfg(feature = "render")]
 named_value_enum!(

@@ -37,10 +37,7 @@ pub(crate) struct SceneArgs {
 /// Applies `--gains` to a prepared scene.
 fn with_gains(mut p: Prepared, gains: &Option<PathBuf>) -> anyhow::Result<Prepared> {
     if let Some(path) = gains {
-        let g = uam_run::gains::LoadedGains::read(path)?;
-        g.gains
-            .apply(&mut p.controller)
-            .map_err(|e| anyhow::anyhow!("--gains {}: {e:#}", path.display()))?;
+        uam_run::gains::apply_file(&mut p.controller, path)?;
     }
     Ok(p)
 }
@@ -67,6 +64,9 @@ pub(crate) struct RunArgs {
 pub(crate) struct CompareArgs {
     #[command(flatten)]
     scene: SceneArgs,
+    /// The controllers run, comma-separated, in the order of the table's columns.
+    #[arg(long, value_name = "A,B,...", default_value = "dob-flc,dob-pd", value_parser = crate::study_cmds::controllers)]
+    controllers: crate::study_cmds::Controllers,
 }
 
 /// `uam validate-dynamics`.
@@ -333,14 +333,19 @@ fn brief(s: &RunSummary) -> Value {
 
 pub(crate) fn compare(a: &CompareArgs) -> Result<Value, Failure> {
     let s = &a.scene;
-    let kinds = [ControllerKind::DobFlc, ControllerKind::DobPd];
+    let kinds = &a.controllers.0;
+    if kinds.len() < 2 {
+        return Err(Failure::Usage(anyhow::anyhow!(
+            "--controllers: a comparison needs at least two controllers"
+        )));
+    }
     let mut prepared = Vec::new();
     for kind in kinds {
         prepared.push(with_gains(
             prepare(
                 &s.scene,
                 s.picks.robot.as_deref(),
-                &s.picks.overrides(Some(kind)),
+                &s.picks.overrides(Some(*kind)),
             )?,
             &s.gains,
         )?);
@@ -374,20 +379,35 @@ pub(crate) fn compare(a: &CompareArgs) -> Result<Value, Failure> {
             dir,
         )?;
     }
-    let (flc, pd) = (&runs[0].1.summary, &runs[1].1.summary);
-    let table = compare::table(flc, pd);
+    let summaries: Vec<(&str, &RunSummary)> = runs
+        .iter()
+        .map(|(p, f, _)| (p.controller.kind.name(), &f.summary))
+        .collect();
+    let first = summaries[0].1;
+    let table = compare::table(&summaries);
+    let names: Vec<&str> = kinds.iter().map(|k| k.name()).collect();
+    let versus = names.join(" vs ");
+    let note = if kinds.as_slice() == ControllerKind::PAPER_PAIR {
+        " Both share the observer, allocation and limits; the PD gains equal the FLC's small-signal slope at the origin."
+    } else {
+        ""
+    };
     let header = format!(
-        "# {}: dob-flc vs dob-pd\n\nScene `{}`, seed {}, engine {}. Both share the observer, allocation and limits; the PD gains equal the FLC's small-signal slope at the origin.\n\n",
-        flc.scene,
+        "# {}: {versus}\n\nScene `{}`, seed {}, engine {}.{note}\n\n",
+        first.scene,
         s.scene.display(),
-        flc.seed,
-        flc.engine.name()
+        first.seed,
+        first.engine.name()
     );
     output::write_atomic(
         &s.out.join("comparison.md"),
         (header + &table.markdown()).as_bytes(),
     )?;
-    let result = json!({"dob-flc": flc, "dob-pd": pd, "table": table});
+    let mut result = serde_json::Map::new();
+    for (k, summary) in &summaries {
+        result.insert((*k).into(), json!(summary));
+    }
+    result.insert("table".into(), json!(table));
     output::write_atomic(
         &s.out.join("comparison.json"),
         serde_json::to_string_pretty(&result)
@@ -404,21 +424,20 @@ pub(crate) fn compare(a: &CompareArgs) -> Result<Value, Failure> {
                 )
             })
             .collect::<anyhow::Result<Vec<_>>>()?;
+        let drawn: Vec<Run<'_>> = runs
+            .iter()
+            .zip(&frames)
+            .map(|((p, _, _), frames)| Run {
+                label: p.controller.kind.name(),
+                frames,
+            })
+            .collect();
         draw_all(
             &s.out,
-            &[
-                Run {
-                    label: "dob-flc",
-                    frames: &frames[0],
-                },
-                Run {
-                    label: "dob-pd",
-                    frames: &frames[1],
-                },
-            ],
+            &drawn,
             &runs[0].1.out.events,
             &runs[0].0.robot,
-            &format!("{}: dob-flc vs dob-pd", flc.scene),
+            &format!("{}: {versus}", first.scene),
         )?;
     }
     let failed: Vec<String> = runs
@@ -440,7 +459,9 @@ pub(crate) fn compare(a: &CompareArgs) -> Result<Value, Failure> {
             s.out.display()
         )));
     }
-    Ok(json!({"flc_better": table.flc_better, "pd_better": table.pd_better, "out": s.out}))
+    let mut brief = table.counts();
+    brief.insert("out".into(), json!(s.out));
+    Ok(Value::Object(brief))
 }
 
 pub(crate) fn validate_dynamics(a: &ValidateArgs) -> Result<Option<Value>, Failure> {

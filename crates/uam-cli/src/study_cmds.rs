@@ -1,6 +1,7 @@
 //! `uam sweep`, `uam sweep-merge`, `uam study`: many runs of a scene (documented in
 //! `docs/studies.md`; `uam tune` is in `tune_cmds.rs`).
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use anyhow::anyhow;
@@ -14,7 +15,7 @@ use uam_run::merge::merge;
 use uam_run::output::write_atomic;
 use uam_run::run_table::RunRow;
 use uam_run::scene::EngineKind;
-use uam_run::study::{Study, StudyOptions, Verdict, study_until};
+use uam_run::study::{Lineup, Study, StudyOptions, Verdict, study_until};
 use uam_run::study_plots::{condition_plot, robustness, study_boxes, study_relative};
 use uam_run::sweep::{SeedRange, Shard};
 use uam_run::sweep_exec::{SweepEnd, SweepRequest, SweepSetup};
@@ -43,20 +44,78 @@ pub(crate) fn engine(s: &str) -> Result<EngineKind, String> {
         .ok_or_else(|| format!("unknown engine `{s}` (expected rapier or analytic)"))
 }
 
-/// `--controller dob-flc|dob-pd|both`.
+/// `--controller NAME|both`, `--controllers A,B,...`: controller kinds by name (`both`: the
+/// paper's pair).
 #[derive(Debug, Clone, PartialEq)]
-pub(crate) struct Controllers(Vec<ControllerKind>);
+pub(crate) struct Controllers(pub(crate) Vec<ControllerKind>);
 
-fn controllers(s: &str) -> Result<Controllers, String> {
+pub(crate) fn controller(s: &str) -> Result<ControllerKind, String> {
+    ControllerKind::parse(s.trim()).ok_or_else(|| {
+        format!(
+            "unknown controller `{s}` (expected one of {})",
+            ControllerKind::names()
+        )
+    })
+}
+
+pub(crate) fn controllers(s: &str) -> Result<Controllers, String> {
     if s == "both" {
-        return Ok(Controllers(vec![
-            ControllerKind::DobFlc,
-            ControllerKind::DobPd,
-        ]));
+        return Ok(Controllers(ControllerKind::PAPER_PAIR.to_vec()));
     }
-    ControllerKind::parse(s)
-        .map(|k| Controllers(vec![k]))
-        .ok_or_else(|| format!("unknown controller `{s}` (expected dob-flc, dob-pd or both)"))
+    let kinds = s
+        .split(',')
+        .map(controller)
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| format!("{e}, a comma-separated list of them, or both"))?;
+    for (i, k) in kinds.iter().enumerate() {
+        if kinds[..i].contains(k) {
+            return Err(format!("`{}` is named twice", k.name()));
+        }
+    }
+    Ok(Controllers(kinds))
+}
+
+/// `--gains NAME=FILE`: a gains file for one controller's runs.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct NamedGains(ControllerKind, PathBuf);
+
+fn named_gains(s: &str) -> Result<NamedGains, String> {
+    let (name, file) = s.split_once('=').ok_or_else(|| {
+        format!("`{s}`: expected NAME=FILE (a controller's name and a gains file)")
+    })?;
+    Ok(NamedGains(controller(name)?, PathBuf::from(file)))
+}
+
+/// The gains files of a study's controllers, read: `--gains NAME=FILE` and the aliases
+/// `--gains-flc`, `--gains-pd`; a controller named twice or not in the lineup is refused.
+fn study_gains(
+    a: &StudyArgs,
+    lineup: &Lineup,
+) -> Result<BTreeMap<ControllerKind, LoadedGains>, Failure> {
+    let [flc, pd] = ControllerKind::PAPER_PAIR;
+    let mut named: Vec<NamedGains> = Vec::new();
+    named.extend(a.gains_flc.iter().map(|f| NamedGains(flc, f.clone())));
+    named.extend(a.gains_pd.iter().map(|f| NamedGains(pd, f.clone())));
+    named.extend(a.gains.iter().cloned());
+    let mut out = BTreeMap::new();
+    for NamedGains(k, file) in named {
+        if !lineup.controllers.contains(&k) {
+            return Err(Failure::Usage(anyhow!(
+                "--gains {}={}: {} is not among --controllers",
+                k.name(),
+                file.display(),
+                k.name()
+            )));
+        }
+        if out.contains_key(&k) {
+            return Err(Failure::Usage(anyhow!(
+                "--gains: two gains files for {}",
+                k.name()
+            )));
+        }
+        out.insert(k, LoadedGains::read(&file)?);
+    }
+    Ok(out)
 }
 
 /// Options of every batch command.
@@ -91,7 +150,7 @@ pub(crate) struct SweepArgs {
     /// Seeds, half-open `A..B` (or `N` for `0..N`).
     #[arg(long, default_value = "0..10", value_parser = seeds, allow_hyphen_values = true)]
     seeds: SeedRange,
-    /// Controllers: dob-flc, dob-pd or both.
+    /// Controllers: a name, a comma-separated list of names, or both (dob-flc,dob-pd).
     #[arg(long, default_value = "both", value_parser = controllers)]
     controller: Controllers,
     /// A numeric scene key and its values: `KEY=A:B:N` (N values, ends included) or
@@ -128,10 +187,19 @@ pub(crate) struct StudyArgs {
     /// Seeds: `N` (0..N) or `A..B`.
     #[arg(long, value_parser = seeds, allow_hyphen_values = true)]
     seeds: SeedRange,
-    /// Gains file for the DOb-FLC runs.
+    /// The controllers compared, comma-separated (each against the baseline).
+    #[arg(long, value_name = "A,B,...", default_value = "dob-flc,dob-pd", value_parser = controllers)]
+    controllers: Controllers,
+    /// The controller every other is compared against (default: the last of --controllers).
+    #[arg(long, value_name = "NAME", value_parser = controller)]
+    baseline: Option<ControllerKind>,
+    /// A gains file for one controller's runs: `NAME=FILE`; repeatable.
+    #[arg(long, value_name = "NAME=FILE", value_parser = named_gains)]
+    gains: Vec<NamedGains>,
+    /// Gains file for the DOb-FLC runs (the same as `--gains dob-flc=FILE`).
     #[arg(long, value_name = "FILE")]
     gains_flc: Option<PathBuf>,
-    /// Gains file for the DOb-PD runs.
+    /// Gains file for the DOb-PD runs (the same as `--gains dob-pd=FILE`).
     #[arg(long, value_name = "FILE")]
     gains_pd: Option<PathBuf>,
     /// Bootstrap resamples per interval.
@@ -143,7 +211,8 @@ pub(crate) struct StudyArgs {
     /// Significance level of the verdicts.
     #[arg(long, default_value_t = 0.05)]
     alpha: f64,
-    /// Equivalence margin in per cent of DOb-PD's mean (the TOST verdict "equivalent within").
+    /// Equivalence margin in per cent of the baseline's mean (the TOST verdict "equivalent
+    /// within").
     #[arg(long, value_name = "PCT", default_value_t = 2.0)]
     margin: f64,
     /// A numeric scene key and its values, as in `uam sweep`: `KEY=A:B:N` or `KEY=a,b,c`;
@@ -225,8 +294,9 @@ pub(crate) fn sweep(a: &SweepArgs) -> Result<Value, Failure> {
         duration: b.duration,
         robot: b.robot.clone(),
         vary: a.vary.clone(),
-        gains_flc: gains.clone(),
-        gains_pd: gains,
+        gains: gains
+            .map(|g| a.controller.0.iter().map(|c| (*c, g.clone())).collect())
+            .unwrap_or_default(),
         shard: a.shard,
         keep_runs: a.keep_runs,
         command: std::env::args().collect(),
@@ -263,8 +333,9 @@ pub(crate) fn sweep_merge(a: &MergeArgs) -> Result<Value, Failure> {
 
 pub(crate) fn study_cmd(a: &StudyArgs) -> Result<Value, Failure> {
     let b = &a.batch;
-    let flc = a.gains_flc.as_deref().map(LoadedGains::read).transpose()?;
-    let pd = a.gains_pd.as_deref().map(LoadedGains::read).transpose()?;
+    let lineup =
+        Lineup::new(a.controllers.0.clone(), a.baseline).map_err(|e| Failure::Usage(anyhow!(e)))?;
+    let gains = study_gains(a, &lineup)?;
     if !(a.alpha > 0.0 && a.alpha < 1.0) {
         return Err(Failure::Usage(anyhow!(
             "--alpha {}: must be in (0, 1)",
@@ -288,13 +359,12 @@ pub(crate) fn study_cmd(a: &StudyArgs) -> Result<Value, Failure> {
         scene: b.scene.clone(),
         out: b.out.clone(),
         seeds: a.seeds,
-        controllers: vec![ControllerKind::DobFlc, ControllerKind::DobPd],
+        controllers: lineup.controllers.clone(),
         engine: b.engine,
         duration: b.duration,
         robot: b.robot.clone(),
         vary: a.vary.clone(),
-        gains_flc: flc.clone(),
-        gains_pd: pd.clone(),
+        gains: gains.clone(),
         shard: None,
         keep_runs: false,
         command: std::env::args().collect(),
@@ -322,18 +392,23 @@ pub(crate) fn study_cmd(a: &StudyArgs) -> Result<Value, Failure> {
         ))
     };
     let engine = rows.first().map_or("-", |r| r.engine.name());
-    let gains = |g: &Option<LoadedGains>| {
-        g.as_ref().map_or("default".to_string(), |g| {
-            format!("`{}` ({})", g.path.display(), g.hash)
+    let gains_text = lineup
+        .controllers
+        .iter()
+        .map(|k| {
+            let g = gains.get(k).map_or("default".to_string(), |g| {
+                format!("`{}` ({})", g.path.display(), g.hash)
+            });
+            format!("{} {g}", k.label())
         })
-    };
+        .collect::<Vec<_>>()
+        .join(", ");
     let title = format!(
-        "# Study: DOb-FLC vs DOb-PD on `{}`\n\nScene hash {}, seeds {}, engine {engine}. Gains: DOb-FLC {}, DOb-PD {}.",
+        "# Study: {} on `{}`\n\nScene hash {}, seeds {}, engine {engine}. Gains: {gains_text}.",
+        versus(&lineup),
         b.scene.display(),
         setup.manifest.spec.scene_hash,
         a.seeds,
-        gains(&flc),
-        gains(&pd)
     );
     let counts = |s: &Study| {
         let mut c = serde_json::Map::new();
@@ -349,9 +424,9 @@ pub(crate) fn study_cmd(a: &StudyArgs) -> Result<Value, Failure> {
     if !a.vary.is_empty() {
         let keys: Vec<String> = a.vary.iter().map(|v| v.key.clone()).collect();
         let variants = setup.manifest.spec.variants();
-        let cs = conditions_until(&rows, &keys, &variants, &options, &interrupted_by)
+        let cs = conditions_until(&rows, &keys, &variants, &lineup, &options, &interrupted_by)
             .map_err(stopped)?;
-        let plots = write_conditions(&b.out, &cs, &title, &rows, &setup, &flc, &pd)?;
+        let plots = write_conditions(&b.out, &cs, &title, &rows, &setup, &gains)?;
         let per: Vec<Value> = cs
             .conditions
             .iter()
@@ -365,26 +440,36 @@ pub(crate) fn study_cmd(a: &StudyArgs) -> Result<Value, Failure> {
             "plots": plots,
         }));
     }
-    let s = study_until(&rows, &options, &interrupted_by).map_err(stopped)?;
-    write_study(&b.out, &s, &title, &rows, &setup, &flc, &pd)?;
+    let s = study_until(&rows, &lineup, &options, &interrupted_by).map_err(stopped)?;
+    write_study(&b.out, &s, &title, &rows, &setup, &gains)?;
     Ok(json!({
         "out": b.out, "seeds": s.seeds, "verdicts": counts(&s),
         "incomplete": s.incomplete,
     }))
 }
 
-/// `study.json`, `report.md` and one `<key>.png` per varied key of a study over conditions;
-/// returns the plots' paths.
+/// `DOb-FLC vs DOb-PD`: the lineup's labels.
+fn versus(lineup: &Lineup) -> String {
+    lineup
+        .controllers
+        .iter()
+        .map(|k| k.label())
+        .collect::<Vec<_>>()
+        .join(" vs ")
+}
+
+/// `study.json`, `report.md` and one `<key>.png` per varied key (per key and compared
+/// controller, `<key>-<controller>.png`, where more than one is compared) of a study over
+/// conditions; returns the plots' paths.
 fn write_conditions(
     out: &Path,
     cs: &ConditionStudy,
     title: &str,
     rows: &[RunRow],
     setup: &SweepSetup,
-    flc: &Option<LoadedGains>,
-    pd: &Option<LoadedGains>,
+    gains: &BTreeMap<ControllerKind, LoadedGains>,
 ) -> anyhow::Result<Vec<PathBuf>> {
-    let mut json = study_header(rows, setup, flc, pd);
+    let mut json = study_header(rows, setup, &cs.lineup, gains);
     json.insert("vary".into(), json!(setup.manifest.spec.vary));
     json.insert("conditions".into(), json!(cs));
     write_atomic(
@@ -393,10 +478,17 @@ fn write_conditions(
     )?;
     write_atomic(&out.join("report.md"), cs.markdown(title).as_bytes())?;
     let mut plots = Vec::new();
+    let candidates = cs.lineup.candidates();
     for (i, k) in cs.keys.iter().enumerate() {
-        let path = out.join(format!("{k}.png"));
-        condition_plot(&path, i, cs)?;
-        plots.push(path);
+        for c in &candidates {
+            let path = if candidates.len() == 1 {
+                out.join(format!("{k}.png"))
+            } else {
+                out.join(format!("{k}-{}.png", c.name()))
+            };
+            condition_plot(&path, i, cs, *c)?;
+            plots.push(path);
+        }
     }
     Ok(plots)
 }
@@ -406,20 +498,25 @@ fn write_conditions(
 fn study_header(
     rows: &[RunRow],
     setup: &SweepSetup,
-    flc: &Option<LoadedGains>,
-    pd: &Option<LoadedGains>,
+    lineup: &Lineup,
+    gains: &BTreeMap<ControllerKind, LoadedGains>,
 ) -> serde_json::Map<String, serde_json::Value> {
-    let gains =
-        |g: &Option<LoadedGains>| g.as_ref().map(|g| json!({"file": g.path, "hash": g.hash}));
     let mut m = serde_json::Map::new();
     m.insert("scene_file".into(), json!(setup.manifest.scene_file));
     m.insert("scene_hash".into(), json!(setup.manifest.spec.scene_hash));
     m.insert("seeds".into(), json!(setup.manifest.spec.seeds));
     m.insert("engine".into(), json!(rows.first().map(|r| r.engine)));
-    m.insert(
-        "gains".into(),
-        json!({"dob-flc": gains(flc), "dob-pd": gains(pd)}),
-    );
+    let files: serde_json::Map<String, Value> = lineup
+        .controllers
+        .iter()
+        .map(|k| {
+            let g = gains
+                .get(k)
+                .map(|g| json!({"file": g.path, "hash": g.hash}));
+            (k.name().to_string(), json!(g))
+        })
+        .collect();
+    m.insert("gains".into(), Value::Object(files));
     m
 }
 
@@ -429,10 +526,9 @@ fn write_study(
     title: &str,
     rows: &[RunRow],
     setup: &SweepSetup,
-    flc: &Option<LoadedGains>,
-    pd: &Option<LoadedGains>,
+    gains: &BTreeMap<ControllerKind, LoadedGains>,
 ) -> anyhow::Result<()> {
-    let mut json = study_header(rows, setup, flc, pd);
+    let mut json = study_header(rows, setup, &s.lineup, gains);
     json.insert("study".into(), json!(s));
     write_atomic(
         &out.join("study.json"),
@@ -441,13 +537,26 @@ fn write_study(
     write_atomic(&out.join("report.md"), s.markdown(title).as_bytes())?;
     study_boxes(
         &out.join("study.png"),
-        &format!("DOb-FLC vs DOb-PD over {} seeds (completed runs)", s.seeds),
+        &format!(
+            "{} over {} seeds (completed runs)",
+            versus(&s.lineup),
+            s.seeds
+        ),
         rows,
+        &s.lineup,
     )?;
+    let compared = s
+        .lineup
+        .candidates()
+        .iter()
+        .map(|k| k.label())
+        .collect::<Vec<_>>()
+        .join(", ");
     study_relative(
         &out.join("relative.png"),
         &format!(
-            "DOb-FLC relative to DOb-PD over {} seeds: mean and {} % CI, margin ±{} %",
+            "{compared} relative to {} over {} seeds: mean and {} % CI, margin ±{} %",
+            s.lineup.baseline.label(),
             s.seeds,
             (s.options.level * 100.0).round(),
             s.options.margin * 100.0

@@ -277,9 +277,7 @@ fn run_set(
     let mut names = Vec::new();
     for s in seeds.seeds() {
         for (i, p) in scenes.iter().enumerate() {
-            let mut q = p.clone();
-            q.scene.seed = s;
-            set.push(q);
+            set.push(p.with_seed(s));
             names.push(format!("s{s}{}", conditions.suffix(i)));
         }
     }

@@ -206,6 +206,29 @@ fn compare_writes_a_table_and_overlaid_plots() {
     assert!(out.join("quadrotor.png").exists());
 }
 
+/// The paper scene by its path from another folder: `uam run /path/to/scenes/paper.toml` runs
+/// with the robot compiled in (the scene names no robot, and no `robot/` is there).
+#[test]
+fn the_paper_scene_runs_from_another_folder() {
+    let (elsewhere, out) = (tmp("paper-elsewhere"), tmp("paper-elsewhere-out"));
+    let scene = root().join("scenes/paper.toml");
+    let o = common::uam_command(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--duration",
+        "0.2",
+        "--out",
+        out.to_str().unwrap(),
+    ])
+    .current_dir(&elsewhere)
+    .output()
+    .unwrap();
+    assert_ok(&o);
+    let s = read_json(&out.join("summary.json"));
+    assert_eq!(s["robot"], uam_model::BUNDLED_LABEL);
+    assert_eq!(s["scene"], "paper");
+}
+
 /// An installed `uam` started anywhere: outside the repository the robot compiled in stands
 /// for `robot/aerial_manipulator.urdf`, and the run is the same number for number.
 #[test]

@@ -14,32 +14,106 @@ use crate::fuzzy;
 
 pub use uam_model::record::COORDINATES;
 
-/// Which outer loop runs on the shared observer and allocation.
-#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+/// Which outer loop runs on the shared observer and allocation: the one registration point of
+/// a controller. Comparisons, tables and plots iterate over [`ControllerKind::ALL`] (or the
+/// kinds a command names) and read a kind's [`name`](ControllerKind::name),
+/// [`label`](ControllerKind::label) and [`short`](ControllerKind::short) from here; they never
+/// name a kind.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, PartialOrd, Ord, Hash)]
 #[serde(rename_all = "kebab-case")]
 pub enum ControllerKind {
     /// Disturbance observer + Mamdani fuzzy outer loop (the paper's DOb-FLC).
     DobFlc,
     /// Disturbance observer + PD outer loop (the paper's DOb-PD baseline).
     DobPd,
+    /// Test-only (feature `test-controllers`): [`crate::test_controllers`]'s DOb-PD with its
+    /// natural frequencies divided by sqrt 2, there to prove that a third kind needs no change
+    /// in the comparisons.
+    #[cfg(feature = "test-controllers")]
+    DobPdSlow,
+}
+
+/// Which gains an outer loop reads (and `uam tune` tunes).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GainFamily {
+    /// The FLC's scaling factors ([`FuzzyGains`]).
+    Fuzzy,
+    /// PD gains ([`PdGains`]).
+    Pd,
 }
 
 impl ControllerKind {
+    /// Every kind, in the order of reports and of the plots' colours.
+    pub const ALL: &'static [ControllerKind] = &[
+        ControllerKind::DobFlc,
+        ControllerKind::DobPd,
+        #[cfg(feature = "test-controllers")]
+        ControllerKind::DobPdSlow,
+    ];
+
+    /// The paper's comparison: DOb-FLC against its baseline DOb-PD (the baseline last).
+    pub const PAPER_PAIR: [ControllerKind; 2] = [ControllerKind::DobFlc, ControllerKind::DobPd];
+
     /// The kebab-case name (`dob-flc`, `dob-pd`).
     pub fn name(self) -> &'static str {
         match self {
             ControllerKind::DobFlc => "dob-flc",
             ControllerKind::DobPd => "dob-pd",
+            #[cfg(feature = "test-controllers")]
+            ControllerKind::DobPdSlow => "dob-pd-slow",
         }
+    }
+
+    /// The name in prose (`DOb-FLC`).
+    pub fn label(self) -> &'static str {
+        match self {
+            ControllerKind::DobFlc => "DOb-FLC",
+            ControllerKind::DobPd => "DOb-PD",
+            #[cfg(feature = "test-controllers")]
+            ControllerKind::DobPdSlow => "DOb-PD-slow",
+        }
+    }
+
+    /// The short name of the outer loop (`FLC`), in column headings.
+    pub fn short(self) -> &'static str {
+        match self {
+            ControllerKind::DobFlc => "FLC",
+            ControllerKind::DobPd => "PD",
+            #[cfg(feature = "test-controllers")]
+            ControllerKind::DobPdSlow => "PD-slow",
+        }
+    }
+
+    /// Which gains its outer loop reads.
+    pub fn family(self) -> GainFamily {
+        match self {
+            ControllerKind::DobFlc => GainFamily::Fuzzy,
+            ControllerKind::DobPd => GainFamily::Pd,
+            #[cfg(feature = "test-controllers")]
+            ControllerKind::DobPdSlow => GainFamily::Pd,
+        }
+    }
+
+    /// Its position in [`ControllerKind::ALL`] (which colour the plots give it).
+    pub fn index(self) -> usize {
+        ControllerKind::ALL
+            .iter()
+            .position(|k| *k == self)
+            .unwrap_or(0)
     }
 
     /// Parses a kebab-case name.
     pub fn parse(s: &str) -> Option<Self> {
-        match s {
-            "dob-flc" => Some(ControllerKind::DobFlc),
-            "dob-pd" => Some(ControllerKind::DobPd),
-            _ => None,
-        }
+        ControllerKind::ALL.iter().copied().find(|k| k.name() == s)
+    }
+
+    /// The names of every kind, for error messages: `dob-flc, dob-pd`.
+    pub fn names() -> String {
+        ControllerKind::ALL
+            .iter()
+            .map(|k| k.name())
+            .collect::<Vec<_>>()
+            .join(", ")
     }
 }
 

@@ -79,6 +79,10 @@ impl DobController {
         let outer = match config.kind {
             ControllerKind::DobFlc => OuterLoop::Fuzzy(config.fuzzy.clone()),
             ControllerKind::DobPd => OuterLoop::Pd(config.pd_gains()),
+            #[cfg(feature = "test-controllers")]
+            ControllerKind::DobPdSlow => {
+                OuterLoop::Pd(crate::test_controllers::slow(&config.pd_gains()))
+            }
         };
         let filter = CommandFilter::new(config.attitude.filter_frequency, dt);
         Ok(Self {

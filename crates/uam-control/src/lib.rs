@@ -19,6 +19,8 @@ pub mod controller;
 pub mod error;
 pub mod fuzzy;
 pub mod observer;
+#[cfg(feature = "test-controllers")]
+pub mod test_controllers;
 pub mod trajectory;
 
 pub use config::{ControllerConfig, ControllerKind};

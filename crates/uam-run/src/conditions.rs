@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use crate::metric::Metric;
 use crate::run_table::RunRow;
 use crate::study::{
-    MetricStudy, Study, StudyInterrupted, StudyOptions, Verdict, holm, study_until,
+    Lineup, MetricStudy, Study, StudyInterrupted, StudyOptions, Verdict, holm, study_until,
 };
 
 /// One operating condition and its comparison.
@@ -28,18 +28,23 @@ pub struct ConditionStudy {
     pub keys: Vec<String>,
     /// The settings.
     pub options: StudyOptions,
-    /// Tests adjusted together by Holm's method (conditions x tested metrics).
+    /// The controllers compared (default: DOb-FLC against DOb-PD).
+    #[serde(default)]
+    pub lineup: Lineup,
+    /// Tests adjusted together by Holm's method (conditions x tested metrics x compared
+    /// controllers).
     pub holm_tests: usize,
     /// One per combination, in the sweep's order.
     pub conditions: Vec<Condition>,
 }
 
-/// Compares the controllers at each of `variants` (the varied keys' values of each
+/// Compares the controllers of `lineup` at each of `variants` (the varied keys' values of each
 /// combination) over the rows with those values, asking `stop` as [`study_until`] does.
 pub fn conditions_until(
     rows: &[RunRow],
     keys: &[String],
     variants: &[Vec<f64>],
+    lineup: &Lineup,
     o: &StudyOptions,
     stop: &dyn Fn() -> Option<String>,
 ) -> Result<ConditionStudy, StudyInterrupted> {
@@ -52,7 +57,7 @@ pub fn conditions_until(
             .collect();
         conditions.push(Condition {
             values: values.clone(),
-            study: study_until(&at, o, stop)?,
+            study: study_until(&at, lineup, o, stop)?,
         });
     }
     let p: Vec<Option<f64>> = conditions
@@ -75,6 +80,7 @@ pub fn conditions_until(
     Ok(ConditionStudy {
         keys: keys.to_vec(),
         options: *o,
+        lineup: lineup.clone(),
         holm_tests,
         conditions,
     })
@@ -141,53 +147,77 @@ impl ConditionStudy {
     pub fn markdown(&self, title: &str) -> String {
         let o = &self.options;
         let pct = (o.level * 100.0).round();
+        let candidates = self.lineup.candidates();
+        let b = self.lineup.baseline.label();
+        let who = match candidates.as_slice() {
+            [one] => one.label().to_string(),
+            _ => "controller".to_string(),
+        };
         let mut md = format!("{title}\n\n");
         md.push_str(&format!(
-            "{} conditions ({}). Per condition the paired study of `uam study` (docs/studies.md): relative = mean(DOb-FLC - DOb-PD) / mean(DOb-PD) with its {pct} % bootstrap CI over paired resamples ({} resamples); verdict at alpha = {} on the Wilcoxon p, by each metric's direction (better: lower errors, slip and saturation, higher complete, held, placed); Holm p: adjusted over all {} tests (conditions x metrics), in bold below alpha; TOST margin ±{} % of DOb-PD's mean.\n\n",
+            "{} conditions ({}). Per condition the paired study of `uam study` (docs/studies.md): relative = mean({who} - {b}) / mean({b}) with its {pct} % bootstrap CI over paired resamples ({} resamples); verdict at alpha = {} on the Wilcoxon p, by each metric's direction (better: lower errors, slip and saturation, higher complete, held, placed); Holm p: adjusted over all {} tests (conditions x metrics{}), in bold below alpha; TOST margin ±{} % of {b}'s mean.\n\n",
             self.conditions.len(),
             self.keys.join(", "),
             o.resamples,
             o.alpha,
             self.holm_tests,
+            if candidates.len() > 1 { " x controllers" } else { "" },
             100.0 * o.margin
         ));
         let main = main_metrics(self);
-        md.push_str("## Main metrics: DOb-FLC relative to DOb-PD\n\n");
-        md.push_str(&format!(
-            "| {} | seeds | {} |\n|{}\n",
-            self.keys.join(" | "),
-            main.iter()
-                .map(|m| format!("`{m}`"))
-                .collect::<Vec<_>>()
-                .join(" | "),
-            "---|".repeat(self.keys.len() + 1 + main.len())
-        ));
-        for c in &self.conditions {
-            let values: Vec<String> = c.values.iter().map(|v| format!("{v}")).collect();
-            let cells: Vec<String> = main
-                .iter()
-                .map(|n| cell(c.study.metrics.iter().find(|m| &m.metric == n), o.alpha))
-                .collect();
+        for cand in &candidates {
             md.push_str(&format!(
-                "| {} | {} | {} |\n",
-                values.join(" | "),
-                c.study.seeds,
-                cells.join(" | ")
+                "## Main metrics: {} relative to {b}\n\n",
+                cand.label()
             ));
+            md.push_str(&format!(
+                "| {} | seeds | {} |\n|{}\n",
+                self.keys.join(" | "),
+                main.iter()
+                    .map(|m| format!("`{m}`"))
+                    .collect::<Vec<_>>()
+                    .join(" | "),
+                "---|".repeat(self.keys.len() + 1 + main.len())
+            ));
+            for c in &self.conditions {
+                let values: Vec<String> = c.values.iter().map(|v| format!("{v}")).collect();
+                let cells: Vec<String> = main
+                    .iter()
+                    .map(|n| cell(c.study.of(*cand).find(|m| &m.metric == n), o.alpha))
+                    .collect();
+                md.push_str(&format!(
+                    "| {} | {} | {} |\n",
+                    values.join(" | "),
+                    c.study.seeds,
+                    cells.join(" | ")
+                ));
+            }
+            if candidates.len() > 1 {
+                md.push('\n');
+            }
         }
         for c in &self.conditions {
             let s = &c.study;
             md.push_str(&format!(
-                "\n## {}\n\n{} paired seeds; runs that did not complete: DOb-FLC {}, DOb-PD {} (both complete on {} seeds). {}\n\n",
+                "\n## {}\n\n{} paired seeds; runs that did not complete: {} ({} complete on {} seeds). {}\n\n",
                 c.label(&self.keys),
                 s.seeds,
-                s.incomplete.flc,
-                s.incomplete.pd,
+                s.incomplete_text(),
+                s.every(),
                 s.both_complete,
                 s.tally()
             ));
             for m in &s.metrics {
-                md.push_str(&format!("- `{}`: {}\n", m.metric, m.verdict_line(o.margin)));
+                let who = if candidates.len() > 1 {
+                    format!("{}: ", m.controller.name())
+                } else {
+                    String::new()
+                };
+                md.push_str(&format!(
+                    "- {who}`{}`: {}\n",
+                    m.metric,
+                    m.verdict_line(o.margin)
+                ));
             }
         }
         md

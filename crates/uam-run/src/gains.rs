@@ -70,7 +70,23 @@ impl Gains {
     }
 }
 
+/// Reads the gains file at `path` and applies it to a run's controller settings (the error
+/// names the file): how `uam run`, `uam compare` and the Python package apply `--gains`.
+pub fn apply_file(controller: &mut ControllerConfig, path: &Path) -> anyhow::Result<LoadedGains> {
+    let g = LoadedGains::read(path)?;
+    g.apply_to(controller)?;
+    Ok(g)
+}
+
 impl LoadedGains {
+    /// Applies these gains to a run's controller settings and checks the result (the error
+    /// names the file and the field): the one place a read gains file is applied.
+    pub fn apply_to(&self, controller: &mut ControllerConfig) -> anyhow::Result<()> {
+        self.gains
+            .apply(controller)
+            .map_err(|e| anyhow!("--gains {}: {e:#}", self.path.display()))
+    }
+
     /// Reads and checks a gains file; errors name the file (and the line where known).
     pub fn read(path: &Path) -> anyhow::Result<Self> {
         let bytes = uam_model::input::read_bytes(path)
@@ -81,7 +97,8 @@ impl LoadedGains {
             let line = line.map(|l| format!(":{l}")).unwrap_or_default();
             anyhow!("--gains {}{line}: {message}", path.display())
         })?;
-        let mut check = ControllerConfig::new(uam_control::ControllerKind::DobFlc);
+        // The check does not depend on the kind.
+        let mut check = ControllerConfig::new(uam_control::ControllerKind::ALL[0]);
         file.controller
             .apply(&mut check)
             .map_err(|e| anyhow!("--gains {}: {e:#}", path.display()))?;

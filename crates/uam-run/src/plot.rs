@@ -170,6 +170,21 @@ pub const PALETTE: [RGBColor; 6] = [
     RGBColor(140, 86, 75),
 ];
 
+/// The colour of the `i`-th of several runs or controllers: the first [`ACTUAL`]'s, the
+/// second [`OTHER`]'s, then the rest of the [`PALETTE`].
+pub fn nth_color(i: usize) -> RGBColor {
+    const ORDER: [RGBColor; 6] = [
+        ACTUAL, OTHER, PALETTE[2], PALETTE[3], PALETTE[5], PALETTE[1],
+    ];
+    ORDER[i % ORDER.len()]
+}
+
+/// The colour of a controller in the plots of many runs: [`nth_color`] of its position in
+/// `uam_control::ControllerKind::ALL`.
+pub fn controller_color(k: uam_control::ControllerKind) -> RGBColor {
+    nth_color(k.index())
+}
+
 /// A grid of time-series panels with vertical event lines, saved as PNG.
 pub fn panels(
     path: &Path,

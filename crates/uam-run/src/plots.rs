@@ -1,6 +1,6 @@
 //! The figures of a run in the manner of the paper's Fig. 7-10: quadrotor coordinates, joints,
 //! actuator efforts with their limits, task space; plus tracking errors, disturbance estimates
-//! and the payload. `compare` overlays two runs.
+//! and the payload. `compare` overlays several runs, one colour each.
 
 use std::path::{Path, PathBuf};
 
@@ -8,7 +8,7 @@ use uam_model::RobotModel;
 use uam_model::math::wrap_angle;
 use uam_model::record::{COORDINATE_UNITS, COORDINATES, Event, Frame};
 
-use crate::plot::{ACTUAL, DESIRED, OTHER, PALETTE, Panel, Series, panels};
+use crate::plot::{DESIRED, PALETTE, Panel, Series, nth_color, panels};
 
 /// A run to draw: its frames and a label (the controller's name).
 pub struct Run<'a> {
@@ -42,15 +42,7 @@ fn series(
 fn per_run(runs: &[Run<'_>], f: impl Fn(&Frame) -> f64 + Copy) -> Vec<Series> {
     runs.iter()
         .enumerate()
-        .map(|(k, r)| {
-            series(
-                r.label.to_string(),
-                r.frames,
-                f,
-                if k == 0 { ACTUAL } else { OTHER },
-                false,
-            )
-        })
+        .map(|(k, r)| series(r.label.to_string(), r.frames, f, nth_color(k), false))
         .collect()
 }
 

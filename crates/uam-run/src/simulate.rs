@@ -74,6 +74,17 @@ pub struct Prepared {
     pub layout: SceneLayout,
 }
 
+impl Prepared {
+    /// This run with `seed` for its random processes, as [`Overrides::seed`] gives it (nothing
+    /// else that a preparation computes depends on the seed): how a sweep, a tuning and the
+    /// Python package run one prepared scene over many seeds.
+    pub fn with_seed(&self, seed: u64) -> Prepared {
+        let mut p = self.clone();
+        p.scene.seed = seed;
+        p
+    }
+}
+
 /// The robot of a run that names none: [`crate::DEFAULT_ROBOT`] when the working directory has
 /// it (the repository's root, whose `robot/` may be edited), else the robot compiled in
 /// ([`RobotModel::bundled`], called [`uam_model::BUNDLED_LABEL`]), so that an installed `uam`

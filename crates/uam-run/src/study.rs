@@ -1,10 +1,12 @@
-//! `uam study`: a paired comparison of DOb-FLC and DOb-PD over many seeds (the same seed gives
-//! both controllers the same sensor noise and gust sequence). Per metric of `runs.csv`: each
+//! `uam study`: a paired comparison of controllers over many seeds (the same seed gives every
+//! controller the same sensor noise and gust sequence), each against one baseline (by default
+//! DOb-FLC against DOb-PD). Per metric of `runs.csv` and per compared controller: each
 //! controller's mean, standard deviation and bootstrap interval of the mean, the paired
-//! difference (FLC - PD) with its interval, the FLC's win rate, the Wilcoxon signed-rank
-//! p-value (with Holm's adjustment over the metrics alongside) and a verdict at `alpha` that
-//! reads the metric's direction from the registry ([`crate::metric`]): "DOb-FLC better" or
-//! "worse", or "lower" / "higher" for a metric without a better direction.
+//! difference (controller - baseline) with its interval, the controller's win rate, the
+//! Wilcoxon signed-rank p-value (with Holm's adjustment over the metrics and controllers
+//! alongside) and a verdict at `alpha` that reads the metric's direction from the registry
+//! ([`crate::metric`]): "DOb-FLC better" or "worse", or "lower" / "higher" for a metric without
+//! a better direction. The controllers are [`ControllerKind`]s, never named here.
 //!
 //! Pairs: `complete`, `held` and `placed` over every seed where both controllers have a value;
 //! the other metrics over the seeds where both runs completed (a diverged run's errors cover
@@ -35,7 +37,7 @@ pub struct StudyOptions {
     pub alpha: f64,
     /// Seed of the bootstrap's generator.
     pub bootstrap_seed: u64,
-    /// Equivalence margin, relative to the baseline's (DOb-PD's) mean: 0.02 is 2 %.
+    /// Equivalence margin, relative to the baseline's mean: 0.02 is 2 %.
     #[serde(default = "default_margin")]
     pub margin: f64,
 }
@@ -56,10 +58,11 @@ impl Default for StudyOptions {
     }
 }
 
-/// The paired difference relative to the baseline: `mean(FLC - PD) / mean(PD)`.
+/// The paired difference relative to the baseline: `mean(controller - baseline) /
+/// mean(baseline)`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Relative {
-    /// The ratio (-0.041 is "4.1 % lower than DOb-PD").
+    /// The ratio (-0.041 is "4.1 % lower than the baseline").
     pub estimate: f64,
     /// Its percentile-bootstrap interval over paired resamples (none below two pairs).
     pub ci: Option<Interval>,
@@ -76,19 +79,19 @@ pub struct Described {
     pub ci: Option<Interval>,
 }
 
-/// What the test says of DOb-FLC against the baseline (DOb-PD) on one metric, by the metric's
+/// What the test says of a controller against the baseline on one metric, by the metric's
 /// direction.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Verdict {
-    /// DOb-FLC's values are better (lower where lower is better, higher where higher is;
+    /// The controller's values are better (lower where lower is better, higher where higher is;
     /// p < alpha).
     Better,
-    /// DOb-FLC's values are worse (p < alpha).
+    /// The controller's values are worse (p < alpha).
     Worse,
-    /// DOb-FLC's values are lower, on a metric with no better direction (p < alpha).
+    /// The controller's values are lower, on a metric with no better direction (p < alpha).
     Lower,
-    /// DOb-FLC's values are higher, on a metric with no better direction (p < alpha).
+    /// The controller's values are higher, on a metric with no better direction (p < alpha).
     Higher,
     /// No significant difference (or no nonzero difference at all).
     NoDifference,
@@ -104,10 +107,10 @@ impl Verdict {
         Verdict::NoDifference,
     ];
 
-    /// The verdict of a significant difference: DOb-FLC `lower` (or higher) than the baseline
-    /// on a metric where `better` is better.
-    pub fn of(flc_lower: bool, better: Better) -> Self {
-        match (better, flc_lower) {
+    /// The verdict of a significant difference: the controller `lower` (or higher) than the
+    /// baseline on a metric where `better` is better.
+    pub fn of(lower: bool, better: Better) -> Self {
+        match (better, lower) {
             (Better::Lower, true) | (Better::Higher, false) => Verdict::Better,
             (Better::Lower, false) | (Better::Higher, true) => Verdict::Worse,
             (Better::Neither, true) => Verdict::Lower,
@@ -115,14 +118,11 @@ impl Verdict {
         }
     }
 
-    /// The words of the report.
-    pub fn words(self) -> &'static str {
+    /// The words of the report about `who` (`DOb-FLC better`, `no difference`).
+    pub fn words(self, who: ControllerKind) -> String {
         match self {
-            Verdict::Better => "DOb-FLC better",
-            Verdict::Worse => "DOb-FLC worse",
-            Verdict::Lower => "DOb-FLC lower",
-            Verdict::Higher => "DOb-FLC higher",
-            Verdict::NoDifference => "no difference",
+            Verdict::NoDifference => "no difference".into(),
+            v => format!("{} {}", who.label(), v.key()),
         }
     }
 
@@ -148,43 +148,124 @@ pub struct MetricStudy {
     pub unit: String,
     /// Which direction is better (the registry's).
     pub better_is: Better,
+    /// The controller compared with the baseline.
+    #[serde(default = "first_of_pair")]
+    pub controller: ControllerKind,
+    /// The baseline.
+    #[serde(default = "baseline_of_pair")]
+    pub baseline: ControllerKind,
     /// Seeds paired.
     pub pairs: usize,
-    /// DOb-FLC.
-    #[serde(rename = "dob-flc")]
-    pub flc: Option<Described>,
-    /// DOb-PD.
-    #[serde(rename = "dob-pd")]
-    pub pd: Option<Described>,
-    /// The paired difference FLC - PD.
+    /// The two controllers' values over the pairs, under their names (`dob-flc`, `dob-pd`).
+    #[serde(flatten)]
+    pub described: BTreeMap<ControllerKind, Option<Described>>,
+    /// The paired difference controller - baseline.
     pub difference: Option<Described>,
-    /// Share of pairs where DOb-FLC is better (lower on a metric with no better direction;
-    /// ties count half).
-    pub flc_win_rate: Option<f64>,
+    /// Share of pairs where the controller is better (lower on a metric with no better
+    /// direction; ties count half). Its key in `study.json` is the two-controller study's
+    /// `flc_win_rate`, whichever controller is compared.
+    #[serde(rename = "flc_win_rate")]
+    pub win_rate: Option<f64>,
     /// The signed-rank test of the differences (none without a nonzero difference).
     pub wilcoxon: Option<SignedRank>,
-    /// The p-value after Holm's step-down adjustment over every tested metric.
+    /// The p-value after Holm's step-down adjustment over every tested metric (of every
+    /// compared controller).
     pub p_holm: Option<f64>,
     /// At `alpha`, on the unadjusted p-value, by the metric's direction.
     pub verdict: Verdict,
-    /// The difference relative to DOb-PD's mean (none when that mean is 0).
+    /// The difference relative to the baseline's mean (none when that mean is 0).
     pub relative: Option<Relative>,
-    /// The TOST of the differences with the margin `options.margin x |mean(DOb-PD)|` (none
+    /// The TOST of the differences with the margin `options.margin x |mean(baseline)|` (none
     /// below two pairs or when that mean is 0).
     pub equivalence: Option<Equivalence>,
     /// Equivalent within the margin at `alpha` (TOST p < alpha).
     pub equivalent: bool,
 }
 
-/// Runs that did not complete, per controller.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub struct Counts {
-    /// DOb-FLC.
-    #[serde(rename = "dob-flc")]
-    pub flc: usize,
-    /// DOb-PD.
-    #[serde(rename = "dob-pd")]
-    pub pd: usize,
+fn first_of_pair() -> ControllerKind {
+    ControllerKind::PAPER_PAIR[0]
+}
+
+fn baseline_of_pair() -> ControllerKind {
+    ControllerKind::PAPER_PAIR[1]
+}
+
+fn paper_pair() -> Vec<ControllerKind> {
+    ControllerKind::PAPER_PAIR.to_vec()
+}
+
+/// Runs that did not complete, per controller (under its name in `study.json`).
+pub type Counts = BTreeMap<ControllerKind, usize>;
+
+/// The controllers a study compares: each of `controllers` but the baseline against the
+/// baseline.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Lineup {
+    /// Every controller, in the order of the reports (the baseline among them).
+    pub controllers: Vec<ControllerKind>,
+    /// The one every other is compared against.
+    pub baseline: ControllerKind,
+}
+
+/// Why a [`Lineup`] cannot be made.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum LineupError {
+    /// Fewer than two controllers.
+    #[error("--controllers: a paired study needs at least two controllers, got {0}")]
+    TooFew(usize),
+    /// A controller named twice.
+    #[error("--controllers: `{0}` is named twice")]
+    Repeated(&'static str),
+    /// The baseline is not among the controllers.
+    #[error("--baseline {0}: not among --controllers")]
+    BaselineMissing(&'static str),
+}
+
+impl Lineup {
+    /// `controllers` with `baseline` (default: the last of them); at least two, none twice.
+    pub fn new(
+        controllers: Vec<ControllerKind>,
+        baseline: Option<ControllerKind>,
+    ) -> Result<Self, LineupError> {
+        if controllers.len() < 2 {
+            return Err(LineupError::TooFew(controllers.len()));
+        }
+        for (i, c) in controllers.iter().enumerate() {
+            if controllers[..i].contains(c) {
+                return Err(LineupError::Repeated(c.name()));
+            }
+        }
+        let baseline = match baseline {
+            Some(b) if !controllers.contains(&b) => {
+                return Err(LineupError::BaselineMissing(b.name()));
+            }
+            Some(b) => b,
+            None => *controllers.last().expect("two or more"),
+        };
+        Ok(Self {
+            controllers,
+            baseline,
+        })
+    }
+
+    /// The compared controllers: every one but the baseline, in order.
+    pub fn candidates(&self) -> Vec<ControllerKind> {
+        self.controllers
+            .iter()
+            .copied()
+            .filter(|c| *c != self.baseline)
+            .collect()
+    }
+}
+
+impl Default for Lineup {
+    /// DOb-FLC against DOb-PD ([`ControllerKind::PAPER_PAIR`]).
+    fn default() -> Self {
+        Self {
+            controllers: paper_pair(),
+            baseline: baseline_of_pair(),
+        }
+    }
 }
 
 /// The whole comparison (`study.json`).
@@ -192,13 +273,17 @@ pub struct Counts {
 pub struct Study {
     /// The settings.
     pub options: StudyOptions,
+    /// The controllers compared (default: DOb-FLC against DOb-PD).
+    #[serde(default)]
+    pub lineup: Lineup,
     /// Seeds with a run of each controller.
     pub seeds: usize,
     /// Runs that did not complete (diverged or failed).
     pub incomplete: Counts,
-    /// Seeds where both runs completed.
+    /// Seeds where every controller's run completed.
     pub both_complete: usize,
-    /// One entry per metric (timing columns left out).
+    /// One entry per metric and compared controller (controllers in the lineup's order, each
+    /// with every metric; timing columns left out).
     pub metrics: Vec<MetricStudy>,
 }
 
@@ -238,10 +323,10 @@ pub fn holm(p: &[Option<f64>]) -> Vec<Option<f64>> {
     out
 }
 
-/// Compares the controllers over `rows` (one run of each per seed; unpaired seeds are left
-/// out).
-pub fn study(rows: &[RunRow], o: &StudyOptions) -> Study {
-    match study_with::<std::convert::Infallible>(rows, o, &|| None) {
+/// Compares the controllers of `lineup` over `rows` (one run of each per seed; unpaired seeds
+/// are left out, rows of other controllers ignored).
+pub fn study(rows: &[RunRow], lineup: &Lineup, o: &StudyOptions) -> Study {
+    match study_with::<std::convert::Infallible>(rows, lineup, o, &|| None) {
         Ok(s) => s,
         Err(never) => match never {},
     }
@@ -252,110 +337,56 @@ pub fn study(rows: &[RunRow], o: &StudyOptions) -> Study {
 /// fraction of a second with [`StudyInterrupted`]. The numbers are [`study`]'s.
 pub fn study_until(
     rows: &[RunRow],
+    lineup: &Lineup,
     o: &StudyOptions,
     stop: &dyn Fn() -> Option<String>,
 ) -> Result<Study, StudyInterrupted> {
-    study_with(rows, o, &|| stop().map(StudyInterrupted))
+    study_with(rows, lineup, o, &|| stop().map(StudyInterrupted))
 }
 
 fn study_with<E>(
     rows: &[RunRow],
+    lineup: &Lineup,
     o: &StudyOptions,
     stop: &dyn Fn() -> Option<E>,
 ) -> Result<Study, E> {
-    let mut by_seed: BTreeMap<u64, (Option<&RunRow>, Option<&RunRow>)> = BTreeMap::new();
+    let n = lineup.controllers.len();
+    let at = |c: ControllerKind| lineup.controllers.iter().position(|k| *k == c);
+    // Per seed, the row of each controller (in the lineup's order).
+    let mut by_seed: BTreeMap<u64, Vec<Option<&RunRow>>> = BTreeMap::new();
     for r in rows {
-        let e = by_seed.entry(r.seed).or_default();
-        match r.controller {
-            ControllerKind::DobFlc => e.0 = Some(r),
-            ControllerKind::DobPd => e.1 = Some(r),
+        if let Some(i) = at(r.controller) {
+            by_seed.entry(r.seed).or_insert_with(|| vec![None; n])[i] = Some(r);
         }
     }
-    let pairs: Vec<(&RunRow, &RunRow)> = by_seed
-        .values()
-        .filter_map(|(a, b)| Some(((*a)?, (*b)?)))
-        .collect();
     let done = |r: &RunRow| r.stop == StopKind::Completed;
+    let full: Vec<Vec<&RunRow>> = by_seed
+        .values()
+        .filter_map(|v| v.iter().copied().collect::<Option<Vec<_>>>())
+        .collect();
+    let base = at(lineup.baseline).expect("the baseline is in the lineup");
     let mut metrics = Vec::new();
-    for (mi, m) in Metric::all()
-        .into_iter()
-        .filter(|m| !m.is_timing())
-        .enumerate()
-    {
-        let (mut a, mut b) = (Vec::new(), Vec::new());
-        for (f, p) in &pairs {
-            let both_done = done(f) && done(p);
-            if !(m.is_boolean() || both_done) {
-                continue;
-            }
-            if let (Some(x), Some(y)) = (f.get(m), p.get(m)) {
-                a.push(x);
-                b.push(y);
-            }
+    for cand in lineup.candidates() {
+        let ci = at(cand).expect("a candidate is in the lineup");
+        let pairs: Vec<(&RunRow, &RunRow)> = by_seed
+            .values()
+            .filter_map(|v| Some((v[ci]?, v[base]?)))
+            .collect();
+        for (mi, m) in Metric::all()
+            .into_iter()
+            .filter(|m| !m.is_timing())
+            .enumerate()
+        {
+            metrics.push(metric_study(
+                cand,
+                lineup.baseline,
+                &pairs,
+                m,
+                o,
+                o.bootstrap_seed.wrapping_add(3 * mi as u64),
+                stop,
+            )?);
         }
-        let d: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x - y).collect();
-        let seed = o.bootstrap_seed.wrapping_add(3 * mi as u64);
-        // A test of one pair is undefined (SciPy's p = 1 would read as "no difference").
-        let w = if d.len() >= 2 { signed_rank(&d) } else { None };
-        let def = m.def();
-        let verdict = match w {
-            Some(w) if w.p_value < o.alpha && w.r_minus != w.r_plus => {
-                Verdict::of(w.r_minus > w.r_plus, def.better)
-            }
-            _ => Verdict::NoDifference,
-        };
-        // A win: DOb-FLC better (lower where no direction is better).
-        let sign = if def.better == Better::Higher {
-            -1.0
-        } else {
-            1.0
-        };
-        let wins = d
-            .iter()
-            .map(|x| {
-                if sign * *x < 0.0 {
-                    1.0
-                } else if *x == 0.0 {
-                    0.5
-                } else {
-                    0.0
-                }
-            })
-            .sum::<f64>();
-        // Relative to the baseline (DOb-PD): the ratio of means and the TOST margin.
-        let base = if b.is_empty() { 0.0 } else { mean(&b) };
-        let relative = if base != 0.0 && base.is_finite() {
-            Some(Relative {
-                estimate: mean(&d) / base,
-                ci: ratio_interval_until(
-                    &d,
-                    &b,
-                    o.resamples,
-                    o.level,
-                    seed.wrapping_add(1 << 32),
-                    stop,
-                )?,
-            })
-        } else {
-            None
-        };
-        let equivalence = relative.and_then(|_| paired_tost(&d, o.margin * base.abs()));
-        metrics.push(MetricStudy {
-            metric: def.name.clone(),
-            unit: def.unit.to_string(),
-            better_is: def.better,
-            pairs: d.len(),
-            flc: describe(&a, o, seed, stop)?,
-            pd: describe(&b, o, seed + 1, stop)?,
-            difference: describe(&d, o, seed + 2, stop)?,
-            flc_win_rate: (!d.is_empty()).then(|| wins / d.len() as f64),
-            wilcoxon: w,
-            p_holm: None,
-            verdict,
-            relative,
-            equivalence,
-            equivalent: equivalence.is_some_and(|e| e.p_value < o.alpha),
-        });
     }
     let adjusted = holm(
         &metrics
@@ -366,20 +397,115 @@ fn study_with<E>(
     for (m, p) in metrics.iter_mut().zip(adjusted) {
         m.p_holm = p;
     }
-    let count = |k: ControllerKind| {
-        rows.iter()
-            .filter(|r| r.controller == k && !done(r))
-            .count()
-    };
+    let incomplete = lineup
+        .controllers
+        .iter()
+        .map(|k| {
+            let c = rows
+                .iter()
+                .filter(|r| r.controller == *k && !done(r))
+                .count();
+            (*k, c)
+        })
+        .collect();
     Ok(Study {
         options: *o,
-        seeds: pairs.len(),
-        incomplete: Counts {
-            flc: count(ControllerKind::DobFlc),
-            pd: count(ControllerKind::DobPd),
-        },
-        both_complete: pairs.iter().filter(|(f, p)| done(f) && done(p)).count(),
+        lineup: lineup.clone(),
+        seeds: full.len(),
+        incomplete,
+        both_complete: full.iter().filter(|v| v.iter().all(|r| done(r))).count(),
         metrics,
+    })
+}
+
+/// One metric of `cand` against `baseline` over `pairs` (rows of `cand`, of the baseline), the
+/// bootstrap seeded from `seed`.
+fn metric_study<E>(
+    cand: ControllerKind,
+    baseline: ControllerKind,
+    pairs: &[(&RunRow, &RunRow)],
+    m: Metric,
+    o: &StudyOptions,
+    seed: u64,
+    stop: &dyn Fn() -> Option<E>,
+) -> Result<MetricStudy, E> {
+    let done = |r: &RunRow| r.stop == StopKind::Completed;
+    let (mut a, mut b) = (Vec::new(), Vec::new());
+    for (f, p) in pairs {
+        let both_done = done(f) && done(p);
+        if !(m.is_boolean() || both_done) {
+            continue;
+        }
+        if let (Some(x), Some(y)) = (f.get(m), p.get(m)) {
+            a.push(x);
+            b.push(y);
+        }
+    }
+    let d: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x - y).collect();
+    // A test of one pair is undefined (SciPy's p = 1 would read as "no difference").
+    let w = if d.len() >= 2 { signed_rank(&d) } else { None };
+    let def = m.def();
+    let verdict = match w {
+        Some(w) if w.p_value < o.alpha && w.r_minus != w.r_plus => {
+            Verdict::of(w.r_minus > w.r_plus, def.better)
+        }
+        _ => Verdict::NoDifference,
+    };
+    // A win: the controller better (lower where no direction is better).
+    let sign = if def.better == Better::Higher {
+        -1.0
+    } else {
+        1.0
+    };
+    let wins = d
+        .iter()
+        .map(|x| {
+            if sign * *x < 0.0 {
+                1.0
+            } else if *x == 0.0 {
+                0.5
+            } else {
+                0.0
+            }
+        })
+        .sum::<f64>();
+    // Relative to the baseline: the ratio of means and the TOST margin.
+    let base = if b.is_empty() { 0.0 } else { mean(&b) };
+    let relative = if base != 0.0 && base.is_finite() {
+        Some(Relative {
+            estimate: mean(&d) / base,
+            ci: ratio_interval_until(
+                &d,
+                &b,
+                o.resamples,
+                o.level,
+                seed.wrapping_add(1 << 32),
+                stop,
+            )?,
+        })
+    } else {
+        None
+    };
+    let equivalence = relative.and_then(|_| paired_tost(&d, o.margin * base.abs()));
+    let mut described = BTreeMap::new();
+    described.insert(cand, describe(&a, o, seed, stop)?);
+    described.insert(baseline, describe(&b, o, seed + 1, stop)?);
+    Ok(MetricStudy {
+        metric: def.name.clone(),
+        unit: def.unit.to_string(),
+        better_is: def.better,
+        controller: cand,
+        baseline,
+        pairs: d.len(),
+        described,
+        difference: describe(&d, o, seed + 2, stop)?,
+        win_rate: (!d.is_empty()).then(|| wins / d.len() as f64),
+        wilcoxon: w,
+        p_holm: None,
+        verdict,
+        relative,
+        equivalence,
+        equivalent: equivalence.is_some_and(|e| e.p_value < o.alpha),
     })
 }
 
@@ -399,7 +525,7 @@ fn p_text(p: f64) -> String {
     }
 }
 
-fn cell(d: &Option<Described>) -> String {
+fn cell(d: Option<&Described>) -> String {
     match d {
         None => "-".into(),
         Some(d) => match d.ci {
@@ -421,7 +547,28 @@ fn percent(x: f64) -> String {
 }
 
 impl MetricStudy {
-    /// The difference relative to DOb-PD with its interval, in per cent: `-4.1 % [-4.6, -3.6]`.
+    /// The controller's values over the pairs (none without a pair).
+    pub fn of_controller(&self) -> Option<&Described> {
+        self.described.get(&self.controller)?.as_ref()
+    }
+
+    /// The baseline's values over the pairs (none without a pair).
+    pub fn of_baseline(&self) -> Option<&Described> {
+        self.described.get(&self.baseline)?.as_ref()
+    }
+
+    /// The verdict's words (`DOb-FLC better`; `equivalent` for no difference within the
+    /// margin), as the table gives it.
+    pub fn verdict_words(&self) -> String {
+        if self.equivalent && self.verdict == Verdict::NoDifference {
+            "equivalent".into()
+        } else {
+            self.verdict.words(self.controller)
+        }
+    }
+
+    /// The difference relative to the baseline with its interval, in per cent: `-4.1 % [-4.6,
+    /// -3.6]`.
     pub fn relative_text(&self) -> String {
         match self.relative {
             None => "-".into(),
@@ -460,18 +607,19 @@ impl MetricStudy {
                         format!("equivalent within {} % ({t}; {p})", percent(margin))
                     }
                     (_, Some(t)) => format!("no conclusion ({p}; {t})"),
-                    (_, None) => format!("{} ({p})", Verdict::NoDifference.words()),
+                    (_, None) => format!("{} ({p})", Verdict::NoDifference.words(self.controller)),
                 }
             }
             (v, Some(w)) => {
                 let by = match self.relative {
                     Some(r) => {
-                        // The size in the test's direction: "better by 4.1 %" where DOb-FLC's
-                        // ranks are lower on a lower-is-better metric (a negative ratio). Where
-                        // the mean disagrees with the ranks (a skewed difference), the size
-                        // comes out negative rather than in the wrong direction.
-                        let flc_lower = w.r_minus > w.r_plus;
-                        let flip = if flc_lower { -1.0 } else { 1.0 };
+                        // The size in the test's direction: "better by 4.1 %" where the
+                        // controller's ranks are lower on a lower-is-better metric (a negative
+                        // ratio). Where the mean disagrees with the ranks (a skewed
+                        // difference), the size comes out negative rather than in the wrong
+                        // direction.
+                        let lower = w.r_minus > w.r_plus;
+                        let flip = if lower { -1.0 } else { 1.0 };
                         let ci = r.ci.map_or(String::new(), |ci| {
                             let (lo, hi) = if flip < 0.0 {
                                 (-ci.hi, -ci.lo)
@@ -493,75 +641,150 @@ impl MetricStudy {
                     .map_or(String::new(), |h| format!(", Holm p = {}", p_text(h)));
                 format!(
                     "{}{by} (p = {}{holm}){within}",
-                    v.words(),
+                    v.words(self.controller),
                     p_text(w.p_value)
                 )
             }
-            (v, None) => format!("{} (no nonzero difference)", v.words()),
+            (v, None) => format!("{} (no nonzero difference)", v.words(self.controller)),
         }
     }
 }
 
 impl Study {
-    /// How many metrics have verdict `v`.
+    /// How many metrics have verdict `v` (over every compared controller).
     pub fn count(&self, v: Verdict) -> usize {
         self.metrics.iter().filter(|m| m.verdict == v).count()
     }
 
-    /// The closing count: `DOb-FLC better in 5 metrics, worse in 13, lower in 3, higher in 0
-    /// (no better direction), no difference in 2 (alpha = 0.05); equivalent within 2.0 % in 1.`
-    pub fn tally(&self) -> String {
+    /// The entries of controller `c` against the baseline.
+    pub fn of(&self, c: ControllerKind) -> impl Iterator<Item = &MetricStudy> {
+        self.metrics.iter().filter(move |m| m.controller == c)
+    }
+
+    /// How many of `c`'s metrics have verdict `v`.
+    pub fn count_of(&self, c: ControllerKind, v: Verdict) -> usize {
+        self.of(c).filter(|m| m.verdict == v).count()
+    }
+
+    /// The closing count of controller `c`: `DOb-FLC better in 5 metrics, worse in 13, lower
+    /// in 3, higher in 0 (no better direction), no difference in 2 (alpha = 0.05); equivalent
+    /// within 2.0 % in 1.`
+    pub fn tally_of(&self, c: ControllerKind) -> String {
         format!(
-            "DOb-FLC better in {} metrics, worse in {}, lower in {}, higher in {} (no better direction), no difference in {} (alpha = {}); equivalent within {} % in {}.",
-            self.count(Verdict::Better),
-            self.count(Verdict::Worse),
-            self.count(Verdict::Lower),
-            self.count(Verdict::Higher),
-            self.count(Verdict::NoDifference),
+            "{} better in {} metrics, worse in {}, lower in {}, higher in {} (no better direction), no difference in {} (alpha = {}); equivalent within {} % in {}.",
+            c.label(),
+            self.count_of(c, Verdict::Better),
+            self.count_of(c, Verdict::Worse),
+            self.count_of(c, Verdict::Lower),
+            self.count_of(c, Verdict::Higher),
+            self.count_of(c, Verdict::NoDifference),
             self.options.alpha,
             percent(self.options.margin),
-            self.metrics.iter().filter(|m| m.equivalent).count()
+            self.of(c).filter(|m| m.equivalent).count()
         )
     }
 
-    /// `report.md`'s table and verdicts, under `title` (a heading and what ran).
+    /// Every compared controller's closing count ([`Study::tally_of`]), one after the other.
+    pub fn tally(&self) -> String {
+        self.lineup
+            .candidates()
+            .into_iter()
+            .map(|c| self.tally_of(c))
+            .collect::<Vec<_>>()
+            .join(" ")
+    }
+
+    /// The runs that did not complete, per controller: `DOb-FLC 0, DOb-PD 1`.
+    pub fn incomplete_text(&self) -> String {
+        self.lineup
+            .controllers
+            .iter()
+            .map(|k| {
+                format!(
+                    "{} {}",
+                    k.label(),
+                    self.incomplete.get(k).copied().unwrap_or(0)
+                )
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
+    /// "both" for two controllers, else "all".
+    pub fn every(&self) -> &'static str {
+        if self.lineup.controllers.len() == 2 {
+            "both"
+        } else {
+            "all"
+        }
+    }
+
+    /// `report.md`'s table and verdicts, under `title` (a heading and what ran); with more
+    /// than one compared controller, one section each.
     pub fn markdown(&self, title: &str) -> String {
         let pct = (self.options.level * 100.0).round();
+        let candidates = self.lineup.candidates();
+        let b = self.lineup.baseline.label();
+        let who = match candidates.as_slice() {
+            [one] => one.label().to_string(),
+            _ => "the controller".to_string(),
+        };
         let mut md = format!("{title}\n\n");
         md.push_str(&format!(
-            "{} paired seeds; runs that did not complete: DOb-FLC {}, DOb-PD {} (both complete on {} seeds). Values: mean ± std [{pct} % bootstrap CI of the mean, {} resamples]; difference = DOb-FLC - DOb-PD per seed; win rate: share of seeds where DOb-FLC is better (lower where no direction is better; ties half); p: two-sided Wilcoxon signed-rank; Holm: adjusted over the metrics; verdict at alpha = {} on p, by each metric's direction (better: lower errors, slip and saturation, higher complete, held, placed; the thrust and torque maxima have no better direction: lower or higher); relative: the difference's mean over DOb-PD's mean, with its bootstrap CI over paired resamples; TOST: two one-sided t-tests of equivalence within ±{} % of DOb-PD's mean.\n\n",
-            self.seeds, self.incomplete.flc, self.incomplete.pd, self.both_complete, self.options.resamples, self.options.alpha, percent(self.options.margin)
+            "{} paired seeds; runs that did not complete: {} ({} complete on {} seeds). Values: mean ± std [{pct} % bootstrap CI of the mean, {} resamples]; difference = {who} - {b} per seed; win rate: share of seeds where {who} is better (lower where no direction is better; ties half); p: two-sided Wilcoxon signed-rank; Holm: adjusted over the metrics{}; verdict at alpha = {} on p, by each metric's direction (better: lower errors, slip and saturation, higher complete, held, placed; the thrust and torque maxima have no better direction: lower or higher); relative: the difference's mean over {b}'s mean, with its bootstrap CI over paired resamples; TOST: two one-sided t-tests of equivalence within ±{} % of {b}'s mean.\n\n",
+            self.seeds,
+            self.incomplete_text(),
+            self.every(),
+            self.both_complete,
+            self.options.resamples,
+            if candidates.len() > 1 { " and controllers" } else { "" },
+            self.options.alpha,
+            percent(self.options.margin)
         ));
-        md.push_str("| metric | n | dob-flc | dob-pd | difference | relative | FLC win rate | p | Holm | TOST p | verdict |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
-        for m in &self.metrics {
+        let several = candidates.len() > 1;
+        for c in candidates {
+            if several {
+                md.push_str(&format!("## {} against {b}\n\n", c.label()));
+            }
             md.push_str(&format!(
-                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
-                m.metric,
-                m.pairs,
-                cell(&m.flc),
-                cell(&m.pd),
-                cell(&m.difference),
-                m.relative_text(),
-                m.flc_win_rate.map_or("-".into(), |w| format!("{:.2}", w)),
-                m.wilcoxon.map_or("-".into(), |w| p_text(w.p_value)),
-                m.p_holm.map_or("-".into(), p_text),
-                m.equivalence.map_or("-".into(), |e| p_text(e.p_value)),
-                if m.equivalent && m.verdict == Verdict::NoDifference {
-                    "equivalent"
-                } else {
-                    m.verdict.words()
-                }
+                "| metric | n | {} | {} | difference | relative | {} win rate | p | Holm | TOST p | verdict |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+                c.name(),
+                self.lineup.baseline.name(),
+                c.short()
             ));
+            for m in self.of(c) {
+                md.push_str(&format!(
+                    "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                    m.metric,
+                    m.pairs,
+                    cell(m.of_controller()),
+                    cell(m.of_baseline()),
+                    cell(m.difference.as_ref()),
+                    m.relative_text(),
+                    m.win_rate.map_or("-".into(), |w| format!("{:.2}", w)),
+                    m.wilcoxon.map_or("-".into(), |w| p_text(w.p_value)),
+                    m.p_holm.map_or("-".into(), p_text),
+                    m.equivalence.map_or("-".into(), |e| p_text(e.p_value)),
+                    m.verdict_words()
+                ));
+            }
+            md.push_str(if several {
+                "\n### Verdicts\n\n"
+            } else {
+                "\n## Verdicts\n\n"
+            });
+            for m in self.of(c) {
+                md.push_str(&format!(
+                    "- `{}`: {}\n",
+                    m.metric,
+                    m.verdict_line(self.options.margin)
+                ));
+            }
+            md.push_str(&format!("\n{}\n", self.tally_of(c)));
+            if several {
+                md.push('\n');
+            }
         }
-        md.push_str("\n## Verdicts\n\n");
-        for m in &self.metrics {
-            md.push_str(&format!(
-                "- `{}`: {}\n",
-                m.metric,
-                m.verdict_line(self.options.margin)
-            ));
-        }
-        md.push_str(&format!("\n{}\n", self.tally()));
         md
     }
 }
@@ -575,11 +798,12 @@ mod tests {
             metric: "m".into(),
             unit: "m".into(),
             better_is: Better::Lower,
+            controller: ControllerKind::DobFlc,
+            baseline: ControllerKind::DobPd,
             pairs: 30,
-            flc: None,
-            pd: None,
+            described: BTreeMap::new(),
             difference: None,
-            flc_win_rate: None,
+            win_rate: None,
             wilcoxon: Some(SignedRank {
                 statistic: 1.0,
                 r_plus: if relative > 0.0 { 400.0 } else { 65.0 },
@@ -648,6 +872,19 @@ mod tests {
             open.verdict_line(0.02),
             "no conclusion (Wilcoxon p = 0.4000; TOST p = 0.6000)"
         );
+    }
+
+    #[test]
+    fn a_lineup_needs_two_distinct_controllers_and_defaults_to_the_last_as_baseline() {
+        let [f, p] = ControllerKind::PAPER_PAIR;
+        assert_eq!(Lineup::new(vec![f], None), Err(LineupError::TooFew(1)));
+        assert_eq!(
+            Lineup::new(vec![f, f], None),
+            Err(LineupError::Repeated("dob-flc"))
+        );
+        assert_eq!(Lineup::new(vec![f, p], None).unwrap(), Lineup::default());
+        let reversed = Lineup::new(vec![f, p], Some(f)).unwrap();
+        assert_eq!(reversed.candidates(), vec![p]);
     }
 
     #[test]

@@ -1,11 +1,12 @@
 //! Figures of many runs, drawn from `runs.csv`'s rows with the helpers of [`crate::plot`]:
-//! `study.png` (Tukey box plots per metric, both controllers side by side), `relative.png` (each
-//! metric's difference relative to DOb-PD with its interval and the equivalence margin) and the
-//! robustness plot of
+//! `study.png` (Tukey box plots per metric, the controllers side by side), `relative.png` (each
+//! metric's difference relative to the baseline with its interval and the equivalence margin)
+//! and the robustness plot of
 //! a one-key sweep (`<key>.png`: success rate and task-space RMS against the varied value, one
 //! line per controller), and the per-condition plot of `uam study --vary` (`<key>.png`: the main
 //! metrics' relative difference with its interval against the varied value). The metrics drawn
-//! are the registry's ([`crate::metric`]), never named here.
+//! are the registry's ([`crate::metric`]) and the controllers the study's, each in its colour
+//! ([`crate::plot::controller_color`]); neither is named here.
 
 use std::path::Path;
 
@@ -13,19 +14,10 @@ use plotters::prelude::*;
 use uam_control::ControllerKind;
 use uam_sim::run_types::StopKind;
 
-use crate::plot::{OTHER, PALETTE, draw_png, perr};
+use crate::plot::{PALETTE, controller_color as color, draw_png, perr};
 use crate::run_table::{Metric, RunRow};
 use crate::stats::quantile_sorted;
-
-const FLC_COLOR: RGBColor = PALETTE[0];
-const PD_COLOR: RGBColor = OTHER;
-
-fn color(k: ControllerKind) -> RGBColor {
-    match k {
-        ControllerKind::DobFlc => FLC_COLOR,
-        ControllerKind::DobPd => PD_COLOR,
-    }
-}
+use crate::study::Lineup;
 
 /// Whether a run counts as a success: completed, and the payload held if there is one.
 pub fn success(r: &RunRow) -> bool {
@@ -78,9 +70,14 @@ impl TukeyBox {
     }
 }
 
-/// Box plots (Tukey's) of every non-boolean, non-timing metric of completed runs, DOb-FLC and
-/// DOb-PD side by side, in a grid.
-pub fn study_boxes(path: &Path, title: &str, rows: &[RunRow]) -> anyhow::Result<()> {
+/// Box plots (Tukey's) of every non-boolean, non-timing metric of completed runs, the lineup's
+/// controllers side by side, in a grid.
+pub fn study_boxes(
+    path: &Path,
+    title: &str,
+    rows: &[RunRow],
+    lineup: &Lineup,
+) -> anyhow::Result<()> {
     let metrics: Vec<Metric> = Metric::all()
         .into_iter()
         .filter(|m| !m.is_boolean() && !m.is_timing())
@@ -89,7 +86,8 @@ pub fn study_boxes(path: &Path, title: &str, rows: &[RunRow]) -> anyhow::Result<
     let cols = 4;
     let grid_rows = metrics.len().div_ceil(cols).max(1);
     let (w, h) = (380 * cols as u32, 90 + 280 * grid_rows as u32);
-    let kinds = [ControllerKind::DobFlc, ControllerKind::DobPd];
+    let kinds = &lineup.controllers;
+    let last = kinds.len().max(1) - 1;
     draw_png(path, w, h, |root| {
         let root = root.titled(title, ("sans-serif", 24)).map_err(perr)?;
         let areas = root.split_evenly((grid_rows, cols));
@@ -100,7 +98,7 @@ pub fn study_boxes(path: &Path, title: &str, rows: &[RunRow]) -> anyhow::Result<
                     .filter_map(|r| r.get(*m))
                     .collect()
             };
-            let sets = kinds.map(values);
+            let sets: Vec<Vec<f64>> = kinds.iter().map(|k| values(*k)).collect();
             let all: Vec<f64> = sets.iter().flatten().copied().collect();
             if all.is_empty() {
                 continue;
@@ -113,13 +111,17 @@ pub fn study_boxes(path: &Path, title: &str, rows: &[RunRow]) -> anyhow::Result<
                 .margin(8)
                 .x_label_area_size(26)
                 .y_label_area_size(72)
-                .build_cartesian_2d(-0.5..1.5, (lo - pad)..(hi + pad))
+                .build_cartesian_2d(-0.5..(last as f64 + 0.5), (lo - pad)..(hi + pad))
                 .map_err(perr)?;
             chart
                 .configure_mesh()
                 .disable_x_mesh()
-                .x_labels(2)
-                .x_label_formatter(&|x| if *x < 1.0 { "dob-flc" } else { "dob-pd" }.to_string())
+                .x_labels(kinds.len())
+                .x_label_formatter(&|x| {
+                    // The box left of a label's position (the first left of 0).
+                    let i = (x.floor().max(0.0) as usize).min(last);
+                    kinds[i].name().to_string()
+                })
                 .y_labels(6)
                 .y_label_formatter(&|v| format!("{v:.3e}"))
                 .label_style(("sans-serif", 12))
@@ -161,8 +163,9 @@ pub fn study_boxes(path: &Path, title: &str, rows: &[RunRow]) -> anyhow::Result<
 /// orientation RMS (means over the successful runs) against the key's value, one line per
 /// controller.
 pub fn robustness(path: &Path, key: &str, values: &[f64], rows: &[RunRow]) -> anyhow::Result<()> {
-    let controllers: Vec<ControllerKind> = [ControllerKind::DobFlc, ControllerKind::DobPd]
-        .into_iter()
+    let controllers: Vec<ControllerKind> = ControllerKind::ALL
+        .iter()
+        .copied()
         .filter(|k| rows.iter().any(|r| r.controller == *k))
         .collect();
     type Measure = fn(&RunRow) -> Option<f64>;
@@ -264,37 +267,58 @@ pub fn robustness(path: &Path, key: &str, values: &[f64], rows: &[RunRow]) -> an
     })
 }
 
-/// `relative.png`: per metric with a relative difference, DOb-FLC's mean difference relative to
-/// DOb-PD's mean (per cent, a dot) with its bootstrap interval (a bar), against the
-/// equivalence margin (dashed, `study.options.margin` either side of zero). Metrics whose
-/// interval lies inside the dashes are equivalent in size; left of zero DOb-FLC is lower.
+/// `relative.png`: per metric with a relative difference, each compared controller's mean
+/// difference relative to the baseline's mean (per cent, a dot) with its bootstrap interval (a
+/// bar), in the controller's colour, against the equivalence margin (dashed,
+/// `study.options.margin` either side of zero). Metrics whose interval lies inside the dashes
+/// are equivalent in size; left of zero the controller is lower.
 pub fn study_relative(path: &Path, title: &str, study: &crate::study::Study) -> anyhow::Result<()> {
-    // (metric, estimate %, interval %)
-    type Shown<'a> = (&'a str, f64, Option<(f64, f64)>);
-    let shown: Vec<Shown<'_>> = study
+    let candidates = study.lineup.candidates();
+    let k = candidates.len().max(1);
+    // The metrics in the order of the first controller's entries.
+    let mut names: Vec<&str> = Vec::new();
+    for m in &study.metrics {
+        if m.relative.is_some_and(|r| r.estimate.is_finite()) && !names.contains(&m.metric.as_str())
+        {
+            names.push(m.metric.as_str());
+        }
+    }
+    // (row, controller, estimate %, interval %)
+    type Shown = (usize, ControllerKind, f64, Option<(f64, f64)>);
+    let shown: Vec<Shown> = study
         .metrics
         .iter()
         .filter_map(|m| {
             let r = m.relative?;
+            let row = names.iter().position(|n| *n == m.metric)?;
             Some((
-                m.metric.as_str(),
+                row,
+                m.controller,
                 100.0 * r.estimate,
                 r.ci.map(|c| (100.0 * c.lo, 100.0 * c.hi)),
             ))
         })
-        .filter(|(_, e, _)| e.is_finite())
+        .filter(|(_, _, e, _)| e.is_finite())
         .collect();
     let margin = 100.0 * study.options.margin;
     let mut lo = -margin;
     let mut hi = margin;
-    for (_, e, ci) in &shown {
+    for (_, _, e, ci) in &shown {
         let (a, b) = ci.unwrap_or((*e, *e));
         lo = lo.min(a).min(*e);
         hi = hi.max(b).max(*e);
     }
     let pad = (hi - lo) * 0.05;
-    let n = shown.len().max(1);
-    let (w, h) = (900, 120 + 26 * n as u32);
+    let n = names.len().max(1);
+    let (w, h) = (900, 120 + 26 * (n * k) as u32);
+    let base = study.lineup.baseline.label();
+    let x_desc = match candidates.as_slice() {
+        [one] => format!(
+            "{c} - {base}, % of {base}'s mean (left: {c} lower)",
+            c = one.label()
+        ),
+        _ => format!("controller - {base}, % of {base}'s mean (left: lower)"),
+    };
     draw_png(path, w, h, |root| {
         let root = root.titled(title, ("sans-serif", 22)).map_err(perr)?;
         let mut chart = ChartBuilder::on(&root)
@@ -305,16 +329,16 @@ pub fn study_relative(path: &Path, title: &str, study: &crate::study::Study) -> 
             .map_err(perr)?;
         chart
             .configure_mesh()
-            .x_desc("DOb-FLC - DOb-PD, % of DOb-PD's mean (left: DOb-FLC lower)")
+            .x_desc(x_desc.as_str())
             .y_labels(n)
             .y_label_formatter(&|y| {
                 let i = y.round();
                 if (y - i).abs() > 1e-6 || i < 0.0 {
                     return String::new();
                 }
-                shown
+                names
                     .get(n - 1 - i as usize)
-                    .map_or(String::new(), |(name, _, _)| name.to_string())
+                    .map_or(String::new(), |name| name.to_string())
             })
             .label_style(("sans-serif", 13))
             .light_line_style(RGBColor(240, 240, 240))
@@ -337,32 +361,58 @@ pub fn study_relative(path: &Path, title: &str, study: &crate::study::Study) -> 
                 ))
                 .map_err(perr)?;
         }
-        for (i, (_, e, ci)) in shown.iter().enumerate() {
-            let y = (n - 1 - i) as f64;
+        for (row, c, e, ci) in &shown {
+            // The controllers of one metric side by side within its row (centred for one).
+            let j = candidates.iter().position(|x| x == c).unwrap_or(0);
+            let offset = if k > 1 {
+                0.6 * (0.5 - (j as f64 + 0.5) / k as f64)
+            } else {
+                0.0
+            };
+            let y = (n - 1 - row) as f64 + offset;
+            let colour = color(*c);
             if let Some((a, b)) = ci {
                 chart
                     .draw_series([PathElement::new(
                         vec![(*a, y), (*b, y)],
-                        FLC_COLOR.stroke_width(3),
+                        colour.stroke_width(3),
                     )])
                     .map_err(perr)?;
             }
+            let dot = chart
+                .draw_series([Circle::new((*e, y), 4, colour.filled())])
+                .map_err(perr)?;
+            // A legend names the colours where there are several.
+            if k > 1 && *row == 0 {
+                dot.label(c.name()).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(3))
+                });
+            }
+        }
+        if k > 1 {
             chart
-                .draw_series([Circle::new((*e, y), 4, FLC_COLOR.filled())])
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(RGBColor(200, 200, 200))
+                .label_font(("sans-serif", 13))
+                .position(SeriesLabelPosition::UpperRight)
+                .draw()
                 .map_err(perr)?;
         }
         Ok(())
     })
 }
 
-/// `<key>.png` of `uam study --vary`: per main metric (the registry's headline ones), DOb-FLC's
-/// mean difference relative to DOb-PD's (per cent, dots) with its bootstrap interval (bars)
-/// against the value of `cs.keys[key]`, the equivalence margin dashed either side of zero. With
-/// several keys varied, the conditions that share the other keys' values form one line each.
+/// `<key>.png` of `uam study --vary`: per main metric (the registry's headline ones), `cand`'s
+/// mean difference relative to the baseline's (per cent, dots) with its bootstrap interval
+/// (bars) against the value of `cs.keys[key]`, the equivalence margin dashed either side of
+/// zero. With several keys varied, the conditions that share the other keys' values form one
+/// line each.
 pub fn condition_plot(
     path: &Path,
     key: usize,
     cs: &crate::conditions::ConditionStudy,
+    cand: ControllerKind,
 ) -> anyhow::Result<()> {
     let main = crate::conditions::main_metrics(cs);
     let name = &cs.keys[key];
@@ -395,8 +445,10 @@ pub fn condition_plot(
     let grid_rows = main.len().div_ceil(cols).max(1);
     let (w, h) = (1500, 90 + 330 * grid_rows as u32);
     let title = format!(
-        "DOb-FLC relative to DOb-PD against {name}: mean and {} % CI, margin ±{margin} % (below 0: DOb-FLC lower)",
-        (cs.options.level * 100.0).round()
+        "{c} relative to {b} against {name}: mean and {} % CI, margin ±{margin} % (below 0: {c} lower)",
+        (cs.options.level * 100.0).round(),
+        c = cand.label(),
+        b = cs.lineup.baseline.label()
     );
     draw_png(path, w, h, |root| {
         let root = root.titled(&title, ("sans-serif", 22)).map_err(perr)?;
@@ -408,8 +460,7 @@ pub fn condition_plot(
             for c in &cs.conditions {
                 let Some(r) = c
                     .study
-                    .metrics
-                    .iter()
+                    .of(cand)
                     .find(|m| &m.metric == metric)
                     .and_then(|m| m.relative)
                     .filter(|r| r.estimate.is_finite())

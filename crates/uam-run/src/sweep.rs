@@ -119,17 +119,9 @@ impl std::fmt::Display for Shard {
     }
 }
 
-/// The gains files applied to each controller (their hashes), part of a sweep's identity.
-#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct GainsHashes {
-    /// Applied to the DOb-FLC runs.
-    #[serde(rename = "dob-flc")]
-    pub flc: Option<String>,
-    /// Applied to the DOb-PD runs.
-    #[serde(rename = "dob-pd")]
-    pub pd: Option<String>,
-}
+/// The gains files applied to each controller of a sweep (their hashes; `null`: the scene's
+/// gains), under the controller's name, part of a sweep's identity.
+pub type GainsHashes = std::collections::BTreeMap<ControllerKind, Option<String>>;
 
 /// Everything that decides a sweep's runs and their results: two commands with equal specs
 /// are the same sweep (shards included); the scene is identified by its hash, not its path.
@@ -353,7 +345,7 @@ mod tests {
             duration: None,
             robot: None,
             vary: vec![Vary::parse("a=1,2,3").unwrap()],
-            gains: GainsHashes::default(),
+            gains: GainsHashes::new(),
         }
     }
 

@@ -53,10 +53,8 @@ pub struct SweepRequest {
     pub robot: Option<PathBuf>,
     /// `--vary`.
     pub vary: Vec<Vary>,
-    /// Gains applied to the DOb-FLC runs.
-    pub gains_flc: Option<LoadedGains>,
-    /// Gains applied to the DOb-PD runs.
-    pub gains_pd: Option<LoadedGains>,
+    /// Gains applied to each controller's runs (none: the scene's).
+    pub gains: BTreeMap<ControllerKind, LoadedGains>,
     /// `--shard`.
     pub shard: Option<Shard>,
     /// `--keep-runs`: a `summary.json` per run under `runs/<run_id>/`.
@@ -264,10 +262,11 @@ impl SweepSetup {
             duration: req.duration,
             robot: req.robot.clone(),
             vary: req.vary.clone(),
-            gains: GainsHashes {
-                flc: req.gains_flc.as_ref().map(|g| g.hash.clone()),
-                pd: req.gains_pd.as_ref().map(|g| g.hash.clone()),
-            },
+            gains: req
+                .controllers
+                .iter()
+                .map(|c| (*c, req.gains.get(c).map(|g| g.hash.clone())))
+                .collect::<GainsHashes>(),
         };
         // Each varied value alone first, so that an error names its key and value.
         let plain = variant_text(&base, &req.scene, req.engine, &[])?;
@@ -365,14 +364,8 @@ impl SweepSetup {
                     },
                 )
                 .map_err(|e| anyhow!("{what}: {e:#}"))?;
-                let gains = match c {
-                    ControllerKind::DobFlc => &req.gains_flc,
-                    ControllerKind::DobPd => &req.gains_pd,
-                };
-                if let Some(g) = gains {
-                    g.gains
-                        .apply(&mut p.controller)
-                        .map_err(|e| anyhow!("--gains {}: {e:#}", g.path.display()))?;
+                if let Some(g) = req.gains.get(c) {
+                    g.apply_to(&mut p.controller)?;
                 }
                 // Every seed of the slice runs this variant with this controller.
                 planned_steps += p.size().physics_steps * runs_per_variant as f64;
@@ -394,11 +387,9 @@ impl SweepSetup {
                     .iter()
                     .position(|c| *c == r.controller)
                     .expect("planned controllers");
-                let mut p = prepared[r.variant][ci].clone();
-                p.scene.seed = r.seed;
                 Job {
                     run: r.clone(),
-                    prepared: p,
+                    prepared: prepared[r.variant][ci].with_seed(r.seed),
                 }
             })
             .collect();

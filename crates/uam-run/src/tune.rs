@@ -21,6 +21,7 @@ use std::sync::Mutex;
 use anyhow::{Context, anyhow};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use uam_control::config::GainFamily;
 use uam_control::config::{FuzzyGains, PdGains};
 use uam_control::{ControllerConfig, ControllerKind};
 use uam_model::record::COORDINATES;
@@ -124,9 +125,9 @@ pub struct GainSpace {
 impl GainSpace {
     /// The space around `c`'s gains for `kind`.
     pub fn new(kind: ControllerKind, c: &ControllerConfig) -> Self {
-        let base = match kind {
-            ControllerKind::DobFlc => [c.fuzzy.k_e, c.fuzzy.k_de, c.fuzzy.k_u].concat(),
-            ControllerKind::DobPd => {
+        let base = match kind.family() {
+            GainFamily::Fuzzy => [c.fuzzy.k_e, c.fuzzy.k_de, c.fuzzy.k_u].concat(),
+            GainFamily::Pd => {
                 let pd = c.pd_gains();
                 [pd.kp, pd.kd].concat()
             }
@@ -141,9 +142,9 @@ impl GainSpace {
 
     /// The parameters' names (`k_e.x`, ..., `kd.theta2`).
     pub fn names(&self) -> Vec<String> {
-        let groups: &[&str] = match self.kind {
-            ControllerKind::DobFlc => &["k_e", "k_de", "k_u"],
-            ControllerKind::DobPd => &["kp", "kd"],
+        let groups: &[&str] = match self.kind.family() {
+            GainFamily::Fuzzy => &["k_e", "k_de", "k_u"],
+            GainFamily::Pd => &["kp", "kd"],
         };
         groups
             .iter()
@@ -160,8 +161,8 @@ impl GainSpace {
     pub fn gains(&self, x: &[f64]) -> Gains {
         let v = self.values(x);
         let eight = |k: usize| -> [f64; 8] { std::array::from_fn(|i| v[8 * k + i]) };
-        match self.kind {
-            ControllerKind::DobFlc => Gains {
+        match self.kind.family() {
+            GainFamily::Fuzzy => Gains {
                 fuzzy: Some(FuzzyGains {
                     k_e: eight(0),
                     k_de: eight(1),
@@ -169,7 +170,7 @@ impl GainSpace {
                 }),
                 pd: None,
             },
-            ControllerKind::DobPd => Gains {
+            GainFamily::Pd => Gains {
                 fuzzy: None,
                 pd: Some(PdGains {
                     kp: eight(0),

@@ -11,7 +11,7 @@ use uam_run::compare;
 use uam_run::metric::{Better, Kind, Metric};
 use uam_run::run_table::{RunRow, columns};
 use uam_run::scene::EngineKind;
-use uam_run::study::{StudyOptions, Verdict, study};
+use uam_run::study::{Lineup, StudyOptions, Verdict, study};
 use uam_run::summary::RunSummary;
 use uam_sim::run_types::StopKind;
 
@@ -194,7 +194,7 @@ fn every_verdict_follows_the_metrics_direction() {
         ..StudyOptions::default()
     };
     for flc_better in [true, false] {
-        let s = study(&rows(flc_better), &o);
+        let s = study(&rows(flc_better), &Lineup::default(), &o);
         assert_eq!(s.metrics.len(), Metric::all().len() - 1, "timing left out");
         for m in &s.metrics {
             let def = Metric::by_name(&m.metric).unwrap().def();
@@ -208,9 +208,10 @@ fn every_verdict_follows_the_metrics_direction() {
             assert_eq!(m.better_is, def.better);
             // A win is DOb-FLC better (lower where no direction is better).
             let win = if flc_better { 1.0 } else { 0.0 };
-            assert_eq!(m.flc_win_rate, Some(win), "{}", m.metric);
+            assert_eq!(m.win_rate, Some(win), "{}", m.metric);
             assert!(
-                m.verdict_line(o.margin).starts_with(want.words()),
+                m.verdict_line(o.margin)
+                    .starts_with(&want.words(ControllerKind::DobFlc)),
                 "{}",
                 m.verdict_line(o.margin)
             );
@@ -218,8 +219,8 @@ fn every_verdict_follows_the_metrics_direction() {
         // `held` and `placed`: the higher controller is the better one.
         for name in ["held", "placed", "complete"] {
             let m = s.metrics.iter().find(|m| m.metric == name).unwrap();
-            let flc = m.flc.as_ref().unwrap().mean;
-            let pd = m.pd.as_ref().unwrap().mean;
+            let flc = m.of_controller().unwrap().mean;
+            let pd = m.of_baseline().unwrap().mean;
             assert_eq!(flc > pd, m.verdict == Verdict::Better, "{name}");
         }
     }
@@ -239,7 +240,7 @@ fn compare_calls_the_better_controller_by_the_metrics_direction() {
     pd.payload.as_mut().unwrap().held = false;
     flc.saturated_steps = 20;
     pd.saturated_steps = 10;
-    let t = compare::table(&flc, &pd);
+    let t = compare::table(&[("dob-flc", &flc), ("dob-pd", &pd)]);
     let better = |name: &str| t.rows.iter().find(|r| r.metric == name).unwrap().better();
     assert_eq!(better("task_rms_x_e"), Some("dob-flc"));
     assert_eq!(better("held"), Some("dob-flc"));
@@ -247,7 +248,10 @@ fn compare_calls_the_better_controller_by_the_metrics_direction() {
     assert_eq!(better("max_rotor_thrust_n"), None);
     assert_eq!(better("real_time_factor"), None, "a timing is no win");
     assert_eq!(better("task_rms_y_e"), Some("tie"));
-    assert_eq!((t.flc_better, t.pd_better), (2, 1));
+    assert_eq!(
+        (t.better_count("dob-flc"), t.better_count("dob-pd")),
+        (2, 1)
+    );
     let names: Vec<String> = t.rows.iter().map(|r| r.metric.clone()).collect();
     let registry: Vec<String> = Metric::all().into_iter().map(Metric::name).collect();
     assert_eq!(names, registry);
