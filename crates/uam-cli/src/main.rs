@@ -59,7 +59,7 @@ enum Command {
     /// Run a scene headless: summary.json, timeseries.csv and plots in --out.
     #[command(allow_negative_numbers = true)]
     Run(run_cmds::RunArgs),
-    /// Run a scene with both controllers and compare them.
+    /// Run a scene with several controllers (default DOb-FLC and DOb-PD) and compare them.
     #[command(allow_negative_numbers = true)]
     Compare(run_cmds::CompareArgs),
     /// Run a scene over seeds, controllers and varied scene keys: runs.csv, resumable, sharded.
@@ -67,7 +67,8 @@ enum Command {
     Sweep(study_cmds::SweepArgs),
     /// Merge the shards of a sweep into one folder.
     SweepMerge(study_cmds::MergeArgs),
-    /// Paired comparison of DOb-FLC and DOb-PD over seeds, with statistics.
+    /// Paired comparison of controllers (default DOb-FLC against DOb-PD) over seeds, with
+    /// statistics.
     #[command(allow_negative_numbers = true)]
     Study(study_cmds::StudyArgs),
     /// Tune one controller's gains on training seeds (particle swarm, until it converges).
