@@ -9,6 +9,9 @@
 //! - [`dynamics`]: the exact Lagrangian M, C, G of Eq. 30, optionally with a payload, and
 //!   forward dynamics ([`cholesky`]: the fixed-size factorisation of M);
 //! - [`rotor`] and [`actuation`]: Eq. 23-29 and N, H, B of Eq. 31-32;
+//! - [`motor`], [`servo`] and [`command_delay`]: actuator dynamics (rotor speeds and joint
+//!   torques that lag their commands, a command delay of whole periods), used only where a
+//!   scene asks for them;
 //! - [`wind`]: Eq. 35-37 with a seeded gust process;
 //! - [`forces`]: the generalized forces of the inputs, the rotors' gyroscopic torque and
 //!   external forces (the plant's force model);
@@ -28,6 +31,7 @@
 
 pub mod actuation;
 pub mod cholesky;
+pub mod command_delay;
 pub mod dynamics;
 pub mod error;
 pub mod fixed_len;
@@ -37,6 +41,7 @@ pub mod interface;
 pub mod inverse_kinematics;
 pub mod kinematics;
 pub mod math;
+pub mod motor;
 pub mod plant;
 pub mod readings;
 pub mod record;
@@ -45,6 +50,7 @@ pub mod robot;
 pub mod robot_data;
 pub mod rotor;
 pub mod sensors;
+pub mod servo;
 pub mod wind;
 
 pub use dynamics::{Dynamics, DynamicsTerms, Evaluation, Payload};

@@ -57,6 +57,20 @@ pub struct Frame {
     pub saturated: bool,
     /// What the controller measured at this time (noisy sensors), next to the truth above.
     pub measured: Measurement,
+    /// The rotors' speeds where the run models actuator dynamics (`actuators = "dynamic"`),
+    /// else `None` (the thrusts follow their commands at once); `None` also before the first
+    /// control period.
+    pub rotor_speeds: Option<RotorSpeeds>,
+}
+
+/// The four rotors' speeds (rad/s, rotors 1..4) under actuator dynamics.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RotorSpeeds {
+    /// The speed each motor was told to reach over the last control period: that of its
+    /// thrust command (after the command delay and the thrust limits), within the speed range.
+    pub commanded: [f64; 4],
+    /// The speed each rotor reached at the end of that period; its thrust is `K_F Omega^2`.
+    pub actual: [f64; 4],
 }
 
 /// A box in the scene (stand, payload, obstacle).

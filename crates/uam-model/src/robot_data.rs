@@ -16,6 +16,10 @@ pub struct RobotData {
     pub gripper: GripperData,
     /// Wind effective areas of paper Eq. 37.
     pub wind: WindAreas,
+    /// The arm joints' servo dynamics; optional (without it a scene cannot use
+    /// `actuators = "dynamic"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub servos: Option<ServosData>,
 }
 
 /// Rotor section.
@@ -30,6 +34,32 @@ pub struct RotorsData {
     pub thrust_max: f64,
     /// Rotors 1..4 in the paper's numbering.
     pub rotor: Vec<RotorData>,
+    /// The motors' speed dynamics, the same for every rotor; optional (without it a scene
+    /// cannot use `actuators = "dynamic"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dynamics: Option<RotorDynamicsData>,
+}
+
+/// `[rotors.dynamics]`: each rotor's speed follows its command through a first-order lag
+/// (`uam_model::motor`).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RotorDynamicsData {
+    /// Time constant while a rotor speeds up (s, >= 0; 0 = instantaneous).
+    pub time_constant_up: f64,
+    /// Time constant while a rotor slows down (s, >= 0; 0 = instantaneous).
+    pub time_constant_down: f64,
+    /// Highest rotor speed (rad/s, > 0).
+    pub speed_max: f64,
+}
+
+/// `[servos]`: each arm joint's torque follows its command through a first-order lag
+/// (`uam_model::servo`); the speed limit is the URDF's `<limit velocity>`.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ServosData {
+    /// Torque time constant (s, >= 0; 0 = instantaneous): `1 / (2 pi bandwidth)`.
+    pub torque_time_constant: f64,
 }
 
 /// One rotor.
@@ -147,6 +177,16 @@ pub enum RobotDataError {
         /// The name.
         joint: String,
     },
+    /// A value of `[rotors.dynamics]` or `[servos]` is out of its range.
+    #[error("{field} = {value}: must be {expected}")]
+    ActuatorDynamics {
+        /// The dotted key (`rotors.dynamics.speed_max`).
+        field: &'static str,
+        /// Its value.
+        value: f64,
+        /// The range, in words.
+        expected: &'static str,
+    },
     /// `wind.area_1` or `wind.area_2` is negative or not finite.
     #[error("wind areas must be non-negative")]
     WindAreas {
@@ -201,14 +241,56 @@ impl RotorsData {
                 thrust_max: self.thrust_max,
             });
         }
+        if let Some(d) = &self.dynamics {
+            d.check()?;
+        }
         Ok(())
+    }
+}
+
+/// A time constant (s) must be finite and >= 0: the error names `field`.
+fn check_time_constant(field: &'static str, value: f64) -> Result<(), RobotDataError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(RobotDataError::ActuatorDynamics {
+            field,
+            value,
+            expected: "a finite time constant >= 0 s",
+        })
+    }
+}
+
+impl RotorDynamicsData {
+    /// Time constants finite and >= 0; `speed_max` finite and > 0.
+    pub fn check(&self) -> Result<(), RobotDataError> {
+        check_time_constant("rotors.dynamics.time_constant_up", self.time_constant_up)?;
+        check_time_constant(
+            "rotors.dynamics.time_constant_down",
+            self.time_constant_down,
+        )?;
+        if !(self.speed_max.is_finite() && self.speed_max > 0.0) {
+            return Err(RobotDataError::ActuatorDynamics {
+                field: "rotors.dynamics.speed_max",
+                value: self.speed_max,
+                expected: "a finite speed > 0 rad/s",
+            });
+        }
+        Ok(())
+    }
+}
+
+impl ServosData {
+    /// The time constant finite and >= 0.
+    pub fn check(&self) -> Result<(), RobotDataError> {
+        check_time_constant("servos.torque_time_constant", self.torque_time_constant)
     }
 }
 
 impl RobotData {
     /// Checks what lies outside the rotor section ([`RotorsData::check`]): a positive gravity,
     /// a positive servo torque and pinion radius, at least one finger joint, non-negative wind
-    /// areas.
+    /// areas, and `[servos]` where given ([`ServosData::check`]).
     pub fn check_gravity_gripper_and_wind(&self) -> Result<(), RobotDataError> {
         if !(self.gravity.is_finite() && self.gravity > 0.0) {
             return Err(RobotDataError::Gravity {
@@ -231,6 +313,9 @@ impl RobotData {
                 area_1: w.area_1,
                 area_2: w.area_2,
             });
+        }
+        if let Some(s) = &self.servos {
+            s.check()?;
         }
         Ok(())
     }

@@ -8,6 +8,7 @@
 
 use nalgebra::{Matrix4, Vector3, Vector4};
 
+use crate::motor::MotorParams;
 use crate::robot_data::{RobotDataError, RotorsData};
 
 /// One rotor.
@@ -58,6 +59,8 @@ pub struct RotorSet {
     pub thrust_min: f64,
     /// Thrust range per rotor (N).
     pub thrust_max: f64,
+    /// The motors' speed dynamics (robot data `[rotors.dynamics]`), if given.
+    pub dynamics: Option<MotorParams>,
     wrench: Matrix4<f64>,
     allocation: Matrix4<f64>,
 }
@@ -90,6 +93,11 @@ impl RotorSet {
             inertia: d.inertia,
             thrust_min: d.thrust_min,
             thrust_max: d.thrust_max,
+            dynamics: d.dynamics.map(|m| MotorParams {
+                time_constant_up: m.time_constant_up,
+                time_constant_down: m.time_constant_down,
+                speed_max: m.speed_max,
+            }),
             wrench,
             allocation,
         })

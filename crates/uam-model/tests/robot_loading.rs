@@ -337,3 +337,70 @@ fn a_rotor_position_of_any_other_length_is_refused() {
         );
     }
 }
+
+/// `[rotors.dynamics]` and `[servos]`: optional (the robot loads without them, with `None`),
+/// read into the model where given, and each out-of-range value refused naming its key.
+#[test]
+fn actuator_dynamics_tables_are_optional_and_their_checks_name_the_key() {
+    use uam_model::RobotDataError;
+    let (urdf, data) = bundled();
+    let robot = RobotModel::from_strs(&urdf, &data).unwrap();
+    let m = robot
+        .rotors
+        .dynamics
+        .expect("the bundled robot has [rotors.dynamics]");
+    assert_eq!(
+        (m.time_constant_up, m.time_constant_down, m.speed_max),
+        (0.03, 0.03, 700.0)
+    );
+    assert_eq!(robot.servos.unwrap().time_constant, 0.008);
+    let without = |table: &str| {
+        let start = data.find(table).unwrap();
+        let end = start + data[start..].find("\n\n").unwrap();
+        format!("{}{}", &data[..start], &data[end..])
+    };
+    let bare = RobotModel::from_strs(&urdf, &without("[servos]")).unwrap();
+    assert!(bare.servos.is_none() && bare.rotors.dynamics.is_some());
+    let bare = RobotModel::from_strs(&urdf, &without("[rotors.dynamics]")).unwrap();
+    assert!(bare.rotors.dynamics.is_none() && bare.servos.is_some());
+    for (from, to, field) in [
+        (
+            "time_constant_up = 0.03",
+            "time_constant_up = -0.01",
+            "rotors.dynamics.time_constant_up",
+        ),
+        (
+            "time_constant_down = 0.03",
+            "time_constant_down = nan",
+            "rotors.dynamics.time_constant_down",
+        ),
+        (
+            "speed_max = 700.0",
+            "speed_max = 0.0",
+            "rotors.dynamics.speed_max",
+        ),
+        (
+            "torque_time_constant = 0.008",
+            "torque_time_constant = inf",
+            "servos.torque_time_constant",
+        ),
+    ] {
+        match RobotModel::from_strs(&urdf, &data.replacen(from, to, 1)) {
+            Err(ModelError::InvalidRobotData {
+                problem: e @ RobotDataError::ActuatorDynamics { field: f, .. },
+                ..
+            }) => {
+                assert_eq!(f, field);
+                assert!(e.to_string().starts_with(field), "{e}");
+            }
+            other => panic!("{to}: {other:?}"),
+        }
+    }
+    let e = RobotModel::from_strs(
+        &urdf,
+        &data.replacen("speed_max = 700.0", "speed_maxx = 700.0", 1),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("speed_maxx"), "an unknown key is refused: {e}");
+}

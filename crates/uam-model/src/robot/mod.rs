@@ -30,6 +30,7 @@ use crate::error::ModelError;
 use crate::math::Transform;
 use crate::robot_data::{RobotData, WindAreas};
 use crate::rotor::RotorSet;
+use crate::servo::ServoParams;
 
 /// URDF name of the quadrotor body (root of the tree).
 pub const BASE_LINK: &str = "base_link";
@@ -126,6 +127,9 @@ pub struct RobotModel {
     pub gripper: Gripper,
     /// Wind areas (Eq. 37).
     pub wind_areas: WindAreas,
+    /// The arm joints' servo dynamics (robot data `[servos]`), if given; their speed limits are
+    /// the arm joints' URDF `<limit velocity>`.
+    pub servos: Option<ServoParams>,
     /// Gravity (m/s^2).
     pub gravity: f64,
     /// Eq. 6 lengths.

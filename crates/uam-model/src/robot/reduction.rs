@@ -14,6 +14,7 @@ use crate::error::ModelError;
 use crate::math::Transform;
 use crate::robot_data::{RobotData, RobotDataError};
 use crate::rotor::RotorSet;
+use crate::servo::ServoParams;
 
 pub(super) fn reduce(
     name: String,
@@ -206,6 +207,9 @@ pub(super) fn reduce(
             pinion_radius: g.pinion_radius,
         },
         wind_areas: *w,
+        servos: data.servos.map(|s| ServoParams {
+            time_constant: s.torque_time_constant,
+        }),
         gravity: data.gravity,
         lengths,
         source_dir: None,
