@@ -397,6 +397,7 @@ impl<'a> Episode<'a> {
                 contact_force: self.state.contact_force,
                 saturated: d.saturated,
                 measured: o.measurement,
+                rotor_speeds: self.state.rotor_speeds,
             };
             observer.frame(k as u64, &frame);
             self.out.frames_logged += 1;

@@ -6,6 +6,8 @@
 //! - [`rapier_plant`]: [`RapierPlant`], forces applied every physics step, contact forces;
 //! - [`analytic_engine`]: [`AnalyticEngine`], the model's RK4 plant with a mass-step payload;
 //! - [`plant`]: the [`Plant`] trait both implement;
+//! - [`actuated_plant`]: [`ActuatedPlant`], rotor-speed and servo dynamics and a command delay
+//!   in front of either engine;
 //! - [`run_types`]: what a run is given ([`RunConfig`]), how it is watched and stopped
 //!   ([`run_types::RunObserver`]) and what it produced ([`RunOutput`]);
 //! - [`episode`]: one run a control period at a time, each stage a method:
@@ -21,6 +23,7 @@
 //! Depends on the model crate (shared types, the `Controller` trait) and Rapier; never on the
 //! control crate or any visualizer. The glam <-> nalgebra conversion lives in one module.
 
+pub mod actuated_plant;
 pub mod analytic_engine;
 pub mod config;
 mod convert;
@@ -35,6 +38,7 @@ pub mod run_types;
 pub mod runner;
 pub mod validation;
 
+pub use actuated_plant::{ActuatedPlant, ActuatorModel};
 pub use analytic_engine::AnalyticEngine;
 pub use error::SimError;
 pub use plant::{GripperCommand, Plant, PlantInput, PlantState};

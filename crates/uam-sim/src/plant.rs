@@ -3,6 +3,7 @@
 
 use nalgebra::Vector3;
 use uam_model::kinematics::StateFrames;
+use uam_model::record::RotorSpeeds;
 use uam_model::sensors::TrueState;
 use uam_model::{Transform, Vector6};
 
@@ -57,6 +58,10 @@ pub struct PlantState {
     /// The inputs the engine applied over the last period, after its clamp to the actuator
     /// limits and its actuator effectiveness (N, N m; zero before the first period).
     pub applied: Vector6,
+    /// The rotors' commanded and actual speeds over the last period where the plant models
+    /// actuator dynamics ([`crate::ActuatedPlant`]); `None` in the engines themselves (their
+    /// thrusts follow the commands at once) and before the first period.
+    pub rotor_speeds: Option<RotorSpeeds>,
 }
 
 /// An engine the run loop can drive. `Send`, so that a run (an `Episode`) can be stepped on a
@@ -80,6 +85,25 @@ pub trait Plant: Send {
 
 /// A borrowed plant is a plant (so a run can borrow one it does not own).
 impl<P: Plant + ?Sized> Plant for &mut P {
+    fn state(&self) -> PlantState {
+        (**self).state()
+    }
+    fn set_actuator_scale(&mut self, scale: f64) {
+        (**self).set_actuator_scale(scale)
+    }
+    fn command_gripper(&mut self, command: GripperCommand) {
+        (**self).command_gripper(command)
+    }
+    fn step(&mut self, input: &PlantInput, dt: f64) -> Result<PlantState, SimError> {
+        (**self).step(input, dt)
+    }
+    fn frames(&self) -> Option<&StateFrames> {
+        (**self).frames()
+    }
+}
+
+/// A boxed plant is a plant (so a wrapper can hold the engine a scene chose).
+impl<P: Plant + ?Sized> Plant for Box<P> {
     fn state(&self) -> PlantState {
         (**self).state()
     }

@@ -358,6 +358,7 @@ impl Plant for RapierPlant {
             payload: self.payload(),
             contact_force: Some(self.contact_force),
             applied: self.applied,
+            rotor_speeds: None,
         }
     }
 
