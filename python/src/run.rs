@@ -23,13 +23,16 @@ use crate::types::{Measurement, Reference};
 /// The frames of a run as columns (in the order of `timeseries.csv`), and Ctrl-C.
 struct Collect {
     columns: Option<Vec<Vec<f64>>>,
+    /// Whether the rows carry the rotor speed columns (`actuators = "dynamic"`).
+    rotor_speeds: bool,
     signals: SignalCheck,
 }
 
 impl Collect {
-    fn new(keep: bool) -> Self {
+    fn new(keep: bool, rotor_speeds: bool) -> Self {
         Self {
-            columns: keep.then(|| vec![Vec::new(); timeseries::columns().len()]),
+            columns: keep.then(|| vec![Vec::new(); timeseries::columns_with(rotor_speeds).len()]),
+            rotor_speeds,
             signals: SignalCheck::new(),
         }
     }
@@ -39,7 +42,7 @@ impl RunObserver for Collect {
     fn frame(&mut self, _step: u64, frame: &Frame) {
         if let Some(cols) = &mut self.columns {
             let mut i = 0;
-            timeseries::for_each_value(frame, |v| {
+            timeseries::for_each_value_with(frame, self.rotor_speeds, |v| {
                 cols[i].push(v);
                 i += 1;
             });
@@ -120,7 +123,7 @@ pub(crate) fn run<'py>(
     timeseries: bool,
 ) -> PyResult<(String, Option<Bound<'py, PyDict>>, Option<PyErr>)> {
     let p = &*scene.prepared;
-    let mut observer = Collect::new(timeseries);
+    let mut observer = Collect::new(timeseries, p.scene.actuators.is_dynamic());
     let (out, raised) = match &controller {
         Some(f) => run_python(p, f, &mut observer)?,
         None => {
@@ -137,7 +140,8 @@ pub(crate) fn run<'py>(
     let columns = match observer.columns {
         Some(cols) => {
             let d = PyDict::new(py);
-            for (name, values) in timeseries::columns().into_iter().zip(cols) {
+            let names = timeseries::columns_with(observer.rotor_speeds);
+            for (name, values) in names.into_iter().zip(cols) {
                 d.set_item(name, numpy::PyArray1::from_vec(py, values))?;
             }
             Some(d)

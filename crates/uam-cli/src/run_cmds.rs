@@ -156,7 +156,10 @@ fn run_into(
         .map(|target| Recording::create(target, p, dir))
         .transpose()?;
     let mut sink = Sink {
-        csv: Some(timeseries::Writer::create(&csv_path)?),
+        csv: Some(timeseries::Writer::create_with(
+            &csv_path,
+            p.scene.actuators.is_dynamic(),
+        )?),
         recorder,
         progress: Progress::new(label, p.size()),
         failure: None,

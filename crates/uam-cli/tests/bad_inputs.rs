@@ -128,6 +128,84 @@ const CASES: &[Case] = &[
         says: "",
         ..bad("paper_runs", PAPER, &[], "")
     },
+    // actuators, command_delay (actuator dynamics)
+    bad(
+        "actuators_unknown",
+        HOVER,
+        &[("actuators", Some("\"fast\""))],
+        "unknown variant `fast`, expected `ideal` or `dynamic`",
+    ),
+    bad(
+        "command_delay_negative",
+        HOVER,
+        &[
+            ("actuators", Some("\"dynamic\"")),
+            ("command_delay", Some("-1")),
+        ],
+        "command_delay: -1 must be a whole number of control periods in 0..=1000",
+    ),
+    bad(
+        "command_delay_too_long",
+        HOVER,
+        &[
+            ("actuators", Some("\"dynamic\"")),
+            ("command_delay", Some("1001")),
+        ],
+        "command_delay: 1001 must be a whole number of control periods in 0..=1000",
+    ),
+    bad(
+        "command_delay_fractional",
+        HOVER,
+        &[
+            ("actuators", Some("\"dynamic\"")),
+            ("command_delay", Some("1.5")),
+        ],
+        "command_delay",
+    ),
+    bad(
+        "command_delay_without_dynamic_actuators",
+        HOVER,
+        &[("command_delay", Some("2"))],
+        "command_delay: 2 periods needs actuators = \"dynamic\"",
+    ),
+    Case {
+        args: &[
+            "run",
+            "{scene}",
+            "--out",
+            "{out}/run",
+            "--duration",
+            "0.05",
+            "--robot",
+            "{out}/robot.urdf",
+        ],
+        setup: Some(|out| robot_without(out, "[servos]")),
+        ..bad(
+            "actuators_dynamic_robot_without_servos",
+            HOVER,
+            &[("actuators", Some("\"dynamic\""))],
+            "actuators: \"dynamic\" needs the robot data file's [servos] table",
+        )
+    },
+    Case {
+        args: &[
+            "run",
+            "{scene}",
+            "--out",
+            "{out}/run",
+            "--duration",
+            "0.05",
+            "--robot",
+            "{out}/robot.urdf",
+        ],
+        setup: Some(|out| robot_without(out, "[rotors.dynamics]")),
+        ..bad(
+            "actuators_dynamic_robot_without_rotor_dynamics",
+            HOVER,
+            &[("actuators", Some("\"dynamic\""))],
+            "actuators: \"dynamic\" needs the robot data file's [rotors.dynamics] table",
+        )
+    },
     // [limits]
     bad(
         "max_tilt_zero",
@@ -1468,6 +1546,23 @@ fn deep_robot(out: &Path, depth: usize) -> Result<(), String> {
     std::fs::copy(src.with_extension("toml"), out.join("deep.toml"))
         .map(|_| ())
         .map_err(|e| e.to_string())
+}
+
+/// A copy of the bundled robot in `out` (`robot.urdf`, `robot.toml`) whose data file lacks
+/// the table `table` (its header to the next blank line).
+fn robot_without(out: &Path, table: &str) -> Result<(), String> {
+    let src = root().join("robot/aerial_manipulator.urdf");
+    std::fs::copy(&src, out.join("robot.urdf")).map_err(|e| e.to_string())?;
+    let data = std::fs::read_to_string(src.with_extension("toml")).map_err(|e| e.to_string())?;
+    let start = data
+        .find(table)
+        .ok_or_else(|| format!("`{table}` is not in the robot data file"))?;
+    let end = start + data[start..].find("\n\n").unwrap_or(data.len() - start);
+    write_in(
+        out,
+        "robot.toml",
+        &format!("{}{}", &data[..start], &data[end..]),
+    )
 }
 
 /// A copy of the bundled robot in `dir` with `edits` applied; the URDF's path.

@@ -41,6 +41,7 @@ fn frame(robot: &RobotModel, k: usize) -> Frame {
         contact_force: Some(0.0),
         saturated: false,
         measured: Default::default(),
+        rotor_speeds: None,
     }
 }
 

@@ -55,6 +55,7 @@ fn flight(robot: &RobotModel, seconds: f64) -> Vec<Frame> {
                 contact_force: Some(0.0),
                 saturated: false,
                 measured: Default::default(),
+                rotor_speeds: None,
             }
         })
         .collect()

@@ -259,6 +259,7 @@ fn interpolate(a: &Frame, b: &Frame, s: f64, time: f64) -> Frame {
         },
         saturated: near.saturated,
         measured: near.measured,
+        rotor_speeds: near.rotor_speeds,
     }
 }
 
@@ -297,6 +298,7 @@ mod tests {
             contact_force: Some(0.0),
             saturated: false,
             measured: Default::default(),
+            rotor_speeds: None,
         }
     }
 

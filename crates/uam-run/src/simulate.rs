@@ -16,7 +16,7 @@ use uam_sim::episode::{Episode, EpisodeParts};
 use uam_sim::robot_world::FingerMode;
 use uam_sim::run_types::{RunConfig, RunObserver, RunOutput};
 use uam_sim::runner::run;
-use uam_sim::{AnalyticEngine, Plant, RapierPlant, RapierSetup};
+use uam_sim::{ActuatedPlant, ActuatorModel, AnalyticEngine, Plant, RapierPlant, RapierSetup};
 
 use crate::scene::{EngineKind, FieldError, Scene, SceneError};
 
@@ -313,7 +313,7 @@ pub fn build(p: &Prepared) -> anyhow::Result<(Episode<'static>, DobController)> 
     let trajectory = JointTrajectory::new(robot, task).map_err(|e| anyhow!("waypoints: {e}"))?;
     let q0 = p.q0;
     let initial = s.initial.gripper;
-    let plant: Box<dyn Plant> = match s.engine {
+    let engine: Box<dyn Plant> = match s.engine {
         EngineKind::Rapier => Box::new(RapierPlant::new(RapierSetup {
             robot,
             q0,
@@ -333,6 +333,15 @@ pub fn build(p: &Prepared) -> anyhow::Result<(Episode<'static>, DobController)> 
             &s.gripper,
             initial,
         )),
+    };
+    // Actuator dynamics wrap either engine; `ideal` leaves the engine as it is.
+    let plant: Box<dyn Plant> = if s.actuators.is_dynamic() {
+        let delay = usize::try_from(s.command_delay)
+            .map_err(|_| anyhow!("command_delay: {} must be >= 0", s.command_delay))?;
+        let model = ActuatorModel::of_robot(robot, delay)?;
+        Box::new(ActuatedPlant::new(robot, engine, model))
+    } else {
+        engine
     };
     let controller = DobController::new(robot, &p.controller, s.control_dt())
         .map_err(|e| anyhow!("controller: {e}"))?;

@@ -13,7 +13,7 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use uam_model::Transform;
 use uam_model::interface::{MEASURED, Measurement};
 use uam_model::math::{Vector6, Vector8};
-use uam_model::record::{COORDINATES, Frame, INPUTS, TASK};
+use uam_model::record::{COORDINATES, Frame, INPUTS, RotorSpeeds, TASK};
 
 /// The file's name in a run folder.
 pub const TIMESERIES_FILE: &str = "timeseries.csv";
@@ -28,8 +28,27 @@ const PAYLOAD: [&str; 7] = [
     "payload_qz",
 ];
 
-/// The header row's names.
+/// The rotor speed columns of a run with actuator dynamics (rad/s), after every other column:
+/// the commanded speeds of rotors 1..4, then the actual ones.
+pub const ROTOR_SPEEDS: [&str; 8] = [
+    "omega1_cmd",
+    "omega2_cmd",
+    "omega3_cmd",
+    "omega4_cmd",
+    "omega1",
+    "omega2",
+    "omega3",
+    "omega4",
+];
+
+/// The header row's names of a run without actuator dynamics.
 pub fn columns() -> Vec<String> {
+    columns_with(false)
+}
+
+/// The header row's names; with the [`ROTOR_SPEEDS`] columns at the end when `rotor_speeds`
+/// (a run with `actuators = "dynamic"`).
+pub fn columns_with(rotor_speeds: bool) -> Vec<String> {
     let mut c = vec!["time".to_string()];
     c.extend(COORDINATES.iter().map(|n| n.to_string()));
     c.extend(COORDINATES.iter().map(|n| format!("{n}_des")));
@@ -41,12 +60,21 @@ pub fn columns() -> Vec<String> {
     c.extend(PAYLOAD.map(String::from));
     c.extend(["contact_force", "gripper", "saturated"].map(String::from));
     c.extend(MEASURED.iter().map(|n| format!("meas_{n}")));
+    if rotor_speeds {
+        c.extend(ROTOR_SPEEDS.map(String::from));
+    }
     c
 }
 
 /// Gives `f` every value of a frame's row, in the order of [`columns`]; NaN marks an absent
 /// value (no payload, no contact force), an empty cell in the CSV.
-pub fn for_each_value(fr: &Frame, mut f: impl FnMut(f64)) {
+pub fn for_each_value(fr: &Frame, f: impl FnMut(f64)) {
+    for_each_value_with(fr, false, f)
+}
+
+/// [`for_each_value`] in the order of [`columns_with`]`(rotor_speeds)`: with `rotor_speeds`,
+/// the frame's rotor speeds last (NaN where it has none: the first row).
+pub fn for_each_value_with(fr: &Frame, rotor_speeds: bool, mut f: impl FnMut(f64)) {
     let mut push = |v: f64| f(v);
     push(fr.time);
     fr.q.iter().for_each(|v| push(*v));
@@ -74,6 +102,16 @@ pub fn for_each_value(fr: &Frame, mut f: impl FnMut(f64)) {
     push(fr.gripper);
     push(if fr.saturated { 1.0 } else { 0.0 });
     fr.measured.signals().iter().for_each(|v| push(*v));
+    if rotor_speeds {
+        match &fr.rotor_speeds {
+            Some(r) => r
+                .commanded
+                .iter()
+                .chain(r.actual.iter())
+                .for_each(|v| push(*v)),
+            None => (0..8).for_each(|_| push(f64::NAN)),
+        }
+    }
 }
 
 /// Streams frames into a `timeseries.csv`, one row each, flushed at [`Writer::finish`] (and
@@ -104,14 +142,21 @@ pub struct Writer {
     previous: String,
     cells: Vec<(u64, std::ops::Range<usize>)>,
     rows: usize,
+    /// Whether the rows carry the rotor speed columns.
+    rotor_speeds: bool,
 }
 
 /// Bytes buffered before they are written out.
 const BUFFER_BYTES: usize = 1 << 16;
 
 impl Writer {
-    /// Creates the file and writes the header.
+    /// Creates the file and writes the header ([`columns`]).
     pub fn create(path: &Path) -> anyhow::Result<Self> {
+        Self::create_with(path, false)
+    }
+
+    /// Creates the file and writes the header [`columns_with`]`(rotor_speeds)`.
+    pub fn create_with(path: &Path, rotor_speeds: bool) -> anyhow::Result<Self> {
         let file = std::fs::File::create(path)
             .with_context(|| format!("cannot create {}", path.display()))?;
         let mut w = Self {
@@ -123,10 +168,12 @@ impl Writer {
             failed: None,
             line: String::with_capacity(1024),
             previous: String::with_capacity(1024),
-            cells: Vec::with_capacity(columns().len()),
+            cells: Vec::with_capacity(columns_with(rotor_speeds).len()),
             rows: 0,
+            rotor_speeds,
         };
-        w.buffer.extend_from_slice(columns().join(",").as_bytes());
+        w.buffer
+            .extend_from_slice(columns_with(rotor_speeds).join(",").as_bytes());
         w.buffer.push(b'\n');
         w.write_out()?;
         Ok(w)
@@ -178,7 +225,7 @@ impl Writer {
         let (line, previous, cells) = (&mut self.line, &self.previous, &mut self.cells);
         line.clear();
         let mut k = 0;
-        for_each_value(fr, |v| {
+        for_each_value_with(fr, self.rotor_speeds, |v| {
             use std::fmt::Write as _;
             if k > 0 {
                 line.push(',');
@@ -224,9 +271,9 @@ impl Writer {
     }
 }
 
-/// Writes `frames` as a whole CSV.
+/// Writes `frames` as a whole CSV, with the rotor speed columns where a frame has rotor speeds.
 pub fn write(path: &Path, frames: &[Frame]) -> anyhow::Result<()> {
-    let mut w = Writer::create(path)?;
+    let mut w = Writer::create_with(path, frames.iter().any(|f| f.rotor_speeds.is_some()))?;
     for f in frames {
         w.write(f)?;
     }
@@ -314,8 +361,9 @@ fn frames_with(
         .next()
         .ok_or_else(|| anyhow!("{}: empty file", path.display()))?
         .with_context(|| format!("cannot read {}", path.display()))?;
-    let expected = columns();
     let names: Vec<&str> = header.split(',').collect();
+    let with_speeds = names.len() == columns_with(true).len();
+    let expected = columns_with(with_speeds);
     if names != expected.iter().map(String::as_str).collect::<Vec<_>>() {
         return Err(anyhow!(
             "{}: header does not match the timeseries format of this uam version",
@@ -329,6 +377,7 @@ fn frames_with(
     let (dist0, wind0, pay0) = (col("dist_x"), col("wind_x"), col("payload_x"));
     let (contact, gripper, saturated) = (col("contact_force"), col("gripper"), col("saturated"));
     let meas0 = col("meas_x");
+    let speeds0 = with_speeds.then(|| col(ROTOR_SPEEDS[0]));
     let width = layout.names.len();
     let mut rows = 0;
     for (n, line) in lines.enumerate() {
@@ -414,6 +463,19 @@ fn frames_with(
                 }
                 Measurement::from_signals(num(time)?, &m)
             },
+            rotor_speeds: match speeds0 {
+                Some(at) if !cells[at..at + 8].iter().all(|c| c.is_empty()) => {
+                    let mut v = [0.0; 8];
+                    for (k, x) in v.iter_mut().enumerate() {
+                        *x = num(at + k)?;
+                    }
+                    Some(RotorSpeeds {
+                        commanded: [v[0], v[1], v[2], v[3]],
+                        actual: [v[4], v[5], v[6], v[7]],
+                    })
+                }
+                _ => None,
+            },
         };
         f(frame)?;
         rows += 1;
@@ -443,6 +505,7 @@ mod tests {
             contact_force: (t > 0.3).then_some(t * 2.0),
             saturated: t > 1.0,
             measured: Measurement::from_signals(t, &std::array::from_fn(|i| t - i as f64 * 0.25)),
+            rotor_speeds: None,
         }
     }
 
@@ -456,6 +519,45 @@ mod tests {
         let p = tmp("roundtrip");
         write(&p, &frames).unwrap();
         assert_eq!(read(&p, None).unwrap(), frames);
+        let _ = std::fs::remove_file(p);
+    }
+
+    /// A run with actuator dynamics: 8 more columns at the end, empty in the first row (no
+    /// period yet), read back as they were; the other columns as in a run without them.
+    #[test]
+    fn rotor_speed_columns_read_back_and_are_absent_without_dynamics() {
+        let frames: Vec<Frame> = (0..20)
+            .map(|k| Frame {
+                rotor_speeds: (k > 0).then(|| RotorSpeeds {
+                    commanded: std::array::from_fn(|j| 400.0 + k as f64 + j as f64 * 0.1),
+                    actual: std::array::from_fn(|j| 399.0 + k as f64 - j as f64 * 0.1),
+                }),
+                ..frame(k as f64 * 0.1)
+            })
+            .collect();
+        let p = tmp("speeds");
+        write(&p, &frames).unwrap();
+        let text = std::fs::read_to_string(&p).unwrap();
+        let header = text.lines().next().unwrap();
+        assert_eq!(header, columns_with(true).join(","));
+        assert!(
+            header.ends_with(
+                "omega1_cmd,omega2_cmd,omega3_cmd,omega4_cmd,omega1,omega2,omega3,omega4"
+            )
+        );
+        assert!(text.lines().nth(1).unwrap().ends_with(",,,,,,,,"));
+        assert_eq!(read(&p, None).unwrap(), frames);
+        let plain: Vec<Frame> = frames
+            .iter()
+            .map(|f| Frame {
+                rotor_speeds: None,
+                ..*f
+            })
+            .collect();
+        write(&p, &plain).unwrap();
+        let text = std::fs::read_to_string(&p).unwrap();
+        assert_eq!(text.lines().next().unwrap(), columns().join(","));
+        assert_eq!(read(&p, None).unwrap(), plain);
         let _ = std::fs::remove_file(p);
     }
 

@@ -79,6 +79,7 @@ pub fn frames(n: usize, dt: f64) -> Vec<Frame> {
                 contact_force: Some(if t > 0.5 { 3.0 } else { 0.0 }),
                 saturated: i % 500 == 0,
                 measured: Default::default(),
+                rotor_speeds: None,
             }
         })
         .collect()

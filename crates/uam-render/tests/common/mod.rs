@@ -43,6 +43,7 @@ pub fn hover_frame(robot: &RobotModel, time: f64) -> Frame {
         contact_force: Some(0.0),
         saturated: false,
         measured: Default::default(),
+        rotor_speeds: None,
     }
 }
 

@@ -59,6 +59,35 @@ impl EngineKind {
     }
 }
 
+/// How the actuators respond to their commands.
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum ActuatorMode {
+    /// Each thrust and joint torque is what the controller commands, at once (the paper's
+    /// model).
+    #[default]
+    Ideal,
+    /// Rotor speeds and joint torques lag their commands (the robot data file's
+    /// `[rotors.dynamics]` and `[servos]`), after `command_delay` control periods
+    /// (`uam_sim::ActuatedPlant`).
+    Dynamic,
+}
+
+impl ActuatorMode {
+    /// Whether the actuators have dynamics.
+    pub fn is_dynamic(self) -> bool {
+        self == ActuatorMode::Dynamic
+    }
+
+    fn is_ideal(&self) -> bool {
+        *self == ActuatorMode::Ideal
+    }
+}
+
+fn is_zero(n: &i64) -> bool {
+    *n == 0
+}
+
 /// The longest scene name accepted (characters).
 pub const MAX_NAME_CHARS: usize = 200;
 
@@ -167,6 +196,13 @@ pub struct Scene {
     /// Engine settings.
     #[serde(default)]
     pub physics: PhysicsConfig,
+    /// `ideal` (default: thrusts and torques as commanded) or `dynamic` (actuator dynamics).
+    #[serde(default, skip_serializing_if = "ActuatorMode::is_ideal")]
+    pub actuators: ActuatorMode,
+    /// Control periods between a command and the actuators receiving it (`dynamic` only;
+    /// 0..=`uam_sim::actuated_plant::MAX_COMMAND_DELAY`).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub command_delay: i64,
     /// Initial state.
     #[serde(default)]
     pub initial: InitialState,

@@ -36,7 +36,8 @@ impl Scene {
     /// Checks that need the robot, with `q0` the starting coordinates ([`Scene::start`]):
     /// the start within the joint limits, above the ground and `limits.min_altitude`, near its
     /// reference; the payload between the fingers' closed and widest gap and liftable with
-    /// [`THRUST_MARGIN`]; the gripper settings within the servo's and finger joints' limits.
+    /// [`THRUST_MARGIN`]; the gripper settings within the servo's and finger joints' limits;
+    /// with `actuators = "dynamic"`, the robot data's `[rotors.dynamics]` and `[servos]`.
     /// The error names the field like [`Scene::validate`]'s.
     pub fn check_against_robot(&self, robot: &RobotModel, q0: &Vector8) -> Result<(), FieldError> {
         let err = |f: &str, m: String| Err(FieldError::new(f, m));
@@ -100,6 +101,11 @@ impl Scene {
                     self.limits.max_position_error
                 ),
             );
+        }
+        if self.actuators.is_dynamic() {
+            // The delay's range was checked with the scene; what is left is the robot's data.
+            let delay = usize::try_from(self.command_delay).unwrap_or(usize::MAX);
+            uam_sim::ActuatorModel::of_robot(robot, delay)?;
         }
         let (lower, upper) = robot.gripper_range();
         let payload_mass = self.payload.as_ref().map_or(0.0, |p| p.mass);

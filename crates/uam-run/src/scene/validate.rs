@@ -37,6 +37,25 @@ impl Scene {
             );
         }
         self.physics.validate()?;
+        let max_delay = uam_sim::actuated_plant::MAX_COMMAND_DELAY;
+        if !(0..=max_delay as i64).contains(&self.command_delay) {
+            return err(
+                "command_delay",
+                format!(
+                    "{} must be a whole number of control periods in 0..={max_delay}",
+                    self.command_delay
+                ),
+            );
+        }
+        if self.command_delay > 0 && !self.actuators.is_dynamic() {
+            return err(
+                "command_delay",
+                format!(
+                    "{} periods needs actuators = \"dynamic\" (the delay is part of the actuator dynamics)",
+                    self.command_delay
+                ),
+            );
+        }
         let control_dt = 1.0 / self.control_rate;
         let ratio = control_dt / self.physics.dt;
         if self.engine == EngineKind::Rapier && (ratio.round() - ratio).abs() > 1e-6 {
