@@ -1552,6 +1552,7 @@ fn deep_robot(out: &Path, depth: usize) -> Result<(), String> {
 /// the table `table` (its header to the next blank line).
 fn robot_without(out: &Path, table: &str) -> Result<(), String> {
     let src = root().join("robot/aerial_manipulator.urdf");
+    std::fs::create_dir_all(out).map_err(|e| e.to_string())?;
     std::fs::copy(&src, out.join("robot.urdf")).map_err(|e| e.to_string())?;
     let data = std::fs::read_to_string(src.with_extension("toml")).map_err(|e| e.to_string())?;
     let start = data
