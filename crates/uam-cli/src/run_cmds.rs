@@ -156,9 +156,12 @@ fn run_into(
         .map(|target| Recording::create(target, p, dir))
         .transpose()?;
     let mut sink = Sink {
-        csv: Some(timeseries::Writer::create_for(
+        csv: Some(timeseries::Writer::create_with(
             &csv_path,
-            p.scene.sensing == uam_run::scene::SensingKind::Onboard,
+            timeseries::ColumnSet {
+                rotor_speeds: p.scene.actuators.is_dynamic(),
+                onboard: p.scene.sensing == uam_run::scene::SensingKind::Onboard,
+            },
         )?),
         recorder,
         progress: Progress::new(label, p.size()),

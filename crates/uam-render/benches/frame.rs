@@ -42,6 +42,7 @@ fn frame(robot: &RobotModel, k: usize) -> Frame {
         saturated: false,
         measured: Default::default(),
         onboard: None,
+        rotor_speeds: None,
     }
 }
 

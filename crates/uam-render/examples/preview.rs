@@ -56,6 +56,7 @@ fn flight(robot: &RobotModel, seconds: f64) -> Vec<Frame> {
                 saturated: false,
                 measured: Default::default(),
                 onboard: None,
+                rotor_speeds: None,
             }
         })
         .collect()

@@ -260,6 +260,7 @@ fn interpolate(a: &Frame, b: &Frame, s: f64, time: f64) -> Frame {
         saturated: near.saturated,
         measured: near.measured,
         onboard: near.onboard,
+        rotor_speeds: near.rotor_speeds,
     }
 }
 
@@ -299,6 +300,7 @@ mod tests {
             saturated: false,
             measured: Default::default(),
             onboard: None,
+            rotor_speeds: None,
         }
     }
 

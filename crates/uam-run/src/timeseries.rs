@@ -16,7 +16,7 @@ use uam_model::Transform;
 use uam_model::interface::{MEASURED, Measurement};
 use uam_model::math::euler_zyx;
 use uam_model::math::{Vector6, Vector8};
-use uam_model::record::{COORDINATES, Frame, INPUTS, OnboardFrame, TASK};
+use uam_model::record::{COORDINATES, Frame, INPUTS, OnboardFrame, RotorSpeeds, TASK};
 
 /// The file's name in a run folder.
 pub const TIMESERIES_FILE: &str = "timeseries.csv";
@@ -31,8 +31,27 @@ const PAYLOAD: [&str; 7] = [
     "payload_qz",
 ];
 
-/// The header row's names.
+/// The rotor speed columns of a run with actuator dynamics (rad/s), after every other column:
+/// the commanded speeds of rotors 1..4, then the actual ones.
+pub const ROTOR_SPEEDS: [&str; 8] = [
+    "omega1_cmd",
+    "omega2_cmd",
+    "omega3_cmd",
+    "omega4_cmd",
+    "omega1",
+    "omega2",
+    "omega3",
+    "omega4",
+];
+
+/// The header row's names of a run without actuator dynamics.
 pub fn columns() -> Vec<String> {
+    columns_with(false)
+}
+
+/// The header row's names; with the [`ROTOR_SPEEDS`] columns at the end when `rotor_speeds`
+/// (a run with `actuators = "dynamic"`).
+pub fn columns_with(rotor_speeds: bool) -> Vec<String> {
     let mut c = vec!["time".to_string()];
     c.extend(COORDINATES.iter().map(|n| n.to_string()));
     c.extend(COORDINATES.iter().map(|n| format!("{n}_des")));
@@ -44,6 +63,9 @@ pub fn columns() -> Vec<String> {
     c.extend(PAYLOAD.map(String::from));
     c.extend(["contact_force", "gripper", "saturated"].map(String::from));
     c.extend(MEASURED.iter().map(|n| format!("meas_{n}")));
+    if rotor_speeds {
+        c.extend(ROTOR_SPEEDS.map(String::from));
+    }
     c
 }
 
@@ -96,11 +118,44 @@ pub fn onboard_columns() -> Vec<String> {
     c
 }
 
-/// The header of a run's file: [`columns`], and [`onboard_columns`] after them when
-/// `onboard`.
-pub fn columns_for(onboard: bool) -> Vec<String> {
-    let mut c = columns();
-    if onboard {
+/// The optional column groups of a run's file, after [`columns`]: the rotor speeds
+/// ([`ROTOR_SPEEDS`], a run with `actuators = "dynamic"`), then the [`onboard_columns`] (a run
+/// with `sensing = "onboard"`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct ColumnSet {
+    /// The rotor speed columns.
+    pub rotor_speeds: bool,
+    /// The onboard sensing columns.
+    pub onboard: bool,
+}
+
+impl ColumnSet {
+    /// Every combination.
+    pub const ALL: [ColumnSet; 4] = [
+        ColumnSet {
+            rotor_speeds: false,
+            onboard: false,
+        },
+        ColumnSet {
+            rotor_speeds: true,
+            onboard: false,
+        },
+        ColumnSet {
+            rotor_speeds: false,
+            onboard: true,
+        },
+        ColumnSet {
+            rotor_speeds: true,
+            onboard: true,
+        },
+    ];
+}
+
+/// The header of a run's file: [`columns_with`] the rotor speeds of `set`, then the
+/// [`onboard_columns`] when `set.onboard`.
+pub fn columns_for(set: ColumnSet) -> Vec<String> {
+    let mut c = columns_with(set.rotor_speeds);
+    if set.onboard {
         c.extend(onboard_columns());
     }
     c
@@ -158,7 +213,13 @@ pub fn for_each_onboard_value(ob: Option<&OnboardFrame>, mut f: impl FnMut(f64))
 
 /// Gives `f` every value of a frame's row, in the order of [`columns`]; NaN marks an absent
 /// value (no payload, no contact force), an empty cell in the CSV.
-pub fn for_each_value(fr: &Frame, mut f: impl FnMut(f64)) {
+pub fn for_each_value(fr: &Frame, f: impl FnMut(f64)) {
+    for_each_value_with(fr, false, f)
+}
+
+/// [`for_each_value`] in the order of [`columns_with`]`(rotor_speeds)`: with `rotor_speeds`,
+/// the frame's rotor speeds last (NaN where it has none: the first row).
+pub fn for_each_value_with(fr: &Frame, rotor_speeds: bool, mut f: impl FnMut(f64)) {
     let mut push = |v: f64| f(v);
     push(fr.time);
     fr.q.iter().for_each(|v| push(*v));
@@ -186,6 +247,16 @@ pub fn for_each_value(fr: &Frame, mut f: impl FnMut(f64)) {
     push(fr.gripper);
     push(if fr.saturated { 1.0 } else { 0.0 });
     fr.measured.signals().iter().for_each(|v| push(*v));
+    if rotor_speeds {
+        match &fr.rotor_speeds {
+            Some(r) => r
+                .commanded
+                .iter()
+                .chain(r.actual.iter())
+                .for_each(|v| push(*v)),
+            None => (0..8).for_each(|_| push(f64::NAN)),
+        }
+    }
 }
 
 /// Streams frames into a `timeseries.csv`, one row each, flushed at [`Writer::finish`] (and
@@ -216,8 +287,8 @@ pub struct Writer {
     previous: String,
     cells: Vec<(u64, std::ops::Range<usize>)>,
     rows: usize,
-    /// Whether rows carry the [`onboard_columns`].
-    onboard: bool,
+    /// Which optional column groups the rows carry.
+    set: ColumnSet,
 }
 
 /// Bytes buffered before they are written out.
@@ -226,12 +297,11 @@ const BUFFER_BYTES: usize = 1 << 16;
 impl Writer {
     /// Creates the file and writes the header ([`columns`]).
     pub fn create(path: &Path) -> anyhow::Result<Self> {
-        Self::create_for(path, false)
+        Self::create_with(path, ColumnSet::default())
     }
 
-    /// Creates the file and writes the header: [`columns_for`] `onboard` (a run with
-    /// `sensing = "onboard"` passes true).
-    pub fn create_for(path: &Path, onboard: bool) -> anyhow::Result<Self> {
+    /// Creates the file and writes the header [`columns_for`]`(set)`.
+    pub fn create_with(path: &Path, set: ColumnSet) -> anyhow::Result<Self> {
         let file = std::fs::File::create(path)
             .with_context(|| format!("cannot create {}", path.display()))?;
         let mut w = Self {
@@ -243,12 +313,12 @@ impl Writer {
             failed: None,
             line: String::with_capacity(1024),
             previous: String::with_capacity(1024),
-            cells: Vec::with_capacity(columns_for(onboard).len()),
+            cells: Vec::with_capacity(columns_for(set).len()),
             rows: 0,
-            onboard,
+            set,
         };
         w.buffer
-            .extend_from_slice(columns_for(onboard).join(",").as_bytes());
+            .extend_from_slice(columns_for(set).join(",").as_bytes());
         w.buffer.push(b'\n');
         w.write_out()?;
         Ok(w)
@@ -323,8 +393,8 @@ impl Writer {
             }
             k += 1;
         };
-        for_each_value(fr, &mut cell_of);
-        if self.onboard {
+        for_each_value_with(fr, self.set.rotor_speeds, &mut cell_of);
+        if self.set.onboard {
             for_each_onboard_value(fr.onboard.as_ref(), &mut cell_of);
         }
         std::mem::swap(&mut self.line, &mut self.previous);
@@ -350,9 +420,15 @@ impl Writer {
     }
 }
 
-/// Writes `frames` as a whole CSV.
+/// Writes `frames` as a whole CSV, with the rotor speed columns where a frame has rotor speeds.
 pub fn write(path: &Path, frames: &[Frame]) -> anyhow::Result<()> {
-    let mut w = Writer::create(path)?;
+    let mut w = Writer::create_with(
+        path,
+        ColumnSet {
+            rotor_speeds: frames.iter().any(|f| f.rotor_speeds.is_some()),
+            onboard: frames.iter().any(|f| f.onboard.is_some()),
+        },
+    )?;
     for f in frames {
         w.write(f)?;
     }
@@ -441,9 +517,13 @@ fn frames_with(
         .ok_or_else(|| anyhow!("{}: empty file", path.display()))?
         .with_context(|| format!("cannot read {}", path.display()))?;
     let names: Vec<&str> = header.split(',').collect();
-    // A paper run's header, or an onboard run's (its extra columns are not read back).
-    let onboard = names.len() > columns().len();
-    let expected = columns_for(onboard);
+    // A header of any of the column sets (the onboard columns are not read back).
+    let set = ColumnSet::ALL
+        .into_iter()
+        .find(|set| names.len() == columns_for(*set).len())
+        .unwrap_or_default();
+    let with_speeds = set.rotor_speeds;
+    let expected = columns_for(set);
     if names != expected.iter().map(String::as_str).collect::<Vec<_>>() {
         return Err(anyhow!(
             "{}: header does not match the timeseries format of this uam version",
@@ -457,6 +537,7 @@ fn frames_with(
     let (dist0, wind0, pay0) = (col("dist_x"), col("wind_x"), col("payload_x"));
     let (contact, gripper, saturated) = (col("contact_force"), col("gripper"), col("saturated"));
     let meas0 = col("meas_x");
+    let speeds0 = with_speeds.then(|| col(ROTOR_SPEEDS[0]));
     let width = layout.names.len();
     let mut rows = 0;
     for (n, line) in lines.enumerate() {
@@ -543,6 +624,19 @@ fn frames_with(
                 Measurement::from_signals(num(time)?, &m)
             },
             onboard: None,
+            rotor_speeds: match speeds0 {
+                Some(at) if !cells[at..at + 8].iter().all(|c| c.is_empty()) => {
+                    let mut v = [0.0; 8];
+                    for (k, x) in v.iter_mut().enumerate() {
+                        *x = num(at + k)?;
+                    }
+                    Some(RotorSpeeds {
+                        commanded: [v[0], v[1], v[2], v[3]],
+                        actual: [v[4], v[5], v[6], v[7]],
+                    })
+                }
+                _ => None,
+            },
         };
         f(frame)?;
         rows += 1;
@@ -573,6 +667,7 @@ mod tests {
             saturated: t > 1.0,
             measured: Measurement::from_signals(t, &std::array::from_fn(|i| t - i as f64 * 0.25)),
             onboard: None,
+            rotor_speeds: None,
         }
     }
 
@@ -588,6 +683,11 @@ mod tests {
         assert_eq!(read(&p, None).unwrap(), frames);
         let _ = std::fs::remove_file(p);
     }
+
+    const ONBOARD: ColumnSet = ColumnSet {
+        rotor_speeds: false,
+        onboard: true,
+    };
 
     fn onboard_record(t: f64, with_pose: bool) -> OnboardFrame {
         use uam_model::readings::{Estimate, ImuSample, PoseSample, PoseSourceKind};
@@ -646,15 +746,15 @@ mod tests {
         for_each_onboard_value(frames[5].onboard.as_ref(), |_| n += 1);
         assert_eq!(n, onboard_columns().len());
         let p = tmp("onboard");
-        let mut w = Writer::create_for(&p, true).unwrap();
+        let mut w = Writer::create_with(&p, ONBOARD).unwrap();
         for f in &frames {
             w.write(f).unwrap();
         }
         w.finish().unwrap();
         let text = std::fs::read_to_string(&p).unwrap();
         let mut lines = text.lines();
-        assert_eq!(lines.next().unwrap(), columns_for(true).join(","));
-        let header = columns_for(true);
+        assert_eq!(lines.next().unwrap(), columns_for(ONBOARD).join(","));
+        let header = columns_for(ONBOARD);
         let at = |name: &str| header.iter().position(|c| c == name).unwrap();
         for (k, line) in lines.enumerate() {
             let cells: Vec<&str> = line.split(',').collect();
@@ -674,6 +774,45 @@ mod tests {
             })
             .collect();
         assert_eq!(back, paper);
+        let _ = std::fs::remove_file(p);
+    }
+
+    /// A run with actuator dynamics: 8 more columns at the end, empty in the first row (no
+    /// period yet), read back as they were; the other columns as in a run without them.
+    #[test]
+    fn rotor_speed_columns_read_back_and_are_absent_without_dynamics() {
+        let frames: Vec<Frame> = (0..20)
+            .map(|k| Frame {
+                rotor_speeds: (k > 0).then(|| RotorSpeeds {
+                    commanded: std::array::from_fn(|j| 400.0 + k as f64 + j as f64 * 0.1),
+                    actual: std::array::from_fn(|j| 399.0 + k as f64 - j as f64 * 0.1),
+                }),
+                ..frame(k as f64 * 0.1)
+            })
+            .collect();
+        let p = tmp("speeds");
+        write(&p, &frames).unwrap();
+        let text = std::fs::read_to_string(&p).unwrap();
+        let header = text.lines().next().unwrap();
+        assert_eq!(header, columns_with(true).join(","));
+        assert!(
+            header.ends_with(
+                "omega1_cmd,omega2_cmd,omega3_cmd,omega4_cmd,omega1,omega2,omega3,omega4"
+            )
+        );
+        assert!(text.lines().nth(1).unwrap().ends_with(",,,,,,,,"));
+        assert_eq!(read(&p, None).unwrap(), frames);
+        let plain: Vec<Frame> = frames
+            .iter()
+            .map(|f| Frame {
+                rotor_speeds: None,
+                ..*f
+            })
+            .collect();
+        write(&p, &plain).unwrap();
+        let text = std::fs::read_to_string(&p).unwrap();
+        assert_eq!(text.lines().next().unwrap(), columns().join(","));
+        assert_eq!(read(&p, None).unwrap(), plain);
         let _ = std::fs::remove_file(p);
     }
 

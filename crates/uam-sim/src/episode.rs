@@ -432,6 +432,7 @@ impl<'a> Episode<'a> {
                 saturated: d.saturated,
                 measured: o.measurement,
                 onboard,
+                rotor_speeds: self.state.rotor_speeds,
             };
             observer.frame(k as u64, &frame);
             self.out.frames_logged += 1;

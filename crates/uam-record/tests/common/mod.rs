@@ -80,6 +80,7 @@ pub fn frames(n: usize, dt: f64) -> Vec<Frame> {
                 saturated: i % 500 == 0,
                 measured: Default::default(),
                 onboard: None,
+                rotor_speeds: None,
             }
         })
         .collect()

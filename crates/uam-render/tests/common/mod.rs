@@ -44,6 +44,7 @@ pub fn hover_frame(robot: &RobotModel, time: f64) -> Frame {
         saturated: false,
         measured: Default::default(),
         onboard: None,
+        rotor_speeds: None,
     }
 }
 
