@@ -35,6 +35,24 @@ pub enum ControlError {
         /// Why.
         detail: String,
     },
+    /// A task-space path segment has a bad number (`field` is e.g. `segment[2].max_speed`).
+    #[error("invalid path `{field}`: {detail}")]
+    InvalidPath {
+        /// Dotted path of the field (e.g. `segment[2].radius`).
+        field: String,
+        /// What is wrong.
+        detail: String,
+    },
+    /// A task-space path jumps where segment `segment` joins the one before it.
+    #[error("path segment {segment} does not start where segment {} ends: its {quantity} jumps by {gap:e}", segment - 1)]
+    PathDiscontinuity {
+        /// Index of the later segment.
+        segment: usize,
+        /// What jumps, with its unit.
+        quantity: String,
+        /// Size of the jump (in that unit).
+        gap: f64,
+    },
     /// An error of the model.
     #[error(transparent)]
     Model(#[from] uam_model::ModelError),

@@ -8,6 +8,8 @@
 //! - [`controller`]: [`DobController`], the DOb-FLC and the DOb-PD baseline, implementing
 //!   [`uam_model::Controller`];
 //! - [`trajectory`]: minimum-jerk end-effector paths mapped by the IK to joint references;
+//! - [`path`]: task-space tool paths (line, arc, circle, figure-eight segments from
+//!   [`path_segment`], timed by [`time_scaling`]), sampled as pose, twist and acceleration;
 //! - [`config`]: typed, validated settings with stated defaults.
 //!
 //! Depends on the model crate only; knows nothing of the physics engine or any visualizer.
@@ -19,9 +21,14 @@ pub mod controller;
 pub mod error;
 pub mod fuzzy;
 pub mod observer;
+pub mod path;
+pub mod path_segment;
+pub mod time_scaling;
 pub mod trajectory;
 
 pub use config::{ControllerConfig, ControllerKind};
 pub use controller::DobController;
 pub use error::ControlError;
+pub use path::TaskPath;
+pub use path_segment::{PathSegment, ToolOrientation};
 pub use trajectory::{JointTrajectory, TaskTrajectory, Waypoint};

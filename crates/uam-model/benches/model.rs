@@ -1,4 +1,5 @@
-//! Criterion benchmarks of the analytic model: FK, IK, M + C qd + G, forward dynamics and one
+//! Criterion benchmarks of the analytic model: FK, IK, the tool Jacobian (alone, and with its
+//! bias acceleration), M + C qd + G, forward dynamics and one
 //! 1 ms RK4 step of the analytic plant.
 #![allow(missing_docs)]
 
@@ -8,7 +9,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use uam_model::plant::AnalyticPlant;
 use uam_model::{
     Dynamics, RobotModel, Vector6, Vector8, bundled_robot_path, forward_kinematics,
-    inverse_kinematics,
+    inverse_kinematics, tool_differential, tool_jacobian,
 };
 
 fn benches(c: &mut Criterion) {
@@ -28,6 +29,12 @@ fn benches(c: &mut Criterion) {
                 black_box(&pose.rotation),
             )
         })
+    });
+    c.bench_function("tool_jacobian", |b| {
+        b.iter(|| tool_jacobian(black_box(&robot), black_box(&q)))
+    });
+    c.bench_function("tool_differential", |b| {
+        b.iter(|| tool_differential(black_box(&robot), black_box(&q), black_box(&qd)))
     });
     c.bench_function("dynamics_terms_m_cqd_g", |b| {
         b.iter(|| dynamics.terms(black_box(&q), black_box(&qd)))

@@ -6,6 +6,8 @@
 //!
 //! - [`kinematics`]: forward kinematics, Eq. 1-3 (and Eq. 6 written out);
 //! - [`inverse_kinematics`]: Eq. 7-14, all three cases;
+//! - [`differential_kinematics`]: the tool's 6x8 geometric Jacobian `J(q)` (world-frame linear
+//!   and angular velocity per `q_dot`) at any attitude, and its bias acceleration `J_dot q_dot`;
 //! - [`dynamics`]: the exact Lagrangian M, C, G of Eq. 30, optionally with a payload, and
 //!   forward dynamics ([`cholesky`]: the fixed-size factorisation of M);
 //! - [`rotor`] and [`actuation`]: Eq. 23-29 and N, H, B of Eq. 31-32;
@@ -28,6 +30,7 @@
 
 pub mod actuation;
 pub mod cholesky;
+pub mod differential_kinematics;
 pub mod dynamics;
 pub mod error;
 pub mod fixed_len;
@@ -47,6 +50,7 @@ pub mod rotor;
 pub mod sensors;
 pub mod wind;
 
+pub use differential_kinematics::{Matrix6x8, ToolDifferential, tool_differential, tool_jacobian};
 pub use dynamics::{Dynamics, DynamicsTerms, Evaluation, Payload};
 pub use error::ModelError;
 pub use interface::{ControlOutput, Controller, Diagnostics, Measurement, Reference};
