@@ -444,7 +444,7 @@ fn check_join(k: usize, end: &TaskSample, start: &TaskSample) -> Result<(), Cont
         ),
     ];
     for (quantity, gap) in gaps {
-        if !(gap <= JOIN_TOLERANCE) {
+        if gap.is_nan() || gap > JOIN_TOLERANCE {
             return Err(ControlError::PathDiscontinuity {
                 segment: k,
                 quantity: quantity.into(),
