@@ -1,7 +1,8 @@
 //! Trapezoidal time scaling: a path parameter `s(t)` that covers a distance `D` from rest to
 //! rest with constant acceleration `a`, an optional cruise at rate `v`, and constant
 //! deceleration `a` (a triangle when `D < v^2 / a`). `s_dot` is continuous and bounded by `v`;
-//! `s_ddot` is piecewise constant (`+a`, `0`, `-a`), so the jerk is not limited.
+//! `s_ddot` is piecewise constant (`+a`, `0`, `-a`), so the jerk is not limited. The one
+//! exception, [`Trapezoid::cruising`] with no ramp, moves at `v` from its start to its end.
 //!
 //! Units follow the parameter: metres of arc length for lines and arcs, radians of phase for
 //! the periodic segments (then `v` is rad/s and `a` rad/s^2).
@@ -17,7 +18,7 @@ pub struct Scaled {
     pub accel: f64,
 }
 
-/// A rest-to-rest trapezoidal velocity profile over `[0, duration]`.
+/// A trapezoidal velocity profile over `[0, duration]` (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Trapezoid {
     distance: f64,

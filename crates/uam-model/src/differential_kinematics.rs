@@ -22,7 +22,8 @@
 //!
 //! The bias `J_dot q_dot` is the tool's acceleration at `q_ddot = 0`, evaluated from the frames'
 //! velocities (each joint axis turns with its parent body), not by differentiating `J`.
-//! Nothing here is singular except where `W` is (`cos(theta) = 0`, ZYX gimbal lock).
+//! Both are evaluated without a division, so they are defined at every `q`; `J` loses rank
+//! where `W` does (`cos(theta) = 0`, the ZYX chart's gimbal lock).
 
 use nalgebra::{SMatrix, Vector3};
 
