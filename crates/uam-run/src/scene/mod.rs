@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 use uam_control::ControllerConfig;
+use uam_control::path_segment::PathSegment;
 use uam_control::trajectory::Waypoint;
 use uam_model::sensors::NoiseConfig;
 use uam_model::wind::WindConfig;
@@ -80,6 +81,17 @@ pub struct ActuatorEvent {
     pub time: f64,
     /// Factor on every element of N (1 = nominal).
     pub scale: f64,
+}
+
+/// A task-space tool path (`[[path.segment]]`, see `uam_control::path`): parsed and checked
+/// when the scene is read, but not yet followed by any controller (the waypoints steer the
+/// tool).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PathConfig {
+    /// The segments in the order they are flown (`type = "line" | "arc" | "circle" |
+    /// "figure-eight"`).
+    pub segment: Vec<PathSegment>,
 }
 
 /// The initial state.
@@ -195,6 +207,9 @@ pub struct Scene {
     pub gripper_events: Vec<GripperEvent>,
     /// End-effector waypoints.
     pub waypoints: Vec<Waypoint>,
+    /// A task-space tool path, checked but not yet followed (none by default).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub path: Option<PathConfig>,
     /// When a run counts as diverged.
     #[serde(default)]
     pub limits: DivergenceLimits,

@@ -1,6 +1,7 @@
 //! The checks of a scene that need no robot: every value's range (docs/scenes.md), the
-//! waypoints' order, the events' times.
+//! waypoints' order, the events' times, the tool path's segments.
 
+use uam_control::{ControlError, TaskPath};
 use uam_model::math::wrap_angle;
 
 use super::{EngineKind, FieldError, MAX_NAME_CHARS, Scene};
@@ -139,6 +140,9 @@ impl Scene {
                 return err(&f("euler_zyx"), "contains a non-finite number".into());
             }
         }
+        if let Some(p) = &self.path {
+            TaskPath::new(&p.segment).map_err(path_error)?;
+        }
         if let Some(q) = &self.initial.q {
             if let Some(i) = q.iter().position(|x| !x.is_finite()) {
                 return err(
@@ -159,5 +163,18 @@ impl Scene {
             }
         }
         Ok(())
+    }
+}
+
+/// A tool path's error as the failure of its field under `path.`.
+fn path_error(e: ControlError) -> FieldError {
+    match e {
+        ControlError::InvalidPath { field, detail } => {
+            FieldError::new(format!("path.{field}"), detail)
+        }
+        ControlError::PathDiscontinuity { segment, .. } => {
+            FieldError::new(format!("path.segment[{segment}]"), e.to_string())
+        }
+        other => FieldError::new("path", other.to_string()),
     }
 }
