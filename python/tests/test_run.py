@@ -226,8 +226,10 @@ def test_compare_keys_a_users_controller_by_its_name(in_root):
     assert list(res.runs) == ["dob-pd", "mine"]
     assert res.runs["mine"].summary["controller"] == "mine"
     rms = next(r for r in res.table["rows"] if r["metric"] == "rms_z")
-    assert rms["mine"] == res.runs["mine"].summary["rms_error"]["z"]
-    assert rms["dob-pd"] == res.runs["dob-pd"].summary["rms_error"]["z"]
+    # The table is built in Rust from the summaries' JSON text; serde_json's default float
+    # parser may land one ulp from Python's (it is not correctly rounded), hence rel=1e-15.
+    assert rms["mine"] == pytest.approx(res.runs["mine"].summary["rms_error"]["z"], rel=1e-15)
+    assert rms["dob-pd"] == pytest.approx(res.runs["dob-pd"].summary["rms_error"]["z"], rel=1e-15)
     assert rms["mine"] > rms["dob-pd"], "a falling robot tracks z worse than a flying one"
     assert "mine_better" in res.table and "pd_better" in res.table
     assert "| metric | unit | dob-pd | mine | better |" in res.markdown

@@ -9,7 +9,7 @@ import numpy.typing as npt
 _Vector = Union[Sequence[float], npt.NDArray[np.float64]]
 _Path = Union[str, PathLike[str]]
 
-__all__ = ["COORDINATES", "COORDINATE_UNITS", "GraspBatch", "INPUTS", "MEASURED", "Measurement", "Observation", "Onboard", "Reference", "Robot", "Scene", "Sim", "TASK", "TIMESERIES_COLUMNS", "Truth", "__version__", "run", "sweep"]
+__all__ = ["COORDINATES", "COORDINATE_UNITS", "GraspBatch", "INPUTS", "MEASURED", "Measurement", "Observation", "Onboard", "Reference", "Robot", "Scene", "Sim", "TASK", "TIMESERIES_COLUMNS", "Truth", "__version__", "compare_table", "run", "sweep"]
 
 __version__: str
 COORDINATES: List[str]

@@ -301,6 +301,30 @@ const CASES: &[Case] = &[
         &[("command_delay", Some("2"))],
         "command_delay: 2 periods needs actuators = \"dynamic\"",
     ),
+    bad(
+        "motor_time_constant_negative",
+        HOVER,
+        &[
+            ("actuators", Some("\"dynamic\"")),
+            ("motor_time_constant", Some("-0.03")),
+        ],
+        "motor_time_constant: -0.03 s must be finite and in 0..=1 s",
+    ),
+    bad(
+        "motor_time_constant_nan",
+        HOVER,
+        &[
+            ("actuators", Some("\"dynamic\"")),
+            ("motor_time_constant", Some("nan")),
+        ],
+        "motor_time_constant: NaN s must be finite",
+    ),
+    bad(
+        "motor_time_constant_without_dynamic_actuators",
+        HOVER,
+        &[("motor_time_constant", Some("0.03"))],
+        "motor_time_constant: 0.03 s needs actuators = \"dynamic\"",
+    ),
     Case {
         args: &[
             "run",

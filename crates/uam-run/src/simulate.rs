@@ -357,7 +357,11 @@ pub fn build(p: &Prepared) -> anyhow::Result<(Episode<'static>, DobController)> 
     let plant: Box<dyn Plant> = if s.actuators.is_dynamic() {
         let delay = usize::try_from(s.command_delay)
             .map_err(|_| anyhow!("command_delay: {} must be >= 0", s.command_delay))?;
-        let model = ActuatorModel::of_robot(robot, delay)?;
+        let mut model = ActuatorModel::of_robot(robot, delay)?;
+        if let Some(tau) = s.motor_time_constant {
+            model.motors.time_constant_up = tau;
+            model.motors.time_constant_down = tau;
+        }
         Box::new(ActuatedPlant::new(robot, engine, model))
     } else {
         engine

@@ -239,6 +239,11 @@ pub struct Scene {
     /// 0..=`uam_sim::actuated_plant::MAX_COMMAND_DELAY`).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub command_delay: i64,
+    /// The rotor motors' time constant (s), up and down alike, in place of the robot data
+    /// file's `[rotors.dynamics]` ones (`dynamic` only; 0..=1 s): what a sweep over the motor
+    /// lag varies.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub motor_time_constant: Option<f64>,
     /// Initial state.
     #[serde(default)]
     pub initial: InitialState,

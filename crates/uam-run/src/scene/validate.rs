@@ -8,6 +8,9 @@ use uam_model::sensors::NoiseConfig;
 
 use super::{EngineKind, FieldError, MAX_NAME_CHARS, Scene, SensingKind};
 
+/// The longest rotor time constant a scene may set (`motor_time_constant`, s).
+const MAX_MOTOR_TIME_CONSTANT: f64 = 1.0;
+
 impl Scene {
     /// Semantic checks that need no robot (ranges in docs/scenes.md); the error names the
     /// field as a dotted path such as `limits.max_tilt`.
@@ -58,6 +61,20 @@ impl Scene {
                     self.command_delay
                 ),
             );
+        }
+        if let Some(tau) = self.motor_time_constant {
+            if !(tau.is_finite() && (0.0..=MAX_MOTOR_TIME_CONSTANT).contains(&tau)) {
+                return err(
+                    "motor_time_constant",
+                    format!("{tau} s must be finite and in 0..={MAX_MOTOR_TIME_CONSTANT} s"),
+                );
+            }
+            if !self.actuators.is_dynamic() {
+                return err(
+                    "motor_time_constant",
+                    format!("{tau} s needs actuators = \"dynamic\" (ideal rotors have no lag)"),
+                );
+            }
         }
         let control_dt = 1.0 / self.control_rate;
         let ratio = control_dt / self.physics.dt;
