@@ -26,6 +26,9 @@ pub enum ControllerKind {
     DobFlc,
     /// Disturbance observer + PD outer loop (the paper's DOb-PD baseline).
     DobPd,
+    /// Disturbance observer + the task-space law of [`crate::task_space`]: the tool pose fed
+    /// back through the whole robot's differential kinematics at the measured attitude.
+    DobTask,
     /// Test-only (feature `test-controllers`): [`crate::test_controllers`]'s DOb-PD with its
     /// natural frequencies divided by sqrt 2, there to prove that a third kind needs no change
     /// in the comparisons.
@@ -47,6 +50,7 @@ impl ControllerKind {
     pub const ALL: &'static [ControllerKind] = &[
         ControllerKind::DobFlc,
         ControllerKind::DobPd,
+        ControllerKind::DobTask,
         #[cfg(feature = "test-controllers")]
         ControllerKind::DobPdSlow,
     ];
@@ -54,11 +58,12 @@ impl ControllerKind {
     /// The paper's comparison: DOb-FLC against its baseline DOb-PD (the baseline last).
     pub const PAPER_PAIR: [ControllerKind; 2] = [ControllerKind::DobFlc, ControllerKind::DobPd];
 
-    /// The kebab-case name (`dob-flc`, `dob-pd`).
+    /// The kebab-case name (`dob-flc`, `dob-pd`, `dob-task`).
     pub fn name(self) -> &'static str {
         match self {
             ControllerKind::DobFlc => "dob-flc",
             ControllerKind::DobPd => "dob-pd",
+            ControllerKind::DobTask => "dob-task",
             #[cfg(feature = "test-controllers")]
             ControllerKind::DobPdSlow => "dob-pd-slow",
         }
@@ -69,6 +74,7 @@ impl ControllerKind {
         match self {
             ControllerKind::DobFlc => "DOb-FLC",
             ControllerKind::DobPd => "DOb-PD",
+            ControllerKind::DobTask => "DOb-Task",
             #[cfg(feature = "test-controllers")]
             ControllerKind::DobPdSlow => "DOb-PD-slow",
         }
@@ -79,6 +85,7 @@ impl ControllerKind {
         match self {
             ControllerKind::DobFlc => "FLC",
             ControllerKind::DobPd => "PD",
+            ControllerKind::DobTask => "Task",
             #[cfg(feature = "test-controllers")]
             ControllerKind::DobPdSlow => "PD-slow",
         }
@@ -89,6 +96,8 @@ impl ControllerKind {
         match self {
             ControllerKind::DobFlc => GainFamily::Fuzzy,
             ControllerKind::DobPd => GainFamily::Pd,
+            // The task-space law reads the PD gains (see `crate::task_space::gains`).
+            ControllerKind::DobTask => GainFamily::Pd,
             #[cfg(feature = "test-controllers")]
             ControllerKind::DobPdSlow => GainFamily::Pd,
         }
@@ -107,7 +116,7 @@ impl ControllerKind {
         ControllerKind::ALL.iter().copied().find(|k| k.name() == s)
     }
 
-    /// The names of every kind, for error messages: `dob-flc, dob-pd`.
+    /// The names of every kind, for error messages: `dob-flc, dob-pd, dob-task`.
     pub fn names() -> String {
         ControllerKind::ALL
             .iter()
@@ -119,13 +128,15 @@ impl ControllerKind {
 
 /// The `[controller]` section.
 ///
-/// Both controllers share `observer` and `attitude`; `dob-pd` uses `pd` if given, else the PD
+/// Every controller shares `observer` and `attitude`; `dob-pd` uses `pd` if given, else the PD
 /// gains that equal the FLC's small-signal slope at the origin (so the two agree near zero
-/// error): `kp = K_u K_e du/de(0)`, `kd = K_u K_de du/dde(0)`.
+/// error): `kp = K_u K_e du/de(0)`, `kd = K_u K_de du/dde(0)`. `dob-task` reads the same PD
+/// gains (mapped onto the tool's rows by `crate::task_space::gains`) and takes its
+/// acceleration limits from the FLC's `k_u`.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct ControllerConfig {
-    /// `dob-flc` or `dob-pd`.
+    /// `dob-flc`, `dob-pd` or `dob-task`.
     #[serde(rename = "type")]
     pub kind: ControllerKind,
     /// Disturbance observer.

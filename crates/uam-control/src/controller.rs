@@ -25,6 +25,7 @@ use crate::config::{ControllerConfig, ControllerKind, FuzzyGains, PdGains};
 use crate::error::ControlError;
 use crate::fuzzy;
 use crate::observer::DisturbanceObserver;
+use crate::task_space::{self, TaskSpaceLaw};
 
 /// The outer loop of one coordinate set.
 #[derive(Debug, Clone)]
@@ -43,11 +44,13 @@ impl OuterLoop {
     }
 }
 
-/// DOb-FLC or DOb-PD.
+/// DOb-FLC, DOb-PD or DOb-Task (whose x, y, z, psi, theta1, theta2 loops are the task-space
+/// law of [`crate::task_space`], its attitude loops DOb-PD's).
 #[derive(Debug, Clone)]
 pub struct DobController {
     kind: ControllerKind,
     outer: OuterLoop,
+    task: Option<TaskSpaceLaw>,
     observer: DisturbanceObserver,
     allocator: Allocator,
     nominal: Vector8,
@@ -78,16 +81,24 @@ impl DobController {
         let bandwidth = Vector8::from_column_slice(&config.observer.bandwidth);
         let outer = match config.kind {
             ControllerKind::DobFlc => OuterLoop::Fuzzy(config.fuzzy.clone()),
-            ControllerKind::DobPd => OuterLoop::Pd(config.pd_gains()),
+            ControllerKind::DobPd | ControllerKind::DobTask => OuterLoop::Pd(config.pd_gains()),
             #[cfg(feature = "test-controllers")]
             ControllerKind::DobPdSlow => {
                 OuterLoop::Pd(crate::test_controllers::slow(&config.pd_gains()))
             }
         };
+        let task = (config.kind == ControllerKind::DobTask).then(|| {
+            TaskSpaceLaw::new(
+                &robot,
+                task_space::gains(&config.pd_gains()),
+                task_space::acceleration_limits(&config.fuzzy),
+            )
+        });
         let filter = CommandFilter::new(config.attitude.filter_frequency, dt);
         Ok(Self {
             kind: config.kind,
             outer,
+            task,
             observer: DisturbanceObserver::new(bandwidth, nominal, dt),
             allocator: Allocator::new(&robot),
             nominal,
@@ -112,6 +123,9 @@ impl Controller for DobController {
 
     fn reset(&mut self) {
         self.observer.reset();
+        if let Some(t) = &mut self.task {
+            t.reset();
+        }
         for f in &mut self.filters {
             f.reset();
         }
@@ -138,14 +152,18 @@ impl Controller for DobController {
         qdd_meas.fixed_rows_mut::<3>(0).copy_from(&acc);
         let d = *self.observer.update(&self.applied, &qdd_meas, &qd);
 
-        // Outer loops of the directly tracked coordinates.
+        // Outer loops of the directly tracked coordinates, or the task-space law in their place.
         let mut a = Vector8::zeros();
-        for i in [0, 1, 2, 3, 6, 7] {
-            let mut e = r.q[i] - q[i];
-            if i == 3 {
-                e = wrap_angle(e);
+        if let Some(task) = &self.task {
+            a = task.command(&q, &qd, r).acceleration;
+        } else {
+            for i in [0, 1, 2, 3, 6, 7] {
+                let mut e = r.q[i] - q[i];
+                if i == 3 {
+                    e = wrap_angle(e);
+                }
+                a[i] = r.qdd[i] + self.outer.feedback(i, e, r.qd[i] - qd[i]);
             }
-            a[i] = r.qdd[i] + self.outer.feedback(i, e, r.qd[i] - qd[i]);
         }
         // x, y -> phi_des, theta_des (Eq. 33-34).
         let force = Vector3::new(
@@ -159,6 +177,9 @@ impl Controller for DobController {
         let (phi_r, phi_rd, phi_rdd) = self.filters[1].update(phi_raw);
         a[4] = theta_rdd + self.outer.feedback(4, theta_r - q[4], theta_rd - qd[4]);
         a[5] = phi_rdd + self.outer.feedback(5, phi_r - q[5], phi_rd - qd[5]);
+        if let Some(task) = &mut self.task {
+            task.set_tilt_acceleration(a[4], a[5]);
+        }
 
         // Eq. 39 on the actuated coordinates, mapped through B(q) at the measured attitude.
         let tau = self.nominal.component_mul(&a) + d;

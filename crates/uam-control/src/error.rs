@@ -53,6 +53,17 @@ pub enum ControlError {
         /// Size of the jump (in that unit).
         gap: f64,
     },
+    /// A tool path leaves the set the robot can follow (no IK solution within the joint
+    /// limits, or the arm's singularity) or does not start where the waypoints end.
+    #[error("path segment {segment}, {time:.3} s into the path: {detail}")]
+    UnreachablePath {
+        /// Time since the path's start (s).
+        time: f64,
+        /// The segment flown then.
+        segment: usize,
+        /// Why.
+        detail: String,
+    },
     /// An error of the model.
     #[error(transparent)]
     Model(#[from] uam_model::ModelError),

@@ -5,8 +5,10 @@
 //! - [`fuzzy`]: the Mamdani FLC of Sec. 5.2 and Table 1, with an exact centroid;
 //! - [`attitude`]: Eq. 33-34 and the attitude command filter;
 //! - [`allocation`]: `B = H N` with thrust-first saturation;
-//! - [`controller`]: [`DobController`], the DOb-FLC and the DOb-PD baseline, implementing
-//!   [`uam_model::Controller`];
+//! - [`controller`]: [`DobController`], the DOb-FLC, the DOb-PD baseline and DOb-Task,
+//!   implementing [`uam_model::Controller`];
+//! - [`task_space`]: DOb-Task's outer law, the tool pose through the differential kinematics
+//!   at the measured attitude;
 //! - [`trajectory`]: minimum-jerk end-effector paths mapped by the IK to joint references;
 //! - [`path`]: task-space tool paths (line, arc, circle, figure-eight segments from
 //!   [`path_segment`], timed by [`time_scaling`]), sampled as pose, twist and acceleration;
@@ -23,6 +25,7 @@ pub mod fuzzy;
 pub mod observer;
 pub mod path;
 pub mod path_segment;
+pub mod task_space;
 #[cfg(feature = "test-controllers")]
 pub mod test_controllers;
 pub mod time_scaling;

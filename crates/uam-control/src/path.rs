@@ -14,7 +14,8 @@
 //! acceleration are those of `R(t)` (`R_dot = skew(omega) R`, world frame). Before `t = 0` the
 //! path holds its first pose at rest, after its end its last pose at rest.
 //!
-//! Not yet followed by any controller: the task-space controller that reads it comes later.
+//! A scene flies it after its waypoints ([`crate::trajectory::JointTrajectory::with_path`]);
+//! `dob-task` ([`crate::task_space`]) follows it in task space.
 
 use nalgebra::{Matrix3, Vector3};
 use uam_model::math::{euler_zyx, rotation_zyx};

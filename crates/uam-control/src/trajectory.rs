@@ -20,6 +20,7 @@ use uam_model::robot::Eq6Lengths;
 use uam_model::{Reference, RobotModel, SharedRobot, Vector8};
 
 use crate::error::ControlError;
+use crate::path::TaskPath;
 
 /// One timed end-effector pose.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
@@ -171,10 +172,12 @@ impl TaskTrajectory {
     }
 }
 
-/// The joint-space reference of a task-space trajectory.
+/// The joint-space reference of a task-space trajectory: the waypoints, then (if given) a tool
+/// path ([`TaskPath`]) that starts at the last waypoint's time and pose.
 #[derive(Debug, Clone)]
 pub struct JointTrajectory {
     task: TaskTrajectory,
+    path: Option<(TaskPath, f64)>,
     robot: Arc<RobotModel>,
     lengths: Eq6Lengths,
     previous: Option<Vector8>,
@@ -191,6 +194,13 @@ pub struct ReferenceSample {
 
 /// Below this `|sin(theta1)|` the ZXZ rates are singular (cases 2 and 3 of the IK).
 const MIN_SIN_THETA1: f64 = 1e-3;
+
+/// The step (s) at which [`JointTrajectory::with_path`] checks a path's reachability.
+pub const PATH_CHECK_STEP: f64 = 0.01;
+
+/// How far (m; Frobenius norm of the rotation difference; m/s + rad/s) a path's start may be
+/// from the last waypoint's pose and from rest.
+pub const PATH_START_TOLERANCE: f64 = 1e-6;
 
 impl JointTrajectory {
     /// Maps `task` through the robot's IK; every waypoint must have a solution within the
@@ -229,10 +239,96 @@ impl JointTrajectory {
         }
         Ok(Self {
             task,
+            path: None,
             lengths: robot.lengths,
             robot,
             previous: None,
         })
+    }
+
+    /// Appends `path` after the last waypoint: it starts at that waypoint's time, must start at
+    /// its pose and at rest, and must stay reachable: every [`PATH_CHECK_STEP`] s of it (and its
+    /// end) has an IK solution within the joint limits, away from the arm's singularity (the
+    /// branch nearest the one before), with the tool and the body above the ground (z > 0);
+    /// else [`ControlError::UnreachablePath`] names the time (s from the path's start) and the
+    /// segment.
+    pub fn with_path(mut self, path: TaskPath) -> Result<Self, ControlError> {
+        let last = self.task.waypoints().len() - 1;
+        let start = self.task.waypoints()[last].time;
+        let hold = self.task.sample(start);
+        let first = path.sample(0.0);
+        let unreachable = |time: f64, segment: usize, detail: String| -> ControlError {
+            ControlError::UnreachablePath {
+                time,
+                segment,
+                detail,
+            }
+        };
+        let gap = (first.position - hold.position).norm();
+        let turn = (first.rotation - hold.rotation).norm();
+        if gap > PATH_START_TOLERANCE || turn > PATH_START_TOLERANCE {
+            return Err(unreachable(
+                0.0,
+                0,
+                format!(
+                    "the path must start at the last waypoint's pose (waypoint {last}): it starts \
+                     {gap:.3e} m and |R_a - R_b| = {turn:.3e} away"
+                ),
+            ));
+        }
+        let moving = path.sample_segment(0, 0.0).map_or(0.0, |s| {
+            s.velocity.norm() + s.angular_velocity.norm()
+        });
+        if moving > PATH_START_TOLERANCE {
+            return Err(unreachable(
+                0.0,
+                0,
+                format!(
+                    "the path must start at rest after the waypoints (speed {moving:.3e}; give \
+                     a circle or figure-eight a `ramp`)"
+                ),
+            ));
+        }
+        self.path = Some((path, start));
+        self.check_path()?;
+        Ok(self)
+    }
+
+    /// Samples the whole path (see [`JointTrajectory::with_path`]).
+    fn check_path(&mut self) -> Result<(), ControlError> {
+        let Some((path, start)) = self.path.clone() else {
+            return Ok(());
+        };
+        let n = (path.duration() / PATH_CHECK_STEP).ceil() as usize;
+        self.previous = None;
+        let mut k = 0;
+        for i in 0..=n {
+            let t = (i as f64 * PATH_CHECK_STEP).min(path.duration());
+            while path
+                .segment_start(k + 1)
+                .is_some_and(|s| s <= t)
+            {
+                k += 1;
+            }
+            let detail = match self.sample(start + t) {
+                Err(e) => Some(e.to_string()),
+                Ok(s) if s.task.position.z <= 0.0 || s.reference.q[2] <= 0.0 => Some(format!(
+                    "the tool (z = {:.4} m) or the body (z = {:.4} m) goes below the ground",
+                    s.task.position.z, s.reference.q[2]
+                )),
+                Ok(_) => None,
+            };
+            if let Some(detail) = detail {
+                self.previous = None;
+                return Err(ControlError::UnreachablePath {
+                    time: t,
+                    segment: k,
+                    detail,
+                });
+            }
+        }
+        self.previous = None;
+        Ok(())
     }
 
     /// The task-space trajectory.
@@ -245,10 +341,18 @@ impl JointTrajectory {
         self.previous = None;
     }
 
+    /// The tool's reference at `t`: the waypoints', then the path's.
+    fn task_at(&self, t: f64) -> TaskSample {
+        match &self.path {
+            Some((path, start)) if t > *start => path.sample(t - start),
+            _ => self.task.sample(t),
+        }
+    }
+
     /// The reference at time `t`, picking the IK branch (within limits) nearest the previous
     /// sample's.
     pub fn sample(&mut self, t: f64) -> Result<ReferenceSample, ControlError> {
-        let task = self.task.sample(t);
+        let task = self.task_at(t);
         let sol = inverse_kinematics(&self.robot, &task.position, &task.rotation)?;
         let distance = |a: &Vector8, b: &Vector8| {
             [3, 6, 7]
