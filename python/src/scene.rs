@@ -27,7 +27,7 @@ pub(crate) fn controller_kind(name: &str) -> anyhow::Result<ControllerKind> {
         .ok_or_else(|| anyhow!("controller `{name}`: expected {}", kinds_text()))
 }
 
-/// Every controller kind's name in backticks: `` `dob-flc` or `dob-pd` ``.
+/// Every controller kind's name in backticks: `` `dob-flc`, `dob-pd` or `dob-task` ``.
 fn kinds_text() -> String {
     let names: Vec<String> = ControllerKind::ALL
         .iter()
@@ -130,7 +130,7 @@ impl Scene {
         self.prepared.scene.seed
     }
 
-    /// `dob-flc` or `dob-pd`.
+    /// `dob-flc`, `dob-pd` or `dob-task`.
     #[getter]
     fn controller(&self) -> &'static str {
         self.prepared.controller.kind.name()

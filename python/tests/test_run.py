@@ -99,7 +99,7 @@ def test_a_typo_in_a_key_is_refused(tmp_path, in_root):
 @pytest.mark.parametrize(
     "overrides, message",
     [
-        ({"controller": "dob-lqr"}, "controller `dob-lqr`: expected `dob-flc` or `dob-pd`"),
+        ({"controller": "dob-lqr"}, "controller `dob-lqr`: expected `dob-flc`, `dob-pd` or `dob-task`"),
         ({"engine": "mujoco"}, "engine `mujoco`: expected `rapier` or `analytic`"),
         ({"duration": -1.0}, "--duration -1: must be a positive number of seconds"),
         ({"gains": "missing-gains.toml"}, "missing-gains.toml"),

@@ -70,7 +70,7 @@ fn max_factor(s: &str) -> Result<f64, String> {
 pub(crate) struct TuneArgs {
     /// Scene file (TOML).
     scene: PathBuf,
-    /// Whose gains: dob-flc or dob-pd.
+    /// Whose gains: dob-flc, dob-pd or dob-task.
     #[arg(long, value_parser = clap::builder::EnumValueParser::<ControllerArg>::new().map(|c| c.0))]
     controller: ControllerKind,
     /// Output folder (created; the same command on the same folder resumes).

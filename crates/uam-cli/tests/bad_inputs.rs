@@ -40,6 +40,7 @@ const HOVER: Option<&str> = Some("scenes/hover.toml");
 const PICK: Option<&str> = Some("scenes/pick_and_place_calm.toml");
 const PAPER: Option<&str> = Some("scenes/paper.toml");
 const ONBOARD: Option<&str> = Some("scenes/onboard.toml");
+const CIRCLE: Option<&str> = Some("scenes/circle.toml");
 
 /// A scene row: `scene` edited by `edits`, run, refused with exit 2 saying `says`.
 const fn bad(
@@ -549,6 +550,28 @@ const CASES: &[Case] = &[
             Some("[0.6261763646268836, -0.73979851437992, 0.7502508580585278]"),
         )],
         "waypoints[0]: waypoint 0 (t = 0 s) is unreachable",
+    ),
+    bad(
+        "path_starts_off_the_last_waypoint",
+        CIRCLE,
+        &[("path.segment[0].center", Some("[-0.3, 0.1, 0.8]"))],
+        "path.segment[0]: path segment 0, 0.000 s into the path: the path must start at the last waypoint's pose",
+    ),
+    bad(
+        "path_starts_moving",
+        CIRCLE,
+        &[("path.segment[0].ramp", Some("0.0"))],
+        "path.segment[0]: path segment 0, 0.000 s into the path: the path must start at rest",
+    ),
+    bad(
+        "path_goes_below_the_ground",
+        CIRCLE,
+        &[
+            ("path.segment[0].center", Some("[-0.9, 0.0, 0.8]")),
+            ("path.segment[0].radius", Some("0.9")),
+            ("path.segment[0].normal", Some("[0.0, 1.0, 0.0]")),
+        ],
+        "goes below the ground",
     ),
     bad(
         "gripper_event_after_duration",

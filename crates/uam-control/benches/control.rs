@@ -1,4 +1,4 @@
-//! Criterion benchmarks: one FLC evaluation and one whole controller step (DOB + 8 outer loops
+//! Criterion benchmarks: one FLC evaluation and one whole controller step per kind (DOB + the outer loops
 //! + Eq. 33-34 + allocation).
 #![allow(missing_docs)]
 
@@ -31,7 +31,11 @@ fn benches(c: &mut Criterion) {
     let mut r = Reference::default();
     r.q[2] = 1.0;
     r.q[6] = 1.57;
-    for kind in [ControllerKind::DobFlc, ControllerKind::DobPd] {
+    for kind in [
+        ControllerKind::DobFlc,
+        ControllerKind::DobPd,
+        ControllerKind::DobTask,
+    ] {
         let mut ctl = DobController::new(&robot, &ControllerConfig::new(kind), 1e-3).unwrap();
         c.bench_function(&format!("controller_step_{}", kind.name()), |b| {
             b.iter(|| ctl.step(black_box(&m), black_box(&r)))

@@ -123,9 +123,6 @@ impl Controller for DobController {
 
     fn reset(&mut self) {
         self.observer.reset();
-        if let Some(t) = &mut self.task {
-            t.reset();
-        }
         for f in &mut self.filters {
             f.reset();
         }
@@ -177,9 +174,6 @@ impl Controller for DobController {
         let (phi_r, phi_rd, phi_rdd) = self.filters[1].update(phi_raw);
         a[4] = theta_rdd + self.outer.feedback(4, theta_r - q[4], theta_rd - qd[4]);
         a[5] = phi_rdd + self.outer.feedback(5, phi_r - q[5], phi_rd - qd[5]);
-        if let Some(task) = &mut self.task {
-            task.set_tilt_acceleration(a[4], a[5]);
-        }
 
         // Eq. 39 on the actuated coordinates, mapped through B(q) at the measured attitude.
         let tau = self.nominal.component_mul(&a) + d;

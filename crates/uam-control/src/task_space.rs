@@ -11,13 +11,15 @@
 //! ```text
 //! e   = [p_r - p;  1/2 sum_i R[:,i] x R_r[:,i]]             (m; rad, world frame)
 //! A_d = A_r + K_d (V_r - J q_dot) + K_p e                    (m/s^2; rad/s^2)
-//! J_a q_ddot_a = A_d - J_dot q_dot - J_u q_ddot_u            (6 x 6)
+//! J_a q_ddot_a = A_d - J_dot q_dot                           (6 x 6)
 //! ```
 //!
 //! `q_a = [x, y, z, psi, theta1, theta2]` are the coordinates the law commands (the body's
 //! position through the attitude loops, Eq. 33-34), `q_u = [theta, phi]` the underactuated
 //! tilt, a measured disturbance: its angles enter through `J` and the error, its rates through
-//! `J_dot q_dot`, its acceleration as the attitude loops' command of the period before. `J_a`
+//! `J_dot q_dot`; its acceleration is not fed forward (`J_u q_ddot_u` is left to the feedback:
+//! feeding the attitude loops' command through the arm made the coupled loops oscillate in
+//! simulation, docs/control.md). `J_a`
 //! is square, so the redundancy is resolved by construction: the arm's two joints and the yaw
 //! hold the tool's orientation (whatever the tilt), the body's position what is left of the
 //! tool's position. It is solved by damped least squares ([`DAMPING`]), so a reference near the
@@ -52,11 +54,13 @@ pub struct TaskGains {
 
 /// The law's gains from the PD gains `g` (of `q`'s eight coordinates): the tool's position
 /// rows take x's, y's and z's (the body carries the tool's position), its three orientation
-/// rows theta1's (the arm carries its orientation). psi's and theta2's are not read.
+/// rows psi's (default omega = 4 rad/s: the joint loops' 12 rad/s on the tool's orientation,
+/// which the measured tilt enters, oscillated in simulation). theta1's and theta2's are not
+/// read.
 pub fn gains(g: &PdGains) -> TaskGains {
     TaskGains {
-        kp: [g.kp[0], g.kp[1], g.kp[2], g.kp[6], g.kp[6], g.kp[6]],
-        kd: [g.kd[0], g.kd[1], g.kd[2], g.kd[6], g.kd[6], g.kd[6]],
+        kp: [g.kp[0], g.kp[1], g.kp[2], g.kp[3], g.kp[3], g.kp[3]],
+        kd: [g.kd[0], g.kd[1], g.kd[2], g.kd[3], g.kd[3], g.kd[3]],
     }
 }
 
@@ -79,13 +83,12 @@ pub struct TaskCommand {
     pub scale: f64,
 }
 
-/// The law's settings and its one piece of state (the tilt's last commanded acceleration).
+/// The law's settings (it holds no state).
 #[derive(Debug, Clone)]
 pub struct TaskSpaceLaw {
     robot: Arc<RobotModel>,
     gains: TaskGains,
     max_acceleration: Vector8,
-    tilt_acceleration: [f64; 2],
 }
 
 impl TaskSpaceLaw {
@@ -96,19 +99,7 @@ impl TaskSpaceLaw {
             robot: robot.shared(),
             gains,
             max_acceleration,
-            tilt_acceleration: [0.0; 2],
         }
-    }
-
-    /// Forgets the tilt's acceleration.
-    pub fn reset(&mut self) {
-        self.tilt_acceleration = [0.0; 2];
-    }
-
-    /// Records the attitude loops' commanded `[theta_ddot, phi_ddot]` (rad/s^2), used as the
-    /// tilt's acceleration at the next step.
-    pub fn set_tilt_acceleration(&mut self, theta: f64, phi: f64) {
-        self.tilt_acceleration = [theta, phi];
     }
 
     /// The commanded accelerations at the measured `q`, `qd` for the reference `r`.
@@ -133,9 +124,6 @@ impl TaskSpaceLaw {
         let mut b = goal_acc - diff.bias;
         for k in 0..6 {
             b[k] += self.gains.kd[k] * dv[k] + self.gains.kp[k] * error[k];
-        }
-        for (col, acc) in [(4, self.tilt_acceleration[0]), (5, self.tilt_acceleration[1])] {
-            b -= diff.jacobian.column(col) * acc;
         }
         let mut ja = SMatrix::<f64, 6, 6>::zeros();
         for (k, &c) in COMMANDED.iter().enumerate() {
@@ -190,14 +178,13 @@ mod tests {
     }
 
     /// The commanded accelerations give the tool exactly the acceleration the law asks for:
-    /// `J q_ddot + J_dot q_dot = A_r + K_d (V_r - V) + K_p e`, with the tilt's acceleration in
-    /// `q_ddot`, checked against the tool's acceleration computed independently from the FK by
+    /// `J q_ddot + J_dot q_dot = A_r + K_d (V_r - V) + K_p e` (the tilt's acceleration zero),
+    /// checked against the tool's acceleration computed independently from the FK by
     /// finite differences along the state's motion.
     #[test]
     fn the_commanded_accelerations_give_the_tool_the_acceleration_the_law_asks_for() {
         let robot = robot();
-        let mut l = law(&robot, 1e9);
-        l.set_tilt_acceleration(0.7, -0.4);
+        let l = law(&robot, 1e9);
         let (q, qd) = state();
         // A reference off the state, moving.
         let mut r = Reference::default();
@@ -206,9 +193,7 @@ mod tests {
         r.qdd = Vector8::from_column_slice(&[0.1, -0.1, 0.0, 0.05, 0.0, 0.0, -0.2, 0.3]);
         let c = l.command(&q, &qd, &r);
         assert_eq!(c.scale, 1.0);
-        let mut qdd = c.acceleration;
-        qdd[4] = 0.7;
-        qdd[5] = -0.4;
+        let qdd = c.acceleration;
         // The tool's linear acceleration from the FK by central differences of q(t) =
         // q + qd t + qdd t^2 / 2 (independent of the Jacobian code).
         let h = 1e-4;

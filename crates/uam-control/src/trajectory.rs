@@ -276,9 +276,9 @@ impl JointTrajectory {
                 ),
             ));
         }
-        let moving = path.sample_segment(0, 0.0).map_or(0.0, |s| {
-            s.velocity.norm() + s.angular_velocity.norm()
-        });
+        let moving = path
+            .sample_segment(0, 0.0)
+            .map_or(0.0, |s| s.velocity.norm() + s.angular_velocity.norm());
         if moving > PATH_START_TOLERANCE {
             return Err(unreachable(
                 0.0,
@@ -304,10 +304,7 @@ impl JointTrajectory {
         let mut k = 0;
         for i in 0..=n {
             let t = (i as f64 * PATH_CHECK_STEP).min(path.duration());
-            while path
-                .segment_start(k + 1)
-                .is_some_and(|s| s <= t)
-            {
+            while path.segment_start(k + 1).is_some_and(|s| s <= t) {
                 k += 1;
             }
             let detail = match self.sample(start + t) {

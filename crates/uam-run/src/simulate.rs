@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use anyhow::{Context, anyhow};
+use uam_control::TaskPath;
 use uam_control::trajectory::{JointTrajectory, TaskTrajectory};
 use uam_control::{ControllerConfig, ControllerKind, DobController};
 use uam_estimate::{InitialState, OnboardEstimator};
@@ -329,7 +330,14 @@ pub fn build(p: &Prepared) -> anyhow::Result<(Episode<'static>, DobController)> 
     let s = &p.scene;
     let robot = &p.robot;
     let task = TaskTrajectory::new(s.waypoints.clone()).map_err(|e| anyhow!("waypoints: {e}"))?;
-    let trajectory = JointTrajectory::new(robot, task).map_err(|e| anyhow!("waypoints: {e}"))?;
+    let mut trajectory =
+        JointTrajectory::new(robot, task).map_err(|e| anyhow!("waypoints: {e}"))?;
+    if let Some(path) = &s.path {
+        let path = TaskPath::new(&path.segment).map_err(|e| anyhow!("path: {e}"))?;
+        trajectory = trajectory
+            .with_path(path)
+            .map_err(|e| anyhow!("path: {e}"))?;
+    }
     let q0 = p.q0;
     let initial = s.initial.gripper;
     let engine: Box<dyn Plant> = match s.engine {

@@ -164,7 +164,7 @@ pub struct RunSummary {
     pub scene_file: PathBuf,
     /// `sha256:` and the hex SHA-256 of the scene file's bytes.
     pub scene_hash: String,
-    /// `dob-flc` or `dob-pd`.
+    /// `dob-flc`, `dob-pd` or `dob-task`.
     pub controller: String,
     /// The seed of every random process.
     pub seed: u64,

@@ -115,6 +115,9 @@ impl From<ControlError> for FieldError {
             ControlError::UnreachableWaypoint { index, .. } => {
                 Self::new(format!("waypoints[{index}]"), e.to_string())
             }
+            ControlError::UnreachablePath { segment, .. } => {
+                Self::new(format!("path.segment[{segment}]"), e.to_string())
+            }
             other => Self::new("waypoints", other.to_string()),
         }
     }

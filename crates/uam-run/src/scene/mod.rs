@@ -136,9 +136,10 @@ pub struct ActuatorEvent {
     pub scale: f64,
 }
 
-/// A task-space tool path (`[[path.segment]]`, see `uam_control::path`): parsed and checked
-/// when the scene is read, but not yet followed by any controller (the waypoints steer the
-/// tool).
+/// A task-space tool path (`[[path.segment]]`, see `uam_control::path`), flown after the last
+/// waypoint from its time and pose: every controller follows it (the joint-space ones through
+/// the IK with the body level, `dob-task` through the differential kinematics at the measured
+/// attitude).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct PathConfig {
@@ -287,7 +288,7 @@ pub struct Scene {
     pub gripper_events: Vec<GripperEvent>,
     /// End-effector waypoints.
     pub waypoints: Vec<Waypoint>,
-    /// A task-space tool path, checked but not yet followed (none by default).
+    /// A task-space tool path flown after the waypoints (none by default).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub path: Option<PathConfig>,
     /// When a run counts as diverged.

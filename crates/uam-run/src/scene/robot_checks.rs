@@ -1,7 +1,9 @@
 //! The checks of a scene against its robot: the start within the joint limits and above the
 //! ground, the payload between the fingers and liftable, the gripper within its servo; and the
-//! waypoints' joint-space reference (inverse kinematics within the joint limits).
+//! waypoints' and the tool path's joint-space reference (inverse kinematics within the joint
+//! limits).
 
+use uam_control::TaskPath;
 use uam_control::trajectory::{JointTrajectory, TaskTrajectory};
 use uam_model::kinematics::{finger_gap, forward_kinematics};
 use uam_model::robot::{JOINT_1, JOINT_2};
@@ -10,11 +12,19 @@ use uam_model::{RobotModel, Vector8};
 use super::{FieldError, Scene, THRUST_MARGIN};
 
 impl Scene {
-    /// The joint-space reference of the waypoints (IK of each within the joint limits); the
-    /// error names the waypoint.
+    /// The joint-space reference of the waypoints (IK of each within the joint limits), then of
+    /// the tool path if any (reachable all along, see `JointTrajectory::with_path`); the
+    /// error names the waypoint or the path's segment.
     pub fn trajectory(&self, robot: &RobotModel) -> Result<JointTrajectory, FieldError> {
         let task = TaskTrajectory::new(self.waypoints.clone())?;
-        Ok(JointTrajectory::new(robot, task)?)
+        let joint = JointTrajectory::new(robot, task)?;
+        match &self.path {
+            None => Ok(joint),
+            Some(p) => {
+                let path = TaskPath::new(&p.segment)?;
+                Ok(joint.with_path(path)?)
+            }
+        }
     }
 
     /// The starting coordinates: `initial.q`, else the IK of the first waypoint.
