@@ -187,10 +187,11 @@ mod tests {
         let l = law(&robot, 1e9);
         let (q, qd) = state();
         // A reference off the state, moving.
-        let mut r = Reference::default();
-        r.q = Vector8::from_column_slice(&[0.12, -0.18, 1.01, 0.32, 0.0, 0.0, 1.32, 0.18]);
-        r.qd = Vector8::from_column_slice(&[0.05, 0.0, 0.01, 0.02, 0.0, 0.0, 0.1, 0.1]);
-        r.qdd = Vector8::from_column_slice(&[0.1, -0.1, 0.0, 0.05, 0.0, 0.0, -0.2, 0.3]);
+        let r = Reference {
+            q: Vector8::from_column_slice(&[0.12, -0.18, 1.01, 0.32, 0.0, 0.0, 1.32, 0.18]),
+            qd: Vector8::from_column_slice(&[0.05, 0.0, 0.01, 0.02, 0.0, 0.0, 0.1, 0.1]),
+            qdd: Vector8::from_column_slice(&[0.1, -0.1, 0.0, 0.05, 0.0, 0.0, -0.2, 0.3]),
+        };
         let c = l.command(&q, &qd, &r);
         assert_eq!(c.scale, 1.0);
         let qdd = c.acceleration;
@@ -223,8 +224,10 @@ mod tests {
     fn a_tilted_body_makes_the_arm_turn_the_tool_back() {
         let robot = robot();
         let l = law(&robot, 1e9);
-        let mut r = Reference::default();
-        r.q = Vector8::from_column_slice(&[0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.3, 0.1]);
+        let r = Reference {
+            q: Vector8::from_column_slice(&[0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.3, 0.1]),
+            ..Reference::default()
+        };
         let mut q = r.q;
         q[4] = 0.1; // pitched by 0.1 rad, at rest
         let qd = Vector8::zeros();
@@ -251,8 +254,10 @@ mod tests {
         let free = law(&robot, 1e9);
         let limited = law(&robot, 0.5);
         let (q, qd) = state();
-        let mut r = Reference::default();
-        r.q = q;
+        let mut r = Reference {
+            q,
+            ..Reference::default()
+        };
         r.q[0] += 0.3;
         r.q[6] += 0.2;
         let a = free.command(&q, &qd, &r);
