@@ -25,6 +25,7 @@ use crate::config::{ControllerConfig, ControllerKind, FuzzyGains, PdGains};
 use crate::error::ControlError;
 use crate::fuzzy;
 use crate::observer::DisturbanceObserver;
+use crate::task_space::{self, TaskSpaceLaw};
 
 /// The outer loop of one coordinate set.
 #[derive(Debug, Clone)]
@@ -43,11 +44,13 @@ impl OuterLoop {
     }
 }
 
-/// DOb-FLC or DOb-PD.
+/// DOb-FLC, DOb-PD or DOb-Task (whose x, y, z, psi, theta1, theta2 loops are the task-space
+/// law of [`crate::task_space`], its attitude loops DOb-PD's).
 #[derive(Debug, Clone)]
 pub struct DobController {
     kind: ControllerKind,
     outer: OuterLoop,
+    task: Option<TaskSpaceLaw>,
     observer: DisturbanceObserver,
     allocator: Allocator,
     nominal: Vector8,
@@ -78,16 +81,24 @@ impl DobController {
         let bandwidth = Vector8::from_column_slice(&config.observer.bandwidth);
         let outer = match config.kind {
             ControllerKind::DobFlc => OuterLoop::Fuzzy(config.fuzzy.clone()),
-            ControllerKind::DobPd => OuterLoop::Pd(config.pd_gains()),
+            ControllerKind::DobPd | ControllerKind::DobTask => OuterLoop::Pd(config.pd_gains()),
             #[cfg(feature = "test-controllers")]
             ControllerKind::DobPdSlow => {
                 OuterLoop::Pd(crate::test_controllers::slow(&config.pd_gains()))
             }
         };
+        let task = (config.kind == ControllerKind::DobTask).then(|| {
+            TaskSpaceLaw::new(
+                &robot,
+                task_space::gains(&config.pd_gains()),
+                task_space::acceleration_limits(&config.fuzzy),
+            )
+        });
         let filter = CommandFilter::new(config.attitude.filter_frequency, dt);
         Ok(Self {
             kind: config.kind,
             outer,
+            task,
             observer: DisturbanceObserver::new(bandwidth, nominal, dt),
             allocator: Allocator::new(&robot),
             nominal,
@@ -138,14 +149,18 @@ impl Controller for DobController {
         qdd_meas.fixed_rows_mut::<3>(0).copy_from(&acc);
         let d = *self.observer.update(&self.applied, &qdd_meas, &qd);
 
-        // Outer loops of the directly tracked coordinates.
+        // Outer loops of the directly tracked coordinates, or the task-space law in their place.
         let mut a = Vector8::zeros();
-        for i in [0, 1, 2, 3, 6, 7] {
-            let mut e = r.q[i] - q[i];
-            if i == 3 {
-                e = wrap_angle(e);
+        if let Some(task) = &self.task {
+            a = task.command(&q, &qd, r).acceleration;
+        } else {
+            for i in [0, 1, 2, 3, 6, 7] {
+                let mut e = r.q[i] - q[i];
+                if i == 3 {
+                    e = wrap_angle(e);
+                }
+                a[i] = r.qdd[i] + self.outer.feedback(i, e, r.qd[i] - qd[i]);
             }
-            a[i] = r.qdd[i] + self.outer.feedback(i, e, r.qd[i] - qd[i]);
         }
         // x, y -> phi_des, theta_des (Eq. 33-34).
         let force = Vector3::new(
