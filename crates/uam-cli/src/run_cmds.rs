@@ -161,6 +161,7 @@ fn run_into(
             timeseries::ColumnSet {
                 rotor_speeds: p.scene.actuators.is_dynamic(),
                 onboard: p.scene.sensing == uam_run::scene::SensingKind::Onboard,
+                disturbance: p.scene.outputs.disturbance,
             },
         )?),
         recorder,

@@ -47,6 +47,10 @@ pub struct Frame {
     pub u: Vector6<f64>,
     /// The controller's estimated disturbance `tau_dis_hat` (N, N m).
     pub disturbance: Vector8,
+    /// The true lumped disturbance that estimate aims at, over the period before this frame:
+    /// `B(q) u - M_n q_dd` (N, N m; `uam_sim::disturbance`), where the run measures it
+    /// (`[outputs] disturbance = true`); `None` otherwise and before the first period.
+    pub disturbance_true: Option<Vector8>,
     /// Wind force on the platform (N, world).
     pub wind_force: Vector3<f64>,
     /// World pose of the payload, if the scene has one.

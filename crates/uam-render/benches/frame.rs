@@ -36,6 +36,7 @@ fn frame(robot: &RobotModel, k: usize) -> Frame {
         ee_euler_des: Vector3::zeros(),
         u: Vector6::new(thrust, thrust * 1.1, thrust, thrust * 0.9, 0.0, 0.0),
         disturbance: Vector8::zeros(),
+        disturbance_true: None,
         wind_force: Vector3::new(0.0, 1.2, 0.0),
         payload: None,
         contact_force: Some(0.0),

@@ -50,6 +50,7 @@ fn flight(robot: &RobotModel, seconds: f64) -> Vec<Frame> {
                     0.0,
                 ),
                 disturbance: Vector8::zeros(),
+                disturbance_true: None,
                 wind_force: Vector3::new(0.0, 2.0 * (0.2 * t).sin().max(0.0), 0.0),
                 payload: None,
                 contact_force: Some(0.0),

@@ -248,6 +248,7 @@ fn interpolate(a: &Frame, b: &Frame, s: f64, time: f64) -> Frame {
         ee_euler_des: euler(&a.ee_euler_des, &b.ee_euler_des),
         u: a.u.lerp(&b.u, s),
         disturbance: a.disturbance.lerp(&b.disturbance, s),
+        disturbance_true: near.disturbance_true,
         wind_force: a.wind_force.lerp(&b.wind_force, s),
         payload: match (a.payload, b.payload) {
             (Some(pa), Some(pb)) => Some(lerp_pose(&pa, &pb, s)),
@@ -294,6 +295,7 @@ mod tests {
             ee_euler_des: Vector3::zeros(),
             u: Vector6::zeros(),
             disturbance: Vector8::zeros(),
+            disturbance_true: None,
             wind_force: Vector3::zeros(),
             payload: None,
             contact_force: Some(0.0),

@@ -392,6 +392,7 @@ pub fn build(p: &Prepared) -> anyhow::Result<(Episode<'static>, DobController)> 
         actuator_events: s.actuator_loss.iter().map(|a| (a.time, a.scale)).collect(),
         limits: s.limits,
         payload_target: s.payload.as_ref().map(|pl| payload_target(pl, &s.stands)),
+        disturbance: s.outputs.disturbance.then(|| *controller.nominal_inertia()),
     };
     let episode = Episode::new(
         EpisodeParts {

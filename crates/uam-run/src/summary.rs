@@ -9,6 +9,7 @@ use anyhow::anyhow;
 use serde::de::Error as _;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use uam_model::record::{COORDINATES, Event, TASK};
+use uam_sim::disturbance::DisturbanceStats;
 use uam_sim::estimation_metrics::{ESTIMATED, EstimationStats};
 use uam_sim::metrics::PayloadMetrics;
 use uam_sim::run_types::{RunOutput, Stop};
@@ -82,6 +83,34 @@ impl EstimationSummary {
             mean_nees_attitude: finite(s.mean_nees_attitude()),
             mean_nis_per_dof: finite(s.mean_nis_per_dof()),
             pose_updates: s.nis_per_dof.1,
+        }
+    }
+}
+
+/// The observer estimate's error against the true lumped disturbance (`[outputs]
+/// disturbance = true` only; see [`uam_sim::disturbance`]), per coordinate, over every
+/// control period after the first (N for x, y, z; N m for the angles and joints).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DisturbanceSummary {
+    /// Control periods counted.
+    pub periods: usize,
+    /// RMS of `estimate - truth`.
+    pub rms_error: Named<Coordinates>,
+    /// Largest `|estimate - truth|`.
+    pub peak_error: Named<Coordinates>,
+    /// Mean of `estimate - truth` (the estimate's bias).
+    pub mean_error: Named<Coordinates>,
+}
+
+impl DisturbanceSummary {
+    /// The summary of the run's disturbance statistics.
+    pub fn new(s: &DisturbanceStats) -> Self {
+        Self {
+            periods: s.periods,
+            rms_error: Named::new(s.rms().as_slice()),
+            peak_error: Named::new(s.peak.as_slice()),
+            mean_error: Named::new(s.mean().as_slice()),
         }
     }
 }
@@ -209,6 +238,10 @@ pub struct RunSummary {
     /// The onboard estimator's errors and consistency; absent with `sensing = "paper"`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub estimation: Option<EstimationSummary>,
+    /// The observer's error against the true lumped disturbance; absent unless `[outputs]
+    /// disturbance = true`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub disturbance_error: Option<DisturbanceSummary>,
     /// Events in time order (at most 10,000).
     pub events: Vec<Event>,
     /// Events beyond those listed.
@@ -249,6 +282,7 @@ impl RunSummary {
             saturated_steps: st.saturated_steps,
             payload: pl.present.then_some(pl),
             estimation: out.estimation.as_ref().map(EstimationSummary::new),
+            disturbance_error: out.disturbance.as_ref().map(DisturbanceSummary::new),
             events: out.events.clone(),
             events_dropped: out.events_dropped,
             files: Vec::new(),

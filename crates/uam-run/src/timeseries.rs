@@ -118,37 +118,48 @@ pub fn onboard_columns() -> Vec<String> {
     c
 }
 
+/// The columns of the true lumped disturbance (N, N m), last of all where the run measures it
+/// (`[outputs] disturbance = true`): `dist_true_x ... dist_true_theta2`, beside the estimate's
+/// `dist_*`.
+pub fn disturbance_columns() -> Vec<String> {
+    COORDINATES
+        .iter()
+        .map(|n| format!("dist_true_{n}"))
+        .collect()
+}
+
 /// The optional column groups of a run's file, after [`columns`]: the rotor speeds
 /// ([`ROTOR_SPEEDS`], a run with `actuators = "dynamic"`), then the [`onboard_columns`] (a run
-/// with `sensing = "onboard"`).
+/// with `sensing = "onboard"`), then the [`disturbance_columns`] (`[outputs] disturbance`).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct ColumnSet {
     /// The rotor speed columns.
     pub rotor_speeds: bool,
     /// The onboard sensing columns.
     pub onboard: bool,
+    /// The true lumped disturbance's columns.
+    pub disturbance: bool,
 }
 
 impl ColumnSet {
     /// Every combination.
-    pub const ALL: [ColumnSet; 4] = [
-        ColumnSet {
+    pub const ALL: [ColumnSet; 8] = {
+        let mut all = [ColumnSet {
             rotor_speeds: false,
             onboard: false,
-        },
-        ColumnSet {
-            rotor_speeds: true,
-            onboard: false,
-        },
-        ColumnSet {
-            rotor_speeds: false,
-            onboard: true,
-        },
-        ColumnSet {
-            rotor_speeds: true,
-            onboard: true,
-        },
-    ];
+            disturbance: false,
+        }; 8];
+        let mut k = 0;
+        while k < 8 {
+            all[k] = ColumnSet {
+                rotor_speeds: k & 1 != 0,
+                onboard: k & 2 != 0,
+                disturbance: k & 4 != 0,
+            };
+            k += 1;
+        }
+        all
+    };
 }
 
 /// The header of a run's file: [`columns_with`] the rotor speeds of `set`, then the
@@ -157,6 +168,9 @@ pub fn columns_for(set: ColumnSet) -> Vec<String> {
     let mut c = columns_with(set.rotor_speeds);
     if set.onboard {
         c.extend(onboard_columns());
+    }
+    if set.disturbance {
+        c.extend(disturbance_columns());
     }
     c
 }
@@ -397,6 +411,12 @@ impl Writer {
         if self.set.onboard {
             for_each_onboard_value(fr.onboard.as_ref(), &mut cell_of);
         }
+        if self.set.disturbance {
+            match &fr.disturbance_true {
+                Some(d) => d.iter().for_each(|v| cell_of(*v)),
+                None => (0..8).for_each(|_| cell_of(f64::NAN)),
+            }
+        }
         std::mem::swap(&mut self.line, &mut self.previous);
         if let Some(why) = &self.failed {
             anyhow::bail!("{why}");
@@ -427,6 +447,7 @@ pub fn write(path: &Path, frames: &[Frame]) -> anyhow::Result<()> {
         ColumnSet {
             rotor_speeds: frames.iter().any(|f| f.rotor_speeds.is_some()),
             onboard: frames.iter().any(|f| f.onboard.is_some()),
+            disturbance: frames.iter().any(|f| f.disturbance_true.is_some()),
         },
     )?;
     for f in frames {
@@ -520,7 +541,7 @@ fn frames_with(
     // A header of any of the column sets (the onboard columns are not read back).
     let set = ColumnSet::ALL
         .into_iter()
-        .find(|set| names.len() == columns_for(*set).len())
+        .find(|set| names == columns_for(*set))
         .unwrap_or_default();
     let with_speeds = set.rotor_speeds;
     let expected = columns_for(set);
@@ -538,6 +559,7 @@ fn frames_with(
     let (contact, gripper, saturated) = (col("contact_force"), col("gripper"), col("saturated"));
     let meas0 = col("meas_x");
     let speeds0 = with_speeds.then(|| col(ROTOR_SPEEDS[0]));
+    let dist_true0 = set.disturbance.then(|| col("dist_true_x"));
     let width = layout.names.len();
     let mut rows = 0;
     for (n, line) in lines.enumerate() {
@@ -607,6 +629,10 @@ fn frames_with(
             ee_euler_des: v3(eed0 + 3)?,
             u,
             disturbance: v8(dist0)?,
+            disturbance_true: match dist_true0 {
+                Some(at) if !cells[at..at + 8].iter().all(|c| c.is_empty()) => Some(v8(at)?),
+                _ => None,
+            },
             wind_force: v3(wind0)?,
             payload,
             contact_force: if cells[contact].is_empty() {
@@ -660,6 +686,7 @@ mod tests {
             ee_euler_des: Vector3::new(0.3, 0.2, 0.1),
             u: Vector6::from_fn(|i, _| i as f64 * 0.5),
             disturbance: Vector8::from_fn(|i, _| i as f64 * 1e-3),
+            disturbance_true: None,
             wind_force: Vector3::new(0.1, -0.2, 0.0),
             payload: (t > 0.5)
                 .then(|| Transform::new(nalgebra::Matrix3::identity(), Vector3::new(t, 0.0, 1.0))),
@@ -687,6 +714,7 @@ mod tests {
     const ONBOARD: ColumnSet = ColumnSet {
         rotor_speeds: false,
         onboard: true,
+        disturbance: false,
     };
 
     fn onboard_record(t: f64, with_pose: bool) -> OnboardFrame {

@@ -20,6 +20,7 @@ use uam_model::math::{Vector8, wrap_angle};
 use uam_model::record::{Event, EventKind, Frame};
 use uam_model::wind::Wind;
 
+use crate::disturbance::DisturbanceTruth;
 use crate::metrics::{PayloadMetrics, PayloadTracker, RunStats};
 use crate::plant::{GripperCommand, Plant, PlantInput, PlantState};
 use crate::run_types::{
@@ -86,6 +87,8 @@ pub struct Episode<'a> {
     next_gripper: usize,
     next_actuator: usize,
     was_saturated: bool,
+    /// The true lumped disturbance, where the run measures it.
+    disturbance: Option<DisturbanceTruth>,
     ended: Option<(StopKind, String)>,
     out: RunOutput,
     started: Instant,
@@ -110,6 +113,9 @@ impl<'a> Episode<'a> {
         // closes).
         let state = plant.state();
         let frames = frames_of(&*plant, &robot, &state);
+        let disturbance = config
+            .disturbance
+            .map(|nominal| DisturbanceTruth::new(robot.rotors.clone(), nominal));
         Self {
             robot,
             plant,
@@ -130,6 +136,7 @@ impl<'a> Episode<'a> {
             next_gripper: 0,
             next_actuator: 0,
             was_saturated: false,
+            disturbance,
             ended: None,
             out: RunOutput {
                 events: Vec::new(),
@@ -146,6 +153,7 @@ impl<'a> Episode<'a> {
                 stats: RunStats::default(),
                 payload: PayloadMetrics::default(),
                 estimation: None,
+                disturbance: None,
             },
             started: Instant::now(),
         }
@@ -410,6 +418,9 @@ impl<'a> Episode<'a> {
             );
         }
         self.was_saturated = d.saturated;
+        if let Some(truth) = &mut self.disturbance {
+            truth.compare(c);
+        }
         if let Sensing::Onboard(o) = &mut self.sensing {
             o.record(&self.state.truth, &self.frames.rotation);
         }
@@ -426,6 +437,7 @@ impl<'a> Episode<'a> {
                 ee_euler_des: r.ee_euler,
                 u: c.u,
                 disturbance: d.disturbance,
+                disturbance_true: self.disturbance.as_ref().and_then(DisturbanceTruth::last),
                 wind_force,
                 payload: payload.map(|p| p.pose),
                 contact_force: self.state.contact_force,
@@ -443,6 +455,10 @@ impl<'a> Episode<'a> {
     /// period, and the wind advances. `false` if the engine failed (the episode has ended).
     fn actuate(&mut self, c: &ControlOutput, wind_force: Vector3<f64>) -> bool {
         let dt = self.config.control_dt;
+        let start = self
+            .disturbance
+            .is_some()
+            .then(|| (self.state.truth.qd, self.frames));
         self.k += 1;
         self.out.steps = self.k;
         match self.plant.step(
@@ -455,6 +471,10 @@ impl<'a> Episode<'a> {
             Ok(s) => {
                 self.state = s;
                 self.frames = frames_of(&*self.plant, &self.robot, &self.state);
+                if let (Some(truth), Some((qd, frames))) = (&mut self.disturbance, &start) {
+                    let end = (&self.state.truth.qd, &self.frames);
+                    truth.measure(&c.u, (qd, frames), end, dt);
+                }
             }
             Err(e) => {
                 let kind = match e {
@@ -522,6 +542,7 @@ impl<'a> Episode<'a> {
         }
         out.payload = self.tracker.finish(self.state.payload.as_ref());
         out.estimation = self.onboard().map(|o| o.stats().clone());
+        out.disturbance = self.disturbance.as_ref().map(|t| t.stats().clone());
         out.wall_time = self.started.elapsed().as_secs_f64();
         out
     }

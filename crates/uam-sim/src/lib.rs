@@ -19,6 +19,8 @@
 //!   an estimator (any [`uam_model::readings::StateEstimator`]);
 //! - [`metrics`]: tracking statistics and the payload's lift-off, slip and placement;
 //! - [`estimation_metrics`]: the onboard estimator's RMS errors, NEES and NIS;
+//! - [`disturbance`]: the true lumped disturbance a disturbance observer estimates
+//!   (`B(q) u - M_n q_dd` per period) and the estimate's error statistics;
 //! - [`validation`]: the analytic dynamics against the engine;
 //! - [`config`]: typed settings of the `[physics]`, `[payload]`, `[[stands]]` and `[gripper]`
 //!   scene sections.
@@ -30,6 +32,7 @@ pub mod actuated_plant;
 pub mod analytic_engine;
 pub mod config;
 mod convert;
+pub mod disturbance;
 pub mod environment;
 pub mod episode;
 pub mod error;

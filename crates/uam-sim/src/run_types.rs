@@ -81,6 +81,9 @@ pub struct RunConfig {
     pub limits: DivergenceLimits,
     /// Where the payload should end, for the placement error and the `placed` outcome.
     pub payload_target: Option<PlaceTarget>,
+    /// The nominal inertias `M_n` (kg, kg m^2, dim 8) of the observer whose true lumped
+    /// disturbance the run measures and logs ([`crate::disturbance`]); `None` measures nothing.
+    pub disturbance: Option<uam_model::Vector8>,
 }
 
 impl RunConfig {
@@ -171,6 +174,9 @@ pub struct RunOutput {
     pub payload: PayloadMetrics,
     /// The onboard estimator's statistics; `None` with the paper's sensors.
     pub estimation: Option<crate::estimation_metrics::EstimationStats>,
+    /// The observer estimate's error against the true lumped disturbance; `None` where the
+    /// run does not measure it ([`RunConfig::disturbance`]).
+    pub disturbance: Option<crate::disturbance::DisturbanceStats>,
 }
 
 /// Callbacks of a run (outputs, progress, live recording, interruption).

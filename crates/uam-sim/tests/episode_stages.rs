@@ -85,6 +85,7 @@ fn config(duration: f64) -> RunConfig {
         actuator_events: vec![],
         limits: DivergenceLimits::default(),
         payload_target: None,
+        disturbance: None,
     }
 }
 

@@ -162,6 +162,7 @@ fn setup(sensing: Sensing) -> (Episode<'static>, Hover) {
         actuator_events: vec![],
         limits: DivergenceLimits::default(),
         payload_target: None,
+        disturbance: None,
     };
     let episode = Episode::new(
         EpisodeParts {

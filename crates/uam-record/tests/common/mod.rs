@@ -71,6 +71,7 @@ pub fn frames(n: usize, dt: f64) -> Vec<Frame> {
                 ee_euler_des: Vector3::new(q[3], 0.0, -PI + 0.01),
                 u: Vector6::new(4.2, 4.1, 4.2, 4.3, 0.05 * s, -0.02),
                 disturbance: Vector8::from_element(0.01 * c),
+                disturbance_true: None,
                 wind_force: Vector3::new(0.5 * s, 0.2, 0.0),
                 payload: Some(Transform::new(
                     nalgebra::Matrix3::identity(),

@@ -38,6 +38,7 @@ pub fn hover_frame(robot: &RobotModel, time: f64) -> Frame {
         ee_euler_des: Vector3::from(ee.euler_zyx),
         u: Vector6::new(thrust, thrust, thrust, thrust, 0.0, 0.0),
         disturbance: Vector8::zeros(),
+        disturbance_true: None,
         wind_force: Vector3::zeros(),
         payload: None,
         contact_force: Some(0.0),

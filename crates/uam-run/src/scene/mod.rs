@@ -185,6 +185,11 @@ pub struct OutputConfig {
     /// Whether `uam run` draws PNG plots.
     #[serde(default = "default_true")]
     pub plots: bool,
+    /// Whether the run measures the true lumped disturbance the observer estimates: the
+    /// `dist_true_*` columns of `timeseries.csv` and `disturbance_error` in `summary.json`
+    /// (`uam_sim::disturbance`). Off by default (the files stay as they were).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub disturbance: bool,
 }
 
 fn default_log_rate() -> f64 {
@@ -203,6 +208,7 @@ impl Default for OutputConfig {
             log_rate: default_log_rate(),
             transform_rate: default_transform_rate(),
             plots: true,
+            disturbance: false,
         }
     }
 }
