@@ -724,6 +724,18 @@ const CASES: &[Case] = &[
         &[("outputs.transform_rate", Some("0.0"))],
         "outputs.transform_rate",
     ),
+    bad(
+        "outputs_disturbance_not_a_bool",
+        HOVER,
+        &[("outputs.disturbance", Some("1"))],
+        "outputs.disturbance",
+    ),
+    bad(
+        "observer_q_filter_unknown",
+        HOVER,
+        &[("controller.observer.q_filter", Some("\"third-order\""))],
+        "unknown variant `third-order`, expected `first-order` or `ramp`",
+    ),
     // The file itself: unknown key, wrong type, missing key, missing file
     bad("unknown_key", HOVER, &[("sede", Some("8"))], "sede"),
     bad(

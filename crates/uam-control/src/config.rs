@@ -231,6 +231,27 @@ pub struct ObserverConfig {
     /// hanging and no payload (the payload only adds inertia, so M_n stays below M).
     #[serde(default, deserialize_with = "uam_model::fixed_len::exact_opt")]
     pub nominal_inertia: Option<[f64; 8]>,
+    /// The Q-filter of every coordinate (default: the paper's first order).
+    #[serde(default, skip_serializing_if = "QFilter::is_first_order")]
+    pub q_filter: QFilter,
+}
+
+/// The observer's Q-filter (`[controller.observer] q_filter`), both with the bandwidths `g_i`.
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum QFilter {
+    /// `g/(s + g)`: the paper's (`crate::observer`); a ramp is estimated with lag `1/g`.
+    #[default]
+    FirstOrder,
+    /// `(2 g s + g^2)/(s + g)^2`: type 2, a ramp without steady lag (`crate::observer_ramp`).
+    Ramp,
+}
+
+impl QFilter {
+    /// Whether it is the default.
+    pub fn is_first_order(&self) -> bool {
+        *self == QFilter::FirstOrder
+    }
 }
 
 impl Default for ObserverConfig {
@@ -238,6 +259,7 @@ impl Default for ObserverConfig {
         Self {
             bandwidth: [25.0, 25.0, 25.0, 40.0, 60.0, 60.0, 60.0, 60.0],
             nominal_inertia: None,
+            q_filter: QFilter::FirstOrder,
         }
     }
 }

@@ -24,7 +24,7 @@ use crate::attitude::{CommandFilter, desired_attitude};
 use crate::config::{ControllerConfig, ControllerKind, FuzzyGains, PdGains};
 use crate::error::ControlError;
 use crate::fuzzy;
-use crate::observer::DisturbanceObserver;
+use crate::observer::Observer;
 
 /// The outer loop of one coordinate set.
 #[derive(Debug, Clone)]
@@ -48,7 +48,7 @@ impl OuterLoop {
 pub struct DobController {
     kind: ControllerKind,
     outer: OuterLoop,
-    observer: DisturbanceObserver,
+    observer: Observer,
     allocator: Allocator,
     nominal: Vector8,
     gravity: f64,
@@ -88,7 +88,7 @@ impl DobController {
         Ok(Self {
             kind: config.kind,
             outer,
-            observer: DisturbanceObserver::new(bandwidth, nominal, dt),
+            observer: Observer::new(config.observer.q_filter, bandwidth, nominal, dt),
             allocator: Allocator::new(&robot),
             nominal,
             gravity: robot.gravity,

@@ -1,7 +1,8 @@
 //! # uam-control: the hybrid disturbance observer and fuzzy controller of the paper
 //!
 //! - [`observer`]: the hybrid DOB (acceleration loop for x, y, z; velocity loop for the angles
-//!   and joints), Eq. 38-40;
+//!   and joints), Eq. 38-40, and [`observer::Observer`], the Q-filter a scene chooses;
+//! - [`observer_ramp`]: the same observer with a type-2 (ramp-tracking) Q-filter;
 //! - [`fuzzy`]: the Mamdani FLC of Sec. 5.2 and Table 1, with an exact centroid;
 //! - [`attitude`]: Eq. 33-34 and the attitude command filter;
 //! - [`allocation`]: `B = H N` with thrust-first saturation;
@@ -21,6 +22,7 @@ pub mod controller;
 pub mod error;
 pub mod fuzzy;
 pub mod observer;
+pub mod observer_ramp;
 pub mod path;
 pub mod path_segment;
 #[cfg(feature = "test-controllers")]

@@ -15,6 +15,9 @@
 
 use uam_model::Vector8;
 
+use crate::config::QFilter;
+use crate::observer_ramp::RampObserver;
+
 /// Which loop a coordinate uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Loop {
@@ -119,6 +122,52 @@ impl DisturbanceObserver {
         }
         self.initialised = true;
         &self.estimate
+    }
+}
+
+/// The observer a controller runs: the Q-filter of `[controller.observer] q_filter`.
+#[derive(Debug, Clone)]
+pub enum Observer {
+    /// `Q = g/(s + g)` (the paper's; this file).
+    FirstOrder(DisturbanceObserver),
+    /// `Q = (2 g s + g^2)/(s + g)^2` ([`crate::observer_ramp`]).
+    Ramp(RampObserver),
+}
+
+impl Observer {
+    /// The observer of `filter` with bandwidths `g_i` (rad/s), nominal inertias `M_n,i` and
+    /// period `dt` (s).
+    pub fn new(filter: QFilter, bandwidth: Vector8, nominal: Vector8, dt: f64) -> Self {
+        match filter {
+            QFilter::FirstOrder => {
+                Self::FirstOrder(DisturbanceObserver::new(bandwidth, nominal, dt))
+            }
+            QFilter::Ramp => Self::Ramp(RampObserver::new(bandwidth, nominal, dt)),
+        }
+    }
+
+    /// Forgets all history.
+    pub fn reset(&mut self) {
+        match self {
+            Self::FirstOrder(o) => o.reset(),
+            Self::Ramp(o) => o.reset(),
+        }
+    }
+
+    /// Starts the filters at a known disturbance held with velocities `qd`.
+    pub fn preset(&mut self, disturbance: &Vector8, qd: &Vector8) {
+        match self {
+            Self::FirstOrder(o) => o.preset(disturbance, qd),
+            Self::Ramp(o) => o.preset(disturbance, qd),
+        }
+    }
+
+    /// One update (see [`DisturbanceObserver::update`]); the new estimate (N, N m).
+    pub fn update(&mut self, applied: &Vector8, qdd: &Vector8, qd: &Vector8) -> &Vector8 {
+        match self {
+            Self::FirstOrder(o) => o.update(applied, qdd, qd),
+            Self::Ramp(o) => o.update(applied, qdd, qd),
+        }
     }
 }
 
