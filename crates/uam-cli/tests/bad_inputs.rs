@@ -728,7 +728,7 @@ const CASES: &[Case] = &[
         "outputs_disturbance_not_a_bool",
         HOVER,
         &[("outputs.disturbance", Some("1"))],
-        "outputs.disturbance",
+        "field `disturbance`: invalid type: integer `1`, expected a boolean",
     ),
     bad(
         "observer_q_filter_unknown",

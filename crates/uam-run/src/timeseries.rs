@@ -844,6 +844,31 @@ mod tests {
         let _ = std::fs::remove_file(p);
     }
 
+    /// A run that measures the true disturbance: 8 more columns last, empty in the first row,
+    /// read back as written, and told apart from the rotor speeds' 8 columns by name.
+    #[test]
+    fn true_disturbance_columns_read_back_and_are_told_from_rotor_speeds() {
+        let frames: Vec<Frame> = (0..20)
+            .map(|k| Frame {
+                disturbance_true: (k > 0).then(|| Vector8::from_fn(|i, _| k as f64 - i as f64)),
+                ..frame(k as f64 * 0.1)
+            })
+            .collect();
+        let p = tmp("dist-true");
+        write(&p, &frames).unwrap();
+        let text = std::fs::read_to_string(&p).unwrap();
+        let header = text.lines().next().unwrap();
+        assert!(header.ends_with(",dist_true_theta1,dist_true_theta2"), "{header}");
+        assert_eq!(
+            header.split(',').count(),
+            columns_with(true).len(),
+            "as wide as the rotor speeds' set"
+        );
+        assert!(text.lines().nth(1).unwrap().ends_with(",,,,,,,,"));
+        assert_eq!(read(&p, None).unwrap(), frames);
+        let _ = std::fs::remove_file(p);
+    }
+
     #[test]
     fn decimated_reads_keep_the_first_and_last_rows_within_the_bound() {
         let frames: Vec<Frame> = (0..1001).map(|k| frame(k as f64 * 1e-3)).collect();
