@@ -126,6 +126,9 @@ impl DisturbanceObserver {
 }
 
 /// The observer a controller runs: the Q-filter of `[controller.observer] q_filter`.
+// One per controller, held inline so that a step follows no pointer; the ramp filter's
+// variant is the larger (two states per coordinate), which costs under 1 kB once.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 pub enum Observer {
     /// `Q = g/(s + g)` (the paper's; this file).

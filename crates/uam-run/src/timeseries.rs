@@ -858,7 +858,10 @@ mod tests {
         write(&p, &frames).unwrap();
         let text = std::fs::read_to_string(&p).unwrap();
         let header = text.lines().next().unwrap();
-        assert!(header.ends_with(",dist_true_theta1,dist_true_theta2"), "{header}");
+        assert!(
+            header.ends_with(",dist_true_theta1,dist_true_theta2"),
+            "{header}"
+        );
         assert_eq!(
             header.split(',').count(),
             columns_with(true).len(),

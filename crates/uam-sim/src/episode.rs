@@ -455,10 +455,11 @@ impl<'a> Episode<'a> {
     /// period, and the wind advances. `false` if the engine failed (the episode has ended).
     fn actuate(&mut self, c: &ControlOutput, wind_force: Vector3<f64>) -> bool {
         let dt = self.config.control_dt;
-        let start = self
-            .disturbance
-            .is_some()
-            .then(|| (self.state.truth.qd, self.frames));
+        // The period's start, kept only where the run measures the true disturbance.
+        let start = match self.disturbance {
+            Some(_) => Some((self.state.truth.qd, self.frames)),
+            None => None,
+        };
         self.k += 1;
         self.out.steps = self.k;
         match self.plant.step(
