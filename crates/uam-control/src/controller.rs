@@ -24,7 +24,7 @@ use crate::attitude::{CommandFilter, desired_attitude};
 use crate::config::{ControllerConfig, ControllerKind, FuzzyGains, PdGains};
 use crate::error::ControlError;
 use crate::fuzzy;
-use crate::observer::DisturbanceObserver;
+use crate::observer::Observer;
 use crate::task_space::{self, TaskSpaceLaw};
 
 /// The outer loop of one coordinate set.
@@ -51,7 +51,7 @@ pub struct DobController {
     kind: ControllerKind,
     outer: OuterLoop,
     task: Option<TaskSpaceLaw>,
-    observer: DisturbanceObserver,
+    observer: Observer,
     allocator: Allocator,
     nominal: Vector8,
     gravity: f64,
@@ -99,7 +99,7 @@ impl DobController {
             kind: config.kind,
             outer,
             task,
-            observer: DisturbanceObserver::new(bandwidth, nominal, dt),
+            observer: Observer::new(config.observer.q_filter, bandwidth, nominal, dt),
             allocator: Allocator::new(&robot),
             nominal,
             gravity: robot.gravity,
