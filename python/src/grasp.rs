@@ -9,6 +9,7 @@ use uam_model::{Vector6, forward_kinematics};
 use uam_run::simulate::Prepared;
 use uam_sim::run_types::StopKind;
 
+use crate::randomization::Randomization;
 use crate::sim::Live;
 
 /// Numbers in an observation: the 19 measured signals, the reference `q` (8) and `qd` (8),
@@ -93,6 +94,10 @@ fn wrap(a: f64) -> f64 {
 /// ever held).
 pub(crate) struct GraspCopy {
     prepared: Arc<Prepared>,
+    /// The ranges drawn at each reset (`randomization.rs`), if any.
+    randomization: Option<Arc<Randomization>>,
+    /// The current episode's draws (in the order of `Randomization::names`).
+    draws: Vec<f64>,
     /// The prepared scene with the seed of the current episode.
     current: Prepared,
     live: Live,
@@ -103,14 +108,20 @@ pub(crate) struct GraspCopy {
 
 impl GraspCopy {
     /// A copy at the start of `prepared` with its own seed.
-    pub(crate) fn new(prepared: Arc<Prepared>) -> anyhow::Result<Self> {
+    pub(crate) fn new(
+        prepared: Arc<Prepared>,
+        randomization: Option<Arc<Randomization>>,
+    ) -> anyhow::Result<Self> {
         let current = (*prepared).clone();
         let live = Live::start(&current)?;
         let limits = current.robot.input_limits();
         let low = Vector6::from_fn(|i, _| limits[i].0);
         let high = Vector6::from_fn(|i, _| limits[i].1);
+        let draws = vec![0.0; randomization.as_ref().map_or(0, |r| r.len())];
         Ok(Self {
             prepared,
+            randomization,
+            draws,
             current,
             live,
             was_held: false,
@@ -119,13 +130,29 @@ impl GraspCopy {
         })
     }
 
-    /// A new episode from the scene's start with `seed` (sensor noise and wind).
+    /// A new episode from the scene's start with `seed` (sensor noise, wind and the
+    /// randomization's draws).
     pub(crate) fn reset(&mut self, seed: u64) -> anyhow::Result<()> {
         let p = self.prepared.with_seed(seed);
-        self.live = Live::start(&p)?;
+        let (p, live) = match &self.randomization {
+            None => {
+                let live = Live::start(&p)?;
+                (p, live)
+            }
+            Some(r) => {
+                self.draws = r.draw(seed);
+                r.start(p, &self.draws)?
+            }
+        };
+        self.live = live;
         self.current = p;
         self.was_held = false;
         Ok(())
+    }
+
+    /// The current episode's randomized values (empty without randomization).
+    pub(crate) fn draws(&self) -> &[f64] {
+        &self.draws
     }
 
     /// Whether the episode has ended.

@@ -6,6 +6,7 @@
 mod convert;
 mod errors;
 mod grasp;
+mod randomization;
 mod robot;
 mod run;
 mod scene;

@@ -10,10 +10,12 @@ use numpy::{
 };
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 use rayon::prelude::*;
 
 use crate::errors::OrValueError;
 use crate::grasp::{ActionMode, GraspCopy, OBSERVATION_LEN, Outcome, STOP_KINDS, Task};
+use crate::randomization::Randomization;
 use crate::scene::Scene;
 
 /// The arrays a step writes (allocated once; a step overwrites them).
@@ -31,6 +33,10 @@ struct Buffers {
     stop: Py<PyArray1<i8>>,
     reset: Py<PyArray1<bool>>,
     seed: Py<PyArray1<u64>>,
+    /// The last observations of the copies that ended in an autoresetting step.
+    terminal: Py<PyArray2<f32>>,
+    /// `(num_envs, len)`: each copy's randomized values of its current episode.
+    randomized: Py<PyArray2<f64>>,
 }
 
 /// `num_envs` copies of a scene's grasp task, stepped together in Rust.
@@ -47,30 +53,50 @@ pub(crate) struct GraspBatch {
     /// Copies per task on the pool (contiguous blocks, one per thread).
     chunk: usize,
     buffers: Buffers,
+    /// The randomized keys recorded, `(name, width)` each, in the columns' order.
+    randomized_names: Vec<(&'static str, usize)>,
 }
 
-/// Steps (or, where `reset` says so, resets with `seeds`) the copies of one block.
-fn run_block(
-    task: &Task,
-    copies: &mut [GraspCopy],
-    outcomes: &mut [Outcome],
-    observations: &mut [f32],
-    actions: &[f64],
-    reset: &[bool],
-    seeds: &[u64],
-) -> Result<(), String> {
-    for (i, copy) in copies.iter_mut().enumerate() {
-        if reset[i] {
-            copy.reset(seeds[i]).map_err(|e| format!("{e:#}"))?;
-            outcomes[i] = Outcome {
+/// One block's share of the batch's arrays (a contiguous run of copies).
+struct Block<'a> {
+    copies: &'a mut [GraspCopy],
+    outcomes: &'a mut [Outcome],
+    observations: &'a mut [f32],
+    /// Where a copy that ended in an autoresetting step leaves its last observation.
+    terminal: &'a mut [f32],
+    /// Which copies were reset (out).
+    was_reset: &'a mut [bool],
+    actions: &'a [f64],
+    reset: &'a [bool],
+    seeds: &'a [u64],
+}
+
+/// Steps (or, where `reset` says so, resets with `seeds`) the copies of one block; with
+/// `autoreset`, a copy whose step ends its episode leaves its last observation in `terminal`
+/// and starts the next episode with its seed at once.
+fn run_block(task: &Task, autoreset: bool, b: Block<'_>) -> Result<(), String> {
+    for (i, copy) in b.copies.iter_mut().enumerate() {
+        let row = OBSERVATION_LEN * i..OBSERVATION_LEN * (i + 1);
+        let mut was_reset = b.reset[i];
+        if was_reset {
+            copy.reset(b.seeds[i]).map_err(|e| format!("{e:#}"))?;
+            b.outcomes[i] = Outcome {
                 time: copy.time(),
                 stop: -1,
                 ..Outcome::default()
             };
         } else {
-            outcomes[i] = copy.step(task, &actions[6 * i..6 * i + 6]);
+            let o = copy.step(task, &b.actions[6 * i..6 * i + 6]);
+            b.outcomes[i] = o;
+            if autoreset && (o.terminated || o.truncated) {
+                copy.write_observation(&mut b.terminal[row.clone()]);
+                copy.reset(b.seeds[i]).map_err(|e| format!("{e:#}"))?;
+                b.outcomes[i].time = copy.time();
+                was_reset = true;
+            }
         }
-        copy.write_observation(&mut observations[OBSERVATION_LEN * i..OBSERVATION_LEN * (i + 1)]);
+        b.was_reset[i] = was_reset;
+        copy.write_observation(&mut b.observations[row]);
     }
     Ok(())
 }
@@ -84,30 +110,65 @@ impl GraspBatch {
         actions: &[f64],
         reset: &[bool],
         seeds: &[u64],
+        autoreset: bool,
     ) -> PyResult<()> {
         let obs_array = self.buffers.observations.bind(py);
         let mut obs = obs_array.readwrite();
         let observations = obs.as_slice_mut().or_value_error()?;
+        let terminal_array = self.buffers.terminal.bind(py);
+        let mut term = terminal_array.readwrite();
+        let terminal = term.as_slice_mut().or_value_error()?;
         let (task, chunk) = (self.task, self.chunk);
         let copies = &mut self.copies;
         let outcomes = &mut self.outcomes;
+        let was_reset = &mut self.was_reset;
         let pool = &self.pool;
         let result = py.detach(|| match pool {
-            None => run_block(&task, copies, outcomes, observations, actions, reset, seeds),
+            None => run_block(
+                &task,
+                autoreset,
+                Block {
+                    copies,
+                    outcomes,
+                    observations,
+                    terminal,
+                    was_reset,
+                    actions,
+                    reset,
+                    seeds,
+                },
+            ),
             Some(pool) => pool.install(|| {
                 copies
                     .par_chunks_mut(chunk)
                     .zip(outcomes.par_chunks_mut(chunk))
                     .zip(observations.par_chunks_mut(chunk * OBSERVATION_LEN))
+                    .zip(terminal.par_chunks_mut(chunk * OBSERVATION_LEN))
+                    .zip(was_reset.par_chunks_mut(chunk))
                     .zip(actions.par_chunks(chunk * 6))
                     .zip(reset.par_chunks(chunk))
                     .zip(seeds.par_chunks(chunk))
-                    .try_for_each(|(((((c, o), ob), a), r), s)| run_block(&task, c, o, ob, a, r, s))
+                    .try_for_each(|(((((((c, o), ob), t), w), a), r), s)| {
+                        run_block(
+                            &task,
+                            autoreset,
+                            Block {
+                                copies: c,
+                                outcomes: o,
+                                observations: ob,
+                                terminal: t,
+                                was_reset: w,
+                                actions: a,
+                                reset: r,
+                                seeds: s,
+                            },
+                        )
+                    })
             }),
         });
         drop(obs);
+        drop(term);
         result.map_err(PyRuntimeError::new_err)?;
-        self.was_reset.copy_from_slice(reset);
         self.scatter(py)
     }
 
@@ -141,15 +202,60 @@ impl GraspBatch {
                 .or_value_error()?
                 .copy_from_slice(&self.was_reset);
         }
-        let bound = b.seed.bind(py);
-        let mut w = bound.readwrite();
-        for (slot, c) in w
-            .as_slice_mut()
-            .or_value_error()?
-            .iter_mut()
-            .zip(&self.copies)
         {
-            *slot = c.seed();
+            let bound = b.seed.bind(py);
+            let mut w = bound.readwrite();
+            for (slot, c) in w
+                .as_slice_mut()
+                .or_value_error()?
+                .iter_mut()
+                .zip(&self.copies)
+            {
+                *slot = c.seed();
+            }
+        }
+        let width: usize = self.randomized_names.iter().map(|n| n.1).sum();
+        if width > 0 {
+            let bound = b.randomized.bind(py);
+            let mut w = bound.readwrite();
+            let s = w.as_slice_mut().or_value_error()?;
+            for (row, c) in s.chunks_mut(width).zip(&self.copies) {
+                row.copy_from_slice(c.draws());
+            }
+        }
+        Ok(())
+    }
+
+    /// `actions` as a slice: shape `(num_envs, 6)`, C order, finite.
+    fn checked_actions<'a>(&self, actions: &'a PyReadonlyArray2<'_, f64>) -> PyResult<&'a [f64]> {
+        let n = self.copies.len();
+        let shape = actions.shape();
+        if shape != [n, 6] {
+            return Err(PyValueError::new_err(format!(
+                "actions: shape ({}, {}), expected (num_envs, 6) = ({n}, 6)",
+                shape[0], shape[1]
+            )));
+        }
+        let a = actions.as_slice().map_err(|_| {
+            PyValueError::new_err("actions: must be a C-contiguous (num_envs, 6) array")
+        })?;
+        if let Some(k) = a.iter().position(|x| !x.is_finite()) {
+            return Err(PyValueError::new_err(format!(
+                "actions[{}]: {:?} must be finite",
+                k / 6,
+                &a[6 * (k / 6)..6 * (k / 6) + 6]
+            )));
+        }
+        Ok(a)
+    }
+
+    /// Every copy to be stepped (not reset) is still running.
+    fn check_running(&self, reset: &[bool]) -> PyResult<()> {
+        if let Some(i) = (0..self.copies.len()).find(|&i| !reset[i] && self.copies[i].is_over()) {
+            return Err(PyRuntimeError::new_err(format!(
+                "copy {i}: the episode is over ({}); reset it",
+                self.copies[i].stop_reason()
+            )));
         }
         Ok(())
     }
@@ -168,9 +274,10 @@ impl GraspBatch {
 #[pymethods]
 impl GraspBatch {
     /// `num_envs` copies of `scene`'s grasp task, stepped on `threads` threads (default: one
-    /// per core, at most one per copy; 1 steps on the calling thread).
+    /// per core, at most one per copy; 1 steps on the calling thread), with the ranges of
+    /// `randomize` (`{key: (low, high)}`, `randomization.rs`) drawn at every reset.
     #[new]
-    #[pyo3(signature = (scene, num_envs, action, residual_scale, position_weight, attitude_weight, saturation_penalty, hold_bonus, threads=None))]
+    #[pyo3(signature = (scene, num_envs, action, residual_scale, position_weight, attitude_weight, saturation_penalty, hold_bonus, threads=None, randomize=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -183,6 +290,7 @@ impl GraspBatch {
         saturation_penalty: f64,
         hold_bonus: f64,
         threads: Option<usize>,
+        randomize: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
         if num_envs == 0 {
             return Err(PyValueError::new_err("num_envs 0: must be at least 1"));
@@ -221,10 +329,18 @@ impl GraspBatch {
             None
         };
         let prepared = scene.prepared.clone();
+        let randomization = match randomize {
+            Some(r) => Some(Randomization::parse(r, &prepared)?),
+            None => None,
+        }
+        .filter(|r| !r.is_empty())
+        .map(Arc::new);
+        let randomized_names = randomization.as_ref().map_or_else(Vec::new, |r| r.names());
+        let width = randomization.as_ref().map_or(0, |r| r.len());
         let copies = py
             .detach(|| {
                 (0..num_envs)
-                    .map(|_| GraspCopy::new(Arc::clone(&prepared)))
+                    .map(|_| GraspCopy::new(Arc::clone(&prepared), randomization.clone()))
                     .collect::<anyhow::Result<Vec<_>>>()
             })
             .or_value_error()?;
@@ -243,6 +359,8 @@ impl GraspBatch {
             stop: PyArray1::zeros(py, n, false).unbind(),
             reset: PyArray1::zeros(py, n, false).unbind(),
             seed: PyArray1::zeros(py, n, false).unbind(),
+            terminal: PyArray2::zeros(py, [n, OBSERVATION_LEN], false).unbind(),
+            randomized: PyArray2::zeros(py, [n, width], false).unbind(),
         };
         let batch = Self {
             task: Task {
@@ -259,6 +377,7 @@ impl GraspBatch {
             was_reset: vec![false; n],
             pool,
             buffers,
+            randomized_names,
         };
         Ok(batch)
     }
@@ -271,7 +390,7 @@ impl GraspBatch {
         let n = self.copies.len();
         let actions = vec![0.0; 6 * n];
         let reset = vec![true; n];
-        self.run(py, &actions, &reset, seeds)
+        self.run(py, &actions, &reset, seeds, false)
     }
 
     /// One control period of every copy with `actions` (`(num_envs, 6)` float64, C order,
@@ -284,35 +403,32 @@ impl GraspBatch {
         reset: PyReadonlyArray1<'_, bool>,
         seeds: PyReadonlyArray1<'_, u64>,
     ) -> PyResult<()> {
-        let n = self.copies.len();
-        let shape = actions.shape();
-        if shape != [n, 6] {
-            return Err(PyValueError::new_err(format!(
-                "actions: shape ({}, {}), expected (num_envs, 6) = ({n}, 6)",
-                shape[0], shape[1]
-            )));
-        }
-        let a = actions.as_slice().map_err(|_| {
-            PyValueError::new_err("actions: must be a C-contiguous (num_envs, 6) array")
-        })?;
-        if let Some(k) = a.iter().position(|x| !x.is_finite()) {
-            return Err(PyValueError::new_err(format!(
-                "actions[{}]: {:?} must be finite",
-                k / 6,
-                &a[6 * (k / 6)..6 * (k / 6) + 6]
-            )));
-        }
+        let a = self.checked_actions(&actions)?;
         let reset = reset.as_slice().or_value_error()?;
         let seeds = seeds.as_slice().or_value_error()?;
         self.check_len("reset", reset.len())?;
         self.check_len("seeds", seeds.len())?;
-        if let Some(i) = (0..n).find(|&i| !reset[i] && self.copies[i].is_over()) {
-            return Err(PyRuntimeError::new_err(format!(
-                "copy {i}: the episode is over ({}); reset it",
-                self.copies[i].stop_reason()
-            )));
-        }
-        self.run(py, a, reset, seeds)
+        self.check_running(reset)?;
+        self.run(py, a, reset, seeds, false)
+    }
+
+    /// One control period of every copy with `actions` (as `step`); a copy whose episode
+    /// ends in it leaves its last observation in `terminal_observations` and starts the next
+    /// episode with `seeds[i]` at once (Stable-Baselines3's convention: `was_reset` says
+    /// which; the rewards, ends and errors are the step's, the observations, `time`, `seed`
+    /// and `randomized` the new episode's).
+    fn step_autoreset(
+        &mut self,
+        py: Python<'_>,
+        actions: PyReadonlyArray2<'_, f64>,
+        seeds: PyReadonlyArray1<'_, u64>,
+    ) -> PyResult<()> {
+        let a = self.checked_actions(&actions)?;
+        let seeds = seeds.as_slice().or_value_error()?;
+        self.check_len("seeds", seeds.len())?;
+        let reset = vec![false; self.copies.len()];
+        self.check_running(&reset)?;
+        self.run(py, a, &reset, seeds, true)
     }
 
     /// Copies in the batch.
@@ -396,6 +512,23 @@ impl GraspBatch {
     #[getter]
     fn stop<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i8>> {
         self.buffers.stop.bind(py).clone()
+    }
+    /// `(num_envs, len)` float64: each copy's randomized values of its current episode, in the
+    /// columns of `randomized_names`.
+    #[getter]
+    fn randomized<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        self.buffers.randomized.bind(py).clone()
+    }
+    /// The randomized keys, `(name, width)` each, in the order of `randomized`'s columns.
+    #[getter]
+    fn randomized_names(&self) -> Vec<(&'static str, usize)> {
+        self.randomized_names.clone()
+    }
+    /// `(num_envs, 37)` float32: the last observations of the copies that ended in the last
+    /// `step_autoreset` (the rows of the others are stale).
+    #[getter]
+    fn terminal_observations<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
+        self.buffers.terminal.bind(py).clone()
     }
     /// Which copies were reset (not stepped) in the last call.
     #[getter]

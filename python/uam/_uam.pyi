@@ -1,7 +1,7 @@
 """Type stubs of the native module ``uam._uam`` (re-exported by ``uam``)."""
 
 from os import PathLike
-from typing import Callable, ClassVar, Dict, List, Optional, Sequence, Tuple, Union, final
+from typing import Any, Callable, ClassVar, Dict, List, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
@@ -268,12 +268,18 @@ class GraspBatch:
         saturation_penalty: float,
         hold_bonus: float,
         threads: Optional[int] = None,
+        randomize: Optional[Dict[str, Any]] = None,
     ) -> GraspBatch: ...
     def reset(self, seeds: npt.NDArray[np.uint64]) -> None: ...
     def step(
         self,
         actions: npt.NDArray[np.float64],
         reset: npt.NDArray[np.bool_],
+        seeds: npt.NDArray[np.uint64],
+    ) -> None: ...
+    def step_autoreset(
+        self,
+        actions: npt.NDArray[np.float64],
         seeds: npt.NDArray[np.uint64],
     ) -> None: ...
     @property
@@ -283,6 +289,12 @@ class GraspBatch:
     def stop_reason(self, i: int) -> str: ...
     @property
     def observations(self) -> npt.NDArray[np.float32]: ...
+    @property
+    def terminal_observations(self) -> npt.NDArray[np.float32]: ...
+    @property
+    def randomized(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def randomized_names(self) -> List[Tuple[str, int]]: ...
     @property
     def rewards(self) -> npt.NDArray[np.float64]: ...
     @property

@@ -68,6 +68,7 @@ class AerialGraspEnv(gym.Env):
         attitude_weight: float = 1.0,
         saturation_penalty: float = 0.1,
         hold_bonus: float = 0.5,
+        randomize: Optional[Dict[str, Any]] = None,
         **overrides: Any,
     ):
         if action not in ("direct", "residual"):
@@ -85,6 +86,7 @@ class AerialGraspEnv(gym.Env):
             float(saturation_penalty),
             float(hold_bonus),
             threads=1,
+            randomize=_randomize(randomize),
         )
         b = self._batch  # its arrays: allocated once, overwritten by every reset and step
         self._arrays = (b.observations, b.rewards, b.terminated, b.truncated)
@@ -107,7 +109,10 @@ class AerialGraspEnv(gym.Env):
         self._seeds[0] = episode_seed
         self._batch.reset(self._seeds)
         obs, time = self._arrays[0], self._info_arrays[0][1]
-        return obs[0].copy(), {"time": float(time[0]), "seed": episode_seed}
+        info: Dict[str, Any] = {"time": float(time[0]), "seed": episode_seed}
+        if self._batch.randomized_names:
+            info["randomized"] = randomized_values(self._batch, 0)
+        return obs[0].copy(), info
 
     def step(self, action):
         a = np.asarray(action, dtype=np.float64).reshape(1, 6)
@@ -120,6 +125,27 @@ class AerialGraspEnv(gym.Env):
         info["stop_reason"] = self._batch.stop_reason(0)
         obs, reward, terminated, truncated = self._arrays
         return obs[0].copy(), reward[0].item(), terminated[0].item(), truncated[0].item(), info
+
+
+def _randomize(ranges: Optional[Dict[str, Any]]) -> Optional[Dict[str, Any]]:
+    """``randomize=`` as the native side takes it: a dict of ``(low, high)`` (checked there)."""
+    if ranges is None:
+        return None
+    if not isinstance(ranges, dict):
+        raise ValueError(f"randomize: {type(ranges).__name__}, expected a dict of (low, high) ranges")
+    return {k: list(v) if isinstance(v, (tuple, list, np.ndarray)) else v for k, v in ranges.items()}
+
+
+def randomized_values(batch: GraspBatch, i: int) -> Dict[str, Any]:
+    """Copy ``i``'s randomized values of its episode: ``{key: float}`` or ``{key: [floats]}``."""
+    row = batch.randomized[i]
+    out: Dict[str, Any] = {}
+    at = 0
+    for name, width in batch.randomized_names:
+        values = row[at : at + width]
+        out[name] = float(values[0]) if width == 1 else values.tolist()
+        at += width
+    return out
 
 
 gym.register(

@@ -35,7 +35,7 @@ except ImportError as e:  # pragma: no cover - exercised only without gymnasium
 
 from . import _scene
 from ._uam import GraspBatch
-from .gym import SEED_BOUND, AerialGraspEnv
+from .gym import SEED_BOUND, AerialGraspEnv, _randomize
 
 __all__ = ["VecEnv"]
 
@@ -68,6 +68,7 @@ class VecEnv(VectorEnv):
         hold_bonus: float = 0.5,
         threads: Optional[int] = None,
         copy: bool = True,
+        randomize: Optional[Dict[str, Any]] = None,
         **overrides: Any,
     ):
         if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)):
@@ -91,6 +92,7 @@ class VecEnv(VectorEnv):
             float(saturation_penalty),
             float(hold_bonus),
             threads=None if threads is None else int(threads),
+            randomize=_randomize(randomize),
         )
         self.copy = bool(copy)
         # The batch's arrays: allocated once, overwritten by every reset and step.
@@ -115,6 +117,21 @@ class VecEnv(VectorEnv):
         # Copies that ended in the last step: the next step resets them (NEXT_STEP).
         self._autoreset = np.zeros(self.num_envs, dtype=np.bool_)
         self._all = np.ones(self.num_envs, dtype=np.bool_)
+        self._randomized = b.randomized
+        self._randomized_names = b.randomized_names
+
+    def _randomized_info(self, infos: Dict[str, Any], mask: np.ndarray) -> None:
+        # Each randomized key's values ((num_envs,) or (num_envs, width)) for the copies reset.
+        if not self._randomized_names:
+            return
+        values: Dict[str, Any] = {}
+        at = 0
+        for name, width in self._randomized_names:
+            block = self._randomized[:, at : at + width]
+            values[name] = (block[:, 0] if width == 1 else block).copy()
+            at += width
+        infos["randomized"] = values
+        infos["_randomized"] = mask.copy()
 
     @property
     def threads(self) -> int:
@@ -161,6 +178,7 @@ class VecEnv(VectorEnv):
             "seed": self._seed.astype(np.int64),
             "_seed": self._all.copy(),
         }
+        self._randomized_info(infos, self._all)
         return self._out(self._obs), infos
 
     def step(self, actions):
@@ -192,6 +210,7 @@ class VecEnv(VectorEnv):
         if reset.any():
             infos["seed"] = np.where(reset, self._seed, 0).astype(np.int64)
             infos["_seed"] = reset.copy()
+            self._randomized_info(infos, reset)
         np.logical_or(self._terminated, self._truncated, out=self._autoreset)
         return (
             self._out(self._obs),

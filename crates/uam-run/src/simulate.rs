@@ -326,10 +326,24 @@ impl Prepared {
 /// for a caller that drives the episode itself (the Python step API, a Python controller).
 /// Errors are bad input.
 pub fn build(p: &Prepared) -> anyhow::Result<(Episode<'static>, DobController)> {
+    build_with(p, &p.robot, |engine| engine)
+}
+
+/// [`build`] with another robot for the plant (the engine, the actuator dynamics, the wind's
+/// areas and the episode's ground truth) than the one the controller and the reference are
+/// made for (`p.robot`), and `wrap_engine` around the engine, inside the actuator dynamics:
+/// what domain randomization changes (the Python package's `randomize`). `build(p)` is
+/// `build_with(p, &p.robot, |e| e)`.
+pub fn build_with(
+    p: &Prepared,
+    plant_robot: &Arc<RobotModel>,
+    wrap_engine: impl FnOnce(Box<dyn Plant>) -> Box<dyn Plant>,
+) -> anyhow::Result<(Episode<'static>, DobController)> {
     let s = &p.scene;
-    let robot = &p.robot;
+    let nominal = &p.robot;
     let task = TaskTrajectory::new(s.waypoints.clone()).map_err(|e| anyhow!("waypoints: {e}"))?;
-    let trajectory = JointTrajectory::new(robot, task).map_err(|e| anyhow!("waypoints: {e}"))?;
+    let trajectory = JointTrajectory::new(nominal, task).map_err(|e| anyhow!("waypoints: {e}"))?;
+    let robot = plant_robot;
     let q0 = p.q0;
     let initial = s.initial.gripper;
     let engine: Box<dyn Plant> = match s.engine {
@@ -353,6 +367,7 @@ pub fn build(p: &Prepared) -> anyhow::Result<(Episode<'static>, DobController)> 
             initial,
         )),
     };
+    let engine = wrap_engine(engine);
     // Actuator dynamics wrap either engine; `ideal` leaves the engine as it is.
     let plant: Box<dyn Plant> = if s.actuators.is_dynamic() {
         let delay = usize::try_from(s.command_delay)
@@ -366,7 +381,7 @@ pub fn build(p: &Prepared) -> anyhow::Result<(Episode<'static>, DobController)> 
     } else {
         engine
     };
-    let controller = DobController::new(robot, &p.controller, s.control_dt())
+    let controller = DobController::new(nominal, &p.controller, s.control_dt())
         .map_err(|e| anyhow!("controller: {e}"))?;
     let sensing: Sensing = match s.sensing {
         SensingKind::Paper => Sensors::new(s.noise, robot.gravity, s.seed)
@@ -395,7 +410,7 @@ pub fn build(p: &Prepared) -> anyhow::Result<(Episode<'static>, DobController)> 
     };
     let episode = Episode::new(
         EpisodeParts {
-            robot: p.robot.clone(),
+            robot: plant_robot.clone(),
             plant,
             reference: Box::new(trajectory),
             sensing,
