@@ -18,6 +18,7 @@ move with the other jobs.
 """
 
 import argparse
+import importlib
 import os
 import time
 
@@ -54,10 +55,10 @@ def measure(kind, engine, n, steps):
         env = uam.VecEnv(SCENE, n, "residual", **kw)
     elif kind == "sb3":
         try:
-            import uam.sb3
+            sb3 = importlib.import_module("uam.sb3")
         except ImportError:
             return None
-        env = uam.sb3.VecEnv(SCENE, n, "residual", **kw)
+        env = sb3.VecEnv(SCENE, n, "residual", **kw)
     else:
         from gymnasium.vector import AsyncVectorEnv, SyncVectorEnv
 
