@@ -327,17 +327,31 @@ impl Prepared {
 /// for a caller that drives the episode itself (the Python step API, a Python controller).
 /// Errors are bad input.
 pub fn build(p: &Prepared) -> anyhow::Result<(Episode<'static>, DobController)> {
+    build_with(p, &p.robot, |engine| engine)
+}
+
+/// [`build`] with another robot for the plant (the engine, the actuator dynamics, the wind's
+/// areas and the episode's ground truth) than the one the controller and the reference are
+/// made for (`p.robot`), and `wrap_engine` around the engine, inside the actuator dynamics:
+/// what domain randomization changes (the Python package's `randomize`). `build(p)` is
+/// `build_with(p, &p.robot, |e| e)`.
+pub fn build_with(
+    p: &Prepared,
+    plant_robot: &Arc<RobotModel>,
+    wrap_engine: impl FnOnce(Box<dyn Plant>) -> Box<dyn Plant>,
+) -> anyhow::Result<(Episode<'static>, DobController)> {
     let s = &p.scene;
-    let robot = &p.robot;
+    let nominal = &p.robot;
     let task = TaskTrajectory::new(s.waypoints.clone()).map_err(|e| anyhow!("waypoints: {e}"))?;
     let mut trajectory =
-        JointTrajectory::new(robot, task).map_err(|e| anyhow!("waypoints: {e}"))?;
+        JointTrajectory::new(nominal, task).map_err(|e| anyhow!("waypoints: {e}"))?;
     if let Some(path) = &s.path {
         let path = TaskPath::new(&path.segment).map_err(|e| anyhow!("path: {e}"))?;
         trajectory = trajectory
             .with_path(path)
             .map_err(|e| anyhow!("path: {e}"))?;
     }
+    let robot = plant_robot;
     let q0 = p.q0;
     let initial = s.initial.gripper;
     let engine: Box<dyn Plant> = match s.engine {
@@ -361,6 +375,7 @@ pub fn build(p: &Prepared) -> anyhow::Result<(Episode<'static>, DobController)> 
             initial,
         )),
     };
+    let engine = wrap_engine(engine);
     // Actuator dynamics wrap either engine; `ideal` leaves the engine as it is.
     let plant: Box<dyn Plant> = if s.actuators.is_dynamic() {
         let delay = usize::try_from(s.command_delay)
@@ -374,7 +389,7 @@ pub fn build(p: &Prepared) -> anyhow::Result<(Episode<'static>, DobController)> 
     } else {
         engine
     };
-    let controller = DobController::new(robot, &p.controller, s.control_dt())
+    let controller = DobController::new(nominal, &p.controller, s.control_dt())
         .map_err(|e| anyhow!("controller: {e}"))?;
     let sensing: Sensing = match s.sensing {
         SensingKind::Paper => Sensors::new(s.noise, robot.gravity, s.seed)
@@ -404,7 +419,7 @@ pub fn build(p: &Prepared) -> anyhow::Result<(Episode<'static>, DobController)> 
     };
     let episode = Episode::new(
         EpisodeParts {
-            robot: p.robot.clone(),
+            robot: plant_robot.clone(),
             plant,
             reference: Box::new(trajectory),
             sensing,
