@@ -68,6 +68,8 @@ impl Recording {
             transform_rate_hz: p.scene.outputs.transform_rate,
             scalar_rate_hz: p.scene.outputs.log_rate,
             recording_name: Some(format!("{} ({})", p.scene.name, p.controller.kind.name())),
+            estimate: p.scene.sensing == uam_run::scene::SensingKind::Onboard,
+            rotor_speeds: p.scene.actuators.is_dynamic(),
             ..RecordOptions::default()
         };
         let what = sink.describe();

@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use serde_json::{Value, json};
 use uam_control::ControllerKind;
 use uam_model::record::Frame;
+use uam_run::estimate_plots::draw_estimate;
 use uam_run::plots::{Run, draw_all};
 use uam_run::simulate::{Prepared, prepare, simulate};
 use uam_run::summary::{RunSummary, SUMMARY_FILE};
@@ -152,6 +153,7 @@ fn run_into(
     let _lock = output::lock_folder(dir, &command_line())?;
     output::prepare_run_dir(dir)?;
     let csv_path = dir.join(timeseries::TIMESERIES_FILE);
+    let onboard = p.scene.sensing == uam_run::scene::SensingKind::Onboard;
     let recorder = record
         .map(|target| Recording::create(target, p, dir))
         .transpose()?;
@@ -160,7 +162,7 @@ fn run_into(
             &csv_path,
             timeseries::ColumnSet {
                 rotor_speeds: p.scene.actuators.is_dynamic(),
-                onboard: p.scene.sensing == uam_run::scene::SensingKind::Onboard,
+                onboard,
             },
         )?),
         recorder,
@@ -171,6 +173,14 @@ fn run_into(
     let out = simulate(p, &mut sink)?;
     sink.progress.end();
     let mut summary = RunSummary::new(p, &out);
+    if let Some(e) = &summary.estimation
+        && e.valid_from_s.is_none()
+    {
+        eprintln!(
+            "warning: {label}: the onboard estimate ({}) never became valid in {} control periods (summary.json: estimation.valid_from_s is null)",
+            e.estimator, e.periods
+        );
+    }
     let mut files = vec![timeseries::TIMESERIES_FILE.to_string()];
     // Output failures in the order they happened: the first is what stopped the run (the CSV
     // during the run) and what the user has to fix.
@@ -212,7 +222,7 @@ fn run_into(
                 p.controller.kind.name(),
                 p.scene.engine.name()
             );
-            draw_all(
+            let mut written = draw_all(
                 dir,
                 &[Run {
                     label: p.controller.kind.name(),
@@ -221,7 +231,11 @@ fn run_into(
                 &out.events,
                 &p.robot,
                 &title,
-            )
+            )?;
+            if onboard {
+                written.push(draw_estimate(dir, &csv_path, &out.events, &title)?);
+            }
+            Ok(written)
         });
         match drawn {
             Ok(written) => {

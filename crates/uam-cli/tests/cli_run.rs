@@ -80,6 +80,53 @@ fn run_writes_summary_timeseries_and_plots() {
     }
 }
 
+/// A run with onboard sensing and actuator dynamics also draws the estimate's errors with
+/// their bounds and the rotor speeds, lists them in the summary and logs the true velocity the
+/// velocity error needs; a run with the paper's sensors and ideal actuators draws neither.
+#[test]
+fn onboard_runs_draw_the_estimate_and_the_rotor_speeds() {
+    let out = tmp("run_onboard");
+    let o = uam(&[
+        "run",
+        "scenes/onboard.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--duration",
+        "0.5",
+    ]);
+    assert_ok(&o);
+    let s: Value = read_json(&out.join("summary.json"));
+    let files: Vec<&str> = s["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f.as_str().unwrap())
+        .collect();
+    for f in ["estimate.png", "rotor_speeds.png"] {
+        assert!(files.contains(&f), "{f} not in {files:?}");
+        let bytes = std::fs::read(out.join(f)).unwrap();
+        assert!(bytes.starts_with(b"\x89PNG"), "{f} is not a PNG");
+    }
+    assert!(
+        s["estimation"]["valid_from_s"].is_number(),
+        "{}",
+        s["estimation"]
+    );
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    assert!(
+        csv.lines()
+            .next()
+            .unwrap()
+            .ends_with(",true_vx,true_vy,true_vz")
+    );
+
+    let paper = tmp("run_paper_sensing");
+    assert_ok(&on_hover("run", &paper, &["--duration", "0.2"]));
+    for f in ["estimate.png", "rotor_speeds.png"] {
+        assert!(!paper.join(f).exists(), "{f} drawn for a paper run");
+    }
+}
+
 #[test]
 fn overrides_change_the_controller_and_seed() {
     let out = tmp("override");

@@ -39,6 +39,7 @@ pub mod command_delay;
 pub mod differential_kinematics;
 pub mod dynamics;
 pub mod error;
+pub mod estimation_error;
 pub mod fixed_len;
 pub mod forces;
 pub mod input;

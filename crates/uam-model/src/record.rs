@@ -7,8 +7,9 @@
 use nalgebra::{Vector3, Vector6};
 use serde::{Deserialize, Serialize};
 
+use crate::estimation_error::{BoundedErrors, BoundedTruth, bounded_errors};
 use crate::interface::Measurement;
-use crate::math::{Transform, Vector8};
+use crate::math::{Transform, Vector8, rotation_zyx};
 use crate::readings::{EncoderSample, Estimate, ImuSample, PoseSample};
 
 /// Names of the generalized coordinates, in the order of `q` (m, m, m, rad x 5).
@@ -23,6 +24,19 @@ pub const TASK: [&str; 6] = ["x_e", "y_e", "z_e", "psi_e", "theta_e", "phi_e"];
 
 /// Names of the actuator inputs, in the order of `u`: rotor thrusts (N), joint torques (N m).
 pub const INPUTS: [&str; 6] = ["F1", "F2", "F3", "F4", "tau1", "tau2"];
+
+/// Names of the rotor speeds of a run with actuator dynamics (rad/s): the commanded speeds of
+/// rotors 1..4, then the actual ones ([`RotorSpeeds`]).
+pub const ROTOR_SPEEDS: [&str; 8] = [
+    "omega1_cmd",
+    "omega2_cmd",
+    "omega3_cmd",
+    "omega4_cmd",
+    "omega1",
+    "omega2",
+    "omega3",
+    "omega4",
+];
 
 /// One logged sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -80,7 +94,7 @@ pub struct RotorSpeeds {
 /// What onboard sensing (`sensing = "onboard"`) produced at one logged period: the
 /// estimator's state with its uncertainty, the raw readings (the IMU's now, the latest pose
 /// and encoder samples received so far) and the IMU's true biases, to compare the estimate
-/// with.
+/// with, and the body's true velocity (which the frame's `q` does not hold).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OnboardFrame {
     /// The estimate after this period's update.
@@ -95,6 +109,23 @@ pub struct OnboardFrame {
     pub gyro_bias: Vector3<f64>,
     /// The accelerometer's true bias now (m/s^2, body).
     pub accel_bias: Vector3<f64>,
+    /// The body's true velocity now (m/s, world).
+    pub true_velocity: Vector3<f64>,
+}
+
+impl OnboardFrame {
+    /// The estimate's errors and 3-sigma bounds against the truth of the frame whose true
+    /// coordinates are `q` ([`crate::estimation_error::bounded_errors`]).
+    pub fn errors(&self, q: &Vector8) -> BoundedErrors {
+        let truth = BoundedTruth {
+            position: Vector3::new(q[0], q[1], q[2]),
+            velocity: self.true_velocity,
+            rotation: rotation_zyx(q[3], q[4], q[5]),
+            gyro_bias: self.gyro_bias,
+            accel_bias: self.accel_bias,
+        };
+        bounded_errors(&self.estimate, &truth)
+    }
 }
 
 /// A box in the scene (stand, payload, obstacle).

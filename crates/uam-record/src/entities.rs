@@ -23,10 +23,26 @@ pub const PAYLOAD: &str = "world/payload";
 pub const EE_PATH_ACTUAL: &str = "world/ee_path/actual";
 /// The end effector's reference path.
 pub const EE_PATH_DESIRED: &str = "world/ee_path/desired";
+/// The onboard estimator's estimated body pose (Transform3D, axes static): next to the true
+/// pose, which is the `world/robot/base_link` transform.
+pub const ESTIMATE_POSE: &str = "world/estimate/pose";
+/// The estimated body position's travelled path.
+pub const ESTIMATE_PATH: &str = "world/estimate/path";
+/// The true body position's travelled path (beside [`ESTIMATE_PATH`]).
+pub const ESTIMATE_TRUE_PATH: &str = "world/estimate/true_path";
 /// Event log (text entries at the events' times).
 pub const EVENTS: &str = "events";
 /// Root of every time series.
 pub const PLOTS: &str = "plots";
+
+/// The group of the estimate's series, `plots/estimate/<state>/{error, plus_3sigma,
+/// minus_3sigma}` and `plots/estimate/valid`.
+pub const ESTIMATE_GROUP: &str = "estimate";
+/// The group of the rotor speed series, `plots/rotor_speeds/<name>`.
+pub const ROTOR_SPEED_GROUP: &str = "rotor_speeds";
+/// Names of the rotor speed series: commanded speeds of rotors 1..4, then the actual ones
+/// (rad/s; the `timeseries.csv` columns of the same names).
+pub const ROTOR_SPEED_NAMES: [&str; 8] = uam_model::record::ROTOR_SPEEDS;
 
 /// Names of the 8 generalized coordinates, in the order of `q`.
 pub const Q_NAMES: [&str; 8] = uam_model::record::COORDINATES;

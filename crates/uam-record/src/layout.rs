@@ -9,7 +9,7 @@ use rerun::blueprint::{
     TimeSeriesView, Vertical,
 };
 
-use crate::entities::{EVENTS, PLOTS, SIM_TIME, WORLD};
+use crate::entities::{ESTIMATE_GROUP, EVENTS, PLOTS, ROTOR_SPEED_GROUP, SIM_TIME, WORLD};
 
 /// One time-series view over `plots/<group>/**` (and any further groups).
 fn plot(name: &str, groups: &[&str]) -> ContainerLike {
@@ -19,9 +19,38 @@ fn plot(name: &str, groups: &[&str]) -> ContainerLike {
         .into()
 }
 
-/// The default blueprint.
-pub(crate) fn blueprint() -> Blueprint {
-    let plots = Tabs::new([
+/// The estimate's tabs: one per group of states, each state's error and bounds.
+fn estimate_tabs() -> Vec<ContainerLike> {
+    let groups: [(&str, [&str; 3]); 5] = [
+        ("estimate position", ["x", "y", "z"]),
+        ("estimate velocity", ["vx", "vy", "vz"]),
+        ("estimate attitude", ["att_x", "att_y", "att_z"]),
+        (
+            "estimate gyro bias",
+            ["gyro_bias_x", "gyro_bias_y", "gyro_bias_z"],
+        ),
+        (
+            "estimate accel bias",
+            ["accel_bias_x", "accel_bias_y", "accel_bias_z"],
+        ),
+    ];
+    groups
+        .iter()
+        .map(|(name, states)| {
+            let groups: Vec<String> = states
+                .iter()
+                .map(|s| format!("{ESTIMATE_GROUP}/{s}"))
+                .collect();
+            let groups: Vec<&str> = groups.iter().map(String::as_str).collect();
+            plot(name, &groups)
+        })
+        .collect()
+}
+
+/// The default blueprint; with the estimate's and the rotor speeds' tabs where the recording
+/// has them (`estimate`, `rotor_speeds`).
+pub(crate) fn blueprint(estimate: bool, rotor_speeds: bool) -> Blueprint {
+    let mut tabs: Vec<ContainerLike> = vec![
         plot("q", &["q"]),
         plot("q_des", &["q_des"]),
         plot("task error", &["task_error"]),
@@ -35,7 +64,14 @@ pub(crate) fn blueprint() -> Blueprint {
                 format!("/{PLOTS}/saturated"),
             ])
             .into(),
-    ]);
+    ];
+    if estimate {
+        tabs.extend(estimate_tabs());
+    }
+    if rotor_speeds {
+        tabs.push(plot("rotor speeds", &[ROTOR_SPEED_GROUP]));
+    }
+    let plots = Tabs::new(tabs);
     let right = Vertical::new([
         plots.into(),
         TextLogView::new("events").with_origin(EVENTS).into(),

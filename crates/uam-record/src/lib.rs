@@ -53,11 +53,21 @@
 //! | `plots/disturbance/<name>` | Scalars | `scalar_rate_hz` | estimated disturbance per coordinate of `q` (N, N m) |
 //! | `plots/contact_force` | Scalars | `scalar_rate_hz` | finger-payload normal force (N) |
 //! | `plots/saturated` | Scalars | `scalar_rate_hz` | 1 when an actuator limit was active, else 0 |
+//! | `world/estimate/pose` | Transform3D (tick) + TransformAxes3D (static, 15 cm) | `transform_rate_hz` | the onboard estimator's body pose (`estimate` only; the true one is `world/robot/base_link`) |
+//! | `world/estimate/path` | LineStrips3D | `path_rate_hz` | estimated body position's path so far (`estimate` only) |
+//! | `world/estimate/true_path` | LineStrips3D | `path_rate_hz` | true body position's path so far (`estimate` only) |
+//! | `plots/estimate/<state>/error` | Scalars | `scalar_rate_hz` | truth minus estimate for x, y, z (m), vx, vy, vz (m/s), att_x, att_y, att_z (rad, `Log(R_est^T R_true)` about the body axes), gyro_bias_x..z (rad/s), accel_bias_x..z (m/s^2) (`estimate` only) |
+//! | `plots/estimate/<state>/plus_3sigma`, `.../minus_3sigma` | Scalars | `scalar_rate_hz` | the error's bounds, plus and minus three standard deviations (`estimate` only) |
+//! | `plots/estimate/valid` | Scalars | `scalar_rate_hz` | 1 once the estimator considers itself aligned, else 0 (`estimate` only) |
+//! | `plots/rotor_speeds/<name>` | Scalars | `scalar_rate_hz` | omega1_cmd..omega4_cmd, omega1..omega4 (rad/s): commanded and actual rotor speeds, from the first frame that has them (`rotor_speeds` only) |
 //! | `events` | TextLog | at each event | `kind: detail`; kinds grasp, lift_off, release, placed (INFO), actuator_loss, saturation (WARN), diverged (ERROR) |
 //!
 //! Every `plots/...` entity also has a static SeriesLines with its legend name and unit. A
 //! default viewer layout (3D scene, tabs of plots, the event log; `sim_time` selected) is sent
-//! with the recording; a layout the user saved for the application takes precedence.
+//! with the recording; a layout the user saved for the application takes precedence. The
+//! entities marked `estimate` or `rotor_speeds` (and their tabs) are recorded only when
+//! [`RecordOptions`]'s field of that name is set (the CLI sets them for `sensing = "onboard"`
+//! and `actuators = "dynamic"`); without them a recording holds exactly the rest.
 //!
 //! Rates are in Hz of simulation time and capped by the frames' own rate; the last frame is
 //! always logged, so a run of `T` s at rate `r` holds `floor(T r) + 1` samples per stream.
@@ -75,9 +85,10 @@ mod scalars;
 mod schedule;
 
 pub use entities::{
-    EE_PATH_ACTUAL, EE_PATH_DESIRED, EVENTS, GROUND, PAYLOAD, PLOTS, Q_NAMES, ROBOT, SIM_TIME,
-    STANDS, STEP, TASK_ERROR_NAMES, THRUST, U_LIMIT_NAMES, U_NAMES, WIND, WORLD, WORLD_AXES,
-    link_path, plot_path,
+    EE_PATH_ACTUAL, EE_PATH_DESIRED, ESTIMATE_GROUP, ESTIMATE_PATH, ESTIMATE_POSE,
+    ESTIMATE_TRUE_PATH, EVENTS, GROUND, PAYLOAD, PLOTS, Q_NAMES, ROBOT, ROTOR_SPEED_GROUP,
+    ROTOR_SPEED_NAMES, SIM_TIME, STANDS, STEP, TASK_ERROR_NAMES, THRUST, U_LIMIT_NAMES, U_NAMES,
+    WIND, WORLD, WORLD_AXES, link_path, plot_path,
 };
 pub use error::RecordError;
 pub use options::RecordOptions;

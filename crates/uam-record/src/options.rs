@@ -19,6 +19,15 @@ pub struct RecordOptions {
     pub wind_scale_m_per_n: f64,
     /// Name of the recording shown in the viewer (e.g. the scene's name); `None` for none.
     pub recording_name: Option<String>,
+    /// Record the onboard estimator (a run with `sensing = "onboard"`): the estimated body
+    /// pose and path beside the true path (`world/estimate/...`), each state's error and
+    /// 3-sigma bounds (`plots/estimate/...`) and their viewer tabs, from the frames' onboard
+    /// records. Off: none of it is in the recording, whatever the frames hold.
+    pub estimate: bool,
+    /// Record the rotor speeds, commanded and actual (`plots/rotor_speeds/...`, a run with
+    /// `actuators = "dynamic"`), from the frames that have them, with their viewer tab. Off:
+    /// none of it is in the recording.
+    pub rotor_speeds: bool,
 }
 
 impl Default for RecordOptions {
@@ -30,6 +39,8 @@ impl Default for RecordOptions {
             thrust_scale_m_per_n: 0.05,
             wind_scale_m_per_n: 0.1,
             recording_name: None,
+            estimate: false,
+            rotor_speeds: false,
         }
     }
 }

@@ -2,8 +2,10 @@
 //! down-sampled to the rates of [`RecordOptions`], and the events.
 //!
 //! Per frame, in order: the 3D state at `transform_rate_hz` (link and payload transforms,
-//! thrust and wind arrows), the end-effector paths at `path_rate_hz`, the time series at
-//! `scalar_rate_hz` (buffered and sent as columns), the input limits at 1 Hz. [`Recorder::finish`]
+//! thrust and wind arrows, the estimated body pose), the end-effector paths (and the
+//! estimated and true body paths) at `path_rate_hz`, the time series at `scalar_rate_hz`
+//! (buffered and sent as columns), the input limits at 1 Hz. The estimate's and the rotor
+//! speeds' entities are there only where [`RecordOptions`] asks for them. [`Recorder::finish`]
 //! logs the last frame in every stream that skipped it, so the recording ends on the final state.
 
 use std::path::PathBuf;
@@ -23,8 +25,8 @@ use uam_model::{RobotModel, SharedRobot};
 
 use crate::connect::probe_viewer;
 use crate::entities::{
-    EE_PATH_ACTUAL, EE_PATH_DESIRED, EVENTS, GROUND, PAYLOAD, SIM_TIME, STANDS, STEP, THRUST, WIND,
-    WORLD, WORLD_AXES, child, link_entity,
+    EE_PATH_ACTUAL, EE_PATH_DESIRED, ESTIMATE_PATH, ESTIMATE_POSE, ESTIMATE_TRUE_PATH, EVENTS,
+    GROUND, PAYLOAD, SIM_TIME, STANDS, STEP, THRUST, WIND, WORLD, WORLD_AXES, child, link_entity,
 };
 use crate::error::{RecordError, rerun};
 use crate::geometry::{self, ground, payload_box, pose_update, scene_box};
@@ -50,6 +52,8 @@ const PATH_MAX_POINTS: usize = 20_000;
 const WORLD_AXIS_LENGTH: f32 = 0.5;
 /// Length of the end-effector frame's axes (m).
 const EE_AXIS_LENGTH: f32 = 0.05;
+/// Length of the estimated body frame's axes (m).
+const ESTIMATE_AXIS_LENGTH: f32 = 0.15;
 
 /// Where a recording goes.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -150,10 +154,17 @@ pub struct Recorder {
     scalars: Schedule,
     limits: Schedule,
     series: SeriesBuffer,
+    /// The estimate's series (`options.estimate`).
+    estimate_series: Option<SeriesBuffer>,
+    /// The rotor speeds' series (`options.rotor_speeds`).
+    rotor_series: Option<SeriesBuffer>,
     limit_paths: Vec<EntityPath>,
     limit_values: [f64; 6],
     ee_actual: Path,
     ee_desired: Path,
+    /// The estimated and the true body paths (`options.estimate`).
+    body_estimated: Path,
+    body_true: Path,
     last: Option<Last>,
     stats: RecordStats,
 }
@@ -181,12 +192,20 @@ impl Recorder {
             paths: Schedule::new(options.path_rate_hz),
             scalars: Schedule::new(options.scalar_rate_hz),
             limits: Schedule::new(LIMIT_RATE_HZ),
-            series: SeriesBuffer::new(),
+            series: SeriesBuffer::new(scalars::series()),
+            estimate_series: options
+                .estimate
+                .then(|| SeriesBuffer::new(scalars::estimate_series())),
+            rotor_series: options
+                .rotor_speeds
+                .then(|| SeriesBuffer::new(scalars::rotor_speed_series())),
             limit_paths: limit_series().into_iter().map(|(p, _)| p.into()).collect(),
             limit_values: limit_values(&robot),
             robot,
             ee_actual: Path::default(),
             ee_desired: Path::default(),
+            body_estimated: Path::default(),
+            body_true: Path::default(),
             last: None,
             stats: RecordStats::default(),
             options,
@@ -256,7 +275,16 @@ impl Recorder {
             .map_err(rerun)?;
         rec.log_static(EE_PATH_DESIRED, &strip(Color::from_rgb(50, 120, 220)))
             .map_err(rerun)?;
-        scalars::log_legends(rec)
+        if self.options.estimate {
+            rec.log_static(ESTIMATE_POSE, &TransformAxes3D::new(ESTIMATE_AXIS_LENGTH))
+                .map_err(rerun)?;
+            rec.log_static(ESTIMATE_PATH, &strip(Color::from_rgb(230, 160, 20)))
+                .map_err(rerun)?;
+            rec.log_static(ESTIMATE_TRUE_PATH, &strip(Color::from_rgb(40, 160, 60)))
+                .map_err(rerun)?;
+        }
+        scalars::log_legends(rec)?;
+        scalars::log_optional_legends(rec, self.options.estimate, self.options.rotor_speeds)
     }
 
     /// Logs one frame. `step` is the frame's index (the `step` timeline); frame times must not
@@ -297,11 +325,8 @@ impl Recorder {
             last.paths = true;
         }
         if self.scalars.due(frame.time) {
-            self.series.push(step_i, frame);
-            self.stats.scalar_rows += 1;
-            if self.series.is_full() {
-                self.series.send(&self.rec)?;
-            }
+            self.push_scalars(step_i, frame);
+            self.send_buffers(true)?;
             last.scalars = true;
         }
         if self.limits.due(frame.time) {
@@ -363,14 +388,13 @@ impl Recorder {
                 self.log_paths(&last.frame)?;
             }
             if !last.scalars {
-                self.series.push(last.step, &last.frame);
-                self.stats.scalar_rows += 1;
+                self.push_scalars(last.step, &last.frame);
             }
             if !last.limits {
                 self.log_limits()?;
             }
         }
-        self.series.send(&self.rec)?;
+        self.send_buffers(false)?;
         let flushed = match &self.sink {
             RecordSink::File(_) => self.rec.flush_blocking(),
             RecordSink::Connect(_) => self
@@ -415,6 +439,33 @@ impl Recorder {
                 detail,
             },
         }
+    }
+
+    /// Appends a frame's row to every series buffer it has values for.
+    fn push_scalars(&mut self, step: i64, frame: &Frame) {
+        self.series
+            .push(step, frame.time, scalars::frame_values(frame));
+        self.stats.scalar_rows += 1;
+        if let (Some(b), Some(v)) = (&mut self.estimate_series, scalars::estimate_values(frame)) {
+            b.push(step, frame.time, v);
+        }
+        if let (Some(b), Some(v)) = (&mut self.rotor_series, scalars::rotor_speed_values(frame)) {
+            b.push(step, frame.time, v);
+        }
+    }
+
+    /// Sends every series buffer (with `only_full`, those spanning a full chunk).
+    fn send_buffers(&mut self, only_full: bool) -> Result<(), RecordError> {
+        let rec = &self.rec;
+        let buffers = std::iter::once(&mut self.series)
+            .chain(self.estimate_series.as_mut())
+            .chain(self.rotor_series.as_mut());
+        for b in buffers {
+            if !only_full || b.is_full() {
+                b.send(rec)?;
+            }
+        }
+        Ok(())
     }
 
     fn set_time(&self, step: i64, time: f64) {
@@ -465,6 +516,17 @@ impl Recorder {
             self.rec.log(PAYLOAD, &pose_update(&pose)).map_err(rerun)?;
             self.payload_logged = true;
         }
+        if self.options.estimate
+            && let Some(ob) = &frame.onboard
+        {
+            let e = &ob.estimate;
+            let pose = Transform::new(e.attitude.to_rotation_matrix().into_inner(), e.position);
+            if pose.p.iter().chain(pose.r.iter()).all(|x| x.is_finite()) {
+                self.rec
+                    .log(ESTIMATE_POSE, &pose_update(&pose))
+                    .map_err(rerun)?;
+            }
+        }
         self.stats.transform_ticks += 1;
         Ok(())
     }
@@ -483,6 +545,23 @@ impl Recorder {
                 .log(EE_PATH_DESIRED, &self.ee_desired.strips())
                 .map_err(rerun)?;
             grew = true;
+        }
+        if self.options.estimate
+            && let Some(ob) = &frame.onboard
+        {
+            if self.body_estimated.extend(&ob.estimate.position) {
+                self.rec
+                    .log(ESTIMATE_PATH, &self.body_estimated.strips())
+                    .map_err(rerun)?;
+                grew = true;
+            }
+            let body = Vector3::new(frame.q[0], frame.q[1], frame.q[2]);
+            if self.body_true.extend(&body) {
+                self.rec
+                    .log(ESTIMATE_TRUE_PATH, &self.body_true.strips())
+                    .map_err(rerun)?;
+                grew = true;
+            }
         }
         if grew {
             self.stats.path_updates += 1;
@@ -505,7 +584,7 @@ impl Recorder {
 fn open(sink: &RecordSink, options: &RecordOptions) -> Result<RecordingStream, RecordError> {
     let mut builder = RecordingStreamBuilder::new(APPLICATION_ID)
         .enabled(true)
-        .with_default_blueprint(layout::blueprint());
+        .with_default_blueprint(layout::blueprint(options.estimate, options.rotor_speeds));
     if let Some(name) = &options.recording_name {
         builder = builder.recording_name(name.clone());
     }

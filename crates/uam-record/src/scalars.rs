@@ -1,5 +1,6 @@
-//! The time series under `plots/`: which values a frame contributes, and a columnar buffer that
-//! sends them to Rerun in chunks (one `send_columns` per series every [`CHUNK_SECS`] of
+//! The time series under `plots/`: which values a frame contributes (always; the onboard
+//! estimate's errors and bounds and the rotor speeds where the recording asks for them and the
+//! frame has them), and a columnar buffer that sends them to Rerun in chunks (one `send_columns` per series every [`CHUNK_SECS`] of
 //! simulation time), which is far cheaper than one log call per value.
 
 use rerun::{EntityPath, RecordingStream, Scalars, SeriesLines, TimeColumn};
@@ -8,9 +9,12 @@ use uam_model::interface::MEASURED;
 use uam_model::math::wrap_angle;
 use uam_model::record::Frame;
 
+use uam_model::estimation_error::{BOUNDED, ESTIMATED, ESTIMATED_UNITS};
+
 use crate::entities::{
-    FORCE_UNITS, PLOTS, Q_NAMES, Q_UNITS, SIM_TIME, STEP, TASK_ERROR_NAMES, TASK_ERROR_UNITS,
-    U_LIMIT_NAMES, U_LIMIT_UNITS, U_NAMES, U_UNITS, plot_path,
+    ESTIMATE_GROUP, FORCE_UNITS, PLOTS, Q_NAMES, Q_UNITS, ROTOR_SPEED_GROUP, ROTOR_SPEED_NAMES,
+    SIM_TIME, STEP, TASK_ERROR_NAMES, TASK_ERROR_UNITS, U_LIMIT_NAMES, U_LIMIT_UNITS, U_NAMES,
+    U_UNITS, plot_path,
 };
 use crate::error::RecordError;
 
@@ -104,6 +108,75 @@ pub(crate) fn log_legends(rec: &RecordingStream) -> Result<(), RecordError> {
     Ok(())
 }
 
+/// Entity path and legend of each estimate series, in the order of [`estimate_values`]: per
+/// bounded state of [`ESTIMATED`], its error, `+3 sigma` and `-3 sigma`, then the validity.
+pub(crate) fn estimate_series() -> Vec<(String, String)> {
+    let mut s = Vec::with_capacity(3 * BOUNDED + 1);
+    for (n, u) in ESTIMATED.iter().zip(ESTIMATED_UNITS).take(BOUNDED) {
+        let path = |leaf: &str| format!("{}/{leaf}", plot_path(ESTIMATE_GROUP, n));
+        s.push((path("error"), format!("{n} error ({u})")));
+        s.push((path("plus_3sigma"), format!("{n} +3 sigma ({u})")));
+        s.push((path("minus_3sigma"), format!("{n} -3 sigma ({u})")));
+    }
+    s.push((
+        plot_path(ESTIMATE_GROUP, "valid"),
+        "estimate valid (0/1)".to_string(),
+    ));
+    s
+}
+
+/// The estimate series' values of a frame's onboard record (truth minus estimate, the
+/// convention of [`uam_model::estimation_error`]); `None` without one.
+pub(crate) fn estimate_values(f: &Frame) -> Option<Vec<f64>> {
+    let ob = f.onboard.as_ref()?;
+    let e = ob.errors(&f.q);
+    let mut v = Vec::with_capacity(3 * BOUNDED + 1);
+    for k in 0..BOUNDED {
+        v.extend([e.error[k], e.three_sigma[k], -e.three_sigma[k]]);
+    }
+    v.push(if ob.estimate.valid { 1.0 } else { 0.0 });
+    Some(v)
+}
+
+/// Entity path and legend of each rotor speed series, in the order of
+/// [`rotor_speed_values`]: the commanded speeds of rotors 1..4, then the actual ones.
+pub(crate) fn rotor_speed_series() -> Vec<(String, String)> {
+    ROTOR_SPEED_NAMES
+        .iter()
+        .map(|n| (plot_path(ROTOR_SPEED_GROUP, n), format!("{n} (rad/s)")))
+        .collect()
+}
+
+/// The rotor speed series' values of a frame; `None` without rotor speeds.
+pub(crate) fn rotor_speed_values(f: &Frame) -> Option<Vec<f64>> {
+    let w = f.rotor_speeds?;
+    Some(w.commanded.iter().chain(&w.actual).copied().collect())
+}
+
+/// Logs the static legend names of the estimate and rotor speed series asked for (the bounds
+/// grey).
+pub(crate) fn log_optional_legends(
+    rec: &RecordingStream,
+    estimate: bool,
+    rotor_speeds: bool,
+) -> Result<(), RecordError> {
+    let mut all = Vec::new();
+    if estimate {
+        all.extend(estimate_series());
+    }
+    if rotor_speeds {
+        all.extend(rotor_speed_series());
+    }
+    for (path, name) in all {
+        let mut style = SeriesLines::new().with_names([name]);
+        if path.ends_with("3sigma") {
+            style = style.with_colors([rerun::Color::from_rgb(150, 150, 150)]);
+        }
+        rec.log_static(path, &style).map_err(crate::error::rerun)?;
+    }
+    Ok(())
+}
+
 /// Rows of series values waiting to be sent.
 pub(crate) struct SeriesBuffer {
     paths: Vec<EntityPath>,
@@ -113,9 +186,9 @@ pub(crate) struct SeriesBuffer {
 }
 
 impl SeriesBuffer {
-    /// An empty buffer for the series of [`series`].
-    pub(crate) fn new() -> Self {
-        let paths: Vec<EntityPath> = series().into_iter().map(|(p, _)| p.into()).collect();
+    /// An empty buffer for the series of `series` (their paths and legends).
+    pub(crate) fn new(series: Vec<(String, String)>) -> Self {
+        let paths: Vec<EntityPath> = series.into_iter().map(|(p, _)| p.into()).collect();
         let values = vec![Vec::new(); paths.len()];
         Self {
             paths,
@@ -125,11 +198,11 @@ impl SeriesBuffer {
         }
     }
 
-    /// Appends one frame's row.
-    pub(crate) fn push(&mut self, step: i64, frame: &Frame) {
-        self.times.push(frame.time);
+    /// Appends one row: the values at `time` (s), one per series.
+    pub(crate) fn push(&mut self, step: i64, time: f64, values: impl IntoIterator<Item = f64>) {
+        self.times.push(time);
         self.steps.push(step);
-        for (column, value) in self.values.iter_mut().zip(frame_values(frame)) {
+        for (column, value) in self.values.iter_mut().zip(values) {
             column.push(value);
         }
     }
@@ -161,5 +234,108 @@ impl SeriesBuffer {
         self.times.clear();
         self.steps.clear();
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{UnitQuaternion, Vector2, Vector3};
+    use uam_model::math::{Vector6, Vector8};
+    use uam_model::readings::{Estimate, ImuSample};
+    use uam_model::record::{OnboardFrame, RotorSpeeds};
+
+    fn frame() -> Frame {
+        let q = Vector8::from_column_slice(&[1.0, 2.0, 3.0, 0.2, 0.0, 0.0, 1.0, 0.0]);
+        let v = Vector3::new;
+        Frame {
+            time: 0.5,
+            q,
+            q_des: q,
+            gripper: 0.0,
+            ee_position: Vector3::zeros(),
+            ee_euler: Vector3::zeros(),
+            ee_position_des: Vector3::zeros(),
+            ee_euler_des: Vector3::zeros(),
+            u: Vector6::zeros(),
+            disturbance: Vector8::zeros(),
+            wind_force: Vector3::zeros(),
+            payload: None,
+            contact_force: None,
+            saturated: false,
+            measured: Default::default(),
+            onboard: Some(OnboardFrame {
+                estimate: Estimate {
+                    time: 0.5,
+                    valid: true,
+                    position: v(1.1, 2.0, 3.0),
+                    velocity: v(0.0, 0.2, 0.0),
+                    // Yaw 0.25 where the truth has 0.2: an error of -0.05 rad about body z.
+                    attitude: UnitQuaternion::from_euler_angles(0.0, 0.0, 0.25),
+                    gyro_bias: v(0.0, 0.0, 0.01),
+                    accel_bias: v(0.1, 0.0, 0.0),
+                    position_std: v(0.01, 0.02, 0.03),
+                    velocity_std: v(0.1, 0.1, 0.1),
+                    attitude_std: v(0.01, 0.01, 0.02),
+                    gyro_bias_std: v(1e-3, 1e-3, 1e-3),
+                    accel_bias_std: v(0.05, 0.05, 0.05),
+                    joint_positions: Vector2::zeros(),
+                    joint_velocities: Vector2::zeros(),
+                    pv_covariance: [[0.0; 6]; 6],
+                    attitude_covariance: nalgebra::Matrix3::identity(),
+                },
+                imu: ImuSample {
+                    time: 0.5,
+                    gyro: Vector3::zeros(),
+                    accel: Vector3::zeros(),
+                },
+                pose: None,
+                encoders: None,
+                gyro_bias: v(0.0, 0.0, 0.0),
+                accel_bias: v(0.0, 0.0, 0.0),
+                true_velocity: v(0.0, 0.5, 0.0),
+            }),
+            rotor_speeds: Some(RotorSpeeds {
+                commanded: [1.0, 2.0, 3.0, 4.0],
+                actual: [5.0, 6.0, 7.0, 8.0],
+            }),
+        }
+    }
+
+    /// Errors are truth minus estimate with symmetric bounds, next to their names.
+    #[test]
+    fn estimate_series_hold_each_state_error_and_its_bounds() {
+        let f = frame();
+        let names = estimate_series();
+        let values = estimate_values(&f).unwrap();
+        assert_eq!(names.len(), values.len());
+        let at = |p: &str| {
+            let i = names.iter().position(|(n, _)| n == p).unwrap();
+            values[i]
+        };
+        assert!((at("plots/estimate/x/error") + 0.1).abs() < 1e-12);
+        assert!((at("plots/estimate/vy/error") - 0.3).abs() < 1e-12);
+        assert!((at("plots/estimate/att_z/error") + 0.05).abs() < 1e-9);
+        assert!(at("plots/estimate/att_x/error").abs() < 1e-9);
+        assert!((at("plots/estimate/gyro_bias_z/error") + 0.01).abs() < 1e-12);
+        assert!((at("plots/estimate/z/plus_3sigma") - 0.09).abs() < 1e-12);
+        assert!((at("plots/estimate/z/minus_3sigma") + 0.09).abs() < 1e-12);
+        assert_eq!(at("plots/estimate/valid"), 1.0);
+        let paper = Frame {
+            onboard: None,
+            rotor_speeds: None,
+            ..f
+        };
+        assert!(estimate_values(&paper).is_none());
+        assert!(rotor_speed_values(&paper).is_none());
+    }
+
+    #[test]
+    fn rotor_speed_series_are_commanded_then_actual() {
+        let names = rotor_speed_series();
+        let values = rotor_speed_values(&frame()).unwrap();
+        assert_eq!(names[0].0, "plots/rotor_speeds/omega1_cmd");
+        assert_eq!(names[7].0, "plots/rotor_speeds/omega4");
+        assert_eq!(values, vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0]);
     }
 }

@@ -6,6 +6,7 @@
 pub mod batch;
 pub mod compare;
 pub mod conditions;
+pub mod estimate_plots;
 pub mod gains;
 pub mod limits;
 pub mod merge;

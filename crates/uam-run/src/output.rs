@@ -19,6 +19,8 @@ pub const RUN_FILES: &[&str] = &[
     "errors.png",
     "disturbance.png",
     "payload.png",
+    "rotor_speeds.png",
+    crate::estimate_plots::ESTIMATE_FILE,
 ];
 
 /// Checks, creating nothing, that a run could write its files into `dir`: `dir` is a folder

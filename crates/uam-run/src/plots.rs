@@ -1,9 +1,11 @@
 //! The figures of a run in the manner of the paper's Fig. 7-10: quadrotor coordinates, joints,
-//! actuator efforts with their limits, task space; plus tracking errors, disturbance estimates
-//! and the payload. `compare` overlays several runs, one colour each.
+//! actuator efforts with their limits, task space; plus tracking errors, disturbance estimates,
+//! the payload and (runs with actuator dynamics) the rotor speeds, commanded and actual.
+//! `compare` overlays several runs, one colour each.
 
 use std::path::{Path, PathBuf};
 
+use plotters::style::RGBColor;
 use uam_model::RobotModel;
 use uam_model::math::wrap_angle;
 use uam_model::record::{COORDINATE_UNITS, COORDINATES, Event, Frame};
@@ -232,6 +234,53 @@ pub fn draw_all(
             },
         ];
         save("payload.png", "payload", 3, p)?;
+    }
+
+    // Rotor speeds, commanded and actual (runs with actuator dynamics).
+    if runs
+        .iter()
+        .any(|r| r.frames.iter().any(|f| f.rotor_speeds.is_some()))
+    {
+        let p = (0..4)
+            .map(|j| {
+                let mut s = Vec::new();
+                for (k, r) in runs.iter().enumerate() {
+                    let name = |what: &str| match runs.len() {
+                        1 => what.to_string(),
+                        _ => format!("{} {what}", r.label),
+                    };
+                    let speed = |actual: bool| {
+                        move |f: &Frame| {
+                            f.rotor_speeds.map_or(f64::NAN, |w| {
+                                if actual { w.actual[j] } else { w.commanded[j] }
+                            })
+                        }
+                    };
+                    // The command light and under the actual speed, which is drawn on top.
+                    let c = nth_color(k);
+                    let light = RGBColor(c.0 / 2 + 127, c.1 / 2 + 127, c.2 / 2 + 127);
+                    s.push(series(
+                        name("commanded"),
+                        r.frames,
+                        speed(false),
+                        light,
+                        false,
+                    ));
+                    s.push(series(name("actual"), r.frames, speed(true), c, false));
+                }
+                Panel {
+                    title: format!("rotor {} speed (rad/s)", j + 1),
+                    series: s,
+                    limits: vec![],
+                }
+            })
+            .collect();
+        save(
+            "rotor_speeds.png",
+            "rotor speeds, commanded and actual",
+            2,
+            p,
+        )?;
     }
     Ok(files)
 }

@@ -33,16 +33,7 @@ const PAYLOAD: [&str; 7] = [
 
 /// The rotor speed columns of a run with actuator dynamics (rad/s), after every other column:
 /// the commanded speeds of rotors 1..4, then the actual ones.
-pub const ROTOR_SPEEDS: [&str; 8] = [
-    "omega1_cmd",
-    "omega2_cmd",
-    "omega3_cmd",
-    "omega4_cmd",
-    "omega1",
-    "omega2",
-    "omega3",
-    "omega4",
-];
+pub const ROTOR_SPEEDS: [&str; 8] = uam_model::record::ROTOR_SPEEDS;
 
 /// The header row's names of a run without actuator dynamics.
 pub fn columns() -> Vec<String> {
@@ -115,6 +106,7 @@ pub fn onboard_columns() -> Vec<String> {
         .map(String::from),
     );
     c.extend(["meas_enc_time", "meas_enc_theta1", "meas_enc_theta2"].map(String::from));
+    c.extend(xyz("true_v", ""));
     c
 }
 
@@ -208,6 +200,7 @@ pub fn for_each_onboard_value(ob: Option<&OnboardFrame>, mut f: impl FnMut(f64))
         Some(enc) => out.extend([enc.time, enc.angles.x, enc.angles.y]),
         None => out.extend([f64::NAN; 3]),
     }
+    out.extend(ob.true_velocity.iter());
     out.into_iter().for_each(f);
 }
 
@@ -462,6 +455,77 @@ pub fn read(path: &Path, max_frames: Option<usize>) -> anyhow::Result<Vec<Frame>
 /// refusing the file.
 pub fn read_for_plots(path: &Path, max_frames: Option<usize>) -> anyhow::Result<Vec<Frame>> {
     read_with(path, max_frames, false)
+}
+
+/// The columns `names` of a `timeseries.csv`, one `Vec` per row in the order of `names`
+/// (rows thinned as [`read`] does with `max_rows`): for figures of the columns that frames do
+/// not hold (the onboard ones). An empty cell reads as NaN; a column missing from the header,
+/// a row of another width or a cell that is not a number is refused, naming it.
+pub fn read_columns(
+    path: &Path,
+    names: &[&str],
+    max_rows: Option<usize>,
+) -> anyhow::Result<Vec<Vec<f64>>> {
+    let open = || -> anyhow::Result<std::io::Lines<std::io::BufReader<std::fs::File>>> {
+        let f = uam_model::input::open(path).map_err(|e| anyhow!("{}: {e}", path.display()))?;
+        Ok(std::io::BufReader::new(f).lines())
+    };
+    let mut lines = open()?;
+    let header = lines
+        .next()
+        .ok_or_else(|| anyhow!("{}: empty file", path.display()))?
+        .with_context(|| format!("cannot read {}", path.display()))?;
+    let header: Vec<&str> = header.split(',').collect();
+    let at = names
+        .iter()
+        .map(|n| {
+            header
+                .iter()
+                .position(|h| h == n)
+                .ok_or_else(|| anyhow!("{}: no column `{n}`", path.display()))
+        })
+        .collect::<anyhow::Result<Vec<usize>>>()?;
+    let every = match max_rows {
+        Some(m) if m > 0 => open()?.count().saturating_sub(1).div_ceil(m).max(1),
+        _ => 1,
+    };
+    let mut rows = Vec::new();
+    let mut pending = None;
+    for (n, line) in lines.enumerate() {
+        let line = line.with_context(|| format!("cannot read {}", path.display()))?;
+        let cells: Vec<&str> = line.split(',').collect();
+        if cells.len() != header.len() {
+            return Err(anyhow!(
+                "{}:{}: {} columns, expected {} (a truncated file?)",
+                path.display(),
+                n + 2,
+                cells.len(),
+                header.len()
+            ));
+        }
+        let row = at
+            .iter()
+            .map(|&i| match cells[i] {
+                "" => Ok(f64::NAN),
+                c => c.parse::<f64>().map_err(|_| {
+                    anyhow!(
+                        "{}:{}: column `{}` is not a number (`{c}`)",
+                        path.display(),
+                        n + 2,
+                        header[i]
+                    )
+                }),
+            })
+            .collect::<anyhow::Result<Vec<f64>>>()?;
+        if n.is_multiple_of(every) {
+            rows.push(row);
+            pending = None;
+        } else {
+            pending = Some(row);
+        }
+    }
+    rows.extend(pending);
+    Ok(rows)
 }
 
 fn read_with(path: &Path, max_frames: Option<usize>, finite: bool) -> anyhow::Result<Vec<Frame>> {
@@ -728,6 +792,7 @@ mod tests {
             encoders: None,
             gyro_bias: v(2e-3),
             accel_bias: v(2e-2),
+            true_velocity: v(0.2),
         }
     }
 

@@ -8,34 +8,13 @@
 //! The attitude error is `delta = Log(R_est^T R_true)` (rad, body axes: the estimator's error
 //! convention, [`uam_model::readings::Estimate::attitude_std`]).
 
-use nalgebra::{Matrix3, Matrix6, Rotation3, UnitQuaternion, Vector2, Vector3, Vector6};
+use nalgebra::{Matrix3, Matrix6, Vector2, Vector3, Vector6};
+use uam_model::estimation_error::attitude_error;
 use uam_model::readings::{Estimate, Innovation};
 
 /// Names of the estimated states whose errors are accumulated, in the order of
-/// [`EstimationStats::rms`]: position (m), velocity (m/s), attitude error about the body axes
-/// (rad), gyro bias (rad/s), accelerometer bias (m/s^2), joint angles (rad), joint rates
-/// (rad/s).
-pub const ESTIMATED: [&str; 19] = [
-    "x",
-    "y",
-    "z",
-    "vx",
-    "vy",
-    "vz",
-    "att_x",
-    "att_y",
-    "att_z",
-    "gyro_bias_x",
-    "gyro_bias_y",
-    "gyro_bias_z",
-    "accel_bias_x",
-    "accel_bias_y",
-    "accel_bias_z",
-    "theta1",
-    "theta2",
-    "theta1_rate",
-    "theta2_rate",
-];
+/// [`EstimationStats::rms`] (the model's list, with their units there).
+pub use uam_model::estimation_error::ESTIMATED;
 
 /// The true values an estimate is compared with at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -109,9 +88,7 @@ impl EstimationStats {
         self.valid_from.get_or_insert(e.time);
         let dp = truth.position - e.position;
         let dv = truth.velocity - e.velocity;
-        let r_true =
-            UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(truth.rotation));
-        let dtheta = (e.attitude.inverse() * r_true).scaled_axis();
+        let dtheta = attitude_error(&e.attitude, &truth.rotation);
         let dbg = truth.gyro_bias - e.gyro_bias;
         let dba = truth.accel_bias - e.accel_bias;
         let dj = truth.joint_positions - e.joint_positions;

@@ -38,6 +38,8 @@ pub struct Onboard {
     imu: Option<ImuSample>,
     pose: Option<PoseSample>,
     encoders: Option<EncoderSample>,
+    /// The body's true velocity at the last period sensed (m/s, world), for the records.
+    true_velocity: Vector3<f64>,
     stats: EstimationStats,
 }
 
@@ -52,6 +54,7 @@ impl Onboard {
             imu: None,
             pose: None,
             encoders: None,
+            true_velocity: Vector3::zeros(),
             stats,
         }
     }
@@ -65,6 +68,7 @@ impl Onboard {
         omega_b: &Vector3<f64>,
     ) -> Measurement {
         let readings = self.sensors.read(truth, rotation, omega_b);
+        self.true_velocity = Vector3::new(truth.qd[0], truth.qd[1], truth.qd[2]);
         self.imu = Some(readings.imu);
         if readings.pose.is_some() {
             self.pose = readings.pose;
@@ -102,6 +106,7 @@ impl Onboard {
             encoders: self.encoders,
             gyro_bias: self.sensors.imu().gyro_bias(),
             accel_bias: self.sensors.imu().accel_bias(),
+            true_velocity: self.true_velocity,
         })
     }
 

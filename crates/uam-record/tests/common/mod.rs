@@ -198,3 +198,55 @@ pub fn read(path: &Path) -> Contents {
     }
     out
 }
+
+/// `frame` with an onboard record (an estimate a little off the truth, with its standard
+/// deviations) and, from `t > 0`, rotor speeds: a frame of a run with `sensing = "onboard"`
+/// and `actuators = "dynamic"`.
+pub fn with_onboard(frame: &Frame) -> Frame {
+    use nalgebra::{UnitQuaternion, Vector2};
+    use uam_model::math::rotation_zyx;
+    use uam_model::readings::{Estimate, ImuSample};
+    use uam_model::record::{OnboardFrame, RotorSpeeds};
+    let q = frame.q;
+    let r = rotation_zyx(q[3], q[4], q[5]);
+    let attitude = UnitQuaternion::from_matrix(&r)
+        * UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 0.0, 0.002));
+    let s = Vector3::from_element;
+    Frame {
+        onboard: Some(OnboardFrame {
+            estimate: Estimate {
+                time: frame.time,
+                valid: frame.time >= 0.1,
+                position: Vector3::new(q[0] + 0.001, q[1], q[2]),
+                velocity: Vector3::zeros(),
+                attitude,
+                gyro_bias: s(1e-4),
+                accel_bias: s(1e-3),
+                position_std: s(1e-3),
+                velocity_std: s(1e-2),
+                attitude_std: s(2e-3),
+                gyro_bias_std: s(1e-4),
+                accel_bias_std: s(1e-2),
+                joint_positions: Vector2::new(q[6], q[7]),
+                joint_velocities: Vector2::zeros(),
+                pv_covariance: [[0.0; 6]; 6],
+                attitude_covariance: nalgebra::Matrix3::identity() * 4e-6,
+            },
+            imu: ImuSample {
+                time: frame.time,
+                gyro: Vector3::zeros(),
+                accel: Vector3::new(0.0, 0.0, 9.81),
+            },
+            pose: None,
+            encoders: None,
+            gyro_bias: Vector3::zeros(),
+            accel_bias: Vector3::zeros(),
+            true_velocity: Vector3::new(0.01, 0.0, 0.0),
+        }),
+        rotor_speeds: (frame.time > 0.0).then_some(RotorSpeeds {
+            commanded: [400.0, 401.0, 402.0, 403.0],
+            actual: [399.0, 400.0, 401.0, 402.0],
+        }),
+        ..*frame
+    }
+}
