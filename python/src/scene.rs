@@ -142,6 +142,13 @@ impl Scene {
         self.prepared.scene.engine.name()
     }
 
+    /// The sensing model (`paper` or `onboard`): with `onboard`, what a controller (and an
+    /// environment's observation) reads is the onboard estimator's output.
+    #[getter]
+    fn sensing(&self) -> &'static str {
+        self.prepared.scene.sensing.name()
+    }
+
     /// Control period (s).
     #[getter]
     fn control_dt(&self) -> f64 {

@@ -76,3 +76,46 @@ def test_shaking_the_arm_drops_the_payload_and_terminates(in_root):
             break
     assert held_once and terminated and not truncated
     assert info["dropped"] and not info["held"] and info["stop"] is None
+
+
+ONBOARD = dict(engine="analytic", duration=0.3)
+
+
+def test_onboard_observations_are_the_estimate_never_the_truth(in_root):
+    env = AerialGraspEnv("scenes/onboard.toml", sensing="onboard", **ONBOARD)
+    assert env.sensing == "onboard"
+    obs, info = env.reset(seed=3)
+    # The same episode stepped through uam.Sim, whose observation is the estimator's output.
+    sim = uam.Sim(uam.Scene.load("scenes/onboard.toml", seed=info["seed"], **ONBOARD))
+    for _ in range(150):
+        obs, *_ = env.step(np.zeros(6, dtype=np.float32))
+        sim.step_controller()
+    ob = sim.onboard()
+    assert ob is not None and ob.valid
+    names = AerialGraspEnv.OBSERVATION_NAMES
+    at = {n: i for i, n in enumerate(names)}
+    position = obs[[at["meas_x"], at["meas_y"], at["meas_z"]]]
+    velocity = obs[[at["meas_vx"], at["meas_vy"], at["meas_vz"]]]
+    assert np.array_equal(position, ob.position.astype(np.float32))
+    assert np.array_equal(velocity, ob.velocity.astype(np.float32))
+    truth = sim.truth()
+    assert not np.array_equal(position, truth.q[:3].astype(np.float32))
+    assert np.allclose(position, truth.q[:3], atol=0.01)
+
+
+def test_paper_sensing_is_unchanged_and_a_mismatch_is_refused(in_root):
+    plain = AerialGraspEnv("scenes/paper.toml", duration=0.05)
+    stated = AerialGraspEnv("scenes/paper.toml", sensing="paper", duration=0.05)
+    assert plain.sensing == stated.sensing == "paper"
+    a, _ = plain.reset(seed=7)
+    b, _ = stated.reset(seed=7)
+    for _ in range(20):
+        assert np.array_equal(a, b)
+        a, *_ = plain.step(np.zeros(6, dtype=np.float32))
+        b, *_ = stated.step(np.zeros(6, dtype=np.float32))
+    with pytest.raises(ValueError, match=r"sensing `onboard`: the scene .*paper\.toml has sensing = \"paper\""):
+        AerialGraspEnv("scenes/paper.toml", sensing="onboard")
+    with pytest.raises(ValueError, match=r"sensing `paper`: .*has sensing = \"onboard\""):
+        AerialGraspEnv("scenes/onboard.toml", sensing="paper")
+    with pytest.raises(ValueError, match="sensing `ekf`: expected `paper` or `onboard`"):
+        AerialGraspEnv("scenes/paper.toml", sensing="ekf")

@@ -213,3 +213,22 @@ def test_the_interpreter_is_released_during_step(in_root):
     finally:
         sys.setswitchinterval(old)
     assert control == 0 and during > 0
+
+
+def test_onboard_copies_observe_their_estimators_as_the_single_environment(in_root):
+    kw = dict(engine="analytic", duration=0.1, sensing="onboard")
+    vec = VecEnv("scenes/onboard.toml", 2, threads=2, **kw)
+    assert vec.sensing == "onboard"
+    single = AerialGraspEnv("scenes/onboard.toml", **kw)
+    obs, _ = vec.reset(seed=11)
+    one, _ = single.reset(seed=12)
+    zeros = np.zeros((2, 6), dtype=np.float32)
+    for _ in range(60):
+        assert np.array_equal(obs[1], one)
+        obs, *_ = vec.step(zeros)
+        one, *_ = single.step(zeros[1])
+    # Each copy has its own sensor noise: their estimates differ.
+    assert not np.array_equal(obs[0, :3], obs[1, :3])
+    with pytest.raises(ValueError, match=r"sensing `onboard`: the scene .*hover\.toml"):
+        VecEnv("scenes/hover.toml", 2, sensing="onboard", **SHORT)
+    vec.close()

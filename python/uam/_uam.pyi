@@ -82,6 +82,9 @@ class Scene:
     @property
     def engine(self) -> str: ...
     @property
+    def sensing(self) -> str:
+        """``paper`` or ``onboard`` (observations are then the estimator's output)."""
+    @property
     def control_dt(self) -> float: ...
     @property
     def steps(self) -> int: ...

@@ -12,6 +12,14 @@ The observation (float32) is the measured state as a controller sees it (the 19 
 opening (m) and whether it is commanded closed (0/1): 37 numbers, named in
 ``AerialGraspEnv.OBSERVATION_NAMES``.
 
+Sensing follows the scene's ``sensing`` (``AerialGraspEnv.sensing``). With ``sensing =
+"onboard"`` (``scenes/onboard.toml``: IMU, motion capture, encoders) the 19 ``meas_*``
+numbers are the onboard estimator's output (estimated position, attitude and velocity,
+bias-corrected gyro and accelerometer, filtered joint angles and rates), never the truth: the
+same numbers ``uam.Sim``'s observation holds. The ``sensing`` keyword (``"paper"`` or
+``"onboard"``) states which an agent is meant to see; a scene with the other is refused (a
+paper scene has no sensors to switch to: load a scene with ``[sensors]``).
+
 The reward of a step is ``-position_weight * |e_p| - attitude_weight * |e_R| -
 saturation_penalty * [an input at its limit] + hold_bonus * [the payload held]``, with
 ``e_p`` the end effector's position error (m) and ``e_R`` its attitude error (rad, the ZYX
@@ -45,6 +53,24 @@ __all__ = ["AerialGraspEnv"]
 SEED_BOUND = 2**63 - 1
 
 
+def check_sensing(scene: Any, sensing: Optional[str]) -> None:
+    """Refuses a ``sensing`` keyword other than ``None``, ``"paper"`` or ``"onboard"``, or one
+    that is not the scene's: the observation comes from the scene's own sensing model."""
+    if sensing is None:
+        return
+    if sensing not in ("paper", "onboard"):
+        raise ValueError(f"sensing `{sensing}`: expected `paper` or `onboard`")
+    if sensing != scene.sensing:
+        raise ValueError(
+            f"sensing `{sensing}`: the scene {scene.path} has sensing = \"{scene.sensing}\"; "
+            + (
+                "load a scene with sensing = \"onboard\" and its [sensors] (scenes/onboard.toml)"
+                if sensing == "onboard"
+                else "load a scene with sensing = \"paper\" (scenes/paper.toml)"
+            )
+        )
+
+
 class AerialGraspEnv(gym.Env):
     """The aerial manipulator flying a scene's grasp (or any scene), one control period per
     step. See the module's documentation for the spaces, reward and episode ends."""
@@ -68,11 +94,16 @@ class AerialGraspEnv(gym.Env):
         attitude_weight: float = 1.0,
         saturation_penalty: float = 0.1,
         hold_bonus: float = 0.5,
+        sensing: Optional[str] = None,
         **overrides: Any,
     ):
         if action not in ("direct", "residual"):
             raise ValueError(f"action `{action}`: expected `direct` or `residual`")
         self.scene = _scene(scene, overrides)
+        check_sensing(self.scene, sensing)
+        #: The scene's sensing model: ``"paper"`` or ``"onboard"`` (observations from the
+        #: estimator).
+        self.sensing: str = self.scene.sensing
         self.mode = action
         self.robot: Robot = self.scene.robot
         self._batch = GraspBatch(

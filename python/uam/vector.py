@@ -35,14 +35,15 @@ except ImportError as e:  # pragma: no cover - exercised only without gymnasium
 
 from . import _scene
 from ._uam import GraspBatch
-from .gym import SEED_BOUND, AerialGraspEnv
+from .gym import SEED_BOUND, AerialGraspEnv, check_sensing
 
 __all__ = ["VecEnv"]
 
 
 class VecEnv(VectorEnv):
     """``num_envs`` copies of ``AerialGraspEnv(scene, action, **kwargs)`` stepped together in
-    Rust, on ``threads`` threads (default: one per core, at most one per copy).
+    Rust, on ``threads`` threads (default: one per core, at most one per copy). ``sensing`` is
+    the single environment's: with an onboard scene every copy observes its own estimator.
 
     ``step(actions)`` takes a ``(num_envs, 6)`` float array. With ``copy=True`` (the default,
     as ``SyncVectorEnv``) the arrays returned are the caller's; with ``copy=False`` they are
@@ -68,6 +69,7 @@ class VecEnv(VectorEnv):
         hold_bonus: float = 0.5,
         threads: Optional[int] = None,
         copy: bool = True,
+        sensing: Optional[str] = None,
         **overrides: Any,
     ):
         if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)):
@@ -79,6 +81,9 @@ class VecEnv(VectorEnv):
         if action not in ("direct", "residual"):
             raise ValueError(f"action `{action}`: expected `direct` or `residual`")
         self.scene = _scene(scene, overrides)
+        check_sensing(self.scene, sensing)
+        #: The scene's sensing model (``AerialGraspEnv.sensing``).
+        self.sensing: str = self.scene.sensing
         self.mode = action
         self.num_envs = int(num_envs)
         self._batch = GraspBatch(
