@@ -9,12 +9,12 @@ use std::time::Duration;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use uam_control::ControllerKind;
-use uam_run::batch;
+use uam_study::batch;
 use uam_run::gains::LoadedGains;
-use uam_run::run_table::{Metric, RunRow};
-use uam_run::sweep::SeedRange;
-use uam_run::sweep_exec::{SweepRequest, SweepSetup};
-use uam_run::vary::Vary;
+use uam_study::run_table::{Metric, RunRow};
+use uam_study::sweep::SeedRange;
+use uam_study::sweep_exec::{SweepRequest, SweepSetup};
+use uam_study::vary::Vary;
 
 use crate::convert::{opt_f64, opt_usize};
 use crate::errors::{OrValueError, value_error};

@@ -4,7 +4,8 @@
 //! depends on the model; the estimator (`uam-estimate`) on the model only; the engine on the
 //! model (never on control); render and record read plain records and know nothing of the
 //! physics engine; scenes and runs (`uam-run`) tie model, control, estimator and engine
-//! together without a visualizer or a command line; only the CLI adds them, each behind a
+//! together without a visualizer or a command line, and never depend on the studies layer
+//! (`uam-study`: sweeps, studies, tuning) that stands on them; only the CLI adds them, each behind a
 //! default feature (without them, its tree has neither Rerun nor wgpu).
 
 use std::collections::BTreeSet;
@@ -86,6 +87,25 @@ pub fn rules() -> Vec<Rule> {
                 "clap",
                 "indicatif",
                 "signal-hook",
+                // The core never reaches up into the studies layer (nor pulls in its search
+                // and statistics crates).
+                "uam-study",
+                "argmin",
+                "statrs",
+            ],
+            direct_only: None,
+        },
+        Rule {
+            krate: "uam-study",
+            forbidden: &[
+                "wgpu",
+                "rerun",
+                "uam-render",
+                "uam-record",
+                "clap",
+                "indicatif",
+                "signal-hook",
+                "uam-cli",
             ],
             direct_only: None,
         },

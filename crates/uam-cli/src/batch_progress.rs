@@ -7,7 +7,7 @@ use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use uam_run::sweep_exec::RunEnd;
+use uam_study::sweep_exec::RunEnd;
 use uam_sim::run_types::StopKind;
 
 /// Interval of the plain lines.

@@ -7,19 +7,19 @@ use std::path::{Path, PathBuf};
 use anyhow::anyhow;
 use serde_json::{Value, json};
 use uam_control::ControllerKind;
-use uam_run::batch;
-use uam_run::conditions::{ConditionStudy, conditions_until};
+use uam_study::batch;
+use uam_study::conditions::{ConditionStudy, conditions_until};
 use uam_run::gains::LoadedGains;
 use uam_run::limits;
-use uam_run::merge::merge;
+use uam_study::merge::merge;
 use uam_run::output::write_atomic;
-use uam_run::run_table::RunRow;
+use uam_study::run_table::RunRow;
 use uam_run::scene::EngineKind;
-use uam_run::study::{Lineup, Study, StudyOptions, Verdict, study_until};
-use uam_run::study_plots::{condition_plot, robustness, study_boxes, study_relative};
-use uam_run::sweep::{SeedRange, Shard};
-use uam_run::sweep_exec::{SweepEnd, SweepRequest, SweepSetup};
-use uam_run::vary::Vary;
+use uam_study::study::{Lineup, Study, StudyOptions, Verdict, study_until};
+use uam_study::study_plots::{condition_plot, robustness, study_boxes, study_relative};
+use uam_study::sweep::{SeedRange, Shard};
+use uam_study::sweep_exec::{SweepEnd, SweepRequest, SweepSetup};
+use uam_study::vary::Vary;
 
 use crate::Failure;
 
@@ -388,7 +388,7 @@ pub(crate) fn study_cmd(a: &StudyArgs) -> Result<Value, Failure> {
         Failure::Interrupted(format!(
             "{why} during the statistics: all {} runs are in {}; the same command resumes",
             rows.len(),
-            b.out.join(uam_run::run_table::RUNS_FILE).display()
+            b.out.join(uam_study::run_table::RUNS_FILE).display()
         ))
     };
     let engine = rows.first().map_or("-", |r| r.engine.name());

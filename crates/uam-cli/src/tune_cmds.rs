@@ -9,23 +9,23 @@ use std::sync::Mutex;
 use anyhow::{Context, anyhow};
 use serde_json::{Value, json};
 use uam_control::ControllerKind;
-use uam_run::batch;
+use uam_study::batch;
 use uam_run::limits;
 use uam_run::output::write_atomic;
 use uam_run::scene::{EngineKind, Scene};
 use uam_run::simulate::{Overrides, Prepared, prepare};
-use uam_run::sweep::SeedRange;
-use uam_run::sweep_error::SweepError;
-use uam_run::sweep_exec::variant_text;
-use uam_run::tune::{
+use uam_study::sweep::SeedRange;
+use uam_study::sweep_error::SweepError;
+use uam_study::sweep_exec::variant_text;
+use uam_study::tune::{
     EvalStop, Evaluation, GainSpace, Objective, Resumed, TUNE_FORMAT, Trial, TrialTable, TuneSpec,
     append_line, check_folder, evaluate, gains_key,
 };
-use uam_run::tune_plots::tune_convergence;
-use uam_run::tune_search::{
+use uam_study::tune_plots::tune_convergence;
+use uam_study::tune_search::{
     INITIAL_FACTOR, MAX_FACTOR, Restart, SearchOptions, Side, StopReason, Tuned, search, spread,
 };
-use uam_run::vary::{Vary, combinations};
+use uam_study::vary::{Vary, combinations};
 
 use crate::Failure;
 use crate::args::{ControllerArg, positive_seconds};

@@ -9,9 +9,9 @@ use serde_json::{Value, json};
 use uam_control::ControllerKind;
 use uam_run::compare;
 use uam_run::metric::{Better, Kind, Metric};
-use uam_run::run_table::{RunRow, columns};
+use uam_study::run_table::{RunRow, columns};
 use uam_run::scene::EngineKind;
-use uam_run::study::{Lineup, StudyOptions, Verdict, study};
+use uam_study::study::{Lineup, StudyOptions, Verdict, study};
 use uam_run::summary::RunSummary;
 use uam_sim::run_types::StopKind;
 

@@ -7,7 +7,7 @@
 use anyhow::{Context, anyhow};
 use uam_sim::run_types::{RunObserver, RunOutput, StopRequest};
 
-use crate::simulate::{Prepared, simulate};
+use uam_run::simulate::{Prepared, simulate};
 
 /// Asks runs to stop: `Some(reason)` once a signal (or a failure) arrived.
 pub type StopCheck<'a> = &'a (dyn Fn() -> Option<String> + Sync);
@@ -36,13 +36,13 @@ pub fn run_quiet(p: &Prepared, stop: StopCheck<'_>) -> anyhow::Result<RunOutput>
 }
 
 /// A pool for `requested` threads (0: one per core) to run `runs` runs, capped by
-/// [`crate::limits::jobs`] (never more threads than runs, nor far more than cores). Returns
+/// [`uam_run::limits::jobs`] (never more threads than runs, nor far more than cores). Returns
 /// the pool, its size, and why a request was capped (for a warning), if it was.
 pub fn pool(
     requested: usize,
     runs: usize,
 ) -> anyhow::Result<(rayon::ThreadPool, usize, Option<String>)> {
-    let (jobs, capped) = crate::limits::jobs(requested, runs, default_jobs());
+    let (jobs, capped) = uam_run::limits::jobs(requested, runs, default_jobs());
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
         .thread_name(|i| format!("uam-run-{i}"))

@@ -1,7 +1,7 @@
 //! Running a sweep into its folder, resumably.
 //!
 //! [`SweepSetup::prepare`] checks everything before a run starts: the plan's size
-//! ([`crate::limits`]), every variant's scene text through the scene checks and its first
+//! ([`uam_run::limits`]), every variant's scene text through the scene checks and its first
 //! control period; then it claims the folder (an exclusive lock held as long as the setup
 //! lives) and refuses one that holds another sweep. [`SweepSetup::execute`] runs what is left
 //! on a pool: each finished run's row is written atomically to `rows/<run_id>.csv` when it
@@ -20,13 +20,13 @@ use uam_control::ControllerKind;
 use uam_sim::run_types::StopKind;
 
 use crate::batch::{self, StopCheck};
-use crate::gains::LoadedGains;
-use crate::limits;
-use crate::output::write_atomic;
+use uam_run::gains::LoadedGains;
+use uam_run::limits;
+use uam_run::output::write_atomic;
 use crate::run_table::{self, RUNS_FILE, RunRow};
-use crate::scene::{EngineKind, Scene};
-use crate::simulate::{Overrides, Prepared, prepare, scene_hash};
-use crate::summary::{RunSummary, SUMMARY_FILE};
+use uam_run::scene::{EngineKind, Scene};
+use uam_run::simulate::{Overrides, Prepared, prepare, scene_hash};
+use uam_run::summary::{RunSummary, SUMMARY_FILE};
 use crate::sweep::{
     FORMAT, GainsHashes, Manifest, PlannedRun, Progress, ROWS_DIR, RUNS_DIR, SCENES_DIR, SeedRange,
     Shard, SweepSpec,
@@ -171,7 +171,7 @@ pub struct SweepSetup {
     jobs: Vec<Job>,
     keep_runs: bool,
     /// The folder's lock, held as long as the setup lives.
-    _lock: crate::output::FolderLock,
+    _lock: uam_run::output::FolderLock,
 }
 
 /// How a sweep's execution ended.
@@ -320,7 +320,7 @@ impl SweepSetup {
             base.size().physics_steps * planned as f64,
         )?;
         // The folder: claimed for this command's life, then ours, new, or refused.
-        let lock = crate::output::lock_folder(&req.out, &req.command.join(" "))?;
+        let lock = uam_run::output::lock_folder(&req.out, &req.command.join(" "))?;
         let existing = Manifest::read(&req.out)?;
         match &existing {
             Some(m) => m.check_same(&req.out, &spec, req.shard)?,

@@ -6,8 +6,8 @@
 //! NumPy (`python3 -m venv .venv && .venv/bin/pip install scipy numpy`) from
 //! the same formula-made samples as below.
 
-use uam_run::stats::bootstrap::mean_interval;
-use uam_run::stats::wilcoxon::{Method, signed_rank};
+use uam_study::stats::bootstrap::mean_interval;
+use uam_study::stats::wilcoxon::{Method, signed_rank};
 
 /// `x = sin(0.9 i + 0.3) + 0.3`, `y = cos(1.3 i)`: continuous, no ties.
 fn continuous(n: usize) -> Vec<f64> {
@@ -201,7 +201,7 @@ fn tost_cases() -> Vec<(&'static str, Vec<f64>, f64, [f64; 4])> {
 
 #[test]
 fn tost_gives_scipys_one_sided_t_tests() {
-    use uam_run::stats::tost::paired_tost;
+    use uam_study::stats::tost::paired_tost;
     for (name, d, margin, [tl, pl, tu, pu]) in tost_cases() {
         let e = paired_tost(&d, margin).unwrap();
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1e-300) + 1e-14;

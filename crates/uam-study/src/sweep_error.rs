@@ -34,7 +34,7 @@ pub enum SweepError {
     },
     /// A plan (or part of one) over a size limit.
     #[error(transparent)]
-    TooLarge(#[from] crate::limits::TooLarge),
+    TooLarge(#[from] uam_run::limits::TooLarge),
     /// `--seeds` is not `A..B` (or a count `N`, meaning `0..N`) with `A < B`.
     #[error("--seeds {arg}: {why}")]
     Seeds {

@@ -10,7 +10,7 @@ use anyhow::Context;
 use serde::{Deserialize, Serialize};
 use uam_control::ControllerKind;
 
-use crate::scene::EngineKind;
+use uam_run::scene::EngineKind;
 use crate::sweep_error::SweepError;
 use crate::vary::{Vary, combinations};
 
@@ -286,7 +286,7 @@ impl Manifest {
     /// Writes `DIR/sweep.json` atomically.
     pub fn write(&self, dir: &Path) -> anyhow::Result<()> {
         let text = serde_json::to_string_pretty(self)?;
-        crate::output::write_atomic(&dir.join(MANIFEST_FILE), text.as_bytes())
+        uam_run::output::write_atomic(&dir.join(MANIFEST_FILE), text.as_bytes())
     }
 
     /// Refuses a folder whose sweep or slice is not `spec` and `shard`.

@@ -1,12 +1,12 @@
-//! Figures of many runs, drawn from `runs.csv`'s rows with the helpers of [`crate::plot`]:
+//! Figures of many runs, drawn from `runs.csv`'s rows with the helpers of [`uam_run::plot`]:
 //! `study.png` (Tukey box plots per metric, the controllers side by side), `relative.png` (each
 //! metric's difference relative to the baseline with its interval and the equivalence margin)
 //! and the robustness plot of
 //! a one-key sweep (`<key>.png`: success rate and task-space RMS against the varied value, one
 //! line per controller), and the per-condition plot of `uam study --vary` (`<key>.png`: the main
 //! metrics' relative difference with its interval against the varied value). The metrics drawn
-//! are the registry's ([`crate::metric`]) and the controllers the study's, each in its colour
-//! ([`crate::plot::controller_color`]); neither is named here.
+//! are the registry's ([`uam_run::metric`]) and the controllers the study's, each in its colour
+//! ([`uam_run::plot::controller_color`]); neither is named here.
 
 use std::path::Path;
 
@@ -14,7 +14,7 @@ use plotters::prelude::*;
 use uam_control::ControllerKind;
 use uam_sim::run_types::StopKind;
 
-use crate::plot::{PALETTE, controller_color as color, draw_png, perr};
+use uam_run::plot::{PALETTE, controller_color as color, draw_png, perr};
 use crate::run_table::{Metric, RunRow};
 use crate::stats::quantile_sorted;
 use crate::study::Lineup;

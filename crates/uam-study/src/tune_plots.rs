@@ -7,7 +7,7 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use crate::plot::{OTHER, PALETTE, draw_png, perr};
+use uam_run::plot::{OTHER, PALETTE, draw_png, perr};
 use crate::tune_search::Restart;
 
 fn color(i: usize) -> RGBColor {

@@ -6,7 +6,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use crate::output::write_atomic;
+use uam_run::output::write_atomic;
 use crate::run_table::{self, RUNS_FILE, RunRow};
 use crate::sweep::{FORMAT, MANIFEST_FILE, Manifest, Progress, ROWS_DIR};
 use crate::sweep_error::SweepError;
@@ -111,7 +111,7 @@ pub fn merge(out: &Path, shards: &[PathBuf], command: Vec<String>) -> anyhow::Re
         .into());
     }
     // The merged folder: claimed for this command's life, then new or the same whole sweep.
-    let _lock = crate::output::lock_folder(out, &command.join(" "))?;
+    let _lock = uam_run::output::lock_folder(out, &command.join(" "))?;
     if let Some(m) = Manifest::read(out)? {
         m.check_same(out, &spec, None)?;
     }

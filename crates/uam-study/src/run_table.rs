@@ -1,6 +1,6 @@
 //! `runs.csv`: one row per run of a sweep, flat columns with stable names (documented in
 //! `docs/studies.md`). [`RunRow`] is its schema, written and read back typed; its metric columns
-//! are the registry's ([`crate::metric`]), in its order, read from each run's summary by it.
+//! are the registry's ([`uam_run::metric`]), in its order, read from each run's summary by it.
 //!
 //! Numbers are in shortest round-trip form (a row reads back bit-identical); an absent value
 //! (no payload, a non-finite RMS) is an empty cell; booleans are `true` / `false`.
@@ -11,10 +11,10 @@ use anyhow::{Context, anyhow};
 use uam_control::ControllerKind;
 use uam_sim::run_types::StopKind;
 
-use crate::metric::Kind;
-pub use crate::metric::Metric;
-use crate::scene::EngineKind;
-use crate::summary::RunSummary;
+use uam_run::metric::Kind;
+pub use uam_run::metric::Metric;
+use uam_run::scene::EngineKind;
+use uam_run::summary::RunSummary;
 use crate::sweep_error::SweepError;
 
 /// The file's name in a sweep folder.

@@ -5,7 +5,7 @@
 //! difference (controller - baseline) with its interval, the controller's win rate, the
 //! Wilcoxon signed-rank p-value (with Holm's adjustment over the metrics and controllers
 //! alongside) and a verdict at `alpha` that reads the metric's direction from the registry
-//! ([`crate::metric`]): "DOb-FLC better" or "worse", or "lower" / "higher" for a metric without
+//! ([`uam_run::metric`]): "DOb-FLC better" or "worse", or "lower" / "higher" for a metric without
 //! a better direction. The controllers are [`ControllerKind`]s, never named here.
 //!
 //! Pairs: `complete`, `held` and `placed` over every seed where both controllers have a value;
@@ -18,7 +18,7 @@ use serde::{Deserialize, Serialize};
 use uam_control::ControllerKind;
 use uam_sim::run_types::StopKind;
 
-use crate::metric::{Better, Metric};
+use uam_run::metric::{Better, Metric};
 use crate::run_table::RunRow;
 use crate::stats::bootstrap::ratio_interval_until;
 use crate::stats::bootstrap::{Interval, mean_interval_until};

@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::metric::Metric;
+use uam_run::metric::Metric;
 use crate::run_table::RunRow;
 use crate::study::{
     Lineup, MetricStudy, Study, StudyInterrupted, StudyOptions, Verdict, holm, study_until,

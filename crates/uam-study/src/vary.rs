@@ -1,7 +1,7 @@
 //! Scene variants: `--vary KEY=SPEC` (a numeric scene key and the values a sweep gives it) and
 //! the other edits a batch makes to a scene (`--engine`), applied to the scene's TOML *text*
 //! with `toml_edit`, which keeps the rest of the file as written. The edited text then goes
-//! through [`crate::scene::Scene::parse`], so every check of a scene file applies to every variant and an
+//! through [`uam_run::scene::Scene::parse`], so every check of a scene file applies to every variant and an
 //! error names the key.
 
 use std::path::Path;
@@ -9,7 +9,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 use toml_edit::{DocumentMut, Item, TableLike, Value};
 
-use crate::scene::EngineKind;
+use uam_run::scene::EngineKind;
 use crate::sweep_error::SweepError;
 
 /// One varied key: `payload.mass=0.05:0.30:6` (6 values from 0.05 to 0.30, both ends
@@ -79,7 +79,7 @@ impl Vary {
                         format!("N = `{}` must be a whole number >= 1", parts[2]),
                     )
                 })?;
-            let n = crate::limits::vary_values(&format!("--vary {arg}"), n)? as usize;
+            let n = uam_run::limits::vary_values(&format!("--vary {arg}"), n)? as usize;
             if n > 1 && a == b {
                 return Err(syntax(
                     arg,
@@ -98,7 +98,7 @@ impl Vary {
                 })
                 .collect()
         } else {
-            crate::limits::vary_values(&format!("--vary {arg}"), spec.split(',').count() as u128)?;
+            uam_run::limits::vary_values(&format!("--vary {arg}"), spec.split(',').count() as u128)?;
             spec.split(',')
                 .map(|s| number(arg, s))
                 .collect::<Result<Vec<_>, _>>()?

@@ -1,0 +1,22 @@
+//! The studies layer: many runs of a scene, over the scene-and-run core (`uam-run`). Scene
+//! variants edited as TOML text (`vary`), a sweep's plan, ids and shards (`sweep`), its rows
+//! (`run_table`, `runs.csv`), running them on a rayon pool (`batch`, `sweep_exec`), merging
+//! shards (`merge`), the statistics (`stats`), the paired study (`study`) and the study at each
+//! operating condition (`conditions`), tuning (`tune`, `tune_search`) and their figures
+//! (`study_plots`, `tune_plots`). The `uam` binary and the Python package call the same
+//! functions here; the core below never depends on this crate (checked by `cargo xtask layers`).
+
+pub mod batch;
+pub mod conditions;
+pub mod merge;
+pub mod run_table;
+pub mod stats;
+pub mod study;
+pub mod study_plots;
+pub mod sweep;
+pub mod sweep_error;
+pub mod sweep_exec;
+pub mod tune;
+pub mod tune_plots;
+pub mod tune_search;
+pub mod vary;
