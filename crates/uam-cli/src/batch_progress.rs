@@ -108,3 +108,33 @@ impl RunsProgress {
         }
     }
 }
+
+/// The drivers' progress on stderr: their lines printed, each batch of runs with a
+/// [`RunsProgress`].
+#[derive(Default)]
+pub(crate) struct StderrProgress {
+    runs: Mutex<Option<RunsProgress>>,
+}
+
+impl uam_study::driver::Progress for StderrProgress {
+    fn note(&self, line: &str) {
+        eprintln!("{line}");
+    }
+
+    fn runs_begin(&self, label: &str, total: usize, before: usize) {
+        *self.runs.lock().unwrap_or_else(|e| e.into_inner()) =
+            Some(RunsProgress::new(label, total, before));
+    }
+
+    fn run_ended(&self, end: &RunEnd<'_>) {
+        if let Some(p) = &*self.runs.lock().unwrap_or_else(|e| e.into_inner()) {
+            p.run_ended(end);
+        }
+    }
+
+    fn runs_end(&self) {
+        if let Some(p) = self.runs.lock().unwrap_or_else(|e| e.into_inner()).take() {
+            p.finish();
+        }
+    }
+}

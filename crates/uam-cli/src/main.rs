@@ -108,6 +108,15 @@ impl From<anyhow::Error> for Failure {
     }
 }
 
+impl From<uam_study::driver::DriverError> for Failure {
+    fn from(e: uam_study::driver::DriverError) -> Self {
+        match e {
+            uam_study::driver::DriverError::Usage(e) => Failure::Usage(e),
+            uam_study::driver::DriverError::Interrupted(m) => Failure::Interrupted(m),
+        }
+    }
+}
+
 fn print_json(v: &serde_json::Value) {
     println!(
         "{}",

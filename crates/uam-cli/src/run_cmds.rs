@@ -6,11 +6,12 @@ use serde_json::{Value, json};
 use uam_control::ControllerKind;
 use uam_model::record::Frame;
 use uam_run::plots::{Run, draw_all};
-use uam_run::simulate::{Prepared, prepare, simulate};
-use uam_run::summary::{RunSummary, SUMMARY_FILE};
+use uam_run::run_folder::{self, Finished, FolderError, FolderObserver, PLOT_POINTS};
+use uam_run::simulate::{Prepared, prepare};
+use uam_run::summary::RunSummary;
 use uam_run::{compare, output, timeseries};
 use uam_sim::config::PhysicsConfig;
-use uam_sim::run_types::{RunObserver, RunOutput, Stop, StopKind, StopRequest};
+use uam_sim::run_types::{Stop, StopKind, StopRequest};
 use uam_sim::validation::{ACCELERATION_TOLERANCE, MASS_MATRIX_TOLERANCE, validate};
 
 use crate::Failure;
@@ -85,24 +86,27 @@ pub(crate) struct ValidateArgs {
     robot: RobotArg,
 }
 
-/// Where a run's frames go while it runs: the CSV (streamed), a live Rerun recording if asked
-/// for, progress on stderr; and whether to stop (a signal, a failed output).
-struct Sink {
-    csv: Option<timeseries::Writer>,
+/// What the CLI adds to a run written into its folder: a live Rerun recording if asked for,
+/// progress on stderr, and a stop on a signal.
+struct Extras<'a> {
+    target: Option<Target>,
+    p: &'a Prepared,
     recorder: Option<Recording>,
     progress: Progress,
-    /// The first output failure: it stops the run.
-    failure: Option<String>,
     record_error: Option<String>,
 }
 
-impl RunObserver for Sink {
+impl FolderObserver for Extras<'_> {
+    fn begin(&mut self, dir: &Path) -> anyhow::Result<()> {
+        self.recorder = self
+            .target
+            .take()
+            .map(|target| Recording::create(target, self.p, dir))
+            .transpose()?;
+        Ok(())
+    }
+
     fn frame(&mut self, step: u64, frame: &Frame) {
-        if let Some(csv) = &mut self.csv
-            && let Err(e) = csv.write(frame)
-        {
-            self.failure.get_or_insert(format!("{e:#}"));
-        }
         if let Some(r) = &mut self.recorder
             && let Err(e) = r.frame(step, frame)
         {
@@ -125,22 +129,25 @@ impl RunObserver for Sink {
     }
 
     fn poll(&mut self) -> Option<StopRequest> {
-        if let Some(f) = &self.failure {
-            return Some(StopRequest::Failure(f.clone()));
-        }
         signals::received().map(|s| StopRequest::Interrupt(format!("interrupted by {s}")))
+    }
+
+    fn run_ended(&mut self) {
+        self.progress.end();
+    }
+
+    fn finish(&mut self) -> Option<String> {
+        if let Some(rec) = self.recorder.take()
+            && let Err(e) = rec.finish()
+        {
+            self.record_error.get_or_insert(e);
+        }
+        self.record_error.take()
     }
 }
 
-/// One scene run into its folder: the CSV streamed, then the summary and the plots.
-struct Finished {
-    summary: RunSummary,
-    out: RunOutput,
-}
-
-/// Runs `p` with its outputs in `dir`: prepares the folder, streams `timeseries.csv` (and the
-/// recording), then writes `summary.json` whatever the end, and the plots. Output errors after
-/// the run still leave the summary of what was computed.
+/// Runs `p` with its outputs in `dir` (`uam_run::run_folder::run_into`), with the robot's
+/// warnings, progress under `label`, the recording `record` and a stop on a signal.
 fn run_into(
     p: &Prepared,
     dir: &Path,
@@ -149,111 +156,17 @@ fn run_into(
     plots: bool,
 ) -> Result<Finished, Failure> {
     warn_robot(p);
-    let _lock = output::lock_folder(dir, &command_line())?;
-    output::prepare_run_dir(dir)?;
-    let csv_path = dir.join(timeseries::TIMESERIES_FILE);
-    let recorder = record
-        .map(|target| Recording::create(target, p, dir))
-        .transpose()?;
-    let mut sink = Sink {
-        csv: Some(timeseries::Writer::create_with(
-            &csv_path,
-            timeseries::ColumnSet {
-                rotor_speeds: p.scene.actuators.is_dynamic(),
-                onboard: p.scene.sensing == uam_run::scene::SensingKind::Onboard,
-            },
-        )?),
-        recorder,
+    let mut extras = Extras {
+        target: record,
+        p,
+        recorder: None,
         progress: Progress::new(label, p.size()),
-        failure: None,
         record_error: None,
     };
-    let out = simulate(p, &mut sink)?;
-    sink.progress.end();
-    let mut summary = RunSummary::new(p, &out);
-    let mut files = vec![timeseries::TIMESERIES_FILE.to_string()];
-    // Output failures in the order they happened: the first is what stopped the run (the CSV
-    // during the run) and what the user has to fix.
-    let mut failed: Vec<String> = sink.failure.take().into_iter().collect();
-    let note = |why: String, failed: &mut Vec<String>| {
-        if !failed.contains(&why) {
-            failed.push(why);
-        }
-    };
-    if let Some(csv) = sink.csv.take()
-        && let Err(e) = csv.finish()
-    {
-        note(format!("{e:#}"), &mut failed);
-    }
-    if let Some(rec) = sink.recorder.take()
-        && let Err(e) = rec.finish()
-    {
-        sink.record_error.get_or_insert(e);
-    }
-    let write_summary = |s: &RunSummary| -> anyhow::Result<()> {
-        let text = serde_json::to_string_pretty(s)?;
-        output::write_atomic(&dir.join(SUMMARY_FILE), text.as_bytes())
-    };
-    files.push(SUMMARY_FILE.to_string());
-    summary.files = files.clone();
-    let summary_written = match write_summary(&summary) {
-        Ok(()) => true,
-        Err(e) => {
-            note(format!("{e:#}"), &mut failed);
-            false
-        }
-    };
-    // The plots need the summary's room and a whole CSV.
-    if plots && out.frames_logged > 0 && summary_written && failed.is_empty() {
-        let drawn = timeseries::read_for_plots(&csv_path, Some(PLOT_POINTS)).and_then(|frames| {
-            let title = format!(
-                "{} ({}, {})",
-                p.scene.name,
-                p.controller.kind.name(),
-                p.scene.engine.name()
-            );
-            draw_all(
-                dir,
-                &[Run {
-                    label: p.controller.kind.name(),
-                    frames: &frames,
-                }],
-                &out.events,
-                &p.robot,
-                &title,
-            )
-        });
-        match drawn {
-            Ok(written) => {
-                files.extend(
-                    written
-                        .iter()
-                        .filter_map(|f| f.file_name().map(|n| n.to_string_lossy().to_string())),
-                );
-                summary.files = files;
-                if let Err(e) = write_summary(&summary) {
-                    note(format!("{e:#}"), &mut failed);
-                }
-            }
-            Err(e) => note(format!("plots: {e:#}"), &mut failed),
-        }
-    }
-    if let Some(e) = sink.record_error {
-        note(format!("recording failed: {e}"), &mut failed);
-    }
-    if !failed.is_empty() {
-        let kept = if summary_written {
-            "summary.json and the whole rows of timeseries.csv are"
-        } else {
-            "the whole rows of timeseries.csv are (no summary.json)"
-        };
-        return Err(Failure::Output(format!(
-            "{} ({kept} in {})",
-            failed.join("; then "),
-            dir.display()
-        )));
-    }
-    Ok(Finished { summary, out })
+    run_folder::run_into(p, dir, &command_line(), &mut extras, plots).map_err(|e| match e {
+        FolderError::Usage(e) => Failure::Usage(e),
+        FolderError::Output(m) => Failure::Output(m),
+    })
 }
 
 /// This process's command line, for the lock file of its output folder.
@@ -288,9 +201,6 @@ pub(crate) fn warn_robot(p: &Prepared) {
         eprintln!("warning: {}: {w}", p.robot_path.display());
     }
 }
-
-/// Points per series in the plots: rows beyond are thinned evenly when read back.
-const PLOT_POINTS: usize = 20_000;
 
 /// The exit a run's stop maps to; `Ok` only for a completed run.
 fn ended(name: &str, stop: &Stop, dir: &Path) -> Result<(), Failure> {

@@ -7,24 +7,23 @@ use std::path::{Path, PathBuf};
 use anyhow::anyhow;
 use serde_json::{Value, json};
 use uam_control::ControllerKind;
-use uam_study::batch;
-use uam_study::conditions::{ConditionStudy, conditions_until};
 use uam_run::gains::LoadedGains;
-use uam_run::limits;
-use uam_study::merge::merge;
-use uam_run::output::write_atomic;
-use uam_study::run_table::RunRow;
 use uam_run::scene::EngineKind;
-use uam_study::study::{Lineup, Study, StudyOptions, Verdict, study_until};
-use uam_study::study_plots::{condition_plot, robustness, study_boxes, study_relative};
+use uam_study::driver::{check_interrupted, run_sweep};
+use uam_study::merge::merge;
+use uam_study::run_table::RunRow;
+use uam_study::study::Lineup;
+use uam_study::study_driver::{StudyOutcome, StudyRequest, run_study};
+use uam_study::study_plots::robustness;
+use uam_study::study_report::verdict_counts;
 use uam_study::sweep::{SeedRange, Shard};
-use uam_study::sweep_exec::{SweepEnd, SweepRequest, SweepSetup};
+use uam_study::sweep_exec::{SweepRequest, SweepSetup};
 use uam_study::vary::Vary;
 
 use crate::Failure;
 
 use crate::args::positive_seconds;
-use crate::batch_progress::RunsProgress;
+use crate::batch_progress::StderrProgress;
 use crate::signals;
 
 pub(crate) fn seeds(s: &str) -> Result<SeedRange, String> {
@@ -222,49 +221,8 @@ pub(crate) struct StudyArgs {
     vary: Vec<Vary>,
 }
 
-fn interrupted_by() -> Option<String> {
+pub(crate) fn interrupted_by() -> Option<String> {
     signals::received().map(|s| format!("interrupted by {s}"))
-}
-
-/// Prepares and runs a sweep with progress on stderr.
-fn run_sweep(
-    req: &SweepRequest,
-    jobs: usize,
-    label: &str,
-) -> Result<(SweepSetup, SweepEnd), Failure> {
-    signals::install()?;
-    let mut setup = SweepSetup::prepare(req)?;
-    let total = setup.manifest.progress.total;
-    let before = setup.manifest.progress.finished;
-    let (pool, jobs, capped) = batch::pool(jobs, setup.pending())?;
-    if let Some(why) = capped {
-        eprintln!("warning: {why}");
-    }
-    if before > 0 {
-        eprintln!(
-            "{label}: resuming {}: {before} of {total} runs already done, {} to run",
-            req.out.display(),
-            setup.pending()
-        );
-    } else {
-        eprintln!("{label}: {total} runs on {jobs} threads");
-    }
-    let progress = RunsProgress::new(label, total, before);
-    let end = setup.execute(&req.out, &pool, &interrupted_by, &|e| progress.run_ended(e))?;
-    progress.finish();
-    Ok((setup, end))
-}
-
-fn check_interrupted(end: &SweepEnd, out: &Path) -> Result<(), Failure> {
-    if let Some(why) = &end.interrupted {
-        return Err(Failure::Interrupted(format!(
-            "{why}: {} of {} runs finished (rows in {}); the same command resumes",
-            end.finished,
-            end.total,
-            out.display()
-        )));
-    }
-    Ok(())
 }
 
 fn robustness_plot(
@@ -301,7 +259,8 @@ pub(crate) fn sweep(a: &SweepArgs) -> Result<Value, Failure> {
         keep_runs: a.keep_runs,
         command: std::env::args().collect(),
     };
-    let (setup, end) = run_sweep(&req, b.jobs, "sweep")?;
+    signals::install()?;
+    let (setup, end) = run_sweep(&req, b.jobs, "sweep", &interrupted_by, &StderrProgress::default())?;
     check_interrupted(&end, &b.out)?;
     let plot = if a.shard.is_none() {
         robustness_plot(&b.out, &setup, &setup.store.rows())?
@@ -336,231 +295,52 @@ pub(crate) fn study_cmd(a: &StudyArgs) -> Result<Value, Failure> {
     let lineup =
         Lineup::new(a.controllers.0.clone(), a.baseline).map_err(|e| Failure::Usage(anyhow!(e)))?;
     let gains = study_gains(a, &lineup)?;
-    if !(a.alpha > 0.0 && a.alpha < 1.0) {
-        return Err(Failure::Usage(anyhow!(
-            "--alpha {}: must be in (0, 1)",
-            a.alpha
-        )));
-    }
-    limits::resamples(a.resamples as u64).map_err(|e| Failure::Usage(anyhow!(e)))?;
-    if !(a.margin > 0.0 && a.margin < 100.0) {
-        return Err(Failure::Usage(anyhow!(
-            "--margin {}: must be a percentage in (0, 100)",
-            a.margin
-        )));
-    }
-    if a.seeds.len() < 2 {
-        return Err(Failure::Usage(anyhow!(
-            "--seeds {}: a paired study needs at least 2 seeds (its statistics are undefined for one; a Wilcoxon p-value below 0.05 needs at least 6)",
-            a.seeds
-        )));
-    }
-    let req = SweepRequest {
+    let req = StudyRequest {
         scene: b.scene.clone(),
         out: b.out.clone(),
-        seeds: a.seeds,
-        controllers: lineup.controllers.clone(),
         engine: b.engine,
         duration: b.duration,
         robot: b.robot.clone(),
+        jobs: b.jobs,
+        seeds: a.seeds,
+        lineup,
+        gains,
+        resamples: a.resamples,
+        bootstrap_seed: a.bootstrap_seed,
+        alpha: a.alpha,
+        margin_pct: a.margin,
         vary: a.vary.clone(),
-        gains: gains.clone(),
-        shard: None,
-        keep_runs: false,
         command: std::env::args().collect(),
     };
-    let (setup, end) = run_sweep(&req, b.jobs, "study")?;
-    check_interrupted(&end, &b.out)?;
-    let rows = setup.store.rows();
-    let options = StudyOptions {
-        resamples: a.resamples,
-        level: 0.95,
-        alpha: a.alpha,
-        bootstrap_seed: a.bootstrap_seed,
-        margin: a.margin / 100.0,
-    };
-    eprintln!(
-        "study: statistics of {} runs ({} bootstrap resamples per interval)",
-        rows.len(),
-        options.resamples
-    );
-    let stopped = |why| {
-        Failure::Interrupted(format!(
-            "{why} during the statistics: all {} runs are in {}; the same command resumes",
-            rows.len(),
-            b.out.join(uam_study::run_table::RUNS_FILE).display()
-        ))
-    };
-    let engine = rows.first().map_or("-", |r| r.engine.name());
-    let gains_text = lineup
-        .controllers
-        .iter()
-        .map(|k| {
-            let g = gains.get(k).map_or("default".to_string(), |g| {
-                format!("`{}` ({})", g.path.display(), g.hash)
-            });
-            format!("{} {g}", k.label())
-        })
-        .collect::<Vec<_>>()
-        .join(", ");
-    let title = format!(
-        "# Study: {} on `{}`\n\nScene hash {}, seeds {}, engine {engine}. Gains: {gains_text}.",
-        versus(&lineup),
-        b.scene.display(),
-        setup.manifest.spec.scene_hash,
-        a.seeds,
-    );
-    let counts = |s: &Study| {
-        let mut c = serde_json::Map::new();
-        for v in Verdict::ALL {
-            c.insert(v.key().into(), json!(s.count(v)));
-        }
-        c.insert(
-            "equivalent".into(),
-            json!(s.metrics.iter().filter(|m| m.equivalent).count()),
-        );
-        Value::Object(c)
-    };
-    if !a.vary.is_empty() {
-        let keys: Vec<String> = a.vary.iter().map(|v| v.key.clone()).collect();
-        let variants = setup.manifest.spec.variants();
-        let cs = conditions_until(&rows, &keys, &variants, &lineup, &options, &interrupted_by)
-            .map_err(stopped)?;
-        let plots = write_conditions(&b.out, &cs, &title, &rows, &setup, &gains)?;
+    signals::install()?;
+    let done = run_study(&req, &interrupted_by, &StderrProgress::default())?;
+    study_brief(&b.out, &done)
+}
+
+/// What `uam study` prints: the folder, the seeds and the verdicts' counts (per condition with
+/// `--vary`, with the figures).
+fn study_brief(out: &Path, done: &StudyOutcome) -> Result<Value, Failure> {
+    let r = &done.report;
+    if let Some(cs) = &r.conditions {
+        let keys = &cs.keys;
         let per: Vec<Value> = cs
             .conditions
             .iter()
             .map(|c| {
                 json!({"values": keys.iter().cloned().zip(c.values.iter().map(|v| json!(v))).collect::<serde_json::Map<String, Value>>(),
-                       "seeds": c.study.seeds, "verdicts": counts(&c.study), "incomplete": c.study.incomplete})
+                       "seeds": c.study.seeds, "verdicts": verdict_counts(&c.study), "incomplete": c.study.incomplete})
             })
             .collect();
         return Ok(json!({
-            "out": b.out, "seeds": a.seeds.len(), "conditions": per, "holm_tests": cs.holm_tests,
-            "plots": plots,
+            "out": out, "seeds": r.seeds.len(), "conditions": per, "holm_tests": cs.holm_tests,
+            "plots": done.plots,
         }));
     }
-    let s = study_until(&rows, &lineup, &options, &interrupted_by).map_err(stopped)?;
-    write_study(&b.out, &s, &title, &rows, &setup, &gains)?;
+    let Some(s) = &r.study else {
+        return Err(Failure::Usage(anyhow!("study: no statistics")));
+    };
     Ok(json!({
-        "out": b.out, "seeds": s.seeds, "verdicts": counts(&s),
+        "out": out, "seeds": s.seeds, "verdicts": verdict_counts(s),
         "incomplete": s.incomplete,
     }))
-}
-
-/// `DOb-FLC vs DOb-PD`: the lineup's labels.
-fn versus(lineup: &Lineup) -> String {
-    lineup
-        .controllers
-        .iter()
-        .map(|k| k.label())
-        .collect::<Vec<_>>()
-        .join(" vs ")
-}
-
-/// `study.json`, `report.md` and one `<key>.png` per varied key (per key and compared
-/// controller, `<key>-<controller>.png`, where more than one is compared) of a study over
-/// conditions; returns the plots' paths.
-fn write_conditions(
-    out: &Path,
-    cs: &ConditionStudy,
-    title: &str,
-    rows: &[RunRow],
-    setup: &SweepSetup,
-    gains: &BTreeMap<ControllerKind, LoadedGains>,
-) -> anyhow::Result<Vec<PathBuf>> {
-    let mut json = study_header(rows, setup, &cs.lineup, gains);
-    json.insert("vary".into(), json!(setup.manifest.spec.vary));
-    json.insert("conditions".into(), json!(cs));
-    write_atomic(
-        &out.join("study.json"),
-        serde_json::to_string_pretty(&json)?.as_bytes(),
-    )?;
-    write_atomic(&out.join("report.md"), cs.markdown(title).as_bytes())?;
-    let mut plots = Vec::new();
-    let candidates = cs.lineup.candidates();
-    for (i, k) in cs.keys.iter().enumerate() {
-        for c in &candidates {
-            let path = if candidates.len() == 1 {
-                out.join(format!("{k}.png"))
-            } else {
-                out.join(format!("{k}-{}.png", c.name()))
-            };
-            condition_plot(&path, i, cs, *c)?;
-            plots.push(path);
-        }
-    }
-    Ok(plots)
-}
-
-/// What `study.json` says of a study's inputs: the scene, the seeds, the engine and the gains
-/// files (the statistics follow under their own key).
-fn study_header(
-    rows: &[RunRow],
-    setup: &SweepSetup,
-    lineup: &Lineup,
-    gains: &BTreeMap<ControllerKind, LoadedGains>,
-) -> serde_json::Map<String, serde_json::Value> {
-    let mut m = serde_json::Map::new();
-    m.insert("scene_file".into(), json!(setup.manifest.scene_file));
-    m.insert("scene_hash".into(), json!(setup.manifest.spec.scene_hash));
-    m.insert("seeds".into(), json!(setup.manifest.spec.seeds));
-    m.insert("engine".into(), json!(rows.first().map(|r| r.engine)));
-    let files: serde_json::Map<String, Value> = lineup
-        .controllers
-        .iter()
-        .map(|k| {
-            let g = gains
-                .get(k)
-                .map(|g| json!({"file": g.path, "hash": g.hash}));
-            (k.name().to_string(), json!(g))
-        })
-        .collect();
-    m.insert("gains".into(), Value::Object(files));
-    m
-}
-
-fn write_study(
-    out: &Path,
-    s: &Study,
-    title: &str,
-    rows: &[RunRow],
-    setup: &SweepSetup,
-    gains: &BTreeMap<ControllerKind, LoadedGains>,
-) -> anyhow::Result<()> {
-    let mut json = study_header(rows, setup, &s.lineup, gains);
-    json.insert("study".into(), json!(s));
-    write_atomic(
-        &out.join("study.json"),
-        serde_json::to_string_pretty(&json)?.as_bytes(),
-    )?;
-    write_atomic(&out.join("report.md"), s.markdown(title).as_bytes())?;
-    study_boxes(
-        &out.join("study.png"),
-        &format!(
-            "{} over {} seeds (completed runs)",
-            versus(&s.lineup),
-            s.seeds
-        ),
-        rows,
-        &s.lineup,
-    )?;
-    let compared = s
-        .lineup
-        .candidates()
-        .iter()
-        .map(|k| k.label())
-        .collect::<Vec<_>>()
-        .join(", ");
-    study_relative(
-        &out.join("relative.png"),
-        &format!(
-            "{compared} relative to {} over {} seeds: mean and {} % CI, margin ±{} %",
-            s.lineup.baseline.label(),
-            s.seeds,
-            (s.options.level * 100.0).round(),
-            s.options.margin * 100.0
-        ),
-        s,
-    )
 }

@@ -12,6 +12,7 @@ pub mod output;
 pub mod plot;
 pub mod plots;
 pub mod queries;
+pub mod run_folder;
 pub mod scene;
 pub mod simulate;
 pub mod summary;

@@ -3,20 +3,28 @@
 //! (`run_table`, `runs.csv`), running them on a rayon pool (`batch`, `sweep_exec`), merging
 //! shards (`merge`), the statistics (`stats`), the paired study (`study`) and the study at each
 //! operating condition (`conditions`), tuning (`tune`, `tune_search`) and their figures
-//! (`study_plots`, `tune_plots`). The `uam` binary and the Python package call the same
+//! (`study_plots`, `tune_plots`), and the drivers of a study and a tuning as one call each
+//! (`study_driver`, `tune_driver`, on `driver`) with their typed reports (`study_report`,
+//! `tune_report`: `study.json`, `tune.json`). The `uam` binary and the Python package call the same
 //! functions here; the core below never depends on this crate (checked by `cargo xtask layers`).
 
 pub mod batch;
 pub mod conditions;
+pub mod driver;
 pub mod merge;
 pub mod run_table;
 pub mod stats;
 pub mod study;
+pub mod study_driver;
 pub mod study_plots;
+pub mod study_report;
 pub mod sweep;
 pub mod sweep_error;
 pub mod sweep_exec;
 pub mod tune;
+pub mod tune_conditions;
+pub mod tune_driver;
 pub mod tune_plots;
+pub mod tune_report;
 pub mod tune_search;
 pub mod vary;

@@ -1,0 +1,874 @@
+//! `uam tune` as one call ([`run_tune`]): one controller's gains tuned on training runs by
+//! particle swarm, with a stopping rule, bounds that widen, restarts, conditions (`--vary`)
+//! and resumption, then checked on held-out seeds and on Rapier (documented in
+//! `docs/studies.md`). `uam tune` and `uam.tune` (Python) are this function.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use std::sync::Mutex;
+
+use anyhow::{Context, anyhow};
+use uam_control::ControllerKind;
+use uam_run::limits;
+use uam_run::output::{check_distinct, lock_folder, write_atomic};
+use uam_run::scene::{EngineKind, Scene};
+use uam_run::simulate::{Overrides, Prepared, prepare};
+
+use crate::batch::{self, StopCheck};
+use crate::driver::{DriverError, Progress};
+use crate::sweep::SeedRange;
+use crate::tune::{
+    EvalStop, Evaluation, GainSpace, Objective, Resumed, TUNE_FORMAT, Trial, TrialTable, TuneSpec,
+    append_line, check_folder, evaluate, gains_key,
+};
+use crate::tune_conditions::Conditions;
+use crate::tune_plots::tune_convergence;
+use crate::tune_report::{
+    AgreementReport, BindingReport, DefaultTuned, RestartReport, SeedsResult, TrainResult,
+    TuneReport, TuneResult, WideningReport,
+};
+use crate::tune_search::{
+    INITIAL_FACTOR, Restart, SearchOptions, Side, StopReason, Tuned, search, spread,
+};
+use crate::vary::Vary;
+
+/// A tuning's inputs (the options of `uam tune`).
+#[derive(Debug, Clone)]
+pub struct TuneRequest {
+    /// The scene file.
+    pub scene: PathBuf,
+    /// Whose gains.
+    pub controller: ControllerKind,
+    /// The folder (created; the same request on the same folder resumes).
+    pub out: PathBuf,
+    /// Evaluations per restart at most.
+    pub budget: usize,
+    /// Particles of the swarm.
+    pub particles: usize,
+    /// A restart stops when its best cost improved by at most this fraction over `patience`
+    /// generations.
+    pub tol: f64,
+    /// Generations of the stopping rule.
+    pub patience: usize,
+    /// Restarts (swarm seeds `seed`, `seed + 1`, ...).
+    pub restarts: usize,
+    /// The restarts agree when their held-out costs lie within this many per cent.
+    pub agree: f64,
+    /// Hard limit of a widened bound: a multiplier stays within [1/F, F].
+    pub max_factor: f64,
+    /// Varied scene keys: the objective is averaged over every combination.
+    pub vary: Vec<Vary>,
+    /// Training seeds.
+    pub seeds: SeedRange,
+    /// Held-out seeds.
+    pub holdout: SeedRange,
+    /// Seeds of the report on Rapier.
+    pub rapier_seeds: SeedRange,
+    /// Skip the report on Rapier.
+    pub no_rapier: bool,
+    /// Engine of the search.
+    pub engine: EngineKind,
+    /// Seed of the first restart's swarm.
+    pub seed: u64,
+    /// Simulated duration (s), overriding the scene's.
+    pub duration: Option<f64>,
+    /// The robot's URDF, overriding the scene's.
+    pub robot: Option<PathBuf>,
+    /// Runs at once (0: one per core).
+    pub jobs: usize,
+    /// The command line (or call), recorded in `tune.json`, `report.md` and `gains.toml`.
+    pub command: Vec<String>,
+}
+
+/// The most restarts of one tuning.
+const MAX_RESTARTS: usize = 1000;
+
+/// The scenes of one engine: one prepared scene per condition, written to
+/// `DIR/scenes/<name><suffix>.toml`.
+fn engine_scenes(
+    a: &TuneRequest,
+    conditions: &Conditions,
+    texts: &[String],
+    name: &str,
+) -> anyhow::Result<Vec<Prepared>> {
+    let dir = a.out.join("scenes");
+    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    texts
+        .iter()
+        .enumerate()
+        .map(|(i, text)| {
+            let path = dir.join(format!("{name}{}.toml", conditions.suffix(i)));
+            write_atomic(&path, text.as_bytes())?;
+            let p = prepare(
+                &path,
+                a.robot.as_deref(),
+                &Overrides {
+                    controller: Some(a.controller),
+                    seed: None,
+                    duration: a.duration,
+                    engine: None,
+                },
+            )?;
+            batch::check_runs(&p).map_err(|e| {
+                if conditions.vary.is_empty() {
+                    e
+                } else {
+                    anyhow!("{}: {e:#}", conditions.describe(i))
+                }
+            })?;
+            Ok(p)
+        })
+        .collect()
+}
+
+/// Every condition x seed, seeds slowest, with the runs' names (`s<seed><suffix>`).
+fn run_set(
+    scenes: &[Prepared],
+    conditions: &Conditions,
+    seeds: SeedRange,
+) -> (Vec<Prepared>, Vec<String>) {
+    let mut set = Vec::new();
+    let mut names = Vec::new();
+    for s in seeds.seeds() {
+        for (i, p) in scenes.iter().enumerate() {
+            set.push(p.with_seed(s));
+            names.push(format!("s{s}{}", conditions.suffix(i)));
+        }
+    }
+    (set, names)
+}
+
+fn side_name(s: Side) -> &'static str {
+    match s {
+        Side::Lower => "lower",
+        Side::Upper => "upper",
+    }
+}
+
+/// A restart's bounds as text: widened ones and those that still bind.
+fn bounds_text(r: &Restart, names: &[String], hard: f64) -> String {
+    let mut s = String::new();
+    if r.widened.is_empty() {
+        s.push_str("no bound widened");
+    } else {
+        let w: Vec<String> = r
+            .widened
+            .iter()
+            .map(|w| {
+                format!(
+                    "{} {} x{:.0} -> x{:.0} (generation {})",
+                    names[w.parameter],
+                    side_name(w.side),
+                    w.from,
+                    w.to,
+                    w.generation
+                )
+            })
+            .collect();
+        let _ = write!(s, "widened: {}", w.join(", "));
+    }
+    if r.binding.is_empty() {
+        s.push_str("; no bound binds at the end");
+    } else {
+        let b: Vec<String> = r
+            .binding
+            .iter()
+            .map(|b| {
+                format!(
+                    "{} {} x{:.0}{}",
+                    names[b.parameter],
+                    side_name(b.side),
+                    b.factor,
+                    if b.at_hard_limit {
+                        format!(" (the hard limit x{hard:.0}: widened no further)")
+                    } else {
+                        " (reached in the last generation; the budget or the stopping rule ended the search first)".into()
+                    }
+                )
+            })
+            .collect();
+        let _ = write!(s, "; binding at the end: {}", b.join(", "));
+    }
+    s
+}
+
+/// The comparison of the restarts on the held-out runs.
+struct Agreement {
+    holdout: Vec<f64>,
+    train: Vec<f64>,
+    chosen: usize,
+    spread_holdout: Option<f64>,
+    spread_train: f64,
+    converged: bool,
+    why: String,
+}
+
+fn agreement(tuned: &Tuned, holdout: &[Option<Evaluation>], agree_pct: f64) -> Option<Agreement> {
+    let best: Vec<&Trial> = tuned.restarts.iter().filter_map(Restart::best).collect();
+    if best.len() != tuned.restarts.len() || best.is_empty() {
+        return None;
+    }
+    let train: Vec<f64> = best.iter().map(|t| t.eval.cost).collect();
+    let ho: Option<Vec<f64>> = holdout.iter().map(|e| e.as_ref().map(|e| e.cost)).collect();
+    let by = |v: &[f64]| {
+        (0..v.len())
+            .min_by(|a, b| v[*a].total_cmp(&v[*b]))
+            .unwrap_or(0)
+    };
+    let (chosen, spread_holdout) = match &ho {
+        Some(h) => (by(h), Some(spread(h))),
+        None => (by(&train), None),
+    };
+    let n = tuned.restarts.len();
+    let stops: Vec<&str> = tuned.restarts.iter().map(|r| r.stop.name()).collect();
+    let (converged, why) = match spread_holdout {
+        Some(s) if n >= 2 => {
+            let ok = s * 100.0 <= agree_pct;
+            (
+                ok,
+                format!(
+                    "the {n} restarts' held-out costs {} within {agree_pct} % (spread {:.2} %; the restarts stopped by: {})",
+                    if ok { "agree" } else { "do not agree" },
+                    s * 100.0,
+                    stops.join(", ")
+                ),
+            )
+        }
+        _ => {
+            let r = &tuned.restarts[0];
+            let ok = n == 1 && r.stop == StopReason::Converged;
+            (
+                ok,
+                if n == 1 {
+                    format!(
+                        "one restart: {} by its stopping rule (--restarts 2 or more checks agreement on held-out seeds)",
+                        if ok { "converged" } else { "not converged" }
+                    )
+                } else {
+                    "the held-out report did not run".into()
+                },
+            )
+        }
+    };
+    Some(Agreement {
+        holdout: ho.unwrap_or_default(),
+        spread_train: spread(&train),
+        train,
+        chosen,
+        spread_holdout,
+        converged,
+        why,
+    })
+}
+
+fn check_options(a: &TuneRequest, runs_per_eval: u64) -> Result<(), DriverError> {
+    let usage = |m: String| DriverError::Usage(anyhow!(m));
+    // The CLI's parsers check these three first, with their own messages; a library caller
+    // (Python) hears of them here.
+    if !(a.tol.is_finite() && (0.0..1.0).contains(&a.tol)) {
+        return Err(usage(format!(
+            "tol {}: a relative improvement in [0, 1) (1e-3 is 0.1 %)",
+            a.tol
+        )));
+    }
+    if !(a.agree.is_finite() && a.agree > 0.0) {
+        return Err(usage(format!("agree {} %: must be positive", a.agree)));
+    }
+    if !(a.max_factor.is_finite() && (INITIAL_FACTOR..=1e6).contains(&a.max_factor)) {
+        return Err(usage(format!(
+            "max_factor {}: must be at least the initial bound {INITIAL_FACTOR} and at most 1e6",
+            a.max_factor
+        )));
+    }
+    if a.restarts == 0 || a.restarts > MAX_RESTARTS {
+        return Err(usage(format!(
+            "--restarts {}: must be 1 to {MAX_RESTARTS}",
+            a.restarts
+        )));
+    }
+    if a.patience == 0 || a.patience > 10_000 {
+        return Err(usage(format!(
+            "--patience {}: must be 1 to 10000 generations",
+            a.patience
+        )));
+    }
+    let runs = runs_per_eval.saturating_mul(a.restarts as u64);
+    limits::tuning(a.particles as u64, a.budget as u64, runs).map_err(usage)?;
+    for (option, seeds) in [("--holdout", a.holdout), ("--rapier-seeds", a.rapier_seeds)] {
+        // The default and each restart's gains, over every seed and condition.
+        let variants = runs_per_eval / a.seeds.len().max(1);
+        limits::plan_runs(option, seeds.len(), a.restarts + 1, variants)
+            .map_err(anyhow::Error::from)?;
+    }
+    Ok(())
+}
+
+/// Tunes `a.controller`'s gains into `a.out` (or resumes a tuning there): `tune.csv`, the
+/// scenes, `convergence.png`, `report.md`, `gains.toml` and `tune.json` ([`TuneReport`], also
+/// returned). `stop` is asked before each run and every control period; a stop ends it with
+/// [`DriverError::Interrupted`] after writing the best gains so far (the same request
+/// resumes).
+pub fn run_tune(
+    a: &TuneRequest,
+    stop: StopCheck<'_>,
+    progress: &dyn Progress,
+) -> Result<TuneReport, DriverError> {
+    let variant_count =
+        limits::variants(a.vary.iter().map(|v| v.values.len())).map_err(anyhow::Error::from)?;
+    check_options(a, a.seeds.len().saturating_mul(variant_count))?;
+    let conditions = Conditions::new(&a.vary);
+    // The scene, robot and sizes on every engine of the tuning, before --out is created.
+    let engines = if a.no_rapier {
+        vec![a.engine]
+    } else {
+        vec![a.engine, EngineKind::Rapier]
+    };
+    let mut names: Vec<String> = [
+        "gains.toml",
+        "tune.csv",
+        "tune.json",
+        "report.md",
+        "convergence.png",
+    ]
+    .map(String::from)
+    .to_vec();
+    for e in ["train", "rapier"] {
+        for i in 0..conditions.len() {
+            names.push(format!("scenes/{e}{}.toml", conditions.suffix(i)));
+        }
+    }
+    let outputs: Vec<(&str, PathBuf)> = names.iter().map(|n| (n.as_str(), a.out.join(n))).collect();
+    let mut texts = Vec::new();
+    let mut scene_hash = String::new();
+    for engine in &engines {
+        let p = prepare(
+            &a.scene,
+            a.robot.as_deref(),
+            &Overrides {
+                controller: Some(a.controller),
+                seed: None,
+                duration: a.duration,
+                engine: Some(*engine),
+            },
+        )?;
+        batch::check_runs(&p)?;
+        check_distinct(&outputs, &p.input_files())?;
+        scene_hash = p.scene_hash.clone();
+        let base_text = Scene::read_text(&a.scene).map_err(anyhow::Error::from)?;
+        texts.push(conditions.texts(&base_text, &a.scene, *engine)?);
+    }
+    let objective = Objective::default();
+    let options = SearchOptions {
+        budget: a.budget,
+        particles: a.particles,
+        seed: a.seed,
+        restarts: a.restarts,
+        tol: a.tol,
+        patience: a.patience,
+        initial_factor: INITIAL_FACTOR,
+        max_factor: a.max_factor,
+    };
+    let spec = TuneSpec {
+        scene_hash,
+        controller: a.controller,
+        engine: a.engine,
+        duration: a.duration,
+        robot: a.robot.clone(),
+        seeds: a.seeds,
+        vary: a.vary.clone(),
+        objective,
+        search: options,
+    };
+    let command: Vec<String> = a.command.clone();
+    let _lock = lock_folder(&a.out, &a.command.join(" "))?;
+    let resuming = check_folder(&a.out, &spec)?;
+    let train_scenes = engine_scenes(a, &conditions, &texts[0], "train")?;
+    let rapier_scenes = if a.no_rapier {
+        None
+    } else {
+        Some(engine_scenes(a, &conditions, &texts[1], "rapier")?)
+    };
+    let space = GainSpace::new(a.controller, &train_scenes[0].controller);
+    let (train_set, run_names) = run_set(&train_scenes, &conditions, a.seeds);
+    let table = TrialTable::new(&space, &run_names);
+    let csv_path = a.out.join("tune.csv");
+    let (resumed, whole_len) = if resuming {
+        let (rows, len) = table.read(&csv_path)?;
+        (Resumed::new(rows), len)
+    } else {
+        (Resumed::default(), 0)
+    };
+    // A generation's runs at once at most: its particles on every training run.
+    let (pool, jobs, capped) = batch::pool(a.jobs, a.particles.saturating_mul(train_set.len()))?;
+    if let Some(why) = capped {
+        progress.note(&format!("warning: {why}"));
+    }
+    let head = |complete: bool, report: &str| TuneReport {
+        format: TUNE_FORMAT.to_string(),
+        spec: spec.clone(),
+        command: command.clone(),
+        scene_file: a.scene.clone(),
+        controller: a.controller.name().to_string(),
+        engine: a.engine.name().to_string(),
+        training_seeds: a.seeds,
+        conditions: conditions.entries(),
+        complete,
+        report: report.to_string(),
+        result: None,
+    };
+    let write_json = |v: &TuneReport| -> anyhow::Result<()> {
+        write_atomic(&a.out.join("tune.json"), v.to_json()?.as_bytes())
+    };
+    write_json(&head(false, "not run"))?;
+    // tune.csv: its whole lines kept and appended to when resuming (a line cut short by a
+    // crash is dropped), else begun with its header.
+    let mut file = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(&csv_path)
+        .with_context(|| format!("cannot open {}", csv_path.display()))?;
+    file.set_len(whole_len)
+        .with_context(|| format!("cannot write {}", csv_path.display()))?;
+    if whole_len == 0 {
+        use std::io::Write;
+        writeln!(file, "{}", table.header())
+            .with_context(|| format!("cannot write {}", csv_path.display()))?;
+    }
+    let csv = Mutex::new(file);
+    let started = std::time::Instant::now();
+    let best_so_far = Mutex::new((usize::MAX, f64::INFINITY));
+    let sink = |t: &Trial| -> anyhow::Result<()> {
+        if !resumed.rows.contains(&(t.restart, t.index)) {
+            append_line(&csv, &csv_path, &table.line(&space, t))?;
+        }
+        let mut best = best_so_far.lock().unwrap_or_else(|e| e.into_inner());
+        if best.0 != t.restart {
+            *best = (t.restart, f64::INFINITY);
+        }
+        best.1 = best.1.min(t.eval.cost);
+        if (t.index + 1).is_multiple_of(a.particles) {
+            progress.note(&format!(
+                "tune {} restart {}: generation {}, {} of at most {} evaluations, best cost {:.4}, {:.0} s",
+                a.controller.name(),
+                t.restart,
+                t.generation,
+                t.index + 1,
+                a.budget,
+                best.1,
+                started.elapsed().as_secs_f64()
+            ));
+        }
+        Ok(())
+    };
+    let evaluator = |x: &[f64]| -> Result<Evaluation, EvalStop> {
+        let key = gains_key(&space.values(x));
+        if let Some(e) = resumed.cache.get(&key) {
+            return Ok(e);
+        }
+        let e = evaluate(&space.gains(x), &train_set, &objective, stop)?;
+        resumed.cache.insert(key, e.clone());
+        Ok(e)
+    };
+    if resuming {
+        progress.note(&format!(
+            "tune {}: resuming {}: {} evaluations read back from tune.csv",
+            a.controller.name(),
+            a.out.display(),
+            resumed.rows.len()
+        ));
+    }
+    progress.note(&format!(
+        "tune {}: {} parameters, {} restart(s) of at most {} evaluations x {} training runs ({} seeds x {} conditions) on {} ({} threads); stop after {} generations without a relative improvement above {}",
+        a.controller.name(),
+        space.dim(),
+        a.restarts,
+        a.budget,
+        train_set.len(),
+        a.seeds.len(),
+        conditions.len(),
+        a.engine.name(),
+        jobs,
+        a.patience,
+        a.tol
+    ));
+    let tuned = pool.install(|| search(space.dim(), &options, &evaluator, &sink));
+    drop(csv);
+    let search_s = started.elapsed().as_secs_f64();
+    // tune.csv again, whole and in order (restart, evaluation), unless a row read back was
+    // not asked for again (then the appended file is kept as it is).
+    let trials = tuned.trials();
+    let asked: std::collections::HashSet<(usize, usize)> =
+        trials.iter().map(|t| (t.restart, t.index)).collect();
+    if resumed.rows.iter().all(|k| asked.contains(k)) {
+        write_atomic(&csv_path, table.text(&space, &trials).as_bytes())?;
+    }
+    if let Some(why) = &tuned.failed {
+        return Err(DriverError::Usage(anyhow!("tune: {why}")));
+    }
+    let Some(overall) = trials
+        .iter()
+        .min_by(|x, y| x.eval.cost.total_cmp(&y.eval.cost))
+    else {
+        return Err(DriverError::Interrupted(format!(
+            "{}: no evaluation finished",
+            stop().unwrap_or_default()
+        )));
+    };
+    let p_names = space.names();
+    tune_convergence(
+        &a.out.join("convergence.png"),
+        &format!(
+            "tuning {} on {} ({} training runs)",
+            a.controller.name(),
+            a.engine.name(),
+            train_set.len()
+        ),
+        a.particles,
+        &tuned.restarts,
+    )?;
+    let default_x = vec![0.0; space.dim()];
+    let default_train = tuned
+        .restarts
+        .first()
+        .and_then(|r| r.trials.iter().find(|t| t.index == 0))
+        .map(|t| t.eval.clone());
+    let interrupted = tuned.interrupted.is_some();
+    // Reports on held-out runs (every restart's best) and on Rapier (the chosen one), skipped
+    // when interrupted; a signal during them ends them.
+    let run_report = |set: &[Prepared], x: &[f64]| -> Result<Option<Evaluation>, DriverError> {
+        match pool.install(|| evaluate(&space.gains(x), set, &objective, stop)) {
+            Ok(e) => Ok(Some(e)),
+            Err(EvalStop::Interrupted(_)) => Ok(None),
+            Err(EvalStop::Failed(w)) => Err(DriverError::Usage(anyhow!(w))),
+        }
+    };
+    let mut report_stopped = false;
+    let mut holdout_default = None;
+    let mut holdout: Vec<Option<Evaluation>> = vec![None; tuned.restarts.len()];
+    let (holdout_set, _) = run_set(&train_scenes, &conditions, a.holdout);
+    if !interrupted {
+        progress.note(&format!(
+            "tune {}: held-out seeds {} ({} runs per gains)",
+            a.controller.name(),
+            a.holdout,
+            holdout_set.len()
+        ));
+        holdout_default = run_report(&holdout_set, &default_x)?;
+        report_stopped = holdout_default.is_none();
+        for (i, r) in tuned.restarts.iter().enumerate() {
+            if report_stopped {
+                break;
+            }
+            if let Some(b) = r.best() {
+                holdout[i] = run_report(&holdout_set, &b.x)?;
+                report_stopped = holdout[i].is_none();
+            }
+        }
+    }
+    let agreement = if interrupted || report_stopped {
+        None
+    } else {
+        agreement(&tuned, &holdout, a.agree)
+    };
+    // The chosen gains: the restart best on held-out runs, else the best trial so far.
+    let chosen = agreement
+        .as_ref()
+        .and_then(|g| tuned.restarts[g.chosen].best())
+        .unwrap_or(overall);
+    let mut on_rapier = None;
+    if let Some(scenes) = rapier_scenes.as_ref().filter(|_| agreement.is_some()) {
+        let (set, _) = run_set(scenes, &conditions, a.rapier_seeds);
+        progress.note(&format!(
+            "tune {}: Rapier, seeds {} ({} runs per gains)",
+            a.controller.name(),
+            a.rapier_seeds,
+            set.len()
+        ));
+        let d = run_report(&set, &default_x)?;
+        let t = match d {
+            Some(_) => run_report(&set, &chosen.x)?,
+            None => None,
+        };
+        match (d, t) {
+            (Some(d), Some(t)) => on_rapier = Some((d, t)),
+            _ => report_stopped = true,
+        }
+    }
+    let report_state = if interrupted {
+        "not run"
+    } else if report_stopped {
+        "interrupted"
+    } else {
+        "done"
+    };
+    let hard = a.max_factor;
+    let restarts_report: Vec<RestartReport> = tuned
+        .restarts
+        .iter()
+        .enumerate()
+        .map(|(i, r)| RestartReport {
+            restart: r.restart,
+            seed: r.seed,
+            stop: r.stop,
+            stop_generation: r.stop_generation(),
+            generations: r.generations,
+            evaluations: r.trials.len(),
+            best_evaluation: r.best().map(|b| b.index),
+            train: r.best().map(|b| b.eval.clone()),
+            holdout: holdout[i].clone(),
+            best_by_generation: r.best_by_generation.clone(),
+            widened: r
+                .widened
+                .iter()
+                .map(|w| WideningReport {
+                    parameter: p_names[w.parameter].clone(),
+                    side: w.side,
+                    generation: w.generation,
+                    from: w.from,
+                    to: w.to,
+                })
+                .collect(),
+            binding: r
+                .binding
+                .iter()
+                .map(|b| BindingReport {
+                    parameter: p_names[b.parameter].clone(),
+                    side: b.side,
+                    factor: b.factor,
+                    at_hard_limit: b.at_hard_limit,
+                })
+                .collect(),
+            tuned_gains: r.best().map(|b| space.values(&b.x)),
+        })
+        .collect();
+    let agreement_report = agreement.as_ref().map(|g| AgreementReport {
+        holdout_costs: g.holdout.clone(),
+        train_costs: g.train.clone(),
+        spread_holdout: g.spread_holdout,
+        spread_train: g.spread_train,
+        tolerance: a.agree / 100.0,
+        converged: g.converged,
+        why: g.why.clone(),
+        chosen_restart: g.chosen,
+    });
+    let chosen_holdout = agreement.as_ref().and_then(|g| holdout[g.chosen].clone());
+    let pair = |seeds: SeedRange, d: &Evaluation, t: &Evaluation| SeedsResult {
+        seeds,
+        result: DefaultTuned {
+            default: d.clone(),
+            tuned: t.clone(),
+        },
+    };
+    let mut result = head(!interrupted && !report_stopped, report_state);
+    result.result = Some(TuneResult {
+        objective,
+        search: options,
+        search_wall_s: search_s,
+        parameters: p_names.clone(),
+        base_gains: space.values(&default_x),
+        tuned_gains: space.values(&chosen.x),
+        chosen_restart: chosen.restart,
+        evaluations: trials.len(),
+        best_evaluation: chosen.index,
+        converged: agreement.as_ref().map(|g| g.converged),
+        agreement: agreement_report,
+        restarts: restarts_report,
+        train: TrainResult {
+            default: default_train.clone(),
+            tuned: chosen.eval.clone(),
+        },
+        holdout: holdout_default
+            .as_ref()
+            .zip(chosen_holdout.as_ref())
+            .map(|(d, t)| pair(a.holdout, d, t)),
+        rapier: on_rapier
+            .as_ref()
+            .map(|(d, t)| pair(a.rapier_seeds, d, t)),
+    });
+    // The report, printed and written.
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "# Tuning {} on `{}`\n",
+        a.controller.name(),
+        a.scene.display()
+    );
+    let _ = writeln!(
+        md,
+        "`{}`\n\nScene hash {}, search on {}, training seeds {}{}, held-out seeds {}. Particle swarm of {} particles, at most {} evaluations per restart; a restart stops when its best cost improves by at most {} (relative) over {} generations. Multipliers start within x{INITIAL_FACTOR:.0}; a bound the best point sits on is widened x2, up to x{hard:.0}. Search wall time {:.0} s ({} evaluations, {} read back).\n",
+        command.join(" "),
+        spec.scene_hash,
+        a.engine.name(),
+        a.seeds,
+        if conditions.vary.is_empty() {
+            String::new()
+        } else {
+            format!(
+                " x {} conditions ({})",
+                conditions.len(),
+                (0..conditions.len())
+                    .map(|i| conditions.describe(i))
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            )
+        },
+        a.holdout,
+        a.particles,
+        a.budget,
+        a.tol,
+        a.patience,
+        search_s,
+        trials.len(),
+        resumed.rows.len()
+    );
+    let _ = writeln!(
+        md,
+        "| restart | swarm seed | stop | at generation | evaluations | best (evaluation) | training cost | held-out cost |\n|---|---|---|---|---|---|---|---|"
+    );
+    let f4 = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.4}"));
+    for (i, r) in tuned.restarts.iter().enumerate() {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} | {} | {} |",
+            r.restart,
+            r.seed,
+            r.stop.name(),
+            r.stop_generation(),
+            r.trials.len(),
+            r.best().map_or("-".into(), |b| b.index.to_string()),
+            f4(r.best().map(|b| b.eval.cost)),
+            f4(holdout[i].as_ref().map(|e| e.cost)),
+        );
+    }
+    let _ = writeln!(
+        md,
+        "| untuned | | | | | | {} | {} |\n",
+        f4(default_train.as_ref().map(|e| e.cost)),
+        f4(holdout_default.as_ref().map(|e| e.cost))
+    );
+    match &agreement {
+        Some(g) => {
+            let _ = writeln!(
+                md,
+                "Spread of the restarts' best costs ((max - min) / min): training {:.2} %, held-out {}. **{}**: {}. Chosen: restart {} (the lowest held-out cost).\n",
+                g.spread_train * 100.0,
+                g.spread_holdout
+                    .map_or("-".into(), |s| format!("{:.2} %", s * 100.0)),
+                if g.converged {
+                    "Converged"
+                } else {
+                    "Not converged"
+                },
+                g.why,
+                g.chosen
+            );
+        }
+        None => {
+            let _ = writeln!(
+                md,
+                "Interrupted ({report_state} report): no verdict on convergence; the best gains so far (restart {}, evaluation {}) are in gains.toml; the same command resumes.\n",
+                chosen.restart, chosen.index
+            );
+        }
+    }
+    if let Some((d, t)) = &on_rapier {
+        let _ = writeln!(
+            md,
+            "On Rapier, seeds {}: untuned {:.4}, tuned {:.4}.\n",
+            a.rapier_seeds, d.cost, t.cost
+        );
+    }
+    let _ = writeln!(md, "## Bounds\n");
+    for r in &tuned.restarts {
+        let _ = writeln!(
+            md,
+            "- restart {}: {}.",
+            r.restart,
+            bounds_text(r, &p_names, hard)
+        );
+    }
+    let _ = writeln!(
+        md,
+        "\n## Tuned gains (restart {}, evaluation {})\n\n| gain | untuned | tuned | multiplier |\n|---|---|---|---|",
+        chosen.restart, chosen.index
+    );
+    let base = space.values(&default_x);
+    let tunedv = space.values(&chosen.x);
+    for ((n, b), t) in p_names.iter().zip(&base).zip(&tunedv) {
+        let _ = writeln!(md, "| {n} | {b:.5} | {t:.5} | {:.3} |", t / b);
+    }
+    write_atomic(&a.out.join("report.md"), md.as_bytes())?;
+    for r in &tuned.restarts {
+        progress.note(&format!(
+            "tune {} restart {} (seed {}): {} at generation {}, {} evaluations, best training cost {:.4}{}",
+            a.controller.name(),
+            r.restart,
+            r.seed,
+            r.stop.name(),
+            r.stop_generation(),
+            r.trials.len(),
+            r.best().map_or(f64::NAN, |b| b.eval.cost),
+            holdout[r.restart]
+                .as_ref()
+                .map_or(String::new(), |e| format!(", held-out {:.4}", e.cost))
+        ));
+    }
+    if let Some(g) = &agreement {
+        progress.note(&format!(
+            "tune {}: {}: {}; chosen restart {}",
+            a.controller.name(),
+            if g.converged {
+                "converged"
+            } else {
+                "not converged"
+            },
+            g.why,
+            g.chosen
+        ));
+    }
+    let header = format!(
+        "{} gains tuned by `{}`\nrestart {} of {}, evaluation {}: mean cost on the training runs {:.6} (untuned {:.6}){}",
+        a.controller.name(),
+        command.join(" "),
+        chosen.restart,
+        tuned.restarts.len(),
+        chosen.index,
+        chosen.eval.cost,
+        default_train.as_ref().map_or(f64::NAN, |e| e.cost),
+        match (&holdout_default, &chosen_holdout) {
+            (Some(d), Some(t)) => format!(
+                "\nheld-out seeds {}: {:.6} (untuned {:.6}); {}",
+                a.holdout,
+                t.cost,
+                d.cost,
+                agreement.as_ref().map_or("", |g| g.why.as_str())
+            ),
+            _ if report_stopped => {
+                "\ninterrupted during the report: not checked on held-out seeds".into()
+            }
+            _ => "\ninterrupted: not checked on held-out seeds".into(),
+        }
+    );
+    write_atomic(
+        &a.out.join("gains.toml"),
+        space.gains(&chosen.x).to_toml(&header).as_bytes(),
+    )?;
+    write_json(&result)?;
+    if report_stopped {
+        return Err(DriverError::Interrupted(format!(
+            "{} during the report: the search finished ({} evaluations); tuned gains in {}; the same command redoes the report",
+            stop().unwrap_or_else(|| "interrupted".into()),
+            trials.len(),
+            a.out.join("gains.toml").display(),
+        )));
+    }
+    if let Some(why) = &tuned.interrupted {
+        return Err(DriverError::Interrupted(format!(
+            "{why}: {} evaluations done (rows in {}); best gains so far in {}; the same command resumes",
+            trials.len(),
+            csv_path.display(),
+            a.out.join("gains.toml").display()
+        )));
+    }
+    Ok(result)
+}
