@@ -1,5 +1,5 @@
 //! `uam._uam`: the native half of the `uam` Python package. The model (`Robot`), scenes
-//! (`Scene`), whole runs (`run`), a step API (`Sim`), sweeps (`sweep`) and the Gymnasium task
+//! (`Scene`), whole runs (`run`), a step API (`Sim`), sweeps (`sweep`), paired studies (`study`), tuning (`tune`) and the Gymnasium task
 //! in batches (`GraspBatch`), over the workspace's crates; the pure-Python half (`uam/`) adds
 //! results, the Gymnasium environments and stubs.
 
@@ -11,6 +11,7 @@ mod run;
 mod scene;
 mod signals;
 mod sim;
+mod study;
 mod sweep;
 mod types;
 mod vec_env;
@@ -42,5 +43,7 @@ fn _uam(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(run::compare_table, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(study::study, m)?)?;
+    m.add_function(wrap_pyfunction!(study::tune, m)?)?;
     Ok(())
 }

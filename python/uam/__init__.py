@@ -8,6 +8,7 @@ Rapier multibody world where the payload is held by friction, and an RK4 analyti
     robot = uam.Robot.load()                       # the bundled robot
     result = uam.run("scenes/paper.toml")          # the same run as `uam run`
     print(result.summary["task_rms_error"])
+    report = uam.study("scenes/paper.toml", seeds=10, out="study")  # study.json as a dict
     sim = uam.Sim(uam.Scene.load("scenes/hover.toml"))
     obs = sim.step_controller()                    # or sim.step(u) with your own command
 
@@ -42,7 +43,9 @@ from ._uam import (
 )
 from ._uam import compare_table as _compare_table
 from ._uam import run as _run
+from ._uam import study as _study
 from ._uam import sweep as _sweep
+from ._uam import tune as _tune
 
 __all__ = [
     "COORDINATES",
@@ -64,7 +67,9 @@ __all__ = [
     "CompareResult",
     "compare",
     "run",
+    "study",
     "sweep",
+    "tune",
     "__version__",
 ]
 
@@ -302,6 +307,148 @@ def sweep(
     result = SweepResult(columns, None if tmp is not None else folder)
     _raise_with(error, result)
     return result
+
+
+def _folder(out: Optional[PathLike], prefix: str):
+    """``(folder, temporary)``: ``out``, or a temporary folder removed afterwards."""
+    if out is None:
+        tmp = tempfile.TemporaryDirectory(prefix=prefix)
+        return tmp.name, tmp
+    return os.fspath(out), None
+
+
+def _path_of(scene: Any, what: str) -> str:
+    if isinstance(scene, Scene):
+        raise ValueError(
+            f"{what}: pass the scene file's path (it edits the scene's text and takes "
+            "duration=, engine= and robot= itself), not a loaded Scene"
+        )
+    return os.fspath(scene)
+
+
+def _finish(text: Optional[str], error: Optional[BaseException], out: str) -> Dict[str, Any]:
+    if error is not None:
+        setattr(error, "result", None)
+        setattr(error, "out", out)
+        raise error
+    assert text is not None
+    return json.loads(text)
+
+
+def study(
+    scene: PathLike,
+    *,
+    seeds: Union[int, range, str, Iterable[int]],
+    controllers: Sequence[str] = ("dob-flc", "dob-pd"),
+    baseline: Optional[str] = None,
+    gains: Optional[Dict[str, PathLike]] = None,
+    out: Optional[PathLike] = None,
+    jobs: Optional[int] = None,
+    engine: Optional[str] = None,
+    duration: Optional[float] = None,
+    robot: Optional[PathLike] = None,
+    resamples: int = 10_000,
+    bootstrap_seed: int = 1,
+    alpha: float = 0.05,
+    margin: float = 2.0,
+    vary: Sequence[str] = (),
+) -> Dict[str, Any]:
+    """The paired study of ``uam study`` from Python: every seed x controller (x varied
+    value) run, ``jobs`` at a time with the interpreter released, then the statistics; returns
+    ``study.json`` as a dict (the same keys and numbers as the CLI writes). ``controllers`` are
+    compared against ``baseline`` (default: the last); ``gains`` maps a controller's name to a
+    gains file; ``margin`` is the equivalence margin in per cent; ``vary`` takes the CLI's
+    ``KEY=A:B:N`` or ``KEY=a,b,c``. With ``out`` the folder (``runs.csv``, ``report.md``, the
+    figures) is kept, and the same call resumes it; without, a temporary one is used. Ctrl-C
+    stops it after the runs in flight and raises ``KeyboardInterrupt``.
+    """
+    path = _path_of(scene, "study")
+    folder, tmp = _folder(out, "uam-study-")
+    try:
+        text, error = _study(
+            path,
+            folder,
+            _seeds(seeds),
+            list(controllers),
+            baseline=baseline,
+            gains=[(k, os.fspath(v)) for k, v in (gains or {}).items()],
+            jobs=jobs,
+            engine=engine,
+            duration=duration,
+            robot=None if robot is None else os.fspath(robot),
+            resamples=resamples,
+            bootstrap_seed=bootstrap_seed,
+            alpha=alpha,
+            margin=margin,
+            vary=list(vary),
+        )
+        return _finish(text, error, folder)
+    finally:
+        if tmp is not None:
+            tmp.cleanup()
+
+
+def tune(
+    scene: PathLike,
+    *,
+    controller: str,
+    out: Optional[PathLike] = None,
+    budget: int = 160,
+    particles: int = 16,
+    tol: float = 1e-3,
+    patience: int = 5,
+    restarts: int = 1,
+    agree: float = 2.0,
+    max_factor: Optional[float] = None,
+    vary: Sequence[str] = (),
+    seeds: Union[int, range, str, Iterable[int]] = "1000..1003",
+    holdout: Union[int, range, str, Iterable[int]] = "2000..2010",
+    rapier_seeds: Union[int, range, str, Iterable[int]] = "2000..2003",
+    rapier: bool = True,
+    engine: str = "analytic",
+    seed: int = 1,
+    duration: Optional[float] = None,
+    robot: Optional[PathLike] = None,
+    jobs: Optional[int] = None,
+) -> Dict[str, Any]:
+    """``uam tune`` from Python: ``controller``'s gains tuned by particle swarm on the training
+    ``seeds`` (``restarts`` restarts of at most ``budget`` evaluations, stopped by the
+    ``tol``/``patience`` rule), checked on ``holdout`` seeds and, unless ``rapier=False``, on
+    Rapier; returns ``tune.json`` as a dict. The tuned gains are ``gains.toml`` in ``out``
+    (kept when given, and the same call resumes; else a temporary folder). ``agree`` is in per
+    cent; ``max_factor`` bounds a widened multiplier (default: the CLI's). Ctrl-C stops it and
+    raises ``KeyboardInterrupt`` (the best gains so far stay in ``out``).
+    """
+    path = _path_of(scene, "tune")
+    folder, tmp = _folder(out, "uam-tune-")
+    extra: Dict[str, Any] = {} if max_factor is None else {"max_factor": max_factor}
+    try:
+        text, error = _tune(
+            path,
+            folder,
+            controller,
+            budget=budget,
+            particles=particles,
+            tol=tol,
+            patience=patience,
+            restarts=restarts,
+            agree=agree,
+            vary=list(vary),
+            seeds=_seeds(seeds),
+            holdout=_seeds(holdout),
+            rapier_seeds=_seeds(rapier_seeds),
+            rapier=rapier,
+            engine=engine,
+            seed=seed,
+            duration=duration,
+            robot=None if robot is None else os.fspath(robot),
+            jobs=jobs,
+            **extra,
+        )
+        return _finish(text, error, folder)
+    finally:
+        if tmp is not None:
+            tmp.cleanup()
 
 
 def __getattr__(name: str) -> Any:

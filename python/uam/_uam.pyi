@@ -9,7 +9,7 @@ import numpy.typing as npt
 _Vector = Union[Sequence[float], npt.NDArray[np.float64]]
 _Path = Union[str, PathLike[str]]
 
-__all__ = ["COORDINATES", "COORDINATE_UNITS", "GraspBatch", "INPUTS", "MEASURED", "Measurement", "Observation", "Onboard", "Reference", "Robot", "Scene", "Sim", "TASK", "TIMESERIES_COLUMNS", "Truth", "__version__", "compare_table", "run", "sweep"]
+__all__ = ["COORDINATES", "COORDINATE_UNITS", "GraspBatch", "INPUTS", "MEASURED", "Measurement", "Observation", "Onboard", "Reference", "Robot", "Scene", "Sim", "TASK", "TIMESERIES_COLUMNS", "Truth", "__version__", "compare_table", "run", "study", "sweep", "tune"]
 
 __version__: str
 COORDINATES: List[str]
@@ -328,3 +328,42 @@ def sweep(
     gains_pd: Optional[_Path] = None,
     robot: Optional[_Path] = None,
 ) -> Tuple[Dict[str, object], Optional[BaseException]]: ...
+def study(
+    scene: _Path,
+    out: _Path,
+    seeds: str,
+    controllers: List[str],
+    baseline: Optional[str] = None,
+    gains: List[Tuple[str, _Path]] = ...,
+    jobs: Optional[int] = None,
+    engine: Optional[str] = None,
+    duration: Optional[float] = None,
+    robot: Optional[_Path] = None,
+    resamples: int = ...,
+    bootstrap_seed: int = ...,
+    alpha: float = ...,
+    margin: float = ...,
+    vary: List[str] = ...,
+) -> Tuple[Optional[str], Optional[BaseException]]: ...
+def tune(
+    scene: _Path,
+    out: _Path,
+    controller: str,
+    budget: int = ...,
+    particles: int = ...,
+    tol: float = ...,
+    patience: int = ...,
+    restarts: int = ...,
+    agree: float = ...,
+    max_factor: float = ...,
+    vary: List[str] = ...,
+    seeds: str = ...,
+    holdout: str = ...,
+    rapier_seeds: str = ...,
+    rapier: bool = ...,
+    engine: str = ...,
+    seed: int = ...,
+    duration: Optional[float] = None,
+    robot: Optional[_Path] = None,
+    jobs: Optional[int] = None,
+) -> Tuple[Optional[str], Optional[BaseException]]: ...
