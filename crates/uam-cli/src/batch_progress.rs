@@ -7,8 +7,8 @@ use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use uam_study::sweep_exec::RunEnd;
 use uam_sim::run_types::StopKind;
+use uam_study::sweep_exec::RunEnd;
 
 /// Interval of the plain lines.
 const LINE_EVERY: Duration = Duration::from_secs(5);

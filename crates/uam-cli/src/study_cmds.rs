@@ -260,7 +260,13 @@ pub(crate) fn sweep(a: &SweepArgs) -> Result<Value, Failure> {
         command: std::env::args().collect(),
     };
     signals::install()?;
-    let (setup, end) = run_sweep(&req, b.jobs, "sweep", &interrupted_by, &StderrProgress::default())?;
+    let (setup, end) = run_sweep(
+        &req,
+        b.jobs,
+        "sweep",
+        &interrupted_by,
+        &StderrProgress::default(),
+    )?;
     check_interrupted(&end, &b.out)?;
     let plot = if a.shard.is_none() {
         robustness_plot(&b.out, &setup, &setup.store.rows())?

@@ -118,7 +118,6 @@ pub(crate) struct TuneArgs {
     jobs: usize,
 }
 
-
 pub(crate) fn tune(a: &TuneArgs) -> Result<Value, Failure> {
     let req = TuneRequest {
         scene: a.scene.clone(),

@@ -5,11 +5,11 @@
 
 use serde::{Deserialize, Serialize};
 
-use uam_run::metric::Metric;
 use crate::run_table::RunRow;
 use crate::study::{
     Lineup, MetricStudy, Study, StudyInterrupted, StudyOptions, Verdict, holm, study_until,
 };
+use uam_run::metric::Metric;
 
 /// One operating condition and its comparison.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

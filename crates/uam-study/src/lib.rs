@@ -24,6 +24,7 @@ pub mod sweep_exec;
 pub mod tune;
 pub mod tune_conditions;
 pub mod tune_driver;
+mod tune_markdown;
 pub mod tune_plots;
 pub mod tune_report;
 pub mod tune_search;

@@ -6,10 +6,10 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use uam_run::output::write_atomic;
 use crate::run_table::{self, RUNS_FILE, RunRow};
 use crate::sweep::{FORMAT, MANIFEST_FILE, Manifest, Progress, ROWS_DIR};
 use crate::sweep_error::SweepError;
+use uam_run::output::write_atomic;
 
 /// What a merge produced.
 #[derive(Debug, Clone, PartialEq)]

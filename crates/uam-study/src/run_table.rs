@@ -11,11 +11,11 @@ use anyhow::{Context, anyhow};
 use uam_control::ControllerKind;
 use uam_sim::run_types::StopKind;
 
+use crate::sweep_error::SweepError;
 use uam_run::metric::Kind;
 pub use uam_run::metric::Metric;
 use uam_run::scene::EngineKind;
 use uam_run::summary::RunSummary;
-use crate::sweep_error::SweepError;
 
 /// The file's name in a sweep folder.
 pub const RUNS_FILE: &str = "runs.csv";

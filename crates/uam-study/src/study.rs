@@ -18,13 +18,13 @@ use serde::{Deserialize, Serialize};
 use uam_control::ControllerKind;
 use uam_sim::run_types::StopKind;
 
-use uam_run::metric::{Better, Metric};
 use crate::run_table::RunRow;
 use crate::stats::bootstrap::ratio_interval_until;
 use crate::stats::bootstrap::{Interval, mean_interval_until};
 use crate::stats::tost::{Equivalence, paired_tost};
 use crate::stats::wilcoxon::{SignedRank, signed_rank};
 use crate::stats::{mean, std_dev};
+use uam_run::metric::{Better, Metric};
 
 /// The study's settings.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -142,8 +142,8 @@ pub fn run_study(
     if !req.vary.is_empty() {
         let keys: Vec<String> = req.vary.iter().map(|v| v.key.clone()).collect();
         let variants = setup.manifest.spec.variants();
-        let cs = conditions_until(&rows, &keys, &variants, lineup, &options, stop)
-            .map_err(stopped)?;
+        let cs =
+            conditions_until(&rows, &keys, &variants, lineup, &options, stop).map_err(stopped)?;
         report.vary = Some(setup.manifest.spec.vary.clone());
         report.conditions = Some(cs);
         let plots = write_conditions(&req.out, &report, &title)?;
@@ -225,11 +225,7 @@ fn header(
 /// `study.json`, `report.md` and one `<key>.png` per varied key (per key and compared
 /// controller, `<key>-<controller>.png`, where more than one is compared) of a study over
 /// conditions; returns the plots' paths.
-fn write_conditions(
-    out: &Path,
-    report: &StudyReport,
-    title: &str,
-) -> anyhow::Result<Vec<PathBuf>> {
+fn write_conditions(out: &Path, report: &StudyReport, title: &str) -> anyhow::Result<Vec<PathBuf>> {
     let Some(cs) = &report.conditions else {
         return Ok(Vec::new());
     };

@@ -14,10 +14,10 @@ use plotters::prelude::*;
 use uam_control::ControllerKind;
 use uam_sim::run_types::StopKind;
 
-use uam_run::plot::{PALETTE, controller_color as color, draw_png, perr};
 use crate::run_table::{Metric, RunRow};
 use crate::stats::quantile_sorted;
 use crate::study::Lineup;
+use uam_run::plot::{PALETTE, controller_color as color, draw_png, perr};
 
 /// Whether a run counts as a success: completed, and the payload held if there is one.
 pub fn success(r: &RunRow) -> bool {

@@ -10,9 +10,9 @@ use anyhow::Context;
 use serde::{Deserialize, Serialize};
 use uam_control::ControllerKind;
 
-use uam_run::scene::EngineKind;
 use crate::sweep_error::SweepError;
 use crate::vary::{Vary, combinations};
+use uam_run::scene::EngineKind;
 
 /// The file's name in a sweep folder.
 pub const MANIFEST_FILE: &str = "sweep.json";

@@ -20,19 +20,19 @@ use uam_control::ControllerKind;
 use uam_sim::run_types::StopKind;
 
 use crate::batch::{self, StopCheck};
-use uam_run::gains::LoadedGains;
-use uam_run::limits;
-use uam_run::output::write_atomic;
 use crate::run_table::{self, RUNS_FILE, RunRow};
-use uam_run::scene::{EngineKind, Scene};
-use uam_run::simulate::{Overrides, Prepared, prepare, scene_hash};
-use uam_run::summary::{RunSummary, SUMMARY_FILE};
 use crate::sweep::{
     FORMAT, GainsHashes, Manifest, PlannedRun, Progress, ROWS_DIR, RUNS_DIR, SCENES_DIR, SeedRange,
     Shard, SweepSpec,
 };
 use crate::sweep_error::SweepError;
 use crate::vary::{SceneText, Vary};
+use uam_run::gains::LoadedGains;
+use uam_run::limits;
+use uam_run::output::write_atomic;
+use uam_run::scene::{EngineKind, Scene};
+use uam_run::simulate::{Overrides, Prepared, prepare, scene_hash};
+use uam_run::summary::{RunSummary, SUMMARY_FILE};
 
 /// What a sweep command asks for.
 #[derive(Debug, Clone)]

@@ -28,13 +28,13 @@ use uam_model::record::COORDINATES;
 use uam_sim::run_types::StopKind;
 
 use crate::batch::{StopCheck, run_quiet};
+use crate::sweep::SeedRange;
+use crate::tune_search::SearchOptions;
+use crate::vary::Vary;
 use uam_run::gains::Gains;
 use uam_run::scene::EngineKind;
 use uam_run::simulate::Prepared;
 use uam_run::summary::RunSummary;
-use crate::sweep::SeedRange;
-use crate::tune_search::SearchOptions;
-use crate::vary::Vary;
 
 /// The cost of a run.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -86,7 +86,12 @@ impl Conditions {
 
     /// Checks every varied value alone, then every combination, on `engine` (as `uam sweep`
     /// does, so an error names the key and value); returns the combinations' scene texts.
-    pub fn texts(&self, base: &str, scene: &Path, engine: EngineKind) -> anyhow::Result<Vec<String>> {
+    pub fn texts(
+        &self,
+        base: &str,
+        scene: &Path,
+        engine: EngineKind,
+    ) -> anyhow::Result<Vec<String>> {
         let check = |t: &str| {
             Scene::parse(t, scene)
                 .map(|_| ())
@@ -111,4 +116,3 @@ impl Conditions {
             .collect()
     }
 }
-

@@ -3,7 +3,6 @@
 //! and resumption, then checked on held-out seeds and on Rapier (documented in
 //! `docs/studies.md`). `uam tune` and `uam.tune` (Python) are this function.
 
-use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::sync::Mutex;
 
@@ -22,13 +21,14 @@ use crate::tune::{
     append_line, check_folder, evaluate, gains_key,
 };
 use crate::tune_conditions::Conditions;
+use crate::tune_markdown::{ReportParts, markdown};
 use crate::tune_plots::tune_convergence;
 use crate::tune_report::{
     AgreementReport, BindingReport, DefaultTuned, RestartReport, SeedsResult, TrainResult,
     TuneReport, TuneResult, WideningReport,
 };
 use crate::tune_search::{
-    INITIAL_FACTOR, Restart, SearchOptions, Side, StopReason, Tuned, search, spread,
+    INITIAL_FACTOR, Restart, SearchOptions, StopReason, Tuned, search, spread,
 };
 use crate::vary::Vary;
 
@@ -138,69 +138,15 @@ fn run_set(
     (set, names)
 }
 
-fn side_name(s: Side) -> &'static str {
-    match s {
-        Side::Lower => "lower",
-        Side::Upper => "upper",
-    }
-}
-
-/// A restart's bounds as text: widened ones and those that still bind.
-fn bounds_text(r: &Restart, names: &[String], hard: f64) -> String {
-    let mut s = String::new();
-    if r.widened.is_empty() {
-        s.push_str("no bound widened");
-    } else {
-        let w: Vec<String> = r
-            .widened
-            .iter()
-            .map(|w| {
-                format!(
-                    "{} {} x{:.0} -> x{:.0} (generation {})",
-                    names[w.parameter],
-                    side_name(w.side),
-                    w.from,
-                    w.to,
-                    w.generation
-                )
-            })
-            .collect();
-        let _ = write!(s, "widened: {}", w.join(", "));
-    }
-    if r.binding.is_empty() {
-        s.push_str("; no bound binds at the end");
-    } else {
-        let b: Vec<String> = r
-            .binding
-            .iter()
-            .map(|b| {
-                format!(
-                    "{} {} x{:.0}{}",
-                    names[b.parameter],
-                    side_name(b.side),
-                    b.factor,
-                    if b.at_hard_limit {
-                        format!(" (the hard limit x{hard:.0}: widened no further)")
-                    } else {
-                        " (reached in the last generation; the budget or the stopping rule ended the search first)".into()
-                    }
-                )
-            })
-            .collect();
-        let _ = write!(s, "; binding at the end: {}", b.join(", "));
-    }
-    s
-}
-
 /// The comparison of the restarts on the held-out runs.
-struct Agreement {
-    holdout: Vec<f64>,
-    train: Vec<f64>,
-    chosen: usize,
-    spread_holdout: Option<f64>,
-    spread_train: f64,
-    converged: bool,
-    why: String,
+pub(crate) struct Agreement {
+    pub(crate) holdout: Vec<f64>,
+    pub(crate) train: Vec<f64>,
+    pub(crate) chosen: usize,
+    pub(crate) spread_holdout: Option<f64>,
+    pub(crate) spread_train: f64,
+    pub(crate) converged: bool,
+    pub(crate) why: String,
 }
 
 fn agreement(tuned: &Tuned, holdout: &[Option<Evaluation>], agree_pct: f64) -> Option<Agreement> {
@@ -681,122 +627,30 @@ pub fn run_tune(
             .as_ref()
             .zip(chosen_holdout.as_ref())
             .map(|(d, t)| pair(a.holdout, d, t)),
-        rapier: on_rapier
-            .as_ref()
-            .map(|(d, t)| pair(a.rapier_seeds, d, t)),
+        rapier: on_rapier.as_ref().map(|(d, t)| pair(a.rapier_seeds, d, t)),
     });
     // The report, printed and written.
-    let mut md = String::new();
-    let _ = writeln!(
-        md,
-        "# Tuning {} on `{}`\n",
-        a.controller.name(),
-        a.scene.display()
-    );
-    let _ = writeln!(
-        md,
-        "`{}`\n\nScene hash {}, search on {}, training seeds {}{}, held-out seeds {}. Particle swarm of {} particles, at most {} evaluations per restart; a restart stops when its best cost improves by at most {} (relative) over {} generations. Multipliers start within x{INITIAL_FACTOR:.0}; a bound the best point sits on is widened x2, up to x{hard:.0}. Search wall time {:.0} s ({} evaluations, {} read back).\n",
-        command.join(" "),
-        spec.scene_hash,
-        a.engine.name(),
-        a.seeds,
-        if conditions.vary.is_empty() {
-            String::new()
-        } else {
-            format!(
-                " x {} conditions ({})",
-                conditions.len(),
-                (0..conditions.len())
-                    .map(|i| conditions.describe(i))
-                    .collect::<Vec<_>>()
-                    .join("; ")
-            )
-        },
-        a.holdout,
-        a.particles,
-        a.budget,
-        a.tol,
-        a.patience,
+    let md = markdown(&ReportParts {
+        a,
+        command: &command,
+        scene_hash: &spec.scene_hash,
+        conditions: &conditions,
         search_s,
-        trials.len(),
-        resumed.rows.len()
-    );
-    let _ = writeln!(
-        md,
-        "| restart | swarm seed | stop | at generation | evaluations | best (evaluation) | training cost | held-out cost |\n|---|---|---|---|---|---|---|---|"
-    );
-    let f4 = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.4}"));
-    for (i, r) in tuned.restarts.iter().enumerate() {
-        let _ = writeln!(
-            md,
-            "| {} | {} | {} | {} | {} | {} | {} | {} |",
-            r.restart,
-            r.seed,
-            r.stop.name(),
-            r.stop_generation(),
-            r.trials.len(),
-            r.best().map_or("-".into(), |b| b.index.to_string()),
-            f4(r.best().map(|b| b.eval.cost)),
-            f4(holdout[i].as_ref().map(|e| e.cost)),
-        );
-    }
-    let _ = writeln!(
-        md,
-        "| untuned | | | | | | {} | {} |\n",
-        f4(default_train.as_ref().map(|e| e.cost)),
-        f4(holdout_default.as_ref().map(|e| e.cost))
-    );
-    match &agreement {
-        Some(g) => {
-            let _ = writeln!(
-                md,
-                "Spread of the restarts' best costs ((max - min) / min): training {:.2} %, held-out {}. **{}**: {}. Chosen: restart {} (the lowest held-out cost).\n",
-                g.spread_train * 100.0,
-                g.spread_holdout
-                    .map_or("-".into(), |s| format!("{:.2} %", s * 100.0)),
-                if g.converged {
-                    "Converged"
-                } else {
-                    "Not converged"
-                },
-                g.why,
-                g.chosen
-            );
-        }
-        None => {
-            let _ = writeln!(
-                md,
-                "Interrupted ({report_state} report): no verdict on convergence; the best gains so far (restart {}, evaluation {}) are in gains.toml; the same command resumes.\n",
-                chosen.restart, chosen.index
-            );
-        }
-    }
-    if let Some((d, t)) = &on_rapier {
-        let _ = writeln!(
-            md,
-            "On Rapier, seeds {}: untuned {:.4}, tuned {:.4}.\n",
-            a.rapier_seeds, d.cost, t.cost
-        );
-    }
-    let _ = writeln!(md, "## Bounds\n");
-    for r in &tuned.restarts {
-        let _ = writeln!(
-            md,
-            "- restart {}: {}.",
-            r.restart,
-            bounds_text(r, &p_names, hard)
-        );
-    }
-    let _ = writeln!(
-        md,
-        "\n## Tuned gains (restart {}, evaluation {})\n\n| gain | untuned | tuned | multiplier |\n|---|---|---|---|",
-        chosen.restart, chosen.index
-    );
-    let base = space.values(&default_x);
-    let tunedv = space.values(&chosen.x);
-    for ((n, b), t) in p_names.iter().zip(&base).zip(&tunedv) {
-        let _ = writeln!(md, "| {n} | {b:.5} | {t:.5} | {:.3} |", t / b);
-    }
+        evaluations: trials.len(),
+        read_back: resumed.rows.len(),
+        restarts: &tuned.restarts,
+        holdout: &holdout,
+        default_train: default_train.as_ref(),
+        holdout_default: holdout_default.as_ref(),
+        agreement: agreement.as_ref(),
+        report_state,
+        chosen,
+        on_rapier: on_rapier.as_ref(),
+        names: &p_names,
+        hard,
+        base: space.values(&default_x),
+        tuned: space.values(&chosen.x),
+    });
     write_atomic(&a.out.join("report.md"), md.as_bytes())?;
     for r in &tuned.restarts {
         progress.note(&format!(

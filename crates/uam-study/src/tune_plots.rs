@@ -7,8 +7,8 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use uam_run::plot::{OTHER, PALETTE, draw_png, perr};
 use crate::tune_search::Restart;
+use uam_run::plot::{OTHER, PALETTE, draw_png, perr};
 
 fn color(i: usize) -> RGBColor {
     if i == 0 {

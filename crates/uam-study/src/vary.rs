@@ -9,8 +9,8 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 use toml_edit::{DocumentMut, Item, TableLike, Value};
 
-use uam_run::scene::EngineKind;
 use crate::sweep_error::SweepError;
+use uam_run::scene::EngineKind;
 
 /// One varied key: `payload.mass=0.05:0.30:6` (6 values from 0.05 to 0.30, both ends
 /// included) or `wind.mean_speed=0,2,4,6` (a list).
@@ -98,7 +98,10 @@ impl Vary {
                 })
                 .collect()
         } else {
-            uam_run::limits::vary_values(&format!("--vary {arg}"), spec.split(',').count() as u128)?;
+            uam_run::limits::vary_values(
+                &format!("--vary {arg}"),
+                spec.split(',').count() as u128,
+            )?;
             spec.split(',')
                 .map(|s| number(arg, s))
                 .collect::<Result<Vec<_>, _>>()?

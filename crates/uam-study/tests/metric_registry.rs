@@ -9,11 +9,11 @@ use serde_json::{Value, json};
 use uam_control::ControllerKind;
 use uam_run::compare;
 use uam_run::metric::{Better, Kind, Metric};
-use uam_study::run_table::{RunRow, columns};
 use uam_run::scene::EngineKind;
-use uam_study::study::{Lineup, StudyOptions, Verdict, study};
 use uam_run::summary::RunSummary;
 use uam_sim::run_types::StopKind;
+use uam_study::run_table::{RunRow, columns};
+use uam_study::study::{Lineup, StudyOptions, Verdict, study};
 
 /// `runs.csv`'s header as `docs/studies.md` documents it (no varied key).
 const DOCUMENTED_HEADER: &str = "run_id,seed,controller,engine,complete,stop,held,placed,max_slip_mm,placement_error_mm,rms_x,rms_y,rms_z,rms_psi,rms_theta,rms_phi,rms_theta1,rms_theta2,task_rms_x_e,task_rms_y_e,task_rms_z_e,task_rms_psi_e,task_rms_theta_e,task_rms_phi_e,max_rotor_thrust_n,max_abs_tau1_nm,max_abs_tau2_nm,saturated_steps,real_time_factor";
