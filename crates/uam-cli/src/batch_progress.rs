@@ -7,8 +7,8 @@ use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use uam_run::sweep_exec::RunEnd;
 use uam_sim::run_types::StopKind;
+use uam_study::sweep_exec::RunEnd;
 
 /// Interval of the plain lines.
 const LINE_EVERY: Duration = Duration::from_secs(5);
@@ -105,6 +105,36 @@ impl RunsProgress {
     pub(crate) fn finish(&self) {
         if let Some(b) = &self.bar {
             b.finish_and_clear();
+        }
+    }
+}
+
+/// The drivers' progress on stderr: their lines printed, each batch of runs with a
+/// [`RunsProgress`].
+#[derive(Default)]
+pub(crate) struct StderrProgress {
+    runs: Mutex<Option<RunsProgress>>,
+}
+
+impl uam_study::driver::Progress for StderrProgress {
+    fn note(&self, line: &str) {
+        eprintln!("{line}");
+    }
+
+    fn runs_begin(&self, label: &str, total: usize, before: usize) {
+        *self.runs.lock().unwrap_or_else(|e| e.into_inner()) =
+            Some(RunsProgress::new(label, total, before));
+    }
+
+    fn run_ended(&self, end: &RunEnd<'_>) {
+        if let Some(p) = &*self.runs.lock().unwrap_or_else(|e| e.into_inner()) {
+            p.run_ended(end);
+        }
+    }
+
+    fn runs_end(&self) {
+        if let Some(p) = self.runs.lock().unwrap_or_else(|e| e.into_inner()).take() {
+            p.finish();
         }
     }
 }
