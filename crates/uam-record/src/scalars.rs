@@ -259,6 +259,7 @@ mod tests {
             ee_euler_des: Vector3::zeros(),
             u: Vector6::zeros(),
             disturbance: Vector8::zeros(),
+            disturbance_true: None,
             wind_force: Vector3::zeros(),
             payload: None,
             contact_force: None,

@@ -179,6 +179,7 @@ mod tests {
         let all = crate::timeseries::columns_for(crate::timeseries::ColumnSet {
             rotor_speeds: false,
             onboard: true,
+            disturbance: false,
         });
         for n in &c {
             assert!(all.contains(n), "{n}");

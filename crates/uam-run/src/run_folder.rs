@@ -8,8 +8,8 @@ use std::path::Path;
 use uam_model::record::{Event, Frame};
 use uam_sim::run_types::{RunObserver, RunOutput, StopRequest};
 
-use crate::output;
 use crate::estimate_plots::draw_estimate;
+use crate::output;
 use crate::plots::{Run, draw_all};
 use crate::scene::SensingKind;
 use crate::simulate::{Prepared, simulate};
