@@ -82,10 +82,11 @@ def sb3():
 
 @pytest.mark.parametrize("action", ["direct", "residual"])
 def test_equals_sb3s_dummy_vec_env_through_autoresets(in_root, action):
+    sb3_module = sb3()  # skips here without SB3
     from stable_baselines3.common.vec_env import DummyVecEnv
 
     n, seed = 3, 5
-    vec = sb3().VecEnv(HOVER, n, action, threads=2, **SHORT)
+    vec = sb3_module.VecEnv(HOVER, n, action, threads=2, **SHORT)
     ref = DummyVecEnv([lambda: AerialGraspEnv(HOVER, action, **SHORT) for _ in range(n)])
     assert vec.seed(seed) == ref.seed(seed)
     assert np.array_equal(vec.reset(), ref.reset())
