@@ -70,6 +70,7 @@ impl Recording {
             recording_name: Some(format!("{} ({})", p.scene.name, p.controller.kind.name())),
             estimate: p.scene.sensing == uam_run::scene::SensingKind::Onboard,
             rotor_speeds: p.scene.actuators.is_dynamic(),
+            disturbance_true: p.scene.outputs.disturbance,
             ..RecordOptions::default()
         };
         let what = sink.describe();

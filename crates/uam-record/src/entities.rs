@@ -40,6 +40,8 @@ pub const PLOTS: &str = "plots";
 pub const ESTIMATE_GROUP: &str = "estimate";
 /// The group of the rotor speed series, `plots/rotor_speeds/<name>`.
 pub const ROTOR_SPEED_GROUP: &str = "rotor_speeds";
+/// The group of the true disturbance series, `plots/disturbance_true/<name of q>`.
+pub const DISTURBANCE_TRUE_GROUP: &str = "disturbance_true";
 /// Names of the rotor speed series: commanded speeds of rotors 1..4, then the actual ones
 /// (rad/s; the `timeseries.csv` columns of the same names).
 pub const ROTOR_SPEED_NAMES: [&str; 8] = uam_model::record::ROTOR_SPEEDS;

@@ -9,7 +9,9 @@ use rerun::blueprint::{
     TimeSeriesView, Vertical,
 };
 
-use crate::entities::{ESTIMATE_GROUP, EVENTS, PLOTS, ROTOR_SPEED_GROUP, SIM_TIME, WORLD};
+use crate::entities::{
+    DISTURBANCE_TRUE_GROUP, ESTIMATE_GROUP, EVENTS, PLOTS, ROTOR_SPEED_GROUP, SIM_TIME, WORLD,
+};
 
 /// One time-series view over `plots/<group>/**` (and any further groups).
 fn plot(name: &str, groups: &[&str]) -> ContainerLike {
@@ -48,14 +50,20 @@ fn estimate_tabs() -> Vec<ContainerLike> {
 }
 
 /// The default blueprint; with the estimate's and the rotor speeds' tabs where the recording
-/// has them (`estimate`, `rotor_speeds`).
-pub(crate) fn blueprint(estimate: bool, rotor_speeds: bool) -> Blueprint {
+/// has them (`estimate`, `rotor_speeds`), and the true disturbance in the disturbance tab
+/// (`disturbance_true`).
+pub(crate) fn blueprint(estimate: bool, rotor_speeds: bool, disturbance_true: bool) -> Blueprint {
+    let disturbance: &[&str] = if disturbance_true {
+        &["disturbance", DISTURBANCE_TRUE_GROUP]
+    } else {
+        &["disturbance"]
+    };
     let mut tabs: Vec<ContainerLike> = vec![
         plot("q", &["q"]),
         plot("q_des", &["q_des"]),
         plot("task error", &["task_error"]),
         plot("inputs", &["u", "u_limit"]),
-        plot("disturbance", &["disturbance"]),
+        plot("disturbance", disturbance),
         plot("measured", &["measured"]),
         TimeSeriesView::new("contact")
             .with_origin(PLOTS)

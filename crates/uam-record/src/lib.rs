@@ -60,14 +60,16 @@
 //! | `plots/estimate/<state>/plus_3sigma`, `.../minus_3sigma` | Scalars | `scalar_rate_hz` | the error's bounds, plus and minus three standard deviations (`estimate` only) |
 //! | `plots/estimate/valid` | Scalars | `scalar_rate_hz` | 1 once the estimator considers itself aligned, else 0 (`estimate` only) |
 //! | `plots/rotor_speeds/<name>` | Scalars | `scalar_rate_hz` | omega1_cmd..omega4_cmd, omega1..omega4 (rad/s): commanded and actual rotor speeds, from the first frame that has them (`rotor_speeds` only) |
+//! | `plots/disturbance_true/<name of q>` | Scalars | `scalar_rate_hz` | the true lumped disturbance per coordinate (N, N m) beside the estimate `plots/disturbance/...`, from the first frame that has it (`disturbance_true` only) |
 //! | `events` | TextLog | at each event | `kind: detail`; kinds grasp, lift_off, release, placed (INFO), actuator_loss, saturation (WARN), diverged (ERROR) |
 //!
 //! Every `plots/...` entity also has a static SeriesLines with its legend name and unit. A
 //! default viewer layout (3D scene, tabs of plots, the event log; `sim_time` selected) is sent
 //! with the recording; a layout the user saved for the application takes precedence. The
-//! entities marked `estimate` or `rotor_speeds` (and their tabs) are recorded only when
-//! [`RecordOptions`]'s field of that name is set (the CLI sets them for `sensing = "onboard"`
-//! and `actuators = "dynamic"`); without them a recording holds exactly the rest.
+//! entities marked `estimate`, `rotor_speeds` or `disturbance_true` (and their tabs) are
+//! recorded only when [`RecordOptions`]'s field of that name is set (the CLI sets them for
+//! `sensing = "onboard"`, `actuators = "dynamic"` and `[outputs] disturbance = true`); without
+//! them a recording holds exactly the rest.
 //!
 //! Rates are in Hz of simulation time and capped by the frames' own rate; the last frame is
 //! always logged, so a run of `T` s at rate `r` holds `floor(T r) + 1` samples per stream.
@@ -85,10 +87,10 @@ mod scalars;
 mod schedule;
 
 pub use entities::{
-    EE_PATH_ACTUAL, EE_PATH_DESIRED, ESTIMATE_GROUP, ESTIMATE_PATH, ESTIMATE_POSE,
-    ESTIMATE_TRUE_PATH, EVENTS, GROUND, PAYLOAD, PLOTS, Q_NAMES, ROBOT, ROTOR_SPEED_GROUP,
-    ROTOR_SPEED_NAMES, SIM_TIME, STANDS, STEP, TASK_ERROR_NAMES, THRUST, U_LIMIT_NAMES, U_NAMES,
-    WIND, WORLD, WORLD_AXES, link_path, plot_path,
+    DISTURBANCE_TRUE_GROUP, EE_PATH_ACTUAL, EE_PATH_DESIRED, ESTIMATE_GROUP, ESTIMATE_PATH,
+    ESTIMATE_POSE, ESTIMATE_TRUE_PATH, EVENTS, GROUND, PAYLOAD, PLOTS, Q_NAMES, ROBOT,
+    ROTOR_SPEED_GROUP, ROTOR_SPEED_NAMES, SIM_TIME, STANDS, STEP, TASK_ERROR_NAMES, THRUST,
+    U_LIMIT_NAMES, U_NAMES, WIND, WORLD, WORLD_AXES, link_path, plot_path,
 };
 pub use error::RecordError;
 pub use options::RecordOptions;

@@ -28,6 +28,10 @@ pub struct RecordOptions {
     /// `actuators = "dynamic"`), from the frames that have them, with their viewer tab. Off:
     /// none of it is in the recording.
     pub rotor_speeds: bool,
+    /// Record the true lumped disturbance beside the observer's estimate
+    /// (`plots/disturbance_true/...`, a run with `[outputs] disturbance = true`), from the
+    /// frames that have it, in the disturbance tab. Off: none of it is in the recording.
+    pub disturbance_true: bool,
 }
 
 impl Default for RecordOptions {
@@ -41,6 +45,7 @@ impl Default for RecordOptions {
             recording_name: None,
             estimate: false,
             rotor_speeds: false,
+            disturbance_true: false,
         }
     }
 }

@@ -158,6 +158,8 @@ pub struct Recorder {
     estimate_series: Option<SeriesBuffer>,
     /// The rotor speeds' series (`options.rotor_speeds`).
     rotor_series: Option<SeriesBuffer>,
+    /// The true disturbance's series (`options.disturbance_true`).
+    disturbance_true_series: Option<SeriesBuffer>,
     limit_paths: Vec<EntityPath>,
     limit_values: [f64; 6],
     ee_actual: Path,
@@ -199,6 +201,9 @@ impl Recorder {
             rotor_series: options
                 .rotor_speeds
                 .then(|| SeriesBuffer::new(scalars::rotor_speed_series())),
+            disturbance_true_series: options
+                .disturbance_true
+                .then(|| SeriesBuffer::new(scalars::disturbance_true_series())),
             limit_paths: limit_series().into_iter().map(|(p, _)| p.into()).collect(),
             limit_values: limit_values(&robot),
             robot,
@@ -284,7 +289,12 @@ impl Recorder {
                 .map_err(rerun)?;
         }
         scalars::log_legends(rec)?;
-        scalars::log_optional_legends(rec, self.options.estimate, self.options.rotor_speeds)
+        scalars::log_optional_legends(
+            rec,
+            self.options.estimate,
+            self.options.rotor_speeds,
+            self.options.disturbance_true,
+        )
     }
 
     /// Logs one frame. `step` is the frame's index (the `step` timeline); frame times must not
@@ -452,6 +462,12 @@ impl Recorder {
         if let (Some(b), Some(v)) = (&mut self.rotor_series, scalars::rotor_speed_values(frame)) {
             b.push(step, frame.time, v);
         }
+        if let (Some(b), Some(v)) = (
+            &mut self.disturbance_true_series,
+            scalars::disturbance_true_values(frame),
+        ) {
+            b.push(step, frame.time, v);
+        }
     }
 
     /// Sends every series buffer (with `only_full`, those spanning a full chunk).
@@ -459,7 +475,8 @@ impl Recorder {
         let rec = &self.rec;
         let buffers = std::iter::once(&mut self.series)
             .chain(self.estimate_series.as_mut())
-            .chain(self.rotor_series.as_mut());
+            .chain(self.rotor_series.as_mut())
+            .chain(self.disturbance_true_series.as_mut());
         for b in buffers {
             if !only_full || b.is_full() {
                 b.send(rec)?;
@@ -584,7 +601,11 @@ impl Recorder {
 fn open(sink: &RecordSink, options: &RecordOptions) -> Result<RecordingStream, RecordError> {
     let mut builder = RecordingStreamBuilder::new(APPLICATION_ID)
         .enabled(true)
-        .with_default_blueprint(layout::blueprint(options.estimate, options.rotor_speeds));
+        .with_default_blueprint(layout::blueprint(
+            options.estimate,
+            options.rotor_speeds,
+            options.disturbance_true,
+        ));
     if let Some(name) = &options.recording_name {
         builder = builder.recording_name(name.clone());
     }

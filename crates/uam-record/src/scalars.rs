@@ -12,9 +12,9 @@ use uam_model::record::Frame;
 use uam_model::estimation_error::{BOUNDED, ESTIMATED, ESTIMATED_UNITS};
 
 use crate::entities::{
-    ESTIMATE_GROUP, FORCE_UNITS, PLOTS, Q_NAMES, Q_UNITS, ROTOR_SPEED_GROUP, ROTOR_SPEED_NAMES,
-    SIM_TIME, STEP, TASK_ERROR_NAMES, TASK_ERROR_UNITS, U_LIMIT_NAMES, U_LIMIT_UNITS, U_NAMES,
-    U_UNITS, plot_path,
+    DISTURBANCE_TRUE_GROUP, ESTIMATE_GROUP, FORCE_UNITS, PLOTS, Q_NAMES, Q_UNITS,
+    ROTOR_SPEED_GROUP, ROTOR_SPEED_NAMES, SIM_TIME, STEP, TASK_ERROR_NAMES, TASK_ERROR_UNITS,
+    U_LIMIT_NAMES, U_LIMIT_UNITS, U_NAMES, U_UNITS, plot_path,
 };
 use crate::error::RecordError;
 
@@ -153,12 +153,33 @@ pub(crate) fn rotor_speed_values(f: &Frame) -> Option<Vec<f64>> {
     Some(w.commanded.iter().chain(&w.actual).copied().collect())
 }
 
-/// Logs the static legend names of the estimate and rotor speed series asked for (the bounds
-/// grey).
+/// Entity path and legend of each true disturbance series, in the order of
+/// [`disturbance_true_values`]: one per coordinate of `q` (N, N m).
+pub(crate) fn disturbance_true_series() -> Vec<(String, String)> {
+    Q_NAMES
+        .iter()
+        .zip(FORCE_UNITS)
+        .map(|(n, u)| {
+            (
+                plot_path(DISTURBANCE_TRUE_GROUP, n),
+                format!("true disturbance {n} ({u})"),
+            )
+        })
+        .collect()
+}
+
+/// The true disturbance series' values of a frame; `None` where the frame has none (the
+/// first, or a run that does not measure it).
+pub(crate) fn disturbance_true_values(f: &Frame) -> Option<Vec<f64>> {
+    f.disturbance_true.map(|d| d.as_slice().to_vec())
+}
+
+/// Logs the static legend names of the optional series asked for (the bounds grey).
 pub(crate) fn log_optional_legends(
     rec: &RecordingStream,
     estimate: bool,
     rotor_speeds: bool,
+    disturbance_true: bool,
 ) -> Result<(), RecordError> {
     let mut all = Vec::new();
     if estimate {
@@ -166,6 +187,9 @@ pub(crate) fn log_optional_legends(
     }
     if rotor_speeds {
         all.extend(rotor_speed_series());
+    }
+    if disturbance_true {
+        all.extend(disturbance_true_series());
     }
     for (path, name) in all {
         let mut style = SeriesLines::new().with_names([name]);

@@ -1,14 +1,15 @@
 //! A run with onboard sensing and actuator dynamics, recorded with the options that ask for
 //! them, holds the estimated pose and paths, each state's error with its 3-sigma bounds and
 //! the rotor speeds; recorded without them, the same frames give exactly the entities and
-//! rows of a paper-mode recording (nothing is added to the runs that do not ask).
+//! rows of a paper-mode recording (nothing is added to the runs that do not ask). The true
+//! disturbance likewise, only with its option.
 
 mod common;
 
 use uam_model::estimation_error::{BOUNDED, ESTIMATED};
 use uam_record::{
-    ESTIMATE_PATH, ESTIMATE_POSE, ESTIMATE_TRUE_PATH, ROTOR_SPEED_NAMES, RecordOptions, RecordSink,
-    SIM_TIME, plot_path, record_run,
+    DISTURBANCE_TRUE_GROUP, ESTIMATE_PATH, ESTIMATE_POSE, ESTIMATE_TRUE_PATH, Q_NAMES,
+    ROTOR_SPEED_NAMES, RecordOptions, RecordSink, SIM_TIME, plot_path, record_run,
 };
 
 /// 2 s at 1 kHz, both ends included.
@@ -114,5 +115,53 @@ fn without_the_options_nothing_is_added_to_a_paper_recording() {
             .all(|k| !k.contains("estimate") && !k.contains("rotor_speeds")),
         "{:?}",
         paper.entities.keys()
+    );
+}
+
+/// Frames with a true disturbance from the second on (the first has no period behind it), as
+/// the engine measures it with `[outputs] disturbance = true`.
+fn disturbance_frames() -> Vec<uam_model::record::Frame> {
+    common::frames(FRAMES, DT)
+        .iter()
+        .enumerate()
+        .map(|(i, f)| {
+            let mut f = f.clone();
+            f.disturbance_true = (i > 0).then(|| f.disturbance * 0.5);
+            f
+        })
+        .collect()
+}
+
+#[test]
+fn the_true_disturbance_is_recorded_when_asked_and_only_then() {
+    let on = record(
+        "disturbance_on.rrd",
+        &disturbance_frames(),
+        RecordOptions {
+            disturbance_true: true,
+            ..RecordOptions::default()
+        },
+    );
+    for n in Q_NAMES {
+        let p = slash(&plot_path(DISTURBANCE_TRUE_GROUP, n));
+        let e = on
+            .entities
+            .get(&p)
+            .unwrap_or_else(|| panic!("{p} missing: {:?}", on.entities.keys()));
+        // From the first frame that has it (the second), at the scalar rate (every frame).
+        assert_eq!(e.points(SIM_TIME), FRAMES - 1, "{p}");
+        assert!(e.has_static, "{p}: its legend");
+    }
+    let off = record(
+        "disturbance_off.rrd",
+        &disturbance_frames(),
+        RecordOptions::default(),
+    );
+    assert!(
+        off.entities
+            .keys()
+            .all(|k| !k.contains(DISTURBANCE_TRUE_GROUP)),
+        "{:?}",
+        off.entities.keys()
     );
 }
