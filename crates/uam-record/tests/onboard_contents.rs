@@ -125,7 +125,7 @@ fn disturbance_frames() -> Vec<uam_model::record::Frame> {
         .iter()
         .enumerate()
         .map(|(i, f)| {
-            let mut f = f.clone();
+            let mut f = *f;
             f.disturbance_true = (i > 0).then(|| f.disturbance * 0.5);
             f
         })
