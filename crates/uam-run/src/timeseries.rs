@@ -478,6 +478,20 @@ pub fn read_for_plots(path: &Path, max_frames: Option<usize>) -> anyhow::Result<
     read_with(path, max_frames, false)
 }
 
+/// The lines of a `timeseries.csv` opened through the input checks, its header read off: the
+/// header and the lines after it. An empty or unreadable file is refused, naming it.
+fn open_with_header(
+    path: &Path,
+) -> anyhow::Result<(String, std::io::Lines<std::io::BufReader<std::fs::File>>)> {
+    let f = uam_model::input::open(path).map_err(|e| anyhow!("{}: {e}", path.display()))?;
+    let mut lines = std::io::BufReader::new(f).lines();
+    let header = lines
+        .next()
+        .ok_or_else(|| anyhow!("{}: empty file", path.display()))?
+        .with_context(|| format!("cannot read {}", path.display()))?;
+    Ok((header, lines))
+}
+
 /// The columns `names` of a `timeseries.csv`, one `Vec` per row in the order of `names`
 /// (rows thinned as [`read`] does with `max_rows`): for figures of the columns that frames do
 /// not hold (the onboard ones). An empty cell reads as NaN; a column missing from the header,
@@ -487,15 +501,7 @@ pub fn read_columns(
     names: &[&str],
     max_rows: Option<usize>,
 ) -> anyhow::Result<Vec<Vec<f64>>> {
-    let open = || -> anyhow::Result<std::io::Lines<std::io::BufReader<std::fs::File>>> {
-        let f = uam_model::input::open(path).map_err(|e| anyhow!("{}: {e}", path.display()))?;
-        Ok(std::io::BufReader::new(f).lines())
-    };
-    let mut lines = open()?;
-    let header = lines
-        .next()
-        .ok_or_else(|| anyhow!("{}: empty file", path.display()))?
-        .with_context(|| format!("cannot read {}", path.display()))?;
+    let (header, lines) = open_with_header(path)?;
     let header: Vec<&str> = header.split(',').collect();
     let at = names
         .iter()
@@ -507,7 +513,7 @@ pub fn read_columns(
         })
         .collect::<anyhow::Result<Vec<usize>>>()?;
     let every = match max_rows {
-        Some(m) if m > 0 => open()?.count().saturating_sub(1).div_ceil(m).max(1),
+        Some(m) if m > 0 => open_with_header(path)?.1.count().div_ceil(m).max(1),
         _ => 1,
     };
     let mut rows = Vec::new();
@@ -551,11 +557,7 @@ pub fn read_columns(
 
 fn read_with(path: &Path, max_frames: Option<usize>, finite: bool) -> anyhow::Result<Vec<Frame>> {
     let every = match max_frames {
-        Some(m) if m > 0 => {
-            let f = uam_model::input::open(path).map_err(|e| anyhow!("{}: {e}", path.display()))?;
-            let rows = std::io::BufReader::new(f).lines().count().saturating_sub(1);
-            rows.div_ceil(m).max(1)
-        }
+        Some(m) if m > 0 => open_with_header(path)?.1.count().div_ceil(m).max(1),
         _ => 1,
     };
     let mut frames = Vec::new();
@@ -592,15 +594,7 @@ fn frames_with(
     finite: bool,
     mut f: impl FnMut(Frame) -> anyhow::Result<()>,
 ) -> anyhow::Result<usize> {
-    let open = || -> anyhow::Result<std::io::Lines<std::io::BufReader<std::fs::File>>> {
-        let f = uam_model::input::open(path).map_err(|e| anyhow!("{}: {e}", path.display()))?;
-        Ok(std::io::BufReader::new(f).lines())
-    };
-    let mut lines = open()?;
-    let header = lines
-        .next()
-        .ok_or_else(|| anyhow!("{}: empty file", path.display()))?
-        .with_context(|| format!("cannot read {}", path.display()))?;
+    let (header, lines) = open_with_header(path)?;
     let names: Vec<&str> = header.split(',').collect();
     // A header of any of the column sets (the onboard columns are not read back).
     let set = ColumnSet::ALL
