@@ -9,7 +9,7 @@ use pyo3::prelude::*;
 use uam_control::DobController;
 use uam_model::interface::{ControlOutput, Controller};
 use uam_model::{RobotModel, Vector6};
-use uam_run::simulate::{Prepared, build_with};
+use uam_run::simulate::{Prepared, build, build_with};
 use uam_run::summary::RunSummary;
 use uam_sim::episode::{Episode, Observation as EpisodeObservation};
 use uam_sim::run_types::NoObserver;
@@ -42,9 +42,11 @@ pub(crate) struct Sim {
 }
 
 impl Live {
-    /// The episode of `p` at its start, its first period open.
+    /// The episode of `p` at its start, its first period open (the scene's `[randomize]`
+    /// draws for its seed applied, as `uam run` applies them).
     pub(crate) fn start(p: &Prepared) -> anyhow::Result<Self> {
-        Self::start_with(p, &p.robot, |engine| engine)
+        let (episode, controller) = build(p)?;
+        Self::started(episode, controller)
     }
 
     /// [`Live::start`] with another robot for the plant and a wrapper around its engine
@@ -54,7 +56,12 @@ impl Live {
         plant_robot: &Arc<RobotModel>,
         wrap_engine: impl FnOnce(Box<dyn Plant>) -> Box<dyn Plant>,
     ) -> anyhow::Result<Self> {
-        let (mut episode, controller) = build_with(p, plant_robot, wrap_engine)?;
+        let (episode, controller) = build_with(p, plant_robot, wrap_engine)?;
+        Self::started(episode, controller)
+    }
+
+    /// `episode` with its first period open.
+    fn started(mut episode: Episode<'static>, controller: DobController) -> anyhow::Result<Self> {
         let observation = episode
             .sense(&mut NoObserver)
             .ok_or_else(|| anyhow::anyhow!("the scene has no first control period"))?;

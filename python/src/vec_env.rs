@@ -329,12 +329,9 @@ impl GraspBatch {
             None
         };
         let prepared = scene.prepared.clone();
-        let randomization = match randomize {
-            Some(r) => Some(Randomization::parse(r, &prepared)?),
-            None => None,
-        }
-        .filter(|r| !r.is_empty())
-        .map(Arc::new);
+        let randomization = Some(Randomization::parse(randomize, &prepared)?)
+            .filter(|r| !r.is_empty())
+            .map(Arc::new);
         let randomized_names = randomization.as_ref().map_or_else(Vec::new, |r| r.names());
         let width = randomization.as_ref().map_or(0, |r| r.len());
         let copies = py

@@ -194,3 +194,33 @@ def test_a_heavier_payload_changes_the_flight_from_the_grasp_on(in_root):
     assert 13_000 < grasp < 14_000 and held_light[-1] and held_heavy[-1]
     assert np.array_equal(z_light[:grasp], z_heavy[:grasp])
     assert z_heavy[-1] < z_light[-1] - 5e-3
+
+
+def test_a_scene_randomize_table_draws_what_uam_run_draws(in_root, tmp_path):
+    # The scene's own [randomize] table: AerialGraspEnv draws for an episode the values `uam run`
+    # records for the episode's seed (info["seed"]), and randomize= replaces a key's range, keeping the others.
+    import uam
+
+    text = open(HOVER).read() + (
+        "\n[randomize]\nwind.mean_speed = [0.5, 4.0]\nrobot.mass_scale = [0.9, 1.1]\n"
+    )
+    scene = tmp_path / "randomized.toml"
+    scene.write_text(text)
+    env = AerialGraspEnv(str(scene), **SHORT)
+    for seed in (5, 6):
+        info = env.reset(seed=seed)[1]
+        drawn = info["randomized"]
+        summary = uam.run(str(scene), seed=info["seed"], timeseries=False, **SHORT).summary
+        assert summary["randomized"] == drawn, seed
+        assert 0.5 <= drawn["wind.mean_speed"] <= 4.0
+    over = AerialGraspEnv(str(scene), randomize={"wind.mean_speed": (1.0, 1.0)}, **SHORT)
+    r = over.reset(seed=5)[1]["randomized"]
+    assert r["wind.mean_speed"] == 1.0
+    assert r["robot.mass_scale"] == env.reset(seed=5)[1]["randomized"]["robot.mass_scale"]
+
+
+def test_a_bad_scene_randomize_table_is_refused_naming_the_key(in_root, tmp_path):
+    scene = tmp_path / "bad.toml"
+    scene.write_text(open(HOVER).read() + "\n[randomize]\npayload.mass = [0.1, 0.2]\n")
+    with pytest.raises(ValueError, match=r"randomize\.payload\.mass: the scene has no payload"):
+        AerialGraspEnv(str(scene), **SHORT)

@@ -759,6 +759,42 @@ const CASES: &[Case] = &[
         &[("controller.observer.q_filter", Some("\"third-order\""))],
         "unknown variant `third-order`, expected `first-order` or `ramp`",
     ),
+    bad(
+        "randomize_unknown_key",
+        HOVER,
+        &[("randomize.payload.mas", Some("[0.1, 0.2]"))],
+        "randomize.payload.mas: unknown key: expected one of `payload.mass`",
+    ),
+    bad(
+        "randomize_low_above_high",
+        HOVER,
+        &[("randomize.start.yaw", Some("[0.2, 0.1]"))],
+        "randomize.start.yaw: (0.2, 0.1): low must be <= high (rad added to the start pose's yaw)",
+    ),
+    bad(
+        "randomize_not_a_range",
+        HOVER,
+        &[("randomize.noise.std", Some("0.1"))],
+        "randomize.noise.std: expected a range [low, high] of two numbers",
+    ),
+    bad(
+        "randomize_three_numbers",
+        HOVER,
+        &[("randomize.robot.mass_scale", Some("[0.9, 1.0, 1.1]"))],
+        "randomize.robot.mass_scale: 3 numbers, expected a range (low, high) of two",
+    ),
+    bad(
+        "randomize_scale_not_positive",
+        HOVER,
+        &[("randomize.rotors.thrust_scale", Some("[0.0, 1.1]"))],
+        "randomize.rotors.thrust_scale: (0, 1.1) is out of range",
+    ),
+    bad(
+        "randomize_payload_without_payload",
+        HOVER,
+        &[("randomize.payload.mass", Some("[0.1, 0.2]"))],
+        "randomize.payload.mass: the scene has no payload",
+    ),
     // The file itself: unknown key, wrong type, missing key, missing file
     bad("unknown_key", HOVER, &[("sede", Some("8"))], "sede"),
     bad(

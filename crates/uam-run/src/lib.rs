@@ -13,6 +13,7 @@ pub mod output;
 pub mod plot;
 pub mod plots;
 pub mod queries;
+pub mod randomization;
 pub mod run_folder;
 pub mod scene;
 pub mod simulate;

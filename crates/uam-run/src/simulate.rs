@@ -23,6 +23,7 @@ use uam_sim::runner::run;
 use uam_sim::sensing::{Onboard, Sensing};
 use uam_sim::{ActuatedPlant, ActuatorModel, AnalyticEngine, Plant, RapierPlant, RapierSetup};
 
+use crate::randomization::Randomization;
 use crate::scene::{EngineKind, FieldError, Scene, SceneError, SensingKind};
 
 /// Command-line overrides of a scene.
@@ -325,15 +326,24 @@ impl Prepared {
 /// Builds the run of `p`: the episode (the engine, the reference, sensors, wind and the
 /// loop's settings, with `p`'s robot) and the scene's controller apart, for [`simulate`] and
 /// for a caller that drives the episode itself (the Python step API, a Python controller).
-/// Errors are bad input.
+/// A scene with a `[randomize]` table has its draws for its seed applied first
+/// ([`Randomization::apply`]); without one this is `build_with(p, &p.robot, |e| e)`. Errors
+/// are bad input.
 pub fn build(p: &Prepared) -> anyhow::Result<(Episode<'static>, DobController)> {
-    build_with(p, &p.robot, |engine| engine)
+    let r = Randomization::of_scene(&p.scene).map_err(|e| anyhow!("{e}"))?;
+    if r.is_empty() {
+        return build_with(p, &p.robot, |engine| engine);
+    }
+    let randomized = r.apply(p.clone(), &r.draw(p.scene.seed));
+    build_with(&randomized.prepared, &randomized.plant_robot, |engine| {
+        randomized.wrap_engine(engine)
+    })
 }
 
 /// [`build`] with another robot for the plant (the engine, the actuator dynamics, the wind's
 /// areas and the episode's ground truth) than the one the controller and the reference are
 /// made for (`p.robot`), and `wrap_engine` around the engine, inside the actuator dynamics:
-/// what domain randomization changes (the Python package's `randomize`). `build(p)` is
+/// what domain randomization changes ([`Randomization`]). `build(p)` is
 /// `build_with(p, &p.robot, |e| e)`.
 pub fn build_with(
     p: &Prepared,

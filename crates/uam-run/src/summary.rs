@@ -14,6 +14,7 @@ use uam_sim::estimation_metrics::{ESTIMATED, EstimationStats};
 use uam_sim::metrics::PayloadMetrics;
 use uam_sim::run_types::{RunOutput, Stop};
 
+use crate::randomization::{Drawn, Randomization};
 use crate::scene::EngineKind;
 use crate::simulate::Prepared;
 
@@ -242,6 +243,10 @@ pub struct RunSummary {
     /// disturbance = true`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub disturbance_error: Option<DisturbanceSummary>,
+    /// The values the scene's `[randomize]` table drew for this run's seed (`{key: value}`,
+    /// or a list for a key with several draws); absent without the table.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub randomized: Option<BTreeMap<String, Drawn>>,
     /// Events in time order (at most 10,000).
     pub events: Vec<Event>,
     /// Events beyond those listed.
@@ -283,6 +288,10 @@ impl RunSummary {
             payload: pl.present.then_some(pl),
             estimation: out.estimation.as_ref().map(EstimationSummary::new),
             disturbance_error: out.disturbance.as_ref().map(DisturbanceSummary::new),
+            randomized: Randomization::of_scene(&p.scene)
+                .ok()
+                .filter(|r| !r.is_empty())
+                .map(|r| r.record(p.scene.seed)),
             events: out.events.clone(),
             events_dropped: out.events_dropped,
             files: Vec::new(),

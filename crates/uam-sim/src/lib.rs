@@ -21,6 +21,8 @@
 //! - [`estimation_metrics`]: the onboard estimator's RMS errors, NEES and NIS;
 //! - [`disturbance`]: the true lumped disturbance a disturbance observer estimates
 //!   (`B(q) u - M_n q_dd` per period) and the estimate's error statistics;
+//! - [`thrust_scaled`]: [`thrust_scaled::ThrustScaled`], an engine whose rotors' thrust
+//!   coefficients differ from the nominal ones (domain randomization);
 //! - [`validation`]: the analytic dynamics against the engine;
 //! - [`config`]: typed settings of the `[physics]`, `[payload]`, `[[stands]]` and `[gripper]`
 //!   scene sections.
@@ -44,6 +46,7 @@ pub mod robot_world;
 pub mod run_types;
 pub mod runner;
 pub mod sensing;
+pub mod thrust_scaled;
 pub mod validation;
 
 pub use actuated_plant::{ActuatedPlant, ActuatorModel};

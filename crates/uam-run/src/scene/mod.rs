@@ -303,6 +303,10 @@ pub struct Scene {
     /// Outputs.
     #[serde(default)]
     pub outputs: OutputConfig,
+    /// Domain randomization: `key = [low, high]` ranges drawn from each run's seed
+    /// ([`crate::randomization`]; dotted keys such as `payload.mass` nest as TOML tables).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub randomize: Option<toml::Table>,
 }
 
 fn default_control_rate() -> f64 {
@@ -341,6 +345,52 @@ impl Scene {
         scene.estimator_keys = estimator_keys(text);
         scene.validate().map_err(|e| e.at(text, path))?;
         Ok(scene)
+    }
+
+    /// The `[randomize]` table's ranges as `(dotted key, values)`, in key order (none
+    /// without the table); an entry that is not an array of numbers is an error naming it.
+    pub fn randomize_ranges(&self) -> Result<Vec<(String, Vec<f64>)>, FieldError> {
+        fn walk(
+            table: &toml::Table,
+            prefix: &str,
+            out: &mut Vec<(String, Vec<f64>)>,
+        ) -> Result<(), FieldError> {
+            for (key, value) in table {
+                let name = if prefix.is_empty() {
+                    key.clone()
+                } else {
+                    format!("{prefix}.{key}")
+                };
+                let numbers = match value {
+                    toml::Value::Table(t) => {
+                        walk(t, &name, out)?;
+                        continue;
+                    }
+                    toml::Value::Array(a) => a
+                        .iter()
+                        .map(|v| match v {
+                            toml::Value::Float(x) => Some(*x),
+                            toml::Value::Integer(n) => Some(*n as f64),
+                            _ => None,
+                        })
+                        .collect::<Option<Vec<f64>>>(),
+                    _ => None,
+                };
+                let Some(numbers) = numbers else {
+                    return Err(FieldError::new(
+                        format!("randomize.{name}"),
+                        "expected a range [low, high] of two numbers",
+                    ));
+                };
+                out.push((name, numbers));
+            }
+            Ok(())
+        }
+        let mut out = Vec::new();
+        if let Some(t) = &self.randomize {
+            walk(t, "", &mut out)?;
+        }
+        Ok(out)
     }
 
     /// The control period (s).

@@ -201,6 +201,7 @@ impl Scene {
                 }
             }
         }
+        crate::randomization::Randomization::of_scene(self)?;
         Ok(())
     }
 
