@@ -235,8 +235,12 @@ fn non_negative(field: &str, v: &[f64; 8]) -> Result<(), ControlError> {
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct ObserverConfig {
-    /// Low-pass bandwidths g_i (rad/s).
-    #[serde(deserialize_with = "uam_model::fixed_len::exact")]
+    /// Low-pass bandwidths g_i (rad/s); default [`DEFAULT_BANDWIDTH`] (so a scene may set
+    /// `q_filter` alone).
+    #[serde(
+        default = "default_bandwidth",
+        deserialize_with = "uam_model::fixed_len::exact"
+    )]
     pub bandwidth: [f64; 8],
     /// Nominal inertias M_n (kg, kg m^2); default: the diagonal of M(q) at hover with the arm
     /// hanging and no payload (the payload only adds inertia, so M_n stays below M).
@@ -265,10 +269,17 @@ impl QFilter {
     }
 }
 
+/// The observer's default bandwidths g_i (rad/s), per coordinate of `q`.
+pub const DEFAULT_BANDWIDTH: [f64; 8] = [25.0, 25.0, 25.0, 40.0, 60.0, 60.0, 60.0, 60.0];
+
+fn default_bandwidth() -> [f64; 8] {
+    DEFAULT_BANDWIDTH
+}
+
 impl Default for ObserverConfig {
     fn default() -> Self {
         Self {
-            bandwidth: [25.0, 25.0, 25.0, 40.0, 60.0, 60.0, 60.0, 60.0],
+            bandwidth: DEFAULT_BANDWIDTH,
             nominal_inertia: None,
             q_filter: QFilter::FirstOrder,
         }
@@ -430,5 +441,23 @@ impl Default for AttitudeConfig {
             max_tilt: 0.5,
             filter_frequency: 40.0,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_observer_table_may_set_the_q_filter_alone() {
+        let c: ObserverConfig = toml::from_str("q_filter = \"ramp\"").unwrap();
+        assert_eq!(c.q_filter, QFilter::Ramp);
+        assert_eq!(c.bandwidth, DEFAULT_BANDWIDTH);
+        assert_eq!(c.nominal_inertia, None);
+        let e = toml::from_str::<ObserverConfig>("bandwidth = [1.0]").unwrap_err();
+        assert!(
+            e.to_string().contains("expected an array of length 8"),
+            "{e}"
+        );
     }
 }
