@@ -217,20 +217,27 @@ pub fn check_graph(rules: &[Rule], graph: &dyn Graph) -> Result<Vec<String>, Str
     Ok(violations)
 }
 
+/// Where crate `krate`'s manifest lives in the workspace: `crates/<name>/`, except the
+/// Python package's crate (`python/`).
+fn manifest_dir(krate: &str) -> std::path::PathBuf {
+    let root = crate::workspace_root();
+    match krate {
+        "uam-py" => root.join("python"),
+        _ => root.join("crates").join(krate),
+    }
+}
+
+/// The rules of the crates the workspace has (a layer not built yet has nothing to check).
+fn present_rules() -> Vec<Rule> {
+    rules()
+        .into_iter()
+        .filter(|r| manifest_dir(r.krate).join("Cargo.toml").exists())
+        .collect()
+}
+
 /// Checks every rule on the workspace; returns the violations (empty when the layering holds).
 pub fn check() -> Result<Vec<String>, String> {
-    let root = crate::workspace_root();
-    // A layer not built yet has nothing to check.
-    let present: Vec<Rule> = rules()
-        .into_iter()
-        .filter(|r| {
-            root.join("crates")
-                .join(r.krate)
-                .join("Cargo.toml")
-                .exists()
-        })
-        .collect();
-    let mut violations = check_graph(&present, &CargoTree)?;
+    let mut violations = check_graph(&present_rules(), &CargoTree)?;
     // The CLI without its default features: neither Rerun nor wgpu.
     violations.extend(crate::headless::tree_violations()?);
     Ok(violations)
@@ -240,7 +247,7 @@ pub fn check() -> Result<Vec<String>, String> {
 pub fn main() -> Result<(), String> {
     let v = check()?;
     if v.is_empty() {
-        eprintln!("layers: ok ({} crates checked)", rules().len());
+        eprintln!("layers: ok ({} crates checked)", present_rules().len());
         Ok(())
     } else {
         Err(format!("layering violated:\n  {}", v.join("\n  ")))
