@@ -103,6 +103,17 @@ impl ControllerKind {
         }
     }
 
+    /// The coordinates (indices into `q`) whose gains of its [`family`](Self::family) it
+    /// reads, and `uam tune` tunes: every one, but for `dob-task`, whose task-space law
+    /// replaces theta1's and theta2's loops (it reads x's, y's, z's and psi's gains for the
+    /// tool's rows, `crate::task_space::gains`, and theta's and phi's for the attitude loops).
+    pub fn gain_coordinates(self) -> &'static [usize] {
+        match self {
+            ControllerKind::DobTask => &[0, 1, 2, 3, 4, 5],
+            _ => &[0, 1, 2, 3, 4, 5, 6, 7],
+        }
+    }
+
     /// Its position in [`ControllerKind::ALL`] (which colour the plots give it).
     pub fn index(self) -> usize {
         ControllerKind::ALL

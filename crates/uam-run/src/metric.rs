@@ -56,6 +56,10 @@ pub enum Metric {
     Rms(usize),
     /// RMS task-space error of coordinate `i` of [`TASK`].
     TaskRms(usize),
+    /// RMS length of the tool's position error (`tool_rms_error.position_m`).
+    ToolRmsPosition,
+    /// RMS length of the tool's orientation error (`tool_rms_error.orientation_rad`).
+    ToolRmsOrientation,
     /// Largest commanded rotor thrust.
     MaxRotorThrustN,
     /// Largest |tau_m1|.
@@ -120,6 +124,8 @@ impl Metric {
         m.extend((0..COORDINATES.len()).map(Metric::Rms));
         m.extend((0..TASK.len()).map(Metric::TaskRms));
         m.extend([
+            Metric::ToolRmsPosition,
+            Metric::ToolRmsOrientation,
             Metric::MaxRotorThrustN,
             Metric::MaxAbsTau1Nm,
             Metric::MaxAbsTau2Nm,
@@ -211,6 +217,24 @@ impl Metric {
                 true,
                 |s, i| Some(s.task_rms_error.values[i]),
                 i,
+            ),
+            Metric::ToolRmsPosition => d(
+                "tool_rms_position",
+                "m",
+                Lower,
+                Value,
+                true,
+                |s, _| s.tool_rms_error.map(|t| t.position_m),
+                0,
+            ),
+            Metric::ToolRmsOrientation => d(
+                "tool_rms_orientation",
+                "rad",
+                Lower,
+                Value,
+                true,
+                |s, _| s.tool_rms_error.map(|t| t.orientation_rad),
+                0,
             ),
             Metric::MaxRotorThrustN => d(
                 "max_rotor_thrust_n",

@@ -223,6 +223,10 @@ pub struct RunSummary {
     pub max_abs_error: Named<Coordinates>,
     /// RMS task-space error of the end effector (m, rad).
     pub task_rms_error: Named<Task>,
+    /// RMS length of the tool's position and orientation errors; absent in summaries written
+    /// before it existed.
+    #[serde(default)]
+    pub tool_rms_error: Option<ToolRms>,
     /// Largest commanded rotor thrust (N); null before the first period.
     pub max_rotor_thrust_n: Option<f64>,
     /// Smallest commanded rotor thrust (N).
@@ -250,6 +254,29 @@ pub struct RunSummary {
     pub files: Vec<String>,
 }
 
+/// The RMS length of the tool's pose error (`tool_rms_error` of `summary.json`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ToolRms {
+    /// RMS of `|p_des - p|` (m, world frame): the root of the sum of the squared RMS of
+    /// `x_e`, `y_e`, `z_e`.
+    pub position_m: f64,
+    /// RMS of the length of the ZYX angles of `R_des^T R` (rad): the root of the sum of the
+    /// squared RMS of `psi_e`, `theta_e`, `phi_e`; to first order the RMS rotation angle
+    /// between the tool's frame and its reference.
+    pub orientation_rad: f64,
+}
+
+impl ToolRms {
+    /// From `[position, orientation]`.
+    pub fn new(v: [f64; 2]) -> Self {
+        Self {
+            position_m: v[0],
+            orientation_rad: v[1],
+        }
+    }
+}
+
 impl RunSummary {
     /// The summary of a (possibly partial) run; `files` is filled in by the writer.
     pub fn new(p: &Prepared, out: &RunOutput) -> Self {
@@ -275,6 +302,7 @@ impl RunSummary {
             rms_error: Named::new(&st.rms()),
             max_abs_error: Named::new(&st.max_abs),
             task_rms_error: Named::new(&st.task_rms()),
+            tool_rms_error: Some(ToolRms::new(st.tool_rms())),
             max_rotor_thrust_n: finite(st.max_thrust),
             min_rotor_thrust_n: finite(st.min_thrust),
             max_abs_tau1_nm: st.max_tau1,

@@ -101,6 +101,18 @@ impl RunStats {
         let n = self.count.max(1) as f64;
         self.task_sum_sq.map(|s| (s / n).sqrt())
     }
+
+    /// RMS length of the tool's position error (m) and of its orientation error (rad): the
+    /// root of the mean of `|e_p|^2` and of `|angles(R_des^T R)|^2` (to first order the RMS
+    /// of the rotation angle between the tool's frame and its reference).
+    pub fn tool_rms(&self) -> [f64; 2] {
+        let n = self.count.max(1) as f64;
+        let s = &self.task_sum_sq;
+        [
+            ((s[0] + s[1] + s[2]) / n).sqrt(),
+            ((s[3] + s[4] + s[5]) / n).sqrt(),
+        ]
+    }
 }
 
 /// What happened to the payload (the `payload` section of `summary.json`).

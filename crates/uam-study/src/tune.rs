@@ -5,7 +5,9 @@
 //!
 //! - **Parameters**: the logarithms of multipliers on the scene's gains — DOb-FLC: `k_e`,
 //!   `k_de`, `k_u` of each of the eight coordinates (24); DOb-PD: `kp`, `kd` (16), starting
-//!   from the PD matched to the FLC at the origin unless the scene sets `[controller.pd]`.
+//!   from the PD matched to the FLC at the origin unless the scene sets `[controller.pd]`;
+//!   DOb-Task: `kp`, `kd` of the six coordinates its law and attitude loops read (12: not
+//!   theta1's and theta2's, which the task-space law replaces).
 //! - **Objective** ([`Objective`]): per run, a weighted sum of the six task-space RMS errors
 //!   plus penalties for saturation, divergence and a dropped payload; averaged over the
 //!   training runs.
@@ -113,26 +115,43 @@ impl Objective {
     }
 }
 
-/// The gains being tuned, as log-multipliers on base gains.
+/// The gains being tuned, as log-multipliers on base gains: those of the coordinates the kind
+/// reads ([`ControllerKind::gain_coordinates`]); the others keep the scene's values.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GainSpace {
     /// Whose gains.
     pub kind: ControllerKind,
-    /// The base gains, flat (FLC: k_e, k_de, k_u; PD: kp, kd; 8 each).
+    /// The base gains of the tuned parameters, flat in the order of [`GainSpace::names`]
+    /// (FLC: k_e, k_de, k_u; PD: kp, kd; each over the tuned coordinates).
     pub base: Vec<f64>,
+    /// Every gain of the family, 8 per group, as the scene gives them (what a gains file
+    /// holds for the coordinates not tuned).
+    pub full: Vec<f64>,
+    /// The tuned coordinates (indices into `q`), in order.
+    pub coordinates: Vec<usize>,
 }
 
 impl GainSpace {
     /// The space around `c`'s gains for `kind`.
     pub fn new(kind: ControllerKind, c: &ControllerConfig) -> Self {
-        let base = match kind.family() {
+        let full = match kind.family() {
             GainFamily::Fuzzy => [c.fuzzy.k_e, c.fuzzy.k_de, c.fuzzy.k_u].concat(),
             GainFamily::Pd => {
                 let pd = c.pd_gains();
                 [pd.kp, pd.kd].concat()
             }
         };
-        Self { kind, base }
+        let coordinates = kind.gain_coordinates().to_vec();
+        let base = (0..full.len() / 8)
+            .flat_map(|g| coordinates.iter().map(move |&i| 8 * g + i))
+            .map(|k| full[k])
+            .collect();
+        Self {
+            kind,
+            base,
+            full,
+            coordinates,
+        }
     }
 
     /// Parameters.
@@ -148,18 +167,27 @@ impl GainSpace {
         };
         groups
             .iter()
-            .flat_map(|g| COORDINATES.iter().map(move |c| format!("{g}.{c}")))
+            .flat_map(|g| {
+                self.coordinates
+                    .iter()
+                    .map(move |&c| format!("{g}.{}", COORDINATES[c]))
+            })
             .collect()
     }
 
-    /// The flat gains at `x`.
+    /// The tuned gains' values at `x` (in the order of [`GainSpace::names`]).
     pub fn values(&self, x: &[f64]) -> Vec<f64> {
         self.base.iter().zip(x).map(|(b, v)| b * v.exp()).collect()
     }
 
-    /// The gains at `x`, as a gains file's table.
+    /// The gains at `x`, as a gains file's table (the coordinates not tuned at the scene's
+    /// values).
     pub fn gains(&self, x: &[f64]) -> Gains {
-        let v = self.values(x);
+        let mut v = self.full.clone();
+        let n = self.coordinates.len();
+        for (k, value) in self.values(x).into_iter().enumerate() {
+            v[8 * (k / n) + self.coordinates[k % n]] = value;
+        }
         let eight = |k: usize| -> [f64; 8] { std::array::from_fn(|i| v[8 * k + i]) };
         match self.kind.family() {
             GainFamily::Fuzzy => Gains {
@@ -600,9 +628,12 @@ mod tests {
     use super::*;
 
     fn space() -> GainSpace {
+        let base: Vec<f64> = (0..16).map(|i| 0.1 + 1.7 * i as f64).collect();
         GainSpace {
             kind: ControllerKind::DobPd,
-            base: (0..16).map(|i| 0.1 + 1.7 * i as f64).collect(),
+            full: base.clone(),
+            base,
+            coordinates: (0..8).collect(),
         }
     }
 
@@ -622,6 +653,40 @@ mod tests {
                 per_run,
             },
         }
+    }
+
+    /// `dob-task` tunes only the gains it reads (not theta1's and theta2's, which its
+    /// task-space law replaces) and its gains file keeps those at the scene's values; the
+    /// paper's two kinds tune every coordinate's gains, as before.
+    #[test]
+    fn each_kind_tunes_exactly_the_gains_it_reads() {
+        let c = ControllerConfig::new(ControllerKind::DobTask);
+        let pd = c.pd_gains();
+        let task = GainSpace::new(ControllerKind::DobTask, &c);
+        assert_eq!(task.dim(), 12);
+        let names = task.names();
+        assert!(
+            names
+                .iter()
+                .all(|n| !n.contains("theta1") && !n.contains("theta2"))
+        );
+        assert_eq!((names[0].as_str(), names[11].as_str()), ("kp.x", "kd.phi"));
+        let x: Vec<f64> = (0..12).map(|i| 0.1 * (i as f64 + 1.0)).collect();
+        let g = task.gains(&x).pd.unwrap();
+        for (k, c) in [0, 1, 2, 3, 4, 5].into_iter().enumerate() {
+            assert!((g.kp[c] - pd.kp[c] * x[k].exp()).abs() < 1e-12);
+            assert!((g.kd[c] - pd.kd[c] * x[6 + k].exp()).abs() < 1e-12);
+        }
+        assert_eq!(
+            (g.kp[6], g.kp[7], g.kd[6], g.kd[7]),
+            (pd.kp[6], pd.kp[7], pd.kd[6], pd.kd[7])
+        );
+        let flc = GainSpace::new(ControllerKind::DobFlc, &c);
+        assert_eq!(flc.dim(), 24);
+        assert_eq!(flc.base, [c.fuzzy.k_e, c.fuzzy.k_de, c.fuzzy.k_u].concat());
+        let pd_space = GainSpace::new(ControllerKind::DobPd, &c);
+        assert_eq!(pd_space.base, [pd.kp, pd.kd].concat());
+        assert_eq!(pd_space.names()[15], "kd.theta2");
     }
 
     #[test]
