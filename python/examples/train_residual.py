@@ -5,8 +5,11 @@ The task: the hover scene (``scenes/hover.toml``: hold the tool point still at 1
 under sensor noise and wind), with each episode's wind (mean 1-5 m/s, gusts 0.5-1.5 m/s, any
 direction), body masses (+-10 %) and rotor thrust coefficients (+-5 %) drawn at random
 (``randomize=``; the controller keeps the nominal model). The cost of an episode is the RMS of
-the end effector's position error (mm, ground truth, every control period); an episode that
-diverges costs 1000 mm.
+the end effector's position error (mm) plus a tenth of the RMS of its attitude error (mrad),
+both from the ground truth at every control period (the environment's reward weighs them so:
+10 per m, 1 per rad; ``--attitude-weight``); an episode that diverges costs 1000. A cost of
+the position alone (``--attitude-weight 0``) is gamed (docs/python.md): the policy trades the
+attitude for it.
 
 The policy is linear in 12 features computed from the observation (the noisy measurement and
 the reference, as a controller sees them): a constant, the base position error (low-passed),
@@ -25,7 +28,7 @@ effect size d_z).
 Needs ``cmaes``, ``scipy`` and ``matplotlib`` (``pip install "./python[examples]"``), which
 ``uam`` itself does not. Not part of CI. Run from the repository root:
 
-    python python/examples/train_residual.py                 # the documented run (~35 min)
+    python python/examples/train_residual.py                 # the documented run (~25 min)
     python python/examples/train_residual.py --quick --out /tmp/r   # a check, < 1 min
 
 Writes into ``--out`` (default ``docs/learning``): ``residual-hover-curve.csv`` (one row per
@@ -58,8 +61,11 @@ RANDOMIZE = {
     "robot.mass_scale": (0.9, 1.1),
     "rotors.thrust_scale": (0.95, 1.05),
 }
-#: Cost of an episode that diverges (mm).
-DIVERGED_COST_MM = 1000.0
+#: Cost of an episode that diverges.
+DIVERGED_COST = 1000.0
+#: Cost per mrad of attitude RMS, per mm of position RMS: the environment's reward weights
+#: (``position_weight = 10`` per m, ``attitude_weight = 1`` per rad).
+ATTITUDE_WEIGHT = 0.1
 #: Training seeds are ``TRAIN_SEED_BASE + generation * episodes + j``; held-out ones are
 #: ``EVAL_SEED_BASE + i``: disjoint while generations x episodes < 10^6.
 TRAIN_SEED_BASE = 0
@@ -142,10 +148,20 @@ class Evaluator:
     """Rolls out many linear policies, each on the same episodes, in one ``uam.VecEnv`` per
     batch size (one thread)."""
 
-    def __init__(self, engine: str, duration: float, threads: int = 1):
+    def __init__(
+        self,
+        engine: str,
+        duration: float,
+        threads: int = 1,
+        attitude_weight: float = ATTITUDE_WEIGHT,
+    ):
         self.engine, self.duration, self.threads = engine, duration, threads
+        self.attitude_weight = attitude_weight
         self._envs: Dict[int, uam.VecEnv] = {}
         self.steps = 0  # copy-steps simulated so far
+        #: The last ``costs`` call's parts, ``(K, E)`` each: ``position_mm`` and
+        #: ``attitude_mrad`` (RMS over the episode, NaN where it diverged).
+        self.parts: Dict[str, np.ndarray] = {}
 
     def _env(self, n: int) -> uam.VecEnv:
         if n not in self._envs:
@@ -162,8 +178,9 @@ class Evaluator:
         return self._envs[n]
 
     def costs(self, params: np.ndarray, seeds: Sequence[int]) -> np.ndarray:
-        """``(K, E)`` costs (RMS end-effector position error, mm) of the ``K`` parameter vectors
-        ``params`` ``(K, N_PARAMS)`` on the ``E`` episodes ``seeds``."""
+        """``(K, E)`` costs of the ``K`` parameter vectors ``params`` ``(K, N_PARAMS)`` on the
+        ``E`` episodes ``seeds``: position RMS (mm) + ``attitude_weight`` x attitude RMS (mrad)
+        of the end effector, ``DIVERGED_COST`` where the episode diverged."""
         params = np.atleast_2d(np.asarray(params, dtype=np.float64))
         k, e = params.shape[0], len(seeds)
         n = k * e
@@ -172,6 +189,7 @@ class Evaluator:
         obs, _ = env.reset(seed=[int(s) for s in seeds] * k)
         feats = Features(n, env.scene.control_dt)
         sq = np.zeros(n)
+        sq_att = np.zeros(n)
         count = np.zeros(n)
         diverged = np.zeros(n, dtype=bool)
         done = np.zeros(n, dtype=bool)
@@ -180,17 +198,25 @@ class Evaluator:
             live = ~done
             err = infos["position_error_m"]
             sq[live] += err[live] ** 2
+            sq_att[live] += infos["attitude_error_rad"][live] ** 2
             count[live] += 1
             self.steps += int(live.sum())
             diverged |= live & terminated
             done |= terminated | truncated
-        rms_mm = 1e3 * np.sqrt(sq / np.maximum(count, 1))
-        rms_mm[diverged] = DIVERGED_COST_MM
-        return rms_mm.reshape(k, e)
+        position = 1e3 * np.sqrt(sq / np.maximum(count, 1))
+        attitude = 1e3 * np.sqrt(sq_att / np.maximum(count, 1))
+        position[diverged] = attitude[diverged] = np.nan
+        self.parts = {
+            "position_mm": position.reshape(k, e),
+            "attitude_mrad": attitude.reshape(k, e),
+        }
+        cost = position + self.attitude_weight * attitude
+        cost[diverged] = DIVERGED_COST
+        return cost.reshape(k, e)
 
 
 def paired_stats(baseline: np.ndarray, policy: np.ndarray) -> Dict[str, float]:
-    """Paired statistics of ``policy - baseline`` (one cost per held-out seed; lower is
+    """Paired statistics of ``policy - baseline`` (one number per held-out seed; lower is
     better): the mean difference and its 95 % CI (t), the paired t-test's and Wilcoxon
     signed-rank test's two-sided p-values, the effect size d_z (mean / sd of the differences)
     and the fraction of seeds where the policy is better."""
@@ -208,17 +234,17 @@ def paired_stats(baseline: np.ndarray, policy: np.ndarray) -> Dict[str, float]:
         w_p = float("nan")
     return {
         "n": n,
-        "baseline_mean_mm": float(b.mean()),
-        "policy_mean_mm": float(p.mean()),
-        "mean_difference_mm": float(d.mean()),
-        "ci95_mm": [float(d.mean()) - half, float(d.mean()) + half],
+        "baseline_mean": float(b.mean()),
+        "policy_mean": float(p.mean()),
+        "mean_difference": float(d.mean()),
+        "ci95": [float(d.mean()) - half, float(d.mean()) + half],
         "relative_change": float(d.mean() / b.mean()),
         "t_test_p": float(t.pvalue),
         "wilcoxon_p": w_p,
         "effect_size_dz": float(d.mean() / sd) if sd > 0 else float("nan"),
         "fraction_better": float((d < 0).mean()),
-        "baseline_diverged": int((b >= DIVERGED_COST_MM).sum()),
-        "policy_diverged": int((p >= DIVERGED_COST_MM).sum()),
+        "baseline_diverged": int(np.isnan(b).sum() + (b >= DIVERGED_COST).sum()),
+        "policy_diverged": int(np.isnan(p).sum() + (p >= DIVERGED_COST).sum()),
     }
 
 
@@ -228,7 +254,7 @@ def _write_atomic(path: Path, text: str) -> None:
     os.replace(tmp, path)
 
 
-def plot_curve(rows: List[Dict[str, float]], path: Path, title: str) -> None:
+def plot_curve(rows: List[Dict[str, float]], path: Path, title: str, weight: float) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -238,18 +264,18 @@ def plot_curve(rows: List[Dict[str, float]], path: Path, title: str) -> None:
     fig, ax = plt.subplots(figsize=(7, 4))
     ax.fill_between(
         g,
-        [r["population_best_mm"] for r in rows],
-        [r["population_median_mm"] for r in rows],
+        [r["population_best"] for r in rows],
+        [r["population_median"] for r in rows],
         color="tab:blue",
         alpha=0.2,
         label="population: best to median",
     )
-    ax.plot(g, [r["mean_policy_mm"] for r in rows], color="tab:blue", label="CMA-ES mean policy")
-    ax.plot(g, [r["baseline_mm"] for r in rows], color="black", ls="--", label="baseline (DOb-FLC)")
+    ax.plot(g, [r["mean_policy"] for r in rows], color="tab:blue", label="CMA-ES mean policy")
+    ax.plot(g, [r["baseline"] for r in rows], color="black", ls="--", label="baseline (DOb-FLC)")
     ax.set_xlabel("generation")
-    ax.set_ylabel("end-effector position RMS (mm)\nmean over the generation's episodes")
+    ax.set_ylabel(f"cost: position RMS (mm) + {weight:g} x attitude RMS (mrad)\nmean over episodes")
     ax.set_title(title)
-    top = max(max(r["baseline_mm"] for r in rows), max(r["mean_policy_mm"] for r in rows))
+    top = max(max(r["baseline"] for r in rows), max(r["mean_policy"] for r in rows))
     ax.set_ylim(0.0, 1.3 * min(top, 50.0))
     ax.grid(alpha=0.3)
     ax.legend()
@@ -267,7 +293,7 @@ def train(args: argparse.Namespace) -> Dict[str, object]:
     out.mkdir(parents=True, exist_ok=True)
     stem = out / args.name
     start = time.perf_counter()
-    ev = Evaluator(args.engine, args.duration)
+    ev = Evaluator(args.engine, args.duration, attitude_weight=args.attitude_weight)
     opt = CMA(
         mean=np.zeros(N_PARAMS),
         sigma=args.sigma,
@@ -278,7 +304,9 @@ def train(args: argparse.Namespace) -> Dict[str, object]:
     rows: List[Dict[str, float]] = []
     columns = [
         "generation", "episodes", "copy_steps", "wall_s", "sigma",
-        "population_best_mm", "population_median_mm", "mean_policy_mm", "baseline_mm",
+        "population_best", "population_median", "mean_policy", "baseline",
+        "mean_policy_position_mm", "baseline_position_mm", "mean_policy_attitude_mrad",
+        "baseline_attitude_mrad",
     ]  # fmt: skip
     curve_path = stem.with_name(stem.name + "-curve.csv")
     with open(curve_path, "w", newline="") as fh:
@@ -295,19 +323,23 @@ def train(args: argparse.Namespace) -> Dict[str, object]:
                 "copy_steps": ev.steps,
                 "wall_s": round(time.perf_counter() - start, 1),
                 "sigma": float(opt._sigma),
-                "population_best_mm": float(costs[: len(xs)].min()),
-                "population_median_mm": float(np.median(costs[: len(xs)])),
-                "mean_policy_mm": float(costs[-2]),
-                "baseline_mm": float(costs[-1]),
+                "population_best": float(costs[: len(xs)].min()),
+                "population_median": float(np.median(costs[: len(xs)])),
+                "mean_policy": float(costs[-2]),
+                "baseline": float(costs[-1]),
             }
+            for part, unit in (("position", "mm"), ("attitude", "mrad")):
+                values = ev.parts[f"{part}_{unit}"].mean(1)
+                row[f"mean_policy_{part}_{unit}"] = float(values[-2])
+                row[f"baseline_{part}_{unit}"] = float(values[-1])
             rows.append(row)
             w.writerow(row)
             fh.flush()
             if not args.quiet:
                 print(
-                    f"gen {gen:3d}  best {row['population_best_mm']:7.3f}  median "
-                    f"{row['population_median_mm']:7.3f}  mean-policy {row['mean_policy_mm']:7.3f}"
-                    f"  baseline {row['baseline_mm']:7.3f} mm  sigma {row['sigma']:.4f}"
+                    f"gen {gen:3d}  best {row['population_best']:7.3f}  median "
+                    f"{row['population_median']:7.3f}  mean-policy {row['mean_policy']:7.3f}"
+                    f"  baseline {row['baseline']:7.3f}  sigma {row['sigma']:.4f}"
                     f"  {row['wall_s']:7.1f} s",
                     flush=True,
                 )
@@ -318,10 +350,16 @@ def train(args: argparse.Namespace) -> Dict[str, object]:
     results = {}
     per_seed = {}
     for engine in dict.fromkeys([args.engine, *args.transfer_engines]):
-        e = ev if engine == args.engine else Evaluator(engine, args.duration)
+        e = ev
+        if engine != args.engine:
+            e = Evaluator(engine, args.duration, attitude_weight=args.attitude_weight)
         c = e.costs(np.vstack([zero, policy]), held_out)
-        results[engine] = paired_stats(c[0], c[1])
-        per_seed[engine] = {"baseline_mm": c[0].tolist(), "policy_mm": c[1].tolist()}
+        results[engine] = {"cost": paired_stats(c[0], c[1])}
+        per_seed[engine] = {"baseline_cost": c[0].tolist(), "policy_cost": c[1].tolist()}
+        for part, v in e.parts.items():
+            results[engine][part] = paired_stats(v[0], v[1])
+            per_seed[engine][f"baseline_{part}"] = v[0].tolist()
+            per_seed[engine][f"policy_{part}"] = v[1].tolist()
     wall = time.perf_counter() - start
 
     summary = {
@@ -329,8 +367,9 @@ def train(args: argparse.Namespace) -> Dict[str, object]:
             "scene": SCENE,
             "duration_s": args.duration,
             "randomize": {k: list(v) for k, v in RANDOMIZE.items()},
-            "cost": "RMS of the end effector's position error over the episode (mm, truth); "
-            f"{DIVERGED_COST_MM} mm if it diverges",
+            "cost": "end effector's position RMS (mm) + "
+            f"{args.attitude_weight} x its attitude RMS (mrad) over the episode, ground truth; "
+            f"{DIVERGED_COST} if it diverges",
         },
         "policy": {
             "kind": "linear residual on DOb-FLC: clip(W @ features, -1, 1), residual_scale 0.2",
@@ -345,8 +384,12 @@ def train(args: argparse.Namespace) -> Dict[str, object]:
             "population": args.population,
             "episodes_per_candidate": args.episodes,
             "sigma0": args.sigma,
+            "attitude_weight": args.attitude_weight,
             "training_engine": args.engine,
-            "training_seeds": [TRAIN_SEED_BASE, TRAIN_SEED_BASE + args.generations * args.episodes - 1],
+            "training_seeds": [
+                TRAIN_SEED_BASE,
+                TRAIN_SEED_BASE + args.generations * args.episodes - 1,
+            ],
             "copy_steps": ev.steps,
             "threads": 1,
         },
@@ -363,7 +406,8 @@ def train(args: argparse.Namespace) -> Dict[str, object]:
     }
     _write_atomic(stem.with_suffix(".json"), json.dumps(summary, indent=1) + "\n")
     if rows:
-        plot_curve(rows, stem.with_suffix(".png"), f"Residual CMA-ES on {SCENE}, windy, randomized")
+        title = f"Residual CMA-ES on {SCENE}, windy, randomized"
+        plot_curve(rows, stem.with_suffix(".png"), title, args.attitude_weight)
     _write_atomic(stem.with_suffix(".md"), markdown(summary))
     return summary
 
@@ -383,23 +427,25 @@ def markdown(s: Dict[str, object]) -> str:
     if c["first"]:
         f, l = c["first"], c["last"]
         lines += [
-            "Learning curve (mean end-effector position RMS over the generation's episodes):",
-            f"generation 0: mean policy {f['mean_policy_mm']:.3f} mm, baseline "
-            f"{f['baseline_mm']:.3f} mm; generation {l['generation']}: mean policy "
-            f"{l['mean_policy_mm']:.3f} mm, baseline {l['baseline_mm']:.3f} mm.",
+            f"Learning curve (cost = position RMS mm + {b['attitude_weight']:g} x attitude RMS "
+            "mrad, mean over the generation's episodes):",
+            f"generation 0: mean policy {f['mean_policy']:.3f}, baseline "
+            f"{f['baseline']:.3f}; generation {l['generation']}: mean policy "
+            f"{l['mean_policy']:.3f}, baseline {l['baseline']:.3f}.",
             "",
         ]
     lines += [
         f"Held-out seeds {h['seeds'][0]}..{h['seeds'][-1]}, paired (policy - baseline):",
         "",
-        "| engine | n | baseline (mm) | policy (mm) | difference (mm) | 95 % CI (mm) | change |"
+        "| engine | measure | n | baseline | policy | difference | 95 % CI | change |"
         " t-test p | Wilcoxon p | d_z | better on | diverged (base/policy) |",
-        "|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---|",
+        "|---|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---|",
     ]
-    for engine, r in h["results"].items():
+    for engine, measure, r in [(e, m, r) for e, rs in h["results"].items() for m, r in rs.items()]:
         lines.append(
-            f"| {engine} | {r['n']} | {r['baseline_mean_mm']:.3f} | {r['policy_mean_mm']:.3f} | "
-            f"{r['mean_difference_mm']:+.3f} | [{r['ci95_mm'][0]:+.3f}, {r['ci95_mm'][1]:+.3f}] | "
+            f"| {engine} | {measure} | {r['n']} | {r['baseline_mean']:.3f} | "
+            f"{r['policy_mean']:.3f} | "
+            f"{r['mean_difference']:+.3f} | [{r['ci95'][0]:+.3f}, {r['ci95'][1]:+.3f}] | "
             f"{100 * r['relative_change']:+.1f} % | {r['t_test_p']:.2g} | {r['wilcoxon_p']:.2g} | "
             f"{r['effect_size_dz']:+.2f} | {100 * r['fraction_better']:.0f} % | "
             f"{r['baseline_diverged']}/{r['policy_diverged']} |"
@@ -409,11 +455,17 @@ def markdown(s: Dict[str, object]) -> str:
 
 def parse(argv: Optional[Sequence[str]] = None) -> argparse.Namespace:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--generations", type=int, default=100)
+    p.add_argument("--generations", type=int, default=60)
     p.add_argument("--population", type=int, default=16, help="CMA-ES candidates a generation")
     p.add_argument("--episodes", type=int, default=8, help="training episodes a candidate")
     p.add_argument("--eval-episodes", type=int, default=100, help="held-out seeds")
     p.add_argument("--duration", type=float, default=5.0, help="episode length (s)")
+    p.add_argument(
+        "--attitude-weight",
+        type=float,
+        default=ATTITUDE_WEIGHT,
+        help="cost per mrad of attitude RMS, per mm of position RMS (0: position alone)",
+    )
     p.add_argument("--sigma", type=float, default=0.1, help="CMA-ES initial step size")
     p.add_argument("--seed", type=int, default=0, help="CMA-ES seed")
     p.add_argument("--engine", default="analytic", help="training engine")
@@ -430,6 +482,8 @@ def parse(argv: Optional[Sequence[str]] = None) -> argparse.Namespace:
     for key in ("generations", "population", "episodes", "eval_episodes"):
         if getattr(a, key) < (2 if key in ("population", "eval_episodes") else 1):
             p.error(f"--{key.replace('_', '-')} {getattr(a, key)}: too small")
+    if not (math.isfinite(a.attitude_weight) and a.attitude_weight >= 0):
+        p.error(f"--attitude-weight {a.attitude_weight}: must be finite and >= 0")
     if not a.duration > 0:
         p.error(f"--duration {a.duration}: must be > 0")
     a.transfer_engines = [e for e in a.transfer_engines.split(",") if e]

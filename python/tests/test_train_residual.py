@@ -78,14 +78,18 @@ def test_zero_policy_costs_are_the_baseline_controllers(tr):
     )
     for j, s in enumerate(seeds):
         env.reset(seed=s)
-        errors = []
+        errors, attitude = [], []
         while True:
             _, _, terminated, truncated, info = env.step(np.zeros(6, dtype=np.float32))
             errors.append(info["position_error_m"])
+            attitude.append(info["attitude_error_rad"])
             if terminated or truncated:
                 break
-        rms = 1e3 * np.sqrt(np.mean(np.square(errors)))
-        assert costs[0, j] == pytest.approx(rms, rel=1e-12)
+        rms_mm = 1e3 * np.sqrt(np.mean(np.square(errors)))
+        rms_mrad = 1e3 * np.sqrt(np.mean(np.square(attitude)))
+        assert ev.parts["position_mm"][0, j] == pytest.approx(rms_mm, rel=1e-12)
+        assert ev.parts["attitude_mrad"][0, j] == pytest.approx(rms_mrad, rel=1e-12)
+        assert costs[0, j] == pytest.approx(rms_mm + 0.1 * rms_mrad, rel=1e-12)
         assert costs[1, j] == costs[0, j]
     assert costs[0, 0] != costs[0, 1]  # two seeds, two episodes
     # A large residual changes the episode (the weights reach the plant).
@@ -102,8 +106,8 @@ def test_paired_stats(tr):
     r = tr.paired_stats(base, pol)
     d = pol - base
     assert r["n"] == 40
-    assert r["mean_difference_mm"] == pytest.approx(d.mean())
-    assert r["ci95_mm"][0] < d.mean() < r["ci95_mm"][1] < 0.0
+    assert r["mean_difference"] == pytest.approx(d.mean())
+    assert r["ci95"][0] < d.mean() < r["ci95"][1] < 0.0
     assert r["effect_size_dz"] == pytest.approx(d.mean() / d.std(ddof=1))
     assert r["fraction_better"] == 1.0
     assert r["t_test_p"] < 1e-10 and r["wilcoxon_p"] < 1e-6
@@ -131,5 +135,6 @@ def test_quick_mode_writes_its_results_and_repeats(tr, tmp_path):
     assert min(seeds) > saved["budget"]["training_seeds"][1]
     ev = tr.Evaluator("analytic", saved["task"]["duration_s"])
     np.testing.assert_allclose(
-        held["per_seed"]["analytic"]["baseline_mm"], ev.costs(np.zeros(tr.N_PARAMS), seeds)[0]
+        held["per_seed"]["analytic"]["baseline_cost"], ev.costs(np.zeros(tr.N_PARAMS), seeds)[0]
     )
+    assert set(held["results"]["analytic"]) == {"cost", "position_mm", "attitude_mrad"}
