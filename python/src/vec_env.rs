@@ -3,7 +3,9 @@
 //! Gymnasium side (spaces, seeding, autoreset) is `uam/vector.py`'s `VecEnv`, and
 //! `AerialGraspEnv` is a batch of one.
 
-use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
 
 use numpy::{
     PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
@@ -11,7 +13,6 @@ use numpy::{
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rayon::prelude::*;
 
 use crate::errors::OrValueError;
 use crate::grasp::{ActionMode, GraspCopy, OBSERVATION_LEN, Outcome, STOP_KINDS, Task};
@@ -48,10 +49,12 @@ pub(crate) struct GraspBatch {
     outcomes: Vec<Outcome>,
     /// Whether each copy was reset (not stepped) in the last call.
     was_reset: Vec<bool>,
-    /// `None`: one thread, the caller's.
+    /// Threads a step runs on: the caller's and `threads - 1` of the pool.
+    threads: usize,
+    /// The helper threads (`None`: the caller's thread alone).
     pool: Option<rayon::ThreadPool>,
-    /// Copies per task on the pool (contiguous blocks, one per thread).
-    chunk: usize,
+    /// Steps run on the pool: a helper waiting awake ([`stay_awake`]) stops at the next.
+    steps: Arc<AtomicU64>,
     buffers: Buffers,
     /// The randomized keys recorded, `(name, width)` each, in the columns' order.
     randomized_names: Vec<(&'static str, usize)>,
@@ -101,9 +104,128 @@ fn run_block(task: &Task, autoreset: bool, b: Block<'_>) -> Result<(), String> {
     Ok(())
 }
 
+impl<'a> Block<'a> {
+    /// Copies in the block.
+    fn len(&self) -> usize {
+        self.copies.len()
+    }
+
+    /// The block's first `k` copies (all if fewer) as a block of their own; `self` keeps the
+    /// rest.
+    fn split_front(&mut self, k: usize) -> Block<'a> {
+        fn front<'a, T>(s: &mut &'a mut [T], k: usize) -> &'a mut [T] {
+            let (head, tail) = std::mem::take(s).split_at_mut(k);
+            *s = tail;
+            head
+        }
+        fn front_ref<'a, T>(s: &mut &'a [T], k: usize) -> &'a [T] {
+            let (head, tail) = s.split_at(k);
+            *s = tail;
+            head
+        }
+        let k = k.min(self.len());
+        Block {
+            copies: front(&mut self.copies, k),
+            outcomes: front(&mut self.outcomes, k),
+            observations: front(&mut self.observations, k * OBSERVATION_LEN),
+            terminal: front(&mut self.terminal, k * OBSERVATION_LEN),
+            was_reset: front(&mut self.was_reset, k),
+            actions: front_ref(&mut self.actions, k * 6),
+            reset: front_ref(&mut self.reset, k),
+            seeds: front_ref(&mut self.seeds, k),
+        }
+    }
+}
+
+/// The copies of a step not yet claimed by a thread, and the first error of a claim.
+struct Unclaimed<'a> {
+    rest: Block<'a>,
+    error: Option<String>,
+}
+
+/// What the threads of a step share: the copies left to claim.
+struct Claims<'a> {
+    unclaimed: Mutex<Unclaimed<'a>>,
+    threads: usize,
+    /// Helpers inside [`Claims::work`] now.
+    helping: AtomicUsize,
+}
+
+/// How long a thread waits awake, spinning, where it would otherwise sleep: a helper
+/// between steps (rayon's idle loop sleeps after a few microseconds, and a vector step's
+/// serial part in Python is longer), the caller for the helpers' last claims. Waking a
+/// sleeping thread costs tens of microseconds on a virtual machine's idle core, in the
+/// critical path of every step; waiting awake for this long costs at most this much of an
+/// otherwise idle core per step, and yields the core to any other thread that wants it.
+const STAY_AWAKE: Duration = Duration::from_micros(200);
+
+/// Waits awake (spinning, yielding the core to other threads) until `steps` moves past
+/// `seen` or [`STAY_AWAKE`] has passed; run on a helper after each step.
+fn stay_awake(steps: &AtomicU64, seen: u64) {
+    let start = Instant::now();
+    while steps.load(Ordering::Acquire) == seen && start.elapsed() < STAY_AWAKE {
+        for _ in 0..64 {
+            std::hint::spin_loop();
+        }
+        std::thread::yield_now();
+    }
+}
+
+impl<'a> Claims<'a> {
+    /// The next claim: `1 / (2 threads)` of the copies left (at least one), so the first
+    /// claims are large (few hand-offs) and the last ones single copies (the threads end
+    /// together); `None` when every copy is claimed or a claim failed.
+    fn next(&self) -> Option<Block<'a>> {
+        let mut u = self.unclaimed.lock().ok()?;
+        if u.rest.len() == 0 || u.error.is_some() {
+            return None;
+        }
+        let k = u.rest.len().div_ceil(2 * self.threads);
+        Some(u.rest.split_front(k))
+    }
+
+    /// A helper's part of the step: [`Claims::work`], counted in `helping`.
+    fn help(&self, task: &Task, autoreset: bool) {
+        self.helping.fetch_add(1, Ordering::AcqRel);
+        self.work(task, autoreset);
+        self.helping.fetch_sub(1, Ordering::AcqRel);
+    }
+
+    /// Waits awake while a helper still runs a claim (at most [`STAY_AWAKE`]), so the
+    /// caller, done with its own claims, is not put to sleep for the helpers' last ones.
+    fn wait_for_helpers(&self) {
+        let start = Instant::now();
+        while self.helping.load(Ordering::Acquire) > 0 && start.elapsed() < STAY_AWAKE {
+            std::hint::spin_loop();
+        }
+    }
+
+    /// Runs claims until none is left (one thread's part of the step).
+    fn work(&self, task: &Task, autoreset: bool) {
+        while let Some(block) = self.next() {
+            if let Err(e) = run_block(task, autoreset, block) {
+                if let Ok(mut u) = self.unclaimed.lock() {
+                    u.error.get_or_insert(e);
+                }
+            }
+        }
+    }
+
+    /// The first error of a claim.
+    fn into_result(self) -> Result<(), String> {
+        match self.unclaimed.into_inner() {
+            Ok(u) => u.error.map_or(Ok(()), Err),
+            Err(_) => Err("a thread of the step panicked".to_owned()),
+        }
+    }
+}
+
 impl GraspBatch {
-    /// Runs [`run_block`] over every copy, on the pool if there is one, the interpreter
-    /// released; then copies the outcomes into the numpy arrays.
+    /// Runs [`run_block`] over every copy, the interpreter released: on the calling thread
+    /// alone, or with the pool's threads beside it, each thread claiming the next copies as
+    /// it comes free (so a thread that wakes late or loses its core to another process does
+    /// less, and no thread waits on a fixed share); then copies the outcomes into the numpy
+    /// arrays.
     fn run(
         &mut self,
         py: Python<'_>,
@@ -118,53 +240,47 @@ impl GraspBatch {
         let terminal_array = self.buffers.terminal.bind(py);
         let mut term = terminal_array.readwrite();
         let terminal = term.as_slice_mut().or_value_error()?;
-        let (task, chunk) = (self.task, self.chunk);
-        let copies = &mut self.copies;
-        let outcomes = &mut self.outcomes;
-        let was_reset = &mut self.was_reset;
-        let pool = &self.pool;
+        let task = self.task;
+        let threads = self.threads;
+        let all = Block {
+            copies: &mut self.copies,
+            outcomes: &mut self.outcomes,
+            observations,
+            terminal,
+            was_reset: &mut self.was_reset,
+            actions,
+            reset,
+            seeds,
+        };
+        let (pool, steps) = (&self.pool, &self.steps);
         let result = py.detach(|| match pool {
-            None => run_block(
-                &task,
-                autoreset,
-                Block {
-                    copies,
-                    outcomes,
-                    observations,
-                    terminal,
-                    was_reset,
-                    actions,
-                    reset,
-                    seeds,
-                },
-            ),
-            Some(pool) => pool.install(|| {
-                copies
-                    .par_chunks_mut(chunk)
-                    .zip(outcomes.par_chunks_mut(chunk))
-                    .zip(observations.par_chunks_mut(chunk * OBSERVATION_LEN))
-                    .zip(terminal.par_chunks_mut(chunk * OBSERVATION_LEN))
-                    .zip(was_reset.par_chunks_mut(chunk))
-                    .zip(actions.par_chunks(chunk * 6))
-                    .zip(reset.par_chunks(chunk))
-                    .zip(seeds.par_chunks(chunk))
-                    .try_for_each(|(((((((c, o), ob), t), w), a), r), s)| {
-                        run_block(
-                            &task,
-                            autoreset,
-                            Block {
-                                copies: c,
-                                outcomes: o,
-                                observations: ob,
-                                terminal: t,
-                                was_reset: w,
-                                actions: a,
-                                reset: r,
-                                seeds: s,
-                            },
-                        )
-                    })
-            }),
+            None => run_block(&task, autoreset, all),
+            Some(pool) => {
+                let claims = Claims {
+                    unclaimed: Mutex::new(Unclaimed {
+                        rest: all,
+                        error: None,
+                    }),
+                    threads,
+                    helping: AtomicUsize::new(0),
+                };
+                let shared = &claims;
+                // Helpers waiting awake since the last step stop waiting.
+                let seen = steps.fetch_add(1, Ordering::AcqRel) + 1;
+                // The caller is one of the threads: `threads - 1` helpers from the pool.
+                pool.in_place_scope(|scope| {
+                    for _ in 1..threads {
+                        scope.spawn(move |_| shared.help(&task, autoreset));
+                    }
+                    shared.work(&task, autoreset);
+                    shared.wait_for_helpers();
+                });
+                for _ in 1..threads {
+                    let steps = Arc::clone(steps);
+                    pool.spawn(move || stay_awake(&steps, seen));
+                }
+                claims.into_result()
+            }
         });
         drop(obs);
         drop(term);
@@ -320,7 +436,7 @@ impl GraspBatch {
         let pool = if threads > 1 {
             Some(
                 rayon::ThreadPoolBuilder::new()
-                    .num_threads(threads)
+                    .num_threads(threads - 1)
                     .thread_name(|i| format!("uam-vecenv-{i}"))
                     .build()
                     .or_value_error()?,
@@ -371,7 +487,8 @@ impl GraspBatch {
                 saturation_penalty,
                 hold_bonus,
             },
-            chunk: n.div_ceil(threads),
+            threads,
+            steps: Arc::new(AtomicU64::new(0)),
             copies,
             outcomes: vec![Outcome::default(); n],
             was_reset: vec![false; n],
@@ -440,7 +557,7 @@ impl GraspBatch {
     /// Threads a step runs on.
     #[getter]
     fn threads(&self) -> usize {
-        self.pool.as_ref().map_or(1, |p| p.current_num_threads())
+        self.threads
     }
 
     /// Why copy `i`'s episode ended (empty while running).
