@@ -225,7 +225,8 @@ impl GraspBatch {
     /// alone, or with the pool's threads beside it, each thread claiming the next copies as
     /// it comes free (so a thread that wakes late or loses its core to another process does
     /// less, and no thread waits on a fixed share); then copies the outcomes into the numpy
-    /// arrays.
+    /// arrays. Returns how many copies were reset and how many ended (terminated or
+    /// truncated).
     fn run(
         &mut self,
         py: Python<'_>,
@@ -233,7 +234,7 @@ impl GraspBatch {
         reset: &[bool],
         seeds: &[u64],
         autoreset: bool,
-    ) -> PyResult<()> {
+    ) -> PyResult<(usize, usize)> {
         let obs_array = self.buffers.observations.bind(py);
         let mut obs = obs_array.readwrite();
         let observations = obs.as_slice_mut().or_value_error()?;
@@ -285,7 +286,14 @@ impl GraspBatch {
         drop(obs);
         drop(term);
         result.map_err(PyRuntimeError::new_err)?;
-        self.scatter(py)
+        self.scatter(py)?;
+        let resets = self.was_reset.iter().filter(|&&r| r).count();
+        let ended = self
+            .outcomes
+            .iter()
+            .filter(|o| o.terminated || o.truncated)
+            .count();
+        Ok((resets, ended))
     }
 
     /// The outcomes into the numpy arrays.
@@ -507,19 +515,21 @@ impl GraspBatch {
         let n = self.copies.len();
         let actions = vec![0.0; 6 * n];
         let reset = vec![true; n];
-        self.run(py, &actions, &reset, seeds, false)
+        self.run(py, &actions, &reset, seeds, false).map(|_| ())
     }
 
     /// One control period of every copy with `actions` (`(num_envs, 6)` float64, C order,
     /// finite; each clipped to [-1, 1]), except the copies where `reset` is true: those start
     /// a new episode with `seeds[i]` instead (their action is ignored, their reward 0).
+    /// Returns `(copies reset, copies that ended)` (the counts of `was_reset` and of
+    /// `terminated | truncated`).
     fn step(
         &mut self,
         py: Python<'_>,
         actions: PyReadonlyArray2<'_, f64>,
         reset: PyReadonlyArray1<'_, bool>,
         seeds: PyReadonlyArray1<'_, u64>,
-    ) -> PyResult<()> {
+    ) -> PyResult<(usize, usize)> {
         let a = self.checked_actions(&actions)?;
         let reset = reset.as_slice().or_value_error()?;
         let seeds = seeds.as_slice().or_value_error()?;
@@ -533,13 +543,14 @@ impl GraspBatch {
     /// ends in it leaves its last observation in `terminal_observations` and starts the next
     /// episode with `seeds[i]` at once (Stable-Baselines3's convention: `was_reset` says
     /// which; the rewards, ends and errors are the step's, the observations, `time`, `seed`
-    /// and `randomized` the new episode's).
+    /// and `randomized` the new episode's). Returns `(copies reset, copies that ended)`, as
+    /// `step`.
     fn step_autoreset(
         &mut self,
         py: Python<'_>,
         actions: PyReadonlyArray2<'_, f64>,
         seeds: PyReadonlyArray1<'_, u64>,
-    ) -> PyResult<()> {
+    ) -> PyResult<(usize, usize)> {
         let a = self.checked_actions(&actions)?;
         let seeds = seeds.as_slice().or_value_error()?;
         self.check_len("seeds", seeds.len())?;

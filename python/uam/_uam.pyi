@@ -279,12 +279,14 @@ class GraspBatch:
         actions: npt.NDArray[np.float64],
         reset: npt.NDArray[np.bool_],
         seeds: npt.NDArray[np.uint64],
-    ) -> None: ...
+    ) -> Tuple[int, int]:
+        """Returns ``(copies reset, copies that ended)``."""
     def step_autoreset(
         self,
         actions: npt.NDArray[np.float64],
         seeds: npt.NDArray[np.uint64],
-    ) -> None: ...
+    ) -> Tuple[int, int]:
+        """Returns ``(copies reset, copies that ended)``."""
     @property
     def num_envs(self) -> int: ...
     @property

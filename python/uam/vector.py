@@ -121,6 +121,8 @@ class VecEnv(VectorEnv):
         self._seeds = np.zeros(self.num_envs, dtype=np.uint64)
         # Copies that ended in the last step: the next step resets them (NEXT_STEP).
         self._autoreset = np.zeros(self.num_envs, dtype=np.bool_)
+        # How many copies ended in the last step (0: `_autoreset` is all False).
+        self._ended = 0
         self._all = np.ones(self.num_envs, dtype=np.bool_)
         self._randomized = b.randomized
         self._randomized_names = b.randomized_names
@@ -177,6 +179,7 @@ class VecEnv(VectorEnv):
             self._draw_seed(i, s)
         self._batch.reset(self._seeds)
         self._autoreset[:] = False
+        self._ended = 0
         infos = {
             "time": self._out(self._time),
             "_time": self._all.copy(),
@@ -199,24 +202,29 @@ class VecEnv(VectorEnv):
                 f"actions: shape {a.shape}, expected (num_envs, 6) = ({self.num_envs}, 6)"
             )
         a = np.ascontiguousarray(a, dtype=np.float64)
-        for i in np.flatnonzero(self._autoreset):
-            self._draw_seed(int(i), None)
-        self._batch.step(a, self._autoreset, self._seeds)
+        # The step's serial part in Python: numpy calls are microseconds each, so the
+        # batch's counts stand in for reductions over its arrays where they can.
+        if self._ended:
+            for i in np.flatnonzero(self._autoreset):
+                self._draw_seed(int(i), None)
+        resets, ended = self._batch.step(a, self._autoreset, self._seeds)
         reset = self._was_reset
         # As Gymnasium's `_add_info`: a key is there when a copy gave it, masked per copy.
         infos: Dict[str, Any] = {"time": self._out(self._time), "_time": self._all.copy()}
-        if not reset.all():
-            stepped = ~reset
+        if resets < self.num_envs:
+            stepped = ~reset if resets else self._all.copy()
             for key, value in self._stepped_info.items():
                 infos[key] = self._out(value)
                 infos["_" + key] = stepped
             infos["stop"] = self._out(self._stop)
             infos["_stop"] = stepped
-        if reset.any():
+        if resets:
             infos["seed"] = np.where(reset, self._seed, 0).astype(np.int64)
             infos["_seed"] = reset.copy()
             self._randomized_info(infos, reset)
-        np.logical_or(self._terminated, self._truncated, out=self._autoreset)
+        if ended or self._ended:
+            np.logical_or(self._terminated, self._truncated, out=self._autoreset)
+        self._ended = ended
         return (
             self._out(self._obs),
             self._out(self._rewards),
