@@ -6,7 +6,8 @@
 Steps per second (copies x vector steps / wall time) on the hover scene with zero residual
 actions, for each engine and number of copies, of:
 
-* ``uam.VecEnv`` on one thread and on one thread per core (``threads=None``);
+* ``uam.VecEnv`` on one thread and on one thread per core (``threads=None``), and the parallel
+  efficiency of the second over the first (its rate over ``threads`` times the one-thread rate);
 * ``uam.sb3.VecEnv`` (Stable-Baselines3's interface, one thread per core), if SB3 is installed;
 * ``gymnasium.vector.SyncVectorEnv`` and ``AsyncVectorEnv`` (one process per copy) over
   ``AerialGraspEnv``.
@@ -87,7 +88,9 @@ def main():
     args = p.parse_args()
     start = time.perf_counter()
     print(f"cores: {os.cpu_count()}, load average before: {os.getloadavg()}")
-    header = ["engine", "copies"] + [label for _, label in KINDS] + ["VecEnv / Async"]
+    header = (
+        ["engine", "copies"] + [label for _, label in KINDS] + ["efficiency", "VecEnv / Async"]
+    )
     print("| " + " | ".join(header) + " |")
     print("|" + "---|" * len(header))
     for engine in args.engines.split(","):
@@ -96,7 +99,9 @@ def main():
             cells = [engine, str(n)] + [
                 "-" if r[k] is None else f"{r[k]:,.0f}" for k, _ in KINDS
             ]
-            cells.append(f"{r['vec'] / r['async']:.1f}x")
+            threads = min(os.cpu_count() or 1, n)
+            cells.append(f"{r['vec'] / (threads * r['vec1']):.0%}" if threads > 1 else "-")
+            cells.append(f"{max(r['vec'], r['vec1']) / r['async']:.1f}x")
             print("| " + " | ".join(cells) + " |", flush=True)
     print(f"load average after: {os.getloadavg()}; wall time {time.perf_counter() - start:.0f} s")
 

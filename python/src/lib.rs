@@ -16,6 +16,7 @@ mod study;
 mod sweep;
 mod types;
 mod vec_env;
+mod vec_step;
 
 use pyo3::prelude::*;
 

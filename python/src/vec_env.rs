@@ -3,9 +3,8 @@
 //! Gymnasium side (spaces, seeding, autoreset) is `uam/vector.py`'s `VecEnv`, and
 //! `AerialGraspEnv` is a batch of one.
 
-use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
-use std::sync::{Arc, Mutex};
-use std::time::{Duration, Instant};
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
 
 use numpy::{
     PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
@@ -18,6 +17,7 @@ use crate::errors::OrValueError;
 use crate::grasp::{ActionMode, GraspCopy, OBSERVATION_LEN, Outcome, STOP_KINDS, Task};
 use crate::randomization::Randomization;
 use crate::scene::Scene;
+use crate::vec_step::Shared;
 
 /// The arrays a step writes (allocated once; a step overwrites them).
 struct Buffers {
@@ -44,7 +44,8 @@ struct Buffers {
 #[pyclass(unsendable, module = "uam._uam")]
 pub(crate) struct GraspBatch {
     task: Task,
-    copies: Vec<GraspCopy>,
+    /// The copies with their inputs and outputs of a step (`vec_step.rs`).
+    shared: Arc<Shared>,
     /// What each copy's last step or reset gave.
     outcomes: Vec<Outcome>,
     /// Whether each copy was reset (not stepped) in the last call.
@@ -53,180 +54,17 @@ pub(crate) struct GraspBatch {
     threads: usize,
     /// The helper threads (`None`: the caller's thread alone).
     pool: Option<rayon::ThreadPool>,
-    /// Steps run on the pool: a helper waiting awake ([`stay_awake`]) stops at the next.
-    steps: Arc<AtomicU64>,
+    /// Whether a helper is running or waiting awake for the next step.
+    awake: Arc<AtomicBool>,
     buffers: Buffers,
     /// The randomized keys recorded, `(name, width)` each, in the columns' order.
     randomized_names: Vec<(&'static str, usize)>,
 }
 
-/// One block's share of the batch's arrays (a contiguous run of copies).
-struct Block<'a> {
-    copies: &'a mut [GraspCopy],
-    outcomes: &'a mut [Outcome],
-    observations: &'a mut [f32],
-    /// Where a copy that ended in an autoresetting step leaves its last observation.
-    terminal: &'a mut [f32],
-    /// Which copies were reset (out).
-    was_reset: &'a mut [bool],
-    actions: &'a [f64],
-    reset: &'a [bool],
-    seeds: &'a [u64],
-}
-
-/// Steps (or, where `reset` says so, resets with `seeds`) the copies of one block; with
-/// `autoreset`, a copy whose step ends its episode leaves its last observation in `terminal`
-/// and starts the next episode with its seed at once.
-fn run_block(task: &Task, autoreset: bool, b: Block<'_>) -> Result<(), String> {
-    for (i, copy) in b.copies.iter_mut().enumerate() {
-        let row = OBSERVATION_LEN * i..OBSERVATION_LEN * (i + 1);
-        let mut was_reset = b.reset[i];
-        if was_reset {
-            copy.reset(b.seeds[i]).map_err(|e| format!("{e:#}"))?;
-            b.outcomes[i] = Outcome {
-                time: copy.time(),
-                stop: -1,
-                ..Outcome::default()
-            };
-        } else {
-            let o = copy.step(task, &b.actions[6 * i..6 * i + 6]);
-            b.outcomes[i] = o;
-            if autoreset && (o.terminated || o.truncated) {
-                copy.write_observation(&mut b.terminal[row.clone()]);
-                copy.reset(b.seeds[i]).map_err(|e| format!("{e:#}"))?;
-                b.outcomes[i].time = copy.time();
-                was_reset = true;
-            }
-        }
-        b.was_reset[i] = was_reset;
-        copy.write_observation(&mut b.observations[row]);
-    }
-    Ok(())
-}
-
-impl<'a> Block<'a> {
-    /// Copies in the block.
-    fn len(&self) -> usize {
-        self.copies.len()
-    }
-
-    /// The block's first `k` copies (all if fewer) as a block of their own; `self` keeps the
-    /// rest.
-    fn split_front(&mut self, k: usize) -> Block<'a> {
-        fn front<'a, T>(s: &mut &'a mut [T], k: usize) -> &'a mut [T] {
-            let (head, tail) = std::mem::take(s).split_at_mut(k);
-            *s = tail;
-            head
-        }
-        fn front_ref<'a, T>(s: &mut &'a [T], k: usize) -> &'a [T] {
-            let (head, tail) = s.split_at(k);
-            *s = tail;
-            head
-        }
-        let k = k.min(self.len());
-        Block {
-            copies: front(&mut self.copies, k),
-            outcomes: front(&mut self.outcomes, k),
-            observations: front(&mut self.observations, k * OBSERVATION_LEN),
-            terminal: front(&mut self.terminal, k * OBSERVATION_LEN),
-            was_reset: front(&mut self.was_reset, k),
-            actions: front_ref(&mut self.actions, k * 6),
-            reset: front_ref(&mut self.reset, k),
-            seeds: front_ref(&mut self.seeds, k),
-        }
-    }
-}
-
-/// The copies of a step not yet claimed by a thread, and the first error of a claim.
-struct Unclaimed<'a> {
-    rest: Block<'a>,
-    error: Option<String>,
-}
-
-/// What the threads of a step share: the copies left to claim.
-struct Claims<'a> {
-    unclaimed: Mutex<Unclaimed<'a>>,
-    threads: usize,
-    /// Helpers inside [`Claims::work`] now.
-    helping: AtomicUsize,
-}
-
-/// How long a thread waits awake, spinning, where it would otherwise sleep: a helper
-/// between steps (rayon's idle loop sleeps after a few microseconds, and a vector step's
-/// serial part in Python is longer), the caller for the helpers' last claims. Waking a
-/// sleeping thread costs tens of microseconds on a virtual machine's idle core, in the
-/// critical path of every step; waiting awake for this long costs at most this much of an
-/// otherwise idle core per step, and yields the core to any other thread that wants it.
-const STAY_AWAKE: Duration = Duration::from_micros(200);
-
-/// Waits awake (spinning, yielding the core to other threads) until `steps` moves past
-/// `seen` or [`STAY_AWAKE`] has passed; run on a helper after each step.
-fn stay_awake(steps: &AtomicU64, seen: u64) {
-    let start = Instant::now();
-    while steps.load(Ordering::Acquire) == seen && start.elapsed() < STAY_AWAKE {
-        for _ in 0..64 {
-            std::hint::spin_loop();
-        }
-        std::thread::yield_now();
-    }
-}
-
-impl<'a> Claims<'a> {
-    /// The next claim: `1 / (2 threads)` of the copies left (at least one), so the first
-    /// claims are large (few hand-offs) and the last ones single copies (the threads end
-    /// together); `None` when every copy is claimed or a claim failed.
-    fn next(&self) -> Option<Block<'a>> {
-        let mut u = self.unclaimed.lock().ok()?;
-        if u.rest.len() == 0 || u.error.is_some() {
-            return None;
-        }
-        let k = u.rest.len().div_ceil(2 * self.threads);
-        Some(u.rest.split_front(k))
-    }
-
-    /// A helper's part of the step: [`Claims::work`], counted in `helping`.
-    fn help(&self, task: &Task, autoreset: bool) {
-        self.helping.fetch_add(1, Ordering::AcqRel);
-        self.work(task, autoreset);
-        self.helping.fetch_sub(1, Ordering::AcqRel);
-    }
-
-    /// Waits awake while a helper still runs a claim (at most [`STAY_AWAKE`]), so the
-    /// caller, done with its own claims, is not put to sleep for the helpers' last ones.
-    fn wait_for_helpers(&self) {
-        let start = Instant::now();
-        while self.helping.load(Ordering::Acquire) > 0 && start.elapsed() < STAY_AWAKE {
-            std::hint::spin_loop();
-        }
-    }
-
-    /// Runs claims until none is left (one thread's part of the step).
-    fn work(&self, task: &Task, autoreset: bool) {
-        while let Some(block) = self.next() {
-            if let Err(e) = run_block(task, autoreset, block) {
-                if let Ok(mut u) = self.unclaimed.lock() {
-                    u.error.get_or_insert(e);
-                }
-            }
-        }
-    }
-
-    /// The first error of a claim.
-    fn into_result(self) -> Result<(), String> {
-        match self.unclaimed.into_inner() {
-            Ok(u) => u.error.map_or(Ok(()), Err),
-            Err(_) => Err("a thread of the step panicked".to_owned()),
-        }
-    }
-}
-
 impl GraspBatch {
-    /// Runs [`run_block`] over every copy, the interpreter released: on the calling thread
-    /// alone, or with the pool's threads beside it, each thread claiming the next copies as
-    /// it comes free (so a thread that wakes late or loses its core to another process does
-    /// less, and no thread waits on a fixed share); then copies the outcomes into the numpy
-    /// arrays. Returns how many copies were reset and how many ended (terminated or
-    /// truncated).
+    /// Writes the inputs into the slots, steps every copy ([`Shared::step`]) with the
+    /// interpreter released, then copies the outputs into the numpy arrays. Returns how many
+    /// copies were reset and how many ended (terminated or truncated).
     fn run(
         &mut self,
         py: Python<'_>,
@@ -235,57 +73,40 @@ impl GraspBatch {
         seeds: &[u64],
         autoreset: bool,
     ) -> PyResult<(usize, usize)> {
-        let obs_array = self.buffers.observations.bind(py);
-        let mut obs = obs_array.readwrite();
-        let observations = obs.as_slice_mut().or_value_error()?;
-        let terminal_array = self.buffers.terminal.bind(py);
-        let mut term = terminal_array.readwrite();
-        let terminal = term.as_slice_mut().or_value_error()?;
-        let task = self.task;
-        let threads = self.threads;
-        let all = Block {
-            copies: &mut self.copies,
-            outcomes: &mut self.outcomes,
-            observations,
-            terminal,
-            was_reset: &mut self.was_reset,
-            actions,
-            reset,
-            seeds,
-        };
-        let (pool, steps) = (&self.pool, &self.steps);
-        let result = py.detach(|| match pool {
-            None => run_block(&task, autoreset, all),
-            Some(pool) => {
-                let claims = Claims {
-                    unclaimed: Mutex::new(Unclaimed {
-                        rest: all,
-                        error: None,
-                    }),
-                    threads,
-                    helping: AtomicUsize::new(0),
-                };
-                let shared = &claims;
-                // Helpers waiting awake since the last step stop waiting.
-                let seen = steps.fetch_add(1, Ordering::AcqRel) + 1;
-                // The caller is one of the threads: `threads - 1` helpers from the pool.
-                pool.in_place_scope(|scope| {
-                    for _ in 1..threads {
-                        scope.spawn(move |_| shared.help(&task, autoreset));
-                    }
-                    shared.work(&task, autoreset);
-                    shared.wait_for_helpers();
-                });
-                for _ in 1..threads {
-                    let steps = Arc::clone(steps);
-                    pool.spawn(move || stay_awake(&steps, seen));
+        let shared = &self.shared;
+        for i in 0..shared.len() {
+            let mut slot = shared.slot(i);
+            slot.action.copy_from_slice(&actions[6 * i..6 * i + 6]);
+            slot.reset = reset[i];
+            slot.seed = seeds[i];
+        }
+        let (task, pool, awake) = (self.task, self.pool.as_ref(), &self.awake);
+        py.detach(|| shared.step(pool, awake, task, autoreset));
+        let mut error = None;
+        {
+            let obs_array = self.buffers.observations.bind(py);
+            let mut obs = obs_array.readwrite();
+            let observations = obs.as_slice_mut().or_value_error()?;
+            let terminal_array = self.buffers.terminal.bind(py);
+            let mut term = terminal_array.readwrite();
+            let terminal = term.as_slice_mut().or_value_error()?;
+            for i in 0..shared.len() {
+                let mut slot = shared.slot(i);
+                let row = OBSERVATION_LEN * i..OBSERVATION_LEN * (i + 1);
+                observations[row.clone()].copy_from_slice(&slot.observation);
+                if slot.ended_here {
+                    terminal[row].copy_from_slice(&slot.terminal);
                 }
-                claims.into_result()
+                self.outcomes[i] = slot.outcome;
+                self.was_reset[i] = slot.was_reset;
+                if error.is_none() {
+                    error = slot.error.take();
+                }
             }
-        });
-        drop(obs);
-        drop(term);
-        result.map_err(PyRuntimeError::new_err)?;
+        }
+        if let Some(e) = error {
+            return Err(PyRuntimeError::new_err(e));
+        }
         self.scatter(py)?;
         let resets = self.was_reset.iter().filter(|&&r| r).count();
         let ended = self
@@ -329,13 +150,8 @@ impl GraspBatch {
         {
             let bound = b.seed.bind(py);
             let mut w = bound.readwrite();
-            for (slot, c) in w
-                .as_slice_mut()
-                .or_value_error()?
-                .iter_mut()
-                .zip(&self.copies)
-            {
-                *slot = c.seed();
+            for (i, seed) in w.as_slice_mut().or_value_error()?.iter_mut().enumerate() {
+                *seed = self.shared.slot(i).copy.seed();
             }
         }
         let width: usize = self.randomized_names.iter().map(|n| n.1).sum();
@@ -343,8 +159,8 @@ impl GraspBatch {
             let bound = b.randomized.bind(py);
             let mut w = bound.readwrite();
             let s = w.as_slice_mut().or_value_error()?;
-            for (row, c) in s.chunks_mut(width).zip(&self.copies) {
-                row.copy_from_slice(c.draws());
+            for (i, row) in s.chunks_mut(width).enumerate() {
+                row.copy_from_slice(self.shared.slot(i).copy.draws());
             }
         }
         Ok(())
@@ -352,7 +168,7 @@ impl GraspBatch {
 
     /// `actions` as a slice: shape `(num_envs, 6)`, C order, finite.
     fn checked_actions<'a>(&self, actions: &'a PyReadonlyArray2<'_, f64>) -> PyResult<&'a [f64]> {
-        let n = self.copies.len();
+        let n = self.shared.len();
         let shape = actions.shape();
         if shape != [n, 6] {
             return Err(PyValueError::new_err(format!(
@@ -375,20 +191,21 @@ impl GraspBatch {
 
     /// Every copy to be stepped (not reset) is still running.
     fn check_running(&self, reset: &[bool]) -> PyResult<()> {
-        if let Some(i) = (0..self.copies.len()).find(|&i| !reset[i] && self.copies[i].is_over()) {
+        let shared = &self.shared;
+        if let Some(i) = (0..shared.len()).find(|&i| !reset[i] && shared.slot(i).copy.is_over()) {
             return Err(PyRuntimeError::new_err(format!(
                 "copy {i}: the episode is over ({}); reset it",
-                self.copies[i].stop_reason()
+                shared.slot(i).copy.stop_reason()
             )));
         }
         Ok(())
     }
 
     fn check_len(&self, what: &str, n: usize) -> PyResult<()> {
-        if n != self.copies.len() {
+        if n != self.shared.len() {
             return Err(PyValueError::new_err(format!(
                 "{what}: {n} values, expected num_envs = {}",
-                self.copies.len()
+                self.shared.len()
             )));
         }
         Ok(())
@@ -486,18 +303,19 @@ impl GraspBatch {
             terminal: PyArray2::zeros(py, [n, OBSERVATION_LEN], false).unbind(),
             randomized: PyArray2::zeros(py, [n, width], false).unbind(),
         };
+        let task = Task {
+            mode,
+            residual_scale,
+            position_weight,
+            attitude_weight,
+            saturation_penalty,
+            hold_bonus,
+        };
         let batch = Self {
-            task: Task {
-                mode,
-                residual_scale,
-                position_weight,
-                attitude_weight,
-                saturation_penalty,
-                hold_bonus,
-            },
+            task,
             threads,
-            steps: Arc::new(AtomicU64::new(0)),
-            copies,
+            shared: Shared::new(copies, threads, task),
+            awake: Arc::new(AtomicBool::new(false)),
             outcomes: vec![Outcome::default(); n],
             was_reset: vec![false; n],
             pool,
@@ -512,7 +330,7 @@ impl GraspBatch {
     fn reset(&mut self, py: Python<'_>, seeds: PyReadonlyArray1<'_, u64>) -> PyResult<()> {
         let seeds = seeds.as_slice().or_value_error()?;
         self.check_len("seeds", seeds.len())?;
-        let n = self.copies.len();
+        let n = self.shared.len();
         let actions = vec![0.0; 6 * n];
         let reset = vec![true; n];
         self.run(py, &actions, &reset, seeds, false).map(|_| ())
@@ -554,7 +372,7 @@ impl GraspBatch {
         let a = self.checked_actions(&actions)?;
         let seeds = seeds.as_slice().or_value_error()?;
         self.check_len("seeds", seeds.len())?;
-        let reset = vec![false; self.copies.len()];
+        let reset = vec![false; self.shared.len()];
         self.check_running(&reset)?;
         self.run(py, a, &reset, seeds, true)
     }
@@ -562,7 +380,7 @@ impl GraspBatch {
     /// Copies in the batch.
     #[getter]
     fn num_envs(&self) -> usize {
-        self.copies.len()
+        self.shared.len()
     }
 
     /// Threads a step runs on.
@@ -573,10 +391,10 @@ impl GraspBatch {
 
     /// Why copy `i`'s episode ended (empty while running).
     fn stop_reason(&self, i: usize) -> PyResult<String> {
-        self.copies
-            .get(i)
-            .map(|c| c.stop_reason().to_owned())
-            .ok_or_else(|| PyValueError::new_err(format!("copy {i}: out of range")))
+        if i >= self.shared.len() {
+            return Err(PyValueError::new_err(format!("copy {i}: out of range")));
+        }
+        Ok(self.shared.slot(i).copy.stop_reason().to_owned())
     }
 
     /// The names of the stop codes 0.. in `stop` (-1: running).
