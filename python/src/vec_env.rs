@@ -1,5 +1,6 @@
 //! `uam._uam.GraspBatch`: `num_envs` copies of the grasp task (`grasp.rs`) stepped together
-//! with the interpreter released, on a rayon pool, into numpy arrays allocated once. The
+//! with the interpreter released, on the calling thread and a rayon pool's helpers
+//! (`vec_step.rs`), into numpy arrays allocated once. The
 //! Gymnasium side (spaces, seeding, autoreset) is `uam/vector.py`'s `VecEnv`, and
 //! `AerialGraspEnv` is a batch of one.
 
