@@ -1,9 +1,11 @@
 //! `uam._uam.GraspBatch`: `num_envs` copies of the grasp task (`grasp.rs`) stepped together
-//! with the interpreter released, on a rayon pool, into numpy arrays allocated once. The
+//! with the interpreter released, on the calling thread and a rayon pool's helpers
+//! (`vec_step.rs`), into numpy arrays allocated once. The
 //! Gymnasium side (spaces, seeding, autoreset) is `uam/vector.py`'s `VecEnv`, and
 //! `AerialGraspEnv` is a batch of one.
 
 use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
 
 use numpy::{
     PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
@@ -11,12 +13,12 @@ use numpy::{
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rayon::prelude::*;
 
 use crate::errors::OrValueError;
 use crate::grasp::{ActionMode, GraspCopy, OBSERVATION_LEN, Outcome, STOP_KINDS, Task};
 use crate::randomization::Randomization;
 use crate::scene::Scene;
+use crate::vec_step::Shared;
 
 /// The arrays a step writes (allocated once; a step overwrites them).
 struct Buffers {
@@ -43,67 +45,27 @@ struct Buffers {
 #[pyclass(unsendable, module = "uam._uam")]
 pub(crate) struct GraspBatch {
     task: Task,
-    copies: Vec<GraspCopy>,
+    /// The copies with their inputs and outputs of a step (`vec_step.rs`).
+    shared: Arc<Shared>,
     /// What each copy's last step or reset gave.
     outcomes: Vec<Outcome>,
     /// Whether each copy was reset (not stepped) in the last call.
     was_reset: Vec<bool>,
-    /// `None`: one thread, the caller's.
+    /// Threads a step runs on: the caller's and `threads - 1` of the pool.
+    threads: usize,
+    /// The helper threads (`None`: the caller's thread alone).
     pool: Option<rayon::ThreadPool>,
-    /// Copies per task on the pool (contiguous blocks, one per thread).
-    chunk: usize,
+    /// Whether a helper is running or waiting awake for the next step.
+    awake: Arc<AtomicBool>,
     buffers: Buffers,
     /// The randomized keys recorded, `(name, width)` each, in the columns' order.
     randomized_names: Vec<(&'static str, usize)>,
 }
 
-/// One block's share of the batch's arrays (a contiguous run of copies).
-struct Block<'a> {
-    copies: &'a mut [GraspCopy],
-    outcomes: &'a mut [Outcome],
-    observations: &'a mut [f32],
-    /// Where a copy that ended in an autoresetting step leaves its last observation.
-    terminal: &'a mut [f32],
-    /// Which copies were reset (out).
-    was_reset: &'a mut [bool],
-    actions: &'a [f64],
-    reset: &'a [bool],
-    seeds: &'a [u64],
-}
-
-/// Steps (or, where `reset` says so, resets with `seeds`) the copies of one block; with
-/// `autoreset`, a copy whose step ends its episode leaves its last observation in `terminal`
-/// and starts the next episode with its seed at once.
-fn run_block(task: &Task, autoreset: bool, b: Block<'_>) -> Result<(), String> {
-    for (i, copy) in b.copies.iter_mut().enumerate() {
-        let row = OBSERVATION_LEN * i..OBSERVATION_LEN * (i + 1);
-        let mut was_reset = b.reset[i];
-        if was_reset {
-            copy.reset(b.seeds[i]).map_err(|e| format!("{e:#}"))?;
-            b.outcomes[i] = Outcome {
-                time: copy.time(),
-                stop: -1,
-                ..Outcome::default()
-            };
-        } else {
-            let o = copy.step(task, &b.actions[6 * i..6 * i + 6]);
-            b.outcomes[i] = o;
-            if autoreset && (o.terminated || o.truncated) {
-                copy.write_observation(&mut b.terminal[row.clone()]);
-                copy.reset(b.seeds[i]).map_err(|e| format!("{e:#}"))?;
-                b.outcomes[i].time = copy.time();
-                was_reset = true;
-            }
-        }
-        b.was_reset[i] = was_reset;
-        copy.write_observation(&mut b.observations[row]);
-    }
-    Ok(())
-}
-
 impl GraspBatch {
-    /// Runs [`run_block`] over every copy, on the pool if there is one, the interpreter
-    /// released; then copies the outcomes into the numpy arrays.
+    /// Writes the inputs into the slots, steps every copy ([`Shared::step`]) with the
+    /// interpreter released, then copies the outputs into the numpy arrays. Returns how many
+    /// copies were reset and how many ended (terminated or truncated).
     fn run(
         &mut self,
         py: Python<'_>,
@@ -111,65 +73,49 @@ impl GraspBatch {
         reset: &[bool],
         seeds: &[u64],
         autoreset: bool,
-    ) -> PyResult<()> {
-        let obs_array = self.buffers.observations.bind(py);
-        let mut obs = obs_array.readwrite();
-        let observations = obs.as_slice_mut().or_value_error()?;
-        let terminal_array = self.buffers.terminal.bind(py);
-        let mut term = terminal_array.readwrite();
-        let terminal = term.as_slice_mut().or_value_error()?;
-        let (task, chunk) = (self.task, self.chunk);
-        let copies = &mut self.copies;
-        let outcomes = &mut self.outcomes;
-        let was_reset = &mut self.was_reset;
-        let pool = &self.pool;
-        let result = py.detach(|| match pool {
-            None => run_block(
-                &task,
-                autoreset,
-                Block {
-                    copies,
-                    outcomes,
-                    observations,
-                    terminal,
-                    was_reset,
-                    actions,
-                    reset,
-                    seeds,
-                },
-            ),
-            Some(pool) => pool.install(|| {
-                copies
-                    .par_chunks_mut(chunk)
-                    .zip(outcomes.par_chunks_mut(chunk))
-                    .zip(observations.par_chunks_mut(chunk * OBSERVATION_LEN))
-                    .zip(terminal.par_chunks_mut(chunk * OBSERVATION_LEN))
-                    .zip(was_reset.par_chunks_mut(chunk))
-                    .zip(actions.par_chunks(chunk * 6))
-                    .zip(reset.par_chunks(chunk))
-                    .zip(seeds.par_chunks(chunk))
-                    .try_for_each(|(((((((c, o), ob), t), w), a), r), s)| {
-                        run_block(
-                            &task,
-                            autoreset,
-                            Block {
-                                copies: c,
-                                outcomes: o,
-                                observations: ob,
-                                terminal: t,
-                                was_reset: w,
-                                actions: a,
-                                reset: r,
-                                seeds: s,
-                            },
-                        )
-                    })
-            }),
-        });
-        drop(obs);
-        drop(term);
-        result.map_err(PyRuntimeError::new_err)?;
-        self.scatter(py)
+    ) -> PyResult<(usize, usize)> {
+        let shared = &self.shared;
+        for i in 0..shared.len() {
+            let mut slot = shared.slot(i);
+            slot.action.copy_from_slice(&actions[6 * i..6 * i + 6]);
+            slot.reset = reset[i];
+            slot.seed = seeds[i];
+        }
+        let (task, pool, awake) = (self.task, self.pool.as_ref(), &self.awake);
+        py.detach(|| shared.step(pool, awake, task, autoreset));
+        let mut error = None;
+        {
+            let obs_array = self.buffers.observations.bind(py);
+            let mut obs = obs_array.readwrite();
+            let observations = obs.as_slice_mut().or_value_error()?;
+            let terminal_array = self.buffers.terminal.bind(py);
+            let mut term = terminal_array.readwrite();
+            let terminal = term.as_slice_mut().or_value_error()?;
+            for i in 0..shared.len() {
+                let mut slot = shared.slot(i);
+                let row = OBSERVATION_LEN * i..OBSERVATION_LEN * (i + 1);
+                observations[row.clone()].copy_from_slice(&slot.observation);
+                if slot.ended_here {
+                    terminal[row].copy_from_slice(&slot.terminal);
+                }
+                self.outcomes[i] = slot.outcome;
+                self.was_reset[i] = slot.was_reset;
+                if error.is_none() {
+                    error = slot.error.take();
+                }
+            }
+        }
+        if let Some(e) = error {
+            return Err(PyRuntimeError::new_err(e));
+        }
+        self.scatter(py)?;
+        let resets = self.was_reset.iter().filter(|&&r| r).count();
+        let ended = self
+            .outcomes
+            .iter()
+            .filter(|o| o.terminated || o.truncated)
+            .count();
+        Ok((resets, ended))
     }
 
     /// The outcomes into the numpy arrays.
@@ -205,13 +151,8 @@ impl GraspBatch {
         {
             let bound = b.seed.bind(py);
             let mut w = bound.readwrite();
-            for (slot, c) in w
-                .as_slice_mut()
-                .or_value_error()?
-                .iter_mut()
-                .zip(&self.copies)
-            {
-                *slot = c.seed();
+            for (i, seed) in w.as_slice_mut().or_value_error()?.iter_mut().enumerate() {
+                *seed = self.shared.slot(i).copy.seed();
             }
         }
         let width: usize = self.randomized_names.iter().map(|n| n.1).sum();
@@ -219,8 +160,8 @@ impl GraspBatch {
             let bound = b.randomized.bind(py);
             let mut w = bound.readwrite();
             let s = w.as_slice_mut().or_value_error()?;
-            for (row, c) in s.chunks_mut(width).zip(&self.copies) {
-                row.copy_from_slice(c.draws());
+            for (i, row) in s.chunks_mut(width).enumerate() {
+                row.copy_from_slice(self.shared.slot(i).copy.draws());
             }
         }
         Ok(())
@@ -228,7 +169,7 @@ impl GraspBatch {
 
     /// `actions` as a slice: shape `(num_envs, 6)`, C order, finite.
     fn checked_actions<'a>(&self, actions: &'a PyReadonlyArray2<'_, f64>) -> PyResult<&'a [f64]> {
-        let n = self.copies.len();
+        let n = self.shared.len();
         let shape = actions.shape();
         if shape != [n, 6] {
             return Err(PyValueError::new_err(format!(
@@ -251,20 +192,21 @@ impl GraspBatch {
 
     /// Every copy to be stepped (not reset) is still running.
     fn check_running(&self, reset: &[bool]) -> PyResult<()> {
-        if let Some(i) = (0..self.copies.len()).find(|&i| !reset[i] && self.copies[i].is_over()) {
+        let shared = &self.shared;
+        if let Some(i) = (0..shared.len()).find(|&i| !reset[i] && shared.slot(i).copy.is_over()) {
             return Err(PyRuntimeError::new_err(format!(
                 "copy {i}: the episode is over ({}); reset it",
-                self.copies[i].stop_reason()
+                shared.slot(i).copy.stop_reason()
             )));
         }
         Ok(())
     }
 
     fn check_len(&self, what: &str, n: usize) -> PyResult<()> {
-        if n != self.copies.len() {
+        if n != self.shared.len() {
             return Err(PyValueError::new_err(format!(
                 "{what}: {n} values, expected num_envs = {}",
-                self.copies.len()
+                self.shared.len()
             )));
         }
         Ok(())
@@ -320,7 +262,7 @@ impl GraspBatch {
         let pool = if threads > 1 {
             Some(
                 rayon::ThreadPoolBuilder::new()
-                    .num_threads(threads)
+                    .num_threads(threads - 1)
                     .thread_name(|i| format!("uam-vecenv-{i}"))
                     .build()
                     .or_value_error()?,
@@ -359,17 +301,19 @@ impl GraspBatch {
             terminal: PyArray2::zeros(py, [n, OBSERVATION_LEN], false).unbind(),
             randomized: PyArray2::zeros(py, [n, width], false).unbind(),
         };
+        let task = Task {
+            mode,
+            residual_scale,
+            position_weight,
+            attitude_weight,
+            saturation_penalty,
+            hold_bonus,
+        };
         let batch = Self {
-            task: Task {
-                mode,
-                residual_scale,
-                position_weight,
-                attitude_weight,
-                saturation_penalty,
-                hold_bonus,
-            },
-            chunk: n.div_ceil(threads),
-            copies,
+            task,
+            threads,
+            shared: Shared::new(copies, threads, task),
+            awake: Arc::new(AtomicBool::new(false)),
             outcomes: vec![Outcome::default(); n],
             was_reset: vec![false; n],
             pool,
@@ -384,22 +328,24 @@ impl GraspBatch {
     fn reset(&mut self, py: Python<'_>, seeds: PyReadonlyArray1<'_, u64>) -> PyResult<()> {
         let seeds = seeds.as_slice().or_value_error()?;
         self.check_len("seeds", seeds.len())?;
-        let n = self.copies.len();
+        let n = self.shared.len();
         let actions = vec![0.0; 6 * n];
         let reset = vec![true; n];
-        self.run(py, &actions, &reset, seeds, false)
+        self.run(py, &actions, &reset, seeds, false).map(|_| ())
     }
 
     /// One control period of every copy with `actions` (`(num_envs, 6)` float64, C order,
     /// finite; each clipped to [-1, 1]), except the copies where `reset` is true: those start
     /// a new episode with `seeds[i]` instead (their action is ignored, their reward 0).
+    /// Returns `(copies reset, copies that ended)` (the counts of `was_reset` and of
+    /// `terminated | truncated`).
     fn step(
         &mut self,
         py: Python<'_>,
         actions: PyReadonlyArray2<'_, f64>,
         reset: PyReadonlyArray1<'_, bool>,
         seeds: PyReadonlyArray1<'_, u64>,
-    ) -> PyResult<()> {
+    ) -> PyResult<(usize, usize)> {
         let a = self.checked_actions(&actions)?;
         let reset = reset.as_slice().or_value_error()?;
         let seeds = seeds.as_slice().or_value_error()?;
@@ -413,17 +359,18 @@ impl GraspBatch {
     /// ends in it leaves its last observation in `terminal_observations` and starts the next
     /// episode with `seeds[i]` at once (Stable-Baselines3's convention: `was_reset` says
     /// which; the rewards, ends and errors are the step's, the observations, `time`, `seed`
-    /// and `randomized` the new episode's).
+    /// and `randomized` the new episode's). Returns `(copies reset, copies that ended)`, as
+    /// `step`.
     fn step_autoreset(
         &mut self,
         py: Python<'_>,
         actions: PyReadonlyArray2<'_, f64>,
         seeds: PyReadonlyArray1<'_, u64>,
-    ) -> PyResult<()> {
+    ) -> PyResult<(usize, usize)> {
         let a = self.checked_actions(&actions)?;
         let seeds = seeds.as_slice().or_value_error()?;
         self.check_len("seeds", seeds.len())?;
-        let reset = vec![false; self.copies.len()];
+        let reset = vec![false; self.shared.len()];
         self.check_running(&reset)?;
         self.run(py, a, &reset, seeds, true)
     }
@@ -431,21 +378,21 @@ impl GraspBatch {
     /// Copies in the batch.
     #[getter]
     fn num_envs(&self) -> usize {
-        self.copies.len()
+        self.shared.len()
     }
 
     /// Threads a step runs on.
     #[getter]
     fn threads(&self) -> usize {
-        self.pool.as_ref().map_or(1, |p| p.current_num_threads())
+        self.threads
     }
 
     /// Why copy `i`'s episode ended (empty while running).
     fn stop_reason(&self, i: usize) -> PyResult<String> {
-        self.copies
-            .get(i)
-            .map(|c| c.stop_reason().to_owned())
-            .ok_or_else(|| PyValueError::new_err(format!("copy {i}: out of range")))
+        if i >= self.shared.len() {
+            return Err(PyValueError::new_err(format!("copy {i}: out of range")));
+        }
+        Ok(self.shared.slot(i).copy.stop_reason().to_owned())
     }
 
     /// The names of the stop codes 0.. in `stop` (-1: running).
