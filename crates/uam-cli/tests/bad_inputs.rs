@@ -41,6 +41,7 @@ const PICK: Option<&str> = Some("scenes/pick_and_place_calm.toml");
 const PAPER: Option<&str> = Some("scenes/paper.toml");
 const ONBOARD: Option<&str> = Some("scenes/onboard.toml");
 const CIRCLE: Option<&str> = Some("scenes/circle.toml");
+const PUSH: Option<&str> = Some("scenes/push.toml");
 
 /// A scene row: `scene` edited by `edits`, run, refused with exit 2 saying `says`.
 const fn bad(
@@ -261,6 +262,79 @@ const CASES: &[Case] = &[
         PAPER,
         &[("estimator.horizon", Some("0.25"))],
         "estimator: is read only with sensing = \"onboard\"",
+    ),
+    // the contact task ([force], [force_sensor], [controller.force])
+    bad(
+        "force_set_point_zero",
+        PUSH,
+        &[("force.set_point", Some("0.0"))],
+        "force.set_point: 0 N must be in (0, 100]",
+    ),
+    bad(
+        "force_normal_zero",
+        PUSH,
+        &[("force.normal", Some("[0.0, 0.0, 0.0]"))],
+        "force.normal",
+    ),
+    bad(
+        "force_start_after_duration",
+        PUSH,
+        &[("force.start", Some("20.0"))],
+        "force.start: 20 s must be in [0, duration = 15 s)",
+    ),
+    bad(
+        "force_end_before_start",
+        PUSH,
+        &[("force.end", Some("2.0"))],
+        "force.end: 2 s must be after start (3 s)",
+    ),
+    bad(
+        "force_hold_outside",
+        PUSH,
+        &[("force.hold", Some("[1.0, 12.0]"))],
+        "force.hold: [1, 12] s must be an interval inside [start, end] = [3, 12] s",
+    ),
+    bad(
+        "force_on_the_analytic_engine",
+        PUSH,
+        &[("engine", Some("\"analytic\""))],
+        "force: a contact task needs engine = \"rapier\": the analytic engine has no contacts",
+    ),
+    bad(
+        "force_sensor_without_task",
+        HOVER,
+        &[("force_sensor.noise_std", Some("0.1"))],
+        "force_sensor: a wrist force sensor needs a contact task ([force])",
+    ),
+    bad(
+        "force_sensor_noise_negative",
+        PUSH,
+        &[("force_sensor.noise_std", Some("-0.1"))],
+        "force_sensor.noise_std: -0.1 must be finite and >= 0",
+    ),
+    bad(
+        "force_sensor_rate_too_fast",
+        PUSH,
+        &[("force_sensor.rate", Some("2000.0"))],
+        "force_sensor.rate",
+    ),
+    bad(
+        "force_sensor_latency_too_long",
+        PUSH,
+        &[("force_sensor.latency", Some("20.0"))],
+        "force_sensor.latency",
+    ),
+    bad(
+        "force_admittance_damping_zero",
+        PUSH,
+        &[("controller.force.damping", Some("0.0"))],
+        "controller.force.damping: 0 must be finite and > 0",
+    ),
+    bad(
+        "force_unknown_key",
+        PUSH,
+        &[("force.stiffness", Some("100.0"))],
+        "stiffness",
     ),
     // actuators, command_delay (actuator dynamics)
     bad(

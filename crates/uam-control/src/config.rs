@@ -151,6 +151,12 @@ pub struct ControllerConfig {
     /// Attitude reference generation.
     #[serde(default)]
     pub attitude: AttitudeConfig,
+    /// The force loop's admittance (read only where the scene has a contact task, `[force]`).
+    #[serde(
+        default,
+        skip_serializing_if = "crate::force_control::AdmittanceConfig::is_default"
+    )]
+    pub force: crate::force_control::AdmittanceConfig,
 }
 
 impl ControllerConfig {
@@ -162,6 +168,7 @@ impl ControllerConfig {
             fuzzy: FuzzyGains::default(),
             pd: None,
             attitude: AttitudeConfig::default(),
+            force: Default::default(),
         }
     }
 
@@ -183,6 +190,7 @@ impl ControllerConfig {
             non_negative("pd.kp", &pd.kp)?;
             non_negative("pd.kd", &pd.kd)?;
         }
+        self.force.validate()?;
         let a = &self.attitude;
         if !(a.max_tilt.is_finite() && a.max_tilt > 0.0 && a.max_tilt < 1.4) {
             return Err(invalid(

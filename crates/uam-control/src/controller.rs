@@ -23,6 +23,7 @@ use crate::allocation::Allocator;
 use crate::attitude::{CommandFilter, desired_attitude};
 use crate::config::{ControllerConfig, ControllerKind, FuzzyGains, PdGains};
 use crate::error::ControlError;
+use crate::force_control::Admittance;
 use crate::fuzzy;
 use crate::observer::Observer;
 use crate::task_space::{self, TaskSpaceLaw};
@@ -51,6 +52,8 @@ pub struct DobController {
     kind: ControllerKind,
     outer: OuterLoop,
     task: Option<TaskSpaceLaw>,
+    /// The force loop of a contact task ([`DobController::with_force_task`]).
+    force: Option<Admittance>,
     observer: Observer,
     allocator: Allocator,
     nominal: Vector8,
@@ -59,6 +62,8 @@ pub struct DobController {
     filters: [CommandFilter; 2],
     applied: Vector8,
     started: bool,
+    admittance: crate::force_control::AdmittanceConfig,
+    dt: f64,
 }
 
 impl DobController {
@@ -77,6 +82,7 @@ impl DobController {
             });
         }
         let robot = robot.shared();
+        let admittance = config.force;
         let nominal = config.observer.nominal_for(&robot);
         let bandwidth = Vector8::from_column_slice(&config.observer.bandwidth);
         let outer = match config.kind {
@@ -99,6 +105,7 @@ impl DobController {
             kind: config.kind,
             outer,
             task,
+            force: None,
             observer: Observer::new(config.observer.q_filter, bandwidth, nominal, dt),
             allocator: Allocator::new(&robot),
             nominal,
@@ -107,7 +114,17 @@ impl DobController {
             filters: [filter; 2],
             applied: Vector8::zeros(),
             started: false,
+            admittance,
+            dt,
         })
+    }
+
+    /// The controller with the force loop of `task` (valid) on top of its outer loops
+    /// ([`crate::force_control`]): the reference shifted along the task's normal by the
+    /// admittance of `[controller.force]`, from the measurement's wrist force.
+    pub fn with_force_task(mut self, task: uam_model::force_task::ForceTask) -> Self {
+        self.force = Some(Admittance::new(self.admittance, task, self.dt));
+        self
     }
 
     /// Nominal inertias M_n.
@@ -128,9 +145,15 @@ impl Controller for DobController {
         }
         self.applied = Vector8::zeros();
         self.started = false;
+        if let Some(f) = &mut self.force {
+            f.reset();
+        }
     }
 
     fn step(&mut self, m: &Measurement, r: &Reference) -> ControlOutput {
+        // A contact task's force loop shifts the reference along its normal.
+        let shifted = self.force.as_mut().map(|f| f.shift(m, r));
+        let r = shifted.as_ref().unwrap_or(r);
         // The measured attitude's trigonometry, evaluated once for everything below.
         let attitude = m.attitude();
         let rb = attitude.rotation();

@@ -22,6 +22,7 @@ pub mod attitude;
 pub mod config;
 pub mod controller;
 pub mod error;
+pub mod force_control;
 pub mod fuzzy;
 pub mod observer;
 pub mod observer_ramp;

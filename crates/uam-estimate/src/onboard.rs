@@ -186,6 +186,7 @@ impl StateEstimator for OnboardEstimator {
             specific_force: readings.imu.accel - n.accel_bias,
             joint_positions,
             joint_velocities,
+            wrist_force: Vector3::zeros(),
         }
     }
 

@@ -29,6 +29,10 @@ pub struct Measurement {
     pub joint_positions: Vector2<f64>,
     /// Joint encoder rates (rad/s).
     pub joint_velocities: Vector2<f64>,
+    /// The wrist force sensor's reading: the contact force on the tool (N, world frame;
+    /// [`crate::onboard::force_sensor`]); zero where the run has no force sensor. Not one of
+    /// [`MEASURED`].
+    pub wrist_force: Vector3<f64>,
 }
 
 /// Names of the measured signals in the order of [`Measurement::signals`] (units: m, rad,
@@ -76,7 +80,7 @@ impl Measurement {
         out
     }
 
-    /// The inverse of [`Measurement::signals`].
+    /// The inverse of [`Measurement::signals`] (the wrist force, not a signal, is zero).
     pub fn from_signals(time: f64, s: &[f64; 19]) -> Self {
         let v3 = |i: usize| Vector3::new(s[i], s[i + 1], s[i + 2]);
         Self {
@@ -88,6 +92,7 @@ impl Measurement {
             specific_force: v3(12),
             joint_positions: Vector2::new(s[15], s[16]),
             joint_velocities: Vector2::new(s[17], s[18]),
+            wrist_force: Vector3::zeros(),
         }
     }
 

@@ -15,6 +15,7 @@
 //!   torques that lag their commands, a command delay of whole periods), used only where a
 //!   scene asks for them;
 //! - [`wind`]: Eq. 35-37 with a seeded gust process;
+//! - [`force_task`]: a contact task (push with a set normal force over a window);
 //! - [`forces`]: the generalized forces of the inputs, the rotors' gyroscopic torque and
 //!   external forces (the plant's force model);
 //! - [`sensors`] and [`plant`]: the noisy sensors and the RK4-integrated analytic plant;
@@ -41,6 +42,7 @@ pub mod dynamics;
 pub mod error;
 pub mod estimation_error;
 pub mod fixed_len;
+pub mod force_task;
 pub mod forces;
 pub mod input;
 pub mod interface;

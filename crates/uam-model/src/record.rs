@@ -83,6 +83,23 @@ pub struct Frame {
     /// else `None` (the thrusts follow their commands at once); `None` also before the first
     /// control period.
     pub rotor_speeds: Option<RotorSpeeds>,
+    /// The contact task's forces where the scene has one (`[force]`), else `None`.
+    pub force: Option<ForceFrame>,
+}
+
+/// The forces of a contact task at one logged time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ForceFrame {
+    /// The engine's true contact force on the tool (N, world).
+    pub true_force: Vector3<f64>,
+    /// The wrist force sensor's reading (N, world).
+    pub measured: Vector3<f64>,
+    /// The normal force to hold now (N): the set point while the force loop is on, else 0.
+    pub set_point: f64,
+    /// The true normal force (N): the true force against the push direction.
+    pub true_normal: f64,
+    /// The measured normal force (N).
+    pub measured_normal: f64,
 }
 
 /// The four rotors' speeds (rad/s, rotors 1..4) under actuator dynamics.

@@ -123,6 +123,7 @@ impl Sensors {
             specific_force: self.v3(specific),
             joint_positions: Vector2::new(q[6] + self.n(), q[7] + self.n()),
             joint_velocities: Vector2::new(s.qd[6] + self.n(), s.qd[7] + self.n()),
+            wrist_force: Vector3::zeros(),
         }
     }
 }

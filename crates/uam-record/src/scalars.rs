@@ -324,6 +324,7 @@ mod tests {
                 commanded: [1.0, 2.0, 3.0, 4.0],
                 actual: [5.0, 6.0, 7.0, 8.0],
             }),
+            force: None,
         }
     }
 
@@ -349,6 +350,7 @@ mod tests {
         let paper = Frame {
             onboard: None,
             rotor_speeds: None,
+            force: None,
             ..f
         };
         assert!(estimate_values(&paper).is_none());

@@ -44,6 +44,7 @@ fn frame(robot: &RobotModel, k: usize) -> Frame {
         measured: Default::default(),
         onboard: None,
         rotor_speeds: None,
+        force: None,
     }
 }
 

@@ -58,6 +58,7 @@ fn flight(robot: &RobotModel, seconds: f64) -> Vec<Frame> {
                 measured: Default::default(),
                 onboard: None,
                 rotor_speeds: None,
+                force: None,
             }
         })
         .collect()

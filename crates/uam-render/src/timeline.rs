@@ -262,6 +262,7 @@ fn interpolate(a: &Frame, b: &Frame, s: f64, time: f64) -> Frame {
         measured: near.measured,
         onboard: near.onboard,
         rotor_speeds: near.rotor_speeds,
+        force: near.force,
     }
 }
 
@@ -303,6 +304,7 @@ mod tests {
             measured: Default::default(),
             onboard: None,
             rotor_speeds: None,
+            force: None,
         }
     }
 

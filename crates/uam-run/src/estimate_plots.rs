@@ -180,6 +180,7 @@ mod tests {
             rotor_speeds: false,
             onboard: true,
             disturbance: false,
+            force: false,
         });
         for n in &c {
             assert!(all.contains(n), "{n}");

@@ -130,6 +130,7 @@ pub fn run_into(
                 rotor_speeds: p.scene.actuators.is_dynamic(),
                 onboard,
                 disturbance: p.scene.outputs.disturbance,
+                force: p.scene.force.is_some(),
             },
         )?),
         extra,

@@ -18,7 +18,7 @@ use uam_model::{RobotModel, Vector8};
 use uam_sim::environment::{layout, payload_target};
 use uam_sim::episode::{Episode, EpisodeParts};
 use uam_sim::robot_world::FingerMode;
-use uam_sim::run_types::{RunConfig, RunObserver, RunOutput};
+use uam_sim::run_types::{ForceSetup, RunConfig, RunObserver, RunOutput};
 use uam_sim::runner::run;
 use uam_sim::sensing::{Onboard, Sensing};
 use uam_sim::{ActuatedPlant, ActuatorModel, AnalyticEngine, Plant, RapierPlant, RapierSetup};
@@ -389,8 +389,14 @@ pub fn build_with(
     } else {
         engine
     };
-    let controller = DobController::new(nominal, &p.controller, s.control_dt())
+    let mut controller = DobController::new(nominal, &p.controller, s.control_dt())
         .map_err(|e| anyhow!("controller: {e}"))?;
+    // A contact task needs contacts: checked again here for an `--engine` override.
+    s.validate_force()
+        .map_err(|e| anyhow!("{}: {}", e.field, e.message))?;
+    if let Some(task) = s.force {
+        controller = controller.with_force_task(task);
+    }
     let sensing: Sensing = match s.sensing {
         SensingKind::Paper => Sensors::new(s.noise, robot.gravity, s.seed)
             .map_err(|e| anyhow!("noise: {e}"))?
@@ -416,6 +422,11 @@ pub fn build_with(
         limits: s.limits,
         payload_target: s.payload.as_ref().map(|pl| payload_target(pl, &s.stands)),
         disturbance: s.outputs.disturbance.then(|| *controller.nominal_inertia()),
+        force: s.force.map(|task| ForceSetup {
+            task,
+            sensor: s.force_sensor.unwrap_or_default(),
+            seed: s.seed,
+        }),
     };
     let episode = Episode::new(
         EpisodeParts {

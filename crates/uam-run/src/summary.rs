@@ -11,6 +11,7 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use uam_model::record::{COORDINATES, Event, TASK};
 use uam_sim::disturbance::DisturbanceStats;
 use uam_sim::estimation_metrics::{ESTIMATED, EstimationStats};
+use uam_sim::force_metrics::ForceMetrics;
 use uam_sim::metrics::PayloadMetrics;
 use uam_sim::run_types::{RunOutput, Stop};
 
@@ -242,6 +243,9 @@ pub struct RunSummary {
     /// disturbance = true`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub disturbance_error: Option<DisturbanceSummary>,
+    /// The contact task's figures (`uam_sim::force_metrics`); absent without `[force]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub force: Option<ForceMetrics>,
     /// Events in time order (at most 10,000).
     pub events: Vec<Event>,
     /// Events beyond those listed.
@@ -283,6 +287,7 @@ impl RunSummary {
             payload: pl.present.then_some(pl),
             estimation: out.estimation.as_ref().map(EstimationSummary::new),
             disturbance_error: out.disturbance.as_ref().map(DisturbanceSummary::new),
+            force: out.force,
             events: out.events.clone(),
             events_dropped: out.events_dropped,
             files: Vec::new(),

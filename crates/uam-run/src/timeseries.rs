@@ -120,9 +120,26 @@ pub fn disturbance_columns() -> Vec<String> {
         .collect()
 }
 
+/// The columns of a contact task (a scene with `[force]`), last of all: the true contact
+/// force on the tool (N, world), the wrist sensor's reading (N, world), the true and measured
+/// normal forces and the set point (N; 0 while the force loop is off). Not read back into
+/// frames.
+pub const FORCE_COLUMNS: [&str; 9] = [
+    "force_x",
+    "force_y",
+    "force_z",
+    "force_meas_x",
+    "force_meas_y",
+    "force_meas_z",
+    "force_normal",
+    "force_normal_meas",
+    "force_set_point",
+];
+
 /// The optional column groups of a run's file, after [`columns`]: the rotor speeds
 /// ([`ROTOR_SPEEDS`], a run with `actuators = "dynamic"`), then the [`onboard_columns`] (a run
-/// with `sensing = "onboard"`), then the [`disturbance_columns`] (`[outputs] disturbance`).
+/// with `sensing = "onboard"`), then the [`disturbance_columns`] (`[outputs] disturbance`),
+/// then the [`FORCE_COLUMNS`] (a scene with `[force]`).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct ColumnSet {
     /// The rotor speed columns.
@@ -131,22 +148,26 @@ pub struct ColumnSet {
     pub onboard: bool,
     /// The true lumped disturbance's columns.
     pub disturbance: bool,
+    /// The contact task's force columns ([`FORCE_COLUMNS`]).
+    pub force: bool,
 }
 
 impl ColumnSet {
     /// Every combination.
-    pub const ALL: [ColumnSet; 8] = {
+    pub const ALL: [ColumnSet; 16] = {
         let mut all = [ColumnSet {
             rotor_speeds: false,
             onboard: false,
             disturbance: false,
-        }; 8];
+            force: false,
+        }; 16];
         let mut k = 0;
-        while k < 8 {
+        while k < 16 {
             all[k] = ColumnSet {
                 rotor_speeds: k & 1 != 0,
                 onboard: k & 2 != 0,
                 disturbance: k & 4 != 0,
+                force: k & 8 != 0,
             };
             k += 1;
         }
@@ -163,6 +184,9 @@ pub fn columns_for(set: ColumnSet) -> Vec<String> {
     }
     if set.disturbance {
         c.extend(disturbance_columns());
+    }
+    if set.force {
+        c.extend(FORCE_COLUMNS.map(String::from));
     }
     c
 }
@@ -410,6 +434,17 @@ impl Writer {
                 None => (0..8).for_each(|_| cell_of(f64::NAN)),
             }
         }
+        if self.set.force {
+            match &fr.force {
+                Some(ff) => ff
+                    .true_force
+                    .iter()
+                    .chain(ff.measured.iter())
+                    .chain([ff.true_normal, ff.measured_normal, ff.set_point].iter())
+                    .for_each(|v| cell_of(*v)),
+                None => (0..FORCE_COLUMNS.len()).for_each(|_| cell_of(f64::NAN)),
+            }
+        }
         std::mem::swap(&mut self.line, &mut self.previous);
         if let Some(why) = &self.failed {
             anyhow::bail!("{why}");
@@ -441,6 +476,7 @@ pub fn write(path: &Path, frames: &[Frame]) -> anyhow::Result<()> {
             rotor_speeds: frames.iter().any(|f| f.rotor_speeds.is_some()),
             onboard: frames.iter().any(|f| f.onboard.is_some()),
             disturbance: frames.iter().any(|f| f.disturbance_true.is_some()),
+            force: frames.iter().any(|f| f.force.is_some()),
         },
     )?;
     for f in frames {
@@ -721,6 +757,8 @@ fn frames_with(
                 }
                 _ => None,
             },
+            // The force columns are not read back.
+            force: None,
         };
         f(frame)?;
         rows += 1;
@@ -753,6 +791,7 @@ mod tests {
             measured: Measurement::from_signals(t, &std::array::from_fn(|i| t - i as f64 * 0.25)),
             onboard: None,
             rotor_speeds: None,
+            force: None,
         }
     }
 
@@ -773,6 +812,7 @@ mod tests {
         rotor_speeds: false,
         onboard: true,
         disturbance: false,
+        force: false,
     };
 
     fn onboard_record(t: f64, with_pose: bool) -> OnboardFrame {
@@ -893,6 +933,7 @@ mod tests {
             .iter()
             .map(|f| Frame {
                 rotor_speeds: None,
+                force: None,
                 ..*f
             })
             .collect();

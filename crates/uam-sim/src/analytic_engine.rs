@@ -135,6 +135,7 @@ impl Plant for AnalyticEngine {
             gripper: self.gripper(),
             payload: self.payload(),
             contact_force: None,
+            tool_force: None,
             applied: self.applied,
             rotor_speeds: None,
         }

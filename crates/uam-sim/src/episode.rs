@@ -21,12 +21,15 @@ use uam_model::record::{Event, EventKind, Frame};
 use uam_model::wind::Wind;
 
 use crate::disturbance::DisturbanceTruth;
+use crate::force_metrics::ForceTracker;
 use crate::metrics::{PayloadMetrics, PayloadTracker, RunStats};
 use crate::plant::{GripperCommand, Plant, PlantInput, PlantState};
 use crate::run_types::{
     DivergenceLimits, MAX_EVENTS, RunConfig, RunObserver, RunOutput, Stop, StopKind, StopRequest,
 };
 use crate::sensing::{Onboard, Sensing};
+use uam_model::onboard::ForceSensor;
+use uam_model::record::ForceFrame;
 
 /// The reason of a run that reached its duration.
 const COMPLETED: &str = "reached the scene's duration";
@@ -89,6 +92,10 @@ pub struct Episode<'a> {
     was_saturated: bool,
     /// The true lumped disturbance, where the run measures it.
     disturbance: Option<DisturbanceTruth>,
+    /// The wrist force sensor and the contact task's figures, where the run has a task.
+    force: Option<(ForceSensor, ForceTracker)>,
+    /// The wrist sensor's latest reading (N, world).
+    wrist_force: Vector3<f64>,
     ended: Option<(StopKind, String)>,
     out: RunOutput,
     started: Instant,
@@ -137,6 +144,13 @@ impl<'a> Episode<'a> {
             next_actuator: 0,
             was_saturated: false,
             disturbance,
+            force: config.force.map(|f| {
+                (
+                    ForceSensor::new(&f.sensor, config.control_dt, f.seed),
+                    ForceTracker::new(f.task),
+                )
+            }),
+            wrist_force: Vector3::zeros(),
             ended: None,
             out: RunOutput {
                 events: Vec::new(),
@@ -154,6 +168,7 @@ impl<'a> Episode<'a> {
                 payload: PayloadMetrics::default(),
                 estimation: None,
                 disturbance: None,
+                force: None,
             },
             started: Instant::now(),
         }
@@ -250,7 +265,12 @@ impl<'a> Episode<'a> {
         }
         let t = self.time();
         self.events(t, observer);
-        let measurement = self.measure();
+        let mut measurement = self.measure();
+        if let Some((sensor, _)) = &mut self.force {
+            let truth = self.state.tool_force.unwrap_or_default();
+            self.wrist_force = sensor.read(t, &truth);
+        }
+        measurement.wrist_force = self.wrist_force;
         let reference = match self.reference.sample(t) {
             Ok(r) => r,
             Err(e) => {
@@ -344,10 +364,12 @@ impl<'a> Episode<'a> {
         }
         let t = self.time();
         let reference = self.reference.sample(t).ok()?;
+        let mut measurement = self.measure();
+        measurement.wrist_force = self.wrist_force;
         Some(Observation {
             step: self.k,
             time: t,
-            measurement: self.measure(),
+            measurement,
             reference,
         })
     }
@@ -391,6 +413,18 @@ impl<'a> Episode<'a> {
         if let Some(f) = self.state.contact_force {
             self.tracker.add_force(f);
         }
+        let force = self.force.as_mut().map(|(_, tr)| {
+            let true_force = self.state.tool_force.unwrap_or_default();
+            tr.add(t, &true_force, &fk.position, &r.ee_position);
+            let task = tr.task();
+            ForceFrame {
+                true_force,
+                measured: o.measurement.wrist_force,
+                set_point: if task.active(t) { task.set_point } else { 0.0 },
+                true_normal: task.normal_force(&true_force),
+                measured_normal: task.normal_force(&o.measurement.wrist_force),
+            }
+        });
         self.out.stats.add(
             &q,
             &q_des,
@@ -445,6 +479,7 @@ impl<'a> Episode<'a> {
                 measured: o.measurement,
                 onboard,
                 rotor_speeds: self.state.rotor_speeds,
+                force,
             };
             observer.frame(k as u64, &frame);
             self.out.frames_logged += 1;
@@ -544,6 +579,7 @@ impl<'a> Episode<'a> {
         out.payload = self.tracker.finish(self.state.payload.as_ref());
         out.estimation = self.onboard().map(|o| o.stats().clone());
         out.disturbance = self.disturbance.as_ref().map(|t| t.stats().clone());
+        out.force = self.force.as_ref().map(|(_, tr)| tr.metrics());
         out.wall_time = self.started.elapsed().as_secs_f64();
         out
     }

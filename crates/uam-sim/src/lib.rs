@@ -19,6 +19,7 @@
 //!   an estimator (any [`uam_model::readings::StateEstimator`]);
 //! - [`metrics`]: tracking statistics and the payload's lift-off, slip and placement;
 //! - [`estimation_metrics`]: the onboard estimator's RMS errors, NEES and NIS;
+//! - [`force_metrics`]: a contact task's force error, peak, contact losses and slip;
 //! - [`disturbance`]: the true lumped disturbance a disturbance observer estimates
 //!   (`B(q) u - M_n q_dd` per period) and the estimate's error statistics;
 //! - [`validation`]: the analytic dynamics against the engine;
@@ -37,6 +38,7 @@ pub mod environment;
 pub mod episode;
 pub mod error;
 pub mod estimation_metrics;
+pub mod force_metrics;
 pub mod metrics;
 pub mod plant;
 pub mod rapier_plant;

@@ -55,6 +55,10 @@ pub struct PlantState {
     /// Total normal force of the fingers on the payload (N); `None` where the engine has no
     /// contacts (the analytic plant attaches the payload instead).
     pub contact_force: Option<f64>,
+    /// The contact force of the stands and the ground on the tool (the fingers and link 2's
+    /// palm; N, world), what a wrist force sensor measures; `None` where the engine has no
+    /// contacts (the analytic plant).
+    pub tool_force: Option<Vector3<f64>>,
     /// The inputs the engine applied over the last period, after its clamp to the actuator
     /// limits and its actuator effectiveness (N, N m; zero before the first period).
     pub applied: Vector6,

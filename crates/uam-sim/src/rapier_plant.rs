@@ -50,6 +50,7 @@ pub struct RapierPlant {
     /// Inputs applied over the last period (clamped, scaled).
     applied: Vector6,
     contact_force: f64,
+    tool_force: Vector3<f64>,
 }
 
 /// Everything needed to build a [`RapierPlant`].
@@ -136,6 +137,7 @@ impl RapierPlant {
             acceleration: Vector3::zeros(),
             applied: Vector6::zeros(),
             contact_force: 0.0,
+            tool_force: Vector3::zeros(),
         };
         plant.read_state();
         plant.q[3] = s.q0[3];
@@ -301,6 +303,40 @@ impl RapierPlant {
             / self.physics.dt
     }
 
+    /// The contact force of the stands and the ground on the tool (the fingers and link 2;
+    /// N, world) in the last physics step: each pair's normal impulse vector over the step,
+    /// signed for the tool's side of the pair (the manifold normal points from the pair's
+    /// first collider to its second). Friction is not included.
+    fn tool_force(&self) -> Vector3<f64> {
+        let surfaces: Vec<ColliderHandle> = self
+            .env
+            .stands
+            .iter()
+            .copied()
+            .chain([self.env.ground])
+            .collect();
+        let mut total = Vector3::zeros();
+        for tool in self
+            .bodies
+            .fingers
+            .iter()
+            .chain([&self.bodies.link2])
+            .filter_map(|&l| self.bodies.links[l].collider)
+        {
+            for &s in &surfaces {
+                if let Some(pair) = self.world.narrow_phase.contact_pair(tool, s) {
+                    let on_first = -na_vec(pair.total_impulse());
+                    total += if pair.collider1 == tool {
+                        on_first
+                    } else {
+                        -on_first
+                    };
+                }
+            }
+        }
+        total / self.physics.dt
+    }
+
     /// Whether two colliders pushed on each other in the last step. Rapier's "active" contacts
     /// include speculative ones up to the prediction distance (2 cm by default), so contact is
     /// decided by a non-zero normal impulse.
@@ -357,6 +393,7 @@ impl Plant for RapierPlant {
             gripper: self.gripper,
             payload: self.payload(),
             contact_force: Some(self.contact_force),
+            tool_force: Some(self.tool_force),
             applied: self.applied,
             rotor_speeds: None,
         }
@@ -382,6 +419,7 @@ impl Plant for RapierPlant {
         let time = self.time + n as f64 * self.physics.dt;
         self.read_state();
         self.contact_force = self.finger_force();
+        self.tool_force = self.tool_force();
         if self.q.iter().chain(self.qd.iter()).any(|x| !x.is_finite()) {
             return Err(SimError::Diverged {
                 time,

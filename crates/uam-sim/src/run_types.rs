@@ -84,6 +84,20 @@ pub struct RunConfig {
     /// The nominal inertias `M_n` (kg, kg m^2, dim 8) of the observer whose true lumped
     /// disturbance the run measures and logs ([`crate::disturbance`]); `None` measures nothing.
     pub disturbance: Option<uam_model::Vector8>,
+    /// A contact task: the wrist force sensor the controller reads and the task the force
+    /// metrics score; `None` (no sensor, no metrics) otherwise.
+    pub force: Option<ForceSetup>,
+}
+
+/// A contact task's run settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ForceSetup {
+    /// The task ([`crate::force_metrics`] scores it).
+    pub task: uam_model::force_task::ForceTask,
+    /// The wrist force sensor (valid).
+    pub sensor: uam_model::onboard::ForceSensorConfig,
+    /// The seed of the sensor's noise stream (the scene's seed).
+    pub seed: u64,
 }
 
 impl RunConfig {
@@ -177,6 +191,8 @@ pub struct RunOutput {
     /// The observer estimate's error against the true lumped disturbance; `None` where the
     /// run does not measure it ([`RunConfig::disturbance`]).
     pub disturbance: Option<crate::disturbance::DisturbanceStats>,
+    /// The contact task's figures; `None` without one ([`RunConfig::force`]).
+    pub force: Option<crate::force_metrics::ForceMetrics>,
 }
 
 /// Callbacks of a run (outputs, progress, live recording, interruption).

@@ -88,6 +88,7 @@ fn the_logged_true_disturbance_matches_the_model_from_the_engines_own_accelerati
         limits: DivergenceLimits::default(),
         payload_target: None,
         disturbance: Some(nominal),
+        force: None,
     };
     let plant = AnalyticEngine::new(
         robot.clone(),

@@ -86,6 +86,7 @@ fn config(duration: f64) -> RunConfig {
         limits: DivergenceLimits::default(),
         payload_target: None,
         disturbance: None,
+        force: None,
     }
 }
 

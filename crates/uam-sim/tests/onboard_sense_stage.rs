@@ -91,6 +91,7 @@ impl StateEstimator for PassThrough {
             specific_force: r.imu.accel,
             joint_positions: e.joint_positions,
             joint_velocities: e.joint_velocities,
+            wrist_force: Vector3::zeros(),
         }
     }
     fn estimate(&self) -> Estimate {
@@ -163,6 +164,7 @@ fn setup(sensing: Sensing) -> (Episode<'static>, Hover) {
         limits: DivergenceLimits::default(),
         payload_target: None,
         disturbance: None,
+        force: None,
     };
     let episode = Episode::new(
         EpisodeParts {

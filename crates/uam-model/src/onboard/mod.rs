@@ -6,6 +6,8 @@
 //! - [`pose_source`]: motion capture (position and attitude) or GNSS (position only), at
 //!   their rate, delayed by their latency;
 //! - [`encoders`]: the joint angles, quantised;
+//! - [`force_sensor`]: the wrist force sensor (the contact force on the tool), which runs
+//!   with either sensing model;
 //! - [`schedule`]: when a periodic sensor takes a sample on the control grid and when it
 //!   arrives.
 //!
@@ -14,6 +16,7 @@
 //! paper's sensor model ([`crate::sensors`]) is untouched by this module.
 
 pub mod encoders;
+pub mod force_sensor;
 pub mod imu;
 pub mod pose_source;
 pub mod schedule;
@@ -22,6 +25,7 @@ use nalgebra::{Matrix3, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
 pub use encoders::{EncoderConfig, Encoders};
+pub use force_sensor::{ForceSensor, ForceSensorConfig};
 pub use imu::{Imu, ImuConfig};
 pub use pose_source::{GnssConfig, MocapConfig, PoseSource};
 

@@ -82,6 +82,7 @@ pub fn frames(n: usize, dt: f64) -> Vec<Frame> {
                 measured: Default::default(),
                 onboard: None,
                 rotor_speeds: None,
+                force: None,
             }
         })
         .collect()

@@ -46,6 +46,7 @@ pub fn hover_frame(robot: &RobotModel, time: f64) -> Frame {
         measured: Default::default(),
         onboard: None,
         rotor_speeds: None,
+        force: None,
     }
 }
 

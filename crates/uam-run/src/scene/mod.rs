@@ -14,7 +14,8 @@ use uam_control::ControllerConfig;
 use uam_control::path_segment::PathSegment;
 use uam_control::trajectory::Waypoint;
 use uam_estimate::EstimatorConfig;
-use uam_model::onboard::SensorsConfig;
+use uam_model::force_task::ForceTask;
+use uam_model::onboard::{ForceSensorConfig, SensorsConfig};
 use uam_model::sensors::NoiseConfig;
 use uam_model::wind::WindConfig;
 use uam_sim::GripperCommand;
@@ -297,6 +298,13 @@ pub struct Scene {
     /// A task-space tool path flown after the waypoints (none by default).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub path: Option<PathConfig>,
+    /// A contact task (`[force]`: push the tool on a surface with a set normal force), which
+    /// the controller's force loop (`[controller.force]`) tracks; Rapier only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub force: Option<ForceTask>,
+    /// The wrist force sensor of a contact task (`[force_sensor]`; its defaults where absent).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub force_sensor: Option<ForceSensorConfig>,
     /// When a run counts as diverged.
     #[serde(default)]
     pub limits: DivergenceLimits,

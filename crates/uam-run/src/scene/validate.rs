@@ -12,6 +12,35 @@ use super::{EngineKind, FieldError, MAX_NAME_CHARS, Scene, SensingKind};
 const MAX_MOTOR_TIME_CONSTANT: f64 = 1.0;
 
 impl Scene {
+    /// The contact task's checks: `[force]` within the run, Rapier only (the analytic engine
+    /// has no contacts, so a wrist sensor there would read nothing); `[force_sensor]` only
+    /// with a task.
+    pub fn validate_force(&self) -> Result<(), FieldError> {
+        match (&self.force, &self.force_sensor) {
+            (None, None) => Ok(()),
+            (None, Some(_)) => Err(FieldError::new(
+                "force_sensor",
+                "a wrist force sensor needs a contact task ([force])".to_string(),
+            )),
+            (Some(task), sensor) => {
+                if self.engine != EngineKind::Rapier {
+                    return Err(FieldError::new(
+                        "force",
+                        format!(
+                            "a contact task needs engine = \"rapier\": the {} engine has no contacts",
+                            self.engine.name()
+                        ),
+                    ));
+                }
+                task.validate(self.duration)?;
+                sensor
+                    .unwrap_or_default()
+                    .validate(self.duration, self.control_dt())?;
+                Ok(())
+            }
+        }
+    }
+
     /// Semantic checks that need no robot (ranges in docs/scenes.md); the error names the
     /// field as a dotted path such as `limits.max_tilt`.
     pub fn validate(&self) -> Result<(), FieldError> {
@@ -107,6 +136,7 @@ impl Scene {
         if let Some(w) = &self.wind {
             w.validate()?;
         }
+        self.validate_force()?;
         for (i, s) in self.stands.iter().enumerate() {
             s.validate(i)?;
         }

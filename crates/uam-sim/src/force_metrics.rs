@@ -1,0 +1,168 @@
+//! The figures of a contact task ([`ForceTask`]), from the engine's true contact force on the
+//! tool, one sample per control period:
+//!
+//! - `rms_error_n`, `max_error_n`, `mean_n`: the true normal force against the set point over
+//!   the scored window `hold` (N);
+//! - `peak_n`: the largest true normal force of the whole run (N), the touch-down included;
+//! - `contact_losses`: how often the contact opened inside the window after it had closed
+//!   (the true normal force at or below [`CONTACT_THRESHOLD`]);
+//! - `slip_mm`: the largest tangential deviation of the tool from its reference inside the
+//!   window, `|(I - n n^T)(p - p_ref)|` (mm): how far the tool slides off where the path puts
+//!   it, still or sliding;
+//! - `contact_at_end`, `last_contact_s`: whether the tool still touched at the run's end, and
+//!   when it last did (s): withdrawing must end the contact.
+
+use nalgebra::{Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
+use uam_model::force_task::ForceTask;
+
+/// A normal force at or below this (N) is no contact.
+pub const CONTACT_THRESHOLD: f64 = 0.01;
+
+/// The contact task's figures (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ForceMetrics {
+    /// The normal force to hold (N).
+    pub set_point_n: f64,
+    /// RMS of the true normal force's error over the window (N).
+    pub rms_error_n: f64,
+    /// Largest absolute error over the window (N).
+    pub max_error_n: f64,
+    /// Mean true normal force over the window (N).
+    pub mean_n: f64,
+    /// Largest true normal force of the run (N).
+    pub peak_n: f64,
+    /// Contact openings inside the window.
+    pub contact_losses: u32,
+    /// Largest tangential deviation of the tool from its reference over the window (mm).
+    pub slip_mm: f64,
+    /// Whether the tool touched the surface in the run's last period.
+    pub contact_at_end: bool,
+    /// When the tool last touched (s); `None` if it never did.
+    pub last_contact_s: Option<f64>,
+}
+
+/// Accumulates [`ForceMetrics`] over a run.
+#[derive(Debug, Clone)]
+pub struct ForceTracker {
+    task: ForceTask,
+    tangent: Matrix3<f64>,
+    sum_sq: f64,
+    sum: f64,
+    n: u64,
+    max_error: f64,
+    peak: f64,
+    losses: u32,
+    slip: f64,
+    touching: bool,
+    last_contact: Option<f64>,
+}
+
+impl ForceTracker {
+    /// A tracker of `task` (valid).
+    pub fn new(task: ForceTask) -> Self {
+        let n = task.unit_normal();
+        Self {
+            task,
+            tangent: Matrix3::identity() - n * n.transpose(),
+            sum_sq: 0.0,
+            sum: 0.0,
+            n: 0,
+            max_error: 0.0,
+            peak: 0.0,
+            losses: 0,
+            slip: 0.0,
+            touching: false,
+            last_contact: None,
+        }
+    }
+
+    /// The task.
+    pub fn task(&self) -> &ForceTask {
+        &self.task
+    }
+
+    /// One control period at `t` (s): the true contact force on the tool `force` (N, world),
+    /// the tool's position `tool` and its reference `tool_ref` (m, world).
+    pub fn add(
+        &mut self,
+        t: f64,
+        force: &Vector3<f64>,
+        tool: &Vector3<f64>,
+        tool_ref: &Vector3<f64>,
+    ) {
+        let f = self.task.normal_force(force);
+        self.peak = self.peak.max(f);
+        let touching = f > CONTACT_THRESHOLD;
+        if touching {
+            self.last_contact = Some(t);
+        }
+        if self.task.in_hold(t) {
+            let e = f - self.task.set_point;
+            self.sum_sq += e * e;
+            self.sum += f;
+            self.n += 1;
+            self.max_error = self.max_error.max(e.abs());
+            if self.touching && !touching {
+                self.losses += 1;
+            }
+            self.slip = self.slip.max((self.tangent * (tool - tool_ref)).norm());
+        }
+        self.touching = touching;
+    }
+
+    /// The figures so far.
+    pub fn metrics(&self) -> ForceMetrics {
+        let n = self.n.max(1) as f64;
+        ForceMetrics {
+            set_point_n: self.task.set_point,
+            rms_error_n: (self.sum_sq / n).sqrt(),
+            max_error_n: self.max_error,
+            mean_n: self.sum / n,
+            peak_n: self.peak,
+            contact_losses: self.losses,
+            slip_mm: 1e3 * self.slip,
+            contact_at_end: self.touching,
+            last_contact_s: self.last_contact,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Constant pushes: the error figures are the arithmetic of the samples; a gap in the
+    /// window counts one loss; sideways motion is slip, motion along the normal is not.
+    #[test]
+    fn the_figures_follow_the_samples() {
+        let task = ForceTask {
+            set_point: 2.0,
+            normal: [0.0, 0.0, -1.0],
+            start: 0.0,
+            end: 10.0,
+            hold: [1.0, 3.0],
+        };
+        let mut tr = ForceTracker::new(task);
+        let zero = Vector3::zeros();
+        // Before the window: a 5 N impact (peak), not scored.
+        tr.add(0.5, &Vector3::new(0.0, 0.0, 5.0), &zero, &zero);
+        // In the window: 2.5 N twice, then a loss, then 2.5 N; the tool 3 mm off sideways,
+        // 9 mm off along the normal.
+        let off = Vector3::new(0.003, 0.0, -0.009);
+        for (t, fz) in [(1.0, 2.5), (1.5, 2.5), (2.0, 0.0), (2.5, 2.5)] {
+            tr.add(t, &Vector3::new(0.1, 0.0, fz), &off, &zero);
+        }
+        // After the window, off the surface.
+        tr.add(4.0, &zero, &zero, &zero);
+        let m = tr.metrics();
+        assert_eq!(m.peak_n, 5.0);
+        assert_eq!(m.contact_losses, 1);
+        assert!((m.mean_n - 7.5 / 4.0).abs() < 1e-12);
+        assert!((m.max_error_n - 2.0).abs() < 1e-12);
+        assert!((m.rms_error_n - ((3.0 * 0.25 + 4.0) / 4.0f64).sqrt()).abs() < 1e-12);
+        assert!((m.slip_mm - 3.0).abs() < 1e-9, "{}", m.slip_mm);
+        assert!(!m.contact_at_end);
+        assert_eq!(m.last_contact_s, Some(2.5));
+    }
+}
