@@ -11,6 +11,7 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use uam_model::record::{COORDINATES, Event, TASK};
 use uam_sim::disturbance::DisturbanceStats;
 use uam_sim::estimation_metrics::{ESTIMATED, EstimationStats};
+use uam_sim::force_metrics::ForceMetrics;
 use uam_sim::metrics::PayloadMetrics;
 use uam_sim::run_types::{RunOutput, Stop};
 
@@ -251,6 +252,9 @@ pub struct RunSummary {
     /// or a list for a key with several draws); absent without the table.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub randomized: Option<BTreeMap<String, Drawn>>,
+    /// The contact task's figures (`uam_sim::force_metrics`); absent without `[force]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub force: Option<ForceMetrics>,
     /// Events in time order (at most 10,000).
     pub events: Vec<Event>,
     /// Events beyond those listed.
@@ -320,6 +324,7 @@ impl RunSummary {
                 .ok()
                 .filter(|r| !r.is_empty())
                 .map(|r| r.record(p.scene.seed)),
+            force: out.force,
             events: out.events.clone(),
             events_dropped: out.events_dropped,
             files: Vec::new(),
