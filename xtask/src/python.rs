@@ -45,11 +45,12 @@ pub fn main() -> Result<(), String> {
         .current_dir(&root);
         c
     };
-    // The package with its test extra (pytest, gymnasium, pandas, mypy: python/pyproject.toml),
-    // then the package alone again: pip keeps an installed version it thinks current, and this
-    // tree's may have changed under the same version number (the second build is cargo's
-    // no-op).
-    run(pip(&["./python[test]"]))?;
+    // The package with its test extra (pytest, gymnasium, pandas, mypy: python/pyproject.toml)
+    // and its examples' (cmaes, scipy, matplotlib: the trained residual's `--quick` check runs
+    // here rather than being skipped), then the package alone again: pip keeps an installed
+    // version it thinks current, and this tree's may have changed under the same version
+    // number (the second build is cargo's no-op).
+    run(pip(&["./python[test,examples]"]))?;
     run(pip(&["--force-reinstall", "--no-deps", "./python"]))?;
     let mut pytest = Command::new(&py);
     pytest

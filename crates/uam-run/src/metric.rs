@@ -60,6 +60,18 @@ pub enum Metric {
     ToolRmsPosition,
     /// RMS length of the tool's orientation error (`tool_rms_error.orientation_rad`).
     ToolRmsOrientation,
+    /// RMS error of the true normal contact force over a contact task's scored window
+    /// (`force.rms_error_n`; absent without `[force]`).
+    ForceRmsErrorN,
+    /// Largest absolute error of that force over the window (`force.max_error_n`).
+    ForceMaxErrorN,
+    /// Largest true normal contact force of the run, the touch-down included (`force.peak_n`).
+    ForcePeakN,
+    /// Contact openings inside the window (`force.contact_losses`).
+    ForceContactLosses,
+    /// Largest tangential deviation of the tool from its reference in the window
+    /// (`force.slip_mm`).
+    ForceSlipMm,
     /// Largest commanded rotor thrust.
     MaxRotorThrustN,
     /// Largest |tau_m1|.
@@ -124,12 +136,20 @@ impl Metric {
         m.extend((0..COORDINATES.len()).map(Metric::Rms));
         m.extend((0..TASK.len()).map(Metric::TaskRms));
         m.extend([
-            Metric::ToolRmsPosition,
-            Metric::ToolRmsOrientation,
             Metric::MaxRotorThrustN,
             Metric::MaxAbsTau1Nm,
             Metric::MaxAbsTau2Nm,
             Metric::SaturatedSteps,
+            // Metrics added later go after the first ones (the timing stays last): a study's
+            // bootstrap stream of a metric follows its place among the non-timing metrics, so
+            // appending keeps the reports made before them reproducible.
+            Metric::ToolRmsPosition,
+            Metric::ToolRmsOrientation,
+            Metric::ForceRmsErrorN,
+            Metric::ForceMaxErrorN,
+            Metric::ForcePeakN,
+            Metric::ForceContactLosses,
+            Metric::ForceSlipMm,
             Metric::RealTimeFactor,
         ]);
         m
@@ -234,6 +254,51 @@ impl Metric {
                 Value,
                 true,
                 |s, _| s.tool_rms_error.map(|t| t.orientation_rad),
+                0,
+            ),
+            Metric::ForceRmsErrorN => d(
+                "force_rms_error_n",
+                "N",
+                Lower,
+                Value,
+                true,
+                |s, _| s.force.map(|f| f.rms_error_n),
+                0,
+            ),
+            Metric::ForceMaxErrorN => d(
+                "force_max_error_n",
+                "N",
+                Lower,
+                Value,
+                false,
+                |s, _| s.force.map(|f| f.max_error_n),
+                0,
+            ),
+            Metric::ForcePeakN => d(
+                "force_peak_n",
+                "N",
+                Lower,
+                Value,
+                false,
+                |s, _| s.force.map(|f| f.peak_n),
+                0,
+            ),
+            Metric::ForceContactLosses => d(
+                "force_contact_losses",
+                "1",
+                Lower,
+                Count,
+                true,
+                |s, _| s.force.map(|f| f64::from(f.contact_losses)),
+                0,
+            ),
+            Metric::ForceSlipMm => d(
+                "force_slip_mm",
+                "mm",
+                Lower,
+                Value,
+                true,
+                |s, _| s.force.map(|f| f.slip_mm),
                 0,
             ),
             Metric::MaxRotorThrustN => d(

@@ -211,14 +211,18 @@ mod tests {
     use super::*;
 
     fn row() -> RunRow {
-        let mut metrics: Vec<Option<f64>> = (0..Metric::all().len())
-            .map(|i| Some(0.1 + i as f64 / 3.0))
+        // Counts are written as whole numbers, so they get whole values.
+        let mut metrics: Vec<Option<f64>> = Metric::all()
+            .into_iter()
+            .enumerate()
+            .map(|(i, m)| match m.def().kind {
+                Kind::Count => Some(12.0 + i as f64),
+                _ => Some(0.1 + i as f64 / 3.0),
+            })
             .collect();
         metrics[0] = Some(1.0);
         metrics[1] = None;
         metrics[2] = Some(0.0);
-        let n = metrics.len();
-        metrics[n - 2] = Some(12.0);
         RunRow {
             run_id: "s3-dob-pd-v1".into(),
             seed: 3,
@@ -264,6 +268,8 @@ mod tests {
         assert!(c.contains(&"rms_theta2".to_string()));
         assert!(c.contains(&"task_rms_phi_e".to_string()));
         assert_eq!(c.last().unwrap(), "real_time_factor");
-        assert_eq!(c.len(), 4 + 1 + 1 + 4 + 8 + 6 + 5);
+        assert!(c.contains(&"tool_rms_position".to_string()));
+        assert!(c.contains(&"force_slip_mm".to_string()));
+        assert_eq!(c.len(), 4 + 1 + 1 + 4 + 8 + 6 + 4 + 2 + 5 + 1);
     }
 }
