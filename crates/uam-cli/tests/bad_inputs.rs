@@ -283,6 +283,12 @@ const CASES: &[Case] = &[
         "force.start: 20 s must be in [0, duration = 15 s)",
     ),
     bad(
+        "force_hold_after_duration",
+        PUSH,
+        &[("duration", Some("11.0"))],
+        "force.hold: [7.5, 12] s must end by the run's duration (11 s)",
+    ),
+    bad(
         "force_end_before_start",
         PUSH,
         &[("force.end", Some("2.0"))],

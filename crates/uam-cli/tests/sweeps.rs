@@ -279,3 +279,47 @@ fn keep_runs_writes_one_summary_per_run_and_gains_change_the_runs() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--gains"), "{}", stderr(&o));
 }
+
+/// A contact scene sweeps: each run's first-period check builds the run with a one-period
+/// duration, which must not trip the contact task's times (checked against the run's real
+/// duration when the scene is prepared), and the force figures reach `runs.csv`. A
+/// `--duration` that ends before the task's scored window does is refused, naming the field.
+#[test]
+fn a_contact_scene_sweeps_and_a_duration_shorter_than_its_task_is_refused() {
+    let out = fresh("sweep-push");
+    let o = uam(&[
+        "sweep",
+        "scenes/push.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--seeds",
+        "0..1",
+        "--duration",
+        "12.5",
+    ]);
+    assert_ok(&o);
+    let text = std::fs::read_to_string(out.join("runs.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let row: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let cell = |name: &str| row[header.iter().position(|h| *h == name).unwrap()];
+    assert_eq!(cell("stop"), "completed");
+    let rms: f64 = cell("force_rms_error_n").parse().unwrap();
+    assert!(rms > 0.0 && rms < 0.5, "force RMS error {rms} N");
+    assert_eq!(cell("force_contact_losses"), "0");
+    let short = fresh("push-short");
+    let o = uam(&[
+        "run",
+        "scenes/push.toml",
+        "--out",
+        short.to_str().unwrap(),
+        "--duration",
+        "10",
+    ]);
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("force.hold: [7.5, 12] s must end by the run's duration (10 s)"),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -88,6 +88,14 @@ impl ForceTask {
                 ),
             ));
         }
+        // The scored window must be inside the run, or its figures would score fewer samples
+        // (none at all for a window after the run) than it says.
+        if b > duration {
+            return Err(bad(
+                "hold",
+                format!("[{a}, {b}] s must end by the run's duration ({duration} s)"),
+            ));
+        }
         Ok(())
     }
 }

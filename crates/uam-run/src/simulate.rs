@@ -138,9 +138,11 @@ pub fn prepare_with(
             ));
         }
         scene.duration = d;
-        // The sensors' latencies must be shorter than the run as it will be.
+        // The sensors' latencies and the contact task's times must fit the run as it will
+        // be.
         scene
             .validate_sensing()
+            .and_then(|()| scene.validate_force())
             .map_err(|e| e.at(&text, scene_path))?;
     }
     if let Some(e) = o.engine {
@@ -402,7 +404,7 @@ pub fn build_with(
     let mut controller = DobController::new(nominal, &p.controller, s.control_dt())
         .map_err(|e| anyhow!("controller: {e}"))?;
     // A contact task needs contacts: checked again here for an `--engine` override.
-    s.validate_force()
+    s.validate_force_engine()
         .map_err(|e| anyhow!("{}: {}", e.field, e.message))?;
     if let Some(task) = s.force {
         controller = controller.with_force_task(task);

@@ -23,15 +23,7 @@ impl Scene {
                 "a wrist force sensor needs a contact task ([force])".to_string(),
             )),
             (Some(task), sensor) => {
-                if self.engine != EngineKind::Rapier {
-                    return Err(FieldError::new(
-                        "force",
-                        format!(
-                            "a contact task needs engine = \"rapier\": the {} engine has no contacts",
-                            self.engine.name()
-                        ),
-                    ));
-                }
+                self.validate_force_engine()?;
                 task.validate(self.duration)?;
                 sensor
                     .unwrap_or_default()
@@ -39,6 +31,24 @@ impl Scene {
                 Ok(())
             }
         }
+    }
+
+    /// The contact task's engine check alone (Rapier: the analytic engine has no contacts),
+    /// for a run built after an `--engine` override. The task's times are checked against the
+    /// scene's duration (and again against a `--duration` override) when the scene is
+    /// prepared, not here: a run's first-period check (`uam study`, `uam sweep`) builds the
+    /// run with a one-period duration.
+    pub fn validate_force_engine(&self) -> Result<(), FieldError> {
+        if self.force.is_some() && self.engine != EngineKind::Rapier {
+            return Err(FieldError::new(
+                "force",
+                format!(
+                    "a contact task needs engine = \"rapier\": the {} engine has no contacts",
+                    self.engine.name()
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// Semantic checks that need no robot (ranges in docs/scenes.md); the error names the
