@@ -184,11 +184,15 @@ def test_uam_vec_env_is_the_vector_environment():
 
 def test_the_interpreter_is_released_during_step(in_root):
     # With a long switch interval another thread runs only when this one releases the GIL:
-    # not during pure-Python work (the control), but during every native step.
-    vec = VecEnv("scenes/hover.toml", 2, threads=1, engine="analytic", duration=1.0)
+    # not during pure-Python work (the control), but during the native steps. A step must
+    # outlast the time the waiting thread takes to wake up and take the released GIL (tens of
+    # microseconds on a virtual machine), or this thread takes it back first: 64 copies make a
+    # step of about 0.3 ms on one thread.
+    n = 64
+    vec = VecEnv("scenes/hover.toml", n, threads=1, engine="analytic", duration=1.0)
     vec.reset(seed=0)
     batch = vec._batch
-    a, reset, seeds = np.zeros((2, 6)), np.zeros(2, dtype=np.bool_), np.zeros(2, dtype=np.uint64)
+    a, reset, seeds = np.zeros((n, 6)), np.zeros(n, dtype=np.bool_), np.zeros(n, dtype=np.uint64)
     count, stop = [0], [False]
 
     def spin():
