@@ -124,14 +124,21 @@ mod tests {
         assert!(t.validate(10.0).is_ok());
     }
 
+    /// A field's name and an edit that makes the task invalid there.
+    type BadCase = (&'static str, fn(&mut ForceTask));
+
     #[test]
     fn bad_fields_are_named() {
-        let cases: [(&str, fn(&mut ForceTask)); 5] = [
+        let cases: [BadCase; 6] = [
             ("force.set_point", |t| t.set_point = 0.0),
             ("force.normal", |t| t.normal = [0.0; 3]),
             ("force.start", |t| t.start = 20.0),
             ("force.end", |t| t.end = 0.5),
             ("force.hold", |t| t.hold = [0.5, 3.0]),
+            ("force.hold", |t| {
+                t.end = 12.0;
+                t.hold = [6.0, 12.0];
+            }),
         ];
         for (field, f) in cases {
             let mut t = task();
