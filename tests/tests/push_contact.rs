@@ -85,7 +85,11 @@ fn the_contact_force_is_what_the_true_disturbance_loses_on_contact() {
     };
     let dist_z = |fr: &uam_model::record::Frame| fr.disturbance_true.expect("measured")[2];
     let force_z = |fr: &uam_model::record::Frame| fr.force.expect("a task").true_force.z;
-    assert_eq!(mean(1.0, 2.9, &force_z), 0.0, "no contact before the touch-down");
+    assert_eq!(
+        mean(1.0, 2.9, &force_z),
+        0.0,
+        "no contact before the touch-down"
+    );
     let push = mean(hold[0], hold[1], &force_z);
     let drop = mean(1.0, 2.9, &dist_z) - mean(hold[0], hold[1], &dist_z);
     assert!((push - 2.0).abs() < 0.05, "push {push} N");
