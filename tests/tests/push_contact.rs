@@ -33,6 +33,9 @@ fn the_push_holds_its_force_within_ten_percent_and_withdrawing_ends_the_contact(
         m.max_error_n
     );
     assert_eq!(m.contact_losses, 0, "{m:?}");
+    // The window lies inside the contact (no loss), so the run's slip while touching
+    // bounds the window's.
+    assert!(m.contact_slip_mm >= m.slip_mm, "{m:?}");
     assert!(!m.contact_at_end, "{m:?}");
     let last = m.last_contact_s.expect("the tool touched the surface");
     assert!(

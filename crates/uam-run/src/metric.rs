@@ -72,6 +72,9 @@ pub enum Metric {
     /// Largest tangential deviation of the tool from its reference in the window
     /// (`force.slip_mm`).
     ForceSlipMm,
+    /// Largest tangential deviation of the tool from its reference while it touches, over
+    /// the whole run (`force.contact_slip_mm`).
+    ForceContactSlipMm,
     /// Largest commanded rotor thrust.
     MaxRotorThrustN,
     /// Largest |tau_m1|.
@@ -150,6 +153,7 @@ impl Metric {
             Metric::ForcePeakN,
             Metric::ForceContactLosses,
             Metric::ForceSlipMm,
+            Metric::ForceContactSlipMm,
             Metric::RealTimeFactor,
         ]);
         m
@@ -299,6 +303,15 @@ impl Metric {
                 Value,
                 true,
                 |s, _| s.force.map(|f| f.slip_mm),
+                0,
+            ),
+            Metric::ForceContactSlipMm => d(
+                "force_contact_slip_mm",
+                "mm",
+                Lower,
+                Value,
+                false,
+                |s, _| s.force.map(|f| f.contact_slip_mm),
                 0,
             ),
             Metric::MaxRotorThrustN => d(

@@ -9,6 +9,9 @@
 //! - `slip_mm`: the largest tangential deviation of the tool from its reference inside the
 //!   window, `|(I - n n^T)(p - p_ref)|` (mm): how far the tool slides off where the path puts
 //!   it, still or sliding;
+//! - `contact_slip_mm`: the same deviation's largest value in any period the tool touches,
+//!   over the whole run (mm): the touch-down, the settling before the window and the let-go
+//!   included, where a tool can slide far on the surface while the window's figure stays small;
 //! - `contact_at_end`, `last_contact_s`: whether the tool still touched at the run's end, and
 //!   when it last did (s): withdrawing must end the contact.
 
@@ -36,6 +39,9 @@ pub struct ForceMetrics {
     pub contact_losses: u32,
     /// Largest tangential deviation of the tool from its reference over the window (mm).
     pub slip_mm: f64,
+    /// Largest tangential deviation of the tool from its reference in any period of the run
+    /// in which it touches (mm).
+    pub contact_slip_mm: f64,
     /// Whether the tool touched the surface in the run's last period.
     pub contact_at_end: bool,
     /// When the tool last touched (s); `None` if it never did.
@@ -54,6 +60,7 @@ pub struct ForceTracker {
     peak: f64,
     losses: u32,
     slip: f64,
+    contact_slip: f64,
     touching: bool,
     last_contact: Option<f64>,
 }
@@ -72,6 +79,7 @@ impl ForceTracker {
             peak: 0.0,
             losses: 0,
             slip: 0.0,
+            contact_slip: 0.0,
             touching: false,
             last_contact: None,
         }
@@ -94,8 +102,10 @@ impl ForceTracker {
         let f = self.task.normal_force(force);
         self.peak = self.peak.max(f);
         let touching = f > CONTACT_THRESHOLD;
+        let slip = (self.tangent * (tool - tool_ref)).norm();
         if touching {
             self.last_contact = Some(t);
+            self.contact_slip = self.contact_slip.max(slip);
         }
         if self.task.in_hold(t) {
             let e = f - self.task.set_point;
@@ -106,7 +116,7 @@ impl ForceTracker {
             if self.touching && !touching {
                 self.losses += 1;
             }
-            self.slip = self.slip.max((self.tangent * (tool - tool_ref)).norm());
+            self.slip = self.slip.max(slip);
         }
         self.touching = touching;
     }
@@ -122,6 +132,7 @@ impl ForceTracker {
             peak_n: self.peak,
             contact_losses: self.losses,
             slip_mm: 1e3 * self.slip,
+            contact_slip_mm: 1e3 * self.contact_slip,
             contact_at_end: self.touching,
             last_contact_s: self.last_contact,
         }
@@ -133,7 +144,9 @@ mod tests {
     use super::*;
 
     /// Constant pushes: the error figures are the arithmetic of the samples; a gap in the
-    /// window counts one loss; sideways motion is slip, motion along the normal is not.
+    /// window counts one loss; sideways motion is slip, motion along the normal is not; a
+    /// slide while touching outside the window counts in the run's contact slip only, one
+    /// off the surface in neither.
     #[test]
     fn the_figures_follow_the_samples() {
         let task = ForceTask {
@@ -145,8 +158,15 @@ mod tests {
         };
         let mut tr = ForceTracker::new(task);
         let zero = Vector3::zeros();
-        // Before the window: a 5 N impact (peak), not scored.
-        tr.add(0.5, &Vector3::new(0.0, 0.0, 5.0), &zero, &zero);
+        // Before the window: a 5 N impact (peak), not scored, 7 mm off sideways; then 20 mm
+        // off sideways but off the surface.
+        tr.add(
+            0.5,
+            &Vector3::new(0.0, 0.0, 5.0),
+            &Vector3::new(0.0, 0.007, 0.0),
+            &zero,
+        );
+        tr.add(0.6, &zero, &Vector3::new(0.02, 0.0, 0.0), &zero);
         // In the window: 2.5 N twice, then a loss, then 2.5 N; the tool 3 mm off sideways,
         // 9 mm off along the normal.
         let off = Vector3::new(0.003, 0.0, -0.009);
@@ -162,6 +182,11 @@ mod tests {
         assert!((m.max_error_n - 2.0).abs() < 1e-12);
         assert!((m.rms_error_n - ((3.0 * 0.25 + 4.0) / 4.0f64).sqrt()).abs() < 1e-12);
         assert!((m.slip_mm - 3.0).abs() < 1e-9, "{}", m.slip_mm);
+        assert!(
+            (m.contact_slip_mm - 7.0).abs() < 1e-9,
+            "{}",
+            m.contact_slip_mm
+        );
         assert!(!m.contact_at_end);
         assert_eq!(m.last_contact_s, Some(2.5));
     }

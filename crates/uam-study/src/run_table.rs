@@ -270,6 +270,6 @@ mod tests {
         assert_eq!(c.last().unwrap(), "real_time_factor");
         assert!(c.contains(&"tool_rms_position".to_string()));
         assert!(c.contains(&"force_slip_mm".to_string()));
-        assert_eq!(c.len(), 4 + 1 + 1 + 4 + 8 + 6 + 4 + 2 + 5 + 1);
+        assert_eq!(c.len(), 4 + 1 + 1 + 4 + 8 + 6 + 4 + 2 + 6 + 1);
     }
 }
