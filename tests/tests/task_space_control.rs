@@ -136,3 +136,45 @@ direction = [[0.0, 0.0]]
         "the task-space controller holds it: {angle_task} rad (joint space {angle_joint})"
     );
 }
+
+/// With `[controller.task] body_cancels_arm = false` the law keeps both properties: the slow
+/// circle within 1 mm RMS, and the tool's orientation held (below the same 10 mrad) while
+/// the wind holds the body tilted (the orientation rows are the full solve's).
+#[test]
+fn without_arm_cancelling_dob_task_still_follows_the_circle_and_holds_the_tilted_tool() {
+    const OPTION: &str = "[controller.task]\nbody_cancels_arm = false\n";
+    let body = format!("[[waypoints]]\ntime = 3.0\n{TOOL}\n\n{SLOW_CIRCLE}\n{OPTION}");
+    let (out, frames) = run(
+        "slow-circle-body-only",
+        &scene("slow circle", "dob-task", 24.0, &body),
+    );
+    let rms = tool_position_rms(&frames, 3.0);
+    assert!(rms < 1e-3, "tool position RMS {rms} m");
+    assert_eq!(out.stats.saturated_steps, 0);
+    // The scene's option reached the law: the same scene without it flies differently.
+    let full = format!("[[waypoints]]\ntime = 3.0\n{TOOL}\n\n{SLOW_CIRCLE}");
+    let (_, frames_full) = run(
+        "slow-circle-full",
+        &scene("slow circle", "dob-task", 24.0, &full),
+    );
+    let rms_full = tool_position_rms(&frames_full, 3.0);
+    assert!(
+        (rms - rms_full).abs() > 1e-3 * rms_full,
+        "the option changed nothing: {rms} vs {rms_full} m"
+    );
+    let wind = format!(
+        "[wind]\nreference_altitude = 1.0\nmean_speed = 10.0\ngust_std = 0.0\n\
+         gust_time_constant = 2.0\ndirection = [[0.0, 0.0]]\n\n{OPTION}"
+    );
+    let (_, frames) = run("tilted-body-only", &scene("tilted", "dob-task", 8.0, &wind));
+    let late: Vec<&Frame> = frames.iter().filter(|f| f.time >= 4.0).collect();
+    let n = late.len() as f64;
+    let tilt = late
+        .iter()
+        .map(|f| (f.q[4] * f.q[4] + f.q[5] * f.q[5]).sqrt())
+        .sum::<f64>()
+        / n;
+    let angle = late.iter().map(|f| tool_angle(f)).sum::<f64>() / n;
+    assert!(tilt > 0.02, "the wind tilts the body: {tilt} rad");
+    assert!(angle < 0.01, "the tool's orientation is held: {angle} rad");
+}

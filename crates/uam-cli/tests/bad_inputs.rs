@@ -336,6 +336,19 @@ const CASES: &[Case] = &[
         &[("controller.force.damping", Some("0.0"))],
         "controller.force.damping: 0 must be finite and > 0",
     ),
+    // the task-space law's options ([controller.task])
+    bad(
+        "task_option_not_a_bool",
+        CIRCLE,
+        &[("controller.task.body_cancels_arm", Some("1"))],
+        "body_cancels_arm",
+    ),
+    bad(
+        "task_option_unknown_key",
+        CIRCLE,
+        &[("controller.task.body_cancel_arm", Some("false"))],
+        "unknown field `body_cancel_arm`",
+    ),
     bad(
         "force_unknown_key",
         PUSH,

@@ -168,6 +168,12 @@ pub struct ControllerConfig {
         skip_serializing_if = "crate::force_control::AdmittanceConfig::is_default"
     )]
     pub force: crate::force_control::AdmittanceConfig,
+    /// The task-space law's options (read by `dob-task` only).
+    #[serde(
+        default,
+        skip_serializing_if = "crate::task_space::TaskConfig::is_default"
+    )]
+    pub task: crate::task_space::TaskConfig,
 }
 
 impl ControllerConfig {
@@ -180,6 +186,7 @@ impl ControllerConfig {
             pd: None,
             attitude: AttitudeConfig::default(),
             force: Default::default(),
+            task: Default::default(),
         }
     }
 

@@ -99,6 +99,7 @@ impl DobController {
                 task_space::gains(&config.pd_gains()),
                 task_space::acceleration_limits(&config.fuzzy),
             )
+            .with_options(&config.task)
         });
         let filter = CommandFilter::new(config.attitude.filter_frequency, dt);
         Ok(Self {

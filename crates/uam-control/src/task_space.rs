@@ -26,6 +26,14 @@
 //! arm's singularity (`sin theta1 = 0`) cannot blow up; the scene check keeps references away
 //! from it. The command is scaled as a whole (its direction kept) until every coordinate is
 //! within its acceleration limit.
+//!
+//! With [`TaskConfig::body_cancels_arm`] off (`[controller.task] body_cancels_arm = false`),
+//! the position rows of `J_a` lose the arm joints' columns: the body's x, y, z no longer
+//! cancel, at the tool, the acceleration the law commands the arm; they correct the tool's
+//! position from its error (which sees the arm's actual motion) alone. The body can reach a
+//! lateral acceleration only by tilting first, while the arm's joints follow their command
+//! at once, so cancelling the arm's fast corrections through the body moves the tool more than
+//! it saves (measured in docs/control.md). The orientation rows are unchanged.
 
 use nalgebra::{Matrix6, SMatrix, Vector3};
 use uam_model::differential_kinematics::tool_differential;
@@ -41,6 +49,36 @@ pub const COMMANDED: [usize; 6] = [0, 1, 2, 3, 6, 7];
 
 /// Damping `lambda` of the least-squares solve `(J_a^T J_a + lambda^2 I) y = J_a^T b`.
 pub const DAMPING: f64 = 1e-3;
+
+/// The task-space law's options (`[controller.task]`; read by `dob-task` only).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TaskConfig {
+    /// Whether the body's translation cancels, at the tool, the acceleration commanded to the
+    /// arm's joints (the full 6x6 solve; default `true`, the law as first built). `false`
+    /// drops the arm's columns from the position rows (see the module docs).
+    #[serde(default = "yes")]
+    pub body_cancels_arm: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+impl Default for TaskConfig {
+    fn default() -> Self {
+        Self {
+            body_cancels_arm: true,
+        }
+    }
+}
+
+impl TaskConfig {
+    /// Whether every field has its default (the table is then left out when written).
+    pub fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
+}
 
 /// Gains of the task-space law, per row of the tool twist `[v_x, v_y, v_z, w_x, w_y, w_z]`
 /// (world frame).
@@ -89,6 +127,7 @@ pub struct TaskSpaceLaw {
     robot: Arc<RobotModel>,
     gains: TaskGains,
     max_acceleration: Vector8,
+    body_cancels_arm: bool,
 }
 
 impl TaskSpaceLaw {
@@ -99,7 +138,14 @@ impl TaskSpaceLaw {
             robot: robot.shared(),
             gains,
             max_acceleration,
+            body_cancels_arm: true,
         }
+    }
+
+    /// The law with the options `c`.
+    pub fn with_options(mut self, c: &TaskConfig) -> Self {
+        self.body_cancels_arm = c.body_cancels_arm;
+        self
     }
 
     /// The commanded accelerations at the measured `q`, `qd` for the reference `r`.
@@ -128,6 +174,14 @@ impl TaskSpaceLaw {
         let mut ja = SMatrix::<f64, 6, 6>::zeros();
         for (k, &c) in COMMANDED.iter().enumerate() {
             ja.set_column(k, &diff.jacobian.column(c));
+        }
+        if !self.body_cancels_arm {
+            // The arm's joints are J_a's columns 4 and 5; the position rows 0-2.
+            for k in 4..6 {
+                for row in 0..3 {
+                    ja[(row, k)] = 0.0;
+                }
+            }
         }
         let jt = ja.transpose();
         let normal: Matrix6<f64> = jt * ja + Matrix6::identity() * (DAMPING * DAMPING);
@@ -244,6 +298,50 @@ mod tests {
             c.error,
             after.error
         );
+    }
+
+    /// With `body_cancels_arm = false` the yaw and the arm get the same command as with the
+    /// full solve (the orientation rows do not involve the body's position), and the body's
+    /// x, y, z differ from the full solve's by exactly the tool acceleration the arm's command
+    /// gives (`J_pos,arm q_ddot_arm`), computed here from the FK by finite differences.
+    #[test]
+    fn without_arm_cancelling_the_body_leaves_the_arms_effect_on_the_tool() {
+        let robot = robot();
+        let full = law(&robot, 1e9);
+        let body_only = law(&robot, 1e9).with_options(&TaskConfig {
+            body_cancels_arm: false,
+        });
+        let (q, qd) = state();
+        let r = Reference {
+            q: Vector8::from_column_slice(&[0.12, -0.18, 1.01, 0.32, 0.0, 0.0, 1.32, 0.18]),
+            qd: Vector8::from_column_slice(&[0.05, 0.0, 0.01, 0.02, 0.0, 0.0, 0.1, 0.1]),
+            qdd: Vector8::from_column_slice(&[0.1, -0.1, 0.0, 0.05, 0.0, 0.0, -0.2, 0.3]),
+        };
+        let a = full.command(&q, &qd, &r).acceleration;
+        let b = body_only.command(&q, &qd, &r).acceleration;
+        for i in [3, 6, 7] {
+            // Equal up to the damping (lambda^2 = 1e-6 couples the rows slightly).
+            assert!(
+                (a[i] - b[i]).abs() < 1e-6 * (1.0 + a[i].abs()),
+                "{i}: {a} {b}"
+            );
+        }
+        let mut arm = Vector8::zeros();
+        arm[6] = a[6];
+        arm[7] = a[7];
+        assert!(arm.norm() > 1.0, "the arm is commanded: {arm}");
+        let h = 1e-4;
+        let at = |t: f64| forward_kinematics(&robot, &(q + arm * (0.5 * t * t))).position;
+        let from_arm = (at(h) - at(0.0) * 2.0 + at(-h)) / (h * h);
+        for i in 0..3 {
+            let d = b[i] - a[i];
+            assert!(
+                (d - from_arm[i]).abs() < 1e-4 * (1.0 + from_arm[i].abs()),
+                "row {i}: {d} vs {}",
+                from_arm[i]
+            );
+        }
+        assert!(from_arm.norm() > 0.1, "{from_arm}");
     }
 
     /// A command beyond a limit is scaled as a whole: its direction kept, its largest entry at
