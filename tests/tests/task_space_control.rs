@@ -73,6 +73,29 @@ fn tool_angle(f: &Frame) -> f64 {
     ((d.trace() - 1.0) / 2.0).clamp(-1.0, 1.0).acos()
 }
 
+/// A steady 10 m/s wind, no gusts: a constant lateral force the body leans into.
+const STEADY_WIND: &str = "[wind]
+reference_altitude = 1.0
+mean_speed = 10.0
+gust_std = 0.0
+gust_time_constant = 2.0
+direction = [[0.0, 0.0]]
+";
+
+/// The body's mean tilt and the tool's mean orientation error (rad) over 4 s onwards, when
+/// a steady wind's tilt has settled.
+fn settled_tilt_and_tool_angle(frames: &[Frame]) -> (f64, f64) {
+    let late: Vec<&Frame> = frames.iter().filter(|f| f.time >= 4.0).collect();
+    let n = late.len() as f64;
+    let tilt = late
+        .iter()
+        .map(|f| (f.q[4] * f.q[4] + f.q[5] * f.q[5]).sqrt())
+        .sum::<f64>()
+        / n;
+    let angle = late.iter().map(|f| tool_angle(f)).sum::<f64>() / n;
+    (tilt, angle)
+}
+
 /// On the slow circle, after 3 s of hover at its start, the tool stays within 1 mm RMS
 /// (measured over the circle: dob-task 0.082 mm, dob-flc 0.223 mm).
 #[test]
@@ -101,24 +124,10 @@ fn dob_task_follows_a_slow_circle_to_below_a_millimetre() {
 /// checks that the body leans under both.
 #[test]
 fn dob_task_holds_the_tool_orientation_while_the_body_is_held_tilted() {
-    let wind = "[wind]
-reference_altitude = 1.0
-mean_speed = 10.0
-gust_std = 0.0
-gust_time_constant = 2.0
-direction = [[0.0, 0.0]]
-";
+    let wind = STEADY_WIND;
     let measure = |controller: &str| {
         let (_, frames) = run(controller, &scene("tilted", controller, 8.0, wind));
-        let late: Vec<&Frame> = frames.iter().filter(|f| f.time >= 4.0).collect();
-        let n = late.len() as f64;
-        let tilt = late
-            .iter()
-            .map(|f| (f.q[4] * f.q[4] + f.q[5] * f.q[5]).sqrt())
-            .sum::<f64>()
-            / n;
-        let angle = late.iter().map(|f| tool_angle(f)).sum::<f64>() / n;
-        (tilt, angle)
+        settled_tilt_and_tool_angle(&frames)
     };
     let (tilt_joint, angle_joint) = measure("dob-flc");
     let (tilt_task, angle_task) = measure("dob-task");
@@ -162,19 +171,9 @@ fn without_arm_cancelling_dob_task_still_follows_the_circle_and_holds_the_tilted
         (rms - rms_full).abs() > 1e-3 * rms_full,
         "the option changed nothing: {rms} vs {rms_full} m"
     );
-    let wind = format!(
-        "[wind]\nreference_altitude = 1.0\nmean_speed = 10.0\ngust_std = 0.0\n\
-         gust_time_constant = 2.0\ndirection = [[0.0, 0.0]]\n\n{OPTION}"
-    );
+    let wind = format!("{STEADY_WIND}\n{OPTION}");
     let (_, frames) = run("tilted-body-only", &scene("tilted", "dob-task", 8.0, &wind));
-    let late: Vec<&Frame> = frames.iter().filter(|f| f.time >= 4.0).collect();
-    let n = late.len() as f64;
-    let tilt = late
-        .iter()
-        .map(|f| (f.q[4] * f.q[4] + f.q[5] * f.q[5]).sqrt())
-        .sum::<f64>()
-        / n;
-    let angle = late.iter().map(|f| tool_angle(f)).sum::<f64>() / n;
+    let (tilt, angle) = settled_tilt_and_tool_angle(&frames);
     assert!(tilt > 0.02, "the wind tilts the body: {tilt} rad");
     assert!(angle < 0.01, "the tool's orientation is held: {angle} rad");
 }
