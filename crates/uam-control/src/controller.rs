@@ -52,7 +52,7 @@ pub struct DobController {
     kind: ControllerKind,
     outer: OuterLoop,
     task: Option<TaskSpaceLaw>,
-    /// The force loop of a contact task ([`DobController::with_force_task`]).
+    /// The force loop of a contact task ([`DobController::with_force`]).
     force: Option<Admittance>,
     observer: Observer,
     allocator: Allocator,
@@ -62,8 +62,6 @@ pub struct DobController {
     filters: [CommandFilter; 2],
     applied: Vector8,
     started: bool,
-    admittance: crate::force_control::AdmittanceConfig,
-    dt: f64,
 }
 
 impl DobController {
@@ -82,7 +80,6 @@ impl DobController {
             });
         }
         let robot = robot.shared();
-        let admittance = config.force;
         let nominal = config.observer.nominal_for(&robot);
         let bandwidth = Vector8::from_column_slice(&config.observer.bandwidth);
         let outer = match config.kind {
@@ -115,16 +112,14 @@ impl DobController {
             filters: [filter; 2],
             applied: Vector8::zeros(),
             started: false,
-            admittance,
-            dt,
         })
     }
 
-    /// The controller with the force loop of `task` (valid) on top of its outer loops
+    /// The controller with the force loop `force` on top of its outer loops
     /// ([`crate::force_control`]): the reference shifted along the task's normal by the
-    /// admittance of `[controller.force]`, from the measurement's wrist force.
-    pub fn with_force_task(mut self, task: uam_model::force_task::ForceTask) -> Self {
-        self.force = Some(Admittance::new(self.admittance, task, self.dt));
+    /// admittance, from the measurement's wrist force.
+    pub fn with_force(mut self, force: Admittance) -> Self {
+        self.force = Some(force);
         self
     }
 

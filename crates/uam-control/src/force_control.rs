@@ -119,7 +119,7 @@ impl Admittance {
         let t = m.time;
         let mut acc = 0.0;
         if self.task.active(t) {
-            let f = self.task.normal_force(&m.wrist_force);
+            let f = -self.normal.dot(&m.wrist_force);
             acc = (self.task.set_point - f - c.damping * self.rate) / c.mass;
             self.rate += acc * self.dt;
             self.offset += self.rate * self.dt;

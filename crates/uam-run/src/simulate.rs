@@ -407,7 +407,11 @@ pub fn build_with(
     s.validate_force_engine()
         .map_err(|e| anyhow!("{}: {}", e.field, e.message))?;
     if let Some(task) = s.force {
-        controller = controller.with_force_task(task);
+        controller = controller.with_force(uam_control::force_control::Admittance::new(
+            p.controller.force,
+            task,
+            s.control_dt(),
+        ));
     }
     let sensing: Sensing = match s.sensing {
         SensingKind::Paper => Sensors::new(s.noise, robot.gravity, s.seed)

@@ -415,14 +415,14 @@ impl<'a> Episode<'a> {
         }
         let force = self.force.as_mut().map(|(_, tr)| {
             let true_force = self.state.tool_force.unwrap_or_default();
-            tr.add(t, &true_force, &fk.position, &r.ee_position);
+            let true_normal = tr.add(t, &true_force, &fk.position, &r.ee_position);
             let task = tr.task();
             ForceFrame {
                 true_force,
                 measured: o.measurement.wrist_force,
                 set_point: if task.active(t) { task.set_point } else { 0.0 },
-                true_normal: task.normal_force(&true_force),
-                measured_normal: task.normal_force(&o.measurement.wrist_force),
+                true_normal,
+                measured_normal: tr.normal_force(&o.measurement.wrist_force),
             }
         });
         self.out.stats.add(

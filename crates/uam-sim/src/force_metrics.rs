@@ -52,6 +52,7 @@ pub struct ForceMetrics {
 #[derive(Debug, Clone)]
 pub struct ForceTracker {
     task: ForceTask,
+    normal: Vector3<f64>,
     tangent: Matrix3<f64>,
     sum_sq: f64,
     sum: f64,
@@ -71,6 +72,7 @@ impl ForceTracker {
         let n = task.unit_normal();
         Self {
             task,
+            normal: n,
             tangent: Matrix3::identity() - n * n.transpose(),
             sum_sq: 0.0,
             sum: 0.0,
@@ -90,16 +92,23 @@ impl ForceTracker {
         &self.task
     }
 
+    /// The normal force of a contact force `f` on the tool (N): [`ForceTask::normal_force`]
+    /// with the unit normal computed once.
+    pub fn normal_force(&self, f: &Vector3<f64>) -> f64 {
+        -self.normal.dot(f)
+    }
+
     /// One control period at `t` (s): the true contact force on the tool `force` (N, world),
-    /// the tool's position `tool` and its reference `tool_ref` (m, world).
+    /// the tool's position `tool` and its reference `tool_ref` (m, world). Returns the true
+    /// normal force.
     pub fn add(
         &mut self,
         t: f64,
         force: &Vector3<f64>,
         tool: &Vector3<f64>,
         tool_ref: &Vector3<f64>,
-    ) {
-        let f = self.task.normal_force(force);
+    ) -> f64 {
+        let f = self.normal_force(force);
         self.peak = self.peak.max(f);
         let touching = f > CONTACT_THRESHOLD;
         let slip = (self.tangent * (tool - tool_ref)).norm();
@@ -119,6 +128,7 @@ impl ForceTracker {
             self.slip = self.slip.max(slip);
         }
         self.touching = touching;
+        f
     }
 
     /// The figures so far.

@@ -308,13 +308,6 @@ impl RapierPlant {
     /// signed for the tool's side of the pair (the manifold normal points from the pair's
     /// first collider to its second). Friction is not included.
     fn tool_force(&self) -> Vector3<f64> {
-        let surfaces: Vec<ColliderHandle> = self
-            .env
-            .stands
-            .iter()
-            .copied()
-            .chain([self.env.ground])
-            .collect();
         let mut total = Vector3::zeros();
         for tool in self
             .bodies
@@ -323,7 +316,7 @@ impl RapierPlant {
             .chain([&self.bodies.link2])
             .filter_map(|&l| self.bodies.links[l].collider)
         {
-            for &s in &surfaces {
+            for s in self.env.stands.iter().copied().chain([self.env.ground]) {
                 if let Some(pair) = self.world.narrow_phase.contact_pair(tool, s) {
                     let on_first = -na_vec(pair.total_impulse());
                     total += if pair.collider1 == tool {
