@@ -121,11 +121,9 @@ impl Objective {
 pub struct GainSpace {
     /// Whose gains.
     pub kind: ControllerKind,
-    /// The base gains of the tuned parameters, flat in the order of [`GainSpace::names`]
-    /// (FLC: k_e, k_de, k_u; PD: kp, kd; each over the tuned coordinates).
-    pub base: Vec<f64>,
-    /// Every gain of the family, 8 per group, as the scene gives them (what a gains file
-    /// holds for the coordinates not tuned).
+    /// Every gain of the family, 8 per group, as the scene gives them (FLC: k_e, k_de, k_u;
+    /// PD: kp, kd): the tuned parameters' base values, and what a gains file holds for the
+    /// coordinates not tuned.
     pub full: Vec<f64>,
     /// The tuned coordinates (indices into `q`), in order.
     pub coordinates: Vec<usize>,
@@ -141,22 +139,27 @@ impl GainSpace {
                 [pd.kp, pd.kd].concat()
             }
         };
-        let coordinates = kind.gain_coordinates().to_vec();
-        let base = (0..full.len() / 8)
-            .flat_map(|g| coordinates.iter().map(move |&i| 8 * g + i))
-            .map(|k| full[k])
-            .collect();
         Self {
             kind,
-            base,
             full,
-            coordinates,
+            coordinates: kind.gain_coordinates().to_vec(),
         }
     }
 
     /// Parameters.
     pub fn dim(&self) -> usize {
-        self.base.len()
+        self.full.len() / 8 * self.coordinates.len()
+    }
+
+    /// Where parameter `k` (in the order of [`GainSpace::names`]) sits in [`GainSpace::full`].
+    fn slot(&self, k: usize) -> usize {
+        let n = self.coordinates.len();
+        8 * (k / n) + self.coordinates[k % n]
+    }
+
+    /// The tuned parameters' base gains, in the order of [`GainSpace::names`].
+    pub fn base(&self) -> Vec<f64> {
+        (0..self.dim()).map(|k| self.full[self.slot(k)]).collect()
     }
 
     /// The parameters' names (`k_e.x`, ..., `kd.theta2`).
@@ -177,16 +180,18 @@ impl GainSpace {
 
     /// The tuned gains' values at `x` (in the order of [`GainSpace::names`]).
     pub fn values(&self, x: &[f64]) -> Vec<f64> {
-        self.base.iter().zip(x).map(|(b, v)| b * v.exp()).collect()
+        (0..self.dim())
+            .zip(x)
+            .map(|(k, v)| self.full[self.slot(k)] * v.exp())
+            .collect()
     }
 
     /// The gains at `x`, as a gains file's table (the coordinates not tuned at the scene's
     /// values).
     pub fn gains(&self, x: &[f64]) -> Gains {
         let mut v = self.full.clone();
-        let n = self.coordinates.len();
         for (k, value) in self.values(x).into_iter().enumerate() {
-            v[8 * (k / n) + self.coordinates[k % n]] = value;
+            v[self.slot(k)] = value;
         }
         let eight = |k: usize| -> [f64; 8] { std::array::from_fn(|i| v[8 * k + i]) };
         match self.kind.family() {
@@ -628,11 +633,9 @@ mod tests {
     use super::*;
 
     fn space() -> GainSpace {
-        let base: Vec<f64> = (0..16).map(|i| 0.1 + 1.7 * i as f64).collect();
         GainSpace {
             kind: ControllerKind::DobPd,
-            full: base.clone(),
-            base,
+            full: (0..16).map(|i| 0.1 + 1.7 * i as f64).collect(),
             coordinates: (0..8).collect(),
         }
     }
@@ -683,9 +686,12 @@ mod tests {
         );
         let flc = GainSpace::new(ControllerKind::DobFlc, &c);
         assert_eq!(flc.dim(), 24);
-        assert_eq!(flc.base, [c.fuzzy.k_e, c.fuzzy.k_de, c.fuzzy.k_u].concat());
+        assert_eq!(
+            flc.base(),
+            [c.fuzzy.k_e, c.fuzzy.k_de, c.fuzzy.k_u].concat()
+        );
         let pd_space = GainSpace::new(ControllerKind::DobPd, &c);
-        assert_eq!(pd_space.base, [pd.kp, pd.kd].concat());
+        assert_eq!(pd_space.base(), [pd.kp, pd.kd].concat());
         assert_eq!(pd_space.names()[15], "kd.theta2");
     }
 
