@@ -37,16 +37,12 @@ impl Randomization {
                 ))
             })?;
             let pair: Vec<f64> = v.extract().map_err(|_| {
-                // The key's own check names what its values mean.
-                let known = Ranges::new([(name.clone(), vec![])], &p.scene);
-                PyValueError::new_err(match known {
-                    Err(uam_run::randomization::RangeError::Range { what, .. }) => format!(
+                PyValueError::new_err(match uam_run::randomization::what(&name) {
+                    Some(what) => format!(
                         "randomize[`{name}`]: expected a range (low, high) of two numbers ({what})"
                     ),
-                    Err(e) => e.to_string(),
-                    Ok(_) => {
-                        format!("randomize[`{name}`]: expected a range (low, high) of two numbers")
-                    }
+                    None => uam_run::randomization::RangeError::Unknown { key: name.clone() }
+                        .to_string(),
                 })
             })?;
             given.push((name, pair));
@@ -82,7 +78,8 @@ impl Randomization {
     /// The episode of `p` (already with its seed) with `values` ([`Self::draw`]) applied.
     pub(crate) fn start(&self, p: Prepared, values: &[f64]) -> anyhow::Result<(Prepared, Live)> {
         let r = self.ranges.apply(p, values);
-        let live = Live::start_with(&r.prepared, &r.plant_robot, |engine| r.wrap_engine(engine))?;
+        let (episode, controller) = r.build()?;
+        let live = Live::started(episode, controller)?;
         Ok((r.prepared, live))
     }
 }

@@ -7,13 +7,13 @@ use numpy::PyArray1;
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use uam_control::DobController;
+use uam_model::Vector6;
 use uam_model::interface::{ControlOutput, Controller};
-use uam_model::{RobotModel, Vector6};
-use uam_run::simulate::{Prepared, build, build_with};
+use uam_run::simulate::{Prepared, build};
 use uam_run::summary::RunSummary;
+use uam_sim::GripperCommand;
 use uam_sim::episode::{Episode, Observation as EpisodeObservation};
 use uam_sim::run_types::NoObserver;
-use uam_sim::{GripperCommand, Plant};
 
 use crate::convert::{array, opt_u64, vector};
 use crate::errors::OrValueError;
@@ -49,19 +49,11 @@ impl Live {
         Self::started(episode, controller)
     }
 
-    /// [`Live::start`] with another robot for the plant and a wrapper around its engine
-    /// (domain randomization: `randomization.rs`, over `uam_run::simulate::build_with`).
-    pub(crate) fn start_with(
-        p: &Prepared,
-        plant_robot: &Arc<RobotModel>,
-        wrap_engine: impl FnOnce(Box<dyn Plant>) -> Box<dyn Plant>,
-    ) -> anyhow::Result<Self> {
-        let (episode, controller) = build_with(p, plant_robot, wrap_engine)?;
-        Self::started(episode, controller)
-    }
-
     /// `episode` with its first period open.
-    fn started(mut episode: Episode<'static>, controller: DobController) -> anyhow::Result<Self> {
+    pub(crate) fn started(
+        mut episode: Episode<'static>,
+        controller: DobController,
+    ) -> anyhow::Result<Self> {
         let observation = episode
             .sense(&mut NoObserver)
             .ok_or_else(|| anyhow::anyhow!("the scene has no first control period"))?;

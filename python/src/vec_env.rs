@@ -55,7 +55,9 @@ pub(crate) struct GraspBatch {
     threads: usize,
     /// The helper threads (`None`: the caller's thread alone).
     pool: Option<rayon::ThreadPool>,
-    /// Whether a helper is running or waiting awake for the next step.
+    /// Whether helpers were started for a step and may still be waiting awake for the next
+    /// one (cleared by the first helper to stop waiting; a step then starts `threads - 1`
+    /// helpers again, which queue behind any still awake: this only saves spawns).
     awake: Arc<AtomicBool>,
     buffers: Buffers,
     /// The randomized keys recorded, `(name, width)` each, in the columns' order.
@@ -84,6 +86,7 @@ impl GraspBatch {
         let (task, pool, awake) = (self.task, self.pool.as_ref(), &self.awake);
         py.detach(|| shared.step(pool, awake, task, autoreset));
         let mut error = None;
+        let (mut resets, mut ended) = (0, 0);
         {
             let obs_array = self.buffers.observations.bind(py);
             let mut obs = obs_array.readwrite();
@@ -100,6 +103,8 @@ impl GraspBatch {
                 }
                 self.outcomes[i] = slot.outcome;
                 self.was_reset[i] = slot.was_reset;
+                resets += usize::from(slot.was_reset);
+                ended += usize::from(slot.outcome.terminated || slot.outcome.truncated);
                 if error.is_none() {
                     error = slot.error.take();
                 }
@@ -109,12 +114,6 @@ impl GraspBatch {
             return Err(PyRuntimeError::new_err(e));
         }
         self.scatter(py)?;
-        let resets = self.was_reset.iter().filter(|&&r| r).count();
-        let ended = self
-            .outcomes
-            .iter()
-            .filter(|o| o.terminated || o.truncated)
-            .count();
         Ok((resets, ended))
     }
 

@@ -23,9 +23,9 @@ use std::time::{Duration, Instant};
 
 use crate::grasp::{GraspCopy, OBSERVATION_LEN, Outcome, Task};
 
-/// How long a thread waits awake, spinning and yielding its core to any other thread that
-/// wants it, where it would otherwise sleep: a helper for the next step, the caller for the
-/// helpers' last claims. A vector step's serial part (Python, tens of microseconds) is
+/// How long a thread waits awake where it would otherwise sleep: a helper for the next step
+/// (spinning, and yielding its core to any other thread that wants it), the caller for the
+/// helpers' last claims (spinning only). A vector step's serial part (Python, tens of microseconds) is
 /// shorter; a caller that computes for longer between steps (a policy) costs a helper's core
 /// this long per step at most.
 pub(crate) const STAY_AWAKE: Duration = Duration::from_micros(200);

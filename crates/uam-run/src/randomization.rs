@@ -266,6 +266,11 @@ pub struct Randomization {
     ranges: Vec<(usize, f64, f64)>,
 }
 
+/// What key `name`'s values mean (`kg, > 0`), for messages; `None` for an unknown key.
+pub fn what(name: &str) -> Option<&'static str> {
+    SPECS.iter().find(|s| s.name == name).map(|s| s.what)
+}
+
 impl Randomization {
     /// Checks `ranges` (`(key, values)`, each a range `[low, high]`) against `scene`: every key
     /// known, every range two finite numbers with low <= high in the key's domain, and the
@@ -402,32 +407,16 @@ impl Randomization {
             at += spec.width;
             let s = &mut p.scene;
             match spec.key {
-                Key::PayloadMass => {
-                    if let Some(pl) = s.payload.as_mut() {
-                        pl.mass = v[0];
-                    }
-                }
-                Key::PayloadSize => {
-                    if let Some(pl) = s.payload.as_mut() {
-                        pl.size = v[0];
-                    }
-                }
+                Key::PayloadMass => set(s.payload.as_mut().map(|pl| &mut pl.mass), v[0]),
+                Key::PayloadSize => set(s.payload.as_mut().map(|pl| &mut pl.size), v[0]),
                 Key::MassScale => {
                     let r = plant_robot.get_or_insert_with(|| (*p.robot).clone());
                     scale_masses(r, [v[0], v[1], v[2]]);
                 }
                 Key::ThrustScale => thrust = Some([v[0], v[1], v[2], v[3]]),
                 Key::MotorTimeConstant => s.motor_time_constant = Some(v[0]),
-                Key::WindMeanSpeed => {
-                    if let Some(w) = s.wind.as_mut() {
-                        w.mean_speed = v[0];
-                    }
-                }
-                Key::WindGustStd => {
-                    if let Some(w) = s.wind.as_mut() {
-                        w.gust_std = v[0];
-                    }
-                }
+                Key::WindMeanSpeed => set(s.wind.as_mut().map(|w| &mut w.mean_speed), v[0]),
+                Key::WindGustStd => set(s.wind.as_mut().map(|w| &mut w.gust_std), v[0]),
                 Key::WindDirection => {
                     if let Some(w) = s.wind.as_mut() {
                         for point in &mut w.direction {
@@ -451,6 +440,14 @@ impl Randomization {
             plant_robot,
             thrust_scale: thrust,
         }
+    }
+}
+
+/// Sets `target` to `v` where the scene has it (a key's table may be absent; its check
+/// refuses such a key for a scene's own `[randomize]`).
+fn set(target: Option<&mut f64>, v: f64) {
+    if let Some(x) = target {
+        *x = v;
     }
 }
 
@@ -503,6 +500,19 @@ impl Randomized {
             Some(scale) => Box::new(ThrustScaled::new(engine, scale)),
             None => engine,
         }
+    }
+
+    /// The run of these draws: [`crate::simulate::build_with`] with the plant's robot and
+    /// [`Randomized::wrap_engine`].
+    pub fn build(
+        &self,
+    ) -> anyhow::Result<(
+        uam_sim::episode::Episode<'static>,
+        uam_control::DobController,
+    )> {
+        crate::simulate::build_with(&self.prepared, &self.plant_robot, |engine| {
+            self.wrap_engine(engine)
+        })
     }
 }
 
@@ -602,7 +612,7 @@ euler_zyx = [0.0, 1.2, 0.0]
     }
 
     #[test]
-    fn a_later_range_replaces_an_earlier_one() {
+    fn merging_puts_the_other_ranges_in_place_of_the_keys_both_give() {
         let s = scene(BASE);
         let a = Randomization::new(
             [

@@ -336,10 +336,7 @@ pub fn build(p: &Prepared) -> anyhow::Result<(Episode<'static>, DobController)> 
     if r.is_empty() {
         return build_with(p, &p.robot, |engine| engine);
     }
-    let randomized = r.apply(p.clone(), &r.draw(p.scene.seed));
-    build_with(&randomized.prepared, &randomized.plant_robot, |engine| {
-        randomized.wrap_engine(engine)
-    })
+    r.apply(p.clone(), &r.draw(p.scene.seed)).build()
 }
 
 /// [`build`] with another robot for the plant (the engine, the actuator dynamics, the wind's
