@@ -31,8 +31,8 @@
 //! the position rows of `J_a` lose the arm joints' columns: the body's x, y, z no longer
 //! cancel, at the tool, the acceleration the law commands the arm; they correct the tool's
 //! position from its error (which sees the arm's actual motion) alone. The body can reach a
-//! lateral acceleration only by tilting first, while the arm's joints follow their command
-//! at once, so cancelling the arm's fast corrections through the body moves the tool more than
+//! lateral acceleration only by tilting first, while the arm's joints are driven directly by
+//! their motors' torques, so cancelling the arm's fast corrections through the body moves the tool more than
 //! it saves (measured in docs/control.md). The orientation rows are unchanged.
 
 use nalgebra::{Matrix6, SMatrix, Vector3};
