@@ -37,7 +37,11 @@ fn robot_for(scene: &Path, out: &Path, robot: Option<PathBuf>) -> anyhow::Result
         return Ok(None);
     }
     let dir = out.join("robot");
-    std::fs::create_dir_all(&dir)?;
+    {
+        use uam_run::nofollow::{Expect, check_outputs};
+        check_outputs(&[(dir.clone(), Expect::Folder)])?;
+    }
+    uam_run::nofollow::create_dir_all(&dir)?;
     let urdf = dir.join("aerial_manipulator.urdf");
     uam_run::output::write_atomic(&urdf, BUNDLED_URDF.as_bytes())?;
     uam_run::output::write_atomic(

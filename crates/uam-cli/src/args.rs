@@ -90,7 +90,8 @@ impl clap::ValueEnum for ControllerArg {
     }
 
     fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
-        Some(clap::builder::PossibleValue::new(self.0.name()))
+        // A test-only kind is accepted but not offered in `--help`.
+        Some(clap::builder::PossibleValue::new(self.0.name()).hide(self.0.is_test_only()))
     }
 }
 

@@ -45,12 +45,10 @@ pub(crate) fn fuzzy(a: &FuzzyArgs) -> Value {
 /// SIGINT / SIGTERM stop it between grid rows, leave neither the CSV nor the PNG (nor a
 /// temporary file) and exit 130.
 pub(crate) fn surface(a: &SurfaceArgs) -> Result<Value, Failure> {
-    if let Some(png) = &a.png {
-        uam_run::output::check_distinct::<_, &Path>(
-            &[("--out", a.out.as_path()), ("--png", png.as_path())],
-            &[],
-        )?;
-    }
+    // Each output apart from the other, and neither a link nor a non-regular file.
+    let mut outputs = vec![("--out", a.out.as_path())];
+    outputs.extend(a.png.iter().map(|p| ("--png", p.as_path())));
+    uam_run::output::check_distinct::<_, &Path>(&outputs, &[])?;
     signals::install()?;
     let interrupted = |done: usize| -> Failure {
         Failure::Interrupted(format!(
@@ -96,7 +94,7 @@ pub(crate) fn surface(a: &SurfaceArgs) -> Result<Value, Failure> {
     }
     if signals::received().is_some() {
         if let Some(png) = &a.png {
-            let _ = std::fs::remove_file(png);
+            let _ = uam_run::nofollow::remove_file(png);
         }
         return Err(interrupted(n));
     }

@@ -118,10 +118,35 @@ impl From<uam_study::driver::DriverError> for Failure {
 }
 
 fn print_json(v: &serde_json::Value) {
-    println!(
-        "{}",
-        serde_json::to_string(v).expect("JSON values serialize")
-    );
+    print_stdout(&serde_json::to_string(v).expect("JSON values serialize"));
+}
+
+/// Prints `text` and a newline on stdout; a closed stdout (`uam model ... | head -c 100`) ends
+/// the command quietly, as a closed pipe ends a shell tool, instead of a panic.
+pub(crate) fn print_stdout(text: &str) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = writeln!(out, "{text}").and_then(|_| out.flush()) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        eprintln!("error: cannot write to stdout: {e}");
+        std::process::exit(4);
+    }
+}
+
+/// `text` with its control characters (a newline, an escape sequence planted in a file
+/// name) written as escapes, so that an error line is one line and cannot drive the terminal.
+pub(crate) fn printable(text: &str) -> String {
+    text.chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_default().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
 }
 
 fn run(cli: Cli) -> Result<(), Failure> {
@@ -197,26 +222,40 @@ fn main() -> ExitCode {
     if matches!(cli.command, Command::Render(_)) {
         runtime_dir();
     }
+    // A long check before a run (the tool path's) stops at the first signal and shows its
+    // progress after a second.
+    uam_run::pre_run::set_hooks(uam_run::pre_run::Hooks {
+        stop: signals::received,
+        progress: |what, done| eprintln!("{what}: {:.0} % done", 100.0 * done),
+    });
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
+        // Work stopped by a signal before it started (a long check): 130, as for a run.
+        Err(Failure::Usage(e)) if signals::received().is_some() => {
+            eprintln!(
+                "interrupted: {}",
+                printable(&format!("{e:#}").replace('\n', " "))
+            );
+            ExitCode::from(130)
+        }
         Err(Failure::Usage(e)) => {
-            eprintln!("error: {}", format!("{e:#}").replace('\n', " "));
+            eprintln!("error: {}", printable(&format!("{e:#}").replace('\n', " ")));
             ExitCode::from(2)
         }
         Err(Failure::Tolerance(m)) => {
-            eprintln!("error: {m}");
+            eprintln!("error: {}", printable(&m));
             ExitCode::from(1)
         }
         Err(Failure::Diverged(m)) => {
-            eprintln!("error: run diverged: {m}");
+            eprintln!("error: run diverged: {}", printable(&m));
             ExitCode::from(3)
         }
         Err(Failure::Interrupted(m)) => {
-            eprintln!("interrupted: {m}");
+            eprintln!("interrupted: {}", printable(&m));
             ExitCode::from(130)
         }
         Err(Failure::Output(m)) => {
-            eprintln!("error: output failed: {m}");
+            eprintln!("error: output failed: {}", printable(&m));
             ExitCode::from(4)
         }
     }

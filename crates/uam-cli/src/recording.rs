@@ -61,7 +61,7 @@ impl Recording {
         if let RecordSink::File(f) = &sink
             && let Some(parent) = f.parent().filter(|d| d.starts_with(dir))
         {
-            std::fs::create_dir_all(parent)
+            uam_run::nofollow::create_dir_all(parent)
                 .with_context(|| format!("--rerun: cannot create {}", parent.display()))?;
         }
         let options = RecordOptions {

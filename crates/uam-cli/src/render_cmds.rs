@@ -183,6 +183,8 @@ impl RunObserver for Sampling {
 }
 
 pub(crate) fn render(a: &RenderArgs) -> Result<Value, Failure> {
+    // Before the checks, so that a signal stops a long one (the tool path's) at once.
+    signals::install()?;
     let config = RenderConfig {
         width: a.size.0,
         height: a.size.1,
@@ -264,7 +266,6 @@ pub(crate) fn render(a: &RenderArgs) -> Result<Value, Failure> {
         }
     };
     let target = Target::new(a)?;
-    signals::install()?;
     let label = match saved {
         Some((dir, run)) => {
             // Read row by row into the sampler: only the video's frames are kept.
@@ -351,7 +352,9 @@ pub(crate) fn render(a: &RenderArgs) -> Result<Value, Failure> {
     );
     let stats = match (result, &target) {
         (Ok(stats), Target::Mp4 { tmp, out }) => {
-            if let Err(e) = std::fs::rename(tmp, out) {
+            // Through the folder's handle: a link planted at --out meanwhile is refused, not
+            // replaced or written through.
+            if let Err(e) = uam_run::nofollow::rename_in_place(tmp, out) {
                 target.discard();
                 return Err(Failure::Usage(
                     anyhow::Error::from(e).context(format!("cannot write {}", out.display())),

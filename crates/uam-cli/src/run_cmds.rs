@@ -156,6 +156,8 @@ fn run_into(
     plots: bool,
 ) -> Result<Finished, Failure> {
     warn_robot(p);
+    // A scene's name is the user's text: printed with its control characters escaped.
+    let label = &crate::printable(label);
     let mut extras = Extras {
         target: record,
         p,
@@ -174,6 +176,13 @@ fn run_into(
         eprintln!(
             "warning: {label}: the onboard estimate ({}) never became valid in {} control periods (summary.json: estimation.valid_from_s is null)",
             e.estimator, e.periods
+        );
+    }
+    if let Some(f) = &finished.summary.force
+        && f.last_contact_s.is_none()
+    {
+        eprintln!(
+            "warning: {label}: the force task's tool never touched the surface (summary.json: force.last_contact_s is null): its force figures score no contact"
         );
     }
     Ok(finished)
@@ -208,7 +217,10 @@ pub(crate) fn check_outputs(
 /// Prints the robot's load warnings (meshes that are not drawn, say) on stderr.
 pub(crate) fn warn_robot(p: &Prepared) {
     for w in &p.robot.warnings {
-        eprintln!("warning: {}: {w}", p.robot_path.display());
+        eprintln!(
+            "warning: {}",
+            crate::printable(&format!("{}: {w}", p.robot_path.display()))
+        );
     }
 }
 
@@ -229,6 +241,8 @@ fn ended(name: &str, stop: &Stop, dir: &Path) -> Result<(), Failure> {
 }
 
 pub(crate) fn run(a: &RunArgs) -> Result<Value, Failure> {
+    // Before the checks, so that a signal stops a long one (the tool path's) at once.
+    signals::install()?;
     let s = &a.scene;
     let record = Target::from_flags(a.rerun.as_deref(), a.rerun_connect.as_deref())?;
     let p = with_gains(
@@ -241,7 +255,6 @@ pub(crate) fn run(a: &RunArgs) -> Result<Value, Failure> {
     )?;
     let also: Vec<(&str, &Path)> = a.rerun.iter().map(|f| ("--rerun", f.as_path())).collect();
     check_outputs(&p, &s.out, s.gains.as_deref(), &also)?;
-    signals::install()?;
     let f = run_into(&p, &s.out, &p.scene.name, record, p.scene.outputs.plots)?;
     ended(&p.scene.name, &f.out.stop, &s.out)?;
     Ok(brief(&f.summary))
@@ -258,6 +271,7 @@ fn brief(s: &RunSummary) -> Value {
 }
 
 pub(crate) fn compare(a: &CompareArgs) -> Result<Value, Failure> {
+    signals::install()?;
     let s = &a.scene;
     let kinds = &a.controllers.0;
     if kinds.len() < 2 {
@@ -279,6 +293,8 @@ pub(crate) fn compare(a: &CompareArgs) -> Result<Value, Failure> {
     // Every run's folder is checked before the first run starts.
     for p in &prepared {
         let dir = s.out.join(p.controller.kind.name());
+        // The controller's folder is ours: never one reached through a link.
+        uam_run::nofollow::check_outputs(&[(dir.clone(), uam_run::nofollow::Expect::Folder)])?;
         check_outputs(p, &dir, s.gains.as_deref(), &[])?;
         output::check_run_dir(&dir)?;
     }
@@ -416,12 +432,9 @@ pub(crate) fn validate_dynamics(a: &ValidateArgs) -> Result<Option<Value>, Failu
         "passed": r.passed(),
     });
     if a.json {
-        println!(
-            "{}",
-            serde_json::to_string(&v).map_err(anyhow::Error::from)?
-        );
+        crate::print_stdout(&serde_json::to_string(&v).map_err(anyhow::Error::from)?);
     } else {
-        println!(
+        crate::print_stdout(&format!(
             "mass matrix: max relative error {:.3e} (tolerance {:.0e})\naccelerations: max relative error {:.3e} (tolerance {:.0e}), max absolute {:.3e}\n1 s open loop: bodies {:.3e} m and {:.3e} rad apart after {:.3} m of flight (engine dt {} s)\n{}",
             r.mass_matrix_max_rel_error,
             MASS_MATRIX_TOLERANCE,
@@ -433,7 +446,7 @@ pub(crate) fn validate_dynamics(a: &ValidateArgs) -> Result<Option<Value>, Failu
             r.trajectory.distance_travelled_m,
             r.trajectory.engine_dt,
             if r.passed() { "PASS" } else { "FAIL" }
-        );
+        ));
     }
     if r.passed() {
         Ok(None)

@@ -69,6 +69,15 @@ impl ControllerKind {
         }
     }
 
+    /// Whether the kind exists for tests only (feature `test-controllers`): not offered to users.
+    pub fn is_test_only(self) -> bool {
+        match self {
+            ControllerKind::DobFlc | ControllerKind::DobPd | ControllerKind::DobTask => false,
+            #[cfg(feature = "test-controllers")]
+            ControllerKind::DobPdSlow => true,
+        }
+    }
+
     /// The name in prose (`DOb-FLC`).
     pub fn label(self) -> &'static str {
         match self {
@@ -127,10 +136,12 @@ impl ControllerKind {
         ControllerKind::ALL.iter().copied().find(|k| k.name() == s)
     }
 
-    /// The names of every kind, for error messages: `dob-flc, dob-pd, dob-task`.
+    /// The names of every kind offered to users (not the test-only ones), for error messages:
+    /// `dob-flc, dob-pd, dob-task`.
     pub fn names() -> String {
         ControllerKind::ALL
             .iter()
+            .filter(|k| !k.is_test_only())
             .map(|k| k.name())
             .collect::<Vec<_>>()
             .join(", ")

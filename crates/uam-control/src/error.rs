@@ -64,6 +64,14 @@ pub enum ControlError {
         /// Why.
         detail: String,
     },
+    /// A check before the run was stopped by its caller (a signal).
+    #[error("{what} was stopped: {why}")]
+    CheckStopped {
+        /// The check.
+        what: String,
+        /// Why its caller stopped it.
+        why: String,
+    },
     /// An error of the model.
     #[error(transparent)]
     Model(#[from] uam_model::ModelError),

@@ -198,6 +198,10 @@ const MIN_SIN_THETA1: f64 = 1e-3;
 /// The step (s) at which [`JointTrajectory::with_path`] checks a path's reachability.
 pub const PATH_CHECK_STEP: f64 = 0.01;
 
+/// Samples of a path's check between two calls of its watcher
+/// ([`JointTrajectory::with_path_within`]): about a millisecond of work.
+pub const PATH_CHECK_BATCH: usize = 1000;
+
 /// How far (m; Frobenius norm of the rotation difference; m/s + rad/s) a path's start may be
 /// from the last waypoint's pose and from rest.
 pub const PATH_START_TOLERANCE: f64 = 1e-6;
@@ -252,7 +256,20 @@ impl JointTrajectory {
     /// branch nearest the one before), with the tool and the body above the ground (z > 0);
     /// else [`ControlError::UnreachablePath`] names the time (s from the path's start) and the
     /// segment.
-    pub fn with_path(mut self, path: TaskPath) -> Result<Self, ControlError> {
+    pub fn with_path(self, path: TaskPath) -> Result<Self, ControlError> {
+        self.with_path_within(path, f64::INFINITY, &mut |_| Ok(()))
+    }
+
+    /// [`JointTrajectory::with_path`], checking only the path's first `horizon` s (the part a
+    /// run of the scene's duration flies: a path longer than the run costs no more than the
+    /// run), and calling `watch` with the fraction checked every [`PATH_CHECK_BATCH`] samples;
+    /// an `Err(why)` from it stops the check with [`ControlError::CheckStopped`] (a signal, say).
+    pub fn with_path_within(
+        mut self,
+        path: TaskPath,
+        horizon: f64,
+        watch: &mut dyn FnMut(f64) -> Result<(), String>,
+    ) -> Result<Self, ControlError> {
         let last = self.task.waypoints().len() - 1;
         let start = self.task.waypoints()[last].time;
         let hold = self.task.sample(start);
@@ -290,20 +307,35 @@ impl JointTrajectory {
             ));
         }
         self.path = Some((path, start));
-        self.check_path()?;
+        self.check_path(horizon, watch)?;
         Ok(self)
     }
 
-    /// Samples the whole path (see [`JointTrajectory::with_path`]).
-    fn check_path(&mut self) -> Result<(), ControlError> {
+    /// Samples the path's first `horizon` s (see [`JointTrajectory::with_path_within`]).
+    fn check_path(
+        &mut self,
+        horizon: f64,
+        watch: &mut dyn FnMut(f64) -> Result<(), String>,
+    ) -> Result<(), ControlError> {
         let Some((path, start)) = self.path.clone() else {
             return Ok(());
         };
-        let n = (path.duration() / PATH_CHECK_STEP).ceil() as usize;
+        let end = path.duration().min(horizon.max(0.0));
+        let n = (end / PATH_CHECK_STEP).ceil() as usize;
         self.previous = None;
         let mut k = 0;
         for i in 0..=n {
-            let t = (i as f64 * PATH_CHECK_STEP).min(path.duration());
+            if i % PATH_CHECK_BATCH == 0
+                && i > 0
+                && let Err(why) = watch(i as f64 / n as f64)
+            {
+                self.previous = None;
+                return Err(ControlError::CheckStopped {
+                    what: "the tool path's reachability check".into(),
+                    why,
+                });
+            }
+            let t = (i as f64 * PATH_CHECK_STEP).min(end);
             while path.segment_start(k + 1).is_some_and(|s| s <= t) {
                 k += 1;
             }

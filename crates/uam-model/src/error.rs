@@ -57,6 +57,22 @@ pub enum ModelError {
         /// Which rotor or key, and what is wrong.
         problem: crate::robot_data::RobotDataError,
     },
+    /// A `<mesh filename=...>` names something that is not a mesh file uam reads: not a
+    /// regular file (a folder, a FIFO, a device such as `/dev/zero`), or larger than
+    /// [`crate::robot::MAX_MESH_BYTES`].
+    #[error("link `{link}`: {element} mesh `{filename}` ({}) {problem}", path.display())]
+    BadMesh {
+        /// The link.
+        link: String,
+        /// `visual` or `collision`.
+        element: &'static str,
+        /// The file name as written in the URDF.
+        filename: String,
+        /// Where it was found.
+        path: PathBuf,
+        /// What is wrong with it.
+        problem: String,
+    },
     /// A `<mesh filename=...>` of a visual or collision names a file that does not exist.
     #[error("link `{link}`: {element} mesh `{filename}` does not exist (looked for {})", path.display())]
     MissingMesh {

@@ -51,7 +51,12 @@ pub fn write_png(
         source,
     };
     let result = (|| -> Result<(), RenderError> {
-        let file = File::create(&tmp).map_err(io_err)?;
+        // A new file (O_EXCL): a link planted at the temporary name is refused, not followed.
+        let file = File::options()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)
+            .map_err(io_err)?;
         let mut encoder = png::Encoder::new(BufWriter::new(file), width, height);
         encoder.set_color(png::ColorType::Rgba);
         encoder.set_depth(png::BitDepth::Eight);

@@ -97,10 +97,26 @@ impl VideoWriter {
             .vui(VuiConfig::bt709());
         let encoder = Encoder::with_api_config(OpenH264API::from_source(), config)
             .map_err(|e| RenderError::Encode(e.to_string()))?;
-        let file = File::create(&path).map_err(|source| RenderError::Io {
+        // A regular file left there is replaced; anything else (a link, a FIFO) is refused, and
+        // the new file is created with O_EXCL, so a link planted meanwhile is not followed.
+        let io = |source| RenderError::Io {
             path: path.clone(),
             source,
-        })?;
+        };
+        if let Ok(m) = std::fs::symlink_metadata(&path) {
+            if !m.file_type().is_file() {
+                return Err(io(std::io::Error::new(
+                    std::io::ErrorKind::InvalidInput,
+                    "not a regular file (a link, a folder or a device): refusing to write through it",
+                )));
+            }
+            std::fs::remove_file(&path).map_err(io)?;
+        }
+        let file = File::options()
+            .write(true)
+            .create_new(true)
+            .open(&path)
+            .map_err(io)?;
         let muxer = MuxerBuilder::new(BufWriter::with_capacity(1 << 20, file))
             .video(VideoCodec::H264, width, height, fps)
             .with_fast_start(true)

@@ -33,6 +33,12 @@ pub const MAX_BUDGET: u64 = 1_000_000;
 /// Bootstrap resamples per interval (`--resamples`): 8 bytes each are held per interval.
 pub const MAX_RESAMPLES: u64 = 1_000_000;
 
+/// Segments of one tool path (`[[path.segment]]`): each is built and checked before the run,
+/// and a sample looks its segment up; a path of this many is far longer than any real task.
+/// (The path's reachability check itself is bounded by the run's duration:
+/// [`crate::scene::Scene::path_horizon`].)
+pub const MAX_PATH_SEGMENTS: usize = 10_000;
+
 /// Threads per core that `--jobs` may start: each run is single-threaded, so more threads than
 /// cores only share them.
 pub const MAX_JOBS_PER_CORE: usize = 4;

@@ -1,12 +1,16 @@
 //! Output folders and files: a folder is made before anything is opened in it, files that a
 //! previous run left and this run would not rewrite are removed, and finished files (summary,
 //! plots, tables) appear under their name only once complete (written to a temporary name in
-//! the same folder, then renamed), so a reader never sees half a file.
+//! the same folder, then renamed), so a reader never sees half a file. Every file and folder
+//! is created through [`crate::nofollow`]: below a locked output folder nothing is reached
+//! through a link, and a link or a non-regular file where an output goes is refused.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
+
+use crate::nofollow::{self, Expect, OwnedFolder, check_outputs};
 
 /// The files `uam run` may write into its folder.
 pub const RUN_FILES: &[&str] = &[
@@ -50,7 +54,12 @@ pub fn check_run_dir(dir: &Path) -> anyhow::Result<()> {
             );
         }
     }
-    Ok(())
+    let mut outputs: Vec<_> = RUN_FILES
+        .iter()
+        .map(|name| (dir.join(name), Expect::File))
+        .collect();
+    outputs.push((dir.join(LOCK_FILE), Expect::File));
+    check_outputs(&outputs)
 }
 
 /// Creates `dir` (and its parents) and removes the run files a previous run left there, so the
@@ -58,12 +67,12 @@ pub fn check_run_dir(dir: &Path) -> anyhow::Result<()> {
 /// folder of that name, say).
 pub fn prepare_run_dir(dir: &Path) -> anyhow::Result<()> {
     check_run_dir(dir)?;
-    std::fs::create_dir_all(dir)
+    nofollow::create_dir_all(dir)
         .with_context(|| format!("cannot create the output folder {}", dir.display()))?;
     for name in RUN_FILES {
         let path = dir.join(name);
         if std::fs::symlink_metadata(&path).is_ok() {
-            std::fs::remove_file(&path).with_context(|| {
+            nofollow::remove_file(&path).with_context(|| {
                 format!("cannot remove {} left by a previous run", path.display())
             })?;
         }
@@ -95,7 +104,17 @@ impl AtomicFile {
     /// Creates the temporary file for `path`.
     pub fn create(path: &Path) -> anyhow::Result<Self> {
         let tmp = temporary_name(path);
-        let file = std::fs::File::create(&tmp)
+        // A temporary file of this name is a dead writer's (this process's id, reused): it is
+        // removed, never written through (a link there is removed as a link).
+        let file = nofollow::create_new(&tmp)
+            .or_else(|e| {
+                if e.kind() == std::io::ErrorKind::AlreadyExists {
+                    nofollow::remove_file(&tmp)?;
+                    nofollow::create_new(&tmp)
+                } else {
+                    Err(e)
+                }
+            })
             .with_context(|| format!("cannot write {}", path.display()))?;
         Ok(Self {
             path: path.to_path_buf(),
@@ -120,10 +139,10 @@ impl AtomicFile {
             if let Some(w) = self.file.take() {
                 w.into_inner().map_err(|e| e.into_error())?.sync_all()?;
             }
-            std::fs::rename(&self.tmp, &self.path)
+            nofollow::rename_in_place(&self.tmp, &self.path)
         })();
         if result.is_err() {
-            let _ = std::fs::remove_file(&self.tmp);
+            let _ = nofollow::remove_file(&self.tmp);
         }
         result.with_context(|| format!("cannot write {}", self.path.display()))
     }
@@ -148,7 +167,7 @@ impl Write for AtomicFile {
 impl Drop for AtomicFile {
     fn drop(&mut self) {
         if self.file.take().is_some() {
-            let _ = std::fs::remove_file(&self.tmp);
+            let _ = nofollow::remove_file(&self.tmp);
         }
     }
 }
@@ -173,21 +192,21 @@ pub const LOCK_FILE: &str = ".uam.lock";
 #[derive(Debug)]
 pub struct FolderLock {
     _file: std::fs::File,
+    /// The folder's handle, through which everything below it is created.
+    _owned: OwnedFolder,
 }
 
 /// Creates `dir` (and its parents) and claims it for this process; `command` describes the
 /// claiming command (its words appear in a refused second command's message). Fails naming
 /// the folder and the owner when another process holds it.
 pub fn lock_folder(dir: &Path, command: &str) -> anyhow::Result<FolderLock> {
-    std::fs::create_dir_all(dir)
+    let owned = OwnedFolder::claim(dir)
         .with_context(|| format!("cannot create the output folder {}", dir.display()))?;
     let path = dir.join(LOCK_FILE);
-    let mut file = std::fs::OpenOptions::new()
-        .read(true)
-        .write(true)
-        .create(true)
-        .truncate(false)
-        .open(&path)
+    // Opened through the folder's handle, never through a link (a planted
+    // `.uam.lock -> ../victim` is refused, not truncated, and a dangling one creates nothing).
+    let mut file = owned
+        .open_rw(LOCK_FILE)
         .with_context(|| format!("cannot create the lock file {}", path.display()))?;
     match file.try_lock() {
         Ok(()) => {}
@@ -216,7 +235,10 @@ pub fn lock_folder(dir: &Path, command: &str) -> anyhow::Result<FolderLock> {
             .collect();
         writeln!(file, "{line}")
     });
-    Ok(FolderLock { _file: file })
+    Ok(FolderLock {
+        _file: file,
+        _owned: owned,
+    })
 }
 
 /// A path as the file system will resolve it: made absolute, `.` and `..` taken lexically,
@@ -250,7 +272,8 @@ fn resolved(path: &Path) -> std::path::PathBuf {
     }
 }
 
-/// Refuses a command whose outputs would overwrite each other or one of its inputs: `outputs`
+/// Refuses a command whose outputs would overwrite each other or one of its inputs, or that
+/// would write one through a link or into a non-regular file ([`check_outputs`]): `outputs`
 /// and `inputs` are `(what, path)` pairs (`what` as the user knows it: `--rerun`, "the run's
 /// timeseries.csv", "the scene"; [`crate::simulate::Prepared::input_files`] lists a run's).
 /// Checked before any work starts.
@@ -258,6 +281,12 @@ pub fn check_distinct<P: AsRef<Path>, Q: AsRef<Path>>(
     outputs: &[(&str, P)],
     inputs: &[(&str, Q)],
 ) -> anyhow::Result<()> {
+    check_outputs(
+        &outputs
+            .iter()
+            .map(|(_, p)| (p.as_ref().to_path_buf(), Expect::File))
+            .collect::<Vec<_>>(),
+    )?;
     let outs: Vec<_> = outputs
         .iter()
         .map(|(w, p)| (*w, p.as_ref(), resolved(p.as_ref())))

@@ -357,7 +357,11 @@ pub fn build_with(
     if let Some(path) = &s.path {
         let path = TaskPath::new(&path.segment).map_err(|e| anyhow!("path: {e}"))?;
         trajectory = trajectory
-            .with_path(path)
+            .with_path_within(
+                path,
+                s.path_horizon(),
+                &mut crate::pre_run::watcher("the tool path's reachability check"),
+            )
             .map_err(|e| anyhow!("path: {e}"))?;
     }
     let robot = plant_robot;

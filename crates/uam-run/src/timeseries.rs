@@ -333,7 +333,8 @@ impl Writer {
 
     /// Creates the file and writes the header [`columns_for`]`(set)`.
     pub fn create_with(path: &Path, set: ColumnSet) -> anyhow::Result<Self> {
-        let file = std::fs::File::create(path)
+        // Never through a link, never into a FIFO or a device ([`crate::nofollow`]).
+        let file = crate::nofollow::create(path)
             .with_context(|| format!("cannot create {}", path.display()))?;
         let mut w = Self {
             path: path.to_path_buf(),

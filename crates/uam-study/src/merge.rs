@@ -110,12 +110,13 @@ pub fn merge(out: &Path, shards: &[PathBuf], command: Vec<String>) -> anyhow::Re
         }
         .into());
     }
+    crate::sweep::check_sweep_outputs(out)?;
     // The merged folder: claimed for this command's life, then new or the same whole sweep.
     let _lock = uam_run::output::lock_folder(out, &command.join(" "))?;
     if let Some(m) = Manifest::read(out)? {
         m.check_same(out, &spec, None)?;
     }
-    std::fs::create_dir_all(out.join(ROWS_DIR))
+    uam_run::nofollow::create_dir_all(&out.join(ROWS_DIR))
         .map_err(|e| anyhow::anyhow!("cannot create {}: {e}", out.join(ROWS_DIR).display()))?;
     let rows: Vec<RunRow> = rows.into_values().map(|(r, _)| r).collect();
     for r in &rows {

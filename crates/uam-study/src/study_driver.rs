@@ -87,6 +87,11 @@ fn check(req: &StudyRequest) -> anyhow::Result<()> {
             req.seeds
         ));
     }
+    // The study's own files (the sweep checks its own): none may be a link or a folder.
+    uam_run::nofollow::check_outputs(
+        &["study.json", "report.md", "study.png", "relative.png"]
+            .map(|f| (req.out.join(f), uam_run::nofollow::Expect::File)),
+    )?;
     Ok(())
 }
 

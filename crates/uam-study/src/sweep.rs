@@ -22,6 +22,20 @@ pub const ROWS_DIR: &str = "rows";
 pub const SCENES_DIR: &str = "scenes";
 /// The folder of per-run summaries (`--keep-runs`).
 pub const RUNS_DIR: &str = "runs";
+
+/// Checks, before a sweep (or a merge) claims `out`, that none of the files and folders it
+/// writes there is a link or of the wrong kind ([`uam_run::nofollow::check_outputs`]).
+pub fn check_sweep_outputs(out: &Path) -> anyhow::Result<()> {
+    use uam_run::nofollow::Expect;
+    uam_run::nofollow::check_outputs(&[
+        (out.join(SCENES_DIR), Expect::Folder),
+        (out.join(ROWS_DIR), Expect::Folder),
+        (out.join(RUNS_DIR), Expect::Folder),
+        (out.join(MANIFEST_FILE), Expect::File),
+        (out.join(crate::run_table::RUNS_FILE), Expect::File),
+        (out.join(uam_run::output::LOCK_FILE), Expect::File),
+    ])
+}
 /// The format tag of `sweep.json`.
 pub const FORMAT: &str = "uam-sweep/1";
 

@@ -319,6 +319,9 @@ impl SweepSetup {
             planned,
             base.size().physics_steps * planned as f64,
         )?;
+        // Nothing the sweep writes may be a link or of the wrong kind (checked again as each is
+        // created, through the folder's handle).
+        crate::sweep::check_sweep_outputs(&req.out)?;
         // The folder: claimed for this command's life, then ours, new, or refused.
         let lock = uam_run::output::lock_folder(&req.out, &req.command.join(" "))?;
         let existing = Manifest::read(&req.out)?;
@@ -336,7 +339,7 @@ impl SweepSetup {
             }
         }
         for d in [SCENES_DIR, ROWS_DIR] {
-            std::fs::create_dir_all(req.out.join(d))
+            uam_run::nofollow::create_dir_all(&req.out.join(d))
                 .with_context(|| format!("cannot create {}", req.out.join(d).display()))?;
         }
         // Prepared scenes, one per variant and controller, each checked by one period.
@@ -494,7 +497,7 @@ impl SweepSetup {
                     if keep {
                         summary.files = vec![SUMMARY_FILE.to_string()];
                         let d = dir.join(RUNS_DIR).join(&job.run.run_id);
-                        let written = std::fs::create_dir_all(&d)
+                        let written = uam_run::nofollow::create_dir_all(&d)
                             .with_context(|| format!("cannot create {}", d.display()))
                             .and_then(|_| {
                                 let text = serde_json::to_string_pretty(&summary)?;

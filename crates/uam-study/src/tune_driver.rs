@@ -92,7 +92,8 @@ fn engine_scenes(
     name: &str,
 ) -> anyhow::Result<Vec<Prepared>> {
     let dir = a.out.join("scenes");
-    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    uam_run::nofollow::create_dir_all(&dir)
+        .with_context(|| format!("cannot create {}", dir.display()))?;
     texts
         .iter()
         .enumerate()
@@ -326,6 +327,9 @@ pub fn run_tune(
         search: options,
     };
     let command: Vec<String> = a.command.clone();
+    // The scenes' folder is the tuning's own: never one reached through a link (its files and
+    // the tuning's were checked with the inputs above).
+    uam_run::nofollow::check_outputs(&[(a.out.join("scenes"), uam_run::nofollow::Expect::Folder)])?;
     let _lock = lock_folder(&a.out, &a.command.join(" "))?;
     let resuming = check_folder(&a.out, &spec)?;
     let train_scenes = engine_scenes(a, &conditions, &texts[0], "train")?;
@@ -368,10 +372,7 @@ pub fn run_tune(
     write_json(&head(false, "not run"))?;
     // tune.csv: its whole lines kept and appended to when resuming (a line cut short by a
     // crash is dropped), else begun with its header.
-    let mut file = std::fs::OpenOptions::new()
-        .create(true)
-        .append(true)
-        .open(&csv_path)
+    let mut file = uam_run::nofollow::open_append(&csv_path)
         .with_context(|| format!("cannot open {}", csv_path.display()))?;
     file.set_len(whole_len)
         .with_context(|| format!("cannot write {}", csv_path.display()))?;

@@ -22,7 +22,7 @@ use nalgebra::Vector3;
 
 pub use elements::{Geometry, Joint, JointKind, JointLimit, Link, Mimic, RigidBody, Shape};
 pub use merge::{MergedBodies, MergedBody, merge_links};
-pub use meshes::resolve_mesh;
+pub use meshes::{MAX_MESH_BYTES, resolve_mesh};
 pub use shared::SharedRobot;
 pub use urdf::check_inertia;
 
@@ -184,9 +184,19 @@ impl RobotModel {
                 },
             }
         })?;
+        // The error's line and message only: toml's own text quotes the offending line, which
+        // for a file that is not robot data at all (a `robot` pointing at a secret) would echo
+        // its content.
         let data: RobotData = toml::from_str(data).map_err(|e| ModelError::RobotData {
             path: data_path.to_path_buf(),
-            message: e.to_string(),
+            message: match e.span() {
+                Some(span) => {
+                    let upto = &data.as_bytes()[..span.start.min(data.len())];
+                    let line = upto.iter().filter(|&&b| b == b'\n').count() + 1;
+                    format!("line {line}: {}", e.message().trim_end())
+                }
+                None => e.message().trim_end().to_string(),
+            },
         })?;
         let (links, joints) = urdf::convert(&robot)?;
         reduction::reduce(robot.name.clone(), links, joints, &data, data_path)

@@ -118,6 +118,7 @@ impl From<ControlError> for FieldError {
             ControlError::UnreachablePath { segment, .. } => {
                 Self::new(format!("path.segment[{segment}]"), e.to_string())
             }
+            ControlError::CheckStopped { .. } => Self::new("path", e.to_string()),
             other => Self::new("waypoints", other.to_string()),
         }
     }

@@ -22,9 +22,20 @@ impl Scene {
             None => Ok(joint),
             Some(p) => {
                 let path = TaskPath::new(&p.segment)?;
-                Ok(joint.with_path(path)?)
+                Ok(joint.with_path_within(
+                    path,
+                    self.path_horizon(),
+                    &mut crate::pre_run::watcher("the tool path's reachability check"),
+                )?)
             }
         }
+    }
+
+    /// How much of the tool path (s from its start, after the last waypoint) a run of the
+    /// scene's duration flies: what the path's reachability check samples.
+    pub fn path_horizon(&self) -> f64 {
+        let start = self.waypoints.last().map_or(0.0, |w| w.time);
+        (self.duration - start).max(0.0)
     }
 
     /// The starting coordinates: `initial.q`, else the IK of the first waypoint.

@@ -220,6 +220,16 @@ impl Scene {
             }
         }
         if let Some(p) = &self.path {
+            if p.segment.len() > crate::limits::MAX_PATH_SEGMENTS {
+                return err(
+                    "path.segment",
+                    format!(
+                        "{} segments, more than the limit of {}: join them into fewer, longer segments",
+                        p.segment.len(),
+                        crate::limits::MAX_PATH_SEGMENTS
+                    ),
+                );
+            }
             TaskPath::new(&p.segment).map_err(path_error)?;
         }
         if let Some(q) = &self.initial.q {
