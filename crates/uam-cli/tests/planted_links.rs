@@ -190,6 +190,8 @@ fn a_tune_csv_that_is_a_link_is_refused() {
             "0.05",
             "--budget",
             "4",
+            "--particles",
+            "2",
             "--no-rapier",
             "--out",
             out.to_str().unwrap(),
