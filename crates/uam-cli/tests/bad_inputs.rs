@@ -656,16 +656,21 @@ const CASES: &[Case] = &[
         &[("path.segment[0].ramp", Some("0.0"))],
         "path.segment[0]: path segment 0, 0.000 s into the path: the path must start at rest",
     ),
-    bad(
-        "path_goes_below_the_ground",
-        CIRCLE,
-        &[
-            ("path.segment[0].center", Some("[-0.9, 0.0, 0.8]")),
-            ("path.segment[0].radius", Some("0.9")),
-            ("path.segment[0].normal", Some("[0.0, 1.0, 0.0]")),
-        ],
-        "goes below the ground",
-    ),
+    // The path is checked only as far as the run flies it (it starts at 9 s): this row runs
+    // the scene's whole duration, refused before its first period.
+    Case {
+        args: &["run", "{scene}", "--out", "{out}"],
+        ..bad(
+            "path_goes_below_the_ground",
+            CIRCLE,
+            &[
+                ("path.segment[0].center", Some("[-0.9, 0.0, 0.8]")),
+                ("path.segment[0].radius", Some("0.9")),
+                ("path.segment[0].normal", Some("[0.0, 1.0, 0.0]")),
+            ],
+            "goes below the ground",
+        )
+    },
     bad(
         "gripper_event_after_duration",
         PICK,
