@@ -189,14 +189,7 @@ impl RobotModel {
         // its content.
         let data: RobotData = toml::from_str(data).map_err(|e| ModelError::RobotData {
             path: data_path.to_path_buf(),
-            message: match e.span() {
-                Some(span) => {
-                    let upto = &data.as_bytes()[..span.start.min(data.len())];
-                    let line = upto.iter().filter(|&&b| b == b'\n').count() + 1;
-                    format!("line {line}: {}", e.message().trim_end())
-                }
-                None => e.message().trim_end().to_string(),
-            },
+            message: toml_error_without_text(data, &e),
         })?;
         let (links, joints) = urdf::convert(&robot)?;
         reduction::reduce(robot.name.clone(), links, joints, &data, data_path)
@@ -292,4 +285,36 @@ fn read(path: &Path) -> Result<String, ModelError> {
             problem,
         },
     })
+}
+
+/// A TOML parse error as its line, the bare key of that line (when it is one: letters, digits,
+/// `_` and `-`) and the parser's message, without the quoted source line that toml's own text
+/// carries.
+fn toml_error_without_text(data: &str, e: &toml::de::Error) -> String {
+    let message = e.message().trim_end();
+    let Some(span) = e.span() else {
+        return message.to_string();
+    };
+    let at = span.start.min(data.len());
+    let bytes = data.as_bytes();
+    let line = bytes[..at].iter().filter(|&&b| b == b'\n').count() + 1;
+    let start = bytes[..at]
+        .iter()
+        .rposition(|&b| b == b'\n')
+        .map_or(0, |i| i + 1);
+    let end = bytes[at..]
+        .iter()
+        .position(|&b| b == b'\n')
+        .map_or(bytes.len(), |i| at + i);
+    let text = String::from_utf8_lossy(&bytes[start..end]);
+    let key = text.split_once('=').map(|(k, _)| k.trim()).filter(|k| {
+        !k.is_empty()
+            && k.len() <= 64
+            && k.bytes()
+                .all(|b| b.is_ascii_alphanumeric() || b == b'_' || b == b'-')
+    });
+    match key {
+        Some(k) => format!("line {line}, key `{k}`: {message}"),
+        None => format!("line {line}: {message}"),
+    }
 }
