@@ -25,6 +25,9 @@
 //! - [`readings`]: onboard sensing's seam: raw sensor readings and the [`readings::StateEstimator`]
 //!   trait that turns them into a [`Measurement`];
 //! - [`record`]: plain per-step records of a run, for plots, logs, rendering and recording;
+//! - [`multibody`]: a generic multibody model of any floating-base URDF tree (Model/Data,
+//!   forward kinematics, Jacobians, CRBA, RNEA, forward dynamics, energies), equal to the closed
+//!   forms above on the bundled robot; not yet used by the controllers or the engine;
 //! - [`input`] and [`fixed_len`]: reading an input file (regular files only, size-capped) and
 //!   the fixed-size arrays of the file schemas (their length checked on both sides).
 //!
@@ -50,6 +53,7 @@ pub mod inverse_kinematics;
 pub mod kinematics;
 pub mod math;
 pub mod motor;
+pub mod multibody;
 pub mod onboard;
 pub mod plant;
 pub mod readings;

@@ -24,6 +24,7 @@ pub use elements::{Geometry, Joint, JointKind, JointLimit, Link, Mimic, RigidBod
 pub use merge::{MergedBodies, MergedBody, merge_links};
 pub use meshes::resolve_mesh;
 pub use shared::SharedRobot;
+pub(crate) use tree::tree_order;
 pub use urdf::check_inertia;
 
 use crate::error::ModelError;
@@ -168,27 +169,12 @@ impl RobotModel {
         data: &str,
         data_path: &Path,
     ) -> Result<Self, ModelError> {
-        xml_scan::check_depth(urdf, MAX_URDF_DEPTH).map_err(|line| ModelError::UrdfTooDeep {
-            path: urdf_path.to_path_buf(),
-            line,
-            limit: MAX_URDF_DEPTH,
-        })?;
-        let robot = urdf_rs::read_from_string(urdf).map_err(|e| {
-            let message = e.to_string();
-            ModelError::Urdf {
-                path: urdf_path.to_path_buf(),
-                // urdf-rs names a malformed vector's value only: add its joint or link.
-                message: match xml_scan::locate_bad_vector(urdf, &message) {
-                    Some(at) => format!("{at}: {message}"),
-                    None => message,
-                },
-            }
-        })?;
+        let robot = parse_urdf(urdf, urdf_path)?;
         let data: RobotData = toml::from_str(data).map_err(|e| ModelError::RobotData {
             path: data_path.to_path_buf(),
             message: e.to_string(),
         })?;
-        let (links, joints) = urdf::convert(&robot)?;
+        let (links, joints) = urdf::convert(&robot, urdf::Continuous::Refuse)?;
         reduction::reduce(robot.name.clone(), links, joints, &data, data_path)
     }
 
@@ -271,7 +257,46 @@ pub fn bundled_robot_path() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robot/aerial_manipulator.urdf")
 }
 
-fn read(path: &Path) -> Result<String, ModelError> {
+/// The URDF text parsed by urdf-rs, its nesting depth checked first.
+fn parse_urdf(urdf: &str, urdf_path: &Path) -> Result<urdf_rs::Robot, ModelError> {
+    xml_scan::check_depth(urdf, MAX_URDF_DEPTH).map_err(|line| ModelError::UrdfTooDeep {
+        path: urdf_path.to_path_buf(),
+        line,
+        limit: MAX_URDF_DEPTH,
+    })?;
+    urdf_rs::read_from_string(urdf).map_err(|e| {
+        let message = e.to_string();
+        ModelError::Urdf {
+            path: urdf_path.to_path_buf(),
+            // urdf-rs names a malformed vector's value only: add its joint or link.
+            message: match xml_scan::locate_bad_vector(urdf, &message) {
+                Some(at) => format!("{at}: {message}"),
+                None => message,
+            },
+        }
+    })
+}
+
+/// The URDF text's name, links and joints (joints in file order), every number checked as for
+/// [`RobotModel`], for the generic multibody model ([`crate::multibody`]): any tree, any joint
+/// names, no robot data file; a `continuous` joint becomes a [`JointKind::Revolute`] without
+/// [`Joint::limit`].
+pub fn urdf_elements(urdf: &str) -> Result<(String, Vec<Link>, Vec<Joint>), ModelError> {
+    parse_elements(urdf, Path::new("<urdf>"))
+}
+
+/// [`urdf_elements`] of a file's text, errors naming `urdf_path`.
+pub(crate) fn parse_elements(
+    urdf: &str,
+    urdf_path: &Path,
+) -> Result<(String, Vec<Link>, Vec<Joint>), ModelError> {
+    let robot = parse_urdf(urdf, urdf_path)?;
+    let (links, joints) = urdf::convert(&robot, urdf::Continuous::Unlimited)?;
+    Ok((robot.name, links, joints))
+}
+
+/// Reads a robot input file (size-capped, regular files only) as text.
+pub(crate) fn read(path: &Path) -> Result<String, ModelError> {
     crate::input::read_text(path).map_err(|problem| match problem {
         crate::input::InputProblem::Io(source) => ModelError::Io {
             path: path.to_path_buf(),

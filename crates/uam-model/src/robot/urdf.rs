@@ -150,7 +150,19 @@ fn geometries(
         .collect()
 }
 
-pub(super) fn convert(robot: &urdf_rs::Robot) -> Result<(Vec<Link>, Vec<Joint>), ModelError> {
+/// What [`convert`] does with a `continuous` joint.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Continuous {
+    /// Refused ([`ModelError::UnsupportedJoint`]): the 8-DoF robot has none.
+    Refuse,
+    /// A revolute joint without [`Joint::limit`] (the generic multibody model).
+    Unlimited,
+}
+
+pub(super) fn convert(
+    robot: &urdf_rs::Robot,
+    continuous: Continuous,
+) -> Result<(Vec<Link>, Vec<Joint>), ModelError> {
     let materials: HashMap<&str, [f32; 4]> = robot
         .materials
         .iter()
@@ -215,9 +227,12 @@ pub(super) fn convert(robot: &urdf_rs::Robot) -> Result<(Vec<Link>, Vec<Joint>),
                 detail: format!("joint `{}` is defined twice", j.name),
             });
         }
+        let unlimited =
+            continuous == Continuous::Unlimited && j.joint_type == urdf_rs::JointType::Continuous;
         let kind = match j.joint_type {
             urdf_rs::JointType::Fixed => JointKind::Fixed,
             urdf_rs::JointType::Revolute => JointKind::Revolute,
+            urdf_rs::JointType::Continuous if unlimited => JointKind::Revolute,
             urdf_rs::JointType::Prismatic => JointKind::Prismatic,
             ref other => {
                 return Err(ModelError::UnsupportedJoint {
@@ -238,32 +253,11 @@ pub(super) fn convert(robot: &urdf_rs::Robot) -> Result<(Vec<Link>, Vec<Joint>),
                     detail: "axis has zero length".into(),
                 });
             }
-            let l = &j.limit;
-            let lim = JointLimit {
-                lower: l.lower,
-                upper: l.upper,
-                effort: l.effort,
-                velocity: l.velocity,
-            };
-            if !(lim.lower.is_finite() && lim.upper.is_finite()) || lim.lower >= lim.upper {
-                return Err(ModelError::InvalidLimit {
-                    joint: j.name.clone(),
-                    detail: format!(
-                        "lower = {} and upper = {} (a missing <limit> locks the joint at 0)",
-                        lim.lower, lim.upper
-                    ),
-                });
+            if unlimited {
+                None
+            } else {
+                Some(checked_limit(j)?)
             }
-            if !(lim.effort > 0.0 && lim.velocity > 0.0) {
-                return Err(ModelError::InvalidLimit {
-                    joint: j.name.clone(),
-                    detail: format!(
-                        "effort = {} and velocity = {} must be positive",
-                        lim.effort, lim.velocity
-                    ),
-                });
-            }
-            Some(lim)
         };
         joints.push(Joint {
             name: j.name.clone(),
@@ -304,6 +298,37 @@ pub(super) fn convert(robot: &urdf_rs::Robot) -> Result<(Vec<Link>, Vec<Joint>),
     }
     check_moving_bodies_have_mass(&links, &joints)?;
     Ok((links, joints))
+}
+
+/// The `<limit>` of a movable joint, checked: finite, `lower < upper`, positive effort and
+/// velocity.
+fn checked_limit(j: &urdf_rs::Joint) -> Result<JointLimit, ModelError> {
+    let l = &j.limit;
+    let lim = JointLimit {
+        lower: l.lower,
+        upper: l.upper,
+        effort: l.effort,
+        velocity: l.velocity,
+    };
+    if !(lim.lower.is_finite() && lim.upper.is_finite()) || lim.lower >= lim.upper {
+        return Err(ModelError::InvalidLimit {
+            joint: j.name.clone(),
+            detail: format!(
+                "lower = {} and upper = {} (a missing <limit> locks the joint at 0)",
+                lim.lower, lim.upper
+            ),
+        });
+    }
+    if !(lim.effort > 0.0 && lim.velocity > 0.0) {
+        return Err(ModelError::InvalidLimit {
+            joint: j.name.clone(),
+            detail: format!(
+                "effort = {} and velocity = {} must be positive",
+                lim.effort, lim.velocity
+            ),
+        });
+    }
+    Ok(lim)
 }
 
 /// The inertial rule (docs/robot.md): the root link and the child of every moving (revolute

@@ -1,6 +1,8 @@
 //! Shared helpers of the model tests.
 #![allow(dead_code, unreachable_pub)]
 
+pub mod multibody;
+
 use uam_model::rng::Rng;
 use uam_model::{RobotModel, Vector8, bundled_robot_path};
 

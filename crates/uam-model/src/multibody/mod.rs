@@ -1,0 +1,58 @@
+//! A generic multibody model of a floating-base robot, built from any URDF tree: Pinocchio's
+//! split of an immutable [`Model`] and a preallocated [`Data`] workspace, one algorithm per
+//! file, f64 throughout, no allocation in an evaluation.
+//!
+//! - [`model`]: the [`Model`] (bodies, frames, [`Coordinates`]) built from a URDF
+//!   ([`ModelOptions`]: the root, the frozen joints, gravity);
+//! - [`data`]: the [`Data`] workspace;
+//! - [`spatial`]: the spatial algebra (twists, wrenches, inertias);
+//! - [`forward_kinematics`]: every body's and frame's pose and twist;
+//! - [`jacobian`]: frame Jacobians and their time derivative (and the bias `J_dot q_dot`);
+//! - [`crba`]: the mass matrix;
+//! - [`rnea`]: inverse dynamics, the nonlinear effects `C q_dot + G` and `G`;
+//! - [`coriolis`]: the Coriolis matrix (`M_dot - 2 C` skew);
+//! - [`forward_dynamics`]: `q_ddot` by a Cholesky factorisation of `M`;
+//! - [`center_of_mass`] and [`energy`]: the centre of mass, the kinetic and potential energies;
+//! - [`generalized_forces`]: a wrench at a frame as generalized forces (`J^T w`).
+//!
+//! Coordinates ([`Coordinates`]): `q = [x, y, z, psi, theta, phi, joints...]`, the root link's
+//! position and ZYX Euler angles (`R = Rz(psi) Ry(theta) Rx(phi)`), then the moving joints;
+//! `q_dot` their time derivatives (Euler rates, not the body twist), so the base block of `M`
+//! is `S^T M_twist S` with `S` the Euler-rate Jacobian, and generalized forces are conjugate
+//! to `q`. On the bundled robot with its fingers frozen ([`Model::paper_options`]) these are
+//! the closed form's eight, and every algorithm equals it ([`crate::dynamics`],
+//! [`crate::kinematics`], [`crate::differential_kinematics`], [`crate::actuation`]).
+//!
+//! Not yet used by the controllers, the engine or the CLI.
+
+pub mod center_of_mass;
+pub mod coordinates;
+pub mod coriolis;
+pub mod crba;
+pub mod data;
+pub mod energy;
+pub mod error;
+pub mod forward_dynamics;
+pub mod forward_kinematics;
+pub mod generalized_forces;
+pub mod jacobian;
+pub mod model;
+pub mod rnea;
+pub mod spatial;
+
+pub use center_of_mass::center_of_mass;
+pub use coordinates::Coordinates;
+pub use coriolis::coriolis_matrix;
+pub use crba::crba;
+pub use data::Data;
+pub use energy::{kinetic_energy, potential_energy};
+pub use error::MultibodyError;
+pub use forward_dynamics::forward_dynamics;
+pub use forward_kinematics::{
+    forward_kinematics, forward_velocities, frame_placement, frame_velocity,
+};
+pub use generalized_forces::add_frame_wrench;
+pub use jacobian::{frame_bias_acceleration, frame_jacobian, frame_jacobian_time_variation};
+pub use model::{BASE_BODY, Body, Frame, JointMotion, Model, ModelOptions};
+pub use rnea::{gravity_forces, nonlinear_effects, rnea};
+pub use spatial::{Force, Motion};
