@@ -238,7 +238,11 @@ pub(super) fn convert(
                 return Err(ModelError::UnsupportedJoint {
                     joint: j.name.clone(),
                     kind: format!("{other:?}").to_lowercase(),
-                    expected: "fixed, revolute or prismatic".into(),
+                    expected: match continuous {
+                        Continuous::Refuse => "fixed, revolute or prismatic",
+                        Continuous::Unlimited => "fixed, revolute, continuous or prismatic",
+                    }
+                    .into(),
                 });
             }
         };
