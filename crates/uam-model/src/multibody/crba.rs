@@ -1,6 +1,9 @@
-//! The mass matrix `M(q)` by the composite rigid body algorithm (Featherstone's CRBA), in the
-//! model's coordinates (so the base block is `S^T M_twist S` with the Euler-rate Jacobian
-//! `S`). A mimic joint adds its column into its coordinate's (`M += m_i m_j S_i^T I S_j`).
+//! The mass matrix `M(q)` by the composite rigid body algorithm (Featherstone's CRBA, in world
+//! frame as Pinocchio's), in the model's coordinates (so the base block is `S^T M_twist S` with
+//! the Euler-rate Jacobian `S`). Each body's composite inertia (its subtree's, world frame)
+//! acts on its joint's world column `multiplier * X_0i S_i`; the entry for each ancestor's
+//! column is their product, `M[ci, cj] += S_j^T I_i S_i`, so a mimic joint adds its column into
+//! its coordinate's.
 
 use nalgebra::DMatrix;
 
@@ -8,35 +11,49 @@ use super::data::Data;
 use super::forward_kinematics::forward_kinematics;
 use super::model::Model;
 use super::spatial::momentum;
+use crate::robot::RigidBody;
 
 /// `M(q)` (nv x nv, symmetric positive definite where every moving subtree has mass; kg,
 /// kg m, kg m^2).
 pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64> {
     forward_kinematics(model, data, q);
-    for (c, b) in data.composite.iter_mut().zip(&model.bodies) {
-        *c = b.inertia;
+    for (i, b) in model.bodies.iter().enumerate() {
+        data.composite[i] = if b.inertia.mass > 0.0 {
+            b.inertia.transformed(&data.placements[i])
+        } else {
+            RigidBody::zero()
+        };
+        data.columns[i] = b
+            .motion
+            .subspace()
+            .scaled(b.multiplier)
+            .to_parent(&data.placements[i]);
     }
     for i in (0..model.bodies.len()).rev() {
-        if let Some(p) = model.bodies[i].parent {
-            let child = data.composite[i].transformed(&data.in_parent[i]);
-            data.composite[p] = data.composite[p].combined(&child);
+        // The floating base's virtual bodies are massless: their composites are copies.
+        if let Some(p) = model.bodies[i].parent
+            && data.composite[i].mass > 0.0
+        {
+            data.composite[p] = if data.composite[p].mass > 0.0 {
+                data.composite[p].combined(&data.composite[i])
+            } else {
+                data.composite[i]
+            };
         }
     }
     let m = &mut data.mass_matrix;
     m.fill(0.0);
     for (i, bi) in model.bodies.iter().enumerate() {
-        let s = bi.motion.subspace().scaled(bi.multiplier);
-        let mut f = momentum(&data.composite[i], &s);
+        let f = momentum(&data.composite[i], &data.columns[i]);
         let ci = bi.coordinate;
-        m[(ci, ci)] += s.dot(&f);
+        m[(ci, ci)] += data.columns[i].dot(&f);
         let mut j = i;
         while let Some(p) = model.bodies[j].parent {
-            f = f.to_parent(&data.in_parent[j]);
             j = p;
-            let bj = &model.bodies[j];
-            let value = bj.motion.subspace().scaled(bj.multiplier).dot(&f);
-            m[(ci, bj.coordinate)] += value;
-            m[(bj.coordinate, ci)] += value;
+            let cj = model.bodies[j].coordinate;
+            let value = data.columns[j].dot(&f);
+            m[(ci, cj)] += value;
+            m[(cj, ci)] += value;
         }
     }
     &data.mass_matrix

@@ -102,7 +102,16 @@ impl Body {
     /// read).
     pub fn placement_in_parent(&self, q: &[f64]) -> Transform {
         let value = self.multiplier * q[self.coordinate] + self.offset;
-        self.origin.compose(&self.motion.transform(value))
+        match self.motion {
+            JointMotion::Revolute(a) => Transform {
+                r: self.origin.r * axis_angle(&a, value),
+                p: self.origin.p,
+            },
+            JointMotion::Prismatic(a) => Transform {
+                r: self.origin.r,
+                p: self.origin.p + self.origin.r * (a * value),
+            },
+        }
     }
 }
 

@@ -7,7 +7,7 @@ use nalgebra::{DVector, Vector3};
 
 use super::data::Data;
 use super::model::Model;
-use super::spatial::{Motion, momentum};
+use super::spatial::{Force, Motion, momentum};
 
 /// `tau` at `(q, q_dot, q_ddot)` (each dim nv).
 pub fn rnea<'a>(
@@ -43,7 +43,8 @@ pub fn gravity_forces<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a D
     &data.gravity
 }
 
-/// One RNEA pass into `data.tau`; a missing `qd` or `qdd` is zero.
+/// One RNEA pass into `data.tau`; a missing `qd` or `qdd` is zero. Writes each body's frame in
+/// its parent's, twist, acceleration and force; not the world placements.
 fn pass(model: &Model, data: &mut Data, q: &[f64], qd: Option<&[f64]>, qdd: Option<&[f64]>) {
     model.check_len(q, "q");
     let lift = Motion {
@@ -56,20 +57,25 @@ fn pass(model: &Model, data: &mut Data, q: &[f64], qd: Option<&[f64]>, qdd: Opti
         let s = b.motion.subspace();
         let rate = qd.map_or(0.0, |v| b.multiplier * v[b.coordinate]);
         let acc = qdd.map_or(0.0, |v| b.multiplier * v[b.coordinate]);
-        let (vp, ap, placement) = match b.parent {
+        let (vp, ap) = match b.parent {
             Some(p) => (
                 data.velocities[p].to_child(&x),
                 data.accelerations[p].to_child(&x),
-                data.placements[p].compose(&x),
             ),
-            None => (Motion::zero(), lift.to_child(&x), x),
+            None => (Motion::zero(), lift.to_child(&x)),
         };
-        data.placements[i] = placement;
         let joint = s.scaled(rate);
         let v = vp.plus(&joint);
         let a = ap.plus(&s.scaled(acc)).plus(&v.cross(&joint));
-        let h = momentum(&b.inertia, &v);
-        data.forces[i] = momentum(&b.inertia, &a).plus(&v.cross_force(&h));
+        data.forces[i] = if b.inertia.mass > 0.0 {
+            momentum(&b.inertia, &a)
+        } else {
+            Force::zero()
+        };
+        if qd.is_some() && b.inertia.mass > 0.0 {
+            let h = momentum(&b.inertia, &v);
+            data.forces[i] = data.forces[i].plus(&v.cross_force(&h));
+        }
         data.velocities[i] = v;
         data.accelerations[i] = a;
     }
