@@ -326,3 +326,56 @@ fn bad_options_are_refused_with_the_name() {
     assert!(matches!(err, Err(MultibodyError::DuplicateFrame { .. })));
     let _ = multibody::BASE_BODY;
 }
+
+/// A two-link URDF: `a` -> `b` through `j` of the given type and extra joint text; with
+/// `two_roots`, a third link `c` hangs from nothing.
+fn tiny_urdf(kind: &str, extra: &str, two_roots: bool) -> String {
+    let inertial = r#"<inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>"#;
+    let c = if two_roots {
+        format!(r#"<link name="c">{inertial}</link>"#)
+    } else {
+        String::new()
+    };
+    format!(
+        r#"<robot name="tiny"><link name="a">{inertial}</link><link name="b">{inertial}</link>{c}
+        <link name="d">{inertial}</link>
+        <joint name="j" type="{kind}"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+        <limit lower="-1" upper="1" effort="1" velocity="1"/>{extra}</joint>
+        <joint name="k" type="revolute"><parent link="b"/><child link="d"/><axis xyz="1 0 0"/>
+        <limit lower="-1" upper="1" effort="1" velocity="1"/><mimic joint="j"/></joint></robot>"#
+    )
+}
+
+#[test]
+fn the_generic_loader_takes_continuous_joints_that_the_paper_loader_refuses() {
+    let urdf = tiny_urdf("continuous", "", false);
+    let model = Model::from_urdf_str(&urdf, &ModelOptions::default()).unwrap();
+    assert_eq!(model.coordinates.joints(), ["j"]);
+    assert_eq!(model.limits[6], None);
+    let e = uam_model::RobotModel::from_strs(&urdf, uam_model::BUNDLED_DATA)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("`j`") && e.contains("continuous"), "{e}");
+}
+
+#[test]
+fn an_unclear_root_and_a_mimic_loop_are_refused() {
+    let e = Model::from_urdf_str(&tiny_urdf("revolute", "", true), &ModelOptions::default())
+        .unwrap_err();
+    assert!(
+        matches!(e, MultibodyError::AmbiguousRoot { roots: 2 }),
+        "{e}"
+    );
+    let rooted = ModelOptions {
+        root: Some("a".into()),
+        ..ModelOptions::default()
+    };
+    // Naming the root does not join the stray link to the tree.
+    assert!(Model::from_urdf_str(&tiny_urdf("revolute", "", true), &rooted).is_err());
+    let e = Model::from_urdf_str(
+        &tiny_urdf("revolute", r#"<mimic joint="k"/>"#, false),
+        &ModelOptions::default(),
+    )
+    .unwrap_err();
+    assert!(matches!(e, MultibodyError::MimicLoop { .. }), "{e}");
+}
