@@ -58,7 +58,7 @@ fn benches(c: &mut Criterion) {
     bench_model(c, "paper", &paper);
     if let Ok(path) = std::env::var("UAM_BENCH_URDF") {
         let model = Model::from_urdf_file(&path, &ModelOptions::default()).unwrap();
-        bench_model(c, &model.name.clone(), &model);
+        bench_model(c, model.name(), &model);
     }
 }
 

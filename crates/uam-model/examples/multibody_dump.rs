@@ -45,7 +45,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let n = model.nv();
     let mut out = String::new();
     let names: Vec<String> = model
-        .coordinates
+        .coordinates()
         .names()
         .iter()
         .map(|s| format!("{s:?}"))
@@ -57,8 +57,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     write!(
         out,
         "{{\"robot\": {:?}, \"gravity\": {:?}, \"coordinates\": [{}], \"frozen\": [{}], \"states\": [",
-        model.name,
-        model.gravity,
+        model.name(),
+        model.gravity(),
         names.join(", "),
         frozen.join(", ")
     )?;

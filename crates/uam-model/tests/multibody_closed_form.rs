@@ -48,7 +48,7 @@ fn states() -> Vec<(Vector8, Vector8)> {
 fn the_paper_robot_has_the_closed_forms_coordinates() {
     let (_, model) = common::multibody::paper();
     let names: Vec<&str> = model
-        .coordinates
+        .coordinates()
         .names()
         .iter()
         .map(|s| s.as_str())
@@ -58,7 +58,7 @@ fn the_paper_robot_has_the_closed_forms_coordinates() {
         ["x", "y", "z", "psi", "theta", "phi", "joint_1", "joint_2"]
     );
     // Three moving bodies after the six virtual base bodies.
-    assert_eq!(model.bodies.len(), 6 + 2);
+    assert_eq!(model.bodies().len(), 6 + 2);
 }
 
 #[test]
@@ -150,8 +150,8 @@ fn rotor_forces_at_their_hubs_equal_eq31() {
         })
         .collect();
     let joints = [
-        model.coordinates.index("joint_1").unwrap(),
-        model.coordinates.index("joint_2").unwrap(),
+        model.coordinates().index("joint_1").unwrap(),
+        model.coordinates().index("joint_2").unwrap(),
     ];
     let w = robot.rotors.wrench_matrix();
     let mut data = model.data();

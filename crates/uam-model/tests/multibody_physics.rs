@@ -45,7 +45,7 @@ fn each_state(seed: u64, mut check: impl FnMut(&Case, &mut Data, &[f64], &[f64])
 fn coordinates_are_the_base_then_the_moving_joints_in_file_order() {
     let names: Vec<(&str, Vec<String>)> = robots()
         .into_iter()
-        .map(|c| (c.label, c.model.coordinates.joints().to_vec()))
+        .map(|c| (c.label, c.model.coordinates().joints().to_vec()))
         .collect();
     let expected: [(&str, &[&str]); 5] = [
         (
@@ -80,7 +80,8 @@ fn coordinates_are_the_base_then_the_moving_joints_in_file_order() {
         assert_eq!(*label, l);
         assert_eq!(got, want, "{label}");
     }
-    let c = &robots()[0].model.coordinates;
+    let first = &robots()[0];
+    let c = first.model.coordinates();
     assert_eq!(&c.names()[..6], &["x", "y", "z", "psi", "theta", "phi"]);
     assert_eq!(c.index("slide"), Some(8));
 }
@@ -120,7 +121,7 @@ fn kinetic_energy_equals_sum_over_urdf_links() {
         let m = mass(&case.model, data, q);
         let v = DVector::from_column_slice(qd);
         let quadratic = 0.5 * v.dot(&(&m * &v));
-        let (links, _) = case.link_energies(q, qd, case.model.gravity);
+        let (links, _) = case.link_energies(q, qd, case.model.gravity());
         let direct = kinetic_energy(&case.model, data, q, qd);
         assert!(
             (quadratic - links).abs() < 1e-7 * (1.0 + links),
@@ -135,7 +136,7 @@ fn kinetic_energy_equals_sum_over_urdf_links() {
 fn potential_energy_and_centre_of_mass_match_the_urdf_links() {
     each_state(4, |case, data, q, qd| {
         let m = &case.model;
-        let (_, links) = case.link_energies(q, qd, m.gravity);
+        let (_, links) = case.link_energies(q, qd, m.gravity());
         let v = potential_energy(m, data, q);
         assert!(
             (v - links).abs() < 1e-12 * (1.0 + links.abs()),
@@ -143,7 +144,7 @@ fn potential_energy_and_centre_of_mass_match_the_urdf_links() {
             case.label
         );
         let com = center_of_mass(m, data, q);
-        assert!((com.z * m.total_mass() * m.gravity - v).abs() < 1e-12 * (1.0 + v.abs()));
+        assert!((com.z * m.total_mass() * m.gravity() - v).abs() < 1e-12 * (1.0 + v.abs()));
     });
 }
 
@@ -154,8 +155,8 @@ fn gravity_is_the_gradient_of_the_urdf_potential() {
         let g = gravity_forces(m, data, q).clone();
         for i in 0..m.nv() {
             let e = unit(m.nv(), i);
-            let dv = (case.link_energies(&shifted(q, &e, H), qd, m.gravity).1
-                - case.link_energies(&shifted(q, &e, -H), qd, m.gravity).1)
+            let dv = (case.link_energies(&shifted(q, &e, H), qd, m.gravity()).1
+                - case.link_energies(&shifted(q, &e, -H), qd, m.gravity()).1)
                 / (2.0 * H);
             assert!(
                 (g[i] - dv).abs() < 1e-7,
@@ -241,7 +242,7 @@ fn frame_jacobians_match_finite_differences_of_forward_kinematics() {
     each_state(10, |case, data, q, qd| {
         let m = &case.model;
         let n = m.nv();
-        for f in 0..m.frames.len() {
+        for f in 0..m.frames().len() {
             let (j, j_dot) = frame_jacobian_time_variation(m, data, q, qd, f);
             let (j, j_dot) = (j.clone(), j_dot.clone());
             let mut pose = |q: &[f64]| {
@@ -350,8 +351,8 @@ fn tiny_urdf(kind: &str, extra: &str, two_roots: bool) -> String {
 fn the_generic_loader_takes_continuous_joints_that_the_paper_loader_refuses() {
     let urdf = tiny_urdf("continuous", "", false);
     let model = Model::from_urdf_str(&urdf, &ModelOptions::default()).unwrap();
-    assert_eq!(model.coordinates.joints(), ["j"]);
-    assert_eq!(model.limits[6], None);
+    assert_eq!(model.coordinates().joints(), ["j"]);
+    assert_eq!(model.limits()[6], None);
     let e = uam_model::RobotModel::from_strs(&urdf, uam_model::BUNDLED_DATA)
         .unwrap_err()
         .to_string();

@@ -130,22 +130,17 @@ pub struct Frame {
 pub const BASE_BODY: usize = 5;
 
 /// A multibody model of a floating-base robot: bodies parents first, frames, coordinates.
-/// Built once ([`Model::from_urdf_str`], [`Model::from_robot`]), read by every algorithm with
-/// a [`super::Data`] workspace made by [`Model::data`].
+/// Built once ([`Model::from_urdf_str`], [`Model::from_robot`]), immutable but for added frames
+/// ([`Model::add_frame`]), read by every algorithm with a [`super::Data`] workspace made by
+/// [`Model::data`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Model {
-    /// Robot name from the URDF.
-    pub name: String,
-    /// Bodies, parents before children: the six virtual base bodies first.
-    pub bodies: Vec<Body>,
-    /// Frames: the URDF links in file order, then the added ones.
-    pub frames: Vec<Frame>,
-    /// The generalized coordinates, by name.
-    pub coordinates: Coordinates,
-    /// Gravity along the world's -z (m/s^2).
-    pub gravity: f64,
-    /// The URDF limits of each coordinate's joint (`None` for the base and continuous joints).
-    pub limits: Vec<Option<JointLimit>>,
+    pub(crate) name: String,
+    pub(crate) bodies: Vec<Body>,
+    pub(crate) frames: Vec<Frame>,
+    pub(crate) coordinates: Coordinates,
+    pub(crate) gravity: f64,
+    pub(crate) limits: Vec<Option<JointLimit>>,
 }
 
 /// What a URDF joint becomes.
@@ -287,6 +282,38 @@ impl Model {
             gravity: options.gravity,
             limits,
         })
+    }
+
+    /// Robot name from the URDF.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Bodies, parents before children: the six virtual base bodies first ([`BASE_BODY`] is
+    /// the root link's).
+    pub fn bodies(&self) -> &[Body] {
+        &self.bodies
+    }
+
+    /// Frames: the URDF links in file order, then the added ones.
+    pub fn frames(&self) -> &[Frame] {
+        &self.frames
+    }
+
+    /// The generalized coordinates, by name.
+    pub fn coordinates(&self) -> &Coordinates {
+        &self.coordinates
+    }
+
+    /// Gravity along the world's -z (m/s^2).
+    pub fn gravity(&self) -> f64 {
+        self.gravity
+    }
+
+    /// The URDF limits of each coordinate's joint (`None` for the base's six and continuous
+    /// joints), indexed like the coordinates.
+    pub fn limits(&self) -> &[Option<JointLimit>] {
+        &self.limits
     }
 
     /// Number of generalized coordinates (= velocities): 6 + the coordinate joints.

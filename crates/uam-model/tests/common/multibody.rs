@@ -86,7 +86,7 @@ impl Case {
         if let Some(m) = j.mimic {
             return m.multiplier * self.joint_value(m.joint, q) + m.offset;
         }
-        q[self.model.coordinates.index(&j.name).unwrap()]
+        q[self.model.coordinates().index(&j.name).unwrap()]
     }
 
     /// Every link's world pose at `q`, walking the URDF's joints from the root (the link that
