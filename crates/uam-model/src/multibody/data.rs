@@ -35,6 +35,8 @@ pub struct Data {
     pub(crate) nonlinear: DVector<f64>,
     pub(crate) gravity: DVector<f64>,
     pub(crate) ddq: DVector<f64>,
+    /// `1 / U_ii` of the factorised mass matrix.
+    pub(crate) inv_diagonal: DVector<f64>,
     pub(crate) jacobian: DMatrix<f64>,
     pub(crate) jacobian_dot: DMatrix<f64>,
 }
@@ -59,6 +61,7 @@ impl Data {
             nonlinear: DVector::zeros(nv),
             gravity: DVector::zeros(nv),
             ddq: DVector::zeros(nv),
+            inv_diagonal: DVector::zeros(nv),
             jacobian: DMatrix::zeros(6, nv),
             jacobian_dot: DMatrix::zeros(6, nv),
         }

@@ -1,5 +1,5 @@
-//! Forward dynamics: `q_ddot = M^-1 (tau - C q_dot - G)` by a Cholesky factorisation of the
-//! CRBA's `M` (in the workspace, no allocation), the RNEA giving `C q_dot + G`.
+//! Forward dynamics: `q_ddot = M^-1 (tau - C q_dot - G)` by a Cholesky factorisation
+//! `M = U^T U` of the CRBA's `M` (in the workspace, no allocation), the RNEA giving `C q_dot + G`.
 
 use nalgebra::{DMatrix, DVector};
 
@@ -21,44 +21,60 @@ pub fn forward_dynamics<'a>(
     crba(model, data, q);
     nonlinear_effects(model, data, q, qd);
     data.cholesky.copy_from(&data.mass_matrix);
-    if !factorise(&mut data.cholesky) {
+    if !factorise(&mut data.cholesky, &mut data.inv_diagonal) {
         return Err(MultibodyError::SingularMassMatrix);
     }
     for (i, x) in data.ddq.iter_mut().enumerate() {
         *x = tau[i] - data.nonlinear[i];
     }
-    solve(&data.cholesky, &mut data.ddq);
+    solve(&data.cholesky, &data.inv_diagonal, &mut data.ddq);
     Ok(&data.ddq)
 }
 
-/// `a = L L^T` in place (the lower triangle; the upper one is left as it was). False unless
-/// `a` is positive definite.
-fn factorise(a: &mut DMatrix<f64>) -> bool {
+/// `a = U^T U` in place, `U` upper triangular in `a`'s upper triangle (the strictly lower one is
+/// left as it was), column by column so every sum runs down contiguous columns; `inv` gets
+/// `1 / U_ii`. False unless `a` (symmetric) is positive definite.
+fn factorise(a: &mut DMatrix<f64>, inv: &mut DVector<f64>) -> bool {
     let n = a.nrows();
+    let s = a.as_mut_slice();
     for j in 0..n {
-        let d = a[(j, j)] - (0..j).map(|k| a[(j, k)] * a[(j, k)]).sum::<f64>();
+        for i in 0..j {
+            let dot: f64 = s[i * n..i * n + i]
+                .iter()
+                .zip(&s[j * n..j * n + i])
+                .map(|(x, y)| x * y)
+                .sum();
+            s[i + j * n] = (s[i + j * n] - dot) * inv[i];
+        }
+        let col = &s[j * n..j * n + j];
+        let d = s[j + j * n] - col.iter().map(|x| x * x).sum::<f64>();
         if !(d > 0.0 && d.is_finite()) {
             return false;
         }
-        let d = d.sqrt();
-        a[(j, j)] = d;
-        for i in j + 1..n {
-            let s = a[(i, j)] - (0..j).map(|k| a[(i, k)] * a[(j, k)]).sum::<f64>();
-            a[(i, j)] = s / d;
-        }
+        s[j + j * n] = d.sqrt();
+        inv[j] = 1.0 / s[j + j * n];
     }
     true
 }
 
-/// `x = (L L^T)^-1 b` in place, `L` the lower triangle of `l`.
-fn solve(l: &DMatrix<f64>, x: &mut DVector<f64>) {
-    let n = l.nrows();
+/// `x = (U^T U)^-1 b` in place, `U` the upper triangle of `u`, `inv` its `1 / U_ii`.
+fn solve(u: &DMatrix<f64>, inv: &DVector<f64>, x: &mut DVector<f64>) {
+    let n = u.nrows();
+    let s = u.as_slice();
+    let x = x.as_mut_slice();
     for i in 0..n {
-        let s: f64 = (0..i).map(|k| l[(i, k)] * x[k]).sum();
-        x[i] = (x[i] - s) / l[(i, i)];
+        let dot: f64 = s[i * n..i * n + i]
+            .iter()
+            .zip(&x[..i])
+            .map(|(a, b)| a * b)
+            .sum();
+        x[i] = (x[i] - dot) * inv[i];
     }
     for i in (0..n).rev() {
-        let s: f64 = (i + 1..n).map(|k| l[(k, i)] * x[k]).sum();
-        x[i] = (x[i] - s) / l[(i, i)];
+        x[i] *= inv[i];
+        let xi = x[i];
+        for (xk, uk) in x[..i].iter_mut().zip(&s[i * n..i * n + i]) {
+            *xk -= uk * xi;
+        }
     }
 }

@@ -1,23 +1,55 @@
 //! Forward kinematics: every body's and frame's pose in the world at `q`, and their twists at
 //! `(q, q_dot)`.
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 use super::data::Data;
-use super::model::Model;
-use crate::math::Transform;
+use super::model::{BASE_BODY, Model};
+use crate::math::{EulerTrig, Transform, rot_x, rot_y, rot_z};
 
 /// Every body's frame in its parent's and in the world at coordinates `q` (dim nv).
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) {
     model.check_len(q, "q");
-    for (i, b) in model.bodies.iter().enumerate() {
+    base_placements(data, q);
+    for (i, b) in model.bodies.iter().enumerate().skip(BASE_BODY + 1) {
         let x = b.placement_in_parent(q);
         data.in_parent[i] = x;
-        data.placements[i] = match b.parent {
-            Some(p) => data.placements[p].compose(&x),
-            None => x,
-        };
+        let p = b
+            .parent
+            .expect("only the first virtual body hangs from the world");
+        data.placements[i] = data.placements[p].compose(&x);
     }
+}
+
+/// The six virtual base bodies' frames written out (the same as their joints composed): the
+/// translations along world x, y, z, then `Rz(psi)`, `Rz Ry(theta)`, `R = Rz Ry Rx(phi)`.
+fn base_placements(data: &mut Data, q: &[f64]) {
+    let trig = EulerTrig::new(q[3], q[4], q[5]);
+    let (rz, ry, rx) = (rot_z(q[3]), rot_y(q[4]), rot_x(q[5]));
+    let (x, y, z) = (
+        Vector3::x() * q[0],
+        Vector3::y() * q[1],
+        Vector3::z() * q[2],
+    );
+    let p = x + y + z;
+    let eye = Matrix3::identity();
+    let zero = Vector3::zeros();
+    data.in_parent[..6].copy_from_slice(&[
+        Transform::new(eye, x),
+        Transform::new(eye, y),
+        Transform::new(eye, z),
+        Transform::new(rz, zero),
+        Transform::new(ry, zero),
+        Transform::new(rx, zero),
+    ]);
+    data.placements[..6].copy_from_slice(&[
+        Transform::new(eye, x),
+        Transform::new(eye, x + y),
+        Transform::new(eye, p),
+        Transform::new(rz, p),
+        Transform::new(rz * ry, p),
+        Transform::new(trig.rotation(), p),
+    ]);
 }
 
 /// [`forward_kinematics`], then every body's twist at `q_dot` (dim nv): body frame, and world

@@ -6,8 +6,9 @@
 use nalgebra::{DVector, Vector3};
 
 use super::data::Data;
-use super::model::Model;
+use super::model::{BASE_BODY, Model};
 use super::spatial::{Force, Motion, momentum};
+use crate::math::EulerTrig;
 
 /// `tau` at `(q, q_dot, q_ddot)` (each dim nv).
 pub fn rnea<'a>(
@@ -44,48 +45,87 @@ pub fn gravity_forces<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a D
 }
 
 /// One RNEA pass into `data.tau`; a missing `qd` or `qdd` is zero. Writes each body's frame in
-/// its parent's, twist, acceleration and force; not the world placements.
+/// its parent's, twist, acceleration and force (the real bodies'; not the world placements).
+///
+/// The six virtual base bodies are massless, so the pass starts at the root link's body with
+/// its twist `[W Phi_dot, R^T p_dot]` (body frame) and its spatial acceleration, their time
+/// derivative plus gravity's lift `R^T g z`, and ends by projecting its force on the base
+/// coordinates: `R f` on the position, `W^T n` on the Euler angles.
 fn pass(model: &Model, data: &mut Data, q: &[f64], qd: Option<&[f64]>, qdd: Option<&[f64]>) {
     model.check_len(q, "q");
-    let lift = Motion {
-        angular: Vector3::zeros(),
-        linear: Vector3::new(0.0, 0.0, model.gravity),
+    let trig = EulerTrig::new(q[3], q[4], q[5]);
+    let (r, w) = (trig.rotation(), trig.rates_to_body());
+    let lift = r.transpose() * Vector3::new(0.0, 0.0, model.gravity);
+    let three = |v: &[f64], at: usize| Vector3::new(v[at], v[at + 1], v[at + 2]);
+    let (v0, a0) = match qd {
+        Some(qd) => {
+            let omega = w * three(qd, 3);
+            let vb = r.transpose() * three(qd, 0);
+            let mut a = Motion {
+                angular: trig.rates_to_body_dot(qd[4], qd[5]) * three(qd, 3),
+                linear: lift - omega.cross(&vb),
+            };
+            if let Some(qdd) = qdd {
+                a.angular += w * three(qdd, 3);
+                a.linear += r.transpose() * three(qdd, 0);
+            }
+            (
+                Motion {
+                    angular: omega,
+                    linear: vb,
+                },
+                a,
+            )
+        }
+        None => (
+            Motion::zero(),
+            Motion {
+                angular: Vector3::zeros(),
+                linear: lift,
+            },
+        ),
     };
-    for (i, b) in model.bodies.iter().enumerate() {
-        let x = b.placement_in_parent(q);
-        data.in_parent[i] = x;
-        let s = b.motion.subspace();
-        let rate = qd.map_or(0.0, |v| b.multiplier * v[b.coordinate]);
-        let acc = qdd.map_or(0.0, |v| b.multiplier * v[b.coordinate]);
-        let (vp, ap) = match b.parent {
-            Some(p) => (
-                data.velocities[p].to_child(&x),
-                data.accelerations[p].to_child(&x),
-            ),
-            None => (Motion::zero(), lift.to_child(&x)),
-        };
-        let joint = s.scaled(rate);
-        let v = vp.plus(&joint);
-        let a = ap.plus(&s.scaled(acc)).plus(&v.cross(&joint));
+    data.velocities[BASE_BODY] = v0;
+    data.accelerations[BASE_BODY] = a0;
+    for (i, b) in model.bodies.iter().enumerate().skip(BASE_BODY) {
+        if i > BASE_BODY {
+            let x = b.placement_in_parent(q);
+            data.in_parent[i] = x;
+            let s = b.motion.subspace();
+            let rate = qd.map_or(0.0, |v| b.multiplier * v[b.coordinate]);
+            let acc = qdd.map_or(0.0, |v| b.multiplier * v[b.coordinate]);
+            let p = b.parent.expect("a real body has a parent");
+            let joint = s.scaled(rate);
+            let v = data.velocities[p].to_child(&x).plus(&joint);
+            data.accelerations[i] = data.accelerations[p]
+                .to_child(&x)
+                .plus(&s.scaled(acc))
+                .plus(&v.cross(&joint));
+            data.velocities[i] = v;
+        }
+        let (v, a) = (&data.velocities[i], &data.accelerations[i]);
         data.forces[i] = if b.inertia.mass > 0.0 {
-            momentum(&b.inertia, &a)
+            momentum(&b.inertia, a)
         } else {
             Force::zero()
         };
         if qd.is_some() && b.inertia.mass > 0.0 {
-            let h = momentum(&b.inertia, &v);
+            let h = momentum(&b.inertia, v);
             data.forces[i] = data.forces[i].plus(&v.cross_force(&h));
         }
-        data.velocities[i] = v;
-        data.accelerations[i] = a;
     }
     data.tau.fill(0.0);
-    for i in (0..model.bodies.len()).rev() {
+    for i in (BASE_BODY + 1..model.bodies.len()).rev() {
         let b = &model.bodies[i];
         data.tau[b.coordinate] += b.multiplier * b.motion.subspace().dot(&data.forces[i]);
-        if let Some(p) = b.parent {
-            let f = data.forces[i].to_parent(&data.in_parent[i]);
-            data.forces[p] = data.forces[p].plus(&f);
-        }
+        let p = b.parent.expect("a real body has a parent");
+        let f = data.forces[i].to_parent(&data.in_parent[i]);
+        data.forces[p] = data.forces[p].plus(&f);
+    }
+    let f = &data.forces[BASE_BODY];
+    let (force, moment) = (r * f.force, w.transpose() * f.moment);
+    for k in 0..3 {
+        data.tau[k] = force[k];
+        data.tau[3 + k] = moment[k];
     }
 }

@@ -31,6 +31,7 @@ pub struct Force {
 
 impl Motion {
     /// The zero motion.
+    #[inline]
     pub fn zero() -> Self {
         Self {
             angular: Vector3::zeros(),
@@ -39,6 +40,7 @@ impl Motion {
     }
 
     /// The same motion seen from `x`'s parent frame (`x` maps the child frame F to it).
+    #[inline]
     pub fn to_parent(&self, x: &Transform) -> Self {
         let angular = x.r * self.angular;
         Self {
@@ -48,6 +50,7 @@ impl Motion {
     }
 
     /// The same motion seen from `x`'s child frame (`self` is in `x`'s parent frame).
+    #[inline]
     pub fn to_child(&self, x: &Transform) -> Self {
         let rt = x.r.transpose();
         Self {
@@ -57,6 +60,7 @@ impl Motion {
     }
 
     /// The motion cross product `self x m` (the rate of `m` carried by the motion `self`).
+    #[inline]
     pub fn cross(&self, m: &Motion) -> Motion {
         Motion {
             angular: self.angular.cross(&m.angular),
@@ -65,6 +69,7 @@ impl Motion {
     }
 
     /// The force cross product `self x* f` (the rate of `f` carried by the motion `self`).
+    #[inline]
     pub fn cross_force(&self, f: &Force) -> Force {
         Force {
             force: self.angular.cross(&f.force),
@@ -73,11 +78,13 @@ impl Motion {
     }
 
     /// The power `self . f` of a force on this motion (W, or the scalar product).
+    #[inline]
     pub fn dot(&self, f: &Force) -> f64 {
         self.angular.dot(&f.moment) + self.linear.dot(&f.force)
     }
 
     /// `self * s`.
+    #[inline]
     pub fn scaled(&self, s: f64) -> Motion {
         Motion {
             angular: self.angular * s,
@@ -86,6 +93,7 @@ impl Motion {
     }
 
     /// `self + m`.
+    #[inline]
     pub fn plus(&self, m: &Motion) -> Motion {
         Motion {
             angular: self.angular + m.angular,
@@ -94,6 +102,7 @@ impl Motion {
     }
 
     /// The linear velocity (m/s, F's axes) of the point `p` (m, in F) moving with this twist.
+    #[inline]
     pub fn point_velocity(&self, p: &Vector3<f64>) -> Vector3<f64> {
         self.linear + self.angular.cross(p)
     }
@@ -101,6 +110,7 @@ impl Motion {
 
 impl Force {
     /// The zero force.
+    #[inline]
     pub fn zero() -> Self {
         Self {
             force: Vector3::zeros(),
@@ -109,6 +119,7 @@ impl Force {
     }
 
     /// The same force seen from `x`'s parent frame (`x` maps the child frame F to it).
+    #[inline]
     pub fn to_parent(&self, x: &Transform) -> Self {
         let force = x.r * self.force;
         Self {
@@ -118,6 +129,7 @@ impl Force {
     }
 
     /// `self + f`.
+    #[inline]
     pub fn plus(&self, f: &Force) -> Force {
         Force {
             force: self.force + f.force,
@@ -128,6 +140,7 @@ impl Force {
 
 /// The momentum `I v` (kg m/s, kg m^2/s, frame F) of a body with mass properties `body` (frame
 /// F) moving with the twist `v` (frame F): `h = m (v + w x c)`, `n = I_c w + c x h`.
+#[inline]
 pub fn momentum(body: &RigidBody, v: &Motion) -> Force {
     let force = (v.linear + v.angular.cross(&body.com)) * body.mass;
     Force {
