@@ -372,7 +372,21 @@ fn an_unclear_root_and_a_mimic_loop_are_refused() {
         ..ModelOptions::default()
     };
     // Naming the root does not join the stray link to the tree.
-    assert!(Model::from_urdf_str(&tiny_urdf("revolute", "", true), &rooted).is_err());
+    let e = Model::from_urdf_str(&tiny_urdf("revolute", "", true), &rooted)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("`c` is not connected to the root link `a`"),
+        "{e}"
+    );
+    let below = ModelOptions {
+        root: Some("b".into()),
+        ..ModelOptions::default()
+    };
+    let e = Model::from_urdf_str(&tiny_urdf("revolute", "", false), &below)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("root link `b` is the child of joint `j`"), "{e}");
     let e = Model::from_urdf_str(
         &tiny_urdf("revolute", r#"<mimic joint="k"/>"#, false),
         &ModelOptions::default(),

@@ -15,8 +15,9 @@ use nalgebra::Vector3;
 use super::coordinates::Coordinates;
 use super::error::MultibodyError;
 use super::spatial::Motion;
+use crate::error::ModelError;
 use crate::math::{Transform, axis_angle};
-use crate::robot::{Joint, JointKind, JointLimit, Link, RigidBody, RobotModel, tree_order};
+use crate::robot::{Joint, JointKind, JointLimit, Link, RigidBody, RobotModel};
 
 /// How to build a [`Model`] from a URDF.
 #[derive(Debug, Clone, PartialEq)]
@@ -220,9 +221,7 @@ impl Model {
                 }
             }
         };
-        // Checks the tree (one parent per link, no loop, all connected to the root).
-        tree_order(links, joints, root)?;
-        let order = stable_order(links, joints, root);
+        let order = stable_order(links, joints, root)?;
         let roles = roles(joints, &order, options)?;
 
         let mut bodies = base_bodies();
@@ -386,13 +385,36 @@ fn base_bodies() -> Vec<Body> {
 }
 
 /// The joints in URDF file order, except that a joint listed before the joint of its parent
-/// link moves after it (a sweep in file order, repeated until every joint is placed).
-fn stable_order(links: &[Link], joints: &[Joint], root: usize) -> Vec<usize> {
+/// link moves after it (a sweep in file order, repeated until every joint is placed). Checks
+/// that the links form a tree hanging from `root`: one parent joint per link, none for the
+/// root, every link reached.
+fn stable_order(
+    links: &[Link],
+    joints: &[Joint],
+    root: usize,
+) -> Result<Vec<usize>, MultibodyError> {
+    let topology = |detail: String| MultibodyError::Robot(ModelError::Topology { detail });
+    let mut parent_joint = vec![None; links.len()];
+    for (k, j) in joints.iter().enumerate() {
+        if parent_joint[j.child].replace(k).is_some() {
+            return Err(topology(format!(
+                "link `{}` has more than one parent joint",
+                links[j.child].name
+            )));
+        }
+    }
+    if let Some(k) = parent_joint[root] {
+        return Err(topology(format!(
+            "the root link `{}` is the child of joint `{}`",
+            links[root].name, joints[k].name
+        )));
+    }
     let mut reached = vec![false; links.len()];
     reached[root] = true;
     let mut placed = vec![false; joints.len()];
     let mut order = Vec::with_capacity(joints.len());
-    while order.len() < joints.len() {
+    loop {
+        let before = order.len();
         for (k, j) in joints.iter().enumerate() {
             if !placed[k] && reached[j.parent] {
                 placed[k] = true;
@@ -400,8 +422,17 @@ fn stable_order(links: &[Link], joints: &[Joint], root: usize) -> Vec<usize> {
                 order.push(k);
             }
         }
+        if order.len() == before {
+            break;
+        }
     }
-    order
+    match reached.iter().position(|r| !r) {
+        Some(l) => Err(topology(format!(
+            "link `{}` is not connected to the root link `{}`",
+            links[l].name, links[root].name
+        ))),
+        None => Ok(order),
+    }
 }
 
 /// What each joint becomes: the coordinates numbered in `order` from 6.

@@ -173,7 +173,8 @@ pub struct Joint {
     pub origin: Transform,
     /// Unit axis in the joint frame.
     pub axis: Vector3<f64>,
-    /// Limits (movable joints only).
+    /// Limits (movable joints only; `None` also for a `continuous` joint, which only
+    /// [`super::urdf_elements`] reads, as a revolute one).
     pub limit: Option<JointLimit>,
     /// Mimic relation, if any.
     pub mimic: Option<Mimic>,

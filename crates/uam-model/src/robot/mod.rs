@@ -24,7 +24,6 @@ pub use elements::{Geometry, Joint, JointKind, JointLimit, Link, Mimic, RigidBod
 pub use merge::{MergedBodies, MergedBody, merge_links};
 pub use meshes::resolve_mesh;
 pub use shared::SharedRobot;
-pub(crate) use tree::tree_order;
 pub use urdf::check_inertia;
 
 use crate::error::ModelError;

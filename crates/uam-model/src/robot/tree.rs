@@ -4,7 +4,7 @@ use super::{BASE_LINK, Joint, Link};
 use crate::error::ModelError;
 
 /// Sorts joints parents-first and checks the link graph is a tree rooted at `base_link`.
-pub(crate) fn tree_order(
+pub(super) fn tree_order(
     links: &[Link],
     joints: &[Joint],
     base: usize,
