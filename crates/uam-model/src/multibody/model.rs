@@ -1,8 +1,12 @@
-//! The multibody [`Model`]: built once from a URDF tree, immutable afterwards.
+//! The multibody [`Model`]: built once from a URDF tree, immutable afterwards (but for added
+//! frames).
 //!
 //! Bodies: a floating base made of six virtual joints (translations along the world x, y, z,
 //! then rotations about the moving z, y, x axes: `R = Rz(psi) Ry(theta) Rx(phi)`, massless
 //! intermediate bodies) carrying the root link's body, then one body per moving URDF joint.
+//! The virtual bodies give every base coordinate its joint column like any other joint's; the
+//! algorithms shortcut them where that is cheaper (forward kinematics writes their frames out,
+//! the RNEA starts at the root link's body).
 //! A fixed joint welds its child link into its parent's body; so does a frozen joint (at the
 //! value the options give it) and a joint that mimics a frozen one. A joint that mimics a
 //! moving one starts its own body, driven by the mimicked joint's coordinate through
