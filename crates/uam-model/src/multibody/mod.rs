@@ -2,18 +2,21 @@
 //! split of an immutable [`Model`] and a preallocated [`Data`] workspace, one algorithm per
 //! file, f64 throughout, no allocation in an evaluation.
 //!
-//! - [`model`]: the [`Model`] (bodies, frames, [`Coordinates`]) built from a URDF
+//! - [`model`](mod@model): the [`Model`] (bodies, frames, [`Coordinates`]) built from a URDF
 //!   ([`ModelOptions`]: the root, the frozen joints, gravity);
-//! - [`data`]: the [`Data`] workspace;
-//! - [`spatial`]: the spatial algebra (twists, wrenches, inertias);
-//! - [`forward_kinematics`]: every body's and frame's pose and twist;
-//! - [`jacobian`]: frame Jacobians and their time derivative (and the bias `J_dot q_dot`);
-//! - [`crba`]: the mass matrix;
-//! - [`rnea`]: inverse dynamics, the nonlinear effects `C q_dot + G` and `G`;
-//! - [`coriolis`]: the Coriolis matrix (`M_dot - 2 C` skew);
-//! - [`forward_dynamics`]: `q_ddot` by a Cholesky factorisation of `M`;
-//! - [`center_of_mass`] and [`energy`]: the centre of mass, the kinetic and potential energies;
-//! - [`generalized_forces`]: a wrench at a frame as generalized forces (`J^T w`).
+//! - [`data`](mod@data): the [`Data`] workspace;
+//! - [`spatial`](mod@spatial): the spatial algebra (twists, wrenches, inertias);
+//! - [`forward_kinematics`](mod@forward_kinematics): every body's and frame's pose and twist;
+//! - [`jacobian`](mod@jacobian): frame Jacobians and their time derivative (and the bias
+//!   `J_dot q_dot`);
+//! - [`crba`](mod@crba): the mass matrix;
+//! - [`rnea`](mod@rnea): inverse dynamics, the nonlinear effects `C q_dot + G` and `G`;
+//! - [`coriolis`](mod@coriolis): the Coriolis matrix (`M_dot - 2 C` skew);
+//! - [`forward_dynamics`](mod@forward_dynamics): `q_ddot` by a Cholesky factorisation of `M`;
+//! - [`center_of_mass`](mod@center_of_mass) and [`energy`](mod@energy): the centre of mass,
+//!   the kinetic and potential energies;
+//! - [`generalized_forces`](mod@generalized_forces): a wrench at a frame as generalized forces
+//!   (`J^T w`).
 //!
 //! Coordinates ([`Coordinates`]): `q = [x, y, z, psi, theta, phi, joints...]`, the root link's
 //! position and ZYX Euler angles (`R = Rz(psi) Ry(theta) Rx(phi)`), then the moving joints;
