@@ -1,0 +1,80 @@
+//! Forward dynamics: `q_ddot = M^-1 (tau - C q_dot - G)` by a Cholesky factorisation
+//! `M = U^T U` of the CRBA's `M` (in the workspace, no allocation), the RNEA giving `C q_dot + G`.
+
+use nalgebra::{DMatrix, DVector};
+
+use super::crba::crba;
+use super::data::Data;
+use super::error::MultibodyError;
+use super::model::Model;
+use super::rnea::nonlinear_effects;
+
+/// `q_ddot` (dim nv) at `(q, q_dot)` under generalized forces `tau` (dim nv; N, N m).
+pub fn forward_dynamics<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+) -> Result<&'a DVector<f64>, MultibodyError> {
+    model.check_len(tau, "tau");
+    crba(model, data, q);
+    nonlinear_effects(model, data, q, qd);
+    data.cholesky.copy_from(&data.mass_matrix);
+    if !factorise(&mut data.cholesky, &mut data.inv_diagonal) {
+        return Err(MultibodyError::SingularMassMatrix);
+    }
+    for (i, x) in data.ddq.iter_mut().enumerate() {
+        *x = tau[i] - data.nonlinear[i];
+    }
+    solve(&data.cholesky, &data.inv_diagonal, &mut data.ddq);
+    Ok(&data.ddq)
+}
+
+/// `a = U^T U` in place, `U` upper triangular in `a`'s upper triangle (the strictly lower one is
+/// left as it was), column by column so every sum runs down contiguous columns; `inv` gets
+/// `1 / U_ii`. False unless `a` (symmetric) is positive definite.
+fn factorise(a: &mut DMatrix<f64>, inv: &mut DVector<f64>) -> bool {
+    let n = a.nrows();
+    let s = a.as_mut_slice();
+    for j in 0..n {
+        for i in 0..j {
+            let dot: f64 = s[i * n..i * n + i]
+                .iter()
+                .zip(&s[j * n..j * n + i])
+                .map(|(x, y)| x * y)
+                .sum();
+            s[i + j * n] = (s[i + j * n] - dot) * inv[i];
+        }
+        let col = &s[j * n..j * n + j];
+        let d = s[j + j * n] - col.iter().map(|x| x * x).sum::<f64>();
+        if !(d > 0.0 && d.is_finite()) {
+            return false;
+        }
+        s[j + j * n] = d.sqrt();
+        inv[j] = 1.0 / s[j + j * n];
+    }
+    true
+}
+
+/// `x = (U^T U)^-1 b` in place, `U` the upper triangle of `u`, `inv` its `1 / U_ii`.
+fn solve(u: &DMatrix<f64>, inv: &DVector<f64>, x: &mut DVector<f64>) {
+    let n = u.nrows();
+    let s = u.as_slice();
+    let x = x.as_mut_slice();
+    for i in 0..n {
+        let dot: f64 = s[i * n..i * n + i]
+            .iter()
+            .zip(&x[..i])
+            .map(|(a, b)| a * b)
+            .sum();
+        x[i] = (x[i] - dot) * inv[i];
+    }
+    for i in (0..n).rev() {
+        x[i] *= inv[i];
+        let xi = x[i];
+        for (xk, uk) in x[..i].iter_mut().zip(&s[i * n..i * n + i]) {
+            *xk -= uk * xi;
+        }
+    }
+}
