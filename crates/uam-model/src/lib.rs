@@ -11,6 +11,9 @@
 //! - [`dynamics`]: the exact Lagrangian M, C, G of Eq. 30, optionally with a payload, and
 //!   forward dynamics ([`cholesky`]: the fixed-size factorisation of M);
 //! - [`rotor`] and [`actuation`]: Eq. 23-29 and N, H, B of Eq. 31-32;
+//! - [`rotor_set`]: rotors of any number, position and axis: the 6 x n effectiveness matrix,
+//!   its rank, the wrench axes it reaches, hover thrusts within limits (not used by the
+//!   controllers or engines yet), on [`box_lsq`], box-constrained least squares by an active set;
 //! - [`motor`], [`servo`] and [`command_delay`]: actuator dynamics (rotor speeds and joint
 //!   torques that lag their commands, a command delay of whole periods), used only where a
 //!   scene asks for them;
@@ -35,6 +38,7 @@
 //! the one reader the other crates use for theirs), and knows nothing of Rapier, wgpu or Rerun.
 
 pub mod actuation;
+pub mod box_lsq;
 pub mod cholesky;
 pub mod command_delay;
 pub mod differential_kinematics;
@@ -58,6 +62,7 @@ pub mod rng;
 pub mod robot;
 pub mod robot_data;
 pub mod rotor;
+pub mod rotor_set;
 pub mod sensors;
 pub mod servo;
 pub mod wind;

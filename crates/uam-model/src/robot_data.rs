@@ -71,6 +71,16 @@ pub struct RotorData {
     /// Rotor hub in the body frame (m).
     #[serde(deserialize_with = "crate::fixed_len::exact")]
     pub position: [f64; 3],
+    /// Thrust direction in the body frame, a unit vector (norm within [`AXIS_NORM_TOLERANCE`]
+    /// of 1, normalised where used); optional, +z_b when absent. The four-rotor model that runs
+    /// today takes +z only ([`RotorsData::check`]); other axes are for
+    /// [`crate::rotor_set::RotorSet`].
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "crate::fixed_len::exact_opt"
+    )]
+    pub axis: Option<[f64; 3]>,
     /// Thrust coefficient K_F (N s^2 rad^-2): F = K_F Omega^2.
     pub k_f: f64,
     /// Drag-torque coefficient K_M (N m s^2 rad^-2): M = K_M Omega^2.
@@ -137,6 +147,30 @@ pub enum RobotDataError {
         /// Its `position` (m).
         position: [f64; 3],
     },
+    /// A rotor's `axis` is not finite or not a unit vector within [`AXIS_NORM_TOLERANCE`].
+    #[error("rotor `{rotor}`: axis must be a unit vector (norm within 1e-3 of 1), got norm {norm}")]
+    RotorAxis {
+        /// The rotor's name.
+        rotor: String,
+        /// Its `axis`.
+        axis: [f64; 3],
+        /// The axis's norm.
+        norm: f64,
+    },
+    /// A rotor's `axis` is not +z on the four-rotor model of the paper (the one the
+    /// controllers and engines use today).
+    #[error(
+        "rotor `{rotor}`: axis must be [0, 0, 1] on the paper's four-rotor model (other axes are for the generic rotor set only)"
+    )]
+    RotorAxisNotZ {
+        /// The rotor's name.
+        rotor: String,
+        /// Its `axis`.
+        axis: [f64; 3],
+    },
+    /// `rotors.rotor` is empty.
+    #[error("rotors.rotor must list at least one rotor")]
+    NoRotors,
     /// `rotors.inertia` is negative or not finite.
     #[error("rotors.inertia must be non-negative, got {inertia}")]
     RotorInertia {
@@ -197,50 +231,120 @@ pub enum RobotDataError {
     },
 }
 
+/// How far a rotor axis's norm may differ from 1 (rounding in a hand-written file, such as
+/// `0.866` for cos 30 deg); a larger difference is refused as a typo ([`RobotDataError::RotorAxis`]).
+pub const AXIS_NORM_TOLERANCE: f64 = 1e-3;
+
+impl RotorData {
+    /// Checks one rotor (of any set): positive finite `k_f` and `k_m`, a spin of +-1, a finite
+    /// position and, where given, a finite axis of unit norm within [`AXIS_NORM_TOLERANCE`].
+    /// Returns the unit axis (the given one normalised, +z when absent).
+    pub fn check(&self) -> Result<[f64; 3], RobotDataError> {
+        check_rotor(
+            &self.name,
+            self.position,
+            self.axis,
+            self.k_f,
+            self.k_m,
+            self.spin,
+        )
+    }
+}
+
+/// The one check of a rotor's values, for the robot data file and for a rotor set built in
+/// code ([`crate::rotor_set::RotorSet::new`]): see [`RotorData::check`]. Returns the unit axis.
+pub fn check_rotor(
+    name: &str,
+    position: [f64; 3],
+    axis: Option<[f64; 3]>,
+    k_f: f64,
+    k_m: f64,
+    spin: i32,
+) -> Result<[f64; 3], RobotDataError> {
+    if !(k_f.is_finite() && k_f > 0.0 && k_m.is_finite() && k_m > 0.0) {
+        return Err(RobotDataError::RotorCoefficients {
+            rotor: name.to_owned(),
+            k_f,
+            k_m,
+        });
+    }
+    if spin != 1 && spin != -1 {
+        return Err(RobotDataError::RotorSpin {
+            rotor: name.to_owned(),
+            spin,
+        });
+    }
+    if position.iter().any(|x| !x.is_finite()) {
+        return Err(RobotDataError::RotorPosition {
+            rotor: name.to_owned(),
+            position,
+        });
+    }
+    let Some(a) = axis else {
+        return Ok([0.0, 0.0, 1.0]);
+    };
+    let norm = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+    if !(norm.is_finite() && (norm - 1.0).abs() <= AXIS_NORM_TOLERANCE) {
+        return Err(RobotDataError::RotorAxis {
+            rotor: name.to_owned(),
+            axis: a,
+            norm,
+        });
+    }
+    Ok([a[0] / norm, a[1] / norm, a[2] / norm])
+}
+
+/// The one check of a thrust range (N): `0 <= thrust_min < thrust_max`, both finite.
+pub fn check_thrust_range(thrust_min: f64, thrust_max: f64) -> Result<(), RobotDataError> {
+    if thrust_min >= 0.0 && thrust_max > thrust_min && thrust_max.is_finite() {
+        Ok(())
+    } else {
+        Err(RobotDataError::ThrustRange {
+            thrust_min,
+            thrust_max,
+        })
+    }
+}
+
 impl RotorsData {
-    /// Checks the rotor section: four rotors, each with positive `k_f` and `k_m`, a spin of
-    /// +-1 and a finite position; a non-negative inertia; `0 <= thrust_min < thrust_max`.
+    /// Checks the rotor section for the paper's four-rotor model ([`crate::rotor::RotorSet`]):
+    /// four rotors, each axis +z (or absent), then [`Self::check_any_count`].
     pub fn check(&self) -> Result<(), RobotDataError> {
         if self.rotor.len() != 4 {
             return Err(RobotDataError::RotorCount {
                 found: self.rotor.len(),
             });
         }
+        self.check_any_count()?;
         for r in &self.rotor {
-            if !(r.k_f.is_finite() && r.k_f > 0.0 && r.k_m.is_finite() && r.k_m > 0.0) {
-                return Err(RobotDataError::RotorCoefficients {
+            if let Some(axis) = r.axis
+                && r.check()? != [0.0, 0.0, 1.0]
+            {
+                return Err(RobotDataError::RotorAxisNotZ {
                     rotor: r.name.clone(),
-                    k_f: r.k_f,
-                    k_m: r.k_m,
+                    axis,
                 });
             }
-            if r.spin != 1 && r.spin != -1 {
-                return Err(RobotDataError::RotorSpin {
-                    rotor: r.name.clone(),
-                    spin: r.spin,
-                });
-            }
-            if r.position.iter().any(|x| !x.is_finite()) {
-                return Err(RobotDataError::RotorPosition {
-                    rotor: r.name.clone(),
-                    position: r.position,
-                });
-            }
+        }
+        Ok(())
+    }
+
+    /// Checks the rotor section for a rotor set of any size ([`crate::rotor_set::RotorSet`]):
+    /// at least one rotor, each passing [`RotorData::check`]; a non-negative inertia;
+    /// `0 <= thrust_min < thrust_max`; `[rotors.dynamics]` where given.
+    pub fn check_any_count(&self) -> Result<(), RobotDataError> {
+        if self.rotor.is_empty() {
+            return Err(RobotDataError::NoRotors);
+        }
+        for r in &self.rotor {
+            r.check()?;
         }
         if !(self.inertia.is_finite() && self.inertia >= 0.0) {
             return Err(RobotDataError::RotorInertia {
                 inertia: self.inertia,
             });
         }
-        if !(self.thrust_min >= 0.0
-            && self.thrust_max > self.thrust_min
-            && self.thrust_max.is_finite())
-        {
-            return Err(RobotDataError::ThrustRange {
-                thrust_min: self.thrust_min,
-                thrust_max: self.thrust_max,
-            });
-        }
+        check_thrust_range(self.thrust_min, self.thrust_max)?;
         if let Some(d) = &self.dynamics {
             d.check()?;
         }

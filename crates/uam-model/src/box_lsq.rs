@@ -1,0 +1,496 @@
+//! Box-constrained least squares by a primal active-set method: minimise `||A u - b||^2` over
+//! `lo <= u <= hi` while holding `C u` at its value at the start (the equality constraints of
+//! a prioritised allocation: what a higher-priority stage achieved).
+//!
+//! Each iteration solves the least-squares problem of the free variables (those not held at a
+//! bound) in the null space of `C`, by one-sided Jacobi SVDs with the rank tolerance
+//! [`RANK_TOLERANCE`]: a rank-deficient `A` or `C` gives the minimum-norm step, never the
+//! inverse of a singular matrix. A step that would leave the box stops at the first bound and
+//! fixes that variable there; a full step ends with the Lagrange multipliers of the fixed
+//! variables, and the bound whose multiplier says the cost falls most when it is released is
+//! freed (Lawson and Hanson's NNLS, generalised to two bounds and equality constraints, as in
+//! Härkegård's `wls_alloc`). The iterate stays in the box at every step, so the limits hold even
+//! when the iteration cap ([`BoxLsq::max_iterations`]) ends a solve. Every buffer is sized at
+//! construction: a solve allocates nothing.
+//!
+//! Matrices are row-major slices with `n` columns (`A`: `ra x n`, `C`: `rc x n`).
+
+/// Relative rank tolerance of every SVD here: a singular value counts as zero when it is at
+/// most `RANK_TOLERANCE` times the Frobenius norm of its matrix.
+pub const RANK_TOLERANCE: f64 = 1e-10;
+
+/// Sweeps of the one-sided Jacobi SVD at most (it converges quadratically; a few suffice).
+const JACOBI_SWEEPS: usize = 60;
+
+/// One problem: `min ||A u - b||^2`, `lo <= u <= hi`, `C u` held.
+#[derive(Debug, Clone, Copy)]
+pub struct Problem<'a> {
+    /// `A`, row-major, `ra x n`.
+    pub a: &'a [f64],
+    /// `b`, `ra`.
+    pub b: &'a [f64],
+    /// `C`, row-major, `rc x n` (empty: nothing held).
+    pub c: &'a [f64],
+    /// Lower bounds, `n`.
+    pub lo: &'a [f64],
+    /// Upper bounds, `n` (`lo[i] == hi[i]` pins variable `i`).
+    pub hi: &'a [f64],
+}
+
+/// How a solve ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Outcome {
+    /// Active-set iterations taken.
+    pub iterations: usize,
+    /// Whether the optimality conditions hold (false: the iteration cap ended it, the
+    /// iterate is feasible but maybe not optimal).
+    pub converged: bool,
+}
+
+/// The solver and its preallocated workspace, for `n` variables and at most `max_rows` rows
+/// in `A` and in `C`.
+#[derive(Debug, Clone)]
+pub struct BoxLsq {
+    n: usize,
+    max_rows: usize,
+    fixed: Vec<bool>,
+    /// `C` with the fixed columns zeroed, then `C V1` (`max_rows x n`).
+    cm: Vec<f64>,
+    /// Right singular vectors of the masked `C` (`n x n`).
+    v1: Vec<f64>,
+    /// Column norms of `C V1`, the singular values (`n`).
+    s1: Vec<f64>,
+    /// Columns of `V1` spanning the null space (`n`).
+    z: Vec<usize>,
+    /// `A_F Z`, then `A_F Z V2` (`max_rows x n`).
+    bm: Vec<f64>,
+    /// Right singular vectors of `A_F Z` (`n x n`).
+    v2: Vec<f64>,
+    /// `b - A u` (`max_rows`).
+    r: Vec<f64>,
+    y: Vec<f64>,
+    p: Vec<f64>,
+    g: Vec<f64>,
+    lam: Vec<f64>,
+}
+
+impl BoxLsq {
+    /// A solver for `n` variables and at most `max_rows` rows in `A` and in `C`.
+    pub fn new(n: usize, max_rows: usize) -> Self {
+        Self {
+            n,
+            max_rows,
+            fixed: vec![false; n],
+            cm: vec![0.0; max_rows * n],
+            v1: vec![0.0; n * n],
+            s1: vec![0.0; n],
+            z: vec![0; n],
+            bm: vec![0.0; max_rows * n],
+            v2: vec![0.0; n * n],
+            r: vec![0.0; max_rows],
+            y: vec![0.0; n],
+            p: vec![0.0; n],
+            g: vec![0.0; n],
+            lam: vec![0.0; max_rows],
+        }
+    }
+
+    /// Variables.
+    pub fn n(&self) -> usize {
+        self.n
+    }
+
+    /// Rows of `A` and of `C` at most.
+    pub fn max_rows(&self) -> usize {
+        self.max_rows
+    }
+
+    /// The iteration cap of one solve: `4 n + 16` (each variable enters and leaves the
+    /// working set a few times at most in practice).
+    pub fn max_iterations(&self) -> usize {
+        4 * self.n + 16
+    }
+
+    /// Solves `problem` from `u`, which is first clamped into the box; `C u` is held at its
+    /// value after that clamp. `u` ends at the solution, inside the box whatever the outcome.
+    ///
+    /// # Panics
+    /// If a slice's length does not fit `n` and `max_rows` (a programming error).
+    pub fn solve(&mut self, problem: &Problem<'_>, u: &mut [f64]) -> Outcome {
+        let n = self.n;
+        let Problem { a, b, c, lo, hi } = *problem;
+        assert!(
+            u.len() == n && lo.len() == n && hi.len() == n,
+            "box_lsq: n mismatch"
+        );
+        assert!(a.len() % n.max(1) == 0 && c.len() % n.max(1) == 0);
+        let ra = a.len() / n.max(1);
+        let rc = c.len() / n.max(1);
+        assert!(ra <= self.max_rows && rc <= self.max_rows && b.len() == ra);
+        let a_norm = frobenius(a);
+        let c_norm = frobenius(c);
+        let mut u_scale: f64 = 0.0;
+        for i in 0..n {
+            u[i] = u[i].clamp(lo[i], lo[i].max(hi[i]));
+            self.fixed[i] = lo[i] >= hi[i] || u[i] <= lo[i] || u[i] >= hi[i];
+            u_scale = u_scale.max(lo[i].abs()).max(hi[i].abs());
+        }
+        // Multipliers below this are rounding (they scale as A^T (A u - b)).
+        let mu_tol = 1e-11 * a_norm * (a_norm * u_scale + frobenius(b)) + f64::MIN_POSITIVE;
+        let max_iter = self.max_iterations();
+        for it in 0..max_iter {
+            self.step(a, b, c, ra, rc, a_norm, c_norm, u);
+            let mut alpha = 1.0;
+            let mut block = None;
+            for i in 0..n {
+                if self.fixed[i] {
+                    continue;
+                }
+                let (pi, ui) = (self.p[i], u[i]);
+                if pi > 0.0 && ui + pi > hi[i] {
+                    let t = (hi[i] - ui) / pi;
+                    if t < alpha {
+                        alpha = t;
+                        block = Some((i, hi[i]));
+                    }
+                } else if pi < 0.0 && ui + pi < lo[i] {
+                    let t = (lo[i] - ui) / pi;
+                    if t < alpha {
+                        alpha = t;
+                        block = Some((i, lo[i]));
+                    }
+                }
+            }
+            let alpha = alpha.max(0.0);
+            for i in 0..n {
+                if !self.fixed[i] {
+                    u[i] = (u[i] + alpha * self.p[i]).clamp(lo[i], hi[i]);
+                }
+            }
+            if let Some((i, bound)) = block {
+                u[i] = bound;
+                self.fixed[i] = true;
+                continue;
+            }
+            if !self.release(a, b, c, ra, rc, lo, hi, mu_tol, u) {
+                return Outcome {
+                    iterations: it + 1,
+                    converged: true,
+                };
+            }
+        }
+        Outcome {
+            iterations: max_iter,
+            converged: false,
+        }
+    }
+
+    /// The minimum-norm step `p` of the free variables that minimises `||A (u + p) - b||` with
+    /// `C p = 0` (`p` zero on the fixed variables); leaves the SVD of the masked `C` in
+    /// `cm`, `v1`, `s1` for [`Self::release`].
+    #[allow(clippy::too_many_arguments)]
+    fn step(
+        &mut self,
+        a: &[f64],
+        b: &[f64],
+        c: &[f64],
+        ra: usize,
+        rc: usize,
+        a_norm: f64,
+        c_norm: f64,
+        u: &[f64],
+    ) {
+        let n = self.n;
+        identity(&mut self.v1, n);
+        let mut nz = 0;
+        if rc > 0 {
+            for r in 0..rc {
+                for i in 0..n {
+                    self.cm[r * n + i] = if self.fixed[i] { 0.0 } else { c[r * n + i] };
+                }
+            }
+            jacobi(&mut self.cm, rc, n, n, &mut self.v1, n);
+            let thr = RANK_TOLERANCE * c_norm;
+            for j in 0..n {
+                self.s1[j] = column_norm(&self.cm, rc, n, j);
+                if self.s1[j] <= thr {
+                    self.z[nz] = j;
+                    nz += 1;
+                }
+            }
+        } else {
+            for j in 0..n {
+                self.s1[j] = 0.0;
+                self.z[j] = j;
+            }
+            nz = n;
+        }
+        for r in 0..ra {
+            let mut s = b[r];
+            for i in 0..n {
+                s -= a[r * n + i] * u[i];
+            }
+            self.r[r] = s;
+            for k in 0..nz {
+                let col = self.z[k];
+                let mut s = 0.0;
+                for i in 0..n {
+                    if !self.fixed[i] {
+                        s += a[r * n + i] * self.v1[i * n + col];
+                    }
+                }
+                self.bm[r * n + k] = s;
+            }
+        }
+        identity(&mut self.v2, n);
+        jacobi(&mut self.bm, ra, nz, n, &mut self.v2, n);
+        let thr = RANK_TOLERANCE * a_norm;
+        self.y[..nz].fill(0.0);
+        for k in 0..nz {
+            let t = column_norm(&self.bm, ra, n, k);
+            if t <= thr {
+                continue;
+            }
+            let mut dot = 0.0;
+            for r in 0..ra {
+                dot += self.bm[r * n + k] * self.r[r];
+            }
+            let coef = dot / (t * t);
+            for l in 0..nz {
+                self.y[l] += self.v2[l * n + k] * coef;
+            }
+        }
+        for i in 0..n {
+            self.p[i] = 0.0;
+            if self.fixed[i] {
+                continue;
+            }
+            let mut s = 0.0;
+            for l in 0..nz {
+                s += self.v1[i * n + self.z[l]] * self.y[l];
+            }
+            self.p[i] = s;
+        }
+    }
+
+    /// After a full step: frees the fixed variable whose multiplier most says the cost falls
+    /// when it leaves its bound; false when none does (`u` is optimal).
+    #[allow(clippy::too_many_arguments)]
+    fn release(
+        &mut self,
+        a: &[f64],
+        b: &[f64],
+        c: &[f64],
+        ra: usize,
+        rc: usize,
+        lo: &[f64],
+        hi: &[f64],
+        mu_tol: f64,
+        u: &[f64],
+    ) -> bool {
+        let n = self.n;
+        // g = A^T (A u - b), r = b - A u.
+        for r in 0..ra {
+            let mut s = b[r];
+            for i in 0..n {
+                s -= a[r * n + i] * u[i];
+            }
+            self.r[r] = s;
+        }
+        for i in 0..n {
+            let mut s = 0.0;
+            for r in 0..ra {
+                s -= a[r * n + i] * self.r[r];
+            }
+            self.g[i] = s;
+        }
+        // lambda: C_F^T lambda = -g_F in least squares, from the SVD of the masked C.
+        self.lam[..rc].fill(0.0);
+        let thr = RANK_TOLERANCE * frobenius(c);
+        for j in 0..n {
+            let s = self.s1[j];
+            if rc == 0 || s <= thr {
+                continue;
+            }
+            let mut dot = 0.0;
+            for i in 0..n {
+                if !self.fixed[i] {
+                    dot -= self.v1[i * n + j] * self.g[i];
+                }
+            }
+            let coef = dot / (s * s);
+            for r in 0..rc {
+                self.lam[r] += self.cm[r * n + j] * coef;
+            }
+        }
+        let mut best = None;
+        let mut worst = mu_tol;
+        for i in 0..n {
+            if !self.fixed[i] || lo[i] >= hi[i] {
+                continue;
+            }
+            let mut mu = self.g[i];
+            for r in 0..rc {
+                mu += c[r * n + i] * self.lam[r];
+            }
+            // At the lower bound the cost falls upwards when mu < 0; at the upper, when mu > 0.
+            let violation = if u[i] <= lo[i] { -mu } else { mu };
+            if violation > worst {
+                worst = violation;
+                best = Some(i);
+            }
+        }
+        match best {
+            Some(i) => {
+                self.fixed[i] = false;
+                true
+            }
+            None => false,
+        }
+    }
+}
+
+fn frobenius(m: &[f64]) -> f64 {
+    m.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+fn identity(v: &mut [f64], n: usize) {
+    v.fill(0.0);
+    for i in 0..n {
+        v[i * n + i] = 1.0;
+    }
+}
+
+fn column_norm(m: &[f64], rows: usize, ld: usize, j: usize) -> f64 {
+    (0..rows)
+        .map(|r| m[r * ld + j] * m[r * ld + j])
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// One-sided Jacobi SVD in place (Hestenes): rotates the first `cols` columns of `m`
+/// (`rows x cols`, row stride `ld`) until they are orthogonal, applying the same rotations to
+/// `v` (`cols x cols` used, row stride `vld`, identity on entry). Afterwards `m_in v = m` with
+/// orthogonal columns: their norms are the singular values, `v`'s columns the right singular
+/// vectors.
+pub fn jacobi(m: &mut [f64], rows: usize, cols: usize, ld: usize, v: &mut [f64], vld: usize) {
+    for _ in 0..JACOBI_SWEEPS {
+        let mut rotated = false;
+        for i in 0..cols {
+            for j in i + 1..cols {
+                let (mut alpha, mut beta, mut gamma) = (0.0, 0.0, 0.0);
+                for r in 0..rows {
+                    let (x, y) = (m[r * ld + i], m[r * ld + j]);
+                    alpha += x * x;
+                    beta += y * y;
+                    gamma += x * y;
+                }
+                if gamma == 0.0 || gamma.abs() <= f64::EPSILON * (alpha * beta).sqrt() {
+                    continue;
+                }
+                rotated = true;
+                let zeta = (beta - alpha) / (2.0 * gamma);
+                let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
+                let cs = 1.0 / (1.0 + t * t).sqrt();
+                let sn = cs * t;
+                for r in 0..rows {
+                    let (x, y) = (m[r * ld + i], m[r * ld + j]);
+                    m[r * ld + i] = cs * x - sn * y;
+                    m[r * ld + j] = sn * x + cs * y;
+                }
+                for r in 0..cols {
+                    let (x, y) = (v[r * vld + i], v[r * vld + j]);
+                    v[r * vld + i] = cs * x - sn * y;
+                    v[r * vld + j] = sn * x + cs * y;
+                }
+            }
+        }
+        if !rotated {
+            break;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An unconstrained, full-rank, interior problem is solved exactly.
+    #[test]
+    fn interior_solution_is_the_least_squares_one() {
+        // A = [[2, 1], [1, 3], [0, 1]], b chosen so that u* = (0.3, -0.2) fits exactly.
+        let a = [2.0, 1.0, 1.0, 3.0, 0.0, 1.0];
+        let u_star = [0.3, -0.2];
+        let b = [
+            2.0 * 0.3 - 0.2,
+            0.3 - 3.0 * 0.2,
+            -0.2, // row 3
+        ];
+        let mut s = BoxLsq::new(2, 3);
+        let mut u = [0.0, 0.0];
+        let out = s.solve(
+            &Problem {
+                a: &a,
+                b: &b,
+                c: &[],
+                lo: &[-1.0, -1.0],
+                hi: &[1.0, 1.0],
+            },
+            &mut u,
+        );
+        assert!(out.converged);
+        assert!((u[0] - u_star[0]).abs() < 1e-14 && (u[1] - u_star[1]).abs() < 1e-14);
+    }
+
+    /// A one-variable problem whose optimum lies beyond its bound ends at the bound, and the
+    /// other variable takes the best value given it (found by hand: min (u0 + u1 - 3)^2 +
+    /// (u1 - 1)^2 with u0 <= 1 gives u1 = 1.5).
+    #[test]
+    fn a_bound_binds_and_the_rest_adapts() {
+        let a = [1.0, 1.0, 0.0, 1.0];
+        let b = [3.0, 1.0];
+        let mut s = BoxLsq::new(2, 2);
+        let mut u = [0.0, 0.0];
+        let out = s.solve(
+            &Problem {
+                a: &a,
+                b: &b,
+                c: &[],
+                lo: &[-1.0, -5.0],
+                hi: &[1.0, 5.0],
+            },
+            &mut u,
+        );
+        assert!(out.converged);
+        assert!(
+            (u[0] - 1.0).abs() < 1e-14 && (u[1] - 1.5).abs() < 1e-14,
+            "{u:?}"
+        );
+    }
+
+    /// A held row stays at its value, and a rank-deficient A gives the minimum-norm step.
+    #[test]
+    fn held_rows_are_kept_and_rank_loss_takes_the_smallest_step() {
+        // Hold u0 + u1 + u2 = 1 (start (1, 0, 0)); fit u0 - u1 = 0.4 only (rank 1 A).
+        let a = [1.0, -1.0, 0.0];
+        let b = [0.4];
+        let c = [1.0, 1.0, 1.0];
+        let mut s = BoxLsq::new(3, 1);
+        let mut u = [1.0, 0.0, 0.0];
+        let out = s.solve(
+            &Problem {
+                a: &a,
+                b: &b,
+                c: &c,
+                lo: &[0.0; 3],
+                hi: &[2.0; 3],
+            },
+            &mut u,
+        );
+        assert!(out.converged);
+        assert!((u[0] + u[1] + u[2] - 1.0).abs() < 1e-14);
+        assert!((u[0] - u[1] - 0.4).abs() < 1e-14);
+        // The smallest step from (1, 0, 0) in the plane of both rows: u = (0.7, 0.3, 0).
+        assert!((u[0] - 0.7).abs() < 1e-14 && (u[1] - 0.3).abs() < 1e-14 && u[2].abs() < 1e-14);
+    }
+}

@@ -1,0 +1,366 @@
+//! Rotors of any number, position and axis (issue 29, item 3): the 6 x n effectiveness matrix
+//! derived from each rotor's position, axis, spin and coefficients (PX4's `CA_ROTOR*`), its
+//! rank, the wrench axes the set can produce, and the hover thrusts within the limits.
+//!
+//! Column `j` of the effectiveness matrix is the base wrench of one newton of rotor `j`'s
+//! thrust, in the base frame about the base origin (rows force x, y, z, then torque x, y, z):
+//!
+//! ```text
+//! E_j = [ a_j ; r_j x a_j - s_j gamma_j a_j ],   gamma_j = k_m,j / k_f,j  (m)
+//! ```
+//!
+//! with `r_j` the hub, `a_j` the unit thrust axis and `s_j` the spin. The sign is uam's
+//! (`crate::rotor`): `s_j = +1` spins counter-clockwise about `a_j`, and its drag torque on the
+//! base is `-k_m Omega^2 a_j`. For the paper's four rotors on +z the rows force z, torque x, y,
+//! z are exactly [`crate::rotor::RotorSet::wrench_matrix`] (crocoddyl's `Thruster` agrees:
+//! its `CCW` is `s = +1`, `scripts/check_rotor_set_crocoddyl.py`).
+//!
+//! This is the generic rotor model beside the paper's four-rotor one ([`crate::rotor`]); the
+//! controllers and engines do not use it yet.
+
+use nalgebra::{DMatrix, DVector, Vector3, Vector6};
+
+use crate::box_lsq::{BoxLsq, Problem, RANK_TOLERANCE};
+use crate::robot_data::{RobotDataError, RotorsData, check_rotor, check_thrust_range};
+
+/// The wrench axes in the rows' order, for messages and reports.
+pub const WRENCH_AXES: [&str; 6] = [
+    "force x", "force y", "force z", "torque x", "torque y", "torque z",
+];
+
+/// One rotor of a [`RotorSet`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct RotorSpec {
+    /// Name, for messages.
+    pub name: String,
+    /// Hub position in the base frame (m).
+    pub position: Vector3<f64>,
+    /// Thrust direction in the base frame (unit within
+    /// [`crate::robot_data::AXIS_NORM_TOLERANCE`]; normalised by [`RotorSet::new`]).
+    pub axis: Vector3<f64>,
+    /// +1: spins counter-clockwise about `axis` (drag torque `-k_m Omega^2 axis`); -1 clockwise.
+    pub spin: i32,
+    /// Thrust coefficient K_F (N s^2 rad^-2).
+    pub k_f: f64,
+    /// Drag-torque coefficient K_M (N m s^2 rad^-2).
+    pub k_m: f64,
+    /// Lowest thrust (N, >= 0).
+    pub thrust_min: f64,
+    /// Highest thrust (N, > `thrust_min`).
+    pub thrust_max: f64,
+}
+
+/// Why a rotor set is refused.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RotorSetError {
+    /// A rotor's values (coefficients, spin, position, axis, thrust range) or an empty list.
+    #[error(transparent)]
+    Rotor(#[from] RobotDataError),
+    /// The effectiveness matrix has rank below 4: thrust, roll, pitch and yaw cannot be
+    /// controlled independently.
+    #[error(
+        "the rotors' effectiveness matrix has rank {rank} < 4 (they cannot control thrust, roll, pitch and yaw independently)"
+    )]
+    RankBelowFour {
+        /// The rank ([`RANK_TOLERANCE`]).
+        rank: usize,
+    },
+    /// All axes are parallel (yaw comes from drag alone) and a pure yaw torque asks this rotor
+    /// to speed up although its drag turns the base the other way: its spin is wrong.
+    #[error(
+        "rotor `{rotor}`: its spin contradicts the yaw it must give (a pure yaw torque needs it to speed up while its drag turns the base the other way)"
+    )]
+    YawAgainstSpin {
+        /// The rotor's name.
+        rotor: String,
+    },
+    /// The weight of [`RotorSet::hover`] is not a positive finite force, or the centre of
+    /// mass not finite.
+    #[error("hover weight must be a positive finite force (N) and the centre of mass finite")]
+    HoverInput {
+        /// The weight asked (N).
+        weight: f64,
+    },
+    /// No thrusts within the limits balance the weight.
+    #[error(
+        "the rotors cannot hover {weight} N within their thrust limits (wrench residual {residual:.3e})"
+    )]
+    CannotHover {
+        /// The weight (N).
+        weight: f64,
+        /// Norm of the wrench left over by the best thrusts (N, N m).
+        residual: f64,
+    },
+}
+
+/// Hover thrusts ([`RotorSet::hover`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Hover {
+    /// Thrust per rotor (N), within its limits.
+    pub thrusts: Vec<f64>,
+    /// The wrench they give minus the hover wrench (N, N m, base frame).
+    pub residual: Vector6<f64>,
+}
+
+/// Rotors with their derived effectiveness matrix, checked: rank 4 or more and, when every
+/// axis is parallel, spins consistent with the yaw.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RotorSet {
+    rotors: Vec<RotorSpec>,
+    effectiveness: DMatrix<f64>,
+    singular_values: Vec<f64>,
+    rank: usize,
+    controllable: [bool; 6],
+}
+
+impl RotorSet {
+    /// Builds and checks a rotor set: each rotor by the robot data file's one check
+    /// ([`check_rotor`], [`check_thrust_range`]), the axes normalised; then the rank (at least
+    /// 4) and the yaw signs of a set whose axes are all parallel.
+    pub fn new(mut rotors: Vec<RotorSpec>) -> Result<Self, RotorSetError> {
+        if rotors.is_empty() {
+            return Err(RobotDataError::NoRotors.into());
+        }
+        for r in &mut rotors {
+            let axis = check_rotor(
+                &r.name,
+                r.position.into(),
+                Some(r.axis.into()),
+                r.k_f,
+                r.k_m,
+                r.spin,
+            )?;
+            check_thrust_range(r.thrust_min, r.thrust_max)?;
+            r.axis = Vector3::from(axis);
+        }
+        let n = rotors.len();
+        let mut e = DMatrix::zeros(6, n);
+        for (j, r) in rotors.iter().enumerate() {
+            let gamma = r.k_m / r.k_f;
+            let torque = r.position.cross(&r.axis) - r.axis * (f64::from(r.spin) * gamma);
+            for k in 0..3 {
+                e[(k, j)] = r.axis[k];
+                e[(3 + k, j)] = torque[k];
+            }
+        }
+        let svd = e.clone().svd(true, false);
+        let tol = RANK_TOLERANCE * e.norm();
+        let rank = svd.singular_values.iter().filter(|&&s| s > tol).count();
+        let mut singular_values: Vec<f64> = svd.singular_values.iter().copied().collect();
+        singular_values.sort_by(|a, b| b.total_cmp(a));
+        // Axis k is controllable when e_k lies in the column space: |e_k - U_r U_r^T e_k| ~ 0.
+        let mut controllable = [false; 6];
+        if let Some(u) = &svd.u {
+            for (k, c) in controllable.iter_mut().enumerate() {
+                let mut off = 0.0;
+                for i in 0..6 {
+                    let mut x = if i == k { 1.0 } else { 0.0 };
+                    for (col, s) in svd.singular_values.iter().enumerate() {
+                        if *s > tol {
+                            x -= u[(i, col)] * u[(k, col)];
+                        }
+                    }
+                    off += x * x;
+                }
+                *c = off.sqrt() <= 1e-9;
+            }
+        }
+        if rank < 4 {
+            return Err(RotorSetError::RankBelowFour { rank });
+        }
+        let set = Self {
+            rotors,
+            effectiveness: e,
+            singular_values,
+            rank,
+            controllable,
+        };
+        set.check_yaw_signs()?;
+        Ok(set)
+    }
+
+    /// The rotor set of a robot data file's `[rotors]` of any size
+    /// ([`RotorsData::check_any_count`]): each rotor's `axis` (+z when absent) and the
+    /// section's thrust range.
+    pub fn from_data(d: &RotorsData) -> Result<Self, RotorSetError> {
+        d.check_any_count()?;
+        let rotors = d
+            .rotor
+            .iter()
+            .map(|r| {
+                Ok(RotorSpec {
+                    name: r.name.clone(),
+                    position: Vector3::from(r.position),
+                    axis: Vector3::from(r.check()?),
+                    spin: r.spin,
+                    k_f: r.k_f,
+                    k_m: r.k_m,
+                    thrust_min: d.thrust_min,
+                    thrust_max: d.thrust_max,
+                })
+            })
+            .collect::<Result<Vec<_>, RobotDataError>>()?;
+        Self::new(rotors)
+    }
+
+    /// When every axis is parallel, yaw (torque about that axis) comes from drag alone: the
+    /// least-squares pure yaw torque must ask each rotor to change its thrust in the sense its
+    /// spin gives (a rotor with `s = -1` speeds up for positive yaw).
+    fn check_yaw_signs(&self) -> Result<(), RotorSetError> {
+        let a0 = self.rotors[0].axis;
+        if self.rotors.iter().any(|r| (r.axis - a0).norm() > 1e-9) {
+            return Ok(());
+        }
+        let mut w = DVector::zeros(6);
+        for k in 0..3 {
+            w[3 + k] = a0[k];
+        }
+        let svd = self.effectiveness.clone().svd(true, true);
+        let tol = RANK_TOLERANCE * self.effectiveness.norm();
+        let Ok(u) = svd.solve(&w, tol) else {
+            return Ok(());
+        };
+        let scale = u.amax();
+        for (j, r) in self.rotors.iter().enumerate() {
+            if u[j].abs() > 1e-9 * scale && (f64::from(-r.spin) * u[j]) < 0.0 {
+                return Err(RotorSetError::YawAgainstSpin {
+                    rotor: r.name.clone(),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Rotors.
+    pub fn len(&self) -> usize {
+        self.rotors.len()
+    }
+
+    /// Whether the set is empty (never: [`Self::new`] refuses it).
+    pub fn is_empty(&self) -> bool {
+        self.rotors.is_empty()
+    }
+
+    /// The rotors, their axes normalised.
+    pub fn rotors(&self) -> &[RotorSpec] {
+        &self.rotors
+    }
+
+    /// The 6 x n effectiveness matrix: base wrench (N, N m; base frame, about the base origin)
+    /// per newton of each rotor's thrust.
+    pub fn effectiveness(&self) -> &DMatrix<f64> {
+        &self.effectiveness
+    }
+
+    /// Singular values of the effectiveness matrix, largest first.
+    pub fn singular_values(&self) -> &[f64] {
+        &self.singular_values
+    }
+
+    /// Rank of the effectiveness matrix: singular values above [`RANK_TOLERANCE`] times its
+    /// Frobenius norm.
+    pub fn rank(&self) -> usize {
+        self.rank
+    }
+
+    /// Which wrench axes ([`WRENCH_AXES`]) the rotors can produce alone, the others at zero
+    /// (the unit wrench lies in the column space, within 1e-9).
+    pub fn controllable(&self) -> [bool; 6] {
+        self.controllable
+    }
+
+    /// Fully actuated: a force along each of x, y, z can be produced without torque.
+    pub fn fully_actuated(&self) -> bool {
+        self.controllable[..3].iter().all(|&c| c)
+    }
+
+    /// Lowest thrust per rotor (N).
+    pub fn thrust_min(&self) -> impl ExactSizeIterator<Item = f64> + '_ {
+        self.rotors.iter().map(|r| r.thrust_min)
+    }
+
+    /// Highest thrust per rotor (N).
+    pub fn thrust_max(&self) -> impl ExactSizeIterator<Item = f64> + '_ {
+        self.rotors.iter().map(|r| r.thrust_max)
+    }
+
+    /// Base wrench (N, N m; base frame, about the base origin) of thrusts `f` (N, one per rotor).
+    ///
+    /// # Panics
+    /// If `f` does not have one thrust per rotor.
+    pub fn wrench(&self, f: &[f64]) -> Vector6<f64> {
+        assert_eq!(f.len(), self.len(), "one thrust per rotor");
+        let mut w = Vector6::zeros();
+        for (j, fj) in f.iter().enumerate() {
+            for k in 0..6 {
+                w[k] += self.effectiveness[(k, j)] * fj;
+            }
+        }
+        w
+    }
+
+    /// Hover thrusts for a robot of weight `weight` (N) whose centre of mass sits at `com`
+    /// (m, base frame) with the base level: the thrusts within the limits whose wrench is
+    /// nearest (least squares) to `[0, 0, W, W com_y, -W com_x, 0]`, the smallest such
+    /// thrusts where several fit. Refused ([`RotorSetError::CannotHover`]) when the residual
+    /// exceeds `1e-9 W`.
+    pub fn hover(&self, weight: f64, com: &Vector3<f64>) -> Result<Hover, RotorSetError> {
+        let h = self.best_hover(weight, com)?;
+        let residual = h.residual.norm();
+        if residual > 1e-9 * weight {
+            return Err(RotorSetError::CannotHover { weight, residual });
+        }
+        Ok(h)
+    }
+
+    /// [`Self::hover`] without the refusal: the best thrusts within the limits and what they
+    /// leave over, however large (an error only for a weight or centre of mass that is not a
+    /// finite number, the weight positive).
+    pub fn best_hover(&self, weight: f64, com: &Vector3<f64>) -> Result<Hover, RotorSetError> {
+        if !(weight.is_finite() && weight > 0.0 && com.iter().all(|x| x.is_finite())) {
+            return Err(RotorSetError::HoverInput { weight });
+        }
+        let target = Vector6::new(0.0, 0.0, weight, weight * com.y, -weight * com.x, 0.0);
+        let n = self.len();
+        let mut e = vec![0.0; 6 * n];
+        for k in 0..6 {
+            for j in 0..n {
+                e[k * n + j] = self.effectiveness[(k, j)];
+            }
+        }
+        let lo: Vec<f64> = self.thrust_min().collect();
+        let hi: Vec<f64> = self.thrust_max().collect();
+        let mut solver = BoxLsq::new(n, 6.max(n));
+        let mut f = lo.clone();
+        solver.solve(
+            &Problem {
+                a: &e,
+                b: target.as_slice(),
+                c: &[],
+                lo: &lo,
+                hi: &hi,
+            },
+            &mut f,
+        );
+        // Among the best thrusts, the smallest: the wrench held, |f| minimised.
+        let mut eye = vec![0.0; n * n];
+        for j in 0..n {
+            eye[j * n + j] = 1.0;
+        }
+        solver.solve(
+            &Problem {
+                a: &eye,
+                b: &vec![0.0; n],
+                c: &e,
+                lo: &lo,
+                hi: &hi,
+            },
+            &mut f,
+        );
+        let residual = self.wrench(&f) - target;
+        Ok(Hover {
+            thrusts: f,
+            residual,
+        })
+    }
+}
