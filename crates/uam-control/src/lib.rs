@@ -6,6 +6,9 @@
 //! - [`fuzzy`]: the Mamdani FLC of Sec. 5.2 and Table 1, with an exact centroid;
 //! - [`attitude`]: Eq. 33-34 and the attitude command filter;
 //! - [`allocation`]: `B = H N` with thrust-first saturation;
+//! - [`allocation_wls`]: allocation with limits for any rotor layout (prioritised
+//!   box-constrained least squares on a [`uam_model::rotor_set::RotorSet`]; not used by the
+//!   controllers yet);
 //! - [`controller`]: [`DobController`], the DOb-FLC, the DOb-PD baseline and DOb-Task,
 //!   implementing [`uam_model::Controller`];
 //! - [`task_space`]: DOb-Task's outer law, the tool pose through the differential kinematics
@@ -18,6 +21,7 @@
 //! Depends on the model crate only; knows nothing of the physics engine or any visualizer.
 
 pub mod allocation;
+pub mod allocation_wls;
 pub mod attitude;
 pub mod config;
 pub mod controller;

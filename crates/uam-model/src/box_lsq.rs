@@ -54,6 +54,8 @@ pub struct BoxLsq {
     n: usize,
     max_rows: usize,
     fixed: Vec<bool>,
+    /// Variables kept out of the release test until the iterate moves again.
+    excluded: Vec<bool>,
     /// `C` with the fixed columns zeroed, then `C V1` (`max_rows x n`).
     cm: Vec<f64>,
     /// Right singular vectors of the masked `C` (`n x n`).
@@ -81,6 +83,7 @@ impl BoxLsq {
             n,
             max_rows,
             fixed: vec![false; n],
+            excluded: vec![false; n],
             cm: vec![0.0; max_rows * n],
             v1: vec![0.0; n * n],
             s1: vec![0.0; n],
@@ -105,10 +108,10 @@ impl BoxLsq {
         self.max_rows
     }
 
-    /// The iteration cap of one solve: `4 n + 16` (each variable enters and leaves the
+    /// The iteration cap of one solve: `8 n + 32` (each variable enters and leaves the
     /// working set a few times at most in practice).
     pub fn max_iterations(&self) -> usize {
-        4 * self.n + 16
+        8 * self.n + 32
     }
 
     /// Solves `problem` from `u`, which is first clamped into the box; `C u` is held at its
@@ -137,9 +140,21 @@ impl BoxLsq {
         }
         // Multipliers below this are rounding (they scale as A^T (A u - b)).
         let mu_tol = 1e-11 * a_norm * (a_norm * u_scale + frobenius(b)) + f64::MIN_POSITIVE;
+        // A step below this moves nothing (rounding).
+        let tiny = 1e-13 * (1.0 + u_scale);
+        self.excluded.fill(false);
+        let mut last_released = None;
+        let mut tried_all = false;
         let max_iter = self.max_iterations();
         for it in 0..max_iter {
             self.step(a, b, c, ra, rc, a_norm, c_norm, u);
+            let p_max = (0..n)
+                .filter(|&i| !self.fixed[i])
+                .map(|i| self.p[i].abs())
+                .fold(0.0, f64::max);
+            if p_max <= tiny {
+                self.p.fill(0.0);
+            }
             let mut alpha = 1.0;
             let mut block = None;
             for i in 0..n {
@@ -161,22 +176,51 @@ impl BoxLsq {
                     }
                 }
             }
-            let alpha = alpha.max(0.0);
+            let alpha: f64 = alpha.max(0.0);
             for i in 0..n {
                 if !self.fixed[i] {
                     u[i] = (u[i] + alpha * self.p[i]).clamp(lo[i], hi[i]);
                 }
             }
+            if alpha * p_max > tiny {
+                self.excluded.fill(false);
+                tried_all = false;
+            } else if let Some(r) = last_released {
+                if !tried_all {
+                    // Released, yet nothing moved: at a degenerate vertex (more bounds active
+                    // than the held rows leave directions) one release may not be enough.
+                    // Free every variable and let the ratio test fix the blocking ones again,
+                    // one per iteration, until a step moves.
+                    tried_all = true;
+                    for i in 0..n {
+                        self.fixed[i] = lo[i] >= hi[i];
+                    }
+                    last_released = None;
+                    continue;
+                }
+                // Still nothing moves: the held rows lock it (its multiplier is ambiguous
+                // where C restricted to the free variables loses rank). Fix it again and skip
+                // it until something moves, so the working set cannot cycle.
+                self.fixed[r] = true;
+                self.excluded[r] = true;
+            }
+            last_released = None;
             if let Some((i, bound)) = block {
                 u[i] = bound;
                 self.fixed[i] = true;
                 continue;
             }
-            if !self.release(a, b, c, ra, rc, lo, hi, mu_tol, u) {
-                return Outcome {
-                    iterations: it + 1,
-                    converged: true,
-                };
+            match self.release(a, b, c, ra, rc, lo, hi, mu_tol, u) {
+                Some(i) => {
+                    self.fixed[i] = false;
+                    last_released = Some(i);
+                }
+                None => {
+                    return Outcome {
+                        iterations: it + 1,
+                        converged: true,
+                    };
+                }
             }
         }
         Outcome {
@@ -273,8 +317,8 @@ impl BoxLsq {
         }
     }
 
-    /// After a full step: frees the fixed variable whose multiplier most says the cost falls
-    /// when it leaves its bound; false when none does (`u` is optimal).
+    /// After a full step: the fixed variable (not excluded) whose multiplier most says the cost
+    /// falls when it leaves its bound; none when no multiplier does (`u` is optimal).
     #[allow(clippy::too_many_arguments)]
     fn release(
         &mut self,
@@ -287,7 +331,7 @@ impl BoxLsq {
         hi: &[f64],
         mu_tol: f64,
         u: &[f64],
-    ) -> bool {
+    ) -> Option<usize> {
         let n = self.n;
         // g = A^T (A u - b), r = b - A u.
         for r in 0..ra {
@@ -326,7 +370,7 @@ impl BoxLsq {
         let mut best = None;
         let mut worst = mu_tol;
         for i in 0..n {
-            if !self.fixed[i] || lo[i] >= hi[i] {
+            if !self.fixed[i] || lo[i] >= hi[i] || self.excluded[i] {
                 continue;
             }
             let mut mu = self.g[i];
@@ -340,13 +384,7 @@ impl BoxLsq {
                 best = Some(i);
             }
         }
-        match best {
-            Some(i) => {
-                self.fixed[i] = false;
-                true
-            }
-            None => false,
-        }
+        best
     }
 }
 
@@ -374,6 +412,14 @@ fn column_norm(m: &[f64], rows: usize, ld: usize, j: usize) -> f64 {
 /// orthogonal columns: their norms are the singular values, `v`'s columns the right singular
 /// vectors.
 pub fn jacobi(m: &mut [f64], rows: usize, cols: usize, ld: usize, v: &mut [f64], vld: usize) {
+    // Columns below this squared norm are rounding: rotating them would never converge.
+    let mut total = 0.0;
+    for r in 0..rows {
+        for j in 0..cols {
+            total += m[r * ld + j] * m[r * ld + j];
+        }
+    }
+    let negligible = (f64::EPSILON * f64::EPSILON) * total;
     for _ in 0..JACOBI_SWEEPS {
         let mut rotated = false;
         for i in 0..cols {
@@ -385,7 +431,10 @@ pub fn jacobi(m: &mut [f64], rows: usize, cols: usize, ld: usize, v: &mut [f64],
                     beta += y * y;
                     gamma += x * y;
                 }
-                if gamma == 0.0 || gamma.abs() <= f64::EPSILON * (alpha * beta).sqrt() {
+                if alpha <= negligible
+                    || beta <= negligible
+                    || gamma.abs() <= f64::EPSILON * (alpha * beta).sqrt()
+                {
                     continue;
                 }
                 rotated = true;
