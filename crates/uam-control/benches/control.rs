@@ -1,12 +1,18 @@
-//! Criterion benchmarks: one FLC evaluation and one whole controller step per kind (DOB + the outer loops
-//! + Eq. 33-34 + allocation).
+//! Criterion benchmarks: one FLC evaluation, one whole controller step per kind (DOB + the outer loops
+//! + Eq. 33-34 + allocation), and one allocation with limits (`allocation_wls`) for the paper's
+//! four rotors (beside today's closed-form allocator) and a six-rotor Borinot hexarotor, on a
+//! wrench within the limits and one beyond them.
 #![allow(missing_docs)]
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use nalgebra::{Vector2, Vector3};
+use nalgebra::{Vector2, Vector3, Vector6};
+use uam_control::allocation::Allocator;
+use uam_control::allocation_wls::{WlsAllocator, WlsConfig};
 use uam_control::{ControllerConfig, ControllerKind, DobController, fuzzy};
+use uam_model::robot_data::RobotData;
+use uam_model::rotor_set::{RotorSet, RotorSpec};
 use uam_model::{Controller, Measurement, Reference, RobotModel, bundled_robot_path};
 
 fn benches(c: &mut Criterion) {
@@ -44,5 +50,57 @@ fn benches(c: &mut Criterion) {
     }
 }
 
-criterion_group!(control, benches);
+/// Borinot: six rotors at 0.185 m every 60 deg, alternating spin, 0-10 N.
+fn hexarotor() -> RotorSet {
+    RotorSet::new(
+        (0..6)
+            .map(|j| {
+                let th = j as f64 * std::f64::consts::FRAC_PI_3;
+                RotorSpec {
+                    name: format!("rotor_{}", j + 1),
+                    position: Vector3::new(th.cos(), th.sin(), 0.0) * 0.185,
+                    axis: Vector3::z(),
+                    spin: if j % 2 == 0 { 1 } else { -1 },
+                    k_f: 4.138e-6,
+                    k_m: 6.99e-8,
+                    thrust_min: 0.0,
+                    thrust_max: 10.0,
+                }
+            })
+            .collect(),
+    )
+    .unwrap()
+}
+
+fn allocation_benches(c: &mut Criterion) {
+    let robot = RobotModel::load(bundled_robot_path()).unwrap();
+    let old = Allocator::new(&robot);
+    c.bench_function("allocation_closed_form_4", |b| {
+        b.iter(|| {
+            old.allocate(
+                black_box(12.0),
+                black_box(&Vector3::new(0.1, -0.2, 0.01)),
+                [0.0; 2],
+            )
+        })
+    });
+    let data: RobotData = toml::from_str(uam_model::BUNDLED_DATA).unwrap();
+    let quad = RotorSet::from_data(&data.rotors).unwrap();
+    for (n, set, hover) in [(4, quad, 12.0), (6, hexarotor(), 20.0)] {
+        let mut a = WlsAllocator::new(&set, &WlsConfig::default()).unwrap();
+        for (label, v) in [
+            ("within", Vector6::new(0.0, 0.0, hover, 0.1, -0.2, 0.01)),
+            (
+                "beyond",
+                Vector6::new(0.0, 0.0, 1.8 * hover, 2.0, -1.0, 0.5),
+            ),
+        ] {
+            c.bench_function(&format!("allocation_wls_{n}_{label}"), |b| {
+                b.iter(|| a.allocate(black_box(&v)))
+            });
+        }
+    }
+}
+
+criterion_group!(control, benches, allocation_benches);
 criterion_main!(control);

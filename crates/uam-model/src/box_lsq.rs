@@ -22,6 +22,10 @@ pub const RANK_TOLERANCE: f64 = 1e-10;
 /// Sweeps of the one-sided Jacobi SVD at most (it converges quadratically; a few suffice).
 const JACOBI_SWEEPS: usize = 60;
 
+/// Two columns count as orthogonal when their cosine is below this (rounding stops the
+/// rotations near `f64::EPSILON`; this bound ends the sweeps once they are that close).
+const ORTHOGONAL: f64 = 1e-14;
+
 /// One problem: `min ||A u - b||^2`, `lo <= u <= hi`, `C u` held.
 #[derive(Debug, Clone, Copy)]
 pub struct Problem<'a> {
@@ -433,7 +437,7 @@ pub fn jacobi(m: &mut [f64], rows: usize, cols: usize, ld: usize, v: &mut [f64],
                 }
                 if alpha <= negligible
                     || beta <= negligible
-                    || gamma.abs() <= f64::EPSILON * (alpha * beta).sqrt()
+                    || gamma.abs() <= ORTHOGONAL * (alpha * beta).sqrt()
                 {
                     continue;
                 }
