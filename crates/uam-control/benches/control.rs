@@ -1,7 +1,7 @@
-//! Criterion benchmarks: one FLC evaluation, one whole controller step per kind (DOB + the outer loops
-//! + Eq. 33-34 + allocation), and one allocation with limits (`allocation_wls`) for the paper's
-//! four rotors (beside today's closed-form allocator) and a six-rotor Borinot hexarotor, on a
-//! wrench within the limits and one beyond them.
+//! Criterion benchmarks: one FLC evaluation, one whole controller step per kind (DOB, the
+//! outer loops, Eq. 33-34 and allocation), and one allocation with limits (`allocation_wls`)
+//! for the paper's four rotors (beside today's closed-form allocator) and a six-rotor Borinot
+//! hexarotor, on a wrench within the limits and one beyond them.
 #![allow(missing_docs)]
 
 use std::hint::black_box;
