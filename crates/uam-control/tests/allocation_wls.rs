@@ -103,11 +103,6 @@ fn limits_are_never_exceeded() {
     cases.extend([one, two, narrow]);
     let mut rng = Rng::new(2906);
     for a in &mut cases {
-        let set_e = {
-            // E f recomputed from the limits-free matrix for the "met" check.
-            a.thrusts().len()
-        };
-        assert!(set_e > 0);
         for _ in 0..10_000 {
             let v = Vector6::new(
                 rng.uniform_in(-10.0, 10.0),

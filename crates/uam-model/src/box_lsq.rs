@@ -521,6 +521,32 @@ mod tests {
         );
     }
 
+    /// At a degenerate vertex (every variable at a bound, each one tied to another by a held
+    /// row) no single release can move; the solver frees them together: hold u0 = u1 = u2 from
+    /// (0, 0, 0) and fit u0 + u1 + u2 = 3, whose answer is (1, 1, 1).
+    #[test]
+    fn a_degenerate_vertex_is_left() {
+        let a = [1.0, 1.0, 1.0];
+        let b = [3.0];
+        let c = [1.0, -1.0, 0.0, 0.0, 1.0, -1.0];
+        let mut s = BoxLsq::new(3, 2);
+        let mut u = [0.0; 3];
+        let out = s.solve(
+            &Problem {
+                a: &a,
+                b: &b,
+                c: &c,
+                lo: &[0.0; 3],
+                hi: &[2.0; 3],
+            },
+            &mut u,
+        );
+        assert!(out.converged);
+        for x in u {
+            assert!((x - 1.0).abs() < 1e-14, "{u:?}");
+        }
+    }
+
     /// A held row stays at its value, and a rank-deficient A gives the minimum-norm step.
     #[test]
     fn held_rows_are_kept_and_rank_loss_takes_the_smallest_step() {
