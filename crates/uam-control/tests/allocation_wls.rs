@@ -302,3 +302,17 @@ fn roll_and_pitch_are_as_near_as_the_limits_allow() {
         }
     }
 }
+
+/// Every rotor stopped: every axis lost, zero thrusts, nothing divided by zero.
+#[test]
+fn every_rotor_stopped_gives_zero_thrusts() {
+    let mut a = WlsAllocator::new(&hexarotor(0.0), &WlsConfig::default()).unwrap();
+    for j in 0..6 {
+        a.stop_rotor(j).unwrap();
+    }
+    assert_eq!(a.lost(), [true; 6]);
+    let rep = a.allocate(&Vector6::new(0.0, 0.0, 20.0, 0.1, 0.1, 0.1));
+    assert!(a.thrusts().iter().all(|f| *f == 0.0));
+    assert_eq!(rep.unmet, [false, false, true, true, true, true]);
+    assert!(rep.converged);
+}
