@@ -179,7 +179,8 @@ impl WlsAllocator {
     }
 
     /// Sets rotor `rotor`'s thrust limits (N, `0 <= lo <= hi`, finite; `lo == hi` pins it,
-    /// `[0, 0]` is a stopped rotor) and updates the lost axes. Allocates nothing.
+    /// `[0, 0]` is a stopped rotor) and updates the lost axes; allocates nothing unless it
+    /// refuses them.
     pub fn set_limits(&mut self, rotor: usize, lo: f64, hi: f64) -> Result<(), ControlError> {
         if rotor >= self.n {
             return Err(ControlError::InvalidConfig {
@@ -208,6 +209,9 @@ impl WlsAllocator {
     }
 
     /// Rotor `j`'s current limits (N).
+    ///
+    /// # Panics
+    /// If `j` is not a rotor index.
     pub fn limits(&self, j: usize) -> (f64, f64) {
         (self.lo[j], self.hi[j])
     }
