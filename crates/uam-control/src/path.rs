@@ -18,7 +18,7 @@
 //! `dob-task` ([`crate::task_space`]) follows it in task space.
 
 use nalgebra::{Matrix3, Vector3};
-use uam_model::math::{euler_zyx, rotation_zyx};
+use uam_model::math::{euler_zyx, rotation_zyx, unit_direction};
 
 use crate::error::ControlError;
 use crate::path_segment::{Arc, Circle, Curve, FigureEight, Line, PathSegment, ToolOrientation};
@@ -238,8 +238,8 @@ fn unit(
     name: &str,
     field: &dyn Fn(&str) -> String,
 ) -> Result<Vector3<f64>, ControlError> {
-    finite_vec(v, name, field)?
-        .try_normalize(1e-12)
+    // The scaled norm: `[1e308, 1e308, 1e308]` has a direction although its norm overflows.
+    unit_direction(&finite_vec(v, name, field)?)
         .ok_or_else(|| invalid(field(name), format!("{v:?} has no direction (zero length)")))
 }
 
@@ -268,6 +268,12 @@ fn line(l: &Line, field: &dyn Fn(&str) -> String) -> Result<Built, ControlError>
             "equals `start` (a line needs a length)",
         ));
     }
+    if !length.is_finite() {
+        return Err(invalid(
+            field("end"),
+            "is too far from `start`: the line's length overflows",
+        ));
+    }
     Ok((
         Curve::Line { start, end, length },
         Trapezoid::fastest(length, v, a),
@@ -294,6 +300,12 @@ fn arc(a: &Arc, field: &dyn Fn(&str) -> String) -> Result<Built, ControlError> {
         return Err(invalid(
             field("start"),
             "equals `center` (an arc needs a radius)",
+        ));
+    }
+    if !radius.is_finite() {
+        return Err(invalid(
+            field("start"),
+            "is too far from `center`: the arc's radius overflows",
         ));
     }
     let off = radial.dot(&n).abs();

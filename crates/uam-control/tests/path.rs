@@ -514,3 +514,46 @@ fn bad_numbers_are_refused_naming_the_field() {
     };
     expect_field(&[PathSegment::FigureEight(f)], "segment[0].half_width");
 }
+
+/// Directions whose norm overflows keep their direction (the scaled norm): a circle with
+/// `normal = [0, 0, 1e308]` and `start_direction = [1e308, 0, 1e308]` is the circle of the
+/// unit normal and the unit start direction, point for point, not a line; a line whose length
+/// overflows is refused.
+#[test]
+fn directions_whose_norm_overflows_keep_their_direction() {
+    let unit = circle(0.5, 2.0, 1, 0.5, LEVEL);
+    let huge = Circle {
+        normal: [0.0, 0.0, 1e308],
+        start_direction: [1e308, 0.0, 1e308],
+        ..unit
+    };
+    let a = TaskPath::new(&[PathSegment::Circle(unit)]).unwrap();
+    let b = TaskPath::new(&[PathSegment::Circle(huge)]).expect("a direction");
+    for i in 0..=100 {
+        let t = a.duration() * f64::from(i) / 100.0;
+        let (pa, pb) = (a.sample(t).position, b.sample(t).position);
+        assert!((pa - pb).norm() < 1e-12, "t = {t}: {pa} vs {pb}");
+    }
+    // The three components at 1e308: still the unit normal's circle (its plane tilted).
+    let tilted = Circle {
+        normal: [1e308, 1e308, 1e308],
+        start_direction: [1e308, -1e308, 0.0],
+        ..unit
+    };
+    let p = TaskPath::new(&[PathSegment::Circle(tilted)]).expect("a direction");
+    let center = Vector3::from(unit.center);
+    let n = Vector3::new(1.0, 1.0, 1.0).normalize();
+    for i in 0..=100 {
+        let s = p.sample(p.duration() * f64::from(i) / 100.0);
+        assert!(((s.position - center).norm() - 0.5).abs() < 1e-12);
+        assert!((s.position - center).dot(&n).abs() < 1e-12);
+    }
+    let far = Line {
+        start: [-1e308, 0.0, 1.0],
+        end: [1e308, 0.0, 1.0],
+        max_speed: 0.5,
+        max_acceleration: 1.0,
+        orientation: LEVEL,
+    };
+    expect_field(&[PathSegment::Line(far)], "segment[0].end");
+}

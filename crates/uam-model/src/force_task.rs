@@ -6,6 +6,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::error::ModelError;
+use crate::math::unit_direction;
 
 /// The contact task. `normal` is the direction the tool pushes in (world, unit after
 /// [`ForceTask::unit_normal`]); the surface pushes back along `-normal`.
@@ -14,20 +15,24 @@ use crate::error::ModelError;
 pub struct ForceTask {
     /// The normal force to hold (N, > 0).
     pub set_point: f64,
-    /// The direction the tool pushes into the surface (world; any non-zero length).
+    /// The direction the tool pushes into the surface (world; any finite non-zero length).
+    #[serde(deserialize_with = "crate::fixed_len::exact")]
     pub normal: [f64; 3],
     /// When the force loop takes over the approach along the normal (s, >= 0).
     pub start: f64,
     /// When the force loop lets go and the tool withdraws (s, > `start`).
     pub end: f64,
     /// The window the force metrics score (s): `[from, to]` inside `[start, end]`.
+    #[serde(deserialize_with = "crate::fixed_len::exact")]
     pub hold: [f64; 2],
 }
 
 impl ForceTask {
-    /// The push direction as a unit vector (world).
+    /// The push direction as a unit vector (world), by the scaled norm of
+    /// [`crate::math::unit_direction`] (zero for a `normal` that [`ForceTask::validate`]
+    /// refuses).
     pub fn unit_normal(&self) -> Vector3<f64> {
-        Vector3::from(self.normal).normalize()
+        unit_direction(&Vector3::from(self.normal)).unwrap_or_else(Vector3::zeros)
     }
 
     /// Whether the force loop is on at time `t` (s): `start <= t < end`.
@@ -59,8 +64,7 @@ impl ForceTask {
                 format!("{} N must be in (0, 100]", self.set_point),
             ));
         }
-        let n = Vector3::from(self.normal);
-        if !(n.iter().all(|x| x.is_finite()) && n.norm() > 1e-9) {
+        if unit_direction(&Vector3::from(self.normal)).is_none() {
             return Err(bad(
                 "normal",
                 format!("{:?} must be a finite, non-zero direction", self.normal),
@@ -122,6 +126,20 @@ mod tests {
         assert_eq!(t.normal_force(&Vector3::new(0.3, 0.0, 2.0)), 2.0);
         assert!(t.active(1.0) && !t.active(5.0) && !t.active(0.99));
         assert!(t.validate(10.0).is_ok());
+    }
+
+    #[test]
+    fn a_normal_whose_norm_overflows_keeps_its_direction() {
+        let mut t = task();
+        t.normal = [0.0, 0.0, -1e308];
+        assert_eq!(t.unit_normal(), Vector3::new(0.0, 0.0, -1.0));
+        t.normal = [-1e308, -1e308, -1e308];
+        assert!(t.validate(10.0).is_ok());
+        let s = 1.0 / 3f64.sqrt();
+        assert!((t.unit_normal() + Vector3::new(s, s, s)).norm() < 1e-15);
+        // A push 1 N straight into a surface along that normal reads 1 N, not 0.
+        let f = t.unit_normal() * -1.0;
+        assert!((t.normal_force(&f) - 1.0).abs() < 1e-15);
     }
 
     /// A field's name and an edit that makes the task invalid there.

@@ -122,6 +122,29 @@ pub fn rotation_zyx(psi: f64, theta: f64, phi: f64) -> Matrix3<f64> {
     EulerTrig::new(psi, theta, phi).rotation()
 }
 
+/// The unit vector along `v`, or `None` where `v` has no representable direction (a
+/// non-finite component, or zero). The norm is scaled: where `|v|` itself would overflow or
+/// underflow (`[1e308, 1e308, 1e308]`, `[1e-320, 0, 0]`), `v` is divided by its largest
+/// component first, so every finite non-zero `v` has its direction. Where `|v|` is a normal
+/// number the result is `v / |v|`, bit for bit what `normalize` gives.
+pub fn unit_direction(v: &Vector3<f64>) -> Option<Vector3<f64>> {
+    if !v.iter().all(|x| x.is_finite()) {
+        return None;
+    }
+    let n = v.norm();
+    let u = if n.is_normal() && n.is_finite() {
+        v / n
+    } else {
+        let m = v.amax();
+        if m == 0.0 {
+            return None;
+        }
+        let s = v / m;
+        s / s.norm()
+    };
+    (u.iter().all(|x| x.is_finite()) && (u.norm() - 1.0).abs() < 1e-12).then_some(u)
+}
+
 /// ZYX Euler angles `[psi, theta, phi]` (rad) of a rotation matrix.
 ///
 /// `theta` is in `[-pi/2, pi/2]`, `psi` and `phi` in `(-pi, pi]`. At gimbal lock
@@ -254,6 +277,24 @@ impl Transform {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_direction_survives_a_norm_that_overflows_or_underflows() {
+        let s = 1.0 / 3f64.sqrt();
+        for scale in [1e308, 1e-320, 1.0, 5e-324] {
+            let u = unit_direction(&Vector3::new(scale, scale, scale)).unwrap();
+            assert!((u - Vector3::new(s, s, s)).norm() < 1e-15, "{scale}: {u}");
+        }
+        // Opposite components of the largest size: the sign is kept.
+        let u = unit_direction(&Vector3::new(-f64::MAX, 0.0, f64::MAX)).unwrap();
+        assert!((u - Vector3::new(-1.0, 0.0, 1.0) / 2f64.sqrt()).norm() < 1e-15);
+        // Where the plain norm is fine, the result is normalize's, bit for bit.
+        let v = Vector3::new(0.3, -1.7, 2.2);
+        assert_eq!(unit_direction(&v), Some(v.normalize()));
+        for bad in [[0.0; 3], [f64::NAN, 1.0, 0.0], [f64::INFINITY, 0.0, 0.0]] {
+            assert_eq!(unit_direction(&Vector3::from(bad)), None, "{bad:?}");
+        }
+    }
 
     #[test]
     fn eq1_matches_product_of_elementary_rotations() {

@@ -232,7 +232,7 @@ pub(super) fn convert(robot: &urdf_rs::Robot) -> Result<(Vec<Link>, Vec<Joint>),
         let limit = if kind == JointKind::Fixed {
             None
         } else {
-            if axis.norm() < 1e-9 {
+            if crate::math::unit_direction(&axis).is_none() {
                 return Err(ModelError::InvalidParameter {
                     name: format!("{what} axis"),
                     detail: "axis has zero length".into(),
@@ -271,10 +271,11 @@ pub(super) fn convert(robot: &urdf_rs::Robot) -> Result<(Vec<Link>, Vec<Joint>),
             parent: link_of(&j.parent.link)?,
             child: link_of(&j.child.link)?,
             origin: pose(&j.origin, &what)?,
+            // The scaled norm: an axis such as `1e308 0 1e308` keeps its direction.
             axis: if kind == JointKind::Fixed {
                 axis
             } else {
-                axis.normalize()
+                crate::math::unit_direction(&axis).unwrap_or(axis)
             },
             limit,
             mimic: None,
