@@ -140,37 +140,118 @@ impl Default for EstimatorConfig {
 pub const MAX_HORIZON: f64 = 10.0;
 
 impl EstimatorConfig {
-    /// Checks every field; the error names it (`estimator.imu.gyro_noise_density`).
+    /// Checks every field; the error names it (`estimator.imu.gyro_noise_density`). Every
+    /// noise and std has the upper bound of its quantity ([`uam_model::onboard::bounds`], the
+    /// same as the sensors' keys of that quantity), so that no covariance the filter squares
+    /// from it overflows.
     pub fn validate(&self) -> Result<(), EstimateError> {
+        use uam_model::onboard::bounds::*;
         let non_negative = [
-            ("imu.gyro_noise_density", self.imu.gyro_noise_density),
-            ("imu.gyro_bias_walk", self.imu.gyro_bias_walk),
-            ("imu.accel_noise_density", self.imu.accel_noise_density),
-            ("imu.accel_bias_walk", self.imu.accel_bias_walk),
-            ("joints.noise_std", self.joints.noise_std),
+            (
+                "imu.gyro_noise_density",
+                self.imu.gyro_noise_density,
+                MAX_GYRO_NOISE_DENSITY,
+                "rad/s/sqrt(Hz)",
+            ),
+            (
+                "imu.gyro_bias_walk",
+                self.imu.gyro_bias_walk,
+                MAX_GYRO_RANDOM_WALK,
+                "rad/s^2/sqrt(Hz)",
+            ),
+            (
+                "imu.accel_noise_density",
+                self.imu.accel_noise_density,
+                MAX_ACCEL_NOISE_DENSITY,
+                "m/s^2/sqrt(Hz)",
+            ),
+            (
+                "imu.accel_bias_walk",
+                self.imu.accel_bias_walk,
+                MAX_ACCEL_RANDOM_WALK,
+                "m/s^3/sqrt(Hz)",
+            ),
+            (
+                "joints.noise_std",
+                self.joints.noise_std,
+                MAX_JOINT_ANGLE_STD,
+                "rad",
+            ),
         ];
-        for (name, value) in non_negative {
-            if !(value.is_finite() && value >= 0.0) {
-                return Err(invalid(name, format!("{value} must be finite and >= 0")));
+        for (name, value, max, unit) in non_negative {
+            if !(value.is_finite() && (0.0..=max).contains(&value)) {
+                return Err(invalid(
+                    name,
+                    format!(
+                        "{value} must be finite and >= 0, at most {max} {unit} (a physical bound, docs/scenes.md)"
+                    ),
+                ));
             }
         }
         let positive = [
-            ("initial_std.position", self.initial_std.position),
-            ("initial_std.velocity", self.initial_std.velocity),
-            ("initial_std.attitude", self.initial_std.attitude),
-            ("initial_std.gyro_bias", self.initial_std.gyro_bias),
-            ("initial_std.accel_bias", self.initial_std.accel_bias),
+            (
+                "initial_std.position",
+                self.initial_std.position,
+                MAX_POSITION_STD,
+                "m",
+            ),
+            (
+                "initial_std.velocity",
+                self.initial_std.velocity,
+                MAX_VELOCITY_STD,
+                "m/s",
+            ),
+            (
+                "initial_std.attitude",
+                self.initial_std.attitude,
+                MAX_ATTITUDE_STD,
+                "rad",
+            ),
+            (
+                "initial_std.gyro_bias",
+                self.initial_std.gyro_bias,
+                MAX_GYRO_BIAS_STD,
+                "rad/s",
+            ),
+            (
+                "initial_std.accel_bias",
+                self.initial_std.accel_bias,
+                MAX_ACCEL_BIAS_STD,
+                "m/s^2",
+            ),
             (
                 "joints.acceleration_density",
                 self.joints.acceleration_density,
+                MAX_JOINT_ACCELERATION_DENSITY,
+                "rad/s^2/sqrt(Hz)",
             ),
-            ("joints.initial_rate_std", self.joints.initial_rate_std),
-            ("valid_position_std", self.valid_position_std),
-            ("valid_attitude_std", self.valid_attitude_std),
+            (
+                "joints.initial_rate_std",
+                self.joints.initial_rate_std,
+                MAX_JOINT_RATE_STD,
+                "rad/s",
+            ),
+            (
+                "valid_position_std",
+                self.valid_position_std,
+                MAX_POSITION_STD,
+                "m",
+            ),
+            (
+                "valid_attitude_std",
+                self.valid_attitude_std,
+                MAX_ATTITUDE_STD,
+                "rad",
+            ),
         ];
-        for (name, value) in positive {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(invalid(name, format!("{value} must be finite and > 0")));
+        for (name, value, max, unit) in positive {
+            if !(value.is_finite() && value > 0.0 && value <= max) {
+                return Err(invalid(
+                    name,
+                    format!(
+                        "{value} must be finite and > 0, at most {max} {unit} (a physical bound, docs/scenes.md)"
+                    ),
+                ));
             }
         }
         if !(self.horizon.is_finite() && (0.0..=MAX_HORIZON).contains(&self.horizon)) {

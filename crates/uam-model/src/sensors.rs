@@ -11,6 +11,11 @@ use crate::interface::Measurement;
 use crate::math::{Vector8, euler_rates_to_body, rotation_zyx};
 use crate::rng::Rng;
 
+/// The largest `|mean|` and `std` of the paper's noise, in each signal's own SI unit (m, rad,
+/// m/s, rad/s): 200 times the paper's std; beyond it the noise is no longer a sensor's error
+/// on an attitude (rad) or a position within an arena (m).
+pub const MAX_NOISE: f64 = 1.0;
+
 /// Measurement noise, the same for every signal (in the signal's own unit).
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -33,18 +38,25 @@ impl NoiseConfig {
         std: 5e-3,
     };
 
-    /// Checks the numbers: `mean` finite, `std` finite and >= 0; the error names the field.
+    /// Checks the numbers: `mean` finite, `std` finite and >= 0, both at most [`MAX_NOISE`] in
+    /// magnitude; the error names the field.
     pub fn validate(&self) -> Result<(), ModelError> {
-        if !self.mean.is_finite() {
+        if !(self.mean.is_finite() && self.mean.abs() <= MAX_NOISE) {
             return Err(ModelError::InvalidParameter {
                 name: "noise.mean".into(),
-                detail: format!("{} must be finite", self.mean),
+                detail: format!(
+                    "{} must be finite, at most {MAX_NOISE} in magnitude (a physical bound, docs/scenes.md)",
+                    self.mean
+                ),
             });
         }
-        if !(self.std.is_finite() && self.std >= 0.0) {
+        if !(self.std.is_finite() && (0.0..=MAX_NOISE).contains(&self.std)) {
             return Err(ModelError::InvalidParameter {
                 name: "noise.std".into(),
-                detail: format!("{} must be finite and >= 0", self.std),
+                detail: format!(
+                    "{} must be finite and >= 0, at most {MAX_NOISE} (a physical bound, docs/scenes.md)",
+                    self.std
+                ),
             });
         }
         Ok(())

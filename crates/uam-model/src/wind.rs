@@ -21,6 +21,10 @@ use crate::robot_data::WindAreas;
 /// The conversion from squared speed to pressure used by Eq. 36 (kg/m^3, about rho / 2).
 pub const PRESSURE_COEFFICIENT: f64 = 0.61;
 
+/// The largest `mean_speed` and `gust_std` (m/s, at the reference altitude): hurricane force
+/// (Beaufort 12) begins at 32.7 m/s, and no multirotor of this size flies in it.
+pub const MAX_WIND_SPEED: f64 = 35.0;
+
 /// Wind settings of a scene.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -52,17 +56,15 @@ impl WindConfig {
                 format!("{} m must be finite and > 0", self.reference_altitude),
             ));
         }
-        if !(self.mean_speed.is_finite() && self.mean_speed >= 0.0) {
-            return Err(bad(
-                "mean_speed",
-                format!("{} m/s must be finite and >= 0", self.mean_speed),
-            ));
-        }
-        if !(self.gust_std.is_finite() && self.gust_std >= 0.0) {
-            return Err(bad(
-                "gust_std",
-                format!("{} m/s must be finite and >= 0", self.gust_std),
-            ));
+        for (name, v) in [("mean_speed", self.mean_speed), ("gust_std", self.gust_std)] {
+            if !(v.is_finite() && (0.0..=MAX_WIND_SPEED).contains(&v)) {
+                return Err(bad(
+                    name,
+                    format!(
+                        "{v} m/s must be finite and >= 0, at most {MAX_WIND_SPEED} m/s (a physical bound, docs/scenes.md)"
+                    ),
+                ));
+            }
         }
         if !(self.gust_time_constant.is_finite() && self.gust_time_constant > 0.0) {
             return Err(bad(

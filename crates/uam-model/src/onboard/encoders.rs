@@ -6,6 +6,7 @@
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
+use super::bounds::MAX_JOINT_ANGLE_STD;
 use super::schedule::{Schedule, invalid, validate_timing};
 use crate::error::ModelError;
 use crate::readings::EncoderSample;
@@ -41,11 +42,15 @@ impl EncoderConfig {
     /// [`super::MocapConfig::validate`].
     pub fn validate(&self, duration: f64, control_dt: f64) -> Result<(), ModelError> {
         const P: &str = "sensors.encoders";
-        if !(self.resolution.is_finite() && self.resolution >= 0.0) {
+        if !(self.resolution.is_finite() && (0.0..=MAX_JOINT_ANGLE_STD).contains(&self.resolution))
+        {
             return Err(invalid(
                 P,
                 "resolution",
-                format!("{} rad must be finite and >= 0", self.resolution),
+                format!(
+                    "{} rad must be finite and >= 0, at most {MAX_JOINT_ANGLE_STD} rad (a physical bound, docs/scenes.md)",
+                    self.resolution
+                ),
             ));
         }
         validate_timing(

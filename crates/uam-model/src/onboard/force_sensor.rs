@@ -8,6 +8,7 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
+use super::bounds::MAX_FORCE_STD;
 use super::schedule::{Schedule, validate_std, validate_timing};
 use crate::error::ModelError;
 use crate::rng::Rng;
@@ -43,7 +44,7 @@ impl ForceSensorConfig {
     /// the error names the field (`force_sensor.latency`).
     pub fn validate(&self, duration: f64, control_dt: f64) -> Result<(), ModelError> {
         const P: &str = "force_sensor";
-        validate_std(P, "noise_std", self.noise_std)?;
+        validate_std(P, "noise_std", self.noise_std, MAX_FORCE_STD, "N")?;
         validate_timing(
             P,
             self.rate.unwrap_or(1.0 / control_dt),

@@ -22,6 +22,10 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
+use super::bounds::{
+    MAX_ACCEL_BIAS_STD, MAX_ACCEL_NOISE_DENSITY, MAX_ACCEL_RANDOM_WALK, MAX_GYRO_BIAS_STD,
+    MAX_GYRO_NOISE_DENSITY, MAX_GYRO_RANDOM_WALK, MAX_SCALE_ERROR,
+};
 use super::schedule::{invalid, validate_std};
 use crate::error::ModelError;
 use crate::readings::ImuSample;
@@ -116,22 +120,58 @@ impl ImuConfig {
     /// Checks every field; the error names it (`sensors.imu.gyro_noise_density`).
     pub fn validate(&self) -> Result<(), ModelError> {
         const P: &str = "sensors.imu";
-        for (field, v) in [
-            ("gyro_noise_density", self.gyro_noise_density),
-            ("gyro_random_walk", self.gyro_random_walk),
-            ("gyro_turn_on_bias_std", self.gyro_turn_on_bias_std),
-            ("accel_noise_density", self.accel_noise_density),
-            ("accel_random_walk", self.accel_random_walk),
-            ("accel_turn_on_bias_std", self.accel_turn_on_bias_std),
+        for (field, v, max, unit) in [
+            (
+                "gyro_noise_density",
+                self.gyro_noise_density,
+                MAX_GYRO_NOISE_DENSITY,
+                "rad/s/sqrt(Hz)",
+            ),
+            (
+                "gyro_random_walk",
+                self.gyro_random_walk,
+                MAX_GYRO_RANDOM_WALK,
+                "rad/s^2/sqrt(Hz)",
+            ),
+            (
+                "gyro_turn_on_bias_std",
+                self.gyro_turn_on_bias_std,
+                MAX_GYRO_BIAS_STD,
+                "rad/s",
+            ),
+            (
+                "accel_noise_density",
+                self.accel_noise_density,
+                MAX_ACCEL_NOISE_DENSITY,
+                "m/s^2/sqrt(Hz)",
+            ),
+            (
+                "accel_random_walk",
+                self.accel_random_walk,
+                MAX_ACCEL_RANDOM_WALK,
+                "m/s^3/sqrt(Hz)",
+            ),
+            (
+                "accel_turn_on_bias_std",
+                self.accel_turn_on_bias_std,
+                MAX_ACCEL_BIAS_STD,
+                "m/s^2",
+            ),
         ] {
-            validate_std(P, field, v)?;
+            validate_std(P, field, v, max, unit)?;
         }
         for (field, v) in [
             ("gyro_scale_error", self.gyro_scale_error),
             ("accel_scale_error", self.accel_scale_error),
         ] {
-            if !(v.is_finite() && v > -1.0) {
-                return Err(invalid(P, field, format!("{v} must be finite and > -1")));
+            if !(v.is_finite() && v > -1.0 && v <= MAX_SCALE_ERROR) {
+                return Err(invalid(
+                    P,
+                    field,
+                    format!(
+                        "{v} must be finite and > -1, at most {MAX_SCALE_ERROR} (a physical bound, docs/scenes.md)"
+                    ),
+                ));
             }
         }
         for (field, v) in [

@@ -15,6 +15,7 @@
 //! run is reproducible from its seed and adding a sensor does not change another's noise. The
 //! paper's sensor model ([`crate::sensors`]) is untouched by this module.
 
+pub mod bounds;
 pub mod encoders;
 pub mod force_sensor;
 pub mod imu;

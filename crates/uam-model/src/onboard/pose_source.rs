@@ -11,6 +11,7 @@
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
+use super::bounds::{MAX_ATTITUDE_STD, MAX_POSITION_STD};
 use super::schedule::{Schedule, invalid, validate_std, validate_timing};
 use crate::error::ModelError;
 use crate::readings::{PoseSample, PoseSourceKind};
@@ -51,8 +52,14 @@ impl MocapConfig {
     pub fn validate(&self, duration: f64, control_dt: f64) -> Result<(), ModelError> {
         const P: &str = "sensors.mocap";
         validate_timing(P, self.rate, self.latency, duration, control_dt)?;
-        validate_std(P, "position_std", self.position_std)?;
-        validate_std(P, "attitude_std", self.attitude_std)?;
+        validate_std(P, "position_std", self.position_std, MAX_POSITION_STD, "m")?;
+        validate_std(
+            P,
+            "attitude_std",
+            self.attitude_std,
+            MAX_ATTITUDE_STD,
+            "rad",
+        )?;
         if !(self.dropout.is_finite() && (0.0..1.0).contains(&self.dropout)) {
             return Err(invalid(
                 P,
@@ -95,8 +102,14 @@ impl GnssConfig {
     pub fn validate(&self, duration: f64, control_dt: f64) -> Result<(), ModelError> {
         const P: &str = "sensors.gnss";
         validate_timing(P, self.rate, self.latency, duration, control_dt)?;
-        validate_std(P, "horizontal_std", self.horizontal_std)?;
-        validate_std(P, "vertical_std", self.vertical_std)
+        validate_std(
+            P,
+            "horizontal_std",
+            self.horizontal_std,
+            MAX_POSITION_STD,
+            "m",
+        )?;
+        validate_std(P, "vertical_std", self.vertical_std, MAX_POSITION_STD, "m")
     }
 }
 

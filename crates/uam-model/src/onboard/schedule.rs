@@ -107,15 +107,24 @@ pub(crate) fn validate_timing(
     Ok(())
 }
 
-/// Checks that a standard deviation (or density) is finite and >= 0.
-pub(crate) fn validate_std(prefix: &str, field: &str, value: f64) -> Result<(), ModelError> {
-    if value.is_finite() && value >= 0.0 {
+/// Checks that a standard deviation (or density) is finite, >= 0 and at most `max` (one of
+/// [`super::bounds`]), `unit` naming its unit in the message.
+pub(crate) fn validate_std(
+    prefix: &str,
+    field: &str,
+    value: f64,
+    max: f64,
+    unit: &str,
+) -> Result<(), ModelError> {
+    if value.is_finite() && (0.0..=max).contains(&value) {
         Ok(())
     } else {
         Err(invalid(
             prefix,
             field,
-            format!("{value} must be finite and >= 0"),
+            format!(
+                "{value} must be finite and >= 0, at most {max} {unit} (a physical bound, docs/scenes.md)"
+            ),
         ))
     }
 }
