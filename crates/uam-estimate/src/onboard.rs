@@ -13,6 +13,11 @@
 //! [`crate::EstimatorConfig::valid_position_std`] and every attitude std below
 //! [`crate::EstimatorConfig::valid_attitude_std`]; it becomes invalid again whenever a std
 //! exceeds its bound.
+//!
+//! **Health** ([`StateEstimator::failure`]): after every update the filter's covariance is
+//! checked; once an entry is not finite or a variance (a diagonal entry) is not > 0 the
+//! estimator has failed for good: its estimate is never valid again and
+//! [`StateEstimator::failure`] says where and when (a run then stops as diverged).
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector2, Vector3};
 use uam_model::interface::Measurement;
@@ -76,6 +81,8 @@ pub struct OnboardEstimator {
     poses_fused: usize,
     valid: bool,
     time: f64,
+    /// Why the filter failed its health check, once it has.
+    failure: Option<String>,
 }
 
 impl OnboardEstimator {
@@ -120,6 +127,7 @@ impl OnboardEstimator {
             poses_fused: 0,
             valid: false,
             time: initial.time,
+            failure: None,
         })
     }
 
@@ -137,6 +145,24 @@ impl OnboardEstimator {
     /// The filter's state at the latest IMU sample (nominal state and full covariance).
     pub fn filter_state(&self) -> &FilterState {
         self.history.latest()
+    }
+
+    /// The health check of the covariance `p` at `time` (s): why it has failed, if it has
+    /// (an entry not finite, or a variance not > 0).
+    fn health(p: &Covariance, time: f64) -> Option<String> {
+        if let Some(k) = p.iter().position(|x| !x.is_finite()) {
+            let (i, j) = (k % p.nrows(), k / p.nrows());
+            return Some(format!(
+                "its covariance is not finite at t = {time} s (P[{i}][{j}] = {})",
+                p[(i, j)]
+            ));
+        }
+        (0..p.nrows()).find(|&i| p[(i, i)] <= 0.0).map(|i| {
+            format!(
+                "its covariance is not positive at t = {time} s (the variance P[{i}][{i}] = {:e})",
+                p[(i, i)]
+            )
+        })
     }
 
     fn stds(&self) -> [Vector3<f64>; 5] {
@@ -169,8 +195,12 @@ impl StateEstimator for OnboardEstimator {
         if let Some(enc) = &readings.encoders {
             self.joints.update(enc);
         }
+        if self.failure.is_none() {
+            self.failure = Self::health(&self.history.latest().covariance, readings.time);
+        }
         let [pos_std, _, att_std, _, _] = self.stds();
-        self.valid = self.poses_fused > 0
+        self.valid = self.failure.is_none()
+            && self.poses_fused > 0
             && pos_std.max() < self.config.valid_position_std
             && att_std.max() < self.config.valid_attitude_std;
 
@@ -230,5 +260,9 @@ impl StateEstimator for OnboardEstimator {
 
     fn innovations(&self) -> &[Innovation] {
         &self.innovations
+    }
+
+    fn failure(&self) -> Option<&str> {
+        self.failure.as_deref()
     }
 }

@@ -148,4 +148,10 @@ pub trait StateEstimator: Send {
     /// The pose updates fused during the last [`StateEstimator::update`] call (empty if none),
     /// with their normalised innovations.
     fn innovations(&self) -> &[Innovation];
+    /// Why the estimator has failed, if it has (its own health check: a covariance that is
+    /// not finite or not positive); from then on its estimate is never valid and a run stops
+    /// as diverged. `None` by default: an estimator without such a check never fails.
+    fn failure(&self) -> Option<&str> {
+        None
+    }
 }

@@ -254,7 +254,8 @@ impl<'a> Episode<'a> {
 
     /// Opens the next control period: its events (gripper, actuator loss), the measurement
     /// and the reference. `None` when the episode is over (also when the reference fails,
-    /// which ends it with an error). Calling it again before [`Episode::act`] gives the same
+    /// which ends it with an error, and when the onboard estimator fails its health check,
+    /// [`uam_model::readings::StateEstimator::failure`], which ends it as diverged). Calling it again before [`Episode::act`] gives the same
     /// observation.
     pub fn sense(&mut self, observer: &mut dyn RunObserver) -> Option<Observation> {
         if let Some(p) = self.pending {
@@ -266,6 +267,15 @@ impl<'a> Episode<'a> {
         let t = self.time();
         self.events(t, observer);
         let mut measurement = self.measure();
+        if let Sensing::Onboard(onboard) = &self.sensing
+            && let Some(why) = onboard.estimator().failure()
+        {
+            // The estimator's health check failed: what the controller would read is no
+            // estimate, so the run stops as diverged.
+            let reason = format!("the {} estimator failed: {why}", onboard.estimator().name());
+            self.ended = Some((StopKind::Diverged, reason));
+            return None;
+        }
         if let Some((sensor, _)) = &mut self.force {
             let truth = self.state.tool_force.unwrap_or_default();
             self.wrist_force = sensor.read(t, &truth);

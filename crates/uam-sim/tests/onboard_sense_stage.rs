@@ -283,3 +283,60 @@ fn the_paper_sensors_give_no_onboard_records() {
     assert!(out.estimation.is_none());
     assert!(frames.0.iter().all(|f| f.onboard.is_none()));
 }
+
+/// [`PassThrough`] whose health check fails from `at` (s) on.
+struct FailsAt {
+    inner: PassThrough,
+    at: f64,
+    failed: Option<String>,
+}
+
+impl StateEstimator for FailsAt {
+    fn name(&self) -> &str {
+        "fails-at"
+    }
+    fn update(&mut self, r: &Readings) -> Measurement {
+        if r.time >= self.at && self.failed.is_none() {
+            self.failed = Some("its covariance is not finite".to_string());
+        }
+        self.inner.update(r)
+    }
+    fn estimate(&self) -> Estimate {
+        self.inner.estimate()
+    }
+    fn innovations(&self) -> &[Innovation] {
+        &[]
+    }
+    fn failure(&self) -> Option<&str> {
+        self.failed.as_deref()
+    }
+}
+
+/// An estimator that fails its health check stops the run as diverged in the period it
+/// fails, before the controller reads its output, and the stop's reason names the estimator
+/// and says why; an estimator that never fails (the trait's default) runs to the end.
+#[test]
+fn an_estimator_that_fails_its_health_check_stops_the_run_as_diverged() {
+    let updates = Arc::new(Mutex::new(Vec::new()));
+    let sensors = OnboardSensors::new(&ideal(), 9.81, DT, 3).unwrap();
+    let estimator = FailsAt {
+        inner: PassThrough::new(updates.clone()),
+        at: 0.0495,
+        failed: None,
+    };
+    let sensing = Sensing::Onboard(Box::new(Onboard::new(sensors, Box::new(estimator))));
+    let (episode, mut hover) = setup(sensing);
+    let out = run(episode, &mut hover, &mut CollectFrames::default());
+    assert_eq!(out.stop.kind, uam_sim::run_types::StopKind::Diverged);
+    assert_eq!(
+        out.stop.reason,
+        "the fails-at estimator failed: its covariance is not finite"
+    );
+    // The controller read the 50 periods before it (0 .. 0.049 s), not the failed one.
+    assert_eq!(hover.1.len(), 50);
+    assert!((out.stop.time_s - 0.05).abs() < 1e-9, "{}", out.stop.time_s);
+    // The same run with an estimator that never fails completes.
+    let (episode, mut hover) = setup(onboard(&ideal(), &updates));
+    let out = run(episode, &mut hover, &mut CollectFrames::default());
+    assert_eq!(out.stop.kind, uam_sim::run_types::StopKind::Completed);
+}
