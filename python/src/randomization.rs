@@ -20,9 +20,10 @@ pub(crate) struct Randomization {
 
 impl Randomization {
     /// The scene's `[randomize]` table of `p` with `ranges` (`{key: (low, high)}`, if given)
-    /// over it: every key known, every range two finite numbers with low <= high in the key's
-    /// domain, and the scene able to take the key (a payload, a wind, dynamic actuators, the
-    /// paper's sensors). Errors name the key.
+    /// over it: every key known, every range two finite numbers with low <= high, both ends
+    /// through the key's own check (the scene value's, against the robot too), and the scene
+    /// able to take the key (a payload, a wind, dynamic actuators, the paper's sensors).
+    /// Errors name the key.
     pub(crate) fn parse(ranges: Option<&Bound<'_, PyDict>>, p: &Prepared) -> PyResult<Self> {
         let scene = Ranges::of_scene(&p.scene).map_err(|e| PyValueError::new_err(e.to_string()))?;
         let Some(ranges) = ranges else {
@@ -47,8 +48,7 @@ impl Randomization {
             })?;
             given.push((name, pair));
         }
-        let given =
-            Ranges::new(given, &p.scene).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let given = Ranges::for_run(given, p).map_err(|e| PyValueError::new_err(e.to_string()))?;
         Ok(Self {
             ranges: scene.merged(&given),
         })

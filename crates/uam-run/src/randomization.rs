@@ -45,18 +45,26 @@ enum Key {
 }
 
 /// What a key is: its name, how many independent draws it makes, and the values it allows.
+/// A key of a scene value (`payload.mass`, `wind.mean_speed`, ...) has no domain here: each
+/// end of its range goes through that value's own check ([`check_end`]), so the rule lives
+/// in one place. The others (factors and offsets that no scene key holds) have theirs here.
 struct Spec {
     key: Key,
     name: &'static str,
     /// Independent draws from the one range (per body, per rotor, per axis).
     width: usize,
-    /// The smallest value allowed, and whether it is allowed itself.
+    /// The smallest and largest value allowed (both allowed themselves).
     min: f64,
-    min_allowed: bool,
     max: f64,
     /// What the values mean, for messages.
     what: &'static str,
 }
+
+/// The range of a factor on a physical property of the plant (`robot.mass_scale`,
+/// `rotors.thrust_scale`): a factor of two either way. Beyond, the controller's nominal model
+/// is no longer a model of this robot, and a rotor would exceed the thrust its input limit
+/// allows (the same upper bound as `actuator_loss.scale`).
+pub const SCALE_RANGE: (f64, f64) = (0.5, 2.0);
 
 /// Every key, in the order of the draws (every key's uniform numbers are drawn at each
 /// episode, given or not).
@@ -65,8 +73,7 @@ const SPECS: [Spec; 12] = [
         key: Key::PayloadMass,
         name: "payload.mass",
         width: 1,
-        min: 0.0,
-        min_allowed: false,
+        min: f64::NEG_INFINITY,
         max: f64::INFINITY,
         what: "kg, > 0",
     },
@@ -74,8 +81,7 @@ const SPECS: [Spec; 12] = [
         key: Key::PayloadSize,
         name: "payload.size",
         width: 1,
-        min: 0.0,
-        min_allowed: false,
+        min: f64::NEG_INFINITY,
         max: f64::INFINITY,
         what: "m, > 0",
     },
@@ -83,62 +89,55 @@ const SPECS: [Spec; 12] = [
         key: Key::MassScale,
         name: "robot.mass_scale",
         width: 3,
-        min: 0.0,
-        min_allowed: false,
-        max: f64::INFINITY,
-        what: "a factor on each body's mass and inertia (base, link 1, link 2), > 0",
+        min: SCALE_RANGE.0,
+        max: SCALE_RANGE.1,
+        what: "a factor on each body's mass and inertia (base, link 1, link 2), in [0.5, 2]",
     },
     Spec {
         key: Key::ThrustScale,
         name: "rotors.thrust_scale",
         width: 4,
-        min: 0.0,
-        min_allowed: false,
-        max: f64::INFINITY,
-        what: "a factor on each rotor's thrust coefficient, > 0",
+        min: SCALE_RANGE.0,
+        max: SCALE_RANGE.1,
+        what: "a factor on each rotor's thrust coefficient, in [0.5, 2]",
     },
     Spec {
         key: Key::MotorTimeConstant,
         name: "motor_time_constant",
         width: 1,
-        min: 0.0,
-        min_allowed: true,
-        max: 1.0,
+        min: f64::NEG_INFINITY,
+        max: f64::INFINITY,
         what: "s, in [0, 1]",
     },
     Spec {
         key: Key::WindMeanSpeed,
         name: "wind.mean_speed",
         width: 1,
-        min: 0.0,
-        min_allowed: true,
+        min: f64::NEG_INFINITY,
         max: f64::INFINITY,
-        what: "m/s, >= 0",
+        what: "m/s, in [0, 35]",
     },
     Spec {
         key: Key::WindGustStd,
         name: "wind.gust_std",
         width: 1,
-        min: 0.0,
-        min_allowed: true,
+        min: f64::NEG_INFINITY,
         max: f64::INFINITY,
-        what: "m/s, >= 0",
+        what: "m/s, in [0, 35]",
     },
     Spec {
         key: Key::WindDirection,
         name: "wind.direction",
         width: 1,
-        min: f64::NEG_INFINITY,
-        min_allowed: false,
-        max: f64::INFINITY,
-        what: "rad added to the scene's direction profile",
+        min: -std::f64::consts::PI,
+        max: std::f64::consts::PI,
+        what: "rad added to the scene's direction profile, in [-pi, pi]",
     },
     Spec {
         key: Key::NoiseMean,
         name: "noise.mean",
         width: 1,
         min: f64::NEG_INFINITY,
-        min_allowed: false,
         max: f64::INFINITY,
         what: "the sensor noise's mean",
     },
@@ -146,8 +145,7 @@ const SPECS: [Spec; 12] = [
         key: Key::NoiseStd,
         name: "noise.std",
         width: 1,
-        min: 0.0,
-        min_allowed: true,
+        min: f64::NEG_INFINITY,
         max: f64::INFINITY,
         what: "the sensor noise's standard deviation, >= 0",
     },
@@ -156,7 +154,6 @@ const SPECS: [Spec; 12] = [
         name: "start.position",
         width: 3,
         min: f64::NEG_INFINITY,
-        min_allowed: false,
         max: f64::INFINITY,
         what: "m added to each of x, y, z of the start pose",
     },
@@ -164,9 +161,8 @@ const SPECS: [Spec; 12] = [
         key: Key::StartYaw,
         name: "start.yaw",
         width: 1,
-        min: f64::NEG_INFINITY,
-        min_allowed: false,
-        max: f64::INFINITY,
+        min: -std::f64::consts::PI,
+        max: std::f64::consts::PI,
         what: "rad added to the start pose's yaw",
     },
 ];
@@ -305,16 +301,22 @@ impl Randomization {
             if lo > hi {
                 return Err(bad(format!("({lo}, {hi}): low must be <= high")));
             }
-            let below = if spec.min_allowed {
-                lo < spec.min
-            } else {
-                lo <= spec.min
-            };
-            if below || hi > spec.max {
-                return Err(bad(format!("({lo}, {hi}) is out of range")));
+            if lo < spec.min || hi > spec.max {
+                return Err(bad(format!(
+                    "({lo}, {hi}) is out of range [{}, {}]",
+                    spec.min, spec.max
+                )));
             }
             if let Some(why) = scene_lacks(spec.key, scene) {
                 return Err(RangeError::Scene { key: name, why });
+            }
+            // Both ends through the scene value's own check (every draw lies between them).
+            for (end, v) in [("low", lo), ("high", hi)] {
+                check_end(spec, scene, v).map_err(|e| {
+                    bad(format!(
+                        "({lo}, {hi}) is out of range: at its {end} end, {e}"
+                    ))
+                })?;
             }
             given.retain(|g| g.0 != i);
             given.push((i, lo, hi));
@@ -327,6 +329,52 @@ impl Randomization {
     pub fn of_scene(scene: &Scene) -> Result<Self, FieldError> {
         let ranges = scene.randomize_ranges()?;
         Self::new(ranges, scene).map_err(|e| e.field_error())
+    }
+
+    /// [`Randomization::new`] for the run `p` (its scene, robot and start), with every given
+    /// key's ends also checked against the robot ([`Randomization::check_against_robot`]):
+    /// the Python package's `randomize=`.
+    pub fn for_run<I, S>(ranges: I, p: &Prepared) -> Result<Self, RangeError>
+    where
+        I: IntoIterator<Item = (S, Vec<f64>)>,
+        S: Into<String>,
+    {
+        let r = Self::new(ranges, &p.scene)?;
+        r.check_against_robot(p)?;
+        Ok(r)
+    }
+
+    /// Checks both ends of every range against the robot of `p`, as the scene's own values
+    /// are checked ([`Scene::check_against_robot`]): each end applied alone to `p` (the other
+    /// keys nominal) must give a start within the joint limits, above the ground and
+    /// `limits.min_altitude` and near its reference, and a payload that fits the gripper and
+    /// can be lifted. Every draw lies between the ends, and each rule is monotone in the
+    /// value, so every draw passes too.
+    pub fn check_against_robot(&self, p: &Prepared) -> Result<(), RangeError> {
+        for &(i, lo, hi) in &self.ranges {
+            let spec = &SPECS[i];
+            if !matches!(
+                spec.key,
+                Key::PayloadMass | Key::PayloadSize | Key::StartPosition
+            ) {
+                continue;
+            }
+            for (end, v) in [("low", lo), ("high", hi)] {
+                let one = Randomization {
+                    ranges: vec![(i, v, v)],
+                };
+                let r = one.apply(p.clone(), &vec![v; spec.width]);
+                let q = &r.prepared;
+                q.scene
+                    .check_against_robot(&q.robot, &q.q0)
+                    .map_err(|e| RangeError::Range {
+                        key: spec.name.to_string(),
+                        why: format!("({lo}, {hi}) is out of range: at its {end} end, {e}"),
+                        what: spec.what,
+                    })?;
+            }
+        }
+        Ok(())
     }
 
     /// These ranges with `other`'s in place of any key both give, and `other`'s other keys
@@ -405,33 +453,19 @@ impl Randomization {
             let spec = &SPECS[i];
             let v = &values[at..at + spec.width];
             at += spec.width;
-            let s = &mut p.scene;
             match spec.key {
-                Key::PayloadMass => set(s.payload.as_mut().map(|pl| &mut pl.mass), v[0]),
-                Key::PayloadSize => set(s.payload.as_mut().map(|pl| &mut pl.size), v[0]),
                 Key::MassScale => {
                     let r = plant_robot.get_or_insert_with(|| (*p.robot).clone());
                     scale_masses(r, [v[0], v[1], v[2]]);
                 }
                 Key::ThrustScale => thrust = Some([v[0], v[1], v[2], v[3]]),
-                Key::MotorTimeConstant => s.motor_time_constant = Some(v[0]),
-                Key::WindMeanSpeed => set(s.wind.as_mut().map(|w| &mut w.mean_speed), v[0]),
-                Key::WindGustStd => set(s.wind.as_mut().map(|w| &mut w.gust_std), v[0]),
-                Key::WindDirection => {
-                    if let Some(w) = s.wind.as_mut() {
-                        for point in &mut w.direction {
-                            point[1] += v[0];
-                        }
-                    }
-                }
-                Key::NoiseMean => s.noise.mean = v[0],
-                Key::NoiseStd => s.noise.std = v[0],
                 Key::StartPosition => {
                     for axis in 0..3 {
                         p.q0[axis] += v[axis];
                     }
                 }
                 Key::StartYaw => p.q0[3] += v[0],
+                scene_key => set_scene(scene_key, &mut p.scene, v[0]),
             }
         }
         let plant_robot = plant_robot.map_or_else(|| Arc::clone(&p.robot), Arc::new);
@@ -448,6 +482,52 @@ impl Randomization {
 fn set(target: Option<&mut f64>, v: f64) {
     if let Some(x) = target {
         *x = v;
+    }
+}
+
+/// Sets the scene value of a key that has one (payload, motor, wind, noise) to the draw `v`;
+/// nothing for the others.
+fn set_scene(key: Key, s: &mut Scene, v: f64) {
+    match key {
+        Key::PayloadMass => set(s.payload.as_mut().map(|pl| &mut pl.mass), v),
+        Key::PayloadSize => set(s.payload.as_mut().map(|pl| &mut pl.size), v),
+        Key::MotorTimeConstant => s.motor_time_constant = Some(v),
+        Key::WindMeanSpeed => set(s.wind.as_mut().map(|w| &mut w.mean_speed), v),
+        Key::WindGustStd => set(s.wind.as_mut().map(|w| &mut w.gust_std), v),
+        Key::WindDirection => {
+            if let Some(w) = s.wind.as_mut() {
+                for point in &mut w.direction {
+                    point[1] += v;
+                }
+            }
+        }
+        Key::NoiseMean => s.noise.mean = v,
+        Key::NoiseStd => s.noise.std = v,
+        Key::MassScale | Key::ThrustScale | Key::StartPosition | Key::StartYaw => {}
+    }
+}
+
+/// One end `v` of a range of `spec`'s key through the check of the scene value it sets (the
+/// one the scene file's own value passes: [`uam_sim::config::PayloadConfig::validate`],
+/// [`Scene::validate_motor_time_constant`], [`uam_model::wind::WindConfig::validate`],
+/// [`uam_model::sensors::NoiseConfig::validate`]); keys without a scene value pass (their
+/// domain is in [`SPECS`], the start's checks need the robot: [`Randomization::check_against_robot`]).
+fn check_end(spec: &Spec, scene: &Scene, v: f64) -> Result<(), FieldError> {
+    let mut s = scene.clone();
+    s.randomize = None;
+    set_scene(spec.key, &mut s, v);
+    match spec.key {
+        Key::PayloadMass | Key::PayloadSize => match &s.payload {
+            Some(p) => Ok(p.validate(s.stands.len())?),
+            None => Ok(()),
+        },
+        Key::MotorTimeConstant => s.validate_motor_time_constant(),
+        Key::WindMeanSpeed | Key::WindGustStd | Key::WindDirection => match &s.wind {
+            Some(w) => Ok(w.validate()?),
+            None => Ok(()),
+        },
+        Key::NoiseMean | Key::NoiseStd => Ok(s.noise.validate()?),
+        Key::MassScale | Key::ThrustScale | Key::StartPosition | Key::StartYaw => Ok(()),
     }
 }
 
@@ -609,6 +689,47 @@ euler_zyx = [0.0, 1.2, 0.0]
         );
         let e = Randomization::new([("noise.std", vec![0.1])], &s).unwrap_err();
         assert!(e.problem().starts_with("1 numbers"), "{e}");
+    }
+
+    /// Each end of a scene value's range goes through that value's own check, whose message
+    /// it carries; the factors and offsets no scene key holds have their bounds here.
+    #[test]
+    fn both_ends_of_a_range_go_through_the_keys_own_check() {
+        let windy = format!(
+            "{BASE}[wind]\nreference_altitude = 1.0\nmean_speed = 2.0\ngust_std = 0.5\ngust_time_constant = 1.0\ndirection = [[0.0, 0.0]]\n"
+        );
+        let s = scene(&windy);
+        let e = Randomization::new([("wind.mean_speed", vec![0.0, 1e6])], &s).unwrap_err();
+        assert_eq!(
+            e.field_error().to_string(),
+            format!(
+                "randomize.wind.mean_speed: (0, 1000000) is out of range: at its high end, {} (m/s, in [0, 35])",
+                s.wind
+                    .as_ref()
+                    .map(|w| {
+                        let mut w = w.clone();
+                        w.mean_speed = 1e6;
+                        FieldError::from(w.validate().unwrap_err()).to_string()
+                    })
+                    .unwrap()
+            )
+        );
+        let e = Randomization::new([("wind.gust_std", vec![-1.0, 0.0])], &s).unwrap_err();
+        assert!(e.problem().contains("at its low end, wind.gust_std: -1 m/s"), "{e}");
+        assert!(Randomization::new([("wind.mean_speed", vec![0.0, 35.0])], &s).is_ok());
+        let e = Randomization::new([("noise.std", vec![0.0, 2.0])], &s).unwrap_err();
+        assert!(e.problem().contains("at its high end, noise.std: 2 must be"), "{e}");
+        for (key, range) in [
+            ("robot.mass_scale", [1e-300, 1.0]),
+            ("robot.mass_scale", [1.0, 1e300]),
+            ("rotors.thrust_scale", [0.4, 1.0]),
+            ("start.yaw", [0.0, 4.0]),
+            ("wind.direction", [-4.0, 0.0]),
+        ] {
+            let e = Randomization::new([(key, range.to_vec())], &s).unwrap_err();
+            assert!(e.problem().contains("is out of range ["), "{key}: {e}");
+        }
+        assert!(Randomization::new([("robot.mass_scale", vec![0.5, 2.0])], &s).is_ok());
     }
 
     #[test]

@@ -127,7 +127,19 @@ pub fn prepare_with(
     o: &Overrides,
 ) -> anyhow::Result<Prepared> {
     let text = Scene::read_text(scene_path)?;
-    let mut scene = Scene::parse(&text, scene_path)?;
+    prepare_text(&text, scene_path, robot, o)
+}
+
+/// [`prepare_with`] of a scene's text held in memory, as if read from `scene_path` (which
+/// names it in messages and from which a relative `robot` is found): every check of a run
+/// before anything is written, such as a sweep's variant before its folder exists.
+pub fn prepare_text(
+    text: &str,
+    scene_path: &Path,
+    robot: RobotChoice<'_>,
+    o: &Overrides,
+) -> anyhow::Result<Prepared> {
+    let mut scene = Scene::parse(text, scene_path)?;
     if let Some(s) = o.seed {
         scene.seed = s;
     }
@@ -143,7 +155,7 @@ pub fn prepare_with(
         scene
             .validate_sensing()
             .and_then(|()| scene.validate_force())
-            .map_err(|e| e.at(&text, scene_path))?;
+            .map_err(|e| e.at(text, scene_path))?;
     }
     if let Some(e) = o.engine {
         scene.engine = e;
@@ -165,7 +177,7 @@ pub fn prepare_with(
             PathBuf::from(label),
         ),
     };
-    let at = |e: FieldError| e.at(&text, scene_path);
+    let at = |e: FieldError| e.at(text, scene_path);
     let q0 = scene.start(&robot).map_err(at)?;
     scene.check_against_robot(&robot, &q0).map_err(at)?;
     let mut controller = scene.controller.clone();
@@ -183,8 +195,12 @@ pub fn prepare_with(
         controller,
         layout,
     };
+    // The [randomize] table's ends against the robot, as the scene's own values were.
+    Randomization::of_scene(&p.scene)
+        .and_then(|r| r.check_against_robot(&p).map_err(|e| e.field_error()))
+        .map_err(at)?;
     p.size()
-        .check(&p.scene, scene_path, &text, o.duration.is_some())?;
+        .check(&p.scene, scene_path, text, o.duration.is_some())?;
     Ok(p)
 }
 

@@ -31,7 +31,7 @@ use uam_run::gains::LoadedGains;
 use uam_run::limits;
 use uam_run::output::write_atomic;
 use uam_run::scene::{EngineKind, Scene};
-use uam_run::simulate::{Overrides, Prepared, prepare, scene_hash};
+use uam_run::simulate::{Overrides, Prepared, RobotChoice, prepare, prepare_text, scene_hash};
 use uam_run::summary::{RunSummary, SUMMARY_FILE};
 
 /// What a sweep command asks for.
@@ -239,6 +239,7 @@ impl SweepSetup {
     /// its first control period) before anything else, a folder of another sweep (or slice) is
     /// refused, and the runs with a row in the folder are skipped.
     pub fn prepare(req: &SweepRequest) -> anyhow::Result<Self> {
+        crate::vary::check_distinct(&req.vary)?;
         // The plan's size from its counts alone, before anything is read or built.
         let variant_count = limits::variants(req.vary.iter().map(|v| v.values.len()))?;
         let planned = limits::plan_runs(
@@ -268,16 +269,31 @@ impl SweepSetup {
                 .map(|c| (*c, req.gains.get(c).map(|g| g.hash.clone())))
                 .collect::<GainsHashes>(),
         };
-        // Each varied value alone first, so that an error names its key and value.
+        // Every check of a run (the scene's, against the robot, with --duration and
+        // --engine, its first control period), on each varied value alone first, so that an
+        // error names its key and value, then on every variant with every controller: all
+        // before the folder is touched.
+        let robot = req
+            .robot
+            .as_deref()
+            .map_or(RobotChoice::Scene, RobotChoice::File);
+        let overrides = |controller: Option<ControllerKind>| Overrides {
+            controller,
+            seed: None,
+            duration: req.duration,
+            engine: None,
+        };
         let plain = variant_text(&base, &req.scene, req.engine, &[])?;
         check_text(&plain, &req.scene).map_err(|e| anyhow!("{e}"))?;
         for v in &req.vary {
             for x in &v.values {
                 let t = variant_text(&base, &req.scene, req.engine, &[(&v.key, *x)])?;
-                check_text(&t, &req.scene).map_err(|why| SweepError::VaryValue {
-                    key: v.key.clone(),
-                    value: *x,
-                    why,
+                prepare_text(&t, &req.scene, robot, &overrides(None)).map_err(|e| {
+                    SweepError::VaryValue {
+                        key: v.key.clone(),
+                        value: *x,
+                        why: format!("{e:#}"),
+                    }
                 })?;
             }
         }
@@ -303,7 +319,7 @@ impl SweepSetup {
             texts.push(t);
         }
         // The plan's physics steps, from the scene as given (each variant's own steps are
-        // added up below), before the folder is touched.
+        // added up below).
         let base = prepare(
             &req.scene,
             req.robot.as_deref(),
@@ -319,6 +335,31 @@ impl SweepSetup {
             planned,
             base.size().physics_steps * planned as f64,
         )?;
+        // Prepared scenes, one per variant and controller, each checked by one period.
+        let mut prepared: Vec<Vec<Prepared>> = Vec::new();
+        // Physics steps of the plan's runs of the variants and controllers prepared so far.
+        let mut planned_steps = 0.0;
+        for (vi, text) in texts.iter().enumerate() {
+            let mut per = Vec::new();
+            for c in &spec.controllers {
+                let what = if spec.vary.is_empty() {
+                    c.name().to_string()
+                } else {
+                    format!("{} with {}", c.name(), describe(&variants[vi]))
+                };
+                let mut p = prepare_text(text, &req.scene, robot, &overrides(Some(*c)))
+                    .map_err(|e| anyhow!("{what}: {e:#}"))?;
+                if let Some(g) = req.gains.get(c) {
+                    g.apply_to(&mut p.controller)?;
+                }
+                // Every seed of the slice runs this variant with this controller.
+                planned_steps += p.size().physics_steps * runs_per_variant as f64;
+                limits::plan_steps("--seeds x --duration", planned, planned_steps)?;
+                batch::check_runs(&p).map_err(|e| anyhow!("{what}: {e:#}"))?;
+                per.push(p);
+            }
+            prepared.push(per);
+        }
         // The folder: claimed for this command's life, then ours, new, or refused.
         let lock = uam_run::output::lock_folder(&req.out, &req.command.join(" "))?;
         let existing = Manifest::read(&req.out)?;
@@ -339,41 +380,13 @@ impl SweepSetup {
             std::fs::create_dir_all(req.out.join(d))
                 .with_context(|| format!("cannot create {}", req.out.join(d).display()))?;
         }
-        // Prepared scenes, one per variant and controller, each checked by one period.
-        let mut prepared: Vec<Vec<Prepared>> = Vec::new();
-        // Physics steps of the plan's runs of the variants and controllers prepared so far.
-        let mut planned_steps = 0.0;
-        for (vi, text) in texts.iter().enumerate() {
+        // Each variant's scene file, which its runs name from now on.
+        for (vi, (text, per)) in texts.iter().zip(&mut prepared).enumerate() {
             let path = req.out.join(SCENES_DIR).join(variant_name(&spec, vi));
             write_atomic(&path, text.as_bytes())?;
-            let mut per = Vec::new();
-            for c in &spec.controllers {
-                let what = if spec.vary.is_empty() {
-                    c.name().to_string()
-                } else {
-                    format!("{} with {}", c.name(), describe(&variants[vi]))
-                };
-                let mut p = prepare(
-                    &path,
-                    req.robot.as_deref(),
-                    &Overrides {
-                        controller: Some(*c),
-                        seed: None,
-                        duration: req.duration,
-                        engine: None,
-                    },
-                )
-                .map_err(|e| anyhow!("{what}: {e:#}"))?;
-                if let Some(g) = req.gains.get(c) {
-                    g.apply_to(&mut p.controller)?;
-                }
-                // Every seed of the slice runs this variant with this controller.
-                planned_steps += p.size().physics_steps * runs_per_variant as f64;
-                limits::plan_steps("--seeds x --duration", planned, planned_steps)?;
-                batch::check_runs(&p).map_err(|e| anyhow!("{what}: {e:#}"))?;
-                per.push(p);
+            for p in per {
+                p.scene_path = path.clone();
             }
-            prepared.push(per);
         }
         let plan = spec.plan();
         let slice = spec.slice(req.shard);

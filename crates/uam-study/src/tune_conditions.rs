@@ -4,7 +4,8 @@
 use std::path::Path;
 
 use anyhow::anyhow;
-use uam_run::scene::{EngineKind, Scene};
+use uam_run::scene::EngineKind;
+use uam_run::simulate::{Overrides, RobotChoice, prepare_text};
 
 use crate::sweep_error::SweepError;
 use crate::sweep_exec::variant_text;
@@ -85,34 +86,54 @@ impl Conditions {
     }
 
     /// Checks every varied value alone, then every combination, on `engine` (as `uam sweep`
-    /// does, so an error names the key and value); returns the combinations' scene texts.
+    /// does, so an error names the key and value): every check of a run (the scene's,
+    /// against the robot `robot` or the scene's, with the `duration` override, and for each
+    /// combination its first control period with `controller`), before anything is
+    /// written; returns the combinations' scene texts.
     pub fn texts(
         &self,
         base: &str,
         scene: &Path,
         engine: EngineKind,
+        run: &RunOptions<'_>,
     ) -> anyhow::Result<Vec<String>> {
-        let check = |t: &str| {
-            Scene::parse(t, scene)
-                .map(|_| ())
-                .map_err(|e| e.to_string())
+        let robot = run.robot.map_or(RobotChoice::Scene, RobotChoice::File);
+        let overrides = Overrides {
+            controller: Some(run.controller),
+            seed: None,
+            duration: run.duration,
+            engine: None,
         };
+        let check = |t: &str| prepare_text(t, scene, robot, &overrides);
         for v in &self.vary {
             for x in &v.values {
                 let t = variant_text(base, scene, Some(engine), &[(&v.key, *x)])?;
-                check(&t).map_err(|why| SweepError::VaryValue {
+                check(&t).map_err(|e| SweepError::VaryValue {
                     key: v.key.clone(),
                     value: *x,
-                    why,
+                    why: format!("{e:#}"),
                 })?;
             }
         }
         (0..self.len())
             .map(|i| {
                 let t = variant_text(base, scene, Some(engine), &self.pairs(i))?;
-                check(&t).map_err(|e| anyhow!("--vary {}: {e}", self.describe(i)))?;
+                let what = |e: anyhow::Error| anyhow!("--vary {}: {e:#}", self.describe(i));
+                let p = check(&t).map_err(what)?;
+                crate::batch::check_runs(&p).map_err(what)?;
                 Ok(t)
             })
             .collect()
     }
+}
+
+/// What a tuning's runs are given besides their scene text: the robot (`--robot`, else the
+/// scene's), the duration (`--duration`) and the controller tuned.
+pub struct RunOptions<'a> {
+    /// `--robot`.
+    pub robot: Option<&'a Path>,
+    /// `--duration` (s).
+    pub duration: Option<f64>,
+    /// The controller tuned.
+    pub controller: uam_control::ControllerKind,
 }

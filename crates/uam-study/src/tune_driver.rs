@@ -259,6 +259,7 @@ pub fn run_tune(
     stop: StopCheck<'_>,
     progress: &dyn Progress,
 ) -> Result<TuneReport, DriverError> {
+    crate::vary::check_distinct(&a.vary).map_err(anyhow::Error::from)?;
     let variant_count =
         limits::variants(a.vary.iter().map(|v| v.values.len())).map_err(anyhow::Error::from)?;
     check_options(a, a.seeds.len().saturating_mul(variant_count))?;
@@ -301,7 +302,12 @@ pub fn run_tune(
         check_distinct(&outputs, &p.input_files())?;
         scene_hash = p.scene_hash.clone();
         let base_text = Scene::read_text(&a.scene).map_err(anyhow::Error::from)?;
-        texts.push(conditions.texts(&base_text, &a.scene, *engine)?);
+        let run = crate::tune_conditions::RunOptions {
+            robot: a.robot.as_deref(),
+            duration: a.duration,
+            controller: a.controller,
+        };
+        texts.push(conditions.texts(&base_text, &a.scene, *engine, &run)?);
     }
     let objective = Objective::default();
     let options = SearchOptions {

@@ -86,6 +86,18 @@ impl Vary {
                     "A and B are equal: the grid would repeat one value",
                 ));
             }
+            if n == 1 && a != b {
+                // A:B:1 would run A alone and drop B: say which value is meant.
+                return Err(syntax(
+                    arg,
+                    format!(
+                        "a grid of one value needs A = B ({} != {}): give the value alone as KEY={}",
+                        parts[0].trim(),
+                        parts[1].trim(),
+                        parts[0].trim()
+                    ),
+                ));
+            }
             (0..n)
                 .map(|i| {
                     if n == 1 {
@@ -113,6 +125,21 @@ impl Vary {
         }
         Ok(Self { key, values })
     }
+}
+
+/// Checks that no key is varied twice (`--vary wind.mean_speed=1,2 --vary
+/// wind.mean_speed=3` would run every condition at the last value under the first's labels):
+/// every command that takes `--vary` calls it before anything else.
+pub fn check_distinct(vary: &[Vary]) -> Result<(), SweepError> {
+    for (i, v) in vary.iter().enumerate() {
+        if vary[..i].iter().any(|w| w.key == v.key) {
+            return Err(key_error(
+                &v.key,
+                "is varied twice: give all its values in one --vary",
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// One step of a dotted key.
@@ -358,6 +385,32 @@ mod tests {
         ] {
             assert!(Vary::parse(bad).is_err(), "{bad}");
         }
+    }
+
+    #[test]
+    fn a_grid_of_one_value_means_that_value_only() {
+        assert_eq!(Vary::parse("a=3:3:1").unwrap().values, [3.0]);
+        let e = Vary::parse("a=3:5:1").unwrap_err().to_string();
+        assert!(
+            e.contains("a grid of one value needs A = B (3 != 5)"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn a_key_varied_twice_is_refused() {
+        let one = [Vary::parse("a=1,2").unwrap(), Vary::parse("b=3").unwrap()];
+        assert!(check_distinct(&one).is_ok());
+        let twice = [
+            Vary::parse("a=1,2").unwrap(),
+            Vary::parse("b=3").unwrap(),
+            Vary::parse("a=3").unwrap(),
+        ];
+        let e = check_distinct(&twice).unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "--vary a: is varied twice: give all its values in one --vary"
+        );
     }
 
     #[test]

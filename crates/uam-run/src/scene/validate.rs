@@ -51,6 +51,27 @@ impl Scene {
         Ok(())
     }
 
+    /// `motor_time_constant`'s rule: finite, in `0..=MAX_MOTOR_TIME_CONSTANT` s, and only with
+    /// `actuators = "dynamic"` (the scene's value and each end of a `[randomize]` range).
+    pub fn validate_motor_time_constant(&self) -> Result<(), FieldError> {
+        let Some(tau) = self.motor_time_constant else {
+            return Ok(());
+        };
+        if !(tau.is_finite() && (0.0..=MAX_MOTOR_TIME_CONSTANT).contains(&tau)) {
+            return Err(FieldError::new(
+                "motor_time_constant",
+                format!("{tau} s must be finite and in 0..={MAX_MOTOR_TIME_CONSTANT} s"),
+            ));
+        }
+        if !self.actuators.is_dynamic() {
+            return Err(FieldError::new(
+                "motor_time_constant",
+                format!("{tau} s needs actuators = \"dynamic\" (ideal rotors have no lag)"),
+            ));
+        }
+        Ok(())
+    }
+
     /// Semantic checks that need no robot (ranges in docs/scenes.md); the error names the
     /// field as a dotted path such as `limits.max_tilt`.
     pub fn validate(&self) -> Result<(), FieldError> {
@@ -101,20 +122,7 @@ impl Scene {
                 ),
             );
         }
-        if let Some(tau) = self.motor_time_constant {
-            if !(tau.is_finite() && (0.0..=MAX_MOTOR_TIME_CONSTANT).contains(&tau)) {
-                return err(
-                    "motor_time_constant",
-                    format!("{tau} s must be finite and in 0..={MAX_MOTOR_TIME_CONSTANT} s"),
-                );
-            }
-            if !self.actuators.is_dynamic() {
-                return err(
-                    "motor_time_constant",
-                    format!("{tau} s needs actuators = \"dynamic\" (ideal rotors have no lag)"),
-                );
-            }
-        }
+        self.validate_motor_time_constant()?;
         let control_dt = 1.0 / self.control_rate;
         let ratio = control_dt / self.physics.dt;
         if self.engine == EngineKind::Rapier && (ratio.round() - ratio).abs() > 1e-6 {
