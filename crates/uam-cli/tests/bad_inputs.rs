@@ -1480,13 +1480,17 @@ const CASES: &[Case] = &[
         ],
         "--shard -1/3",
     ),
-    // A wind that makes the run diverge: exit 3, not the plots' failure.
+    // A wind that makes the run diverge: exit 3, not the plots' failure. (The speed is at its
+    // physical bound, 35 m/s at a reference altitude of 1 mm: 35 km/s at the robot.)
     Case {
         exit: 3,
         ..bad(
-            "wind_of_1e300_diverges",
+            "wind_far_above_its_reference_altitude_diverges",
             HOVER,
-            &[("wind.mean_speed", Some("1e300"))],
+            &[
+                ("wind.mean_speed", Some("35.0")),
+                ("wind.reference_altitude", Some("1e-3")),
+            ],
             "run diverged",
         )
     },
@@ -1815,6 +1819,250 @@ const CASES: &[Case] = &[
             "joint `joint_1` (line 145): <axis xyz=\"1 0\">",
         )
     },
+    // ---- Issue 33, classes 3 and 4: numbers that overflow between the checks; one
+    // validator per key ([randomize] ends, every --vary value before the folder). ----
+    bad(
+        "estimator_initial_position_std_whose_square_overflows",
+        ONBOARD,
+        &[("estimator.initial_std.position", Some("1e160"))],
+        "estimator.initial_std.position: 1000000000",
+    ),
+    bad(
+        "estimator_initial_rate_std_of_1e300",
+        ONBOARD,
+        &[("estimator.joints.initial_rate_std", Some("1e300"))],
+        "estimator.joints.initial_rate_std: 1000000000",
+    ),
+    bad(
+        "estimator_valid_attitude_std_above_its_bound",
+        ONBOARD,
+        &[("estimator.valid_attitude_std", Some("2.0"))],
+        "estimator.valid_attitude_std: 2 must be finite and > 0, at most 1 rad",
+    ),
+    bad(
+        "mocap_position_std_whose_square_overflows",
+        ONBOARD,
+        &[("sensors.mocap.position_std", Some("1e160"))],
+        "sensors.mocap.position_std: 1000000000",
+    ),
+    bad(
+        "imu_gyro_noise_density_above_its_bound",
+        ONBOARD,
+        &[("sensors.imu.gyro_noise_density", Some("1.0"))],
+        "sensors.imu.gyro_noise_density: 1 must be finite and >= 0, at most 0.1 rad/s/sqrt(Hz)",
+    ),
+    bad(
+        "imu_scale_error_above_its_bound",
+        ONBOARD,
+        &[("sensors.imu.accel_scale_error", Some("1e300"))],
+        "sensors.imu.accel_scale_error: 1000000000",
+    ),
+    bad(
+        "encoder_resolution_above_its_bound",
+        ONBOARD,
+        &[("sensors.encoders.resolution", Some("1.0"))],
+        "sensors.encoders.resolution: 1 rad must be finite and >= 0, at most 0.1 rad",
+    ),
+    bad(
+        "force_sensor_noise_above_its_bound",
+        PUSH,
+        &[("force_sensor.noise_std", Some("1e300"))],
+        "force_sensor.noise_std: 1000000000",
+    ),
+    bad(
+        "noise_std_above_its_bound",
+        HOVER,
+        &[("noise.std", Some("2.0"))],
+        "noise.std: 2 must be finite and >= 0, at most 1",
+    ),
+    bad(
+        "noise_mean_above_its_bound",
+        HOVER,
+        &[("noise.mean", Some("-1e300"))],
+        "noise.mean: -1000000000",
+    ),
+    bad(
+        "wind_mean_speed_above_its_bound",
+        HOVER,
+        &[("wind.mean_speed", Some("1e6"))],
+        "wind.mean_speed: 1000000 m/s must be finite and >= 0, at most 35 m/s",
+    ),
+    bad(
+        "wind_gust_std_above_its_bound",
+        HOVER,
+        &[("wind.gust_std", Some("40.0"))],
+        "wind.gust_std: 40 m/s must be finite and >= 0, at most 35 m/s",
+    ),
+    // [randomize]: both ends through the key's own rule, against the robot where it has one.
+    bad(
+        "randomize_payload_mass_over_the_thrust_margin",
+        PICK,
+        &[("randomize.payload.mass", Some("[2.0, 5.0]"))],
+        "randomize.payload.mass: (2, 5) is out of range: at its low end, payload.mass: 2 kg with the",
+    ),
+    bad(
+        "randomize_payload_mass_high_end_over_the_thrust_margin",
+        PICK,
+        &[("randomize.payload.mass", Some("[0.1, 0.9]"))],
+        "randomize.payload.mass: (0.1, 0.9) is out of range: at its high end, payload.mass: 0.9 kg",
+    ),
+    bad(
+        "randomize_payload_size_wider_than_the_fingers",
+        PICK,
+        &[("randomize.payload.size", Some("[0.04, 0.1]"))],
+        "randomize.payload.size: (0.04, 0.1) is out of range: at its high end, payload.size: a 0.1 m cube does not fit the gripper",
+    ),
+    bad(
+        "randomize_payload_size_through_the_fingers",
+        PICK,
+        &[("randomize.payload.size", Some("[0.01, 0.04]"))],
+        "randomize.payload.size: (0.01, 0.04) is out of range: at its low end, payload.size: a 0.01 m cube slips through the gripper",
+    ),
+    bad(
+        "randomize_start_four_metres_below_ground",
+        HOVER,
+        &[("randomize.start.position", Some("[-4.0, 0.0]"))],
+        "randomize.start.position: (-4, 0) is out of range: at its low end,",
+    ),
+    bad(
+        "randomize_mass_scale_of_1e300",
+        HOVER,
+        &[("randomize.robot.mass_scale", Some("[1.0, 1e300]"))],
+        "randomize.robot.mass_scale: (1, 1000000000",
+    ),
+    bad(
+        "randomize_thrust_scale_of_1e-300",
+        HOVER,
+        &[("randomize.rotors.thrust_scale", Some("[1e-300, 1.0]"))],
+        "is out of range [0.5, 2] (a factor on each rotor's thrust coefficient, in [0.5, 2])",
+    ),
+    bad(
+        "randomize_wind_mean_speed_of_a_million",
+        HOVER,
+        &[("randomize.wind.mean_speed", Some("[1e6, 1e6]"))],
+        "randomize.wind.mean_speed: (1000000, 1000000) is out of range: at its low end, wind.mean_speed: 1000000 m/s must be finite and >= 0, at most 35 m/s",
+    ),
+    bad(
+        "randomize_motor_time_constant_high_end",
+        ONBOARD,
+        &[("randomize.motor_time_constant", Some("[0.02, 1.5]"))],
+        "randomize.motor_time_constant: (0.02, 1.5) is out of range: at its high end, motor_time_constant: 1.5 s must be finite and in 0..=1 s",
+    ),
+    bad(
+        "randomize_noise_std_high_end",
+        HOVER,
+        &[("randomize.noise.std", Some("[0.0, 5.0]"))],
+        "randomize.noise.std: (0, 5) is out of range: at its high end, noise.std: 5 must be",
+    ),
+    bad(
+        "randomize_start_yaw_beyond_pi",
+        HOVER,
+        &[("randomize.start.yaw", Some("[0.0, 1e300]"))],
+        "randomize.start.yaw: (0, 1000000000",
+    ),
+    // --vary: every value through every check of a run before anything is written
+    // (`a_bad_vary_value_leaves_no_output_folder` below checks the folder too).
+    arg(
+        "sweep_vary_latency_longer_than_the_duration",
+        &[
+            "sweep",
+            "scenes/onboard.toml",
+            "--seeds",
+            "1",
+            "--duration",
+            "0.05",
+            "--vary",
+            "sensors.mocap.latency=0.01,0.1",
+            "--out",
+            "{out}",
+        ],
+        "--vary sensors.mocap.latency=0.1: ",
+    ),
+    arg(
+        "sweep_vary_payload_over_the_thrust_margin",
+        &[
+            "sweep",
+            "scenes/pick_and_place_calm.toml",
+            "--seeds",
+            "1",
+            "--vary",
+            "payload.mass=0.1,2",
+            "--out",
+            "{out}",
+        ],
+        "--vary payload.mass=2: ",
+    ),
+    arg(
+        "sweep_vary_key_given_twice",
+        &[
+            "sweep",
+            "scenes/hover.toml",
+            "--vary",
+            "wind.mean_speed=1,2",
+            "--vary",
+            "wind.mean_speed=3",
+            "--out",
+            "{out}",
+        ],
+        "--vary wind.mean_speed: is varied twice: give all its values in one --vary",
+    ),
+    arg(
+        "study_vary_key_given_twice",
+        &[
+            "study",
+            "scenes/hover.toml",
+            "--seeds",
+            "2",
+            "--vary",
+            "noise.std=0.001",
+            "--vary",
+            "noise.std=0.002,0.003",
+            "--out",
+            "{out}",
+        ],
+        "--vary noise.std: is varied twice",
+    ),
+    arg(
+        "tune_vary_key_given_twice",
+        &[
+            "tune",
+            "scenes/hover.toml",
+            "--controller",
+            "dob-pd",
+            "--vary",
+            "noise.std=0.001",
+            "--vary",
+            "noise.std=0.002",
+            "--out",
+            "{out}",
+        ],
+        "--vary noise.std: is varied twice",
+    ),
+    arg(
+        "vary_grid_of_one_value_with_two_ends",
+        &[
+            "sweep",
+            "scenes/hover.toml",
+            "--vary",
+            "wind.mean_speed=1:2:1",
+            "--out",
+            "{out}",
+        ],
+        "--vary wind.mean_speed=1:2:1: a grid of one value needs A = B (1 != 2)",
+    ),
+    // Fixed-size arrays of the contact task: too many values refused, not dropped.
+    bad(
+        "force_hold_three_values",
+        PUSH,
+        &[("force.hold", Some("[7.5, 10.0, 12.0]"))],
+        "invalid length 3, expected an array of length 2",
+    ),
+    bad(
+        "force_normal_four_values",
+        PUSH,
+        &[("force.normal", Some("[0.0, 0.0, -1.0, 0.0]"))],
+        "invalid length 4, expected an array of length 3",
+    ),
 ];
 
 /// `uam run` of the hover scene with the edited robot `{robot}`.
@@ -2029,4 +2277,87 @@ fn every_bad_input_is_refused_with_its_exit_code_and_message() {
         CASES.len(),
         failures.join("\n")
     );
+}
+
+/// Issue 33, class 4: a `--vary` value that a run would refuse (a latency longer than
+/// `--duration`, a payload over the thrust margin, a start the robot checks refuse) is
+/// refused before the output folder is created: exit 2, the error naming the key and value
+/// and the scene given, and no folder afterwards. For `sweep`, `study` and `tune` alike.
+#[test]
+fn a_bad_vary_value_leaves_no_output_folder() {
+    let base = tmp("bad-vary-no-folder");
+    let cases: [(&str, &[&str], &str); 4] = [
+        (
+            "sweep_latency",
+            &[
+                "sweep",
+                "scenes/onboard.toml",
+                "--seeds",
+                "1",
+                "--duration",
+                "0.05",
+                "--vary",
+                "sensors.mocap.latency=0.01,0.1",
+            ],
+            "--vary sensors.mocap.latency=0.1: scenes/onboard.toml:",
+        ),
+        (
+            "sweep_payload",
+            &[
+                "sweep",
+                "scenes/pick_and_place_calm.toml",
+                "--seeds",
+                "1",
+                "--vary",
+                "payload.mass=2",
+            ],
+            "--vary payload.mass=2: scenes/pick_and_place_calm.toml:",
+        ),
+        (
+            "study_payload",
+            &[
+                "study",
+                "scenes/pick_and_place_calm.toml",
+                "--seeds",
+                "2",
+                "--vary",
+                "payload.mass=0.1,2",
+            ],
+            "--vary payload.mass=2: ",
+        ),
+        (
+            "tune_latency",
+            &[
+                "tune",
+                "scenes/onboard.toml",
+                "--controller",
+                "dob-pd",
+                "--duration",
+                "0.05",
+                "--vary",
+                "sensors.mocap.latency=0.1",
+            ],
+            "--vary sensors.mocap.latency=0.1: ",
+        ),
+    ];
+    let mut failures = Vec::new();
+    for (name, args, says) in cases {
+        let dir = base.join(name);
+        std::fs::create_dir_all(&dir).unwrap();
+        let out = dir.join("out");
+        let mut a: Vec<String> = args.iter().map(|s| s.to_string()).collect();
+        a.extend(["--out".to_string(), out.to_str().unwrap().to_string()]);
+        match run(&a, &dir) {
+            Ok((code, stderr)) => {
+                if code != Some(2) || !stderr.contains(says) || stderr.contains("scenes/v") {
+                    failures.push(format!("{name}: exit {code:?}, stderr: {}", stderr.trim()));
+                }
+                if out.exists() {
+                    failures.push(format!("{name}: {} was created", out.display()));
+                }
+            }
+            Err(e) => failures.push(format!("{name}: {e}")),
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

@@ -307,9 +307,6 @@ impl Randomization {
                     spec.min, spec.max
                 )));
             }
-            if let Some(why) = scene_lacks(spec.key, scene) {
-                return Err(RangeError::Scene { key: name, why });
-            }
             // Both ends through the scene value's own check (every draw lies between them).
             for (end, v) in [("low", lo), ("high", hi)] {
                 check_end(spec, scene, v).map_err(|e| {
@@ -317,6 +314,9 @@ impl Randomization {
                         "({lo}, {hi}) is out of range: at its {end} end, {e}"
                     ))
                 })?;
+            }
+            if let Some(why) = scene_lacks(spec.key, scene) {
+                return Err(RangeError::Scene { key: name, why });
             }
             given.retain(|g| g.0 != i);
             given.push((i, lo, hi));
@@ -509,7 +509,7 @@ fn set_scene(key: Key, s: &mut Scene, v: f64) {
 
 /// One end `v` of a range of `spec`'s key through the check of the scene value it sets (the
 /// one the scene file's own value passes: [`uam_sim::config::PayloadConfig::validate`],
-/// [`Scene::validate_motor_time_constant`], [`uam_model::wind::WindConfig::validate`],
+/// [`Scene::check_motor_time_constant`], [`uam_model::wind::WindConfig::validate`],
 /// [`uam_model::sensors::NoiseConfig::validate`]); keys without a scene value pass (their
 /// domain is in [`SPECS`], the start's checks need the robot: [`Randomization::check_against_robot`]).
 fn check_end(spec: &Spec, scene: &Scene, v: f64) -> Result<(), FieldError> {
@@ -521,7 +521,8 @@ fn check_end(spec: &Spec, scene: &Scene, v: f64) -> Result<(), FieldError> {
             Some(p) => Ok(p.validate(s.stands.len())?),
             None => Ok(()),
         },
-        Key::MotorTimeConstant => s.validate_motor_time_constant(),
+        // Its value's range; whether the scene takes the key at all is `scene_lacks`'s.
+        Key::MotorTimeConstant => Scene::check_motor_time_constant(v),
         Key::WindMeanSpeed | Key::WindGustStd | Key::WindDirection => match &s.wind {
             Some(w) => Ok(w.validate()?),
             None => Ok(()),
@@ -715,10 +716,18 @@ euler_zyx = [0.0, 1.2, 0.0]
             )
         );
         let e = Randomization::new([("wind.gust_std", vec![-1.0, 0.0])], &s).unwrap_err();
-        assert!(e.problem().contains("at its low end, wind.gust_std: -1 m/s"), "{e}");
+        assert!(
+            e.problem()
+                .contains("at its low end, wind.gust_std: -1 m/s"),
+            "{e}"
+        );
         assert!(Randomization::new([("wind.mean_speed", vec![0.0, 35.0])], &s).is_ok());
         let e = Randomization::new([("noise.std", vec![0.0, 2.0])], &s).unwrap_err();
-        assert!(e.problem().contains("at its high end, noise.std: 2 must be"), "{e}");
+        assert!(
+            e.problem()
+                .contains("at its high end, noise.std: 2 must be"),
+            "{e}"
+        );
         for (key, range) in [
             ("robot.mass_scale", [1e-300, 1.0]),
             ("robot.mass_scale", [1.0, 1e300]),

@@ -51,18 +51,14 @@ impl Scene {
         Ok(())
     }
 
-    /// `motor_time_constant`'s rule: finite, in `0..=MAX_MOTOR_TIME_CONSTANT` s, and only with
-    /// `actuators = "dynamic"` (the scene's value and each end of a `[randomize]` range).
+    /// `motor_time_constant`'s rule: its value's range ([`Scene::check_motor_time_constant`],
+    /// which each end of a `[randomize]` range goes through too), and only with
+    /// `actuators = "dynamic"`.
     pub fn validate_motor_time_constant(&self) -> Result<(), FieldError> {
         let Some(tau) = self.motor_time_constant else {
             return Ok(());
         };
-        if !(tau.is_finite() && (0.0..=MAX_MOTOR_TIME_CONSTANT).contains(&tau)) {
-            return Err(FieldError::new(
-                "motor_time_constant",
-                format!("{tau} s must be finite and in 0..={MAX_MOTOR_TIME_CONSTANT} s"),
-            ));
-        }
+        Self::check_motor_time_constant(tau)?;
         if !self.actuators.is_dynamic() {
             return Err(FieldError::new(
                 "motor_time_constant",
@@ -70,6 +66,19 @@ impl Scene {
             ));
         }
         Ok(())
+    }
+
+    /// A `motor_time_constant` value's range: finite, in `0..=MAX_MOTOR_TIME_CONSTANT` s (the
+    /// scene's value and each end of a `[randomize]` range).
+    pub fn check_motor_time_constant(tau: f64) -> Result<(), FieldError> {
+        if tau.is_finite() && (0.0..=MAX_MOTOR_TIME_CONSTANT).contains(&tau) {
+            Ok(())
+        } else {
+            Err(FieldError::new(
+                "motor_time_constant",
+                format!("{tau} s must be finite and in 0..={MAX_MOTOR_TIME_CONSTANT} s"),
+            ))
+        }
     }
 
     /// Semantic checks that need no robot (ranges in docs/scenes.md); the error names the
