@@ -55,7 +55,8 @@ fn detached<T: Send>(
 }
 
 /// A driver's end as Python sees it: the report's text, or the `KeyboardInterrupt` (with no
-/// report: the folder keeps what was done and the same call resumes), or a `ValueError`.
+/// report: the folder keeps what was done and the same call resumes), or a `ValueError` (an
+/// `OSError` for an output that failed after the work started).
 fn ended(
     result: Result<String, DriverError>,
     raised: Option<PyErr>,
@@ -65,6 +66,9 @@ fn ended(
         (Err(DriverError::Interrupted(_)), Some(e)) => Ok((None, Some(e))),
         (Err(DriverError::Interrupted(m)), None) => Err(value_error(anyhow::anyhow!(m))),
         (Err(DriverError::Usage(e)), _) => Err(value_error(e)),
+        (Err(DriverError::Output(e)), _) => Err(pyo3::exceptions::PyOSError::new_err(format!(
+            "output failed: {e:#}"
+        ))),
     }
 }
 

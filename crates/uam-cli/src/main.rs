@@ -104,7 +104,11 @@ pub(crate) enum Failure {
 
 impl From<anyhow::Error> for Failure {
     fn from(e: anyhow::Error) -> Self {
-        Failure::Usage(e)
+        if uam_run::output::is_output_failure(&e) {
+            Failure::Output(format!("{e:#}"))
+        } else {
+            Failure::Usage(e)
+        }
     }
 }
 
@@ -112,6 +116,7 @@ impl From<uam_study::driver::DriverError> for Failure {
     fn from(e: uam_study::driver::DriverError) -> Self {
         match e {
             uam_study::driver::DriverError::Usage(e) => Failure::Usage(e),
+            uam_study::driver::DriverError::Output(e) => Failure::Output(format!("{e:#}")),
             uam_study::driver::DriverError::Interrupted(m) => Failure::Interrupted(m),
         }
     }

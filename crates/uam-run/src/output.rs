@@ -279,6 +279,72 @@ pub fn check_distinct<P: AsRef<Path>, Q: AsRef<Path>>(
     Ok(())
 }
 
+/// An output that failed after the work started (a full disk, a folder made read-only), as
+/// opposed to bad input refused before it: the wrapped error, marked so that the CLI exits 4
+/// (and Python raises `OSError`) whatever context is added above it. [`output_failed`] marks an
+/// error, [`is_output_failure`] finds the mark; the message is the wrapped error's.
+#[derive(Debug)]
+pub struct OutputFailed(anyhow::Error);
+
+impl std::fmt::Display for OutputFailed {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{:#}", self.0)
+    }
+}
+
+impl std::error::Error for OutputFailed {}
+
+/// Marks `e` as an output that failed after the work started ([`OutputFailed`]).
+pub fn output_failed(e: anyhow::Error) -> anyhow::Error {
+    if is_output_failure(&e) {
+        e
+    } else {
+        anyhow::Error::new(OutputFailed(e))
+    }
+}
+
+/// Whether `e` (or an error under its context) was marked by [`output_failed`].
+pub fn is_output_failure(e: &anyhow::Error) -> bool {
+    e.downcast_ref::<OutputFailed>().is_some()
+}
+
+/// Removes the temporary files ([`temporary_name`]: `.NAME.PID.tmp`, and the renderer's
+/// `.NAME.PID.tmp.mp4`) that writers left in `dir` when they died; returns how many. Call it
+/// only while holding the folder's lock ([`lock_folder`]): then no live writer owns one.
+/// Links and folders of such a name are left alone.
+pub fn remove_stale_temporaries(dir: &Path) -> anyhow::Result<usize> {
+    let entries = match std::fs::read_dir(dir) {
+        Ok(e) => e,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(0),
+        Err(e) => return Err(anyhow::anyhow!("cannot read {}: {e}", dir.display())),
+    };
+    let mut removed = 0;
+    for entry in entries {
+        let entry = entry.with_context(|| format!("cannot read {}", dir.display()))?;
+        let name = entry.file_name().to_string_lossy().to_string();
+        let Some(stem) = name.strip_prefix('.').and_then(|n| {
+            n.strip_suffix(".tmp")
+                .or_else(|| n.strip_suffix(".tmp.mp4"))
+        }) else {
+            continue;
+        };
+        let Some((_, pid)) = stem.rsplit_once('.') else {
+            continue;
+        };
+        if pid.is_empty() || !pid.bytes().all(|b| b.is_ascii_digit()) {
+            continue;
+        }
+        let path = entry.path();
+        if std::fs::symlink_metadata(&path).is_ok_and(|m| m.is_file()) {
+            std::fs::remove_file(&path).with_context(|| {
+                format!("cannot remove {} left by a dead writer", path.display())
+            })?;
+            removed += 1;
+        }
+    }
+    Ok(removed)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -299,6 +365,38 @@ mod tests {
         drop(g);
         assert!(!tmp.exists());
         assert_eq!(std::fs::read_to_string(&path).unwrap(), "a,b\n");
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn an_output_failure_is_found_under_added_context_and_only_temporaries_are_removed() {
+        let e = output_failed(anyhow::anyhow!("cannot write x: No space left on device"));
+        let e = e.context("sweep");
+        assert!(is_output_failure(&e));
+        assert_eq!(
+            format!("{e:#}"),
+            "sweep: cannot write x: No space left on device"
+        );
+        assert!(!is_output_failure(&anyhow::anyhow!("bad input")));
+        let dir = std::env::temp_dir().join(format!("uam-stale-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        for n in [
+            ".a.csv.123.tmp",
+            ".b.mp4.9.tmp.mp4",
+            "keep.csv",
+            ".c.tmp",
+            ".d.x.tmp",
+        ] {
+            std::fs::write(dir.join(n), "x").unwrap();
+        }
+        std::fs::create_dir_all(dir.join(".e.csv.7.tmp")).unwrap();
+        assert_eq!(remove_stale_temporaries(&dir).unwrap(), 2);
+        let mut left: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+            .collect();
+        left.sort();
+        assert_eq!(left, [".c.tmp", ".d.x.tmp", ".e.csv.7.tmp", "keep.csv"]);
         std::fs::remove_dir_all(&dir).ok();
     }
 }

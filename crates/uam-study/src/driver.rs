@@ -1,5 +1,6 @@
 //! What the drivers of many runs (`study_driver`, `tune_driver`, the CLI's `uam sweep`) share:
-//! how they fail ([`DriverError`]: bad input, or stopped by a signal), what they tell their
+//! how they fail ([`DriverError`]: bad input, an output that failed after the work started, or
+//! stopped by a signal), what they tell their
 //! caller while they run ([`Progress`]: the CLI prints it, Python stays quiet), and a sweep run
 //! with its progress ([`run_sweep`]).
 
@@ -11,8 +12,11 @@ use crate::sweep_exec::{RunEnd, SweepEnd, SweepRequest, SweepSetup};
 /// How a driver failed.
 #[derive(Debug)]
 pub enum DriverError {
-    /// Bad input, or an output that could not be written (the CLI's exit 2).
+    /// Bad input, refused before the work started (the CLI's exit 2).
     Usage(anyhow::Error),
+    /// An output that failed after the work started (a full disk; the CLI's exit 4), marked
+    /// by [`uam_run::output::output_failed`]; what could be written is, whole rows only.
+    Output(anyhow::Error),
     /// Stopped by a signal after writing what it had (the CLI's exit 130); the message says
     /// what is kept and how to resume.
     Interrupted(String),
@@ -20,14 +24,18 @@ pub enum DriverError {
 
 impl From<anyhow::Error> for DriverError {
     fn from(e: anyhow::Error) -> Self {
-        DriverError::Usage(e)
+        if uam_run::output::is_output_failure(&e) {
+            DriverError::Output(e)
+        } else {
+            DriverError::Usage(e)
+        }
     }
 }
 
 impl std::fmt::Display for DriverError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            DriverError::Usage(e) => write!(f, "{e:#}"),
+            DriverError::Usage(e) | DriverError::Output(e) => write!(f, "{e:#}"),
             DriverError::Interrupted(m) => write!(f, "{m}"),
         }
     }
