@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 use serde_json::{Value, json};
 use uam_control::fuzzy;
-use uam_run::output::AtomicFile;
+use uam_run::output::{AtomicFile, output_failed};
 
 use crate::Failure;
 use crate::args::finite;
@@ -72,15 +72,18 @@ pub(crate) fn surface(a: &SurfaceArgs) -> Result<Value, Failure> {
         z.push(axis.iter().map(|&de| fuzzy::evaluate(e, de)).collect());
     }
     let context = || format!("--out {}", a.out.display());
-    // Dropped on any early return: the temporary file is removed.
+    // Dropped on any early return: the temporary file is removed. A file that cannot be
+    // created is a bad --out (exit 2); a write that fails after it is an output failure (a
+    // full disk: exit 4).
     let mut w = AtomicFile::create(&a.out).with_context(context)?;
-    writeln!(w, "e,de,u").with_context(context)?;
+    let failed = |e: std::io::Error| output_failed(anyhow::Error::from(e).context(context()));
+    writeln!(w, "e,de,u").map_err(failed)?;
     for (i, e) in axis.iter().enumerate() {
         if signals::received().is_some() {
             return Err(interrupted(i));
         }
         for (j, de) in axis.iter().enumerate() {
-            writeln!(w, "{e},{de},{}", z[i][j]).with_context(context)?;
+            writeln!(w, "{e},{de},{}", z[i][j]).map_err(failed)?;
         }
     }
     if let Some(png) = &a.png {
@@ -92,7 +95,8 @@ pub(crate) fn surface(a: &SurfaceArgs) -> Result<Value, Failure> {
             &axis,
             &z,
         )
-        .with_context(|| format!("--png {}", png.display()))?;
+        .with_context(|| format!("--png {}", png.display()))
+        .map_err(output_failed)?;
     }
     if signals::received().is_some() {
         if let Some(png) = &a.png {
@@ -100,6 +104,6 @@ pub(crate) fn surface(a: &SurfaceArgs) -> Result<Value, Failure> {
         }
         return Err(interrupted(n));
     }
-    w.commit().with_context(context)?;
+    w.commit().with_context(context).map_err(output_failed)?;
     Ok(json!({"n": n, "csv": a.out, "png": a.png}))
 }

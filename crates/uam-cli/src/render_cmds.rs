@@ -353,9 +353,10 @@ pub(crate) fn render(a: &RenderArgs) -> Result<Value, Failure> {
         (Ok(stats), Target::Mp4 { tmp, out }) => {
             if let Err(e) = std::fs::rename(tmp, out) {
                 target.discard();
-                return Err(Failure::Usage(
-                    anyhow::Error::from(e).context(format!("cannot write {}", out.display())),
-                ));
+                return Err(Failure::Output(format!(
+                    "cannot write {}: {e}",
+                    out.display()
+                )));
             }
             uam_render::RenderStats {
                 output: out.clone(),
@@ -371,6 +372,15 @@ pub(crate) fn render(a: &RenderArgs) -> Result<Value, Failure> {
                 target.left(frames)
             )));
         }
+        // Writing the video or a frame failed after the rendering started (a full disk):
+        // exit 4, the frames written before kept whole (each PNG appears complete).
+        (
+            Err(e @ (RenderError::Io { .. } | RenderError::Mux { .. } | RenderError::Png { .. })),
+            _,
+        ) => {
+            target.discard();
+            return Err(Failure::Output(format!("render: {e}{}", source_text(&e))));
+        }
         (Err(e), _) => {
             target.discard();
             return Err(Failure::Usage(anyhow::Error::from(e).context("render")));
@@ -385,4 +395,15 @@ pub(crate) fn render(a: &RenderArgs) -> Result<Value, Failure> {
         "adapter": stats.adapter,
         "warnings": stats.warnings,
     }))
+}
+
+/// `: ` and the error's sources, each after the last (what `{:#}` of an `anyhow::Error` shows).
+fn source_text(e: &dyn std::error::Error) -> String {
+    let mut s = String::new();
+    let mut at = e.source();
+    while let Some(c) = at {
+        s.push_str(&format!(": {c}"));
+        at = c.source();
+    }
+    s
 }

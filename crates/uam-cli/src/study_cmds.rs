@@ -8,6 +8,7 @@ use anyhow::anyhow;
 use serde_json::{Value, json};
 use uam_control::ControllerKind;
 use uam_run::gains::LoadedGains;
+use uam_run::output::output_failed;
 use uam_run::scene::EngineKind;
 use uam_study::driver::{check_interrupted, run_sweep};
 use uam_study::merge::merge;
@@ -269,7 +270,7 @@ pub(crate) fn sweep(a: &SweepArgs) -> Result<Value, Failure> {
     )?;
     check_interrupted(&end, &b.out)?;
     let plot = if a.shard.is_none() {
-        robustness_plot(&b.out, &setup, &setup.store.rows())?
+        robustness_plot(&b.out, &setup, &setup.store.rows()).map_err(output_failed)?
     } else {
         None
     };
@@ -286,7 +287,7 @@ pub(crate) fn sweep_merge(a: &MergeArgs) -> Result<Value, Failure> {
     let plot = if spec.vary.len() == 1 {
         let v = &spec.vary[0];
         let path = a.out.join(format!("{}.png", v.key));
-        robustness(&path, &v.key, &v.values, &m.rows)?;
+        robustness(&path, &v.key, &v.values, &m.rows).map_err(output_failed)?;
         Some(path)
     } else {
         None

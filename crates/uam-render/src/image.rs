@@ -52,7 +52,8 @@ pub fn write_png(
     };
     let result = (|| -> Result<(), RenderError> {
         let file = File::create(&tmp).map_err(io_err)?;
-        let mut encoder = png::Encoder::new(BufWriter::new(file), width, height);
+        let mut buffered = BufWriter::new(file);
+        let mut encoder = png::Encoder::new(&mut buffered, width, height);
         encoder.set_color(png::ColorType::Rgba);
         encoder.set_depth(png::BitDepth::Eight);
         encoder.set_compression(png::Compression::Fast);
@@ -60,6 +61,8 @@ pub fn write_png(
         let mut writer = encoder.write_header().map_err(png_err)?;
         writer.write_image_data(rgba).map_err(png_err)?;
         writer.finish().map_err(png_err)?;
+        // The buffer's last bytes flushed with their error seen (a full disk), not dropped.
+        buffered.into_inner().map_err(|e| io_err(e.into_error()))?;
         std::fs::rename(&tmp, path).map_err(io_err)
     })();
     if result.is_err() {

@@ -10,7 +10,7 @@ use anyhow::anyhow;
 use uam_control::ControllerKind;
 use uam_run::gains::LoadedGains;
 use uam_run::limits;
-use uam_run::output::write_atomic;
+use uam_run::output::{output_failed, write_atomic};
 use uam_run::scene::EngineKind;
 
 use crate::batch::StopCheck;
@@ -146,12 +146,13 @@ pub fn run_study(
             conditions_until(&rows, &keys, &variants, lineup, &options, stop).map_err(stopped)?;
         report.vary = Some(setup.manifest.spec.vary.clone());
         report.conditions = Some(cs);
-        let plots = write_conditions(&req.out, &report, &title)?;
+        // Every write from here on comes after the work: a failure is an output failure.
+        let plots = write_conditions(&req.out, &report, &title).map_err(output_failed)?;
         return Ok(StudyOutcome { report, plots });
     }
     let s = study_until(&rows, lineup, &options, stop).map_err(stopped)?;
     report.study = Some(s);
-    write_study(&req.out, &report, &title, &rows)?;
+    write_study(&req.out, &report, &title, &rows).map_err(output_failed)?;
     Ok(StudyOutcome {
         report,
         plots: Vec::new(),

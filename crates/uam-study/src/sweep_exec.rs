@@ -29,7 +29,7 @@ use crate::sweep_error::SweepError;
 use crate::vary::{SceneText, Vary};
 use uam_run::gains::LoadedGains;
 use uam_run::limits;
-use uam_run::output::write_atomic;
+use uam_run::output::{output_failed, remove_stale_temporaries, write_atomic};
 use uam_run::scene::{EngineKind, Scene};
 use uam_run::simulate::{Overrides, Prepared, prepare, scene_hash};
 use uam_run::summary::{RunSummary, SUMMARY_FILE};
@@ -73,36 +73,76 @@ struct Job {
 pub struct Store {
     dir: PathBuf,
     keys: Vec<String>,
+    seal: String,
     rows: Mutex<BTreeMap<String, RunRow>>,
 }
 
+/// Reads the row file of `run` in `dir`'s `rows/` if there is one: sealed under `seal` (the
+/// sweep's) and consistent with the plan (the run's id, seed, controller and varied values), or
+/// an error naming the file and line.
+pub fn read_planned_row(
+    dir: &Path,
+    keys: &[String],
+    seal: &str,
+    run: &PlannedRun,
+) -> anyhow::Result<Option<RunRow>> {
+    let path = dir.join(ROWS_DIR).join(format!("{}.csv", run.run_id));
+    if std::fs::symlink_metadata(&path).is_err() {
+        return Ok(None);
+    }
+    let row = run_table::read_row_file(&path, keys, seal)?;
+    let same_values = row.values.len() == run.values.len()
+        && row
+            .values
+            .iter()
+            .zip(&run.values)
+            .all(|(a, b)| a.to_bits() == b.to_bits());
+    let differs = if row.run_id != run.run_id {
+        Some(format!("run id `{}`", row.run_id))
+    } else if row.seed != run.seed {
+        Some(format!("seed {}", row.seed))
+    } else if row.controller != run.controller {
+        Some(format!("controller {}", row.controller.name()))
+    } else if !same_values {
+        Some(format!("varied values {:?}", row.values))
+    } else {
+        None
+    };
+    if let Some(what) = differs {
+        return Err(SweepError::BadFile {
+            path: PathBuf::from(format!("{}:2", path.display())),
+            why: format!(
+                "{what} is not the plan's for run {} (seed {}, {}, values {:?}): remove the file and the same command runs that run again",
+                run.run_id,
+                run.seed,
+                run.controller.name(),
+                run.values
+            ),
+        }
+        .into());
+    }
+    Ok(Some(row))
+}
+
 impl Store {
-    /// Opens `dir`'s rows of the runs in `plan` (rows of other runs are ignored).
-    pub fn open(dir: &Path, keys: &[String], plan: &[PlannedRun]) -> anyhow::Result<Self> {
+    /// Opens `dir`'s rows of the runs in `plan` (rows of other runs are ignored), each checked
+    /// by [`read_planned_row`] under `seal`.
+    pub fn open(
+        dir: &Path,
+        keys: &[String],
+        seal: &str,
+        plan: &[PlannedRun],
+    ) -> anyhow::Result<Self> {
         let mut rows = BTreeMap::new();
-        let rows_dir = dir.join(ROWS_DIR);
         for r in plan {
-            let path = rows_dir.join(format!("{}.csv", r.run_id));
-            if !path.exists() {
-                continue;
-            }
-            let mut got = run_table::read_table(&path, keys)?;
-            match (got.pop(), got.is_empty()) {
-                (Some(row), true) if row.run_id == r.run_id => {
-                    rows.insert(row.run_id.clone(), row);
-                }
-                _ => {
-                    return Err(SweepError::BadFile {
-                        path,
-                        why: format!("expected the one row of run {}", r.run_id),
-                    }
-                    .into());
-                }
+            if let Some(row) = read_planned_row(dir, keys, seal, r)? {
+                rows.insert(row.run_id.clone(), row);
             }
         }
         Ok(Self {
             dir: dir.to_path_buf(),
             keys: keys.to_vec(),
+            seal: seal.to_string(),
             rows: Mutex::new(rows),
         })
     }
@@ -135,7 +175,7 @@ impl Store {
     /// by [`Store::rebuild`].
     pub fn record(&self, row: RunRow) -> anyhow::Result<()> {
         let mut rows = self.lock();
-        let text = run_table::table_text(&self.keys, [&row]);
+        let text = run_table::row_file_text(&self.keys, &self.seal, &row);
         write_atomic(
             &self.dir.join(ROWS_DIR).join(format!("{}.csv", row.run_id)),
             text.as_bytes(),
@@ -232,6 +272,23 @@ pub fn variant_text(
         t.set_number(k, *v)?;
     }
     Ok(t.text())
+}
+
+/// Removes the temporary files of dead writers from a sweep folder that this process holds
+/// the lock of: in the folder, `rows/`, `scenes/` and each `runs/<run_id>/`.
+pub fn remove_temporaries(dir: &Path) -> anyhow::Result<usize> {
+    let mut n = 0;
+    for d in [dir.to_path_buf(), dir.join(ROWS_DIR), dir.join(SCENES_DIR)] {
+        n += remove_stale_temporaries(&d)?;
+    }
+    if let Ok(runs) = std::fs::read_dir(dir.join(RUNS_DIR)) {
+        for e in runs.flatten() {
+            if e.file_type().is_ok_and(|t| t.is_dir()) {
+                n += remove_stale_temporaries(&e.path())?;
+            }
+        }
+    }
+    Ok(n)
 }
 
 impl SweepSetup {
@@ -339,6 +396,8 @@ impl SweepSetup {
             std::fs::create_dir_all(req.out.join(d))
                 .with_context(|| format!("cannot create {}", req.out.join(d).display()))?;
         }
+        // The folder is ours: a temporary file in it is a dead writer's.
+        remove_temporaries(&req.out)?;
         // Prepared scenes, one per variant and controller, each checked by one period.
         let mut prepared: Vec<Vec<Prepared>> = Vec::new();
         // Physics steps of the plan's runs of the variants and controllers prepared so far.
@@ -377,7 +436,7 @@ impl SweepSetup {
         }
         let plan = spec.plan();
         let slice = spec.slice(req.shard);
-        let store = Store::open(&req.out, &spec.keys(), &slice)?;
+        let store = Store::open(&req.out, &spec.keys(), &spec.seal(), &slice)?;
         let jobs = slice
             .iter()
             .filter(|r| !store.has(&r.run_id))
@@ -425,7 +484,8 @@ impl SweepSetup {
     /// Runs the pending runs on `pool`. `stop` is polled before each run and every control
     /// period; `on_end` hears of every run's end (from the pool's threads). Returns after the
     /// last run, or after the runs in flight stopped; `runs.csv` and `sweep.json` are rewritten
-    /// either way.
+    /// either way. A write that fails (a row, a kept summary, the table) stops the runs and is
+    /// the error returned, marked by [`output_failed`] (the CLI's exit 4).
     pub fn execute(
         &mut self,
         dir: &Path,
@@ -501,21 +561,24 @@ impl SweepSetup {
                                 write_atomic(&d.join(SUMMARY_FILE), text.as_bytes())
                             });
                         if let Err(e) = written {
-                            return fail(e);
+                            return fail(output_failed(e));
                         }
                     }
                     if let Err(e) = store.record(row).and_then(|_| refreshed()) {
-                        return fail(e);
+                        return fail(output_failed(e));
                     }
                     ran.fetch_add(1, Ordering::Relaxed);
                 }
                 on_end(&end);
             });
         });
-        store.rebuild()?;
+        // The table and the progress whatever happened; a failure here comes after any
+        // earlier one, which is the one reported.
         let rows = store.rows();
         self.manifest.progress.finished = rows.len();
-        self.manifest.write(dir)?;
+        if let Err(e) = store.rebuild().and_then(|_| self.manifest.write(dir)) {
+            fail(output_failed(e));
+        }
         if let Some(e) = failure.into_inner().unwrap_or_else(|e| e.into_inner()) {
             return Err(e);
         }
