@@ -1,6 +1,6 @@
 //! The studies layer: many runs of a scene, over the scene-and-run core (`uam-run`). Scene
 //! variants edited as TOML text (`vary`), a sweep's plan, ids and shards (`sweep`), its rows
-//! (`run_table`, `runs.csv`), running them on a rayon pool (`batch`, `sweep_exec`), merging
+//! (`run_table`, `runs.csv`, each durable row sealed by `row_digest`), running them on a rayon pool (`batch`, `sweep_exec`), merging
 //! shards (`merge`), the statistics (`stats`), the paired study (`study`) and the study at each
 //! operating condition (`conditions`), tuning (`tune`, `tune_search`) and their figures
 //! (`study_plots`, `tune_plots`), and the drivers of a study and a tuning as one call each
@@ -12,6 +12,7 @@ pub mod batch;
 pub mod conditions;
 pub mod driver;
 pub mod merge;
+pub mod row_digest;
 pub mod run_table;
 pub mod stats;
 pub mod study;

@@ -5,12 +5,13 @@
 //! Numbers are in shortest round-trip form (a row reads back bit-identical); an absent value
 //! (no payload, a non-finite RMS) is an empty cell; booleans are `true` / `false`.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, anyhow};
 use uam_control::ControllerKind;
 use uam_sim::run_types::StopKind;
 
+use crate::row_digest::{self, DIGEST_COLUMN};
 use crate::sweep_error::SweepError;
 use uam_run::metric::Kind;
 pub use uam_run::metric::Metric;
@@ -108,10 +109,13 @@ impl RunRow {
                 "" => Ok(None),
                 "true" => Ok(Some(1.0)),
                 "false" => Ok(Some(0.0)),
-                _ => s
-                    .parse::<f64>()
-                    .map(Some)
-                    .map_err(|_| anyhow!("{what}: `{s}` is not a number")),
+                // A non-finite value is written as an empty cell: one in a file was not
+                // written by a sweep.
+                _ => match s.parse::<f64>() {
+                    Ok(x) if x.is_finite() => Ok(Some(x)),
+                    Ok(_) => Err(anyhow!("{what}: `{s}` is not a finite number")),
+                    Err(_) => Err(anyhow!("{what}: `{s}` is not a number")),
+                },
             }
         };
         let controller = ControllerKind::parse(cells[2])
@@ -206,6 +210,61 @@ pub fn parse_table(text: &str, keys: &[String], path: &Path) -> anyhow::Result<V
         .collect()
 }
 
+/// A row file's text (`rows/<run_id>.csv`, the durable record of one run): the table's header
+/// with a last [`DIGEST_COLUMN`], and the row sealed under `seal` (the sweep's,
+/// [`crate::sweep::SweepSpec::seal`]).
+pub fn row_file_text(keys: &[String], seal: &str, row: &RunRow) -> String {
+    format!(
+        "{},{DIGEST_COLUMN}\n{}\n",
+        columns(keys).join(","),
+        row_digest::sealed(seal, &row.to_line())
+    )
+}
+
+/// Reads a row file written by [`row_file_text`] under `seal`: its header, one row, and the
+/// row's digest checked; an error names the file and line.
+pub fn read_row_file(path: &Path, keys: &[String], seal: &str) -> anyhow::Result<RunRow> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let bad = |line: usize, why: String| -> anyhow::Error {
+        SweepError::BadFile {
+            path: PathBuf::from(format!("{}:{line}", path.display())),
+            why,
+        }
+        .into()
+    };
+    let mut lines = text.lines();
+    let header = lines.next().unwrap_or_default();
+    let plain = columns(keys).join(",");
+    if header == plain {
+        return Err(bad(
+            1,
+            format!(
+                "a row without a {DIGEST_COLUMN} column, written by an earlier uam version: start the sweep afresh in another --out"
+            ),
+        ));
+    }
+    if header != format!("{plain},{DIGEST_COLUMN}") {
+        return Err(bad(
+            1,
+            format!(
+                "not a row file of this sweep (header `{header}`, expected `{plain},{DIGEST_COLUMN}`)"
+            ),
+        ));
+    }
+    let rows: Vec<&str> = lines.filter(|l| !l.is_empty()).collect();
+    let [line] = rows[..] else {
+        return Err(bad(2, format!("{} rows, expected one", rows.len())));
+    };
+    let cells = row_digest::open(seal, line).map_err(|why| {
+        bad(
+            2,
+            format!("{why}; remove the file and the same command runs that run again"),
+        )
+    })?;
+    RunRow::parse(cells, keys.len(), &format!("{}:2", path.display()))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -271,5 +330,42 @@ mod tests {
         assert!(c.contains(&"tool_rms_position".to_string()));
         assert!(c.contains(&"force_slip_mm".to_string()));
         assert_eq!(c.len(), 4 + 1 + 1 + 4 + 8 + 6 + 4 + 2 + 6 + 1);
+    }
+
+    #[test]
+    fn a_row_file_reads_back_and_an_edited_or_non_finite_row_is_refused_with_its_line() {
+        let keys = vec!["payload.mass".to_string()];
+        let r = row();
+        let dir = std::env::temp_dir().join(format!("uam-row-file-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("s3-dob-pd-v1.csv");
+        let text = row_file_text(&keys, "seal", &r);
+        std::fs::write(&path, &text).unwrap();
+        assert_eq!(read_row_file(&path, &keys, "seal").unwrap(), r);
+        let other = read_row_file(&path, &keys, "another sweep").unwrap_err();
+        assert!(other.to_string().contains(":2: its digest"), "{other}");
+        // An edited metric: the digest no longer matches.
+        let cells: Vec<&str> = text.lines().nth(1).unwrap().split(',').collect();
+        let mut edited = cells.clone();
+        edited[8] = "1000";
+        std::fs::write(
+            &path,
+            format!("{}\n{}\n", text.lines().next().unwrap(), edited.join(",")),
+        )
+        .unwrap();
+        let e = read_row_file(&path, &keys, "seal").unwrap_err().to_string();
+        assert!(e.contains("does not match"), "{e}");
+        // NaN, sealed as if the sweep had written it, is still refused.
+        let mut nan = cells[..cells.len() - 1].to_vec();
+        nan[8] = "NaN";
+        let line = row_digest::sealed("seal", &nan.join(","));
+        std::fs::write(&path, format!("{}\n{line}\n", text.lines().next().unwrap())).unwrap();
+        let e = read_row_file(&path, &keys, "seal").unwrap_err().to_string();
+        assert!(e.contains("not a finite number"), "{e}");
+        // A row of the previous format (no digest column).
+        std::fs::write(&path, table_text(&keys, [&r])).unwrap();
+        let e = read_row_file(&path, &keys, "seal").unwrap_err().to_string();
+        assert!(e.contains(":1: a row without a digest"), "{e}");
+        std::fs::remove_dir_all(&dir).ok();
     }
 }

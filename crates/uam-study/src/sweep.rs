@@ -22,8 +22,9 @@ pub const ROWS_DIR: &str = "rows";
 pub const SCENES_DIR: &str = "scenes";
 /// The folder of per-run summaries (`--keep-runs`).
 pub const RUNS_DIR: &str = "runs";
-/// The format tag of `sweep.json`.
-pub const FORMAT: &str = "uam-sweep/1";
+/// The format tag of `sweep.json`: 2 since each row file carries a digest
+/// ([`crate::row_digest`]); a folder of format 1 is refused (start it afresh).
+pub const FORMAT: &str = "uam-sweep/2";
 
 /// A half-open range of seeds `start..end`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -212,6 +213,12 @@ impl SweepSpec {
         runs
     }
 
+    /// The seal of this sweep's rows ([`crate::row_digest::seal`] of the spec): a row file
+    /// opens only under the seal of the sweep that wrote it.
+    pub fn seal(&self) -> String {
+        crate::row_digest::seal(self)
+    }
+
     /// The runs of `shard` (all without one).
     pub fn slice(&self, shard: Option<Shard>) -> Vec<PlannedRun> {
         self.plan()
@@ -276,7 +283,10 @@ impl Manifest {
         if m.format != FORMAT {
             return Err(SweepError::BadFile {
                 path,
-                why: format!("format `{}`, expected `{FORMAT}`", m.format),
+                why: format!(
+                    "format `{}`, expected `{FORMAT}` (a folder of an earlier uam version, whose rows carry no digest, cannot be resumed or merged: start the sweep afresh in another --out)",
+                    m.format
+                ),
             }
             .into());
         }
