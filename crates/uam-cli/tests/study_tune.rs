@@ -115,7 +115,7 @@ fn tuning_improves_the_objective_and_its_gains_are_accepted() {
         csv.lines()
             .next()
             .unwrap()
-            .ends_with(",kd.theta2,cost_s1000")
+            .ends_with(",kd.theta2,cost_s1000,digest")
     );
     assert!(d.join("convergence.png").is_file());
     let t: Value = read_json(&d.join("tune.json"));

@@ -199,12 +199,14 @@ fn a_tuning_over_one_condition_equals_the_plain_tuning() {
     // The scene's own wind speed.
     b.extend(["--vary", "wind.mean_speed=3"].map(String::from));
     ok_json(&run(&b));
+    // The rows without their digest, which seals each row to its own tuning (the two specs
+    // differ by their `--vary`).
     let rows = |d: &Path| -> Vec<String> {
         std::fs::read_to_string(d.join("tune.csv"))
             .unwrap()
             .lines()
             .skip(1)
-            .map(String::from)
+            .map(|l| l.rsplit_once(',').unwrap().0.to_string())
             .collect()
     };
     assert_eq!(rows(&one), rows(&plain));
@@ -220,7 +222,13 @@ fn a_tuning_over_one_condition_equals_the_plain_tuning() {
         Some(3.0)
     );
     let header = std::fs::read_to_string(one.join("tune.csv")).unwrap();
-    assert!(header.lines().next().unwrap().ends_with(",cost_s1000-v0"));
+    assert!(
+        header
+            .lines()
+            .next()
+            .unwrap()
+            .ends_with(",cost_s1000-v0,digest")
+    );
     assert!(one.join("scenes/train-v0.toml").is_file());
 }
 

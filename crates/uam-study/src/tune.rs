@@ -16,7 +16,7 @@
 //!   that the same command on the same folder resumes without evaluating anything twice
 //!   ([`EvalCache`], keyed by the gains' exact values).
 
-use std::collections::{HashMap, HashSet};
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
@@ -30,6 +30,7 @@ use uam_model::record::COORDINATES;
 use uam_sim::run_types::StopKind;
 
 use crate::batch::{StopCheck, run_quiet};
+use crate::row_digest::{self, DIGEST_COLUMN};
 use crate::sweep::SeedRange;
 use crate::tune_search::SearchOptions;
 use crate::vary::Vary;
@@ -349,17 +350,21 @@ pub struct StoredTrial {
     pub gains: Vec<f64>,
     /// The result.
     pub eval: Evaluation,
+    /// Its line in `tune.csv` (from 1, the header's).
+    pub line: usize,
 }
 
 /// The columns of `tune.csv`: `restart, eval, generation, cost, tracking, saturated, diverged,
 /// dropped`, each gain's value (`k_e.x` ... or `kp.x` ...), then the cost of each training run
-/// (`cost_<run>`, the run named `s<seed>` or `s<seed>-v<condition>`).
+/// (`cost_<run>`, the run named `s<seed>` or `s<seed>-v<condition>`), and last the row's
+/// `digest` ([`crate::row_digest`], under the tuning's seal [`TuneSpec::seal`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrialTable {
     /// The header's names.
     pub columns: Vec<String>,
     gains: usize,
     runs: usize,
+    seal: String,
 }
 
 const TRIAL_FIXED: [&str; 8] = [
@@ -374,15 +379,18 @@ const TRIAL_FIXED: [&str; 8] = [
 ];
 
 impl TrialTable {
-    /// The table of `space`'s gains over the training runs named `runs`.
-    pub fn new(space: &GainSpace, runs: &[String]) -> Self {
+    /// The table of `space`'s gains over the training runs named `runs`, its rows sealed by
+    /// `seal` (the tuning's, [`TuneSpec::seal`]).
+    pub fn new(space: &GainSpace, runs: &[String], seal: &str) -> Self {
         let mut columns: Vec<String> = TRIAL_FIXED.map(String::from).to_vec();
         columns.extend(space.names());
         columns.extend(runs.iter().map(|r| format!("cost_{r}")));
+        columns.push(DIGEST_COLUMN.to_string());
         Self {
             columns,
             gains: space.dim(),
             runs: runs.len(),
+            seal: seal.to_string(),
         }
     }
 
@@ -405,7 +413,7 @@ impl TrialTable {
         ];
         cells.extend(space.values(&t.x).iter().map(|v| format!("{v}")));
         cells.extend(t.eval.per_run.iter().map(|v| format!("{v}")));
-        cells.join(",")
+        row_digest::sealed(&self.seal, &cells.join(","))
     }
 
     /// The whole file: the header, then `trials` in order (restart, then evaluation).
@@ -423,8 +431,10 @@ impl TrialTable {
 
     /// Reads `path` back (none if it does not exist), with the length in bytes of its whole
     /// lines. A header other than this table's is refused, naming both; a last line cut short
-    /// (a crash while it was written) is not a row, and the length leaves it out; any other bad
-    /// cell is refused with its line.
+    /// (a crash while it was written) is not a row, and the length leaves it out; a row whose
+    /// digest does not match its cells (edited, or another tuning's), a number that is not
+    /// finite, a cost that is negative or not the mean of its runs' costs, a count above the
+    /// runs and a second row of the same evaluation are refused with their line.
     pub fn read(&self, path: &Path) -> anyhow::Result<(Vec<StoredTrial>, u64)> {
         let text = match std::fs::read_to_string(path) {
             Ok(t) => t,
@@ -440,6 +450,14 @@ impl TrialTable {
             return Ok((Vec::new(), 0)); // a header cut short: nothing was evaluated yet
         }
         let header = first.trim_end();
+        if header.split(',').next_back() != Some(DIGEST_COLUMN)
+            && header.starts_with("restart,eval,generation,cost,")
+        {
+            return Err(anyhow!(
+                "{}: rows without a {DIGEST_COLUMN} column, written by an earlier uam version: they cannot be checked; start the tuning afresh with another --out",
+                path.display()
+            ));
+        }
         if header != self.header() {
             return Err(anyhow!(
                 "{}: its columns are `{header}`, this tuning's are `{}`: a tuning of other gains or training runs; use another --out",
@@ -456,11 +474,17 @@ impl TrialTable {
                 break; // the last line, cut short: not a row
             }
             whole_len += raw.len() as u64;
-            let cells: Vec<&str> = raw.trim_end().split(',').collect();
             let bad = |why: String| anyhow!("{}:{line_no}: {why}", path.display());
-            if cells.len() != width {
-                return Err(bad(format!("{} cells, expected {width}", cells.len())));
+            let all: Vec<&str> = raw.trim_end().split(',').collect();
+            if all.len() != width {
+                return Err(bad(format!("{} cells, expected {width}", all.len())));
             }
+            let sealed = row_digest::open(&self.seal, raw.trim_end()).map_err(|why| {
+                bad(format!(
+                    "{why}; it cannot be trusted: remove the line, or start afresh with another --out"
+                ))
+            })?;
+            let cells: Vec<&str> = sealed.split(',').collect();
             let whole = |k: usize| -> anyhow::Result<usize> {
                 cells[k].parse().map_err(|_| {
                     bad(format!(
@@ -470,16 +494,20 @@ impl TrialTable {
                 })
             };
             let number = |k: usize| -> anyhow::Result<f64> {
-                cells[k].parse().map_err(|_| {
-                    bad(format!(
-                        "`{}` = `{}` is not a number",
-                        self.columns[k], cells[k]
-                    ))
-                })
+                cells[k]
+                    .parse()
+                    .ok()
+                    .filter(|x: &f64| x.is_finite())
+                    .ok_or_else(|| {
+                        bad(format!(
+                            "`{}` = `{}` is not a finite number",
+                            self.columns[k], cells[k]
+                        ))
+                    })
             };
             let g0 = TRIAL_FIXED.len();
             let r0 = g0 + self.gains;
-            out.push(StoredTrial {
+            let t = StoredTrial {
                 restart: whole(0)?,
                 index: whole(1)?,
                 generation: whole(2)?,
@@ -494,7 +522,37 @@ impl TrialTable {
                         .map(number)
                         .collect::<anyhow::Result<_>>()?,
                 },
-            });
+                line: line_no,
+            };
+            // What an evaluation is: costs of at least 0, their mean (summed in the same
+            // order, so to the bit), counts of the runs.
+            let e = &t.eval;
+            let mean = e.per_run.iter().sum::<f64>() / e.per_run.len().max(1) as f64;
+            if e.cost < 0.0 || e.per_run.iter().any(|c| *c < 0.0) || e.tracking < 0.0 {
+                return Err(bad("a negative cost: not written by a tuning".into()));
+            }
+            if e.cost.to_bits() != mean.to_bits() {
+                return Err(bad(format!(
+                    "cost {} is not the mean {mean} of its runs' costs",
+                    e.cost
+                )));
+            }
+            if e.diverged > self.runs || e.dropped > self.runs {
+                return Err(bad(format!(
+                    "more diverged or dropped runs than the {} training runs",
+                    self.runs
+                )));
+            }
+            if let Some(o) = out
+                .iter()
+                .find(|o: &&StoredTrial| (o.restart, o.index) == (t.restart, t.index))
+            {
+                return Err(bad(format!(
+                    "restart {} evaluation {} again (line {} has it)",
+                    t.restart, t.index, o.line
+                )));
+            }
+            out.push(t);
         }
         Ok((out, whole_len))
     }
@@ -505,20 +563,36 @@ impl TrialTable {
 pub struct Resumed {
     /// Every evaluation, by its gains.
     pub cache: EvalCache,
-    /// `(restart, eval)` of every row.
-    pub rows: HashSet<(usize, usize)>,
+    /// `(restart, eval)` of every row, with its gains' key and its line.
+    pub rows: HashMap<(usize, usize), (Vec<u64>, usize)>,
 }
 
 impl Resumed {
     /// From the rows of `tune.csv`.
     pub fn new(stored: Vec<StoredTrial>) -> Self {
         let r = Self::default();
-        let mut rows = HashSet::new();
+        let mut rows = HashMap::new();
         for s in stored {
-            rows.insert((s.restart, s.index));
-            r.cache.insert(gains_key(&s.gains), s.eval);
+            let key = gains_key(&s.gains);
+            rows.insert((s.restart, s.index), (key.clone(), s.line));
+            r.cache.insert(key, s.eval);
         }
         Self { rows, ..r }
+    }
+
+    /// Whether the search's trial `t` (gains `values`) has its row already; an error naming
+    /// the line when the row there holds other gains (a row the plan does not contain).
+    pub fn has(&self, t: &Trial, values: &[f64], path: &Path) -> anyhow::Result<bool> {
+        match self.rows.get(&(t.restart, t.index)) {
+            None => Ok(false),
+            Some((key, _)) if *key == gains_key(values) => Ok(true),
+            Some((_, line)) => Err(anyhow!(
+                "{}:{line}: restart {} evaluation {} holds gains the search does not ask for there: a row of another tuning; start afresh with another --out",
+                path.display(),
+                t.restart,
+                t.index
+            )),
+        }
     }
 }
 
@@ -549,14 +623,23 @@ pub struct TuneSpec {
 }
 
 impl TuneSpec {
+    /// The seal of this tuning's rows of `tune.csv` ([`crate::row_digest::seal`] of the spec
+    /// without its budget, which a resumed tuning may raise).
+    pub fn seal(&self) -> String {
+        let mut s = self.clone();
+        s.search.budget = 0;
+        row_digest::seal(&s)
+    }
+
     /// The first field in which `other` differs, with both values as text.
     pub fn difference(&self, other: &TuneSpec) -> Option<(String, String, String)> {
         crate::sweep::first_difference(self, other)
     }
 }
 
-/// The format tag of `tune.json`.
-pub const TUNE_FORMAT: &str = "uam-tune/2";
+/// The format tag of `tune.json`: 3 since each row of `tune.csv` carries a digest; a folder of
+/// an earlier format is refused (start it afresh).
+pub const TUNE_FORMAT: &str = "uam-tune/3";
 
 /// The head of `tune.json`, read back to resume.
 #[derive(Debug, Clone, Deserialize)]
@@ -595,7 +678,7 @@ pub fn check_folder(dir: &Path, spec: &TuneSpec) -> anyhow::Result<bool> {
     })?;
     if head.format != TUNE_FORMAT {
         return Err(anyhow!(
-            "{}: format `{}`, expected `{TUNE_FORMAT}`; use another --out",
+            "{}: format `{}`, expected `{TUNE_FORMAT}` (a tuning of an earlier uam version, whose rows carry no digest, cannot be resumed); start afresh with another --out",
             json.display(),
             head.format
         ));
@@ -621,11 +704,70 @@ pub fn check_folder(dir: &Path, spec: &TuneSpec) -> anyhow::Result<bool> {
     Ok(true)
 }
 
-/// Appends `line` and a newline to the open `file` (`path` names it in an error).
-pub fn append_line(file: &Mutex<std::fs::File>, path: &Path, line: &str) -> anyhow::Result<()> {
-    use std::io::Write;
-    let mut f = file.lock().unwrap_or_else(|e| e.into_inner());
-    writeln!(f, "{line}").with_context(|| format!("cannot write {}", path.display()))
+/// A file of whole lines appended to (`tune.csv`): a line that cannot be written whole (a full
+/// disk) is cut off again, so the file never ends mid-row, and nothing is appended after it (the
+/// rows kept are those before the failure).
+#[derive(Debug)]
+pub struct LineFile {
+    path: PathBuf,
+    /// The file, the length of its whole lines, and whether an append failed.
+    file: Mutex<(std::fs::File, u64, bool)>,
+    rows: std::sync::atomic::AtomicUsize,
+}
+
+impl LineFile {
+    /// Opens `path` for appending, keeping its first `whole_len` bytes (its whole lines); an
+    /// empty file is begun with `header`.
+    pub fn open(path: &Path, whole_len: u64, header: &str) -> anyhow::Result<Self> {
+        let file = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(path)
+            .with_context(|| format!("cannot open {}", path.display()))?;
+        file.set_len(whole_len)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        let f = Self {
+            path: path.to_path_buf(),
+            file: Mutex::new((file, whole_len, false)),
+            rows: Default::default(),
+        };
+        if whole_len == 0 {
+            f.append(header)?;
+            f.rows.store(0, std::sync::atomic::Ordering::Relaxed);
+        }
+        Ok(f)
+    }
+
+    /// Appends `line` and a newline in one write, or, failing, cuts the file back to its whole
+    /// lines and returns the error (naming the file and the rows appended before).
+    pub fn append(&self, line: &str) -> anyhow::Result<()> {
+        use std::io::Write;
+        let mut g = self.file.lock().unwrap_or_else(|e| e.into_inner());
+        let (f, len, failed) = &mut *g;
+        if *failed {
+            return Err(anyhow!(
+                "{}: not appended after an earlier failure",
+                self.path.display()
+            ));
+        }
+        let bytes = format!("{line}\n");
+        match f.write_all(bytes.as_bytes()) {
+            Ok(()) => {
+                *len += bytes.len() as u64;
+                self.rows.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                Ok(())
+            }
+            Err(e) => {
+                *failed = true;
+                let _ = f.set_len(*len);
+                Err(anyhow!(
+                    "cannot write {} after {} rows appended by this command: {e}",
+                    self.path.display(),
+                    self.rows.load(std::sync::atomic::Ordering::Relaxed)
+                ))
+            }
+        }
+    }
 }
 
 #[cfg(test)]
@@ -698,7 +840,7 @@ mod tests {
     #[test]
     fn a_row_of_tune_csv_reads_back_to_the_same_bits_and_a_line_cut_short_is_dropped() {
         let s = space();
-        let table = TrialTable::new(&s, &["s1000".into(), "s1001".into()]);
+        let table = TrialTable::new(&s, &["s1000".into(), "s1001".into()], "seal");
         let a = trial(0, 0, vec![0.0; 16]);
         let b = trial(1, 5, (0..16).map(|i| (i as f64 * 0.37).sin()).collect());
         let text = table.text(&s, &[&b, &a]);
@@ -718,7 +860,7 @@ mod tests {
             assert_eq!(row.eval, t.eval);
             assert_eq!(gains_key(&row.gains), gains_key(&s.values(&t.x)));
         }
-        let other = TrialTable::new(&s, &["s1000-v0".into(), "s1000-v1".into()]);
+        let other = TrialTable::new(&s, &["s1000-v0".into(), "s1000-v1".into()], "seal");
         assert!(
             other
                 .read(&path)
@@ -726,6 +868,65 @@ mod tests {
                 .to_string()
                 .contains("use another --out")
         );
+        std::fs::remove_file(&path).unwrap();
+    }
+
+    /// Each row is sealed: an edited cost, a cost of another tuning's row, a non-finite or
+    /// negative number, a cost that is not its runs' mean and a second row of one evaluation
+    /// are refused with their line, even when the row is sealed as if a tuning had written it.
+    #[test]
+    fn a_row_of_tune_csv_that_a_tuning_did_not_write_is_refused_with_its_line() {
+        let s = space();
+        let runs = ["s1000".to_string(), "s1001".to_string()];
+        let table = TrialTable::new(&s, &runs, "seal");
+        let a = trial(0, 0, vec![0.0; 16]);
+        let text = table.text(&s, &[&a]);
+        let path = std::env::temp_dir().join(format!("uam-tune-sealed-{}.csv", std::process::id()));
+        let header = text.lines().next().unwrap();
+        let line = text.lines().nth(1).unwrap();
+        let cells: Vec<&str> = line.rsplit_once(',').unwrap().0.split(',').collect();
+        let refused = |body: String| -> String {
+            std::fs::write(&path, format!("{header}\n{body}\n")).unwrap();
+            format!("{:#}", table.read(&path).unwrap_err())
+        };
+        let with_cost = |cost: &str| {
+            let mut c = cells.clone();
+            c[3] = cost;
+            c.join(",")
+        };
+        // Edited, unsealed: the digest no longer matches.
+        let edited = format!(
+            "{},{}",
+            with_cost("-1000"),
+            line.rsplit_once(',').unwrap().1
+        );
+        assert!(refused(edited).contains(":2: its digest"));
+        // Another tuning's seal.
+        let other = TrialTable::new(&s, &runs, "other");
+        assert!(
+            refused(other.text(&s, &[&a]).lines().nth(1).unwrap().to_string())
+                .contains("does not match")
+        );
+        // Sealed as if written, still not an evaluation.
+        for (cost, why) in [
+            ("NaN", "not a finite number"),
+            ("inf", "not a finite number"),
+            ("-1000", "negative cost"),
+            ("0.5", "is not the mean"),
+        ] {
+            let e = refused(row_digest::sealed("seal", &with_cost(cost)));
+            assert!(e.contains(":2: ") && e.contains(why), "{cost}: {e}");
+        }
+        let e = refused(format!("{line}\n{line}"));
+        assert!(
+            e.contains(":3: restart 0 evaluation 0 again (line 2"),
+            "{e}"
+        );
+        // The previous format's table, without a digest column.
+        let plain = header.rsplit_once(',').unwrap().0;
+        std::fs::write(&path, format!("{plain}\n{}\n", cells.join(","))).unwrap();
+        let e = format!("{:#}", table.read(&path).unwrap_err());
+        assert!(e.contains("earlier uam version"), "{e}");
         std::fs::remove_file(&path).unwrap();
     }
 }

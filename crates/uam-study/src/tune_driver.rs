@@ -9,7 +9,9 @@ use std::sync::Mutex;
 use anyhow::{Context, anyhow};
 use uam_control::ControllerKind;
 use uam_run::limits;
-use uam_run::output::{check_distinct, lock_folder, write_atomic};
+use uam_run::output::{
+    check_distinct, lock_folder, output_failed, remove_stale_temporaries, write_atomic,
+};
 use uam_run::scene::{EngineKind, Scene};
 use uam_run::simulate::{Overrides, Prepared, prepare};
 
@@ -17,8 +19,8 @@ use crate::batch::{self, StopCheck};
 use crate::driver::{DriverError, Progress};
 use crate::sweep::SeedRange;
 use crate::tune::{
-    EvalStop, Evaluation, GainSpace, Objective, Resumed, TUNE_FORMAT, Trial, TrialTable, TuneSpec,
-    append_line, check_folder, evaluate, gains_key,
+    EvalStop, Evaluation, GainSpace, LineFile, Objective, Resumed, TUNE_FORMAT, Trial, TrialTable,
+    TuneSpec, check_folder, evaluate, gains_key,
 };
 use crate::tune_conditions::Conditions;
 use crate::tune_markdown::{ReportParts, markdown};
@@ -328,6 +330,10 @@ pub fn run_tune(
     let command: Vec<String> = a.command.clone();
     let _lock = lock_folder(&a.out, &a.command.join(" "))?;
     let resuming = check_folder(&a.out, &spec)?;
+    // The folder is ours: a temporary file in it is a dead writer's.
+    for d in [a.out.clone(), a.out.join("scenes")] {
+        remove_stale_temporaries(&d)?;
+    }
     let train_scenes = engine_scenes(a, &conditions, &texts[0], "train")?;
     let rapier_scenes = if a.no_rapier {
         None
@@ -336,7 +342,7 @@ pub fn run_tune(
     };
     let space = GainSpace::new(a.controller, &train_scenes[0].controller);
     let (train_set, run_names) = run_set(&train_scenes, &conditions, a.seeds);
-    let table = TrialTable::new(&space, &run_names);
+    let table = TrialTable::new(&space, &run_names, &spec.seal());
     let csv_path = a.out.join("tune.csv");
     let (resumed, whole_len) = if resuming {
         let (rows, len) = table.read(&csv_path)?;
@@ -368,24 +374,21 @@ pub fn run_tune(
     write_json(&head(false, "not run"))?;
     // tune.csv: its whole lines kept and appended to when resuming (a line cut short by a
     // crash is dropped), else begun with its header.
-    let mut file = std::fs::OpenOptions::new()
-        .create(true)
-        .append(true)
-        .open(&csv_path)
-        .with_context(|| format!("cannot open {}", csv_path.display()))?;
-    file.set_len(whole_len)
-        .with_context(|| format!("cannot write {}", csv_path.display()))?;
-    if whole_len == 0 {
-        use std::io::Write;
-        writeln!(file, "{}", table.header())
-            .with_context(|| format!("cannot write {}", csv_path.display()))?;
-    }
-    let csv = Mutex::new(file);
+    let csv = LineFile::open(&csv_path, whole_len, &table.header())?;
     let started = std::time::Instant::now();
     let best_so_far = Mutex::new((usize::MAX, f64::INFINITY));
+    // The first row that could not be appended (the search stops at it): an output failure.
+    let append_failed: Mutex<Option<anyhow::Error>> = Mutex::new(None);
     let sink = |t: &Trial| -> anyhow::Result<()> {
-        if !resumed.rows.contains(&(t.restart, t.index)) {
-            append_line(&csv, &csv_path, &table.line(&space, t))?;
+        if !resumed.has(t, &space.values(&t.x), &csv_path)? {
+            if let Err(e) = csv.append(&table.line(&space, t)) {
+                let why = format!("{e:#}");
+                append_failed
+                    .lock()
+                    .unwrap_or_else(|e| e.into_inner())
+                    .get_or_insert(e);
+                return Err(anyhow!(why));
+            }
         }
         let mut best = best_so_far.lock().unwrap_or_else(|e| e.into_inner());
         if best.0 != t.restart {
@@ -439,14 +442,46 @@ pub fn run_tune(
     ));
     let tuned = pool.install(|| search(space.dim(), &options, &evaluator, &sink));
     drop(csv);
+    if let Some(e) = append_failed
+        .into_inner()
+        .unwrap_or_else(|e| e.into_inner())
+    {
+        return Err(DriverError::Output(output_failed(anyhow!(
+            "{e:#}; the search stopped there (the whole rows before it are kept; the same command resumes)"
+        ))));
+    }
     let search_s = started.elapsed().as_secs_f64();
-    // tune.csv again, whole and in order (restart, evaluation), unless a row read back was
-    // not asked for again (then the appended file is kept as it is).
+    // tune.csv again, whole and in order (restart, evaluation). A finished search asked for
+    // every row this tuning wrote, so a row read back that it did not ask for is none of this
+    // tuning's and is dropped; an interrupted one may not have reached a row yet, so the
+    // appended file is then kept as it is.
     let trials = tuned.trials();
     let asked: std::collections::HashSet<(usize, usize)> =
         trials.iter().map(|t| (t.restart, t.index)).collect();
-    if resumed.rows.iter().all(|k| asked.contains(k)) {
-        write_atomic(&csv_path, table.text(&space, &trials).as_bytes())?;
+    let stray: Vec<usize> = resumed
+        .rows
+        .iter()
+        .filter(|(k, _)| !asked.contains(k))
+        .map(|(_, (_, line))| *line)
+        .collect();
+    let finished = tuned.interrupted.is_none() && tuned.failed.is_none();
+    if stray.is_empty() || finished {
+        if !stray.is_empty() {
+            let mut lines = stray.clone();
+            lines.sort_unstable();
+            progress.note(&format!(
+                "tune {}: dropped {} row(s) of {} that the search never asked for (lines {})",
+                a.controller.name(),
+                lines.len(),
+                csv_path.display(),
+                lines
+                    .iter()
+                    .map(|l| l.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ));
+        }
+        write_atomic(&csv_path, table.text(&space, &trials).as_bytes()).map_err(output_failed)?;
     }
     if let Some(why) = &tuned.failed {
         return Err(DriverError::Usage(anyhow!("tune: {why}")));
@@ -461,6 +496,7 @@ pub fn run_tune(
         )));
     };
     let p_names = space.names();
+    // Every write from here on comes after the search: a failure is an output failure.
     tune_convergence(
         &a.out.join("convergence.png"),
         &format!(
@@ -471,7 +507,8 @@ pub fn run_tune(
         ),
         a.particles,
         &tuned.restarts,
-    )?;
+    )
+    .map_err(output_failed)?;
     let default_x = vec![0.0; space.dim()];
     let default_train = tuned
         .restarts
@@ -651,7 +688,7 @@ pub fn run_tune(
         base: space.values(&default_x),
         tuned: space.values(&chosen.x),
     });
-    write_atomic(&a.out.join("report.md"), md.as_bytes())?;
+    write_atomic(&a.out.join("report.md"), md.as_bytes()).map_err(output_failed)?;
     for r in &tuned.restarts {
         progress.note(&format!(
             "tune {} restart {} (seed {}): {} at generation {}, {} evaluations, best training cost {:.4}{}",
@@ -706,8 +743,9 @@ pub fn run_tune(
     write_atomic(
         &a.out.join("gains.toml"),
         space.gains(&chosen.x).to_toml(&header).as_bytes(),
-    )?;
-    write_json(&result)?;
+    )
+    .map_err(output_failed)?;
+    write_json(&result).map_err(output_failed)?;
     if report_stopped {
         return Err(DriverError::Interrupted(format!(
             "{} during the report: the search finished ({} evaluations); tuned gains in {}; the same command redoes the report",
