@@ -380,15 +380,15 @@ pub fn run_tune(
     // The first row that could not be appended (the search stops at it): an output failure.
     let append_failed: Mutex<Option<anyhow::Error>> = Mutex::new(None);
     let sink = |t: &Trial| -> anyhow::Result<()> {
-        if !resumed.has(t, &space.values(&t.x), &csv_path)? {
-            if let Err(e) = csv.append(&table.line(&space, t)) {
-                let why = format!("{e:#}");
-                append_failed
-                    .lock()
-                    .unwrap_or_else(|e| e.into_inner())
-                    .get_or_insert(e);
-                return Err(anyhow!(why));
-            }
+        if !resumed.has(t, &space.values(&t.x), &csv_path)?
+            && let Err(e) = csv.append(&table.line(&space, t))
+        {
+            let why = format!("{e:#}");
+            append_failed
+                .lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .get_or_insert(e);
+            return Err(anyhow!(why));
         }
         let mut best = best_so_far.lock().unwrap_or_else(|e| e.into_inner());
         if best.0 != t.restart {
