@@ -77,6 +77,23 @@ pub struct History {
 }
 
 impl History {
+    /// The most memory (bytes) that a history keeping `horizon` (s) of IMU samples taken
+    /// every `imu_dt` (s) holds: its most entries (one per sample over the horizon, and the
+    /// anchor), with the growth of its storage by doubling. What a batch of simulations
+    /// checks its size against before making any (Python's `uam.VecEnv`).
+    pub fn memory_bound(horizon: f64, imu_dt: f64) -> u64 {
+        let samples = (horizon / imu_dt).ceil();
+        let entries = if samples.is_finite() && samples >= 0.0 {
+            (samples as u64).saturating_add(2)
+        } else {
+            u64::MAX
+        };
+        entries
+            .checked_next_power_of_two()
+            .unwrap_or(u64::MAX)
+            .saturating_mul(std::mem::size_of::<Entry>() as u64)
+    }
+
     /// A history starting from `initial`, keeping `horizon` (s) of the past, propagating with
     /// the noise model `noise` and gravity `gravity` (m/s^2).
     pub fn new(initial: FilterState, horizon: f64, noise: ImuNoise, gravity: f64) -> Self {

@@ -33,6 +33,12 @@ pub const MAX_BUDGET: u64 = 1_000_000;
 /// Bootstrap resamples per interval (`--resamples`): 8 bytes each are held per interval.
 pub const MAX_RESAMPLES: u64 = 1_000_000;
 
+/// Memory that the copies of one batch of environments (Python's `uam.VecEnv`,
+/// `uam.sb3.VecEnv`) may take, estimated from one copy before any is made: 16 GiB, thousands
+/// of copies of any scene (far more than a machine's cores step at a useful rate), and a
+/// clear error instead of an allocation failure that ends the interpreter.
+pub const MAX_BATCH_BYTES: u64 = 16 << 30;
+
 /// Threads per core that `--jobs` may start: each run is single-threaded, so more threads than
 /// cores only share them.
 pub const MAX_JOBS_PER_CORE: usize = 4;
@@ -188,6 +194,28 @@ pub fn tuning(particles: u64, budget: u64, runs: u64) -> Result<(), String> {
     Ok(())
 }
 
+/// The copies of a batch of environments (`option`: the argument that set them), each
+/// estimated at `bytes_per_copy` bytes, refused when they would take more than
+/// [`MAX_BATCH_BYTES`] in all.
+pub fn batch_copies(option: &str, copies: u64, bytes_per_copy: u64) -> Result<u64, TooLarge> {
+    let per_copy = bytes_per_copy.max(1);
+    let most = MAX_BATCH_BYTES / per_copy;
+    if copies > most {
+        let total = u128::from(copies) * u128::from(per_copy);
+        return Err(over(
+            option,
+            "the copies' memory",
+            format!(
+                "{:.3} GiB ({copies} copies of about {per_copy} bytes)",
+                total as f64 / f64::from(1u32 << 30)
+            ),
+            format!("{} GiB ({most} copies)", MAX_BATCH_BYTES >> 30),
+            "fewer copies (a few per core step fastest), or several processes",
+        ));
+    }
+    Ok(copies)
+}
+
 /// Bootstrap resamples: at least 1, at most [`MAX_RESAMPLES`]. Returns a usage message.
 pub fn resamples(n: u64) -> Result<(), String> {
     if n == 0 {
@@ -245,6 +273,19 @@ mod tests {
         assert!(tuning(16, 20, 3).unwrap_err().contains("twice"));
         assert!(tuning(16, 160, 3).is_ok());
         assert!(tuning(16, 160, u64::MAX).unwrap_err().contains("--seeds"));
+    }
+
+    #[test]
+    fn batches_are_refused_from_their_counts_before_any_copy_is_made() {
+        assert_eq!(batch_copies("num_envs", 64, 1 << 20), Ok(64));
+        let most = MAX_BATCH_BYTES / (1 << 20);
+        assert_eq!(batch_copies("num_envs", most, 1 << 20), Ok(most));
+        let e = batch_copies("num_envs", most + 1, 1 << 20).unwrap_err();
+        assert_eq!(e.option, "num_envs");
+        assert!(e.to_string().contains("16 GiB"), "{e}");
+        // 2^64 - 1 copies: refused without overflowing the product.
+        assert!(batch_copies("num_envs", u64::MAX, u64::MAX).is_err());
+        assert!(batch_copies("num_envs", u64::MAX, 0).is_err());
     }
 
     #[test]
