@@ -14,6 +14,7 @@ mod signals;
 mod sim;
 mod study;
 mod sweep;
+mod thread_bound;
 mod types;
 mod vec_env;
 mod vec_step;
@@ -42,6 +43,8 @@ fn _uam(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<types::Onboard>()?;
     m.add_class::<sim::Sim>()?;
     m.add_class::<vec_env::GraspBatch>()?;
+    m.add_function(wrap_pyfunction!(convert::integer_arg, m)?)?;
+    m.add_function(wrap_pyfunction!(convert::texts_arg, m)?)?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(run::compare_table, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;

@@ -1,6 +1,5 @@
 //! `uam.Robot`: the analytic model of a robot (FK, IK, M, C qd, G).
 
-use std::path::PathBuf;
 use std::sync::Arc;
 
 use numpy::{PyArray1, PyArray2};
@@ -9,7 +8,7 @@ use pyo3::types::{PyDict, PyList};
 use uam_model::RobotModel;
 use uam_run::queries;
 
-use crate::convert::{array, matrix, opt_f64, vector};
+use crate::convert::{array, matrix, opt_f64, opt_path, vector};
 use crate::errors::OrValueError;
 
 pub(crate) use uam_model::{BUNDLED_DATA, BUNDLED_LABEL, BUNDLED_URDF};
@@ -36,8 +35,8 @@ impl Robot {
     /// Loads a URDF (its robot data file is the same path with `.toml`), or the bundled robot.
     #[staticmethod]
     #[pyo3(signature = (path=None))]
-    fn load(path: Option<PathBuf>) -> PyResult<Self> {
-        match path {
+    fn load(path: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+        match opt_path("path", path)? {
             None => Ok(Self {
                 model: Arc::new(Self::bundled().or_value_error()?),
                 path: BUNDLED_LABEL.into(),

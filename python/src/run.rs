@@ -14,7 +14,7 @@ use uam_sim::episode::Observation;
 use uam_sim::run_types::{RunObserver, RunOutput, StopRequest};
 use uam_sim::runner::run_with;
 
-use crate::convert::vector;
+use crate::convert::{flag_or, opt_text, vector};
 use crate::errors::OrValueError;
 use crate::scene::Scene;
 use crate::signals::SignalCheck;
@@ -116,14 +116,17 @@ fn run_python(
 /// with the partial result attached. A Python `controller`'s run is called `name` in the
 /// summary (default `python`).
 #[pyfunction]
-#[pyo3(signature = (scene, controller=None, timeseries=true, name=None))]
+#[pyo3(signature = (scene, controller=None, timeseries=None, name=None))]
 pub(crate) fn run<'py>(
     py: Python<'py>,
     scene: &Scene,
     controller: Option<Bound<'py, PyAny>>,
-    timeseries: bool,
-    name: Option<String>,
+    timeseries: Option<&Bound<'py, PyAny>>,
+    name: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<(String, Option<Bound<'py, PyDict>>, Option<PyErr>)> {
+    let timeseries = flag_or("timeseries", timeseries, true)?;
+    let name = opt_text("name", name)?;
+    let controller = controller.filter(|c| !c.is_none());
     let p = &*scene.prepared;
     let mut observer = Collect::new(timeseries, p.scene.actuators.is_dynamic());
     let (out, raised) = match &controller {

@@ -11,7 +11,7 @@ use uam_control::ControllerKind;
 use uam_run::scene::EngineKind;
 use uam_run::simulate::{Overrides, Prepared, RobotChoice, prepare_with};
 
-use crate::convert::{opt_f64, opt_u64};
+use crate::convert::{self, opt_f64, opt_path, opt_text, opt_u64};
 use crate::errors::OrValueError;
 use crate::robot::{BUNDLED_DATA, BUNDLED_LABEL, BUNDLED_URDF, Robot};
 
@@ -76,23 +76,29 @@ impl Scene {
     #[staticmethod]
     #[pyo3(signature = (path, *, duration=None, seed=None, controller=None, engine=None, gains=None, robot=None))]
     fn load(
-        path: PathBuf,
+        path: &Bound<'_, PyAny>,
         duration: Option<&Bound<'_, PyAny>>,
         seed: Option<&Bound<'_, PyAny>>,
-        controller: Option<&str>,
-        engine: Option<&str>,
-        gains: Option<PathBuf>,
-        robot: Option<PathBuf>,
+        controller: Option<&Bound<'_, PyAny>>,
+        engine: Option<&Bound<'_, PyAny>>,
+        gains: Option<&Bound<'_, PyAny>>,
+        robot: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
+        let path = convert::path("path", path)?;
         let overrides = Overrides {
-            controller: controller
-                .map(controller_kind)
+            controller: opt_text("controller", controller)?
+                .map(|c| controller_kind(&c))
                 .transpose()
                 .or_value_error()?,
             seed: opt_u64("seed", seed)?,
             duration: opt_f64("duration", duration)?,
-            engine: engine.map(engine_kind).transpose().or_value_error()?,
+            engine: opt_text("engine", engine)?
+                .map(|e| engine_kind(&e))
+                .transpose()
+                .or_value_error()?,
         };
+        let gains = opt_path("gains", gains)?;
+        let robot = opt_path("robot", robot)?;
         let p = load_prepared(&path, &overrides, gains.as_deref(), robot.as_deref())
             .or_value_error()?;
         Ok(Self {

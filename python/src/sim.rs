@@ -19,6 +19,7 @@ use crate::convert::{array, opt_u64, vector};
 use crate::errors::OrValueError;
 use crate::run::outside_diagnostics;
 use crate::scene::Scene;
+use crate::thread_bound::ThreadBound;
 use crate::types::{Observation, Onboard, Truth};
 
 /// One episode in progress and the controller that may close its periods: the state that
@@ -32,9 +33,15 @@ pub(crate) struct Live {
     pub(crate) last_u: Vector6,
 }
 
-/// A simulator of a scene, stepped from Python. Not shared between threads.
-#[pyclass(unsendable, module = "uam._uam")]
+/// A simulator of a scene, stepped from Python. It belongs to the thread that made it: a call
+/// from another thread is a `RuntimeError` (`thread_bound.rs`).
+#[pyclass(frozen, module = "uam._uam")]
 pub(crate) struct Sim {
+    state: ThreadBound<SimState>,
+}
+
+/// What a `Sim` steps.
+struct SimState {
     prepared: Arc<Prepared>,
     /// The prepared scene with the seed of the current episode.
     current: Prepared,
@@ -102,7 +109,7 @@ impl Live {
     }
 }
 
-impl Sim {
+impl SimState {
     fn observation(&self) -> Observation {
         Observation {
             o: self.live.observation,
@@ -129,54 +136,64 @@ impl Sim {
     fn new(scene: &Scene) -> PyResult<Self> {
         let current = (*scene.prepared).clone();
         let live = Live::start(&current).or_value_error()?;
-        Ok(Self {
+        let state = SimState {
             prepared: scene.prepared.clone(),
             current,
             live,
+        };
+        Ok(Self {
+            state: ThreadBound::new("uam.Sim", state),
         })
     }
 
     /// Starts a new episode from the scene's start; `seed` (default: the scene's) seeds the
     /// sensor noise and the wind. Returns the first observation.
     #[pyo3(signature = (seed=None))]
-    fn reset(&mut self, seed: Option<&Bound<'_, PyAny>>) -> PyResult<Observation> {
-        let p = match opt_u64("seed", seed)? {
-            Some(s) => self.prepared.with_seed(s),
-            None => (*self.prepared).clone(),
+    fn reset(&self, seed: Option<&Bound<'_, PyAny>>) -> PyResult<Observation> {
+        let seed = opt_u64("seed", seed)?;
+        let mut s = self.state.get()?;
+        let p = match seed {
+            Some(seed) => s.prepared.with_seed(seed),
+            None => (*s.prepared).clone(),
         };
-        self.live = Live::start(&p).or_value_error()?;
-        self.current = p;
-        Ok(self.observation())
+        s.live = Live::start(&p).or_value_error()?;
+        s.current = p;
+        Ok(s.observation())
     }
 
     /// Holds `u = [F1, F2, F3, F4, tau1, tau2]` (N, N m; clamped to the actuator limits by
     /// the engine) for one control period; returns the next observation.
-    fn step(&mut self, u: &Bound<'_, PyAny>) -> PyResult<Observation> {
-        self.check_running()?;
+    fn step(&self, u: &Bound<'_, PyAny>) -> PyResult<Observation> {
+        let mut s = self.state.get()?;
+        s.check_running()?;
         let u = Vector6::from_column_slice(&vector::<6>("u", u)?);
-        self.live.step_u(&self.current, u);
-        Ok(self.observation())
+        let SimState { current, live, .. } = &mut *s;
+        live.step_u(current, u);
+        Ok(s.observation())
     }
 
     /// One control period with the built-in controller's command, plus `residual` (6 values,
     /// N, N m) if given; returns the next observation.
     #[pyo3(signature = (residual=None))]
-    fn step_controller(&mut self, residual: Option<&Bound<'_, PyAny>>) -> PyResult<Observation> {
-        self.check_running()?;
+    fn step_controller(&self, residual: Option<&Bound<'_, PyAny>>) -> PyResult<Observation> {
+        let mut s = self.state.get()?;
+        s.check_running()?;
         let extra = match residual {
             Some(r) => Some(Vector6::from_column_slice(&vector::<6>("residual", r)?)),
             None => None,
         };
-        self.live.step_controller(&self.current, extra);
-        Ok(self.observation())
+        let SimState { current, live, .. } = &mut *s;
+        live.step_controller(current, extra);
+        Ok(s.observation())
     }
 
     /// The built-in controller's command for the current observation, without stepping
     /// (it advances the controller's own filters: call it once per period, then `step`).
-    fn controller_command<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        self.check_running()?;
-        let o = self.live.observation;
-        let c = self
+    fn controller_command<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let mut s = self.state.get()?;
+        s.check_running()?;
+        let o = s.live.observation;
+        let c = s
             .live
             .controller
             .step(&o.measurement, &o.reference.reference);
@@ -185,91 +202,102 @@ impl Sim {
 
     /// The current observation (what the next step acts on).
     #[getter(observation)]
-    fn current_observation(&self) -> Observation {
-        self.observation()
+    fn current_observation(&self) -> PyResult<Observation> {
+        Ok(self.state.get()?.observation())
     }
 
     /// The engine's ground truth now (not what a controller measures).
-    fn truth(&self) -> Truth {
-        Truth {
-            s: *self.live.episode.state(),
-        }
+    fn truth(&self) -> PyResult<Truth> {
+        Ok(Truth {
+            s: *self.state.get()?.live.episode.state(),
+        })
     }
 
     /// With `sensing = "onboard"`: the estimator's estimate and the raw readings behind the
     /// current observation (whose measurement is the estimator's output); `None` with the
     /// paper's sensors.
-    fn onboard(&self) -> Option<Onboard> {
-        self.live
+    fn onboard(&self) -> PyResult<Option<Onboard>> {
+        Ok(self
+            .state
+            .get()?
+            .live
             .episode
             .onboard()
             .and_then(|o| o.frame())
-            .map(|f| Onboard { f })
+            .map(|f| Onboard { f }))
     }
 
     /// The command of the last step, before the engine's clamp (N, N m).
     #[getter]
-    fn last_u<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        array(py, self.live.last_u.as_slice())
+    fn last_u<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        Ok(array(py, self.state.get()?.live.last_u.as_slice()))
     }
 
     /// Whether the episode has ended (duration reached, diverged or failed).
     #[getter]
-    fn done(&self) -> bool {
-        self.live.episode.is_over()
+    fn done(&self) -> PyResult<bool> {
+        Ok(self.state.get()?.live.episode.is_over())
     }
 
     /// `None` while running, else `completed`, `diverged`, `interrupted` or `error`.
     #[getter]
-    fn stop_kind(&self) -> Option<&'static str> {
-        self.live.episode.stop_kind().map(|k| k.name())
+    fn stop_kind(&self) -> PyResult<Option<&'static str>> {
+        Ok(self.state.get()?.live.episode.stop_kind().map(|k| k.name()))
     }
 
     /// Why the episode ended (empty while running).
     #[getter]
-    fn stop_reason(&self) -> &str {
-        self.live.episode.stop_reason().unwrap_or_default()
+    fn stop_reason(&self) -> PyResult<String> {
+        Ok(self
+            .state
+            .get()?
+            .live
+            .episode
+            .stop_reason()
+            .unwrap_or_default()
+            .to_owned())
     }
 
     /// Simulated time (s).
     #[getter]
-    fn time(&self) -> f64 {
-        self.live.episode.time()
+    fn time(&self) -> PyResult<f64> {
+        Ok(self.state.get()?.live.episode.time())
     }
 
     /// Control periods done in this episode.
     #[getter]
-    fn steps_done(&self) -> usize {
-        self.live.episode.steps_done()
+    fn steps_done(&self) -> PyResult<usize> {
+        Ok(self.state.get()?.live.episode.steps_done())
     }
 
     /// Control periods of a whole episode.
     #[getter]
-    fn steps_total(&self) -> usize {
-        self.live.episode.steps_total()
+    fn steps_total(&self) -> PyResult<usize> {
+        Ok(self.state.get()?.live.episode.steps_total())
     }
 
     /// Control period (s).
     #[getter]
-    fn control_dt(&self) -> f64 {
-        self.current.scene.control_dt()
+    fn control_dt(&self) -> PyResult<f64> {
+        Ok(self.state.get()?.current.scene.control_dt())
     }
 
     /// The seed of the current episode.
     #[getter]
-    fn seed(&self) -> u64 {
-        self.current.scene.seed
+    fn seed(&self) -> PyResult<u64> {
+        Ok(self.state.get()?.current.scene.seed)
     }
 
     /// `[(low, high)]` of the six inputs (N, N m).
     #[getter]
-    fn input_limits(&self) -> Vec<(f64, f64)> {
-        self.current.robot.input_limits().to_vec()
+    fn input_limits(&self) -> PyResult<Vec<(f64, f64)>> {
+        Ok(self.state.get()?.current.robot.input_limits().to_vec())
     }
 
     /// The episode so far as `summary.json` would have it (JSON text).
     fn summary_json(&self) -> PyResult<String> {
-        let s = RunSummary::new(&self.current, &self.live.episode.output());
-        serde_json::to_string(&s).or_value_error()
+        let s = self.state.get()?;
+        let summary = RunSummary::new(&s.current, &s.live.episode.output());
+        serde_json::to_string(&summary).or_value_error()
     }
 }

@@ -3,11 +3,12 @@
 //! interpreter released; they return the folder's `study.json` / `tune.json` as text.
 
 use std::collections::BTreeMap;
-use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 use uam_run::gains::LoadedGains;
 use uam_study::batch::StopCheck;
 use uam_study::driver::{DriverError, Silent};
@@ -17,7 +18,9 @@ use uam_study::sweep::SeedRange;
 use uam_study::tune_driver::{TuneRequest, run_tune};
 use uam_study::vary::Vary;
 
-use crate::convert::{opt_f64, opt_usize};
+use crate::convert::{
+    f64_or, flag_or, opt_f64, opt_path, opt_text, path, shown, text_or, texts, u64_or, usize_or,
+};
 use crate::errors::{OrValueError, value_error};
 use crate::scene::{controller_kind, engine_kind};
 
@@ -81,44 +84,24 @@ fn varied(vary: &[String]) -> PyResult<Vec<Vary>> {
         .or_value_error()
 }
 
-/// Runs (or resumes) a paired study into `out` and returns `(study_json, error)`: the text of
-/// `study.json`, and the `KeyboardInterrupt` that stopped it early, if one did (then the text
-/// is `None`).
-#[pyfunction]
-#[pyo3(signature = (scene, out, seeds, controllers, baseline=None, gains=Vec::new(), jobs=None, engine=None, duration=None, robot=None, resamples=10_000, bootstrap_seed=1, alpha=0.05, margin=2.0, vary=Vec::new()))]
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn study<'py>(
-    py: Python<'py>,
-    scene: PathBuf,
-    out: PathBuf,
-    seeds: &str,
-    controllers: Vec<String>,
-    baseline: Option<&str>,
-    gains: Vec<(String, PathBuf)>,
-    jobs: Option<&Bound<'py, PyAny>>,
-    engine: Option<&str>,
-    duration: Option<&Bound<'py, PyAny>>,
-    robot: Option<PathBuf>,
-    resamples: usize,
-    bootstrap_seed: u64,
-    alpha: f64,
-    margin: f64,
-    vary: Vec<String>,
-) -> PyResult<(Option<String>, Option<PyErr>)> {
-    let jobs = opt_usize("jobs", jobs)?.unwrap_or(0);
-    let duration = opt_f64("duration", duration)?;
-    let seeds = seed_range("seeds", seeds)?;
-    let kinds = controllers
-        .iter()
-        .map(|c| controller_kind(c))
-        .collect::<anyhow::Result<Vec<_>>>()
-        .or_value_error()?;
-    let baseline = baseline.map(controller_kind).transpose().or_value_error()?;
-    let lineup = Lineup::new(kinds, baseline)
-        .map_err(|e| anyhow::anyhow!("controllers: {e}"))
-        .or_value_error()?;
+/// `gains`: a dict from a controller's name to a gains file, read.
+fn gains_files(
+    gains: Option<&Bound<'_, PyAny>>,
+    lineup: &Lineup,
+) -> PyResult<BTreeMap<uam_control::ControllerKind, LoadedGains>> {
     let mut loaded = BTreeMap::new();
-    for (name, file) in gains {
+    let Some(gains) = gains.filter(|g| !g.is_none()) else {
+        return Ok(loaded);
+    };
+    let dict = gains.cast::<PyDict>().map_err(|_| {
+        PyValueError::new_err(format!(
+            "gains: expected a dict from a controller's name to a gains file, got {}",
+            shown(gains)
+        ))
+    })?;
+    for (name, file) in dict.iter() {
+        let name = text_or("gains (a key)", Some(&name), "")?;
+        let file = path(&format!("gains[{name:?}]"), &file)?;
         let k = controller_kind(&name).or_value_error()?;
         if !lineup.controllers.contains(&k) {
             return Err(value_error(anyhow::anyhow!(
@@ -127,21 +110,71 @@ pub(crate) fn study<'py>(
         }
         loaded.insert(k, LoadedGains::read(&file).or_value_error()?);
     }
+    Ok(loaded)
+}
+
+/// Runs (or resumes) a paired study into `out` and returns `(study_json, error)`: the text of
+/// `study.json`, and the `KeyboardInterrupt` that stopped it early, if one did (then the text
+/// is `None`). Every argument goes through `convert.rs`'s checks (a `ValueError` naming it);
+/// `None` is the CLI's default (`resamples` 10000, `bootstrap_seed` 1, `alpha` 0.05, `margin`
+/// 2 %).
+#[pyfunction]
+#[pyo3(signature = (scene, out, seeds, controllers, baseline=None, gains=None, jobs=None, engine=None, duration=None, robot=None, resamples=None, bootstrap_seed=None, alpha=None, margin=None, vary=None))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn study<'py>(
+    py: Python<'py>,
+    scene: &Bound<'py, PyAny>,
+    out: &Bound<'py, PyAny>,
+    seeds: &Bound<'py, PyAny>,
+    controllers: &Bound<'py, PyAny>,
+    baseline: Option<&Bound<'py, PyAny>>,
+    gains: Option<&Bound<'py, PyAny>>,
+    jobs: Option<&Bound<'py, PyAny>>,
+    engine: Option<&Bound<'py, PyAny>>,
+    duration: Option<&Bound<'py, PyAny>>,
+    robot: Option<&Bound<'py, PyAny>>,
+    resamples: Option<&Bound<'py, PyAny>>,
+    bootstrap_seed: Option<&Bound<'py, PyAny>>,
+    alpha: Option<&Bound<'py, PyAny>>,
+    margin: Option<&Bound<'py, PyAny>>,
+    vary: Option<&Bound<'py, PyAny>>,
+) -> PyResult<(Option<String>, Option<PyErr>)> {
+    let scene = path("scene", scene)?;
+    let out = path("out", out)?;
+    let jobs = usize_or("jobs", jobs, 0)?;
+    let duration = opt_f64("duration", duration)?;
+    let seeds = seed_range("seeds", &text_or("seeds", Some(seeds), "")?)?;
+    let kinds = texts("controllers", Some(controllers))?
+        .iter()
+        .map(|c| controller_kind(c))
+        .collect::<anyhow::Result<Vec<_>>>()
+        .or_value_error()?;
+    let baseline = opt_text("baseline", baseline)?
+        .map(|b| controller_kind(&b))
+        .transpose()
+        .or_value_error()?;
+    let lineup = Lineup::new(kinds, baseline)
+        .map_err(|e| anyhow::anyhow!("controllers: {e}"))
+        .or_value_error()?;
+    let gains = gains_files(gains, &lineup)?;
     let req = StudyRequest {
         scene,
         out,
-        engine: engine.map(engine_kind).transpose().or_value_error()?,
+        engine: opt_text("engine", engine)?
+            .map(|e| engine_kind(&e))
+            .transpose()
+            .or_value_error()?,
         duration,
-        robot,
+        robot: opt_path("robot", robot)?,
         jobs,
         seeds,
         lineup,
-        gains: loaded,
-        resamples,
-        bootstrap_seed,
-        alpha,
-        margin_pct: margin,
-        vary: varied(&vary)?,
+        gains,
+        resamples: usize_or("resamples", resamples, 10_000)?,
+        bootstrap_seed: u64_or("bootstrap_seed", bootstrap_seed, 1)?,
+        alpha: f64_or("alpha", alpha, 0.05)?,
+        margin_pct: f64_or("margin", margin, 2.0)?,
+        vary: varied(&texts("vary", vary)?)?,
         command: vec!["uam.study (Python)".into()],
     };
     let (result, raised) = detached(py, |stop| {
@@ -153,53 +186,61 @@ pub(crate) fn study<'py>(
 /// Tunes `controller`'s gains into `out` (or resumes a tuning there) and returns
 /// `(tune_json, error)`: the text of `tune.json`, and the `KeyboardInterrupt` that stopped it
 /// early, if one did (then the text is `None`; the best gains so far are in `gains.toml`).
+/// Every argument goes through `convert.rs`'s checks (a `ValueError` naming it); `None` is
+/// the CLI's default (`budget` 160, `particles` 16, `tol` 1e-3, `patience` 5, `restarts` 1,
+/// `agree` 2 %, `max_factor` the CLI's, `seeds` 1000..1003, `holdout` 2000..2010,
+/// `rapier_seeds` 2000..2003, `rapier` True, `engine` analytic, `seed` 1).
 #[pyfunction]
-#[pyo3(signature = (scene, out, controller, budget=160, particles=16, tol=1e-3, patience=5, restarts=1, agree=2.0, max_factor=uam_study::tune_search::MAX_FACTOR, vary=Vec::new(), seeds="1000..1003", holdout="2000..2010", rapier_seeds="2000..2003", rapier=true, engine="analytic", seed=1, duration=None, robot=None, jobs=None))]
+#[pyo3(signature = (scene, out, controller, budget=None, particles=None, tol=None, patience=None, restarts=None, agree=None, max_factor=None, vary=None, seeds=None, holdout=None, rapier_seeds=None, rapier=None, engine=None, seed=None, duration=None, robot=None, jobs=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn tune<'py>(
     py: Python<'py>,
-    scene: PathBuf,
-    out: PathBuf,
-    controller: &str,
-    budget: usize,
-    particles: usize,
-    tol: f64,
-    patience: usize,
-    restarts: usize,
-    agree: f64,
-    max_factor: f64,
-    vary: Vec<String>,
-    seeds: &str,
-    holdout: &str,
-    rapier_seeds: &str,
-    rapier: bool,
-    engine: &str,
-    seed: u64,
+    scene: &Bound<'py, PyAny>,
+    out: &Bound<'py, PyAny>,
+    controller: &Bound<'py, PyAny>,
+    budget: Option<&Bound<'py, PyAny>>,
+    particles: Option<&Bound<'py, PyAny>>,
+    tol: Option<&Bound<'py, PyAny>>,
+    patience: Option<&Bound<'py, PyAny>>,
+    restarts: Option<&Bound<'py, PyAny>>,
+    agree: Option<&Bound<'py, PyAny>>,
+    max_factor: Option<&Bound<'py, PyAny>>,
+    vary: Option<&Bound<'py, PyAny>>,
+    seeds: Option<&Bound<'py, PyAny>>,
+    holdout: Option<&Bound<'py, PyAny>>,
+    rapier_seeds: Option<&Bound<'py, PyAny>>,
+    rapier: Option<&Bound<'py, PyAny>>,
+    engine: Option<&Bound<'py, PyAny>>,
+    seed: Option<&Bound<'py, PyAny>>,
     duration: Option<&Bound<'py, PyAny>>,
-    robot: Option<PathBuf>,
+    robot: Option<&Bound<'py, PyAny>>,
     jobs: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<(Option<String>, Option<PyErr>)> {
+    let range = |name: &str, v, default: &str| -> PyResult<SeedRange> {
+        seed_range(name, &text_or(name, v, default)?)
+    };
     let req = TuneRequest {
-        scene,
-        controller: controller_kind(controller).or_value_error()?,
-        out,
-        budget,
-        particles,
-        tol,
-        patience,
-        restarts,
-        agree,
-        max_factor,
-        vary: varied(&vary)?,
-        seeds: seed_range("seeds", seeds)?,
-        holdout: seed_range("holdout", holdout)?,
-        rapier_seeds: seed_range("rapier_seeds", rapier_seeds)?,
-        no_rapier: !rapier,
-        engine: engine_kind(engine).or_value_error()?,
-        seed,
+        scene: path("scene", scene)?,
+        controller: controller_kind(&text_or("controller", Some(controller), "")?)
+            .or_value_error()?,
+        out: path("out", out)?,
+        budget: usize_or("budget", budget, 160)?,
+        particles: usize_or("particles", particles, 16)?,
+        tol: f64_or("tol", tol, 1e-3)?,
+        patience: usize_or("patience", patience, 5)?,
+        restarts: usize_or("restarts", restarts, 1)?,
+        agree: f64_or("agree", agree, 2.0)?,
+        max_factor: f64_or("max_factor", max_factor, uam_study::tune_search::MAX_FACTOR)?,
+        vary: varied(&texts("vary", vary)?)?,
+        seeds: range("seeds", seeds, "1000..1003")?,
+        holdout: range("holdout", holdout, "2000..2010")?,
+        rapier_seeds: range("rapier_seeds", rapier_seeds, "2000..2003")?,
+        no_rapier: !flag_or("rapier", rapier, true)?,
+        engine: engine_kind(&text_or("engine", engine, "analytic")?).or_value_error()?,
+        seed: u64_or("seed", seed, 1)?,
         duration: opt_f64("duration", duration)?,
-        robot,
-        jobs: opt_usize("jobs", jobs)?.unwrap_or(0),
+        robot: opt_path("robot", robot)?,
+        jobs: usize_or("jobs", jobs, 0)?,
         command: vec!["uam.tune (Python)".into()],
     };
     let (result, raised) = detached(py, |stop| {

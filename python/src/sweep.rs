@@ -16,7 +16,7 @@ use uam_study::sweep::SeedRange;
 use uam_study::sweep_exec::{SweepRequest, SweepSetup};
 use uam_study::vary::Vary;
 
-use crate::convert::{opt_f64, opt_usize};
+use crate::convert::{opt_f64, opt_path, opt_text, opt_usize, path, text_or, texts};
 use crate::errors::{OrValueError, value_error};
 use crate::robot::{BUNDLED_DATA, BUNDLED_URDF};
 use crate::scene::{controller_kind, engine_kind};
@@ -84,28 +84,31 @@ fn rows_to_columns<'py>(
 /// and returns `(columns, error)`: the rows of every finished run by column name, in run-id
 /// order, and the `KeyboardInterrupt` that stopped it early, if one did.
 #[pyfunction]
-#[pyo3(signature = (scene, out, seeds, controllers, jobs=None, engine=None, duration=None, vary=Vec::new(), gains_flc=None, gains_pd=None, robot=None))]
+#[pyo3(signature = (scene, out, seeds, controllers, jobs=None, engine=None, duration=None, vary=None, gains_flc=None, gains_pd=None, robot=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn sweep<'py>(
     py: Python<'py>,
-    scene: PathBuf,
-    out: PathBuf,
-    seeds: &str,
-    controllers: Vec<String>,
+    scene: &Bound<'py, PyAny>,
+    out: &Bound<'py, PyAny>,
+    seeds: &Bound<'py, PyAny>,
+    controllers: &Bound<'py, PyAny>,
     jobs: Option<&Bound<'py, PyAny>>,
-    engine: Option<&str>,
+    engine: Option<&Bound<'py, PyAny>>,
     duration: Option<&Bound<'py, PyAny>>,
-    vary: Vec<String>,
-    gains_flc: Option<PathBuf>,
-    gains_pd: Option<PathBuf>,
-    robot: Option<PathBuf>,
+    vary: Option<&Bound<'py, PyAny>>,
+    gains_flc: Option<&Bound<'py, PyAny>>,
+    gains_pd: Option<&Bound<'py, PyAny>>,
+    robot: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<(Bound<'py, PyDict>, Option<PyErr>)> {
+    let scene = path("scene", scene)?;
+    let out = path("out", out)?;
     let jobs = opt_usize("jobs", jobs)?;
     let duration = opt_f64("duration", duration)?;
-    let seeds = SeedRange::parse(seeds)
+    let seeds = SeedRange::parse(&text_or("seeds", Some(seeds), "")?)
         .map_err(|e| anyhow::anyhow!("seeds: {e}"))
         .or_value_error()?;
-    let controllers = controllers
+    // Named after the Python wrapper's `controller` (one name or a list of names).
+    let controllers = texts("controller", Some(controllers))?
         .iter()
         .map(|c| controller_kind(c))
         .collect::<anyhow::Result<Vec<_>>>()
@@ -115,12 +118,18 @@ pub(crate) fn sweep<'py>(
             "controllers: name at least one"
         )));
     }
-    let engine = engine.map(engine_kind).transpose().or_value_error()?;
-    let vary = vary
+    let engine = opt_text("engine", engine)?
+        .map(|e| engine_kind(&e))
+        .transpose()
+        .or_value_error()?;
+    let vary = texts("vary", vary)?
         .iter()
         .map(|v| Vary::parse(v).map_err(anyhow::Error::from))
         .collect::<anyhow::Result<Vec<_>>>()
         .or_value_error()?;
+    let gains_flc = opt_path("gains_flc", gains_flc)?;
+    let gains_pd = opt_path("gains_pd", gains_pd)?;
+    let robot = opt_path("robot", robot)?;
     // `gains_flc`, `gains_pd`: the gains of the paper's pair's runs.
     let mut gains = std::collections::BTreeMap::new();
     for (kind, file) in ControllerKind::PAPER_PAIR

@@ -4,8 +4,8 @@
 //! Gymnasium side (spaces, seeding, autoreset) is `uam/vector.py`'s `VecEnv`, and
 //! `AerialGraspEnv` is a batch of one.
 
-use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
+use std::sync::{Arc, Mutex};
 
 use numpy::{
     PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
@@ -13,12 +13,16 @@ use numpy::{
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use uam_run::scene::{EngineKind, SensingKind};
+use uam_run::simulate::Prepared;
 
+use crate::convert::{integer, opt_count, real, shown, text_or};
 use crate::errors::OrValueError;
 use crate::grasp::{ActionMode, GraspCopy, OBSERVATION_LEN, Outcome, STOP_KINDS, Task};
 use crate::randomization::Randomization;
 use crate::scene::Scene;
-use crate::vec_step::Shared;
+use crate::thread_bound::ThreadBound;
+use crate::vec_step::{Shared, Slot};
 
 /// The arrays a step writes (allocated once; a step overwrites them).
 struct Buffers {
@@ -41,9 +45,52 @@ struct Buffers {
     randomized: Py<PyArray2<f64>>,
 }
 
-/// `num_envs` copies of a scene's grasp task, stepped together in Rust.
-#[pyclass(unsendable, module = "uam._uam")]
+/// Heap bytes of one copy beyond its structs and its estimator's history, by engine: its
+/// episode (the Rapier world with its multibody and colliders, or the analytic plant's
+/// workspace), sensing and controller, and its clone of the prepared scene. Measured as the
+/// process's resident memory per copy over batches of 300 to 1,000 copies of
+/// `scenes/hover.toml` and `paper.toml`, made, reset and stepped 1,500 periods, each batch in
+/// a fresh process (docs/python.md: at most 128 kB on Rapier, 19 kB analytic), the largest
+/// per engine at least doubled.
+const RAPIER_HEAP_BYTES: u64 = 256 << 10;
+const ANALYTIC_HEAP_BYTES: u64 = 64 << 10;
+
+/// The estimated memory of one copy of `p`'s task with `randomized` randomized values
+/// (bytes): its heap ([`RAPIER_HEAP_BYTES`], [`ANALYTIC_HEAP_BYTES`]), with onboard sensing
+/// the estimator's delayed-fusion history at its most
+/// ([`uam_estimate::delayed::History::memory_bound`]: its horizon of IMU samples, one per
+/// control period), its slot and outcome, and its rows of the numpy arrays.
+pub(crate) fn copy_bytes(p: &Prepared, randomized: usize) -> u64 {
+    let heap = match p.scene.engine {
+        EngineKind::Rapier => RAPIER_HEAP_BYTES,
+        EngineKind::Analytic => ANALYTIC_HEAP_BYTES,
+    };
+    let history = match p.scene.sensing {
+        SensingKind::Paper => 0,
+        SensingKind::Onboard => uam_estimate::delayed::History::memory_bound(
+            p.scene.estimator_config().horizon,
+            p.scene.control_dt(),
+        ),
+    };
+    let f64s = std::mem::size_of::<f64>();
+    let structs =
+        std::mem::size_of::<Mutex<Slot>>() + std::mem::size_of::<Outcome>() + 1 + randomized * f64s;
+    // Observations and terminal observations (f32), rewards, time, the two errors (f64),
+    // six flags, the stop code, the seed, the randomized values.
+    let arrays = 2 * OBSERVATION_LEN * 4 + 4 * f64s + 6 + 1 + 8 + randomized * f64s;
+    heap.saturating_add(history)
+        .saturating_add((structs + arrays) as u64)
+}
+
+/// `num_envs` copies of a scene's grasp task, stepped together in Rust. It belongs to the
+/// thread that made it: a call from another thread is a `RuntimeError` (`thread_bound.rs`).
+#[pyclass(frozen, module = "uam._uam")]
 pub(crate) struct GraspBatch {
+    batch: ThreadBound<Batch>,
+}
+
+/// What a `GraspBatch` steps.
+struct Batch {
     task: Task,
     /// The copies with their inputs and outputs of a step (`vec_step.rs`).
     shared: Arc<Shared>,
@@ -64,7 +111,7 @@ pub(crate) struct GraspBatch {
     randomized_names: Vec<(&'static str, usize)>,
 }
 
-impl GraspBatch {
+impl Batch {
     /// Writes the inputs into the slots, steps every copy ([`Shared::step`]) with the
     /// interpreter released, then copies the outputs into the numpy arrays. Returns how many
     /// copies were reset and how many ended (terminated or truncated).
@@ -215,49 +262,80 @@ impl GraspBatch {
 #[pymethods]
 impl GraspBatch {
     /// `num_envs` copies of `scene`'s grasp task, stepped on `threads` threads (default: one
-    /// per core, at most one per copy; 1 steps on the calling thread), with the ranges of
-    /// `randomize` (`{key: (low, high)}`, `randomization.rs`) drawn at every reset.
+    /// per core, at most one per copy and [`uam_run::limits::MAX_JOBS_PER_CORE`] per core; 1
+    /// steps on the calling thread), with the ranges of `randomize` (`{key: (low, high)}`,
+    /// `randomization.rs`) drawn at every reset. `num_envs` is refused, before anything is
+    /// allocated, where the copies' estimated memory ([`copy_bytes`]) exceeds
+    /// [`uam_run::limits::MAX_BATCH_BYTES`].
     #[new]
     #[pyo3(signature = (scene, num_envs, action, residual_scale, position_weight, attitude_weight, saturation_penalty, hold_bonus, threads=None, randomize=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
         scene: &Scene,
-        num_envs: usize,
-        action: &str,
-        residual_scale: f64,
-        position_weight: f64,
-        attitude_weight: f64,
-        saturation_penalty: f64,
-        hold_bonus: f64,
-        threads: Option<usize>,
-        randomize: Option<&Bound<'_, PyDict>>,
+        num_envs: &Bound<'_, PyAny>,
+        action: &Bound<'_, PyAny>,
+        residual_scale: &Bound<'_, PyAny>,
+        position_weight: &Bound<'_, PyAny>,
+        attitude_weight: &Bound<'_, PyAny>,
+        saturation_penalty: &Bound<'_, PyAny>,
+        hold_bonus: &Bound<'_, PyAny>,
+        threads: Option<&Bound<'_, PyAny>>,
+        randomize: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        if num_envs == 0 {
-            return Err(PyValueError::new_err("num_envs 0: must be at least 1"));
-        }
-        let mode = ActionMode::parse(action).map_err(PyValueError::new_err)?;
+        let num_envs = integer("num_envs", num_envs, 1, u64::MAX)?;
+        let action = text_or("action", Some(action), "")?;
+        let mode = ActionMode::parse(&action).map_err(PyValueError::new_err)?;
+        let residual_scale = real("residual_scale", residual_scale)?;
         if !(residual_scale > 0.0 && residual_scale.is_finite()) {
             return Err(PyValueError::new_err(format!(
                 "residual_scale {residual_scale}: must be a positive number"
             )));
         }
-        for (name, w) in [
+        let mut weights = [0.0; 4];
+        for ((name, v), w) in [
             ("position_weight", position_weight),
             ("attitude_weight", attitude_weight),
             ("saturation_penalty", saturation_penalty),
             ("hold_bonus", hold_bonus),
-        ] {
+        ]
+        .into_iter()
+        .zip(&mut weights)
+        {
+            *w = real(name, v)?;
             if !w.is_finite() {
                 return Err(PyValueError::new_err(format!("{name} {w}: must be finite")));
             }
         }
-        let threads = match threads {
-            Some(0) => return Err(PyValueError::new_err("threads 0: must be at least 1")),
-            Some(t) => t,
-            None => std::thread::available_parallelism().map_or(1, |n| n.get()),
-        }
-        .min(num_envs);
+        let [
+            position_weight,
+            attitude_weight,
+            saturation_penalty,
+            hold_bonus,
+        ] = weights;
+        let requested_threads = opt_count("threads", threads, 1, usize::MAX)?;
+        let randomize = match randomize.filter(|r| !r.is_none()) {
+            None => None,
+            Some(r) => Some(r.cast::<PyDict>().map_err(|_| {
+                PyValueError::new_err(format!(
+                    "randomize: expected a dict of (low, high) ranges, got {}",
+                    shown(r)
+                ))
+            })?),
+        };
+        let prepared = scene.prepared.clone();
+        let randomization = Some(Randomization::parse(randomize, &prepared)?)
+            .filter(|r| !r.is_empty())
+            .map(Arc::new);
+        let width = randomization.as_ref().map_or(0, |r| r.len());
+        // The size, from the counts alone: nothing of the copies is allocated before this.
+        let n = uam_run::limits::batch_copies("num_envs", num_envs, copy_bytes(&prepared, width))
+            .or_value_error()?;
+        let n = usize::try_from(n).map_err(|_| {
+            PyValueError::new_err(format!("num_envs {n}: more than this platform can count"))
+        })?;
+        let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
+        let (threads, _) = uam_run::limits::jobs(requested_threads.unwrap_or(0), n, cores);
         let pool = if threads > 1 {
             Some(
                 rayon::ThreadPoolBuilder::new()
@@ -269,20 +347,14 @@ impl GraspBatch {
         } else {
             None
         };
-        let prepared = scene.prepared.clone();
-        let randomization = Some(Randomization::parse(randomize, &prepared)?)
-            .filter(|r| !r.is_empty())
-            .map(Arc::new);
         let randomized_names = randomization.as_ref().map_or_else(Vec::new, |r| r.names());
-        let width = randomization.as_ref().map_or(0, |r| r.len());
         let copies = py
             .detach(|| {
-                (0..num_envs)
+                (0..n)
                     .map(|_| GraspCopy::new(Arc::clone(&prepared), randomization.clone()))
                     .collect::<anyhow::Result<Vec<_>>>()
             })
             .or_value_error()?;
-        let n = num_envs;
         let buffers = Buffers {
             observations: PyArray2::zeros(py, [n, OBSERVATION_LEN], false).unbind(),
             rewards: PyArray1::zeros(py, n, false).unbind(),
@@ -308,7 +380,7 @@ impl GraspBatch {
             saturation_penalty,
             hold_bonus,
         };
-        let batch = Self {
+        let batch = Batch {
             task,
             threads,
             shared: Shared::new(copies, threads, task),
@@ -319,18 +391,32 @@ impl GraspBatch {
             buffers,
             randomized_names,
         };
-        Ok(batch)
+        Ok(Self {
+            batch: ThreadBound::new(
+                "uam environment (AerialGraspEnv, VecEnv or sb3.VecEnv)",
+                batch,
+            ),
+        })
+    }
+
+    /// The estimated memory of one copy of `scene`'s task with `randomized` randomized
+    /// values (bytes): what `num_envs` is checked against before anything is allocated.
+    #[staticmethod]
+    #[pyo3(signature = (scene, randomized=0))]
+    fn copy_bytes(scene: &Scene, randomized: usize) -> u64 {
+        copy_bytes(&scene.prepared, randomized)
     }
 
     /// Resets every copy, copy i with `seeds[i]`; the observations (and `time`, `seed`) are
     /// in the arrays afterwards.
-    fn reset(&mut self, py: Python<'_>, seeds: PyReadonlyArray1<'_, u64>) -> PyResult<()> {
+    fn reset(&self, py: Python<'_>, seeds: PyReadonlyArray1<'_, u64>) -> PyResult<()> {
+        let mut b = self.batch.get()?;
         let seeds = seeds.as_slice().or_value_error()?;
-        self.check_len("seeds", seeds.len())?;
-        let n = self.shared.len();
+        b.check_len("seeds", seeds.len())?;
+        let n = b.shared.len();
         let actions = vec![0.0; 6 * n];
         let reset = vec![true; n];
-        self.run(py, &actions, &reset, seeds, false).map(|_| ())
+        b.run(py, &actions, &reset, seeds, false).map(|_| ())
     }
 
     /// One control period of every copy with `actions` (`(num_envs, 6)` float64, C order,
@@ -339,19 +425,20 @@ impl GraspBatch {
     /// Returns `(copies reset, copies that ended)` (the counts of `was_reset` and of
     /// `terminated | truncated`).
     fn step(
-        &mut self,
+        &self,
         py: Python<'_>,
         actions: PyReadonlyArray2<'_, f64>,
         reset: PyReadonlyArray1<'_, bool>,
         seeds: PyReadonlyArray1<'_, u64>,
     ) -> PyResult<(usize, usize)> {
-        let a = self.checked_actions(&actions)?;
+        let mut b = self.batch.get()?;
+        let a = b.checked_actions(&actions)?;
         let reset = reset.as_slice().or_value_error()?;
         let seeds = seeds.as_slice().or_value_error()?;
-        self.check_len("reset", reset.len())?;
-        self.check_len("seeds", seeds.len())?;
-        self.check_running(reset)?;
-        self.run(py, a, reset, seeds, false)
+        b.check_len("reset", reset.len())?;
+        b.check_len("seeds", seeds.len())?;
+        b.check_running(reset)?;
+        b.run(py, a, reset, seeds, false)
     }
 
     /// One control period of every copy with `actions` (as `step`); a copy whose episode
@@ -361,37 +448,38 @@ impl GraspBatch {
     /// and `randomized` the new episode's). Returns `(copies reset, copies that ended)`, as
     /// `step`.
     fn step_autoreset(
-        &mut self,
+        &self,
         py: Python<'_>,
         actions: PyReadonlyArray2<'_, f64>,
         seeds: PyReadonlyArray1<'_, u64>,
     ) -> PyResult<(usize, usize)> {
-        let a = self.checked_actions(&actions)?;
+        let mut b = self.batch.get()?;
+        let a = b.checked_actions(&actions)?;
         let seeds = seeds.as_slice().or_value_error()?;
-        self.check_len("seeds", seeds.len())?;
-        let reset = vec![false; self.shared.len()];
-        self.check_running(&reset)?;
-        self.run(py, a, &reset, seeds, true)
+        b.check_len("seeds", seeds.len())?;
+        let reset = vec![false; b.shared.len()];
+        b.check_running(&reset)?;
+        b.run(py, a, &reset, seeds, true)
     }
 
     /// Copies in the batch.
     #[getter]
-    fn num_envs(&self) -> usize {
-        self.shared.len()
+    fn num_envs(&self) -> PyResult<usize> {
+        Ok(self.batch.get()?.shared.len())
     }
 
     /// Threads a step runs on.
     #[getter]
-    fn threads(&self) -> usize {
-        self.threads
+    fn threads(&self) -> PyResult<usize> {
+        Ok(self.batch.get()?.threads)
     }
 
     /// Why copy `i`'s episode ended (empty while running).
-    fn stop_reason(&self, i: usize) -> PyResult<String> {
-        if i >= self.shared.len() {
-            return Err(PyValueError::new_err(format!("copy {i}: out of range")));
-        }
-        Ok(self.shared.slot(i).copy.stop_reason().to_owned())
+    fn stop_reason(&self, i: &Bound<'_, PyAny>) -> PyResult<String> {
+        let b = self.batch.get()?;
+        let n = b.shared.len();
+        let i = integer("i", i, 0, n as u64 - 1)? as usize;
+        Ok(b.shared.slot(i).copy.stop_reason().to_owned())
     }
 
     /// The names of the stop codes 0.. in `stop` (-1: running).
@@ -403,84 +491,84 @@ impl GraspBatch {
 
     /// `(num_envs, 37)` float32: the observations.
     #[getter]
-    fn observations<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
-        self.buffers.observations.bind(py).clone()
+    fn observations<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        Ok(self.batch.get()?.buffers.observations.bind(py).clone())
     }
     /// Rewards of the last step.
     #[getter]
-    fn rewards<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        self.buffers.rewards.bind(py).clone()
+    fn rewards<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        Ok(self.batch.get()?.buffers.rewards.bind(py).clone())
     }
     /// Which copies terminated in the last step.
     #[getter]
-    fn terminated<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
-        self.buffers.terminated.bind(py).clone()
+    fn terminated<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<bool>>> {
+        Ok(self.batch.get()?.buffers.terminated.bind(py).clone())
     }
     /// Which copies were truncated (reached the duration) in the last step.
     #[getter]
-    fn truncated<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
-        self.buffers.truncated.bind(py).clone()
+    fn truncated<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<bool>>> {
+        Ok(self.batch.get()?.buffers.truncated.bind(py).clone())
     }
     /// Simulated time of each observation (s).
     #[getter]
-    fn time<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        self.buffers.time.bind(py).clone()
+    fn time<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        Ok(self.batch.get()?.buffers.time.bind(py).clone())
     }
     /// End-effector position errors (m).
     #[getter]
-    fn position_error_m<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        self.buffers.position_error.bind(py).clone()
+    fn position_error_m<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        Ok(self.batch.get()?.buffers.position_error.bind(py).clone())
     }
     /// End-effector attitude errors (rad).
     #[getter]
-    fn attitude_error_rad<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        self.buffers.attitude_error.bind(py).clone()
+    fn attitude_error_rad<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        Ok(self.batch.get()?.buffers.attitude_error.bind(py).clone())
     }
     /// Whether an input was at its limit in the last step.
     #[getter]
-    fn saturated<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
-        self.buffers.saturated.bind(py).clone()
+    fn saturated<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<bool>>> {
+        Ok(self.batch.get()?.buffers.saturated.bind(py).clone())
     }
     /// Whether the gripper holds the payload.
     #[getter]
-    fn held<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
-        self.buffers.held.bind(py).clone()
+    fn held<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<bool>>> {
+        Ok(self.batch.get()?.buffers.held.bind(py).clone())
     }
     /// Whether the payload, once held, was dropped with the gripper closed.
     #[getter]
-    fn dropped<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
-        self.buffers.dropped.bind(py).clone()
+    fn dropped<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<bool>>> {
+        Ok(self.batch.get()?.buffers.dropped.bind(py).clone())
     }
     /// How each episode ended: an index into `STOP_KINDS`, -1 while running.
     #[getter]
-    fn stop<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i8>> {
-        self.buffers.stop.bind(py).clone()
+    fn stop<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<i8>>> {
+        Ok(self.batch.get()?.buffers.stop.bind(py).clone())
     }
     /// `(num_envs, len)` float64: each copy's randomized values of its current episode, in the
     /// columns of `randomized_names`.
     #[getter]
-    fn randomized<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        self.buffers.randomized.bind(py).clone()
+    fn randomized<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        Ok(self.batch.get()?.buffers.randomized.bind(py).clone())
     }
     /// The randomized keys, `(name, width)` each, in the order of `randomized`'s columns.
     #[getter]
-    fn randomized_names(&self) -> Vec<(&'static str, usize)> {
-        self.randomized_names.clone()
+    fn randomized_names(&self) -> PyResult<Vec<(&'static str, usize)>> {
+        Ok(self.batch.get()?.randomized_names.clone())
     }
     /// `(num_envs, 37)` float32: the last observations of the copies that ended in the last
     /// `step_autoreset` (the rows of the others are stale).
     #[getter]
-    fn terminal_observations<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
-        self.buffers.terminal.bind(py).clone()
+    fn terminal_observations<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        Ok(self.batch.get()?.buffers.terminal.bind(py).clone())
     }
     /// Which copies were reset (not stepped) in the last call.
     #[getter]
-    fn was_reset<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
-        self.buffers.reset.bind(py).clone()
+    fn was_reset<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<bool>>> {
+        Ok(self.batch.get()?.buffers.reset.bind(py).clone())
     }
     /// The seed of each copy's current episode.
     #[getter]
-    fn seed<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u64>> {
-        self.buffers.seed.bind(py).clone()
+    fn seed<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<u64>>> {
+        Ok(self.batch.get()?.buffers.seed.bind(py).clone())
     }
 }
