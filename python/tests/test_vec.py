@@ -166,7 +166,7 @@ def test_bad_input_is_a_value_error_naming_it(in_root):
     bad[1, 2] = np.nan
     with pytest.raises(ValueError, match=r"actions\[1\]: .* must be finite"):
         vec.step(bad)
-    with pytest.raises(ValueError, match="num_envs 0"):
+    with pytest.raises(ValueError, match="num_envs: expected an integer from 1 to"):
         VecEnv("scenes/hover.toml", 0, **SHORT)
     with pytest.raises(ValueError, match="action `torque`"):
         VecEnv("scenes/hover.toml", 2, "torque", **SHORT)

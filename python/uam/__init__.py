@@ -41,6 +41,7 @@ from ._uam import (
     Truth,
     __version__,
 )
+from ._uam import _integer, _texts
 from ._uam import compare_table as _compare_table
 from ._uam import run as _run
 from ._uam import study as _study
@@ -134,7 +135,11 @@ def _scene(scene: Union[Scene, PathLike], overrides: Dict[str, Any]) -> Scene:
                 "not to an already loaded Scene"
             )
         return scene
-    return Scene.load(os.fspath(scene), **overrides)
+    if not isinstance(scene, (str, os.PathLike)):
+        raise ValueError(
+            f"scene: expected a Scene or a scene file's path, got {scene!r} ({type(scene).__name__})"
+        )
+    return Scene.load(scene, **overrides)
 
 
 def run(
@@ -194,7 +199,11 @@ def compare(
     reference)``: a user's controller is compared under the name it is given (its summary's
     ``controller``). ``overrides`` are ``run``'s (``duration``, ``seed``, ...).
     """
-    named = dict(controllers) if isinstance(controllers, dict) else {c: c for c in controllers}
+    named = (
+        dict(controllers)
+        if isinstance(controllers, dict)
+        else {c: c for c in _texts("controllers", controllers)}
+    )
     runs: Dict[str, RunResult] = {}
     for name, c in named.items():
         if isinstance(c, str):
@@ -233,21 +242,25 @@ class SweepResult:
         return f"SweepResult(runs={len(self)}, out={self.out!r})"
 
 
-def _seeds(seeds: Union[int, range, str, Iterable[int]]) -> str:
+def _seeds(seeds: Union[int, range, str, Iterable[int]], name: str = "seeds") -> str:
+    """``seeds`` (a count, a ``range`` of step 1, consecutive integers or ``"A..B"``) as the
+    CLI's text, or a ``ValueError`` naming ``name`` (for a float, a bool, a range of another
+    step, integers with gaps)."""
+    expected = "expected a count, a range of consecutive seeds, consecutive integers or 'A..B'"
     if isinstance(seeds, str):
         return seeds
-    if isinstance(seeds, bool):
-        raise ValueError("seeds: expected a count, a range or 'A..B'")
-    if isinstance(seeds, int):
-        return str(seeds)
     if isinstance(seeds, range):
         if seeds.step != 1:
-            raise ValueError(f"seeds: {seeds!r}: a range of step 1 (seeds A, A+1, ..., B-1)")
+            raise ValueError(f"{name}: {seeds!r}: a range of step 1 (seeds A, A+1, ..., B-1)")
         return f"{seeds.start}..{seeds.stop}"
-    values = sorted(int(s) for s in seeds)
+    if isinstance(seeds, (int, np.integer)) and not isinstance(seeds, (bool, np.bool_)):
+        return str(_integer(name, seeds, 0, 2**64 - 1))
+    if isinstance(seeds, (bytes, dict)) or not isinstance(seeds, Iterable):
+        raise ValueError(f"{name}: {expected}, got {seeds!r} ({type(seeds).__name__})")
+    values = sorted(_integer(f"{name}[{i}]", s, 0, 2**64 - 1) for i, s in enumerate(seeds))
     if values and values == list(range(values[0], values[-1] + 1)):
         return f"{values[0]}..{values[-1] + 1}"
-    raise ValueError("seeds: expected a count, a range of consecutive seeds or 'A..B'")
+    raise ValueError(f"{name}: {expected}, got {seeds!r}")
 
 
 def sweep(
@@ -279,14 +292,15 @@ def sweep(
             "sweep: pass the scene file's path (a sweep edits the scene's text and takes "
             "duration=, engine= and robot= itself), not a loaded Scene"
         )
-    path = os.fspath(scene)
-    controllers = [controller] if isinstance(controller, str) else list(controller)
+    path = scene
+    # One name or a sequence of names (checked natively: a ValueError naming `controllers`).
+    controllers = [controller] if isinstance(controller, str) else controller
     tmp = None
     if out is None:
         tmp = tempfile.TemporaryDirectory(prefix="uam-sweep-")
         folder = tmp.name
     else:
-        folder = os.fspath(out)
+        folder = out
     try:
         columns, error = _sweep(
             path,
@@ -296,15 +310,15 @@ def sweep(
             jobs=jobs,
             engine=engine,
             duration=duration,
-            vary=list(vary),
-            gains_flc=None if gains_flc is None else os.fspath(gains_flc),
-            gains_pd=None if gains_pd is None else os.fspath(gains_pd),
-            robot=None if robot is None else os.fspath(robot),
+            vary=vary,
+            gains_flc=gains_flc,
+            gains_pd=gains_pd,
+            robot=robot,
         )
     finally:
         if tmp is not None:
             tmp.cleanup()
-    result = SweepResult(columns, None if tmp is not None else folder)
+    result = SweepResult(columns, None if tmp is not None else os.fspath(folder))
     _raise_with(error, result)
     return result
 
@@ -314,7 +328,7 @@ def _folder(out: Optional[PathLike], prefix: str):
     if out is None:
         tmp = tempfile.TemporaryDirectory(prefix=prefix)
         return tmp.name, tmp
-    return os.fspath(out), None
+    return out, None
 
 
 def _path_of(scene: Any, what: str) -> str:
@@ -323,7 +337,7 @@ def _path_of(scene: Any, what: str) -> str:
             f"{what}: pass the scene file's path (it edits the scene's text and takes "
             "duration=, engine= and robot= itself), not a loaded Scene"
         )
-    return os.fspath(scene)
+    return scene
 
 
 def _finish(text: Optional[str], error: Optional[BaseException], out: str) -> Dict[str, Any]:
@@ -369,18 +383,18 @@ def study(
             path,
             folder,
             _seeds(seeds),
-            list(controllers),
+            controllers,
             baseline=baseline,
-            gains=[(k, os.fspath(v)) for k, v in (gains or {}).items()],
+            gains=gains,
             jobs=jobs,
             engine=engine,
             duration=duration,
-            robot=None if robot is None else os.fspath(robot),
+            robot=robot,
             resamples=resamples,
             bootstrap_seed=bootstrap_seed,
             alpha=alpha,
             margin=margin,
-            vary=list(vary),
+            vary=vary,
         )
         return _finish(text, error, folder)
     finally:
@@ -433,15 +447,15 @@ def tune(
             patience=patience,
             restarts=restarts,
             agree=agree,
-            vary=list(vary),
+            vary=vary,
             seeds=_seeds(seeds),
-            holdout=_seeds(holdout),
-            rapier_seeds=_seeds(rapier_seeds),
+            holdout=_seeds(holdout, "holdout"),
+            rapier_seeds=_seeds(rapier_seeds, "rapier_seeds"),
             rapier=rapier,
             engine=engine,
             seed=seed,
             duration=duration,
-            robot=None if robot is None else os.fspath(robot),
+            robot=robot,
             jobs=jobs,
             **extra,
         )

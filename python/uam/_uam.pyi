@@ -9,7 +9,7 @@ import numpy.typing as npt
 _Vector = Union[Sequence[float], npt.NDArray[np.float64]]
 _Path = Union[str, PathLike[str]]
 
-__all__ = ["COORDINATES", "COORDINATE_UNITS", "GraspBatch", "INPUTS", "MEASURED", "Measurement", "Observation", "Onboard", "Reference", "Robot", "Scene", "Sim", "TASK", "TIMESERIES_COLUMNS", "Truth", "__version__", "compare_table", "run", "study", "sweep", "tune"]
+__all__ = ["COORDINATES", "COORDINATE_UNITS", "GraspBatch", "INPUTS", "MEASURED", "Measurement", "Observation", "Onboard", "Reference", "Robot", "Scene", "Sim", "TASK", "TIMESERIES_COLUMNS", "Truth", "__version__", "_integer", "_texts", "compare_table", "run", "study", "sweep", "tune"]
 
 __version__: str
 COORDINATES: List[str]
@@ -220,7 +220,8 @@ class Onboard:
 
 @final
 class Sim:
-    """A scene stepped one control period at a time."""
+    """A scene stepped one control period at a time; it belongs to the thread that made it
+    (a call from another thread raises ``RuntimeError``)."""
 
     def __new__(cls, scene: Scene) -> Sim: ...
     def reset(self, seed: Optional[int] = None) -> Observation: ...
@@ -257,7 +258,8 @@ class Sim:
 
 @final
 class GraspBatch:
-    """``num_envs`` copies of the grasp task stepped together in Rust (``uam.VecEnv``)."""
+    """``num_envs`` copies of the grasp task stepped together in Rust (``uam.VecEnv``); it
+    belongs to the thread that made it (a call from another thread raises ``RuntimeError``)."""
 
     STOP_KINDS: ClassVar[List[str]]
     def __new__(
@@ -272,7 +274,12 @@ class GraspBatch:
         hold_bonus: float,
         threads: Optional[int] = None,
         randomize: Optional[Dict[str, Any]] = None,
-    ) -> GraspBatch: ...
+    ) -> GraspBatch:
+        """``num_envs`` is refused (``ValueError``) before any copy is made where
+        ``num_envs * copy_bytes(scene)`` exceeds 16 GiB."""
+    @staticmethod
+    def copy_bytes(scene: Scene, randomized: int = 0) -> int:
+        """The estimated memory of one copy (bytes), with ``randomized`` randomized values."""
     def reset(self, seeds: npt.NDArray[np.uint64]) -> None: ...
     def step(
         self,
@@ -328,9 +335,13 @@ class GraspBatch:
 def run(
     scene: Scene,
     controller: Optional[Callable[[Measurement, Reference], _Vector]] = None,
-    timeseries: bool = True,
+    timeseries: Optional[bool] = None,
     name: Optional[str] = None,
 ) -> Tuple[str, Optional[Dict[str, npt.NDArray[np.float64]]], Optional[BaseException]]: ...
+def _integer(name: str, value: Any, low: int, high: int) -> int:
+    """``value`` as an integer from ``low`` to ``high``, else ``ValueError`` naming ``name``."""
+def _texts(name: str, value: Any) -> List[str]:
+    """``value`` as a list of strings (a bare string refused), else ``ValueError`` naming ``name``."""
 def compare_table(names: List[str], summaries: List[str]) -> Tuple[str, str]: ...
 def sweep(
     scene: _Path,
@@ -340,7 +351,7 @@ def sweep(
     jobs: Optional[int] = None,
     engine: Optional[str] = None,
     duration: Optional[float] = None,
-    vary: List[str] = ...,
+    vary: Optional[List[str]] = None,
     gains_flc: Optional[_Path] = None,
     gains_pd: Optional[_Path] = None,
     robot: Optional[_Path] = None,
@@ -351,35 +362,35 @@ def study(
     seeds: str,
     controllers: List[str],
     baseline: Optional[str] = None,
-    gains: List[Tuple[str, _Path]] = ...,
+    gains: Optional[Dict[str, _Path]] = None,
     jobs: Optional[int] = None,
     engine: Optional[str] = None,
     duration: Optional[float] = None,
     robot: Optional[_Path] = None,
-    resamples: int = ...,
-    bootstrap_seed: int = ...,
-    alpha: float = ...,
-    margin: float = ...,
-    vary: List[str] = ...,
+    resamples: Optional[int] = None,
+    bootstrap_seed: Optional[int] = None,
+    alpha: Optional[float] = None,
+    margin: Optional[float] = None,
+    vary: Optional[List[str]] = None,
 ) -> Tuple[Optional[str], Optional[BaseException]]: ...
 def tune(
     scene: _Path,
     out: _Path,
     controller: str,
-    budget: int = ...,
-    particles: int = ...,
-    tol: float = ...,
-    patience: int = ...,
-    restarts: int = ...,
-    agree: float = ...,
-    max_factor: float = ...,
-    vary: List[str] = ...,
-    seeds: str = ...,
-    holdout: str = ...,
-    rapier_seeds: str = ...,
-    rapier: bool = ...,
-    engine: str = ...,
-    seed: int = ...,
+    budget: Optional[int] = None,
+    particles: Optional[int] = None,
+    tol: Optional[float] = None,
+    patience: Optional[int] = None,
+    restarts: Optional[int] = None,
+    agree: Optional[float] = None,
+    max_factor: Optional[float] = None,
+    vary: Optional[List[str]] = None,
+    seeds: Optional[str] = None,
+    holdout: Optional[str] = None,
+    rapier_seeds: Optional[str] = None,
+    rapier: Optional[bool] = None,
+    engine: Optional[str] = None,
+    seed: Optional[int] = None,
     duration: Optional[float] = None,
     robot: Optional[_Path] = None,
     jobs: Optional[int] = None,

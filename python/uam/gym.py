@@ -46,11 +46,20 @@ except ImportError as e:  # pragma: no cover - exercised only without gymnasium
 
 from . import MEASURED, Robot, _scene
 from ._uam import GraspBatch
+from ._uam import _integer
 
 __all__ = ["AerialGraspEnv"]
 
 #: The seeds of episodes are drawn from the environment's ``np_random`` in [0, 2^63 - 1).
 SEED_BOUND = 2**63 - 1
+
+
+def check_seed(name: str, seed: Any, room: int = 0) -> int:
+    """``seed`` as an int from 0 to 2^64 - 1 - ``room`` (``room``: the seeds after it that a
+    vector environment gives its copies), through the native module's one integer check: a
+    ``ValueError`` naming ``name`` for a float, a bool, a string, a negative or too large
+    value (where Gymnasium's seeding would raise its own error or take a float)."""
+    return _integer(name, seed, 0, 2**64 - 1 - room)
 
 
 def check_sensing(scene: Any, sensing: Optional[str]) -> None:
@@ -111,11 +120,11 @@ class AerialGraspEnv(gym.Env):
             self.scene,
             1,
             action,
-            float(residual_scale),
-            float(position_weight),
-            float(attitude_weight),
-            float(saturation_penalty),
-            float(hold_bonus),
+            residual_scale,
+            position_weight,
+            attitude_weight,
+            saturation_penalty,
+            hold_bonus,
             threads=1,
             randomize=_randomize(randomize),
         )
@@ -135,7 +144,7 @@ class AerialGraspEnv(gym.Env):
     # -- the Gymnasium API ---------------------------------------------------------------
 
     def reset(self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None):
-        super().reset(seed=seed)
+        super().reset(seed=None if seed is None else check_seed("seed", seed))
         episode_seed = int(self.np_random.integers(0, SEED_BOUND))
         self._seeds[0] = episode_seed
         self._batch.reset(self._seeds)

@@ -130,16 +130,18 @@ class VecEnv(_Sb3VecEnv):
         if any(self._options):
             raise ValueError("options: not supported by uam.sb3.VecEnv (set_options)")
         g = self._gym
+        batch = g._live()
         for i, s in enumerate(self._seeds):
             g._draw_seed(i, s)
-        self._batch.reset(g._seeds)
+        batch.reset(g._seeds)
         self._predraw(range(self.num_envs))
         self.reset_infos = [self._copy_info(i) for i in range(self.num_envs)]
         self._reset_seeds()
         self._reset_options()
-        return self._batch.observations.copy()
+        return batch.observations.copy()
 
     def step_async(self, actions: np.ndarray) -> None:
+        self._gym._live()
         a = np.asarray(actions)
         if a.dtype.kind != "f":
             raise ValueError(
@@ -154,7 +156,7 @@ class VecEnv(_Sb3VecEnv):
     def step_wait(self):
         if self._actions is None:
             raise RuntimeError("step_wait() without step_async()")
-        b = self._batch
+        b = self._gym._live()
         b.step_autoreset(self._actions, self._next_seeds)
         self._actions = None
         terminated, truncated = b.terminated, b.truncated

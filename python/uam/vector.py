@@ -21,7 +21,7 @@ As in Gymnasium's own vector environments, a key is there only when some copy ga
 
 from __future__ import annotations
 
-from typing import Any, Dict, Optional, Sequence, Union
+from typing import Any, Dict, Iterable, Optional, Sequence, Union
 
 import numpy as np
 
@@ -35,7 +35,7 @@ except ImportError as e:  # pragma: no cover - exercised only without gymnasium
 
 from . import _scene
 from ._uam import GraspBatch
-from .gym import SEED_BOUND, AerialGraspEnv, _randomize, check_sensing
+from .gym import SEED_BOUND, AerialGraspEnv, _randomize, check_seed, check_sensing
 
 __all__ = ["VecEnv"]
 
@@ -48,7 +48,10 @@ class VecEnv(VectorEnv):
     ``step(actions)`` takes a ``(num_envs, 6)`` float array. With ``copy=True`` (the default,
     as ``SyncVectorEnv``) the arrays returned are the caller's; with ``copy=False`` they are
     the environment's own buffers, overwritten by the next step. Like ``uam.Sim``, a
-    ``VecEnv`` belongs to the thread that made it (its own threads do the stepping).
+    ``VecEnv`` belongs to the thread that made it (its own threads do the stepping): a call
+    from another thread raises ``RuntimeError``, as does a call after ``close()``. Every
+    argument is checked by the native batch (a ``ValueError`` naming it), ``num_envs`` against
+    the copies' estimated memory before any copy is made (``docs/python.md``).
     """
 
     metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
@@ -73,12 +76,8 @@ class VecEnv(VectorEnv):
         sensing: Optional[str] = None,
         **overrides: Any,
     ):
-        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)):
-            raise ValueError(f"num_envs {num_envs!r}: expected a whole number >= 1")
-        if num_envs < 1:
-            raise ValueError(f"num_envs {num_envs}: must be at least 1")
-        if threads is not None and (isinstance(threads, bool) or int(threads) < 1):
-            raise ValueError(f"threads {threads!r}: must be at least 1")
+        # Every argument is checked by the native batch (a ValueError naming it), num_envs
+        # against the copies' estimated memory before any copy is made.
         if action not in ("direct", "residual"):
             raise ValueError(f"action `{action}`: expected `direct` or `residual`")
         self.scene = _scene(scene, overrides)
@@ -86,19 +85,19 @@ class VecEnv(VectorEnv):
         #: The scene's sensing model (``AerialGraspEnv.sensing``).
         self.sensing: str = self.scene.sensing
         self.mode = action
-        self.num_envs = int(num_envs)
         self._batch = GraspBatch(
             self.scene,
-            self.num_envs,
+            num_envs,
             action,
-            float(residual_scale),
-            float(position_weight),
-            float(attitude_weight),
-            float(saturation_penalty),
-            float(hold_bonus),
-            threads=None if threads is None else int(threads),
+            residual_scale,
+            position_weight,
+            attitude_weight,
+            saturation_penalty,
+            hold_bonus,
+            threads=threads,
             randomize=_randomize(randomize),
         )
+        self.num_envs = self._batch.num_envs
         self.copy = bool(copy)
         # The batch's arrays: allocated once, overwritten by every reset and step.
         b = self._batch
@@ -143,11 +142,19 @@ class VecEnv(VectorEnv):
     @property
     def threads(self) -> int:
         """Threads a step runs on."""
-        return self._batch.threads
+        return self._live().threads
+
+    def _live(self) -> GraspBatch:
+        """The batch, or a RuntimeError once ``close()`` was called."""
+        if self._batch is None:
+            raise RuntimeError(f"{type(self).__name__}: closed (close() was called); make a new one")
+        return self._batch
 
     def _draw_seed(self, i: int, seed: Optional[int]) -> None:
         # As gym.Env.reset(seed=seed) then AerialGraspEnv.reset: a new generator for a seed,
         # else the copy's own (seeded at random on first use); then one draw.
+        if seed is not None:
+            seed = check_seed("seed", seed)
         if seed is not None or self._rngs[i] is None:
             self._rngs[i], _ = seeding.np_random(seed)
         self._seeds[i] = self._rngs[i].integers(0, SEED_BOUND)
@@ -164,20 +171,24 @@ class VecEnv(VectorEnv):
         """Resets every copy: copy ``i`` with ``seed + i`` (an int), ``seed[i]`` (a list), or
         its own generator's next seed (``None``). Returns ``(observations, infos)`` with
         ``infos["time"]`` and ``infos["seed"]`` (the episodes' seeds)."""
+        batch = self._live()
         if options and "reset_mask" in options:
             raise ValueError("options['reset_mask']: not supported by uam.VecEnv")
         if seed is None:
             seeds: Sequence[Optional[int]] = [None] * self.num_envs
-        elif isinstance(seed, (int, np.integer)) and not isinstance(seed, bool):
-            seeds = [int(seed) + i for i in range(self.num_envs)]
-            self._np_random, self._np_random_seed = seeding.np_random(int(seed))
-        else:
-            seeds = list(seed)
+        elif isinstance(seed, Iterable) and not isinstance(seed, (str, bytes)):
+            # Every seed checked before any copy's generator changes.
+            seeds = [None if s is None else check_seed("seed", s) for s in seed]
             if len(seeds) != self.num_envs:
                 raise ValueError(f"seed: {len(seeds)} seeds, expected num_envs = {self.num_envs}")
+        else:
+            # One seed: copy i takes seed + i, each a seed in range.
+            first = check_seed("seed", seed, self.num_envs - 1)
+            seeds = [first + i for i in range(self.num_envs)]
+            self._np_random, self._np_random_seed = seeding.np_random(first)
         for i, s in enumerate(seeds):
             self._draw_seed(i, s)
-        self._batch.reset(self._seeds)
+        batch.reset(self._seeds)
         self._autoreset[:] = False
         self._ended = 0
         infos = {
@@ -192,6 +203,7 @@ class VecEnv(VectorEnv):
     def step(self, actions):
         """One control period of every copy (the copies that ended in the last step are reset
         instead). ``actions``: ``(num_envs, 6)`` floats in [-1, 1] (clipped), finite."""
+        batch = self._live()
         a = np.asarray(actions)
         if a.dtype.kind != "f":
             raise ValueError(
@@ -207,7 +219,7 @@ class VecEnv(VectorEnv):
         if self._ended:
             for i in np.flatnonzero(self._autoreset):
                 self._draw_seed(int(i), None)
-        resets, ended = self._batch.step(a, self._autoreset, self._seeds)
+        resets, ended = batch.step(a, self._autoreset, self._seeds)
         reset = self._was_reset
         # As Gymnasium's `_add_info`: a key is there when a copy gave it, masked per copy.
         infos: Dict[str, Any] = {"time": self._out(self._time), "_time": self._all.copy()}
@@ -235,7 +247,7 @@ class VecEnv(VectorEnv):
 
     def stop_reason(self, i: int) -> str:
         """Why copy ``i``'s episode ended (empty while running)."""
-        return self._batch.stop_reason(i)
+        return self._live().stop_reason(i)
 
     def close_extras(self, **kwargs: Any) -> None:
         self._batch = None
