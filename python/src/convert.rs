@@ -194,7 +194,7 @@ pub(crate) fn flag_or(name: &str, v: Option<&Bound<'_, PyAny>>, default: bool) -
     let numpy_bool = v
         .get_type()
         .name()
-        .is_ok_and(|n| n.to_string() == "bool" || n.to_string() == "bool_");
+        .is_ok_and(|n| n == "bool" || n == "bool_");
     if (v.is_instance_of::<PyBool>() || numpy_bool)
         && let Ok(b) = v.extract::<bool>()
     {

@@ -16,7 +16,7 @@ use uam_sim::runner::run_with;
 
 use crate::convert::{flag_or, opt_text, vector};
 use crate::errors::OrValueError;
-use crate::scene::Scene;
+use crate::scene::scene_arg;
 use crate::signals::SignalCheck;
 use crate::types::{Measurement, Reference};
 
@@ -119,7 +119,7 @@ fn run_python(
 #[pyo3(signature = (scene, controller=None, timeseries=None, name=None))]
 pub(crate) fn run<'py>(
     py: Python<'py>,
-    scene: &Scene,
+    scene: &Bound<'py, PyAny>,
     controller: Option<Bound<'py, PyAny>>,
     timeseries: Option<&Bound<'py, PyAny>>,
     name: Option<&Bound<'py, PyAny>>,
@@ -127,6 +127,15 @@ pub(crate) fn run<'py>(
     let timeseries = flag_or("timeseries", timeseries, true)?;
     let name = opt_text("name", name)?;
     let controller = controller.filter(|c| !c.is_none());
+    if let Some(c) = &controller
+        && !c.is_callable()
+    {
+        return Err(pyo3::exceptions::PyValueError::new_err(format!(
+            "controller: expected a callable controller(measurement, reference), got {}",
+            crate::convert::shown(c)
+        )));
+    }
+    let scene = scene_arg("scene", scene)?.get();
     let p = &*scene.prepared;
     let mut observer = Collect::new(timeseries, p.scene.actuators.is_dynamic());
     let (out, raised) = match &controller {

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use anyhow::anyhow;
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use uam_control::ControllerKind;
 use uam_run::scene::EngineKind;
@@ -19,6 +20,20 @@ use crate::robot::{BUNDLED_DATA, BUNDLED_LABEL, BUNDLED_URDF, Robot};
 #[pyclass(frozen, module = "uam._uam")]
 pub(crate) struct Scene {
     pub(crate) prepared: Arc<Prepared>,
+}
+
+/// A `uam.Scene` argument `name`: a `ValueError` naming it for anything else (a path, where
+/// pyo3 would raise `TypeError`), pointing to `Scene.load`.
+pub(crate) fn scene_arg<'a, 'py>(
+    name: &str,
+    v: &'a Bound<'py, PyAny>,
+) -> PyResult<&'a Bound<'py, Scene>> {
+    v.cast::<Scene>().map_err(|_| {
+        PyValueError::new_err(format!(
+            "{name}: expected a uam.Scene (uam.Scene.load(path)), got {}",
+            convert::shown(v)
+        ))
+    })
 }
 
 /// Parses a controller name.

@@ -18,7 +18,7 @@ use uam_sim::run_types::NoObserver;
 use crate::convert::{array, opt_u64, vector};
 use crate::errors::OrValueError;
 use crate::run::outside_diagnostics;
-use crate::scene::Scene;
+use crate::scene::scene_arg;
 use crate::thread_bound::ThreadBound;
 use crate::types::{Observation, Onboard, Truth};
 
@@ -133,7 +133,8 @@ impl SimState {
 impl Sim {
     /// A simulator of `scene`, reset to its start with the scene's seed.
     #[new]
-    fn new(scene: &Scene) -> PyResult<Self> {
+    fn new(scene: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let scene = scene_arg("scene", scene)?.get();
         let current = (*scene.prepared).clone();
         let live = Live::start(&current).or_value_error()?;
         let state = SimState {

@@ -16,11 +16,11 @@ use pyo3::types::PyDict;
 use uam_run::scene::{EngineKind, SensingKind};
 use uam_run::simulate::Prepared;
 
-use crate::convert::{integer, opt_count, real, shown, text_or};
+use crate::convert::{integer, opt_count, real, shown, text_or, usize_or};
 use crate::errors::OrValueError;
 use crate::grasp::{ActionMode, GraspCopy, OBSERVATION_LEN, Outcome, STOP_KINDS, Task};
 use crate::randomization::Randomization;
-use crate::scene::Scene;
+use crate::scene::scene_arg;
 use crate::thread_bound::ThreadBound;
 use crate::vec_step::{Shared, Slot};
 
@@ -272,7 +272,7 @@ impl GraspBatch {
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
-        scene: &Scene,
+        scene: &Bound<'_, PyAny>,
         num_envs: &Bound<'_, PyAny>,
         action: &Bound<'_, PyAny>,
         residual_scale: &Bound<'_, PyAny>,
@@ -283,6 +283,7 @@ impl GraspBatch {
         threads: Option<&Bound<'_, PyAny>>,
         randomize: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
+        let scene = scene_arg("scene", scene)?.get();
         let num_envs = integer("num_envs", num_envs, 1, u64::MAX)?;
         let action = text_or("action", Some(action), "")?;
         let mode = ActionMode::parse(&action).map_err(PyValueError::new_err)?;
@@ -402,9 +403,14 @@ impl GraspBatch {
     /// The estimated memory of one copy of `scene`'s task with `randomized` randomized
     /// values (bytes): what `num_envs` is checked against before anything is allocated.
     #[staticmethod]
-    #[pyo3(signature = (scene, randomized=0))]
-    fn copy_bytes(scene: &Scene, randomized: usize) -> u64 {
-        copy_bytes(&scene.prepared, randomized)
+    #[pyo3(signature = (scene, randomized=None))]
+    fn copy_bytes(
+        scene: &Bound<'_, PyAny>,
+        randomized: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<u64> {
+        let scene = scene_arg("scene", scene)?.get();
+        let randomized = usize_or("randomized", randomized, 0)?;
+        Ok(copy_bytes(&scene.prepared, randomized))
     }
 
     /// Resets every copy, copy i with `seeds[i]`; the observations (and `time`, `seed`) are

@@ -113,6 +113,12 @@ def test_scene_and_run_arguments_name_the_parameter(in_root):
     scene = uam.Scene.load(HOVER, duration=0.01, engine="analytic")
     with pytest.raises(ValueError, match=r"^timeseries: expected True or False, got 'yes'"):
         uam.run(scene, timeseries="yes")
+    with pytest.raises(ValueError, match=r"^controller: expected a callable controller\(measurement, reference\), got 5 \(int\)"):
+        uam.run(scene, controller=5)
+    with pytest.raises(ValueError, match=r"^scene: expected a uam.Scene \(uam.Scene.load\(path\)\), got 'scenes/hover.toml' \(str\)"):
+        uam.Sim(HOVER)
+    with pytest.raises(ValueError, match=r"^scene: expected a uam.Scene"):
+        GraspBatch(HOVER, 1, "residual", 0.2, 1.0, 1.0, 0.1, 0.5)
 
 
 def test_a_seed_that_is_not_an_integer_is_refused_by_every_reset(in_root):

@@ -278,7 +278,7 @@ class GraspBatch:
         """``num_envs`` is refused (``ValueError``) before any copy is made where
         ``num_envs * copy_bytes(scene)`` exceeds 16 GiB."""
     @staticmethod
-    def copy_bytes(scene: Scene, randomized: int = 0) -> int:
+    def copy_bytes(scene: Scene, randomized: Optional[int] = None) -> int:
         """The estimated memory of one copy (bytes), with ``randomized`` randomized values."""
     def reset(self, seeds: npt.NDArray[np.uint64]) -> None: ...
     def step(

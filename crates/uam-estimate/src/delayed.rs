@@ -259,3 +259,42 @@ impl History {
         state.time = imu.time;
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{UnitQuaternion, Vector3};
+
+    use super::*;
+    use crate::eskf::{Covariance, Nominal};
+
+    #[test]
+    fn a_history_never_holds_more_than_its_memory_bound() {
+        let (horizon, dt) = (0.25, 1e-3);
+        let nominal = Nominal {
+            position: Vector3::zeros(),
+            velocity: Vector3::zeros(),
+            attitude: UnitQuaternion::identity(),
+            gyro_bias: Vector3::zeros(),
+            accel_bias: Vector3::zeros(),
+        };
+        let initial = FilterState::new(0.0, nominal, Covariance::identity() * 1e-4);
+        let mut h = History::new(initial, horizon, ImuNoise::default(), 9.81);
+        let bound = History::memory_bound(horizon, dt);
+        let mut innovations = Vec::new();
+        let mut most = 0;
+        for k in 1..=2000 {
+            let imu = ImuSample {
+                time: k as f64 * dt,
+                gyro: Vector3::zeros(),
+                accel: Vector3::new(0.0, 0.0, 9.81),
+            };
+            h.add_imu(&imu, &mut innovations);
+            let held = (h.entries.capacity() * std::mem::size_of::<Entry>()) as u64;
+            assert!(held <= bound, "{held} > {bound} after {k} samples");
+            most = most.max(h.entries.len());
+        }
+        // The horizon's samples are kept, so the bound is of the right size, not just large.
+        assert!(most as f64 >= horizon / dt, "{most}");
+        assert!(bound <= 2 * (most as u64 + 2) * std::mem::size_of::<Entry>() as u64);
+    }
+}
