@@ -14,9 +14,9 @@ use uam_sim::episode::Observation;
 use uam_sim::run_types::{RunObserver, RunOutput, StopRequest};
 use uam_sim::runner::run_with;
 
-use crate::convert::vector;
+use crate::convert::{flag_or, opt_text, vector};
 use crate::errors::OrValueError;
-use crate::scene::Scene;
+use crate::scene::scene_arg;
 use crate::signals::SignalCheck;
 use crate::types::{Measurement, Reference};
 
@@ -116,14 +116,26 @@ fn run_python(
 /// with the partial result attached. A Python `controller`'s run is called `name` in the
 /// summary (default `python`).
 #[pyfunction]
-#[pyo3(signature = (scene, controller=None, timeseries=true, name=None))]
+#[pyo3(signature = (scene, controller=None, timeseries=None, name=None))]
 pub(crate) fn run<'py>(
     py: Python<'py>,
-    scene: &Scene,
+    scene: &Bound<'py, PyAny>,
     controller: Option<Bound<'py, PyAny>>,
-    timeseries: bool,
-    name: Option<String>,
+    timeseries: Option<&Bound<'py, PyAny>>,
+    name: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<(String, Option<Bound<'py, PyDict>>, Option<PyErr>)> {
+    let timeseries = flag_or("timeseries", timeseries, true)?;
+    let name = opt_text("name", name)?;
+    let controller = controller.filter(|c| !c.is_none());
+    if let Some(c) = &controller
+        && !c.is_callable()
+    {
+        return Err(pyo3::exceptions::PyValueError::new_err(format!(
+            "controller: expected a callable controller(measurement, reference), got {}",
+            crate::convert::shown(c)
+        )));
+    }
+    let scene = scene_arg("scene", scene)?.get();
     let p = &*scene.prepared;
     let mut observer = Collect::new(timeseries, p.scene.actuators.is_dynamic());
     let (out, raised) = match &controller {

@@ -6,12 +6,13 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use anyhow::anyhow;
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use uam_control::ControllerKind;
 use uam_run::scene::EngineKind;
 use uam_run::simulate::{Overrides, Prepared, RobotChoice, prepare_with};
 
-use crate::convert::{opt_f64, opt_u64};
+use crate::convert::{self, opt_f64, opt_path, opt_text, opt_u64};
 use crate::errors::OrValueError;
 use crate::robot::{BUNDLED_DATA, BUNDLED_LABEL, BUNDLED_URDF, Robot};
 
@@ -19,6 +20,20 @@ use crate::robot::{BUNDLED_DATA, BUNDLED_LABEL, BUNDLED_URDF, Robot};
 #[pyclass(frozen, module = "uam._uam")]
 pub(crate) struct Scene {
     pub(crate) prepared: Arc<Prepared>,
+}
+
+/// A `uam.Scene` argument `name`: a `ValueError` naming it for anything else (a path, where
+/// pyo3 would raise `TypeError`), pointing to `Scene.load`.
+pub(crate) fn scene_arg<'a, 'py>(
+    name: &str,
+    v: &'a Bound<'py, PyAny>,
+) -> PyResult<&'a Bound<'py, Scene>> {
+    v.cast::<Scene>().map_err(|_| {
+        PyValueError::new_err(format!(
+            "{name}: expected a uam.Scene (uam.Scene.load(path)), got {}",
+            convert::shown(v)
+        ))
+    })
 }
 
 /// Parses a controller name.
@@ -76,23 +91,29 @@ impl Scene {
     #[staticmethod]
     #[pyo3(signature = (path, *, duration=None, seed=None, controller=None, engine=None, gains=None, robot=None))]
     fn load(
-        path: PathBuf,
+        path: &Bound<'_, PyAny>,
         duration: Option<&Bound<'_, PyAny>>,
         seed: Option<&Bound<'_, PyAny>>,
-        controller: Option<&str>,
-        engine: Option<&str>,
-        gains: Option<PathBuf>,
-        robot: Option<PathBuf>,
+        controller: Option<&Bound<'_, PyAny>>,
+        engine: Option<&Bound<'_, PyAny>>,
+        gains: Option<&Bound<'_, PyAny>>,
+        robot: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
+        let path = convert::path("path", path)?;
         let overrides = Overrides {
-            controller: controller
-                .map(controller_kind)
+            controller: opt_text("controller", controller)?
+                .map(|c| controller_kind(&c))
                 .transpose()
                 .or_value_error()?,
             seed: opt_u64("seed", seed)?,
             duration: opt_f64("duration", duration)?,
-            engine: engine.map(engine_kind).transpose().or_value_error()?,
+            engine: opt_text("engine", engine)?
+                .map(|e| engine_kind(&e))
+                .transpose()
+                .or_value_error()?,
         };
+        let gains = opt_path("gains", gains)?;
+        let robot = opt_path("robot", robot)?;
         let p = load_prepared(&path, &overrides, gains.as_deref(), robot.as_deref())
             .or_value_error()?;
         Ok(Self {

@@ -356,9 +356,10 @@ pub(crate) fn render(a: &RenderArgs) -> Result<Value, Failure> {
             // replaced or written through.
             if let Err(e) = uam_run::nofollow::rename_in_place(tmp, out) {
                 target.discard();
-                return Err(Failure::Usage(
-                    anyhow::Error::from(e).context(format!("cannot write {}", out.display())),
-                ));
+                return Err(Failure::Output(format!(
+                    "cannot write {}: {e}",
+                    out.display()
+                )));
             }
             uam_render::RenderStats {
                 output: out.clone(),
@@ -374,6 +375,15 @@ pub(crate) fn render(a: &RenderArgs) -> Result<Value, Failure> {
                 target.left(frames)
             )));
         }
+        // Writing the video or a frame failed after the rendering started (a full disk):
+        // exit 4, the frames written before kept whole (each PNG appears complete).
+        (
+            Err(e @ (RenderError::Io { .. } | RenderError::Mux { .. } | RenderError::Png { .. })),
+            _,
+        ) => {
+            target.discard();
+            return Err(Failure::Output(format!("render: {e}{}", source_text(&e))));
+        }
         (Err(e), _) => {
             target.discard();
             return Err(Failure::Usage(anyhow::Error::from(e).context("render")));
@@ -388,4 +398,15 @@ pub(crate) fn render(a: &RenderArgs) -> Result<Value, Failure> {
         "adapter": stats.adapter,
         "warnings": stats.warnings,
     }))
+}
+
+/// `: ` and the error's sources, each after the last (what `{:#}` of an `anyhow::Error` shows).
+fn source_text(e: &dyn std::error::Error) -> String {
+    let mut s = String::new();
+    let mut at = e.source();
+    while let Some(c) = at {
+        s.push_str(&format!(": {c}"));
+        at = c.source();
+    }
+    s
 }

@@ -77,6 +77,23 @@ pub struct History {
 }
 
 impl History {
+    /// The most memory (bytes) that a history keeping `horizon` (s) of IMU samples taken
+    /// every `imu_dt` (s) holds: its most entries (one per sample over the horizon, and the
+    /// anchor), with the growth of its storage by doubling. What a batch of simulations
+    /// checks its size against before making any (Python's `uam.VecEnv`).
+    pub fn memory_bound(horizon: f64, imu_dt: f64) -> u64 {
+        let samples = (horizon / imu_dt).ceil();
+        let entries = if samples.is_finite() && samples >= 0.0 {
+            (samples as u64).saturating_add(2)
+        } else {
+            u64::MAX
+        };
+        entries
+            .checked_next_power_of_two()
+            .unwrap_or(u64::MAX)
+            .saturating_mul(std::mem::size_of::<Entry>() as u64)
+    }
+
     /// A history starting from `initial`, keeping `horizon` (s) of the past, propagating with
     /// the noise model `noise` and gravity `gravity` (m/s^2).
     pub fn new(initial: FilterState, horizon: f64, noise: ImuNoise, gravity: f64) -> Self {
@@ -240,5 +257,44 @@ impl History {
         }
         state.propagate(&input, imu.time - state.time, &noise, gravity);
         state.time = imu.time;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{UnitQuaternion, Vector3};
+
+    use super::*;
+    use crate::eskf::{Covariance, Nominal};
+
+    #[test]
+    fn a_history_never_holds_more_than_its_memory_bound() {
+        let (horizon, dt) = (0.25, 1e-3);
+        let nominal = Nominal {
+            position: Vector3::zeros(),
+            velocity: Vector3::zeros(),
+            attitude: UnitQuaternion::identity(),
+            gyro_bias: Vector3::zeros(),
+            accel_bias: Vector3::zeros(),
+        };
+        let initial = FilterState::new(0.0, nominal, Covariance::identity() * 1e-4);
+        let mut h = History::new(initial, horizon, ImuNoise::default(), 9.81);
+        let bound = History::memory_bound(horizon, dt);
+        let mut innovations = Vec::new();
+        let mut most = 0;
+        for k in 1..=2000 {
+            let imu = ImuSample {
+                time: k as f64 * dt,
+                gyro: Vector3::zeros(),
+                accel: Vector3::new(0.0, 0.0, 9.81),
+            };
+            h.add_imu(&imu, &mut innovations);
+            let held = (h.entries.capacity() * std::mem::size_of::<Entry>()) as u64;
+            assert!(held <= bound, "{held} > {bound} after {k} samples");
+            most = most.max(h.entries.len());
+        }
+        // The horizon's samples are kept, so the bound is of the right size, not just large.
+        assert!(most as f64 >= horizon / dt, "{most}");
+        assert!(bound <= 2 * (most as u64 + 2) * std::mem::size_of::<Entry>() as u64);
     }
 }
