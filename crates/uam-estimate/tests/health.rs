@@ -90,6 +90,9 @@ fn a_healthy_run_never_fails() {
     assert!(est.estimate().valid);
 }
 
+/// A field's name and an edit that puts it above its bound.
+type Edit = (&'static str, fn(&mut EstimatorConfig));
+
 /// `initial_std.position = 1e160` squares to infinity: refused by its physical bound before
 /// a filter is built, as every std whose square would overflow.
 #[test]
@@ -103,7 +106,7 @@ fn stds_whose_square_overflows_are_refused_before_the_filter_starts() {
         attitude: t0.attitude,
         joint_positions: Vector2::zeros(),
     };
-    let edits: [(&str, fn(&mut EstimatorConfig)); 4] = [
+    let edits: [Edit; 4] = [
         ("estimator.initial_std.position", |c| {
             c.initial_std.position = 1e160
         }),
