@@ -2068,6 +2068,47 @@ const CASES: &[Case] = &[
         &[("force.normal", Some("[0.0, 0.0, -1.0, 0.0]"))],
         "invalid length 4, expected an array of length 3",
     ),
+    // Issue 33, classes 1, 2 and 8 (outputs through links, bounded checks, smaller ones).
+    Case {
+        setup: Some(|out| {
+            std::fs::create_dir_all(out).map_err(|e| e.to_string())?;
+            std::os::unix::fs::symlink("/nonexistent-uam-victim", out.join(".uam.lock"))
+                .map_err(|e| e.to_string())
+        }),
+        ..bad(
+            "lock_file_planted_as_a_link",
+            HOVER,
+            &[],
+            ".uam.lock is a link: refusing to write an output through it",
+        )
+    },
+    Case {
+        args: &[
+            "run",
+            "scenes/hover.toml",
+            "--out",
+            "{out}",
+            "--duration",
+            "0.05",
+            "--robot",
+            "{robot}",
+        ],
+        robot: &[(
+            "<material name=\"finger_green\"/>\n    </visual>",
+            "<material name=\"finger_green\"/>\n    </visual>\n    <visual><geometry><mesh filename=\"/dev/zero\"/></geometry></visual>",
+        )],
+        ..bad(
+            "mesh_is_a_device",
+            None,
+            &[],
+            "visual mesh `/dev/zero` (/dev/zero) is not a regular file",
+        )
+    },
+    arg(
+        "fuzzy_surface_out_is_a_folder",
+        &["fuzzy-surface", "--n", "5", "--out", "/tmp"],
+        "/tmp is a folder: refusing to write an output through it",
+    ),
 ];
 
 /// `uam run` of the hover scene with the edited robot `{robot}`.
