@@ -9,7 +9,9 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
-use common::{assert_ok, fresh, read_json, tmp, uam, uam_command};
+#[cfg(feature = "render")]
+use common::uam_command;
+use common::{assert_ok, fresh, read_json, tmp, uam};
 
 /// A tmpfs of `kib` KiB mounted on a fresh folder, unmounted when dropped.
 struct Disk(PathBuf);
