@@ -61,15 +61,27 @@ fn refused(path: &Path, what: &str) -> io::Error {
     )
 }
 
-/// What an entry is, in words, for a refusal.
-fn kind_words(t: FileType) -> &'static str {
-    match t {
-        FileType::Symlink => "a link",
-        FileType::Directory => "a folder",
-        FileType::Fifo => "a FIFO",
-        FileType::Socket => "a socket",
-        FileType::CharacterDevice | FileType::BlockDevice => "a device",
-        _ => "not a regular file",
+/// What an entry of type `t` is, in words for a refusal, when it is not what `expect` asks
+/// for; `None` when it is.
+fn mismatch(t: FileType, expect: Expect) -> Option<&'static str> {
+    match (t, expect) {
+        (FileType::RegularFile, Expect::File) | (FileType::Directory, Expect::Folder) => None,
+        (FileType::RegularFile, Expect::Folder) => Some("a file"),
+        (FileType::Symlink, _) => Some("a link"),
+        (FileType::Directory, _) => Some("a folder"),
+        (FileType::Fifo, _) => Some("a FIFO"),
+        (FileType::Socket, _) => Some("a socket"),
+        (FileType::CharacterDevice | FileType::BlockDevice, _) => Some("a device"),
+        _ => Some("not a regular file"),
+    }
+}
+
+/// The type of the entry `name` of `dir` (a link's own), `None` when there is none.
+fn entry_type(dir: impl AsFd, name: &std::ffi::OsStr) -> io::Result<Option<FileType>> {
+    match rustix::fs::statat(dir, name, AtFlags::SYMLINK_NOFOLLOW) {
+        Ok(s) => Ok(Some(FileType::from_raw_mode(s.st_mode))),
+        Err(e) if e == rustix::io::Errno::NOENT => Ok(None),
+        Err(e) => Err(io::Error::from(e)),
     }
 }
 
@@ -103,17 +115,12 @@ fn open_subdir(dir: &OwnedFd, name: &OsString, create: bool, shown: &Path) -> io
     match rustix::fs::openat(dir, name.as_os_str(), flags, Mode::empty()) {
         Ok(fd) => Ok(fd),
         Err(e) if e == rustix::io::Errno::LOOP || e == rustix::io::Errno::NOTDIR => {
-            let what = rustix::fs::statat(dir, name.as_os_str(), AtFlags::SYMLINK_NOFOLLOW)
-                .map(|s| kind_words(FileType::from_raw_mode(s.st_mode)))
+            let what = entry_type(dir, name.as_os_str())
+                .ok()
+                .flatten()
+                .and_then(|t| mismatch(t, Expect::Folder))
                 .unwrap_or("not a folder");
-            Err(refused(
-                shown,
-                if what == "a folder" {
-                    "not a folder"
-                } else {
-                    what
-                },
-            ))
+            Err(refused(shown, what))
         }
         Err(e) => Err(io::Error::from(e)),
     }
@@ -169,17 +176,9 @@ fn open_parent(path: &Path, create: bool) -> io::Result<(OwnedFd, OsString)> {
 
 /// Fails, naming `path`, when the entry `name` of `dir` exists and is not a regular file.
 fn check_regular_at(dir: &OwnedFd, name: &OsString, path: &Path) -> io::Result<()> {
-    match rustix::fs::statat(dir, name.as_os_str(), AtFlags::SYMLINK_NOFOLLOW) {
-        Ok(s) => {
-            let t = FileType::from_raw_mode(s.st_mode);
-            if t == FileType::RegularFile {
-                Ok(())
-            } else {
-                Err(refused(path, kind_words(t)))
-            }
-        }
-        Err(e) if e == rustix::io::Errno::NOENT => Ok(()),
-        Err(e) => Err(io::Error::from(e)),
+    match entry_type(dir, name.as_os_str())?.and_then(|t| mismatch(t, Expect::File)) {
+        Some(what) => Err(refused(path, what)),
+        None => Ok(()),
     }
 }
 
@@ -202,8 +201,8 @@ fn open_file_at(dir: &OwnedFd, name: &OsString, flags: OFlags, path: &Path) -> i
         Err(e) => return Err(io::Error::from(e)),
     };
     let t = FileType::from_raw_mode(rustix::fs::fstat(&fd)?.st_mode);
-    if t != FileType::RegularFile {
-        return Err(refused(path, kind_words(t)));
+    if let Some(what) = mismatch(t, Expect::File) {
+        return Err(refused(path, what));
     }
     // Back to blocking writes (O_NONBLOCK only kept the open from waiting on a FIFO).
     rustix::fs::fcntl_setfl(&fd, rustix::fs::fcntl_getfl(&fd)? - OFlags::NONBLOCK)?;
@@ -352,36 +351,11 @@ pub enum Expect {
 /// is refused, naming it. For the checks a command makes before its work starts.
 pub fn check_outputs(outputs: &[(PathBuf, Expect)]) -> anyhow::Result<()> {
     for (path, expect) in outputs {
-        let m = match std::fs::symlink_metadata(path) {
-            Ok(m) => m,
-            Err(_) => continue,
-        };
-        let t = m.file_type();
-        let ok = match expect {
-            Expect::File => t.is_file(),
-            Expect::Folder => t.is_dir(),
-        };
-        if !ok {
-            use std::os::unix::fs::FileTypeExt;
-            let what = if t.is_symlink() {
-                "a link"
-            } else if t.is_dir() {
-                "a folder"
-            } else if t.is_fifo() {
-                "a FIFO"
-            } else if t.is_socket() {
-                "a socket"
-            } else if t.is_block_device() || t.is_char_device() {
-                "a device"
-            } else if *expect == Expect::Folder {
-                "a file"
-            } else {
-                "not a regular file"
-            };
-            anyhow::bail!(
-                "{} is {what}: refusing to write an output through it (remove it or choose another output folder)",
-                path.display()
-            );
+        // An entry that cannot be looked at (a missing parent, say) is left to the write.
+        if let Ok(Some(t)) = entry_type(CWD, path.as_os_str())
+            && let Some(what) = mismatch(t, *expect)
+        {
+            return Err(refused(path, what).into());
         }
     }
     Ok(())

@@ -365,7 +365,7 @@ pub fn remove_stale_temporaries(dir: &Path) -> anyhow::Result<usize> {
         }
         let path = entry.path();
         if std::fs::symlink_metadata(&path).is_ok_and(|m| m.is_file()) {
-            std::fs::remove_file(&path).with_context(|| {
+            nofollow::remove_file(&path).with_context(|| {
                 format!("cannot remove {} left by a dead writer", path.display())
             })?;
             removed += 1;
