@@ -5,8 +5,6 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use anyhow::{Context, anyhow};
-use uam_control::TaskPath;
-use uam_control::trajectory::{JointTrajectory, TaskTrajectory};
 use uam_control::{ControllerConfig, ControllerKind, DobController};
 use uam_estimate::{InitialState, OnboardEstimator};
 use uam_model::math::rotation_zyx;
@@ -367,19 +365,7 @@ pub fn build_with(
 ) -> anyhow::Result<(Episode<'static>, DobController)> {
     let s = &p.scene;
     let nominal = &p.robot;
-    let task = TaskTrajectory::new(s.waypoints.clone()).map_err(|e| anyhow!("waypoints: {e}"))?;
-    let mut trajectory =
-        JointTrajectory::new(nominal, task).map_err(|e| anyhow!("waypoints: {e}"))?;
-    if let Some(path) = &s.path {
-        let path = TaskPath::new(&path.segment).map_err(|e| anyhow!("path: {e}"))?;
-        trajectory = trajectory
-            .with_path_within(
-                path,
-                s.path_horizon(),
-                &mut crate::pre_run::watcher("the tool path's reachability check"),
-            )
-            .map_err(|e| anyhow!("path: {e}"))?;
-    }
+    let trajectory = s.trajectory(nominal).map_err(|e| anyhow!("{e}"))?;
     let robot = plant_robot;
     let q0 = p.q0;
     let initial = s.initial.gripper;

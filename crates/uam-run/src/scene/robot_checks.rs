@@ -6,7 +6,7 @@
 use uam_control::TaskPath;
 use uam_control::trajectory::{JointTrajectory, TaskTrajectory};
 use uam_model::kinematics::{finger_gap, forward_kinematics};
-use uam_model::robot::{JOINT_1, JOINT_2};
+use uam_model::robot::{JOINT_1, JOINT_2, SharedRobot};
 use uam_model::{RobotModel, Vector8};
 
 use super::{FieldError, Scene, THRUST_MARGIN};
@@ -14,8 +14,9 @@ use super::{FieldError, Scene, THRUST_MARGIN};
 impl Scene {
     /// The joint-space reference of the waypoints (IK of each within the joint limits), then of
     /// the tool path if any (reachable all along, see `JointTrajectory::with_path`); the
-    /// error names the waypoint or the path's segment.
-    pub fn trajectory(&self, robot: &RobotModel) -> Result<JointTrajectory, FieldError> {
+    /// error names the waypoint or the path's segment. The robot is shared if given as an
+    /// `Arc` (a run's build), copied once if given as a reference.
+    pub fn trajectory(&self, robot: impl SharedRobot) -> Result<JointTrajectory, FieldError> {
         let task = TaskTrajectory::new(self.waypoints.clone())?;
         let joint = JointTrajectory::new(robot, task)?;
         match &self.path {
