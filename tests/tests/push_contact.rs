@@ -1,6 +1,8 @@
-//! The push scene (`scenes/push.toml`) on Rapier: the closed gripper touches the top of a
-//! stand, the admittance force loop holds the set point through a still hold and a 10 cm
-//! slide, and the tool withdraws at the end. The force figures come from the engine's true
+//! The push scenes on Rapier: the closed gripper touches the top of a stand, the admittance
+//! force loop holds the set point through a still hold and a 10 cm slide, and the tool
+//! withdraws at the end (`scenes/push_frictionless.toml`, the frictionless top, as first
+//! built); the six-axis wrist sensor reads the friction too (`scenes/push.toml`, friction
+//! 0.5). The force figures come from the engine's true
 //! contact force on the tool (`uam_sim::force_metrics`), not from the sensor the controller
 //! reads.
 
@@ -16,7 +18,7 @@ use uam_sim::run_types::CollectFrames;
 fn the_push_holds_its_force_within_ten_percent_and_withdrawing_ends_the_contact() {
     let r = common::root();
     let p = prepare(
-        &r.join("scenes/push.toml"),
+        &r.join("scenes/push_frictionless.toml"),
         Some(&r.join("robot/aerial_manipulator.urdf")),
         &Overrides::default(),
     )
@@ -66,7 +68,7 @@ fn the_push_holds_its_force_within_ten_percent_and_withdrawing_ends_the_contact(
 fn the_contact_force_is_what_the_true_disturbance_loses_on_contact() {
     let r = common::root();
     let mut p = prepare(
-        &r.join("scenes/push.toml"),
+        &r.join("scenes/push_frictionless.toml"),
         Some(&r.join("robot/aerial_manipulator.urdf")),
         &Overrides::default(),
     )
@@ -100,4 +102,120 @@ fn the_contact_force_is_what_the_true_disturbance_loses_on_contact() {
         (drop - push).abs() < 0.01,
         "the true disturbance dropped by {drop} N, the contact force is {push} N"
     );
+}
+
+/// The six-axis wrist sensor on the friction top (`scenes/push.toml`, friction 0.5), checked
+/// against quantities computed without it: the true lumped disturbance (from the engine's own
+/// accelerations) of the body's x, y and z loses exactly the contact force, friction included,
+/// and that of each arm joint loses the contact wrench's torque about the joint's axis,
+/// `a . (tau + (p_tool - o_joint) x F)`, with `tau` the torque about the tool point. Means over
+/// the free flight before the touch-down (1-2.9 s) and over the slide (7.5-11 s, the tool
+/// dragged 10 cm against friction; the joints' over the still hold before it, 4.5-7.5 s). The sensor's own reading (tool frame, noise and latency
+/// on), turned to the world by the true tool rotation, has the same mean within 4 standard
+/// errors of its per-frame difference from the truth (the reading is 2-4 ms old, and the force
+/// of the slide changes fast).
+#[test]
+fn the_wrist_wrench_is_what_the_true_disturbance_loses_while_sliding_with_friction() {
+    use nalgebra::Vector3;
+    use uam_model::kinematics::{ArmFrames, base_transform, forward_kinematics};
+    let r = common::root();
+    let mut p = prepare(
+        &r.join("scenes/push.toml"),
+        Some(&r.join("robot/aerial_manipulator.urdf")),
+        &Overrides::default(),
+    )
+    .unwrap_or_else(|e| panic!("{e:#}"));
+    assert!(
+        p.scene.physics.friction >= 0.5,
+        "the push scene has friction"
+    );
+    p.scene.outputs.disturbance = true;
+    let robot = p.robot.clone();
+    let mut frames = CollectFrames::default();
+    let out = simulate(&p, &mut frames).unwrap();
+    assert!(out.stop.is_complete(), "{:?}", out.stop);
+    // Per logged frame: the contact force (world), the torque of the contact wrench about
+    // each arm joint's axis, the true disturbance of x, y, z and the joints, and the sensor's
+    // reading turned to the world.
+    struct Row {
+        t: f64,
+        force: Vector3<f64>,
+        joint_torque: [f64; 2],
+        dist: [f64; 5],
+        read_world: Vector3<f64>,
+    }
+    let rows: Vec<Row> = frames
+        .0
+        .iter()
+        .filter_map(|fr| {
+            let ff = fr.force?;
+            let d = fr.disturbance_true?;
+            let s = ff.sensor.expect("a tool-frame sensor");
+            let base = base_transform(&fr.q);
+            let arm = ArmFrames::new(&robot, fr.q[6], fr.q[7]);
+            let tool = forward_kinematics(&robot, &fr.q);
+            let about = |a: &Vector3<f64>, o: &Vector3<f64>| {
+                let (a, o) = (base.r * a, base.apply(o));
+                a.dot(&(ff.true_torque + (tool.position - o).cross(&ff.true_force)))
+            };
+            Some(Row {
+                t: fr.time,
+                force: ff.true_force,
+                joint_torque: [about(&arm.a1, &arm.j1), about(&arm.a2, &arm.o2)],
+                dist: [d[0], d[1], d[2], d[6], d[7]],
+                read_world: tool.rotation * s.reading.force,
+            })
+        })
+        .collect();
+    let mean = |a: f64, b: f64, f: &dyn Fn(&Row) -> f64| {
+        let v: Vec<f64> = rows
+            .iter()
+            .filter(|x| x.t >= a && x.t <= b)
+            .map(f)
+            .collect();
+        assert!(v.len() > 50, "{} frames in [{a}, {b}] s", v.len());
+        v.iter().sum::<f64>() / v.len() as f64
+    };
+    let (slide_a, slide_b) = (7.5, 11.0);
+    // The joints' torques over the still hold: over the slide the contact chatters, and the
+    // disturbance of a joint (a small torque, under 0.1 N m) then also holds the mean of the
+    // velocity products the observer's model leaves out (5 mN m here).
+    let (hold_a, hold_b) = (4.5, 7.5);
+    let friction = mean(slide_a, slide_b, &|x| x.force.x);
+    assert!(
+        friction < -0.2,
+        "the slide along +x drags against friction: mean force x {friction} N"
+    );
+    for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+        assert_eq!(mean(1.0, 2.9, &|x| x.force[k]), 0.0, "free flight");
+        let push = mean(slide_a, slide_b, &|x| x.force[k]);
+        let drop = mean(1.0, 2.9, &|x| x.dist[k]) - mean(slide_a, slide_b, &|x| x.dist[k]);
+        assert!(
+            (drop - push).abs() < 0.02 + 0.02 * push.abs(),
+            "{axis}: the true disturbance dropped by {drop} N, the contact force is {push} N"
+        );
+        let diff: Vec<f64> = rows
+            .iter()
+            .filter(|x| x.t >= slide_a && x.t <= slide_b)
+            .map(|x| x.read_world[k] - x.force[k])
+            .collect();
+        let n = diff.len() as f64;
+        let m = diff.iter().sum::<f64>() / n;
+        let sd = (diff.iter().map(|d| (d - m) * (d - m)).sum::<f64>() / (n - 1.0)).sqrt();
+        assert!(
+            m.abs() < 4.0 * sd / n.sqrt() + 0.01,
+            "{axis}: the sensor reads {m} N off the contact force on average (std {sd} N over \
+             {n} frames)"
+        );
+    }
+    for j in 0..2 {
+        let torque = mean(hold_a, hold_b, &|x| x.joint_torque[j]);
+        let drop = mean(1.0, 2.9, &|x| x.dist[3 + j]) - mean(hold_a, hold_b, &|x| x.dist[3 + j]);
+        assert!(
+            torque.abs() > 1e-3 && (drop - torque).abs() < 1e-3 + 0.02 * torque.abs(),
+            "joint {}: the true disturbance dropped by {drop} N m, the contact's torque about \
+             its axis is {torque} N m",
+            j + 1
+        );
+    }
 }

@@ -71,6 +71,7 @@ impl Recording {
             estimate: p.scene.sensing == uam_run::scene::SensingKind::Onboard,
             rotor_speeds: p.scene.actuators.is_dynamic(),
             disturbance_true: p.scene.outputs.disturbance,
+            force: p.scene.force.is_some(),
             ..RecordOptions::default()
         };
         let what = sink.describe();

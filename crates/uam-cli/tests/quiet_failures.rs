@@ -164,7 +164,7 @@ fn a_force_task_whose_tool_never_touches_warns() {
     std::fs::write(
         &scene,
         edited_scene(
-            "scenes/push.toml",
+            "scenes/push_frictionless.toml",
             &[
                 ("duration", Some("4.0")),
                 ("force.end", Some("3.9")),

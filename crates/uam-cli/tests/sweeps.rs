@@ -289,7 +289,7 @@ fn a_contact_scene_sweeps_and_a_duration_shorter_than_its_task_is_refused() {
     let out = fresh("sweep-push");
     let o = uam(&[
         "sweep",
-        "scenes/push.toml",
+        "scenes/push_frictionless.toml",
         "--out",
         out.to_str().unwrap(),
         "--seeds",

@@ -34,6 +34,7 @@ fn benches(c: &mut Criterion) {
         joint_positions: Vector2::new(1.5, 0.1),
         joint_velocities: Vector2::new(0.2, -0.1),
         wrist_force: Vector3::zeros(),
+        wrist_torque: Vector3::zeros(),
     };
     let mut r = Reference::default();
     r.q[2] = 1.0;

@@ -217,6 +217,7 @@ impl StateEstimator for OnboardEstimator {
             joint_positions,
             joint_velocities,
             wrist_force: Vector3::zeros(),
+            wrist_torque: Vector3::zeros(),
         }
     }
 

@@ -30,9 +30,12 @@ pub struct Measurement {
     /// Joint encoder rates (rad/s).
     pub joint_velocities: Vector2<f64>,
     /// The wrist force sensor's reading: the contact force on the tool (N, world frame;
-    /// [`crate::onboard::force_sensor`]); zero where the run has no force sensor. Not one of
+    /// [`crate::onboard::force_sensor`]; a sensor reading in the tool's frame is turned into
+    /// the world's by the measured pose); zero where the run has no force sensor. Not one of
     /// [`MEASURED`].
     pub wrist_force: Vector3<f64>,
+    /// The wrist sensor's torque about the tool point (N m, world frame, as `wrist_force`).
+    pub wrist_torque: Vector3<f64>,
 }
 
 /// Names of the measured signals in the order of [`Measurement::signals`] (units: m, rad,
@@ -93,6 +96,7 @@ impl Measurement {
             joint_positions: Vector2::new(s[15], s[16]),
             joint_velocities: Vector2::new(s[17], s[18]),
             wrist_force: Vector3::zeros(),
+            wrist_torque: Vector3::zeros(),
         }
     }
 

@@ -100,6 +100,21 @@ pub struct ForceFrame {
     pub true_normal: f64,
     /// The measured normal force (N).
     pub measured_normal: f64,
+    /// The true contact torque on the tool about the tool point (N m, world).
+    pub true_torque: Vector3<f64>,
+    /// The wrist sensor's torque reading (N m, world).
+    pub measured_torque: Vector3<f64>,
+    /// A tool-frame sensor's wrench in its own frame (`None` for a world-frame sensor).
+    pub sensor: Option<SensorWrench>,
+}
+
+/// A wrist sensor's wrench in its own frame (`[force_sensor] frame = "tool"`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SensorWrench {
+    /// The true contact wrench on the tool, in the sensor's frame, about the tool point.
+    pub truth: crate::onboard::Wrench,
+    /// The sensor's latest reading (noise, bias and latency applied).
+    pub reading: crate::onboard::Wrench,
 }
 
 /// The four rotors' speeds (rad/s, rotors 1..4) under actuator dynamics.

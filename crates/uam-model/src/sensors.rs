@@ -136,6 +136,7 @@ impl Sensors {
             joint_positions: Vector2::new(q[6] + self.n(), q[7] + self.n()),
             joint_velocities: Vector2::new(s.qd[6] + self.n(), s.qd[7] + self.n()),
             wrist_force: Vector3::zeros(),
+            wrist_torque: Vector3::zeros(),
         }
     }
 }

@@ -42,6 +42,8 @@ pub const ESTIMATE_GROUP: &str = "estimate";
 pub const ROTOR_SPEED_GROUP: &str = "rotor_speeds";
 /// The group of the true disturbance series, `plots/disturbance_true/<name of q>`.
 pub const DISTURBANCE_TRUE_GROUP: &str = "disturbance_true";
+/// The group of a contact task's force series, `plots/force/<name>`.
+pub(crate) const FORCE_GROUP: &str = "force";
 /// Names of the rotor speed series: commanded speeds of rotors 1..4, then the actual ones
 /// (rad/s; the `timeseries.csv` columns of the same names).
 pub const ROTOR_SPEED_NAMES: [&str; 8] = uam_model::record::ROTOR_SPEEDS;

@@ -10,7 +10,8 @@ use rerun::blueprint::{
 };
 
 use crate::entities::{
-    DISTURBANCE_TRUE_GROUP, ESTIMATE_GROUP, EVENTS, PLOTS, ROTOR_SPEED_GROUP, SIM_TIME, WORLD,
+    DISTURBANCE_TRUE_GROUP, ESTIMATE_GROUP, EVENTS, FORCE_GROUP, PLOTS, ROTOR_SPEED_GROUP,
+    SIM_TIME, WORLD,
 };
 
 /// One time-series view over `plots/<group>/**` (and any further groups).
@@ -51,8 +52,13 @@ fn estimate_tabs() -> Vec<ContainerLike> {
 
 /// The default blueprint; with the estimate's and the rotor speeds' tabs where the recording
 /// has them (`estimate`, `rotor_speeds`), and the true disturbance in the disturbance tab
-/// (`disturbance_true`).
-pub(crate) fn blueprint(estimate: bool, rotor_speeds: bool, disturbance_true: bool) -> Blueprint {
+/// (`disturbance_true`), and a contact task's force tab (`force`).
+pub(crate) fn blueprint(
+    estimate: bool,
+    rotor_speeds: bool,
+    disturbance_true: bool,
+    force: bool,
+) -> Blueprint {
     let disturbance: &[&str] = if disturbance_true {
         &["disturbance", DISTURBANCE_TRUE_GROUP]
     } else {
@@ -78,6 +84,9 @@ pub(crate) fn blueprint(estimate: bool, rotor_speeds: bool, disturbance_true: bo
     }
     if rotor_speeds {
         tabs.push(plot("rotor speeds", &[ROTOR_SPEED_GROUP]));
+    }
+    if force {
+        tabs.push(plot("force", &[FORCE_GROUP]));
     }
     let plots = Tabs::new(tabs);
     let right = Vertical::new([

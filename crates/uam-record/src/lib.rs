@@ -61,14 +61,16 @@
 //! | `plots/estimate/valid` | Scalars | `scalar_rate_hz` | 1 once the estimator considers itself aligned, else 0 (`estimate` only) |
 //! | `plots/rotor_speeds/<name>` | Scalars | `scalar_rate_hz` | omega1_cmd..omega4_cmd, omega1..omega4 (rad/s): commanded and actual rotor speeds, from the first frame that has them (`rotor_speeds` only) |
 //! | `plots/disturbance_true/<name of q>` | Scalars | `scalar_rate_hz` | the true lumped disturbance per coordinate (N, N m) beside the estimate `plots/disturbance/...`, from the first frame that has it (`disturbance_true` only) |
+//! | `plots/force/<name>` | Scalars | `scalar_rate_hz` | a contact task's true and measured normal force, set point and the wrist sensor's reading in the world frame (`wrist_fx..wrist_tz`, N and N m about the tool point), with a `force` tab (`force` only) |
 //! | `events` | TextLog | at each event | `kind: detail`; kinds grasp, lift_off, release, placed (INFO), actuator_loss, saturation (WARN), diverged (ERROR) |
 //!
 //! Every `plots/...` entity also has a static SeriesLines with its legend name and unit. A
 //! default viewer layout (3D scene, tabs of plots, the event log; `sim_time` selected) is sent
 //! with the recording; a layout the user saved for the application takes precedence. The
-//! entities marked `estimate`, `rotor_speeds` or `disturbance_true` (and their tabs) are
+//! entities marked `estimate`, `rotor_speeds`, `disturbance_true` or `force` (and their tabs) are
 //! recorded only when [`RecordOptions`]'s field of that name is set (the CLI sets them for
-//! `sensing = "onboard"`, `actuators = "dynamic"` and `[outputs] disturbance = true`); without
+//! `sensing = "onboard"`, `actuators = "dynamic"`, `[outputs] disturbance = true` and a
+//! `[force]` table); without
 //! them a recording holds exactly the rest.
 //!
 //! Rates are in Hz of simulation time and capped by the frames' own rate; the last frame is

@@ -32,6 +32,11 @@ pub struct RecordOptions {
     /// (`plots/disturbance_true/...`, a run with `[outputs] disturbance = true`), from the
     /// frames that have it, in the disturbance tab. Off: none of it is in the recording.
     pub disturbance_true: bool,
+    /// Record a contact task's forces (`plots/force/...`, a scene with `[force]`): the true and
+    /// measured normal force, the set point and the wrist sensor's reading (force and torque,
+    /// world frame), from the frames that have them, with their viewer tab. Off: none of it is
+    /// in the recording.
+    pub force: bool,
 }
 
 impl Default for RecordOptions {
@@ -46,6 +51,7 @@ impl Default for RecordOptions {
             estimate: false,
             rotor_speeds: false,
             disturbance_true: false,
+            force: false,
         }
     }
 }

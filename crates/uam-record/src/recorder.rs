@@ -160,6 +160,8 @@ pub struct Recorder {
     rotor_series: Option<SeriesBuffer>,
     /// The true disturbance's series (`options.disturbance_true`).
     disturbance_true_series: Option<SeriesBuffer>,
+    /// A contact task's force series (`options.force`).
+    force_series: Option<SeriesBuffer>,
     limit_paths: Vec<EntityPath>,
     limit_values: [f64; 6],
     ee_actual: Path,
@@ -204,6 +206,9 @@ impl Recorder {
             disturbance_true_series: options
                 .disturbance_true
                 .then(|| SeriesBuffer::new(scalars::disturbance_true_series())),
+            force_series: options
+                .force
+                .then(|| SeriesBuffer::new(scalars::force_series())),
             limit_paths: limit_series().into_iter().map(|(p, _)| p.into()).collect(),
             limit_values: limit_values(&robot),
             robot,
@@ -294,6 +299,7 @@ impl Recorder {
             self.options.estimate,
             self.options.rotor_speeds,
             self.options.disturbance_true,
+            self.options.force,
         )
     }
 
@@ -468,6 +474,9 @@ impl Recorder {
         ) {
             b.push(step, frame.time, v);
         }
+        if let (Some(b), Some(v)) = (&mut self.force_series, scalars::force_values(frame)) {
+            b.push(step, frame.time, v);
+        }
     }
 
     /// Sends every series buffer (with `only_full`, those spanning a full chunk).
@@ -476,7 +485,8 @@ impl Recorder {
         let buffers = std::iter::once(&mut self.series)
             .chain(self.estimate_series.as_mut())
             .chain(self.rotor_series.as_mut())
-            .chain(self.disturbance_true_series.as_mut());
+            .chain(self.disturbance_true_series.as_mut())
+            .chain(self.force_series.as_mut());
         for b in buffers {
             if !only_full || b.is_full() {
                 b.send(rec)?;
@@ -605,6 +615,7 @@ fn open(sink: &RecordSink, options: &RecordOptions) -> Result<RecordingStream, R
             options.estimate,
             options.rotor_speeds,
             options.disturbance_true,
+            options.force,
         ));
     if let Some(name) = &options.recording_name {
         builder = builder.recording_name(name.clone());

@@ -12,7 +12,7 @@ use uam_model::record::Frame;
 use uam_model::estimation_error::{BOUNDED, ESTIMATED, ESTIMATED_UNITS};
 
 use crate::entities::{
-    DISTURBANCE_TRUE_GROUP, ESTIMATE_GROUP, FORCE_UNITS, PLOTS, Q_NAMES, Q_UNITS,
+    DISTURBANCE_TRUE_GROUP, ESTIMATE_GROUP, FORCE_GROUP, FORCE_UNITS, PLOTS, Q_NAMES, Q_UNITS,
     ROTOR_SPEED_GROUP, ROTOR_SPEED_NAMES, SIM_TIME, STEP, TASK_ERROR_NAMES, TASK_ERROR_UNITS,
     U_LIMIT_NAMES, U_LIMIT_UNITS, U_NAMES, U_UNITS, plot_path,
 };
@@ -174,12 +174,44 @@ pub(crate) fn disturbance_true_values(f: &Frame) -> Option<Vec<f64>> {
     f.disturbance_true.map(|d| d.as_slice().to_vec())
 }
 
+/// The contact task's series under `plots/force/`, in the order of [`force_values`] (N; N m).
+const FORCE_SERIES: [(&str, &str); 9] = [
+    ("normal_true", "N"),
+    ("normal_meas", "N"),
+    ("set_point", "N"),
+    ("wrist_fx", "N"),
+    ("wrist_fy", "N"),
+    ("wrist_fz", "N"),
+    ("wrist_tx", "N m"),
+    ("wrist_ty", "N m"),
+    ("wrist_tz", "N m"),
+];
+
+/// Entity path and legend of each force series, in the order of [`force_values`]: the true
+/// and measured normal force, the set point, then the wrist sensor's reading in the world's
+/// frame (force, then torque about the tool point).
+pub(crate) fn force_series() -> Vec<(String, String)> {
+    FORCE_SERIES
+        .iter()
+        .map(|(n, u)| (plot_path(FORCE_GROUP, n), format!("{n} ({u})")))
+        .collect()
+}
+
+/// The force series' values of a frame; `None` without a contact task.
+pub(crate) fn force_values(f: &Frame) -> Option<Vec<f64>> {
+    let ff = f.force?;
+    let mut v = vec![ff.true_normal, ff.measured_normal, ff.set_point];
+    v.extend(ff.measured.iter().chain(ff.measured_torque.iter()));
+    Some(v)
+}
+
 /// Logs the static legend names of the optional series asked for (the bounds grey).
 pub(crate) fn log_optional_legends(
     rec: &RecordingStream,
     estimate: bool,
     rotor_speeds: bool,
     disturbance_true: bool,
+    force: bool,
 ) -> Result<(), RecordError> {
     let mut all = Vec::new();
     if estimate {
@@ -190,6 +222,9 @@ pub(crate) fn log_optional_legends(
     }
     if disturbance_true {
         all.extend(disturbance_true_series());
+    }
+    if force {
+        all.extend(force_series());
     }
     for (path, name) in all {
         let mut style = SeriesLines::new().with_names([name]);

@@ -181,6 +181,7 @@ mod tests {
             onboard: true,
             disturbance: false,
             force: false,
+            wrench: false,
         });
         for n in &c {
             assert!(all.contains(n), "{n}");

@@ -4,6 +4,7 @@
 //! [`FolderObserver`]. `uam run` and `uam compare` write their runs with it.
 
 use std::path::Path;
+use uam_model::onboard::SensorFrame;
 
 use uam_model::record::{Event, Frame};
 use uam_sim::run_types::{RunObserver, RunOutput, StopRequest};
@@ -131,6 +132,10 @@ pub fn run_into(
                 onboard,
                 disturbance: p.scene.outputs.disturbance,
                 force: p.scene.force.is_some(),
+                wrench: p.scene.force.is_some()
+                    && p.scene
+                        .force_sensor
+                        .is_some_and(|f| f.frame == SensorFrame::Tool),
             },
         )?),
         extra,

@@ -136,10 +136,30 @@ pub const FORCE_COLUMNS: [&str; 9] = [
     "force_set_point",
 ];
 
+/// The columns of a wrist sensor that reads in the tool's frame (`[force_sensor] frame =
+/// "tool"`), after the [`FORCE_COLUMNS`]: its reading (noise, bias and latency applied), then
+/// the true contact wrench on the tool, both in the tool's frame (N; N m about the tool point).
+/// Not read back into frames.
+pub const WRENCH_COLUMNS: [&str; 12] = [
+    "ft_fx",
+    "ft_fy",
+    "ft_fz",
+    "ft_tx",
+    "ft_ty",
+    "ft_tz",
+    "ft_true_fx",
+    "ft_true_fy",
+    "ft_true_fz",
+    "ft_true_tx",
+    "ft_true_ty",
+    "ft_true_tz",
+];
+
 /// The optional column groups of a run's file, after [`columns`]: the rotor speeds
 /// ([`ROTOR_SPEEDS`], a run with `actuators = "dynamic"`), then the [`onboard_columns`] (a run
 /// with `sensing = "onboard"`), then the [`disturbance_columns`] (`[outputs] disturbance`),
-/// then the [`FORCE_COLUMNS`] (a scene with `[force]`).
+/// then the [`FORCE_COLUMNS`] (a scene with `[force]`), then the [`WRENCH_COLUMNS`] (a
+/// tool-frame wrist sensor).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct ColumnSet {
     /// The rotor speed columns.
@@ -150,24 +170,28 @@ pub struct ColumnSet {
     pub disturbance: bool,
     /// The contact task's force columns ([`FORCE_COLUMNS`]).
     pub force: bool,
+    /// A tool-frame wrist sensor's columns ([`WRENCH_COLUMNS`]; only with `force`).
+    pub wrench: bool,
 }
 
 impl ColumnSet {
     /// Every combination.
-    pub const ALL: [ColumnSet; 16] = {
+    pub const ALL: [ColumnSet; 32] = {
         let mut all = [ColumnSet {
             rotor_speeds: false,
             onboard: false,
             disturbance: false,
             force: false,
-        }; 16];
+            wrench: false,
+        }; 32];
         let mut k = 0;
-        while k < 16 {
+        while k < 32 {
             all[k] = ColumnSet {
                 rotor_speeds: k & 1 != 0,
                 onboard: k & 2 != 0,
                 disturbance: k & 4 != 0,
                 force: k & 8 != 0,
+                wrench: k & 16 != 0,
             };
             k += 1;
         }
@@ -187,6 +211,9 @@ pub fn columns_for(set: ColumnSet) -> Vec<String> {
     }
     if set.force {
         c.extend(FORCE_COLUMNS.map(String::from));
+    }
+    if set.wrench {
+        c.extend(WRENCH_COLUMNS.map(String::from));
     }
     c
 }
@@ -446,6 +473,17 @@ impl Writer {
                 None => (0..FORCE_COLUMNS.len()).for_each(|_| cell_of(f64::NAN)),
             }
         }
+        if self.set.wrench {
+            match fr.force.as_ref().and_then(|ff| ff.sensor.as_ref()) {
+                Some(w) => w
+                    .reading
+                    .components()
+                    .iter()
+                    .chain(w.truth.components().iter())
+                    .for_each(|v| cell_of(*v)),
+                None => (0..WRENCH_COLUMNS.len()).for_each(|_| cell_of(f64::NAN)),
+            }
+        }
         std::mem::swap(&mut self.line, &mut self.previous);
         if let Some(why) = &self.failed {
             anyhow::bail!("{why}");
@@ -478,6 +516,9 @@ pub fn write(path: &Path, frames: &[Frame]) -> anyhow::Result<()> {
             onboard: frames.iter().any(|f| f.onboard.is_some()),
             disturbance: frames.iter().any(|f| f.disturbance_true.is_some()),
             force: frames.iter().any(|f| f.force.is_some()),
+            wrench: frames
+                .iter()
+                .any(|f| f.force.is_some_and(|ff| ff.sensor.is_some())),
         },
     )?;
     for f in frames {
@@ -814,6 +855,7 @@ mod tests {
         onboard: true,
         disturbance: false,
         force: false,
+        wrench: false,
     };
 
     fn onboard_record(t: f64, with_pose: bool) -> OnboardFrame {

@@ -136,6 +136,7 @@ impl Plant for AnalyticEngine {
             payload: self.payload(),
             contact_force: None,
             tool_force: None,
+            tool_moment: None,
             applied: self.applied,
             rotor_speeds: None,
         }

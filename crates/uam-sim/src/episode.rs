@@ -28,8 +28,9 @@ use crate::run_types::{
     DivergenceLimits, MAX_EVENTS, RunConfig, RunObserver, RunOutput, Stop, StopKind, StopRequest,
 };
 use crate::sensing::{Onboard, Sensing};
-use uam_model::onboard::ForceSensor;
-use uam_model::record::ForceFrame;
+use crate::wrist::Wrist;
+use uam_model::onboard::{ForceSensor, SensorFrame};
+use uam_model::record::{ForceFrame, SensorWrench};
 
 /// The reason of a run that reached its duration.
 const COMPLETED: &str = "reached the scene's duration";
@@ -93,9 +94,7 @@ pub struct Episode<'a> {
     /// The true lumped disturbance, where the run measures it.
     disturbance: Option<DisturbanceTruth>,
     /// The wrist force sensor and the contact task's figures, where the run has a task.
-    force: Option<(ForceSensor, ForceTracker)>,
-    /// The wrist sensor's latest reading (N, world).
-    wrist_force: Vector3<f64>,
+    force: Option<(Wrist, ForceTracker)>,
     ended: Option<(StopKind, String)>,
     out: RunOutput,
     started: Instant,
@@ -146,11 +145,10 @@ impl<'a> Episode<'a> {
             disturbance,
             force: config.force.map(|f| {
                 (
-                    ForceSensor::new(&f.sensor, config.control_dt, f.seed),
+                    Wrist::new(ForceSensor::new(&f.sensor, config.control_dt, f.seed)),
                     ForceTracker::new(f.task),
                 )
             }),
-            wrist_force: Vector3::zeros(),
             ended: None,
             out: RunOutput {
                 events: Vec::new(),
@@ -236,6 +234,17 @@ impl<'a> Episode<'a> {
         }
     }
 
+    /// The wrist sensor's latest reading (world frame) into `m` (zero without a sensor).
+    fn put_wrist(&self, m: &mut Measurement) {
+        let w = self
+            .force
+            .as_ref()
+            .map(|(w, _)| w.world())
+            .unwrap_or_default();
+        m.wrist_force = w.force;
+        m.wrist_torque = w.torque;
+    }
+
     /// Reads the engine's state again (after an event, which may change it).
     fn read_state(&mut self) {
         self.state = self.plant.state();
@@ -276,11 +285,10 @@ impl<'a> Episode<'a> {
             self.ended = Some((StopKind::Diverged, reason));
             return None;
         }
-        if let Some((sensor, _)) = &mut self.force {
-            let truth = self.state.tool_force.unwrap_or_default();
-            self.wrist_force = sensor.read(t, &truth);
+        if let Some((wrist, _)) = &mut self.force {
+            wrist.sense(t, &self.robot, &self.state, &self.frames, &measurement.q());
         }
-        measurement.wrist_force = self.wrist_force;
+        self.put_wrist(&mut measurement);
         let reference = match self.reference.sample(t) {
             Ok(r) => r,
             Err(e) => {
@@ -375,7 +383,7 @@ impl<'a> Episode<'a> {
         let t = self.time();
         let reference = self.reference.sample(t).ok()?;
         let mut measurement = self.measure();
-        measurement.wrist_force = self.wrist_force;
+        self.put_wrist(&mut measurement);
         Some(Observation {
             step: self.k,
             time: t,
@@ -423,8 +431,9 @@ impl<'a> Episode<'a> {
         if let Some(f) = self.state.contact_force {
             self.tracker.add_force(f);
         }
-        let force = self.force.as_mut().map(|(_, tr)| {
-            let true_force = self.state.tool_force.unwrap_or_default();
+        let (robot, state, frames) = (&self.robot, &self.state, &self.frames);
+        let force = self.force.as_mut().map(|(wrist, tr)| {
+            let true_force = state.tool_force.unwrap_or_default();
             let true_normal = tr.add(t, &true_force, &fk.position, &r.ee_position);
             let task = tr.task();
             ForceFrame {
@@ -433,6 +442,12 @@ impl<'a> Episode<'a> {
                 set_point: if task.active(t) { task.set_point } else { 0.0 },
                 true_normal,
                 measured_normal: tr.normal_force(&o.measurement.wrist_force),
+                true_torque: Wrist::true_world(robot, state, frames).torque,
+                measured_torque: o.measurement.wrist_torque,
+                sensor: (wrist.frame() == SensorFrame::Tool).then(|| SensorWrench {
+                    truth: wrist.true_in_sensor(robot, state, frames),
+                    reading: wrist.reading(),
+                }),
             }
         });
         self.out.stats.add(

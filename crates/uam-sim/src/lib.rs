@@ -20,6 +20,8 @@
 //! - [`metrics`]: tracking statistics and the payload's lift-off, slip and placement;
 //! - [`estimation_metrics`]: the onboard estimator's RMS errors, NEES and NIS;
 //! - [`force_metrics`]: a contact task's force error, peak, contact losses and slip;
+//! - `wrist`: the wrist force/torque sensor in the run loop (the true wrench in the sensor's
+//!   frame, the reading back in the world's by the measured pose);
 //! - [`disturbance`]: the true lumped disturbance a disturbance observer estimates
 //!   (`B(q) u - M_n q_dd` per period) and the estimate's error statistics;
 //! - [`thrust_scaled`]: [`thrust_scaled::ThrustScaled`], an engine whose rotors' thrust
@@ -50,6 +52,7 @@ pub mod runner;
 pub mod sensing;
 pub mod thrust_scaled;
 pub mod validation;
+mod wrist;
 
 pub use actuated_plant::{ActuatedPlant, ActuatorModel};
 pub use analytic_engine::AnalyticEngine;

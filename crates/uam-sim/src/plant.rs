@@ -56,9 +56,13 @@ pub struct PlantState {
     /// contacts (the analytic plant attaches the payload instead).
     pub contact_force: Option<f64>,
     /// The contact force of the stands and the ground on the tool (the fingers and link 2's
-    /// palm; N, world), what a wrist force sensor measures; `None` where the engine has no
-    /// contacts (the analytic plant).
+    /// palm; N, world): the normal and the friction forces, what a wrist force sensor
+    /// measures; `None` where the engine has no contacts (the analytic plant).
     pub tool_force: Option<Vector3<f64>>,
+    /// The moment of those contact forces about the world's origin (N m, world): the sum of
+    /// `p x f` over the contact points (the torque about a point `o` is this less
+    /// `o x tool_force`); `None` where the engine has no contacts.
+    pub tool_moment: Option<Vector3<f64>>,
     /// The inputs the engine applied over the last period, after its clamp to the actuator
     /// limits and its actuator effectiveness (N, N m; zero before the first period).
     pub applied: Vector6,

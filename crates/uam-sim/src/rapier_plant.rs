@@ -51,6 +51,7 @@ pub struct RapierPlant {
     applied: Vector6,
     contact_force: f64,
     tool_force: Vector3<f64>,
+    tool_moment: Vector3<f64>,
 }
 
 /// Everything needed to build a [`RapierPlant`].
@@ -138,6 +139,7 @@ impl RapierPlant {
             applied: Vector6::zeros(),
             contact_force: 0.0,
             tool_force: Vector3::zeros(),
+            tool_moment: Vector3::zeros(),
         };
         plant.read_state();
         plant.q[3] = s.q0[3];
@@ -304,11 +306,24 @@ impl RapierPlant {
     }
 
     /// The contact force of the stands and the ground on the tool (the fingers and link 2;
-    /// N, world) in the last physics step: each pair's normal impulse vector over the step,
-    /// signed for the tool's side of the pair (the manifold normal points from the pair's
-    /// first collider to its second). Friction is not included.
-    fn tool_force(&self) -> Vector3<f64> {
+    /// N, world) in the last physics step, and its moment about the world's origin (N m): each
+    /// pair's normal impulse vector over the step, signed for the tool's side of the pair (the
+    /// manifold normal points from the pair's first collider to its second), plus the friction
+    /// impulses of its contact points.
+    ///
+    /// Rapier keeps, per contact point, the normal impulse `impulse` and the friction impulse
+    /// `tangent_impulse` on the pair's first collider, the latter in the basis
+    /// `t1 = d.orthonormal_vector()`, `t2 = d x t1` of the force direction `d = -normal`
+    /// (`contact_constraint::compute_tangent_contact_directions`, deterministic, rebuilt
+    /// here with the same function). The normal part is summed as first built (pair by pair,
+    /// through `total_impulse`), so a frictionless contact's force keeps its bits; the
+    /// moment sums `p x f` over the points, `p` the point on the tool's collider after the
+    /// step.
+    fn tool_wrench(&self) -> (Vector3<f64>, Vector3<f64>) {
+        use rapier3d_f64::utils::OrthonormalBasis;
         let mut total = Vector3::zeros();
+        let mut friction = Vector3::zeros();
+        let mut moment = Vector3::zeros();
         for tool in self
             .bodies
             .fingers
@@ -317,17 +332,36 @@ impl RapierPlant {
             .filter_map(|&l| self.bodies.links[l].collider)
         {
             for s in self.env.stands.iter().copied().chain([self.env.ground]) {
-                if let Some(pair) = self.world.narrow_phase.contact_pair(tool, s) {
-                    let on_first = -na_vec(pair.total_impulse());
-                    total += if pair.collider1 == tool {
-                        on_first
-                    } else {
-                        -on_first
-                    };
+                let Some(pair) = self.world.narrow_phase.contact_pair(tool, s) else {
+                    continue;
+                };
+                let first = pair.collider1 == tool;
+                let side = if first { 1.0 } else { -1.0 };
+                let on_first = -na_vec(pair.total_impulse());
+                total += on_first * side;
+                let pose = *self.world.colliders[tool].position();
+                for m in pair.solver_manifolds() {
+                    let d = -m.data.normal;
+                    let t1 = d.orthonormal_vector();
+                    let t2 = d.cross(t1);
+                    for pt in &m.points {
+                        let [a, b] = [pt.data.tangent_impulse.x, pt.data.tangent_impulse.y];
+                        let f_first = d * pt.data.impulse + t1 * a + t2 * b;
+                        let local = if first { pt.local_p1 } else { pt.local_p2 };
+                        let p = na_vec(pose.transform_point(local));
+                        let f = na_vec(f_first) * side;
+                        if a != 0.0 || b != 0.0 {
+                            friction += na_vec(t1 * a + t2 * b) * side;
+                        }
+                        moment += p.cross(&f);
+                    }
                 }
             }
         }
-        total / self.physics.dt
+        if friction != Vector3::zeros() {
+            total += friction;
+        }
+        (total / self.physics.dt, moment / self.physics.dt)
     }
 
     /// Whether two colliders pushed on each other in the last step. Rapier's "active" contacts
@@ -387,6 +421,7 @@ impl Plant for RapierPlant {
             payload: self.payload(),
             contact_force: Some(self.contact_force),
             tool_force: Some(self.tool_force),
+            tool_moment: Some(self.tool_moment),
             applied: self.applied,
             rotor_speeds: None,
         }
@@ -412,7 +447,7 @@ impl Plant for RapierPlant {
         let time = self.time + n as f64 * self.physics.dt;
         self.read_state();
         self.contact_force = self.finger_force();
-        self.tool_force = self.tool_force();
+        (self.tool_force, self.tool_moment) = self.tool_wrench();
         if self.q.iter().chain(self.qd.iter()).any(|x| !x.is_finite()) {
             return Err(SimError::Diverged {
                 time,

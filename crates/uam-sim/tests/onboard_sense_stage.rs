@@ -92,6 +92,7 @@ impl StateEstimator for PassThrough {
             joint_positions: e.joint_positions,
             joint_velocities: e.joint_velocities,
             wrist_force: Vector3::zeros(),
+            wrist_torque: Vector3::zeros(),
         }
     }
     fn estimate(&self) -> Estimate {

@@ -41,3 +41,9 @@ pub const MAX_JOINT_ACCELERATION_DENSITY: f64 = 1000.0;
 /// The wrist force sensor's noise std (N): a tenth of the largest set point a contact task
 /// takes (100 N).
 pub const MAX_FORCE_STD: f64 = 10.0;
+/// The wrist sensor's torque noise or bias std (N m): the force bound at a 10 cm lever.
+pub const MAX_TORQUE_STD: f64 = 1.0;
+/// The wrist sensor's force bias random walk (N/sqrt(s)): a 10 N bias after 1 s.
+pub const MAX_FORCE_BIAS_WALK: f64 = 10.0;
+/// The wrist sensor's torque bias random walk (N m/sqrt(s)).
+pub const MAX_TORQUE_BIAS_WALK: f64 = 1.0;

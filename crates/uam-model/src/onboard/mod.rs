@@ -26,7 +26,7 @@ use nalgebra::{Matrix3, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
 pub use encoders::{EncoderConfig, Encoders};
-pub use force_sensor::{ForceSensor, ForceSensorConfig};
+pub use force_sensor::{ForceSensor, ForceSensorConfig, SensorFrame, Wrench};
 pub use imu::{Imu, ImuConfig};
 pub use pose_source::{GnssConfig, MocapConfig, PoseSource};
 
