@@ -39,6 +39,13 @@ pub struct AdmittanceConfig {
     pub max_offset: f64,
     /// Time constant of the offset's release after the task's end (s, > 0).
     pub release_time: f64,
+    /// The guarded approach's speed (m/s, > 0): until the sensor first reads contact, the
+    /// offset advances at most this fast; `None` (the default, the loop as first built)
+    /// leaves the free approach at `f_d / D_a`.
+    pub approach_speed: Option<f64>,
+    /// The measured normal force that marks the first contact (N, > 0; read only with
+    /// `approach_speed`).
+    pub contact_force: f64,
 }
 
 impl Default for AdmittanceConfig {
@@ -48,6 +55,8 @@ impl Default for AdmittanceConfig {
             damping: 40.0,
             max_offset: 0.05,
             release_time: 0.3,
+            approach_speed: None,
+            contact_force: 0.3,
         }
     }
 }
@@ -65,6 +74,8 @@ impl AdmittanceConfig {
             ("damping", self.damping),
             ("max_offset", self.max_offset),
             ("release_time", self.release_time),
+            ("approach_speed", self.approach_speed.unwrap_or(1.0)),
+            ("contact_force", self.contact_force),
         ] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(ControlError::InvalidConfig {
@@ -86,6 +97,8 @@ pub struct Admittance {
     dt: f64,
     offset: f64,
     rate: f64,
+    /// Whether the sensor has read contact since the task started.
+    touched: bool,
 }
 
 impl Admittance {
@@ -98,6 +111,7 @@ impl Admittance {
             dt,
             offset: 0.0,
             rate: 0.0,
+            touched: false,
         }
     }
 
@@ -105,6 +119,13 @@ impl Admittance {
     pub fn reset(&mut self) {
         self.offset = 0.0;
         self.rate = 0.0;
+        self.touched = false;
+    }
+
+    /// Whether the sensor has read contact since the task started (the guarded approach's
+    /// end).
+    pub fn touched(&self) -> bool {
+        self.touched
     }
 
     /// The offset along the normal (m) and its rate (m/s).
@@ -122,6 +143,15 @@ impl Admittance {
             let f = -self.normal.dot(&m.wrist_force);
             acc = (self.task.set_point - f - c.damping * self.rate) / c.mass;
             self.rate += acc * self.dt;
+            self.touched |= f >= c.contact_force;
+            if let Some(v) = c.approach_speed
+                && !self.touched
+                && self.rate > v
+            {
+                // The guarded approach: no faster than `v` until the first contact.
+                acc -= (self.rate - v) / self.dt;
+                self.rate = v;
+            }
             self.offset += self.rate * self.dt;
             if self.offset.abs() > c.max_offset {
                 self.offset = self.offset.clamp(-c.max_offset, c.max_offset);
@@ -192,6 +222,38 @@ mod tests {
             a.shift(&at(5.0 + k as f64 * dt, 0.0), &r);
         }
         assert!(a.offset().0.abs() < 1e-5, "{:?}", a.offset());
+    }
+
+    /// With a guarded approach the free approach runs at `approach_speed` (not `f_d / D_a`)
+    /// until the sensor reads `contact_force`; after that the admittance runs as without it.
+    #[test]
+    fn the_guarded_approach_is_slow_until_the_first_contact() {
+        let c = AdmittanceConfig {
+            approach_speed: Some(0.005),
+            ..Default::default()
+        };
+        let dt = 1e-3;
+        let mut a = Admittance::new(c, task(), dt);
+        let r = Reference::default();
+        for k in 0..500 {
+            a.shift(&at(k as f64 * dt, 0.0), &r);
+        }
+        assert!(!a.touched());
+        assert!((a.offset().1 - 0.005).abs() < 1e-12, "{:?}", a.offset());
+        // A contact reading of 0.5 N ends the guard: the rate then grows past the guard's
+        // speed (still short of the set point, the admittance advances).
+        a.shift(&at(0.5, 0.5), &r);
+        assert!(a.touched());
+        for k in 1..200 {
+            a.shift(&at(0.5 + k as f64 * dt, 0.5), &r);
+        }
+        assert!(a.offset().1 > 0.01, "{:?}", a.offset());
+        let bad = AdmittanceConfig {
+            approach_speed: Some(0.0),
+            ..Default::default()
+        };
+        let e = bad.validate().unwrap_err().to_string();
+        assert!(e.contains("force.approach_speed"), "{e}");
     }
 
     #[test]

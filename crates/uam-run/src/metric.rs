@@ -67,6 +67,9 @@ pub enum Metric {
     ForceMaxErrorN,
     /// Largest true normal contact force of the run, the touch-down included (`force.peak_n`).
     ForcePeakN,
+    /// Largest true normal contact force within 0.5 s of the first contact
+    /// (`force.touchdown_peak_n`).
+    ForceTouchdownPeakN,
     /// Contact openings inside the window (`force.contact_losses`).
     ForceContactLosses,
     /// Largest tangential deviation of the tool from its reference in the window
@@ -154,6 +157,7 @@ impl Metric {
             Metric::ForceContactLosses,
             Metric::ForceSlipMm,
             Metric::ForceContactSlipMm,
+            Metric::ForceTouchdownPeakN,
             Metric::RealTimeFactor,
         ]);
         m
@@ -285,6 +289,15 @@ impl Metric {
                 Value,
                 false,
                 |s, _| s.force.map(|f| f.peak_n),
+                0,
+            ),
+            Metric::ForceTouchdownPeakN => d(
+                "force_touchdown_peak_n",
+                "N",
+                Lower,
+                Value,
+                false,
+                |s, _| s.force.map(|f| f.touchdown_peak_n),
                 0,
             ),
             Metric::ForceContactLosses => d(

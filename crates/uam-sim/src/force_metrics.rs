@@ -4,6 +4,8 @@
 //! - `rms_error_n`, `max_error_n`, `mean_n`: the true normal force against the set point over
 //!   the scored window `hold` (N);
 //! - `peak_n`: the largest true normal force of the whole run (N), the touch-down included;
+//! - `touchdown_peak_n`: the largest true normal force from the first contact to
+//!   [`TOUCHDOWN_WINDOW`] after it (N): the impact of the touch-down alone;
 //! - `contact_losses`: how often the contact opened inside the window after it had closed
 //!   (the true normal force at or below [`CONTACT_THRESHOLD`]);
 //! - `slip_mm`: the largest tangential deviation of the tool from its reference inside the
@@ -22,6 +24,9 @@ use uam_model::force_task::ForceTask;
 /// A normal force at or below this (N) is no contact.
 pub const CONTACT_THRESHOLD: f64 = 0.01;
 
+/// How long after the first contact the touch-down's peak is taken (s).
+pub const TOUCHDOWN_WINDOW: f64 = 0.5;
+
 /// The contact task's figures (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ForceMetrics {
@@ -35,6 +40,10 @@ pub struct ForceMetrics {
     pub mean_n: f64,
     /// Largest true normal force of the run (N).
     pub peak_n: f64,
+    /// Largest true normal force within [`TOUCHDOWN_WINDOW`] of the first contact (N; 0 if
+    /// the tool never touched; a summary written before it was measured reads 0).
+    #[serde(default)]
+    pub touchdown_peak_n: f64,
     /// Contact openings inside the window.
     pub contact_losses: u32,
     /// Largest tangential deviation of the tool from its reference over the window (mm).
@@ -59,6 +68,8 @@ pub struct ForceTracker {
     n: u64,
     max_error: f64,
     peak: f64,
+    first_contact: Option<f64>,
+    touchdown_peak: f64,
     losses: u32,
     slip: f64,
     contact_slip: f64,
@@ -79,6 +90,8 @@ impl ForceTracker {
             n: 0,
             max_error: 0.0,
             peak: 0.0,
+            first_contact: None,
+            touchdown_peak: 0.0,
             losses: 0,
             slip: 0.0,
             contact_slip: 0.0,
@@ -113,6 +126,10 @@ impl ForceTracker {
         let touching = f > CONTACT_THRESHOLD;
         let slip = (self.tangent * (tool - tool_ref)).norm();
         if touching {
+            let first = *self.first_contact.get_or_insert(t);
+            if t - first <= TOUCHDOWN_WINDOW {
+                self.touchdown_peak = self.touchdown_peak.max(f);
+            }
             self.last_contact = Some(t);
             self.contact_slip = self.contact_slip.max(slip);
         }
@@ -140,6 +157,7 @@ impl ForceTracker {
             max_error_n: self.max_error,
             mean_n: self.sum / n,
             peak_n: self.peak,
+            touchdown_peak_n: self.touchdown_peak,
             contact_losses: self.losses,
             slip_mm: 1e3 * self.slip,
             contact_slip_mm: 1e3 * self.contact_slip,
@@ -187,6 +205,9 @@ mod tests {
         tr.add(4.0, &zero, &zero, &zero);
         let m = tr.metrics();
         assert_eq!(m.peak_n, 5.0);
+        // The first contact at 0.5 s: its window ends at 1.0 s, so the 2.5 N push at 1.0 s
+        // counts and the 5 N impact is its peak.
+        assert_eq!(m.touchdown_peak_n, 5.0);
         assert_eq!(m.contact_losses, 1);
         assert!((m.mean_n - 7.5 / 4.0).abs() < 1e-12);
         assert!((m.max_error_n - 2.0).abs() < 1e-12);
@@ -199,5 +220,28 @@ mod tests {
         );
         assert!(!m.contact_at_end);
         assert_eq!(m.last_contact_s, Some(2.5));
+    }
+
+    /// The touch-down's peak is taken over the first contact's window only: a larger push
+    /// later (a slide's chatter) is the run's peak, not the touch-down's.
+    #[test]
+    fn the_touchdown_peak_ends_with_its_window() {
+        let task = ForceTask {
+            set_point: 2.0,
+            normal: [0.0, 0.0, -1.0],
+            start: 0.0,
+            end: 10.0,
+            hold: [1.0, 3.0],
+        };
+        let mut tr = ForceTracker::new(task);
+        let zero = Vector3::zeros();
+        let push = |f: f64| Vector3::new(0.0, 0.0, f);
+        tr.add(0.2, &zero, &zero, &zero);
+        tr.add(0.3, &push(2.6), &zero, &zero);
+        tr.add(0.8, &push(2.9), &zero, &zero);
+        tr.add(0.81, &push(9.0), &zero, &zero);
+        let m = tr.metrics();
+        assert_eq!((m.touchdown_peak_n, m.peak_n), (2.9, 9.0));
+        assert_eq!(ForceTracker::new(task).metrics().touchdown_peak_n, 0.0);
     }
 }

@@ -16,7 +16,7 @@ use uam_study::run_table::{RunRow, columns};
 use uam_study::study::{Lineup, StudyOptions, Verdict, study};
 
 /// `runs.csv`'s header as `docs/studies.md` documents it (no varied key).
-const DOCUMENTED_HEADER: &str = "run_id,seed,controller,engine,complete,stop,held,placed,max_slip_mm,placement_error_mm,rms_x,rms_y,rms_z,rms_psi,rms_theta,rms_phi,rms_theta1,rms_theta2,task_rms_x_e,task_rms_y_e,task_rms_z_e,task_rms_psi_e,task_rms_theta_e,task_rms_phi_e,max_rotor_thrust_n,max_abs_tau1_nm,max_abs_tau2_nm,saturated_steps,tool_rms_position,tool_rms_orientation,force_rms_error_n,force_max_error_n,force_peak_n,force_contact_losses,force_slip_mm,force_contact_slip_mm,real_time_factor";
+const DOCUMENTED_HEADER: &str = "run_id,seed,controller,engine,complete,stop,held,placed,max_slip_mm,placement_error_mm,rms_x,rms_y,rms_z,rms_psi,rms_theta,rms_phi,rms_theta1,rms_theta2,task_rms_x_e,task_rms_y_e,task_rms_z_e,task_rms_psi_e,task_rms_theta_e,task_rms_phi_e,max_rotor_thrust_n,max_abs_tau1_nm,max_abs_tau2_nm,saturated_steps,tool_rms_position,tool_rms_orientation,force_rms_error_n,force_max_error_n,force_peak_n,force_contact_losses,force_slip_mm,force_contact_slip_mm,force_touchdown_peak_n,real_time_factor";
 
 #[test]
 fn the_runs_header_is_the_registry_in_order_and_the_documented_one() {
@@ -68,7 +68,7 @@ fn summary_json() -> Value {
         "task_rms_error": named(&task, 5.0),
         "tool_rms_error": {"position_m": 5.5, "orientation_rad": 5.75},
         "force": {"set_point_n": 2.0, "rms_error_n": 10.5, "max_error_n": 10.25,
-                  "mean_n": 10.75, "peak_n": 11.5, "contact_losses": 3, "slip_mm": 11.25,
+                  "mean_n": 10.75, "peak_n": 11.5, "touchdown_peak_n": 11.625, "contact_losses": 3, "slip_mm": 11.25,
                   "contact_slip_mm": 11.75,
                   "contact_at_end": false, "last_contact_s": 12.5},
         "max_rotor_thrust_n": 6.5, "min_rotor_thrust_n": 6.25, "max_abs_tau1_nm": 7.5,
