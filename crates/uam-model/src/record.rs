@@ -154,12 +154,31 @@ impl OnboardFrame {
 pub struct BoxItem {
     /// Name (entity path leaf, legend).
     pub name: String,
-    /// Pose of the box centre (world).
+    /// Pose of the box centre (world): its position and its rotation (a panel's is not the
+    /// identity; the renderer and the recorder draw the box turned by it).
     pub pose: Transform,
     /// Full side lengths (m).
     pub size: [f64; 3],
     /// RGBA colour.
     pub color: [f32; 4],
+}
+
+impl BoxItem {
+    /// The box's eight corners (m, world): [`box_corners`] of its pose and size.
+    pub fn corners(&self) -> [Vector3<f64>; 8] {
+        box_corners(&self.pose, self.size)
+    }
+}
+
+/// The eight corners (m, in the frame of `pose`) of a box of full side lengths `size` (m)
+/// centred at `pose` and turned by its rotation: corner `k` takes `+size/2` along the box's
+/// axis `b` where bit `b` of `k` is set, `-size/2` where not.
+pub fn box_corners(pose: &Transform, size: [f64; 3]) -> [Vector3<f64>; 8] {
+    let h = Vector3::from(size) * 0.5;
+    std::array::from_fn(|k| {
+        let s = |b: usize| if k & (1 << b) != 0 { 1.0 } else { -1.0 };
+        pose.apply(&Vector3::new(s(0) * h.x, s(1) * h.y, s(2) * h.z))
+    })
 }
 
 /// The static layout of a scene and the payload's shape.

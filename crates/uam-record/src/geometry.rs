@@ -178,10 +178,11 @@ pub(crate) fn payload_box(item: &BoxItem) -> Boxes3D {
 pub(crate) fn ground(layout: &SceneLayout) -> Boxes3D {
     let h = GROUND_THICKNESS;
     let (mut lo, mut hi) = ([0.0f64; 2], [0.0f64; 2]);
-    for s in &layout.stands {
+    // Every corner of every stand, turned by its rotation (a panel's box is tilted).
+    for c in layout.stands.iter().flat_map(BoxItem::corners) {
         for k in 0..2 {
-            lo[k] = lo[k].min(s.pose.p[k] - s.size[k] / 2.0);
-            hi[k] = hi[k].max(s.pose.p[k] + s.size[k] / 2.0);
+            lo[k] = lo[k].min(c[k]);
+            hi[k] = hi[k].max(c[k]);
         }
     }
     let centre = [(lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0];

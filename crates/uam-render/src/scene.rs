@@ -329,14 +329,8 @@ fn instance(m: &Matrix4<f64>, tint: [f32; 4]) -> Instance {
 }
 
 /// The eight corners of a box of full sides `size` at `pose` (m, world).
-fn box_corners(pose: &Transform, size: [f64; 3]) -> Vec<Vector3<f64>> {
-    let h = Vector3::from(size) * 0.5;
-    (0..8)
-        .map(|k| {
-            let s = |b: usize| if k & (1 << b) != 0 { 1.0 } else { -1.0 };
-            pose.apply(&Vector3::new(s(0) * h.x, s(1) * h.y, s(2) * h.z))
-        })
-        .collect()
+fn box_corners(pose: &Transform, size: [f64; 3]) -> [Vector3<f64>; 8] {
+    uam_model::record::box_corners(pose, size)
 }
 
 fn fallback_color(link: &str) -> [f32; 4] {

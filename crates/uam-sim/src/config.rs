@@ -1,8 +1,10 @@
 //! Engine and environment settings of a scene (TOML sections `[physics]`, `[payload]`,
 //! `[[stands]]`, `[gripper]`), with defaults and validation.
 
+use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 use uam_model::RobotModel;
+use uam_model::math::unit_direction;
 
 use crate::error::SimError;
 
@@ -21,6 +23,20 @@ fn positive(field: &str, x: f64) -> Result<(), SimError> {
     }
 }
 
+/// The largest Coulomb friction coefficient a scene may set (`physics.friction`,
+/// `stands[i].friction`): rubber on dry concrete is about 1; above 2 no pair of real
+/// materials slides.
+pub const MAX_FRICTION: f64 = 2.0;
+
+/// Rapier's own contact damping ratio (`SpringCoefficients::contact_defaults`, also that of
+/// its static contacts): the default of `physics.contact_damping_ratio`, so a scene without
+/// the key runs as before.
+pub const RAPIER_CONTACT_DAMPING_RATIO: f64 = 10.0;
+
+/// The largest `physics.contact_damping_ratio`: at 100 (and the default 240 Hz, 1 ms) a
+/// contact corrects under 1 % of its penetration per step, a surface of mud.
+pub const MAX_CONTACT_DAMPING_RATIO: f64 = 100.0;
+
 /// Rapier settings.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -31,11 +47,19 @@ pub struct PhysicsConfig {
     /// Rapier solver substeps per physics step.
     #[serde(default = "default_substeps")]
     pub substeps: usize,
-    /// Contact stiffness as a natural frequency (Hz): 30 Hz (Rapier's default) lets the fingers
-    /// sink 2.5 mm into the payload at 3 N; 240 Hz 0.05 mm.
+    /// Contact stiffness as a natural frequency (Hz; Rapier's `contact_softness`; contacts
+    /// with a fixed body, the stands and the ground, get twice it): 30 Hz (Rapier's default)
+    /// lets the fingers sink 2.5 mm into the payload at 3 N; 240 Hz 0.05 mm. At most
+    /// `1 / (4 dt)`, so the static contacts' `2 f` stays below the step's Nyquist frequency.
     #[serde(default = "default_contact_frequency")]
     pub contact_frequency: f64,
-    /// Coulomb friction coefficient of every contact.
+    /// The contacts' damping ratio (Rapier's `contact_softness.damping_ratio`, static contacts
+    /// alike; default Rapier's [`RAPIER_CONTACT_DAMPING_RATIO`]): larger is softer, the
+    /// penetration corrected more slowly. In (0, [`MAX_CONTACT_DAMPING_RATIO`]].
+    #[serde(default = "default_contact_damping_ratio")]
+    pub contact_damping_ratio: f64,
+    /// Coulomb friction coefficient of every contact (of a stand's contacts where the stand
+    /// sets its own, [`StandConfig::friction`]); in [0, [`MAX_FRICTION`]].
     #[serde(default = "default_friction")]
     pub friction: f64,
 }
@@ -49,6 +73,9 @@ fn default_substeps() -> usize {
 fn default_contact_frequency() -> f64 {
     240.0
 }
+fn default_contact_damping_ratio() -> f64 {
+    RAPIER_CONTACT_DAMPING_RATIO
+}
 fn default_friction() -> f64 {
     0.8
 }
@@ -59,8 +86,24 @@ impl Default for PhysicsConfig {
             dt: default_dt(),
             substeps: default_substeps(),
             contact_frequency: default_contact_frequency(),
+            contact_damping_ratio: default_contact_damping_ratio(),
             friction: default_friction(),
         }
+    }
+}
+
+/// A friction coefficient's rule, the one check of `physics.friction` and
+/// `stands[i].friction` (`field` names the key): finite, in [0, [`MAX_FRICTION`]].
+pub fn check_friction(field: &str, mu: f64) -> Result<(), SimError> {
+    if mu.is_finite() && (0.0..=MAX_FRICTION).contains(&mu) {
+        Ok(())
+    } else {
+        Err(invalid(
+            field,
+            format!(
+                "{mu} must be finite and in [0, {MAX_FRICTION}] (a Coulomb friction coefficient)"
+            ),
+        ))
     }
 }
 
@@ -81,31 +124,91 @@ impl PhysicsConfig {
             ));
         }
         positive("physics.contact_frequency", self.contact_frequency)?;
-        if !(self.friction.is_finite() && self.friction >= 0.0) {
+        let max_frequency = 1.0 / (4.0 * self.dt);
+        if self.contact_frequency > max_frequency {
             return Err(invalid(
-                "physics.friction",
-                format!("{} must be finite and >= 0", self.friction),
+                "physics.contact_frequency",
+                format!(
+                    "{} Hz is above 1 / (4 physics.dt) = {max_frequency} Hz: the static contacts' twice that would pass the step's Nyquist frequency 1 / (2 dt)",
+                    self.contact_frequency
+                ),
             ));
         }
-        Ok(())
+        let zeta = self.contact_damping_ratio;
+        if !(zeta.is_finite() && zeta > 0.0 && zeta <= MAX_CONTACT_DAMPING_RATIO) {
+            return Err(invalid(
+                "physics.contact_damping_ratio",
+                format!("{zeta} must be finite and in (0, {MAX_CONTACT_DAMPING_RATIO}]"),
+            ));
+        }
+        check_friction("physics.friction", self.friction)
     }
 }
 
-/// A stand: a pillar from the ground up to its top face.
+/// A stand: a pillar from the ground up to its top face (the default), or a panel, a box
+/// whose contact face has the outward normal `normal` (a wall, a tilted plate).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct StandConfig {
     /// Name (for logs and the recording).
     pub name: String,
-    /// Centre of the top face (m, world).
+    /// Centre of the top face, the contact face (m, world).
     #[serde(deserialize_with = "uam_model::fixed_len::exact")]
     pub top: [f64; 3],
-    /// Side lengths of the top face along x and y (m).
+    /// Side lengths of the contact face (m): along x and y for a pillar; for a panel along
+    /// its in-plane axes ([`StandConfig::rotation`]).
     #[serde(deserialize_with = "uam_model::fixed_len::exact")]
     pub width: [f64; 2],
+    /// The Coulomb friction coefficient of every contact with this stand, whatever the other
+    /// collider's (default `physics.friction`; see `crate::environment`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub friction: Option<f64>,
+    /// The outward normal of the contact face (world, any finite non-zero length; default
+    /// +z: a pillar). Any other direction makes the stand a panel of thickness `depth`.
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "uam_model::fixed_len::exact_opt"
+    )]
+    pub normal: Option<[f64; 3]>,
+    /// A panel's thickness behind its contact face (m; required with a `normal` other than
+    /// +z, refused without one).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub depth: Option<f64>,
 }
 
 impl StandConfig {
+    /// The contact face's outward unit normal (world): `normal` normalised with a scaled norm
+    /// ([`uam_model::math::unit_direction`]), +z where absent (or where [`StandConfig::validate`]
+    /// would refuse it).
+    pub fn unit_normal(&self) -> Vector3<f64> {
+        self.normal
+            .and_then(|n| unit_direction(&Vector3::from(n)))
+            .unwrap_or_else(Vector3::z)
+    }
+
+    /// Whether the stand is a level pillar (its normal +z), the only kind a payload may rest
+    /// on; any other normal makes it a panel.
+    pub fn is_level(&self) -> bool {
+        self.unit_normal() == Vector3::z()
+    }
+
+    /// The panel's orientation (world from box): columns `e1`, `e2`, `n`, with `n` the unit
+    /// normal, `e1 = normalize(z x n)` (horizontal, in the face) and `e2 = n x e1` (up the face
+    /// for a wall); where `n` is within 1e-9 of vertical, `e1 = normalize(y x n)` (x for
+    /// `n = +z`: the pillar's axes). `width[0]` lies along `e1`, `width[1]` along `e2`.
+    pub fn rotation(&self) -> Matrix3<f64> {
+        let n = self.unit_normal();
+        let e1 = Vector3::z().cross(&n);
+        let e1 = if e1.norm() > 1e-9 {
+            e1.normalize()
+        } else {
+            Vector3::y().cross(&n).normalize()
+        };
+        let e2 = n.cross(&e1);
+        Matrix3::from_columns(&[e1, e2, n])
+    }
+
     /// Checks the numbers.
     pub fn validate(&self, index: usize) -> Result<(), SimError> {
         let f = |k: &str| format!("stands[{index}].{k}");
@@ -116,7 +219,33 @@ impl StandConfig {
             ));
         }
         positive(&f("width[0]"), self.width[0])?;
-        positive(&f("width[1]"), self.width[1])
+        positive(&f("width[1]"), self.width[1])?;
+        if let Some(mu) = self.friction {
+            check_friction(&f("friction"), mu)?;
+        }
+        if let Some(n) = self.normal
+            && unit_direction(&Vector3::from(n)).is_none()
+        {
+            return Err(invalid(
+                &f("normal"),
+                format!("{n:?} must be a finite, non-zero direction"),
+            ));
+        }
+        match (self.is_level(), self.depth) {
+            (true, Some(_)) => Err(invalid(
+                &f("depth"),
+                "is a panel's thickness, read only with a normal other than +z (this stand is a pillar down to the ground)".into(),
+            )),
+            (false, None) => Err(invalid(
+                &f("depth"),
+                format!(
+                    "is required: a stand with normal {:?} is a panel, and its thickness behind the face must be given",
+                    self.normal.unwrap_or([0.0, 0.0, 1.0])
+                ),
+            )),
+            (false, Some(d)) => positive(&f("depth"), d),
+            (true, None) => Ok(()),
+        }
     }
 }
 

@@ -35,16 +35,44 @@ pub struct PayloadBody {
 /// Half thickness of the ground slab (m).
 const GROUND_HALF_THICKNESS: f64 = 0.05;
 
-/// The pillar of a stand as a box (centre pose and full size).
+/// A stand as a box (centre pose and full size, world): a pillar from the ground up to `top`
+/// (its normal +z), or a panel of thickness `depth` behind the face centred at `top`, turned
+/// by [`StandConfig::rotation`] so that its box's local +z face is the contact face.
 pub fn stand_box(s: &StandConfig) -> (Transform, [f64; 3]) {
-    let h = s.top[2];
-    (
-        Transform::new(
-            nalgebra::Matrix3::identity(),
-            Vector3::new(s.top[0], s.top[1], h / 2.0),
-        ),
-        [s.width[0], s.width[1], h],
-    )
+    match s.depth.filter(|_| !s.is_level()) {
+        None => {
+            let h = s.top[2];
+            (
+                Transform::new(
+                    nalgebra::Matrix3::identity(),
+                    Vector3::new(s.top[0], s.top[1], h / 2.0),
+                ),
+                [s.width[0], s.width[1], h],
+            )
+        }
+        Some(depth) => {
+            let r = s.rotation();
+            let centre = Vector3::from(s.top) - r.column(2) * (depth / 2.0);
+            (Transform::new(r, centre), [s.width[0], s.width[1], depth])
+        }
+    }
+}
+
+/// How a stand's contacts get the stand's friction coefficient `mu` whatever the other
+/// collider's: Rapier combines two colliders' coefficients by the rule of higher priority
+/// (`GeometricMean > ClampedSum > Max > Multiply > Min > Average`). Every collider that can
+/// touch a stand (the robot's, the payload) has `others` (`physics.friction`) and the default
+/// `Average`; a stand above that takes `Max`, below it `Min`, so `max(others, mu)` and
+/// `min(others, mu)` are `mu` exactly; equal to it, it keeps `Average` (`mu` as well, and
+/// the world as it was before stands had their own friction).
+pub fn stand_friction_rule(mu: f64, others: f64) -> CoefficientCombineRule {
+    if mu > others {
+        CoefficientCombineRule::Max
+    } else if mu < others {
+        CoefficientCombineRule::Min
+    } else {
+        CoefficientCombineRule::Average
+    }
 }
 
 /// The payload's initial pose: resting centred on its stand.
@@ -95,7 +123,9 @@ fn fixed_groups() -> InteractionGroups {
     )
 }
 
-/// Adds the ground, the stands and the payload to `world`.
+/// Adds the ground, the stands and the payload to `world`: `friction` (`physics.friction`) on
+/// the ground and the payload, each stand's own where it sets one ([`stand_friction_rule`]);
+/// restitution 0 everywhere (Rapier's default, `Average` of two zeros).
 pub fn build_environment(
     world: &mut PhysicsWorld,
     stands: &[StandConfig],
@@ -115,9 +145,11 @@ pub fn build_environment(
         .map(|s| {
             let (t, size) = stand_box(s);
             let body = world.insert_body(RigidBodyBuilder::fixed().pose(pose(&t)));
+            let mu = s.friction.unwrap_or(friction);
             world.insert_collider(
                 ColliderBuilder::cuboid(size[0] / 2.0, size[1] / 2.0, size[2] / 2.0)
-                    .friction(friction)
+                    .friction(mu)
+                    .friction_combine_rule(stand_friction_rule(mu, friction))
                     .collision_groups(fixed_groups()),
                 Some(body),
             )

@@ -99,13 +99,13 @@ impl RapierPlant {
         // below 2 m/s) against colliders at least 5 mm thick. With the default single CCD pass
         // Rapier still sweeps every body each step; 0 passes switches it off.
         p.max_ccd_substeps = 0;
-        p.contact_softness = SpringCoefficients::new(
-            s.physics.contact_frequency,
-            p.contact_softness.damping_ratio,
-        );
+        // The contacts' stiffness and damping (docs/scenes.md, "Contacts"); the damping ratio's
+        // default is Rapier's own, for both.
+        p.contact_softness =
+            SpringCoefficients::new(s.physics.contact_frequency, s.physics.contact_damping_ratio);
         p.static_contact_softness = SpringCoefficients::new(
             2.0 * s.physics.contact_frequency,
-            p.static_contact_softness.damping_ratio,
+            s.physics.contact_damping_ratio,
         );
         let opening = match s.gripper_command {
             GripperCommand::Open => s.gripper.open,

@@ -37,6 +37,9 @@ pub fn bench_world() -> BenchWorld {
             name: "a".into(),
             top: [0.0, 0.0, 0.5],
             width: [0.03, 0.03],
+            friction: None,
+            normal: None,
+            depth: None,
         }],
         payload: PayloadConfig {
             mass: 0.15,
