@@ -2109,6 +2109,135 @@ const CASES: &[Case] = &[
         &["fuzzy-surface", "--n", "5", "--out", "/tmp"],
         "/tmp is a folder: refusing to write an output through it",
     ),
+    // Surfaces (issue 31, scene side): stand normals and panels, friction per surface, the
+    // contact keys, a force window inside the run, a tool path in the surface's plane. The
+    // force rows run without --duration (RUN's 0.05 s would refuse force.start first).
+    bad(
+        "stand_normal_zero",
+        PICK,
+        &[("stands[0].normal", Some("[0.0, 0.0, 0.0]"))],
+        "stands[0].normal: [0.0, 0.0, 0.0] must be a finite, non-zero direction",
+    ),
+    bad(
+        "stand_normal_nan",
+        PICK,
+        &[("stands[1].normal", Some("[nan, 0.0, 1.0]"))],
+        "stands[1].normal",
+    ),
+    bad(
+        "panel_without_depth",
+        Some("scenes/wall.toml"),
+        &[("stands[0].depth", None)],
+        "stands[0].depth: is required: a stand with normal [-1.0, 0.0, 0.0] is a panel",
+    ),
+    bad(
+        "depth_on_a_pillar",
+        PICK,
+        &[("stands[0].depth", Some("0.05"))],
+        "stands[0].depth: is a panel's thickness, read only with a normal other than +z",
+    ),
+    bad(
+        "panel_depth_zero",
+        Some("scenes/wall.toml"),
+        &[("stands[0].depth", Some("0.0"))],
+        "stands[0].depth: 0 must be finite and > 0",
+    ),
+    bad(
+        "payload_on_a_wall",
+        PICK,
+        &[
+            ("stands[0].normal", Some("[-1.0, 0.0, 0.0]")),
+            ("stands[0].depth", Some("0.05")),
+        ],
+        "payload.stand: stand 0 (\"pick_stand\") is a panel with normal [-1.0, 0.0, 0.0], not level",
+    ),
+    bad(
+        "payload_placed_onto_a_tilted_panel",
+        PICK,
+        &[
+            ("stands[1].normal", Some("[0.0, 0.3, 1.0]")),
+            ("stands[1].depth", Some("0.05")),
+        ],
+        "payload.target_stand: stand 1 (\"place_stand\") is a panel",
+    ),
+    bad(
+        "physics_friction_above_2",
+        PICK,
+        &[("physics.friction", Some("2.5"))],
+        "physics.friction: 2.5 must be finite and in [0, 2]",
+    ),
+    bad(
+        "physics_friction_negative",
+        PICK,
+        &[("physics.friction", Some("-0.1"))],
+        "physics.friction: -0.1 must be finite and in [0, 2]",
+    ),
+    bad(
+        "stand_friction_above_2",
+        PICK,
+        &[("stands[1].friction", Some("3.0"))],
+        "stands[1].friction: 3 must be finite and in [0, 2]",
+    ),
+    bad(
+        "stand_friction_nan",
+        PICK,
+        &[("stands[0].friction", Some("nan"))],
+        "stands[0].friction: NaN must be finite and in [0, 2]",
+    ),
+    bad(
+        "contact_frequency_above_a_quarter_of_the_step_rate",
+        PICK,
+        &[("physics.contact_frequency", Some("300.0"))],
+        "physics.contact_frequency: 300 Hz is above 1 / (4 physics.dt) = 250 Hz",
+    ),
+    bad(
+        "contact_damping_ratio_zero",
+        PICK,
+        &[("physics.contact_damping_ratio", Some("0.0"))],
+        "physics.contact_damping_ratio: 0 must be finite and in (0, 100]",
+    ),
+    bad(
+        "contact_damping_ratio_above_100",
+        PICK,
+        &[("physics.contact_damping_ratio", Some("150.0"))],
+        "physics.contact_damping_ratio: 150 must be finite and in (0, 100]",
+    ),
+    Case {
+        args: &["run", "{scene}", "--out", "{out}"],
+        ..bad(
+            "force_end_after_duration",
+            PUSH,
+            &[("force.end", Some("20.0"))],
+            "force.end: 20 s must be by the run's duration (15 s)",
+        )
+    },
+    Case {
+        args: &["run", "{scene}", "--out", "{out}"],
+        ..bad(
+            "force_waypoint_leaves_the_surface_plane",
+            PUSH,
+            &[("waypoints[3].position", Some("[0.05, 0.0, 0.55]"))],
+            "waypoints[3].position: the tool's reference moves -0.0050 m along the force normal at t = 11 s, inside the force window",
+        )
+    },
+    Case {
+        args: &["run", "{scene}", "--out", "{out}"],
+        ..bad(
+            "force_path_segment_leaves_the_wall_plane",
+            Some("scenes/wall.toml"),
+            &[("path.segment[1].end", Some("[0.07, -0.1, 0.85]"))],
+            "path.segment[1]: the tool's reference moves +0.0010",
+        )
+    },
+    Case {
+        args: &["run", "{scene}", "--out", "{out}"],
+        ..bad(
+            "force_tilted_circle_leaves_the_wall_plane",
+            Some("scenes/wall.toml"),
+            &[("path.segment[0].normal", Some("[1.0, 0.1, 0.0]"))],
+            "path.segment[0]: the tool's reference moves",
+        )
+    },
 ];
 
 /// `uam run` of the hover scene with the edited robot `{robot}`.

@@ -100,6 +100,17 @@ impl ForceTask {
                 format!("[{a}, {b}] s must end by the run's duration ({duration} s)"),
             ));
         }
+        // The force window itself must end inside the run, or the loop never lets go and the
+        // withdrawal the waypoints describe after `end` is never flown.
+        if self.end > duration {
+            return Err(bad(
+                "end",
+                format!(
+                    "{} s must be by the run's duration ({duration} s): the force loop would still hold the tool when the run ends",
+                    self.end
+                ),
+            ));
+        }
         Ok(())
     }
 }
@@ -147,7 +158,7 @@ mod tests {
 
     #[test]
     fn bad_fields_are_named() {
-        let cases: [BadCase; 6] = [
+        let cases: [BadCase; 7] = [
             ("force.set_point", |t| t.set_point = 0.0),
             ("force.normal", |t| t.normal = [0.0; 3]),
             ("force.start", |t| t.start = 20.0),
@@ -157,6 +168,8 @@ mod tests {
                 t.end = 12.0;
                 t.hold = [6.0, 12.0];
             }),
+            // The window itself past the 10 s run, its scored part inside it.
+            ("force.end", |t| t.end = 12.0),
         ];
         for (field, f) in cases {
             let mut t = task();

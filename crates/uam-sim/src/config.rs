@@ -34,7 +34,8 @@ pub const MAX_FRICTION: f64 = 2.0;
 pub const RAPIER_CONTACT_DAMPING_RATIO: f64 = 10.0;
 
 /// The largest `physics.contact_damping_ratio`: at 100 (and the default 240 Hz, 1 ms) a
-/// contact corrects under 1 % of its penetration per step, a surface of mud.
+/// contact with a stand corrects 1.5 % of its penetration per step (Rapier's
+/// `erp = dt w / (dt w + 2 zeta)`), a surface that hardly pushes back.
 pub const MAX_CONTACT_DAMPING_RATIO: f64 = 100.0;
 
 /// Rapier settings.

@@ -13,22 +13,28 @@ use super::{FieldError, Scene, THRUST_MARGIN};
 
 impl Scene {
     /// The joint-space reference of the waypoints (IK of each within the joint limits), then of
-    /// the tool path if any (reachable all along, see `JointTrajectory::with_path`); the
+    /// the tool path if any (reachable all along, see `JointTrajectory::with_path`), with a
+    /// contact task's window in the surface's plane ([`Scene::check_force_plane`]); the
     /// error names the waypoint or the path's segment. The robot is shared if given as an
     /// `Arc` (a run's build), copied once if given as a reference.
     pub fn trajectory(&self, robot: impl SharedRobot) -> Result<JointTrajectory, FieldError> {
         let task = TaskTrajectory::new(self.waypoints.clone())?;
         let joint = JointTrajectory::new(robot, task)?;
-        match &self.path {
+        let path = match &self.path {
+            None => None,
+            Some(p) => Some(TaskPath::new(&p.segment)?),
+        };
+        self.check_force_plane(
+            path.as_ref(),
+            &mut crate::pre_run::watcher("the force window's plane check"),
+        )?;
+        match path {
             None => Ok(joint),
-            Some(p) => {
-                let path = TaskPath::new(&p.segment)?;
-                Ok(joint.with_path_within(
-                    path,
-                    self.path_horizon(),
-                    &mut crate::pre_run::watcher("the tool path's reachability check"),
-                )?)
-            }
+            Some(path) => Ok(joint.with_path_within(
+                path,
+                self.path_horizon(),
+                &mut crate::pre_run::watcher("the tool path's reachability check"),
+            )?),
         }
     }
 

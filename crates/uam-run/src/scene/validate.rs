@@ -1,6 +1,8 @@
 //! The checks of a scene that need no robot: every value's range (docs/scenes.md), the
 //! waypoints' order, the events' times, the tool path's segments.
 
+use nalgebra::Vector3;
+use uam_control::trajectory::{PATH_CHECK_BATCH, PATH_CHECK_STEP, TaskTrajectory};
 use uam_control::{ControlError, TaskPath};
 use uam_model::math::wrap_angle;
 
@@ -10,6 +12,11 @@ use super::{EngineKind, FieldError, MAX_NAME_CHARS, Scene, SensingKind};
 
 /// The longest rotor time constant a scene may set (`motor_time_constant`, s).
 const MAX_MOTOR_TIME_CONSTANT: f64 = 1.0;
+
+/// How far (m) the tool's reference may move along a contact task's normal while the force
+/// loop holds the tool (`[force.start, force.end]`): the loop owns that axis, so the path must
+/// stay in the surface's plane.
+pub(super) const FORCE_PLANE_TOLERANCE: f64 = 1e-3;
 
 impl Scene {
     /// The contact task's checks: `[force]` within the run, Rapier only (the analytic engine
@@ -31,6 +38,102 @@ impl Scene {
                 Ok(())
             }
         }
+    }
+
+    /// With a contact task, the tool's reference stays in the surface's plane while the force
+    /// loop holds it: over `[force.start, force.end]` (cut at the run's duration) its position
+    /// along the task's normal stays within [`FORCE_PLANE_TOLERANCE`] of its value at
+    /// `force.start`. The waypoints are checked exactly (each blend runs straight from one
+    /// waypoint to the next, so its extremes are at the waypoints and the window's ends); the
+    /// tool path `path` (flown from the last waypoint's time) every `PATH_CHECK_STEP` s of
+    /// the window and at each segment's end, calling `watch` every `PATH_CHECK_BATCH`
+    /// samples like the path's reachability check (at most as many samples as it). The error
+    /// names the waypoint or the segment, and the time.
+    pub fn check_force_plane(
+        &self,
+        path: Option<&TaskPath>,
+        watch: &mut dyn FnMut(f64) -> Result<(), String>,
+    ) -> Result<(), FieldError> {
+        let Some(task) = &self.force else {
+            return Ok(());
+        };
+        let n = task.unit_normal();
+        let waypoints = TaskTrajectory::new(self.waypoints.clone())?;
+        let (start, end) = (task.start, task.end.min(self.duration));
+        let t_path = self.waypoints.last().map_or(0.0, |w| w.time);
+        let reference = |t: f64| match path {
+            Some(p) if t >= t_path => p.sample(t - t_path).position,
+            _ => waypoints.sample(t).position,
+        };
+        let plane = n.dot(&reference(start));
+        let off = |field: String, t: f64, position: &nalgebra::Vector3<f64>| {
+            let d = n.dot(position) - plane;
+            if d.abs() <= FORCE_PLANE_TOLERANCE {
+                return Ok(());
+            }
+            Err(FieldError::new(
+                field,
+                format!(
+                    "the tool's reference moves {d:+.4} m along the force normal at t = {t} s, inside the force window [force.start, force.end] = [{}, {}] s: the force loop owns that axis, so the path must stay in the surface's plane (within {FORCE_PLANE_TOLERANCE} m of where it is at force.start)",
+                    task.start, task.end
+                ),
+            ))
+        };
+        // The waypoints: each one inside the window, and the blend cut by the window's end.
+        for (i, w) in self.waypoints.iter().enumerate() {
+            if w.time > start && w.time <= end {
+                off(
+                    format!("waypoints[{i}].position"),
+                    w.time,
+                    &Vector3::from(w.position),
+                )?;
+            }
+            if i > 0 && self.waypoints[i - 1].time < end && end < w.time && end > start {
+                off(
+                    format!("waypoints[{i}].position"),
+                    end,
+                    &waypoints.sample(end).position,
+                )?;
+            }
+        }
+        let Some(p) = path else {
+            return Ok(());
+        };
+        // The path, in its own time: the window's part of it that the run flies.
+        let (from, to) = ((start - t_path).max(0.0), (end - t_path).min(p.duration()));
+        if to < from {
+            return Ok(());
+        }
+        let count = ((to - from) / PATH_CHECK_STEP).ceil() as usize;
+        let mut k = 0;
+        let check = |k: usize, tau: f64| {
+            off(
+                format!("path.segment[{k}]"),
+                t_path + tau,
+                &p.sample(tau).position,
+            )
+        };
+        for i in 0..=count {
+            if i % PATH_CHECK_BATCH == 0
+                && i > 0
+                && let Err(why) = watch(i as f64 / count as f64)
+            {
+                return Err(FieldError::new(
+                    "force",
+                    format!("the force window's plane check stopped: {why}"),
+                ));
+            }
+            let tau = (from + i as f64 * PATH_CHECK_STEP).min(to);
+            // Each segment ending before this sample is checked at its end too.
+            while let Some(next) = p.segment_start(k + 1).filter(|&s| s <= tau) {
+                if next > from {
+                    check(k, next)?;
+                }
+                k += 1;
+            }
+            check(k, tau)?;
+        }
+        Ok(())
     }
 
     /// The contact task's engine check alone (Rapier: the analytic engine has no contacts),
@@ -169,6 +272,22 @@ impl Scene {
         }
         if let Some(p) = &self.payload {
             p.validate(self.stands.len())?;
+            for (key, i) in [
+                ("payload.stand", p.stand),
+                ("payload.target_stand", p.target_stand),
+            ] {
+                let s = &self.stands[i];
+                if !s.is_level() {
+                    return err(
+                        key,
+                        format!(
+                            "stand {i} (\"{}\") is a panel with normal {:?}, not level: a payload rests and is placed only on a level stand (normal +z)",
+                            s.name,
+                            s.normal.unwrap_or([0.0, 0.0, 1.0])
+                        ),
+                    );
+                }
+            }
         }
         // Events: within the scene file's own duration (a shorter --duration may cut them).
         let in_run = |t: f64| t.is_finite() && (0.0..=self.duration).contains(&t);
