@@ -253,6 +253,35 @@ mod tests {
             .sum()
     }
 
+    /// A stand is drawn as `cuboid(size).transformed(pose)` (`scene.rs`): for a turned panel
+    /// every vertex is one of the box's corners (`BoxItem::corners`, which the engine's
+    /// collider shares) and every corner is drawn.
+    #[test]
+    fn a_turned_box_is_drawn_at_its_corners() {
+        let pose = Transform::new(
+            uam_model::math::rotation_zyx(0.4, -0.7, 1.1),
+            Vector3::new(0.3, -0.2, 0.9),
+        );
+        let size = [0.5, 0.3, 0.02];
+        let corners = uam_model::record::box_corners(&pose, size);
+        let m = cuboid(size, WHITE).transformed(&pose);
+        let near = |p: &Vector3<f64>, c: &Vector3<f64>| (p - c).norm() < 1e-6;
+        for v in &m.vertices {
+            let p = Vector3::from(v.position.map(f64::from));
+            assert!(
+                corners.iter().any(|c| near(&p, c)),
+                "vertex {p:?} is no corner"
+            );
+        }
+        for c in &corners {
+            let drawn = m
+                .vertices
+                .iter()
+                .any(|v| near(&Vector3::from(v.position.map(f64::from)), c));
+            assert!(drawn, "corner {c:?} is not drawn");
+        }
+    }
+
     #[test]
     fn closed_primitives_enclose_their_volume_with_outward_faces() {
         let b = volume(&cuboid([0.2, 0.3, 0.4], WHITE));
