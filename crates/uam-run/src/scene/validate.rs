@@ -42,7 +42,7 @@ impl Scene {
 
     /// With a contact task, the tool's reference stays in the surface's plane while the force
     /// loop holds it: over `[force.start, force.end]` (cut at the run's duration) its position
-    /// along the task's normal stays within [`FORCE_PLANE_TOLERANCE`] of its value at
+    /// along the task's normal stays within `FORCE_PLANE_TOLERANCE` (1 mm) of its value at
     /// `force.start`. The waypoints are checked exactly (each blend runs straight from one
     /// waypoint to the next, so its extremes are at the waypoints and the window's ends); the
     /// tool path `path` (flown from the last waypoint's time) every `PATH_CHECK_STEP` s of
