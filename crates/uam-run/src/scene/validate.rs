@@ -66,7 +66,7 @@ impl Scene {
             _ => waypoints.sample(t).position,
         };
         let plane = n.dot(&reference(start));
-        let off = |field: String, t: f64, position: &nalgebra::Vector3<f64>| {
+        let off = |field: String, t: f64, position: &Vector3<f64>| {
             let d = n.dot(position) - plane;
             if d.abs() <= FORCE_PLANE_TOLERANCE {
                 return Ok(());
