@@ -59,6 +59,16 @@ impl Measurement {
     fn joint_velocities<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         array(py, self.m.joint_velocities.as_slice())
     }
+    /// The wrist force/torque sensor's force (N, world frame; zeros without a contact task).
+    #[getter]
+    fn wrist_force<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array(py, self.m.wrist_force.as_slice())
+    }
+    /// The wrist sensor's torque about the tool point (N m, world frame; zeros without one).
+    #[getter]
+    fn wrist_torque<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array(py, self.m.wrist_torque.as_slice())
+    }
     /// The measured coordinates `q` (8, in the order of `uam.COORDINATES`).
     #[getter]
     fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {

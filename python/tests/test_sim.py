@@ -130,3 +130,24 @@ def test_a_python_pd_controller_holds_the_hover_scene(in_root):
     while not sim.done:
         obs = sim.step(pd(obs.measurement, obs.reference))
     assert __import__("json").loads(sim.summary_json())["rms_error"] == s["rms_error"]
+
+
+def test_the_wrist_sensor_reaches_python_in_the_world_frame(in_root):
+    # The push on a friction top: zeros before the touch-down (about 4.9 s, the guarded
+    # approach), then a normal force near the 2 N set point, pushing up (world +z) on the
+    # tool, and a torque about the tool point; without a contact task the reading is zero.
+    sim = uam.Sim(uam.Scene.load("scenes/push.toml", duration=7.0))
+    readings = []
+    while not sim.done:
+        o = sim.step_controller()
+        readings.append((o.measurement.time, o.measurement.wrist_force, o.measurement.wrist_torque))
+    before = [f for t, f, _ in readings if t < 3.0]
+    assert all(np.array_equal(f, np.zeros(3)) for f in before)
+    hold = np.array([f for t, f, _ in readings if 6.0 <= t < 7.0])
+    assert abs(hold[:, 2].mean() - 2.0) < 0.3, hold[:, 2].mean()
+    torques = np.array([m for t, _, m in readings if 6.0 <= t < 7.0])
+    assert np.abs(torques).max() > 0.0
+    hover = uam.Sim(uam.Scene.load("scenes/hover.toml", duration=0.1))
+    o = hover.step_controller()
+    assert np.array_equal(o.measurement.wrist_force, np.zeros(3))
+    assert np.array_equal(o.measurement.wrist_torque, np.zeros(3))

@@ -114,6 +114,12 @@ class Measurement:
     @property
     def joint_velocities(self) -> npt.NDArray[np.float64]: ...
     @property
+    def wrist_force(self) -> npt.NDArray[np.float64]:
+        """The wrist sensor's force (N, world frame; zeros without a contact task)."""
+    @property
+    def wrist_torque(self) -> npt.NDArray[np.float64]:
+        """The wrist sensor's torque about the tool point (N m, world frame)."""
+    @property
     def q(self) -> npt.NDArray[np.float64]: ...
     @property
     def qd(self) -> npt.NDArray[np.float64]: ...

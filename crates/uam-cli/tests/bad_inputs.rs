@@ -336,6 +336,42 @@ const CASES: &[Case] = &[
         &[("controller.force.damping", Some("0.0"))],
         "controller.force.damping: 0 must be finite and > 0",
     ),
+    bad(
+        "force_admittance_approach_speed_zero",
+        PUSH,
+        &[("controller.force.approach_speed", Some("0.0"))],
+        "controller.force.approach_speed: 0 must be finite and > 0",
+    ),
+    bad(
+        "force_admittance_contact_force_nan",
+        PUSH,
+        &[("controller.force.contact_force", Some("nan"))],
+        "controller.force.contact_force: NaN must be finite and > 0",
+    ),
+    bad(
+        "force_sensor_frame_unknown",
+        PUSH,
+        &[("force_sensor.frame", Some("\"wrist\""))],
+        "force_sensor.frame",
+    ),
+    bad(
+        "force_sensor_torque_noise_negative",
+        PUSH,
+        &[("force_sensor.torque_noise_std", Some("-0.001"))],
+        "force_sensor.torque_noise_std: -0.001 must be finite and >= 0",
+    ),
+    bad(
+        "force_sensor_bias_above_its_bound",
+        PUSH,
+        &[("force_sensor.bias_std", Some("11.0"))],
+        "force_sensor.bias_std: 11 must be finite and >= 0, at most 10 N",
+    ),
+    bad(
+        "force_sensor_bias_walk_inf",
+        PUSH,
+        &[("force_sensor.torque_bias_walk", Some("inf"))],
+        "force_sensor.torque_bias_walk: inf must be finite and >= 0",
+    ),
     // the task-space law's options ([controller.task])
     bad(
         "task_option_not_a_bool",

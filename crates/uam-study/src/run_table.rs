@@ -329,7 +329,8 @@ mod tests {
         assert_eq!(c.last().unwrap(), "real_time_factor");
         assert!(c.contains(&"tool_rms_position".to_string()));
         assert!(c.contains(&"force_slip_mm".to_string()));
-        assert_eq!(c.len(), 4 + 1 + 1 + 4 + 8 + 6 + 4 + 2 + 6 + 1);
+        assert!(c.contains(&"force_touchdown_peak_n".to_string()));
+        assert_eq!(c.len(), 4 + 1 + 1 + 4 + 8 + 6 + 4 + 2 + 7 + 1);
     }
 
     #[test]
