@@ -130,6 +130,10 @@ fn the_wrist_wrench_is_what_the_true_disturbance_loses_while_sliding_with_fricti
         "the push scene has friction"
     );
     p.scene.outputs.disturbance = true;
+    // Every period logged: the slide's contact chatters at about 160 Hz, and means over 10 ms
+    // rows would alias the force (the step's last impulse) against the disturbance (the
+    // period's mean acceleration).
+    p.scene.outputs.log_rate = 1000.0;
     let robot = p.robot.clone();
     let mut frames = CollectFrames::default();
     let out = simulate(&p, &mut frames).unwrap();

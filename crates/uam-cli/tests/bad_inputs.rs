@@ -352,7 +352,7 @@ const CASES: &[Case] = &[
         "force_sensor_frame_unknown",
         PUSH,
         &[("force_sensor.frame", Some("\"wrist\""))],
-        "force_sensor.frame",
+        "field `frame`: unknown variant `wrist`, expected `world` or `tool`",
     ),
     bad(
         "force_sensor_torque_noise_negative",

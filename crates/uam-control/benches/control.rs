@@ -1,7 +1,8 @@
 //! Criterion benchmarks: one FLC evaluation, one whole controller step per kind (DOB, the
 //! outer loops, Eq. 33-34 and allocation), and one allocation with limits (`allocation_wls`)
 //! for the paper's four rotors (beside today's closed-form allocator) and a six-rotor Borinot
-//! hexarotor, on a wrench within the limits and one beyond them.
+//! hexarotor, on a wrench within the limits and one beyond them; the force loop's shift of the
+//! reference alone and a DOb-FLC step with it on top.
 #![allow(missing_docs)]
 
 use std::hint::black_box;
@@ -10,6 +11,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::{Vector2, Vector3, Vector6};
 use uam_control::allocation::Allocator;
 use uam_control::allocation_wls::{WlsAllocator, WlsConfig};
+use uam_control::force_control::{Admittance, AdmittanceConfig};
 use uam_control::{ControllerConfig, ControllerKind, DobController, fuzzy};
 use uam_model::robot_data::RobotData;
 use uam_model::rotor_set::{RotorSet, RotorSpec};
@@ -49,6 +51,34 @@ fn benches(c: &mut Criterion) {
             b.iter(|| ctl.step(black_box(&m), black_box(&r)))
         });
     }
+    // The force loop alone (the admittance's shift of the reference, with the guarded
+    // approach on), and a whole DOb-FLC step with it on top: the difference is the loop's
+    // cost on top of its position law.
+    let task = uam_model::force_task::ForceTask {
+        set_point: 2.0,
+        normal: [0.0, 0.0, -1.0],
+        start: 0.0,
+        end: 1e9,
+        hold: [0.0, 1e9],
+    };
+    let config = AdmittanceConfig {
+        mass: 4.0,
+        approach_speed: Some(0.01),
+        ..AdmittanceConfig::default()
+    };
+    let mut contact = m;
+    contact.wrist_force = Vector3::new(0.3, -0.1, 1.9);
+    let mut loop_only = Admittance::new(config, task, 1e-3);
+    c.bench_function("force_loop_shift", |b| {
+        b.iter(|| loop_only.shift(black_box(&contact), black_box(&r)))
+    });
+    let mut with_force =
+        DobController::new(&robot, &ControllerConfig::new(ControllerKind::DobFlc), 1e-3)
+            .unwrap()
+            .with_force(Admittance::new(config, task, 1e-3));
+    c.bench_function("controller_step_dob-flc_with_force_loop", |b| {
+        b.iter(|| with_force.step(black_box(&contact), black_box(&r)))
+    });
 }
 
 /// Borinot: six rotors at 0.185 m every 60 deg, alternating spin, 0-10 N.
