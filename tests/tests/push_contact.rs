@@ -223,3 +223,34 @@ fn the_wrist_wrench_is_what_the_true_disturbance_loses_while_sliding_with_fricti
         );
     }
 }
+
+/// The guarded approach bounds the touch-down: on the frictionless top, the free approach at
+/// `f_d / D_a = 5 cm/s` meets the surface with one period of about 20-37 N; at 1 cm/s until the
+/// sensor first reads 0.3 N, the largest normal force over the first 0.5 s of contact (every
+/// period) is a few newtons, and the scored window is held as before.
+#[test]
+fn the_guarded_approach_bounds_the_touch_down_peak() {
+    let r = common::root();
+    let run = |speed: Option<f64>| {
+        let mut p = prepare(
+            &r.join("scenes/push_frictionless.toml"),
+            Some(&r.join("robot/aerial_manipulator.urdf")),
+            &Overrides::default(),
+        )
+        .unwrap_or_else(|e| panic!("{e:#}"));
+        p.controller.force.approach_speed = speed;
+        let out = simulate(&p, &mut CollectFrames::default()).unwrap();
+        assert!(out.stop.is_complete(), "{:?}", out.stop);
+        out.force.expect("force figures")
+    };
+    let free = run(None);
+    let guarded = run(Some(0.01));
+    assert!(free.touchdown_peak_n > 15.0, "{free:?}");
+    assert!(
+        guarded.touchdown_peak_n < 6.0 && guarded.touchdown_peak_n < 0.3 * free.touchdown_peak_n,
+        "guarded {guarded:?}, free {free:?}"
+    );
+    assert!(guarded.touchdown_peak_n <= guarded.peak_n);
+    assert_eq!(guarded.contact_losses, 0, "{guarded:?}");
+    assert!(guarded.rms_error_n < 0.1, "{guarded:?}");
+}
