@@ -171,19 +171,24 @@ impl ForceTracker {
 mod tests {
     use super::*;
 
+    /// A 2 N push down between 0 and 10 s, scored over 1-3 s.
+    fn task() -> ForceTask {
+        ForceTask {
+            set_point: 2.0,
+            normal: [0.0, 0.0, -1.0],
+            start: 0.0,
+            end: 10.0,
+            hold: [1.0, 3.0],
+        }
+    }
+
     /// Constant pushes: the error figures are the arithmetic of the samples; a gap in the
     /// window counts one loss; sideways motion is slip, motion along the normal is not; a
     /// slide while touching outside the window counts in the run's contact slip only, one
     /// off the surface in neither.
     #[test]
     fn the_figures_follow_the_samples() {
-        let task = ForceTask {
-            set_point: 2.0,
-            normal: [0.0, 0.0, -1.0],
-            start: 0.0,
-            end: 10.0,
-            hold: [1.0, 3.0],
-        };
+        let task = task();
         let mut tr = ForceTracker::new(task);
         let zero = Vector3::zeros();
         // Before the window: a 5 N impact (peak), not scored, 7 mm off sideways; then 20 mm
@@ -226,13 +231,7 @@ mod tests {
     /// later (a slide's chatter) is the run's peak, not the touch-down's.
     #[test]
     fn the_touchdown_peak_ends_with_its_window() {
-        let task = ForceTask {
-            set_point: 2.0,
-            normal: [0.0, 0.0, -1.0],
-            start: 0.0,
-            end: 10.0,
-            hold: [1.0, 3.0],
-        };
+        let task = task();
         let mut tr = ForceTracker::new(task);
         let zero = Vector3::zeros();
         let push = |f: f64| Vector3::new(0.0, 0.0, f);
