@@ -48,6 +48,8 @@ fn run(config: &EstimatorConfig, steps: usize, every: usize, latency: usize) -> 
             },
             pose: None,
             encoders,
+            magnetometer: None,
+            barometer: None,
         };
         let m = est.update(&readings);
         if k + 1000 >= steps {

@@ -54,6 +54,44 @@ pub struct PoseSample {
     /// The attitude noise's standard deviation per axis (rad, a small rotation about the
     /// body axes: `R_measured = R_b Exp(delta)`); zero where there is no attitude.
     pub attitude_std: Vector3<f64>,
+    /// Body velocity (m/s, world) where the source measures it (GNSS with a
+    /// `velocity_std`); `None` otherwise.
+    pub velocity: Option<Vector3<f64>>,
+    /// The velocity noise's standard deviation per axis (m/s); zero where there is no
+    /// velocity.
+    pub velocity_std: Vector3<f64>,
+}
+
+/// One magnetometer sample, taken at `time` and delivered at `arrival`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MagnetometerSample {
+    /// When it was taken (s).
+    pub time: f64,
+    /// When it reached the estimator (s), `>= time`.
+    pub arrival: f64,
+    /// The field in the body frame with the sensor's errors (uT).
+    pub field: Vector3<f64>,
+    /// The reference field the sensor is configured with (uT, world frame), what an
+    /// estimator compares `R_b^T m_w` with.
+    pub reference: Vector3<f64>,
+    /// The white noise's standard deviation per axis (uT).
+    pub noise_std: f64,
+}
+
+/// One barometer sample, taken at `time` and delivered at `arrival`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BarometerSample {
+    /// When it was taken (s).
+    pub time: f64,
+    /// When it reached the estimator (s), `>= time`.
+    pub arrival: f64,
+    /// Pressure altitude: the body's height (world z) with the sensor's noise, bias and
+    /// ground-effect error (m).
+    pub height: f64,
+    /// The white noise's standard deviation (m).
+    pub noise_std: f64,
+    /// The bias random walk's density (m/sqrt(s)), for an estimator's bias state.
+    pub bias_walk: f64,
 }
 
 /// One joint-encoder sample, taken at `time`, delivered at `arrival`.
@@ -81,6 +119,10 @@ pub struct Readings {
     pub pose: Option<PoseSample>,
     /// An encoder sample that arrived now, if any.
     pub encoders: Option<EncoderSample>,
+    /// A magnetometer sample that arrived now, if any.
+    pub magnetometer: Option<MagnetometerSample>,
+    /// A barometer sample that arrived now, if any.
+    pub barometer: Option<BarometerSample>,
 }
 
 /// The estimator's state and its uncertainty at one instant, for outputs and consistency

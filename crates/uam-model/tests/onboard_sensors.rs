@@ -342,6 +342,8 @@ fn ideal_sensors_without_latency_read_the_truth_exactly() {
             rate: None,
             latency: 0.0,
         },
+        magnetometer: None,
+        barometer: None,
     };
     let readings = record(&config, 7, 500);
     for (k, r) in readings.iter().enumerate() {

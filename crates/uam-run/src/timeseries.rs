@@ -893,6 +893,8 @@ mod tests {
                 position_std: v(1e-3),
                 attitude: Some(UnitQuaternion::identity()),
                 attitude_std: v(1e-3),
+                velocity: None,
+                velocity_std: v(0.0),
             }),
             encoders: None,
             gyro_bias: v(2e-3),

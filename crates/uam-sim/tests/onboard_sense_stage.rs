@@ -199,6 +199,8 @@ fn ideal() -> SensorsConfig {
             rate: None,
             latency: 0.0,
         },
+        magnetometer: None,
+        barometer: None,
     }
 }
 

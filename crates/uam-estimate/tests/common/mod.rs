@@ -249,6 +249,8 @@ impl<'a, T: Trajectory> Sensors<'a, T> {
                 } else {
                     Vector3::zeros()
                 },
+                velocity: None,
+                velocity_std: Vector3::zeros(),
             };
             self.pending.push((k + s.latency, sample));
         }
@@ -262,6 +264,8 @@ impl<'a, T: Trajectory> Sensors<'a, T> {
             imu,
             pose,
             encoders: None,
+            magnetometer: None,
+            barometer: None,
         }
     }
 }

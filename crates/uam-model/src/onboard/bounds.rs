@@ -47,3 +47,13 @@ pub const MAX_TORQUE_STD: f64 = 1.0;
 pub const MAX_FORCE_BIAS_WALK: f64 = 10.0;
 /// The wrist sensor's torque bias random walk (N m/sqrt(s)).
 pub const MAX_TORQUE_BIAS_WALK: f64 = 1.0;
+/// A magnetic field's length or a hard-iron bias (uT): the LIS3MDL's widest range, +-16
+/// gauss; the Earth's field is 22 to 67 uT.
+pub const MAX_MAGNETIC_FIELD: f64 = 1600.0;
+/// The least length of a magnetometer's reference field (uT): a field shorter than this
+/// (a twentieth of the Earth's weakest) observes no heading through any real sensor's noise.
+pub const MIN_MAGNETIC_FIELD: f64 = 1.0;
+/// A magnetometer's noise std (uT): twice the Earth's strongest field.
+pub const MAX_MAGNETIC_NOISE_STD: f64 = 100.0;
+/// A barometer bias's random walk (m/sqrt(s)): 10 m of drift in a second.
+pub const MAX_BARO_BIAS_WALK: f64 = 10.0;

@@ -6,6 +6,8 @@
 //! - [`pose_source`]: motion capture (position and attitude) or GNSS (position only), at
 //!   their rate, delayed by their latency;
 //! - [`encoders`]: the joint angles, quantised;
+//! - [`magnetometer`]: the Earth's field in the body frame (a heading source outdoors);
+//! - [`barometer`]: pressure altitude;
 //! - [`force_sensor`]: the wrist force sensor (the contact force on the tool), which runs
 //!   with either sensing model;
 //! - [`schedule`]: when a periodic sensor takes a sample on the control grid and when it
@@ -15,19 +17,23 @@
 //! run is reproducible from its seed and adding a sensor does not change another's noise. The
 //! paper's sensor model ([`crate::sensors`]) is untouched by this module.
 
+pub mod barometer;
 pub mod bounds;
 pub mod encoders;
 pub mod force_sensor;
 pub mod imu;
+pub mod magnetometer;
 pub mod pose_source;
 pub mod schedule;
 
 use nalgebra::{Matrix3, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
+pub use barometer::{Barometer, BarometerConfig};
 pub use encoders::{EncoderConfig, Encoders};
 pub use force_sensor::{ForceSensor, ForceSensorConfig, SensorFrame, Wrench};
 pub use imu::{Imu, ImuConfig};
+pub use magnetometer::{Magnetometer, MagnetometerConfig};
 pub use pose_source::{GnssConfig, MocapConfig, PoseSource};
 
 use crate::error::ModelError;
@@ -41,6 +47,10 @@ const IMU_STREAM: u64 = 0x0049_4D55;
 const MOCAP_STREAM: u64 = 0x4D_4F43_4150;
 /// The GNSS receiver's stream tag ("GNSS").
 const GNSS_STREAM: u64 = 0x474E_5353;
+/// The magnetometer's stream tag ("MAG").
+const MAGNETOMETER_STREAM: u64 = 0x4D_4147;
+/// The barometer's stream tag ("BARO").
+const BAROMETER_STREAM: u64 = 0x4241_524F;
 
 /// The onboard sensors of a run (the scene's `[sensors]` tables). Default: the ADIS16448-class
 /// IMU, 12-bit encoders every period, no pose source.
@@ -55,6 +65,10 @@ pub struct SensorsConfig {
     pub gnss: Option<GnssConfig>,
     /// The joint encoders.
     pub encoders: EncoderConfig,
+    /// A magnetometer (a heading source).
+    pub magnetometer: Option<MagnetometerConfig>,
+    /// A barometer.
+    pub barometer: Option<BarometerConfig>,
 }
 
 impl SensorsConfig {
@@ -81,7 +95,26 @@ impl SensorsConfig {
                 detail: "only one pose source per run, and sensors.mocap is set".into(),
             });
         }
+        if let Some(m) = &self.magnetometer {
+            m.validate(duration, control_dt)?;
+        }
+        if let Some(b) = &self.barometer {
+            b.validate(duration, control_dt)?;
+        }
         self.encoders.validate(duration, control_dt)
+    }
+
+    /// Checks that what an estimator is given observes the heading: GNSS (position, and
+    /// velocity) leaves yaw unobserved without a magnetometer or mocap. The error names
+    /// `sensors.gnss`.
+    pub fn validate_heading(&self) -> Result<(), ModelError> {
+        if self.gnss.is_some() && self.mocap.is_none() && self.magnetometer.is_none() {
+            return Err(ModelError::InvalidParameter {
+                name: "sensors.gnss".into(),
+                detail: "has no heading source: GNSS does not observe yaw; add [sensors.magnetometer] (or use [sensors.mocap])".into(),
+            });
+        }
+        Ok(())
     }
 
     /// Whether a pose source (mocap or GNSS) is configured.
@@ -97,6 +130,8 @@ pub struct OnboardSensors {
     imu: Imu,
     pose: Option<PoseSource>,
     encoders: Encoders,
+    magnetometer: Option<Magnetometer>,
+    barometer: Option<Barometer>,
 }
 
 impl OnboardSensors {
@@ -120,6 +155,14 @@ impl OnboardSensors {
             imu: Imu::new(&config.imu, control_dt, Rng::stream(seed, IMU_STREAM)),
             pose,
             encoders: Encoders::new(&config.encoders, control_dt),
+            magnetometer: config
+                .magnetometer
+                .as_ref()
+                .map(|m| Magnetometer::new(m, Rng::stream(seed, MAGNETOMETER_STREAM))),
+            barometer: config
+                .barometer
+                .as_ref()
+                .map(|b| Barometer::new(b, Rng::stream(seed, BAROMETER_STREAM))),
         })
     }
 
@@ -138,22 +181,32 @@ impl OnboardSensors {
             rotation.transpose() * (truth.acceleration + Vector3::new(0.0, 0.0, self.gravity));
         let imu = self.imu.read(t, omega_b, &specific);
         let position = Vector3::new(q[0], q[1], q[2]);
+        let velocity = Vector3::new(truth.qd[0], truth.qd[1], truth.qd[2]);
         let pose = self
             .pose
             .as_mut()
-            .and_then(|p| p.read(t, &position, rotation));
+            .and_then(|p| p.read(t, &position, &velocity, rotation));
         let encoders = self.encoders.read(t, &Vector2::new(q[6], q[7]));
+        let magnetometer = self.magnetometer.as_mut().and_then(|m| m.read(t, rotation));
+        let barometer = self.barometer.as_mut().and_then(|b| b.read(t, q[2]));
         Readings {
             time: t,
             imu,
             pose,
             encoders,
+            magnetometer,
+            barometer,
         }
     }
 
     /// The IMU (its true biases, for comparing an estimate with them).
     pub fn imu(&self) -> &Imu {
         &self.imu
+    }
+
+    /// The barometer, if any (its bias now).
+    pub fn barometer(&self) -> Option<&Barometer> {
+        self.barometer.as_ref()
     }
 
     /// The pose source, if any (its sample counts).

@@ -5,13 +5,16 @@
 //! A mocap sample reads `p + n_p`, `n_p ~ N(0, position_std)` per axis (m, world), and the
 //! attitude `R_b Exp(delta)`, `delta ~ N(0, attitude_std)` per body axis (rad); each sample is
 //! lost with probability `dropout` (drawn when it is taken). A GNSS sample reads the position
-//! with `N(0, horizontal_std)` on x and y and `N(0, vertical_std)` on z (m). The noise is
-//! white: no multipath or correlated GNSS error is modelled.
+//! with `N(0, horizontal_std)` on x and y and `N(0, vertical_std)` on z (m), and, with a
+//! `velocity_std`, the velocity with `N(0, velocity_std)` per axis (m/s, world; drawn after
+//! the position's noise, so a receiver without it draws the same position noise as before it
+//! had the option). The noise is white: no multipath or correlated GNSS error is modelled,
+//! and no fix-quality fields (satellites, DOP) are reported.
 
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::bounds::{MAX_ATTITUDE_STD, MAX_POSITION_STD};
+use super::bounds::{MAX_ATTITUDE_STD, MAX_POSITION_STD, MAX_VELOCITY_STD};
 use super::schedule::{Schedule, invalid, validate_std, validate_timing};
 use crate::error::ModelError;
 use crate::readings::{PoseSample, PoseSourceKind};
@@ -84,6 +87,9 @@ pub struct GnssConfig {
     pub horizontal_std: f64,
     /// Position noise std on z (m, world).
     pub vertical_std: f64,
+    /// Velocity noise std per axis (m/s, world); `None` (the default) reads no velocity. A
+    /// u-blox NEO-M8N's datasheet gives 0.05 m/s of velocity accuracy.
+    pub velocity_std: Option<f64>,
 }
 
 impl Default for GnssConfig {
@@ -93,6 +99,7 @@ impl Default for GnssConfig {
             latency: 0.1,
             horizontal_std: 1.0,
             vertical_std: 2.0,
+            velocity_std: None,
         }
     }
 }
@@ -109,7 +116,11 @@ impl GnssConfig {
             MAX_POSITION_STD,
             "m",
         )?;
-        validate_std(P, "vertical_std", self.vertical_std, MAX_POSITION_STD, "m")
+        validate_std(P, "vertical_std", self.vertical_std, MAX_POSITION_STD, "m")?;
+        if let Some(v) = self.velocity_std {
+            validate_std(P, "velocity_std", v, MAX_VELOCITY_STD, "m/s")?;
+        }
+        Ok(())
     }
 }
 
@@ -117,6 +128,7 @@ impl GnssConfig {
 #[derive(Debug, Clone, Copy)]
 struct Taken {
     position: Vector3<f64>,
+    velocity: Option<Vector3<f64>>,
     attitude: Option<UnitQuaternion<f64>>,
 }
 
@@ -126,6 +138,7 @@ pub struct PoseSource {
     kind: PoseSourceKind,
     position_std: Vector3<f64>,
     attitude_std: f64,
+    velocity_std: Option<f64>,
     dropout: f64,
     schedule: Schedule<Taken>,
     rng: Rng,
@@ -140,6 +153,7 @@ impl PoseSource {
             kind: PoseSourceKind::Mocap,
             position_std: Vector3::repeat(config.position_std),
             attitude_std: config.attitude_std,
+            velocity_std: None,
             dropout: config.dropout,
             schedule: Schedule::new(config.rate, config.latency),
             rng,
@@ -158,6 +172,7 @@ impl PoseSource {
                 config.vertical_std,
             ),
             attitude_std: 0.0,
+            velocity_std: config.velocity_std,
             dropout: 0.0,
             schedule: Schedule::new(config.rate, config.latency),
             rng,
@@ -181,16 +196,18 @@ impl PoseSource {
         self.dropped
     }
 
-    /// One control period at `time` (s) with the true body position (m, world) and `R_b`:
-    /// takes a sample if one is due, and returns the one that arrives now, if any.
+    /// One control period at `time` (s) with the true body position (m, world), velocity
+    /// (m/s, world) and `R_b`: takes a sample if one is due, and returns the one that arrives
+    /// now, if any.
     pub fn read(
         &mut self,
         time: f64,
         position: &Vector3<f64>,
+        velocity: &Vector3<f64>,
         rotation: &Matrix3<f64>,
     ) -> Option<PoseSample> {
         if self.schedule.due(time) {
-            self.take(time, position, rotation);
+            self.take(time, position, velocity, rotation);
         }
         let (taken, s) = self.schedule.arrived(time)?;
         let attitude_std = match self.kind {
@@ -205,10 +222,18 @@ impl PoseSource {
             position_std: self.position_std,
             attitude: s.attitude,
             attitude_std,
+            velocity: s.velocity,
+            velocity_std: Vector3::repeat(self.velocity_std.unwrap_or(0.0)),
         })
     }
 
-    fn take(&mut self, time: f64, position: &Vector3<f64>, rotation: &Matrix3<f64>) {
+    fn take(
+        &mut self,
+        time: f64,
+        position: &Vector3<f64>,
+        velocity: &Vector3<f64>,
+        rotation: &Matrix3<f64>,
+    ) {
         self.taken += 1;
         // The dropout draw comes first, and only where dropout is configured, so that a
         // source without dropout draws the same noise as before it had the option.
@@ -233,10 +258,15 @@ impl PoseSource {
             }
             PoseSourceKind::Gnss => None,
         };
+        let velocity = self.velocity_std.map(|s| {
+            let n = Vector3::from_fn(|_, _| s * self.rng.standard_normal());
+            velocity + n
+        });
         self.schedule.push(
             time,
             Taken {
                 position: position + noise,
+                velocity,
                 attitude,
             },
         );
