@@ -18,6 +18,7 @@ fn state() -> FilterState {
         attitude: UnitQuaternion::from_euler_angles(0.05, -0.03, 0.4),
         gyro_bias: Vector3::new(1e-3, -2e-3, 5e-4),
         accel_bias: Vector3::new(0.02, -0.01, 0.03),
+        baro_bias: 0.0,
     };
     let mut p = Covariance::identity() * 1e-2;
     for i in 0..15 {
@@ -94,8 +95,12 @@ fn bench_period(c: &mut Criterion) {
             position_std: Vector3::repeat(0.005),
             attitude: Some(UnitQuaternion::identity()),
             attitude_std: Vector3::repeat(0.01),
+            velocity: None,
+            velocity_std: Vector3::zeros(),
         }),
         encoders: None,
+        magnetometer: None,
+        barometer: None,
     };
     // A warm estimator with a full history.
     let mut warm = OnboardEstimator::new(&EstimatorConfig::default(), &initial, 9.81).unwrap();

@@ -60,6 +60,9 @@ pub struct InitialStd {
     /// Accelerometer bias (m/s^2); the default is the ADIS16448's turn-on bias std, 20 mg
     /// with g = 9.8.
     pub accel_bias: f64,
+    /// The barometer's bias (m); the default is the barometer's default `bias_std`, 0.1 m.
+    /// Without a barometer nothing observes it and it keeps this std.
+    pub baro_bias: f64,
 }
 
 impl Default for InitialStd {
@@ -70,6 +73,7 @@ impl Default for InitialStd {
             attitude: 0.05,
             gyro_bias: 0.5 / 180.0 * std::f64::consts::PI,
             accel_bias: 20.0e-3 * 9.8,
+            baro_bias: 0.1,
         }
     }
 }
@@ -218,6 +222,12 @@ impl EstimatorConfig {
                 self.initial_std.accel_bias,
                 MAX_ACCEL_BIAS_STD,
                 "m/s^2",
+            ),
+            (
+                "initial_std.baro_bias",
+                self.initial_std.baro_bias,
+                MAX_POSITION_STD,
+                "m",
             ),
             (
                 "joints.acceleration_density",

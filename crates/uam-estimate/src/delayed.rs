@@ -1,6 +1,7 @@
-//! Delayed fusion: a history of past filter states, IMU samples and the pose samples fused in
-//! each interval, so that a pose sample taken at `time` and delivered later is fused **at its
-//! time** and the IMU samples stored since are propagated again to now.
+//! Delayed fusion: a history of past filter states, IMU samples and the samples (pose,
+//! magnetometer, barometer: [`Aiding`]) fused in each interval, so that a sample taken at
+//! `time` and delivered later is fused **at its time** and the IMU samples stored since are
+//! propagated again to now. "Pose sample" below stands for any of them.
 //!
 //! The history holds one entry per IMU sample: the sample (taken at `t_k`), the pose
 //! samples fused in the interval `(t_{k-1}, t_k]`, sorted by time, and the filter's state
@@ -19,11 +20,61 @@
 
 use std::collections::VecDeque;
 
-use uam_model::readings::{ImuSample, Innovation, PoseSample};
+use uam_model::readings::{BarometerSample, ImuSample, Innovation, MagnetometerSample, PoseSample};
 
+use crate::aiding_update::{fuse_barometer, fuse_magnetometer};
 use crate::config::ImuNoise;
 use crate::eskf::{FilterState, ImuInput};
-use crate::pose_update::{fuse_pose, fuse_position};
+use crate::pose_update::{UpdateRejected, fuse_pose, fuse_position, fuse_position_velocity};
+
+/// A sample the history fuses at its time: a pose, a magnetometer or a barometer sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Aiding {
+    /// A pose source's sample (mocap, GNSS).
+    Pose(PoseSample),
+    /// A magnetometer sample.
+    Magnetometer(MagnetometerSample),
+    /// A barometer sample.
+    Barometer(BarometerSample),
+}
+
+impl Aiding {
+    /// When it was taken (s).
+    pub fn time(&self) -> f64 {
+        match self {
+            Aiding::Pose(s) => s.time,
+            Aiding::Magnetometer(s) => s.time,
+            Aiding::Barometer(s) => s.time,
+        }
+    }
+
+    fn set_time(&mut self, time: f64) {
+        match self {
+            Aiding::Pose(s) => s.time = time,
+            Aiding::Magnetometer(s) => s.time = time,
+            Aiding::Barometer(s) => s.time = time,
+        }
+    }
+
+    /// Fuses it into `state` (at its time); returns the NIS and its dimension.
+    fn fuse(&self, state: &mut FilterState) -> Result<(f64, usize), UpdateRejected> {
+        match self {
+            Aiding::Pose(s) => match (s.attitude, s.velocity) {
+                (Some(q), _) => fuse_pose(state, &s.position, &s.position_std, &q, &s.attitude_std)
+                    .map(|nis| (nis, 6)),
+                (None, Some(v)) => {
+                    fuse_position_velocity(state, &s.position, &s.position_std, &v, &s.velocity_std)
+                        .map(|nis| (nis, 6))
+                }
+                (None, None) => {
+                    fuse_position(state, &s.position, &s.position_std).map(|nis| (nis, 3))
+                }
+            },
+            Aiding::Magnetometer(s) => fuse_magnetometer(state, s).map(|nis| (nis, 3)),
+            Aiding::Barometer(s) => fuse_barometer(state, s).map(|nis| (nis, 1)),
+        }
+    }
+}
 
 /// The most pose samples one IMU interval can hold; a further one is dropped and counted.
 pub const MAX_FUSIONS_PER_INTERVAL: usize = 4;
@@ -32,10 +83,10 @@ pub const MAX_FUSIONS_PER_INTERVAL: usize = 4;
 /// late are computed as arrival minus latency, which rounds).
 pub const TIME_TOLERANCE: f64 = 1e-9;
 
-/// A pose sample held in the history, with whether its innovation has been reported.
+/// A sample held in the history, with whether its innovation has been reported.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Fusion {
-    sample: PoseSample,
+    sample: Aiding,
     reported: bool,
 }
 
@@ -155,7 +206,13 @@ impl History {
         pose: &PoseSample,
         innovations: &mut Vec<Innovation>,
     ) -> PoseOutcome {
-        let outcome = self.insert(pose);
+        self.add(&Aiding::Pose(*pose), innovations)
+    }
+
+    /// Fuses `sample` (any kind) at its time, reporting its innovation; what
+    /// [`History::add_pose`] does for a pose.
+    pub fn add(&mut self, sample: &Aiding, innovations: &mut Vec<Innovation>) -> PoseOutcome {
+        let outcome = self.insert(sample);
         match outcome {
             Ok(k) => {
                 self.recompute_from(k, innovations);
@@ -168,25 +225,27 @@ impl History {
         }
     }
 
-    /// Puts `pose` into the entry whose interval holds its time; returns that entry's index.
-    fn insert(&mut self, pose: &PoseSample) -> Result<usize, PoseOutcome> {
+    /// Puts `sample` into the entry whose interval holds its time; returns that entry's
+    /// index.
+    fn insert(&mut self, sample: &Aiding) -> Result<usize, PoseOutcome> {
         let anchor = self.entries[0].state.time;
         let latest = self.latest().time;
-        if pose.time > latest + TIME_TOLERANCE {
+        let time = sample.time();
+        if time > latest + TIME_TOLERANCE {
             return Err(PoseOutcome::FromTheFuture);
         }
-        if pose.time <= anchor + TIME_TOLERANCE || self.entries.len() < 2 {
+        if time <= anchor + TIME_TOLERANCE || self.entries.len() < 2 {
             return Err(PoseOutcome::TooOld);
         }
         // The first entry (after the anchor) whose end is at or after the sample's time.
         let k = self
             .entries
-            .partition_point(|e| e.state.time < pose.time - TIME_TOLERANCE)
+            .partition_point(|e| e.state.time < time - TIME_TOLERANCE)
             .max(1);
         let entry = &mut self.entries[k];
-        let mut sample = *pose;
-        if (sample.time - entry.state.time).abs() <= TIME_TOLERANCE {
-            sample.time = entry.state.time;
+        let mut sample = *sample;
+        if (sample.time() - entry.state.time).abs() <= TIME_TOLERANCE {
+            sample.set_time(entry.state.time);
         }
         let used = entry.fusions.iter().filter(|f| f.is_some()).count();
         if used == MAX_FUSIONS_PER_INTERVAL {
@@ -195,7 +254,7 @@ impl History {
         // Insert sorted by time, after samples of the same time (arrival order).
         let at = entry.fusions[..used]
             .iter()
-            .position(|f| f.is_some_and(|f| f.sample.time > sample.time))
+            .position(|f| f.is_some_and(|f| f.sample.time() > sample.time()))
             .unwrap_or(used);
         for i in (at..used).rev() {
             entry.fusions[i + 1] = entry.fusions[i];
@@ -236,21 +295,14 @@ impl History {
         *state = start;
         for fusion in entry.fusions.iter_mut().flatten() {
             let s = &fusion.sample;
-            state.propagate(&input, s.time - state.time, &noise, gravity);
-            state.time = s.time;
-            let result = match s.attitude {
-                Some(q) => fuse_pose(state, &s.position, &s.position_std, &q, &s.attitude_std)
-                    .map(|nis| (nis, 6)),
-                None => fuse_position(state, &s.position, &s.position_std).map(|nis| (nis, 3)),
-            };
+            let time = s.time();
+            state.propagate(&input, time - state.time, &noise, gravity);
+            state.time = time;
+            let result = s.fuse(state);
             if !fusion.reported {
                 fusion.reported = true;
                 match result {
-                    Ok((nis, dim)) => innovations.push(Innovation {
-                        time: s.time,
-                        nis,
-                        dim,
-                    }),
+                    Ok((nis, dim)) => innovations.push(Innovation { time, nis, dim }),
                     Err(_) => self.rejected += 1,
                 }
             }
@@ -276,6 +328,7 @@ mod tests {
             attitude: UnitQuaternion::identity(),
             gyro_bias: Vector3::zeros(),
             accel_bias: Vector3::zeros(),
+            baro_bias: 0.0,
         };
         let initial = FilterState::new(0.0, nominal, Covariance::identity() * 1e-4);
         let mut h = History::new(initial, horizon, ImuNoise::default(), 9.81);

@@ -2,8 +2,8 @@
 //!
 //! The **nominal** state is the body's position `p` (m, world), velocity `v` (m/s, world),
 //! attitude `q` (`R_b`, world <- body), gyro bias `b_g` (rad/s, body) and accelerometer bias
-//! `b_a` (m/s^2, body). The **error** state, dimension 15, is
-//! `[dp, dv, dtheta, db_g, db_a]` with the attitude error on the body side,
+//! `b_a` (m/s^2, body), and the barometer's bias `b_h` (m). The **error** state, dimension
+//! 16, is `[dp, dv, dtheta, db_g, db_a, db_h]` with the attitude error on the body side,
 //! `R_true = R_hat Exp(dtheta)` (the convention of [`uam_model::readings::PoseSample`]'s
 //! attitude noise); its covariance is [`Covariance`].
 //!
@@ -19,7 +19,12 @@
 //! `F_vba = -R J dt`, `F_thetatheta = Exp(-phi)`, `F_thetabg = -J(phi)^T dt`) and the
 //! discretised white noise of [`crate::ImuNoise`]: `sigma_a^2 dt` on `dv`, `sigma_g^2 dt` on
 //! `dtheta`, `sigma_bg^2 dt` on `db_g`, `sigma_ba^2 dt` on `db_a` (each a density squared
-//! times the step).
+//! times the step), and `sigma_bh^2 dt` on `db_h` with the barometer's bias walk
+//! ([`FilterState::baro_bias_walk`], zero until a barometer sample is fused). The barometer's
+//! bias is a random walk that nothing but the barometer's update couples to the rest (`F`'s
+//! row and column for it are the identity's), so a run without a barometer computes every
+//! other entry exactly as a 15-state filter would (no sum runs over the error state's
+//! dimension).
 
 use nalgebra::{Matrix3, SMatrix, UnitQuaternion, Vector3};
 use uam_model::math::skew;
@@ -27,7 +32,7 @@ use uam_model::math::skew;
 use crate::config::ImuNoise;
 
 /// The error state's dimension.
-pub const DIM: usize = 15;
+pub const DIM: usize = 16;
 /// The first index of the position error in the error state.
 pub const POS: usize = 0;
 /// The first index of the velocity error.
@@ -38,9 +43,11 @@ pub const ATT: usize = 6;
 pub const BG: usize = 9;
 /// The first index of the accelerometer bias error.
 pub const BA: usize = 12;
+/// The index of the barometer bias error.
+pub const BH: usize = 15;
 
-/// The error state's covariance (15x15, in the order of [`POS`], [`VEL`], [`ATT`], [`BG`],
-/// [`BA`]; units m, m/s, rad, rad/s, m/s^2 squared).
+/// The error state's covariance (16x16, in the order of [`POS`], [`VEL`], [`ATT`], [`BG`],
+/// [`BA`], [`BH`]; units m, m/s, rad, rad/s, m/s^2, m squared).
 pub type Covariance = SMatrix<f64, DIM, DIM>;
 
 /// The nominal state.
@@ -56,6 +63,8 @@ pub struct Nominal {
     pub gyro_bias: Vector3<f64>,
     /// Accelerometer bias (m/s^2, body).
     pub accel_bias: Vector3<f64>,
+    /// The barometer's bias (m): its reading less the true height, noise aside.
+    pub baro_bias: f64,
 }
 
 /// The filter's state at one instant: the nominal state and the error covariance.
@@ -67,6 +76,9 @@ pub struct FilterState {
     pub nominal: Nominal,
     /// The error state's covariance.
     pub covariance: Covariance,
+    /// The barometer bias's random walk (m/sqrt(s)) that the propagation adds: the last
+    /// fused barometer sample's, zero before one.
+    pub baro_bias_walk: f64,
 }
 
 /// The IMU's raw readings (biases not removed) taken as constant over one propagation
@@ -125,6 +137,7 @@ impl FilterState {
             time,
             nominal,
             covariance,
+            baro_bias_walk: 0.0,
         }
     }
 
@@ -149,6 +162,9 @@ impl FilterState {
             for k in first..first + 3 {
                 p[(k, k)] += var;
             }
+        }
+        if self.baro_bias_walk > 0.0 {
+            p[(BH, BH)] += self.baro_bias_walk.powi(2) * dt;
         }
         symmetrise(p);
         self.time += dt;
@@ -186,6 +202,7 @@ fn step(n: &Nominal, input: &ImuInput, dt: f64, gravity: f64) -> (Nominal, Jacob
         ),
         gyro_bias: n.gyro_bias,
         accel_bias: n.accel_bias,
+        baro_bias: n.baro_bias,
     };
     let jacobian = Jacobian {
         dt,
@@ -212,7 +229,7 @@ struct Jacobian {
 }
 
 impl Jacobian {
-    /// `M <- F M` for a 15x15 `M`, by blocks.
+    /// `M <- F M` for a 16x16 `M`, by blocks.
     fn apply_left(&self, m: &mut Covariance) {
         let row = |i: usize| m.fixed_view::<3, DIM>(i, 0);
         let p = row(POS) + row(VEL) * self.dt + self.p_theta * row(ATT) + self.p_ba * row(BA);
@@ -223,7 +240,7 @@ impl Jacobian {
         m.fixed_view_mut::<3, DIM>(ATT, 0).copy_from(&th);
     }
 
-    /// `M <- M F^T` for a 15x15 `M`, by blocks.
+    /// `M <- M F^T` for a 16x16 `M`, by blocks.
     fn apply_right_transposed(&self, m: &mut Covariance) {
         let col = |i: usize| m.fixed_view::<DIM, 3>(0, i);
         let p = col(POS)
@@ -329,6 +346,7 @@ mod tests {
             attitude: UnitQuaternion::from_euler_angles(0.2, -0.1, 0.7),
             gyro_bias: Vector3::new(0.01, -0.02, 0.03),
             accel_bias: Vector3::new(0.1, 0.05, -0.2),
+            baro_bias: 0.3,
         };
         let input = ImuInput {
             gyro: Vector3::new(0.8, -1.1, 0.4),
@@ -336,7 +354,7 @@ mod tests {
         };
         let dt = 0.05;
         let advance = |n: Nominal| step(&n, &input, dt, 9.81).0;
-        // The error between a perturbed and the reference nominal state, as a 15-vector.
+        // The error between a perturbed and the reference nominal state, as a 16-vector.
         let error = |a: &Nominal, b: &Nominal| {
             let mut e = SMatrix::<f64, DIM, 1>::zeros();
             e.fixed_rows_mut::<3>(POS)
@@ -349,6 +367,7 @@ mod tests {
                 .copy_from(&(a.gyro_bias - b.gyro_bias));
             e.fixed_rows_mut::<3>(BA)
                 .copy_from(&(a.accel_bias - b.accel_bias));
+            e[BH] = a.baro_bias - b.baro_bias;
             e
         };
         let perturb = |n: &Nominal, k: usize, eps: f64| {
@@ -360,7 +379,8 @@ mod tests {
                 1 => m.velocity += d,
                 2 => m.attitude *= UnitQuaternion::from_scaled_axis(d),
                 3 => m.gyro_bias += d,
-                _ => m.accel_bias += d,
+                4 => m.accel_bias += d,
+                _ => m.baro_bias += eps,
             }
             m
         };

@@ -6,10 +6,13 @@
 //! on the engine or the controllers).
 //!
 //! One algorithm per module:
-//! - [`eskf`]: the 15-state error-state (multiplicative) EKF and its IMU propagation;
-//! - [`pose_update`]: position and position+attitude updates (Joseph form, NIS);
-//! - [`delayed`]: fusion of a delayed pose sample at the time it was taken, with the IMU
-//!   samples since propagated again;
+//! - [`eskf`]: the 16-state error-state (multiplicative) EKF (the IMU's states and the
+//!   barometer's bias) and its IMU propagation;
+//! - [`pose_update`]: position, position+velocity (GNSS) and position+attitude updates
+//!   (Joseph form, NIS);
+//! - [`aiding_update`]: the magnetometer's field and the barometer's height updates;
+//! - [`delayed`]: fusion of a delayed sample (pose, magnetometer, barometer) at the time it
+//!   was taken, with the IMU samples since propagated again;
 //! - [`joints`]: the encoder filter (angle and rate per joint);
 //! - [`onboard`]: all of them behind [`uam_model::readings::StateEstimator`];
 //! - [`config`] and [`error`]: the configuration and the error type.
@@ -24,6 +27,7 @@
 //! and exposes its covariance element by element, so it could sit behind the same trait
 //! later, to be checked against this one.
 
+pub mod aiding_update;
 pub mod config;
 pub mod delayed;
 pub mod error;

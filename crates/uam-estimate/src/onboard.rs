@@ -2,8 +2,8 @@
 //! filter behind [`StateEstimator`].
 //!
 //! Each [`StateEstimator::update`] propagates the filter to the period's IMU sample, fuses
-//! the pose sample that arrived (at the time it was taken, [`crate::delayed`]) and the
-//! encoder sample ([`crate::joints`]), and returns the controller's [`Measurement`]: the
+//! the pose, magnetometer and barometer samples that arrived (each at the time it was taken,
+//! [`crate::delayed`]) and the encoder sample ([`crate::joints`]), and returns the controller's [`Measurement`]: the
 //! estimated position, ZYX Euler attitude `[psi, theta, phi]` (`R_b = Rz(psi) Ry(theta)
 //! Rx(phi)`), velocity, the IMU sample's readings less the estimated biases, and the
 //! filtered joint angles and rates.
@@ -25,9 +25,9 @@ use uam_model::math::euler_zyx;
 use uam_model::readings::{Estimate, Innovation, Readings, StateEstimator};
 
 use crate::config::EstimatorConfig;
-use crate::delayed::{History, PoseOutcome};
+use crate::delayed::{Aiding, History, PoseOutcome};
 use crate::error::EstimateError;
-use crate::eskf::{ATT, BA, BG, Covariance, FilterState, Nominal, POS, VEL};
+use crate::eskf::{ATT, BA, BG, BH, Covariance, FilterState, Nominal, POS, VEL};
 use crate::joints::JointFilter;
 
 /// Where the estimator starts: the state it is told at `time` (its errors have the
@@ -111,12 +111,14 @@ impl OnboardEstimator {
                 p[(k, k)] = std * std;
             }
         }
+        p[(BH, BH)] = s.baro_bias * s.baro_bias;
         let nominal = Nominal {
             position: initial.position,
             velocity: initial.velocity,
             attitude: initial.attitude,
             gyro_bias: Vector3::zeros(),
             accel_bias: Vector3::zeros(),
+            baro_bias: 0.0,
         };
         let state = FilterState::new(initial.time, nominal, p);
         Ok(Self {
@@ -131,8 +133,8 @@ impl OnboardEstimator {
         })
     }
 
-    /// How many pose samples were dropped (taken before the horizon, after the latest IMU
-    /// sample, or too many in one IMU interval).
+    /// How many samples (pose, magnetometer, barometer) were dropped (taken before the
+    /// horizon, after the latest IMU sample, or too many in one IMU interval).
     pub fn poses_dropped(&self) -> usize {
         self.history.dropped()
     }
@@ -191,6 +193,14 @@ impl StateEstimator for OnboardEstimator {
             && self.history.add_pose(pose, &mut self.innovations) == PoseOutcome::Fused
         {
             self.poses_fused += 1;
+        }
+        if let Some(m) = &readings.magnetometer {
+            self.history
+                .add(&Aiding::Magnetometer(*m), &mut self.innovations);
+        }
+        if let Some(b) = &readings.barometer {
+            self.history
+                .add(&Aiding::Barometer(*b), &mut self.innovations);
         }
         if let Some(enc) = &readings.encoders {
             self.joints.update(enc);

@@ -18,7 +18,7 @@ use uam_model::math::skew;
 
 #[cfg(test)]
 use crate::eskf::Covariance;
-use crate::eskf::{ATT, BA, BG, DIM, FilterState, POS, VEL};
+use crate::eskf::{ATT, BA, BG, BH, DIM, FilterState, POS, VEL};
 
 /// Why a pose update was not applied.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -38,6 +38,26 @@ pub fn fuse_position(
     let nu = position - state.nominal.position;
     let var = std.component_mul(std);
     fuse(state, &nu, &[POS, POS + 1, POS + 2], &var)
+}
+
+/// Fuses a position `position` (m, world, per-axis std `position_std`, m) and a velocity
+/// `velocity` (m/s, world, per-axis std `velocity_std`, m/s): GNSS with its velocity output.
+/// Returns the NIS (dimension 6).
+pub fn fuse_position_velocity(
+    state: &mut FilterState,
+    position: &Vector3<f64>,
+    position_std: &Vector3<f64>,
+    velocity: &Vector3<f64>,
+    velocity_std: &Vector3<f64>,
+) -> Result<f64, UpdateRejected> {
+    let dp = position - state.nominal.position;
+    let dv = velocity - state.nominal.velocity;
+    let nu = SVector::<f64, 6>::new(dp.x, dp.y, dp.z, dv.x, dv.y, dv.z);
+    let ps = position_std.component_mul(position_std);
+    let vs = velocity_std.component_mul(velocity_std);
+    let var = SVector::<f64, 6>::new(ps.x, ps.y, ps.z, vs.x, vs.y, vs.z);
+    let idx = [POS, POS + 1, POS + 2, VEL, VEL + 1, VEL + 2];
+    fuse(state, &nu, &idx, &var)
 }
 
 /// Fuses a position `position` (m, world, per-axis std `position_std`, m) and an attitude
@@ -107,7 +127,7 @@ fn fuse<const M: usize>(
 
 /// Adds the error estimate `dx` to the nominal state and resets the covariance's attitude
 /// rows and columns (see the module doc).
-fn inject(state: &mut FilterState, dx: &SVector<f64, DIM>) {
+pub(crate) fn inject(state: &mut FilterState, dx: &SVector<f64, DIM>) {
     let n = &mut state.nominal;
     let dtheta: Vector3<f64> = dx.fixed_rows::<3>(ATT).into_owned();
     n.position += dx.fixed_rows::<3>(POS);
@@ -115,6 +135,7 @@ fn inject(state: &mut FilterState, dx: &SVector<f64, DIM>) {
     n.attitude *= UnitQuaternion::from_scaled_axis(dtheta);
     n.gyro_bias += dx.fixed_rows::<3>(BG);
     n.accel_bias += dx.fixed_rows::<3>(BA);
+    n.baro_bias += dx[BH];
     let g = Matrix3::identity() - skew(&dtheta) * 0.5;
     let p = &mut state.covariance;
     let rows = g * p.fixed_view::<3, DIM>(ATT, 0);
@@ -160,6 +181,7 @@ mod tests {
             attitude: UnitQuaternion::identity(),
             gyro_bias: Vector3::zeros(),
             accel_bias: Vector3::zeros(),
+            baro_bias: 0.0,
         };
         FilterState::new(
             0.0,
