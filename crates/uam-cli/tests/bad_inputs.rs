@@ -2274,6 +2274,31 @@ const CASES: &[Case] = &[
             "path.segment[0]: the tool's reference moves",
         )
     },
+    // ---- Outdoor sensing (issue 32: magnetometer, barometer, GNSS with the ESKF). ----
+    bad(
+        "gnss_without_a_heading_source",
+        ONBOARD,
+        &[("sensors.mocap", None), ("sensors.gnss.rate", Some("10.0"))],
+        "sensors.gnss: has no heading source",
+    ),
+    bad(
+        "magnetometer_field_of_zero_length",
+        Some("scenes/outdoor.toml"),
+        &[("sensors.magnetometer.field", Some("[0.0, 0.0, 0.0]"))],
+        "sensors.magnetometer.field: its length 0 uT",
+    ),
+    bad(
+        "barometer_rate_negative",
+        Some("scenes/outdoor.toml"),
+        &[("sensors.barometer.rate", Some("-5.0"))],
+        "sensors.barometer.rate: -5 Hz must be finite and > 0",
+    ),
+    bad(
+        "gnss_velocity_std_negative",
+        Some("scenes/outdoor.toml"),
+        &[("sensors.gnss.velocity_std", Some("-0.1"))],
+        "sensors.gnss.velocity_std",
+    ),
 ];
 
 /// `uam run` of the hover scene with the edited robot `{robot}`.

@@ -426,6 +426,7 @@ impl Scene {
                     ));
                 }
                 sensors.validate(self.duration, self.control_dt())?;
+                sensors.validate_heading()?;
                 self.estimator_config().validate()?;
                 Ok(())
             }
