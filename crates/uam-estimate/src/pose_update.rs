@@ -1,5 +1,7 @@
-//! The pose updates of the error-state filter: position only (GNSS) or position and attitude
-//! (motion capture), in the Joseph form, with the normalised innovation squared (NIS).
+//! The pose updates of the error-state filter: position only (GNSS), position and velocity
+//! (GNSS with its velocity output) or position and attitude (motion capture), in the Joseph
+//! form, with the normalised innovation squared (NIS). The velocity's model is `z_v = v + n_v`
+//! (m/s, world), its innovation `z_v - v_hat`, its `H` selecting the velocity error.
 //!
 //! The measurement model is `z_p = p + n_p` (m, world) and
 //! `R_z = R_b Exp(n_theta)` (the attitude noise a rotation about the body axes, rad), so the

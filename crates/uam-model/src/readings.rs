@@ -5,11 +5,13 @@
 //! In `sensing = "paper"` (the paper's model, [`crate::sensors`]) none of this is used: the
 //! controller reads every signal, velocity included, with additive noise. In
 //! `sensing = "onboard"` the sensors ([`crate::onboard`]) deliver [`Readings`] and an
-//! estimator (the `uam-estimate` crate) fuses them; nothing measures the body's velocity.
+//! estimator (the `uam-estimate` crate) fuses them; nothing but a GNSS receiver configured
+//! with a `velocity_std` measures the body's velocity.
 //!
 //! Frames and units: the IMU's readings are in the body frame (gyro rad/s, accelerometer
 //! specific force `R_b^T (a - g_vec)` m/s^2); poses are in the world frame (m; attitude as
-//! the rotation `R_b` world <- body); joint angles in rad.
+//! the rotation `R_b` world <- body), a GNSS velocity too (m/s); the magnetometer's field is
+//! in the body frame (uT), the barometer's height along world z (m); joint angles in rad.
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector2, Vector3};
 
@@ -165,14 +167,16 @@ pub struct Estimate {
     pub attitude_covariance: Matrix3<f64>,
 }
 
-/// The normalised innovation of the last pose update, for NIS checks.
+/// The normalised innovation of one update (a pose, magnetometer or barometer sample), for
+/// NIS checks.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Innovation {
-    /// The pose sample's time stamp (s).
+    /// The sample's time stamp (s).
     pub time: f64,
     /// `nu^T S^-1 nu`.
     pub nis: f64,
-    /// The innovation's dimension (3: position only, 6: position and attitude).
+    /// The innovation's dimension (1: barometer; 3: position only, or the magnetometer's
+    /// field; 6: position and attitude, or GNSS position and velocity).
     pub dim: usize,
 }
 

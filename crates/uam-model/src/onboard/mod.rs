@@ -3,8 +3,8 @@
 //!
 //! - [`imu`]: gyro and accelerometer every period (white noise, bias instability, turn-on
 //!   bias, scale error, range; RotorS's ADIS16448 defaults);
-//! - [`pose_source`]: motion capture (position and attitude) or GNSS (position only), at
-//!   their rate, delayed by their latency;
+//! - [`pose_source`]: motion capture (position and attitude) or GNSS (position, and velocity
+//!   where configured), at their rate, delayed by their latency;
 //! - [`encoders`]: the joint angles, quantised;
 //! - [`magnetometer`]: the Earth's field in the body frame (a heading source outdoors);
 //! - [`barometer`]: pressure altitude;
