@@ -5,11 +5,13 @@
 //! In `sensing = "paper"` (the paper's model, [`crate::sensors`]) none of this is used: the
 //! controller reads every signal, velocity included, with additive noise. In
 //! `sensing = "onboard"` the sensors ([`crate::onboard`]) deliver [`Readings`] and an
-//! estimator (the `uam-estimate` crate) fuses them; nothing measures the body's velocity.
+//! estimator (the `uam-estimate` crate) fuses them; nothing but a GNSS receiver configured
+//! with a `velocity_std` measures the body's velocity.
 //!
 //! Frames and units: the IMU's readings are in the body frame (gyro rad/s, accelerometer
 //! specific force `R_b^T (a - g_vec)` m/s^2); poses are in the world frame (m; attitude as
-//! the rotation `R_b` world <- body); joint angles in rad.
+//! the rotation `R_b` world <- body), a GNSS velocity too (m/s); the magnetometer's field is
+//! in the body frame (uT), the barometer's height along world z (m); joint angles in rad.
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector2, Vector3};
 
@@ -54,6 +56,44 @@ pub struct PoseSample {
     /// The attitude noise's standard deviation per axis (rad, a small rotation about the
     /// body axes: `R_measured = R_b Exp(delta)`); zero where there is no attitude.
     pub attitude_std: Vector3<f64>,
+    /// Body velocity (m/s, world) where the source measures it (GNSS with a
+    /// `velocity_std`); `None` otherwise.
+    pub velocity: Option<Vector3<f64>>,
+    /// The velocity noise's standard deviation per axis (m/s); zero where there is no
+    /// velocity.
+    pub velocity_std: Vector3<f64>,
+}
+
+/// One magnetometer sample, taken at `time` and delivered at `arrival`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MagnetometerSample {
+    /// When it was taken (s).
+    pub time: f64,
+    /// When it reached the estimator (s), `>= time`.
+    pub arrival: f64,
+    /// The field in the body frame with the sensor's errors (uT).
+    pub field: Vector3<f64>,
+    /// The reference field the sensor is configured with (uT, world frame), what an
+    /// estimator compares `R_b^T m_w` with.
+    pub reference: Vector3<f64>,
+    /// The white noise's standard deviation per axis (uT).
+    pub noise_std: f64,
+}
+
+/// One barometer sample, taken at `time` and delivered at `arrival`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BarometerSample {
+    /// When it was taken (s).
+    pub time: f64,
+    /// When it reached the estimator (s), `>= time`.
+    pub arrival: f64,
+    /// Pressure altitude: the body's height (world z) with the sensor's noise, bias and
+    /// ground-effect error (m).
+    pub height: f64,
+    /// The white noise's standard deviation (m).
+    pub noise_std: f64,
+    /// The bias random walk's density (m/sqrt(s)), for an estimator's bias state.
+    pub bias_walk: f64,
 }
 
 /// One joint-encoder sample, taken at `time`, delivered at `arrival`.
@@ -81,6 +121,10 @@ pub struct Readings {
     pub pose: Option<PoseSample>,
     /// An encoder sample that arrived now, if any.
     pub encoders: Option<EncoderSample>,
+    /// A magnetometer sample that arrived now, if any.
+    pub magnetometer: Option<MagnetometerSample>,
+    /// A barometer sample that arrived now, if any.
+    pub barometer: Option<BarometerSample>,
 }
 
 /// The estimator's state and its uncertainty at one instant, for outputs and consistency
@@ -123,14 +167,16 @@ pub struct Estimate {
     pub attitude_covariance: Matrix3<f64>,
 }
 
-/// The normalised innovation of the last pose update, for NIS checks.
+/// The normalised innovation of one update (a pose, magnetometer or barometer sample), for
+/// NIS checks.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Innovation {
-    /// The pose sample's time stamp (s).
+    /// The sample's time stamp (s).
     pub time: f64,
     /// `nu^T S^-1 nu`.
     pub nis: f64,
-    /// The innovation's dimension (3: position only, 6: position and attitude).
+    /// The innovation's dimension (1: barometer; 3: position only, or the magnetometer's
+    /// field; 6: position and attitude, or GNSS position and velocity).
     pub dim: usize,
 }
 
