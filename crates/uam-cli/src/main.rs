@@ -18,6 +18,7 @@ mod recording;
 mod render_absent;
 #[cfg(feature = "render")]
 mod render_cmds;
+mod robot_cmd;
 mod run_cmds;
 mod signals;
 mod study_cmds;
@@ -50,6 +51,9 @@ enum Command {
     /// Mass matrix, Coriolis forces and gravity (Eq. 30).
     #[command(allow_negative_numbers = true)]
     Model(model_cmds::ModelArgs),
+    /// A robot of any tree and rotor layout: coordinates, masses, the rotors' effectiveness
+    /// matrix, its rank and the hover thrusts.
+    Robot(robot_cmd::RobotArgs),
     /// One evaluation of the normalized fuzzy controller (Table 1).
     #[command(allow_negative_numbers = true)]
     Fuzzy(fuzzy_cmds::FuzzyArgs),
@@ -159,6 +163,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
         Command::Fk(a) => print_json(&model_cmds::fk(a)?),
         Command::Ik(a) => print_json(&model_cmds::ik(a)?),
         Command::Model(a) => print_json(&model_cmds::model(a)?),
+        Command::Robot(a) => robot_cmd::robot(a)?,
         Command::Fuzzy(a) => print_json(&fuzzy_cmds::fuzzy(a)),
         Command::FuzzySurface(a) => print_json(&fuzzy_cmds::surface(a)?),
         Command::Run(a) => print_json(&run_cmds::run(a)?),

@@ -57,6 +57,16 @@ pub enum ModelError {
         /// Which rotor or key, and what is wrong.
         problem: crate::robot_data::RobotDataError,
     },
+    /// The rotors parsed and each is usable, but the set is not: rank below 4, a yaw that
+    /// contradicts the spins, or no hover within the thrust limits
+    /// ([`crate::rotor_set::RotorSetError`]).
+    #[error("invalid robot data file {path}: {problem}")]
+    InvalidRotorSet {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong with the rotor set.
+        problem: crate::rotor_set::RotorSetError,
+    },
     /// A `<mesh filename=...>` names something that is not a mesh file uam reads: not a
     /// regular file (a folder, a FIFO, a device such as `/dev/zero`), or larger than
     /// [`crate::robot::MAX_MESH_BYTES`].

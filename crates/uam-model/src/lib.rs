@@ -14,6 +14,8 @@
 //! - [`rotor_set`]: rotors of any number, position and axis: the 6 x n effectiveness matrix,
 //!   its rank, the wrench axes it reaches, hover thrusts within limits (not used by the
 //!   controllers or engines yet), on [`box_lsq`], box-constrained least squares by an active set;
+//! - [`aerial_robot`]: any robot from its URDF and robot data file: the multibody model, the
+//!   rotors (by position and axis, or by URDF link) checked against it, the hover at rest;
 //! - [`motor`], [`servo`] and [`command_delay`]: actuator dynamics (rotor speeds and joint
 //!   torques that lag their commands, a command delay of whole periods), used only where a
 //!   scene asks for them;
@@ -41,6 +43,7 @@
 //! the one reader the other crates use for theirs), and knows nothing of Rapier, wgpu or Rerun.
 
 pub mod actuation;
+pub mod aerial_robot;
 pub mod box_lsq;
 pub mod cholesky;
 pub mod command_delay;

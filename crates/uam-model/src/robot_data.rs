@@ -68,9 +68,13 @@ pub struct ServosData {
 pub struct RotorData {
     /// Name, for messages and visual matching.
     pub name: String,
-    /// Rotor hub in the body frame (m).
-    #[serde(deserialize_with = "crate::fixed_len::exact")]
-    pub position: [f64; 3],
+    /// Rotor hub in the body frame (m); required unless [`Self::link`] gives the pose.
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "crate::fixed_len::exact_opt"
+    )]
+    pub position: Option<[f64; 3]>,
     /// Thrust direction in the body frame, a unit vector (norm within [`AXIS_NORM_TOLERANCE`]
     /// of 1, normalised where used); optional, +z_b when absent. The four-rotor model that runs
     /// today takes +z only ([`RotorsData::check`]); other axes are for
@@ -81,6 +85,12 @@ pub struct RotorData {
         deserialize_with = "crate::fixed_len::exact_opt"
     )]
     pub axis: Option<[f64; 3]>,
+    /// A URDF link that gives the rotor's pose instead of `position` and `axis`: the hub at
+    /// the link's origin, the thrust along the link's z, both in the base frame at rest (the
+    /// generic loader, [`crate::aerial_robot`], resolves it; the link must be the base or
+    /// fixed to it, a propeller's own revolute joint is frozen at 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub link: Option<String>,
     /// Thrust coefficient K_F (N s^2 rad^-2): F = K_F Omega^2.
     pub k_f: f64,
     /// Drag-torque coefficient K_M (N m s^2 rad^-2): M = K_M Omega^2.
@@ -156,6 +166,25 @@ pub enum RobotDataError {
         axis: [f64; 3],
         /// The axis's norm.
         norm: f64,
+    },
+    /// A rotor gives both `link` and `position`/`axis`, or neither.
+    #[error(
+        "rotor `{rotor}`: give either `position` (and optionally `axis`) or `link`, not both and not neither"
+    )]
+    RotorPose {
+        /// The rotor's name.
+        rotor: String,
+    },
+    /// A rotor gives its pose by `link` where no URDF resolves it (the paper's four-rotor
+    /// model, or a rotor set built from the data file alone).
+    #[error(
+        "rotor `{rotor}`: `link = \"{link}\"` needs the generic loader (`uam robot`); the paper's four-rotor model takes `position`"
+    )]
+    RotorLinkUnresolved {
+        /// The rotor's name.
+        rotor: String,
+        /// The link it names.
+        link: String,
     },
     /// A rotor's `axis` is not +z on the four-rotor model of the paper (the one the
     /// controllers and engines use today).
@@ -236,18 +265,37 @@ pub enum RobotDataError {
 pub const AXIS_NORM_TOLERANCE: f64 = 1e-3;
 
 impl RotorData {
-    /// Checks one rotor (of any set): positive finite `k_f` and `k_m`, a spin of +-1, a finite
-    /// position and, where given, a finite axis of unit norm within [`AXIS_NORM_TOLERANCE`].
-    /// Returns the unit axis (the given one normalised, +z when absent).
-    pub fn check(&self) -> Result<[f64; 3], RobotDataError> {
-        check_rotor(
-            &self.name,
-            self.position,
-            self.axis,
-            self.k_f,
-            self.k_m,
-            self.spin,
-        )
+    /// Checks one rotor given by `position` (of any set): positive finite `k_f` and `k_m`, a
+    /// spin of +-1, a finite position and, where given, a finite axis of unit norm within
+    /// [`AXIS_NORM_TOLERANCE`]. Returns the position and the unit axis (the given one
+    /// normalised, +z when absent). A rotor given by `link` is refused here
+    /// ([`RobotDataError::RotorLinkUnresolved`]): only the generic loader has the URDF that
+    /// resolves it ([`Self::check_pose`]).
+    pub fn check(&self) -> Result<([f64; 3], [f64; 3]), RobotDataError> {
+        if let Some(link) = self.check_pose()? {
+            return Err(RobotDataError::RotorLinkUnresolved {
+                rotor: self.name.clone(),
+                link: link.to_owned(),
+            });
+        }
+        let position = self.position.unwrap_or_default();
+        let axis = check_rotor(
+            &self.name, position, self.axis, self.k_f, self.k_m, self.spin,
+        )?;
+        Ok((position, axis))
+    }
+
+    /// The pose's source: `Some(link)` for a rotor given by `link` alone, `None` for one given
+    /// by `position` (and optionally `axis`); both or neither refused
+    /// ([`RobotDataError::RotorPose`]).
+    pub fn check_pose(&self) -> Result<Option<&str>, RobotDataError> {
+        match (&self.link, self.position, self.axis) {
+            (Some(link), None, None) => Ok(Some(link)),
+            (None, Some(_), _) => Ok(None),
+            _ => Err(RobotDataError::RotorPose {
+                rotor: self.name.clone(),
+            }),
+        }
     }
 }
 
@@ -308,7 +356,8 @@ pub fn check_thrust_range(thrust_min: f64, thrust_max: f64) -> Result<(), RobotD
 
 impl RotorsData {
     /// Checks the rotor section for the paper's four-rotor model ([`crate::rotor::RotorSet`]):
-    /// four rotors, each axis +z (or absent), then [`Self::check_any_count`].
+    /// four rotors, then [`Self::check_any_count`], each given by `position` (not `link`), its
+    /// axis +z (or absent).
     pub fn check(&self) -> Result<(), RobotDataError> {
         if self.rotor.len() != 4 {
             return Err(RobotDataError::RotorCount {
@@ -317,8 +366,9 @@ impl RotorsData {
         }
         self.check_any_count()?;
         for r in &self.rotor {
+            let (_, unit) = r.check()?;
             if let Some(axis) = r.axis
-                && r.check()? != [0.0, 0.0, 1.0]
+                && unit != [0.0, 0.0, 1.0]
             {
                 return Err(RobotDataError::RotorAxisNotZ {
                     rotor: r.name.clone(),
@@ -330,14 +380,23 @@ impl RotorsData {
     }
 
     /// Checks the rotor section for a rotor set of any size ([`crate::rotor_set::RotorSet`]):
-    /// at least one rotor, each passing [`RotorData::check`]; a non-negative inertia;
-    /// `0 <= thrust_min < thrust_max`; `[rotors.dynamics]` where given.
+    /// at least one rotor, each passing [`RotorData::check`] (or, given by `link`,
+    /// [`RotorData::check_pose`] and the coefficients' and spin's checks, its pose left to
+    /// the generic loader); a non-negative inertia; `0 <= thrust_min < thrust_max`;
+    /// `[rotors.dynamics]` where given.
     pub fn check_any_count(&self) -> Result<(), RobotDataError> {
         if self.rotor.is_empty() {
             return Err(RobotDataError::NoRotors);
         }
         for r in &self.rotor {
-            r.check()?;
+            match r.check_pose()? {
+                Some(_) => {
+                    check_rotor(&r.name, [0.0; 3], None, r.k_f, r.k_m, r.spin)?;
+                }
+                None => {
+                    r.check()?;
+                }
+            }
         }
         if !(self.inertia.is_finite() && self.inertia >= 0.0) {
             return Err(RobotDataError::RotorInertia {

@@ -72,7 +72,8 @@ impl RotorSet {
         let rotors: [Rotor; 4] = std::array::from_fn(|j| {
             let src = &d.rotor[j];
             Rotor {
-                position: Vector3::from(src.position),
+                // `check` refused a rotor without a position.
+                position: Vector3::from(src.position.unwrap_or_default()),
                 k_f: src.k_f,
                 k_m: src.k_m,
                 spin: f64::from(src.spin),

@@ -21,7 +21,13 @@
 use nalgebra::{DMatrix, DVector, Vector3, Vector6};
 
 use crate::box_lsq::{BoxLsq, Problem, RANK_TOLERANCE};
+use crate::multibody::{self, Model};
 use crate::robot_data::{RobotDataError, RotorsData, check_rotor, check_thrust_range};
+
+/// How far the hover thrusts' wrench may miss the hover wrench, relative to the weight: a
+/// residual norm above `HOVER_RESIDUAL_TOLERANCE * W` (N, N m) is refused
+/// ([`RotorSetError::CannotHover`]).
+pub const HOVER_RESIDUAL_TOLERANCE: f64 = 1e-9;
 
 /// The wrench axes in the rows' order, for messages and reports.
 pub const WRENCH_AXES: [&str; 6] = [
@@ -74,6 +80,31 @@ pub enum RotorSetError {
         /// The rotor's name.
         rotor: String,
     },
+    /// The yaw the spins imply is overturned: changing every rotor's thrust by one newton in
+    /// the sense its spin gives positive yaw (`-s_j`: clockwise rotors up, counter-clockwise
+    /// ones down) turns the base the other way, `Y = sum_j -s_j E[5, j] <= 0` (the lever arms
+    /// of tilted rotors, or axes pointing down, against the drag; a spin or a tilt's sign
+    /// mirrored).
+    #[error(
+        "the rotors' yaw contradicts their spins: speeding up the clockwise rotors and slowing the counter-clockwise ones by 1 N each gives {yaw:.4} N m of yaw, not a positive one (check the spins and the tilt signs)"
+    )]
+    YawAgainstSpins {
+        /// `Y` (N m).
+        yaw: f64,
+    },
+    /// The weight lies outside the force along the base z that the thrust limits can give
+    /// (every rotor at its lowest, every rotor at its highest).
+    #[error(
+        "the rotors cannot hover {weight:.4} N: within their thrust limits they give {min:.4} to {max:.4} N along the base z"
+    )]
+    WeightOutOfReach {
+        /// The weight (N).
+        weight: f64,
+        /// The least force along the base z (N).
+        min: f64,
+        /// The largest force along the base z (N).
+        max: f64,
+    },
     /// The weight of [`RotorSet::hover`] is not a positive finite force, or the centre of
     /// mass not finite.
     #[error("hover weight must be a positive finite force (N) and the centre of mass finite")]
@@ -81,9 +112,10 @@ pub enum RotorSetError {
         /// The weight asked (N).
         weight: f64,
     },
-    /// No thrusts within the limits balance the weight.
+    /// No thrusts within the limits balance the weight and its moment: the residual exceeds
+    /// [`HOVER_RESIDUAL_TOLERANCE`] times the weight.
     #[error(
-        "the rotors cannot hover {weight} N within their thrust limits (wrench residual {residual:.3e})"
+        "the rotors cannot hover {weight} N within their thrust limits (wrench residual {residual:.3e} above 1e-9 of the weight)"
     )]
     CannotHover {
         /// The weight (N).
@@ -168,6 +200,14 @@ impl RotorSet {
         if rank < 4 {
             return Err(RotorSetError::RankBelowFour { rank });
         }
+        let yaw: f64 = rotors
+            .iter()
+            .enumerate()
+            .map(|(j, r)| -f64::from(r.spin) * e[(5, j)])
+            .sum();
+        if yaw <= 0.0 {
+            return Err(RotorSetError::YawAgainstSpins { yaw });
+        }
         let set = Self {
             rotors,
             effectiveness: e,
@@ -188,10 +228,11 @@ impl RotorSet {
             .rotor
             .iter()
             .map(|r| {
+                let (position, axis) = r.check()?;
                 Ok(RotorSpec {
                     name: r.name.clone(),
-                    position: Vector3::from(r.position),
-                    axis: Vector3::from(r.check()?),
+                    position: Vector3::from(position),
+                    axis: Vector3::from(axis),
                     spin: r.spin,
                     k_f: r.k_f,
                     k_m: r.k_m,
@@ -302,15 +343,45 @@ impl RotorSet {
     /// Hover thrusts for a robot of weight `weight` (N) whose centre of mass sits at `com`
     /// (m, base frame) with the base level: the thrusts within the limits whose wrench is
     /// nearest (least squares) to `[0, 0, W, W com_y, -W com_x, 0]`, the smallest such
-    /// thrusts where several fit. Refused ([`RotorSetError::CannotHover`]) when the residual
-    /// exceeds `1e-9 W`.
+    /// thrusts where several fit. Refused when the weight lies outside the force along the
+    /// base z that the limits give ([`RotorSetError::WeightOutOfReach`]), then when the
+    /// residual exceeds [`HOVER_RESIDUAL_TOLERANCE`]` * W` ([`RotorSetError::CannotHover`]).
     pub fn hover(&self, weight: f64, com: &Vector3<f64>) -> Result<Hover, RotorSetError> {
+        let (min, max) = self.force_z_range();
+        if weight.is_finite() && !(min <= weight && weight <= max) {
+            return Err(RotorSetError::WeightOutOfReach { weight, min, max });
+        }
         let h = self.best_hover(weight, com)?;
         let residual = h.residual.norm();
-        if residual > 1e-9 * weight {
+        if residual > HOVER_RESIDUAL_TOLERANCE * weight {
             return Err(RotorSetError::CannotHover { weight, residual });
         }
         Ok(h)
+    }
+
+    /// The least and the largest force along the base z (N) within the thrust limits: each
+    /// rotor at the end of its range that lowers (raises) `E[2, j] f_j`.
+    pub fn force_z_range(&self) -> (f64, f64) {
+        self.rotors
+            .iter()
+            .enumerate()
+            .fold((0.0, 0.0), |(lo, hi), (j, r)| {
+                let a = self.effectiveness[(2, j)] * r.thrust_min;
+                let b = self.effectiveness[(2, j)] * r.thrust_max;
+                (lo + a.min(b), hi + a.max(b))
+            })
+    }
+
+    /// The rotor set's check against its robot, the one every loader of rotors runs (the
+    /// paper's [`crate::RobotModel`] and the generic [`crate::aerial_robot::AerialRobot`]):
+    /// [`Self::hover`] for the robot's weight (`model`'s total mass times its gravity) and its
+    /// centre of mass at rest (every coordinate 0: the base level at the origin, the joints
+    /// at zero).
+    pub fn hover_at_rest(&self, model: &Model) -> Result<Hover, RotorSetError> {
+        let mut data = model.data();
+        let q = vec![0.0; model.nv()];
+        let com = multibody::center_of_mass(model, &mut data, &q);
+        self.hover(model.total_mass() * model.gravity(), &com)
     }
 
     /// [`Self::hover`] without the refusal: the best thrusts within the limits and what they

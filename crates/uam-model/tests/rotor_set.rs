@@ -132,17 +132,33 @@ fn a_set_that_cannot_hover_is_refused() {
         r.thrust_max = 3.0;
     }
     let set = RotorSet::new(weak).unwrap();
-    // 6 x 3 N < 20 N.
-    match set.hover(20.0, &Vector3::zeros()) {
-        Err(RotorSetError::CannotHover { weight, residual }) => {
-            assert_eq!(weight, 20.0);
-            assert!((residual - 2.0).abs() < 1e-9, "{residual}");
-        }
-        other => panic!("{other:?}"),
+    // 6 x 3 N < 20 N: refused before the solve, by the force along z the limits give.
+    assert_eq!(
+        set.hover(20.0, &Vector3::zeros()),
+        Err(RotorSetError::WeightOutOfReach {
+            weight: 20.0,
+            min: 0.0,
+            max: 18.0
+        })
+    );
+    // The best effort leaves the 2 N missing.
+    let best = set.best_hover(20.0, &Vector3::zeros()).unwrap();
+    assert!((best.residual.norm() - 2.0).abs() < 1e-9, "{best:?}");
+    // Tilted 30 deg, the same limits give only 18 cos 30 deg along z.
+    let mut tilted = hexarotor(30f64.to_radians());
+    for r in &mut tilted {
+        r.thrust_min = 1.0;
     }
+    let (lo, hi) = RotorSet::new(tilted).unwrap().force_z_range();
+    let c = 30f64.to_radians().cos();
+    assert!((lo - 6.0 * c).abs() < 1e-12 && (hi - 60.0 * c).abs() < 1e-12);
     // Enough thrust, but the centre of mass 0.5 m out (beyond the rotors) cannot be balanced.
     let set = RotorSet::new(hexarotor(0.0)).unwrap();
     let e = set.hover(20.0, &Vector3::new(0.5, 0.0, 0.0)).unwrap_err();
+    assert!(
+        matches!(e, RotorSetError::CannotHover { weight, residual } if weight == 20.0 && residual > 1e-9 * 20.0),
+        "{e:?}"
+    );
     assert!(e.to_string().contains("cannot hover 20 N"), "{e}");
     // The best effort is still within limits.
     let best = set.best_hover(20.0, &Vector3::new(0.5, 0.0, 0.0)).unwrap();
@@ -188,6 +204,34 @@ fn wrong_yaw_sign_is_refused() {
     );
     // The paper's own spins pass.
     assert!(RotorSet::from_data(&paper_data().rotors).is_ok());
+}
+
+/// Borinot's rotors tilted 30 deg the other way (each thrust's lever arm turning the base
+/// against its drag): `Y = sum_j -s_j E[5, j] = 6 (gamma cos t - 0.185 sin t) < 0`, refused,
+/// though the set has full rank; tilted as built (lever arm and drag together) it passes.
+#[test]
+fn a_yaw_against_the_spins_is_refused() {
+    let t = 30f64.to_radians();
+    let gamma = 6.99e-8 / 4.138e-6;
+    let e = RotorSet::new(hexarotor(-t)).unwrap_err();
+    let RotorSetError::YawAgainstSpins { yaw } = e else {
+        panic!("{e:?}");
+    };
+    assert!(
+        (yaw - 6.0 * (gamma * t.cos() - 0.185 * t.sin())).abs() < 1e-12,
+        "{yaw}"
+    );
+    assert!(e.to_string().contains("yaw contradicts their spins"), "{e}");
+    assert!(RotorSet::new(hexarotor(t)).is_ok());
+    // Every spin mirrored with the tilts kept: the same refusal.
+    let mut mirrored = hexarotor(t);
+    for r in &mut mirrored {
+        r.spin = -r.spin;
+    }
+    assert!(matches!(
+        RotorSet::new(mirrored),
+        Err(RotorSetError::YawAgainstSpins { .. })
+    ));
 }
 
 #[test]
@@ -241,7 +285,7 @@ fn from_data_takes_any_count() {
     let mut d = paper_data();
     let mut extra = d.rotors.rotor[0].clone();
     extra.name = "rotor_5".into();
-    extra.position = [0.0, 0.0, 0.3];
+    extra.position = Some([0.0, 0.0, 0.3]);
     d.rotors.rotor.push(extra);
     let set = RotorSet::from_data(&d.rotors).unwrap();
     assert_eq!(set.len(), 5);

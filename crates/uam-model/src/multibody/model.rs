@@ -199,6 +199,16 @@ impl Model {
         }
     }
 
+    /// The model of a URDF's parsed elements ([`crate::robot::parse_elements`]).
+    pub(crate) fn from_elements(
+        name: String,
+        links: &[Link],
+        joints: &[Joint],
+        options: &ModelOptions,
+    ) -> Result<Self, MultibodyError> {
+        Self::build(name, links, joints, options)
+    }
+
     fn build(
         name: String,
         links: &[Link],

@@ -177,7 +177,23 @@ impl RobotModel {
             message: toml_error_without_text(data, &e),
         })?;
         let (links, joints) = urdf::convert(&robot, urdf::Continuous::Refuse)?;
-        reduction::reduce(robot.name.clone(), links, joints, &data, data_path)
+        let model = reduction::reduce(robot.name.clone(), links, joints, &data, data_path)?;
+        // The generic rotor set's check, the one every loader of rotors runs: rank, yaw, hover.
+        let invalid = |problem| ModelError::InvalidRotorSet {
+            path: data_path.to_path_buf(),
+            problem,
+        };
+        let multibody = crate::multibody::Model::from_robot(
+            &model,
+            &crate::multibody::Model::paper_options(&model),
+        )
+        .map_err(|e| ModelError::Topology {
+            detail: e.to_string(),
+        })?;
+        crate::rotor_set::RotorSet::from_data(&data.rotors)
+            .and_then(|set| set.hover_at_rest(&multibody))
+            .map_err(invalid)?;
+        Ok(model)
     }
 
     /// Index of the link called `name`.
@@ -314,7 +330,7 @@ pub(crate) fn read(path: &Path) -> Result<String, ModelError> {
 /// A TOML parse error as its line, the bare key of that line (when it is one: letters, digits,
 /// `_` and `-`) and the parser's message, without the quoted source line that toml's own text
 /// carries.
-fn toml_error_without_text(data: &str, e: &toml::de::Error) -> String {
+pub(crate) fn toml_error_without_text(data: &str, e: &toml::de::Error) -> String {
     let message = e.message().trim_end();
     let Some(span) = e.span() else {
         return message.to_string();

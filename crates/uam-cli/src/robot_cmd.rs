@@ -1,0 +1,128 @@
+//! `uam robot URDF [--json] [--data FILE]`: what a user checks first about a robot of any tree
+//! and rotor layout (`uam_model::aerial_robot`): the coordinates, the link masses, the rotors'
+//! effectiveness matrix, its rank, the wrench axes they produce, and the hover thrusts.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use anyhow::Context;
+use serde_json::{Value, json};
+use uam_model::aerial_robot::AerialRobot;
+use uam_model::rotor_set::WRENCH_AXES;
+
+/// `uam robot`: a robot's coordinates, masses, rotor effectiveness and hover.
+#[derive(Debug, clap::Args)]
+pub(crate) struct RobotArgs {
+    /// The robot's URDF.
+    #[arg(value_name = "URDF")]
+    urdf: PathBuf,
+    /// The robot data file (rotors, gravity); default: the URDF's path with `.toml`.
+    #[arg(long, value_name = "FILE")]
+    data: Option<PathBuf>,
+    /// Print JSON (keys `coordinates`, `mass`, `effectiveness`, `rank`, `controllable`,
+    /// `fully_actuated`, `hover_thrusts`, `hover_residual`) instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Loads the robot (exit 2 with the reason when it is refused) and prints its report.
+pub(crate) fn robot(a: &RobotArgs) -> anyhow::Result<()> {
+    let r = AerialRobot::load(&a.urdf, a.data.as_deref())
+        .with_context(|| format!("robot {}", a.urdf.display()))?;
+    let v = report(&r);
+    if a.json {
+        crate::print_json(&v);
+    } else {
+        crate::print_stdout(&text(&r));
+    }
+    Ok(())
+}
+
+/// The JSON report.
+fn report(r: &AerialRobot) -> Value {
+    let e = r.rotors.effectiveness();
+    let controllable: Vec<&str> = WRENCH_AXES
+        .iter()
+        .zip(r.rotors.controllable())
+        .filter_map(|(name, c)| c.then_some(*name))
+        .collect();
+    json!({
+        "coordinates": r.model.coordinates().names(),
+        "mass": {
+            "total": r.total_mass(),
+            "links": r.links.iter().map(|l| json!({"name": l.name, "mass": l.mass})).collect::<Vec<_>>(),
+        },
+        "effectiveness": (0..6)
+            .map(|k| (0..e.ncols()).map(|j| e[(k, j)]).collect::<Vec<f64>>())
+            .collect::<Vec<_>>(),
+        "rank": r.rotors.rank(),
+        "controllable": controllable,
+        "fully_actuated": r.rotors.fully_actuated(),
+        "hover_thrusts": r.hover.thrusts,
+        "hover_residual": r.hover.residual.as_slice(),
+    })
+}
+
+/// The text report.
+fn text(r: &AerialRobot) -> String {
+    let mut s = String::new();
+    let names = r.model.coordinates().names();
+    let _ = writeln!(s, "robot `{}`", r.model.name());
+    let _ = writeln!(s, "coordinates ({}): {}", names.len(), names.join(", "));
+    let _ = writeln!(s, "mass: {:.6} kg", r.total_mass());
+    for l in &r.links {
+        let _ = writeln!(s, "  {:<24} {:.6} kg", l.name, l.mass);
+    }
+    let rotors = r.rotors.rotors();
+    let _ = writeln!(
+        s,
+        "effectiveness (base wrench per N of thrust, base frame, about the base origin; N, N m):"
+    );
+    let _ = write!(s, "  {:<9}", "");
+    for rotor in rotors {
+        let _ = write!(s, " {:>12}", rotor.name);
+    }
+    s.push('\n');
+    let e = r.rotors.effectiveness();
+    for (k, axis) in WRENCH_AXES.iter().enumerate() {
+        let _ = write!(s, "  {axis:<9}");
+        for j in 0..rotors.len() {
+            let _ = write!(s, " {:>12.6}", e[(k, j)]);
+        }
+        s.push('\n');
+    }
+    let c = r.rotors.controllable();
+    let axes: Vec<&str> = WRENCH_AXES
+        .iter()
+        .zip(c)
+        .filter_map(|(name, ok)| ok.then_some(*name))
+        .collect();
+    let _ = writeln!(s, "rank: {}", r.rotors.rank());
+    let _ = writeln!(s, "produces alone: {}", axes.join(", "));
+    let _ = writeln!(
+        s,
+        "fully actuated: {}",
+        if r.rotors.fully_actuated() {
+            "yes"
+        } else {
+            "no"
+        }
+    );
+    let _ = writeln!(
+        s,
+        "hover at rest ({:.4} N): thrusts {} N",
+        r.total_mass() * r.model.gravity(),
+        r.hover
+            .thrusts
+            .iter()
+            .map(|f| format!("{f:.4}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let _ = write!(
+        s,
+        "hover residual: {:.3e} (N, N m)",
+        r.hover.residual.norm()
+    );
+    s
+}

@@ -1,0 +1,262 @@
+//! Any aerial robot from its URDF and the robot data file beside it (issue 29): the generic
+//! multibody [`Model`] of the URDF tree and the checked [`RotorSet`] of the data file's
+//! `[rotors]`, with the hover thrusts at rest. What `uam robot` prints.
+//!
+//! A rotor gives its pose by `position` (and `axis`, default +z) in the base frame, or by
+//! `link = "NAME"`: the hub at that URDF link's origin and the thrust along its z, in the base
+//! frame with every coordinate at 0. A rotor link must be the base or welded to it; its own
+//! movable joint (Gazebo-style URDFs give each propeller a revolute or continuous joint) is
+//! not a coordinate: the loader freezes it at 0, which welds the propeller's mass into the
+//! base. The gripper's finger joints (`[gripper] joints`, where the file has the table) are
+//! frozen at 0 too, as in the paper's model. Every rotor set then passes the one check of every loader of rotors
+//! ([`RotorSet::new`], [`RotorSet::hover_at_rest`]).
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::Vector3;
+use serde::Deserialize;
+
+use crate::error::ModelError;
+use crate::multibody::{BASE_BODY, Model, ModelOptions, MultibodyError};
+use crate::robot::JointKind;
+use crate::robot_data::{
+    GripperData, RobotDataError, RotorsData, ServosData, WindAreas, check_rotor,
+};
+use crate::rotor_set::{Hover, RotorSet, RotorSetError, RotorSpec};
+
+/// The robot data file as the generic loader reads it: the paper robot's schema
+/// ([`crate::robot_data::RobotData`]) with only `gravity` and `[rotors]` required (a robot
+/// without a gripper or wind areas loads).
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct AerialRobotData {
+    /// Gravitational acceleration (m/s^2), along the world's -z.
+    pub gravity: f64,
+    /// The rotors, any number.
+    pub rotors: RotorsData,
+    /// The gripper drive, where the robot has one: its finger joints are frozen at 0.
+    #[serde(default)]
+    pub gripper: Option<GripperData>,
+    /// Wind areas (not used here).
+    #[serde(default)]
+    pub wind: Option<WindAreas>,
+    /// Servo dynamics (not used here).
+    #[serde(default)]
+    pub servos: Option<ServosData>,
+}
+
+/// Why a robot is refused by [`AerialRobot::load`].
+#[derive(Debug, thiserror::Error)]
+pub enum AerialRobotError {
+    /// The URDF cannot be read or built into a multibody model.
+    #[error(transparent)]
+    Model(#[from] MultibodyError),
+    /// The robot data file cannot be read or parsed.
+    #[error(transparent)]
+    Input(#[from] ModelError),
+    /// A value of the robot data file is unusable (a rotor's, the gravity).
+    #[error("invalid robot data file {path}: {problem}")]
+    Data {
+        /// The robot data file.
+        path: PathBuf,
+        /// Which rotor or key, and what is wrong.
+        problem: RobotDataError,
+    },
+    /// A rotor's `link` is not a link of the URDF.
+    #[error("invalid robot data file {path}: rotor `{rotor}`: link `{link}` is not in the URDF")]
+    MissingRotorLink {
+        /// The robot data file.
+        path: PathBuf,
+        /// The rotor.
+        rotor: String,
+        /// The link it names.
+        link: String,
+    },
+    /// A rotor's `link` moves relative to the base.
+    #[error(
+        "invalid robot data file {path}: rotor `{rotor}`: link `{link}` moves relative to the base (joint `{joint}`); a rotor sits on the base or on a link fixed to it"
+    )]
+    RotorOnMovingLink {
+        /// The robot data file.
+        path: PathBuf,
+        /// The rotor.
+        rotor: String,
+        /// The link it names.
+        link: String,
+        /// The moving joint between the base and that link.
+        joint: String,
+    },
+    /// The rotor set is refused (rank, yaw, hover).
+    #[error("invalid robot data file {path}: {problem}")]
+    Rotors {
+        /// The robot data file.
+        path: PathBuf,
+        /// What is wrong with the rotor set.
+        problem: RotorSetError,
+    },
+}
+
+/// One URDF link's mass.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinkMass {
+    /// The link's name.
+    pub name: String,
+    /// Its `<inertial>` mass (kg; 0 for a massless frame).
+    pub mass: f64,
+}
+
+/// A robot of any tree and rotor layout, loaded and checked.
+#[derive(Debug, Clone)]
+pub struct AerialRobot {
+    /// The multibody model (rotor joints frozen at 0).
+    pub model: Model,
+    /// The rotors, checked.
+    pub rotors: RotorSet,
+    /// The hover thrusts at rest ([`RotorSet::hover_at_rest`]).
+    pub hover: Hover,
+    /// Every URDF link's mass, in file order.
+    pub links: Vec<LinkMass>,
+}
+
+impl AerialRobot {
+    /// Loads the URDF at `urdf_path` and the robot data file `data_path` (`None`: the file
+    /// beside the URDF with its stem, `.toml`), resolves the rotor links and checks the rotor
+    /// set against the robot.
+    pub fn load(urdf_path: &Path, data_path: Option<&Path>) -> Result<Self, AerialRobotError> {
+        let data_path =
+            data_path.map_or_else(|| urdf_path.with_extension("toml"), Path::to_path_buf);
+        let urdf = crate::robot::read(urdf_path)?;
+        let text = crate::robot::read(&data_path)?;
+        Self::from_strs(&urdf, urdf_path, &text, &data_path)
+    }
+
+    /// [`Self::load`] from the two files' texts; errors name `urdf_path` and `data_path`.
+    pub fn from_strs(
+        urdf: &str,
+        urdf_path: &Path,
+        data: &str,
+        data_path: &Path,
+    ) -> Result<Self, AerialRobotError> {
+        let bad = |problem: RobotDataError| AerialRobotError::Data {
+            path: data_path.to_path_buf(),
+            problem,
+        };
+        let data: AerialRobotData = toml::from_str(data).map_err(|e| ModelError::RobotData {
+            path: data_path.to_path_buf(),
+            message: crate::robot::toml_error_without_text(data, &e),
+        })?;
+        if !(data.gravity.is_finite() && data.gravity > 0.0) {
+            return Err(bad(RobotDataError::Gravity {
+                gravity: data.gravity,
+            }));
+        }
+        data.rotors.check_any_count().map_err(bad)?;
+
+        let (name, links, joints) = crate::robot::parse_elements(urdf, urdf_path)?;
+        // The gripper's finger joints, driven by the gripper opening, are not coordinates (as
+        // in the paper's model): frozen at 0, closed.
+        let mut frozen: Vec<(String, f64)> = Vec::new();
+        for name in data.gripper.iter().flat_map(|g| &g.joints) {
+            if !joints
+                .iter()
+                .any(|j| &j.name == name && j.kind != JointKind::Fixed)
+            {
+                return Err(bad(RobotDataError::UnknownGripperJoint {
+                    joint: name.clone(),
+                }));
+            }
+            frozen.push((name.clone(), 0.0));
+        }
+        // A rotor link's own movable joint is frozen at 0 (its mass welded into its parent).
+        for r in &data.rotors.rotor {
+            let Some(link) = r.check_pose().map_err(bad)? else {
+                continue;
+            };
+            let Some(l) = links.iter().position(|x| x.name == link) else {
+                return Err(AerialRobotError::MissingRotorLink {
+                    path: data_path.to_path_buf(),
+                    rotor: r.name.clone(),
+                    link: link.to_owned(),
+                });
+            };
+            if let Some(j) = joints
+                .iter()
+                .find(|j| j.child == l && j.kind != JointKind::Fixed)
+                && !frozen.iter().any(|(n, _)| n == &j.name)
+            {
+                frozen.push((j.name.clone(), 0.0));
+            }
+        }
+        let options = ModelOptions {
+            root: None,
+            frozen,
+            gravity: data.gravity,
+        };
+        let model = Model::from_elements(name, &links, &joints, &options)?;
+
+        let (lo, hi) = (data.rotors.thrust_min, data.rotors.thrust_max);
+        let mut specs = Vec::with_capacity(data.rotors.rotor.len());
+        for r in &data.rotors.rotor {
+            let (position, axis) = match r.check_pose().map_err(bad)? {
+                Some(link) => {
+                    let f = model
+                        .frame_index(link)
+                        .expect("every URDF link is a frame of the model");
+                    let frame = &model.frames()[f];
+                    if frame.body != BASE_BODY {
+                        return Err(AerialRobotError::RotorOnMovingLink {
+                            path: data_path.to_path_buf(),
+                            rotor: r.name.clone(),
+                            link: link.to_owned(),
+                            joint: model.bodies()[frame.body].joint.clone(),
+                        });
+                    }
+                    let p = frame.placement.p;
+                    let z = frame.placement.r.column(2).into_owned();
+                    // The coefficients' and spin's check, and a unit axis (rounding).
+                    let axis = check_rotor(&r.name, p.into(), Some(z.into()), r.k_f, r.k_m, r.spin)
+                        .map_err(bad)?;
+                    (p, Vector3::from(axis))
+                }
+                None => {
+                    let (p, a) = r.check().map_err(bad)?;
+                    (Vector3::from(p), Vector3::from(a))
+                }
+            };
+            specs.push(RotorSpec {
+                name: r.name.clone(),
+                position,
+                axis,
+                spin: r.spin,
+                k_f: r.k_f,
+                k_m: r.k_m,
+                thrust_min: lo,
+                thrust_max: hi,
+            });
+        }
+        let rotors_error = |problem: RotorSetError| AerialRobotError::Rotors {
+            path: data_path.to_path_buf(),
+            problem,
+        };
+        let rotors = RotorSet::new(specs).map_err(rotors_error)?;
+        let hover = rotors.hover_at_rest(&model).map_err(rotors_error)?;
+        let links = links
+            .iter()
+            .map(|l| LinkMass {
+                name: l.name.clone(),
+                mass: l.inertial.as_ref().map_or(0.0, |i| i.mass),
+            })
+            .collect();
+        Ok(Self {
+            model,
+            rotors,
+            hover,
+            links,
+        })
+    }
+
+    /// Total mass (kg): every link's.
+    pub fn total_mass(&self) -> f64 {
+        self.model.total_mass()
+    }
+}
