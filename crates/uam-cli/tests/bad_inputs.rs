@@ -2238,7 +2238,167 @@ const CASES: &[Case] = &[
             "path.segment[0]: the tool's reference moves",
         )
     },
+    // ---- Issue 29 (robotcmd): rotor sets refused by the one check of every loader of rotors
+    // (`uam robot` and the paper's model alike), and rotors given by URDF link. The robot is
+    // the bundled one written into `{out}` with its data file edited (`rotor_robot`). ----
+    Case {
+        setup: Some(|out| rotor_robot(out, &[("thrust_max = 6.0", "thrust_max = 2.0")])),
+        ..arg(
+            "robot_rotors_cannot_lift_the_weight",
+            &["robot", "{out}/robot.urdf"],
+            "the rotors cannot hover 11.7426 N: within their thrust limits they give 0.0000 to 8.0000 N along the base z",
+        )
+    },
+    Case {
+        setup: Some(|out| rotor_robot(out, &[("thrust_max = 6.0", "thrust_max = 2.0")])),
+        ..arg(
+            "run_robot_rotors_cannot_lift_the_weight",
+            &[
+                "run",
+                "scenes/hover.toml",
+                "--out",
+                "{out}/run",
+                "--duration",
+                "0.05",
+                "--robot",
+                "{out}/robot.urdf",
+            ],
+            "the rotors cannot hover 11.7426 N: within their thrust limits they give 0.0000 to 8.0000 N along the base z",
+        )
+    },
+    Case {
+        setup: Some(|out| rotor_robot(out, &[("thrust_max = 6.0", "thrust_max = 3.0")])),
+        ..arg(
+            "robot_rotors_cannot_balance_the_centre_of_mass",
+            &["robot", "{out}/robot.urdf", "--json"],
+            "within their thrust limits (wrench residual",
+        )
+    },
+    Case {
+        setup: Some(|out| rotor_robot(out, &[(ROTOR_4, "")])),
+        ..arg(
+            "robot_three_rotors_rank_below_four",
+            &["robot", "{out}/robot.urdf"],
+            "the rotors' effectiveness matrix has rank 3 < 4",
+        )
+    },
+    Case {
+        setup: Some(|out| {
+            rotor_robot(
+                out,
+                &[
+                    (
+                        ROTOR_1_AT,
+                        "position = [0.2235, 0.0, 0.045]\naxis = [0.0, 0.5, 0.866]",
+                    ),
+                    (
+                        "position = [0.0, -0.2235, 0.045]",
+                        "position = [0.0, -0.2235, 0.045]\naxis = [-0.5, 0.0, 0.866]",
+                    ),
+                    (
+                        "position = [-0.2235, 0.0, 0.045]",
+                        "position = [-0.2235, 0.0, 0.045]\naxis = [0.0, -0.5, 0.866]",
+                    ),
+                    (
+                        "position = [0.0, 0.2235, 0.045]",
+                        "position = [0.0, 0.2235, 0.045]\naxis = [0.5, 0.0, 0.866]",
+                    ),
+                ],
+            )
+        }),
+        ..arg(
+            "robot_tilts_turn_the_yaw_against_the_spins",
+            &["robot", "{out}/robot.urdf"],
+            "the rotors' yaw contradicts their spins",
+        )
+    },
+    Case {
+        setup: Some(|out| rotor_robot(out, &[(ROTOR_1_AT, "link = \"no_such_link\"")])),
+        ..arg(
+            "robot_rotor_link_missing",
+            &["robot", "{out}/robot.urdf"],
+            "rotor `rotor_1`: link `no_such_link` is not in the URDF",
+        )
+    },
+    Case {
+        setup: Some(|out| rotor_robot(out, &[(ROTOR_1_AT, "link = \"link_1\"")])),
+        ..arg(
+            "robot_rotor_on_a_moving_link",
+            &["robot", "{out}/robot.urdf"],
+            "rotor `rotor_1`: link `link_1` moves relative to the base (joint `joint_1`)",
+        )
+    },
+    Case {
+        setup: Some(|out| {
+            rotor_robot(
+                out,
+                &[(
+                    ROTOR_1_AT,
+                    "position = [0.2235, 0.0, 0.045]\nlink = \"base_link\"",
+                )],
+            )
+        }),
+        ..arg(
+            "robot_rotor_with_link_and_position",
+            &["robot", "{out}/robot.urdf"],
+            "rotor `rotor_1`: give either `position` (and optionally `axis`) or `link`",
+        )
+    },
+    Case {
+        setup: Some(|out| rotor_robot(out, &[(ROTOR_1_AT, "link = \"base_link\"")])),
+        ..arg(
+            "run_robot_rotor_link_needs_the_generic_loader",
+            &[
+                "run",
+                "scenes/hover.toml",
+                "--out",
+                "{out}/run",
+                "--duration",
+                "0.05",
+                "--robot",
+                "{out}/robot.urdf",
+            ],
+            "rotor `rotor_1`: `link = \"base_link\"` needs the generic loader (`uam robot`)",
+        )
+    },
+    Case {
+        setup: Some(|out| rotor_robot(out, &[])),
+        ..arg(
+            "robot_data_file_missing",
+            &["robot", "{out}/robot.urdf", "--data", "{out}/none.toml"],
+            "none.toml",
+        )
+    },
 ];
+
+/// Rotor 1's position line in the bundled robot data file.
+const ROTOR_1_AT: &str = "position = [0.2235, 0.0, 0.045] # m, body frame";
+
+/// Rotor 4's table in the bundled robot data file.
+const ROTOR_4: &str = "[[rotors.rotor]]
+name = \"rotor_4\"
+position = [0.0, 0.2235, 0.045]
+k_f = 1.556e-5
+k_m = 3.170e-7
+spin = -1
+";
+
+/// `{out}/robot.urdf`: the bundled robot, its data file `{out}/robot.toml` with `edits` (text
+/// replacements, each of which must apply).
+fn rotor_robot(out: &Path, edits: &[(&str, &str)]) -> Result<(), String> {
+    let src = root().join("robot/aerial_manipulator.urdf");
+    let mut data =
+        std::fs::read_to_string(src.with_extension("toml")).map_err(|e| e.to_string())?;
+    for (from, to) in edits {
+        if !data.contains(from) {
+            return Err(format!("`{from}` is not in the robot data file"));
+        }
+        data = data.replacen(from, to, 1);
+    }
+    std::fs::create_dir_all(out).map_err(|e| e.to_string())?;
+    std::fs::copy(&src, out.join("robot.urdf")).map_err(|e| e.to_string())?;
+    write_in(out, "robot.toml", &data)
+}
 
 /// `uam run` of the hover scene with the edited robot `{robot}`.
 const ROBOT_RUN: &[&str] = &[

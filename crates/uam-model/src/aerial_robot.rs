@@ -5,9 +5,10 @@
 //! A rotor gives its pose by `position` (and `axis`, default +z) in the base frame, or by
 //! `link = "NAME"`: the hub at that URDF link's origin and the thrust along its z, in the base
 //! frame with every coordinate at 0. A rotor link must be the base or welded to it; its own
-//! movable joint (Gazebo-style URDFs give each propeller a revolute or continuous joint) is
-//! not a coordinate: the loader freezes it at 0, which welds the propeller's mass into the
-//! base. The gripper's finger joints (`[gripper] joints`, where the file has the table) are
+//! propeller joint (Gazebo-style URDFs give each propeller a revolute or continuous joint: one
+//! about the link's own z, with nothing moving below it) is not a coordinate: the loader
+//! freezes it at 0, which welds the propeller's mass into its parent. Any other movable joint
+//! between the base and a rotor link (an arm joint) is refused, naming the rotor and joint. The gripper's finger joints (`[gripper] joints`, where the file has the table) are
 //! frozen at 0 too, as in the paper's model. Every rotor set then passes the one check of every loader of rotors
 //! ([`RotorSet::new`], [`RotorSet::hover_at_rest`]).
 
@@ -179,9 +180,19 @@ impl AerialRobot {
                     link: link.to_owned(),
                 });
             };
+            // A propeller's joint: revolute or continuous about the link's own z, nothing
+            // moving below it. Any other movable joint stays a coordinate, and the rotor is
+            // refused below as one on a moving link.
+            let carries_motion = |l: usize| {
+                joints
+                    .iter()
+                    .any(|j| j.parent == l && j.kind != JointKind::Fixed)
+            };
             if let Some(j) = joints
                 .iter()
-                .find(|j| j.child == l && j.kind != JointKind::Fixed)
+                .find(|j| j.child == l && j.kind == JointKind::Revolute)
+                && (j.axis.z.abs() - 1.0).abs() < 1e-9
+                && !carries_motion(l)
                 && !frozen.iter().any(|(n, _)| n == &j.name)
             {
                 frozen.push((j.name.clone(), 0.0));
