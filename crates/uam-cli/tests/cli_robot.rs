@@ -1,0 +1,104 @@
+//! `uam robot`: the keys of `--json` and their numbers for the bundled robot, checked against
+//! its robot data file and the masses of docs/robot.md; the text report says the same.
+
+mod common;
+
+use serde_json::Value;
+
+use common::uam;
+
+const URDF: &str = "robot/aerial_manipulator.urdf";
+
+#[test]
+fn robot_json_has_exactly_its_keys_and_the_bundled_robots_numbers() {
+    let o = uam(&["robot", URDF, "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let mut keys: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
+    keys.sort_unstable();
+    assert_eq!(
+        keys,
+        [
+            "controllable",
+            "coordinates",
+            "effectiveness",
+            "fully_actuated",
+            "hover_residual",
+            "hover_thrusts",
+            "mass",
+            "rank"
+        ]
+    );
+    assert_eq!(
+        v["coordinates"],
+        serde_json::json!(["x", "y", "z", "psi", "theta", "phi", "joint_1", "joint_2"])
+    );
+    // docs/robot.md: 1 kg body, 30 + 55 + 92 g of arm, two fingers of 10 g.
+    let total = v["mass"]["total"].as_f64().unwrap();
+    assert!((total - 1.197).abs() < 1e-12, "{total}");
+    let links = v["mass"]["links"].as_array().unwrap();
+    let sum: f64 = links.iter().map(|l| l["mass"].as_f64().unwrap()).sum();
+    assert!((sum - total).abs() < 1e-12);
+    assert_eq!(links[0]["name"], "base_link");
+    // Column j: [0, 0, 1, y_j, -x_j, -s_j k_m/k_f] of robot/aerial_manipulator.toml's rotor j.
+    let data: toml_edit::DocumentMut =
+        std::fs::read_to_string(common::root().join("robot/aerial_manipulator.toml"))
+            .unwrap()
+            .parse()
+            .unwrap();
+    let rotors = data["rotors"]["rotor"].as_array_of_tables().unwrap();
+    let e: Vec<Vec<f64>> = serde_json::from_value(v["effectiveness"].clone()).unwrap();
+    assert_eq!(e.len(), 6);
+    assert_eq!(rotors.len(), 4);
+    for (j, r) in rotors.iter().enumerate() {
+        let p: Vec<f64> = r["position"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_float().unwrap())
+            .collect();
+        let gamma = r["k_m"].as_float().unwrap() / r["k_f"].as_float().unwrap();
+        let spin = r["spin"].as_integer().unwrap() as f64;
+        let want = [0.0, 0.0, 1.0, p[1], -p[0], -spin * gamma];
+        for k in 0..6 {
+            assert!(
+                (e[k][j] - want[k]).abs() < 1e-15,
+                "row {k} col {j}: {} {}",
+                e[k][j],
+                want[k]
+            );
+        }
+    }
+    assert_eq!(v["rank"], 4);
+    assert_eq!(
+        v["controllable"],
+        serde_json::json!(["force z", "torque x", "torque y", "torque z"])
+    );
+    assert_eq!(v["fully_actuated"], false);
+    // The thrusts, within 0..6 N, carry the weight and leave no yaw.
+    let f: Vec<f64> = serde_json::from_value(v["hover_thrusts"].clone()).unwrap();
+    assert!(f.iter().all(|x| (0.0..=6.0).contains(x)));
+    let weight = total * 9.81;
+    assert!((f.iter().sum::<f64>() - weight).abs() < 1e-9 * weight);
+    let yaw: f64 = (0..4).map(|j| e[5][j] * f[j]).sum();
+    assert!(yaw.abs() < 1e-9);
+    let residual: Vec<f64> = serde_json::from_value(v["hover_residual"].clone()).unwrap();
+    assert_eq!(residual.len(), 6);
+    assert!(residual.iter().all(|x| x.abs() < 1e-9 * weight));
+
+    // The text report, and `--data` naming the same file, say the same.
+    let o = uam(&["robot", URDF, "--data", "robot/aerial_manipulator.toml"]);
+    assert!(o.status.success());
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(
+        text.contains("coordinates (8): x, y, z, psi, theta, phi, joint_1, joint_2"),
+        "{text}"
+    );
+    assert!(text.contains("mass: 1.197000 kg"), "{text}");
+    assert!(
+        text.contains(
+            "rank: 4\nproduces alone: force z, torque x, torque y, torque z\nfully actuated: no"
+        ),
+        "{text}"
+    );
+}
