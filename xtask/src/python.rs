@@ -45,7 +45,8 @@ pub fn main() -> Result<(), String> {
         .current_dir(&root);
         c
     };
-    // The package with its test extra (pytest, gymnasium, pandas, mypy: python/pyproject.toml)
+    // The package with its test extra (pytest, gymnasium, pandas, mypy, and pin, crocoddyl,
+    // example-robot-data for `uam robot`'s references: python/pyproject.toml)
     // and its examples' (cmaes, scipy, matplotlib: the trained residual's `--quick` check runs
     // here rather than being skipped), then the package alone again: pip keeps an installed
     // version it thinks current, and this tree's may have changed under the same version
