@@ -26,7 +26,8 @@
 //! the closed form's eight, and every algorithm equals it ([`crate::dynamics`],
 //! [`crate::kinematics`], [`crate::differential_kinematics`], [`crate::actuation`]).
 //!
-//! Not yet used by the controllers, the engine or the CLI.
+//! Used by `uam robot` (through [`crate::aerial_robot`]) and by the paper loader's rotor-set
+//! check (the centre of mass at rest); not yet by the controllers or the engines.
 
 pub mod center_of_mass;
 pub mod coordinates;
