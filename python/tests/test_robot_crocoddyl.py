@@ -1,9 +1,11 @@
-"""`uam robot --json` against crocoddyl and Pinocchio (issue 29): for the paper robot and for
-IRI's Borinot (`borinot_flying_arm_2` of example-robot-data, its rotors in
-`python/tests/data/borinot_flying_arm_2.toml`), the 6 x n effectiveness matrix equals
-crocoddyl's `ActuationModelFloatingBaseThrusters.Wthrust` built from the same rotors, the
-total mass Pinocchio's, and the hover thrusts balance Pinocchio's weight and centre of mass at
-the neutral configuration, each to 1e-9.
+"""`uam robot --json` against crocoddyl and Pinocchio (issue 29): for the paper robot, IRI's
+Borinot (`borinot_flying_arm_2` of example-robot-data, its rotors in
+`python/tests/data/borinot_flying_arm_2.toml`) and PX4's iris (`iris`, its rotors given by
+their URDF links in `python/tests/data/iris.toml`), the 6 x n effectiveness matrix equals
+crocoddyl's `ActuationModelFloatingBaseThrusters.Wthrust` built from the same rotors (a rotor
+link's pose from Pinocchio's frame placement at the neutral configuration), the total mass
+Pinocchio's, and the hover thrusts balance Pinocchio's weight and centre of mass at the
+neutral configuration, each to 1e-9.
 
 Needs `pin`, `crocoddyl` and `example-robot-data` (PyPI; the `test` extra of
 python/pyproject.toml, which `cargo xtask ci` installs): skipped, saying which is missing,
@@ -45,9 +47,15 @@ def crocoddyl_wthrust(model, rotors):
     """crocoddyl's thrust-to-base-wrench matrix (the base rows and thruster columns of its
     `Wthrust`, nv x nu, whose other block maps the joint torques): spin +1 is its CCW, -1 its
     CW."""
+    data = model.createData()
+    pin.framesForwardKinematics(model, data, pin.neutral(model))
     thrusters = []
     for r in rotors["rotor"]:
-        m = pin.SE3(frame_with_z(r.get("axis", [0, 0, 1])), np.array(r["position"], float))
+        if "link" in r:
+            # The base at the origin, level: the frame's placement in the world is in the base.
+            m = pin.SE3(data.oMf[model.getFrameId(r["link"])])
+        else:
+            m = pin.SE3(frame_with_z(r.get("axis", [0, 0, 1])), np.array(r["position"], float))
         kind = crocoddyl.ThrusterType.CCW if r["spin"] == 1 else crocoddyl.ThrusterType.CW
         thrusters.append(
             crocoddyl.Thruster(
@@ -64,7 +72,11 @@ def crocoddyl_wthrust(model, rotors):
 
 
 def borinot_urdf() -> Path:
-    loader = robots_loader.ROBOTS["borinot"]
+    return erd_urdf("borinot")
+
+
+def erd_urdf(key) -> Path:
+    loader = robots_loader.ROBOTS[key]
     path = Path(loader.path) / loader.urdf_subpath / loader.urdf_filename
     return Path(robots_loader.getModelPath(str(path))) / path
 
@@ -73,10 +85,11 @@ def robots(root):
     return [
         ("paper", root / "robot" / "aerial_manipulator.urdf", root / "robot" / "aerial_manipulator.toml"),
         ("borinot_flying_arm_2", borinot_urdf(), DATA / "borinot_flying_arm_2.toml"),
+        ("iris", erd_urdf("iris"), DATA / "iris.toml"),
     ]
 
 
-@pytest.mark.parametrize("which", [0, 1], ids=["paper", "borinot_flying_arm_2"])
+@pytest.mark.parametrize("which", [0, 1, 2], ids=["paper", "borinot_flying_arm_2", "iris"])
 def test_effectiveness_mass_and_hover_match_crocoddyl_and_pinocchio(cli, root, which):
     name, urdf, data = robots(root)[which]
     assert urdf.is_file(), urdf
@@ -119,3 +132,16 @@ def test_borinot_has_pinocchios_coordinates(cli):
     assert out["coordinates"][6:] == [model.names[i] for i in range(2, model.njoints)]
     assert out["rank"] == 4 and out["fully_actuated"] is False
     assert out["controllable"] == ["force z", "torque x", "torque y", "torque z"]
+
+
+def test_iris_propeller_joints_are_frozen(cli):
+    """The iris's four propeller joints (revolute about their own z, limits of effort and
+    velocity 0) are no coordinates of uam's model, nor of Pinocchio's (which welds them too);
+    their links' masses are in the total."""
+    urdf = erd_urdf("iris")
+    out = json.loads(cli("robot", str(urdf), "--data", str(DATA / "iris.toml"), "--json").stdout)
+    model = pin.buildModelFromUrdf(str(urdf), pin.JointModelFreeFlyer())
+    assert out["coordinates"] == ["x", "y", "z", "psi", "theta", "phi"]
+    assert model.nv == len(out["coordinates"])
+    masses = {l["name"]: l["mass"] for l in out["mass"]["links"]}
+    assert all(masses[f"iris__rotor_{j}"] == 0.005 for j in range(4))

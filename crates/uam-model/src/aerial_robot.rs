@@ -153,7 +153,14 @@ impl AerialRobot {
         }
         data.rotors.check_any_count().map_err(bad)?;
 
-        let (name, links, joints) = crate::robot::parse_elements(urdf, urdf_path)?;
+        let mut rotor_links = Vec::new();
+        for r in &data.rotors.rotor {
+            if let Some(link) = r.check_pose().map_err(bad)? {
+                rotor_links.push(link);
+            }
+        }
+        let (name, links, joints) =
+            crate::robot::parse_elements_with_rotor_links(urdf, urdf_path, &rotor_links)?;
         // The gripper's finger joints, driven by the gripper opening, are not coordinates (as
         // in the paper's model): frozen at 0, closed.
         let mut frozen: Vec<(String, f64)> = Vec::new();

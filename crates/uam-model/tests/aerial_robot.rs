@@ -214,3 +214,38 @@ fn a_robot_too_heavy_for_its_rotors_is_refused() {
     assert!((weight - 3.7 * 9.81).abs() < 1e-9);
     assert!((max - 16.0 * (1.0 + 20f64.to_radians().cos())).abs() < 1e-12);
 }
+
+/// PX4's iris gives its propellers revolute joints with `effort = 0` and `velocity = 0`: the
+/// generic loader does not read the limits of a joint under a rotor link (it freezes it), but
+/// the multibody loader alone refuses them, as any moving joint's.
+#[test]
+fn a_propeller_joints_limits_are_not_read() {
+    let urdf = propeller_quad("base_link").replacen(
+        r#"type="continuous"><parent link="base_link"/><child link="prop_1"/>"#,
+        r#"type="revolute"><parent link="base_link"/><child link="prop_1"/>"#,
+        1,
+    );
+    let urdf = urdf.replacen(
+        r#"<axis xyz="0 0 1"/></joint>"#,
+        r#"<axis xyz="0 0 1"/><limit effort="0" lower="-1e16" upper="1e16" velocity="0"/></joint>"#,
+        1,
+    );
+    assert!(urdf.contains(r#"type="revolute"><parent link="base_link"/><child link="prop_1"/>"#));
+    let e = Model::from_urdf_str(&urdf, &Default::default()).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("joint `prop_1_joint` has invalid limits"),
+        "{e}"
+    );
+    let r = load(
+        &urdf,
+        &quad_data(&[
+            "link = \"prop_1\"",
+            "link = \"prop_2\"",
+            "link = \"prop_3\"",
+            "link = \"prop_4\"",
+        ]),
+    )
+    .unwrap();
+    assert_eq!(r.model.nv(), 7);
+}

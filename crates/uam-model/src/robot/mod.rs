@@ -176,7 +176,7 @@ impl RobotModel {
             path: data_path.to_path_buf(),
             message: toml_error_without_text(data, &e),
         })?;
-        let (links, joints) = urdf::convert(&robot, urdf::Continuous::Refuse)?;
+        let (links, joints) = urdf::convert(&robot, urdf::Continuous::Refuse, &[])?;
         let model = reduction::reduce(robot.name.clone(), links, joints, &data, data_path)?;
         // The generic rotor set's check, the one every loader of rotors runs: rank, yaw, hover.
         let invalid = |problem| ModelError::InvalidRotorSet {
@@ -308,8 +308,19 @@ pub(crate) fn parse_elements(
     urdf: &str,
     urdf_path: &Path,
 ) -> Result<(String, Vec<Link>, Vec<Joint>), ModelError> {
+    parse_elements_with_rotor_links(urdf, urdf_path, &[])
+}
+
+/// [`parse_elements`] for the generic loader of a robot whose rotors sit on `rotor_links`:
+/// the `<limit>` of a revolute joint whose child is a rotor link is not read (a propeller
+/// joint, frozen by the loader; its [`Joint::limit`] is `None`).
+pub(crate) fn parse_elements_with_rotor_links(
+    urdf: &str,
+    urdf_path: &Path,
+    rotor_links: &[&str],
+) -> Result<(String, Vec<Link>, Vec<Joint>), ModelError> {
     let robot = parse_urdf(urdf, urdf_path)?;
-    let (links, joints) = urdf::convert(&robot, urdf::Continuous::Unlimited)?;
+    let (links, joints) = urdf::convert(&robot, urdf::Continuous::Unlimited, rotor_links)?;
     Ok((robot.name, links, joints))
 }
 

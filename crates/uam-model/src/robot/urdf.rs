@@ -159,9 +159,14 @@ pub(super) enum Continuous {
     Unlimited,
 }
 
+/// `rotor_links`: links that carry rotors (the generic loader's, [`crate::aerial_robot`]): the
+/// `<limit>` of a revolute joint whose child is one of them is not read (a Gazebo-style
+/// propeller joint, such as PX4's iris's `effort = 0`, `velocity = 0`, which the loader freezes
+/// or refuses as a rotor on a moving link).
 pub(super) fn convert(
     robot: &urdf_rs::Robot,
     continuous: Continuous,
+    rotor_links: &[&str],
 ) -> Result<(Vec<Link>, Vec<Joint>), ModelError> {
     let materials: HashMap<&str, [f32; 4]> = robot
         .materials
@@ -257,7 +262,9 @@ pub(super) fn convert(
                     detail: "axis has zero length".into(),
                 });
             }
-            if unlimited {
+            let propeller = kind == JointKind::Revolute
+                && rotor_links.iter().any(|l| *l == j.child.link.as_str());
+            if unlimited || propeller {
                 None
             } else {
                 Some(checked_limit(j)?)
