@@ -262,8 +262,8 @@ pub(super) fn convert(
                     detail: "axis has zero length".into(),
                 });
             }
-            let propeller = kind == JointKind::Revolute
-                && rotor_links.iter().any(|l| *l == j.child.link.as_str());
+            let propeller =
+                kind == JointKind::Revolute && rotor_links.contains(&j.child.link.as_str());
             if unlimited || propeller {
                 None
             } else {
