@@ -1,6 +1,7 @@
 //! `uam`: the command-line entry point of the uam aerial-manipulation stack.
 //!
-//! Results go to stdout as JSON (or to files under `--out`), errors to stderr as one line
+//! Results go to stdout as JSON (or to files under `--out`; `uam robot` prints text unless
+//! `--json`), errors to stderr as one line
 //! (clap's usage errors keep their usage lines). Exit codes: 0 success, 1 a validation
 //! tolerance failed (or `ik --require-within-limits` found none), 2 bad input (refused before
 //! the work started), 3 a run diverged, 4 an output could not be written after the work

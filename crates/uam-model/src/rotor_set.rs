@@ -348,7 +348,8 @@ impl RotorSet {
     /// residual exceeds [`HOVER_RESIDUAL_TOLERANCE`]` * W` ([`RotorSetError::CannotHover`]).
     pub fn hover(&self, weight: f64, com: &Vector3<f64>) -> Result<Hover, RotorSetError> {
         let (min, max) = self.force_z_range();
-        if weight.is_finite() && !(min <= weight && weight <= max) {
+        // A weight that is no positive finite force is `best_hover`'s refusal.
+        if weight.is_finite() && weight > 0.0 && !(min <= weight && weight <= max) {
             return Err(RotorSetError::WeightOutOfReach { weight, min, max });
         }
         let h = self.best_hover(weight, com)?;
