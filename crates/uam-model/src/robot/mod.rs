@@ -176,8 +176,24 @@ impl RobotModel {
             path: data_path.to_path_buf(),
             message: toml_error_without_text(data, &e),
         })?;
-        let (links, joints) = urdf::convert(&robot, urdf::Continuous::Refuse)?;
-        reduction::reduce(robot.name.clone(), links, joints, &data, data_path)
+        let (links, joints) = urdf::convert(&robot, urdf::Continuous::Refuse, &[])?;
+        let model = reduction::reduce(robot.name.clone(), links, joints, &data, data_path)?;
+        // The generic rotor set's check, the one every loader of rotors runs: rank, yaw, hover.
+        let invalid = |problem| ModelError::InvalidRotorSet {
+            path: data_path.to_path_buf(),
+            problem,
+        };
+        let multibody = crate::multibody::Model::from_robot(
+            &model,
+            &crate::multibody::Model::paper_options(&model),
+        )
+        .map_err(|e| ModelError::Topology {
+            detail: e.to_string(),
+        })?;
+        crate::rotor_set::RotorSet::from_data(&data.rotors)
+            .and_then(|set| set.hover_at_rest(&multibody))
+            .map_err(invalid)?;
+        Ok(model)
     }
 
     /// Index of the link called `name`.
@@ -292,8 +308,19 @@ pub(crate) fn parse_elements(
     urdf: &str,
     urdf_path: &Path,
 ) -> Result<(String, Vec<Link>, Vec<Joint>), ModelError> {
+    parse_elements_with_rotor_links(urdf, urdf_path, &[])
+}
+
+/// [`parse_elements`] for the generic loader of a robot whose rotors sit on `rotor_links`:
+/// the `<limit>` of a revolute joint whose child is a rotor link is not read (a propeller
+/// joint, frozen by the loader; its [`Joint::limit`] is `None`).
+pub(crate) fn parse_elements_with_rotor_links(
+    urdf: &str,
+    urdf_path: &Path,
+    rotor_links: &[&str],
+) -> Result<(String, Vec<Link>, Vec<Joint>), ModelError> {
     let robot = parse_urdf(urdf, urdf_path)?;
-    let (links, joints) = urdf::convert(&robot, urdf::Continuous::Unlimited)?;
+    let (links, joints) = urdf::convert(&robot, urdf::Continuous::Unlimited, rotor_links)?;
     Ok((robot.name, links, joints))
 }
 
@@ -314,7 +341,7 @@ pub(crate) fn read(path: &Path) -> Result<String, ModelError> {
 /// A TOML parse error as its line, the bare key of that line (when it is one: letters, digits,
 /// `_` and `-`) and the parser's message, without the quoted source line that toml's own text
 /// carries.
-fn toml_error_without_text(data: &str, e: &toml::de::Error) -> String {
+pub(crate) fn toml_error_without_text(data: &str, e: &toml::de::Error) -> String {
     let message = e.message().trim_end();
     let Some(span) = e.span() else {
         return message.to_string();
