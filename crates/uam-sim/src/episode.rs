@@ -286,7 +286,9 @@ impl<'a> Episode<'a> {
             return None;
         }
         if let Some((wrist, _)) = &mut self.force {
-            wrist.sense(t, &self.robot, &self.state, &self.frames, &measurement.q());
+            let (q, f) = (&self.state.truth.q, &self.frames);
+            let tool = forward_kinematics_in(&self.robot, q, &f.rotation, &f.arm);
+            wrist.sense(t, &self.robot, &self.state, &tool, &measurement.q());
         }
         self.put_wrist(&mut measurement);
         let reference = match self.reference.sample(t) {
@@ -431,9 +433,10 @@ impl<'a> Episode<'a> {
         if let Some(f) = self.state.contact_force {
             self.tracker.add_force(f);
         }
-        let (robot, state, frames) = (&self.robot, &self.state, &self.frames);
+        let state = &self.state;
         let force = self.force.as_mut().map(|(wrist, tr)| {
-            let true_force = state.tool_force.unwrap_or_default();
+            let truth = Wrist::true_world(state, &fk);
+            let true_force = truth.force;
             let true_normal = tr.add(t, &true_force, &fk.position, &r.ee_position);
             let task = tr.task();
             ForceFrame {
@@ -442,10 +445,10 @@ impl<'a> Episode<'a> {
                 set_point: if task.active(t) { task.set_point } else { 0.0 },
                 true_normal,
                 measured_normal: tr.normal_force(&o.measurement.wrist_force),
-                true_torque: Wrist::true_world(robot, state, frames).torque,
+                true_torque: truth.torque,
                 measured_torque: o.measurement.wrist_torque,
                 sensor: (wrist.frame() == SensorFrame::Tool).then(|| SensorWrench {
-                    truth: wrist.true_in_sensor(robot, state, frames),
+                    truth: wrist.in_sensor_frame(truth, &fk.rotation),
                     reading: wrist.reading(),
                 }),
             }

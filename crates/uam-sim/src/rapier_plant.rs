@@ -346,18 +346,18 @@ impl RapierPlant {
                     let t2 = d.cross(t1);
                     for pt in &m.points {
                         let [a, b] = [pt.data.tangent_impulse.x, pt.data.tangent_impulse.y];
-                        let f_first = d * pt.data.impulse + t1 * a + t2 * b;
+                        let f = na_vec(d * pt.data.impulse + t1 * a + t2 * b) * side;
                         let local = if first { pt.local_p1 } else { pt.local_p2 };
-                        let p = na_vec(pose.transform_point(local));
-                        let f = na_vec(f_first) * side;
+                        moment += na_vec(pose.transform_point(local)).cross(&f);
                         if a != 0.0 || b != 0.0 {
                             friction += na_vec(t1 * a + t2 * b) * side;
                         }
-                        moment += p.cross(&f);
                     }
                 }
             }
         }
+        // Only a contact with friction adds it: `x + 0.0` would turn a `-0.0` into `0.0`, and a
+        // frictionless contact's force keeps its bits.
         if friction != Vector3::zeros() {
             total += friction;
         }

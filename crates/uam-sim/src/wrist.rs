@@ -3,9 +3,13 @@
 //! read through [`ForceSensor`], and turned back into the world's frame for the controller by
 //! the **measured** pose (a controller knows its tool's orientation only through its sensors),
 //! as `Measurement::wrist_force` and `Measurement::wrist_torque`.
+//!
+//! The true tool pose is the caller's (the sense and record stages evaluate it once for
+//! everything they do with it).
 
+use nalgebra::Matrix3;
 use uam_model::RobotModel;
-use uam_model::kinematics::{StateFrames, forward_kinematics, forward_kinematics_in};
+use uam_model::kinematics::{EndEffectorPose, forward_kinematics};
 use uam_model::math::Vector8;
 use uam_model::onboard::{ForceSensor, SensorFrame, Wrench};
 
@@ -36,71 +40,43 @@ impl Wrist {
     }
 
     /// The true contact wrench on the tool in the world's frame, its torque about the tool
-    /// point at the true pose (zero where the engine has no contacts).
-    pub(crate) fn true_world(
-        robot: &RobotModel,
-        state: &PlantState,
-        frames: &StateFrames,
-    ) -> Wrench {
+    /// point `tool` (the true pose; zero where the engine has no contacts).
+    pub(crate) fn true_world(state: &PlantState, tool: &EndEffectorPose) -> Wrench {
         let force = state.tool_force.unwrap_or_default();
-        let moment = state.tool_moment.unwrap_or_default();
-        if state.tool_moment.is_none() {
-            return Wrench {
-                force,
-                torque: moment,
-            };
-        }
-        let q = &state.truth.q;
-        let tool = forward_kinematics_in(robot, q, &frames.rotation, &frames.arm);
-        Wrench {
-            force,
-            torque: moment - tool.position.cross(&force),
-        }
+        let torque = state
+            .tool_moment
+            .map_or_else(Default::default, |m| m - tool.position.cross(&force));
+        Wrench { force, torque }
     }
 
-    /// The same wrench in the sensor's frame.
-    pub(crate) fn true_in_sensor(
-        &self,
-        robot: &RobotModel,
-        state: &PlantState,
-        frames: &StateFrames,
-    ) -> Wrench {
-        let w = Self::true_world(robot, state, frames);
+    /// A world-frame wrench `w` in the sensor's frame, the tool's true rotation being
+    /// `rotation`.
+    pub(crate) fn in_sensor_frame(&self, w: Wrench, rotation: &Matrix3<f64>) -> Wrench {
         match self.frame() {
             SensorFrame::World => w,
-            SensorFrame::Tool => {
-                let r = forward_kinematics_in(robot, &state.truth.q, &frames.rotation, &frames.arm)
-                    .rotation
-                    .transpose();
-                Wrench {
-                    force: r * w.force,
-                    torque: r * w.torque,
-                }
-            }
+            SensorFrame::Tool => rotate(&rotation.transpose(), &w),
         }
     }
 
-    /// One control period at `time` (s): reads the sensor on the true wrench and turns the
-    /// latest reading into the world's frame by the measured coordinates `measured_q`.
+    /// One control period at `time` (s): reads the sensor on the true wrench (the tool's true
+    /// pose `tool`) and turns the latest reading into the world's frame by the measured
+    /// coordinates `measured_q`.
     pub(crate) fn sense(
         &mut self,
         time: f64,
         robot: &RobotModel,
         state: &PlantState,
-        frames: &StateFrames,
+        tool: &EndEffectorPose,
         measured_q: &Vector8,
     ) {
-        let truth = self.true_in_sensor(robot, state, frames);
+        let truth = self.in_sensor_frame(Self::true_world(state, tool), &tool.rotation);
         self.reading = self.sensor.read(time, &truth);
         self.world = match self.frame() {
             SensorFrame::World => self.reading,
-            SensorFrame::Tool => {
-                let r = forward_kinematics(robot, measured_q).rotation;
-                Wrench {
-                    force: r * self.reading.force,
-                    torque: r * self.reading.torque,
-                }
-            }
+            SensorFrame::Tool => rotate(
+                &forward_kinematics(robot, measured_q).rotation,
+                &self.reading,
+            ),
         };
     }
 
@@ -112,5 +88,13 @@ impl Wrist {
     /// The latest reading in the world's frame.
     pub(crate) fn world(&self) -> Wrench {
         self.world
+    }
+}
+
+/// `w` with both its parts turned by `r`.
+fn rotate(r: &Matrix3<f64>, w: &Wrench) -> Wrench {
+    Wrench {
+        force: r * w.force,
+        torque: r * w.torque,
     }
 }
