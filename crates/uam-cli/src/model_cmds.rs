@@ -1,16 +1,28 @@
 //! `uam fk`, `uam ik`, `uam model`: the analytic model from the command line, JSON on stdout.
+//! `uam fk` and `uam model` take any URDF ([`uam_run::model_query`]): the paper's closed forms
+//! on its arm chain, the generic multibody model on any other tree; `uam ik` is the paper
+//! chain's closed form.
 
 use serde_json::{Value, json};
-use uam_run::queries;
+use uam_run::{model_query, queries};
 
 use crate::args::{RobotArg, list};
 
-/// `uam fk`: forward kinematics of the end effector.
+/// `uam fk`: forward kinematics of the end effector (or of any link).
 #[derive(Debug, clap::Args)]
 pub(crate) struct FkArgs {
-    /// Generalized coordinates x,y,z,psi,theta,phi,theta1,theta2 (m, rad).
-    #[arg(long, value_name = "LIST", allow_hyphen_values = true, value_parser = list::<8>)]
-    q: [f64; 8],
+    /// Generalized coordinates, one per coordinate of the robot (m, rad): x,y,z,psi,theta,phi,
+    /// then its joints (the paper's robot: theta1,theta2); `uam robot URDF` lists them.
+    #[arg(long, value_name = "LIST", allow_hyphen_values = true, value_parser = numbers)]
+    q: Numbers,
+    /// The link whose pose is printed (any URDF link); default: the paper chain's end effector
+    /// (required on any other robot).
+    #[arg(long, value_name = "LINK")]
+    frame: Option<String>,
+    /// The robot data file of `--robot` (rotors, gripper, gravity; default: the URDF's path with
+    /// `.toml` where it exists); given, the generic multibody model answers.
+    #[arg(long, value_name = "FILE", requires = "robot")]
+    data: Option<std::path::PathBuf>,
     #[command(flatten)]
     robot: RobotArg,
 }
@@ -31,13 +43,17 @@ pub(crate) struct IkArgs {
 /// `uam model`: M(q), C(q, qd) qd and G(q).
 #[derive(Debug, clap::Args)]
 pub(crate) struct ModelArgs {
-    /// Generalized coordinates (m, rad), 8 values.
-    #[arg(long, value_name = "LIST", allow_hyphen_values = true, value_parser = list::<8>)]
-    q: [f64; 8],
-    /// Generalized velocities (m/s, rad/s), 8 values.
-    #[arg(long, value_name = "LIST", allow_hyphen_values = true, value_parser = list::<8>)]
-    qd: [f64; 8],
-    /// Payload held at the end effector, as a point mass (kg).
+    /// Generalized coordinates (m, rad), one per coordinate of the robot (the paper's: 8).
+    #[arg(long, value_name = "LIST", allow_hyphen_values = true, value_parser = numbers)]
+    q: Numbers,
+    /// Generalized velocities (m/s, rad/s), one per coordinate.
+    #[arg(long, value_name = "LIST", allow_hyphen_values = true, value_parser = numbers)]
+    qd: Numbers,
+    /// The robot data file of `--robot` (rotors, gripper, gravity; default: the URDF's path with
+    /// `.toml` where it exists); given, the generic multibody model answers.
+    #[arg(long, value_name = "FILE", requires = "robot")]
+    data: Option<std::path::PathBuf>,
+    /// Payload held at the end effector, as a point mass (kg; the paper's arm chain only).
     #[arg(long, value_name = "KG", allow_hyphen_values = true, value_parser = crate::args::finite)]
     payload_mass: Option<f64>,
     /// Payload centre of mass in the end-effector frame (m), 3 values.
@@ -48,18 +64,70 @@ pub(crate) struct ModelArgs {
     robot: RobotArg,
 }
 
+/// A list of finite numbers of any length (its length is checked against the robot).
+#[derive(Debug, Clone)]
+pub(crate) struct Numbers(Vec<f64>);
+
+/// A clap value parser for [`Numbers`].
+fn numbers(s: &str) -> Result<Numbers, String> {
+    let n = s.split(',').count();
+    crate::args::parse_list(s, n).map(Numbers)
+}
+
 fn rows(m: impl Iterator<Item = Vec<f64>>) -> Value {
     Value::from(m.map(Value::from).collect::<Vec<_>>())
 }
 
+/// The paper's eight values (checked to be eight by [`model_query::QueryRobot::check_len`]).
+fn eight(v: &[f64]) -> [f64; 8] {
+    std::array::from_fn(|i| v[i])
+}
+
+/// The keys every answer of `fk` and `model` carries: the coordinates and which model answered
+/// (with the paper loader's reason where it refused the robot).
+fn provenance(r: &model_query::QueryRobot, method: &str, v: &mut Value) {
+    v["coordinates"] = json!(r.coordinates());
+    v["method"] = json!(method);
+    if let Some(why) = &r.closed_form_refused {
+        v["closed_form_refused"] = json!(why);
+    }
+}
+
 pub(crate) fn fk(a: &FkArgs) -> anyhow::Result<Value> {
-    let robot = a.robot.load()?;
-    let pose = queries::fk(&robot, &a.q)?;
-    Ok(json!({
-        "position": pose.position.as_slice(),
-        "rotation": rows((0..3).map(|i| pose.rotation.row(i).iter().copied().collect())),
-        "euler_zyx": pose.euler_zyx,
-    }))
+    let r = model_query::load(a.robot.robot.as_deref(), a.data.as_deref())?;
+    r.check_len("--q", &a.q.0)?;
+    let mut v = match (&r.paper, &a.frame) {
+        (Some(robot), None) => {
+            let pose = queries::fk(robot, &eight(&a.q.0))?;
+            json!({
+                "position": pose.position.as_slice(),
+                "rotation": rows((0..3).map(|i| pose.rotation.row(i).iter().copied().collect())),
+                "euler_zyx": pose.euler_zyx,
+            })
+        }
+        (None, None) => anyhow::bail!(
+            "--frame: robot `{}` is not the paper's arm chain, so it has no default tool \
+             frame; name one of its links",
+            r.model.name()
+        ),
+        (_, Some(frame)) => {
+            let (p, rot, euler) = model_query::frame_pose(&r.model, frame, &a.q.0)?;
+            json!({
+                "frame": frame,
+                "position": p.as_slice(),
+                "rotation": rows((0..3).map(|i| rot.row(i).iter().copied().collect())),
+                "euler_zyx": euler,
+            })
+        }
+    };
+    // A named frame is always answered by the generic model.
+    let method = if a.frame.is_some() {
+        "multibody"
+    } else {
+        r.method()
+    };
+    provenance(&r, method, &mut v);
+    Ok(v)
 }
 
 pub(crate) fn ik(a: &IkArgs) -> Result<Value, crate::Failure> {
@@ -82,14 +150,37 @@ pub(crate) fn ik(a: &IkArgs) -> Result<Value, crate::Failure> {
 }
 
 pub(crate) fn model(a: &ModelArgs) -> anyhow::Result<Value> {
-    let robot = a.robot.load()?;
-    let payload = a.payload_mass.map(|m| (m, a.payload_offset));
-    let d = queries::dynamics_model(&robot, payload)
-        .map_err(|e| anyhow::anyhow!("--payload-mass: {e}"))?;
-    let t = queries::terms(&d, &a.q, &a.qd)?;
-    Ok(json!({
-        "mass_matrix": rows((0..8).map(|i| t.mass_matrix.row(i).iter().copied().collect())),
-        "coriolis": t.coriolis.as_slice(),
-        "gravity": t.gravity.as_slice(),
-    }))
+    let r = model_query::load(a.robot.robot.as_deref(), a.data.as_deref())?;
+    r.check_len("--q", &a.q.0)?;
+    r.check_len("--qd", &a.qd.0)?;
+    let mut v = match &r.paper {
+        Some(robot) => {
+            let payload = a.payload_mass.map(|m| (m, a.payload_offset));
+            let d = queries::dynamics_model(robot, payload)
+                .map_err(|e| anyhow::anyhow!("--payload-mass: {e}"))?;
+            let t = queries::terms(&d, &eight(&a.q.0), &eight(&a.qd.0))?;
+            json!({
+                "mass_matrix": rows((0..8).map(|i| t.mass_matrix.row(i).iter().copied().collect())),
+                "coriolis": t.coriolis.as_slice(),
+                "gravity": t.gravity.as_slice(),
+            })
+        }
+        None => {
+            if a.payload_mass.is_some_and(|m| m != 0.0) {
+                anyhow::bail!(
+                    "--payload-mass: a point payload is modelled only on the paper's arm chain; \
+                     robot `{}` is not it",
+                    r.model.name()
+                );
+            }
+            let (m, c, g) = model_query::terms(&r.model, &a.q.0, &a.qd.0)?;
+            json!({
+                "mass_matrix": rows((0..m.nrows()).map(|i| m.row(i).iter().copied().collect())),
+                "coriolis": c.as_slice(),
+                "gravity": g.as_slice(),
+            })
+        }
+    };
+    provenance(&r, r.method(), &mut v);
+    Ok(v)
 }

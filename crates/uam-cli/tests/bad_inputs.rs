@@ -2429,7 +2429,49 @@ const CASES: &[Case] = &[
             &["robot", "{out}/robot.urdf", "--data", "{out}/none.toml"],
             "none.toml",
         )
-    },
+    }, // `uam model` / `uam fk` on any robot (issue 29): the coordinates' count, the frame, the
+    // point payload (the paper chain's closed form only).
+    arg(
+        "model_q_count_names_the_coordinates",
+        &["model", "--q", "0,0,1", "--qd", "0,0,0"],
+        "--q: expected 8 values, one per coordinate of robot `uam_aerial_manipulator` (x, y, z, \
+         psi, theta, phi, joint_1, joint_2), got 3",
+    ),
+    arg(
+        "fk_unknown_frame",
+        &["fk", "--q", "0,0,1,0,0,0,0,0", "--frame", "tip"],
+        "--frame `tip`: robot `uam_aerial_manipulator` has no such link",
+    ),
+    arg(
+        "model_payload_on_the_multibody_model",
+        &[
+            "model",
+            "--robot",
+            "robot/aerial_manipulator.urdf",
+            "--data",
+            "robot/aerial_manipulator.toml",
+            "--q",
+            "0,0,1,0,0,0,0,0",
+            "--qd",
+            "0,0,0,0,0,0,0,0",
+            "--payload-mass",
+            "0.1",
+        ],
+        "--payload-mass: a point payload is modelled only on the paper's arm chain",
+    ),
+    arg(
+        "model_data_without_robot",
+        &[
+            "model",
+            "--data",
+            "robot/aerial_manipulator.toml",
+            "--q",
+            "0",
+            "--qd",
+            "0",
+        ],
+        "--robot",
+    ),
 ];
 
 /// Rotor 1's position line in the bundled robot data file.

@@ -9,6 +9,7 @@ pub mod estimate_plots;
 pub mod gains;
 pub mod limits;
 pub mod metric;
+pub mod model_query;
 pub mod nofollow;
 pub mod output;
 pub mod plot;

@@ -1,0 +1,152 @@
+//! `uam model` and `uam fk` on any robot: the paper's closed forms where the robot is the
+//! paper's arm chain (the fast path, and today's numbers), the generic multibody model
+//! ([`uam_model::multibody`]) for any other URDF tree. Either way the answer names the
+//! coordinates it is given in and which of the two answered.
+
+use std::path::Path;
+
+use anyhow::{Context, anyhow, bail};
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use uam_model::RobotModel;
+use uam_model::aerial_robot::AerialRobot;
+use uam_model::math::euler_zyx;
+use uam_model::multibody::{self, Model, ModelOptions};
+
+use crate::queries::{finite_input, finite_result};
+
+/// A robot loaded for a model query.
+pub struct QueryRobot {
+    /// The paper's arm chain, where the robot is one: the closed forms answer.
+    pub paper: Option<RobotModel>,
+    /// Why the paper's loader refused the robot (so the generic model answers), if it did.
+    pub closed_form_refused: Option<String>,
+    /// The generic multibody model: its coordinates name the inputs, and it answers where
+    /// `paper` is `None`.
+    pub model: Model,
+}
+
+impl QueryRobot {
+    /// `"closed-form"` or `"multibody"`: which model answers.
+    pub fn method(&self) -> &'static str {
+        if self.paper.is_some() {
+            "closed-form"
+        } else {
+            "multibody"
+        }
+    }
+
+    /// The coordinates' names, in order.
+    pub fn coordinates(&self) -> &[String] {
+        self.model.coordinates().names()
+    }
+
+    /// Refuses `values` unless it has one value per coordinate, naming `arg` and the
+    /// coordinates; then refuses a non-finite value.
+    pub fn check_len(&self, arg: &str, values: &[f64]) -> anyhow::Result<()> {
+        let names = self.coordinates();
+        if values.len() != names.len() {
+            bail!(
+                "{arg}: expected {} values, one per coordinate of robot `{}` ({}), got {}",
+                names.len(),
+                self.model.name(),
+                names.join(", "),
+                values.len()
+            );
+        }
+        finite_input(arg.trim_start_matches('-'), values)
+    }
+}
+
+/// Loads the robot at `path` (`None`: the default robot, the paper's) with the robot data
+/// file `data` (`None`: the URDF's path with `.toml`, where it exists). Without `data` the
+/// paper's loader is tried first; where it refuses the robot (or `data` is given), the generic
+/// model is built: with a robot data file through [`AerialRobot::load`] (rotor and gripper
+/// joints frozen, the rotors checked), without one from the URDF alone (every movable joint a
+/// coordinate, gravity 9.81 m/s^2). An error of the generic loader is the one reported.
+pub fn load(path: Option<&Path>, data: Option<&Path>) -> anyhow::Result<QueryRobot> {
+    if let Some(d) = data {
+        let p = path.ok_or_else(|| anyhow!("--data {}: needs --robot", d.display()))?;
+        let model = AerialRobot::load(p, Some(d))
+            .with_context(|| format!("--robot {} --data {}", p.display(), d.display()))?
+            .model;
+        return Ok(QueryRobot {
+            paper: None,
+            closed_form_refused: Some("--data given: the generic model answers".into()),
+            model,
+        });
+    }
+    let paper = match path {
+        None => Ok(crate::simulate::default_robot()?.0),
+        Some(p) => RobotModel::load(p),
+    };
+    match paper {
+        Ok(robot) => {
+            let model = Model::from_robot(&robot, &Model::paper_options(&robot))
+                .context("the paper robot's multibody model")?;
+            Ok(QueryRobot {
+                paper: Some(robot),
+                closed_form_refused: None,
+                model,
+            })
+        }
+        Err(refused) => {
+            let p = path.expect("the default robot is the paper's");
+            let data = p.with_extension("toml");
+            let model = if data.exists() {
+                AerialRobot::load(p, None)
+                    .with_context(|| format!("--robot {}", p.display()))?
+                    .model
+            } else {
+                Model::from_urdf_file(p, &ModelOptions::default())
+                    .with_context(|| format!("--robot {}", p.display()))?
+            };
+            Ok(QueryRobot {
+                paper: None,
+                closed_form_refused: Some(refused.to_string()),
+                model,
+            })
+        }
+    }
+}
+
+/// `M(q)`, `C(q, q_dot) q_dot` and `G(q)` of the generic model (each checked finite).
+pub fn terms(
+    model: &Model,
+    q: &[f64],
+    qd: &[f64],
+) -> anyhow::Result<(DMatrix<f64>, DVector<f64>, DVector<f64>)> {
+    let mut data = model.data();
+    let m = multibody::crba(model, &mut data, q).clone();
+    let nle = multibody::nonlinear_effects(model, &mut data, q, qd).clone();
+    let g = multibody::gravity_forces(model, &mut data, q).clone();
+    let c = &nle - &g;
+    finite_result("mass_matrix", m.as_slice())?;
+    finite_result("coriolis", c.as_slice())?;
+    finite_result("gravity", g.as_slice())?;
+    Ok((m, c, g))
+}
+
+/// The world pose of the frame (URDF link) `frame` at `q`: position (m), rotation and its
+/// ZYX Euler angles (rad). An unknown frame is refused with the robot's frame names.
+pub fn frame_pose(
+    model: &Model,
+    frame: &str,
+    q: &[f64],
+) -> anyhow::Result<(Vector3<f64>, Matrix3<f64>, [f64; 3])> {
+    let Some(f) = model.frame_index(frame) else {
+        let names: Vec<&str> = model.frames().iter().map(|f| f.name.as_str()).collect();
+        return Err(anyhow!(
+            "--frame `{frame}`: robot `{}` has no such link (its links: {})",
+            model.name(),
+            names.join(", ")
+        ));
+    };
+    let mut data = model.data();
+    multibody::forward_kinematics(model, &mut data, q);
+    let t = multibody::frame_placement(model, &data, f);
+    let euler = euler_zyx(&t.r);
+    finite_result("position", t.p.as_slice())?;
+    finite_result("rotation", t.r.as_slice())?;
+    finite_result("euler_zyx", &euler)?;
+    Ok((t.p, t.r, euler))
+}

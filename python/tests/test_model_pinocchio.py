@@ -1,0 +1,228 @@
+"""`uam model` and `uam fk --frame` on any URDF against Pinocchio (issue 29): for the paper
+robot (its closed forms, and the generic multibody model through `--data`), IRI's Borinot
+(`borinot_flying_arm_2`, rotors in `python/tests/data/borinot_flying_arm_2.toml`), PX4's iris
+(`iris`, rotors by link, propeller joints frozen) and the tilted-rotor hexarotor with a 5-joint
+arm (`hextilt_flying_arm_5`, its URDF alone: every movable joint a coordinate), over seeded
+random states: the mass matrix M, C(q, q_dot) q_dot and G(q), and the pose of a link, each to
+1e-9 relative (max |a - b| / max(1, max |b|)).
+
+uam's coordinates are the base position, ZYX Euler angles and the joints; its velocities their
+plain time derivatives. Pinocchio's free flyer takes a quaternion and the body twist, so with
+v = S q_dot, S = blkdiag(R^T, W, P) (W the Euler-rate-to-body-rate Jacobian, P the joint
+permutation): M_uam = S^T M_pin S, C q_dot + G = S^T (nle_pin + M_pin S_dot q_dot), G_uam =
+S^T G_pin. Joints that are no coordinate of uam's model (the paper's gripper fingers, iris's
+propellers) are locked at 0 in Pinocchio's model too.
+
+Needs `pin` and `example-robot-data` (PyPI; the `test` extra, installed by `cargo xtask ci`):
+skipped, saying which is missing, where they are not installed.
+"""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pin = pytest.importorskip("pinocchio", reason="needs `pin` (pip install pin)")
+robots_loader = pytest.importorskip(
+    "example_robot_data.robots_loader",
+    reason="needs `example-robot-data` (pip install example-robot-data)",
+)
+
+DATA = Path(__file__).resolve().parent / "data"
+TOL = 1e-9
+STATES = 100
+
+
+def erd_urdf(key) -> Path:
+    loader = robots_loader.ROBOTS[key]
+    path = Path(loader.path) / loader.urdf_subpath / loader.urdf_filename
+    return Path(robots_loader.getModelPath(str(path))) / path
+
+
+def cases(root):
+    """(label, URDF, extra `uam` arguments, the method that must answer)."""
+    paper = root / "robot" / "aerial_manipulator.urdf"
+    return [
+        ("paper", paper, [], "closed-form"),
+        ("paper-multibody", paper, ["--data", str(root / "robot" / "aerial_manipulator.toml")],
+         "multibody"),
+        ("borinot_flying_arm_2", erd_urdf("borinot"),
+         ["--data", str(DATA / "borinot_flying_arm_2.toml")], "multibody"),
+        ("iris", erd_urdf("iris"), ["--data", str(DATA / "iris.toml")], "multibody"),
+        ("hextilt_flying_arm_5", erd_urdf("hextilt"), [], "multibody"),
+    ]
+
+
+IDS = ["paper", "paper-multibody", "borinot_flying_arm_2", "iris", "hextilt_flying_arm_5"]
+
+
+def euler_maps(psi, theta, phi, dtheta, dphi):
+    """R = Rz Ry Rx, W (Euler rates to body rates) and its time derivative."""
+    cps, sps = np.cos(psi), np.sin(psi)
+    cth, sth = np.cos(theta), np.sin(theta)
+    cph, sph = np.cos(phi), np.sin(phi)
+    rz = np.array([[cps, -sps, 0], [sps, cps, 0], [0, 0, 1]])
+    ry = np.array([[cth, 0, sth], [0, 1, 0], [-sth, 0, cth]])
+    rx = np.array([[1, 0, 0], [0, cph, -sph], [0, sph, cph]])
+    w = np.array([[-sth, 0, 1], [sph * cth, cph, 0], [cph * cth, -sph, 0]])
+    w_dot = np.array([
+        [-cth * dtheta, 0, 0],
+        [cph * cth * dphi - sph * sth * dtheta, -sph * dphi, 0],
+        [-sph * cth * dphi - cph * sth * dtheta, -cph * dphi, 0],
+    ])
+    return rz @ ry @ rx, w, w_dot
+
+
+class Reference:
+    """Pinocchio's model of the URDF with uam's coordinates: the joints uam does not have
+    locked at 0, and the maps between the two state conventions."""
+
+    def __init__(self, urdf, coordinates, gravity):
+        full = pin.buildModelFromUrdf(str(urdf), pin.JointModelFreeFlyer())
+        joints = coordinates[6:]
+        locked = [j for j in range(2, full.njoints) if full.names[j] not in joints]
+        self.model = (
+            pin.buildReducedModel(full, locked, pin.neutral(full)) if locked else full
+        )
+        self.model.gravity.linear = np.array([0.0, 0.0, -gravity])
+        self.data = self.model.createData()
+        assert self.model.nv == len(coordinates), (self.model.nv, coordinates)
+        ids = [self.model.getJointId(j) for j in joints]
+        assert all(i < self.model.njoints for i in ids), joints
+        self.idx_v = [self.model.joints[i].idx_v for i in ids]
+        self.idx_q = [self.model.joints[i].idx_q for i in ids]
+        self.nq_joint = [self.model.joints[i].nq for i in ids]
+
+    def config(self, q):
+        r, _, _ = euler_maps(q[3], q[4], q[5], 0.0, 0.0)
+        qp = np.zeros(self.model.nq)
+        qp[0:3] = q[0:3]
+        qp[3:7] = pin.Quaternion(r).coeffs()
+        for k, (iq, nq) in enumerate(zip(self.idx_q, self.nq_joint)):
+            if nq == 2:  # a continuous joint: (cos, sin)
+                qp[iq:iq + 2] = [np.cos(q[6 + k]), np.sin(q[6 + k])]
+            else:
+                qp[iq] = q[6 + k]
+        return qp
+
+    def terms(self, q, qd):
+        """uam's M, C q_dot and G at (q, q_dot), from Pinocchio's."""
+        n = len(q)
+        r, w, w_dot = euler_maps(q[3], q[4], q[5], qd[4], qd[5])
+        s = np.zeros((n, n))
+        s[0:3, 0:3] = r.T
+        s[3:6, 3:6] = w
+        for k, iv in enumerate(self.idx_v):
+            s[iv, 6 + k] = 1.0
+        v = s @ qd
+        s_dot_qd = np.zeros(n)
+        s_dot_qd[0:3] = -np.cross(v[3:6], v[0:3])  # d/dt(R^T) p_dot = -omega_b x v_b
+        s_dot_qd[3:6] = w_dot @ qd[3:6]
+        qp = self.config(q)
+        m = pin.crba(self.model, self.data, qp)
+        m = np.triu(m) + np.triu(m, 1).T
+        nle = pin.nonLinearEffects(self.model, self.data, qp, v)
+        g = pin.computeGeneralizedGravity(self.model, self.data, qp)
+        return s.T @ m @ s, s.T @ (nle + m @ s_dot_qd) - s.T @ g, s.T @ g
+
+    def frame_pose(self, q, frame):
+        qp = self.config(q)
+        pin.framesForwardKinematics(self.model, self.data, qp)
+        m = self.data.oMf[self.model.getFrameId(frame)]
+        return np.array(m.translation), np.array(m.rotation)
+
+
+def random_state(rng, n):
+    q = np.concatenate([
+        rng.uniform(-1.0, 1.0, 3),
+        [rng.uniform(-np.pi, np.pi), rng.uniform(-1.2, 1.2), rng.uniform(-1.2, 1.2)],
+        rng.uniform(-1.5, 1.5, n - 6),
+    ])
+    qd = rng.uniform(-1.0, 1.0, n)
+    return q, qd
+
+
+def csv(v):
+    return ",".join(repr(float(x)) for x in v)
+
+
+def rel(a, b):
+    return float(np.max(np.abs(np.asarray(a) - b)) / max(1.0, float(np.max(np.abs(b)))))
+
+
+def coordinates_of(cli, urdf, extra):
+    """The robot's coordinates, from the error `uam model` gives for a wrong count."""
+    p = cli("model", "--robot", str(urdf), *extra, "--q", "0", "--qd", "0", check=False)
+    assert p.returncode == 2, p.stderr
+    line = p.stderr.strip().splitlines()[0]
+    assert "one per coordinate of robot" in line, line
+    names = line.split("(", 1)[1].split(")", 1)[0].split(", ")
+    return names
+
+
+@pytest.mark.parametrize("which", range(5), ids=IDS)
+def test_mass_matrix_coriolis_and_gravity_match_pinocchio(cli, root, which):
+    label, urdf, extra, method = cases(root)[which]
+    assert urdf.is_file(), urdf
+    names = coordinates_of(cli, urdf, extra)
+    n = len(names)
+    rest = json.loads(
+        cli("model", "--robot", str(urdf), *extra, "--q", csv(np.zeros(n)),
+            "--qd", csv(np.zeros(n))).stdout
+    )
+    assert rest["coordinates"] == names and rest["method"] == method, label
+    # The gravity the model uses: G_z at rest is the weight, Pinocchio's total mass times g.
+    full = pin.buildModelFromUrdf(str(urdf), pin.JointModelFreeFlyer())
+    gravity = rest["gravity"][2] / pin.computeTotalMass(full)
+    assert abs(gravity - 9.81) < 1e-9, (label, gravity)
+    ref = Reference(urdf, names, gravity)
+    rng = np.random.default_rng(29)
+    worst = {"M": 0.0, "C qd": 0.0, "G": 0.0}
+    for _ in range(STATES):
+        q, qd = random_state(rng, n)
+        out = json.loads(
+            cli("model", "--robot", str(urdf), *extra, "--q", csv(q), "--qd", csv(qd)).stdout
+        )
+        m, c, g = ref.terms(q, qd)
+        worst["M"] = max(worst["M"], rel(out["mass_matrix"], m))
+        worst["C qd"] = max(worst["C qd"], rel(out["coriolis"], c))
+        worst["G"] = max(worst["G"], rel(out["gravity"], g))
+    print(f"{label}: largest relative errors {worst}")
+    assert max(worst.values()) <= TOL, f"{label}: {worst}"
+
+
+@pytest.mark.parametrize(
+    "which,frame",
+    [(2, "flying_arm_2__ee"), (4, "flying_arm_5__gripper"), (1, "link_2")],
+    ids=["borinot", "hextilt", "paper"],
+)
+def test_a_links_pose_matches_pinocchio(cli, root, which, frame):
+    label, urdf, extra, _ = cases(root)[which]
+    names = coordinates_of(cli, urdf, extra)
+    full = pin.buildModelFromUrdf(str(urdf), pin.JointModelFreeFlyer())
+    if not full.existFrame(frame):
+        pytest.fail(f"{label} has no frame {frame}: {[f.name for f in full.frames]}")
+    ref = Reference(urdf, names, 9.81)
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        q, _ = random_state(rng, len(names))
+        out = json.loads(
+            cli("fk", "--robot", str(urdf), *extra, "--frame", frame, "--q", csv(q)).stdout
+        )
+        assert out["method"] == "multibody" and out["frame"] == frame
+        p, r = ref.frame_pose(q, frame)
+        assert rel(out["position"], p) <= TOL, label
+        assert rel(out["rotation"], r) <= TOL, label
+
+
+def test_a_wrong_count_and_an_unknown_frame_are_refused_naming_them(cli, root):
+    urdf = erd_urdf("hextilt")
+    p = cli("model", "--robot", str(urdf), "--q", csv(np.zeros(8)), "--qd", csv(np.zeros(8)),
+            check=False)
+    assert p.returncode == 2
+    assert "--q: expected 11 values" in p.stderr and "got 8" in p.stderr, p.stderr
+    p = cli("fk", "--robot", str(urdf), "--q", csv(np.zeros(11)), check=False)
+    assert p.returncode == 2 and "--frame" in p.stderr, p.stderr
+    p = cli("fk", "--robot", str(urdf), "--q", csv(np.zeros(11)), "--frame", "nope", check=False)
+    assert p.returncode == 2 and "`nope`" in p.stderr and "no such link" in p.stderr, p.stderr
