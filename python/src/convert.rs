@@ -14,19 +14,32 @@ use pyo3::types::{PyBool, PyBytes, PyString};
 
 use crate::errors::OrValueError;
 
-/// `N` finite floats from a sequence or a 1-D numpy array, named `name` in errors.
-pub(crate) fn vector<const N: usize>(name: &str, v: &Bound<'_, PyAny>) -> PyResult<[f64; N]> {
+/// The floats of a sequence or a 1-D numpy array (any length, not checked finite), named
+/// `name` in errors; `what` says what was expected ("a sequence of 8 numbers"), formatted only
+/// on an error.
+fn floats(name: &str, v: &Bound<'_, PyAny>, what: impl FnOnce() -> String) -> PyResult<Vec<f64>> {
     // A float64 array is copied without numpy's borrow tracking (the fast path of `Sim.step`).
-    let values: Vec<f64> = if let Ok(a) = v.cast::<PyArray1<f64>>() {
-        match a.to_vec() {
+    if let Ok(a) = v.cast::<PyArray1<f64>>() {
+        return Ok(match a.to_vec() {
             Ok(v) => v,
             Err(_) => a.readonly().as_array().to_vec(),
-        }
-    } else {
-        v.extract::<Vec<f64>>().map_err(|_| {
-            PyValueError::new_err(format!("{name}: expected a sequence of {N} numbers"))
-        })?
-    };
+        });
+    }
+    v.extract::<Vec<f64>>()
+        .map_err(|_| PyValueError::new_err(format!("{name}: expected {}", what())))
+}
+
+/// Finite floats of any length from a sequence or a 1-D numpy array (the caller checks the
+/// length), named `name` in errors.
+pub(crate) fn values(name: &str, v: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    let values = floats(name, v, || "a sequence of numbers".into())?;
+    uam_run::queries::finite_input(name, &values).or_value_error()?;
+    Ok(values)
+}
+
+/// `N` finite floats from a sequence or a 1-D numpy array, named `name` in errors.
+pub(crate) fn vector<const N: usize>(name: &str, v: &Bound<'_, PyAny>) -> PyResult<[f64; N]> {
+    let values = floats(name, v, || format!("a sequence of {N} numbers"))?;
     if values.len() != N {
         return Err(PyValueError::new_err(format!(
             "{name}: expected {N} values, got {}",

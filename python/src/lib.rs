@@ -6,6 +6,7 @@
 mod convert;
 mod errors;
 mod grasp;
+mod multibody;
 mod randomization;
 mod robot;
 mod run;
@@ -35,6 +36,7 @@ fn _uam(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("MEASURED", uam_model::interface::MEASURED.to_vec())?;
     m.add("TIMESERIES_COLUMNS", uam_run::timeseries::columns())?;
     m.add_class::<robot::Robot>()?;
+    m.add_class::<multibody::Multibody>()?;
     m.add_class::<scene::Scene>()?;
     m.add_class::<types::Measurement>()?;
     m.add_class::<types::Reference>()?;

@@ -91,3 +91,38 @@ def test_bad_model_input_is_a_value_error(call, message):
 def test_a_missing_urdf_names_the_file(tmp_path):
     with pytest.raises(ValueError, match="nope.urdf"):
         uam.Robot.load(tmp_path / "nope.urdf")
+
+
+def test_multibody_gives_the_clis_answers_on_the_paper_robot(cli, root):
+    """`uam.Multibody` answers as `uam model` / `uam fk` (the same code): the closed form by
+    default, the generic multibody model with the robot data file given, each equal to the CLI's
+    numbers, and the two within 1e-12 of each other."""
+    closed = uam.Multibody.load()
+    assert closed.method == "closed-form" and closed.closed_form_refused is None
+    assert closed.coordinates == ["x", "y", "z", "psi", "theta", "phi", "joint_1", "joint_2"]
+    m, c, g = closed.dynamics(Q, QD)
+    theirs = json.loads(cli("model", "--q", csv(Q), "--qd", csv(QD)).stdout)
+    assert m.tolist() == theirs["mass_matrix"]
+    assert c.tolist() == theirs["coriolis"] and g.tolist() == theirs["gravity"]
+    mine = uam.Robot.load().dynamics(np.array(Q), np.array(QD))
+    assert np.array_equal(m, mine[0]) and np.array_equal(c, mine[1])
+
+    urdf = str(root / "robot" / "aerial_manipulator.urdf")
+    data = str(root / "robot" / "aerial_manipulator.toml")
+    generic = uam.Multibody.load(urdf, data)
+    assert generic.method == "multibody" and generic.coordinates == closed.coordinates
+    gm, gc, gg = generic.dynamics(Q, QD)
+    assert np.abs(gm - m).max() < 1e-12 and np.abs(gc - c).max() < 1e-12
+    assert np.abs(gg - g).max() < 1e-12
+    pose = generic.pose(Q, "link_2")
+    theirs = json.loads(cli("fk", "--robot", urdf, "--data", data, "--frame", "link_2",
+                            "--q", csv(Q)).stdout)
+    assert pose["position"].tolist() == theirs["position"] and pose["method"] == "multibody"
+    assert closed.pose(Q)["position"].tolist() == json.loads(cli("fk", "--q", csv(Q)).stdout)["position"]
+
+
+def test_multibody_refuses_a_wrong_count_naming_the_coordinates():
+    with pytest.raises(ValueError, match=r"q: expected 8 values, one per coordinate .*got 3"):
+        uam.Multibody.load().dynamics([0.0, 0.0, 1.0], [0.0, 0.0, 0.0])
+    with pytest.raises(ValueError, match="no such link"):
+        uam.Multibody.load().pose(Q, "tip")

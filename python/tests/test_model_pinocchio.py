@@ -226,3 +226,17 @@ def test_a_wrong_count_and_an_unknown_frame_are_refused_naming_them(cli, root):
     assert p.returncode == 2 and "--frame" in p.stderr, p.stderr
     p = cli("fk", "--robot", str(urdf), "--q", csv(np.zeros(11)), "--frame", "nope", check=False)
     assert p.returncode == 2 and "`nope`" in p.stderr and "no such link" in p.stderr, p.stderr
+
+
+def test_multibody_from_python_sizes_itself_by_the_robot(cli):
+    """`uam.Multibody` on the hextilt (11 coordinates): the CLI's numbers exactly."""
+    import uam
+
+    urdf = erd_urdf("hextilt")
+    mb = uam.Multibody.load(str(urdf))
+    assert mb.method == "multibody" and len(mb.coordinates) == 11
+    q, qd = random_state(np.random.default_rng(7), 11)
+    m, c, g = mb.dynamics(q, qd)
+    out = json.loads(cli("model", "--robot", str(urdf), "--q", csv(q), "--qd", csv(qd)).stdout)
+    assert m.shape == (11, 11) and m.tolist() == out["mass_matrix"]
+    assert c.tolist() == out["coriolis"] and g.tolist() == out["gravity"]

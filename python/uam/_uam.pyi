@@ -9,7 +9,7 @@ import numpy.typing as npt
 _Vector = Union[Sequence[float], npt.NDArray[np.float64]]
 _Path = Union[str, PathLike[str]]
 
-__all__ = ["COORDINATES", "COORDINATE_UNITS", "GraspBatch", "INPUTS", "MEASURED", "Measurement", "Observation", "Onboard", "Reference", "Robot", "Scene", "Sim", "TASK", "TIMESERIES_COLUMNS", "Truth", "__version__", "_integer", "_texts", "compare_table", "run", "study", "sweep", "tune"]
+__all__ = ["COORDINATES", "COORDINATE_UNITS", "GraspBatch", "INPUTS", "MEASURED", "Measurement", "Multibody", "Observation", "Onboard", "Reference", "Robot", "Scene", "Sim", "TASK", "TIMESERIES_COLUMNS", "Truth", "__version__", "_integer", "_texts", "compare_table", "run", "study", "sweep", "tune"]
 
 __version__: str
 COORDINATES: List[str]
@@ -51,6 +51,31 @@ class Robot:
         """``(M (8, 8), C(q, qd) qd (8,), G (8,))``."""
     def input_matrix(self, q: _Vector) -> npt.NDArray[np.float64]:
         """B(q) (8, 6): generalized forces ``B(q) @ u``."""
+
+@final
+class Multibody:
+    """Any robot's model from its URDF (``uam model`` / ``uam fk``): the paper's closed forms on
+    its arm chain, the generic multibody model on any other tree."""
+
+    @staticmethod
+    def load(path: Optional[_Path] = None, data: Optional[_Path] = None) -> Multibody:
+        """Loads a URDF (default: the paper's robot) with its robot data file ``data``."""
+    @property
+    def coordinates(self) -> List[str]: ...
+    @property
+    def method(self) -> str:
+        """``"closed-form"`` or ``"multibody"``."""
+    @property
+    def closed_form_refused(self) -> Optional[str]: ...
+    @property
+    def name(self) -> str: ...
+    def dynamics(
+        self, q: _Vector, qd: _Vector
+    ) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+        """``(M (n, n), C(q, qd) qd (n,), G (n,))``, n the number of coordinates."""
+    def pose(self, q: _Vector, frame: Optional[str] = None) -> Dict[str, object]:
+        """``{"position": (3,), "rotation": (3, 3), "euler_zyx": (3,), "method": str}`` of the
+        link ``frame`` (default: the paper chain's end effector)."""
 
 @final
 class Scene:

@@ -78,11 +78,6 @@ fn rows(m: impl Iterator<Item = Vec<f64>>) -> Value {
     Value::from(m.map(Value::from).collect::<Vec<_>>())
 }
 
-/// The paper's eight values (checked to be eight by [`model_query::QueryRobot::check_len`]).
-fn eight(v: &[f64]) -> [f64; 8] {
-    std::array::from_fn(|i| v[i])
-}
-
 /// The keys every answer of `fk` and `model` carries: the coordinates and which model answered
 /// (with the paper loader's reason where it refused the robot).
 fn provenance(r: &model_query::QueryRobot, method: &str, v: &mut Value) {
@@ -95,38 +90,16 @@ fn provenance(r: &model_query::QueryRobot, method: &str, v: &mut Value) {
 
 pub(crate) fn fk(a: &FkArgs) -> anyhow::Result<Value> {
     let r = model_query::load(a.robot.robot.as_deref(), a.data.as_deref())?;
-    r.check_len("--q", &a.q.0)?;
-    let mut v = match (&r.paper, &a.frame) {
-        (Some(robot), None) => {
-            let pose = queries::fk(robot, &eight(&a.q.0))?;
-            json!({
-                "position": pose.position.as_slice(),
-                "rotation": rows((0..3).map(|i| pose.rotation.row(i).iter().copied().collect())),
-                "euler_zyx": pose.euler_zyx,
-            })
-        }
-        (None, None) => anyhow::bail!(
-            "--frame: robot `{}` is not the paper's arm chain, so it has no default tool \
-             frame; name one of its links",
-            r.model.name()
-        ),
-        (_, Some(frame)) => {
-            let (p, rot, euler) = model_query::frame_pose(&r.model, frame, &a.q.0)?;
-            json!({
-                "frame": frame,
-                "position": p.as_slice(),
-                "rotation": rows((0..3).map(|i| rot.row(i).iter().copied().collect())),
-                "euler_zyx": euler,
-            })
-        }
-    };
-    // A named frame is always answered by the generic model.
-    let method = if a.frame.is_some() {
-        "multibody"
-    } else {
-        r.method()
-    };
-    provenance(&r, method, &mut v);
+    let p = model_query::pose(&r, &a.q.0, a.frame.as_deref(), "--q")?;
+    let mut v = json!({
+        "position": p.position.as_slice(),
+        "rotation": rows((0..3).map(|i| p.rotation.row(i).iter().copied().collect())),
+        "euler_zyx": p.euler_zyx,
+    });
+    if let Some(frame) = &a.frame {
+        v["frame"] = json!(frame);
+    }
+    provenance(&r, p.method, &mut v);
     Ok(v)
 }
 
@@ -151,36 +124,14 @@ pub(crate) fn ik(a: &IkArgs) -> Result<Value, crate::Failure> {
 
 pub(crate) fn model(a: &ModelArgs) -> anyhow::Result<Value> {
     let r = model_query::load(a.robot.robot.as_deref(), a.data.as_deref())?;
-    r.check_len("--q", &a.q.0)?;
-    r.check_len("--qd", &a.qd.0)?;
-    let mut v = match &r.paper {
-        Some(robot) => {
-            let payload = a.payload_mass.map(|m| (m, a.payload_offset));
-            let d = queries::dynamics_model(robot, payload)
-                .map_err(|e| anyhow::anyhow!("--payload-mass: {e}"))?;
-            let t = queries::terms(&d, &eight(&a.q.0), &eight(&a.qd.0))?;
-            json!({
-                "mass_matrix": rows((0..8).map(|i| t.mass_matrix.row(i).iter().copied().collect())),
-                "coriolis": t.coriolis.as_slice(),
-                "gravity": t.gravity.as_slice(),
-            })
-        }
-        None => {
-            if a.payload_mass.is_some_and(|m| m != 0.0) {
-                anyhow::bail!(
-                    "--payload-mass: a point payload is modelled only on the paper's arm chain; \
-                     robot `{}` is not it",
-                    r.model.name()
-                );
-            }
-            let (m, c, g) = model_query::terms(&r.model, &a.q.0, &a.qd.0)?;
-            json!({
-                "mass_matrix": rows((0..m.nrows()).map(|i| m.row(i).iter().copied().collect())),
-                "coriolis": c.as_slice(),
-                "gravity": g.as_slice(),
-            })
-        }
-    };
-    provenance(&r, r.method(), &mut v);
+    let payload = a.payload_mass.map(|m| (m, a.payload_offset));
+    let t = model_query::dynamics(&r, &a.q.0, &a.qd.0, payload, ["--q", "--qd"])?;
+    let n = t.mass_matrix.nrows();
+    let mut v = json!({
+        "mass_matrix": rows((0..n).map(|i| t.mass_matrix.row(i).iter().copied().collect())),
+        "coriolis": t.coriolis.as_slice(),
+        "gravity": t.gravity.as_slice(),
+    });
+    provenance(&r, t.method, &mut v);
     Ok(v)
 }

@@ -12,7 +12,7 @@ use uam_model::aerial_robot::AerialRobot;
 use uam_model::math::euler_zyx;
 use uam_model::multibody::{self, Model, ModelOptions};
 
-use crate::queries::{finite_input, finite_result};
+use crate::queries::{self, PointPayload, finite_input, finite_result};
 
 /// A robot loaded for a model query.
 pub struct QueryRobot {
@@ -109,12 +109,62 @@ pub fn load(path: Option<&Path>, data: Option<&Path>) -> anyhow::Result<QueryRob
     }
 }
 
-/// `M(q)`, `C(q, q_dot) q_dot` and `G(q)` of the generic model (each checked finite).
-pub fn terms(
-    model: &Model,
+/// `M(q)`, `C(q, q_dot) q_dot` and `G(q)`, with the method that computed them.
+pub struct Terms {
+    /// `"closed-form"` or `"multibody"`.
+    pub method: &'static str,
+    /// The mass matrix (n x n).
+    pub mass_matrix: DMatrix<f64>,
+    /// `C(q, q_dot) q_dot` (n).
+    pub coriolis: DVector<f64>,
+    /// `G(q)` (n).
+    pub gravity: DVector<f64>,
+}
+
+/// A link's world pose, with the method that computed it.
+pub struct Pose {
+    /// `"closed-form"` or `"multibody"`.
+    pub method: &'static str,
+    /// Position (m, world).
+    pub position: Vector3<f64>,
+    /// Rotation (world <- link).
+    pub rotation: Matrix3<f64>,
+    /// Its ZYX Euler angles `[psi, theta, phi]` (rad).
+    pub euler_zyx: [f64; 3],
+}
+
+/// `M`, `C q_dot` and `G` of `r` at `(q, q_dot)`: the closed form (with the point `payload`,
+/// if any) on the paper's chain, the generic model elsewhere (where a payload is refused).
+/// `q` and `q_dot` are checked first (one value per coordinate, finite), named in errors by
+/// `names` (the CLI's `["--q", "--qd"]`, Python's `["q", "qd"]`).
+pub fn dynamics(
+    r: &QueryRobot,
     q: &[f64],
     qd: &[f64],
-) -> anyhow::Result<(DMatrix<f64>, DVector<f64>, DVector<f64>)> {
+    payload: Option<PointPayload>,
+    names: [&str; 2],
+) -> anyhow::Result<Terms> {
+    r.check_len(names[0], q)?;
+    r.check_len(names[1], qd)?;
+    if let Some(robot) = &r.paper {
+        let d =
+            queries::dynamics_model(robot, payload).map_err(|e| anyhow!("--payload-mass: {e}"))?;
+        let t = queries::terms(&d, &eight(q), &eight(qd))?;
+        return Ok(Terms {
+            method: r.method(),
+            mass_matrix: DMatrix::from_column_slice(8, 8, t.mass_matrix.as_slice()),
+            coriolis: DVector::from_column_slice(t.coriolis.as_slice()),
+            gravity: DVector::from_column_slice(t.gravity.as_slice()),
+        });
+    }
+    if payload.is_some_and(|(m, _)| m != 0.0) {
+        bail!(
+            "--payload-mass: a point payload is modelled only on the paper's arm chain; \
+             robot `{}` is not it",
+            r.model.name()
+        );
+    }
+    let model = &r.model;
     let mut data = model.data();
     let m = multibody::crba(model, &mut data, q).clone();
     let nle = multibody::nonlinear_effects(model, &mut data, q, qd).clone();
@@ -123,16 +173,37 @@ pub fn terms(
     finite_result("mass_matrix", m.as_slice())?;
     finite_result("coriolis", c.as_slice())?;
     finite_result("gravity", g.as_slice())?;
-    Ok((m, c, g))
+    Ok(Terms {
+        method: "multibody",
+        mass_matrix: m,
+        coriolis: c,
+        gravity: g,
+    })
 }
 
-/// The world pose of the frame (URDF link) `frame` at `q`: position (m), rotation and its
-/// ZYX Euler angles (rad). An unknown frame is refused with the robot's frame names.
-pub fn frame_pose(
-    model: &Model,
-    frame: &str,
-    q: &[f64],
-) -> anyhow::Result<(Vector3<f64>, Matrix3<f64>, [f64; 3])> {
+/// The world pose at `q` of the link `frame` (the generic model), or without one of the paper
+/// chain's end effector (the closed form; refused on any other robot, which has no default
+/// tool frame). An unknown link is refused with the robot's link names. `q` is checked first,
+/// named `q_name` in errors.
+pub fn pose(r: &QueryRobot, q: &[f64], frame: Option<&str>, q_name: &str) -> anyhow::Result<Pose> {
+    r.check_len(q_name, q)?;
+    let model = &r.model;
+    let Some(frame) = frame else {
+        let Some(robot) = &r.paper else {
+            bail!(
+                "--frame: robot `{}` is not the paper's arm chain, so it has no default tool \
+                 frame; name one of its links",
+                model.name()
+            );
+        };
+        let p = queries::fk(robot, &eight(q))?;
+        return Ok(Pose {
+            method: "closed-form",
+            position: p.position,
+            rotation: p.rotation,
+            euler_zyx: p.euler_zyx,
+        });
+    };
     let Some(f) = model.frame_index(frame) else {
         let names: Vec<&str> = model.frames().iter().map(|f| f.name.as_str()).collect();
         return Err(anyhow!(
@@ -148,5 +219,15 @@ pub fn frame_pose(
     finite_result("position", t.p.as_slice())?;
     finite_result("rotation", t.r.as_slice())?;
     finite_result("euler_zyx", &euler)?;
-    Ok((t.p, t.r, euler))
+    Ok(Pose {
+        method: "multibody",
+        position: t.p,
+        rotation: t.r,
+        euler_zyx: euler,
+    })
+}
+
+/// The paper's eight values (checked to be eight by [`QueryRobot::check_len`]).
+fn eight(v: &[f64]) -> [f64; 8] {
+    std::array::from_fn(|i| v[i])
 }
