@@ -240,3 +240,34 @@ def test_multibody_from_python_sizes_itself_by_the_robot(cli):
     out = json.loads(cli("model", "--robot", str(urdf), "--q", csv(q), "--qd", csv(qd)).stdout)
     assert m.shape == (11, 11) and m.tolist() == out["mass_matrix"]
     assert c.tolist() == out["coriolis"] and g.tolist() == out["gravity"]
+
+
+@pytest.mark.parametrize(
+    "which,frame,hold",
+    [(2, "flying_arm_2__ee", "theta,phi"), (4, "flying_arm_5__gripper", "none")],
+    ids=["borinot-level", "hextilt-fully-actuated"],
+)
+def test_numerical_ik_reaches_the_pose_by_pinocchios_kinematics(cli, root, which, frame, hold):
+    """`uam ik --frame`: the pose of a random reachable configuration (roll and pitch level
+    where they are held) is reached, and Pinocchio's forward kinematics of the answer gives it
+    back to 1e-9; the held coordinates keep the posture's values."""
+    label, urdf, extra, _ = cases(root)[which]
+    names = coordinates_of(cli, urdf, extra)
+    ref = Reference(urdf, names, 9.81)
+    rng = np.random.default_rng(11)
+    held = [] if hold == "none" else [names.index(h) for h in hold.split(",")]
+    for _ in range(10):
+        q, _ = random_state(rng, len(names))
+        q[held] = 0.0
+        p, r = ref.frame_pose(q, frame)
+        # ZYX Euler angles of r (R = Rz(psi) Ry(theta) Rx(phi)).
+        euler = [np.arctan2(r[1, 0], r[0, 0]), -np.arcsin(r[2, 0]), np.arctan2(r[2, 1], r[2, 2])]
+        out = json.loads(
+            cli("ik", "--robot", str(urdf), *extra, "--frame", frame, "--hold", hold,
+                "--pose", csv([*p, *euler]), "--require-within-limits").stdout
+        )
+        assert out["converged"] and out["method"] == "numerical", out
+        for s in out["solutions"]:
+            got_p, got_r = ref.frame_pose(np.array(s["q"]), frame)
+            assert rel(got_p, p) <= TOL and rel(got_r, r) <= TOL, (label, s)
+            assert all(s["q"][i] == 0.0 for i in held)

@@ -27,15 +27,40 @@ pub(crate) struct FkArgs {
     robot: RobotArg,
 }
 
-/// `uam ik`: every analytic inverse-kinematics solution (phi = theta = 0).
+/// `uam ik`: every analytic inverse-kinematics solution (phi = theta = 0) on the paper's arm
+/// chain; the numerical one (damped least squares within the joint limits) of any link on any
+/// robot.
 #[derive(Debug, clap::Args)]
 pub(crate) struct IkArgs {
     /// End-effector pose xe,ye,ze,psi_e,theta_e,phi_e (m, rad; R_e = Rz Ry Rx).
     #[arg(long, value_name = "LIST", allow_hyphen_values = true, value_parser = list::<6>)]
     pose: [f64; 6],
-    /// Exit 1 (after printing the solutions) when no solution lies within the joint limits.
+    /// Exit 1 (after printing the solutions) when no solution lies within the joint limits
+    /// (the numerical solver: when it did not converge).
     #[arg(long)]
     require_within_limits: bool,
+    /// The link whose pose is asked: the numerical solver answers (required on a robot that is
+    /// not the paper's arm chain).
+    #[arg(long, value_name = "LINK")]
+    frame: Option<String>,
+    /// The numerical solver's starting posture, one value per coordinate; the nearest
+    /// solution to it comes first (default: all zero but z, the pose's height).
+    #[arg(long, value_name = "LIST", allow_hyphen_values = true, value_parser = numbers,
+          requires = "frame")]
+    posture: Option<Numbers>,
+    /// Coordinates the numerical solver keeps at the posture's values (default `theta,phi`:
+    /// the level hover of a multirotor whose rotors are parallel; `none` on a fully actuated
+    /// one).
+    #[arg(
+        long,
+        value_name = "NAMES",
+        default_value = "theta,phi",
+        requires = "frame"
+    )]
+    hold: String,
+    /// The robot data file of `--robot` (see `uam model --help`).
+    #[arg(long, value_name = "FILE", requires = "robot")]
+    data: Option<std::path::PathBuf>,
     #[command(flatten)]
     robot: RobotArg,
 }
@@ -104,8 +129,19 @@ pub(crate) fn fk(a: &FkArgs) -> anyhow::Result<Value> {
 }
 
 pub(crate) fn ik(a: &IkArgs) -> Result<Value, crate::Failure> {
-    let robot = a.robot.load()?;
-    let sol = queries::ik(&robot, &a.pose).map_err(|e| anyhow::anyhow!("--pose: {e:#}"))?;
+    if a.frame.is_some() || a.data.is_some() {
+        return numerical_ik(a);
+    }
+    let r = model_query::load(a.robot.robot.as_deref(), None)?;
+    let Some(robot) = &r.paper else {
+        return Err(anyhow::anyhow!(
+            "--frame: robot `{}` is not the paper's arm chain, so it has no closed-form IK and no \
+             default tool frame; name one of its links for the numerical solver",
+            r.model.name()
+        )
+        .into());
+    };
+    let sol = queries::ik(robot, &a.pose).map_err(|e| anyhow::anyhow!("--pose: {e:#}"))?;
     let solutions: Vec<Value> = sol
         .as_slice()
         .iter()
@@ -118,6 +154,39 @@ pub(crate) fn ik(a: &IkArgs) -> Result<Value, crate::Failure> {
         return Err(crate::Failure::Tolerance(
             "no IK solution lies within the joint limits".into(),
         ));
+    }
+    Ok(v)
+}
+
+/// `uam ik --frame LINK`: the numerical solver on any robot.
+fn numerical_ik(a: &IkArgs) -> Result<Value, crate::Failure> {
+    let r = model_query::load(a.robot.robot.as_deref(), a.data.as_deref())?;
+    let frame = a.frame.as_deref().ok_or_else(|| {
+        anyhow::anyhow!(
+            "--frame: name the link whose pose is asked (with --data, the numerical solver answers)"
+        )
+    })?;
+    let hold: Vec<String> = match a.hold.trim() {
+        "" | "none" => Vec::new(),
+        h => h.split(',').map(|n| n.trim().to_owned()).collect(),
+    };
+    let posture = a.posture.as_ref().map(|p| p.0.as_slice());
+    let ik = model_query::numerical_ik(&r, frame, &a.pose, posture, &hold)?;
+    let converged = ik.solutions.iter().any(|s| s.converged);
+    let solutions: Vec<Value> = ik
+        .solutions
+        .iter()
+        .map(|s| json!({"q": s.q, "error": s.error, "distance": s.distance, "converged": s.converged}))
+        .collect();
+    let mut v =
+        json!({"frame": frame, "held": ik.held, "converged": converged, "solutions": solutions});
+    provenance(&r, "numerical", &mut v);
+    if a.require_within_limits && !converged {
+        crate::print_json(&v);
+        return Err(crate::Failure::Tolerance(format!(
+            "the numerical IK did not converge within the joint limits (error {:.3e})",
+            ik.solutions[0].error
+        )));
     }
     Ok(v)
 }

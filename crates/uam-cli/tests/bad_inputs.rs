@@ -2460,6 +2460,32 @@ const CASES: &[Case] = &[
         "--payload-mass: a point payload is modelled only on the paper's arm chain",
     ),
     arg(
+        "ik_numerical_unknown_hold",
+        &[
+            "ik",
+            "--pose",
+            "0,0,1,0,0,0",
+            "--frame",
+            "end_effector",
+            "--hold",
+            "pitch",
+        ],
+        "--hold `pitch`: robot `uam_aerial_manipulator` has no such coordinate",
+    ),
+    arg(
+        "ik_numerical_posture_count",
+        &[
+            "ik",
+            "--pose",
+            "0,0,1,0,0,0",
+            "--frame",
+            "end_effector",
+            "--posture",
+            "0,0,1",
+        ],
+        "--posture: expected 8 values, one per coordinate",
+    ),
+    arg(
         "model_data_without_robot",
         &[
             "model",

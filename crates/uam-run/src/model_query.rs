@@ -231,3 +231,74 @@ pub fn pose(r: &QueryRobot, q: &[f64], frame: Option<&str>, q_name: &str) -> any
 fn eight(v: &[f64]) -> [f64; 8] {
     std::array::from_fn(|i| v[i])
 }
+
+/// The numerical inverse kinematics' answer ([`multibody::inverse_kinematics`]).
+pub struct NumericalIk {
+    /// The coordinates held at the posture's values, by name.
+    pub held: Vec<String>,
+    /// The distinct converged solutions, nearest the posture first; where none converged, the
+    /// best attempt alone.
+    pub solutions: Vec<multibody::IkSolution>,
+}
+
+/// The link `frame`'s world pose `pose = [x, y, z, psi, theta, phi]` (m, rad; `R = Rz Ry Rx`)
+/// by the numerical inverse kinematics from `posture` (one value per coordinate; `None`: all
+/// zero but `z` = the target's height), the coordinates named in `hold` kept at the posture's
+/// values. Every name, the posture and the pose are checked first.
+pub fn numerical_ik(
+    r: &QueryRobot,
+    frame: &str,
+    pose: &[f64; 6],
+    posture: Option<&[f64]>,
+    hold: &[String],
+) -> anyhow::Result<NumericalIk> {
+    finite_input("pose", pose)?;
+    let model = &r.model;
+    let Some(f) = model.frame_index(frame) else {
+        let names: Vec<&str> = model.frames().iter().map(|f| f.name.as_str()).collect();
+        bail!(
+            "--frame `{frame}`: robot `{}` has no such link (its links: {})",
+            model.name(),
+            names.join(", ")
+        );
+    };
+    let mut held = Vec::new();
+    for name in hold {
+        let Some(i) = model.coordinates().index(name) else {
+            bail!(
+                "--hold `{name}`: robot `{}` has no such coordinate (its coordinates: {})",
+                model.name(),
+                r.coordinates().join(", ")
+            );
+        };
+        held.push(i);
+    }
+    let posture = match posture {
+        Some(p) => {
+            r.check_len("--posture", p)?;
+            p.to_vec()
+        }
+        None => {
+            let mut p = vec![0.0; model.nv()];
+            p[2] = pose[2];
+            p
+        }
+    };
+    let target = uam_model::math::Transform {
+        r: uam_model::math::rotation_zyx(pose[3], pose[4], pose[5]),
+        p: Vector3::new(pose[0], pose[1], pose[2]),
+    };
+    let options = multibody::IkOptions {
+        held,
+        ..multibody::IkOptions::default()
+    };
+    let solutions =
+        multibody::inverse_kinematics(model, &mut model.data(), f, &target, &posture, &options);
+    for s in &solutions {
+        finite_result("q", &s.q)?;
+    }
+    Ok(NumericalIk {
+        held: hold.to_vec(),
+        solutions,
+    })
+}

@@ -16,7 +16,9 @@
 //! - [`center_of_mass`](mod@center_of_mass) and [`energy`](mod@energy): the centre of mass,
 //!   the kinetic and potential energies;
 //! - [`generalized_forces`](mod@generalized_forces): a wrench at a frame as generalized forces
-//!   (`J^T w`).
+//!   (`J^T w`);
+//! - [`inverse_kinematics`](mod@inverse_kinematics): a frame's pose by damped least squares
+//!   (Levenberg-Marquardt) within the joint limits, from several starts.
 //!
 //! Coordinates ([`Coordinates`]): `q = [x, y, z, psi, theta, phi, joints...]`, the root link's
 //! position and ZYX Euler angles (`R = Rz(psi) Ry(theta) Rx(phi)`), then the moving joints;
@@ -39,6 +41,7 @@ pub mod error;
 pub mod forward_dynamics;
 pub mod forward_kinematics;
 pub mod generalized_forces;
+pub mod inverse_kinematics;
 pub mod jacobian;
 pub mod model;
 pub mod rnea;
@@ -56,6 +59,7 @@ pub use forward_kinematics::{
     forward_kinematics, forward_velocities, frame_placement, frame_velocity,
 };
 pub use generalized_forces::add_frame_wrench;
+pub use inverse_kinematics::{IkOptions, IkSolution, inverse_kinematics};
 pub use jacobian::{frame_bias_acceleration, frame_jacobian, frame_jacobian_time_variation};
 pub use model::{BASE_BODY, Body, Frame, JointMotion, Model, ModelOptions};
 pub use rnea::{gravity_forces, nonlinear_effects, rnea};
