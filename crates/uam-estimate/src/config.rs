@@ -105,10 +105,72 @@ impl Default for JointFilterConfig {
     }
 }
 
+/// Which estimator a run flies (`[estimator] type`): uam's own error-state EKF, or PX4's
+/// EKF2 (compiled in with the cargo feature `px4-ekf2`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum EstimatorKind {
+    /// The error-state EKF of this crate ([`crate::OnboardEstimator`]).
+    #[default]
+    Eskf,
+    /// PX4's EKF2 through the `ekf2` crate (`crate::px4::Px4Ekf2`).
+    Px4Ekf2,
+}
+
+impl EstimatorKind {
+    /// The name a scene gives it (`eskf`, `px4-ekf2`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Eskf => "eskf",
+            Self::Px4Ekf2 => "px4-ekf2",
+        }
+    }
+
+    /// The cargo feature of `uam-estimate` it needs, if any.
+    pub fn feature(self) -> Option<&'static str> {
+        match self {
+            Self::Eskf => None,
+            Self::Px4Ekf2 => Some("px4-ekf2"),
+        }
+    }
+
+    /// Whether this build has it.
+    pub fn compiled_in(self) -> bool {
+        match self {
+            Self::Eskf => true,
+            Self::Px4Ekf2 => cfg!(feature = "px4-ekf2"),
+        }
+    }
+
+    fn is_eskf(&self) -> bool {
+        *self == Self::Eskf
+    }
+
+    /// The check of `estimator.type`: refused where the build lacks it (`compiled_in`, this
+    /// build's [`EstimatorKind::compiled_in`] in [`EstimatorConfig::validate`]), naming the
+    /// cargo feature to enable.
+    pub fn check(self, compiled_in: bool) -> Result<(), EstimateError> {
+        match self.feature() {
+            Some(feature) if !compiled_in => Err(invalid(
+                "type",
+                format!(
+                    "\"{}\" is not compiled into this build: build with the cargo feature `{feature}` (uam-estimate/{feature}; on in uam-cli's and the Python package's default features)",
+                    self.name()
+                ),
+            )),
+            _ => Ok(()),
+        }
+    }
+}
+
 /// The onboard estimator's configuration (the `[estimator]` table).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EstimatorConfig {
+    /// Which estimator (`type`, default `eskf`). With `px4-ekf2` only `joints` of the keys
+    /// below is read (EKF2 runs on PX4's default parameters, `crate::px4`).
+    #[serde(rename = "type", skip_serializing_if = "EstimatorKind::is_eskf")]
+    pub kind: EstimatorKind,
     /// The IMU's noise model.
     pub imu: ImuNoise,
     /// The initial state's uncertainty.
@@ -130,6 +192,7 @@ pub struct EstimatorConfig {
 impl Default for EstimatorConfig {
     fn default() -> Self {
         Self {
+            kind: EstimatorKind::Eskf,
             imu: ImuNoise::default(),
             initial_std: InitialStd::default(),
             horizon: 0.25,
@@ -150,6 +213,7 @@ impl EstimatorConfig {
     /// from it overflows.
     pub fn validate(&self) -> Result<(), EstimateError> {
         use uam_model::onboard::bounds::*;
+        self.kind.check(self.kind.compiled_in())?;
         let non_negative = [
             (
                 "imu.gyro_noise_density",
@@ -318,5 +382,33 @@ mod tests {
         c.initial_std.attitude = 0.0;
         let e = c.validate().unwrap_err().to_string();
         assert!(e.starts_with("estimator.initial_std.attitude:"), "{e}");
+    }
+
+    #[test]
+    fn the_type_reads_from_toml_and_defaults_to_the_eskf() {
+        let c: EstimatorConfig = toml::from_str("").expect("empty table");
+        assert_eq!(c.kind, EstimatorKind::Eskf);
+        let c: EstimatorConfig = toml::from_str("type = \"px4-ekf2\"\n").expect("px4-ekf2");
+        assert_eq!(c.kind, EstimatorKind::Px4Ekf2);
+        let e = toml::from_str::<EstimatorConfig>("type = \"ekf3\"\n").unwrap_err();
+        assert!(e.to_string().contains("ekf3"), "{e}");
+    }
+
+    #[test]
+    fn a_type_not_compiled_in_is_refused_naming_the_feature() {
+        // What a build without the feature says (checked in every build: `check` takes the
+        // build's answer as an argument).
+        let e = EstimatorKind::Px4Ekf2.check(false).unwrap_err().to_string();
+        assert!(e.starts_with("estimator.type:"), "{e}");
+        assert!(e.contains("\"px4-ekf2\" is not compiled into this build"), "{e}");
+        assert!(e.contains("cargo feature `px4-ekf2`"), "{e}");
+        assert_eq!(EstimatorKind::Px4Ekf2.check(true), Ok(()));
+        assert_eq!(EstimatorKind::Eskf.check(false), Ok(()));
+        // And this build's answer is the feature's.
+        let c = EstimatorConfig {
+            kind: EstimatorKind::Px4Ekf2,
+            ..EstimatorConfig::default()
+        };
+        assert_eq!(c.validate().is_ok(), cfg!(feature = "px4-ekf2"));
     }
 }

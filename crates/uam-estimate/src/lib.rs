@@ -31,11 +31,15 @@ pub mod aiding_update;
 pub mod config;
 pub mod delayed;
 pub mod error;
+pub mod estimator;
 pub mod eskf;
 pub mod joints;
 pub mod onboard;
 pub mod pose_update;
+#[cfg(feature = "px4-ekf2")]
+pub mod px4;
 
-pub use config::{EstimatorConfig, ImuNoise, InitialStd, JointFilterConfig};
+pub use config::{EstimatorConfig, EstimatorKind, ImuNoise, InitialStd, JointFilterConfig};
 pub use error::EstimateError;
+pub use estimator::new_estimator;
 pub use onboard::{InitialState, OnboardEstimator};

@@ -47,7 +47,7 @@ pub struct InitialState {
 }
 
 impl InitialState {
-    fn validate(&self) -> Result<(), EstimateError> {
+    pub(crate) fn validate(&self) -> Result<(), EstimateError> {
         let bad = |field: &str| EstimateError::InvalidInitialState {
             field: format!("initial.{field}"),
             problem: "must be finite".to_string(),

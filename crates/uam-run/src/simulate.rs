@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use anyhow::{Context, anyhow};
 use uam_control::{ControllerConfig, ControllerKind, DobController};
-use uam_estimate::{InitialState, OnboardEstimator};
+use uam_estimate::{InitialState, new_estimator};
 use uam_model::math::rotation_zyx;
 use uam_model::onboard::OnboardSensors;
 use uam_model::record::SceneLayout;
@@ -482,12 +482,15 @@ pub fn estimator_start(q0: &Vector8) -> InitialState {
 fn onboard_sensing(s: &Scene, q0: &Vector8, gravity: f64) -> anyhow::Result<Sensing> {
     let sensors = OnboardSensors::new(&s.sensors_config(), gravity, s.control_dt(), s.seed)
         .map_err(|e| anyhow!("{}", FieldError::from(e)))?;
-    let estimator = OnboardEstimator::new(&s.estimator_config(), &estimator_start(q0), gravity)
-        .map_err(|e| anyhow!("{}", FieldError::from(e)))?;
-    Ok(Sensing::Onboard(Box::new(Onboard::new(
-        sensors,
-        Box::new(estimator),
-    ))))
+    let estimator = new_estimator(
+        &s.estimator_config(),
+        &estimator_start(q0),
+        &s.sensors_config(),
+        s.control_dt(),
+        gravity,
+    )
+    .map_err(|e| anyhow!("{}", FieldError::from(e)))?;
+    Ok(Sensing::Onboard(Box::new(Onboard::new(sensors, estimator))))
 }
 
 /// Runs a prepared scene with its controller. Errors are bad input (exit 2); a divergence is

@@ -1,0 +1,709 @@
+//! PX4's EKF2 behind [`StateEstimator`]: the same readings as the ESKF, fed to PX4's filter
+//! (the `ekf2` crate, a safe wrapper over PX4's C++) through the frame adapter
+//! ([`super::frames`]).
+//!
+//! **Clock.** EKF2 runs on the simulated clock: every sample is stamped with the time it was
+//! **taken** (`time`, s) as an integer count of microseconds, `round(time * 1e6)` plus
+//! [`TIME_OFFSET_US`] (PX4 reads a zero time stamp as "never"). The IMU's readings are held
+//! over the period before them: the sample of period `k` is the delta angle `gyro dt` and the
+//! delta velocity `accel dt` with `dt = t_k - t_(k-1)` (the configured control period for the
+//! first), stamped `t_k`. EKF2 down-samples them to its own prediction rate
+//! (`EKF2_PREDICT_US`, 10 ms: 100 Hz) and reports its state at the latest IMU sample through
+//! its output predictor.
+//!
+//! **Delays.** EKF2 fuses every aiding sample on a delayed time horizon, from ring buffers,
+//! at its (time-stamp) time; the horizon trails the latest IMU sample by `EKF2_DELAY_MAX`.
+//! Because the samples carry their taken time, each sensor's own delay parameter
+//! (`EKF2_EV_DELAY`, `EKF2_GPS_DELAY`, `EKF2_MAG_DELAY`, `EKF2_BARO_DELAY`) is set to 0, and
+//! the horizon (`EkfConfig::delay_max_ms`, fixed when the filter is made) to the slowest
+//! configured sensor's latency plus two prediction periods ([`Px4Sensors::delay_max_ms`]).
+//!
+//! **Inputs.** Mocap as external vision: position and attitude in NED with their configured
+//! variances (no velocity: `EKF2_EV_CTRL` = horizontal and vertical position and yaw;
+//! `EKF2_HGT_REF` = vision). GNSS through `set_gps_data`: the position as latitude, longitude
+//! and altitude about [`super::geodetic::PX4_SITL_HOME`] (the filter's global origin, set
+//! before the first fix), `hacc`/`vacc` the configured stds, the velocity where the receiver
+//! has one (else `EKF2_GPS_CTRL` without velocity), 16 satellites, PDOP 1, a 3-D fix. The
+//! magnetometer's field (uT to gauss, FLU to FRD), with `EKF2_DECL_TYPE` = 0 and
+//! `EKF2_MAG_DECL` the declination of the scene's reference field (uam's world names no
+//! place, so the world magnetic model's declination would not be this field's). The
+//! barometer's height as the origin's altitude plus the height. Every other parameter is
+//! PX4's default (noise floors such as `EKF2_EVP_NOISE` 0.1 m included: EKF2 takes the larger
+//! of its parameter and a sample's variance).
+//!
+//! **Outputs.** The [`Estimate`]: EKF2's output-predictor state converted back, with its
+//! variances: position and velocity per axis (`pos_variance`, `vel_variance`, NED, so the
+//! position/velocity covariance is diagonal here), attitude per body axis (`rot_var_body`),
+//! bias variances. `valid` = EKF2's attitude and local position validity
+//! (`attitude_valid() && local_position_valid()`, tilt aligned and neither horizontal nor
+//! vertical position dead-reckoning too long). Until it is first valid the controller's
+//! measurement holds the initial state (as a flight stack would not fly an unaligned
+//! filter); from then on it is EKF2's. No innovations are reported (EKF2's test ratios are
+//! not NIS). Joint angles: the encoder filter ([`crate::joints`]) unchanged.
+//!
+//! **Health.** After every update the covariance's diagonal is checked; once an entry is not
+//! finite or not > 0 the estimator has failed for good ([`StateEstimator::failure`]).
+
+use ekf2::types::{BaroSample, ExtVisionSample, GnssSample, ImuSample, MagSample};
+use ekf2::{Ekf, EkfConfig, ExternalVisionControl, GnssControl, HeightReference};
+use ekf2::{MagDeclinationControl, PositionFrame, VelocityFrame};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use uam_model::interface::Measurement;
+use uam_model::onboard::SensorsConfig;
+use uam_model::math::euler_zyx;
+use uam_model::readings::{
+    BarometerSample, EncoderSample, Estimate, ImuSample as UamImu, Innovation,
+    MagnetometerSample, PoseSample, PoseSourceKind, Readings, StateEstimator,
+};
+
+use super::frames::{
+    enu_to_ned, flu_to_frd, frd_to_flu, from_f32, ned_to_enu, ned_variance_to_enu,
+    quaternion_from_ned, quaternion_to_ned, to_f32,
+};
+use super::geodetic::{GeodeticOrigin, PX4_SITL_HOME};
+use crate::config::EstimatorConfig;
+use crate::error::EstimateError;
+use crate::joints::JointFilter;
+use crate::onboard::InitialState;
+
+/// Added to every time stamp (us): PX4 takes a zero time stamp for "no sample yet", and the
+/// pre-roll runs before the run's `t = 0`.
+pub const TIME_OFFSET_US: u64 = 60_000_000;
+
+/// The longest pre-roll (s).
+pub const MAX_PRE_ROLL: f64 = 50.0;
+
+/// EKF2's prediction period (us, `EKF2_PREDICT_US`'s default).
+pub const PREDICT_US: i32 = 10_000;
+
+/// What EKF2 must know of the sensors before its first sample (its buffers are sized when it
+/// is made).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Px4Sensors {
+    /// The control period (s): the IMU's first integration interval.
+    pub period: f64,
+    /// The largest latency of the configured aiding sensors (s).
+    pub max_latency: f64,
+    /// The pose source, if any.
+    pub pose: Option<PoseSourceKind>,
+    /// Whether the GNSS receiver measures velocity.
+    pub gnss_velocity: bool,
+    /// The magnetometer's reference field (uT, world: x east, y north, z up), if one is
+    /// configured.
+    pub magnetometer_field: Option<Vector3<f64>>,
+    /// The pose source's stds as configured: position (m) and attitude (rad, mocap) per
+    /// axis, velocity (m/s, GNSS with velocity), what the pre-roll's samples declare.
+    pub position_std: Vector3<f64>,
+    /// See [`Px4Sensors::position_std`].
+    pub attitude_std: Vector3<f64>,
+    /// See [`Px4Sensors::position_std`].
+    pub velocity_std: Vector3<f64>,
+    /// Whether a barometer is configured.
+    pub barometer: bool,
+    /// Whether the vehicle is airborne from the start (EKF2's in-air flag after the
+    /// pre-roll).
+    pub in_air: bool,
+    /// The pre-roll's longest duration (s; 0: none): before the run's start EKF2 is fed the
+    /// vehicle at rest on the ground at its initial state (exact IMU, pose, magnetometer and
+    /// barometer samples declaring the configured stds) until it is valid and one second
+    /// more, as a vehicle aligns on its pad before take-off.
+    pub pre_roll: f64,
+    /// Gravity (m/s^2, along -z): what the pre-roll's accelerometer reads at rest.
+    pub gravity: f64,
+}
+
+impl Px4Sensors {
+    /// The longest pre-roll a run allows (s): GNSS needs PX4's 10 s of passed checks
+    /// (`EKF2_REQ_GPS_H`) before it is fused.
+    pub const RUN_PRE_ROLL: f64 = 30.0;
+
+    /// What EKF2 is told of a run's onboard sensors (`sensors`, read every `period` s, under
+    /// `gravity`): the pose source and its stds, the slowest latency among the pose source,
+    /// the magnetometer and the barometer, the magnetometer's reference field, airborne from
+    /// the start (uam's runs start in the air), a pre-roll of at most [`Self::RUN_PRE_ROLL`].
+    pub fn of_sensors(sensors: &SensorsConfig, period: f64, gravity: f64) -> Self {
+        let mut max_latency: f64 = 0.0;
+        let mut pose = None;
+        let (mut position_std, mut attitude_std, mut velocity_std) =
+            (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
+        let mut gnss_velocity = false;
+        if let Some(m) = &sensors.mocap {
+            pose = Some(PoseSourceKind::Mocap);
+            max_latency = max_latency.max(m.latency);
+            position_std = Vector3::repeat(m.position_std);
+            attitude_std = Vector3::repeat(m.attitude_std);
+        }
+        if let Some(g) = &sensors.gnss {
+            pose = Some(PoseSourceKind::Gnss);
+            max_latency = max_latency.max(g.latency);
+            position_std = Vector3::new(g.horizontal_std, g.horizontal_std, g.vertical_std);
+            if let Some(v) = g.velocity_std {
+                gnss_velocity = true;
+                velocity_std = Vector3::repeat(v);
+            }
+        }
+        if let Some(m) = &sensors.magnetometer {
+            max_latency = max_latency.max(m.latency);
+        }
+        if let Some(b) = &sensors.barometer {
+            max_latency = max_latency.max(b.latency);
+        }
+        Self {
+            period,
+            max_latency,
+            pose,
+            gnss_velocity,
+            magnetometer_field: sensors.magnetometer.as_ref().map(|m| Vector3::from(m.field)),
+            position_std,
+            attitude_std,
+            velocity_std,
+            barometer: sensors.barometer.is_some(),
+            in_air: true,
+            pre_roll: Self::RUN_PRE_ROLL,
+            gravity,
+        }
+    }
+
+    /// The delay horizon (ms): the slowest sensor's latency plus two prediction periods (one
+    /// for EKF2's half-period stamp shift and the down-sampling, one of margin).
+    pub fn delay_max_ms(&self) -> f32 {
+        (self.max_latency * 1e3 + 2.0 * f64::from(PREDICT_US) * 1e-3) as f32
+    }
+
+    fn validate(&self) -> Result<(), EstimateError> {
+        let bad = |field: &str, problem: String| EstimateError::InvalidConfig {
+            field: format!("px4.{field}"),
+            problem,
+        };
+        if !(self.period.is_finite() && self.period > 0.0) {
+            return Err(bad("period", format!("{} s must be > 0", self.period)));
+        }
+        if !(self.max_latency.is_finite() && (0.0..=10.0).contains(&self.max_latency)) {
+            return Err(bad(
+                "max_latency",
+                format!("{} s must be in [0, 10]", self.max_latency),
+            ));
+        }
+        if !(self.pre_roll.is_finite() && (0.0..=MAX_PRE_ROLL).contains(&self.pre_roll)) {
+            return Err(bad(
+                "pre_roll",
+                format!("{} s must be in [0, {MAX_PRE_ROLL}]", self.pre_roll),
+            ));
+        }
+        if !(self.gravity.is_finite() && self.gravity > 0.0) {
+            return Err(bad("gravity", format!("{} m/s^2 must be > 0", self.gravity)));
+        }
+        if let Some(f) = self.magnetometer_field
+            && !(f.iter().all(|x| x.is_finite()) && f.xy().norm() > 0.0)
+        {
+            return Err(bad(
+                "magnetometer_field",
+                "must be finite with a horizontal part".into(),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The filter handle, movable between threads.
+struct Filter(Ekf<'static>);
+
+// SAFETY: `Ekf` is `!Send` only because it holds a raw pointer to its C++ object. That
+// object is owned by this handle alone (no other pointer to it exists), lives on the heap
+// from Rust's global allocator (thread-safe), and PX4's EKF keeps no thread-local or global
+// mutable state (the `ekf2` crate's `parallel` test runs instances on eight threads at
+// once). Moving the sole owner to another thread is therefore sound; `Sync` is not claimed.
+#[allow(unsafe_code)]
+unsafe impl Send for Filter {}
+
+/// PX4's EKF2 as a [`StateEstimator`] (see the module doc).
+pub struct Px4Ekf2 {
+    ekf: Filter,
+    origin: GeodeticOrigin,
+    joints: JointFilter,
+    initial: InitialState,
+    period: f64,
+    last_imu: Option<f64>,
+    last_stamp: u64,
+    /// EKF2's in-air flag (on the ground it is also told the vehicle is at rest).
+    in_air: bool,
+    /// Whether the pose source is GNSS (the position then comes from EKF2's global
+    /// position about the origin, wherever EKF2 puts its local origin).
+    gnss: bool,
+    /// How long the pre-roll took (s).
+    pre_rolled: f64,
+    ever_valid: bool,
+    valid: bool,
+    time: f64,
+    failure: Option<String>,
+    innovations: Vec<Innovation>,
+    updates: usize,
+}
+
+impl std::fmt::Debug for Px4Ekf2 {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Px4Ekf2")
+            .field("time", &self.time)
+            .field("valid", &self.valid)
+            .field("updates", &self.updates)
+            .finish_non_exhaustive()
+    }
+}
+
+/// A time (s) as EKF2's time stamp (us).
+pub fn stamp(time: f64) -> u64 {
+    (TIME_OFFSET_US as f64 + (time * 1e6).round()).max(0.0) as u64
+}
+
+impl Px4Ekf2 {
+    /// EKF2 with PX4's default parameters but for those the sensors fix (see the module doc),
+    /// its joint filter from `config.joints`, starting from `initial` (held as the
+    /// measurement until EKF2 is valid). Every input is checked first.
+    pub fn new(
+        config: &EstimatorConfig,
+        initial: &InitialState,
+        sensors: &Px4Sensors,
+    ) -> Result<Self, EstimateError> {
+        config.validate()?;
+        sensors.validate()?;
+        initial.validate()?;
+        let mut ekf = Ekf::with_config(EkfConfig {
+            predict_interval_us: PREDICT_US,
+            delay_max_ms: sensors.delay_max_ms(),
+        })
+        .map_err(|e| EstimateError::InvalidConfig {
+            field: "estimator.type".into(),
+            problem: format!("PX4's EKF2 could not be made: {e:?}"),
+        })?;
+        let origin = PX4_SITL_HOME;
+        {
+            let mut p = ekf.params_mut();
+            p.set_delay_max_ms(sensors.delay_max_ms());
+            p.set_ev_delay_ms(0.0);
+            p.set_gps_delay_ms(0.0);
+            p.set_mag_delay_ms(0.0);
+            p.set_baro_delay_ms(0.0);
+            match sensors.pose {
+                Some(PoseSourceKind::Mocap) => {
+                    p.set_ev_ctrl(
+                        ExternalVisionControl::HPOS
+                            | ExternalVisionControl::VPOS
+                            | ExternalVisionControl::YAW,
+                    );
+                    p.set_hgt_ref(HeightReference::ExternalVision);
+                }
+                Some(PoseSourceKind::Gnss) => {
+                    let mut c = GnssControl::HPOS | GnssControl::VPOS;
+                    if sensors.gnss_velocity {
+                        c |= GnssControl::VEL;
+                    }
+                    p.set_gps_control(c);
+                    p.set_hgt_ref(if sensors.barometer {
+                        HeightReference::Baro
+                    } else {
+                        HeightReference::Gnss
+                    });
+                }
+                _ => {}
+            }
+            if let Some(field) = sensors.magnetometer_field {
+                // Declination: the horizontal field's angle east of north.
+                p.set_mag_declination_deg(field.x.atan2(field.y).to_degrees() as f32);
+                p.set_mag_decl_type(MagDeclinationControl::empty());
+            }
+        }
+        ekf.update_parameters();
+        let mut this = Self {
+            ekf: Filter(ekf),
+            origin,
+            joints: JointFilter::new(&config.joints, &initial.joint_positions),
+            initial: *initial,
+            period: sensors.period,
+            last_imu: None,
+            last_stamp: 0,
+            in_air: false,
+            gnss: sensors.pose == Some(PoseSourceKind::Gnss),
+            pre_rolled: 0.0,
+            ever_valid: false,
+            valid: false,
+            time: initial.time,
+            failure: None,
+            innovations: Vec::new(),
+            updates: 0,
+        };
+        this.pre_roll(sensors);
+        this.in_air = sensors.in_air;
+        this.ever_valid = false;
+        this.last_imu = None;
+        Ok(this)
+    }
+
+    /// The pre-roll (see [`Px4Sensors::pre_roll`]): at most `sensors.pre_roll` s of the
+    /// vehicle at rest at its initial state, ending one second after EKF2 is first valid,
+    /// at `-period` s before the run's start.
+    fn pre_roll(&mut self, sensors: &Px4Sensors) {
+        let dt = sensors.period;
+        let steps = (sensors.pre_roll / dt).round() as i64;
+        if steps == 0 {
+            return;
+        }
+        let i = self.initial;
+        let g = Vector3::new(0.0, 0.0, sensors.gravity);
+        let gnss = sensors.pose == Some(PoseSourceKind::Gnss);
+        let pose_every = ((if gnss { 0.1 } else { 0.02 }) / dt).round().max(1.0) as i64;
+        let aiding_every = (0.02 / dt).round().max(1.0) as i64;
+        let mut valid_at = None;
+        for k in -steps..0 {
+            let time = k as f64 * dt;
+            let imu = UamImu {
+                time,
+                gyro: Vector3::zeros(),
+                accel: i.attitude.inverse() * g,
+            };
+            let pose = (k % pose_every == 0).then(|| PoseSample {
+                source: sensors.pose.unwrap_or(PoseSourceKind::Mocap),
+                time,
+                arrival: time,
+                position: i.position,
+                position_std: sensors.position_std,
+                attitude: (!gnss).then_some(i.attitude),
+                attitude_std: sensors.attitude_std,
+                velocity: (gnss && sensors.gnss_velocity).then(Vector3::zeros),
+                velocity_std: sensors.velocity_std,
+            });
+            let magnetometer = sensors
+                .magnetometer_field
+                .filter(|_| k % aiding_every == 0)
+                .map(|m| MagnetometerSample {
+                    time,
+                    arrival: time,
+                    field: i.attitude.inverse() * m,
+                    reference: m,
+                    noise_std: 0.0,
+                });
+            let barometer = (sensors.barometer && k % aiding_every == 0).then(|| BarometerSample {
+                time,
+                arrival: time,
+                height: i.position.z,
+                noise_std: 0.0,
+                bias_walk: 0.0,
+            });
+            let readings = Readings {
+                time,
+                imu,
+                pose: pose.filter(|_| sensors.pose.is_some()),
+                encoders: None,
+                magnetometer,
+                barometer,
+            };
+            self.update(&readings);
+            if self.valid && valid_at.is_none() {
+                valid_at = Some(time);
+            }
+            if valid_at.is_some_and(|t| time - t >= 1.0) {
+                break;
+            }
+            self.pre_rolled = time + steps as f64 * dt + dt;
+        }
+    }
+
+    /// How long the pre-roll ran (s).
+    pub fn pre_roll_time(&self) -> f64 {
+        self.pre_rolled
+    }
+
+    /// One period's readings to EKF2: the one place that reads [`Readings`]' fields.
+    fn feed(&mut self, readings: &Readings) {
+        self.push_imu(&readings.imu);
+        if let Some(p) = &readings.pose {
+            self.push_pose(p);
+        }
+        if let Some(m) = &readings.magnetometer {
+            self.push_magnetometer(m);
+        }
+        if let Some(b) = &readings.barometer {
+            self.push_barometer(b);
+        }
+        if let Some(e) = &readings.encoders {
+            self.push_encoders(e);
+        }
+    }
+
+    /// The IMU sample, as delta angle and delta velocity over the interval since the last
+    /// (FRD). A sample not later than the last is dropped (EKF2's clock must advance).
+    pub fn push_imu(&mut self, imu: &UamImu) {
+        let t = stamp(imu.time);
+        if t <= self.last_stamp {
+            return;
+        }
+        let dt = match self.last_imu {
+            Some(prev) => imu.time - prev,
+            None => self.period,
+        };
+        self.last_imu = Some(imu.time);
+        self.last_stamp = t;
+        let dang = flu_to_frd(&(imu.gyro * dt));
+        let dvel = flu_to_frd(&(imu.accel * dt));
+        let s = ImuSample::new(t, to_f32(&dang), to_f32(&dvel), dt as f32, dt as f32);
+        self.ekf.0.set_imu_data(&s);
+    }
+
+    /// A pose sample: mocap as external vision, GNSS as a fix about the origin.
+    pub fn push_pose(&mut self, pose: &PoseSample) {
+        let t = stamp(pose.time);
+        let ned = enu_to_ned(&pose.position);
+        match (pose.source, pose.attitude) {
+            (PoseSourceKind::Mocap, attitude) => {
+                let quat = attitude.map_or([f32::NAN; 4], |q| {
+                    let [w, x, y, z] = quaternion_to_ned(&q);
+                    [w as f32, x as f32, y as f32, z as f32]
+                });
+                let sq = |v: Vector3<f64>| to_f32(&v.component_mul(&v));
+                let s = ExtVisionSample::new(
+                    t,
+                    to_f32(&ned),
+                    quat,
+                    [f32::NAN; 3],
+                    sq(ned_variance_to_enu(&pose.position_std)),
+                    sq(pose.attitude_std),
+                    [f32::NAN; 3],
+                )
+                .with_frames(PositionFrame::LocalFrameNed, VelocityFrame::LocalFrameNed)
+                .with_quality(100);
+                self.ekf.0.set_ev_data(&s);
+            }
+            (PoseSourceKind::Gnss, _) => {
+                let (lat, lon) = self.origin.reproject(ned.x, ned.y);
+                let alt = (self.origin.altitude + pose.position.z) as f32;
+                let vel = pose
+                    .velocity
+                    .map_or([0.0; 3], |v| to_f32(&enu_to_ned(&v)));
+                let hacc = pose.position_std.x.max(pose.position_std.y) as f32;
+                let s = GnssSample::new(
+                    t,
+                    lat,
+                    lon,
+                    alt,
+                    vel,
+                    hacc,
+                    pose.position_std.z as f32,
+                    pose.velocity_std.max() as f32,
+                    1.0,
+                    3,
+                    16,
+                );
+                self.ekf.0.set_gps_data(&s);
+            }
+        }
+    }
+
+    /// A magnetometer sample (uT, FLU) as EKF2's (gauss, FRD).
+    pub fn push_magnetometer(&mut self, m: &MagnetometerSample) {
+        let gauss = flu_to_frd(&(m.field * 0.01));
+        self.ekf
+            .0
+            .set_mag_data(&MagSample::new(stamp(m.time), to_f32(&gauss)));
+    }
+
+    /// A barometer sample: the origin's altitude plus the measured height (m).
+    pub fn push_barometer(&mut self, b: &BarometerSample) {
+        let hgt = (self.origin.altitude + b.height) as f32;
+        self.ekf
+            .0
+            .set_baro_data(&BaroSample::new(stamp(b.time), hgt));
+    }
+
+    /// An encoder sample, to the encoder filter.
+    pub fn push_encoders(&mut self, e: &EncoderSample) {
+        self.joints.update(e);
+    }
+
+    /// Tells EKF2 whether the vehicle is airborne (on the ground it is at rest, which PX4
+    /// uses to level the filter faster: its fake position fusion tightens to 1 cm).
+    pub fn set_in_air(&mut self, in_air: bool) {
+        self.in_air = in_air;
+    }
+
+    /// How many of EKF2's `update()` calls ran a prediction.
+    pub fn predictions(&self) -> usize {
+        self.updates
+    }
+
+    /// EKF2's raw validity flags: attitude (tilt aligned), local position.
+    pub fn flags(&self) -> (bool, bool) {
+        (
+            self.ekf.0.attitude_valid(),
+            self.ekf.0.local_position_valid(),
+        )
+    }
+
+    /// EKF2's control status flags (which aiding it fuses, its alignment), for diagnostics.
+    pub fn control_status(&self) -> ekf2::ControlStatus {
+        self.ekf.0.control_status()
+    }
+
+    fn health(&self) -> Option<String> {
+        let mut diag = [0.0f32; 64];
+        let n = self.ekf.0.covariance_diagonal(&mut diag).min(diag.len());
+        // Every variance finite and >= 0 (states a sensor has not started, such as the
+        // magnetic field's, sit at 0); the first nine (attitude, velocity, position) > 0.
+        diag[..n]
+            .iter()
+            .enumerate()
+            .position(|(i, v)| !(v.is_finite() && (*v > 0.0 || (i >= 9 && *v == 0.0))))
+            .map(|i| {
+                format!(
+                    "its covariance is not finite and positive at t = {} s (the variance P[{i}][{i}] = {:e})",
+                    self.time, diag[i]
+                )
+            })
+    }
+
+    fn attitude(&self) -> UnitQuaternion<f64> {
+        let q = self.ekf.0.quaternion();
+        quaternion_from_ned(q.map(f64::from))
+    }
+}
+
+fn sqrt_all(v: Vector3<f64>) -> Vector3<f64> {
+    v.map(|x| x.max(0.0).sqrt())
+}
+
+impl StateEstimator for Px4Ekf2 {
+    fn name(&self) -> &str {
+        "px4-ekf2"
+    }
+
+    fn update(&mut self, readings: &Readings) -> Measurement {
+        self.time = readings.time;
+        self.feed(readings);
+        if self.ekf.0.update() {
+            self.updates += 1;
+        }
+        // After every update: EKF2's initialisation (at its first IMU sample) resets them.
+        self.ekf.0.set_in_air_status(self.in_air);
+        self.ekf.0.set_vehicle_at_rest(!self.in_air);
+
+        if self.failure.is_none() && self.updates > 0 {
+            self.failure = self.health();
+        }
+        let (att, pos) = self.flags();
+        self.valid = self.failure.is_none() && att && pos;
+        self.ever_valid |= self.valid;
+        let (joint_positions, joint_velocities) = self.joints.output(readings.time);
+        let (position, attitude, velocity, gyro_bias, accel_bias) = if self.ever_valid {
+            let e = self.estimate();
+            (
+                e.position,
+                e.attitude,
+                e.velocity,
+                e.gyro_bias,
+                e.accel_bias,
+            )
+        } else {
+            let i = &self.initial;
+            (
+                i.position,
+                i.attitude,
+                i.velocity,
+                Vector3::zeros(),
+                Vector3::zeros(),
+            )
+        };
+        let [psi, theta, phi] = euler_zyx(&attitude.to_rotation_matrix().into_inner());
+        Measurement {
+            time: readings.time,
+            position,
+            euler: Vector3::new(psi, theta, phi),
+            velocity,
+            gyro: readings.imu.gyro - gyro_bias,
+            specific_force: readings.imu.accel - accel_bias,
+            joint_positions,
+            joint_velocities,
+            wrist_force: Vector3::zeros(),
+            wrist_torque: Vector3::zeros(),
+        }
+    }
+
+    fn estimate(&self) -> Estimate {
+        let e = &self.ekf.0;
+        let position = if self.gnss {
+            // EKF2's global position about uam's origin (its local origin is its first fix).
+            let (lat, lon, alt) = e.lat_lon_alt();
+            let (n, east) = self.origin.project(lat, lon);
+            Vector3::new(east, n, f64::from(alt) - self.origin.altitude)
+        } else {
+            ned_to_enu(&from_f32(e.position_ned()))
+        };
+        let velocity = ned_to_enu(&from_f32(e.velocity_ned()));
+        let pos_var = ned_variance_to_enu(&from_f32(e.pos_variance()));
+        let vel_var = ned_variance_to_enu(&from_f32(e.vel_variance()));
+        let att_var = from_f32(e.rot_var_body());
+        // Biases: EKF2's in FRD; uam's in FLU (the variances per body axis are the same).
+        let gyro_bias = frd_to_flu(&from_f32(e.gyro_bias()));
+        let accel_bias = frd_to_flu(&from_f32(e.accel_bias()));
+        let mut pv = [[0.0; 6]; 6];
+        for k in 0..3 {
+            pv[k][k] = pos_var[k];
+            pv[k + 3][k + 3] = vel_var[k];
+        }
+        let (joint_positions, joint_velocities) = self.joints.output(self.time);
+        Estimate {
+            time: self.time,
+            valid: self.valid,
+            position,
+            velocity,
+            attitude: self.attitude(),
+            gyro_bias,
+            accel_bias,
+            position_std: sqrt_all(pos_var),
+            velocity_std: sqrt_all(vel_var),
+            attitude_std: sqrt_all(att_var),
+            gyro_bias_std: sqrt_all(from_f32(e.gyro_bias_variance())),
+            accel_bias_std: sqrt_all(from_f32(e.accel_bias_variance())),
+            joint_positions,
+            joint_velocities,
+            pv_covariance: pv,
+            attitude_covariance: Matrix3::from_diagonal(&att_var),
+        }
+    }
+
+    fn innovations(&self) -> &[Innovation] {
+        &self.innovations
+    }
+
+    fn failure(&self) -> Option<&str> {
+        self.failure.as_deref()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stamps_are_integer_microseconds_after_the_offset() {
+        assert_eq!(stamp(0.0), TIME_OFFSET_US);
+        assert_eq!(stamp(0.001), TIME_OFFSET_US + 1000);
+        assert_eq!(stamp(12.345_678_4), TIME_OFFSET_US + 12_345_678);
+    }
+
+    #[test]
+    fn the_horizon_covers_the_slowest_latency() {
+        let s = Px4Sensors {
+            period: 0.001,
+            max_latency: 0.1,
+            pose: Some(PoseSourceKind::Gnss),
+            gnss_velocity: true,
+            magnetometer_field: None,
+            position_std: Vector3::repeat(0.5),
+            attitude_std: Vector3::zeros(),
+            velocity_std: Vector3::repeat(0.05),
+            barometer: false,
+            in_air: true,
+            pre_roll: 0.0,
+            gravity: 9.81,
+        };
+        assert_eq!(s.delay_max_ms(), 120.0);
+    }
+}
