@@ -16,7 +16,10 @@ use std::process::Command;
 use crate::{cargo, run, workspace_root};
 
 /// Crates that must not be in the headless CLI's tree.
-pub const ABSENT: &[&str] = &["rerun", "wgpu", "uam-record", "uam-render"];
+///
+/// `ekf2-sys` is PX4's EKF2 (C++ and bindgen: it needs libclang), behind the CLI's default
+/// feature `px4-ekf2`.
+pub const ABSENT: &[&str] = &["rerun", "wgpu", "uam-record", "uam-render", "ekf2-sys"];
 
 /// The folder of the headless binary and of the check's outputs.
 fn headless_dir() -> PathBuf {

@@ -1,7 +1,8 @@
 //! `cargo xtask layers`: the dependency rules between crates, checked with `cargo tree`.
 //!
 //! The analytic model depends on nalgebra, urdf-rs, serde, thiserror and toml only; control
-//! depends on the model; the estimator (`uam-estimate`) on the model only; the engine on the
+//! depends on the model; the estimator (`uam-estimate`) on the model only (and PX4's `ekf2`
+//! behind its feature `px4-ekf2`); the engine on the
 //! model (never on control); render and record read plain records and know nothing of the
 //! physics engine; scenes and runs (`uam-run`) tie model, control, estimator and engine
 //! together without a visualizer or a command line, and never depend on the studies layer
@@ -70,7 +71,8 @@ pub fn rules() -> Vec<Rule> {
                 "uam-render",
                 "uam-record",
             ],
-            direct_only: Some(&["uam-model", "nalgebra", "serde", "thiserror"]),
+            // `ekf2`: PX4's EKF2, behind the feature `px4-ekf2` (a second estimator).
+            direct_only: Some(&["uam-model", "nalgebra", "serde", "thiserror", "ekf2"]),
         },
         Rule {
             krate: "uam-sim",

@@ -400,7 +400,10 @@ mod tests {
         // build's answer as an argument).
         let e = EstimatorKind::Px4Ekf2.check(false).unwrap_err().to_string();
         assert!(e.starts_with("estimator.type:"), "{e}");
-        assert!(e.contains("\"px4-ekf2\" is not compiled into this build"), "{e}");
+        assert!(
+            e.contains("\"px4-ekf2\" is not compiled into this build"),
+            "{e}"
+        );
         assert!(e.contains("cargo feature `px4-ekf2`"), "{e}");
         assert_eq!(EstimatorKind::Px4Ekf2.check(true), Ok(()));
         assert_eq!(EstimatorKind::Eskf.check(false), Ok(()));

@@ -145,7 +145,9 @@ fn a_static_pre_roll_aligns_the_attitude() {
         attitude: UnitQuaternion::from_euler_angles(0.0, 0.0, 0.7),
     };
     let (att, valid, worst) = run(&rest, mocap(10, 1e-3), tiny(1e-4), 5000, false, 0.0);
-    eprintln!("static: attitude valid from {att:?} s, estimate valid from {valid:?} s, worst {worst} m");
+    eprintln!(
+        "static: attitude valid from {att:?} s, estimate valid from {valid:?} s, worst {worst} m"
+    );
     let att = att.expect("attitude valid within 5 s");
     assert!(att <= 1.0, "attitude valid only at {att} s");
     let valid = valid.expect("estimate valid within 5 s");

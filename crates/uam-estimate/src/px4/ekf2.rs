@@ -49,11 +49,11 @@ use ekf2::{Ekf, EkfConfig, ExternalVisionControl, GnssControl, HeightReference};
 use ekf2::{MagDeclinationControl, PositionFrame, VelocityFrame};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use uam_model::interface::Measurement;
-use uam_model::onboard::SensorsConfig;
 use uam_model::math::euler_zyx;
+use uam_model::onboard::SensorsConfig;
 use uam_model::readings::{
-    BarometerSample, EncoderSample, Estimate, ImuSample as UamImu, Innovation,
-    MagnetometerSample, PoseSample, PoseSourceKind, Readings, StateEstimator,
+    BarometerSample, EncoderSample, Estimate, ImuSample as UamImu, Innovation, MagnetometerSample,
+    PoseSample, PoseSourceKind, Readings, StateEstimator,
 };
 
 use super::frames::{
@@ -153,7 +153,10 @@ impl Px4Sensors {
             max_latency,
             pose,
             gnss_velocity,
-            magnetometer_field: sensors.magnetometer.as_ref().map(|m| Vector3::from(m.field)),
+            magnetometer_field: sensors
+                .magnetometer
+                .as_ref()
+                .map(|m| Vector3::from(m.field)),
             position_std,
             attitude_std,
             velocity_std,
@@ -191,7 +194,10 @@ impl Px4Sensors {
             ));
         }
         if !(self.gravity.is_finite() && self.gravity > 0.0) {
-            return Err(bad("gravity", format!("{} m/s^2 must be > 0", self.gravity)));
+            return Err(bad(
+                "gravity",
+                format!("{} m/s^2 must be > 0", self.gravity),
+            ));
         }
         if let Some(f) = self.magnetometer_field
             && !(f.iter().all(|x| x.is_finite()) && f.xy().norm() > 0.0)
@@ -475,9 +481,7 @@ impl Px4Ekf2 {
             (PoseSourceKind::Gnss, _) => {
                 let (lat, lon) = self.origin.reproject(ned.x, ned.y);
                 let alt = (self.origin.altitude + pose.position.z) as f32;
-                let vel = pose
-                    .velocity
-                    .map_or([0.0; 3], |v| to_f32(&enu_to_ned(&v)));
+                let vel = pose.velocity.map_or([0.0; 3], |v| to_f32(&enu_to_ned(&v)));
                 let hacc = pose.position_std.x.max(pose.position_std.y) as f32;
                 let s = GnssSample::new(
                     t,

@@ -102,11 +102,7 @@ pub fn heading_from_yaw(psi: f64) -> f64 {
 fn wrap(a: f64) -> f64 {
     let t = std::f64::consts::TAU;
     let w = a - t * (a / t).round();
-    if w <= -std::f64::consts::PI {
-        w + t
-    } else {
-        w
-    }
+    if w <= -std::f64::consts::PI { w + t } else { w }
 }
 
 /// A vector of f64 as EKF2's f32 (rounded to nearest).
@@ -194,7 +190,10 @@ mod tests {
         let (r, p, _) = UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z)).euler_angles();
         assert!(r.abs() < 1e-15 && (p + 0.2).abs() < 1e-15, "{r} {p}");
         let m = *q.to_rotation_matrix().matrix();
-        assert_eq!(rotation_to_ned(&m) * Vector3::x(), enu_to_ned(&(m * Vector3::x())));
+        assert_eq!(
+            rotation_to_ned(&m) * Vector3::x(),
+            enu_to_ned(&(m * Vector3::x()))
+        );
     }
 
     #[test]
@@ -204,6 +203,9 @@ mod tests {
         for k in 0..3 {
             assert!((back[k] - v[k]).abs() <= v[k].abs() * f64::from(f32::EPSILON));
         }
-        assert_eq!(from_f32(to_f32(&Vector3::new(0.5, -2.5, 8.0))), Vector3::new(0.5, -2.5, 8.0));
+        assert_eq!(
+            from_f32(to_f32(&Vector3::new(0.5, -2.5, 8.0))),
+            Vector3::new(0.5, -2.5, 8.0)
+        );
     }
 }

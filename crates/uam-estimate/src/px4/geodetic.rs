@@ -80,7 +80,10 @@ mod tests {
             let (lat, lon) = PX4_SITL_HOME.reproject(n, e);
             let (n2, e2) = PX4_SITL_HOME.project(lat, lon);
             // Far below f32's resolution of these offsets, EKF2's precision.
-            assert!((n2 - n).abs() < 1e-6 && (e2 - e).abs() < 1e-6, "{n} {e}: {n2} {e2}");
+            assert!(
+                (n2 - n).abs() < 1e-6 && (e2 - e).abs() < 1e-6,
+                "{n} {e}: {n2} {e2}"
+            );
         }
     }
 

@@ -1,0 +1,95 @@
+//! PX4's EKF2 in the loop (feature `px4-ekf2`): the first seconds of `scenes/onboard.toml`
+//! with `[estimator] type = "px4-ekf2"`, on the scene's own engine (Rapier), fly on EKF2's
+//! estimate, which is valid from the start (after its pre-roll), and whose horizontal
+//! position stays within 3 sigma (EKF2's own variances) of the engine's truth in at least
+//! 95 % of the logged periods.
+//!
+//! Its height does not: with PX4's default parameters it is within 3 sigma in about two
+//! thirds of the periods (0.67 over these 5 s). EKF2 fuses the mocap's yaw only (its tilt
+//! comes from the IMU and the position fusion, 20-30 mrad RMS here against the ESKF's
+//! 0.3 mrad), its accelerometer-bias state wanders (0.2 m/s^2 in z), and the variances it
+//! reports are its delayed horizon's while the state is its output predictor's. The test
+//! holds the height to what EKF2 does (at least 60 %), so that a change in the adapter that
+//! makes it worse is seen; docs/onboard.md says why it is short of 95 %.
+#![cfg(feature = "px4-ekf2")]
+
+use std::path::{Path, PathBuf};
+
+use uam_run::simulate::{Overrides, prepare, simulate};
+use uam_run::summary::RunSummary;
+use uam_sim::run_types::CollectFrames;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// `scenes/onboard.toml` with its `[estimator]` table replaced by `type = "px4-ekf2"`.
+fn ekf2_scene() -> PathBuf {
+    let text = std::fs::read_to_string(root().join("scenes/onboard.toml")).unwrap();
+    let mut out = String::new();
+    let mut skip = false;
+    for line in text.lines() {
+        if line.starts_with('[') {
+            skip = line.starts_with("[estimator]");
+            if skip {
+                out.push_str("[estimator]\ntype = \"px4-ekf2\"\n");
+                continue;
+            }
+        }
+        if !skip {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    let path = Path::new(env!("CARGO_TARGET_TMPDIR")).join("onboard_px4_ekf2.toml");
+    std::fs::write(&path, out).unwrap();
+    path
+}
+
+#[test]
+fn ekf2_flies_the_onboard_scene_within_its_three_sigma() {
+    let duration = 5.0;
+    let o = Overrides {
+        duration: Some(duration),
+        ..Overrides::default()
+    };
+    let p = prepare(&ekf2_scene(), None, &o).unwrap();
+    let mut frames = CollectFrames::default();
+    let out = simulate(&p, &mut frames).unwrap();
+    let summary = RunSummary::new(&p, &out);
+    assert!(summary.complete, "{:?}", summary.stop);
+    let e = summary
+        .estimation
+        .as_ref()
+        .expect("the estimator's summary");
+    assert_eq!(e.estimator, "px4-ekf2");
+    assert_eq!(
+        e.valid_from_s,
+        Some(0.0),
+        "valid from the start, after the pre-roll"
+    );
+    let mut inside = [0usize; 3];
+    let mut n = 0;
+    for f in &frames.0 {
+        let ob = f.onboard.as_ref().expect("onboard frames");
+        let truth = f.q.fixed_rows::<3>(0);
+        n += 1;
+        for k in 0..3 {
+            if (truth[k] - ob.estimate.position[k]).abs() <= 3.0 * ob.estimate.position_std[k] {
+                inside[k] += 1;
+            }
+        }
+    }
+    let share = inside.map(|i| i as f64 / n as f64);
+    eprintln!(
+        "EKF2 on onboard.toml, {duration} s: position within 3 sigma in {share:?} of {n} periods; rms x {:.3} y {:.3} z {:.3} m",
+        e.rms_error.get("x").unwrap(),
+        e.rms_error.get("y").unwrap(),
+        e.rms_error.get("z").unwrap()
+    );
+    assert!(
+        share[0] >= 0.95 && share[1] >= 0.95,
+        "horizontal: {share:?}"
+    );
+    assert!(share[2] >= 0.6, "height: {share:?}");
+}
