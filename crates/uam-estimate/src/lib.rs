@@ -15,17 +15,14 @@
 //!   was taken, with the IMU samples since propagated again;
 //! - [`joints`]: the encoder filter (angle and rate per joint);
 //! - [`onboard`]: all of them behind [`uam_model::readings::StateEstimator`];
-//! - [`config`] and [`error`]: the configuration and the error type.
-//!
-//! Why its own filter rather than PX4's EKF2 (the `ekf2` crate, 0.1.0, a safe wrapper over
-//! PX4's C++ through `ekf2-sys`): that crate builds only where libclang is installed (its
-//! bindings are generated at build time); it is single precision (`f32` states and
-//! outputs), so no test can hold it to 1e-9; and it handles latency by running the filter on
-//! a delayed time horizon, shifting each vision sample by a configured delay (PX4's
-//! `EKF2_EV_DELAY`), with an output predictor for the present, rather than fusing a sample at
-//! its own time stamp. It does take a simulated clock (every sample carries its time in us)
-//! and exposes its covariance element by element, so it could sit behind the same trait
-//! later, to be checked against this one.
+//! - [`config`] and [`error`]: the configuration and the error type;
+//! - [`estimator`]: the one registration point, [`new_estimator`], making the estimator a
+//!   scene's `[estimator] type` names ([`EstimatorKind`]);
+//! - `px4` (cargo feature `px4-ekf2`): PX4's EKF2 (the `ekf2` crate, a safe wrapper over
+//!   PX4's C++ through `ekf2-sys`, whose bindings need libclang to build) behind the same
+//!   trait: the frame adapter, the GNSS fixes' geodetic conversion and the estimator with its
+//!   pre-roll. It is single precision and fuses late samples on its own delayed horizon, so
+//!   no test holds it to the ESKF's 1e-9; each can be checked against the other.
 
 pub mod aiding_update;
 pub mod config;

@@ -41,6 +41,11 @@
 //! filter); from then on it is EKF2's. No innovations are reported (EKF2's test ratios are
 //! not NIS). Joint angles: the encoder filter ([`crate::joints`]) unchanged.
 //!
+//! **Pre-roll.** EKF2 starts from nothing (it levels from the accelerometer, takes yaw and
+//! position from its aiding), so before the run's `t = 0` it is fed the vehicle at rest on
+//! the ground at the initial state ([`Px4Sensors::pre_roll`]); then it is told the vehicle is
+//! airborne.
+//!
 //! **Health.** After every update the covariance's diagonal is checked; once an entry is not
 //! finite or not > 0 the estimator has failed for good ([`StateEstimator::failure`]).
 
