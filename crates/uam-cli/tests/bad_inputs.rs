@@ -2430,6 +2430,15 @@ const CASES: &[Case] = &[
             "none.toml",
         )
     },
+    // issue 32, item 4 (PX4's EKF2): `[estimator] type`. A type not compiled in cannot be a
+    // row here (this binary is built with the default feature `px4-ekf2`); its refusal is the
+    // unit test `config::tests::a_type_not_compiled_in_is_refused_naming_the_feature`.
+    bad(
+        "estimator_type_unknown",
+        ONBOARD,
+        &[("estimator.type", Some("\"ekf3\""))],
+        "unknown variant `ekf3`, expected `eskf` or `px4-ekf2`",
+    ),
 ];
 
 /// Rotor 1's position line in the bundled robot data file.
