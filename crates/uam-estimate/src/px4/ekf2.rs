@@ -24,7 +24,8 @@
 //! and altitude about [`super::geodetic::PX4_SITL_HOME`] (the filter's global origin, set
 //! before the first fix), `hacc`/`vacc` the configured stds, the velocity where the receiver
 //! has one (else `EKF2_GPS_CTRL` without velocity), 16 satellites, PDOP 1, a 3-D fix. The
-//! magnetometer's field (uT to gauss, FLU to FRD), with `EKF2_DECL_TYPE` = 0 and
+//! magnetometer's field (uT to gauss, FLU to FRD), with `EKF2_DECL_TYPE` = 2 (the saved
+//! declination) and
 //! `EKF2_MAG_DECL` the declination of the scene's reference field (uam's world names no
 //! place, so the world magnetic model's declination would not be this field's). The
 //! barometer's height as the origin's altitude plus the height. Every other parameter is
@@ -320,7 +321,9 @@ impl Px4Ekf2 {
             if let Some(field) = sensors.magnetometer_field {
                 // Declination: the horizontal field's angle east of north.
                 p.set_mag_declination_deg(field.x.atan2(field.y).to_degrees() as f32);
-                p.set_mag_decl_type(MagDeclinationControl::empty());
+                // PX4 reads `EKF2_MAG_DECL` only with the "saved declination" bit alone set
+                // (the world magnetic model's would win with its bit).
+                p.set_mag_decl_type(MagDeclinationControl::SAVE_GEO_DECL);
             }
         }
         ekf.update_parameters();
