@@ -1,16 +1,11 @@
 //! PX4's EKF2 in the loop (feature `px4-ekf2`): the first seconds of `scenes/onboard.toml`
 //! with `[estimator] type = "px4-ekf2"`, on the scene's own engine (Rapier), fly on EKF2's
-//! estimate, which is valid from the start (after its pre-roll), and whose horizontal
-//! position stays within 3 sigma (EKF2's own variances) of the engine's truth in at least
-//! 95 % of the logged periods.
-//!
-//! Its height does not: with PX4's default parameters it is within 3 sigma in about two
-//! thirds of the periods (0.67 over these 5 s). EKF2 fuses the mocap's yaw only (its tilt
-//! comes from the IMU and the position fusion, 20-30 mrad RMS here against the ESKF's
-//! 0.3 mrad), its accelerometer-bias state wanders (0.2 m/s^2 in z), and the variances it
-//! reports are its delayed horizon's while the state is its output predictor's. The test
-//! holds the height to what EKF2 does (at least 60 %), so that a change in the adapter that
-//! makes it worse is seen; docs/onboard.md says why it is short of 95 %.
+//! estimate, which is valid from the start (after its pre-roll), and whose position stays
+//! within 3 sigma (EKF2's own variances) of the engine's truth, per axis, in at least 95 % of
+//! the logged periods (100 Hz). That needs the bias covariances reset after the pre-roll
+//! (whose IMU is ideal): without the reset the height was within 3 sigma in 67 % of them, the
+//! IMU's 0.27 m/s^2 turn-on bias in z being learnt in flight against a variance the pre-roll
+//! had shrunk.
 #![cfg(feature = "px4-ekf2")]
 
 use std::path::{Path, PathBuf};

@@ -346,6 +346,12 @@ impl Px4Ekf2 {
             updates: 0,
         };
         this.pre_roll(sensors);
+        // The pre-roll's IMU is ideal (no bias): what EKF2 learnt of the biases from it is
+        // not knowledge of the real IMU's, so their covariances go back to PX4's initial ones.
+        if this.pre_rolled > 0.0 {
+            this.ekf.0.reset_gyro_bias_cov();
+            this.ekf.0.reset_accel_bias_cov();
+        }
         this.in_air = sensors.in_air;
         this.ever_valid = false;
         this.last_imu = None;
