@@ -2429,7 +2429,8 @@ const CASES: &[Case] = &[
             &["robot", "{out}/robot.urdf", "--data", "{out}/none.toml"],
             "none.toml",
         )
-    }, // `uam model` / `uam fk` on any robot (issue 29): the coordinates' count, the frame, the
+    },
+    // `uam model` / `uam fk` on any robot (issue 29): the coordinates' count, the frame, the
     // point payload (the paper chain's closed form only).
     arg(
         "model_q_count_names_the_coordinates",
@@ -2497,6 +2498,15 @@ const CASES: &[Case] = &[
             "0",
         ],
         "--robot",
+    ),
+    // issue 32, item 4 (PX4's EKF2): `[estimator] type`. A type not compiled in cannot be a
+    // row here (this binary is built with the default feature `px4-ekf2`); its refusal is the
+    // unit test `config::tests::a_type_not_compiled_in_is_refused_naming_the_feature`.
+    bad(
+        "estimator_type_unknown",
+        ONBOARD,
+        &[("estimator.type", Some("\"ekf3\""))],
+        "unknown variant `ekf3`, expected `eskf` or `px4-ekf2`",
     ),
 ];
 
