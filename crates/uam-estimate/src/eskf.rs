@@ -228,30 +228,104 @@ struct Jacobian {
     theta_bg: Matrix3<f64>,
 }
 
+/// A 3x3 block's entry `(row, col)` (nalgebra stores columns: `data.0[col][row]`).
+#[inline(always)]
+fn at(b: &Matrix3<f64>, row: usize, col: usize) -> f64 {
+    b.data.0[col][row]
+}
+
+/// `b x` for a 3x3 block `b` and the entries `x0, x1, x2`, row `i`, summed as nalgebra's
+/// product sums (`b_i0 x0`, then `+ b_i1 x1`, then `+ b_i2 x2`), so that the result is
+/// bit-identical to `b * x`.
+#[inline(always)]
+fn row_dot(b: &Matrix3<f64>, i: usize, x0: f64, x1: f64, x2: f64) -> f64 {
+    at(b, i, 0) * x0 + at(b, i, 1) * x1 + at(b, i, 2) * x2
+}
+
 impl Jacobian {
-    /// `M <- F M` for a 16x16 `M`, by blocks.
+    /// `M <- F M` for a 16x16 `M`, by blocks, one column at a time (only the rows of
+    /// position, velocity and attitude change). Every entry is summed in the order of the
+    /// nalgebra block expression `M_p + M_v dt + F_ptheta M_theta + F_pba M_ba` (and its
+    /// likes for `v` and `theta`), so the result is bit-identical to it; the products with
+    /// `F`'s zero blocks are never formed.
     fn apply_left(&self, m: &mut Covariance) {
-        let row = |i: usize| m.fixed_view::<3, DIM>(i, 0);
-        let p = row(POS) + row(VEL) * self.dt + self.p_theta * row(ATT) + self.p_ba * row(BA);
-        let v = row(VEL) + self.v_theta * row(ATT) + self.v_ba * row(BA);
-        let th = self.theta_theta * row(ATT) + self.theta_bg * row(BG);
-        m.fixed_view_mut::<3, DIM>(POS, 0).copy_from(&p);
-        m.fixed_view_mut::<3, DIM>(VEL, 0).copy_from(&v);
-        m.fixed_view_mut::<3, DIM>(ATT, 0).copy_from(&th);
+        let dt = self.dt;
+        for col in m.data.0.iter_mut() {
+            let x = *col;
+            let (t0, t1, t2) = (x[ATT], x[ATT + 1], x[ATT + 2]);
+            let (a0, a1, a2) = (x[BA], x[BA + 1], x[BA + 2]);
+            let (g0, g1, g2) = (x[BG], x[BG + 1], x[BG + 2]);
+            for i in 0..3 {
+                let p = x[POS + i] + x[VEL + i] * dt;
+                col[POS + i] = (p + row_dot(&self.p_theta, i, t0, t1, t2))
+                    + row_dot(&self.p_ba, i, a0, a1, a2);
+                col[VEL + i] = (x[VEL + i] + row_dot(&self.v_theta, i, t0, t1, t2))
+                    + row_dot(&self.v_ba, i, a0, a1, a2);
+                col[ATT + i] = row_dot(&self.theta_theta, i, t0, t1, t2)
+                    + row_dot(&self.theta_bg, i, g0, g1, g2);
+            }
+        }
     }
 
-    /// `M <- M F^T` for a 16x16 `M`, by blocks.
+    /// `M <- M F^T` for a 16x16 `M`, by blocks: the columns of position, velocity and
+    /// attitude, each a sum of whole columns of `M` (contiguous, so the loop over the rows
+    /// vectorises), in the order of the nalgebra block expression
+    /// `M_p + M_v dt + M_theta F_ptheta^T + M_ba F_pba^T` (and its likes), bit-identical to it.
     fn apply_right_transposed(&self, m: &mut Covariance) {
-        let col = |i: usize| m.fixed_view::<DIM, 3>(0, i);
-        let p = col(POS)
-            + col(VEL) * self.dt
-            + col(ATT) * self.p_theta.transpose()
-            + col(BA) * self.p_ba.transpose();
-        let v = col(VEL) + col(ATT) * self.v_theta.transpose() + col(BA) * self.v_ba.transpose();
-        let th = col(ATT) * self.theta_theta.transpose() + col(BG) * self.theta_bg.transpose();
-        m.fixed_view_mut::<DIM, 3>(0, POS).copy_from(&p);
-        m.fixed_view_mut::<DIM, 3>(0, VEL).copy_from(&v);
-        m.fixed_view_mut::<DIM, 3>(0, ATT).copy_from(&th);
+        let dt = self.dt;
+        let c = &m.data.0;
+        let mut out = [[0.0; DIM]; 9];
+        for k in 0..3 {
+            let (pt, pb) = (
+                [
+                    at(&self.p_theta, k, 0),
+                    at(&self.p_theta, k, 1),
+                    at(&self.p_theta, k, 2),
+                ],
+                [
+                    at(&self.p_ba, k, 0),
+                    at(&self.p_ba, k, 1),
+                    at(&self.p_ba, k, 2),
+                ],
+            );
+            let (vt, vb) = (
+                [
+                    at(&self.v_theta, k, 0),
+                    at(&self.v_theta, k, 1),
+                    at(&self.v_theta, k, 2),
+                ],
+                [
+                    at(&self.v_ba, k, 0),
+                    at(&self.v_ba, k, 1),
+                    at(&self.v_ba, k, 2),
+                ],
+            );
+            let (tt, tb) = (
+                [
+                    at(&self.theta_theta, k, 0),
+                    at(&self.theta_theta, k, 1),
+                    at(&self.theta_theta, k, 2),
+                ],
+                [
+                    at(&self.theta_bg, k, 0),
+                    at(&self.theta_bg, k, 1),
+                    at(&self.theta_bg, k, 2),
+                ],
+            );
+            for r in 0..DIM {
+                let (t0, t1, t2) = (c[ATT][r], c[ATT + 1][r], c[ATT + 2][r]);
+                let (a0, a1, a2) = (c[BA][r], c[BA + 1][r], c[BA + 2][r]);
+                let (g0, g1, g2) = (c[BG][r], c[BG + 1][r], c[BG + 2][r]);
+                let p = c[POS + k][r] + c[VEL + k][r] * dt;
+                out[k][r] = (p + (t0 * pt[0] + t1 * pt[1] + t2 * pt[2]))
+                    + (a0 * pb[0] + a1 * pb[1] + a2 * pb[2]);
+                out[3 + k][r] = (c[VEL + k][r] + (t0 * vt[0] + t1 * vt[1] + t2 * vt[2]))
+                    + (a0 * vb[0] + a1 * vb[1] + a2 * vb[2]);
+                out[6 + k][r] =
+                    (t0 * tt[0] + t1 * tt[1] + t2 * tt[2]) + (g0 * tb[0] + g1 * tb[1] + g2 * tb[2]);
+            }
+        }
+        m.data.0[POS..ATT + 3].copy_from_slice(&out);
     }
 
     /// The whole Jacobian (for tests).
@@ -269,6 +343,36 @@ impl Jacobian {
         set(ATT, ATT, &self.theta_theta);
         set(ATT, BG, &self.theta_bg);
         f
+    }
+}
+
+#[cfg(test)]
+impl Jacobian {
+    /// `M <- F M` as the nalgebra block expression that [`Jacobian::apply_left`] reproduces
+    /// bit for bit (the reference of the tests).
+    fn apply_left_reference(&self, m: &mut Covariance) {
+        let row = |i: usize| m.fixed_view::<3, DIM>(i, 0);
+        let p = row(POS) + row(VEL) * self.dt + self.p_theta * row(ATT) + self.p_ba * row(BA);
+        let v = row(VEL) + self.v_theta * row(ATT) + self.v_ba * row(BA);
+        let th = self.theta_theta * row(ATT) + self.theta_bg * row(BG);
+        m.fixed_view_mut::<3, DIM>(POS, 0).copy_from(&p);
+        m.fixed_view_mut::<3, DIM>(VEL, 0).copy_from(&v);
+        m.fixed_view_mut::<3, DIM>(ATT, 0).copy_from(&th);
+    }
+
+    /// `M <- M F^T` as the nalgebra block expression that
+    /// [`Jacobian::apply_right_transposed`] reproduces bit for bit (the reference of the tests).
+    fn apply_right_transposed_reference(&self, m: &mut Covariance) {
+        let col = |i: usize| m.fixed_view::<DIM, 3>(0, i);
+        let p = col(POS)
+            + col(VEL) * self.dt
+            + col(ATT) * self.p_theta.transpose()
+            + col(BA) * self.p_ba.transpose();
+        let v = col(VEL) + col(ATT) * self.v_theta.transpose() + col(BA) * self.v_ba.transpose();
+        let th = col(ATT) * self.theta_theta.transpose() + col(BG) * self.theta_bg.transpose();
+        m.fixed_view_mut::<DIM, 3>(0, POS).copy_from(&p);
+        m.fixed_view_mut::<DIM, 3>(0, VEL).copy_from(&v);
+        m.fixed_view_mut::<DIM, 3>(0, ATT).copy_from(&th);
     }
 }
 
@@ -335,6 +439,55 @@ mod tests {
         let mut right = m;
         jac.apply_right_transposed(&mut right);
         assert!((right - m * jac.dense().transpose()).norm() < 1e-12);
+    }
+
+    /// Pseudo-random values over many magnitudes and both signs (a fixed LCG).
+    fn values(seed: u64) -> impl FnMut() -> f64 {
+        let mut s = seed;
+        move || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let unit = (s >> 11) as f64 / (1u64 << 53) as f64;
+            let exponent = ((s >> 3) % 24) as i32 - 16;
+            (unit - 0.5) * 2f64.powi(exponent)
+        }
+    }
+
+    /// The column-wise products give the very bits of the nalgebra block expressions they
+    /// replace (the onboard scene's outputs depend on it), for Jacobians of real steps and
+    /// covariances that are not symmetric.
+    #[test]
+    fn the_block_products_are_bit_identical_to_the_nalgebra_expressions() {
+        let mut next = values(7);
+        for trial in 0..50 {
+            let nominal = Nominal {
+                position: Vector3::new(next(), next(), next()),
+                velocity: Vector3::new(next(), next(), next()) * 1e3,
+                attitude: UnitQuaternion::from_euler_angles(next(), next(), next()),
+                gyro_bias: Vector3::new(next(), next(), next()),
+                accel_bias: Vector3::new(next(), next(), next()),
+                baro_bias: next(),
+            };
+            let input = ImuInput {
+                gyro: Vector3::new(next(), next(), next()) * 1e4,
+                accel: Vector3::new(next(), next(), 9.81 + next()),
+            };
+            let dt = [1e-3, 2.5e-4, 0.01, 1.0][trial % 4];
+            let jac = step(&nominal, &input, dt, 9.81).1;
+            let mut m = Covariance::zeros();
+            m.iter_mut().for_each(|x| *x = next());
+            m[(3, 5)] = -0.0;
+            let (mut left, mut reference) = (m, m);
+            jac.apply_left(&mut left);
+            jac.apply_left_reference(&mut reference);
+            let bits = |a: &Covariance| a.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&left), bits(&reference), "left, trial {trial}");
+            let (mut right, mut reference) = (m, m);
+            jac.apply_right_transposed(&mut right);
+            jac.apply_right_transposed_reference(&mut reference);
+            assert_eq!(bits(&right), bits(&reference), "right, trial {trial}");
+        }
     }
 
     /// The covariance Jacobian against finite differences of the nominal map.
