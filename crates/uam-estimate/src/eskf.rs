@@ -26,6 +26,8 @@
 //! other entry exactly as a 15-state filter would (no sum runs over the error state's
 //! dimension).
 
+use std::ops::Range;
+
 use nalgebra::{Matrix3, SMatrix, UnitQuaternion, Vector3};
 use uam_model::math::skew;
 
@@ -150,8 +152,7 @@ impl FilterState {
         let (nominal, blocks) = step(&self.nominal, input, dt, gravity);
         self.nominal = nominal;
         let p = &mut self.covariance;
-        blocks.apply_left(p);
-        blocks.apply_right_transposed(p);
+        let mirrored = blocks.apply(p);
         let q = [
             (VEL, noise.accel_noise_density.powi(2) * dt),
             (ATT, noise.gyro_noise_density.powi(2) * dt),
@@ -166,18 +167,29 @@ impl FilterState {
         if self.baro_bias_walk > 0.0 {
             p[(BH, BH)] += self.baro_bias_walk.powi(2) * dt;
         }
-        symmetrise(p);
+        if mirrored {
+            symmetrise_leading::<CHANGED>(p);
+        } else {
+            symmetrise_leading::<DIM>(p);
+        }
         self.time += dt;
     }
 }
 
 /// `P <- (P + P^T) / 2`, in place.
 pub(crate) fn symmetrise(p: &mut Covariance) {
-    for i in 0..DIM {
-        for k in i + 1..DIM {
-            let m = 0.5 * (p[(i, k)] + p[(k, i)]);
-            p[(i, k)] = m;
-            p[(k, i)] = m;
+    symmetrise_leading::<DIM>(p);
+}
+
+/// `P <- (P + P^T) / 2` on the leading `N` x `N` block of `P`, in place.
+fn symmetrise_leading<const N: usize>(p: &mut Covariance) {
+    let n = N;
+    let c = &mut p.data.0;
+    for i in 0..n {
+        for k in i + 1..n {
+            let m = 0.5 * (c[k][i] + c[i][k]);
+            c[k][i] = m;
+            c[i][k] = m;
         }
     }
 }
@@ -228,10 +240,20 @@ struct Jacobian {
     theta_bg: Matrix3<f64>,
 }
 
+/// The rows (and columns) of the error state that the propagation's `F` changes: position,
+/// velocity and attitude (`F`'s rows for the biases are the identity's).
+const CHANGED: usize = ATT + 3;
+
 /// A 3x3 block's entry `(row, col)` (nalgebra stores columns: `data.0[col][row]`).
 #[inline(always)]
 fn at(b: &Matrix3<f64>, row: usize, col: usize) -> f64 {
     b.data.0[col][row]
+}
+
+/// Row `k` of a 3x3 block.
+#[inline(always)]
+fn block_row(b: &Matrix3<f64>, k: usize) -> [f64; 3] {
+    [at(b, k, 0), at(b, k, 1), at(b, k, 2)]
 }
 
 /// `b x` for a 3x3 block `b` and the entries `x0, x1, x2`, row `i`, summed as nalgebra's
@@ -242,15 +264,31 @@ fn row_dot(b: &Matrix3<f64>, i: usize, x0: f64, x1: f64, x2: f64) -> f64 {
     at(b, i, 0) * x0 + at(b, i, 1) * x1 + at(b, i, 2) * x2
 }
 
+/// Whether the rows of the states that `F` leaves alone (the biases) mirror their columns
+/// bit for bit: `P[u][n]` and `P[n][u]` the same bits for every `u >= CHANGED`, `n != u`.
+/// It holds for every covariance the filter makes (each update and each propagation leaves
+/// those rows mirrored; only the attitude block may differ from its transpose in the last
+/// bit after an update's reset), so [`FilterState::propagate`] can take its shorter path.
+fn biases_mirrored(p: &Covariance) -> bool {
+    let c = &p.data.0;
+    let mut differ = 0u64;
+    for u in CHANGED..DIM {
+        for n in 0..u {
+            differ |= c[u][n].to_bits() ^ c[n][u].to_bits();
+        }
+    }
+    differ == 0
+}
+
 impl Jacobian {
-    /// `M <- F M` for a 16x16 `M`, by blocks, one column at a time (only the rows of
-    /// position, velocity and attitude change). Every entry is summed in the order of the
-    /// nalgebra block expression `M_p + M_v dt + F_ptheta M_theta + F_pba M_ba` (and its
-    /// likes for `v` and `theta`), so the result is bit-identical to it; the products with
-    /// `F`'s zero blocks are never formed.
-    fn apply_left(&self, m: &mut Covariance) {
+    /// `M <- F M` on the columns `cols` of a 16x16 `M`, by blocks, one column at a time (only
+    /// the rows of position, velocity and attitude change). Every entry is summed in the
+    /// order of the nalgebra block expression `M_p + M_v dt + F_ptheta M_theta + F_pba M_ba`
+    /// (and its likes for `v` and `theta`), so the result is bit-identical to it; the
+    /// products with `F`'s zero blocks are never formed.
+    fn apply_left(&self, m: &mut Covariance, cols: Range<usize>) {
         let dt = self.dt;
-        for col in m.data.0.iter_mut() {
+        for col in m.data.0[cols].iter_mut() {
             let x = *col;
             let (t0, t1, t2) = (x[ATT], x[ATT + 1], x[ATT + 2]);
             let (a0, a1, a2) = (x[BA], x[BA + 1], x[BA + 2]);
@@ -267,65 +305,78 @@ impl Jacobian {
         }
     }
 
-    /// `M <- M F^T` for a 16x16 `M`, by blocks: the columns of position, velocity and
-    /// attitude, each a sum of whole columns of `M` (contiguous, so the loop over the rows
-    /// vectorises), in the order of the nalgebra block expression
-    /// `M_p + M_v dt + M_theta F_ptheta^T + M_ba F_pba^T` (and its likes), bit-identical to it.
-    fn apply_right_transposed(&self, m: &mut Covariance) {
+    /// `M <- M F^T` on the `ROWS` rows from `FIRST` of a 16x16 `M`, by blocks: the columns of position,
+    /// velocity and attitude, each a sum of whole columns of `M` (contiguous, so the loops
+    /// over the rows vectorise), in the order of the nalgebra block expression
+    /// `M_p + M_v dt + M_theta F_ptheta^T + M_ba F_pba^T` (and its likes), bit-identical to
+    /// it.
+    fn apply_right_transposed<const FIRST: usize, const ROWS: usize>(&self, m: &mut Covariance) {
         let dt = self.dt;
         let c = &m.data.0;
-        let mut out = [[0.0; DIM]; 9];
+        // `sum_n c[cols[n]][i] w[n]`, summed in the order of `n`, row `i`.
+        let dot = |cols: usize, w: [f64; 3], i: usize| {
+            c[cols][i] * w[0] + c[cols + 1][i] * w[1] + c[cols + 2][i] * w[2]
+        };
+        let mut out = [[0.0; ROWS]; 9];
         for k in 0..3 {
-            let (pt, pb) = (
-                [
-                    at(&self.p_theta, k, 0),
-                    at(&self.p_theta, k, 1),
-                    at(&self.p_theta, k, 2),
-                ],
-                [
-                    at(&self.p_ba, k, 0),
-                    at(&self.p_ba, k, 1),
-                    at(&self.p_ba, k, 2),
-                ],
-            );
-            let (vt, vb) = (
-                [
-                    at(&self.v_theta, k, 0),
-                    at(&self.v_theta, k, 1),
-                    at(&self.v_theta, k, 2),
-                ],
-                [
-                    at(&self.v_ba, k, 0),
-                    at(&self.v_ba, k, 1),
-                    at(&self.v_ba, k, 2),
-                ],
-            );
-            let (tt, tb) = (
-                [
-                    at(&self.theta_theta, k, 0),
-                    at(&self.theta_theta, k, 1),
-                    at(&self.theta_theta, k, 2),
-                ],
-                [
-                    at(&self.theta_bg, k, 0),
-                    at(&self.theta_bg, k, 1),
-                    at(&self.theta_bg, k, 2),
-                ],
-            );
-            for r in 0..DIM {
-                let (t0, t1, t2) = (c[ATT][r], c[ATT + 1][r], c[ATT + 2][r]);
-                let (a0, a1, a2) = (c[BA][r], c[BA + 1][r], c[BA + 2][r]);
-                let (g0, g1, g2) = (c[BG][r], c[BG + 1][r], c[BG + 2][r]);
-                let p = c[POS + k][r] + c[VEL + k][r] * dt;
-                out[k][r] = (p + (t0 * pt[0] + t1 * pt[1] + t2 * pt[2]))
-                    + (a0 * pb[0] + a1 * pb[1] + a2 * pb[2]);
-                out[3 + k][r] = (c[VEL + k][r] + (t0 * vt[0] + t1 * vt[1] + t2 * vt[2]))
-                    + (a0 * vb[0] + a1 * vb[1] + a2 * vb[2]);
-                out[6 + k][r] =
-                    (t0 * tt[0] + t1 * tt[1] + t2 * tt[2]) + (g0 * tb[0] + g1 * tb[1] + g2 * tb[2]);
+            let (pt, pb) = (block_row(&self.p_theta, k), block_row(&self.p_ba, k));
+            for (r, o) in out[k].iter_mut().enumerate() {
+                let i = FIRST + r;
+                *o = ((c[POS + k][i] + c[VEL + k][i] * dt) + dot(ATT, pt, i)) + dot(BA, pb, i);
             }
         }
-        m.data.0[POS..ATT + 3].copy_from_slice(&out);
+        for k in 0..3 {
+            let (vt, vb) = (block_row(&self.v_theta, k), block_row(&self.v_ba, k));
+            for (r, o) in out[3 + k].iter_mut().enumerate() {
+                let i = FIRST + r;
+                *o = (c[VEL + k][i] + dot(ATT, vt, i)) + dot(BA, vb, i);
+            }
+        }
+        for k in 0..3 {
+            let (tt, tb) = (
+                block_row(&self.theta_theta, k),
+                block_row(&self.theta_bg, k),
+            );
+            for (r, o) in out[6 + k].iter_mut().enumerate() {
+                let i = FIRST + r;
+                *o = dot(ATT, tt, i) + dot(BG, tb, i);
+            }
+        }
+        for (column, new) in m.data.0.iter_mut().zip(&out) {
+            column[FIRST..FIRST + ROWS].copy_from_slice(new);
+        }
+    }
+
+    /// `P <- F P F^T` (before the noise and the symmetrisation); returns whether only the
+    /// changed block still needs [`symmetrise_leading`] (the shorter path below was taken).
+    ///
+    /// In general: `F P` on every column, then `(F P) F^T` on every row. Where the bias rows
+    /// mirror their columns ([`biases_mirrored`], always in the filter), the entries of `F P`
+    /// in the bias columns (`(F P)[c][u]`, `c` changed, `u` a bias) are the very bits of
+    /// `(F P F^T)[u][c]`: both are the same products of `P[u][n] = P[n][u]` with `F[c][n]`,
+    /// summed in the same order, and a bias row of `F P` is `P`'s own. So the bias rows of
+    /// the right product are formed first, from `P`, mirrored into the changed rows' bias
+    /// columns, and the left product is formed on the changed columns only (7 of its 16
+    /// columns saved). The result is then mirrored outside the changed block bit for bit, so
+    /// the symmetrisation there would change nothing (`(a + a) / 2 = a` exactly for every
+    /// finite `a` below `2^1023` in magnitude) and only the changed block is symmetrised.
+    fn apply(&self, p: &mut Covariance) -> bool {
+        if biases_mirrored(p) {
+            self.apply_left(p, 0..CHANGED);
+            self.apply_right_transposed::<CHANGED, { DIM - CHANGED }>(p);
+            let c = &mut p.data.0;
+            for u in CHANGED..DIM {
+                for k in 0..CHANGED {
+                    c[u][k] = c[k][u];
+                }
+            }
+            self.apply_right_transposed::<0, CHANGED>(p);
+            true
+        } else {
+            self.apply_left(p, 0..DIM);
+            self.apply_right_transposed::<0, DIM>(p);
+            false
+        }
     }
 
     /// The whole Jacobian (for tests).
@@ -434,10 +485,10 @@ mod tests {
             theta_bg: b(6.0),
         };
         let mut left = m;
-        jac.apply_left(&mut left);
+        jac.apply_left(&mut left, 0..DIM);
         assert!((left - jac.dense() * m).norm() < 1e-12);
         let mut right = m;
-        jac.apply_right_transposed(&mut right);
+        jac.apply_right_transposed::<0, DIM>(&mut right);
         assert!((right - m * jac.dense().transpose()).norm() < 1e-12);
     }
 
@@ -479,14 +530,110 @@ mod tests {
             m.iter_mut().for_each(|x| *x = next());
             m[(3, 5)] = -0.0;
             let (mut left, mut reference) = (m, m);
-            jac.apply_left(&mut left);
+            jac.apply_left(&mut left, 0..DIM);
             jac.apply_left_reference(&mut reference);
             let bits = |a: &Covariance| a.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
             assert_eq!(bits(&left), bits(&reference), "left, trial {trial}");
             let (mut right, mut reference) = (m, m);
-            jac.apply_right_transposed(&mut right);
+            jac.apply_right_transposed::<0, DIM>(&mut right);
             jac.apply_right_transposed_reference(&mut reference);
             assert_eq!(bits(&right), bits(&reference), "right, trial {trial}");
+        }
+    }
+
+    /// The propagation as it was written before its shorter paths: the nalgebra block
+    /// expressions and the whole matrix symmetrised.
+    fn propagate_reference(
+        s: &mut FilterState,
+        input: &ImuInput,
+        dt: f64,
+        noise: &ImuNoise,
+        gravity: f64,
+    ) {
+        let (nominal, blocks) = step(&s.nominal, input, dt, gravity);
+        s.nominal = nominal;
+        let p = &mut s.covariance;
+        blocks.apply_left_reference(p);
+        blocks.apply_right_transposed_reference(p);
+        let q = [
+            (VEL, noise.accel_noise_density.powi(2) * dt),
+            (ATT, noise.gyro_noise_density.powi(2) * dt),
+            (BG, noise.gyro_bias_walk.powi(2) * dt),
+            (BA, noise.accel_bias_walk.powi(2) * dt),
+        ];
+        for (first, var) in q {
+            for k in first..first + 3 {
+                p[(k, k)] += var;
+            }
+        }
+        if s.baro_bias_walk > 0.0 {
+            p[(BH, BH)] += s.baro_bias_walk.powi(2) * dt;
+        }
+        for i in 0..DIM {
+            for k in i + 1..DIM {
+                let m = 0.5 * (p[(i, k)] + p[(k, i)]);
+                p[(i, k)] = m;
+                p[(k, i)] = m;
+            }
+        }
+        s.time += dt;
+    }
+
+    /// The whole propagation (the shorter path where the bias rows mirror their columns, the
+    /// general one where they do not) gives the bits of the reference, over a run of IMU
+    /// steps with a pose update every eight (whose attitude reset leaves the attitude block
+    /// not quite symmetric, as in the filter), from a covariance with mirrored and one with
+    /// unmirrored bias rows.
+    #[test]
+    fn the_propagation_is_bit_identical_to_the_reference() {
+        let mut next = values(11);
+        let noise = ImuNoise::default();
+        for mirrored in [true, false] {
+            let nominal = Nominal {
+                position: Vector3::new(1.0, 2.0, 3.0),
+                velocity: Vector3::new(0.5, -0.3, 0.2),
+                attitude: UnitQuaternion::from_euler_angles(0.2, -0.1, 0.7),
+                gyro_bias: Vector3::new(0.01, -0.02, 0.03),
+                accel_bias: Vector3::new(0.1, 0.05, -0.2),
+                baro_bias: 0.3,
+            };
+            let mut a = Covariance::zeros();
+            a.iter_mut().for_each(|x| *x = next() * 1e-2);
+            let mut p = a * a.transpose() + Covariance::identity() * 1e-3;
+            if !mirrored {
+                p[(BG, POS)] += 1e-9;
+            }
+            let mut s = FilterState::new(0.0, nominal, p);
+            s.baro_bias_walk = 0.01;
+            assert_eq!(biases_mirrored(&s.covariance), mirrored);
+            let mut reference = s;
+            // Steps that start from a mirrored covariance whose attitude block is not
+            // symmetric (after an update): the case the shorter path must get right.
+            let mut after_update = 0;
+            for k in 0..64 {
+                let p = &s.covariance;
+                if biases_mirrored(p) && (0..3).any(|i| p[(ATT, ATT + i)] != p[(ATT + i, ATT)]) {
+                    after_update += 1;
+                }
+                let input = ImuInput {
+                    gyro: Vector3::new(next(), next(), next()),
+                    accel: Vector3::new(next(), next(), 9.81 + next()),
+                };
+                s.propagate(&input, 1e-3, &noise, 9.81);
+                propagate_reference(&mut reference, &input, 1e-3, &noise, 9.81);
+                let bits = |f: &FilterState| f.covariance.map(|x| x.to_bits());
+                assert_eq!(bits(&s), bits(&reference), "mirrored {mirrored}, step {k}");
+                assert_eq!(s, reference);
+                if k % 8 == 7 {
+                    let z = s.nominal.position + Vector3::new(1e-3, -2e-3, 5e-4);
+                    let q = s.nominal.attitude
+                        * UnitQuaternion::from_scaled_axis(Vector3::new(2e-3, -1e-3, 3e-3));
+                    let std = Vector3::repeat(1e-3);
+                    crate::pose_update::fuse_pose(&mut s, &z, &std, &q, &std).unwrap();
+                    crate::pose_update::fuse_pose(&mut reference, &z, &std, &q, &std).unwrap();
+                }
+            }
+            assert!(after_update > 0);
         }
     }
 
