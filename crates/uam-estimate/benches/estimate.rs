@@ -1,6 +1,8 @@
-//! The estimator's hot paths: one IMU propagation step of the 15-state filter (nominal state
-//! and 15x15 covariance), one pose update (position + attitude, and position only; Joseph
-//! form), and one whole period of the estimator (with and without a delayed pose sample).
+//! The estimator's hot paths: one IMU propagation step of the 16-state filter (nominal state
+//! and 16x16 covariance; the barometer's bias uncoupled, as in a run without a barometer), one
+//! pose update (position + attitude, and position only; Joseph form), and one whole period of
+//! the estimator (with and without a delayed pose sample). Their instructions per call before
+//! and after the propagation's rewrite are in `docs/performance.md` ("The ESKF's cost").
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::Vector2;

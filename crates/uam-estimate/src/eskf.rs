@@ -183,10 +183,9 @@ pub(crate) fn symmetrise(p: &mut Covariance) {
 
 /// `P <- (P + P^T) / 2` on the leading `N` x `N` block of `P`, in place.
 fn symmetrise_leading<const N: usize>(p: &mut Covariance) {
-    let n = N;
     let c = &mut p.data.0;
-    for i in 0..n {
-        for k in i + 1..n {
+    for i in 0..N {
+        for k in i + 1..N {
             let m = 0.5 * (c[k][i] + c[i][k]);
             c[k][i] = m;
             c[i][k] = m;
@@ -305,9 +304,9 @@ impl Jacobian {
         }
     }
 
-    /// `M <- M F^T` on the `ROWS` rows from `FIRST` of a 16x16 `M`, by blocks: the columns of position,
-    /// velocity and attitude, each a sum of whole columns of `M` (contiguous, so the loops
-    /// over the rows vectorise), in the order of the nalgebra block expression
+    /// `M <- M F^T` on the `ROWS` rows from `FIRST` of a 16x16 `M`, by blocks: the columns of
+    /// position, velocity and attitude, each a sum of whole columns of `M` (contiguous, so the
+    /// loops over the rows vectorise), in the order of the nalgebra block expression
     /// `M_p + M_v dt + M_theta F_ptheta^T + M_ba F_pba^T` (and its likes), bit-identical to
     /// it.
     fn apply_right_transposed<const FIRST: usize, const ROWS: usize>(&self, m: &mut Covariance) {
