@@ -340,25 +340,38 @@ impl Onboard {
     /// When the latest pose sample was taken and when it arrived (s); `None` before one.
     #[getter]
     fn pose_times(&self) -> Option<(f64, f64)> {
-        self.f.pose.map(|p| (p.time, p.arrival))
+        self.f.pose().map(|p| (p.time, p.arrival))
     }
-    /// The latest pose sample's position (m, world); `None` before one.
+    /// The latest pose sample's position (m, world); `None` before one (mocap's where both
+    /// mocap and GNSS are configured).
     #[getter]
     fn pose_position<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
-        self.f.pose.map(|p| array(py, p.position.as_slice()))
+        self.f.pose().map(|p| array(py, p.position.as_slice()))
     }
     /// The latest pose sample's attitude `[w, x, y, z]`; `None` before one or from GNSS.
     #[getter]
     fn pose_attitude<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
         self.f
-            .pose
+            .pose()
             .and_then(|p| p.attitude)
             .map(|q| array(py, &[q.w, q.i, q.j, q.k]))
     }
     /// The latest encoder sample's quantised joint angles (rad); `None` before one.
     #[getter]
     fn encoder_angles<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
-        self.f.encoders.map(|e| array(py, e.angles.as_slice()))
+        self.f.encoders().map(|e| array(py, e.angles.as_slice()))
+    }
+    /// The latest magnetometer sample's field (uT, body frame); `None` before one or without
+    /// a magnetometer.
+    #[getter]
+    fn magnetometer_field<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
+        self.f.magnetometer().map(|m| array(py, m.field.as_slice()))
+    }
+    /// The latest barometer sample's pressure altitude (m); `None` before one or without a
+    /// barometer.
+    #[getter]
+    fn barometer_height(&self) -> Option<f64> {
+        self.f.barometer().map(|b| b.height)
     }
     /// The IMU's true gyro bias now (rad/s, body): to score the estimate, not to control.
     #[getter]

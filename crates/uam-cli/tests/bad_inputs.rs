@@ -203,12 +203,8 @@ const CASES: &[Case] = &[
         &[("sensors.mocap.dropout", Some("1.0"))],
         "sensors.mocap.dropout",
     ),
-    bad(
-        "mocap_and_gnss",
-        ONBOARD,
-        &[("sensors.gnss.rate", Some("10.0"))],
-        "sensors.gnss: only one pose source",
-    ),
+    // (Mocap and GNSS together are no longer refused (task sensorset): any mix of pose
+    // sources runs; `uam-run/tests/onboard_scene.rs` runs one.)
     bad(
         "gnss_rate_zero",
         ONBOARD,
@@ -2430,6 +2426,13 @@ const CASES: &[Case] = &[
             "none.toml",
         )
     },
+    // ---- Sensors as one open set (task sensorset: any mix of pose sources). ----
+    bad(
+        "mocap_and_gnss_with_a_gnss_rate_of_zero",
+        ONBOARD,
+        &[("sensors.gnss.rate", Some("0.0"))],
+        "sensors.gnss.rate",
+    ),
 ];
 
 /// Rotor 1's position line in the bundled robot data file.

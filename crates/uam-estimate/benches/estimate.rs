@@ -9,7 +9,9 @@ use std::hint::black_box;
 use uam_estimate::eskf::{Covariance, FilterState, ImuInput, Nominal};
 use uam_estimate::pose_update::{fuse_pose, fuse_position};
 use uam_estimate::{EstimatorConfig, ImuNoise, InitialState, OnboardEstimator};
-use uam_model::readings::{ImuSample, PoseSample, PoseSourceKind, Readings, StateEstimator};
+use uam_model::readings::{
+    ImuSample, PoseSample, PoseSourceKind, Readings, Sample, StateEstimator,
+};
 
 fn state() -> FilterState {
     let nominal = Nominal {
@@ -84,10 +86,12 @@ fn bench_period(c: &mut Criterion) {
         gyro: Vector3::new(1e-3, -2e-3, 5e-4),
         accel: Vector3::new(0.01, -0.02, 9.81),
     };
-    let readings = |k: usize, late: bool| Readings {
-        time: k as f64 * dt,
-        imu: imu(k),
-        pose: late.then(|| PoseSample {
+    let readings = |k: usize, late: bool| {
+        let r = Readings::new(k as f64 * dt, imu(k));
+        if !late {
+            return r;
+        }
+        r.with(Sample::Pose(PoseSample {
             source: PoseSourceKind::Mocap,
             time: (k - 10) as f64 * dt,
             arrival: k as f64 * dt,
@@ -97,10 +101,7 @@ fn bench_period(c: &mut Criterion) {
             attitude_std: Vector3::repeat(0.01),
             velocity: None,
             velocity_std: Vector3::zeros(),
-        }),
-        encoders: None,
-        magnetometer: None,
-        barometer: None,
+        }))
     };
     // A warm estimator with a full history.
     let mut warm = OnboardEstimator::new(&EstimatorConfig::default(), &initial, 9.81).unwrap();

@@ -20,59 +20,35 @@
 
 use std::collections::VecDeque;
 
-use uam_model::readings::{BarometerSample, ImuSample, Innovation, MagnetometerSample, PoseSample};
+use uam_model::readings::{ImuSample, Innovation, PoseSample, Sample};
 
 use crate::aiding_update::{fuse_barometer, fuse_magnetometer};
 use crate::config::ImuNoise;
 use crate::eskf::{FilterState, ImuInput};
 use crate::pose_update::{UpdateRejected, fuse_pose, fuse_position, fuse_position_velocity};
 
-/// A sample the history fuses at its time: a pose, a magnetometer or a barometer sample.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Aiding {
-    /// A pose source's sample (mocap, GNSS).
-    Pose(PoseSample),
-    /// A magnetometer sample.
-    Magnetometer(MagnetometerSample),
-    /// A barometer sample.
-    Barometer(BarometerSample),
-}
+/// A sample the history fuses at its time: any onboard [`Sample`] (a pose, a magnetometer or
+/// a barometer sample; an encoder sample is the joint filter's, [`crate::joints`], and the
+/// history leaves it out). A new aiding sensor's sample is fused by its arm in [`fuse`].
+pub type Aiding = Sample;
 
-impl Aiding {
-    /// When it was taken (s).
-    pub fn time(&self) -> f64 {
-        match self {
-            Aiding::Pose(s) => s.time,
-            Aiding::Magnetometer(s) => s.time,
-            Aiding::Barometer(s) => s.time,
+/// Fuses `sample` into `state` (at its time); returns the NIS and its dimension, or `None`
+/// for a sample this filter does not fuse (the encoders).
+fn fuse(sample: &Aiding, state: &mut FilterState) -> Result<Option<(f64, usize)>, UpdateRejected> {
+    match sample {
+        Aiding::Pose(s) => match (s.attitude, s.velocity) {
+            (Some(q), _) => fuse_pose(state, &s.position, &s.position_std, &q, &s.attitude_std)
+                .map(|nis| (nis, 6)),
+            (None, Some(v)) => {
+                fuse_position_velocity(state, &s.position, &s.position_std, &v, &s.velocity_std)
+                    .map(|nis| (nis, 6))
+            }
+            (None, None) => fuse_position(state, &s.position, &s.position_std).map(|nis| (nis, 3)),
         }
-    }
-
-    fn set_time(&mut self, time: f64) {
-        match self {
-            Aiding::Pose(s) => s.time = time,
-            Aiding::Magnetometer(s) => s.time = time,
-            Aiding::Barometer(s) => s.time = time,
-        }
-    }
-
-    /// Fuses it into `state` (at its time); returns the NIS and its dimension.
-    fn fuse(&self, state: &mut FilterState) -> Result<(f64, usize), UpdateRejected> {
-        match self {
-            Aiding::Pose(s) => match (s.attitude, s.velocity) {
-                (Some(q), _) => fuse_pose(state, &s.position, &s.position_std, &q, &s.attitude_std)
-                    .map(|nis| (nis, 6)),
-                (None, Some(v)) => {
-                    fuse_position_velocity(state, &s.position, &s.position_std, &v, &s.velocity_std)
-                        .map(|nis| (nis, 6))
-                }
-                (None, None) => {
-                    fuse_position(state, &s.position, &s.position_std).map(|nis| (nis, 3))
-                }
-            },
-            Aiding::Magnetometer(s) => fuse_magnetometer(state, s).map(|nis| (nis, 3)),
-            Aiding::Barometer(s) => fuse_barometer(state, s).map(|nis| (nis, 1)),
-        }
+        .map(Some),
+        Aiding::Magnetometer(s) => fuse_magnetometer(state, s).map(|nis| Some((nis, 3))),
+        Aiding::Barometer(s) => fuse_barometer(state, s).map(|nis| Some((nis, 1))),
+        Aiding::Encoders(_) => Ok(None),
     }
 }
 
@@ -298,11 +274,12 @@ impl History {
             let time = s.time();
             state.propagate(&input, time - state.time, &noise, gravity);
             state.time = time;
-            let result = s.fuse(state);
+            let result = fuse(s, state);
             if !fusion.reported {
                 fusion.reported = true;
                 match result {
-                    Ok((nis, dim)) => innovations.push(Innovation { time, nis, dim }),
+                    Ok(Some((nis, dim))) => innovations.push(Innovation { time, nis, dim }),
+                    Ok(None) => {}
                     Err(_) => self.rejected += 1,
                 }
             }

@@ -22,10 +22,10 @@
 use nalgebra::{Matrix3, UnitQuaternion, Vector2, Vector3};
 use uam_model::interface::Measurement;
 use uam_model::math::euler_zyx;
-use uam_model::readings::{Estimate, Innovation, Readings, StateEstimator};
+use uam_model::readings::{Estimate, Innovation, Readings, Sample, StateEstimator};
 
 use crate::config::EstimatorConfig;
-use crate::delayed::{Aiding, History, PoseOutcome};
+use crate::delayed::{History, PoseOutcome};
 use crate::error::EstimateError;
 use crate::eskf::{ATT, BA, BG, BH, Covariance, FilterState, Nominal, POS, VEL};
 use crate::joints::JointFilter;
@@ -189,21 +189,18 @@ impl StateEstimator for OnboardEstimator {
         self.innovations.clear();
         self.time = readings.time;
         self.history.add_imu(&readings.imu, &mut self.innovations);
-        if let Some(pose) = &readings.pose
-            && self.history.add_pose(pose, &mut self.innovations) == PoseOutcome::Fused
-        {
-            self.poses_fused += 1;
-        }
-        if let Some(m) = &readings.magnetometer {
-            self.history
-                .add(&Aiding::Magnetometer(*m), &mut self.innovations);
-        }
-        if let Some(b) = &readings.barometer {
-            self.history
-                .add(&Aiding::Barometer(*b), &mut self.innovations);
-        }
-        if let Some(enc) = &readings.encoders {
-            self.joints.update(enc);
+        // Every sample that arrived, in the registration order of the sensors: the encoders'
+        // to the joint filter, every other (aiding) sample to the history, at its time.
+        for sample in readings.samples.iter() {
+            match sample {
+                Sample::Encoders(enc) => self.joints.update(enc),
+                aiding => {
+                    let fused = self.history.add(aiding, &mut self.innovations);
+                    if matches!(aiding, Sample::Pose(_)) && fused == PoseOutcome::Fused {
+                        self.poses_fused += 1;
+                    }
+                }
+            }
         }
         if self.failure.is_none() {
             self.failure = Self::health(&self.history.latest().covariance, readings.time);

@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{G, PoseSchedule, SensorNoise, Sensors, Sway, Trajectory};
+use common::{G, PoseSchedule, SensorNoise, Sensors, Sway, Trajectory, is_pose, without};
 use nalgebra::{UnitQuaternion, Vector2, Vector3};
 use uam_estimate::{EstimatorConfig, InitialState, OnboardEstimator};
 use uam_model::readings::{Readings, StateEstimator};
@@ -39,7 +39,7 @@ fn readings(steps: usize, every: usize, last_pose: usize) -> Vec<Readings> {
         .map(|k| {
             let mut r = sensors.readings(k);
             if k > last_pose {
-                r.pose = None;
+                r = without(&r, is_pose);
             }
             r
         })
@@ -48,19 +48,7 @@ fn readings(steps: usize, every: usize, last_pose: usize) -> Vec<Readings> {
 
 /// The same readings with each pose sample delivered `latency` steps after it was taken.
 fn delayed(on_time: &[Readings], latency: usize) -> Vec<Readings> {
-    let mut out: Vec<Readings> = on_time
-        .iter()
-        .map(|r| Readings { pose: None, ..*r })
-        .collect();
-    for (k, r) in on_time.iter().enumerate() {
-        if let Some(mut p) = r.pose
-            && k + latency < out.len()
-        {
-            p.arrival = out[k + latency].time;
-            out[k + latency].pose = Some(p);
-        }
-    }
-    out
+    common::delayed(on_time, latency, is_pose)
 }
 
 fn estimator() -> OnboardEstimator {
@@ -98,14 +86,11 @@ fn one_delayed_sample_gives_the_on_time_state_once_it_arrives() {
     let mut on_time = all.clone();
     for (k, r) in on_time.iter_mut().enumerate() {
         if k != 500 {
-            r.pose = None;
+            *r = without(r, is_pose);
         }
     }
     let late = delayed(&on_time, 37);
-    let none: Vec<Readings> = on_time
-        .iter()
-        .map(|r| Readings { pose: None, ..*r })
-        .collect();
+    let none: Vec<Readings> = on_time.iter().map(|r| without(r, is_pose)).collect();
     let (mut a, mut b, mut c) = (estimator(), estimator(), estimator());
     let mut worst_after: f64 = 0.0;
     for k in 0..800 {
@@ -160,10 +145,7 @@ fn a_sample_older_than_the_horizon_is_dropped() {
     let on_time = readings(1000, 400, 400);
     let horizon_steps = (EstimatorConfig::default().horizon / DT).round() as usize;
     let late = delayed(&on_time, horizon_steps + 5);
-    let none: Vec<Readings> = on_time
-        .iter()
-        .map(|r| Readings { pose: None, ..*r })
-        .collect();
+    let none: Vec<Readings> = on_time.iter().map(|r| without(r, is_pose)).collect();
     let (mut b, mut c) = (estimator(), estimator());
     for k in 0..1000 {
         b.update(&late[k]);

@@ -8,7 +8,7 @@ mod common;
 use common::{G, encoder};
 use nalgebra::{UnitQuaternion, Vector2, Vector3};
 use uam_estimate::{EstimatorConfig, InitialState, OnboardEstimator};
-use uam_model::readings::{ImuSample, Readings, StateEstimator};
+use uam_model::readings::{ImuSample, Readings, Sample, StateEstimator};
 
 const DT: f64 = 1e-3;
 
@@ -39,18 +39,17 @@ fn run(config: &EstimatorConfig, steps: usize, every: usize, latency: usize) -> 
             let taken = (k - latency) as f64 * DT;
             encoder(taken, t, ramp(taken), resolution)
         });
-        let readings = Readings {
-            time: t,
-            imu: ImuSample {
+        let mut readings = Readings::new(
+            t,
+            ImuSample {
                 time: t,
                 gyro: Vector3::zeros(),
                 accel: Vector3::new(0.0, 0.0, G),
             },
-            pose: None,
-            encoders,
-            magnetometer: None,
-            barometer: None,
-        };
+        );
+        if let Some(e) = encoders {
+            readings = readings.with(Sample::Encoders(e));
+        }
         let m = est.update(&readings);
         if k + 1000 >= steps {
             n += 1;

@@ -13,8 +13,10 @@ mod common;
 use common::{G, PoseSchedule, SensorNoise, Sensors, Sway, Trajectory, chi_square_band};
 use nalgebra::{Matrix3, Matrix6, UnitQuaternion, Vector2, Vector3, Vector6};
 use uam_estimate::{EstimatorConfig, InitialState, OnboardEstimator};
-use uam_model::onboard::{Barometer, BarometerConfig, Magnetometer, MagnetometerConfig};
-use uam_model::readings::{Readings, StateEstimator};
+use uam_model::onboard::{
+    Barometer, BarometerConfig, Magnetometer, MagnetometerConfig, OnboardSensor, Truth,
+};
+use uam_model::readings::{Readings, Sample, StateEstimator};
 use uam_model::rng::Rng;
 
 const DT: f64 = 1e-3;
@@ -75,22 +77,32 @@ impl<'a> Outdoor<'a> {
 
     fn readings(&mut self, k: usize) -> Readings {
         let mut r = self.sensors.readings(k);
-        if let Some(p) = &mut r.pose {
-            let v = self.trajectory.at(p.time).velocity;
-            let rng = &mut self.rng;
-            p.velocity = Some(v + Vector3::from_fn(|_, _| rng.normal(0.0, GNSS_VELOCITY_STD)));
-            p.velocity_std = Vector3::repeat(GNSS_VELOCITY_STD);
+        for s in r.samples.iter_mut() {
+            if let Sample::Pose(p) = s {
+                let v = self.trajectory.at(p.time).velocity;
+                let rng = &mut self.rng;
+                p.velocity = Some(v + Vector3::from_fn(|_, _| rng.normal(0.0, GNSS_VELOCITY_STD)));
+                p.velocity_std = Vector3::repeat(GNSS_VELOCITY_STD);
+            }
         }
-        let truth = self.trajectory.at(r.time);
-        let rotation = truth.attitude.to_rotation_matrix().into_inner();
-        r.magnetometer = self
-            .magnetometer
-            .as_mut()
-            .and_then(|m| m.read(r.time, &rotation));
-        r.barometer = self
-            .barometer
-            .as_mut()
-            .and_then(|b| b.read(r.time, truth.position.z));
+        // The magnetometer and the barometer through the sensor trait, as the sense stage
+        // reads them.
+        let at = self.trajectory.at(r.time);
+        let truth = Truth {
+            time: r.time,
+            position: at.position,
+            velocity: at.velocity,
+            rotation: at.attitude.to_rotation_matrix().into_inner(),
+            omega_b: at.gyro,
+            specific_force: at.specific_force,
+            joints: Vector2::zeros(),
+        };
+        if let Some(m) = &mut self.magnetometer {
+            m.sample(&truth, &mut r);
+        }
+        if let Some(b) = &mut self.barometer {
+            b.sample(&truth, &mut r);
+        }
         r
     }
 }
@@ -227,64 +239,54 @@ fn the_magnetometer_makes_yaw_observable() {
     assert!(without[0] > 0.14 && without[1] > 0.14, "{without:?}");
 }
 
-/// The same magnetometer and barometer samples delivered on time and 30 ms late give the
-/// same estimate once the late ones have arrived.
+/// The same samples delivered on time and 30 ms late give the same estimate once the late ones
+/// have arrived: the magnetometer's and the barometer's (sensors read through the trait), and
+/// then every aiding sample at once (GNSS position and velocity too), each replayed at its
+/// time whatever its kind.
 #[test]
-fn a_late_magnetometer_or_barometer_sample_is_fused_at_its_time() {
+fn a_late_sample_of_any_kind_is_fused_at_its_time() {
     let trajectory = Sway::gentle(Vector3::new(0.0, 0.0, 1.5));
     let config = config();
     let mut sensors = Outdoor::new(&trajectory, 5, true);
     let steps = 600;
     let on_time: Vec<Readings> = (0..steps).map(|k| sensors.readings(k)).collect();
     let latency = 30;
-    let mut late: Vec<Readings> = on_time
-        .iter()
-        .map(|r| Readings {
-            magnetometer: None,
-            barometer: None,
-            ..*r
-        })
-        .collect();
-    for (k, r) in on_time.iter().enumerate() {
-        if k + latency >= steps {
-            break;
+    let mag_or_baro = |s: &Sample| matches!(s, Sample::Magnetometer(_) | Sample::Barometer(_));
+    let any = |_: &Sample| true;
+    for (which, late_kinds) in [
+        (&mag_or_baro as &dyn Fn(&Sample) -> bool, "mag+baro"),
+        (&any, "all"),
+    ] {
+        let late = common::delayed(&on_time, latency, which);
+        // Only the samples that arrive in both: cut the on-time stream's last `latency` steps.
+        let mut a = OnboardEstimator::new(&config, &initial(&trajectory, &config, 5), G).unwrap();
+        let mut b = a.clone();
+        for (k, r) in on_time.iter().enumerate() {
+            let r = if k + latency >= steps {
+                common::without(r, which)
+            } else {
+                *r
+            };
+            a.update(&r);
         }
-        let arrival = late[k + latency].time;
-        late[k + latency].magnetometer = r.magnetometer.map(|mut m| {
-            m.arrival = arrival;
-            m
-        });
-        late[k + latency].barometer = r.barometer.map(|mut b| {
-            b.arrival = arrival;
-            b
-        });
-    }
-    // Only the samples that arrive in both: cut the on-time stream's last `latency` steps.
-    let mut a = OnboardEstimator::new(&config, &initial(&trajectory, &config, 5), G).unwrap();
-    let mut b = a.clone();
-    for (k, r) in on_time.iter().enumerate() {
-        let mut r = *r;
-        if k + latency >= steps {
-            r.magnetometer = None;
-            r.barometer = None;
+        let mut fused_late = 0;
+        for r in &late {
+            b.update(r);
+            fused_late += b.innovations().len();
         }
-        a.update(&r);
+        assert!(fused_late > 40, "{late_kinds}: {fused_late}");
+        let (ea, eb) = (a.estimate(), b.estimate());
+        let d = (ea.position - eb.position).norm()
+            + (ea.velocity - eb.velocity).norm()
+            + ea.attitude.angle_to(&eb.attitude);
+        println!("{late_kinds} on time vs late: difference {d:.2e}");
+        assert!(d < 1e-9, "{late_kinds}: {d:e}");
+        let dp = (a.filter_state().covariance - b.filter_state().covariance).norm();
+        assert!(dp < 1e-12, "{late_kinds}: {dp:e}");
+        assert!(
+            (a.filter_state().nominal.baro_bias - b.filter_state().nominal.baro_bias).abs() < 1e-12
+        );
+        // The late stream was late: it differs from the on-time one before the end.
+        assert_ne!(late[steps / 2], on_time[steps / 2], "{late_kinds}");
     }
-    let mut fused_late = 0;
-    for r in &late {
-        b.update(r);
-        fused_late += b.innovations().iter().filter(|i| i.dim != 6).count();
-    }
-    assert!(fused_late > 40, "{fused_late}");
-    let (ea, eb) = (a.estimate(), b.estimate());
-    let d = (ea.position - eb.position).norm()
-        + (ea.velocity - eb.velocity).norm()
-        + ea.attitude.angle_to(&eb.attitude);
-    println!("on time vs late: difference {d:.2e}");
-    assert!(d < 1e-9, "{d:e}");
-    let dp = (a.filter_state().covariance - b.filter_state().covariance).norm();
-    assert!(dp < 1e-12, "{dp:e}");
-    assert!(
-        (a.filter_state().nominal.baro_bias - b.filter_state().nominal.baro_bias).abs() < 1e-12
-    );
 }

@@ -45,7 +45,7 @@ fn the_estimate_is_valid_only_while_poses_keep_it_certain() {
     for k in 0..6000 {
         let mut r = sensors.readings(k);
         if k >= poses_until {
-            r.pose = None;
+            r = common::without(&r, common::is_pose);
         }
         est.update(&r);
         let e = est.estimate();

@@ -109,22 +109,193 @@ pub struct EncoderSample {
     pub resolution: f64,
 }
 
+/// One sample of an onboard sensor other than the IMU, as it arrives: what a
+/// [`Readings`] list holds. A new kind of sample is a variant here (with its arms in
+/// [`Sample::time`], [`Sample::arrival`] and [`Sample::set_time`]); an estimator that fuses it
+/// adds its update, nothing else.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Sample {
+    /// A pose source's sample (mocap, GNSS; [`PoseSample::source`] says which).
+    Pose(PoseSample),
+    /// A joint-encoder sample.
+    Encoders(EncoderSample),
+    /// A magnetometer sample.
+    Magnetometer(MagnetometerSample),
+    /// A barometer sample.
+    Barometer(BarometerSample),
+}
+
+impl Sample {
+    /// When it was taken (s).
+    pub fn time(&self) -> f64 {
+        match self {
+            Sample::Pose(s) => s.time,
+            Sample::Encoders(s) => s.time,
+            Sample::Magnetometer(s) => s.time,
+            Sample::Barometer(s) => s.time,
+        }
+    }
+
+    /// When it reached the estimator (s), `>= time`.
+    pub fn arrival(&self) -> f64 {
+        match self {
+            Sample::Pose(s) => s.arrival,
+            Sample::Encoders(s) => s.arrival,
+            Sample::Magnetometer(s) => s.arrival,
+            Sample::Barometer(s) => s.arrival,
+        }
+    }
+
+    /// Sets the time it was taken (s): an estimator snapping a stamp within rounding of an
+    /// IMU sample's onto it.
+    pub fn set_time(&mut self, time: f64) {
+        match self {
+            Sample::Pose(s) => s.time = time,
+            Sample::Encoders(s) => s.time = time,
+            Sample::Magnetometer(s) => s.time = time,
+            Sample::Barometer(s) => s.time = time,
+        }
+    }
+}
+
+/// The most samples one period's [`Readings`] holds (each sensor delivers at most one per
+/// period; [`crate::onboard::REGISTRY`] has fewer sensors than this).
+pub const MAX_SAMPLES: usize = 8;
+
+/// The samples that arrived in one period, in the order of the sensors' registration
+/// ([`crate::onboard::REGISTRY`]): a fixed-capacity list, so a period allocates nothing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Samples {
+    items: [Option<Sample>; MAX_SAMPLES],
+    len: usize,
+}
+
+impl Default for Samples {
+    fn default() -> Self {
+        Self {
+            items: [None; MAX_SAMPLES],
+            len: 0,
+        }
+    }
+}
+
+impl Samples {
+    /// Appends `sample`; gives it back if the list already holds [`MAX_SAMPLES`].
+    pub fn push(&mut self, sample: Sample) -> Result<(), Sample> {
+        if self.len == MAX_SAMPLES {
+            return Err(sample);
+        }
+        self.items[self.len] = Some(sample);
+        self.len += 1;
+        Ok(())
+    }
+
+    /// How many samples it holds.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether it holds none.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// The samples, in arrival order.
+    pub fn iter(&self) -> impl Iterator<Item = &Sample> {
+        self.items[..self.len].iter().flatten()
+    }
+
+    /// The samples, in arrival order, to change.
+    pub fn iter_mut(&mut self) -> impl Iterator<Item = &mut Sample> {
+        self.items[..self.len].iter_mut().flatten()
+    }
+
+    /// The last sample pushed, if any.
+    pub fn last(&self) -> Option<&Sample> {
+        self.len.checked_sub(1).and_then(|k| self.items[k].as_ref())
+    }
+
+    /// Keeps only the samples for which `keep` is true, in order.
+    pub fn retain(&mut self, mut keep: impl FnMut(&Sample) -> bool) {
+        let mut n = 0;
+        for k in 0..self.len {
+            if let Some(s) = self.items[k].take()
+                && keep(&s)
+            {
+                self.items[n] = Some(s);
+                n += 1;
+            }
+        }
+        self.len = n;
+    }
+}
+
 /// What the onboard sensors deliver at the start of one control period (at `time`): the IMU
-/// every period, a pose or an encoder sample only in the periods one arrives.
+/// every period, and the list of the other sensors' samples that arrived now (a pose, encoder,
+/// magnetometer or barometer sample only in the periods one arrives; any mix of pose sources).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Readings {
     /// The period's start (s).
     pub time: f64,
     /// The IMU sample taken now.
     pub imu: ImuSample,
-    /// A pose sample that arrived now (taken `latency` earlier), if any.
-    pub pose: Option<PoseSample>,
-    /// An encoder sample that arrived now, if any.
-    pub encoders: Option<EncoderSample>,
-    /// A magnetometer sample that arrived now, if any.
-    pub magnetometer: Option<MagnetometerSample>,
-    /// A barometer sample that arrived now, if any.
-    pub barometer: Option<BarometerSample>,
+    /// The samples that arrived now (each taken its sensor's latency earlier).
+    pub samples: Samples,
+}
+
+impl Readings {
+    /// The readings of the period at `time` (s) with the IMU sample `imu` and no other sample.
+    pub fn new(time: f64, imu: ImuSample) -> Self {
+        Self {
+            time,
+            imu,
+            samples: Samples::default(),
+        }
+    }
+
+    /// These readings with `sample` added (see [`Samples::push`]: one past [`MAX_SAMPLES`]
+    /// is left out).
+    pub fn with(mut self, sample: Sample) -> Self {
+        let _ = self.samples.push(sample);
+        self
+    }
+
+    /// The pose samples that arrived now, in arrival order (mocap before GNSS).
+    pub fn poses(&self) -> impl Iterator<Item = &PoseSample> {
+        self.samples.iter().filter_map(|s| match s {
+            Sample::Pose(p) => Some(p),
+            _ => None,
+        })
+    }
+
+    /// The first pose sample that arrived now, if any.
+    pub fn pose(&self) -> Option<&PoseSample> {
+        self.poses().next()
+    }
+
+    /// The encoder sample that arrived now, if any.
+    pub fn encoders(&self) -> Option<&EncoderSample> {
+        self.samples.iter().find_map(|s| match s {
+            Sample::Encoders(e) => Some(e),
+            _ => None,
+        })
+    }
+
+    /// The magnetometer sample that arrived now, if any.
+    pub fn magnetometer(&self) -> Option<&MagnetometerSample> {
+        self.samples.iter().find_map(|s| match s {
+            Sample::Magnetometer(m) => Some(m),
+            _ => None,
+        })
+    }
+
+    /// The barometer sample that arrived now, if any.
+    pub fn barometer(&self) -> Option<&BarometerSample> {
+        self.samples.iter().find_map(|s| match s {
+            Sample::Barometer(b) => Some(b),
+            _ => None,
+        })
+    }
 }
 
 /// The estimator's state and its uncertainty at one instant, for outputs and consistency

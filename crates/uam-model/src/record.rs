@@ -10,7 +10,11 @@ use serde::{Deserialize, Serialize};
 use crate::estimation_error::{BoundedErrors, BoundedTruth, bounded_errors};
 use crate::interface::Measurement;
 use crate::math::{Transform, Vector8, rotation_zyx};
-use crate::readings::{EncoderSample, Estimate, ImuSample, PoseSample};
+use crate::onboard::SensorSet;
+use crate::readings::{
+    BarometerSample, EncoderSample, Estimate, ImuSample, MAX_SAMPLES, MagnetometerSample,
+    PoseSample, Sample,
+};
 
 /// Names of the generalized coordinates, in the order of `q` (m, m, m, rad x 5).
 pub const COORDINATES: [&str; 8] = ["x", "y", "z", "psi", "theta", "phi", "theta1", "theta2"];
@@ -128,19 +132,20 @@ pub struct RotorSpeeds {
 }
 
 /// What onboard sensing (`sensing = "onboard"`) produced at one logged period: the
-/// estimator's state with its uncertainty, the raw readings (the IMU's now, the latest pose
-/// and encoder samples received so far) and the IMU's true biases, to compare the estimate
-/// with, and the body's true velocity (which the frame's `q` does not hold).
+/// estimator's state with its uncertainty, the raw readings (the IMU's now, the latest sample
+/// of every configured sensor received so far) and the IMU's true biases, to compare the
+/// estimate with, and the body's true velocity (which the frame's `q` does not hold).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OnboardFrame {
     /// The estimate after this period's update.
     pub estimate: Estimate,
     /// This period's IMU sample.
     pub imu: ImuSample,
-    /// The latest pose sample received up to this period (`None` before the first).
-    pub pose: Option<PoseSample>,
-    /// The latest encoder sample received up to this period (`None` before the first).
-    pub encoders: Option<EncoderSample>,
+    /// The configured sensors (which of [`crate::onboard::REGISTRY`] log columns).
+    pub sensors: SensorSet,
+    /// The latest sample each registered sensor delivered up to this period, by its index in
+    /// [`crate::onboard::REGISTRY`] (`None` before its first).
+    pub latest: [Option<Sample>; MAX_SAMPLES],
     /// The gyro's true bias now (rad/s, body).
     pub gyro_bias: Vector3<f64>,
     /// The accelerometer's true bias now (m/s^2, body).
@@ -150,6 +155,39 @@ pub struct OnboardFrame {
 }
 
 impl OnboardFrame {
+    /// The latest pose sample received up to this period (`None` before the first; mocap's
+    /// where both mocap and GNSS are configured).
+    pub fn pose(&self) -> Option<&PoseSample> {
+        self.latest.iter().flatten().find_map(|s| match s {
+            Sample::Pose(p) => Some(p),
+            _ => None,
+        })
+    }
+
+    /// The latest encoder sample received up to this period (`None` before the first).
+    pub fn encoders(&self) -> Option<&EncoderSample> {
+        self.latest.iter().flatten().find_map(|s| match s {
+            Sample::Encoders(e) => Some(e),
+            _ => None,
+        })
+    }
+
+    /// The latest magnetometer sample received up to this period (`None` before the first).
+    pub fn magnetometer(&self) -> Option<&MagnetometerSample> {
+        self.latest.iter().flatten().find_map(|s| match s {
+            Sample::Magnetometer(m) => Some(m),
+            _ => None,
+        })
+    }
+
+    /// The latest barometer sample received up to this period (`None` before the first).
+    pub fn barometer(&self) -> Option<&BarometerSample> {
+        self.latest.iter().flatten().find_map(|s| match s {
+            Sample::Barometer(b) => Some(b),
+            _ => None,
+        })
+    }
+
     /// The estimate's errors and 3-sigma bounds against the truth of the frame whose true
     /// coordinates are `q` ([`crate::estimation_error::bounded_errors`]).
     pub fn errors(&self, q: &Vector8) -> BoundedErrors {

@@ -196,7 +196,7 @@ fn mocap_takes_samples_where_floor_t_rate_increments_and_delivers_them_after_the
     let arrivals: Vec<(usize, f64, f64, Vector3<f64>)> = readings
         .iter()
         .enumerate()
-        .filter_map(|(k, r)| r.pose.map(|p| (k, p.time, p.arrival, p.position)))
+        .filter_map(|(k, r)| r.pose().map(|p| (k, p.time, p.arrival, p.position)))
         .collect();
     // Sample n is taken in period ceil(n * 1000 / 120) and arrives 10 periods later; the last
     // that arrives before period 10 000 is the one taken at or before period 9989.
@@ -233,7 +233,9 @@ fn encoder_readings_are_multiples_of_the_resolution_within_half_a_step() {
     let readings = record(&config, 3, 4000);
     let mut count = 0;
     for (k, r) in readings.iter().enumerate() {
-        let Some(e) = r.encoders else { continue };
+        let Some(e) = r.encoders().copied() else {
+            continue;
+        };
         count += 1;
         let k_taken = (e.time / DT).round() as usize;
         assert_eq!(k - k_taken, 2, "latency 2 ms = 2 periods");
@@ -265,7 +267,7 @@ fn the_dropout_fraction_lies_in_its_binomial_band() {
     let mut delivered = 0u64;
     for k in 0..100_000 {
         let (t, r, w) = moving(k);
-        delivered += u64::from(s.read(&t, &r, &w).pose.is_some());
+        delivered += u64::from(s.read(&t, &r, &w).pose().is_some());
     }
     let source = s.pose_source().unwrap();
     let (n, dropped) = (source.taken() as f64, source.dropped() as f64);
@@ -288,7 +290,7 @@ fn gnss_reads_position_only_with_its_horizontal_and_vertical_spread() {
     let readings = record(&config, 4, 400_000);
     let mut err = Vec::new();
     for r in &readings {
-        if let Some(p) = r.pose {
+        if let Some(p) = r.pose().copied() {
             assert_eq!(p.source, PoseSourceKind::Gnss);
             assert!(p.attitude.is_none());
             let k_taken = (p.time / DT).round() as usize;
@@ -354,7 +356,7 @@ fn ideal_sensors_without_latency_read_the_truth_exactly() {
             r.imu.accel,
             rot.transpose() * (t.acceleration + Vector3::new(0.0, 0.0, G))
         );
-        let p = r.pose.expect("a sample every period");
+        let p = r.pose().expect("a sample every period");
         assert_eq!((p.time, p.arrival), (t.time, t.time));
         assert_eq!(p.position, t.q.fixed_rows::<3>(0).into_owned());
         let q = p.attitude.unwrap();
@@ -363,7 +365,7 @@ fn ideal_sensors_without_latency_read_the_truth_exactly() {
             UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(rot))
         );
         assert!((q.to_rotation_matrix().matrix() - rot).norm() < 1e-14);
-        let e = r.encoders.expect("every period");
+        let e = r.encoders().expect("every period");
         assert_eq!(e.angles, nalgebra::Vector2::new(t.q[6], t.q[7]));
     }
 }

@@ -178,7 +178,7 @@ mod tests {
         // Every name is a column of an onboard run's file.
         let all = crate::timeseries::columns_for(crate::timeseries::ColumnSet {
             rotor_speeds: false,
-            onboard: true,
+            onboard: Some(uam_model::onboard::SensorsConfig::default().configured()),
             disturbance: false,
             force: false,
             wrench: false,

@@ -122,7 +122,8 @@ pub fn run_into(
     let _lock = output::lock_folder(dir, command_line)?;
     output::prepare_run_dir(dir)?;
     let csv_path = dir.join(timeseries::TIMESERIES_FILE);
-    let onboard = p.scene.sensing == SensingKind::Onboard;
+    let onboard =
+        (p.scene.sensing == SensingKind::Onboard).then(|| p.scene.sensors_config().configured());
     extra.begin(dir)?;
     let mut sink = Sink {
         csv: Some(timeseries::Writer::create_with(
@@ -191,7 +192,7 @@ pub fn run_into(
                 &p.robot,
                 &title,
             )?;
-            if onboard {
+            if onboard.is_some() {
                 written.push(draw_estimate(dir, &csv_path, &out.events, &title)?);
             }
             Ok(written)

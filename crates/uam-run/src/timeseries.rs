@@ -4,8 +4,9 @@
 //! far, and an interrupted run's file ends on a whole row. Columns are documented in
 //! `docs/outputs.md`; [`read`] parses them back by name into frames for plots, rendering or
 //! recording a saved run, refusing non-finite values. A run with `sensing = "onboard"` has
-//! the columns of [`onboard_columns`] after those (the estimate, its 3-sigma bounds, the true
-//! IMU biases and the raw readings); [`read`] accepts them and leaves them out of the frames.
+//! the columns of [`onboard_columns`] after those (the estimate, its 3-sigma bounds, then each
+//! configured sensor's columns from its registration, `uam_model::onboard::REGISTRY`, then
+//! the true velocity); [`read`] accepts them and leaves them out of the frames.
 
 use std::io::BufRead;
 use std::path::{Path, PathBuf};
@@ -16,6 +17,7 @@ use uam_model::Transform;
 use uam_model::interface::{MEASURED, Measurement};
 use uam_model::math::euler_zyx;
 use uam_model::math::{Vector6, Vector8};
+use uam_model::onboard::SensorSet;
 use uam_model::record::{COORDINATES, Frame, INPUTS, OnboardFrame, RotorSpeeds, TASK};
 
 /// The file's name in a run folder.
@@ -60,9 +62,11 @@ pub fn columns_with(rotor_speeds: bool) -> Vec<String> {
     c
 }
 
-/// The columns a run with `sensing = "onboard"` adds after [`columns`], in the order of
-/// [`for_each_onboard_value`] (units in docs/outputs.md).
-pub fn onboard_columns() -> Vec<String> {
+/// The columns a run with `sensing = "onboard"` and the sensors `sensors` adds after
+/// [`columns`], in the order of [`for_each_onboard_value`] (units in docs/outputs.md): the
+/// estimate and its 3-sigma bounds, each configured sensor's columns in the order of
+/// `uam_model::onboard::REGISTRY` (a sensor not configured adds none), the true velocity.
+pub fn onboard_columns(sensors: SensorSet) -> Vec<String> {
     let xyz = |prefix: &str, suffix: &str| -> Vec<String> {
         ["x", "y", "z"]
             .iter()
@@ -90,22 +94,7 @@ pub fn onboard_columns() -> Vec<String> {
     c.extend(xyz("est_att_", "_3sigma"));
     c.extend(xyz("est_gyro_bias_", "_3sigma"));
     c.extend(xyz("est_accel_bias_", "_3sigma"));
-    c.extend(xyz("true_gyro_bias_", ""));
-    c.extend(xyz("true_accel_bias_", ""));
-    c.extend(xyz("meas_imu_gyro_", ""));
-    c.extend(xyz("meas_imu_accel_", ""));
-    c.extend(["meas_pose_time", "meas_pose_arrival"].map(String::from));
-    c.extend(xyz("meas_pose_", ""));
-    c.extend(
-        [
-            "meas_pose_qw",
-            "meas_pose_qx",
-            "meas_pose_qy",
-            "meas_pose_qz",
-        ]
-        .map(String::from),
-    );
-    c.extend(["meas_enc_time", "meas_enc_theta1", "meas_enc_theta2"].map(String::from));
+    c.extend(sensors.columns().map(|col| col.name.to_string()));
     c.extend(xyz("true_v", ""));
     c
 }
@@ -164,8 +153,8 @@ pub const WRENCH_COLUMNS: [&str; 12] = [
 pub struct ColumnSet {
     /// The rotor speed columns.
     pub rotor_speeds: bool,
-    /// The onboard sensing columns.
-    pub onboard: bool,
+    /// The onboard sensing columns, for these sensors.
+    pub onboard: Option<SensorSet>,
     /// The true lumped disturbance's columns.
     pub disturbance: bool,
     /// The contact task's force columns ([`FORCE_COLUMNS`]).
@@ -175,11 +164,12 @@ pub struct ColumnSet {
 }
 
 impl ColumnSet {
-    /// Every combination.
+    /// Every combination (the onboard columns for no sensor: [`ColumnSet::with_sensors`]
+    /// sets them).
     pub const ALL: [ColumnSet; 32] = {
         let mut all = [ColumnSet {
             rotor_speeds: false,
-            onboard: false,
+            onboard: None,
             disturbance: false,
             force: false,
             wrench: false,
@@ -188,7 +178,11 @@ impl ColumnSet {
         while k < 32 {
             all[k] = ColumnSet {
                 rotor_speeds: k & 1 != 0,
-                onboard: k & 2 != 0,
+                onboard: if k & 2 != 0 {
+                    Some(SensorSet::EMPTY)
+                } else {
+                    None
+                },
                 disturbance: k & 4 != 0,
                 force: k & 8 != 0,
                 wrench: k & 16 != 0,
@@ -199,12 +193,22 @@ impl ColumnSet {
     };
 }
 
+impl ColumnSet {
+    /// This set with the onboard columns (where it has them) for `sensors`.
+    pub fn with_sensors(self, sensors: SensorSet) -> Self {
+        Self {
+            onboard: self.onboard.map(|_| sensors),
+            ..self
+        }
+    }
+}
+
 /// The header of a run's file: [`columns_with`] the rotor speeds of `set`, then the
-/// [`onboard_columns`] when `set.onboard`.
+/// [`onboard_columns`] of its sensors where `set.onboard` is set, then the other groups.
 pub fn columns_for(set: ColumnSet) -> Vec<String> {
     let mut c = columns_with(set.rotor_speeds);
-    if set.onboard {
-        c.extend(onboard_columns());
+    if let Some(sensors) = set.onboard {
+        c.extend(onboard_columns(sensors));
     }
     if set.disturbance {
         c.extend(disturbance_columns());
@@ -218,25 +222,30 @@ pub fn columns_for(set: ColumnSet) -> Vec<String> {
     c
 }
 
-/// Gives `f` the onboard columns' values ([`onboard_columns`]) of a frame's onboard record;
-/// NaN (an empty cell) for what is absent: everything without a record, the pose before the
-/// first sample arrived, its attitude from a position-only source, the encoders before their
-/// first sample.
-pub fn for_each_onboard_value(ob: Option<&OnboardFrame>, mut f: impl FnMut(f64)) {
+/// Gives `f` the onboard columns' values ([`onboard_columns`]`(sensors)`) of a frame's
+/// onboard record; NaN (an empty cell) for what is absent: everything without a record, a
+/// sensor's values before its first sample arrived (and what its sample does not hold: the
+/// attitude of a position-only source), each as its registration writes them.
+pub fn for_each_onboard_value(
+    ob: Option<&OnboardFrame>,
+    sensors: SensorSet,
+    mut f: impl FnMut(f64),
+) {
     let Some(ob) = ob else {
-        (0..onboard_columns().len()).for_each(|_| f(f64::NAN));
+        (0..onboard_columns(sensors).len()).for_each(|_| f(f64::NAN));
         return;
     };
     let e = &ob.estimate;
-    let mut out: Vec<f64> = Vec::with_capacity(96);
-    out.push(if e.valid { 1.0 } else { 0.0 });
-    out.extend(e.position.iter());
-    out.extend(e.velocity.iter());
-    out.extend(euler_zyx(e.attitude.to_rotation_matrix().matrix()));
-    out.extend(e.gyro_bias.iter());
-    out.extend(e.accel_bias.iter());
-    out.extend(e.joint_positions.iter());
-    out.extend(e.joint_velocities.iter());
+    f(if e.valid { 1.0 } else { 0.0 });
+    e.position.iter().for_each(|v| f(*v));
+    e.velocity.iter().for_each(|v| f(*v));
+    euler_zyx(e.attitude.to_rotation_matrix().matrix())
+        .into_iter()
+        .for_each(&mut f);
+    e.gyro_bias.iter().for_each(|v| f(*v));
+    e.accel_bias.iter().for_each(|v| f(*v));
+    e.joint_positions.iter().for_each(|v| f(*v));
+    e.joint_velocities.iter().for_each(|v| f(*v));
     for std in [
         &e.position_std,
         &e.velocity_std,
@@ -244,29 +253,12 @@ pub fn for_each_onboard_value(ob: Option<&OnboardFrame>, mut f: impl FnMut(f64))
         &e.gyro_bias_std,
         &e.accel_bias_std,
     ] {
-        out.extend(std.iter().map(|s| 3.0 * s));
+        std.iter().for_each(|s| f(3.0 * s));
     }
-    out.extend(ob.gyro_bias.iter());
-    out.extend(ob.accel_bias.iter());
-    out.extend(ob.imu.gyro.iter());
-    out.extend(ob.imu.accel.iter());
-    match &ob.pose {
-        Some(p) => {
-            out.extend([p.time, p.arrival]);
-            out.extend(p.position.iter());
-            match &p.attitude {
-                Some(q) => out.extend([q.w, q.i, q.j, q.k]),
-                None => out.extend([f64::NAN; 4]),
-            }
-        }
-        None => out.extend([f64::NAN; 9]),
+    for (k, registration) in sensors.iter() {
+        (registration.values)(ob, ob.latest[k].as_ref(), &mut f);
     }
-    match &ob.encoders {
-        Some(enc) => out.extend([enc.time, enc.angles.x, enc.angles.y]),
-        None => out.extend([f64::NAN; 3]),
-    }
-    out.extend(ob.true_velocity.iter());
-    out.into_iter().for_each(f);
+    ob.true_velocity.iter().for_each(|v| f(*v));
 }
 
 /// Gives `f` every value of a frame's row, in the order of [`columns`]; NaN marks an absent
@@ -453,8 +445,8 @@ impl Writer {
             k += 1;
         };
         for_each_value_with(fr, self.set.rotor_speeds, &mut cell_of);
-        if self.set.onboard {
-            for_each_onboard_value(fr.onboard.as_ref(), &mut cell_of);
+        if let Some(sensors) = self.set.onboard {
+            for_each_onboard_value(fr.onboard.as_ref(), sensors, &mut cell_of);
         }
         if self.set.disturbance {
             match &fr.disturbance_true {
@@ -513,7 +505,7 @@ pub fn write(path: &Path, frames: &[Frame]) -> anyhow::Result<()> {
         path,
         ColumnSet {
             rotor_speeds: frames.iter().any(|f| f.rotor_speeds.is_some()),
-            onboard: frames.iter().any(|f| f.onboard.is_some()),
+            onboard: frames.iter().find_map(|f| f.onboard.map(|o| o.sensors)),
             disturbance: frames.iter().any(|f| f.disturbance_true.is_some()),
             force: frames.iter().any(|f| f.force.is_some()),
             wrench: frames
@@ -674,9 +666,12 @@ fn frames_with(
 ) -> anyhow::Result<usize> {
     let (header, lines) = open_with_header(path)?;
     let names: Vec<&str> = header.split(',').collect();
-    // A header of any of the column sets (the onboard columns are not read back).
+    // A header of any of the column sets, with the onboard columns of the sensors whose
+    // columns it holds (the onboard columns are not read back).
+    let sensors = SensorSet::from_columns(&names);
     let set = ColumnSet::ALL
         .into_iter()
+        .map(|set| set.with_sensors(sensors))
         .find(|set| names == columns_for(*set))
         .unwrap_or_default();
     let with_speeds = set.rotor_speeds;
@@ -850,16 +845,25 @@ mod tests {
         let _ = std::fs::remove_file(p);
     }
 
+    /// The onboard sensors of `scenes/onboard.toml`: the IMU, mocap, the encoders.
+    fn mocap_sensors() -> SensorSet {
+        uam_model::onboard::SensorsConfig {
+            mocap: Some(uam_model::onboard::MocapConfig::default()),
+            ..Default::default()
+        }
+        .configured()
+    }
+
     const ONBOARD: ColumnSet = ColumnSet {
         rotor_speeds: false,
-        onboard: true,
+        onboard: Some(SensorSet::EMPTY),
         disturbance: false,
         force: false,
         wrench: false,
     };
 
     fn onboard_record(t: f64, with_pose: bool) -> OnboardFrame {
-        use uam_model::readings::{Estimate, ImuSample, PoseSample, PoseSourceKind};
+        use uam_model::readings::{Estimate, ImuSample, PoseSample, PoseSourceKind, Sample};
         let v = |a: f64| Vector3::new(a, a + 0.5, a - 0.5);
         OnboardFrame {
             estimate: Estimate {
@@ -885,18 +889,27 @@ mod tests {
                 gyro: v(0.01),
                 accel: v(9.81),
             },
-            pose: with_pose.then(|| PoseSample {
-                source: PoseSourceKind::Mocap,
-                time: t - 0.01,
-                arrival: t,
-                position: v(t),
-                position_std: v(1e-3),
-                attitude: Some(UnitQuaternion::identity()),
-                attitude_std: v(1e-3),
-                velocity: None,
-                velocity_std: v(0.0),
-            }),
-            encoders: None,
+            sensors: mocap_sensors(),
+            latest: [
+                None,
+                with_pose.then_some(Sample::Pose(PoseSample {
+                    source: PoseSourceKind::Mocap,
+                    time: t - 0.01,
+                    arrival: t,
+                    position: v(t),
+                    position_std: v(1e-3),
+                    attitude: Some(UnitQuaternion::identity()),
+                    attitude_std: v(1e-3),
+                    velocity: None,
+                    velocity_std: v(0.0),
+                })),
+                None,
+                None,
+                None,
+                None,
+                None,
+                None,
+            ],
             gyro_bias: v(2e-3),
             accel_bias: v(2e-2),
             true_velocity: v(0.2),
@@ -915,18 +928,19 @@ mod tests {
             })
             .collect();
         let mut n = 0;
-        for_each_onboard_value(frames[5].onboard.as_ref(), |_| n += 1);
-        assert_eq!(n, onboard_columns().len());
+        let set = ONBOARD.with_sensors(mocap_sensors());
+        for_each_onboard_value(frames[5].onboard.as_ref(), mocap_sensors(), |_| n += 1);
+        assert_eq!(n, onboard_columns(mocap_sensors()).len());
         let p = tmp("onboard");
-        let mut w = Writer::create_with(&p, ONBOARD).unwrap();
+        let mut w = Writer::create_with(&p, set).unwrap();
         for f in &frames {
             w.write(f).unwrap();
         }
         w.finish().unwrap();
         let text = std::fs::read_to_string(&p).unwrap();
         let mut lines = text.lines();
-        assert_eq!(lines.next().unwrap(), columns_for(ONBOARD).join(","));
-        let header = columns_for(ONBOARD);
+        assert_eq!(lines.next().unwrap(), columns_for(set).join(","));
+        let header = columns_for(set);
         let at = |name: &str| header.iter().position(|c| c == name).unwrap();
         for (k, line) in lines.enumerate() {
             let cells: Vec<&str> = line.split(',').collect();

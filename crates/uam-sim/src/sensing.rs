@@ -3,14 +3,15 @@
 //! - [`Sensing::Paper`]: the paper's sensors ([`uam_model::sensors`]): every signal, the
 //!   body velocity included, with additive noise; the controller reads that;
 //! - [`Sensing::Onboard`]: the onboard sensors ([`uam_model::onboard`]: IMU, a pose source,
-//!   encoders, each with its own rate, latency and noise) deliver raw readings and a
+//!   encoders, magnetometer, barometer: each registered sensor with its own rate, latency
+//!   and noise) deliver raw readings and a
 //!   [`StateEstimator`] turns them into the measurement the controller reads. The estimator
 //!   is given as a trait object: this crate knows no estimator.
 
 use nalgebra::{Matrix3, Vector2, Vector3};
 use uam_model::interface::Measurement;
 use uam_model::onboard::OnboardSensors;
-use uam_model::readings::{EncoderSample, ImuSample, PoseSample, StateEstimator};
+use uam_model::readings::{ImuSample, StateEstimator};
 use uam_model::record::OnboardFrame;
 use uam_model::sensors::{Sensors, TrueState};
 
@@ -36,8 +37,6 @@ pub struct Onboard {
     sensors: OnboardSensors,
     estimator: Box<dyn StateEstimator>,
     imu: Option<ImuSample>,
-    pose: Option<PoseSample>,
-    encoders: Option<EncoderSample>,
     /// The body's true velocity at the last period sensed (m/s, world), for the records.
     true_velocity: Vector3<f64>,
     stats: EstimationStats,
@@ -52,8 +51,6 @@ impl Onboard {
             sensors,
             estimator,
             imu: None,
-            pose: None,
-            encoders: None,
             true_velocity: Vector3::zeros(),
             stats,
         }
@@ -70,12 +67,6 @@ impl Onboard {
         let readings = self.sensors.read(truth, rotation, omega_b);
         self.true_velocity = Vector3::new(truth.qd[0], truth.qd[1], truth.qd[2]);
         self.imu = Some(readings.imu);
-        if readings.pose.is_some() {
-            self.pose = readings.pose;
-        }
-        if readings.encoders.is_some() {
-            self.encoders = readings.encoders;
-        }
         self.estimator.update(&readings)
     }
 
@@ -102,8 +93,8 @@ impl Onboard {
         Some(OnboardFrame {
             estimate: self.estimator.estimate(),
             imu,
-            pose: self.pose,
-            encoders: self.encoders,
+            sensors: self.sensors.set(),
+            latest: *self.sensors.latest(),
             gyro_bias: self.sensors.imu().gyro_bias(),
             accel_bias: self.sensors.imu().accel_bias(),
             true_velocity: self.true_velocity,

@@ -73,12 +73,12 @@ impl StateEstimator for PassThrough {
         self.updates.lock().unwrap().push(r.time);
         let e = &mut self.estimate;
         e.time = r.time;
-        if let Some(p) = r.pose {
+        if let Some(p) = r.pose() {
             e.position = p.position;
             e.attitude = p.attitude.unwrap();
             e.valid = true;
         }
-        if let Some(enc) = r.encoders {
+        if let Some(enc) = r.encoders() {
             e.joint_positions = enc.angles;
         }
         let [psi, theta, phi] = euler_zyx(e.attitude.to_rotation_matrix().matrix());
@@ -239,7 +239,7 @@ fn the_estimator_is_updated_once_per_period_and_the_controller_reads_its_output(
         let ob = fr.onboard.expect("an onboard record in every frame");
         assert_eq!(m, &fr.measured);
         assert_eq!(m.position, ob.estimate.position);
-        match ob.pose {
+        match ob.pose() {
             // The latest pose arrived 5 ms after it was taken, and the estimate holds it.
             Some(p) => {
                 assert!((p.arrival - p.time - 0.005).abs() < 1e-12);

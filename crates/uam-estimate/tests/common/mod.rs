@@ -6,7 +6,7 @@
 
 use nalgebra::{UnitQuaternion, Vector2, Vector3};
 use uam_model::math::{euler_rates_to_body, rotation_zyx};
-use uam_model::readings::{EncoderSample, ImuSample, PoseSample, PoseSourceKind, Readings};
+use uam_model::readings::{EncoderSample, ImuSample, PoseSample, PoseSourceKind, Readings, Sample};
 use uam_model::rng::Rng;
 
 /// Gravity used by every test (m/s^2).
@@ -259,14 +259,11 @@ impl<'a, T: Trajectory> Sensors<'a, T> {
             .iter()
             .position(|(arrival, _)| *arrival == k)
             .map(|i| self.pending.remove(i).1);
-        Readings {
-            time: t,
-            imu,
-            pose,
-            encoders: None,
-            magnetometer: None,
-            barometer: None,
+        let mut r = Readings::new(t, imu);
+        if let Some(p) = pose {
+            r = r.with(Sample::Pose(p));
         }
+        r
     }
 }
 
@@ -291,4 +288,47 @@ pub fn chi_square_band(runs: usize, dof: usize) -> (f64, f64) {
         chi.inverse_cdf(0.025) / runs as f64,
         chi.inverse_cdf(0.975) / runs as f64,
     )
+}
+
+/// Whether `s` is a pose sample.
+pub fn is_pose(s: &Sample) -> bool {
+    matches!(s, Sample::Pose(_))
+}
+
+/// `readings` with the samples for which `which` is true left out.
+pub fn without(readings: &Readings, which: impl Fn(&Sample) -> bool) -> Readings {
+    let mut r = *readings;
+    r.samples.retain(|s| !which(s));
+    r
+}
+
+/// The same readings with each sample for which `which` is true (of any kind) delivered
+/// `latency` steps after it arrived in `on_time` (its arrival stamp moved, its time kept);
+/// those that would arrive past the end are lost.
+pub fn delayed(
+    on_time: &[Readings],
+    latency: usize,
+    which: impl Fn(&Sample) -> bool,
+) -> Vec<Readings> {
+    let mut out: Vec<Readings> = on_time.iter().map(|r| without(r, &which)).collect();
+    for (k, r) in on_time.iter().enumerate() {
+        if k + latency >= out.len() {
+            break;
+        }
+        let arrival = out[k + latency].time;
+        for s in r.samples.iter().filter(|s| which(s)) {
+            let mut s = *s;
+            match &mut s {
+                Sample::Pose(p) => p.arrival = arrival,
+                Sample::Encoders(e) => e.arrival = arrival,
+                Sample::Magnetometer(m) => m.arrival = arrival,
+                Sample::Barometer(b) => b.arrival = arrival,
+            }
+            out[k + latency]
+                .samples
+                .push(s)
+                .expect("a period holds every sensor's sample");
+        }
+    }
+    out
 }

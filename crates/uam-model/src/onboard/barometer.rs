@@ -26,8 +26,11 @@ use serde::{Deserialize, Serialize};
 
 use super::bounds::{MAX_BARO_BIAS_WALK, MAX_POSITION_STD};
 use super::schedule::{Schedule, invalid, validate_std, validate_timing};
+use super::sensor::{Column, OnboardSensor, Registration, Truth, each, nans};
 use crate::error::ModelError;
-use crate::readings::BarometerSample;
+use std::any::Any;
+
+use crate::readings::{BarometerSample, Readings, Sample};
 use crate::rng::Rng;
 
 /// The MS5611's RMS resolution at OSR 4096 as altitude (m).
@@ -156,3 +159,40 @@ impl Barometer {
         })
     }
 }
+
+impl OnboardSensor for Barometer {
+    fn sample(&mut self, truth: &Truth, readings: &mut Readings) {
+        if let Some(b) = self.read(truth.time, truth.position.z) {
+            let _ = readings.samples.push(Sample::Barometer(b));
+        }
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+}
+
+const fn column(name: &'static str, unit: &'static str) -> Column {
+    Column { name, unit }
+}
+
+/// The barometer's registration: `[sensors.barometer]`; its columns are the latest sample's
+/// stamp and pressure altitude (`meas_baro_time, meas_baro_height`, m).
+pub const REGISTRATION: Registration = Registration {
+    key: "barometer",
+    stream: 0x4241_524F, // "BARO"
+    configured: |c| c.barometer.is_some(),
+    validate: |c, duration, dt| c.barometer.map_or(Ok(()), |b| b.validate(duration, dt)),
+    build: |c, _, rng| {
+        c.barometer
+            .map(|b| Box::new(Barometer::new(&b, rng)) as Box<dyn OnboardSensor>)
+    },
+    columns: &[
+        column("meas_baro_time", "s"),
+        column("meas_baro_height", "m"),
+    ],
+    values: |_, latest, f| match latest {
+        Some(Sample::Barometer(b)) => each([b.time, b.height], f),
+        _ => nans(2, f),
+    },
+};

@@ -8,8 +8,11 @@ use serde::{Deserialize, Serialize};
 
 use super::bounds::MAX_JOINT_ANGLE_STD;
 use super::schedule::{Schedule, invalid, validate_timing};
+use super::sensor::{Column, OnboardSensor, Registration, Truth, each, nans};
 use crate::error::ModelError;
-use crate::readings::EncoderSample;
+use std::any::Any;
+
+use crate::readings::{EncoderSample, Readings, Sample};
 
 /// A 12-bit absolute encoder's step: one turn in 4096 counts (rad).
 pub const RESOLUTION_12_BIT: f64 = std::f64::consts::TAU / 4096.0;
@@ -104,3 +107,39 @@ impl Encoders {
         })
     }
 }
+
+impl OnboardSensor for Encoders {
+    fn sample(&mut self, truth: &Truth, readings: &mut Readings) {
+        if let Some(e) = self.read(truth.time, &truth.joints) {
+            let _ = readings.samples.push(Sample::Encoders(e));
+        }
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+}
+
+const fn column(name: &'static str, unit: &'static str) -> Column {
+    Column { name, unit }
+}
+
+/// The encoders' registration: `[sensors.encoders]`, always configured (a draw-free stream:
+/// quantisation only); its columns are the latest sample's stamp and angles
+/// (`meas_enc_time, meas_enc_theta1, meas_enc_theta2`).
+pub const REGISTRATION: Registration = Registration {
+    key: "encoders",
+    stream: 0x454E_43, // "ENC" (no draws today)
+    configured: |_| true,
+    validate: |c, duration, dt| c.encoders.validate(duration, dt),
+    build: |c, dt, _| Some(Box::new(Encoders::new(&c.encoders, dt))),
+    columns: &[
+        column("meas_enc_time", "s"),
+        column("meas_enc_theta1", "rad"),
+        column("meas_enc_theta2", "rad"),
+    ],
+    values: |_, latest, f| match latest {
+        Some(Sample::Encoders(e)) => each([e.time, e.angles.x, e.angles.y], f),
+        _ => nans(3, f),
+    },
+};

@@ -27,8 +27,11 @@ use super::bounds::{
     MAX_GYRO_NOISE_DENSITY, MAX_GYRO_RANDOM_WALK, MAX_SCALE_ERROR,
 };
 use super::schedule::{invalid, validate_std};
+use super::sensor::{Column, OnboardSensor, Registration, Truth, each};
 use crate::error::ModelError;
-use crate::readings::ImuSample;
+use std::any::Any;
+
+use crate::readings::{ImuSample, Readings};
 use crate::rng::Rng;
 
 /// RotorS's ADIS16448 gyro noise density, `2 * 35 / 3600 / 180 * pi` (rad/s/sqrt(Hz)).
@@ -334,6 +337,51 @@ impl Imu {
         self.accel.total_bias()
     }
 }
+
+impl OnboardSensor for Imu {
+    fn sample(&mut self, truth: &Truth, readings: &mut Readings) {
+        readings.imu = self.read(truth.time, &truth.omega_b, &truth.specific_force);
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+}
+
+const fn column(name: &'static str, unit: &'static str) -> Column {
+    Column { name, unit }
+}
+
+/// The IMU's registration: `[sensors.imu]`, always configured; its columns are the true
+/// biases now and the raw sample (`true_gyro_bias_x..z`, `true_accel_bias_x..z`,
+/// `meas_imu_gyro_x..z`, `meas_imu_accel_x..z`).
+pub const REGISTRATION: Registration = Registration {
+    key: "imu",
+    stream: 0x0049_4D55, // "IMU"
+    configured: |_| true,
+    validate: |c, _, _| c.imu.validate(),
+    build: |c, dt, rng| Some(Box::new(Imu::new(&c.imu, dt, rng))),
+    columns: &[
+        column("true_gyro_bias_x", "rad/s"),
+        column("true_gyro_bias_y", "rad/s"),
+        column("true_gyro_bias_z", "rad/s"),
+        column("true_accel_bias_x", "m/s^2"),
+        column("true_accel_bias_y", "m/s^2"),
+        column("true_accel_bias_z", "m/s^2"),
+        column("meas_imu_gyro_x", "rad/s"),
+        column("meas_imu_gyro_y", "rad/s"),
+        column("meas_imu_gyro_z", "rad/s"),
+        column("meas_imu_accel_x", "m/s^2"),
+        column("meas_imu_accel_y", "m/s^2"),
+        column("meas_imu_accel_z", "m/s^2"),
+    ],
+    values: |frame, _, f| {
+        each(frame.gyro_bias.iter().copied(), f);
+        each(frame.accel_bias.iter().copied(), f);
+        each(frame.imu.gyro.iter().copied(), f);
+        each(frame.imu.accel.iter().copied(), f);
+    },
+};
 
 #[cfg(test)]
 mod tests {

@@ -26,8 +26,11 @@ use serde::{Deserialize, Serialize};
 
 use super::bounds::{MAX_MAGNETIC_FIELD, MAX_MAGNETIC_NOISE_STD, MIN_MAGNETIC_FIELD};
 use super::schedule::{Schedule, invalid, validate_std, validate_timing};
+use super::sensor::{Column, OnboardSensor, Registration, Truth, each, nans};
 use crate::error::ModelError;
-use crate::readings::MagnetometerSample;
+use std::any::Any;
+
+use crate::readings::{MagnetometerSample, Readings, Sample};
 use crate::rng::Rng;
 
 /// SDFormat's default world field, in uam's world frame as ENU (uT).
@@ -164,3 +167,45 @@ impl Magnetometer {
         })
     }
 }
+
+impl OnboardSensor for Magnetometer {
+    fn sample(&mut self, truth: &Truth, readings: &mut Readings) {
+        if let Some(m) = self.read(truth.time, &truth.rotation) {
+            let _ = readings.samples.push(Sample::Magnetometer(m));
+        }
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+}
+
+const fn column(name: &'static str, unit: &'static str) -> Column {
+    Column { name, unit }
+}
+
+/// The magnetometer's registration: `[sensors.magnetometer]`; its columns are the latest
+/// sample's stamp and field (`meas_mag_time, meas_mag_x..z`, uT, body frame).
+pub const REGISTRATION: Registration = Registration {
+    key: "magnetometer",
+    stream: 0x4D_4147, // "MAG"
+    configured: |c| c.magnetometer.is_some(),
+    validate: |c, duration, dt| c.magnetometer.map_or(Ok(()), |m| m.validate(duration, dt)),
+    build: |c, _, rng| {
+        c.magnetometer
+            .map(|m| Box::new(Magnetometer::new(&m, rng)) as Box<dyn OnboardSensor>)
+    },
+    columns: &[
+        column("meas_mag_time", "s"),
+        column("meas_mag_x", "uT"),
+        column("meas_mag_y", "uT"),
+        column("meas_mag_z", "uT"),
+    ],
+    values: |_, latest, f| match latest {
+        Some(Sample::Magnetometer(m)) => {
+            f(m.time);
+            each(m.field.iter().copied(), f);
+        }
+        _ => nans(4, f),
+    },
+};

@@ -13,9 +13,12 @@
 //! - [`schedule`]: when a periodic sensor takes a sample on the control grid and when it
 //!   arrives.
 //!
-//! Each sensor draws from its own seeded stream ([`Rng::stream`] with a tag per sensor), so a
-//! run is reproducible from its seed and adding a sensor does not change another's noise. The
-//! paper's sensor model ([`crate::sensors`]) is untouched by this module.
+//! Every sensor implements [`OnboardSensor`] and is listed once in [`REGISTRY`]
+//! ([`sensor`]): building them, reading them each period, validating `[sensors]` and the CSV's
+//! onboard columns iterate over that list. Each sensor draws from its own seeded stream
+//! ([`Rng::stream`] with its registration's tag), so a run is reproducible from its seed and
+//! adding a sensor does not change another's noise. The paper's sensor model
+//! ([`crate::sensors`]) is untouched by this module.
 
 pub mod barometer;
 pub mod bounds;
@@ -25,8 +28,10 @@ pub mod imu;
 pub mod magnetometer;
 pub mod pose_source;
 pub mod schedule;
+pub mod sensor;
 
 use nalgebra::{Matrix3, Vector2, Vector3};
+
 use serde::{Deserialize, Serialize};
 
 pub use barometer::{Barometer, BarometerConfig};
@@ -35,22 +40,12 @@ pub use force_sensor::{ForceSensor, ForceSensorConfig, SensorFrame, Wrench};
 pub use imu::{Imu, ImuConfig};
 pub use magnetometer::{Magnetometer, MagnetometerConfig};
 pub use pose_source::{GnssConfig, MocapConfig, PoseSource};
+pub use sensor::{Column, OnboardSensor, REGISTRY, Registration, SensorSet, Truth};
 
 use crate::error::ModelError;
-use crate::readings::Readings;
+use crate::readings::{ImuSample, MAX_SAMPLES, Readings, Sample};
 use crate::rng::Rng;
 use crate::sensors::TrueState;
-
-/// The IMU's stream tag ("IMU").
-const IMU_STREAM: u64 = 0x0049_4D55;
-/// The mocap's stream tag ("MOCAP").
-const MOCAP_STREAM: u64 = 0x4D_4F43_4150;
-/// The GNSS receiver's stream tag ("GNSS").
-const GNSS_STREAM: u64 = 0x474E_5353;
-/// The magnetometer's stream tag ("MAG").
-const MAGNETOMETER_STREAM: u64 = 0x4D_4147;
-/// The barometer's stream tag ("BARO").
-const BAROMETER_STREAM: u64 = 0x4241_524F;
 
 /// The onboard sensors of a run (the scene's `[sensors]` tables). Default: the ADIS16448-class
 /// IMU, 12-bit encoders every period, no pose source.
@@ -61,7 +56,7 @@ pub struct SensorsConfig {
     pub imu: ImuConfig,
     /// A motion-capture pose source.
     pub mocap: Option<MocapConfig>,
-    /// A GNSS pose source (at most one pose source per run).
+    /// A GNSS pose source (with or without mocap).
     pub gnss: Option<GnssConfig>,
     /// The joint encoders.
     pub encoders: EncoderConfig,
@@ -73,8 +68,8 @@ pub struct SensorsConfig {
 
 impl SensorsConfig {
     /// Checks every sensor against the run's `duration` (s) and control period `control_dt`
-    /// (s), and that at most one pose source is set; the error names the field
-    /// (`sensors.mocap.latency`).
+    /// (s), each by its registration's validator ([`REGISTRY`]); the error names the field
+    /// (`sensors.mocap.latency`). Any mix of pose sources is allowed.
     pub fn validate(&self, duration: f64, control_dt: f64) -> Result<(), ModelError> {
         if !(control_dt.is_finite() && control_dt > 0.0) {
             return Err(ModelError::InvalidParameter {
@@ -82,26 +77,18 @@ impl SensorsConfig {
                 detail: format!("{control_dt} s must be finite and > 0"),
             });
         }
-        self.imu.validate()?;
-        if let Some(m) = &self.mocap {
-            m.validate(duration, control_dt)?;
-        }
-        if let Some(g) = &self.gnss {
-            g.validate(duration, control_dt)?;
-        }
-        if self.mocap.is_some() && self.gnss.is_some() {
-            return Err(ModelError::InvalidParameter {
-                name: "sensors.gnss".into(),
-                detail: "only one pose source per run, and sensors.mocap is set".into(),
-            });
-        }
-        if let Some(m) = &self.magnetometer {
-            m.validate(duration, control_dt)?;
-        }
-        if let Some(b) = &self.barometer {
-            b.validate(duration, control_dt)?;
-        }
-        self.encoders.validate(duration, control_dt)
+        REGISTRY
+            .iter()
+            .try_for_each(|r| (r.validate)(self, duration, control_dt))
+    }
+
+    /// The registered sensors this config sets.
+    pub fn configured(&self) -> SensorSet {
+        REGISTRY
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| (r.configured)(self))
+            .fold(SensorSet::default(), |set, (k, _)| set.with(k))
     }
 
     /// Checks that what an estimator is given observes the heading: GNSS (position, and
@@ -123,15 +110,15 @@ impl SensorsConfig {
     }
 }
 
-/// The onboard sensors' state: read once per control period.
-#[derive(Debug, Clone)]
+/// The onboard sensors' state: read once per control period, in [`REGISTRY`]'s order.
+#[derive(Debug)]
 pub struct OnboardSensors {
     gravity: f64,
-    imu: Imu,
-    pose: Option<PoseSource>,
-    encoders: Encoders,
-    magnetometer: Option<Magnetometer>,
-    barometer: Option<Barometer>,
+    /// The configured sensors with their indices in [`REGISTRY`].
+    sensors: Vec<(usize, Box<dyn OnboardSensor>)>,
+    /// The latest sample each registered sensor delivered (by its index in [`REGISTRY`]).
+    latest: [Option<Sample>; MAX_SAMPLES],
+    set: SensorSet,
 }
 
 impl OnboardSensors {
@@ -145,24 +132,18 @@ impl OnboardSensors {
         seed: u64,
     ) -> Result<Self, ModelError> {
         config.validate(f64::INFINITY, control_dt)?;
-        let pose = match (&config.mocap, &config.gnss) {
-            (Some(m), _) => Some(PoseSource::mocap(m, Rng::stream(seed, MOCAP_STREAM))),
-            (None, Some(g)) => Some(PoseSource::gnss(g, Rng::stream(seed, GNSS_STREAM))),
-            (None, None) => None,
-        };
+        let sensors = REGISTRY
+            .iter()
+            .enumerate()
+            .filter_map(|(k, r)| {
+                (r.build)(config, control_dt, Rng::stream(seed, r.stream)).map(|s| (k, s))
+            })
+            .collect();
         Ok(Self {
             gravity,
-            imu: Imu::new(&config.imu, control_dt, Rng::stream(seed, IMU_STREAM)),
-            pose,
-            encoders: Encoders::new(&config.encoders, control_dt),
-            magnetometer: config
-                .magnetometer
-                .as_ref()
-                .map(|m| Magnetometer::new(m, Rng::stream(seed, MAGNETOMETER_STREAM))),
-            barometer: config
-                .barometer
-                .as_ref()
-                .map(|b| Barometer::new(b, Rng::stream(seed, BAROMETER_STREAM))),
+            sensors,
+            latest: [None; MAX_SAMPLES],
+            set: config.configured(),
         })
     }
 
@@ -177,40 +158,70 @@ impl OnboardSensors {
     ) -> Readings {
         let t = truth.time;
         let q = &truth.q;
-        let specific =
-            rotation.transpose() * (truth.acceleration + Vector3::new(0.0, 0.0, self.gravity));
-        let imu = self.imu.read(t, omega_b, &specific);
-        let position = Vector3::new(q[0], q[1], q[2]);
-        let velocity = Vector3::new(truth.qd[0], truth.qd[1], truth.qd[2]);
-        let pose = self
-            .pose
-            .as_mut()
-            .and_then(|p| p.read(t, &position, &velocity, rotation));
-        let encoders = self.encoders.read(t, &Vector2::new(q[6], q[7]));
-        let magnetometer = self.magnetometer.as_mut().and_then(|m| m.read(t, rotation));
-        let barometer = self.barometer.as_mut().and_then(|b| b.read(t, q[2]));
-        Readings {
+        let truth = Truth {
             time: t,
-            imu,
-            pose,
-            encoders,
-            magnetometer,
-            barometer,
+            position: Vector3::new(q[0], q[1], q[2]),
+            velocity: Vector3::new(truth.qd[0], truth.qd[1], truth.qd[2]),
+            rotation: *rotation,
+            omega_b: *omega_b,
+            specific_force: rotation.transpose()
+                * (truth.acceleration + Vector3::new(0.0, 0.0, self.gravity)),
+            joints: Vector2::new(q[6], q[7]),
+        };
+        let imu = ImuSample {
+            time: t,
+            gyro: Vector3::zeros(),
+            accel: Vector3::zeros(),
+        };
+        let mut readings = Readings::new(t, imu);
+        for (k, sensor) in &mut self.sensors {
+            let before = readings.samples.len();
+            sensor.sample(&truth, &mut readings);
+            if readings.samples.len() > before {
+                self.latest[*k] = readings.samples.last().copied();
+            }
         }
+        readings
+    }
+
+    /// The configured sensors.
+    pub fn set(&self) -> SensorSet {
+        self.set
+    }
+
+    /// The latest sample each registered sensor delivered so far, by its index in
+    /// [`REGISTRY`] (`None` before its first, or where it is not configured).
+    pub fn latest(&self) -> &[Option<Sample>; MAX_SAMPLES] {
+        &self.latest
+    }
+
+    /// The configured sensor of type `T`, if any (the first, in [`REGISTRY`]'s order).
+    fn find<T: 'static>(&self) -> Option<&T> {
+        self.sensors
+            .iter()
+            .find_map(|(_, s)| s.as_any().downcast_ref::<T>())
     }
 
     /// The IMU (its true biases, for comparing an estimate with them).
     pub fn imu(&self) -> &Imu {
-        &self.imu
+        self.find::<Imu>()
+            .expect("the IMU is always configured (its registration says so)")
     }
 
     /// The barometer, if any (its bias now).
     pub fn barometer(&self) -> Option<&Barometer> {
-        self.barometer.as_ref()
+        self.find::<Barometer>()
     }
 
-    /// The pose source, if any (its sample counts).
+    /// The pose sources (mocap, then GNSS; their sample counts).
+    pub fn pose_sources(&self) -> impl Iterator<Item = &PoseSource> {
+        self.sensors
+            .iter()
+            .filter_map(|(_, s)| s.as_any().downcast_ref::<PoseSource>())
+    }
+
+    /// The first pose source, if any (mocap where both are set).
     pub fn pose_source(&self) -> Option<&PoseSource> {
-        self.pose.as_ref()
+        self.find::<PoseSource>()
     }
 }

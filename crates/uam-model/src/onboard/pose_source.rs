@@ -16,8 +16,11 @@ use serde::{Deserialize, Serialize};
 
 use super::bounds::{MAX_ATTITUDE_STD, MAX_POSITION_STD, MAX_VELOCITY_STD};
 use super::schedule::{Schedule, invalid, validate_std, validate_timing};
+use super::sensor::{Column, OnboardSensor, Registration, Truth, each, nans};
 use crate::error::ModelError;
-use crate::readings::{PoseSample, PoseSourceKind};
+use std::any::Any;
+
+use crate::readings::{PoseSample, PoseSourceKind, Readings, Sample};
 use crate::rng::Rng;
 
 /// A motion-capture system. The defaults are a typical marker-based system's figures, chosen
@@ -272,3 +275,95 @@ impl PoseSource {
         );
     }
 }
+
+impl OnboardSensor for PoseSource {
+    fn sample(&mut self, truth: &Truth, readings: &mut Readings) {
+        if let Some(p) = self.read(
+            truth.time,
+            &truth.position,
+            &truth.velocity,
+            &truth.rotation,
+        ) {
+            let _ = readings.samples.push(Sample::Pose(p));
+        }
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+}
+
+const fn column(name: &'static str, unit: &'static str) -> Column {
+    Column { name, unit }
+}
+
+/// Motion capture's registration: `[sensors.mocap]`; its columns are the latest sample's
+/// stamps, position and attitude (`meas_pose_time, meas_pose_arrival, meas_pose_x..z,
+/// meas_pose_qw..qz`).
+pub const MOCAP: Registration = Registration {
+    key: "mocap",
+    stream: 0x4D_4F43_4150, // "MOCAP"
+    configured: |c| c.mocap.is_some(),
+    validate: |c, duration, dt| c.mocap.map_or(Ok(()), |m| m.validate(duration, dt)),
+    build: |c, _, rng| {
+        c.mocap
+            .map(|m| Box::new(PoseSource::mocap(&m, rng)) as Box<dyn OnboardSensor>)
+    },
+    columns: &[
+        column("meas_pose_time", "s"),
+        column("meas_pose_arrival", "s"),
+        column("meas_pose_x", "m"),
+        column("meas_pose_y", "m"),
+        column("meas_pose_z", "m"),
+        column("meas_pose_qw", "1"),
+        column("meas_pose_qx", "1"),
+        column("meas_pose_qy", "1"),
+        column("meas_pose_qz", "1"),
+    ],
+    values: |_, latest, f| match latest {
+        Some(Sample::Pose(p)) => {
+            each([p.time, p.arrival], f);
+            each(p.position.iter().copied(), f);
+            match &p.attitude {
+                Some(q) => each([q.w, q.i, q.j, q.k], f),
+                None => nans(4, f),
+            }
+        }
+        _ => nans(9, f),
+    },
+};
+
+/// GNSS's registration: `[sensors.gnss]`; its columns are the latest sample's stamps,
+/// position and velocity (`meas_gnss_time, meas_gnss_arrival, meas_gnss_x..z,
+/// meas_gnss_vx..vz`; the velocity empty without a `velocity_std`).
+pub const GNSS: Registration = Registration {
+    key: "gnss",
+    stream: 0x474E_5353, // "GNSS"
+    configured: |c| c.gnss.is_some(),
+    validate: |c, duration, dt| c.gnss.map_or(Ok(()), |g| g.validate(duration, dt)),
+    build: |c, _, rng| {
+        c.gnss
+            .map(|g| Box::new(PoseSource::gnss(&g, rng)) as Box<dyn OnboardSensor>)
+    },
+    columns: &[
+        column("meas_gnss_time", "s"),
+        column("meas_gnss_arrival", "s"),
+        column("meas_gnss_x", "m"),
+        column("meas_gnss_y", "m"),
+        column("meas_gnss_z", "m"),
+        column("meas_gnss_vx", "m/s"),
+        column("meas_gnss_vy", "m/s"),
+        column("meas_gnss_vz", "m/s"),
+    ],
+    values: |_, latest, f| match latest {
+        Some(Sample::Pose(p)) => {
+            each([p.time, p.arrival], f);
+            each(p.position.iter().copied(), f);
+            match &p.velocity {
+                Some(v) => each(v.iter().copied(), f),
+                None => nans(3, f),
+            }
+        }
+        _ => nans(8, f),
+    },
+};
