@@ -28,8 +28,9 @@ use crate::eskf::{FilterState, ImuInput};
 use crate::pose_update::{UpdateRejected, fuse_pose, fuse_position, fuse_position_velocity};
 
 /// A sample the history fuses at its time: any onboard [`Sample`] (a pose, a magnetometer or
-/// a barometer sample; an encoder sample is the joint filter's, [`crate::joints`], and the
-/// history leaves it out). A new aiding sensor's sample is fused by its arm in [`fuse`].
+/// a barometer sample; an encoder sample is the joint filter's, [`crate::joints`]: the
+/// estimator never gives it to the history). A new aiding sensor's sample is fused by its arm
+/// in [`fuse`].
 pub type Aiding = Sample;
 
 /// Fuses `sample` into `state` (at its time); returns the NIS and its dimension, or `None`

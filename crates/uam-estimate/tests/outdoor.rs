@@ -14,9 +14,10 @@ use common::{G, PoseSchedule, SensorNoise, Sensors, Sway, Trajectory, chi_square
 use nalgebra::{Matrix3, Matrix6, UnitQuaternion, Vector2, Vector3, Vector6};
 use uam_estimate::{EstimatorConfig, InitialState, OnboardEstimator};
 use uam_model::onboard::{
-    Barometer, BarometerConfig, Magnetometer, MagnetometerConfig, OnboardSensor, Truth,
+    Barometer, BarometerConfig, GnssConfig, Magnetometer, MagnetometerConfig, OnboardSensor,
+    PoseSource, Truth,
 };
-use uam_model::readings::{Readings, Sample, StateEstimator};
+use uam_model::readings::{PoseSourceKind, Readings, Sample, StateEstimator};
 use uam_model::rng::Rng;
 
 const DT: f64 = 1e-3;
@@ -289,4 +290,86 @@ fn a_late_sample_of_any_kind_is_fused_at_its_time() {
         // The late stream was late: it differs from the on-time one before the end.
         assert_ne!(late[steps / 2], on_time[steps / 2], "{late_kinds}");
     }
+}
+
+/// Mocap and GNSS together (any mix of pose sources): the estimator fuses the samples of
+/// both, each at its time (mocap 5 ms late, GNSS 100 ms late, read through the sensor trait),
+/// and the normalised innovations of each source have about their dimension's mean.
+#[test]
+fn mocap_and_gnss_together_fuse_both() {
+    let trajectory = Sway::gentle(Vector3::new(0.0, 0.0, 1.5));
+    let mut config = EstimatorConfig::default();
+    config.initial_std.position = 0.05;
+    let mocap = PoseSchedule {
+        every: 10,
+        latency: 5,
+        with_attitude: true,
+        declared_position_std: 0.005,
+        declared_attitude_std: 0.01,
+    };
+    let mut noise = imu_noise(0.005);
+    noise.attitude_std = 0.01;
+    let mut sensors = Sensors::new(&trajectory, DT, noise, mocap, 21);
+    let gnss = GnssConfig {
+        horizontal_std: 0.5,
+        vertical_std: 0.5,
+        ..GnssConfig::default()
+    };
+    let mut receiver = PoseSource::gnss(&gnss, Rng::stream(21, 0x474E_5353));
+    let mut est = OnboardEstimator::new(&config, &initial(&trajectory, &config, 21), G).unwrap();
+    // NIS per source: dimension 6 is mocap (position and attitude), 3 GNSS (position only).
+    let (mut nis6, mut nis3) = (Vec::new(), Vec::new());
+    let (mut mocap_samples, mut gnss_samples) = (0, 0);
+    for k in 0..5000 {
+        let mut r = sensors.readings(k);
+        let at = trajectory.at(r.time);
+        let truth = Truth {
+            time: r.time,
+            position: at.position,
+            velocity: at.velocity,
+            rotation: at.attitude.to_rotation_matrix().into_inner(),
+            omega_b: at.gyro,
+            specific_force: at.specific_force,
+            joints: Vector2::zeros(),
+        };
+        receiver.sample(&truth, &mut r);
+        for p in r.poses() {
+            match p.source {
+                PoseSourceKind::Mocap => mocap_samples += 1,
+                PoseSourceKind::Gnss => gnss_samples += 1,
+            }
+        }
+        est.update(&r);
+        for i in est.innovations() {
+            match i.dim {
+                6 => nis6.push(i.nis),
+                3 => nis3.push(i.nis),
+                d => panic!("an innovation of dimension {d}"),
+            }
+        }
+    }
+    assert!(
+        mocap_samples > 400 && gnss_samples > 40,
+        "{mocap_samples} {gnss_samples}"
+    );
+    // Every sample fused but those taken at the initial time (before the history's first IMU
+    // interval: mocap's and GNSS's first), each with its innovation.
+    assert_eq!(
+        est.poses_fused() + est.poses_dropped(),
+        mocap_samples + gnss_samples
+    );
+    assert!(est.poses_dropped() <= 2, "{}", est.poses_dropped());
+    assert_eq!(nis6.len() + nis3.len(), est.poses_fused());
+    assert!(nis6.len() + 1 >= mocap_samples && nis3.len() + 1 >= gnss_samples);
+    let mean = |v: &[f64], dim: f64| v.iter().sum::<f64>() / (v.len() as f64 * dim);
+    let (m6, m3) = (mean(&nis6, 6.0), mean(&nis3, 3.0));
+    println!(
+        "mean NIS per dof: mocap {m6:.3} ({} samples), GNSS {m3:.3} ({})",
+        nis6.len(),
+        nis3.len()
+    );
+    // Loose bands about 1 (the chi-square mean per degree of freedom).
+    assert!(m6 > 0.5 && m6 < 2.0, "mocap {m6}");
+    assert!(m3 > 0.4 && m3 < 2.5, "GNSS {m3}");
+    assert!(est.estimate().valid);
 }

@@ -426,7 +426,17 @@ fn bad_sensor_settings_are_refused_naming_the_field() {
         gnss: Some(GnssConfig::default()),
         ..SensorsConfig::default()
     };
-    assert_eq!(name(both), "sensors.gnss");
+    // Any mix of pose sources is valid (the estimator fuses both); mocap is a heading source.
+    assert!(both.validate(10.0, DT).is_ok());
+    assert!(both.validate_heading().is_ok());
+    let gnss_only = SensorsConfig {
+        mocap: None,
+        ..both
+    };
+    assert!(matches!(
+        gnss_only.validate_heading(),
+        Err(uam_model::ModelError::InvalidParameter { name, .. }) if name == "sensors.gnss"
+    ));
     let enc = SensorsConfig {
         encoders: EncoderConfig {
             resolution: -1.0,

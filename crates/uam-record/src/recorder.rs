@@ -156,6 +156,9 @@ pub struct Recorder {
     series: SeriesBuffer,
     /// The estimate's series (`options.estimate`).
     estimate_series: Option<SeriesBuffer>,
+    /// The onboard sensors' raw-reading series (`options.estimate`; made at the first
+    /// onboard frame, which says which sensors the run configures).
+    readings_series: Option<SeriesBuffer>,
     /// The rotor speeds' series (`options.rotor_speeds`).
     rotor_series: Option<SeriesBuffer>,
     /// The true disturbance's series (`options.disturbance_true`).
@@ -200,6 +203,7 @@ impl Recorder {
             estimate_series: options
                 .estimate
                 .then(|| SeriesBuffer::new(scalars::estimate_series())),
+            readings_series: None,
             rotor_series: options
                 .rotor_speeds
                 .then(|| SeriesBuffer::new(scalars::rotor_speed_series())),
@@ -465,6 +469,13 @@ impl Recorder {
         if let (Some(b), Some(v)) = (&mut self.estimate_series, scalars::estimate_values(frame)) {
             b.push(step, frame.time, v);
         }
+        if self.options.estimate
+            && let Some(ob) = &frame.onboard
+        {
+            self.readings_series
+                .get_or_insert_with(|| SeriesBuffer::new(scalars::readings_series(ob.sensors)))
+                .push(step, frame.time, scalars::readings_values(ob));
+        }
         if let (Some(b), Some(v)) = (&mut self.rotor_series, scalars::rotor_speed_values(frame)) {
             b.push(step, frame.time, v);
         }
@@ -484,6 +495,7 @@ impl Recorder {
         let rec = &self.rec;
         let buffers = std::iter::once(&mut self.series)
             .chain(self.estimate_series.as_mut())
+            .chain(self.readings_series.as_mut())
             .chain(self.rotor_series.as_mut())
             .chain(self.disturbance_true_series.as_mut())
             .chain(self.force_series.as_mut());

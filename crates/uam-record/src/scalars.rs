@@ -7,7 +7,8 @@ use rerun::{EntityPath, RecordingStream, Scalars, SeriesLines, TimeColumn};
 use uam_model::RobotModel;
 use uam_model::interface::MEASURED;
 use uam_model::math::wrap_angle;
-use uam_model::record::Frame;
+use uam_model::onboard::SensorSet;
+use uam_model::record::{Frame, OnboardFrame};
 
 use uam_model::estimation_error::{BOUNDED, ESTIMATED, ESTIMATED_UNITS};
 
@@ -136,6 +137,31 @@ pub(crate) fn estimate_values(f: &Frame) -> Option<Vec<f64>> {
     }
     v.push(if ob.estimate.valid { 1.0 } else { 0.0 });
     Some(v)
+}
+
+/// Entity path and legend of each raw-reading series of the configured sensors `sensors`:
+/// every registered sensor's CSV columns (`uam_model::onboard::REGISTRY`), as
+/// `plots/estimate/readings/<column>`, in the order of [`readings_values`].
+pub(crate) fn readings_series(sensors: SensorSet) -> Vec<(String, String)> {
+    sensors
+        .columns()
+        .map(|c| {
+            (
+                plot_path(ESTIMATE_GROUP, &format!("readings/{}", c.name)),
+                format!("{} ({})", c.name, c.unit),
+            )
+        })
+        .collect()
+}
+
+/// The raw-reading series' values of an onboard record (each sensor's latest sample so far;
+/// NaN before its first), as its registration writes them.
+pub(crate) fn readings_values(ob: &OnboardFrame) -> Vec<f64> {
+    let mut v = Vec::with_capacity(48);
+    for (k, r) in ob.sensors.iter() {
+        (r.values)(ob, ob.latest[k].as_ref(), &mut |x| v.push(x));
+    }
+    v
 }
 
 /// Entity path and legend of each rotor speed series, in the order of
@@ -364,6 +390,29 @@ mod tests {
     }
 
     /// Errors are truth minus estimate with symmetric bounds, next to their names.
+    /// The raw-reading series are the configured sensors' CSV columns, one value each: the
+    /// IMU's true biases and sample from the frame, an encoder sample not yet received NaN.
+    #[test]
+    fn readings_series_follow_the_configured_sensors() {
+        let f = frame();
+        let ob = f.onboard.unwrap();
+        let series = readings_series(ob.sensors);
+        let values = readings_values(&ob);
+        assert_eq!(series.len(), values.len());
+        let at = |leaf: &str| {
+            series
+                .iter()
+                .position(|(p, _)| p == &format!("plots/estimate/readings/{leaf}"))
+                .unwrap_or_else(|| panic!("{leaf}"))
+        };
+        assert_eq!(values[at("true_gyro_bias_x")], ob.gyro_bias.x);
+        assert_eq!(values[at("meas_imu_accel_z")], ob.imu.accel.z);
+        assert!(values[at("meas_enc_theta1")].is_nan());
+        // Mocap is not configured here: no series of it.
+        assert!(!series.iter().any(|(p, _)| p.contains("meas_pose")));
+        assert_eq!(series[at("meas_enc_time")].1, "meas_enc_time (s)");
+    }
+
     #[test]
     fn estimate_series_hold_each_state_error_and_its_bounds() {
         let f = frame();

@@ -167,3 +167,44 @@ fn bad_sensing_settings_are_refused_naming_the_key() {
         "estimator.horizon",
     );
 }
+
+/// Any mix of pose sources (task sensorset): `scenes/onboard.toml` with a GNSS receiver
+/// added runs, the estimate is valid at its end, and the frames hold the latest sample of
+/// each source (mocap's with attitude, GNSS's without).
+#[test]
+fn mocap_and_gnss_together_run_on_the_scene() {
+    let text = format!(
+        "{}\n[sensors.gnss]\nrate = 10.0\nlatency = 0.1\nhorizontal_std = 0.5\nvertical_std = 0.5\n",
+        scene_text("onboard.toml")
+    );
+    let dir = std::env::temp_dir().join(format!("uam_pose_mix_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("onboard_gnss.toml");
+    std::fs::write(&path, &text).unwrap();
+    let o = Overrides {
+        engine: Some(EngineKind::Analytic),
+        duration: Some(3.0),
+        ..Overrides::default()
+    };
+    let prepared = prepare(&path, None, &o);
+    let _ = std::fs::remove_file(&path);
+    let _ = std::fs::remove_dir_all(&dir);
+    let p = prepared.unwrap();
+    let mut frames = CollectFrames::default();
+    let out = simulate(&p, &mut frames).unwrap();
+    let summary = RunSummary::new(&p, &out);
+    assert!(summary.complete, "{:?}", summary.stop);
+    let last = frames.0.last().unwrap().onboard.unwrap();
+    assert!(last.estimate.valid);
+    let kinds: Vec<_> = last
+        .latest
+        .iter()
+        .flatten()
+        .filter_map(|s| match s {
+            uam_model::readings::Sample::Pose(p) => Some((p.source, p.attitude.is_some())),
+            _ => None,
+        })
+        .collect();
+    use uam_model::readings::PoseSourceKind::{Gnss, Mocap};
+    assert_eq!(kinds, [(Mocap, true), (Gnss, false)]);
+}
