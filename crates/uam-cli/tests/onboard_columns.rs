@@ -133,14 +133,16 @@ fn the_onboard_scene_keeps_its_columns_and_the_outdoor_scene_gains_its_sensors()
         "meas_baro_height",
     ] {
         let k = at(n);
-        // Empty before the first sample arrives, a number once one has (by the last row,
-        // 1 s in: GNSS at 10 Hz with 0.1 s latency, the magnetometer at 80 Hz, the
-        // barometer at 50 Hz).
-        assert!(
-            rows[0][k].is_empty(),
-            "{n} in the first row: {}",
-            rows[0][k]
-        );
+        // A number once a sample has arrived (by the last row, 1 s in: GNSS at 10 Hz with
+        // 0.1 s latency, the magnetometer at 80 Hz, the barometer at 50 Hz); GNSS's empty in
+        // the first row (its first sample arrives 0.1 s late).
+        if n.starts_with("meas_gnss") {
+            assert!(
+                rows[0][k].is_empty(),
+                "{n} in the first row: {}",
+                rows[0][k]
+            );
+        }
         let last = rows.last().unwrap();
         assert!(
             last[k].parse::<f64>().is_ok_and(f64::is_finite),
