@@ -180,14 +180,15 @@ impl Default for Samples {
 }
 
 impl Samples {
-    /// Appends `sample`; gives it back if the list already holds [`MAX_SAMPLES`].
-    pub fn push(&mut self, sample: Sample) -> Result<(), Sample> {
+    /// Appends `sample`; whether it was added (not if the list already holds
+    /// [`MAX_SAMPLES`]).
+    pub fn push(&mut self, sample: Sample) -> bool {
         if self.len == MAX_SAMPLES {
-            return Err(sample);
+            return false;
         }
         self.items[self.len] = Some(sample);
         self.len += 1;
-        Ok(())
+        true
     }
 
     /// How many samples it holds.

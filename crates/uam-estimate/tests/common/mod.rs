@@ -324,10 +324,10 @@ pub fn delayed(
                 Sample::Magnetometer(m) => m.arrival = arrival,
                 Sample::Barometer(b) => b.arrival = arrival,
             }
-            out[k + latency]
-                .samples
-                .push(s)
-                .expect("a period holds every sensor's sample");
+            assert!(
+                out[k + latency].samples.push(s),
+                "a period holds every sensor's sample"
+            );
         }
     }
     out

@@ -129,7 +129,7 @@ const fn column(name: &'static str, unit: &'static str) -> Column {
 /// (`meas_enc_time, meas_enc_theta1, meas_enc_theta2`).
 pub const REGISTRATION: Registration = Registration {
     key: "encoders",
-    stream: 0x454E_43, // "ENC" (no draws today)
+    stream: 0x0045_4E43, // "ENC" (no draws today)
     configured: |_| true,
     validate: |c, duration, dt| c.encoders.validate(duration, dt),
     build: |c, dt, _| Some(Box::new(Encoders::new(&c.encoders, dt))),
