@@ -59,7 +59,7 @@ use uam_model::math::euler_zyx;
 use uam_model::onboard::SensorsConfig;
 use uam_model::readings::{
     BarometerSample, EncoderSample, Estimate, ImuSample as UamImu, Innovation, MagnetometerSample,
-    PoseSample, PoseSourceKind, Readings, StateEstimator,
+    PoseSample, PoseSourceKind, Readings, Sample, StateEstimator,
 };
 
 use super::frames::{
@@ -408,14 +408,15 @@ impl Px4Ekf2 {
                 noise_std: 0.0,
                 bias_walk: 0.0,
             });
-            let readings = Readings {
-                time,
-                imu,
-                pose: pose.filter(|_| sensors.pose.is_some()),
-                encoders: None,
-                magnetometer,
-                barometer,
-            };
+            let mut readings = Readings::new(time, imu);
+            let samples = [
+                pose.filter(|_| sensors.pose.is_some()).map(Sample::Pose),
+                magnetometer.map(Sample::Magnetometer),
+                barometer.map(Sample::Barometer),
+            ];
+            for sample in samples.into_iter().flatten() {
+                readings.samples.push(sample);
+            }
             self.update(&readings);
             if self.valid && valid_at.is_none() {
                 valid_at = Some(time);
@@ -435,17 +436,13 @@ impl Px4Ekf2 {
     /// One period's readings to EKF2: the one place that reads [`Readings`]' fields.
     fn feed(&mut self, readings: &Readings) {
         self.push_imu(&readings.imu);
-        if let Some(p) = &readings.pose {
-            self.push_pose(p);
-        }
-        if let Some(m) = &readings.magnetometer {
-            self.push_magnetometer(m);
-        }
-        if let Some(b) = &readings.barometer {
-            self.push_barometer(b);
-        }
-        if let Some(e) = &readings.encoders {
-            self.push_encoders(e);
+        for sample in readings.samples.iter() {
+            match sample {
+                Sample::Pose(p) => self.push_pose(p),
+                Sample::Magnetometer(m) => self.push_magnetometer(m),
+                Sample::Barometer(b) => self.push_barometer(b),
+                Sample::Encoders(e) => self.push_encoders(e),
+            }
         }
     }
 
