@@ -11,7 +11,7 @@ use nalgebra::{UnitQuaternion, Vector2, Vector3};
 use uam_estimate::px4::{Px4Ekf2, Px4Sensors};
 use uam_estimate::{EstimatorConfig, EstimatorKind, InitialState};
 use uam_model::onboard::MagnetometerConfig;
-use uam_model::readings::{MagnetometerSample, PoseSourceKind, StateEstimator};
+use uam_model::readings::{MagnetometerSample, PoseSourceKind, Sample, StateEstimator};
 
 const DT: f64 = 1e-3;
 
@@ -116,13 +116,14 @@ fn run<T: Trajectory>(
         if pose == PoseSourceKind::Gnss && k % 12 == 0 {
             // An exact magnetometer (GNSS alone does not observe yaw).
             let truth = trajectory.at(r.time);
-            r.magnetometer = Some(MagnetometerSample {
+            let fitted = r.samples.push(Sample::Magnetometer(MagnetometerSample {
                 time: r.time,
                 arrival: r.time,
                 field: truth.attitude.inverse() * field(),
                 reference: field(),
                 noise_std: 0.1,
-            });
+            }));
+            assert!(fitted, "the readings' list is full");
         }
         est.update(&r);
         if att_from.is_none() && est.flags().0 {
