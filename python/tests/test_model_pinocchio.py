@@ -221,7 +221,7 @@ def test_a_wrong_count_and_an_unknown_frame_are_refused_naming_them(cli, root):
     p = cli("model", "--robot", str(urdf), "--q", csv(np.zeros(8)), "--qd", csv(np.zeros(8)),
             check=False)
     assert p.returncode == 2
-    assert "--q: expected 11 values" in p.stderr and "got 8" in p.stderr, p.stderr
+    assert "--q 0,0,0,0,0,0,0,0: expected 11 values" in p.stderr and "got 8" in p.stderr, p.stderr
     p = cli("fk", "--robot", str(urdf), "--q", csv(np.zeros(11)), check=False)
     assert p.returncode == 2 and "--frame" in p.stderr, p.stderr
     p = cli("fk", "--robot", str(urdf), "--q", csv(np.zeros(11)), "--frame", "nope", check=False)

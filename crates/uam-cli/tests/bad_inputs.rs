@@ -2431,8 +2431,8 @@ const CASES: &[Case] = &[
     arg(
         "model_q_count_names_the_coordinates",
         &["model", "--q", "0,0,1", "--qd", "0,0,0"],
-        "--q: expected 8 values, one per coordinate of robot `uam_aerial_manipulator` (x, y, z, \
-         psi, theta, phi, joint_1, joint_2), got 3",
+        "--q 0,0,1: expected 8 values, one per coordinate of robot `uam_aerial_manipulator` (x, y, \
+         z, psi, theta, phi, joint_1, joint_2), got 3",
     ),
     arg(
         "fk_unknown_frame",
@@ -2480,7 +2480,7 @@ const CASES: &[Case] = &[
             "--posture",
             "0,0,1",
         ],
-        "--posture: expected 8 values, one per coordinate",
+        "--posture 0,0,1: expected 8 values, one per coordinate",
     ),
     arg(
         "model_data_without_robot",

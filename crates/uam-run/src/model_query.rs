@@ -40,13 +40,20 @@ impl QueryRobot {
         self.model.coordinates().names()
     }
 
-    /// Refuses `values` unless it has one value per coordinate, naming `arg` and the
-    /// coordinates; then refuses a non-finite value.
+    /// Refuses `values` unless it has one value per coordinate, naming `arg` (with the values,
+    /// for a command-line option `--...`) and the coordinates; then refuses a non-finite value.
     pub fn check_len(&self, arg: &str, values: &[f64]) -> anyhow::Result<()> {
         let names = self.coordinates();
         if values.len() != names.len() {
+            // A command-line option is named with the value given, as clap names its own.
+            let given = if arg.starts_with("--") {
+                let v: Vec<String> = values.iter().map(f64::to_string).collect();
+                format!("{arg} {}", v.join(","))
+            } else {
+                arg.to_owned()
+            };
             bail!(
-                "{arg}: expected {} values, one per coordinate of robot `{}` ({}), got {}",
+                "{given}: expected {} values, one per coordinate of robot `{}` ({}), got {}",
                 names.len(),
                 self.model.name(),
                 names.join(", "),
