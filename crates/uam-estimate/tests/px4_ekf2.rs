@@ -86,6 +86,10 @@ fn estimator(
         attitude_std: Vector3::repeat(schedule.declared_attitude_std),
         velocity_std: Vector3::zeros(),
         barometer: false,
+        barometer_std: None,
+        // PX4's defaults (EKF2_GBIAS_INIT, EKF2_ABIAS_INIT).
+        gyro_bias_std: 0.1,
+        accel_bias_std: 0.2,
         in_air,
         pre_roll,
         gravity: G,

@@ -28,9 +28,22 @@
 //! declination) and
 //! `EKF2_MAG_DECL` the declination of the scene's reference field (uam's world names no
 //! place, so the world magnetic model's declination would not be this field's). The
-//! barometer's height as the origin's altitude plus the height. Every other parameter is
-//! PX4's default (noise floors such as `EKF2_EVP_NOISE` 0.1 m included: EKF2 takes the larger
-//! of its parameter and a sample's variance).
+//! barometer's height as the origin's altitude plus the height.
+//!
+//! **Parameters set from the scene's sensors**, as a PX4 user sets them for their hardware:
+//! `EKF2_GBIAS_INIT` and `EKF2_ABIAS_INIT` from the IMU's turn-on bias stds (PX4's 0.1 rad/s
+//! is eleven times the ADIS16448's 0.5 deg/s: with it, the magnetometer's fusion, which
+//! updates every state but the tilt, poured heading innovations into the gyro biases and the
+//! tilt drifted by 0.1 rad outdoors: with the two GNSS floors below, the cause of the
+//! outdoor run's crash at 12.3 s), `EKF2_BARO_NOISE` from the
+//! barometer's noise std (PX4's 3.5 m is a consumer barometer under propwash), and with GNSS
+//! `EKF2_GPS_P_NOISE` and `EKF2_GPS_V_NOISE` from the receiver's horizontal and velocity stds
+//! (floors: EKF2 takes the larger of the parameter and a fix's declared accuracy; PX4's
+//! velocity floor 0.3 m/s would hide the receiver's 0.05 m/s). `EKF2_MAG_NOISE` stays at
+//! PX4's 0.05 gauss: the LIS3MDL's 0.0041 gauss made the outdoor runs worse (tilt RMS 0.1
+//! rad, two of four seeds lost), PX4's floor standing for the disturbances a real airframe
+//! adds. Every other parameter is PX4's default (noise floors such as `EKF2_EVP_NOISE` 0.1 m
+//! included).
 //!
 //! **Outputs.** The [`Estimate`]: EKF2's output-predictor state converted back, with its
 //! variances: position and velocity per axis (`pos_variance`, `vel_variance`, NED, so the
@@ -44,8 +57,14 @@
 //!
 //! **Pre-roll.** EKF2 starts from nothing (it levels from the accelerometer, takes yaw and
 //! position from its aiding), so before the run's `t = 0` it is fed the vehicle at rest on
-//! the ground at the initial state ([`Px4Sensors::pre_roll`]); then it is told the vehicle is
-//! airborne.
+//! the ground at the initial state ([`Px4Sensors::pre_roll`]) until it is valid and fuses
+//! every configured aiding source (its control-status bits: `EV_POS`, or `GNSS_POS` and
+//! `GNSS_VEL`, and `BARO_HGT`; GNSS needs PX4's 10 s of passed checks), plus
+//! [`PRE_ROLL_MARGIN`]; then it is told the vehicle is airborne. The run's first sample is
+//! stamped one period after the pre-roll's last, so EKF2's clock has no gap (a gap of the
+//! pre-roll's unused part, 19 s outdoors, timed GNSS fusion out at the start of the run). The
+//! pre-roll's samples are exact: the real IMU's biases are drawn inside the run's sensor
+//! suite, so EKF2 learns them in flight from the turn-on bias variances it is told.
 //!
 //! **Health.** After every update the covariance's diagonal is checked; once an entry is not
 //! finite or not > 0 the estimator has failed for good ([`StateEstimator::failure`]).
@@ -79,6 +98,17 @@ pub const TIME_OFFSET_US: u64 = 60_000_000;
 /// The longest pre-roll (s).
 pub const MAX_PRE_ROLL: f64 = 50.0;
 
+/// How long the pre-roll goes on after EKF2 is valid and fuses every aiding source (s).
+pub const PRE_ROLL_MARGIN: f64 = 1.0;
+
+/// The smallest bias std EKF2 is told (rad/s or m/s^2): an ideal IMU's zero would leave the
+/// bias states without variance.
+pub const MIN_BIAS_STD: f64 = 1e-4;
+
+/// The smallest measurement-noise floor EKF2 is told (m or m/s): a noiseless sensor's zero
+/// would make its fusion singular.
+pub const MIN_NOISE_STD: f64 = 1e-3;
+
 /// EKF2's prediction period (us, `EKF2_PREDICT_US`'s default).
 pub const PREDICT_US: i32 = 10_000;
 
@@ -106,13 +136,22 @@ pub struct Px4Sensors {
     pub velocity_std: Vector3<f64>,
     /// Whether a barometer is configured.
     pub barometer: bool,
+    /// The barometer's white-noise std (m), if one is configured: `EKF2_BARO_NOISE`.
+    pub barometer_std: Option<f64>,
+    /// The IMU's turn-on bias stds: gyro (rad/s) and accelerometer (m/s^2), per axis:
+    /// `EKF2_GBIAS_INIT` and `EKF2_ABIAS_INIT`, the bias variances EKF2 starts from (and
+    /// goes back to after the pre-roll).
+    pub gyro_bias_std: f64,
+    /// See [`Px4Sensors::gyro_bias_std`].
+    pub accel_bias_std: f64,
     /// Whether the vehicle is airborne from the start (EKF2's in-air flag after the
     /// pre-roll).
     pub in_air: bool,
     /// The pre-roll's longest duration (s; 0: none): before the run's start EKF2 is fed the
     /// vehicle at rest on the ground at its initial state (exact IMU, pose, magnetometer and
-    /// barometer samples declaring the configured stds) until it is valid and one second
-    /// more, as a vehicle aligns on its pad before take-off.
+    /// barometer samples declaring the configured stds) until it is valid and fuses every
+    /// configured aiding source, and [`PRE_ROLL_MARGIN`] more, as a vehicle aligns on its pad
+    /// before take-off.
     pub pre_roll: f64,
     /// Gravity (m/s^2, along -z): what the pre-roll's accelerometer reads at rest.
     pub gravity: f64,
@@ -167,6 +206,9 @@ impl Px4Sensors {
             attitude_std,
             velocity_std,
             barometer: sensors.barometer.is_some(),
+            barometer_std: sensors.barometer.as_ref().map(|b| b.noise_std),
+            gyro_bias_std: sensors.imu.gyro_turn_on_bias_std,
+            accel_bias_std: sensors.imu.accel_turn_on_bias_std,
             in_air: true,
             pre_roll: Self::RUN_PRE_ROLL,
             gravity,
@@ -205,6 +247,15 @@ impl Px4Sensors {
                 format!("{} m/s^2 must be > 0", self.gravity),
             ));
         }
+        for (field, v) in [
+            ("gyro_bias_std", self.gyro_bias_std),
+            ("accel_bias_std", self.accel_bias_std),
+            ("barometer_std", self.barometer_std.unwrap_or(0.0)),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(bad(field, format!("{v} must be finite and >= 0")));
+            }
+        }
         if let Some(f) = self.magnetometer_field
             && !(f.iter().all(|x| x.is_finite()) && f.xy().norm() > 0.0)
         {
@@ -237,6 +288,10 @@ pub struct Px4Ekf2 {
     period: f64,
     last_imu: Option<f64>,
     last_stamp: u64,
+    /// Added to [`stamp`] (us, <= 0): the pre-roll ends when EKF2 is ready, and the run's
+    /// `t = 0` is stamped one period after its last sample, so EKF2's clock runs on without
+    /// a gap (a gap would time its aiding out).
+    shift_us: i64,
     /// EKF2's in-air flag (on the ground it is also told the vehicle is at rest).
     in_air: bool,
     /// Whether the pose source is GNSS (the position then comes from EKF2's global
@@ -295,6 +350,13 @@ impl Px4Ekf2 {
             p.set_gps_delay_ms(0.0);
             p.set_mag_delay_ms(0.0);
             p.set_baro_delay_ms(0.0);
+            // The sensors' own figures where PX4's defaults stand for a typical flight
+            // controller's parts (see the module doc).
+            p.set_gyro_bias_init(sensors.gyro_bias_std.max(MIN_BIAS_STD) as f32);
+            p.set_accel_bias_init(sensors.accel_bias_std.max(MIN_BIAS_STD) as f32);
+            if let Some(b) = sensors.barometer_std {
+                p.set_baro_noise(b.max(MIN_NOISE_STD) as f32);
+            }
             match sensors.pose {
                 Some(PoseSourceKind::Mocap) => {
                     p.set_ev_ctrl(
@@ -306,8 +368,11 @@ impl Px4Ekf2 {
                 }
                 Some(PoseSourceKind::Gnss) => {
                     let mut c = GnssControl::HPOS | GnssControl::VPOS;
+                    // EKF2 takes the larger of these floors and a fix's declared accuracy.
+                    p.set_gps_pos_noise(sensors.position_std.x.max(MIN_NOISE_STD) as f32);
                     if sensors.gnss_velocity {
                         c |= GnssControl::VEL;
+                        p.set_gps_vel_noise(sensors.velocity_std.max().max(MIN_NOISE_STD) as f32);
                     }
                     p.set_gps_control(c);
                     p.set_hgt_ref(if sensors.barometer {
@@ -335,6 +400,7 @@ impl Px4Ekf2 {
             period: sensors.period,
             last_imu: None,
             last_stamp: 0,
+            shift_us: 0,
             in_air: false,
             gnss: sensors.pose == Some(PoseSourceKind::Gnss),
             pre_rolled: 0.0,
@@ -359,8 +425,8 @@ impl Px4Ekf2 {
     }
 
     /// The pre-roll (see [`Px4Sensors::pre_roll`]): at most `sensors.pre_roll` s of the
-    /// vehicle at rest at its initial state, ending one second after EKF2 is first valid,
-    /// at `-period` s before the run's start.
+    /// vehicle at rest at its initial state, ending [`PRE_ROLL_MARGIN`] after EKF2 is valid
+    /// and fuses its aiding; the run's clock then continues one period after its end.
     fn pre_roll(&mut self, sensors: &Px4Sensors) {
         let dt = sensors.period;
         let steps = (sensors.pre_roll / dt).round() as i64;
@@ -373,6 +439,7 @@ impl Px4Ekf2 {
         let pose_every = ((if gnss { 0.1 } else { 0.02 }) / dt).round().max(1.0) as i64;
         let aiding_every = (0.02 / dt).round().max(1.0) as i64;
         let mut valid_at = None;
+        let mut last = -dt;
         for k in -steps..0 {
             let time = k as f64 * dt;
             let imu = UamImu {
@@ -417,14 +484,43 @@ impl Px4Ekf2 {
                 barometer,
             };
             self.update(&readings);
-            if self.valid && valid_at.is_none() {
+            last = time;
+            self.pre_rolled = time + steps as f64 * dt + dt;
+            if self.valid && valid_at.is_none() && self.aiding_fused(sensors) {
                 valid_at = Some(time);
             }
-            if valid_at.is_some_and(|t| time - t >= 1.0) {
+            if valid_at.is_some_and(|t| time - t >= PRE_ROLL_MARGIN) {
                 break;
             }
-            self.pre_rolled = time + steps as f64 * dt + dt;
         }
+        // The run's first sample follows the pre-roll's last by one period.
+        self.shift_us = (last * 1e6).round() as i64 + (dt * 1e6).round() as i64;
+    }
+
+    /// Whether EKF2 fuses every configured aiding source (its control-status bits): the
+    /// pose source's position (GNSS: and velocity where measured), the barometer's height.
+    fn aiding_fused(&self, sensors: &Px4Sensors) -> bool {
+        use ekf2::ControlStatus as C;
+        let mut need = C::empty();
+        match sensors.pose {
+            Some(PoseSourceKind::Mocap) => need |= C::EV_POS,
+            Some(PoseSourceKind::Gnss) => {
+                need |= C::GNSS_POS;
+                if sensors.gnss_velocity {
+                    need |= C::GNSS_VEL;
+                }
+            }
+            _ => {}
+        }
+        if sensors.barometer {
+            need |= C::BARO_HGT;
+        }
+        self.ekf.0.control_status().contains(need)
+    }
+
+    /// EKF2's time stamp (us) of a time (s): [`stamp`] moved by the pre-roll's shift.
+    fn stamp(&self, time: f64) -> u64 {
+        (stamp(time) as i64 + self.shift_us).max(0) as u64
     }
 
     /// How long the pre-roll ran (s).
@@ -452,7 +548,7 @@ impl Px4Ekf2 {
     /// The IMU sample, as delta angle and delta velocity over the interval since the last
     /// (FRD). A sample not later than the last is dropped (EKF2's clock must advance).
     pub fn push_imu(&mut self, imu: &UamImu) {
-        let t = stamp(imu.time);
+        let t = self.stamp(imu.time);
         if t <= self.last_stamp {
             return;
         }
@@ -470,7 +566,7 @@ impl Px4Ekf2 {
 
     /// A pose sample: mocap as external vision, GNSS as a fix about the origin.
     pub fn push_pose(&mut self, pose: &PoseSample) {
-        let t = stamp(pose.time);
+        let t = self.stamp(pose.time);
         let ned = enu_to_ned(&pose.position);
         match (pose.source, pose.attitude) {
             (PoseSourceKind::Mocap, attitude) => {
@@ -520,7 +616,7 @@ impl Px4Ekf2 {
         let gauss = flu_to_frd(&(m.field * 0.01));
         self.ekf
             .0
-            .set_mag_data(&MagSample::new(stamp(m.time), to_f32(&gauss)));
+            .set_mag_data(&MagSample::new(self.stamp(m.time), to_f32(&gauss)));
     }
 
     /// A barometer sample: the origin's altitude plus the measured height (m).
@@ -528,7 +624,7 @@ impl Px4Ekf2 {
         let hgt = (self.origin.altitude + b.height) as f32;
         self.ekf
             .0
-            .set_baro_data(&BaroSample::new(stamp(b.time), hgt));
+            .set_baro_data(&BaroSample::new(self.stamp(b.time), hgt));
     }
 
     /// An encoder sample, to the encoder filter.
@@ -718,6 +814,9 @@ mod tests {
             attitude_std: Vector3::zeros(),
             velocity_std: Vector3::repeat(0.05),
             barometer: false,
+            barometer_std: None,
+            gyro_bias_std: 0.0087,
+            accel_bias_std: 0.2,
             in_air: true,
             pre_roll: 0.0,
             gravity: 9.81,
