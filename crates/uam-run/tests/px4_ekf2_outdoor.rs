@@ -1,0 +1,99 @@
+//! PX4's EKF2 outdoors (feature `px4-ekf2`): the first 15 s of `scenes/outdoor.toml` (GNSS
+//! at 10 Hz, 100 ms late, 0.5 m; magnetometer; barometer) with `[estimator] type =
+//! "px4-ekf2"`, on the scene's own engine (Rapier), fly on EKF2's estimate past the grasp.
+//! EKF2's pre-roll lasts until it fuses GNSS position and velocity and the barometer, so the
+//! estimate is valid from the start; its position then stays within [`POSITION_BOUND`] of the
+//! engine's truth on every axis at every logged period (100 Hz), and its tilt within
+//! [`TILT_RMS_BOUND`] RMS. Before the fix (an 18.8 s gap in EKF2's clock after the pre-roll,
+//! PX4's default gyro-bias prior and GNSS velocity floor) the run crashed at 12.3 s with a
+//! tilt error of 0.12 rad RMS and a height error of 0.44 m RMS.
+#![cfg(feature = "px4-ekf2")]
+
+use std::path::{Path, PathBuf};
+
+use uam_run::simulate::{Overrides, prepare, simulate};
+use uam_run::summary::RunSummary;
+use uam_sim::run_types::CollectFrames;
+
+/// The largest position error allowed on any axis at any period (m): GNSS's 0.5 m / 1 m
+/// noise averaged by the filter (seed 2025: 0.16 m at worst, 0.03-0.06 m RMS).
+const POSITION_BOUND: f64 = 0.3;
+
+/// The largest RMS tilt error allowed per axis (rad): seed 2025 gives 0.010 and 0.018 rad
+/// over these 15 s (0.12 rad before the fix).
+const TILT_RMS_BOUND: f64 = 0.03;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// `scenes/outdoor.toml` with `type = "px4-ekf2"` added to its `[estimator]` table.
+fn ekf2_scene() -> PathBuf {
+    let text = std::fs::read_to_string(root().join("scenes/outdoor.toml")).unwrap();
+    let mut out = String::new();
+    for line in text.lines() {
+        out.push_str(line);
+        out.push('\n');
+        if line.starts_with("[estimator]") {
+            out.push_str("type = \"px4-ekf2\"\n");
+        }
+    }
+    assert!(out.contains("type = \"px4-ekf2\""), "no [estimator] table");
+    let path = Path::new(env!("CARGO_TARGET_TMPDIR")).join("outdoor_px4_ekf2.toml");
+    std::fs::write(&path, out).unwrap();
+    path
+}
+
+#[test]
+fn ekf2_flies_the_outdoor_scene_with_its_position_within_the_bound() {
+    let duration = 15.0;
+    let o = Overrides {
+        duration: Some(duration),
+        ..Overrides::default()
+    };
+    let p = prepare(&ekf2_scene(), None, &o).unwrap();
+    let mut frames = CollectFrames::default();
+    let out = simulate(&p, &mut frames).unwrap();
+    let summary = RunSummary::new(&p, &out);
+    assert!(summary.complete, "{:?}", summary.stop);
+    let e = summary
+        .estimation
+        .as_ref()
+        .expect("the estimator's summary");
+    assert_eq!(e.estimator, "px4-ekf2");
+    assert_eq!(
+        e.valid_from_s,
+        Some(0.0),
+        "valid from the start: the pre-roll waits for GNSS fusion"
+    );
+    let mut worst = [0.0f64; 3];
+    let mut n = 0;
+    for f in &frames.0 {
+        let ob = f.onboard.as_ref().expect("onboard frames");
+        let truth = f.q.fixed_rows::<3>(0);
+        n += 1;
+        for k in 0..3 {
+            worst[k] = worst[k].max((truth[k] - ob.estimate.position[k]).abs());
+        }
+    }
+    let rms = |k: &str| e.rms_error.get(k).unwrap();
+    eprintln!(
+        "EKF2 on outdoor.toml, {duration} s, {n} periods: worst position error {worst:?} m; rms x {:.3} y {:.3} z {:.3} m, tilt {:.4} {:.4} rad",
+        rms("x"),
+        rms("y"),
+        rms("z"),
+        rms("att_x"),
+        rms("att_y")
+    );
+    assert!(n > 1000, "{n} logged periods");
+    assert!(
+        worst.iter().all(|w| *w <= POSITION_BOUND),
+        "worst position error {worst:?} m beyond {POSITION_BOUND} m"
+    );
+    assert!(
+        rms("att_x") <= TILT_RMS_BOUND && rms("att_y") <= TILT_RMS_BOUND,
+        "tilt rms {} {} rad beyond {TILT_RMS_BOUND} rad",
+        rms("att_x"),
+        rms("att_y")
+    );
+}
