@@ -1,6 +1,7 @@
 //! PX4's EKF2 behind uam's estimator seam (feature `px4-ekf2`): it aligns on a static
 //! pre-roll, and with near-perfect sensors its position is the truth's, for a motion-capture
-//! and a GNSS pose source. The truth is the closed form of the synthetic trajectories the
+//! and a GNSS pose source; with GNSS the pre-roll ends once GNSS is fused and the run's clock
+//! follows it without a gap (GNSS fusion does not time out at the start). The truth is the closed form of the synthetic trajectories the
 //! ESKF's tests use ([`common`]), independent of either filter.
 #![cfg(feature = "px4-ekf2")]
 
@@ -181,4 +182,52 @@ fn with_near_perfect_gnss_the_position_is_the_truth() {
     eprintln!("gnss: valid from {valid:?} s, worst {worst} m");
     assert!(valid.is_some());
     assert!(worst < 0.2, "worst position error {worst} m");
+}
+
+/// PX4's `control_status` bit for GNSS position fusion (`GNSS_POS`, bit 2).
+const GNSS_POS_BIT: u64 = 1 << 2;
+
+#[test]
+fn the_gnss_pre_roll_ends_with_gnss_fused_and_the_run_keeps_fusing_it() {
+    let rest = Rest {
+        position: Vector3::new(0.5, -1.0, 0.8),
+        attitude: UnitQuaternion::from_euler_angles(0.0, 0.0, 0.7),
+    };
+    let schedule = PoseSchedule {
+        every: 100,
+        latency: 100,
+        with_attitude: false,
+        declared_position_std: 0.5,
+        declared_attitude_std: 0.0,
+    };
+    let mut est = estimator(&rest.at(0.0), &schedule, PoseSourceKind::Gnss, true, 30.0);
+    // GNSS is fused after PX4's 10 s of passed checks; the pre-roll then runs one second
+    // more and stops, well before its 30 s.
+    let pre = est.pre_roll_time();
+    assert!(
+        est.control_status().bits() & GNSS_POS_BIT != 0,
+        "GNSS not fused after the pre-roll"
+    );
+    assert!((10.0..25.0).contains(&pre), "pre-roll of {pre} s");
+    // The run's clock follows the pre-roll's without a gap: GNSS fusion does not time out.
+    let mut sensors = Sensors::new(&rest, DT, tiny(1e-3), schedule, 7);
+    for k in 0..=3000 {
+        let mut r = sensors.readings(k);
+        if k % 12 == 0 {
+            r.magnetometer = Some(MagnetometerSample {
+                time: r.time,
+                arrival: r.time,
+                field: rest.attitude.inverse() * field(),
+                reference: field(),
+                noise_std: 0.1,
+            });
+        }
+        est.update(&r);
+        assert!(
+            est.control_status().bits() & GNSS_POS_BIT != 0,
+            "GNSS fusion stopped at t = {} s",
+            r.time
+        );
+        assert!(est.estimate().valid, "invalid at t = {} s", r.time);
+    }
 }
