@@ -215,13 +215,14 @@ fn the_gnss_pre_roll_ends_with_gnss_fused_and_the_run_keeps_fusing_it() {
     for k in 0..=3000 {
         let mut r = sensors.readings(k);
         if k % 12 == 0 {
-            r.magnetometer = Some(MagnetometerSample {
+            let fitted = r.samples.push(Sample::Magnetometer(MagnetometerSample {
                 time: r.time,
                 arrival: r.time,
                 field: rest.attitude.inverse() * field(),
                 reference: field(),
                 noise_std: 0.1,
-            });
+            }));
+            assert!(fitted, "the readings' list is full");
         }
         est.update(&r);
         assert!(
