@@ -69,7 +69,11 @@ impl QueryRobot {
 /// paper's loader is tried first; where it refuses the robot (or `data` is given), the generic
 /// model is built: with a robot data file through [`AerialRobot::load`] (rotor and gripper
 /// joints frozen, the rotors checked), without one from the URDF alone (every movable joint a
-/// coordinate, gravity 9.81 m/s^2). An error of the generic loader is the one reported.
+/// coordinate, gravity 9.81 m/s^2). The generic model answers only where the paper loader's
+/// refusal says the robot is another robot (another tree, joint kinds or names, robot data
+/// format, no robot data file); a fault of the files (an unreadable or malformed URDF, a bad
+/// mesh, bad inertia or limits) is reported as the paper loader gives it, and an error of the
+/// generic loader as that loader gives it.
 pub fn load(path: Option<&Path>, data: Option<&Path>) -> anyhow::Result<QueryRobot> {
     if let Some(d) = data {
         let p = path.ok_or_else(|| anyhow!("--data {}: needs --robot", d.display()))?;
@@ -95,6 +99,10 @@ pub fn load(path: Option<&Path>, data: Option<&Path>) -> anyhow::Result<QueryRob
                 closed_form_refused: None,
                 model,
             })
+        }
+        Err(refused) if !is_another_robot(&refused, path) => {
+            let p = path.expect("the default robot is the paper's");
+            Err(anyhow::Error::from(refused).context(format!("--robot {}", p.display())))
         }
         Err(refused) => {
             let p = path.expect("the default robot is the paper's");
@@ -308,4 +316,27 @@ pub fn numerical_ik(
         held: hold.to_vec(),
         solutions,
     })
+}
+
+/// Whether the paper loader's refusal `e` of the URDF at `path` says the robot is another
+/// robot (another tree, joint kinds, link names or robot data format; a missing robot data
+/// file), which the generic model then answers, rather than a fault of the files themselves
+/// (unreadable or malformed URDF, a bad mesh, bad inertia or limits), which is reported as is.
+fn is_another_robot(e: &uam_model::ModelError, path: Option<&Path>) -> bool {
+    use uam_model::ModelError as E;
+    match e {
+        E::Topology { .. }
+        | E::NotEq6Chain { .. }
+        | E::UnsupportedJoint { .. }
+        | E::MissingLink { .. }
+        | E::MissingJoint { .. }
+        | E::NonPositiveMass { .. }
+        | E::MasslessLink { .. }
+        | E::RobotData { .. }
+        | E::InvalidRobotData { .. }
+        | E::InvalidRotorSet { .. } => true,
+        // The robot data file is missing: the URDF alone answers.
+        E::Io { path: p, .. } => path.is_some_and(|u| p != u),
+        _ => false,
+    }
 }
