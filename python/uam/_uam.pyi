@@ -245,6 +245,12 @@ class Onboard:
     @property
     def encoder_angles(self) -> Optional[npt.NDArray[np.float64]]: ...
     @property
+    def magnetometer_field(self) -> Optional[npt.NDArray[np.float64]]:
+        """The latest magnetometer field (uT, body frame), or ``None``."""
+    @property
+    def barometer_height(self) -> Optional[float]:
+        """The latest barometer pressure altitude (m), or ``None``."""
+    @property
     def true_gyro_bias(self) -> npt.NDArray[np.float64]: ...
     @property
     def true_accel_bias(self) -> npt.NDArray[np.float64]: ...
