@@ -248,6 +248,18 @@ const CASES: &[Case] = &[
         "estimator.horizon",
     ),
     bad(
+        "estimator_pre_roll_negative",
+        ONBOARD,
+        &[("estimator.pre_roll", Some("-1.0"))],
+        "estimator.pre_roll: -1 s must be in [0, 50]",
+    ),
+    bad(
+        "estimator_pre_roll_too_long",
+        ONBOARD,
+        &[("estimator.pre_roll", Some("90.0"))],
+        "estimator.pre_roll: 90 s must be in [0, 50]",
+    ),
+    bad(
         "estimator_noise_nan",
         ONBOARD,
         &[("estimator.imu.gyro_noise_density", Some("nan"))],

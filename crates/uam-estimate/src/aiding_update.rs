@@ -13,14 +13,17 @@
 //! Fusing a sample sets the filter's bias walk ([`FilterState::baro_bias_walk`]) to the
 //! sample's, which the propagation adds from then on.
 //!
+//! **Stationary** (the ground pre-roll's zero-velocity pseudo-measurement): `z = v + n = 0`,
+//! so `H = [0 I 0 0 0 0]`, `nu = -v`.
+//!
 //! With `S = H P H^T + R`, `K = P H^T S^-1`, `P' = (I - K H) P (I - K H)^T + K R K^T`; the
 //! estimate `dx = K nu` is injected as the pose updates do ([`crate::pose_update`]).
 
 use nalgebra::{SMatrix, SVector, Vector3};
 use uam_model::math::skew;
-use uam_model::readings::{BarometerSample, MagnetometerSample};
+use uam_model::readings::{BarometerSample, MagnetometerSample, StationarySample};
 
-use crate::eskf::{ATT, BH, Covariance, DIM, FilterState, POS};
+use crate::eskf::{ATT, BH, Covariance, DIM, FilterState, POS, VEL};
 use crate::pose_update::{UpdateRejected, inject};
 
 /// Fuses a magnetometer sample (see the module doc). Returns the NIS (dimension 3).
@@ -50,6 +53,20 @@ pub fn fuse_barometer(
     h[(0, POS + 2)] = 1.0;
     h[(0, BH)] = 1.0;
     let var = SVector::<f64, 1>::new(sample.noise_std * sample.noise_std);
+    fuse_dense(state, &nu, &h, &var)
+}
+
+/// Fuses a stationary sample: zero velocity (see the module doc). Returns the NIS
+/// (dimension 3).
+pub fn fuse_stationary(
+    state: &mut FilterState,
+    sample: &StationarySample,
+) -> Result<f64, UpdateRejected> {
+    let nu: Vector3<f64> = -state.nominal.velocity;
+    let mut h = SMatrix::<f64, 3, DIM>::zeros();
+    h.fixed_view_mut::<3, 3>(0, VEL)
+        .copy_from(&nalgebra::Matrix3::identity());
+    let var = SVector::<f64, 3>::repeat(sample.velocity_std * sample.velocity_std);
     fuse_dense(state, &nu, &h, &var)
 }
 
@@ -143,5 +160,28 @@ mod tests {
         assert!((s.nominal.position.z - (3.0 + 0.5 / 3.0)).abs() < 1e-9);
         assert!((s.nominal.baro_bias - 0.5 / 3.0).abs() < 1e-9);
         assert_eq!(s.baro_bias_walk, 0.01);
+    }
+
+    /// A stationary sample pulls the velocity towards zero by `P_v / (P_v + R)` per axis and
+    /// shrinks its variance to `P_v R / (P_v + R)`; the NIS is `v^2 / (P_v + R)` summed.
+    #[test]
+    fn a_stationary_sample_pulls_the_velocity_to_zero() {
+        let mut s = state(0.0);
+        s.nominal.velocity = Vector3::new(0.1, -0.2, 0.3);
+        let sample = StationarySample {
+            time: 0.0,
+            arrival: 0.0,
+            velocity_std: 0.1,
+        };
+        let nis = fuse_stationary(&mut s, &sample).unwrap();
+        // P_v = R = 0.01: half the velocity goes, half the variance.
+        assert!((nis - (0.01 + 0.04 + 0.09) / 0.02).abs() < 1e-9, "{nis}");
+        let v = s.nominal.velocity;
+        assert!((v - Vector3::new(0.05, -0.1, 0.15)).norm() < 1e-12, "{v}");
+        for k in VEL..VEL + 3 {
+            assert!((s.covariance[(k, k)] - 0.005).abs() < 1e-12);
+        }
+        // The position, not correlated with the velocity here, is untouched.
+        assert_eq!(s.nominal.position, Vector3::new(1.0, 2.0, 3.0));
     }
 }

@@ -187,6 +187,16 @@ pub struct EstimatorConfig {
     pub valid_position_std: f64,
     /// The validity rule's attitude bound (rad): every attitude std must also be below this.
     pub valid_attitude_std: f64,
+    /// The ground pre-roll (s, default 0: none): for this long before the run's `t = 0` the
+    /// vehicle rests at its initial pose and every onboard sensor, with its noise, biases and
+    /// latency, feeds the estimator, which starts at `-pre_roll` (its alignment on the
+    /// ground). With `px4-ekf2` it replaces EKF2's own pre-roll of exact samples.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub pre_roll: f64,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 impl Default for EstimatorConfig {
@@ -199,12 +209,18 @@ impl Default for EstimatorConfig {
             joints: JointFilterConfig::default(),
             valid_position_std: 0.05,
             valid_attitude_std: 0.05,
+            pre_roll: 0.0,
         }
     }
 }
 
 /// The longest horizon accepted (s), which bounds the history's memory.
 pub const MAX_HORIZON: f64 = 10.0;
+
+/// The longest ground pre-roll accepted (s), for either estimator: PX4's EKF2 needs about
+/// 11 s to pass its GNSS checks, and its time stamps start 60 s before the run (`px4::ekf2`'s
+/// `TIME_OFFSET_US`: a zero stamp means "no sample" to PX4).
+pub const MAX_PRE_ROLL: f64 = 50.0;
 
 impl EstimatorConfig {
     /// Checks every field; the error names it (`estimator.imu.gyro_noise_density`). Every
@@ -334,6 +350,12 @@ impl EstimatorConfig {
                 format!("{} s must be in [0, {MAX_HORIZON}]", self.horizon),
             ));
         }
+        if !(self.pre_roll.is_finite() && (0.0..=MAX_PRE_ROLL).contains(&self.pre_roll)) {
+            return Err(invalid(
+                "pre_roll",
+                format!("{} s must be in [0, {MAX_PRE_ROLL}]", self.pre_roll),
+            ));
+        }
         Ok(())
     }
 }
@@ -374,6 +396,14 @@ mod tests {
         };
         let e = c.validate().unwrap_err().to_string();
         assert!(e.starts_with("estimator.horizon:"), "{e}");
+        for bad in [-0.5, f64::NAN, MAX_PRE_ROLL + 1.0] {
+            let c = EstimatorConfig {
+                pre_roll: bad,
+                ..EstimatorConfig::default()
+            };
+            let e = c.validate().unwrap_err().to_string();
+            assert!(e.starts_with("estimator.pre_roll:"), "{e}");
+        }
         let mut c = EstimatorConfig::default();
         c.imu.accel_bias_walk = f64::NAN;
         let e = c.validate().unwrap_err().to_string();

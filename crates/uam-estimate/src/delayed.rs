@@ -22,7 +22,7 @@ use std::collections::VecDeque;
 
 use uam_model::readings::{ImuSample, Innovation, PoseSample, Sample};
 
-use crate::aiding_update::{fuse_barometer, fuse_magnetometer};
+use crate::aiding_update::{fuse_barometer, fuse_magnetometer, fuse_stationary};
 use crate::config::ImuNoise;
 use crate::eskf::{FilterState, ImuInput};
 use crate::pose_update::{UpdateRejected, fuse_pose, fuse_position, fuse_position_velocity};
@@ -49,6 +49,7 @@ fn fuse(sample: &Aiding, state: &mut FilterState) -> Result<Option<(f64, usize)>
         .map(Some),
         Aiding::Magnetometer(s) => fuse_magnetometer(state, s).map(|nis| Some((nis, 3))),
         Aiding::Barometer(s) => fuse_barometer(state, s).map(|nis| Some((nis, 1))),
+        Aiding::Stationary(s) => fuse_stationary(state, s).map(|nis| Some((nis, 3))),
         Aiding::Encoders(_) => Ok(None),
     }
 }

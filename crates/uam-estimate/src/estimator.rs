@@ -10,7 +10,10 @@ use crate::onboard::{InitialState, OnboardEstimator};
 
 /// The estimator `config.kind` names, with `config`, starting from `initial`, for the onboard
 /// sensors `sensors` read every `period` s, under gravity `gravity` (m/s^2, along -z). A kind
-/// not compiled into this build is refused ([`EstimatorConfig::validate`]).
+/// not compiled into this build is refused ([`EstimatorConfig::validate`]). With a ground
+/// pre-roll (`config.pre_roll` > 0) the caller starts the estimator at the pre-roll's start
+/// (`initial.time = -pre_roll`) and feeds it the sensors at rest until the run's `t = 0`,
+/// when the vehicle is airborne.
 pub fn new_estimator(
     config: &EstimatorConfig,
     initial: &InitialState,
@@ -34,7 +37,12 @@ fn px4_ekf2(
     gravity: f64,
 ) -> Result<Box<dyn StateEstimator>, EstimateError> {
     use crate::px4::{Px4Ekf2, Px4Sensors};
-    let setup = Px4Sensors::of_sensors(sensors, period, gravity);
+    let mut setup = Px4Sensors::of_sensors(sensors, period, gravity);
+    if config.pre_roll > 0.0 {
+        // The scene's ground pre-roll (the real sensors' samples, with a stationary sample
+        // that tells EKF2 the vehicle rests) replaces EKF2's own of exact samples.
+        setup.pre_roll = 0.0;
+    }
     Ok(Box::new(Px4Ekf2::new(config, initial, &setup)?))
 }
 

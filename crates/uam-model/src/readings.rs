@@ -109,6 +109,19 @@ pub struct EncoderSample {
     pub resolution: f64,
 }
 
+/// That the vehicle is known to rest (on its pad, before take-off: the ground pre-roll), at
+/// `time`: a zero-velocity pseudo-measurement that no sensor takes, with the std an
+/// estimator is to give it. PX4's EKF2 fuses the same at rest (its zero-velocity update).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StationarySample {
+    /// When it holds (s).
+    pub time: f64,
+    /// When it reached the estimator (s), `>= time`.
+    pub arrival: f64,
+    /// The std of the zero velocity per axis (m/s): what the rest allows (vibration, wind).
+    pub velocity_std: f64,
+}
+
 /// One sample of an onboard sensor other than the IMU, as it arrives: what a
 /// [`Readings`] list holds. A new kind of sample is a variant here (with its arms in
 /// [`Sample::time`], [`Sample::arrival`] and [`Sample::set_time`]); an estimator that fuses it
@@ -123,6 +136,8 @@ pub enum Sample {
     Magnetometer(MagnetometerSample),
     /// A barometer sample.
     Barometer(BarometerSample),
+    /// The vehicle rests (the ground pre-roll's pseudo-measurement, from no sensor).
+    Stationary(StationarySample),
 }
 
 impl Sample {
@@ -133,6 +148,7 @@ impl Sample {
             Sample::Encoders(s) => s.time,
             Sample::Magnetometer(s) => s.time,
             Sample::Barometer(s) => s.time,
+            Sample::Stationary(s) => s.time,
         }
     }
 
@@ -143,6 +159,7 @@ impl Sample {
             Sample::Encoders(s) => s.arrival,
             Sample::Magnetometer(s) => s.arrival,
             Sample::Barometer(s) => s.arrival,
+            Sample::Stationary(s) => s.arrival,
         }
     }
 
@@ -154,6 +171,7 @@ impl Sample {
             Sample::Encoders(s) => s.time = time,
             Sample::Magnetometer(s) => s.time = time,
             Sample::Barometer(s) => s.time = time,
+            Sample::Stationary(s) => s.time = time,
         }
     }
 }

@@ -478,19 +478,23 @@ pub fn estimator_start(q0: &Vector8) -> InitialState {
 
 /// Onboard sensing for scene `s` (`sensing = "onboard"`): its sensors seeded from the
 /// scene's seed and the onboard estimator ([`Scene::estimator_config`]) started at
-/// [`estimator_start`].
+/// [`estimator_start`], after the ground pre-roll where `[estimator] pre_roll` sets one
+/// ([`Onboard::pre_roll`]).
 fn onboard_sensing(s: &Scene, q0: &Vector8, gravity: f64) -> anyhow::Result<Sensing> {
     let sensors = OnboardSensors::new(&s.sensors_config(), gravity, s.control_dt(), s.seed)
         .map_err(|e| anyhow!("{}", FieldError::from(e)))?;
-    let estimator = new_estimator(
-        &s.estimator_config(),
-        &estimator_start(q0),
-        &s.sensors_config(),
-        s.control_dt(),
-        gravity,
-    )
-    .map_err(|e| anyhow!("{}", FieldError::from(e)))?;
-    Ok(Sensing::Onboard(Box::new(Onboard::new(sensors, estimator))))
+    let config = s.estimator_config();
+    // The ground pre-roll, on the control grid: the estimator starts that many periods
+    // before t = 0.
+    let dt = s.control_dt();
+    let steps = (config.pre_roll / dt).round() as usize;
+    let mut start = estimator_start(q0);
+    start.time = -(steps as f64) * dt;
+    let estimator = new_estimator(&config, &start, &s.sensors_config(), dt, gravity)
+        .map_err(|e| anyhow!("{}", FieldError::from(e)))?;
+    let mut onboard = Onboard::new(sensors, estimator);
+    onboard.pre_roll(q0, steps, dt);
+    Ok(Sensing::Onboard(Box::new(onboard)))
 }
 
 /// Runs a prepared scene with its controller. Errors are bad input (exit 2); a divergence is

@@ -54,8 +54,13 @@ impl Names for Estimated {
 pub struct EstimationSummary {
     /// The estimator's name.
     pub estimator: String,
-    /// When the estimate first became valid (s); null if never.
+    /// When the estimate first became valid (s; negative: during the ground pre-roll); null
+    /// if never.
     pub valid_from_s: Option<f64>,
+    /// How long the ground pre-roll before t = 0 ran (s; absent: none, `[estimator]
+    /// pre_roll`). The figures below cover the run only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pre_roll_s: Option<f64>,
     /// Control periods counted.
     pub periods: usize,
     /// Of them, those with a valid estimate.
@@ -78,6 +83,7 @@ impl EstimationSummary {
         Self {
             estimator: s.estimator.clone(),
             valid_from_s: s.valid_from,
+            pre_roll_s: (s.pre_roll > 0.0).then_some(s.pre_roll),
             periods: s.periods,
             valid_periods: s.valid_periods,
             rms_error: Named::new(&s.rms()),

@@ -1,5 +1,5 @@
 //! `scenes/outdoor.toml` (GNSS, magnetometer, barometer) runs on the analytic engine: the
-//! estimate becomes valid within its first GNSS samples and stays so, its position error is
+//! estimate becomes valid within the ground pre-roll's first GNSS samples and stays so, its position error is
 //! well inside GNSS's 0.5 m noise (the IMU and the velocity smooth it), its NIS per degree of
 //! freedom is near 1, and the body stays near its reference on that estimate.
 
@@ -41,14 +41,12 @@ fn the_outdoor_scene_flies_on_gnss_magnetometer_and_barometer() {
         e.pose_updates,
         s.rms_error.get("x").unwrap(),
     );
-    // Valid after the first GNSS samples (taken at 0.1 s, arriving 0.1 s later), and from
-    // then on.
+    // The scene's 30 s ground pre-roll: valid after its first GNSS samples (taken from
+    // -30 s on, arriving 0.1 s later), so valid over the whole run.
+    assert_eq!(e.pre_roll_s, Some(30.0));
     let valid_from = e.valid_from_s.unwrap();
-    assert!(valid_from <= 0.25, "{valid_from}");
-    assert_eq!(
-        e.valid_periods + (valid_from * 1000.0).round() as usize,
-        e.periods
-    );
+    assert!((-30.0..=-29.5).contains(&valid_from), "{valid_from}");
+    assert_eq!(e.valid_periods, e.periods);
     // GNSS's noise is 0.5 m horizontal, 1 m vertical: the fused estimate is several times
     // better; yaw within a degree or so (the magnetometer).
     for k in ["x", "y", "z"] {

@@ -1,8 +1,10 @@
 //! PX4's EKF2 outdoors (feature `px4-ekf2`): the first 15 s of `scenes/outdoor.toml` (GNSS
 //! at 10 Hz, 100 ms late, 0.5 m; magnetometer; barometer) with `[estimator] type =
 //! "px4-ekf2"`, on the scene's own engine (Rapier), fly on EKF2's estimate past the grasp.
-//! EKF2's pre-roll lasts until it fuses GNSS position and velocity and the barometer, so the
-//! estimate is valid from the start; its position then stays within [`POSITION_BOUND`] of the
+//! Two alignments: EKF2's own pre-roll (exact samples, lasting until it fuses GNSS position
+//! and velocity and the barometer, so the estimate is valid from the start) and the scene's
+//! ground pre-roll (`[estimator] pre_roll`: the real sensors at rest, valid before take-off).
+//! Either way its position then stays within [`POSITION_BOUND`] of the
 //! engine's truth on every axis at every logged period (100 Hz), and its tilt within
 //! [`TILT_RMS_BOUND`] RMS. Before the fix (an 18.8 s gap in EKF2's clock after the pre-roll,
 //! PX4's default gyro-bias prior and GNSS velocity floor) the run crashed at 12.3 s with a
@@ -27,11 +29,16 @@ fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-/// `scenes/outdoor.toml` with `type = "px4-ekf2"` added to its `[estimator]` table.
-fn ekf2_scene() -> PathBuf {
+/// `scenes/outdoor.toml` with `type = "px4-ekf2"` added to its `[estimator]` table; with
+/// `scene_pre_roll` false also without the scene's ground pre-roll (EKF2 then runs its own
+/// of exact samples).
+fn ekf2_scene(scene_pre_roll: bool) -> PathBuf {
     let text = std::fs::read_to_string(root().join("scenes/outdoor.toml")).unwrap();
     let mut out = String::new();
     for line in text.lines() {
+        if !scene_pre_roll && line.starts_with("pre_roll =") {
+            continue;
+        }
         out.push_str(line);
         out.push('\n');
         if line.starts_with("[estimator]") {
@@ -39,19 +46,38 @@ fn ekf2_scene() -> PathBuf {
         }
     }
     assert!(out.contains("type = \"px4-ekf2\""), "no [estimator] table");
-    let path = Path::new(env!("CARGO_TARGET_TMPDIR")).join("outdoor_px4_ekf2.toml");
+    assert_eq!(
+        out.contains("\npre_roll ="),
+        scene_pre_roll,
+        "the scene's pre_roll key"
+    );
+    let path = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("outdoor_px4_ekf2_{scene_pre_roll}.toml"));
     std::fs::write(&path, out).unwrap();
     path
 }
 
+/// EKF2's own pre-roll (exact samples until it fuses GNSS and the barometer): valid from
+/// the run's start.
 #[test]
 fn ekf2_flies_the_outdoor_scene_with_its_position_within_the_bound() {
+    flies_within_the_bound(false);
+}
+
+/// The scene's ground pre-roll (the real sensors at rest, `[estimator] pre_roll = 30`):
+/// EKF2 is valid before take-off and flies within the same bounds.
+#[test]
+fn ekf2_aligned_by_the_scenes_ground_pre_roll_flies_within_the_bound() {
+    flies_within_the_bound(true);
+}
+
+fn flies_within_the_bound(scene_pre_roll: bool) {
     let duration = 15.0;
     let o = Overrides {
         duration: Some(duration),
         ..Overrides::default()
     };
-    let p = prepare(&ekf2_scene(), None, &o).unwrap();
+    let p = prepare(&ekf2_scene(scene_pre_roll), None, &o).unwrap();
     let mut frames = CollectFrames::default();
     let out = simulate(&p, &mut frames).unwrap();
     let summary = RunSummary::new(&p, &out);
@@ -61,11 +87,20 @@ fn ekf2_flies_the_outdoor_scene_with_its_position_within_the_bound() {
         .as_ref()
         .expect("the estimator's summary");
     assert_eq!(e.estimator, "px4-ekf2");
-    assert_eq!(
-        e.valid_from_s,
-        Some(0.0),
-        "valid from the start: the pre-roll waits for GNSS fusion"
-    );
+    if scene_pre_roll {
+        // PX4's 10 s of GNSS checks, then valid: about 20 s before take-off.
+        assert_eq!(e.pre_roll_s, Some(30.0));
+        let from = e.valid_from_s.expect("valid");
+        assert!((-25.0..-5.0).contains(&from), "valid from {from} s");
+        assert_eq!(e.valid_periods, e.periods, "valid over the whole run");
+    } else {
+        assert_eq!(e.pre_roll_s, None);
+        assert_eq!(
+            e.valid_from_s,
+            Some(0.0),
+            "valid from the start: the pre-roll waits for GNSS fusion"
+        );
+    }
     let mut worst = [0.0f64; 3];
     let mut n = 0;
     for f in &frames.0 {
@@ -78,7 +113,7 @@ fn ekf2_flies_the_outdoor_scene_with_its_position_within_the_bound() {
     }
     let rms = |k: &str| e.rms_error.get(k).unwrap();
     eprintln!(
-        "EKF2 on outdoor.toml, {duration} s, {n} periods: worst position error {worst:?} m; rms x {:.3} y {:.3} z {:.3} m, tilt {:.4} {:.4} rad",
+        "EKF2 on outdoor.toml (scene pre-roll {scene_pre_roll}), {duration} s, {n} periods: worst position error {worst:?} m; rms x {:.3} y {:.3} z {:.3} m, tilt {:.4} {:.4} rad",
         rms("x"),
         rms("y"),
         rms("z"),

@@ -44,8 +44,11 @@ pub struct EstimationStats {
     pub periods: usize,
     /// Periods with a valid estimate (the ones the errors and NEES are over).
     pub valid_periods: usize,
-    /// The first time the estimate was valid (s).
+    /// The first time the estimate was valid (s; negative: during the ground pre-roll).
     pub valid_from: Option<f64>,
+    /// How long the ground pre-roll before t = 0 ran (s; 0: none). The errors, NEES and NIS
+    /// cover the run only.
+    pub pre_roll: f64,
     /// Sum of squared errors per state of [`ESTIMATED`].
     pub sum_sq: [f64; 19],
     /// Sum of the position/velocity NEES, and the periods it was defined in.
@@ -64,6 +67,7 @@ impl EstimationStats {
             periods: 0,
             valid_periods: 0,
             valid_from: None,
+            pre_roll: 0.0,
             sum_sq: [0.0; 19],
             nees_pos_vel: (0.0, 0),
             nees_attitude: (0.0, 0),

@@ -11,11 +11,16 @@
 use nalgebra::{Matrix3, Vector2, Vector3};
 use uam_model::interface::Measurement;
 use uam_model::onboard::OnboardSensors;
-use uam_model::readings::{ImuSample, StateEstimator};
+use uam_model::readings::{ImuSample, Sample, StateEstimator, StationarySample};
 use uam_model::record::OnboardFrame;
 use uam_model::sensors::{Sensors, TrueState};
 
 use crate::estimation_metrics::{EstimationStats, TruthForEstimate};
+
+/// The std (m/s per axis) of the zero velocity the ground pre-roll tells the estimator every
+/// control period ([`Onboard::pre_roll`]): a vehicle on its pad rocks by millimetres per
+/// second in a breeze.
+pub const STATIONARY_VELOCITY_STD: f64 = 0.1;
 
 /// Which sensing model a run uses, with its state.
 pub enum Sensing {
@@ -44,7 +49,7 @@ pub struct Onboard {
 
 impl Onboard {
     /// Onboard sensing with these sensors and this estimator (which must start at the run's
-    /// initial time, t = 0).
+    /// initial time, t = 0, or at the start of a [`Onboard::pre_roll`]).
     pub fn new(sensors: OnboardSensors, estimator: Box<dyn StateEstimator>) -> Self {
         let stats = EstimationStats::new(estimator.name());
         Self {
@@ -54,6 +59,42 @@ impl Onboard {
             true_velocity: Vector3::zeros(),
             stats,
         }
+    }
+
+    /// The ground pre-roll (`[estimator] pre_roll`): for `duration` s before the run's
+    /// `t = 0`, on the control grid (`steps` periods of `dt` s, the last ending at t = 0),
+    /// the body rests at `rest` (the run's initial coordinates: zero velocity and
+    /// acceleration, so the accelerometer reads gravity's reaction) and every sensor, with its
+    /// noise, biases and latency, is read and, with a stationary sample each period (the
+    /// vehicle knows it rests: [`STATIONARY_VELOCITY_STD`]), feeds the estimator, which must start at
+    /// `-steps * dt`. The statistics keep the pre-roll's length and the first time the
+    /// estimate was valid (`valid_from`, negative: during the pre-roll); their errors cover
+    /// the run only.
+    pub fn pre_roll(&mut self, rest: &uam_model::Vector8, steps: usize, dt: f64) {
+        let rotation = uam_model::math::rotation_zyx(rest[3], rest[4], rest[5]);
+        let omega_b = Vector3::zeros();
+        for k in 0..steps {
+            let truth = TrueState {
+                time: -((steps - k) as f64) * dt,
+                q: *rest,
+                qd: uam_model::Vector8::zeros(),
+                acceleration: Vector3::zeros(),
+            };
+            let mut readings = self.sensors.read(&truth, &rotation, &omega_b);
+            // The vehicle knows it rests: no sensor's sample, PX4's at-rest flag.
+            let _ = readings.samples.push(Sample::Stationary(StationarySample {
+                time: truth.time,
+                arrival: truth.time,
+                velocity_std: STATIONARY_VELOCITY_STD,
+            }));
+            self.imu = Some(readings.imu);
+            self.estimator.update(&readings);
+            let e = self.estimator.estimate();
+            if e.valid && self.stats.valid_from.is_none() {
+                self.stats.valid_from = Some(e.time);
+            }
+        }
+        self.stats.pre_roll = steps as f64 * dt;
     }
 
     /// Reads the sensors for the period at `truth.time` and updates the estimator with the

@@ -95,8 +95,7 @@ use crate::onboard::InitialState;
 /// pre-roll runs before the run's `t = 0`.
 pub const TIME_OFFSET_US: u64 = 60_000_000;
 
-/// The longest pre-roll (s).
-pub const MAX_PRE_ROLL: f64 = 50.0;
+pub use crate::config::MAX_PRE_ROLL;
 
 /// How long the pre-roll goes on after EKF2 is valid and fuses every aiding source (s).
 pub const PRE_ROLL_MARGIN: f64 = 1.0;
@@ -538,6 +537,8 @@ impl Px4Ekf2 {
                 Sample::Magnetometer(m) => self.push_magnetometer(m),
                 Sample::Barometer(b) => self.push_barometer(b),
                 Sample::Encoders(e) => self.push_encoders(e),
+                // The rest is EKF2's at-rest flag, set in `update`.
+                Sample::Stationary(_) => {}
             }
         }
     }
@@ -691,9 +692,15 @@ impl StateEstimator for Px4Ekf2 {
         if self.ekf.0.update() {
             self.updates += 1;
         }
-        // After every update: EKF2's initialisation (at its first IMU sample) resets them.
-        self.ekf.0.set_in_air_status(self.in_air);
-        self.ekf.0.set_vehicle_at_rest(!self.in_air);
+        // After every update: EKF2's initialisation (at its first IMU sample) resets them. A
+        // stationary sample (the scene's ground pre-roll) says the vehicle rests on its pad.
+        let in_air = self.in_air
+            && !readings
+                .samples
+                .iter()
+                .any(|s| matches!(s, Sample::Stationary(_)));
+        self.ekf.0.set_in_air_status(in_air);
+        self.ekf.0.set_vehicle_at_rest(!in_air);
 
         if self.failure.is_none() && self.updates > 0 {
             self.failure = self.health();

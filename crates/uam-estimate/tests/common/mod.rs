@@ -323,6 +323,7 @@ pub fn delayed(
                 Sample::Encoders(e) => e.arrival = arrival,
                 Sample::Magnetometer(m) => m.arrival = arrival,
                 Sample::Barometer(b) => b.arrival = arrival,
+                Sample::Stationary(z) => z.arrival = arrival,
             }
             assert!(
                 out[k + latency].samples.push(s),
