@@ -3,7 +3,8 @@
 //!
 //! Each [`StateEstimator::update`] propagates the filter to the period's IMU sample, fuses
 //! the pose, magnetometer and barometer samples that arrived (each at the time it was taken,
-//! [`crate::delayed`]) and the encoder sample ([`crate::joints`]), and returns the controller's [`Measurement`]: the
+//! [`crate::delayed`]; on the ground pre-roll also the stationary sample, a zero-velocity
+//! update, [`crate::aiding_update`]) and the encoder sample ([`crate::joints`]), and returns the controller's [`Measurement`]: the
 //! estimated position, ZYX Euler attitude `[psi, theta, phi]` (`R_b = Rz(psi) Ry(theta)
 //! Rx(phi)`), velocity, the IMU sample's readings less the estimated biases, and the
 //! filtered joint angles and rates.

@@ -11,16 +11,11 @@
 //! - without the pre-roll the same seeds start at the truth but are not valid until the first
 //!   fix, whose error they then take.
 
-use std::path::{Path, PathBuf};
+mod common;
 
 use uam_run::scene::EngineKind;
-use uam_run::simulate::{Overrides, prepare, simulate};
+use uam_run::simulate::Overrides;
 use uam_run::summary::RunSummary;
-use uam_sim::run_types::CollectFrames;
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
 
 /// The first logged frame of `scenes/outdoor.toml` with `seed`, on the analytic engine, and
 /// the run's summary.
@@ -31,11 +26,8 @@ fn first_frame(seed: u64) -> (uam_model::record::Frame, RunSummary) {
         seed: Some(seed),
         ..Overrides::default()
     };
-    let p = prepare(&root().join("scenes/outdoor.toml"), None, &o).unwrap();
-    let mut frames = CollectFrames::default();
-    let out = simulate(&p, &mut frames).unwrap();
-    let s = RunSummary::new(&p, &out);
-    (frames.0.into_iter().next().expect("a frame"), s)
+    let (s, frames) = common::run(&common::root().join("scenes/outdoor.toml"), &o);
+    (frames.into_iter().next().expect("a frame"), s)
 }
 
 #[test]
@@ -85,24 +77,22 @@ fn the_ground_pre_roll_aligns_the_eskf_consistently_on_gnss() {
 
 #[test]
 fn without_the_pre_roll_the_estimate_waits_for_the_first_fix() {
-    let text = std::fs::read_to_string(root().join("scenes/outdoor.toml")).unwrap();
-    let without: String = text
-        .lines()
-        .filter(|l| !l.starts_with("pre_roll ="))
-        .map(|l| format!("{l}\n"))
-        .collect();
-    assert_ne!(without.len(), text.len(), "the scene sets pre_roll");
-    let path = Path::new(env!("CARGO_TARGET_TMPDIR")).join("outdoor_no_pre_roll.toml");
-    std::fs::write(&path, without).unwrap();
+    let mut dropped = false;
+    let path = common::scene_copy("outdoor.toml", "outdoor_no_pre_roll", |line, out| {
+        if line.starts_with("pre_roll =") {
+            dropped = true;
+        } else {
+            out.push_str(line);
+            out.push('\n');
+        }
+    });
+    assert!(dropped, "the scene sets pre_roll");
     let o = Overrides {
         engine: Some(EngineKind::Analytic),
         duration: Some(0.5),
         ..Overrides::default()
     };
-    let p = prepare(&path, None, &o).unwrap();
-    let mut frames = CollectFrames::default();
-    let out = simulate(&p, &mut frames).unwrap();
-    let s = RunSummary::new(&p, &out);
+    let (s, _) = common::run(&path, &o);
     let e = s.estimation.as_ref().expect("estimation");
     assert_eq!(e.pre_roll_s, None);
     // The first fix is taken at 0.1 s and arrives 0.1 s later.

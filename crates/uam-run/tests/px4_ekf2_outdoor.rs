@@ -11,11 +11,11 @@
 //! tilt error of 0.12 rad RMS and a height error of 0.44 m RMS.
 #![cfg(feature = "px4-ekf2")]
 
-use std::path::{Path, PathBuf};
+mod common;
 
-use uam_run::simulate::{Overrides, prepare, simulate};
-use uam_run::summary::RunSummary;
-use uam_sim::run_types::CollectFrames;
+use std::path::PathBuf;
+
+use uam_run::simulate::Overrides;
 
 /// The largest position error allowed on any axis at any period (m): GNSS's 0.5 m / 1 m
 /// noise averaged by the filter (seed 2025: 0.16 m at worst, 0.03-0.06 m RMS).
@@ -25,35 +25,32 @@ const POSITION_BOUND: f64 = 0.3;
 /// over these 15 s (0.12 rad before the fix).
 const TILT_RMS_BOUND: f64 = 0.03;
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
 /// `scenes/outdoor.toml` with `type = "px4-ekf2"` added to its `[estimator]` table; with
 /// `scene_pre_roll` false also without the scene's ground pre-roll (EKF2 then runs its own
 /// of exact samples).
 fn ekf2_scene(scene_pre_roll: bool) -> PathBuf {
-    let text = std::fs::read_to_string(root().join("scenes/outdoor.toml")).unwrap();
-    let mut out = String::new();
-    for line in text.lines() {
-        if !scene_pre_roll && line.starts_with("pre_roll =") {
-            continue;
-        }
-        out.push_str(line);
-        out.push('\n');
-        if line.starts_with("[estimator]") {
-            out.push_str("type = \"px4-ekf2\"\n");
-        }
-    }
-    assert!(out.contains("type = \"px4-ekf2\""), "no [estimator] table");
-    assert_eq!(
-        out.contains("\npre_roll ="),
-        scene_pre_roll,
-        "the scene's pre_roll key"
+    let mut typed = false;
+    let mut pre_roll = false;
+    let path = common::scene_copy(
+        "outdoor.toml",
+        &format!("outdoor_px4_ekf2_{scene_pre_roll}"),
+        |line, out| {
+            if line.starts_with("pre_roll =") {
+                pre_roll = true;
+                if !scene_pre_roll {
+                    return;
+                }
+            }
+            out.push_str(line);
+            out.push('\n');
+            if line.starts_with("[estimator]") {
+                out.push_str("type = \"px4-ekf2\"\n");
+                typed = true;
+            }
+        },
     );
-    let path = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("outdoor_px4_ekf2_{scene_pre_roll}.toml"));
-    std::fs::write(&path, out).unwrap();
+    assert!(typed, "no [estimator] table");
+    assert!(pre_roll, "the scene sets no pre_roll");
     path
 }
 
@@ -77,10 +74,7 @@ fn flies_within_the_bound(scene_pre_roll: bool) {
         duration: Some(duration),
         ..Overrides::default()
     };
-    let p = prepare(&ekf2_scene(scene_pre_roll), None, &o).unwrap();
-    let mut frames = CollectFrames::default();
-    let out = simulate(&p, &mut frames).unwrap();
-    let summary = RunSummary::new(&p, &out);
+    let (summary, frames) = common::run(&ekf2_scene(scene_pre_roll), &o);
     assert!(summary.complete, "{:?}", summary.stop);
     let e = summary
         .estimation
@@ -103,7 +97,7 @@ fn flies_within_the_bound(scene_pre_roll: bool) {
     }
     let mut worst = [0.0f64; 3];
     let mut n = 0;
-    for f in &frames.0 {
+    for f in &frames {
         let ob = f.onboard.as_ref().expect("onboard frames");
         let truth = f.q.fixed_rows::<3>(0);
         n += 1;

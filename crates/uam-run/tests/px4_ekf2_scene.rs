@@ -8,37 +8,28 @@
 //! had shrunk.
 #![cfg(feature = "px4-ekf2")]
 
-use std::path::{Path, PathBuf};
+mod common;
 
-use uam_run::simulate::{Overrides, prepare, simulate};
-use uam_run::summary::RunSummary;
-use uam_sim::run_types::CollectFrames;
+use std::path::PathBuf;
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use uam_run::simulate::Overrides;
 
 /// `scenes/onboard.toml` with its `[estimator]` table replaced by `type = "px4-ekf2"`.
 fn ekf2_scene() -> PathBuf {
-    let text = std::fs::read_to_string(root().join("scenes/onboard.toml")).unwrap();
-    let mut out = String::new();
     let mut skip = false;
-    for line in text.lines() {
+    common::scene_copy("onboard.toml", "onboard_px4_ekf2", |line, out| {
         if line.starts_with('[') {
             skip = line.starts_with("[estimator]");
             if skip {
                 out.push_str("[estimator]\ntype = \"px4-ekf2\"\n");
-                continue;
+                return;
             }
         }
         if !skip {
             out.push_str(line);
             out.push('\n');
         }
-    }
-    let path = Path::new(env!("CARGO_TARGET_TMPDIR")).join("onboard_px4_ekf2.toml");
-    std::fs::write(&path, out).unwrap();
-    path
+    })
 }
 
 #[test]
@@ -48,10 +39,7 @@ fn ekf2_flies_the_onboard_scene_within_its_three_sigma() {
         duration: Some(duration),
         ..Overrides::default()
     };
-    let p = prepare(&ekf2_scene(), None, &o).unwrap();
-    let mut frames = CollectFrames::default();
-    let out = simulate(&p, &mut frames).unwrap();
-    let summary = RunSummary::new(&p, &out);
+    let (summary, frames) = common::run(&ekf2_scene(), &o);
     assert!(summary.complete, "{:?}", summary.stop);
     let e = summary
         .estimation
@@ -65,7 +53,7 @@ fn ekf2_flies_the_onboard_scene_within_its_three_sigma() {
     );
     let mut inside = [0usize; 3];
     let mut n = 0;
-    for f in &frames.0 {
+    for f in &frames {
         let ob = f.onboard.as_ref().expect("onboard frames");
         let truth = f.q.fixed_rows::<3>(0);
         n += 1;

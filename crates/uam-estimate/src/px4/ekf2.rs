@@ -64,7 +64,10 @@
 //! stamped one period after the pre-roll's last, so EKF2's clock has no gap (a gap of the
 //! pre-roll's unused part, 19 s outdoors, timed GNSS fusion out at the start of the run). The
 //! pre-roll's samples are exact: the real IMU's biases are drawn inside the run's sensor
-//! suite, so EKF2 learns them in flight from the turn-on bias variances it is told.
+//! suite, so EKF2 learns them in flight from the turn-on bias variances it is told. A scene's
+//! ground pre-roll (`[estimator] pre_roll`, [`crate::new_estimator`]) replaces this one: EKF2
+//! is then fed the real sensors from the pre-roll's start, and told it is on the ground and at
+//! rest in every period whose readings carry a stationary sample.
 //!
 //! **Health.** After every update the covariance's diagonal is checked; once an entry is not
 //! finite or not > 0 the estimator has failed for good ([`StateEstimator::failure`]).
