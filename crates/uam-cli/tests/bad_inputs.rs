@@ -2307,6 +2307,24 @@ const CASES: &[Case] = &[
         &[("sensors.gnss.velocity_std", Some("-0.1"))],
         "sensors.gnss.velocity_std",
     ),
+    bad(
+        "gnss_satellites_too_many",
+        Some("scenes/outdoor.toml"),
+        &[("sensors.gnss.satellites", Some("65"))],
+        "sensors.gnss.satellites: 65 must be in [0, 64]",
+    ),
+    bad(
+        "gnss_pdop_zero",
+        Some("scenes/outdoor.toml"),
+        &[("sensors.gnss.pdop", Some("0.0"))],
+        "sensors.gnss.pdop: 0 must be finite and in (0, 99.99]",
+    ),
+    bad(
+        "gnss_fix_unknown",
+        Some("scenes/outdoor.toml"),
+        &[("sensors.gnss.fix", Some("\"4d\""))],
+        "unknown variant `4d`",
+    ),
     // ---- Issue 29 (robotcmd): rotor sets refused by the one check of every loader of rotors
     // (`uam robot` and the paper's model alike), and rotors given by URDF link. The robot is
     // the bundled one written into `{out}` with its data file edited (`rotor_robot`). ----

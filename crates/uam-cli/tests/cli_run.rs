@@ -127,6 +127,43 @@ fn onboard_runs_draw_the_estimate_and_the_rotor_speeds() {
     }
 }
 
+/// The outdoor scene's CSV carries each GNSS fix's quality fields and declared accuracies
+/// (`[sensors.gnss]`: a 3-D fix of 16 satellites at PDOP 1 by default; 0.5 m, 1 m, 0.05 m/s),
+/// and its summary the ground pre-roll.
+#[test]
+fn outdoor_runs_log_the_gnss_quality_fields_and_the_pre_roll() {
+    let out = tmp("run_outdoor");
+    let o = uam(&[
+        "run",
+        "scenes/outdoor.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--duration",
+        "0.3",
+    ]);
+    assert_ok(&o);
+    let s: Value = read_json(&out.join("summary.json"));
+    assert_eq!(s["estimation"]["pre_roll_s"], 30.0, "{}", s["estimation"]);
+    assert!(s["estimation"]["valid_from_s"].as_f64().unwrap() < 0.0);
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let last: Vec<&str> = lines.last().unwrap().split(',').collect();
+    let at = |name: &str| -> f64 {
+        let k = header
+            .iter()
+            .position(|h| *h == name)
+            .unwrap_or_else(|| panic!("{name}"));
+        last[k].parse().unwrap()
+    };
+    assert_eq!(at("meas_gnss_fix"), 3.0);
+    assert_eq!(at("meas_gnss_satellites"), 16.0);
+    assert_eq!(at("meas_gnss_pdop"), 1.0);
+    assert_eq!(at("meas_gnss_hacc"), 0.5);
+    assert_eq!(at("meas_gnss_vacc"), 1.0);
+    assert_eq!(at("meas_gnss_sacc"), 0.05);
+}
+
 #[test]
 fn overrides_change_the_controller_and_seed() {
     let out = tmp("override");

@@ -103,6 +103,7 @@ fn bench_period(c: &mut Criterion) {
             attitude_std: Vector3::repeat(0.01),
             velocity: None,
             velocity_std: Vector3::zeros(),
+            quality: None,
         }))
     };
     // A warm estimator with a full history.

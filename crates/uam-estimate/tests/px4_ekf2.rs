@@ -86,6 +86,7 @@ fn estimator(
         position_std: Vector3::repeat(schedule.declared_position_std),
         attitude_std: Vector3::repeat(schedule.declared_attitude_std),
         velocity_std: Vector3::zeros(),
+        gnss_quality: uam_estimate::px4::ekf2::DEFAULT_GNSS_QUALITY,
         barometer: false,
         barometer_std: None,
         // PX4's defaults (EKF2_GBIAS_INIT, EKF2_ABIAS_INIT).

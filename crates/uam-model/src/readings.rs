@@ -37,6 +37,53 @@ pub enum PoseSourceKind {
     Gnss,
 }
 
+/// A GNSS fix's type, as receivers and PX4's `sensor_gps.fix_type` report it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+pub enum GnssFix {
+    /// A 2-D fix (no height).
+    #[serde(rename = "2d")]
+    Fix2d,
+    /// A 3-D fix (standalone).
+    #[default]
+    #[serde(rename = "3d")]
+    Fix3d,
+    /// A differential (SBAS or DGPS) fix.
+    #[serde(rename = "dgps")]
+    Dgps,
+    /// RTK with float ambiguities.
+    #[serde(rename = "rtk-float")]
+    RtkFloat,
+    /// RTK with fixed ambiguities.
+    #[serde(rename = "rtk-fixed")]
+    RtkFixed,
+}
+
+impl GnssFix {
+    /// PX4's number for it (`sensor_gps.fix_type`: 2 2-D, 3 3-D, 4 DGPS, 5 RTK float, 6 RTK
+    /// fixed), also the CSV's `meas_gnss_fix`.
+    pub fn px4_fix_type(self) -> u8 {
+        match self {
+            GnssFix::Fix2d => 2,
+            GnssFix::Fix3d => 3,
+            GnssFix::Dgps => 4,
+            GnssFix::RtkFloat => 5,
+            GnssFix::RtkFixed => 6,
+        }
+    }
+}
+
+/// The quality fields a GNSS receiver reports with each fix (its declared accuracies are the
+/// sample's stds).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GnssQuality {
+    /// The fix's type.
+    pub fix: GnssFix,
+    /// Satellites used in the fix.
+    pub satellites: u8,
+    /// Position dilution of precision.
+    pub pdop: f64,
+}
+
 /// One pose sample, taken at `time` and delivered at `arrival` (`arrival - time` is the
 /// source's latency: an estimator must fuse it at `time`, not at `arrival`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -62,6 +109,8 @@ pub struct PoseSample {
     /// The velocity noise's standard deviation per axis (m/s); zero where there is no
     /// velocity.
     pub velocity_std: Vector3<f64>,
+    /// A GNSS fix's quality fields; `None` for mocap.
+    pub quality: Option<GnssQuality>,
 }
 
 /// One magnetometer sample, taken at `time` and delivered at `arrival`.

@@ -150,3 +150,76 @@ fn a_zero_field_and_a_negative_rate_are_refused_by_name() {
     assert!(MagnetometerConfig::default().validate(10.0, DT).is_ok());
     assert!(BarometerConfig::default().validate(10.0, DT).is_ok());
 }
+
+/// Every fix carries the receiver's quality fields as configured (mocap's samples none);
+/// out-of-range values are refused by name.
+#[test]
+fn gnss_fixes_carry_their_quality_fields() {
+    use uam_model::readings::GnssFix;
+    let config = GnssConfig {
+        fix: GnssFix::RtkFixed,
+        satellites: 23,
+        pdop: 1.4,
+        velocity_std: Some(0.02),
+        horizontal_std: 0.02,
+        vertical_std: 0.04,
+        latency: 0.0,
+        ..GnssConfig::default()
+    };
+    let mut g = PoseSource::gnss(&config, Rng::new(5));
+    let s = g
+        .read(
+            0.0,
+            &Vector3::zeros(),
+            &Vector3::zeros(),
+            &Matrix3::identity(),
+        )
+        .expect("a fix at t = 0");
+    let q = s.quality.expect("a GNSS fix has quality fields");
+    assert_eq!((q.fix, q.satellites, q.pdop), (GnssFix::RtkFixed, 23, 1.4));
+    // Mocap has none.
+    let mut m = PoseSource::mocap(&uam_model::onboard::MocapConfig::default(), Rng::new(5));
+    let s = m
+        .read(
+            0.0,
+            &Vector3::zeros(),
+            &Vector3::zeros(),
+            &Matrix3::identity(),
+        )
+        .or_else(|| {
+            m.read(
+                0.02,
+                &Vector3::zeros(),
+                &Vector3::zeros(),
+                &Matrix3::identity(),
+            )
+        })
+        .expect("a mocap sample");
+    assert_eq!(s.quality, None);
+    for (bad, field) in [
+        (
+            GnssConfig {
+                satellites: 65,
+                ..GnssConfig::default()
+            },
+            "sensors.gnss.satellites",
+        ),
+        (
+            GnssConfig {
+                pdop: 0.0,
+                ..GnssConfig::default()
+            },
+            "sensors.gnss.pdop",
+        ),
+        (
+            GnssConfig {
+                pdop: f64::NAN,
+                ..GnssConfig::default()
+            },
+            "sensors.gnss.pdop",
+        ),
+    ] {
+        let e = bad.validate(10.0, DT).unwrap_err().to_string();
+        assert!(e.contains(field), "{e}");
+    }
+}

@@ -902,6 +902,7 @@ mod tests {
                     attitude_std: v(1e-3),
                     velocity: None,
                     velocity_std: v(0.0),
+                    quality: None,
                 })),
                 None,
                 None,

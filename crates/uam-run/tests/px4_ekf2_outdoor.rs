@@ -126,3 +126,36 @@ fn flies_within_the_bound(scene_pre_roll: bool) {
         rms("att_y")
     );
 }
+
+/// PX4 uses GNSS only once a fix passes its checks (`EKF2_REQ_NSATS`: at least 6
+/// satellites): a receiver reporting 5 is never fused, so EKF2 is never valid; the same
+/// scene with the default 16 is valid before take-off.
+#[test]
+fn ekf2_refuses_fixes_with_too_few_satellites() {
+    let valid_from = |satellites: u32| {
+        let path = common::scene_copy(
+            "outdoor.toml",
+            &format!("outdoor_px4_ekf2_sats_{satellites}"),
+            |line, out| {
+                out.push_str(line);
+                out.push('\n');
+                if line.starts_with("[estimator]") {
+                    out.push_str("type = \"px4-ekf2\"\n");
+                }
+                if line.starts_with("[sensors.gnss]") {
+                    out.push_str(&format!("satellites = {satellites}\n"));
+                }
+            },
+        );
+        let o = Overrides {
+            duration: Some(0.5),
+            engine: Some(uam_run::scene::EngineKind::Analytic),
+            ..Overrides::default()
+        };
+        let (s, _) = common::run(&path, &o);
+        s.estimation.expect("estimation").valid_from_s
+    };
+    let with_16 = valid_from(16);
+    assert!(with_16.is_some_and(|t| t < 0.0), "{with_16:?}");
+    assert_eq!(valid_from(5), None, "fixes of 5 satellites fused");
+}

@@ -23,7 +23,9 @@
 //! `EKF2_HGT_REF` = vision). GNSS through `set_gps_data`: the position as latitude, longitude
 //! and altitude about [`super::geodetic::PX4_SITL_HOME`] (the filter's global origin, set
 //! before the first fix), `hacc`/`vacc` the configured stds, the velocity where the receiver
-//! has one (else `EKF2_GPS_CTRL` without velocity), 16 satellites, PDOP 1, a 3-D fix. The
+//! has one (else `EKF2_GPS_CTRL` without velocity), and the fix's quality fields (by default
+//! 16 satellites, PDOP 1, a 3-D fix; PX4 checks them against `EKF2_REQ_NSATS` and
+//! `EKF2_REQ_PDOP` before it uses GNSS). The
 //! magnetometer's field (uT to gauss, FLU to FRD), with `EKF2_DECL_TYPE` = 2 (the saved
 //! declination) and
 //! `EKF2_MAG_DECL` the declination of the scene's reference field (uam's world names no
@@ -80,8 +82,8 @@ use uam_model::interface::Measurement;
 use uam_model::math::euler_zyx;
 use uam_model::onboard::SensorsConfig;
 use uam_model::readings::{
-    BarometerSample, EncoderSample, Estimate, ImuSample as UamImu, Innovation, MagnetometerSample,
-    PoseSample, PoseSourceKind, Readings, Sample, StateEstimator,
+    BarometerSample, EncoderSample, Estimate, GnssFix, GnssQuality, ImuSample as UamImu,
+    Innovation, MagnetometerSample, PoseSample, PoseSourceKind, Readings, Sample, StateEstimator,
 };
 
 use super::frames::{
@@ -102,6 +104,14 @@ pub use crate::config::MAX_PRE_ROLL;
 
 /// How long the pre-roll goes on after EKF2 is valid and fuses every aiding source (s).
 pub const PRE_ROLL_MARGIN: f64 = 1.0;
+
+/// What EKF2 is told of a fix that carries no quality fields: a 3-D fix of 16 satellites at
+/// PDOP 1 (`[sensors.gnss]`'s defaults).
+pub const DEFAULT_GNSS_QUALITY: GnssQuality = GnssQuality {
+    fix: GnssFix::Fix3d,
+    satellites: 16,
+    pdop: 1.0,
+};
 
 /// The smallest bias std EKF2 is told (rad/s or m/s^2): an ideal IMU's zero would leave the
 /// bias states without variance.
@@ -136,6 +146,8 @@ pub struct Px4Sensors {
     pub attitude_std: Vector3<f64>,
     /// See [`Px4Sensors::position_std`].
     pub velocity_std: Vector3<f64>,
+    /// The GNSS receiver's quality fields (the pre-roll's exact fixes report them).
+    pub gnss_quality: GnssQuality,
     /// Whether a barometer is configured.
     pub barometer: bool,
     /// The barometer's white-noise std (m), if one is configured: `EKF2_BARO_NOISE`.
@@ -189,6 +201,14 @@ impl Px4Sensors {
                 velocity_std = Vector3::repeat(v);
             }
         }
+        let gnss_quality = sensors
+            .gnss
+            .as_ref()
+            .map_or(DEFAULT_GNSS_QUALITY, |g| GnssQuality {
+                fix: g.fix,
+                satellites: g.satellites as u8,
+                pdop: g.pdop,
+            });
         if let Some(m) = &sensors.magnetometer {
             max_latency = max_latency.max(m.latency);
         }
@@ -207,6 +227,7 @@ impl Px4Sensors {
             position_std,
             attitude_std,
             velocity_std,
+            gnss_quality,
             barometer: sensors.barometer.is_some(),
             barometer_std: sensors.barometer.as_ref().map(|b| b.noise_std),
             gyro_bias_std: sensors.imu.gyro_turn_on_bias_std,
@@ -459,6 +480,7 @@ impl Px4Ekf2 {
                 attitude_std: sensors.attitude_std,
                 velocity: (gnss && sensors.gnss_velocity).then(Vector3::zeros),
                 velocity_std: sensors.velocity_std,
+                quality: gnss.then_some(sensors.gnss_quality),
             });
             let magnetometer = sensors
                 .magnetometer_field
@@ -594,6 +616,9 @@ impl Px4Ekf2 {
                 let alt = (self.origin.altitude + pose.position.z) as f32;
                 let vel = pose.velocity.map_or([0.0; 3], |v| to_f32(&enu_to_ned(&v)));
                 let hacc = pose.position_std.x.max(pose.position_std.y) as f32;
+                // A fix without its quality fields (none of uam's sensors makes one) reports
+                // a good 3-D fix.
+                let q = pose.quality.unwrap_or(DEFAULT_GNSS_QUALITY);
                 let s = GnssSample::new(
                     t,
                     lat,
@@ -603,9 +628,9 @@ impl Px4Ekf2 {
                     hacc,
                     pose.position_std.z as f32,
                     pose.velocity_std.max() as f32,
-                    1.0,
-                    3,
-                    16,
+                    q.pdop as f32,
+                    q.fix.px4_fix_type(),
+                    q.satellites,
                 );
                 self.ekf.0.set_gps_data(&s);
             }
@@ -820,6 +845,7 @@ mod tests {
             position_std: Vector3::repeat(0.5),
             attitude_std: Vector3::zeros(),
             velocity_std: Vector3::repeat(0.05),
+            gnss_quality: DEFAULT_GNSS_QUALITY,
             barometer: false,
             barometer_std: None,
             gyro_bias_std: 0.0087,

@@ -251,6 +251,7 @@ impl<'a, T: Trajectory> Sensors<'a, T> {
                 },
                 velocity: None,
                 velocity_std: Vector3::zeros(),
+                quality: None,
             };
             self.pending.push((k + s.latency, sample));
         }

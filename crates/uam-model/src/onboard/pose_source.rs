@@ -8,8 +8,10 @@
 //! with `N(0, horizontal_std)` on x and y and `N(0, vertical_std)` on z (m), and, with a
 //! `velocity_std`, the velocity with `N(0, velocity_std)` per axis (m/s, world; drawn after
 //! the position's noise, so a receiver without it draws the same position noise as before it
-//! had the option). The noise is white: no multipath or correlated GNSS error is modelled,
-//! and no fix-quality fields (satellites, DOP) are reported.
+//! had the option). The noise is white: no multipath or correlated GNSS error is modelled.
+//! Each fix carries the receiver's usual quality fields, constant over a run as the scene
+//! sets them (fix type, satellites, PDOP: [`GnssQuality`]), and its declared accuracies are
+//! the configured stds; PX4's EKF2 checks them, the ESKF does not read them.
 
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
@@ -20,7 +22,7 @@ use super::sensor::{Column, OnboardSensor, Registration, Truth, each, nans};
 use crate::error::ModelError;
 use std::any::Any;
 
-use crate::readings::{PoseSample, PoseSourceKind, Readings, Sample};
+use crate::readings::{GnssFix, GnssQuality, PoseSample, PoseSourceKind, Readings, Sample};
 use crate::rng::Rng;
 
 /// A motion-capture system. The defaults are a typical marker-based system's figures, chosen
@@ -93,7 +95,22 @@ pub struct GnssConfig {
     /// Velocity noise std per axis (m/s, world); `None` (the default) reads no velocity. A
     /// u-blox NEO-M8N's datasheet gives 0.05 m/s of velocity accuracy.
     pub velocity_std: Option<f64>,
+    /// The fix type every sample reports (`"2d"`, `"3d"`, `"dgps"`, `"rtk-float"`,
+    /// `"rtk-fixed"`; default `"3d"`).
+    pub fix: GnssFix,
+    /// Satellites used, reported with every fix (default 16; PX4's EKF2 needs 6,
+    /// `EKF2_REQ_NSATS`).
+    pub satellites: u32,
+    /// Position dilution of precision reported with every fix (default 1.0; PX4's EKF2 needs
+    /// at most 2.5, `EKF2_REQ_PDOP`).
+    pub pdop: f64,
 }
+
+/// The most satellites a receiver reports (four constellations' worth in view).
+pub const MAX_SATELLITES: u32 = 64;
+
+/// The largest PDOP a receiver reports (NMEA's 99.99).
+pub const MAX_PDOP: f64 = 99.99;
 
 impl Default for GnssConfig {
     fn default() -> Self {
@@ -103,6 +120,9 @@ impl Default for GnssConfig {
             horizontal_std: 1.0,
             vertical_std: 2.0,
             velocity_std: None,
+            fix: GnssFix::Fix3d,
+            satellites: 16,
+            pdop: 1.0,
         }
     }
 }
@@ -123,6 +143,20 @@ impl GnssConfig {
         if let Some(v) = self.velocity_std {
             validate_std(P, "velocity_std", v, MAX_VELOCITY_STD, "m/s")?;
         }
+        if self.satellites > MAX_SATELLITES {
+            return Err(invalid(
+                P,
+                "satellites",
+                format!("{} must be in [0, {MAX_SATELLITES}]", self.satellites),
+            ));
+        }
+        if !(self.pdop.is_finite() && self.pdop > 0.0 && self.pdop <= MAX_PDOP) {
+            return Err(invalid(
+                P,
+                "pdop",
+                format!("{} must be finite and in (0, {MAX_PDOP}]", self.pdop),
+            ));
+        }
         Ok(())
     }
 }
@@ -142,6 +176,7 @@ pub struct PoseSource {
     position_std: Vector3<f64>,
     attitude_std: f64,
     velocity_std: Option<f64>,
+    quality: Option<GnssQuality>,
     dropout: f64,
     schedule: Schedule<Taken>,
     rng: Rng,
@@ -157,6 +192,7 @@ impl PoseSource {
             position_std: Vector3::repeat(config.position_std),
             attitude_std: config.attitude_std,
             velocity_std: None,
+            quality: None,
             dropout: config.dropout,
             schedule: Schedule::new(config.rate, config.latency),
             rng,
@@ -176,6 +212,11 @@ impl PoseSource {
             ),
             attitude_std: 0.0,
             velocity_std: config.velocity_std,
+            quality: Some(GnssQuality {
+                fix: config.fix,
+                satellites: config.satellites as u8,
+                pdop: config.pdop,
+            }),
             dropout: 0.0,
             schedule: Schedule::new(config.rate, config.latency),
             rng,
@@ -227,6 +268,7 @@ impl PoseSource {
             attitude_std,
             velocity: s.velocity,
             velocity_std: Vector3::repeat(self.velocity_std.unwrap_or(0.0)),
+            quality: self.quality,
         })
     }
 
@@ -335,7 +377,10 @@ pub const MOCAP: Registration = Registration {
 
 /// GNSS's registration: `[sensors.gnss]`; its columns are the latest sample's stamps,
 /// position and velocity (`meas_gnss_time, meas_gnss_arrival, meas_gnss_x..z,
-/// meas_gnss_vx..vz`; the velocity empty without a `velocity_std`).
+/// meas_gnss_vx..vz`; the velocity empty without a `velocity_std`), then its quality fields
+/// (`meas_gnss_fix` as PX4's number, `meas_gnss_satellites`, `meas_gnss_pdop`) and declared
+/// accuracies (`meas_gnss_hacc`, `meas_gnss_vacc`, `meas_gnss_sacc`; the speed's empty without
+/// a velocity).
 pub const GNSS: Registration = Registration {
     key: "gnss",
     stream: 0x474E_5353, // "GNSS"
@@ -354,6 +399,12 @@ pub const GNSS: Registration = Registration {
         column("meas_gnss_vx", "m/s"),
         column("meas_gnss_vy", "m/s"),
         column("meas_gnss_vz", "m/s"),
+        column("meas_gnss_fix", "PX4 fix type"),
+        column("meas_gnss_satellites", "count"),
+        column("meas_gnss_pdop", "1"),
+        column("meas_gnss_hacc", "m"),
+        column("meas_gnss_vacc", "m"),
+        column("meas_gnss_sacc", "m/s"),
     ],
     values: |_, latest, f| match latest {
         Some(Sample::Pose(p)) => {
@@ -363,7 +414,26 @@ pub const GNSS: Registration = Registration {
                 Some(v) => each(v.iter().copied(), f),
                 None => nans(3, f),
             }
+            match &p.quality {
+                Some(q) => each(
+                    [
+                        f64::from(q.fix.px4_fix_type()),
+                        f64::from(q.satellites),
+                        q.pdop,
+                    ],
+                    f,
+                ),
+                None => nans(3, f),
+            }
+            each(
+                [p.position_std.x.max(p.position_std.y), p.position_std.z],
+                f,
+            );
+            match &p.velocity {
+                Some(_) => each([p.velocity_std.max()], f),
+                None => nans(1, f),
+            }
         }
-        _ => nans(8, f),
+        _ => nans(14, f),
     },
 };

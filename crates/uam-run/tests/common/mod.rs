@@ -18,7 +18,11 @@ pub(crate) fn root() -> PathBuf {
 /// `scenes/<scene>` written to the tests' temporary folder as `<name>.toml`, each line passed
 /// through `edit` (which appends what the copy holds in its place: nothing drops the line,
 /// several lines insert). Returns the copy's path.
-pub(crate) fn scene_copy(scene: &str, name: &str, mut edit: impl FnMut(&str, &mut String)) -> PathBuf {
+pub(crate) fn scene_copy(
+    scene: &str,
+    name: &str,
+    mut edit: impl FnMut(&str, &mut String),
+) -> PathBuf {
     let text = std::fs::read_to_string(root().join("scenes").join(scene)).unwrap();
     let mut out = String::new();
     for line in text.lines() {
