@@ -6,6 +6,7 @@
 
 pub mod compare;
 pub mod estimate_plots;
+mod float_text;
 pub mod gains;
 pub mod limits;
 pub mod metric;

@@ -320,7 +320,9 @@ pub fn for_each_value_with(fr: &Frame, rotor_speeds: bool, mut f: impl FnMut(f64
 /// Formatting the numbers is most of a row's cost, and many columns hold the same value from
 /// one row to the next (references between manoeuvres, the gripper, a resting payload, zeros):
 /// a value whose bits equal the previous row's in its column reuses that row's text, and an
-/// exact `+0` is written as `0`; both are the text `{}` writes, so the file is the same.
+/// exact `+0` is written as `0`; both are the text `{}` writes, so the file is the same. Every
+/// other value is written by `float_text::push_display`: Ryu's shortest digits laid out as
+/// `{}` lays them out, the same bytes in about a third of the instructions.
 pub struct Writer {
     path: PathBuf,
     file: std::fs::File,
@@ -422,7 +424,6 @@ impl Writer {
         line.clear();
         let mut k = 0;
         let mut cell_of = |v: f64| {
-            use std::fmt::Write as _;
             if k > 0 {
                 line.push(',');
             }
@@ -433,9 +434,7 @@ impl Writer {
                 // NaN marks an absent value (no payload): an empty cell.
                 _ if v.is_nan() => {}
                 _ if bits == 0 => line.push('0'),
-                _ => {
-                    let _ = write!(line, "{v}");
-                }
+                _ => crate::float_text::push_display(line, v),
             }
             let cell = (bits, start..line.len());
             match cells.get_mut(k) {

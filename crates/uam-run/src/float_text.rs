@@ -1,0 +1,270 @@
+//! An `f64` as text, byte for byte as `{}` (`Display`) writes it, in about a third of the
+//! instructions: the CSV writer's formatting ([`crate::timeseries::Writer`]).
+//!
+//! `{}` writes the shortest digits that read back to the same `f64` (of those, the closest to
+//! the value, a tie away from zero), laid out in positional notation without an
+//! exponent: `0.` and zeros before the digits when the value is below 1, zeros after them for
+//! a large integer, a point inside them otherwise, no trailing `.0`; a `-` before a negative
+//! value. Ryu (the `ryu` crate) computes the same shortest digits, closest, but breaks a tie
+//! to an even last digit, and lays them out its own way (`1e-7`, `1.5e22`, `1.0`, `0.001`):
+//! [`push_display`] reads the digits and the point's place back from Ryu's text, moves a tie
+//! away from zero (an exact test, [`is_tie_above`]) and lays them out as `{}` does. The tests
+//! below check every kind of `f64` and millions of random bit patterns against `{}`.
+//! Zero, infinities and NaN are left to `{}` itself.
+
+/// The longest text Ryu writes for the mantissa of a finite `f64`, without its sign: 17
+/// digits, a point, and up to 5 zeros (`0.0001234...`).
+const MANTISSA_BYTES: usize = 24;
+
+/// Appends `v` to `out` exactly as `write!(out, "{v}")` would.
+pub(crate) fn push_display(out: &mut String, v: f64) {
+    if v == 0.0 || !v.is_finite() {
+        use std::fmt::Write as _;
+        let _ = write!(out, "{v}");
+        return;
+    }
+    let mut buffer = ryu::Buffer::new();
+    let text = buffer.format_finite(v).as_bytes();
+    let (negative, text) = match text.split_first() {
+        Some((b'-', rest)) => (true, rest),
+        _ => (false, text),
+    };
+    // Ryu's text: a mantissa with or without a point, then `e` and a signed exponent or not.
+    let (mantissa, exponent) = match text.iter().position(|&c| c == b'e') {
+        Some(e) => (&text[..e], exponent_of(&text[e + 1..])),
+        None => (text, 0),
+    };
+    // The digits without the point, and the point's place: the value is
+    // 0.d1 d2 ... dn * 10^point.
+    let mut digits = [0u8; MANTISSA_BYTES];
+    let mut n = 0;
+    let mut point = None;
+    for &c in mantissa {
+        if c == b'.' {
+            point = Some(n);
+        } else {
+            digits[n] = c;
+            n += 1;
+        }
+    }
+    let mut point = point.unwrap_or(n) as i32 + exponent;
+    // Without Ryu's leading zeros (`0.00`) and trailing ones (`1230.0`).
+    let mut first = 0;
+    while first < n && digits[first] == b'0' {
+        first += 1;
+        point -= 1;
+    }
+    let mut last = n;
+    while last > first && digits[last - 1] == b'0' {
+        last -= 1;
+    }
+    // A tie: the value lies exactly halfway between Ryu's digits and the next ones up. Ryu
+    // then takes the even last digit, `{}` the one away from zero; Ryu's is even, so `{}`'s
+    // is one more in the last place, which carries nowhere.
+    if is_tie_above(v, &digits[first..last], point) {
+        digits[last - 1] += 1;
+    }
+    let d = std::str::from_utf8(&digits[first..last]).expect("Ryu writes ASCII digits");
+    if negative {
+        out.push('-');
+    }
+    if point <= 0 {
+        out.push_str("0.");
+        (0..-point).for_each(|_| out.push('0'));
+        out.push_str(d);
+    } else if (point as usize) < d.len() {
+        let (int, frac) = d.split_at(point as usize);
+        out.push_str(int);
+        out.push('.');
+        out.push_str(frac);
+    } else {
+        out.push_str(d);
+        (d.len()..point as usize).for_each(|_| out.push('0'));
+    }
+}
+
+/// Whether `|v|` is exactly `0.d1 ... dn 5 * 10^point`: halfway between the digits `d` (with
+/// the point's place `point`, see [`push_display`]) and the next ones up.
+///
+/// `|v| = m 2^e` with `m` odd; the halfway value is `N 10^q` with `N = 10 d + 5` (odd) and
+/// `q = point - n - 1`, i.e. `N 5^q 2^q`. Both sides' odd parts and powers of two must
+/// agree: `e = q`, and `m = N 5^q` (`q >= 0`) or `N = m 5^-q` (`q < 0`), compared in 128-bit
+/// integers (a product that overflows cannot equal a 53-bit `m` or a 64-bit `N`).
+fn is_tie_above(v: f64, d: &[u8], point: i32) -> bool {
+    let bits = v.to_bits();
+    let biased = ((bits >> 52) & 0x7ff) as i32;
+    let fraction = bits & ((1u64 << 52) - 1);
+    let (mut m, mut e) = if biased == 0 {
+        (fraction, -1074)
+    } else {
+        (fraction | (1u64 << 52), biased - 1075)
+    };
+    let tz = m.trailing_zeros();
+    m >>= tz;
+    e += tz as i32;
+    let q = point - d.len() as i32 - 1;
+    if e != q || d.len() > 18 {
+        return false;
+    }
+    let n = d
+        .iter()
+        .fold(0u128, |acc, &c| acc * 10 + u128::from(c - b'0'))
+        * 10
+        + 5;
+    let times_power_of_five = |x: u128, k: u32| 5u128.checked_pow(k).and_then(|p| x.checked_mul(p));
+    if q >= 0 {
+        times_power_of_five(n, q as u32) == Some(u128::from(m))
+    } else {
+        times_power_of_five(u128::from(m), (-q) as u32) == Some(n)
+    }
+}
+
+/// The exponent Ryu writes after its `e`: an optional `-`, then decimal digits.
+fn exponent_of(text: &[u8]) -> i32 {
+    let (sign, digits) = match text.split_first() {
+        Some((b'-', rest)) => (-1, rest),
+        _ => (1, text),
+    };
+    sign * digits
+        .iter()
+        .fold(0i32, |e, &c| e * 10 + i32::from(c - b'0'))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn check(v: f64) {
+        let mut ours = String::from("x,");
+        push_display(&mut ours, v);
+        assert_eq!(
+            &ours[2..],
+            format!("{v}"),
+            "bits {:#018x} ({v:e})",
+            v.to_bits()
+        );
+    }
+
+    /// SplitMix64: a fixed, documented stream of 64-bit patterns.
+    struct SplitMix(u64);
+    impl SplitMix {
+        fn next(&mut self) -> u64 {
+            self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            z ^ (z >> 31)
+        }
+    }
+
+    #[test]
+    fn edge_cases_are_written_as_display_writes_them() {
+        let mut values = vec![
+            0.0,
+            -0.0,
+            f64::NAN,
+            -f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE,
+            f64::EPSILON,
+            5e-324,
+            -5e-324,
+            1e-7,
+            0.1,
+            0.2,
+            0.3,
+            1.0 / 3.0,
+            2.0 / 3.0,
+            9007199254740993.0,
+            123456789012345680.0,
+            1.5,
+            -2.5,
+            0.5,
+            100.0,
+            1e-5,
+            1e-4,
+            0.001,
+        ];
+        // Every power of ten and its neighbours one bit either side, both signs.
+        for k in -325..=309 {
+            let p: f64 = format!("1e{k}").parse().unwrap();
+            for b in [p.to_bits().wrapping_sub(1), p.to_bits(), p.to_bits() + 1] {
+                values.push(f64::from_bits(b));
+                values.push(-f64::from_bits(b));
+            }
+        }
+        // Every power of two and its neighbours, subnormals included.
+        for e in -1074..=1023 {
+            let p = 2f64.powi(e);
+            for b in [p.to_bits() - 1, p.to_bits(), p.to_bits() + 1] {
+                values.push(f64::from_bits(b));
+            }
+        }
+        // Integers: small ones, those around 2^53, and 10^16..10^22 with their neighbours.
+        for i in -2000..2000 {
+            values.push(i as f64);
+        }
+        for i in 0..2000u64 {
+            values.push(((1u64 << 53) - 1000 + i) as f64);
+        }
+        for k in 16..=22 {
+            let p = 10f64.powi(k);
+            for i in -50..50 {
+                values.push(p + i as f64 * p * f64::EPSILON);
+            }
+        }
+        // The largest and smallest subnormals, and decimal fractions with few digits.
+        values.push(f64::from_bits(0x000f_ffff_ffff_ffff));
+        values.push(f64::from_bits(1));
+        for i in 0..20000 {
+            values.push(i as f64 / 1000.0);
+            values.push(i as f64 * 1e-9);
+        }
+        for v in values {
+            check(v);
+        }
+    }
+
+    /// Values exactly halfway between two shortest candidates: Ryu takes the even last
+    /// digit, `{}` the one away from zero.
+    #[test]
+    fn ties_go_away_from_zero_as_display_breaks_them() {
+        for (v, ryu_text, display) in [
+            (
+                2f64.powi(-25),
+                "2.9802322387695312e-8",
+                "0.000000029802322387695313",
+            ),
+            (
+                -72362770832799.125,
+                "-72362770832799.12",
+                "-72362770832799.13",
+            ),
+        ] {
+            assert_eq!(ryu::Buffer::new().format_finite(v), ryu_text);
+            assert_eq!(format!("{v}"), display);
+            check(v);
+        }
+    }
+
+    /// 4 million random bit patterns (every exponent alike, subnormals, NaN and infinities
+    /// included), then 1 million subnormals and 2 million values of the size a run writes.
+    #[test]
+    fn random_bit_patterns_are_written_as_display_writes_them() {
+        let mut rng = SplitMix(0x5eed_0f_c5f);
+        for _ in 0..4_000_000 {
+            check(f64::from_bits(rng.next()));
+        }
+        for _ in 0..1_000_000 {
+            check(f64::from_bits(rng.next() & 0x800f_ffff_ffff_ffff));
+        }
+        for _ in 0..2_000_000 {
+            let u = (rng.next() >> 11) as f64 / (1u64 << 53) as f64;
+            let scale = 10f64.powi((rng.next() % 16) as i32 - 8);
+            check((u - 0.5) * scale);
+        }
+    }
+}
