@@ -12,26 +12,72 @@
 //! below check every kind of `f64` and millions of random bit patterns against `{}`.
 //! Zero, infinities and NaN are left to `{}` itself.
 
-/// The longest text Ryu writes for the mantissa of a finite `f64`, without its sign: 17
-/// digits, a point, and up to 5 zeros (`0.0001234...`).
-const MANTISSA_BYTES: usize = 24;
-
 /// Appends `v` to `out` exactly as `write!(out, "{v}")` would.
-pub(crate) fn push_display(out: &mut String, v: f64) {
+pub(crate) fn push_display(out: &mut Vec<u8>, v: f64) {
     if v == 0.0 || !v.is_finite() {
-        use std::fmt::Write as _;
+        use std::io::Write as _;
         let _ = write!(out, "{v}");
         return;
     }
     let mut buffer = ryu::Buffer::new();
     let text = buffer.format_finite(v).as_bytes();
+    let (m, e) = odd_mantissa_and_exponent(v);
+    let start = out.len();
+    match text.iter().position(|&c| c == b'e' || c == b'.') {
+        // Ryu's positional notation, `12.34`, `0.001234` or `1234000.0`: `{}`'s but for the
+        // integers' `.0`.
+        Some(dot) if !text[dot..].contains(&b'e') => {
+            let (body, q) = if text.ends_with(b".0") {
+                let body = &text[..text.len() - 2];
+                let digits = body.len() - body.iter().rev().take_while(|&&c| c == b'0').count();
+                (body, (body.len() - digits) as i32 - 1)
+            } else {
+                (text, -((text.len() - dot - 1) as i32) - 1)
+            };
+            out.extend_from_slice(body);
+            // The tie's check (rare: the exponent must match first), on the digits without
+            // sign, point and trailing zeros.
+            if e == q {
+                let digits = &mut out[start..];
+                let last =
+                    digits.len() - digits.iter().rev().take_while(|&&c| c == b'0').count() - 1;
+                if is_tie_above(m, e, &digits[..=last]) {
+                    digits[last] += 1;
+                }
+            }
+        }
+        // Ryu's exponent notation (`1.234e-7`, `1e30`): laid out again.
+        _ => push_from_exponent_notation(out, text, m, e),
+    }
+}
+
+/// `|v| = m 2^e` with `m` odd (`v` finite, not zero).
+fn odd_mantissa_and_exponent(v: f64) -> (u64, i32) {
+    let bits = v.to_bits();
+    let biased = ((bits >> 52) & 0x7ff) as i32;
+    let fraction = bits & ((1u64 << 52) - 1);
+    let (m, e) = if biased == 0 {
+        (fraction, -1074)
+    } else {
+        (fraction | (1u64 << 52), biased - 1075)
+    };
+    let tz = m.trailing_zeros();
+    (m >> tz, e + tz as i32)
+}
+
+/// The longest text Ryu writes for the mantissa of a finite `f64` in exponent notation,
+/// without its sign: 17 digits and a point.
+const MANTISSA_BYTES: usize = 18;
+
+/// Appends Ryu's exponent notation `text` (`[-]d[.ddd]e[-]x`) of `|v| = m 2^e` laid out as
+/// `{}` lays it out.
+fn push_from_exponent_notation(out: &mut Vec<u8>, text: &[u8], m: u64, e: i32) {
     let (negative, text) = match text.split_first() {
         Some((b'-', rest)) => (true, rest),
         _ => (false, text),
     };
-    // Ryu's text: a mantissa with or without a point, then `e` and a signed exponent or not.
     let (mantissa, exponent) = match text.iter().position(|&c| c == b'e') {
-        Some(e) => (&text[..e], exponent_of(&text[e + 1..])),
+        Some(at) => (&text[..at], exponent_of(&text[at + 1..])),
         None => (text, 0),
     };
     // The digits without the point, and the point's place: the value is
@@ -39,7 +85,7 @@ pub(crate) fn push_display(out: &mut String, v: f64) {
     let mut digits = [0u8; MANTISSA_BYTES];
     let mut n = 0;
     let mut point = None;
-    for &c in mantissa {
+    for &c in mantissa.iter().take(MANTISSA_BYTES) {
         if c == b'.' {
             point = Some(n);
         } else {
@@ -47,75 +93,54 @@ pub(crate) fn push_display(out: &mut String, v: f64) {
             n += 1;
         }
     }
-    let mut point = point.unwrap_or(n) as i32 + exponent;
-    // Without Ryu's leading zeros (`0.00`) and trailing ones (`1230.0`).
-    let mut first = 0;
-    while first < n && digits[first] == b'0' {
-        first += 1;
-        point -= 1;
-    }
+    let point = point.unwrap_or(n) as i32 + exponent;
     let mut last = n;
-    while last > first && digits[last - 1] == b'0' {
+    while last > 1 && digits[last - 1] == b'0' {
         last -= 1;
     }
-    // A tie: the value lies exactly halfway between Ryu's digits and the next ones up. Ryu
-    // then takes the even last digit, `{}` the one away from zero; Ryu's is even, so `{}`'s
-    // is one more in the last place, which carries nowhere.
-    if is_tie_above(v, &digits[first..last], point) {
-        digits[last - 1] += 1;
+    let d = &mut digits[..last];
+    if e == point - d.len() as i32 - 1 && is_tie_above(m, e, d) {
+        d[d.len() - 1] += 1;
     }
-    let d = std::str::from_utf8(&digits[first..last]).expect("Ryu writes ASCII digits");
     if negative {
-        out.push('-');
+        out.push(b'-');
     }
     if point <= 0 {
-        out.push_str("0.");
-        (0..-point).for_each(|_| out.push('0'));
-        out.push_str(d);
+        out.extend_from_slice(b"0.");
+        out.resize(out.len() + (-point) as usize, b'0');
+        out.extend_from_slice(d);
     } else if (point as usize) < d.len() {
         let (int, frac) = d.split_at(point as usize);
-        out.push_str(int);
-        out.push('.');
-        out.push_str(frac);
+        out.extend_from_slice(int);
+        out.push(b'.');
+        out.extend_from_slice(frac);
     } else {
-        out.push_str(d);
-        (d.len()..point as usize).for_each(|_| out.push('0'));
+        out.extend_from_slice(d);
+        out.resize(out.len() + point as usize - d.len(), b'0');
     }
 }
 
-/// Whether `|v|` is exactly `0.d1 ... dn 5 * 10^point`: halfway between the digits `d` (with
-/// the point's place `point`, see [`push_display`]) and the next ones up.
+/// Whether `m 2^e` (`m` odd) is exactly halfway between the digits `d` (ASCII, up to 17
+/// significant ones ending in one not zero; a sign, a point and leading zeros are skipped) and the next ones up in their last
+/// place, for `e = q`, the place after that last one (`m 2^e = (10 d + 5) 10^q`).
 ///
-/// `|v| = m 2^e` with `m` odd; the halfway value is `N 10^q` with `N = 10 d + 5` (odd) and
-/// `q = point - n - 1`, i.e. `N 5^q 2^q`. Both sides' odd parts and powers of two must
-/// agree: `e = q`, and `m = N 5^q` (`q >= 0`) or `N = m 5^-q` (`q < 0`), compared in 128-bit
-/// integers (a product that overflows cannot equal a 53-bit `m` or a 64-bit `N`).
-fn is_tie_above(v: f64, d: &[u8], point: i32) -> bool {
-    let bits = v.to_bits();
-    let biased = ((bits >> 52) & 0x7ff) as i32;
-    let fraction = bits & ((1u64 << 52) - 1);
-    let (mut m, mut e) = if biased == 0 {
-        (fraction, -1074)
-    } else {
-        (fraction | (1u64 << 52), biased - 1075)
-    };
-    let tz = m.trailing_zeros();
-    m >>= tz;
-    e += tz as i32;
-    let q = point - d.len() as i32 - 1;
-    if e != q || d.len() > 18 {
-        return false;
-    }
+/// A tie. Ryu then takes the even last digit, `{}` the one away from zero; Ryu's is even, so
+/// `{}`'s is one more in the last place, which carries nowhere. Both sides' odd parts and
+/// powers of two must agree: `N = 10 d + 5` is odd, `N 10^q = N 5^q 2^q`, so `e = q` (the
+/// caller's test) and `m = N 5^q` (`q >= 0`) or `N = m 5^-q` (`q < 0`), compared in 128-bit
+/// integers (a product that overflows cannot equal a 53-bit `m` or an 18-digit `N`).
+fn is_tie_above(m: u64, e: i32, d: &[u8]) -> bool {
     let n = d
         .iter()
+        .filter(|c| c.is_ascii_digit())
         .fold(0u128, |acc, &c| acc * 10 + u128::from(c - b'0'))
         * 10
         + 5;
     let times_power_of_five = |x: u128, k: u32| 5u128.checked_pow(k).and_then(|p| x.checked_mul(p));
-    if q >= 0 {
-        times_power_of_five(n, q as u32) == Some(u128::from(m))
+    if e >= 0 {
+        times_power_of_five(n, e as u32) == Some(u128::from(m))
     } else {
-        times_power_of_five(u128::from(m), (-q) as u32) == Some(n)
+        times_power_of_five(u128::from(m), (-e) as u32) == Some(n)
     }
 }
 
@@ -135,10 +160,10 @@ mod tests {
     use super::*;
 
     fn check(v: f64) {
-        let mut ours = String::from("x,");
+        let mut ours = b"x,".to_vec();
         push_display(&mut ours, v);
         assert_eq!(
-            &ours[2..],
+            String::from_utf8_lossy(&ours[2..]),
             format!("{v}"),
             "bits {:#018x} ({v:e})",
             v.to_bits()

@@ -334,9 +334,9 @@ pub struct Writer {
     rows_committed: usize,
     /// The first write failure, once one happened.
     failed: Option<String>,
-    line: String,
+    line: Vec<u8>,
     /// The previous row's text, and each of its cells: the value's bits and its text's range.
-    previous: String,
+    previous: Vec<u8>,
     cells: Vec<(u64, std::ops::Range<usize>)>,
     rows: usize,
     /// Which optional column groups the rows carry.
@@ -364,8 +364,8 @@ impl Writer {
             committed: 0,
             rows_committed: 0,
             failed: None,
-            line: String::with_capacity(1024),
-            previous: String::with_capacity(1024),
+            line: Vec::with_capacity(1024),
+            previous: Vec::with_capacity(1024),
             cells: Vec::with_capacity(columns_for(set).len()),
             rows: 0,
             set,
@@ -425,15 +425,15 @@ impl Writer {
         let mut k = 0;
         let mut cell_of = |v: f64| {
             if k > 0 {
-                line.push(',');
+                line.push(b',');
             }
             let start = line.len();
             let bits = v.to_bits();
             match cells.get(k) {
-                Some((b, text)) if *b == bits => line.push_str(&previous[text.clone()]),
+                Some((b, text)) if *b == bits => line.extend_from_slice(&previous[text.clone()]),
                 // NaN marks an absent value (no payload): an empty cell.
                 _ if v.is_nan() => {}
-                _ if bits == 0 => line.push('0'),
+                _ if bits == 0 => line.push(b'0'),
                 _ => crate::float_text::push_display(line, v),
             }
             let cell = (bits, start..line.len());
@@ -479,7 +479,7 @@ impl Writer {
         if let Some(why) = &self.failed {
             anyhow::bail!("{why}");
         }
-        self.buffer.extend_from_slice(self.previous.as_bytes());
+        self.buffer.extend_from_slice(&self.previous);
         self.buffer.push(b'\n');
         self.rows += 1;
         if self.buffer.len() >= BUFFER_BYTES {
