@@ -102,6 +102,9 @@ pub struct History {
     dropped: usize,
     /// How many pose updates failed (innovation covariance not positive definite).
     rejected: usize,
+    /// Whether the latest entry's state is still to be computed ([`History::push_imu`]): only
+    /// its time is set.
+    stale: bool,
 }
 
 impl History {
@@ -138,16 +141,21 @@ impl History {
             gravity,
             dropped: 0,
             rejected: 0,
+            stale: false,
         }
     }
 
     /// The filter's state at the latest IMU sample.
     pub fn latest(&self) -> &FilterState {
-        &self
-            .entries
-            .back()
-            .expect("the history is never empty")
-            .state
+        debug_assert!(
+            !self.stale,
+            "the latest entry is computed before it is read"
+        );
+        &self.back().state
+    }
+
+    fn back(&self) -> &Entry {
+        self.entries.back().expect("the history is never empty")
     }
 
     /// How many pose samples were dropped (too old, from the future, or an interval full).
@@ -163,17 +171,36 @@ impl History {
     /// Propagates to the IMU sample `imu` (taken at `imu.time`, after the latest one),
     /// reporting into `innovations`, and drops what the horizon no longer needs.
     pub fn add_imu(&mut self, imu: &ImuSample, innovations: &mut Vec<Innovation>) {
-        let state = *self.latest();
+        self.push_imu(imu);
+        self.settle(innovations);
+    }
+
+    /// [`History::add_imu`] but for the propagation to `imu`, which waits for
+    /// [`History::settle`] or for the next sample fused by [`History::add`] (whose
+    /// re-propagation computes the latest entry anyway). The same states as `add_imu` then
+    /// `add`: the propagation `add_imu` made would be overwritten by the re-propagation.
+    pub(crate) fn push_imu(&mut self, imu: &ImuSample) {
+        self.settle(&mut Vec::new());
+        let mut state = self.back().state;
+        // The time the computation ends at, which placing a sample reads.
+        state.time = imu.time;
         self.entries.push_back(Entry {
             imu: Some(*imu),
             fusions: [None; MAX_FUSIONS_PER_INTERVAL],
             state,
         });
-        let last = self.entries.len() - 1;
-        self.compute(last, innovations);
+        self.stale = true;
         let oldest_needed = imu.time - self.horizon;
         while self.entries.len() > 2 && self.entries[1].state.time < oldest_needed {
             self.entries.pop_front();
+        }
+    }
+
+    /// Computes the latest entry if [`History::push_imu`] left it to be computed.
+    pub(crate) fn settle(&mut self, innovations: &mut Vec<Innovation>) {
+        if self.stale {
+            self.compute(self.entries.len() - 1, innovations);
+            self.stale = false;
         }
     }
 
@@ -206,7 +233,7 @@ impl History {
     /// index.
     fn insert(&mut self, sample: &Aiding) -> Result<usize, PoseOutcome> {
         let anchor = self.entries[0].state.time;
-        let latest = self.latest().time;
+        let latest = self.back().state.time;
         let time = sample.time();
         if time > latest + TIME_TOLERANCE {
             return Err(PoseOutcome::FromTheFuture);
@@ -248,15 +275,19 @@ impl History {
         for i in k..self.entries.len() {
             self.compute(i, innovations);
         }
+        self.stale = false;
     }
 
     /// Computes entry `i`'s state from entry `i - 1` (see the module doc), in place.
     fn compute(&mut self, i: usize, innovations: &mut Vec<Innovation>) {
         let (noise, gravity) = (self.noise, self.gravity);
-        let previous = &self.entries[i - 1];
+        let mut pair = self.entries.range_mut(i - 1..=i);
+        let (Some(previous), Some(entry)) = (pair.next(), pair.next()) else {
+            unreachable!("entry {i} and the one before it are in the history");
+        };
         let previous_imu = previous.imu;
-        let start = previous.state;
-        let entry = &mut self.entries[i];
+        // Copied once, from one entry to the next.
+        entry.state = previous.state;
         let imu = entry.imu.expect("only the initial entry has no IMU sample");
         let input = match previous_imu {
             Some(p) => ImuInput {
@@ -269,7 +300,6 @@ impl History {
             },
         };
         let state = &mut entry.state;
-        *state = start;
         for fusion in entry.fusions.iter_mut().flatten() {
             let s = &fusion.sample;
             let time = s.time();
@@ -294,8 +324,95 @@ impl History {
 mod tests {
     use nalgebra::{UnitQuaternion, Vector3};
 
+    use uam_model::readings::PoseSourceKind;
+
     use super::*;
     use crate::eskf::{Covariance, Nominal};
+
+    /// The bits of a filter state (nominal and covariance), for comparisons that tell `-0`
+    /// from `+0` and do not fail on a NaN.
+    fn bits(s: &FilterState) -> Vec<u64> {
+        let n = &s.nominal;
+        [s.time, n.baro_bias, s.baro_bias_walk]
+            .iter()
+            .chain(n.position.iter())
+            .chain(n.velocity.iter())
+            .chain(n.attitude.coords.iter())
+            .chain(n.gyro_bias.iter())
+            .chain(n.accel_bias.iter())
+            .chain(s.covariance.iter())
+            .map(|x| x.to_bits())
+            .collect()
+    }
+
+    /// `push_imu`, the samples, then `settle` give the very states, innovations and counts of
+    /// `add_imu` then the samples: late samples (one to twelve periods late, some beyond the
+    /// horizon), samples in the latest interval, two in one period, and periods without any.
+    #[test]
+    fn deferring_the_latest_propagation_gives_the_same_states() {
+        let dt = 1e-3;
+        let nominal = Nominal {
+            position: Vector3::new(0.1, -0.2, 1.0),
+            velocity: Vector3::new(0.3, 0.0, -0.1),
+            attitude: UnitQuaternion::from_euler_angles(0.05, -0.02, 0.3),
+            gyro_bias: Vector3::zeros(),
+            accel_bias: Vector3::zeros(),
+            baro_bias: 0.0,
+        };
+        let initial = FilterState::new(0.0, nominal, Covariance::identity() * 1e-3);
+        let mut eager = History::new(initial, 0.01, ImuNoise::default(), 9.81);
+        let mut lazy = eager.clone();
+        let (mut eager_innovations, mut lazy_innovations) = (Vec::new(), Vec::new());
+        let pose = |k: usize, late: usize| {
+            let t = k.saturating_sub(late) as f64 * dt + if late == 3 { 0.4 * dt } else { 0.0 };
+            Aiding::Pose(PoseSample {
+                source: PoseSourceKind::Mocap,
+                time: t,
+                arrival: k as f64 * dt,
+                position: Vector3::new(0.1 + 0.3 * t, -0.2, 1.0 - 0.1 * t),
+                position_std: Vector3::repeat(0.005),
+                attitude: Some(UnitQuaternion::from_euler_angles(0.05, -0.02, 0.3)),
+                attitude_std: Vector3::repeat(0.01),
+                velocity: None,
+                velocity_std: Vector3::zeros(),
+            })
+        };
+        let mut fused = 0;
+        for k in 1..=400 {
+            let phase = k as f64 * 0.01;
+            let imu = ImuSample {
+                time: k as f64 * dt,
+                gyro: Vector3::new(0.1 * phase.sin(), 0.05, -0.02 * phase.cos()),
+                accel: Vector3::new(0.2 * phase.cos(), -0.1, 9.81 + 0.3 * phase.sin()),
+            };
+            let samples: Vec<Aiding> = match k % 7 {
+                0 => vec![pose(k, 10)],
+                1 => vec![pose(k, 0)],
+                2 => vec![pose(k, 3), pose(k, 1)],
+                3 => vec![pose(k, 12)],
+                _ => vec![],
+            };
+            eager.add_imu(&imu, &mut eager_innovations);
+            lazy.push_imu(&imu);
+            for s in &samples {
+                let a = eager.add(s, &mut eager_innovations);
+                let b = lazy.add(s, &mut lazy_innovations);
+                assert_eq!(a, b, "period {k}");
+                fused += usize::from(a == PoseOutcome::Fused);
+            }
+            lazy.settle(&mut lazy_innovations);
+            assert_eq!(bits(eager.latest()), bits(lazy.latest()), "period {k}");
+            assert_eq!(eager_innovations, lazy_innovations, "period {k}");
+        }
+        assert_eq!(eager.dropped(), lazy.dropped());
+        assert_eq!(eager.rejected(), lazy.rejected());
+        // Both paths were taken: samples fused late and samples dropped as too old.
+        assert!(
+            fused > 150 && eager.dropped() > 40,
+            "{fused} fused, {} dropped",
+            eager.dropped()
+        );
+    }
 
     #[test]
     fn a_history_never_holds_more_than_its_memory_bound() {

@@ -207,7 +207,9 @@ impl StateEstimator for OnboardEstimator {
     fn update(&mut self, readings: &Readings) -> Measurement {
         self.innovations.clear();
         self.time = readings.time;
-        self.history.add_imu(&readings.imu, &mut self.innovations);
+        // The propagation to the IMU sample waits for the samples: a late one re-propagates
+        // from its time to now anyway (`History::push_imu`).
+        self.history.push_imu(&readings.imu);
         // Every sample that arrived, in the registration order of the sensors: the encoders'
         // to the joint filter, every other (aiding) sample to the history, at its time.
         for sample in readings.samples.iter() {
@@ -221,6 +223,7 @@ impl StateEstimator for OnboardEstimator {
                 }
             }
         }
+        self.history.settle(&mut self.innovations);
         if self.failure.is_none() {
             self.failure = Self::health(&self.history.latest().covariance, readings.time);
         }
