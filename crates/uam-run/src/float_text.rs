@@ -2,15 +2,17 @@
 //! instructions: the CSV writer's formatting ([`crate::timeseries::Writer`]).
 //!
 //! `{}` writes the shortest digits that read back to the same `f64` (of those, the closest to
-//! the value, a tie away from zero), laid out in positional notation without an
-//! exponent: `0.` and zeros before the digits when the value is below 1, zeros after them for
-//! a large integer, a point inside them otherwise, no trailing `.0`; a `-` before a negative
-//! value. Ryu (the `ryu` crate) computes the same shortest digits, closest, but breaks a tie
-//! to an even last digit, and lays them out its own way (`1e-7`, `1.5e22`, `1.0`, `0.001`):
-//! [`push_display`] reads the digits and the point's place back from Ryu's text, moves a tie
-//! away from zero (an exact test, [`is_tie_above`]) and lays them out as `{}` does. The tests
-//! below check every kind of `f64` and millions of random bit patterns against `{}`.
-//! Zero, infinities and NaN are left to `{}` itself.
+//! the value, a tie away from zero), laid out in positional notation without an exponent:
+//! `0.` and zeros before the digits when the value is below 1, zeros after them for a large
+//! integer, a point inside them otherwise, no trailing `.0`; a `-` before a negative value.
+//! The `zmij` crate (dtolnay's port of Zverovich's Schubfach-based algorithm, already
+//! serde_json's) computes the same shortest digits, closest, but breaks a tie to an even last
+//! digit, and lays them out its own way: positional between `1e-5` and `1e16` (`12.34`,
+//! `0.00001`, with `.0` after an integer: `123.0`), exponent notation outside (`1e-7`,
+//! `1.5e+22`). [`push_display`] copies the positional text (less an integer's `.0`), lays
+//! the exponent notation out again from its digits and the point's place, and moves a tie
+//! away from zero (an exact test, [`is_tie_above`]). The tests below check every kind of
+//! `f64` and millions of random bit patterns against `{}`.
 
 /// Appends `v` to `out` exactly as `write!(out, "{v}")` would.
 pub(crate) fn push_display(out: &mut Vec<u8>, v: f64) {
@@ -19,35 +21,40 @@ pub(crate) fn push_display(out: &mut Vec<u8>, v: f64) {
         let _ = write!(out, "{v}");
         return;
     }
-    let mut buffer = ryu::Buffer::new();
+    let mut buffer = zmij::Buffer::new();
     let text = buffer.format_finite(v).as_bytes();
     let (m, e) = odd_mantissa_and_exponent(v);
+    // The exponent notation (`1.234e-7`, `1e+30`) ends in `e` and at most 4 more bytes.
+    if text[text.len().saturating_sub(5)..]
+        .iter()
+        .any(|&c| c == b'e')
+    {
+        push_from_exponent_notation(out, text, m, e);
+        return;
+    }
+    // The positional notation, `12.34`, `0.001234` or `1234000.0`: `{}`'s but for the
+    // integers' `.0`.
     let start = out.len();
-    match text.iter().position(|&c| c == b'e' || c == b'.') {
-        // Ryu's positional notation, `12.34`, `0.001234` or `1234000.0`: `{}`'s but for the
-        // integers' `.0`.
-        Some(dot) if !text[dot..].contains(&b'e') => {
-            let (body, q) = if text.ends_with(b".0") {
-                let body = &text[..text.len() - 2];
-                let digits = body.len() - body.iter().rev().take_while(|&&c| c == b'0').count();
-                (body, (body.len() - digits) as i32 - 1)
-            } else {
-                (text, -((text.len() - dot - 1) as i32) - 1)
-            };
-            out.extend_from_slice(body);
-            // The tie's check (rare: the exponent must match first), on the digits without
-            // sign, point and trailing zeros.
-            if e == q {
-                let digits = &mut out[start..];
-                let last =
-                    digits.len() - digits.iter().rev().take_while(|&&c| c == b'0').count() - 1;
-                if is_tie_above(m, e, &digits[..=last]) {
-                    digits[last] += 1;
-                }
-            }
+    let body = text.strip_suffix(b".0").unwrap_or(text);
+    out.extend_from_slice(body);
+    // A tie needs an exact value of at most 18 digits, so at most 22 places after the point
+    // (`e >= -22`, see `is_tie_above`); only then is the place after the last digit `q` found.
+    if e >= -23 {
+        let digits = &mut out[start..];
+        let zeros = digits.iter().rev().take_while(|&&c| c == b'0').count();
+        let q = if body.len() < text.len() {
+            zeros as i32 - 1
+        } else {
+            let dot = digits
+                .iter()
+                .position(|&c| c == b'.')
+                .unwrap_or(digits.len());
+            -((digits.len() - dot - 1) as i32) - 1
+        };
+        let last = digits.len() - zeros - 1;
+        if e == q && is_tie_above(m, e, &digits[..=last]) {
+            digits[last] += 1;
         }
-        // Ryu's exponent notation (`1.234e-7`, `1e30`): laid out again.
-        _ => push_from_exponent_notation(out, text, m, e),
     }
 }
 
@@ -65,11 +72,11 @@ fn odd_mantissa_and_exponent(v: f64) -> (u64, i32) {
     (m >> tz, e + tz as i32)
 }
 
-/// The longest text Ryu writes for the mantissa of a finite `f64` in exponent notation,
+/// The longest text zmij writes for the mantissa of a finite `f64` in exponent notation,
 /// without its sign: 17 digits and a point.
 const MANTISSA_BYTES: usize = 18;
 
-/// Appends Ryu's exponent notation `text` (`[-]d[.ddd]e[-]x`) of `|v| = m 2^e` laid out as
+/// Appends zmij's exponent notation `text` (`[-]d[.ddd]e(+|-)x`) of `|v| = m 2^e` laid out as
 /// `{}` lays it out.
 fn push_from_exponent_notation(out: &mut Vec<u8>, text: &[u8], m: u64, e: i32) {
     let (negative, text) = match text.split_first() {
@@ -124,7 +131,7 @@ fn push_from_exponent_notation(out: &mut Vec<u8>, text: &[u8], m: u64, e: i32) {
 /// significant ones ending in one not zero; a sign, a point and leading zeros are skipped) and the next ones up in their last
 /// place, for `e = q`, the place after that last one (`m 2^e = (10 d + 5) 10^q`).
 ///
-/// A tie. Ryu then takes the even last digit, `{}` the one away from zero; Ryu's is even, so
+/// A tie. zmij then takes the even last digit, `{}` the one away from zero; zmij's is even, so
 /// `{}`'s is one more in the last place, which carries nowhere. Both sides' odd parts and
 /// powers of two must agree: `N = 10 d + 5` is odd, `N 10^q = N 5^q 2^q`, so `e = q` (the
 /// caller's test) and `m = N 5^q` (`q >= 0`) or `N = m 5^-q` (`q < 0`), compared in 128-bit
@@ -144,10 +151,11 @@ fn is_tie_above(m: u64, e: i32, d: &[u8]) -> bool {
     }
 }
 
-/// The exponent Ryu writes after its `e`: an optional `-`, then decimal digits.
+/// The exponent zmij writes after its `e`: a sign, then decimal digits.
 fn exponent_of(text: &[u8]) -> i32 {
     let (sign, digits) = match text.split_first() {
         Some((b'-', rest)) => (-1, rest),
+        Some((b'+', rest)) => (1, rest),
         _ => (1, text),
     };
     sign * digits
@@ -253,11 +261,11 @@ mod tests {
         }
     }
 
-    /// Values exactly halfway between two shortest candidates: Ryu takes the even last
+    /// Values exactly halfway between two shortest candidates: zmij takes the even last
     /// digit, `{}` the one away from zero.
     #[test]
     fn ties_go_away_from_zero_as_display_breaks_them() {
-        for (v, ryu_text, display) in [
+        for (v, zmij_text, display) in [
             (
                 2f64.powi(-25),
                 "2.9802322387695312e-8",
@@ -269,7 +277,7 @@ mod tests {
                 "-72362770832799.13",
             ),
         ] {
-            assert_eq!(ryu::Buffer::new().format_finite(v), ryu_text);
+            assert_eq!(zmij::Buffer::new().format_finite(v), zmij_text);
             assert_eq!(format!("{v}"), display);
             check(v);
         }

@@ -321,7 +321,7 @@ pub fn for_each_value_with(fr: &Frame, rotor_speeds: bool, mut f: impl FnMut(f64
 /// one row to the next (references between manoeuvres, the gripper, a resting payload, zeros):
 /// a value whose bits equal the previous row's in its column reuses that row's text, and an
 /// exact `+0` is written as `0`; both are the text `{}` writes, so the file is the same. Every
-/// other value is written by `float_text::push_display`: Ryu's shortest digits laid out as
+/// other value is written by `float_text::push_display`: zmij's shortest digits laid out as
 /// `{}` lays them out, the same bytes in about a third of the instructions.
 pub struct Writer {
     path: PathBuf,
