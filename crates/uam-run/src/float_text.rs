@@ -25,10 +25,7 @@ pub(crate) fn push_display(out: &mut Vec<u8>, v: f64) {
     let text = buffer.format_finite(v).as_bytes();
     let (m, e) = odd_mantissa_and_exponent(v);
     // The exponent notation (`1.234e-7`, `1e+30`) ends in `e` and at most 4 more bytes.
-    if text[text.len().saturating_sub(5)..]
-        .iter()
-        .any(|&c| c == b'e')
-    {
+    if text.iter().rev().take(5).any(|&c| c == b'e') {
         push_from_exponent_notation(out, text, m, e);
         return;
     }
@@ -272,7 +269,8 @@ mod tests {
                 "0.000000029802322387695313",
             ),
             (
-                -72362770832799.125,
+                // -72362770832799.125 exactly.
+                f64::from_bits(0xc2d0_7411_5007_67c8),
                 "-72362770832799.12",
                 "-72362770832799.13",
             ),
@@ -287,7 +285,7 @@ mod tests {
     /// included), then 1 million subnormals and 2 million values of the size a run writes.
     #[test]
     fn random_bit_patterns_are_written_as_display_writes_them() {
-        let mut rng = SplitMix(0x5eed_0f_c5f);
+        let mut rng = SplitMix(0x0005_eed0_fc5f);
         for _ in 0..4_000_000 {
             check(f64::from_bits(rng.next()));
         }
