@@ -25,7 +25,14 @@ pub(crate) fn push_display(out: &mut Vec<u8>, v: f64) {
     let text = buffer.format_finite(v).as_bytes();
     let (m, e) = odd_mantissa_and_exponent(v);
     // The exponent notation (`1.234e-7`, `1e+30`) ends in `e` and at most 4 more bytes.
-    if text.iter().rev().take(5).any(|&c| c == b'e') {
+    // (A plain loop over those bytes, the form docs/performance.md measured: the reverse
+    // iterator `rev().take(5)` cost the onboard scene 4.7 M instructions more in its first
+    // 10 s, more than its margin to the 15 % goal.)
+    #[allow(clippy::manual_contains)]
+    let exponent_notation = text[text.len().saturating_sub(5)..]
+        .iter()
+        .any(|&c| c == b'e');
+    if exponent_notation {
         push_from_exponent_notation(out, text, m, e);
         return;
     }
