@@ -320,7 +320,9 @@ pub fn for_each_value_with(fr: &Frame, rotor_speeds: bool, mut f: impl FnMut(f64
 /// Formatting the numbers is most of a row's cost, and many columns hold the same value from
 /// one row to the next (references between manoeuvres, the gripper, a resting payload, zeros):
 /// a value whose bits equal the previous row's in its column reuses that row's text, and an
-/// exact `+0` is written as `0`; both are the text `{}` writes, so the file is the same.
+/// exact `+0` is written as `0`; both are the text `{}` writes, so the file is the same. Every
+/// other value is written by `float_text::push_display`: zmij's shortest digits laid out as
+/// `{}` lays them out, the same bytes in about a third of the instructions.
 pub struct Writer {
     path: PathBuf,
     file: std::fs::File,
@@ -332,9 +334,9 @@ pub struct Writer {
     rows_committed: usize,
     /// The first write failure, once one happened.
     failed: Option<String>,
-    line: String,
+    line: Vec<u8>,
     /// The previous row's text, and each of its cells: the value's bits and its text's range.
-    previous: String,
+    previous: Vec<u8>,
     cells: Vec<(u64, std::ops::Range<usize>)>,
     rows: usize,
     /// Which optional column groups the rows carry.
@@ -362,8 +364,8 @@ impl Writer {
             committed: 0,
             rows_committed: 0,
             failed: None,
-            line: String::with_capacity(1024),
-            previous: String::with_capacity(1024),
+            line: Vec::with_capacity(1024),
+            previous: Vec::with_capacity(1024),
             cells: Vec::with_capacity(columns_for(set).len()),
             rows: 0,
             set,
@@ -422,20 +424,17 @@ impl Writer {
         line.clear();
         let mut k = 0;
         let mut cell_of = |v: f64| {
-            use std::fmt::Write as _;
             if k > 0 {
-                line.push(',');
+                line.push(b',');
             }
             let start = line.len();
             let bits = v.to_bits();
             match cells.get(k) {
-                Some((b, text)) if *b == bits => line.push_str(&previous[text.clone()]),
+                Some((b, text)) if *b == bits => line.extend_from_slice(&previous[text.clone()]),
                 // NaN marks an absent value (no payload): an empty cell.
                 _ if v.is_nan() => {}
-                _ if bits == 0 => line.push('0'),
-                _ => {
-                    let _ = write!(line, "{v}");
-                }
+                _ if bits == 0 => line.push(b'0'),
+                _ => crate::float_text::push_display(line, v),
             }
             let cell = (bits, start..line.len());
             match cells.get_mut(k) {
@@ -480,7 +479,7 @@ impl Writer {
         if let Some(why) = &self.failed {
             anyhow::bail!("{why}");
         }
-        self.buffer.extend_from_slice(self.previous.as_bytes());
+        self.buffer.extend_from_slice(&self.previous);
         self.buffer.push(b'\n');
         self.rows += 1;
         if self.buffer.len() >= BUFFER_BYTES {
