@@ -260,6 +260,30 @@ const CASES: &[Case] = &[
         "estimator.pre_roll: 90 s must be in [0, 50]",
     ),
     bad(
+        "estimator_px4_parameter_unknown",
+        ONBOARD,
+        &[
+            ("estimator.type", Some("\"px4-ekf2\"")),
+            ("estimator.px4.EKF2_MAG_NOSE", Some("0.01")),
+        ],
+        "unknown field `EKF2_MAG_NOSE`",
+    ),
+    bad(
+        "estimator_px4_parameter_negative",
+        ONBOARD,
+        &[
+            ("estimator.type", Some("\"px4-ekf2\"")),
+            ("estimator.px4.EKF2_GPS_P_GATE", Some("-1.0")),
+        ],
+        "estimator.px4.EKF2_GPS_P_GATE: -1 must be finite and in (0, 1000]",
+    ),
+    bad(
+        "estimator_px4_parameters_for_the_eskf",
+        ONBOARD,
+        &[("estimator.px4.EKF2_MAG_NOISE", Some("0.01"))],
+        "estimator.px4: is read only with type = \"px4-ekf2\"",
+    ),
+    bad(
         "estimator_noise_nan",
         ONBOARD,
         &[("estimator.imu.gyro_noise_density", Some("nan"))],

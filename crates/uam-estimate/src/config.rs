@@ -8,6 +8,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::EstimateError;
+use crate::px4_params::Px4Params;
 
 /// The RotorS ADIS16448 gyro noise density, `2 * 35 / 3600 / 180 * pi` (rad/s/sqrt(Hz)).
 pub const DEFAULT_GYRO_NOISE_DENSITY: f64 = 2.0 * 35.0 / 3600.0 / 180.0 * std::f64::consts::PI;
@@ -193,6 +194,10 @@ pub struct EstimatorConfig {
     /// ground). With `px4-ekf2` it replaces EKF2's own pre-roll of exact samples.
     #[serde(skip_serializing_if = "is_zero")]
     pub pre_roll: f64,
+    /// PX4's EKF2 parameters the scene sets (`[estimator.px4]`, by PX4's names); read only
+    /// with `type = "px4-ekf2"`.
+    #[serde(skip_serializing_if = "Px4Params::is_empty")]
+    pub px4: Px4Params,
 }
 
 fn is_zero(x: &f64) -> bool {
@@ -210,6 +215,7 @@ impl Default for EstimatorConfig {
             valid_position_std: 0.05,
             valid_attitude_std: 0.05,
             pre_roll: 0.0,
+            px4: Px4Params::default(),
         }
     }
 }
@@ -348,6 +354,13 @@ impl EstimatorConfig {
             return Err(invalid(
                 "horizon",
                 format!("{} s must be in [0, {MAX_HORIZON}]", self.horizon),
+            ));
+        }
+        self.px4.validate()?;
+        if self.kind == EstimatorKind::Eskf && !self.px4.is_empty() {
+            return Err(invalid(
+                "px4",
+                "is read only with type = \"px4-ekf2\" (PX4's parameters; the ESKF has its own keys)".into(),
             ));
         }
         if !(self.pre_roll.is_finite() && (0.0..=MAX_PRE_ROLL).contains(&self.pre_roll)) {

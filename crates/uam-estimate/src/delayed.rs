@@ -376,6 +376,7 @@ mod tests {
                 attitude_std: Vector3::repeat(0.01),
                 velocity: None,
                 velocity_std: Vector3::zeros(),
+                quality: None,
             })
         };
         let mut fused = 0;

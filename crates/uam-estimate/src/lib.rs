@@ -22,7 +22,9 @@
 //!   PX4's C++ through `ekf2-sys`, whose bindings need libclang to build) behind the same
 //!   trait: the frame adapter, the GNSS fixes' geodetic conversion and the estimator with its
 //!   pre-roll. It is single precision and fuses late samples on its own delayed horizon, so
-//!   no test holds it to the ESKF's 1e-9; each can be checked against the other.
+//!   no test holds it to the ESKF's 1e-9; each can be checked against the other;
+//! - [`px4_params`]: the EKF2 parameters a scene sets by PX4's names (`[estimator.px4]`),
+//!   known in every build.
 
 pub mod aiding_update;
 pub mod config;
@@ -35,8 +37,10 @@ pub mod onboard;
 pub mod pose_update;
 #[cfg(feature = "px4-ekf2")]
 pub mod px4;
+pub mod px4_params;
 
 pub use config::{EstimatorConfig, EstimatorKind, ImuNoise, InitialStd, JointFilterConfig};
 pub use error::EstimateError;
 pub use estimator::new_estimator;
 pub use onboard::{InitialState, OnboardEstimator};
+pub use px4_params::Px4Params;

@@ -129,14 +129,20 @@ fn flies_within_the_bound(scene_pre_roll: bool) {
 
 /// PX4 uses GNSS only once a fix passes its checks (`EKF2_REQ_NSATS`: at least 6
 /// satellites): a receiver reporting 5 is never fused, so EKF2 is never valid; the same
-/// scene with the default 16 is valid before take-off.
+/// scene with the default 16, or with the scene lowering the requirement to 4
+/// (`[estimator.px4] EKF2_REQ_NSATS = 4`), is valid before take-off.
 #[test]
-fn ekf2_refuses_fixes_with_too_few_satellites() {
-    let valid_from = |satellites: u32| {
+fn ekf2_refuses_fixes_with_too_few_satellites_unless_the_scene_lowers_its_check() {
+    let valid_from = |satellites: u32, required: Option<u32>| {
         let path = common::scene_copy(
             "outdoor.toml",
-            &format!("outdoor_px4_ekf2_sats_{satellites}"),
+            &format!("outdoor_px4_ekf2_sats_{satellites}_{required:?}"),
             |line, out| {
+                if line.starts_with("[estimator.initial_std]")
+                    && let Some(n) = required
+                {
+                    out.push_str(&format!("[estimator.px4]\nEKF2_REQ_NSATS = {n}\n\n"));
+                }
                 out.push_str(line);
                 out.push('\n');
                 if line.starts_with("[estimator]") {
@@ -155,7 +161,9 @@ fn ekf2_refuses_fixes_with_too_few_satellites() {
         let (s, _) = common::run(&path, &o);
         s.estimation.expect("estimation").valid_from_s
     };
-    let with_16 = valid_from(16);
+    let with_16 = valid_from(16, None);
     assert!(with_16.is_some_and(|t| t < 0.0), "{with_16:?}");
-    assert_eq!(valid_from(5), None, "fixes of 5 satellites fused");
+    assert_eq!(valid_from(5, None), None, "fixes of 5 satellites fused");
+    let lowered = valid_from(5, Some(4));
+    assert!(lowered.is_some_and(|t| t < 0.0), "{lowered:?}");
 }

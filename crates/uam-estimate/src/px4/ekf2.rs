@@ -45,7 +45,8 @@
 //! PX4's 0.05 gauss: the LIS3MDL's 0.0041 gauss made the outdoor runs worse (tilt RMS 0.1
 //! rad, two of four seeds lost), PX4's floor standing for the disturbances a real airframe
 //! adds. Every other parameter is PX4's default (noise floors such as `EKF2_EVP_NOISE` 0.1 m
-//! included).
+//! included). Last, the parameters the scene sets by PX4's names (`[estimator.px4]`,
+//! [`crate::px4_params`]) override all of these.
 //!
 //! **Outputs.** The [`Estimate`]: EKF2's output-predictor state converted back, with its
 //! variances: position and velocity per axis (`pos_variance`, `vel_variance`, NED, so the
@@ -95,6 +96,7 @@ use crate::config::EstimatorConfig;
 use crate::error::EstimateError;
 use crate::joints::JointFilter;
 use crate::onboard::InitialState;
+use crate::px4_params::Px4Params;
 
 /// Added to every time stamp (us): PX4 takes a zero time stamp for "no sample yet", and the
 /// pre-roll runs before the run's `t = 0`.
@@ -413,6 +415,8 @@ impl Px4Ekf2 {
                 // (the world magnetic model's would win with its bit).
                 p.set_mag_decl_type(MagDeclinationControl::SAVE_GEO_DECL);
             }
+            // The scene's own parameters last: they win over the defaults and the above.
+            apply_params(&mut p, &config.px4);
         }
         ekf.update_parameters();
         let mut this = Self {
@@ -702,6 +706,41 @@ impl Px4Ekf2 {
     fn attitude(&self) -> UnitQuaternion<f64> {
         let q = self.ekf.0.quaternion();
         quaternion_from_ned(q.map(f64::from))
+    }
+}
+
+/// Sets each parameter `params` sets ([`crate::px4_params`]), by its PX4 name.
+fn apply_params(p: &mut ekf2::params::ParamsMut<'_>, params: &Px4Params) {
+    for (name, value) in params.values() {
+        let Some(v) = value else { continue };
+        let v = v as f32;
+        match name {
+            "EKF2_GYR_NOISE" => p.set_gyro_noise(v),
+            "EKF2_ACC_NOISE" => p.set_accel_noise(v),
+            "EKF2_GYR_B_NOISE" => p.set_gyro_bias_noise(v),
+            "EKF2_ACC_B_NOISE" => p.set_accel_bias_noise(v),
+            "EKF2_GBIAS_INIT" => p.set_gyro_bias_init(v),
+            "EKF2_ABIAS_INIT" => p.set_accel_bias_init(v),
+            "EKF2_BARO_NOISE" => p.set_baro_noise(v),
+            "EKF2_BARO_GATE" => p.set_baro_innov_gate(v),
+            "EKF2_GPS_P_NOISE" => p.set_gps_pos_noise(v),
+            "EKF2_GPS_V_NOISE" => p.set_gps_vel_noise(v),
+            "EKF2_GPS_P_GATE" => p.set_gps_pos_gate(v),
+            "EKF2_GPS_V_GATE" => p.set_gps_vel_gate(v),
+            "EKF2_REQ_PDOP" => p.set_required_pdop(v),
+            "EKF2_REQ_EPH" => p.set_required_eph_m(v),
+            "EKF2_REQ_EPV" => p.set_required_epv_m(v),
+            "EKF2_MAG_NOISE" => p.set_mag_noise(v),
+            "EKF2_MAG_GATE" => p.set_mag_innov_gate(v),
+            "EKF2_HEAD_NOISE" => p.set_heading_noise_rad(v),
+            "EKF2_EVP_NOISE" => p.set_ev_pos_noise(v),
+            "EKF2_EVA_NOISE" => p.set_ev_att_noise(v),
+            "EKF2_EVP_GATE" => p.set_ev_pos_gate(v),
+            other => unreachable!("Px4Params lists {other}, which has no setter here"),
+        }
+    }
+    if let Some(n) = params.req_nsats {
+        p.set_required_nsats(n as i32);
     }
 }
 
