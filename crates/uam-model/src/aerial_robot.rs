@@ -19,7 +19,7 @@ use serde::Deserialize;
 
 use crate::error::ModelError;
 use crate::multibody::{BASE_BODY, Model, ModelOptions, MultibodyError};
-use crate::robot::JointKind;
+use crate::robot::{JointKind, PackagePath};
 use crate::robot_data::{
     GripperData, RobotDataError, RotorsData, ServosData, WindAreas, check_rotor,
 };
@@ -44,6 +44,10 @@ pub struct AerialRobotData {
     /// Servo dynamics (not used here).
     #[serde(default)]
     pub servos: Option<ServosData>,
+    /// Folders where the URDF's `package://` meshes are searched, relative to this file's
+    /// folder ([`crate::robot::PackagePath`]).
+    #[serde(default)]
+    pub package_paths: Vec<PathBuf>,
 }
 
 /// Why a robot is refused by [`AerialRobot::load`].
@@ -122,21 +126,45 @@ pub struct AerialRobot {
 impl AerialRobot {
     /// Loads the URDF at `urdf_path` and the robot data file `data_path` (`None`: the file
     /// beside the URDF with its stem, `.toml`), resolves the rotor links and checks the rotor
-    /// set against the robot.
+    /// set against the robot; its meshes are searched with the environment's package path
+    /// ([`PackagePath::from_env`]: `ROS_PACKAGE_PATH`), as [`Self::load_with`] says.
     pub fn load(urdf_path: &Path, data_path: Option<&Path>) -> Result<Self, AerialRobotError> {
+        Self::load_with(urdf_path, data_path, &PackagePath::from_env(&[]))
+    }
+
+    /// [`Self::load`], every `<mesh filename=...>` searched in `packages`, then in the data
+    /// file's `package_paths`, then in the URDF's folder ([`crate::robot::resolve_mesh`]), and
+    /// required to exist, as the paper's loader requires ([`crate::RobotModel::load_with`]).
+    pub fn load_with(
+        urdf_path: &Path,
+        data_path: Option<&Path>,
+        packages: &PackagePath,
+    ) -> Result<Self, AerialRobotError> {
         let data_path =
             data_path.map_or_else(|| urdf_path.with_extension("toml"), Path::to_path_buf);
         let urdf = crate::robot::read(urdf_path)?;
         let text = crate::robot::read(&data_path)?;
-        Self::from_strs(&urdf, urdf_path, &text, &data_path)
+        Self::build(&urdf, urdf_path, &text, &data_path, Some(packages))
     }
 
     /// [`Self::load`] from the two files' texts; errors name `urdf_path` and `data_path`.
+    /// Meshes are not looked for.
     pub fn from_strs(
         urdf: &str,
         urdf_path: &Path,
         data: &str,
         data_path: &Path,
+    ) -> Result<Self, AerialRobotError> {
+        Self::build(urdf, urdf_path, data, data_path, None)
+    }
+
+    /// The loader; with `packages`, the meshes are checked against the files.
+    fn build(
+        urdf: &str,
+        urdf_path: &Path,
+        data: &str,
+        data_path: &Path,
+        packages: Option<&PackagePath>,
     ) -> Result<Self, AerialRobotError> {
         let bad = |problem: RobotDataError| AerialRobotError::Data {
             path: data_path.to_path_buf(),
@@ -161,6 +189,13 @@ impl AerialRobot {
         }
         let (name, links, joints) =
             crate::robot::parse_elements_with_rotor_links(urdf, urdf_path, &rotor_links)?;
+        if let Some(packages) = packages {
+            crate::robot::check_meshes(
+                &links,
+                urdf_path.parent(),
+                &packages.then_data_file(data_path, &data.package_paths),
+            )?;
+        }
         // The gripper's finger joints, driven by the gripper opening, are not coordinates (as
         // in the paper's model): frozen at 0, closed.
         let mut frozen: Vec<(String, f64)> = Vec::new();

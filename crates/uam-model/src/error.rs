@@ -95,6 +95,20 @@ pub enum ModelError {
         /// Where it was looked for (resolved against the URDF's folder).
         path: PathBuf,
     },
+    /// A mesh's `package://NAME/...` names a package found in no folder of the package search
+    /// path nor in the URDF's folder ([`crate::robot::resolve_mesh`]).
+    #[error(
+        "package `{package}` (in {uri}) not found in: {} (set --package-path or ROS_PACKAGE_PATH)",
+        searched.iter().map(|d| d.display().to_string()).collect::<Vec<_>>().join(", ")
+    )]
+    PackageNotFound {
+        /// The package's name.
+        package: String,
+        /// The mesh URI as written in the URDF.
+        uri: String,
+        /// Every folder searched, in order (the URDF's folder last).
+        searched: Vec<PathBuf>,
+    },
     /// A link the model needs is missing from the URDF.
     #[error("URDF has no link named `{name}`")]
     MissingLink {

@@ -20,6 +20,11 @@ pub struct RobotData {
     /// `actuators = "dynamic"`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub servos: Option<ServosData>,
+    /// Folders where the URDF's `package://` meshes are searched after the command line's and
+    /// `ROS_PACKAGE_PATH`'s, each relative to this file's folder
+    /// ([`crate::robot::PackagePath`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub package_paths: Vec<std::path::PathBuf>,
 }
 
 /// Rotor section.

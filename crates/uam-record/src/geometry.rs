@@ -16,7 +16,7 @@ use rerun::{
 };
 use uam_model::math::Transform;
 use uam_model::record::{BoxItem, SceneLayout};
-use uam_model::robot::{Geometry, Shape, resolve_mesh};
+use uam_model::robot::{Geometry, PackagePath, Shape, resolve_mesh};
 
 /// Mesh file extensions Rerun's `Asset3D` can show.
 const MESH_FORMATS: [&str; 4] = ["glb", "gltf", "obj", "stl"];
@@ -95,9 +95,14 @@ pub(crate) struct Visual {
     pub(crate) shape: Shape3D,
 }
 
-/// Converts a URDF visual. `source_dir` is the URDF's folder (for meshes). The error says why a
-/// visual cannot be shown (an unreadable mesh).
-pub(crate) fn visual(geometry: &Geometry, source_dir: Option<&Path>) -> Result<Visual, String> {
+/// Converts a URDF visual. `source_dir` is the URDF's folder and `packages` the robot's package
+/// search path (for meshes, [`resolve_mesh`]). The error says why a visual cannot be shown (an
+/// unreadable mesh).
+pub(crate) fn visual(
+    geometry: &Geometry,
+    source_dir: Option<&Path>,
+    packages: &PackagePath,
+) -> Result<Visual, String> {
     let c = color(geometry.color.unwrap_or(DEFAULT_COLOR));
     let mut origin = rigid(&geometry.origin);
     let shape = match &geometry.shape {
@@ -123,7 +128,7 @@ pub(crate) fn visual(geometry: &Geometry, source_dir: Option<&Path>) -> Result<V
                 .with_fill_mode(FillMode::Solid),
         ),
         Shape::Mesh { filename, scale } => {
-            let path = resolve_mesh(filename, source_dir);
+            let path = resolve_mesh(filename, source_dir, packages).map_err(|e| e.to_string())?;
             let ext = path
                 .extension()
                 .and_then(|e| e.to_str())
@@ -232,11 +237,11 @@ mod tests {
             color: None,
         };
         let dir = Path::new("/nonexistent-uam-meshes");
-        let err = visual(&mesh("arm.dae"), Some(dir))
+        let err = visual(&mesh("arm.dae"), Some(dir), &PackagePath::default())
             .err()
             .expect("dae refused");
         assert!(err.contains("not supported"), "{err}");
-        let err = visual(&mesh("arm.stl"), Some(dir))
+        let err = visual(&mesh("arm.stl"), Some(dir), &PackagePath::default())
             .err()
             .expect("missing file");
         assert!(err.contains("arm.stl"), "{err}");

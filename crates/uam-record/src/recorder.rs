@@ -259,7 +259,7 @@ impl Recorder {
         let source_dir = self.robot.source_dir.as_deref();
         for (link, path) in self.robot.links.iter().zip(&self.link_paths) {
             for (k, g) in link.visuals.iter().enumerate() {
-                match geometry::visual(g, source_dir) {
+                match geometry::visual(g, source_dir, &self.robot.package_path) {
                     Ok(v) => {
                         let vp = path.join(&EntityPath::from(format!("visual_{k}")));
                         rec.log_static(vp.clone(), &v.origin).map_err(rerun)?;

@@ -167,7 +167,22 @@ impl Model {
         Self::build(name, &links, &joints, options)
     }
 
-    /// The model of the URDF file at `path`.
+    /// The model of the URDF file at `path`, its meshes checked as the robot loaders check
+    /// them: searched in `packages`, then in the URDF's folder
+    /// ([`crate::robot::resolve_mesh`]), each required to exist.
+    pub fn from_urdf_file_with(
+        path: impl AsRef<Path>,
+        options: &ModelOptions,
+        packages: &crate::robot::PackagePath,
+    ) -> Result<Self, MultibodyError> {
+        let path = path.as_ref();
+        let text = crate::robot::read(path)?;
+        let (name, links, joints) = crate::robot::parse_elements(&text, path)?;
+        crate::robot::check_meshes(&links, path.parent(), packages)?;
+        Self::build(name, &links, &joints, options)
+    }
+
+    /// The model of the URDF file at `path` (its meshes not looked for).
     pub fn from_urdf_file(
         path: impl AsRef<Path>,
         options: &ModelOptions,

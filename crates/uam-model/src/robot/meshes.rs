@@ -1,34 +1,24 @@
-//! URDF meshes: where a `<mesh filename=...>` lies, and the check that every one exists.
+//! URDF meshes: the check that every `<mesh filename=...>` exists (where it lies is
+//! [`super::package_path`]'s).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
+use super::package_path::{PackagePath, resolve_mesh};
 use super::{Link, Shape};
 use crate::error::ModelError;
-
-/// Where a URDF mesh `filename` lies: `file://` stripped, `package://NAME/` read as the URDF's
-/// folder `source_dir`, relative paths against `source_dir` (the working directory if `None`).
-pub fn resolve_mesh(filename: &str, source_dir: Option<&Path>) -> PathBuf {
-    let base = source_dir.unwrap_or_else(|| Path::new("."));
-    if let Some(rest) = filename.strip_prefix("file://") {
-        return base.join(rest);
-    }
-    if let Some(rest) = filename.strip_prefix("package://") {
-        let inside = rest.split_once('/').map_or(rest, |(_, p)| p);
-        return base.join(inside);
-    }
-    base.join(filename)
-}
 
 /// The largest mesh file a robot may name (bytes): a mesh is read whole by the recorder, and
 /// a detailed robot's meshes are a few MB each.
 pub const MAX_MESH_BYTES: u64 = 64 << 20;
 
-/// Every mesh of every link must exist, be a regular file (a link to one counts) and hold at
+/// Every mesh of every link must lie in a package that `packages` (or the URDF's folder
+/// `source_dir`) holds ([`resolve_mesh`]), exist, be a regular file (a link to one counts) and hold at
 /// most [`MAX_MESH_BYTES`]; visual meshes that do are returned as warnings (the video renderer
 /// draws only boxes, cylinders, capsules and spheres).
-pub(super) fn check_meshes(
+pub(crate) fn check_meshes(
     links: &[Link],
     source_dir: Option<&Path>,
+    packages: &PackagePath,
 ) -> Result<Vec<String>, ModelError> {
     let mut warnings = Vec::new();
     for link in links {
@@ -37,7 +27,7 @@ pub(super) fn check_meshes(
                 let Shape::Mesh { filename, .. } = &g.shape else {
                     continue;
                 };
-                let path = resolve_mesh(filename, source_dir);
+                let path = resolve_mesh(filename, source_dir, packages)?;
                 let bad = |problem: String| ModelError::BadMesh {
                     link: link.name.clone(),
                     element,

@@ -10,6 +10,7 @@ mod elements;
 mod joint_values;
 mod merge;
 mod meshes;
+mod package_path;
 mod reduction;
 mod shared;
 mod tree;
@@ -22,7 +23,9 @@ use nalgebra::Vector3;
 
 pub use elements::{Geometry, Joint, JointKind, JointLimit, Link, Mimic, RigidBody, Shape};
 pub use merge::{MergedBodies, MergedBody, merge_links};
-pub use meshes::{MAX_MESH_BYTES, resolve_mesh};
+pub use meshes::MAX_MESH_BYTES;
+pub(crate) use meshes::check_meshes;
+pub use package_path::{PackagePath, ROS_PACKAGE_PATH, resolve_mesh};
 pub use shared::SharedRobot;
 pub use urdf::check_inertia;
 
@@ -136,30 +139,56 @@ pub struct RobotModel {
     pub lengths: Eq6Lengths,
     /// Folder of the URDF (for meshes), if loaded from a file.
     pub source_dir: Option<PathBuf>,
+    /// Where its meshes' `package://` URIs were searched: the loader's folders, then the
+    /// robot data file's `package_paths` ([`RobotModel::mesh_path`]).
+    pub package_path: PackagePath,
     /// What loading found usable but worth telling (a visual mesh the video renderer does not
     /// draw), one sentence each; the caller prints them.
     pub warnings: Vec<String>,
 }
 
 impl RobotModel {
-    /// Loads `urdf_path` and the robot data file beside it (same stem, `.toml`). Every
-    /// `<mesh filename=...>` must name an existing file ([`resolve_mesh`]), else
-    /// [`ModelError::MissingMesh`]; a visual mesh that exists is kept, with a warning in
-    /// [`RobotModel::warnings`] (the video renderer draws primitives only).
+    /// Loads `urdf_path` and the robot data file beside it (same stem, `.toml`), with the
+    /// package search path of the environment ([`PackagePath::from_env`]: `ROS_PACKAGE_PATH`);
+    /// [`Self::load_with`] names more folders.
     pub fn load(urdf_path: impl AsRef<Path>) -> Result<Self, ModelError> {
+        Self::load_with(urdf_path, &PackagePath::from_env(&[]))
+    }
+
+    /// Loads `urdf_path` and the robot data file beside it (same stem, `.toml`), searching
+    /// `package://` meshes in `packages`, then in the data file's `package_paths`, then in the
+    /// URDF's folder ([`resolve_mesh`]). Every `<mesh filename=...>` must name an existing
+    /// file, else [`ModelError::PackageNotFound`] or [`ModelError::MissingMesh`]; a visual mesh
+    /// that exists is kept, with a warning in [`RobotModel::warnings`] (the video renderer
+    /// draws primitives only).
+    pub fn load_with(
+        urdf_path: impl AsRef<Path>,
+        packages: &PackagePath,
+    ) -> Result<Self, ModelError> {
         let urdf_path = urdf_path.as_ref();
         let data_path = urdf_path.with_extension("toml");
         let urdf = read(urdf_path)?;
         let data = read(&data_path)?;
-        let mut model = Self::build(&urdf, urdf_path, &data, &data_path)?;
+        let (mut model, package_paths) = Self::build(&urdf, urdf_path, &data, &data_path)?;
         model.source_dir = urdf_path.parent().map(Path::to_path_buf);
-        model.warnings = meshes::check_meshes(&model.links, model.source_dir.as_deref())?;
+        model.package_path = packages.then_data_file(&data_path, &package_paths);
+        model.warnings = meshes::check_meshes(
+            &model.links,
+            model.source_dir.as_deref(),
+            &model.package_path,
+        )?;
         Ok(model)
+    }
+
+    /// Where the mesh `filename` of one of its links lies ([`resolve_mesh`] with the URDF's
+    /// folder and [`RobotModel::package_path`]).
+    pub fn mesh_path(&self, filename: &str) -> Result<PathBuf, ModelError> {
+        resolve_mesh(filename, self.source_dir.as_deref(), &self.package_path)
     }
 
     /// Builds the model from URDF and robot data texts (for tests and embedded robots).
     pub fn from_strs(urdf: &str, data: &str) -> Result<Self, ModelError> {
-        Self::build(urdf, Path::new("<urdf>"), data, Path::new("<robot data>"))
+        Self::build(urdf, Path::new("<urdf>"), data, Path::new("<robot data>")).map(|(m, _)| m)
     }
 
     fn build(
@@ -167,7 +196,7 @@ impl RobotModel {
         urdf_path: &Path,
         data: &str,
         data_path: &Path,
-    ) -> Result<Self, ModelError> {
+    ) -> Result<(Self, Vec<PathBuf>), ModelError> {
         let robot = parse_urdf(urdf, urdf_path)?;
         // The error's line and message only: toml's own text quotes the offending line, which
         // for a file that is not robot data at all (a `robot` pointing at a secret) would echo
@@ -193,7 +222,7 @@ impl RobotModel {
         crate::rotor_set::RotorSet::from_data(&data.rotors)
             .and_then(|set| set.hover_at_rest(&multibody))
             .map_err(invalid)?;
-        Ok(model)
+        Ok((model, data.package_paths))
     }
 
     /// Index of the link called `name`.

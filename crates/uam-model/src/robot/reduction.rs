@@ -213,6 +213,7 @@ pub(super) fn reduce(
         gravity: data.gravity,
         lengths,
         source_dir: None,
+        package_path: super::PackagePath::default(),
         warnings: Vec::new(),
     };
     crate::kinematics::check_eq6(&model)?;
