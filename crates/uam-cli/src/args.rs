@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use uam_model::RobotModel;
+use uam_model::robot::PackagePath;
 
 /// Parses `"a,b,c"` into exactly `n` finite numbers (negative numbers allowed).
 pub(crate) fn parse_list(s: &str, n: usize) -> Result<Vec<f64>, String> {
@@ -145,15 +146,35 @@ pub(crate) struct RobotArg {
     /// in).
     #[arg(long, value_name = "PATH")]
     pub(crate) robot: Option<PathBuf>,
+    #[command(flatten)]
+    pub(crate) packages: PackagePathArg,
 }
 
 impl RobotArg {
     /// Loads the robot, naming the argument on failure.
     pub(crate) fn load(&self) -> anyhow::Result<RobotModel> {
         match &self.robot {
-            Some(p) => RobotModel::load(p).with_context(|| format!("--robot {}", p.display())),
+            Some(p) => RobotModel::load_with(p, &self.packages.path())
+                .with_context(|| format!("--robot {}", p.display())),
             None => Ok(uam_run::simulate::default_robot()?.0),
         }
+    }
+}
+
+/// The `--package-path` option of every command that loads a URDF given on the command line.
+#[derive(Debug, Clone, clap::Args)]
+pub(crate) struct PackagePathArg {
+    /// A folder where the URDF's `package://NAME/...` meshes are searched (`DIR/NAME`, or DIR
+    /// itself where it is package NAME); repeatable, searched in order before
+    /// `ROS_PACKAGE_PATH`, the robot data file's `package_paths` and the URDF's own folder.
+    #[arg(long = "package-path", value_name = "DIR")]
+    pub(crate) dirs: Vec<PathBuf>,
+}
+
+impl PackagePathArg {
+    /// The search path: these folders, then `ROS_PACKAGE_PATH`'s.
+    pub(crate) fn path(&self) -> PackagePath {
+        PackagePath::from_env(&self.dirs)
     }
 }
 

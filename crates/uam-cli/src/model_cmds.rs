@@ -114,7 +114,11 @@ fn provenance(r: &model_query::QueryRobot, method: &str, v: &mut Value) {
 }
 
 pub(crate) fn fk(a: &FkArgs) -> anyhow::Result<Value> {
-    let r = model_query::load(a.robot.robot.as_deref(), a.data.as_deref())?;
+    let r = model_query::load(
+        a.robot.robot.as_deref(),
+        a.data.as_deref(),
+        &a.robot.packages.path(),
+    )?;
     let p = model_query::pose(&r, &a.q.0, a.frame.as_deref(), "--q")?;
     let mut v = json!({
         "position": p.position.as_slice(),
@@ -132,7 +136,7 @@ pub(crate) fn ik(a: &IkArgs) -> Result<Value, crate::Failure> {
     if a.frame.is_some() || a.data.is_some() {
         return numerical_ik(a);
     }
-    let r = model_query::load(a.robot.robot.as_deref(), None)?;
+    let r = model_query::load(a.robot.robot.as_deref(), None, &a.robot.packages.path())?;
     let Some(robot) = &r.paper else {
         return Err(anyhow::anyhow!(
             "--frame: robot `{}` is not the paper's arm chain, so it has no closed-form IK and no \
@@ -160,7 +164,11 @@ pub(crate) fn ik(a: &IkArgs) -> Result<Value, crate::Failure> {
 
 /// `uam ik --frame LINK`: the numerical solver on any robot.
 fn numerical_ik(a: &IkArgs) -> Result<Value, crate::Failure> {
-    let r = model_query::load(a.robot.robot.as_deref(), a.data.as_deref())?;
+    let r = model_query::load(
+        a.robot.robot.as_deref(),
+        a.data.as_deref(),
+        &a.robot.packages.path(),
+    )?;
     let frame = a.frame.as_deref().ok_or_else(|| {
         anyhow::anyhow!(
             "--frame: name the link whose pose is asked (with --data, the numerical solver answers)"
@@ -192,7 +200,11 @@ fn numerical_ik(a: &IkArgs) -> Result<Value, crate::Failure> {
 }
 
 pub(crate) fn model(a: &ModelArgs) -> anyhow::Result<Value> {
-    let r = model_query::load(a.robot.robot.as_deref(), a.data.as_deref())?;
+    let r = model_query::load(
+        a.robot.robot.as_deref(),
+        a.data.as_deref(),
+        &a.robot.packages.path(),
+    )?;
     let payload = a.payload_mass.map(|m| (m, a.payload_offset));
     let t = model_query::dynamics(&r, &a.q.0, &a.qd.0, payload, ["--q", "--qd"])?;
     let n = t.mass_matrix.nrows();

@@ -23,11 +23,13 @@ pub(crate) struct RobotArgs {
     /// `fully_actuated`, `hover_thrusts`, `hover_residual`) instead of text.
     #[arg(long)]
     json: bool,
+    #[command(flatten)]
+    packages: crate::args::PackagePathArg,
 }
 
 /// Loads the robot (exit 2 with the reason when it is refused) and prints its report.
 pub(crate) fn robot(a: &RobotArgs) -> anyhow::Result<()> {
-    let r = AerialRobot::load(&a.urdf, a.data.as_deref())
+    let r = AerialRobot::load_with(&a.urdf, a.data.as_deref(), &a.packages.path())
         .with_context(|| format!("robot {}", a.urdf.display()))?;
     let v = report(&r);
     if a.json {

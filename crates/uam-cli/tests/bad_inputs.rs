@@ -2511,6 +2511,22 @@ const CASES: &[Case] = &[
         &[("sensors.gnss.rate", Some("0.0"))],
         "sensors.gnss.rate",
     ),
+    // issue 29: package paths
+    // A mesh of a package that neither --package-path, ROS_PACKAGE_PATH, the robot data's
+    // package_paths nor the URDF's folder holds.
+    Case {
+        args: &["fk", "--robot", "{robot}", "--q", "0,0,1,0,0,0,0,0"],
+        robot: &[(
+            "<material name=\"finger_green\"/>\n    </visual>",
+            "<material name=\"finger_green\"/>\n    </visual>\n    <visual><geometry><mesh filename=\"package://no_such_package/meshes/finger.stl\"/></geometry></visual>",
+        )],
+        ..bad(
+            "mesh_package_not_found",
+            None,
+            &[],
+            "package `no_such_package` (in package://no_such_package/meshes/finger.stl) not found in: ",
+        )
+    },
 ];
 
 /// Rotor 1's position line in the bundled robot data file.

@@ -11,6 +11,7 @@ use uam_model::RobotModel;
 use uam_model::aerial_robot::AerialRobot;
 use uam_model::math::euler_zyx;
 use uam_model::multibody::{self, Model, ModelOptions};
+use uam_model::robot::PackagePath;
 
 use crate::queries::{self, PointPayload, finite_input, finite_result};
 
@@ -73,11 +74,17 @@ impl QueryRobot {
 /// refusal says the robot is another robot (another tree, joint kinds or names, robot data
 /// format, no robot data file); a fault of the files (an unreadable or malformed URDF, a bad
 /// mesh, bad inertia or limits) is reported as the paper loader gives it, and an error of the
-/// generic loader as that loader gives it.
-pub fn load(path: Option<&Path>, data: Option<&Path>) -> anyhow::Result<QueryRobot> {
+/// generic loader as that loader gives it. Either loader searches the meshes' `package://`
+/// URIs in `packages`, then in the robot data file's `package_paths`, then in the URDF's
+/// folder ([`uam_model::robot::resolve_mesh`]).
+pub fn load(
+    path: Option<&Path>,
+    data: Option<&Path>,
+    packages: &PackagePath,
+) -> anyhow::Result<QueryRobot> {
     if let Some(d) = data {
         let p = path.ok_or_else(|| anyhow!("--data {}: needs --robot", d.display()))?;
-        let model = AerialRobot::load(p, Some(d))
+        let model = AerialRobot::load_with(p, Some(d), packages)
             .with_context(|| format!("--robot {} --data {}", p.display(), d.display()))?
             .model;
         return Ok(QueryRobot {
@@ -88,7 +95,7 @@ pub fn load(path: Option<&Path>, data: Option<&Path>) -> anyhow::Result<QueryRob
     }
     let paper = match path {
         None => Ok(crate::simulate::default_robot()?.0),
-        Some(p) => RobotModel::load(p),
+        Some(p) => RobotModel::load_with(p, packages),
     };
     match paper {
         Ok(robot) => {
@@ -108,11 +115,11 @@ pub fn load(path: Option<&Path>, data: Option<&Path>) -> anyhow::Result<QueryRob
             let p = path.expect("the default robot is the paper's");
             let data = p.with_extension("toml");
             let model = if data.exists() {
-                AerialRobot::load(p, None)
+                AerialRobot::load_with(p, None, packages)
                     .with_context(|| format!("--robot {}", p.display()))?
                     .model
             } else {
-                Model::from_urdf_file(p, &ModelOptions::default())
+                Model::from_urdf_file_with(p, &ModelOptions::default(), packages)
                     .with_context(|| format!("--robot {}", p.display()))?
             };
             Ok(QueryRobot {
