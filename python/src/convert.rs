@@ -302,6 +302,34 @@ pub(crate) fn texts(name: &str, v: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<St
     Ok(out)
 }
 
+/// A list of paths `name` (each a str or os.PathLike), empty where missing or `None`; a bare
+/// string or path is refused (pass a list), as is an item that is not a path, each with a
+/// `ValueError` naming `name` (and the item's index).
+pub(crate) fn path_list(name: &str, v: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<PathBuf>> {
+    let Some(v) = given(v) else {
+        return Ok(Vec::new());
+    };
+    if v.is_instance_of::<PyString>() || v.hasattr("__fspath__").unwrap_or(false) {
+        return Err(PyValueError::new_err(format!(
+            "{name}: expected a list of paths, got the path {}: pass [{}]",
+            shown(v),
+            v.repr().map_or_else(|_| "...".into(), |r| r.to_string())
+        )));
+    }
+    let items = v.try_iter().map_err(|_| {
+        PyValueError::new_err(format!(
+            "{name}: expected a list of paths, got {}",
+            shown(v)
+        ))
+    })?;
+    let mut out = Vec::new();
+    for (i, item) in items.enumerate() {
+        let item = item?;
+        out.push(path(&format!("{name}[{i}]"), &item)?);
+    }
+    Ok(out)
+}
+
 /// A 1-D numpy array of `values`.
 pub(crate) fn array<'py>(py: Python<'py>, values: &[f64]) -> Bound<'py, PyArray1<f64>> {
     PyArray1::from_slice(py, values)

@@ -7,7 +7,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use uam_run::model_query::{self, QueryRobot};
 
-use crate::convert::{array, matrix, opt_path, opt_text, values};
+use crate::convert::{array, matrix, opt_path, opt_text, path_list, values};
 use crate::errors::OrValueError;
 
 /// Any robot's model: its coordinates, `M`, `C qd`, `G` and any link's pose.
@@ -20,13 +20,22 @@ pub(crate) struct Multibody {
 impl Multibody {
     /// Loads a URDF (`None`: the default robot, the paper's) with its robot data file `data`
     /// (`None`: the URDF's path with `.toml`, where it exists; given, the generic model
-    /// answers), as `uam model --robot PATH [--data FILE]` does.
+    /// answers), its `package://` meshes searched in the folders `package_paths` first, then
+    /// in `ROS_PACKAGE_PATH`'s, as `uam model --robot PATH [--data FILE] [--package-path DIR]`
+    /// does.
     #[staticmethod]
-    #[pyo3(signature = (path=None, data=None))]
-    fn load(path: Option<&Bound<'_, PyAny>>, data: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+    #[pyo3(signature = (path=None, data=None, package_paths=None))]
+    fn load(
+        path: Option<&Bound<'_, PyAny>>,
+        data: Option<&Bound<'_, PyAny>>,
+        package_paths: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
         let path = opt_path("path", path)?;
         let data = opt_path("data", data)?;
-        let robot = model_query::load(path.as_deref(), data.as_deref()).or_value_error()?;
+        let dirs = path_list("package_paths", package_paths)?;
+        let packages = uam_model::robot::PackagePath::from_env(&dirs);
+        let robot =
+            model_query::load(path.as_deref(), data.as_deref(), &packages).or_value_error()?;
         Ok(Self { robot })
     }
 

@@ -18,6 +18,7 @@ skipped, saying which is missing, where they are not installed.
 """
 
 import json
+import os
 from pathlib import Path
 
 import numpy as np
@@ -40,6 +41,16 @@ def erd_urdf(key) -> Path:
     return Path(robots_loader.getModelPath(str(path))) / path
 
 
+def erd_share() -> Path:
+    """The folder holding the package `example-robot-data`, whose meshes the URDFs name by
+    `package://example-robot-data/...`: the `uam` calls' `--package-path`."""
+    return erd_urdf("borinot").resolve().parents[4]
+
+
+def erd_packages():
+    return ["--package-path", str(erd_share())]
+
+
 def cases(root):
     """(label, URDF, extra `uam` arguments, the method that must answer)."""
     paper = root / "robot" / "aerial_manipulator.urdf"
@@ -48,9 +59,10 @@ def cases(root):
         ("paper-multibody", paper, ["--data", str(root / "robot" / "aerial_manipulator.toml")],
          "multibody"),
         ("borinot_flying_arm_2", erd_urdf("borinot"),
-         ["--data", str(DATA / "borinot_flying_arm_2.toml")], "multibody"),
-        ("iris", erd_urdf("iris"), ["--data", str(DATA / "iris.toml")], "multibody"),
-        ("hextilt_flying_arm_5", erd_urdf("hextilt"), [], "multibody"),
+         ["--data", str(DATA / "borinot_flying_arm_2.toml"), *erd_packages()], "multibody"),
+        ("iris", erd_urdf("iris"), ["--data", str(DATA / "iris.toml"), *erd_packages()],
+         "multibody"),
+        ("hextilt_flying_arm_5", erd_urdf("hextilt"), erd_packages(), "multibody"),
     ]
 
 
@@ -218,13 +230,15 @@ def test_a_links_pose_matches_pinocchio(cli, root, which, frame):
 
 def test_a_wrong_count_and_an_unknown_frame_are_refused_naming_them(cli, root):
     urdf = erd_urdf("hextilt")
-    p = cli("model", "--robot", str(urdf), "--q", csv(np.zeros(8)), "--qd", csv(np.zeros(8)),
-            check=False)
+    pkg = erd_packages()
+    p = cli("model", "--robot", str(urdf), *pkg, "--q", csv(np.zeros(8)), "--qd",
+            csv(np.zeros(8)), check=False)
     assert p.returncode == 2
     assert "--q 0,0,0,0,0,0,0,0: expected 11 values" in p.stderr and "got 8" in p.stderr, p.stderr
-    p = cli("fk", "--robot", str(urdf), "--q", csv(np.zeros(11)), check=False)
+    p = cli("fk", "--robot", str(urdf), *pkg, "--q", csv(np.zeros(11)), check=False)
     assert p.returncode == 2 and "--frame" in p.stderr, p.stderr
-    p = cli("fk", "--robot", str(urdf), "--q", csv(np.zeros(11)), "--frame", "nope", check=False)
+    p = cli("fk", "--robot", str(urdf), *pkg, "--q", csv(np.zeros(11)), "--frame", "nope",
+            check=False)
     assert p.returncode == 2 and "`nope`" in p.stderr and "no such link" in p.stderr, p.stderr
 
 
@@ -233,11 +247,13 @@ def test_multibody_from_python_sizes_itself_by_the_robot(cli):
     import uam
 
     urdf = erd_urdf("hextilt")
-    mb = uam.Multibody.load(str(urdf))
+    mb = uam.Multibody.load(str(urdf), package_paths=[erd_share()])
     assert mb.method == "multibody" and len(mb.coordinates) == 11
     q, qd = random_state(np.random.default_rng(7), 11)
     m, c, g = mb.dynamics(q, qd)
-    out = json.loads(cli("model", "--robot", str(urdf), "--q", csv(q), "--qd", csv(qd)).stdout)
+    out = json.loads(
+        cli("model", "--robot", str(urdf), *erd_packages(), "--q", csv(q), "--qd", csv(qd)).stdout
+    )
     assert m.shape == (11, 11) and m.tolist() == out["mass_matrix"]
     assert c.tolist() == out["coriolis"] and g.tolist() == out["gravity"]
 
@@ -271,3 +287,52 @@ def test_numerical_ik_reaches_the_pose_by_pinocchios_kinematics(cli, root, which
             got_p, got_r = ref.frame_pose(np.array(s["q"]), frame)
             assert rel(got_p, p) <= TOL and rel(got_r, r) <= TOL, (label, s)
             assert all(s["q"][i] == 0.0 for i in held)
+
+
+def test_borinots_meshes_are_found_through_the_package_path(uam_bin, root, monkeypatch):
+    """Borinot's meshes are `package://example-robot-data/robots/borinot_description/...`
+    URIs: with neither `--package-path` nor `ROS_PACKAGE_PATH` the package is not found (exit
+    2, naming it); with the folder that holds it in either (or, from Python, the package's own
+    folder) the robot loads and a link's pose is Pinocchio's to 1e-9."""
+    import subprocess
+
+    import uam
+
+    monkeypatch.delenv("ROS_PACKAGE_PATH", raising=False)
+    _, urdf, _, _ = cases(root)[2]
+    data = ["--data", str(DATA / "borinot_flying_arm_2.toml")]
+    env = dict(os.environ)
+
+    def fk(extra, ros_package_path=None):
+        e = dict(env, ROS_PACKAGE_PATH=ros_package_path) if ros_package_path else env
+        return subprocess.run(
+            [str(uam_bin), "fk", "--robot", str(urdf), *data, *extra, "--frame",
+             "flying_arm_2__link2", "--q", csv(q)],
+            cwd=root, env=e, capture_output=True, text=True, check=False,
+        )
+
+    q, _ = random_state(np.random.default_rng(6), 8)
+    p = fk([])
+    assert p.returncode == 2, p.stderr
+    assert ("package `example-robot-data` (in package://example-robot-data/robots/"
+            "borinot_description/meshes/") in p.stderr and "not found in: " in p.stderr, p.stderr
+
+    names = ["x", "y", "z", "psi", "theta", "phi", "flying_arm_2__j_bl_link1",
+             "flying_arm_2__j_link1_link2"]
+    want_p, want_r = Reference(urdf, names, 9.81).frame_pose(q, "flying_arm_2__link2")
+    share = str(erd_share())
+    for p in [fk(["--package-path", share]), fk([], ros_package_path=f"/nonexistent:{share}")]:
+        assert p.returncode == 0, p.stderr
+        out = json.loads(p.stdout)
+        assert out["coordinates"] == names, out["coordinates"]
+        assert rel(out["position"], want_p) <= TOL and rel(out["rotation"], want_r) <= TOL, out
+
+    mb = uam.Multibody.load(urdf, DATA / "borinot_flying_arm_2.toml",
+                            package_paths=[erd_share() / "example-robot-data"])
+    pose = mb.pose(q, "flying_arm_2__link2")
+    assert rel(pose["position"], want_p) <= TOL and rel(pose["rotation"], want_r) <= TOL
+    with pytest.raises(ValueError, match="package `example-robot-data`"):
+        uam.Multibody.load(urdf, DATA / "borinot_flying_arm_2.toml",
+                           package_paths=[root / "robot"])
+    with pytest.raises(ValueError, match="package_paths: expected a list of paths"):
+        uam.Multibody.load(urdf, package_paths=share)

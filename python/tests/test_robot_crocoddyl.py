@@ -81,6 +81,12 @@ def erd_urdf(key) -> Path:
     return Path(robots_loader.getModelPath(str(path))) / path
 
 
+def erd_package() -> Path:
+    """The folder of the package `example-robot-data` itself, where its meshes'
+    `package://example-robot-data/...` URIs lie: the `uam` calls' `--package-path`."""
+    return erd_urdf("borinot").resolve().parents[3]
+
+
 def robots(root):
     return [
         ("paper", root / "robot" / "aerial_manipulator.urdf", root / "robot" / "aerial_manipulator.toml"),
@@ -93,7 +99,8 @@ def robots(root):
 def test_effectiveness_mass_and_hover_match_crocoddyl_and_pinocchio(cli, root, which):
     name, urdf, data = robots(root)[which]
     assert urdf.is_file(), urdf
-    out = json.loads(cli("robot", str(urdf), "--data", str(data), "--json").stdout)
+    out = json.loads(cli("robot", str(urdf), "--data", str(data), "--package-path", str(erd_package()),
+                         "--json").stdout)
     with open(data, "rb") as f:
         rd = tomllib.load(f)
     model = pin.buildModelFromUrdf(str(urdf), pin.JointModelFreeFlyer())
@@ -124,7 +131,8 @@ def test_effectiveness_mass_and_hover_match_crocoddyl_and_pinocchio(cli, root, w
 def test_borinot_has_pinocchios_coordinates(cli):
     urdf = borinot_urdf()
     out = json.loads(
-        cli("robot", str(urdf), "--data", str(DATA / "borinot_flying_arm_2.toml"), "--json").stdout
+        cli("robot", str(urdf), "--data", str(DATA / "borinot_flying_arm_2.toml"),
+            "--package-path", str(erd_package()), "--json").stdout
     )
     model = pin.buildModelFromUrdf(str(urdf), pin.JointModelFreeFlyer())
     # The free flyer's six velocities, then the arm's joints in Pinocchio's order.
@@ -139,7 +147,8 @@ def test_iris_propeller_joints_are_frozen(cli):
     velocity 0) are no coordinates of uam's model, nor of Pinocchio's (which welds them too);
     their links' masses are in the total."""
     urdf = erd_urdf("iris")
-    out = json.loads(cli("robot", str(urdf), "--data", str(DATA / "iris.toml"), "--json").stdout)
+    out = json.loads(cli("robot", str(urdf), "--data", str(DATA / "iris.toml"),
+                          "--package-path", str(erd_package()), "--json").stdout)
     model = pin.buildModelFromUrdf(str(urdf), pin.JointModelFreeFlyer())
     assert out["coordinates"] == ["x", "y", "z", "psi", "theta", "phi"]
     assert model.nv == len(out["coordinates"])

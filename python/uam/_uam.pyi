@@ -58,8 +58,13 @@ class Multibody:
     its arm chain, the generic multibody model on any other tree."""
 
     @staticmethod
-    def load(path: Optional[_Path] = None, data: Optional[_Path] = None) -> Multibody:
-        """Loads a URDF (default: the paper's robot) with its robot data file ``data``."""
+    def load(
+        path: Optional[_Path] = None,
+        data: Optional[_Path] = None,
+        package_paths: Optional[Sequence[_Path]] = None,
+    ) -> Multibody:
+        """Loads a URDF (default: the paper's robot) with its robot data file ``data``; its
+        ``package://`` meshes are searched in ``package_paths``, then ``ROS_PACKAGE_PATH``."""
     @property
     def coordinates(self) -> List[str]: ...
     @property
