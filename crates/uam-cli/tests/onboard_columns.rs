@@ -131,17 +131,25 @@ fn the_onboard_scene_keeps_its_columns_and_the_outdoor_scene_gains_its_sensors()
         "meas_mag_z",
         "meas_baro_time",
         "meas_baro_height",
+        "meas_gnss_fix",
+        "meas_gnss_satellites",
+        "meas_gnss_pdop",
+        "meas_gnss_hacc",
+        "meas_gnss_vacc",
+        "meas_gnss_sacc",
     ] {
         let k = at(n);
         // A number once a sample has arrived (by the last row, 1 s in: GNSS at 10 Hz with
-        // 0.1 s latency, the magnetometer at 80 Hz, the barometer at 50 Hz); GNSS's empty in
-        // the first row (its first sample arrives 0.1 s late).
-        if n.starts_with("meas_gnss") {
-            assert!(
-                rows[0][k].is_empty(),
-                "{n} in the first row: {}",
-                rows[0][k]
-            );
+        // 0.1 s latency, the magnetometer at 80 Hz, the barometer at 50 Hz); already in the
+        // first row, from the scene's 30 s ground pre-roll: GNSS's latest fix then was taken
+        // 0.1 s before t = 0.
+        assert!(
+            rows[0][k].parse::<f64>().is_ok_and(f64::is_finite),
+            "{n} in the first row: {}",
+            rows[0][k]
+        );
+        if n == "meas_gnss_time" {
+            assert_eq!(rows[0][k], "-0.1", "the pre-roll's last fix");
         }
         let last = rows.last().unwrap();
         assert!(
