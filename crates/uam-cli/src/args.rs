@@ -121,6 +121,8 @@ pub(crate) struct OverrideArgs {
     /// the robot compiled in).
     #[arg(long, value_name = "PATH")]
     pub(crate) robot: Option<PathBuf>,
+    #[command(flatten)]
+    pub(crate) packages: PackagePathArg,
 }
 
 impl OverrideArgs {
@@ -134,6 +136,7 @@ impl OverrideArgs {
             seed: self.seed,
             duration: self.duration,
             engine: None,
+            package_paths: self.packages.dirs.clone(),
         }
     }
 }
@@ -161,7 +164,8 @@ impl RobotArg {
     }
 }
 
-/// The `--package-path` option of every command that loads a URDF given on the command line.
+/// The `--package-path` option of every command that loads a robot: the model queries, `robot`,
+/// and the runs (`run`, `compare`, `render`, `sweep`, `study`, `tune`).
 #[derive(Debug, Clone, clap::Args)]
 pub(crate) struct PackagePathArg {
     /// A folder where the URDF's `package://NAME/...` meshes are searched (`DIR/NAME`, or DIR

@@ -136,6 +136,8 @@ pub(crate) struct BatchArgs {
     /// the robot compiled in).
     #[arg(long, value_name = "PATH")]
     robot: Option<PathBuf>,
+    #[command(flatten)]
+    packages: crate::args::PackagePathArg,
     /// Runs at once (default 0: one per core; capped to the runs and to 4 per core); each run
     /// is single-threaded and its result does not depend on this.
     #[arg(long, default_value_t = 0)]
@@ -252,6 +254,7 @@ pub(crate) fn sweep(a: &SweepArgs) -> Result<Value, Failure> {
         engine: b.engine,
         duration: b.duration,
         robot: b.robot.clone(),
+        package_paths: b.packages.dirs.clone(),
         vary: a.vary.clone(),
         gains: gains
             .map(|g| a.controller.0.iter().map(|c| (*c, g.clone())).collect())
@@ -308,6 +311,7 @@ pub(crate) fn study_cmd(a: &StudyArgs) -> Result<Value, Failure> {
         engine: b.engine,
         duration: b.duration,
         robot: b.robot.clone(),
+        package_paths: b.packages.dirs.clone(),
         jobs: b.jobs,
         seeds: a.seeds,
         lineup,

@@ -113,6 +113,8 @@ pub(crate) struct TuneArgs {
     /// the robot compiled in).
     #[arg(long, value_name = "PATH")]
     robot: Option<PathBuf>,
+    #[command(flatten)]
+    packages: crate::args::PackagePathArg,
     /// Runs at once (default 0: one per core).
     #[arg(long, default_value_t = 0)]
     jobs: usize,
@@ -139,6 +141,7 @@ pub(crate) fn tune(a: &TuneArgs) -> Result<Value, Failure> {
         seed: a.seed,
         duration: a.duration,
         robot: a.robot.clone(),
+        package_paths: a.packages.dirs.clone(),
         jobs: a.jobs,
         command: std::env::args().collect(),
     };

@@ -10,6 +10,7 @@ use uam_estimate::{InitialState, new_estimator};
 use uam_model::math::rotation_zyx;
 use uam_model::onboard::OnboardSensors;
 use uam_model::record::SceneLayout;
+use uam_model::robot::PackagePath;
 use uam_model::sensors::Sensors;
 use uam_model::wind::Wind;
 use uam_model::{RobotModel, Vector8};
@@ -35,6 +36,11 @@ pub struct Overrides {
     pub duration: Option<f64>,
     /// Engine.
     pub engine: Option<EngineKind>,
+    /// `--package-path`: folders where the robot's `package://NAME/...` meshes are searched
+    /// first, before `ROS_PACKAGE_PATH`, the robot data file's `package_paths` and the URDF's
+    /// folder ([`uam_model::robot::resolve_mesh`]), for the robot that `--robot` or the
+    /// scene's `robot` names (the default robot has no meshes).
+    pub package_paths: Vec<PathBuf>,
 }
 
 /// Where the robot of a run comes from.
@@ -162,8 +168,10 @@ pub fn prepare_text(
         .robot
         .as_ref()
         .map(|p| scene_path.parent().unwrap_or(Path::new(".")).join(p));
+    let packages = PackagePath::from_env(&o.package_paths);
     let load = |path: PathBuf| -> anyhow::Result<(RobotModel, PathBuf)> {
-        let r = RobotModel::load(&path).with_context(|| format!("robot {}", path.display()))?;
+        let r = RobotModel::load_with(&path, &packages)
+            .with_context(|| format!("robot {}", path.display()))?;
         Ok((r, path))
     };
     let (robot, robot_path) = match (robot, scene_robot) {

@@ -37,6 +37,8 @@ pub struct StudyRequest {
     pub duration: Option<f64>,
     /// The robot's URDF, overriding the scene's.
     pub robot: Option<PathBuf>,
+    /// `--package-path`: folders searched first for the robot's `package://` meshes.
+    pub package_paths: Vec<PathBuf>,
     /// Runs at once (0: one per core).
     pub jobs: usize,
     /// The seeds (two at least).
@@ -114,6 +116,7 @@ pub fn run_study(
         engine: req.engine,
         duration: req.duration,
         robot: req.robot.clone(),
+        package_paths: req.package_paths.clone(),
         vary: req.vary.clone(),
         gains: req.gains.clone(),
         shard: None,

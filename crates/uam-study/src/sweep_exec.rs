@@ -51,6 +51,8 @@ pub struct SweepRequest {
     pub duration: Option<f64>,
     /// `--robot`.
     pub robot: Option<PathBuf>,
+    /// `--package-path`: folders searched first for the robot's `package://` meshes.
+    pub package_paths: Vec<PathBuf>,
     /// `--vary`.
     pub vary: Vec<Vary>,
     /// Gains applied to each controller's runs (none: the scene's).
@@ -339,6 +341,7 @@ impl SweepSetup {
             seed: None,
             duration: req.duration,
             engine: None,
+            package_paths: req.package_paths.clone(),
         };
         let plain = variant_text(&base, &req.scene, req.engine, &[])?;
         check_text(&plain, &req.scene).map_err(|e| anyhow!("{e}"))?;
@@ -385,6 +388,7 @@ impl SweepSetup {
                 seed: None,
                 duration: req.duration,
                 engine: req.engine,
+                package_paths: req.package_paths.clone(),
             },
         )?;
         limits::plan_steps(

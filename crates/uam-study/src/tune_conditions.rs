@@ -1,7 +1,7 @@
 //! The conditions of a tuning (`uam tune --vary`): every combination of the varied values,
 //! their names (`-v<i>`), and their scene texts, each checked as `uam sweep` checks them.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use anyhow::anyhow;
 use uam_run::scene::EngineKind;
@@ -103,6 +103,7 @@ impl Conditions {
             seed: None,
             duration: run.duration,
             engine: None,
+            package_paths: run.package_paths.to_vec(),
         };
         let check = |t: &str| prepare_text(t, scene, robot, &overrides);
         for v in &self.vary {
@@ -132,6 +133,8 @@ impl Conditions {
 pub struct RunOptions<'a> {
     /// `--robot`.
     pub robot: Option<&'a Path>,
+    /// `--package-path`.
+    pub package_paths: &'a [PathBuf],
     /// `--duration` (s).
     pub duration: Option<f64>,
     /// The controller tuned.

@@ -76,6 +76,8 @@ pub struct TuneRequest {
     pub duration: Option<f64>,
     /// The robot's URDF, overriding the scene's.
     pub robot: Option<PathBuf>,
+    /// `--package-path`: folders searched first for the robot's `package://` meshes.
+    pub package_paths: Vec<PathBuf>,
     /// Runs at once (0: one per core).
     pub jobs: usize,
     /// The command line (or call), recorded in `tune.json`, `report.md` and `gains.toml`.
@@ -110,6 +112,7 @@ fn engine_scenes(
                     seed: None,
                     duration: a.duration,
                     engine: None,
+                    package_paths: a.package_paths.clone(),
                 },
             )?;
             batch::check_runs(&p).map_err(|e| {
@@ -299,6 +302,7 @@ pub fn run_tune(
                 seed: None,
                 duration: a.duration,
                 engine: Some(*engine),
+                package_paths: a.package_paths.clone(),
             },
         )?;
         batch::check_runs(&p)?;
@@ -307,6 +311,7 @@ pub fn run_tune(
         let base_text = Scene::read_text(&a.scene).map_err(anyhow::Error::from)?;
         let run = crate::tune_conditions::RunOptions {
             robot: a.robot.as_deref(),
+            package_paths: &a.package_paths,
             duration: a.duration,
             controller: a.controller,
         };
