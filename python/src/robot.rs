@@ -6,9 +6,10 @@ use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use uam_model::RobotModel;
+use uam_model::robot::PackagePath;
 use uam_run::queries;
 
-use crate::convert::{array, matrix, opt_f64, opt_path, vector};
+use crate::convert::{array, matrix, opt_f64, opt_path, path_list, vector};
 use crate::errors::OrValueError;
 
 pub(crate) use uam_model::{BUNDLED_DATA, BUNDLED_LABEL, BUNDLED_URDF};
@@ -32,17 +33,24 @@ impl Robot {
 
 #[pymethods]
 impl Robot {
-    /// Loads a URDF (its robot data file is the same path with `.toml`), or the bundled robot.
+    /// Loads a URDF (its robot data file is the same path with `.toml`), or the bundled robot;
+    /// its `package://` meshes are searched in the folders `package_paths` first, then in
+    /// `ROS_PACKAGE_PATH`'s, the robot data file's `package_paths` and the URDF's folder, as
+    /// `uam robot PATH --package-path DIR` searches them.
     #[staticmethod]
-    #[pyo3(signature = (path=None))]
-    fn load(path: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+    #[pyo3(signature = (path=None, package_paths=None))]
+    fn load(
+        path: Option<&Bound<'_, PyAny>>,
+        package_paths: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let packages = PackagePath::from_env(&path_list("package_paths", package_paths)?);
         match opt_path("path", path)? {
             None => Ok(Self {
                 model: Arc::new(Self::bundled().or_value_error()?),
                 path: BUNDLED_LABEL.into(),
             }),
             Some(p) => {
-                let model = RobotModel::load(&p)
+                let model = RobotModel::load_with(&p, &packages)
                     .map_err(anyhow::Error::from)
                     .map_err(|e| e.context(format!("robot {}", p.display())))
                     .or_value_error()?;

@@ -89,7 +89,7 @@ impl Scene {
     /// else the bundled one) and applies the overrides. Bad input raises `ValueError` with the
     /// CLI's message (file, line, key).
     #[staticmethod]
-    #[pyo3(signature = (path, *, duration=None, seed=None, controller=None, engine=None, gains=None, robot=None))]
+    #[pyo3(signature = (path, *, duration=None, seed=None, controller=None, engine=None, gains=None, robot=None, package_paths=None))]
     fn load(
         path: &Bound<'_, PyAny>,
         duration: Option<&Bound<'_, PyAny>>,
@@ -98,6 +98,7 @@ impl Scene {
         engine: Option<&Bound<'_, PyAny>>,
         gains: Option<&Bound<'_, PyAny>>,
         robot: Option<&Bound<'_, PyAny>>,
+        package_paths: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let path = convert::path("path", path)?;
         let overrides = Overrides {
@@ -111,6 +112,7 @@ impl Scene {
                 .map(|e| engine_kind(&e))
                 .transpose()
                 .or_value_error()?,
+            package_paths: convert::path_list("package_paths", package_paths)?,
         };
         let gains = opt_path("gains", gains)?;
         let robot = opt_path("robot", robot)?;

@@ -19,7 +19,8 @@ use uam_study::tune_driver::{TuneRequest, run_tune};
 use uam_study::vary::Vary;
 
 use crate::convert::{
-    f64_or, flag_or, opt_f64, opt_path, opt_text, path, shown, text_or, texts, u64_or, usize_or,
+    f64_or, flag_or, opt_f64, opt_path, opt_text, path, path_list, shown, text_or, texts, u64_or,
+    usize_or,
 };
 use crate::errors::{OrValueError, value_error};
 use crate::scene::{controller_kind, engine_kind};
@@ -123,7 +124,7 @@ fn gains_files(
 /// `None` is the CLI's default (`resamples` 10000, `bootstrap_seed` 1, `alpha` 0.05, `margin`
 /// 2 %).
 #[pyfunction]
-#[pyo3(signature = (scene, out, seeds, controllers, baseline=None, gains=None, jobs=None, engine=None, duration=None, robot=None, resamples=None, bootstrap_seed=None, alpha=None, margin=None, vary=None))]
+#[pyo3(signature = (scene, out, seeds, controllers, baseline=None, gains=None, jobs=None, engine=None, duration=None, robot=None, package_paths=None, resamples=None, bootstrap_seed=None, alpha=None, margin=None, vary=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn study<'py>(
     py: Python<'py>,
@@ -137,6 +138,7 @@ pub(crate) fn study<'py>(
     engine: Option<&Bound<'py, PyAny>>,
     duration: Option<&Bound<'py, PyAny>>,
     robot: Option<&Bound<'py, PyAny>>,
+    package_paths: Option<&Bound<'py, PyAny>>,
     resamples: Option<&Bound<'py, PyAny>>,
     bootstrap_seed: Option<&Bound<'py, PyAny>>,
     alpha: Option<&Bound<'py, PyAny>>,
@@ -170,6 +172,7 @@ pub(crate) fn study<'py>(
             .or_value_error()?,
         duration,
         robot: opt_path("robot", robot)?,
+        package_paths: path_list("package_paths", package_paths)?,
         jobs,
         seeds,
         lineup,
@@ -195,7 +198,7 @@ pub(crate) fn study<'py>(
 /// `agree` 2 %, `max_factor` the CLI's, `seeds` 1000..1003, `holdout` 2000..2010,
 /// `rapier_seeds` 2000..2003, `rapier` True, `engine` analytic, `seed` 1).
 #[pyfunction]
-#[pyo3(signature = (scene, out, controller, budget=None, particles=None, tol=None, patience=None, restarts=None, agree=None, max_factor=None, vary=None, seeds=None, holdout=None, rapier_seeds=None, rapier=None, engine=None, seed=None, duration=None, robot=None, jobs=None))]
+#[pyo3(signature = (scene, out, controller, budget=None, particles=None, tol=None, patience=None, restarts=None, agree=None, max_factor=None, vary=None, seeds=None, holdout=None, rapier_seeds=None, rapier=None, engine=None, seed=None, duration=None, robot=None, package_paths=None, jobs=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn tune<'py>(
     py: Python<'py>,
@@ -218,6 +221,7 @@ pub(crate) fn tune<'py>(
     seed: Option<&Bound<'py, PyAny>>,
     duration: Option<&Bound<'py, PyAny>>,
     robot: Option<&Bound<'py, PyAny>>,
+    package_paths: Option<&Bound<'py, PyAny>>,
     jobs: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<(Option<String>, Option<PyErr>)> {
     let range = |name: &str, v, default: &str| -> PyResult<SeedRange> {
@@ -244,6 +248,7 @@ pub(crate) fn tune<'py>(
         seed: u64_or("seed", seed, 1)?,
         duration: opt_f64("duration", duration)?,
         robot: opt_path("robot", robot)?,
+        package_paths: path_list("package_paths", package_paths)?,
         jobs: usize_or("jobs", jobs, 0)?,
         command: vec!["uam.tune (Python)".into()],
     };

@@ -16,7 +16,7 @@ use uam_study::sweep::SeedRange;
 use uam_study::sweep_exec::{SweepRequest, SweepSetup};
 use uam_study::vary::Vary;
 
-use crate::convert::{opt_f64, opt_path, opt_text, opt_usize, path, text_or, texts};
+use crate::convert::{opt_f64, opt_path, opt_text, opt_usize, path, path_list, text_or, texts};
 use crate::errors::{OrValueError, value_error};
 use crate::robot::{BUNDLED_DATA, BUNDLED_URDF};
 use crate::scene::{controller_kind, engine_kind};
@@ -88,7 +88,7 @@ fn rows_to_columns<'py>(
 /// and returns `(columns, error)`: the rows of every finished run by column name, in run-id
 /// order, and the `KeyboardInterrupt` that stopped it early, if one did.
 #[pyfunction]
-#[pyo3(signature = (scene, out, seeds, controllers, jobs=None, engine=None, duration=None, vary=None, gains_flc=None, gains_pd=None, robot=None))]
+#[pyo3(signature = (scene, out, seeds, controllers, jobs=None, engine=None, duration=None, vary=None, gains_flc=None, gains_pd=None, robot=None, package_paths=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn sweep<'py>(
     py: Python<'py>,
@@ -103,6 +103,7 @@ pub(crate) fn sweep<'py>(
     gains_flc: Option<&Bound<'py, PyAny>>,
     gains_pd: Option<&Bound<'py, PyAny>>,
     robot: Option<&Bound<'py, PyAny>>,
+    package_paths: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<(Bound<'py, PyDict>, Option<PyErr>)> {
     let scene = path("scene", scene)?;
     let out = path("out", out)?;
@@ -134,6 +135,7 @@ pub(crate) fn sweep<'py>(
     let gains_flc = opt_path("gains_flc", gains_flc)?;
     let gains_pd = opt_path("gains_pd", gains_pd)?;
     let robot = opt_path("robot", robot)?;
+    let package_paths = path_list("package_paths", package_paths)?;
     // `gains_flc`, `gains_pd`: the gains of the paper's pair's runs.
     let mut gains = std::collections::BTreeMap::new();
     for (kind, file) in ControllerKind::PAPER_PAIR
@@ -156,6 +158,7 @@ pub(crate) fn sweep<'py>(
         engine,
         duration,
         robot,
+        package_paths,
         vary,
         gains,
         shard: None,

@@ -278,6 +278,7 @@ def sweep(
     gains_flc: Optional[PathLike] = None,
     gains_pd: Optional[PathLike] = None,
     robot: Optional[PathLike] = None,
+    package_paths: Optional[Sequence[PathLike]] = None,
 ) -> SweepResult:
     """Runs the scene for every seed x controller x varied value, ``jobs`` at a time (default:
     one per core; capped to the runs and to 4 per core) with the interpreter released:
@@ -316,6 +317,7 @@ def sweep(
             gains_flc=gains_flc,
             gains_pd=gains_pd,
             robot=robot,
+            package_paths=package_paths,
         )
     finally:
         if tmp is not None:
@@ -363,6 +365,7 @@ def study(
     engine: Optional[str] = None,
     duration: Optional[float] = None,
     robot: Optional[PathLike] = None,
+    package_paths: Optional[Sequence[PathLike]] = None,
     resamples: int = 10_000,
     bootstrap_seed: int = 1,
     alpha: float = 0.05,
@@ -392,6 +395,7 @@ def study(
             engine=engine,
             duration=duration,
             robot=robot,
+            package_paths=package_paths,
             resamples=resamples,
             bootstrap_seed=bootstrap_seed,
             alpha=alpha,
@@ -425,6 +429,7 @@ def tune(
     seed: int = 1,
     duration: Optional[float] = None,
     robot: Optional[PathLike] = None,
+    package_paths: Optional[Sequence[PathLike]] = None,
     jobs: Optional[int] = None,
 ) -> Dict[str, Any]:
     """``uam tune`` from Python: ``controller``'s gains tuned by particle swarm on the training
@@ -458,6 +463,7 @@ def tune(
             seed=seed,
             duration=duration,
             robot=robot,
+            package_paths=package_paths,
             jobs=jobs,
             **extra,
         )

@@ -24,8 +24,11 @@ class Robot:
     """A robot model: the URDF and its robot data file, checked."""
 
     @staticmethod
-    def load(path: Optional[_Path] = None) -> Robot:
-        """Loads a URDF (robot data file: same path with ``.toml``), or the bundled robot."""
+    def load(
+        path: Optional[_Path] = None, package_paths: Optional[Sequence[_Path]] = None
+    ) -> Robot:
+        """Loads a URDF (robot data file: same path with ``.toml``), or the bundled robot; its
+        ``package://`` meshes are searched in ``package_paths``, then ``ROS_PACKAGE_PATH``."""
     @property
     def path(self) -> str: ...
     @property
@@ -96,6 +99,7 @@ class Scene:
         engine: Optional[str] = None,
         gains: Optional[_Path] = None,
         robot: Optional[_Path] = None,
+        package_paths: Optional[Sequence[_Path]] = None,
     ) -> Scene: ...
     @property
     def name(self) -> str: ...
@@ -397,6 +401,7 @@ def sweep(
     gains_flc: Optional[_Path] = None,
     gains_pd: Optional[_Path] = None,
     robot: Optional[_Path] = None,
+    package_paths: Optional[Sequence[_Path]] = None,
 ) -> Tuple[Dict[str, object], Optional[BaseException]]: ...
 def study(
     scene: _Path,
@@ -409,6 +414,7 @@ def study(
     engine: Optional[str] = None,
     duration: Optional[float] = None,
     robot: Optional[_Path] = None,
+    package_paths: Optional[Sequence[_Path]] = None,
     resamples: Optional[int] = None,
     bootstrap_seed: Optional[int] = None,
     alpha: Optional[float] = None,
@@ -435,5 +441,6 @@ def tune(
     seed: Optional[int] = None,
     duration: Optional[float] = None,
     robot: Optional[_Path] = None,
+    package_paths: Optional[Sequence[_Path]] = None,
     jobs: Optional[int] = None,
 ) -> Tuple[Optional[str], Optional[BaseException]]: ...
