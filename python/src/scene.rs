@@ -86,10 +86,12 @@ pub(crate) fn load_prepared(
 #[pymethods]
 impl Scene {
     /// Loads a scene file, checks it against its robot (the scene's `robot`, else `robot`,
-    /// else the bundled one) and applies the overrides. Bad input raises `ValueError` with the
-    /// CLI's message (file, line, key).
+    /// else the bundled one) and applies the overrides; the robot's `package://` meshes are
+    /// searched in the folders `package_paths` first (`--package-path`). Bad input raises
+    /// `ValueError` with the CLI's message (file, line, key).
     #[staticmethod]
     #[pyo3(signature = (path, *, duration=None, seed=None, controller=None, engine=None, gains=None, robot=None, package_paths=None))]
+    #[allow(clippy::too_many_arguments)]
     fn load(
         path: &Bound<'_, PyAny>,
         duration: Option<&Bound<'_, PyAny>>,
