@@ -2581,6 +2581,59 @@ const CASES: &[Case] = &[
             "package `no_such_package` (in package://no_such_package/meshes/finger.stl) not found in: ",
         )
     },
+    // issue 29: package paths on run
+    // The same mesh through `uam run` and `uam sweep`: their --package-path folder is searched
+    // first (and named), then the URDF's folder.
+    Case {
+        args: &[
+            "run",
+            "scenes/hover.toml",
+            "--robot",
+            "{robot}",
+            "--package-path",
+            "/nonexistent-uam-packages",
+            "--out",
+            "{out}",
+            "--duration",
+            "0.05",
+        ],
+        robot: &[(
+            "<material name=\"finger_green\"/>\n    </visual>",
+            "<material name=\"finger_green\"/>\n    </visual>\n    <visual><geometry><mesh filename=\"package://no_such_package/meshes/finger.stl\"/></geometry></visual>",
+        )],
+        ..bad(
+            "run_mesh_package_not_found",
+            None,
+            &[],
+            "package `no_such_package` (in package://no_such_package/meshes/finger.stl) not found in: /nonexistent-uam-packages, ",
+        )
+    },
+    Case {
+        args: &[
+            "sweep",
+            "scenes/hover.toml",
+            "--robot",
+            "{robot}",
+            "--package-path",
+            "/nonexistent-uam-packages",
+            "--seeds",
+            "2",
+            "--out",
+            "{out}",
+            "--duration",
+            "0.05",
+        ],
+        robot: &[(
+            "<material name=\"finger_green\"/>\n    </visual>",
+            "<material name=\"finger_green\"/>\n    </visual>\n    <visual><geometry><mesh filename=\"package://no_such_package/meshes/finger.stl\"/></geometry></visual>",
+        )],
+        ..bad(
+            "sweep_mesh_package_not_found",
+            None,
+            &[],
+            "package `no_such_package` (in package://no_such_package/meshes/finger.stl) not found in: /nonexistent-uam-packages, ",
+        )
+    },
 ];
 
 /// Rotor 1's position line in the bundled robot data file.
