@@ -86,10 +86,12 @@ pub(crate) fn load_prepared(
 #[pymethods]
 impl Scene {
     /// Loads a scene file, checks it against its robot (the scene's `robot`, else `robot`,
-    /// else the bundled one) and applies the overrides. Bad input raises `ValueError` with the
-    /// CLI's message (file, line, key).
+    /// else the bundled one) and applies the overrides; the robot's `package://` meshes are
+    /// searched in the folders `package_paths` first (`--package-path`). Bad input raises
+    /// `ValueError` with the CLI's message (file, line, key).
     #[staticmethod]
-    #[pyo3(signature = (path, *, duration=None, seed=None, controller=None, engine=None, gains=None, robot=None))]
+    #[pyo3(signature = (path, *, duration=None, seed=None, controller=None, engine=None, gains=None, robot=None, package_paths=None))]
+    #[allow(clippy::too_many_arguments)]
     fn load(
         path: &Bound<'_, PyAny>,
         duration: Option<&Bound<'_, PyAny>>,
@@ -98,6 +100,7 @@ impl Scene {
         engine: Option<&Bound<'_, PyAny>>,
         gains: Option<&Bound<'_, PyAny>>,
         robot: Option<&Bound<'_, PyAny>>,
+        package_paths: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let path = convert::path("path", path)?;
         let overrides = Overrides {
@@ -111,6 +114,7 @@ impl Scene {
                 .map(|e| engine_kind(&e))
                 .transpose()
                 .or_value_error()?,
+            package_paths: convert::path_list("package_paths", package_paths)?,
         };
         let gains = opt_path("gains", gains)?;
         let robot = opt_path("robot", robot)?;
