@@ -5,11 +5,12 @@
 //! column is their product, `M[ci, cj] += S_j^T I_i S_i`, so a mimic joint adds its column into
 //! its coordinate's.
 
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, DVector};
 
 use super::data::Data;
 use super::forward_kinematics::forward_kinematics;
 use super::model::Model;
+use super::rnea::pass_placed;
 use super::spatial::momentum;
 use crate::robot::RigidBody;
 
@@ -17,6 +18,29 @@ use crate::robot::RigidBody;
 /// kg m, kg m^2).
 pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64> {
     forward_kinematics(model, data, q);
+    assemble(model, data);
+    &data.mass_matrix
+}
+
+/// `M(q)` ([`crba`]) and `C(q, q_dot) q_dot + G(q)` ([`super::nonlinear_effects`], dim nv)
+/// with one kinematic pass: the same numbers as the two calls, bit for bit, each body's joint
+/// transform computed once (what forward dynamics needs).
+pub fn crba_and_nonlinear_effects<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    qd: &[f64],
+) -> (&'a DMatrix<f64>, &'a DVector<f64>) {
+    model.check_len(qd, "q_dot");
+    forward_kinematics(model, data, q);
+    assemble(model, data);
+    pass_placed(model, data, q, Some(qd), None);
+    data.nonlinear.copy_from(&data.tau);
+    (&data.mass_matrix, &data.nonlinear)
+}
+
+/// The CRBA proper on the placements [`forward_kinematics`] left in `data`.
+fn assemble(model: &Model, data: &mut Data) {
     for (i, b) in model.bodies.iter().enumerate() {
         data.composite[i] = if b.inertia.mass > 0.0 {
             b.inertia.transformed(&data.placements[i])
@@ -56,5 +80,4 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
             m[(cj, ci)] += value;
         }
     }
-    &data.mass_matrix
 }

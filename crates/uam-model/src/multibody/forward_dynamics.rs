@@ -3,11 +3,10 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::crba::crba;
+use super::crba::crba_and_nonlinear_effects;
 use super::data::Data;
 use super::error::MultibodyError;
 use super::model::Model;
-use super::rnea::nonlinear_effects;
 
 /// `q_ddot` (dim nv) at `(q, q_dot)` under generalized forces `tau` (dim nv; N, N m).
 pub fn forward_dynamics<'a>(
@@ -18,8 +17,7 @@ pub fn forward_dynamics<'a>(
     tau: &[f64],
 ) -> Result<&'a DVector<f64>, MultibodyError> {
     model.check_len(tau, "tau");
-    crba(model, data, q);
-    nonlinear_effects(model, data, q, qd);
+    crba_and_nonlinear_effects(model, data, q, qd);
     data.cholesky.copy_from(&data.mass_matrix);
     if !factorise(&mut data.cholesky, &mut data.inv_diagonal) {
         return Err(MultibodyError::SingularMassMatrix);

@@ -9,7 +9,8 @@
 //! - [`forward_kinematics`](mod@forward_kinematics): every body's and frame's pose and twist;
 //! - [`jacobian`](mod@jacobian): frame Jacobians and their time derivative (and the bias
 //!   `J_dot q_dot`);
-//! - [`crba`](mod@crba): the mass matrix;
+//! - [`crba`](mod@crba): the mass matrix (alone, or with the nonlinear effects on one
+//!   kinematic pass);
 //! - [`rnea`](mod@rnea): inverse dynamics, the nonlinear effects `C q_dot + G` and `G`;
 //! - [`coriolis`](mod@coriolis): the Coriolis matrix (`M_dot - 2 C` skew);
 //! - [`forward_dynamics`](mod@forward_dynamics): `q_ddot` by a Cholesky factorisation of `M`;
@@ -50,7 +51,7 @@ pub mod spatial;
 pub use center_of_mass::center_of_mass;
 pub use coordinates::Coordinates;
 pub use coriolis::coriolis_matrix;
-pub use crba::crba;
+pub use crba::{crba, crba_and_nonlinear_effects};
 pub use data::Data;
 pub use energy::{kinetic_energy, potential_energy};
 pub use error::MultibodyError;

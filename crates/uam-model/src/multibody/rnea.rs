@@ -53,6 +53,21 @@ pub fn gravity_forces<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a D
 /// coordinates: `R f` on the position, `W^T n` on the Euler angles.
 fn pass(model: &Model, data: &mut Data, q: &[f64], qd: Option<&[f64]>, qdd: Option<&[f64]>) {
     model.check_len(q, "q");
+    for (i, b) in model.bodies.iter().enumerate().skip(BASE_BODY + 1) {
+        data.in_parent[i] = b.placement_in_parent(q);
+    }
+    pass_placed(model, data, q, qd, qdd);
+}
+
+/// [`pass`] with the real bodies' frames in their parents' (`data.in_parent`) already written
+/// for this `q` (by [`super::forward_kinematics`]): the CRBA's kinematics reused.
+pub(super) fn pass_placed(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    qd: Option<&[f64]>,
+    qdd: Option<&[f64]>,
+) {
     let trig = EulerTrig::new(q[3], q[4], q[5]);
     let (r, w) = (trig.rotation(), trig.rates_to_body());
     let lift = r.transpose() * Vector3::new(0.0, 0.0, model.gravity);
@@ -89,8 +104,7 @@ fn pass(model: &Model, data: &mut Data, q: &[f64], qd: Option<&[f64]>, qdd: Opti
     data.accelerations[BASE_BODY] = a0;
     for (i, b) in model.bodies.iter().enumerate().skip(BASE_BODY) {
         if i > BASE_BODY {
-            let x = b.placement_in_parent(q);
-            data.in_parent[i] = x;
+            let x = data.in_parent[i];
             let s = b.motion.subspace();
             let rate = qd.map_or(0.0, |v| b.multiplier * v[b.coordinate]);
             let acc = qdd.map_or(0.0, |v| b.multiplier * v[b.coordinate]);
