@@ -8,8 +8,8 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::data::Data;
-use super::forward_kinematics::forward_kinematics;
-use super::model::Model;
+use super::forward_kinematics::{forward_kinematics, placements};
+use super::model::{BASE_BODY, Model};
 use super::rnea::pass_placed;
 use super::spatial::momentum;
 use crate::robot::RigidBody;
@@ -32,32 +32,41 @@ pub fn crba_and_nonlinear_effects<'a>(
     qd: &[f64],
 ) -> (&'a DMatrix<f64>, &'a DVector<f64>) {
     model.check_len(qd, "q_dot");
-    forward_kinematics(model, data, q);
+    let trig = placements(model, data, q);
     assemble(model, data);
-    pass_placed(model, data, q, Some(qd), None);
+    pass_placed(model, data, &trig, Some(qd), None);
     data.nonlinear.copy_from(&data.tau);
     (&data.mass_matrix, &data.nonlinear)
 }
 
 /// The CRBA proper on the placements [`forward_kinematics`] left in `data`.
+///
+/// The floating base's six virtual bodies are shortcut: bodies 0 to 4 are massless, so their
+/// composites are the root's ([`BASE_BODY`]'s, the whole robot's); the translations' columns
+/// are the world axes `(0, e_k)`, so their entries against a force `f` are `f`'s force, and a
+/// rotation column `(a, p x a)` (`p` the root's origin) gives `a . (n - p x f)`, the moment
+/// about `p`.
 fn assemble(model: &Model, data: &mut Data) {
-    for (i, b) in model.bodies.iter().enumerate() {
-        data.composite[i] = if b.inertia.mass > 0.0 {
-            b.inertia.transformed(&data.placements[i])
-        } else {
-            RigidBody::zero()
-        };
+    let nb = model.bodies.len();
+    for i in 3..nb {
+        let b = &model.bodies[i];
         data.columns[i] = b
             .motion
             .subspace()
             .scaled(b.multiplier)
             .to_parent(&data.placements[i]);
     }
-    for i in (0..model.bodies.len()).rev() {
-        // The floating base's virtual bodies are massless: their composites are copies.
-        if let Some(p) = model.bodies[i].parent
-            && data.composite[i].mass > 0.0
-        {
+    for i in BASE_BODY..nb {
+        let b = &model.bodies[i];
+        data.composite[i] = if b.inertia.mass > 0.0 {
+            b.inertia.transformed(&data.placements[i])
+        } else {
+            RigidBody::zero()
+        };
+    }
+    for i in (BASE_BODY + 1..nb).rev() {
+        let p = model.bodies[i].parent.expect("a real body has a parent");
+        if data.composite[i].mass > 0.0 {
             data.composite[p] = if data.composite[p].mass > 0.0 {
                 data.composite[p].combined(&data.composite[i])
             } else {
@@ -65,19 +74,51 @@ fn assemble(model: &Model, data: &mut Data) {
             };
         }
     }
+    let origin = data.placements[BASE_BODY].p;
+    let axes = [
+        data.columns[3].angular,
+        data.columns[4].angular,
+        data.columns[5].angular,
+    ];
     let m = &mut data.mass_matrix;
     m.fill(0.0);
-    for (i, bi) in model.bodies.iter().enumerate() {
+    // The base block: the whole robot's composite on the base columns.
+    let total = &data.composite[BASE_BODY];
+    for k in 0..3 {
+        m[(k, k)] = total.mass;
+    }
+    for i in 3..=BASE_BODY {
+        let f = momentum(total, &data.columns[i]);
+        let moment = f.moment - origin.cross(&f.force);
+        for k in 0..3 {
+            m[(k, i)] = f.force[k];
+            m[(i, k)] = f.force[k];
+        }
+        for j in 3..=i {
+            let value = axes[j - 3].dot(&moment);
+            m[(i, j)] = value;
+            m[(j, i)] = value;
+        }
+    }
+    for (i, bi) in model.bodies.iter().enumerate().skip(BASE_BODY + 1) {
         let f = momentum(&data.composite[i], &data.columns[i]);
         let ci = bi.coordinate;
         m[(ci, ci)] += data.columns[i].dot(&f);
-        let mut j = i;
-        while let Some(p) = model.bodies[j].parent {
-            j = p;
+        let mut j = bi.parent.expect("a real body has a parent");
+        while j > BASE_BODY {
             let cj = model.bodies[j].coordinate;
             let value = data.columns[j].dot(&f);
             m[(ci, cj)] += value;
             m[(cj, ci)] += value;
+            j = model.bodies[j].parent.expect("a real body has a parent");
+        }
+        let moment = f.moment - origin.cross(&f.force);
+        for k in 0..3 {
+            m[(ci, k)] += f.force[k];
+            m[(k, ci)] += f.force[k];
+            let value = axes[k].dot(&moment);
+            m[(ci, 3 + k)] += value;
+            m[(3 + k, ci)] += value;
         }
     }
 }

@@ -5,12 +5,17 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::data::Data;
 use super::model::{BASE_BODY, Model};
-use crate::math::{EulerTrig, Transform, rot_x, rot_y, rot_z};
+use crate::math::{EulerTrig, Transform};
 
 /// Every body's frame in its parent's and in the world at coordinates `q` (dim nv).
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) {
+    placements(model, data, q);
+}
+
+/// [`forward_kinematics`], returning the base's Euler trigonometry for the caller to reuse.
+pub(super) fn placements(model: &Model, data: &mut Data, q: &[f64]) -> EulerTrig {
     model.check_len(q, "q");
-    base_placements(data, q);
+    let trig = base_placements(data, q);
     for (i, b) in model.bodies.iter().enumerate().skip(BASE_BODY + 1) {
         let x = b.placement_in_parent(q);
         data.in_parent[i] = x;
@@ -19,13 +24,18 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) {
             .expect("only the first virtual body hangs from the world");
         data.placements[i] = data.placements[p].compose(&x);
     }
+    trig
 }
 
 /// The six virtual base bodies' frames written out (the same as their joints composed): the
 /// translations along world x, y, z, then `Rz(psi)`, `Rz Ry(theta)`, `R = Rz Ry Rx(phi)`.
-fn base_placements(data: &mut Data, q: &[f64]) {
+/// The sines and cosines are [`EulerTrig`]'s (the same as `rot_z(psi)`'s, ...), computed once.
+fn base_placements(data: &mut Data, q: &[f64]) -> EulerTrig {
     let trig = EulerTrig::new(q[3], q[4], q[5]);
-    let (rz, ry, rx) = (rot_z(q[3]), rot_y(q[4]), rot_x(q[5]));
+    let ((sz, cz), (sy, cy), (sx, cx)) = (trig.psi, trig.theta, trig.phi);
+    let rz = Matrix3::new(cz, -sz, 0.0, sz, cz, 0.0, 0.0, 0.0, 1.0);
+    let ry = Matrix3::new(cy, 0.0, sy, 0.0, 1.0, 0.0, -sy, 0.0, cy);
+    let rx = Matrix3::new(1.0, 0.0, 0.0, 0.0, cx, -sx, 0.0, sx, cx);
     let (x, y, z) = (
         Vector3::x() * q[0],
         Vector3::y() * q[1],
@@ -50,6 +60,7 @@ fn base_placements(data: &mut Data, q: &[f64]) {
         Transform::new(rz * ry, p),
         Transform::new(trig.rotation(), p),
     ]);
+    trig
 }
 
 /// [`forward_kinematics`], then every body's twist at `q_dot` (dim nv): body frame, and world

@@ -56,19 +56,20 @@ fn pass(model: &Model, data: &mut Data, q: &[f64], qd: Option<&[f64]>, qdd: Opti
     for (i, b) in model.bodies.iter().enumerate().skip(BASE_BODY + 1) {
         data.in_parent[i] = b.placement_in_parent(q);
     }
-    pass_placed(model, data, q, qd, qdd);
+    let trig = EulerTrig::new(q[3], q[4], q[5]);
+    pass_placed(model, data, &trig, qd, qdd);
 }
 
 /// [`pass`] with the real bodies' frames in their parents' (`data.in_parent`) already written
-/// for this `q` (by [`super::forward_kinematics`]): the CRBA's kinematics reused.
+/// for this `q` (by [`super::forward_kinematics`]) and `trig` its Euler angles': the CRBA's
+/// kinematics reused.
 pub(super) fn pass_placed(
     model: &Model,
     data: &mut Data,
-    q: &[f64],
+    trig: &EulerTrig,
     qd: Option<&[f64]>,
     qdd: Option<&[f64]>,
 ) {
-    let trig = EulerTrig::new(q[3], q[4], q[5]);
     let (r, w) = (trig.rotation(), trig.rates_to_body());
     let lift = r.transpose() * Vector3::new(0.0, 0.0, model.gravity);
     let three = |v: &[f64], at: usize| Vector3::new(v[at], v[at + 1], v[at + 2]);
