@@ -1,9 +1,9 @@
 //! The mass matrix `M(q)` by the composite rigid body algorithm (Featherstone's CRBA, in world
 //! frame as Pinocchio's), in the model's coordinates (so the base block is `S^T M_twist S` with
-//! the Euler-rate Jacobian `S`). Each body's composite inertia (its subtree's, world frame)
-//! acts on its joint's world column `multiplier * X_0i S_i`; the entry for each ancestor's
-//! column is their product, `M[ci, cj] += S_j^T I_i S_i`, so a mimic joint adds its column into
-//! its coordinate's.
+//! the Euler-rate Jacobian `S`). Each body's composite inertia (its subtree's, world axes at
+//! the root's origin, where composites add) acts on its joint's column `multiplier * X_0i S_i`
+//! in that frame; the entry for each ancestor's column is their product,
+//! `M[ci, cj] += S_j^T I_i S_i`, so a mimic joint adds its column into its coordinate's.
 
 use nalgebra::{DMatrix, DVector};
 
@@ -11,8 +11,8 @@ use super::data::Data;
 use super::forward_kinematics::{forward_kinematics, placements};
 use super::model::{BASE_BODY, Model};
 use super::rnea::pass_placed;
-use super::spatial::momentum;
-use crate::robot::RigidBody;
+use super::spatial::Inertia;
+use crate::math::Transform;
 
 /// `M(q)` (nv x nv, symmetric positive definite where every moving subtree has mass; kg,
 /// kg m, kg m^2).
@@ -39,69 +39,65 @@ pub fn crba_and_nonlinear_effects<'a>(
     (&data.mass_matrix, &data.nonlinear)
 }
 
-/// The CRBA proper on the placements [`forward_kinematics`] left in `data`.
+/// The CRBA proper on the placements [`forward_kinematics`] left in `data`, in the frame `B`
+/// with the world's axes at the root's origin `p` (where the robot is, so that no moment about
+/// a far world origin cancels).
 ///
 /// The floating base's six virtual bodies are shortcut: bodies 0 to 4 are massless, so their
 /// composites are the root's ([`BASE_BODY`]'s, the whole robot's); the translations' columns
-/// are the world axes `(0, e_k)`, so their entries against a force `f` are `f`'s force, and a
-/// rotation column `(a, p x a)` (`p` the root's origin) gives `a . (n - p x f)`, the moment
-/// about `p`.
+/// are the world axes `(0, e_k)` and the rotations' `(a_k, 0)` in `B`, so their entries
+/// against a force `f` (in `B`) are its force and `a_k` dotted with its moment about `p`.
 fn assemble(model: &Model, data: &mut Data) {
     let nb = model.bodies.len();
+    let origin = data.placements[BASE_BODY].p;
+    let in_b = |x: &Transform| Transform::new(x.r, x.p - origin);
     for i in 3..nb {
         let b = &model.bodies[i];
         data.columns[i] = b
             .motion
             .subspace()
             .scaled(b.multiplier)
-            .to_parent(&data.placements[i]);
+            .to_parent(&in_b(&data.placements[i]));
     }
     for i in BASE_BODY..nb {
         let b = &model.bodies[i];
         data.composite[i] = if b.inertia.mass > 0.0 {
-            b.inertia.transformed(&data.placements[i])
+            Inertia::of(&b.inertia, &in_b(&data.placements[i]))
         } else {
-            RigidBody::zero()
+            Inertia::zero()
         };
     }
     for i in (BASE_BODY + 1..nb).rev() {
         let p = model.bodies[i].parent.expect("a real body has a parent");
-        if data.composite[i].mass > 0.0 {
-            data.composite[p] = if data.composite[p].mass > 0.0 {
-                data.composite[p].combined(&data.composite[i])
-            } else {
-                data.composite[i]
-            };
-        }
+        let child = data.composite[i];
+        data.composite[p].add(&child);
     }
-    let origin = data.placements[BASE_BODY].p;
     let axes = [
         data.columns[3].angular,
         data.columns[4].angular,
         data.columns[5].angular,
     ];
     let m = &mut data.mass_matrix;
-    m.fill(0.0);
+    m.as_mut_slice().fill(0.0);
     // The base block: the whole robot's composite on the base columns.
     let total = &data.composite[BASE_BODY];
     for k in 0..3 {
-        m[(k, k)] = total.mass;
+        m[(k, k)] = total.mass();
     }
     for i in 3..=BASE_BODY {
-        let f = momentum(total, &data.columns[i]);
-        let moment = f.moment - origin.cross(&f.force);
+        let f = total.momentum(&data.columns[i]);
         for k in 0..3 {
             m[(k, i)] = f.force[k];
             m[(i, k)] = f.force[k];
         }
         for j in 3..=i {
-            let value = axes[j - 3].dot(&moment);
+            let value = axes[j - 3].dot(&f.moment);
             m[(i, j)] = value;
             m[(j, i)] = value;
         }
     }
     for (i, bi) in model.bodies.iter().enumerate().skip(BASE_BODY + 1) {
-        let f = momentum(&data.composite[i], &data.columns[i]);
+        let f = data.composite[i].momentum(&data.columns[i]);
         let ci = bi.coordinate;
         m[(ci, ci)] += data.columns[i].dot(&f);
         let mut j = bi.parent.expect("a real body has a parent");
@@ -112,11 +108,10 @@ fn assemble(model: &Model, data: &mut Data) {
             m[(cj, ci)] += value;
             j = model.bodies[j].parent.expect("a real body has a parent");
         }
-        let moment = f.moment - origin.cross(&f.force);
         for k in 0..3 {
             m[(ci, k)] += f.force[k];
             m[(k, ci)] += f.force[k];
-            let value = axes[k].dot(&moment);
+            let value = axes[k].dot(&f.moment);
             m[(ci, 3 + k)] += value;
             m[(3 + k, ci)] += value;
         }

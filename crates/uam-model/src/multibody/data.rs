@@ -3,9 +3,8 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::model::Model;
-use super::spatial::{Force, Motion};
+use super::spatial::{Force, Inertia, Motion};
 use crate::math::Transform;
-use crate::robot::RigidBody;
 
 /// The preallocated workspace of one [`Model`]: the algorithms write their results here and
 /// return references into it, so an evaluation allocates nothing. Its numbers mean nothing
@@ -24,9 +23,10 @@ pub struct Data {
     pub(crate) accelerations: Vec<Motion>,
     /// Each body's force (RNEA), body frame.
     pub(crate) forces: Vec<Force>,
-    /// Composite inertias (CRBA), body frame.
-    pub(crate) composite: Vec<RigidBody>,
-    /// Joint columns in the world: `multiplier * X_0i S_i` per body.
+    /// Composite inertias (CRBA) of the real bodies' subtrees, world axes at the root's origin.
+    pub(crate) composite: Vec<Inertia>,
+    /// Joint columns `multiplier * X_0i S_i` per body: world axes at the root's origin (CRBA;
+    /// from the fourth body on), at the world origin (the Coriolis matrix).
     pub(crate) columns: Vec<Motion>,
     pub(crate) mass_matrix: DMatrix<f64>,
     pub(crate) coriolis_matrix: DMatrix<f64>,
@@ -52,7 +52,7 @@ impl Data {
             world_velocities: vec![Motion::zero(); nb],
             accelerations: vec![Motion::zero(); nb],
             forces: vec![Force::zero(); nb],
-            composite: vec![RigidBody::zero(); nb],
+            composite: vec![Inertia::zero(); nb],
             columns: vec![Motion::zero(); nb],
             mass_matrix: DMatrix::zeros(nv, nv),
             coriolis_matrix: DMatrix::zeros(nv, nv),

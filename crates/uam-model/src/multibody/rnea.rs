@@ -129,7 +129,7 @@ pub(super) fn pass_placed(
             data.forces[i] = data.forces[i].plus(&v.cross_force(&h));
         }
     }
-    data.tau.fill(0.0);
+    data.tau.as_mut_slice().fill(0.0);
     for i in (BASE_BODY + 1..model.bodies.len()).rev() {
         let b = &model.bodies[i];
         data.tau[b.coordinate] += b.multiplier * b.motion.subspace().dot(&data.forces[i]);

@@ -3,7 +3,7 @@
 //! origin, moved between frames by a [`Transform`], and a rigid body's inertia acting on them.
 //! Everything is a stack value: no algorithm allocates.
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 use crate::math::Transform;
 use crate::robot::RigidBody;
@@ -146,5 +146,60 @@ pub fn momentum(body: &RigidBody, v: &Motion) -> Force {
     Force {
         force,
         moment: body.inertia * v.angular + body.com.cross(&force),
+    }
+}
+
+/// A rigid body's (or a composite's) spatial inertia about the origin of the frame F it is
+/// expressed in: its mass (kg), first moment `h = m c` (kg m, F) and rotational inertia about
+/// F's origin (kg m^2, F's axes). In one frame, composites are sums (the CRBA's).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Inertia {
+    mass: f64,
+    first_moment: Vector3<f64>,
+    rotational: Matrix3<f64>,
+}
+
+impl Inertia {
+    /// No mass.
+    pub(crate) fn zero() -> Self {
+        Self {
+            mass: 0.0,
+            first_moment: Vector3::zeros(),
+            rotational: Matrix3::zeros(),
+        }
+    }
+
+    /// `body` (mass properties in `x`'s child frame) in `x`'s parent frame, about its origin:
+    /// `c' = x c`, `I_o = R I_c R^T + m (|c'|^2 1 - c' c'^T)` (parallel axes).
+    pub(crate) fn of(body: &RigidBody, x: &Transform) -> Self {
+        let c = x.apply(&body.com);
+        let m = body.mass;
+        let shift = Matrix3::from_diagonal_element(c.norm_squared()) - c * c.transpose();
+        Self {
+            mass: m,
+            first_moment: c * m,
+            rotational: x.r * body.inertia * x.r.transpose() + shift * m,
+        }
+    }
+
+    /// Adds `other` (expressed in the same frame).
+    pub(crate) fn add(&mut self, other: &Inertia) {
+        self.mass += other.mass;
+        self.first_moment += other.first_moment;
+        self.rotational += other.rotational;
+    }
+
+    /// Mass (kg).
+    pub(crate) fn mass(&self) -> f64 {
+        self.mass
+    }
+
+    /// The momentum `I v` (frame F) of the twist `v` (frame F): `f = m v + w x h`,
+    /// `n = I_o w + h x v`.
+    pub(crate) fn momentum(&self, v: &Motion) -> Force {
+        Force {
+            force: v.linear * self.mass + v.angular.cross(&self.first_moment),
+            moment: self.rotational * v.angular + self.first_moment.cross(&v.linear),
+        }
     }
 }
