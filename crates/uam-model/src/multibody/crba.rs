@@ -35,7 +35,9 @@ pub fn crba_and_nonlinear_effects<'a>(
     let trig = placements(model, data, q);
     assemble(model, data);
     pass_placed(model, data, &trig, Some(qd), None);
-    data.nonlinear.copy_from(&data.tau);
+    data.nonlinear
+        .as_mut_slice()
+        .copy_from_slice(data.tau.as_slice());
     (&data.mass_matrix, &data.nonlinear)
 }
 

@@ -18,7 +18,9 @@ pub fn forward_dynamics<'a>(
 ) -> Result<&'a DVector<f64>, MultibodyError> {
     model.check_len(tau, "tau");
     crba_and_nonlinear_effects(model, data, q, qd);
-    data.cholesky.copy_from(&data.mass_matrix);
+    data.cholesky
+        .as_mut_slice()
+        .copy_from_slice(data.mass_matrix.as_slice());
     if !factorise(&mut data.cholesky, &mut data.inv_diagonal) {
         return Err(MultibodyError::SingularMassMatrix);
     }

@@ -14,7 +14,7 @@
 
 use std::path::Path;
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 use super::coordinates::Coordinates;
 use super::error::MultibodyError;
@@ -109,7 +109,10 @@ impl Body {
         let value = self.multiplier * q[self.coordinate] + self.offset;
         match self.motion {
             JointMotion::Revolute(a) => Transform {
-                r: self.origin.r * axis_angle(&a, value),
+                r: match principal_axis(&a) {
+                    Some((k, sign)) => rotated_about_axis(&self.origin.r, k, sign * value),
+                    None => self.origin.r * axis_angle(&a, value),
+                },
                 p: self.origin.p,
             },
             JointMotion::Prismatic(a) => Transform {
@@ -118,6 +121,27 @@ impl Body {
             },
         }
     }
+}
+
+/// `Some((k, sign))` where `a` is `sign * e_k`, a coordinate axis (the usual URDF joint axis).
+#[inline]
+fn principal_axis(a: &Vector3<f64>) -> Option<(usize, f64)> {
+    let k = (0..3).find(|&k| a[k] != 0.0)?;
+    let others_zero = (0..3).all(|j| j == k || a[j] == 0.0);
+    (others_zero && a[k].abs() == 1.0).then_some((k, a[k]))
+}
+
+/// `r * R_k(angle)`, `R_k` the rotation about the coordinate axis `e_k` (rad): column `k` of
+/// `r` kept, the other two turned (12 products where the full product takes 27).
+#[inline]
+fn rotated_about_axis(r: &Matrix3<f64>, k: usize, angle: f64) -> Matrix3<f64> {
+    let (s, c) = angle.sin_cos();
+    let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+    let (ri, rj) = (r.column(i).into_owned(), r.column(j).into_owned());
+    let mut out = *r;
+    out.set_column(i, &(ri * c + rj * s));
+    out.set_column(j, &(rj * c - ri * s));
+    out
 }
 
 /// A frame rigidly attached to a body: every URDF link, and any added by [`Model::add_frame`].
@@ -530,4 +554,34 @@ fn roles(
         };
     }
     Ok(roles)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::rotation_rpy;
+
+    /// The coordinate-axis shortcut is the full product `r * axis_angle(a, angle)` for every
+    /// signed coordinate axis, and only those take it.
+    #[test]
+    fn a_rotation_about_a_coordinate_axis_equals_the_full_product() {
+        let r = rotation_rpy([0.3, -1.1, 2.4]);
+        for k in 0..3 {
+            for sign in [1.0, -1.0] {
+                let mut a = Vector3::zeros();
+                a[k] = sign;
+                assert_eq!(principal_axis(&a), Some((k, sign)));
+                for angle in [0.0, 0.7, -2.9] {
+                    let full = r * axis_angle(&a, angle);
+                    let short = rotated_about_axis(&r, k, sign * angle);
+                    assert!(
+                        (full - short).abs().max() < 1e-15,
+                        "axis {a:?}, angle {angle}"
+                    );
+                }
+            }
+        }
+        assert_eq!(principal_axis(&Vector3::new(0.6, 0.8, 0.0)), None);
+        assert_eq!(principal_axis(&Vector3::new(0.0, 0.0, 0.0)), None);
+    }
 }

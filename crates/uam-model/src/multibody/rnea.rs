@@ -33,14 +33,18 @@ pub fn nonlinear_effects<'a>(
 ) -> &'a DVector<f64> {
     model.check_len(qd, "q_dot");
     pass(model, data, q, Some(qd), None);
-    data.nonlinear.copy_from(&data.tau);
+    data.nonlinear
+        .as_mut_slice()
+        .copy_from_slice(data.tau.as_slice());
     &data.nonlinear
 }
 
 /// `G(q) = dV/dq` (dim nv): the RNEA at rest.
 pub fn gravity_forces<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DVector<f64> {
     pass(model, data, q, None, None);
-    data.gravity.copy_from(&data.tau);
+    data.gravity
+        .as_mut_slice()
+        .copy_from_slice(data.tau.as_slice());
     &data.gravity
 }
 
