@@ -7,8 +7,9 @@ mod common;
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 use uam_model::multibody::{
     self, Data, Model, ModelOptions, MultibodyError, center_of_mass, coriolis_matrix, crba,
-    forward_dynamics, forward_kinematics, frame_jacobian, frame_jacobian_time_variation,
-    frame_placement, gravity_forces, kinetic_energy, nonlinear_effects, potential_energy, rnea,
+    crba_and_nonlinear_effects, forward_dynamics, forward_kinematics, frame_jacobian,
+    frame_jacobian_time_variation, frame_placement, gravity_forces, kinetic_energy,
+    nonlinear_effects, potential_energy, rnea,
 };
 use uam_model::rng::Rng;
 
@@ -393,4 +394,31 @@ fn an_unclear_root_and_a_mimic_loop_are_refused() {
     )
     .unwrap_err();
     assert!(matches!(e, MultibodyError::MimicLoop { .. }), "{e}");
+}
+
+/// `crba_and_nonlinear_effects` (one kinematic pass, what forward dynamics runs) gives what
+/// `crba` and `nonlinear_effects` give apart, bit for bit, and its M is the kinetic energy's
+/// (`q_dot^T M q_dot / 2` equals the links' energies summed directly).
+#[test]
+fn one_pass_mass_matrix_and_nonlinear_effects_equal_the_two_calls() {
+    each_state(31, |case, data, q, qd| {
+        let m = &case.model;
+        let (mass, nle) = crba_and_nonlinear_effects(m, data, q, qd);
+        let (mass, nle) = (mass.clone(), nle.clone());
+        assert_eq!(mass, *crba(m, data, q), "{}: M", case.label);
+        assert_eq!(
+            nle,
+            *nonlinear_effects(m, data, q, qd),
+            "{}: C qd + G",
+            case.label
+        );
+        let qd_v = DVector::from_column_slice(qd);
+        let t = 0.5 * qd_v.dot(&(&mass * &qd_v));
+        let direct = kinetic_energy(m, data, q, qd);
+        assert!(
+            (t - direct).abs() <= 1e-12 * direct.abs().max(1.0),
+            "{}: {t} vs {direct}",
+            case.label
+        );
+    });
 }
