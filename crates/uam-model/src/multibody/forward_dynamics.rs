@@ -36,44 +36,50 @@ pub fn forward_dynamics<'a>(
 /// `1 / U_ii`. False unless `a` (symmetric) is positive definite.
 fn factorise(a: &mut DMatrix<f64>, inv: &mut DVector<f64>) -> bool {
     let n = a.nrows();
+    let inv = inv.as_mut_slice();
     let s = a.as_mut_slice();
     for j in 0..n {
+        let (done, rest) = s.split_at_mut(j * n);
+        let col = &mut rest[..=j];
         for i in 0..j {
-            let dot: f64 = s[i * n..i * n + i]
-                .iter()
-                .zip(&s[j * n..j * n + i])
-                .map(|(x, y)| x * y)
-                .sum();
-            s[i + j * n] = (s[i + j * n] - dot) * inv[i];
+            let (head, tail) = col.split_at_mut(i);
+            tail[0] = (tail[0] - dot(&done[i * n..i * n + i], head)) * inv[i];
         }
-        let col = &s[j * n..j * n + j];
-        let d = s[j + j * n] - col.iter().map(|x| x * x).sum::<f64>();
+        let (head, tail) = col.split_at_mut(j);
+        let d = tail[0] - dot(head, head);
         if !(d > 0.0 && d.is_finite()) {
             return false;
         }
-        s[j + j * n] = d.sqrt();
-        inv[j] = 1.0 / s[j + j * n];
+        tail[0] = d.sqrt();
+        inv[j] = 1.0 / tail[0];
     }
     true
+}
+
+/// `a . b` (the same length), summed in order.
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut sum = 0.0;
+    for (x, y) in a.iter().zip(b) {
+        sum += x * y;
+    }
+    sum
 }
 
 /// `x = (U^T U)^-1 b` in place, `U` the upper triangle of `u`, `inv` its `1 / U_ii`.
 fn solve(u: &DMatrix<f64>, inv: &DVector<f64>, x: &mut DVector<f64>) {
     let n = u.nrows();
-    let s = u.as_slice();
+    let (s, inv) = (u.as_slice(), inv.as_slice());
     let x = x.as_mut_slice();
     for i in 0..n {
-        let dot: f64 = s[i * n..i * n + i]
-            .iter()
-            .zip(&x[..i])
-            .map(|(a, b)| a * b)
-            .sum();
-        x[i] = (x[i] - dot) * inv[i];
+        let (head, tail) = x.split_at_mut(i);
+        tail[0] = (tail[0] - dot(&s[i * n..i * n + i], head)) * inv[i];
     }
     for i in (0..n).rev() {
-        x[i] *= inv[i];
-        let xi = x[i];
-        for (xk, uk) in x[..i].iter_mut().zip(&s[i * n..i * n + i]) {
+        let (head, tail) = x.split_at_mut(i);
+        tail[0] *= inv[i];
+        let xi = tail[0];
+        for (xk, uk) in head.iter_mut().zip(&s[i * n..i * n + i]) {
             *xk -= uk * xi;
         }
     }
