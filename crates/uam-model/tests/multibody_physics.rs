@@ -396,9 +396,10 @@ fn an_unclear_root_and_a_mimic_loop_are_refused() {
     assert!(matches!(e, MultibodyError::MimicLoop { .. }), "{e}");
 }
 
-/// `crba_and_nonlinear_effects` (one kinematic pass, what forward dynamics runs) gives what
-/// `crba` and `nonlinear_effects` give apart, bit for bit, and its M is the kinetic energy's
-/// (`q_dot^T M q_dot / 2` equals the links' energies summed directly).
+/// `crba_and_nonlinear_effects` (one kinematic pass and the RNEA in the CRBA's frame, what
+/// forward dynamics runs) gives what `crba` and `nonlinear_effects` give apart (M bit for bit,
+/// C q_dot + G to 1e-12 relative), and its M is the kinetic energy's (`q_dot^T M q_dot / 2`
+/// equals the links' energies summed directly).
 #[test]
 fn one_pass_mass_matrix_and_nonlinear_effects_equal_the_two_calls() {
     each_state(31, |case, data, q, qd| {
@@ -406,12 +407,9 @@ fn one_pass_mass_matrix_and_nonlinear_effects_equal_the_two_calls() {
         let (mass, nle) = crba_and_nonlinear_effects(m, data, q, qd);
         let (mass, nle) = (mass.clone(), nle.clone());
         assert_eq!(mass, *crba(m, data, q), "{}: M", case.label);
-        assert_eq!(
-            nle,
-            *nonlinear_effects(m, data, q, qd),
-            "{}: C qd + G",
-            case.label
-        );
+        let apart = nonlinear_effects(m, data, q, qd);
+        let err = (&nle - apart).amax() / apart.amax().max(1.0);
+        assert!(err <= 1e-12, "{}: C qd + G off by {err:e}", case.label);
         let qd_v = DVector::from_column_slice(qd);
         let t = 0.5 * qd_v.dot(&(&mass * &qd_v));
         let direct = kinetic_energy(m, data, q, qd);

@@ -5,14 +5,13 @@
 //! in that frame; the entry for each ancestor's column is their product,
 //! `M[ci, cj] += S_j^T I_i S_i`, so a mimic joint adds its column into its coordinate's.
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DVector, Vector3};
 
 use super::data::Data;
 use super::forward_kinematics::{forward_kinematics, placements};
 use super::model::{BASE_BODY, Model};
-use super::rnea::pass_placed;
-use super::spatial::Inertia;
-use crate::math::Transform;
+use super::spatial::{Inertia, Motion};
+use crate::math::{EulerTrig, Transform};
 
 /// `M(q)` (nv x nv, symmetric positive definite where every moving subtree has mass; kg,
 /// kg m, kg m^2).
@@ -23,8 +22,10 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
 }
 
 /// `M(q)` ([`crba`]) and `C(q, q_dot) q_dot + G(q)` ([`super::nonlinear_effects`], dim nv)
-/// with one kinematic pass: the same numbers as the two calls, bit for bit, each body's joint
-/// transform computed once (what forward dynamics needs).
+/// with one kinematic pass (what forward dynamics needs): each body's joint transform computed
+/// once, and the RNEA run in the CRBA's frame `B` (world axes at the root's origin) on its
+/// joint columns and body inertias, so that no twist, acceleration or force is transformed
+/// from body to body. The same numbers as the two calls to rounding.
 pub fn crba_and_nonlinear_effects<'a>(
     model: &Model,
     data: &'a mut Data,
@@ -34,11 +35,58 @@ pub fn crba_and_nonlinear_effects<'a>(
     model.check_len(qd, "q_dot");
     let trig = placements(model, data, q);
     assemble(model, data);
-    pass_placed(model, data, &trig, Some(qd), None);
-    data.nonlinear
-        .as_mut_slice()
-        .copy_from_slice(data.tau.as_slice());
+    nonlinear_in_b(model, data, &trig, qd);
     (&data.mass_matrix, &data.nonlinear)
+}
+
+/// The RNEA at `q_ddot = 0` in `B` after [`assemble`] (which left the columns and the bodies'
+/// inertias in `B`), into `data.nonlinear`. The root's twist in `B` is `(R W Phi_dot, p_dot)`,
+/// its spatial acceleration `(R W_dot Phi_dot, g z - omega x p_dot)` (gravity as the world's
+/// upward acceleration); a body's twist is its parent's plus its column times its rate, its
+/// acceleration its parent's plus `v x (column * rate)`; forces add without transforms. The
+/// root's force projects as the CRBA's base rows: the force on the position, the moment about
+/// the root's origin on the Euler axes.
+fn nonlinear_in_b(model: &Model, data: &mut Data, trig: &EulerTrig, qd: &[f64]) {
+    let r = data.placements[BASE_BODY].r;
+    let three = |at: usize| Vector3::new(qd[at], qd[at + 1], qd[at + 2]);
+    let omega = r * (trig.rates_to_body() * three(3));
+    let p_dot = three(0);
+    let v0 = Motion {
+        angular: omega,
+        linear: p_dot,
+    };
+    let a0 = Motion {
+        angular: r * (trig.rates_to_body_dot(qd[4], qd[5]) * three(3)),
+        linear: Vector3::new(0.0, 0.0, model.gravity) - omega.cross(&p_dot),
+    };
+    let force = |inertia: &Inertia, v: &Motion, a: &Motion| {
+        inertia
+            .momentum(a)
+            .plus(&v.cross_force(&inertia.momentum(v)))
+    };
+    data.in_b[BASE_BODY] = (v0, a0, force(&data.inertias[BASE_BODY], &v0, &a0));
+    for (i, b) in model.bodies.iter().enumerate().skip(BASE_BODY + 1) {
+        let p = b.parent.expect("a real body has a parent");
+        let (vp, ap, _) = data.in_b[p];
+        let joint = data.columns[i].scaled(qd[b.coordinate]);
+        let v = vp.plus(&joint);
+        let a = ap.plus(&v.cross(&joint));
+        data.in_b[i] = (v, a, force(&data.inertias[i], &v, &a));
+    }
+    let tau = data.nonlinear.as_mut_slice();
+    tau.fill(0.0);
+    for i in (BASE_BODY + 1..model.bodies.len()).rev() {
+        let b = &model.bodies[i];
+        let f = data.in_b[i].2;
+        tau[b.coordinate] += data.columns[i].dot(&f);
+        let p = b.parent.expect("a real body has a parent");
+        data.in_b[p].2 = data.in_b[p].2.plus(&f);
+    }
+    let f = data.in_b[BASE_BODY].2;
+    for k in 0..3 {
+        tau[k] = f.force[k];
+        tau[3 + k] = data.columns[3 + k].angular.dot(&f.moment);
+    }
 }
 
 /// The CRBA proper on the placements [`forward_kinematics`] left in `data`, in the frame `B`
@@ -63,11 +111,12 @@ fn assemble(model: &Model, data: &mut Data) {
     }
     for i in BASE_BODY..nb {
         let b = &model.bodies[i];
-        data.composite[i] = if b.inertia.mass > 0.0 {
+        data.inertias[i] = if b.inertia.mass > 0.0 {
             Inertia::of(&b.inertia, &in_b(&data.placements[i]))
         } else {
             Inertia::zero()
         };
+        data.composite[i] = data.inertias[i];
     }
     for i in (BASE_BODY + 1..nb).rev() {
         let p = model.bodies[i].parent.expect("a real body has a parent");

@@ -25,6 +25,11 @@ pub struct Data {
     pub(crate) forces: Vec<Force>,
     /// Composite inertias (CRBA) of the real bodies' subtrees, world axes at the root's origin.
     pub(crate) composite: Vec<Inertia>,
+    /// Each real body's own inertia, world axes at the root's origin (the CRBA's frame `B`).
+    pub(crate) inertias: Vec<Inertia>,
+    /// Each real body's twist, spatial acceleration (gravity's lift included) and force (its
+    /// subtree's, after the backward sweep), in `B` ([`super::crba_and_nonlinear_effects`]).
+    pub(crate) in_b: Vec<(Motion, Motion, Force)>,
     /// Joint columns `multiplier * X_0i S_i` per body: world axes at the root's origin (CRBA;
     /// from the fourth body on), at the world origin (the Coriolis matrix).
     pub(crate) columns: Vec<Motion>,
@@ -53,6 +58,8 @@ impl Data {
             accelerations: vec![Motion::zero(); nb],
             forces: vec![Force::zero(); nb],
             composite: vec![Inertia::zero(); nb],
+            inertias: vec![Inertia::zero(); nb],
+            in_b: vec![(Motion::zero(), Motion::zero(), Force::zero()); nb],
             columns: vec![Motion::zero(); nb],
             mass_matrix: DMatrix::zeros(nv, nv),
             coriolis_matrix: DMatrix::zeros(nv, nv),
