@@ -33,14 +33,18 @@ pub fn nonlinear_effects<'a>(
 ) -> &'a DVector<f64> {
     model.check_len(qd, "q_dot");
     pass(model, data, q, Some(qd), None);
-    data.nonlinear.copy_from(&data.tau);
+    data.nonlinear
+        .as_mut_slice()
+        .copy_from_slice(data.tau.as_slice());
     &data.nonlinear
 }
 
 /// `G(q) = dV/dq` (dim nv): the RNEA at rest.
 pub fn gravity_forces<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DVector<f64> {
     pass(model, data, q, None, None);
-    data.gravity.copy_from(&data.tau);
+    data.gravity
+        .as_mut_slice()
+        .copy_from_slice(data.tau.as_slice());
     &data.gravity
 }
 
@@ -53,7 +57,23 @@ pub fn gravity_forces<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a D
 /// coordinates: `R f` on the position, `W^T n` on the Euler angles.
 fn pass(model: &Model, data: &mut Data, q: &[f64], qd: Option<&[f64]>, qdd: Option<&[f64]>) {
     model.check_len(q, "q");
+    for (i, b) in model.bodies.iter().enumerate().skip(BASE_BODY + 1) {
+        data.in_parent[i] = b.placement_in_parent(q);
+    }
     let trig = EulerTrig::new(q[3], q[4], q[5]);
+    pass_placed(model, data, &trig, qd, qdd);
+}
+
+/// [`pass`] with the real bodies' frames in their parents' (`data.in_parent`) already written
+/// for this `q` (by [`super::forward_kinematics`]) and `trig` its Euler angles': the CRBA's
+/// kinematics reused.
+pub(super) fn pass_placed(
+    model: &Model,
+    data: &mut Data,
+    trig: &EulerTrig,
+    qd: Option<&[f64]>,
+    qdd: Option<&[f64]>,
+) {
     let (r, w) = (trig.rotation(), trig.rates_to_body());
     let lift = r.transpose() * Vector3::new(0.0, 0.0, model.gravity);
     let three = |v: &[f64], at: usize| Vector3::new(v[at], v[at + 1], v[at + 2]);
@@ -89,8 +109,7 @@ fn pass(model: &Model, data: &mut Data, q: &[f64], qd: Option<&[f64]>, qdd: Opti
     data.accelerations[BASE_BODY] = a0;
     for (i, b) in model.bodies.iter().enumerate().skip(BASE_BODY) {
         if i > BASE_BODY {
-            let x = b.placement_in_parent(q);
-            data.in_parent[i] = x;
+            let x = data.in_parent[i];
             let s = b.motion.subspace();
             let rate = qd.map_or(0.0, |v| b.multiplier * v[b.coordinate]);
             let acc = qdd.map_or(0.0, |v| b.multiplier * v[b.coordinate]);
@@ -114,7 +133,7 @@ fn pass(model: &Model, data: &mut Data, q: &[f64], qd: Option<&[f64]>, qdd: Opti
             data.forces[i] = data.forces[i].plus(&v.cross_force(&h));
         }
     }
-    data.tau.fill(0.0);
+    data.tau.as_mut_slice().fill(0.0);
     for i in (BASE_BODY + 1..model.bodies.len()).rev() {
         let b = &model.bodies[i];
         data.tau[b.coordinate] += b.multiplier * b.motion.subspace().dot(&data.forces[i]);
