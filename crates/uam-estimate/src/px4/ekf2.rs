@@ -873,6 +873,41 @@ mod tests {
         assert_eq!(stamp(12.345_678_4), TIME_OFFSET_US + 12_345_678);
     }
 
+    /// Every parameter `Px4Params` lists has its setter here (a name without one would
+    /// reach `unreachable!`), and the values reach EKF2 (read back by its getters).
+    #[test]
+    fn every_scene_parameter_reaches_ekf2() {
+        let names: Vec<&str> = Px4Params::default()
+            .values()
+            .iter()
+            .map(|(n, _)| *n)
+            .collect();
+        let table: String = names
+            .iter()
+            .enumerate()
+            .map(|(k, n)| format!("{n} = {}\n", 0.25 + k as f64 * 0.125))
+            .collect();
+        let all: Px4Params = toml::from_str(&table).expect("every listed name reads");
+        let params = Px4Params {
+            req_nsats: Some(4),
+            ..all
+        };
+        let mut ekf = Ekf::with_config(EkfConfig {
+            predict_interval_us: PREDICT_US,
+            delay_max_ms: 30.0,
+        })
+        .expect("an EKF2");
+        apply_params(&mut ekf.params_mut(), &params);
+        let p = ekf.params();
+        let at = |name: &str| {
+            let k = names.iter().position(|n| *n == name).unwrap();
+            (0.25 + k as f64 * 0.125) as f32
+        };
+        assert_eq!(p.mag_noise(), at("EKF2_MAG_NOISE"));
+        assert_eq!(p.ev_pos_gate(), at("EKF2_EVP_GATE"));
+        assert_eq!(p.required_nsats(), 4);
+    }
+
     #[test]
     fn the_horizon_covers_the_slowest_latency() {
         let s = Px4Sensors {
