@@ -74,7 +74,7 @@ macro_rules! named_value_enum {
     };
 }
 
-/// `--controller`: a kind's name (`dob-flc`, `dob-pd`; every one of
+/// `--controller`: a kind's name (`dob-flc`, `dob-pd`, `dob-task`; every one of
 /// [`uam_control::ControllerKind::ALL`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct ControllerArg(pub(crate) uam_control::ControllerKind);

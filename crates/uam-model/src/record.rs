@@ -61,7 +61,10 @@ pub struct Frame {
     pub ee_position_des: Vector3<f64>,
     /// End-effector ZYX Euler angle reference (rad).
     pub ee_euler_des: Vector3<f64>,
-    /// Actuator inputs applied: rotor thrusts F1..F4 (N) and joint torques (N m).
+    /// The controller's actuator command of this period, within the actuator limits: rotor
+    /// thrusts F1..F4 (N) and joint torques (N m). With `actuators = "dynamic"` the engine
+    /// receives it after the command delay and the motors and servos lag it (what the rotors
+    /// reached is `rotor_speeds`); otherwise it is what the engine applies.
     pub u: Vector6<f64>,
     /// The controller's estimated disturbance `tau_dis_hat` (N, N m).
     pub disturbance: Vector8,
