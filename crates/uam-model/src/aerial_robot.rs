@@ -121,6 +121,10 @@ pub struct AerialRobot {
     pub hover: Hover,
     /// Every URDF link's mass, in file order.
     pub links: Vec<LinkMass>,
+    /// Each rotor's inertia about its spin axis (kg m^2, `[rotors] inertia`, the same for every
+    /// rotor; 0 for rotors without gyroscopic torque): the rotors' angular momentum
+    /// ([`crate::aerial_plant`]).
+    pub rotor_inertia: f64,
 }
 
 impl AerialRobot {
@@ -305,6 +309,7 @@ impl AerialRobot {
             rotors,
             hover,
             links,
+            rotor_inertia: data.rotors.inertia,
         })
     }
 

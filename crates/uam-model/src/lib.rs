@@ -43,6 +43,7 @@
 //! the one reader the other crates use for theirs), and knows nothing of Rapier, wgpu or Rerun.
 
 pub mod actuation;
+pub mod aerial_plant;
 pub mod aerial_robot;
 pub mod box_lsq;
 pub mod cholesky;

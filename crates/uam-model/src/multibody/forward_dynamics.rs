@@ -31,6 +31,19 @@ pub fn forward_dynamics<'a>(
     Ok(&data.ddq)
 }
 
+/// [`forward_dynamics`] again at the state of the last call on `data`, under new generalized
+/// forces `tau` (dim nv): the factorised `M` and `C q_dot + G` that call left are reused, so
+/// only the two triangular solves run. The caller guarantees that the last [`forward_dynamics`]
+/// on `data` succeeded at the state meant and that nothing has overwritten its `M` factor and
+/// nonlinear effects since (kinematic passes and Jacobians do not).
+pub(crate) fn forward_dynamics_again<'a>(data: &'a mut Data, tau: &[f64]) -> &'a DVector<f64> {
+    for (i, x) in data.ddq.iter_mut().enumerate() {
+        *x = tau[i] - data.nonlinear[i];
+    }
+    solve(&data.cholesky, &data.inv_diagonal, &mut data.ddq);
+    &data.ddq
+}
+
 /// `a = U^T U` in place, `U` upper triangular in `a`'s upper triangle (the strictly lower one is
 /// left as it was), column by column so every sum runs down contiguous columns; `inv` gets
 /// `1 / U_ii`. False unless `a` (symmetric) is positive definite.
