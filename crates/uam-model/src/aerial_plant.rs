@@ -85,14 +85,17 @@ pub enum AerialPlantError {
         /// The time at the start of the step (s).
         time: f64,
     },
-    /// The state after a step is not finite.
-    #[error("the plant's state became non-finite at t = {time:.6} s: {what} of `{coordinate}`")]
+    /// The state became non-finite in a step: at a Runge-Kutta stage, at its end, or its
+    /// acceleration there.
+    #[error(
+        "the plant's state became non-finite in the step from t = {time:.6} s: {what} of `{coordinate}`"
+    )]
     NonFiniteState {
-        /// `q` or `q_dot`.
+        /// `q`, `q_dot` or `q_ddot`.
         what: &'static str,
         /// The first coordinate that is not finite.
         coordinate: String,
-        /// The time at the end of the step (s).
+        /// The time at the start of the step (s).
         time: f64,
     },
 }
@@ -119,6 +122,7 @@ pub struct AerialInput<'a> {
 struct Held {
     /// Rotor wrench plus the base wrench (N, N m; base frame, about the base origin).
     wrench: Vector6<f64>,
+
     /// The rotors' angular momentum (kg m^2/s, base frame).
     momentum: Vector3<f64>,
 }
@@ -280,23 +284,7 @@ impl AerialPlant {
         let robot = Arc::clone(&self.robot);
         let model = &robot.model;
         let nv = model.nv();
-        self.thrusts.copy_from_slice(input.thrusts);
-        self.joints.copy_from_slice(input.joints);
-        let (mut thrusts, mut joints) = (
-            std::mem::take(&mut self.thrusts),
-            std::mem::take(&mut self.joints),
-        );
-        self.clamp(&mut thrusts, &mut joints);
-        (self.thrusts, self.joints) = (thrusts, joints);
-        match input.external {
-            Some(f) => self.external.copy_from_slice(f),
-            None => self.external.fill(0.0),
-        }
-        let held = Held {
-            wrench: robot.rotors.wrench(&self.thrusts)
-                + input.base_wrench.map_or_else(Vector6::zeros, |w| *w),
-            momentum: angular_momentum(&robot.rotors, robot.rotor_inertia, &self.thrusts),
-        };
+        let held = self.hold(input);
         let singular = |_| AerialPlantError::SingularMassMatrix { time: self.time };
         let mut stage = Stage {
             robot: &robot,
@@ -326,7 +314,9 @@ impl AerialPlant {
             self.qd_stage[i] = self.qd[i] + self.k[i] * h;
         }
         // k2 and k3 at the midpoints, k4 at the end.
+        let names = model.coordinates().names();
         for (weight, next) in [(2.0, h), (2.0, dt), (1.0, 0.0)] {
+            finite(names, &self.q_stage, &self.qd_stage, self.time)?;
             stage
                 .accelerations(
                     self.q_stage.as_slice(),
@@ -350,17 +340,7 @@ impl AerialPlant {
             self.q_stage[i] = self.q[i] + self.sum_q[i] * sixth;
             self.qd_stage[i] = self.qd[i] + self.sum_qd[i] * sixth;
         }
-        let end = self.time + dt;
-        let names = model.coordinates().names();
-        for (what, v) in [("q", &self.q_stage), ("q_dot", &self.qd_stage)] {
-            if let Some(i) = v.iter().position(|x| !x.is_finite()) {
-                return Err(AerialPlantError::NonFiniteState {
-                    what,
-                    coordinate: names[i].clone(),
-                    time: end,
-                });
-            }
-        }
+        finite(names, &self.q_stage, &self.qd_stage, self.time)?;
         // The evaluation at the new state gives its acceleration and the next first stage.
         stage
             .accelerations(
@@ -370,12 +350,67 @@ impl AerialPlant {
                 &mut self.k,
             )
             .map_err(singular)?;
+        if let Some(i) = self.k.iter().position(|x| !x.is_finite()) {
+            return Err(AerialPlantError::NonFiniteState {
+                what: "q_ddot",
+                coordinate: names[i].clone(),
+                time: self.time,
+            });
+        }
+        let end = self.time + dt;
         std::mem::swap(&mut self.q, &mut self.q_stage);
         std::mem::swap(&mut self.qd, &mut self.qd_stage);
         std::mem::swap(&mut self.qdd, &mut self.k);
         self.end_valid = true;
         self.time = end;
         Ok(())
+    }
+
+    /// The generalized forces `tau` (dim nv, the module docs' sum) of `input` at the current
+    /// state, its thrusts and efforts clamped as [`Self::step`] clamps them (and reported by
+    /// [`Self::thrusts`] and [`Self::joint_efforts`] until the next step); the state is not
+    /// changed. Refused as [`Self::step`] refuses an input.
+    pub fn generalized_forces(
+        &mut self,
+        input: &AerialInput<'_>,
+    ) -> Result<&DVector<f64>, AerialPlantError> {
+        self.check_input(input)?;
+        let held = self.hold(input);
+        let robot = Arc::clone(&self.robot);
+        let mut stage = Stage {
+            robot: &robot,
+            data: &mut self.data,
+            base_frame: self.base_frame,
+            held: &held,
+            joints: &self.joints,
+            external: self.external.as_slice(),
+            tau: &mut self.tau,
+        };
+        stage.forces(self.q.as_slice(), self.qd.as_slice());
+        Ok(&self.tau)
+    }
+
+    /// Holds a checked input for a step: the thrusts and efforts clamped into the plant's
+    /// buffers, the external force copied, the rotor wrench and angular momentum computed.
+    fn hold(&mut self, input: &AerialInput<'_>) -> Held {
+        self.thrusts.copy_from_slice(input.thrusts);
+        self.joints.copy_from_slice(input.joints);
+        let (mut thrusts, mut joints) = (
+            std::mem::take(&mut self.thrusts),
+            std::mem::take(&mut self.joints),
+        );
+        self.clamp(&mut thrusts, &mut joints);
+        (self.thrusts, self.joints) = (thrusts, joints);
+        match input.external {
+            Some(f) => self.external.copy_from_slice(f),
+            None => self.external.fill(0.0),
+        }
+        let rotors = &self.robot.rotors;
+        Held {
+            wrench: rotors.wrench(&self.thrusts)
+                + input.base_wrench.map_or_else(Vector6::zeros, |w| *w),
+            momentum: angular_momentum(rotors, self.robot.rotor_inertia, &self.thrusts),
+        }
     }
 
     /// The input's lengths and finiteness, each value named.
@@ -427,6 +462,25 @@ fn check(
     }
 }
 
+/// A stage's (or the new) state is finite, else the first coordinate that is not, named.
+fn finite(
+    names: &[String],
+    q: &DVector<f64>,
+    qd: &DVector<f64>,
+    time: f64,
+) -> Result<(), AerialPlantError> {
+    for (what, v) in [("q", q), ("q_dot", qd)] {
+        if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+            return Err(AerialPlantError::NonFiniteState {
+                what,
+                coordinate: names[i].clone(),
+                time,
+            });
+        }
+    }
+    Ok(())
+}
+
 /// The rotors' angular momentum (kg m^2/s, base frame) at thrusts `f` (N):
 /// `I_r sum_j s_j Omega_j a_j`, `Omega_j = sqrt(max(f_j, 0) / k_f,j)`.
 fn angular_momentum(rotors: &RotorSet, inertia: f64, f: &[f64]) -> Vector3<f64> {
@@ -459,6 +513,19 @@ impl Stage<'_> {
         reuse: bool,
         out: &mut DVector<f64>,
     ) -> Result<(), multibody::MultibodyError> {
+        self.forces(q, qd);
+        let model = &self.robot.model;
+        let qdd = if reuse {
+            forward_dynamics_again(self.data, self.tau.as_slice())
+        } else {
+            multibody::forward_dynamics(model, self.data, q, qd, self.tau.as_slice())?
+        };
+        out.copy_from(qdd);
+        Ok(())
+    }
+
+    /// The generalized forces at `(q, qd)` into `tau`.
+    fn forces(&mut self, q: &[f64], qd: &[f64]) {
         let model = &self.robot.model;
         let tau = self.tau.as_mut_slice();
         tau.copy_from_slice(self.external);
@@ -481,12 +548,5 @@ impl Stage<'_> {
             &torque,
             self.tau,
         );
-        let qdd = if reuse {
-            forward_dynamics_again(self.data, self.tau.as_slice())
-        } else {
-            multibody::forward_dynamics(model, self.data, q, qd, self.tau.as_slice())?
-        };
-        out.copy_from(qdd);
-        Ok(())
     }
 }
