@@ -24,8 +24,11 @@
 //!   `I_r` the robot data's `[rotors] inertia` ([`AerialRobot::rotor_inertia`]; 0 gives none).
 //!   On four rotors along +z this is the paper's `-omega_b x (I_r Omega_bar z_b)` (Eq. 20-21,
 //!   [`crate::rotor::RotorSet::gyroscopic_torque`]);
-//! - `J_b`, the Jacobian of the base frame (world axes, [`multibody::add_frame_wrench`]), so
-//!   the base wrench is rotated into the world by the base's rotation `R` first;
+//! - `J_b`, the Jacobian of the base frame (world axes, as [`multibody::add_frame_wrench`]
+//!   takes it at the root link's frame), so the base wrench is rotated into the world by the
+//!   base's rotation `R` first; written out, `J_b^T [R F; R T] = [R F; W^T T]` with `W` the
+//!   Euler-rate map (`omega_b = W Phi_dot`), which needs no kinematic pass (a test holds it to
+//!   `add_frame_wrench`'s on every test robot);
 //! - `tau_joints`, one effort per moving joint's coordinate (N m, or N for a prismatic joint),
 //!   clamped to the URDF's effort limits where the joint has one;
 //! - `f_ext`, an external generalized force (dim nv; wind, contact).
@@ -34,7 +37,7 @@
 //! `set_actuator_scale`) and no payload here.
 //!
 //! Cost: four forward dynamics per step (CRBA and RNEA on one kinematic pass, a Cholesky
-//! factorisation), each with a kinematic pass for the base Jacobian; the evaluation at the end
+//! factorisation) and the forces above; the evaluation at the end
 //! state, which gives [`AerialPlant::qdd`], is kept and its factorised `M` and `C q_d + G`
 //! serve the next step's first stage (same state; only the inputs change). Nothing is allocated
 //! in a step: the stages and the [`Data`] workspace are preallocated.
@@ -46,7 +49,7 @@ use nalgebra::{DVector, Vector3, Vector6};
 use crate::aerial_robot::AerialRobot;
 use crate::math::EulerTrig;
 use crate::multibody::forward_dynamics::forward_dynamics_again;
-use crate::multibody::{self, BASE_BODY, Data};
+use crate::multibody::{self, Data};
 use crate::rotor_set::{RotorSet, WRENCH_AXES};
 
 /// Why [`AerialPlant::new`] or [`AerialPlant::step`] refused, or a step failed. A refused step
@@ -133,8 +136,6 @@ struct Held {
 pub struct AerialPlant {
     robot: Arc<AerialRobot>,
     data: Data,
-    /// A frame at the base origin on the base body (the root link's).
-    base_frame: usize,
     time: f64,
     q: DVector<f64>,
     qd: DVector<f64>,
@@ -163,16 +164,10 @@ impl AerialPlant {
         check("q", q0, nv, |i| {
             format!("q of `{}`", model.coordinates().names()[i])
         })?;
-        let base_frame = model
-            .frames()
-            .iter()
-            .position(|f| f.body == BASE_BODY && f.placement.p == Vector3::zeros())
-            .expect("the root link's frame sits at the base origin");
         let n = robot.rotors.len();
         let zeros = || DVector::zeros(nv);
         Ok(Self {
             data: model.data(),
-            base_frame,
             time: 0.0,
             q: DVector::from_column_slice(q0),
             qd: zeros(),
@@ -289,7 +284,6 @@ impl AerialPlant {
         let mut stage = Stage {
             robot: &robot,
             data: &mut self.data,
-            base_frame: self.base_frame,
             held: &held,
             joints: &self.joints,
             external: self.external.as_slice(),
@@ -380,7 +374,6 @@ impl AerialPlant {
         let mut stage = Stage {
             robot: &robot,
             data: &mut self.data,
-            base_frame: self.base_frame,
             held: &held,
             joints: &self.joints,
             external: self.external.as_slice(),
@@ -496,7 +489,6 @@ fn angular_momentum(rotors: &RotorSet, inertia: f64, f: &[f64]) -> Vector3<f64> 
 struct Stage<'a> {
     robot: &'a AerialRobot,
     data: &'a mut Data,
-    base_frame: usize,
     held: &'a Held,
     joints: &'a [f64],
     external: &'a [f64],
@@ -524,29 +516,27 @@ impl Stage<'_> {
         Ok(())
     }
 
-    /// The generalized forces at `(q, qd)` into `tau`.
+    /// The generalized forces at `(q, qd)` into `tau`. The base wrench's are `J_b^T` of it
+    /// written out: the base frame's Jacobian (world axes) has the world axes on the
+    /// translations and the Euler axes `R W` on the rotations, so `J_b^T [R F; R T] =
+    /// [R F; W^T T]` (what [`multibody::add_frame_wrench`] gives at the root link's frame,
+    /// without its kinematic pass).
     fn forces(&mut self, q: &[f64], qd: &[f64]) {
-        let model = &self.robot.model;
         let tau = self.tau.as_mut_slice();
         tau.copy_from_slice(self.external);
         for (t, j) in tau[6..].iter_mut().zip(self.joints) {
             *t += j;
         }
         let trig = EulerTrig::new(q[3], q[4], q[5]);
-        let r = trig.rotation();
-        let omega_b = trig.rates_to_body() * Vector3::new(qd[3], qd[4], qd[5]);
+        let rates_to_body = trig.rates_to_body();
+        let omega_b = rates_to_body * Vector3::new(qd[3], qd[4], qd[5]);
         let w = &self.held.wrench;
         let gyro = -omega_b.cross(&self.held.momentum);
-        let force = r * Vector3::new(w[0], w[1], w[2]);
-        let torque = r * (Vector3::new(w[3], w[4], w[5]) + gyro);
-        multibody::add_frame_wrench(
-            model,
-            self.data,
-            q,
-            self.base_frame,
-            &force,
-            &torque,
-            self.tau,
-        );
+        let force = trig.rotation() * Vector3::new(w[0], w[1], w[2]);
+        let torque = rates_to_body.transpose() * (Vector3::new(w[3], w[4], w[5]) + gyro);
+        for k in 0..3 {
+            tau[k] += force[k];
+            tau[3 + k] += torque[k];
+        }
     }
 }

@@ -158,6 +158,65 @@ fn the_hover_thrusts_hold_the_robot_at_rest() {
     }
 }
 
+/// The base wrench (the rotors' and an added one) enters through the base frame's Jacobian:
+/// on every robot of the test set, at a random state with random thrusts, efforts, base wrench
+/// and external force (no rotor inertia, so no gyroscopic term), the plant's generalized forces
+/// equal `J_b^T [R F; R T]` from `multibody::add_frame_wrench` at the root link's frame plus
+/// the efforts and the external force, to 1e-12 (measured below 1e-14).
+#[test]
+fn the_base_wrench_enters_through_the_base_jacobian() {
+    let mut rng = Rng::new(5);
+    for (label, mut robot) in robots() {
+        robot.rotor_inertia = 0.0;
+        let model = robot.model.clone();
+        let nv = model.nv();
+        let (q, qd) = common::multibody::random_state(&model, &mut rng);
+        let thrusts: Vec<f64> = robot
+            .rotors
+            .rotors()
+            .iter()
+            .map(|r| rng.uniform_in(r.thrust_min, r.thrust_max))
+            .collect();
+        let joints: Vec<f64> = (6..nv).map(|_| rng.uniform_in(-0.01, 0.01)).collect();
+        let external: Vec<f64> = (0..nv).map(|_| rng.uniform_in(-1.0, 1.0)).collect();
+        let base = Vector6::from_fn(|_, _| rng.uniform_in(-1.0, 1.0));
+        let wrench = robot.rotors.wrench(&thrusts) + base;
+        let mut plant = AerialPlant::new(Arc::new(robot), &q).unwrap();
+        plant.set_state(&q, &qd).unwrap();
+        let tau = plant
+            .generalized_forces(&AerialInput {
+                thrusts: &thrusts,
+                joints: &joints,
+                external: Some(&external),
+                base_wrench: Some(&base),
+            })
+            .unwrap()
+            .clone();
+        let root = model
+            .frames()
+            .iter()
+            .position(|f| f.body == multibody::BASE_BODY && f.placement.p == Vector3::zeros())
+            .unwrap();
+        let r = uam_model::math::rotation_zyx(q[3], q[4], q[5]);
+        let mut expected = DVector::from_column_slice(&external);
+        for (k, j) in joints.iter().enumerate() {
+            expected[6 + k] += j;
+        }
+        multibody::add_frame_wrench(
+            &model,
+            &mut model.data(),
+            &q,
+            root,
+            &(r * wrench.fixed_rows::<3>(0)),
+            &(r * wrench.fixed_rows::<3>(3)),
+            &mut expected,
+        );
+        let diff = (&tau - &expected).amax();
+        println!("{label}: base Jacobian difference {diff:.3e}");
+        assert!(diff < 1e-12, "{label}: {tau} against {expected}");
+    }
+}
+
 /// The paper plant and the generic one on the bundled robot.
 fn both(q0: &Vector8, qd0: &Vector8) -> (AnalyticPlant, AerialPlant) {
     let robot = Arc::new(RobotModel::bundled().unwrap());
@@ -221,10 +280,10 @@ fn the_input_map_is_the_paper_force_model_on_the_bundled_robot() {
 /// 0.005 N m cosines (cosines, so that the attitude they drive stays bounded instead of
 /// drifting: an open loop that tumbles amplifies rounding exponentially): every coordinate of
 /// the generic plant stays within 1e-9 (m, rad) of the closed form's. Measured, the largest
-/// difference over the 20 s: x 5.8e-11, y 5.0e-11, z 7.8e-11 m; psi 3.6e-12, theta 2.2e-12,
-/// phi 2.2e-12, joint_1 1.7e-13, joint_2 1.5e-13 rad; growing as the flight departs (the
-/// base tilts to about 1 rad and travels hundreds of metres): 3.1e-16 by 1 s, 3.0e-14 by 5 s,
-/// 1.8e-12 by 10 s, 1.1e-11 by 15 s, 7.8e-11 by 20 s.
+/// difference over the 20 s: x 1.6e-11, y 3.5e-11, z 3.8e-11 m; psi 2.7e-12, theta 2.1e-12,
+/// phi 1.4e-12, joint_1 1.8e-13, joint_2 1.5e-13 rad; growing as the flight departs (the
+/// base tilts to about 1 rad and travels hundreds of metres): 3.1e-16 by 1 s, 2.0e-14 by 5 s,
+/// 1.5e-12 by 10 s, 1.3e-11 by 15 s, 3.8e-11 by 20 s.
 #[test]
 fn the_generic_plant_follows_the_paper_plant_on_the_bundled_robot() {
     // The arm hanging straight down (its stable equilibrium: joint 1 at +pi/2, joint 2 at 0),
