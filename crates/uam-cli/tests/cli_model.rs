@@ -90,6 +90,51 @@ fn model_prints_an_8x8_mass_matrix_and_payload_changes_it() {
     assert!((g2 - 1.347 * 9.81).abs() < 1e-9);
 }
 
+/// `uam model` on the generic multibody path (`--data` given: M and `C q_dot + G` on one
+/// kinematic pass, G on its own) gives the paper robot's closed-form M, C q_dot and G to 1e-12
+/// at a state that turns every coordinate.
+#[test]
+fn model_on_the_generic_path_gives_the_closed_forms_numbers() {
+    let state = [
+        "--q",
+        "0.4,-1.0,3.0,0.7,-0.4,0.5,1.1,-0.6",
+        "--qd",
+        "0.3,0.1,-0.2,0.8,-1.3,0.9,1.5,-2.0",
+    ];
+    let closed = json(&[&["model"][..], &state].concat());
+    let generic = json(
+        &[
+            &[
+                "model",
+                "--robot",
+                "robot/aerial_manipulator.urdf",
+                "--data",
+                "robot/aerial_manipulator.toml",
+            ][..],
+            &state,
+        ]
+        .concat(),
+    );
+    assert_eq!(closed["method"], "closed-form");
+    assert_eq!(generic["method"], "multibody");
+    fn numbers(v: &Value) -> Vec<f64> {
+        match v {
+            Value::Array(a) => a.iter().flat_map(numbers).collect(),
+            x => vec![x.as_f64().unwrap()],
+        }
+    }
+    for key in ["mass_matrix", "coriolis", "gravity"] {
+        let (a, b) = (numbers(&closed[key]), numbers(&generic[key]));
+        assert_eq!(a.len(), b.len(), "{key}");
+        let diff = a
+            .iter()
+            .zip(&b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        assert!(diff < 1e-12, "{key}: {diff:e}");
+    }
+}
+
 #[test]
 fn bad_arguments_are_one_line_naming_the_argument() {
     fails_with_one_line(&["fk", "--q", "1,2,3"], "--q");

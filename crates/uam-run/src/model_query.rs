@@ -188,8 +188,9 @@ pub fn dynamics(
     }
     let model = &r.model;
     let mut data = model.data();
-    let m = multibody::crba(model, &mut data, q).clone();
-    let nle = multibody::nonlinear_effects(model, &mut data, q, qd).clone();
+    // M and `C q_dot + G` on one kinematic pass; G, printed apart, needs its own.
+    let (m, nle) = multibody::crba_and_nonlinear_effects(model, &mut data, q, qd);
+    let (m, nle) = (m.clone(), nle.clone());
     let g = multibody::gravity_forces(model, &mut data, q).clone();
     let c = &nle - &g;
     finite_result("mass_matrix", m.as_slice())?;
