@@ -29,8 +29,9 @@
 //! the closed form's eight, and every algorithm equals it ([`crate::dynamics`],
 //! [`crate::kinematics`], [`crate::differential_kinematics`], [`crate::actuation`]).
 //!
-//! Used by `uam robot` (through [`crate::aerial_robot`]) and by the paper loader's rotor-set
-//! check (the centre of mass at rest); not yet by the controllers or the engines.
+//! Used by `uam robot` (through [`crate::aerial_robot`]), by the paper loader's rotor-set
+//! check (the centre of mass at rest) and by the generic analytic plant
+//! ([`crate::aerial_plant`]); not yet by the controllers or the engines.
 
 pub mod center_of_mass;
 pub mod coordinates;
