@@ -19,7 +19,7 @@ use serde::Deserialize;
 
 use crate::error::ModelError;
 use crate::multibody::{BASE_BODY, Model, ModelOptions, MultibodyError};
-use crate::robot::{JointKind, PackagePath};
+use crate::robot::{Geometry, JointKind, PackagePath};
 use crate::robot_data::{
     GripperData, RobotDataError, RotorsData, ServosData, WindAreas, check_rotor,
 };
@@ -121,6 +121,9 @@ pub struct AerialRobot {
     pub hover: Hover,
     /// Every URDF link's mass, in file order.
     pub links: Vec<LinkMass>,
+    /// Every URDF link's collision elements (link frame), in file order: link `l` is the
+    /// model's frame `l` (what the engine's colliders are built from).
+    pub collisions: Vec<Vec<Geometry>>,
 }
 
 impl AerialRobot {
@@ -293,18 +296,20 @@ impl AerialRobot {
         };
         let rotors = RotorSet::new(specs).map_err(rotors_error)?;
         let hover = rotors.hover_at_rest(&model).map_err(rotors_error)?;
-        let links = links
+        let link_masses = links
             .iter()
             .map(|l| LinkMass {
                 name: l.name.clone(),
                 mass: l.inertial.as_ref().map_or(0.0, |i| i.mass),
             })
             .collect();
+        let collisions = links.iter().map(|l| l.collisions.clone()).collect();
         Ok(Self {
             model,
             rotors,
             hover,
-            links,
+            links: link_masses,
+            collisions,
         })
     }
 

@@ -26,7 +26,10 @@
 //!   (`B(q) u - M_n q_dd` per period) and the estimate's error statistics;
 //! - [`thrust_scaled`]: [`thrust_scaled::ThrustScaled`], an engine whose rotors' thrust
 //!   coefficients differ from the nominal ones (domain randomization);
+//! - [`aerial_world`]: [`aerial_world::AerialWorld`], any aerial robot (a generic multibody
+//!   model and its rotors) as a Rapier multibody, its state in the model's coordinates;
 //! - [`validation`]: the analytic dynamics against the engine;
+//! - [`validation_any`]: the generic multibody model against the engine, on any robot;
 //! - [`config`]: typed settings of the `[physics]`, `[payload]`, `[[stands]]` and `[gripper]`
 //!   scene sections.
 //!
@@ -34,6 +37,7 @@
 //! control crate or any visualizer. The glam <-> nalgebra conversion lives in one module.
 
 pub mod actuated_plant;
+pub mod aerial_world;
 pub mod analytic_engine;
 pub mod config;
 mod convert;
@@ -52,6 +56,7 @@ pub mod runner;
 pub mod sensing;
 pub mod thrust_scaled;
 pub mod validation;
+pub mod validation_any;
 mod wrist;
 
 pub use actuated_plant::{ActuatedPlant, ActuatorModel};

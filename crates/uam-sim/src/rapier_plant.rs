@@ -31,6 +31,34 @@ use crate::robot_world::{
     update_joint_limits,
 };
 
+/// The engine's integration parameters from the `[physics]` settings (every Rapier world of a
+/// robot: [`RapierPlant`] and [`crate::aerial_world::AerialWorld`]).
+pub(crate) fn configure(p: &mut IntegrationParameters, physics: &PhysicsConfig) {
+    p.dt = physics.dt;
+    p.num_solver_iterations = physics.substeps;
+    // Recycled contacts keep their anchors while the pair drifts up to 5 cm (the default
+    // threshold), which gave a finger passing 1 cm beside the payload a spurious 1-3 N
+    // contact force: every contact is recomputed each step instead.
+    p.contact_recycling = false;
+    // Speculative contacts reach 2 cm by default; at 1 ms steps nothing moves more than a
+    // few millimetres, and each extra contact near a multibody link costs a solve with its
+    // mass matrix.
+    p.normalized_prediction_distance = 0.003;
+    // Continuous collision detection is for bodies that cross a collider's thickness in one
+    // step; here nothing moves more than a few millimetres per 1 ms step (the scenes fly
+    // below 2 m/s) against colliders at least 5 mm thick. With the default single CCD pass
+    // Rapier still sweeps every body each step; 0 passes switches it off.
+    p.max_ccd_substeps = 0;
+    // The contacts' stiffness and damping (docs/scenes.md, "Contacts"); the damping ratio's
+    // default is Rapier's own, for both.
+    p.contact_softness =
+        SpringCoefficients::new(physics.contact_frequency, physics.contact_damping_ratio);
+    p.static_contact_softness = SpringCoefficients::new(
+        2.0 * physics.contact_frequency,
+        physics.contact_damping_ratio,
+    );
+}
+
 /// The robot in a Rapier world.
 pub struct RapierPlant {
     world: PhysicsWorld,
@@ -84,30 +112,7 @@ impl RapierPlant {
         s.gripper.validate(s.robot)?;
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::new(0.0, 0.0, if s.gravity { -s.robot.gravity } else { 0.0 });
-        let p = &mut world.integration_parameters;
-        p.dt = s.physics.dt;
-        p.num_solver_iterations = s.physics.substeps;
-        // Recycled contacts keep their anchors while the pair drifts up to 5 cm (the default
-        // threshold), which gave a finger passing 1 cm beside the payload a spurious 1-3 N
-        // contact force: every contact is recomputed each step instead.
-        p.contact_recycling = false;
-        // Speculative contacts reach 2 cm by default; at 1 ms steps nothing moves more than a
-        // few millimetres, and each extra contact near a multibody link costs a solve with its
-        // mass matrix.
-        p.normalized_prediction_distance = 0.003;
-        // Continuous collision detection is for bodies that cross a collider's thickness in one
-        // step; here nothing moves more than a few millimetres per 1 ms step (the scenes fly
-        // below 2 m/s) against colliders at least 5 mm thick. With the default single CCD pass
-        // Rapier still sweeps every body each step; 0 passes switches it off.
-        p.max_ccd_substeps = 0;
-        // The contacts' stiffness and damping (docs/scenes.md, "Contacts"); the damping ratio's
-        // default is Rapier's own, for both.
-        p.contact_softness =
-            SpringCoefficients::new(s.physics.contact_frequency, s.physics.contact_damping_ratio);
-        p.static_contact_softness = SpringCoefficients::new(
-            2.0 * s.physics.contact_frequency,
-            s.physics.contact_damping_ratio,
-        );
+        configure(&mut world.integration_parameters, &s.physics);
         let opening = match s.gripper_command {
             GripperCommand::Open => s.gripper.open,
             GripperCommand::Close => 0.0,

@@ -84,7 +84,7 @@ pub struct RobotBodies {
 }
 
 /// Rotation mapping `e_x` to the unit vector `a`.
-fn align_x(a: &Vector3<f64>) -> Matrix3<f64> {
+pub(crate) fn align_x(a: &Vector3<f64>) -> Matrix3<f64> {
     match Rotation3::rotation_between(&Vector3::x(), a) {
         Some(r) => r.into_inner(),
         None => Rotation3::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI).into_inner(),
@@ -111,7 +111,9 @@ pub(crate) fn mass_properties(b: &ModelBody) -> MassProperties {
     MassProperties::with_principal_inertia_frame(vec(&b.com), b.mass, vec(&principal), quat(&frame))
 }
 
-fn shape_of(g: &Geometry, link: &str) -> Result<(Transform, SharedShape), SimError> {
+/// A URDF collision element as a parry shape and its pose in the link frame (parry's
+/// cylinders run along y, so a URDF cylinder's pose is turned).
+pub(crate) fn shape_of(g: &Geometry, link: &str) -> Result<(Transform, SharedShape), SimError> {
     let mut origin = g.origin;
     let shape = match &g.shape {
         Shape::Box { size } => SharedShape::cuboid(size[0] / 2.0, size[1] / 2.0, size[2] / 2.0),
@@ -367,12 +369,17 @@ pub fn update_joint_limits(world: &mut PhysicsWorld, bodies: &RobotBodies) {
             JointKind::Prismatic => JointAxis::LinX,
             JointKind::Fixed => continue,
         };
-        let joint = &mut mb.link_mut(l.dof.0).expect("link exists").joint;
-        let i = axis as usize;
-        let (position, limits) = (joint.coords()[i], joint.data.limits[i]);
-        let beyond = position < limits.min || position > limits.max;
-        joint.data.limit_axes.set(axis.into(), beyond);
+        limit_only_beyond(&mut mb.link_mut(l.dof.0).expect("link exists").joint, axis);
     }
+}
+
+/// Enables the limit of `joint`'s `axis` only while the joint is beyond it
+/// ([`update_joint_limits`]).
+pub(crate) fn limit_only_beyond(joint: &mut MultibodyJoint, axis: JointAxis) {
+    let i = axis as usize;
+    let (position, limits) = (joint.coords()[i], joint.data.limits[i]);
+    let beyond = position < limits.min || position > limits.max;
+    joint.data.limit_axes.set(axis.into(), beyond);
 }
 
 /// The driving finger's opening (m) and rate (m/s); zeros without free fingers.

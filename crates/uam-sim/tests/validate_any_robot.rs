@@ -1,0 +1,211 @@
+//! The Rapier world of any aerial robot (`uam_sim::aerial_world`) agrees with the generic
+//! multibody model (`uam_sim::validation_any`): on the bundled robot loaded as an
+//! `AerialRobot` (whose engine mass matrix is also the paper world's), and on the model
+//! crate's fixtures (a prismatic and off-axis 5-joint arm with a continuous joint, a branched
+//! tree, mimic joints) with six rotors, two of them tilted.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use nalgebra::Vector3;
+use uam_model::aerial_robot::AerialRobot;
+use uam_model::math::Vector8;
+use uam_model::multibody::BASE_BODY;
+use uam_model::rng::Rng;
+use uam_model::{BUNDLED_DATA, BUNDLED_URDF, Dynamics, RobotModel};
+use uam_sim::aerial_world::{AerialWorld, AerialWorldOptions};
+use uam_sim::config::{GripperConfig, PhysicsConfig};
+use uam_sim::plant::GripperCommand;
+use uam_sim::robot_world::{FingerMode, set_state};
+use uam_sim::validation_any::{ACCELERATION_TOLERANCE, MASS_MATRIX_TOLERANCE, validate_robot};
+use uam_sim::{RapierPlant, RapierSetup};
+
+fn fixture(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../uam-model/tests/fixtures")
+        .join(name)
+}
+
+fn fixture_robot(urdf: &str) -> AerialRobot {
+    AerialRobot::load(&fixture(urdf), Some(&fixture("six_rotors.toml"))).unwrap()
+}
+
+fn bundled() -> AerialRobot {
+    AerialRobot::from_strs(
+        BUNDLED_URDF,
+        Path::new("aerial_manipulator.urdf"),
+        BUNDLED_DATA,
+        Path::new("aerial_manipulator.toml"),
+    )
+    .unwrap()
+}
+
+fn assert_passes(robot: &AerialRobot, samples: usize) {
+    let r = validate_robot(robot, samples, 7, &PhysicsConfig::default()).unwrap();
+    eprintln!(
+        "{}: M {:.3e}, accelerations {:.3e} (abs {:.3e}), {} engine DoFs",
+        r.robot,
+        r.mass_matrix_max_rel_error,
+        r.acceleration_max_rel_error,
+        r.acceleration_max_abs_error,
+        r.engine_dofs
+    );
+    assert_eq!(r.samples, samples);
+    assert!(
+        r.mass_matrix_max_rel_error <= MASS_MATRIX_TOLERANCE,
+        "{}: {r:?}",
+        r.robot
+    );
+    assert!(
+        r.acceleration_max_rel_error <= ACCELERATION_TOLERANCE,
+        "{}: {r:?}",
+        r.robot
+    );
+    assert!(r.passed());
+}
+
+#[test]
+fn the_bundled_robot_validates_through_the_generic_world() {
+    assert_passes(&bundled(), 15);
+}
+
+/// The generic world of the bundled robot is the paper's world (fingers locked): the same
+/// engine mass matrix at the same states, in the same engine coordinates, and, mapped, the
+/// closed form's.
+#[test]
+fn the_bundled_robots_engine_mass_matrix_is_the_paper_worlds() {
+    let robot = bundled();
+    let paper = Arc::new(RobotModel::bundled().unwrap());
+    let dynamics = Dynamics::new(&paper);
+    let q0 = [0.0, 0.0, 10.0, 0.0, 0.0, 0.0, 1.5, 0.0];
+    let mut generic = AerialWorld::new(&robot, &q0, &AerialWorldOptions::default()).unwrap();
+    let mut plant = RapierPlant::new(RapierSetup {
+        robot: &paper,
+        q0: Vector8::from_column_slice(&q0),
+        physics: PhysicsConfig::default(),
+        stands: &[],
+        payload: None,
+        gripper: GripperConfig::default(),
+        gripper_command: GripperCommand::Close,
+        fingers: FingerMode::Locked,
+        gravity: true,
+    })
+    .unwrap();
+    let mut rng = Rng::new(3);
+    for _ in 0..10 {
+        let q: Vec<f64> = [
+            (-1.0, 1.0),
+            (-1.0, 1.0),
+            (8.0, 12.0),
+            (-3.0, 3.0),
+            (-0.8, 0.8),
+            (-0.8, 0.8),
+            (0.2, 2.9),
+            (-1.3, 1.3),
+        ]
+        .iter()
+        .map(|&(a, b)| rng.uniform_in(a, b))
+        .collect();
+        let qd: Vec<f64> = (0..8).map(|_| rng.uniform_in(-1.0, 1.0)).collect();
+        generic.set_state(&q, &qd);
+        {
+            let (world, model, bodies) = plant.parts_mut();
+            let (q8, qd8) = (
+                Vector8::from_column_slice(&q),
+                Vector8::from_column_slice(&qd),
+            );
+            set_state(world, model, bodies, &q8, &qd8, 0.0);
+        }
+        plant.refresh();
+        let (m_generic, m_paper) = (generic.mass_matrix(), plant.engine_mass_matrix());
+        assert_eq!(m_generic.shape(), (8, 8));
+        let rel = (&m_generic - &m_paper).amax() / m_paper.amax();
+        assert!(rel < 1e-9, "engine M differs by {rel:e} at {q:?}");
+        let t = generic.velocity_map(&q);
+        let m_model = t.transpose() * &m_generic * &t;
+        let closed = dynamics.mass_matrix(&Vector8::from_column_slice(&q));
+        let rel = (0..8)
+            .flat_map(|i| (0..8).map(move |j| (i, j)))
+            .map(|(i, j)| (m_model[(i, j)] - closed[(i, j)]).abs())
+            .fold(0.0, f64::max)
+            / closed.amax();
+        assert!(
+            rel < 1e-9,
+            "mapped M differs from the closed form by {rel:e}"
+        );
+    }
+}
+
+#[test]
+fn a_prismatic_off_axis_arm_with_a_continuous_joint_validates() {
+    assert_passes(&fixture_robot("arm5_prismatic.urdf"), 15);
+}
+
+#[test]
+fn a_branched_tree_validates() {
+    assert_passes(&fixture_robot("branched.urdf"), 15);
+}
+
+/// Mimic joints are engine DoFs of their own, coupled to their coordinate's joint: the engine
+/// has more velocities than the model, and still agrees with it on the coupling's manifold.
+#[test]
+fn mimic_joints_validate_through_their_coupling() {
+    let robot = fixture_robot("mimic.urdf");
+    let world =
+        AerialWorld::new(&robot, &vec![0.0; robot.model.nv()], &Default::default()).unwrap();
+    assert_eq!(robot.model.nv(), 8, "shoulder and finger_a are coordinates");
+    assert_eq!(
+        world.engine_dofs(),
+        10,
+        "elbow and finger_b move in the engine too"
+    );
+    assert_passes(&robot, 15);
+}
+
+/// A state set in the model's coordinates reads back as itself (the root's CoM velocity and
+/// the Euler rates mapped both ways, every joint in the model's order, a mimic joint at its
+/// relation), and the engine's bodies carry the model's masses and centres of mass.
+#[test]
+fn states_round_trip_and_bodies_carry_the_models_mass_properties() {
+    for urdf in ["arm5_prismatic.urdf", "branched.urdf", "mimic.urdf"] {
+        let robot = fixture_robot(urdf);
+        let nv = robot.model.nv();
+        let mut world = AerialWorld::new(&robot, &vec![0.0; nv], &Default::default()).unwrap();
+        let mut rng = Rng::new(11);
+        for _ in 0..5 {
+            let mut q: Vec<f64> = (0..nv).map(|_| rng.uniform_in(-0.7, 0.7)).collect();
+            q[2] += 5.0;
+            let qd: Vec<f64> = (0..nv).map(|_| rng.uniform_in(-1.0, 1.0)).collect();
+            world.set_state(&q, &qd);
+            let (q2, qd2) = world.state();
+            for i in 0..nv {
+                assert!(
+                    (q[i] - q2[i]).abs() < 1e-12,
+                    "{urdf}: q[{i}] {} vs {}",
+                    q[i],
+                    q2[i]
+                );
+                assert!(
+                    (qd[i] - qd2[i]).abs() < 1e-12,
+                    "{urdf}: qd[{i}] {} vs {}",
+                    qd[i],
+                    qd2[i]
+                );
+            }
+        }
+        let bodies = robot.model.bodies();
+        for l in world.links() {
+            let rb = &world.world().bodies[l.body];
+            let b = &bodies[l.model_body];
+            assert!((rb.mass() - b.inertia.mass).abs() < 1e-12, "{urdf}");
+            let com = rb.position().inverse() * rb.center_of_mass();
+            let com = Vector3::new(com.x, com.y, com.z);
+            assert!(
+                (com - b.inertia.com).norm() < 1e-12,
+                "{urdf}: {com} {}",
+                b.inertia.com
+            );
+        }
+        assert_eq!(world.links()[0].model_body, BASE_BODY);
+    }
+}
