@@ -2,8 +2,6 @@
 
 use std::path::PathBuf;
 
-use anyhow::Context;
-use uam_model::RobotModel;
 use uam_model::robot::PackagePath;
 
 /// Parses `"a,b,c"` into exactly `n` finite numbers (negative numbers allowed).
@@ -151,17 +149,6 @@ pub(crate) struct RobotArg {
     pub(crate) robot: Option<PathBuf>,
     #[command(flatten)]
     pub(crate) packages: PackagePathArg,
-}
-
-impl RobotArg {
-    /// Loads the robot, naming the argument on failure.
-    pub(crate) fn load(&self) -> anyhow::Result<RobotModel> {
-        match &self.robot {
-            Some(p) => RobotModel::load_with(p, &self.packages.path())
-                .with_context(|| format!("--robot {}", p.display())),
-            None => Ok(uam_run::simulate::default_robot()?.0),
-        }
-    }
 }
 
 /// The `--package-path` option of every command that loads a robot: the model queries, `robot`,

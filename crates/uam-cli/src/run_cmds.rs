@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use serde_json::{Value, json};
 use uam_control::ControllerKind;
 use uam_model::record::Frame;
+use uam_run::model_query::{EngineRobot, load_engine_robot};
 use uam_run::plots::{Run, draw_all};
 use uam_run::run_folder::{self, Finished, FolderError, FolderObserver, PLOT_POINTS};
 use uam_run::simulate::{Prepared, prepare};
@@ -13,6 +14,7 @@ use uam_run::{compare, output, timeseries};
 use uam_sim::config::PhysicsConfig;
 use uam_sim::run_types::{Stop, StopKind, StopRequest};
 use uam_sim::validation::{ACCELERATION_TOLERANCE, MASS_MATRIX_TOLERANCE, validate};
+use uam_sim::validation_any::validate_robot;
 
 use crate::Failure;
 use crate::args::{ControllerArg, OverrideArgs, RobotArg};
@@ -82,6 +84,11 @@ pub(crate) struct ValidateArgs {
     /// Print the report as JSON.
     #[arg(long)]
     json: bool,
+    /// The robot data file of `--robot` (rotors, gripper, gravity; default: the URDF's path with
+    /// `.toml`); given, or where the robot is not the paper's, the generic multibody model is
+    /// checked against the engine.
+    #[arg(long, value_name = "FILE", requires = "robot")]
+    data: Option<PathBuf>,
     #[command(flatten)]
     robot: RobotArg,
 }
@@ -407,7 +414,17 @@ pub(crate) fn compare(a: &CompareArgs) -> Result<Value, Failure> {
 }
 
 pub(crate) fn validate_dynamics(a: &ValidateArgs) -> Result<Option<Value>, Failure> {
-    let robot = a.robot.load()?;
+    let robot = match load_engine_robot(
+        a.robot.robot.as_deref(),
+        a.data.as_deref(),
+        &a.robot.packages.path(),
+    )? {
+        EngineRobot::Paper(robot) => robot,
+        EngineRobot::Aerial {
+            robot,
+            closed_form_refused,
+        } => return validate_any(a, &robot, &closed_form_refused),
+    };
     let r = validate(
         &robot,
         a.samples as usize,
@@ -445,6 +462,58 @@ pub(crate) fn validate_dynamics(a: &ValidateArgs) -> Result<Option<Value>, Failu
             r.trajectory.max_angle_error_rad,
             r.trajectory.distance_travelled_m,
             r.trajectory.engine_dt,
+            if r.passed() { "PASS" } else { "FAIL" }
+        ));
+    }
+    if r.passed() {
+        Ok(None)
+    } else {
+        Err(Failure::Tolerance(
+            "validate-dynamics: a tolerance failed".into(),
+        ))
+    }
+}
+
+/// `uam validate-dynamics` on a robot that is not the paper's: the generic multibody model
+/// against the engine's world of any robot (mass matrix and accelerations; the open-loop
+/// flight is not compared yet).
+fn validate_any(
+    a: &ValidateArgs,
+    robot: &uam_model::aerial_robot::AerialRobot,
+    closed_form_refused: &str,
+) -> Result<Option<Value>, Failure> {
+    let r = validate_robot(robot, a.samples as usize, a.seed, &PhysicsConfig::default())
+        .map_err(anyhow::Error::from)?;
+    const FLIGHT: &str = "open-loop flight: not compared for this robot yet";
+    let v = json!({
+        "robot": r.robot,
+        "coordinates": r.coordinates,
+        "method": "multibody",
+        "closed_form_refused": closed_form_refused,
+        "engine_dofs": r.engine_dofs,
+        "samples": r.samples,
+        "mass_matrix_max_rel_error": r.mass_matrix_max_rel_error,
+        "mass_matrix_tolerance": MASS_MATRIX_TOLERANCE,
+        "acceleration_max_rel_error": r.acceleration_max_rel_error,
+        "acceleration_max_abs_error": r.acceleration_max_abs_error,
+        "acceleration_tolerance": ACCELERATION_TOLERANCE,
+        "trajectory": null,
+        "trajectory_note": FLIGHT,
+        "passed": r.passed(),
+    });
+    if a.json {
+        crate::print_stdout(&serde_json::to_string(&v).map_err(anyhow::Error::from)?);
+    } else {
+        crate::print_stdout(&format!(
+            "robot `{}` ({} coordinates, {} engine DoFs; the generic multibody model)\nmass matrix: max relative error {:.3e} (tolerance {:.0e})\naccelerations: max relative error {:.3e} (tolerance {:.0e}), max absolute {:.3e}\n{FLIGHT}\n{}",
+            r.robot,
+            r.coordinates.len(),
+            r.engine_dofs,
+            r.mass_matrix_max_rel_error,
+            MASS_MATRIX_TOLERANCE,
+            r.acceleration_max_rel_error,
+            ACCELERATION_TOLERANCE,
+            r.acceleration_max_abs_error,
             if r.passed() { "PASS" } else { "FAIL" }
         ));
     }

@@ -2634,6 +2634,27 @@ const CASES: &[Case] = &[
             "package `no_such_package` (in package://no_such_package/meshes/finger.stl) not found in: /nonexistent-uam-packages, ",
         )
     },
+    // rapier29 (issue 29, item 5): `validate-dynamics --robot` on any robot.
+    arg(
+        "validate_any_robot_without_robot_data",
+        &[
+            "validate-dynamics",
+            "--robot",
+            "crates/uam-model/tests/fixtures/branched.urdf",
+            "--samples",
+            "1",
+        ],
+        "--robot crates/uam-model/tests/fixtures/branched.urdf: no robot data file crates/uam-model/tests/fixtures/branched.toml (the engine needs the robot's rotors); name one with --data FILE",
+    ),
+    arg(
+        "validate_data_needs_robot",
+        &[
+            "validate-dynamics",
+            "--data",
+            "crates/uam-model/tests/fixtures/six_rotors.toml",
+        ],
+        "--robot",
+    ),
 ];
 
 /// Rotor 1's position line in the bundled robot data file.

@@ -131,6 +131,67 @@ pub fn load(
     }
 }
 
+/// A robot for the engine's check (`uam validate-dynamics`): the paper's, or any other robot
+/// with its rotors.
+pub enum EngineRobot {
+    /// The paper's robot (its closed forms and its own engine world answer).
+    Paper(RobotModel),
+    /// Any other robot: the generic multibody model and its rotors.
+    Aerial {
+        /// The robot.
+        robot: AerialRobot,
+        /// Why the paper's loader was not used (its refusal, or `--data` given).
+        closed_form_refused: String,
+    },
+}
+
+/// Loads the robot at `path` (`None`: the default robot, the paper's) for the engine's check,
+/// choosing as [`load`] does: with `data`, or where the paper loader's refusal says the robot
+/// is another robot, the generic loader ([`AerialRobot::load_with`]) with the robot data file
+/// `data` (`None`: the URDF's path with `.toml`, which must exist: the engine needs the
+/// rotors); any other refusal is reported as the paper loader gives it.
+pub fn load_engine_robot(
+    path: Option<&Path>,
+    data: Option<&Path>,
+    packages: &PackagePath,
+) -> anyhow::Result<EngineRobot> {
+    if let Some(d) = data {
+        let p = path.ok_or_else(|| anyhow!("--data {}: needs --robot", d.display()))?;
+        let robot = AerialRobot::load_with(p, Some(d), packages)
+            .with_context(|| format!("--robot {} --data {}", p.display(), d.display()))?;
+        return Ok(EngineRobot::Aerial {
+            robot,
+            closed_form_refused: "--data given: the generic model answers".into(),
+        });
+    }
+    let Some(p) = path else {
+        return Ok(EngineRobot::Paper(crate::simulate::default_robot()?.0));
+    };
+    match RobotModel::load_with(p, packages) {
+        Ok(robot) => Ok(EngineRobot::Paper(robot)),
+        Err(refused) if !is_another_robot(&refused, path) => {
+            Err(anyhow::Error::from(refused).context(format!("--robot {}", p.display())))
+        }
+        Err(refused) => {
+            let data = p.with_extension("toml");
+            if !data.exists() {
+                bail!(
+                    "--robot {}: no robot data file {} (the engine needs the robot's rotors); \
+                     name one with --data FILE",
+                    p.display(),
+                    data.display()
+                );
+            }
+            let robot = AerialRobot::load_with(p, None, packages)
+                .with_context(|| format!("--robot {}", p.display()))?;
+            Ok(EngineRobot::Aerial {
+                robot,
+                closed_form_refused: refused.to_string(),
+            })
+        }
+    }
+}
+
 /// `M(q)`, `C(q, q_dot) q_dot` and `G(q)`, with the method that computed them.
 pub struct Terms {
     /// `"closed-form"` or `"multibody"`.
