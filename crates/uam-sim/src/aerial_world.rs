@@ -249,6 +249,26 @@ impl AerialWorld {
                     detail: format!("Rapier refused joint `{}`", b.joint),
                 })?;
         }
+        if links.len() == 1 {
+            // No moving joint (a plain multirotor, or every propeller joint frozen): a massless
+            // body welded to the root makes the root a multibody root all the same (a fixed
+            // multibody joint has no DoF, and a body without mass adds nothing to `M`), so the
+            // state and the mass matrix are read as for any other robot.
+            let anchor = world.insert_body(
+                RigidBodyBuilder::dynamic()
+                    .pose(pose(&root_pose))
+                    .can_sleep(false),
+            );
+            let weld = GenericJointBuilder::new(JointAxesMask::LOCKED_FIXED_AXES)
+                .contacts_enabled(false)
+                .build();
+            world
+                .multibody_joints
+                .insert(links[0].body, anchor, weld, true)
+                .ok_or_else(|| SimError::Build {
+                    detail: "Rapier refused the root's anchor".into(),
+                })?;
+        }
         let multibody = world
             .multibody_joints
             .rigid_body_link(links[0].body)

@@ -209,3 +209,19 @@ fn states_round_trip_and_bodies_carry_the_models_mass_properties() {
         assert_eq!(world.links()[0].model_body, BASE_BODY);
     }
 }
+
+/// A robot with no moving joint (a bare multirotor, as PX4's iris once its propeller joints are
+/// frozen) is a multibody root of its own in the engine, six DoFs, and validates.
+#[test]
+fn a_robot_without_joints_validates() {
+    let urdf = r#"<robot name="bare"><link name="base"><inertial>
+        <origin xyz="0.01 -0.02 0.03" rpy="0.1 0.2 0.3"/><mass value="1.2"/>
+        <inertia ixx="0.02" ixy="0.001" ixz="0" iyy="0.025" iyz="0" izz="0.04"/>
+        </inertial></link></robot>"#;
+    let data = std::fs::read_to_string(fixture("six_rotors.toml")).unwrap();
+    let robot = AerialRobot::from_strs(urdf, Path::new("bare.urdf"), &data, Path::new("bare.toml"))
+        .unwrap();
+    let world = AerialWorld::new(&robot, &[0.0; 6], &Default::default()).unwrap();
+    assert_eq!((robot.model.nv(), world.engine_dofs()), (6, 6));
+    assert_passes(&robot, 10);
+}
