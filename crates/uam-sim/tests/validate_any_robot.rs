@@ -225,3 +225,43 @@ fn a_robot_without_joints_validates() {
     assert_eq!((robot.model.nv(), world.engine_dofs()), (6, 6));
     assert_passes(&robot, 10);
 }
+
+/// With colliders, each body carries its primitives on one compound collider holding the
+/// body's mass properties (the mass matrix is the collider-free world's); a mesh collision is
+/// refused naming its link, and builds without colliders (the validation world).
+#[test]
+fn colliders_carry_the_mass_and_a_mesh_builds_only_without_them() {
+    let robot = bundled();
+    let q = [0.3, -0.2, 9.0, 0.4, 0.2, -0.1, 1.1, 0.4];
+    let qd = [0.1, 0.2, -0.3, 0.4, -0.5, 0.6, -0.7, 0.8];
+    let with = AerialWorldOptions {
+        colliders: true,
+        ..Default::default()
+    };
+    let mut solid = AerialWorld::new(&robot, &q, &with).unwrap();
+    let mut bare = AerialWorld::new(&robot, &q, &AerialWorldOptions::default()).unwrap();
+    assert!(solid.links().iter().all(|l| l.collider.is_some()));
+    assert!(bare.links().iter().all(|l| l.collider.is_none()));
+    solid.set_state(&q, &qd);
+    bare.set_state(&q, &qd);
+    let (a, b) = (solid.mass_matrix(), bare.mass_matrix());
+    assert!((&a - &b).amax() <= 1e-12 * b.amax(), "{a} {b}");
+
+    let urdf = r#"<robot name="meshy"><link name="base"><inertial>
+        <origin xyz="0 0 0" rpy="0 0 0"/><mass value="1.2"/>
+        <inertia ixx="0.02" ixy="0" ixz="0" iyy="0.025" iyz="0" izz="0.04"/></inertial>
+        <collision><geometry><mesh filename="body.stl"/></geometry></collision></link></robot>"#;
+    let data = std::fs::read_to_string(fixture("six_rotors.toml")).unwrap();
+    let robot = AerialRobot::from_strs(
+        urdf,
+        Path::new("meshy.urdf"),
+        &data,
+        Path::new("meshy.toml"),
+    )
+    .unwrap();
+    let e = AerialWorld::new(&robot, &[0.0; 6], &with)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("link `base`") && e.contains("body.stl"), "{e}");
+    assert!(AerialWorld::new(&robot, &[0.0; 6], &AerialWorldOptions::default()).is_ok());
+}
