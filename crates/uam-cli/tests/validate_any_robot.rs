@@ -1,6 +1,6 @@
 //! `uam validate-dynamics --robot URDF` on a robot that is not the paper's: the generic
 //! multibody model against the engine's world of any robot, its JSON keys as
-//! `docs/dynamics.md` lists them; the paper robot named by its path keeps today's path and
+//! `docs/robot.md` lists them; the paper robot named by its path keeps today's path and
 //! output.
 
 mod common;

@@ -16,7 +16,8 @@
 //! its `CCW` is `s = +1`, `scripts/check_rotor_set_crocoddyl.py`).
 //!
 //! This is the generic rotor model beside the paper's four-rotor one ([`crate::rotor`]); the
-//! controllers and engines do not use it yet.
+//! controllers and the run loop's engines do not use it yet (the engine's world of any robot,
+//! `uam_sim::aerial_world`, applies it for `uam validate-dynamics`).
 
 use nalgebra::{DMatrix, DVector, Vector3, Vector6};
 

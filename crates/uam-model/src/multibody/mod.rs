@@ -30,7 +30,9 @@
 //! [`crate::kinematics`], [`crate::differential_kinematics`], [`crate::actuation`]).
 //!
 //! Used by `uam robot` (through [`crate::aerial_robot`]) and by the paper loader's rotor-set
-//! check (the centre of mass at rest); not yet by the controllers or the engines.
+//! check (the centre of mass at rest), and as the reference of the engine's world of any robot
+//! (`uam_sim::validation_any`, `uam validate-dynamics --robot`); not yet by the controllers or
+//! the run loop's engines.
 
 pub mod center_of_mass;
 pub mod coordinates;
