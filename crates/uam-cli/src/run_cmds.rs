@@ -419,7 +419,7 @@ pub(crate) fn validate_dynamics(a: &ValidateArgs) -> Result<Option<Value>, Failu
         a.data.as_deref(),
         &a.robot.packages.path(),
     )? {
-        EngineRobot::Paper(robot) => robot,
+        EngineRobot::Paper(robot) => *robot,
         EngineRobot::Aerial {
             robot,
             closed_form_refused,

@@ -135,11 +135,11 @@ pub fn load(
 /// with its rotors.
 pub enum EngineRobot {
     /// The paper's robot (its closed forms and its own engine world answer).
-    Paper(RobotModel),
+    Paper(Box<RobotModel>),
     /// Any other robot: the generic multibody model and its rotors.
     Aerial {
         /// The robot.
-        robot: AerialRobot,
+        robot: Box<AerialRobot>,
         /// Why the paper's loader was not used (its refusal, or `--data` given).
         closed_form_refused: String,
     },
@@ -160,15 +160,17 @@ pub fn load_engine_robot(
         let robot = AerialRobot::load_with(p, Some(d), packages)
             .with_context(|| format!("--robot {} --data {}", p.display(), d.display()))?;
         return Ok(EngineRobot::Aerial {
-            robot,
+            robot: Box::new(robot),
             closed_form_refused: "--data given: the generic model answers".into(),
         });
     }
     let Some(p) = path else {
-        return Ok(EngineRobot::Paper(crate::simulate::default_robot()?.0));
+        return Ok(EngineRobot::Paper(Box::new(
+            crate::simulate::default_robot()?.0,
+        )));
     };
     match RobotModel::load_with(p, packages) {
-        Ok(robot) => Ok(EngineRobot::Paper(robot)),
+        Ok(robot) => Ok(EngineRobot::Paper(Box::new(robot))),
         Err(refused) if !is_another_robot(&refused, path) => {
             Err(anyhow::Error::from(refused).context(format!("--robot {}", p.display())))
         }
@@ -185,7 +187,7 @@ pub fn load_engine_robot(
             let robot = AerialRobot::load_with(p, None, packages)
                 .with_context(|| format!("--robot {}", p.display()))?;
             Ok(EngineRobot::Aerial {
-                robot,
+                robot: Box::new(robot),
                 closed_form_refused: refused.to_string(),
             })
         }

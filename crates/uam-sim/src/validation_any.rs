@@ -135,7 +135,7 @@ pub fn validate_robot(
     let joints: Vec<usize> = world.links()[1..].iter().map(|l| l.model_body).collect();
     let mimic = joints
         .iter()
-        .any(|&b| &model.coordinates().names()[bodies[b].coordinate] != &bodies[b].joint);
+        .any(|&b| model.coordinates().names()[bodies[b].coordinate] != bodies[b].joint);
     let c0 = bodies[BASE_BODY].inertia.com;
     let (mut m_err, mut a_rel, mut a_abs) = (0.0_f64, 0.0_f64, 0.0_f64);
     for _ in 0..samples {
