@@ -46,26 +46,23 @@ use crate::robot_world::{
 /// How an [`AerialWorld`] is built.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AerialWorldOptions {
-    /// Physics settings (step, solver iterations, contacts).
+    /// Physics settings (step, solver iterations, contacts, the robot colliders' friction).
     pub physics: PhysicsConfig,
     /// Colliders from the URDF's collision geometry (primitives only: a mesh is refused
     /// naming its link); `false` builds the bodies without colliders, their mass properties
     /// given directly (the validation world, which needs no contacts, so robots with meshes
     /// validate).
     pub colliders: bool,
-    /// Friction coefficient of every robot collider.
-    pub friction: f64,
     /// Gravity on (the model's, along the world's -z).
     pub gravity: bool,
 }
 
 impl Default for AerialWorldOptions {
-    /// The default physics, no colliders, friction 0.8, gravity on.
+    /// The default physics, no colliders, gravity on.
     fn default() -> Self {
         Self {
             physics: PhysicsConfig::default(),
             colliders: false,
-            friction: 0.8,
             gravity: true,
         }
     }
@@ -195,7 +192,7 @@ impl AerialWorld {
                 None
             } else {
                 let builder = ColliderBuilder::compound(own)
-                    .friction(options.friction)
+                    .friction(options.physics.friction)
                     .collision_groups(InteractionGroups::new(
                         ROBOT_GROUP,
                         OBJECT_GROUP | ENVIRONMENT_GROUP,
