@@ -272,7 +272,7 @@ impl AerialRobot {
                     (p, Vector3::from(axis))
                 }
                 None => {
-                    let (p, a) = r.check().map_err(bad)?;
+                    let (p, a) = data.rotors.rotor_pose(r).map_err(bad)?;
                     (Vector3::from(p), Vector3::from(a))
                 }
             };

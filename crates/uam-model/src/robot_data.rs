@@ -37,6 +37,15 @@ pub struct RotorsData {
     pub thrust_min: f64,
     /// Highest thrust a rotor can give (N).
     pub thrust_max: f64,
+    /// Tilt of the rotors about their radial arms (deg, `|tilt| < 90`; absent or 0: no tilt):
+    /// each rotor given by `position` alone has its thrust axis, +z_b, turned about the unit
+    /// vector from the base z axis to its hub (in the base xy plane) by `spin * tilt_deg`,
+    /// right-handed ([`RotorsData::rotor_pose`]), so rotors of alternating spin tilt
+    /// alternately and a positive tilt's lever arm turns the base the way the rotor's drag
+    /// does. Generic rotor set only: the paper's four-rotor model refuses a tilt
+    /// ([`RotorsData::check`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tilt_deg: Option<f64>,
     /// Rotors 1..4 in the paper's numbering.
     pub rotor: Vec<RotorData>,
     /// The motors' speed dynamics, the same for every rotor; optional (without it a scene
@@ -205,6 +214,32 @@ pub enum RobotDataError {
     /// `rotors.rotor` is empty.
     #[error("rotors.rotor must list at least one rotor")]
     NoRotors,
+    /// `rotors.tilt_deg` is not a finite angle below 90 deg in magnitude.
+    #[error("rotors.tilt_deg = {tilt_deg}: must be a finite angle in (-90, 90) deg")]
+    RotorTilt {
+        /// The value (deg).
+        tilt_deg: f64,
+    },
+    /// `rotors.tilt_deg` is not 0 and a rotor cannot be tilted by it: its axis is given
+    /// (`axis` or `link`), or its hub lies on the base z axis (no radial arm to tilt about).
+    #[error(
+        "rotor `{rotor}`: rotors.tilt_deg tilts rotors given by `position` alone, off the base z axis; {reason}"
+    )]
+    RotorTiltUndefined {
+        /// The rotor's name.
+        rotor: String,
+        /// Why, in words.
+        reason: &'static str,
+    },
+    /// `rotors.tilt_deg` is not 0 on the paper's four-rotor model (the one the controllers
+    /// and engines use today).
+    #[error(
+        "rotors.tilt_deg = {tilt_deg}: must be 0 on the paper's four-rotor model (tilted rotors are for the generic rotor set only)"
+    )]
+    RotorTiltNotZero {
+        /// The value (deg).
+        tilt_deg: f64,
+    },
     /// `rotors.inertia` is negative or not finite.
     #[error("rotors.inertia must be non-negative, got {inertia}")]
     RotorInertia {
@@ -370,6 +405,11 @@ impl RotorsData {
             });
         }
         self.check_any_count()?;
+        if let Some(tilt_deg) = self.tilt_deg
+            && tilt_deg != 0.0
+        {
+            return Err(RobotDataError::RotorTiltNotZero { tilt_deg });
+        }
         for r in &self.rotor {
             let (_, unit) = r.check()?;
             if let Some(axis) = r.axis
@@ -387,19 +427,31 @@ impl RotorsData {
     /// Checks the rotor section for a rotor set of any size ([`crate::rotor_set::RotorSet`]):
     /// at least one rotor, each passing [`RotorData::check`] (or, given by `link`,
     /// [`RotorData::check_pose`] and the coefficients' and spin's checks, its pose left to
-    /// the generic loader); a non-negative inertia; `0 <= thrust_min < thrust_max`;
-    /// `[rotors.dynamics]` where given.
+    /// the generic loader); `tilt_deg` finite in (-90, 90) and, where not 0, every rotor given
+    /// by `position` alone off the base z axis ([`Self::rotor_pose`]); a non-negative
+    /// inertia; `0 <= thrust_min < thrust_max`; `[rotors.dynamics]` where given.
     pub fn check_any_count(&self) -> Result<(), RobotDataError> {
         if self.rotor.is_empty() {
             return Err(RobotDataError::NoRotors);
+        }
+        if let Some(tilt_deg) = self.tilt_deg
+            && !(tilt_deg.is_finite() && tilt_deg.abs() < 90.0)
+        {
+            return Err(RobotDataError::RotorTilt { tilt_deg });
         }
         for r in &self.rotor {
             match r.check_pose()? {
                 Some(_) => {
                     check_rotor(&r.name, [0.0; 3], None, r.k_f, r.k_m, r.spin)?;
+                    if self.tilt() != 0.0 {
+                        return Err(RobotDataError::RotorTiltUndefined {
+                            rotor: r.name.clone(),
+                            reason: "this one takes its axis from its `link`",
+                        });
+                    }
                 }
                 None => {
-                    r.check()?;
+                    self.rotor_pose(r)?;
                 }
             }
         }
@@ -413,6 +465,41 @@ impl RotorsData {
             d.check()?;
         }
         Ok(())
+    }
+
+    /// `tilt_deg` (deg), 0 when absent.
+    pub fn tilt(&self) -> f64 {
+        self.tilt_deg.unwrap_or(0.0)
+    }
+
+    /// The hub (m) and unit thrust axis of rotor `r`, given by `position` (and optionally
+    /// `axis`), in the base frame: [`RotorData::check`], then the section's tilt. With
+    /// `tilt_deg = t` not 0 the rotor must have no `axis` and a hub off the base z axis; its
+    /// axis is +z_b turned by `spin * t` about the radial unit vector `u = (x, y, 0) / |(x, y)|`:
+    /// `cos(a) z + sin(a) u x z`, `a = spin * t` (for the rotor on +x_b, `(0, -sin a, cos a)`).
+    pub fn rotor_pose(&self, r: &RotorData) -> Result<([f64; 3], [f64; 3]), RobotDataError> {
+        let (position, axis) = r.check()?;
+        let tilt = self.tilt();
+        if tilt == 0.0 {
+            return Ok((position, axis));
+        }
+        if r.axis.is_some() {
+            return Err(RobotDataError::RotorTiltUndefined {
+                rotor: r.name.clone(),
+                reason: "this one gives its `axis` (give the tilt by one or the other)",
+            });
+        }
+        let radial = (position[0] * position[0] + position[1] * position[1]).sqrt();
+        if radial <= 1e-9 {
+            return Err(RobotDataError::RotorTiltUndefined {
+                rotor: r.name.clone(),
+                reason: "this one's hub lies on the base z axis",
+            });
+        }
+        let (ux, uy) = (position[0] / radial, position[1] / radial);
+        let (s, c) = (f64::from(r.spin) * tilt).to_radians().sin_cos();
+        // u x z = (u_y, -u_x, 0).
+        Ok((position, [s * uy, -s * ux, c]))
     }
 }
 

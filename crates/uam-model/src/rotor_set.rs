@@ -220,15 +220,15 @@ impl RotorSet {
     }
 
     /// The rotor set of a robot data file's `[rotors]` of any size
-    /// ([`RotorsData::check_any_count`]): each rotor's `axis` (+z when absent) and the
-    /// section's thrust range.
+    /// ([`RotorsData::check_any_count`]): each rotor's `axis` (+z when absent) or its tilt
+    /// ([`RotorsData::rotor_pose`]) and the section's thrust range.
     pub fn from_data(d: &RotorsData) -> Result<Self, RotorSetError> {
         d.check_any_count()?;
         let rotors = d
             .rotor
             .iter()
             .map(|r| {
-                let (position, axis) = r.check()?;
+                let (position, axis) = d.rotor_pose(r)?;
                 Ok(RotorSpec {
                     name: r.name.clone(),
                     position: Vector3::from(position),

@@ -249,3 +249,60 @@ fn a_propeller_joints_limits_are_not_read() {
     .unwrap();
     assert_eq!(r.model.nv(), 7);
 }
+
+// ---- Issue 30 (hexarm): the project's hexacopter with a 3-joint arm, plain and tilted ----
+
+fn hexarm(data: &str) -> AerialRobot {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robot");
+    AerialRobot::load(&dir.join("hexarm.urdf"), Some(&dir.join(data))).unwrap()
+}
+
+/// robot/hexarm.urdf's masses (its comments' sources): Borinot's 2.647 kg base, a 50 g mount,
+/// Borinot's arm links (148.54 g, 115 g), an 80 g slider and two 10 g fingers; on +z rotors
+/// (`hexarm.toml`) the matrix has rank 4 and every rotor hovers at W / 6 (the six-fold
+/// symmetric layout, the centre of mass on the z axis at rest); tilted alternately by 20 deg
+/// (`hexarm_tilted.toml`) it has rank 6, fully actuated, each rotor at W / (6 cos 20).
+#[test]
+fn the_hexarm_hovers_on_six_rotors_and_its_tilted_variant_is_fully_actuated() {
+    let mass = 2.647 + 0.05 + 0.14853845 + 0.115 + 0.08 + 2.0 * 0.010;
+    let weight = mass * 9.81;
+    for (data, rank, full, per_rotor) in [
+        ("hexarm.toml", 4, false, weight / 6.0),
+        (
+            "hexarm_tilted.toml",
+            6,
+            true,
+            weight / (6.0 * 20f64.to_radians().cos()),
+        ),
+    ] {
+        let r = hexarm(data);
+        assert_eq!(
+            r.model.coordinates().names(),
+            [
+                "x",
+                "y",
+                "z",
+                "psi",
+                "theta",
+                "phi",
+                "shoulder",
+                "elbow",
+                "extension"
+            ],
+            "{data}"
+        );
+        assert!((r.total_mass() - mass).abs() < 1e-12, "{data}");
+        assert_eq!(r.rotors.len(), 6);
+        assert_eq!(r.rotors.rank(), rank, "{data}");
+        assert_eq!(r.rotors.fully_actuated(), full, "{data}");
+        // The hubs are written to 7 digits (0.1602147 for 0.185 sin 60): equal within 1e-6.
+        for f in &r.hover.thrusts {
+            assert!(
+                (f - per_rotor).abs() < 1e-6 * per_rotor && (0.0..=10.0).contains(f),
+                "{data}: {:?}, want {per_rotor}",
+                r.hover.thrusts
+            );
+        }
+        assert!(r.hover.residual.norm() < 1e-9 * weight, "{data}");
+    }
+}

@@ -48,7 +48,7 @@ fn coordinates_are_the_base_then_the_moving_joints_in_file_order() {
         .into_iter()
         .map(|c| (c.label, c.model.coordinates().joints().to_vec()))
         .collect();
-    let expected: [(&str, &[&str]); 5] = [
+    let expected: [(&str, &[&str]); 7] = [
         (
             "arm5_prismatic",
             &[
@@ -76,7 +76,11 @@ fn coordinates_are_the_base_then_the_moving_joints_in_file_order() {
             "paper_fingers_moving",
             &["joint_1", "joint_2", "finger_left_joint"],
         ),
+        // The fingers, frozen by [gripper], and the fixed mount and tool are no coordinates.
+        ("hexarm", &["shoulder", "elbow", "extension"]),
+        ("hexarm_tilted", &["shoulder", "elbow", "extension"]),
     ];
+    assert_eq!(names.len(), expected.len());
     for ((label, got), (l, want)) in names.iter().zip(expected) {
         assert_eq!(*label, l);
         assert_eq!(got, want, "{label}");

@@ -299,3 +299,115 @@ fn from_data_takes_any_count() {
         RotorSetError::Rotor(RobotDataError::NoRotors)
     );
 }
+
+// ---- Issue 30 (hexarm): `[rotors] tilt_deg`, the tilt of every rotor about its radial arm ----
+
+/// Borinot's six rotors as a robot data file's `[rotors]`, each given by `position` alone, with
+/// `extra` lines after the thrust range (`tilt_deg = ...`).
+fn hexarotor_data(extra: &str) -> RobotData {
+    let mut text = String::from(
+        "gravity = 9.81\n[rotors]\ninertia = 0.0\nthrust_min = 0.0\nthrust_max = 10.0\n",
+    );
+    text.push_str(extra);
+    text.push('\n');
+    for (j, r) in hexarotor(0.0).iter().enumerate() {
+        text.push_str(&format!(
+            "[[rotors.rotor]]\nname = \"rotor_{}\"\nposition = [{:?}, {:?}, {:?}]\nk_f = 4.138e-6\nk_m = 6.99e-8\nspin = {}\n",
+            j + 1,
+            r.position.x,
+            r.position.y,
+            r.position.z,
+            r.spin
+        ));
+    }
+    text.push_str("[gripper]\njoints = [\"finger_left_joint\"]\nservo_torque_max = 0.4\npinion_radius = 0.02\n");
+    text.push_str("[wind]\narea_1 = 0.0\narea_2 = 0.0\n");
+    toml::from_str(&text).unwrap_or_else(|e| panic!("{e}\n{text}"))
+}
+
+/// `tilt_deg = t` gives each rotor the axis `cos(s t) z + sin(s t) (u x z)` (`u` its radial
+/// unit vector, `s` its spin): the same effectiveness matrix as the axes written out by hand
+/// ([`hexarotor`], the convention of scripts/check_rotor_set_crocoddyl.py), rank 6 and fully
+/// actuated; no key or 0 is the untilted set, rank 4.
+#[test]
+fn tilt_deg_turns_each_rotor_about_its_arm_by_its_spin() {
+    for t in [20.0f64, 30.0, -3.0] {
+        let set =
+            RotorSet::from_data(&hexarotor_data(&format!("tilt_deg = {t:?}")).rotors).unwrap();
+        let want = RotorSet::new(hexarotor(t.to_radians())).unwrap();
+        let diff = (set.effectiveness() - want.effectiveness()).amax();
+        assert!(diff < 1e-15, "tilt {t}: {diff:e}");
+        assert_eq!(set.rank(), 6, "tilt {t}");
+        assert!(set.fully_actuated(), "tilt {t}");
+    }
+    // Rotor 1 (on +x, spin +1) tilted 20 deg thrusts along (0, -sin 20, cos 20).
+    let set = RotorSet::from_data(&hexarotor_data("tilt_deg = 20.0").rotors).unwrap();
+    let a = set.rotors()[0].axis;
+    let t = 20f64.to_radians();
+    assert!(
+        (a - Vector3::new(0.0, -t.sin(), t.cos())).norm() < 1e-15,
+        "{a}"
+    );
+    // A negative tilt turns the lever arms against the drag: past `tan t = gamma / 0.185`
+    // (5.2 deg) the yaw contradicts the spins, as Borinot tilted the other way.
+    let e = RotorSet::from_data(&hexarotor_data("tilt_deg = -10.0").rotors).unwrap_err();
+    assert!(matches!(e, RotorSetError::YawAgainstSpins { .. }), "{e:?}");
+    for extra in ["", "tilt_deg = 0.0"] {
+        let set = RotorSet::from_data(&hexarotor_data(extra).rotors).unwrap();
+        assert_eq!(
+            set.effectiveness(),
+            RotorSet::new(hexarotor(0.0)).unwrap().effectiveness()
+        );
+        assert_eq!(set.rank(), 4);
+        assert!(!set.fully_actuated());
+    }
+}
+
+/// A tilt of 90 deg or more (the thrust in or below the rotor plane), or one that is not a
+/// number, is refused naming the key; so is a tilt where a rotor's axis is given otherwise or
+/// its hub has no radial arm, and any tilt on the paper's four-rotor model.
+#[test]
+fn a_tilt_out_of_range_or_undefined_is_refused_naming_the_key() {
+    for t in ["90.0", "-90.0", "120.0", "nan", "inf"] {
+        let d = hexarotor_data(&format!("tilt_deg = {t}"));
+        let e = RotorSet::from_data(&d.rotors).unwrap_err();
+        assert!(
+            matches!(e, RotorSetError::Rotor(RobotDataError::RotorTilt { .. })),
+            "{t}: {e:?}"
+        );
+        assert!(
+            e.to_string().starts_with("rotors.tilt_deg = ")
+                && e.to_string()
+                    .ends_with("must be a finite angle in (-90, 90) deg"),
+            "{e}"
+        );
+    }
+    let mut d = hexarotor_data("tilt_deg = 20.0");
+    d.rotors.rotor[2].axis = Some([0.0, 0.0, 1.0]);
+    let e = RotorSet::from_data(&d.rotors).unwrap_err();
+    assert!(
+        e.to_string()
+            .starts_with("rotor `rotor_3`: rotors.tilt_deg tilts rotors given by `position` alone"),
+        "{e}"
+    );
+    let mut d = hexarotor_data("tilt_deg = 20.0");
+    d.rotors.rotor[4].position = Some([0.0, 0.0, 0.3]);
+    let e = RotorSet::from_data(&d.rotors).unwrap_err();
+    assert!(
+        e.to_string().contains("rotor `rotor_5`") && e.to_string().contains("on the base z axis"),
+        "{e}"
+    );
+    // The paper's model: its rotors are on +z; a tilt is refused, 0 accepted.
+    let tilted = BUNDLED_DATA.replacen("thrust_max = 6.0", "thrust_max = 6.0\ntilt_deg = 10.0", 1);
+    assert_ne!(tilted, BUNDLED_DATA);
+    let e = RobotModel::from_strs(BUNDLED_URDF, &tilted).unwrap_err();
+    assert!(
+        matches!(&e, ModelError::InvalidRobotData { problem: RobotDataError::RotorTiltNotZero { tilt_deg }, .. } if *tilt_deg == 10.0),
+        "{e:?}"
+    );
+    let zero = BUNDLED_DATA.replacen("thrust_max = 6.0", "thrust_max = 6.0\ntilt_deg = 0.0", 1);
+    assert_eq!(
+        RobotModel::from_strs(BUNDLED_URDF, &zero).unwrap().rotors,
+        RobotModel::bundled().unwrap().rotors
+    );
+}

@@ -2,6 +2,7 @@
 //! walk of the URDF tree written here (not the model's bodies), random states.
 #![allow(dead_code, unreachable_pub)]
 
+use uam_model::aerial_robot::AerialRobot;
 use uam_model::math::{Transform, rotation_zyx};
 use uam_model::multibody::{Model, ModelOptions};
 use uam_model::rng::Rng;
@@ -36,6 +37,23 @@ fn case(label: &'static str, urdf: &str, options: ModelOptions) -> Case {
     }
 }
 
+/// A robot of `robot/` as the generic loader builds it from its URDF and the robot data file
+/// `data` (`AerialRobot::load`): its `[gripper]` joints `fingers` frozen at 0.
+fn robot_case(label: &'static str, urdf: &str, data: &str, fingers: [&str; 2]) -> Case {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robot");
+    let robot = AerialRobot::load(&dir.join(urdf), Some(&dir.join(data)))
+        .unwrap_or_else(|e| panic!("{label}: {e}"));
+    let text = std::fs::read_to_string(dir.join(urdf)).unwrap();
+    let (_, links, joints) = urdf_elements(&text).unwrap();
+    Case {
+        label,
+        model: robot.model,
+        links,
+        joints,
+        frozen: fingers.iter().map(|f| (f.to_string(), 0.0)).collect(),
+    }
+}
+
 /// The bundled robot with its fingers frozen at zero (the closed form's eight coordinates).
 pub fn paper() -> (RobotModel, Model) {
     let robot = RobotModel::bundled().unwrap();
@@ -43,9 +61,15 @@ pub fn paper() -> (RobotModel, Model) {
     (robot, model)
 }
 
+/// The finger joints that `robot/hexarm.toml`'s `[gripper]` names (frozen at 0).
+const HEXARM_FINGERS: [&str; 2] = ["finger_left_joint", "finger_right_joint"];
+
 /// Every robot the physics tests run on: the three fixtures (a 5-joint arm with a prismatic
 /// and a continuous joint, a branched tree, mimic joints), the bundled robot as the paper
-/// reduces it and the bundled robot with its driving finger a coordinate (the other mimics it).
+/// reduces it, the bundled robot with its driving finger a coordinate (the other mimics it),
+/// and the hexacopter with its 3-joint arm (a prismatic extension) of `robot/hexarm.urdf`,
+/// loaded with `hexarm.toml` and with `hexarm_tilted.toml` (the same tree, its fingers frozen by
+/// `[gripper]`).
 pub fn robots() -> Vec<Case> {
     let robot = RobotModel::bundled().unwrap();
     vec![
@@ -68,6 +92,13 @@ pub fn robots() -> Vec<Case> {
                 gravity: robot.gravity,
                 ..ModelOptions::default()
             },
+        ),
+        robot_case("hexarm", "hexarm.urdf", "hexarm.toml", HEXARM_FINGERS),
+        robot_case(
+            "hexarm_tilted",
+            "hexarm.urdf",
+            "hexarm_tilted.toml",
+            HEXARM_FINGERS,
         ),
     ]
 }
