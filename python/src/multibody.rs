@@ -10,7 +10,8 @@ use uam_run::model_query::{self, QueryRobot};
 use crate::convert::{array, matrix, opt_path, opt_text, path_list, values};
 use crate::errors::OrValueError;
 
-/// Any robot's model: its coordinates, `M`, `C qd`, `G` and any link's pose.
+/// Any robot's model: its coordinates, `M`, `C qd`, `G`, any link's pose and Jacobian, and
+/// the forward dynamics.
 #[pyclass(frozen, module = "uam._uam")]
 pub(crate) struct Multibody {
     robot: QueryRobot,
@@ -104,6 +105,41 @@ impl Multibody {
         d.set_item("euler_zyx", array(py, &p.euler_zyx))?;
         d.set_item("method", p.method)?;
         Ok(d)
+    }
+
+    /// The link `frame`'s Jacobian at `q` (6 x n): column `i` maps coordinate `i`'s rate (the
+    /// Euler angles' plain time derivatives for the base) to the link origin's velocity (rows
+    /// 0-2, m/s) and its angular velocity (rows 3-5, rad/s), both in world axes. The generic
+    /// multibody model answers on every robot.
+    fn jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let q = values("q", q)?;
+        let frame = opt_text("frame", Some(frame))?.unwrap_or_default();
+        let j = model_query::jacobian(&self.robot, &q, &frame, "q").or_value_error()?;
+        Ok(matrix(py, &j))
+    }
+
+    /// The accelerations `qdd = M^-1 (tau - C qd - G)` (n,) at `(q, qd)` under the generalized
+    /// forces `tau` (one per coordinate, conjugate to it: N for positions and prismatic
+    /// joints, N m for the Euler angles and revolute joints). The generic multibody model
+    /// answers on every robot.
+    fn forward_dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let q = values("q", q)?;
+        let qd = values("qd", qd)?;
+        let tau = values("tau", tau)?;
+        let qdd = model_query::forward_dynamics(&self.robot, &q, &qd, &tau, ["q", "qd", "tau"])
+            .or_value_error()?;
+        Ok(array(py, qdd.as_slice()))
     }
 
     fn __repr__(&self) -> String {

@@ -3,14 +3,18 @@ robot (its closed forms, and the generic multibody model through `--data`), IRI'
 (`borinot_flying_arm_2`, rotors in `python/tests/data/borinot_flying_arm_2.toml`), PX4's iris
 (`iris`, rotors by link, propeller joints frozen) and the tilted-rotor hexarotor with a 5-joint
 arm (`hextilt_flying_arm_5`, its URDF alone: every movable joint a coordinate), over seeded
-random states: the mass matrix M, C(q, q_dot) q_dot and G(q), and the pose of a link, each to
-1e-9 relative (max |a - b| / max(1, max |b|)).
+random states: the mass matrix M, C(q, q_dot) q_dot and G(q), the pose of a link, and (through `uam.Multibody`)
+the tool link's Jacobian and the forward dynamics, each to 1e-9 relative
+(max |a - b| / max(1, max |b|)). uam's own `robot/hexarm.urdf` (a hexacopter with a 3-joint arm,
+one joint prismatic) is in the set with `hexarm.toml` and with `hexarm_tilted.toml`.
 
 uam's coordinates are the base position, ZYX Euler angles and the joints; its velocities their
 plain time derivatives. Pinocchio's free flyer takes a quaternion and the body twist, so with
 v = S q_dot, S = blkdiag(R^T, W, P) (W the Euler-rate-to-body-rate Jacobian, P the joint
 permutation): M_uam = S^T M_pin S, C q_dot + G = S^T (nle_pin + M_pin S_dot q_dot), G_uam =
-S^T G_pin. Joints that are no coordinate of uam's model (the paper's gripper fingers, iris's
+S^T G_pin; the Jacobian J_uam = J_pin S (J_pin LOCAL_WORLD_ALIGNED), the generalized forces
+tau_uam = S^T tau_pin and the accelerations v_dot = S q_ddot + S_dot q_dot (Pinocchio's ABA).
+Joints that are no coordinate of uam's model (the paper's gripper fingers, iris's
 propellers) are locked at 0 in Pinocchio's model too.
 
 Needs `pin` and `example-robot-data` (PyPI; the `test` extra, installed by `cargo xtask ci`):
@@ -63,10 +67,22 @@ def cases(root):
         ("iris", erd_urdf("iris"), ["--data", str(DATA / "iris.toml"), *erd_packages()],
          "multibody"),
         ("hextilt_flying_arm_5", erd_urdf("hextilt"), erd_packages(), "multibody"),
+        # uam's own hexacopter with a 3-joint arm (a prismatic extension), its fingers frozen by
+        # [gripper]: robot/hexarm.toml beside it, and the tilted variant (same URDF).
+        ("hexarm", root / "robot" / "hexarm.urdf", [], "multibody"),
+        ("hexarm_tilted", root / "robot" / "hexarm.urdf",
+         ["--data", str(root / "robot" / "hexarm_tilted.toml")], "multibody"),
     ]
 
 
-IDS = ["paper", "paper-multibody", "borinot_flying_arm_2", "iris", "hextilt_flying_arm_5"]
+IDS = ["paper", "paper-multibody", "borinot_flying_arm_2", "iris", "hextilt_flying_arm_5",
+       "hexarm", "hexarm_tilted"]
+
+# The tool (or last) link of each robot of `cases`, whose Jacobian is checked: the paper's
+# end effector, Borinot's and the hextilt's arm tips, an iris rotor's link (welded to the
+# base, off its origin), the hexarm's tool frame.
+TOOL = ["end_effector", "end_effector", "flying_arm_2__ee", "iris__rotor_0",
+        "flying_arm_5__gripper", "tool_frame", "tool_frame"]
 
 
 def euler_maps(psi, theta, phi, dtheta, dphi):
@@ -118,8 +134,8 @@ class Reference:
                 qp[iq] = q[6 + k]
         return qp
 
-    def terms(self, q, qd):
-        """uam's M, C q_dot and G at (q, q_dot), from Pinocchio's."""
+    def maps(self, q, qd):
+        """S (v = S q_dot), S_dot q_dot and Pinocchio's velocity v at (q, q_dot)."""
         n = len(q)
         r, w, w_dot = euler_maps(q[3], q[4], q[5], qd[4], qd[5])
         s = np.zeros((n, n))
@@ -131,12 +147,32 @@ class Reference:
         s_dot_qd = np.zeros(n)
         s_dot_qd[0:3] = -np.cross(v[3:6], v[0:3])  # d/dt(R^T) p_dot = -omega_b x v_b
         s_dot_qd[3:6] = w_dot @ qd[3:6]
+        return s, s_dot_qd, v
+
+    def terms(self, q, qd):
+        """uam's M, C q_dot and G at (q, q_dot), from Pinocchio's."""
+        s, s_dot_qd, v = self.maps(q, qd)
         qp = self.config(q)
         m = pin.crba(self.model, self.data, qp)
         m = np.triu(m) + np.triu(m, 1).T
         nle = pin.nonLinearEffects(self.model, self.data, qp, v)
         g = pin.computeGeneralizedGravity(self.model, self.data, qp)
         return s.T @ m @ s, s.T @ (nle + m @ s_dot_qd) - s.T @ g, s.T @ g
+
+    def frame_jacobian(self, q, frame):
+        """uam's frame Jacobian (q_dot to the frame origin's velocity and angular velocity,
+        world axes): Pinocchio's LOCAL_WORLD_ALIGNED Jacobian of v, times S."""
+        s, _, _ = self.maps(q, np.zeros(len(q)))
+        j = pin.computeFrameJacobian(self.model, self.data, self.config(q),
+                                     self.model.getFrameId(frame), pin.LOCAL_WORLD_ALIGNED)
+        return j @ s
+
+    def forward_dynamics(self, q, qd, tau):
+        """uam's q_ddot under its generalized forces tau (conjugate to q: tau = S^T tau_pin),
+        from Pinocchio's ABA: v_dot = S q_ddot + S_dot q_dot."""
+        s, s_dot_qd, v = self.maps(q, qd)
+        a = pin.aba(self.model, self.data, self.config(q), v, np.linalg.solve(s.T, tau))
+        return np.linalg.solve(s, a - s_dot_qd)
 
     def frame_pose(self, q, frame):
         qp = self.config(q)
@@ -173,7 +209,7 @@ def coordinates_of(cli, urdf, extra):
     return names
 
 
-@pytest.mark.parametrize("which", range(5), ids=IDS)
+@pytest.mark.parametrize("which", range(len(IDS)), ids=IDS)
 def test_mass_matrix_coriolis_and_gravity_match_pinocchio(cli, root, which):
     label, urdf, extra, method = cases(root)[which]
     assert urdf.is_file(), urdf
@@ -206,8 +242,9 @@ def test_mass_matrix_coriolis_and_gravity_match_pinocchio(cli, root, which):
 
 @pytest.mark.parametrize(
     "which,frame",
-    [(2, "flying_arm_2__ee"), (4, "flying_arm_5__gripper"), (1, "link_2")],
-    ids=["borinot", "hextilt", "paper"],
+    [(2, "flying_arm_2__ee"), (4, "flying_arm_5__gripper"), (1, "link_2"),
+     (5, "tool_frame"), (6, "slider")],
+    ids=["borinot", "hextilt", "paper", "hexarm", "hexarm_tilted"],
 )
 def test_a_links_pose_matches_pinocchio(cli, root, which, frame):
     label, urdf, extra, _ = cases(root)[which]
@@ -217,7 +254,7 @@ def test_a_links_pose_matches_pinocchio(cli, root, which, frame):
         pytest.fail(f"{label} has no frame {frame}: {[f.name for f in full.frames]}")
     ref = Reference(urdf, names, 9.81)
     rng = np.random.default_rng(5)
-    for _ in range(20):
+    for _ in range(STATES):
         q, _ = random_state(rng, len(names))
         out = json.loads(
             cli("fk", "--robot", str(urdf), *extra, "--frame", frame, "--q", csv(q)).stdout
@@ -226,6 +263,56 @@ def test_a_links_pose_matches_pinocchio(cli, root, which, frame):
         p, r = ref.frame_pose(q, frame)
         assert rel(out["position"], p) <= TOL, label
         assert rel(out["rotation"], r) <= TOL, label
+
+
+def multibody_of(urdf, extra):
+    """`uam.Multibody` of a case: its `--data` and `--package-path` arguments as Python's."""
+    import uam
+
+    args = dict(zip(extra[::2], extra[1::2]))
+    paths = [args["--package-path"]] if "--package-path" in args else None
+    return uam.Multibody.load(urdf, args.get("--data"), package_paths=paths)
+
+
+@pytest.mark.parametrize("which", range(len(IDS)), ids=IDS)
+def test_tool_jacobian_and_forward_dynamics_match_pinocchio(cli, root, which):
+    """`uam.Multibody.jacobian` of the tool (or last) link against Pinocchio's
+    `computeFrameJacobian` (LOCAL_WORLD_ALIGNED, mapped by S), and `forward_dynamics` under
+    random generalized forces against Pinocchio's ABA (the forces and accelerations mapped
+    by S), each to 1e-9 relative over 100 seeded states."""
+    label, urdf, extra, _ = cases(root)[which]
+    names = coordinates_of(cli, urdf, extra)
+    mb = multibody_of(urdf, extra)
+    assert mb.coordinates == names, label
+    gravity = 9.81
+    ref = Reference(urdf, names, gravity)
+    frame = TOOL[which]
+    assert ref.model.existFrame(frame), (label, frame)
+    rng = np.random.default_rng(30)
+    worst = {"J": 0.0, "qdd": 0.0}
+    n = len(names)
+    for _ in range(STATES):
+        q, qd = random_state(rng, n)
+        tau = rng.uniform(-5.0, 5.0, n)
+        j = mb.jacobian(q, frame)
+        assert j.shape == (6, n), (label, j.shape)
+        worst["J"] = max(worst["J"], rel(j, ref.frame_jacobian(q, frame)))
+        worst["qdd"] = max(worst["qdd"], rel(mb.forward_dynamics(q, qd, tau),
+                                             ref.forward_dynamics(q, qd, tau)))
+    print(f"{label}: largest relative errors {worst}")
+    assert max(worst.values()) <= TOL, f"{label}: {worst}"
+
+
+def test_jacobian_and_forward_dynamics_refuse_a_wrong_count_and_an_unknown_link(root):
+    mb = multibody_of(root / "robot" / "hexarm.urdf", [])
+    with pytest.raises(ValueError, match="q: expected 9 values, one per coordinate of robot `hexarm`"):
+        mb.jacobian(np.zeros(8), "tool_frame")
+    with pytest.raises(ValueError, match="`nope`: robot `hexarm` has no such link"):
+        mb.jacobian(np.zeros(9), "nope")
+    with pytest.raises(ValueError, match="tau: expected 9 values"):
+        mb.forward_dynamics(np.zeros(9), np.zeros(9), np.zeros(3))
+    with pytest.raises(ValueError, match=r"tau\[2\] = NaN: must be finite"):
+        mb.forward_dynamics(np.zeros(9), np.zeros(9), [0, 0, float("nan"), 0, 0, 0, 0, 0, 0])
 
 
 def test_a_wrong_count_and_an_unknown_frame_are_refused_naming_them(cli, root):

@@ -1,7 +1,10 @@
 """`uam robot --json` against crocoddyl and Pinocchio (issue 29): for the paper robot, IRI's
 Borinot (`borinot_flying_arm_2` of example-robot-data, its rotors in
-`python/tests/data/borinot_flying_arm_2.toml`) and PX4's iris (`iris`, its rotors given by
-their URDF links in `python/tests/data/iris.toml`), the 6 x n effectiveness matrix equals
+`python/tests/data/borinot_flying_arm_2.toml`), PX4's iris (`iris`, its rotors given by
+their URDF links in `python/tests/data/iris.toml`) and uam's hexacopter with a 3-joint arm
+(`robot/hexarm.urdf` with `hexarm.toml`, and with `hexarm_tilted.toml`, whose `tilt_deg` is
+given to crocoddyl as each thruster's placement turned about its radial arm), the 6 x n
+effectiveness matrix equals
 crocoddyl's `ActuationModelFloatingBaseThrusters.Wthrust` built from the same rotors (a rotor
 link's pose from Pinocchio's frame placement at the neutral configuration), the total mass
 Pinocchio's, and the hover thrusts balance Pinocchio's weight and centre of mass at the
@@ -50,10 +53,17 @@ def crocoddyl_wthrust(model, rotors):
     data = model.createData()
     pin.framesForwardKinematics(model, data, pin.neutral(model))
     thrusters = []
+    tilt = np.radians(rotors.get("tilt_deg", 0.0))
     for r in rotors["rotor"]:
         if "link" in r:
             # The base at the origin, level: the frame's placement in the world is in the base.
             m = pin.SE3(data.oMf[model.getFrameId(r["link"])])
+        elif tilt != 0.0:
+            # `tilt_deg`: the thruster's placement turned by spin * tilt about the unit vector
+            # from the base z axis to its hub (Pinocchio's exponential map of that rotation).
+            p = np.array(r["position"], float)
+            radial = np.array([p[0], p[1], 0.0]) / np.hypot(p[0], p[1])
+            m = pin.SE3(pin.exp3(r["spin"] * tilt * radial), p)
         else:
             m = pin.SE3(frame_with_z(r.get("axis", [0, 0, 1])), np.array(r["position"], float))
         kind = crocoddyl.ThrusterType.CCW if r["spin"] == 1 else crocoddyl.ThrusterType.CW
@@ -92,13 +102,18 @@ def robots(root):
         ("paper", root / "robot" / "aerial_manipulator.urdf", root / "robot" / "aerial_manipulator.toml"),
         ("borinot_flying_arm_2", borinot_urdf(), DATA / "borinot_flying_arm_2.toml"),
         ("iris", erd_urdf("iris"), DATA / "iris.toml"),
+        ("hexarm", root / "robot" / "hexarm.urdf", root / "robot" / "hexarm.toml"),
+        ("hexarm_tilted", root / "robot" / "hexarm.urdf", root / "robot" / "hexarm_tilted.toml"),
     ]
 
 
-@pytest.mark.parametrize("which", [0, 1, 2], ids=["paper", "borinot_flying_arm_2", "iris"])
+IDS = ["paper", "borinot_flying_arm_2", "iris", "hexarm", "hexarm_tilted"]
+
+
+@pytest.mark.parametrize("which", range(len(IDS)), ids=IDS)
 def test_effectiveness_mass_and_hover_match_crocoddyl_and_pinocchio(cli, root, which):
     name, urdf, data = robots(root)[which]
-    assert urdf.is_file(), urdf
+    assert name == IDS[which] and urdf.is_file(), urdf
     out = json.loads(cli("robot", str(urdf), "--data", str(data), "--package-path", str(erd_package()),
                          "--json").stdout)
     with open(data, "rb") as f:
@@ -126,6 +141,23 @@ def test_effectiveness_mass_and_hover_match_crocoddyl_and_pinocchio(cli, root, w
     want = np.array([0.0, 0.0, w, w * com[1], -w * com[0], 0.0])
     assert np.abs(theirs @ f - want).max() <= TOL * w, name
     assert np.abs(np.array(out["hover_residual"])).max() <= TOL * w, name
+
+
+@pytest.mark.parametrize("which,rank", [(3, 4), (4, 6)], ids=["hexarm", "hexarm_tilted"])
+def test_the_hexarms_rank_is_crocoddyls(cli, root, which, rank):
+    """The hexarm's rotors on +z give rank 4 (force z and the three torques), tilted by
+    `tilt_deg` rank 6 (fully actuated), by the rank of crocoddyl's own matrix too; the
+    coordinates are Pinocchio's with the fingers locked (base, shoulder, elbow, extension)."""
+    name, urdf, data = robots(root)[which]
+    out = json.loads(cli("robot", str(urdf), "--data", str(data), "--json").stdout)
+    with open(data, "rb") as f:
+        rd = tomllib.load(f)
+    model = pin.buildModelFromUrdf(str(urdf), pin.JointModelFreeFlyer())
+    assert np.linalg.matrix_rank(crocoddyl_wthrust(model, rd["rotors"])) == rank, name
+    assert out["rank"] == rank and out["fully_actuated"] is (rank == 6), (name, out["rank"])
+    joints = [model.names[i] for i in range(2, model.njoints)]
+    assert joints == ["shoulder", "elbow", "extension", "finger_left_joint", "finger_right_joint"]
+    assert out["coordinates"] == ["x", "y", "z", "psi", "theta", "phi", *joints[:3]], name
 
 
 def test_borinot_has_pinocchios_coordinates(cli):

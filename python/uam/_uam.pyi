@@ -84,6 +84,11 @@ class Multibody:
     def pose(self, q: _Vector, frame: Optional[str] = None) -> Dict[str, object]:
         """``{"position": (3,), "rotation": (3, 3), "euler_zyx": (3,), "method": str}`` of the
         link ``frame`` (default: the paper chain's end effector)."""
+    def jacobian(self, q: _Vector, frame: str) -> npt.NDArray[np.float64]:
+        """The link ``frame``'s Jacobian (6, n): ``q_dot`` (Euler rates for the base) to the
+        link origin's velocity (m/s) and its angular velocity (rad/s), world axes."""
+    def forward_dynamics(self, q: _Vector, qd: _Vector, tau: _Vector) -> npt.NDArray[np.float64]:
+        """``qdd = M^-1 (tau - C qd - G)`` (n,), ``tau`` one generalized force per coordinate."""
 
 @final
 class Scene:

@@ -2634,6 +2634,95 @@ const CASES: &[Case] = &[
             "package `no_such_package` (in package://no_such_package/meshes/finger.stl) not found in: /nonexistent-uam-packages, ",
         )
     },
+    // ---- Issue 30 (hexarm): `[rotors] tilt_deg` out of range or undefined, refused naming the
+    // key by the one check of rotor data (`uam robot` and the paper's model alike). The robot is
+    // robot/hexarm.urdf written into `{out}` with hexarm_tilted.toml edited (`hexarm_robot`). ----
+    Case {
+        setup: Some(|out| hexarm_robot(out, &[(HEXARM_TILT, "tilt_deg = 90.0")])),
+        ..arg(
+            "robot_tilt_deg_90",
+            &["robot", "{out}/robot.urdf"],
+            "rotors.tilt_deg = 90: must be a finite angle in (-90, 90) deg",
+        )
+    },
+    Case {
+        setup: Some(|out| hexarm_robot(out, &[(HEXARM_TILT, "tilt_deg = -135.0")])),
+        ..arg(
+            "robot_tilt_deg_below_minus_90",
+            &["robot", "{out}/robot.urdf", "--json"],
+            "rotors.tilt_deg = -135: must be a finite angle in (-90, 90) deg",
+        )
+    },
+    Case {
+        setup: Some(|out| hexarm_robot(out, &[(HEXARM_TILT, "tilt_deg = nan")])),
+        ..arg(
+            "robot_tilt_deg_nan",
+            &["robot", "{out}/robot.urdf"],
+            "rotors.tilt_deg = NaN: must be a finite angle in (-90, 90) deg",
+        )
+    },
+    Case {
+        setup: Some(|out| hexarm_robot(out, &[(HEXARM_TILT, "tilt_deg = 90.0")])),
+        ..arg(
+            "model_tilt_deg_90",
+            &[
+                "model",
+                "--robot",
+                "{out}/robot.urdf",
+                "--q",
+                "0,0,0,0,0,0,0,0,0",
+                "--qd",
+                "0,0,0,0,0,0,0,0,0",
+            ],
+            "rotors.tilt_deg = 90: must be a finite angle in (-90, 90) deg",
+        )
+    },
+    Case {
+        setup: Some(|out| {
+            hexarm_robot(
+                out,
+                &[(
+                    HEXARM_ROTOR_1_AT,
+                    "position = [0.185, 0.0, 0.03]\naxis = [0.0, 0.0, 1.0]",
+                )],
+            )
+        }),
+        ..arg(
+            "robot_tilt_deg_with_an_axis",
+            &["robot", "{out}/robot.urdf"],
+            "rotor `rotor_1`: rotors.tilt_deg tilts rotors given by `position` alone, off the base z axis; this one gives its `axis`",
+        )
+    },
+    Case {
+        setup: Some(|out| hexarm_robot(out, &[(HEXARM_TILT, "tilt_deg = -20.0")])),
+        ..arg(
+            "robot_tilt_deg_against_the_spins",
+            &["robot", "{out}/robot.urdf"],
+            "the rotors' yaw contradicts their spins",
+        )
+    },
+    Case {
+        setup: Some(|out| {
+            rotor_robot(
+                out,
+                &[("thrust_max = 6.0", "thrust_max = 6.0\ntilt_deg = 10.0")],
+            )
+        }),
+        ..arg(
+            "run_paper_robot_tilt_deg",
+            &[
+                "run",
+                "scenes/hover.toml",
+                "--out",
+                "{out}/run",
+                "--duration",
+                "0.05",
+                "--robot",
+                "{out}/robot.urdf",
+            ],
+            "rotors.tilt_deg = 10: must be 0 on the paper's four-rotor model",
+        )
+    },
 ];
 
 /// Rotor 1's position line in the bundled robot data file.
@@ -2662,6 +2751,29 @@ fn rotor_robot(out: &Path, edits: &[(&str, &str)]) -> Result<(), String> {
     }
     std::fs::create_dir_all(out).map_err(|e| e.to_string())?;
     std::fs::copy(&src, out.join("robot.urdf")).map_err(|e| e.to_string())?;
+    write_in(out, "robot.toml", &data)
+}
+
+/// The tilt line of robot/hexarm_tilted.toml.
+const HEXARM_TILT: &str = "tilt_deg = 20.0";
+
+/// Rotor 1's position line in robot/hexarm_tilted.toml.
+const HEXARM_ROTOR_1_AT: &str = "position = [0.185, 0.0, 0.03] # m, base frame; 0 deg";
+
+/// `{out}/robot.urdf`: robot/hexarm.urdf, its data file `{out}/robot.toml` robot/hexarm_tilted.toml
+/// with `edits` (text replacements, each of which must apply).
+fn hexarm_robot(out: &Path, edits: &[(&str, &str)]) -> Result<(), String> {
+    let robot = root().join("robot");
+    let mut data =
+        std::fs::read_to_string(robot.join("hexarm_tilted.toml")).map_err(|e| e.to_string())?;
+    for (from, to) in edits {
+        if !data.contains(from) {
+            return Err(format!("`{from}` is not in robot/hexarm_tilted.toml"));
+        }
+        data = data.replacen(from, to, 1);
+    }
+    std::fs::create_dir_all(out).map_err(|e| e.to_string())?;
+    std::fs::copy(robot.join("hexarm.urdf"), out.join("robot.urdf")).map_err(|e| e.to_string())?;
     write_in(out, "robot.toml", &data)
 }
 

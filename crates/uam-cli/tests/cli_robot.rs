@@ -102,3 +102,71 @@ fn robot_json_has_exactly_its_keys_and_the_bundled_robots_numbers() {
         "{text}"
     );
 }
+
+/// Issue 30: `robot/hexarm.urdf` (six coplanar rotors, a 3-joint arm) with `hexarm.toml` has
+/// rank 4 and is not fully actuated; with `hexarm_tilted.toml` (`tilt_deg = 20`) rank 6, fully
+/// actuated. Rotor 1's column (on +x at 0.03 m height, spin +1) is `[a; r x a - gamma a]` with
+/// `a = (0, -sin 20, cos 20)` worked out here; the hover thrusts lie within 0..10 N and carry
+/// the weight (3.060538 kg, the URDF's masses summed in its comments' order).
+#[test]
+fn the_tilted_hexarm_is_fully_actuated_and_the_plain_one_is_not() {
+    let mass = 2.647 + 0.05 + 0.14853845 + 0.115 + 0.08 + 2.0 * 0.010;
+    let weight = mass * 9.81;
+    let gamma = 6.99e-8 / 4.138e-6;
+    let t = 20f64.to_radians();
+    let (s, c) = t.sin_cos();
+    for (data, rank, full, column) in [
+        (
+            "robot/hexarm.toml",
+            4,
+            false,
+            [0.0, 0.0, 1.0, 0.0, -0.185, -gamma],
+        ),
+        (
+            "robot/hexarm_tilted.toml",
+            6,
+            true,
+            [
+                0.0,
+                -s,
+                c,
+                0.03 * s,
+                -0.185 * c + gamma * s,
+                -0.185 * s - gamma * c,
+            ],
+        ),
+    ] {
+        let o = uam(&["robot", "robot/hexarm.urdf", "--data", data, "--json"]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert_eq!(v["rank"], rank, "{data}");
+        assert_eq!(v["fully_actuated"], full, "{data}");
+        let total = v["mass"]["total"].as_f64().unwrap();
+        assert!((total - mass).abs() < 1e-12, "{data}: {total}");
+        let e: Vec<Vec<f64>> = serde_json::from_value(v["effectiveness"].clone()).unwrap();
+        for k in 0..6 {
+            assert!(
+                (e[k][0] - column[k]).abs() < 1e-15,
+                "{data}: row {k}: {} {}",
+                e[k][0],
+                column[k]
+            );
+        }
+        let f: Vec<f64> = serde_json::from_value(v["hover_thrusts"].clone()).unwrap();
+        assert_eq!(f.len(), 6);
+        assert!(f.iter().all(|x| (0.0..=10.0).contains(x)), "{data}: {f:?}");
+        let lift: f64 = (0..6).map(|j| e[2][j] * f[j]).sum();
+        assert!((lift - weight).abs() < 1e-9 * weight, "{data}: {lift}");
+    }
+    let o = uam(&[
+        "robot",
+        "robot/hexarm.urdf",
+        "--data",
+        "robot/hexarm_tilted.toml",
+    ]);
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(
+        text.contains("rank: 6\nproduces alone: force x, force y, force z, torque x, torque y, torque z\nfully actuated: yes"),
+        "{text}"
+    );
+}

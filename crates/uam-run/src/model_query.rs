@@ -226,14 +226,7 @@ pub fn pose(r: &QueryRobot, q: &[f64], frame: Option<&str>, q_name: &str) -> any
             euler_zyx: p.euler_zyx,
         });
     };
-    let Some(f) = model.frame_index(frame) else {
-        let names: Vec<&str> = model.frames().iter().map(|f| f.name.as_str()).collect();
-        return Err(anyhow!(
-            "--frame `{frame}`: robot `{}` has no such link (its links: {})",
-            model.name(),
-            names.join(", ")
-        ));
-    };
+    let f = frame_index(r, frame)?;
     let mut data = model.data();
     multibody::forward_kinematics(model, &mut data, q);
     let t = multibody::frame_placement(model, &data, f);
@@ -247,6 +240,63 @@ pub fn pose(r: &QueryRobot, q: &[f64], frame: Option<&str>, q_name: &str) -> any
         rotation: t.r,
         euler_zyx: euler,
     })
+}
+
+/// The index of the link `frame` in `r`'s model; an unknown link is refused with the robot's
+/// link names.
+fn frame_index(r: &QueryRobot, frame: &str) -> anyhow::Result<usize> {
+    let model = &r.model;
+    model.frame_index(frame).ok_or_else(|| {
+        let names: Vec<&str> = model.frames().iter().map(|f| f.name.as_str()).collect();
+        anyhow!(
+            "--frame `{frame}`: robot `{}` has no such link (its links: {})",
+            model.name(),
+            names.join(", ")
+        )
+    })
+}
+
+/// The link `frame`'s Jacobian at `q` (6 x n, the generic model on every robot, which equals
+/// the closed form on the paper's chain): column `i` maps coordinate `i`'s rate (`q_dot`, the
+/// Euler angles' plain time derivatives) to the link origin's velocity (rows 0-2, m/s) and the
+/// link's angular velocity (rows 3-5, rad/s), both in world axes
+/// ([`multibody::frame_jacobian`]). `q` is checked first, named `q_name` in errors; an unknown
+/// link is refused with the robot's link names.
+pub fn jacobian(
+    r: &QueryRobot,
+    q: &[f64],
+    frame: &str,
+    q_name: &str,
+) -> anyhow::Result<DMatrix<f64>> {
+    r.check_len(q_name, q)?;
+    let f = frame_index(r, frame)?;
+    let model = &r.model;
+    let j = multibody::frame_jacobian(model, &mut model.data(), q, f).clone();
+    finite_result("jacobian", j.as_slice())?;
+    Ok(j)
+}
+
+/// The forward dynamics `q_ddot = M^-1 (tau - C q_dot - G)` at `(q, q_dot)` under the
+/// generalized forces `tau` (one per coordinate: N along x, y, z, N m conjugate to the Euler
+/// angles and the revolute joints, N along the prismatic ones), the generic model on every
+/// robot ([`multibody::forward_dynamics`]). `q`, `q_dot` and `tau` are checked first, named in
+/// errors by `names` (Python's `["q", "qd", "tau"]`).
+pub fn forward_dynamics(
+    r: &QueryRobot,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    names: [&str; 3],
+) -> anyhow::Result<DVector<f64>> {
+    r.check_len(names[0], q)?;
+    r.check_len(names[1], qd)?;
+    r.check_len(names[2], tau)?;
+    let model = &r.model;
+    let qdd = multibody::forward_dynamics(model, &mut model.data(), q, qd, tau)
+        .with_context(|| format!("robot `{}`", model.name()))?
+        .clone();
+    finite_result("q_ddot", qdd.as_slice())?;
+    Ok(qdd)
 }
 
 /// The paper's eight values (checked to be eight by [`QueryRobot::check_len`]).
@@ -276,14 +326,7 @@ pub fn numerical_ik(
 ) -> anyhow::Result<NumericalIk> {
     finite_input("pose", pose)?;
     let model = &r.model;
-    let Some(f) = model.frame_index(frame) else {
-        let names: Vec<&str> = model.frames().iter().map(|f| f.name.as_str()).collect();
-        bail!(
-            "--frame `{frame}`: robot `{}` has no such link (its links: {})",
-            model.name(),
-            names.join(", ")
-        );
-    };
+    let f = frame_index(r, frame)?;
     let mut held = Vec::new();
     for name in hold {
         let Some(i) = model.coordinates().index(name) else {
