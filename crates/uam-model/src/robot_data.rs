@@ -434,11 +434,7 @@ impl RotorsData {
         if self.rotor.is_empty() {
             return Err(RobotDataError::NoRotors);
         }
-        if let Some(tilt_deg) = self.tilt_deg
-            && !(tilt_deg.is_finite() && tilt_deg.abs() < 90.0)
-        {
-            return Err(RobotDataError::RotorTilt { tilt_deg });
-        }
+        self.check_tilt()?;
         for r in &self.rotor {
             match r.check_pose()? {
                 Some(_) => {
@@ -472,13 +468,25 @@ impl RotorsData {
         self.tilt_deg.unwrap_or(0.0)
     }
 
+    /// `tilt_deg` finite in (-90, 90) where given ([`RobotDataError::RotorTilt`]).
+    pub fn check_tilt(&self) -> Result<(), RobotDataError> {
+        match self.tilt_deg {
+            Some(tilt_deg) if !(tilt_deg.is_finite() && tilt_deg.abs() < 90.0) => {
+                Err(RobotDataError::RotorTilt { tilt_deg })
+            }
+            _ => Ok(()),
+        }
+    }
+
     /// The hub (m) and unit thrust axis of rotor `r`, given by `position` (and optionally
-    /// `axis`), in the base frame: [`RotorData::check`], then the section's tilt. With
-    /// `tilt_deg = t` not 0 the rotor must have no `axis` and a hub off the base z axis; its
-    /// axis is +z_b turned by `spin * t` about the radial unit vector `u = (x, y, 0) / |(x, y)|`:
-    /// `cos(a) z + sin(a) u x z`, `a = spin * t` (for the rotor on +x_b, `(0, -sin a, cos a)`).
+    /// `axis`), in the base frame: [`RotorData::check`], then the section's tilt
+    /// ([`Self::check_tilt`]). With `tilt_deg = t` not 0 the rotor must have no `axis` and a
+    /// hub off the base z axis; its axis is +z_b turned by `a = spin * t` about the radial
+    /// unit vector `u = (x, y, 0) / |(x, y)|`: `cos(a) z + sin(a) u x z` (for the rotor on
+    /// +x_b, `(0, -sin a, cos a)`).
     pub fn rotor_pose(&self, r: &RotorData) -> Result<([f64; 3], [f64; 3]), RobotDataError> {
         let (position, axis) = r.check()?;
+        self.check_tilt()?;
         let tilt = self.tilt();
         if tilt == 0.0 {
             return Ok((position, axis));
