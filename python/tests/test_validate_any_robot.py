@@ -60,7 +60,11 @@ def test_the_engine_agrees_with_the_generic_model(cli, key, data, nv, dofs):
     assert len(out["coordinates"]) == nv and out["engine_dofs"] == dofs, out
     assert out["mass_matrix_max_rel_error"] <= out["mass_matrix_tolerance"] == 1e-9, out
     assert out["acceleration_max_rel_error"] <= out["acceleration_tolerance"] == 1e-6, out
-    assert out["trajectory"] is None and out["passed"] is True, out
+    flight = out["trajectory"]
+    print(f"{key}: 1 s open loop {flight['max_position_error_m']:.3e} m, "
+          f"{flight['max_angle_error_rad']:.3e} rad after {flight['distance_travelled_m']:.3f} m")
+    assert flight["duration_s"] == 1.0 and flight["distance_travelled_m"] > 0.0, out
+    assert out["passed"] is True, out
 
 
 def test_a_robot_without_its_robot_data_is_refused_naming_the_file(cli):

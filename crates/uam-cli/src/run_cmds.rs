@@ -475,8 +475,8 @@ pub(crate) fn validate_dynamics(a: &ValidateArgs) -> Result<Option<Value>, Failu
 }
 
 /// `uam validate-dynamics` on a robot that is not the paper's: the generic multibody model
-/// against the engine's world of any robot (mass matrix and accelerations; the open-loop
-/// flight is not compared yet).
+/// against the engine's world of any robot (mass matrix and accelerations), and a 1 s open-loop
+/// flight of that world against the generic analytic plant.
 fn validate_any(
     a: &ValidateArgs,
     robot: &uam_model::aerial_robot::AerialRobot,
@@ -484,7 +484,6 @@ fn validate_any(
 ) -> Result<Option<Value>, Failure> {
     let r = validate_robot(robot, a.samples as usize, a.seed, &PhysicsConfig::default())
         .map_err(anyhow::Error::from)?;
-    const FLIGHT: &str = "open-loop flight: not compared for this robot yet";
     let v = json!({
         "robot": r.robot,
         "coordinates": r.coordinates,
@@ -497,15 +496,20 @@ fn validate_any(
         "acceleration_max_rel_error": r.acceleration_max_rel_error,
         "acceleration_max_abs_error": r.acceleration_max_abs_error,
         "acceleration_tolerance": ACCELERATION_TOLERANCE,
-        "trajectory": null,
-        "trajectory_note": FLIGHT,
+        "trajectory": {
+            "duration_s": r.trajectory.duration,
+            "engine_dt_s": r.trajectory.engine_dt,
+            "max_position_error_m": r.trajectory.max_position_error_m,
+            "max_angle_error_rad": r.trajectory.max_angle_error_rad,
+            "distance_travelled_m": r.trajectory.distance_travelled_m,
+        },
         "passed": r.passed(),
     });
     if a.json {
         crate::print_stdout(&serde_json::to_string(&v).map_err(anyhow::Error::from)?);
     } else {
         crate::print_stdout(&format!(
-            "robot `{}` ({} coordinates, {} engine DoFs; the generic multibody model)\nmass matrix: max relative error {:.3e} (tolerance {:.0e})\naccelerations: max relative error {:.3e} (tolerance {:.0e}), max absolute {:.3e}\n{FLIGHT}\n{}",
+            "robot `{}` ({} coordinates, {} engine DoFs; the generic multibody model)\nmass matrix: max relative error {:.3e} (tolerance {:.0e})\naccelerations: max relative error {:.3e} (tolerance {:.0e}), max absolute {:.3e}\n1 s open loop against the generic analytic plant: {:.3e} m and {:.3e} rad apart after {:.3} m of flight (engine dt {} s)\n{}",
             r.robot,
             r.coordinates.len(),
             r.engine_dofs,
@@ -514,6 +518,10 @@ fn validate_any(
             r.acceleration_max_rel_error,
             ACCELERATION_TOLERANCE,
             r.acceleration_max_abs_error,
+            r.trajectory.max_position_error_m,
+            r.trajectory.max_angle_error_rad,
+            r.trajectory.distance_travelled_m,
+            r.trajectory.engine_dt,
             if r.passed() { "PASS" } else { "FAIL" }
         ));
     }

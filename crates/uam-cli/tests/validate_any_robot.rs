@@ -66,11 +66,18 @@ fn a_fixture_with_mimic_joints_validates_through_the_generic_world() {
         "{v}"
     );
     assert!(v["acceleration_max_abs_error"].is_number());
-    assert!(v["trajectory"].is_null());
-    assert_eq!(
-        v["trajectory_note"],
-        "open-loop flight: not compared for this robot yet"
-    );
+    // The 1 s open-loop flight against the generic analytic plant, as the paper robot's keys.
+    let t = &v["trajectory"];
+    assert_eq!(t["duration_s"], 1.0, "{v}");
+    for key in [
+        "engine_dt_s",
+        "max_position_error_m",
+        "max_angle_error_rad",
+        "distance_travelled_m",
+    ] {
+        assert!(t[key].as_f64().is_some_and(|x| x >= 0.0), "{key}: {v}");
+    }
+    assert!(v.get("trajectory_note").is_none(), "{v}");
     assert!(v["closed_form_refused"].is_string());
 
     // Without --json: the same check as text, with the flight's line.
@@ -78,7 +85,8 @@ fn a_fixture_with_mimic_joints_validates_through_the_generic_world() {
     assert_ok(&o);
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(
-        text.contains("open-loop flight: not compared for this robot yet") && text.contains("PASS"),
+        text.contains("1 s open loop against the generic analytic plant: ")
+            && text.contains("PASS"),
         "{text}"
     );
 }

@@ -475,8 +475,9 @@ fn finite(
 }
 
 /// The rotors' angular momentum (kg m^2/s, base frame) at thrusts `f` (N):
-/// `I_r sum_j s_j Omega_j a_j`, `Omega_j = sqrt(max(f_j, 0) / k_f,j)`.
-fn angular_momentum(rotors: &RotorSet, inertia: f64, f: &[f64]) -> Vector3<f64> {
+/// `I_r sum_j s_j Omega_j a_j`, `Omega_j = sqrt(max(f_j, 0) / k_f,j)` (the engine's world of
+/// any robot applies the same gyroscopic torque, `uam_sim::aerial_world`).
+pub fn angular_momentum(rotors: &RotorSet, inertia: f64, f: &[f64]) -> Vector3<f64> {
     let mut h = Vector3::zeros();
     for (r, fj) in rotors.rotors().iter().zip(f) {
         let speed = (fj.max(0.0) / r.k_f).sqrt();

@@ -21,7 +21,11 @@
 //!
 //! Inputs ([`AerialWorld::apply_inputs`]), reset and applied again before every step (Rapier
 //! keeps user forces): each rotor's thrust `f_j R a_j` at its hub `p + R r_j` and its drag
-//! torque `-s_j (k_m / k_f) f_j R a_j` on the root body (the signs of [`RotorSet::wrench`]);
+//! torque `-s_j (k_m / k_f) f_j R a_j` on the root body (the signs of [`RotorSet::wrench`]),
+//! and the rotors' gyroscopic torque `-omega x R h` on it (`omega` the root's angular
+//! velocity, the multibody's generalized one, which [`AerialWorld::set_state`] sets, `h` the rotors' angular momentum in the base frame,
+//! [`uam_model::aerial_plant::angular_momentum`], zero where the robot data give no rotor
+//! inertia);
 //! each moving joint's effort `tau` as `+tau a` on the child body and `-tau a` on its parent
 //! (a torque for a revolute joint; for a prismatic one a force pair at the child's centre of
 //! mass, so no spurious torque).
@@ -29,6 +33,7 @@
 use nalgebra::{DMatrix, Vector3};
 use rapier3d_f64::prelude::*;
 use uam_model::Transform;
+use uam_model::aerial_plant::angular_momentum;
 use uam_model::aerial_robot::AerialRobot;
 use uam_model::math::{body_to_euler_rates, euler_rates_to_body, euler_zyx, rotation_zyx, skew};
 use uam_model::multibody::{BASE_BODY, JointMotion, Model};
@@ -97,6 +102,8 @@ pub struct AerialWorld {
     coordinate_links: Vec<usize>,
     /// The root body's centre of mass in the root link frame (m).
     root_com: Vector3<f64>,
+    /// Each rotor's inertia about its spin axis (kg m^2; [`AerialRobot::rotor_inertia`]).
+    rotor_inertia: f64,
 }
 
 impl std::fmt::Debug for AerialWorld {
@@ -331,6 +338,7 @@ impl AerialWorld {
             multibody,
             coordinate_links,
             root_com: bodies[BASE_BODY].inertia.com,
+            rotor_inertia: robot.rotor_inertia,
         };
         out.set_state(q0, &vec![0.0; model.nv()]);
         Ok(out)
@@ -506,6 +514,13 @@ impl AerialWorld {
             rb.add_force_at_point(vec(&(a * f)), vec(&(p + r * spec.position)), false);
             rb.add_torque(vec(&(a * drag)), false);
         }
+        // The rotors' gyroscopic torque, -omega x h (world frame; `uam_model::aerial_plant`).
+        let h = r * angular_momentum(&self.rotors, self.rotor_inertia, thrusts);
+        let omega = {
+            let v = self.multibody().generalized_velocity();
+            Vector3::new(v[3], v[4], v[5])
+        };
+        self.world.bodies[base].add_torque(vec(&(-omega.cross(&h))), false);
         for (l, &tau) in self.links[1..].iter().zip(efforts) {
             let motion = l.motion.expect("moving");
             let parent = self.links[l.parent.expect("has a parent")].body;

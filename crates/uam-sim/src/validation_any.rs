@@ -14,7 +14,9 @@
 //!    on, one physics step of 1e-8 s (so Rapier's semi-implicit terms vanish), against
 //!    [`multibody::forward_dynamics`] with the generalized forces of the same inputs: the
 //!    rotors' base wrench ([`uam_model::rotor_set::RotorSet::wrench`], base frame about its
-//!    origin) through the root frame's Jacobian ([`multibody::add_frame_wrench`]), each
+//!    origin) and their gyroscopic torque `-omega_b x h` (`omega_b` from the Euler rates, `h`
+//!    [`uam_model::aerial_plant::angular_momentum`]; the engine takes `omega` from its own
+//!    body) through the root frame's Jacobian ([`multibody::add_frame_wrench`]), each
 //!    joint's effort times its multiplier on its coordinate. Mapped as
 //!    `nu_dot = T q_dd + b`, `b_w = R W_dot Phi_dot`, `b_v = -c x b_w + omega x (omega x c)`
 //!    (a mimic joint's rate is its coordinate's times a constant, so it adds no bias).
@@ -24,19 +26,26 @@
 //!    `y = (T^T M_e T)^-1 T^T M_e (a_free - b)` (the constraint forces are orthogonal to `T`'s
 //!    range), which is `a_free` itself for a robot without them.
 //!
-//! The open-loop flight of [`crate::validation::compare_flight`] is not part of this check
-//! yet: the generic analytic plant is not there to fly against.
+//!
+//! Then [`compare_flight_robot`], [`crate::validation::compare_flight`] generalized: a 1 s
+//! open-loop flight of the engine's world (colliders off, at the physics step) and of the
+//! generic analytic plant ([`AerialPlant`], RK4 at 1 ms) from the same state under the same
+//! constant inputs, reporting how far they drift apart (reported, not a tolerance, as for the
+//! paper robot).
+
+use std::sync::Arc;
 
 use nalgebra::{DVector, Vector3};
+use uam_model::aerial_plant::{AerialInput, AerialPlant, angular_momentum};
 use uam_model::aerial_robot::AerialRobot;
-use uam_model::math::{euler_rates_to_body, euler_rates_to_body_dot, rotation_zyx};
-use uam_model::multibody::{self, BASE_BODY, Model};
+use uam_model::math::{euler_rates_to_body, euler_rates_to_body_dot, rotation_zyx, wrap_angle};
+use uam_model::multibody::{self, BASE_BODY, JointMotion, Model};
 use uam_model::rng::Rng;
 
 use crate::aerial_world::{AerialWorld, AerialWorldOptions};
 use crate::config::PhysicsConfig;
 use crate::error::SimError;
-pub use crate::validation::{ACCELERATION_TOLERANCE, MASS_MATRIX_TOLERANCE};
+pub use crate::validation::{ACCELERATION_TOLERANCE, MASS_MATRIX_TOLERANCE, TrajectoryDivergence};
 
 /// The physics step of the acceleration comparison (s).
 const TINY_DT: f64 = 1e-8;
@@ -61,6 +70,8 @@ pub struct RobotValidationReport {
     pub acceleration_max_rel_error: f64,
     /// Largest absolute acceleration error (m/s^2 or rad/s^2).
     pub acceleration_max_abs_error: f64,
+    /// The open-loop flight of [`compare_flight_robot`].
+    pub trajectory: TrajectoryDivergence,
 }
 
 impl RobotValidationReport {
@@ -169,9 +180,17 @@ pub fn validate_robot(
         let a_free = DVector::from_vec(world.free_acceleration());
 
         let r = rotation_zyx(q[3], q[4], q[5]);
+        let rates = Vector3::new(qd[3], qd[4], qd[5]);
         let w = robot.rotors.wrench(&thrusts);
+        // The rotors' gyroscopic torque, base frame: -omega_b x h.
+        let omega_b = euler_rates_to_body(q[4], q[5]) * rates;
+        let gyro = -omega_b.cross(&angular_momentum(
+            &robot.rotors,
+            robot.rotor_inertia,
+            &thrusts,
+        ));
         let force = r * Vector3::new(w[0], w[1], w[2]);
-        let torque = r * Vector3::new(w[3], w[4], w[5]);
+        let torque = r * (Vector3::new(w[3], w[4], w[5]) + gyro);
         let mut tau = DVector::zeros(nv);
         multibody::add_frame_wrench(model, &mut data, &q, frame, &force, &torque, &mut tau);
         for (&b, &effort) in joints.iter().zip(&efforts) {
@@ -183,7 +202,6 @@ pub fn validate_robot(
             })?
             .clone();
 
-        let rates = Vector3::new(qd[3], qd[4], qd[5]);
         let b_w = r * euler_rates_to_body_dot(q[4], q[5], qd[4], qd[5]) * rates;
         let omega = r * euler_rates_to_body(q[4], q[5]) * rates;
         let c = r * c0;
@@ -212,6 +230,7 @@ pub fn validate_robot(
         a_abs = a_abs.max(diff);
         a_rel = a_rel.max(diff / scale);
     }
+    let trajectory = compare_flight_robot(robot, physics, 1.0)?;
     Ok(RobotValidationReport {
         robot: model.name().to_owned(),
         coordinates: model.coordinates().names().to_vec(),
@@ -220,5 +239,136 @@ pub fn validate_robot(
         mass_matrix_max_rel_error: m_err,
         acceleration_max_rel_error: a_rel,
         acceleration_max_abs_error: a_abs,
+        trajectory,
+    })
+}
+
+/// Flies the engine's world of `robot` (colliders off, the step of `physics`) and the generic
+/// analytic plant (RK4 at 1 ms) open loop for `duration` (s) from the same state: the root
+/// 10 m up, level, with a yaw of 0.3 rad, every joint at the middle of its limits (0 where it
+/// has none), at rest. The same constant inputs: the rotors' hover thrusts for that pose's
+/// centre of mass ([`uam_model::rotor_set::RotorSet::best_hover`]) plus a small imbalance
+/// (+-0.005 N, alternating by rotor, and 0.003 N on rotor 1), and on each joint's coordinate
+/// the effort that holds it against gravity at the start (`G(q0)`), plus 0.01 N m of
+/// alternating sign on a revolute one (mimic joints follow their coordinate unforced). So the
+/// joints stay away from their limits, which the engine enforces and the plant does not (a
+/// prismatic joint pushed by a constant 0.01 N more reached its limit on the hexarm within
+/// the second, and the two then differed by 9 mm whatever the engine's step). The position error is
+/// the root's distance and any prismatic joint's difference (m), the angle error any Euler
+/// angle's or revolute joint's (rad).
+pub fn compare_flight_robot(
+    robot: &AerialRobot,
+    physics: &PhysicsConfig,
+    duration: f64,
+) -> Result<TrajectoryDivergence, SimError> {
+    let model = &robot.model;
+    let nv = model.nv();
+    let mut q0 = vec![0.0; nv];
+    for (c, value) in q0.iter_mut().enumerate().skip(6) {
+        if let Some(l) = model.limits()[c] {
+            *value = 0.5 * (l.lower + l.upper);
+        }
+    }
+    let mut data = model.data();
+    let com = multibody::center_of_mass(model, &mut data, &q0);
+    let gravity = multibody::gravity_forces(model, &mut data, &q0).clone();
+    let hover = robot
+        .rotors
+        .best_hover(model.total_mass() * model.gravity(), &com)
+        .map_err(|e| SimError::Build {
+            detail: format!("hover thrusts for the open-loop flight: {e}"),
+        })?;
+    q0[2] = 10.0;
+    q0[3] = 0.3;
+    let options = AerialWorldOptions {
+        physics: physics.clone(),
+        colliders: false,
+        ..AerialWorldOptions::default()
+    };
+    let mut world = AerialWorld::new(robot, &q0, &options)?;
+    let plant_error = |e: uam_model::aerial_plant::AerialPlantError| SimError::Build {
+        detail: format!("the generic analytic plant: {e}"),
+    };
+    let mut plant = AerialPlant::new(Arc::new(robot.clone()), &q0).map_err(plant_error)?;
+    let thrusts: Vec<f64> = hover
+        .thrusts
+        .iter()
+        .zip(robot.rotors.rotors())
+        .enumerate()
+        .map(|(j, (f, r))| {
+            let imbalance =
+                if j % 2 == 0 { 0.005 } else { -0.005 } + if j == 0 { 0.003 } else { 0.0 };
+            (f + imbalance).clamp(r.thrust_min, r.thrust_max)
+        })
+        .collect();
+    let bodies = model.bodies();
+    // Which joint coordinates are lengths (a prismatic joint's): their differences count as
+    // positions, the others' as angles.
+    let mut prismatic = vec![false; nv];
+    for b in bodies {
+        if b.coordinate >= 6 && matches!(b.motion, JointMotion::Prismatic(_)) {
+            prismatic[b.coordinate] = true;
+        }
+    }
+    let joints: Vec<f64> = (6..nv)
+        .map(|c| match (prismatic[c], c % 2) {
+            (true, _) => gravity[c],
+            (false, 0) => gravity[c] + 0.01,
+            (false, _) => gravity[c] - 0.01,
+        })
+        .collect();
+    // One effort per engine joint: its coordinate's where the joint is that coordinate's own,
+    // none on a mimic joint.
+    let efforts: Vec<f64> = world.links()[1..]
+        .iter()
+        .map(|l| {
+            let b = &bodies[l.model_body];
+            if model.coordinates().names()[b.coordinate] == b.joint {
+                joints[b.coordinate - 6]
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let dt = 1e-3;
+    let substeps = ((dt / physics.dt).round() as usize).max(1);
+    let steps = (duration / dt).round() as usize;
+    let (mut pos, mut ang) = (0.0_f64, 0.0_f64);
+    for _ in 0..steps {
+        for _ in 0..substeps {
+            world.apply_inputs(&thrusts, &efforts);
+            world.step();
+        }
+        plant
+            .step(
+                &AerialInput {
+                    thrusts: &thrusts,
+                    joints: &joints,
+                    external: None,
+                    base_wrench: None,
+                },
+                dt,
+            )
+            .map_err(plant_error)?;
+        let (qe, _) = world.state();
+        let qa = plant.q();
+        let d = Vector3::new(qe[0] - qa[0], qe[1] - qa[1], qe[2] - qa[2]);
+        pos = pos.max(d.norm());
+        for i in 3..nv {
+            if prismatic[i] {
+                pos = pos.max((qe[i] - qa[i]).abs());
+            } else {
+                ang = ang.max(wrap_angle(qe[i] - qa[i]).abs());
+            }
+        }
+    }
+    let qa = plant.q();
+    let travelled = Vector3::new(qa[0] - q0[0], qa[1] - q0[1], qa[2] - q0[2]).norm();
+    Ok(TrajectoryDivergence {
+        duration,
+        engine_dt: physics.dt,
+        max_position_error_m: pos,
+        max_angle_error_rad: ang,
+        distance_travelled_m: travelled,
     })
 }

@@ -17,7 +17,9 @@ use uam_sim::aerial_world::{AerialWorld, AerialWorldOptions};
 use uam_sim::config::{GripperConfig, PhysicsConfig};
 use uam_sim::plant::GripperCommand;
 use uam_sim::robot_world::{FingerMode, set_state};
-use uam_sim::validation_any::{ACCELERATION_TOLERANCE, MASS_MATRIX_TOLERANCE, validate_robot};
+use uam_sim::validation_any::{
+    ACCELERATION_TOLERANCE, MASS_MATRIX_TOLERANCE, compare_flight_robot, validate_robot,
+};
 use uam_sim::{RapierPlant, RapierSetup};
 
 fn fixture(name: &str) -> PathBuf {
@@ -264,4 +266,55 @@ fn colliders_carry_the_mass_and_a_mesh_builds_only_without_them() {
         .to_string();
     assert!(e.contains("link `base`") && e.contains("body.stl"), "{e}");
     assert!(AerialWorld::new(&robot, &[0.0; 6], &AerialWorldOptions::default()).is_ok());
+}
+
+fn hexarm(data: &str) -> AerialRobot {
+    let robot = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robot");
+    AerialRobot::load(&robot.join("hexarm.urdf"), Some(&robot.join(data))).unwrap()
+}
+
+/// The project's hexacopter, plain and tilted (rotor inertia 2.5e-5 kg m^2, so the rotors'
+/// gyroscopic torque is in both the engine's inputs and the model's forces): the engine's
+/// accelerations are the model's, and the 1 s open-loop flight of the engine's world stays
+/// close to the generic analytic plant's (measured at the 1 ms step: 1.0e-4 m and 7.6e-4 rad
+/// after 0.15 m of flight), its angle error shrinking with the engine's step as a first-order
+/// integrator's does (1.7e-4 rad at 0.25 ms), so the difference is the engine's integration,
+/// not a force left out.
+#[test]
+fn the_hexarm_validates_and_flies_as_the_generic_plant() {
+    for data in ["hexarm.toml", "hexarm_tilted.toml"] {
+        let robot = hexarm(data);
+        assert!(robot.rotor_inertia > 0.0);
+        assert_passes(&robot, 15);
+        let coarse = compare_flight_robot(&robot, &PhysicsConfig::default(), 1.0).unwrap();
+        let fine = compare_flight_robot(
+            &robot,
+            &PhysicsConfig {
+                dt: 2.5e-4,
+                ..PhysicsConfig::default()
+            },
+            1.0,
+        )
+        .unwrap();
+        eprintln!("{data}: 1 ms {coarse:?}; 0.25 ms {fine:?}");
+        assert!(coarse.distance_travelled_m > 0.05, "{coarse:?}");
+        assert!(coarse.max_position_error_m < 1e-3, "{coarse:?}");
+        assert!(coarse.max_angle_error_rad < 2e-3, "{coarse:?}");
+        assert!(
+            fine.max_angle_error_rad < 0.5 * coarse.max_angle_error_rad,
+            "{coarse:?} {fine:?}"
+        );
+    }
+}
+
+/// The rotors' gyroscopic torque, applied by the engine from its own root velocity and by the
+/// model through the Euler rates, agrees when it dominates: with the rotor inertia 100 times
+/// the hexarm's (torques of the order of 1 N m at the random states' 1 rad/s) the check still
+/// holds to its tolerance. (With the engine's torque taken from a stale body velocity, this
+/// check failed at a relative error of 1.8e-2 on the hexarm's own inertia.)
+#[test]
+fn the_gyroscopic_torque_agrees_where_it_dominates() {
+    let mut robot = hexarm("hexarm.toml");
+    robot.rotor_inertia *= 100.0;
+    assert_passes(&robot, 15);
 }
