@@ -1,6 +1,7 @@
 //! `cargo xtask layers`: the dependency rules between crates, checked with `cargo tree`.
 //!
-//! The analytic model depends on nalgebra, urdf-rs, serde, thiserror and toml only; control
+//! The analytic model depends on nalgebra, urdf-rs, mesh-loader, serde, thiserror and toml
+//! only; control
 //! depends on the model; the estimator (`uam-estimate`) on the model only (and PX4's `ekf2`
 //! behind its feature `px4-ekf2`); the engine on the
 //! model (never on control); render and record read plain records and know nothing of the
@@ -40,7 +41,14 @@ pub fn rules() -> Vec<Rule> {
                 "uam-render",
                 "uam-record",
             ],
-            direct_only: Some(&["nalgebra", "urdf-rs", "serde", "thiserror", "toml"]),
+            direct_only: Some(&[
+                "nalgebra",
+                "urdf-rs",
+                "mesh-loader",
+                "serde",
+                "thiserror",
+                "toml",
+            ]),
         },
         Rule {
             krate: "uam-control",

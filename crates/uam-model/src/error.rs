@@ -83,6 +83,22 @@ pub enum ModelError {
         /// What is wrong with it.
         problem: String,
     },
+    /// A `<mesh filename=...>` names a file that is not a mesh uam reads: it does not parse as
+    /// STL, OBJ or Collada, holds no triangle, has a non-finite vertex, or holds more than
+    /// [`crate::robot::MAX_MESH_TRIANGLES`] triangles ([`crate::robot::read_mesh`]).
+    #[error("link `{link}`: {element} mesh `{filename}` ({}) {problem}", path.display())]
+    InvalidMesh {
+        /// The link.
+        link: String,
+        /// `visual` or `collision`.
+        element: &'static str,
+        /// The file name as written in the URDF.
+        filename: String,
+        /// Where it was found.
+        path: PathBuf,
+        /// What is wrong with its content.
+        problem: crate::robot::MeshProblem,
+    },
     /// A `<mesh filename=...>` of a visual or collision names a file that does not exist.
     #[error("link `{link}`: {element} mesh `{filename}` does not exist (looked for {})", path.display())]
     MissingMesh {

@@ -26,12 +26,13 @@ pub enum InputProblem {
         /// `folder`, `FIFO`, `character device`, `block device`, `socket` or `special file`.
         kind: &'static str,
     },
-    /// The file is larger than [`MAX_INPUT_BYTES`].
+    /// The file is larger than its limit ([`MAX_INPUT_BYTES`], or a mesh's
+    /// [`crate::robot::MAX_MESH_BYTES`]).
     #[error("is {size} bytes, more than the {} MiB an input file may hold", limit >> 20)]
     TooLarge {
         /// Its size (bytes), at least `limit + 1`.
         size: u64,
-        /// [`MAX_INPUT_BYTES`].
+        /// The limit (bytes).
         limit: u64,
     },
     /// A text file is not UTF-8.
@@ -82,8 +83,13 @@ pub fn open(path: &Path) -> Result<File, InputProblem> {
 
 /// The bytes of the regular file `path`, at most [`MAX_INPUT_BYTES`].
 pub fn read_bytes(path: &Path) -> Result<Vec<u8>, InputProblem> {
+    read_bytes_at_most(path, MAX_INPUT_BYTES)
+}
+
+/// The bytes of the regular file `path`, at most `limit` (a URDF mesh's
+/// [`crate::robot::MAX_MESH_BYTES`]; every other input [`MAX_INPUT_BYTES`]).
+pub fn read_bytes_at_most(path: &Path, limit: u64) -> Result<Vec<u8>, InputProblem> {
     let f = open(path)?;
-    let limit = MAX_INPUT_BYTES;
     let size = f.metadata().map_err(InputProblem::Io)?.len();
     if size > limit {
         return Err(InputProblem::TooLarge { size, limit });

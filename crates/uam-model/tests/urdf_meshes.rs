@@ -1,7 +1,7 @@
-//! Meshes in the URDF: a `<mesh filename=...>` that does not exist is an error naming the link
-//! and the file, for visuals and collisions alike; one that exists is kept, and a visual one is
-//! a warning (the video renderer draws primitives only). Paths resolve against the URDF's folder;
-//! `package://` URIs through the package search path, then the URDF's folder.
+//! Meshes in the URDF: a `<mesh filename=...>` that does not exist, or does not parse as a mesh,
+//! is an error naming the link and the file, for visuals and collisions alike; one that parses
+//! is kept as triangles with its scale (STL, OBJ and Collada alike). Paths resolve against the
+//! URDF's folder; `package://` URIs through the package search path, then the URDF's folder.
 
 use std::path::{Path, PathBuf};
 
@@ -31,6 +31,18 @@ fn robot_with(name: &str, extra: &str) -> PathBuf {
     )
     .unwrap();
     path
+}
+
+/// The fixture meshes (a unit cube centred on the origin in each format, and broken ones).
+fn fixture(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures/meshes")
+        .join(name)
+}
+
+/// Writes the STL cube fixture at `to`.
+fn write_cube(to: &Path) {
+    std::fs::copy(fixture("cube.stl"), to).unwrap();
 }
 
 fn visual(filename: &str) -> String {
@@ -80,20 +92,89 @@ fn a_missing_collision_mesh_is_an_error_too() {
 }
 
 #[test]
-fn an_existing_visual_mesh_loads_with_a_warning() {
+fn an_existing_visual_mesh_loads_with_its_triangles() {
     let path = robot_with("present", &visual("package://uam/meshes/finger.stl"));
-    std::fs::write(
-        path.parent().unwrap().join("meshes/finger.stl"),
-        "solid f\nendsolid f\n",
-    )
-    .unwrap();
+    write_cube(&path.parent().unwrap().join("meshes/finger.stl"));
     let robot = RobotModel::load(&path).expect("the mesh exists");
-    assert_eq!(robot.warnings.len(), 1, "{:?}", robot.warnings);
-    assert!(
-        robot.warnings[0].contains("finger_left") && robot.warnings[0].contains("finger.stl"),
-        "{}",
-        robot.warnings[0]
-    );
+    assert!(robot.warnings.is_empty(), "{:?}", robot.warnings);
+    let mesh = robot
+        .meshes
+        .get("package://uam/meshes/finger.stl", [1.0; 3])
+        .expect("read at load");
+    assert_eq!(mesh.triangles.len(), 12);
+}
+
+/// A cube of side 1 in each format, scaled by the URDF's `scale`: 12 triangles whose box is the
+/// scaled cube's, centred on the origin (to f32's precision of the file's numbers).
+#[test]
+fn stl_obj_and_collada_cubes_are_read_with_the_urdf_scale() {
+    for file in ["cube.stl", "cube.obj", "cube.dae"] {
+        let name = format!("meshes/{file}");
+        let path = robot_with(
+            &format!("format-{file}"),
+            &format!(
+                "<collision><geometry><mesh filename=\"{name}\" scale=\"0.14 0.14 0.05\"/></geometry></collision>"
+            ),
+        );
+        std::fs::copy(fixture(file), path.parent().unwrap().join(&name)).unwrap();
+        let robot = RobotModel::load(&path).unwrap_or_else(|e| panic!("{file}: {e}"));
+        let mesh = robot.meshes.get(&name, [0.14, 0.14, 0.05]).unwrap();
+        assert_eq!(mesh.triangles.len(), 12, "{file}");
+        let (lo, hi) = mesh.bounds();
+        let half = nalgebra::Vector3::new(0.07, 0.07, 0.025);
+        assert!(
+            (hi - half).norm() < 1e-9 && (lo + half).norm() < 1e-9,
+            "{file}: {lo} {hi}"
+        );
+        assert!(
+            robot.meshes.get(&name, [1.0; 3]).is_none(),
+            "keyed by scale"
+        );
+    }
+}
+
+/// A mesh that does not parse, or holds no triangle, is refused at load naming the link, the
+/// URI and the file.
+#[test]
+fn a_mesh_that_does_not_parse_or_is_empty_is_refused_naming_link_uri_and_file() {
+    let cases = [
+        ("malformed.stl", "does not parse as a mesh"),
+        ("empty.stl", "holds no triangle"),
+    ];
+    for (file, says) in cases {
+        let name = format!("meshes/{file}");
+        let path = robot_with(&format!("bad-{file}"), &collision(&name));
+        let on_disk = path.parent().unwrap().join(&name);
+        if file == "empty.stl" {
+            std::fs::write(&on_disk, "solid e\nendsolid e\n").unwrap();
+        } else {
+            std::fs::copy(fixture(file), &on_disk).unwrap();
+        }
+        let e = RobotModel::load(&path).unwrap_err();
+        match &e {
+            ModelError::InvalidMesh {
+                link,
+                element,
+                filename,
+                path: at,
+                ..
+            } => {
+                assert_eq!(link, "finger_left");
+                assert_eq!(*element, "collision");
+                assert_eq!(filename, &name);
+                assert_eq!(at, &on_disk);
+            }
+            other => panic!("{file}: expected InvalidMesh, got {other}"),
+        }
+        let text = e.to_string();
+        assert!(
+            text.starts_with(&format!(
+                "link `finger_left`: collision mesh `{name}` ({}) ",
+                on_disk.display()
+            )) && text.contains(says),
+            "{text}"
+        );
+    }
 }
 
 #[test]
@@ -159,16 +240,11 @@ fn a_package_on_the_search_path_holds_the_mesh() {
     let share = path.parent().unwrap().join("share");
     let mesh = share.join("example-robot-data/robots/r_description/meshes/r.stl");
     std::fs::create_dir_all(mesh.parent().unwrap()).unwrap();
-    std::fs::write(&mesh, "solid r\nendsolid r\n").unwrap();
+    write_cube(&mesh);
     let robot = RobotModel::load_with(&path, &PackagePath::new(vec![share.clone()]))
         .expect("the package is on the path");
     assert_eq!(robot.mesh_path(ERD_MESH).unwrap(), mesh);
-    assert_eq!(robot.warnings.len(), 1, "{:?}", robot.warnings);
-    assert!(
-        robot.warnings[0].contains(ERD_MESH),
-        "{}",
-        robot.warnings[0]
-    );
+    assert_eq!(robot.meshes.len(), 1);
 }
 
 #[test]
@@ -177,7 +253,7 @@ fn the_robot_data_files_package_paths_are_searched_relative_to_it() {
     let dir = path.parent().unwrap();
     let mesh = dir.join("vendor/example-robot-data/robots/r_description/meshes/r.stl");
     std::fs::create_dir_all(mesh.parent().unwrap()).unwrap();
-    std::fs::write(&mesh, "solid r\nendsolid r\n").unwrap();
+    write_cube(&mesh);
     let data = dir.join("robot.toml");
     let text = std::fs::read_to_string(&data).unwrap();
     std::fs::write(&data, format!("package_paths = [\"vendor\"]\n{text}")).unwrap();
@@ -188,7 +264,7 @@ fn the_robot_data_files_package_paths_are_searched_relative_to_it() {
     let first = dir.join("first");
     let copy = first.join("example-robot-data/robots/r_description/meshes/r.stl");
     std::fs::create_dir_all(copy.parent().unwrap()).unwrap();
-    std::fs::write(&copy, "solid r\nendsolid r\n").unwrap();
+    write_cube(&copy);
     let robot = RobotModel::load_with(&path, &PackagePath::new(vec![first])).unwrap();
     assert_eq!(robot.mesh_path(ERD_MESH).unwrap(), copy);
 }

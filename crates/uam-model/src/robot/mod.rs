@@ -9,6 +9,7 @@
 mod elements;
 mod joint_values;
 mod merge;
+mod mesh;
 mod meshes;
 mod package_path;
 mod reduction;
@@ -23,6 +24,9 @@ use nalgebra::Vector3;
 
 pub use elements::{Geometry, Joint, JointKind, JointLimit, Link, Mimic, RigidBody, Shape};
 pub use merge::{MergedBodies, MergedBody, merge_links};
+pub use mesh::{
+    MAX_MESH_TRIANGLES, MeshError, MeshProblem, MeshSet, TriangleMesh, parse_mesh, read_mesh,
+};
 pub use meshes::MAX_MESH_BYTES;
 pub(crate) use meshes::check_meshes;
 pub use package_path::{PackagePath, ROS_PACKAGE_PATH, resolve_mesh};
@@ -142,8 +146,10 @@ pub struct RobotModel {
     /// Where its meshes' `package://` URIs were searched: the loader's folders, then the
     /// robot data file's `package_paths` ([`RobotModel::mesh_path`]).
     pub package_path: PackagePath,
-    /// What loading found usable but worth telling (a visual mesh the video renderer does not
-    /// draw), one sentence each; the caller prints them.
+    /// The triangles of every `<mesh>` its links name, read at load ([`MeshSet::of`]; empty
+    /// for a model built from texts).
+    pub meshes: MeshSet,
+    /// What loading found usable but worth telling, one sentence each; the caller prints them.
     pub warnings: Vec<String>,
 }
 
@@ -158,9 +164,9 @@ impl RobotModel {
     /// Loads `urdf_path` and the robot data file beside it (same stem, `.toml`), searching
     /// `package://` meshes in `packages`, then in the data file's `package_paths`, then in the
     /// URDF's folder ([`resolve_mesh`]). Every `<mesh filename=...>` must name an existing
-    /// file, else [`ModelError::PackageNotFound`] or [`ModelError::MissingMesh`]; a visual mesh
-    /// that exists is kept, with a warning in [`RobotModel::warnings`] (the video renderer
-    /// draws primitives only).
+    /// file, else [`ModelError::PackageNotFound`] or [`ModelError::MissingMesh`], that parses
+    /// ([`read_mesh`], else [`ModelError::InvalidMesh`]); its triangles are kept in
+    /// [`RobotModel::meshes`].
     pub fn load_with(
         urdf_path: impl AsRef<Path>,
         packages: &PackagePath,
@@ -172,7 +178,7 @@ impl RobotModel {
         let (mut model, package_paths) = Self::build(&urdf, urdf_path, &data, &data_path)?;
         model.source_dir = urdf_path.parent().map(Path::to_path_buf);
         model.package_path = packages.then_data_file(&data_path, &package_paths);
-        model.warnings = meshes::check_meshes(
+        model.meshes = meshes::check_meshes(
             &model.links,
             model.source_dir.as_deref(),
             &model.package_path,

@@ -214,6 +214,7 @@ pub(super) fn reduce(
         lengths,
         source_dir: None,
         package_path: super::PackagePath::default(),
+        meshes: super::MeshSet::default(),
         warnings: Vec::new(),
     };
     crate::kinematics::check_eq6(&model)?;
