@@ -20,7 +20,7 @@ use nalgebra::{Matrix3, Rotation3, SymmetricEigen, Vector3};
 use rapier3d_f64::prelude::*;
 use uam_model::kinematics::link_poses;
 use uam_model::math::{Vector8, body_to_euler_rates, euler_rates_to_body, euler_zyx, rotation_zyx};
-use uam_model::robot::{Geometry, JointKind, MergedBodies, RigidBody as ModelBody, Shape};
+use uam_model::robot::{Geometry, JointKind, MergedBodies, MeshSet, RigidBody as ModelBody, Shape};
 use uam_model::{RobotModel, Transform};
 
 use crate::convert::{na_rot, na_vec, pose, quat, scaled_axis, vec};
@@ -111,7 +111,15 @@ pub(crate) fn mass_properties(b: &ModelBody) -> MassProperties {
     MassProperties::with_principal_inertia_frame(vec(&b.com), b.mass, vec(&principal), quat(&frame))
 }
 
-fn shape_of(g: &Geometry, link: &str) -> Result<(Transform, SharedShape), SimError> {
+/// The Rapier shape of one collision element and its pose in the link frame. A mesh becomes
+/// the convex hull of its vertices (parry's `SharedShape::convex_hull`; a concave mesh collides
+/// as its hull), in the mesh's origin with its scale; the triangles come from `meshes`, read
+/// at load. A hull without volume (a flat or degenerate mesh) is refused naming the link.
+fn shape_of(
+    g: &Geometry,
+    link: &str,
+    meshes: &MeshSet,
+) -> Result<(Transform, SharedShape), SimError> {
     let mut origin = g.origin;
     let shape = match &g.shape {
         Shape::Box { size } => SharedShape::cuboid(size[0] / 2.0, size[1] / 2.0, size[2] / 2.0),
@@ -126,11 +134,25 @@ fn shape_of(g: &Geometry, link: &str) -> Result<(Transform, SharedShape), SimErr
         Shape::Capsule { radius, length } => SharedShape::capsule_z(length / 2.0, *radius),
         Shape::Sphere { radius } => SharedShape::ball(*radius),
         Shape::Mesh { filename, .. } => {
-            return Err(SimError::Build {
-                detail: format!(
-                    "link `{link}`: mesh collision `{filename}` is not supported; use primitives"
-                ),
+            let Some(mesh) = meshes.of(g) else {
+                return Err(SimError::Build {
+                    detail: format!(
+                        "link `{link}`: collision mesh `{filename}` was not read (load the robot \
+                         from its files)"
+                    ),
+                });
+            };
+            let points: Vec<_> = mesh.vertices.iter().map(vec).collect();
+            let hull = SharedShape::convex_hull(&points).filter(|h| {
+                // A flat hull has no volume: nothing for the contacts to push against.
+                h.mass_properties(1.0).mass() > 0.0
             });
+            hull.ok_or_else(|| SimError::Build {
+                detail: format!(
+                    "link `{link}`: collision mesh `{filename}` has no convex hull with volume \
+                     (its vertices are flat or degenerate)"
+                ),
+            })?
         }
     };
     Ok((origin, shape))
@@ -171,7 +193,7 @@ pub fn build_robot(
         let (joint, frame_link, inertial) = (&m.joint, m.frame_link, m.inertial);
         let mut shapes: Vec<(Pose, SharedShape)> = Vec::new();
         for (l, t, g) in m.collisions(&robot.links) {
-            let (o, shape) = shape_of(g, &robot.links[l].name)?;
+            let (o, shape) = shape_of(g, &robot.links[l].name, &robot.meshes)?;
             shapes.push((pose(&t.compose(&o)), shape));
         }
         if inertial.mass <= 0.0 {
