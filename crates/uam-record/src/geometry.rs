@@ -3,23 +3,20 @@
 //!
 //! Rerun's cylinders are centred on their origin along local +z, like URDF cylinders; Rerun's
 //! capsules run from the origin to `+z * length`, so a URDF capsule (centred) is shifted by
-//! `-length / 2`. Spheres become ellipsoids. Meshes are logged as `Asset3D` from the file (glTF,
-//! GLB, OBJ or STL); one that cannot be read is skipped and reported.
-
-use std::path::Path;
+//! `-length / 2`. Spheres become ellipsoids. Meshes (STL, OBJ, Collada) are logged as `Mesh3D`
+//! from the triangles the model read at load (`RobotModel::meshes`, the URDF's scale applied),
+//! with per-vertex normals; a mesh the model holds no triangles for (a model built from texts)
+//! is skipped and reported.
 
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 use rerun::components::FillMode;
 use rerun::{
-    AsComponents, Asset3D, Boxes3D, Capsules3D, Color, Cylinders3D, Ellipsoids3D, Quaternion,
+    AsComponents, Boxes3D, Capsules3D, Color, Cylinders3D, Ellipsoids3D, Mesh3D, Quaternion,
     Transform3D,
 };
 use uam_model::math::Transform;
 use uam_model::record::{BoxItem, SceneLayout};
-use uam_model::robot::{Geometry, PackagePath, Shape, resolve_mesh};
-
-/// Mesh file extensions Rerun's `Asset3D` can show.
-const MESH_FORMATS: [&str; 4] = ["glb", "gltf", "obj", "stl"];
+use uam_model::robot::{Geometry, MeshSet, Shape, TriangleMesh};
 /// Colour of a visual without a material (RGBA, 0-1).
 const DEFAULT_COLOR: [f32; 4] = [0.6, 0.6, 0.6, 1.0];
 /// Colour of the ground (RGBA, 0-1).
@@ -70,8 +67,8 @@ pub(crate) enum Shape3D {
     Capsule(Capsules3D),
     /// A sphere.
     Sphere(Ellipsoids3D),
-    /// A mesh file.
-    Mesh(Asset3D),
+    /// A triangle mesh.
+    Mesh(Mesh3D),
 }
 
 impl Shape3D {
@@ -89,22 +86,17 @@ impl Shape3D {
 
 /// A link visual ready to be logged: its pose in the link frame and its shape.
 pub(crate) struct Visual {
-    /// Pose of the shape in the link frame (with the mesh scale, if any).
+    /// Pose of the shape in the link frame.
     pub(crate) origin: Transform3D,
     /// The shape.
     pub(crate) shape: Shape3D,
 }
 
-/// Converts a URDF visual. `source_dir` is the URDF's folder and `packages` the robot's package
-/// search path (for meshes, [`resolve_mesh`]). The error says why a visual cannot be shown (an
-/// unreadable mesh).
-pub(crate) fn visual(
-    geometry: &Geometry,
-    source_dir: Option<&Path>,
-    packages: &PackagePath,
-) -> Result<Visual, String> {
+/// Converts a URDF visual; a mesh's triangles come from `meshes` (the robot's, read at load).
+/// The error says why a visual cannot be shown (a mesh whose triangles were not read).
+pub(crate) fn visual(geometry: &Geometry, meshes: &MeshSet) -> Result<Visual, String> {
     let c = color(geometry.color.unwrap_or(DEFAULT_COLOR));
-    let mut origin = rigid(&geometry.origin);
+    let origin = rigid(&geometry.origin);
     let shape = match &geometry.shape {
         Shape::Box { size } => Shape3D::Box(
             Boxes3D::from_sizes([[size[0] as f32, size[1] as f32, size[2] as f32]])
@@ -127,29 +119,32 @@ pub(crate) fn visual(
                 .with_colors([c])
                 .with_fill_mode(FillMode::Solid),
         ),
-        Shape::Mesh { filename, scale } => {
-            let path = resolve_mesh(filename, source_dir, packages).map_err(|e| e.to_string())?;
-            let ext = path
-                .extension()
-                .and_then(|e| e.to_str())
-                .map(str::to_ascii_lowercase);
-            if !ext.as_deref().is_some_and(|e| MESH_FORMATS.contains(&e)) {
-                return Err(format!(
-                    "mesh {}: format not supported by Rerun (use glb, gltf, obj or stl)",
-                    path.display()
-                ));
-            }
-            let asset = Asset3D::from_file_path(&path)
-                .map_err(|e| format!("mesh {}: {e}", path.display()))?;
-            origin = Transform3D::from_translation_rotation_scale(
-                vec3(&geometry.origin.p),
-                quaternion(&geometry.origin.r),
-                [scale[0] as f32, scale[1] as f32, scale[2] as f32],
-            );
-            Shape3D::Mesh(asset.with_albedo_factor(c.0))
+        Shape::Mesh { filename, .. } => {
+            let mesh = meshes.of(geometry).ok_or_else(|| {
+                format!("mesh `{filename}`: its triangles were not read (robot built from texts)")
+            })?;
+            Shape3D::Mesh(mesh3d(mesh).with_albedo_factor(c.0))
         }
     };
     Ok(Visual { origin, shape })
+}
+
+/// A triangle mesh as Rerun's `Mesh3D`: its vertices (m, geometry frame), triangles, and each
+/// vertex's normal (the area-weighted mean of its triangles' normals).
+pub(crate) fn mesh3d(mesh: &TriangleMesh) -> Mesh3D {
+    let mut normals = vec![Vector3::zeros(); mesh.vertices.len()];
+    for t in &mesh.triangles {
+        let [a, b, c] = t.map(|i| mesh.vertices[i as usize]);
+        // Twice the triangle's area along its normal.
+        let n = (b - a).cross(&(c - a));
+        for &i in t {
+            normals[i as usize] += n;
+        }
+    }
+    let unit = |n: &Vector3<f64>| vec3(&n.try_normalize(0.0).unwrap_or_else(Vector3::z));
+    Mesh3D::new(mesh.vertices.iter().map(vec3))
+        .with_triangle_indices(mesh.triangles.iter().copied())
+        .with_vertex_normals(normals.iter().map(unit))
 }
 
 /// A scene box (stand) posed in the world: solid, in its own colour.
@@ -226,24 +221,19 @@ mod tests {
     }
 
     #[test]
-    fn unreadable_or_unsupported_meshes_are_reported_not_logged() {
-        let mesh = |filename: &str| Geometry {
+    fn a_mesh_without_triangles_is_reported_not_logged() {
+        let mesh = Geometry {
             name: None,
             origin: Transform::identity(),
             shape: Shape::Mesh {
-                filename: filename.into(),
+                filename: "arm.dae".into(),
                 scale: [1.0; 3],
             },
             color: None,
         };
-        let dir = Path::new("/nonexistent-uam-meshes");
-        let err = visual(&mesh("arm.dae"), Some(dir), &PackagePath::default())
+        let err = visual(&mesh, &MeshSet::default())
             .err()
-            .expect("dae refused");
-        assert!(err.contains("not supported"), "{err}");
-        let err = visual(&mesh("arm.stl"), Some(dir), &PackagePath::default())
-            .err()
-            .expect("missing file");
-        assert!(err.contains("arm.stl"), "{err}");
+            .expect("no triangles");
+        assert!(err.contains("arm.dae") && err.contains("not read"), "{err}");
     }
 }

@@ -256,10 +256,9 @@ impl Recorder {
             rec.log_static(PAYLOAD, &payload_box(payload))
                 .map_err(rerun)?;
         }
-        let source_dir = self.robot.source_dir.as_deref();
         for (link, path) in self.robot.links.iter().zip(&self.link_paths) {
             for (k, g) in link.visuals.iter().enumerate() {
-                match geometry::visual(g, source_dir, &self.robot.package_path) {
+                match geometry::visual(g, &self.robot.meshes) {
                     Ok(v) => {
                         let vp = path.join(&EntityPath::from(format!("visual_{k}")));
                         rec.log_static(vp.clone(), &v.origin).map_err(rerun)?;

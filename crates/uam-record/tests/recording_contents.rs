@@ -183,3 +183,70 @@ fn a_scalar_rate_above_the_frame_rate_logs_every_frame() {
         FRAMES
     );
 }
+
+/// A copy of the bundled robot whose hull is drawn by the unit-cube Collada fixture scaled to
+/// the hull's box: the recording holds the hull visual as a `Mesh3D` (positions, triangles,
+/// normals) where the bundled robot's holds a `Boxes3D`, and nothing is skipped.
+#[test]
+fn a_mesh_visual_is_recorded_as_a_mesh3d() {
+    let dir = std::env::temp_dir().join(format!("uam-record-mesh-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("meshes")).unwrap();
+    let bundled = uam_model::bundled_robot_path();
+    let urdf = std::fs::read_to_string(&bundled).unwrap();
+    let hull = r#"<geometry><box size="0.14 0.14 0.05"/></geometry>"#;
+    let at = urdf.find(hull).expect("the bundled hull's box");
+    assert!(
+        urdf[..at].contains(r#"<visual name="hull">"#),
+        "the visual comes first"
+    );
+    let mesh = r#"<geometry><mesh filename="meshes/cube.dae" scale="0.14 0.14 0.05"/></geometry>"#;
+    std::fs::write(dir.join("robot.urdf"), urdf.replacen(hull, mesh, 1)).unwrap();
+    std::fs::copy(bundled.with_extension("toml"), dir.join("robot.toml")).unwrap();
+    std::fs::copy(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../uam-model/tests/fixtures/meshes/cube.dae"),
+        dir.join("meshes/cube.dae"),
+    )
+    .unwrap();
+    let robot = uam_model::RobotModel::load(dir.join("robot.urdf")).unwrap();
+    let record = |robot: &uam_model::RobotModel, name: &str| {
+        let path = common::temp_rrd(name);
+        let stats = record_run(
+            RecordSink::File(path.path().into()),
+            robot,
+            &common::layout(),
+            &common::frames(11, DT),
+            &[],
+            RecordOptions::default(),
+        )
+        .expect("recording succeeds");
+        (common::read(path.path()), stats)
+    };
+    let hull_components = |c: &common::Contents| {
+        c.entities[&slash(&format!("{}/visual_0", link_path("base_link")))]
+            .components
+            .clone()
+    };
+    let (c, stats) = record(&robot, "mesh-visual.rrd");
+    assert!(
+        stats.skipped_visuals.is_empty(),
+        "{:?}",
+        stats.skipped_visuals
+    );
+    let got = hull_components(&c);
+    for field in ["vertex_positions", "triangle_indices", "vertex_normals"] {
+        assert!(
+            got.iter()
+                .any(|n| n.starts_with("Mesh3D") && n.ends_with(field)),
+            "no Mesh3D {field}: {got:?}"
+        );
+    }
+    assert!(!got.iter().any(|n| n.starts_with("Boxes3D")), "{got:?}");
+    let (c, _) = record(&common::robot(), "box-visual.rrd");
+    let want = hull_components(&c);
+    assert!(
+        want.iter().any(|n| n.starts_with("Boxes3D"))
+            && !want.iter().any(|n| n.starts_with("Mesh3D")),
+        "{want:?}"
+    );
+}
