@@ -12,9 +12,10 @@
 //!
 //! ## What is drawn
 //! - every URDF visual of the robot: box, cylinder (local z), capsule, sphere, in its material
-//!   colour (grey hull, red/black rotor discs, orange arm, blue servos, green fingers);
-//!   URDF `mesh` visuals are **not drawn**: they are skipped with a `log` warning, also
-//!   listed by [`Renderer::warnings`];
+//!   colour (grey hull, red/black rotor discs, orange arm, blue servos, green fingers), and
+//!   mesh files (STL, OBJ, Collada) as the triangles the model read at load
+//!   ([`uam_model::RobotModel::meshes`]), flat-shaded; a mesh without triangles there (a model
+//!   built from texts) is skipped with a `log` warning, also listed by [`Renderer::warnings`];
 //! - a checkered ground (0.5 m tiles, filtered per pixel so the horizon does not alias) at
 //!   `SceneLayout::ground_z`, the stands and the payload (at the frame's payload pose, else
 //!   its layout pose);
@@ -29,7 +30,7 @@
 //! opaque objects, unsorted.
 //!
 //! ## Modules, one algorithm each
-//! - [`mesh`]: triangle meshes of the primitives, ground and arrows;
+//! - [`mesh`]: triangle meshes of the primitives, mesh files, ground and arrows;
 //! - `scene` (internal): the meshes of a robot and a layout, and their per-frame poses;
 //! - [`camera`]: chase / fixed / side cameras and the view-projection;
 //! - [`renderer`]: the wgpu pipeline, render to texture, readback;

@@ -1,4 +1,5 @@
-//! Triangle meshes of the URDF visual primitives, the ground and the force arrows.
+//! Triangle meshes of the URDF visuals (primitives, and mesh files from the model's triangles),
+//! the ground and the force arrows.
 //!
 //! Every mesh is built once, in its own frame (m), with outward normals and counter-clockwise
 //! front faces; colours are per vertex, linear RGBA.
@@ -6,6 +7,7 @@
 use bytemuck::{Pod, Zeroable};
 use nalgebra::Vector3;
 use uam_model::Transform;
+use uam_model::robot::TriangleMesh;
 
 /// Segments around a cylinder, capsule, cone or sphere.
 const SEGMENTS: usize = 32;
@@ -161,6 +163,27 @@ fn disc_into(m: &mut Mesh, radius: f64, z: f64, sign: f64, color: [f32; 4]) {
     }
 }
 
+/// A URDF mesh's triangles (m, geometry frame, its scale applied), flat-shaded: three
+/// vertices per triangle, each with the triangle's normal by its winding (counter-clockwise
+/// seen from where it points), so the edges of a CAD mesh stay sharp.
+pub fn triangles(mesh: &TriangleMesh, color: [f32; 4]) -> Mesh {
+    let mut m = Mesh::default();
+    m.vertices.reserve(3 * mesh.triangles.len());
+    m.indices.reserve(3 * mesh.triangles.len());
+    for t in &mesh.triangles {
+        let [a, b, c] = t.map(|i| mesh.vertices[i as usize]);
+        let n = (b - a)
+            .cross(&(c - a))
+            .try_normalize(0.0)
+            .unwrap_or_else(Vector3::z);
+        for p in [a, b, c] {
+            let i = m.push(p, n, color);
+            m.indices.push(i);
+        }
+    }
+    m
+}
+
 /// A flat disc of `radius` (m) in the xy plane facing `+z`.
 pub fn disc(radius: f64, color: [f32; 4]) -> Mesh {
     let mut m = Mesh::default();
@@ -298,6 +321,24 @@ mod tests {
         let n = volume(&cone(0.1, 0.3, WHITE));
         let exact = std::f64::consts::PI * 0.01 * 0.3 / 3.0;
         assert!(n > 0.0 && (n - exact).abs() / exact < 0.01, "cone {n}");
+    }
+
+    /// The OBJ cube fixture (a unit cube wound counter-clockwise from outside), drawn: its
+    /// volume is 1 and every normal is unit and points out of the face it shades.
+    #[test]
+    fn a_mesh_file_is_drawn_as_its_triangles_with_outward_normals() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../uam-model/tests/fixtures/meshes/cube.obj");
+        let cube = uam_model::robot::read_mesh(&path, [0.2, 0.3, 0.4]).unwrap();
+        let m = triangles(&cube, WHITE);
+        assert_eq!(m.indices.len(), 36);
+        assert!((volume(&m) - 0.024).abs() < 1e-6, "{}", volume(&m));
+        for v in &m.vertices {
+            let n = Vector3::from(v.normal.map(f64::from));
+            let p = Vector3::from(v.position.map(f64::from));
+            assert!((n.norm() - 1.0).abs() < 1e-6);
+            assert!(n.dot(&p) > 0.0, "normal {n} at {p}");
+        }
     }
 
     #[test]

@@ -97,7 +97,7 @@ pub(crate) struct SceneModel {
     pub(crate) objects: Vec<Object>,
     /// Points the fixed camera frames (stand and payload corners, m, world).
     pub(crate) bounds: Vec<Vector3<f64>>,
-    /// What could not be drawn (URDF meshes).
+    /// What could not be drawn (URDF meshes whose triangles the model does not hold).
     pub(crate) warnings: Vec<String>,
     rotor_positions: [Vector3<f64>; 4],
     layout: SceneLayout,
@@ -132,17 +132,20 @@ impl SceneModel {
                     Shape::Cylinder { radius, length } => mesh::cylinder(*radius, *length, color),
                     Shape::Capsule { radius, length } => mesh::capsule(*radius, *length, color),
                     Shape::Sphere { radius } => mesh::sphere(*radius, color),
-                    Shape::Mesh { filename, .. } => {
-                        let name = visual.name.clone().unwrap_or_else(|| k.to_string());
-                        let w = format!(
-                            "link `{}` visual `{name}`: mesh `{filename}` is not drawn \
-                             (only box, cylinder, capsule and sphere are supported)",
-                            link.name
-                        );
-                        log::warn!("{w}");
-                        warnings.push(w);
-                        continue;
-                    }
+                    Shape::Mesh { filename, .. } => match robot.meshes.of(visual) {
+                        Some(triangles) => mesh::triangles(triangles, color),
+                        None => {
+                            let name = visual.name.clone().unwrap_or_else(|| k.to_string());
+                            let w = format!(
+                                "link `{}` visual `{name}`: mesh `{filename}` is not drawn \
+                                 (its triangles were not read: the robot was built from texts)",
+                                link.name
+                            );
+                            log::warn!("{w}");
+                            warnings.push(w);
+                            continue;
+                        }
+                    },
                 };
                 let shape = shape.transformed(&visual.origin);
                 if color[3] < 1.0 {
@@ -373,6 +376,59 @@ mod tests {
         let down = arrow(start, Vector3::new(0.0, 0.0, -1.0), 0.1, 0.03, true).unwrap();
         let apex = down * nalgebra::Vector4::new(0.0, 0.0, 0.03, 1.0);
         assert!((apex.xyz() - (start - Vector3::new(0.0, 0.0, 0.1))).norm() < 1e-12);
+    }
+
+    /// The distinct positions drawn for the base link (its opaque object), sorted, as bit
+    /// patterns, with the number of indices drawn.
+    fn base_positions(robot: &RobotModel) -> (Vec<[u32; 3]>, usize, Vec<String>) {
+        let s = SceneModel::new(robot, &SceneLayout::default(), ArrowScale::default());
+        let base = s
+            .objects
+            .iter()
+            .find(|o| o.anchor == Anchor::Link(robot.base_link) && o.pass == Pass::Opaque)
+            .expect("the base is drawn");
+        let range = base.first_index as usize..(base.first_index + base.index_count) as usize;
+        let mut p: Vec<[u32; 3]> = s.mesh.indices[range]
+            .iter()
+            .map(|&i| {
+                s.mesh.vertices[i as usize]
+                    .position
+                    .map(|c| (c + 0.0).to_bits())
+            })
+            .collect();
+        let drawn = p.len();
+        p.sort_unstable();
+        p.dedup();
+        (p, drawn, s.warnings)
+    }
+
+    /// A copy of the bundled robot whose hull visual box is the unit-cube STL fixture scaled
+    /// to the box draws the base link's triangles at the same points as the box (12 triangles
+    /// for its 12), and warns of nothing.
+    #[test]
+    fn a_mesh_visual_is_drawn_where_the_box_it_replaces_is() {
+        let dir = std::env::temp_dir().join(format!("uam-render-mesh-{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("meshes")).unwrap();
+        let bundled = uam_model::bundled_robot_path();
+        let urdf = std::fs::read_to_string(&bundled).unwrap();
+        let hull = r#"<geometry><box size="0.14 0.14 0.05"/></geometry>"#;
+        let mesh =
+            r#"<geometry><mesh filename="meshes/cube.stl" scale="0.14 0.14 0.05"/></geometry>"#;
+        std::fs::write(dir.join("robot.urdf"), urdf.replacen(hull, mesh, 1)).unwrap();
+        std::fs::copy(bundled.with_extension("toml"), dir.join("robot.toml")).unwrap();
+        std::fs::copy(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../uam-model/tests/fixtures/meshes/cube.stl"),
+            dir.join("meshes/cube.stl"),
+        )
+        .unwrap();
+        let with_mesh = RobotModel::load(dir.join("robot.urdf")).unwrap();
+        assert!(!with_mesh.meshes.is_empty());
+        let (got, got_count, warnings) = base_positions(&with_mesh);
+        assert!(warnings.is_empty(), "{warnings:?}");
+        let (want, want_count, _) = base_positions(&RobotModel::load(&bundled).unwrap());
+        assert_eq!(got, want);
+        assert_eq!(got_count, want_count);
     }
 
     #[test]
