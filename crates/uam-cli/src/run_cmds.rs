@@ -214,7 +214,7 @@ pub(crate) fn check_outputs(
     output::check_distinct(&outputs, &inputs)
 }
 
-/// Prints the robot's load warnings (meshes that are not drawn, say) on stderr.
+/// Prints the robot's load warnings on stderr, one line each.
 pub(crate) fn warn_robot(p: &Prepared) {
     for w in &p.robot.warnings {
         eprintln!(

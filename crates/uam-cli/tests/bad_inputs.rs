@@ -2634,6 +2634,91 @@ const CASES: &[Case] = &[
             "package `no_such_package` (in package://no_such_package/meshes/finger.stl) not found in: /nonexistent-uam-packages, ",
         )
     },
+    // issue 29, item 6: mesh geometry (task meshes29)
+    // A mesh that does not parse is refused at load, before any work, naming the link, the
+    // URI and the file: by `fk` (a visual) and by `run` (a collision).
+    Case {
+        args: &["fk", "--robot", "{robot}", "--q", "0,0,1,0,0,0,0,0"],
+        robot: &[(
+            "<material name=\"finger_green\"/>\n    </visual>",
+            concat!(
+                "<material name=\"finger_green\"/>\n    </visual>\n    <visual><geometry><mesh filename=\"",
+                env!("CARGO_MANIFEST_DIR"),
+                "/../uam-model/tests/fixtures/meshes/malformed.stl\"/></geometry></visual>"
+            ),
+        )],
+        ..bad(
+            "mesh_that_does_not_parse",
+            None,
+            &[],
+            concat!(
+                "link `finger_left`: visual mesh `",
+                env!("CARGO_MANIFEST_DIR"),
+                "/../uam-model/tests/fixtures/meshes/malformed.stl` (",
+                env!("CARGO_MANIFEST_DIR"),
+                "/../uam-model/tests/fixtures/meshes/malformed.stl) does not parse as a mesh: "
+            ),
+        )
+    },
+    Case {
+        args: &[
+            "run",
+            "scenes/hover.toml",
+            "--robot",
+            "{robot}",
+            "--out",
+            "{out}",
+            "--duration",
+            "0.05",
+        ],
+        robot: &[(
+            "<material name=\"finger_green\"/>\n    </visual>",
+            concat!(
+                "<material name=\"finger_green\"/>\n    </visual>\n    <collision><geometry><mesh filename=\"",
+                env!("CARGO_MANIFEST_DIR"),
+                "/../uam-model/tests/fixtures/meshes/malformed.stl\"/></geometry></collision>"
+            ),
+        )],
+        ..bad(
+            "run_collision_mesh_that_does_not_parse",
+            None,
+            &[],
+            concat!(
+                "link `finger_left`: collision mesh `",
+                env!("CARGO_MANIFEST_DIR"),
+                "/../uam-model/tests/fixtures/meshes/malformed.stl` (",
+                env!("CARGO_MANIFEST_DIR"),
+                "/../uam-model/tests/fixtures/meshes/malformed.stl) does not parse as a mesh: "
+            ),
+        )
+    },
+    // A flat collision mesh parses but has no convex hull with volume: refused naming the link.
+    Case {
+        args: &[
+            "run",
+            "scenes/hover.toml",
+            "--robot",
+            "{robot}",
+            "--out",
+            "{out}",
+            "--duration",
+            "0.05",
+        ],
+        robot: &[(
+            "<material name=\"finger_green\"/>\n    </visual>",
+            concat!(
+                "<material name=\"finger_green\"/>\n    </visual>\n    <collision><geometry><mesh filename=\"",
+                env!("CARGO_MANIFEST_DIR"),
+                "/../uam-model/tests/fixtures/meshes/flat.stl\"/></geometry></collision>"
+            ),
+        )],
+        ..bad(
+            "run_flat_collision_mesh",
+            None,
+            &[],
+            "link `finger_left`: collision mesh `",
+        )
+    },
 ];
 
 /// Rotor 1's position line in the bundled robot data file.

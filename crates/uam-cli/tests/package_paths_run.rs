@@ -115,9 +115,9 @@ fn run_finds_the_robots_package_through_package_path_and_ros_package_path() {
     let flag = [&robot[..], &["--package-path", s(&c.share)]].concat();
     let o = run(&out("flag"), &flag, None);
     assert_eq!(ok_json(&o)["complete"], true);
-    // The mesh is kept with the renderer's warning, which names it.
+    // The mesh is read at load and drawn: no warning names it.
     assert!(
-        String::from_utf8_lossy(&o.stderr)
+        !String::from_utf8_lossy(&o.stderr)
             .contains(&format!("package://{PACKAGE}/meshes/body.stl")),
         "{}",
         String::from_utf8_lossy(&o.stderr)
