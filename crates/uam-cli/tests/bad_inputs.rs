@@ -2692,7 +2692,8 @@ const CASES: &[Case] = &[
             ),
         )
     },
-    // A flat collision mesh parses but has no convex hull with volume: refused naming the link.
+    // A flat collision mesh parses but has no convex hull with volume: refused naming the link
+    // before the run's folder is created.
     Case {
         args: &[
             "run",

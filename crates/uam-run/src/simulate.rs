@@ -183,6 +183,11 @@ pub fn prepare_text(
             PathBuf::from(label),
         ),
     };
+    if scene.engine == EngineKind::Rapier {
+        // A collision mesh without a hull with volume, refused before the run's folder opens.
+        uam_sim::robot_world::check_collision_meshes(&robot)
+            .with_context(|| format!("robot {}", robot_path.display()))?;
+    }
     let at = |e: FieldError| e.at(text, scene_path);
     let q0 = scene.start(&robot).map_err(at)?;
     scene.check_against_robot(&robot, &q0).map_err(at)?;

@@ -158,6 +158,19 @@ fn shape_of(
     Ok((origin, shape))
 }
 
+/// Builds the hull of every collision mesh of `robot` as [`build_robot`] does, so that a mesh
+/// without a hull with volume is refused (naming the link) before a run starts.
+pub fn check_collision_meshes(robot: &RobotModel) -> Result<(), SimError> {
+    for link in &robot.links {
+        for g in &link.collisions {
+            if matches!(g.shape, Shape::Mesh { .. }) {
+                shape_of(g, &link.name, &robot.meshes)?;
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Builds the robot into `world` with the root at `q0` (joint angles too; fingers at
 /// `gripper`). Friction `friction` on every robot collider.
 pub fn build_robot(
