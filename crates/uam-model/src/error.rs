@@ -96,8 +96,8 @@ pub enum ModelError {
         filename: String,
         /// Where it was found.
         path: PathBuf,
-        /// What is wrong with its content.
-        problem: crate::robot::MeshProblem,
+        /// What is wrong with its content (boxed: the error stays small).
+        problem: Box<crate::robot::MeshProblem>,
     },
     /// A `<mesh filename=...>` of a visual or collision names a file that does not exist.
     #[error("link `{link}`: {element} mesh `{filename}` does not exist (looked for {})", path.display())]

@@ -72,7 +72,7 @@ pub(crate) fn check_meshes(
                     element,
                     filename: filename.clone(),
                     path: path.clone(),
-                    problem: e.problem,
+                    problem: Box::new(e.problem),
                 })?;
                 meshes.insert(filename, *scale, mesh);
             }
