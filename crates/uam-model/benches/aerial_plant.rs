@@ -94,6 +94,7 @@ fn arm5() -> AerialRobot {
         links: Vec::new(),
         rotor_inertia: 4e-5,
         collisions: Vec::new(),
+        meshes: Default::default(),
     }
 }
 

@@ -19,7 +19,7 @@ use serde::Deserialize;
 
 use crate::error::ModelError;
 use crate::multibody::{BASE_BODY, Model, ModelOptions, MultibodyError};
-use crate::robot::{Geometry, JointKind, PackagePath};
+use crate::robot::{Geometry, JointKind, MeshSet, PackagePath};
 use crate::robot_data::{
     GripperData, RobotDataError, RotorsData, ServosData, WindAreas, check_rotor,
 };
@@ -128,6 +128,9 @@ pub struct AerialRobot {
     /// Every URDF link's collision elements (link frame), in file order: link `l` is the
     /// model's frame `l` (what the engine's colliders are built from).
     pub collisions: Vec<Vec<Geometry>>,
+    /// The triangles of every `<mesh>` the links name, read at load (empty for a robot built
+    /// from texts, whose meshes are not read): the engine's hull colliders.
+    pub meshes: MeshSet,
 }
 
 impl AerialRobot {
@@ -196,13 +199,14 @@ impl AerialRobot {
         }
         let (name, links, joints) =
             crate::robot::parse_elements_with_rotor_links(urdf, urdf_path, &rotor_links)?;
-        if let Some(packages) = packages {
-            crate::robot::check_meshes(
+        let meshes = match packages {
+            Some(packages) => crate::robot::check_meshes(
                 &links,
                 urdf_path.parent(),
                 &packages.then_data_file(data_path, &data.package_paths),
-            )?;
-        }
+            )?,
+            None => MeshSet::default(),
+        };
         // The gripper's finger joints, driven by the gripper opening, are not coordinates (as
         // in the paper's model): frozen at 0, closed.
         let mut frozen: Vec<(String, f64)> = Vec::new();
@@ -315,6 +319,7 @@ impl AerialRobot {
             links: link_masses,
             rotor_inertia: data.rotors.inertia,
             collisions,
+            meshes,
         })
     }
 

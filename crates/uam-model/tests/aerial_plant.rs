@@ -57,6 +57,7 @@ fn with_rotors(model: Model) -> AerialRobot {
         links: Vec::new(),
         rotor_inertia: 4e-5,
         collisions: Vec::new(),
+        meshes: Default::default(),
     }
 }
 

@@ -53,10 +53,11 @@ use crate::robot_world::{
 pub struct AerialWorldOptions {
     /// Physics settings (step, solver iterations, contacts, the robot colliders' friction).
     pub physics: PhysicsConfig,
-    /// Colliders from the URDF's collision geometry (primitives only: a mesh is refused
-    /// naming its link); `false` builds the bodies without colliders, their mass properties
-    /// given directly (the validation world, which needs no contacts, so robots with meshes
-    /// validate).
+    /// Colliders from the URDF's collision geometry (a mesh as the convex hull of its
+    /// vertices, read at load: [`AerialRobot::meshes`]; a mesh that was not read, as for a
+    /// robot built from texts, or a hull without volume is refused naming its link); `false`
+    /// builds the bodies without colliders, their mass properties given directly (the
+    /// validation world, which needs no contacts).
     pub colliders: bool,
     /// Gravity on (the model's, along the world's -z).
     pub gravity: bool,
@@ -164,7 +165,7 @@ impl AerialWorld {
         if options.colliders {
             for (l, frame) in model.frames().iter().enumerate() {
                 for geometry in robot.collisions.get(l).into_iter().flatten() {
-                    let (origin, shape) = shape_of(geometry, &frame.name)?;
+                    let (origin, shape) = shape_of(geometry, &frame.name, &robot.meshes)?;
                     shapes[frame.body].push((pose(&frame.placement.compose(&origin)), shape));
                 }
             }

@@ -229,8 +229,10 @@ fn a_robot_without_joints_validates() {
 }
 
 /// With colliders, each body carries its primitives on one compound collider holding the
-/// body's mass properties (the mass matrix is the collider-free world's); a mesh collision is
-/// refused naming its link, and builds without colliders (the validation world).
+/// body's mass properties (the mass matrix is the collider-free world's); a mesh collision
+/// whose triangles were not read (a robot built from texts) is refused naming its link, and
+/// builds without colliders (the validation world); read from its file, it is a hull collider
+/// of the mesh's size.
 #[test]
 fn colliders_carry_the_mass_and_a_mesh_builds_only_without_them() {
     let robot = bundled();
@@ -266,6 +268,31 @@ fn colliders_carry_the_mass_and_a_mesh_builds_only_without_them() {
         .to_string();
     assert!(e.contains("link `base`") && e.contains("body.stl"), "{e}");
     assert!(AerialWorld::new(&robot, &[0.0; 6], &AerialWorldOptions::default()).is_ok());
+
+    // The same robot from its files: the unit cube mesh, scaled to 0.2 x 0.3 x 0.1 m, is a
+    // hull collider with the box's bounds.
+    let dir = std::env::temp_dir().join(format!("uam_aerial_mesh_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(fixture("meshes/cube.stl"), dir.join("body.stl")).unwrap();
+    let scaled = urdf.replace(
+        r#"<mesh filename="body.stl"/>"#,
+        r#"<mesh filename="body.stl" scale="0.2 0.3 0.1"/>"#,
+    );
+    std::fs::write(dir.join("meshy.urdf"), scaled).unwrap();
+    std::fs::write(dir.join("meshy.toml"), &data).unwrap();
+    let robot = AerialRobot::load(&dir.join("meshy.urdf"), None).unwrap();
+    let world = AerialWorld::new(&robot, &[0.0; 6], &with).unwrap();
+    let collider = world.links()[0].collider.expect("a hull collider");
+    let aabb = world.world().colliders[collider].compute_aabb();
+    let extent = [
+        aabb.maxs.x - aabb.mins.x,
+        aabb.maxs.y - aabb.mins.y,
+        aabb.maxs.z - aabb.mins.z,
+    ];
+    std::fs::remove_dir_all(&dir).unwrap();
+    for (e, want) in extent.iter().zip([0.2, 0.3, 0.1]) {
+        assert!((e - want).abs() < 1e-9, "{extent:?}");
+    }
 }
 
 fn hexarm(data: &str) -> AerialRobot {
