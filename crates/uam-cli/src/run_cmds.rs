@@ -502,6 +502,10 @@ fn validate_any(
             "max_position_error_m": r.trajectory.max_position_error_m,
             "max_angle_error_rad": r.trajectory.max_angle_error_rad,
             "distance_travelled_m": r.trajectory.distance_travelled_m,
+            "joint_limit_reached": r.flight_limit.as_ref().map(|l| json!({
+                "coordinate": l.coordinate,
+                "time_s": l.time,
+            })),
         },
         "passed": r.passed(),
     });
@@ -509,7 +513,7 @@ fn validate_any(
         crate::print_stdout(&serde_json::to_string(&v).map_err(anyhow::Error::from)?);
     } else {
         crate::print_stdout(&format!(
-            "robot `{}` ({} coordinates, {} engine DoFs; the generic multibody model)\nmass matrix: max relative error {:.3e} (tolerance {:.0e})\naccelerations: max relative error {:.3e} (tolerance {:.0e}), max absolute {:.3e}\n1 s open loop against the generic analytic plant: {:.3e} m and {:.3e} rad apart after {:.3} m of flight (engine dt {} s)\n{}",
+            "robot `{}` ({} coordinates, {} engine DoFs; the generic multibody model)\nmass matrix: max relative error {:.3e} (tolerance {:.0e})\naccelerations: max relative error {:.3e} (tolerance {:.0e}), max absolute {:.3e}\n1 s open loop against the generic analytic plant: {:.3e} m and {:.3e} rad apart after {:.3} m of flight (engine dt {} s){}\n{}",
             r.robot,
             r.coordinates.len(),
             r.engine_dofs,
@@ -522,6 +526,14 @@ fn validate_any(
             r.trajectory.max_angle_error_rad,
             r.trajectory.distance_travelled_m,
             r.trajectory.engine_dt,
+            match &r.flight_limit {
+                Some(l) => format!(
+                    "; the plant took `{}` past its limit at {:.3} s, where the engine stops it: \
+                     from there the figures measure the limit, not the model",
+                    l.coordinate, l.time
+                ),
+                None => String::new(),
+            },
             if r.passed() { "PASS" } else { "FAIL" }
         ));
     }

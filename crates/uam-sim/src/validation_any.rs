@@ -50,6 +50,13 @@ pub use crate::validation::{ACCELERATION_TOLERANCE, MASS_MATRIX_TOLERANCE, Traje
 /// The physics step of the acceleration comparison (s).
 const TINY_DT: f64 = 1e-8;
 
+/// The open-loop flight's push on each revolute joint beyond holding it against gravity, as an
+/// angular acceleration of the joint alone (rad/s^2): times its diagonal inertia `M_cc`, so a
+/// light wrist is pushed as gently as a heavy shoulder and no joint reaches a limit in the
+/// flight's second (the constant 0.01 N m tried first took the hextilt's last wrist joint past
+/// its limit in 0.06 s).
+const NUDGE: f64 = 0.1;
+
 /// The largest joint effort drawn (N m or N), below the joint's own effort limit.
 const MAX_EFFORT: f64 = 0.5;
 
@@ -72,6 +79,19 @@ pub struct RobotValidationReport {
     pub acceleration_max_abs_error: f64,
     /// The open-loop flight of [`compare_flight_robot`].
     pub trajectory: TrajectoryDivergence,
+    /// Where the analytic plant's flight took a joint past one of its limits (the engine
+    /// stops there, the plant does not): from then on the flight's figures measure that, not
+    /// the model. `None` where every joint stayed within its limits.
+    pub flight_limit: Option<LimitReached>,
+}
+
+/// A joint that passed one of its limits in [`compare_flight_robot`]'s analytic flight.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LimitReached {
+    /// The joint's coordinate, by name.
+    pub coordinate: String,
+    /// When it first passed the limit (s from the flight's start).
+    pub time: f64,
 }
 
 impl RobotValidationReport {
@@ -230,7 +250,7 @@ pub fn validate_robot(
         a_abs = a_abs.max(diff);
         a_rel = a_rel.max(diff / scale);
     }
-    let trajectory = compare_flight_robot(robot, physics, 1.0)?;
+    let (trajectory, flight_limit) = compare_flight_robot(robot, physics, 1.0)?;
     Ok(RobotValidationReport {
         robot: model.name().to_owned(),
         coordinates: model.coordinates().names().to_vec(),
@@ -240,6 +260,7 @@ pub fn validate_robot(
         acceleration_max_rel_error: a_rel,
         acceleration_max_abs_error: a_abs,
         trajectory,
+        flight_limit,
     })
 }
 
@@ -249,18 +270,19 @@ pub fn validate_robot(
 /// has none), at rest. The same constant inputs: the rotors' hover thrusts for that pose's
 /// centre of mass ([`uam_model::rotor_set::RotorSet::best_hover`]) plus a small imbalance
 /// (+-0.005 N, alternating by rotor, and 0.003 N on rotor 1), and on each joint's coordinate
-/// the effort that holds it against gravity at the start (`G(q0)`), plus 0.01 N m of
-/// alternating sign on a revolute one (mimic joints follow their coordinate unforced). So the
+/// the effort that holds it against gravity at the start (`G(q0)`), plus, on a revolute one,
+/// [`NUDGE`] times its diagonal inertia, of alternating sign (mimic joints follow their coordinate unforced). So the
 /// joints stay away from their limits, which the engine enforces and the plant does not (a
 /// prismatic joint pushed by a constant 0.01 N more reached its limit on the hexarm within
 /// the second, and the two then differed by 9 mm whatever the engine's step). The position error is
 /// the root's distance and any prismatic joint's difference (m), the angle error any Euler
-/// angle's or revolute joint's (rad).
+/// angle's or revolute joint's (rad). With it, the first joint the plant took past a limit
+/// ([`LimitReached`]), if any.
 pub fn compare_flight_robot(
     robot: &AerialRobot,
     physics: &PhysicsConfig,
     duration: f64,
-) -> Result<TrajectoryDivergence, SimError> {
+) -> Result<(TrajectoryDivergence, Option<LimitReached>), SimError> {
     let model = &robot.model;
     let nv = model.nv();
     let mut q0 = vec![0.0; nv];
@@ -272,6 +294,10 @@ pub fn compare_flight_robot(
     let mut data = model.data();
     let com = multibody::center_of_mass(model, &mut data, &q0);
     let gravity = multibody::gravity_forces(model, &mut data, &q0).clone();
+    let inertia: Vec<f64> = {
+        let m = multibody::crba(model, &mut data, &q0);
+        (0..nv).map(|c| m[(c, c)]).collect()
+    };
     let hover = robot
         .rotors
         .best_hover(model.total_mass() * model.gravity(), &com)
@@ -313,8 +339,8 @@ pub fn compare_flight_robot(
     let joints: Vec<f64> = (6..nv)
         .map(|c| match (prismatic[c], c % 2) {
             (true, _) => gravity[c],
-            (false, 0) => gravity[c] + 0.01,
-            (false, _) => gravity[c] - 0.01,
+            (false, 0) => gravity[c] + NUDGE * inertia[c],
+            (false, _) => gravity[c] - NUDGE * inertia[c],
         })
         .collect();
     // One effort per engine joint: its coordinate's where the joint is that coordinate's own,
@@ -334,7 +360,8 @@ pub fn compare_flight_robot(
     let substeps = ((dt / physics.dt).round() as usize).max(1);
     let steps = (duration / dt).round() as usize;
     let (mut pos, mut ang) = (0.0_f64, 0.0_f64);
-    for _ in 0..steps {
+    let mut limit: Option<LimitReached> = None;
+    for k in 0..steps {
         for _ in 0..substeps {
             world.apply_inputs(&thrusts, &efforts);
             world.step();
@@ -352,6 +379,14 @@ pub fn compare_flight_robot(
             .map_err(plant_error)?;
         let (qe, _) = world.state();
         let qa = plant.q();
+        if limit.is_none() {
+            limit = (6..nv)
+                .find(|&c| model.limits()[c].is_some_and(|l| !(l.lower..=l.upper).contains(&qa[c])))
+                .map(|c| LimitReached {
+                    coordinate: model.coordinates().names()[c].clone(),
+                    time: (k + 1) as f64 * dt,
+                });
+        }
         let d = Vector3::new(qe[0] - qa[0], qe[1] - qa[1], qe[2] - qa[2]);
         pos = pos.max(d.norm());
         for i in 3..nv {
@@ -364,11 +399,14 @@ pub fn compare_flight_robot(
     }
     let qa = plant.q();
     let travelled = Vector3::new(qa[0] - q0[0], qa[1] - q0[1], qa[2] - q0[2]).norm();
-    Ok(TrajectoryDivergence {
-        duration,
-        engine_dt: physics.dt,
-        max_position_error_m: pos,
-        max_angle_error_rad: ang,
-        distance_travelled_m: travelled,
-    })
+    Ok((
+        TrajectoryDivergence {
+            duration,
+            engine_dt: physics.dt,
+            max_position_error_m: pos,
+            max_angle_error_rad: ang,
+            distance_travelled_m: travelled,
+        },
+        limit,
+    ))
 }

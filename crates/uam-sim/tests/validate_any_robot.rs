@@ -64,6 +64,20 @@ fn assert_passes(robot: &AerialRobot, samples: usize) {
         r.robot
     );
     assert!(r.passed());
+    // The 1 s open-loop flight against the generic analytic plant: no joint taken past a
+    // limit, and the two within a centimetre and 5 mrad (the largest measured: the prismatic
+    // fixture's 8.2e-3 m and 2.2e-3 rad; the engine integrates to first order).
+    assert_eq!(r.flight_limit, None, "{}: {r:?}", r.robot);
+    assert!(
+        r.trajectory.max_position_error_m < 1e-2,
+        "{}: {r:?}",
+        r.robot
+    );
+    assert!(
+        r.trajectory.max_angle_error_rad < 5e-3,
+        "{}: {r:?}",
+        r.robot
+    );
 }
 
 #[test]
@@ -303,18 +317,18 @@ fn hexarm(data: &str) -> AerialRobot {
 /// The project's hexacopter, plain and tilted (rotor inertia 2.5e-5 kg m^2, so the rotors'
 /// gyroscopic torque is in both the engine's inputs and the model's forces): the engine's
 /// accelerations are the model's, and the 1 s open-loop flight of the engine's world stays
-/// close to the generic analytic plant's (measured at the 1 ms step: 1.0e-4 m and 7.6e-4 rad
-/// after 0.15 m of flight), its angle error shrinking with the engine's step as a first-order
-/// integrator's does (1.7e-4 rad at 0.25 ms), so the difference is the engine's integration,
-/// not a force left out.
+/// close to the generic analytic plant's (measured at the 1 ms step: 2.4e-5 m and 7.7e-5 rad
+/// after 35 mm of flight), its angle error shrinking with the engine's step as a first-order
+/// integrator's does, so the difference is the engine's integration, not a force left out.
 #[test]
 fn the_hexarm_validates_and_flies_as_the_generic_plant() {
     for data in ["hexarm.toml", "hexarm_tilted.toml"] {
         let robot = hexarm(data);
         assert!(robot.rotor_inertia > 0.0);
         assert_passes(&robot, 15);
-        let coarse = compare_flight_robot(&robot, &PhysicsConfig::default(), 1.0).unwrap();
-        let fine = compare_flight_robot(
+        let (coarse, limit) = compare_flight_robot(&robot, &PhysicsConfig::default(), 1.0).unwrap();
+        assert_eq!(limit, None, "every joint stays within its limits");
+        let (fine, _) = compare_flight_robot(
             &robot,
             &PhysicsConfig {
                 dt: 2.5e-4,
@@ -324,9 +338,9 @@ fn the_hexarm_validates_and_flies_as_the_generic_plant() {
         )
         .unwrap();
         eprintln!("{data}: 1 ms {coarse:?}; 0.25 ms {fine:?}");
-        assert!(coarse.distance_travelled_m > 0.05, "{coarse:?}");
-        assert!(coarse.max_position_error_m < 1e-3, "{coarse:?}");
-        assert!(coarse.max_angle_error_rad < 2e-3, "{coarse:?}");
+        assert!(coarse.distance_travelled_m > 0.02, "{coarse:?}");
+        assert!(coarse.max_position_error_m < 1e-4, "{coarse:?}");
+        assert!(coarse.max_angle_error_rad < 2e-4, "{coarse:?}");
         assert!(
             fine.max_angle_error_rad < 0.5 * coarse.max_angle_error_rad,
             "{coarse:?} {fine:?}"
