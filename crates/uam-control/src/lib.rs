@@ -9,6 +9,9 @@
 //! - [`allocation_wls`]: allocation with limits for any rotor layout (prioritised
 //!   box-constrained least squares on a [`uam_model::rotor_set::RotorSet`]; not used by the
 //!   controllers yet);
+//! - [`any_robot`]: [`any_robot::AnyRobotController`], DOb-PD for any aerial robot (any
+//!   joints, any rotor layout; the cascade or the direct wrench chosen from the effectiveness
+//!   matrix), not used by the run loop yet;
 //! - [`controller`]: [`DobController`], the DOb-FLC, the DOb-PD baseline and DOb-Task,
 //!   implementing [`uam_model::Controller`];
 //! - [`task_space`]: DOb-Task's outer law, the tool pose through the differential kinematics
@@ -22,6 +25,7 @@
 
 pub mod allocation;
 pub mod allocation_wls;
+pub mod any_robot;
 pub mod attitude;
 pub mod config;
 pub mod controller;

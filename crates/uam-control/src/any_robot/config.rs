@@ -1,0 +1,129 @@
+//! Settings of [`super::AnyRobotController`]: a bandwidth per coordinate group, from which the
+//! PD gains follow by the nominal inertia, the observer's bandwidths, the cascade's tilt limit
+//! and command filter, and the allocation's priorities.
+
+use crate::allocation_wls::WlsConfig;
+use crate::error::ControlError;
+
+/// One value per coordinate group: the base position (x, y, z), the base attitude (yaw,
+/// pitch, roll) and the joints.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Groups {
+    /// x, y, z.
+    pub position: f64,
+    /// psi, theta, phi.
+    pub attitude: f64,
+    /// Every joint coordinate.
+    pub joints: f64,
+}
+
+impl Groups {
+    /// The value of coordinate `i` (0..3 position, 3..6 attitude, 6.. joints).
+    pub fn of(&self, i: usize) -> f64 {
+        match i {
+            0..=2 => self.position,
+            3..=5 => self.attitude,
+            _ => self.joints,
+        }
+    }
+
+    fn check(&self, field: &str, unit: &str) -> Result<(), ControlError> {
+        for (name, v) in [
+            ("position", self.position),
+            ("attitude", self.attitude),
+            ("joints", self.joints),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(ControlError::InvalidConfig {
+                    field: format!("{field}.{name}"),
+                    detail: format!("{v} must be a positive finite number ({unit})"),
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The closed-loop bandwidths of the PD loops by default (rad/s): position 3, attitude 15
+/// (five times the position's, so the cascade's inner loop follows its reference), joints 10.
+pub const DEFAULT_LOOP_BANDWIDTH: Groups = Groups {
+    position: 3.0,
+    attitude: 15.0,
+    joints: 10.0,
+};
+
+/// The observer's bandwidths by default (rad/s): position 25, attitude 40, joints 40 (the
+/// paper's `DEFAULT_BANDWIDTH` for x, y, z and yaw, below its 60 on the rest: the joints of
+/// other robots are lighter than the paper's and their nominal inertia less exact).
+pub const DEFAULT_OBSERVER_BANDWIDTH: Groups = Groups {
+    position: 25.0,
+    attitude: 40.0,
+    joints: 40.0,
+};
+
+/// Settings of an [`super::AnyRobotController`].
+///
+/// The PD gains of coordinate `i` follow from its loop bandwidth `w` (rad/s) and the damping
+/// ratio `zeta`: `a_cmd = q_dd_ref + w^2 e + 2 zeta w e_dot` (1/s^2, 1/s), and the generalized
+/// force `tau_i = M_n,i a_cmd,i + d_hat_i`, so the gains in force units are `M_n,i w^2` and
+/// `2 zeta M_n,i w`: the nominal inertia sizes them ([`super::AnyRobotController::gains`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AnyRobotConfig {
+    /// Closed-loop bandwidth of each group's PD loops (rad/s).
+    pub loop_bandwidth: Groups,
+    /// Damping ratio of every PD loop (1 is critical).
+    pub damping: f64,
+    /// Bandwidth `g` of each group's observer filter `Q = g / (s + g)` (rad/s).
+    pub observer_bandwidth: Groups,
+    /// Largest desired roll or pitch of the under-actuated cascade (rad, in (0, pi/2)).
+    pub max_tilt: f64,
+    /// Natural frequency of the cascade's command filter on the desired roll and pitch (rad/s;
+    /// [`crate::attitude::CommandFilter`]).
+    pub filter_frequency: f64,
+    /// The allocation's priorities and weights.
+    pub allocation: WlsConfig,
+}
+
+impl Default for AnyRobotConfig {
+    fn default() -> Self {
+        Self {
+            loop_bandwidth: DEFAULT_LOOP_BANDWIDTH,
+            damping: 1.0,
+            observer_bandwidth: DEFAULT_OBSERVER_BANDWIDTH,
+            max_tilt: 0.5,
+            filter_frequency: 40.0,
+            allocation: WlsConfig::default(),
+        }
+    }
+}
+
+impl AnyRobotConfig {
+    /// Every number in range, the first bad one named.
+    pub fn check(&self) -> Result<(), ControlError> {
+        self.loop_bandwidth.check("loop_bandwidth", "rad/s")?;
+        self.observer_bandwidth
+            .check("observer_bandwidth", "rad/s")?;
+        let bad = |field: &str, v: f64, detail: &str| ControlError::InvalidConfig {
+            field: field.to_owned(),
+            detail: format!("{v} {detail}"),
+        };
+        if !(self.damping.is_finite() && self.damping > 0.0) {
+            return Err(bad(
+                "damping",
+                self.damping,
+                "must be a positive finite ratio",
+            ));
+        }
+        if !(self.max_tilt > 0.0 && self.max_tilt < std::f64::consts::FRAC_PI_2) {
+            return Err(bad("max_tilt", self.max_tilt, "must lie in (0, pi/2) rad"));
+        }
+        if !(self.filter_frequency.is_finite() && self.filter_frequency > 0.0) {
+            return Err(bad(
+                "filter_frequency",
+                self.filter_frequency,
+                "must be a positive finite frequency (rad/s)",
+            ));
+        }
+        self.allocation.check()
+    }
+}
