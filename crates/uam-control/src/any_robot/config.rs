@@ -127,3 +127,25 @@ impl AnyRobotConfig {
         self.allocation.check()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_bad_number_is_refused_by_its_field() {
+        assert!(AnyRobotConfig::default().check().is_ok());
+        let mut c = AnyRobotConfig::default();
+        c.loop_bandwidth.attitude = -1.0;
+        let e = c.check().unwrap_err().to_string();
+        assert!(e.contains("loop_bandwidth.attitude"), "{e}");
+        let mut c = AnyRobotConfig::default();
+        c.max_tilt = 2.0;
+        let e = c.check().unwrap_err().to_string();
+        assert!(e.contains("max_tilt"), "{e}");
+        let mut c = AnyRobotConfig::default();
+        c.observer_bandwidth.joints = f64::NAN;
+        let e = c.check().unwrap_err().to_string();
+        assert!(e.contains("observer_bandwidth.joints"), "{e}");
+    }
+}

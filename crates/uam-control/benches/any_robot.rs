@@ -1,0 +1,78 @@
+//! Criterion benchmarks of one `AnyRobotController` step (observer, PD, the outer loop, the
+//! wrench map, the WLS allocation, the joint efforts): the hexarm (six coplanar rotors, the
+//! cascade, nv 9), the tilted hexarm (fully actuated, the direct wrench, nv 9), the model
+//! crate's 5-joint fixture with six rotors (nv 11) and the paper robot as an `AerialRobot`
+//! (nv 8), each at its hover reference and at a state a little off it.
+#![allow(missing_docs)]
+
+use std::hint::black_box;
+use std::path::{Path, PathBuf};
+
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use nalgebra::Vector3;
+use uam_control::any_robot::{AnyRobotConfig, AnyRobotController};
+use uam_model::aerial_robot::AerialRobot;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn benches(c: &mut Criterion) {
+    let r = root();
+    let fixtures = r.join("crates/uam-model/tests/fixtures");
+    let robots = [
+        ("hexarm", r.join("robot/hexarm.urdf"), None),
+        (
+            "hexarm_tilted",
+            r.join("robot/hexarm.urdf"),
+            Some(r.join("robot/hexarm_tilted.toml")),
+        ),
+        (
+            "arm5_six_rotors",
+            fixtures.join("arm5_prismatic.urdf"),
+            Some(fixtures.join("six_rotors.toml")),
+        ),
+        ("paper", r.join("robot/aerial_manipulator.urdf"), None),
+    ];
+    for (label, urdf, data) in robots {
+        let robot = AerialRobot::load(&urdf, data.as_deref()).unwrap();
+        let nv = robot.model.nv();
+        let zero = vec![0.0; nv];
+        let config = AnyRobotConfig::default();
+        let reference = AnyRobotController::new(&robot, &zero, &config, 1e-3)
+            .unwrap()
+            .hover_reference(Vector3::new(0.0, 0.0, 1.0), 0.0);
+        // Two states: at the hover reference (the allocation within the limits) and a little
+        // off it (1 cm, 0.01 rad, 0.01 rad/s or m/s).
+        let at: Vec<f64> = reference.q.iter().copied().collect();
+        let ctl = AnyRobotController::new(&robot, &at, &config, 1e-3).unwrap();
+        let mut off = at.clone();
+        for (i, x) in off.iter_mut().enumerate() {
+            *x += 0.01 * ((i % 3) as f64 - 1.0);
+        }
+        let still = vec![0.0; nv];
+        let moving: Vec<f64> = (0..nv).map(|i| 0.01 * (i as f64 - 3.0)).collect();
+        for (state, q, qd) in [("hover", &at, &still), ("offset", &off, &moving)] {
+            let mut probe = ctl.clone();
+            let report = probe.step(q, qd, &reference);
+            eprintln!(
+                "{label} {state}: unmet {:?}, {} active-set iterations, {} rotors at a limit",
+                report.unmet, report.iterations, report.rotors_at_limit
+            );
+            // Each timed step from the same controller state (its copy made outside the
+            // timing): repeated steps at a fixed state off the reference would wind the
+            // observer up and time a saturated allocation instead.
+            probe.step(q, qd, &reference);
+            c.bench_function(&format!("any_robot_step_{label}_nv{nv}_{state}"), |b| {
+                b.iter_batched_ref(
+                    || probe.clone(),
+                    |p| p.step(black_box(q), black_box(qd), black_box(&reference)),
+                    BatchSize::SmallInput,
+                )
+            });
+        }
+    }
+}
+
+criterion_group!(any_robot, benches);
+criterion_main!(any_robot);
