@@ -139,8 +139,10 @@ mod tests {
         c.loop_bandwidth.attitude = -1.0;
         let e = c.check().unwrap_err().to_string();
         assert!(e.contains("loop_bandwidth.attitude"), "{e}");
-        let mut c = AnyRobotConfig::default();
-        c.max_tilt = 2.0;
+        let c = AnyRobotConfig {
+            max_tilt: 2.0,
+            ..AnyRobotConfig::default()
+        };
         let e = c.check().unwrap_err().to_string();
         assert!(e.contains("max_tilt"), "{e}");
         let mut c = AnyRobotConfig::default();
