@@ -70,6 +70,12 @@ fn benches(c: &mut Criterion) {
                     BatchSize::SmallInput,
                 )
             });
+            // The allocation alone, of the wrench this step met (its request, where no axis
+            // is unmet): the step's own cost is the difference.
+            let mut allocator = probe.allocator().clone();
+            c.bench_function(&format!("any_robot_allocation_{label}_{state}"), |b| {
+                b.iter(|| allocator.allocate(black_box(&report.achieved)))
+            });
         }
     }
 }
