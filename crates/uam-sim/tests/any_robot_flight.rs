@@ -2,7 +2,7 @@
 //! world of any robot (`uam_sim::aerial_world::AerialWorld`, 1 kHz, the controller at the
 //! same rate on the engine's true state): the hexarm, the hexarm with tilted rotors and the
 //! paper robot hover from an offset, and the tilted hexarm translates without tilting where
-//! the plain one tilts. The same flights on the analytic plant are uam-control's
+//! the plain one tilts; the hexarm holds its attitude with a rotor stopped. The same flights on the analytic plant are uam-control's
 //! `tests/any_robot_flight.rs`.
 
 use std::path::{Path, PathBuf};
@@ -61,8 +61,11 @@ struct Flight {
     position_error: f64,
     attitude_error: f64,
     joint_error: f64,
-    /// Largest |roll| or |pitch| over the flight (rad).
+    /// Largest |roll| or |pitch| over the flight, and from `settle` on (rad).
     max_tilt: f64,
+    tilt_after: f64,
+    /// Every thrust within its rotor's limits (and the allocator's) at every step.
+    thrusts_within_limits: bool,
     /// The final position (m).
     end: Vector3<f64>,
 }
@@ -74,7 +77,8 @@ fn fly(
     reference: &dyn Fn(f64, &AnyRobotController) -> AnyReference,
     seconds: f64,
     settle: f64,
-) -> Flight {
+    stop: Option<(f64, usize)>,
+) -> (Flight, AnyRobotController) {
     let options = AerialWorldOptions::default();
     let dt = options.physics.dt;
     let mut world = AerialWorld::new(robot, q0, &options).unwrap();
@@ -93,15 +97,30 @@ fn fly(
         })
         .collect();
     let mut efforts = vec![0.0; joint_of_link.len()];
-    let mut out = Flight::default();
+    let mut out = Flight {
+        thrusts_within_limits: true,
+        ..Flight::default()
+    };
     let steps = (seconds / dt).round() as usize;
     for k in 0..steps {
         let t = k as f64 * dt;
+        if let Some((ts, j)) = stop
+            && (t - ts).abs() < dt / 2.0
+        {
+            c.stop_rotor(j).unwrap();
+        }
         let r = reference(t, &c);
         let (q, qd) = world.state();
         c.step(&q, &qd, &r);
-        out.max_tilt = out.max_tilt.max(q[4].abs()).max(q[5].abs());
+        for (j, (f, spec)) in c.thrusts().iter().zip(robot.rotors.rotors()).enumerate() {
+            let (lo, hi) = c.allocator().limits(j);
+            out.thrusts_within_limits &=
+                *f >= spec.thrust_min.max(lo) - 1e-12 && *f <= spec.thrust_max.min(hi) + 1e-12;
+        }
+        let tilt = q[4].abs().max(q[5].abs());
+        out.max_tilt = out.max_tilt.max(tilt);
         if t >= settle {
+            out.tilt_after = out.tilt_after.max(tilt);
             let e = (0..3).map(|i| (r.q[i] - q[i]).powi(2)).sum::<f64>().sqrt();
             out.position_error = out.position_error.max(e);
             let (phi_r, theta_r) = match c.outer_loop() {
@@ -125,18 +144,19 @@ fn fly(
     }
     let (q, _) = world.state();
     out.end = Vector3::new(q[0], q[1], q[2]);
-    out
+    (out, c)
 }
 
 #[test]
 fn every_robot_holds_a_hover_from_an_offset_in_the_engine() {
     for (label, robot) in robots() {
         let q0 = offset_start(&robot);
-        let f = fly(&robot, &q0, &|_, c| hover_at(c), 4.0, 3.0);
+        let (f, _) = fly(&robot, &q0, &|_, c| hover_at(c), 4.0, 3.0, None);
         eprintln!("rapier hover {label}: {f:?}");
         assert!(f.position_error < 0.01, "{label}: {f:?}");
         assert!(f.attitude_error < 0.01, "{label}: {f:?}");
         assert!(f.joint_error < 0.01, "{label}: {f:?}");
+        assert!(f.thrusts_within_limits, "{label}: {f:?}");
     }
 }
 
@@ -162,12 +182,29 @@ fn the_fully_actuated_hexarm_translates_level_in_the_engine_where_the_plain_one_
             .unwrap();
         hover_at(&c).q.iter().copied().collect::<Vec<f64>>()
     };
-    let f = fly(&tilted, &start(&tilted), &sideways, 4.0, 3.5);
+    let (f, _) = fly(&tilted, &start(&tilted), &sideways, 4.0, 3.5, None);
     eprintln!("rapier tilted translation: {f:?}");
     assert!(f.max_tilt < 0.02, "{f:?}");
     assert!((f.end.y - 0.5).abs() < 0.01, "{f:?}");
-    let f = fly(&plain, &start(&plain), &sideways, 4.0, 3.5);
+    let (f, _) = fly(&plain, &start(&plain), &sideways, 4.0, 3.5, None);
     eprintln!("rapier plain translation: {f:?}");
     assert!(f.max_tilt > 0.05, "{f:?}");
     assert!((f.end.y - 0.5).abs() < 0.01, "{f:?}");
+}
+
+/// Rotor 1 stops 0.3 s into the recovery from the offset: roll and pitch within 0.1 rad
+/// throughout and 0.01 rad after 3 s, yaw (served last) within 0.1 rad after 3 s, the
+/// position within 1 cm; the stopped rotor's thrust 0 and no thrust beyond its limits.
+#[test]
+fn the_hexarm_holds_its_attitude_with_a_rotor_stopped_in_the_engine() {
+    let [(_, robot), ..] = robots();
+    let q0 = offset_start(&robot);
+    let (f, c) = fly(&robot, &q0, &|_, c| hover_at(c), 4.0, 3.0, Some((0.3, 0)));
+    eprintln!("rapier rotor stopped: {f:?}, thrusts {:?}", c.thrusts());
+    assert!(f.thrusts_within_limits, "{f:?}");
+    assert_eq!(c.thrusts()[0], 0.0);
+    assert!(f.max_tilt < 0.1, "{f:?}");
+    assert!(f.tilt_after < 0.01, "{f:?}");
+    assert!(f.attitude_error < 0.1, "{f:?}");
+    assert!(f.position_error < 0.01, "{f:?}");
 }
