@@ -413,6 +413,17 @@ pub(crate) fn compare(a: &CompareArgs) -> Result<Value, Failure> {
     Ok(Value::Object(brief))
 }
 
+/// `validate-dynamics`' open-loop flight as its JSON keys.
+fn trajectory_json(t: &uam_sim::validation::TrajectoryDivergence) -> Value {
+    json!({
+        "duration_s": t.duration,
+        "engine_dt_s": t.engine_dt,
+        "max_position_error_m": t.max_position_error_m,
+        "max_angle_error_rad": t.max_angle_error_rad,
+        "distance_travelled_m": t.distance_travelled_m,
+    })
+}
+
 pub(crate) fn validate_dynamics(a: &ValidateArgs) -> Result<Option<Value>, Failure> {
     let robot = match load_engine_robot(
         a.robot.robot.as_deref(),
@@ -439,13 +450,7 @@ pub(crate) fn validate_dynamics(a: &ValidateArgs) -> Result<Option<Value>, Failu
         "acceleration_max_rel_error": r.acceleration_max_rel_error,
         "acceleration_max_abs_error": r.acceleration_max_abs_error,
         "acceleration_tolerance": ACCELERATION_TOLERANCE,
-        "trajectory": {
-            "duration_s": r.trajectory.duration,
-            "engine_dt_s": r.trajectory.engine_dt,
-            "max_position_error_m": r.trajectory.max_position_error_m,
-            "max_angle_error_rad": r.trajectory.max_angle_error_rad,
-            "distance_travelled_m": r.trajectory.distance_travelled_m,
-        },
+        "trajectory": trajectory_json(&r.trajectory),
         "passed": r.passed(),
     });
     if a.json {
@@ -484,6 +489,13 @@ fn validate_any(
 ) -> Result<Option<Value>, Failure> {
     let r = validate_robot(robot, a.samples as usize, a.seed, &PhysicsConfig::default())
         .map_err(anyhow::Error::from)?;
+    let mut trajectory = trajectory_json(&r.trajectory);
+    trajectory["joint_limit_reached"] = r.flight_limit.as_ref().map_or(Value::Null, |l| {
+        json!({
+            "coordinate": l.coordinate,
+            "time_s": l.time,
+        })
+    });
     let v = json!({
         "robot": r.robot,
         "coordinates": r.coordinates,
@@ -496,17 +508,7 @@ fn validate_any(
         "acceleration_max_rel_error": r.acceleration_max_rel_error,
         "acceleration_max_abs_error": r.acceleration_max_abs_error,
         "acceleration_tolerance": ACCELERATION_TOLERANCE,
-        "trajectory": {
-            "duration_s": r.trajectory.duration,
-            "engine_dt_s": r.trajectory.engine_dt,
-            "max_position_error_m": r.trajectory.max_position_error_m,
-            "max_angle_error_rad": r.trajectory.max_angle_error_rad,
-            "distance_travelled_m": r.trajectory.distance_travelled_m,
-            "joint_limit_reached": r.flight_limit.as_ref().map(|l| json!({
-                "coordinate": l.coordinate,
-                "time_s": l.time,
-            })),
-        },
+        "trajectory": trajectory,
         "passed": r.passed(),
     });
     if a.json {
