@@ -32,8 +32,8 @@
 //! Used by `uam robot` (through [`crate::aerial_robot`]), by the paper loader's rotor-set
 //! check (the centre of mass at rest), by the generic analytic plant
 //! ([`crate::aerial_plant`]) and as the reference of the engine's world of any robot
-//! (`uam_sim::validation_any`, `uam validate-dynamics --robot`); not yet by the controllers or
-//! the run loop's engines.
+//! (`uam_sim::validation_any`, `uam validate-dynamics --robot`) and `uam-control`'s
+//! `any_robot` controller; not yet by the paper's controllers or the run loop's engines.
 
 pub mod center_of_mass;
 pub mod coordinates;
