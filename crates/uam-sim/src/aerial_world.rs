@@ -391,6 +391,12 @@ impl AerialWorld {
             .coords()[axis]
     }
 
+    /// For each coordinate from 6 on, the engine link (index into [`Self::links`]) of its own
+    /// joint; the other moving links are mimic joints.
+    pub fn coordinate_links(&self) -> &[usize] {
+        &self.coordinate_links
+    }
+
     /// The state `(q, q_dot)` in the model's coordinates; `psi` in `(-pi, pi]`.
     pub fn state(&self) -> (Vec<f64>, Vec<f64>) {
         let nv = self.model.nv();

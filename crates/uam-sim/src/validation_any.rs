@@ -164,9 +164,8 @@ pub fn validate_robot(
     let mut rng = Rng::new(seed);
     let bodies = model.bodies();
     let joints: Vec<usize> = world.links()[1..].iter().map(|l| l.model_body).collect();
-    let mimic = joints
-        .iter()
-        .any(|&b| model.coordinates().names()[bodies[b].coordinate] != bodies[b].joint);
+    // A moving link that is no coordinate's own joint is a mimic joint.
+    let mimic = joints.len() > world.coordinate_links().len();
     let c0 = bodies[BASE_BODY].inertia.com;
     let (mut m_err, mut a_rel, mut a_abs) = (0.0_f64, 0.0_f64, 0.0_f64);
     for _ in 0..samples {
@@ -345,17 +344,10 @@ pub fn compare_flight_robot(
         .collect();
     // One effort per engine joint: its coordinate's where the joint is that coordinate's own,
     // none on a mimic joint.
-    let efforts: Vec<f64> = world.links()[1..]
-        .iter()
-        .map(|l| {
-            let b = &bodies[l.model_body];
-            if model.coordinates().names()[b.coordinate] == b.joint {
-                joints[b.coordinate - 6]
-            } else {
-                0.0
-            }
-        })
-        .collect();
+    let mut efforts = vec![0.0; world.links().len() - 1];
+    for (&link, &effort) in world.coordinate_links().iter().zip(&joints) {
+        efforts[link - 1] = effort;
+    }
     let dt = 1e-3;
     let substeps = ((dt / physics.dt).round() as usize).max(1);
     let steps = (duration / dt).round() as usize;
