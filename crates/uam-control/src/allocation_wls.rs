@@ -17,10 +17,19 @@
 //! #28589). With four rotors within limits the result is the exact inverse of the paper's
 //! allocation ([`crate::allocation`]).
 //!
+//! Most periods need no active set: where no limit binds, each stage's answer is its first
+//! least-squares step, linear in the request, so the steps are factorised once
+//! ([`uam_model::box_lsq::InteriorStep`], at construction and on every change of limits) and
+//! applied as a few products per stage. Chained, they give the prioritised solution without
+//! limits, which is the solution with them wherever it leaves every running rotor strictly
+//! inside its limits (then [`WlsReport::interior`]); only otherwise does the active set solve
+//! the stages from mid-range ([`WlsAllocator::allocate_by_active_set`]). Both give the same
+//! thrusts to rounding (`tests/allocation_interior.rs`: 1e-12 N over 180,000 random wrenches).
+//!
 //! Every buffer is sized at construction; [`WlsAllocator::allocate`] allocates nothing.
 
 use nalgebra::Vector6;
-use uam_model::box_lsq::{BoxLsq, Outcome, Problem, RANK_TOLERANCE};
+use uam_model::box_lsq::{BoxLsq, InteriorStep, Outcome, Problem, RANK_TOLERANCE};
 use uam_model::rotor_set::{RotorSet, WRENCH_AXES};
 
 use crate::error::ControlError;
@@ -78,8 +87,12 @@ pub struct WlsReport {
     /// Whether every stage's active set converged (false: the iteration cap stopped one; the
     /// thrusts are within limits all the same).
     pub converged: bool,
-    /// Active-set iterations of every stage together.
+    /// Active-set iterations of every stage together (0 when [`Self::interior`]: none ran).
     pub iterations: usize,
+    /// Whether the precomputed interior solution served ([`WlsAllocator::allocate`]): the
+    /// prioritised solution without limits left every running rotor strictly inside them, so
+    /// no active set ran.
+    pub interior: bool,
 }
 
 impl WlsReport {
@@ -104,8 +117,14 @@ pub struct WlsAllocator {
     stages: [(usize, usize); 6],
     stage_count: usize,
     solver: BoxLsq,
+    /// Every stage's interior solve, the last (smallest thrusts) after them, factorised at
+    /// construction and on every change of limits.
+    interior: Vec<InteriorStep>,
+    /// The weighted rows `w_k E_k` in priority order (6 x n): stage `s`'s `A` is its rows.
     a: Vec<f64>,
     b: Vec<f64>,
+    /// The rows `E_k` in priority order (6 x n): stage `s` holds the rows of the stages
+    /// before it.
     c: Vec<f64>,
     eye: Vec<f64>,
     zeros: Vec<f64>,
@@ -144,6 +163,14 @@ impl WlsAllocator {
             eye[j * n + j] = 1.0;
         }
         let lo: Vec<f64> = rotors.thrust_min().collect();
+        let mut aw = vec![0.0; 6 * n];
+        let mut c = vec![0.0; 6 * n];
+        for (row, &k) in order.iter().enumerate() {
+            for j in 0..n {
+                aw[row * n + j] = config.weights[k] * e[k * n + j];
+                c[row * n + j] = e[k * n + j];
+            }
+        }
         let mut a = Self {
             n,
             e,
@@ -155,9 +182,12 @@ impl WlsAllocator {
             stages,
             stage_count,
             solver: BoxLsq::new(n, 6.max(n)),
-            a: vec![0.0; 6 * n],
+            interior: (0..=stage_count)
+                .map(|_| InteriorStep::new(n, 6.max(n)))
+                .collect(),
+            a: aw,
             b: vec![0.0; 6],
-            c: vec![0.0; 6 * n],
+            c,
             eye,
             zeros: vec![0.0; n],
             basis: vec![0.0; 6 * n],
@@ -165,6 +195,7 @@ impl WlsAllocator {
             lost: [false; 6],
         };
         a.update_lost();
+        a.factor_interior();
         Ok(a)
     }
 
@@ -200,6 +231,7 @@ impl WlsAllocator {
         self.lo[rotor] = lo;
         self.hi[rotor] = hi;
         self.update_lost();
+        self.factor_interior();
         Ok(())
     }
 
@@ -229,40 +261,82 @@ impl WlsAllocator {
     }
 
     /// Allocates the wrench `v` (N, N m; base frame, about the base origin); the thrusts are
-    /// then [`Self::thrusts`].
+    /// then [`Self::thrusts`]. Where the prioritised solution without limits leaves every
+    /// running rotor strictly inside its limits it is the answer: each stage's precomputed
+    /// interior step ([`InteriorStep`], a few products a stage; [`WlsReport::interior`]);
+    /// otherwise the active set solves every stage from mid-range
+    /// ([`Self::allocate_by_active_set`], whose thrusts these are to rounding either way).
     pub fn allocate(&mut self, v: &Vector6<f64>) -> WlsReport {
-        let n = self.n;
-        let mut want = [0.0; 6];
-        let mut unmet = [false; 6];
-        for k in 0..6 {
-            if v[k].is_finite() {
-                want[k] = v[k];
-            } else {
-                unmet[k] = true;
-            }
+        let (want, unmet) = requested(v);
+        self.start_mid_range();
+        if self.solve_interior(&want) {
+            return self.report(&want, unmet, true, 0, true);
         }
-        // Start mid-range: an interior point keeps the first stages off degenerate vertices.
-        for j in 0..n {
+        self.start_mid_range();
+        let (converged, iterations) = self.solve_active_set(&want);
+        self.report(&want, unmet, converged, iterations, false)
+    }
+
+    /// Allocates `v` as [`Self::allocate`] does, by the active set in every stage whatever the
+    /// thrusts: the reference that the interior path is checked against.
+    pub fn allocate_by_active_set(&mut self, v: &Vector6<f64>) -> WlsReport {
+        let (want, unmet) = requested(v);
+        self.start_mid_range();
+        let (converged, iterations) = self.solve_active_set(&want);
+        self.report(&want, unmet, converged, iterations, false)
+    }
+
+    /// Start mid-range: an interior point keeps the first stages off degenerate vertices.
+    fn start_mid_range(&mut self) {
+        for j in 0..self.n {
             self.f[j] = 0.5 * (self.lo[j] + self.hi[j]);
         }
+    }
+
+    /// Stage `s`'s right-hand side `w_k v_k` in `b`; its rows `[start, end)` of the priority
+    /// order.
+    fn stage_rhs(&mut self, s: usize, want: &[f64; 6]) -> (usize, usize) {
+        let (start, end) = self.stages[s];
+        for (row, &k) in self.order[start..end].iter().enumerate() {
+            self.b[row] = self.weights[k] * want[k];
+        }
+        (start, end)
+    }
+
+    /// Every stage and the last by their interior steps from mid-range
+    /// ([`InteriorStep`]): the prioritised solution without limits, which is the solution
+    /// with them where it leaves every running rotor strictly inside its limits; false where
+    /// it does not (the thrusts then to be solved again).
+    fn solve_interior(&mut self, want: &[f64; 6]) -> bool {
+        let n = self.n;
+        for s in 0..self.stage_count {
+            let (start, end) = self.stage_rhs(s, want);
+            self.interior[s].apply(
+                &self.a[start * n..end * n],
+                &self.b[..end - start],
+                &mut self.f,
+            );
+        }
+        self.interior[self.stage_count].apply(&self.eye, &self.zeros, &mut self.f);
+        (0..n).all(|j| {
+            let (lo, hi, f) = (self.lo[j], self.hi[j], self.f[j]);
+            if lo >= hi { f == lo } else { lo < f && f < hi }
+        })
+    }
+
+    /// Every stage and the last by the active set from the current thrusts: (converged,
+    /// iterations).
+    fn solve_active_set(&mut self, want: &[f64; 6]) -> (bool, usize) {
+        let n = self.n;
         let mut converged = true;
         let mut iterations = 0;
-        let mut held = 0;
         for s in 0..self.stage_count {
-            let (start, end) = self.stages[s];
-            for (row, &k) in self.order[start..end].iter().enumerate() {
-                let w = self.weights[k];
-                for j in 0..n {
-                    self.a[row * n + j] = w * self.e[k * n + j];
-                }
-                self.b[row] = w * want[k];
-            }
-            let rows = end - start;
+            let (start, end) = self.stage_rhs(s, want);
             let out = self.solver.solve(
                 &Problem {
-                    a: &self.a[..rows * n],
-                    b: &self.b[..rows],
-                    c: &self.c[..held * n],
+                    a: &self.a[start * n..end * n],
+                    b: &self.b[..end - start],
+                    c: &self.c[..start * n],
                     lo: &self.lo,
                     hi: &self.hi,
                 },
@@ -270,23 +344,30 @@ impl WlsAllocator {
             );
             converged &= out.converged;
             iterations += out.iterations;
-            for &k in &self.order[start..end] {
-                self.c[held * n..(held + 1) * n].copy_from_slice(&self.e[k * n..(k + 1) * n]);
-                held += 1;
-            }
         }
         let out: Outcome = self.solver.solve(
             &Problem {
                 a: &self.eye,
                 b: &self.zeros,
-                c: &self.c[..held * n],
+                c: &self.c,
                 lo: &self.lo,
                 hi: &self.hi,
             },
             &mut self.f,
         );
-        converged &= out.converged;
-        iterations += out.iterations;
+        (converged && out.converged, iterations + out.iterations)
+    }
+
+    /// The report of the thrusts now in `f`.
+    fn report(
+        &self,
+        want: &[f64; 6],
+        mut unmet: [bool; 6],
+        converged: bool,
+        iterations: usize,
+        interior: bool,
+    ) -> WlsReport {
+        let n = self.n;
         let mut achieved = Vector6::zeros();
         for k in 0..6 {
             achieved[k] = (0..n).map(|j| self.e[k * n + j] * self.f[j]).sum::<f64>();
@@ -304,7 +385,36 @@ impl WlsAllocator {
             rotors_at_limit,
             converged,
             iterations,
+            interior,
         }
+    }
+
+    /// Factorises every stage's interior solve for the current limits (allocates nothing).
+    fn factor_interior(&mut self) {
+        let n = self.n;
+        for s in 0..self.stage_count {
+            let (start, end) = self.stages[s];
+            self.interior[s].factor(
+                &mut self.solver,
+                &Problem {
+                    a: &self.a[start * n..end * n],
+                    b: &self.b[..end - start],
+                    c: &self.c[..start * n],
+                    lo: &self.lo,
+                    hi: &self.hi,
+                },
+            );
+        }
+        self.interior[self.stage_count].factor(
+            &mut self.solver,
+            &Problem {
+                a: &self.eye,
+                b: &self.zeros,
+                c: &self.c,
+                lo: &self.lo,
+                hi: &self.hi,
+            },
+        );
     }
 
     /// Recomputes [`Self::lost`] by Gram-Schmidt (each projection twice, for accuracy) on the
@@ -351,4 +461,18 @@ impl WlsAllocator {
             }
         }
     }
+}
+
+/// The request's finite values (a non-finite one counts as 0) and which were not finite.
+fn requested(v: &Vector6<f64>) -> ([f64; 6], [bool; 6]) {
+    let mut want = [0.0; 6];
+    let mut unmet = [false; 6];
+    for k in 0..6 {
+        if v[k].is_finite() {
+            want[k] = v[k];
+        } else {
+            unmet[k] = true;
+        }
+    }
+    (want, unmet)
 }

@@ -392,6 +392,119 @@ impl BoxLsq {
     }
 }
 
+/// The full step of [`BoxLsq::solve`]'s first iteration, factorised once for a [`Problem`]'s
+/// matrices and bounds: from `u` with only the pinned variables fixed (`lo >= hi`), the step
+/// is the minimum-norm `p` that minimises `||A (u + p) - b||` with `C p = 0`, the box aside.
+/// It is linear in the residual, `p = P (b - A u)`, `P = Z (A Z)^+` (`Z` the null space of `C`
+/// on the running variables, `^+` the minimum-norm pseudo-inverse with [`RANK_TOLERANCE`]), so
+/// `P` is computed once by the solver's own SVDs ([`Self::factor`]) and applied in `2 n rows`
+/// products ([`Self::apply`]).
+///
+/// Where `u + p` is strictly inside the box it is the whole solve (nothing is fixed, so
+/// nothing is released: one converged iteration). Chained over the stages of a prioritised
+/// problem (each stage holding the rows of those before it) the steps give the prioritised
+/// solution without the box; where that ends strictly inside the box it is the boxed one too,
+/// whatever the stages' iterates did on the way (it fits every stage as well as any point can,
+/// so each boxed stage achieves the same rows, and a last stage of `min ||u||` is strictly
+/// convex, its minimum unique). Every buffer is sized at construction: neither allocates.
+#[derive(Debug, Clone)]
+pub struct InteriorStep {
+    n: usize,
+    rows: usize,
+    /// `P`, row-major `n x rows`.
+    gain: Vec<f64>,
+    /// Variables whose bounds pin them (`lo >= hi`).
+    pinned: Vec<bool>,
+    /// The solver's step below which nothing moves (`1e-13 (1 + max |bound|)`).
+    tiny: f64,
+    /// `b - A u` (`max_rows`), a unit residual while factorising.
+    r: Vec<f64>,
+    /// The step (`n`), zeros while factorising.
+    p: Vec<f64>,
+}
+
+impl InteriorStep {
+    /// Room for `n` variables and at most `max_rows` rows in `A`; nothing factorised yet (the
+    /// step of an empty `A`, zero, until [`Self::factor`]).
+    pub fn new(n: usize, max_rows: usize) -> Self {
+        Self {
+            n,
+            rows: 0,
+            gain: vec![0.0; n * max_rows],
+            pinned: vec![false; n],
+            tiny: 0.0,
+            r: vec![0.0; max_rows],
+            p: vec![0.0; n],
+        }
+    }
+
+    /// Factorises `problem`'s `A`, `C` and bounds (its `b` is not read) with `solver`'s SVDs,
+    /// exactly as [`BoxLsq::solve`]'s first iteration sees them from an interior start.
+    ///
+    /// # Panics
+    /// If a slice's length does not fit `n` and the rows of [`Self::new`] and of `solver`.
+    pub fn factor(&mut self, solver: &mut BoxLsq, problem: &Problem<'_>) {
+        let n = self.n;
+        let Problem { a, c, lo, hi, .. } = *problem;
+        assert!(solver.n == n && lo.len() == n && hi.len() == n);
+        let ra = a.len() / n.max(1);
+        let rc = c.len() / n.max(1);
+        assert!(ra <= self.r.len() && ra <= solver.max_rows && rc <= solver.max_rows);
+        self.rows = ra;
+        let mut u_scale: f64 = 0.0;
+        for i in 0..n {
+            self.pinned[i] = lo[i] >= hi[i];
+            solver.fixed[i] = self.pinned[i];
+            u_scale = u_scale.max(lo[i].abs()).max(hi[i].abs());
+        }
+        self.tiny = 1e-13 * (1.0 + u_scale);
+        let (a_norm, c_norm) = (frobenius(a), frobenius(c));
+        self.p.fill(0.0);
+        for col in 0..ra {
+            self.r[..ra].fill(0.0);
+            self.r[col] = 1.0;
+            solver.step(a, &self.r[..ra], c, ra, rc, a_norm, c_norm, &self.p);
+            for i in 0..n {
+                self.gain[i * ra + col] = solver.p[i];
+            }
+        }
+    }
+
+    /// The step of the factorised problem with right-hand side `b` from `u`, added to `u`
+    /// (none where every running variable's is below the solver's rounding threshold, as
+    /// [`BoxLsq::solve`] does); the box is not looked at.
+    ///
+    /// # Panics
+    /// If a slice's length does not fit the factorised problem.
+    pub fn apply(&mut self, a: &[f64], b: &[f64], u: &mut [f64]) {
+        let (n, ra) = (self.n, self.rows);
+        assert!(a.len() == ra * n && b.len() == ra && u.len() == n);
+        if ra == 0 {
+            return;
+        }
+        for (r, row) in a.chunks_exact(n).enumerate() {
+            let mut s = b[r];
+            for (x, y) in row.iter().zip(&*u) {
+                s -= x * y;
+            }
+            self.r[r] = s;
+        }
+        let mut p_max: f64 = 0.0;
+        for (i, g) in self.gain.chunks_exact(ra).take(n).enumerate() {
+            let s: f64 = g.iter().zip(&self.r[..ra]).map(|(x, y)| x * y).sum();
+            self.p[i] = s;
+            if !self.pinned[i] {
+                p_max = p_max.max(s.abs());
+            }
+        }
+        if p_max > self.tiny {
+            for (x, p) in u.iter_mut().zip(&self.p) {
+                *x += p;
+            }
+        }
+    }
+}
+
 fn frobenius(m: &[f64]) -> f64 {
     m.iter().map(|x| x * x).sum::<f64>().sqrt()
 }
@@ -544,6 +657,41 @@ mod tests {
         assert!(out.converged);
         for x in u {
             assert!((x - 1.0).abs() < 1e-14, "{u:?}");
+        }
+    }
+
+    /// The factorised interior step is the solve's one converged iteration from an interior
+    /// start, a held row and a pinned variable included: the same point, which fits `A` and
+    /// keeps the held row (the allocator's chained stages: uam-control's
+    /// `tests/allocation_interior.rs`).
+    #[test]
+    fn the_interior_step_is_the_first_iteration() {
+        // Hold u0 + u1 + u2 + u3 at its start; fit u0 - u1 = b0, u2 - 2 u3 = b1; u4 pinned.
+        let a = [1.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, -2.0, 0.0];
+        let c = [1.0, 1.0, 1.0, 1.0, 0.0];
+        let (lo, hi) = ([0.0, 0.0, 0.0, 0.0, 0.5], [2.0, 2.0, 2.0, 2.0, 0.5]);
+        let mut s = BoxLsq::new(5, 2);
+        let mut step = InteriorStep::new(5, 2);
+        let problem = |b: &'static [f64]| Problem {
+            a: &a,
+            b,
+            c: &c,
+            lo: &lo,
+            hi: &hi,
+        };
+        step.factor(&mut s, &problem(&[0.0, 0.0]));
+        for b in [&[0.2, -0.3][..], &[-0.5, 0.1][..], &[0.0, 0.0][..]] {
+            let mut u = [1.0, 1.0, 1.0, 1.0, 0.5];
+            let mut v = u;
+            let out = s.solve(&problem(b), &mut u);
+            step.apply(&a, b, &mut v);
+            assert_eq!(out.iterations, 1);
+            for i in 0..5 {
+                assert!((u[i] - v[i]).abs() < 1e-14, "{u:?} vs {v:?}");
+            }
+            assert_eq!(v[4], 0.5);
+            assert!((v[0] - v[1] - b[0]).abs() < 1e-14 && (v[2] - 2.0 * v[3] - b[1]).abs() < 1e-14);
+            assert!((v[..4].iter().sum::<f64>() - 4.0).abs() < 1e-14);
         }
     }
 

@@ -1,0 +1,210 @@
+//! The allocator's interior path (the prioritised solution without limits, precomputed, where
+//! it leaves every running rotor strictly inside its limits) gives the active set's thrusts:
+//! over many seeded random wrenches inside the limits and beyond them, on rotor sets whole,
+//! with rotors stopped and with priorities of their own.
+
+use nalgebra::{DMatrix, DVector, Vector3, Vector6};
+use uam_control::allocation_wls::{WlsAllocator, WlsConfig};
+use uam_model::BUNDLED_DATA;
+use uam_model::rng::Rng;
+use uam_model::robot_data::RobotData;
+use uam_model::rotor_set::{RotorSet, RotorSpec};
+
+fn paper_set() -> RotorSet {
+    let d: RobotData = toml::from_str(BUNDLED_DATA).unwrap();
+    RotorSet::from_data(&d.rotors).unwrap()
+}
+
+/// Six rotors at 0.185 m every 60 deg, alternating spin, 0-10 N, tilted alternately by
+/// +-`tilt` (rad) about their arm (as `tests/allocation_wls.rs`).
+fn hexarotor(tilt: f64) -> RotorSet {
+    RotorSet::new(
+        (0..6)
+            .map(|j| {
+                let th = j as f64 * std::f64::consts::FRAC_PI_3;
+                let arm = Vector3::new(th.cos(), th.sin(), 0.0);
+                let sign = if j % 2 == 0 { 1.0 } else { -1.0 };
+                RotorSpec {
+                    name: format!("rotor_{}", j + 1),
+                    position: arm * 0.185,
+                    axis: Vector3::z() * tilt.cos()
+                        + arm.cross(&Vector3::z()) * (sign * tilt).sin(),
+                    spin: if j % 2 == 0 { 1 } else { -1 },
+                    k_f: 4.138e-6,
+                    k_m: 6.99e-8,
+                    thrust_min: 0.0,
+                    thrust_max: 10.0,
+                }
+            })
+            .collect(),
+    )
+    .unwrap()
+}
+
+/// The allocators compared: the paper's quadrotor, the flat and the tilted hexarotor (whole,
+/// one rotor stopped, two opposite stopped, one rotor's limits narrowed), and the tilted one
+/// with yaw first and uneven weights.
+fn cases() -> Vec<(&'static str, WlsAllocator)> {
+    let default = WlsConfig::default();
+    let new = |set: &RotorSet, config: &WlsConfig| WlsAllocator::new(set, config).unwrap();
+    let tilted = hexarotor(30f64.to_radians());
+    let mut out = vec![
+        ("paper", new(&paper_set(), &default)),
+        ("flat", new(&hexarotor(0.0), &default)),
+        ("tilted", new(&tilted, &default)),
+    ];
+    let mut flat_one = new(&hexarotor(0.0), &default);
+    flat_one.stop_rotor(2).unwrap();
+    let mut flat_two = new(&hexarotor(0.0), &default);
+    flat_two.stop_rotor(0).unwrap();
+    flat_two.stop_rotor(3).unwrap();
+    let mut tilted_one = new(&tilted, &default);
+    tilted_one.stop_rotor(1).unwrap();
+    let mut narrow = new(&tilted, &default);
+    narrow.set_limits(4, 2.0, 6.5).unwrap();
+    // Mid-range off the row space of the flat set's matrix: the last stage (smallest thrusts)
+    // moves the thrusts.
+    let mut flat_narrow = new(&hexarotor(0.0), &default);
+    flat_narrow.set_limits(4, 2.0, 6.5).unwrap();
+    let yaw_first = new(
+        &tilted,
+        &WlsConfig {
+            priority: [1, 1, 2, 0, 0, 0],
+            weights: [1.0, 2.0, 0.5, 3.0, 1.0, 10.0],
+        },
+    );
+    out.extend([
+        ("flat, rotor 3 stopped", flat_one),
+        ("flat, rotors 1 and 4 stopped", flat_two),
+        ("tilted, rotor 2 stopped", tilted_one),
+        ("tilted, rotor 5 narrowed", narrow),
+        ("flat, rotor 5 narrowed", flat_narrow),
+        ("tilted, yaw first", yaw_first),
+    ]);
+    out
+}
+
+/// A random wrench: with `spread` small, near what the set gives at mid-range (inside the
+/// limits); with it large, far beyond them too.
+fn wrench(rng: &mut Rng, hover: f64, spread: f64) -> Vector6<f64> {
+    Vector6::new(
+        spread * rng.uniform_in(-2.0, 2.0),
+        spread * rng.uniform_in(-2.0, 2.0),
+        hover * (1.0 + spread * rng.uniform_in(-1.0, 1.0)),
+        spread * rng.uniform_in(-0.8, 0.8),
+        spread * rng.uniform_in(-0.8, 0.8),
+        spread * rng.uniform_in(-0.2, 0.2),
+    )
+}
+
+/// 20,000 seeded wrenches per case, from near hover to far beyond the limits: the thrusts of
+/// `allocate` are those of the active set in every stage to 1e-12 N, within their limits, and
+/// so is everything else the report says; both paths are taken, and where the interior one
+/// serves the active set leaves no rotor at a limit.
+#[test]
+fn the_interior_path_gives_the_active_set_thrusts() {
+    let mut rng = Rng::new(3025);
+    for (label, mut fast) in cases() {
+        let mut slow = fast.clone();
+        let n = fast.len();
+        let hover = (0..n)
+            .map(|j| {
+                let (lo, hi) = fast.limits(j);
+                0.5 * (lo + hi)
+            })
+            .sum::<f64>();
+        let (mut interior, mut limited) = (0, 0);
+        for i in 0..20_000 {
+            let spread = [0.02, 0.1, 0.3, 1.0, 3.0][i % 5];
+            let v = wrench(&mut rng, hover, spread);
+            let a = fast.allocate(&v);
+            let b = slow.allocate_by_active_set(&v);
+            for j in 0..n {
+                let (f, g) = (fast.thrusts()[j], slow.thrusts()[j]);
+                let (lo, hi) = fast.limits(j);
+                assert!(
+                    (f - g).abs() <= 1e-12,
+                    "{label}, {v:?}: {:?} vs {:?}",
+                    fast.thrusts(),
+                    slow.thrusts()
+                );
+                assert!(lo <= f && f <= hi, "{label}: {:?}", fast.thrusts());
+            }
+            assert!(b.converged && !b.interior, "{label}: {b:?}");
+            assert_eq!(
+                (a.unmet, a.lost, a.rotors_at_limit),
+                (b.unmet, b.lost, b.rotors_at_limit),
+                "{label}, {v:?}"
+            );
+            assert!((a.achieved - b.achieved).amax() <= 1e-11, "{label}");
+            if a.interior {
+                assert_eq!((a.iterations, b.rotors_at_limit), (0, 0), "{label}");
+                interior += 1;
+            } else {
+                assert_eq!(a, b, "{label}, {v:?}");
+                limited += 1;
+            }
+        }
+        assert!(
+            interior > 2_000 && limited > 2_000,
+            "{label}: {interior} interior, {limited} at a limit"
+        );
+    }
+}
+
+/// On the tilted hexarotor (six independent rows) an interior answer is `E^-1 v`, by
+/// nalgebra's LU beside the allocator's SVDs.
+#[test]
+fn an_interior_answer_of_a_square_set_is_the_inverse() {
+    let set = hexarotor(30f64.to_radians());
+    let e = set.effectiveness();
+    let e = DMatrix::from_fn(6, 6, |k, j| e[(k, j)]);
+    let inv = e.clone().try_inverse().unwrap();
+    let mut a = WlsAllocator::new(&set, &WlsConfig::default()).unwrap();
+    let mut rng = Rng::new(6);
+    let mut compared = 0;
+    for _ in 0..2_000 {
+        let v = wrench(&mut rng, 30.0, 0.3);
+        let rep = a.allocate(&v);
+        if !rep.interior {
+            continue;
+        }
+        let f = &inv * DVector::from_column_slice(v.as_slice());
+        for j in 0..6 {
+            assert!(
+                (a.thrusts()[j] - f[j]).abs() < 1e-11,
+                "{:?} vs {f}",
+                a.thrusts()
+            );
+        }
+        compared += 1;
+    }
+    assert!(compared > 500, "{compared}");
+}
+
+/// Stopping a rotor refactorises the interior path, and restarting it restores the first:
+/// the thrusts before the stop and after the restart are the same, and the stopped rotor gives
+/// none while it is stopped.
+#[test]
+fn a_stop_and_a_restart_refactorise_the_interior_path() {
+    let mut a = WlsAllocator::new(&hexarotor(30f64.to_radians()), &WlsConfig::default()).unwrap();
+    let v = Vector6::new(0.5, -0.3, 30.0, 0.1, -0.05, 0.02);
+    assert!(a.allocate(&v).interior);
+    let before = a.thrusts().to_vec();
+    a.stop_rotor(3).unwrap();
+    let rep = a.allocate(&v);
+    assert_eq!(a.thrusts()[3], 0.0);
+    let mut slow = a.clone();
+    slow.allocate_by_active_set(&v);
+    for j in 0..6 {
+        assert!(
+            (a.thrusts()[j] - slow.thrusts()[j]).abs() <= 1e-12,
+            "{rep:?}"
+        );
+    }
+    a.set_limits(3, 0.0, 10.0).unwrap();
+    assert!(a.allocate(&v).interior);
+    for j in 0..6 {
+        assert!((a.thrusts()[j] - before[j]).abs() <= 1e-12);
+    }
+}
