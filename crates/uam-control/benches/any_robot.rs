@@ -2,7 +2,9 @@
 //! wrench map, the WLS allocation, the joint efforts): the hexarm (six coplanar rotors, the
 //! cascade, nv 9), the tilted hexarm (fully actuated, the direct wrench, nv 9), the model
 //! crate's 5-joint fixture with six rotors (nv 11) and the paper robot as an `AerialRobot`
-//! (nv 8), each at its hover reference and at a state a little off it.
+//! (nv 8), each at its hover reference and at a state a little off it; and the 11-coordinate
+//! robot's step with the full model in the inner loop (`Nominal::Full`: CRBA and the nonlinear
+//! effects at the measured state, `M(q) a`).
 #![allow(missing_docs)]
 
 use std::hint::black_box;
@@ -10,7 +12,7 @@ use std::path::{Path, PathBuf};
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use nalgebra::Vector3;
-use uam_control::any_robot::{AnyRobotConfig, AnyRobotController};
+use uam_control::any_robot::{AnyRobotConfig, AnyRobotController, Nominal};
 use uam_model::aerial_robot::AerialRobot;
 
 fn root() -> PathBuf {
@@ -56,8 +58,8 @@ fn benches(c: &mut Criterion) {
             let mut probe = ctl.clone();
             let report = probe.step(q, qd, &reference);
             eprintln!(
-                "{label} {state}: unmet {:?}, {} active-set iterations, {} rotors at a limit",
-                report.unmet, report.iterations, report.rotors_at_limit
+                "{label} {state}: unmet {:?}, interior {}, {} active-set iterations, {} rotors at a limit",
+                report.unmet, report.interior, report.iterations, report.rotors_at_limit
             );
             // Each timed step from the same controller state (its copy made outside the
             // timing): repeated steps at a fixed state off the reference would wind the
@@ -76,6 +78,30 @@ fn benches(c: &mut Criterion) {
             c.bench_function(&format!("any_robot_allocation_{label}_{state}"), |b| {
                 b.iter(|| allocator.allocate(black_box(&report.achieved)))
             });
+            if label == "arm5_six_rotors" {
+                // The same step with the full model, timed as above.
+                let full = AnyRobotConfig {
+                    inertia: Nominal::Full,
+                    ..config
+                };
+                let mut probe = AnyRobotController::new(&robot, &at, &full, 1e-3).unwrap();
+                let report = probe.step(q, qd, &reference);
+                eprintln!(
+                    "{label} {state}, full M: unmet {:?}, interior {}",
+                    report.unmet, report.interior
+                );
+                probe.step(q, qd, &reference);
+                c.bench_function(
+                    &format!("any_robot_step_full_{label}_nv{nv}_{state}"),
+                    |b| {
+                        b.iter_batched_ref(
+                            || probe.clone(),
+                            |p| p.step(black_box(q), black_box(qd), black_box(&reference)),
+                            BatchSize::SmallInput,
+                        )
+                    },
+                );
+            }
         }
     }
 }

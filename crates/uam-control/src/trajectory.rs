@@ -15,7 +15,7 @@ use std::sync::Arc;
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 use uam_model::inverse_kinematics::inverse_kinematics;
-use uam_model::math::{axis_angle, euler_zyx, rot_z, rotation_zyx, wrap_angle};
+use uam_model::math::{axis_angle, euler_zyx, min_jerk, rot_z, rotation_zyx, wrap_angle};
 use uam_model::robot::Eq6Lengths;
 use uam_model::{Reference, RobotModel, SharedRobot, Vector8};
 
@@ -53,18 +53,6 @@ pub struct TaskSample {
     pub angular_acceleration: Vector3<f64>,
     /// ZYX Euler angles of `rotation` (rad), for logs and plots.
     pub euler: Vector3<f64>,
-}
-
-/// Minimum-jerk blend `s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5` and its first two derivatives
-/// with respect to `tau` in `[0, 1]`.
-fn min_jerk(tau: f64) -> (f64, f64, f64) {
-    let t2 = tau * tau;
-    let t3 = t2 * tau;
-    (
-        t3 * (10.0 - 15.0 * tau + 6.0 * t2),
-        30.0 * t2 * (1.0 - 2.0 * tau + t2),
-        60.0 * tau * (1.0 - 3.0 * tau + 2.0 * t2),
-    )
 }
 
 /// A task-space path through waypoints.

@@ -11,7 +11,9 @@ use std::sync::Arc;
 
 use nalgebra::{Vector3, Vector6};
 use uam_control::any_robot::wrench_map::generalized_of_wrench;
-use uam_control::any_robot::{AnyReference, AnyRobotConfig, AnyRobotController, OuterLoop};
+use uam_control::any_robot::{
+    AnyReference, AnyRobotConfig, AnyRobotController, Nominal, OuterLoop,
+};
 use uam_model::aerial_plant::{AerialInput, AerialPlant};
 use uam_model::aerial_robot::AerialRobot;
 use uam_model::math::{EulerTrig, wrap_angle};
@@ -80,7 +82,21 @@ fn fly(
     settle: f64,
     stop: Option<(f64, usize)>,
 ) -> (Flight, AnyRobotController) {
-    let mut c = AnyRobotController::new(robot, q0, &AnyRobotConfig::default(), DT).unwrap();
+    let config = AnyRobotConfig::default();
+    fly_with(&config, robot, q0, reference, seconds, settle, stop)
+}
+
+/// [`fly`] with `config`.
+fn fly_with(
+    config: &AnyRobotConfig,
+    robot: &Arc<AerialRobot>,
+    q0: &[f64],
+    reference: &dyn Fn(f64, &AnyRobotController) -> AnyReference,
+    seconds: f64,
+    settle: f64,
+    stop: Option<(f64, usize)>,
+) -> (Flight, AnyRobotController) {
+    let mut c = AnyRobotController::new(robot, q0, config, DT).unwrap();
     let mut plant = AerialPlant::new(Arc::clone(robot), q0).unwrap();
     let mut out = Flight {
         thrusts_within_limits: true,
@@ -224,6 +240,37 @@ fn every_robot_holds_a_hover_from_an_offset() {
         assert!(f.position_error < 0.01, "{label}: {f:?}");
         assert!(f.attitude_error < 0.01, "{label}: {f:?}");
         assert!(f.joint_error < 0.01, "{label}: {f:?}");
+        assert!(f.thrusts_within_limits);
+    }
+}
+
+/// The same hover from the same offset with the full model in the inner loop
+/// (`Nominal::Full`): every robot holds it, its thrusts within their limits. Bounds about five
+/// times the measured (docs/control.md: 0.19 mm, 7.6e-5 rad and 1.5e-5 at most; the tilted
+/// hexarm's attitude 2.5e-10 rad and joints 4.6e-9, where the diagonal nominal leaves 3.5e-7
+/// rad and 2.6e-6).
+#[test]
+fn every_robot_holds_a_hover_from_an_offset_with_the_full_model() {
+    let config = AnyRobotConfig {
+        inertia: Nominal::Full,
+        ..AnyRobotConfig::default()
+    };
+    for (label, robot) in [
+        ("hexarm", hexarm()),
+        ("hexarm_tilted", hexarm_tilted()),
+        ("paper", paper()),
+    ] {
+        let q0 = offset_start(&home_of(&robot));
+        let (f, _) = fly_with(&config, &robot, &q0, &|_, c| hover_at(c), 4.0, 3.0, None);
+        eprintln!("analytic hover, full M, {label}: {f:?}");
+        assert!(f.position_error < 1e-3, "{label}: {f:?}");
+        assert!(f.attitude_error < 4e-4, "{label}: {f:?}");
+        assert!(f.joint_error < 1e-4, "{label}: {f:?}");
+        if label == "hexarm_tilted" {
+            // Fully actuated, nothing coupled left to the observer: the attitude and the
+            // joints settle far closer than with the diagonal nominal.
+            assert!(f.attitude_error < 1e-8 && f.joint_error < 1e-7, "{f:?}");
+        }
         assert!(f.thrusts_within_limits);
     }
 }

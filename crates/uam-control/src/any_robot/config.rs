@@ -2,8 +2,35 @@
 //! PD gains follow by the nominal inertia, the observer's bandwidths, the cascade's tilt limit
 //! and command filter, and the allocation's priorities.
 
+use super::task_space::TaskOptions;
 use crate::allocation_wls::WlsConfig;
 use crate::error::ControlError;
+
+/// The outer law that makes the inner loop's reference accelerations.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum OuterLaw {
+    /// A PD per coordinate toward the coordinate reference (DOb-PD; the default).
+    #[default]
+    Joint,
+    /// A frame's pose (the tool's) through the whole robot's Jacobian, the redundancy to a
+    /// posture in the null space, within the joint limits ([`super::task_space`]; DOb-Task).
+    Task(TaskOptions),
+}
+
+/// The inertia the inner loop turns the reference accelerations into generalized forces with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Nominal {
+    /// The diagonal of the multibody mass matrix at the start state, `tau = M_n a + d_hat`,
+    /// the observer's estimate holding everything else (gravity, Coriolis terms, the
+    /// off-diagonal inertia; the default).
+    #[default]
+    Diagonal,
+    /// The full model at the measured state, `tau = M(q) a + C(q, q_dot) q_dot + G(q) + d_hat`,
+    /// the observer's estimate the residual of that model (its momentum `M(q) q_dot`;
+    /// [`super::observer`]): the commanded accelerations are realized within a step where the
+    /// model is exact and the allocation within its limits.
+    Full,
+}
 
 /// One value per coordinate group: the base position (x, y, z), the base attitude (yaw,
 /// pitch, roll) and the joints.
@@ -82,6 +109,10 @@ pub struct AnyRobotConfig {
     pub filter_frequency: f64,
     /// The allocation's priorities and weights.
     pub allocation: WlsConfig,
+    /// The outer law ([`OuterLaw::Joint`] by default).
+    pub outer: OuterLaw,
+    /// The inner loop's inertia ([`Nominal::Diagonal`] by default).
+    pub inertia: Nominal,
 }
 
 impl Default for AnyRobotConfig {
@@ -93,6 +124,8 @@ impl Default for AnyRobotConfig {
             max_tilt: 0.5,
             filter_frequency: 40.0,
             allocation: WlsConfig::default(),
+            outer: OuterLaw::Joint,
+            inertia: Nominal::Diagonal,
         }
     }
 }
@@ -124,6 +157,9 @@ impl AnyRobotConfig {
                 "must be a positive finite frequency (rad/s)",
             ));
         }
+        if let OuterLaw::Task(t) = &self.outer {
+            t.check()?;
+        }
         self.allocation.check()
     }
 }
@@ -149,5 +185,37 @@ mod tests {
         c.observer_bandwidth.joints = f64::NAN;
         let e = c.check().unwrap_err().to_string();
         assert!(e.contains("observer_bandwidth.joints"), "{e}");
+        // The task law's options, by their field under `outer`.
+        let task = |t: TaskOptions| AnyRobotConfig {
+            outer: OuterLaw::Task(t),
+            ..AnyRobotConfig::default()
+        };
+        assert!(task(TaskOptions::new(0)).check().is_ok());
+        for (t, field) in [
+            (
+                TaskOptions {
+                    damping: -1.0,
+                    ..TaskOptions::new(0)
+                },
+                "outer.damping",
+            ),
+            (
+                TaskOptions {
+                    limit_margin: 0.5,
+                    ..TaskOptions::new(0)
+                },
+                "outer.limit_margin",
+            ),
+            (
+                TaskOptions {
+                    orientation_bandwidth: 0.0,
+                    ..TaskOptions::new(0)
+                },
+                "outer.orientation_bandwidth",
+            ),
+        ] {
+            let e = task(t).check().unwrap_err().to_string();
+            assert!(e.contains(field), "{e}");
+        }
     }
 }

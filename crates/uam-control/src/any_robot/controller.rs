@@ -2,13 +2,17 @@
 //! joints, n rotors), its outer loop chosen from the rotor set's effectiveness matrix. See the
 //! module docs of [`super`].
 
-use nalgebra::{DVector, Vector3, Vector6};
-use uam_model::aerial_robot::AerialRobot;
-use uam_model::math::{EulerTrig, wrap_angle};
-use uam_model::multibody::{crba, gravity_forces};
+use std::sync::Arc;
 
-use super::config::AnyRobotConfig;
+use nalgebra::{DMatrix, DVector, Vector3, Vector6};
+use uam_model::aerial_robot::AerialRobot;
+use uam_model::interface::{AerialCommand, AerialController, AerialReference};
+use uam_model::math::{EulerTrig, wrap_angle};
+use uam_model::multibody::{Data, Model, crba, crba_and_nonlinear_effects, gravity_forces};
+
+use super::config::{AnyRobotConfig, Nominal, OuterLaw};
 use super::observer::AnyObserver;
+use super::task_space::{TaskReport, TaskSpaceLaw};
 use super::wrench_map::{base_wrench, generalized_of_wrench};
 use crate::allocation_wls::{WlsAllocator, WlsReport};
 use crate::attitude::{CommandFilter, desired_attitude};
@@ -52,6 +56,22 @@ impl AnyReference {
     }
 }
 
+/// The full model of the inner loop ([`Nominal::Full`]): the multibody model and its
+/// preallocated workspace, and the observer's input and momentum at the measured state.
+#[derive(Debug, Clone)]
+struct FullModel {
+    model: Arc<Model>,
+    data: Data,
+    /// `M(q)` at the measured state (nv x nv).
+    mass: DMatrix<f64>,
+    /// `C(q, q_dot) q_dot + G(q)` at the measured state (dim nv).
+    nle: DVector<f64>,
+    /// The applied generalized force less `C q_dot + G` (dim nv).
+    input: DVector<f64>,
+    /// `M(q) q_dot` (dim nv).
+    momentum: DVector<f64>,
+}
+
 /// DOb-PD for any aerial robot (see [`super`]). Every buffer is sized at construction; a step
 /// allocates nothing.
 #[derive(Debug, Clone)]
@@ -75,12 +95,17 @@ pub struct AnyRobotController {
     efforts: Vec<f64>,
     attitude_reference: (f64, f64),
     started: bool,
+    /// The task-space outer law, where [`OuterLaw::Task`] chose it.
+    task: Option<TaskSpaceLaw>,
+    /// The full model, where [`Nominal::Full`] chose it.
+    full: Option<FullModel>,
 }
 
 impl AnyRobotController {
     /// The controller of `robot` at period `dt` (s), its nominal inertia the diagonal of the
     /// multibody mass matrix at the start state `q0` (dim nv) and its observer started at the
-    /// gravity there, `G(q0)`. The outer loop is [`OuterLoop::Wrench`] where the rotor set is
+    /// gravity there, `G(q0)` (with [`Nominal::Full`]: the full model at each measured state,
+    /// the observer's residual started at 0 at the first). The outer loop is [`OuterLoop::Wrench`] where the rotor set is
     /// fully actuated, else [`OuterLoop::Cascade`], which needs the force along the body z and
     /// the roll and pitch torques (refused, naming the axis, otherwise).
     pub fn new(
@@ -140,11 +165,24 @@ impl AnyRobotController {
             .iter()
             .map(|l| l.as_ref().map(|l| l.effort))
             .collect();
+        let kp = w.map(|w| w * w);
+        let kd = w.map(|w| 2.0 * config.damping * w);
+        let task = match &config.outer {
+            OuterLaw::Joint => None,
+            OuterLaw::Task(options) => Some(TaskSpaceLaw::new(
+                model,
+                options,
+                outer,
+                &kp,
+                &kd,
+                config.damping,
+            )?),
+        };
         Ok(Self {
             outer,
             gravity: model.gravity(),
-            kp: w.map(|w| w * w),
-            kd: w.map(|w| 2.0 * config.damping * w),
+            kp,
+            kd,
             observer: AnyObserver::new(g, nominal, dt),
             start_disturbance,
             filters: [CommandFilter::new(config.filter_frequency, dt); 2],
@@ -158,6 +196,15 @@ impl AnyRobotController {
             efforts: vec![0.0; nv - 6],
             attitude_reference: (0.0, 0.0),
             started: false,
+            task,
+            full: (config.inertia == Nominal::Full).then(|| FullModel {
+                model: Arc::new(model.clone()),
+                data,
+                mass: DMatrix::zeros(nv, nv),
+                nle: DVector::zeros(nv),
+                input: DVector::zeros(nv),
+                momentum: DVector::zeros(nv),
+            }),
         })
     }
 
@@ -166,8 +213,27 @@ impl AnyRobotController {
         self.outer
     }
 
+    /// The task-space law, where [`OuterLaw::Task`] chose it.
+    pub fn task_law(&self) -> Option<&TaskSpaceLaw> {
+        self.task.as_ref()
+    }
+
+    /// What the task-space law found in the last step (its frame's pose error, rank, clamped
+    /// joints), where [`OuterLaw::Task`] chose it.
+    pub fn task_report(&self) -> Option<&TaskReport> {
+        self.task.as_ref().map(TaskSpaceLaw::report)
+    }
+
+    /// The reference accelerations the last step gave the inner loop (`a` in `tau = M_n a +
+    /// d_hat`, or `M(q) a + C q_dot + G + d_hat` with [`Nominal::Full`]; m/s^2, rad/s^2; dim nv): the outer law's, the cascade's roll and pitch loops'
+    /// in their slots.
+    pub fn reference_acceleration(&self) -> &DVector<f64> {
+        &self.a
+    }
+
     /// The nominal inertias `M_n` (diagonal of `M(q0)`; kg on x, y, z, kg m^2 on the angles,
-    /// each joint's kg m^2 or kg; dim nv).
+    /// each joint's kg m^2 or kg; dim nv). With [`Nominal::Full`] the inner loop uses `M(q)`
+    /// instead; these still size [`Self::gains`].
     pub fn nominal_inertia(&self) -> &DVector<f64> {
         self.observer.nominal()
     }
@@ -216,7 +282,8 @@ impl AnyRobotController {
         &self.efforts
     }
 
-    /// The observer's estimate after the last step (N, N m; dim nv).
+    /// The observer's estimate after the last step (N, N m; dim nv): everything `M_n q_dd`
+    /// leaves, or with [`Nominal::Full`] the full model's residual.
     pub fn disturbance(&self) -> &DVector<f64> {
         self.observer.estimate()
     }
@@ -240,43 +307,102 @@ impl AnyRobotController {
     /// # Panics
     /// If `q`, `qd` or the reference do not have nv values.
     pub fn step(&mut self, q: &[f64], qd: &[f64], r: &AnyReference) -> WlsReport {
+        self.step_toward(
+            q,
+            qd,
+            &AerialReference {
+                q: r.q.as_slice(),
+                qd: r.qd.as_slice(),
+                qdd: r.qdd.as_slice(),
+            },
+        )
+    }
+
+    /// [`Self::step`] toward a borrowed reference (what [`AerialController::step`] runs).
+    ///
+    /// # Panics
+    /// If `q`, `qd` or the reference do not have nv values.
+    pub fn step_toward(&mut self, q: &[f64], qd: &[f64], r: &AerialReference<'_>) -> WlsReport {
         let nv = self.a.len();
         assert!(
-            q.len() == nv && qd.len() == nv && r.q.len() == nv,
+            q.len() == nv
+                && qd.len() == nv
+                && r.q.len() == nv
+                && r.qd.len() == nv
+                && r.qdd.len() == nv,
             "one value per coordinate"
         );
+        if let Some(full) = self.full.as_mut() {
+            // The full model at the measured state; the observer on its residual.
+            let (m, nle) = crba_and_nonlinear_effects(&full.model, &mut full.data, q, qd);
+            full.mass.copy_from(m);
+            full.nle.copy_from(nle);
+            for i in 0..nv {
+                full.momentum[i] = (0..nv).map(|j| full.mass[(i, j)] * qd[j]).sum();
+            }
+            if !self.started {
+                // As if the model had been exact until now: no residual.
+                full.input.fill(0.0);
+                self.observer
+                    .preset_momentum(full.input.as_slice(), full.momentum.as_slice());
+                self.applied.copy_from(&full.nle);
+            }
+            full.input.copy_from(&self.applied);
+            full.input -= &full.nle;
+        }
         if !self.started {
-            // As if the robot had been held at the start: the observer holds its gravity.
-            self.observer.preset(self.start_disturbance.as_slice(), qd);
-            self.applied.copy_from(&self.start_disturbance);
+            if self.full.is_none() {
+                // As if the robot had been held at the start: the observer holds its gravity.
+                self.observer.preset(self.start_disturbance.as_slice(), qd);
+                self.applied.copy_from(&self.start_disturbance);
+            }
             for f in &mut self.filters {
                 f.reset();
             }
             self.started = true;
         }
-        self.observer.update(&self.applied, qd);
+        match self.full.as_ref() {
+            Some(full) => self.observer.update_momentum(&full.input, &full.momentum),
+            None => self.observer.update(&self.applied, qd),
+        };
         let d = self.observer.estimate();
         let nominal = self.observer.nominal();
 
-        // PD on every tracked coordinate (roll and pitch only when fully actuated).
+        // The outer law on every tracked coordinate (roll and pitch only when fully
+        // actuated): the task-space law, or a PD per coordinate.
         let cascade = self.outer == OuterLoop::Cascade;
-        for i in 0..nv {
-            if cascade && (i == 4 || i == 5) {
-                continue;
+        if let Some(task) = self.task.as_mut() {
+            task.command(q, qd, r, &mut self.a);
+        } else {
+            for i in 0..nv {
+                if cascade && (i == 4 || i == 5) {
+                    continue;
+                }
+                let mut e = r.q[i] - q[i];
+                if (3..6).contains(&i) {
+                    e = wrap_angle(e);
+                }
+                self.a[i] = r.qdd[i] + self.kp[i] * e + self.kd[i] * (r.qd[i] - qd[i]);
             }
-            let mut e = r.q[i] - q[i];
-            if (3..6).contains(&i) {
-                e = wrap_angle(e);
-            }
-            self.a[i] = r.qdd[i] + self.kp[i] * e + self.kd[i] * (r.qd[i] - qd[i]);
         }
         if cascade {
-            // The desired force (world) to a desired roll and pitch (Eq. 33-34), filtered.
-            let force = Vector3::new(
-                nominal[0] * self.a[0] + d[0],
-                nominal[1] * self.a[1] + d[1],
-                nominal[2] * self.a[2] + d[2],
-            );
+            // The desired force (world) to a desired roll and pitch (Eq. 33-34), filtered; with
+            // the full model its position rows without the roll and pitch accelerations (the
+            // cascade makes them next).
+            let force = match self.full.as_ref() {
+                None => Vector3::new(
+                    nominal[0] * self.a[0] + d[0],
+                    nominal[1] * self.a[1] + d[1],
+                    nominal[2] * self.a[2] + d[2],
+                ),
+                Some(full) => Vector3::from_fn(|i, _| {
+                    let inertial: f64 = (0..nv)
+                        .filter(|&j| j != 4 && j != 5)
+                        .map(|j| full.mass[(i, j)] * self.a[j])
+                        .sum();
+                    inertial + full.nle[i] + d[i]
+                }),
+            };
             let min_up = 0.1 * nominal[2] * self.gravity;
             let (phi_raw, theta_raw) = desired_attitude(&force, q[3], self.max_tilt, min_up);
             let (theta_r, theta_rd, theta_rdd) = self.filters[0].update(theta_raw);
@@ -288,9 +414,20 @@ impl AnyRobotController {
             self.attitude_reference = (r.q[5], r.q[4]);
         }
 
-        // tau = M_n a + d_hat; the base rows to a base wrench, the joints' directly.
-        for i in 0..nv {
-            self.tau[i] = nominal[i] * self.a[i] + d[i];
+        // tau = M_n a + d_hat (or M(q) a + C q_dot + G + d_hat); the base rows to a base
+        // wrench, the joints' directly.
+        match self.full.as_ref() {
+            None => {
+                for i in 0..nv {
+                    self.tau[i] = nominal[i] * self.a[i] + d[i];
+                }
+            }
+            Some(full) => {
+                for i in 0..nv {
+                    let inertial: f64 = (0..nv).map(|j| full.mass[(i, j)] * self.a[j]).sum();
+                    self.tau[i] = inertial + full.nle[i] + d[i];
+                }
+            }
         }
         let trig = EulerTrig::new(q[3], q[4], q[5]);
         let rot = trig.rotation();
@@ -310,5 +447,30 @@ impl AnyRobotController {
         self.applied.as_mut_slice()[..6].copy_from_slice(&base);
         self.applied.as_mut_slice()[6..].copy_from_slice(&self.efforts);
         report
+    }
+}
+
+/// The engine's loop of any robot runs it (`uam_sim::aerial_run`).
+impl AerialController for AnyRobotController {
+    fn name(&self) -> &str {
+        "dob-pd"
+    }
+
+    fn home(&self) -> &[f64] {
+        &self.home
+    }
+
+    fn step(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        reference: &AerialReference<'_>,
+    ) -> AerialCommand<'_> {
+        let report = self.step_toward(q, qd, reference);
+        AerialCommand {
+            thrusts: self.allocator.thrusts(),
+            efforts: &self.efforts,
+            saturated: report.saturated(),
+        }
     }
 }

@@ -4,13 +4,17 @@
 //!
 //! - [`observer`]: the disturbance observer on all nv coordinates (the paper's velocity loop,
 //!   Eq. 38-40), its nominal inertia the **diagonal** of the multibody mass matrix at the start
-//!   state (as [`crate::observer`] takes the diagonal of the paper's `M` at hover);
+//!   state (as [`crate::observer`] takes the diagonal of the paper's `M` at hover), or, with
+//!   [`Nominal::Full`], the residual of the full model at the measured state;
 //! - [`config`]: a closed-loop bandwidth per coordinate group (position, attitude, joints)
 //!   from which the PD gains follow by the nominal inertia (`M_n w^2`, `2 zeta M_n w`), the
 //!   observer's bandwidths, the cascade's tilt limit and command filter;
 //! - [`wrench_map`]: the generalized forces on the base to the base wrench, the inverse of
 //!   the map [`uam_model::aerial_plant`] applies (`[R F; W^T T]`, the base Jacobian's
 //!   transpose);
+//! - [`task_space`]: the task-space outer law ([`OuterLaw::Task`], DOb-Task for any robot):
+//!   a frame's pose through the whole robot's Jacobian by damped least squares, a posture in
+//!   its null space, within the joint limits of [`joint_limits`];
 //! - [`controller`]: [`AnyRobotController`], the step.
 //!
 //! One step, at the measured state (the true `q`, `q_dot` for now: no estimator or sensor
@@ -18,7 +22,9 @@
 //!
 //! 1. the observer's estimate `d_hat` from the generalized force applied over the last period;
 //! 2. PD per coordinate, `a_i = q_dd_ref,i + w_i^2 e_i + 2 zeta w_i e_dot_i` (angle errors
-//!    wrapped), on the position, yaw and joints;
+//!    wrapped), on the position, yaw and joints ([`OuterLaw::Joint`], the default); or, with
+//!    [`OuterLaw::Task`], the task-space law's accelerations of the same coordinates
+//!    ([`task_space`]);
 //! 3. the outer loop chosen from the effectiveness matrix
 //!    ([`uam_model::rotor_set::RotorSet::fully_actuated`]):
 //!    - under-actuated ([`OuterLoop::Cascade`], force only along the thrust, body z): the
@@ -30,7 +36,11 @@
 //!    - fully actuated ([`OuterLoop::Wrench`]): roll and pitch tracked as the reference gives
 //!      them (level by default), independently of the position, whose force goes along all
 //!      three body axes, so the platform translates without tilting;
-//! 4. `tau = M_n a + d_hat` (dim nv); its base rows to the base wrench `F = R^T tau_xyz`,
+//! 4. `tau = M_n a + d_hat` (dim nv; with [`Nominal::Full`]
+//!    `tau = M(q) a + C(q, q_dot) q_dot + G(q) + d_hat` at the measured state, by
+//!    [`uam_model::multibody::crba_and_nonlinear_effects`] into a preallocated workspace, and
+//!    the cascade's force the position rows of that sum without the roll and pitch
+//!    accelerations); its base rows to the base wrench `F = R^T tau_xyz`,
 //!    `T = W^-T tau_Phi` (base frame, about the base origin; [`wrench_map`]), allocated to the
 //!    n thrusts by [`crate::allocation_wls::WlsAllocator`] (roll and pitch torque before thrust
 //!    before yaw, limits never exceeded, stopped rotors' axes lost); its joint rows the joint
@@ -48,8 +58,11 @@
 
 pub mod config;
 pub mod controller;
+pub mod joint_limits;
 pub mod observer;
+pub mod task_space;
 pub mod wrench_map;
 
-pub use config::{AnyRobotConfig, Groups};
+pub use config::{AnyRobotConfig, Groups, Nominal, OuterLaw};
 pub use controller::{AnyReference, AnyRobotController, OuterLoop};
+pub use task_space::{TaskOptions, TaskReport};
