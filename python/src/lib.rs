@@ -1,8 +1,9 @@
 //! `uam._uam`: the native half of the `uam` Python package. The model (`Robot`), scenes
-//! (`Scene`), whole runs (`run`), a step API (`Sim`), sweeps (`sweep`), paired studies (`study`), tuning (`tune`) and the Gymnasium task
+//! (`Scene`), whole runs (`run`; any robot's, `run_any`), a step API (`Sim`), sweeps (`sweep`), paired studies (`study`), tuning (`tune`) and the Gymnasium task
 //! in batches (`GraspBatch`), over the workspace's crates; the pure-Python half (`uam/`) adds
 //! results, the Gymnasium environments and stubs.
 
+mod any_run;
 mod convert;
 mod errors;
 mod grasp;
@@ -48,6 +49,7 @@ fn _uam(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(convert::integer_arg, m)?)?;
     m.add_function(wrap_pyfunction!(convert::texts_arg, m)?)?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
+    m.add_function(wrap_pyfunction!(any_run::run_any, m)?)?;
     m.add_function(wrap_pyfunction!(run::compare_table, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(study::study, m)?)?;

@@ -45,6 +45,7 @@ from ._uam import (
 from ._uam import _integer, _texts
 from ._uam import compare_table as _compare_table
 from ._uam import run as _run
+from ._uam import run_any as _run_any
 from ._uam import study as _study
 from ._uam import sweep as _sweep
 from ._uam import tune as _tune
@@ -62,6 +63,7 @@ __all__ = [
     "Onboard",
     "Reference",
     "Robot",
+    "AnyRunResult",
     "RunResult",
     "Scene",
     "Sim",
@@ -70,6 +72,7 @@ __all__ = [
     "CompareResult",
     "compare",
     "run",
+    "run_any",
     "study",
     "sweep",
     "tune",
@@ -169,6 +172,61 @@ def run(
     s = _scene(scene, overrides)
     summary, columns, error = _run(s, controller, timeseries)
     result = RunResult(json.loads(summary), columns)
+    _raise_with(error, result)
+    return result
+
+
+class AnyRunResult(RunResult):
+    """A finished (or interrupted) run of any robot (``run_any``): ``summary`` is its
+    ``summary.json`` as a dict (``uam_run::any_run::AnySummary``: per-coordinate ``errors``,
+    ``stop``, ``complete``, ...), ``timeseries`` its ``timeseries.csv`` by column name, the
+    columns named by the model (``t``, then each coordinate, ``<name>_ref`` and
+    ``<name>_dot``, then ``thrust_<i>`` per rotor and ``effort_<joint>`` per joint)."""
+
+    def __repr__(self) -> str:
+        s = self.summary
+        return (
+            f"AnyRunResult(scene={s['scene']!r}, robot={s['robot']!r}, engine={s['engine']!r}, "
+            f"stop={s['stop']['kind']!r}, periods={s['periods']})"
+        )
+
+
+def run_any(
+    scene: PathLike,
+    robot: PathLike,
+    *,
+    data: Optional[PathLike] = None,
+    package_paths: Optional[Sequence[PathLike]] = None,
+    seed: Optional[int] = None,
+    duration: Optional[float] = None,
+    engine: Optional[str] = None,
+    out: Optional[PathLike] = None,
+) -> AnyRunResult:
+    """Runs a scene of any robot (``[[body_waypoints]]``, e.g. ``scenes/hover_any.toml``)
+    flown by the robot ``robot`` (a URDF) with its robot data file ``data`` (default: the
+    URDF's path with ``.toml``), its meshes searched in ``package_paths`` first, then in
+    ``ROS_PACKAGE_PATH``'s: ``uam run SCENE --robot URDF [--data FILE] --out DIR`` from
+    Python, the same run number for number, with the interpreter released. ``seed``,
+    ``duration`` (s) and ``engine`` (``"analytic"``, ``"rapier"``) override the scene's.
+
+    With ``out`` the run's folder (``timeseries.csv``, ``summary.json``) is kept there;
+    without, a temporary folder is used and removed. Ctrl-C stops the run at the next control
+    period; the ``KeyboardInterrupt`` is raised with the partial result as its ``result``.
+    """
+    tmp = None
+    if out is None:
+        tmp = tempfile.TemporaryDirectory(prefix="uam-run-any-")
+        folder: PathLike = tmp.name
+    else:
+        folder = out
+    try:
+        summary, columns, error = _run_any(
+            scene, robot, folder, data, package_paths, seed, duration, engine
+        )
+    finally:
+        if tmp is not None:
+            tmp.cleanup()
+    result = AnyRunResult(json.loads(summary), columns)
     _raise_with(error, result)
     return result
 

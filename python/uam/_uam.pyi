@@ -9,7 +9,7 @@ import numpy.typing as npt
 _Vector = Union[Sequence[float], npt.NDArray[np.float64]]
 _Path = Union[str, PathLike[str]]
 
-__all__ = ["COORDINATES", "COORDINATE_UNITS", "GraspBatch", "INPUTS", "MEASURED", "Measurement", "Multibody", "Observation", "Onboard", "Reference", "Robot", "Scene", "Sim", "TASK", "TIMESERIES_COLUMNS", "Truth", "__version__", "_integer", "_texts", "compare_table", "run", "study", "sweep", "tune"]
+__all__ = ["COORDINATES", "COORDINATE_UNITS", "GraspBatch", "INPUTS", "MEASURED", "Measurement", "Multibody", "Observation", "Onboard", "Reference", "Robot", "Scene", "Sim", "TASK", "TIMESERIES_COLUMNS", "Truth", "__version__", "_integer", "_texts", "compare_table", "run", "run_any", "study", "sweep", "tune"]
 
 __version__: str
 COORDINATES: List[str]
@@ -389,6 +389,16 @@ def run(
     timeseries: Optional[bool] = None,
     name: Optional[str] = None,
 ) -> Tuple[str, Optional[Dict[str, npt.NDArray[np.float64]]], Optional[BaseException]]: ...
+def run_any(
+    scene: _Path,
+    robot: _Path,
+    out: _Path,
+    data: Optional[_Path] = None,
+    package_paths: Optional[Sequence[_Path]] = None,
+    seed: Optional[int] = None,
+    duration: Optional[float] = None,
+    engine: Optional[str] = None,
+) -> Tuple[str, Dict[str, npt.NDArray[np.float64]], Optional[BaseException]]: ...
 def _integer(name: str, value: Any, low: int, high: int) -> int:
     """``value`` as an integer from ``low`` to ``high``, else ``ValueError`` naming ``name``."""
 def _texts(name: str, value: Any) -> List[str]:

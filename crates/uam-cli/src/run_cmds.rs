@@ -2,12 +2,15 @@
 
 use std::path::{Path, PathBuf};
 
+use anyhow::Context as _;
 use serde_json::{Value, json};
 use uam_control::ControllerKind;
 use uam_model::record::Frame;
+use uam_run::any_run::{AnyPrepared, prepare_any, run_any_into};
 use uam_run::model_query::{EngineRobot, load_engine_robot};
 use uam_run::plots::{Run, draw_all};
 use uam_run::run_folder::{self, Finished, FolderError, FolderObserver, PLOT_POINTS};
+use uam_run::scene::any_robot::is_any_robot_scene;
 use uam_run::simulate::{Prepared, prepare};
 use uam_run::summary::RunSummary;
 use uam_run::{compare, output, timeseries};
@@ -60,6 +63,11 @@ pub(crate) struct RunArgs {
     /// feature `rerun`).
     #[arg(long, value_name = "URL", num_args = 0..=1, default_missing_value = "", conflicts_with = "rerun")]
     rerun_connect: Option<String>,
+    /// The robot data file of `--robot` (rotors, gravity; default: the URDF's path with
+    /// `.toml`); given, or where the robot is not the paper's, the run flies the robot by the
+    /// generic model (a scene of any robot: `[[body_waypoints]]`, docs/scenes.md).
+    #[arg(long, value_name = "FILE", requires = "robot")]
+    data: Option<PathBuf>,
 }
 
 /// `uam compare`.
@@ -251,6 +259,9 @@ pub(crate) fn run(a: &RunArgs) -> Result<Value, Failure> {
     // Before the checks, so that a signal stops a long one (the tool path's) at once.
     signals::install()?;
     let s = &a.scene;
+    if let Some(p) = any_robot(a)? {
+        return run_any(a, &p);
+    }
     let record = Target::from_flags(a.rerun.as_deref(), a.rerun_connect.as_deref())?;
     let p = with_gains(
         prepare(
@@ -546,4 +557,137 @@ fn validate_any(
             "validate-dynamics: a tolerance failed".into(),
         ))
     }
+}
+
+/// The run of a robot that is not the paper's closed-form robot (`uam_run::any_run`), where
+/// `--robot` (with `--data`) names one, or where the scene is a scene of any robot
+/// (`[[body_waypoints]]`; the paper's robot then flies it by the generic model too); `None`
+/// for the paper's run.
+fn any_robot(a: &RunArgs) -> anyhow::Result<Option<AnyPrepared>> {
+    let s = &a.scene;
+    let robot = s.picks.robot.as_deref();
+    let text = uam_run::scene::Scene::read_text(&s.scene)?;
+    let any_scene = is_any_robot_scene(&text);
+    if robot.is_none() && !any_scene {
+        return Ok(None);
+    }
+    let packages = s.picks.packages.path();
+    if let (Some(urdf), false, None) = (robot, any_scene, &a.data) {
+        if uam_model::RobotModel::load_with(urdf, &packages).is_ok() {
+            return Ok(None);
+        }
+        // The paper's chain with robot data its model refuses (or a fault of the files): the
+        // paper's run reports it in its own words.
+        let paper_chain = uam_model::input::read_text(urdf).is_ok_and(|t| {
+            uam_model::RobotModel::from_strs(&t, uam_model::robot::BUNDLED_DATA).is_ok()
+        });
+        if paper_chain {
+            return Ok(None);
+        }
+    }
+    let (robot, robot_path, data_path) = match load_engine_robot(
+        robot,
+        a.data.as_deref(),
+        &packages,
+    )? {
+        EngineRobot::Aerial { robot, .. } => {
+            let urdf = s.picks.robot.clone().expect("an aerial robot is a --robot");
+            let data = a
+                .data
+                .clone()
+                .unwrap_or_else(|| urdf.with_extension("toml"));
+            (*robot, urdf, data)
+        }
+        EngineRobot::Paper(_) if !any_scene => return Ok(None),
+        EngineRobot::Paper(_) => {
+            let urdf =
+                robot.map_or_else(|| PathBuf::from(uam_run::DEFAULT_ROBOT), Path::to_path_buf);
+            if !urdf.exists() {
+                anyhow::bail!(
+                    "{}: a scene of any robot needs the robot's files: name them with --robot URDF",
+                    s.scene.display()
+                );
+            }
+            let robot = uam_model::aerial_robot::AerialRobot::load_with(&urdf, None, &packages)
+                .with_context(|| format!("--robot {}", urdf.display()))?;
+            let data = urdf.with_extension("toml");
+            (robot, urdf, data)
+        }
+    };
+    let name = robot.model.name().to_owned();
+    if let Some(g) = &s.gains {
+        anyhow::bail!(
+            "--gains {}: gains files are the paper robot's controllers'; robot `{name}` flies DOb-PD with gains from its model",
+            g.display()
+        );
+    }
+    if let Some(c) = a.controller
+        && c.0 != ControllerKind::DobPd
+    {
+        anyhow::bail!(
+            "--controller {}: robot `{name}` flies dob-pd only (the controller of any robot)",
+            c.0.name()
+        );
+    }
+    if a.rerun.is_some() || a.rerun_connect.is_some() {
+        anyhow::bail!("--rerun: recordings draw the paper robot; robot `{name}` has none yet");
+    }
+    let p = prepare_any(
+        &s.scene,
+        robot,
+        &robot_path,
+        &data_path,
+        s.picks.seed,
+        s.picks.duration,
+        None,
+    )?;
+    p.check_outputs(&s.out)?;
+    Ok(Some(p))
+}
+
+/// Progress and a stop on a signal, for a run of any robot.
+struct AnyExtras {
+    progress: Progress,
+}
+
+impl FolderObserver for AnyExtras {
+    fn progress(&mut self, time: f64, duration: f64) {
+        self.progress.update(time, duration);
+    }
+
+    fn poll(&mut self) -> Option<StopRequest> {
+        signals::received().map(|s| StopRequest::Interrupt(format!("interrupted by {s}")))
+    }
+
+    fn run_ended(&mut self) {
+        self.progress.end();
+    }
+}
+
+/// `uam run` of a robot that is not the paper's (see [`any_robot`]).
+fn run_any(a: &RunArgs, p: &AnyPrepared) -> Result<Value, Failure> {
+    let s = &a.scene;
+    let label = crate::printable(&p.scene.name);
+    let dt = p.scene.control_dt();
+    let mut extras = AnyExtras {
+        progress: Progress::new(
+            &label,
+            uam_run::simulate::RunSize {
+                control_periods: p.scene.duration / dt,
+                physics_steps: p.scene.duration / p.scene.physics.dt,
+                log_rows: p.scene.duration / dt / p.scene.log_every() as f64,
+            },
+        ),
+    };
+    let f = run_any_into(p, &s.out, &command_line(), &mut extras).map_err(|e| match e {
+        FolderError::Usage(e) => Failure::Usage(e),
+        FolderError::Output(m) => Failure::Output(m),
+    })?;
+    ended(&p.scene.name, &f.summary.stop, &s.out)?;
+    let m = &f.summary;
+    Ok(json!({
+        "scene": m.scene, "robot": m.robot, "controller": m.controller, "engine": m.engine,
+        "complete": m.complete, "stop": m.stop, "real_time_factor": m.real_time_factor,
+        "errors": m.errors, "thrust_saturated_periods": m.thrust_saturated_periods,
+    }))
 }

@@ -2830,7 +2830,137 @@ const CASES: &[Case] = &[
             "link `finger_left`: collision mesh `",
         )
     },
+    // ---- anyrun (issue 29 item 7, issue 30 items 5-6): `uam run` of a robot that is not the
+    // paper's (scene/any_robot.rs). The paper scenes' robot-specific keys are refused on the
+    // hexarm naming the key and the robot, before any work; the scene of any robot's own
+    // values are checked. ----
+    Case {
+        args: ANY_RUN,
+        ..bad(
+            "any_run_refuses_paper_wind",
+            HOVER,
+            &[],
+            "wind: wind on the paper robot's areas (the generic model reads no wind areas from a robot data file's [wind] yet, so no gust force can be put on this robot's base): robot `hexarm` is flown by the generic model",
+        )
+    },
+    Case {
+        args: ANY_RUN,
+        ..bad(
+            "any_run_refuses_paper_initial_q",
+            HOVER,
+            &[("wind", None)],
+            "initial.q: the paper robot's 8-coordinate start state: robot `hexarm` is flown by the generic model",
+        )
+    },
+    Case {
+        args: ANY_RUN,
+        ..bad(
+            "any_run_refuses_tool_waypoints",
+            HOVER_ANY,
+            &[(
+                "waypoints",
+                Some("[{ time = 0.0, position = [0.0, 0.0, 1.0], euler_zyx = [0.0, 0.0, 0.0] }]"),
+            )],
+            "waypoints: tool waypoints through the paper robot's inverse kinematics: robot `hexarm`",
+        )
+    },
+    Case {
+        args: ANY_RUN,
+        ..bad(
+            "any_run_refuses_controller_gains",
+            HOVER_ANY,
+            &[("controller.kp", Some("3.0"))],
+            "controller.kp: a setting of the paper robot's controllers: robot `hexarm`",
+        )
+    },
+    Case {
+        args: ANY_RUN,
+        ..bad(
+            "any_run_body_waypoint_not_finite",
+            HOVER_ANY,
+            &[("body_waypoints[1].position", Some("[0.3, nan, 1.3]"))],
+            "body_waypoints[1].position: NaN is not a finite number (m)",
+        )
+    },
+    Case {
+        args: ANY_RUN,
+        ..bad(
+            "any_run_body_waypoints_out_of_order",
+            HOVER_ANY,
+            &[("body_waypoints[1].time", Some("0.5"))],
+            "body_waypoints[1].time: 0.5 s must be after the previous waypoint's 1 s",
+        )
+    },
+    Case {
+        args: ANY_RUN,
+        ..bad(
+            "any_run_body_waypoint_below_the_floor",
+            HOVER_ANY,
+            &[("body_waypoints[0].position", Some("[0.0, 0.0, 0.01]"))],
+            "body_waypoints[0].position: the altitude 0.01 m is below limits.min_altitude 0.05 m",
+        )
+    },
+    Case {
+        args: ANY_RUN,
+        ..bad(
+            "any_run_unknown_controller",
+            HOVER_ANY,
+            &[("controller.type", Some("\"dob-flc\""))],
+            "unknown variant `dob-flc`, expected `dob-pd`",
+        )
+    },
+    Case {
+        args: &[
+            "run",
+            "{scene}",
+            "--robot",
+            "robot/hexarm.urdf",
+            "--controller",
+            "dob-flc",
+            "--out",
+            "{out}",
+        ],
+        ..bad(
+            "any_run_refuses_controller_flag",
+            HOVER_ANY,
+            &[],
+            "--controller dob-flc: robot `hexarm` flies dob-pd only (the controller of any robot)",
+        )
+    },
+    Case {
+        args: &[
+            "run",
+            "{scene}",
+            "--robot",
+            "robot/hexarm.urdf",
+            "--gains",
+            "scenes/hover.toml",
+            "--out",
+            "{out}",
+        ],
+        ..bad(
+            "any_run_refuses_gains_file",
+            HOVER_ANY,
+            &[],
+            "--gains scenes/hover.toml: gains files are the paper robot's controllers'; robot `hexarm`",
+        )
+    },
 ];
+
+/// `uam run` of the edited scene on the hexarm, cut short (rows of task anyrun).
+const ANY_RUN: &[&str] = &[
+    "run",
+    "{scene}",
+    "--robot",
+    "robot/hexarm.urdf",
+    "--out",
+    "{out}",
+    "--duration",
+    "0.05",
+];
+
+/// The scene of any robot (task anyrun).
+const HOVER_ANY: Option<&str> = Some("scenes/hover_any.toml");
 
 /// Rotor 1's position line in the bundled robot data file.
 const ROTOR_1_AT: &str = "position = [0.2235, 0.0, 0.045] # m, body frame";

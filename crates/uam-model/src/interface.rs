@@ -232,3 +232,42 @@ impl<R: ReferenceSource + ?Sized> ReferenceSource for &mut R {
         (**self).sample(t)
     }
 }
+
+/// A reference in any robot's coordinates (dim nv each, the model's order: `[x, y, z, psi,
+/// theta, phi, joints...]`; m and rad, then each joint's rad or m), borrowed for one period.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AerialReference<'a> {
+    /// Coordinates.
+    pub q: &'a [f64],
+    /// Their rates.
+    pub qd: &'a [f64],
+    /// Their accelerations.
+    pub qdd: &'a [f64],
+}
+
+/// What an [`AerialController`] commands for the next period.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AerialCommand<'a> {
+    /// Rotor thrusts (N, one per rotor in the rotor set's order, within their limits).
+    pub thrusts: &'a [f64],
+    /// Joint efforts (N m, or N on a prismatic joint; one per joint coordinate, nv - 6, in
+    /// the coordinates' order).
+    pub efforts: &'a [f64],
+    /// Whether an actuator limit left part of the request unmet this period.
+    pub saturated: bool,
+}
+
+/// A feedback controller of any aerial robot ([`crate::aerial_robot::AerialRobot`]): one
+/// control period from a measured state in the model's coordinates to n thrusts and m joint
+/// efforts. The engine's loop of any robot (`uam_sim::aerial_run`) runs it as a trait object,
+/// so the engine needs no control crate. `Send`, as [`Controller`].
+pub trait AerialController: Send {
+    /// Short name (`dob-pd`).
+    fn name(&self) -> &str;
+    /// The arm's home (one value per joint coordinate, rad or m): where the loop's reference
+    /// holds the joints.
+    fn home(&self) -> &[f64];
+    /// One control period at the measured `q`, `q_dot` (dim nv each) toward `reference`.
+    fn step(&mut self, q: &[f64], qd: &[f64], reference: &AerialReference<'_>)
+    -> AerialCommand<'_>;
+}

@@ -274,6 +274,18 @@ impl Transform {
     }
 }
 
+/// Minimum-jerk blend `s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5` and its first two derivatives
+/// with respect to `tau` in `[0, 1]` (rest to rest: zero rate and acceleration at both ends).
+pub fn min_jerk(tau: f64) -> (f64, f64, f64) {
+    let t2 = tau * tau;
+    let t3 = t2 * tau;
+    (
+        t3 * (10.0 - 15.0 * tau + 6.0 * t2),
+        30.0 * t2 * (1.0 - 2.0 * tau + t2),
+        60.0 * tau * (1.0 - 3.0 * tau + 2.0 * t2),
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -79,9 +79,36 @@ pub struct TrueState {
 /// Mocap, IMU and encoders with additive Gaussian noise.
 #[derive(Debug, Clone)]
 pub struct Sensors {
-    noise: NoiseConfig,
+    noise: NoiseStream,
     gravity: f64,
+}
+
+/// The paper's noise as a stream of draws: `N(mean, std)` from the sensors' stream of a seed
+/// (exactly `mean` where `std` is 0). [`Sensors`] reads every signal through one; the loop of
+/// any robot (`uam_sim::aerial_run`) adds it to each coordinate and rate the same way.
+#[derive(Debug, Clone)]
+pub struct NoiseStream {
+    noise: NoiseConfig,
     rng: Rng,
+}
+
+impl NoiseStream {
+    /// The stream of `noise` seeded from `seed` (not validated: see [`NoiseConfig::validate`]).
+    pub fn new(noise: NoiseConfig, seed: u64) -> Self {
+        Self {
+            noise,
+            rng: Rng::stream(seed, 0x53454E53),
+        }
+    }
+
+    /// The next draw.
+    pub fn draw(&mut self) -> f64 {
+        if self.noise.std == 0.0 {
+            self.noise.mean
+        } else {
+            self.rng.normal(self.noise.mean, self.noise.std)
+        }
+    }
 }
 
 impl Sensors {
@@ -89,18 +116,13 @@ impl Sensors {
     pub fn new(noise: NoiseConfig, gravity: f64, seed: u64) -> Result<Self, ModelError> {
         noise.validate()?;
         Ok(Self {
-            noise,
+            noise: NoiseStream::new(noise, seed),
             gravity,
-            rng: Rng::stream(seed, 0x53454E53),
         })
     }
 
     fn n(&mut self) -> f64 {
-        if self.noise.std == 0.0 {
-            self.noise.mean
-        } else {
-            self.rng.normal(self.noise.mean, self.noise.std)
-        }
+        self.noise.draw()
     }
 
     fn v3(&mut self, v: Vector3<f64>) -> Vector3<f64> {

@@ -215,17 +215,29 @@ pub fn run_into(
     if let Some(e) = record_error {
         note(format!("recording failed: {e}"), &mut failed);
     }
-    if !failed.is_empty() {
-        let kept = if summary_written {
-            "summary.json and the whole rows of timeseries.csv are"
-        } else {
-            "the whole rows of timeseries.csv are (no summary.json)"
-        };
-        return Err(FolderError::Output(format!(
-            "{} ({kept} in {})",
-            failed.join("; then "),
-            dir.display()
-        )));
-    }
+    kept_outputs(&failed, summary_written, dir)?;
     Ok(Finished { summary, out })
+}
+
+/// The end of a run into its folder (this one's, and `any_run`'s): the output failures in the
+/// order they happened, if any, as one [`FolderError::Output`] that says what the folder still
+/// holds (the summary, if `summary_written`, and the CSV's whole rows).
+pub(crate) fn kept_outputs(
+    failed: &[String],
+    summary_written: bool,
+    dir: &Path,
+) -> Result<(), FolderError> {
+    if failed.is_empty() {
+        return Ok(());
+    }
+    let kept = if summary_written {
+        "summary.json and the whole rows of timeseries.csv are"
+    } else {
+        "the whole rows of timeseries.csv are (no summary.json)"
+    };
+    Err(FolderError::Output(format!(
+        "{} ({kept} in {})",
+        failed.join("; then "),
+        dir.display()
+    )))
 }

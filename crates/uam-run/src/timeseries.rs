@@ -354,6 +354,16 @@ impl Writer {
 
     /// Creates the file and writes the header [`columns_for`]`(set)`.
     pub fn create_with(path: &Path, set: ColumnSet) -> anyhow::Result<Self> {
+        Self::create_inner(path, set, &columns_for(set))
+    }
+
+    /// Creates the file with the header `columns`, for rows written by
+    /// [`Self::write_values`] (a run of any robot, its columns named by its model).
+    pub fn create_columns(path: &Path, columns: &[String]) -> anyhow::Result<Self> {
+        Self::create_inner(path, ColumnSet::default(), columns)
+    }
+
+    fn create_inner(path: &Path, set: ColumnSet, columns: &[String]) -> anyhow::Result<Self> {
         // Never through a link, never into a FIFO or a device ([`crate::nofollow`]).
         let file = crate::nofollow::create(path)
             .with_context(|| format!("cannot create {}", path.display()))?;
@@ -366,12 +376,11 @@ impl Writer {
             failed: None,
             line: Vec::with_capacity(1024),
             previous: Vec::with_capacity(1024),
-            cells: Vec::with_capacity(columns_for(set).len()),
+            cells: Vec::with_capacity(columns.len()),
             rows: 0,
             set,
         };
-        w.buffer
-            .extend_from_slice(columns_for(set).join(",").as_bytes());
+        w.buffer.extend_from_slice(columns.join(",").as_bytes());
         w.buffer.push(b'\n');
         w.write_out()?;
         Ok(w)
@@ -420,6 +429,51 @@ impl Writer {
 
     /// Appends one frame.
     pub fn write(&mut self, fr: &Frame) -> anyhow::Result<()> {
+        let set = self.set;
+        self.row(|cell_of| {
+            for_each_value_with(fr, set.rotor_speeds, &mut *cell_of);
+            if let Some(sensors) = set.onboard {
+                for_each_onboard_value(fr.onboard.as_ref(), sensors, &mut *cell_of);
+            }
+            if set.disturbance {
+                match &fr.disturbance_true {
+                    Some(d) => d.iter().for_each(|v| cell_of(*v)),
+                    None => (0..8).for_each(|_| cell_of(f64::NAN)),
+                }
+            }
+            if set.force {
+                match &fr.force {
+                    Some(ff) => ff
+                        .true_force
+                        .iter()
+                        .chain(ff.measured.iter())
+                        .chain([ff.true_normal, ff.measured_normal, ff.set_point].iter())
+                        .for_each(|v| cell_of(*v)),
+                    None => (0..FORCE_COLUMNS.len()).for_each(|_| cell_of(f64::NAN)),
+                }
+            }
+            if set.wrench {
+                match fr.force.as_ref().and_then(|ff| ff.sensor.as_ref()) {
+                    Some(w) => w
+                        .reading
+                        .components()
+                        .iter()
+                        .chain(w.truth.components().iter())
+                        .for_each(|v| cell_of(*v)),
+                    None => (0..WRENCH_COLUMNS.len()).for_each(|_| cell_of(f64::NAN)),
+                }
+            }
+        })
+    }
+
+    /// Appends one row of `values`, one per column of [`Self::create_columns`]'s header (NaN
+    /// as an empty cell), written as [`Self::write`] writes a frame's.
+    pub fn write_values(&mut self, values: &[f64]) -> anyhow::Result<()> {
+        self.row(|cell_of| values.iter().for_each(|v| cell_of(*v)))
+    }
+
+    /// Appends the row whose cells `fill` gives, in column order.
+    fn row(&mut self, fill: impl FnOnce(&mut dyn FnMut(f64))) -> anyhow::Result<()> {
         let (line, previous, cells) = (&mut self.line, &self.previous, &mut self.cells);
         line.clear();
         let mut k = 0;
@@ -443,38 +497,7 @@ impl Writer {
             }
             k += 1;
         };
-        for_each_value_with(fr, self.set.rotor_speeds, &mut cell_of);
-        if let Some(sensors) = self.set.onboard {
-            for_each_onboard_value(fr.onboard.as_ref(), sensors, &mut cell_of);
-        }
-        if self.set.disturbance {
-            match &fr.disturbance_true {
-                Some(d) => d.iter().for_each(|v| cell_of(*v)),
-                None => (0..8).for_each(|_| cell_of(f64::NAN)),
-            }
-        }
-        if self.set.force {
-            match &fr.force {
-                Some(ff) => ff
-                    .true_force
-                    .iter()
-                    .chain(ff.measured.iter())
-                    .chain([ff.true_normal, ff.measured_normal, ff.set_point].iter())
-                    .for_each(|v| cell_of(*v)),
-                None => (0..FORCE_COLUMNS.len()).for_each(|_| cell_of(f64::NAN)),
-            }
-        }
-        if self.set.wrench {
-            match fr.force.as_ref().and_then(|ff| ff.sensor.as_ref()) {
-                Some(w) => w
-                    .reading
-                    .components()
-                    .iter()
-                    .chain(w.truth.components().iter())
-                    .for_each(|v| cell_of(*v)),
-                None => (0..WRENCH_COLUMNS.len()).for_each(|_| cell_of(f64::NAN)),
-            }
-        }
+        fill(&mut cell_of);
         std::mem::swap(&mut self.line, &mut self.previous);
         if let Some(why) = &self.failed {
             anyhow::bail!("{why}");

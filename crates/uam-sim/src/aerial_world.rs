@@ -105,6 +105,9 @@ pub struct AerialWorld {
     root_com: Vector3<f64>,
     /// Each rotor's inertia about its spin axis (kg m^2; [`AerialRobot::rotor_inertia`]).
     rotor_inertia: f64,
+    /// One effort per engine joint (`links()[1..]`), written by
+    /// [`Self::apply_coordinate_inputs`] (kept so that no step allocates).
+    link_efforts: Vec<f64>,
 }
 
 impl std::fmt::Debug for AerialWorld {
@@ -331,6 +334,7 @@ impl AerialWorld {
             // Take the root pose from its rigid body once.
             mb.forward_kinematics(&world.bodies, true);
         }
+        let links_len = links.len();
         let mut out = Self {
             world,
             model: model.clone(),
@@ -340,6 +344,7 @@ impl AerialWorld {
             coordinate_links,
             root_com: bodies[BASE_BODY].inertia.com,
             rotor_inertia: robot.rotor_inertia,
+            link_efforts: vec![0.0; links_len - 1],
         };
         out.set_state(q0, &vec![0.0; model.nv()]);
         Ok(out)
@@ -401,6 +406,18 @@ impl AerialWorld {
     pub fn state(&self) -> (Vec<f64>, Vec<f64>) {
         let nv = self.model.nv();
         let (mut q, mut qd) = (vec![0.0; nv], vec![0.0; nv]);
+        self.state_into(&mut q, &mut qd);
+        (q, qd)
+    }
+
+    /// [`Self::state`] written into `q` and `q_dot` (one value per coordinate each), without
+    /// allocating.
+    ///
+    /// # Panics
+    /// If `q` or `q_dot` has not one value per coordinate.
+    pub fn state_into(&self, q: &mut [f64], qd: &mut [f64]) {
+        let nv = self.model.nv();
+        assert!(q.len() == nv && qd.len() == nv, "one value per coordinate");
         let root = self.world.bodies[self.links[0].body].position();
         let r = na_rot(root.rotation);
         let e = euler_zyx(&r);
@@ -419,7 +436,6 @@ impl AerialWorld {
             q[6 + c] = self.joint_value(l);
             qd[6 + c] = v[self.links[l].dof.1];
         }
-        (q, qd)
     }
 
     /// Sets the state (`q`, `q_dot` in the model's coordinates; every mimic joint at and
@@ -545,6 +561,27 @@ impl AerialWorld {
                 }
             }
         }
+    }
+
+    /// [`Self::apply_inputs`] with `efforts` one per joint coordinate (nv - 6, in the
+    /// coordinates' order; N m or N): each on its coordinate's own engine joint
+    /// ([`Self::coordinate_links`]), none on a mimic joint.
+    ///
+    /// # Panics
+    /// If the lengths do not match the rotors and the joint coordinates.
+    pub fn apply_coordinate_inputs(&mut self, thrusts: &[f64], efforts: &[f64]) {
+        assert_eq!(
+            efforts.len(),
+            self.coordinate_links.len(),
+            "one effort per joint coordinate"
+        );
+        let mut link_efforts = std::mem::take(&mut self.link_efforts);
+        link_efforts.fill(0.0);
+        for (&link, &effort) in self.coordinate_links.iter().zip(efforts) {
+            link_efforts[link - 1] = effort;
+        }
+        self.apply_inputs(thrusts, &link_efforts);
+        self.link_efforts = link_efforts;
     }
 
     /// One physics step (the joint limits switched on only where a joint is beyond one).

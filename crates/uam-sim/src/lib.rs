@@ -28,6 +28,10 @@
 //!   coefficients differ from the nominal ones (domain randomization);
 //! - [`aerial_world`]: [`aerial_world::AerialWorld`], any aerial robot (a generic multibody
 //!   model and its rotors) as a Rapier multibody, its state in the model's coordinates;
+//! - [`aerial_engine`]: the engine seam of any aerial robot, [`aerial_engine::AerialEngine`],
+//!   over the generic analytic plant and the robot's Rapier world;
+//! - [`aerial_run`]: the run loop of any aerial robot (any [`uam_model::interface::AerialController`]),
+//!   body waypoints by minimum jerk, the arm at its home;
 //! - [`validation`]: the analytic dynamics against the engine;
 //! - [`validation_any`]: the generic multibody model against the engine, on any robot;
 //! - [`config`]: typed settings of the `[physics]`, `[payload]`, `[[stands]]` and `[gripper]`
@@ -37,6 +41,8 @@
 //! control crate or any visualizer. The glam <-> nalgebra conversion lives in one module.
 
 pub mod actuated_plant;
+pub mod aerial_engine;
+pub mod aerial_run;
 pub mod aerial_world;
 pub mod analytic_engine;
 pub mod config;

@@ -342,12 +342,6 @@ pub fn compare_flight_robot(
             (false, _) => gravity[c] - NUDGE * inertia[c],
         })
         .collect();
-    // One effort per engine joint: its coordinate's where the joint is that coordinate's own,
-    // none on a mimic joint.
-    let mut efforts = vec![0.0; world.links().len() - 1];
-    for (&link, &effort) in world.coordinate_links().iter().zip(&joints) {
-        efforts[link - 1] = effort;
-    }
     let dt = 1e-3;
     let substeps = ((dt / physics.dt).round() as usize).max(1);
     let steps = (duration / dt).round() as usize;
@@ -355,7 +349,7 @@ pub fn compare_flight_robot(
     let mut limit: Option<LimitReached> = None;
     for k in 0..steps {
         for _ in 0..substeps {
-            world.apply_inputs(&thrusts, &efforts);
+            world.apply_coordinate_inputs(&thrusts, &joints);
             world.step();
         }
         plant

@@ -5,6 +5,8 @@
 //! - [`locate`]: the span locator (the line of a dotted field, a TOML error's key);
 //! - [`validate`]: the checks that need no robot (ranges, order, times);
 //! - [`robot_checks`]: the checks against the robot, and the waypoints' reference;
+//! - [`any_robot`]: the scene of a robot other than the paper's ([`any_robot::AnyScene`]: body
+//!   waypoints, the arm at its home) and the refusal of the paper's keys on it;
 //! - [`error`]: [`SceneError`] (file, line, message) and [`FieldError`] (field, message).
 
 use std::path::{Path, PathBuf};
@@ -22,6 +24,7 @@ use uam_sim::GripperCommand;
 use uam_sim::config::{GripperConfig, PayloadConfig, PhysicsConfig, StandConfig};
 use uam_sim::run_types::DivergenceLimits;
 
+pub mod any_robot;
 pub mod error;
 pub mod locate;
 mod robot_checks;

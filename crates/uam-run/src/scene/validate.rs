@@ -188,32 +188,7 @@ impl Scene {
     /// field as a dotted path such as `limits.max_tilt`.
     pub fn validate(&self) -> Result<(), FieldError> {
         let err = |f: &str, m: String| Err(FieldError::new(f, m));
-        let chars = self.name.chars().count();
-        if chars > MAX_NAME_CHARS || self.name.chars().any(char::is_control) {
-            return err(
-                "name",
-                format!(
-                    "must be one line of at most {MAX_NAME_CHARS} characters (it titles plots, progress lines and recordings), not {chars} characters{}",
-                    if self.name.chars().any(char::is_control) {
-                        " with control characters"
-                    } else {
-                        ""
-                    }
-                ),
-            );
-        }
-        if !(self.duration.is_finite() && self.duration > 0.0) {
-            return err(
-                "duration",
-                format!("{} s must be finite and > 0", self.duration),
-            );
-        }
-        if !(self.control_rate.is_finite() && self.control_rate > 0.0) {
-            return err(
-                "control_rate",
-                format!("{} Hz must be finite and > 0", self.control_rate),
-            );
-        }
+        validate_header(&self.name, self.duration, self.control_rate)?;
         self.physics.validate()?;
         let max_delay = uam_sim::actuated_plant::MAX_COMMAND_DELAY;
         if !(0..=max_delay as i64).contains(&self.command_delay) {
@@ -432,6 +407,41 @@ impl Scene {
             }
         }
     }
+}
+
+/// The checks every scene kind runs on its header (the paper robot's scenes and the scenes of
+/// any robot, [`super::any_robot::AnyScene`]): the name is one line of at most
+/// [`MAX_NAME_CHARS`] characters, the duration and the control rate are finite and positive.
+pub(super) fn validate_header(
+    name: &str,
+    duration: f64,
+    control_rate: f64,
+) -> Result<(), FieldError> {
+    let err = |f: &str, m: String| Err(FieldError::new(f, m));
+    let chars = name.chars().count();
+    if chars > MAX_NAME_CHARS || name.chars().any(char::is_control) {
+        return err(
+            "name",
+            format!(
+                "must be one line of at most {MAX_NAME_CHARS} characters (it titles plots, progress lines and recordings), not {chars} characters{}",
+                if name.chars().any(char::is_control) {
+                    " with control characters"
+                } else {
+                    ""
+                }
+            ),
+        );
+    }
+    if !(duration.is_finite() && duration > 0.0) {
+        return err("duration", format!("{} s must be finite and > 0", duration));
+    }
+    if !(control_rate.is_finite() && control_rate > 0.0) {
+        return err(
+            "control_rate",
+            format!("{} Hz must be finite and > 0", control_rate),
+        );
+    }
+    Ok(())
 }
 
 /// A tool path's error as the failure of its field under `path.`.

@@ -1,0 +1,219 @@
+//! `uam run SCENE --robot URDF` on a robot that is not the paper's closed-form robot: the
+//! hexarm (six coplanar rotors, a 3-joint arm) and the hexarm with tilted rotors (`--data
+//! robot/hexarm_tilted.toml`, fully actuated) fly a scene of any robot on both engines
+//! (`uam_run::any_run`), DOb-PD for any robot on the loop of any robot; the CSV's columns are
+//! named by the model, `summary.json` has its keys.
+//!
+//! Bounds (measured, then bounded with margin; docs/scenes.md): from a start 5 cm, 4 cm and
+//! 5 cm off the hover point with 0.05 rad of yaw, after 2 s of a 3 s hover the base is within
+//! 1.8 mm of its reference on every robot and engine (bound 5 mm), its attitude within 6.6e-4
+//! rad (bound 5e-3), the joints within 4.1e-5 rad or m (bound 1e-3).
+
+mod common;
+
+use std::path::Path;
+
+use common::{assert_ok, ok_json, read_json, root, tmp, uam};
+
+/// A hover at 1 m from an offset start, `engine` written in.
+fn hover_scene(dir: &Path, engine: &str) -> String {
+    let text = format!(
+        "name = \"hover_offset\"\nduration = 3.0\nseed = 3\nengine = \"{engine}\"\n\
+         [controller]\ntype = \"dob-pd\"\n[noise]\nmean = 0.0\nstd = 1e-4\n\
+         [initial]\nposition = [0.05, -0.04, 1.05]\nyaw = 0.05\n\
+         [[body_waypoints]]\ntime = 0.0\nposition = [0.0, 0.0, 1.0]\n"
+    );
+    let path = dir.join(format!("hover_{engine}.toml"));
+    std::fs::write(&path, text).unwrap();
+    path.to_str().unwrap().to_owned()
+}
+
+/// The CSV's header and rows.
+fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<String> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_owned)
+        .collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+fn robots() -> [(&'static str, &'static str); 2] {
+    [
+        ("hexarm", "robot/hexarm.toml"),
+        ("hexarm_tilted", "robot/hexarm_tilted.toml"),
+    ]
+}
+
+#[test]
+fn the_hexarms_hover_through_the_cli_on_both_engines() {
+    let dir = tmp("run_any_robot_hover");
+    for engine in ["analytic", "rapier"] {
+        let scene = hover_scene(&dir, engine);
+        for (label, data) in robots() {
+            let out = dir.join(format!("{engine}_{label}"));
+            let o = uam(&[
+                "run",
+                &scene,
+                "--robot",
+                "robot/hexarm.urdf",
+                "--data",
+                data,
+                "--out",
+                out.to_str().unwrap(),
+            ]);
+            let brief = ok_json(&o);
+            assert_eq!(brief["complete"], true, "{engine} {label}: {brief}");
+            let (header, rows) = read_csv(&out.join("timeseries.csv"));
+            // The hexarm's URDF: a floating base (6), three arm joints; six rotors.
+            let joints = ["shoulder", "elbow", "extension"];
+            let (nv, n, m) = (9, 6, 3);
+            assert_eq!(header.len(), 1 + 3 * nv + n + m, "{header:?}");
+            assert_eq!(header[0], "t");
+            let coordinates: Vec<&str> = ["x", "y", "z", "psi", "theta", "phi"]
+                .into_iter()
+                .chain(joints)
+                .collect();
+            for (i, c) in coordinates.iter().enumerate() {
+                assert_eq!(header[1 + 3 * i], *c);
+                assert_eq!(header[2 + 3 * i], format!("{c}_ref"));
+                assert_eq!(header[3 + 3 * i], format!("{c}_dot"));
+            }
+            for i in 0..n {
+                assert_eq!(header[1 + 3 * nv + i], format!("thrust_{i}"));
+            }
+            for (j, c) in joints.iter().enumerate() {
+                assert_eq!(header[1 + 3 * nv + n + j], format!("effort_{c}"));
+            }
+            // 100 Hz rows over 3 s.
+            assert_eq!(rows.len(), 300, "{engine} {label}");
+            let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+            let (mut pos, mut ang, mut joint) = (0.0_f64, 0.0_f64, 0.0_f64);
+            for r in rows.iter().filter(|r| r[0] >= 2.0) {
+                let e = |c: &str| r[col(c)] - r[col(&format!("{c}_ref"))];
+                pos = pos.max((e("x").powi(2) + e("y").powi(2) + e("z").powi(2)).sqrt());
+                ang = ang.max(e("psi").abs().max(e("theta").abs()).max(e("phi").abs()));
+                for j in joints {
+                    joint = joint.max(e(j).abs());
+                }
+            }
+            assert!(pos < 5e-3, "{engine} {label}: position error {pos} m");
+            assert!(ang < 5e-3, "{engine} {label}: attitude error {ang} rad");
+            assert!(joint < 1e-3, "{engine} {label}: joint error {joint}");
+            // The hover thrusts carry the robot's weight: their sum at the end is its weight
+            // (the masses of robot/hexarm.urdf summed, 3.06 kg, at its data's 9.81 m/s^2) within 1 %, over the
+            // cosine of the tilted hexarm's 20 deg cant (robot/hexarm_tilted.toml, `tilt_deg`).
+            let last = rows.last().unwrap();
+            let total: f64 = (0..n).map(|i| last[1 + 3 * nv + i]).sum();
+            let cant = if label == "hexarm_tilted" {
+                20f64.to_radians().cos()
+            } else {
+                1.0
+            };
+            let weight = robot_mass() * 9.81;
+            assert!(
+                (total * cant - weight).abs() < 0.01 * weight,
+                "{engine} {label}: thrusts {total} N for a weight of {weight} N"
+            );
+
+            let s = read_json(&out.join("summary.json"));
+            assert_eq!(s["robot"], "hexarm");
+            assert_eq!(s["engine"], engine);
+            assert_eq!(s["controller"], "dob-pd");
+            assert_eq!(s["stop"]["kind"], "completed");
+            assert_eq!(s["periods"], 3000);
+            assert_eq!(s["frames_logged"], 300);
+            assert_eq!(s["rotors"], 6);
+            let names: Vec<&str> = s["coordinates"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|v| v.as_str().unwrap())
+                .collect();
+            assert_eq!(names, coordinates);
+            for c in &coordinates {
+                let e = &s["errors"][c];
+                assert!(
+                    e["rms"].as_f64().unwrap() <= e["max"].as_f64().unwrap(),
+                    "{c}: {e}"
+                );
+            }
+            assert!(s["thrust_saturated_periods"].as_u64().is_some());
+            assert!(s["real_time_factor"].as_f64().unwrap() > 0.0);
+        }
+    }
+}
+
+/// The hexarm's mass, summed from its URDF's `<mass value=...>` elements (kg).
+fn robot_mass() -> f64 {
+    let urdf = std::fs::read_to_string(root().join("robot/hexarm.urdf")).unwrap();
+    urdf.split("<mass value=\"")
+        .skip(1)
+        .map(|s| s.split('"').next().unwrap().parse::<f64>().unwrap())
+        .sum()
+}
+
+#[test]
+fn the_tilted_hexarm_moves_level_where_the_plain_one_tilts() {
+    // scenes/hover_any.toml's move (1 to 4 s: 30 cm up, 36 cm across, a quarter turn): the
+    // fully actuated hexarm pushes sideways without tilting, the plain one must tilt to move.
+    let dir = tmp("run_any_robot_move");
+    let mut tilt = Vec::new();
+    for (label, data) in robots() {
+        let out = dir.join(label);
+        let o = uam(&[
+            "run",
+            "scenes/hover_any.toml",
+            "--robot",
+            "robot/hexarm.urdf",
+            "--data",
+            data,
+            "--duration",
+            "4",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_ok(&o);
+        let s = read_json(&out.join("summary.json"));
+        let e = &s["errors"];
+        let max_tilt = e["theta"]["max"]
+            .as_f64()
+            .unwrap()
+            .max(e["phi"]["max"].as_f64().unwrap());
+        tilt.push(max_tilt);
+    }
+    // Measured: 0.024 rad (plain), 1.0e-4 rad (tilted).
+    assert!(
+        tilt[0] > 0.01,
+        "the plain hexarm tilted only {} rad",
+        tilt[0]
+    );
+    assert!(tilt[1] < 1e-3, "the tilted hexarm tilted {} rad", tilt[1]);
+}
+
+#[test]
+fn the_paper_robot_named_by_its_path_keeps_the_paper_run() {
+    // `--robot robot/aerial_manipulator.urdf` on a paper scene is the paper's run (its summary
+    // has the paper's keys), not the generic one.
+    let out = tmp("run_any_robot_paper").join("out");
+    let o = uam(&[
+        "run",
+        "scenes/hover.toml",
+        "--robot",
+        "robot/aerial_manipulator.urdf",
+        "--duration",
+        "0.05",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_ok(&o);
+    let s = read_json(&out.join("summary.json"));
+    assert!(s.get("task_rms_error").is_some(), "{s}");
+    assert!(s.get("errors").is_none(), "{s}");
+}

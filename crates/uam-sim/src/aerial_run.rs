@@ -1,0 +1,284 @@
+//! The run loop of any aerial robot: [`run_aerial`] flies an [`AerialEngine`] with any
+//! [`AerialController`], one control period at a time, staged:
+//! poll -> sense -> reference -> control -> record -> act -> check.
+//!
+//! - sense: the engine's true `(q, q_dot)` plus the scene's `[noise]` on every value, as the
+//!   paper's sensing does ([`uam_model::sensors::NoiseStream`], the stream its `Sensors`
+//!   draw from: the same `N(mean, std)` on each signal, from the scene's seed);
+//! - reference: the body waypoints ([`BodyWaypoint`]: position and yaw) by minimum jerk, rest
+//!   to rest ([`uam_model::math::min_jerk`]), level, the arm held at the controller's home;
+//! - record: every `log_every` periods an [`AerialFrame`] to the observer (the true state, the
+//!   reference, the inputs); the per-coordinate errors of every period into running sums;
+//! - check: a non-finite state, a tilt beyond the limits, the base below its lowest altitude or
+//!   too far from its reference ends the run as diverged ([`StopKind::Diverged`]).
+//!
+//! Nothing in a run grows with its duration: frames leave through the observer.
+
+use nalgebra::Vector3;
+use uam_model::interface::{AerialController, AerialReference};
+use uam_model::math::{min_jerk, wrap_angle};
+use uam_model::sensors::{NoiseConfig, NoiseStream};
+
+use crate::aerial_engine::AerialEngine;
+use crate::run_types::{DivergenceLimits, Stop, StopKind, StopRequest};
+
+/// A body waypoint: where the base's origin is and where it heads at a time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyWaypoint {
+    /// Time (s).
+    pub time: f64,
+    /// Position of the base origin (m, world).
+    pub position: Vector3<f64>,
+    /// Yaw `psi` (rad).
+    pub yaw: f64,
+}
+
+/// What to run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AerialRunConfig {
+    /// Simulated duration (s).
+    pub duration: f64,
+    /// Control period (s).
+    pub control_dt: f64,
+    /// Measurement noise on every coordinate and rate.
+    pub noise: NoiseConfig,
+    /// Seed of the noise.
+    pub seed: u64,
+    /// Body waypoints, in time order (at least one).
+    pub waypoints: Vec<BodyWaypoint>,
+    /// When the run counts as diverged.
+    pub limits: DivergenceLimits,
+    /// Control periods per recorded frame.
+    pub log_every: usize,
+}
+
+/// One recorded period (borrowed from the loop's buffers).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AerialFrame<'a> {
+    /// Time (s).
+    pub time: f64,
+    /// True coordinates (dim nv).
+    pub q: &'a [f64],
+    /// Their reference (dim nv).
+    pub q_ref: &'a [f64],
+    /// True rates (dim nv).
+    pub qd: &'a [f64],
+    /// Thrusts commanded for the next period (N, one per rotor).
+    pub thrusts: &'a [f64],
+    /// Joint efforts commanded (N m or N, one per joint coordinate).
+    pub efforts: &'a [f64],
+}
+
+/// Watches a run of any robot. Every method but `frame` has a default that does nothing.
+pub trait AerialObserver {
+    /// A recorded frame.
+    fn frame(&mut self, frame: &AerialFrame<'_>);
+    /// Simulated time so far (s) of `duration` (s).
+    fn progress(&mut self, _time: f64, _duration: f64) {}
+    /// Whether to stop, asked every control period.
+    fn poll(&mut self) -> Option<StopRequest> {
+        None
+    }
+}
+
+/// What a run of any robot produced.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AerialRunOutput {
+    /// How it ended.
+    pub stop: Stop,
+    /// Control periods run.
+    pub periods: u64,
+    /// Frames given to the observer.
+    pub frames_logged: u64,
+    /// Per coordinate: the RMS of its tracking error over the periods run (m, rad, or the
+    /// joint's unit; the angles' errors wrapped; roll and pitch against level).
+    pub rms_error: Vec<f64>,
+    /// Per coordinate: the largest |error| over the periods run.
+    pub max_error: Vec<f64>,
+    /// Periods in which the allocation left part of the request unmet (an actuator limit).
+    pub saturated_periods: u64,
+}
+
+/// The body reference at `t`: position, velocity and acceleration (m, m/s, m/s^2) and yaw,
+/// its rate and acceleration (rad, rad/s, rad/s^2), minimum jerk between `waypoints`, held
+/// before the first and after the last.
+pub fn body_reference(waypoints: &[BodyWaypoint], t: f64) -> ([Vector3<f64>; 3], [f64; 3]) {
+    let first = &waypoints[0];
+    let hold = |w: &BodyWaypoint| {
+        (
+            [w.position, Vector3::zeros(), Vector3::zeros()],
+            [w.yaw, 0.0, 0.0],
+        )
+    };
+    if t <= first.time {
+        return hold(first);
+    }
+    for pair in waypoints.windows(2) {
+        let (a, b) = (&pair[0], &pair[1]);
+        if t < b.time {
+            let dur = b.time - a.time;
+            let (s, sd, sdd) = min_jerk((t - a.time) / dur);
+            let dp = b.position - a.position;
+            let dy = wrap_angle(b.yaw - a.yaw);
+            return (
+                [
+                    a.position + dp * s,
+                    dp * (sd / dur),
+                    dp * (sdd / (dur * dur)),
+                ],
+                [a.yaw + dy * s, dy * sd / dur, dy * sdd / (dur * dur)],
+            );
+        }
+    }
+    hold(waypoints.last().expect("at least one waypoint"))
+}
+
+/// Flies `engine` with `controller` under `config` (see the module docs); the observer gets
+/// the frames and is asked whether to stop. The engine and the controller must be of the
+/// same robot, `nv` coordinates, and the engine's state at its start.
+pub fn run_aerial(
+    engine: &mut dyn AerialEngine,
+    controller: &mut dyn AerialController,
+    nv: usize,
+    config: &AerialRunConfig,
+    observer: &mut dyn AerialObserver,
+) -> AerialRunOutput {
+    let dt = config.control_dt;
+    let steps = (config.duration / dt).round() as u64;
+    let mut noise = NoiseStream::new(config.noise, config.seed);
+    let (mut q, mut qd) = (vec![0.0; nv], vec![0.0; nv]);
+    let (mut qm, mut qdm) = (vec![0.0; nv], vec![0.0; nv]);
+    let (mut q_ref, mut qd_ref, mut qdd_ref) = (vec![0.0; nv], vec![0.0; nv], vec![0.0; nv]);
+    q_ref[6..].copy_from_slice(controller.home());
+    let mut sum_sq = vec![0.0; nv];
+    let mut max_error = vec![0.0_f64; nv];
+    let (mut periods, mut frames, mut saturated) = (0_u64, 0_u64, 0_u64);
+    let mut stop = None;
+    engine.state(&mut q, &mut qd);
+    for k in 0..steps {
+        let t = k as f64 * dt;
+        // poll
+        if let Some(request) = observer.poll() {
+            let (kind, reason) = match request {
+                StopRequest::Interrupt(r) => (StopKind::Interrupted, r),
+                StopRequest::Failure(r) => (StopKind::Error, r),
+            };
+            stop = Some(Stop {
+                kind,
+                reason,
+                time_s: t,
+            });
+            break;
+        }
+        // sense
+        for i in 0..nv {
+            qm[i] = q[i] + noise.draw();
+            qdm[i] = qd[i] + noise.draw();
+        }
+        // reference
+        let ([p, v, a], [yaw, yaw_d, yaw_dd]) = body_reference(&config.waypoints, t);
+        for i in 0..3 {
+            q_ref[i] = p[i];
+            qd_ref[i] = v[i];
+            qdd_ref[i] = a[i];
+        }
+        (q_ref[3], qd_ref[3], qdd_ref[3]) = (yaw, yaw_d, yaw_dd);
+        // control
+        let reference = AerialReference {
+            q: &q_ref,
+            qd: &qd_ref,
+            qdd: &qdd_ref,
+        };
+        let command = controller.step(&qm, &qdm, &reference);
+        saturated += u64::from(command.saturated);
+        // record
+        for i in 0..nv {
+            let e = if (3..6).contains(&i) {
+                wrap_angle(q_ref[i] - q[i])
+            } else {
+                q_ref[i] - q[i]
+            };
+            sum_sq[i] += e * e;
+            max_error[i] = max_error[i].max(e.abs());
+        }
+        periods += 1;
+        if k % config.log_every as u64 == 0 {
+            observer.frame(&AerialFrame {
+                time: t,
+                q: &q,
+                q_ref: &q_ref,
+                qd: &qd,
+                thrusts: command.thrusts,
+                efforts: command.efforts,
+            });
+            frames += 1;
+        }
+        observer.progress(t, config.duration);
+        // act
+        if let Err(e) = engine.advance(command.thrusts, command.efforts, dt) {
+            let kind = match e {
+                crate::SimError::Diverged { .. } => StopKind::Diverged,
+                _ => StopKind::Error,
+            };
+            stop = Some(Stop {
+                kind,
+                reason: e.to_string(),
+                time_s: t + dt,
+            });
+            break;
+        }
+        engine.state(&mut q, &mut qd);
+        // check
+        if let Some(reason) = diverged(&q, &qd, &q_ref, &config.limits) {
+            stop = Some(Stop {
+                kind: StopKind::Diverged,
+                reason,
+                time_s: t + dt,
+            });
+            break;
+        }
+    }
+    let stop = stop.unwrap_or(Stop {
+        kind: StopKind::Completed,
+        reason: "completed".into(),
+        time_s: steps as f64 * dt,
+    });
+    let n = periods.max(1) as f64;
+    AerialRunOutput {
+        stop,
+        periods,
+        frames_logged: frames,
+        rms_error: sum_sq.iter().map(|s| (s / n).sqrt()).collect(),
+        max_error,
+        saturated_periods: saturated,
+    }
+}
+
+/// Why the state counts as diverged, if it does.
+fn diverged(q: &[f64], qd: &[f64], q_ref: &[f64], limits: &DivergenceLimits) -> Option<String> {
+    if let Some(i) = q.iter().chain(qd).position(|x| !x.is_finite()) {
+        let which = if i < q.len() { "q" } else { "q_dot" };
+        return Some(format!("non-finite state ({which}[{}])", i % q.len()));
+    }
+    let tilt = q[4].abs().max(q[5].abs());
+    if tilt > limits.max_tilt {
+        return Some(format!(
+            "tilt {tilt:.3} rad beyond limits.max_tilt {} rad",
+            limits.max_tilt
+        ));
+    }
+    if q[2] < limits.min_altitude {
+        return Some(format!(
+            "altitude {:.3} m below limits.min_altitude {} m",
+            q[2], limits.min_altitude
+        ));
+    }
+    let e = Vector3::new(q_ref[0] - q[0], q_ref[1] - q[1], q_ref[2] - q[2]).norm();
+    if e > limits.max_position_error {
+        return Some(format!(
+            "position error {e:.3} m beyond limits.max_position_error {} m",
+            limits.max_position_error
+        ));
+    }
+    None
+}

@@ -1,0 +1,147 @@
+//! The loop of any robot (`uam_sim::aerial_run`) on both engines of any robot
+//! (`uam_sim::aerial_engine`): with the rotors off the hexarm falls freely and the run ends as
+//! diverged when its base passes the lowest altitude, at the time free fall gives
+//! (`z0 - g t^2 / 2`); the body reference is minimum jerk between the waypoints (its peak
+//! speed 15/8 of the mean, at the middle) and held outside them.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use nalgebra::Vector3;
+use uam_model::aerial_robot::AerialRobot;
+use uam_model::interface::{AerialCommand, AerialController, AerialReference};
+use uam_model::sensors::NoiseConfig;
+use uam_sim::aerial_engine::{AerialEngine, AnalyticAerial, RapierAerial};
+use uam_sim::aerial_run::{
+    AerialFrame, AerialObserver, AerialRunConfig, BodyWaypoint, body_reference, run_aerial,
+};
+use uam_sim::config::PhysicsConfig;
+use uam_sim::run_types::{DivergenceLimits, StopKind};
+
+fn hexarm() -> AerialRobot {
+    let d = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robot");
+    AerialRobot::load(&d.join("hexarm.urdf"), None).unwrap()
+}
+
+/// Every rotor off, every joint unforced.
+struct Off {
+    thrusts: Vec<f64>,
+    efforts: Vec<f64>,
+    home: Vec<f64>,
+}
+
+impl AerialController for Off {
+    fn name(&self) -> &str {
+        "off"
+    }
+    fn home(&self) -> &[f64] {
+        &self.home
+    }
+    fn step(&mut self, _q: &[f64], _qd: &[f64], _r: &AerialReference<'_>) -> AerialCommand<'_> {
+        AerialCommand {
+            thrusts: &self.thrusts,
+            efforts: &self.efforts,
+            saturated: false,
+        }
+    }
+}
+
+struct Count(u64);
+
+impl AerialObserver for Count {
+    fn frame(&mut self, _f: &AerialFrame<'_>) {
+        self.0 += 1;
+    }
+}
+
+#[test]
+fn with_the_rotors_off_the_run_ends_diverged_when_free_fall_reaches_the_floor() {
+    let robot = hexarm();
+    let nv = robot.model.nv();
+    let mut q0 = vec![0.0; nv];
+    q0[2] = 1.0;
+    let physics = PhysicsConfig::default();
+    let limits = DivergenceLimits::default();
+    let g = robot.model.gravity();
+    let expected = (2.0 * (q0[2] - limits.min_altitude) / g).sqrt();
+    let engines: Vec<Box<dyn AerialEngine>> = vec![
+        Box::new(AnalyticAerial::new(Arc::new(robot.clone()), &q0, &physics).unwrap()),
+        Box::new(RapierAerial::new(&robot, &q0, &physics, false).unwrap()),
+    ];
+    for mut engine in engines {
+        let mut c = Off {
+            thrusts: vec![0.0; robot.rotors.len()],
+            efforts: vec![0.0; nv - 6],
+            home: vec![0.0; nv - 6],
+        };
+        let config = AerialRunConfig {
+            duration: 2.0,
+            control_dt: 1e-3,
+            noise: NoiseConfig::NONE,
+            seed: 1,
+            waypoints: vec![BodyWaypoint {
+                time: 0.0,
+                position: Vector3::new(0.0, 0.0, 1.0),
+                yaw: 0.0,
+            }],
+            limits,
+            log_every: 10,
+        };
+        let mut frames = Count(0);
+        let out = run_aerial(engine.as_mut(), &mut c, nv, &config, &mut frames);
+        let name = engine.name();
+        assert_eq!(out.stop.kind, StopKind::Diverged, "{name}: {:?}", out.stop);
+        assert!(
+            out.stop.reason.contains("altitude"),
+            "{name}: {}",
+            out.stop.reason
+        );
+        // The first period end past the floor: within a period (and Rapier's semi-implicit
+        // step, which falls ahead by g dt t / 2 = 2 mm here) of the free-fall time.
+        assert!(
+            (out.stop.time_s - expected).abs() < 2e-3,
+            "{name}: stopped at {} s, free fall reaches the floor at {expected} s",
+            out.stop.time_s
+        );
+        // The base fell 0.95 m: its z error is the fall.
+        assert!(
+            (out.max_error[2] - (1.0 - limits.min_altitude)).abs() < 0.02,
+            "{name}"
+        );
+        assert_eq!(frames.0, out.frames_logged);
+        assert_eq!(out.frames_logged, out.periods.div_ceil(10));
+    }
+}
+
+#[test]
+fn the_body_reference_is_minimum_jerk_between_waypoints_and_held_outside() {
+    let a = BodyWaypoint {
+        time: 1.0,
+        position: Vector3::new(0.0, 0.0, 1.0),
+        yaw: 0.0,
+    };
+    let b = BodyWaypoint {
+        time: 3.0,
+        position: Vector3::new(0.4, -0.2, 1.6),
+        yaw: 1.0,
+    };
+    let w = [a, b];
+    let ([p, v, acc], [y, yd, _]) = body_reference(&w, 0.5);
+    assert_eq!(
+        (p, v, acc, y, yd),
+        (a.position, Vector3::zeros(), Vector3::zeros(), 0.0, 0.0)
+    );
+    let ([p, v, _], [y, yd, _]) = body_reference(&w, 2.0);
+    let mean = (b.position - a.position) / 2.0;
+    assert!((p - (a.position + b.position) / 2.0).norm() < 1e-12);
+    assert!((v - mean * 1.875).norm() < 1e-12, "{v}");
+    assert!((y - 0.5).abs() < 1e-12 && (yd - 0.5 * 1.875).abs() < 1e-12);
+    let ([p, v, acc], [y, _, _]) = body_reference(&w, 3.5);
+    assert_eq!(
+        (p, v, acc, y),
+        (b.position, Vector3::zeros(), Vector3::zeros(), 1.0)
+    );
+    // Continuous at the end of the blend.
+    let ([p, v, _], _) = body_reference(&w, 3.0 - 1e-9);
+    assert!((p - b.position).norm() < 1e-9 && v.norm() < 1e-6);
+}

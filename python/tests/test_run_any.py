@@ -1,0 +1,159 @@
+"""`uam.run_any`: a scene of any robot flown by any robot from Python, as `uam run SCENE
+--robot URDF [--data FILE]` flies it: the columns named by the model, the hover held by the
+robot's weight, the tilted rotors' thrust along their axes, the CLI's run number for number,
+and bad arguments refused by name."""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import uam
+
+SCENE = "scenes/hover_any.toml"
+HEXARM = "robot/hexarm.urdf"
+TILTED = "robot/hexarm_tilted.toml"
+
+
+def expected_columns(urdf, data=None):
+    """The CSV's columns from the model itself (`uam.Multibody`): t, each coordinate with its
+    reference and rate, a thrust per rotor, an effort per joint."""
+    coords = uam.Multibody.load(urdf, data=data).coordinates
+    cols = ["t"]
+    for c in coords:
+        cols += [c, f"{c}_ref", f"{c}_dot"]
+    return cols, coords
+
+
+def weight(urdf, data=None):
+    """m g (N): the gravity force on the base's z coordinate, from the model at rest."""
+    mb = uam.Multibody.load(urdf, data=data)
+    q = np.zeros(len(mb.coordinates))
+    _, _, g = mb.dynamics(q, q)
+    return g[2]
+
+
+def hover_thrust(ts):
+    """The rotors' summed thrust (N) over 0.5-1.0 s, where the scene holds the start."""
+    total = sum(v for k, v in ts.items() if k.startswith("thrust_"))
+    held = (ts["t"] >= 0.5) & (ts["t"] <= 1.0)
+    return total[held]
+
+
+def test_the_hexarm_hovers_with_columns_named_by_its_model(in_root, tmp_path):
+    r = uam.run_any(SCENE, HEXARM, duration=2.0, engine="analytic", out=tmp_path / "h")
+    assert r.complete, r.stop
+    assert r.summary["robot"] == "hexarm" and r.summary["engine"] == "analytic"
+    cols, coords = expected_columns(HEXARM)
+    rotors = r.summary["rotors"]
+    joints = coords[6:]
+    assert rotors == 6 and len(coords) == 9
+    cols += [f"thrust_{i}" for i in range(rotors)] + [f"effort_{j}" for j in joints]
+    assert list(r.timeseries) == cols
+    assert len(cols) == 1 + 3 * 9 + 6 + 3
+    # log_rate 100 Hz for 2 s.
+    assert len(r.timeseries["t"]) == 200
+    # Hover: the start held within a millimetre, the rotors carrying the weight.
+    held = r.timeseries["t"] <= 1.0
+    assert np.abs(r.timeseries["z"][held] - 1.0).max() < 1e-3
+    assert hover_thrust(r.timeseries) == pytest.approx(weight(HEXARM), rel=5e-3)
+    # The folder holds what the CLI writes, the summary the one returned.
+    assert json.loads((tmp_path / "h" / "summary.json").read_text()) == r.summary
+
+
+def test_the_tilted_hexarm_hovers_its_thrust_along_the_tilted_axes(in_root):
+    r = uam.run_any(SCENE, HEXARM, data=TILTED, duration=2.0, engine="analytic")
+    assert r.complete, r.stop
+    cols, coords = expected_columns(HEXARM, data=TILTED)
+    assert len(r.timeseries) == 1 + 3 * len(coords) + r.summary["rotors"] + len(coords) - 6
+    assert list(r.timeseries)[: len(cols)] == cols
+    held = r.timeseries["t"] <= 1.0
+    assert np.abs(r.timeseries["z"][held] - 1.0).max() < 1e-3
+    # Each rotor tilted by 20 deg: only cos 20 of its thrust holds the weight up.
+    lift = hover_thrust(r.timeseries) * np.cos(np.radians(20.0))
+    assert lift == pytest.approx(weight(HEXARM, TILTED), rel=5e-3)
+    assert r.summary["data_path"] == TILTED
+
+
+def test_run_any_is_the_clis_run_number_for_number(in_root, cli, tmp_path):
+    cli("run", SCENE, "--robot", HEXARM, "--duration", "0.5", "--out", str(tmp_path / "cli"))
+    r = uam.run_any(SCENE, HEXARM, duration=0.5, out=tmp_path / "py")
+    csv = (tmp_path / "cli" / "timeseries.csv").read_text().splitlines()
+    assert csv[0].split(",") == list(r.timeseries)
+    rows = np.array([[float(c) for c in line.split(",")] for line in csv[1:]])
+    np.testing.assert_array_equal(rows, np.column_stack(list(r.timeseries.values())))
+    cli_summary = json.loads((tmp_path / "cli" / "summary.json").read_text())
+    for k in ("scene", "robot", "engine", "seed", "stop", "periods", "errors", "coordinates"):
+        assert r.summary[k] == cli_summary[k], k
+
+
+@pytest.mark.parametrize(
+    "kwargs, named",
+    [
+        ({"engine": "warp"}, "engine `warp`"),
+        ({"seed": -1}, "seed"),
+        ({"duration": "long"}, "duration"),
+        ({"package_paths": "robot"}, "package_paths"),
+        ({"data": 3}, "data"),
+        ({"data": "robot/nowhere.toml"}, "robot/nowhere.toml"),
+    ],
+)
+def test_a_wrong_argument_is_refused_by_name(in_root, tmp_path, kwargs, named):
+    with pytest.raises(ValueError, match=named.replace("`", ".")):
+        uam.run_any(SCENE, HEXARM, **{"duration": 0.1, **kwargs}, out=tmp_path / "o")
+    assert not (tmp_path / "o" / "summary.json").exists()
+
+
+def test_a_robot_that_is_not_a_path_is_refused(in_root):
+    with pytest.raises(ValueError, match="robot: expected a path"):
+        uam.run_any(SCENE, 3)
+
+
+# The aerial robots of PyPI's example-robot-data (the `test` extra; skipped where it is not
+# installed), their rotors from the robot data files beside these tests: IRI's Borinot (six
+# coplanar rotors, a 2-joint arm), PX4's iris (four rotors by link, no arm) and the hextilt
+# (six rotors tilted, a 5-joint arm: fully actuated). (key, robot data, fully actuated)
+ERD_ROBOTS = [
+    ("borinot", "borinot_flying_arm_2.toml", False),
+    ("iris", "iris.toml", False),
+    ("hextilt", "hextilt_flying_arm_5.toml", True),
+]
+
+
+@pytest.mark.parametrize("engine", ["analytic", "rapier"])
+@pytest.mark.parametrize("key,data,full", ERD_ROBOTS, ids=[r[0] for r in ERD_ROBOTS])
+def test_the_robots_of_example_robot_data_fly_the_scene_of_any_robot(
+    in_root, key, data, full, engine
+):
+    """`scenes/hover_any.toml` (hover, then a 30 cm climb and side step with a quarter turn of
+    yaw) on both engines: the base within 5 mm of its reference throughout (measured 1.0-1.5 mm
+    on the cascade robots, at most 1.5 mm on the hextilt), the thrust within its limits
+    throughout, and only the under-actuated robots tilting to move (measured 0.020-0.024 rad
+    against 2.3e-4 to 2.9e-4 rad on the hextilt)."""
+    loader = pytest.importorskip(
+        "example_robot_data.robots_loader",
+        reason="needs `example-robot-data` (pip install example-robot-data)",
+    )
+    entry = loader.ROBOTS[key]
+    rel = Path(entry.path) / entry.urdf_subpath / entry.urdf_filename
+    urdf = Path(loader.getModelPath(str(rel))) / rel
+    # The folder holding the package `example-robot-data` (the meshes' `package://` URIs).
+    share = [p for p in urdf.resolve().parents if (p / "example-robot-data").is_dir()][0]
+    r = uam.run_any(
+        SCENE,
+        urdf,
+        data=Path("python/tests/data") / data,
+        package_paths=[share],
+        engine=engine,
+    )
+    assert r.complete, r.stop
+    assert r.summary["thrust_saturated_periods"] == 0
+    errors = r.summary["errors"]
+    for c in ("x", "y", "z"):
+        assert errors[c]["max"] < 5e-3, (c, errors[c])
+    tilt = max(errors["theta"]["max"], errors["phi"]["max"])
+    if full:
+        assert tilt < 1e-3, tilt
+    else:
+        assert 5e-3 < tilt < 0.05, tilt
