@@ -10,7 +10,7 @@ use anyhow::{Context, anyhow};
 use uam_control::ControllerKind;
 use uam_run::limits;
 use uam_run::output::{
-    check_distinct, lock_folder, output_failed, remove_stale_temporaries, write_atomic,
+    FolderLock, check_distinct, lock_folder, output_failed, remove_stale_temporaries, write_atomic,
 };
 use uam_run::scene::{EngineKind, Scene};
 use uam_run::simulate::{Overrides, Prepared, prepare};
@@ -260,22 +260,63 @@ fn check_options(a: &TuneRequest, runs_per_eval: u64) -> Result<(), DriverError>
 /// returned). `stop` is asked before each run and every control period; a stop ends it with
 /// [`DriverError::Interrupted`] after writing the best gains so far (the same request
 /// resumes).
+///
+/// The stages, in order: `plan` (every input checked before `--out` is created),
+/// `open_folder` (the folder claimed, its scenes written, `tune.csv` read back),
+/// `search_gains` (the swarm's generations evaluated and appended to `tune.csv`),
+/// `rewrite_csv` (`tune.csv` whole and in order), `plot_convergence`,
+/// `check_gains` (held-out seeds, the restarts' agreement, Rapier), `tune_report`
+/// (`tune.json`'s content), `write_outputs` (`report.md`, `gains.toml`, `tune.json`) and
+/// `ending` (an interrupted tuning's error).
 pub fn run_tune(
     a: &TuneRequest,
     stop: StopCheck<'_>,
     progress: &dyn Progress,
 ) -> Result<TuneReport, DriverError> {
-    crate::vary::check_distinct(&a.vary).map_err(anyhow::Error::from)?;
-    let variant_count =
-        limits::variants(a.vary.iter().map(|v| v.values.len())).map_err(anyhow::Error::from)?;
-    check_options(a, a.seeds.len().saturating_mul(variant_count))?;
-    let conditions = Conditions::new(&a.vary);
-    // The scene, robot and sizes on every engine of the tuning, before --out is created.
-    let engines = if a.no_rapier {
-        vec![a.engine]
-    } else {
-        vec![a.engine, EngineKind::Rapier]
+    let plan = plan(a)?;
+    let folder = open_folder(a, &plan, progress)?;
+    write_json(a, &head(a, &plan, false, "not run"))?;
+    let searched = search_gains(a, &plan, &folder, stop, progress)?;
+    let trials = searched.tuned.trials();
+    rewrite_csv(a, &folder, &searched.tuned, &trials, progress)?;
+    if let Some(why) = &searched.tuned.failed {
+        return Err(DriverError::Usage(anyhow!("tune: {why}")));
+    }
+    let Some(overall) = trials
+        .iter()
+        .copied()
+        .min_by(|x, y| x.eval.cost.total_cmp(&y.eval.cost))
+    else {
+        return Err(DriverError::Interrupted(format!(
+            "{}: no evaluation finished",
+            stop().unwrap_or_default()
+        )));
     };
+    // Every write from here on comes after the search: a failure is an output failure.
+    plot_convergence(a, &folder, &searched.tuned)?;
+    let checked = check_gains(a, &plan, &folder, &searched.tuned, overall, stop, progress)?;
+    let result = tune_report(a, &plan, &folder, &searched, &checked);
+    write_outputs(a, &plan, &folder, &searched, &checked, &result, progress)?;
+    ending(a, &folder, &searched.tuned, &checked, stop)?;
+    Ok(result)
+}
+
+/// What [`plan`] checked before `--out` is touched.
+struct Plan {
+    /// The combinations of `--vary`.
+    conditions: Conditions,
+    /// Each engine's scene text per condition: the search's engine first, then Rapier unless
+    /// `--no-rapier`.
+    texts: Vec<Vec<String>>,
+    /// The swarm's options.
+    options: SearchOptions,
+    /// What `tune.csv` and `tune.json` are sealed with (a resumed tuning must match it).
+    spec: TuneSpec,
+}
+
+/// The files of a tuning's folder, relative to it: `tune.json`, `tune.csv`, ... and each
+/// engine's scene per condition.
+fn output_names(conditions: &Conditions) -> Vec<String> {
     let mut names: Vec<String> = [
         "gains.toml",
         "tune.csv",
@@ -290,6 +331,24 @@ pub fn run_tune(
             names.push(format!("scenes/{e}{}.toml", conditions.suffix(i)));
         }
     }
+    names
+}
+
+/// Stage 1, before `--out` is created: the options, `--vary`'s keys, the scene, robot and
+/// sizes on every engine of the tuning, the outputs apart from the inputs; the scene texts of
+/// every condition and the spec of the tuning.
+fn plan(a: &TuneRequest) -> Result<Plan, DriverError> {
+    crate::vary::check_distinct(&a.vary).map_err(anyhow::Error::from)?;
+    let variant_count =
+        limits::variants(a.vary.iter().map(|v| v.values.len())).map_err(anyhow::Error::from)?;
+    check_options(a, a.seeds.len().saturating_mul(variant_count))?;
+    let conditions = Conditions::new(&a.vary);
+    let engines = if a.no_rapier {
+        vec![a.engine]
+    } else {
+        vec![a.engine, EngineKind::Rapier]
+    };
+    let names = output_names(&conditions);
     let outputs: Vec<(&str, PathBuf)> = names.iter().map(|n| (n.as_str(), a.out.join(n))).collect();
     let mut texts = Vec::new();
     let mut scene_hash = String::new();
@@ -317,7 +376,6 @@ pub fn run_tune(
         };
         texts.push(conditions.texts(&base_text, &a.scene, *engine, &run)?);
     }
-    let objective = Objective::default();
     let options = SearchOptions {
         budget: a.budget,
         particles: a.particles,
@@ -336,28 +394,77 @@ pub fn run_tune(
         robot: a.robot.clone(),
         seeds: a.seeds,
         vary: a.vary.clone(),
-        objective,
+        objective: Objective::default(),
         search: options,
     };
-    let command: Vec<String> = a.command.clone();
+    Ok(Plan {
+        conditions,
+        texts,
+        options,
+        spec,
+    })
+}
+
+/// The tuning's folder once [`open_folder`] claimed it.
+struct Folder {
+    /// Held until the tuning ends.
+    _lock: FolderLock,
+    /// The folder holds this tuning's earlier rows.
+    resuming: bool,
+    /// The search engine's scene per condition.
+    train_scenes: Vec<Prepared>,
+    /// Rapier's scene per condition, unless `--no-rapier`.
+    rapier_scenes: Option<Vec<Prepared>>,
+    /// The gains searched.
+    space: GainSpace,
+    /// Every training run (condition x seed, seeds slowest).
+    train_set: Vec<Prepared>,
+    /// `tune.csv`'s columns.
+    table: TrialTable,
+    /// `DIR/tune.csv`.
+    csv_path: PathBuf,
+    /// The rows read back from `tune.csv` (none when not resuming).
+    resumed: Resumed,
+    /// Bytes of `tune.csv`'s whole lines read back.
+    whole_len: u64,
+    /// The runs' thread pool.
+    pool: rayon::ThreadPool,
+    /// Its threads.
+    jobs: usize,
+}
+
+/// Stage 2: the folder claimed (its scenes' folder never a link, its lock taken, a resumed
+/// tuning checked to be this one, dead writers' temporaries removed), each engine's scenes
+/// written and prepared, and `tune.csv`'s whole rows read back when resuming; the pool of at
+/// most a generation's runs at once.
+fn open_folder(
+    a: &TuneRequest,
+    plan: &Plan,
+    progress: &dyn Progress,
+) -> Result<Folder, DriverError> {
     // The scenes' folder is the tuning's own: never one reached through a link (its files and
-    // the tuning's were checked with the inputs above).
+    // the tuning's were checked with the inputs in `plan`).
     uam_run::nofollow::check_outputs(&[(a.out.join("scenes"), uam_run::nofollow::Expect::Folder)])?;
-    let _lock = lock_folder(&a.out, &a.command.join(" "))?;
-    let resuming = check_folder(&a.out, &spec)?;
+    let lock = lock_folder(&a.out, &a.command.join(" "))?;
+    let resuming = check_folder(&a.out, &plan.spec)?;
     // The folder is ours: a temporary file in it is a dead writer's.
     for d in [a.out.clone(), a.out.join("scenes")] {
         remove_stale_temporaries(&d)?;
     }
-    let train_scenes = engine_scenes(a, &conditions, &texts[0], "train")?;
+    let train_scenes = engine_scenes(a, &plan.conditions, &plan.texts[0], "train")?;
     let rapier_scenes = if a.no_rapier {
         None
     } else {
-        Some(engine_scenes(a, &conditions, &texts[1], "rapier")?)
+        Some(engine_scenes(
+            a,
+            &plan.conditions,
+            &plan.texts[1],
+            "rapier",
+        )?)
     };
     let space = GainSpace::new(a.controller, &train_scenes[0].controller);
-    let (train_set, run_names) = run_set(&train_scenes, &conditions, a.seeds);
-    let table = TrialTable::new(&space, &run_names, &spec.seal());
+    let (train_set, run_names) = run_set(&train_scenes, &plan.conditions, a.seeds);
+    let table = TrialTable::new(&space, &run_names, &plan.spec.seal());
     let csv_path = a.out.join("tune.csv");
     let (resumed, whole_len) = if resuming {
         let (rows, len) = table.read(&csv_path)?;
@@ -370,33 +477,83 @@ pub fn run_tune(
     if let Some(why) = capped {
         progress.note(&format!("warning: {why}"));
     }
-    let head = |complete: bool, report: &str| TuneReport {
+    Ok(Folder {
+        _lock: lock,
+        resuming,
+        train_scenes,
+        rapier_scenes,
+        space,
+        train_set,
+        table,
+        csv_path,
+        resumed,
+        whole_len,
+        pool,
+        jobs,
+    })
+}
+
+/// `tune.json`'s part known before the search: the request, `complete` and the report's
+/// state (`report`), without a result.
+fn head(a: &TuneRequest, plan: &Plan, complete: bool, report: &str) -> TuneReport {
+    TuneReport {
         format: TUNE_FORMAT.to_string(),
-        spec: spec.clone(),
-        command: command.clone(),
+        spec: plan.spec.clone(),
+        command: a.command.clone(),
         scene_file: a.scene.clone(),
         controller: a.controller.name().to_string(),
         engine: a.engine.name().to_string(),
         training_seeds: a.seeds,
-        conditions: conditions.entries(),
+        conditions: plan.conditions.entries(),
         complete,
         report: report.to_string(),
         result: None,
-    };
-    let write_json = |v: &TuneReport| -> anyhow::Result<()> {
-        write_atomic(&a.out.join("tune.json"), v.to_json()?.as_bytes())
-    };
-    write_json(&head(false, "not run"))?;
+    }
+}
+
+/// Writes `DIR/tune.json`.
+fn write_json(a: &TuneRequest, v: &TuneReport) -> anyhow::Result<()> {
+    write_atomic(&a.out.join("tune.json"), v.to_json()?.as_bytes())
+}
+
+/// What [`search_gains`] left.
+struct Searched {
+    /// The restarts, their trials and why each stopped.
+    tuned: Tuned,
+    /// Wall time of the search (s).
+    search_s: f64,
+}
+
+/// Stage 3: the swarm's restarts and generations, each particle's gains evaluated on every
+/// training run on the pool (an evaluation read back from `tune.csv` is reused, not rerun),
+/// each trial appended to `tune.csv` as it finishes (a row that cannot be appended stops the
+/// search: an output failure) and a progress line per generation.
+fn search_gains(
+    a: &TuneRequest,
+    plan: &Plan,
+    folder: &Folder,
+    stop: StopCheck<'_>,
+    progress: &dyn Progress,
+) -> Result<Searched, DriverError> {
+    let Folder {
+        space,
+        table,
+        csv_path,
+        resumed,
+        train_set,
+        ..
+    } = folder;
+    let objective = plan.spec.objective;
     // tune.csv: its whole lines kept and appended to when resuming (a line cut short by a
     // crash is dropped), else begun with its header.
-    let csv = LineFile::open(&csv_path, whole_len, &table.header())?;
+    let csv = LineFile::open(csv_path, folder.whole_len, &table.header())?;
     let started = std::time::Instant::now();
     let best_so_far = Mutex::new((usize::MAX, f64::INFINITY));
     // The first row that could not be appended (the search stops at it): an output failure.
     let append_failed: Mutex<Option<anyhow::Error>> = Mutex::new(None);
     let sink = |t: &Trial| -> anyhow::Result<()> {
-        if !resumed.has(t, &space.values(&t.x), &csv_path)?
-            && let Err(e) = csv.append(&table.line(&space, t))
+        if !resumed.has(t, &space.values(&t.x), csv_path)?
+            && let Err(e) = csv.append(&table.line(space, t))
         {
             let why = format!("{e:#}");
             append_failed
@@ -429,11 +586,11 @@ pub fn run_tune(
         if let Some(e) = resumed.cache.get(&key) {
             return Ok(e);
         }
-        let e = evaluate(&space.gains(x), &train_set, &objective, stop)?;
+        let e = evaluate(&space.gains(x), train_set, &objective, stop)?;
         resumed.cache.insert(key, e.clone());
         Ok(e)
     };
-    if resuming {
+    if folder.resuming {
         progress.note(&format!(
             "tune {}: resuming {}: {} evaluations read back from tune.csv",
             a.controller.name(),
@@ -449,13 +606,15 @@ pub fn run_tune(
         a.budget,
         train_set.len(),
         a.seeds.len(),
-        conditions.len(),
+        plan.conditions.len(),
         a.engine.name(),
-        jobs,
+        folder.jobs,
         a.patience,
         a.tol
     ));
-    let tuned = pool.install(|| search(space.dim(), &options, &evaluator, &sink));
+    let tuned = folder
+        .pool
+        .install(|| search(space.dim(), &plan.options, &evaluator, &sink));
     drop(csv);
     if let Some(e) = append_failed
         .into_inner()
@@ -465,15 +624,27 @@ pub fn run_tune(
             "{e:#}; the search stopped there (the whole rows before it are kept; the same command resumes)"
         ))));
     }
-    let search_s = started.elapsed().as_secs_f64();
-    // tune.csv again, whole and in order (restart, evaluation). A finished search asked for
-    // every row this tuning wrote, so a row read back that it did not ask for is none of this
-    // tuning's and is dropped; an interrupted one may not have reached a row yet, so the
-    // appended file is then kept as it is.
-    let trials = tuned.trials();
+    Ok(Searched {
+        tuned,
+        search_s: started.elapsed().as_secs_f64(),
+    })
+}
+
+/// Stage 4: `tune.csv` again, whole and in order (restart, evaluation). A finished search
+/// asked for every row this tuning wrote, so a row read back that it did not ask for is none
+/// of this tuning's and is dropped; an interrupted one may not have reached a row yet, so the
+/// appended file is then kept as it is.
+fn rewrite_csv(
+    a: &TuneRequest,
+    folder: &Folder,
+    tuned: &Tuned,
+    trials: &[&Trial],
+    progress: &dyn Progress,
+) -> Result<(), DriverError> {
     let asked: std::collections::HashSet<(usize, usize)> =
         trials.iter().map(|t| (t.restart, t.index)).collect();
-    let stray: Vec<usize> = resumed
+    let stray: Vec<usize> = folder
+        .resumed
         .rows
         .iter()
         .filter(|(k, _)| !asked.contains(k))
@@ -488,7 +659,7 @@ pub fn run_tune(
                 "tune {}: dropped {} row(s) of {} that the search never asked for (lines {})",
                 a.controller.name(),
                 lines.len(),
-                csv_path.display(),
+                folder.csv_path.display(),
                 lines
                     .iter()
                     .map(|l| l.to_string())
@@ -496,45 +667,94 @@ pub fn run_tune(
                     .join(", ")
             ));
         }
-        write_atomic(&csv_path, table.text(&space, &trials).as_bytes()).map_err(output_failed)?;
+        write_atomic(
+            &folder.csv_path,
+            folder.table.text(&folder.space, trials).as_bytes(),
+        )
+        .map_err(output_failed)?;
     }
-    if let Some(why) = &tuned.failed {
-        return Err(DriverError::Usage(anyhow!("tune: {why}")));
-    }
-    let Some(overall) = trials
-        .iter()
-        .min_by(|x, y| x.eval.cost.total_cmp(&y.eval.cost))
-    else {
-        return Err(DriverError::Interrupted(format!(
-            "{}: no evaluation finished",
-            stop().unwrap_or_default()
-        )));
-    };
-    let p_names = space.names();
-    // Every write from here on comes after the search: a failure is an output failure.
+    Ok(())
+}
+
+/// Stage 5: `convergence.png`, each restart's best cost by generation.
+fn plot_convergence(a: &TuneRequest, folder: &Folder, tuned: &Tuned) -> Result<(), DriverError> {
     tune_convergence(
         &a.out.join("convergence.png"),
         &format!(
             "tuning {} on {} ({} training runs)",
             a.controller.name(),
             a.engine.name(),
-            train_set.len()
+            folder.train_set.len()
         ),
         a.particles,
         &tuned.restarts,
     )
     .map_err(output_failed)?;
-    let default_x = vec![0.0; space.dim()];
+    Ok(())
+}
+
+/// What [`check_gains`] found.
+struct Checked<'t> {
+    /// The untuned gains on the training runs (restart 0's first evaluation).
+    default_train: Option<Evaluation>,
+    /// The untuned gains on the held-out runs.
+    holdout_default: Option<Evaluation>,
+    /// Each restart's best gains on the held-out runs.
+    holdout: Vec<Option<Evaluation>>,
+    /// The restarts compared on the held-out runs (none when interrupted).
+    agreement: Option<Agreement>,
+    /// The chosen gains: the restart best on held-out runs, else the best trial so far.
+    chosen: &'t Trial,
+    /// The chosen restart's gains on the held-out runs.
+    chosen_holdout: Option<Evaluation>,
+    /// The untuned and the chosen gains on Rapier.
+    on_rapier: Option<(Evaluation, Evaluation)>,
+    /// The search was interrupted (no report ran).
+    interrupted: bool,
+    /// A stop came during the reports.
+    report_stopped: bool,
+}
+
+impl Checked<'_> {
+    /// `tune.json`'s `report`: `not run`, `interrupted` or `done`.
+    fn report_state(&self) -> &'static str {
+        if self.interrupted {
+            "not run"
+        } else if self.report_stopped {
+            "interrupted"
+        } else {
+            "done"
+        }
+    }
+}
+
+/// Stage 6, the converge check: every restart's best gains and the untuned ones on the
+/// held-out seeds, whether the restarts agree there ([`agreement`]) and which gains are
+/// chosen, then the untuned and the chosen gains on Rapier; skipped when the search was
+/// interrupted, and a stop during them ends them.
+fn check_gains<'t>(
+    a: &TuneRequest,
+    plan: &Plan,
+    folder: &Folder,
+    tuned: &'t Tuned,
+    overall: &'t Trial,
+    stop: StopCheck<'_>,
+    progress: &dyn Progress,
+) -> Result<Checked<'t>, DriverError> {
+    let conditions = &plan.conditions;
+    let objective = plan.spec.objective;
+    let default_x = vec![0.0; folder.space.dim()];
     let default_train = tuned
         .restarts
         .first()
         .and_then(|r| r.trials.iter().find(|t| t.index == 0))
         .map(|t| t.eval.clone());
     let interrupted = tuned.interrupted.is_some();
-    // Reports on held-out runs (every restart's best) and on Rapier (the chosen one), skipped
-    // when interrupted; a signal during them ends them.
     let run_report = |set: &[Prepared], x: &[f64]| -> Result<Option<Evaluation>, DriverError> {
-        match pool.install(|| evaluate(&space.gains(x), set, &objective, stop)) {
+        match folder
+            .pool
+            .install(|| evaluate(&folder.space.gains(x), set, &objective, stop))
+        {
             Ok(e) => Ok(Some(e)),
             Err(EvalStop::Interrupted(_)) => Ok(None),
             Err(EvalStop::Failed(w)) => Err(DriverError::Usage(anyhow!(w))),
@@ -543,7 +763,7 @@ pub fn run_tune(
     let mut report_stopped = false;
     let mut holdout_default = None;
     let mut holdout: Vec<Option<Evaluation>> = vec![None; tuned.restarts.len()];
-    let (holdout_set, _) = run_set(&train_scenes, &conditions, a.holdout);
+    let (holdout_set, _) = run_set(&folder.train_scenes, conditions, a.holdout);
     if !interrupted {
         progress.note(&format!(
             "tune {}: held-out seeds {} ({} runs per gains)",
@@ -566,16 +786,19 @@ pub fn run_tune(
     let agreement = if interrupted || report_stopped {
         None
     } else {
-        agreement(&tuned, &holdout, a.agree)
+        agreement(tuned, &holdout, a.agree)
     };
-    // The chosen gains: the restart best on held-out runs, else the best trial so far.
     let chosen = agreement
         .as_ref()
         .and_then(|g| tuned.restarts[g.chosen].best())
         .unwrap_or(overall);
     let mut on_rapier = None;
-    if let Some(scenes) = rapier_scenes.as_ref().filter(|_| agreement.is_some()) {
-        let (set, _) = run_set(scenes, &conditions, a.rapier_seeds);
+    if let Some(scenes) = folder
+        .rapier_scenes
+        .as_ref()
+        .filter(|_| agreement.is_some())
+    {
+        let (set, _) = run_set(scenes, conditions, a.rapier_seeds);
         progress.note(&format!(
             "tune {}: Rapier, seeds {} ({} runs per gains)",
             a.controller.name(),
@@ -592,14 +815,34 @@ pub fn run_tune(
             _ => report_stopped = true,
         }
     }
-    let report_state = if interrupted {
-        "not run"
-    } else if report_stopped {
-        "interrupted"
-    } else {
-        "done"
-    };
-    let hard = a.max_factor;
+    let chosen_holdout = agreement.as_ref().and_then(|g| holdout[g.chosen].clone());
+    Ok(Checked {
+        default_train,
+        holdout_default,
+        holdout,
+        agreement,
+        chosen,
+        chosen_holdout,
+        on_rapier,
+        interrupted,
+        report_stopped,
+    })
+}
+
+/// Stage 7: `tune.json`'s content ([`TuneReport`]): the request, each restart (its stop,
+/// widened and binding bounds, best gains, training and held-out costs), the agreement and
+/// the chosen gains against the untuned ones on the training, held-out and Rapier runs.
+fn tune_report(
+    a: &TuneRequest,
+    plan: &Plan,
+    folder: &Folder,
+    searched: &Searched,
+    checked: &Checked<'_>,
+) -> TuneReport {
+    let Searched { tuned, search_s } = searched;
+    let space = &folder.space;
+    let p_names = space.names();
+    let chosen = checked.chosen;
     let restarts_report: Vec<RestartReport> = tuned
         .restarts
         .iter()
@@ -613,7 +856,7 @@ pub fn run_tune(
             evaluations: r.trials.len(),
             best_evaluation: r.best().map(|b| b.index),
             train: r.best().map(|b| b.eval.clone()),
-            holdout: holdout[i].clone(),
+            holdout: checked.holdout[i].clone(),
             best_by_generation: r.best_by_generation.clone(),
             widened: r
                 .widened
@@ -639,7 +882,7 @@ pub fn run_tune(
             tuned_gains: r.best().map(|b| space.values(&b.x)),
         })
         .collect();
-    let agreement_report = agreement.as_ref().map(|g| AgreementReport {
+    let agreement_report = checked.agreement.as_ref().map(|g| AgreementReport {
         holdout_costs: g.holdout.clone(),
         train_costs: g.train.clone(),
         spread_holdout: g.spread_holdout,
@@ -649,7 +892,6 @@ pub fn run_tune(
         why: g.why.clone(),
         chosen_restart: g.chosen,
     });
-    let chosen_holdout = agreement.as_ref().and_then(|g| holdout[g.chosen].clone());
     let pair = |seeds: SeedRange, d: &Evaluation, t: &Evaluation| SeedsResult {
         seeds,
         result: DefaultTuned {
@@ -657,49 +899,76 @@ pub fn run_tune(
             tuned: t.clone(),
         },
     };
-    let mut result = head(!interrupted && !report_stopped, report_state);
+    let mut result = head(
+        a,
+        plan,
+        !checked.interrupted && !checked.report_stopped,
+        checked.report_state(),
+    );
     result.result = Some(TuneResult {
-        objective,
-        search: options,
-        search_wall_s: search_s,
+        objective: plan.spec.objective,
+        search: plan.options,
+        search_wall_s: *search_s,
         parameters: p_names.clone(),
-        base_gains: space.values(&default_x),
+        base_gains: space.values(&vec![0.0; space.dim()]),
         tuned_gains: space.values(&chosen.x),
         chosen_restart: chosen.restart,
-        evaluations: trials.len(),
+        evaluations: tuned.trials().len(),
         best_evaluation: chosen.index,
-        converged: agreement.as_ref().map(|g| g.converged),
+        converged: checked.agreement.as_ref().map(|g| g.converged),
         agreement: agreement_report,
         restarts: restarts_report,
         train: TrainResult {
-            default: default_train.clone(),
+            default: checked.default_train.clone(),
             tuned: chosen.eval.clone(),
         },
-        holdout: holdout_default
+        holdout: checked
+            .holdout_default
             .as_ref()
-            .zip(chosen_holdout.as_ref())
+            .zip(checked.chosen_holdout.as_ref())
             .map(|(d, t)| pair(a.holdout, d, t)),
-        rapier: on_rapier.as_ref().map(|(d, t)| pair(a.rapier_seeds, d, t)),
+        rapier: checked
+            .on_rapier
+            .as_ref()
+            .map(|(d, t)| pair(a.rapier_seeds, d, t)),
     });
-    // The report, printed and written.
+    result
+}
+
+/// Stage 8: `report.md` (written by `tune_markdown.rs`), a progress line per restart and one
+/// for the agreement, `gains.toml` (the chosen gains, headed by what they scored) and
+/// `tune.json`.
+fn write_outputs(
+    a: &TuneRequest,
+    plan: &Plan,
+    folder: &Folder,
+    searched: &Searched,
+    checked: &Checked<'_>,
+    result: &TuneReport,
+    progress: &dyn Progress,
+) -> Result<(), DriverError> {
+    let Searched { tuned, search_s } = searched;
+    let space = &folder.space;
+    let chosen = checked.chosen;
+    let default_x = vec![0.0; space.dim()];
     let md = markdown(&ReportParts {
         a,
-        command: &command,
-        scene_hash: &spec.scene_hash,
-        conditions: &conditions,
-        search_s,
-        evaluations: trials.len(),
-        read_back: resumed.rows.len(),
+        command: &a.command,
+        scene_hash: &plan.spec.scene_hash,
+        conditions: &plan.conditions,
+        search_s: *search_s,
+        evaluations: tuned.trials().len(),
+        read_back: folder.resumed.rows.len(),
         restarts: &tuned.restarts,
-        holdout: &holdout,
-        default_train: default_train.as_ref(),
-        holdout_default: holdout_default.as_ref(),
-        agreement: agreement.as_ref(),
-        report_state,
+        holdout: &checked.holdout,
+        default_train: checked.default_train.as_ref(),
+        holdout_default: checked.holdout_default.as_ref(),
+        agreement: checked.agreement.as_ref(),
+        report_state: checked.report_state(),
         chosen,
-        on_rapier: on_rapier.as_ref(),
-        names: &p_names,
-        hard,
+        on_rapier: checked.on_rapier.as_ref(),
+        names: &space.names(),
+        hard: a.max_factor,
         base: space.values(&default_x),
         tuned: space.values(&chosen.x),
     });
@@ -714,12 +983,12 @@ pub fn run_tune(
             r.stop_generation(),
             r.trials.len(),
             r.best().map_or(f64::NAN, |b| b.eval.cost),
-            holdout[r.restart]
+            checked.holdout[r.restart]
                 .as_ref()
                 .map_or(String::new(), |e| format!(", held-out {:.4}", e.cost))
         ));
     }
-    if let Some(g) = &agreement {
+    if let Some(g) = &checked.agreement {
         progress.note(&format!(
             "tune {}: {}: {}; chosen restart {}",
             a.controller.name(),
@@ -735,21 +1004,21 @@ pub fn run_tune(
     let header = format!(
         "{} gains tuned by `{}`\nrestart {} of {}, evaluation {}: mean cost on the training runs {:.6} (untuned {:.6}){}",
         a.controller.name(),
-        command.join(" "),
+        a.command.join(" "),
         chosen.restart,
         tuned.restarts.len(),
         chosen.index,
         chosen.eval.cost,
-        default_train.as_ref().map_or(f64::NAN, |e| e.cost),
-        match (&holdout_default, &chosen_holdout) {
+        checked.default_train.as_ref().map_or(f64::NAN, |e| e.cost),
+        match (&checked.holdout_default, &checked.chosen_holdout) {
             (Some(d), Some(t)) => format!(
                 "\nheld-out seeds {}: {:.6} (untuned {:.6}); {}",
                 a.holdout,
                 t.cost,
                 d.cost,
-                agreement.as_ref().map_or("", |g| g.why.as_str())
+                checked.agreement.as_ref().map_or("", |g| g.why.as_str())
             ),
-            _ if report_stopped => {
+            _ if checked.report_stopped => {
                 "\ninterrupted during the report: not checked on held-out seeds".into()
             }
             _ => "\ninterrupted: not checked on held-out seeds".into(),
@@ -760,22 +1029,33 @@ pub fn run_tune(
         space.gains(&chosen.x).to_toml(&header).as_bytes(),
     )
     .map_err(output_failed)?;
-    write_json(&result).map_err(output_failed)?;
-    if report_stopped {
+    write_json(a, result).map_err(output_failed)?;
+    Ok(())
+}
+
+/// Stage 9: a stop during the reports or the search is [`DriverError::Interrupted`], saying
+/// what was kept and that the same request resumes.
+fn ending(
+    a: &TuneRequest,
+    folder: &Folder,
+    tuned: &Tuned,
+    checked: &Checked<'_>,
+    stop: StopCheck<'_>,
+) -> Result<(), DriverError> {
+    let evaluations = tuned.trials().len();
+    if checked.report_stopped {
         return Err(DriverError::Interrupted(format!(
-            "{} during the report: the search finished ({} evaluations); tuned gains in {}; the same command redoes the report",
+            "{} during the report: the search finished ({evaluations} evaluations); tuned gains in {}; the same command redoes the report",
             stop().unwrap_or_else(|| "interrupted".into()),
-            trials.len(),
             a.out.join("gains.toml").display(),
         )));
     }
     if let Some(why) = &tuned.interrupted {
         return Err(DriverError::Interrupted(format!(
-            "{why}: {} evaluations done (rows in {}); best gains so far in {}; the same command resumes",
-            trials.len(),
-            csv_path.display(),
+            "{why}: {evaluations} evaluations done (rows in {}); best gains so far in {}; the same command resumes",
+            folder.csv_path.display(),
             a.out.join("gains.toml").display()
         )));
     }
-    Ok(result)
+    Ok(())
 }
