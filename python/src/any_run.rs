@@ -10,7 +10,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use uam_model::aerial_robot::AerialRobot;
 use uam_model::robot::PackagePath;
-use uam_run::any_run::{AnyPrepared, columns, prepare_any, run_any_into};
+use uam_run::any_run::{AnyOverrides, AnyPrepared, columns, prepare_any, run_any_into};
 use uam_run::run_folder::{FolderError, FolderObserver};
 use uam_run::timeseries::{self, TIMESERIES_FILE};
 use uam_sim::run_types::StopRequest;
@@ -51,7 +51,13 @@ fn prepare(
             Some(d) => format!("robot {} with data {}", robot.display(), d.display()),
             None => format!("robot {}", robot.display()),
         })?;
-    let p = prepare_any(scene, loaded, robot, &data_path, seed, duration, engine)?;
+    let overrides = AnyOverrides {
+        seed,
+        duration,
+        engine,
+        controller: None,
+    };
+    let p = prepare_any(scene, loaded, robot, &data_path, &overrides)?;
     p.check_outputs(out)?;
     Ok(p)
 }
@@ -103,7 +109,7 @@ pub(crate) fn run_any<'py>(
     })?;
     let json = serde_json::to_string(&summary.summary).or_value_error()?;
     // The CSV read back by the model's column names (an empty cell reads as NaN).
-    let names = columns(&p.robot);
+    let names = columns(&p.robot, p.tool.is_some());
     let names: Vec<&str> = names.iter().map(String::as_str).collect();
     let rows =
         timeseries::read_columns(&out.join(TIMESERIES_FILE), &names, None).or_value_error()?;

@@ -157,3 +157,36 @@ def test_the_robots_of_example_robot_data_fly_the_scene_of_any_robot(
         assert tilt < 1e-3, tilt
     else:
         assert 5e-3 < tilt < 0.05, tilt
+
+
+def test_the_hexarm_tool_circle_reports_its_tool(in_root, tmp_path):
+    """`scenes/hexarm_circle.toml` (tool waypoints and a tool path, DOb-Task): the tool's
+    columns are the forward kinematics of the logged coordinates and of their reference, and
+    the summary's tool error is the one those columns give."""
+    scene = "scenes/hexarm_circle.toml"
+    r = uam.run_any(scene, HEXARM, duration=6.0, engine="analytic", out=tmp_path / "c")
+    assert r.complete, r.stop
+    assert r.summary["controller"] == "dob-task"
+    tool = r.summary["tool"]
+    assert tool["frame"] == "tool_frame"
+    ts = r.timeseries
+    mb = uam.Multibody.load(HEXARM)
+    coords = mb.coordinates
+    for k in range(0, len(ts["t"]), 50):
+        q = np.array([ts[c][k] for c in coords])
+        q_ref = np.array([ts[f"{c}_ref"][k] for c in coords])
+        p = mb.pose(q, "tool_frame")["position"]
+        p_ref = mb.pose(q_ref, "tool_frame")["position"]
+        for i, a in enumerate("xyz"):
+            assert ts[f"tool_{a}"][k] == pytest.approx(p[i], abs=1e-9)
+            assert ts[f"tool_{a}_ref"][k] == pytest.approx(p_ref[i], abs=1e-9)
+    # The reference starts at the first waypoint and leaves it on the circle after 2 s.
+    start = np.array([ts[f"tool_{a}_ref"][0] for a in "xyz"])
+    assert np.abs(start - [0.0, 0.0, 0.75]).max() < 1e-9
+    moved = np.hypot(ts["tool_x_ref"] + 0.2, ts["tool_y_ref"])
+    on_circle = ts["t"] > 3.0
+    assert np.abs(moved[on_circle] - 0.2).max() < 1e-9
+    # The columns' RMS (every 10th period) is the summary's (every period) within 10 %.
+    e = np.sqrt(sum((ts[f"tool_{a}"] - ts[f"tool_{a}_ref"]) ** 2 for a in "xyz"))
+    assert np.sqrt(np.mean(e**2)) == pytest.approx(tool["position_rms"], rel=0.1)
+    assert tool["position_max"] >= e.max()

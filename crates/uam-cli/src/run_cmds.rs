@@ -6,7 +6,7 @@ use anyhow::Context as _;
 use serde_json::{Value, json};
 use uam_control::ControllerKind;
 use uam_model::record::Frame;
-use uam_run::any_run::{AnyPrepared, prepare_any, run_any_into};
+use uam_run::any_run::{AnyOverrides, AnyPrepared, prepare_any, run_any_into};
 use uam_run::model_query::{EngineRobot, load_engine_robot};
 use uam_run::plots::{Run, draw_all};
 use uam_run::run_folder::{self, Finished, FolderError, FolderObserver, PLOT_POINTS};
@@ -561,7 +561,7 @@ fn validate_any(
 
 /// The run of a robot that is not the paper's closed-form robot (`uam_run::any_run`), where
 /// `--robot` (with `--data`) names one, or where the scene is a scene of any robot
-/// (`[[body_waypoints]]`; the paper's robot then flies it by the generic model too); `None`
+/// (`[[body_waypoints]]` or `[tool]`; the paper's robot then flies it by the generic model too); `None`
 /// for the paper's run.
 fn any_robot(a: &RunArgs) -> anyhow::Result<Option<AnyPrepared>> {
     let s = &a.scene;
@@ -617,16 +617,8 @@ fn any_robot(a: &RunArgs) -> anyhow::Result<Option<AnyPrepared>> {
     let name = robot.model.name().to_owned();
     if let Some(g) = &s.gains {
         anyhow::bail!(
-            "--gains {}: gains files are the paper robot's controllers'; robot `{name}` flies DOb-PD with gains from its model",
+            "--gains {}: gains files are the paper robot's controllers'; robot `{name}` flies DOb-PD or DOb-Task with gains from its model",
             g.display()
-        );
-    }
-    if let Some(c) = a.controller
-        && c.0 != ControllerKind::DobPd
-    {
-        anyhow::bail!(
-            "--controller {}: robot `{name}` flies dob-pd only (the controller of any robot)",
-            c.0.name()
         );
     }
     if a.rerun.is_some() || a.rerun_connect.is_some() {
@@ -637,9 +629,12 @@ fn any_robot(a: &RunArgs) -> anyhow::Result<Option<AnyPrepared>> {
         robot,
         &robot_path,
         &data_path,
-        s.picks.seed,
-        s.picks.duration,
-        None,
+        &AnyOverrides {
+            seed: s.picks.seed,
+            duration: s.picks.duration,
+            engine: None,
+            controller: a.controller.map(|c| c.0.name().to_owned()),
+        },
     )?;
     p.check_outputs(&s.out)?;
     Ok(Some(p))
@@ -688,6 +683,7 @@ fn run_any(a: &RunArgs, p: &AnyPrepared) -> Result<Value, Failure> {
     Ok(json!({
         "scene": m.scene, "robot": m.robot, "controller": m.controller, "engine": m.engine,
         "complete": m.complete, "stop": m.stop, "real_time_factor": m.real_time_factor,
-        "errors": m.errors, "thrust_saturated_periods": m.thrust_saturated_periods,
+        "errors": m.errors, "tool": m.tool,
+        "thrust_saturated_periods": m.thrust_saturated_periods,
     }))
 }

@@ -2855,13 +2855,54 @@ const CASES: &[Case] = &[
     Case {
         args: ANY_RUN,
         ..bad(
-            "any_run_refuses_tool_waypoints",
+            "any_run_body_and_tool_waypoints",
             HOVER_ANY,
             &[(
                 "waypoints",
                 Some("[{ time = 0.0, position = [0.0, 0.0, 1.0], euler_zyx = [0.0, 0.0, 0.0] }]"),
             )],
-            "waypoints: tool waypoints through the paper robot's inverse kinematics: robot `hexarm`",
+            "waypoints: give body waypoints or tool waypoints, not both",
+        )
+    },
+    Case {
+        args: ANY_RUN,
+        ..bad(
+            "any_run_path_without_tool_waypoints",
+            HOVER_ANY,
+            &[(
+                "path",
+                Some(
+                    "{ segment = [{ type = \"line\", start = [0.0, 0.0, 0.5], end = [0.1, 0.0, 0.5], max_speed = 0.1, max_acceleration = 0.1, orientation = { mode = \"fixed\", euler_zyx = [0.0, 1.2708, 0.0] } }] }",
+                ),
+            )],
+            "path: a tool path is flown after tool [[waypoints]]",
+        )
+    },
+    Case {
+        args: ANY_RUN,
+        ..bad(
+            "any_run_unknown_tool_frame",
+            HEXARM_CIRCLE,
+            &[("tool.frame", Some("\"gripper_tip\""))],
+            "tool.frame: robot `hexarm` has no frame `gripper_tip` (its frames: ",
+        )
+    },
+    Case {
+        args: ANY_RUN,
+        ..bad(
+            "any_run_tool_waypoint_out_of_reach",
+            HEXARM_CIRCLE,
+            &[("waypoints[1].euler_zyx", Some("[0.0, 1.2708, 0.5]"))],
+            "waypoints[1]: waypoint 1 (t = 2 s) is unreachable: frame `tool_frame` of robot `hexarm` cannot reach this pose with the body level",
+        )
+    },
+    Case {
+        args: ANY_RUN,
+        ..bad(
+            "any_run_tool_waypoints_with_initial",
+            HEXARM_CIRCLE,
+            &[("initial", Some("{ position = [0.0, 0.0, 1.0] }"))],
+            "initial: a scene of tool waypoints starts at rest at the first waypoint's inverse kinematics",
         )
     },
     Case {
@@ -2924,7 +2965,7 @@ const CASES: &[Case] = &[
             "any_run_refuses_controller_flag",
             HOVER_ANY,
             &[],
-            "--controller dob-flc: robot `hexarm` flies dob-pd only (the controller of any robot)",
+            "--controller dob-flc: robot `hexarm` flies dob-pd or dob-task (the controllers of any robot)",
         )
     },
     Case {
@@ -2961,6 +3002,9 @@ const ANY_RUN: &[&str] = &[
 
 /// The scene of any robot (task anyrun).
 const HOVER_ANY: Option<&str> = Some("scenes/hover_any.toml");
+
+/// The hexarm's scene of tool waypoints and a tool path (task anyrun).
+const HEXARM_CIRCLE: Option<&str> = Some("scenes/hexarm_circle.toml");
 
 /// Rotor 1's position line in the bundled robot data file.
 const ROTOR_1_AT: &str = "position = [0.2235, 0.0, 0.045] # m, body frame";

@@ -217,3 +217,93 @@ fn the_paper_robot_named_by_its_path_keeps_the_paper_run() {
     assert!(s.get("task_rms_error").is_some(), "{s}");
     assert!(s.get("errors").is_none(), "{s}");
 }
+
+/// `uam run scenes/hexarm_circle.toml` on `data` with the extra arguments `more`: the
+/// summary, the CSV's header and rows.
+fn circle_run(
+    label: &str,
+    data: &str,
+    more: &[&str],
+) -> (serde_json::Value, Vec<String>, Vec<Vec<f64>>) {
+    let out = tmp(&format!("run_any_robot_circle_{label}")).join("out");
+    let mut args = vec![
+        "run",
+        "scenes/hexarm_circle.toml",
+        "--robot",
+        "robot/hexarm.urdf",
+        "--data",
+        data,
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(more);
+    let o = uam(&args);
+    assert_ok(&o);
+    let (header, rows) = read_csv(&out.join("timeseries.csv"));
+    (read_json(&out.join("summary.json")), header, rows)
+}
+
+#[test]
+fn the_hexarms_fly_the_tool_circle_with_dob_task() {
+    // scenes/hexarm_circle.toml on Rapier (18 s: a 2 s hold, two laps of a 0.2 m circle at
+    // 0.21 m/s), DOb-Task on the tool frame, the reference through the numerical IK.
+    // Measured (seed 7): tool position RMS 8.99 mm (plain, orientation 13.3 mrad), 0.66 mm
+    // (tilted, 1.26 mrad); bounds about 1.5 times.
+    let mut rms = Vec::new();
+    for (label, data) in robots() {
+        let (s, header, rows) = circle_run(label, data, &[]);
+        assert_eq!(s["complete"], true, "{label}: {s}");
+        assert_eq!(s["controller"], "dob-task");
+        let tool = &s["tool"];
+        assert_eq!(tool["frame"], "tool_frame");
+        rms.push([
+            tool["position_rms"].as_f64().unwrap(),
+            tool["orientation_rms"].as_f64().unwrap(),
+        ]);
+        // The tool's columns follow the coordinates': 1 + 3 nv + n + m, then 6.
+        assert_eq!(header.len(), 1 + 3 * 9 + 6 + 3 + 6, "{header:?}");
+        let col = |n: &str| header.iter().position(|h| h == n).unwrap();
+        // The reference starts at the first waypoint and is on the circle from 3 s.
+        let first = &rows[0];
+        for (a, want) in [("x", 0.0), ("y", 0.0), ("z", 0.75)] {
+            let v = first[col(&format!("tool_{a}_ref"))];
+            assert!((v - want).abs() < 1e-9, "{label}: tool_{a}_ref {v}");
+        }
+        for r in rows.iter().filter(|r| r[0] > 3.0) {
+            let (x, y) = (r[col("tool_x_ref")], r[col("tool_y_ref")]);
+            assert!(
+                ((x + 0.2).hypot(y) - 0.2).abs() < 1e-9,
+                "{label}: t = {}",
+                r[0]
+            );
+            assert!((r[col("tool_z_ref")] - 0.75).abs() < 1e-9);
+        }
+    }
+    assert!(
+        rms[0][0] < 0.015 && rms[0][1] < 0.02,
+        "plain hexarm: {:?}",
+        rms[0]
+    );
+    assert!(
+        rms[1][0] < 1e-3 && rms[1][1] < 2e-3,
+        "tilted hexarm: {:?}",
+        rms[1]
+    );
+    // The fully actuated twin holds its tool at least 30 % better (issue 30's goal).
+    assert!(rms[1][0] < 0.7 * rms[0][0], "{rms:?}");
+}
+
+#[test]
+fn the_tool_circle_flies_with_dob_pd_from_the_command_line() {
+    // `--controller dob-pd` replaces the scene's kind: the joint-space law tracks the IK's
+    // coordinates. Measured: tool position RMS 0.29 mm on the tilted hexarm.
+    let (s, _, _) = circle_run(
+        "dob_pd",
+        "robot/hexarm_tilted.toml",
+        &["--controller", "dob-pd", "--duration", "8"],
+    );
+    assert_eq!(s["complete"], true, "{s}");
+    assert_eq!(s["controller"], "dob-pd");
+    let rms = s["tool"]["position_rms"].as_f64().unwrap();
+    assert!(rms < 1e-3, "tool position RMS {rms} m");
+}

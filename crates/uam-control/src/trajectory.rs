@@ -194,6 +194,51 @@ pub const PATH_CHECK_BATCH: usize = 1000;
 /// from the last waypoint's pose and from rest.
 pub const PATH_START_TOLERANCE: f64 = 1e-6;
 
+/// Where a tool path flown after `task`'s waypoints starts (s): at the last waypoint's time.
+/// The path must start at that waypoint's pose and at rest (within [`PATH_START_TOLERANCE`]),
+/// else [`ControlError::UnreachablePath`] says how far off it is. The one check of a path's
+/// start, for the paper robot's [`JointTrajectory`] and any robot's
+/// [`crate::any_robot::ToolTrajectory`].
+pub fn path_start(task: &TaskTrajectory, path: &TaskPath) -> Result<f64, ControlError> {
+    let last = task.waypoints().len() - 1;
+    let start = task.waypoints()[last].time;
+    let hold = task.sample(start);
+    let first = path.sample(0.0);
+    let unreachable = |time: f64, segment: usize, detail: String| -> ControlError {
+        ControlError::UnreachablePath {
+            time,
+            segment,
+            detail,
+        }
+    };
+    let gap = (first.position - hold.position).norm();
+    let turn = (first.rotation - hold.rotation).norm();
+    if gap > PATH_START_TOLERANCE || turn > PATH_START_TOLERANCE {
+        return Err(unreachable(
+            0.0,
+            0,
+            format!(
+                "the path must start at the last waypoint's pose (waypoint {last}): it starts \
+                     {gap:.3e} m and |R_a - R_b| = {turn:.3e} away"
+            ),
+        ));
+    }
+    let moving = path
+        .sample_segment(0, 0.0)
+        .map_or(0.0, |s| s.velocity.norm() + s.angular_velocity.norm());
+    if moving > PATH_START_TOLERANCE {
+        return Err(unreachable(
+            0.0,
+            0,
+            format!(
+                "the path must start at rest after the waypoints (speed {moving:.3e}; give \
+                     a circle or figure-eight a `ramp`)"
+            ),
+        ));
+    }
+    Ok(start)
+}
+
 impl JointTrajectory {
     /// Maps `task` through the robot's IK; every waypoint must have a solution within the
     /// joint limits, else the error names it. The robot is shared if given as an `Arc`.
@@ -258,42 +303,7 @@ impl JointTrajectory {
         horizon: f64,
         watch: &mut dyn FnMut(f64) -> Result<(), String>,
     ) -> Result<Self, ControlError> {
-        let last = self.task.waypoints().len() - 1;
-        let start = self.task.waypoints()[last].time;
-        let hold = self.task.sample(start);
-        let first = path.sample(0.0);
-        let unreachable = |time: f64, segment: usize, detail: String| -> ControlError {
-            ControlError::UnreachablePath {
-                time,
-                segment,
-                detail,
-            }
-        };
-        let gap = (first.position - hold.position).norm();
-        let turn = (first.rotation - hold.rotation).norm();
-        if gap > PATH_START_TOLERANCE || turn > PATH_START_TOLERANCE {
-            return Err(unreachable(
-                0.0,
-                0,
-                format!(
-                    "the path must start at the last waypoint's pose (waypoint {last}): it starts \
-                     {gap:.3e} m and |R_a - R_b| = {turn:.3e} away"
-                ),
-            ));
-        }
-        let moving = path
-            .sample_segment(0, 0.0)
-            .map_or(0.0, |s| s.velocity.norm() + s.angular_velocity.norm());
-        if moving > PATH_START_TOLERANCE {
-            return Err(unreachable(
-                0.0,
-                0,
-                format!(
-                    "the path must start at rest after the waypoints (speed {moving:.3e}; give \
-                     a circle or figure-eight a `ramp`)"
-                ),
-            ));
-        }
+        let start = path_start(&self.task, &path)?;
         self.path = Some((path, start));
         self.check_path(horizon, watch)?;
         Ok(self)

@@ -271,3 +271,18 @@ pub trait AerialController: Send {
     fn step(&mut self, q: &[f64], qd: &[f64], reference: &AerialReference<'_>)
     -> AerialCommand<'_>;
 }
+
+/// Where the coordinate reference of a run of any robot comes from (body waypoints with the
+/// arm at its home, or a tool trajectory through the numerical inverse kinematics), sampled
+/// once per control period in time order. `Send`, as [`ReferenceSource`].
+pub trait AerialReferenceSource: Send {
+    /// Writes the reference at time `t` (s) into `q`, `qd`, `qdd` (dim nv each, the model's
+    /// order); the error says why there is none (a pose out of reach, say).
+    fn sample_into(
+        &mut self,
+        t: f64,
+        q: &mut [f64],
+        qd: &mut [f64],
+        qdd: &mut [f64],
+    ) -> Result<(), ReferenceError>;
+}

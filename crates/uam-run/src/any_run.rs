@@ -5,8 +5,11 @@
 //!
 //! The CSV's columns are named by the model: `t`, then for each coordinate (its name from
 //! [`uam_model::multibody::Coordinates`]) its value, `<name>_ref` and `<name>_dot`, then
-//! `thrust_<i>` per rotor (from 0) and `effort_<coordinate>` per joint coordinate: 1 + 3 nv + n
-//! + m columns.
+//! `thrust_<i>` per rotor (from 0) and `effort_<coordinate>` per joint coordinate, `1 + 3 nv +
+//! n + m` columns; where the scene has a tool frame ([`AnyScene::tool_frame`]), then the
+//! frame's position and its reference, `tool_x`, `tool_y`, `tool_z`, `tool_x_ref`,
+//! `tool_y_ref`, `tool_z_ref` (m, world), and `summary.json` its tracking error
+//! ([`ToolError`]).
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -14,19 +17,26 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use anyhow::{Context, anyhow};
+use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
-use uam_control::any_robot::{AnyRobotConfig, AnyRobotController};
+use uam_control::TaskPath;
+use uam_control::any_robot::{
+    AnyRobotConfig, AnyRobotController, OuterLaw, TaskOptions, ToolTrajectory,
+};
+use uam_control::trajectory::TaskTrajectory;
 use uam_model::aerial_robot::AerialRobot;
+use uam_model::interface::AerialReferenceSource;
+use uam_model::multibody::{Data, forward_kinematics, frame_placement};
 use uam_sim::aerial_engine::{AerialEngine, AnalyticAerial, RapierAerial};
 use uam_sim::aerial_run::{
-    AerialFrame, AerialObserver, AerialRunConfig, AerialRunOutput, run_aerial,
+    AerialFrame, AerialObserver, AerialRunConfig, AerialRunOutput, BodyReference, run_aerial,
 };
 use uam_sim::run_types::{Stop, StopRequest};
 
 use crate::output;
 use crate::run_folder::{FolderError, FolderObserver};
-use crate::scene::EngineKind;
 use crate::scene::any_robot::{AnyControllerConfig, AnyScene};
+use crate::scene::{EngineKind, FieldError, SceneError};
 use crate::summary::SUMMARY_FILE;
 use crate::timeseries::{self, TIMESERIES_FILE};
 
@@ -43,8 +53,14 @@ pub struct AnyPrepared {
     pub robot_path: PathBuf,
     /// Its robot data file.
     pub data_path: PathBuf,
-    /// The start (dim nv): the base at [`AnyScene::start`], level, at rest, the arm at its home.
+    /// The start (dim nv), at rest: the base at [`AnyScene::body_start`], level, the arm at
+    /// its home; or the first tool waypoint's inverse kinematics.
     pub q0: Vec<f64>,
+    /// The tool frame's index and name, where the scene has one ([`AnyScene::tool_frame`]).
+    pub tool: Option<(usize, String)>,
+    /// The tool trajectory (at its start), in a scene of tool waypoints: checked reachable
+    /// over the run before it starts.
+    pub trajectory: Option<ToolTrajectory>,
 }
 
 impl AnyPrepared {
@@ -70,38 +86,82 @@ impl AnyPrepared {
         output::check_run_dir(dir)
     }
 
+    /// The controller's settings: the default, with the scene's inertia and, for `dob-task`,
+    /// the task-space law on the tool frame.
+    fn controller_config(&self) -> AnyRobotConfig {
+        let outer = match (self.scene.controller, &self.tool) {
+            (AnyControllerConfig::DobTask { .. }, Some((frame, _))) => {
+                OuterLaw::Task(TaskOptions::new(*frame))
+            }
+            _ => OuterLaw::Joint,
+        };
+        AnyRobotConfig {
+            outer,
+            inertia: self.scene.controller.inertia().nominal(),
+            ..AnyRobotConfig::default()
+        }
+    }
+
     /// The controller at the start.
     fn controller(&self) -> anyhow::Result<AnyRobotController> {
-        match self.scene.controller {
-            AnyControllerConfig::DobPd => AnyRobotController::new(
-                &self.robot,
-                &self.q0,
-                &AnyRobotConfig::default(),
-                self.scene.control_dt(),
-            )
-            .with_context(|| format!("the controller of robot `{}`", self.robot.model.name())),
+        AnyRobotController::new(
+            &self.robot,
+            &self.q0,
+            &self.controller_config(),
+            self.scene.control_dt(),
+        )
+        .with_context(|| format!("the controller of robot `{}`", self.robot.model.name()))
+    }
+
+    /// The reference of a run: the tool trajectory, or the body waypoints with the arm at
+    /// `home`.
+    fn reference(&self, home: &[f64]) -> Box<dyn AerialReferenceSource> {
+        match &self.trajectory {
+            Some(t) => {
+                let mut t = t.clone();
+                t.reset();
+                Box::new(t)
+            }
+            None => Box::new(BodyReference::new(self.scene.body(), home)),
         }
     }
 }
 
+/// The error of a scene field checked against the robot, with the scene's line.
+fn at_field(text: &str, path: &Path, e: FieldError) -> SceneError {
+    e.at(text, path)
+}
+
+/// What the command line (or Python) changes in a scene of any robot.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct AnyOverrides {
+    /// The seed of the noise.
+    pub seed: Option<u64>,
+    /// The duration (s).
+    pub duration: Option<f64>,
+    /// The engine.
+    pub engine: Option<EngineKind>,
+    /// The controller's kind (`dob-pd` or `dob-task`), the scene's inertia kept.
+    pub controller: Option<String>,
+}
+
 /// Reads the scene at `scene_path` for `robot` (loaded from `robot_path` and `data_path`),
-/// applies the overrides (`seed`, `duration` in s, `engine`) and checks everything a run needs
-/// before it starts: the scene ([`AnyScene::parse`]), the start state and the controller.
+/// applies `overrides` and checks everything a run needs before it starts: the scene
+/// ([`AnyScene::parse`]), the tool frame, the tool trajectory's reach over the run, the start
+/// state and the controller.
 pub fn prepare_any(
     scene_path: &Path,
     robot: AerialRobot,
     robot_path: &Path,
     data_path: &Path,
-    seed: Option<u64>,
-    duration: Option<f64>,
-    engine: Option<EngineKind>,
+    overrides: &AnyOverrides,
 ) -> anyhow::Result<AnyPrepared> {
     let text = crate::scene::Scene::read_text(scene_path)?;
     let mut scene = AnyScene::parse(&text, scene_path, robot.model.name())?;
-    if let Some(s) = seed {
+    if let Some(s) = overrides.seed {
         scene.seed = s;
     }
-    if let Some(d) = duration {
+    if let Some(d) = overrides.duration {
         if !(d.is_finite() && d > 0.0) {
             return Err(anyhow!(
                 "--duration {d}: must be a positive number of seconds"
@@ -109,31 +169,130 @@ pub fn prepare_any(
         }
         scene.duration = d;
     }
-    if let Some(e) = engine {
+    if let Some(e) = overrides.engine {
         scene.engine = e;
     }
-    let nv = robot.model.nv();
-    let (position, yaw) = scene.start();
-    let mut q0 = vec![0.0; nv];
-    q0[..3].copy_from_slice(&position);
-    q0[3] = yaw;
-    let mut p = AnyPrepared {
+    if let Some(c) = &overrides.controller {
+        let inertia = scene.controller.inertia();
+        scene.controller = match c.as_str() {
+            "dob-pd" => AnyControllerConfig::DobPd { inertia },
+            "dob-task" => AnyControllerConfig::DobTask { inertia },
+            other => {
+                return Err(anyhow!(
+                    "--controller {other}: robot `{}` flies dob-pd or dob-task (the \
+                     controllers of any robot)",
+                    robot.model.name()
+                ));
+            }
+        };
+    }
+    let model = &robot.model;
+    let nv = model.nv();
+    let tool = match scene.tool_frame() {
+        None => None,
+        Some(name) => {
+            let Some(i) = model.frame_index(name) else {
+                let frames: Vec<&str> = model.frames().iter().map(|f| f.name.as_str()).collect();
+                return Err(at_field(
+                    &text,
+                    scene_path,
+                    FieldError::new(
+                        "tool.frame",
+                        format!(
+                            "robot `{}` has no frame `{name}` (its frames: {}); name one in \
+                             [tool] frame",
+                            model.name(),
+                            frames.join(", ")
+                        ),
+                    ),
+                )
+                .into());
+            };
+            Some((i, name.to_owned()))
+        }
+    };
+    // The arm's home is the controller's, read from one built at a hover start.
+    let mut probe_q = vec![0.0; nv];
+    probe_q[2] = 1.0;
+    let probe = AnyRobotController::new(
+        &robot,
+        &probe_q,
+        &AnyRobotConfig::default(),
+        scene.control_dt(),
+    )
+    .with_context(|| format!("the controller of robot `{}`", model.name()))?;
+    let home = probe.home().to_vec();
+    let (q0, trajectory) = match scene.body_start() {
+        Some((position, yaw)) => {
+            let mut q0 = vec![0.0; nv];
+            q0[..3].copy_from_slice(&position);
+            q0[3] = yaw;
+            q0[6..].copy_from_slice(&home);
+            (q0, None)
+        }
+        None => {
+            let frame = tool
+                .as_ref()
+                .expect("a scene of tool waypoints has a tool frame")
+                .0;
+            let t = tool_trajectory(&scene, &robot, frame, &home)
+                .map_err(|e| anyhow::Error::from(at_field(&text, scene_path, e)))?;
+            let q0 = t.start().to_vec();
+            if q0[2] < scene.limits.min_altitude {
+                return Err(at_field(
+                    &text,
+                    scene_path,
+                    FieldError::new(
+                        "waypoints[0]",
+                        format!(
+                            "the base starts at z = {:.4} m, below limits.min_altitude {} m",
+                            q0[2], scene.limits.min_altitude
+                        ),
+                    ),
+                )
+                .into());
+            }
+            (q0, Some(t))
+        }
+    };
+    let p = AnyPrepared {
         scene,
         scene_path: scene_path.to_path_buf(),
         robot: Arc::new(robot),
         robot_path: robot_path.to_path_buf(),
         data_path: data_path.to_path_buf(),
         q0,
+        tool,
+        trajectory,
     };
-    // The arm's home is the controller's (built once at the base's start to read it).
-    let home = p.controller()?.home().to_vec();
-    p.q0[6..].copy_from_slice(&home);
     p.controller()?;
     Ok(p)
 }
 
-/// The CSV's columns for `robot` (see the module docs).
-pub fn columns(robot: &AerialRobot) -> Vec<String> {
+/// The tool trajectory of a scene of tool waypoints on `robot` (frame `frame`, the arm's
+/// `home` the posture each waypoint's solution is nearest), checked over the run's duration.
+fn tool_trajectory(
+    scene: &AnyScene,
+    robot: &AerialRobot,
+    frame: usize,
+    home: &[f64],
+) -> Result<ToolTrajectory, FieldError> {
+    let task = TaskTrajectory::new(scene.waypoints.clone())?;
+    let mut posture = vec![0.0; robot.model.nv()];
+    posture[6..].copy_from_slice(home);
+    let mut t = ToolTrajectory::new(Arc::new(robot.model.clone()), frame, task, &posture)?;
+    if let Some(p) = &scene.path {
+        t = t.with_path(TaskPath::new(&p.segment)?)?;
+    }
+    t.check(
+        scene.tool_horizon(),
+        &mut crate::pre_run::watcher("the tool trajectory's reachability check"),
+    )?;
+    Ok(t)
+}
+
+/// The CSV's columns for `robot`, with the tool frame's where `tool` (see the module docs).
+pub fn columns(robot: &AerialRobot, tool: bool) -> Vec<String> {
     let names = robot.model.coordinates().names();
     let mut out = vec!["t".to_string()];
     for n in names {
@@ -143,6 +302,11 @@ pub fn columns(robot: &AerialRobot) -> Vec<String> {
     }
     out.extend((0..robot.rotors.len()).map(|i| format!("thrust_{i}")));
     out.extend(names[6..].iter().map(|n| format!("effort_{n}")));
+    if tool {
+        for suffix in ["", "_ref"] {
+            out.extend(["x", "y", "z"].map(|a| format!("tool_{a}{suffix}")));
+        }
+    }
     out
 }
 
@@ -153,6 +317,22 @@ pub struct CoordinateError {
     pub rms: f64,
     /// Largest |error|.
     pub max: f64,
+}
+
+/// The tool frame's tracking error over the run (every control period, from the start).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ToolError {
+    /// The frame's name.
+    pub frame: String,
+    /// RMS of the length of its position error (m).
+    pub position_rms: f64,
+    /// Largest length of its position error (m).
+    pub position_max: f64,
+    /// RMS of the angle of the rotation from its reference orientation to its orientation
+    /// (rad).
+    pub orientation_rms: f64,
+    /// Largest such angle (rad).
+    pub orientation_max: f64,
 }
 
 /// `summary.json` of a run of any robot.
@@ -168,7 +348,7 @@ pub struct AnySummary {
     pub data_path: String,
     /// `analytic` or `rapier`.
     pub engine: String,
-    /// The controller (`dob-pd`).
+    /// The controller (`dob-pd`, `dob-task`).
     pub controller: String,
     /// The seed of the noise.
     pub seed: u64,
@@ -189,6 +369,9 @@ pub struct AnySummary {
     /// Per coordinate (by name): its tracking error against the reference (roll and pitch
     /// against level).
     pub errors: BTreeMap<String, CoordinateError>,
+    /// The tool frame's tracking error, where the scene has a tool frame.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tool: Option<ToolError>,
     /// Control periods in which the rotors could not give the wrench asked for.
     pub thrust_saturated_periods: u64,
     /// Wall-clock time of the loop (s).
@@ -206,15 +389,78 @@ pub struct AnyFinished {
     pub summary: AnySummary,
 }
 
+/// The tool frame's placement and error, every control period.
+struct ToolMeter<'a> {
+    robot: &'a AerialRobot,
+    frame: usize,
+    data: Data,
+    /// The last period's position and its reference (m).
+    position: [Vector3<f64>; 2],
+    sum_sq: [f64; 2],
+    max: [f64; 2],
+    periods: u64,
+}
+
+impl ToolMeter<'_> {
+    fn placement(&mut self, q: &[f64]) -> (Vector3<f64>, Matrix3<f64>) {
+        forward_kinematics(&self.robot.model, &mut self.data, q);
+        let t = frame_placement(&self.robot.model, &self.data, self.frame);
+        (t.p, t.r)
+    }
+
+    fn period(&mut self, q: &[f64], q_ref: &[f64]) {
+        let (p, r) = self.placement(q);
+        let (p_ref, r_ref) = self.placement(q_ref);
+        let e = [(p_ref - p).norm(), rotation_angle(&(r_ref.transpose() * r))];
+        for k in 0..2 {
+            self.sum_sq[k] += e[k] * e[k];
+            self.max[k] = self.max[k].max(e[k]);
+        }
+        self.position = [p, p_ref];
+        self.periods += 1;
+    }
+
+    fn error(&self, name: &str) -> ToolError {
+        let n = self.periods.max(1) as f64;
+        ToolError {
+            frame: name.to_owned(),
+            position_rms: (self.sum_sq[0] / n).sqrt(),
+            position_max: self.max[0],
+            orientation_rms: (self.sum_sq[1] / n).sqrt(),
+            orientation_max: self.max[1],
+        }
+    }
+}
+
+/// The angle of rotation `r` (rad, in [0, pi]), from its sine and cosine (accurate near 0).
+fn rotation_angle(r: &Matrix3<f64>) -> f64 {
+    let s = 0.5
+        * Vector3::new(
+            r[(2, 1)] - r[(1, 2)],
+            r[(0, 2)] - r[(2, 0)],
+            r[(1, 0)] - r[(0, 1)],
+        )
+        .norm();
+    let c = 0.5 * (r.trace() - 1.0);
+    s.atan2(c)
+}
+
 /// The CSV streamed; the caller's observer asked for progress and stops.
 struct Sink<'a> {
     csv: Option<timeseries::Writer>,
     row: Vec<f64>,
+    tool: Option<ToolMeter<'a>>,
     extra: &'a mut dyn FolderObserver,
     failure: Option<String>,
 }
 
 impl AerialObserver for Sink<'_> {
+    fn period(&mut self, _time: f64, q: &[f64], q_ref: &[f64]) {
+        if let Some(m) = &mut self.tool {
+            m.period(q, q_ref);
+        }
+    }
+
     fn frame(&mut self, f: &AerialFrame<'_>) {
         self.row.clear();
         self.row.push(f.time);
@@ -223,6 +469,10 @@ impl AerialObserver for Sink<'_> {
         }
         self.row.extend_from_slice(f.thrusts);
         self.row.extend_from_slice(f.efforts);
+        if let Some(m) = &self.tool {
+            self.row
+                .extend(m.position.iter().flat_map(|p| p.iter().copied()));
+        }
         if let Some(csv) = &mut self.csv
             && let Err(e) = csv.write_values(&self.row)
         {
@@ -266,10 +516,19 @@ pub fn run_any_into(
     output::prepare_run_dir(dir)?;
     let csv_path = dir.join(TIMESERIES_FILE);
     extra.begin(dir)?;
-    let columns = columns(&p.robot);
+    let columns = columns(&p.robot, p.tool.is_some());
     let mut sink = Sink {
         csv: Some(timeseries::Writer::create_columns(&csv_path, &columns)?),
         row: Vec::with_capacity(columns.len()),
+        tool: p.tool.as_ref().map(|(frame, _)| ToolMeter {
+            robot: &p.robot,
+            frame: *frame,
+            data: p.robot.model.data(),
+            position: [Vector3::zeros(); 2],
+            sum_sq: [0.0; 2],
+            max: [0.0; 2],
+            periods: 0,
+        }),
         extra,
         failure: None,
     };
@@ -278,13 +537,20 @@ pub fn run_any_into(
         control_dt: p.scene.control_dt(),
         noise: p.scene.noise,
         seed: p.scene.seed,
-        waypoints: p.scene.waypoints(),
         limits: p.scene.limits,
         log_every: p.scene.log_every(),
     };
     let nv = p.robot.model.nv();
     let start = Instant::now();
-    let out: AerialRunOutput = run_aerial(engine.as_mut(), &mut controller, nv, &config, &mut sink);
+    let mut reference = p.reference(controller.home());
+    let out: AerialRunOutput = run_aerial(
+        engine.as_mut(),
+        &mut controller,
+        reference.as_mut(),
+        nv,
+        &config,
+        &mut sink,
+    );
     let wall = start.elapsed().as_secs_f64();
     sink.extra.run_ended();
     let mut failed: Vec<String> = sink.failure.take().into_iter().collect();
@@ -307,7 +573,7 @@ pub fn run_any_into(
         robot_path: p.robot_path.display().to_string(),
         data_path: p.data_path.display().to_string(),
         engine: p.scene.engine.name().to_owned(),
-        controller: "dob-pd".into(),
+        controller: p.scene.controller.name().into(),
         seed: p.scene.seed,
         duration_s: p.scene.duration,
         coordinates: names.to_vec(),
@@ -321,6 +587,11 @@ pub fn run_any_into(
             .zip(out.rms_error.iter().zip(&out.max_error))
             .map(|(n, (&rms, &max))| (n.clone(), CoordinateError { rms, max }))
             .collect(),
+        tool: sink
+            .tool
+            .as_ref()
+            .zip(p.tool.as_ref())
+            .map(|(m, (_, name))| m.error(name)),
         thrust_saturated_periods: out.saturated_periods,
         wall_time_s: wall,
         real_time_factor: (wall > 1e-6)

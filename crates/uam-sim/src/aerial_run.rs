@@ -5,17 +5,23 @@
 //! - sense: the engine's true `(q, q_dot)` plus the scene's `[noise]` on every value, as the
 //!   paper's sensing does ([`uam_model::sensors::NoiseStream`], the stream its `Sensors`
 //!   draw from: the same `N(mean, std)` on each signal, from the scene's seed);
-//! - reference: the body waypoints ([`BodyWaypoint`]: position and yaw) by minimum jerk, rest
-//!   to rest ([`uam_model::math::min_jerk`]), level, the arm held at the controller's home;
+//! - reference: the coordinate reference from its [`AerialReferenceSource`]: the body
+//!   waypoints ([`BodyReference`]: position and yaw by minimum jerk, rest to rest, level, the
+//!   arm held at its home) or a tool trajectory through the numerical inverse kinematics
+//!   (`uam_control::any_robot::ToolTrajectory`); a sample it cannot give ends the run
+//!   ([`StopKind::Error`], the reason its error);
 //! - record: every `log_every` periods an [`AerialFrame`] to the observer (the true state, the
-//!   reference, the inputs); the per-coordinate errors of every period into running sums;
+//!   reference, the inputs); the per-coordinate errors of every period into running sums, and
+//!   the period's true state and reference to [`AerialObserver::period`];
 //! - check: a non-finite state, a tilt beyond the limits, the base below its lowest altitude or
 //!   too far from its reference ends the run as diverged ([`StopKind::Diverged`]).
 //!
 //! Nothing in a run grows with its duration: frames leave through the observer.
 
 use nalgebra::Vector3;
-use uam_model::interface::{AerialController, AerialReference};
+use uam_model::interface::{
+    AerialController, AerialReference, AerialReferenceSource, ReferenceError,
+};
 use uam_model::math::{min_jerk, wrap_angle};
 use uam_model::sensors::{NoiseConfig, NoiseStream};
 
@@ -44,8 +50,6 @@ pub struct AerialRunConfig {
     pub noise: NoiseConfig,
     /// Seed of the noise.
     pub seed: u64,
-    /// Body waypoints, in time order (at least one).
-    pub waypoints: Vec<BodyWaypoint>,
     /// When the run counts as diverged.
     pub limits: DivergenceLimits,
     /// Control periods per recorded frame.
@@ -73,6 +77,9 @@ pub struct AerialFrame<'a> {
 pub trait AerialObserver {
     /// A recorded frame.
     fn frame(&mut self, frame: &AerialFrame<'_>);
+    /// Every control period, after the controller's step: the time (s), the true coordinates
+    /// and their reference (dim nv each), for metrics of the whole run.
+    fn period(&mut self, _time: f64, _q: &[f64], _q_ref: &[f64]) {}
     /// Simulated time so far (s) of `duration` (s).
     fn progress(&mut self, _time: f64, _duration: f64) {}
     /// Whether to stop, asked every control period.
@@ -133,12 +140,57 @@ pub fn body_reference(waypoints: &[BodyWaypoint], t: f64) -> ([Vector3<f64>; 3],
     hold(waypoints.last().expect("at least one waypoint"))
 }
 
-/// Flies `engine` with `controller` under `config` (see the module docs); the observer gets
-/// the frames and is asked whether to stop. The engine and the controller must be of the
-/// same robot, `nv` coordinates, and the engine's state at its start.
+/// The reference of body waypoints ([`body_reference`]): the base's position and yaw, level,
+/// the joints held at the arm's home, at rest.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BodyReference {
+    waypoints: Vec<BodyWaypoint>,
+    home: Vec<f64>,
+}
+
+impl BodyReference {
+    /// Along `waypoints` (in time order, at least one), the joints at `home` (one value per
+    /// joint coordinate).
+    pub fn new(waypoints: Vec<BodyWaypoint>, home: &[f64]) -> Self {
+        assert!(!waypoints.is_empty(), "at least one body waypoint");
+        Self {
+            waypoints,
+            home: home.to_vec(),
+        }
+    }
+}
+
+impl AerialReferenceSource for BodyReference {
+    fn sample_into(
+        &mut self,
+        t: f64,
+        q: &mut [f64],
+        qd: &mut [f64],
+        qdd: &mut [f64],
+    ) -> Result<(), ReferenceError> {
+        let ([p, v, a], [yaw, yaw_d, yaw_dd]) = body_reference(&self.waypoints, t);
+        q.fill(0.0);
+        qd.fill(0.0);
+        qdd.fill(0.0);
+        for i in 0..3 {
+            q[i] = p[i];
+            qd[i] = v[i];
+            qdd[i] = a[i];
+        }
+        (q[3], qd[3], qdd[3]) = (yaw, yaw_d, yaw_dd);
+        q[6..].copy_from_slice(&self.home);
+        Ok(())
+    }
+}
+
+/// Flies `engine` with `controller` toward `reference` under `config` (see the module docs);
+/// the observer gets the frames and is asked whether to stop. The engine, the controller and
+/// the reference must be of the same robot, `nv` coordinates, and the engine's state at its
+/// start.
 pub fn run_aerial(
     engine: &mut dyn AerialEngine,
     controller: &mut dyn AerialController,
+    reference: &mut dyn AerialReferenceSource,
     nv: usize,
     config: &AerialRunConfig,
     observer: &mut dyn AerialObserver,
@@ -149,7 +201,6 @@ pub fn run_aerial(
     let (mut q, mut qd) = (vec![0.0; nv], vec![0.0; nv]);
     let (mut qm, mut qdm) = (vec![0.0; nv], vec![0.0; nv]);
     let (mut q_ref, mut qd_ref, mut qdd_ref) = (vec![0.0; nv], vec![0.0; nv], vec![0.0; nv]);
-    q_ref[6..].copy_from_slice(controller.home());
     let mut sum_sq = vec![0.0; nv];
     let mut max_error = vec![0.0_f64; nv];
     let (mut periods, mut frames, mut saturated) = (0_u64, 0_u64, 0_u64);
@@ -176,20 +227,21 @@ pub fn run_aerial(
             qdm[i] = qd[i] + noise.draw();
         }
         // reference
-        let ([p, v, a], [yaw, yaw_d, yaw_dd]) = body_reference(&config.waypoints, t);
-        for i in 0..3 {
-            q_ref[i] = p[i];
-            qd_ref[i] = v[i];
-            qdd_ref[i] = a[i];
+        if let Err(e) = reference.sample_into(t, &mut q_ref, &mut qd_ref, &mut qdd_ref) {
+            stop = Some(Stop {
+                kind: StopKind::Error,
+                reason: format!("no reference: {}", e.source),
+                time_s: t,
+            });
+            break;
         }
-        (q_ref[3], qd_ref[3], qdd_ref[3]) = (yaw, yaw_d, yaw_dd);
         // control
-        let reference = AerialReference {
+        let target = AerialReference {
             q: &q_ref,
             qd: &qd_ref,
             qdd: &qdd_ref,
         };
-        let command = controller.step(&qm, &qdm, &reference);
+        let command = controller.step(&qm, &qdm, &target);
         saturated += u64::from(command.saturated);
         // record
         for i in 0..nv {
@@ -202,6 +254,7 @@ pub fn run_aerial(
             max_error[i] = max_error[i].max(e.abs());
         }
         periods += 1;
+        observer.period(t, &q, &q_ref);
         if k % config.log_every as u64 == 0 {
             observer.frame(&AerialFrame {
                 time: t,

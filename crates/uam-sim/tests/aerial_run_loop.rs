@@ -13,7 +13,8 @@ use uam_model::interface::{AerialCommand, AerialController, AerialReference};
 use uam_model::sensors::NoiseConfig;
 use uam_sim::aerial_engine::{AerialEngine, AnalyticAerial, RapierAerial};
 use uam_sim::aerial_run::{
-    AerialFrame, AerialObserver, AerialRunConfig, BodyWaypoint, body_reference, run_aerial,
+    AerialFrame, AerialObserver, AerialRunConfig, BodyReference, BodyWaypoint, body_reference,
+    run_aerial,
 };
 use uam_sim::config::PhysicsConfig;
 use uam_sim::run_types::{DivergenceLimits, StopKind};
@@ -79,16 +80,26 @@ fn with_the_rotors_off_the_run_ends_diverged_when_free_fall_reaches_the_floor() 
             control_dt: 1e-3,
             noise: NoiseConfig::NONE,
             seed: 1,
-            waypoints: vec![BodyWaypoint {
+            limits,
+            log_every: 10,
+        };
+        let mut reference = BodyReference::new(
+            vec![BodyWaypoint {
                 time: 0.0,
                 position: Vector3::new(0.0, 0.0, 1.0),
                 yaw: 0.0,
             }],
-            limits,
-            log_every: 10,
-        };
+            &c.home,
+        );
         let mut frames = Count(0);
-        let out = run_aerial(engine.as_mut(), &mut c, nv, &config, &mut frames);
+        let out = run_aerial(
+            engine.as_mut(),
+            &mut c,
+            &mut reference,
+            nv,
+            &config,
+            &mut frames,
+        );
         let name = engine.name();
         assert_eq!(out.stop.kind, StopKind::Diverged, "{name}: {:?}", out.stop);
         assert!(

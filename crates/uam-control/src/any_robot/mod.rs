@@ -15,6 +15,8 @@
 //! - [`task_space`]: the task-space outer law ([`OuterLaw::Task`], DOb-Task for any robot):
 //!   a frame's pose through the whole robot's Jacobian by damped least squares, a posture in
 //!   its null space, within the joint limits of [`joint_limits`];
+//! - [`tool_trajectory`]: the trajectory generator of any robot, tool waypoints and paths to a
+//!   coordinate reference through the numerical inverse kinematics ([`ToolTrajectory`]);
 //! - [`controller`]: [`AnyRobotController`], the step.
 //!
 //! One step, at the measured state (the true `q`, `q_dot` for now: no estimator or sensor
@@ -51,18 +53,21 @@
 //! fully actuated robot, 0 by default) and the joint coordinates; the arm's home
 //! ([`AnyRobotController::home`]) puts each joint at the midpoint of its limits (0 for a joint
 //! without limits): on the paper robot that is the arm hanging down (`theta1 = pi/2`), its
-//! hover configuration. Not wired into the scene runner yet (`uam_sim`'s episode is sized for
-//! the paper robot); flown closed loop on [`uam_model::aerial_plant::AerialPlant`] and on
-//! `uam_sim::aerial_world::AerialWorld` by the tests (`tests/any_robot_flight.rs` of this crate
-//! and of uam-sim).
+//! hover configuration. A scene of any robot flies it (`uam run SCENE --robot URDF`:
+//! `uam_run::any_run` on `uam_sim::aerial_run`, the reference from body waypoints or from a
+//! [`ToolTrajectory`]); the tests fly it closed loop on
+//! [`uam_model::aerial_plant::AerialPlant`] and on `uam_sim::aerial_world::AerialWorld`
+//! (`tests/any_robot_flight.rs` of this crate and of uam-sim).
 
 pub mod config;
 pub mod controller;
 pub mod joint_limits;
 pub mod observer;
 pub mod task_space;
+pub mod tool_trajectory;
 pub mod wrench_map;
 
 pub use config::{AnyRobotConfig, Groups, Nominal, OuterLaw};
 pub use controller::{AnyReference, AnyRobotController, OuterLoop};
 pub use task_space::{TaskOptions, TaskReport};
+pub use tool_trajectory::ToolTrajectory;

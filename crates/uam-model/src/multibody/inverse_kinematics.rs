@@ -113,7 +113,7 @@ fn clamp(model: &Model, q: &mut [f64]) {
     }
 }
 
-/// One Levenberg-Marquardt descent from `start`.
+/// One Levenberg-Marquardt descent from `start` (angles not wrapped).
 fn descend(
     model: &Model,
     data: &mut Data,
@@ -161,8 +161,28 @@ fn descend(
             }
         }
     }
-    wrap_angles(model, &mut q);
     (q, e.norm())
+}
+
+/// One Levenberg-Marquardt descent for frame `frame` to the world pose `target` from `start`
+/// (every coordinate; those of [`IkOptions::held`] keep its values, the rest within their
+/// URDF limits): the configuration reached and its remaining pose error `|e|`. Unlike
+/// [`inverse_kinematics`] it tries no other start and wraps no angle, so a trajectory
+/// generator warm-started from its last sample's solution gets the nearby, continuous one
+/// (yaw and continuous joints are not brought back into `(-pi, pi]`).
+pub fn refine(
+    model: &Model,
+    data: &mut Data,
+    frame: usize,
+    target: &Transform,
+    start: &[f64],
+    options: &IkOptions,
+) -> (Vec<f64>, f64) {
+    assert_eq!(start.len(), model.nv(), "start: one value per coordinate");
+    let free: Vec<usize> = (0..model.nv())
+        .filter(|i| !options.held.contains(i))
+        .collect();
+    descend(model, data, frame, target, start, &free, options)
 }
 
 /// Brings the base yaw and every joint without limits (continuous) into `(-pi, pi]`, so that
@@ -231,7 +251,8 @@ pub fn inverse_kinematics(
         } else {
             start(model, posture, &free, k)
         };
-        let (q, error) = descend(model, data, frame, target, &s, &free, options);
+        let (mut q, error) = descend(model, data, frame, target, &s, &free, options);
+        wrap_angles(model, &mut q);
         let distance = free
             .iter()
             .map(|&i| (q[i] - posture[i]).powi(2))

@@ -63,7 +63,7 @@ pub use forward_kinematics::{
     forward_kinematics, forward_velocities, frame_placement, frame_velocity,
 };
 pub use generalized_forces::add_frame_wrench;
-pub use inverse_kinematics::{IkOptions, IkSolution, inverse_kinematics};
+pub use inverse_kinematics::{IkOptions, IkSolution, inverse_kinematics, refine};
 pub use jacobian::{frame_bias_acceleration, frame_jacobian, frame_jacobian_time_variation};
 pub use model::{BASE_BODY, Body, Frame, JointMotion, Model, ModelOptions};
 pub use rnea::{gravity_forces, nonlinear_effects, rnea};

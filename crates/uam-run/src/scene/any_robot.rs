@@ -1,23 +1,31 @@
-//! The scene of any robot ([`AnyScene`]): a scene that names nothing robot-specific, flown by
-//! `uam run SCENE --robot URDF` on a robot that is not the paper's closed-form robot
-//! (`crate::any_run`). The base follows body waypoints (position and yaw) by minimum jerk, the
-//! arm held at its home; the controller is DOb-PD for any robot.
+//! The scene of any robot ([`AnyScene`]), flown by `uam run SCENE --robot URDF` on a robot
+//! that is not the paper's closed-form robot (`crate::any_run`). Its reference is one of:
+//!
+//! - body waypoints (`[[body_waypoints]]`: the base's position and yaw by minimum jerk, the
+//!   arm held at its home): the scene names nothing robot-specific, so any robot flies it;
+//! - tool waypoints and a tool path after them (`[[waypoints]]`, `[path]`, the paper scenes'
+//!   keys and checks) of the frame `[tool] frame`, through the numerical inverse kinematics
+//!   with the body level (`uam_control::any_robot::ToolTrajectory`), every sample of the run
+//!   checked reachable on the robot before it starts.
+//!
+//! The controller is DOb-PD (`dob-pd`) or DOb-Task (`dob-task`, the task-space law on the tool
+//! frame) for any robot, with the diagonal or the full nominal inertia (`inertia`).
 //!
 //! The keys of the paper's scenes that only the paper robot can fly (its 8-coordinate start
-//! state, tool waypoints and paths, gains, the gripper, payload and stands, force tasks,
-//! actuator models, onboard sensing, randomization, wind) are refused on such a robot by
-//! [`refuse_paper_keys`], the one check of them, naming the key and the robot, before the
-//! schema is read.
+//! state, gains, the gripper, payload and stands, force tasks, actuator models, onboard
+//! sensing, randomization, wind) are refused on such a robot by [`refuse_paper_keys`], the one
+//! check of them, naming the key and the robot, before the schema is read.
 
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
+use uam_control::trajectory::Waypoint;
 use uam_model::sensors::NoiseConfig;
 use uam_sim::aerial_run::BodyWaypoint;
 use uam_sim::config::PhysicsConfig;
 use uam_sim::run_types::DivergenceLimits;
 
-use super::{EngineKind, FieldError, SceneError, locate, toml_error};
+use super::{EngineKind, FieldError, PathConfig, SceneError, locate, toml_error};
 
 /// The keys of a paper scene that a robot other than the paper's cannot fly, with what each
 /// is (dotted where only a key below a table is the paper's).
@@ -28,14 +36,6 @@ const PAPER_ONLY: &[(&str, &str)] = &[
     ),
     ("initial.q", "the paper robot's 8-coordinate start state"),
     ("initial.gripper", "the paper robot's gripper at the start"),
-    (
-        "waypoints",
-        "tool waypoints through the paper robot's inverse kinematics",
-    ),
-    (
-        "path",
-        "a tool path through the paper robot's inverse kinematics",
-    ),
     ("gripper", "the paper robot's gripper servo"),
     ("gripper_events", "the paper robot's gripper commands"),
     ("payload", "a payload grasped by the paper robot's gripper"),
@@ -69,13 +69,81 @@ const PAPER_ONLY: &[(&str, &str)] = &[
     ),
 ];
 
-/// The one controller of any robot.
+/// The keys of `[controller]` a scene of any robot may set besides `type`.
+const CONTROLLER_KEYS: &[&str] = &["inertia"];
+
+/// The inertia the controller's inner loop turns accelerations into forces with.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum InertiaConfig {
+    /// The diagonal of the mass matrix at the start (the default).
+    #[default]
+    Diagonal,
+    /// The full model at the measured state.
+    Full,
+}
+
+impl InertiaConfig {
+    /// The controller's setting.
+    pub fn nominal(self) -> uam_control::any_robot::Nominal {
+        match self {
+            Self::Diagonal => uam_control::any_robot::Nominal::Diagonal,
+            Self::Full => uam_control::any_robot::Nominal::Full,
+        }
+    }
+}
+
+/// The controller of any robot (`uam_control::any_robot`), its gains following from the
+/// model's inertia.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
 #[serde(tag = "type", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum AnyControllerConfig {
-    /// DOb-PD for any robot (`uam_control::any_robot`), its default settings: the gains follow
-    /// from the model's inertia.
-    DobPd,
+    /// DOb-PD: a PD per coordinate toward the coordinate reference.
+    DobPd {
+        /// The inner loop's nominal inertia.
+        #[serde(default)]
+        inertia: InertiaConfig,
+    },
+    /// DOb-Task: the tool frame's pose (`[tool] frame`) through the whole robot's Jacobian,
+    /// the redundancy to the arm's home in its null space, within the joint limits.
+    DobTask {
+        /// The inner loop's nominal inertia.
+        #[serde(default)]
+        inertia: InertiaConfig,
+    },
+}
+
+impl AnyControllerConfig {
+    /// Its name (`dob-pd`, `dob-task`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::DobPd { .. } => "dob-pd",
+            Self::DobTask { .. } => "dob-task",
+        }
+    }
+
+    /// Its nominal inertia.
+    pub fn inertia(&self) -> InertiaConfig {
+        match *self {
+            Self::DobPd { inertia } | Self::DobTask { inertia } => inertia,
+        }
+    }
+}
+
+/// The frame a scene's tool reference, DOb-Task and the tool's metrics are of.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(deny_unknown_fields)]
+pub struct ToolConfig {
+    /// A frame of the robot (a URDF link's name).
+    #[serde(default = "default_tool_frame")]
+    pub frame: String,
+}
+
+/// The tool frame where a scene names none: the bundled robots' `tool_frame`.
+pub const DEFAULT_TOOL_FRAME: &str = "tool_frame";
+
+fn default_tool_frame() -> String {
+    DEFAULT_TOOL_FRAME.to_owned()
 }
 
 /// The start: where the base is, at rest, level, the arm at its home.
@@ -157,8 +225,19 @@ pub struct AnyScene {
     /// Measurement noise on every coordinate and rate.
     #[serde(default = "no_noise")]
     pub noise: NoiseConfig,
-    /// Body waypoints (at least one, times increasing from >= 0).
+    /// Body waypoints (times increasing from >= 0); either these or tool waypoints.
+    #[serde(default)]
     pub body_waypoints: Vec<BodyWaypointConfig>,
+    /// Tool waypoints of the tool frame: position and ZYX Euler angles (checked as a paper
+    /// scene's, `super::validate::validate_tool_reference`); either these or body waypoints.
+    #[serde(default)]
+    pub waypoints: Vec<Waypoint>,
+    /// A tool path flown after the tool waypoints.
+    #[serde(default)]
+    pub path: Option<PathConfig>,
+    /// The tool frame (default [`DEFAULT_TOOL_FRAME`] where the scene uses one).
+    #[serde(default)]
+    pub tool: Option<ToolConfig>,
     /// When a run counts as diverged.
     #[serde(default)]
     pub limits: DivergenceLimits,
@@ -171,9 +250,13 @@ fn no_noise() -> NoiseConfig {
     NoiseConfig::NONE
 }
 
-/// Whether a scene text is a scene of any robot: it has `body_waypoints`.
+/// Whether a scene text is a scene of any robot whatever the robot: it has `body_waypoints`
+/// or a `[tool]` frame (the paper's scenes have neither; a scene of tool waypoints for another
+/// robot names its frame, so that without `--robot` the paper robot's generic model reports
+/// that frame missing rather than the paper's schema an unknown key).
 pub fn is_any_robot_scene(text: &str) -> bool {
-    toml::from_str::<toml::Table>(text).is_ok_and(|t| t.contains_key("body_waypoints"))
+    toml::from_str::<toml::Table>(text)
+        .is_ok_and(|t| t.contains_key("body_waypoints") || t.contains_key("tool"))
 }
 
 /// Refuses the keys of [`PAPER_ONLY`] in a scene text for robot `robot` (its name), the first
@@ -197,7 +280,9 @@ pub fn refuse_paper_keys(text: &str, path: &Path, robot: &str) -> Result<(), Sce
         .map(|(k, what)| (k.to_string(), *what))
         .collect();
     if let Some(t) = doc.get("controller").and_then(|c| c.as_table())
-        && let Some(k) = t.keys().find(|k| k.as_str() != "type")
+        && let Some(k) = t
+            .keys()
+            .find(|k| k.as_str() != "type" && !CONTROLLER_KEYS.contains(&k.as_str()))
     {
         found.push((
             format!("controller.{k}"),
@@ -216,8 +301,9 @@ pub fn refuse_paper_keys(text: &str, path: &Path, robot: &str) -> Result<(), Sce
         &key,
         &format!(
             "{what}: robot `{robot}` is flown by the generic model, whose scene cannot use it; \
-             it gives [[body_waypoints]] (position, yaw), the arm held at its home \
-             (docs/scenes.md, scenes/hover_any.toml)"
+             it gives [[body_waypoints]] (the base's position and yaw, the arm at its home) or \
+             tool [[waypoints]] and a [path] of its [tool] frame (docs/scenes.md, \
+             scenes/hover_any.toml, scenes/hexarm_circle.toml)"
         ),
     ))
 }
@@ -250,8 +336,8 @@ impl AnyScene {
         (self.control_rate / self.outputs.log_rate).round().max(1.0) as usize
     }
 
-    /// The body waypoints, for the loop.
-    pub fn waypoints(&self) -> Vec<BodyWaypoint> {
+    /// The body waypoints, for the loop (none in a scene of tool waypoints).
+    pub fn body(&self) -> Vec<BodyWaypoint> {
         self.body_waypoints
             .iter()
             .map(|w| BodyWaypoint {
@@ -262,13 +348,33 @@ impl AnyScene {
             .collect()
     }
 
-    /// The start's base position (m) and yaw (rad).
-    pub fn start(&self) -> ([f64; 3], f64) {
-        let first = &self.body_waypoints[0];
-        (
+    /// The start's base position (m) and yaw (rad) of a scene of body waypoints; `None` in a
+    /// scene of tool waypoints (it starts at the first waypoint's inverse kinematics).
+    pub fn body_start(&self) -> Option<([f64; 3], f64)> {
+        let first = self.body_waypoints.first()?;
+        Some((
             self.initial.position.unwrap_or(first.position),
             self.initial.yaw.unwrap_or(first.yaw),
-        )
+        ))
+    }
+
+    /// The tool frame's name, where the scene uses one: `[tool] frame` where given, else
+    /// [`DEFAULT_TOOL_FRAME`] for tool waypoints or `dob-task`; `None` otherwise.
+    pub fn tool_frame(&self) -> Option<&str> {
+        match &self.tool {
+            Some(t) => Some(&t.frame),
+            None if !self.waypoints.is_empty()
+                || matches!(self.controller, AnyControllerConfig::DobTask { .. }) =>
+            {
+                Some(DEFAULT_TOOL_FRAME)
+            }
+            None => None,
+        }
+    }
+
+    /// How much of the tool reference a run of the scene's duration flies (s from 0).
+    pub fn tool_horizon(&self) -> f64 {
+        self.duration
     }
 
     /// Every value in range, the first bad one named.
@@ -310,11 +416,49 @@ impl AnyScene {
         }
         self.noise.validate()?;
         self.limits.validate()?;
-        if self.body_waypoints.is_empty() {
-            return err(
-                "body_waypoints",
-                "needs at least one waypoint (time, position, yaw)".into(),
-            );
+        match (self.body_waypoints.is_empty(), self.waypoints.is_empty()) {
+            (true, true) => {
+                return err(
+                    "body_waypoints",
+                    "a scene of any robot needs a reference: [[body_waypoints]] (time, the \
+                     base's position and yaw) or tool [[waypoints]] (time, position, euler_zyx)"
+                        .into(),
+                );
+            }
+            (false, false) => {
+                return err(
+                    "waypoints",
+                    "give body waypoints or tool waypoints, not both ([[body_waypoints]] is \
+                     set too)"
+                        .into(),
+                );
+            }
+            (true, false) => {
+                super::validate::validate_tool_reference(&self.waypoints, self.path.as_ref())?;
+                if self.initial != AnyInitial::default() {
+                    return err(
+                        "initial",
+                        "a scene of tool waypoints starts at rest at the first waypoint's \
+                         inverse kinematics: give no [initial]"
+                            .into(),
+                    );
+                }
+            }
+            (false, true) => {
+                if self.path.is_some() {
+                    return err(
+                        "path",
+                        "a tool path is flown after tool [[waypoints]], which this scene of \
+                         body waypoints has none of"
+                            .into(),
+                    );
+                }
+            }
+        }
+        if let Some(t) = &self.tool
+            && (t.frame.is_empty() || t.frame.chars().any(char::is_control))
+        {
+            return err("tool.frame", format!("{:?} is not a frame's name", t.frame));
         }
         let mut previous: Option<f64> = None;
         for (i, w) in self.body_waypoints.iter().enumerate() {

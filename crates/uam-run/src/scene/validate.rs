@@ -2,13 +2,13 @@
 //! waypoints' order, the events' times, the tool path's segments.
 
 use nalgebra::Vector3;
-use uam_control::trajectory::{PATH_CHECK_BATCH, PATH_CHECK_STEP, TaskTrajectory};
+use uam_control::trajectory::{PATH_CHECK_BATCH, PATH_CHECK_STEP, TaskTrajectory, Waypoint};
 use uam_control::{ControlError, TaskPath};
 use uam_model::math::wrap_angle;
 
 use uam_model::sensors::NoiseConfig;
 
-use super::{EngineKind, FieldError, MAX_NAME_CHARS, Scene, SensingKind};
+use super::{EngineKind, FieldError, MAX_NAME_CHARS, PathConfig, Scene, SensingKind};
 
 /// The longest rotor time constant a scene may set (`motor_time_constant`, s).
 const MAX_MOTOR_TIME_CONSTANT: f64 = 1.0;
@@ -294,55 +294,7 @@ impl Scene {
                 );
             }
         }
-        if self.waypoints.is_empty() {
-            return err("waypoints", "needs at least one waypoint".into());
-        }
-        for (i, w) in self.waypoints.iter().enumerate() {
-            let f = |k: &str| format!("waypoints[{i}].{k}");
-            if !(w.time.is_finite() && w.time >= 0.0) {
-                return err(&f("time"), format!("{} s must be finite and >= 0", w.time));
-            }
-            if let Some(prev) = i.checked_sub(1).map(|p| self.waypoints[p].time)
-                && w.time <= prev
-            {
-                return err(
-                    &f("time"),
-                    format!(
-                        "{} s must be after waypoint {} ({prev} s): times increase strictly",
-                        w.time,
-                        i - 1
-                    ),
-                );
-            }
-            if w.position.iter().any(|x| !x.is_finite()) {
-                return err(&f("position"), "contains a non-finite number".into());
-            }
-            if w.position[2] <= 0.0 {
-                return err(
-                    &f("position"),
-                    format!(
-                        "the tool point at z = {} m must be above the ground (z > 0)",
-                        w.position[2]
-                    ),
-                );
-            }
-            if w.euler_zyx.iter().any(|x| !x.is_finite()) {
-                return err(&f("euler_zyx"), "contains a non-finite number".into());
-            }
-        }
-        if let Some(p) = &self.path {
-            if p.segment.len() > crate::limits::MAX_PATH_SEGMENTS {
-                return err(
-                    "path.segment",
-                    format!(
-                        "{} segments, more than the limit of {}: join them into fewer, longer segments",
-                        p.segment.len(),
-                        crate::limits::MAX_PATH_SEGMENTS
-                    ),
-                );
-            }
-            TaskPath::new(&p.segment).map_err(path_error)?;
-        }
+        validate_tool_reference(&self.waypoints, self.path.as_ref())?;
         if let Some(q) = &self.initial.q {
             if let Some(i) = q.iter().position(|x| !x.is_finite()) {
                 return err(
@@ -407,6 +359,68 @@ impl Scene {
             }
         }
     }
+}
+
+/// The one check of a scene's tool waypoints and tool path (the paper's scenes and the scenes
+/// of any robot, [`super::any_robot::AnyScene`]): at least one waypoint, times finite, >= 0
+/// and strictly increasing, positions and angles finite, the tool above the ground; the path
+/// within [`crate::limits::MAX_PATH_SEGMENTS`] segments and a valid chain
+/// ([`TaskPath::new`]).
+pub(super) fn validate_tool_reference(
+    waypoints: &[Waypoint],
+    path: Option<&PathConfig>,
+) -> Result<(), FieldError> {
+    let err = |f: &str, m: String| Err(FieldError::new(f, m));
+    if waypoints.is_empty() {
+        return err("waypoints", "needs at least one waypoint".into());
+    }
+    for (i, w) in waypoints.iter().enumerate() {
+        let f = |k: &str| format!("waypoints[{i}].{k}");
+        if !(w.time.is_finite() && w.time >= 0.0) {
+            return err(&f("time"), format!("{} s must be finite and >= 0", w.time));
+        }
+        if let Some(prev) = i.checked_sub(1).map(|p| waypoints[p].time)
+            && w.time <= prev
+        {
+            return err(
+                &f("time"),
+                format!(
+                    "{} s must be after waypoint {} ({prev} s): times increase strictly",
+                    w.time,
+                    i - 1
+                ),
+            );
+        }
+        if w.position.iter().any(|x| !x.is_finite()) {
+            return err(&f("position"), "contains a non-finite number".into());
+        }
+        if w.position[2] <= 0.0 {
+            return err(
+                &f("position"),
+                format!(
+                    "the tool point at z = {} m must be above the ground (z > 0)",
+                    w.position[2]
+                ),
+            );
+        }
+        if w.euler_zyx.iter().any(|x| !x.is_finite()) {
+            return err(&f("euler_zyx"), "contains a non-finite number".into());
+        }
+    }
+    if let Some(p) = path {
+        if p.segment.len() > crate::limits::MAX_PATH_SEGMENTS {
+            return err(
+                "path.segment",
+                format!(
+                    "{} segments, more than the limit of {}: join them into fewer, longer segments",
+                    p.segment.len(),
+                    crate::limits::MAX_PATH_SEGMENTS
+                ),
+            );
+        }
+        TaskPath::new(&p.segment).map_err(path_error)?;
+    }
+    Ok(())
 }
 
 /// The checks every scene kind runs on its header (the paper robot's scenes and the scenes of
