@@ -109,7 +109,7 @@ pub(crate) fn run_any<'py>(
     })?;
     let json = serde_json::to_string(&summary.summary).or_value_error()?;
     // The CSV read back by the model's column names (an empty cell reads as NaN).
-    let names = columns(&p.robot, p.tool.is_some());
+    let names = columns(&p.robot, p.tool.is_some(), p.scene.wind.is_some());
     let names: Vec<&str> = names.iter().map(String::as_str).collect();
     let rows =
         timeseries::read_columns(&out.join(TIMESERIES_FILE), &names, None).or_value_error()?;

@@ -2837,10 +2837,10 @@ const CASES: &[Case] = &[
     Case {
         args: ANY_RUN,
         ..bad(
-            "any_run_refuses_paper_wind",
-            HOVER,
-            &[],
-            "wind: wind on the paper robot's areas (the generic model reads no wind areas from a robot data file's [wind] yet, so no gust force can be put on this robot's base): robot `hexarm` is flown by the generic model",
+            "any_run_wind_out_of_range",
+            HEXARM_CIRCLE,
+            &[("wind.mean_speed", Some("-3.0"))],
+            "wind.mean_speed: -3 m/s must be finite and >= 0, at most 35 m/s",
         )
     },
     Case {

@@ -246,9 +246,9 @@ fn circle_run(
 #[test]
 fn the_hexarms_fly_the_tool_circle_with_dob_task() {
     // scenes/hexarm_circle.toml on Rapier (18 s: a 2 s hold, two laps of a 0.2 m circle at
-    // 0.21 m/s), DOb-Task on the tool frame, the reference through the numerical IK.
-    // Measured (seed 7): tool position RMS 8.99 mm (plain, orientation 13.3 mrad), 0.66 mm
-    // (tilted, 1.26 mrad); bounds about 1.5 times.
+    // 0.21 m/s, the paper circle's wind), DOb-Task on the tool frame, the reference through
+    // the numerical IK. Measured (seed 7): tool position RMS 9.32 mm (plain, orientation
+    // 13.4 mrad), 0.65 mm (tilted, 1.25 mrad); bounds about 1.5 times.
     let mut rms = Vec::new();
     for (label, data) in robots() {
         let (s, header, rows) = circle_run(label, data, &[]);
@@ -260,11 +260,27 @@ fn the_hexarms_fly_the_tool_circle_with_dob_task() {
             tool["position_rms"].as_f64().unwrap(),
             tool["orientation_rms"].as_f64().unwrap(),
         ]);
-        // The tool's columns follow the coordinates': 1 + 3 nv + n + m, then 6.
-        assert_eq!(header.len(), 1 + 3 * 9 + 6 + 3 + 6, "{header:?}");
+        // The tool's columns follow the coordinates': 1 + 3 nv + n + m, then 6, then the
+        // wind's 3.
+        assert_eq!(header.len(), 1 + 3 * 9 + 6 + 3 + 6 + 3, "{header:?}");
         let col = |n: &str| header.iter().position(|h| h == n).unwrap();
-        // The reference starts at the first waypoint and is on the circle from 3 s.
+        // The wind at the start (Eq. 35-37, the gust still 0, level, direction 0): along +x,
+        // 0.61 (3 m/s z / 1 m)^2 A_e2 with hexarm.toml's A_e2 = 0.021 m^2; turning toward +y
+        // (direction 0 to 0.8 rad over the run).
         let first = &rows[0];
+        let (z, fx) = (first[col("z")], first[col("wind_x")]);
+        let want = 0.61 * (3.0 * z).powi(2) * 0.021;
+        assert!(
+            (fx - want).abs() < 1e-12 * want,
+            "{label}: wind_x {fx}, Eq. 37 {want}"
+        );
+        assert_eq!(first[col("wind_y")], 0.0);
+        let last = rows.last().unwrap();
+        assert!(
+            last[col("wind_y")] > 0.0 && last[col("wind_z")] == 0.0,
+            "{last:?}"
+        );
+        // The reference starts at the first waypoint and is on the circle from 3 s.
         for (a, want) in [("x", 0.0), ("y", 0.0), ("z", 0.75)] {
             let v = first[col(&format!("tool_{a}_ref"))];
             assert!((v - want).abs() < 1e-9, "{label}: tool_{a}_ref {v}");
@@ -296,7 +312,7 @@ fn the_hexarms_fly_the_tool_circle_with_dob_task() {
 #[test]
 fn the_tool_circle_flies_with_dob_pd_from_the_command_line() {
     // `--controller dob-pd` replaces the scene's kind: the joint-space law tracks the IK's
-    // coordinates. Measured: tool position RMS 0.29 mm on the tilted hexarm.
+    // coordinates. Measured: tool position RMS 0.35 mm on the tilted hexarm over 18 s.
     let (s, _, _) = circle_run(
         "dob_pd",
         "robot/hexarm_tilted.toml",
@@ -306,4 +322,34 @@ fn the_tool_circle_flies_with_dob_pd_from_the_command_line() {
     assert_eq!(s["controller"], "dob-pd");
     let rms = s["tool"]["position_rms"].as_f64().unwrap();
     assert!(rms < 1e-3, "tool position RMS {rms} m");
+}
+
+#[test]
+fn wind_on_a_robot_without_wind_areas_is_refused_before_the_run() {
+    // hexarm.toml without its [wind] table: the scene's wind has no areas to act on.
+    let dir = tmp("run_any_robot_no_wind");
+    let text = std::fs::read_to_string(root().join("robot/hexarm.toml")).unwrap();
+    let cut = text.find("[wind]").expect("hexarm.toml has [wind]");
+    let data = dir.join("hexarm_nowind.toml");
+    std::fs::write(&data, &text[..cut]).unwrap();
+    let out = dir.join("out");
+    let o = uam(&[
+        "run",
+        "scenes/hexarm_circle.toml",
+        "--robot",
+        "robot/hexarm.urdf",
+        "--data",
+        data.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{o:?}");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains(
+            "hexarm_circle.toml:26: wind: robot `hexarm` has no wind areas: its robot data file"
+        ) && err.contains("hexarm_nowind.toml gives no [wind]"),
+        "{err}"
+    );
+    assert!(!out.join("timeseries.csv").exists());
 }

@@ -93,6 +93,7 @@ fn arm5() -> AerialRobot {
         hover,
         links: Vec::new(),
         rotor_inertia: 4e-5,
+        wind: None,
         collisions: Vec::new(),
         meshes: Default::default(),
     }

@@ -38,7 +38,7 @@ pub struct AerialRobotData {
     /// The gripper drive, where the robot has one: its finger joints are frozen at 0.
     #[serde(default)]
     pub gripper: Option<GripperData>,
-    /// Wind areas (not used here).
+    /// Wind areas (the wind force of a scene of any robot).
     #[serde(default)]
     pub wind: Option<WindAreas>,
     /// Servo dynamics (not used here).
@@ -131,6 +131,9 @@ pub struct AerialRobot {
     /// The triangles of every `<mesh>` the links name, read at load (empty for a robot built
     /// from texts, whose meshes are not read): the engine's hull colliders.
     pub meshes: MeshSet,
+    /// The effective areas of the wind force (the robot data file's `[wind]`,
+    /// [`crate::wind`]); `None` where it gives none (a scene cannot put wind on the robot).
+    pub wind: Option<WindAreas>,
 }
 
 impl AerialRobot {
@@ -190,6 +193,9 @@ impl AerialRobot {
             }));
         }
         data.rotors.check_any_count().map_err(bad)?;
+        if let Some(w) = &data.wind {
+            w.check().map_err(bad)?;
+        }
 
         let mut rotor_links = Vec::new();
         for r in &data.rotors.rotor {
@@ -320,6 +326,7 @@ impl AerialRobot {
             rotor_inertia: data.rotors.inertia,
             collisions,
             meshes,
+            wind: data.wind,
         })
     }
 

@@ -135,6 +135,22 @@ pub struct WindAreas {
     pub area_2: f64,
 }
 
+impl WindAreas {
+    /// Both areas finite and non-negative (the one check of a robot data file's `[wind]`,
+    /// the paper robot's and any robot's).
+    pub fn check(&self) -> Result<(), RobotDataError> {
+        let ok = |a: f64| a.is_finite() && a >= 0.0;
+        if ok(self.area_1) && ok(self.area_2) {
+            Ok(())
+        } else {
+            Err(RobotDataError::WindAreas {
+                area_1: self.area_1,
+                area_2: self.area_2,
+            })
+        }
+    }
+}
+
 /// What is wrong with a robot data file that parsed (the parse errors themselves are
 /// [`crate::ModelError::RobotData`]).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -570,13 +586,7 @@ impl RobotData {
         if g.joints.is_empty() {
             return Err(RobotDataError::NoGripperJoints);
         }
-        let w = &self.wind;
-        if !(w.area_1 >= 0.0 && w.area_2 >= 0.0 && w.area_1.is_finite() && w.area_2.is_finite()) {
-            return Err(RobotDataError::WindAreas {
-                area_1: w.area_1,
-                area_2: w.area_2,
-            });
-        }
+        self.wind.check()?;
         if let Some(s) = &self.servos {
             s.check()?;
         }

@@ -56,6 +56,7 @@ fn with_rotors(model: Model) -> AerialRobot {
         hover,
         links: Vec::new(),
         rotor_inertia: 4e-5,
+        wind: None,
         collisions: Vec::new(),
         meshes: Default::default(),
     }

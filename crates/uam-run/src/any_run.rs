@@ -9,7 +9,8 @@
 //! n + m` columns; where the scene has a tool frame ([`AnyScene::tool_frame`]), then the
 //! frame's position and its reference, `tool_x`, `tool_y`, `tool_z`, `tool_x_ref`,
 //! `tool_y_ref`, `tool_z_ref` (m, world), and `summary.json` its tracking error
-//! ([`ToolError`]).
+//! ([`ToolError`]); where the scene has wind, then the wind force held over each period,
+//! `wind_x`, `wind_y`, `wind_z` (N, world, at the base origin).
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -27,6 +28,7 @@ use uam_control::trajectory::TaskTrajectory;
 use uam_model::aerial_robot::AerialRobot;
 use uam_model::interface::AerialReferenceSource;
 use uam_model::multibody::{Data, forward_kinematics, frame_placement};
+use uam_model::wind::Wind;
 use uam_sim::aerial_engine::{AerialEngine, AnalyticAerial, RapierAerial};
 use uam_sim::aerial_run::{
     AerialFrame, AerialObserver, AerialRunConfig, AerialRunOutput, BodyReference, run_aerial,
@@ -113,6 +115,17 @@ impl AnyPrepared {
         .with_context(|| format!("the controller of robot `{}`", self.robot.model.name()))
     }
 
+    /// The wind of a run, where the scene has one: on the robot data file's `[wind]` areas
+    /// (checked present by [`prepare_any`]), the gust seeded by the scene's seed.
+    fn wind(&self) -> anyhow::Result<Option<Wind>> {
+        match (&self.scene.wind, self.robot.wind) {
+            (Some(w), Some(areas)) => Ok(Some(
+                Wind::new(w.clone(), areas, self.scene.seed).map_err(|e| anyhow!("wind: {e}"))?,
+            )),
+            _ => Ok(None),
+        }
+    }
+
     /// The reference of a run: the tool trajectory, or the body waypoints with the arm at
     /// `home`.
     fn reference(&self, home: &[f64]) -> Box<dyn AerialReferenceSource> {
@@ -188,6 +201,22 @@ pub fn prepare_any(
     }
     let model = &robot.model;
     let nv = model.nv();
+    if scene.wind.is_some() && robot.wind.is_none() {
+        return Err(at_field(
+            &text,
+            scene_path,
+            FieldError::new(
+                "wind",
+                format!(
+                    "robot `{}` has no wind areas: its robot data file {} gives no [wind] \
+                     (area_1, area_2 in m^2, the effective areas of the wind force)",
+                    model.name(),
+                    data_path.display()
+                ),
+            ),
+        )
+        .into());
+    }
     let tool = match scene.tool_frame() {
         None => None,
         Some(name) => {
@@ -291,8 +320,9 @@ fn tool_trajectory(
     Ok(t)
 }
 
-/// The CSV's columns for `robot`, with the tool frame's where `tool` (see the module docs).
-pub fn columns(robot: &AerialRobot, tool: bool) -> Vec<String> {
+/// The CSV's columns for `robot`, with the tool frame's where `tool` and the wind force's
+/// where `wind` (see the module docs).
+pub fn columns(robot: &AerialRobot, tool: bool, wind: bool) -> Vec<String> {
     let names = robot.model.coordinates().names();
     let mut out = vec!["t".to_string()];
     for n in names {
@@ -306,6 +336,9 @@ pub fn columns(robot: &AerialRobot, tool: bool) -> Vec<String> {
         for suffix in ["", "_ref"] {
             out.extend(["x", "y", "z"].map(|a| format!("tool_{a}{suffix}")));
         }
+    }
+    if wind {
+        out.extend(["x", "y", "z"].map(|a| format!("wind_{a}")));
     }
     out
 }
@@ -449,6 +482,8 @@ fn rotation_angle(r: &Matrix3<f64>) -> f64 {
 struct Sink<'a> {
     csv: Option<timeseries::Writer>,
     row: Vec<f64>,
+    /// Whether the rows carry the wind force.
+    wind: bool,
     tool: Option<ToolMeter<'a>>,
     extra: &'a mut dyn FolderObserver,
     failure: Option<String>,
@@ -472,6 +507,9 @@ impl AerialObserver for Sink<'_> {
         if let Some(m) = &self.tool {
             self.row
                 .extend(m.position.iter().flat_map(|p| p.iter().copied()));
+        }
+        if self.wind {
+            self.row.extend(f.wind.iter().copied());
         }
         if let Some(csv) = &mut self.csv
             && let Err(e) = csv.write_values(&self.row)
@@ -516,10 +554,11 @@ pub fn run_any_into(
     output::prepare_run_dir(dir)?;
     let csv_path = dir.join(TIMESERIES_FILE);
     extra.begin(dir)?;
-    let columns = columns(&p.robot, p.tool.is_some());
+    let columns = columns(&p.robot, p.tool.is_some(), p.scene.wind.is_some());
     let mut sink = Sink {
         csv: Some(timeseries::Writer::create_columns(&csv_path, &columns)?),
         row: Vec::with_capacity(columns.len()),
+        wind: p.scene.wind.is_some(),
         tool: p.tool.as_ref().map(|(frame, _)| ToolMeter {
             robot: &p.robot,
             frame: *frame,
@@ -538,6 +577,7 @@ pub fn run_any_into(
         noise: p.scene.noise,
         seed: p.scene.seed,
         limits: p.scene.limits,
+        wind: p.wind()?,
         log_every: p.scene.log_every(),
     };
     let nv = p.robot.model.nv();

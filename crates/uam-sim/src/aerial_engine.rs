@@ -7,8 +7,10 @@
 
 use std::sync::Arc;
 
+use nalgebra::{Vector3, Vector6};
 use uam_model::aerial_plant::{AerialInput, AerialPlant, AerialPlantError};
 use uam_model::aerial_robot::AerialRobot;
+use uam_model::math::rotation_zyx;
 
 use crate::aerial_world::{AerialWorld, AerialWorldOptions};
 use crate::config::PhysicsConfig;
@@ -24,10 +26,17 @@ pub trait AerialEngine: Send {
     /// engine keeps it) into `q` and `qd`.
     fn state(&self, q: &mut [f64], qd: &mut [f64]);
     /// Advances by `period` (s, a whole number of the engine's physics steps) with `thrusts`
-    /// (N, one per rotor) and `efforts` (N m or N, one per joint coordinate) held. A state
-    /// that the engine cannot continue from (non-finite, a singular mass matrix) is
-    /// [`SimError::Diverged`].
-    fn advance(&mut self, thrusts: &[f64], efforts: &[f64], period: f64) -> Result<(), SimError>;
+    /// (N, one per rotor), `efforts` (N m or N, one per joint coordinate) and `base_force`
+    /// (N, world frame, at the base origin: the wind's, as the paper robot's engines put it)
+    /// held. A state that the engine cannot continue from (non-finite, a singular mass matrix)
+    /// is [`SimError::Diverged`].
+    fn advance(
+        &mut self,
+        thrusts: &[f64],
+        efforts: &[f64],
+        base_force: &Vector3<f64>,
+        period: f64,
+    ) -> Result<(), SimError>;
 }
 
 /// Physics steps of `dt` (s) in one `period` (s): refused unless a whole number.
@@ -80,14 +89,27 @@ impl AerialEngine for AnalyticAerial {
         qd.copy_from_slice(self.plant.qd().as_slice());
     }
 
-    fn advance(&mut self, thrusts: &[f64], efforts: &[f64], period: f64) -> Result<(), SimError> {
-        let input = AerialInput {
-            thrusts,
-            joints: efforts,
-            external: None,
-            base_wrench: None,
-        };
+    fn advance(
+        &mut self,
+        thrusts: &[f64],
+        efforts: &[f64],
+        base_force: &Vector3<f64>,
+        period: f64,
+    ) -> Result<(), SimError> {
+        let windy = *base_force != Vector3::zeros();
         for _ in 0..physics_steps(period, self.dt)? {
+            // The world force held at the base origin: in the base frame at the step's start.
+            let wrench = windy.then(|| {
+                let q = self.plant.q();
+                let f = rotation_zyx(q[3], q[4], q[5]).transpose() * base_force;
+                Vector6::new(f.x, f.y, f.z, 0.0, 0.0, 0.0)
+            });
+            let input = AerialInput {
+                thrusts,
+                joints: efforts,
+                external: None,
+                base_wrench: wrench.as_ref(),
+            };
             self.plant.step(&input, self.dt).map_err(|e| match e {
                 AerialPlantError::SingularMassMatrix { time }
                 | AerialPlantError::NonFiniteState { time, .. } => SimError::Diverged {
@@ -156,10 +178,20 @@ impl AerialEngine for RapierAerial {
         self.world.state_into(q, qd);
     }
 
-    fn advance(&mut self, thrusts: &[f64], efforts: &[f64], period: f64) -> Result<(), SimError> {
+    fn advance(
+        &mut self,
+        thrusts: &[f64],
+        efforts: &[f64],
+        base_force: &Vector3<f64>,
+        period: f64,
+    ) -> Result<(), SimError> {
         let steps = physics_steps(period, self.dt)?;
+        let windy = *base_force != Vector3::zeros();
         for _ in 0..steps {
             self.world.apply_coordinate_inputs(thrusts, efforts);
+            if windy {
+                self.world.add_base_force(base_force);
+            }
             self.world.step();
         }
         self.time += steps as f64 * self.dt;

@@ -13,6 +13,9 @@
 //! - record: every `log_every` periods an [`AerialFrame`] to the observer (the true state, the
 //!   reference, the inputs); the per-coordinate errors of every period into running sums, and
 //!   the period's true state and reference to [`AerialObserver::period`];
+//! - act: the engine holds the commands and the wind's force ([`AerialRunConfig::wind`]:
+//!   Eq. 35-37 of [`uam_model::wind`] from the true altitude, pitch and roll at the period's
+//!   start, at the base origin) over the period; the gust advances by the period;
 //! - check: a non-finite state, a tilt beyond the limits, the base below its lowest altitude or
 //!   too far from its reference ends the run as diverged ([`StopKind::Diverged`]).
 //!
@@ -24,6 +27,7 @@ use uam_model::interface::{
 };
 use uam_model::math::{min_jerk, wrap_angle};
 use uam_model::sensors::{NoiseConfig, NoiseStream};
+use uam_model::wind::Wind;
 
 use crate::aerial_engine::AerialEngine;
 use crate::run_types::{DivergenceLimits, Stop, StopKind, StopRequest};
@@ -40,7 +44,7 @@ pub struct BodyWaypoint {
 }
 
 /// What to run.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct AerialRunConfig {
     /// Simulated duration (s).
     pub duration: f64,
@@ -54,6 +58,10 @@ pub struct AerialRunConfig {
     pub limits: DivergenceLimits,
     /// Control periods per recorded frame.
     pub log_every: usize,
+    /// The wind on the base, where the scene has one (at its start; seeded): its force at the
+    /// base origin from the true altitude and attitude at each period's start, held over the
+    /// period, the gust advanced a period after it (as the paper robot's episode does).
+    pub wind: Option<Wind>,
 }
 
 /// One recorded period (borrowed from the loop's buffers).
@@ -71,6 +79,9 @@ pub struct AerialFrame<'a> {
     pub thrusts: &'a [f64],
     /// Joint efforts commanded (N m or N, one per joint coordinate).
     pub efforts: &'a [f64],
+    /// The wind force held over the period (N, world frame, at the base origin; 0 without
+    /// wind).
+    pub wind: Vector3<f64>,
 }
 
 /// Watches a run of any robot. Every method but `frame` has a default that does nothing.
@@ -205,6 +216,7 @@ pub fn run_aerial(
     let mut max_error = vec![0.0_f64; nv];
     let (mut periods, mut frames, mut saturated) = (0_u64, 0_u64, 0_u64);
     let mut stop = None;
+    let mut wind = config.wind.clone();
     engine.state(&mut q, &mut qd);
     for k in 0..steps {
         let t = k as f64 * dt;
@@ -255,6 +267,9 @@ pub fn run_aerial(
         }
         periods += 1;
         observer.period(t, &q, &q_ref);
+        let wind_force = wind
+            .as_ref()
+            .map_or_else(Vector3::zeros, |w| w.force(t, q[2], q[4], q[5]));
         if k % config.log_every as u64 == 0 {
             observer.frame(&AerialFrame {
                 time: t,
@@ -263,12 +278,13 @@ pub fn run_aerial(
                 qd: &qd,
                 thrusts: command.thrusts,
                 efforts: command.efforts,
+                wind: wind_force,
             });
             frames += 1;
         }
         observer.progress(t, config.duration);
         // act
-        if let Err(e) = engine.advance(command.thrusts, command.efforts, dt) {
+        if let Err(e) = engine.advance(command.thrusts, command.efforts, &wind_force, dt) {
             let kind = match e {
                 crate::SimError::Diverged { .. } => StopKind::Diverged,
                 _ => StopKind::Error,
@@ -279,6 +295,9 @@ pub fn run_aerial(
                 time_s: t + dt,
             });
             break;
+        }
+        if let Some(w) = &mut wind {
+            w.advance(dt);
         }
         engine.state(&mut q, &mut qd);
         // check

@@ -584,6 +584,14 @@ impl AerialWorld {
         self.link_efforts = link_efforts;
     }
 
+    /// Adds `force` (N, world frame) at the base origin to the forces of the next step (after
+    /// [`Self::apply_inputs`], which resets them): the wind's.
+    pub fn add_base_force(&mut self, force: &Vector3<f64>) {
+        let base = self.links[0].body;
+        let p = na_vec(self.world.bodies[base].position().translation);
+        self.world.bodies[base].add_force_at_point(vec(force), vec(&p), false);
+    }
+
     /// One physics step (the joint limits switched on only where a joint is beyond one).
     pub fn step(&mut self) {
         let links = &self.links;

@@ -2,7 +2,8 @@
 //! (`uam_sim::aerial_engine`): with the rotors off the hexarm falls freely and the run ends as
 //! diverged when its base passes the lowest altitude, at the time free fall gives
 //! (`z0 - g t^2 / 2`); the body reference is minimum jerk between the waypoints (its peak
-//! speed 15/8 of the mean, at the middle) and held outside them.
+//! speed 15/8 of the mean, at the middle) and held outside them; a force on the base (the
+//! wind's seam) moves the centre of mass as Newton and each engine's integrator say.
 
 use std::path::Path;
 use std::sync::Arc;
@@ -81,6 +82,7 @@ fn with_the_rotors_off_the_run_ends_diverged_when_free_fall_reaches_the_floor() 
             noise: NoiseConfig::NONE,
             seed: 1,
             limits,
+            wind: None,
             log_every: 10,
         };
         let mut reference = BodyReference::new(
@@ -155,4 +157,59 @@ fn the_body_reference_is_minimum_jerk_between_waypoints_and_held_outside() {
     // Continuous at the end of the blend.
     let ([p, v, _], _) = body_reference(&w, 3.0 - 1e-9);
     assert!((p - b.position).norm() < 1e-9 && v.norm() < 1e-6);
+}
+
+#[test]
+fn a_base_force_moves_the_centre_of_mass_by_newton_on_both_engines() {
+    // The wind's seam (`AerialEngine::advance`'s `base_force`, world frame, at the base
+    // origin): the hexarm at rest at its hover thrusts, arm hanging, under 1 N along x and
+    // 0.5 N along -y for 0.03 s (30 steps of 1 ms). The centre of mass moves by Newton's
+    // F t^2 / (2 m) on the analytic engine (RK4, exact for a constant force) and by
+    // F dt^2 N (N + 1) / (2 m) on Rapier (semi-implicit Euler: 3.3 % more at N = 30). The force
+    // also turns the body, whose tilted thrust adds a second-order part: bound 0.5 %.
+    // Measured: within 0.02 % (x) and 0.14 % (y) on both.
+    let robot = hexarm();
+    let model = &robot.model;
+    let nv = model.nv();
+    let mut q0 = vec![0.0; nv];
+    q0[2] = 1.0;
+    let physics = PhysicsConfig::default();
+    let force = Vector3::new(1.0, -0.5, 0.0);
+    let (t, dt): (f64, f64) = (0.03, 1e-3);
+    let m = robot.total_mass();
+    let engines: Vec<Box<dyn AerialEngine>> = vec![
+        Box::new(AnalyticAerial::new(Arc::new(robot.clone()), &q0, &physics).unwrap()),
+        Box::new(RapierAerial::new(&robot, &q0, &physics, false).unwrap()),
+    ];
+    let mut data = model.data();
+    let com0 = uam_model::multibody::center_of_mass(model, &mut data, &q0);
+    for mut engine in engines {
+        let efforts = vec![0.0; nv - 6];
+        for _ in 0..(t / dt).round() as usize {
+            engine
+                .advance(&robot.hover.thrusts, &efforts, &force, dt)
+                .unwrap();
+        }
+        let (mut q, mut qd) = (vec![0.0; nv], vec![0.0; nv]);
+        engine.state(&mut q, &mut qd);
+        let moved = uam_model::multibody::center_of_mass(model, &mut data, &q) - com0;
+        let name = engine.name();
+        let n = (t / dt).round();
+        let integrator = if name == "rapier" { (n + 1.0) / n } else { 1.0 };
+        let want = force * (t * t / (2.0 * m) * integrator);
+        eprintln!(
+            "{name}: centre of mass off Newton by {:.2e} (x), {:.2e} (y), relative",
+            moved.x / want.x - 1.0,
+            moved.y / want.y - 1.0
+        );
+        for k in 0..2 {
+            assert!(
+                (moved[k] - want[k]).abs() < 0.005 * want[k].abs(),
+                "{name}: the centre of mass moved {:?}, Newton gives {want:?}",
+                moved
+            );
+        }
+        // Thrust balances weight: the vertical motion is the tilt's, second order.
+        assert!(moved.z.abs() < 0.01 * want.x.abs(), "{name}: {moved:?}");
+    }
 }

@@ -13,7 +13,7 @@
 //!
 //! The keys of the paper's scenes that only the paper robot can fly (its 8-coordinate start
 //! state, gains, the gripper, payload and stands, force tasks, actuator models, onboard
-//! sensing, randomization, wind) are refused on such a robot by [`refuse_paper_keys`], the one
+//! sensing, randomization) are refused on such a robot by [`refuse_paper_keys`], the one
 //! check of them, naming the key and the robot, before the schema is read.
 
 use std::path::Path;
@@ -21,6 +21,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 use uam_control::trajectory::Waypoint;
 use uam_model::sensors::NoiseConfig;
+use uam_model::wind::WindConfig;
 use uam_sim::aerial_run::BodyWaypoint;
 use uam_sim::config::PhysicsConfig;
 use uam_sim::run_types::DivergenceLimits;
@@ -52,11 +53,6 @@ const PAPER_ONLY: &[(&str, &str)] = &[
     (
         "randomize",
         "domain randomization of the paper robot's scene",
-    ),
-    (
-        "wind",
-        "wind on the paper robot's areas (the generic model reads no wind areas from a robot \
-         data file's [wind] yet, so no gust force can be put on this robot's base)",
     ),
     (
         "outputs.transform_rate",
@@ -225,6 +221,10 @@ pub struct AnyScene {
     /// Measurement noise on every coordinate and rate.
     #[serde(default = "no_noise")]
     pub noise: NoiseConfig,
+    /// The wind on the base (the paper scenes' `[wind]`, on the robot data file's `[wind]`
+    /// areas; none by default).
+    #[serde(default)]
+    pub wind: Option<WindConfig>,
     /// Body waypoints (times increasing from >= 0); either these or tool waypoints.
     #[serde(default)]
     pub body_waypoints: Vec<BodyWaypointConfig>,
@@ -415,6 +415,9 @@ impl AnyScene {
             );
         }
         self.noise.validate()?;
+        if let Some(w) = &self.wind {
+            w.validate()?;
+        }
         self.limits.validate()?;
         match (self.body_waypoints.is_empty(), self.waypoints.is_empty()) {
             (true, true) => {
