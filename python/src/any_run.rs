@@ -10,7 +10,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use uam_model::aerial_robot::AerialRobot;
 use uam_model::robot::PackagePath;
-use uam_run::any_run::{AnyOverrides, AnyPrepared, columns, prepare_any, run_any_into};
+use uam_run::any_run::{AnyOverrides, AnyPrepared, prepare_any, run_any_into};
 use uam_run::run_folder::{FolderError, FolderObserver};
 use uam_run::timeseries::{self, TIMESERIES_FILE};
 use uam_sim::run_types::StopRequest;
@@ -42,6 +42,7 @@ fn prepare(
     seed: Option<u64>,
     duration: Option<f64>,
     engine: Option<&str>,
+    controller: Option<String>,
     out: &Path,
 ) -> anyhow::Result<AnyPrepared> {
     let engine = engine.map(engine_kind).transpose()?;
@@ -55,7 +56,7 @@ fn prepare(
         seed,
         duration,
         engine,
-        controller: None,
+        controller,
     };
     let p = prepare_any(scene, loaded, robot, &data_path, &overrides)?;
     p.check_outputs(out)?;
@@ -64,12 +65,12 @@ fn prepare(
 
 /// Runs the scene of any robot `scene` flown by the robot `robot` (a URDF; its robot data
 /// file `data`, `None`: the URDF's path with `.toml`; meshes searched in `package_paths`,
-/// then `ROS_PACKAGE_PATH`) into the folder `out`, with the overrides `seed`, `duration` (s)
-/// and `engine`, the interpreter released. Returns `(summary_json, columns, error)`: the
+/// then `ROS_PACKAGE_PATH`) into the folder `out`, with the overrides `seed`, `duration` (s),
+/// `engine` and `controller` (`dob-pd`, `dob-task`), the interpreter released. Returns `(summary_json, columns, error)`: the
 /// folder's `summary.json`, its `timeseries.csv` by column name (the model's names), and the
 /// `KeyboardInterrupt` that stopped it early, if one did.
 #[pyfunction]
-#[pyo3(signature = (scene, robot, out, data=None, package_paths=None, seed=None, duration=None, engine=None))]
+#[pyo3(signature = (scene, robot, out, data=None, package_paths=None, seed=None, duration=None, engine=None, controller=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn run_any<'py>(
     py: Python<'py>,
@@ -81,6 +82,7 @@ pub(crate) fn run_any<'py>(
     seed: Option<&Bound<'py, PyAny>>,
     duration: Option<&Bound<'py, PyAny>>,
     engine: Option<&Bound<'py, PyAny>>,
+    controller: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<(String, Bound<'py, PyDict>, Option<PyErr>)> {
     let scene = path("scene", scene)?;
     let robot = path("robot", robot)?;
@@ -90,6 +92,7 @@ pub(crate) fn run_any<'py>(
     let seed = opt_u64("seed", seed)?;
     let duration = opt_f64("duration", duration)?;
     let engine = opt_text("engine", engine)?;
+    let controller = opt_text("controller", controller)?;
     let p = prepare(
         &scene,
         &robot,
@@ -98,6 +101,7 @@ pub(crate) fn run_any<'py>(
         seed,
         duration,
         engine.as_deref(),
+        controller,
         &out,
     )
     .or_value_error()?;
@@ -109,7 +113,7 @@ pub(crate) fn run_any<'py>(
     })?;
     let json = serde_json::to_string(&summary.summary).or_value_error()?;
     // The CSV read back by the model's column names (an empty cell reads as NaN).
-    let names = columns(&p.robot, p.tool.is_some(), p.scene.wind.is_some());
+    let names = p.columns();
     let names: Vec<&str> = names.iter().map(String::as_str).collect();
     let rows =
         timeseries::read_columns(&out.join(TIMESERIES_FILE), &names, None).or_value_error()?;

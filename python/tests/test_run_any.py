@@ -190,3 +190,15 @@ def test_the_hexarm_tool_circle_reports_its_tool(in_root, tmp_path):
     e = np.sqrt(sum((ts[f"tool_{a}"] - ts[f"tool_{a}_ref"]) ** 2 for a in "xyz"))
     assert np.sqrt(np.mean(e**2)) == pytest.approx(tool["position_rms"], rel=0.1)
     assert tool["position_max"] >= e.max()
+
+
+def test_run_any_takes_the_controller_by_name(in_root, tmp_path):
+    """``controller`` replaces the scene's kind, by the names a scene's ``type`` takes; another
+    name is refused naming both."""
+    scene = "scenes/hexarm_circle.toml"
+    r = uam.run_any(scene, HEXARM, duration=1.0, engine="analytic", controller="dob-pd", out=tmp_path / "p")
+    assert r.complete, r.stop
+    assert r.summary["controller"] == "dob-pd"
+    with pytest.raises(ValueError, match="controller `dob-flc`: robot `hexarm` flies dob-pd or dob-task"):
+        uam.run_any(scene, HEXARM, controller="dob-flc", out=tmp_path / "f")
+    assert not (tmp_path / "f" / "timeseries.csv").exists()

@@ -200,14 +200,17 @@ def run_any(
     seed: Optional[int] = None,
     duration: Optional[float] = None,
     engine: Optional[str] = None,
+    controller: Optional[str] = None,
     out: Optional[PathLike] = None,
 ) -> AnyRunResult:
-    """Runs a scene of any robot (``[[body_waypoints]]``, e.g. ``scenes/hover_any.toml``)
+    """Runs a scene of any robot (``[[body_waypoints]]``, e.g. ``scenes/hover_any.toml``, or
+    tool ``[[waypoints]]`` of its ``[tool] frame``, e.g. ``scenes/hexarm_circle.toml``)
     flown by the robot ``robot`` (a URDF) with its robot data file ``data`` (default: the
     URDF's path with ``.toml``), its meshes searched in ``package_paths`` first, then in
     ``ROS_PACKAGE_PATH``'s: ``uam run SCENE --robot URDF [--data FILE] --out DIR`` from
     Python, the same run number for number, with the interpreter released. ``seed``,
-    ``duration`` (s) and ``engine`` (``"analytic"``, ``"rapier"``) override the scene's.
+    ``duration`` (s), ``engine`` (``"analytic"``, ``"rapier"``) and ``controller``
+    (``"dob-pd"``, ``"dob-task"``) override the scene's.
 
     With ``out`` the run's folder (``timeseries.csv``, ``summary.json``) is kept there;
     without, a temporary folder is used and removed. Ctrl-C stops the run at the next control
@@ -221,7 +224,7 @@ def run_any(
         folder = out
     try:
         summary, columns, error = _run_any(
-            scene, robot, folder, data, package_paths, seed, duration, engine
+            scene, robot, folder, data, package_paths, seed, duration, engine, controller
         )
     finally:
         if tmp is not None:

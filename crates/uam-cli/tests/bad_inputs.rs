@@ -2965,7 +2965,7 @@ const CASES: &[Case] = &[
             "any_run_refuses_controller_flag",
             HOVER_ANY,
             &[],
-            "--controller dob-flc: robot `hexarm` flies dob-pd or dob-task (the controllers of any robot)",
+            "controller `dob-flc`: robot `hexarm` flies dob-pd or dob-task (the controllers of any robot)",
         )
     },
     Case {

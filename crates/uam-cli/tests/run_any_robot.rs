@@ -312,7 +312,8 @@ fn the_hexarms_fly_the_tool_circle_with_dob_task() {
 #[test]
 fn the_tool_circle_flies_with_dob_pd_from_the_command_line() {
     // `--controller dob-pd` replaces the scene's kind: the joint-space law tracks the IK's
-    // coordinates. Measured: tool position RMS 0.35 mm on the tilted hexarm over 18 s.
+    // coordinates. Measured: tool position RMS 0.49 mm on the tilted hexarm over these 8 s
+    // (0.35 mm over the scene's 18 s).
     let (s, _, _) = circle_run(
         "dob_pd",
         "robot/hexarm_tilted.toml",

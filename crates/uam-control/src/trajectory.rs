@@ -239,6 +239,16 @@ pub fn path_start(task: &TaskTrajectory, path: &TaskPath) -> Result<f64, Control
     Ok(start)
 }
 
+/// The tool's reference at `t` (s): `task`'s waypoints, then, after the last one, the tool
+/// path flown from `path`'s start time (s), for the paper robot's [`JointTrajectory`] and any
+/// robot's [`crate::any_robot::ToolTrajectory`].
+pub fn tool_sample(task: &TaskTrajectory, path: Option<&(TaskPath, f64)>, t: f64) -> TaskSample {
+    match path {
+        Some((path, start)) if t > *start => path.sample(t - start),
+        _ => task.sample(t),
+    }
+}
+
 impl JointTrajectory {
     /// Maps `task` through the robot's IK; every waypoint must have a solution within the
     /// joint limits, else the error names it. The robot is shared if given as an `Arc`.
@@ -370,10 +380,7 @@ impl JointTrajectory {
 
     /// The tool's reference at `t`: the waypoints', then the path's.
     fn task_at(&self, t: f64) -> TaskSample {
-        match &self.path {
-            Some((path, start)) if t > *start => path.sample(t - start),
-            _ => self.task.sample(t),
-        }
+        tool_sample(&self.task, self.path.as_ref(), t)
     }
 
     /// The reference at time `t`, picking the IK branch (within limits) nearest the previous

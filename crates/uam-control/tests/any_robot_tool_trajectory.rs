@@ -161,7 +161,7 @@ fn on_the_hexarm_the_reference_is_consistent_with_the_kinematics() {
     ])
     .unwrap();
     let mut t = ToolTrajectory::new(Arc::clone(&m), frame, task.clone(), &home(&m)).unwrap();
-    t.check(f64::INFINITY, &mut |_| Ok(())).unwrap();
+    t.check(f64::INFINITY, 1e-3, 0.05, &mut |_| Ok(())).unwrap();
     let mut data = m.data();
     let (mut q, mut qd, mut qdd) = (vec![0.0; nv], vec![0.0; nv], vec![0.0; nv]);
     let h = 1e-4;
@@ -256,7 +256,7 @@ fn poses_out_of_reach_are_refused_naming_the_waypoint_or_segment() {
         .unwrap()
         .with_path(TaskPath::new(&[down]).unwrap())
         .unwrap();
-    match t.check(f64::INFINITY, &mut |_| Ok(())) {
+    match t.check(f64::INFINITY, 1e-3, 0.05, &mut |_| Ok(())) {
         Err(ControlError::UnreachablePath {
             segment: 0, detail, ..
         }) => {

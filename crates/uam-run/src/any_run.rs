@@ -63,6 +63,9 @@ pub struct AnyPrepared {
     /// The tool trajectory (at its start), in a scene of tool waypoints: checked reachable
     /// over the run before it starts.
     pub trajectory: Option<ToolTrajectory>,
+    /// The wind at its start, where the scene has one (on the robot data file's `[wind]`
+    /// areas, the gust seeded by the scene's seed).
+    pub wind: Option<Wind>,
 }
 
 impl AnyPrepared {
@@ -91,11 +94,15 @@ impl AnyPrepared {
     /// The controller's settings: the default, with the scene's inertia and, for `dob-task`,
     /// the task-space law on the tool frame.
     fn controller_config(&self) -> AnyRobotConfig {
-        let outer = match (self.scene.controller, &self.tool) {
-            (AnyControllerConfig::DobTask { .. }, Some((frame, _))) => {
+        let outer = match self.scene.controller {
+            AnyControllerConfig::DobTask { .. } => {
+                let (frame, _) = self
+                    .tool
+                    .as_ref()
+                    .expect("a dob-task scene has a tool frame (AnyScene::tool_frame)");
                 OuterLaw::Task(TaskOptions::new(*frame))
             }
-            _ => OuterLaw::Joint,
+            AnyControllerConfig::DobPd { .. } => OuterLaw::Joint,
         };
         AnyRobotConfig {
             outer,
@@ -115,15 +122,10 @@ impl AnyPrepared {
         .with_context(|| format!("the controller of robot `{}`", self.robot.model.name()))
     }
 
-    /// The wind of a run, where the scene has one: on the robot data file's `[wind]` areas
-    /// (checked present by [`prepare_any`]), the gust seeded by the scene's seed.
-    fn wind(&self) -> anyhow::Result<Option<Wind>> {
-        match (&self.scene.wind, self.robot.wind) {
-            (Some(w), Some(areas)) => Ok(Some(
-                Wind::new(w.clone(), areas, self.scene.seed).map_err(|e| anyhow!("wind: {e}"))?,
-            )),
-            _ => Ok(None),
-        }
+    /// The CSV's columns of the run ([`columns`]: the tool's where it has a tool frame, the
+    /// wind's where it has wind).
+    pub fn columns(&self) -> Vec<String> {
+        columns(&self.robot, self.tool.is_some(), self.wind.is_some())
     }
 
     /// The reference of a run: the tool trajectory, or the body waypoints with the arm at
@@ -186,37 +188,43 @@ pub fn prepare_any(
         scene.engine = e;
     }
     if let Some(c) = &overrides.controller {
-        let inertia = scene.controller.inertia();
-        scene.controller = match c.as_str() {
-            "dob-pd" => AnyControllerConfig::DobPd { inertia },
-            "dob-task" => AnyControllerConfig::DobTask { inertia },
-            other => {
-                return Err(anyhow!(
-                    "--controller {other}: robot `{}` flies dob-pd or dob-task (the \
-                     controllers of any robot)",
-                    robot.model.name()
-                ));
-            }
-        };
+        scene.controller = AnyControllerConfig::from_name(c, scene.controller.inertia())
+            .ok_or_else(|| {
+                anyhow!(
+                    "controller `{c}`: robot `{}` flies {} (the controllers of any robot)",
+                    robot.model.name(),
+                    AnyControllerConfig::NAMES.join(" or ")
+                )
+            })?;
     }
     let model = &robot.model;
     let nv = model.nv();
-    if scene.wind.is_some() && robot.wind.is_none() {
-        return Err(at_field(
-            &text,
-            scene_path,
-            FieldError::new(
-                "wind",
-                format!(
-                    "robot `{}` has no wind areas: its robot data file {} gives no [wind] \
-                     (area_1, area_2 in m^2, the effective areas of the wind force)",
-                    model.name(),
-                    data_path.display()
+    let wind = match (&scene.wind, robot.wind) {
+        (None, _) => None,
+        (Some(w), Some(areas)) => Some(Wind::new(w.clone(), areas, scene.seed).map_err(|e| {
+            anyhow::Error::from(at_field(
+                &text,
+                scene_path,
+                FieldError::new("wind", e.to_string()),
+            ))
+        })?),
+        (Some(_), None) => {
+            return Err(at_field(
+                &text,
+                scene_path,
+                FieldError::new(
+                    "wind",
+                    format!(
+                        "robot `{}` has no wind areas: its robot data file {} gives no [wind] \
+                         (area_1, area_2 in m^2, the effective areas of the wind force)",
+                        model.name(),
+                        data_path.display()
+                    ),
                 ),
-            ),
-        )
-        .into());
-    }
+            )
+            .into());
+        }
+    };
     let tool = match scene.tool_frame() {
         None => None,
         Some(name) => {
@@ -266,22 +274,7 @@ pub fn prepare_any(
                 .0;
             let t = tool_trajectory(&scene, &robot, frame, &home)
                 .map_err(|e| anyhow::Error::from(at_field(&text, scene_path, e)))?;
-            let q0 = t.start().to_vec();
-            if q0[2] < scene.limits.min_altitude {
-                return Err(at_field(
-                    &text,
-                    scene_path,
-                    FieldError::new(
-                        "waypoints[0]",
-                        format!(
-                            "the base starts at z = {:.4} m, below limits.min_altitude {} m",
-                            q0[2], scene.limits.min_altitude
-                        ),
-                    ),
-                )
-                .into());
-            }
-            (q0, Some(t))
+            (t.start().to_vec(), Some(t))
         }
     };
     let p = AnyPrepared {
@@ -293,13 +286,15 @@ pub fn prepare_any(
         q0,
         tool,
         trajectory,
+        wind,
     };
     p.controller()?;
     Ok(p)
 }
 
 /// The tool trajectory of a scene of tool waypoints on `robot` (frame `frame`, the arm's
-/// `home` the posture each waypoint's solution is nearest), checked over the run's duration.
+/// `home` the posture the first waypoint's solution is nearest), checked over the run's
+/// duration at its control period, its base above `limits.min_altitude`.
 fn tool_trajectory(
     scene: &AnyScene,
     robot: &AerialRobot,
@@ -315,6 +310,8 @@ fn tool_trajectory(
     }
     t.check(
         scene.tool_horizon(),
+        scene.control_dt(),
+        scene.limits.min_altitude,
         &mut crate::pre_run::watcher("the tool trajectory's reachability check"),
     )?;
     Ok(t)
@@ -554,11 +551,11 @@ pub fn run_any_into(
     output::prepare_run_dir(dir)?;
     let csv_path = dir.join(TIMESERIES_FILE);
     extra.begin(dir)?;
-    let columns = columns(&p.robot, p.tool.is_some(), p.scene.wind.is_some());
+    let columns = p.columns();
     let mut sink = Sink {
         csv: Some(timeseries::Writer::create_columns(&csv_path, &columns)?),
         row: Vec::with_capacity(columns.len()),
-        wind: p.scene.wind.is_some(),
+        wind: p.wind.is_some(),
         tool: p.tool.as_ref().map(|(frame, _)| ToolMeter {
             robot: &p.robot,
             frame: *frame,
@@ -577,7 +574,7 @@ pub fn run_any_into(
         noise: p.scene.noise,
         seed: p.scene.seed,
         limits: p.scene.limits,
-        wind: p.wind()?,
+        wind: p.wind.clone(),
         log_every: p.scene.log_every(),
     };
     let nv = p.robot.model.nv();

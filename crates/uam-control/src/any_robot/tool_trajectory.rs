@@ -28,10 +28,11 @@
 //! coordinates than the pose's six), near the last sample's, so the rates are the derivative
 //! of the coordinates to first order in the step. A pose the solver cannot reach, or a twist
 //! the free coordinates cannot give (a turn about an axis that no joint reaches), is an error
-//! naming the time: [`ToolTrajectory::new`] checks every waypoint (several starts, the
-//! solution nearest the posture placed under it) and [`ToolTrajectory::check`] the whole
-//! reference every [`PATH_CHECK_STEP`] s before a run, naming the waypoint's segment or the
-//! path's segment where it fails.
+//! naming the time: [`ToolTrajectory::new`] checks every waypoint (several starts; the first
+//! waypoint's solution nearest the posture placed under it, each later one's nearest the
+//! previous one's) and [`ToolTrajectory::check`] the whole reference at a run's control
+//! period before the run (the run's own samples), naming the waypoint's segment or the path's
+//! segment where it fails.
 //!
 //! On the paper's robot this gives the closed form's reference (the test oracle,
 //! `tests/any_robot_tool_trajectory.rs`).
@@ -48,12 +49,15 @@ use uam_model::multibody::{
 
 use crate::error::ControlError;
 use crate::path::TaskPath;
-use crate::trajectory::{
-    PATH_CHECK_BATCH, PATH_CHECK_STEP, TaskSample, TaskTrajectory, path_start,
-};
+use crate::trajectory::{PATH_CHECK_BATCH, TaskSample, TaskTrajectory, path_start, tool_sample};
 
 /// Singular values of `J_f` below this fraction of the largest count as zero.
 pub const RANK_TOLERANCE: f64 = 1e-9;
+
+/// A configuration whose free columns have a singular value between [`RANK_TOLERANCE`] and
+/// this fraction of the largest is near a singularity: its rates would be huge (the paper
+/// robot's closed form refuses the same, `|sin theta1| < 1e-3`).
+pub const MIN_CONDITION: f64 = 1e-5;
 
 /// A sample counts as reached when its pose error `|e|` (m and rad together) is below this.
 pub const SAMPLE_TOLERANCE: f64 = 1e-9;
@@ -197,28 +201,35 @@ impl ToolTrajectory {
 
     /// The tool's reference at `t`: the waypoints', then the path's.
     pub fn task_at(&self, t: f64) -> TaskSample {
-        match &self.path {
-            Some((path, start)) if t > *start => path.sample(t - start),
-            _ => self.task.sample(t),
-        }
+        tool_sample(&self.task, self.path.as_ref(), t)
     }
 
-    /// Samples the reference from the start every [`PATH_CHECK_STEP`] s up to `horizon` s (or
-    /// the reference's end, whichever is first), as a run would, then forgets them; calls
-    /// `watch` with the fraction done every [`PATH_CHECK_BATCH`] samples (its `Err(why)`
-    /// stops the check with [`ControlError::CheckStopped`]). A sample out of reach, or the
-    /// frame or the base at or below the ground, is [`ControlError::UnreachableWaypoint`]
-    /// (between two waypoints: the first's index) or [`ControlError::UnreachablePath`]
-    /// (the path's segment and its own time).
+    /// Samples the reference from the start every `step` s (a run's control period: the same
+    /// samples from the same warm starts as the run, so a reference that passes is one the
+    /// run has) up to `horizon` s or the reference's end, whichever is first, then forgets
+    /// them; calls `watch` with the fraction done every [`PATH_CHECK_BATCH`] samples (its
+    /// `Err(why)` stops the check with [`ControlError::CheckStopped`]). A sample out of reach
+    /// or near a singular configuration, the frame at or below the ground or the base below
+    /// `min_altitude` (m) is [`ControlError::UnreachableWaypoint`] (between two waypoints: the
+    /// first's index) or [`ControlError::UnreachablePath`] (the path's segment and its own
+    /// time).
     pub fn check(
         &mut self,
         horizon: f64,
+        step: f64,
+        min_altitude: f64,
         watch: &mut dyn FnMut(f64) -> Result<(), String>,
     ) -> Result<(), ControlError> {
+        if !(step.is_finite() && step > 0.0) {
+            return Err(ControlError::InvalidConfig {
+                field: "step".into(),
+                detail: format!("{step} s must be a positive finite period"),
+            });
+        }
         let nv = self.model.nv();
         let (mut q, mut qd, mut qdd) = (vec![0.0; nv], vec![0.0; nv], vec![0.0; nv]);
         let end = self.end().min(horizon.max(0.0));
-        let n = (end / PATH_CHECK_STEP).ceil() as usize;
+        let n = (end / step).ceil() as usize;
         self.previous = None;
         let result = (|| {
             for i in 0..=n {
@@ -231,12 +242,16 @@ impl ToolTrajectory {
                         why,
                     });
                 }
-                let t = (i as f64 * PATH_CHECK_STEP).min(end);
+                let t = (i as f64 * step).min(end);
                 let detail = match self.sample(t, &mut q, &mut qd, &mut qdd) {
                     Err(e) => Some(e),
-                    Ok(s) if s.position.z <= 0.0 || q[2] <= 0.0 => Some(format!(
-                        "the frame (z = {:.4} m) or the base (z = {:.4} m) goes below the ground",
-                        s.position.z, q[2]
+                    Ok(s) if s.position.z <= 0.0 => Some(format!(
+                        "the frame (z = {:.4} m) goes below the ground",
+                        s.position.z
+                    )),
+                    Ok(_) if q[2] < min_altitude => Some(format!(
+                        "the base (z = {:.4} m) goes below limits.min_altitude {min_altitude} m",
+                        q[2]
                     )),
                     Ok(_) => None,
                 };
@@ -271,7 +286,7 @@ impl ToolTrajectory {
         ControlError::UnreachableWaypoint {
             index,
             time: w[index].time,
-            detail: format!("on the way from it, at t = {t} s: {detail}"),
+            detail: format!("on the way from it, at t = {t:.3} s: {detail}"),
         }
     }
 
@@ -305,51 +320,67 @@ impl ToolTrajectory {
             ));
         }
         q.copy_from_slice(&solution);
-        // The rates: least norm over the free coordinates; a joint at a limit that they would
-        // drive outward is held there, and the rest solved again.
+        // The rates: least norm over the free coordinates; a joint at a limit that the rates
+        // would drive outward, or that is at rest there and the accelerations would, is held
+        // there, and the rest solved again.
         let j = frame_jacobian(&self.model, &mut self.data, q, self.frame).clone();
         let twist = [s.velocity, s.angular_velocity];
-        for k in 0..6 {
-            self.rhs[k] = twist[k / 3][k % 3];
-        }
-        let mut locked: Vec<usize> = Vec::new();
-        let rates = loop {
-            let x = self.solve_free(&j, &locked, "twist")?;
-            let outward = self.free.iter().enumerate().find(|&(c, &i)| {
-                !locked.contains(&i)
-                    && self.model.limits()[i].is_some_and(|l| {
-                        (q[i] <= l.lower + LIMIT_TOLERANCE && x[c] < 0.0)
-                            || (q[i] >= l.upper - LIMIT_TOLERANCE && x[c] > 0.0)
-                    })
-            });
-            match outward {
-                Some((_, &i)) => locked.push(i),
-                None => break x,
-            }
-        };
-        qd.fill(0.0);
-        for (c, &i) in self.free.iter().enumerate() {
-            qd[i] = rates[c];
-        }
-        let (_, jd) = frame_jacobian_time_variation(&self.model, &mut self.data, q, qd, self.frame);
-        let bias = jd * DVector::from_column_slice(qd);
         let acc = [s.acceleration, s.angular_acceleration];
-        for k in 0..6 {
-            self.rhs[k] = acc[k / 3][k % 3] - bias[k];
-        }
-        // The least-norm rates' derivative: J_f^+ (a - J_dot q_dot) and, on a redundant robot,
-        // the null-space part of d(J_f^+)/dt V = N J_dot_f^T (J_f^+)^T q_dot_f.
-        let jd_free = DMatrix::from_fn(6, self.free.len(), |r, c| {
-            let i = self.free[c];
-            if locked.contains(&i) { 0.0 } else { jd[(r, i)] }
-        });
-        let mut accelerations = self.apply("acceleration")?;
-        let drift = jd_free.transpose() * (self.pinv.transpose() * &rates);
-        let range = &self.pinv * (&self.jf * &drift);
-        accelerations += drift - range;
-        qdd.fill(0.0);
-        for (c, &i) in self.free.iter().enumerate() {
-            qdd[i] = accelerations[c];
+        let at_limit = |model: &Model, i: usize, v: f64| {
+            model.limits()[i].is_some_and(|l| {
+                (q[i] <= l.lower + LIMIT_TOLERANCE && v < 0.0)
+                    || (q[i] >= l.upper - LIMIT_TOLERANCE && v > 0.0)
+            })
+        };
+        let mut locked: Vec<usize> = Vec::new();
+        loop {
+            for k in 0..6 {
+                self.rhs[k] = twist[k / 3][k % 3];
+            }
+            let rates = self.solve_free(&j, &locked, "twist")?;
+            let outward = self
+                .free
+                .iter()
+                .enumerate()
+                .find(|&(c, &i)| !locked.contains(&i) && at_limit(&self.model, i, rates[c]));
+            if let Some((_, &i)) = outward {
+                locked.push(i);
+                continue;
+            }
+            qd.fill(0.0);
+            for (c, &i) in self.free.iter().enumerate() {
+                qd[i] = rates[c];
+            }
+            let (_, jd) =
+                frame_jacobian_time_variation(&self.model, &mut self.data, q, qd, self.frame);
+            let bias = jd * DVector::from_column_slice(qd);
+            // The least-norm rates' derivative: J_f^+ (a - J_dot q_dot) and, on a redundant
+            // robot, the null-space part of d(J_f^+)/dt V = N J_dot_f^T (J_f^+)^T q_dot_f.
+            let jd_free = DMatrix::from_fn(6, self.free.len(), |r, c| {
+                let i = self.free[c];
+                if locked.contains(&i) { 0.0 } else { jd[(r, i)] }
+            });
+            for k in 0..6 {
+                self.rhs[k] = acc[k / 3][k % 3] - bias[k];
+            }
+            let mut accelerations = self.apply("acceleration")?;
+            let drift = jd_free.transpose() * (self.pinv.transpose() * &rates);
+            let range = &self.pinv * (&self.jf * &drift);
+            accelerations += drift - range;
+            let resting = self.free.iter().enumerate().find(|&(c, &i)| {
+                !locked.contains(&i)
+                    && rates[c].abs() <= LIMIT_TOLERANCE
+                    && at_limit(&self.model, i, accelerations[c])
+            });
+            if let Some((_, &i)) = resting {
+                locked.push(i);
+                continue;
+            }
+            qdd.fill(0.0);
+            for (c, &i) in self.free.iter().enumerate() {
+                qdd[i] = accelerations[c];
+            }
+            break;
         }
         match &mut self.previous {
             Some(p) => p.copy_from_slice(q),
@@ -376,7 +407,20 @@ impl ToolTrajectory {
             }
         }
         let svd = self.jf.clone().svd(true, true);
-        let eps = RANK_TOLERANCE * svd.singular_values.max();
+        let largest = svd.singular_values.max();
+        let eps = RANK_TOLERANCE * largest;
+        if let Some(s) = svd
+            .singular_values
+            .iter()
+            .find(|&&s| s > eps && s < MIN_CONDITION * largest)
+        {
+            return Err(format!(
+                "near a singular configuration: a singular value of the frame Jacobian's free \
+                 columns is {:.2e} of the largest (below {MIN_CONDITION:e}), the {what} would \
+                 need rates without bound",
+                s / largest
+            ));
+        }
         self.pinv = svd
             .pseudo_inverse(eps)
             .map_err(|e| format!("the {what}'s solve failed: {e}"))?;

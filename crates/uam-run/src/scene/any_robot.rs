@@ -110,6 +110,19 @@ pub enum AnyControllerConfig {
 }
 
 impl AnyControllerConfig {
+    /// The names of the controllers of any robot, as a scene's `type` writes them.
+    pub const NAMES: [&'static str; 2] = ["dob-pd", "dob-task"];
+
+    /// The controller named `name` ([`Self::NAMES`]: the scene's `type`, `--controller`,
+    /// Python's `controller`) with the nominal inertia `inertia`; `None` for another name.
+    pub fn from_name(name: &str, inertia: InertiaConfig) -> Option<Self> {
+        match name {
+            "dob-pd" => Some(Self::DobPd { inertia }),
+            "dob-task" => Some(Self::DobTask { inertia }),
+            _ => None,
+        }
+    }
+
     /// Its name (`dob-pd`, `dob-task`).
     pub fn name(&self) -> &'static str {
         match self {
@@ -457,11 +470,6 @@ impl AnyScene {
                     );
                 }
             }
-        }
-        if let Some(t) = &self.tool
-            && (t.frame.is_empty() || t.frame.chars().any(char::is_control))
-        {
-            return err("tool.frame", format!("{:?} is not a frame's name", t.frame));
         }
         let mut previous: Option<f64> = None;
         for (i, w) in self.body_waypoints.iter().enumerate() {
