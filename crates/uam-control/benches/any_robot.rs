@@ -4,7 +4,9 @@
 //! crate's 5-joint fixture with six rotors (nv 11) and the paper robot as an `AerialRobot`
 //! (nv 8), each at its hover reference and at a state a little off it; and the 11-coordinate
 //! robot's step with the full model in the inner loop (`Nominal::Full`: CRBA and the nonlinear
-//! effects at the measured state, `M(q) a`).
+//! effects at the measured state, `M(q) a`); and one period of the trajectory generator of any
+//! robot (`ToolTrajectory::sample`: the warm-started IK, the least-norm rates and their
+//! derivative) along `scenes/hexarm_circle.toml`'s circle on the hexarm.
 #![allow(missing_docs)]
 
 use std::hint::black_box;
@@ -12,7 +14,12 @@ use std::path::{Path, PathBuf};
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use nalgebra::Vector3;
-use uam_control::any_robot::{AnyRobotConfig, AnyRobotController, Nominal};
+use std::sync::Arc;
+
+use uam_control::TaskPath;
+use uam_control::any_robot::{AnyRobotConfig, AnyRobotController, Nominal, ToolTrajectory};
+use uam_control::path_segment::PathSegment;
+use uam_control::trajectory::{TaskTrajectory, Waypoint};
 use uam_model::aerial_robot::AerialRobot;
 
 fn root() -> PathBuf {
@@ -106,5 +113,56 @@ fn benches(c: &mut Criterion) {
     }
 }
 
-criterion_group!(any_robot, benches);
+/// One reference sample per control period along the hexarm's circle (`hexarm_circle.toml`:
+/// the tool 0.3 rad forward of down on a 0.2 m circle at 0.21 m/s), the time advancing 1 ms a
+/// sample as in a run (the warm start is the last sample's), from the start again at the end.
+fn tool_trajectory_benches(c: &mut Criterion) {
+    let robot = AerialRobot::load(&root().join("robot/hexarm.urdf"), None).unwrap();
+    let model = Arc::new(robot.model.clone());
+    let frame = model.frame_index("tool_frame").unwrap();
+    let nv = model.nv();
+    let pose = |time: f64| Waypoint {
+        time,
+        position: [0.0, 0.0, 0.75],
+        euler_zyx: [0.0, 1.2708, 0.0],
+    };
+    let task = TaskTrajectory::new(vec![pose(0.0), pose(2.0)]).unwrap();
+    let circle: PathSegment = toml::from_str(
+        r#"
+        type = "circle"
+        center = [-0.2, 0.0, 0.75]
+        radius = 0.2
+        normal = [0.0, 0.0, 1.0]
+        start_direction = [1.0, 0.0, 0.0]
+        period = 6.0
+        laps = 2
+        ramp = 2.0
+        orientation = { mode = "fixed", euler_zyx = [0.0, 1.2708, 0.0] }
+        "#,
+    )
+    .unwrap();
+    let mut home = vec![0.0; nv];
+    home[8] = 0.05;
+    let mut traj = ToolTrajectory::new(model, frame, task, &home)
+        .unwrap()
+        .with_path(TaskPath::new(&[circle]).unwrap())
+        .unwrap();
+    let end = traj.end();
+    let (mut q, mut qd, mut qdd) = (vec![0.0; nv], vec![0.0; nv], vec![0.0; nv]);
+    let mut k = 0_u64;
+    c.bench_function("tool_trajectory_sample_hexarm_circle", |b| {
+        b.iter(|| {
+            let t = k as f64 * 1e-3;
+            k += 1;
+            if t > end {
+                k = 0;
+                traj.reset();
+            }
+            traj.sample(black_box(t), &mut q, &mut qd, &mut qdd)
+                .unwrap();
+        })
+    });
+}
+
+criterion_group!(any_robot, benches, tool_trajectory_benches);
 criterion_main!(any_robot);
