@@ -1,6 +1,8 @@
 //! Closed-loop harness on the analytic plant.
 #![allow(dead_code, unreachable_pub)]
 
+pub mod rotor_sets;
+
 use uam_control::{ControllerConfig, ControllerKind, DobController};
 use uam_model::plant::AnalyticPlant;
 use uam_model::sensors::{NoiseConfig, Sensors};
