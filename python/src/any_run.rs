@@ -43,6 +43,7 @@ fn prepare(
     duration: Option<f64>,
     engine: Option<&str>,
     controller: Option<String>,
+    gains: Option<std::path::PathBuf>,
     out: &Path,
 ) -> anyhow::Result<AnyPrepared> {
     let engine = engine.map(engine_kind).transpose()?;
@@ -57,6 +58,7 @@ fn prepare(
         duration,
         engine,
         controller,
+        gains,
     };
     let p = prepare_any(scene, loaded, robot, &data_path, &overrides)?;
     p.check_outputs(out)?;
@@ -66,11 +68,12 @@ fn prepare(
 /// Runs the scene of any robot `scene` flown by the robot `robot` (a URDF; its robot data
 /// file `data`, `None`: the URDF's path with `.toml`; meshes searched in `package_paths`,
 /// then `ROS_PACKAGE_PATH`) into the folder `out`, with the overrides `seed`, `duration` (s),
-/// `engine` and `controller` (`dob-pd`, `dob-task`), the interpreter released. Returns `(summary_json, columns, error)`: the
+/// `engine`, `controller` (`dob-pd`, `dob-task`) and `gains` (a gains file of any robot,
+/// `uam run --gains`'s), the interpreter released. Returns `(summary_json, columns, error)`: the
 /// folder's `summary.json`, its `timeseries.csv` by column name (the model's names), and the
 /// `KeyboardInterrupt` that stopped it early, if one did.
 #[pyfunction]
-#[pyo3(signature = (scene, robot, out, data=None, package_paths=None, seed=None, duration=None, engine=None, controller=None))]
+#[pyo3(signature = (scene, robot, out, data=None, package_paths=None, seed=None, duration=None, engine=None, controller=None, gains=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn run_any<'py>(
     py: Python<'py>,
@@ -83,6 +86,7 @@ pub(crate) fn run_any<'py>(
     duration: Option<&Bound<'py, PyAny>>,
     engine: Option<&Bound<'py, PyAny>>,
     controller: Option<&Bound<'py, PyAny>>,
+    gains: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<(String, Bound<'py, PyDict>, Option<PyErr>)> {
     let scene = path("scene", scene)?;
     let robot = path("robot", robot)?;
@@ -93,6 +97,7 @@ pub(crate) fn run_any<'py>(
     let duration = opt_f64("duration", duration)?;
     let engine = opt_text("engine", engine)?;
     let controller = opt_text("controller", controller)?;
+    let gains = opt_path("gains", gains)?;
     let p = prepare(
         &scene,
         &robot,
@@ -102,6 +107,7 @@ pub(crate) fn run_any<'py>(
         duration,
         engine.as_deref(),
         controller,
+        gains,
         &out,
     )
     .or_value_error()?;

@@ -202,3 +202,22 @@ def test_run_any_takes_the_controller_by_name(in_root, tmp_path):
     with pytest.raises(ValueError, match="controller `dob-flc`: robot `hexarm` flies dob-pd or dob-task"):
         uam.run_any(scene, HEXARM, controller="dob-flc", out=tmp_path / "f")
     assert not (tmp_path / "f" / "timeseries.csv").exists()
+
+
+def test_run_any_takes_a_gains_file_keyed_by_coordinate(in_root, tmp_path):
+    """``gains`` is ``uam run --gains``'s file: bandwidths by group or coordinate name, what
+    flew in ``summary["gains"]``; a coordinate the robot lacks is refused naming it and the
+    file's line, before the run."""
+    gains = tmp_path / "hexarm_gains.toml"
+    gains.write_text("[loop_bandwidth]\nz = 5.0\nelbow = 8.0\n[observer_bandwidth]\njoints = 30.0\n")
+    r = uam.run_any("scenes/hover_any.toml", HEXARM, duration=0.5, engine="analytic", gains=gains, out=tmp_path / "g")
+    assert r.complete, r.stop
+    g = r.summary["gains"]
+    assert (g["z"]["loop_bandwidth"], g["x"]["loop_bandwidth"], g["elbow"]["loop_bandwidth"]) == (5.0, 3.0, 8.0)
+    assert g["shoulder"]["observer_bandwidth"] == 30.0
+    assert g["z"]["kp"] == pytest.approx(g["z"]["nominal_inertia"] * 25.0, rel=1e-12)
+    foreign = tmp_path / "paper_gains.toml"
+    foreign.write_text("[loop_bandwidth]\njoint_2 = 8.0\n")
+    with pytest.raises(ValueError, match=r"paper_gains.toml:2: loop_bandwidth.joint_2: robot `hexarm` has no coordinate `joint_2`"):
+        uam.run_any("scenes/hover_any.toml", HEXARM, gains=foreign, out=tmp_path / "f")
+    assert not (tmp_path / "f" / "timeseries.csv").exists()

@@ -201,6 +201,7 @@ def run_any(
     duration: Optional[float] = None,
     engine: Optional[str] = None,
     controller: Optional[str] = None,
+    gains: Optional[PathLike] = None,
     out: Optional[PathLike] = None,
 ) -> AnyRunResult:
     """Runs a scene of any robot (``[[body_waypoints]]``, e.g. ``scenes/hover_any.toml``, or
@@ -210,7 +211,9 @@ def run_any(
     ``ROS_PACKAGE_PATH``'s: ``uam run SCENE --robot URDF [--data FILE] --out DIR`` from
     Python, the same run number for number, with the interpreter released. ``seed``,
     ``duration`` (s), ``engine`` (``"analytic"``, ``"rapier"``) and ``controller``
-    (``"dob-pd"``, ``"dob-task"``) override the scene's.
+    (``"dob-pd"``, ``"dob-task"``) override the scene's; ``gains`` is a gains file of the
+    robot (bandwidths keyed by coordinate group or name, ``uam run --gains``'s), its keys over
+    the scene's ``[controller.gains]``.
 
     With ``out`` the run's folder (``timeseries.csv``, ``summary.json``) is kept there;
     without, a temporary folder is used and removed. Ctrl-C stops the run at the next control
@@ -224,7 +227,16 @@ def run_any(
         folder = out
     try:
         summary, columns, error = _run_any(
-            scene, robot, folder, data, package_paths, seed, duration, engine, controller
+            scene,
+            robot,
+            folder,
+            data,
+            package_paths,
+            seed,
+            duration,
+            engine,
+            controller,
+            gains,
         )
     finally:
         if tmp is not None:

@@ -399,6 +399,7 @@ def run_any(
     duration: Optional[float] = None,
     engine: Optional[str] = None,
     controller: Optional[str] = None,
+    gains: Optional[_Path] = None,
 ) -> Tuple[str, Dict[str, npt.NDArray[np.float64]], Optional[BaseException]]: ...
 def _integer(name: str, value: Any, low: int, high: int) -> int:
     """``value`` as an integer from ``low`` to ``high``, else ``ValueError`` naming ``name``."""

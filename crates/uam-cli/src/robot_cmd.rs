@@ -1,7 +1,9 @@
 //! `uam robot URDF [--json] [--data FILE]`: what a user checks first about a robot of any tree
 //! and rotor layout (`uam_model::aerial_robot`): the coordinates, the link masses, the rotors'
-//! effectiveness matrix, its rank, the wrench axes they produce, and the hover thrusts.
+//! effectiveness matrix, its rank, the wrench axes they produce, the hover thrusts, and the
+//! gains its controller flies with (the model's defaults, or a gains file's over them).
 
+use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -9,6 +11,8 @@ use anyhow::Context;
 use serde_json::{Value, json};
 use uam_model::aerial_robot::AerialRobot;
 use uam_model::rotor_set::WRENCH_AXES;
+use uam_run::any_run::{CoordinateGains, hover_gains, read_gains_file};
+use uam_run::scene::any_robot::AnyGains;
 
 /// `uam robot`: a robot's coordinates, masses, rotor effectiveness and hover.
 #[derive(Debug, clap::Args)]
@@ -20,9 +24,13 @@ pub(crate) struct RobotArgs {
     #[arg(long, value_name = "FILE")]
     data: Option<PathBuf>,
     /// Print JSON (keys `coordinates`, `mass`, `effectiveness`, `rank`, `controllable`,
-    /// `fully_actuated`, `hover_thrusts`, `hover_residual`) instead of text.
+    /// `fully_actuated`, `hover_thrusts`, `hover_residual`, `gains`, `damping`) instead of text.
     #[arg(long)]
     json: bool,
+    /// A gains file of the robot (bandwidths keyed by coordinate group or name, as
+    /// `uam run --gains` reads): checked on the robot and shown resolved in `gains`.
+    #[arg(long, value_name = "FILE")]
+    gains: Option<PathBuf>,
     #[command(flatten)]
     packages: crate::args::PackagePathArg,
 }
@@ -31,17 +39,24 @@ pub(crate) struct RobotArgs {
 pub(crate) fn robot(a: &RobotArgs) -> anyhow::Result<()> {
     let r = AerialRobot::load_with(&a.urdf, a.data.as_deref(), &a.packages.path())
         .with_context(|| format!("robot {}", a.urdf.display()))?;
-    let v = report(&r);
+    let file = match &a.gains {
+        Some(path) => read_gains_file(path, &r)?,
+        None => AnyGains::default(),
+    };
+    let gains = hover_gains(&r, &file)?;
     if a.json {
-        crate::print_json(&v);
+        crate::print_json(&report(&r, &gains));
     } else {
-        crate::print_stdout(&text(&r));
+        crate::print_stdout(&text(&r, &gains));
     }
     Ok(())
 }
 
+/// The gains per coordinate at the hover start and the damping ratio.
+type Gains = (BTreeMap<String, CoordinateGains>, f64);
+
 /// The JSON report.
-fn report(r: &AerialRobot) -> Value {
+fn report(r: &AerialRobot, gains: &Gains) -> Value {
     let e = r.rotors.effectiveness();
     let controllable: Vec<&str> = WRENCH_AXES
         .iter()
@@ -62,11 +77,13 @@ fn report(r: &AerialRobot) -> Value {
         "fully_actuated": r.rotors.fully_actuated(),
         "hover_thrusts": r.hover.thrusts,
         "hover_residual": r.hover.residual.as_slice(),
+        "gains": gains.0,
+        "damping": gains.1,
     })
 }
 
 /// The text report.
-fn text(r: &AerialRobot) -> String {
+fn text(r: &AerialRobot, gains: &Gains) -> String {
     let mut s = String::new();
     let names = r.model.coordinates().names();
     let _ = writeln!(s, "robot `{}`", r.model.name());
@@ -121,10 +138,30 @@ fn text(r: &AerialRobot) -> String {
             .collect::<Vec<_>>()
             .join(", ")
     );
-    let _ = write!(
+    let _ = writeln!(
         s,
         "hover residual: {:.3e} (N, N m)",
         r.hover.residual.norm()
     );
+    let _ = writeln!(
+        s,
+        "gains at the hover start (level, the arm at home; damping {}): M_n the mass matrix's \
+         diagonal (kg, kg m^2), w the PD loop's and g the observer's bandwidth (rad/s), \
+         kp = M_n w^2, kd = 2 zeta M_n w (force units):",
+        gains.1
+    );
+    let _ = write!(
+        s,
+        "  {:<20} {:>12} {:>8} {:>12} {:>12} {:>8}",
+        "coordinate", "M_n", "w", "kp", "kd", "g"
+    );
+    for name in names {
+        let g = &gains.0[name];
+        let _ = write!(
+            s,
+            "\n  {:<20} {:>12.6} {:>8.3} {:>12.6} {:>12.6} {:>8.3}",
+            name, g.nominal_inertia, g.loop_bandwidth, g.kp, g.kd, g.observer_bandwidth
+        );
+    }
     s
 }

@@ -35,7 +35,9 @@ pub(crate) struct SceneArgs {
     out: PathBuf,
     #[command(flatten)]
     picks: OverrideArgs,
-    /// Gains file (a `[controller]` table, as `uam tune` writes) applied on top of the scene's.
+    /// Gains file applied on top of the scene's: for the paper robot a `[controller]` table,
+    /// as `uam tune` writes; for any other robot its bandwidths keyed by coordinate group or
+    /// name (`[loop_bandwidth]`, `[observer_bandwidth]`, `damping`, `robot`; docs/control.md).
     #[arg(long, value_name = "FILE")]
     gains: Option<PathBuf>,
 }
@@ -615,12 +617,6 @@ fn any_robot(a: &RunArgs) -> anyhow::Result<Option<AnyPrepared>> {
         }
     };
     let name = robot.model.name().to_owned();
-    if let Some(g) = &s.gains {
-        anyhow::bail!(
-            "--gains {}: gains files are the paper robot's controllers'; robot `{name}` flies DOb-PD or DOb-Task with gains from its model",
-            g.display()
-        );
-    }
     if a.rerun.is_some() || a.rerun_connect.is_some() {
         anyhow::bail!("--rerun: recordings draw the paper robot; robot `{name}` has none yet");
     }
@@ -634,6 +630,7 @@ fn any_robot(a: &RunArgs) -> anyhow::Result<Option<AnyPrepared>> {
             duration: s.picks.duration,
             engine: None,
             controller: a.controller.map(|c| c.0.name().to_owned()),
+            gains: s.gains.clone(),
         },
     )?;
     p.check_outputs(&s.out)?;

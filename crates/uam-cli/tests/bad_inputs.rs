@@ -2968,6 +2968,53 @@ const CASES: &[Case] = &[
             "controller `dob-flc`: robot `hexarm` flies dob-pd or dob-task (the controllers of any robot)",
         )
     },
+    // Gains keyed by coordinate (issue 30 item 1): a name the robot lacks, a bad value, a
+    // gains file of another robot or of the paper robot's controllers, each named at its line.
+    Case {
+        args: ANY_RUN,
+        ..bad(
+            "any_run_gains_of_a_coordinate_the_robot_lacks",
+            HOVER_ANY,
+            &[(
+                "controller.gains",
+                Some("{ loop_bandwidth = { z = 4.0, wrist = 5.0 } }"),
+            )],
+            "controller.gains.loop_bandwidth.wrist: robot `hexarm` has no coordinate `wrist` (its coordinates: x, y, z, psi, theta, phi, shoulder, elbow, extension",
+        )
+    },
+    Case {
+        args: ANY_RUN,
+        ..bad(
+            "any_run_gains_bandwidth_not_positive",
+            HOVER_ANY,
+            &[(
+                "controller.gains",
+                Some("{ observer_bandwidth = { joints = -40.0 } }"),
+            )],
+            "controller.gains.observer_bandwidth.joints: -40 must be a positive finite bandwidth (rad/s)",
+        )
+    },
+    Case {
+        args: ANY_RUN,
+        ..bad(
+            "any_run_gains_unknown_key",
+            HOVER_ANY,
+            &[("controller.gains", Some("{ kp = { z = 4.0 } }"))],
+            "unknown field `kp`, expected one of `robot`, `damping`, `loop_bandwidth`, `observer_bandwidth`",
+        )
+    },
+    Case {
+        args: ANY_RUN,
+        ..bad(
+            "any_run_gains_of_another_robot_by_name",
+            HOVER_ANY,
+            &[(
+                "controller.gains",
+                Some("{ robot = \"aerial_manipulator\" }"),
+            )],
+            "controller.gains.robot: these gains are robot `aerial_manipulator`'s, and the run flies robot `hexarm`",
+        )
+    },
     Case {
         args: &[
             "run",
@@ -2975,15 +3022,61 @@ const CASES: &[Case] = &[
             "--robot",
             "robot/hexarm.urdf",
             "--gains",
-            "scenes/hover.toml",
+            "{out}/paper_gains.toml",
+            "--out",
+            "{out}/run",
+        ],
+        setup: Some(|out| {
+            write_in(
+                out,
+                "paper_gains.toml",
+                "# the paper robot's joints\n[loop_bandwidth]\nz = 4.0\njoint_1 = 12.0\n",
+            )
+        }),
+        ..bad(
+            "any_run_gains_file_of_another_robot",
+            HOVER_ANY,
+            &[],
+            "paper_gains.toml:4: loop_bandwidth.joint_1: robot `hexarm` has no coordinate `joint_1`",
+        )
+    },
+    Case {
+        args: &[
+            "robot",
+            "robot/aerial_manipulator.urdf",
+            "--gains",
+            "{out}/hexarm_gains.toml",
+        ],
+        setup: Some(|out| {
+            write_in(
+                out,
+                "hexarm_gains.toml",
+                "[loop_bandwidth]\nshoulder = 12.0\n",
+            )
+        }),
+        ..bad(
+            "robot_gains_file_of_another_robot",
+            None,
+            &[],
+            "hexarm_gains.toml:2: loop_bandwidth.shoulder: robot `uam_aerial_manipulator` has no coordinate `shoulder` (its coordinates: x, y, z, psi, theta, phi, joint_1, joint_2",
+        )
+    },
+    Case {
+        args: &[
+            "run",
+            "{scene}",
+            "--robot",
+            "robot/hexarm.urdf",
+            "--gains",
+            "docs/studies/gains-circle-dob-flc.toml",
             "--out",
             "{out}",
         ],
         ..bad(
-            "any_run_refuses_gains_file",
+            "any_run_gains_file_of_the_paper_controllers",
             HOVER_ANY,
             &[],
-            "--gains scenes/hover.toml: gains files are the paper robot's controllers'; robot `hexarm`",
+            "a [controller] table is a gains file of the paper robot's controllers (as `uam tune` writes); a gains file of any other robot holds its bandwidths",
         )
     },
 ];

@@ -21,8 +21,10 @@ fn robot_json_has_exactly_its_keys_and_the_bundled_robots_numbers() {
         [
             "controllable",
             "coordinates",
+            "damping",
             "effectiveness",
             "fully_actuated",
+            "gains",
             "hover_residual",
             "hover_thrusts",
             "mass",
@@ -40,6 +42,24 @@ fn robot_json_has_exactly_its_keys_and_the_bundled_robots_numbers() {
     let sum: f64 = links.iter().map(|l| l["mass"].as_f64().unwrap()).sum();
     assert!((sum - total).abs() < 1e-12);
     assert_eq!(links[0]["name"], "base_link");
+    // The default gains: x's nominal inertia is the total mass (M's translational block is
+    // m I in any configuration), kp = M_n w^2 and kd = 2 M_n w at w = 3 rad/s, damping 1.
+    assert_eq!(v["damping"], 1.0);
+    let x = &v["gains"]["x"];
+    assert!(
+        (x["nominal_inertia"].as_f64().unwrap() - total).abs() < 1e-12,
+        "{x}"
+    );
+    assert!(
+        (x["kp"].as_f64().unwrap() - 9.0 * total).abs() < 1e-12,
+        "{x}"
+    );
+    assert!(
+        (x["kd"].as_f64().unwrap() - 6.0 * total).abs() < 1e-12,
+        "{x}"
+    );
+    assert_eq!(x["observer_bandwidth"], 25.0);
+    assert_eq!(v["gains"]["joint_2"]["loop_bandwidth"], 10.0);
     // Column j: [0, 0, 1, y_j, -x_j, -s_j k_m/k_f] of robot/aerial_manipulator.toml's rotor j.
     let data: toml_edit::DocumentMut =
         std::fs::read_to_string(common::root().join("robot/aerial_manipulator.toml"))
@@ -167,6 +187,48 @@ fn the_tilted_hexarm_is_fully_actuated_and_the_plain_one_is_not() {
     let text = String::from_utf8(o.stdout).unwrap();
     assert!(
         text.contains("rank: 6\nproduces alone: force x, force y, force z, torque x, torque y, torque z\nfully actuated: yes"),
+        "{text}"
+    );
+}
+
+#[test]
+fn robot_shows_a_gains_file_resolved_on_the_robot() {
+    // `--gains`: the file's entries over the defaults, a coordinate's own over its group's.
+    let dir = common::tmp("cli_robot_gains");
+    let file = dir.join("gains.toml");
+    std::fs::write(
+        &file,
+        "robot = \"uam_aerial_manipulator\"\ndamping = 0.7\n\
+         [loop_bandwidth]\njoints = 12.0\njoint_2 = 8.0\n[observer_bandwidth]\nposition = 20.0\n",
+    )
+    .unwrap();
+    let o = uam(&["robot", URDF, "--json", "--gains", file.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["damping"], 0.7);
+    let g = &v["gains"];
+    assert_eq!(g["joint_1"]["loop_bandwidth"], 12.0);
+    assert_eq!(g["joint_2"]["loop_bandwidth"], 8.0);
+    assert_eq!(g["z"]["loop_bandwidth"], 3.0);
+    assert_eq!(g["z"]["observer_bandwidth"], 20.0);
+    assert_eq!(g["theta"]["observer_bandwidth"], 40.0);
+    let m = g["joint_2"]["nominal_inertia"].as_f64().unwrap();
+    let kd = g["joint_2"]["kd"].as_f64().unwrap();
+    assert!(
+        (kd - 2.0 * 0.7 * m * 8.0).abs() <= 1e-12 * kd,
+        "{}",
+        g["joint_2"]
+    );
+    // The text report has the same table.
+    let o = uam(&["robot", URDF, "--gains", file.to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains("gains at the hover start (level, the arm at home; damping 0.7)"),
+        "{text}"
+    );
+    assert!(
+        text.lines()
+            .any(|l| l.trim_start().starts_with("joint_2") && l.contains("8.000")),
         "{text}"
     );
 }

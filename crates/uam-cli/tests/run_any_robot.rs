@@ -354,3 +354,79 @@ fn wind_on_a_robot_without_wind_areas_is_refused_before_the_run() {
     );
     assert!(!out.join("timeseries.csv").exists());
 }
+
+#[test]
+fn gains_keyed_by_coordinate_come_from_the_scene_and_the_gains_file() {
+    // The scene's `[controller.gains]` sets z and the joints; the gains file (`--gains`)
+    // replaces z and adds the elbow and the observer's attitude. summary.json records what
+    // flew, per coordinate: the bandwidths, the nominal inertia and kp = M_n w^2,
+    // kd = 2 zeta M_n w.
+    let dir = tmp("run_any_robot_gains");
+    let scene = dir.join("hover_gains.toml");
+    std::fs::write(
+        &scene,
+        "name = \"hover_gains\"\nduration = 0.5\nseed = 3\nengine = \"analytic\"\n\
+         [controller]\ntype = \"dob-pd\"\n\
+         [controller.gains]\ndamping = 0.9\nloop_bandwidth = { z = 4.0, joints = 12.0 }\n\
+         [[body_waypoints]]\ntime = 0.0\nposition = [0.0, 0.0, 1.0]\n",
+    )
+    .unwrap();
+    let gains = dir.join("hexarm_gains.toml");
+    std::fs::write(
+        &gains,
+        "robot = \"hexarm\"\n[loop_bandwidth]\nz = 5.0\nelbow = 8.0\n\
+         [observer_bandwidth]\nattitude = 30.0\n",
+    )
+    .unwrap();
+    let out = dir.join("run");
+    let o = uam(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--robot",
+        "robot/hexarm.urdf",
+        "--gains",
+        gains.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_ok(&o);
+    let s = read_json(&out.join("summary.json"));
+    assert_eq!(s["complete"], true, "{s}");
+    assert_eq!(s["damping"], 0.9);
+    for (name, w, g) in [
+        ("x", 3.0, 25.0),
+        ("z", 5.0, 25.0),
+        ("psi", 15.0, 30.0),
+        ("phi", 15.0, 30.0),
+        ("shoulder", 12.0, 40.0),
+        ("elbow", 8.0, 40.0),
+        ("extension", 12.0, 40.0),
+    ] {
+        let c = &s["gains"][name];
+        assert_eq!(c["loop_bandwidth"], w, "{name}: {c}");
+        assert_eq!(c["observer_bandwidth"], g, "{name}: {c}");
+        let m = c["nominal_inertia"].as_f64().unwrap();
+        let kp = c["kp"].as_f64().unwrap();
+        let kd = c["kd"].as_f64().unwrap();
+        assert!((kp - m * w * w).abs() <= 1e-12 * kp, "{name}: {c}");
+        assert!((kd - 2.0 * 0.9 * m * w).abs() <= 1e-12 * kd, "{name}: {c}");
+    }
+    // The same file on the tilted twin (the same coordinates, another robot data file) flies:
+    // gains are keyed by the coordinates, which the URDF sets.
+    let out = dir.join("tilted");
+    let o = uam(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--robot",
+        "robot/hexarm.urdf",
+        "--data",
+        "robot/hexarm_tilted.toml",
+        "--gains",
+        gains.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_ok(&o);
+    let s = read_json(&out.join("summary.json"));
+    assert_eq!(s["gains"]["elbow"]["loop_bandwidth"], 8.0, "{s}");
+}

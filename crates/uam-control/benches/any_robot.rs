@@ -89,7 +89,7 @@ fn benches(c: &mut Criterion) {
                 // The same step with the full model, timed as above.
                 let full = AnyRobotConfig {
                     inertia: Nominal::Full,
-                    ..config
+                    ..config.clone()
                 };
                 let mut probe = AnyRobotController::new(&robot, &at, &full, 1e-3).unwrap();
                 let report = probe.step(q, qd, &reference);

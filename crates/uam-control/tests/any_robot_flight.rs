@@ -336,3 +336,85 @@ fn the_hexarm_holds_its_attitude_with_a_rotor_stopped() {
     assert!(f.attitude_error < 0.1, "{f:?}");
     assert!(f.position_error < 0.01, "{f:?}");
 }
+
+#[test]
+fn gains_keyed_by_coordinate_set_those_coordinates_and_a_foreign_name_is_refused() {
+    use uam_control::any_robot::NamedBandwidths;
+    let named =
+        |e: &[(&str, f64)]| NamedBandwidths(e.iter().map(|(n, v)| (n.to_string(), *v)).collect());
+    let robot = hexarm();
+    let home = home_of(&robot);
+    let q0: Vec<f64> = home.q.iter().copied().collect();
+    let config = AnyRobotConfig {
+        loop_by_name: named(&[("z", 6.0), ("joints", 12.0), ("elbow", 8.0)]),
+        observer_by_name: named(&[("attitude", 30.0), ("phi", 35.0)]),
+        damping: 0.8,
+        ..AnyRobotConfig::default()
+    };
+    let c = AnyRobotController::new(&robot, &q0, &config, DT).unwrap();
+    let names = robot.model.coordinates().names();
+    let (w, g) = c.bandwidths();
+    let (kp, kd) = c.gains();
+    let m = c.nominal_inertia();
+    for (i, n) in names.iter().enumerate() {
+        let want_w = match n.as_str() {
+            "x" | "y" => 3.0,
+            "z" => 6.0,
+            "psi" | "theta" | "phi" => 15.0,
+            "elbow" => 8.0,
+            _ => 12.0,
+        };
+        let want_g = match n.as_str() {
+            "x" | "y" | "z" => 25.0,
+            "phi" => 35.0,
+            "psi" | "theta" => 30.0,
+            _ => 40.0,
+        };
+        assert_eq!((w[i], g[i]), (want_w, want_g), "{n}");
+        assert!(
+            (kp[i] - m[i] * want_w * want_w).abs() <= 1e-12 * kp[i],
+            "{n}"
+        );
+        assert!(
+            (kd[i] - 2.0 * 0.8 * m[i] * want_w).abs() <= 1e-12 * kd[i],
+            "{n}"
+        );
+    }
+    // The paper robot's joint names on the hexarm: refused, naming the coordinate.
+    let foreign = AnyRobotConfig {
+        loop_by_name: named(&[("joint_1", 6.0)]),
+        ..AnyRobotConfig::default()
+    };
+    let e = AnyRobotController::new(&robot, &q0, &foreign, DT)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("loop_bandwidth.joint_1")
+            && e.contains("robot `hexarm` has no coordinate `joint_1`"),
+        "{e}"
+    );
+    // A faster z loop closes a 5 cm altitude offset faster: after 0.4 s the error left is
+    // exp(-w t)(1 + w t) of it (critical damping), 66 % at w = 3 and 31 % at w = 6.
+    let mut start = q0.clone();
+    start[2] += 0.05;
+    let z_left = |config: &AnyRobotConfig| {
+        let r = home.clone();
+        let (f, _) = fly_with(config, &robot, &start, &|_, _| r.clone(), 0.4005, 0.4, None);
+        f.position_error
+    };
+    let slow = z_left(&AnyRobotConfig::default());
+    let fast = z_left(&AnyRobotConfig {
+        loop_by_name: named(&[("z", 6.0)]),
+        ..AnyRobotConfig::default()
+    });
+    // The second-order response of the critically damped loop, the observer holding the
+    // rest: measured 0.662 and 0.307 of the offset.
+    for (left, w) in [(slow, 3.0), (fast, 6.0)] {
+        let theory = (-w * 0.4_f64).exp() * (1.0 + w * 0.4);
+        assert!(
+            (left / 0.05 - theory).abs() < 0.02,
+            "w_z = {w}: {:.4} of the offset left after 0.4 s, the loop's own {theory:.4}",
+            left / 0.05
+        );
+    }
+}

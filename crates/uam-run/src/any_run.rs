@@ -24,6 +24,7 @@ use uam_control::TaskPath;
 use uam_control::any_robot::{
     AnyRobotConfig, AnyRobotController, OuterLaw, TaskOptions, ToolTrajectory,
 };
+use uam_control::error::ControlError;
 use uam_control::trajectory::TaskTrajectory;
 use uam_model::aerial_robot::AerialRobot;
 use uam_model::interface::AerialReferenceSource;
@@ -37,7 +38,7 @@ use uam_sim::run_types::{Stop, StopRequest};
 
 use crate::output;
 use crate::run_folder::{FolderError, FolderObserver};
-use crate::scene::any_robot::{AnyControllerConfig, AnyScene};
+use crate::scene::any_robot::{AnyControllerConfig, AnyGains, AnyScene};
 use crate::scene::{EngineKind, FieldError, SceneError};
 use crate::summary::SUMMARY_FILE;
 use crate::timeseries::{self, TIMESERIES_FILE};
@@ -104,11 +105,13 @@ impl AnyPrepared {
             }
             AnyControllerConfig::DobPd { .. } => OuterLaw::Joint,
         };
-        AnyRobotConfig {
+        let mut config = AnyRobotConfig {
             outer,
             inertia: self.scene.controller.inertia().nominal(),
             ..AnyRobotConfig::default()
-        }
+        };
+        self.scene.controller.gains().apply(&mut config);
+        config
     }
 
     /// The controller at the start.
@@ -156,8 +159,11 @@ pub struct AnyOverrides {
     pub duration: Option<f64>,
     /// The engine.
     pub engine: Option<EngineKind>,
-    /// The controller's kind (`dob-pd` or `dob-task`), the scene's inertia kept.
+    /// The controller's kind (`dob-pd` or `dob-task`), the scene's inertia and gains kept.
     pub controller: Option<String>,
+    /// A gains file of any robot ([`AnyGains::read_file`]), its keys over the scene's
+    /// `[controller.gains]`.
+    pub gains: Option<PathBuf>,
 }
 
 /// Reads the scene at `scene_path` for `robot` (loaded from `robot_path` and `data_path`),
@@ -188,14 +194,18 @@ pub fn prepare_any(
         scene.engine = e;
     }
     if let Some(c) = &overrides.controller {
-        scene.controller = AnyControllerConfig::from_name(c, scene.controller.inertia())
-            .ok_or_else(|| {
-                anyhow!(
-                    "controller `{c}`: robot `{}` flies {} (the controllers of any robot)",
-                    robot.model.name(),
-                    AnyControllerConfig::NAMES.join(" or ")
-                )
-            })?;
+        scene.controller = AnyControllerConfig::from_name(
+            c,
+            scene.controller.inertia(),
+            scene.controller.gains().clone(),
+        )
+        .ok_or_else(|| {
+            anyhow!(
+                "controller `{c}`: robot `{}` flies {} (the controllers of any robot)",
+                robot.model.name(),
+                AnyControllerConfig::NAMES.join(" or ")
+            )
+        })?;
     }
     let model = &robot.model;
     let nv = model.nv();
@@ -251,6 +261,22 @@ pub fn prepare_any(
     // The arm's home is the controller's, read from one built at a hover start.
     let mut probe_q = vec![0.0; nv];
     probe_q[2] = 1.0;
+    // The gains, each source checked on the robot alone first, so that a fault is named at
+    // its own line: the scene's `[controller.gains]`, then the gains file.
+    check_gains(
+        scene.controller.gains(),
+        &robot,
+        &probe_q,
+        scene.control_dt(),
+        &text,
+        scene_path,
+        "controller.gains.",
+    )?;
+    if let Some(path) = &overrides.gains {
+        let file = read_gains_file(path, &robot)?;
+        let merged = scene.controller.gains().merged(&file);
+        *scene.controller.gains_mut() = merged;
+    }
     let probe = AnyRobotController::new(
         &robot,
         &probe_q,
@@ -290,6 +316,100 @@ pub fn prepare_any(
     };
     p.controller()?;
     Ok(p)
+}
+
+/// The start of a hover of `robot` at 1 m, level, at rest, the arm at home: the start state
+/// the gains of [`hover_gains`] and the checks of [`read_gains_file`] are at.
+fn hover_start(robot: &AerialRobot) -> anyhow::Result<Vec<f64>> {
+    let nv = robot.model.nv();
+    let mut q = vec![0.0; nv];
+    q[2] = 1.0;
+    let probe = AnyRobotController::new(robot, &q, &AnyRobotConfig::default(), 1e-3)
+        .with_context(|| format!("the controller of robot `{}`", robot.model.name()))?;
+    q[6..].copy_from_slice(probe.home());
+    Ok(q)
+}
+
+/// Reads a gains file of any robot ([`AnyGains::read_file`]) and checks it on `robot` alone
+/// (its `robot` key, its names and values), a fault named with the file's line.
+pub fn read_gains_file(path: &Path, robot: &AerialRobot) -> anyhow::Result<AnyGains> {
+    let (file, text) = AnyGains::read_file(path)?;
+    check_gains(&file, robot, &hover_start(robot)?, 1e-3, &text, path, "")?;
+    Ok(file)
+}
+
+/// The gains per coordinate (by name) of the controller of `robot` with `gains` over the
+/// model's defaults, at the hover start (level, the arm at home; the nominal inertia is the
+/// mass matrix's diagonal there), and its damping ratio: what `uam robot` prints.
+pub fn hover_gains(
+    robot: &AerialRobot,
+    gains: &AnyGains,
+) -> anyhow::Result<(BTreeMap<String, CoordinateGains>, f64)> {
+    let mut config = AnyRobotConfig::default();
+    gains.apply(&mut config);
+    let c = AnyRobotController::new(robot, &hover_start(robot)?, &config, 1e-3)
+        .with_context(|| format!("the controller of robot `{}`", robot.model.name()))?;
+    Ok((
+        coordinate_gains(&c, robot.model.coordinates().names()),
+        config.damping,
+    ))
+}
+
+/// The gains of controller `c` per coordinate of `names` (the model's, in order).
+fn coordinate_gains(c: &AnyRobotController, names: &[String]) -> BTreeMap<String, CoordinateGains> {
+    let (kp, kd) = c.gains();
+    let (w, g) = c.bandwidths();
+    let m = c.nominal_inertia();
+    names
+        .iter()
+        .enumerate()
+        .map(|(i, n)| {
+            (
+                n.clone(),
+                CoordinateGains {
+                    loop_bandwidth: w[i],
+                    observer_bandwidth: g[i],
+                    nominal_inertia: m[i],
+                    kp: kp[i],
+                    kd: kd[i],
+                },
+            )
+        })
+        .collect()
+}
+
+/// Checks the gains `gains` (of the text `text` at `path`, its keys under `prefix` there) on
+/// `robot`: the robot they name, and a controller built with them at `q0`, whose check of the
+/// names against the robot's coordinates
+/// ([`uam_control::any_robot::NamedBandwidths::resolve`]) and of the values is the one check.
+fn check_gains(
+    gains: &AnyGains,
+    robot: &AerialRobot,
+    q0: &[f64],
+    dt: f64,
+    text: &str,
+    path: &Path,
+    prefix: &str,
+) -> anyhow::Result<()> {
+    let at = |field: &str, message: String| -> anyhow::Error {
+        at_field(
+            text,
+            path,
+            FieldError::new(format!("{prefix}{field}"), message),
+        )
+        .into()
+    };
+    gains
+        .check_robot(robot.model.name())
+        .map_err(|e| at(&e.field, e.message))?;
+    let mut config = AnyRobotConfig::default();
+    gains.apply(&mut config);
+    match AnyRobotController::new(robot, q0, &config, dt) {
+        Err(ControlError::InvalidConfig { field, detail }) => Err(at(&field, detail)),
+        Err(e) => Err(anyhow::Error::from(e)
+            .context(format!("the controller of robot `{}`", robot.model.name()))),
+        Ok(_) => Ok(()),
+    }
 }
 
 /// The tool trajectory of a scene of tool waypoints on `robot` (frame `frame`, the arm's
@@ -349,6 +469,21 @@ pub struct CoordinateError {
     pub max: f64,
 }
 
+/// One coordinate's gains in a run of any robot.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CoordinateGains {
+    /// The PD loop's closed-loop bandwidth `w` (rad/s).
+    pub loop_bandwidth: f64,
+    /// The disturbance observer's filter bandwidth (rad/s).
+    pub observer_bandwidth: f64,
+    /// The nominal inertia `M_n` (kg, kg m^2), the diagonal of the mass matrix at the start.
+    pub nominal_inertia: f64,
+    /// `M_n w^2` (N/m, N m/rad).
+    pub kp: f64,
+    /// `2 zeta M_n w` (N s/m, N m s/rad).
+    pub kd: f64,
+}
+
 /// The tool frame's tracking error over the run (every control period, from the start).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ToolError {
@@ -399,6 +534,11 @@ pub struct AnySummary {
     /// Per coordinate (by name): its tracking error against the reference (roll and pitch
     /// against level).
     pub errors: BTreeMap<String, CoordinateError>,
+    /// Per coordinate (by name): the gains the controller flew (the model's defaults with the
+    /// scene's and the gains file's entries over them).
+    pub gains: BTreeMap<String, CoordinateGains>,
+    /// The PD loops' damping ratio.
+    pub damping: f64,
     /// The tool frame's tracking error, where the scene has a tool frame.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tool: Option<ToolError>,
@@ -624,6 +764,8 @@ pub fn run_any_into(
             .zip(out.rms_error.iter().zip(&out.max_error))
             .map(|(n, (&rms, &max))| (n.clone(), CoordinateError { rms, max }))
             .collect(),
+        gains: coordinate_gains(&controller, names),
+        damping: p.controller_config().damping,
         tool: sink
             .tool
             .as_ref()

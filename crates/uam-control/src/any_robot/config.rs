@@ -2,6 +2,7 @@
 //! PD gains follow by the nominal inertia, the observer's bandwidths, the cascade's tilt limit
 //! and command filter, and the allocation's priorities.
 
+use super::gains::NamedBandwidths;
 use super::task_space::TaskOptions;
 use crate::allocation_wls::WlsConfig;
 use crate::error::ControlError;
@@ -94,14 +95,19 @@ pub const DEFAULT_OBSERVER_BANDWIDTH: Groups = Groups {
 /// ratio `zeta`: `a_cmd = q_dd_ref + w^2 e + 2 zeta w e_dot` (1/s^2, 1/s), and the generalized
 /// force `tau_i = M_n,i a_cmd,i + d_hat_i`, so the gains in force units are `M_n,i w^2` and
 /// `2 zeta M_n,i w`: the nominal inertia sizes them ([`super::AnyRobotController::gains`]).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct AnyRobotConfig {
     /// Closed-loop bandwidth of each group's PD loops (rad/s).
     pub loop_bandwidth: Groups,
+    /// Loop bandwidths by group or coordinate name over [`Self::loop_bandwidth`] (rad/s;
+    /// [`super::gains`], resolved against the robot at construction).
+    pub loop_by_name: NamedBandwidths,
     /// Damping ratio of every PD loop (1 is critical).
     pub damping: f64,
     /// Bandwidth `g` of each group's observer filter `Q = g / (s + g)` (rad/s).
     pub observer_bandwidth: Groups,
+    /// Observer bandwidths by group or coordinate name over [`Self::observer_bandwidth`].
+    pub observer_by_name: NamedBandwidths,
     /// Largest desired roll or pitch of the under-actuated cascade (rad, in (0, pi/2)).
     pub max_tilt: f64,
     /// Natural frequency of the cascade's command filter on the desired roll and pitch (rad/s;
@@ -119,8 +125,10 @@ impl Default for AnyRobotConfig {
     fn default() -> Self {
         Self {
             loop_bandwidth: DEFAULT_LOOP_BANDWIDTH,
+            loop_by_name: NamedBandwidths::default(),
             damping: 1.0,
             observer_bandwidth: DEFAULT_OBSERVER_BANDWIDTH,
+            observer_by_name: NamedBandwidths::default(),
             max_tilt: 0.5,
             filter_frequency: 40.0,
             allocation: WlsConfig::default(),
@@ -136,6 +144,8 @@ impl AnyRobotConfig {
         self.loop_bandwidth.check("loop_bandwidth", "rad/s")?;
         self.observer_bandwidth
             .check("observer_bandwidth", "rad/s")?;
+        self.loop_by_name.check("loop_bandwidth")?;
+        self.observer_by_name.check("observer_bandwidth")?;
         let bad = |field: &str, v: f64, detail: &str| ControlError::InvalidConfig {
             field: field.to_owned(),
             detail: format!("{v} {detail}"),

@@ -78,6 +78,8 @@ struct FullModel {
 pub struct AnyRobotController {
     outer: OuterLoop,
     gravity: f64,
+    /// The PD loops' bandwidths `w` (rad/s; dim nv).
+    bandwidth: DVector<f64>,
     kp: DVector<f64>,
     kd: DVector<f64>,
     observer: AnyObserver,
@@ -155,8 +157,19 @@ impl AnyRobotController {
         let m = crba(model, &mut data, q0);
         let nominal = DVector::from_fn(nv, |i, _| m[(i, i)]);
         let start_disturbance = gravity_forces(model, &mut data, q0).clone();
-        let w = DVector::from_fn(nv, |i, _| config.loop_bandwidth.of(i));
-        let g = DVector::from_fn(nv, |i, _| config.observer_bandwidth.of(i));
+        let names = model.coordinates().names();
+        let w = config.loop_by_name.resolve(
+            "loop_bandwidth",
+            &config.loop_bandwidth,
+            names,
+            model.name(),
+        )?;
+        let g = config.observer_by_name.resolve(
+            "observer_bandwidth",
+            &config.observer_bandwidth,
+            names,
+            model.name(),
+        )?;
         let home = model.limits()[6..]
             .iter()
             .map(|l| l.as_ref().map_or(0.0, |l| 0.5 * (l.lower + l.upper)))
@@ -181,6 +194,7 @@ impl AnyRobotController {
         Ok(Self {
             outer,
             gravity: model.gravity(),
+            bandwidth: w,
             kp,
             kd,
             observer: AnyObserver::new(g, nominal, dt),
@@ -243,6 +257,12 @@ impl AnyRobotController {
     pub fn gains(&self) -> (DVector<f64>, DVector<f64>) {
         let m = self.observer.nominal();
         (self.kp.component_mul(m), self.kd.component_mul(m))
+    }
+
+    /// The bandwidths per coordinate (rad/s; dim nv each): the PD loops' `w` and the
+    /// observer's `g`, as the defaults and the gains by name ([`super::gains`]) set them.
+    pub fn bandwidths(&self) -> (&DVector<f64>, &DVector<f64>) {
+        (&self.bandwidth, self.observer.bandwidth())
     }
 
     /// The arm's home (one value per joint coordinate, rad or m): the midpoint of each joint's

@@ -9,6 +9,8 @@
 //! - [`config`]: a closed-loop bandwidth per coordinate group (position, attitude, joints)
 //!   from which the PD gains follow by the nominal inertia (`M_n w^2`, `2 zeta M_n w`), the
 //!   observer's bandwidths, the cascade's tilt limit and command filter;
+//! - [`gains`]: bandwidths keyed by group or by coordinate name, resolved against the robot
+//!   (a name it lacks refused, naming it);
 //! - [`wrench_map`]: the generalized forces on the base to the base wrench, the inverse of
 //!   the map [`uam_model::aerial_plant`] applies (`[R F; W^T T]`, the base Jacobian's
 //!   transpose);
@@ -61,6 +63,7 @@
 
 pub mod config;
 pub mod controller;
+pub mod gains;
 pub mod joint_limits;
 pub mod observer;
 pub mod task_space;
@@ -69,5 +72,6 @@ pub mod wrench_map;
 
 pub use config::{AnyRobotConfig, Groups, Nominal, OuterLaw};
 pub use controller::{AnyReference, AnyRobotController, OuterLoop};
+pub use gains::NamedBandwidths;
 pub use task_space::{TaskOptions, TaskReport};
 pub use tool_trajectory::ToolTrajectory;

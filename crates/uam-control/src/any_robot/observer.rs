@@ -98,6 +98,11 @@ impl AnyObserver {
         &self.nominal
     }
 
+    /// The filters' bandwidths `g_i` (rad/s; dim nv).
+    pub fn bandwidth(&self) -> &DVector<f64> {
+        &self.bandwidth
+    }
+
     /// The current estimate `tau_dis_hat` (N, N m; dim nv).
     pub fn estimate(&self) -> &DVector<f64> {
         &self.estimate

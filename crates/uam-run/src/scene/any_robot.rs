@@ -16,6 +16,7 @@
 //! sensing, randomization) are refused on such a robot by [`refuse_paper_keys`], the one
 //! check of them, naming the key and the robot, before the schema is read.
 
+use std::collections::BTreeMap;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
@@ -66,7 +67,7 @@ const PAPER_ONLY: &[(&str, &str)] = &[
 ];
 
 /// The keys of `[controller]` a scene of any robot may set besides `type`.
-const CONTROLLER_KEYS: &[&str] = &["inertia"];
+const CONTROLLER_KEYS: &[&str] = &["inertia", "gains"];
 
 /// The inertia the controller's inner loop turns accelerations into forces with.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
@@ -89,9 +90,102 @@ impl InertiaConfig {
     }
 }
 
+/// The gains of any robot's controller, keyed by coordinate group (`position`, `attitude`,
+/// `joints`) or by the coordinate's name (`uam robot` lists them): a scene's
+/// `[controller.gains]` table, or a gains file of the same keys at its top level
+/// (`uam run --gains FILE`, [`AnyGains::read_file`]). A key the robot has no coordinate of is
+/// refused, naming it, when the controller is built
+/// (`uam_control::any_robot::gains::NamedBandwidths::resolve`, the one check of the names).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Default)]
+#[serde(deny_unknown_fields)]
+pub struct AnyGains {
+    /// The robot these gains are for (its URDF name; optional): a run of another robot is
+    /// refused.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub robot: Option<String>,
+    /// Damping ratio of every PD loop (default 1, critical).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping: Option<f64>,
+    /// Closed-loop bandwidths of the PD loops (rad/s), over the defaults (position 3,
+    /// attitude 15, joints 10).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub loop_bandwidth: BTreeMap<String, f64>,
+    /// Bandwidths of the disturbance observer's filters (rad/s), over the defaults
+    /// (position 25, attitude 40, joints 40).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub observer_bandwidth: BTreeMap<String, f64>,
+}
+
+impl AnyGains {
+    /// Reads and parses a gains file of any robot (the keys of [`AnyGains`] at its top level),
+    /// a fault named with the file's line.
+    pub fn read_file(path: &Path) -> Result<(Self, String), SceneError> {
+        let text = super::Scene::read_text(path)?;
+        if toml::from_str::<toml::Table>(&text).is_ok_and(|t| t.contains_key("controller")) {
+            return Err(SceneError::at_field(
+                &text,
+                path,
+                "controller",
+                "a [controller] table is a gains file of the paper robot's controllers (as \
+                 `uam tune` writes); a gains file of any other robot holds its bandwidths \
+                 keyed by coordinate group or name at its top level: [loop_bandwidth], \
+                 [observer_bandwidth], damping, robot",
+            ));
+        }
+        let gains: AnyGains = toml::from_str(&text).map_err(|e| {
+            let (line, message) = toml_error(&text, &e);
+            SceneError {
+                path: path.to_path_buf(),
+                line,
+                message,
+            }
+        })?;
+        Ok((gains, text))
+    }
+
+    /// These gains with `over`'s entries on top (each key of `over` replaces this one's).
+    pub fn merged(&self, over: &AnyGains) -> AnyGains {
+        let mut out = self.clone();
+        if over.robot.is_some() {
+            out.robot.clone_from(&over.robot);
+        }
+        if over.damping.is_some() {
+            out.damping = over.damping;
+        }
+        out.loop_bandwidth.extend(over.loop_bandwidth.clone());
+        out.observer_bandwidth
+            .extend(over.observer_bandwidth.clone());
+        out
+    }
+
+    /// The robot name check: `robot`, where the gains name one, must be `name`.
+    pub fn check_robot(&self, name: &str) -> Result<(), FieldError> {
+        match &self.robot {
+            Some(r) if r != name => Err(FieldError::new(
+                "robot",
+                format!("these gains are robot `{r}`'s, and the run flies robot `{name}`"),
+            )),
+            _ => Ok(()),
+        }
+    }
+
+    /// The controller's settings: `base` with these gains on it.
+    pub fn apply(&self, base: &mut uam_control::any_robot::AnyRobotConfig) {
+        use uam_control::any_robot::NamedBandwidths;
+        let named = |m: &BTreeMap<String, f64>| {
+            NamedBandwidths(m.iter().map(|(k, v)| (k.clone(), *v)).collect())
+        };
+        if let Some(d) = self.damping {
+            base.damping = d;
+        }
+        base.loop_by_name = named(&self.loop_bandwidth);
+        base.observer_by_name = named(&self.observer_bandwidth);
+    }
+}
+
 /// The controller of any robot (`uam_control::any_robot`), its gains following from the
-/// model's inertia.
-#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+/// model's inertia ([`AnyGains`] over them by group or coordinate).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(tag = "type", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum AnyControllerConfig {
     /// DOb-PD: a PD per coordinate toward the coordinate reference.
@@ -99,6 +193,9 @@ pub enum AnyControllerConfig {
         /// The inner loop's nominal inertia.
         #[serde(default)]
         inertia: InertiaConfig,
+        /// Gains over the model's defaults.
+        #[serde(default)]
+        gains: AnyGains,
     },
     /// DOb-Task: the tool frame's pose (`[tool] frame`) through the whole robot's Jacobian,
     /// the redundancy to the arm's home in its null space, within the joint limits.
@@ -106,6 +203,9 @@ pub enum AnyControllerConfig {
         /// The inner loop's nominal inertia.
         #[serde(default)]
         inertia: InertiaConfig,
+        /// Gains over the model's defaults.
+        #[serde(default)]
+        gains: AnyGains,
     },
 }
 
@@ -114,11 +214,12 @@ impl AnyControllerConfig {
     pub const NAMES: [&'static str; 2] = ["dob-pd", "dob-task"];
 
     /// The controller named `name` ([`Self::NAMES`]: the scene's `type`, `--controller`,
-    /// Python's `controller`) with the nominal inertia `inertia`; `None` for another name.
-    pub fn from_name(name: &str, inertia: InertiaConfig) -> Option<Self> {
+    /// Python's `controller`) with the nominal inertia `inertia` and the gains `gains`;
+    /// `None` for another name.
+    pub fn from_name(name: &str, inertia: InertiaConfig, gains: AnyGains) -> Option<Self> {
         match name {
-            "dob-pd" => Some(Self::DobPd { inertia }),
-            "dob-task" => Some(Self::DobTask { inertia }),
+            "dob-pd" => Some(Self::DobPd { inertia, gains }),
+            "dob-task" => Some(Self::DobTask { inertia, gains }),
             _ => None,
         }
     }
@@ -134,7 +235,21 @@ impl AnyControllerConfig {
     /// Its nominal inertia.
     pub fn inertia(&self) -> InertiaConfig {
         match *self {
-            Self::DobPd { inertia } | Self::DobTask { inertia } => inertia,
+            Self::DobPd { inertia, .. } | Self::DobTask { inertia, .. } => inertia,
+        }
+    }
+
+    /// Its gains over the model's defaults.
+    pub fn gains(&self) -> &AnyGains {
+        match self {
+            Self::DobPd { gains, .. } | Self::DobTask { gains, .. } => gains,
+        }
+    }
+
+    /// Its gains, to change.
+    pub fn gains_mut(&mut self) -> &mut AnyGains {
+        match self {
+            Self::DobPd { gains, .. } | Self::DobTask { gains, .. } => gains,
         }
     }
 }
