@@ -430,3 +430,40 @@ fn gains_keyed_by_coordinate_come_from_the_scene_and_the_gains_file() {
     let s = read_json(&out.join("summary.json"));
     assert_eq!(s["gains"]["elbow"]["loop_bandwidth"], 8.0, "{s}");
 }
+
+#[test]
+fn dob_task_flies_an_exact_start_without_noise() {
+    // Regression: with no noise and no wind the start is exact, the tool's rotation error a
+    // product of rotations whose trace rounding put a hair above 3, and the task law's
+    // orientation error (then nalgebra's `acos` of the trace) was NaN: the hexarm diverged at
+    // 0.095 s. The log by atan2 (`uam_model::math::rotation_log`) flies it (9.0 mm RMS over
+    // the 18 s on both engines; 2 s here).
+    let dir = tmp("run_any_robot_exact");
+    let text = std::fs::read_to_string(common::root().join("scenes/hexarm_circle.toml")).unwrap();
+    let start = text.find("[wind]").unwrap();
+    let end = text.find("[[waypoints]]").unwrap();
+    let quiet = format!("{}{}", &text[..start], &text[end..])
+        .replace("std = 1e-4", "std = 0.0")
+        .replace("engine = \"rapier\"", "engine = \"analytic\"");
+    assert!(quiet.contains("std = 0.0") && !quiet.contains("[wind]"));
+    let scene = dir.join("exact.toml");
+    std::fs::write(&scene, quiet).unwrap();
+    let out = dir.join("run");
+    let o = uam(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--robot",
+        "robot/hexarm.urdf",
+        "--duration",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_ok(&o);
+    let s = read_json(&out.join("summary.json"));
+    assert_eq!(s["complete"], true, "{s}");
+    assert!(
+        s["tool"]["orientation_rms"].as_f64().unwrap().is_finite(),
+        "{s}"
+    );
+}

@@ -205,6 +205,47 @@ pub fn axis_angle(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
     )
 }
 
+/// The rotation vector of the rotation matrix `r` (axis times angle, the angle in [0, pi]):
+/// `Log(r)`. The angle is `atan2(|s|, c)` from `s = vee(r - r^T) / 2` (the sine times the
+/// axis) and `c = (tr r - 1) / 2`, never `acos` of the trace, so a matrix off orthonormal by
+/// rounding (a product of rotations with `|c|` a hair above 1) still gives a finite answer,
+/// and small angles are resolved to rounding (nalgebra's `Rotation3::scaled_axis` takes `acos`
+/// of the trace: NaN where rounding puts `c` above 1, nothing resolved below about 2e-8 rad).
+/// Up to a right angle the axis is `s / |s|`; beyond it, where the sine fades, the axis comes
+/// from the symmetric part `(r + r^T) / 2 - c I = (1 - c) a a^T` (its largest column), its sign
+/// that of `s`.
+pub fn rotation_log(r: &Matrix3<f64>) -> Vector3<f64> {
+    let s = 0.5
+        * Vector3::new(
+            r[(2, 1)] - r[(1, 2)],
+            r[(0, 2)] - r[(2, 0)],
+            r[(1, 0)] - r[(0, 1)],
+        );
+    let c = 0.5 * (r.trace() - 1.0);
+    let sn = s.norm();
+    let angle = sn.atan2(c);
+    if c > 0.0 {
+        if sn < 1e-300 {
+            return s;
+        }
+        return s * (angle / sn);
+    }
+    let b = 0.5 * (r + r.transpose()) - Matrix3::identity() * c;
+    let k = (0..3)
+        .max_by(|&i, &j| b[(i, i)].total_cmp(&b[(j, j)]))
+        .expect("three columns");
+    let norm = (b[(k, k)].max(0.0) * (1.0 - c)).sqrt();
+    if !(norm > 0.0) {
+        return Vector3::zeros();
+    }
+    let mut axis: Vector3<f64> = b.column(k) / norm;
+    axis /= axis.norm();
+    if axis.dot(&s) < 0.0 {
+        axis = -axis;
+    }
+    axis * angle
+}
+
 /// Rotation of URDF roll-pitch-yaw angles: `Rz(yaw) Ry(pitch) Rx(roll)`.
 pub fn rotation_rpy(rpy: [f64; 3]) -> Matrix3<f64> {
     rotation_zyx(rpy[2], rpy[1], rpy[0])
@@ -289,6 +330,62 @@ pub fn min_jerk(tau: f64) -> (f64, f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_rotation_log_inverts_rodrigues_at_every_angle_and_stays_finite_off_orthonormal() {
+        // Axes in every octant, angles from 1e-12 rad to a hair under half a turn: exp(log R)
+        // is R, the log's angle the angle, its axis the axis.
+        let axes = [
+            Vector3::new(1.0, 2.0, 3.0),
+            Vector3::new(-0.3, 0.1, -0.9),
+            Vector3::new(0.0, 0.0, 1.0),
+            Vector3::new(-1.0, -1.0, 0.2),
+        ];
+        for a in axes {
+            let a = a.normalize();
+            for angle in [
+                1e-12,
+                1e-7,
+                0.3,
+                1.5,
+                1.6,
+                2.5,
+                3.0,
+                3.14159,
+                std::f64::consts::PI - 1e-9,
+            ] {
+                let r = axis_angle(&a, angle);
+                let w = rotation_log(&r);
+                assert!(
+                    (w.norm() - angle).abs() < 1e-12,
+                    "{a} {angle}: |w| {}",
+                    w.norm()
+                );
+                assert!((w - a * angle).norm() < 1e-10, "{a} {angle}: {w}");
+                assert!(
+                    (axis_angle(&(w / w.norm()), w.norm()) - r).norm() < 1e-12,
+                    "{a} {angle}"
+                );
+            }
+        }
+        // A product of rotations whose trace rounding puts a hair above 3 (nalgebra's
+        // `Rotation3::scaled_axis` gives NaN there): a finite, zero-length answer.
+        let r = Matrix3::identity() * (1.0 + 2.0 * f64::EPSILON);
+        assert!(0.5 * (r.trace() - 1.0) > 1.0);
+        let w = rotation_log(&r);
+        assert!(w.iter().all(|x| x.is_finite()) && w.norm() < 1e-15, "{w}");
+        let tilted = r + Matrix3::new(0.0, -1e-17, 0.0, 1e-17, 0.0, 0.0, 0.0, 0.0, 0.0);
+        let w = rotation_log(&tilted);
+        assert!(
+            w.iter().all(|x| x.is_finite()) && (w.z - 1e-17).abs() < 1e-30,
+            "{w}"
+        );
+        // Exactly half a turn: the axis from the symmetric part, either sign.
+        let r = axis_angle(&Vector3::new(0.0, 0.6, 0.8), std::f64::consts::PI);
+        let w = rotation_log(&r);
+        assert!((w.norm() - std::f64::consts::PI).abs() < 1e-12);
+        assert!((w.normalize().dot(&Vector3::new(0.0, 0.6, 0.8)).abs() - 1.0).abs() < 1e-12);
+    }
 
     #[test]
     fn a_direction_survives_a_norm_that_overflows_or_underflows() {

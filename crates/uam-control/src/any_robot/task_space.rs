@@ -61,8 +61,8 @@
 
 use std::sync::Arc;
 
-use nalgebra::{DMatrix, DVector, Matrix6, Rotation3, SymmetricEigen, Vector6};
-use uam_model::math::wrap_angle;
+use nalgebra::{DMatrix, DVector, Matrix6, SymmetricEigen, Vector6};
+use uam_model::math::{rotation_log, wrap_angle};
 use uam_model::multibody::{
     Data, Model, forward_kinematics, frame_jacobian_time_variation, frame_placement,
 };
@@ -342,7 +342,9 @@ impl TaskSpaceLaw {
 
         let mut error = Vector6::<f64>::zeros();
         error.fixed_rows_mut::<3>(0).copy_from(&(goal.p - position));
-        let log = Rotation3::from_matrix_unchecked(goal.r * now.r.transpose()).scaled_axis();
+        // Log of the rotation error (atan2, not nalgebra's acos of the trace: at an exact
+        // start the product's trace is a hair above 3 and acos gives NaN).
+        let log = rotation_log(&(goal.r * now.r.transpose()));
         error.fixed_rows_mut::<3>(3).copy_from(&log);
         let mut b = a_ref - bias;
         for k in 0..6 {

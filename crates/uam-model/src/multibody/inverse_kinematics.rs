@@ -17,7 +17,7 @@
 //! ([`crate::inverse_kinematics`], the test oracle); on a redundant robot (more free
 //! coordinates than the six of a pose) the damped step keeps the solution near its start.
 
-use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, Vector3};
+use nalgebra::{DMatrix, DVector, Vector3};
 
 use super::data::Data;
 use super::forward_kinematics::{forward_kinematics, frame_placement};
@@ -77,31 +77,8 @@ fn pose_error(
     forward_kinematics(model, data, q);
     let t = frame_placement(model, data, frame);
     let dp: Vector3<f64> = target.p - t.p;
-    let w = log(&(target.r * t.r.transpose()));
+    let w = crate::math::rotation_log(&(target.r * t.r.transpose()));
     DVector::from_iterator(6, dp.iter().chain(w.iter()).copied())
-}
-
-/// The rotation vector of `r` (axis times angle). From `sin(angle) axis = vee(r - r^T) / 2`
-/// and `cos(angle) = (tr r - 1) / 2` by `atan2`, accurate for small angles (where `acos` of
-/// the trace, which nalgebra's `scaled_axis` takes, resolves nothing below about 2e-8 rad);
-/// near half a turn, where the sine vanishes, nalgebra's.
-fn log(r: &Matrix3<f64>) -> Vector3<f64> {
-    let s = 0.5
-        * Vector3::new(
-            r[(2, 1)] - r[(1, 2)],
-            r[(0, 2)] - r[(2, 0)],
-            r[(1, 0)] - r[(0, 1)],
-        );
-    let c = 0.5 * (r.trace() - 1.0);
-    let sn = s.norm();
-    if c > 0.0 {
-        if sn < 1e-300 {
-            return s;
-        }
-        s * (sn.atan2(c) / sn)
-    } else {
-        Rotation3::from_matrix_unchecked(*r).scaled_axis()
-    }
 }
 
 /// Projects the free coordinates of `q` onto their joints' URDF limits.
