@@ -189,9 +189,15 @@ pub(crate) struct StudyArgs {
     /// Seeds: `N` (0..N) or `A..B`.
     #[arg(long, value_parser = seeds, allow_hyphen_values = true)]
     seeds: SeedRange,
-    /// The controllers compared, comma-separated (each against the baseline).
-    #[arg(long, value_name = "A,B,...", default_value = "dob-flc,dob-pd", value_parser = controllers)]
-    controllers: Controllers,
+    /// The controllers compared, comma-separated (each against the baseline; default
+    /// dob-flc,dob-pd; on a scene of any robot dob-pd and dob-task, or one controller for a
+    /// study of robot data files).
+    #[arg(long, value_name = "A,B,...", value_parser = controllers)]
+    controllers: Option<Controllers>,
+    /// On a scene of any robot: a robot data file of `--robot`'s URDF; repeatable, two or more
+    /// make the study's arms (one per file, the last the baseline, under one controller).
+    #[arg(long, value_name = "FILE", requires = "robot")]
+    data: Vec<PathBuf>,
     /// The controller every other is compared against (default: the last of --controllers).
     #[arg(long, value_name = "NAME", value_parser = controller)]
     baseline: Option<ControllerKind>,
@@ -302,8 +308,23 @@ pub(crate) fn sweep_merge(a: &MergeArgs) -> Result<Value, Failure> {
 
 pub(crate) fn study_cmd(a: &StudyArgs) -> Result<Value, Failure> {
     let b = &a.batch;
-    let lineup =
-        Lineup::new(a.controllers.0.clone(), a.baseline).map_err(|e| Failure::Usage(anyhow!(e)))?;
+    let text = uam_run::scene::Scene::read_text(&b.scene).map_err(|e| Failure::Usage(e.into()))?;
+    if uam_run::scene::any_robot::is_any_robot_scene(&text) {
+        return any_study_cmd(a);
+    }
+    if let Some(d) = a.data.first() {
+        return Err(Failure::Usage(anyhow!(
+            "--data {}: robot data files make the arms of a study of a scene of any robot \
+             ([[body_waypoints]] or [tool]); {} is a scene of the paper robot",
+            d.display(),
+            b.scene.display()
+        )));
+    }
+    let controllers = a
+        .controllers
+        .clone()
+        .unwrap_or_else(|| Controllers(ControllerKind::PAPER_PAIR.to_vec()));
+    let lineup = Lineup::new(controllers.0, a.baseline).map_err(|e| Failure::Usage(anyhow!(e)))?;
     let gains = study_gains(a, &lineup)?;
     let req = StudyRequest {
         scene: b.scene.clone(),
@@ -326,6 +347,162 @@ pub(crate) fn study_cmd(a: &StudyArgs) -> Result<Value, Failure> {
     signals::install()?;
     let done = run_study(&req, &interrupted_by, &StderrProgress::default())?;
     study_brief(&b.out, &done)
+}
+
+/// `uam study` of a scene of any robot (`uam_study::any_study`): the arms are the controllers
+/// (`--controllers`, two or more) on one robot data file, or the robot data files (`--data`,
+/// two or more) under one controller.
+fn any_study_cmd(a: &StudyArgs) -> Result<Value, Failure> {
+    use uam_study::any_study::{AnyArm, AnyStudyRequest, run_any_study};
+    let b = &a.batch;
+    let usage = |m: String| Failure::Usage(anyhow!(m));
+    let Some(urdf) = b.robot.clone() else {
+        return Err(usage(format!(
+            "{}: a scene of any robot needs its robot: --robot URDF",
+            b.scene.display()
+        )));
+    };
+    for (given, flag) in [
+        (
+            a.gains_flc.is_some() || a.gains_pd.is_some(),
+            "--gains-flc/--gains-pd",
+        ),
+        (!a.vary.is_empty(), "--vary"),
+        (a.baseline.is_some(), "--baseline"),
+    ] {
+        if given {
+            return Err(usage(format!(
+                "{flag}: not yet in a study of a scene of any robot (its baseline is the last \
+                 arm; an arm's gains file is --gains CONTROLLER=FILE)"
+            )));
+        }
+    }
+    let names: Vec<String> = a
+        .controllers
+        .as_ref()
+        .map(|c| c.0.iter().map(|k| k.name().to_owned()).collect())
+        .unwrap_or_default();
+    let default_data = || urdf.with_extension("toml");
+    let arms: Vec<AnyArm> = match (a.data.len(), names.len()) {
+        (0 | 1, _) => {
+            let data = a.data.first().cloned().unwrap_or_else(default_data);
+            if names.len() < 2 {
+                return Err(usage(
+                    "--controllers: a study of a scene of any robot compares two or more \
+                     controllers (dob-pd,dob-task) on one robot data file, or two or more robot \
+                     data files (--data, repeated) under one controller"
+                        .into(),
+                ));
+            }
+            names
+                .iter()
+                .map(|n| AnyArm {
+                    label: n.clone(),
+                    controller: Some(n.clone()),
+                    data: data.clone(),
+                    gains: None,
+                })
+                .collect()
+        }
+        (_, 0 | 1) => a
+            .data
+            .iter()
+            .map(|d| AnyArm {
+                label: d.file_stem().map_or_else(
+                    || d.display().to_string(),
+                    |s| s.to_string_lossy().into_owned(),
+                ),
+                controller: names.first().cloned(),
+                data: d.clone(),
+                gains: None,
+            })
+            .collect(),
+        _ => {
+            return Err(usage(
+                "--controllers and --data: a study varies the controllers or the robot data \
+                 files, not both"
+                    .into(),
+            ));
+        }
+    };
+    // `--gains NAME=FILE`: the gains file of every arm flying controller NAME.
+    let mut arms = arms;
+    for NamedGains(k, file) in &a.gains {
+        let mut found = false;
+        for arm in arms
+            .iter_mut()
+            .filter(|arm| arm.controller.as_deref() == Some(k.name()))
+        {
+            if arm.gains.is_some() {
+                return Err(usage(format!("--gains {}: given twice", k.name())));
+            }
+            arm.gains = Some(file.clone());
+            found = true;
+        }
+        if !found {
+            return Err(usage(format!(
+                "--gains {}={}: no arm flies {} (give it in --controllers)",
+                k.name(),
+                file.display(),
+                k.name()
+            )));
+        }
+    }
+    let req = AnyStudyRequest {
+        scene: b.scene.clone(),
+        urdf,
+        packages: b.packages.path(),
+        arms,
+        seeds: a.seeds.start..a.seeds.end,
+        duration: b.duration,
+        engine: b.engine,
+        jobs: b.jobs,
+        out: b.out.clone(),
+        options: uam_study::study::StudyOptions {
+            resamples: a.resamples,
+            level: 0.95,
+            alpha: a.alpha,
+            bootstrap_seed: a.bootstrap_seed,
+            margin: a.margin / 100.0,
+        },
+        command: std::iter::once("uam".to_owned())
+            .chain(std::env::args().skip(1))
+            .collect::<Vec<_>>()
+            .join(" "),
+    };
+    signals::install()?;
+    let progress = |k: usize, n: usize| {
+        if k == n || k.is_multiple_of(20) {
+            eprintln!("study: {k}/{n} runs");
+        }
+    };
+    let stop = || interrupted_by();
+    let s = run_any_study(&req, &stop, &progress).map_err(|e| {
+        match e.downcast_ref::<uam_study::any_study::AnyStudyInterrupted>() {
+            Some(i) => Failure::Interrupted(format!(
+                "{}; the finished runs are in {}",
+                i.0,
+                b.out.join(uam_study::any_study::RUNS_FILE).display()
+            )),
+            None => Failure::from(e),
+        }
+    })?;
+    let verdicts: Vec<Value> = s
+        .metrics
+        .iter()
+        .map(|m| {
+            json!({"arm": m.arm, "metric": m.metric, "verdict": m.paired.verdict.key(),
+                   "p": m.paired.wilcoxon.map(|w| w.p_value), "p_holm": m.p_holm,
+                   "relative": m.paired.relative.map(|r| r.estimate)})
+        })
+        .collect();
+    Ok(json!({
+        "out": b.out.display().to_string(),
+        "seeds": s.seeds,
+        "all_complete": s.all_complete,
+        "arms": s.arms.iter().map(|r| json!({"label": r.arm.label, "incomplete": r.incomplete})).collect::<Vec<_>>(),
+        "verdicts": verdicts,
+    }))
 }
 
 /// What `uam study` prints: the folder, the seeds and the verdicts' counts (per condition with

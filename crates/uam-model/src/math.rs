@@ -235,7 +235,7 @@ pub fn rotation_log(r: &Matrix3<f64>) -> Vector3<f64> {
         .max_by(|&i, &j| b[(i, i)].total_cmp(&b[(j, j)]))
         .expect("three columns");
     let norm = (b[(k, k)].max(0.0) * (1.0 - c)).sqrt();
-    if !(norm > 0.0) {
+    if norm.is_nan() || norm <= 0.0 {
         return Vector3::zeros();
     }
     let mut axis: Vector3<f64> = b.column(k) / norm;
@@ -351,7 +351,7 @@ mod tests {
                 1.6,
                 2.5,
                 3.0,
-                3.14159,
+                std::f64::consts::PI - 1e-5,
                 std::f64::consts::PI - 1e-9,
             ] {
                 let r = axis_angle(&a, angle);

@@ -402,6 +402,9 @@ fn check_gains(
     gains
         .check_robot(robot.model.name())
         .map_err(|e| at(&e.field, e.message))?;
+    if let Some(t) = &gains.task {
+        t.check().map_err(|e| at(&e.field, e.message))?;
+    }
     let mut config = AnyRobotConfig::default();
     gains.apply(&mut config);
     match AnyRobotController::new(robot, q0, &config, dt) {
@@ -467,6 +470,15 @@ pub struct CoordinateError {
     pub rms: f64,
     /// Largest |error|.
     pub max: f64,
+}
+
+/// DOb-Task's bandwidths in a run of any robot (rad/s).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TaskBandwidth {
+    /// The tool frame's position rows.
+    pub position: f64,
+    /// Its orientation rows.
+    pub orientation: f64,
 }
 
 /// One coordinate's gains in a run of any robot.
@@ -539,6 +551,9 @@ pub struct AnySummary {
     pub gains: BTreeMap<String, CoordinateGains>,
     /// The PD loops' damping ratio.
     pub damping: f64,
+    /// DOb-Task's bandwidths of the tool frame's rows (rad/s; `dob-task` only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub task_bandwidth: Option<TaskBandwidth>,
     /// The tool frame's tracking error, where the scene has a tool frame.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tool: Option<ToolError>,
@@ -602,17 +617,9 @@ impl ToolMeter<'_> {
     }
 }
 
-/// The angle of rotation `r` (rad, in [0, pi]), from its sine and cosine (accurate near 0).
+/// The angle of rotation `r` (rad, in [0, pi]): the length of its rotation vector.
 fn rotation_angle(r: &Matrix3<f64>) -> f64 {
-    let s = 0.5
-        * Vector3::new(
-            r[(2, 1)] - r[(1, 2)],
-            r[(0, 2)] - r[(2, 0)],
-            r[(1, 0)] - r[(0, 1)],
-        )
-        .norm();
-    let c = 0.5 * (r.trace() - 1.0);
-    s.atan2(c)
+    uam_model::math::rotation_log(r).norm()
 }
 
 /// The CSV streamed; the caller's observer asked for progress and stops.
@@ -676,25 +683,68 @@ pub fn run_any_into(
     command_line: &str,
     extra: &mut dyn FolderObserver,
 ) -> Result<AnyFinished, FolderError> {
-    let mut controller = p.controller()?;
-    let physics = &p.scene.physics;
-    let mut engine: Box<dyn AerialEngine> = match p.scene.engine {
-        EngineKind::Analytic => Box::new(
-            AnalyticAerial::new(Arc::clone(&p.robot), &p.q0, physics)
-                .map_err(anyhow::Error::from)?,
-        ),
-        EngineKind::Rapier => Box::new(
-            RapierAerial::new(&p.robot, &p.q0, physics, false).map_err(anyhow::Error::from)?,
-        ),
-    };
+    let mut engine = p.engine()?;
     let _lock = output::lock_folder(dir, command_line)?;
     output::prepare_run_dir(dir)?;
     let csv_path = dir.join(TIMESERIES_FILE);
     extra.begin(dir)?;
-    let columns = p.columns();
+    let csv = timeseries::Writer::create_columns(&csv_path, &p.columns())?;
+    let (mut summary, mut failed) = fly(p, engine.as_mut(), Some(csv), extra)?;
+    summary.files = vec![TIMESERIES_FILE.to_string(), SUMMARY_FILE.to_string()];
+    let written = serde_json::to_string_pretty(&summary)
+        .map_err(anyhow::Error::from)
+        .and_then(|text| output::write_atomic(&dir.join(SUMMARY_FILE), text.as_bytes()));
+    if let Err(e) = &written {
+        failed.push(format!("{e:#}"));
+    }
+    crate::run_folder::kept_outputs(&failed, written.is_ok(), dir)?;
+    Ok(AnyFinished { summary })
+}
+
+/// Runs `p` without a folder (no file written, `files` empty): its summary, for a batch of
+/// runs that keeps only their figures (`uam study` of any robot). `extra` is asked whether
+/// to stop, as in [`run_any_into`].
+pub fn run_any_quiet(
+    p: &AnyPrepared,
+    extra: &mut dyn FolderObserver,
+) -> anyhow::Result<AnySummary> {
+    let mut engine = p.engine()?;
+    let (summary, failed) = fly(p, engine.as_mut(), None, extra)?;
+    match failed.first() {
+        Some(why) => Err(anyhow!("{why}")),
+        None => Ok(summary),
+    }
+}
+
+impl AnyPrepared {
+    /// The engine at the start.
+    fn engine(&self) -> anyhow::Result<Box<dyn AerialEngine>> {
+        let physics = &self.scene.physics;
+        Ok(match self.scene.engine {
+            EngineKind::Analytic => Box::new(
+                AnalyticAerial::new(Arc::clone(&self.robot), &self.q0, physics)
+                    .map_err(anyhow::Error::from)?,
+            ),
+            EngineKind::Rapier => Box::new(
+                RapierAerial::new(&self.robot, &self.q0, physics, false)
+                    .map_err(anyhow::Error::from)?,
+            ),
+        })
+    }
+}
+
+/// Flies `p` on `engine`, the rows streamed into `csv` where given: the summary (`files`
+/// empty) and what failed on the way (the CSV's or the observer's faults).
+fn fly(
+    p: &AnyPrepared,
+    engine: &mut dyn AerialEngine,
+    csv: Option<timeseries::Writer>,
+    extra: &mut dyn FolderObserver,
+) -> anyhow::Result<(AnySummary, Vec<String>)> {
+    let mut controller = p.controller()?;
     let mut sink = Sink {
-        csv: Some(timeseries::Writer::create_columns(&csv_path, &columns)?),
-        row: Vec::with_capacity(columns.len()),
+        csv,
+        row: Vec::with_capacity(p.columns().len()),
         wind: p.wind.is_some(),
         tool: p.tool.as_ref().map(|(frame, _)| ToolMeter {
             robot: &p.robot,
@@ -721,7 +771,7 @@ pub fn run_any_into(
     let start = Instant::now();
     let mut reference = p.reference(controller.home());
     let out: AerialRunOutput = run_aerial(
-        engine.as_mut(),
+        engine,
         &mut controller,
         reference.as_mut(),
         nv,
@@ -766,6 +816,13 @@ pub fn run_any_into(
             .collect(),
         gains: coordinate_gains(&controller, names),
         damping: p.controller_config().damping,
+        task_bandwidth: match p.controller_config().outer {
+            OuterLaw::Task(o) => Some(TaskBandwidth {
+                position: o.position_bandwidth,
+                orientation: o.orientation_bandwidth,
+            }),
+            OuterLaw::Joint => None,
+        },
         tool: sink
             .tool
             .as_ref()
@@ -776,14 +833,7 @@ pub fn run_any_into(
         real_time_factor: (wall > 1e-6)
             .then(|| sim_time / wall)
             .filter(|r| r.is_finite()),
-        files: vec![TIMESERIES_FILE.to_string(), SUMMARY_FILE.to_string()],
+        files: Vec::new(),
     };
-    let written = serde_json::to_string_pretty(&summary)
-        .map_err(anyhow::Error::from)
-        .and_then(|text| output::write_atomic(&dir.join(SUMMARY_FILE), text.as_bytes()));
-    if let Err(e) = &written {
-        failed.push(format!("{e:#}"));
-    }
-    crate::run_folder::kept_outputs(&failed, written.is_ok(), dir)?;
-    Ok(AnyFinished { summary })
+    Ok((summary, failed))
 }

@@ -441,22 +441,79 @@ fn metric_study<E>(
             b.push(y);
         }
     }
-    let d: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x - y).collect();
+    let def = m.def();
+    let c = paired(&a, &b, def.better, o, seed, stop)?;
+    let mut described = BTreeMap::new();
+    described.insert(cand, c.of_candidate);
+    described.insert(baseline, c.of_baseline);
+    Ok(MetricStudy {
+        metric: def.name.clone(),
+        unit: def.unit.to_string(),
+        better_is: def.better,
+        controller: cand,
+        baseline,
+        pairs: c.pairs,
+        described,
+        difference: c.difference,
+        win_rate: c.win_rate,
+        wilcoxon: c.wilcoxon,
+        p_holm: None,
+        verdict: c.verdict,
+        relative: c.relative,
+        equivalence: c.equivalence,
+        equivalent: c.equivalent,
+    })
+}
+
+/// The paired comparison of a candidate's values `a` with a baseline's `b` (one pair per
+/// index) on a metric where `better` is better: what a study reports of one metric.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Paired {
+    /// Pairs compared.
+    pub pairs: usize,
+    /// The candidate's values (none without a pair).
+    pub of_candidate: Option<Described>,
+    /// The baseline's values.
+    pub of_baseline: Option<Described>,
+    /// The paired difference candidate - baseline.
+    pub difference: Option<Described>,
+    /// Share of pairs where the candidate is better (lower where no direction is better; ties
+    /// count half).
+    pub win_rate: Option<f64>,
+    /// The signed-rank test of the differences (none below two pairs or without a nonzero
+    /// difference).
+    pub wilcoxon: Option<SignedRank>,
+    /// At `alpha`, on the unadjusted p-value, by the metric's direction.
+    pub verdict: Verdict,
+    /// The difference relative to the baseline's mean (none when that mean is 0).
+    pub relative: Option<Relative>,
+    /// The TOST of the differences with the margin `margin x |mean(baseline)|`.
+    pub equivalence: Option<Equivalence>,
+    /// Equivalent within the margin at `alpha`.
+    pub equivalent: bool,
+}
+
+/// Compares `a` with `b` pair by pair (see [`Paired`]); the bootstrap seeded from `seed`
+/// (`seed`, `seed + 1`, `seed + 2` for the three descriptions, `seed + 2^32` for the ratio).
+pub fn paired<E>(
+    a: &[f64],
+    b: &[f64],
+    better: Better,
+    o: &StudyOptions,
+    seed: u64,
+    stop: &dyn Fn() -> Option<E>,
+) -> Result<Paired, E> {
+    let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
     // A test of one pair is undefined (SciPy's p = 1 would read as "no difference").
     let w = if d.len() >= 2 { signed_rank(&d) } else { None };
-    let def = m.def();
     let verdict = match w {
         Some(w) if w.p_value < o.alpha && w.r_minus != w.r_plus => {
-            Verdict::of(w.r_minus > w.r_plus, def.better)
+            Verdict::of(w.r_minus > w.r_plus, better)
         }
         _ => Verdict::NoDifference,
     };
-    // A win: the controller better (lower where no direction is better).
-    let sign = if def.better == Better::Higher {
-        -1.0
-    } else {
-        1.0
-    };
+    // A win: the candidate better (lower where no direction is better).
+    let sign = if better == Better::Higher { -1.0 } else { 1.0 };
     let wins = d
         .iter()
         .map(|x| {
@@ -470,13 +527,13 @@ fn metric_study<E>(
         })
         .sum::<f64>();
     // Relative to the baseline: the ratio of means and the TOST margin.
-    let base = if b.is_empty() { 0.0 } else { mean(&b) };
+    let base = if b.is_empty() { 0.0 } else { mean(b) };
     let relative = if base != 0.0 && base.is_finite() {
         Some(Relative {
             estimate: mean(&d) / base,
             ci: ratio_interval_until(
                 &d,
-                &b,
+                b,
                 o.resamples,
                 o.level,
                 seed.wrapping_add(1 << 32),
@@ -487,21 +544,13 @@ fn metric_study<E>(
         None
     };
     let equivalence = relative.and_then(|_| paired_tost(&d, o.margin * base.abs()));
-    let mut described = BTreeMap::new();
-    described.insert(cand, describe(&a, o, seed, stop)?);
-    described.insert(baseline, describe(&b, o, seed + 1, stop)?);
-    Ok(MetricStudy {
-        metric: def.name.clone(),
-        unit: def.unit.to_string(),
-        better_is: def.better,
-        controller: cand,
-        baseline,
+    Ok(Paired {
         pairs: d.len(),
-        described,
+        of_candidate: describe(a, o, seed, stop)?,
+        of_baseline: describe(b, o, seed + 1, stop)?,
         difference: describe(&d, o, seed + 2, stop)?,
         win_rate: (!d.is_empty()).then(|| wins / d.len() as f64),
         wilcoxon: w,
-        p_holm: None,
         verdict,
         relative,
         equivalence,
@@ -525,7 +574,8 @@ fn p_text(p: f64) -> String {
     }
 }
 
-fn cell(d: Option<&Described>) -> String {
+/// A description as a report's cell: `mean ± std [lo, hi]`.
+pub(crate) fn cell(d: Option<&Described>) -> String {
     match d {
         None => "-".into(),
         Some(d) => match d.ci {

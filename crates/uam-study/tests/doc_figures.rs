@@ -500,6 +500,14 @@ const PUSH: &str = "docs/studies/push.md";
 const PUSH_BODY: &str = "docs/studies/push-body-only.md";
 const PUSH_FRICTION: &str = "docs/studies/push-friction.md";
 const PUSH_FRICTION_OLD: &str = "docs/studies/push-friction-old-law.md";
+const ANY_HEXARM: &str = "docs/studies/any-hexarm-circle-controllers/study.md";
+const ANY_TILTED: &str = "docs/studies/any-hexarm-tilted-circle-controllers/study.md";
+const ANY_PLATFORMS_TASK: &str = "docs/studies/any-hexarm-circle-platforms-dob-task/study.md";
+const ANY_PLATFORMS_PD: &str = "docs/studies/any-hexarm-circle-platforms-dob-pd/study.md";
+const ANY_TASK_GAINS: &str = "docs/studies/any-hexarm-tilted-circle-task-gains/study.md";
+/// The rows of the studies of any robot.
+const TOOL_RMS: &str = "tool_position_rms (mm)";
+const TOOL_ORIENTATION: &str = "tool_orientation_rms (mrad)";
 
 /// The spread line of a tuning report: training (0) and held-out (1).
 const SPREAD: &str = "Spread of the restarts' best costs ((max - min) / min): training";
@@ -878,4 +886,30 @@ const FIGURES: &[Figure] = &[
     fig(STUDIES, "| the loop as first built, DOb-FLC | 4.13 | 158 | 775 | 31.7 | same (1 run diverged) |", "158", PUSH_FRICTION_OLD, cell("", "force_contact_losses", "dob-flc"), 1.0),
     fig(STUDIES, "| the loop as first built, DOb-FLC | 4.13 | 158 | 775 | 31.7 | same (1 run diverged) |", "775", PUSH_FRICTION_OLD, cell("", "force_slip_mm", "dob-flc"), 1.0),
     fig(STUDIES, "| the loop as first built, DOb-FLC | 4.13 | 158 | 775 | 31.7 | same (1 run diverged) |", "31.7", PUSH_FRICTION_OLD, cell("", "force_touchdown_peak_n", "dob-flc"), 1.0),
+    // README, "Which controller on which platform? (any robot)".
+    fig(README, "keeps its tool 0.673 mm RMS", "0.673", ANY_TILTED, cell("", TOOL_RMS, "dob-task"), 1.0),
+    fig(README, "DOb-Task and 0.319 mm with DOb-PD", "0.319", ANY_TILTED, cell("", TOOL_RMS, "dob-pd"), 1.0),
+    fig(README, "against 10.15 and 9.44 mm", "10.15", ANY_HEXARM, cell("", TOOL_RMS, "dob-task"), 1.0),
+    fig(README, "against 10.15 and 9.44 mm", "9.44", ANY_HEXARM, cell("", TOOL_RMS, "dob-pd"), 1.0),
+    fig(README, "(-93.4 % and -96.6 %, every seed)", "-93.4", ANY_PLATFORMS_TASK, cell("", TOOL_RMS, "relative"), 1.0),
+    fig(README, "(-93.4 % and -96.6 %, every seed)", "-96.6", ANY_PLATFORMS_PD, cell("", TOOL_RMS, "relative"), 1.0),
+    fig(README, "tool position is 7.6 % worse", "7.6", ANY_HEXARM, cell("", TOOL_RMS, "relative"), 1.0),
+    fig(README, "the tilted twin's tool is 0.218 mm RMS", "0.218", ANY_TASK_GAINS, cell("", TOOL_RMS, "dob-task"), 1.0),
+    fig(README, "31.8 % better than DOb-PD's", "31.8", ANY_TASK_GAINS, cell("", TOOL_RMS, "relative"), -1.0),
+    fig(STUDIES, "| DOb-Task / DOb-PD | 0.218 / 0.319 | -31.8 % [-32.3, -31.3] | 0.190 / 0.242 | -21.6 %", "0.190", ANY_TASK_GAINS, cell("", TOOL_ORIENTATION, "dob-task"), 1.0),
+    fig(STUDIES, "| DOb-Task / DOb-PD | 0.218 / 0.319 | -31.8 % [-32.3, -31.3] | 0.190 / 0.242 | -21.6 %", "-21.6", ANY_TASK_GAINS, cell("", TOOL_ORIENTATION, "relative"), 1.0),
+    fig(STUDIES, "| DOb-Task / DOb-PD | 0.218 / 0.319 | -31.8 % [-32.3, -31.3] | 0.190 / 0.242 | -21.6 %", "-32.3", ANY_TASK_GAINS, nth("", TOOL_RMS, "relative", 1), 1.0),
+    fig(README, "(its orientation 29.2 % better)", "29.2", ANY_HEXARM, cell("", TOOL_ORIENTATION, "relative"), -1.0),
+    // docs/studies.md, "Any robot: joint or task space, under- or fully actuated?".
+    fig(STUDIES, "| DOb-Task / DOb-PD | 10.15 / 9.44 | +7.6 % [+7.4, +7.8] | 13.71 / 19.37 | -29.2 %", "7.4", ANY_HEXARM, nth("", TOOL_RMS, "relative", 1), 1.0),
+    fig(STUDIES, "| DOb-Task / DOb-PD | 10.15 / 9.44 | +7.6 % [+7.4, +7.8] | 13.71 / 19.37 | -29.2 %", "7.8", ANY_HEXARM, nth("", TOOL_RMS, "relative", 2), 1.0),
+    fig(STUDIES, "| DOb-Task / DOb-PD | 10.15 / 9.44 | +7.6 % [+7.4, +7.8] | 13.71 / 19.37 | -29.2 %", "13.71", ANY_HEXARM, cell("", TOOL_ORIENTATION, "dob-task"), 1.0),
+    fig(STUDIES, "| DOb-Task / DOb-PD | 10.15 / 9.44 | +7.6 % [+7.4, +7.8] | 13.71 / 19.37 | -29.2 %", "19.37", ANY_HEXARM, cell("", TOOL_ORIENTATION, "dob-pd"), 1.0),
+    fig(STUDIES, "| DOb-Task / DOb-PD | 0.673 / 0.319 | +110.8 % [+109.1, +112.3] | 1.256 / 0.242 | +419.5 %", "110.8", ANY_TILTED, cell("", TOOL_RMS, "relative"), 1.0),
+    fig(STUDIES, "| DOb-Task / DOb-PD | 0.673 / 0.319 | +110.8 % [+109.1, +112.3] | 1.256 / 0.242 | +419.5 %", "1.256", ANY_TILTED, cell("", TOOL_ORIENTATION, "dob-task"), 1.0),
+    fig(STUDIES, "| DOb-Task / DOb-PD | 0.673 / 0.319 | +110.8 % [+109.1, +112.3] | 1.256 / 0.242 | +419.5 %", "0.242", ANY_TILTED, cell("", TOOL_ORIENTATION, "dob-pd"), 1.0),
+    fig(STUDIES, "| DOb-Task / DOb-PD | 0.673 / 0.319 | +110.8 % [+109.1, +112.3] | 1.256 / 0.242 | +419.5 %", "419.5", ANY_TILTED, cell("", TOOL_ORIENTATION, "relative"), 1.0),
+    fig(STUDIES, "| tilted / plain | 0.673 / 10.15 | -93.4 % [-93.4, -93.3] | 1.256 / 13.71 | -90.8 %", "-90.8", ANY_PLATFORMS_TASK, cell("", TOOL_ORIENTATION, "relative"), 1.0),
+    fig(STUDIES, "| tilted / plain | 0.319 / 9.44 | -96.6 % [-96.6, -96.6] | 0.242 / 19.37 | -98.8 %", "-98.8", ANY_PLATFORMS_PD, cell("", TOOL_ORIENTATION, "relative"), 1.0),
+    fig(STUDIES, "6.15 saturated periods a run", "6.15", ANY_HEXARM, cell("", "saturated_periods (periods)", "dob-task"), 1.0),
 ];

@@ -114,6 +114,55 @@ pub struct AnyGains {
     /// (position 25, attitude 40, joints 40).
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub observer_bandwidth: BTreeMap<String, f64>,
+    /// DOb-Task's task-space bandwidths (rad/s), over its defaults (position 3, orientation
+    /// 4); read by `dob-task` only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub task: Option<TaskGains>,
+}
+
+/// DOb-Task's bandwidths of the tool frame's rows (rad/s).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Default)]
+#[serde(deny_unknown_fields)]
+pub struct TaskGains {
+    /// The position rows' closed-loop bandwidth.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub position: Option<f64>,
+    /// The orientation rows' closed-loop bandwidth.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub orientation: Option<f64>,
+}
+
+impl TaskGains {
+    /// `options` with these bandwidths on them.
+    pub fn apply(&self, options: &mut uam_control::any_robot::TaskOptions) {
+        if let Some(w) = self.position {
+            options.position_bandwidth = w;
+        }
+        if let Some(w) = self.orientation {
+            options.orientation_bandwidth = w;
+        }
+    }
+
+    /// These bandwidths checked by the task law's own check (`TaskOptions::check`), a bad one
+    /// named as its key here (`task.position`, `task.orientation`).
+    pub fn check(&self) -> Result<(), FieldError> {
+        let mut o = uam_control::any_robot::TaskOptions::new(0);
+        self.apply(&mut o);
+        o.check().map_err(|e| {
+            let (field, detail) = match e {
+                uam_control::error::ControlError::InvalidConfig { field, detail } => {
+                    (field, detail)
+                }
+                other => (String::new(), other.to_string()),
+            };
+            let key = match field.as_str() {
+                "outer.position_bandwidth" => "task.position",
+                "outer.orientation_bandwidth" => "task.orientation",
+                _ => "task",
+            };
+            FieldError::new(key, format!("{detail} (rad/s)"))
+        })
+    }
 }
 
 impl AnyGains {
@@ -155,6 +204,12 @@ impl AnyGains {
         out.loop_bandwidth.extend(over.loop_bandwidth.clone());
         out.observer_bandwidth
             .extend(over.observer_bandwidth.clone());
+        if let Some(t) = over.task {
+            let mut merged = out.task.unwrap_or_default();
+            merged.position = t.position.or(merged.position);
+            merged.orientation = t.orientation.or(merged.orientation);
+            out.task = Some(merged);
+        }
         out
     }
 
@@ -180,6 +235,11 @@ impl AnyGains {
         }
         base.loop_by_name = named(&self.loop_bandwidth);
         base.observer_by_name = named(&self.observer_bandwidth);
+        if let (Some(t), uam_control::any_robot::OuterLaw::Task(options)) =
+            (&self.task, &mut base.outer)
+        {
+            t.apply(options);
+        }
     }
 }
 
