@@ -89,6 +89,14 @@ fn varied(vary: &[String]) -> PyResult<Vec<Vary>> {
         .or_value_error()
 }
 
+/// `controllers` as a list of names, where given.
+fn given_texts(controllers: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Vec<String>>> {
+    match controllers.filter(|c| !c.is_none()) {
+        None => Ok(None),
+        Some(c) => Ok(Some(texts("controllers", Some(c))?)),
+    }
+}
+
 /// `gains`: a dict from a controller's name to a gains file, read.
 fn gains_files(
     gains: Option<&Bound<'_, PyAny>>,
@@ -124,14 +132,14 @@ fn gains_files(
 /// `None` is the CLI's default (`resamples` 10000, `bootstrap_seed` 1, `alpha` 0.05, `margin`
 /// 2 %).
 #[pyfunction]
-#[pyo3(signature = (scene, out, seeds, controllers, baseline=None, gains=None, jobs=None, engine=None, duration=None, robot=None, package_paths=None, resamples=None, bootstrap_seed=None, alpha=None, margin=None, vary=None))]
+#[pyo3(signature = (scene, out, seeds, controllers=None, baseline=None, gains=None, jobs=None, engine=None, duration=None, robot=None, package_paths=None, resamples=None, bootstrap_seed=None, alpha=None, margin=None, vary=None, data=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn study<'py>(
     py: Python<'py>,
     scene: &Bound<'py, PyAny>,
     out: &Bound<'py, PyAny>,
     seeds: &Bound<'py, PyAny>,
-    controllers: &Bound<'py, PyAny>,
+    controllers: Option<&Bound<'py, PyAny>>,
     baseline: Option<&Bound<'py, PyAny>>,
     gains: Option<&Bound<'py, PyAny>>,
     jobs: Option<&Bound<'py, PyAny>>,
@@ -144,13 +152,107 @@ pub(crate) fn study<'py>(
     alpha: Option<&Bound<'py, PyAny>>,
     margin: Option<&Bound<'py, PyAny>>,
     vary: Option<&Bound<'py, PyAny>>,
+    data: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<(Option<String>, Option<PyErr>)> {
     let scene = path("scene", scene)?;
     let out = path("out", out)?;
     let jobs = usize_or("jobs", jobs, 0)?;
     let duration = opt_f64("duration", duration)?;
     let seeds = seed_range("seeds", &text_or("seeds", Some(seeds), "")?)?;
-    let kinds = texts("controllers", Some(controllers))?
+    let text = uam_run::scene::Scene::read_text(&scene).or_value_error()?;
+    if uam_run::scene::any_robot::is_any_robot_scene(&text) {
+        if opt_text("baseline", baseline)?.is_some() || !texts("vary", vary)?.is_empty() {
+            return Err(value_error(anyhow::anyhow!(
+                "baseline, vary: not yet in a study of a scene of any robot (its baseline is \
+                 the last arm)"
+            )));
+        }
+        let Some(robot) = opt_path("robot", robot)? else {
+            return Err(value_error(anyhow::anyhow!(
+                "{}: a scene of any robot needs its robot: robot=URDF",
+                scene.display()
+            )));
+        };
+        let gains = match gains.filter(|g| !g.is_none()) {
+            None => Vec::new(),
+            Some(g) => {
+                let dict = g.cast::<PyDict>().map_err(|_| {
+                    PyValueError::new_err(format!(
+                        "gains: expected a dict from a controller's name to a gains file, got {}",
+                        shown(g)
+                    ))
+                })?;
+                let mut out = Vec::new();
+                for (name, file) in dict.iter() {
+                    let name = text_or("gains (a key)", Some(&name), "")?;
+                    let file = path(&format!("gains[{name:?}]"), &file)?;
+                    out.push((name, file));
+                }
+                out
+            }
+        };
+        let arms = uam_study::any_study::arms(
+            &texts("controllers", controllers)?,
+            &path_list("data", data)?,
+            &robot.with_extension("toml"),
+            &gains,
+        )
+        .or_value_error()?;
+        let req = uam_study::any_study::AnyStudyRequest {
+            scene,
+            urdf: robot,
+            packages: uam_model::robot::PackagePath::from_env(&path_list(
+                "package_paths",
+                package_paths,
+            )?),
+            arms,
+            seeds: seeds.start..seeds.end,
+            duration,
+            engine: opt_text("engine", engine)?
+                .map(|e| engine_kind(&e))
+                .transpose()
+                .or_value_error()?,
+            jobs,
+            out,
+            options: uam_study::study::StudyOptions {
+                resamples: usize_or("resamples", resamples, 10_000)?,
+                level: 0.95,
+                alpha: f64_or("alpha", alpha, 0.05)?,
+                bootstrap_seed: u64_or("bootstrap_seed", bootstrap_seed, 1)?,
+                margin: f64_or("margin", margin, 2.0)? / 100.0,
+            },
+            command: "uam.study (Python)".into(),
+        };
+        let (result, raised) = detached(py, |stop| {
+            uam_study::any_study::run_any_study(&req, stop, &|_, _| {})
+                .and_then(|s| Ok(serde_json::to_string_pretty(&s)?))
+        });
+        return match (result, raised) {
+            (Ok(text), raised) => Ok((Some(text), raised)),
+            (Err(e), Some(raised)) if e.is::<uam_study::any_study::AnyStudyInterrupted>() => {
+                Ok((None, Some(raised)))
+            }
+            (Err(e), _) if uam_run::output::is_output_failure(&e) => Err(
+                pyo3::exceptions::PyOSError::new_err(format!("output failed: {e:#}")),
+            ),
+            (Err(e), _) => Err(value_error(e)),
+        };
+    }
+    if !path_list("data", data)?.is_empty() {
+        return Err(value_error(anyhow::anyhow!(
+            "data: robot data files make the arms of a study of a scene of any robot \
+             ([[body_waypoints]] or [tool]); {} is a scene of the paper robot",
+            scene.display()
+        )));
+    }
+    let names = match given_texts(controllers)? {
+        Some(names) => names,
+        None => uam_control::ControllerKind::PAPER_PAIR
+            .iter()
+            .map(|k| k.name().to_owned())
+            .collect(),
+    };
+    let kinds = names
         .iter()
         .map(|c| controller_kind(c))
         .collect::<anyhow::Result<Vec<_>>>()

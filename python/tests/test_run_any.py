@@ -221,3 +221,31 @@ def test_run_any_takes_a_gains_file_keyed_by_coordinate(in_root, tmp_path):
     with pytest.raises(ValueError, match=r"paper_gains.toml:2: loop_bandwidth.joint_2: robot `hexarm` has no coordinate `joint_2`"):
         uam.run_any("scenes/hover_any.toml", HEXARM, gains=foreign, out=tmp_path / "f")
     assert not (tmp_path / "f" / "timeseries.csv").exists()
+
+
+def test_study_of_a_scene_of_any_robot_returns_its_study_json(in_root, tmp_path):
+    """``uam.study`` on a scene of any robot: arms of controllers on one robot data file, the
+    CLI's study (``uam study SCENE --robot URDF``), its ``study.json`` returned."""
+    s = uam.study(
+        "scenes/hexarm_circle.toml",
+        robot=HEXARM,
+        data=["robot/hexarm_tilted.toml"],
+        controllers=["dob-task", "dob-pd"],
+        seeds=2,
+        duration=2.0,
+        resamples=100,
+        out=tmp_path / "s",
+    )
+    assert [a["label"] for a in s["arms"]] == ["dob-task", "dob-pd"]
+    assert s["all_complete"] == 2
+    assert {m["metric"] for m in s["metrics"]} >= {"tool_position_rms", "tool_orientation_rms"}
+    assert (tmp_path / "s" / "runs.csv").read_text().count("\n") == 5
+    with pytest.raises(ValueError, match="controllers and data: a study varies the controllers or the robot data files, not both"):
+        uam.study(
+            "scenes/hexarm_circle.toml",
+            robot=HEXARM,
+            data=["robot/hexarm.toml", "robot/hexarm_tilted.toml"],
+            controllers=["dob-task", "dob-pd"],
+            seeds=2,
+            out=tmp_path / "t",
+        )

@@ -430,7 +430,7 @@ def study(
     scene: PathLike,
     *,
     seeds: Union[int, range, str, Iterable[int]],
-    controllers: Sequence[str] = ("dob-flc", "dob-pd"),
+    controllers: Optional[Sequence[str]] = None,
     baseline: Optional[str] = None,
     gains: Optional[Dict[str, PathLike]] = None,
     out: Optional[PathLike] = None,
@@ -444,6 +444,7 @@ def study(
     alpha: float = 0.05,
     margin: float = 2.0,
     vary: Sequence[str] = (),
+    data: Sequence[PathLike] = (),
 ) -> Dict[str, Any]:
     """The paired study of ``uam study`` from Python: every seed x controller (x varied
     value) run, ``jobs`` at a time with the interpreter released, then the statistics; returns
@@ -453,6 +454,14 @@ def study(
     ``KEY=A:B:N`` or ``KEY=a,b,c``. With ``out`` the folder (``runs.csv``, ``report.md``, the
     figures) is kept, and the same call resumes it; without, a temporary one is used. Ctrl-C
     stops it after the runs in flight and raises ``KeyboardInterrupt``.
+
+    ``controllers`` defaults to ``("dob-flc", "dob-pd")``. On a scene of any robot
+    (``[[body_waypoints]]`` or ``[tool]``, with ``robot=URDF``) the study's arms are two or more
+    ``controllers`` (``"dob-pd"``, ``"dob-task"``) on one robot data file (``data=[FILE]``, default
+    the URDF's ``.toml``), or two or more ``data`` files under one controller; ``gains`` maps a
+    controller's name to a gains file of the robot; the result is its ``study.json``
+    (``uam study SCENE --robot URDF``'s, docs/studies.md); ``baseline`` and ``vary`` are not yet
+    taken there, and a stopped study is rerun whole.
     """
     path = _path_of(scene, "study")
     folder, tmp = _folder(out, "uam-study-")
@@ -474,6 +483,7 @@ def study(
             alpha=alpha,
             margin=margin,
             vary=vary,
+            data=list(data),
         )
         return _finish(text, error, folder)
     finally:

@@ -424,7 +424,7 @@ def study(
     scene: _Path,
     out: _Path,
     seeds: str,
-    controllers: List[str],
+    controllers: Optional[List[str]] = None,
     baseline: Optional[str] = None,
     gains: Optional[Dict[str, _Path]] = None,
     jobs: Optional[int] = None,
@@ -437,6 +437,7 @@ def study(
     alpha: Optional[float] = None,
     margin: Optional[float] = None,
     vary: Optional[List[str]] = None,
+    data: Optional[List[_Path]] = None,
 ) -> Tuple[Optional[str], Optional[BaseException]]: ...
 def tune(
     scene: _Path,

@@ -43,7 +43,13 @@ pub(crate) fn robot(a: &RobotArgs) -> anyhow::Result<()> {
         Some(path) => read_gains_file(path, &r)?,
         None => AnyGains::default(),
     };
-    let gains = hover_gains(&r, &file)?;
+    // A robot no controller of any robot flies is still described (the reason given in
+    // place of its gains); a gains file asked for must apply.
+    let gains = match hover_gains(&r, &file) {
+        Ok(g) => Ok(g),
+        Err(e) if a.gains.is_some() => return Err(e),
+        Err(e) => Err(format!("{e:#}")),
+    };
     if a.json {
         crate::print_json(&report(&r, &gains));
     } else {
@@ -52,8 +58,9 @@ pub(crate) fn robot(a: &RobotArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The gains per coordinate at the hover start and the damping ratio.
-type Gains = (BTreeMap<String, CoordinateGains>, f64);
+/// The gains per coordinate at the hover start and the damping ratio, or why no controller
+/// flies the robot.
+type Gains = Result<(BTreeMap<String, CoordinateGains>, f64), String>;
 
 /// The JSON report.
 fn report(r: &AerialRobot, gains: &Gains) -> Value {
@@ -63,7 +70,7 @@ fn report(r: &AerialRobot, gains: &Gains) -> Value {
         .zip(r.rotors.controllable())
         .filter_map(|(name, c)| c.then_some(*name))
         .collect();
-    json!({
+    let mut v = json!({
         "coordinates": r.model.coordinates().names(),
         "mass": {
             "total": r.total_mass(),
@@ -77,9 +84,13 @@ fn report(r: &AerialRobot, gains: &Gains) -> Value {
         "fully_actuated": r.rotors.fully_actuated(),
         "hover_thrusts": r.hover.thrusts,
         "hover_residual": r.hover.residual.as_slice(),
-        "gains": gains.0,
-        "damping": gains.1,
-    })
+        "gains": gains.as_ref().ok().map(|g| &g.0),
+        "damping": gains.as_ref().ok().map(|g| g.1),
+    });
+    if let (Err(why), Some(m)) = (gains, v.as_object_mut()) {
+        m.insert("gains_error".into(), json!(why));
+    }
+    v
 }
 
 /// The text report.
@@ -143,6 +154,13 @@ fn text(r: &AerialRobot, gains: &Gains) -> String {
         "hover residual: {:.3e} (N, N m)",
         r.hover.residual.norm()
     );
+    let gains = match gains {
+        Ok(g) => g,
+        Err(why) => {
+            let _ = write!(s, "gains: none: {why}");
+            return s;
+        }
+    };
     let _ = writeln!(
         s,
         "gains at the hover start (level, the arm at home; damping {}): M_n the mass matrix's \

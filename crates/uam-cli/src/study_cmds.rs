@@ -123,7 +123,8 @@ fn study_gains(
 pub(crate) struct BatchArgs {
     /// Scene file (TOML).
     scene: PathBuf,
-    /// Output folder (created; the same command on the same folder resumes).
+    /// Output folder (created; the same command on the same folder resumes, but for a study of
+    /// a scene of any robot, which refuses a folder that holds a study already).
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
     /// Engine, overriding the scene's.
@@ -190,8 +191,8 @@ pub(crate) struct StudyArgs {
     #[arg(long, value_parser = seeds, allow_hyphen_values = true)]
     seeds: SeedRange,
     /// The controllers compared, comma-separated (each against the baseline; default
-    /// dob-flc,dob-pd; on a scene of any robot dob-pd and dob-task, or one controller for a
-    /// study of robot data files).
+    /// dob-flc,dob-pd; on a scene of any robot required: two or more of dob-pd and dob-task,
+    /// or one controller for a study of robot data files).
     #[arg(long, value_name = "A,B,...", value_parser = controllers)]
     controllers: Option<Controllers>,
     /// On a scene of any robot: a robot data file of `--robot`'s URDF; repeatable, two or more
@@ -353,7 +354,7 @@ pub(crate) fn study_cmd(a: &StudyArgs) -> Result<Value, Failure> {
 /// (`--controllers`, two or more) on one robot data file, or the robot data files (`--data`,
 /// two or more) under one controller.
 fn any_study_cmd(a: &StudyArgs) -> Result<Value, Failure> {
-    use uam_study::any_study::{AnyArm, AnyStudyRequest, run_any_study};
+    use uam_study::any_study::{AnyStudyRequest, run_any_study};
     let b = &a.batch;
     let usage = |m: String| Failure::Usage(anyhow!(m));
     let Some(urdf) = b.robot.clone() else {
@@ -382,72 +383,13 @@ fn any_study_cmd(a: &StudyArgs) -> Result<Value, Failure> {
         .as_ref()
         .map(|c| c.0.iter().map(|k| k.name().to_owned()).collect())
         .unwrap_or_default();
-    let default_data = || urdf.with_extension("toml");
-    let arms: Vec<AnyArm> = match (a.data.len(), names.len()) {
-        (0 | 1, _) => {
-            let data = a.data.first().cloned().unwrap_or_else(default_data);
-            if names.len() < 2 {
-                return Err(usage(
-                    "--controllers: a study of a scene of any robot compares two or more \
-                     controllers (dob-pd,dob-task) on one robot data file, or two or more robot \
-                     data files (--data, repeated) under one controller"
-                        .into(),
-                ));
-            }
-            names
-                .iter()
-                .map(|n| AnyArm {
-                    label: n.clone(),
-                    controller: Some(n.clone()),
-                    data: data.clone(),
-                    gains: None,
-                })
-                .collect()
-        }
-        (_, 0 | 1) => a
-            .data
-            .iter()
-            .map(|d| AnyArm {
-                label: d.file_stem().map_or_else(
-                    || d.display().to_string(),
-                    |s| s.to_string_lossy().into_owned(),
-                ),
-                controller: names.first().cloned(),
-                data: d.clone(),
-                gains: None,
-            })
-            .collect(),
-        _ => {
-            return Err(usage(
-                "--controllers and --data: a study varies the controllers or the robot data \
-                 files, not both"
-                    .into(),
-            ));
-        }
-    };
-    // `--gains NAME=FILE`: the gains file of every arm flying controller NAME.
-    let mut arms = arms;
-    for NamedGains(k, file) in &a.gains {
-        let mut found = false;
-        for arm in arms
-            .iter_mut()
-            .filter(|arm| arm.controller.as_deref() == Some(k.name()))
-        {
-            if arm.gains.is_some() {
-                return Err(usage(format!("--gains {}: given twice", k.name())));
-            }
-            arm.gains = Some(file.clone());
-            found = true;
-        }
-        if !found {
-            return Err(usage(format!(
-                "--gains {}={}: no arm flies {} (give it in --controllers)",
-                k.name(),
-                file.display(),
-                k.name()
-            )));
-        }
-    }
+    let gains: Vec<(String, PathBuf)> = a
+        .gains
+        .iter()
+        .map(|NamedGains(k, f)| (k.name().to_owned(), f.clone()))
+        .collect();
+    let arms = uam_study::any_study::arms(&names, &a.data, &urdf.with_extension("toml"), &gains)
+        .map_err(Failure::Usage)?;
     let req = AnyStudyRequest {
         scene: b.scene.clone(),
         urdf,

@@ -67,16 +67,33 @@ pub struct AnyPrepared {
     /// The wind at its start, where the scene has one (on the robot data file's `[wind]`
     /// areas, the gust seeded by the scene's seed).
     pub wind: Option<Wind>,
+    /// The gains file its gains came from, where one was given ([`AnyOverrides::gains`]).
+    pub gains_path: Option<PathBuf>,
 }
 
 impl AnyPrepared {
     /// The files the run reads (that its outputs must not overwrite).
     pub fn input_files(&self) -> Vec<(&'static str, PathBuf)> {
-        vec![
+        let mut files = vec![
             ("the scene", self.scene_path.clone()),
             ("the robot's URDF", self.robot_path.clone()),
             ("the robot data file", self.data_path.clone()),
-        ]
+        ];
+        files.extend(self.gains_path.clone().map(|g| ("the gains file", g)));
+        files
+    }
+
+    /// The same run with the seed `seed`: the noise and the wind's gusts (rebuilt from the
+    /// scene's `[wind]` on the robot's areas, as [`prepare_any`] builds them) are seeded by it;
+    /// nothing else depends on the seed, so this is [`prepare_any`] with
+    /// [`AnyOverrides::seed`] without reading or checking anything again.
+    pub fn with_seed(&self, seed: u64) -> anyhow::Result<AnyPrepared> {
+        let mut p = self.clone();
+        p.scene.seed = seed;
+        if let (Some(w), Some(areas)) = (&p.scene.wind, p.robot.wind) {
+            p.wind = Some(Wind::new(w.clone(), areas, seed).map_err(anyhow::Error::from)?);
+        }
+        Ok(p)
     }
 
     /// Checks, before the run, that its outputs in `dir` (`timeseries.csv`, `summary.json`)
@@ -258,9 +275,18 @@ pub fn prepare_any(
             Some((i, name.to_owned()))
         }
     };
-    // The arm's home is the controller's, read from one built at a hover start.
+    // The arm's home is the controller's, read from one built at a hover start (a robot no
+    // controller flies is refused here, before its gains are looked at).
     let mut probe_q = vec![0.0; nv];
     probe_q[2] = 1.0;
+    let probe = AnyRobotController::new(
+        &robot,
+        &probe_q,
+        &AnyRobotConfig::default(),
+        scene.control_dt(),
+    )
+    .with_context(|| format!("the controller of robot `{}`", model.name()))?;
+    let home = probe.home().to_vec();
     // The gains, each source checked on the robot alone first, so that a fault is named at
     // its own line: the scene's `[controller.gains]`, then the gains file.
     check_gains(
@@ -277,14 +303,6 @@ pub fn prepare_any(
         let merged = scene.controller.gains().merged(&file);
         *scene.controller.gains_mut() = merged;
     }
-    let probe = AnyRobotController::new(
-        &robot,
-        &probe_q,
-        &AnyRobotConfig::default(),
-        scene.control_dt(),
-    )
-    .with_context(|| format!("the controller of robot `{}`", model.name()))?;
-    let home = probe.home().to_vec();
     let (q0, trajectory) = match scene.body_start() {
         Some((position, yaw)) => {
             let mut q0 = vec![0.0; nv];
@@ -313,6 +331,7 @@ pub fn prepare_any(
         tool,
         trajectory,
         wind,
+        gains_path: overrides.gains.clone(),
     };
     p.controller()?;
     Ok(p)
@@ -407,8 +426,18 @@ fn check_gains(
     }
     let mut config = AnyRobotConfig::default();
     gains.apply(&mut config);
+    // Only the gains' own keys are located in the gains' text (a fault of the robot is not
+    // the gains').
+    let gains_key = |f: &str| {
+        ["loop_bandwidth.", "observer_bandwidth.", "task."]
+            .iter()
+            .any(|k| f.starts_with(k))
+            || f == "damping"
+    };
     match AnyRobotController::new(robot, q0, &config, dt) {
-        Err(ControlError::InvalidConfig { field, detail }) => Err(at(&field, detail)),
+        Err(ControlError::InvalidConfig { field, detail }) if gains_key(&field) => {
+            Err(at(&field, detail))
+        }
         Err(e) => Err(anyhow::Error::from(e)
             .context(format!("the controller of robot `{}`", robot.model.name()))),
         Ok(_) => Ok(()),
@@ -683,13 +712,14 @@ pub fn run_any_into(
     command_line: &str,
     extra: &mut dyn FolderObserver,
 ) -> Result<AnyFinished, FolderError> {
+    let controller = p.controller()?;
     let mut engine = p.engine()?;
     let _lock = output::lock_folder(dir, command_line)?;
     output::prepare_run_dir(dir)?;
     let csv_path = dir.join(TIMESERIES_FILE);
     extra.begin(dir)?;
     let csv = timeseries::Writer::create_columns(&csv_path, &p.columns())?;
-    let (mut summary, mut failed) = fly(p, engine.as_mut(), Some(csv), extra)?;
+    let (mut summary, mut failed) = fly(p, controller, engine.as_mut(), Some(csv), extra);
     summary.files = vec![TIMESERIES_FILE.to_string(), SUMMARY_FILE.to_string()];
     let written = serde_json::to_string_pretty(&summary)
         .map_err(anyhow::Error::from)
@@ -708,8 +738,9 @@ pub fn run_any_quiet(
     p: &AnyPrepared,
     extra: &mut dyn FolderObserver,
 ) -> anyhow::Result<AnySummary> {
+    let controller = p.controller()?;
     let mut engine = p.engine()?;
-    let (summary, failed) = fly(p, engine.as_mut(), None, extra)?;
+    let (summary, failed) = fly(p, controller, engine.as_mut(), None, extra);
     match failed.first() {
         Some(why) => Err(anyhow!("{why}")),
         None => Ok(summary),
@@ -733,15 +764,15 @@ impl AnyPrepared {
     }
 }
 
-/// Flies `p` on `engine`, the rows streamed into `csv` where given: the summary (`files`
-/// empty) and what failed on the way (the CSV's or the observer's faults).
+/// Flies `p` with `controller` on `engine`, the rows streamed into `csv` where given: the
+/// summary (`files` empty) and what failed on the way (the CSV's or the observer's faults).
 fn fly(
     p: &AnyPrepared,
+    mut controller: AnyRobotController,
     engine: &mut dyn AerialEngine,
     csv: Option<timeseries::Writer>,
     extra: &mut dyn FolderObserver,
-) -> anyhow::Result<(AnySummary, Vec<String>)> {
-    let mut controller = p.controller()?;
+) -> (AnySummary, Vec<String>) {
     let mut sink = Sink {
         csv,
         row: Vec::with_capacity(p.columns().len()),
@@ -835,5 +866,5 @@ fn fly(
             .filter(|r| r.is_finite()),
         files: Vec::new(),
     };
-    Ok((summary, failed))
+    (summary, failed)
 }

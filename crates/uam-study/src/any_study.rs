@@ -226,11 +226,16 @@ pub fn run_any_study(
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> anyhow::Result<AnyStudy> {
     check_arms(&req.arms)?;
-    if req.seeds.is_empty() {
-        return Err(anyhow!("--seeds: a study needs at least one seed"));
-    }
+    let o = &req.options;
+    crate::study_driver::check_settings(
+        o.alpha,
+        o.resamples,
+        100.0 * o.margin,
+        &format!("{}..{}", req.seeds.start, req.seeds.end),
+        req.seeds.end.saturating_sub(req.seeds.start),
+    )?;
     // Each arm's robot loaded and its scene prepared (and so checked) once, before any run.
-    let mut robots = Vec::new();
+    let mut prepared = Vec::new();
     let mut inputs: Vec<(&'static str, PathBuf)> = Vec::new();
     let mut scene_name = String::new();
     let mut robot_name = String::new();
@@ -247,7 +252,7 @@ pub fn run_any_study(
             })?;
         let p = prepare_any(
             &req.scene,
-            robot.clone(),
+            robot,
             &req.urdf,
             &arm.data,
             &overrides(req, arm, None),
@@ -257,7 +262,7 @@ pub fn run_any_study(
         scene_name = p.scene.name.clone();
         robot_name = p.robot.model.name().to_owned();
         engine = p.scene.engine.name().to_owned();
-        robots.push(robot);
+        prepared.push(p);
     }
     let outputs: Vec<(String, PathBuf)> = [RUNS_FILE, STUDY_FILE, REPORT_FILE]
         .iter()
@@ -265,11 +270,23 @@ pub fn run_any_study(
         .collect();
     let outputs: Vec<(&str, &PathBuf)> = outputs.iter().map(|(w, f)| (w.as_str(), f)).collect();
     output::check_distinct(&outputs, &inputs)?;
-    output::prepare_run_dir(&req.out)?;
+    output::check_run_dir(&req.out)?;
     let _lock = output::lock_folder(&req.out, &req.command)?;
+    // A folder holding a study already is refused, never overwritten (no resuming yet: a
+    // stopped study keeps its runs.csv for the user to read).
+    for (_, path) in &outputs {
+        if std::fs::symlink_metadata(path).is_ok() {
+            return Err(anyhow!(
+                "{} holds a study already ({} exists): choose another output folder (a study \
+                 of a scene of any robot does not resume yet)",
+                req.out.display(),
+                path.display()
+            ));
+        }
+    }
     let runs_path = req.out.join(RUNS_FILE);
     // A link or a non-regular file planted at runs.csv is refused, not followed.
-    let mut file = uam_run::nofollow::create(&runs_path)
+    let mut file = uam_run::nofollow::create_new(&runs_path)
         .with_context(|| format!("cannot create {}", runs_path.display()))?;
     let mut header = vec!["seed", "arm", "complete", "stop"];
     header.extend(METRICS.iter().map(|m| m.name));
@@ -292,14 +309,9 @@ pub fn run_any_study(
                     return Err(AnyStudyInterrupted(why).into());
                 }
                 let arm = &req.arms[a];
-                let p = prepare_any(
-                    &req.scene,
-                    robots[a].clone(),
-                    &req.urdf,
-                    &arm.data,
-                    &overrides(req, arm, Some(seed)),
-                )
-                .with_context(|| format!("arm `{}`, seed {seed}", arm.label))?;
+                let p = prepared[a]
+                    .with_seed(seed)
+                    .with_context(|| format!("arm `{}`, seed {seed}", arm.label))?;
                 let s = run_any_quiet(&p, &mut Stopper(stop))
                     .with_context(|| format!("arm `{}`, seed {seed}", arm.label))?;
                 if s.stop.kind == uam_sim::run_types::StopKind::Interrupted {
@@ -362,7 +374,8 @@ pub fn run_any_study(
     Ok(study)
 }
 
-/// The overrides of a run of `arm` (the study's duration and engine, the arm's controller).
+/// The overrides of `arm`'s runs (the study's duration and engine, the arm's controller and
+/// gains; the seed set per run by `AnyPrepared::with_seed`).
 fn overrides(req: &AnyStudyRequest, arm: &AnyArm, seed: Option<u64>) -> AnyOverrides {
     AnyOverrides {
         seed,
@@ -371,6 +384,82 @@ fn overrides(req: &AnyStudyRequest, arm: &AnyArm, seed: Option<u64>) -> AnyOverr
         controller: arm.controller.clone(),
         gains: arm.gains.clone(),
     }
+}
+
+/// The arms of a study (the CLI's `--controllers`, `--data` and `--gains NAME=FILE`, Python's
+/// `controllers`, `data` and `gains`): two or more `controllers` on one robot data file (`data`'s
+/// one, or `default_data`), each labelled by its name; or two or more `data` files under one
+/// controller (`controllers`' one, or the scene's), each labelled by its file's stem. `gains`
+/// gives every arm flying controller NAME the gains file FILE.
+pub fn arms(
+    controllers: &[String],
+    data: &[PathBuf],
+    default_data: &std::path::Path,
+    gains: &[(String, PathBuf)],
+) -> anyhow::Result<Vec<AnyArm>> {
+    let mut arms: Vec<AnyArm> = match (data.len(), controllers.len()) {
+        (0 | 1, n) => {
+            if n < 2 {
+                return Err(anyhow!(
+                    "controllers: a study of a scene of any robot compares two or more \
+                     controllers (dob-pd,dob-task) on one robot data file, or two or more robot \
+                     data files (data, repeated) under one controller"
+                ));
+            }
+            let file = data
+                .first()
+                .cloned()
+                .unwrap_or_else(|| default_data.to_path_buf());
+            controllers
+                .iter()
+                .map(|c| AnyArm {
+                    label: c.clone(),
+                    controller: Some(c.clone()),
+                    data: file.clone(),
+                    gains: None,
+                })
+                .collect()
+        }
+        (_, 0 | 1) => data
+            .iter()
+            .map(|d| AnyArm {
+                label: d.file_stem().map_or_else(
+                    || d.display().to_string(),
+                    |s| s.to_string_lossy().into_owned(),
+                ),
+                controller: controllers.first().cloned(),
+                data: d.clone(),
+                gains: None,
+            })
+            .collect(),
+        _ => {
+            return Err(anyhow!(
+                "controllers and data: a study varies the controllers or the robot data files, \
+                 not both"
+            ));
+        }
+    };
+    for (name, file) in gains {
+        let mut found = false;
+        for arm in arms
+            .iter_mut()
+            .filter(|arm| arm.controller.as_deref() == Some(name.as_str()))
+        {
+            if arm.gains.is_some() {
+                return Err(anyhow!("gains {name}: given twice"));
+            }
+            arm.gains = Some(file.clone());
+            found = true;
+        }
+        if !found {
+            return Err(anyhow!(
+                "gains {name}={}: no arm flies {name} (give it in the controllers)",
+                file.display()
+            ));
+        }
+    }
+    check_arms(&arms)?;
+    Ok(arms)
 }
 
 /// At least two arms, their labels distinct.
@@ -382,8 +471,14 @@ fn check_arms(arms: &[AnyArm]) -> anyhow::Result<()> {
         ));
     }
     for (i, a) in arms.iter().enumerate() {
-        if arms[..i].iter().any(|b| b.label == a.label) {
-            return Err(anyhow!("arm `{}` is named twice", a.label));
+        if let Some(b) = arms[..i].iter().find(|b| b.label == a.label) {
+            return Err(anyhow!(
+                "arm `{}` is named twice (robot data {} and {}): give distinct controllers or \
+                 robot data files with distinct names",
+                a.label,
+                b.data.display(),
+                a.data.display()
+            ));
         }
     }
     Ok(())

@@ -73,27 +73,46 @@ pub struct StudyOutcome {
 /// Checks the settings that the sweep does not (`--alpha`, `--resamples`, `--margin`,
 /// `--seeds`), with the CLI's messages.
 fn check(req: &StudyRequest) -> anyhow::Result<()> {
-    if !(req.alpha > 0.0 && req.alpha < 1.0) {
-        return Err(anyhow!("--alpha {}: must be in (0, 1)", req.alpha));
-    }
-    limits::resamples(req.resamples as u64).map_err(|e| anyhow!(e))?;
-    if !(req.margin_pct > 0.0 && req.margin_pct < 100.0) {
-        return Err(anyhow!(
-            "--margin {}: must be a percentage in (0, 100)",
-            req.margin_pct
-        ));
-    }
-    if req.seeds.len() < 2 {
-        return Err(anyhow!(
-            "--seeds {}: a paired study needs at least 2 seeds (its statistics are undefined for one; a Wilcoxon p-value below 0.05 needs at least 6)",
-            req.seeds
-        ));
-    }
+    check_settings(
+        req.alpha,
+        req.resamples,
+        req.margin_pct,
+        &req.seeds.to_string(),
+        req.seeds.len(),
+    )?;
     // The study's own files (the sweep checks its own): none may be a link or a folder.
     uam_run::nofollow::check_outputs(
         &["study.json", "report.md", "study.png", "relative.png"]
             .map(|f| (req.out.join(f), uam_run::nofollow::Expect::File)),
     )?;
+    Ok(())
+}
+
+/// The statistics' settings of a paired study, checked before any run (this study's and the
+/// study of a scene of any robot, `crate::any_study`): `alpha` in (0, 1), `resamples` within
+/// [`limits::resamples`], the margin in per cent in (0, 100), at least two seeds (`seeds` as
+/// written, `count` of them).
+pub fn check_settings(
+    alpha: f64,
+    resamples: usize,
+    margin_pct: f64,
+    seeds: &str,
+    count: u64,
+) -> anyhow::Result<()> {
+    if !(alpha > 0.0 && alpha < 1.0) {
+        return Err(anyhow!("--alpha {alpha}: must be in (0, 1)"));
+    }
+    limits::resamples(resamples as u64).map_err(|e| anyhow!(e))?;
+    if !(margin_pct > 0.0 && margin_pct < 100.0) {
+        return Err(anyhow!(
+            "--margin {margin_pct}: must be a percentage in (0, 100)"
+        ));
+    }
+    if count < 2 {
+        return Err(anyhow!(
+            "--seeds {seeds}: a paired study needs at least 2 seeds (its statistics are undefined for one; a Wilcoxon p-value below 0.05 needs at least 6)"
+        ));
+    }
     Ok(())
 }
 

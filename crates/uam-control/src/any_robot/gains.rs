@@ -69,6 +69,12 @@ impl NamedBandwidths {
         };
         for (name, v) in &self.0 {
             if GROUP_NAMES.contains(&name.as_str()) {
+                if name == "joints" && coordinates.len() <= 6 {
+                    return Err(ControlError::InvalidConfig {
+                        field: format!("{field}.{name}"),
+                        detail: format!("robot `{robot}` has no joints"),
+                    });
+                }
                 if coordinates.iter().any(|c| c == name) {
                     return Err(ControlError::InvalidConfig {
                         field: format!("{field}.{name}"),
@@ -86,6 +92,15 @@ impl NamedBandwidths {
         for (name, v) in &self.0 {
             if GROUP_NAMES.contains(&name.as_str()) {
                 continue;
+            }
+            if coordinates.iter().filter(|c| *c == name).count() > 1 {
+                return Err(ControlError::InvalidConfig {
+                    field: format!("{field}.{name}"),
+                    detail: format!(
+                        "robot `{robot}` has two coordinates named `{name}` (a joint named as a \
+                         base coordinate): the table cannot tell which it means"
+                    ),
+                });
             }
             match coordinates.iter().position(|c| c == name) {
                 Some(i) => out[i] = *v,
@@ -176,5 +191,17 @@ mod tests {
                 .to_string();
             assert!(e.contains(want), "{want}: {e}");
         }
+        // A joint named as a base coordinate cannot be keyed; `joints` on a robot without any.
+        let twice = names(&["z"]);
+        let e = table(&[("z", 4.0)])
+            .resolve("loop_bandwidth", &D, &twice, "r")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("two coordinates named `z`"), "{e}");
+        let e = table(&[("joints", 4.0)])
+            .resolve("loop_bandwidth", &D, &names(&[]), "r")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("robot `r` has no joints"), "{e}");
     }
 }
