@@ -232,3 +232,61 @@ fn robot_shows_a_gains_file_resolved_on_the_robot() {
         "{text}"
     );
 }
+
+#[test]
+fn a_robot_no_controller_flies_is_still_described() {
+    // Four rotors on the base's x axis, tilted 20 deg about it (-, +, +, -): rank 4 (force y
+    // and z, torques y and z) and a hover, but no roll torque, so neither the cascade nor the
+    // direct wrench flies it. `uam robot` describes it and says why it has no gains; asked
+    // for a gains file's gains it refuses (exit 2).
+    let dir = common::tmp("cli_robot_no_controller");
+    let root = common::root();
+    std::fs::copy(root.join("robot/hexarm.urdf"), dir.join("robot.urdf")).unwrap();
+    let (s, c) = 20f64.to_radians().sin_cos();
+    let mut data = String::from(
+        "gravity = 9.81\n[rotors]\ninertia = 2.5e-5\nthrust_min = 0.0\nthrust_max = 10.0\n",
+    );
+    for (i, (x, tilt, spin)) in [
+        (0.185, -1.0, 1),
+        (0.0925, 1.0, -1),
+        (-0.0925, 1.0, 1),
+        (-0.185, -1.0, -1),
+    ]
+    .iter()
+    .enumerate()
+    {
+        data += &format!(
+            "[[rotors.rotor]]\nname = \"rotor_{}\"\nposition = [{x}, 0.0, 0.03]\n\
+             axis = [0.0, {}, {c}]\nk_f = 4.138e-6\nk_m = 6.99e-8\nspin = {spin}\n",
+            i + 1,
+            tilt * s
+        );
+    }
+    std::fs::write(dir.join("robot.toml"), data).unwrap();
+    let urdf = dir.join("robot.urdf");
+    let o = uam(&["robot", urdf.to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["rank"], 4);
+    assert!(v["gains"].is_null() && v["damping"].is_null(), "{v}");
+    let why = v["gains_error"].as_str().unwrap();
+    assert!(why.contains("cannot produce torque x"), "{why}");
+    let o = uam(&["robot", urdf.to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("gains: none: "), "{text}");
+    let gains = dir.join("gains.toml");
+    std::fs::write(&gains, "[loop_bandwidth]\nz = 4.0\n").unwrap();
+    let o = uam(&[
+        "robot",
+        urdf.to_str().unwrap(),
+        "--gains",
+        gains.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(String::from_utf8_lossy(&o.stderr).contains("cannot produce torque x"));
+}
