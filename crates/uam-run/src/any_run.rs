@@ -277,22 +277,14 @@ pub fn prepare_any(
     };
     // The arm's home is the controller's, read from one built at a hover start (a robot no
     // controller flies is refused here, before its gains are looked at).
-    let mut probe_q = vec![0.0; nv];
-    probe_q[2] = 1.0;
-    let probe = AnyRobotController::new(
-        &robot,
-        &probe_q,
-        &AnyRobotConfig::default(),
-        scene.control_dt(),
-    )
-    .with_context(|| format!("the controller of robot `{}`", model.name()))?;
-    let home = probe.home().to_vec();
+    let start = hover_start(&robot)?;
+    let home = start[6..].to_vec();
     // The gains, each source checked on the robot alone first, so that a fault is named at
     // its own line: the scene's `[controller.gains]`, then the gains file.
     check_gains(
         scene.controller.gains(),
         &robot,
-        &probe_q,
+        &start,
         scene.control_dt(),
         &text,
         scene_path,

@@ -255,7 +255,7 @@ pub fn run_any_study(
             robot,
             &req.urdf,
             &arm.data,
-            &overrides(req, arm, None),
+            &overrides(req, arm),
         )
         .with_context(|| format!("arm `{}`", arm.label))?;
         inputs.extend(p.input_files());
@@ -376,9 +376,9 @@ pub fn run_any_study(
 
 /// The overrides of `arm`'s runs (the study's duration and engine, the arm's controller and
 /// gains; the seed set per run by `AnyPrepared::with_seed`).
-fn overrides(req: &AnyStudyRequest, arm: &AnyArm, seed: Option<u64>) -> AnyOverrides {
+fn overrides(req: &AnyStudyRequest, arm: &AnyArm) -> AnyOverrides {
     AnyOverrides {
-        seed,
+        seed: None,
         duration: req.duration,
         engine: req.engine,
         controller: arm.controller.clone(),
