@@ -68,8 +68,8 @@ fn prepare(
 /// Runs the scene of any robot `scene` flown by the robot `robot` (a URDF; its robot data
 /// file `data`, `None`: the URDF's path with `.toml`; meshes searched in `package_paths`,
 /// then `ROS_PACKAGE_PATH`) into the folder `out`, with the overrides `seed`, `duration` (s),
-/// `engine`, `controller` (`dob-pd`, `dob-task`) and `gains` (a gains file of any robot,
-/// `uam run --gains`'s), the interpreter released. Returns `(summary_json, columns, error)`: the
+/// `engine`, `controller` (`dob-pd`, `dob-flc`, `dob-task`) and `gains` (a gains file of any
+/// robot, `uam run --gains`'s), the interpreter released. Returns `(summary_json, columns, error)`: the
 /// folder's `summary.json`, its `timeseries.csv` by column name (the model's names), and the
 /// `KeyboardInterrupt` that stopped it early, if one did.
 #[pyfunction]

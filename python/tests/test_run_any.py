@@ -199,8 +199,8 @@ def test_run_any_takes_the_controller_by_name(in_root, tmp_path):
     r = uam.run_any(scene, HEXARM, duration=1.0, engine="analytic", controller="dob-pd", out=tmp_path / "p")
     assert r.complete, r.stop
     assert r.summary["controller"] == "dob-pd"
-    with pytest.raises(ValueError, match="controller `dob-flc`: robot `hexarm` flies dob-pd or dob-task"):
-        uam.run_any(scene, HEXARM, controller="dob-flc", out=tmp_path / "f")
+    with pytest.raises(ValueError, match="controller `dob-lqr`: robot `hexarm` flies one of dob-pd, dob-flc, dob-task"):
+        uam.run_any(scene, HEXARM, controller="dob-lqr", out=tmp_path / "f")
     assert not (tmp_path / "f" / "timeseries.csv").exists()
 
 
@@ -249,3 +249,18 @@ def test_study_of_a_scene_of_any_robot_returns_its_study_json(in_root, tmp_path)
             seeds=2,
             out=tmp_path / "t",
         )
+
+
+def test_run_any_flies_dob_flc_with_its_largest_accelerations(in_root, tmp_path):
+    """``controller="dob-flc"`` flies the paper's fuzzy loops on any robot; a gains file's
+    ``max_acceleration`` reaches summary.json per coordinate."""
+    gains = tmp_path / "flc.toml"
+    gains.write_text("[max_acceleration]\nposition = 3.0\n")
+    r = uam.run_any(
+        "scenes/hover_any.toml", HEXARM, duration=0.5, engine="analytic", controller="dob-flc",
+        gains=gains, out=tmp_path / "f",
+    )
+    assert r.complete, r.stop
+    assert r.summary["controller"] == "dob-flc"
+    assert r.summary["gains"]["z"]["max_acceleration"] == pytest.approx(3.0, rel=1e-12)
+    assert r.summary["gains"]["elbow"]["max_acceleration"] == pytest.approx(60.0, rel=1e-12)

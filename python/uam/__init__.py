@@ -211,9 +211,9 @@ def run_any(
     ``ROS_PACKAGE_PATH``'s: ``uam run SCENE --robot URDF [--data FILE] --out DIR`` from
     Python, the same run number for number, with the interpreter released. ``seed``,
     ``duration`` (s), ``engine`` (``"analytic"``, ``"rapier"``) and ``controller``
-    (``"dob-pd"``, ``"dob-task"``) override the scene's; ``gains`` is a gains file of the
-    robot (bandwidths keyed by coordinate group or name, ``uam run --gains``'s), its keys over
-    the scene's ``[controller.gains]``.
+    (``"dob-pd"``, ``"dob-flc"``, ``"dob-task"``) override the scene's; ``gains`` is a gains
+    file of the robot (bandwidths keyed by coordinate group or name, ``uam run --gains``'s),
+    its keys over the scene's ``[controller.gains]``.
 
     With ``out`` the run's folder (``timeseries.csv``, ``summary.json``) is kept there;
     without, a temporary folder is used and removed. Ctrl-C stops the run at the next control
@@ -457,9 +457,10 @@ def study(
 
     ``controllers`` defaults to ``("dob-flc", "dob-pd")``. On a scene of any robot
     (``[[body_waypoints]]`` or ``[tool]``, with ``robot=URDF``) the study's arms are two or more
-    ``controllers`` (``"dob-pd"``, ``"dob-task"``) on one robot data file (``data=[FILE]``, default
-    the URDF's ``.toml``), or two or more ``data`` files under one controller; ``gains`` maps a
-    controller's name to a gains file of the robot; the result is its ``study.json``
+    ``controllers`` (``"dob-pd"``, ``"dob-flc"``, ``"dob-task"``) on one robot data file
+    (``data=[FILE]``, default the URDF's ``.toml``), or two or more ``data`` files under one
+    controller; ``gains`` maps a controller's name to a gains file of the robot; the result is
+    its ``study.json``
     (``uam study SCENE --robot URDF``'s, docs/studies.md); ``baseline`` and ``vary`` are not yet
     taken there, and a stopped study is rerun whole.
     """

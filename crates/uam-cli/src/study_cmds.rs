@@ -191,8 +191,8 @@ pub(crate) struct StudyArgs {
     #[arg(long, value_parser = seeds, allow_hyphen_values = true)]
     seeds: SeedRange,
     /// The controllers compared, comma-separated (each against the baseline; default
-    /// dob-flc,dob-pd; on a scene of any robot required: two or more of dob-pd and dob-task,
-    /// or one controller for a study of robot data files).
+    /// dob-flc,dob-pd; on a scene of any robot required: two or more of dob-pd, dob-flc and
+    /// dob-task, or one controller for a study of robot data files).
     #[arg(long, value_name = "A,B,...", value_parser = controllers)]
     controllers: Option<Controllers>,
     /// On a scene of any robot: a robot data file of `--robot`'s URDF; repeatable, two or more

@@ -2946,8 +2946,8 @@ const CASES: &[Case] = &[
         ..bad(
             "any_run_unknown_controller",
             HOVER_ANY,
-            &[("controller.type", Some("\"dob-flc\""))],
-            "unknown variant `dob-flc`, expected `dob-pd`",
+            &[("controller.type", Some("\"dob-lqr\""))],
+            "unknown variant `dob-lqr`, expected one of `dob-pd`, `dob-flc`, `dob-task`",
         )
     },
     Case {
@@ -2957,7 +2957,7 @@ const CASES: &[Case] = &[
             "--robot",
             "robot/hexarm.urdf",
             "--controller",
-            "dob-flc",
+            "dob-pd-slow",
             "--out",
             "{out}",
         ],
@@ -2965,7 +2965,7 @@ const CASES: &[Case] = &[
             "any_run_refuses_controller_flag",
             HOVER_ANY,
             &[],
-            "controller `dob-flc`: robot `hexarm` flies dob-pd or dob-task (the controllers of any robot)",
+            "controller `dob-pd-slow`: robot `hexarm` flies one of dob-pd, dob-flc, dob-task (the controllers of any robot)",
         )
     },
     // Gains keyed by coordinate (issue 30 item 1): a name the robot lacks, a bad value, a
@@ -3000,7 +3000,34 @@ const CASES: &[Case] = &[
             "any_run_gains_unknown_key",
             HOVER_ANY,
             &[("controller.gains", Some("{ kp = { z = 4.0 } }"))],
-            "unknown field `kp`, expected one of `robot`, `damping`, `loop_bandwidth`, `observer_bandwidth`",
+            "unknown field `kp`, expected one of `robot`, `damping`, `loop_bandwidth`, `observer_bandwidth`, `task`, `max_acceleration`",
+        )
+    },
+    Case {
+        args: ANY_RUN,
+        ..bad(
+            "any_run_flc_largest_acceleration_of_a_coordinate_the_robot_lacks",
+            HOVER_ANY,
+            &[
+                ("controller.type", Some("\"dob-flc\"")),
+                (
+                    "controller.gains",
+                    Some("{ max_acceleration = { joint_2 = 30.0 } }"),
+                ),
+            ],
+            "controller.gains.max_acceleration.joint_2: robot `hexarm` has no coordinate `joint_2`",
+        )
+    },
+    Case {
+        args: ANY_RUN,
+        ..bad(
+            "any_run_flc_largest_acceleration_not_positive",
+            HOVER_ANY,
+            &[(
+                "controller.gains",
+                Some("{ max_acceleration = { position = 0.0 } }"),
+            )],
+            "controller.gains.max_acceleration.position: 0 must be a positive finite acceleration (m/s^2 or rad/s^2)",
         )
     },
     Case {
@@ -3116,7 +3143,7 @@ const CASES: &[Case] = &[
             "--out",
             "{out}",
         ],
-        "controllers: a study of a scene of any robot compares two or more controllers (dob-pd,dob-task) on one robot data file",
+        "controllers: a study of a scene of any robot compares two or more controllers (of dob-pd, dob-flc, dob-task) on one robot data file",
     ),
     arg(
         "any_study_of_controllers_and_data_files",
@@ -3139,20 +3166,20 @@ const CASES: &[Case] = &[
         "controllers and data: a study varies the controllers or the robot data files, not both",
     ),
     arg(
-        "any_study_of_a_paper_controller",
+        "any_study_of_a_test_controller",
         &[
             "study",
             "scenes/hexarm_circle.toml",
             "--robot",
             "robot/hexarm.urdf",
             "--controllers",
-            "dob-flc,dob-pd",
+            "dob-pd-slow,dob-pd",
             "--seeds",
             "2",
             "--out",
             "{out}",
         ],
-        "arm `dob-flc`: controller `dob-flc`: robot `hexarm` flies dob-pd or dob-task",
+        "arm `dob-pd-slow`: controller `dob-pd-slow`: robot `hexarm` flies one of dob-pd, dob-flc, dob-task",
     ),
     arg(
         "any_study_with_vary",

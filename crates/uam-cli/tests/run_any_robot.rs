@@ -326,6 +326,59 @@ fn the_tool_circle_flies_with_dob_pd_from_the_command_line() {
 }
 
 #[test]
+fn the_tool_circle_flies_with_dob_flc_and_its_largest_accelerations_are_recorded() {
+    // `--controller dob-flc`: the paper's fuzzy loops per coordinate on the IK's coordinates,
+    // scaled to DOb-PD's bandwidths near zero error, saturating at the largest accelerations
+    // (a gains file's `max_acceleration` over the defaults: position 4, attitude 80, joints
+    // 60). Measured: tool position RMS 0.62 mm on the tilted hexarm over these 8 s with these
+    // gains (0.62 mm with the defaults; DOb-PD's: 0.49 mm).
+    let dir = tmp("run_any_robot_flc_gains");
+    std::fs::create_dir_all(&dir).unwrap();
+    let gains = dir.join("flc.toml");
+    std::fs::write(
+        &gains,
+        "[max_acceleration]
+position = 3.0
+elbow = 40.0
+",
+    )
+    .unwrap();
+    let (s, _, _) = circle_run(
+        "dob_flc",
+        "robot/hexarm_tilted.toml",
+        &[
+            "--controller",
+            "dob-flc",
+            "--duration",
+            "8",
+            "--gains",
+            gains.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(s["complete"], true, "{s}");
+    assert_eq!(s["controller"], "dob-flc");
+    for (name, a) in [
+        ("x", 3.0),
+        ("z", 3.0),
+        ("phi", 80.0),
+        ("shoulder", 60.0),
+        ("elbow", 40.0),
+    ] {
+        let got = s["gains"][name]["max_acceleration"].as_f64().unwrap();
+        assert!((got - a).abs() < 1e-12, "{name}: {got}");
+    }
+    let rms = s["tool"]["position_rms"].as_f64().unwrap();
+    assert!(rms < 1.5e-3, "tool position RMS {rms} m");
+    // DOb-PD's summary has no largest accelerations.
+    let (pd, _, _) = circle_run(
+        "dob_pd_no_amax",
+        "robot/hexarm_tilted.toml",
+        &["--controller", "dob-pd", "--duration", "0.2"],
+    );
+    assert!(pd["gains"]["x"].get("max_acceleration").is_none(), "{pd}");
+}
+
+#[test]
 fn wind_on_a_robot_without_wind_areas_is_refused_before_the_run() {
     // hexarm.toml without its [wind] table: the scene's wind has no areas to act on.
     let dir = tmp("run_any_robot_no_wind");

@@ -1,9 +1,10 @@
-//! DOb-PD for any aerial robot (`uam_control::any_robot`) flies closed loop on the generic
-//! analytic plant (`uam_model::aerial_plant::AerialPlant`, RK4 at 1 kHz, the controller at the
+//! DOb-PD and DOb-FLC for any aerial robot (`uam_control::any_robot`) fly closed loop on the
+//! generic analytic plant (`uam_model::aerial_plant::AerialPlant`, RK4 at 1 kHz, the controller at the
 //! same rate on the true state): the hexarm (six coplanar rotors, a 3-joint arm), the hexarm
 //! with tilted rotors (fully actuated) and the paper robot hover from an offset; the tilted
 //! hexarm translates without tilting where the plain one must tilt; the hexarm holds its
-//! attitude with a rotor stopped, its thrusts within their limits. The same flights on the
+//! attitude with a rotor stopped, its thrusts within their limits; DOb-FLC is DOb-PD about
+//! zero error and bounded by its largest accelerations far from it. The same flights on the
 //! Rapier world are uam-sim's `tests/any_robot_flight.rs`.
 
 use std::path::{Path, PathBuf};
@@ -417,4 +418,150 @@ fn gains_keyed_by_coordinate_set_those_coordinates_and_a_foreign_name_is_refused
             left / 0.05
         );
     }
+}
+
+fn fuzzy() -> AnyRobotConfig {
+    AnyRobotConfig {
+        outer: uam_control::any_robot::OuterLaw::Fuzzy,
+        ..AnyRobotConfig::default()
+    }
+}
+
+/// DOb-FLC for any robot (`OuterLaw::Fuzzy`) holds the same hover from the same offset as
+/// DOb-PD, within the same bounds, its thrusts within their limits.
+#[test]
+fn dob_flc_holds_every_robot_in_a_hover_from_an_offset() {
+    for (label, robot) in [
+        ("hexarm", hexarm()),
+        ("hexarm_tilted", hexarm_tilted()),
+        ("paper", paper()),
+    ] {
+        let q0 = offset_start(&home_of(&robot));
+        let (f, c) = fly_with(&fuzzy(), &robot, &q0, &|_, c| hover_at(c), 4.0, 3.0, None);
+        eprintln!("analytic hover, dob-flc, {label}: {f:?}");
+        assert_eq!(c.kind(), "dob-flc");
+        assert!(f.position_error < 0.01, "{label}: {f:?}");
+        assert!(f.attitude_error < 0.01, "{label}: {f:?}");
+        assert!(f.joint_error < 0.01, "{label}: {f:?}");
+        assert!(f.thrusts_within_limits);
+    }
+}
+
+/// About zero error DOb-FLC is DOb-PD of the same bandwidths: a 1 cm altitude offset closes
+/// as the critically damped loop's `exp(-w t)(1 + w t)` (as DOb-PD's does, to 2 % of the
+/// offset; from 5 cm the rule base's nonlinearity already leaves 0.689 of it after 0.4 s
+/// where the linear loop leaves 0.663); a 1 m step sideways, far from zero, asks no more than the fuzzy loop's largest
+/// acceleration (4 m/s^2 by default) where DOb-PD asks `w^2 e = 9 m/s^2`, and both arrive.
+#[test]
+fn dob_flc_is_dob_pd_near_zero_error_and_bounded_far_from_it() {
+    let robot = hexarm();
+    let home = home_of(&robot);
+    let q0: Vec<f64> = home.q.iter().copied().collect();
+    let mut start = q0.clone();
+    start[2] += 0.01;
+    let r = home.clone();
+    let (pd, _) = fly_with(
+        &AnyRobotConfig::default(),
+        &robot,
+        &start,
+        &|_, _| r.clone(),
+        0.4005,
+        0.4,
+        None,
+    );
+    let (flc, _) = fly_with(
+        &fuzzy(),
+        &robot,
+        &start,
+        &|_, _| r.clone(),
+        0.4005,
+        0.4,
+        None,
+    );
+    let theory = (-3.0 * 0.4_f64).exp() * (1.0 + 3.0 * 0.4);
+    eprintln!(
+        "z offset left after 0.4 s: pd {:.4}, flc {:.4}, theory {theory:.4}",
+        pd.position_error / 0.01,
+        flc.position_error / 0.01
+    );
+    assert!((flc.position_error / 0.01 - theory).abs() < 0.02);
+    assert!((flc.position_error - pd.position_error).abs() < 0.02 * 0.01);
+
+    // The step: the largest |a_y| each law asks over the first second, and where it ends.
+    let mut target = home.clone();
+    target.q[1] = 1.0;
+    let largest_ay = |config: &AnyRobotConfig| {
+        let mut c = AnyRobotController::new(&robot, &q0, config, DT).unwrap();
+        let mut plant = AerialPlant::new(Arc::clone(&robot), &q0).unwrap();
+        let mut thrusts = vec![0.0; robot.rotors.len()];
+        let mut largest: f64 = 0.0;
+        for k in 0..6000 {
+            let (q, qd) = (plant.q().clone(), plant.qd().clone());
+            c.step(q.as_slice(), qd.as_slice(), &target);
+            if k < 1000 {
+                largest = largest.max(c.reference_acceleration()[1].abs());
+            }
+            thrusts.copy_from_slice(c.thrusts());
+            plant
+                .step(
+                    &AerialInput {
+                        thrusts: &thrusts,
+                        joints: c.joint_efforts(),
+                        external: None,
+                        base_wrench: None,
+                    },
+                    DT,
+                )
+                .unwrap();
+        }
+        (largest, plant.q()[1])
+    };
+    let (pd_a, pd_y) = largest_ay(&AnyRobotConfig::default());
+    let (flc_a, flc_y) = largest_ay(&fuzzy());
+    eprintln!("1 m step: pd asks {pd_a:.3} m/s^2, ends at {pd_y:.4} m; flc {flc_a:.3}, {flc_y:.4}");
+    assert!((pd_a - 9.0).abs() < 1e-6, "{pd_a}");
+    assert!(flc_a <= 4.0 + 1e-9 && flc_a > 3.0, "{flc_a}");
+    assert!((pd_y - 1.0).abs() < 0.02 && (flc_y - 1.0).abs() < 0.02);
+}
+
+/// DOb-FLC's largest accelerations by name: set per coordinate, a name the robot lacks
+/// refused, naming it.
+#[test]
+fn dob_flc_takes_its_largest_accelerations_by_name() {
+    use uam_control::any_robot::NamedBandwidths;
+    let robot = hexarm();
+    let q0: Vec<f64> = home_of(&robot).q.iter().copied().collect();
+    let config = AnyRobotConfig {
+        max_acceleration_by_name: NamedBandwidths(vec![
+            ("position".into(), 2.0),
+            ("elbow".into(), 30.0),
+        ]),
+        ..fuzzy()
+    };
+    let c = AnyRobotController::new(&robot, &q0, &config, DT).unwrap();
+    let f = c.fuzzy_loops().unwrap();
+    for (i, n) in robot.model.coordinates().names().iter().enumerate() {
+        let want = match n.as_str() {
+            "x" | "y" | "z" => 2.0,
+            "psi" | "theta" | "phi" => 80.0,
+            "elbow" => 30.0,
+            _ => 60.0,
+        };
+        assert!((f.max_acceleration(i) - want).abs() < 1e-12, "{n}");
+    }
+    let bad = AnyRobotConfig {
+        max_acceleration_by_name: NamedBandwidths(vec![("joint_2".into(), 30.0)]),
+        ..fuzzy()
+    };
+    let e = AnyRobotController::new(&robot, &q0, &bad, DT)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("max_acceleration.joint_2") && e.contains("has no coordinate `joint_2`"),
+        "{e}"
+    );
+    // DOb-PD does not read them.
+    let pd = AnyRobotController::new(&robot, &q0, &AnyRobotConfig::default(), DT).unwrap();
+    assert!(pd.fuzzy_loops().is_none());
+    assert_eq!(pd.kind(), "dob-pd");
 }

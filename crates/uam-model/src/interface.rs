@@ -262,7 +262,7 @@ pub struct AerialCommand<'a> {
 /// efforts. The engine's loop of any robot (`uam_sim::aerial_run`) runs it as a trait object,
 /// so the engine needs no control crate. `Send`, as [`Controller`].
 pub trait AerialController: Send {
-    /// Short name (`dob-pd`).
+    /// Short name (`dob-pd`, `dob-flc`, `dob-task`).
     fn name(&self) -> &str;
     /// The arm's home (one value per joint coordinate, rad or m): where the loop's reference
     /// holds the joints.

@@ -121,6 +121,7 @@ impl AnyPrepared {
                 OuterLaw::Task(TaskOptions::new(*frame))
             }
             AnyControllerConfig::DobPd { .. } => OuterLaw::Joint,
+            AnyControllerConfig::DobFlc { .. } => OuterLaw::Fuzzy,
         };
         let mut config = AnyRobotConfig {
             outer,
@@ -176,7 +177,8 @@ pub struct AnyOverrides {
     pub duration: Option<f64>,
     /// The engine.
     pub engine: Option<EngineKind>,
-    /// The controller's kind (`dob-pd` or `dob-task`), the scene's inertia and gains kept.
+    /// The controller's kind (`dob-pd`, `dob-flc` or `dob-task`), the scene's inertia and
+    /// gains kept.
     pub controller: Option<String>,
     /// A gains file of any robot ([`AnyGains::read_file`]), its keys over the scene's
     /// `[controller.gains]`.
@@ -218,9 +220,9 @@ pub fn prepare_any(
         )
         .ok_or_else(|| {
             anyhow!(
-                "controller `{c}`: robot `{}` flies {} (the controllers of any robot)",
+                "controller `{c}`: robot `{}` flies one of {} (the controllers of any robot)",
                 robot.model.name(),
-                AnyControllerConfig::NAMES.join(" or ")
+                AnyControllerConfig::NAMES.join(", ")
             )
         })?;
     }
@@ -383,6 +385,7 @@ fn coordinate_gains(c: &AnyRobotController, names: &[String]) -> BTreeMap<String
                     nominal_inertia: m[i],
                     kp: kp[i],
                     kd: kd[i],
+                    max_acceleration: c.fuzzy_loops().map(|f| f.max_acceleration(i)),
                 },
             )
         })
@@ -416,14 +419,23 @@ fn check_gains(
     if let Some(t) = &gains.task {
         t.check().map_err(|e| at(&e.field, e.message))?;
     }
-    let mut config = AnyRobotConfig::default();
+    // The fuzzy loops resolve every table of names (DOb-FLC's `max_acceleration` too).
+    let mut config = AnyRobotConfig {
+        outer: OuterLaw::Fuzzy,
+        ..AnyRobotConfig::default()
+    };
     gains.apply(&mut config);
     // Only the gains' own keys are located in the gains' text (a fault of the robot is not
     // the gains').
     let gains_key = |f: &str| {
-        ["loop_bandwidth.", "observer_bandwidth.", "task."]
-            .iter()
-            .any(|k| f.starts_with(k))
+        [
+            "loop_bandwidth.",
+            "observer_bandwidth.",
+            "max_acceleration.",
+            "task.",
+        ]
+        .iter()
+        .any(|k| f.starts_with(k))
             || f == "damping"
     };
     match AnyRobotController::new(robot, q0, &config, dt) {
@@ -513,8 +525,12 @@ pub struct CoordinateGains {
     pub nominal_inertia: f64,
     /// `M_n w^2` (N/m, N m/rad).
     pub kp: f64,
-    /// `2 zeta M_n w` (N s/m, N m s/rad).
+    /// `2 zeta M_n w` (N s/m, N m s/rad); for `dob-flc`, `kp` and `kd` are its small-signal
+    /// slopes about zero error.
     pub kd: f64,
+    /// DOb-FLC's largest acceleration (m/s^2, rad/s^2; `dob-flc` only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_acceleration: Option<f64>,
 }
 
 /// The tool frame's tracking error over the run (every control period, from the start).
@@ -546,7 +562,7 @@ pub struct AnySummary {
     pub data_path: String,
     /// `analytic` or `rapier`.
     pub engine: String,
-    /// The controller (`dob-pd`, `dob-task`).
+    /// The controller (`dob-pd`, `dob-flc`, `dob-task`).
     pub controller: String,
     /// The seed of the noise.
     pub seed: u64,
@@ -844,7 +860,7 @@ fn fly(
                 position: o.position_bandwidth,
                 orientation: o.orientation_bandwidth,
             }),
-            OuterLaw::Joint => None,
+            OuterLaw::Joint | OuterLaw::Fuzzy => None,
         },
         tool: sink
             .tool

@@ -47,7 +47,7 @@ pub const REPORT_FILE: &str = "study.md";
 pub struct AnyArm {
     /// Its name in the reports (`dob-task`, `hexarm_tilted`).
     pub label: String,
-    /// The controller (`dob-pd`, `dob-task`; none: the scene's).
+    /// The controller (`dob-pd`, `dob-flc`, `dob-task`; none: the scene's).
     pub controller: Option<String>,
     /// The robot data file.
     pub data: PathBuf,
@@ -402,8 +402,8 @@ pub fn arms(
             if n < 2 {
                 return Err(anyhow!(
                     "controllers: a study of a scene of any robot compares two or more \
-                     controllers (dob-pd,dob-task) on one robot data file, or two or more robot \
-                     data files (data, repeated) under one controller"
+                     controllers (of dob-pd, dob-flc, dob-task) on one robot data file, or two \
+                     or more robot data files (data, repeated) under one controller"
                 ));
             }
             let file = data

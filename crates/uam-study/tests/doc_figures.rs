@@ -482,6 +482,7 @@ const fn below(f: Figure) -> Figure {
 
 const README: &str = "README.md";
 const STUDIES: &str = "docs/studies.md";
+const CONTROL: &str = "docs/control.md";
 const PAPER_DEFAULT: &str = "docs/studies/paper-default.md";
 const PAPER_TUNED: &str = "docs/studies/paper-tuned.md";
 const TUNING_FLC: &str = "docs/studies/tuning-dob-flc.md";
@@ -505,9 +506,12 @@ const ANY_TILTED: &str = "docs/studies/any-hexarm-tilted-circle-controllers/stud
 const ANY_PLATFORMS_TASK: &str = "docs/studies/any-hexarm-circle-platforms-dob-task/study.md";
 const ANY_PLATFORMS_PD: &str = "docs/studies/any-hexarm-circle-platforms-dob-pd/study.md";
 const ANY_TASK_GAINS: &str = "docs/studies/any-hexarm-tilted-circle-task-gains/study.md";
+const ANY_FLC: &str = "docs/studies/any-hexarm-circle-flc-pd/study.md";
+const ANY_FLC_TILTED: &str = "docs/studies/any-hexarm-tilted-circle-flc-pd/study.md";
 /// The rows of the studies of any robot.
 const TOOL_RMS: &str = "tool_position_rms (mm)";
 const TOOL_ORIENTATION: &str = "tool_orientation_rms (mrad)";
+const BASE_RMS: &str = "base_position_rms (mm)";
 
 /// The spread line of a tuning report: training (0) and held-out (1).
 const SPREAD: &str = "Spread of the restarts' best costs ((max - min) / min): training";
@@ -912,4 +916,33 @@ const FIGURES: &[Figure] = &[
     fig(STUDIES, "| tilted / plain | 0.673 / 10.15 | -93.4 % [-93.4, -93.3] | 1.256 / 13.71 | -90.8 %", "-90.8", ANY_PLATFORMS_TASK, cell("", TOOL_ORIENTATION, "relative"), 1.0),
     fig(STUDIES, "| tilted / plain | 0.319 / 9.44 | -96.6 % [-96.6, -96.6] | 0.242 / 19.37 | -98.8 %", "-98.8", ANY_PLATFORMS_PD, cell("", TOOL_ORIENTATION, "relative"), 1.0),
     fig(STUDIES, "6.15 saturated periods a run", "6.15", ANY_HEXARM, cell("", "saturated_periods (periods)", "dob-task"), 1.0),
+    // README and docs/studies.md, "Any robot: DOb-FLC against DOb-PD".
+    fig(README, "its tool 9.87 against 9.44 mm on the hexarm (+4.6 %)", "9.87", ANY_FLC, cell("", TOOL_RMS, "dob-flc"), 1.0),
+    fig(README, "against 9.44 mm on the hexarm (+4.6 %)", "4.6", ANY_FLC, cell("", TOOL_RMS, "relative"), 1.0),
+    fig(README, "0.402 against 0.319 mm on the tilted twin", "0.402", ANY_FLC_TILTED, cell("", TOOL_RMS, "dob-flc"), 1.0),
+    fig(README, "(+26.0 %), because the rule base", "26.0", ANY_FLC_TILTED, cell("", TOOL_RMS, "relative"), 1.0),
+    fig(STUDIES, "| DOb-FLC / DOb-PD | 9.87 / 9.44 | +4.6 % [+4.5, +4.7] | 19.36 / 19.37 | -0.0 % | 1.72 / 1.18 |", "9.87", ANY_FLC, cell("", TOOL_RMS, "dob-flc"), 1.0),
+    fig(STUDIES, "| DOb-FLC / DOb-PD | 9.87 / 9.44 | +4.6 % [+4.5, +4.7] | 19.36 / 19.37 | -0.0 % | 1.72 / 1.18 |", "9.44", ANY_FLC, cell("", TOOL_RMS, "dob-pd"), 1.0),
+    fig(STUDIES, "| DOb-FLC / DOb-PD | 9.87 / 9.44 | +4.6 % [+4.5, +4.7] | 19.36 / 19.37 | -0.0 % | 1.72 / 1.18 |", "4.6", ANY_FLC, cell("", TOOL_RMS, "relative"), 1.0),
+    fig(STUDIES, "| DOb-FLC / DOb-PD | 9.87 / 9.44 | +4.6 % [+4.5, +4.7] | 19.36 / 19.37 | -0.0 % | 1.72 / 1.18 |", "4.5", ANY_FLC, nth("", TOOL_RMS, "relative", 1), 1.0),
+    fig(STUDIES, "| DOb-FLC / DOb-PD | 9.87 / 9.44 | +4.6 % [+4.5, +4.7] | 19.36 / 19.37 | -0.0 % | 1.72 / 1.18 |", "4.7", ANY_FLC, nth("", TOOL_RMS, "relative", 2), 1.0),
+    fig(STUDIES, "| DOb-FLC / DOb-PD | 9.87 / 9.44 | +4.6 % [+4.5, +4.7] | 19.36 / 19.37 | -0.0 % | 1.72 / 1.18 |", "19.36", ANY_FLC, cell("", TOOL_ORIENTATION, "dob-flc"), 1.0),
+    fig(STUDIES, "| DOb-FLC / DOb-PD | 9.87 / 9.44 | +4.6 % [+4.5, +4.7] | 19.36 / 19.37 | -0.0 % | 1.72 / 1.18 |", "19.37", ANY_FLC, cell("", TOOL_ORIENTATION, "dob-pd"), 1.0),
+    fig(STUDIES, "| DOb-FLC / DOb-PD | 9.87 / 9.44 | +4.6 % [+4.5, +4.7] | 19.36 / 19.37 | -0.0 % | 1.72 / 1.18 |", "-0.0", ANY_FLC, cell("", TOOL_ORIENTATION, "relative"), 1.0),
+    fig(STUDIES, "| DOb-FLC / DOb-PD | 9.87 / 9.44 | +4.6 % [+4.5, +4.7] | 19.36 / 19.37 | -0.0 % | 1.72 / 1.18 |", "1.72", ANY_FLC, cell("", BASE_RMS, "dob-flc"), 1.0),
+    fig(STUDIES, "| DOb-FLC / DOb-PD | 9.87 / 9.44 | +4.6 % [+4.5, +4.7] | 19.36 / 19.37 | -0.0 % | 1.72 / 1.18 |", "1.18", ANY_FLC, cell("", BASE_RMS, "dob-pd"), 1.0),
+    fig(STUDIES, "| DOb-FLC / DOb-PD | 0.402 / 0.319 | +26.0 % [+25.8, +26.2] | 0.293 / 0.242 | +21.1 % | 0.424 / 0.332 |", "0.402", ANY_FLC_TILTED, cell("", TOOL_RMS, "dob-flc"), 1.0),
+    fig(STUDIES, "| DOb-FLC / DOb-PD | 0.402 / 0.319 | +26.0 % [+25.8, +26.2] | 0.293 / 0.242 | +21.1 % | 0.424 / 0.332 |", "0.319", ANY_FLC_TILTED, cell("", TOOL_RMS, "dob-pd"), 1.0),
+    fig(STUDIES, "| DOb-FLC / DOb-PD | 0.402 / 0.319 | +26.0 % [+25.8, +26.2] | 0.293 / 0.242 | +21.1 % | 0.424 / 0.332 |", "26.0", ANY_FLC_TILTED, cell("", TOOL_RMS, "relative"), 1.0),
+    fig(STUDIES, "| DOb-FLC / DOb-PD | 0.402 / 0.319 | +26.0 % [+25.8, +26.2] | 0.293 / 0.242 | +21.1 % | 0.424 / 0.332 |", "25.8", ANY_FLC_TILTED, nth("", TOOL_RMS, "relative", 1), 1.0),
+    fig(STUDIES, "| DOb-FLC / DOb-PD | 0.402 / 0.319 | +26.0 % [+25.8, +26.2] | 0.293 / 0.242 | +21.1 % | 0.424 / 0.332 |", "26.2", ANY_FLC_TILTED, nth("", TOOL_RMS, "relative", 2), 1.0),
+    fig(STUDIES, "| DOb-FLC / DOb-PD | 0.402 / 0.319 | +26.0 % [+25.8, +26.2] | 0.293 / 0.242 | +21.1 % | 0.424 / 0.332 |", "0.293", ANY_FLC_TILTED, cell("", TOOL_ORIENTATION, "dob-flc"), 1.0),
+    fig(STUDIES, "| DOb-FLC / DOb-PD | 0.402 / 0.319 | +26.0 % [+25.8, +26.2] | 0.293 / 0.242 | +21.1 % | 0.424 / 0.332 |", "0.242", ANY_FLC_TILTED, cell("", TOOL_ORIENTATION, "dob-pd"), 1.0),
+    fig(STUDIES, "| DOb-FLC / DOb-PD | 0.402 / 0.319 | +26.0 % [+25.8, +26.2] | 0.293 / 0.242 | +21.1 % | 0.424 / 0.332 |", "21.1", ANY_FLC_TILTED, cell("", TOOL_ORIENTATION, "relative"), 1.0),
+    fig(STUDIES, "| DOb-FLC / DOb-PD | 0.402 / 0.319 | +26.0 % [+25.8, +26.2] | 0.293 / 0.242 | +21.1 % | 0.424 / 0.332 |", "0.424", ANY_FLC_TILTED, cell("", BASE_RMS, "dob-flc"), 1.0),
+    fig(STUDIES, "| DOb-FLC / DOb-PD | 0.402 / 0.319 | +26.0 % [+25.8, +26.2] | 0.293 / 0.242 | +21.1 % | 0.424 / 0.332 |", "0.332", ANY_FLC_TILTED, cell("", BASE_RMS, "dob-pd"), 1.0),
+    fig(STUDIES, "by 4.6 % on the hexarm", "4.6", ANY_FLC, cell("", TOOL_RMS, "relative"), 1.0),
+    fig(STUDIES, "and by 26 % on the tilted twin", "26", ANY_FLC_TILTED, cell("", TOOL_RMS, "relative"), 1.0),
+    fig(CONTROL, "DOb-FLC's tool is 4.6 % worse than DOb-PD's", "4.6", ANY_FLC, cell("", TOOL_RMS, "relative"), 1.0),
+    fig(CONTROL, "and 26.0 % worse on the tilted twin", "26.0", ANY_FLC_TILTED, cell("", TOOL_RMS, "relative"), 1.0),
 ];

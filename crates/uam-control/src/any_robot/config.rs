@@ -13,6 +13,11 @@ pub enum OuterLaw {
     /// A PD per coordinate toward the coordinate reference (DOb-PD; the default).
     #[default]
     Joint,
+    /// The paper's fuzzy logic controller per coordinate toward the coordinate reference,
+    /// the cascade's roll and pitch loops included (DOb-FLC; [`super::fuzzy_loops`]): its
+    /// small-signal slopes the PD's of the same bandwidths, its output saturating at
+    /// [`AnyRobotConfig::max_acceleration`].
+    Fuzzy,
     /// A frame's pose (the tool's) through the whole robot's Jacobian, the redundancy to a
     /// posture in the null space, within the joint limits ([`super::task_space`]; DOb-Task).
     Task(TaskOptions),
@@ -89,6 +94,17 @@ pub const DEFAULT_OBSERVER_BANDWIDTH: Groups = Groups {
     joints: 40.0,
 };
 
+/// The largest accelerations of DOb-FLC's loops by default ([`OuterLaw::Fuzzy`]; m/s^2 on
+/// the position, rad/s^2 on the attitude and the joints): the paper robot's designs
+/// (`crate::config::DEFAULT_DESIGN`: 3-4 m/s^2 on the position, 80 rad/s^2 on roll and pitch,
+/// 60 rad/s^2 on the joints), the position's at its z value (4) and the attitude's at roll and
+/// pitch's (80, the cascade's inner loop).
+pub const DEFAULT_MAX_ACCELERATION: Groups = Groups {
+    position: 4.0,
+    attitude: 80.0,
+    joints: 60.0,
+};
+
 /// Settings of an [`super::AnyRobotController`].
 ///
 /// The PD gains of coordinate `i` follow from its loop bandwidth `w` (rad/s) and the damping
@@ -108,6 +124,11 @@ pub struct AnyRobotConfig {
     pub observer_bandwidth: Groups,
     /// Observer bandwidths by group or coordinate name over [`Self::observer_bandwidth`].
     pub observer_by_name: NamedBandwidths,
+    /// Largest acceleration each group's fuzzy loop asks (m/s^2, rad/s^2; read by
+    /// [`OuterLaw::Fuzzy`] only).
+    pub max_acceleration: Groups,
+    /// Largest accelerations by group or coordinate name over [`Self::max_acceleration`].
+    pub max_acceleration_by_name: NamedBandwidths,
     /// Largest desired roll or pitch of the under-actuated cascade (rad, in (0, pi/2)).
     pub max_tilt: f64,
     /// Natural frequency of the cascade's command filter on the desired roll and pitch (rad/s;
@@ -129,6 +150,8 @@ impl Default for AnyRobotConfig {
             damping: 1.0,
             observer_bandwidth: DEFAULT_OBSERVER_BANDWIDTH,
             observer_by_name: NamedBandwidths::default(),
+            max_acceleration: DEFAULT_MAX_ACCELERATION,
+            max_acceleration_by_name: NamedBandwidths::default(),
             max_tilt: 0.5,
             filter_frequency: 40.0,
             allocation: WlsConfig::default(),
@@ -146,6 +169,9 @@ impl AnyRobotConfig {
             .check("observer_bandwidth", "rad/s")?;
         self.loop_by_name.check("loop_bandwidth")?;
         self.observer_by_name.check("observer_bandwidth")?;
+        self.max_acceleration
+            .check("max_acceleration", "m/s^2 or rad/s^2")?;
+        self.max_acceleration_by_name.check("max_acceleration")?;
         let bad = |field: &str, v: f64, detail: &str| ControlError::InvalidConfig {
             field: field.to_owned(),
             detail: format!("{v} {detail}"),

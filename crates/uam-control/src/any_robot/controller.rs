@@ -1,4 +1,4 @@
-//! [`AnyRobotController`]: DOb-PD for any [`AerialRobot`], sized by its model (nv = 6 +
+//! [`AnyRobotController`]: DOb-PD, DOb-FLC or DOb-Task for any [`AerialRobot`], sized by its model (nv = 6 +
 //! joints, n rotors), its outer loop chosen from the rotor set's effectiveness matrix. See the
 //! module docs of [`super`].
 
@@ -11,6 +11,7 @@ use uam_model::math::{EulerTrig, wrap_angle};
 use uam_model::multibody::{Data, Model, crba, crba_and_nonlinear_effects, gravity_forces};
 
 use super::config::{AnyRobotConfig, Nominal, OuterLaw};
+use super::fuzzy_loops::FuzzyLoops;
 use super::observer::AnyObserver;
 use super::task_space::{TaskReport, TaskSpaceLaw};
 use super::wrench_map::{base_wrench, generalized_of_wrench};
@@ -72,10 +73,12 @@ struct FullModel {
     momentum: DVector<f64>,
 }
 
-/// DOb-PD for any aerial robot (see [`super`]). Every buffer is sized at construction; a step
-/// allocates nothing.
+/// DOb-PD, DOb-FLC or DOb-Task for any aerial robot (see [`super`]; which, by
+/// [`AnyRobotConfig::outer`]). Every buffer is sized at construction; a step allocates nothing.
 #[derive(Debug, Clone)]
 pub struct AnyRobotController {
+    /// `dob-pd`, `dob-flc` or `dob-task`.
+    name: &'static str,
     outer: OuterLoop,
     gravity: f64,
     /// The PD loops' bandwidths `w` (rad/s; dim nv).
@@ -99,6 +102,8 @@ pub struct AnyRobotController {
     started: bool,
     /// The task-space outer law, where [`OuterLaw::Task`] chose it.
     task: Option<TaskSpaceLaw>,
+    /// The fuzzy loops in place of the PD's, where [`OuterLaw::Fuzzy`] chose them.
+    fuzzy: Option<FuzzyLoops>,
     /// The full model, where [`Nominal::Full`] chose it.
     full: Option<FullModel>,
 }
@@ -180,8 +185,25 @@ impl AnyRobotController {
             .collect();
         let kp = w.map(|w| w * w);
         let kd = w.map(|w| 2.0 * config.damping * w);
+        let fuzzy = match config.outer {
+            OuterLaw::Fuzzy => {
+                let a_max = config.max_acceleration_by_name.resolve(
+                    "max_acceleration",
+                    &config.max_acceleration,
+                    names,
+                    model.name(),
+                )?;
+                Some(FuzzyLoops::design(&w, config.damping, &a_max))
+            }
+            OuterLaw::Joint | OuterLaw::Task(_) => None,
+        };
+        let name = match config.outer {
+            OuterLaw::Joint => "dob-pd",
+            OuterLaw::Fuzzy => "dob-flc",
+            OuterLaw::Task(_) => "dob-task",
+        };
         let task = match &config.outer {
-            OuterLaw::Joint => None,
+            OuterLaw::Joint | OuterLaw::Fuzzy => None,
             OuterLaw::Task(options) => Some(TaskSpaceLaw::new(
                 model,
                 options,
@@ -192,6 +214,7 @@ impl AnyRobotController {
             )?),
         };
         Ok(Self {
+            name,
             outer,
             gravity: model.gravity(),
             bandwidth: w,
@@ -211,6 +234,7 @@ impl AnyRobotController {
             attitude_reference: (0.0, 0.0),
             started: false,
             task,
+            fuzzy,
             full: (config.inertia == Nominal::Full).then(|| FullModel {
                 model: Arc::new(model.clone()),
                 data,
@@ -225,6 +249,16 @@ impl AnyRobotController {
     /// The outer loop chosen.
     pub fn outer_loop(&self) -> OuterLoop {
         self.outer
+    }
+
+    /// Its kind's name: `dob-pd`, `dob-flc` or `dob-task`.
+    pub fn kind(&self) -> &'static str {
+        self.name
+    }
+
+    /// DOb-FLC's loops, where [`OuterLaw::Fuzzy`] chose them.
+    pub fn fuzzy_loops(&self) -> Option<&FuzzyLoops> {
+        self.fuzzy.as_ref()
     }
 
     /// The task-space law, where [`OuterLaw::Task`] chose it.
@@ -402,7 +436,10 @@ impl AnyRobotController {
                 if (3..6).contains(&i) {
                     e = wrap_angle(e);
                 }
-                self.a[i] = r.qdd[i] + self.kp[i] * e + self.kd[i] * (r.qd[i] - qd[i]);
+                self.a[i] = match self.fuzzy.as_ref() {
+                    None => r.qdd[i] + self.kp[i] * e + self.kd[i] * (r.qd[i] - qd[i]),
+                    Some(f) => r.qdd[i] + f.feedback(i, e, r.qd[i] - qd[i]),
+                };
             }
         }
         if cascade {
@@ -427,8 +464,18 @@ impl AnyRobotController {
             let (phi_raw, theta_raw) = desired_attitude(&force, q[3], self.max_tilt, min_up);
             let (theta_r, theta_rd, theta_rdd) = self.filters[0].update(theta_raw);
             let (phi_r, phi_rd, phi_rdd) = self.filters[1].update(phi_raw);
-            self.a[4] = theta_rdd + self.kp[4] * (theta_r - q[4]) + self.kd[4] * (theta_rd - qd[4]);
-            self.a[5] = phi_rdd + self.kp[5] * (phi_r - q[5]) + self.kd[5] * (phi_rd - qd[5]);
+            match self.fuzzy.as_ref() {
+                None => {
+                    self.a[4] =
+                        theta_rdd + self.kp[4] * (theta_r - q[4]) + self.kd[4] * (theta_rd - qd[4]);
+                    self.a[5] =
+                        phi_rdd + self.kp[5] * (phi_r - q[5]) + self.kd[5] * (phi_rd - qd[5]);
+                }
+                Some(f) => {
+                    self.a[4] = theta_rdd + f.feedback(4, theta_r - q[4], theta_rd - qd[4]);
+                    self.a[5] = phi_rdd + f.feedback(5, phi_r - q[5], phi_rd - qd[5]);
+                }
+            }
             self.attitude_reference = (phi_r, theta_r);
         } else {
             self.attitude_reference = (r.q[5], r.q[4]);
@@ -473,7 +520,7 @@ impl AnyRobotController {
 /// The engine's loop of any robot runs it (`uam_sim::aerial_run`).
 impl AerialController for AnyRobotController {
     fn name(&self) -> &str {
-        "dob-pd"
+        self.name
     }
 
     fn home(&self) -> &[f64] {

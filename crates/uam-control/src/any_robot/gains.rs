@@ -1,4 +1,4 @@
-//! Bandwidths keyed by name (issue 30, item 1): per coordinate group or per coordinate, by the
+//! Bandwidths (and DOb-FLC's largest accelerations) keyed by name (issue 30, item 1): per coordinate group or per coordinate, by the
 //! coordinate's name as the robot's model gives it ([`uam_model::multibody::Coordinates`]:
 //! `x`, `y`, `z`, `psi`, `theta`, `phi`, then each moving URDF joint), resolved against the
 //! robot a controller flies, so a table written for one robot is refused on another that lacks
@@ -21,6 +21,14 @@ pub const GROUP_NAMES: [&str; 3] = ["position", "attitude", "joints"];
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct NamedBandwidths(pub Vec<(String, f64)>);
 
+/// What the values of the table `field` are, for messages.
+fn what(field: &str) -> &'static str {
+    match field {
+        "max_acceleration" => "acceleration (m/s^2 or rad/s^2)",
+        _ => "bandwidth (rad/s)",
+    }
+}
+
 impl NamedBandwidths {
     /// No entry: every coordinate its group's default.
     pub fn is_empty(&self) -> bool {
@@ -35,7 +43,7 @@ impl NamedBandwidths {
             if !(v.is_finite() && *v > 0.0) {
                 return Err(ControlError::InvalidConfig {
                     field: format!("{field}.{name}"),
-                    detail: format!("{v} must be a positive finite bandwidth (rad/s)"),
+                    detail: format!("{v} must be a positive finite {}", what(field)),
                 });
             }
             if self.0[..k].iter().any(|(n, _)| n == name) {

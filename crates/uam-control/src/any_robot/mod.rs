@@ -1,4 +1,4 @@
-//! DOb-PD for any aerial robot (issue 30, item 1): a controller sized by the robot's model,
+//! DOb-PD and DOb-FLC for any aerial robot (issue 30, item 1): a controller sized by the robot's model,
 //! `nv = 6 + joints` coordinates and `n` rotors of any layout
 //! ([`uam_model::aerial_robot::AerialRobot`]), one algorithm per file:
 //!
@@ -9,6 +9,9 @@
 //! - [`config`]: a closed-loop bandwidth per coordinate group (position, attitude, joints)
 //!   from which the PD gains follow by the nominal inertia (`M_n w^2`, `2 zeta M_n w`), the
 //!   observer's bandwidths, the cascade's tilt limit and command filter;
+//! - [`fuzzy_loops`]: DOb-FLC's loops ([`OuterLaw::Fuzzy`]), the paper's fuzzy logic
+//!   controller per coordinate, scaled so its small-signal slopes are the PD's of the same
+//!   bandwidths and its output saturates at a largest acceleration per coordinate;
 //! - [`gains`]: bandwidths keyed by group or by coordinate name, resolved against the robot
 //!   (a name it lacks refused, naming it);
 //! - [`wrench_map`]: the generalized forces on the base to the base wrench, the inverse of
@@ -26,7 +29,9 @@
 //!
 //! 1. the observer's estimate `d_hat` from the generalized force applied over the last period;
 //! 2. PD per coordinate, `a_i = q_dd_ref,i + w_i^2 e_i + 2 zeta w_i e_dot_i` (angle errors
-//!    wrapped), on the position, yaw and joints ([`OuterLaw::Joint`], the default); or, with
+//!    wrapped), on the position, yaw and joints ([`OuterLaw::Joint`], the default); or the
+//!    fuzzy loops' `a_i = q_dd_ref,i + K_u,i FLC(K_e,i e_i, K_de,i e_dot_i)` in its place
+//!    ([`OuterLaw::Fuzzy`], [`fuzzy_loops`]; the cascade's roll and pitch loops too); or, with
 //!    [`OuterLaw::Task`], the task-space law's accelerations of the same coordinates
 //!    ([`task_space`]);
 //! 3. the outer loop chosen from the effectiveness matrix
@@ -63,6 +68,7 @@
 
 pub mod config;
 pub mod controller;
+pub mod fuzzy_loops;
 pub mod gains;
 pub mod joint_limits;
 pub mod observer;

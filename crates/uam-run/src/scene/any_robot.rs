@@ -118,6 +118,10 @@ pub struct AnyGains {
     /// 4); read by `dob-task` only.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub task: Option<TaskGains>,
+    /// DOb-FLC's largest accelerations (m/s^2, rad/s^2), over its defaults (position 4,
+    /// attitude 80, joints 60); read by `dob-flc` only.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub max_acceleration: BTreeMap<String, f64>,
 }
 
 /// DOb-Task's bandwidths of the tool frame's rows (rad/s).
@@ -178,7 +182,7 @@ impl AnyGains {
                 "a [controller] table is a gains file of the paper robot's controllers (as \
                  `uam tune` writes); a gains file of any other robot holds its bandwidths \
                  keyed by coordinate group or name at its top level: [loop_bandwidth], \
-                 [observer_bandwidth], damping, robot",
+                 [observer_bandwidth], [max_acceleration], [task], damping, robot",
             ));
         }
         let gains: AnyGains = toml::from_str(&text).map_err(|e| {
@@ -204,6 +208,7 @@ impl AnyGains {
         out.loop_bandwidth.extend(over.loop_bandwidth.clone());
         out.observer_bandwidth
             .extend(over.observer_bandwidth.clone());
+        out.max_acceleration.extend(over.max_acceleration.clone());
         if let Some(t) = over.task {
             let mut merged = out.task.unwrap_or_default();
             merged.position = t.position.or(merged.position);
@@ -235,6 +240,7 @@ impl AnyGains {
         }
         base.loop_by_name = named(&self.loop_bandwidth);
         base.observer_by_name = named(&self.observer_bandwidth);
+        base.max_acceleration_by_name = named(&self.max_acceleration);
         if let (Some(t), uam_control::any_robot::OuterLaw::Task(options)) =
             (&self.task, &mut base.outer)
         {
@@ -257,6 +263,17 @@ pub enum AnyControllerConfig {
         #[serde(default)]
         gains: AnyGains,
     },
+    /// DOb-FLC: the paper's fuzzy logic controller per coordinate toward the coordinate
+    /// reference, scaled so its small-signal slopes are DOb-PD's of the same bandwidths, its
+    /// output saturating at the gains' `max_acceleration`.
+    DobFlc {
+        /// The inner loop's nominal inertia.
+        #[serde(default)]
+        inertia: InertiaConfig,
+        /// Gains over the model's defaults.
+        #[serde(default)]
+        gains: AnyGains,
+    },
     /// DOb-Task: the tool frame's pose (`[tool] frame`) through the whole robot's Jacobian,
     /// the redundancy to the arm's home in its null space, within the joint limits.
     DobTask {
@@ -271,7 +288,7 @@ pub enum AnyControllerConfig {
 
 impl AnyControllerConfig {
     /// The names of the controllers of any robot, as a scene's `type` writes them.
-    pub const NAMES: [&'static str; 2] = ["dob-pd", "dob-task"];
+    pub const NAMES: [&'static str; 3] = ["dob-pd", "dob-flc", "dob-task"];
 
     /// The controller named `name` ([`Self::NAMES`]: the scene's `type`, `--controller`,
     /// Python's `controller`) with the nominal inertia `inertia` and the gains `gains`;
@@ -279,15 +296,17 @@ impl AnyControllerConfig {
     pub fn from_name(name: &str, inertia: InertiaConfig, gains: AnyGains) -> Option<Self> {
         match name {
             "dob-pd" => Some(Self::DobPd { inertia, gains }),
+            "dob-flc" => Some(Self::DobFlc { inertia, gains }),
             "dob-task" => Some(Self::DobTask { inertia, gains }),
             _ => None,
         }
     }
 
-    /// Its name (`dob-pd`, `dob-task`).
+    /// Its name (`dob-pd`, `dob-flc`, `dob-task`).
     pub fn name(&self) -> &'static str {
         match self {
             Self::DobPd { .. } => "dob-pd",
+            Self::DobFlc { .. } => "dob-flc",
             Self::DobTask { .. } => "dob-task",
         }
     }
@@ -295,21 +314,27 @@ impl AnyControllerConfig {
     /// Its nominal inertia.
     pub fn inertia(&self) -> InertiaConfig {
         match *self {
-            Self::DobPd { inertia, .. } | Self::DobTask { inertia, .. } => inertia,
+            Self::DobPd { inertia, .. }
+            | Self::DobFlc { inertia, .. }
+            | Self::DobTask { inertia, .. } => inertia,
         }
     }
 
     /// Its gains over the model's defaults.
     pub fn gains(&self) -> &AnyGains {
         match self {
-            Self::DobPd { gains, .. } | Self::DobTask { gains, .. } => gains,
+            Self::DobPd { gains, .. }
+            | Self::DobFlc { gains, .. }
+            | Self::DobTask { gains, .. } => gains,
         }
     }
 
     /// Its gains, to change.
     pub fn gains_mut(&mut self) -> &mut AnyGains {
         match self {
-            Self::DobPd { gains, .. } | Self::DobTask { gains, .. } => gains,
+            Self::DobPd { gains, .. }
+            | Self::DobFlc { gains, .. }
+            | Self::DobTask { gains, .. } => gains,
         }
     }
 }
