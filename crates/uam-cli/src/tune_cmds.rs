@@ -115,12 +115,31 @@ pub(crate) struct TuneArgs {
     robot: Option<PathBuf>,
     #[command(flatten)]
     packages: crate::args::PackagePathArg,
+    /// On a scene of any robot: its robot data file (default: the URDF's path with `.toml`).
+    #[arg(long, value_name = "FILE", requires = "robot")]
+    data: Option<PathBuf>,
+    /// On a scene of any robot: a gains file of the robot the tuning starts from.
+    #[arg(long, value_name = "FILE", requires = "robot")]
+    gains: Option<PathBuf>,
     /// Runs at once (default 0: one per core).
     #[arg(long, default_value_t = 0)]
     jobs: usize,
 }
 
 pub(crate) fn tune(a: &TuneArgs) -> Result<Value, Failure> {
+    let text = uam_run::scene::Scene::read_text(&a.scene).map_err(|e| Failure::Usage(e.into()))?;
+    if uam_run::scene::any_robot::is_any_robot_scene(&text) {
+        return any_tune(a);
+    }
+    for (given, flag) in [(a.data.is_some(), "--data"), (a.gains.is_some(), "--gains")] {
+        if given {
+            return Err(Failure::Usage(anyhow::anyhow!(
+                "{flag}: only on a scene of any robot ([[body_waypoints]] or [tool]); {} is a \
+                 scene of the paper robot",
+                a.scene.display()
+            )));
+        }
+    }
     let req = TuneRequest {
         scene: a.scene.clone(),
         controller: a.controller,
@@ -148,6 +167,84 @@ pub(crate) fn tune(a: &TuneArgs) -> Result<Value, Failure> {
     signals::install()?;
     let report = run_tune(&req, &interrupted_by, &StderrProgress::default())?;
     Ok(brief(&a.out, &report))
+}
+
+/// `uam tune` of a scene of any robot (`uam_study::any_tune`).
+fn any_tune(a: &TuneArgs) -> Result<Value, Failure> {
+    use uam_study::any_tune::{AnyTuneInterrupted, AnyTuneRequest, run_any_tune};
+    use uam_study::tune_search::SearchOptions;
+    let usage = |m: String| Failure::Usage(anyhow::anyhow!(m));
+    let Some(urdf) = a.robot.clone() else {
+        return Err(usage(format!(
+            "{}: a scene of any robot needs its robot: --robot URDF",
+            a.scene.display()
+        )));
+    };
+    if !a.vary.is_empty() {
+        return Err(usage(
+            "--vary: not yet in a tuning of a scene of any robot (it tunes on seeds)".into(),
+        ));
+    }
+    let range = |s: &SeedRange| s.start..s.end;
+    let req = AnyTuneRequest {
+        scene: a.scene.clone(),
+        data: a
+            .data
+            .clone()
+            .unwrap_or_else(|| urdf.with_extension("toml")),
+        urdf,
+        packages: a.packages.path(),
+        controller: a.controller.name().to_owned(),
+        gains: a.gains.clone(),
+        seeds: range(&a.seeds),
+        holdout: range(&a.holdout),
+        rapier_seeds: (!a.no_rapier).then(|| range(&a.rapier_seeds)),
+        duration: a.duration,
+        engine: a.engine,
+        jobs: a.jobs,
+        search: SearchOptions {
+            budget: a.budget,
+            particles: a.particles,
+            seed: a.seed,
+            restarts: a.restarts,
+            tol: a.tol,
+            patience: a.patience,
+            initial_factor: INITIAL_FACTOR,
+            max_factor: a.max_factor,
+        },
+        agree: a.agree / 100.0,
+        out: a.out.clone(),
+        command: std::iter::once("uam".to_owned())
+            .chain(std::env::args().skip(1))
+            .collect::<Vec<_>>()
+            .join(" "),
+    };
+    signals::install()?;
+    let progress = |k: usize| {
+        if k.is_multiple_of(a.particles.max(1)) {
+            eprintln!("tune: {k} evaluations");
+        }
+    };
+    let stop = || interrupted_by();
+    let t = run_any_tune(&req, &stop, &progress).map_err(|e| {
+        match e.downcast_ref::<AnyTuneInterrupted>() {
+            Some(i) => Failure::Interrupted(format!(
+                "{}; the finished evaluations are in {}",
+                i.0,
+                a.out.join(uam_study::any_tune::TUNE_CSV).display()
+            )),
+            None => Failure::from(e),
+        }
+    })?;
+    Ok(json!({
+        "out": a.out, "controller": t.controller, "robot": t.robot,
+        "restarts": t.restarts.iter().map(|r| json!({"stop": r.stop, "evaluations": r.evaluations,
+            "train": r.train, "holdout": r.holdout, "multipliers": r.multipliers})).collect::<Vec<_>>(),
+        "chosen_restart": t.chosen, "converged": t.converged,
+        "train": {"untuned": t.train[0], "tuned": t.train[1]},
+        "holdout": {"untuned": t.holdout_cost[0], "tuned": t.holdout_cost[1]},
+        "rapier": t.rapier.map(|r| json!({"untuned": r[0], "tuned": r[1]})),
+    }))
 }
 
 /// What `uam tune` prints: the folder, each restart's stop and costs, the verdict, the costs

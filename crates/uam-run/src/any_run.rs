@@ -132,6 +132,25 @@ impl AnyPrepared {
         config
     }
 
+    /// The gains the run's controller flies, as its `summary.json` records them (per
+    /// coordinate by name, the damping ratio, DOb-Task's task bandwidths), without running:
+    /// the controller built at the start.
+    pub fn flown_gains(
+        &self,
+    ) -> anyhow::Result<(
+        BTreeMap<String, CoordinateGains>,
+        f64,
+        Option<TaskBandwidth>,
+    )> {
+        let c = self.controller()?;
+        let config = self.controller_config();
+        Ok((
+            coordinate_gains(&c, self.robot.model.coordinates().names()),
+            config.damping,
+            task_bandwidth(&config.outer),
+        ))
+    }
+
     /// The controller at the start.
     fn controller(&self) -> anyhow::Result<AnyRobotController> {
         AnyRobotController::new(
@@ -366,6 +385,17 @@ pub fn hover_gains(
         coordinate_gains(&c, robot.model.coordinates().names()),
         config.damping,
     ))
+}
+
+/// DOb-Task's task bandwidths, where `outer` is its law.
+fn task_bandwidth(outer: &OuterLaw) -> Option<TaskBandwidth> {
+    match outer {
+        OuterLaw::Task(o) => Some(TaskBandwidth {
+            position: o.position_bandwidth,
+            orientation: o.orientation_bandwidth,
+        }),
+        OuterLaw::Joint | OuterLaw::Fuzzy => None,
+    }
 }
 
 /// The gains of controller `c` per coordinate of `names` (the model's, in order).
@@ -855,13 +885,7 @@ fn fly(
             .collect(),
         gains: coordinate_gains(&controller, names),
         damping: p.controller_config().damping,
-        task_bandwidth: match p.controller_config().outer {
-            OuterLaw::Task(o) => Some(TaskBandwidth {
-                position: o.position_bandwidth,
-                orientation: o.orientation_bandwidth,
-            }),
-            OuterLaw::Joint | OuterLaw::Fuzzy => None,
-        },
+        task_bandwidth: task_bandwidth(&p.controller_config().outer),
         tool: sink
             .tool
             .as_ref()

@@ -1,7 +1,7 @@
 //! The studies layer: many runs of a scene, over the scene-and-run core (`uam-run`). Scene
 //! variants edited as TOML text (`vary`), a sweep's plan, ids and shards (`sweep`), its rows
 //! (`run_table`, `runs.csv`, each durable row sealed by `row_digest`), running them on a rayon pool (`batch`, `sweep_exec`), merging
-//! shards (`merge`), the statistics (`stats`), the paired study (`study`), the study of any robot's arms (`any_study`) and the study at
+//! shards (`merge`), the statistics (`stats`), the paired study (`study`), the study of any robot's arms (`any_study`) and its tuning (`any_tune`), and the study at
 //! each operating condition (`conditions`), tuning (`tune`, `tune_search`) and their figures
 //! (`study_plots`, `tune_plots`), and the drivers of a study and a tuning as one call each
 //! (`study_driver`, `tune_driver`, on `driver`) with their typed reports (`study_report`,
@@ -9,6 +9,7 @@
 //! functions here; the core below never depends on this crate (checked by `cargo xtask layers`).
 
 pub mod any_study;
+pub mod any_tune;
 pub mod batch;
 pub mod conditions;
 pub mod driver;

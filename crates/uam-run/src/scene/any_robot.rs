@@ -196,6 +196,11 @@ impl AnyGains {
         Ok((gains, text))
     }
 
+    /// These gains as a gains file's text (what [`Self::read_file`] reads back).
+    pub fn to_toml(&self) -> Result<String, toml::ser::Error> {
+        toml::to_string(self)
+    }
+
     /// These gains with `over`'s entries on top (each key of `over` replaces this one's).
     pub fn merged(&self, over: &AnyGains) -> AnyGains {
         let mut out = self.clone();
