@@ -13,6 +13,11 @@
 //! when the iteration cap ([`BoxLsq::max_iterations`]) ends a solve. Every buffer is sized at
 //! construction: a solve allocates nothing.
 //!
+//! Two shortcuts factorise a step once for problems that share their matrices and bounds:
+//! [`InteriorStep`], the first iteration from an interior start, and [`WorkingSet`], the
+//! solution for the working set a converged solve ended with, taken only where it passes the
+//! optimality conditions of the problem at hand (a nearby `b` and start usually keep it).
+//!
 //! Matrices are row-major slices with `n` columns (`A`: `ra x n`, `C`: `rc x n`).
 
 /// Relative rank tolerance of every SVD here: a singular value counts as zero when it is at
@@ -72,6 +77,9 @@ pub struct BoxLsq {
     bm: Vec<f64>,
     /// Right singular vectors of `A_F Z` (`n x n`).
     v2: Vec<f64>,
+    /// The fixed variables of the last decomposition, and its null-space columns.
+    decomposed: Vec<bool>,
+    nz: usize,
     /// `b - A u` (`max_rows`).
     r: Vec<f64>,
     y: Vec<f64>,
@@ -94,6 +102,8 @@ impl BoxLsq {
             z: vec![0; n],
             bm: vec![0.0; max_rows * n],
             v2: vec![0.0; n * n],
+            decomposed: vec![false; n],
+            nz: 0,
             r: vec![0.0; max_rows],
             y: vec![0.0; n],
             p: vec![0.0; n],
@@ -116,6 +126,12 @@ impl BoxLsq {
     /// working set a few times at most in practice).
     pub fn max_iterations(&self) -> usize {
         8 * self.n + 32
+    }
+
+    /// The working set of the last solve: the variables it ended holding at a bound (the pinned
+    /// ones included), each at the bound its value is at.
+    pub fn fixed(&self) -> &[bool] {
+        &self.fixed
     }
 
     /// Solves `problem` from `u`, which is first clamped into the box; `C u` is held at its
@@ -249,49 +265,14 @@ impl BoxLsq {
         u: &[f64],
     ) {
         let n = self.n;
-        identity(&mut self.v1, n);
-        let mut nz = 0;
-        if rc > 0 {
-            for r in 0..rc {
-                for i in 0..n {
-                    self.cm[r * n + i] = if self.fixed[i] { 0.0 } else { c[r * n + i] };
-                }
-            }
-            jacobi(&mut self.cm, rc, n, n, &mut self.v1, n);
-            let thr = RANK_TOLERANCE * c_norm;
-            for j in 0..n {
-                self.s1[j] = column_norm(&self.cm, rc, n, j);
-                if self.s1[j] <= thr {
-                    self.z[nz] = j;
-                    nz += 1;
-                }
-            }
-        } else {
-            for j in 0..n {
-                self.s1[j] = 0.0;
-                self.z[j] = j;
-            }
-            nz = n;
-        }
+        let nz = self.decompose(a, c, ra, rc, c_norm);
         for r in 0..ra {
             let mut s = b[r];
             for i in 0..n {
                 s -= a[r * n + i] * u[i];
             }
             self.r[r] = s;
-            for k in 0..nz {
-                let col = self.z[k];
-                let mut s = 0.0;
-                for i in 0..n {
-                    if !self.fixed[i] {
-                        s += a[r * n + i] * self.v1[i * n + col];
-                    }
-                }
-                self.bm[r * n + k] = s;
-            }
         }
-        identity(&mut self.v2, n);
-        jacobi(&mut self.bm, ra, nz, n, &mut self.v2, n);
         let thr = RANK_TOLERANCE * a_norm;
         self.y[..nz].fill(0.0);
         for k in 0..nz {
@@ -319,6 +300,54 @@ impl BoxLsq {
             }
             self.p[i] = s;
         }
+    }
+
+    /// The SVDs of a step with the current fixed variables: the masked `C` (`cm = C_F V1`,
+    /// singular values `s1`), the null-space columns `z` of `V1` (their count returned) and
+    /// `A_F Z` (`bm = A_F Z V2`, its column norms the singular values).
+    fn decompose(&mut self, a: &[f64], c: &[f64], ra: usize, rc: usize, c_norm: f64) -> usize {
+        let n = self.n;
+        identity(&mut self.v1, n);
+        let mut nz = 0;
+        if rc > 0 {
+            for r in 0..rc {
+                for i in 0..n {
+                    self.cm[r * n + i] = if self.fixed[i] { 0.0 } else { c[r * n + i] };
+                }
+            }
+            jacobi(&mut self.cm, rc, n, n, &mut self.v1, n);
+            let thr = RANK_TOLERANCE * c_norm;
+            for j in 0..n {
+                self.s1[j] = column_norm(&self.cm, rc, n, j);
+                if self.s1[j] <= thr {
+                    self.z[nz] = j;
+                    nz += 1;
+                }
+            }
+        } else {
+            for j in 0..n {
+                self.s1[j] = 0.0;
+                self.z[j] = j;
+            }
+            nz = n;
+        }
+        for r in 0..ra {
+            for k in 0..nz {
+                let col = self.z[k];
+                let mut s = 0.0;
+                for i in 0..n {
+                    if !self.fixed[i] {
+                        s += a[r * n + i] * self.v1[i * n + col];
+                    }
+                }
+                self.bm[r * n + k] = s;
+            }
+        }
+        identity(&mut self.v2, n);
+        jacobi(&mut self.bm, ra, nz, n, &mut self.v2, n);
+        self.decomposed.copy_from_slice(&self.fixed);
+        self.nz = nz;
+        nz
     }
 
     /// After a full step: the fixed variable (not excluded) whose multiplier most says the cost
@@ -502,6 +531,349 @@ impl InteriorStep {
                 *x += p;
             }
         }
+    }
+}
+
+/// The solution of a [`Problem`] for a given working set (each variable free, or held at its
+/// lower or upper bound), factorised once and checked against the optimality conditions at
+/// every use: a [`BoxLsq::solve`] that has converged leaves a working set
+/// ([`BoxLsq::fixed`]), and where the next problem has the same matrices and bounds and a
+/// nearby `b` and start, the same working set is usually optimal again, so its solution is a
+/// few products instead of an active-set iteration each.
+///
+/// From a start `u0` (whose `C u0` the solution holds, as the solve does), with `W` the held
+/// variables moved to their bounds (the point `w`) and `F` the free ones, the solution is
+/// `w + p`, `p` zero on `W` and on `F` the minimum-norm step that keeps `C (w + p) = C u0` and
+/// minimises `||A (w + p) - b||`: `p_F = C_F^+ e + Z (A_F Z)^+ (b - A w - A_F C_F^+ e)`, `e =
+/// C u0 - C w`, through the solver's own SVDs with [`RANK_TOLERANCE`] (`Z` the null space of
+/// `C_F`), so linear in the residuals and factorised once ([`Self::factor`]).
+/// [`Self::solve`] takes it only where it is the optimum of the boxed problem to the solver's
+/// own tolerances: every free variable within its bounds (to the solver's rounding threshold
+/// `1e-13 (1 + max |bound|)`, and put on the bound where it is that close to it, as the
+/// solve's ratio test would), `C u0` kept (to `1e-12 (1 + |C| max |bound|)`: a working set
+/// may leave `e` out of the range of `C_F`), and the multipliers (`A^T (A u - b) + C^T
+/// lambda`, `lambda` the least-squares one) zero on the free variables and of the sign that
+/// [`BoxLsq::solve`] stops on at the held ones, within its tolerance. These are the
+/// Karush-Kuhn-Tucker conditions of the convex problem, so a point that passes is a minimiser:
+/// it achieves the same `A u` as the solve, and a problem whose minimiser is unique (a last
+/// stage of `min ||u||`) gets the same `u`. Where a check fails `u` is left untouched (the
+/// caller solves by the active set). Every buffer is sized at construction: neither
+/// allocates.
+#[derive(Debug, Clone)]
+pub struct WorkingSet {
+    n: usize,
+    ra: usize,
+    rc: usize,
+    /// Whether a working set is factorised.
+    ready: bool,
+    /// Each variable's place: 0 free, -1 at its lower bound (pinned ones too), 1 at its upper.
+    side: Vec<i8>,
+    /// `Z (A_F Z)^+`, row-major `n x ra` (rows of held variables zero).
+    gb: Vec<f64>,
+    /// `C_F^+`, row-major `n x rc` (rows of held variables zero).
+    cp: Vec<f64>,
+    /// `(I - Z (A_F Z)^+ A_F) C_F^+`, row-major `n x rc`.
+    ge: Vec<f64>,
+    /// The candidate (`n`).
+    w: Vec<f64>,
+    /// `d = C u0`, `e`, `b - A_W u_W`, `A w - b` (`max_rows` each).
+    d: Vec<f64>,
+    e: Vec<f64>,
+    rb: Vec<f64>,
+    res: Vec<f64>,
+    /// The gradient `A^T (A w - b)` (`n`) and the multipliers of the held rows (`max_rows`).
+    g: Vec<f64>,
+    lam: Vec<f64>,
+}
+
+impl WorkingSet {
+    /// Room for `n` variables and at most `max_rows` rows in `A` and in `C`; nothing
+    /// factorised yet ([`Self::is_ready`] false).
+    pub fn new(n: usize, max_rows: usize) -> Self {
+        Self {
+            n,
+            ra: 0,
+            rc: 0,
+            ready: false,
+            side: vec![0; n],
+            gb: vec![0.0; n * max_rows],
+            cp: vec![0.0; n * max_rows],
+            ge: vec![0.0; n * max_rows],
+            w: vec![0.0; n],
+            d: vec![0.0; max_rows],
+            e: vec![0.0; max_rows],
+            rb: vec![0.0; max_rows],
+            res: vec![0.0; max_rows],
+            g: vec![0.0; n],
+            lam: vec![0.0; max_rows],
+        }
+    }
+
+    /// Whether a working set is factorised.
+    pub fn is_ready(&self) -> bool {
+        self.ready
+    }
+
+    /// Forgets the working set (after a change of the problem's matrices or bounds).
+    pub fn clear(&mut self) {
+        self.ready = false;
+    }
+
+    /// Whether the working set `fixed` at the point `u` (each held variable at the bound its
+    /// value is at) is the one factorised, for `problem`'s bounds.
+    pub fn holds(&self, problem: &Problem<'_>, u: &[f64], fixed: &[bool]) -> bool {
+        self.ready && (0..self.n).all(|i| self.side[i] == side(problem, u, fixed, i))
+    }
+
+    /// Factorises `problem`'s `A`, `C` and bounds (its `b` is not read) for the working set
+    /// `fixed` at the point `u` (each held variable at the bound its value is at; pinned
+    /// variables are held whatever `fixed` says), with `solver`'s SVDs.
+    ///
+    /// # Panics
+    /// If a slice's length does not fit `n` and the rows of [`Self::new`] and of `solver`.
+    pub fn factor(
+        &mut self,
+        solver: &mut BoxLsq,
+        problem: &Problem<'_>,
+        u: &[f64],
+        fixed: &[bool],
+    ) {
+        self.set_sides(solver, problem, u, fixed);
+        for i in 0..self.n {
+            solver.fixed[i] = self.side[i] != 0;
+        }
+        let c_norm = frobenius(problem.c);
+        solver.decompose(problem.a, problem.c, self.ra, self.rc, c_norm);
+        self.assemble(solver, problem);
+    }
+
+    /// Factorises, as [`Self::factor`] does, the working set that `solver`'s last solve, of
+    /// this very `problem` and ending at `u`, ended with ([`BoxLsq::fixed`]): the SVDs of that
+    /// solve's last step serve where they were of this working set (a converged solve's last
+    /// step usually is), so this costs a few products instead of two SVDs.
+    ///
+    /// # Panics
+    /// If a slice's length does not fit `n` and the rows of [`Self::new`] and of `solver`.
+    pub fn factor_after_solve(&mut self, solver: &mut BoxLsq, problem: &Problem<'_>, u: &[f64]) {
+        // The solver's own mask, lent out while the sides are read from it.
+        let fixed = std::mem::take(&mut solver.fixed);
+        self.set_sides(solver, problem, u, &fixed);
+        solver.fixed = fixed;
+        let mut same = true;
+        for i in 0..self.n {
+            solver.fixed[i] = self.side[i] != 0;
+            same &= solver.fixed[i] == solver.decomposed[i];
+        }
+        if !same {
+            let c_norm = frobenius(problem.c);
+            solver.decompose(problem.a, problem.c, self.ra, self.rc, c_norm);
+        }
+        self.assemble(solver, problem);
+    }
+
+    /// Records the working set's sides and sizes.
+    fn set_sides(&mut self, solver: &BoxLsq, problem: &Problem<'_>, u: &[f64], fixed: &[bool]) {
+        let n = self.n;
+        let Problem { a, c, lo, hi, .. } = *problem;
+        assert!(solver.n == n && lo.len() == n && hi.len() == n && u.len() == n);
+        assert!(fixed.len() == n);
+        let ra = a.len() / n.max(1);
+        let rc = c.len() / n.max(1);
+        assert!(ra <= self.d.len() && rc <= self.d.len());
+        assert!(ra <= solver.max_rows && rc <= solver.max_rows);
+        (self.ra, self.rc) = (ra, rc);
+        for i in 0..n {
+            self.side[i] = side(problem, u, fixed, i);
+        }
+    }
+
+    /// The gains from `solver`'s decomposition of the working set.
+    fn assemble(&mut self, solver: &BoxLsq, problem: &Problem<'_>) {
+        let (n, ra, rc) = (self.n, self.ra, self.rc);
+        let Problem { a, c, .. } = *problem;
+        let (a_norm, c_norm) = (frobenius(a), frobenius(c));
+        let nz = solver.nz;
+        // C_F^+ = sum_j v1_j cm_j^T / s1_j^2 over the singular values above the tolerance.
+        self.cp[..n * rc].fill(0.0);
+        let thr = RANK_TOLERANCE * c_norm;
+        for j in 0..n {
+            let s = solver.s1[j];
+            if rc == 0 || s <= thr {
+                continue;
+            }
+            for i in 0..n {
+                let v = solver.v1[i * n + j];
+                if self.side[i] != 0 || v == 0.0 {
+                    continue;
+                }
+                for r in 0..rc {
+                    self.cp[i * rc + r] += v * solver.cm[r * n + j] / (s * s);
+                }
+            }
+        }
+        // Z (A_F Z)^+ = sum_k (V1_Z v2_k) bm_k^T / t_k^2, as BoxLsq::step applies it.
+        self.gb[..n * ra].fill(0.0);
+        let thr = RANK_TOLERANCE * a_norm;
+        for k in 0..nz {
+            let t = column_norm(&solver.bm, ra, n, k);
+            if t <= thr {
+                continue;
+            }
+            for i in 0..n {
+                if self.side[i] != 0 {
+                    continue;
+                }
+                let mut wk = 0.0;
+                for l in 0..nz {
+                    wk += solver.v1[i * n + solver.z[l]] * solver.v2[l * n + k];
+                }
+                for r in 0..ra {
+                    self.gb[i * ra + r] += wk * solver.bm[r * n + k] / (t * t);
+                }
+            }
+        }
+        // (I - gb A_F) C_F^+ (C_F^+ is zero on the held rows, so A_F C_F^+ = A C_F^+).
+        for r2 in 0..rc {
+            for r in 0..ra {
+                let mut s = 0.0;
+                for m in 0..n {
+                    s += a[r * n + m] * self.cp[m * rc + r2];
+                }
+                self.res[r] = s;
+            }
+            for i in 0..n {
+                let mut s = self.cp[i * rc + r2];
+                for r in 0..ra {
+                    s -= self.gb[i * ra + r] * self.res[r];
+                }
+                self.ge[i * rc + r2] = s;
+            }
+        }
+        self.ready = true;
+    }
+
+    /// The factorised working set's solution of `problem` from `u` (whose `C u` it holds),
+    /// written into `u` where it passes every check of the type's doc (true); otherwise `u`
+    /// is left as it was (false). `problem`'s `A`, `C` and bounds must be those factorised.
+    ///
+    /// # Panics
+    /// If nothing is factorised, or a slice's length does not fit the factorised problem.
+    pub fn solve(&mut self, problem: &Problem<'_>, u: &mut [f64]) -> bool {
+        let (n, ra, rc) = (self.n, self.ra, self.rc);
+        let Problem { a, b, c, lo, hi } = *problem;
+        assert!(self.ready, "box_lsq: no working set factorised");
+        assert!(a.len() == ra * n && b.len() == ra && c.len() == rc * n && u.len() == n);
+        assert!(lo.len() == n && hi.len() == n);
+        let mut u_scale: f64 = 0.0;
+        for i in 0..n {
+            u_scale = u_scale.max(lo[i].abs()).max(hi[i].abs());
+            self.w[i] = match self.side[i] {
+                0 => u[i],
+                -1 => lo[i],
+                _ => hi[i],
+            };
+        }
+        for (r, row) in c.chunks_exact(n).enumerate() {
+            let (mut d, mut cw) = (0.0, 0.0);
+            for i in 0..n {
+                d += row[i] * u[i];
+                cw += row[i] * self.w[i];
+            }
+            self.d[r] = d;
+            self.e[r] = d - cw;
+        }
+        for (r, row) in a.chunks_exact(n).enumerate() {
+            let mut s = b[r];
+            for (x, y) in row.iter().zip(&self.w) {
+                s -= x * y;
+            }
+            self.rb[r] = s;
+        }
+        let tiny = 1e-13 * (1.0 + u_scale);
+        for i in 0..n {
+            if self.side[i] != 0 {
+                continue;
+            }
+            let mut s = self.w[i];
+            for r in 0..ra {
+                s += self.gb[i * ra + r] * self.rb[r];
+            }
+            for r in 0..rc {
+                s += self.ge[i * rc + r] * self.e[r];
+            }
+            if !(s >= lo[i] - tiny && s <= hi[i] + tiny) {
+                return false;
+            }
+            // At a bound to rounding: on it, as the solve's ratio test would fix it.
+            self.w[i] = if s <= lo[i] + tiny {
+                lo[i]
+            } else if s >= hi[i] - tiny {
+                hi[i]
+            } else {
+                s
+            };
+        }
+        let c_norm = frobenius(c);
+        let held_tol = 1e-12 * (1.0 + c_norm * u_scale);
+        for (r, row) in c.chunks_exact(n).enumerate() {
+            let cw: f64 = row.iter().zip(&self.w).map(|(x, y)| x * y).sum();
+            if (cw - self.d[r]).abs() > held_tol {
+                return false;
+            }
+        }
+        // g = A^T (A w - b); lambda = -(C_F^+)^T g_F; mu = g + C^T lambda.
+        for (r, row) in a.chunks_exact(n).enumerate() {
+            let aw: f64 = row.iter().zip(&self.w).map(|(x, y)| x * y).sum();
+            self.res[r] = aw - b[r];
+        }
+        for i in 0..n {
+            let mut s = 0.0;
+            for r in 0..ra {
+                s += a[r * n + i] * self.res[r];
+            }
+            self.g[i] = s;
+        }
+        for r in 0..rc {
+            let mut s = 0.0;
+            for i in 0..n {
+                s -= self.cp[i * rc + r] * self.g[i];
+            }
+            self.lam[r] = s;
+        }
+        let a_norm = frobenius(a);
+        let mu_tol = 1e-11 * a_norm * (a_norm * u_scale + frobenius(b)) + f64::MIN_POSITIVE;
+        for i in 0..n {
+            if lo[i] >= hi[i] {
+                continue;
+            }
+            let mut mu = self.g[i];
+            for r in 0..rc {
+                mu += c[r * n + i] * self.lam[r];
+            }
+            let violation = match self.side[i] {
+                0 => mu.abs(),
+                -1 => -mu,
+                _ => mu,
+            };
+            if violation.is_nan() || violation > mu_tol {
+                return false;
+            }
+        }
+        u.copy_from_slice(&self.w);
+        true
+    }
+}
+
+/// Variable `i`'s place in the working set `fixed` at `u`: 0 free, -1 at its lower bound
+/// (pinned too), 1 at its upper.
+fn side(problem: &Problem<'_>, u: &[f64], fixed: &[bool], i: usize) -> i8 {
+    let (lo, hi) = (problem.lo[i], problem.hi[i]);
+    if lo >= hi || (fixed[i] && u[i] <= lo) {
+        -1
+    } else if fixed[i] {
+        1
+    } else {
+        0
     }
 }
 
@@ -693,6 +1065,83 @@ mod tests {
             assert!((v[0] - v[1] - b[0]).abs() < 1e-14 && (v[2] - 2.0 * v[3] - b[1]).abs() < 1e-14);
             assert!((v[..4].iter().sum::<f64>() - 4.0).abs() < 1e-14);
         }
+    }
+
+    /// A converged solve's working set, factorised, gives the solve's answer for nearby
+    /// right-hand sides and starts (a bound binding; a held row with a variable at its bound),
+    /// and refuses a right-hand side whose optimum has another working set (none held), leaving
+    /// the start as it was.
+    #[test]
+    fn a_working_set_gives_the_solve_where_it_holds() {
+        type Case<'a> = (
+            &'a [f64],
+            &'a [f64],
+            &'a [f64],
+            &'a [f64],
+            &'a [f64],
+            &'a [f64],
+        );
+        let cases: [Case<'_>; 2] = [
+            (
+                &[1.0, 1.0, 0.0, 1.0],
+                &[],
+                &[-1.0, -5.0],
+                &[1.0, 5.0],
+                &[3.0, 1.0],
+                &[0.0, 0.0],
+            ),
+            (
+                &[1.0, -1.0, 0.0],
+                &[1.0, 1.0, 1.0],
+                &[0.0; 3],
+                &[2.0; 3],
+                &[0.4],
+                &[1.0, 0.0, 0.0],
+            ),
+        ];
+        for (a, c, lo, hi, b, start) in cases {
+            let n = lo.len();
+            let mut s = BoxLsq::new(n, 2);
+            let mut ws = WorkingSet::new(n, 2);
+            let problem = Problem { a, b, c, lo, hi };
+            let mut u = start.to_vec();
+            assert!(s.solve(&problem, &mut u).converged);
+            ws.factor_after_solve(&mut s, &problem, &u);
+            assert!(ws.holds(&problem, &u, s.fixed()));
+            for shift in [0.0, 0.05, -0.1, 0.2] {
+                let b2: Vec<f64> = b.iter().map(|x| x + shift).collect();
+                let near = Problem { b: &b2, ..problem };
+                let (mut u1, mut u2) = (start.to_vec(), start.to_vec());
+                s.solve(&near, &mut u1);
+                assert!(ws.solve(&near, &mut u2), "{b2:?}");
+                for i in 0..n {
+                    assert!((u1[i] - u2[i]).abs() < 1e-14, "{u1:?} vs {u2:?}");
+                }
+            }
+        }
+        // The first case's b = 0: the optimum (0, 0) holds nothing.
+        let (a, _, lo, hi, _, _) = cases[0];
+        let mut s = BoxLsq::new(2, 2);
+        let mut ws = WorkingSet::new(2, 2);
+        let problem = Problem {
+            a,
+            b: &[3.0, 1.0],
+            c: &[],
+            lo,
+            hi,
+        };
+        let mut u = [0.0, 0.0];
+        s.solve(&problem, &mut u);
+        ws.factor_after_solve(&mut s, &problem, &u);
+        let mut v = [0.5, 0.5];
+        assert!(!ws.solve(
+            &Problem {
+                b: &[0.0, 0.0],
+                ..problem
+            },
+            &mut v
+        ));
+        assert_eq!(v, [0.5, 0.5]);
     }
 
     /// A held row stays at its value, and a rank-deficient A gives the minimum-norm step.
