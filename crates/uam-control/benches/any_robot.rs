@@ -2,11 +2,13 @@
 //! wrench map, the WLS allocation, the joint efforts): the hexarm (six coplanar rotors, the
 //! cascade, nv 9), the tilted hexarm (fully actuated, the direct wrench, nv 9), the model
 //! crate's 5-joint fixture with six rotors (nv 11) and the paper robot as an `AerialRobot`
-//! (nv 8), each at its hover reference and at a state a little off it; and the 11-coordinate
-//! robot's step with the full model in the inner loop (`Nominal::Full`: CRBA and the nonlinear
-//! effects at the measured state, `M(q) a`); and one period of the trajectory generator of any
-//! robot (`ToolTrajectory::sample`: the warm-started IK, the least-norm rates and their
-//! derivative) along `scenes/hexarm_circle.toml`'s circle on the hexarm.
+//! (nv 8), each at its hover reference and at a state a little off it, and each one's
+//! allocation of a wrench beyond its limits, warm (the working sets of the last call) and cold;
+//! and the 11-coordinate robot's step with the full model in the inner loop (`Nominal::Full`:
+//! CRBA and the nonlinear effects at the measured state, `M(q) a`); and one period of the
+//! trajectory generator of any robot (`ToolTrajectory::sample`: the warm-started IK, the
+//! least-norm rates and their derivative) along `scenes/hexarm_circle.toml`'s circle on the
+//! hexarm.
 #![allow(missing_docs)]
 
 use std::hint::black_box;
@@ -61,6 +63,37 @@ fn benches(c: &mut Criterion) {
         }
         let still = vec![0.0; nv];
         let moving: Vec<f64> = (0..nv).map(|i| 0.01 * (i as f64 - 3.0)).collect();
+        // A wrench beyond the limits: the hover's with 1.8 times its force and large torques.
+        // Warm: repeated, so the working sets of the last call serve (a saturated stretch of
+        // a flight); cold: each from a copy that never met a limit (the active set in every
+        // stage, and the working sets factorised for the next call).
+        let mut beyond = ctl.clone().step(&at, &still, &reference).achieved;
+        beyond[2] *= 1.8;
+        beyond[3] += 2.0;
+        beyond[4] -= 1.0;
+        beyond[5] += 0.5;
+        let fresh = ctl.allocator().clone();
+        let report = fresh.clone().allocate(&beyond);
+        eprintln!(
+            "{label} beyond: unmet {:?}, interior {}, {} active-set iterations, {} rotors at a limit",
+            report.unmet, report.interior, report.iterations, report.rotors_at_limit
+        );
+        let mut warm = fresh.clone();
+        warm.allocate(&beyond);
+        eprintln!(
+            "{label} beyond, again: {} active-set iterations",
+            warm.allocate(&beyond).iterations
+        );
+        c.bench_function(&format!("any_robot_allocation_{label}_beyond"), |b| {
+            b.iter(|| warm.allocate(black_box(&beyond)))
+        });
+        c.bench_function(&format!("any_robot_allocation_{label}_beyond_cold"), |b| {
+            b.iter_batched_ref(
+                || fresh.clone(),
+                |a| a.allocate(black_box(&beyond)),
+                BatchSize::SmallInput,
+            )
+        });
         for (state, q, qd) in [("hover", &at, &still), ("offset", &off, &moving)] {
             let mut probe = ctl.clone();
             let report = probe.step(q, qd, &reference);

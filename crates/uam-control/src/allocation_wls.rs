@@ -23,13 +23,22 @@
 //! applied as a few products per stage. Chained, they give the prioritised solution without
 //! limits, which is the solution with them wherever it leaves every running rotor strictly
 //! inside its limits (then [`WlsReport::interior`]); only otherwise does the active set solve
-//! the stages from mid-range ([`WlsAllocator::allocate_by_active_set`]). Both give the same
-//! thrusts to rounding (`tests/allocation_interior.rs`: 1e-12 N over 180,000 random wrenches).
+//! the stages from mid-range ([`WlsAllocator::allocate_by_active_set`]).
+//!
+//! Periods at a limit mostly come in stretches, and along one each stage's working set (the
+//! rotors it holds at a limit, and which) rarely changes: each stage's last working set is
+//! kept, factorised ([`uam_model::box_lsq::WorkingSet`]), and tried first, its solution taken
+//! only where it passes the stage's optimality conditions (within limits, the higher stages'
+//! axes held, the multipliers' signs: [`WlsReport::warm`] where every stage passes); the active
+//! set solves the stages from the first that fails, from where the stages before it ended.
+//! Every stage's minimiser achieves the same axes, and the last stage's (smallest thrusts) is
+//! unique, so the paths give the same thrusts to rounding (`tests/allocation_interior.rs`:
+//! 1e-12 N over 180,000 random wrenches and 180,000 steps of random walks at the limits).
 //!
 //! Every buffer is sized at construction; [`WlsAllocator::allocate`] allocates nothing.
 
 use nalgebra::Vector6;
-use uam_model::box_lsq::{BoxLsq, InteriorStep, Outcome, Problem, RANK_TOLERANCE};
+use uam_model::box_lsq::{BoxLsq, InteriorStep, Problem, RANK_TOLERANCE, WorkingSet};
 use uam_model::rotor_set::{RotorSet, WRENCH_AXES};
 
 use crate::error::ControlError;
@@ -82,17 +91,24 @@ pub struct WlsReport {
     /// Axes the running rotors cannot move without disturbing a higher-priority axis
     /// ([`WlsAllocator::lost`]).
     pub lost: [bool; 6],
-    /// Running rotors (limits not pinned) at a limit.
+    /// Running rotors (limits not pinned) at a limit, to rounding (within `1e-12 (1 + hi)` N:
+    /// the paths to a thrust on a limit may leave it a few ulps off it).
     pub rotors_at_limit: usize,
     /// Whether every stage's active set converged (false: the iteration cap stopped one; the
     /// thrusts are within limits all the same).
     pub converged: bool,
-    /// Active-set iterations of every stage together (0 when [`Self::interior`]: none ran).
+    /// Active-set iterations of every stage together (0 when [`Self::interior`] or
+    /// [`Self::warm`]: none ran; where a warm stage failed its checks, those of the stages
+    /// solved by the active set after it).
     pub iterations: usize,
     /// Whether the precomputed interior solution served ([`WlsAllocator::allocate`]): the
     /// prioritised solution without limits left every running rotor strictly inside them, so
     /// no active set ran.
     pub interior: bool,
+    /// Whether the working sets of an earlier allocation served every stage (each stage's
+    /// solution with the rotors it held at a limit then, factorised then, passed the
+    /// optimality conditions of its problem now: [`WorkingSet`]), so no active set ran.
+    pub warm: bool,
 }
 
 impl WlsReport {
@@ -120,6 +136,9 @@ pub struct WlsAllocator {
     /// Every stage's interior solve, the last (smallest thrusts) after them, factorised at
     /// construction and on every change of limits.
     interior: Vec<InteriorStep>,
+    /// Every stage's working set (the last stage's after them) from the last active-set solve
+    /// that converged, factorised; cleared on every change of limits.
+    warm: Vec<WorkingSet>,
     /// The weighted rows `w_k E_k` in priority order (6 x n): stage `s`'s `A` is its rows.
     a: Vec<f64>,
     b: Vec<f64>,
@@ -185,6 +204,9 @@ impl WlsAllocator {
             interior: (0..=stage_count)
                 .map(|_| InteriorStep::new(n, 6.max(n)))
                 .collect(),
+            warm: (0..=stage_count)
+                .map(|_| WorkingSet::new(n, 6.max(n)))
+                .collect(),
             a: aw,
             b: vec![0.0; 6],
             c,
@@ -232,6 +254,9 @@ impl WlsAllocator {
         self.hi[rotor] = hi;
         self.update_lost();
         self.factor_interior();
+        for w in &mut self.warm {
+            w.clear();
+        }
         Ok(())
     }
 
@@ -263,27 +288,41 @@ impl WlsAllocator {
     /// Allocates the wrench `v` (N, N m; base frame, about the base origin); the thrusts are
     /// then [`Self::thrusts`]. Where the prioritised solution without limits leaves every
     /// running rotor strictly inside its limits it is the answer: each stage's precomputed
-    /// interior step ([`InteriorStep`], a few products a stage; [`WlsReport::interior`]);
-    /// otherwise the active set solves every stage from mid-range
-    /// ([`Self::allocate_by_active_set`], whose thrusts these are to rounding either way).
+    /// interior step ([`InteriorStep`], a few products a stage; [`WlsReport::interior`]).
+    /// Otherwise each stage first tries the working set (the rotors held at a limit) that the
+    /// last active-set solve ended it with, factorised then ([`WorkingSet`], a few products a
+    /// stage and a check of the optimality conditions; [`WlsReport::warm`] where every stage
+    /// passes), and the active set solves the stages from the first that fails, recording
+    /// their working sets for the next call. The thrusts are those of
+    /// [`Self::allocate_by_active_set`] to rounding whatever the path and whatever came before.
     pub fn allocate(&mut self, v: &Vector6<f64>) -> WlsReport {
         let (want, unmet) = requested(v);
         self.start_mid_range();
         if self.solve_interior(&want) {
-            return self.report(&want, unmet, true, 0, true);
+            return self.report(&want, unmet, true, 0, true, false);
         }
         self.start_mid_range();
-        let (converged, iterations) = self.solve_active_set(&want);
-        self.report(&want, unmet, converged, iterations, false)
+        let mut from = 0;
+        while from <= self.stage_count && self.warm[from].is_ready() && self.solve_warm(from, &want)
+        {
+            from += 1;
+        }
+        if from > self.stage_count {
+            return self.report(&want, unmet, true, 0, false, true);
+        }
+        let (converged, iterations) = self.solve_active_set(from, &want, true);
+        self.report(&want, unmet, converged, iterations, false, false)
     }
 
-    /// Allocates `v` as [`Self::allocate`] does, by the active set in every stage whatever the
-    /// thrusts: the reference that the interior path is checked against.
+    /// Allocates `v` as [`Self::allocate`] does, by the active set in every stage from
+    /// mid-range whatever the thrusts (neither the interior steps nor the working sets of
+    /// earlier calls, which it leaves as they are): the reference that both are checked
+    /// against.
     pub fn allocate_by_active_set(&mut self, v: &Vector6<f64>) -> WlsReport {
         let (want, unmet) = requested(v);
         self.start_mid_range();
-        let (converged, iterations) = self.solve_active_set(&want);
-        self.report(&want, unmet, converged, iterations, false)
+        let (converged, iterations) = self.solve_active_set(0, &want, false);
+        self.report(&want, unmet, converged, iterations, false, false)
     }
 
     /// Start mid-range: an interior point keeps the first stages off degenerate vertices.
@@ -324,38 +363,73 @@ impl WlsAllocator {
         })
     }
 
-    /// Every stage and the last by the active set from the current thrusts: (converged,
-    /// iterations).
-    fn solve_active_set(&mut self, want: &[f64; 6]) -> (bool, usize) {
+    /// Stage `s`'s problem (the last, `s == stage_count`: the smallest thrusts holding every
+    /// axis) with the right-hand side now in `b`.
+    fn problem(&self, s: usize) -> Problem<'_> {
         let n = self.n;
-        let mut converged = true;
-        let mut iterations = 0;
-        for s in 0..self.stage_count {
-            let (start, end) = self.stage_rhs(s, want);
-            let out = self.solver.solve(
-                &Problem {
-                    a: &self.a[start * n..end * n],
-                    b: &self.b[..end - start],
-                    c: &self.c[..start * n],
-                    lo: &self.lo,
-                    hi: &self.hi,
-                },
-                &mut self.f,
-            );
-            converged &= out.converged;
-            iterations += out.iterations;
-        }
-        let out: Outcome = self.solver.solve(
-            &Problem {
+        if s == self.stage_count {
+            return Problem {
                 a: &self.eye,
                 b: &self.zeros,
                 c: &self.c,
                 lo: &self.lo,
                 hi: &self.hi,
-            },
-            &mut self.f,
-        );
-        (converged && out.converged, iterations + out.iterations)
+            };
+        }
+        let (start, end) = self.stages[s];
+        Problem {
+            a: &self.a[start * n..end * n],
+            b: &self.b[..end - start],
+            c: &self.c[..start * n],
+            lo: &self.lo,
+            hi: &self.hi,
+        }
+    }
+
+    /// Stage `s` (or the last) by its recorded working set from the current thrusts: whether
+    /// it passed its checks (the thrusts then its solution; otherwise untouched).
+    fn solve_warm(&mut self, s: usize, want: &[f64; 6]) -> bool {
+        if s < self.stage_count {
+            self.stage_rhs(s, want);
+        }
+        let mut warm = std::mem::replace(&mut self.warm[s], WorkingSet::new(0, 0));
+        let mut f = std::mem::take(&mut self.f);
+        let ok = warm.solve(&self.problem(s), &mut f);
+        self.f = f;
+        self.warm[s] = warm;
+        ok
+    }
+
+    /// Every stage from `from` and the last by the active set from the current thrusts:
+    /// (converged, iterations). With `record`, each stage's working set is kept for the next
+    /// call ([`Self::solve_warm`]), factorised where it changed, forgotten where the stage did
+    /// not converge.
+    fn solve_active_set(&mut self, from: usize, want: &[f64; 6], record: bool) -> (bool, usize) {
+        let mut converged = true;
+        let mut iterations = 0;
+        let mut f = std::mem::take(&mut self.f);
+        let mut solver = std::mem::replace(&mut self.solver, BoxLsq::new(0, 0));
+        let mut warm = std::mem::take(&mut self.warm);
+        for s in from..=self.stage_count {
+            if s < self.stage_count {
+                self.stage_rhs(s, want);
+            }
+            let problem = self.problem(s);
+            let out = solver.solve(&problem, &mut f);
+            converged &= out.converged;
+            iterations += out.iterations;
+            if record {
+                if !out.converged {
+                    warm[s].clear();
+                } else if !warm[s].holds(&problem, &f, solver.fixed()) {
+                    warm[s].factor_after_solve(&mut solver, &problem, &f);
+                }
+            }
+        }
+        self.f = f;
+        self.solver = solver;
+        self.warm = warm;
+        (converged, iterations)
     }
 
     /// The report of the thrusts now in `f`.
@@ -366,6 +440,7 @@ impl WlsAllocator {
         converged: bool,
         iterations: usize,
         interior: bool,
+        warm: bool,
     ) -> WlsReport {
         let n = self.n;
         let mut achieved = Vector6::zeros();
@@ -375,7 +450,9 @@ impl WlsAllocator {
         }
         let rotors_at_limit = (0..n)
             .filter(|&j| {
-                self.hi[j] > self.lo[j] && (self.f[j] <= self.lo[j] || self.f[j] >= self.hi[j])
+                let (lo, hi, f) = (self.lo[j], self.hi[j], self.f[j]);
+                let tol = 1e-12 * (1.0 + hi);
+                hi > lo && (f <= lo + tol || f >= hi - tol)
             })
             .count();
         WlsReport {
@@ -386,6 +463,7 @@ impl WlsAllocator {
             converged,
             iterations,
             interior,
+            warm,
         }
     }
 

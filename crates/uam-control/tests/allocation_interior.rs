@@ -1,7 +1,9 @@
 //! The allocator's interior path (the prioritised solution without limits, precomputed, where
-//! it leaves every running rotor strictly inside its limits) gives the active set's thrusts:
-//! over many seeded random wrenches inside the limits and beyond them, on rotor sets whole,
-//! with rotors stopped and with priorities of their own.
+//! it leaves every running rotor strictly inside its limits) and its warm path (the working
+//! sets of earlier calls, factorised, where they pass the optimality conditions) give the
+//! active set's thrusts: over many seeded random wrenches inside the limits and beyond them,
+//! and along seeded random walks of wrenches at the limits, on rotor sets whole, with rotors
+//! stopped and with priorities of their own.
 
 mod common;
 
@@ -111,7 +113,12 @@ fn the_interior_path_gives_the_active_set_thrusts() {
                 assert_eq!((a.iterations, b.rotors_at_limit), (0, 0), "{label}");
                 interior += 1;
             } else {
-                assert_eq!(a, b, "{label}, {v:?}");
+                // The working sets of earlier calls may serve (no iterations then): everything
+                // else is the reference's.
+                assert!(a.converged, "{label}, {v:?}: {a:?}");
+                if !a.warm {
+                    assert!(a.iterations > 0, "{label}, {v:?}: {a:?}");
+                }
                 limited += 1;
             }
         }
@@ -176,5 +183,82 @@ fn a_stop_and_a_restart_refactorise_the_interior_path() {
     assert!(a.allocate(&v).interior);
     for j in 0..6 {
         assert!((a.thrusts()[j] - before[j]).abs() <= 1e-12);
+    }
+}
+
+/// Along seeded random walks of wrenches, mostly beyond the limits (small steps, now and then
+/// a jump to a fresh wrench), 20,000 a case: `allocate`, whose working sets of earlier calls
+/// serve most of the steps at the limits, gives the thrusts of the active set in every stage
+/// from mid-range (the solver as it was before the warm path, the reference) to 1e-12 N,
+/// within their limits, and the same report but for the iterations; stopping a rotor and
+/// restarting it mid-walk forgets the working sets and the walk goes on matching.
+#[test]
+fn the_working_sets_of_earlier_calls_give_the_active_set_thrusts() {
+    let mut rng = Rng::new(3026);
+    for (label, mut fast) in cases() {
+        let mut slow = fast.clone();
+        let n = fast.len();
+        let hover = (0..n)
+            .map(|j| {
+                let (lo, hi) = fast.limits(j);
+                0.5 * (lo + hi)
+            })
+            .sum::<f64>();
+        let (mut warm, mut limited, mut jumps) = (0, 0, 0);
+        let mut spread = 1.0;
+        let mut v = wrench(&mut rng, hover, spread);
+        for i in 0..20_000 {
+            if rng.uniform_in(0.0, 1.0) < 0.02 {
+                spread = [0.3, 1.0, 3.0][jumps % 3];
+                v = wrench(&mut rng, hover, spread);
+                jumps += 1;
+            } else {
+                v += 0.003 * wrench(&mut rng, 0.0, spread);
+                v[2] += 0.003 * hover * rng.uniform_in(-1.0, 1.0);
+            }
+            if i == 10_000 {
+                // A stop and a restart of the same rotor: the limits change twice.
+                let (lo, hi) = fast.limits(n - 1);
+                for a in [&mut fast, &mut slow] {
+                    a.stop_rotor(n - 1).unwrap();
+                    a.set_limits(n - 1, lo, hi).unwrap();
+                }
+            }
+            let a = fast.allocate(&v);
+            let b = slow.allocate_by_active_set(&v);
+            for j in 0..n {
+                let (f, g) = (fast.thrusts()[j], slow.thrusts()[j]);
+                let (lo, hi) = fast.limits(j);
+                assert!(
+                    (f - g).abs() <= 1e-12,
+                    "{label}, step {i}, {v:?}: {:?} vs {:?} ({a:?})",
+                    fast.thrusts(),
+                    slow.thrusts()
+                );
+                assert!(lo <= f && f <= hi, "{label}: {:?}", fast.thrusts());
+            }
+            assert!(a.converged && b.converged, "{label}: {a:?} {b:?}");
+            assert_eq!(
+                (a.unmet, a.lost, a.rotors_at_limit),
+                (b.unmet, b.lost, b.rotors_at_limit),
+                "{label}, {v:?}: {:?} vs {:?}, {a:?}, {b:?}",
+                fast.thrusts(),
+                slow.thrusts()
+            );
+            assert!((a.achieved - b.achieved).amax() <= 1e-11, "{label}");
+            assert!(!(a.warm && a.interior), "{label}: {a:?}");
+            if a.warm {
+                assert_eq!(a.iterations, 0, "{label}");
+                warm += 1;
+            }
+            if !a.interior {
+                limited += 1;
+            }
+        }
+        eprintln!("{label}: {limited} at a limit, {warm} of them warm, {jumps} jumps");
+        assert!(
+            limited > 5_000 && warm > limited / 2,
+            "{label}: {limited} at a limit, {warm} of them warm"
+        );
     }
 }
