@@ -300,7 +300,7 @@ pub(crate) fn study<'py>(
 /// `agree` 2 %, `max_factor` the CLI's, `seeds` 1000..1003, `holdout` 2000..2010,
 /// `rapier_seeds` 2000..2003, `rapier` True, `engine` analytic, `seed` 1).
 #[pyfunction]
-#[pyo3(signature = (scene, out, controller, budget=None, particles=None, tol=None, patience=None, restarts=None, agree=None, max_factor=None, vary=None, seeds=None, holdout=None, rapier_seeds=None, rapier=None, engine=None, seed=None, duration=None, robot=None, package_paths=None, jobs=None))]
+#[pyo3(signature = (scene, out, controller, budget=None, particles=None, tol=None, patience=None, restarts=None, agree=None, max_factor=None, vary=None, seeds=None, holdout=None, rapier_seeds=None, rapier=None, engine=None, seed=None, duration=None, robot=None, package_paths=None, jobs=None, data=None, gains=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn tune<'py>(
     py: Python<'py>,
@@ -325,12 +325,97 @@ pub(crate) fn tune<'py>(
     robot: Option<&Bound<'py, PyAny>>,
     package_paths: Option<&Bound<'py, PyAny>>,
     jobs: Option<&Bound<'py, PyAny>>,
+    data: Option<&Bound<'py, PyAny>>,
+    gains: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<(Option<String>, Option<PyErr>)> {
     let range = |name: &str, v, default: &str| -> PyResult<SeedRange> {
         seed_range(name, &text_or(name, v, default)?)
     };
+    let scene_path = path("scene", scene)?;
+    let text = uam_run::scene::Scene::read_text(&scene_path).or_value_error()?;
+    let data = opt_path("data", data)?;
+    let gains = opt_path("gains", gains)?;
+    if uam_run::scene::any_robot::is_any_robot_scene(&text) {
+        // A scene of any robot: `uam tune SCENE --robot URDF`'s tuning (any_tune).
+        if !texts("vary", vary)?.is_empty() {
+            return Err(value_error(anyhow::anyhow!(
+                "vary: not yet in a tuning of a scene of any robot (it tunes on seeds)"
+            )));
+        }
+        let Some(urdf) = opt_path("robot", robot)? else {
+            return Err(value_error(anyhow::anyhow!(
+                "{}: a scene of any robot needs its robot: robot=URDF",
+                scene_path.display()
+            )));
+        };
+        let r = |name: &str, v, default: &str| -> PyResult<std::ops::Range<u64>> {
+            let s = range(name, v, default)?;
+            Ok(s.start..s.end)
+        };
+        let particles = usize_or("particles", particles, 16)?;
+        let req = uam_study::any_tune::AnyTuneRequest {
+            scene: scene_path,
+            data: data.unwrap_or_else(|| urdf.with_extension("toml")),
+            urdf,
+            packages: uam_model::robot::PackagePath::from_env(&path_list(
+                "package_paths",
+                package_paths,
+            )?),
+            controller: controller_kind(&text_or("controller", Some(controller), "")?)
+                .or_value_error()?
+                .name()
+                .to_owned(),
+            gains,
+            seeds: r("seeds", seeds, "1000..1003")?,
+            holdout: r("holdout", holdout, "2000..2010")?,
+            rapier_seeds: if flag_or("rapier", rapier, true)? {
+                Some(r("rapier_seeds", rapier_seeds, "2000..2003")?)
+            } else {
+                None
+            },
+            duration: opt_f64("duration", duration)?,
+            engine: engine_kind(&text_or("engine", engine, "analytic")?).or_value_error()?,
+            jobs: usize_or("jobs", jobs, 0)?,
+            search: uam_study::tune_search::SearchOptions {
+                budget: usize_or("budget", budget, 160)?,
+                particles,
+                seed: u64_or("seed", seed, 1)?,
+                restarts: usize_or("restarts", restarts, 1)?,
+                tol: f64_or("tol", tol, 1e-3)?,
+                patience: usize_or("patience", patience, 5)?,
+                initial_factor: uam_study::tune_search::INITIAL_FACTOR,
+                max_factor: f64_or("max_factor", max_factor, uam_study::tune_search::MAX_FACTOR)?,
+            },
+            agree: f64_or("agree", agree, 2.0)? / 100.0,
+            out: path("out", out)?,
+            command: "uam.tune (Python)".into(),
+        };
+        let (result, raised) = detached(py, |stop| {
+            uam_study::any_tune::run_any_tune(&req, stop, &|_| {})
+                .and_then(|t| Ok(serde_json::to_string_pretty(&t)?))
+        });
+        return match (result, raised) {
+            (Ok(text), raised) => Ok((Some(text), raised)),
+            (Err(e), Some(raised)) if e.is::<uam_study::any_tune::AnyTuneInterrupted>() => {
+                Ok((None, Some(raised)))
+            }
+            (Err(e), _) if uam_run::output::is_output_failure(&e) => Err(
+                pyo3::exceptions::PyOSError::new_err(format!("output failed: {e:#}")),
+            ),
+            (Err(e), _) => Err(value_error(e)),
+        };
+    }
+    for (given, name) in [(data.is_some(), "data"), (gains.is_some(), "gains")] {
+        if given {
+            return Err(value_error(anyhow::anyhow!(
+                "{name}: only on a scene of any robot ([[body_waypoints]] or [tool]); {} is a \
+                 scene of the paper robot",
+                scene_path.display()
+            )));
+        }
+    }
     let req = TuneRequest {
-        scene: path("scene", scene)?,
+        scene: scene_path,
         controller: controller_kind(&text_or("controller", Some(controller), "")?)
             .or_value_error()?,
         out: path("out", out)?,

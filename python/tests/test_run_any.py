@@ -264,3 +264,32 @@ def test_run_any_flies_dob_flc_with_its_largest_accelerations(in_root, tmp_path)
     assert r.summary["controller"] == "dob-flc"
     assert r.summary["gains"]["z"]["max_acceleration"] == pytest.approx(3.0, rel=1e-12)
     assert r.summary["gains"]["elbow"]["max_acceleration"] == pytest.approx(60.0, rel=1e-12)
+
+
+def test_tune_of_a_scene_of_any_robot_writes_a_gains_file_run_any_flies(in_root, tmp_path):
+    """``uam.tune`` on a scene of any robot is ``uam tune SCENE --robot URDF``'s tuning; its
+    ``gains.toml`` flies through ``uam.run_any(gains=)``."""
+    t = uam.tune(
+        "scenes/hexarm_circle.toml", robot=HEXARM, controller="dob-pd", engine="analytic",
+        seeds="1000..1002", holdout="2000..2001", rapier=False, budget=4, particles=2,
+        duration=1.0, out=tmp_path / "t",
+    )
+    assert t["controller"] == "dob-pd" and t["robot"] == "hexarm"
+    assert t["knobs"] == [
+        "loop_bandwidth.position", "loop_bandwidth.attitude", "loop_bandwidth.joints", "damping",
+    ]
+    assert t["train"][1] <= t["train"][0]
+    r = uam.run_any(
+        "scenes/hexarm_circle.toml", HEXARM, duration=1.0, engine="analytic", controller="dob-pd",
+        gains=tmp_path / "t" / "gains.toml", out=tmp_path / "r",
+    )
+    assert r.complete, r.stop
+    chosen = t["restarts"][t["chosen"]]["multipliers"]
+    want = t["untuned"]["loop_bandwidth"][0] * chosen["loop_bandwidth.position"]
+    assert r.summary["gains"]["x"]["loop_bandwidth"] == pytest.approx(want, rel=1e-12)
+    with pytest.raises(ValueError, match="vary: not yet in a tuning of a scene of any robot"):
+        uam.tune("scenes/hexarm_circle.toml", robot=HEXARM, controller="dob-pd",
+                 vary=["noise.std=1e-4,2e-4"], out=tmp_path / "v")
+    with pytest.raises(ValueError, match="data: only on a scene of any robot"):
+        uam.tune("scenes/hover.toml", controller="dob-pd", data="robot/hexarm.toml",
+                 out=tmp_path / "p")

@@ -515,6 +515,8 @@ def tune(
     robot: Optional[PathLike] = None,
     package_paths: Optional[Sequence[PathLike]] = None,
     jobs: Optional[int] = None,
+    data: Optional[PathLike] = None,
+    gains: Optional[PathLike] = None,
 ) -> Dict[str, Any]:
     """``uam tune`` from Python: ``controller``'s gains tuned by particle swarm on the training
     ``seeds`` (``restarts`` restarts of at most ``budget`` evaluations, stopped by the
@@ -523,6 +525,11 @@ def tune(
     (kept when given, and the same call resumes; else a temporary folder). ``agree`` is in per
     cent; ``max_factor`` bounds a widened multiplier (default: the CLI's). Ctrl-C stops it and
     raises ``KeyboardInterrupt`` (the best gains so far stay in ``out``).
+
+    On a scene of any robot (``robot=URDF``, its robot data ``data``, default the URDF's
+    ``.toml``; ``gains`` a gains file of the robot to start from) it is ``uam tune SCENE
+    --robot URDF``'s tuning (multipliers by coordinate group, docs/studies.md) and returns its
+    ``tune.json``; ``vary`` is not yet taken there, and a stopped tuning is rerun whole.
     """
     path = _path_of(scene, "tune")
     folder, tmp = _folder(out, "uam-tune-")
@@ -549,6 +556,8 @@ def tune(
             robot=robot,
             package_paths=package_paths,
             jobs=jobs,
+            data=data,
+            gains=gains,
             **extra,
         )
         return _finish(text, error, folder)

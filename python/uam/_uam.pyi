@@ -461,4 +461,6 @@ def tune(
     robot: Optional[_Path] = None,
     package_paths: Optional[Sequence[_Path]] = None,
     jobs: Optional[int] = None,
+    data: Optional[_Path] = None,
+    gains: Optional[_Path] = None,
 ) -> Tuple[Optional[str], Optional[BaseException]]: ...

@@ -42,7 +42,8 @@ fn a_tuning_writes_gains_that_uam_run_flies_to_the_cost_it_scored() {
     // DOb-FLC's knobs: the three groups' bandwidths, the damping, the three groups' largest
     // accelerations.
     assert_eq!(t["knobs"].as_array().unwrap().len(), 7, "{t}");
-    // One restart: not called converged.
+    // One restart, ended by its budget of two generations: not converged.
+    assert_eq!(t["restarts"][0]["stop"], "budget");
     assert_eq!(t["converged"], false);
     // Every evaluation is one line of tune.csv (header + 8), the untuned gains first (every
     // multiplier 1, its log 0).

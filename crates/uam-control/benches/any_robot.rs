@@ -4,7 +4,8 @@
 //! crate's 5-joint fixture with six rotors (nv 11) and the paper robot as an `AerialRobot`
 //! (nv 8), each at its hover reference and at a state a little off it, and each one's
 //! allocation of a wrench beyond its limits, warm (the working sets of the last call) and cold;
-//! and the 11-coordinate robot's step with the full model in the inner loop (`Nominal::Full`:
+//! and the 11-coordinate robot's step with DOb-FLC's fuzzy loops (`OuterLaw::Fuzzy`) and with
+//! the full model in the inner loop (`Nominal::Full`:
 //! CRBA and the nonlinear effects at the measured state, `M(q) a`); and one period of the
 //! trajectory generator of any robot (`ToolTrajectory::sample`: the warm-started IK, the
 //! least-norm rates and their derivative) along `scenes/hexarm_circle.toml`'s circle on the
@@ -19,7 +20,9 @@ use nalgebra::Vector3;
 use std::sync::Arc;
 
 use uam_control::TaskPath;
-use uam_control::any_robot::{AnyRobotConfig, AnyRobotController, Nominal, ToolTrajectory};
+use uam_control::any_robot::{
+    AnyRobotConfig, AnyRobotController, Nominal, OuterLaw, ToolTrajectory,
+};
 use uam_control::path_segment::PathSegment;
 use uam_control::trajectory::{TaskTrajectory, Waypoint};
 use uam_model::aerial_robot::AerialRobot;
@@ -119,6 +122,22 @@ fn benches(c: &mut Criterion) {
                 b.iter(|| allocator.allocate(black_box(&report.achieved)))
             });
             if label == "arm5_six_rotors" {
+                // The same step with DOb-FLC's fuzzy loops in place of the PD (OuterLaw::Fuzzy),
+                // timed as above.
+                let flc = AnyRobotConfig {
+                    outer: OuterLaw::Fuzzy,
+                    ..config.clone()
+                };
+                let mut probe = AnyRobotController::new(&robot, &at, &flc, 1e-3).unwrap();
+                probe.step(q, qd, &reference);
+                probe.step(q, qd, &reference);
+                c.bench_function(&format!("any_robot_step_flc_{label}_nv{nv}_{state}"), |b| {
+                    b.iter_batched_ref(
+                        || probe.clone(),
+                        |p| p.step(black_box(q), black_box(qd), black_box(&reference)),
+                        BatchSize::SmallInput,
+                    )
+                });
                 // The same step with the full model, timed as above.
                 let full = AnyRobotConfig {
                     inertia: Nominal::Full,

@@ -22,7 +22,8 @@
 //!   ran on the analytic engine; the restart best on held-out seeds is chosen and written as
 //!   `gains.toml`, a gains file of the robot (`uam run --gains`'s, every coordinate keyed by
 //!   its name), with `tune.json` and `report.md`. The tuning has converged when every
-//!   restart's held-out cost lies within `agree` of the lowest.
+//!   restart's held-out cost lies within `agree` of the lowest (with one restart: when its
+//!   stopping rule fired).
 //!
 //! Not yet (the paper tuning does them): resuming an interrupted tuning (a folder holding
 //! one is refused; the finished evaluations stay in `tune.csv`), `--vary` conditions, plots.
@@ -381,8 +382,8 @@ pub struct AnyTune {
     pub chosen: usize,
     /// `(max - min) / min` of the restarts' held-out costs.
     pub holdout_spread: f64,
-    /// Whether the restarts agree within [`AnyTuneRequest::agree`] (the tuning converged);
-    /// `false` with one restart (nothing to agree with).
+    /// Whether the tuning converged: the restarts agree within [`AnyTuneRequest::agree`];
+    /// with one restart, its stopping rule fired (as the paper tuning's).
     pub converged: bool,
     /// The agreement asked (a fraction).
     pub agree: f64,
@@ -637,7 +638,10 @@ pub fn run_any_tune(
         untuned: flown.clone(),
         chosen,
         holdout_spread,
-        converged: tuned.restarts.len() >= 2 && holdout_spread <= req.agree,
+        converged: match tuned.restarts.as_slice() {
+            [one] => one.stop == crate::tune_search::StopReason::Converged,
+            _ => holdout_spread <= req.agree,
+        },
         agree: req.agree,
         train: [untuned_train, restarts[chosen].train],
         holdout_cost: [score(&base, &zero, &req.holdout)?, restarts[chosen].holdout],
@@ -713,9 +717,15 @@ fn markdown(t: &AnyTune) -> String {
         );
     }
     s += &if t.restarts.len() < 2 {
-        "\nOne restart: whether the search converged is not checked (`--restarts 2` or more \
-         compares restarts from other swarm seeds on the held-out seeds).\n\n"
-            .to_owned()
+        format!(
+            "\nOne restart: {} (`--restarts 2` or more compares restarts from other swarm \
+             seeds on the held-out seeds).\n\n",
+            if t.converged {
+                "its stopping rule fired (converged)"
+            } else {
+                "its budget ended it first (not converged)"
+            }
+        )
     } else {
         format!(
             "\nRestarts' held-out spread: {:.2} % ({} within {:.1} %).\n\n",

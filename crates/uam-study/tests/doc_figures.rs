@@ -508,6 +508,14 @@ const ANY_PLATFORMS_PD: &str = "docs/studies/any-hexarm-circle-platforms-dob-pd/
 const ANY_TASK_GAINS: &str = "docs/studies/any-hexarm-tilted-circle-task-gains/study.md";
 const ANY_FLC: &str = "docs/studies/any-hexarm-circle-flc-pd/study.md";
 const ANY_FLC_TILTED: &str = "docs/studies/any-hexarm-tilted-circle-flc-pd/study.md";
+const ANY_FLC_TUNED: &str = "docs/studies/any-hexarm-circle-flc-pd-tuned/study.md";
+const ANY_FLC_TUNED_TILTED: &str = "docs/studies/any-hexarm_tilted-circle-flc-pd-tuned/study.md";
+const ANY_TUNE_PD: &str = "docs/studies/any-tune-hexarm-circle-dob-pd/report.md";
+const ANY_TUNE_FLC: &str = "docs/studies/any-tune-hexarm-circle-dob-flc/report.md";
+const ANY_TUNE_PD_TILTED: &str = "docs/studies/any-tune-hexarm_tilted-circle-dob-pd/report.md";
+const ANY_TUNE_FLC_TILTED: &str = "docs/studies/any-tune-hexarm_tilted-circle-dob-flc/report.md";
+/// The cost table of an any-robot tuning's report, below its restarts' table.
+const ANY_COSTS: &str = "| cost | untuned | tuned |";
 /// The rows of the studies of any robot.
 const TOOL_RMS: &str = "tool_position_rms (mm)";
 const TOOL_ORIENTATION: &str = "tool_orientation_rms (mrad)";
@@ -943,6 +951,54 @@ const FIGURES: &[Figure] = &[
     fig(STUDIES, "| DOb-FLC / DOb-PD | 0.402 / 0.319 | +26.0 % [+25.8, +26.2] | 0.293 / 0.242 | +21.1 % | 0.424 / 0.332 |", "0.332", ANY_FLC_TILTED, cell("", BASE_RMS, "dob-pd"), 1.0),
     fig(STUDIES, "by 4.6 % on the hexarm", "4.6", ANY_FLC, cell("", TOOL_RMS, "relative"), 1.0),
     fig(STUDIES, "and by 26 % on the tilted twin", "26", ANY_FLC_TILTED, cell("", TOOL_RMS, "relative"), 1.0),
+    fig(STUDIES, "| hexarm, both tuned | DOb-FLC / DOb-PD | 7.73 / 7.81 | -1.0 % [-1.1, -0.9] | 16.51 / 16.55 | -0.2 % | 0.448 / 0.647 |", "7.73", ANY_FLC_TUNED, cell("", TOOL_RMS, "dob-flc"), 1.0),
+    fig(STUDIES, "| hexarm, both tuned | DOb-FLC / DOb-PD | 7.73 / 7.81 | -1.0 % [-1.1, -0.9] | 16.51 / 16.55 | -0.2 % | 0.448 / 0.647 |", "7.81", ANY_FLC_TUNED, cell("", TOOL_RMS, "dob-pd"), 1.0),
+    fig(STUDIES, "| hexarm, both tuned | DOb-FLC / DOb-PD | 7.73 / 7.81 | -1.0 % [-1.1, -0.9] | 16.51 / 16.55 | -0.2 % | 0.448 / 0.647 |", "-1.0", ANY_FLC_TUNED, cell("", TOOL_RMS, "relative"), 1.0),
+    fig(STUDIES, "| hexarm, both tuned | DOb-FLC / DOb-PD | 7.73 / 7.81 | -1.0 % [-1.1, -0.9] | 16.51 / 16.55 | -0.2 % | 0.448 / 0.647 |", "-1.1", ANY_FLC_TUNED, nth("", TOOL_RMS, "relative", 1), 1.0),
+    fig(STUDIES, "| hexarm, both tuned | DOb-FLC / DOb-PD | 7.73 / 7.81 | -1.0 % [-1.1, -0.9] | 16.51 / 16.55 | -0.2 % | 0.448 / 0.647 |", "-0.9", ANY_FLC_TUNED, nth("", TOOL_RMS, "relative", 2), 1.0),
+    fig(STUDIES, "| hexarm, both tuned | DOb-FLC / DOb-PD | 7.73 / 7.81 | -1.0 % [-1.1, -0.9] | 16.51 / 16.55 | -0.2 % | 0.448 / 0.647 |", "16.51", ANY_FLC_TUNED, cell("", TOOL_ORIENTATION, "dob-flc"), 1.0),
+    fig(STUDIES, "| hexarm, both tuned | DOb-FLC / DOb-PD | 7.73 / 7.81 | -1.0 % [-1.1, -0.9] | 16.51 / 16.55 | -0.2 % | 0.448 / 0.647 |", "16.55", ANY_FLC_TUNED, cell("", TOOL_ORIENTATION, "dob-pd"), 1.0),
+    fig(STUDIES, "| hexarm, both tuned | DOb-FLC / DOb-PD | 7.73 / 7.81 | -1.0 % [-1.1, -0.9] | 16.51 / 16.55 | -0.2 % | 0.448 / 0.647 |", "-0.2", ANY_FLC_TUNED, cell("", TOOL_ORIENTATION, "relative"), 1.0),
+    fig(STUDIES, "| hexarm, both tuned | DOb-FLC / DOb-PD | 7.73 / 7.81 | -1.0 % [-1.1, -0.9] | 16.51 / 16.55 | -0.2 % | 0.448 / 0.647 |", "0.448", ANY_FLC_TUNED, cell("", BASE_RMS, "dob-flc"), 1.0),
+    fig(STUDIES, "| hexarm, both tuned | DOb-FLC / DOb-PD | 7.73 / 7.81 | -1.0 % [-1.1, -0.9] | 16.51 / 16.55 | -0.2 % | 0.448 / 0.647 |", "0.647", ANY_FLC_TUNED, cell("", BASE_RMS, "dob-pd"), 1.0),
+    fig(STUDIES, "| tilted hexarm, both tuned (not converged) | DOb-FLC / DOb-PD | 0.0578 / 0.0759 | -23.8 % [-28.0, -19.1] | 0.151 / 0.189 | -20.2 % | 0.0433 / 0.0314 |", "0.0578", ANY_FLC_TUNED_TILTED, cell("", TOOL_RMS, "dob-flc"), 1.0),
+    fig(STUDIES, "| tilted hexarm, both tuned (not converged) | DOb-FLC / DOb-PD | 0.0578 / 0.0759 | -23.8 % [-28.0, -19.1] | 0.151 / 0.189 | -20.2 % | 0.0433 / 0.0314 |", "0.0759", ANY_FLC_TUNED_TILTED, cell("", TOOL_RMS, "dob-pd"), 1.0),
+    fig(STUDIES, "| tilted hexarm, both tuned (not converged) | DOb-FLC / DOb-PD | 0.0578 / 0.0759 | -23.8 % [-28.0, -19.1] | 0.151 / 0.189 | -20.2 % | 0.0433 / 0.0314 |", "-23.8", ANY_FLC_TUNED_TILTED, cell("", TOOL_RMS, "relative"), 1.0),
+    fig(STUDIES, "| tilted hexarm, both tuned (not converged) | DOb-FLC / DOb-PD | 0.0578 / 0.0759 | -23.8 % [-28.0, -19.1] | 0.151 / 0.189 | -20.2 % | 0.0433 / 0.0314 |", "-28.0", ANY_FLC_TUNED_TILTED, nth("", TOOL_RMS, "relative", 1), 1.0),
+    fig(STUDIES, "| tilted hexarm, both tuned (not converged) | DOb-FLC / DOb-PD | 0.0578 / 0.0759 | -23.8 % [-28.0, -19.1] | 0.151 / 0.189 | -20.2 % | 0.0433 / 0.0314 |", "-19.1", ANY_FLC_TUNED_TILTED, nth("", TOOL_RMS, "relative", 2), 1.0),
+    fig(STUDIES, "| tilted hexarm, both tuned (not converged) | DOb-FLC / DOb-PD | 0.0578 / 0.0759 | -23.8 % [-28.0, -19.1] | 0.151 / 0.189 | -20.2 % | 0.0433 / 0.0314 |", "0.151", ANY_FLC_TUNED_TILTED, cell("", TOOL_ORIENTATION, "dob-flc"), 1.0),
+    fig(STUDIES, "| tilted hexarm, both tuned (not converged) | DOb-FLC / DOb-PD | 0.0578 / 0.0759 | -23.8 % [-28.0, -19.1] | 0.151 / 0.189 | -20.2 % | 0.0433 / 0.0314 |", "0.189", ANY_FLC_TUNED_TILTED, cell("", TOOL_ORIENTATION, "dob-pd"), 1.0),
+    fig(STUDIES, "| tilted hexarm, both tuned (not converged) | DOb-FLC / DOb-PD | 0.0578 / 0.0759 | -23.8 % [-28.0, -19.1] | 0.151 / 0.189 | -20.2 % | 0.0433 / 0.0314 |", "-20.2", ANY_FLC_TUNED_TILTED, cell("", TOOL_ORIENTATION, "relative"), 1.0),
+    fig(STUDIES, "| tilted hexarm, both tuned (not converged) | DOb-FLC / DOb-PD | 0.0578 / 0.0759 | -23.8 % [-28.0, -19.1] | 0.151 / 0.189 | -20.2 % | 0.0433 / 0.0314 |", "0.0433", ANY_FLC_TUNED_TILTED, cell("", BASE_RMS, "dob-flc"), 1.0),
+    fig(STUDIES, "| tilted hexarm, both tuned (not converged) | DOb-FLC / DOb-PD | 0.0578 / 0.0759 | -23.8 % [-28.0, -19.1] | 0.151 / 0.189 | -20.2 % | 0.0433 / 0.0314 |", "0.0314", ANY_FLC_TUNED_TILTED, cell("", BASE_RMS, "dob-pd"), 1.0),
+    fig(STUDIES, "| hexarm | DOb-PD | 2.8842 -> 2.4453 | 2.8772 -> 2.4063 | 1.27 % |", "2.8842", ANY_TUNE_PD, cell(ANY_COSTS, "held-out", "untuned"), 1.0),
+    fig(STUDIES, "| hexarm | DOb-PD | 2.8842 -> 2.4453 | 2.8772 -> 2.4063 | 1.27 % |", "2.4453", ANY_TUNE_PD, cell(ANY_COSTS, "held-out", "tuned"), 1.0),
+    fig(STUDIES, "| hexarm | DOb-PD | 2.8842 -> 2.4453 | 2.8772 -> 2.4063 | 1.27 % |", "2.4063", ANY_TUNE_PD, cell(ANY_COSTS, "Rapier, seeds 2000..2003", "tuned"), 1.0),
+    fig(STUDIES, "| hexarm | DOb-PD | 2.8842 -> 2.4453 | 2.8772 -> 2.4063 | 1.27 % |", "2.8772", ANY_TUNE_PD, cell(ANY_COSTS, "Rapier, seeds 2000..2003", "untuned"), 1.0),
+    fig(STUDIES, "| hexarm | DOb-PD | 2.8842 -> 2.4453 | 2.8772 -> 2.4063 | 1.27 % |", "1.27", ANY_TUNE_PD, after("Restarts' held-out spread: ", 0), 1.0),
+    fig(STUDIES, "| hexarm | DOb-FLC | 2.9281 -> 2.4351 | 2.9204 -> 2.4011 | 0.15 % |", "2.9281", ANY_TUNE_FLC, cell(ANY_COSTS, "held-out", "untuned"), 1.0),
+    fig(STUDIES, "| hexarm | DOb-FLC | 2.9281 -> 2.4351 | 2.9204 -> 2.4011 | 0.15 % |", "2.4351", ANY_TUNE_FLC, cell(ANY_COSTS, "held-out", "tuned"), 1.0),
+    fig(STUDIES, "| hexarm | DOb-FLC | 2.9281 -> 2.4351 | 2.9204 -> 2.4011 | 0.15 % |", "2.4011", ANY_TUNE_FLC, cell(ANY_COSTS, "Rapier, seeds 2000..2003", "tuned"), 1.0),
+    fig(STUDIES, "| hexarm | DOb-FLC | 2.9281 -> 2.4351 | 2.9204 -> 2.4011 | 0.15 % |", "2.9204", ANY_TUNE_FLC, cell(ANY_COSTS, "Rapier, seeds 2000..2003", "untuned"), 1.0),
+    fig(STUDIES, "| hexarm | DOb-FLC | 2.9281 -> 2.4351 | 2.9204 -> 2.4011 | 0.15 % |", "0.15", ANY_TUNE_FLC, after("Restarts' held-out spread: ", 0), 1.0),
+    fig(STUDIES, "| tilted hexarm | DOb-PD | 0.0555 -> 0.0076 | 0.0559 -> 0.0288 | 21.86 % |", "0.0555", ANY_TUNE_PD_TILTED, cell(ANY_COSTS, "held-out", "untuned"), 1.0),
+    fig(STUDIES, "| tilted hexarm | DOb-PD | 0.0555 -> 0.0076 | 0.0559 -> 0.0288 | 21.86 % |", "0.0076", ANY_TUNE_PD_TILTED, cell(ANY_COSTS, "held-out", "tuned"), 1.0),
+    fig(STUDIES, "| tilted hexarm | DOb-PD | 0.0555 -> 0.0076 | 0.0559 -> 0.0288 | 21.86 % |", "0.0288", ANY_TUNE_PD_TILTED, cell(ANY_COSTS, "Rapier, seeds 2000..2003", "tuned"), 1.0),
+    fig(STUDIES, "| tilted hexarm | DOb-PD | 0.0555 -> 0.0076 | 0.0559 -> 0.0288 | 21.86 % |", "0.0559", ANY_TUNE_PD_TILTED, cell(ANY_COSTS, "Rapier, seeds 2000..2003", "untuned"), 1.0),
+    fig(STUDIES, "| tilted hexarm | DOb-PD | 0.0555 -> 0.0076 | 0.0559 -> 0.0288 | 21.86 % |", "21.86", ANY_TUNE_PD_TILTED, after("Restarts' held-out spread: ", 0), 1.0),
+    fig(STUDIES, "| tilted hexarm | DOb-FLC | 0.0696 -> 0.0113 | 0.0690 -> 0.0208 | 21.48 % |", "0.0696", ANY_TUNE_FLC_TILTED, cell(ANY_COSTS, "held-out", "untuned"), 1.0),
+    fig(STUDIES, "| tilted hexarm | DOb-FLC | 0.0696 -> 0.0113 | 0.0690 -> 0.0208 | 21.48 % |", "0.0113", ANY_TUNE_FLC_TILTED, cell(ANY_COSTS, "held-out", "tuned"), 1.0),
+    fig(STUDIES, "| tilted hexarm | DOb-FLC | 0.0696 -> 0.0113 | 0.0690 -> 0.0208 | 21.48 % |", "0.0208", ANY_TUNE_FLC_TILTED, cell(ANY_COSTS, "Rapier, seeds 2000..2003", "tuned"), 1.0),
+    fig(STUDIES, "| tilted hexarm | DOb-FLC | 0.0696 -> 0.0113 | 0.0690 -> 0.0208 | 21.48 % |", "0.0690", ANY_TUNE_FLC_TILTED, cell(ANY_COSTS, "Rapier, seeds 2000..2003", "untuned"), 1.0),
+    fig(STUDIES, "| tilted hexarm | DOb-FLC | 0.0696 -> 0.0113 | 0.0690 -> 0.0208 | 21.48 % |", "21.48", ANY_TUNE_FLC_TILTED, after("Restarts' held-out spread: ", 0), 1.0),
+    fig(README, "7.73 against 7.81 mm on the hexarm (-1.0 %", "7.73", ANY_FLC_TUNED, cell("", TOOL_RMS, "dob-flc"), 1.0),
+    fig(README, "7.73 against 7.81 mm on the hexarm (-1.0 %", "7.81", ANY_FLC_TUNED, cell("", TOOL_RMS, "dob-pd"), 1.0),
+    fig(README, "7.73 against 7.81 mm on the hexarm (-1.0 %", "-1.0", ANY_FLC_TUNED, cell("", TOOL_RMS, "relative"), 1.0),
+    fig(README, "0.0578 against 0.0759 mm on the tilted twin (-23.8 %", "0.0578", ANY_FLC_TUNED_TILTED, cell("", TOOL_RMS, "dob-flc"), 1.0),
+    fig(README, "0.0578 against 0.0759 mm on the tilted twin (-23.8 %", "0.0759", ANY_FLC_TUNED_TILTED, cell("", TOOL_RMS, "dob-pd"), 1.0),
+    fig(README, "0.0578 against 0.0759 mm on the tilted twin (-23.8 %", "-23.8", ANY_FLC_TUNED_TILTED, cell("", TOOL_RMS, "relative"), 1.0),
+    fig(STUDIES, "by 23.8 % on the tilted twin, where it did not", "23.8", ANY_FLC_TUNED_TILTED, cell("", TOOL_RMS, "relative"), -1.0),
+    fig(STUDIES, "by\n1.0 % in tool position on the hexarm", "1.0", ANY_FLC_TUNED, cell("", TOOL_RMS, "relative"), -1.0),
     fig(CONTROL, "DOb-FLC's tool is 4.6 % worse than DOb-PD's", "4.6", ANY_FLC, cell("", TOOL_RMS, "relative"), 1.0),
     fig(CONTROL, "and 26.0 % worse on the tilted twin", "26.0", ANY_FLC_TILTED, cell("", TOOL_RMS, "relative"), 1.0),
 ];
