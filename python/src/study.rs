@@ -388,7 +388,29 @@ pub(crate) fn tune<'py>(
             },
             agree: f64_or("agree", agree, 2.0)? / 100.0,
             out: path("out", out)?,
-            command: "uam.tune (Python)".into(),
+            command: String::new(),
+        };
+        let req = uam_study::any_tune::AnyTuneRequest {
+            command: format!(
+                "uam.tune({:?}, robot={:?}, data={:?}, controller={:?}, seeds=\"{}..{}\", \
+                 holdout=\"{}..{}\", engine={:?}, budget={}, particles={}, restarts={}, seed={}, \
+                 out={:?}) (Python)",
+                req.scene.display().to_string(),
+                req.urdf.display().to_string(),
+                req.data.display().to_string(),
+                req.controller,
+                req.seeds.start,
+                req.seeds.end,
+                req.holdout.start,
+                req.holdout.end,
+                req.engine.name(),
+                req.search.budget,
+                req.search.particles,
+                req.search.restarts,
+                req.search.seed,
+                req.out.display().to_string()
+            ),
+            ..req
         };
         let (result, raised) = detached(py, |stop| {
             uam_study::any_tune::run_any_tune(&req, stop, &|_| {})

@@ -57,7 +57,8 @@ pub(crate) struct TuneArgs {
     /// Whose gains: dob-flc, dob-pd or dob-task.
     #[arg(long, value_parser = clap::builder::EnumValueParser::<ControllerArg>::new().map(|c| c.0))]
     controller: ControllerKind,
-    /// Output folder (created; the same command on the same folder resumes).
+    /// Output folder (created; the same command on the same folder resumes; on a scene of any
+    /// robot a folder holding a tuning is refused: it does not resume yet).
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
     /// Evaluations per restart at most (each runs every training run): the cap of the
@@ -229,9 +230,11 @@ fn any_tune(a: &TuneArgs) -> Result<Value, Failure> {
     let t = run_any_tune(&req, &stop, &progress).map_err(|e| {
         match e.downcast_ref::<AnyTuneInterrupted>() {
             Some(i) => Failure::Interrupted(format!(
-                "{}; the finished evaluations are in {}",
+                "{}; the finished evaluations are in {} (and, once the search had finished, \
+                 its best training gains in {})",
                 i.0,
-                a.out.join(uam_study::any_tune::TUNE_CSV).display()
+                a.out.join(uam_study::any_tune::TUNE_CSV).display(),
+                a.out.join(uam_study::any_tune::GAINS_FILE).display()
             )),
             None => Failure::from(e),
         }

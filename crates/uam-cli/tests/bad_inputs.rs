@@ -3200,6 +3200,22 @@ const CASES: &[Case] = &[
         "--holdout 1005..1020 overlaps --seeds 1000..1010: held-out seeds must not be trained on",
     ),
     arg(
+        "any_tune_no_restart",
+        &[
+            "tune",
+            "scenes/hexarm_circle.toml",
+            "--robot",
+            "robot/hexarm.urdf",
+            "--controller",
+            "dob-pd",
+            "--restarts",
+            "0",
+            "--out",
+            "{out}",
+        ],
+        "--restarts 0: must be 1 to 1000",
+    ),
+    arg(
         "any_tune_with_vary",
         &[
             "tune",

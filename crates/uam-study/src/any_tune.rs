@@ -16,10 +16,12 @@
 //!   a tool frame: the base's position RMS and its yaw RMS), plus 10 times the fraction of
 //!   saturated periods, plus 100 (1 + the fraction of the run missed) for a run that did not
 //!   complete (the paper tuning's weights).
-//! - **Records**: `tune.csv`, one whole line per evaluation as it ends (restart, index,
-//!   generation, the multipliers, the cost and its parts, the cost of every training run);
-//!   then each restart's best gains scored on held-out seeds, and on Rapier's when the search
-//!   ran on the analytic engine; the restart best on held-out seeds is chosen and written as
+//! - **Records**: `tune.csv`, one whole line per finished evaluation, written as each
+//!   generation ends (restart, index, generation, the multipliers, the cost and its parts, the
+//!   cost of every training run); `gains.toml` with the best training gains; then each
+//!   restart's best gains scored on held-out seeds, and the untuned and chosen gains on
+//!   Rapier's (as the paper tuning, whatever the search's engine); the restart best on
+//!   held-out seeds is chosen and written over it as
 //!   `gains.toml`, a gains file of the robot (`uam run --gains`'s, every coordinate keyed by
 //!   its name), with `tune.json` and `report.md`. The tuning has converged when every
 //!   restart's held-out cost lies within `agree` of the lowest (with one restart: when its
@@ -78,8 +80,8 @@ pub struct AnyTuneRequest {
     pub seeds: Range<u64>,
     /// Held-out seeds (half-open), on which the restarts are compared.
     pub holdout: Range<u64>,
-    /// Seeds of the report on Rapier (half-open; none: no such report), where the search runs
-    /// on the analytic engine.
+    /// Seeds of the report on Rapier (half-open; none: no such report), as the paper
+    /// tuning's whatever the search's engine.
     pub rapier_seeds: Option<Range<u64>>,
     /// The duration (s), over the scene's.
     pub duration: Option<f64>,
@@ -193,11 +195,7 @@ pub fn knobs(controller: &str, joints: usize) -> Vec<Knob> {
 
 /// The group of coordinate `i` (0..3 position, 3..6 attitude, 6.. joints).
 fn group_of(i: usize) -> &'static str {
-    match i {
-        0..=2 => "position",
-        3..=5 => "attitude",
-        _ => "joints",
-    }
+    uam_control::any_robot::gains::group_of(i)
 }
 
 /// What the scene's controller flies untuned, by coordinate, for [`candidate`].
@@ -463,10 +461,13 @@ fn check(req: &AnyTuneRequest) -> anyhow::Result<()> {
             o.particles
         ));
     }
-    if !(req.agree.is_finite() && req.agree > 0.0) {
-        return Err(anyhow!("--agree {}: must be positive", 100.0 * req.agree));
+    let len = |r: &Range<u64>| r.end - r.start;
+    let mut reports = vec![("--holdout", len(&req.holdout))];
+    if let Some(r) = &req.rapier_seeds {
+        reports.push(("--rapier-seeds", len(r)));
     }
-    Ok(())
+    // The paper tuning's own checks of the search and of the runs' counts.
+    crate::tune_driver::check_search(o, 100.0 * req.agree, len(&req.seeds), &reports, 1)
 }
 
 /// Runs the tuning (see the module docs): the scene prepared and checked first, the folder
@@ -480,9 +481,9 @@ pub fn run_any_tune(
 ) -> anyhow::Result<AnyTune> {
     check(req)?;
     let base = prepare(req, req.engine)?;
-    let rapier = match (&req.rapier_seeds, req.engine) {
-        (Some(r), EngineKind::Analytic) => Some((prepare(req, EngineKind::Rapier)?, r.clone())),
-        _ => None,
+    let rapier = match &req.rapier_seeds {
+        Some(r) => Some((prepare(req, EngineKind::Rapier)?, r.clone())),
+        None => None,
     };
     let flown = Flown::of(&base)?;
     let robot_name = base.robot.model.name().to_owned();
@@ -522,6 +523,9 @@ pub fn run_any_tune(
         .with_context(|| format!("cannot write {}", csv_path.display()))
         .map_err(output::output_failed)?;
     let file = Mutex::new(file);
+    // A write that fails is kept as it is (an output failure, exit 4), not as the search's
+    // text of it.
+    let write_failure: Mutex<Option<anyhow::Error>> = Mutex::new(None);
 
     let objective = AnyObjective::default();
     let (threads, _, _) = pool(req.jobs, seeds.len())?;
@@ -547,10 +551,16 @@ pub fn run_any_tune(
         let mut f = file
             .lock()
             .map_err(|_| anyhow!("tune.csv's writer panicked"))?;
-        writeln!(f, "{}", line.join(","))
-            .and_then(|()| f.flush())
-            .with_context(|| format!("cannot write {}", csv_path.display()))
-            .map_err(output::output_failed)?;
+        if let Err(e) = writeln!(f, "{}", line.join(",")).and_then(|()| f.flush()) {
+            let e = output::output_failed(
+                anyhow::Error::from(e).context(format!("cannot write {}", csv_path.display())),
+            );
+            let text = format!("{e:#}");
+            if let Ok(mut w) = write_failure.lock() {
+                w.get_or_insert(e);
+            }
+            return Err(anyhow!(text));
+        }
         let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
         progress(k);
         Ok(())
@@ -560,12 +570,35 @@ pub fn run_any_tune(
         return Err(AnyTuneInterrupted(why).into());
     }
     if let Some(why) = tuned.failed {
+        if let Some(e) = write_failure.into_inner().ok().flatten() {
+            return Err(e);
+        }
         return Err(anyhow!("the tuning stopped: {why}"));
     }
     file.into_inner()
         .map_err(|_| anyhow!("tune.csv's writer panicked"))?
         .sync_all()
         .with_context(|| format!("cannot write {}", csv_path.display()))
+        .map_err(output::output_failed)?;
+
+    // The best gains on the training seeds written first, so that a scoring stopped or failed
+    // below keeps what the search found (its evaluations are in tune.csv).
+    let best_train = tuned
+        .restarts
+        .iter()
+        .filter_map(|r| r.best())
+        .min_by(|a, b| a.eval.cost.total_cmp(&b.eval.cost))
+        .ok_or_else(|| anyhow!("the search evaluated nothing"))?;
+    let text = format!(
+        "# Gains of robot `{}` for `{}`, the best on the training seeds of `{}` (cost {:.6}); \
+         not yet scored on the held-out seeds.\n{}",
+        robot_name,
+        req.controller,
+        req.command,
+        best_train.eval.cost,
+        candidate(&robot_name, &flown, &knobs, &best_train.x).to_toml()?
+    );
+    output::write_atomic(&req.out.join(GAINS_FILE), text.as_bytes())
         .map_err(output::output_failed)?;
 
     // Each restart's best on the held-out seeds; the untuned gains too.
@@ -730,10 +763,11 @@ fn markdown(t: &AnyTune) -> String {
         format!(
             "\nRestarts' held-out spread: {:.2} % ({} within {:.1} %).\n\n",
             100.0 * t.holdout_spread,
-            if t.converged {
-                "converged: the restarts agree"
-            } else {
-                "not converged: the restarts disagree"
+            match (t.converged, t.restarts.iter().all(|r| r.stop == "budget")) {
+                (true, true) =>
+                    "converged: the restarts agree, though every one stopped at its budget",
+                (true, false) => "converged: the restarts agree",
+                (false, _) => "not converged: the restarts disagree",
             },
             100.0 * t.agree
         )

@@ -214,43 +214,76 @@ fn agreement(tuned: &Tuned, holdout: &[Option<Evaluation>], agree_pct: f64) -> O
 }
 
 fn check_options(a: &TuneRequest, runs_per_eval: u64) -> Result<(), DriverError> {
-    let usage = |m: String| DriverError::Usage(anyhow!(m));
-    // The CLI's parsers check these three first, with their own messages; a library caller
-    // (Python) hears of them here.
-    if !(a.tol.is_finite() && (0.0..1.0).contains(&a.tol)) {
-        return Err(usage(format!(
+    let o = SearchOptions {
+        budget: a.budget,
+        particles: a.particles,
+        seed: a.seed,
+        restarts: a.restarts,
+        tol: a.tol,
+        patience: a.patience,
+        initial_factor: INITIAL_FACTOR,
+        max_factor: a.max_factor,
+    };
+    // The default and each restart's gains, over every seed and condition.
+    let variants = runs_per_eval / a.seeds.len().max(1);
+    check_search(
+        &o,
+        a.agree,
+        runs_per_eval,
+        &[
+            ("--holdout", a.holdout.len()),
+            ("--rapier-seeds", a.rapier_seeds.len()),
+        ],
+        variants,
+    )
+    .map_err(DriverError::Usage)
+}
+
+/// The search's settings checked, as every tuning (the paper robot's and any robot's) checks
+/// them before any work: `tol` in [0, 1), `agree_pct` > 0, `max_factor` from the initial bound
+/// to 1e6, 1 to 1000 restarts, a patience of 1 to 10000 generations, the swarm and the budget
+/// within `limits::tuning` for `runs_per_eval` runs an evaluation, and each report's seeds
+/// (`reports`: its option and its number of seeds, run `variants` times each for the untuned
+/// and every restart's gains) within `limits::plan_runs`. The CLI's parsers check the first
+/// three first, with their own messages; a library caller (Python) hears of them here.
+pub fn check_search(
+    o: &SearchOptions,
+    agree_pct: f64,
+    runs_per_eval: u64,
+    reports: &[(&str, u64)],
+    variants: u64,
+) -> anyhow::Result<()> {
+    if !(o.tol.is_finite() && (0.0..1.0).contains(&o.tol)) {
+        return Err(anyhow!(
             "tol {}: a relative improvement in [0, 1) (1e-3 is 0.1 %)",
-            a.tol
-        )));
+            o.tol
+        ));
     }
-    if !(a.agree.is_finite() && a.agree > 0.0) {
-        return Err(usage(format!("agree {} %: must be positive", a.agree)));
+    if !(agree_pct.is_finite() && agree_pct > 0.0) {
+        return Err(anyhow!("agree {agree_pct} %: must be positive"));
     }
-    if !(a.max_factor.is_finite() && (INITIAL_FACTOR..=1e6).contains(&a.max_factor)) {
-        return Err(usage(format!(
+    if !(o.max_factor.is_finite() && (INITIAL_FACTOR..=1e6).contains(&o.max_factor)) {
+        return Err(anyhow!(
             "max_factor {}: must be at least the initial bound {INITIAL_FACTOR} and at most 1e6",
-            a.max_factor
-        )));
+            o.max_factor
+        ));
     }
-    if a.restarts == 0 || a.restarts > MAX_RESTARTS {
-        return Err(usage(format!(
+    if o.restarts == 0 || o.restarts > MAX_RESTARTS {
+        return Err(anyhow!(
             "--restarts {}: must be 1 to {MAX_RESTARTS}",
-            a.restarts
-        )));
+            o.restarts
+        ));
     }
-    if a.patience == 0 || a.patience > 10_000 {
-        return Err(usage(format!(
+    if o.patience == 0 || o.patience > 10_000 {
+        return Err(anyhow!(
             "--patience {}: must be 1 to 10000 generations",
-            a.patience
-        )));
+            o.patience
+        ));
     }
-    let runs = runs_per_eval.saturating_mul(a.restarts as u64);
-    limits::tuning(a.particles as u64, a.budget as u64, runs).map_err(usage)?;
-    for (option, seeds) in [("--holdout", a.holdout), ("--rapier-seeds", a.rapier_seeds)] {
-        // The default and each restart's gains, over every seed and condition.
-        let variants = runs_per_eval / a.seeds.len().max(1);
-        limits::plan_runs(option, seeds.len(), a.restarts + 1, variants)
-            .map_err(anyhow::Error::from)?;
+    let runs = runs_per_eval.saturating_mul(o.restarts as u64);
+    limits::tuning(o.particles as u64, o.budget as u64, runs).map_err(|e| anyhow!(e))?;
+    for (option, seeds) in reports {
+        limits::plan_runs(option, *seeds, o.restarts + 1, variants).map_err(anyhow::Error::from)?;
     }
     Ok(())
 }

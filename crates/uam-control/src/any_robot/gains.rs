@@ -16,6 +16,16 @@ use crate::error::ControlError;
 /// The names of the coordinate groups a table may key ([`Groups`]'s fields).
 pub const GROUP_NAMES: [&str; 3] = ["position", "attitude", "joints"];
 
+/// The group of coordinate `i` (0..3 position, 3..6 attitude, 6.. joints): a name of
+/// [`GROUP_NAMES`].
+pub fn group_of(i: usize) -> &'static str {
+    match i {
+        0..=2 => "position",
+        3..=5 => "attitude",
+        _ => "joints",
+    }
+}
+
 /// Bandwidths by name (rad/s): each key a group of [`GROUP_NAMES`] or a coordinate of the
 /// robot, in the order written (a name at most once).
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -70,11 +80,7 @@ impl NamedBandwidths {
     ) -> Result<DVector<f64>, ControlError> {
         self.check(field)?;
         let mut out = DVector::from_fn(coordinates.len(), |i, _| defaults.of(i));
-        let group_range = |g: &str| match g {
-            "position" => 0..3,
-            "attitude" => 3..6,
-            _ => 6..coordinates.len(),
-        };
+
         for (name, v) in &self.0 {
             if GROUP_NAMES.contains(&name.as_str()) {
                 if name == "joints" && coordinates.len() <= 6 {
@@ -92,7 +98,7 @@ impl NamedBandwidths {
                         ),
                     });
                 }
-                for i in group_range(name) {
+                for i in (0..coordinates.len()).filter(|&i| group_of(i) == name) {
                     out[i] = *v;
                 }
             }
