@@ -128,19 +128,6 @@ pub(crate) struct TuneArgs {
 }
 
 pub(crate) fn tune(a: &TuneArgs) -> Result<Value, Failure> {
-    let text = uam_run::scene::Scene::read_text(&a.scene).map_err(|e| Failure::Usage(e.into()))?;
-    if uam_run::scene::any_robot::is_any_robot_scene(&text) {
-        return any_tune(a);
-    }
-    for (given, flag) in [(a.data.is_some(), "--data"), (a.gains.is_some(), "--gains")] {
-        if given {
-            return Err(Failure::Usage(anyhow::anyhow!(
-                "{flag}: only on a scene of any robot ([[body_waypoints]] or [tool]); {} is a \
-                 scene of the paper robot",
-                a.scene.display()
-            )));
-        }
-    }
     let req = TuneRequest {
         scene: a.scene.clone(),
         controller: a.controller,
@@ -165,15 +152,27 @@ pub(crate) fn tune(a: &TuneArgs) -> Result<Value, Failure> {
         jobs: a.jobs,
         command: std::env::args().collect(),
     };
+    let text = uam_run::scene::Scene::read_text(&a.scene).map_err(|e| Failure::Usage(e.into()))?;
+    if uam_run::scene::any_robot::is_any_robot_scene(&text) {
+        return any_tune(a, req.search_options());
+    }
+    for (given, flag) in [(a.data.is_some(), "--data"), (a.gains.is_some(), "--gains")] {
+        if given {
+            return Err(Failure::Usage(anyhow::anyhow!(
+                "{flag}: only on a scene of any robot ([[body_waypoints]] or [tool]); {} is a \
+                 scene of the paper robot",
+                a.scene.display()
+            )));
+        }
+    }
     signals::install()?;
     let report = run_tune(&req, &interrupted_by, &StderrProgress::default())?;
     Ok(brief(&a.out, &report))
 }
 
 /// `uam tune` of a scene of any robot (`uam_study::any_tune`).
-fn any_tune(a: &TuneArgs) -> Result<Value, Failure> {
+fn any_tune(a: &TuneArgs, search: uam_study::tune_search::SearchOptions) -> Result<Value, Failure> {
     use uam_study::any_tune::{AnyTuneInterrupted, AnyTuneRequest, run_any_tune};
-    use uam_study::tune_search::SearchOptions;
     let usage = |m: String| Failure::Usage(anyhow::anyhow!(m));
     let Some(urdf) = a.robot.clone() else {
         return Err(usage(format!(
@@ -203,16 +202,7 @@ fn any_tune(a: &TuneArgs) -> Result<Value, Failure> {
         duration: a.duration,
         engine: a.engine,
         jobs: a.jobs,
-        search: SearchOptions {
-            budget: a.budget,
-            particles: a.particles,
-            seed: a.seed,
-            restarts: a.restarts,
-            tol: a.tol,
-            patience: a.patience,
-            initial_factor: INITIAL_FACTOR,
-            max_factor: a.max_factor,
-        },
+        search,
         agree: a.agree / 100.0,
         out: a.out.clone(),
         command: std::iter::once("uam".to_owned())

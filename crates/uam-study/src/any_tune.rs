@@ -113,12 +113,14 @@ pub struct AnyObjective {
 }
 
 impl Default for AnyObjective {
+    /// The paper tuning's weights ([`crate::tune::Objective`]'s).
     fn default() -> Self {
+        let o = crate::tune::Objective::default();
         Self {
-            position_weight: 100.0,
-            angle_weight: 100.0,
-            saturation_weight: 10.0,
-            divergence_penalty: 100.0,
+            position_weight: o.position_weight,
+            angle_weight: o.angle_weight,
+            saturation_weight: o.saturation_weight,
+            divergence_penalty: o.divergence_penalty,
         }
     }
 }

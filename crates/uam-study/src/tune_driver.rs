@@ -87,6 +87,22 @@ pub struct TuneRequest {
 /// The most restarts of one tuning.
 const MAX_RESTARTS: usize = 1000;
 
+impl TuneRequest {
+    /// The search's settings this request asks for (the initial bound the default).
+    pub fn search_options(&self) -> SearchOptions {
+        SearchOptions {
+            budget: self.budget,
+            particles: self.particles,
+            seed: self.seed,
+            restarts: self.restarts,
+            tol: self.tol,
+            patience: self.patience,
+            initial_factor: INITIAL_FACTOR,
+            max_factor: self.max_factor,
+        }
+    }
+}
+
 /// The scenes of one engine: one prepared scene per condition, written to
 /// `DIR/scenes/<name><suffix>.toml`.
 fn engine_scenes(
@@ -214,16 +230,7 @@ fn agreement(tuned: &Tuned, holdout: &[Option<Evaluation>], agree_pct: f64) -> O
 }
 
 fn check_options(a: &TuneRequest, runs_per_eval: u64) -> Result<(), DriverError> {
-    let o = SearchOptions {
-        budget: a.budget,
-        particles: a.particles,
-        seed: a.seed,
-        restarts: a.restarts,
-        tol: a.tol,
-        patience: a.patience,
-        initial_factor: INITIAL_FACTOR,
-        max_factor: a.max_factor,
-    };
+    let o = a.search_options();
     // The default and each restart's gains, over every seed and condition.
     let variants = runs_per_eval / a.seeds.len().max(1);
     check_search(
@@ -409,16 +416,7 @@ fn plan(a: &TuneRequest) -> Result<Plan, DriverError> {
         };
         texts.push(conditions.texts(&base_text, &a.scene, *engine, &run)?);
     }
-    let options = SearchOptions {
-        budget: a.budget,
-        particles: a.particles,
-        seed: a.seed,
-        restarts: a.restarts,
-        tol: a.tol,
-        patience: a.patience,
-        initial_factor: INITIAL_FACTOR,
-        max_factor: a.max_factor,
-    };
+    let options = a.search_options();
     let spec = TuneSpec {
         scene_hash,
         controller: a.controller,
