@@ -763,13 +763,14 @@ fn markdown(t: &AnyTune) -> String {
         )
     } else {
         format!(
-            "\nRestarts' held-out spread: {:.2} % ({} within {:.1} %).\n\n",
+            "\nRestarts' held-out spread: {:.2} %: {} (tolerance {:.1} %).\n\n",
             100.0 * t.holdout_spread,
             match (t.converged, t.restarts.iter().all(|r| r.stop == "budget")) {
-                (true, true) =>
-                    "converged: the restarts agree, though every one stopped at its budget",
-                (true, false) => "converged: the restarts agree",
-                (false, _) => "not converged: the restarts disagree",
+                (true, true) => {
+                    "converged, the restarts agreeing, though every one stopped at its budget"
+                }
+                (true, false) => "converged, the restarts agreeing",
+                (false, _) => "not converged, the restarts disagreeing",
             },
             100.0 * t.agree
         )
