@@ -370,6 +370,41 @@ pub struct LoopDesign {
     pub max_acceleration: f64,
 }
 
+/// What a loop design needs of the normalized FLC: its slopes at the origin along each input
+/// and its largest output.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlcShape {
+    /// `du/de` at the origin.
+    pub slope_e: f64,
+    /// `du/dde` at the origin.
+    pub slope_de: f64,
+    /// The largest output, `u(1, 1)` (5/6).
+    pub u_max: f64,
+}
+
+impl FlcShape {
+    /// Those of [`crate::fuzzy`] (Table 1).
+    pub fn of_table_1() -> Self {
+        let (slope_e, slope_de) = fuzzy::origin_slopes();
+        Self {
+            slope_e,
+            slope_de,
+            u_max: fuzzy::evaluate(1.0, 1.0),
+        }
+    }
+
+    /// The scalings `(K_e, K_de, K_u)` of one loop: `K_u = a_max / u_max`, then `K_e`, `K_de`
+    /// so that the small-signal slopes give `kp = omega^2`, `kd = 2 zeta omega`.
+    pub fn scalings(&self, d: &LoopDesign) -> (f64, f64, f64) {
+        let k_u = d.max_acceleration / self.u_max;
+        (
+            d.omega * d.omega / (k_u * self.slope_e),
+            2.0 * d.zeta * d.omega / (k_u * self.slope_de),
+            k_u,
+        )
+    }
+}
+
 /// The default loop designs, per coordinate (x, y, z, psi, theta, phi, theta1, theta2).
 pub const DEFAULT_DESIGN: [LoopDesign; 8] = [
     LoopDesign {
@@ -418,17 +453,14 @@ impl FuzzyGains {
     /// Scaling factors from loop designs: `K_u = a_max / u_max` (u_max = 5/6), then `K_e`, `K_de`
     /// so that the FLC's small-signal slopes give `kp = omega^2`, `kd = 2 zeta omega`.
     pub fn design(designs: &[LoopDesign; 8]) -> Self {
-        let (se, sde) = fuzzy::origin_slopes();
-        let u_max = fuzzy::evaluate(1.0, 1.0);
+        let shape = FlcShape::of_table_1();
         let mut g = Self {
             k_e: [0.0; 8],
             k_de: [0.0; 8],
             k_u: [0.0; 8],
         };
         for (i, d) in designs.iter().enumerate() {
-            g.k_u[i] = d.max_acceleration / u_max;
-            g.k_e[i] = d.omega * d.omega / (g.k_u[i] * se);
-            g.k_de[i] = 2.0 * d.zeta * d.omega / (g.k_u[i] * sde);
+            (g.k_e[i], g.k_de[i], g.k_u[i]) = shape.scalings(d);
         }
         g
     }

@@ -208,8 +208,8 @@ pub struct AnyStudy {
 #[error("{0}")]
 pub struct AnyStudyInterrupted(pub String);
 
-/// A stop of the study: the runs ask it each period.
-struct Stopper<'a>(&'a (dyn Fn() -> Option<String> + Sync));
+/// A stop of the study (or of a tuning, `crate::any_tune`): the runs ask it each period.
+pub(crate) struct Stopper<'a>(pub(crate) &'a (dyn Fn() -> Option<String> + Sync));
 
 impl FolderObserver for Stopper<'_> {
     fn poll(&mut self) -> Option<StopRequest> {

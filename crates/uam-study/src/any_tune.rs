@@ -39,15 +39,16 @@ use std::sync::Mutex;
 use anyhow::{Context, anyhow};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use uam_control::any_robot::gains::group_of;
 use uam_model::aerial_robot::AerialRobot;
 use uam_model::robot::PackagePath;
 use uam_run::any_run::{AnyOverrides, AnyPrepared, AnySummary, prepare_any, run_any_quiet};
 use uam_run::output;
-use uam_run::run_folder::FolderObserver;
 use uam_run::scene::EngineKind;
 use uam_run::scene::any_robot::{AnyGains, TaskGains};
-use uam_sim::run_types::{StopKind, StopRequest};
+use uam_sim::run_types::StopKind;
 
+use crate::any_study::Stopper;
 use crate::batch::pool;
 use crate::tune::{EvalStop, Evaluation, Trial};
 use crate::tune_search::{SearchOptions, search, spread};
@@ -195,11 +196,6 @@ pub fn knobs(controller: &str, joints: usize) -> Vec<Knob> {
     k
 }
 
-/// The group of coordinate `i` (0..3 position, 3..6 attitude, 6.. joints).
-fn group_of(i: usize) -> &'static str {
-    uam_control::any_robot::gains::group_of(i)
-}
-
 /// What the scene's controller flies untuned, by coordinate, for [`candidate`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Flown {
@@ -276,15 +272,6 @@ pub fn candidate(robot: &str, flown: &Flown, knobs: &[Knob], x: &[f64]) -> AnyGa
             .as_ref()
             .map(|a| per(a, Knob::MaxAcceleration))
             .unwrap_or_default(),
-    }
-}
-
-/// A stop of the runs: they ask it each period.
-struct Stopper<'a>(&'a (dyn Fn() -> Option<String> + Sync));
-
-impl FolderObserver for Stopper<'_> {
-    fn poll(&mut self) -> Option<StopRequest> {
-        (self.0)().map(StopRequest::Interrupt)
     }
 }
 

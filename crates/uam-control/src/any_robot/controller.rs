@@ -372,6 +372,17 @@ impl AnyRobotController {
         )
     }
 
+    /// The loop of coordinate `i`: the feedforward `ff` plus the PD's `w^2 e + 2 zeta w e_dot`
+    /// or, with [`OuterLaw::Fuzzy`], the fuzzy loop's feedback of the error `e` and its rate
+    /// `de`.
+    #[inline]
+    fn loop_acceleration(&self, i: usize, ff: f64, e: f64, de: f64) -> f64 {
+        match self.fuzzy.as_ref() {
+            None => ff + self.kp[i] * e + self.kd[i] * de,
+            Some(f) => ff + f.feedback(i, e, de),
+        }
+    }
+
     /// [`Self::step`] toward a borrowed reference (what [`AerialController::step`] runs).
     ///
     /// # Panics
@@ -436,10 +447,7 @@ impl AnyRobotController {
                 if (3..6).contains(&i) {
                     e = wrap_angle(e);
                 }
-                self.a[i] = match self.fuzzy.as_ref() {
-                    None => r.qdd[i] + self.kp[i] * e + self.kd[i] * (r.qd[i] - qd[i]),
-                    Some(f) => r.qdd[i] + f.feedback(i, e, r.qd[i] - qd[i]),
-                };
+                self.a[i] = self.loop_acceleration(i, r.qdd[i], e, r.qd[i] - qd[i]);
             }
         }
         if cascade {
@@ -464,18 +472,8 @@ impl AnyRobotController {
             let (phi_raw, theta_raw) = desired_attitude(&force, q[3], self.max_tilt, min_up);
             let (theta_r, theta_rd, theta_rdd) = self.filters[0].update(theta_raw);
             let (phi_r, phi_rd, phi_rdd) = self.filters[1].update(phi_raw);
-            match self.fuzzy.as_ref() {
-                None => {
-                    self.a[4] =
-                        theta_rdd + self.kp[4] * (theta_r - q[4]) + self.kd[4] * (theta_rd - qd[4]);
-                    self.a[5] =
-                        phi_rdd + self.kp[5] * (phi_r - q[5]) + self.kd[5] * (phi_rd - qd[5]);
-                }
-                Some(f) => {
-                    self.a[4] = theta_rdd + f.feedback(4, theta_r - q[4], theta_rd - qd[4]);
-                    self.a[5] = phi_rdd + f.feedback(5, phi_r - q[5], phi_rd - qd[5]);
-                }
-            }
+            self.a[4] = self.loop_acceleration(4, theta_rdd, theta_r - q[4], theta_rd - qd[4]);
+            self.a[5] = self.loop_acceleration(5, phi_rdd, phi_r - q[5], phi_rd - qd[5]);
             self.attitude_reference = (phi_r, theta_r);
         } else {
             self.attitude_reference = (r.q[5], r.q[4]);

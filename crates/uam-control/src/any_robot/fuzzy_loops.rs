@@ -15,6 +15,7 @@
 
 use nalgebra::DVector;
 
+use crate::config::{FlcShape, LoopDesign};
 use crate::fuzzy;
 
 /// The FLC's scalings of every coordinate (dim nv each).
@@ -36,17 +37,22 @@ impl FuzzyLoops {
     /// and the largest acceleration `a_max` (dim nv each; positive, as the config's check
     /// makes them).
     pub fn design(w: &DVector<f64>, zeta: f64, a_max: &DVector<f64>) -> Self {
-        let (se, sde) = fuzzy::origin_slopes();
-        let u_max = fuzzy::evaluate(1.0, 1.0);
-        let k_u = a_max.map(|a| a / u_max);
-        let k_e = DVector::from_fn(w.len(), |i, _| w[i] * w[i] / (k_u[i] * se));
-        let k_de = DVector::from_fn(w.len(), |i, _| 2.0 * zeta * w[i] / (k_u[i] * sde));
-        Self {
-            k_e,
-            k_de,
-            k_u,
+        let shape = FlcShape::of_table_1();
+        let n = w.len();
+        let mut out = Self {
+            k_e: DVector::zeros(n),
+            k_de: DVector::zeros(n),
+            k_u: DVector::zeros(n),
             a_max: a_max.clone(),
+        };
+        for i in 0..n {
+            (out.k_e[i], out.k_de[i], out.k_u[i]) = shape.scalings(&LoopDesign {
+                omega: w[i],
+                zeta,
+                max_acceleration: a_max[i],
+            });
         }
+        out
     }
 
     /// The feedback acceleration of coordinate `i` for the error `e` and its rate `de`.
