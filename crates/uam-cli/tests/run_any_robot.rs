@@ -21,11 +21,35 @@ fn hover_scene(dir: &Path, engine: &str) -> String {
         "name = \"hover_offset\"\nduration = 3.0\nseed = 3\nengine = \"{engine}\"\n\
          [controller]\ntype = \"dob-pd\"\n[noise]\nmean = 0.0\nstd = 1e-4\n\
          [initial]\nposition = [0.05, -0.04, 1.05]\nyaw = 0.05\n\
-         [[body_waypoints]]\ntime = 0.0\nposition = [0.0, 0.0, 1.0]\n"
+         [[body_waypoints]]\ntime = 0.0\nposition = [0.0, 0.0, 1.0]\n{}",
+        // The figures drawn on one engine, not on the other.
+        if engine == "rapier" {
+            "[outputs]\nplots = false\n"
+        } else {
+            ""
+        }
     );
     let path = dir.join(format!("hover_{engine}.toml"));
     std::fs::write(&path, text).unwrap();
     path.to_str().unwrap().to_owned()
+}
+
+/// The width and height of the PNG at `path` (its IHDR chunk), checking its signature.
+fn png_size(path: &Path) -> (u32, u32) {
+    let b = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    assert_eq!(&b[..8], b"\x89PNG\r\n\x1a\n", "{}", path.display());
+    let be = |i: usize| u32::from_be_bytes(b[i..i + 4].try_into().unwrap());
+    (be(16), be(20))
+}
+
+/// `summary.json`'s `files`.
+fn files(s: &serde_json::Value) -> Vec<&str> {
+    s["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect()
 }
 
 /// The CSV's header and rows.
@@ -146,6 +170,25 @@ fn the_hexarms_hover_through_the_cli_on_both_engines() {
             }
             assert!(s["thrust_saturated_periods"].as_u64().is_some());
             assert!(s["real_time_factor"].as_f64().unwrap() > 0.0);
+            // The figures, sized by the model (560 px a column, 110 + 300 a row): the base's
+            // six coordinates in 3 x 2, the three joints in 3 x 1, the rotors' panel and the
+            // joints' three efforts in 2 x 2; no tool frame, no tool figure.
+            if engine == "rapier" {
+                assert_eq!(files(&s), ["timeseries.csv", "summary.json"], "{label}");
+                assert!(!out.join("base.png").exists());
+            } else {
+                let figures = [
+                    ("base.png", (1680, 710)),
+                    ("joints.png", (1680, 410)),
+                    ("actuators.png", (1120, 710)),
+                ];
+                let mut want = vec!["timeseries.csv", "summary.json"];
+                want.extend(figures.iter().map(|f| f.0));
+                assert_eq!(files(&s), want, "{label}");
+                for (name, size) in figures {
+                    assert_eq!(png_size(&out.join(name)), size, "{label} {name}");
+                }
+            }
         }
     }
 }
@@ -240,6 +283,8 @@ fn circle_run(
     let o = uam(&args);
     assert_ok(&o);
     let (header, rows) = read_csv(&out.join("timeseries.csv"));
+    // The tool's figure: its three coordinates and the error's length, 2 x 2.
+    assert_eq!(png_size(&out.join("tool.png")), (1120, 710));
     (read_json(&out.join("summary.json")), header, rows)
 }
 
@@ -254,6 +299,18 @@ fn the_hexarms_fly_the_tool_circle_with_dob_task() {
         let (s, header, rows) = circle_run(label, data, &[]);
         assert_eq!(s["complete"], true, "{label}: {s}");
         assert_eq!(s["controller"], "dob-task");
+        // With a tool frame, its figure too (`circle_run` checks its size).
+        assert_eq!(
+            files(&s),
+            [
+                "timeseries.csv",
+                "summary.json",
+                "base.png",
+                "joints.png",
+                "actuators.png",
+                "tool.png"
+            ]
+        );
         let tool = &s["tool"];
         assert_eq!(tool["frame"], "tool_frame");
         rms.push([

@@ -291,6 +291,13 @@ fn the_hexarm_hovers_on_six_rotors_and_its_tilted_variant_is_fully_actuated() {
             ],
             "{data}"
         );
+        // Lengths: the base's position and the prismatic `extension`; the rest are angles.
+        let linear: Vec<bool> = (0..9).map(|i| r.model.is_linear(i)).collect();
+        assert_eq!(
+            linear,
+            [true, true, true, false, false, false, false, false, true],
+            "{data}"
+        );
         assert!((r.total_mass() - mass).abs() < 1e-12, "{data}");
         assert_eq!(r.rotors.len(), 6);
         assert_eq!(r.rotors.rank(), rank, "{data}");

@@ -10,7 +10,8 @@
 //! frame's position and its reference, `tool_x`, `tool_y`, `tool_z`, `tool_x_ref`,
 //! `tool_y_ref`, `tool_z_ref` (m, world), and `summary.json` its tracking error
 //! ([`ToolError`]); where the scene has wind, then the wind force held over each period,
-//! `wind_x`, `wind_y`, `wind_z` (N, world, at the base origin).
+//! `wind_x`, `wind_y`, `wind_z` (N, world, at the base origin). With `[outputs] plots`, the
+//! figures of [`crate::any_plots`] follow the summary.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -742,7 +743,8 @@ impl AerialObserver for Sink<'_> {
 }
 
 /// Runs `p` with its outputs in `dir` (locked under `command_line`): `timeseries.csv`
-/// streamed, then `summary.json` whatever the end. `extra` gets the progress and is asked
+/// streamed, then `summary.json` whatever the end, then (with `[outputs] plots` and a whole
+/// CSV) the figures, `summary.json` rewritten to list them. `extra` gets the progress and is asked
 /// whether to stop (its frames and events are the paper robot's, so it gets none).
 pub fn run_any_into(
     p: &AnyPrepared,
@@ -759,11 +761,41 @@ pub fn run_any_into(
     let csv = timeseries::Writer::create_columns(&csv_path, &p.columns())?;
     let (mut summary, mut failed) = fly(p, controller, engine.as_mut(), Some(csv), extra);
     summary.files = vec![TIMESERIES_FILE.to_string(), SUMMARY_FILE.to_string()];
-    let written = serde_json::to_string_pretty(&summary)
-        .map_err(anyhow::Error::from)
-        .and_then(|text| output::write_atomic(&dir.join(SUMMARY_FILE), text.as_bytes()));
+    let write_summary = |s: &AnySummary| {
+        serde_json::to_string_pretty(s)
+            .map_err(anyhow::Error::from)
+            .and_then(|text| output::write_atomic(&dir.join(SUMMARY_FILE), text.as_bytes()))
+    };
+    let written = write_summary(&summary);
     if let Err(e) = &written {
         failed.push(format!("{e:#}"));
+    }
+    // The figures need the summary's room and a whole CSV, as the paper run's do.
+    if p.scene.outputs.plots && summary.frames_logged > 0 && written.is_ok() && failed.is_empty() {
+        let title = format!(
+            "{} ({}, {}, {})",
+            p.scene.name, summary.robot, summary.controller, summary.engine
+        );
+        match crate::any_plots::draw_any(
+            dir,
+            &csv_path,
+            &p.robot,
+            p.tool.is_some(),
+            &title,
+            crate::run_folder::PLOT_POINTS,
+        ) {
+            Ok(drawn) => {
+                summary.files.extend(
+                    drawn
+                        .iter()
+                        .filter_map(|f| f.file_name().map(|n| n.to_string_lossy().to_string())),
+                );
+                if let Err(e) = write_summary(&summary) {
+                    failed.push(format!("{e:#}"));
+                }
+            }
+            Err(e) => failed.push(format!("plots: {e:#}")),
+        }
     }
     crate::run_folder::kept_outputs(&failed, written.is_ok(), dir)?;
     Ok(AnyFinished { summary })

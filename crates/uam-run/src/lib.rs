@@ -4,6 +4,7 @@
 //! studies layer above it (`uam-study`: sweeps, merges, paired studies, tuning) stand on it;
 //! it never reaches up into that layer (checked by `cargo xtask layers`).
 
+pub mod any_plots;
 pub mod any_run;
 pub mod compare;
 pub mod estimate_plots;

@@ -25,6 +25,10 @@ pub const RUN_FILES: &[&str] = &[
     "payload.png",
     "rotor_speeds.png",
     crate::estimate_plots::ESTIMATE_FILE,
+    // A run of any robot's figures (`crate::any_plots`; its joints are `joints.png` too).
+    "base.png",
+    "actuators.png",
+    "tool.png",
 ];
 
 /// Checks, creating nothing, that a run could write its files into `dir`: `dir` is a folder

@@ -373,6 +373,18 @@ impl Model {
         self.coordinates.len()
     }
 
+    /// Whether coordinate `i` is a length (the base's position, a prismatic joint) rather
+    /// than an angle: its unit is m where it is, rad where not (its effort's N or N m).
+    pub fn is_linear(&self, i: usize) -> bool {
+        if i < 3 {
+            return true;
+        }
+        self.bodies
+            .iter()
+            .find(|b| b.coordinate == i)
+            .is_some_and(|b| matches!(b.motion, JointMotion::Prismatic(_)))
+    }
+
     /// Index of the frame called `name`.
     pub fn frame_index(&self, name: &str) -> Option<usize> {
         self.frames.iter().position(|f| f.name == name)

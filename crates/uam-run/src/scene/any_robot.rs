@@ -59,7 +59,6 @@ const PAPER_ONLY: &[(&str, &str)] = &[
         "outputs.transform_rate",
         "the paper robot's Rerun transforms",
     ),
-    ("outputs.plots", "the paper robot's plots"),
     (
         "outputs.disturbance",
         "the paper robot's true lumped disturbance",
@@ -392,6 +391,9 @@ pub struct AnyOutputs {
     /// Rate of the CSV's rows (Hz).
     #[serde(default = "default_log_rate")]
     pub log_rate: f64,
+    /// Whether `uam run` draws the PNG figures of the run (`crate::any_plots`).
+    #[serde(default = "super::default_true")]
+    pub plots: bool,
 }
 
 fn default_log_rate() -> f64 {
@@ -402,6 +404,7 @@ impl Default for AnyOutputs {
     fn default() -> Self {
         Self {
             log_rate: default_log_rate(),
+            plots: true,
         }
     }
 }
