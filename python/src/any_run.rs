@@ -61,7 +61,7 @@ fn prepare(
         gains,
     };
     let p = prepare_any(scene, loaded, robot, &data_path, &overrides)?;
-    p.check_outputs(out)?;
+    p.check_outputs(out, &[])?;
     Ok(p)
 }
 

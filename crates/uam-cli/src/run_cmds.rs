@@ -22,7 +22,7 @@ use uam_sim::validation_any::validate_robot;
 use crate::Failure;
 use crate::args::{ControllerArg, OverrideArgs, RobotArg};
 use crate::progress::Progress;
-use crate::recording::{Recording, Target};
+use crate::recording::{AnyRecording, Recording, Target};
 use crate::signals;
 
 /// Options shared by `run` and `compare`.
@@ -261,10 +261,10 @@ pub(crate) fn run(a: &RunArgs) -> Result<Value, Failure> {
     // Before the checks, so that a signal stops a long one (the tool path's) at once.
     signals::install()?;
     let s = &a.scene;
-    if let Some(p) = any_robot(a)? {
-        return run_any(a, &p);
-    }
     let record = Target::from_flags(a.rerun.as_deref(), a.rerun_connect.as_deref())?;
+    if let Some(p) = any_robot(a)? {
+        return run_any(a, &p, record);
+    }
     let p = with_gains(
         prepare(
             &s.scene,
@@ -616,10 +616,6 @@ fn any_robot(a: &RunArgs) -> anyhow::Result<Option<AnyPrepared>> {
             (robot, urdf, data)
         }
     };
-    let name = robot.model.name().to_owned();
-    if a.rerun.is_some() || a.rerun_connect.is_some() {
-        anyhow::bail!("--rerun: recordings draw the paper robot; robot `{name}` has none yet");
-    }
     let p = prepare_any(
         &s.scene,
         robot,
@@ -633,16 +629,45 @@ fn any_robot(a: &RunArgs) -> anyhow::Result<Option<AnyPrepared>> {
             gains: s.gains.clone(),
         },
     )?;
-    p.check_outputs(&s.out)?;
+    let also: Vec<(&str, &Path)> = a.rerun.iter().map(|f| ("--rerun", f.as_path())).collect();
+    p.check_outputs(&s.out, &also)?;
     Ok(Some(p))
 }
 
-/// Progress and a stop on a signal, for a run of any robot.
-struct AnyExtras {
+/// A live Rerun recording if asked for, progress and a stop on a signal, for a run of any
+/// robot.
+struct AnyExtras<'a> {
+    target: Option<Target>,
+    p: &'a AnyPrepared,
+    recorder: Option<AnyRecording>,
     progress: Progress,
+    record_error: Option<String>,
 }
 
-impl FolderObserver for AnyExtras {
+impl FolderObserver for AnyExtras<'_> {
+    fn begin(&mut self, dir: &Path) -> anyhow::Result<()> {
+        self.recorder = self
+            .target
+            .take()
+            .map(|target| AnyRecording::create(target, self.p, dir))
+            .transpose()?;
+        Ok(())
+    }
+
+    fn aerial_frame(
+        &mut self,
+        step: u64,
+        frame: &uam_model::record::AerialFrame<'_>,
+        tool: Option<&[nalgebra::Vector3<f64>; 2]>,
+    ) {
+        if let Some(r) = &mut self.recorder
+            && let Err(e) = r.frame(step, frame, tool)
+        {
+            self.record_error.get_or_insert(e);
+            self.recorder = None;
+        }
+    }
+
     fn progress(&mut self, time: f64, duration: f64) {
         self.progress.update(time, duration);
     }
@@ -654,14 +679,27 @@ impl FolderObserver for AnyExtras {
     fn run_ended(&mut self) {
         self.progress.end();
     }
+
+    fn finish(&mut self) -> Option<String> {
+        if let Some(rec) = self.recorder.take()
+            && let Err(e) = rec.finish()
+        {
+            self.record_error.get_or_insert(e);
+        }
+        self.record_error.take()
+    }
 }
 
 /// `uam run` of a robot that is not the paper's (see [`any_robot`]).
-fn run_any(a: &RunArgs, p: &AnyPrepared) -> Result<Value, Failure> {
+fn run_any(a: &RunArgs, p: &AnyPrepared, record: Option<Target>) -> Result<Value, Failure> {
     let s = &a.scene;
     let label = crate::printable(&p.scene.name);
     let dt = p.scene.control_dt();
     let mut extras = AnyExtras {
+        target: record,
+        p,
+        recorder: None,
+        record_error: None,
         progress: Progress::new(
             &label,
             uam_run::simulate::RunSize {

@@ -371,15 +371,46 @@ fn the_tool_circle_flies_with_dob_pd_from_the_command_line() {
     // `--controller dob-pd` replaces the scene's kind: the joint-space law tracks the IK's
     // coordinates. Measured: tool position RMS 0.49 mm on the tilted hexarm over these 8 s
     // (0.35 mm over the scene's 18 s).
+    // With a Rerun recording of the robot (its contents: uam-record's any_recording_contents
+    // test), beside the folder.
+    let rrd = tmp("run_any_robot_rerun").join("circle.rrd");
     let (s, _, _) = circle_run(
         "dob_pd",
         "robot/hexarm_tilted.toml",
-        &["--controller", "dob-pd", "--duration", "8"],
+        &[
+            "--controller",
+            "dob-pd",
+            "--duration",
+            "8",
+            "--rerun",
+            rrd.to_str().unwrap(),
+        ],
     );
     assert_eq!(s["complete"], true, "{s}");
     assert_eq!(s["controller"], "dob-pd");
     let rms = s["tool"]["position_rms"].as_f64().unwrap();
     assert!(rms < 1e-3, "tool position RMS {rms} m");
+    let bytes = std::fs::metadata(&rrd).unwrap().len();
+    assert!(bytes > 100_000, "{bytes} bytes");
+    // A recording onto one of the run's inputs is refused before the run, naming both.
+    let out = tmp("run_any_robot_rerun_input");
+    let o = uam(&[
+        "run",
+        "scenes/hexarm_circle.toml",
+        "--robot",
+        "robot/hexarm.urdf",
+        "--out",
+        out.to_str().unwrap(),
+        "--rerun",
+        "robot/hexarm.urdf",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("--rerun") && err.contains("hexarm.urdf"),
+        "{err}"
+    );
+    assert!(!out.join("timeseries.csv").exists());
 }
 
 #[test]

@@ -95,6 +95,7 @@ fn arm5() -> AerialRobot {
         rotor_inertia: 4e-5,
         wind: None,
         collisions: Vec::new(),
+        visuals: Vec::new(),
         meshes: Default::default(),
     }
 }

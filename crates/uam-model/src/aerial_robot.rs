@@ -128,6 +128,9 @@ pub struct AerialRobot {
     /// Every URDF link's collision elements (link frame), in file order: link `l` is the
     /// model's frame `l` (what the engine's colliders are built from).
     pub collisions: Vec<Vec<Geometry>>,
+    /// Every URDF link's visual elements (link frame), in file order, indexed as
+    /// [`Self::collisions`] (what a recording draws).
+    pub visuals: Vec<Vec<Geometry>>,
     /// The triangles of every `<mesh>` the links name, read at load (empty for a robot built
     /// from texts, whose meshes are not read): the engine's hull colliders.
     pub meshes: MeshSet,
@@ -318,6 +321,7 @@ impl AerialRobot {
             })
             .collect();
         let collisions = links.iter().map(|l| l.collisions.clone()).collect();
+        let visuals = links.iter().map(|l| l.visuals.clone()).collect();
         Ok(Self {
             model,
             rotors,
@@ -325,6 +329,7 @@ impl AerialRobot {
             links: link_masses,
             rotor_inertia: data.rotors.inertia,
             collisions,
+            visuals,
             meshes,
             wind: data.wind,
         })

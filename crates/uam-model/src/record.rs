@@ -294,3 +294,24 @@ pub struct Event {
     /// Human-readable detail.
     pub detail: String,
 }
+
+/// One recorded period of a run of any robot (`uam_sim::aerial_run`, borrowed from the loop's
+/// buffers): sized by the robot's model, read by the CSV and the recording of any robot.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AerialFrame<'a> {
+    /// Time (s).
+    pub time: f64,
+    /// True coordinates (dim nv).
+    pub q: &'a [f64],
+    /// Their reference (dim nv).
+    pub q_ref: &'a [f64],
+    /// True rates (dim nv).
+    pub qd: &'a [f64],
+    /// Thrusts commanded for the next period (N, one per rotor).
+    pub thrusts: &'a [f64],
+    /// Joint efforts commanded (N m or N, one per joint coordinate).
+    pub efforts: &'a [f64],
+    /// The wind force held over the period (N, world frame, at the base origin; 0 without
+    /// wind).
+    pub wind: Vector3<f64>,
+}

@@ -58,6 +58,7 @@ fn with_rotors(model: Model) -> AerialRobot {
         rotor_inertia: 4e-5,
         wind: None,
         collisions: Vec::new(),
+        visuals: Vec::new(),
         meshes: Default::default(),
     }
 }

@@ -15,7 +15,7 @@ use crate::entities::{
 };
 
 /// One time-series view over `plots/<group>/**` (and any further groups).
-fn plot(name: &str, groups: &[&str]) -> ContainerLike {
+pub(crate) fn plot(name: &str, groups: &[&str]) -> ContainerLike {
     TimeSeriesView::new(name)
         .with_origin(PLOTS)
         .with_contents(groups.iter().map(|g| format!("/{PLOTS}/{g}/**")))

@@ -74,11 +74,16 @@
 //! `[force]` table); without
 //! them a recording holds exactly the rest.
 //!
+//! A run of any robot (a URDF that is not the paper's closed-form robot) is recorded by
+//! [`AnyRecorder`] from `uam_model::record::AerialFrame`s, with entities sized and named by the
+//! robot's model (its module docs list them).
+//!
 //! Rates are in Hz of simulation time and capped by the frames' own rate; the last frame is
 //! always logged, so a run of `T` s at rate `r` holds `floor(T r) + 1` samples per stream.
 //! Time series are buffered and sent every 1 s of simulation time, so a live viewer's plots
 //! lag the 3D view by at most that.
 
+mod any_recorder;
 mod connect;
 mod entities;
 mod error;
@@ -89,6 +94,7 @@ mod recorder;
 mod scalars;
 mod schedule;
 
+pub use any_recorder::AnyRecorder;
 pub use entities::{
     DISTURBANCE_TRUE_GROUP, EE_PATH_ACTUAL, EE_PATH_DESIRED, ESTIMATE_GROUP, ESTIMATE_PATH,
     ESTIMATE_POSE, ESTIMATE_TRUE_PATH, EVENTS, GROUND, PAYLOAD, PLOTS, Q_NAMES, ROBOT,

@@ -21,6 +21,7 @@ use rerun::{
 use uam_model::kinematics::link_poses;
 use uam_model::math::Transform;
 use uam_model::record::{Event, EventKind, Frame, SceneLayout};
+use uam_model::robot::{Geometry, MeshSet};
 use uam_model::{RobotModel, SharedRobot};
 
 use crate::connect::probe_viewer;
@@ -111,14 +112,14 @@ struct Last {
 
 /// An accumulated polyline of the end effector.
 #[derive(Debug, Default)]
-struct Path {
+pub(crate) struct Path {
     points: Vec<[f32; 3]>,
     last: Option<Vector3<f64>>,
 }
 
 impl Path {
     /// Appends `p` if it is far enough from the last point; whether it did.
-    fn extend(&mut self, p: &Vector3<f64>) -> bool {
+    pub(crate) fn extend(&mut self, p: &Vector3<f64>) -> bool {
         if !p.iter().all(|x| x.is_finite()) {
             return false;
         }
@@ -133,7 +134,7 @@ impl Path {
         true
     }
 
-    fn strips(&self) -> LineStrips3D {
+    pub(crate) fn strips(&self) -> LineStrips3D {
         LineStrips3D::new([LineStrip3D::from_iter(self.points.iter().copied())])
     }
 }
@@ -230,18 +231,7 @@ impl Recorder {
 
     fn log_static(&mut self, layout: &SceneLayout) -> Result<(), RecordError> {
         let rec = &self.rec;
-        rec.log_static(WORLD, &ViewCoordinates::RIGHT_HAND_Z_UP())
-            .map_err(rerun)?;
-        let l = WORLD_AXIS_LENGTH;
-        let axes = Arrows3D::from_vectors([[l, 0.0, 0.0], [0.0, l, 0.0], [0.0, 0.0, l]])
-            .with_colors([
-                Color::from_rgb(230, 40, 40),
-                Color::from_rgb(40, 200, 40),
-                Color::from_rgb(40, 80, 230),
-            ])
-            .with_labels(["x", "y", "z"]);
-        rec.log_static(WORLD_AXES, &axes).map_err(rerun)?;
-        rec.log_static(GROUND, &ground(layout)).map_err(rerun)?;
+        log_world(rec, layout)?;
         let mut used = std::collections::HashSet::new();
         for (k, stand) in layout.stands.iter().enumerate() {
             let mut leaf = stand.name.clone();
@@ -256,38 +246,22 @@ impl Recorder {
             rec.log_static(PAYLOAD, &payload_box(payload))
                 .map_err(rerun)?;
         }
-        for (link, path) in self.robot.links.iter().zip(&self.link_paths) {
-            for (k, g) in link.visuals.iter().enumerate() {
-                match geometry::visual(g, &self.robot.meshes) {
-                    Ok(v) => {
-                        let vp = path.join(&EntityPath::from(format!("visual_{k}")));
-                        rec.log_static(vp.clone(), &v.origin).map_err(rerun)?;
-                        rec.log_static(vp, v.shape.as_components()).map_err(rerun)?;
-                    }
-                    Err(reason) => self
-                        .stats
-                        .skipped_visuals
-                        .push(format!("{}: {reason}", link.name)),
-                }
-            }
-        }
+        let links = self
+            .robot
+            .links
+            .iter()
+            .map(|l| (l.name.as_str(), l.visuals.as_slice()));
+        log_visuals(
+            rec,
+            links,
+            &self.link_paths,
+            &self.robot.meshes,
+            &mut self.stats.skipped_visuals,
+        )?;
         let ee = &self.link_paths[self.robot.end_effector_link];
         rec.log_static(ee.clone(), &TransformAxes3D::new(EE_AXIS_LENGTH))
             .map_err(rerun)?;
-        let style = |c: Color, r: f32| Arrows3D::update_fields().with_colors([c]).with_radii([r]);
-        rec.log_static(THRUST, &style(Color::from_rgb(255, 140, 0), 0.004))
-            .map_err(rerun)?;
-        rec.log_static(WIND, &style(Color::from_rgb(80, 180, 255), 0.006))
-            .map_err(rerun)?;
-        let strip = |c: Color| {
-            LineStrips3D::update_fields()
-                .with_colors([c])
-                .with_radii([0.002])
-        };
-        rec.log_static(EE_PATH_ACTUAL, &strip(Color::from_rgb(220, 50, 50)))
-            .map_err(rerun)?;
-        rec.log_static(EE_PATH_DESIRED, &strip(Color::from_rgb(50, 120, 220)))
-            .map_err(rerun)?;
+        log_styles(rec)?;
         if self.options.estimate {
             rec.log_static(ESTIMATE_POSE, &TransformAxes3D::new(ESTIMATE_AXIS_LENGTH))
                 .map_err(rerun)?;
@@ -414,50 +388,13 @@ impl Recorder {
             }
         }
         self.send_buffers(false)?;
-        let flushed = match &self.sink {
-            RecordSink::File(_) => self.rec.flush_blocking(),
-            RecordSink::Connect(_) => self
-                .rec
-                .flush_with_timeout(std::time::Duration::from_secs(CONNECT_FLUSH_TIMEOUT_S)),
-        };
-        if let Err(e) = flushed {
-            let err = self.sink_error(e.to_string());
-            if matches!(self.sink, RecordSink::Connect(_)) {
-                // The viewer went away: closing the stream would block until it comes back.
-                // Leave the stream's threads to the end of the process instead.
-                std::mem::forget(self.rec);
-            }
-            return Err(err);
-        }
-        // A file's footer is written when its sink closes.
-        self.rec.finalize_deferred_sinks();
-        self.rec.disconnect();
-        if let RecordSink::File(path) = &self.sink {
-            let meta = std::fs::metadata(path).map_err(|e| RecordError::Write {
-                path: path.clone(),
-                detail: e.to_string(),
-            })?;
-            self.stats.file_bytes = Some(meta.len());
-        }
+        self.stats.file_bytes = close(self.rec, &self.sink)?;
         Ok(self.stats)
     }
 
     /// The options in use.
     pub fn options(&self) -> &RecordOptions {
         &self.options
-    }
-
-    fn sink_error(&self, detail: String) -> RecordError {
-        match &self.sink {
-            RecordSink::File(path) => RecordError::Write {
-                path: path.clone(),
-                detail,
-            },
-            RecordSink::Connect(_) => RecordError::Connect {
-                url: self.sink.describe(),
-                detail,
-            },
-        }
     }
 
     /// Appends a frame's row to every series buffer it has values for.
@@ -618,18 +555,28 @@ impl Recorder {
     }
 }
 
-/// Opens the Rerun stream for `sink`, with the default layout.
+/// Opens the Rerun stream for `sink`, with the paper robot's default layout.
 fn open(sink: &RecordSink, options: &RecordOptions) -> Result<RecordingStream, RecordError> {
+    let blueprint = layout::blueprint(
+        options.estimate,
+        options.rotor_speeds,
+        options.disturbance_true,
+        options.force,
+    );
+    open_with(sink, options.recording_name.as_deref(), blueprint)
+}
+
+/// Opens the Rerun stream for `sink` named `name`, with `blueprint` as the default layout.
+pub(crate) fn open_with(
+    sink: &RecordSink,
+    name: Option<&str>,
+    blueprint: rerun::blueprint::Blueprint,
+) -> Result<RecordingStream, RecordError> {
     let mut builder = RecordingStreamBuilder::new(APPLICATION_ID)
         .enabled(true)
-        .with_default_blueprint(layout::blueprint(
-            options.estimate,
-            options.rotor_speeds,
-            options.disturbance_true,
-            options.force,
-        ));
-    if let Some(name) = &options.recording_name {
-        builder = builder.recording_name(name.clone());
+        .with_default_blueprint(blueprint);
+    if let Some(name) = name {
+        builder = builder.recording_name(name.to_owned());
     }
     match sink {
         RecordSink::File(path) => builder.save(path).map_err(|e| match e {
@@ -655,6 +602,116 @@ fn open(sink: &RecordSink, options: &RecordOptions) -> Result<RecordingStream, R
                 })
         }
     }
+}
+
+/// The error of a write to `sink` that failed with `detail`.
+fn sink_error(sink: &RecordSink, detail: String) -> RecordError {
+    match sink {
+        RecordSink::File(path) => RecordError::Write {
+            path: path.clone(),
+            detail,
+        },
+        RecordSink::Connect(_) => RecordError::Connect {
+            url: sink.describe(),
+            detail,
+        },
+    }
+}
+
+/// Waits until everything logged to `rec` is written (file) or delivered (viewer, at most
+/// [`CONNECT_FLUSH_TIMEOUT_S`]) and closes the stream; the file's size (`None` for a
+/// viewer). If a viewer stopped taking data, the error is returned and the stream's threads
+/// are left running until the process exits (closing it would block).
+pub(crate) fn close(rec: RecordingStream, sink: &RecordSink) -> Result<Option<u64>, RecordError> {
+    let flushed = match sink {
+        RecordSink::File(_) => rec.flush_blocking(),
+        RecordSink::Connect(_) => {
+            rec.flush_with_timeout(std::time::Duration::from_secs(CONNECT_FLUSH_TIMEOUT_S))
+        }
+    };
+    if let Err(e) = flushed {
+        let err = sink_error(sink, e.to_string());
+        if matches!(sink, RecordSink::Connect(_)) {
+            // The viewer went away: closing the stream would block until it comes back.
+            // Leave the stream's threads to the end of the process instead.
+            std::mem::forget(rec);
+        }
+        return Err(err);
+    }
+    // A file's footer is written when its sink closes.
+    rec.finalize_deferred_sinks();
+    rec.disconnect();
+    match sink {
+        RecordSink::File(path) => {
+            std::fs::metadata(path)
+                .map(|m| Some(m.len()))
+                .map_err(|e| RecordError::Write {
+                    path: path.clone(),
+                    detail: e.to_string(),
+                })
+        }
+        RecordSink::Connect(_) => Ok(None),
+    }
+}
+
+/// The view coordinates (z up), the world axes and the ground of `layout` (static).
+pub(crate) fn log_world(rec: &RecordingStream, layout: &SceneLayout) -> Result<(), RecordError> {
+    rec.log_static(WORLD, &ViewCoordinates::RIGHT_HAND_Z_UP())
+        .map_err(rerun)?;
+    let l = WORLD_AXIS_LENGTH;
+    let axes = Arrows3D::from_vectors([[l, 0.0, 0.0], [0.0, l, 0.0], [0.0, 0.0, l]])
+        .with_colors([
+            Color::from_rgb(230, 40, 40),
+            Color::from_rgb(40, 200, 40),
+            Color::from_rgb(40, 80, 230),
+        ])
+        .with_labels(["x", "y", "z"]);
+    rec.log_static(WORLD_AXES, &axes).map_err(rerun)?;
+    rec.log_static(GROUND, &ground(layout)).map_err(rerun)
+}
+
+/// Each link's visuals (`(name, visuals)`, one per entity of `paths`) under its entity,
+/// `visual_<k>` (static); a visual that cannot be shown goes to `skipped` as `link: reason`.
+pub(crate) fn log_visuals<'a>(
+    rec: &RecordingStream,
+    links: impl Iterator<Item = (&'a str, &'a [Geometry])>,
+    paths: &[EntityPath],
+    meshes: &MeshSet,
+    skipped: &mut Vec<String>,
+) -> Result<(), RecordError> {
+    for ((name, visuals), path) in links.zip(paths) {
+        for (k, g) in visuals.iter().enumerate() {
+            match geometry::visual(g, meshes) {
+                Ok(v) => {
+                    let vp = path.join(&EntityPath::from(format!("visual_{k}")));
+                    rec.log_static(vp.clone(), &v.origin).map_err(rerun)?;
+                    rec.log_static(vp, v.shape.as_components()).map_err(rerun)?;
+                }
+                Err(reason) => skipped.push(format!("{name}: {reason}")),
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A path's line style (static).
+pub(crate) fn strip(c: Color) -> LineStrips3D {
+    LineStrips3D::update_fields()
+        .with_colors([c])
+        .with_radii([0.002])
+}
+
+/// The styles of the thrust and wind arrows and of the end-effector paths (static).
+pub(crate) fn log_styles(rec: &RecordingStream) -> Result<(), RecordError> {
+    let style = |c: Color, r: f32| Arrows3D::update_fields().with_colors([c]).with_radii([r]);
+    rec.log_static(THRUST, &style(Color::from_rgb(255, 140, 0), 0.004))
+        .map_err(rerun)?;
+    rec.log_static(WIND, &style(Color::from_rgb(80, 180, 255), 0.006))
+        .map_err(rerun)?;
+    rec.log_static(EE_PATH_ACTUAL, &strip(Color::from_rgb(220, 50, 50)))
+        .map_err(rerun)?;
+    rec.log_static(EE_PATH_DESIRED, &strip(Color::from_rgb(50, 120, 220)))
+        .map_err(rerun)
 }
 
 /// Records a whole run at once: creates a [`Recorder`], logs the frames (their index as `step`)

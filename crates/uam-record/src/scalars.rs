@@ -96,15 +96,24 @@ pub(crate) fn limit_values(robot: &RobotModel) -> [f64; 6] {
 
 /// Logs the static legend names of every series (and a grey colour for the limits).
 pub(crate) fn log_legends(rec: &RecordingStream) -> Result<(), RecordError> {
-    for (path, name) in series() {
-        rec.log_static(path, &SeriesLines::new().with_names([name]))
-            .map_err(crate::error::rerun)?;
-    }
+    log_names(rec, series())?;
     for (path, name) in limit_series() {
         let style = SeriesLines::new()
             .with_names([name])
             .with_colors([rerun::Color::from_rgb(150, 150, 150)]);
         rec.log_static(path, &style).map_err(crate::error::rerun)?;
+    }
+    Ok(())
+}
+
+/// Logs the static legend name of each series of `series` (its entity path and name).
+pub(crate) fn log_names(
+    rec: &RecordingStream,
+    series: impl IntoIterator<Item = (String, String)>,
+) -> Result<(), RecordError> {
+    for (path, name) in series {
+        rec.log_static(path, &SeriesLines::new().with_names([name]))
+            .map_err(crate::error::rerun)?;
     }
     Ok(())
 }

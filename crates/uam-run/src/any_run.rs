@@ -97,14 +97,17 @@ impl AnyPrepared {
         Ok(p)
     }
 
-    /// Checks, before the run, that its outputs in `dir` (`timeseries.csv`, `summary.json`)
-    /// overwrite none of its inputs ([`Self::input_files`]) and that `dir` can be a run's
-    /// folder ([`output::check_run_dir`]).
-    pub fn check_outputs(&self, dir: &Path) -> anyhow::Result<()> {
-        let outputs: Vec<(String, PathBuf)> = [TIMESERIES_FILE, SUMMARY_FILE]
-            .iter()
+    /// Checks, before the run, that its outputs in `dir` (`timeseries.csv`, `summary.json`,
+    /// the figures) and the extra outputs `also` (a recording: what names it, its path)
+    /// overwrite none of its inputs ([`Self::input_files`]) nor each other, and that `dir`
+    /// can be a run's folder ([`output::check_run_dir`]).
+    pub fn check_outputs(&self, dir: &Path, also: &[(&str, &Path)]) -> anyhow::Result<()> {
+        let mut outputs: Vec<(String, PathBuf)> = [TIMESERIES_FILE, SUMMARY_FILE]
+            .into_iter()
+            .chain(crate::any_plots::FIGURES)
             .map(|f| (format!("the run's {f}"), dir.join(f)))
             .collect();
+        outputs.extend(also.iter().map(|(w, f)| (w.to_string(), f.to_path_buf())));
         let outputs: Vec<(&str, &PathBuf)> = outputs.iter().map(|(w, f)| (w.as_str(), f)).collect();
         output::check_distinct(&outputs, &self.input_files())?;
         output::check_run_dir(dir)
@@ -699,6 +702,8 @@ struct Sink<'a> {
     tool: Option<ToolMeter<'a>>,
     extra: &'a mut dyn FolderObserver,
     failure: Option<String>,
+    /// Frames given so far (the next frame's index).
+    frames: u64,
 }
 
 impl AerialObserver for Sink<'_> {
@@ -728,6 +733,9 @@ impl AerialObserver for Sink<'_> {
         {
             self.failure.get_or_insert(format!("{e:#}"));
         }
+        let tool = self.tool.as_ref().map(|m| &m.position);
+        self.extra.aerial_frame(self.frames, f, tool);
+        self.frames += 1;
     }
 
     fn progress(&mut self, time: f64, duration: f64) {
@@ -745,7 +753,8 @@ impl AerialObserver for Sink<'_> {
 /// Runs `p` with its outputs in `dir` (locked under `command_line`): `timeseries.csv`
 /// streamed, then `summary.json` whatever the end, then (with `[outputs] plots` and a whole
 /// CSV) the figures, `summary.json` rewritten to list them. `extra` gets the progress and is asked
-/// whether to stop (its frames and events are the paper robot's, so it gets none).
+/// whether to stop, and each frame after the CSV has it (`FolderObserver::aerial_frame`: a
+/// recording).
 pub fn run_any_into(
     p: &AnyPrepared,
     dir: &Path,
@@ -858,6 +867,7 @@ fn fly(
         }),
         extra,
         failure: None,
+        frames: 0,
     };
     let config = AerialRunConfig {
         duration: p.scene.duration,

@@ -6,7 +6,8 @@
 use std::path::Path;
 use uam_model::onboard::SensorFrame;
 
-use uam_model::record::{Event, Frame};
+use nalgebra::Vector3;
+use uam_model::record::{AerialFrame, Event, Frame};
 use uam_sim::run_types::{RunObserver, RunOutput, StopRequest};
 
 use crate::estimate_plots::draw_estimate;
@@ -31,6 +32,15 @@ pub trait FolderObserver {
     fn frame(&mut self, _step: u64, _frame: &Frame) {}
     /// An event of the run.
     fn event(&mut self, _event: &Event) {}
+    /// A frame of a run of any robot (`crate::any_run`), after the CSV has it, with the
+    /// tool frame's position and its reference (m, world) where the scene has a tool frame.
+    fn aerial_frame(
+        &mut self,
+        _step: u64,
+        _frame: &AerialFrame<'_>,
+        _tool: Option<&[Vector3<f64>; 2]>,
+    ) {
+    }
     /// Simulated time (s) of the run so far, of `duration` (s).
     fn progress(&mut self, _time: f64, _duration: f64) {}
     /// Whether to stop (a signal), asked every control period.

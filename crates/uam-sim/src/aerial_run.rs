@@ -64,25 +64,7 @@ pub struct AerialRunConfig {
     pub wind: Option<Wind>,
 }
 
-/// One recorded period (borrowed from the loop's buffers).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct AerialFrame<'a> {
-    /// Time (s).
-    pub time: f64,
-    /// True coordinates (dim nv).
-    pub q: &'a [f64],
-    /// Their reference (dim nv).
-    pub q_ref: &'a [f64],
-    /// True rates (dim nv).
-    pub qd: &'a [f64],
-    /// Thrusts commanded for the next period (N, one per rotor).
-    pub thrusts: &'a [f64],
-    /// Joint efforts commanded (N m or N, one per joint coordinate).
-    pub efforts: &'a [f64],
-    /// The wind force held over the period (N, world frame, at the base origin; 0 without
-    /// wind).
-    pub wind: Vector3<f64>,
-}
+pub use uam_model::record::AerialFrame;
 
 /// Watches a run of any robot. Every method but `frame` has a default that does nothing.
 pub trait AerialObserver {

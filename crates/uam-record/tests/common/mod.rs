@@ -252,3 +252,32 @@ pub fn with_onboard(frame: &Frame) -> Frame {
         ..*frame
     }
 }
+
+/// The `[f32; 3]` values of `component` (e.g. `Transform3D:translation`, `Arrows3D:vectors`)
+/// of `entity` (as Rerun prints it, with a leading `/`) in each of its temporal rows, in the
+/// order they were logged, decoded with Rerun's own decoder.
+pub fn rows_f32x3(path: &Path, entity: &str, component: &str) -> Vec<Vec<[f32; 3]>> {
+    let file = std::fs::File::open(path).expect("recording exists");
+    let decoder = DecoderApp::decode_eager(std::io::BufReader::new(file)).expect("valid rrd");
+    let mut out = Vec::new();
+    for msg in decoder {
+        let LogMsg::ArrowMsg(store, arrow) = msg.expect("message decodes") else {
+            continue;
+        };
+        if !store.is_recording() {
+            continue;
+        }
+        let chunk = Chunk::from_arrow_msg(&arrow).expect("chunk decodes");
+        if chunk.is_static() || chunk.entity_path().to_string() != entity {
+            continue;
+        }
+        out.extend(
+            chunk
+                .iter_slices::<[f32; 3]>(
+                    rerun::ComponentIdentifier::try_new(component).expect("a component"),
+                )
+                .map(<[[f32; 3]]>::to_vec),
+        );
+    }
+    out
+}
