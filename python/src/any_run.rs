@@ -31,10 +31,10 @@ impl FolderObserver for Signals {
     }
 }
 
-/// Loads the robot and the scene and checks the folder `out`, as `uam run` does before a run
-/// of any robot starts.
+/// Loads the robot and the scene with their overrides, as `uam run` does before a run of any
+/// robot starts (`uam.run_any`, `uam.AnySim`).
 #[allow(clippy::too_many_arguments)]
-fn prepare(
+pub(crate) fn load(
     scene: &Path,
     robot: &Path,
     data: Option<&Path>,
@@ -44,7 +44,6 @@ fn prepare(
     engine: Option<&str>,
     controller: Option<String>,
     gains: Option<std::path::PathBuf>,
-    out: &Path,
 ) -> anyhow::Result<AnyPrepared> {
     let engine = engine.map(engine_kind).transpose()?;
     let data_path = data.map_or_else(|| robot.with_extension("toml"), Path::to_path_buf);
@@ -60,9 +59,7 @@ fn prepare(
         controller,
         gains,
     };
-    let p = prepare_any(scene, loaded, robot, &data_path, &overrides)?;
-    p.check_outputs(out, &[])?;
-    Ok(p)
+    prepare_any(scene, loaded, robot, &data_path, &overrides)
 }
 
 /// Runs the scene of any robot `scene` flown by the robot `robot` (a URDF; its robot data
@@ -98,7 +95,7 @@ pub(crate) fn run_any<'py>(
     let engine = opt_text("engine", engine)?;
     let controller = opt_text("controller", controller)?;
     let gains = opt_path("gains", gains)?;
-    let p = prepare(
+    let p = load(
         &scene,
         &robot,
         data.as_deref(),
@@ -108,8 +105,8 @@ pub(crate) fn run_any<'py>(
         engine.as_deref(),
         controller,
         gains,
-        &out,
     )
+    .and_then(|p| p.check_outputs(&out, &[]).map(|()| p))
     .or_value_error()?;
     let mut signals = Signals(SignalCheck::new());
     let finished = py.detach(|| run_any_into(&p, &out, "python uam.run_any", &mut signals));

@@ -1,9 +1,10 @@
 //! `uam._uam`: the native half of the `uam` Python package. The model (`Robot`), scenes
-//! (`Scene`), whole runs (`run`; any robot's, `run_any`), a step API (`Sim`), sweeps (`sweep`), paired studies (`study`), tuning (`tune`) and the Gymnasium task
+//! (`Scene`), whole runs (`run`; any robot's, `run_any`), a step API (`Sim`; any robot's, `AnySim`), sweeps (`sweep`), paired studies (`study`), tuning (`tune`) and the Gymnasium task
 //! in batches (`GraspBatch`), over the workspace's crates; the pure-Python half (`uam/`) adds
 //! results, the Gymnasium environments and stubs.
 
 mod any_run;
+mod any_sim;
 mod convert;
 mod errors;
 mod grasp;
@@ -45,6 +46,7 @@ fn _uam(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<types::Truth>()?;
     m.add_class::<types::Onboard>()?;
     m.add_class::<sim::Sim>()?;
+    m.add_class::<any_sim::AnySim>()?;
     m.add_class::<vec_env::GraspBatch>()?;
     m.add_function(wrap_pyfunction!(convert::integer_arg, m)?)?;
     m.add_function(wrap_pyfunction!(convert::texts_arg, m)?)?;

@@ -39,6 +39,7 @@ from ._uam import (
     Robot,
     Scene,
     Sim,
+    AnySim,
     Truth,
     __version__,
 )
@@ -67,6 +68,7 @@ __all__ = [
     "RunResult",
     "Scene",
     "Sim",
+    "AnySim",
     "SweepResult",
     "Truth",
     "CompareResult",

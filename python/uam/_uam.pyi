@@ -9,7 +9,7 @@ import numpy.typing as npt
 _Vector = Union[Sequence[float], npt.NDArray[np.float64]]
 _Path = Union[str, PathLike[str]]
 
-__all__ = ["COORDINATES", "COORDINATE_UNITS", "GraspBatch", "INPUTS", "MEASURED", "Measurement", "Multibody", "Observation", "Onboard", "Reference", "Robot", "Scene", "Sim", "TASK", "TIMESERIES_COLUMNS", "Truth", "__version__", "_integer", "_texts", "compare_table", "run", "run_any", "study", "sweep", "tune"]
+__all__ = ["AnySim", "COORDINATES", "COORDINATE_UNITS", "GraspBatch", "INPUTS", "MEASURED", "Measurement", "Multibody", "Observation", "Onboard", "Reference", "Robot", "Scene", "Sim", "TASK", "TIMESERIES_COLUMNS", "Truth", "__version__", "_integer", "_texts", "compare_table", "run", "run_any", "study", "sweep", "tune"]
 
 __version__: str
 COORDINATES: List[str]
@@ -306,6 +306,55 @@ class Sim:
     @property
     def input_limits(self) -> List[Tuple[float, float]]: ...
     def summary_json(self) -> str: ...
+
+@final
+class AnySim:
+    """A scene of any robot (a URDF and its robot data file) stepped one control period at a
+    time, sized and named by the robot's model; it belongs to the thread that made it (a call
+    from another thread raises ``RuntimeError``)."""
+
+    def __new__(
+        cls,
+        scene: _Path,
+        robot: _Path,
+        data: Optional[_Path] = None,
+        package_paths: Optional[Sequence[_Path]] = None,
+        seed: Optional[int] = None,
+        duration: Optional[float] = None,
+        engine: Optional[str] = None,
+        controller: Optional[str] = None,
+        gains: Optional[_Path] = None,
+    ) -> AnySim: ...
+    def reset(self, seed: Optional[int] = None) -> Dict[str, Any]: ...
+    def step(self, thrusts: _Vector, efforts: _Vector) -> Dict[str, Any]:
+        """Holds one thrust per rotor (N) and one effort per joint for one period."""
+    def step_controller(self) -> Dict[str, Any]:
+        """One period with the built-in controller's command."""
+    @property
+    def observation(self) -> Dict[str, Any]: ...
+    @property
+    def done(self) -> bool: ...
+    @property
+    def stop_kind(self) -> Optional[str]: ...
+    @property
+    def stop_reason(self) -> str: ...
+    @property
+    def coordinates(self) -> List[str]: ...
+    @property
+    def thrust_limits(self) -> List[Tuple[float, float]]: ...
+    @property
+    def effort_limits(self) -> List[Tuple[float, float]]: ...
+    @property
+    def last_command(
+        self,
+    ) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+    @property
+    def time(self) -> float: ...
+    @property
+    def control_dt(self) -> float: ...
+    @property
+    def seed(self) -> int: ...
+    def metrics(self) -> Dict[str, Any]: ...
 
 @final
 class GraspBatch:

@@ -156,7 +156,7 @@ impl AnyPrepared {
     }
 
     /// The controller at the start.
-    fn controller(&self) -> anyhow::Result<AnyRobotController> {
+    pub fn controller(&self) -> anyhow::Result<AnyRobotController> {
         AnyRobotController::new(
             &self.robot,
             &self.q0,
@@ -173,8 +173,8 @@ impl AnyPrepared {
     }
 
     /// The reference of a run: the tool trajectory, or the body waypoints with the arm at
-    /// `home`.
-    fn reference(&self, home: &[f64]) -> Box<dyn AerialReferenceSource> {
+    /// `home` (the controller's, [`AnyRobotController::home`]).
+    pub fn reference(&self, home: &[f64]) -> Box<dyn AerialReferenceSource> {
         match &self.trajectory {
             Some(t) => {
                 let mut t = t.clone();
@@ -827,8 +827,22 @@ pub fn run_any_quiet(
 }
 
 impl AnyPrepared {
+    /// The loop's settings of the run: duration, control period, noise and its seed, the
+    /// divergence limits, the wind at its start, the rows' rate.
+    pub fn run_config(&self) -> AerialRunConfig {
+        AerialRunConfig {
+            duration: self.scene.duration,
+            control_dt: self.scene.control_dt(),
+            noise: self.scene.noise,
+            seed: self.scene.seed,
+            limits: self.scene.limits,
+            wind: self.wind.clone(),
+            log_every: self.scene.log_every(),
+        }
+    }
+
     /// The engine at the start.
-    fn engine(&self) -> anyhow::Result<Box<dyn AerialEngine>> {
+    pub fn engine(&self) -> anyhow::Result<Box<dyn AerialEngine>> {
         let physics = &self.scene.physics;
         Ok(match self.scene.engine {
             EngineKind::Analytic => Box::new(
@@ -869,15 +883,7 @@ fn fly(
         failure: None,
         frames: 0,
     };
-    let config = AerialRunConfig {
-        duration: p.scene.duration,
-        control_dt: p.scene.control_dt(),
-        noise: p.scene.noise,
-        seed: p.scene.seed,
-        limits: p.scene.limits,
-        wind: p.wind.clone(),
-        log_every: p.scene.log_every(),
-    };
+    let config = p.run_config();
     let nv = p.robot.model.nv();
     let start = Instant::now();
     let mut reference = p.reference(controller.home());

@@ -1,6 +1,9 @@
 //! The run loop of any aerial robot: [`run_aerial`] flies an [`AerialEngine`] with any
 //! [`AerialController`], one control period at a time, staged:
-//! poll -> sense -> reference -> control -> record -> act -> check.
+//! poll -> sense -> reference -> control -> record -> act -> check. Its state is an
+//! [`AerialEpisode`]: [`AerialEpisode::sense`] opens a period (sense, reference),
+//! [`AerialEpisode::act`] closes it with a command (record, act, check); a caller that steps
+//! it itself (Python's `uam.AnySim`) gets exactly `run_aerial`'s periods.
 //!
 //! - sense: the engine's true `(q, q_dot)` plus the scene's `[noise]` on every value, as the
 //!   paper's sensing does ([`uam_model::sensors::NoiseStream`], the stream its `Sensors`
@@ -23,7 +26,7 @@
 
 use nalgebra::Vector3;
 use uam_model::interface::{
-    AerialController, AerialReference, AerialReferenceSource, ReferenceError,
+    AerialCommand, AerialController, AerialReference, AerialReferenceSource, ReferenceError,
 };
 use uam_model::math::{min_jerk, wrap_angle};
 use uam_model::sensors::{NoiseConfig, NoiseStream};
@@ -176,10 +179,231 @@ impl AerialReferenceSource for BodyReference {
     }
 }
 
+/// What the controller acts on in one control period of an [`AerialEpisode`]: the measured
+/// state and the reference (borrowed from the episode).
+#[derive(Debug, Clone, Copy)]
+pub struct AerialSensed<'a> {
+    /// The period's start time (s).
+    pub time: f64,
+    /// Measured coordinates: the true ones plus the scene's noise (dim nv).
+    pub q: &'a [f64],
+    /// Measured rates (dim nv).
+    pub qd: &'a [f64],
+    /// The coordinate reference at `time`.
+    pub reference: AerialReference<'a>,
+}
+
+/// A run of any robot in progress, one control period at a time: the state of
+/// [`run_aerial`]'s loop, which a caller steps itself (the Python `uam.AnySim`) with
+/// [`Self::sense`], a command of its own or its controller's, and [`Self::act`]. The engine and
+/// the reference are the caller's, passed to each call: the same ones, in order, every period.
+#[derive(Debug, Clone)]
+pub struct AerialEpisode {
+    config: AerialRunConfig,
+    steps: u64,
+    /// Periods begun (the next period's index).
+    k: u64,
+    noise: NoiseStream,
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    qm: Vec<f64>,
+    qdm: Vec<f64>,
+    q_ref: Vec<f64>,
+    qd_ref: Vec<f64>,
+    qdd_ref: Vec<f64>,
+    sum_sq: Vec<f64>,
+    max_error: Vec<f64>,
+    periods: u64,
+    frames: u64,
+    saturated: u64,
+    wind: Option<Wind>,
+    stop: Option<Stop>,
+}
+
+impl AerialEpisode {
+    /// The episode of `config` from `engine`'s state (its start), `nv` coordinates.
+    pub fn new(engine: &dyn AerialEngine, nv: usize, config: &AerialRunConfig) -> Self {
+        let mut e = Self {
+            steps: (config.duration / config.control_dt).round() as u64,
+            k: 0,
+            noise: NoiseStream::new(config.noise, config.seed),
+            q: vec![0.0; nv],
+            qd: vec![0.0; nv],
+            qm: vec![0.0; nv],
+            qdm: vec![0.0; nv],
+            q_ref: vec![0.0; nv],
+            qd_ref: vec![0.0; nv],
+            qdd_ref: vec![0.0; nv],
+            sum_sq: vec![0.0; nv],
+            max_error: vec![0.0; nv],
+            periods: 0,
+            frames: 0,
+            saturated: 0,
+            wind: config.wind.clone(),
+            stop: None,
+            config: config.clone(),
+        };
+        engine.state(&mut e.q, &mut e.qd);
+        e
+    }
+
+    /// The time of the next period's start (s).
+    pub fn time(&self) -> f64 {
+        self.k as f64 * self.config.control_dt
+    }
+
+    /// How the episode ended, once it has (its duration reached, or stopped).
+    pub fn stopped(&self) -> Option<Stop> {
+        self.stop.clone().or_else(|| {
+            (self.k >= self.steps).then(|| Stop {
+                kind: StopKind::Completed,
+                reason: "completed".into(),
+                time_s: self.steps as f64 * self.config.control_dt,
+            })
+        })
+    }
+
+    /// The true state at the next period's start: coordinates and rates (dim nv each).
+    pub fn state(&self) -> (&[f64], &[f64]) {
+        (&self.q, &self.qd)
+    }
+
+    /// Ends the episode at the next period's start for `request` (an interrupt, a failure).
+    pub fn request_stop(&mut self, request: StopRequest) {
+        let (kind, reason) = match request {
+            StopRequest::Interrupt(r) => (StopKind::Interrupted, r),
+            StopRequest::Failure(r) => (StopKind::Error, r),
+        };
+        self.stop.get_or_insert(Stop {
+            kind,
+            reason,
+            time_s: self.time(),
+        });
+    }
+
+    /// Opens the next period: the measurement (the true state plus noise) and the reference
+    /// sampled from `reference`; `None` once the episode is over (a reference it cannot
+    /// sample ends it, [`StopKind::Error`]).
+    pub fn sense(&mut self, reference: &mut dyn AerialReferenceSource) -> Option<AerialSensed<'_>> {
+        if self.stopped().is_some() {
+            return None;
+        }
+        let t = self.time();
+        for i in 0..self.q.len() {
+            self.qm[i] = self.q[i] + self.noise.draw();
+            self.qdm[i] = self.qd[i] + self.noise.draw();
+        }
+        if let Err(e) =
+            reference.sample_into(t, &mut self.q_ref, &mut self.qd_ref, &mut self.qdd_ref)
+        {
+            self.stop = Some(Stop {
+                kind: StopKind::Error,
+                reason: format!("no reference: {}", e.source),
+                time_s: t,
+            });
+            return None;
+        }
+        Some(AerialSensed {
+            time: t,
+            q: &self.qm,
+            qd: &self.qdm,
+            reference: AerialReference {
+                q: &self.q_ref,
+                qd: &self.qd_ref,
+                qdd: &self.qdd_ref,
+            },
+        })
+    }
+
+    /// Closes the period [`Self::sense`] opened with `command`: records it (the errors, the
+    /// observer's period and, every `log_every` periods, its frame), holds the command and
+    /// the wind on `engine` over the period, and checks the new state.
+    pub fn act(
+        &mut self,
+        engine: &mut dyn AerialEngine,
+        command: &AerialCommand<'_>,
+        observer: &mut dyn AerialObserver,
+    ) {
+        let (t, dt) = (self.time(), self.config.control_dt);
+        let (q, q_ref) = (&self.q, &self.q_ref);
+        self.saturated += u64::from(command.saturated);
+        for i in 0..q.len() {
+            let e = if (3..6).contains(&i) {
+                wrap_angle(q_ref[i] - q[i])
+            } else {
+                q_ref[i] - q[i]
+            };
+            self.sum_sq[i] += e * e;
+            self.max_error[i] = self.max_error[i].max(e.abs());
+        }
+        self.periods += 1;
+        observer.period(t, q, q_ref);
+        let wind_force = self
+            .wind
+            .as_ref()
+            .map_or_else(Vector3::zeros, |w| w.force(t, q[2], q[4], q[5]));
+        if self.k.is_multiple_of(self.config.log_every as u64) {
+            observer.frame(&AerialFrame {
+                time: t,
+                q,
+                q_ref,
+                qd: &self.qd,
+                thrusts: command.thrusts,
+                efforts: command.efforts,
+                wind: wind_force,
+            });
+            self.frames += 1;
+        }
+        observer.progress(t, self.config.duration);
+        self.k += 1;
+        if let Err(e) = engine.advance(command.thrusts, command.efforts, &wind_force, dt) {
+            let kind = match e {
+                crate::SimError::Diverged { .. } => StopKind::Diverged,
+                _ => StopKind::Error,
+            };
+            self.stop = Some(Stop {
+                kind,
+                reason: e.to_string(),
+                time_s: t + dt,
+            });
+            return;
+        }
+        if let Some(w) = &mut self.wind {
+            w.advance(dt);
+        }
+        engine.state(&mut self.q, &mut self.qd);
+        if let Some(reason) = diverged(&self.q, &self.qd, &self.q_ref, &self.config.limits) {
+            self.stop = Some(Stop {
+                kind: StopKind::Diverged,
+                reason,
+                time_s: t + dt,
+            });
+        }
+    }
+
+    /// What the episode produced so far (its stop: [`Self::stopped`], or `completed` at the
+    /// periods run where it has not ended).
+    pub fn output(&self) -> AerialRunOutput {
+        let n = self.periods.max(1) as f64;
+        AerialRunOutput {
+            stop: self.stopped().unwrap_or(Stop {
+                kind: StopKind::Completed,
+                reason: "completed".into(),
+                time_s: self.time(),
+            }),
+            periods: self.periods,
+            frames_logged: self.frames,
+            rms_error: self.sum_sq.iter().map(|s| (s / n).sqrt()).collect(),
+            max_error: self.max_error.clone(),
+            saturated_periods: self.saturated,
+        }
+    }
+}
+
 /// Flies `engine` with `controller` toward `reference` under `config` (see the module docs);
 /// the observer gets the frames and is asked whether to stop. The engine, the controller and
 /// the reference must be of the same robot, `nv` coordinates, and the engine's state at its
-/// start.
+/// start. It is an [`AerialEpisode`] stepped to its end.
 pub fn run_aerial(
     engine: &mut dyn AerialEngine,
     controller: &mut dyn AerialController,
@@ -188,124 +412,19 @@ pub fn run_aerial(
     config: &AerialRunConfig,
     observer: &mut dyn AerialObserver,
 ) -> AerialRunOutput {
-    let dt = config.control_dt;
-    let steps = (config.duration / dt).round() as u64;
-    let mut noise = NoiseStream::new(config.noise, config.seed);
-    let (mut q, mut qd) = (vec![0.0; nv], vec![0.0; nv]);
-    let (mut qm, mut qdm) = (vec![0.0; nv], vec![0.0; nv]);
-    let (mut q_ref, mut qd_ref, mut qdd_ref) = (vec![0.0; nv], vec![0.0; nv], vec![0.0; nv]);
-    let mut sum_sq = vec![0.0; nv];
-    let mut max_error = vec![0.0_f64; nv];
-    let (mut periods, mut frames, mut saturated) = (0_u64, 0_u64, 0_u64);
-    let mut stop = None;
-    let mut wind = config.wind.clone();
-    engine.state(&mut q, &mut qd);
-    for k in 0..steps {
-        let t = k as f64 * dt;
-        // poll
+    let mut episode = AerialEpisode::new(engine, nv, config);
+    while episode.stopped().is_none() {
         if let Some(request) = observer.poll() {
-            let (kind, reason) = match request {
-                StopRequest::Interrupt(r) => (StopKind::Interrupted, r),
-                StopRequest::Failure(r) => (StopKind::Error, r),
-            };
-            stop = Some(Stop {
-                kind,
-                reason,
-                time_s: t,
-            });
+            episode.request_stop(request);
             break;
         }
-        // sense
-        for i in 0..nv {
-            qm[i] = q[i] + noise.draw();
-            qdm[i] = qd[i] + noise.draw();
-        }
-        // reference
-        if let Err(e) = reference.sample_into(t, &mut q_ref, &mut qd_ref, &mut qdd_ref) {
-            stop = Some(Stop {
-                kind: StopKind::Error,
-                reason: format!("no reference: {}", e.source),
-                time_s: t,
-            });
+        let Some(sensed) = episode.sense(reference) else {
             break;
-        }
-        // control
-        let target = AerialReference {
-            q: &q_ref,
-            qd: &qd_ref,
-            qdd: &qdd_ref,
         };
-        let command = controller.step(&qm, &qdm, &target);
-        saturated += u64::from(command.saturated);
-        // record
-        for i in 0..nv {
-            let e = if (3..6).contains(&i) {
-                wrap_angle(q_ref[i] - q[i])
-            } else {
-                q_ref[i] - q[i]
-            };
-            sum_sq[i] += e * e;
-            max_error[i] = max_error[i].max(e.abs());
-        }
-        periods += 1;
-        observer.period(t, &q, &q_ref);
-        let wind_force = wind
-            .as_ref()
-            .map_or_else(Vector3::zeros, |w| w.force(t, q[2], q[4], q[5]));
-        if k % config.log_every as u64 == 0 {
-            observer.frame(&AerialFrame {
-                time: t,
-                q: &q,
-                q_ref: &q_ref,
-                qd: &qd,
-                thrusts: command.thrusts,
-                efforts: command.efforts,
-                wind: wind_force,
-            });
-            frames += 1;
-        }
-        observer.progress(t, config.duration);
-        // act
-        if let Err(e) = engine.advance(command.thrusts, command.efforts, &wind_force, dt) {
-            let kind = match e {
-                crate::SimError::Diverged { .. } => StopKind::Diverged,
-                _ => StopKind::Error,
-            };
-            stop = Some(Stop {
-                kind,
-                reason: e.to_string(),
-                time_s: t + dt,
-            });
-            break;
-        }
-        if let Some(w) = &mut wind {
-            w.advance(dt);
-        }
-        engine.state(&mut q, &mut qd);
-        // check
-        if let Some(reason) = diverged(&q, &qd, &q_ref, &config.limits) {
-            stop = Some(Stop {
-                kind: StopKind::Diverged,
-                reason,
-                time_s: t + dt,
-            });
-            break;
-        }
+        let command = controller.step(sensed.q, sensed.qd, &sensed.reference);
+        episode.act(engine, &command, observer);
     }
-    let stop = stop.unwrap_or(Stop {
-        kind: StopKind::Completed,
-        reason: "completed".into(),
-        time_s: steps as f64 * dt,
-    });
-    let n = periods.max(1) as f64;
-    AerialRunOutput {
-        stop,
-        periods,
-        frames_logged: frames,
-        rms_error: sum_sq.iter().map(|s| (s / n).sqrt()).collect(),
-        max_error,
-        saturated_periods: saturated,
-    }
+    episode.output()
 }
 
 /// Why the state counts as diverged, if it does.
