@@ -52,6 +52,8 @@ struct Live {
     episode: AerialEpisode,
     /// The open period (`None` once the episode is over).
     opened: Option<Opened>,
+    /// The last period opened (the reference of a finished episode's observation).
+    last: Opened,
     /// The command of the last step, before the clamp (N; N m or N).
     last_thrusts: Vec<f64>,
     last_efforts: Vec<f64>,
@@ -70,6 +72,7 @@ impl Live {
             reference,
             controller,
             opened: None,
+            last: Opened::default(),
             last_thrusts: vec![0.0; p.robot.rotors.len()],
             last_efforts: vec![0.0; nv - 6],
         };
@@ -87,6 +90,9 @@ impl Live {
             qd_ref: s.reference.qd.to_vec(),
             qdd_ref: s.reference.qdd.to_vec(),
         });
+        if let Some(o) = &self.opened {
+            self.last.clone_from(o);
+        }
     }
 
     /// Closes the open period with `thrusts` and `efforts`, opens the next.
@@ -100,9 +106,13 @@ impl Live {
         self.open();
     }
 
-    /// One period with the built-in controller's command (exactly `uam run`'s period).
-    fn step_controller(&mut self) {
-        let o = self.opened.take().expect("an open period");
+    /// The built-in controller's command for the open period (it advances the controller's
+    /// own filters: once per period): thrusts, efforts, and whether the allocation saturated.
+    fn controller_command(&mut self) -> (Vec<f64>, Vec<f64>, bool) {
+        let o = self
+            .opened
+            .take()
+            .expect("an open period (checked by the caller)");
         let reference = AerialReference {
             q: &o.q_ref,
             qd: &o.qd_ref,
@@ -111,10 +121,9 @@ impl Live {
         // The trait's step, as the loop of any robot calls it (the controller's own `step`
         // returns its allocation report).
         let c = AerialController::step(&mut self.controller, &o.q, &o.qd, &reference);
-        let (thrusts, efforts, saturated) = (c.thrusts.to_vec(), c.efforts.to_vec(), c.saturated);
-        self.last_thrusts.clone_from(&thrusts);
-        self.last_efforts.clone_from(&efforts);
-        self.act(&thrusts, &efforts, saturated);
+        let command = (c.thrusts.to_vec(), c.efforts.to_vec(), c.saturated);
+        self.opened = Some(o);
+        command
     }
 }
 
@@ -134,6 +143,12 @@ struct State {
 }
 
 impl State {
+    /// The robot's rotors and joints.
+    fn sizes(&self) -> (usize, usize) {
+        let robot = &self.prepared.robot;
+        (robot.rotors.len(), robot.model.nv() - 6)
+    }
+
     fn check_running(&self) -> PyResult<()> {
         if self.live.opened.is_none() {
             let why = self
@@ -150,18 +165,16 @@ impl State {
     }
 
     /// The open period's measurement and reference, and the true state, by name (numpy
-    /// arrays of the model's order); the last state once the episode is over.
+    /// arrays of the model's order); once the episode is over, the final true state (as the
+    /// measurement too: no period opens to measure it) against the last period's reference.
     fn observation<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
         let (q, qd) = self.live.episode.state();
-        let nv = q.len();
         let o = self.live.opened.clone().unwrap_or_else(|| Opened {
             time: self.live.episode.time(),
             q: q.to_vec(),
             qd: qd.to_vec(),
-            q_ref: vec![f64::NAN; nv],
-            qd_ref: vec![f64::NAN; nv],
-            qdd_ref: vec![f64::NAN; nv],
+            ..self.live.last.clone()
         });
         d.set_item("time", o.time)?;
         for (name, v) in [
@@ -279,18 +292,17 @@ impl AnySim {
     ) -> PyResult<Bound<'py, PyDict>> {
         let mut s = self.state.get()?;
         s.check_running()?;
-        let robot = &s.prepared.robot;
-        let (n, m) = (robot.rotors.len(), robot.model.nv() - 6);
+        let (n, m) = s.sizes();
+        let name = s.prepared.robot.model.name().to_owned();
         let mut f = values("thrusts", thrusts)?;
         let mut e = values("efforts", efforts)?;
-        for (name, got, want, what) in [
+        for (what_arg, got, want, what) in [
             ("thrusts", f.len(), n, "rotor"),
             ("efforts", e.len(), m, "joint"),
         ] {
             if got != want {
                 return Err(PyValueError::new_err(format!(
-                    "{name}: expected {want} values (one per {what} of robot `{}`), got {got}",
-                    robot.model.name()
+                    "{what_arg}: expected {want} values (one per {what} of robot `{name}`), got {got}"
                 )));
             }
         }
@@ -301,12 +313,42 @@ impl AnySim {
         s.observation(py)
     }
 
-    /// One control period with the built-in controller's command (exactly a period of
-    /// `uam run`); returns the next observation.
-    fn step_controller<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+    /// One control period with the built-in controller's command (without `residual`,
+    /// exactly a period of `uam run`), plus `residual` if given (one value per rotor, then one
+    /// per joint; N, N m), the sum clamped as `step` clamps; returns the next observation.
+    #[pyo3(signature = (residual=None))]
+    fn step_controller<'py>(
+        &self,
+        py: Python<'py>,
+        residual: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
         let mut s = self.state.get()?;
         s.check_running()?;
-        s.live.step_controller();
+        let extra = residual.map(|r| values("residual", r)).transpose()?;
+        let (n, m) = s.sizes();
+        if let Some(r) = &extra
+            && r.len() != n + m
+        {
+            return Err(PyValueError::new_err(format!(
+                "residual: expected {} values (one per rotor, then one per joint of robot `{}`), got {}",
+                n + m,
+                s.prepared.robot.model.name(),
+                r.len()
+            )));
+        }
+        let (mut f, mut e, mut saturated) = s.live.controller_command();
+        if let Some(r) = extra {
+            for (v, d) in f.iter_mut().chain(e.iter_mut()).zip(r) {
+                *v += d;
+            }
+            s.live.last_thrusts.clone_from(&f);
+            s.live.last_efforts.clone_from(&e);
+            saturated |= s.clamp(&mut f, &mut e);
+        } else {
+            s.live.last_thrusts.clone_from(&f);
+            s.live.last_efforts.clone_from(&e);
+        }
+        s.live.act(&f, &e, saturated);
         s.observation(py)
     }
 
@@ -387,10 +429,7 @@ impl AnySim {
     /// The command of the last step (or `step_controller`'s), before the clamp: thrusts (N)
     /// and efforts.
     #[getter]
-    fn last_command<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<Pair<'py>> {
+    fn last_command<'py>(&self, py: Python<'py>) -> PyResult<Pair<'py>> {
         let s = self.state.get()?;
         Ok((
             array(py, &s.live.last_thrusts),

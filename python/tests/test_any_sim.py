@@ -111,7 +111,33 @@ def test_bad_commands_are_refused_by_name(in_root):
         sim.step([5.0] * 5 + [float("nan")], [0.0] * 3)
     fly(sim)
     assert sim.done
+    # A finished episode's observation: the final truth against the last period's reference.
+    o = sim.observation
+    assert np.isfinite(o["q_ref"]).all() and np.array_equal(o["q"], o["q_true"])
     with pytest.raises(RuntimeError, match=r"the episode is over \(completed\); call reset\(\)"):
         sim.step_controller()
     with pytest.raises(ValueError, match="robot"):
         uam.AnySim(HOVER, "robot/nope.urdf")
+
+
+def test_a_residual_adds_to_the_built_in_command(in_root):
+    a = uam.AnySim(HOVER, HEXARM, duration=0.05, engine="analytic")
+    b = uam.AnySim(HOVER, HEXARM, duration=0.05, engine="analytic")
+    # A zero residual is the built-in command exactly.
+    for _ in range(10):
+        oa = a.step_controller(residual=np.zeros(9))
+        ob = b.step_controller()
+    assert np.array_equal(oa["q_true"], ob["q_true"])
+    # A residual shifts the command by itself (the controller's own part unchanged, before
+    # the clamp): 0.5 N on rotor 0, 0.01 N m on the shoulder.
+    du = np.zeros(9)
+    du[0], du[6] = 0.5, 0.01
+    a.step_controller(residual=du)
+    b.step_controller()
+    fa, ea = a.last_command
+    fb, eb = b.last_command
+    assert fa[0] - fb[0] == pytest.approx(0.5, abs=1e-12)
+    assert ea[0] - eb[0] == pytest.approx(0.01, abs=1e-12)
+    assert np.array_equal(fa[1:], fb[1:]) and np.array_equal(ea[1:], eb[1:])
+    with pytest.raises(ValueError, match=r"residual: expected 9 values \(one per rotor, then one per joint of robot `hexarm`\), got 6"):
+        a.step_controller(residual=np.zeros(6))

@@ -328,8 +328,8 @@ class AnySim:
     def reset(self, seed: Optional[int] = None) -> Dict[str, Any]: ...
     def step(self, thrusts: _Vector, efforts: _Vector) -> Dict[str, Any]:
         """Holds one thrust per rotor (N) and one effort per joint for one period."""
-    def step_controller(self) -> Dict[str, Any]:
-        """One period with the built-in controller's command."""
+    def step_controller(self, residual: Optional[_Vector] = None) -> Dict[str, Any]:
+        """One period with the built-in controller's command (+ ``residual``)."""
     @property
     def observation(self) -> Dict[str, Any]: ...
     @property
