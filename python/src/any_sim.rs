@@ -57,6 +57,9 @@ struct Live {
     /// The command of the last step, before the clamp (N; N m or N).
     last_thrusts: Vec<f64>,
     last_efforts: Vec<f64>,
+    /// Whether the last period saturated: the allocation left part of its wrench unmet, or
+    /// the command was clamped to a limit.
+    last_saturated: bool,
 }
 
 impl Live {
@@ -75,8 +78,15 @@ impl Live {
             last: Opened::default(),
             last_thrusts: vec![0.0; p.robot.rotors.len()],
             last_efforts: vec![0.0; nv - 6],
+            last_saturated: false,
         };
         live.open();
+        anyhow::ensure!(
+            live.opened.is_some(),
+            "the scene has no first control period (duration {} s at a {} s period)",
+            p.scene.duration,
+            p.scene.control_dt()
+        );
         Ok(live)
     }
 
@@ -103,6 +113,7 @@ impl Live {
             saturated,
         };
         self.episode.act(self.engine.as_mut(), &command, &mut Quiet);
+        self.last_saturated = saturated;
         self.open();
     }
 
@@ -437,6 +448,13 @@ impl AnySim {
         ))
     }
 
+    /// Whether the last period saturated: the built-in allocation left part of its wrench
+    /// unmet, or the command was clamped to a limit (`False` before the first step).
+    #[getter]
+    fn saturated(&self) -> PyResult<bool> {
+        Ok(self.state.get()?.live.last_saturated)
+    }
+
     /// Simulated time (s): the open period's start.
     #[getter]
     fn time(&self) -> PyResult<f64> {
@@ -456,14 +474,16 @@ impl AnySim {
     }
 
     /// The episode so far: `periods`, `saturated_periods`, and per coordinate by name its
-    /// tracking error's `rms` and `max` (as `summary.json`'s `errors`), with the stop.
+    /// tracking error's `rms` and `max` (as `summary.json`'s `errors`), with `stop_kind`
+    /// (`None` while running).
     fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let s = self.state.get()?;
         let out = s.live.episode.output();
         let d = PyDict::new(py);
         d.set_item("periods", out.periods)?;
         d.set_item("saturated_periods", out.saturated_periods)?;
-        d.set_item("stop_kind", out.stop.kind.name())?;
+        let stop = s.live.episode.stopped();
+        d.set_item("stop_kind", stop.map(|s| s.kind.name()))?;
         let errors = PyDict::new(py);
         let names = s.prepared.robot.model.coordinates().names();
         for (i, n) in names.iter().enumerate() {

@@ -40,11 +40,15 @@ def test_the_zero_residual_is_the_built_in_controller(in_root):
     zero = np.zeros(env.action_space.shape, dtype=np.float32)
     steps = 0
     while True:
-        obs, reward, terminated, truncated, _ = env.step(zero)
+        obs, reward, terminated, truncated, info = env.step(zero)
         o = sim.step_controller()
         steps += 1
         assert np.array_equal(env.sim.observation["q_true"], o["q_true"])
-        assert reward <= 0.0
+        # The reward is the documented sum of the true errors the info reports.
+        want = -(10.0 * info["position_error_m"] + info["attitude_error_rad"] + info["joint_error"])
+        want -= 0.1 * info["saturated"]
+        assert reward == pytest.approx(want, rel=1e-12, abs=1e-15)
+        assert info["position_error_m"] > 0.0
         if terminated or truncated:
             break
     assert steps == 200 and truncated and not terminated
@@ -61,15 +65,22 @@ def test_full_thrust_diverges_and_terminates(in_root):
             break
     assert terminated and not truncated, info
     assert info["stop"] == "diverged", info
+    # Full thrust on every rotor and full effort on every joint: the arm's reaction tips the
+    # base past its tilt limit within 0.2 s (measured: 1.212 rad at 0.131 s).
+    assert info["stop_reason"].startswith("tilt") and info["time"] < 0.2, info
     assert info["saturated"] is False  # +1 is each range's end, not beyond it
-    assert reward <= -10.0
 
 
 def test_bad_arguments_are_refused_by_name(in_root):
     with pytest.raises(ValueError, match="action `torque`: expected `direct` or `residual`"):
         AnyRobotEnv(HOVER, HEXARM, action="torque")
-    with pytest.raises(ValueError, match="residual_scale: expected a finite number >= 0"):
-        AnyRobotEnv(HOVER, HEXARM, residual_scale=float("nan"))
+    for bad in [float("nan"), 0.0, True, "0.2"]:
+        with pytest.raises(ValueError, match="residual_scale: expected a finite number > 0"):
+            AnyRobotEnv(HOVER, HEXARM, residual_scale=bad)
+    with pytest.raises(ValueError, match="joint_weight: expected a finite number >= 0"):
+        AnyRobotEnv(HOVER, HEXARM, joint_weight=-1)
+    # numpy numbers are numbers.
+    AnyRobotEnv(HOVER, HEXARM, residual_scale=np.float32(0.1), duration=0.05)
     env = AnyRobotEnv(HOVER, HEXARM, duration=0.05, engine="analytic")
     env.reset(seed=0)
     with pytest.raises(ValueError, match="expected 9 finite numbers"):

@@ -74,13 +74,14 @@ def test_your_command_is_clamped_and_counted_as_saturated(in_root):
     f, e = sim.last_command
     assert f.shape == (6,) and e.shape == (3,)
     sim.step(f, e)
-    assert sim.metrics()["saturated_periods"] == 0
+    assert sim.metrics()["saturated_periods"] == 0 and not sim.saturated
+    assert sim.metrics()["stop_kind"] is None  # still running
     # Beyond the rotors' range: clamped, the command kept as given, one saturated period.
     lo, hi = sim.thrust_limits[0]
     big = np.full(6, 10.0 * hi)
     sim.step(big, e)
     assert np.array_equal(sim.last_command[0], big)
-    assert sim.metrics()["saturated_periods"] == 1
+    assert sim.metrics()["saturated_periods"] == 1 and sim.saturated
     assert math.isclose(sim.time, 3e-3)
 
 
@@ -113,7 +114,12 @@ def test_bad_commands_are_refused_by_name(in_root):
     assert sim.done
     # A finished episode's observation: the final truth against the last period's reference.
     o = sim.observation
-    assert np.isfinite(o["q_ref"]).all() and np.array_equal(o["q"], o["q_true"])
+    assert o["q_ref"].shape == (9,) and np.isfinite(o["q_ref"]).all()
+    assert np.array_equal(o["q"], o["q_true"])
+    assert sim.metrics()["stop_kind"] == "completed"
+    # A scene without a single control period is refused.
+    with pytest.raises(ValueError, match="the scene has no first control period"):
+        uam.AnySim(HOVER, HEXARM, duration=1e-4)
     with pytest.raises(RuntimeError, match=r"the episode is over \(completed\); call reset\(\)"):
         sim.step_controller()
     with pytest.raises(ValueError, match="robot"):

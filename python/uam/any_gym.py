@@ -11,16 +11,21 @@ the URDF's joints):
   URDF effort limit) and added to the built-in controller's command (the scene's DOb-PD,
   DOb-FLC or DOb-Task, or ``controller=``), so the zero action is the baseline controller; with
   ``action="direct"`` mapped linearly onto each actuator's range and applied as is. A joint
-  without an effort limit in its URDF has no range to scale by and is refused here;
+  without an effort limit (a continuous joint, or a URDF ``<limit>`` without ``effort``) has
+  no range to scale by and is refused here;
 * the observation (float32) is ``2 nv`` numbers: the measured coordinates minus their
   reference (angles wrapped to (-pi, pi]) and the measured rates minus the reference rates,
   named in ``AnyRobotEnv.observation_names``;
 * the reward of a step is ``-position_weight * |e_p| - attitude_weight * |e_a| -
-  joint_weight * |e_j| - saturation_penalty * [an actuator at its limit]`` from the ground
+  joint_weight * |e_j| - saturation_penalty * [the period saturated]`` from the ground
   truth: ``e_p`` the base position's error (m), ``e_a`` its attitude's (rad, the ZYX angles'
-  differences wrapped), ``e_j`` the joints' (rad or m);
-* an episode is ``terminated`` when the run diverges or fails, ``truncated`` at the scene's
-  duration.
+  differences wrapped), ``e_j`` the joints' (rad or m), against the reference of the period
+  the step led to; the period saturated when the built-in allocation left part of its wrench
+  unmet or the command was clamped to a limit (``AnySim.saturated``: an action of exactly
+  +-1 in ``direct`` mode is each range's end, not clamped);
+* an episode is ``terminated`` when the run diverges or fails (that step scores
+  ``position_weight`` less, its errors 0 where the state is not finite), ``truncated`` at the
+  scene's duration.
 
 It is a Python environment over the Rust step API (one copy, no vector version yet), unlike
 ``uam.gym.AerialGraspEnv``, whose task is computed in Rust for ``uam.VecEnv``.
@@ -70,19 +75,25 @@ class AnyRobotEnv(gym.Env):
     ):
         if action not in ("direct", "residual"):
             raise ValueError(f"action `{action}`: expected `direct` or `residual`")
-        for name, value in [
-            ("residual_scale", residual_scale),
-            ("position_weight", position_weight),
-            ("attitude_weight", attitude_weight),
-            ("joint_weight", joint_weight),
-            ("saturation_penalty", saturation_penalty),
+        checked = {}
+        for name, value, low in [
+            ("residual_scale", residual_scale, "> 0"),
+            ("position_weight", position_weight, ">= 0"),
+            ("attitude_weight", attitude_weight, ">= 0"),
+            ("joint_weight", joint_weight, ">= 0"),
+            ("saturation_penalty", saturation_penalty, ">= 0"),
         ]:
-            if not (isinstance(value, (int, float)) and np.isfinite(value) and value >= 0):
-                raise ValueError(f"{name}: expected a finite number >= 0, got {value!r}")
+            try:
+                v = None if isinstance(value, (bool, str, bytes)) else float(value)
+            except (TypeError, ValueError, OverflowError):
+                v = None
+            if v is None or not np.isfinite(v) or v < 0 or (low == "> 0" and v == 0):
+                raise ValueError(f"{name}: expected a finite number {low}, got {value!r}")
+            checked[name] = v
         self.sim = AnySim(scene, robot, **overrides)
         self.mode = action
-        self.weights = (float(position_weight), float(attitude_weight), float(joint_weight))
-        self.saturation_penalty = float(saturation_penalty)
+        self.weights = (checked["position_weight"], checked["attitude_weight"], checked["joint_weight"])
+        self.saturation_penalty = checked["saturation_penalty"]
         #: The model's coordinates, in order.
         self.coordinates: List[str] = self.sim.coordinates
         limits = self.sim.thrust_limits + self.sim.effort_limits
@@ -93,13 +104,13 @@ class AnyRobotEnv(gym.Env):
         ]
         if unbounded:
             raise ValueError(
-                f"joint(s) {', '.join(unbounded)}: no effort limit in the URDF, so no range to "
-                "scale an action by (give the joint an <limit effort=...>)"
+                f"joint(s) {', '.join(unbounded)}: no effort limit in the URDF (a continuous "
+                "joint, or a <limit> without effort), so no range to map an action onto"
             )
         lo = np.array([a for a, _ in limits])
         hi = np.array([b for _, b in limits])
         self._mid, self._half = (hi + lo) / 2.0, (hi - lo) / 2.0
-        self._scale = float(residual_scale) * self._half
+        self._scale = checked["residual_scale"] * self._half
         self._n = len(self.sim.thrust_limits)
         nv = len(self.coordinates)
         #: Names of the observation's numbers.
@@ -108,7 +119,6 @@ class AnyRobotEnv(gym.Env):
         ]
         self.action_space = spaces.Box(-1.0, 1.0, shape=(len(limits),), dtype=np.float32)
         self.observation_space = spaces.Box(-np.inf, np.inf, shape=(2 * nv,), dtype=np.float32)
-        self._saturated = 0
         self._obs = self.sim.observation
 
     def _observation(self, o: Dict[str, Any]) -> np.ndarray:
@@ -128,7 +138,6 @@ class AnyRobotEnv(gym.Env):
         super().reset(seed=None if seed is None else check_seed("seed", seed))
         episode_seed = int(self.np_random.integers(0, SEED_BOUND))
         self._obs = self.sim.reset(seed=episode_seed)
-        self._saturated = 0
         return self._observation(self._obs), {"time": self._obs["time"], "seed": episode_seed}
 
     def step(self, action):
@@ -145,8 +154,7 @@ class AnyRobotEnv(gym.Env):
         else:
             u = self._mid + a * self._half
             o = self.sim.step(u[: self._n], u[self._n :])
-        saturated = self.sim.metrics()["saturated_periods"]
-        was_saturated, self._saturated = saturated > self._saturated, saturated
+        was_saturated = self.sim.saturated
         self._obs = o
         terminated = self.sim.done and self.sim.stop_kind != "completed"
         truncated = self.sim.done and not terminated
@@ -156,7 +164,7 @@ class AnyRobotEnv(gym.Env):
         wp, wa, wj = self.weights
         reward = -wp * ep - wa * ea - wj * ej - self.saturation_penalty * float(was_saturated)
         if terminated:
-            reward -= wp  # a diverged run scores worse than any step that kept flying
+            reward -= wp  # a diverged or failed run scores worse than a step that kept flying
         info = {
             "time": o["time"],
             "position_error_m": float(ep),

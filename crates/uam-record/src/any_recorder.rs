@@ -23,19 +23,21 @@ use std::sync::Arc;
 
 use nalgebra::Vector3;
 use rerun::blueprint::{Blueprint, ContainerLike, Horizontal, Spatial3DView, Tabs, TimePanel};
-use rerun::{Arrows3D, EntityPath, RecordingStream, TransformAxes3D};
+use rerun::{EntityPath, RecordingStream, TransformAxes3D};
 use uam_model::aerial_robot::AerialRobot;
 use uam_model::math::{Transform, rotation_zyx};
 use uam_model::multibody::{Data, forward_kinematics, frame_placement};
 use uam_model::record::{AerialFrame, SceneLayout};
 
 use crate::entities::{
-    EE_PATH_ACTUAL, EE_PATH_DESIRED, SIM_TIME, STEP, THRUST, WIND, WORLD, link_entity, plot_path,
+    EE_PATH_ACTUAL, EE_PATH_DESIRED, SIM_TIME, STEP, WORLD, link_entity, plot_path,
 };
 use crate::error::{RecordError, rerun};
 use crate::geometry::{self, pose_update};
 use crate::options::RecordOptions;
-use crate::recorder::{Path, RecordSink, close, log_styles, log_visuals, log_world, open_with};
+use crate::recorder::{
+    Path, RecordSink, close, log_arrows, log_styles, log_visuals, log_world, open_with,
+};
 use crate::scalars::{SeriesBuffer, log_names};
 use crate::schedule::Schedule;
 use crate::{RecordStats, layout};
@@ -203,8 +205,9 @@ impl AnyRecorder {
     }
 
     /// Logs one frame, with the tool frame's position and its reference (m, world) in a run
-    /// with a tool frame. `step` is the frame's index; times must not decrease, and the
-    /// frame's sizes must be the robot's.
+    /// with a tool frame. `step` is its index on the `step` timeline (a run's control period,
+    /// as the paper robot's recording has it); times must not decrease, and the frame's sizes
+    /// must be the robot's.
     pub fn log_frame(
         &mut self,
         step: u64,
@@ -346,20 +349,8 @@ impl AnyRecorder {
             .iter()
             .zip(frame.thrusts)
             .map(|(r, f)| geometry::vec3(&(base.r * r.axis * (f * scale))));
-        self.rec
-            .log(
-                THRUST,
-                &Arrows3D::from_vectors(vectors).with_origins(origins),
-            )
-            .map_err(rerun)?;
         let wind = frame.wind * self.options.wind_scale_m_per_n;
-        self.rec
-            .log(
-                WIND,
-                &Arrows3D::from_vectors([geometry::vec3(&wind)])
-                    .with_origins([geometry::vec3(&base.p)]),
-            )
-            .map_err(rerun)?;
+        log_arrows(&self.rec, origins, vectors, &base.p, &wind)?;
         self.stats.transform_ticks += 1;
         Ok(())
     }

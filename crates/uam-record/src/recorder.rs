@@ -468,20 +468,8 @@ impl Recorder {
             .iter()
             .map(|r| geometry::vec3(&base.apply(&r.position)));
         let vectors = (0..4).map(|j| geometry::vec3(&(z * (frame.u[j] * scale))));
-        self.rec
-            .log(
-                THRUST,
-                &Arrows3D::from_vectors(vectors).with_origins(origins),
-            )
-            .map_err(rerun)?;
         let wind = frame.wind_force * self.options.wind_scale_m_per_n;
-        self.rec
-            .log(
-                WIND,
-                &Arrows3D::from_vectors([geometry::vec3(&wind)])
-                    .with_origins([geometry::vec3(&base.p)]),
-            )
-            .map_err(rerun)?;
+        log_arrows(&self.rec, origins, vectors, &base.p, &wind)?;
         let payload = frame.payload.or(if self.payload_logged {
             None
         } else {
@@ -692,6 +680,27 @@ pub(crate) fn log_visuals<'a>(
         }
     }
     Ok(())
+}
+
+/// The thrust arrows (from `origins` along `vectors`, m) and the wind's arrow (`wind`, m,
+/// at the base origin `base`), world frame.
+pub(crate) fn log_arrows(
+    rec: &RecordingStream,
+    origins: impl IntoIterator<Item = [f32; 3]>,
+    vectors: impl IntoIterator<Item = [f32; 3]>,
+    base: &Vector3<f64>,
+    wind: &Vector3<f64>,
+) -> Result<(), RecordError> {
+    rec.log(
+        THRUST,
+        &Arrows3D::from_vectors(vectors).with_origins(origins),
+    )
+    .map_err(rerun)?;
+    rec.log(
+        WIND,
+        &Arrows3D::from_vectors([geometry::vec3(wind)]).with_origins([geometry::vec3(base)]),
+    )
+    .map_err(rerun)
 }
 
 /// A path's line style (static).

@@ -14,10 +14,6 @@ use uam_model::aerial_robot::AerialRobot;
 use crate::plot::{DESIRED, Panel, Series, nth_color, panels};
 use crate::timeseries;
 
-/// The figures' file names (`joints.png` for a robot with joints, `tool.png` for a run with
-/// a tool frame).
-pub const FIGURES: [&str; 4] = ["base.png", "joints.png", "actuators.png", "tool.png"];
-
 /// The columns of `csv` read for the figures, thinned to `max_rows`, by name.
 struct Columns {
     names: Vec<String>,

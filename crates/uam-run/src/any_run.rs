@@ -97,14 +97,16 @@ impl AnyPrepared {
         Ok(p)
     }
 
-    /// Checks, before the run, that its outputs in `dir` (`timeseries.csv`, `summary.json`,
-    /// the figures) and the extra outputs `also` (a recording: what names it, its path)
+    /// Checks, before the run, that its outputs in `dir` (every file of
+    /// [`output::RUN_FILES`]: `timeseries.csv`, `summary.json`, the figures) and the extra
+    /// outputs `also` (a recording: what names it, its path)
     /// overwrite none of its inputs ([`Self::input_files`]) nor each other, and that `dir`
     /// can be a run's folder ([`output::check_run_dir`]).
     pub fn check_outputs(&self, dir: &Path, also: &[(&str, &Path)]) -> anyhow::Result<()> {
-        let mut outputs: Vec<(String, PathBuf)> = [TIMESERIES_FILE, SUMMARY_FILE]
-            .into_iter()
-            .chain(crate::any_plots::FIGURES)
+        // Every file a run folder may hold (`prepare_run_dir` clears them all), as the paper
+        // run's check.
+        let mut outputs: Vec<(String, PathBuf)> = output::RUN_FILES
+            .iter()
             .map(|f| (format!("the run's {f}"), dir.join(f)))
             .collect();
         outputs.extend(also.iter().map(|(w, f)| (w.to_string(), f.to_path_buf())));
@@ -702,8 +704,8 @@ struct Sink<'a> {
     tool: Option<ToolMeter<'a>>,
     extra: &'a mut dyn FolderObserver,
     failure: Option<String>,
-    /// Frames given so far (the next frame's index).
-    frames: u64,
+    /// Control periods begun (the latest period's index + 1): a frame's `step`.
+    periods: u64,
 }
 
 impl AerialObserver for Sink<'_> {
@@ -711,6 +713,7 @@ impl AerialObserver for Sink<'_> {
         if let Some(m) = &mut self.tool {
             m.period(q, q_ref);
         }
+        self.periods += 1;
     }
 
     fn frame(&mut self, f: &AerialFrame<'_>) {
@@ -733,9 +736,10 @@ impl AerialObserver for Sink<'_> {
         {
             self.failure.get_or_insert(format!("{e:#}"));
         }
+        // Its step: the control period's index, as the paper run's recording has it.
         let tool = self.tool.as_ref().map(|m| &m.position);
-        self.extra.aerial_frame(self.frames, f, tool);
-        self.frames += 1;
+        self.extra
+            .aerial_frame(self.periods.saturating_sub(1), f, tool);
     }
 
     fn progress(&mut self, time: f64, duration: f64) {
@@ -768,7 +772,8 @@ pub fn run_any_into(
     let csv_path = dir.join(TIMESERIES_FILE);
     extra.begin(dir)?;
     let csv = timeseries::Writer::create_columns(&csv_path, &p.columns())?;
-    let (mut summary, mut failed) = fly(p, controller, engine.as_mut(), Some(csv), extra);
+    let (mut summary, mut failed, record_error) =
+        fly(p, controller, engine.as_mut(), Some(csv), extra);
     summary.files = vec![TIMESERIES_FILE.to_string(), SUMMARY_FILE.to_string()];
     let write_summary = |s: &AnySummary| {
         serde_json::to_string_pretty(s)
@@ -806,6 +811,7 @@ pub fn run_any_into(
             Err(e) => failed.push(format!("plots: {e:#}")),
         }
     }
+    failed.extend(record_error);
     crate::run_folder::kept_outputs(&failed, written.is_ok(), dir)?;
     Ok(AnyFinished { summary })
 }
@@ -819,7 +825,8 @@ pub fn run_any_quiet(
 ) -> anyhow::Result<AnySummary> {
     let controller = p.controller()?;
     let mut engine = p.engine()?;
-    let (summary, failed) = fly(p, controller, engine.as_mut(), None, extra);
+    let (summary, mut failed, record_error) = fly(p, controller, engine.as_mut(), None, extra);
+    failed.extend(record_error);
     match failed.first() {
         Some(why) => Err(anyhow!("{why}")),
         None => Ok(summary),
@@ -865,7 +872,7 @@ fn fly(
     engine: &mut dyn AerialEngine,
     csv: Option<timeseries::Writer>,
     extra: &mut dyn FolderObserver,
-) -> (AnySummary, Vec<String>) {
+) -> (AnySummary, Vec<String>, Option<String>) {
     let mut sink = Sink {
         csv,
         row: Vec::with_capacity(p.columns().len()),
@@ -881,7 +888,7 @@ fn fly(
         }),
         extra,
         failure: None,
-        frames: 0,
+        periods: 0,
     };
     let config = p.run_config();
     let nv = p.robot.model.nv();
@@ -906,9 +913,12 @@ fn fly(
             failed.push(why);
         }
     }
-    if let Some(e) = sink.extra.finish() {
-        failed.push(format!("recording failed: {e}"));
-    }
+    // The recording's failure is noted after the figures, which do not need it (as the paper
+    // run's).
+    let record_error = sink
+        .extra
+        .finish()
+        .map(|e| format!("recording failed: {e}"));
     let names = p.robot.model.coordinates().names();
     let sim_time = out.periods as f64 * config.control_dt;
     let summary = AnySummary {
@@ -946,5 +956,5 @@ fn fly(
             .filter(|r| r.is_finite()),
         files: Vec::new(),
     };
-    (summary, failed)
+    (summary, failed, record_error)
 }

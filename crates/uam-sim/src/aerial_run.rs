@@ -268,8 +268,12 @@ impl AerialEpisode {
         (&self.q, &self.qd)
     }
 
-    /// Ends the episode at the next period's start for `request` (an interrupt, a failure).
+    /// Ends the episode at the next period's start for `request` (an interrupt, a failure);
+    /// nothing once it has ended.
     pub fn request_stop(&mut self, request: StopRequest) {
+        if self.stopped().is_some() {
+            return;
+        }
         let (kind, reason) = match request {
             StopRequest::Interrupt(r) => (StopKind::Interrupted, r),
             StopRequest::Failure(r) => (StopKind::Error, r),
@@ -317,13 +321,15 @@ impl AerialEpisode {
 
     /// Closes the period [`Self::sense`] opened with `command`: records it (the errors, the
     /// observer's period and, every `log_every` periods, its frame), holds the command and
-    /// the wind on `engine` over the period, and checks the new state.
+    /// the wind on `engine` over the period, and checks the new state. Call it once after each
+    /// `sense` that opened a period, and never once the episode has ended.
     pub fn act(
         &mut self,
         engine: &mut dyn AerialEngine,
         command: &AerialCommand<'_>,
         observer: &mut dyn AerialObserver,
     ) {
+        debug_assert!(self.stopped().is_none(), "act on an episode that has ended");
         let (t, dt) = (self.time(), self.config.control_dt);
         let (q, q_ref) = (&self.q, &self.q_ref);
         self.saturated += u64::from(command.saturated);
@@ -342,7 +348,7 @@ impl AerialEpisode {
             .wind
             .as_ref()
             .map_or_else(Vector3::zeros, |w| w.force(t, q[2], q[4], q[5]));
-        if self.k.is_multiple_of(self.config.log_every as u64) {
+        if self.k.is_multiple_of(self.config.log_every.max(1) as u64) {
             observer.frame(&AerialFrame {
                 time: t,
                 q,

@@ -3,7 +3,8 @@
 //! diverged when its base passes the lowest altitude, at the time free fall gives
 //! (`z0 - g t^2 / 2`); the body reference is minimum jerk between the waypoints (its peak
 //! speed 15/8 of the mean, at the middle) and held outside them; a force on the base (the
-//! wind's seam) moves the centre of mass as Newton and each engine's integrator say.
+//! wind's seam) moves the centre of mass as Newton and each engine's integrator say; an
+//! `AerialEpisode` stepped by hand is `run_aerial`'s run, to its end and when interrupted.
 
 use std::path::Path;
 use std::sync::Arc;
@@ -211,5 +212,93 @@ fn a_base_force_moves_the_centre_of_mass_by_newton_on_both_engines() {
         }
         // Thrust balances weight: the vertical motion is the tilt's, second order.
         assert!(moved.z.abs() < 0.01 * want.x.abs(), "{name}: {moved:?}");
+    }
+}
+
+/// An interrupt after `.1` periods, as an observer of `run_aerial` asks for one.
+struct InterruptAt(u64, u64);
+
+impl AerialObserver for InterruptAt {
+    fn frame(&mut self, _f: &AerialFrame<'_>) {}
+    fn poll(&mut self) -> Option<uam_sim::run_types::StopRequest> {
+        self.0 += 1;
+        (self.0 > self.1).then(|| uam_sim::run_types::StopRequest::Interrupt("asked".into()))
+    }
+}
+
+#[test]
+fn an_episode_stepped_by_hand_is_run_aerials_run() {
+    // The hexarm in free fall with noise on: `AerialEpisode` stepped by hand (sense, the
+    // controller, act) gives `run_aerial`'s output field for field, to the end (diverged) and
+    // when interrupted; a stop request after the end changes nothing.
+    let robot = hexarm();
+    let nv = robot.model.nv();
+    let mut q0 = vec![0.0; nv];
+    q0[2] = 1.0;
+    let physics = PhysicsConfig::default();
+    let config = AerialRunConfig {
+        duration: 2.0,
+        control_dt: 1e-3,
+        noise: NoiseConfig {
+            mean: 0.0,
+            std: 1e-3,
+        },
+        seed: 9,
+        limits: DivergenceLimits::default(),
+        wind: None,
+        log_every: 10,
+    };
+    let off = || Off {
+        thrusts: vec![0.0; robot.rotors.len()],
+        efforts: vec![0.0; nv - 6],
+        home: vec![0.0; nv - 6],
+    };
+    let reference = |home: &[f64]| {
+        BodyReference::new(
+            vec![BodyWaypoint {
+                time: 0.0,
+                position: Vector3::new(0.0, 0.0, 1.0),
+                yaw: 0.0,
+            }],
+            home,
+        )
+    };
+    for interrupt in [None, Some(300)] {
+        let engine = || AnalyticAerial::new(Arc::new(robot.clone()), &q0, &physics).unwrap();
+        let (mut e1, mut c1) = (engine(), off());
+        let mut r1 = reference(&c1.home.clone());
+        let mut o1 = InterruptAt(0, interrupt.unwrap_or(u64::MAX));
+        let run = run_aerial(&mut e1, &mut c1, &mut r1, nv, &config, &mut o1);
+
+        let (mut e2, mut c2) = (engine(), off());
+        let mut r2 = reference(&c2.home.clone());
+        let mut o2 = InterruptAt(0, interrupt.unwrap_or(u64::MAX));
+        let mut episode = uam_sim::aerial_run::AerialEpisode::new(&e2, nv, &config);
+        let mut periods = 0_u64;
+        while episode.stopped().is_none() {
+            if let Some(r) = o2.poll() {
+                episode.request_stop(r);
+                break;
+            }
+            let Some(s) = episode.sense(&mut r2) else {
+                break;
+            };
+            let command = c2.step(s.q, s.qd, &s.reference);
+            episode.act(&mut e2, &command, &mut o2);
+            periods += 1;
+        }
+        let stop = episode.stopped().expect("ended");
+        episode.request_stop(uam_sim::run_types::StopRequest::Interrupt("late".into()));
+        assert_eq!(episode.stopped(), Some(stop), "{interrupt:?}");
+        assert_eq!(episode.output(), run, "{interrupt:?}");
+        assert_eq!(periods, run.periods);
+        match interrupt {
+            None => assert_eq!(run.stop.kind, StopKind::Diverged),
+            Some(k) => {
+                assert_eq!(run.stop.kind, StopKind::Interrupted);
+                assert_eq!(run.periods, k);
+                assert!((run.stop.time_s - k as f64 * 1e-3).abs() < 1e-12);
+            }
+        }
     }
 }

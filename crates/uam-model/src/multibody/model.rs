@@ -379,9 +379,11 @@ impl Model {
         if i < 3 {
             return true;
         }
+        // The coordinate's own joint (bodies that mimic it may move otherwise).
+        let name = &self.coordinates.names()[i];
         self.bodies
             .iter()
-            .find(|b| b.coordinate == i)
+            .find(|b| b.coordinate == i && b.joint == *name)
             .is_some_and(|b| matches!(b.motion, JointMotion::Prismatic(_)))
     }
 
