@@ -33,8 +33,8 @@ impl AerialObserver for Quiet {
 }
 
 /// What the next step acts on: the period's measurement and reference, copied out of the
-/// episode.
-#[derive(Debug, Clone, Default)]
+/// episode (the buffers reused from period to period).
+#[derive(Debug, Default)]
 struct Opened {
     time: f64,
     q: Vec<f64>,
@@ -50,10 +50,11 @@ struct Live {
     reference: Box<dyn AerialReferenceSource>,
     controller: AnyRobotController,
     episode: AerialEpisode,
-    /// The open period (`None` once the episode is over).
-    opened: Option<Opened>,
-    /// The last period opened (the reference of a finished episode's observation).
-    last: Opened,
+    /// The last period opened: the open one while `open`, else the reference of a finished
+    /// episode's observation.
+    period: Opened,
+    /// Whether `period` is open (false once the episode is over).
+    open: bool,
     /// The command of the last step, before the clamp (N; N m or N).
     last_thrusts: Vec<f64>,
     last_efforts: Vec<f64>,
@@ -74,15 +75,15 @@ impl Live {
             engine,
             reference,
             controller,
-            opened: None,
-            last: Opened::default(),
+            period: Opened::default(),
+            open: false,
             last_thrusts: vec![0.0; p.robot.rotors.len()],
             last_efforts: vec![0.0; nv - 6],
             last_saturated: false,
         };
         live.open();
         anyhow::ensure!(
-            live.opened.is_some(),
+            live.open,
             "the scene has no first control period (duration {} s at a {} s period)",
             p.scene.duration,
             p.scene.control_dt()
@@ -92,17 +93,23 @@ impl Live {
 
     /// Opens the next period (nothing once the episode is over).
     fn open(&mut self) {
-        self.opened = self.episode.sense(self.reference.as_mut()).map(|s| Opened {
-            time: s.time,
-            q: s.q.to_vec(),
-            qd: s.qd.to_vec(),
-            q_ref: s.reference.q.to_vec(),
-            qd_ref: s.reference.qd.to_vec(),
-            qdd_ref: s.reference.qdd.to_vec(),
-        });
-        if let Some(o) = &self.opened {
-            self.last.clone_from(o);
+        let Some(s) = self.episode.sense(self.reference.as_mut()) else {
+            self.open = false;
+            return;
+        };
+        let o = &mut self.period;
+        o.time = s.time;
+        for (to, from) in [
+            (&mut o.q, s.q),
+            (&mut o.qd, s.qd),
+            (&mut o.q_ref, s.reference.q),
+            (&mut o.qd_ref, s.reference.qd),
+            (&mut o.qdd_ref, s.reference.qdd),
+        ] {
+            to.clear();
+            to.extend_from_slice(from);
         }
+        self.open = true;
     }
 
     /// Closes the open period with `thrusts` and `efforts`, opens the next.
@@ -120,10 +127,8 @@ impl Live {
     /// The built-in controller's command for the open period (it advances the controller's
     /// own filters: once per period): thrusts, efforts, and whether the allocation saturated.
     fn controller_command(&mut self) -> (Vec<f64>, Vec<f64>, bool) {
-        let o = self
-            .opened
-            .take()
-            .expect("an open period (checked by the caller)");
+        debug_assert!(self.open, "an open period (checked by the caller)");
+        let o = &self.period;
         let reference = AerialReference {
             q: &o.q_ref,
             qd: &o.qd_ref,
@@ -132,9 +137,7 @@ impl Live {
         // The trait's step, as the loop of any robot calls it (the controller's own `step`
         // returns its allocation report).
         let c = AerialController::step(&mut self.controller, &o.q, &o.qd, &reference);
-        let command = (c.thrusts.to_vec(), c.efforts.to_vec(), c.saturated);
-        self.opened = Some(o);
-        command
+        (c.thrusts.to_vec(), c.efforts.to_vec(), c.saturated)
     }
 }
 
@@ -161,7 +164,7 @@ impl State {
     }
 
     fn check_running(&self) -> PyResult<()> {
-        if self.live.opened.is_none() {
+        if !self.live.open {
             let why = self
                 .live
                 .episode
@@ -181,16 +184,17 @@ impl State {
     fn observation<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
         let (q, qd) = self.live.episode.state();
-        let o = self.live.opened.clone().unwrap_or_else(|| Opened {
-            time: self.live.episode.time(),
-            q: q.to_vec(),
-            qd: qd.to_vec(),
-            ..self.live.last.clone()
-        });
-        d.set_item("time", o.time)?;
+        let o = &self.live.period;
+        // Once over, the final truth stands in for the measurement.
+        let (time, qm, qdm) = if self.live.open {
+            (o.time, o.q.as_slice(), o.qd.as_slice())
+        } else {
+            (self.live.episode.time(), q, qd)
+        };
+        d.set_item("time", time)?;
         for (name, v) in [
-            ("q", &o.q),
-            ("qd", &o.qd),
+            ("q", qm),
+            ("qd", qdm),
             ("q_ref", &o.q_ref),
             ("qd_ref", &o.qd_ref),
             ("qdd_ref", &o.qdd_ref),
@@ -373,7 +377,7 @@ impl AnySim {
     /// Whether the episode has ended (duration reached, diverged or failed).
     #[getter]
     fn done(&self) -> PyResult<bool> {
-        Ok(self.state.get()?.live.opened.is_none())
+        Ok(!self.state.get()?.live.open)
     }
 
     /// `None` while running, else `completed`, `diverged`, `interrupted` or `error`.

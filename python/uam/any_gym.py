@@ -49,9 +49,11 @@ from .gym import SEED_BOUND, check_seed
 __all__ = ["AnyRobotEnv"]
 
 
-def _wrap(a: np.ndarray) -> np.ndarray:
-    """Angles wrapped to (-pi, pi]."""
-    return np.pi - np.mod(np.pi - a, 2.0 * np.pi)
+def _error(q: np.ndarray, q_ref: np.ndarray) -> np.ndarray:
+    """``q - q_ref``, the base's angles (ZYX psi, theta, phi) wrapped to (-pi, pi]."""
+    e = q - q_ref
+    e[3:6] = np.pi - np.mod(np.pi - e[3:6], 2.0 * np.pi)
+    return e
 
 
 class AnyRobotEnv(gym.Env):
@@ -122,14 +124,12 @@ class AnyRobotEnv(gym.Env):
         self._obs = self.sim.observation
 
     def _observation(self, o: Dict[str, Any]) -> np.ndarray:
-        e = o["q"] - o["q_ref"]
-        e[3:6] = _wrap(e[3:6])
+        e = _error(o["q"], o["q_ref"])
         return np.concatenate([e, o["qd"] - o["qd_ref"]]).astype(np.float32)
 
     def _errors(self, o: Dict[str, Any]):
         """The true errors of the base's position, attitude and the joints (norms)."""
-        e = o["q_true"] - o["q_ref"]
-        e[3:6] = _wrap(e[3:6])
+        e = _error(o["q_true"], o["q_ref"])
         return np.linalg.norm(e[:3]), np.linalg.norm(e[3:6]), np.linalg.norm(e[6:])
 
     # -- the Gymnasium API ---------------------------------------------------------------

@@ -29,14 +29,13 @@ use uam_model::math::{Transform, rotation_zyx};
 use uam_model::multibody::{Data, forward_kinematics, frame_placement};
 use uam_model::record::{AerialFrame, SceneLayout};
 
-use crate::entities::{
-    EE_PATH_ACTUAL, EE_PATH_DESIRED, SIM_TIME, STEP, WORLD, link_entity, plot_path,
-};
+use crate::entities::{EE_PATH_ACTUAL, EE_PATH_DESIRED, SIM_TIME, WORLD, link_entity, plot_path};
 use crate::error::{RecordError, rerun};
 use crate::geometry::{self, pose_update};
 use crate::options::RecordOptions;
 use crate::recorder::{
-    Path, RecordSink, close, log_arrows, log_styles, log_visuals, log_world, open_with,
+    Path, RecordSink, close, frame_step, log_arrows, log_styles, log_visuals, log_world, open_with,
+    set_time,
 };
 use crate::scalars::{SeriesBuffer, log_names};
 use crate::schedule::Schedule;
@@ -214,22 +213,12 @@ impl AnyRecorder {
         frame: &AerialFrame<'_>,
         tool: Option<&[Vector3<f64>; 2]>,
     ) -> Result<(), RecordError> {
+        let index = frame_step(step, frame.time, self.last.as_ref().map(|l| l.time))?;
         let invalid = |detail: String| RecordError::InvalidFrame {
             step,
             time: frame.time,
             detail,
         };
-        if !frame.time.is_finite() {
-            return Err(invalid("time is not finite".into()));
-        }
-        if let Some(last) = &self.last
-            && frame.time < last.time
-        {
-            return Err(invalid(format!(
-                "time goes backwards (previous frame at {} s)",
-                last.time
-            )));
-        }
         let nv = self.robot.model.nv();
         let sizes = [
             ("q", frame.q.len(), nv),
@@ -253,10 +242,9 @@ impl AnyRecorder {
                 .into(),
             ));
         }
-        let step = i64::try_from(step).map_err(|_| invalid("step exceeds i64::MAX".into()))?;
-        self.set_time(step, frame.time);
+        set_time(&self.rec, index, frame.time);
         let mut last = self.last.take().unwrap_or_default();
-        last.step = step;
+        last.step = index;
         last.time = frame.time;
         for (to, from) in [
             (&mut last.q, frame.q),
@@ -280,16 +268,12 @@ impl AnyRecorder {
         }
         last.scalars = self.scalars.due(frame.time);
         if last.scalars {
-            self.push_scalars(step, frame, tool);
+            self.push_scalars(index, frame, tool);
             if self.series.is_full() {
                 self.series.send(&self.rec)?;
             }
         }
-        self.stats.frames += 1;
-        self.stats.time_span = Some(match self.stats.time_span {
-            Some((t0, _)) => (t0, frame.time),
-            None => (frame.time, frame.time),
-        });
+        self.stats.count_frame(frame.time);
         self.last = Some(last);
         Ok(())
     }
@@ -299,7 +283,7 @@ impl AnyRecorder {
     /// [`crate::Recorder::finish`] does.
     pub fn finish(mut self) -> Result<RecordStats, RecordError> {
         if let Some(last) = self.last.take() {
-            self.set_time(last.step, last.time);
+            set_time(&self.rec, last.step, last.time);
             let frame = last.frame();
             if !last.transforms {
                 self.log_state(&frame)?;
@@ -314,11 +298,6 @@ impl AnyRecorder {
         self.series.send(&self.rec)?;
         self.stats.file_bytes = close(self.rec, &self.sink)?;
         Ok(self.stats)
-    }
-
-    fn set_time(&self, step: i64, time: f64) {
-        self.rec.set_duration_secs(SIM_TIME, time);
-        self.rec.set_time_sequence(STEP, step);
     }
 
     /// Link transforms, thrust and wind arrows.

@@ -99,6 +99,40 @@ pub struct RecordStats {
     pub skipped_visuals: Vec<String>,
 }
 
+impl RecordStats {
+    /// Counts a frame at `time` (s), logged or not.
+    pub(crate) fn count_frame(&mut self, time: f64) {
+        self.frames += 1;
+        self.time_span = Some(match self.time_span {
+            Some((t0, _)) => (t0, time),
+            None => (time, time),
+        });
+    }
+}
+
+/// The `step` of the frame at `time` (s) as the `step` timeline's index, checked: the time
+/// finite and not before the `previous` frame's.
+pub(crate) fn frame_step(step: u64, time: f64, previous: Option<f64>) -> Result<i64, RecordError> {
+    let invalid = |detail: String| RecordError::InvalidFrame { step, time, detail };
+    if !time.is_finite() {
+        return Err(invalid("time is not finite".into()));
+    }
+    if let Some(p) = previous
+        && time < p
+    {
+        return Err(invalid(format!(
+            "time goes backwards (previous frame at {p} s)"
+        )));
+    }
+    i64::try_from(step).map_err(|_| invalid("step exceeds i64::MAX".into()))
+}
+
+/// Sets both timelines for what is logged next: `sim_time` at `time` (s), `step` at `step`.
+pub(crate) fn set_time(rec: &RecordingStream, step: i64, time: f64) {
+    rec.set_duration_secs(SIM_TIME, time);
+    rec.set_time_sequence(STEP, step);
+}
+
 /// The last frame seen, and which streams already logged it.
 #[derive(Debug, Clone, Copy)]
 struct Last {
@@ -283,24 +317,8 @@ impl Recorder {
     /// Logs one frame. `step` is the frame's index (the `step` timeline); frame times must not
     /// decrease. The frame is logged in each stream whose rate makes it due.
     pub fn log_frame(&mut self, step: u64, frame: &Frame) -> Result<(), RecordError> {
-        let invalid = |detail: String| RecordError::InvalidFrame {
-            step,
-            time: frame.time,
-            detail,
-        };
-        if !frame.time.is_finite() {
-            return Err(invalid("time is not finite".into()));
-        }
-        if let Some(last) = &self.last
-            && frame.time < last.frame.time
-        {
-            return Err(invalid(format!(
-                "time goes backwards (previous frame at {} s)",
-                last.frame.time
-            )));
-        }
-        let step_i = i64::try_from(step).map_err(|_| invalid("step exceeds i64::MAX".into()))?;
-        self.set_time(step_i, frame.time);
+        let step_i = frame_step(step, frame.time, self.last.as_ref().map(|l| l.frame.time))?;
+        set_time(&self.rec, step_i, frame.time);
         let mut last = Last {
             step: step_i,
             frame: *frame,
@@ -326,11 +344,7 @@ impl Recorder {
             self.log_limits()?;
             last.limits = true;
         }
-        self.stats.frames += 1;
-        self.stats.time_span = Some(match self.stats.time_span {
-            Some((t0, _)) => (t0, frame.time),
-            None => (frame.time, frame.time),
-        });
+        self.stats.count_frame(frame.time);
         self.last = Some(last);
         Ok(())
     }
@@ -373,7 +387,7 @@ impl Recorder {
     /// threads are left running until the process exits (closing it would block).
     pub fn finish(mut self) -> Result<RecordStats, RecordError> {
         if let Some(last) = self.last {
-            self.set_time(last.step, last.frame.time);
+            set_time(&self.rec, last.step, last.frame.time);
             if !last.transforms {
                 self.log_state(&last.frame)?;
             }
@@ -441,11 +455,6 @@ impl Recorder {
             }
         }
         Ok(())
-    }
-
-    fn set_time(&self, step: i64, time: f64) {
-        self.rec.set_duration_secs(SIM_TIME, time);
-        self.rec.set_time_sequence(STEP, step);
     }
 
     /// Link and payload transforms, thrust and wind arrows.
